@@ -1,0 +1,287 @@
+//! The syntax tree the parser produces. Every node carries its [`Span`].
+//!
+//! Names are already folded to lower case. Rascal commands keep their value
+//! words (`to maxpos`, `default`) so that they can be emitted as written.
+
+use std::rc::Rc;
+
+use crate::source::Span;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    FloorDiv,
+    Mod,
+    Eq,
+    Ne,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    And,
+    Or,
+}
+
+impl BinOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::FloorDiv => "//",
+            BinOp::Mod => "%",
+            BinOp::Eq => "==",
+            BinOp::Ne => "!=",
+            BinOp::Lt => "<",
+            BinOp::Le => "<=",
+            BinOp::Gt => ">",
+            BinOp::Ge => ">=",
+            BinOp::And => "and",
+            BinOp::Or => "or",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnOp {
+    Neg,
+    Not,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    Nil,
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Str(String),
+    Name(String),
+    List(Vec<Expr>),
+    /// `{key: value, ...}`; a bare name as key is the string of that name.
+    Map(Vec<(Expr, Expr)>),
+    Unary(UnOp, Box<Expr>),
+    Binary(BinOp, Box<Expr>, Box<Expr>),
+    Call(Box<Expr>, Vec<Expr>),
+    Index(Box<Expr>, Box<Expr>),
+    Field(Box<Expr>, Ident),
+    /// An anonymous `func (params) ... end`.
+    Func(Rc<FuncDef>),
+    /// Stands in for an expression that failed to parse.
+    Error,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct FuncDef {
+    pub name: Option<Ident>,
+    pub params: Vec<Ident>,
+    pub body: Block,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MacroDef {
+    pub name: Ident,
+    pub body: Block,
+    pub span: Span,
+}
+
+pub type Block = Vec<Stmt>;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stmt {
+    pub kind: StmtKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ImportTarget {
+    /// `import qlearn`: a standard-library module.
+    Module(Ident),
+    /// `import "lib/arm.rsx"`: another file, relative to this one.
+    File(String, Span),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum StmtKind {
+    Expr(Expr),
+    Let {
+        name: Ident,
+        value: Option<Expr>,
+        constant: bool,
+    },
+    Assign {
+        target: Expr,
+        value: Expr,
+    },
+    If {
+        arms: Vec<(Expr, Block)>,
+        otherwise: Option<Block>,
+    },
+    While {
+        cond: Expr,
+        body: Block,
+    },
+    ForRange {
+        var: Ident,
+        from: Expr,
+        to: Expr,
+        step: Option<Expr>,
+        body: Block,
+    },
+    ForIn {
+        var: Ident,
+        iter: Expr,
+        body: Block,
+    },
+    Break,
+    Continue,
+    Return(Option<Expr>),
+    Func(Rc<FuncDef>),
+    Macro(Rc<MacroDef>),
+    Import(ImportTarget),
+    Try {
+        body: Block,
+        var: Option<Ident>,
+        handler: Block,
+    },
+    /// A bare name, optionally with a repeat count: a macro run, a call of a
+    /// zero-argument function, or (for a variable) an expression statement.
+    Bare {
+        name: Ident,
+        count: Option<Expr>,
+    },
+    Robot(RobotStmt),
+    /// `pause n`: removed from Rascal; always an error.
+    Pause,
+    /// Stands in for a statement that failed to parse.
+    Error,
+}
+
+/// A servo (or digout) list: `all` or items separated by commas.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ServoList {
+    All(Span),
+    Items(Vec<Expr>),
+}
+
+/// Rascal's value words after `to`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PosWord {
+    Minpos,
+    Maxpos,
+    Initpos,
+}
+
+impl PosWord {
+    pub fn text(self) -> &'static str {
+        match self {
+            PosWord::Minpos => "minpos",
+            PosWord::Maxpos => "maxpos",
+            PosWord::Initpos => "initpos",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum PosVal {
+    Word(PosWord, Span),
+    Expr(Expr),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MoveGroup {
+    pub servos: ServoList,
+    /// `true` for `by` (relative), `false` for `to`.
+    pub relative: bool,
+    pub value: PosVal,
+    pub span: Span,
+}
+
+/// The value of a property command: an expression or `default`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Setting {
+    Default(Span),
+    Expr(Expr),
+}
+
+/// Servo properties a script can set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PropCmd {
+    Maxspd,
+    Accel,
+    Decel,
+    Accdec,
+    Minpos,
+    Maxpos,
+    Initpos,
+    P0pos,
+}
+
+impl PropCmd {
+    pub fn text(self) -> &'static str {
+        match self {
+            PropCmd::Maxspd => "maxspd",
+            PropCmd::Accel => "accel",
+            PropCmd::Decel => "decel",
+            PropCmd::Accdec => "accdec",
+            PropCmd::Minpos => "minpos",
+            PropCmd::Maxpos => "maxpos",
+            PropCmd::Initpos => "initpos",
+            PropCmd::P0pos => "p0pos",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SwitchCmd {
+    Invert,
+    Power,
+    Digout,
+}
+
+impl SwitchCmd {
+    pub fn text(self) -> &'static str {
+        match self {
+            SwitchCmd::Invert => "invert",
+            SwitchCmd::Power => "power",
+            SwitchCmd::Digout => "digout",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotStmt {
+    Move {
+        jump: bool,
+        groups: Vec<MoveGroup>,
+    },
+    Prop {
+        prop: PropCmd,
+        servos: ServoList,
+        value: Setting,
+    },
+    /// `invert`, `power`, `digout`: a list and an on/off (or level) value.
+    Switch {
+        cmd: SwitchCmd,
+        list: ServoList,
+        value: Expr,
+    },
+    Wait(Expr),
+    Restart,
+}

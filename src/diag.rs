@@ -1,0 +1,217 @@
+//! Diagnostics: the one error type every stage produces, and its rendering.
+//!
+//! Lexer, parser, resolver and interpreter all report problems as a
+//! [`Diagnostic`]; [`render`] turns them into ariadne reports (byte-indexed
+//! spans, file:line:col header, underlined source, message and hint).
+
+use std::collections::HashMap;
+use std::fmt;
+use std::io::{self, IsTerminal, Write};
+use std::rc::Rc;
+
+use ariadne::{Cache, Color, Config, IndexType, Label, Report, ReportKind, Source};
+
+use crate::source::{FileId, SourceMap, Span};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// A problem found in a program, with where it is and what might help.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    pub severity: Severity,
+    pub message: String,
+    pub span: Option<Span>,
+    /// Text under the primary span (defaults to the message).
+    pub label: Option<String>,
+    /// Secondary spans ("defined here", "while running this macro").
+    pub labels: Vec<(Span, String)>,
+    pub hint: Option<String>,
+    pub notes: Vec<String>,
+}
+
+impl Diagnostic {
+    pub fn error(message: impl Into<String>, span: Span) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Error,
+            message: message.into(),
+            span: Some(span),
+            label: None,
+            labels: Vec::new(),
+            hint: None,
+            notes: Vec::new(),
+        }
+    }
+
+    /// An error that belongs to no place in the source (a missing file, say).
+    pub fn bare(message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Error,
+            message: message.into(),
+            span: None,
+            label: None,
+            labels: Vec::new(),
+            hint: None,
+            notes: Vec::new(),
+        }
+    }
+
+    pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
+        self.label = Some(label.into());
+        self
+    }
+
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Diagnostic {
+        self.hint = Some(hint.into());
+        self
+    }
+
+    pub fn with_secondary(mut self, span: Span, text: impl Into<String>) -> Diagnostic {
+        self.labels.push((span, text.into()));
+        self
+    }
+
+    pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
+        self.notes.push(note.into());
+        self
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// Whether diagnostics written to stderr should be coloured: only on a
+/// terminal, and never when `NO_COLOR` is set.
+pub fn stderr_wants_color() -> bool {
+    std::env::var_os("NO_COLOR").is_none() && io::stderr().is_terminal()
+}
+
+/// An ariadne cache over a [`SourceMap`].
+struct MapCache<'a> {
+    map: &'a SourceMap,
+    sources: HashMap<FileId, Source<Rc<str>>>,
+}
+
+impl Cache<FileId> for MapCache<'_> {
+    type Storage = Rc<str>;
+
+    fn fetch(&mut self, id: &FileId) -> Result<&Source<Rc<str>>, impl fmt::Debug> {
+        let map = self.map;
+        match map.get(*id) {
+            Some(file) => Ok(self
+                .sources
+                .entry(*id)
+                .or_insert_with(|| Source::from(file.text.clone()))),
+            None => Err(format!("no source file {}", id.0)),
+        }
+    }
+
+    fn display<'b>(&self, id: &'b FileId) -> Option<impl fmt::Display + 'b> {
+        Some(self.map.name(*id).to_string())
+    }
+}
+
+/// Writes one diagnostic to `out`.
+pub fn render(
+    map: &SourceMap,
+    diag: &Diagnostic,
+    color: bool,
+    out: &mut dyn Write,
+) -> io::Result<()> {
+    let kind = match diag.severity {
+        Severity::Error => ReportKind::Error,
+        Severity::Warning => ReportKind::Warning,
+    };
+    let Some(span) = diag.span.filter(|s| map.get(s.file).is_some()) else {
+        let head = match diag.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        writeln!(out, "{head}: {}", diag.message)?;
+        if let Some(hint) = &diag.hint {
+            writeln!(out, "  help: {hint}")?;
+        }
+        for note in &diag.notes {
+            writeln!(out, "  note: {note}")?;
+        }
+        return Ok(());
+    };
+    let span = clamp(map, span);
+    let config = Config::new()
+        .with_index_type(IndexType::Byte)
+        .with_color(color);
+    let primary = if color { Color::Red } else { Color::Primary };
+    let mut report = Report::build(kind, (span.file, span.range()))
+        .with_config(config)
+        .with_message(&diag.message)
+        .with_label(
+            Label::new((span.file, span.range()))
+                .with_message(diag.label.as_deref().unwrap_or(&diag.message))
+                .with_color(primary),
+        );
+    for (s, text) in &diag.labels {
+        if map.get(s.file).is_none() {
+            continue;
+        }
+        let s = clamp(map, *s);
+        let secondary = if color { Color::Blue } else { Color::Primary };
+        report = report.with_label(
+            Label::new((s.file, s.range()))
+                .with_message(text)
+                .with_color(secondary),
+        );
+    }
+    if let Some(hint) = &diag.hint {
+        report = report.with_help(hint);
+    }
+    for note in &diag.notes {
+        report = report.with_note(note);
+    }
+    let cache = MapCache {
+        map,
+        sources: HashMap::new(),
+    };
+    report.finish().write(cache, out)
+}
+
+/// Keeps a span inside its file's text and on character boundaries, so a
+/// stale or synthetic span can never make the renderer fail.
+fn clamp(map: &SourceMap, span: Span) -> Span {
+    let text = map.text(span.file);
+    let mut start = (span.start as usize).min(text.len());
+    let mut end = (span.end as usize).min(text.len()).max(start);
+    while start > 0 && !text.is_char_boundary(start) {
+        start -= 1;
+    }
+    while end < text.len() && !text.is_char_boundary(end) {
+        end += 1;
+    }
+    Span::new(span.file, start, end)
+}
+
+/// Renders every diagnostic in order.
+pub fn render_all(
+    map: &SourceMap,
+    diags: &[Diagnostic],
+    color: bool,
+    out: &mut dyn Write,
+) -> io::Result<()> {
+    for d in diags {
+        render(map, d, color, out)?;
+    }
+    Ok(())
+}
+
+/// Renders diagnostics to a string, without colour (tests, golden files).
+pub fn render_to_string(map: &SourceMap, diags: &[Diagnostic]) -> String {
+    let mut buf = Vec::new();
+    // Writing to a Vec cannot fail.
+    let _ = render_all(map, diags, false, &mut buf);
+    String::from_utf8_lossy(&buf).into_owned()
+}

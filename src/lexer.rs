@@ -1,0 +1,594 @@
+//! The lexer: source text to tokens, with logos.
+//!
+//! Words are folded to lower case (the language is case-insensitive) and
+//! keywords are recognised after folding; the original spelling stays
+//! available through the token's span. Newlines and `;` are real tokens
+//! because they end statements. [`layout`] then applies the line rules of
+//! LANGUAGE.md §1: newlines inside brackets or after a binary operator or a
+//! comma do not end a statement, and a `:` outside brackets is Rascal's
+//! other command separator.
+
+use std::fmt;
+
+use logos::Logos;
+
+use crate::diag::Diagnostic;
+use crate::source::{FileId, Span};
+
+/// Why a piece of text is not a token.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum LexError {
+    #[default]
+    BadChar,
+    IntTooLarge,
+    BadFloat,
+    Unterminated,
+    BadEscape(char),
+}
+
+/// Raw tokens as logos sees them (before keyword folding).
+#[derive(Logos, Clone, Debug, PartialEq)]
+#[logos(skip r"[ \t\r\x0C]+")]
+#[logos(skip(r"#[^\n]*", allow_greedy = true))]
+#[logos(error = LexError)]
+enum Raw {
+    #[regex(r"[A-Za-z_][A-Za-z0-9_]*", |lex| lex.slice().to_ascii_lowercase())]
+    Word(String),
+    #[regex(r"[0-9]+", |lex| lex.slice().parse::<i64>().map_err(|_| LexError::IntTooLarge))]
+    Int(i64),
+    #[regex(r"[0-9]+\.[0-9]+([eE][+-]?[0-9]+)?", parse_float)]
+    #[regex(r"[0-9]+[eE][+-]?[0-9]+", parse_float)]
+    Float(f64),
+    #[token("\"", lex_string)]
+    Str(String),
+    #[token("\n")]
+    Newline,
+    #[token("+")]
+    Plus,
+    #[token("-")]
+    Minus,
+    #[token("*")]
+    Star,
+    #[token("/")]
+    Slash,
+    #[token("//")]
+    SlashSlash,
+    #[token("%")]
+    Percent,
+    #[token("==")]
+    EqEq,
+    #[token("!=")]
+    NotEq,
+    #[token("<")]
+    Lt,
+    #[token("<=")]
+    Le,
+    #[token(">")]
+    Gt,
+    #[token(">=")]
+    Ge,
+    #[token("=")]
+    Assign,
+    #[token("(")]
+    LParen,
+    #[token(")")]
+    RParen,
+    #[token("[")]
+    LBracket,
+    #[token("]")]
+    RBracket,
+    #[token("{")]
+    LBrace,
+    #[token("}")]
+    RBrace,
+    #[token(",")]
+    Comma,
+    #[token(".")]
+    Dot,
+    #[token(":")]
+    Colon,
+    #[token(";")]
+    Semi,
+}
+
+fn parse_float(lex: &mut logos::Lexer<Raw>) -> Result<f64, LexError> {
+    match lex.slice().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(LexError::BadFloat),
+    }
+}
+
+/// Reads a string literal after its opening quote. A string ends at the
+/// closing quote; a newline or the end of the file before it is an error.
+fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
+    let rest = lex.remainder();
+    let mut out = String::new();
+    let mut chars = rest.char_indices();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '"' => {
+                lex.bump(i + 1);
+                return Ok(out);
+            }
+            '\n' => {
+                lex.bump(i);
+                return Err(LexError::Unterminated);
+            }
+            '\\' => match chars.next() {
+                Some((_, 'n')) => out.push('\n'),
+                Some((_, 't')) => out.push('\t'),
+                Some((_, 'r')) => out.push('\r'),
+                Some((_, '0')) => out.push('\0'),
+                Some((_, '"')) => out.push('"'),
+                Some((_, '\\')) => out.push('\\'),
+                Some((j, other)) => {
+                    // Skip to the end of the string so one bad escape is one error.
+                    let end = rest[j..]
+                        .find(['"', '\n'])
+                        .map(|k| {
+                            let at = j + k;
+                            if rest.as_bytes()[at] == b'"' {
+                                at + 1
+                            } else {
+                                at
+                            }
+                        })
+                        .unwrap_or(rest.len());
+                    lex.bump(end);
+                    return Err(LexError::BadEscape(other));
+                }
+                None => {
+                    lex.bump(rest.len());
+                    return Err(LexError::Unterminated);
+                }
+            },
+            _ => out.push(c),
+        }
+    }
+    lex.bump(rest.len());
+    Err(LexError::Unterminated)
+}
+
+/// A token of the language.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Token {
+    Int(i64),
+    Float(f64),
+    Str(String),
+    /// A name, folded to lower case.
+    Ident(String),
+
+    // Keywords of the extended language.
+    Let,
+    Const,
+    If,
+    Then,
+    Elseif,
+    Else,
+    End,
+    While,
+    Do,
+    For,
+    To,
+    Step,
+    In,
+    Break,
+    Continue,
+    Func,
+    Return,
+    Macro,
+    Import,
+    Try,
+    Catch,
+    And,
+    Or,
+    Not,
+    True,
+    False,
+    Nil,
+
+    // Rascal command and value words.
+    Move,
+    Jump,
+    Maxspd,
+    Accel,
+    Decel,
+    Accdec,
+    Minpos,
+    Maxpos,
+    Initpos,
+    P0pos,
+    Invert,
+    Power,
+    Digout,
+    Wait,
+    Pause,
+    Restart,
+    All,
+    By,
+    Default,
+    On,
+    Off,
+
+    // Punctuation.
+    Plus,
+    Minus,
+    Star,
+    Slash,
+    SlashSlash,
+    Percent,
+    EqEq,
+    NotEq,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Assign,
+    LParen,
+    RParen,
+    LBracket,
+    RBracket,
+    LBrace,
+    RBrace,
+    Comma,
+    Dot,
+    Colon,
+    Semi,
+    Newline,
+    /// Text that is not a token; the lexer has already reported it.
+    Error,
+}
+
+/// Every keyword, in the order of [`Token`], with its spelling.
+pub const KEYWORDS: &[(&str, Token)] = &[
+    ("let", Token::Let),
+    ("const", Token::Const),
+    ("if", Token::If),
+    ("then", Token::Then),
+    ("elseif", Token::Elseif),
+    ("else", Token::Else),
+    ("end", Token::End),
+    ("while", Token::While),
+    ("do", Token::Do),
+    ("for", Token::For),
+    ("to", Token::To),
+    ("step", Token::Step),
+    ("in", Token::In),
+    ("break", Token::Break),
+    ("continue", Token::Continue),
+    ("func", Token::Func),
+    ("return", Token::Return),
+    ("macro", Token::Macro),
+    ("import", Token::Import),
+    ("try", Token::Try),
+    ("catch", Token::Catch),
+    ("and", Token::And),
+    ("or", Token::Or),
+    ("not", Token::Not),
+    ("true", Token::True),
+    ("false", Token::False),
+    ("nil", Token::Nil),
+    ("move", Token::Move),
+    ("jump", Token::Jump),
+    ("maxspd", Token::Maxspd),
+    ("accel", Token::Accel),
+    ("decel", Token::Decel),
+    ("accdec", Token::Accdec),
+    ("minpos", Token::Minpos),
+    ("maxpos", Token::Maxpos),
+    ("initpos", Token::Initpos),
+    ("p0pos", Token::P0pos),
+    ("invert", Token::Invert),
+    ("power", Token::Power),
+    ("digout", Token::Digout),
+    ("wait", Token::Wait),
+    ("pause", Token::Pause),
+    ("restart", Token::Restart),
+    ("all", Token::All),
+    ("by", Token::By),
+    ("default", Token::Default),
+    ("on", Token::On),
+    ("off", Token::Off),
+];
+
+impl Token {
+    /// The keyword's spelling, if this token is a keyword.
+    pub fn keyword_text(&self) -> Option<&'static str> {
+        KEYWORDS.iter().find(|(_, t)| t == self).map(|(s, _)| *s)
+    }
+
+    fn from_word(word: String) -> Token {
+        match KEYWORDS.iter().find(|(s, _)| *s == word) {
+            Some((_, t)) => t.clone(),
+            None => Token::Ident(word),
+        }
+    }
+
+    /// Binary operators and the comma: a newline after them continues the
+    /// statement.
+    fn continues_line(&self) -> bool {
+        matches!(
+            self,
+            Token::Plus
+                | Token::Minus
+                | Token::Star
+                | Token::Slash
+                | Token::SlashSlash
+                | Token::Percent
+                | Token::EqEq
+                | Token::NotEq
+                | Token::Lt
+                | Token::Le
+                | Token::Gt
+                | Token::Ge
+                | Token::And
+                | Token::Or
+                | Token::Comma
+        )
+    }
+
+    /// Tokens after which a new statement begins.
+    fn starts_statement_after(&self) -> bool {
+        matches!(
+            self,
+            Token::Newline | Token::Semi | Token::Then | Token::Do | Token::Else
+        )
+    }
+}
+
+impl fmt::Display for Token {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(k) = self.keyword_text() {
+            return write!(f, "`{k}`");
+        }
+        let s = match self {
+            Token::Int(n) => return write!(f, "`{n}`"),
+            Token::Float(x) => return write!(f, "`{x}`"),
+            Token::Str(_) => "a string",
+            Token::Ident(name) => return write!(f, "`{name}`"),
+            Token::Plus => "`+`",
+            Token::Minus => "`-`",
+            Token::Star => "`*`",
+            Token::Slash => "`/`",
+            Token::SlashSlash => "`//`",
+            Token::Percent => "`%`",
+            Token::EqEq => "`==`",
+            Token::NotEq => "`!=`",
+            Token::Lt => "`<`",
+            Token::Le => "`<=`",
+            Token::Gt => "`>`",
+            Token::Ge => "`>=`",
+            Token::Assign => "`=`",
+            Token::LParen => "`(`",
+            Token::RParen => "`)`",
+            Token::LBracket => "`[`",
+            Token::RBracket => "`]`",
+            Token::LBrace => "`{`",
+            Token::RBrace => "`}`",
+            Token::Comma => "`,`",
+            Token::Dot => "`.`",
+            Token::Colon => "`:`",
+            Token::Semi => "`;`",
+            Token::Newline => "end of line",
+            Token::Error => "invalid text",
+            _ => "a keyword",
+        };
+        f.write_str(s)
+    }
+}
+
+/// Splits `src` into tokens. Text that is not a token becomes
+/// [`Token::Error`] and a diagnostic; lexing never stops early.
+pub fn lex(src: &str, file: FileId) -> (Vec<(Token, Span)>, Vec<Diagnostic>) {
+    let mut tokens = Vec::new();
+    let mut diags = Vec::new();
+    let mut lexer = Raw::lexer(src);
+    while let Some(result) = lexer.next() {
+        let range = lexer.span();
+        let span = Span::new(file, range.start, range.end);
+        let token = match result {
+            Ok(raw) => convert(raw),
+            Err(err) => {
+                diags.push(lex_error(err, span, &src[range.clone()]));
+                Token::Error
+            }
+        };
+        tokens.push((token, span));
+    }
+    (tokens, diags)
+}
+
+fn convert(raw: Raw) -> Token {
+    match raw {
+        Raw::Word(w) => Token::from_word(w),
+        Raw::Int(n) => Token::Int(n),
+        Raw::Float(x) => Token::Float(x),
+        Raw::Str(s) => Token::Str(s),
+        Raw::Newline => Token::Newline,
+        Raw::Plus => Token::Plus,
+        Raw::Minus => Token::Minus,
+        Raw::Star => Token::Star,
+        Raw::Slash => Token::Slash,
+        Raw::SlashSlash => Token::SlashSlash,
+        Raw::Percent => Token::Percent,
+        Raw::EqEq => Token::EqEq,
+        Raw::NotEq => Token::NotEq,
+        Raw::Lt => Token::Lt,
+        Raw::Le => Token::Le,
+        Raw::Gt => Token::Gt,
+        Raw::Ge => Token::Ge,
+        Raw::Assign => Token::Assign,
+        Raw::LParen => Token::LParen,
+        Raw::RParen => Token::RParen,
+        Raw::LBracket => Token::LBracket,
+        Raw::RBracket => Token::RBracket,
+        Raw::LBrace => Token::LBrace,
+        Raw::RBrace => Token::RBrace,
+        Raw::Comma => Token::Comma,
+        Raw::Dot => Token::Dot,
+        Raw::Colon => Token::Colon,
+        Raw::Semi => Token::Semi,
+    }
+}
+
+fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
+    match err {
+        LexError::BadChar => {
+            let shown = text.chars().next().unwrap_or('?');
+            let d = Diagnostic::error(
+                format!("unexpected character `{}`", shown.escape_default()),
+                span,
+            )
+            .with_label("not part of any token");
+            if shown.is_alphabetic() {
+                d.with_hint("names use ASCII letters, digits and `_`")
+            } else if shown == '\'' {
+                d.with_hint("strings use double quotes: \"...\"")
+            } else {
+                d
+            }
+        }
+        LexError::IntTooLarge => Diagnostic::error("integer literal is too large", span)
+            .with_label("does not fit in 64 bits")
+            .with_hint("integers range from -9223372036854775808 to 9223372036854775807"),
+        LexError::BadFloat => Diagnostic::error("number literal is out of range", span),
+        LexError::Unterminated => Diagnostic::error("unterminated string", span)
+            .with_label("this string has no closing `\"` on its line"),
+        LexError::BadEscape(c) => Diagnostic::error(
+            format!("unknown escape `\\{}` in string", c.escape_default()),
+            span,
+        )
+        .with_hint("the escapes are \\n \\t \\r \\0 \\\" and \\\\"),
+    }
+}
+
+/// Applies the line rules to a token list:
+/// - a newline inside `(`, `[` or `{`, or after a binary operator or a comma,
+///   does not end the statement and is dropped;
+/// - a `:` outside brackets is a statement separator (Rascal's `:`), so it
+///   becomes `;`;
+/// - at the start of a statement, `name -N` (space before the minus, none
+///   after it) is Rascal's macro repeat with a negative count, so the minus
+///   and the number become one negative integer.
+pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
+    let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
+    let mut depth: u32 = 0;
+    let mut iter = tokens.into_iter().peekable();
+    while let Some((tok, span)) = iter.next() {
+        match tok {
+            Token::LParen | Token::LBracket | Token::LBrace => depth += 1,
+            Token::RParen | Token::RBracket | Token::RBrace => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        match tok {
+            Token::Newline => {
+                let continues = out.last().map(|(t, _)| t.continues_line()).unwrap_or(false);
+                if depth > 0 || continues {
+                    continue;
+                }
+                out.push((Token::Newline, span));
+            }
+            Token::Colon if depth == 0 => out.push((Token::Semi, span)),
+            Token::Minus if depth == 0 => {
+                let at_repeat = match out.as_slice() {
+                    [.., (before, _), (Token::Ident(_), name)] => {
+                        before.starts_statement_after() && name.end < span.start
+                    }
+                    [(Token::Ident(_), name)] => name.end < span.start,
+                    _ => false,
+                };
+                match iter.peek() {
+                    Some((Token::Int(n), num)) if at_repeat && num.start == span.end => {
+                        let value = n.checked_neg().unwrap_or(i64::MIN);
+                        let merged = span.to(*num);
+                        iter.next();
+                        out.push((Token::Int(value), merged));
+                    }
+                    _ => out.push((Token::Minus, span)),
+                }
+            }
+            other => out.push((other, span)),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn toks(src: &str) -> Vec<Token> {
+        let (t, d) = lex(src, FileId(0));
+        assert!(d.is_empty(), "{d:?}");
+        layout(t).into_iter().map(|(t, _)| t).collect()
+    }
+
+    #[test]
+    fn keywords_fold_case() {
+        assert_eq!(
+            toks("MOVE All To InitPos"),
+            vec![Token::Move, Token::All, Token::To, Token::Initpos]
+        );
+        assert_eq!(toks("Speed"), vec![Token::Ident("speed".into())]);
+    }
+
+    #[test]
+    fn newline_rules() {
+        assert_eq!(
+            toks("f(1,\n2)\nx"),
+            vec![
+                Token::Ident("f".into()),
+                Token::LParen,
+                Token::Int(1),
+                Token::Comma,
+                Token::Int(2),
+                Token::RParen,
+                Token::Newline,
+                Token::Ident("x".into())
+            ]
+        );
+        assert_eq!(
+            toks("1 +\n2"),
+            vec![Token::Int(1), Token::Plus, Token::Int(2)]
+        );
+        assert_eq!(
+            toks("a: b"),
+            vec![
+                Token::Ident("a".into()),
+                Token::Semi,
+                Token::Ident("b".into())
+            ]
+        );
+    }
+
+    #[test]
+    fn negative_repeat_count() {
+        assert_eq!(
+            toks("sway -2"),
+            vec![Token::Ident("sway".into()), Token::Int(-2)]
+        );
+        assert_eq!(toks("x - 2").len(), 3);
+        assert_eq!(toks("x-2").len(), 3);
+        assert_eq!(toks("y = x -2").len(), 5);
+    }
+
+    #[test]
+    fn strings_and_errors() {
+        assert_eq!(toks(r#""a\n\"b""#), vec![Token::Str("a\n\"b".into())]);
+        let (t, d) = lex("\"abc\nx", FileId(0));
+        assert_eq!(d.len(), 1);
+        assert_eq!(t[0].0, Token::Error);
+        let (_, d) = lex("x = 1 @ 2 $", FileId(0));
+        assert_eq!(d.len(), 2);
+        let (_, d) = lex("99999999999999999999", FileId(0));
+        assert_eq!(d.len(), 1);
+    }
+
+    #[test]
+    fn comments_and_numbers() {
+        assert_eq!(
+            toks("1 2.5 1e3 # move ; x"),
+            vec![Token::Int(1), Token::Float(2.5), Token::Float(1000.0)]
+        );
+    }
+}

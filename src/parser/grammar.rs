@@ -1,0 +1,615 @@
+//! The chumsky combinators of the grammar (see `grammar/rsx.ebnf`).
+
+use std::rc::Rc;
+
+use chumsky::input::ValueInput;
+use chumsky::prelude::*;
+
+use crate::ast::*;
+use crate::lexer::Token;
+use crate::source::{FileId, Span};
+
+type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
+
+/// Tokens a statement may never swallow while recovering from an error:
+/// separators and the words that close or continue a block.
+const STOP: [Token; 6] = [
+    Token::Newline,
+    Token::Semi,
+    Token::End,
+    Token::Else,
+    Token::Elseif,
+    Token::Catch,
+];
+
+pub fn program<'t, I>(file: FileId) -> impl Parser<'t, I, Block, Extra<'t>>
+where
+    I: ValueInput<'t, Token = Token, Span = SimpleSpan>,
+{
+    let sp = move |s: SimpleSpan| Span::new(file, s.start, s.end);
+
+    let sep = select! { Token::Newline => (), Token::Semi => () }.labelled("end of statement");
+
+    let ident = select! { Token::Ident(name) => name }
+        .map_with(move |name, e| Ident {
+            name,
+            span: sp(e.span()),
+        })
+        .labelled("a name");
+
+    // After `.` or as a map key, keywords are names too (`m.to`, `{end: 1}`).
+    let field_name = any()
+        .try_map(move |t: Token, s: SimpleSpan| {
+            let name = match &t {
+                Token::Ident(n) => n.clone(),
+                other => match other.keyword_text() {
+                    Some(k) => k.to_string(),
+                    None => return Err(Rich::custom(s, "expected a field name")),
+                },
+            };
+            Ok(Ident { name, span: sp(s) })
+        })
+        .labelled("a field name");
+
+    let mut stmt = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Stmt, Extra<'t>>>::declare();
+    let mut expr = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
+    let mut primary =
+        Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
+
+    // A statement that failed to parse: skipped to the end of its line.
+    let recovery = none_of(STOP)
+        .repeated()
+        .at_least(1)
+        .map_with(move |_, e| Stmt {
+            kind: StmtKind::Error,
+            span: sp(e.span()),
+        });
+
+    let block = sep
+        .repeated()
+        .ignore_then(
+            stmt.clone()
+                .recover_with(via_parser(recovery.clone()))
+                .separated_by(sep.repeated().at_least(1))
+                .allow_trailing()
+                .collect::<Vec<_>>(),
+        )
+        .boxed();
+
+    let params = ident
+        .separated_by(just(Token::Comma))
+        .allow_trailing()
+        .collect::<Vec<_>>()
+        .delimited_by(just(Token::LParen), just(Token::RParen))
+        .labelled("a parameter list");
+
+    // ---- expressions ----------------------------------------------------
+
+    let literal = select! {
+        Token::Int(n) => ExprKind::Int(n),
+        Token::Float(x) => ExprKind::Float(x),
+        Token::Str(s) => ExprKind::Str(s),
+        Token::True => ExprKind::Bool(true),
+        Token::On => ExprKind::Bool(true),
+        Token::False => ExprKind::Bool(false),
+        Token::Off => ExprKind::Bool(false),
+        Token::Nil => ExprKind::Nil,
+        Token::Ident(n) => ExprKind::Name(n),
+        Token::Error => ExprKind::Error,
+    }
+    .map_with(move |kind, e| Expr {
+        kind,
+        span: sp(e.span()),
+    })
+    .labelled("a value");
+
+    let items = expr
+        .clone()
+        .separated_by(just(Token::Comma))
+        .allow_trailing()
+        .collect::<Vec<_>>();
+
+    let list = items
+        .clone()
+        .delimited_by(just(Token::LBracket), just(Token::RBracket))
+        .map_with(move |xs, e| Expr {
+            kind: ExprKind::List(xs),
+            span: sp(e.span()),
+        });
+
+    let map_key = field_name
+        .then_ignore(just(Token::Colon).rewind())
+        .map(|id| Expr {
+            kind: ExprKind::Str(id.name),
+            span: id.span,
+        })
+        .or(expr.clone());
+    let map = map_key
+        .then_ignore(just(Token::Colon))
+        .then(expr.clone())
+        .separated_by(just(Token::Comma))
+        .allow_trailing()
+        .collect::<Vec<_>>()
+        .delimited_by(just(Token::LBrace), just(Token::RBrace))
+        .map_with(move |kvs, e| Expr {
+            kind: ExprKind::Map(kvs),
+            span: sp(e.span()),
+        });
+
+    let lambda = just(Token::Func)
+        .ignore_then(params.clone())
+        .then(block.clone())
+        .then_ignore(just(Token::End))
+        .map_with(move |(params, body), e| {
+            let span = sp(e.span());
+            Expr {
+                kind: ExprKind::Func(Rc::new(FuncDef {
+                    name: None,
+                    params,
+                    body,
+                    span,
+                })),
+                span,
+            }
+        })
+        .labelled("a function")
+        .as_context();
+
+    let paren = expr
+        .clone()
+        .delimited_by(just(Token::LParen), just(Token::RParen))
+        .map_with(move |inner: Expr, e| Expr {
+            kind: inner.kind,
+            span: sp(e.span()),
+        });
+
+    let atom = choice((literal, list, map, lambda, paren)).boxed();
+
+    enum Post {
+        Call(Vec<Expr>),
+        Index(Expr),
+        Field(Ident),
+    }
+    let postfix_op = choice((
+        items
+            .clone()
+            .delimited_by(just(Token::LParen), just(Token::RParen))
+            .map(Post::Call),
+        expr.clone()
+            .delimited_by(just(Token::LBracket), just(Token::RBracket))
+            .map(Post::Index),
+        just(Token::Dot).ignore_then(field_name).map(Post::Field),
+    ));
+    primary.define(
+        atom.foldl_with(postfix_op.repeated(), move |lhs, op, e| {
+            let span = sp(e.span());
+            let kind = match op {
+                Post::Call(args) => ExprKind::Call(Box::new(lhs), args),
+                Post::Index(i) => ExprKind::Index(Box::new(lhs), Box::new(i)),
+                Post::Field(f) => ExprKind::Field(Box::new(lhs), f),
+            };
+            Expr { kind, span }
+        })
+        .labelled("an expression"),
+    );
+
+    let unary = just(Token::Minus)
+        .repeated()
+        .foldr_with(primary.clone(), move |_, rhs: Expr, e| {
+            let span = sp(e.span());
+            // Fold `-literal` right away so `-7` is a constant.
+            let kind = match rhs.kind {
+                ExprKind::Int(n) if n != i64::MIN => ExprKind::Int(-n),
+                ExprKind::Float(x) => ExprKind::Float(-x),
+                other => ExprKind::Unary(
+                    UnOp::Neg,
+                    Box::new(Expr {
+                        kind: other,
+                        span: rhs.span,
+                    }),
+                ),
+            };
+            Expr { kind, span }
+        })
+        .boxed();
+
+    fn binary(op: BinOp, l: Expr, r: Expr, span: Span) -> Expr {
+        Expr {
+            kind: ExprKind::Binary(op, Box::new(l), Box::new(r)),
+            span,
+        }
+    }
+
+    let product_op = select! {
+        Token::Star => BinOp::Mul,
+        Token::Slash => BinOp::Div,
+        Token::SlashSlash => BinOp::FloorDiv,
+        Token::Percent => BinOp::Mod,
+    };
+    let product = unary
+        .clone()
+        .foldl_with(product_op.then(unary).repeated(), move |l, (op, r), e| {
+            binary(op, l, r, sp(e.span()))
+        })
+        .boxed();
+
+    let sum_op = select! { Token::Plus => BinOp::Add, Token::Minus => BinOp::Sub };
+    let sum = product
+        .clone()
+        .foldl_with(sum_op.then(product).repeated(), move |l, (op, r), e| {
+            binary(op, l, r, sp(e.span()))
+        })
+        .boxed();
+
+    let cmp_op = select! {
+        Token::EqEq => BinOp::Eq,
+        Token::NotEq => BinOp::Ne,
+        Token::Lt => BinOp::Lt,
+        Token::Le => BinOp::Le,
+        Token::Gt => BinOp::Gt,
+        Token::Ge => BinOp::Ge,
+    };
+    let compare = sum
+        .clone()
+        .foldl_with(cmp_op.then(sum).repeated(), move |l, (op, r), e| {
+            binary(op, l, r, sp(e.span()))
+        })
+        .boxed();
+
+    let not = just(Token::Not)
+        .repeated()
+        .foldr_with(compare, move |_, rhs, e| Expr {
+            kind: ExprKind::Unary(UnOp::Not, Box::new(rhs)),
+            span: sp(e.span()),
+        })
+        .boxed();
+
+    let and = not
+        .clone()
+        .foldl_with(
+            just(Token::And).ignore_then(not).repeated(),
+            move |l, r, e| binary(BinOp::And, l, r, sp(e.span())),
+        )
+        .boxed();
+
+    let or = and.clone().foldl_with(
+        just(Token::Or).ignore_then(and).repeated(),
+        move |l, r, e| binary(BinOp::Or, l, r, sp(e.span())),
+    );
+
+    expr.define(or.labelled("an expression"));
+
+    // ---- Rascal commands ------------------------------------------------
+
+    let servo_list = choice((
+        just(Token::All).map_with(move |_, e| ServoList::All(sp(e.span()))),
+        primary
+            .clone()
+            .separated_by(just(Token::Comma))
+            .at_least(1)
+            .collect::<Vec<_>>()
+            .map(ServoList::Items),
+    ))
+    .labelled("a servo list")
+    .boxed();
+
+    let pos_word = select! {
+        Token::Minpos => PosWord::Minpos,
+        Token::Maxpos => PosWord::Maxpos,
+        Token::Initpos => PosWord::Initpos,
+    }
+    .map_with(move |w, e| PosVal::Word(w, sp(e.span())));
+    let pos_val = pos_word.or(expr.clone().map(PosVal::Expr));
+
+    let move_group = servo_list
+        .clone()
+        .then(
+            select! { Token::To => false, Token::By => true }
+                .labelled("`to` or `by` (Rascal: \"Move type required: to, by.\")"),
+        )
+        .then(pos_val)
+        .map_with(move |((servos, relative), value), e| MoveGroup {
+            servos,
+            relative,
+            value,
+            span: sp(e.span()),
+        });
+
+    let move_cmd = select! { Token::Move => false, Token::Jump => true }
+        .then(
+            move_group
+                .separated_by(just(Token::Comma))
+                .at_least(1)
+                .collect::<Vec<_>>(),
+        )
+        .map(|(jump, groups)| RobotStmt::Move { jump, groups });
+
+    let setting = just(Token::Default)
+        .map_with(move |_, e| Setting::Default(sp(e.span())))
+        .or(expr.clone().map(Setting::Expr))
+        .labelled("a value or `default`");
+
+    let prop_cmd = select! {
+        Token::Maxspd => PropCmd::Maxspd,
+        Token::Accel => PropCmd::Accel,
+        Token::Decel => PropCmd::Decel,
+        Token::Accdec => PropCmd::Accdec,
+        Token::Minpos => PropCmd::Minpos,
+        Token::Maxpos => PropCmd::Maxpos,
+        Token::Initpos => PropCmd::Initpos,
+        Token::P0pos => PropCmd::P0pos,
+    }
+    .then(servo_list.clone())
+    .then(setting)
+    .map(|((prop, servos), value)| RobotStmt::Prop {
+        prop,
+        servos,
+        value,
+    });
+
+    let switch_cmd = select! {
+        Token::Invert => SwitchCmd::Invert,
+        Token::Power => SwitchCmd::Power,
+        Token::Digout => SwitchCmd::Digout,
+    }
+    .then(servo_list)
+    .then(expr.clone().labelled("`on`, `off` or a value"))
+    .map(|((cmd, list), value)| RobotStmt::Switch { cmd, list, value });
+
+    let wait_cmd = just(Token::Wait)
+        .ignore_then(expr.clone().labelled("a time in tenths of a second"))
+        .map(RobotStmt::Wait);
+
+    let restart_cmd = just(Token::Restart).to(RobotStmt::Restart);
+
+    let robot = choice((move_cmd, prop_cmd, switch_cmd, wait_cmd, restart_cmd))
+        .map(StmtKind::Robot)
+        .labelled("a Rascal command")
+        .boxed();
+
+    let pause = just(Token::Pause)
+        .then(none_of([Token::Newline, Token::Semi]).repeated())
+        .to(StmtKind::Pause);
+
+    // ---- statements -----------------------------------------------------
+
+    let let_stmt = just(Token::Let)
+        .ignore_then(ident)
+        .then(just(Token::Assign).ignore_then(expr.clone()).or_not())
+        .map(|(name, value)| StmtKind::Let {
+            name,
+            value,
+            constant: false,
+        });
+
+    let const_stmt = just(Token::Const)
+        .ignore_then(ident)
+        .then_ignore(just(Token::Assign))
+        .then(expr.clone())
+        .map(|(name, value)| StmtKind::Let {
+            name,
+            value: Some(value),
+            constant: true,
+        });
+
+    let if_stmt = just(Token::If)
+        .ignore_then(expr.clone())
+        .then_ignore(just(Token::Then))
+        .then(block.clone())
+        .then(
+            just(Token::Elseif)
+                .ignore_then(expr.clone())
+                .then_ignore(just(Token::Then))
+                .then(block.clone())
+                .repeated()
+                .collect::<Vec<_>>(),
+        )
+        .then(just(Token::Else).ignore_then(block.clone()).or_not())
+        .then_ignore(just(Token::End))
+        .map(|(((cond, body), elifs), otherwise)| {
+            let mut arms = vec![(cond, body)];
+            arms.extend(elifs);
+            StmtKind::If { arms, otherwise }
+        })
+        .labelled("if statement")
+        .as_context();
+
+    let while_stmt = just(Token::While)
+        .ignore_then(expr.clone())
+        .then_ignore(just(Token::Do))
+        .then(block.clone())
+        .then_ignore(just(Token::End))
+        .map(|(cond, body)| StmtKind::While { cond, body })
+        .labelled("while loop")
+        .as_context();
+
+    let for_range = just(Token::Assign)
+        .ignore_then(expr.clone())
+        .then_ignore(just(Token::To))
+        .then(expr.clone())
+        .then(just(Token::Step).ignore_then(expr.clone()).or_not())
+        .map(|((from, to), step)| (Some((from, to, step)), None));
+    let for_in = just(Token::In)
+        .ignore_then(expr.clone())
+        .map(|iter| (None, Some(iter)));
+    let for_stmt = just(Token::For)
+        .ignore_then(ident)
+        .then(for_range.or(for_in))
+        .then_ignore(just(Token::Do))
+        .then(block.clone())
+        .then_ignore(just(Token::End))
+        .map(|((var, header), body)| match header {
+            (Some((from, to, step)), _) => StmtKind::ForRange {
+                var,
+                from,
+                to,
+                step,
+                body,
+            },
+            (None, Some(iter)) => StmtKind::ForIn { var, iter, body },
+            (None, None) => StmtKind::Error,
+        })
+        .labelled("for loop")
+        .as_context();
+
+    let func_stmt = just(Token::Func)
+        .ignore_then(ident)
+        .then(params)
+        .then(block.clone())
+        .then_ignore(just(Token::End))
+        .map_with(move |((name, params), body), e| {
+            StmtKind::Func(Rc::new(FuncDef {
+                name: Some(name),
+                params,
+                body,
+                span: sp(e.span()),
+            }))
+        })
+        .labelled("function definition")
+        .as_context();
+
+    let macro_stmt = just(Token::Macro)
+        .ignore_then(ident)
+        .then(block.clone())
+        .then_ignore(just(Token::End))
+        .map_with(move |(name, body), e| {
+            StmtKind::Macro(Rc::new(MacroDef {
+                name,
+                body,
+                span: sp(e.span()),
+            }))
+        })
+        .labelled("macro definition")
+        .as_context();
+
+    let import_stmt = just(Token::Import)
+        .ignore_then(choice((
+            ident.map(ImportTarget::Module),
+            select! { Token::Str(s) => s }
+                .map_with(move |s, e| ImportTarget::File(s, sp(e.span()))),
+        )))
+        .map(StmtKind::Import);
+
+    let catch_var = ident.then_ignore(choice((sep, just(Token::End).ignored())).rewind());
+    let try_stmt = just(Token::Try)
+        .ignore_then(block.clone())
+        .then_ignore(just(Token::Catch))
+        .then(catch_var.or_not())
+        .then(block.clone())
+        .then_ignore(just(Token::End))
+        .map(|((body, var), handler)| StmtKind::Try { body, var, handler })
+        .labelled("try statement")
+        .as_context();
+
+    let jumps = choice((
+        just(Token::Break).to(StmtKind::Break),
+        just(Token::Continue).to(StmtKind::Continue),
+        just(Token::Return)
+            .ignore_then(expr.clone().or_not())
+            .map(StmtKind::Return),
+    ));
+
+    // `name N`: a macro repeat (Rascal). The count starts on the same line
+    // with something that cannot continue an expression.
+    let count_start = select! {
+        Token::Int(_) => (),
+        Token::Float(_) => (),
+        Token::Str(_) => (),
+        Token::Ident(_) => (),
+        Token::True => (),
+        Token::False => (),
+        Token::On => (),
+        Token::Off => (),
+        Token::Nil => (),
+    };
+    let repeat = ident
+        .then_ignore(count_start.rewind())
+        .then(expr.clone())
+        .map(|(name, count)| StmtKind::Bare {
+            name,
+            count: Some(count),
+        });
+
+    let expr_stmt = expr
+        .clone()
+        .then(just(Token::Assign).ignore_then(expr.clone()).or_not())
+        .validate(|(target, value), e, emitter| match value {
+            Some(value) => {
+                if !matches!(
+                    target.kind,
+                    ExprKind::Name(_) | ExprKind::Index(..) | ExprKind::Field(..) | ExprKind::Error
+                ) {
+                    emitter.emit(Rich::custom(
+                        e.span(),
+                        "only a name, an index `a[i]` or a field `m.k` can be assigned to",
+                    ));
+                }
+                StmtKind::Assign { target, value }
+            }
+            None => match target.kind {
+                ExprKind::Name(name) => StmtKind::Bare {
+                    name: Ident {
+                        name,
+                        span: target.span,
+                    },
+                    count: None,
+                },
+                _ => StmtKind::Expr(target),
+            },
+        });
+
+    // A statement ends at a separator, at a word that closes its block, or
+    // at the end of the text; anything else on the line is an error.
+    let stmt_end = choice((
+        sep,
+        select! { Token::End => (), Token::Else => (), Token::Elseif => (), Token::Catch => () },
+        end(),
+    ))
+    .rewind()
+    .labelled("end of statement");
+
+    stmt.define(
+        choice((
+            let_stmt,
+            const_stmt,
+            if_stmt,
+            while_stmt,
+            for_stmt,
+            func_stmt,
+            macro_stmt,
+            import_stmt,
+            try_stmt,
+            jumps,
+            robot,
+            pause,
+            repeat,
+            expr_stmt,
+        ))
+        .map_with(move |kind, e| Stmt {
+            kind,
+            span: sp(e.span()),
+        })
+        .then_ignore(stmt_end)
+        .labelled("a statement")
+        .boxed(),
+    );
+
+    // At the top level a stray `end` or `else` is skipped with its line too.
+    let top_recovery = none_of([Token::Newline, Token::Semi])
+        .repeated()
+        .at_least(1)
+        .map_with(move |_, e| Stmt {
+            kind: StmtKind::Error,
+            span: sp(e.span()),
+        });
+
+    sep.repeated()
+        .ignore_then(
+            stmt.recover_with(via_parser(recovery.clone()))
+                .recover_with(via_parser(top_recovery))
+                .separated_by(sep.repeated().at_least(1))
+                .allow_trailing()
+                .collect::<Vec<_>>(),
+        )
+        .then_ignore(end())
+}

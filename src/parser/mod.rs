@@ -1,0 +1,168 @@
+//! The parser: tokens to a spanned syntax tree, with chumsky.
+//!
+//! [`parse`] lexes, applies the line rules and parses one file. Syntax errors
+//! do not stop parsing: a statement that fails is skipped up to the end of
+//! its line and parsing goes on, so every independent error of a file is
+//! reported in one run. Grammar: `grammar/rsx.ebnf`.
+
+mod grammar;
+
+use chumsky::error::{Rich, RichPattern, RichReason};
+use chumsky::input::Input;
+use chumsky::span::SimpleSpan;
+use chumsky::Parser;
+
+use crate::ast::Block;
+use crate::diag::Diagnostic;
+use crate::lexer::{self, Token};
+use crate::source::{FileId, Span};
+
+/// What parsing one file (or one REPL entry) gave.
+#[derive(Debug)]
+pub struct Parsed {
+    /// The statements; those that failed to parse are `StmtKind::Error`.
+    pub block: Block,
+    /// Lexing and parsing errors, in source order.
+    pub diags: Vec<Diagnostic>,
+    /// True when the text ended inside an unfinished construct (an open
+    /// block or bracket): the REPL reads another line instead of failing.
+    pub incomplete: bool,
+}
+
+/// Lexes and parses `src` as file `file`.
+pub fn parse(src: &str, file: FileId) -> Parsed {
+    let (tokens, mut diags) = lexer::lex(src, file);
+    let tokens = lexer::layout(tokens);
+    let simple: Vec<(Token, SimpleSpan)> = tokens
+        .into_iter()
+        .map(|(t, s)| (t, SimpleSpan::from(s.start as usize..s.end as usize)))
+        .collect();
+    let len = src.len();
+    let eoi = SimpleSpan::from(len..len);
+    let (block, errors) = grammar::program(file)
+        .parse(simple.as_slice().map(eoi, |(t, s)| (t, s)))
+        .into_output_errors();
+    let mut incomplete = false;
+    for err in errors {
+        if err.found().is_none() {
+            incomplete = true;
+        }
+        diags.push(to_diagnostic(&err, file));
+    }
+    diags.sort_by_key(|d| d.span.map(|s| (s.start, s.end)));
+    diags.dedup_by(|a, b| a.span == b.span && a.message == b.message);
+    Parsed {
+        block: block.unwrap_or_default(),
+        diags,
+        incomplete,
+    }
+}
+
+fn pattern_text(p: &RichPattern<'_, Token>) -> String {
+    match p {
+        RichPattern::Token(t) => t.to_string(),
+        RichPattern::Label(l) => l.to_string(),
+        RichPattern::Identifier(i) => format!("`{i}`"),
+        RichPattern::Any => "something".to_string(),
+        RichPattern::SomethingElse => "something else".to_string(),
+        RichPattern::EndOfInput => "end of input".to_string(),
+        _ => "something else".to_string(),
+    }
+}
+
+/// Operators and postfix brackets could follow almost any expression; they
+/// are listed only when nothing more telling is expected.
+fn is_continuation(p: &RichPattern<'_, Token>) -> bool {
+    match p {
+        RichPattern::Token(t) => matches!(
+            &**t,
+            Token::LParen
+                | Token::LBracket
+                | Token::Dot
+                | Token::Comma
+                | Token::Assign
+                | Token::And
+                | Token::Or
+                | Token::Plus
+                | Token::Minus
+                | Token::Star
+                | Token::Slash
+                | Token::SlashSlash
+                | Token::Percent
+                | Token::EqEq
+                | Token::NotEq
+                | Token::Lt
+                | Token::Le
+                | Token::Gt
+                | Token::Ge
+        ),
+        RichPattern::SomethingElse | RichPattern::Any => true,
+        _ => false,
+    }
+}
+
+fn summarize_expected(expected: &[RichPattern<'_, Token>]) -> String {
+    let telling: Vec<String> = expected
+        .iter()
+        .filter(|p| !is_continuation(p))
+        .map(pattern_text)
+        .collect();
+    if telling.is_empty() {
+        join_alternatives(expected.iter().map(pattern_text).collect())
+    } else {
+        join_alternatives(telling)
+    }
+}
+
+fn join_alternatives(mut items: Vec<String>) -> String {
+    items.sort();
+    items.dedup();
+    match items.len() {
+        0 => "something else".to_string(),
+        1 => items.remove(0),
+        _ => {
+            let last = items.pop().unwrap_or_default();
+            format!("{} or {}", items.join(", "), last)
+        }
+    }
+}
+
+fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic {
+    let s = err.span();
+    let span = Span::new(file, s.start, s.end);
+    let mut diag = match err.reason() {
+        RichReason::ExpectedFound { expected, found } => {
+            let found_text = match found {
+                Some(t) => t.to_string(),
+                None => "end of input".to_string(),
+            };
+            let expected = summarize_expected(expected);
+            let top_level = err.contexts().next().is_none();
+            let stray_end = top_level && matches!(found.as_deref(), Some(Token::End));
+            let message = if stray_end {
+                "misplaced `end`: nothing here to close".to_string()
+            } else {
+                format!("unexpected {found_text}")
+            };
+            let d = Diagnostic::error(message, span).with_label(format!("expected {expected}"));
+            if stray_end {
+                d.with_hint("`end` closes `if`, `while`, `for`, `func`, `macro` and `try`")
+            } else if found.is_none() {
+                d.with_hint("the text ends inside an unfinished statement (is an `end` or a bracket missing?)")
+            } else {
+                d
+            }
+        }
+        RichReason::Custom(msg) => Diagnostic::error(msg.clone(), span),
+    };
+    for (ctx, cs) in err.contexts() {
+        diag = diag.with_secondary(
+            Span::new(file, cs.start, cs.end),
+            format!("while parsing this {}", pattern_text(ctx)),
+        );
+    }
+    diag
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,68 @@
+use super::*;
+use crate::ast::*;
+
+fn ok(src: &str) -> Block {
+    let p = parse(src, FileId(0));
+    assert!(
+        p.diags.is_empty(),
+        "unexpected errors for {src:?}: {:#?}",
+        p.diags
+    );
+    p.block
+}
+
+#[test]
+fn parses_rascal_move() {
+    let b = ok("move 1,2 to 500, 3 by -250");
+    assert_eq!(b.len(), 1);
+    match &b[0].kind {
+        StmtKind::Robot(RobotStmt::Move {
+            jump: false,
+            groups,
+        }) => {
+            assert_eq!(groups.len(), 2);
+            assert!(!groups[0].relative);
+            assert!(groups[1].relative);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn minpos_keeps_rascal_meaning() {
+    let b = ok("minpos 4 -1000");
+    match &b[0].kind {
+        StmtKind::Robot(RobotStmt::Prop {
+            prop: PropCmd::Minpos,
+            servos: ServoList::Items(items),
+            value: Setting::Expr(v),
+        }) => {
+            assert_eq!(items.len(), 1);
+            assert_eq!(v.kind, ExprKind::Int(-1000));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn one_line_blocks() {
+    let b = ok("if d < 0 then move 1 to 0 end");
+    assert!(matches!(b[0].kind, StmtKind::If { .. }));
+    ok("macro nod; move 2 to 300; move 2 to -300; end; nod 4");
+    ok("for i = 1 to 10 step 2 do print(i) end");
+    ok("while x do x = false end");
+    ok("try error(\"x\") catch e print(e) end");
+}
+
+#[test]
+fn several_errors_reported() {
+    let p = parse("let = 1\nprint(1)\nx = = 2\nmove 1 300\n", FileId(0));
+    assert!(p.diags.len() >= 3, "{:#?}", p.diags);
+}
+
+#[test]
+fn incomplete_input() {
+    assert!(parse("func f(x)\n  return x", FileId(0)).incomplete);
+    assert!(parse("print(1,", FileId(0)).incomplete);
+    assert!(!parse("print(1)", FileId(0)).incomplete);
+}
