@@ -3,10 +3,20 @@
 //! robot-to-robot messaging.
 //!
 //! Data flows one way: [`source`] → [`lexer`] → [`parser`] ([`ast`]) →
-//! resolve → interp → robot targets. [`diag`] renders every error.
+//! [`resolve`] ([`ir`]) → [`interp`] → [`robot`] targets. [`diag`] renders
+//! every error; [`stdlib`] holds the builtins and modules.
 
 pub mod ast;
+pub mod cli;
 pub mod diag;
+pub mod golden;
+pub mod interp;
+pub mod ir;
 pub mod lexer;
 pub mod parser;
+pub mod resolve;
+pub mod robot;
+pub mod run;
+pub mod sink;
 pub mod source;
+pub mod stdlib;

@@ -1,0 +1,146 @@
+//! The command line (clap). It only parses arguments and calls into the
+//! library; every subcommand is a library function tests can call.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::run::{self, Program, RunOptions, TargetSpec, EXIT_USAGE};
+use crate::sink::Sinks;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "rsx",
+    version,
+    about = "Rascal eXtended: run, check, compile and test Robix robot programs",
+    propagate_version = true
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Flags shared by the commands that run programs.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CommonArgs {
+    /// Robot target: sim (built-in simulator), emit (print plain Rascal) or nexus://HOST:PORT
+    #[arg(long, default_value = "sim", value_parser = TargetSpec::parse)]
+    pub target: TargetSpec,
+    /// Seed for `random` and learning (runs with the same seed are identical)
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Run robot time as fast as the CPU allows (identical output, no waiting)
+    #[arg(long)]
+    pub virtual_time: bool,
+    /// Print one line per robot command with its robot time (to stderr)
+    #[arg(long)]
+    pub trace: bool,
+    /// Pod configuration file (TOML); default: the Robix Classic pod
+    #[arg(long, value_name = "FILE")]
+    pub pod: Option<PathBuf>,
+    /// Arena/landmark map for the mobile robot (TOML)
+    #[arg(long, value_name = "FILE")]
+    pub world: Option<PathBuf>,
+    /// This robot's name on the message hub
+    #[arg(long, value_name = "NAME")]
+    pub robot: Option<String>,
+    /// Message hub address (HOST:PORT)
+    #[arg(long, value_name = "ADDR")]
+    pub hub: Option<String>,
+}
+
+impl CommonArgs {
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            target: self.target.clone(),
+            seed: self.seed,
+            virtual_time: self.virtual_time,
+            trace: self.trace,
+            pod: self.pod.clone(),
+            world: self.world.clone(),
+            robot: self.robot.clone(),
+            hub: self.hub.clone(),
+            interrupt: None,
+        }
+    }
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run a program (on the simulator unless --target says otherwise)
+    Run {
+        /// The .rsx program
+        file: PathBuf,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
+    /// Parse and resolve programs; report every error; run nothing
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
+    Test {
+        /// Test files or directories (default: tests/golden)
+        paths: Vec<PathBuf>,
+        /// Write the expectation files from what the programs produce
+        #[arg(long)]
+        bless: bool,
+    },
+}
+
+/// Runs the parsed command line; returns the exit code.
+pub fn dispatch(cli: Cli) -> i32 {
+    match cli.command {
+        Command::Run { file, common } => match Program::load(&file) {
+            Ok(p) => run::run_program(&p, &common.options(), Sinks::stdio()),
+            Err(msg) => usage_error(&msg),
+        },
+        Command::Check { files } => {
+            let mut programs = Vec::new();
+            for f in &files {
+                match Program::load(f) {
+                    Ok(p) => programs.push(p),
+                    Err(msg) => return usage_error(&msg),
+                }
+            }
+            run::check_programs(&programs, Sinks::stdio())
+        }
+        Command::Test { paths, bless } => {
+            let paths = if paths.is_empty() {
+                vec![PathBuf::from("tests/golden")]
+            } else {
+                paths
+            };
+            crate::golden::run_cli(&paths, bless)
+        }
+    }
+}
+
+fn usage_error(msg: &str) -> i32 {
+    eprintln!("error: {msg}");
+    EXIT_USAGE
+}
+
+/// Parses `std::env::args` and runs on a thread with a large stack (deep
+/// recursion in programs ends in a clean error, never a stack overflow).
+pub fn main_with_args() -> i32 {
+    let cli = Cli::parse();
+    run_on_big_stack(move || dispatch(cli))
+}
+
+/// Stack size of the interpreter thread.
+pub const STACK_SIZE: usize = 512 * 1024 * 1024;
+
+pub fn run_on_big_stack<F: FnOnce() -> i32 + Send + 'static>(f: F) -> i32 {
+    match std::thread::Builder::new().stack_size(STACK_SIZE).spawn(f) {
+        Ok(handle) => handle.join().unwrap_or_else(|_| {
+            eprintln!("error: internal error (this is a bug in rsx; please report it)");
+            run::EXIT_ERROR
+        }),
+        Err(e) => {
+            eprintln!("error: cannot start the interpreter thread: {e}");
+            run::EXIT_ERROR
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! Evaluating expressions and calling functions.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use indexmap::IndexMap;
+
+use super::error::{rt_err, RtError, RtResult};
+use super::exec::list_index;
+use super::value::{Closure, Key, Value};
+use super::{Flow, Interp, MAX_CALL_DEPTH};
+use crate::ir::{Capture, Expr, Place};
+use crate::source::Span;
+
+impl Interp {
+    #[inline]
+    pub(crate) fn get(&self, place: Place, span: Span) -> RtResult<Value> {
+        Ok(match place {
+            Place::Local(slot) => self.stack[self.base + slot as usize].clone(),
+            Place::Cell(slot) => match &self.stack[self.base + slot as usize] {
+                Value::Cell(c) => c.borrow().clone(),
+                other => other.clone(),
+            },
+            Place::Upval(i) => match self.closure.as_ref().and_then(|c| c.upvals.get(i as usize)) {
+                Some(cell) => cell.borrow().clone(),
+                None => Value::Nil,
+            },
+            Place::Global(slot) => match &self.globals[slot as usize] {
+                Value::Undef => {
+                    return rt_err("this name is used before its definition has run", span);
+                }
+                v => v.clone(),
+            },
+        })
+    }
+
+    pub(crate) fn eval(&mut self, e: &Expr) -> RtResult<Value> {
+        match e {
+            Expr::Const(v) => Ok(v.clone()),
+            Expr::Get(place, span) => self.get(*place, *span),
+            Expr::List(items) => {
+                let mut out = Vec::with_capacity(items.len());
+                for x in items {
+                    out.push(self.eval(x)?);
+                }
+                Ok(Value::list(out))
+            }
+            Expr::Map(kvs, span) => {
+                let mut m = IndexMap::with_capacity(kvs.len());
+                for (k, v) in kvs {
+                    let kv = self.eval(k)?;
+                    let Some(key) = Key::from_value(&kv) else {
+                        return rt_err(
+                            format!(
+                                "a map key must be a string, an int or a bool, not {}",
+                                kv.type_name()
+                            ),
+                            *span,
+                        );
+                    };
+                    let vv = self.eval(v)?;
+                    m.insert(key, vv);
+                }
+                Ok(Value::map(m))
+            }
+            Expr::Neg(x, span) => {
+                let v = self.eval(x)?;
+                super::ops::neg(v, *span)
+            }
+            Expr::Not(x) => Ok(Value::Bool(!self.eval(x)?.truthy())),
+            Expr::And(a, b) => {
+                let l = self.eval(a)?;
+                if !l.truthy() {
+                    return Ok(l);
+                }
+                self.eval(b)
+            }
+            Expr::Or(a, b) => {
+                let l = self.eval(a)?;
+                if l.truthy() {
+                    return Ok(l);
+                }
+                self.eval(b)
+            }
+            Expr::Binary(op, a, b, span) => {
+                let l = self.eval(a)?;
+                let r = self.eval(b)?;
+                super::ops::binary(*op, l, r, *span)
+            }
+            Expr::Call(f, args, span) => {
+                let fv = self.eval(f)?;
+                let base = self.stack.len();
+                for a in args {
+                    match self.eval(a) {
+                        Ok(v) => self.stack.push(v),
+                        Err(e) => {
+                            self.stack.truncate(base);
+                            return Err(e);
+                        }
+                    }
+                }
+                self.call_at(fv, base, args.len(), *span)
+            }
+            Expr::CallNative(def, args, span) => {
+                let mut vals = Vec::with_capacity(args.len());
+                for a in args {
+                    vals.push(self.eval(a)?);
+                }
+                (def.func)(self, vals, *span)
+            }
+            Expr::Index(a, i, span) => {
+                let o = self.eval(a)?;
+                let i = self.eval(i)?;
+                index(&o, &i, *span)
+            }
+            Expr::Field(obj, name, span) => {
+                let o = self.eval(obj)?;
+                match &o {
+                    Value::Map(m) => match m.borrow().get(&Key::Str(name.clone())) {
+                        Some(v) => Ok(v.clone()),
+                        None => Err(Box::new(
+                            RtError::new(format!("the map has no field `{name}`"), *span)
+                                .with_hint(format!("check with `has(m, \"{name}\")` first")),
+                        )),
+                    },
+                    other => rt_err(
+                        format!(
+                            "cannot read field `{name}` of a {}: only maps have fields",
+                            other.type_name()
+                        ),
+                        *span,
+                    ),
+                }
+            }
+            Expr::Closure(proto, captures) => {
+                let mut upvals = Vec::with_capacity(captures.len());
+                for c in captures {
+                    let cell = match c {
+                        Capture::Cell(slot) => {
+                            let at = self.base + *slot as usize;
+                            match &self.stack[at] {
+                                Value::Cell(cell) => cell.clone(),
+                                other => {
+                                    // Box it now; later reads go through the cell.
+                                    let cell = Rc::new(RefCell::new(other.clone()));
+                                    self.stack[at] = Value::Cell(cell.clone());
+                                    cell
+                                }
+                            }
+                        }
+                        Capture::Upval(i) => match self
+                            .closure
+                            .as_ref()
+                            .and_then(|c| c.upvals.get(*i as usize))
+                        {
+                            Some(cell) => cell.clone(),
+                            None => Rc::new(RefCell::new(Value::Nil)),
+                        },
+                    };
+                    upvals.push(cell);
+                }
+                Ok(Value::Func(Rc::new(Closure {
+                    proto: proto.clone(),
+                    upvals: upvals.into_boxed_slice(),
+                })))
+            }
+        }
+    }
+
+    /// Calls `f` with the `n` arguments on top of the stack at `base`.
+    pub(crate) fn call_at(
+        &mut self,
+        f: Value,
+        base: usize,
+        n: usize,
+        span: Span,
+    ) -> RtResult<Value> {
+        match f {
+            Value::Func(closure) => {
+                let proto = &closure.proto;
+                if n != proto.arity as usize {
+                    self.stack.truncate(base);
+                    let s = if proto.arity == 1 { "" } else { "s" };
+                    return rt_err(
+                        format!(
+                            "`{}` takes {} argument{s}, but {n} were given",
+                            proto.name, proto.arity
+                        ),
+                        span,
+                    );
+                }
+                if self.depth >= MAX_CALL_DEPTH {
+                    self.stack.truncate(base);
+                    return Err(Box::new(
+                        RtError::new(
+                            format!("calls are nested too deeply (more than {MAX_CALL_DEPTH})"),
+                            span,
+                        )
+                        .with_hint("is a recursion missing its base case?"),
+                    ));
+                }
+                self.stack.resize(base + proto.nslots as usize, Value::Nil);
+                for &slot in &proto.boxed_params {
+                    let at = base + slot as usize;
+                    let v = std::mem::take(&mut self.stack[at]);
+                    self.stack[at] = Interp::new_cell(v);
+                }
+                let saved_base = self.base;
+                let saved_closure = self.closure.replace(closure.clone());
+                self.base = base;
+                self.depth += 1;
+                let r = self.exec_block(&closure.proto.body);
+                self.depth -= 1;
+                self.base = saved_base;
+                self.closure = saved_closure;
+                self.stack.truncate(base);
+                match r {
+                    Ok(Flow::Return(v)) => Ok(v),
+                    Ok(_) => Ok(Value::Nil),
+                    Err(mut e) => {
+                        if e.trace.len() < 64 {
+                            e.trace.push((format!("`{}`", closure.proto.name), span));
+                        }
+                        Err(e)
+                    }
+                }
+            }
+            Value::Native(def) => {
+                let args: Vec<Value> = self.stack.drain(base..).collect();
+                let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
+                if !ok {
+                    return rt_err(
+                        format!("`{}` got {n} arguments, which it does not take", def.name),
+                        span,
+                    );
+                }
+                (def.func)(self, args, span)
+            }
+            other => {
+                self.stack.truncate(base);
+                rt_err(
+                    format!("cannot call a {}: it is not a function", other.type_name()),
+                    span,
+                )
+            }
+        }
+    }
+}
+
+/// `a[i]` on lists, maps and strings.
+pub(crate) fn index(o: &Value, i: &Value, span: Span) -> RtResult<Value> {
+    match o {
+        Value::List(l) => {
+            let l = l.borrow();
+            let idx = list_index(i, l.len(), span)?;
+            Ok(l[idx].clone())
+        }
+        Value::Map(m) => {
+            let Some(k) = Key::from_value(i) else {
+                return rt_err(
+                    format!(
+                        "a map key must be a string, an int or a bool, not {}",
+                        i.type_name()
+                    ),
+                    span,
+                );
+            };
+            match m.borrow().get(&k) {
+                Some(v) => Ok(v.clone()),
+                None => Err(Box::new(
+                    RtError::new(
+                        format!("key {} is not in the map", k.to_value().repr()),
+                        span,
+                    )
+                    .with_hint("check with `has(m, k)` first"),
+                )),
+            }
+        }
+        Value::Str(s) => {
+            let n = s.chars().count();
+            let idx = list_index(i, n, span)?;
+            let c = s.chars().nth(idx).unwrap_or(' ');
+            Ok(Value::str(c.encode_utf8(&mut [0; 4])))
+        }
+        other => rt_err(format!("cannot index into a {}", other.type_name()), span),
+    }
+}

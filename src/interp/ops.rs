@@ -1,0 +1,198 @@
+//! Arithmetic and comparison (LANGUAGE.md §4): checked 64-bit ints, `/` is
+//! float division, `//` floor division, `%` floor modulo (the sign of the
+//! divisor, as in Python), `+` also joins strings and lists.
+
+use std::cmp::Ordering;
+use std::rc::Rc;
+
+use super::error::{rt_err, RtError, RtResult};
+use super::value::Value;
+use crate::ast::BinOp;
+use crate::source::Span;
+
+pub(crate) fn neg(v: Value, span: Span) -> RtResult<Value> {
+    match v {
+        Value::Int(n) => match n.checked_neg() {
+            Some(m) => Ok(Value::Int(m)),
+            None => overflow("-", span),
+        },
+        Value::Float(x) => Ok(Value::Float(-x)),
+        other => rt_err(format!("cannot negate a {}", other.type_name()), span),
+    }
+}
+
+fn overflow<T>(op: &str, span: Span) -> RtResult<T> {
+    Err(Box::new(
+        RtError::new(format!("integer overflow in `{op}`"), span)
+            .with_hint("ints are 64-bit; use a float (e.g. `float(x)`) for larger values"),
+    ))
+}
+
+fn type_error<T>(op: BinOp, l: &Value, r: &Value, span: Span) -> RtResult<T> {
+    let mut e = RtError::new(
+        format!(
+            "cannot apply `{}` to {} and {}",
+            op.symbol(),
+            l.type_name(),
+            r.type_name()
+        ),
+        span,
+    );
+    if matches!(op, BinOp::Add) && (matches!(l, Value::Str(_)) || matches!(r, Value::Str(_))) {
+        e = e.with_hint("convert with `str(x)` to join text and numbers");
+    }
+    Err(Box::new(e))
+}
+
+#[inline]
+pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Value> {
+    // The int fast path first: loops and counters live here.
+    if let (Value::Int(a), Value::Int(b)) = (&l, &r) {
+        let (a, b) = (*a, *b);
+        return match op {
+            BinOp::Add => a
+                .checked_add(b)
+                .map(Value::Int)
+                .map_or_else(|| overflow("+", span), Ok),
+            BinOp::Sub => a
+                .checked_sub(b)
+                .map(Value::Int)
+                .map_or_else(|| overflow("-", span), Ok),
+            BinOp::Mul => a
+                .checked_mul(b)
+                .map(Value::Int)
+                .map_or_else(|| overflow("*", span), Ok),
+            BinOp::Div => {
+                if b == 0 {
+                    return rt_err("division by zero", span);
+                }
+                Ok(Value::Float(a as f64 / b as f64))
+            }
+            BinOp::FloorDiv => {
+                if b == 0 {
+                    return rt_err("division by zero", span);
+                }
+                match a.checked_div(b) {
+                    Some(q) if a % b != 0 && ((a < 0) != (b < 0)) => Ok(Value::Int(q - 1)),
+                    Some(q) => Ok(Value::Int(q)),
+                    None => overflow("//", span),
+                }
+            }
+            BinOp::Mod => {
+                if b == 0 {
+                    return rt_err("modulo by zero", span);
+                }
+                let r = a.checked_rem(b).unwrap_or(0);
+                Ok(Value::Int(if r != 0 && ((r < 0) != (b < 0)) {
+                    r + b
+                } else {
+                    r
+                }))
+            }
+            BinOp::Eq => Ok(Value::Bool(a == b)),
+            BinOp::Ne => Ok(Value::Bool(a != b)),
+            BinOp::Lt => Ok(Value::Bool(a < b)),
+            BinOp::Le => Ok(Value::Bool(a <= b)),
+            BinOp::Gt => Ok(Value::Bool(a > b)),
+            BinOp::Ge => Ok(Value::Bool(a >= b)),
+            BinOp::And | BinOp::Or => Ok(Value::Nil),
+        };
+    }
+    match op {
+        BinOp::Eq => return Ok(Value::Bool(l.equals(&r))),
+        BinOp::Ne => return Ok(Value::Bool(!l.equals(&r))),
+        BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => {
+            let Some(ord) = compare(&l, &r) else {
+                return Err(Box::new(RtError::new(
+                    format!("cannot compare {} with {}", l.type_name(), r.type_name()),
+                    span,
+                )));
+            };
+            let b = match op {
+                BinOp::Lt => ord == Ordering::Less,
+                BinOp::Le => ord != Ordering::Greater,
+                BinOp::Gt => ord == Ordering::Greater,
+                _ => ord != Ordering::Less,
+            };
+            return Ok(Value::Bool(b));
+        }
+        _ => {}
+    }
+    if let (Some(a), Some(b)) = (as_float(&l), as_float(&r)) {
+        return match op {
+            BinOp::Add => Ok(Value::Float(a + b)),
+            BinOp::Sub => Ok(Value::Float(a - b)),
+            BinOp::Mul => Ok(Value::Float(a * b)),
+            BinOp::Div => {
+                if b == 0.0 {
+                    return rt_err("division by zero", span);
+                }
+                Ok(Value::Float(a / b))
+            }
+            BinOp::FloorDiv => {
+                if b == 0.0 {
+                    return rt_err("division by zero", span);
+                }
+                Ok(Value::Float((a / b).floor()))
+            }
+            BinOp::Mod => {
+                if b == 0.0 {
+                    return rt_err("modulo by zero", span);
+                }
+                let m = a % b;
+                Ok(Value::Float(if m != 0.0 && (m < 0.0) != (b < 0.0) {
+                    m + b
+                } else {
+                    m
+                }))
+            }
+            _ => type_error(op, &l, &r, span),
+        };
+    }
+    match (op, &l, &r) {
+        (BinOp::Add, Value::Str(a), Value::Str(b)) => {
+            let mut s = String::with_capacity(a.len() + b.len());
+            s.push_str(a);
+            s.push_str(b);
+            Ok(Value::Str(Rc::from(s)))
+        }
+        (BinOp::Add, Value::List(a), Value::List(b)) => {
+            let mut v = a.borrow().clone();
+            v.extend(b.borrow().iter().cloned());
+            Ok(Value::list(v))
+        }
+        _ => type_error(op, &l, &r, span),
+    }
+}
+
+fn as_float(v: &Value) -> Option<f64> {
+    match v {
+        Value::Int(n) => Some(*n as f64),
+        Value::Float(x) => Some(*x),
+        _ => None,
+    }
+}
+
+/// Ordering for `<` and friends: numbers, strings, and lists of those
+/// (lexicographically).
+pub fn compare(l: &Value, r: &Value) -> Option<Ordering> {
+    match (l, r) {
+        (Value::Int(a), Value::Int(b)) => Some(a.cmp(b)),
+        (Value::Str(a), Value::Str(b)) => Some(a.cmp(b)),
+        (Value::Bool(a), Value::Bool(b)) => Some(a.cmp(b)),
+        (Value::List(a), Value::List(b)) => {
+            let (a, b) = (a.borrow(), b.borrow());
+            for (x, y) in a.iter().zip(b.iter()) {
+                match compare(x, y)? {
+                    Ordering::Equal => {}
+                    o => return Some(o),
+                }
+            }
+            Some(a.len().cmp(&b.len()))
+        }
+        _ => {
+            let (a, b) = (as_float(l)?, as_float(r)?);
+            a.partial_cmp(&b)
+        }
+    }
+}

@@ -1,0 +1,311 @@
+//! Run-time values and how they print.
+//!
+//! Lists and maps are shared by reference (`Rc<RefCell<..>>`), maps keep
+//! insertion order. Printing follows LANGUAGE.md §4: strings raw at the top
+//! level and quoted inside lists and maps, floats always with a decimal
+//! point.
+
+use std::cell::RefCell;
+use std::fmt::{self, Write as _};
+use std::rc::Rc;
+
+use indexmap::IndexMap;
+
+use crate::interp::Interp;
+use crate::ir::FuncProto;
+use crate::source::Span;
+
+use super::error::RtResult;
+
+pub type List = Rc<RefCell<Vec<Value>>>;
+pub type Map = Rc<RefCell<IndexMap<Key, Value>>>;
+
+/// A native (Rust) function: builtins and the native half of stdlib modules.
+pub struct NativeDef {
+    pub name: &'static str,
+    pub min_args: usize,
+    /// `None`: any number of arguments.
+    pub max_args: Option<usize>,
+    pub func: fn(&mut Interp, Vec<Value>, Span) -> RtResult<Value>,
+}
+
+impl fmt::Debug for NativeDef {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "<native {}>", self.name)
+    }
+}
+
+/// A function value: its compiled body and the variables it captured.
+#[derive(Debug)]
+pub struct Closure {
+    pub proto: Rc<FuncProto>,
+    pub upvals: Box<[Rc<RefCell<Value>>]>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub enum Value {
+    #[default]
+    Nil,
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Str(Rc<str>),
+    List(List),
+    Map(Map),
+    Func(Rc<Closure>),
+    Native(&'static NativeDef),
+    /// Internal: the box of a variable captured by a closure.
+    Cell(Rc<RefCell<Value>>),
+    /// Internal: a global whose declaration has not run yet.
+    Undef,
+}
+
+/// A map key: the hashable values.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Key {
+    Bool(bool),
+    Int(i64),
+    Str(Rc<str>),
+}
+
+impl Key {
+    pub fn from_value(v: &Value) -> Option<Key> {
+        match v {
+            Value::Bool(b) => Some(Key::Bool(*b)),
+            Value::Int(n) => Some(Key::Int(*n)),
+            Value::Str(s) => Some(Key::Str(s.clone())),
+            _ => None,
+        }
+    }
+
+    pub fn to_value(&self) -> Value {
+        match self {
+            Key::Bool(b) => Value::Bool(*b),
+            Key::Int(n) => Value::Int(*n),
+            Key::Str(s) => Value::Str(s.clone()),
+        }
+    }
+
+    pub fn str(s: &str) -> Key {
+        Key::Str(Rc::from(s))
+    }
+}
+
+impl Value {
+    pub fn str(s: &str) -> Value {
+        Value::Str(Rc::from(s))
+    }
+
+    pub fn list(items: Vec<Value>) -> Value {
+        Value::List(Rc::new(RefCell::new(items)))
+    }
+
+    pub fn map(entries: IndexMap<Key, Value>) -> Value {
+        Value::Map(Rc::new(RefCell::new(entries)))
+    }
+
+    /// The name `type(v)` returns.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Nil | Value::Undef => "nil",
+            Value::Bool(_) => "bool",
+            Value::Int(_) => "int",
+            Value::Float(_) => "float",
+            Value::Str(_) => "string",
+            Value::List(_) => "list",
+            Value::Map(_) => "map",
+            Value::Func(_) | Value::Native(_) => "function",
+            Value::Cell(c) => c.borrow().type_name(),
+        }
+    }
+
+    /// Truthiness: `false`, `nil`, zero, and empty strings, lists and maps
+    /// are false; everything else is true (as in Python).
+    pub fn truthy(&self) -> bool {
+        match self {
+            Value::Nil | Value::Undef => false,
+            Value::Bool(b) => *b,
+            Value::Int(n) => *n != 0,
+            Value::Float(x) => *x != 0.0,
+            Value::Str(s) => !s.is_empty(),
+            Value::List(l) => !l.borrow().is_empty(),
+            Value::Map(m) => !m.borrow().is_empty(),
+            Value::Func(_) | Value::Native(_) => true,
+            Value::Cell(c) => c.borrow().truthy(),
+        }
+    }
+
+    pub fn is_callable(&self) -> bool {
+        matches!(self, Value::Func(_) | Value::Native(_))
+    }
+
+    /// Structural equality; numbers compare by value across int and float.
+    pub fn equals(&self, other: &Value) -> bool {
+        match (self, other) {
+            (Value::Nil, Value::Nil) => true,
+            (Value::Bool(a), Value::Bool(b)) => a == b,
+            (Value::Int(a), Value::Int(b)) => a == b,
+            (Value::Float(a), Value::Float(b)) => a == b,
+            (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => {
+                (*a as f64) == *b
+            }
+            (Value::Str(a), Value::Str(b)) => a == b,
+            (Value::List(a), Value::List(b)) => {
+                if Rc::ptr_eq(a, b) {
+                    return true;
+                }
+                let (a, b) = (a.borrow(), b.borrow());
+                a.len() == b.len() && a.iter().zip(b.iter()).all(|(x, y)| x.equals(y))
+            }
+            (Value::Map(a), Value::Map(b)) => {
+                if Rc::ptr_eq(a, b) {
+                    return true;
+                }
+                let (a, b) = (a.borrow(), b.borrow());
+                a.len() == b.len() && a.iter().all(|(k, v)| b.get(k).is_some_and(|w| v.equals(w)))
+            }
+            (Value::Func(a), Value::Func(b)) => Rc::ptr_eq(a, b),
+            (Value::Native(a), Value::Native(b)) => std::ptr::eq(*a, *b),
+            _ => false,
+        }
+    }
+
+    /// The text `print` shows for this value at the top level.
+    pub fn display(&self) -> String {
+        let mut s = String::new();
+        self.write_to(&mut s, false, 0);
+        s
+    }
+
+    /// The text shown inside a list or map (strings quoted).
+    pub fn repr(&self) -> String {
+        let mut s = String::new();
+        self.write_to(&mut s, true, 0);
+        s
+    }
+
+    fn write_to(&self, out: &mut String, nested: bool, depth: usize) {
+        if depth > 64 {
+            out.push_str("...");
+            return;
+        }
+        match self {
+            Value::Nil | Value::Undef => out.push_str("nil"),
+            Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+            Value::Int(n) => {
+                let _ = write!(out, "{n}");
+            }
+            Value::Float(x) => out.push_str(&format_float(*x)),
+            Value::Str(s) => {
+                if nested {
+                    quote_into(out, s);
+                } else {
+                    out.push_str(s);
+                }
+            }
+            Value::List(l) => {
+                let Ok(items) = l.try_borrow() else {
+                    out.push_str("[...]");
+                    return;
+                };
+                out.push('[');
+                for (i, v) in items.iter().enumerate() {
+                    if i > 0 {
+                        out.push_str(", ");
+                    }
+                    v.write_to(out, true, depth + 1);
+                }
+                out.push(']');
+            }
+            Value::Map(m) => {
+                let Ok(entries) = m.try_borrow() else {
+                    out.push_str("{...}");
+                    return;
+                };
+                out.push('{');
+                for (i, (k, v)) in entries.iter().enumerate() {
+                    if i > 0 {
+                        out.push_str(", ");
+                    }
+                    k.to_value().write_to(out, true, depth + 1);
+                    out.push_str(": ");
+                    v.write_to(out, true, depth + 1);
+                }
+                out.push('}');
+            }
+            Value::Func(c) => {
+                let _ = write!(out, "<func {}>", c.proto.name);
+            }
+            Value::Native(n) => {
+                let _ = write!(out, "<func {}>", n.name);
+            }
+            Value::Cell(c) => match c.try_borrow() {
+                Ok(v) => v.write_to(out, nested, depth),
+                Err(_) => out.push_str("..."),
+            },
+        }
+    }
+}
+
+/// Formats a float so that it always shows a decimal point: `2.0`, `2.5`,
+/// `1.0e20`, `inf`, `nan`.
+pub fn format_float(x: f64) -> String {
+    if x.is_nan() {
+        return "nan".to_string();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf" } else { "-inf" }.to_string();
+    }
+    let s = format!("{x:?}");
+    if s.contains('.') {
+        s
+    } else if let Some(e) = s.find('e') {
+        format!("{}.0{}", &s[..e], &s[e..])
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn quote_into(out: &mut String, s: &str) {
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            '\0' => out.push_str("\\0"),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+}
+
+impl PartialEq for Value {
+    fn eq(&self, other: &Value) -> bool {
+        self.equals(other)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn print_format() {
+        assert_eq!(Value::Float(2.0).display(), "2.0");
+        assert_eq!(Value::Float(2.5).display(), "2.5");
+        assert_eq!(Value::Float(1e20).display(), "1.0e20");
+        assert_eq!(Value::str("a").display(), "a");
+        let l = Value::list(vec![
+            Value::Int(1),
+            Value::str("a"),
+            Value::list(vec![Value::Bool(true)]),
+        ]);
+        assert_eq!(l.display(), "[1, \"a\", [true]]");
+        let mut m = IndexMap::new();
+        m.insert(Key::str("k"), Value::Float(1.5));
+        assert_eq!(Value::map(m).display(), "{\"k\": 1.5}");
+    }
+}

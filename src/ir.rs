@@ -1,0 +1,164 @@
+//! The resolved program the interpreter runs.
+//!
+//! The resolver turns the syntax tree into this form: every variable is a
+//! slot (a frame slot, a captured cell, a global), every macro and builtin
+//! is bound, and every node that can fail keeps its span.
+
+use std::rc::Rc;
+
+use crate::ast::{BinOp, PosWord, PropCmd, SwitchCmd};
+use crate::interp::value::{NativeDef, Value};
+use crate::source::Span;
+
+/// Where a variable lives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    /// A slot of the current frame.
+    Local(u32),
+    /// A frame slot holding the cell of a captured variable.
+    Cell(u32),
+    /// A cell captured by the running closure.
+    Upval(u32),
+    Global(u32),
+}
+
+/// Where a closure's captured cell comes from when it is created.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Capture {
+    /// A boxed slot of the creating frame.
+    Cell(u32),
+    /// An upvalue of the creating closure.
+    Upval(u32),
+}
+
+#[derive(Debug)]
+pub struct FuncProto {
+    pub name: String,
+    pub arity: u32,
+    /// Frame size (parameters first).
+    pub nslots: u32,
+    /// Parameters that closures capture: boxed on entry.
+    pub boxed_params: Vec<u32>,
+    pub body: Vec<Stmt>,
+    pub span: Span,
+}
+
+#[derive(Debug)]
+pub struct MacroProto {
+    pub name: String,
+    pub nslots: u32,
+    pub body: Vec<Stmt>,
+    pub span: Span,
+}
+
+#[derive(Debug)]
+pub enum Expr {
+    Const(Value),
+    Get(Place, Span),
+    List(Vec<Expr>),
+    Map(Vec<(Expr, Expr)>, Span),
+    Neg(Box<Expr>, Span),
+    Not(Box<Expr>),
+    Binary(BinOp, Box<Expr>, Box<Expr>, Span),
+    And(Box<Expr>, Box<Expr>),
+    Or(Box<Expr>, Box<Expr>),
+    Call(Box<Expr>, Vec<Expr>, Span),
+    /// A call of a builtin known at resolve time.
+    CallNative(&'static NativeDef, Vec<Expr>, Span),
+    Index(Box<Expr>, Box<Expr>, Span),
+    Field(Box<Expr>, Rc<str>, Span),
+    Closure(Rc<FuncProto>, Vec<Capture>),
+}
+
+#[derive(Debug)]
+pub enum Stmt {
+    Expr(Expr),
+    /// A bare variable: called if it holds a function, else its value is the
+    /// statement's result (shown by the REPL).
+    Bare(Expr, Span),
+    /// `let`: initialises a place (a fresh cell for captured variables).
+    Let(Place, Expr),
+    Set(Place, Expr),
+    SetIndex(Expr, Expr, Expr, Span),
+    SetField(Expr, Rc<str>, Expr, Span),
+    If(Vec<(Expr, Vec<Stmt>)>, Vec<Stmt>),
+    While(Expr, Vec<Stmt>),
+    ForRange {
+        var: Place,
+        from: Expr,
+        to: Expr,
+        step: Option<Expr>,
+        body: Vec<Stmt>,
+        span: Span,
+    },
+    ForIn {
+        var: Place,
+        iter: Expr,
+        body: Vec<Stmt>,
+        span: Span,
+    },
+    Break,
+    Continue,
+    Return(Option<Expr>),
+    Try {
+        body: Vec<Stmt>,
+        var: Option<Place>,
+        handler: Vec<Stmt>,
+    },
+    MacroCall {
+        id: u32,
+        count: Option<Expr>,
+        span: Span,
+    },
+    /// Runs a module's top-level code once.
+    InitModule(u32),
+    Robot(Box<RobotIr>),
+}
+
+#[derive(Debug)]
+pub enum ListIr {
+    All(Span),
+    Items(Vec<(Expr, Span)>),
+}
+
+#[derive(Debug)]
+pub enum PosIr {
+    Word(PosWord),
+    Expr(Expr),
+}
+
+#[derive(Debug)]
+pub struct GroupIr {
+    pub servos: ListIr,
+    pub relative: bool,
+    pub value: PosIr,
+    pub value_span: Span,
+}
+
+#[derive(Debug)]
+pub enum RobotIrKind {
+    Move {
+        jump: bool,
+        groups: Vec<GroupIr>,
+    },
+    Prop {
+        prop: PropCmd,
+        servos: ListIr,
+        value: Option<Expr>,
+    },
+    Switch {
+        cmd: SwitchCmd,
+        list: ListIr,
+        value: Expr,
+    },
+    Wait(Expr),
+    Restart,
+}
+
+#[derive(Debug)]
+pub struct RobotIr {
+    pub kind: RobotIrKind,
+    /// Span of the value argument (for property and switch commands).
+    pub value_span: Span,
+    pub span: Span,
+}

@@ -1,0 +1,185 @@
+//! Which names nested functions use.
+//!
+//! Before a function body is resolved, every name that appears inside a
+//! function nested in it is collected. A local of the body whose name is in
+//! that set is stored in a cell so closures can share it. The set is an
+//! over-approximation (shadowing is ignored); boxing a variable that no
+//! closure captures costs a little speed, never correctness.
+
+use std::collections::HashSet;
+
+use crate::ast::*;
+
+/// Names used inside functions nested anywhere in `block`.
+pub fn names_in_nested_functions(block: &Block) -> HashSet<String> {
+    let mut out = HashSet::new();
+    for s in block {
+        stmt(s, false, &mut out);
+    }
+    out
+}
+
+fn add(name: &str, inside: bool, out: &mut HashSet<String>) {
+    if inside {
+        out.insert(name.to_string());
+    }
+}
+
+fn body(b: &Block, inside: bool, out: &mut HashSet<String>) {
+    for s in b {
+        stmt(s, inside, out);
+    }
+}
+
+fn func(def: &FuncDef, out: &mut HashSet<String>) {
+    if let Some(n) = &def.name {
+        out.insert(n.name.clone());
+    }
+    for p in &def.params {
+        out.insert(p.name.clone());
+    }
+    body(&def.body, true, out);
+}
+
+fn stmt(s: &Stmt, inside: bool, out: &mut HashSet<String>) {
+    match &s.kind {
+        StmtKind::Expr(e) => expr(e, inside, out),
+        StmtKind::Let { name, value, .. } => {
+            add(&name.name, inside, out);
+            if let Some(v) = value {
+                expr(v, inside, out);
+            }
+        }
+        StmtKind::Assign { target, value } => {
+            expr(target, inside, out);
+            expr(value, inside, out);
+        }
+        StmtKind::If { arms, otherwise } => {
+            for (c, b) in arms {
+                expr(c, inside, out);
+                body(b, inside, out);
+            }
+            if let Some(b) = otherwise {
+                body(b, inside, out);
+            }
+        }
+        StmtKind::While { cond, body: b } => {
+            expr(cond, inside, out);
+            body(b, inside, out);
+        }
+        StmtKind::ForRange {
+            var,
+            from,
+            to,
+            step,
+            body: b,
+        } => {
+            add(&var.name, inside, out);
+            expr(from, inside, out);
+            expr(to, inside, out);
+            if let Some(st) = step {
+                expr(st, inside, out);
+            }
+            body(b, inside, out);
+        }
+        StmtKind::ForIn { var, iter, body: b } => {
+            add(&var.name, inside, out);
+            expr(iter, inside, out);
+            body(b, inside, out);
+        }
+        StmtKind::Return(Some(e)) => expr(e, inside, out),
+        StmtKind::Func(def) => {
+            // The function's own name is used by the enclosing block too.
+            if let Some(n) = &def.name {
+                add(&n.name, inside, out);
+            }
+            func(def, out);
+        }
+        StmtKind::Macro(m) => body(&m.body, inside, out),
+        StmtKind::Try {
+            body: b,
+            var,
+            handler,
+        } => {
+            body(b, inside, out);
+            if let Some(v) = var {
+                add(&v.name, inside, out);
+            }
+            body(handler, inside, out);
+        }
+        StmtKind::Bare { name, count } => {
+            add(&name.name, inside, out);
+            if let Some(c) = count {
+                expr(c, inside, out);
+            }
+        }
+        StmtKind::Robot(r) => robot(r, inside, out),
+        StmtKind::Return(None)
+        | StmtKind::Break
+        | StmtKind::Continue
+        | StmtKind::Import(_)
+        | StmtKind::Pause
+        | StmtKind::Error => {}
+    }
+}
+
+fn list(l: &ServoList, inside: bool, out: &mut HashSet<String>) {
+    if let ServoList::Items(items) = l {
+        for e in items {
+            expr(e, inside, out);
+        }
+    }
+}
+
+fn robot(r: &RobotStmt, inside: bool, out: &mut HashSet<String>) {
+    match r {
+        RobotStmt::Move { groups, .. } => {
+            for g in groups {
+                list(&g.servos, inside, out);
+                if let PosVal::Expr(e) = &g.value {
+                    expr(e, inside, out);
+                }
+            }
+        }
+        RobotStmt::Prop { servos, value, .. } => {
+            list(servos, inside, out);
+            if let Setting::Expr(e) = value {
+                expr(e, inside, out);
+            }
+        }
+        RobotStmt::Switch { list: l, value, .. } => {
+            list(l, inside, out);
+            expr(value, inside, out);
+        }
+        RobotStmt::Wait(e) => expr(e, inside, out),
+        RobotStmt::Restart => {}
+    }
+}
+
+fn expr(e: &Expr, inside: bool, out: &mut HashSet<String>) {
+    match &e.kind {
+        ExprKind::Name(n) => add(n, inside, out),
+        ExprKind::List(items) => items.iter().for_each(|x| expr(x, inside, out)),
+        ExprKind::Map(kvs) => kvs.iter().for_each(|(k, v)| {
+            expr(k, inside, out);
+            expr(v, inside, out)
+        }),
+        ExprKind::Unary(_, x) => expr(x, inside, out),
+        ExprKind::Binary(_, a, b) | ExprKind::Index(a, b) => {
+            expr(a, inside, out);
+            expr(b, inside, out)
+        }
+        ExprKind::Call(f, args) => {
+            expr(f, inside, out);
+            args.iter().for_each(|x| expr(x, inside, out))
+        }
+        ExprKind::Field(x, _) => expr(x, inside, out),
+        ExprKind::Func(def) => func(def, out),
+        ExprKind::Nil
+        | ExprKind::Bool(_)
+        | ExprKind::Int(_)
+        | ExprKind::Float(_)
+        | ExprKind::Str(_)
+        | ExprKind::Error => {}
+    }
+}

@@ -1,0 +1,195 @@
+//! Resolving expressions.
+
+use std::rc::Rc;
+
+use super::{Binding, Found, Resolver};
+use crate::ast::{self, BinOp, ExprKind, UnOp};
+use crate::diag::Diagnostic;
+use crate::interp::value::{NativeDef, Value};
+use crate::ir::{Expr, Place};
+use crate::source::Span;
+
+impl Resolver {
+    pub(super) fn expr(&mut self, e: &ast::Expr) -> Expr {
+        if !self.enter(e.span) {
+            self.leave();
+            return Expr::Const(Value::Nil);
+        }
+        let out = self.expr_inner(e);
+        self.leave();
+        out
+    }
+
+    fn expr_inner(&mut self, e: &ast::Expr) -> Expr {
+        let span = e.span;
+        match &e.kind {
+            ExprKind::Nil | ExprKind::Error => Expr::Const(Value::Nil),
+            ExprKind::Bool(b) => Expr::Const(Value::Bool(*b)),
+            ExprKind::Int(n) => Expr::Const(Value::Int(*n)),
+            ExprKind::Float(x) => Expr::Const(Value::Float(*x)),
+            ExprKind::Str(s) => Expr::Const(Value::Str(Rc::from(s.as_str()))),
+            ExprKind::Name(n) => self.name(n, span),
+            ExprKind::List(items) => Expr::List(items.iter().map(|x| self.expr(x)).collect()),
+            ExprKind::Map(kvs) => Expr::Map(
+                kvs.iter()
+                    .map(|(k, v)| {
+                        let k = self.expr(k);
+                        (k, self.expr(v))
+                    })
+                    .collect(),
+                span,
+            ),
+            ExprKind::Unary(UnOp::Neg, x) => Expr::Neg(Box::new(self.expr(x)), span),
+            ExprKind::Unary(UnOp::Not, x) => Expr::Not(Box::new(self.expr(x))),
+            ExprKind::Binary(BinOp::And, a, b) => {
+                Expr::And(Box::new(self.expr(a)), Box::new(self.expr(b)))
+            }
+            ExprKind::Binary(BinOp::Or, a, b) => {
+                Expr::Or(Box::new(self.expr(a)), Box::new(self.expr(b)))
+            }
+            ExprKind::Binary(op, a, b) => {
+                Expr::Binary(*op, Box::new(self.expr(a)), Box::new(self.expr(b)), span)
+            }
+            ExprKind::Call(f, args) => self.call(f, args, span),
+            ExprKind::Index(a, i) => {
+                Expr::Index(Box::new(self.expr(a)), Box::new(self.expr(i)), span)
+            }
+            ExprKind::Field(obj, field) => {
+                if let Some(member) = self.module_member(obj, field) {
+                    return member;
+                }
+                Expr::Field(
+                    Box::new(self.expr(obj)),
+                    Rc::from(field.name.as_str()),
+                    span,
+                )
+            }
+            ExprKind::Func(def) => self.function(def),
+        }
+    }
+
+    fn name(&mut self, n: &str, span: Span) -> Expr {
+        match self.lookup(n) {
+            Some(Found::Place(p, _)) => Expr::Get(p, span),
+            Some(Found::Binding(b)) => self.binding_value(n, b, span),
+            None => {
+                self.undeclared(n, span, "variable");
+                Expr::Const(Value::Nil)
+            }
+        }
+    }
+
+    fn binding_value(&mut self, n: &str, b: Binding, span: Span) -> Expr {
+        match b {
+            Binding::Var { slot, .. } | Binding::Func { slot, .. } => {
+                Expr::Get(Place::Global(slot), span)
+            }
+            Binding::Native(def) => Expr::Const(Value::Native(def)),
+            Binding::Macro { .. } => {
+                self.error(
+                    Diagnostic::error(format!("`{n}` is a macro, not a value"), span)
+                        .with_hint(format!("run it as a statement: `{n}` or `{n} 3`")),
+                );
+                Expr::Const(Value::Nil)
+            }
+            Binding::Module { .. } => {
+                self.error(
+                    Diagnostic::error(format!("module `{n}` is not a value"), span)
+                        .with_hint(format!("use its members: `{n}.name`")),
+                );
+                Expr::Const(Value::Nil)
+            }
+        }
+    }
+
+    /// `module.member`, when `obj` names an imported module.
+    fn module_member(&mut self, obj: &ast::Expr, field: &ast::Ident) -> Option<Expr> {
+        let ExprKind::Name(n) = &obj.kind else {
+            return None;
+        };
+        let Some(Found::Binding(Binding::Module { id })) = self.lookup(n) else {
+            return None;
+        };
+        let module = &self.modules[id as usize];
+        match module.exports.get(&field.name).cloned() {
+            Some(b) => Some(self.binding_value(&field.name, b, field.span)),
+            None => {
+                let mut d = Diagnostic::error(
+                    format!("module `{n}` has no member `{}`", field.name),
+                    field.span,
+                );
+                let best = module
+                    .exports
+                    .keys()
+                    .map(|k| (strsim::jaro_winkler(&field.name, k), k.clone()))
+                    .filter(|(s, _)| *s > 0.8)
+                    .max_by(|a, b| a.0.total_cmp(&b.0));
+                if let Some((_, k)) = best {
+                    d = d.with_hint(format!("did you mean `{n}.{k}`?"));
+                } else {
+                    let mut names: Vec<&String> = module.exports.keys().collect();
+                    names.sort();
+                    let list: Vec<&str> = names.iter().map(|s| s.as_str()).collect();
+                    d = d.with_hint(format!("its members are {}", list.join(", ")));
+                }
+                self.error(d);
+                Some(Expr::Const(Value::Nil))
+            }
+        }
+    }
+
+    pub(super) fn check_arity(&mut self, def: &NativeDef, n: usize, span: Span) {
+        let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
+        if !ok {
+            let expected = match def.max_args {
+                Some(m) if m == def.min_args => format!("{m}"),
+                Some(m) => format!("{} to {m}", def.min_args),
+                None => format!("at least {}", def.min_args),
+            };
+            let s = if expected == "1" { "" } else { "s" };
+            self.error(Diagnostic::error(
+                format!(
+                    "`{}` takes {expected} argument{s}, but {n} were given",
+                    def.name
+                ),
+                span,
+            ));
+        }
+    }
+
+    fn call(&mut self, f: &ast::Expr, args: &[ast::Expr], span: Span) -> Expr {
+        let callee = match &f.kind {
+            ExprKind::Name(n) => match self.lookup(n) {
+                Some(Found::Binding(Binding::Native(def))) => Some(def),
+                Some(Found::Binding(Binding::Macro { .. })) => {
+                    self.error(
+                        Diagnostic::error(
+                            format!("`{n}` is a macro: run it as a statement"),
+                            f.span,
+                        )
+                        .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
+                    );
+                    return Expr::Const(Value::Nil);
+                }
+                _ => None,
+            },
+            ExprKind::Field(obj, field) => match self.module_member(obj, field) {
+                Some(Expr::Const(Value::Native(def))) => Some(def),
+                Some(member) => {
+                    let args = args.iter().map(|a| self.expr(a)).collect();
+                    return Expr::Call(Box::new(member), args, span);
+                }
+                None => None,
+            },
+            _ => None,
+        };
+        if let Some(def) = callee {
+            self.check_arity(def, args.len(), span);
+            let args = args.iter().map(|a| self.expr(a)).collect();
+            return Expr::CallNative(def, args, span);
+        }
+        let f = self.expr(f);
+        let args = args.iter().map(|a| self.expr(a)).collect();
+        Expr::Call(Box::new(f), args, span)
+    }
+}

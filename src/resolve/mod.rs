@@ -1,0 +1,745 @@
+//! Name resolution: the syntax tree becomes the slot-addressed [`ir`].
+//!
+//! The resolver binds every name (frame slot, captured cell, global slot,
+//! macro, module member or builtin), hoists top-level `func` and `macro`
+//! definitions, loads imported modules and files, and reports the static
+//! errors: undeclared names (with a did-you-mean hint), assignment to
+//! constants, `break`/`continue` outside loops, `return` outside functions,
+//! duplicate definitions and macros that call themselves.
+//!
+//! A [`Resolver`] keeps its global namespace between calls, so the REPL can
+//! resolve one entry at a time against everything defined before.
+//!
+//! [`ir`]: crate::ir
+
+mod captures;
+mod expr;
+mod robot;
+mod stmt;
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use crate::ast::{self, Block, StmtKind};
+use crate::diag::Diagnostic;
+use crate::interp::value::NativeDef;
+use crate::ir::{Capture, MacroProto, Place, Stmt};
+use crate::source::{FileId, SourceMap, Span};
+use crate::stdlib;
+
+/// What a top-level name is bound to.
+#[derive(Clone, Debug)]
+pub enum Binding {
+    Var {
+        slot: u32,
+        constant: bool,
+        span: Span,
+    },
+    Func {
+        slot: u32,
+        span: Span,
+    },
+    Macro {
+        id: u32,
+        span: Span,
+    },
+    Module {
+        id: u32,
+    },
+    Native(&'static NativeDef),
+}
+
+/// The top-level names of one file (a program, a module, the REPL).
+#[derive(Clone, Debug, Default)]
+pub struct Namespace {
+    pub names: HashMap<String, Binding>,
+    /// Natives private to a standard-library module.
+    pub natives: &'static [NativeDef],
+}
+
+/// A loaded module: its names, and what it exports.
+#[derive(Debug)]
+pub struct ModuleInfo {
+    pub name: String,
+    pub exports: HashMap<String, Binding>,
+}
+
+/// The resolved top-level code of a module, run once on first import.
+#[derive(Debug)]
+pub struct ModuleInit {
+    pub id: u32,
+    pub body: Vec<Stmt>,
+    pub nslots: u32,
+}
+
+/// One resolved program (or REPL entry), ready for the interpreter.
+#[derive(Debug)]
+pub struct Chunk {
+    pub body: Vec<Stmt>,
+    pub nslots: u32,
+    /// Total number of global slots after this chunk.
+    pub globals: u32,
+    pub macros: Vec<(u32, Rc<MacroProto>)>,
+    pub modules: Vec<ModuleInit>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FnKind {
+    Main,
+    Func,
+    Macro,
+}
+
+#[derive(Debug)]
+struct Local {
+    name: String,
+    slot: u32,
+    boxed: bool,
+    constant: bool,
+}
+
+#[derive(Debug)]
+struct FnCtx {
+    kind: FnKind,
+    scopes: Vec<Vec<Local>>,
+    next_slot: u32,
+    max_slot: u32,
+    captured: HashSet<String>,
+    upvals: Vec<(String, Capture, bool)>,
+    loop_depth: u32,
+}
+
+impl FnCtx {
+    fn new(kind: FnKind, captured: HashSet<String>) -> FnCtx {
+        FnCtx {
+            kind,
+            scopes: Vec::new(),
+            next_slot: 0,
+            max_slot: 0,
+            captured,
+            upvals: Vec::new(),
+            loop_depth: 0,
+        }
+    }
+
+    fn lookup(&self, name: &str) -> Option<&Local> {
+        self.scopes
+            .iter()
+            .rev()
+            .find_map(|s| s.iter().rev().find(|l| l.name == name))
+    }
+}
+
+/// How a name resolved.
+enum Found {
+    Place(Place, bool),
+    Binding(Binding),
+}
+
+/// Where a file being resolved lives (for relative imports).
+struct FileFrame {
+    dir: Option<PathBuf>,
+    ns: Namespace,
+    defined: HashSet<String>,
+}
+
+pub struct Resolver {
+    /// The main namespace (program or REPL session).
+    main: Namespace,
+    next_global: u32,
+    next_macro: u32,
+    modules: Vec<ModuleInfo>,
+    module_keys: HashMap<String, u32>,
+    loading: Vec<String>,
+    // Per-call state.
+    files: Vec<FileFrame>,
+    fns: Vec<FnCtx>,
+    diags: Vec<Diagnostic>,
+    out_macros: Vec<(u32, Rc<MacroProto>)>,
+    out_modules: Vec<ModuleInit>,
+    macro_calls: HashMap<u32, Vec<(u32, Span)>>,
+    macro_names: HashMap<u32, (String, Span)>,
+    current_macro: Option<u32>,
+    depth: u32,
+}
+
+/// Deepest nesting of expressions and blocks the resolver accepts.
+const MAX_DEPTH: u32 = 200;
+
+impl Default for Resolver {
+    fn default() -> Self {
+        Resolver::new()
+    }
+}
+
+impl Resolver {
+    pub fn new() -> Resolver {
+        Resolver {
+            main: Namespace::default(),
+            next_global: 0,
+            next_macro: 0,
+            modules: Vec::new(),
+            module_keys: HashMap::new(),
+            loading: Vec::new(),
+            files: Vec::new(),
+            fns: Vec::new(),
+            diags: Vec::new(),
+            out_macros: Vec::new(),
+            out_modules: Vec::new(),
+            macro_calls: HashMap::new(),
+            macro_names: HashMap::new(),
+            current_macro: None,
+            depth: 0,
+        }
+    }
+
+    /// Every name defined at the top level so far (REPL completion).
+    pub fn global_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.main.names.keys().cloned().collect();
+        v.sort();
+        v
+    }
+
+    /// Members a module exports (REPL completion).
+    pub fn module_members(&self, module: &str) -> Vec<String> {
+        let mut v: Vec<String> = self
+            .modules
+            .iter()
+            .filter(|m| m.name == module)
+            .flat_map(|m| m.exports.keys().cloned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Resolves a whole program (or one REPL entry) against the main
+    /// namespace. On error nothing of it is kept.
+    pub fn resolve_main(
+        &mut self,
+        block: &Block,
+        file: FileId,
+        sources: &mut SourceMap,
+    ) -> Result<Chunk, Vec<Diagnostic>> {
+        let saved = self.main.clone();
+        let dir = sources
+            .get(file)
+            .and_then(|f| f.path.as_ref())
+            .and_then(|p| p.parent().map(Path::to_path_buf));
+        self.diags.clear();
+        self.out_macros.clear();
+        self.out_modules.clear();
+        self.macro_calls.clear();
+        self.macro_names.clear();
+        let ns = std::mem::take(&mut self.main);
+        self.files.push(FileFrame {
+            dir,
+            ns,
+            defined: HashSet::new(),
+        });
+        let (body, nslots) = self.resolve_file_body(block, sources);
+        let frame = self.files.pop();
+        self.main = frame.map(|f| f.ns).unwrap_or_default();
+        self.check_macro_cycles();
+        if self.diags.is_empty() {
+            Ok(Chunk {
+                body,
+                nslots,
+                globals: self.next_global,
+                macros: std::mem::take(&mut self.out_macros),
+                modules: std::mem::take(&mut self.out_modules),
+            })
+        } else {
+            self.main = saved;
+            let mut d = std::mem::take(&mut self.diags);
+            d.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
+            Err(d)
+        }
+    }
+
+    /// Resolves the top level of the file on top of `self.files`:
+    /// hoists definitions, resolves statements in order, then the bodies of
+    /// top-level functions and macros (which see every global).
+    fn resolve_file_body(&mut self, block: &Block, sources: &mut SourceMap) -> (Vec<Stmt>, u32) {
+        let captured = captures::names_in_nested_functions(block);
+        self.fns.push(FnCtx::new(FnKind::Main, captured));
+        let mut hoisted: Vec<Stmt> = Vec::new();
+        let mut deferred_funcs: Vec<(u32, Rc<ast::FuncDef>)> = Vec::new();
+        let mut deferred_macros: Vec<(u32, Rc<ast::MacroDef>)> = Vec::new();
+        for s in block {
+            match &s.kind {
+                StmtKind::Func(def) => {
+                    if let Some(name) = &def.name {
+                        let slot = self.new_global();
+                        if self.define_top(
+                            name,
+                            Binding::Func {
+                                slot,
+                                span: name.span,
+                            },
+                        ) {
+                            deferred_funcs.push((slot, def.clone()));
+                        }
+                    }
+                }
+                StmtKind::Macro(def) => {
+                    let id = self.next_macro;
+                    self.next_macro += 1;
+                    if self.define_top(
+                        &def.name,
+                        Binding::Macro {
+                            id,
+                            span: def.name.span,
+                        },
+                    ) {
+                        self.macro_names
+                            .insert(id, (def.name.name.clone(), def.name.span));
+                        deferred_macros.push((id, def.clone()));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let mut body = Vec::new();
+        for s in block {
+            match &s.kind {
+                StmtKind::Func(_) | StmtKind::Macro(_) => {}
+                StmtKind::Import(target) => {
+                    if let Some(st) = self.import(target, s.span, sources) {
+                        body.push(st);
+                    }
+                }
+                _ => self.stmt(s, &mut body),
+            }
+        }
+        for (slot, def) in deferred_funcs {
+            let closure = self.function(&def);
+            hoisted.push(Stmt::Let(Place::Global(slot), closure));
+        }
+        for (id, def) in deferred_macros {
+            self.current_macro = Some(id);
+            let proto = self.macro_body(&def);
+            self.current_macro = None;
+            self.out_macros.push((id, Rc::new(proto)));
+        }
+        let ctx = self.fns.pop();
+        hoisted.extend(body);
+        (hoisted, ctx.map(|c| c.max_slot).unwrap_or(0))
+    }
+
+    fn new_global(&mut self) -> u32 {
+        let slot = self.next_global;
+        self.next_global += 1;
+        slot
+    }
+
+    fn ns(&mut self) -> &mut FileFrame {
+        // A file frame is pushed for the whole of every resolve call.
+        let last = self.files.len().saturating_sub(1);
+        &mut self.files[last]
+    }
+
+    /// Declares a top-level definition; false (and a diagnostic) when the
+    /// name is already defined in this file.
+    fn define_top(&mut self, name: &ast::Ident, binding: Binding) -> bool {
+        let frame = self.ns();
+        if frame.defined.contains(&name.name) {
+            let prev = frame.ns.names.get(&name.name).and_then(binding_span);
+            let mut d = Diagnostic::error(format!("`{}` is defined twice", name.name), name.span)
+                .with_label("second definition");
+            if let Some(p) = prev {
+                d = d.with_secondary(p, "first defined here");
+            }
+            self.diags.push(d.with_hint("rename one of them"));
+            return false;
+        }
+        frame.defined.insert(name.name.clone());
+        frame.ns.names.insert(name.name.clone(), binding);
+        true
+    }
+
+    fn error(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    fn ctx(&mut self) -> &mut FnCtx {
+        let last = self.fns.len().saturating_sub(1);
+        &mut self.fns[last]
+    }
+
+    fn push_scope(&mut self) {
+        self.ctx().scopes.push(Vec::new());
+    }
+
+    fn pop_scope(&mut self) {
+        let ctx = self.ctx();
+        if let Some(scope) = ctx.scopes.pop() {
+            if let Some(first) = scope.iter().map(|l| l.slot).min() {
+                ctx.next_slot = first;
+            }
+        }
+    }
+
+    /// True when declarations go to the global namespace (the top level of
+    /// a file, outside any block).
+    fn at_top_level(&self) -> bool {
+        self.fns.len() == 1 && self.fns.last().is_some_and(|c| c.scopes.is_empty())
+    }
+
+    /// Declares a variable; returns the place to initialise.
+    fn declare(&mut self, name: &ast::Ident, constant: bool) -> Place {
+        if self.at_top_level() {
+            let existing = self.ns().ns.names.get(&name.name).cloned();
+            match existing {
+                Some(Binding::Var {
+                    slot,
+                    constant: was_const,
+                    span,
+                }) => {
+                    if was_const {
+                        self.error(
+                            Diagnostic::error(
+                                format!(
+                                    "`{}` is a constant and cannot be declared again",
+                                    name.name
+                                ),
+                                name.span,
+                            )
+                            .with_secondary(span, "declared here"),
+                        );
+                    }
+                    self.ns().defined.insert(name.name.clone());
+                    self.ns().ns.names.insert(
+                        name.name.clone(),
+                        Binding::Var {
+                            slot,
+                            constant,
+                            span: name.span,
+                        },
+                    );
+                    return Place::Global(slot);
+                }
+                Some(b @ (Binding::Func { .. } | Binding::Macro { .. }))
+                    if self.ns().defined.contains(&name.name) =>
+                {
+                    let mut d = Diagnostic::error(
+                        format!(
+                            "`{}` is already defined as a {}",
+                            name.name,
+                            binding_kind(&b)
+                        ),
+                        name.span,
+                    );
+                    if let Some(s) = binding_span(&b) {
+                        d = d.with_secondary(s, "defined here");
+                    }
+                    self.error(d);
+                }
+                _ => {}
+            }
+            let slot = self.new_global();
+            self.ns().defined.insert(name.name.clone());
+            self.ns().ns.names.insert(
+                name.name.clone(),
+                Binding::Var {
+                    slot,
+                    constant,
+                    span: name.span,
+                },
+            );
+            return Place::Global(slot);
+        }
+        let ctx = self.ctx();
+        let boxed = ctx.captured.contains(&name.name);
+        // Same scope: the new declaration reuses the slot.
+        if let Some(scope) = ctx.scopes.last_mut() {
+            if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
+                l.constant = constant;
+                l.boxed = boxed;
+                return if boxed {
+                    Place::Cell(l.slot)
+                } else {
+                    Place::Local(l.slot)
+                };
+            }
+        }
+        let slot = ctx.next_slot;
+        ctx.next_slot += 1;
+        ctx.max_slot = ctx.max_slot.max(ctx.next_slot);
+        if ctx.scopes.is_empty() {
+            ctx.scopes.push(Vec::new());
+        }
+        if let Some(scope) = ctx.scopes.last_mut() {
+            scope.push(Local {
+                name: name.name.clone(),
+                slot,
+                boxed,
+                constant,
+            });
+        }
+        if boxed {
+            Place::Cell(slot)
+        } else {
+            Place::Local(slot)
+        }
+    }
+
+    /// Finds a variable in function context `k` or the ones enclosing it,
+    /// adding upvalues on the way.
+    fn find_var(&mut self, k: usize, name: &str) -> Option<(Place, bool)> {
+        if let Some(l) = self.fns[k].lookup(name) {
+            let place = if l.boxed {
+                Place::Cell(l.slot)
+            } else {
+                Place::Local(l.slot)
+            };
+            return Some((place, l.constant));
+        }
+        if let Some(i) = self.fns[k].upvals.iter().position(|(n, _, _)| n == name) {
+            return Some((Place::Upval(i as u32), self.fns[k].upvals[i].2));
+        }
+        if k == 0 {
+            return None;
+        }
+        let (outer, constant) = self.find_var(k - 1, name)?;
+        let capture = match outer {
+            Place::Cell(slot) => Capture::Cell(slot),
+            Place::Upval(i) => Capture::Upval(i),
+            // Not boxed: cannot happen (every name used in a nested function
+            // is boxed), and globals are never found here.
+            Place::Local(_) | Place::Global(_) => return None,
+        };
+        let upvals = &mut self.fns[k].upvals;
+        upvals.push((name.to_string(), capture, constant));
+        Some((Place::Upval((upvals.len() - 1) as u32), constant))
+    }
+
+    fn lookup(&mut self, name: &str) -> Option<Found> {
+        let k = self.fns.len().checked_sub(1)?;
+        if let Some((p, c)) = self.find_var(k, name) {
+            return Some(Found::Place(p, c));
+        }
+        let frame = self.files.last()?;
+        if let Some(b) = frame.ns.names.get(name) {
+            return Some(match b {
+                Binding::Var { slot, constant, .. } => {
+                    Found::Place(Place::Global(*slot), *constant)
+                }
+                other => Found::Binding(other.clone()),
+            });
+        }
+        if let Some(n) = frame.ns.natives.iter().find(|n| n.name == name) {
+            return Some(Found::Binding(Binding::Native(n)));
+        }
+        stdlib::builtin(name).map(|n| Found::Binding(Binding::Native(n)))
+    }
+
+    /// Names visible here, for did-you-mean hints.
+    fn visible_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for ctx in &self.fns {
+            for scope in &ctx.scopes {
+                names.extend(scope.iter().map(|l| l.name.clone()));
+            }
+        }
+        if let Some(frame) = self.files.last() {
+            names.extend(frame.ns.names.keys().cloned());
+            names.extend(frame.ns.natives.iter().map(|n| n.name.to_string()));
+        }
+        names.extend(stdlib::BUILTINS.iter().map(|n| n.name.to_string()));
+        names
+    }
+
+    fn suggest(&self, name: &str) -> Option<String> {
+        let mut best: Option<(f64, String)> = None;
+        for cand in self.visible_names() {
+            if cand == name {
+                continue;
+            }
+            let score = strsim::jaro_winkler(name, &cand);
+            if score > 0.8 && best.as_ref().is_none_or(|(s, _)| score > *s) {
+                best = Some((score, cand));
+            }
+        }
+        best.map(|(_, n)| format!("did you mean `{n}`?"))
+    }
+
+    fn undeclared(&mut self, name: &str, span: Span, what: &str) {
+        let mut d = Diagnostic::error(format!("{what} `{name}` is not declared"), span)
+            .with_label("not declared");
+        if let Some(h) = self.suggest(name) {
+            d = d.with_hint(h);
+        } else if what == "variable" {
+            d = d.with_hint(format!("declare it first: `let {name} = ...`"));
+        }
+        self.error(d);
+    }
+
+    fn enter(&mut self, span: Span) -> bool {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            if self.depth == MAX_DEPTH + 1 {
+                self.error(
+                    Diagnostic::error("this is nested too deeply", span).with_hint(format!(
+                        "rsx accepts up to {MAX_DEPTH} levels of nested expressions and blocks"
+                    )),
+                );
+            }
+            return false;
+        }
+        true
+    }
+
+    fn leave(&mut self) {
+        self.depth -= 1;
+    }
+
+    /// Detects macros that call themselves, directly or through others.
+    fn check_macro_cycles(&mut self) {
+        let ids: Vec<u32> = {
+            let mut v: Vec<u32> = self.macro_calls.keys().copied().collect();
+            v.sort();
+            v
+        };
+        let mut reported: HashSet<u32> = HashSet::new();
+        for start in ids {
+            // Depth-first search for a path back to `start`.
+            let mut stack: Vec<(u32, Vec<(u32, Span)>)> = vec![(start, Vec::new())];
+            let mut seen: HashSet<u32> = HashSet::new();
+            while let Some((m, path)) = stack.pop() {
+                let calls = self.macro_calls.get(&m).cloned().unwrap_or_default();
+                for (callee, span) in calls {
+                    let mut p = path.clone();
+                    p.push((callee, span));
+                    if callee == start {
+                        if reported.insert(start) {
+                            self.report_cycle(start, &p);
+                        }
+                        continue;
+                    }
+                    if seen.insert(callee) {
+                        stack.push((callee, p));
+                    }
+                }
+            }
+        }
+    }
+
+    fn report_cycle(&mut self, start: u32, path: &[(u32, Span)]) {
+        let name = |id: u32, r: &Resolver| {
+            r.macro_names
+                .get(&id)
+                .map(|(n, _)| n.clone())
+                .unwrap_or_default()
+        };
+        let first_call = path.first().map(|(_, s)| *s);
+        let Some(span) = first_call else { return };
+        let start_name = name(start, self);
+        let chain: Vec<String> = std::iter::once(start_name.clone())
+            .chain(path.iter().map(|(id, _)| name(*id, self)))
+            .collect();
+        let msg = if path.len() == 1 {
+            format!("macro `{start_name}` calls itself")
+        } else {
+            format!(
+                "macro `{start_name}` calls itself through {}",
+                chain.join(" → ")
+            )
+        };
+        let mut d = Diagnostic::error(msg, span)
+            .with_label("this call leads back to the macro")
+            .with_note("Rascal: \"Cannot call the same macro in its own definition.\"");
+        if let Some((_, def)) = self.macro_names.get(&start) {
+            d = d.with_secondary(*def, "macro defined here");
+        }
+        d = d.with_hint("use a `func` for recursion, or a loop");
+        self.error(d);
+    }
+}
+
+fn binding_span(b: &Binding) -> Option<Span> {
+    match b {
+        Binding::Var { span, .. } | Binding::Func { span, .. } | Binding::Macro { span, .. } => {
+            Some(*span)
+        }
+        _ => None,
+    }
+}
+
+fn binding_kind(b: &Binding) -> &'static str {
+    match b {
+        Binding::Var { constant: true, .. } => "constant",
+        Binding::Var { .. } => "variable",
+        Binding::Func { .. } => "function",
+        Binding::Macro { .. } => "macro",
+        Binding::Module { .. } => "module",
+        Binding::Native(_) => "builtin function",
+    }
+}
+
+pub(crate) use stmt::ModuleSource;
+
+impl Resolver {
+    /// `import name` / `import "file.rsx"`: loads (once) and binds.
+    fn import(
+        &mut self,
+        target: &ast::ImportTarget,
+        span: Span,
+        sources: &mut SourceMap,
+    ) -> Option<Stmt> {
+        if !self.at_top_level() {
+            self.error(Diagnostic::error(
+                "`import` is allowed only at the top level of a file",
+                span,
+            ));
+            return None;
+        }
+        match target {
+            ast::ImportTarget::Module(name) => {
+                let Some(def) = stdlib::module(&name.name) else {
+                    let mut d = Diagnostic::error(
+                        format!("there is no standard module `{}`", name.name),
+                        name.span,
+                    );
+                    let known: Vec<&str> = stdlib::MODULES.iter().map(|m| m.name).collect();
+                    d = d.with_hint(format!("the standard modules are {}", known.join(", ")));
+                    self.error(d);
+                    return None;
+                };
+                let key = format!("std:{}", def.name);
+                let id = self.load_module(key, ModuleSource::Std(def), span, sources)?;
+                let binding = Binding::Module { id };
+                self.ns().ns.names.insert(name.name.clone(), binding);
+                Some(Stmt::InitModule(id))
+            }
+            ast::ImportTarget::File(path, pspan) => {
+                let base = self
+                    .files
+                    .last()
+                    .and_then(|f| f.dir.clone())
+                    .unwrap_or_default();
+                let full = base.join(path);
+                let canonical = full.canonicalize().unwrap_or_else(|_| full.clone());
+                let key = format!("file:{}", canonical.display());
+                let id =
+                    self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)?;
+                let exports: Vec<(String, Binding)> = self.modules[id as usize]
+                    .exports
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect();
+                for (name, b) in exports {
+                    if self.ns().defined.contains(&name) {
+                        self.error(Diagnostic::error(
+                            format!("`{name}` is defined both in this file and in \"{path}\""),
+                            *pspan,
+                        ));
+                        continue;
+                    }
+                    self.ns().ns.names.insert(name, b);
+                }
+                Some(Stmt::InitModule(id))
+            }
+        }
+    }
+}

@@ -1,0 +1,538 @@
+//! Resolving statements, function and macro bodies, and modules.
+
+use std::collections::HashSet;
+use std::path::PathBuf;
+use std::rc::Rc;
+
+use super::{
+    captures, Binding, FileFrame, FnCtx, FnKind, Found, ModuleInfo, ModuleInit, Namespace, Resolver,
+};
+use crate::ast::{self, ExprKind, StmtKind};
+use crate::diag::Diagnostic;
+use crate::interp::value::Value;
+use crate::ir::{Expr, FuncProto, MacroProto, Place, Stmt};
+use crate::parser;
+use crate::source::{SourceMap, Span};
+use crate::stdlib::ModuleDef;
+
+/// Where a module's text comes from.
+pub enum ModuleSource {
+    Std(&'static ModuleDef),
+    /// Full path, and the path as written in the import.
+    File(PathBuf, String),
+}
+
+impl Resolver {
+    pub(super) fn block(&mut self, stmts: &[ast::Stmt]) -> Vec<Stmt> {
+        self.push_scope();
+        let mut out = Vec::with_capacity(stmts.len());
+        for s in stmts {
+            self.stmt(s, &mut out);
+        }
+        self.pop_scope();
+        out
+    }
+
+    fn loop_body(&mut self, stmts: &[ast::Stmt]) -> Vec<Stmt> {
+        self.ctx().loop_depth += 1;
+        let body = self.block(stmts);
+        self.ctx().loop_depth -= 1;
+        body
+    }
+
+    pub(super) fn stmt(&mut self, s: &ast::Stmt, out: &mut Vec<Stmt>) {
+        if !self.enter(s.span) {
+            self.leave();
+            return;
+        }
+        self.stmt_inner(s, out);
+        self.leave();
+    }
+
+    fn stmt_inner(&mut self, s: &ast::Stmt, out: &mut Vec<Stmt>) {
+        match &s.kind {
+            StmtKind::Expr(e) => {
+                // `react(n)` as a statement is a macro repeat too.
+                if let ExprKind::Call(f, args) = &e.kind {
+                    if let ExprKind::Name(n) = &f.kind {
+                        if let Some(Found::Binding(Binding::Macro { id, .. })) = self.lookup(n) {
+                            if args.len() > 1 {
+                                self.error(Diagnostic::error(
+                                    format!(
+                                        "macro `{n}` takes at most one value: its repeat count"
+                                    ),
+                                    e.span,
+                                ));
+                                return;
+                            }
+                            let count = args.first().map(|a| self.expr(a));
+                            self.macro_call(id, count, e.span, out);
+                            return;
+                        }
+                    }
+                }
+                let e = self.expr(e);
+                out.push(Stmt::Expr(e));
+            }
+            StmtKind::Let {
+                name,
+                value,
+                constant,
+            } => {
+                let value = match value {
+                    Some(v) => self.expr(v),
+                    None => Expr::Const(Value::Nil),
+                };
+                let place = self.declare(name, *constant);
+                out.push(Stmt::Let(place, value));
+            }
+            StmtKind::Assign { target, value } => self.assign(target, value, s.span, out),
+            StmtKind::If { arms, otherwise } => {
+                let arms = arms
+                    .iter()
+                    .map(|(c, b)| {
+                        let c = self.expr(c);
+                        (c, self.block(b))
+                    })
+                    .collect();
+                let otherwise = otherwise
+                    .as_ref()
+                    .map(|b| self.block(b))
+                    .unwrap_or_default();
+                out.push(Stmt::If(arms, otherwise));
+            }
+            StmtKind::While { cond, body } => {
+                let cond = self.expr(cond);
+                let body = self.loop_body(body);
+                out.push(Stmt::While(cond, body));
+            }
+            StmtKind::ForRange {
+                var,
+                from,
+                to,
+                step,
+                body,
+            } => {
+                let from = self.expr(from);
+                let to = self.expr(to);
+                let step = step.as_ref().map(|e| self.expr(e));
+                self.push_scope();
+                let var_place = self.declare(var, false);
+                let body = self.loop_body(body);
+                self.pop_scope();
+                out.push(Stmt::ForRange {
+                    var: var_place,
+                    from,
+                    to,
+                    step,
+                    body,
+                    span: s.span,
+                });
+            }
+            StmtKind::ForIn { var, iter, body } => {
+                let iter_span = iter.span;
+                let iter = self.expr(iter);
+                self.push_scope();
+                let var_place = self.declare(var, false);
+                let body = self.loop_body(body);
+                self.pop_scope();
+                out.push(Stmt::ForIn {
+                    var: var_place,
+                    iter,
+                    body,
+                    span: iter_span,
+                });
+            }
+            StmtKind::Break | StmtKind::Continue => {
+                let word = if matches!(s.kind, StmtKind::Break) {
+                    "break"
+                } else {
+                    "continue"
+                };
+                if self.ctx().loop_depth == 0 {
+                    self.error(
+                        Diagnostic::error(format!("`{word}` outside a loop"), s.span)
+                            .with_hint(format!("`{word}` belongs inside `while` or `for`")),
+                    );
+                    return;
+                }
+                out.push(if word == "break" {
+                    Stmt::Break
+                } else {
+                    Stmt::Continue
+                });
+            }
+            StmtKind::Return(value) => {
+                if self.ctx().kind != FnKind::Func {
+                    let d = Diagnostic::error("`return` outside a function", s.span);
+                    let d = if self.ctx().kind == FnKind::Macro {
+                        d.with_hint("macros run to their `end`; use a `func` to return a value")
+                    } else {
+                        d
+                    };
+                    self.error(d);
+                    return;
+                }
+                let v = value.as_ref().map(|e| self.expr(e));
+                out.push(Stmt::Return(v));
+            }
+            StmtKind::Func(def) => {
+                let Some(name) = &def.name else { return };
+                let place = self.declare(name, false);
+                let closure = self.function(def);
+                match place {
+                    // The closure captures its own cell (recursion), so the
+                    // cell must exist before the closure is made.
+                    Place::Cell(_) => {
+                        out.push(Stmt::Let(place, Expr::Const(Value::Nil)));
+                        out.push(Stmt::Set(place, closure));
+                    }
+                    _ => out.push(Stmt::Let(place, closure)),
+                }
+            }
+            StmtKind::Macro(def) => {
+                self.error(
+                    Diagnostic::error(
+                        "macros are defined only at the top level of a file",
+                        def.name.span,
+                    )
+                    .with_note("Rascal: \"Not allowed in macro definitions.\""),
+                );
+            }
+            StmtKind::Import(_) => {
+                self.error(Diagnostic::error(
+                    "`import` is allowed only at the top level of a file",
+                    s.span,
+                ));
+            }
+            StmtKind::Try { body, var, handler } => {
+                let body = self.block(body);
+                self.push_scope();
+                let var = var.as_ref().map(|v| self.declare(v, false));
+                let handler = self.block(handler);
+                self.pop_scope();
+                out.push(Stmt::Try { body, var, handler });
+            }
+            StmtKind::Bare { name, count } => self.bare(name, count.as_ref(), s.span, out),
+            StmtKind::Robot(r) => {
+                if let Some(ir) = self.robot(r, s.span) {
+                    out.push(Stmt::Robot(Box::new(ir)));
+                }
+            }
+            StmtKind::Pause => self.error(
+                Diagnostic::error(
+                    "`pause` is not a command: it was replaced by `wait`",
+                    s.span,
+                )
+                .with_hint("use `wait N` (N tenths of a second)")
+                .with_note("Rascal: \"Please use 'wait'. 'wait' replaces 'pause'.\""),
+            ),
+            StmtKind::Error => {}
+        }
+    }
+
+    fn macro_call(&mut self, id: u32, count: Option<Expr>, span: Span, out: &mut Vec<Stmt>) {
+        if let Some(current) = self.current_macro {
+            if self.fns.last().is_some_and(|c| c.kind == FnKind::Macro) {
+                self.macro_calls
+                    .entry(current)
+                    .or_default()
+                    .push((id, span));
+            }
+        }
+        out.push(Stmt::MacroCall { id, count, span });
+    }
+
+    fn bare(
+        &mut self,
+        name: &ast::Ident,
+        count: Option<&ast::Expr>,
+        span: Span,
+        out: &mut Vec<Stmt>,
+    ) {
+        match self.lookup(&name.name) {
+            Some(Found::Binding(Binding::Macro { id, .. })) => {
+                let count = count.map(|c| self.expr(c));
+                self.macro_call(id, count, span, out);
+            }
+            Some(Found::Binding(b @ (Binding::Func { .. } | Binding::Native(_)))) => {
+                if count.is_some() {
+                    self.error(
+                        Diagnostic::error(
+                            format!("`{}` is a function, not a macro", name.name),
+                            name.span,
+                        )
+                        .with_hint(format!("call it with parentheses: `{}(...)`", name.name)),
+                    );
+                    return;
+                }
+                let call = match b {
+                    Binding::Native(def) => {
+                        self.check_arity(def, 0, name.span);
+                        Expr::CallNative(def, Vec::new(), span)
+                    }
+                    Binding::Func { slot, .. } => Expr::Call(
+                        Box::new(Expr::Get(Place::Global(slot), name.span)),
+                        Vec::new(),
+                        span,
+                    ),
+                    _ => return,
+                };
+                out.push(Stmt::Expr(call));
+            }
+            Some(Found::Binding(Binding::Module { .. })) => {
+                self.error(
+                    Diagnostic::error(
+                        format!("`{}` is a module, not a command", name.name),
+                        name.span,
+                    )
+                    .with_hint(format!("use its members: `{}.name(...)`", name.name)),
+                );
+            }
+            Some(Found::Binding(Binding::Var { slot, .. })) => {
+                self.bare_var(Place::Global(slot), name, count, span, out)
+            }
+            Some(Found::Place(place, _)) => self.bare_var(place, name, count, span, out),
+            None => {
+                let mut d =
+                    Diagnostic::error(format!("unknown command `{}`", name.name), name.span)
+                        .with_label("no macro, function or variable has this name")
+                        .with_note("Rascal: \"Command not recognized.\"");
+                if let Some(h) = self.suggest(&name.name) {
+                    d = d.with_hint(h);
+                }
+                self.error(d);
+            }
+        }
+    }
+
+    fn bare_var(
+        &mut self,
+        place: Place,
+        name: &ast::Ident,
+        count: Option<&ast::Expr>,
+        span: Span,
+        out: &mut Vec<Stmt>,
+    ) {
+        match count {
+            None => out.push(Stmt::Bare(Expr::Get(place, name.span), span)),
+            // `x -1` at the start of a line, with `x` a variable: a
+            // subtraction after all.
+            Some(ast::Expr {
+                kind: ExprKind::Int(n),
+                ..
+            }) if *n < 0 => {
+                let sub = Expr::Binary(
+                    ast::BinOp::Sub,
+                    Box::new(Expr::Get(place, name.span)),
+                    Box::new(Expr::Const(Value::Int(n.saturating_neg()))),
+                    span,
+                );
+                out.push(Stmt::Expr(sub));
+            }
+            Some(_) => self.error(
+                Diagnostic::error(
+                    format!("`{}` is a variable, not a macro", name.name),
+                    name.span,
+                )
+                .with_hint("only macros take a repeat count (`name N`)"),
+            ),
+        }
+    }
+
+    fn assign(&mut self, target: &ast::Expr, value: &ast::Expr, span: Span, out: &mut Vec<Stmt>) {
+        match &target.kind {
+            ExprKind::Name(n) => {
+                let v = self.expr(value);
+                match self.lookup(n) {
+                    Some(Found::Place(place, constant)) => {
+                        if constant {
+                            self.error(
+                                Diagnostic::error(
+                                    format!("cannot assign to constant `{n}`"),
+                                    target.span,
+                                )
+                                .with_hint("declare it with `let` if it must change"),
+                            );
+                            return;
+                        }
+                        out.push(Stmt::Set(place, v));
+                    }
+                    Some(Found::Binding(b)) => {
+                        self.error(Diagnostic::error(
+                            format!(
+                                "cannot assign to `{n}`: it is a {}",
+                                super::binding_kind(&b)
+                            ),
+                            target.span,
+                        ));
+                    }
+                    None => self.undeclared(n, target.span, "variable"),
+                }
+            }
+            ExprKind::Index(obj, idx) => {
+                let o = self.expr(obj);
+                let i = self.expr(idx);
+                let v = self.expr(value);
+                out.push(Stmt::SetIndex(o, i, v, span));
+            }
+            ExprKind::Field(obj, field) => {
+                let o = self.expr(obj);
+                let v = self.expr(value);
+                out.push(Stmt::SetField(o, Rc::from(field.name.as_str()), v, span));
+            }
+            _ => {}
+        }
+    }
+
+    /// Resolves a function definition into a closure expression.
+    pub(super) fn function(&mut self, def: &ast::FuncDef) -> Expr {
+        // Parameters used by nested functions are in this set too.
+        let captured = captures::names_in_nested_functions(&def.body);
+        self.fns.push(FnCtx::new(FnKind::Func, captured));
+        self.push_scope();
+        let mut seen: HashSet<&str> = HashSet::new();
+        let mut boxed_params = Vec::new();
+        for p in &def.params {
+            if !seen.insert(&p.name) {
+                self.error(Diagnostic::error(
+                    format!("parameter `{}` appears twice", p.name),
+                    p.span,
+                ));
+            }
+            if let Place::Cell(slot) = self.declare(p, false) {
+                boxed_params.push(slot);
+            }
+        }
+        let mut body = Vec::with_capacity(def.body.len());
+        for s in &def.body {
+            self.stmt(s, &mut body);
+        }
+        self.pop_scope();
+        let ctx = self.fns.pop();
+        let (nslots, upvals) = match ctx {
+            Some(c) => (c.max_slot, c.upvals),
+            None => (0, Vec::new()),
+        };
+        let name = def
+            .name
+            .as_ref()
+            .map(|n| n.name.clone())
+            .unwrap_or_else(|| "anonymous".to_string());
+        let proto = FuncProto {
+            name,
+            arity: def.params.len() as u32,
+            nslots: nslots.max(def.params.len() as u32),
+            boxed_params,
+            body,
+            span: def.span,
+        };
+        Expr::Closure(
+            Rc::new(proto),
+            upvals.into_iter().map(|(_, c, _)| c).collect(),
+        )
+    }
+
+    pub(super) fn macro_body(&mut self, def: &ast::MacroDef) -> MacroProto {
+        let captured = captures::names_in_nested_functions(&def.body);
+        self.fns.push(FnCtx::new(FnKind::Macro, captured));
+        let body = self.block(&def.body);
+        let nslots = self.fns.pop().map(|c| c.max_slot).unwrap_or(0);
+        MacroProto {
+            name: def.name.name.clone(),
+            nslots,
+            body,
+            span: def.span,
+        }
+    }
+
+    /// Loads, parses and resolves a module once; returns its id.
+    pub(super) fn load_module(
+        &mut self,
+        key: String,
+        source: ModuleSource,
+        span: Span,
+        sources: &mut SourceMap,
+    ) -> Option<u32> {
+        if let Some(&id) = self.module_keys.get(&key) {
+            return Some(id);
+        }
+        if self.loading.contains(&key) {
+            self.error(Diagnostic::error(
+                "import cycle: this file is already being imported",
+                span,
+            ));
+            return None;
+        }
+        let (name, text, path, natives, dir) = match &source {
+            ModuleSource::Std(def) => (
+                def.name.to_string(),
+                def.source.to_string(),
+                None,
+                def.natives,
+                None,
+            ),
+            ModuleSource::File(full, written) => match std::fs::read_to_string(full) {
+                Ok(text) => (
+                    written.clone(),
+                    text,
+                    Some(full.clone()),
+                    &[][..],
+                    full.parent().map(|p| p.to_path_buf()),
+                ),
+                Err(e) => {
+                    self.error(Diagnostic::error(
+                        format!("cannot read \"{written}\": {e}"),
+                        span,
+                    ));
+                    return None;
+                }
+            },
+        };
+        let shown = match &source {
+            ModuleSource::Std(def) => format!("stdlib/{}.rsx", def.name),
+            ModuleSource::File(_, written) => written.clone(),
+        };
+        let file = sources.add(shown, path.as_deref(), text.as_str());
+        let parsed = parser::parse(&text, file);
+        if !parsed.diags.is_empty() {
+            self.diags.extend(parsed.diags);
+            return None;
+        }
+        self.loading.push(key.clone());
+        let saved_fns = std::mem::take(&mut self.fns);
+        let saved_macro = self.current_macro.take();
+        self.files.push(FileFrame {
+            dir,
+            ns: Namespace {
+                names: Default::default(),
+                natives,
+            },
+            defined: HashSet::new(),
+        });
+        let (body, nslots) = self.resolve_file_body(&parsed.block, sources);
+        let frame = self.files.pop();
+        self.fns = saved_fns;
+        self.current_macro = saved_macro;
+        self.loading.pop();
+        let frame = frame?;
+        let mut exports: std::collections::HashMap<String, Binding> = frame
+            .ns
+            .names
+            .into_iter()
+            .filter(|(n, b)| !n.starts_with('_') && !matches!(b, Binding::Module { .. }))
+            .collect();
+        for n in natives {
+            if !n.name.starts_with("__") {
+                exports
+                    .entry(n.name.to_string())
+                    .or_insert(Binding::Native(n));
+            }
+        }
+        let id = self.modules.len() as u32;
+        self.modules.push(ModuleInfo { name, exports });
+        self.module_keys.insert(key, id);
+        self.out_modules.push(ModuleInit { id, body, nslots });
+        Some(id)
+    }
+}

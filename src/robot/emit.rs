@@ -1,0 +1,56 @@
+//! The `emit` target: every command is written as one line of plain Rascal.
+//! A simulated pod underneath keeps positions and limits, so `pos()` answers
+//! and invalid commands are refused exactly as on the simulator.
+
+use std::io::Write;
+
+use crate::robot::sim::SimRobot;
+use crate::robot::{Command, Robot, RobotError};
+
+pub struct EmitRobot {
+    sim: SimRobot,
+    out: Box<dyn Write>,
+}
+
+impl EmitRobot {
+    pub fn new(sim: SimRobot, out: Box<dyn Write>) -> EmitRobot {
+        EmitRobot { sim, out }
+    }
+}
+
+impl Robot for EmitRobot {
+    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+        self.sim.exec(cmd)?;
+        writeln!(self.out, "{cmd}")
+            .and_then(|_| self.out.flush())
+            .map_err(|e| RobotError::whole(format!("cannot write the emitted Rascal: {e}")))
+    }
+
+    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+        self.sim.pos(servo)
+    }
+
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+        self.sim.prop(servo, name)
+    }
+
+    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+        self.sim.sensor(n)
+    }
+
+    fn now_ms(&self) -> i64 {
+        self.sim.now_ms()
+    }
+
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+        self.sim.sleep_ms(ms)
+    }
+
+    fn stop(&mut self) {
+        self.sim.stop()
+    }
+
+    fn label(&self) -> String {
+        self.sim.label()
+    }
+}

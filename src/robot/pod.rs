@@ -1,0 +1,574 @@
+//! The simulated Robix pod: servos with the property model of RASCAL.md §4,
+//! digital outputs and sensors, and the motion timing model.
+//!
+//! Timing model (robot time, milliseconds):
+//! - `maxspd N` limits a servo to `N * 20` position units per second
+//!   (the default 100 gives 2000 units/s, about a full sweep of the default
+//!   range -1400..1400 in 1.5 s); `accel N`/`decel N` are `N * 1000`
+//!   units/s². A servo's time for distance `d` is the velocity trapezoid
+//!   (or triangle, when it never reaches top speed).
+//! - `move` is coordinated: every servo of the command starts together, the
+//!   slowest one sets the duration and the others are slowed to arrive with it.
+//! - `jump` has no profile: each servo slews at the pod's mechanical speed
+//!   (`jump_speed`, units/s); the farthest one sets the duration.
+//! - Durations are rounded up to whole milliseconds.
+//!
+//! Every command is checked completely before any state changes, so a
+//! rejected command leaves the pod exactly as it was.
+
+use serde::Deserialize;
+
+use crate::ast::{PosWord, PropCmd};
+use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
+use crate::robot::RobotError;
+
+/// Physical output range of a servo (absolute, p0pos included).
+pub const PHYS_MIN: i64 = 800;
+pub const PHYS_MAX: i64 = 5400;
+pub const RATE_MIN: i64 = 1;
+pub const RATE_MAX: i64 = 10_000;
+/// Units per second per point of `maxspd`.
+pub const SPEED_UNIT: f64 = 20.0;
+/// Units per second² per point of `accel`/`decel`.
+pub const ACCEL_UNIT: f64 = 1000.0;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ServoKind {
+    /// Ramp ("VT") servo: `move` and `jump`.
+    #[default]
+    Vt,
+    /// Jump servo: `jump` only.
+    Jump,
+}
+
+/// A servo's configured values (what `default` restores).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ServoConfig {
+    pub minpos: i64,
+    pub maxpos: i64,
+    pub initpos: i64,
+    pub p0pos: i64,
+    pub maxspd: i64,
+    pub accel: i64,
+    pub decel: i64,
+    pub invert: bool,
+    pub power: i64,
+    pub kind: ServoKind,
+}
+
+impl Default for ServoConfig {
+    fn default() -> Self {
+        ServoConfig {
+            minpos: -1400,
+            maxpos: 1400,
+            initpos: 0,
+            p0pos: 3000,
+            maxspd: 100,
+            accel: 10,
+            decel: 10,
+            invert: false,
+            power: 100,
+            kind: ServoKind::Vt,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct PodConfig {
+    pub name: String,
+    pub servos: Vec<ServoConfig>,
+    pub digouts: usize,
+    pub sensors: usize,
+    /// Mechanical slew speed of `jump`, units per second.
+    pub jump_speed: i64,
+}
+
+impl PodConfig {
+    /// The Robix "Classic" pod: 6 ramp servos, 2 digouts, 8 sensors.
+    pub fn classic() -> PodConfig {
+        PodConfig {
+            name: "pod1".to_string(),
+            servos: vec![ServoConfig::default(); 6],
+            digouts: 2,
+            sensors: 8,
+            jump_speed: 6000,
+        }
+    }
+}
+
+/// One servo's live state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Servo {
+    pub config: ServoConfig,
+    pub pos: i64,
+    pub minpos: i64,
+    pub maxpos: i64,
+    pub initpos: i64,
+    pub p0pos: i64,
+    pub maxspd: i64,
+    pub accel: i64,
+    pub decel: i64,
+    pub invert: bool,
+    pub power: i64,
+}
+
+impl Servo {
+    fn new(config: &ServoConfig) -> Servo {
+        Servo {
+            config: config.clone(),
+            pos: config.initpos,
+            minpos: config.minpos,
+            maxpos: config.maxpos,
+            initpos: config.initpos,
+            p0pos: config.p0pos,
+            maxspd: config.maxspd,
+            accel: config.accel,
+            decel: config.decel,
+            invert: config.invert,
+            power: config.power,
+        }
+    }
+
+    pub fn pinned(&self) -> bool {
+        self.pos == self.minpos || self.pos == self.maxpos
+    }
+
+    /// Seconds a profiled move of `dist` units takes on this servo alone.
+    fn ramp_seconds(&self, dist: i64) -> f64 {
+        let d = dist.unsigned_abs() as f64;
+        if d == 0.0 {
+            return 0.0;
+        }
+        let v = self.maxspd as f64 * SPEED_UNIT;
+        let a = self.accel as f64 * ACCEL_UNIT;
+        let b = self.decel as f64 * ACCEL_UNIT;
+        let ramp = v * v / (2.0 * a) + v * v / (2.0 * b);
+        if d >= ramp {
+            d / v + v / (2.0 * a) + v / (2.0 * b)
+        } else {
+            let peak = (2.0 * d * a * b / (a + b)).sqrt();
+            peak / a + peak / b
+        }
+    }
+}
+
+/// The names `prop(servo, name)` accepts, in Robix order.
+pub const PROP_NAMES: &[&str] = &[
+    "pos", "minpos", "maxpos", "initpos", "p0pos", "maxspd", "accel", "decel", "invert", "pinned",
+    "power", "absi",
+];
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pod {
+    pub config: PodConfig,
+    pub servos: Vec<Servo>,
+    pub digouts: Vec<bool>,
+}
+
+fn err(at: ArgRef, message: impl Into<String>) -> RobotError {
+    RobotError {
+        message: message.into(),
+        at,
+        hint: None,
+    }
+}
+
+impl Pod {
+    pub fn new(config: PodConfig) -> Pod {
+        let servos = config.servos.iter().map(Servo::new).collect();
+        let digouts = vec![false; config.digouts];
+        Pod {
+            config,
+            servos,
+            digouts,
+        }
+    }
+
+    /// Back to the configured state (all properties and positions).
+    pub fn reset(&mut self) {
+        *self = Pod::new(self.config.clone());
+    }
+
+    pub fn servo(&self, n: i64) -> Result<&Servo, String> {
+        usize::try_from(n)
+            .ok()
+            .and_then(|i| i.checked_sub(1))
+            .and_then(|i| self.servos.get(i))
+            .ok_or_else(|| self.servo_range_msg(n))
+    }
+
+    fn servo_range_msg(&self, n: i64) -> String {
+        format!(
+            "servo {n} does not exist: this pod has servos 1 to {}",
+            self.servos.len()
+        )
+    }
+
+    /// Reads a property by name (`prop(servo, name)`).
+    pub fn prop(&self, n: i64, name: &str) -> Result<i64, String> {
+        let s = self.servo(n)?;
+        Ok(match name.to_ascii_lowercase().as_str() {
+            "pos" => s.pos,
+            "minpos" => s.minpos,
+            "maxpos" => s.maxpos,
+            "initpos" => s.initpos,
+            "p0pos" => s.p0pos,
+            "maxspd" => s.maxspd,
+            "accel" => s.accel,
+            "decel" => s.decel,
+            "invert" => s.invert as i64,
+            "pinned" => s.pinned() as i64,
+            "power" => s.power,
+            "absi" => 0,
+            other => {
+                return Err(format!(
+                    "unknown servo property `{other}`; the properties are {}",
+                    PROP_NAMES.join(", ")
+                ))
+            }
+        })
+    }
+
+    /// Resolves a list to servo indexes (0-based), checking range and
+    /// duplicates. `seen` carries servos named by earlier groups.
+    fn indexes(
+        &self,
+        list: &Servos,
+        group: usize,
+        count: usize,
+        seen: &mut Vec<usize>,
+        what: &str,
+    ) -> Result<Vec<usize>, RobotError> {
+        match list {
+            Servos::All => {
+                let all: Vec<usize> = (0..count).collect();
+                if let Some(dup) = all.iter().find(|i| seen.contains(i)) {
+                    return Err(err(
+                        ArgRef::Servo { group, item: 0 },
+                        format!("{what} {} appears twice in this command", dup + 1),
+                    ));
+                }
+                seen.extend(&all);
+                Ok(all)
+            }
+            Servos::List(items) => {
+                let mut out = Vec::with_capacity(items.len());
+                for (item, &n) in items.iter().enumerate() {
+                    let at = ArgRef::Servo { group, item };
+                    let idx = usize::try_from(n)
+                        .ok()
+                        .and_then(|i| i.checked_sub(1))
+                        .filter(|&i| i < count)
+                        .ok_or_else(|| {
+                            err(
+                                at,
+                                format!(
+                                    "{what} {n} does not exist: this pod has {what}s 1 to {count}"
+                                ),
+                            )
+                        })?;
+                    if seen.contains(&idx) {
+                        return Err(err(at, format!("{what} {n} appears twice in this command")));
+                    }
+                    seen.push(idx);
+                    out.push(idx);
+                }
+                Ok(out)
+            }
+        }
+    }
+
+    fn servo_indexes(
+        &self,
+        list: &Servos,
+        group: usize,
+        seen: &mut Vec<usize>,
+    ) -> Result<Vec<usize>, RobotError> {
+        self.indexes(list, group, self.servos.len(), seen, "servo")
+    }
+
+    /// Checks and performs one command; returns how long it takes in
+    /// milliseconds of robot time. On error nothing has changed.
+    pub fn apply(&mut self, cmd: &Command) -> Result<u64, RobotError> {
+        match cmd {
+            Command::Move { jump, groups } => self.apply_move(*jump, groups),
+            Command::Prop {
+                prop,
+                servos,
+                value,
+            } => {
+                let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
+                let at = ArgRef::Value { group: 0 };
+                let mut next = self.servos.clone();
+                for &i in &idx {
+                    set_prop(&mut next[i], *prop, *value, i + 1).map_err(|m| err(at, m))?;
+                }
+                self.servos = next;
+                Ok(0)
+            }
+            Command::Invert { servos, on } => {
+                let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
+                for i in idx {
+                    self.servos[i].invert = *on;
+                }
+                Ok(0)
+            }
+            Command::Power { servos, level } => {
+                let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
+                let p = match level {
+                    Level::On => 100,
+                    Level::Off => 0,
+                    Level::Percent(p) => *p,
+                };
+                if !(0..=100).contains(&p) {
+                    return Err(err(
+                        ArgRef::Value { group: 0 },
+                        format!(
+                            "power {p} is out of range: power is a percentage 0..100 (or on/off)"
+                        ),
+                    ));
+                }
+                for i in idx {
+                    self.servos[i].power = p;
+                }
+                Ok(0)
+            }
+            Command::Digout { list, on } => {
+                let count = self.digouts.len();
+                let idx = self.indexes(list, 0, count, &mut Vec::new(), "digout")?;
+                for i in idx {
+                    self.digouts[i] = *on;
+                }
+                Ok(0)
+            }
+            Command::Wait { tenths } => {
+                if *tenths < 0 {
+                    return Err(err(
+                        ArgRef::Value { group: 0 },
+                        format!("wait {tenths} is invalid: the time must be 0 or more tenths of a second"),
+                    ));
+                }
+                Ok((*tenths as u64).saturating_mul(100))
+            }
+            Command::Restart => {
+                let targets: Vec<(usize, i64)> = self
+                    .servos
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| (i, s.initpos))
+                    .collect();
+                Ok(self.travel(false, &targets))
+            }
+        }
+    }
+
+    fn apply_move(&mut self, jump: bool, groups: &[Group]) -> Result<u64, RobotError> {
+        let mut seen = Vec::new();
+        let mut targets: Vec<(usize, i64)> = Vec::new();
+        for (g, group) in groups.iter().enumerate() {
+            let idx = self.servo_indexes(&group.servos, g, &mut seen)?;
+            let at = ArgRef::Value { group: g };
+            for i in idx {
+                let s = &self.servos[i];
+                let n = i + 1;
+                if !jump && s.config.kind == ServoKind::Jump {
+                    return Err(RobotError {
+                        message: format!("servo {n} is a jump servo: it cannot `move`"),
+                        at: ArgRef::Servo { group: g, item: 0 },
+                        hint: Some("use `jump` for this servo".into()),
+                    });
+                }
+                let target = match group.target {
+                    Target::To(v) => v,
+                    Target::By(d) => s
+                        .pos
+                        .checked_add(d)
+                        .ok_or_else(|| err(at, "position overflows"))?,
+                    Target::Word(PosWord::Minpos) => s.minpos,
+                    Target::Word(PosWord::Maxpos) => s.maxpos,
+                    Target::Word(PosWord::Initpos) => s.initpos,
+                };
+                if target < s.minpos || target > s.maxpos {
+                    return Err(RobotError {
+                        message: format!(
+                            "position {target} is out of range for servo {n} (minpos {}, maxpos {})",
+                            s.minpos, s.maxpos
+                        ),
+                        at,
+                        hint: None,
+                    });
+                }
+                if s.power == 0 && target != s.pos {
+                    return Err(RobotError {
+                        message: format!("servo {n} has no power and cannot move"),
+                        at: ArgRef::Servo { group: g, item: 0 },
+                        hint: Some(format!("switch it on first: `power {n} on`")),
+                    });
+                }
+                targets.push((i, target));
+            }
+        }
+        Ok(self.travel(jump, &targets))
+    }
+
+    /// Moves servos to their targets; returns the duration in ms.
+    fn travel(&mut self, jump: bool, targets: &[(usize, i64)]) -> u64 {
+        let mut seconds: f64 = 0.0;
+        for &(i, target) in targets {
+            let s = &self.servos[i];
+            let d = target - s.pos;
+            let t = if jump {
+                d.unsigned_abs() as f64 / self.config.jump_speed.max(1) as f64
+            } else {
+                s.ramp_seconds(d)
+            };
+            seconds = seconds.max(t);
+        }
+        for &(i, target) in targets {
+            self.servos[i].pos = target;
+        }
+        (seconds * 1000.0).ceil() as u64
+    }
+}
+
+fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<(), String> {
+    let rate = |v: Setting, configured: i64, name: &str| -> Result<i64, String> {
+        match v {
+            Setting::Default => Ok(configured),
+            Setting::Value(x) if (RATE_MIN..=RATE_MAX).contains(&x) => Ok(x),
+            Setting::Value(x) => Err(format!(
+                "{name} {x} is out of range: it must be {RATE_MIN}..{RATE_MAX}"
+            )),
+        }
+    };
+    match prop {
+        PropCmd::Maxspd => s.maxspd = rate(value, s.config.maxspd, "maxspd")?,
+        PropCmd::Accel => s.accel = rate(value, s.config.accel, "accel")?,
+        PropCmd::Decel => s.decel = rate(value, s.config.decel, "decel")?,
+        PropCmd::Accdec => {
+            s.accel = rate(value, s.config.accel, "accdec")?;
+            s.decel = rate(value, s.config.decel, "accdec")?;
+        }
+        PropCmd::P0pos => {
+            let v = match value {
+                Setting::Default => s.config.p0pos,
+                Setting::Value(v) => v,
+            };
+            if !(PHYS_MIN..=PHYS_MAX).contains(&v) {
+                return Err(format!(
+                    "p0pos {v} is out of range: it must be {PHYS_MIN}..{PHYS_MAX}"
+                ));
+            }
+            for (name, x) in [
+                ("minpos", s.minpos),
+                ("maxpos", s.maxpos),
+                ("initpos", s.initpos),
+            ] {
+                if !(PHYS_MIN..=PHYS_MAX).contains(&(v + x)) {
+                    return Err(format!(
+                        "p0pos {v} would put servo {n}'s {name} {x} outside the physical range {PHYS_MIN}..{PHYS_MAX}"
+                    ));
+                }
+            }
+            s.p0pos = v;
+        }
+        PropCmd::Minpos | PropCmd::Maxpos | PropCmd::Initpos => {
+            let (name, configured) = match prop {
+                PropCmd::Minpos => ("minpos", s.config.minpos),
+                PropCmd::Maxpos => ("maxpos", s.config.maxpos),
+                _ => ("initpos", s.config.initpos),
+            };
+            let v = match value {
+                Setting::Default => configured,
+                Setting::Value(v) => v,
+            };
+            let (lo, hi) = (PHYS_MIN - s.p0pos, PHYS_MAX - s.p0pos);
+            if !(lo..=hi).contains(&v) {
+                return Err(format!(
+                    "{name} {v} is out of range: with p0pos {} it must be {lo}..{hi}",
+                    s.p0pos
+                ));
+            }
+            match prop {
+                PropCmd::Minpos => {
+                    if v > s.maxpos {
+                        return Err(format!(
+                            "minpos {v} is above servo {n}'s maxpos {}",
+                            s.maxpos
+                        ));
+                    }
+                    if s.pos < v {
+                        return Err(format!(
+                            "servo {n} is at {}, below the new minpos {v}",
+                            s.pos
+                        ));
+                    }
+                    s.minpos = v;
+                }
+                PropCmd::Maxpos => {
+                    if v < s.minpos {
+                        return Err(format!(
+                            "maxpos {v} is below servo {n}'s minpos {}",
+                            s.minpos
+                        ));
+                    }
+                    if s.pos > v {
+                        return Err(format!(
+                            "servo {n} is at {}, above the new maxpos {v}",
+                            s.pos
+                        ));
+                    }
+                    s.maxpos = v;
+                }
+                _ => {
+                    if v < s.minpos || v > s.maxpos {
+                        return Err(format!(
+                            "initpos {v} is outside servo {n}'s limits (minpos {}, maxpos {})",
+                            s.minpos, s.maxpos
+                        ));
+                    }
+                    s.initpos = v;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mv(servos: Vec<i64>, target: Target) -> Command {
+        Command::Move {
+            jump: false,
+            groups: vec![Group {
+                servos: Servos::List(servos),
+                target,
+            }],
+        }
+    }
+
+    #[test]
+    fn trapezoid_timing() {
+        let mut pod = Pod::new(PodConfig::classic());
+        // 1000 units at 2000 u/s with 10000 u/s² ramps: 0.5 + 0.1 + 0.1 s.
+        assert_eq!(pod.apply(&mv(vec![1], Target::To(1000))).unwrap(), 700);
+        assert_eq!(pod.servos[0].pos, 1000);
+        // Short move: triangle profile.
+        let t = pod.apply(&mv(vec![1], Target::By(-100))).unwrap();
+        assert_eq!(t, 200);
+    }
+
+    #[test]
+    fn rejects_without_changing() {
+        let mut pod = Pod::new(PodConfig::classic());
+        let before = pod.clone();
+        assert!(pod.apply(&mv(vec![1, 7], Target::To(0))).is_err());
+        assert!(pod.apply(&mv(vec![1, 1], Target::To(0))).is_err());
+        assert!(pod.apply(&mv(vec![2], Target::To(1500))).is_err());
+        assert_eq!(pod, before);
+    }
+}

@@ -1,0 +1,212 @@
+//! Running and checking programs: the library side of `rsx run` and
+//! `rsx check`, usable from tests with captured output.
+
+use std::path::{Path, PathBuf};
+
+use crate::diag::{self, Diagnostic};
+use crate::interp::{Interp, StopKind};
+use crate::parser;
+use crate::resolve::Resolver;
+use crate::robot::clock::{Clock, PacedClock, VirtualClock};
+use crate::robot::emit::EmitRobot;
+use crate::robot::pod::PodConfig;
+use crate::robot::sim::SimRobot;
+use crate::robot::Robot;
+use crate::sink::Sinks;
+use crate::source::SourceMap;
+
+/// Exit codes.
+pub const EXIT_OK: i32 = 0;
+pub const EXIT_ERROR: i32 = 1;
+pub const EXIT_USAGE: i32 = 2;
+pub const EXIT_HALT: i32 = 3;
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// Which robot runs the program.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub enum TargetSpec {
+    #[default]
+    Sim,
+    Emit,
+    Nexus(String),
+}
+
+impl TargetSpec {
+    pub fn parse(s: &str) -> Result<TargetSpec, String> {
+        match s {
+            "sim" => Ok(TargetSpec::Sim),
+            "emit" => Ok(TargetSpec::Emit),
+            _ if s.starts_with("nexus://") => Ok(TargetSpec::Nexus(s.to_string())),
+            _ => Err(format!(
+                "unknown target `{s}`: use sim, emit or nexus://HOST:PORT"
+            )),
+        }
+    }
+}
+
+/// Everything that configures one run.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    pub target: TargetSpec,
+    pub seed: u64,
+    pub virtual_time: bool,
+    pub trace: bool,
+    pub pod: Option<PathBuf>,
+    pub world: Option<PathBuf>,
+    pub robot: Option<String>,
+    pub hub: Option<String>,
+    /// Set from outside to stop the run (Ctrl-C, a test's time limit).
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
+/// A program's text and where it came from.
+pub struct Program {
+    pub name: String,
+    pub path: Option<PathBuf>,
+    pub text: String,
+}
+
+impl Program {
+    /// Reads a program file; the error is a message for the user.
+    pub fn load(path: &Path) -> Result<Program, String> {
+        let bytes =
+            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
+        Ok(Program {
+            name: path.display().to_string(),
+            path: Some(path.to_path_buf()),
+            text,
+        })
+    }
+}
+
+fn render(sources: &SourceMap, diags: &[Diagnostic], sinks: &mut Sinks) {
+    // Diagnostics that cannot be written have nowhere else to go.
+    let _ = diag::render_all(sources, diags, sinks.color, &mut sinks.err);
+    let _ = sinks.err.flush();
+}
+
+/// Builds the robot a run uses.
+pub fn make_robot(
+    opts: &RunOptions,
+    sinks: &mut Sinks,
+    interrupt: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> Result<Box<dyn Robot>, String> {
+    let pod = match &opts.pod {
+        Some(p) => crate::robot::config::load_pod(p)?,
+        None => PodConfig::classic(),
+    };
+    let clock: Box<dyn Clock> = if opts.virtual_time || opts.target == TargetSpec::Emit {
+        Box::new(VirtualClock::new())
+    } else {
+        Box::new(PacedClock::new(Some(interrupt)))
+    };
+    let sim = SimRobot::new(pod, clock);
+    Ok(match &opts.target {
+        TargetSpec::Sim => Box::new(sim),
+        TargetSpec::Emit => {
+            let emit = std::mem::replace(&mut sinks.emit, Box::new(std::io::sink()));
+            Box::new(EmitRobot::new(sim, emit))
+        }
+        TargetSpec::Nexus(url) => {
+            return Err(format!(
+                "cannot reach {url}: the Nexus target is not available in this build"
+            ))
+        }
+    })
+}
+
+/// Parses, resolves and runs one program. Returns the exit code.
+pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i32 {
+    let mut sources = SourceMap::new();
+    let file = sources.add(
+        program.name.clone(),
+        program.path.as_deref(),
+        program.text.as_str(),
+    );
+    let parsed = parser::parse(&program.text, file);
+    if !parsed.diags.is_empty() {
+        render(&sources, &parsed.diags, &mut sinks);
+        return EXIT_ERROR;
+    }
+    let mut resolver = Resolver::new();
+    let chunk = match resolver.resolve_main(&parsed.block, file, &mut sources) {
+        Ok(c) => c,
+        Err(diags) => {
+            render(&sources, &diags, &mut sinks);
+            return EXIT_ERROR;
+        }
+    };
+    let interrupt = opts.interrupt.clone().unwrap_or_default();
+    let robot = match make_robot(opts, &mut sinks, interrupt.clone()) {
+        Ok(r) => r,
+        Err(msg) => {
+            render(&sources, &[Diagnostic::bare(msg)], &mut sinks);
+            return EXIT_ERROR;
+        }
+    };
+    let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+    let mut interp = Interp::new(robot, out, opts.seed);
+    interp.interrupt = interrupt;
+    if opts.trace {
+        interp.trace = Some(std::mem::replace(
+            &mut sinks.trace,
+            Box::new(std::io::sink()),
+        ));
+    }
+    let result = interp.run_chunk(chunk);
+    let _ = interp.out.flush();
+    if let Some(t) = interp.trace.as_mut() {
+        let _ = t.flush();
+    }
+    match result {
+        Ok(_) => EXIT_OK,
+        Err(e) => {
+            interp.robot.stop();
+            match &e.kind {
+                StopKind::Halt(reason) => {
+                    let _ = writeln!(sinks.err, "halted: {reason}");
+                    EXIT_HALT
+                }
+                StopKind::Interrupted => {
+                    let _ = writeln!(sinks.err, "interrupted");
+                    EXIT_INTERRUPTED
+                }
+                StopKind::Error => {
+                    render(&sources, &[e.to_diagnostic()], &mut sinks);
+                    EXIT_ERROR
+                }
+            }
+        }
+    }
+}
+
+/// `rsx check`: parses and resolves every file, reports every error, runs
+/// nothing. Returns the exit code.
+pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
+    let mut code = EXIT_OK;
+    for program in programs {
+        let mut sources = SourceMap::new();
+        let file = sources.add(
+            program.name.clone(),
+            program.path.as_deref(),
+            program.text.as_str(),
+        );
+        let parsed = parser::parse(&program.text, file);
+        let mut diags = parsed.diags;
+        if diags.is_empty() {
+            let mut resolver = Resolver::new();
+            if let Err(d) = resolver.resolve_main(&parsed.block, file, &mut sources) {
+                diags = d;
+            }
+        }
+        if !diags.is_empty() {
+            render(&sources, &diags, &mut sinks);
+            code = EXIT_ERROR;
+        }
+    }
+    code
+}
+
+use std::io::Write as _;

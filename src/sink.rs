@@ -1,0 +1,89 @@
+//! Output destinations: a program's printed text, diagnostics, emitted
+//! Rascal and traces each go to a writer; tests capture them in memory.
+
+use std::cell::RefCell;
+use std::io::{self, Write};
+use std::rc::Rc;
+
+/// An in-memory writer whose contents stay readable after it is handed out.
+#[derive(Clone, Debug, Default)]
+pub struct SharedBuf(Rc<RefCell<Vec<u8>>>);
+
+impl SharedBuf {
+    pub fn new() -> SharedBuf {
+        SharedBuf::default()
+    }
+
+    /// Everything written so far, as text (invalid UTF-8 replaced).
+    pub fn contents(&self) -> String {
+        String::from_utf8_lossy(&self.0.borrow()).into_owned()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.borrow().is_empty()
+    }
+}
+
+impl Write for SharedBuf {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.0.borrow_mut().extend_from_slice(buf);
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The four output streams of one run.
+pub struct Sinks {
+    /// `print` output.
+    pub out: Box<dyn Write>,
+    /// Diagnostics.
+    pub err: Box<dyn Write>,
+    /// Emitted plain Rascal (`--target emit`, `compile`).
+    pub emit: Box<dyn Write>,
+    /// `--trace` lines.
+    pub trace: Box<dyn Write>,
+    /// Colour in diagnostics.
+    pub color: bool,
+}
+
+impl Sinks {
+    /// Standard output for program text, Rascal and... standard error for
+    /// diagnostics and traces.
+    pub fn stdio() -> Sinks {
+        Sinks {
+            out: Box::new(io::LineWriter::new(io::stdout())),
+            err: Box::new(io::stderr()),
+            emit: Box::new(io::LineWriter::new(io::stdout())),
+            trace: Box::new(io::stderr()),
+            color: crate::diag::stderr_wants_color(),
+        }
+    }
+}
+
+/// Captured streams (tests and the golden runner).
+#[derive(Clone, Default)]
+pub struct Captured {
+    pub out: SharedBuf,
+    pub err: SharedBuf,
+    pub emit: SharedBuf,
+    pub trace: SharedBuf,
+}
+
+impl Captured {
+    pub fn new() -> Captured {
+        Captured::default()
+    }
+
+    pub fn sinks(&self) -> Sinks {
+        Sinks {
+            out: Box::new(self.out.clone()),
+            err: Box::new(self.err.clone()),
+            emit: Box::new(self.emit.clone()),
+            trace: Box::new(self.trace.clone()),
+            color: false,
+        }
+    }
+}

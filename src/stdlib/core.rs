@@ -1,0 +1,477 @@
+//! Builtins (LANGUAGE.md §5): always in scope, shadowable by declarations.
+
+use std::rc::Rc;
+
+use rand_chacha::rand_core::Rng;
+
+use crate::interp::error::{rt_err, RtError, RtResult};
+use crate::interp::value::{Key, NativeDef, Value};
+use crate::interp::Interp;
+use crate::source::Span;
+
+/// Longest list `range` builds (protects memory).
+const MAX_RANGE: i64 = 50_000_000;
+
+macro_rules! native {
+    ($name:literal, $min:expr, $max:expr, $f:path) => {
+        NativeDef {
+            name: $name,
+            min_args: $min,
+            max_args: $max,
+            func: $f,
+        }
+    };
+}
+
+pub static BUILTINS: &[NativeDef] = &[
+    native!("print", 0, None, print),
+    native!("len", 1, Some(1), len),
+    native!("str", 1, Some(1), to_str),
+    native!("int", 1, Some(1), to_int),
+    native!("float", 1, Some(1), to_float),
+    native!("abs", 1, Some(1), abs),
+    native!("min", 1, None, min),
+    native!("max", 1, None, max),
+    native!("sqrt", 1, Some(1), sqrt),
+    native!("floor", 1, Some(1), floor),
+    native!("ceil", 1, Some(1), ceil),
+    native!("round", 1, Some(1), round),
+    native!("range", 1, Some(3), range),
+    native!("push", 2, Some(2), push),
+    native!("pop", 1, Some(1), pop),
+    native!("keys", 1, Some(1), keys),
+    native!("values", 1, Some(1), values),
+    native!("has", 2, Some(2), has),
+    native!("type", 1, Some(1), type_of),
+    native!("assert", 1, Some(2), assert),
+    native!("error", 1, Some(1), error),
+    native!("random", 2, Some(2), random),
+    native!("time", 0, Some(0), time),
+    native!("pos", 1, Some(1), pos),
+    native!("prop", 2, Some(2), prop),
+    native!("sensor", 1, Some(1), sensor),
+    native!("synchronize", 1, Some(2), synchronize),
+    native!("winsock", 0, Some(1), winsock),
+    native!("start", 3, Some(3), start),
+    native!("sort", 1, Some(1), sort),
+    native!("join", 2, Some(2), join),
+    native!("split", 2, Some(2), split),
+];
+
+fn type_err<T>(f: &str, expected: &str, got: &Value, span: Span) -> RtResult<T> {
+    rt_err(
+        format!("`{f}` expects {expected}, not {}", got.type_name()),
+        span,
+    )
+}
+
+fn arg(args: &[Value], i: usize) -> &Value {
+    args.get(i).unwrap_or(&Value::Nil)
+}
+
+fn int_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
+    match v {
+        Value::Int(n) => Ok(*n),
+        other => type_err(f, "an int", other, span),
+    }
+}
+
+fn num_arg(f: &str, v: &Value, span: Span) -> RtResult<f64> {
+    match v {
+        Value::Int(n) => Ok(*n as f64),
+        Value::Float(x) => Ok(*x),
+        other => type_err(f, "a number", other, span),
+    }
+}
+
+fn print(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let mut line = String::new();
+    for (i, a) in args.iter().enumerate() {
+        if i > 0 {
+            line.push(' ');
+        }
+        line.push_str(&a.display());
+    }
+    line.push('\n');
+    it.write_out(&line, span)?;
+    Ok(Value::Nil)
+}
+
+fn len(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let n = match arg(&args, 0) {
+        Value::Str(s) => s.chars().count(),
+        Value::List(l) => l.borrow().len(),
+        Value::Map(m) => m.borrow().len(),
+        other => return type_err("len", "a string, list or map", other, span),
+    };
+    Ok(Value::Int(n as i64))
+}
+
+fn to_str(_: &mut Interp, args: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(match arg(&args, 0) {
+        Value::Str(s) => Value::Str(s.clone()),
+        other => Value::str(&other.display()),
+    })
+}
+
+fn float_to_int(x: f64, f: &str, span: Span) -> RtResult<i64> {
+    if x.is_finite() && x.abs() < 9.2e18 {
+        Ok(x as i64)
+    } else {
+        rt_err(format!("`{f}`: {x} does not fit in an int"), span)
+    }
+}
+
+fn to_int(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    Ok(Value::Int(match arg(&args, 0) {
+        Value::Int(n) => *n,
+        Value::Float(x) => float_to_int(x.trunc(), "int", span)?,
+        Value::Bool(b) => *b as i64,
+        Value::Str(s) => match s.trim().parse::<i64>() {
+            Ok(n) => n,
+            Err(_) => return rt_err(format!("`int`: \"{s}\" is not an integer"), span),
+        },
+        other => return type_err("int", "a number, a bool or a string", other, span),
+    }))
+}
+
+fn to_float(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    Ok(Value::Float(match arg(&args, 0) {
+        Value::Int(n) => *n as f64,
+        Value::Float(x) => *x,
+        Value::Str(s) => match s.trim().parse::<f64>() {
+            Ok(x) => x,
+            Err(_) => return rt_err(format!("`float`: \"{s}\" is not a number"), span),
+        },
+        other => return type_err("float", "a number or a string", other, span),
+    }))
+}
+
+fn abs(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    match arg(&args, 0) {
+        Value::Int(n) => match n.checked_abs() {
+            Some(m) => Ok(Value::Int(m)),
+            None => rt_err("integer overflow in `abs`", span),
+        },
+        Value::Float(x) => Ok(Value::Float(x.abs())),
+        other => type_err("abs", "a number", other, span),
+    }
+}
+
+fn extreme(f: &str, args: Vec<Value>, span: Span, want: std::cmp::Ordering) -> RtResult<Value> {
+    let items: Vec<Value> = match args.as_slice() {
+        [Value::List(l)] => l.borrow().clone(),
+        _ => args,
+    };
+    let mut best: Option<Value> = None;
+    for v in items {
+        if !matches!(v, Value::Int(_) | Value::Float(_) | Value::Str(_)) {
+            return type_err(f, "numbers or strings", &v, span);
+        }
+        best = match best {
+            None => Some(v),
+            Some(b) => match crate::interp::compare(&v, &b) {
+                Some(o) if o == want => Some(v),
+                Some(_) => Some(b),
+                None => {
+                    return rt_err(
+                        format!(
+                            "`{f}`: cannot compare {} with {}",
+                            v.type_name(),
+                            b.type_name()
+                        ),
+                        span,
+                    )
+                }
+            },
+        };
+    }
+    best.ok_or_else(|| Box::new(RtError::new(format!("`{f}` of an empty list"), span)))
+}
+
+fn min(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    extreme("min", args, span, std::cmp::Ordering::Less)
+}
+
+fn max(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    extreme("max", args, span, std::cmp::Ordering::Greater)
+}
+
+fn sqrt(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let x = num_arg("sqrt", arg(&args, 0), span)?;
+    if x < 0.0 {
+        return rt_err(format!("`sqrt` of a negative number ({x})"), span);
+    }
+    Ok(Value::Float(x.sqrt()))
+}
+
+fn rounding(f: &str, args: &[Value], span: Span, op: fn(f64) -> f64) -> RtResult<Value> {
+    match arg(args, 0) {
+        Value::Int(n) => Ok(Value::Int(*n)),
+        Value::Float(x) => Ok(Value::Int(float_to_int(op(*x), f, span)?)),
+        other => type_err(f, "a number", other, span),
+    }
+}
+
+fn floor(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    rounding("floor", &args, span, f64::floor)
+}
+
+fn ceil(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    rounding("ceil", &args, span, f64::ceil)
+}
+
+fn round(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    // f64::round rounds halves away from zero.
+    rounding("round", &args, span, f64::round)
+}
+
+fn range(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let (a, b, step) = match args.len() {
+        1 => (0, int_arg("range", &args[0], span)?, 1),
+        2 => (
+            int_arg("range", &args[0], span)?,
+            int_arg("range", &args[1], span)?,
+            1,
+        ),
+        _ => (
+            int_arg("range", &args[0], span)?,
+            int_arg("range", &args[1], span)?,
+            int_arg("range", &args[2], span)?,
+        ),
+    };
+    if step == 0 {
+        return rt_err("`range` step is 0", span);
+    }
+    let count = if step > 0 {
+        (b as i128 - a as i128).max(0) as u128 / step as u128
+            + u128::from((b as i128 - a as i128).max(0) as u128 % step as u128 != 0)
+    } else {
+        let d = (a as i128 - b as i128).max(0) as u128;
+        let s = (-(step as i128)) as u128;
+        d / s + u128::from(d % s != 0)
+    };
+    if count > MAX_RANGE as u128 {
+        return rt_err(
+            format!("`range` would make {count} items; the limit is {MAX_RANGE}"),
+            span,
+        );
+    }
+    let mut out = Vec::with_capacity(count as usize);
+    let mut i = a;
+    for _ in 0..count {
+        out.push(Value::Int(i));
+        i = i.wrapping_add(step);
+    }
+    Ok(Value::list(out))
+}
+
+fn push(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let mut args = args.into_iter();
+    let (l, v) = (
+        args.next().unwrap_or_default(),
+        args.next().unwrap_or_default(),
+    );
+    match &l {
+        Value::List(list) => {
+            list.borrow_mut().push(v);
+            Ok(Value::Nil)
+        }
+        other => type_err("push", "a list", other, span),
+    }
+}
+
+fn pop(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    match arg(&args, 0) {
+        Value::List(l) => l
+            .borrow_mut()
+            .pop()
+            .ok_or_else(|| Box::new(RtError::new("`pop` from an empty list", span))),
+        other => type_err("pop", "a list", other, span),
+    }
+}
+
+fn keys(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    match arg(&args, 0) {
+        Value::Map(m) => Ok(Value::list(m.borrow().keys().map(Key::to_value).collect())),
+        other => type_err("keys", "a map", other, span),
+    }
+}
+
+fn values(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    match arg(&args, 0) {
+        Value::Map(m) => Ok(Value::list(m.borrow().values().cloned().collect())),
+        other => type_err("values", "a map", other, span),
+    }
+}
+
+fn has(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let needle = arg(&args, 1);
+    Ok(Value::Bool(match arg(&args, 0) {
+        Value::Map(m) => Key::from_value(needle).is_some_and(|k| m.borrow().contains_key(&k)),
+        Value::List(l) => l.borrow().iter().any(|v| v.equals(needle)),
+        Value::Str(s) => match needle {
+            Value::Str(sub) => s.contains(&**sub),
+            other => return type_err("has", "a string to look for in a string", other, span),
+        },
+        other => return type_err("has", "a map, a list or a string", other, span),
+    }))
+}
+
+fn type_of(_: &mut Interp, args: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(Value::str(arg(&args, 0).type_name()))
+}
+
+fn assert(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    if arg(&args, 0).truthy() {
+        return Ok(Value::Nil);
+    }
+    let msg = match args.get(1) {
+        Some(m) => format!("assertion failed: {}", m.display()),
+        None => "assertion failed".to_string(),
+    };
+    rt_err(msg, span)
+}
+
+fn error(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    rt_err(arg(&args, 0).display(), span)
+}
+
+/// A uniform integer in `lo..=hi` from the seeded generator, by rejection
+/// sampling on whole 64-bit draws (stable across rand versions).
+pub fn uniform(it: &mut Interp, lo: i64, hi: i64) -> i64 {
+    let width = (hi as i128 - lo as i128 + 1) as u128;
+    if width > u64::MAX as u128 {
+        return it.rng.next_u64() as i64;
+    }
+    let width = width as u64;
+    let zone = u64::MAX - (u64::MAX % width);
+    loop {
+        let x = it.rng.next_u64();
+        if x < zone {
+            return (lo as i128 + (x % width) as i128) as i64;
+        }
+    }
+}
+
+fn random(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let a = int_arg("random", arg(&args, 0), span)?;
+    let b = int_arg("random", arg(&args, 1), span)?;
+    if a > b {
+        return rt_err(
+            format!("`random({a}, {b})`: the first bound is above the second"),
+            span,
+        );
+    }
+    Ok(Value::Int(uniform(it, a, b)))
+}
+
+fn time(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(Value::Int(it.robot.now_ms()))
+}
+
+fn robot_err(msg: String, span: Span) -> Box<RtError> {
+    Box::new(RtError::new(msg, span))
+}
+
+fn pos(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let n = int_arg("pos", arg(&args, 0), span)?;
+    it.robot
+        .pos(n)
+        .map(Value::Int)
+        .map_err(|m| robot_err(m, span))
+}
+
+fn prop(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let n = int_arg("prop", arg(&args, 0), span)?;
+    let name = match arg(&args, 1) {
+        Value::Str(s) => s.clone(),
+        other => return type_err("prop", "a property name string (\"maxspd\")", other, span),
+    };
+    it.robot
+        .prop(n, &name)
+        .map(Value::Int)
+        .map_err(|m| robot_err(m, span))
+}
+
+fn sensor(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let n = int_arg("sensor", arg(&args, 0), span)?;
+    it.robot
+        .sensor(n)
+        .map(Value::Int)
+        .map_err(|m| robot_err(m, span))
+}
+
+fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    if args.len() == 2 {
+        return Err(Box::new(RtError::new("No connection", span).with_hint(
+            "`synchronize(robot, ms)` needs the message hub: call `winsock(addr)` first",
+        )));
+    }
+    let ms = match arg(&args, 0) {
+        Value::Int(n) => *n,
+        Value::Float(x) if x.is_finite() => x.round() as i64,
+        other => return type_err("synchronize", "a time in ms", other, span),
+    };
+    if ms < 0 {
+        return rt_err(
+            format!("`synchronize({ms})`: the time must be 0 or more ms"),
+            span,
+        );
+    }
+    it.robot.sleep_ms(ms).map_err(|m| {
+        if m == "interrupted" {
+            Box::new(RtError::interrupted(span))
+        } else {
+            robot_err(m, span)
+        }
+    })?;
+    Ok(Value::Nil)
+}
+
+fn winsock(_: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(Value::Bool(false))
+}
+
+fn start(_: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+    rt_err("No connection", span)
+}
+
+fn sort(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let Value::List(l) = arg(&args, 0) else {
+        return type_err("sort", "a list", arg(&args, 0), span);
+    };
+    let mut items = l.borrow().clone();
+    let mut failed = false;
+    items.sort_by(|a, b| {
+        crate::interp::compare(a, b).unwrap_or_else(|| {
+            failed = true;
+            std::cmp::Ordering::Equal
+        })
+    });
+    if failed {
+        return rt_err(
+            "`sort`: the list holds values that cannot be compared",
+            span,
+        );
+    }
+    Ok(Value::list(items))
+}
+
+fn join(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let (Value::List(l), Value::Str(sep)) = (arg(&args, 0), arg(&args, 1)) else {
+        return rt_err("`join` expects a list and a separator string", span);
+    };
+    let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
+    Ok(Value::Str(Rc::from(parts.join(sep))))
+}
+
+fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let (Value::Str(s), Value::Str(sep)) = (arg(&args, 0), arg(&args, 1)) else {
+        return rt_err("`split` expects a string and a separator string", span);
+    };
+    if sep.is_empty() {
+        return rt_err("`split`: the separator is empty", span);
+    }
+    Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
+}

@@ -1,0 +1,27 @@
+//! The standard library: builtins that are always in scope, and the
+//! modules a program can `import` (their rsx-level source and docs live in
+//! `stdlib/NAME.rsx`, their native half here).
+
+mod core;
+
+use crate::interp::value::NativeDef;
+
+pub use self::core::BUILTINS;
+
+/// A standard module: rsx source plus native functions.
+pub struct ModuleDef {
+    pub name: &'static str,
+    pub source: &'static str,
+    pub natives: &'static [NativeDef],
+}
+
+/// Every standard module.
+pub static MODULES: &[ModuleDef] = &[];
+
+pub fn module(name: &str) -> Option<&'static ModuleDef> {
+    MODULES.iter().find(|m| m.name == name)
+}
+
+pub fn builtin(name: &str) -> Option<&'static NativeDef> {
+    BUILTINS.iter().find(|b| b.name == name)
+}
