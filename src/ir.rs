@@ -54,12 +54,16 @@ pub struct MacroProto {
 #[derive(Debug)]
 pub enum Expr {
     Const(Value),
+    /// A frame slot (the most common read, kept apart from `Get`).
+    Local(u32),
     Get(Place, Span),
     List(Vec<Expr>),
     Map(Vec<(Expr, Expr)>, Span),
     Neg(Box<Expr>, Span),
     Not(Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>, Span),
+    /// A binary operation whose right operand is an int constant.
+    BinaryInt(BinOp, Box<Expr>, i64, Span),
     And(Box<Expr>, Box<Expr>),
     Or(Box<Expr>, Box<Expr>),
     Call(Box<Expr>, Vec<Expr>, Span),

@@ -34,8 +34,58 @@ impl Interp {
         })
     }
 
+    /// The hot cases stay in this small function (a small stack frame for
+    /// deep recursion); everything else is in [`Interp::eval_cold`].
     pub(crate) fn eval(&mut self, e: &Expr) -> RtResult<Value> {
         match e {
+            Expr::Local(slot) => Ok(self.stack[self.base + *slot as usize].clone()),
+            Expr::Const(v) => Ok(v.clone()),
+            Expr::Get(place, span) => self.get(*place, *span),
+            Expr::BinaryInt(op, a, y, span) => {
+                let l = self.eval(a)?;
+                if let Value::Int(x) = l {
+                    if let Some(v) = super::ops::int_fast(*op, x, *y) {
+                        return Ok(v);
+                    }
+                }
+                super::ops::binary(*op, l, Value::Int(*y), *span)
+            }
+            Expr::Binary(op, a, b, span) => {
+                let l = self.eval(a)?;
+                let r = self.eval(b)?;
+                if let (Value::Int(x), Value::Int(y)) = (&l, &r) {
+                    if let Some(v) = super::ops::int_fast(*op, *x, *y) {
+                        return Ok(v);
+                    }
+                }
+                super::ops::binary(*op, l, r, *span)
+            }
+            Expr::Call(f, args, span) => {
+                let fv = self.eval(f)?;
+                let base = self.stack.len();
+                for a in args {
+                    match self.eval(a) {
+                        Ok(v) => self.stack.push(v),
+                        Err(e) => {
+                            self.stack.truncate(base);
+                            return Err(e);
+                        }
+                    }
+                }
+                self.call_at(fv, base, args.len(), *span)
+            }
+            _ => self.eval_cold(e),
+        }
+    }
+
+    #[inline(never)]
+    fn eval_cold(&mut self, e: &Expr) -> RtResult<Value> {
+        match e {
+            Expr::Local(slot) => Ok(self.stack[self.base + *slot as usize].clone()),
+            Expr::BinaryInt(op, a, y, span) => {
+                let l = self.eval(a)?;
+                super::ops::binary(*op, l, Value::Int(*y), *span)
+            }
             Expr::Const(v) => Ok(v.clone()),
             Expr::Get(place, span) => self.get(*place, *span),
             Expr::List(items) => {

@@ -46,7 +46,42 @@ impl Interp {
         }
     }
 
+    /// Hot statements here; the rest in [`Interp::exec_cold`].
     pub(crate) fn exec(&mut self, s: &Stmt) -> RtResult<Flow> {
+        match s {
+            Stmt::Expr(e) => {
+                self.eval(e)?;
+            }
+            Stmt::Let(place, e) => {
+                let v = self.eval(e)?;
+                self.init(*place, v);
+            }
+            Stmt::Set(place, e) => {
+                let v = self.eval(e)?;
+                self.set(*place, v);
+            }
+            Stmt::If(arms, otherwise) => {
+                for (cond, body) in arms {
+                    if self.eval(cond)?.truthy() {
+                        return self.exec_block(body);
+                    }
+                }
+                return self.exec_block(otherwise);
+            }
+            Stmt::Return(e) => {
+                let v = match e {
+                    Some(e) => self.eval(e)?,
+                    None => Value::Nil,
+                };
+                return Ok(Flow::Return(v));
+            }
+            _ => return self.exec_cold(s),
+        }
+        Ok(Flow::Normal)
+    }
+
+    #[inline(never)]
+    fn exec_cold(&mut self, s: &Stmt) -> RtResult<Flow> {
         match s {
             Stmt::Expr(e) => {
                 self.eval(e)?;

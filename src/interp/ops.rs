@@ -44,7 +44,25 @@ fn type_error<T>(op: BinOp, l: &Value, r: &Value, span: Span) -> RtResult<T> {
     Err(Box::new(e))
 }
 
-#[inline]
+/// The common int cases without error paths; `None` sends the operation to
+/// [`binary`] (overflow, division, modulo).
+#[inline(always)]
+pub(crate) fn int_fast(op: BinOp, a: i64, b: i64) -> Option<Value> {
+    Some(match op {
+        BinOp::Add => Value::Int(a.checked_add(b)?),
+        BinOp::Sub => Value::Int(a.checked_sub(b)?),
+        BinOp::Mul => Value::Int(a.checked_mul(b)?),
+        BinOp::Eq => Value::Bool(a == b),
+        BinOp::Ne => Value::Bool(a != b),
+        BinOp::Lt => Value::Bool(a < b),
+        BinOp::Le => Value::Bool(a <= b),
+        BinOp::Gt => Value::Bool(a > b),
+        BinOp::Ge => Value::Bool(a >= b),
+        _ => return None,
+    })
+}
+
+#[inline(never)]
 pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Value> {
     // The int fast path first: loops and counters live here.
     if let (Value::Int(a), Value::Int(b)) = (&l, &r) {

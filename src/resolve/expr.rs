@@ -70,6 +70,7 @@ impl Resolver {
 
     fn name(&mut self, n: &str, span: Span) -> Expr {
         match self.lookup(n) {
+            Some(Found::Place(Place::Local(slot), _)) => Expr::Local(slot),
             Some(Found::Place(p, _)) => Expr::Get(p, span),
             Some(Found::Binding(b)) => self.binding_value(n, b, span),
             None => {

@@ -1,0 +1,12 @@
+//! Runs the golden-file suite (`tests/golden/`) through the same runner as
+//! `rsx test`, so `cargo test` fails when any case's output changes.
+
+#[test]
+fn golden_suite() {
+    let summary =
+        rsx::golden::run_paths(&["tests/golden".into()], false).expect("tests/golden is readable");
+    let report = summary.report();
+    assert!(summary.results.len() >= 1, "no golden cases found");
+    assert_eq!(summary.failed(), 0, "\n{report}");
+    println!("{report}");
+}
