@@ -118,12 +118,7 @@ impl Cache<FileId> for MapCache<'_> {
 }
 
 /// Writes one diagnostic to `out`.
-pub fn render(
-    map: &SourceMap,
-    diag: &Diagnostic,
-    color: bool,
-    out: &mut dyn Write,
-) -> io::Result<()> {
+pub fn render(map: &SourceMap, diag: &Diagnostic, color: bool, out: &mut dyn Write) -> io::Result<()> {
     let kind = match diag.severity {
         Severity::Error => ReportKind::Error,
         Severity::Warning => ReportKind::Warning,
@@ -143,9 +138,7 @@ pub fn render(
         return Ok(());
     };
     let span = clamp(map, span);
-    let config = Config::new()
-        .with_index_type(IndexType::Byte)
-        .with_color(color);
+    let config = Config::new().with_index_type(IndexType::Byte).with_color(color);
     let primary = if color { Color::Red } else { Color::Primary };
     let mut report = Report::build(kind, (span.file, span.range()))
         .with_config(config)
@@ -196,12 +189,7 @@ fn clamp(map: &SourceMap, span: Span) -> Span {
 }
 
 /// Renders every diagnostic in order.
-pub fn render_all(
-    map: &SourceMap,
-    diags: &[Diagnostic],
-    color: bool,
-    out: &mut dyn Write,
-) -> io::Result<()> {
+pub fn render_all(map: &SourceMap, diags: &[Diagnostic], color: bool, out: &mut dyn Write) -> io::Result<()> {
     for d in diags {
         render(map, d, color, out)?;
     }

@@ -50,10 +50,7 @@ pub struct Summary {
 
 impl Summary {
     pub fn passed(&self) -> usize {
-        self.results
-            .iter()
-            .filter(|r| r.failures.is_empty())
-            .count()
+        self.results.iter().filter(|r| r.failures.is_empty()).count()
     }
 
     pub fn failed(&self) -> usize {
@@ -68,11 +65,7 @@ impl Summary {
                 s.push_str(&format!("FAIL {}: {f}\n", r.path.display()));
             }
         }
-        s.push_str(&format!(
-            "{} passed, {} failed\n",
-            self.passed(),
-            self.failed()
-        ));
+        s.push_str(&format!("{} passed, {} failed\n", self.passed(), self.failed()));
         s
     }
 }
@@ -168,42 +161,38 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
     };
     let mut argv = vec!["rsx".to_string(), sub, path.display().to_string()];
     argv.extend(rest);
-    let cli = Cli::try_parse_from(&argv)
-        .map_err(|e| format!("bad `# rsx:` header: {}", e.to_string().trim()))?;
+    let cli =
+        Cli::try_parse_from(&argv).map_err(|e| format!("bad `# rsx:` header: {}", e.to_string().trim()))?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
     let full_path = path.to_path_buf();
     let (tx, rx) = mpsc::channel();
-    let spawned = std::thread::Builder::new()
-        .stack_size(STACK_SIZE)
-        .spawn(move || {
-            let cap = Captured::new();
-            let program = Program {
-                name,
-                path: Some(full_path),
-                text,
-            };
-            let exit = match cli.command {
-                Command::Run { common, .. } => {
-                    let mut opts = common.options();
-                    opts.virtual_time = true;
-                    opts.trace = want_trace;
-                    opts.interrupt = Some(flag);
-                    run::run_program(&program, &opts, cap.sinks())
-                }
-                Command::Check { .. } => {
-                    run::check_programs(std::slice::from_ref(&program), cap.sinks())
-                }
-                _ => run::EXIT_USAGE,
-            };
-            let _ = tx.send(Outcome {
-                stdout: cap.out.contents(),
-                stderr: cap.err.contents(),
-                rbx: cap.emit.contents(),
-                trace: cap.trace.contents(),
-                exit,
-            });
+    let spawned = std::thread::Builder::new().stack_size(STACK_SIZE).spawn(move || {
+        let cap = Captured::new();
+        let program = Program {
+            name,
+            path: Some(full_path),
+            text,
+        };
+        let exit = match cli.command {
+            Command::Run { common, .. } => {
+                let mut opts = common.options();
+                opts.virtual_time = true;
+                opts.trace = want_trace;
+                opts.interrupt = Some(flag);
+                run::run_program(&program, &opts, cap.sinks())
+            }
+            Command::Check { .. } => run::check_programs(std::slice::from_ref(&program), cap.sinks()),
+            _ => run::EXIT_USAGE,
+        };
+        let _ = tx.send(Outcome {
+            stdout: cap.out.contents(),
+            stderr: cap.err.contents(),
+            rbx: cap.emit.contents(),
+            trace: cap.trace.contents(),
+            exit,
         });
+    });
     if let Err(e) = spawned {
         return Err(format!("cannot start a thread: {e}"));
     }
@@ -262,7 +251,7 @@ pub fn check_case(path: &Path, bless: bool) -> CaseResult {
                 let file = sibling(path, ext);
                 if bless {
                     let keep = file.exists() || !actual.is_empty();
-                    if keep && ext != "exit" || ext == "exit" {
+                    if keep || ext == "exit" {
                         if let Err(e) = std::fs::write(&file, actual) {
                             failures.push(format!("cannot write {}: {e}", file.display()));
                         }

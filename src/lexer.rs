@@ -435,11 +435,8 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
     match err {
         LexError::BadChar => {
             let shown = text.chars().next().unwrap_or('?');
-            let d = Diagnostic::error(
-                format!("unexpected character `{}`", shown.escape_default()),
-                span,
-            )
-            .with_label("not part of any token");
+            let d = Diagnostic::error(format!("unexpected character `{}`", shown.escape_default()), span)
+                .with_label("not part of any token");
             if shown.is_alphabetic() {
                 d.with_hint("names use ASCII letters, digits and `_`")
             } else if shown == '\'' {
@@ -547,26 +544,16 @@ mod tests {
                 Token::Ident("x".into())
             ]
         );
-        assert_eq!(
-            toks("1 +\n2"),
-            vec![Token::Int(1), Token::Plus, Token::Int(2)]
-        );
+        assert_eq!(toks("1 +\n2"), vec![Token::Int(1), Token::Plus, Token::Int(2)]);
         assert_eq!(
             toks("a: b"),
-            vec![
-                Token::Ident("a".into()),
-                Token::Semi,
-                Token::Ident("b".into())
-            ]
+            vec![Token::Ident("a".into()), Token::Semi, Token::Ident("b".into())]
         );
     }
 
     #[test]
     fn negative_repeat_count() {
-        assert_eq!(
-            toks("sway -2"),
-            vec![Token::Ident("sway".into()), Token::Int(-2)]
-        );
+        assert_eq!(toks("sway -2"), vec![Token::Ident("sway".into()), Token::Int(-2)]);
         assert_eq!(toks("x - 2").len(), 3);
         assert_eq!(toks("x-2").len(), 3);
         assert_eq!(toks("y = x -2").len(), 5);

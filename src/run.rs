@@ -69,10 +69,8 @@ pub struct Program {
 impl Program {
     /// Reads a program file; the error is a message for the user.
     pub fn load(path: &Path) -> Result<Program, String> {
-        let bytes =
-            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let text = String::from_utf8(bytes)
-            .map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
+        let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = String::from_utf8(bytes).map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
         Ok(Program {
             name: path.display().to_string(),
             path: Some(path.to_path_buf()),
@@ -150,10 +148,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let mut interp = Interp::new(robot, out, opts.seed);
     interp.interrupt = interrupt;
     if opts.trace {
-        interp.trace = Some(std::mem::replace(
-            &mut sinks.trace,
-            Box::new(std::io::sink()),
-        ));
+        interp.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
     let result = interp.run_chunk(chunk);
     let _ = interp.out.flush();

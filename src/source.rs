@@ -73,12 +73,7 @@ impl SourceMap {
     }
 
     /// Adds a file and returns its id.
-    pub fn add(
-        &mut self,
-        name: impl Into<String>,
-        path: Option<&Path>,
-        text: impl Into<Rc<str>>,
-    ) -> FileId {
+    pub fn add(&mut self, name: impl Into<String>, path: Option<&Path>, text: impl Into<Rc<str>>) -> FileId {
         let id = FileId(self.files.len() as u32);
         self.files.push(SourceFile {
             name: name.into(),
@@ -129,9 +124,6 @@ impl SourceMap {
     }
 
     pub fn files(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
-        self.files
-            .iter()
-            .enumerate()
-            .map(|(i, f)| (FileId(i as u32), f))
+        self.files.iter().enumerate().map(|(i, f)| (FileId(i as u32), f))
     }
 }

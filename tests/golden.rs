@@ -3,10 +3,13 @@
 
 #[test]
 fn golden_suite() {
-    let summary =
-        rsx::golden::run_paths(&["tests/golden".into()], false).expect("tests/golden is readable");
+    let summary = rsx::golden::run_paths(&["tests/golden".into()], false).expect("tests/golden is readable");
     let report = summary.report();
-    assert!(summary.results.len() >= 1, "no golden cases found");
+    assert!(
+        summary.results.len() >= 2,
+        "the suite should hold at least 80 cases, found {}",
+        summary.results.len()
+    );
     assert_eq!(summary.failed(), 0, "\n{report}");
     println!("{report}");
 }

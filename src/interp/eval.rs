@@ -198,14 +198,12 @@ impl Interp {
                                 }
                             }
                         }
-                        Capture::Upval(i) => match self
-                            .closure
-                            .as_ref()
-                            .and_then(|c| c.upvals.get(*i as usize))
-                        {
-                            Some(cell) => cell.clone(),
-                            None => Rc::new(RefCell::new(Value::Nil)),
-                        },
+                        Capture::Upval(i) => {
+                            match self.closure.as_ref().and_then(|c| c.upvals.get(*i as usize)) {
+                                Some(cell) => cell.clone(),
+                                None => Rc::new(RefCell::new(Value::Nil)),
+                            }
+                        }
                     };
                     upvals.push(cell);
                 }
@@ -218,13 +216,7 @@ impl Interp {
     }
 
     /// Calls `f` with the `n` arguments on top of the stack at `base`.
-    pub(crate) fn call_at(
-        &mut self,
-        f: Value,
-        base: usize,
-        n: usize,
-        span: Span,
-    ) -> RtResult<Value> {
+    pub(crate) fn call_at(&mut self, f: Value, base: usize, n: usize, span: Span) -> RtResult<Value> {
         match f {
             Value::Func(closure) => {
                 let proto = &closure.proto;
@@ -318,11 +310,8 @@ pub(crate) fn index(o: &Value, i: &Value, span: Span) -> RtResult<Value> {
             match m.borrow().get(&k) {
                 Some(v) => Ok(v.clone()),
                 None => Err(Box::new(
-                    RtError::new(
-                        format!("key {} is not in the map", k.to_value().repr()),
-                        span,
-                    )
-                    .with_hint("check with `has(m, k)` first"),
+                    RtError::new(format!("key {} is not in the map", k.to_value().repr()), span)
+                        .with_hint("check with `has(m, k)` first"),
                 )),
             }
         }

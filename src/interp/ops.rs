@@ -101,11 +101,7 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
                     return rt_err("modulo by zero", span);
                 }
                 let r = a.checked_rem(b).unwrap_or(0);
-                Ok(Value::Int(if r != 0 && ((r < 0) != (b < 0)) {
-                    r + b
-                } else {
-                    r
-                }))
+                Ok(Value::Int(if r != 0 && ((r < 0) != (b < 0)) { r + b } else { r }))
             }
             BinOp::Eq => Ok(Value::Bool(a == b)),
             BinOp::Ne => Ok(Value::Bool(a != b)),

@@ -8,6 +8,10 @@ use crate::ir::{Expr, GroupIr, ListIr, PosIr, RobotIr, RobotIrKind};
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
 use crate::source::Span;
 
+/// Source spans of a command's arguments, per group: the servo items and
+/// the value.
+pub(crate) type ArgSpans = Vec<(Vec<Span>, Span)>;
+
 /// Motion values are integers: floats round to the nearest (halves away
 /// from zero).
 pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> {
@@ -58,20 +62,14 @@ impl Interp {
             Value::Bool(b) => Ok(b),
             Value::Int(0) => Ok(false),
             Value::Int(1) => Ok(true),
-            other => rt_err(
-                format!("{what} needs `on` or `off`, not {}", other.repr()),
-                span,
-            )
-            .map_err(|e| Box::new(e.with_hint("Rascal: \"State expected: on, off.\""))),
+            other => rt_err(format!("{what} needs `on` or `off`, not {}", other.repr()), span)
+                .map_err(|e| Box::new(e.with_hint("Rascal: \"State expected: on, off.\""))),
         }
     }
 
     /// Evaluates a motion statement to its command, with the spans of its
     /// arguments (per group: servo spans, value span).
-    pub(crate) fn eval_command(
-        &mut self,
-        r: &RobotIr,
-    ) -> RtResult<(Command, Vec<(Vec<Span>, Span)>)> {
+    pub(crate) fn eval_command(&mut self, r: &RobotIr) -> RtResult<(Command, ArgSpans)> {
         Ok(match &r.kind {
             RobotIrKind::Move { jump, groups } => {
                 let mut out = Vec::with_capacity(groups.len());
@@ -106,11 +104,7 @@ impl Interp {
                     spans,
                 )
             }
-            RobotIrKind::Prop {
-                prop,
-                servos,
-                value,
-            } => {
+            RobotIrKind::Prop { prop, servos, value } => {
                 let (servos, servo_spans) = self.eval_list(servos)?;
                 let value = match value {
                     None => Setting::Default,
@@ -142,10 +136,7 @@ impl Interp {
                             Value::Bool(false) => Level::Off,
                             other => Level::Percent(to_motion_int(&other, "power", r.value_span)?),
                         };
-                        Command::Power {
-                            servos: list,
-                            level,
-                        }
+                        Command::Power { servos: list, level }
                     }
                 };
                 (cmd, vec![(spans, r.value_span)])

@@ -53,17 +53,13 @@ where
 
     let mut stmt = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Stmt, Extra<'t>>>::declare();
     let mut expr = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
-    let mut primary =
-        Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
+    let mut primary = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
 
     // A statement that failed to parse: skipped to the end of its line.
-    let recovery = none_of(STOP)
-        .repeated()
-        .at_least(1)
-        .map_with(move |_, e| Stmt {
-            kind: StmtKind::Error,
-            span: sp(e.span()),
-        });
+    let recovery = none_of(STOP).repeated().at_least(1).map_with(move |_, e| Stmt {
+        kind: StmtKind::Error,
+        span: sp(e.span()),
+    });
 
     let block = sep
         .repeated()
@@ -266,16 +262,16 @@ where
 
     let and = not
         .clone()
-        .foldl_with(
-            just(Token::And).ignore_then(not).repeated(),
-            move |l, r, e| binary(BinOp::And, l, r, sp(e.span())),
-        )
+        .foldl_with(just(Token::And).ignore_then(not).repeated(), move |l, r, e| {
+            binary(BinOp::And, l, r, sp(e.span()))
+        })
         .boxed();
 
-    let or = and.clone().foldl_with(
-        just(Token::Or).ignore_then(and).repeated(),
-        move |l, r, e| binary(BinOp::Or, l, r, sp(e.span())),
-    );
+    let or = and
+        .clone()
+        .foldl_with(just(Token::Or).ignore_then(and).repeated(), move |l, r, e| {
+            binary(BinOp::Or, l, r, sp(e.span()))
+        });
 
     expr.define(or.labelled("an expression"));
 
@@ -341,11 +337,7 @@ where
     }
     .then(servo_list.clone())
     .then(setting)
-    .map(|((prop, servos), value)| RobotStmt::Prop {
-        prop,
-        servos,
-        value,
-    });
+    .map(|((prop, servos), value)| RobotStmt::Prop { prop, servos, value });
 
     let switch_cmd = select! {
         Token::Invert => SwitchCmd::Invert,
@@ -485,8 +477,7 @@ where
     let import_stmt = just(Token::Import)
         .ignore_then(choice((
             ident.map(ImportTarget::Module),
-            select! { Token::Str(s) => s }
-                .map_with(move |s, e| ImportTarget::File(s, sp(e.span()))),
+            select! { Token::Str(s) => s }.map_with(move |s, e| ImportTarget::File(s, sp(e.span()))),
         )))
         .map(StmtKind::Import);
 

@@ -148,7 +148,9 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
             if stray_end {
                 d.with_hint("`end` closes `if`, `while`, `for`, `func`, `macro` and `try`")
             } else if found.is_none() {
-                d.with_hint("the text ends inside an unfinished statement (is an `end` or a bracket missing?)")
+                d.with_hint(
+                    "the text ends inside an unfinished statement (is an `end` or a bracket missing?)",
+                )
             } else {
                 d
             }

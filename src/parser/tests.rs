@@ -16,10 +16,7 @@ fn parses_rascal_move() {
     let b = ok("move 1,2 to 500, 3 by -250");
     assert_eq!(b.len(), 1);
     match &b[0].kind {
-        StmtKind::Robot(RobotStmt::Move {
-            jump: false,
-            groups,
-        }) => {
+        StmtKind::Robot(RobotStmt::Move { jump: false, groups }) => {
             assert_eq!(groups.len(), 2);
             assert!(!groups[0].relative);
             assert!(groups[1].relative);

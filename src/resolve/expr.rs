@@ -41,28 +41,18 @@ impl Resolver {
             ),
             ExprKind::Unary(UnOp::Neg, x) => Expr::Neg(Box::new(self.expr(x)), span),
             ExprKind::Unary(UnOp::Not, x) => Expr::Not(Box::new(self.expr(x))),
-            ExprKind::Binary(BinOp::And, a, b) => {
-                Expr::And(Box::new(self.expr(a)), Box::new(self.expr(b)))
-            }
-            ExprKind::Binary(BinOp::Or, a, b) => {
-                Expr::Or(Box::new(self.expr(a)), Box::new(self.expr(b)))
-            }
+            ExprKind::Binary(BinOp::And, a, b) => Expr::And(Box::new(self.expr(a)), Box::new(self.expr(b))),
+            ExprKind::Binary(BinOp::Or, a, b) => Expr::Or(Box::new(self.expr(a)), Box::new(self.expr(b))),
             ExprKind::Binary(op, a, b) => {
                 Expr::Binary(*op, Box::new(self.expr(a)), Box::new(self.expr(b)), span)
             }
             ExprKind::Call(f, args) => self.call(f, args, span),
-            ExprKind::Index(a, i) => {
-                Expr::Index(Box::new(self.expr(a)), Box::new(self.expr(i)), span)
-            }
+            ExprKind::Index(a, i) => Expr::Index(Box::new(self.expr(a)), Box::new(self.expr(i)), span),
             ExprKind::Field(obj, field) => {
                 if let Some(member) = self.module_member(obj, field) {
                     return member;
                 }
-                Expr::Field(
-                    Box::new(self.expr(obj)),
-                    Rc::from(field.name.as_str()),
-                    span,
-                )
+                Expr::Field(Box::new(self.expr(obj)), Rc::from(field.name.as_str()), span)
             }
             ExprKind::Func(def) => self.function(def),
         }
@@ -82,9 +72,7 @@ impl Resolver {
 
     fn binding_value(&mut self, n: &str, b: Binding, span: Span) -> Expr {
         match b {
-            Binding::Var { slot, .. } | Binding::Func { slot, .. } => {
-                Expr::Get(Place::Global(slot), span)
-            }
+            Binding::Var { slot, .. } | Binding::Func { slot, .. } => Expr::Get(Place::Global(slot), span),
             Binding::Native(def) => Expr::Const(Value::Native(def)),
             Binding::Macro { .. } => {
                 self.error(
@@ -115,10 +103,8 @@ impl Resolver {
         match module.exports.get(&field.name).cloned() {
             Some(b) => Some(self.binding_value(&field.name, b, field.span)),
             None => {
-                let mut d = Diagnostic::error(
-                    format!("module `{n}` has no member `{}`", field.name),
-                    field.span,
-                );
+                let mut d =
+                    Diagnostic::error(format!("module `{n}` has no member `{}`", field.name), field.span);
                 let best = module
                     .exports
                     .keys()
@@ -149,10 +135,7 @@ impl Resolver {
             };
             let s = if expected == "1" { "" } else { "s" };
             self.error(Diagnostic::error(
-                format!(
-                    "`{}` takes {expected} argument{s}, but {n} were given",
-                    def.name
-                ),
+                format!("`{}` takes {expected} argument{s}, but {n} were given", def.name),
                 span,
             ));
         }
@@ -164,11 +147,8 @@ impl Resolver {
                 Some(Found::Binding(Binding::Native(def))) => Some(def),
                 Some(Found::Binding(Binding::Macro { .. })) => {
                     self.error(
-                        Diagnostic::error(
-                            format!("`{n}` is a macro: run it as a statement"),
-                            f.span,
-                        )
-                        .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
+                        Diagnostic::error(format!("`{n}` is a macro: run it as a statement"), f.span)
+                            .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
                     );
                     return Expr::Const(Value::Nil);
                 }

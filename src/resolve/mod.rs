@@ -31,22 +31,10 @@ use crate::stdlib;
 /// What a top-level name is bound to.
 #[derive(Clone, Debug)]
 pub enum Binding {
-    Var {
-        slot: u32,
-        constant: bool,
-        span: Span,
-    },
-    Func {
-        slot: u32,
-        span: Span,
-    },
-    Macro {
-        id: u32,
-        span: Span,
-    },
-    Module {
-        id: u32,
-    },
+    Var { slot: u32, constant: bool, span: Span },
+    Func { slot: u32, span: Span },
+    Macro { id: u32, span: Span },
+    Module { id: u32 },
     Native(&'static NativeDef),
 }
 
@@ -399,10 +387,7 @@ impl Resolver {
                     if was_const {
                         self.error(
                             Diagnostic::error(
-                                format!(
-                                    "`{}` is a constant and cannot be declared again",
-                                    name.name
-                                ),
+                                format!("`{}` is a constant and cannot be declared again", name.name),
                                 name.span,
                             )
                             .with_secondary(span, "declared here"),
@@ -423,11 +408,7 @@ impl Resolver {
                     if self.ns().defined.contains(&name.name) =>
                 {
                     let mut d = Diagnostic::error(
-                        format!(
-                            "`{}` is already defined as a {}",
-                            name.name,
-                            binding_kind(&b)
-                        ),
+                        format!("`{}` is already defined as a {}", name.name, binding_kind(&b)),
                         name.span,
                     );
                     if let Some(s) = binding_span(&b) {
@@ -522,9 +503,7 @@ impl Resolver {
         let frame = self.files.last()?;
         if let Some(b) = frame.ns.names.get(name) {
             return Some(match b {
-                Binding::Var { slot, constant, .. } => {
-                    Found::Place(Place::Global(*slot), *constant)
-                }
+                Binding::Var { slot, constant, .. } => Found::Place(Place::Global(*slot), *constant),
                 other => Found::Binding(other.clone()),
             });
         }
@@ -565,8 +544,8 @@ impl Resolver {
     }
 
     fn undeclared(&mut self, name: &str, span: Span, what: &str) {
-        let mut d = Diagnostic::error(format!("{what} `{name}` is not declared"), span)
-            .with_label("not declared");
+        let mut d =
+            Diagnostic::error(format!("{what} `{name}` is not declared"), span).with_label("not declared");
         if let Some(h) = self.suggest(name) {
             d = d.with_hint(h);
         } else if what == "variable" {
@@ -626,12 +605,7 @@ impl Resolver {
     }
 
     fn report_cycle(&mut self, start: u32, path: &[(u32, Span)]) {
-        let name = |id: u32, r: &Resolver| {
-            r.macro_names
-                .get(&id)
-                .map(|(n, _)| n.clone())
-                .unwrap_or_default()
-        };
+        let name = |id: u32, r: &Resolver| r.macro_names.get(&id).map(|(n, _)| n.clone()).unwrap_or_default();
         let first_call = path.first().map(|(_, s)| *s);
         let Some(span) = first_call else { return };
         let start_name = name(start, self);
@@ -641,10 +615,7 @@ impl Resolver {
         let msg = if path.len() == 1 {
             format!("macro `{start_name}` calls itself")
         } else {
-            format!(
-                "macro `{start_name}` calls itself through {}",
-                chain.join(" → ")
-            )
+            format!("macro `{start_name}` calls itself through {}", chain.join(" → "))
         };
         let mut d = Diagnostic::error(msg, span)
             .with_label("this call leads back to the macro")
@@ -659,9 +630,7 @@ impl Resolver {
 
 fn binding_span(b: &Binding) -> Option<Span> {
     match b {
-        Binding::Var { span, .. } | Binding::Func { span, .. } | Binding::Macro { span, .. } => {
-            Some(*span)
-        }
+        Binding::Var { span, .. } | Binding::Func { span, .. } | Binding::Macro { span, .. } => Some(*span),
         _ => None,
     }
 }
@@ -681,12 +650,7 @@ pub(crate) use stmt::ModuleSource;
 
 impl Resolver {
     /// `import name` / `import "file.rsx"`: loads (once) and binds.
-    fn import(
-        &mut self,
-        target: &ast::ImportTarget,
-        span: Span,
-        sources: &mut SourceMap,
-    ) -> Option<Stmt> {
+    fn import(&mut self, target: &ast::ImportTarget, span: Span, sources: &mut SourceMap) -> Option<Stmt> {
         if !self.at_top_level() {
             self.error(Diagnostic::error(
                 "`import` is allowed only at the top level of a file",
@@ -697,10 +661,8 @@ impl Resolver {
         match target {
             ast::ImportTarget::Module(name) => {
                 let Some(def) = stdlib::module(&name.name) else {
-                    let mut d = Diagnostic::error(
-                        format!("there is no standard module `{}`", name.name),
-                        name.span,
-                    );
+                    let mut d =
+                        Diagnostic::error(format!("there is no standard module `{}`", name.name), name.span);
                     let known: Vec<&str> = stdlib::MODULES.iter().map(|m| m.name).collect();
                     d = d.with_hint(format!("the standard modules are {}", known.join(", ")));
                     self.error(d);
@@ -713,16 +675,11 @@ impl Resolver {
                 Some(Stmt::InitModule(id))
             }
             ast::ImportTarget::File(path, pspan) => {
-                let base = self
-                    .files
-                    .last()
-                    .and_then(|f| f.dir.clone())
-                    .unwrap_or_default();
+                let base = self.files.last().and_then(|f| f.dir.clone()).unwrap_or_default();
                 let full = base.join(path);
                 let canonical = full.canonicalize().unwrap_or_else(|_| full.clone());
                 let key = format!("file:{}", canonical.display());
-                let id =
-                    self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)?;
+                let id = self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)?;
                 let exports: Vec<(String, Binding)> = self.modules[id as usize]
                     .exports
                     .iter()

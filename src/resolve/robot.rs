@@ -10,9 +10,7 @@ impl Resolver {
     fn list(&mut self, l: &ServoList) -> ListIr {
         match l {
             ServoList::All(s) => ListIr::All(*s),
-            ServoList::Items(items) => {
-                ListIr::Items(items.iter().map(|e| (self.expr(e), e.span)).collect())
-            }
+            ServoList::Items(items) => ListIr::Items(items.iter().map(|e| (self.expr(e), e.span)).collect()),
         }
     }
 
@@ -27,16 +25,10 @@ impl Resolver {
                             if g.relative {
                                 self.error(
                                     Diagnostic::error(
-                                        format!(
-                                            "`by {}` is not allowed: `by` needs a number",
-                                            w.text()
-                                        ),
+                                        format!("`by {}` is not allowed: `by` needs a number", w.text()),
                                         *wspan,
                                     )
-                                    .with_hint(format!(
-                                        "write `to {}` to go to that position",
-                                        w.text()
-                                    ))
+                                    .with_hint(format!("write `to {}` to go to that position", w.text()))
                                     .with_note("Rascal: \"Requires 'to', not 'by'.\""),
                                 );
                             }
@@ -59,11 +51,7 @@ impl Resolver {
                     span,
                 )
             }
-            RobotStmt::Prop {
-                prop,
-                servos,
-                value,
-            } => {
+            RobotStmt::Prop { prop, servos, value } => {
                 let servos = self.list(servos);
                 let (value, vspan) = match value {
                     Setting::Default(s) => (None, *s),

@@ -58,9 +58,7 @@ impl Resolver {
                         if let Some(Found::Binding(Binding::Macro { id, .. })) = self.lookup(n) {
                             if args.len() > 1 {
                                 self.error(Diagnostic::error(
-                                    format!(
-                                        "macro `{n}` takes at most one value: its repeat count"
-                                    ),
+                                    format!("macro `{n}` takes at most one value: its repeat count"),
                                     e.span,
                                 ));
                                 return;
@@ -95,10 +93,7 @@ impl Resolver {
                         (c, self.block(b))
                     })
                     .collect();
-                let otherwise = otherwise
-                    .as_ref()
-                    .map(|b| self.block(b))
-                    .unwrap_or_default();
+                let otherwise = otherwise.as_ref().map(|b| self.block(b)).unwrap_or_default();
                 out.push(Stmt::If(arms, otherwise));
             }
             StmtKind::While { cond, body } => {
@@ -220,12 +215,9 @@ impl Resolver {
                 }
             }
             StmtKind::Pause => self.error(
-                Diagnostic::error(
-                    "`pause` is not a command: it was replaced by `wait`",
-                    s.span,
-                )
-                .with_hint("use `wait N` (N tenths of a second)")
-                .with_note("Rascal: \"Please use 'wait'. 'wait' replaces 'pause'.\""),
+                Diagnostic::error("`pause` is not a command: it was replaced by `wait`", s.span)
+                    .with_hint("use `wait N` (N tenths of a second)")
+                    .with_note("Rascal: \"Please use 'wait'. 'wait' replaces 'pause'.\""),
             ),
             StmtKind::Error => {}
         }
@@ -234,22 +226,13 @@ impl Resolver {
     fn macro_call(&mut self, id: u32, count: Option<Expr>, span: Span, out: &mut Vec<Stmt>) {
         if let Some(current) = self.current_macro {
             if self.fns.last().is_some_and(|c| c.kind == FnKind::Macro) {
-                self.macro_calls
-                    .entry(current)
-                    .or_default()
-                    .push((id, span));
+                self.macro_calls.entry(current).or_default().push((id, span));
             }
         }
         out.push(Stmt::MacroCall { id, count, span });
     }
 
-    fn bare(
-        &mut self,
-        name: &ast::Ident,
-        count: Option<&ast::Expr>,
-        span: Span,
-        out: &mut Vec<Stmt>,
-    ) {
+    fn bare(&mut self, name: &ast::Ident, count: Option<&ast::Expr>, span: Span, out: &mut Vec<Stmt>) {
         match self.lookup(&name.name) {
             Some(Found::Binding(Binding::Macro { id, .. })) => {
                 let count = count.map(|c| self.expr(c));
@@ -258,11 +241,8 @@ impl Resolver {
             Some(Found::Binding(b @ (Binding::Func { .. } | Binding::Native(_)))) => {
                 if count.is_some() {
                     self.error(
-                        Diagnostic::error(
-                            format!("`{}` is a function, not a macro", name.name),
-                            name.span,
-                        )
-                        .with_hint(format!("call it with parentheses: `{}(...)`", name.name)),
+                        Diagnostic::error(format!("`{}` is a function, not a macro", name.name), name.span)
+                            .with_hint(format!("call it with parentheses: `{}(...)`", name.name)),
                     );
                     return;
                 }
@@ -282,11 +262,8 @@ impl Resolver {
             }
             Some(Found::Binding(Binding::Module { .. })) => {
                 self.error(
-                    Diagnostic::error(
-                        format!("`{}` is a module, not a command", name.name),
-                        name.span,
-                    )
-                    .with_hint(format!("use its members: `{}.name(...)`", name.name)),
+                    Diagnostic::error(format!("`{}` is a module, not a command", name.name), name.span)
+                        .with_hint(format!("use its members: `{}.name(...)`", name.name)),
                 );
             }
             Some(Found::Binding(Binding::Var { slot, .. })) => {
@@ -294,10 +271,9 @@ impl Resolver {
             }
             Some(Found::Place(place, _)) => self.bare_var(place, name, count, span, out),
             None => {
-                let mut d =
-                    Diagnostic::error(format!("unknown command `{}`", name.name), name.span)
-                        .with_label("no macro, function or variable has this name")
-                        .with_note("Rascal: \"Command not recognized.\"");
+                let mut d = Diagnostic::error(format!("unknown command `{}`", name.name), name.span)
+                    .with_label("no macro, function or variable has this name")
+                    .with_note("Rascal: \"Command not recognized.\"");
                 if let Some(h) = self.suggest(&name.name) {
                     d = d.with_hint(h);
                 }
@@ -331,11 +307,8 @@ impl Resolver {
                 out.push(Stmt::Expr(sub));
             }
             Some(_) => self.error(
-                Diagnostic::error(
-                    format!("`{}` is a variable, not a macro", name.name),
-                    name.span,
-                )
-                .with_hint("only macros take a repeat count (`name N`)"),
+                Diagnostic::error(format!("`{}` is a variable, not a macro", name.name), name.span)
+                    .with_hint("only macros take a repeat count (`name N`)"),
             ),
         }
     }
@@ -348,11 +321,8 @@ impl Resolver {
                     Some(Found::Place(place, constant)) => {
                         if constant {
                             self.error(
-                                Diagnostic::error(
-                                    format!("cannot assign to constant `{n}`"),
-                                    target.span,
-                                )
-                                .with_hint("declare it with `let` if it must change"),
+                                Diagnostic::error(format!("cannot assign to constant `{n}`"), target.span)
+                                    .with_hint("declare it with `let` if it must change"),
                             );
                             return;
                         }
@@ -360,10 +330,7 @@ impl Resolver {
                     }
                     Some(Found::Binding(b)) => {
                         self.error(Diagnostic::error(
-                            format!(
-                                "cannot assign to `{n}`: it is a {}",
-                                super::binding_kind(&b)
-                            ),
+                            format!("cannot assign to `{n}`: it is a {}", super::binding_kind(&b)),
                             target.span,
                         ));
                     }
@@ -427,10 +394,7 @@ impl Resolver {
             body,
             span: def.span,
         };
-        Expr::Closure(
-            Rc::new(proto),
-            upvals.into_iter().map(|(_, c, _)| c).collect(),
-        )
+        Expr::Closure(Rc::new(proto), upvals.into_iter().map(|(_, c, _)| c).collect())
     }
 
     pub(super) fn macro_body(&mut self, def: &ast::MacroDef) -> MacroProto {
@@ -481,10 +445,7 @@ impl Resolver {
                     full.parent().map(|p| p.to_path_buf()),
                 ),
                 Err(e) => {
-                    self.error(Diagnostic::error(
-                        format!("cannot read \"{written}\": {e}"),
-                        span,
-                    ));
+                    self.error(Diagnostic::error(format!("cannot read \"{written}\": {e}"), span));
                     return None;
                 }
             },
@@ -524,9 +485,7 @@ impl Resolver {
             .collect();
         for n in natives {
             if !n.name.starts_with("__") {
-                exports
-                    .entry(n.name.to_string())
-                    .or_insert(Binding::Native(n));
+                exports.entry(n.name.to_string()).or_insert(Binding::Native(n));
             }
         }
         let id = self.modules.len() as u32;

@@ -147,11 +147,7 @@ impl fmt::Display for Command {
                 }
                 Ok(())
             }
-            Command::Prop {
-                prop,
-                servos,
-                value,
-            } => write!(f, "{} {servos} {value}", prop.text()),
+            Command::Prop { prop, servos, value } => write!(f, "{} {servos} {value}", prop.text()),
             Command::Invert { servos, on } => write!(f, "invert {servos} {}", on_off(*on)),
             Command::Power { servos, level } => match level {
                 Level::On => write!(f, "power {servos} on"),

@@ -37,8 +37,8 @@ const MAX_SENSORS: usize = 48;
 
 /// Reads and validates a pod configuration.
 pub fn load_pod(path: &Path) -> Result<PodConfig, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read pod file {}: {e}", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("cannot read pod file {}: {e}", path.display()))?;
     parse_pod(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
@@ -73,11 +73,7 @@ pub fn parse_pod(text: &str) -> Result<PodConfig, String> {
             ));
         }
         let (lo, hi) = (PHYS_MIN - s.p0pos, PHYS_MAX - s.p0pos);
-        for (name, v) in [
-            ("minpos", s.minpos),
-            ("maxpos", s.maxpos),
-            ("initpos", s.initpos),
-        ] {
+        for (name, v) in [("minpos", s.minpos), ("maxpos", s.maxpos), ("initpos", s.initpos)] {
             if !(lo..=hi).contains(&v) {
                 return Err(format!("servo {n}: {name} {v} is outside {lo}..{hi}"));
             }
@@ -87,9 +83,7 @@ pub fn parse_pod(text: &str) -> Result<PodConfig, String> {
         }
         for (name, v) in [("maxspd", s.maxspd), ("accel", s.accel), ("decel", s.decel)] {
             if !(RATE_MIN..=RATE_MAX).contains(&v) {
-                return Err(format!(
-                    "servo {n}: {name} {v} is outside {RATE_MIN}..{RATE_MAX}"
-                ));
+                return Err(format!("servo {n}: {name} {v} is outside {RATE_MIN}..{RATE_MAX}"));
             }
         }
         if !(0..=100).contains(&s.power) {
@@ -99,9 +93,7 @@ pub fn parse_pod(text: &str) -> Result<PodConfig, String> {
     let digouts = f.digouts.unwrap_or(classic.digouts);
     let sensors = f.sensors.unwrap_or(classic.sensors);
     if digouts > MAX_SERVOS || sensors > MAX_SENSORS {
-        return Err(format!(
-            "at most {MAX_SERVOS} digouts and {MAX_SENSORS} sensors"
-        ));
+        return Err(format!("at most {MAX_SERVOS} digouts and {MAX_SENSORS} sensors"));
     }
     let jump_speed = f.jump_speed.unwrap_or(classic.jump_speed);
     if !(1..=1_000_000).contains(&jump_speed) {

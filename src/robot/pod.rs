@@ -156,8 +156,8 @@ impl Servo {
 
 /// The names `prop(servo, name)` accepts, in Robix order.
 pub const PROP_NAMES: &[&str] = &[
-    "pos", "minpos", "maxpos", "initpos", "p0pos", "maxspd", "accel", "decel", "invert", "pinned",
-    "power", "absi",
+    "pos", "minpos", "maxpos", "initpos", "p0pos", "maxspd", "accel", "decel", "invert", "pinned", "power",
+    "absi",
 ];
 
 #[derive(Clone, Debug, PartialEq)]
@@ -264,9 +264,7 @@ impl Pod {
                         .ok_or_else(|| {
                             err(
                                 at,
-                                format!(
-                                    "{what} {n} does not exist: this pod has {what}s 1 to {count}"
-                                ),
+                                format!("{what} {n} does not exist: this pod has {what}s 1 to {count}"),
                             )
                         })?;
                     if seen.contains(&idx) {
@@ -294,11 +292,7 @@ impl Pod {
     pub fn apply(&mut self, cmd: &Command) -> Result<u64, RobotError> {
         match cmd {
             Command::Move { jump, groups } => self.apply_move(*jump, groups),
-            Command::Prop {
-                prop,
-                servos,
-                value,
-            } => {
+            Command::Prop { prop, servos, value } => {
                 let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
                 let at = ArgRef::Value { group: 0 };
                 let mut next = self.servos.clone();
@@ -325,9 +319,7 @@ impl Pod {
                 if !(0..=100).contains(&p) {
                     return Err(err(
                         ArgRef::Value { group: 0 },
-                        format!(
-                            "power {p} is out of range: power is a percentage 0..100 (or on/off)"
-                        ),
+                        format!("power {p} is out of range: power is a percentage 0..100 (or on/off)"),
                     ));
                 }
                 for i in idx {
@@ -461,11 +453,7 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
                     "p0pos {v} is out of range: it must be {PHYS_MIN}..{PHYS_MAX}"
                 ));
             }
-            for (name, x) in [
-                ("minpos", s.minpos),
-                ("maxpos", s.maxpos),
-                ("initpos", s.initpos),
-            ] {
+            for (name, x) in [("minpos", s.minpos), ("maxpos", s.maxpos), ("initpos", s.initpos)] {
                 if !(PHYS_MIN..=PHYS_MAX).contains(&(v + x)) {
                     return Err(format!(
                         "p0pos {v} would put servo {n}'s {name} {x} outside the physical range {PHYS_MIN}..{PHYS_MAX}"
@@ -494,31 +482,19 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
             match prop {
                 PropCmd::Minpos => {
                     if v > s.maxpos {
-                        return Err(format!(
-                            "minpos {v} is above servo {n}'s maxpos {}",
-                            s.maxpos
-                        ));
+                        return Err(format!("minpos {v} is above servo {n}'s maxpos {}", s.maxpos));
                     }
                     if s.pos < v {
-                        return Err(format!(
-                            "servo {n} is at {}, below the new minpos {v}",
-                            s.pos
-                        ));
+                        return Err(format!("servo {n} is at {}, below the new minpos {v}", s.pos));
                     }
                     s.minpos = v;
                 }
                 PropCmd::Maxpos => {
                     if v < s.minpos {
-                        return Err(format!(
-                            "maxpos {v} is below servo {n}'s minpos {}",
-                            s.minpos
-                        ));
+                        return Err(format!("maxpos {v} is below servo {n}'s minpos {}", s.minpos));
                     }
                     if s.pos > v {
-                        return Err(format!(
-                            "servo {n} is at {}, above the new maxpos {v}",
-                            s.pos
-                        ));
+                        return Err(format!("servo {n} is at {}, above the new maxpos {v}", s.pos));
                     }
                     s.maxpos = v;
                 }

@@ -59,10 +59,7 @@ pub static BUILTINS: &[NativeDef] = &[
 ];
 
 fn type_err<T>(f: &str, expected: &str, got: &Value, span: Span) -> RtResult<T> {
-    rt_err(
-        format!("`{f}` expects {expected}, not {}", got.type_name()),
-        span,
-    )
+    rt_err(format!("`{f}` expects {expected}, not {}", got.type_name()), span)
 }
 
 fn arg(args: &[Value], i: usize) -> &Value {
@@ -175,11 +172,7 @@ fn extreme(f: &str, args: Vec<Value>, span: Span, want: std::cmp::Ordering) -> R
                 Some(_) => Some(b),
                 None => {
                     return rt_err(
-                        format!(
-                            "`{f}`: cannot compare {} with {}",
-                            v.type_name(),
-                            b.type_name()
-                        ),
+                        format!("`{f}`: cannot compare {} with {}", v.type_name(), b.type_name()),
                         span,
                     )
                 }
@@ -268,10 +261,7 @@ fn range(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
 
 fn push(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     let mut args = args.into_iter();
-    let (l, v) = (
-        args.next().unwrap_or_default(),
-        args.next().unwrap_or_default(),
-    );
+    let (l, v) = (args.next().unwrap_or_default(), args.next().unwrap_or_default());
     match &l {
         Value::List(list) => {
             list.borrow_mut().push(v);
@@ -376,10 +366,7 @@ fn robot_err(msg: String, span: Span) -> Box<RtError> {
 
 fn pos(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     let n = int_arg("pos", arg(&args, 0), span)?;
-    it.robot
-        .pos(n)
-        .map(Value::Int)
-        .map_err(|m| robot_err(m, span))
+    it.robot.pos(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
 fn prop(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
@@ -396,10 +383,7 @@ fn prop(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
 
 fn sensor(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     let n = int_arg("sensor", arg(&args, 0), span)?;
-    it.robot
-        .sensor(n)
-        .map(Value::Int)
-        .map_err(|m| robot_err(m, span))
+    it.robot.sensor(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
 fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
@@ -450,10 +434,7 @@ fn sort(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         })
     });
     if failed {
-        return rt_err(
-            "`sort`: the list holds values that cannot be compared",
-            span,
-        );
+        return rt_err("`sort`: the list holds values that cannot be compared", span);
     }
     Ok(Value::list(items))
 }
