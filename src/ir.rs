@@ -46,6 +46,9 @@ pub struct FuncProto {
 #[derive(Debug)]
 pub struct MacroProto {
     pub name: String,
+    /// The body is plain Rascal: commands with constant arguments and calls
+    /// of plain macros with constant counts (kept as a macro by `compile`).
+    pub plain: bool,
     pub nslots: u32,
     pub body: Vec<Stmt>,
     pub span: Span,

@@ -311,6 +311,21 @@ impl Interp {
         Ok(Flow::Normal)
     }
 
+    /// Runs the macro called `name` (as `name count`), if the program
+    /// defines one; `Ok(false)` when it does not.
+    pub fn call_macro_named(&mut self, name: &str, count: i64, span: Span) -> RtResult<bool> {
+        let Some(id) = self
+            .macros
+            .iter()
+            .position(|m| m.as_ref().is_some_and(|m| m.name == name))
+        else {
+            return Ok(false);
+        };
+        let count = Expr::Const(Value::Int(count));
+        self.macro_call(id as u32, Some(&count), span)?;
+        Ok(true)
+    }
+
     fn macro_call(&mut self, id: u32, count: Option<&Expr>, span: Span) -> RtResult<()> {
         let Some(proto) = self.macros.get(id as usize).cloned().flatten() else {
             return rt_err("this macro is not defined", span);
@@ -340,6 +355,9 @@ impl Interp {
         if self.depth >= MAX_CALL_DEPTH {
             return rt_err("calls are nested too deeply", span);
         }
+        if self.robot.macro_start(&proto.name, proto.plain, times, span) == crate::robot::MacroAction::Skip {
+            return Ok(());
+        }
         self.macro_stack.push(id);
         self.depth += 1;
         let base = self.stack.len();
@@ -363,7 +381,11 @@ impl Interp {
                     break Err(e);
                 }
             }
+            if let Err(e) = self.robot.macro_step(&proto.name) {
+                break Err(Box::new(RtError::new(e.message, span)));
+            }
         };
+        self.robot.macro_end(&proto.name);
         self.stack.truncate(base);
         self.base = saved.0;
         self.closure = saved.1;

@@ -165,7 +165,7 @@ impl Interp {
             return Err(Box::new(RtError::interrupted(span)));
         }
         let start = self.robot.now_ms();
-        match self.robot.exec(cmd) {
+        match self.robot.exec_at(cmd, span) {
             Ok(()) => {
                 if let Some(t) = self.trace.as_mut() {
                     let line = format!(

@@ -149,6 +149,7 @@ pub struct Resolver {
     macro_calls: HashMap<u32, Vec<(u32, Span)>>,
     macro_names: HashMap<u32, (String, Span)>,
     current_macro: Option<u32>,
+    impure_macros: HashSet<u32>,
     depth: u32,
 }
 
@@ -178,6 +179,7 @@ impl Resolver {
             macro_calls: HashMap::new(),
             macro_names: HashMap::new(),
             current_macro: None,
+            impure_macros: HashSet::new(),
             depth: 0,
         }
     }
@@ -304,10 +306,39 @@ impl Resolver {
             let closure = self.function(&def);
             hoisted.push(Stmt::Let(Place::Global(slot), closure));
         }
+        let mut protos: Vec<(u32, MacroProto)> = Vec::new();
         for (id, def) in deferred_macros {
             self.current_macro = Some(id);
-            let proto = self.macro_body(&def);
+            let mut proto = self.macro_body(&def);
             self.current_macro = None;
+            if self.impure_macros.contains(&id) {
+                proto.plain = false;
+            }
+            protos.push((id, proto));
+        }
+        // A macro stays plain only if every macro it calls is plain too
+        // (a fixpoint: demote until nothing changes).
+        loop {
+            let plain: HashSet<u32> = protos
+                .iter()
+                .filter(|(_, p)| p.plain)
+                .map(|(id, _)| *id)
+                .collect();
+            let mut changed = false;
+            for (id, p) in protos.iter_mut() {
+                if p.plain {
+                    let calls = self.macro_calls.get(id).map(Vec::as_slice).unwrap_or(&[]);
+                    if calls.iter().any(|(callee, _)| !plain.contains(callee)) {
+                        p.plain = false;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        for (id, proto) in protos {
             self.out_macros.push((id, Rc::new(proto)));
         }
         let ctx = self.fns.pop();

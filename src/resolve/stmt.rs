@@ -233,7 +233,14 @@ impl Resolver {
     }
 
     fn bare(&mut self, name: &ast::Ident, count: Option<&ast::Expr>, span: Span, out: &mut Vec<Stmt>) {
-        match self.lookup(&name.name) {
+        let found = self.lookup(&name.name);
+        if !matches!(found, Some(Found::Binding(Binding::Macro { .. }))) {
+            // A macro that runs a function or reads a variable is not plain.
+            if let Some(current) = self.current_macro {
+                self.impure_macros.insert(current);
+            }
+        }
+        match found {
             Some(Found::Binding(Binding::Macro { id, .. })) => {
                 let count = count.map(|c| self.expr(c));
                 self.macro_call(id, count, span, out);
@@ -404,6 +411,7 @@ impl Resolver {
         let nslots = self.fns.pop().map(|c| c.max_slot).unwrap_or(0);
         MacroProto {
             name: def.name.name.clone(),
+            plain: plain_body(&def.body),
             nslots,
             body,
             span: def.span,
@@ -494,4 +502,46 @@ impl Resolver {
         self.out_modules.push(ModuleInit { id, body, nslots });
         Some(id)
     }
+}
+
+/// Whether a macro body is plain Rascal on its own: motion commands with
+/// literal arguments and bare names with literal repeat counts. (Whether
+/// those names are plain macros is checked after all macros are known.)
+pub(super) fn plain_body(body: &ast::Block) -> bool {
+    fn lit(e: &ast::Expr) -> bool {
+        match &e.kind {
+            ExprKind::Int(_) | ExprKind::Bool(_) => true,
+            ExprKind::Unary(ast::UnOp::Neg, x) => matches!(x.kind, ExprKind::Int(_)),
+            _ => false,
+        }
+    }
+    fn list(l: &ast::ServoList) -> bool {
+        match l {
+            ast::ServoList::All(_) => true,
+            ast::ServoList::Items(items) => items.iter().all(lit),
+        }
+    }
+    body.iter().all(|s| match &s.kind {
+        StmtKind::Robot(r) => match r {
+            ast::RobotStmt::Move { groups, .. } => groups.iter().all(|g| {
+                list(&g.servos)
+                    && match &g.value {
+                        ast::PosVal::Word(..) => true,
+                        ast::PosVal::Expr(e) => lit(e),
+                    }
+            }),
+            ast::RobotStmt::Prop { servos, value, .. } => {
+                list(servos)
+                    && match value {
+                        ast::Setting::Default(_) => true,
+                        ast::Setting::Expr(e) => lit(e),
+                    }
+            }
+            ast::RobotStmt::Switch { list: l, value, .. } => list(l) && lit(value),
+            ast::RobotStmt::Wait(e) => lit(e),
+            ast::RobotStmt::Restart => true,
+        },
+        StmtKind::Bare { count, .. } => count.as_ref().is_none_or(lit),
+        _ => false,
+    })
 }

@@ -53,4 +53,8 @@ impl Robot for EmitRobot {
     fn label(&self) -> String {
         self.sim.label()
     }
+
+    fn pod(&self) -> Option<&crate::robot::pod::Pod> {
+        self.sim.pod()
+    }
 }

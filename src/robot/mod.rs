@@ -15,6 +15,18 @@ pub mod sim;
 
 pub use command::{ArgRef, Command};
 
+use crate::source::Span;
+
+/// What the interpreter does with a macro call (see [`Robot::macro_start`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MacroAction {
+    /// Run the body (the normal case).
+    Run,
+    /// Do not run it: the target has recorded the call itself (`compile`
+    /// of a macro repeated forever).
+    Skip,
+}
+
 /// A command the robot refused, and which argument it is about.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobotError {
@@ -51,4 +63,42 @@ pub trait Robot {
     fn stop(&mut self);
     /// The name shown in traces (`pod1`).
     fn label(&self) -> String;
+
+    /// Runs one command produced by the statement at `origin`. Targets that
+    /// record where commands come from (`compile --annotate`) override it.
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+        let _ = origin;
+        self.exec(cmd)
+    }
+
+    /// Robot time for `time()`; a target may refuse (`compile` does, since
+    /// a compiled script cannot depend on the clock).
+    fn read_clock(&mut self) -> Result<i64, String> {
+        Ok(self.now_ms())
+    }
+
+    /// A macro is about to run `count` times (`count <= 0`: forever).
+    /// `plain` is true when its body is plain Rascal (constant commands and
+    /// calls of plain macros only).
+    fn macro_start(&mut self, name: &str, plain: bool, count: i64, origin: Span) -> MacroAction {
+        let _ = (name, plain, count, origin);
+        MacroAction::Run
+    }
+
+    /// One run of a macro's body finished (called once per repetition).
+    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
+        let _ = name;
+        Ok(())
+    }
+
+    /// All repetitions of a macro call finished (or stopped on an error).
+    fn macro_end(&mut self, name: &str) {
+        let _ = name;
+    }
+
+    /// The simulated pod behind this target, if there is one (the REPL's
+    /// `:servos` table).
+    fn pod(&self) -> Option<&pod::Pod> {
+        None
+    }
 }

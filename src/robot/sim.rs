@@ -55,4 +55,8 @@ impl Robot for SimRobot {
     fn label(&self) -> String {
         self.pod.config.name.clone()
     }
+
+    fn pod(&self) -> Option<&Pod> {
+        Some(&self.pod)
+    }
 }

@@ -356,8 +356,11 @@ fn random(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::Int(uniform(it, a, b)))
 }
 
-fn time(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
-    Ok(Value::Int(it.robot.now_ms()))
+fn time(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+    it.robot
+        .read_clock()
+        .map(Value::Int)
+        .map_err(|m| robot_err(m, span))
 }
 
 fn robot_err(msg: String, span: Span) -> Box<RtError> {
