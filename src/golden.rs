@@ -183,6 +183,11 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                 run::run_program(&program, &opts, cap.sinks())
             }
             Command::Check { .. } => run::check_programs(std::slice::from_ref(&program), cap.sinks()),
+            Command::Compile { annotate, common, .. } => {
+                let mut opts = common.options();
+                opts.interrupt = Some(flag);
+                crate::compile::compile_program(&program, &opts, annotate, cap.sinks())
+            }
             _ => run::EXIT_USAGE,
         };
         let _ = tx.send(Outcome {

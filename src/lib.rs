@@ -8,7 +8,9 @@
 
 pub mod ast;
 pub mod cli;
+pub mod compile;
 pub mod diag;
+pub mod fsutil;
 pub mod golden;
 pub mod interp;
 pub mod ir;

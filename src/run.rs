@@ -85,6 +85,14 @@ fn render(sources: &SourceMap, diags: &[Diagnostic], sinks: &mut Sinks) {
     let _ = sinks.err.flush();
 }
 
+/// The arena for a run: `--world FILE`, or the built-in one.
+pub fn load_world(opts: &RunOptions) -> Result<Option<crate::robot::world::World>, String> {
+    match &opts.world {
+        Some(p) => crate::robot::world::load_world(p).map(Some),
+        None => Ok(Some(crate::robot::world::World::builtin())),
+    }
+}
+
 /// Builds the robot a run uses.
 pub fn make_robot(
     opts: &RunOptions,
@@ -100,7 +108,8 @@ pub fn make_robot(
     } else {
         Box::new(PacedClock::new(Some(interrupt)))
     };
-    let sim = SimRobot::new(pod, clock);
+    let mut sim = SimRobot::new(pod, clock);
+    sim.set_world(load_world(opts)?);
     Ok(match &opts.target {
         TargetSpec::Sim => Box::new(sim),
         TargetSpec::Emit => {

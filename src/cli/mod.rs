@@ -71,6 +71,22 @@ pub enum Command {
     Run {
         /// The .rsx program
         file: PathBuf,
+        /// With --target emit: write the Rascal lines here instead of stdout
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
+    /// Compile a program to a whole plain Rascal script for the Robix Nexway
+    Compile {
+        /// The .rsx program
+        file: PathBuf,
+        /// Write the script here (atomically) instead of to stdout
+        #[arg(short, long, value_name = "OUT.rbx")]
+        output: Option<PathBuf>,
+        /// Add a `# file:line` comment before each line
+        #[arg(long)]
+        annotate: bool,
         #[command(flatten)]
         common: CommonArgs,
     },
@@ -92,8 +108,23 @@ pub enum Command {
 /// Runs the parsed command line; returns the exit code.
 pub fn dispatch(cli: Cli) -> i32 {
     match cli.command {
-        Command::Run { file, common } => match Program::load(&file) {
-            Ok(p) => run::run_program(&p, &common.options(), Sinks::stdio()),
+        Command::Run { file, output, common } => match Program::load(&file) {
+            Ok(p) => with_output(output, |sinks| run::run_program(&p, &common.options(), sinks)),
+            Err(msg) => usage_error(&msg),
+        },
+        Command::Compile {
+            file,
+            output,
+            annotate,
+            common,
+        } => match Program::load(&file) {
+            Ok(p) => {
+                let mut opts = common.options();
+                opts.virtual_time = true;
+                with_output(output, |sinks| {
+                    crate::compile::compile_program(&p, &opts, annotate, sinks)
+                })
+            }
             Err(msg) => usage_error(&msg),
         },
         Command::Check { files } => {
@@ -113,6 +144,29 @@ pub fn dispatch(cli: Cli) -> i32 {
                 paths
             };
             crate::golden::run_cli(&paths, bless)
+        }
+    }
+}
+
+/// Runs `f` with the emitted Rascal going to stdout, or collected and
+/// written atomically to `output` when the run succeeds (a failed run
+/// leaves an existing file untouched).
+fn with_output(output: Option<PathBuf>, f: impl FnOnce(Sinks) -> i32) -> i32 {
+    let Some(path) = output else {
+        return f(Sinks::stdio());
+    };
+    let buf = crate::sink::SharedBuf::new();
+    let mut sinks = Sinks::stdio();
+    sinks.emit = Box::new(buf.clone());
+    let code = f(sinks);
+    if code != run::EXIT_OK {
+        return code;
+    }
+    match crate::fsutil::write_atomic(&path, buf.contents().as_bytes()) {
+        Ok(()) => code,
+        Err(e) => {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            run::EXIT_ERROR
         }
     }
 }

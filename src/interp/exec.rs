@@ -355,9 +355,11 @@ impl Interp {
         if self.depth >= MAX_CALL_DEPTH {
             return rt_err("calls are nested too deeply", span);
         }
-        if self.robot.macro_start(&proto.name, proto.plain, times, span) == crate::robot::MacroAction::Skip {
-            return Ok(());
-        }
+        let times = match self.robot.macro_start(&proto.name, proto.plain, times, span) {
+            crate::robot::MacroAction::Skip => return Ok(()),
+            crate::robot::MacroAction::Once => 1,
+            crate::robot::MacroAction::Run => times,
+        };
         self.macro_stack.push(id);
         self.depth += 1;
         let base = self.stack.len();

@@ -419,7 +419,12 @@ where
         .ignore_then(expr.clone())
         .then_ignore(just(Token::To))
         .then(expr.clone())
-        .then(just(Token::Step).ignore_then(expr.clone()).or_not())
+        .then(
+            just(Token::Ident("step".to_string()))
+                .labelled("`step`")
+                .ignore_then(expr.clone())
+                .or_not(),
+        )
         .map(|((from, to), step)| (Some((from, to, step)), None));
     let for_in = just(Token::In)
         .ignore_then(expr.clone())

@@ -57,4 +57,16 @@ impl Robot for EmitRobot {
     fn pod(&self) -> Option<&crate::robot::pod::Pod> {
         self.sim.pod()
     }
+
+    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
+        self.sim.macro_step(name)
+    }
+
+    fn world(&self) -> Option<&crate::robot::world::World> {
+        self.sim.world()
+    }
+
+    fn pose(&self) -> Option<crate::robot::world::Pose> {
+        self.sim.pose()
+    }
 }

@@ -12,6 +12,7 @@ pub mod config;
 pub mod emit;
 pub mod pod;
 pub mod sim;
+pub mod world;
 
 pub use command::{ArgRef, Command};
 
@@ -22,9 +23,11 @@ use crate::source::Span;
 pub enum MacroAction {
     /// Run the body (the normal case).
     Run,
-    /// Do not run it: the target has recorded the call itself (`compile`
-    /// of a macro repeated forever).
+    /// Do not run it at all.
     Skip,
+    /// Run the body once, whatever the count (`compile` records a macro
+    /// repeated forever from one run).
+    Once,
 }
 
 /// A command the robot refused, and which argument it is about.
@@ -99,6 +102,16 @@ pub trait Robot {
     /// The simulated pod behind this target, if there is one (the REPL's
     /// `:servos` table).
     fn pod(&self) -> Option<&pod::Pod> {
+        None
+    }
+
+    /// The arena of a mobile robot, if the target has one.
+    fn world(&self) -> Option<&world::World> {
+        None
+    }
+
+    /// The mobile robot's current pose in its arena.
+    fn pose(&self) -> Option<world::Pose> {
         None
     }
 }

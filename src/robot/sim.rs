@@ -2,11 +2,15 @@
 
 use crate::robot::clock::Clock;
 use crate::robot::pod::{Pod, PodConfig};
+use crate::robot::world::{Pose, World};
 use crate::robot::{Command, Robot, RobotError};
 
 pub struct SimRobot {
     pub pod: Pod,
     clock: Box<dyn Clock>,
+    /// The arena, for a mobile robot: its gait macros move `pose`.
+    world: Option<World>,
+    pose: Pose,
 }
 
 impl SimRobot {
@@ -14,6 +18,28 @@ impl SimRobot {
         SimRobot {
             pod: Pod::new(config),
             clock,
+            world: None,
+            pose: Pose {
+                x: 0.0,
+                y: 0.0,
+                heading: 0.0,
+            },
+        }
+    }
+
+    /// Puts the robot in an arena, at its start landmark.
+    pub fn set_world(&mut self, world: Option<World>) {
+        if let Some(w) = &world {
+            self.pose = w.start_pose();
+        }
+        self.world = world;
+    }
+
+    /// Back to the configured pod and the arena's start.
+    pub fn reset(&mut self) {
+        self.pod.reset();
+        if let Some(w) = &self.world {
+            self.pose = w.start_pose();
         }
     }
 }
@@ -39,7 +65,41 @@ impl Robot for SimRobot {
                 self.pod.config.sensors
             ));
         }
-        Ok(0)
+        match &self.world {
+            Some(w) if w.sensor.light == n => Ok(w.light_at(self.pose.x, self.pose.y)),
+            _ => Ok(0),
+        }
+    }
+
+    /// A finished run of a gait macro moves the robot in its arena.
+    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
+        let Some(w) = &self.world else { return Ok(()) };
+        if name.eq_ignore_ascii_case(&w.gait.step_macro) {
+            let h = self.pose.heading.to_radians();
+            let (x, y) = (
+                self.pose.x + w.gait.step_length * h.sin(),
+                self.pose.y + w.gait.step_length * h.cos(),
+            );
+            let eps = 1e-9;
+            if x < -eps || y < -eps || x > w.area.width + eps || y > w.area.height + eps {
+                return Err(RobotError::whole(format!(
+                    "the robot would step out of the arena (to x {x:.3} m, y {y:.3} m)"
+                )));
+            }
+            self.pose.x = x.clamp(0.0, w.area.width);
+            self.pose.y = y.clamp(0.0, w.area.height);
+        } else if name.eq_ignore_ascii_case(&w.gait.turn_macro) {
+            self.pose.heading = (self.pose.heading + w.gait.turn_angle).rem_euclid(360.0);
+        }
+        Ok(())
+    }
+
+    fn world(&self) -> Option<&World> {
+        self.world.as_ref()
+    }
+
+    fn pose(&self) -> Option<Pose> {
+        self.world.as_ref().map(|_| self.pose)
     }
 
     fn now_ms(&self) -> i64 {

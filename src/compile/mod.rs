@@ -1,0 +1,194 @@
+//! `rsx compile`: a whole plain Rascal script equivalent to a program.
+//!
+//! The program runs once on a [`Recorder`](recorder::Recorder): all
+//! computation is evaluated, loops unrolled and functions inlined simply by
+//! running them, and every command is validated on the simulated pod.
+//! Macros whose bodies are plain Rascal stay `macro … end` definitions,
+//! called as `name N`; other macros are inlined. A program that reads a
+//! sensor or the clock is refused with an error at the first such read.
+//!
+//! Output follows RASCAL.md §7: lower case, one command per line, single
+//! spaces, lists as `1,2,3`, groups joined by `, `, no `:` separators, no
+//! `pause`, and macro names that a real Nexus cannot misread.
+
+pub mod recorder;
+
+use std::collections::{HashMap, HashSet};
+use std::fmt::Write as _;
+
+use crate::diag::{self, Diagnostic};
+use crate::interp::{Interp, StopKind};
+use crate::parser;
+use crate::resolve::Resolver;
+use crate::robot::clock::VirtualClock;
+use crate::robot::pod::PodConfig;
+use crate::robot::sim::SimRobot;
+use crate::run::{Program, RunOptions, EXIT_ERROR, EXIT_OK};
+use crate::sink::Sinks;
+use crate::source::{SourceMap, Span};
+use recorder::{Line, Recorder, Recording};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// Words a Nexus reads as its own commands (RASCAL.md §3.3): a macro name
+/// may not be one of the first four nor start with any of the others.
+const HOST_WORDS: &[&str] = &["end", "wait", "pause", "macro"];
+const NATIVE_PREFIXES: &[&str] = &[
+    "move", "jump", "minpos", "maxpos", "initpos", "p0pos", "maxspd", "accel", "decel", "accdec", "digout",
+    "power", "invert", "restart",
+];
+
+/// A macro name the Nexus will run as a macro call.
+fn safe_name(name: &str) -> bool {
+    !HOST_WORDS.contains(&name) && !NATIVE_PREFIXES.iter().any(|p| name.starts_with(p))
+}
+
+/// Picks Rascal names for the recorded macros (renaming unsafe ones).
+fn rascal_names(defs: &[recorder::MacroDef]) -> HashMap<String, String> {
+    let taken: HashSet<&str> = defs.iter().map(|d| d.name.as_str()).collect();
+    let mut used: HashSet<String> = HashSet::new();
+    let mut out = HashMap::new();
+    for d in defs {
+        let mut name = d.name.clone();
+        if !safe_name(&name) {
+            let mut k = 0;
+            name = format!("m_{}", d.name);
+            while taken.contains(name.as_str()) || used.contains(&name) || !safe_name(&name) {
+                k += 1;
+                name = format!("m{k}_{}", d.name);
+            }
+        }
+        used.insert(name.clone());
+        out.insert(d.name.clone(), name);
+    }
+    out
+}
+
+fn write_line(out: &mut String, line: &Line, names: &HashMap<String, String>, annotate: Option<&SourceMap>) {
+    let origin = match line {
+        Line::Cmd(_, s) | Line::Call(_, _, s) => *s,
+    };
+    if let Some(map) = annotate {
+        annotation(out, map, origin);
+    }
+    match line {
+        Line::Cmd(cmd, _) => {
+            let _ = writeln!(out, "{cmd}");
+        }
+        Line::Call(name, count, _) => {
+            let n = names.get(name).map(String::as_str).unwrap_or(name);
+            match count {
+                1 => {
+                    let _ = writeln!(out, "{n}");
+                }
+                c if *c <= 0 => {
+                    let _ = writeln!(out, "{n} 0");
+                }
+                c => {
+                    let _ = writeln!(out, "{n} {c}");
+                }
+            }
+        }
+    }
+}
+
+fn annotation(out: &mut String, map: &SourceMap, span: Span) {
+    if map.get(span.file).is_none() || (span.start == 0 && span.end == 0) {
+        return;
+    }
+    let (line, _) = map.line_col(span.file, span.start);
+    let name = map.name(span.file);
+    let short = std::path::Path::new(name)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_else(|| name.to_string());
+    let _ = writeln!(out, "# {short}:{line}");
+}
+
+/// The plain script from a finished recording.
+fn render(rec: &Recording, annotate: Option<&SourceMap>) -> String {
+    let names = rascal_names(&rec.defs);
+    let mut out = String::new();
+    for d in &rec.defs {
+        if let Some(map) = annotate {
+            annotation(&mut out, map, d.origin);
+        }
+        let _ = writeln!(out, "macro {}", names.get(&d.name).unwrap_or(&d.name));
+        for line in &d.body {
+            write_line(&mut out, line, &names, annotate);
+        }
+        out.push_str("end\n");
+    }
+    for line in &rec.top {
+        write_line(&mut out, line, &names, annotate);
+    }
+    out
+}
+
+/// Compiles a program; on success the script goes to `sinks.emit`.
+/// Returns the exit code.
+pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut sinks: Sinks) -> i32 {
+    let mut sources = SourceMap::new();
+    let file = sources.add(
+        program.name.clone(),
+        program.path.as_deref(),
+        program.text.as_str(),
+    );
+    let fail = |sources: &SourceMap, diags: &[Diagnostic], sinks: &mut Sinks| {
+        let _ = diag::render_all(sources, diags, sinks.color, &mut sinks.err);
+        EXIT_ERROR
+    };
+    let parsed = parser::parse(&program.text, file);
+    if !parsed.diags.is_empty() {
+        return fail(&sources, &parsed.diags, &mut sinks);
+    }
+    let mut resolver = Resolver::new();
+    let chunk = match resolver.resolve_main(&parsed.block, file, &mut sources) {
+        Ok(c) => c,
+        Err(d) => return fail(&sources, &d, &mut sinks),
+    };
+    let pod = match &opts.pod {
+        Some(p) => match crate::robot::config::load_pod(p) {
+            Ok(p) => p,
+            Err(m) => return fail(&sources, &[Diagnostic::bare(m)], &mut sinks),
+        },
+        None => PodConfig::classic(),
+    };
+    let world = match crate::run::load_world(opts) {
+        Ok(w) => w,
+        Err(m) => return fail(&sources, &[Diagnostic::bare(m)], &mut sinks),
+    };
+    let mut sim = SimRobot::new(pod, Box::new(VirtualClock::new()));
+    sim.set_world(world);
+    let recording = Rc::new(RefCell::new(Recording::default()));
+    let recorder = Recorder::new(sim, recording.clone());
+    let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+    let mut interp = Interp::new(Box::new(recorder), out, opts.seed);
+    if let Some(flag) = &opts.interrupt {
+        interp.interrupt = flag.clone();
+    }
+    let result = interp.run_chunk(chunk);
+    let _ = interp.out.flush();
+    if let Err(e) = result {
+        let d = match &e.kind {
+            StopKind::Error => e.to_diagnostic(),
+            _ => Diagnostic::bare(e.message.clone()),
+        };
+        return fail(&sources, &[d], &mut sinks);
+    }
+    let text = render(&recording.borrow(), annotate.then_some(&sources));
+    if let Err(e) = sinks
+        .emit
+        .write_all(text.as_bytes())
+        .and_then(|_| sinks.emit.flush())
+    {
+        return fail(
+            &sources,
+            &[Diagnostic::bare(format!("cannot write the compiled script: {e}"))],
+            &mut sinks,
+        );
+    }
+    EXIT_OK
+}
+
+use std::io::Write as _;

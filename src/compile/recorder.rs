@@ -1,0 +1,203 @@
+//! The robot target `rsx compile` runs a program on: it validates every
+//! command on a simulated pod (so out-of-range motion is caught at compile
+//! time) and records the plain Rascal lines, keeping plain macros as
+//! `macro … end` definitions and refusing reads of sensors or the clock.
+
+use std::cell::RefCell;
+use std::collections::HashSet;
+use std::rc::Rc;
+
+use crate::robot::pod::Pod;
+use crate::robot::sim::SimRobot;
+use crate::robot::{Command, MacroAction, Robot, RobotError};
+use crate::source::Span;
+
+/// One line of the compiled script, with the statement it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Line {
+    Cmd(Command, Span),
+    /// A call of a plain macro: name as written in the program, count.
+    Call(String, i64, Span),
+}
+
+/// A recorded plain macro.
+#[derive(Clone, Debug)]
+pub struct MacroDef {
+    pub name: String,
+    pub origin: Span,
+    pub body: Vec<Line>,
+}
+
+/// Where commands go right now.
+enum Frame {
+    /// Recording the body of this macro (its first run).
+    Def(usize),
+    /// Running a macro that is already recorded (or a later repetition).
+    Quiet,
+}
+
+/// What a run recorded; shared with whoever started the run.
+#[derive(Default)]
+pub struct Recording {
+    pub top: Vec<Line>,
+    pub defs: Vec<MacroDef>,
+    defined: HashSet<String>,
+    stack: Vec<(String, Frame)>,
+}
+
+pub struct Recorder {
+    sim: SimRobot,
+    rec: Rc<RefCell<Recording>>,
+}
+
+impl Recorder {
+    pub fn new(sim: SimRobot, rec: Rc<RefCell<Recording>>) -> Recorder {
+        Recorder { sim, rec }
+    }
+
+    fn record(&mut self, line: Line) {
+        self.rec.borrow_mut().record(line)
+    }
+}
+
+impl Recording {
+    fn record(&mut self, line: Line) {
+        match self.stack.last() {
+            None => self.top.push(line),
+            Some((_, Frame::Def(i))) => {
+                let i = *i;
+                self.defs[i].body.push(line);
+            }
+            Some((_, Frame::Quiet)) => {}
+        }
+    }
+}
+
+const SENSOR_REFUSAL: &str =
+    "`rsx compile` cannot compile a program that reads a sensor: plain Rascal cannot act on a reading";
+const CLOCK_REFUSAL: &str =
+    "`rsx compile` cannot compile a program that reads the robot clock: plain Rascal has no clock";
+
+impl Robot for Recorder {
+    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+        self.exec_at(cmd, Span::default())
+    }
+
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+        self.sim.exec(cmd)?;
+        self.record(Line::Cmd(cmd.clone(), origin));
+        Ok(())
+    }
+
+    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+        self.sim.pos(servo)
+    }
+
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+        self.sim.prop(servo, name)
+    }
+
+    fn sensor(&mut self, _n: i64) -> Result<i64, String> {
+        Err(SENSOR_REFUSAL.to_string())
+    }
+
+    fn now_ms(&self) -> i64 {
+        self.sim.now_ms()
+    }
+
+    fn read_clock(&mut self) -> Result<i64, String> {
+        Err(CLOCK_REFUSAL.to_string())
+    }
+
+    /// `synchronize(ms)` becomes `wait` when `ms` is whole tenths.
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+        if ms % 100 != 0 {
+            return Err(format!(
+                "`rsx compile`: synchronize({ms}) is not a whole number of tenths of a second, so it has no `wait` in plain Rascal"
+            ));
+        }
+        let cmd = Command::Wait { tenths: ms / 100 };
+        self.exec_at(&cmd, Span::default()).map_err(|e| e.message)
+    }
+
+    fn stop(&mut self) {
+        self.sim.stop()
+    }
+
+    fn label(&self) -> String {
+        self.sim.label()
+    }
+
+    fn macro_start(&mut self, name: &str, plain: bool, count: i64, origin: Span) -> MacroAction {
+        self.rec.borrow_mut().macro_start(name, plain, count, origin)
+    }
+
+    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
+        self.rec.borrow_mut().macro_step(name);
+        self.sim.macro_step(name)
+    }
+
+    fn macro_end(&mut self, name: &str) {
+        self.rec.borrow_mut().macro_end(name);
+        self.sim.macro_end(name)
+    }
+
+    fn pod(&self) -> Option<&Pod> {
+        self.sim.pod()
+    }
+
+    fn world(&self) -> Option<&crate::robot::world::World> {
+        self.sim.world()
+    }
+
+    fn pose(&self) -> Option<crate::robot::world::Pose> {
+        self.sim.pose()
+    }
+}
+
+impl Recording {
+    fn macro_start(&mut self, name: &str, plain: bool, count: i64, origin: Span) -> MacroAction {
+        let quiet = matches!(self.stack.last(), Some((_, Frame::Quiet)));
+        if !plain {
+            // Inlined: its commands land where the call is.
+            if quiet {
+                self.stack.push((name.to_string(), Frame::Quiet));
+            }
+            return MacroAction::Run;
+        }
+        if !quiet {
+            self.record(Line::Call(name.to_string(), count, origin));
+        }
+        let frame = if !quiet && self.defined.insert(name.to_string()) {
+            self.defs.push(MacroDef {
+                name: name.to_string(),
+                origin,
+                body: Vec::new(),
+            });
+            Frame::Def(self.defs.len() - 1)
+        } else {
+            Frame::Quiet
+        };
+        self.stack.push((name.to_string(), frame));
+        // A macro repeated forever is recorded from one run.
+        if count <= 0 {
+            MacroAction::Once
+        } else {
+            MacroAction::Run
+        }
+    }
+
+    fn macro_step(&mut self, name: &str) {
+        if let Some((n, frame)) = self.stack.last_mut() {
+            if n == name && matches!(frame, Frame::Def(_)) {
+                *frame = Frame::Quiet;
+            }
+        }
+    }
+
+    fn macro_end(&mut self, name: &str) {
+        if self.stack.last().is_some_and(|(n, _)| n == name) {
+            self.stack.pop();
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! Native half of `import world`: the arena's landmark and distance map,
+//! and `goto`, which walks the robot with the program's gait macros.
+
+use indexmap::IndexMap;
+
+use crate::interp::error::{rt_err, RtError, RtResult};
+use crate::interp::value::{Key, NativeDef, Value};
+use crate::interp::Interp;
+use crate::robot::world::{bearing, World};
+use crate::source::Span;
+
+pub static NATIVES: &[NativeDef] = &[
+    NativeDef {
+        name: "dist",
+        min_args: 2,
+        max_args: Some(2),
+        func: dist,
+    },
+    NativeDef {
+        name: "direction",
+        min_args: 2,
+        max_args: Some(2),
+        func: direction,
+    },
+    NativeDef {
+        name: "travel_time",
+        min_args: 2,
+        max_args: Some(2),
+        func: travel_time,
+    },
+    NativeDef {
+        name: "clear",
+        min_args: 2,
+        max_args: Some(2),
+        func: clear,
+    },
+    NativeDef {
+        name: "landmarks",
+        min_args: 0,
+        max_args: Some(0),
+        func: landmarks,
+    },
+    NativeDef {
+        name: "landmark",
+        min_args: 1,
+        max_args: Some(1),
+        func: landmark,
+    },
+    NativeDef {
+        name: "position",
+        min_args: 0,
+        max_args: Some(0),
+        func: position,
+    },
+    NativeDef {
+        name: "here",
+        min_args: 0,
+        max_args: Some(0),
+        func: here,
+    },
+    NativeDef {
+        name: "goto",
+        min_args: 1,
+        max_args: Some(2),
+        func: goto,
+    },
+];
+
+fn world(it: &Interp, span: Span) -> RtResult<World> {
+    match it.robot.world() {
+        Some(w) => Ok(w.clone()),
+        None => rt_err("this robot has no arena (the target has no world map)", span),
+    }
+}
+
+fn name_arg(v: &Value, span: Span) -> RtResult<String> {
+    match v {
+        Value::Str(s) => Ok(s.to_string()),
+        other => rt_err(
+            format!("a landmark name must be a string, not {}", other.type_name()),
+            span,
+        ),
+    }
+}
+
+fn pair(args: &[Value], span: Span) -> RtResult<(String, String)> {
+    Ok((
+        name_arg(args.first().unwrap_or(&Value::Nil), span)?,
+        name_arg(args.get(1).unwrap_or(&Value::Nil), span)?,
+    ))
+}
+
+fn err(span: Span) -> impl Fn(String) -> Box<RtError> {
+    move |m| Box::new(RtError::new(m, span))
+}
+
+fn dist(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let (a, b) = pair(&args, span)?;
+    w.dist(&a, &b).map(Value::Float).map_err(err(span))
+}
+
+fn direction(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let (a, b) = pair(&args, span)?;
+    w.direction(&a, &b).map(Value::str).map_err(err(span))
+}
+
+/// Milliseconds, rounded up.
+fn travel_time(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let (a, b) = pair(&args, span)?;
+    let s = w.travel_time(&a, &b).map_err(err(span))?;
+    Ok(Value::Int((s * 1000.0).ceil() as i64))
+}
+
+fn clear(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let (a, b) = pair(&args, span)?;
+    w.clear(&a, &b).map(Value::Bool).map_err(err(span))
+}
+
+fn landmarks(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    Ok(Value::list(
+        w.landmarks.iter().map(|l| Value::str(&l.name)).collect(),
+    ))
+}
+
+fn landmark(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
+    let l = w.landmark_or_err(&name).map_err(err(span))?;
+    let mut m = IndexMap::new();
+    m.insert(Key::str("name"), Value::str(&l.name));
+    m.insert(Key::str("x"), Value::Float(l.x));
+    m.insert(Key::str("y"), Value::Float(l.y));
+    m.insert(Key::str("kind"), Value::str(l.kind.text()));
+    Ok(Value::map(m))
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
+
+fn position(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let Some(p) = it.robot.pose() else {
+        return rt_err("this robot has no pose", span);
+    };
+    let mut m = IndexMap::new();
+    m.insert(Key::str("x"), Value::Float(round3(p.x)));
+    m.insert(Key::str("y"), Value::Float(round3(p.y)));
+    m.insert(Key::str("heading"), Value::Float(round3(p.heading)));
+    m.insert(
+        Key::str("at"),
+        w.at(p.x, p.y).map(|l| Value::str(&l.name)).unwrap_or(Value::Nil),
+    );
+    Ok(Value::map(m))
+}
+
+fn here(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let Some(p) = it.robot.pose() else {
+        return rt_err("this robot has no pose", span);
+    };
+    Ok(w.at(p.x, p.y).map(|l| Value::str(&l.name)).unwrap_or(Value::Nil))
+}
+
+/// Most legs `goto` walks before giving up (each leg re-aims at the target).
+const MAX_LEGS: usize = 40;
+
+fn run_gait(it: &mut Interp, name: &str, count: i64, span: Span) -> RtResult<()> {
+    if count <= 0 {
+        return Ok(());
+    }
+    if !it.call_macro_named(name, count, span)? {
+        return Err(Box::new(
+            RtError::new(
+                format!("the world's gait macro `{name}` is not defined in this program"),
+                span,
+            )
+            .with_hint(format!("define it: `macro {name} ... end`")),
+        ));
+    }
+    Ok(())
+}
+
+/// `goto(landmark [, on_pass])`: turns toward the landmark and steps along
+/// the straight leg with the gait macros, re-aiming after each part of the
+/// way, until the robot stands on it. Returns the landmarks passed in order
+/// (ending with the target); `on_pass(name)` is called as each is reached.
+fn goto(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let w = world(it, span)?;
+    let target_name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
+    let target = w.landmark_or_err(&target_name).map_err(err(span))?.clone();
+    let callback = args.get(1).cloned().filter(|v| !matches!(v, Value::Nil));
+    if let Some(cb) = &callback {
+        if !cb.is_callable() {
+            return rt_err("the second argument of `goto` must be a function", span);
+        }
+    }
+    let step = w.gait.step_length;
+    let turn = w.gait.turn_angle;
+    let mut passed: Vec<String> = Vec::new();
+    let mut last_at = it
+        .robot
+        .pose()
+        .and_then(|p| w.at(p.x, p.y).map(|l| l.name.clone()));
+    for _ in 0..MAX_LEGS {
+        let Some(p) = it.robot.pose() else {
+            return rt_err("this robot has no pose", span);
+        };
+        let d = ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt();
+        if d <= step / 2.0 {
+            break;
+        }
+        let want = bearing(p.x, p.y, target.x, target.y);
+        let diff = (want - p.heading).rem_euclid(360.0);
+        let per_turn = turn.abs();
+        let mut turns = (diff / per_turn).round() as i64;
+        if turn < 0.0 {
+            turns = ((360.0 - diff).rem_euclid(360.0) / per_turn).round() as i64;
+        }
+        turns = turns.rem_euclid((360.0 / per_turn).round().max(1.0) as i64);
+        run_gait(it, &w.gait.turn_macro, turns, span)?;
+        let total = (d / step).round() as i64;
+        // Walk half the way (all of it when close), then aim again.
+        let k = if total > 4 { total / 2 } else { total.max(1) };
+        for _ in 0..k {
+            run_gait(it, &w.gait.step_macro, 1, span)?;
+            if let Some(p) = it.robot.pose() {
+                let now = w.at(p.x, p.y).map(|l| l.name.clone());
+                if now.is_some() && now != last_at {
+                    if let Some(n) = &now {
+                        passed.push(n.clone());
+                        if let Some(cb) = &callback {
+                            it.call_value(cb, vec![Value::str(n)], span)?;
+                        }
+                    }
+                }
+                last_at = now;
+            }
+        }
+    }
+    let arrived = it
+        .robot
+        .pose()
+        .map(|p| ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt() <= step)
+        .unwrap_or(false);
+    if !arrived {
+        return rt_err(format!("the robot could not reach `{target_name}`"), span);
+    }
+    if passed.last() != Some(&target.name) {
+        passed.push(target.name.clone());
+        if let Some(cb) = &callback {
+            it.call_value(cb, vec![Value::str(&target.name)], span)?;
+        }
+    }
+    Ok(Value::list(passed.into_iter().map(|n| Value::str(&n)).collect()))
+}
