@@ -29,10 +29,9 @@ func report(name)
   print("landmark", name, "at", p.x, p.y, "robot time", time(), "ms")
 end
 
-print("start at", world.here(), "facing", world.direction("origin", "target"), "of the target?",
-  world.position().heading)
-print("leg to the target:", world.dist("origin", "target"), "m, about",
-  world.travel_time("origin", "target"), "ms")
+print("start at", world.here(), "heading", world.position().heading, "degrees")
+print("the target lies", world.direction("origin", "target"), "at", round(world.dist("origin", "target") * 100),
+  "cm: about", world.travel_time("origin", "target"), "ms of walking")
 
 let there = world.goto("target", report)
 print("light sensor over the target:", sensor(1))

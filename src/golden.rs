@@ -166,6 +166,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
     let full_path = path.to_path_buf();
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let (tx, rx) = mpsc::channel();
     let spawned = std::thread::Builder::new().stack_size(STACK_SIZE).spawn(move || {
         let cap = Captured::new();
@@ -175,8 +176,10 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
             text,
         };
         let exit = match cli.command {
-            Command::Run { common, .. } => {
+            Command::Run { common, args, .. } => {
                 let mut opts = common.options();
+                opts.args = args;
+                relative_to(&mut opts, &dir);
                 opts.virtual_time = true;
                 opts.trace = want_trace;
                 opts.interrupt = Some(flag);
@@ -185,6 +188,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
             Command::Check { .. } => run::check_programs(std::slice::from_ref(&program), cap.sinks()),
             Command::Compile { annotate, common, .. } => {
                 let mut opts = common.options();
+                relative_to(&mut opts, &dir);
                 opts.interrupt = Some(flag);
                 crate::compile::compile_program(&program, &opts, annotate, cap.sinks())
             }
@@ -212,6 +216,15 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
         }
         Err(mpsc::RecvTimeoutError::Disconnected) => {
             Err("the interpreter crashed (a bug in rsx)".to_string())
+        }
+    }
+}
+
+/// Files named in a case's header are relative to the case's directory.
+fn relative_to(opts: &mut run::RunOptions, dir: &Path) {
+    for p in [&mut opts.pod, &mut opts.world].into_iter().flatten() {
+        if p.is_relative() {
+            *p = dir.join(&*p);
         }
     }
 }

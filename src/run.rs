@@ -57,6 +57,8 @@ pub struct RunOptions {
     pub hub: Option<String>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Arguments for the program (`args()`).
+    pub args: Vec<String>,
 }
 
 /// A program's text and where it came from.
@@ -156,6 +158,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
     let mut interp = Interp::new(robot, out, opts.seed);
     interp.interrupt = interrupt;
+    interp.args = opts.args.clone();
     if opts.trace {
         interp.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }

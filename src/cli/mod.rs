@@ -61,6 +61,7 @@ impl CommonArgs {
             robot: self.robot.clone(),
             hub: self.hub.clone(),
             interrupt: None,
+            args: Vec::new(),
         }
     }
 }
@@ -76,6 +77,9 @@ pub enum Command {
         output: Option<PathBuf>,
         #[command(flatten)]
         common: CommonArgs,
+        /// Arguments for the program, after `--` (read with `args()`)
+        #[arg(last = true, value_name = "ARGS")]
+        args: Vec<String>,
     },
     /// Compile a program to a whole plain Rascal script for the Robix Nexway
     Compile {
@@ -108,8 +112,17 @@ pub enum Command {
 /// Runs the parsed command line; returns the exit code.
 pub fn dispatch(cli: Cli) -> i32 {
     match cli.command {
-        Command::Run { file, output, common } => match Program::load(&file) {
-            Ok(p) => with_output(output, |sinks| run::run_program(&p, &common.options(), sinks)),
+        Command::Run {
+            file,
+            output,
+            common,
+            args,
+        } => match Program::load(&file) {
+            Ok(p) => {
+                let mut opts = common.options();
+                opts.args = args;
+                with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+            }
             Err(msg) => usage_error(&msg),
         },
         Command::Compile {

@@ -162,13 +162,17 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     sim.set_world(world);
     let recording = Rc::new(RefCell::new(Recording::default()));
     let recorder = Recorder::new(sim, recording.clone());
-    let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+    // What the program prints is not part of the script: it goes to the
+    // diagnostics stream.
+    let out = std::mem::replace(&mut sinks.err, Box::new(std::io::sink()));
     let mut interp = Interp::new(Box::new(recorder), out, opts.seed);
+    interp.args = opts.args.clone();
     if let Some(flag) = &opts.interrupt {
         interp.interrupt = flag.clone();
     }
     let result = interp.run_chunk(chunk);
     let _ = interp.out.flush();
+    sinks.err = std::mem::replace(&mut interp.out, Box::new(std::io::sink()));
     if let Err(e) = result {
         let d = match &e.kind {
             StopKind::Error => e.to_diagnostic(),

@@ -66,6 +66,8 @@ pub struct Interp {
     pub interrupt: Arc<AtomicBool>,
     /// Messaging state, when the program talks to a hub.
     pub net: Option<Box<dyn Extension>>,
+    /// The program's command-line arguments (`args()`).
+    pub args: Vec<String>,
     /// Steps between interrupt checks.
     tick: u32,
 }
@@ -90,6 +92,7 @@ impl Interp {
             seed,
             interrupt: Arc::new(AtomicBool::new(false)),
             net: None,
+            args: Vec::new(),
             tick: 0,
         }
     }

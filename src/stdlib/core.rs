@@ -53,6 +53,7 @@ pub static BUILTINS: &[NativeDef] = &[
     native!("synchronize", 1, Some(2), synchronize),
     native!("winsock", 0, Some(1), winsock),
     native!("start", 3, Some(3), start),
+    native!("args", 0, Some(0), args_of),
     native!("sort", 1, Some(1), sort),
     native!("join", 2, Some(2), join),
     native!("split", 2, Some(2), split),
@@ -458,4 +459,8 @@ fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         return rt_err("`split`: the separator is empty", span);
     }
     Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
+}
+
+fn args_of(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(Value::list(it.args.iter().map(|a| Value::str(a)).collect()))
 }

@@ -1,0 +1,3 @@
+digout 1 on
+digout all off
+digout 2 on
