@@ -9,7 +9,7 @@ use std::rc::Rc;
 
 use crate::robot::pod::Pod;
 use crate::robot::sim::SimRobot;
-use crate::robot::{Command, MacroAction, Robot, RobotError};
+use crate::robot::{Command, MacroAction, MacroCall, Robot, RobotError};
 use crate::source::Span;
 
 /// One line of the compiled script, with the statement it came from.
@@ -128,8 +128,8 @@ impl Robot for Recorder {
         self.sim.label()
     }
 
-    fn macro_start(&mut self, name: &str, plain: bool, count: i64, origin: Span) -> MacroAction {
-        self.rec.borrow_mut().macro_start(name, plain, count, origin)
+    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
+        self.rec.borrow_mut().macro_start(call)
     }
 
     fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
@@ -156,7 +156,14 @@ impl Robot for Recorder {
 }
 
 impl Recording {
-    fn macro_start(&mut self, name: &str, plain: bool, count: i64, origin: Span) -> MacroAction {
+    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
+        let MacroCall {
+            name,
+            plain,
+            count,
+            origin,
+            defined,
+        } = call;
         let quiet = matches!(self.stack.last(), Some((_, Frame::Quiet)));
         if !plain {
             // Inlined: its commands land where the call is.
@@ -171,7 +178,7 @@ impl Recording {
         let frame = if !quiet && self.defined.insert(name.to_string()) {
             self.defs.push(MacroDef {
                 name: name.to_string(),
-                origin,
+                origin: defined,
                 body: Vec::new(),
             });
             Frame::Def(self.defs.len() - 1)

@@ -355,7 +355,14 @@ impl Interp {
         if self.depth >= MAX_CALL_DEPTH {
             return rt_err("calls are nested too deeply", span);
         }
-        let times = match self.robot.macro_start(&proto.name, proto.plain, times, span) {
+        let call = crate::robot::MacroCall {
+            name: &proto.name,
+            plain: proto.plain,
+            count: times,
+            origin: span,
+            defined: proto.span,
+        };
+        let times = match self.robot.macro_start(call) {
             crate::robot::MacroAction::Skip => return Ok(()),
             crate::robot::MacroAction::Once => 1,
             crate::robot::MacroAction::Run => times,

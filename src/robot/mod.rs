@@ -18,6 +18,16 @@ pub use command::{ArgRef, Command};
 
 use crate::source::Span;
 
+/// A macro call as the interpreter reports it to the target.
+#[derive(Clone, Copy, Debug)]
+pub struct MacroCall<'a> {
+    pub name: &'a str,
+    pub plain: bool,
+    pub count: i64,
+    pub origin: Span,
+    pub defined: Span,
+}
+
 /// What the interpreter does with a macro call (see [`Robot::macro_start`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MacroAction {
@@ -82,9 +92,10 @@ pub trait Robot {
 
     /// A macro is about to run `count` times (`count <= 0`: forever).
     /// `plain` is true when its body is plain Rascal (constant commands and
-    /// calls of plain macros only).
-    fn macro_start(&mut self, name: &str, plain: bool, count: i64, origin: Span) -> MacroAction {
-        let _ = (name, plain, count, origin);
+    /// calls of plain macros only); `origin` is the call, `defined` the
+    /// macro's definition.
+    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
+        let _ = call;
         MacroAction::Run
     }
 

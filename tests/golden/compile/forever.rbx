@@ -1,0 +1,6 @@
+macro sway
+move 4 by 200
+move 4 by -200
+end
+move 4 to 0
+sway 0

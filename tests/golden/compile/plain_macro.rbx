@@ -1,0 +1,7 @@
+macro nod
+move 2 to 300
+move 2 to -300
+end
+nod 4
+move 2 to 0
+nod
