@@ -5,6 +5,10 @@ use std::cell::RefCell;
 use std::io::{self, Write};
 use std::rc::Rc;
 
+/// Most bytes a [`SharedBuf`] holds; writing more fails, so a runaway
+/// program cannot fill memory with captured output.
+pub const CAPTURE_LIMIT: usize = 16 * 1024 * 1024;
+
 /// An in-memory writer whose contents stay readable after it is handed out.
 #[derive(Clone, Debug, Default)]
 pub struct SharedBuf(Rc<RefCell<Vec<u8>>>);
@@ -26,7 +30,14 @@ impl SharedBuf {
 
 impl Write for SharedBuf {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.0.borrow_mut().extend_from_slice(buf);
+        let mut v = self.0.borrow_mut();
+        if v.len() + buf.len() > CAPTURE_LIMIT {
+            return Err(io::Error::other(format!(
+                "captured output is over its limit of {} MiB",
+                CAPTURE_LIMIT / (1024 * 1024)
+            )));
+        }
+        v.extend_from_slice(buf);
         Ok(buf.len())
     }
 

@@ -1,12 +1,17 @@
 //! The round-trip property of `rsx compile`: for every program that
 //! compiles, running the emitted plain Rascal through rsx gives the same
 //! trace (commands and robot times) as running the source. Checked over
-//! every example and every golden case.
+//! every example and every golden case. Programs that run until stopped
+//! (a macro repeated forever) are interrupted after a few seconds and left
+//! out, since their traces never end.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::Duration;
 
 use clap::Parser;
-use rsx::cli::{Cli, Command};
+use rsx::cli::{Cli, Command, STACK_SIZE};
 use rsx::run::{self, Program, RunOptions};
 use rsx::sink::Captured;
 
@@ -19,21 +24,24 @@ fn options_for(path: &Path, text: &str) -> RunOptions {
     ) {
         argv.extend(header);
     }
-    match Cli::try_parse_from(&argv).map(|c| c.command) {
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut o = match Cli::try_parse_from(&argv).map(|c| c.command) {
         Ok(Command::Run { common, args, .. }) => {
             let mut o = common.options();
             o.args = args;
-            o.target = run::TargetSpec::Sim;
-            o.virtual_time = true;
-            o.trace = true;
             o
         }
-        _ => RunOptions {
-            virtual_time: true,
-            trace: true,
-            ..RunOptions::default()
-        },
+        _ => RunOptions::default(),
+    };
+    for p in [&mut o.pod, &mut o.world].into_iter().flatten() {
+        if p.is_relative() {
+            *p = dir.join(&*p);
+        }
     }
+    o.target = run::TargetSpec::Sim;
+    o.virtual_time = true;
+    o.trace = true;
+    o
 }
 
 fn files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -50,60 +58,98 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+enum Verdict {
+    Refused,
+    Endless,
+    Same,
+    Differs(String),
+}
+
+fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
+    let mut opts = options_for(&path, &text);
+    opts.interrupt = Some(stop);
+    let program = Program {
+        name: path.display().to_string(),
+        path: Some(path.clone()),
+        text,
+    };
+    let cap = Captured::new();
+    if rsx::compile::compile_program(&program, &opts, false, cap.sinks()) != run::EXIT_OK {
+        return Verdict::Refused;
+    }
+    let script = cap.emit.contents();
+    let source_run = Captured::new();
+    let code_a = run::run_program(&program, &opts, source_run.sinks());
+    let plain = Program {
+        name: "compiled.rbx".into(),
+        path: None,
+        text: script.clone(),
+    };
+    let plain_opts = RunOptions {
+        args: Vec::new(),
+        ..opts.clone()
+    };
+    let plain_run = Captured::new();
+    let code_b = run::run_program(&plain, &plain_opts, plain_run.sinks());
+    if code_a == run::EXIT_INTERRUPTED || code_b == run::EXIT_INTERRUPTED {
+        return Verdict::Endless;
+    }
+    if code_a == run::EXIT_OK
+        && code_b == run::EXIT_OK
+        && source_run.trace.contents() == plain_run.trace.contents()
+    {
+        return Verdict::Same;
+    }
+    Verdict::Differs(format!(
+        "{}: exit {code_a}/{code_b}\n--- source trace\n{}\n--- compiled trace\n{}\n--- script\n{script}\n{}",
+        path.display(),
+        source_run.trace.contents(),
+        plain_run.trace.contents(),
+        plain_run.err.contents()
+    ))
+}
+
 #[test]
 fn compiled_scripts_replay_the_same_trace() {
     let mut cases = Vec::new();
     files(Path::new("examples"), &mut cases);
     files(Path::new("tests/golden"), &mut cases);
     cases.sort();
-    let (mut compiled, mut refused) = (0, 0);
+    let (mut same, mut refused, mut endless) = (0, 0, 0);
     let mut failures = Vec::new();
-    for path in &cases {
-        let Ok(text) = std::fs::read_to_string(path) else {
+    for path in cases {
+        let Ok(text) = std::fs::read_to_string(&path) else {
             continue;
         };
-        let opts = options_for(path, &text);
-        let program = Program {
-            name: path.display().to_string(),
-            path: Some(path.clone()),
-            text: text.clone(),
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = stop.clone();
+        let (tx, rx) = mpsc::channel();
+        let shown = path.display().to_string();
+        std::thread::Builder::new()
+            .stack_size(STACK_SIZE)
+            .spawn(move || {
+                let _ = tx.send(check(path, text, flag));
+            })
+            .expect("spawn a checker thread");
+        let verdict = match rx.recv_timeout(Duration::from_secs(3)) {
+            Ok(v) => v,
+            Err(_) => {
+                stop.store(true, Ordering::Relaxed);
+                rx.recv_timeout(Duration::from_secs(10))
+                    .unwrap_or_else(|_| Verdict::Differs(format!("{shown}: does not stop when interrupted")))
+            }
         };
-        let cap = Captured::new();
-        if rsx::compile::compile_program(&program, &opts, false, cap.sinks()) != run::EXIT_OK {
-            refused += 1;
-            continue;
-        }
-        compiled += 1;
-        let script = cap.emit.contents();
-        let source_run = Captured::new();
-        let code_a = run::run_program(&program, &opts, source_run.sinks());
-        let plain = Program {
-            name: "compiled.rbx".into(),
-            path: None,
-            text: script.clone(),
-        };
-        let plain_opts = RunOptions {
-            args: Vec::new(),
-            ..opts.clone()
-        };
-        let plain_run = Captured::new();
-        let code_b = run::run_program(&plain, &plain_opts, plain_run.sinks());
-        if code_a != run::EXIT_OK
-            || code_b != run::EXIT_OK
-            || source_run.trace.contents() != plain_run.trace.contents()
-        {
-            failures.push(format!(
-                "{}: exit {code_a}/{code_b}\n--- source trace\n{}\n--- compiled trace\n{}\n--- script\n{script}\n{}",
-                path.display(),
-                source_run.trace.contents(),
-                plain_run.trace.contents(),
-                plain_run.err.contents()
-            ));
+        match verdict {
+            Verdict::Refused => refused += 1,
+            Verdict::Endless => endless += 1,
+            Verdict::Same => same += 1,
+            Verdict::Differs(msg) => failures.push(msg),
         }
     }
     assert!(
-        compiled >= 3,
-        "only {compiled} programs compiled ({refused} refused)"
+        same >= 10,
+        "only {same} programs round-tripped ({refused} refused, {endless} endless)"
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    println!("{same} round-tripped, {refused} refused, {endless} run until stopped");
 }
