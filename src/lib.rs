@@ -14,6 +14,7 @@ pub mod interp;
 pub mod ir;
 pub mod lexer;
 pub mod parser;
+pub mod repl;
 pub mod resolve;
 pub mod robot;
 pub mod run;

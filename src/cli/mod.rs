@@ -79,6 +79,11 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Interactive control of a robot: type statements and see results line by line
+    Repl {
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {
         /// Test files or directories (default: tests/golden)
@@ -106,6 +111,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
+        Command::Repl { common } => crate::repl::run(&common.options()),
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]

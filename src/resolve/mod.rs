@@ -132,6 +132,10 @@ struct FileFrame {
     defined: HashSet<String>,
 }
 
+/// A saved main namespace (see [`Resolver::checkpoint`]).
+#[derive(Clone, Debug)]
+pub struct Checkpoint(Namespace);
+
 pub struct Resolver {
     /// The main namespace (program or REPL session).
     main: Namespace,
@@ -201,6 +205,17 @@ impl Resolver {
             .collect();
         v.sort();
         v
+    }
+
+    /// The top-level names as they are now (REPL: an entry that fails at
+    /// run time is rolled back to this).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint(self.main.clone())
+    }
+
+    /// Goes back to the names of a [`checkpoint`](Resolver::checkpoint).
+    pub fn rollback(&mut self, checkpoint: Checkpoint) {
+        self.main = checkpoint.0;
     }
 
     /// Resolves a whole program (or one REPL entry) against the main

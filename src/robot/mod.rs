@@ -96,6 +96,13 @@ pub trait Robot {
         let _ = name;
     }
 
+    /// Back to the start of a session (the REPL's `:reset`): every servo
+    /// travels to its initpos. Targets that keep the servo properties
+    /// themselves (the simulator) also restore their configured values.
+    fn reset(&mut self) -> Result<(), RobotError> {
+        self.exec(&Command::Restart)
+    }
+
     /// The simulated pod behind this target, if there is one (the REPL's
     /// `:servos` table).
     fn pod(&self) -> Option<&pod::Pod> {

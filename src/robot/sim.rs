@@ -56,6 +56,17 @@ impl Robot for SimRobot {
         self.pod.config.name.clone()
     }
 
+    fn reset(&mut self) -> Result<(), RobotError> {
+        // Properties back to the configuration, then a real (timed) travel
+        // from where the servos are to their initpos.
+        let at: Vec<i64> = self.pod.servos.iter().map(|s| s.pos).collect();
+        self.pod.reset();
+        for (servo, pos) in self.pod.servos.iter_mut().zip(at) {
+            servo.pos = pos;
+        }
+        self.exec(&Command::Restart)
+    }
+
     fn pod(&self) -> Option<&Pod> {
         Some(&self.pod)
     }

@@ -1,0 +1,276 @@
+//! One REPL session: a resolver and an interpreter shared by every entry, so
+//! variables, functions, macros and the robot's state carry from one line to
+//! the next.
+//!
+//! Each entry becomes its own source file (`<repl:N>`), is parsed, resolved
+//! against the session's names and run with [`Interp::run_chunk`]. A failing
+//! entry never ends the session: a syntax or name error keeps nothing of it
+//! (the resolver rolls back), and after a run-time error, a halt or Ctrl-C
+//! the names the entry declared are dropped again, while what earlier
+//! entries made stays as it was (changes the entry already made to existing
+//! variables and to the robot remain, as in any language).
+
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use crate::diag::{self, Diagnostic};
+use crate::interp::{Interp, StopKind};
+use crate::parser;
+use crate::repl::input::{entry_source, is_meta};
+use crate::repl::meta::{self, Meta};
+use crate::repl::output;
+use crate::resolve::Resolver;
+use crate::run::{self, Program, RunOptions};
+use crate::sink::Sinks;
+use crate::source::{FileId, SourceMap};
+
+/// How an entry went.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    Ok,
+    /// A syntax, name or run-time error, or a halt (already reported).
+    Failed,
+    /// Stopped by Ctrl-C (reported).
+    Interrupted,
+    /// `:reset` was asked for: call [`Session::reset`].
+    Reset,
+    /// `:quit`.
+    Quit,
+}
+
+pub struct Session {
+    resolver: Resolver,
+    pub interp: Interp,
+    sources: SourceMap,
+    entries: u32,
+    interrupt: Arc<AtomicBool>,
+    err: Box<dyn Write>,
+    color: bool,
+    seed: u64,
+    /// The trace writer while `:trace off` has put it aside.
+    trace_parked: Option<Box<dyn Write>>,
+}
+
+impl Session {
+    /// Builds the robot and the interpreter. `interrupt` is the flag Ctrl-C
+    /// sets (shared with the robot's clock).
+    pub fn new(opts: &RunOptions, mut sinks: Sinks, interrupt: Arc<AtomicBool>) -> Result<Session, String> {
+        let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
+        let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+        let mut interp = Interp::new(robot, out, opts.seed);
+        interp.interrupt = interrupt.clone();
+        let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
+        let trace_parked = if opts.trace {
+            interp.trace = Some(trace);
+            None
+        } else {
+            Some(trace)
+        };
+        Ok(Session {
+            resolver: Resolver::new(),
+            interp,
+            sources: SourceMap::new(),
+            entries: 0,
+            interrupt,
+            err: sinks.err,
+            color: sinks.color,
+            seed: opts.seed,
+            trace_parked,
+        })
+    }
+
+    /// The resolver (for completion).
+    pub fn resolver(&self) -> &Resolver {
+        &self.resolver
+    }
+
+    /// Runs one complete entry: a meta command or rsx text.
+    pub fn eval(&mut self, text: &str) -> Outcome {
+        self.entries += 1;
+        if is_meta(text) {
+            return self.meta(text);
+        }
+        let name = format!("<repl:{}>", self.entries);
+        let file = self.sources.add(name, None, entry_source(text));
+        self.run_file(file)
+    }
+
+    fn run_file(&mut self, file: FileId) -> Outcome {
+        let Some(text) = self.sources.get(file).map(|f| f.text.clone()) else {
+            return Outcome::Failed;
+        };
+        let parsed = parser::parse(&text, file);
+        if !parsed.diags.is_empty() {
+            self.report(&parsed.diags);
+            return Outcome::Failed;
+        }
+        let checkpoint = self.resolver.checkpoint();
+        let chunk = match self.resolver.resolve_main(&parsed.block, file, &mut self.sources) {
+            Ok(c) => c,
+            Err(diags) => {
+                self.report(&diags);
+                return Outcome::Failed;
+            }
+        };
+        self.interrupt.store(false, Ordering::SeqCst);
+        let result = self.interp.run_chunk(chunk);
+        self.interrupt.store(false, Ordering::SeqCst);
+        self.flush();
+        match result {
+            Ok(value) => {
+                if let Some(shown) = value.as_ref().and_then(output::result_text) {
+                    let _ = writeln!(self.interp.out, "{shown}");
+                    let _ = self.interp.out.flush();
+                }
+                Outcome::Ok
+            }
+            Err(e) => {
+                self.interp.robot.stop();
+                self.interrupt.store(false, Ordering::SeqCst);
+                self.resolver.rollback(checkpoint);
+                match &e.kind {
+                    StopKind::Halt(reason) => {
+                        self.message(&format!("halted: {reason}"));
+                        Outcome::Failed
+                    }
+                    StopKind::Interrupted => {
+                        self.message("interrupted");
+                        Outcome::Interrupted
+                    }
+                    StopKind::Error => {
+                        self.report(&[e.to_diagnostic()]);
+                        Outcome::Failed
+                    }
+                }
+            }
+        }
+    }
+
+    fn meta(&mut self, line: &str) -> Outcome {
+        let cmd = match meta::parse(line) {
+            Ok(c) => c,
+            Err(msg) => {
+                self.report(&[Diagnostic::bare(msg)]);
+                return Outcome::Failed;
+            }
+        };
+        match cmd {
+            Meta::Help => self.say(&meta::help_text()),
+            Meta::Servos => match self.interp.robot.pod() {
+                Some(pod) => {
+                    let table = output::servo_table(pod);
+                    self.say(&table)
+                }
+                None => {
+                    let label = self.interp.robot.label();
+                    self.say(&format!(
+                        "{label}: this target has no simulated pod to show; use prop(servo, name)\n"
+                    ))
+                }
+            },
+            Meta::Time => {
+                let line = output::time_text(self.interp.robot.now_ms());
+                self.say(&format!("{line}\n"))
+            }
+            Meta::Trace(on) => {
+                match on {
+                    Some(true) => {
+                        if let Some(t) = self.trace_parked.take() {
+                            self.interp.trace = Some(t);
+                        }
+                    }
+                    Some(false) => {
+                        if let Some(t) = self.interp.trace.take() {
+                            self.trace_parked = Some(t);
+                        }
+                    }
+                    None => {}
+                }
+                let state = if self.interp.trace.is_some() { "on" } else { "off" };
+                self.say(&format!("trace {state}\n"))
+            }
+            Meta::Load(path) => match Program::load(&path) {
+                Ok(p) => {
+                    let file = self.sources.add(p.name, p.path.as_deref(), p.text.as_str());
+                    self.run_file(file)
+                }
+                Err(msg) => {
+                    self.report(&[Diagnostic::bare(msg)]);
+                    Outcome::Failed
+                }
+            },
+            Meta::Reset => Outcome::Reset,
+            Meta::Quit => Outcome::Quit,
+        }
+    }
+
+    /// A fresh session on the same robot: every definition is forgotten,
+    /// the random generator starts again from the seed and the robot goes
+    /// back to its initpos (on the simulator its properties are restored
+    /// too). Robot time goes on: the robot is the same.
+    pub fn reset(self) -> (Session, Outcome) {
+        let old = self.interp;
+        let mut interp = Interp::new(old.robot, old.out, self.seed);
+        interp.interrupt = self.interrupt.clone();
+        interp.trace = old.trace;
+        interp.net = old.net;
+        let mut session = Session {
+            resolver: Resolver::new(),
+            interp,
+            sources: self.sources,
+            entries: self.entries,
+            interrupt: self.interrupt,
+            err: self.err,
+            color: self.color,
+            seed: self.seed,
+            trace_parked: self.trace_parked,
+        };
+        session.interrupt.store(false, Ordering::SeqCst);
+        let moved = session.interp.robot.reset();
+        let interrupted = session.interrupt.swap(false, Ordering::SeqCst);
+        let outcome = match moved {
+            Ok(()) => session.say("reset: every definition is forgotten; the robot is at initpos\n"),
+            Err(_) if interrupted => {
+                session.interp.robot.stop();
+                session.message("interrupted");
+                Outcome::Interrupted
+            }
+            Err(e) => {
+                session.interp.robot.stop();
+                session.report(&[Diagnostic::bare(format!(
+                    "reset: definitions are forgotten, but the robot could not go to initpos: {}",
+                    e.message
+                ))]);
+                Outcome::Failed
+            }
+        };
+        (session, outcome)
+    }
+
+    /// Writes REPL output (tables, help) to the program's output stream.
+    fn say(&mut self, text: &str) -> Outcome {
+        let _ = self.interp.out.write_all(text.as_bytes());
+        let _ = self.interp.out.flush();
+        Outcome::Ok
+    }
+
+    /// A one-line message on the diagnostics stream.
+    fn message(&mut self, text: &str) {
+        let _ = writeln!(self.err, "{text}");
+        let _ = self.err.flush();
+    }
+
+    fn report(&mut self, diags: &[Diagnostic]) {
+        let _ = diag::render_all(&self.sources, diags, self.color, &mut self.err);
+        let _ = self.err.flush();
+    }
+
+    /// Flushes printed output and the trace (before a prompt is shown).
+    pub fn flush(&mut self) {
+        let _ = self.interp.out.flush();
+        if let Some(t) = self.interp.trace.as_mut() {
+            let _ = t.flush();
+        }
+    }
+}
