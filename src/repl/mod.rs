@@ -40,7 +40,7 @@ pub fn run(opts: &RunOptions) -> i32 {
     if !interactive {
         sinks.color = false;
     }
-    let session = match Session::new(opts, sinks, interrupt) {
+    let mut session = match Session::new(opts, sinks, interrupt) {
         Ok(s) => s,
         Err(msg) => {
             eprintln!("error: {msg}");
@@ -58,6 +58,7 @@ pub fn run(opts: &RunOptions) -> i32 {
     } else {
         Reader::piped(Box::new(io::stdin().lock()))
     };
+    session.interactive = interactive;
     if interactive {
         println!(
             "rsx {} on {} ({}). Type :help for help, Ctrl-D to leave.",

@@ -50,6 +50,8 @@ pub struct Session {
     seed: u64,
     /// The trace writer while `:trace off` has put it aside.
     trace_parked: Option<Box<dyn Write>>,
+    /// On a terminal (Ctrl-C has echoed `^C`: messages start a new line).
+    pub interactive: bool,
 }
 
 impl Session {
@@ -77,6 +79,7 @@ impl Session {
             color: sinks.color,
             seed: opts.seed,
             trace_parked,
+            interactive: false,
         })
     }
 
@@ -135,7 +138,7 @@ impl Session {
                         Outcome::Failed
                     }
                     StopKind::Interrupted => {
-                        self.message("interrupted");
+                        self.interrupted();
                         Outcome::Interrupted
                     }
                     StopKind::Error => {
@@ -225,6 +228,7 @@ impl Session {
             color: self.color,
             seed: self.seed,
             trace_parked: self.trace_parked,
+            interactive: self.interactive,
         };
         session.interrupt.store(false, Ordering::SeqCst);
         let moved = session.interp.robot.reset();
@@ -233,7 +237,7 @@ impl Session {
             Ok(()) => session.say("reset: every definition is forgotten; the robot is at initpos\n"),
             Err(_) if interrupted => {
                 session.interp.robot.stop();
-                session.message("interrupted");
+                session.interrupted();
                 Outcome::Interrupted
             }
             Err(e) => {
@@ -253,6 +257,15 @@ impl Session {
         let _ = self.interp.out.write_all(text.as_bytes());
         let _ = self.interp.out.flush();
         Outcome::Ok
+    }
+
+    fn interrupted(&mut self) {
+        let text = if self.interactive {
+            "\ninterrupted"
+        } else {
+            "interrupted"
+        };
+        self.message(text);
     }
 
     /// A one-line message on the diagnostics stream.

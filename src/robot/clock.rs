@@ -61,11 +61,25 @@ impl Clock for PacedClock {
     }
 
     fn advance(&mut self, ms: i64) -> Result<(), String> {
+        // A command starts when the previous one has finished or now,
+        // whichever is later: time spent idle (computing, or at a REPL
+        // prompt) is not made up for by running later commands instantly.
+        let wall = Instant::now();
+        let prev_end = self.start + Duration::from_millis(self.now as u64);
+        if wall > prev_end {
+            if let Some(start) = wall.checked_sub(Duration::from_millis(self.now as u64)) {
+                self.start = start;
+            }
+        }
+        let before = self.now;
         self.now = self.now.saturating_add(ms.max(0));
         let due = self.start + Duration::from_millis(self.now as u64);
         loop {
             if let Some(flag) = &self.interrupt {
                 if flag.load(Ordering::Relaxed) {
+                    // Robot time stops where the interrupted command was.
+                    let reached = i64::try_from(self.start.elapsed().as_millis()).unwrap_or(i64::MAX);
+                    self.now = reached.clamp(before, self.now);
                     return Err("interrupted".to_string());
                 }
             }
@@ -76,5 +90,37 @@ impl Clock for PacedClock {
             // Short slices so Ctrl-C is noticed quickly.
             std::thread::sleep((due - now).min(Duration::from_millis(20)));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paced_commands_take_their_time_even_after_idling() {
+        let mut c = PacedClock::new(None);
+        std::thread::sleep(Duration::from_millis(60));
+        let t = Instant::now();
+        assert!(c.advance(50).is_ok());
+        assert!(t.elapsed() >= Duration::from_millis(50));
+        assert_eq!(c.now(), 50);
+    }
+
+    #[test]
+    fn interrupted_advance_stops_robot_time_where_it_was() {
+        let flag = Arc::new(AtomicBool::new(false));
+        let mut c = PacedClock::new(Some(flag.clone()));
+        assert!(c.advance(10).is_ok());
+        let setter = {
+            let flag = flag.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(Duration::from_millis(50));
+                flag.store(true, Ordering::SeqCst);
+            })
+        };
+        assert!(c.advance(600_000).is_err());
+        let _ = setter.join();
+        assert!(c.now() >= 10 && c.now() < 600_000, "robot time {}", c.now());
     }
 }

@@ -1,0 +1,2 @@
+func reach(p)
+  return p +

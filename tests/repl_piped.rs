@@ -1,0 +1,173 @@
+//! `rsx repl` with piped standard input, as golden-like cases: every
+//! `tests/repl/NAME.in` is fed to the built binary and what it wrote is
+//! compared with `NAME.out` (stdout), `NAME.err` (stderr; a missing file
+//! means stderr must be empty) and `NAME.exit` (the exit code; missing means
+//! 0). A first line `# args: FLAGS` adds flags after `rsx repl
+//! --virtual-time`. The cases run in `tests/repl/`, so `:load FILE` is
+//! relative to it. `RSX_BLESS=1` writes the expectation files instead.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+struct Run {
+    stdout: String,
+    stderr: String,
+    code: i32,
+}
+
+fn run_case(dir: &Path, input: &[u8], args: &[String]) -> Run {
+    let home = tempdir();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .arg("repl")
+        .arg("--virtual-time")
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .env("XDG_DATA_HOME", &home)
+        .env("HOME", &home)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the rsx binary starts");
+    {
+        let mut stdin = child.stdin.take().expect("stdin is piped");
+        stdin.write_all(input).expect("the REPL reads its input");
+    }
+    let out = child.wait_with_output().expect("the REPL finishes");
+    let _ = fs::remove_dir_all(&home);
+    Run {
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        code: out.status.code().unwrap_or(-1),
+    }
+}
+
+fn tempdir() -> PathBuf {
+    use std::sync::atomic::{AtomicU32, Ordering};
+    static N: AtomicU32 = AtomicU32::new(0);
+    let p = std::env::temp_dir().join(format!(
+        "rsx-repl-piped-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::SeqCst)
+    ));
+    fs::create_dir_all(&p).expect("a temporary directory");
+    p
+}
+
+fn header_args(input: &str) -> Vec<String> {
+    input
+        .lines()
+        .next()
+        .and_then(|l| l.strip_prefix("# args:"))
+        .map(|a| a.split_whitespace().map(str::to_string).collect())
+        .unwrap_or_default()
+}
+
+fn read_or(path: &Path, default: &str) -> String {
+    fs::read_to_string(path).unwrap_or_else(|_| default.to_string())
+}
+
+#[test]
+fn piped_cases() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/repl");
+    let bless = std::env::var_os("RSX_BLESS").is_some();
+    let mut cases: Vec<PathBuf> = fs::read_dir(&dir)
+        .expect("tests/repl exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "in"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 8, "expected the REPL cases in {}", dir.display());
+    let mut failures = Vec::new();
+    for case in &cases {
+        let input = fs::read_to_string(case).expect("case input is text");
+        let run = run_case(&dir, input.as_bytes(), &header_args(&input));
+        let (out, err, exit) = (
+            case.with_extension("out"),
+            case.with_extension("err"),
+            case.with_extension("exit"),
+        );
+        if bless {
+            fs::write(&out, &run.stdout).expect("write .out");
+            if run.stderr.is_empty() {
+                let _ = fs::remove_file(&err);
+            } else {
+                fs::write(&err, &run.stderr).expect("write .err");
+            }
+            if run.code == 0 {
+                let _ = fs::remove_file(&exit);
+            } else {
+                fs::write(&exit, format!("{}\n", run.code)).expect("write .exit");
+            }
+            continue;
+        }
+        let name = case
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let want_out = read_or(&out, "");
+        let want_err = read_or(&err, "");
+        let want_exit: i32 = read_or(&exit, "0")
+            .trim()
+            .parse()
+            .expect("NAME.exit holds a number");
+        if run.stdout != want_out {
+            failures.push(format!(
+                "{name}: stdout differs\n--- expected\n{want_out}--- got\n{}",
+                run.stdout
+            ));
+        }
+        if run.stderr != want_err {
+            failures.push(format!(
+                "{name}: stderr differs\n--- expected\n{want_err}--- got\n{}",
+                run.stderr
+            ));
+        }
+        if run.code != want_exit {
+            failures.push(format!("{name}: exit code {} (expected {want_exit})", run.code));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// The example of the task: two lines, one result.
+#[test]
+fn piped_lines_share_state() {
+    let dir = std::env::temp_dir();
+    let run = run_case(&dir, b"let x = 2\nprint(x * 21)\n", &[]);
+    assert_eq!(run.stdout, "42\n");
+    assert_eq!(run.stderr, "");
+    assert_eq!(run.code, 0);
+}
+
+/// Piped mode writes no prompt and no terminal control codes.
+#[test]
+fn piped_output_has_no_prompts_or_escapes() {
+    let dir = std::env::temp_dir();
+    let run = run_case(&dir, b"1 + 1\nfunc f()\nreturn 1\nend\nnosuch\n", &[]);
+    assert_eq!(run.stdout, "2\n");
+    for text in [&run.stdout, &run.stderr] {
+        assert!(!text.contains("rsx>"), "{text}");
+        assert!(!text.contains("...>"), "{text}");
+        assert!(!text.contains('\x1b'), "{text:?}");
+    }
+    assert!(run.stderr.contains("unknown command `nosuch`"), "{}", run.stderr);
+    assert_eq!(run.code, 1);
+}
+
+/// Input that is not UTF-8 is reported with its line and the REPL goes on.
+#[test]
+fn piped_invalid_utf8_line() {
+    let dir = std::env::temp_dir();
+    let run = run_case(&dir, b"print(1)\n\xff\xfe\nprint(2)\n", &[]);
+    assert_eq!(run.stdout, "1\n2\n");
+    assert!(
+        run.stderr.contains("line 2 of the input is not UTF-8"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(run.code, 1);
+}
