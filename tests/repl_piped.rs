@@ -34,7 +34,9 @@ fn run_case(dir: &Path, input: &[u8], args: &[String]) -> Run {
         .expect("the rsx binary starts");
     {
         let mut stdin = child.stdin.take().expect("stdin is piped");
-        stdin.write_all(input).expect("the REPL reads its input");
+        // The REPL may end before it has read everything (`:quit`, a
+        // target that cannot be reached): a broken pipe is no failure.
+        let _ = stdin.write_all(input);
     }
     let out = child.wait_with_output().expect("the REPL finishes");
     let _ = fs::remove_dir_all(&home);
@@ -170,4 +172,62 @@ fn piped_invalid_utf8_line() {
         run.stderr
     );
     assert_eq!(run.code, 1);
+}
+
+/// A target that cannot be reached is an error before the first line.
+#[test]
+fn unreachable_target_is_an_error() {
+    let dir = std::env::temp_dir();
+    let run = run_case(
+        &dir,
+        b"print(1)\n",
+        &["--target".into(), "nexus://127.0.0.1:9".into()],
+    );
+    assert_eq!(run.stdout, "");
+    assert!(
+        run.stderr.starts_with("error: cannot reach nexus://127.0.0.1:9"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(run.code, 1);
+}
+
+/// Ctrl-C (SIGINT) stops a piped session that is running a loop: the
+/// loop is reported as interrupted and the exit code is 130.
+#[cfg(unix)]
+#[test]
+fn sigint_stops_a_piped_session() {
+    use std::io::{BufRead, BufReader};
+    let home = tempdir();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["repl", "--virtual-time"])
+        .env("NO_COLOR", "1")
+        .env("HOME", &home)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the rsx binary starts");
+    let mut stdin = child.stdin.take().expect("stdin is piped");
+    stdin
+        .write_all(b"print(\"start\" + \"ed\"); while true do end\nprint(\"not reached\")\n")
+        .expect("write");
+    let mut out = BufReader::new(child.stdout.take().expect("stdout is piped"));
+    let mut first = String::new();
+    out.read_line(&mut first).expect("the first line");
+    assert_eq!(first, "started\n");
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success());
+    let output = child.wait_with_output().expect("the REPL ends");
+    let _ = fs::remove_dir_all(&home);
+    let mut rest = String::new();
+    let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+    assert_eq!(rest, "", "nothing runs after the interrupt");
+    assert!(String::from_utf8_lossy(&output.stderr).contains("interrupted"));
+    assert_eq!(output.status.code(), Some(130));
+    drop(stdin);
 }

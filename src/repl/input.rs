@@ -7,6 +7,7 @@
 //! continuation prompt on a terminal. A meta command (`:help`) is always one
 //! line.
 
+use std::ffi::OsString;
 use std::io::{self, BufRead};
 use std::path::PathBuf;
 
@@ -191,17 +192,18 @@ impl Reader {
 /// `~/.local/share/rsx/history` (XDG base directory rules: a relative
 /// `XDG_DATA_HOME` is ignored). None when there is no home.
 pub fn history_path() -> Option<PathBuf> {
-    let xdg = std::env::var_os("XDG_DATA_HOME")
-        .map(PathBuf::from)
-        .filter(|p| p.is_absolute());
+    history_path_from(std::env::var_os("XDG_DATA_HOME"), std::env::var_os("HOME"))
+}
+
+fn history_path_from(xdg: Option<OsString>, home: Option<OsString>) -> Option<PathBuf> {
+    let xdg = xdg.map(PathBuf::from).filter(|p| p.is_absolute());
     let base = match xdg {
         Some(p) => p,
-        None => {
-            let home = std::env::var_os("HOME")
-                .map(PathBuf::from)
-                .filter(|p| p.is_absolute())?;
-            home.join(".local").join("share")
-        }
+        None => home
+            .map(PathBuf::from)
+            .filter(|p| p.is_absolute())?
+            .join(".local")
+            .join("share"),
     };
     Some(base.join("rsx").join("history"))
 }
@@ -209,6 +211,25 @@ pub fn history_path() -> Option<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn history_file_follows_xdg() {
+        let p = |x: Option<&str>, h: Option<&str>| history_path_from(x.map(Into::into), h.map(Into::into));
+        assert_eq!(
+            p(Some("/x/data"), Some("/home/u")),
+            Some("/x/data/rsx/history".into())
+        );
+        assert_eq!(
+            p(None, Some("/home/u")),
+            Some("/home/u/.local/share/rsx/history".into())
+        );
+        // A relative XDG_DATA_HOME is ignored (XDG base directory rules).
+        assert_eq!(
+            p(Some("rel"), Some("/home/u")),
+            Some("/home/u/.local/share/rsx/history".into())
+        );
+        assert_eq!(p(Some(""), None), None);
+    }
 
     #[test]
     fn unfinished_blocks_need_more() {
