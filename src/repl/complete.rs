@@ -182,6 +182,18 @@ mod tests {
     }
 
     #[test]
+    fn standard_modules_after_import() {
+        let h = helper();
+        let mut modules: Vec<String> = MODULES.iter().map(|m| m.name.to_string()).collect();
+        modules.sort();
+        assert_eq!(h.candidates("import ", 7).1, modules);
+        // Only modules: no keyword or name follows `import`.
+        assert!(h.candidates("IMPORT wh", 9).1.iter().all(|c| modules.contains(c)));
+        // `reimport x` is not `import`.
+        assert_eq!(h.candidates("reimport wa", 11).1, vec!["wait", "wave"]);
+    }
+
+    #[test]
     fn meta_commands() {
         let h = helper();
         let (start, c) = h.candidates(":t", 2);
