@@ -61,6 +61,84 @@ pub fn needs_more(text: &str) -> bool {
     !is_meta(text) && parser::parse(&entry_source(text), FileId(0)).incomplete
 }
 
+/// Lines gathered into one entry. Short entries ask the parser after every
+/// line whether they are complete; past [`EXACT_LINES`] lines the parser is
+/// asked only when no block or bracket is open (counted per line with the
+/// lexer), so a long pasted block costs linear, not quadratic, time.
+#[derive(Debug, Default)]
+pub struct Gather {
+    text: String,
+    lines: usize,
+    /// `if`/`while`/`for`/`func`/`macro`/`try` not yet closed by `end`.
+    blocks: i64,
+    /// Open `(`, `[`, `{`.
+    brackets: i64,
+}
+
+/// Entries up to this many lines are checked with the parser on every line.
+pub const EXACT_LINES: usize = 100;
+
+impl Gather {
+    pub fn new(first: String) -> Gather {
+        let mut g = Gather::default();
+        g.count(&first);
+        g.text = first;
+        g.lines = 1;
+        g
+    }
+
+    pub fn push(&mut self, line: &str) {
+        self.count(line);
+        self.text.push('\n');
+        self.text.push_str(line);
+        self.lines += 1;
+    }
+
+    fn count(&mut self, line: &str) {
+        use crate::lexer::Token;
+        // Strings and comments end with their line, so lines lex alone.
+        for (tok, _) in crate::lexer::lex(line, FileId(0)).0 {
+            match tok {
+                Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try => {
+                    self.blocks += 1
+                }
+                Token::End => self.blocks -= 1,
+                Token::LParen | Token::LBracket | Token::LBrace => self.brackets += 1,
+                Token::RParen | Token::RBracket | Token::RBrace => self.brackets -= 1,
+                _ => {}
+            }
+        }
+    }
+
+    /// True when more lines should be read before the entry is run.
+    pub fn needs_more(&self) -> bool {
+        if self.lines > EXACT_LINES && (self.blocks > 0 || self.brackets > 0) && !is_meta(&self.text) {
+            return true;
+        }
+        needs_more(&self.text)
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    pub fn into_text(self) -> String {
+        self.text
+    }
+
+    pub fn lines(&self) -> usize {
+        self.lines
+    }
+
+    pub fn len(&self) -> usize {
+        self.text.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.text.is_empty()
+    }
+}
+
 /// The source text of an entry: what was typed, with its final line end.
 pub fn entry_source(text: &str) -> String {
     let mut s = String::with_capacity(text.len() + 1);
@@ -247,6 +325,22 @@ mod tests {
         assert!(!needs_more("print(1 + 2)"));
         assert!(!needs_more("let x = 2"));
         assert!(!needs_more(""));
+    }
+
+    #[test]
+    fn long_entries_gather_like_short_ones() {
+        let mut g = Gather::new("func f()".to_string());
+        for i in 0..3 * EXACT_LINES {
+            assert!(g.needs_more(), "after line {i}");
+            g.push(&format!("  let v{i} = [{i},"));
+            g.push(&format!("    {i}] # ) end"));
+        }
+        g.push("  return \"end (\"");
+        assert!(g.needs_more());
+        g.push("end");
+        assert!(!g.needs_more());
+        assert_eq!(g.lines(), 6 * EXACT_LINES + 3);
+        assert!(!crate::parser::parse(&entry_source(g.text()), FileId(0)).incomplete);
     }
 
     #[test]

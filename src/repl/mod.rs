@@ -27,7 +27,7 @@ use std::sync::Arc;
 use crate::run::{RunOptions, EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK};
 use crate::sink::Sinks;
 use complete::ReplHelper;
-use input::{needs_more, Read, Reader, CONTINUE, MAX_ENTRY_BYTES, MAX_ENTRY_LINES, PROMPT};
+use input::{Gather, Read, Reader, CONTINUE, MAX_ENTRY_BYTES, MAX_ENTRY_LINES, PROMPT};
 use session::{Outcome, Session};
 
 /// Runs the REPL on standard input; returns the exit code.
@@ -156,7 +156,7 @@ pub fn run_loop(mut session: Session, mut reader: Reader, running: &AtomicBool) 
 /// Reads lines until they make a complete entry.
 fn read_entry(reader: &mut Reader) -> Entry {
     let interactive = reader.interactive();
-    let mut entry = match read_line(reader, PROMPT) {
+    let first = match read_line(reader, PROMPT) {
         Ok(Read::Line(l)) => l,
         Ok(Read::Interrupted) => {
             eprintln!("(Ctrl-C stops a running command; Ctrl-D or :quit leaves)");
@@ -171,9 +171,9 @@ fn read_entry(reader: &mut Reader) -> Entry {
         Ok(Read::NotUtf8(_)) => return Entry::Skip { failed: true },
         Err(end) => return end,
     };
-    let mut lines = 1;
-    while needs_more(&entry) {
-        if entry.len() > MAX_ENTRY_BYTES || lines >= MAX_ENTRY_LINES {
+    let mut entry = Gather::new(first);
+    while entry.needs_more() {
+        if entry.len() > MAX_ENTRY_BYTES || entry.lines() >= MAX_ENTRY_LINES {
             eprintln!(
                 "error: this entry is longer than {MAX_ENTRY_LINES} lines or {MAX_ENTRY_BYTES} bytes \
                  and still unfinished; it was dropped (use :load FILE for long programs)"
@@ -181,11 +181,7 @@ fn read_entry(reader: &mut Reader) -> Entry {
             return Entry::Skip { failed: true };
         }
         match read_line(reader, CONTINUE) {
-            Ok(Read::Line(l)) => {
-                entry.push('\n');
-                entry.push_str(&l);
-                lines += 1;
-            }
+            Ok(Read::Line(l)) => entry.push(&l),
             // Ctrl-C abandons the unfinished entry.
             Ok(Read::Interrupted) => return Entry::Skip { failed: false },
             Ok(Read::Eof) if interactive => {
@@ -199,10 +195,10 @@ fn read_entry(reader: &mut Reader) -> Entry {
             Err(end) => return end,
         }
     }
-    if entry.trim().is_empty() {
+    if entry.text().trim().is_empty() {
         return Entry::Skip { failed: false };
     }
-    Entry::Text(entry)
+    Entry::Text(entry.into_text())
 }
 
 /// Reads one line; input errors are reported here (an unreadable line is
