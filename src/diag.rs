@@ -142,23 +142,22 @@ pub fn render(map: &SourceMap, diag: &Diagnostic, color: bool, out: &mut dyn Wri
     let primary = if color { Color::Red } else { Color::Primary };
     let mut report = Report::build(kind, (span.file, span.range()))
         .with_config(config)
-        .with_message(&diag.message)
-        .with_label(
-            Label::new((span.file, span.range()))
-                .with_message(diag.label.as_deref().unwrap_or(&diag.message))
-                .with_color(primary),
-        );
+        .with_message(&diag.message);
+    let secondary = if color { Color::Blue } else { Color::Primary };
+    let mut labels: Vec<(Span, &str, Color)> =
+        vec![(span, diag.label.as_deref().unwrap_or(&diag.message), primary)];
     for (s, text) in &diag.labels {
-        if map.get(s.file).is_none() {
-            continue;
+        if map.get(s.file).is_some() {
+            labels.push((clamp(map, *s), text, secondary));
         }
-        let s = clamp(map, *s);
-        let secondary = if color { Color::Blue } else { Color::Primary };
-        report = report.with_label(
-            Label::new((s.file, s.range()))
-                .with_message(text)
-                .with_color(secondary),
-        );
+    }
+    // ariadne starts a new source group (headed by the primary location)
+    // whenever a label lies above the one before it, so labels go in in
+    // source order (the primary file first): one group per file, with the
+    // right line in its header.
+    labels.sort_by_key(|(s, _, _)| (s.file != span.file, s.file, s.start, s.end));
+    for (s, text, c) in labels {
+        report = report.with_label(Label::new((s.file, s.range())).with_message(text).with_color(c));
     }
     if let Some(hint) = &diag.hint {
         report = report.with_help(hint);

@@ -24,6 +24,7 @@ pub enum LexError {
     BadFloat,
     Unterminated,
     BadEscape(char),
+    SingleQuoted,
 }
 
 /// Raw tokens as logos sees them (before keyword folding).
@@ -41,6 +42,9 @@ enum Raw {
     Float(f64),
     #[token("\"", lex_string)]
     Str(String),
+    /// `'...'`: a string in the wrong quotes, reported as one error.
+    #[regex(r"'[^'\n]*'?", single_quoted)]
+    SingleQuoted,
     #[token("\n")]
     Newline,
     #[token("+")]
@@ -96,6 +100,10 @@ fn parse_float(lex: &mut logos::Lexer<Raw>) -> Result<f64, LexError> {
         Ok(v) if v.is_finite() => Ok(v),
         _ => Err(LexError::BadFloat),
     }
+}
+
+fn single_quoted(_: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
+    Err(LexError::SingleQuoted)
 }
 
 /// Reads a string literal after its opening quote. A string ends at the
@@ -170,7 +178,6 @@ pub enum Token {
     Do,
     For,
     To,
-    Step,
     In,
     Break,
     Continue,
@@ -252,7 +259,6 @@ pub const KEYWORDS: &[(&str, Token)] = &[
     ("do", Token::Do),
     ("for", Token::For),
     ("to", Token::To),
-    ("step", Token::Step),
     ("in", Token::In),
     ("break", Token::Break),
     ("continue", Token::Continue),
@@ -404,6 +410,7 @@ fn convert(raw: Raw) -> Token {
         Raw::Int(n) => Token::Int(n),
         Raw::Float(x) => Token::Float(x),
         Raw::Str(s) => Token::Str(s),
+        Raw::SingleQuoted => Token::Error,
         Raw::Newline => Token::Newline,
         Raw::Plus => Token::Plus,
         Raw::Minus => Token::Minus,
@@ -439,8 +446,6 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
                 .with_label("not part of any token");
             if shown.is_alphabetic() {
                 d.with_hint("names use ASCII letters, digits and `_`")
-            } else if shown == '\'' {
-                d.with_hint("strings use double quotes: \"...\"")
             } else {
                 d
             }
@@ -451,6 +456,9 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
         LexError::BadFloat => Diagnostic::error("number literal is out of range", span),
         LexError::Unterminated => Diagnostic::error("unterminated string", span)
             .with_label("this string has no closing `\"` on its line"),
+        LexError::SingleQuoted => Diagnostic::error("strings use double quotes", span)
+            .with_label("single quotes do not make a string")
+            .with_hint("write \"...\""),
         LexError::BadEscape(c) => Diagnostic::error(
             format!("unknown escape `\\{}` in string", c.escape_default()),
             span,

@@ -20,9 +20,16 @@ pub struct RtError {
     pub message: String,
     pub span: Span,
     pub hint: Option<String>,
-    /// Calls that were running, innermost first: (what, call site).
-    pub trace: Vec<(String, Span)>,
+    /// Calls that were running, innermost first: (what, call site, how
+    /// many times that call was on the stack). At most [`MAX_FRAMES`]
+    /// entries are kept.
+    pub trace: Vec<(String, Span, usize)>,
+    /// Calls not kept in `trace` (beyond [`MAX_FRAMES`] entries).
+    pub dropped: usize,
 }
+
+/// How many distinct call frames an error keeps.
+pub const MAX_FRAMES: usize = 64;
 
 impl RtError {
     pub fn new(message: impl Into<String>, span: Span) -> RtError {
@@ -32,6 +39,7 @@ impl RtError {
             span,
             hint: None,
             trace: Vec::new(),
+            dropped: 0,
         }
     }
 
@@ -48,6 +56,7 @@ impl RtError {
             span,
             hint: None,
             trace: Vec::new(),
+            dropped: 0,
         }
     }
 
@@ -58,6 +67,22 @@ impl RtError {
             span,
             hint: None,
             trace: Vec::new(),
+            dropped: 0,
+        }
+    }
+
+    /// Records that the error passed out of a call of `what` made at
+    /// `span`; a call site already in the trace (recursion, direct or
+    /// mutual) is counted instead of listed again.
+    pub fn push_frame(&mut self, what: &str, span: Span) {
+        if let Some((_, _, n)) = self.trace.iter_mut().find(|(w, s, _)| *s == span && w == what) {
+            *n += 1;
+            return;
+        }
+        if self.trace.len() < MAX_FRAMES {
+            self.trace.push((what.to_string(), span, 1));
+        } else {
+            self.dropped += 1;
         }
     }
 
@@ -71,14 +96,7 @@ impl RtError {
         if let Some(h) = &self.hint {
             d = d.with_hint(h.clone());
         }
-        // Consecutive identical frames (recursion) are shown once.
-        let mut frames: Vec<(&String, Span, usize)> = Vec::new();
-        for (what, span) in &self.trace {
-            match frames.last_mut() {
-                Some((w, s, n)) if *w == what && *s == *span => *n += 1,
-                _ => frames.push((what, *span, 1)),
-            }
-        }
+        let frames = &self.trace;
         for (what, span, n) in frames.iter().take(4) {
             let times = if *n > 1 {
                 format!(" ({n} times)")
@@ -87,8 +105,9 @@ impl RtError {
             };
             d = d.with_secondary(*span, format!("in {what} called here{times}"));
         }
-        if frames.len() > 4 {
-            d = d.with_note(format!("... and {} more calls", frames.len() - 4));
+        let more: usize = frames.iter().skip(4).map(|(_, _, n)| n).sum::<usize>() + self.dropped;
+        if more > 0 {
+            d = d.with_note(format!("... and {more} more calls"));
         }
         d
     }

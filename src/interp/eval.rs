@@ -175,8 +175,8 @@ impl Interp {
                     },
                     other => rt_err(
                         format!(
-                            "cannot read field `{name}` of a {}: only maps have fields",
-                            other.type_name()
+                            "cannot read field `{name}` of {}: only maps have fields",
+                            other.a_type_name()
                         ),
                         *span,
                     ),
@@ -223,9 +223,10 @@ impl Interp {
                 if n != proto.arity as usize {
                     self.stack.truncate(base);
                     let s = if proto.arity == 1 { "" } else { "s" };
+                    let were = if n == 1 { "was" } else { "were" };
                     return rt_err(
                         format!(
-                            "`{}` takes {} argument{s}, but {n} were given",
+                            "`{}` takes {} argument{s}, but {n} {were} given",
                             proto.name, proto.arity
                         ),
                         span,
@@ -260,9 +261,7 @@ impl Interp {
                     Ok(Flow::Return(v)) => Ok(v),
                     Ok(_) => Ok(Value::Nil),
                     Err(mut e) => {
-                        if e.trace.len() < 64 {
-                            e.trace.push((format!("`{}`", closure.proto.name), span));
-                        }
+                        e.push_frame(&format!("`{}`", closure.proto.name), span);
                         Err(e)
                     }
                 }
@@ -272,7 +271,11 @@ impl Interp {
                 let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
                 if !ok {
                     return rt_err(
-                        format!("`{}` got {n} arguments, which it does not take", def.name),
+                        format!(
+                            "`{}` got {n} argument{}, which it does not take",
+                            def.name,
+                            if n == 1 { "" } else { "s" }
+                        ),
                         span,
                     );
                 }
@@ -281,7 +284,7 @@ impl Interp {
             other => {
                 self.stack.truncate(base);
                 rt_err(
-                    format!("cannot call a {}: it is not a function", other.type_name()),
+                    format!("cannot call {}: it is not a function", other.a_type_name()),
                     span,
                 )
             }
@@ -294,7 +297,7 @@ pub(crate) fn index(o: &Value, i: &Value, span: Span) -> RtResult<Value> {
     match o {
         Value::List(l) => {
             let l = l.borrow();
-            let idx = list_index(i, l.len(), span)?;
+            let idx = list_index(i, l.len(), "list", span)?;
             Ok(l[idx].clone())
         }
         Value::Map(m) => {
@@ -317,10 +320,10 @@ pub(crate) fn index(o: &Value, i: &Value, span: Span) -> RtResult<Value> {
         }
         Value::Str(s) => {
             let n = s.chars().count();
-            let idx = list_index(i, n, span)?;
+            let idx = list_index(i, n, "string", span)?;
             let c = s.chars().nth(idx).unwrap_or(' ');
             Ok(Value::str(c.encode_utf8(&mut [0; 4])))
         }
-        other => rt_err(format!("cannot index into a {}", other.type_name()), span),
+        other => rt_err(format!("cannot index into {}", other.a_type_name()), span),
     }
 }

@@ -113,8 +113,8 @@ impl Interp {
                     other => {
                         return rt_err(
                             format!(
-                                "cannot set field `{name}` on a {}: only maps have fields",
-                                other.type_name()
+                                "cannot set field `{name}` on {}: only maps have fields",
+                                other.a_type_name()
                             ),
                             *span,
                         )
@@ -292,8 +292,8 @@ impl Interp {
             other => {
                 return rt_err(
                     format!(
-                        "cannot loop over a {}: `for ... in` takes a list, a map or a string",
-                        other.type_name()
+                        "cannot loop over {}: `for ... in` takes a list, a map or a string",
+                        other.a_type_name()
                     ),
                     span,
                 )
@@ -377,7 +377,7 @@ impl Interp {
             match self.exec_block(&proto.body) {
                 Ok(_) => {}
                 Err(mut e) => {
-                    e.trace.push((format!("macro `{}`", proto.name), span));
+                    e.push_frame(&format!("macro `{}`", proto.name), span);
                     break Err(e);
                 }
             }
@@ -398,7 +398,7 @@ impl Interp {
         match o {
             Value::List(l) => {
                 let mut l = l.borrow_mut();
-                let idx = list_index(&i, l.len(), span)?;
+                let idx = list_index(&i, l.len(), "list", span)?;
                 l[idx] = v;
                 Ok(())
             }
@@ -416,16 +416,17 @@ impl Interp {
                 Ok(())
             }
             Value::Str(_) => rt_err("strings cannot be changed in place", span),
-            other => rt_err(format!("cannot index into a {}", other.type_name()), span),
+            other => rt_err(format!("cannot index into {}", other.a_type_name()), span),
         }
     }
 }
 
-/// A list index (negative counts from the end) checked against `len`.
-pub(crate) fn list_index(i: &Value, len: usize, span: Span) -> RtResult<usize> {
+/// An index into a list or string (`what`; negative counts from the end)
+/// checked against `len`.
+pub(crate) fn list_index(i: &Value, len: usize, what: &str, span: Span) -> RtResult<usize> {
     let Value::Int(n) = i else {
         return rt_err(
-            format!("a list index must be an int, not {}", i.type_name()),
+            format!("a {what} index must be an int, not {}", i.type_name()),
             span,
         );
     };
@@ -439,10 +440,10 @@ pub(crate) fn list_index(i: &Value, len: usize, span: Span) -> RtResult<usize> {
         Some(k) if k >= 0 && (k as usize) < len => Ok(k as usize),
         _ => Err(Box::new(
             RtError::new(
-                format!("index {n} is out of range for a list of length {len}"),
+                format!("index {n} is out of range for a {what} of length {len}"),
                 span,
             )
-            .with_hint("lists are indexed from 0; -1 is the last item"),
+            .with_hint(format!("{what}s are indexed from 0; -1 is the last item")),
         )),
     }
 }

@@ -17,7 +17,7 @@ pub(crate) fn neg(v: Value, span: Span) -> RtResult<Value> {
             None => overflow("-", span),
         },
         Value::Float(x) => Ok(Value::Float(-x)),
-        other => rt_err(format!("cannot negate a {}", other.type_name()), span),
+        other => rt_err(format!("cannot negate {}", other.a_type_name()), span),
     }
 }
 

@@ -119,6 +119,17 @@ impl Value {
         }
     }
 
+    /// The type name with its article, for messages: "an int", "a list".
+    pub fn a_type_name(&self) -> String {
+        let t = self.type_name();
+        let article = if t.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        format!("{article} {t}")
+    }
+
     /// Truthiness: `false`, `nil`, zero, and empty strings, lists and maps
     /// are false; everything else is true (as in Python).
     pub fn truthy(&self) -> bool {

@@ -113,7 +113,17 @@ where
             span: sp(e.span()),
         });
 
+    // A bare word key is its name as a string (`{end: 1}`), except the
+    // value words: `{true: 1}` has the bool key `true`.
+    let value_word = select! {
+        Token::True => (),
+        Token::False => (),
+        Token::On => (),
+        Token::Off => (),
+        Token::Nil => (),
+    };
     let map_key = field_name
+        .and_is(value_word.not())
         .then_ignore(just(Token::Colon).rewind())
         .map(|id| Expr {
             kind: ExprKind::Str(id.name),
@@ -415,11 +425,14 @@ where
         .labelled("while loop")
         .as_context();
 
+    // `step` is a word only here: elsewhere it is an ordinary name
+    // (`move 3 by -step`, LANGUAGE.md §2).
+    let step_word = select! { Token::Ident(n) if n == "step" => () }.labelled("`step`");
     let for_range = just(Token::Assign)
         .ignore_then(expr.clone())
         .then_ignore(just(Token::To))
         .then(expr.clone())
-        .then(just(Token::Step).ignore_then(expr.clone()).or_not())
+        .then(step_word.ignore_then(expr.clone()).or_not())
         .map(|((from, to), step)| (Some((from, to, step)), None));
     let for_in = just(Token::In)
         .ignore_then(expr.clone())

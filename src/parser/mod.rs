@@ -43,9 +43,28 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         .parse(simple.as_slice().map(eoi, |(t, s)| (t, s)))
         .into_output_errors();
     let mut incomplete = false;
+    // Where the lexer reported errors: a parse error later on the same line
+    // is a consequence of the same mistake (a string that ran to the end of
+    // the line, say) and is not reported again.
+    let lex_errors: Vec<usize> = diags
+        .iter()
+        .filter_map(|d| d.span)
+        .map(|s| s.start as usize)
+        .collect();
+    let after_lex_error = |at: usize| {
+        // An error at the end of the text belongs to its last line.
+        let at = src.get(..at).map_or(at, |t| t.trim_end().len());
+        lex_errors
+            .iter()
+            .any(|&l| l <= at && !src.get(l..at).is_some_and(|t| t.contains('\n')))
+    };
     for err in errors {
         if err.found().is_none() {
             incomplete = true;
+        }
+        // Text the lexer could not read has its own diagnostic already.
+        if matches!(err.found(), Some(Token::Error)) || after_lex_error(err.span().start) {
+            continue;
         }
         diags.push(to_diagnostic(&err, file));
     }

@@ -133,9 +133,14 @@ impl Resolver {
                 Some(m) => format!("{} to {m}", def.min_args),
                 None => format!("at least {}", def.min_args),
             };
-            let s = if expected == "1" { "" } else { "s" };
+            let singular = def.min_args == 1 && def.max_args.is_none_or(|m| m == 1);
+            let s = if singular { "" } else { "s" };
+            let were = if n == 1 { "was" } else { "were" };
             self.error(Diagnostic::error(
-                format!("`{}` takes {expected} argument{s}, but {n} were given", def.name),
+                format!(
+                    "`{}` takes {expected} argument{s}, but {n} {were} given",
+                    def.name
+                ),
                 span,
             ));
         }
@@ -150,6 +155,11 @@ impl Resolver {
                         Diagnostic::error(format!("`{n}` is a macro: run it as a statement"), f.span)
                             .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
                     );
+                    return Expr::Const(Value::Nil);
+                }
+                None => {
+                    self.undeclared(n, f.span, "function");
+                    let _: Vec<Expr> = args.iter().map(|a| self.expr(a)).collect();
                     return Expr::Const(Value::Nil);
                 }
                 _ => None,

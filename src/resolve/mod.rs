@@ -624,6 +624,9 @@ impl Resolver {
                     if callee == start {
                         if reported.insert(start) {
                             self.report_cycle(start, &p);
+                            // The other macros of this cycle are not
+                            // reported again for the same cycle.
+                            reported.extend(p.iter().map(|(id, _)| *id));
                         }
                         continue;
                     }

@@ -115,7 +115,13 @@ fn float_to_int(x: f64, f: &str, span: Span) -> RtResult<i64> {
     if x.is_finite() && x.abs() < 9.2e18 {
         Ok(x as i64)
     } else {
-        rt_err(format!("`{f}`: {x} does not fit in an int"), span)
+        rt_err(
+            format!(
+                "`{f}`: {} does not fit in an int",
+                crate::interp::value::format_float(x)
+            ),
+            span,
+        )
     }
 }
 

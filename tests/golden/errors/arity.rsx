@@ -1,0 +1,9 @@
+# rsx: check
+# Calls of builtins with the wrong number of arguments are found before the
+# program runs.
+print(len())
+print(len(1, 2))
+print(time(1))
+print(min())
+print(range(1, 2, 3, 4))
+print(pos())
