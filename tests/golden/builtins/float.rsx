@@ -1,0 +1,7 @@
+# float: ints and numeric strings become floats. Errors: other strings and
+# other types.
+print(float(2), float(-1), float(2.5), float("2.5"), float("1e3"), float(" 7 "))
+for v in ["x", "", true, nil, [1]] do
+  try float(v) catch e; print(e) end
+end
+float("one")
