@@ -6,7 +6,7 @@ fn golden_suite() {
     let summary = rsx::golden::run_paths(&["tests/golden".into()], false).expect("tests/golden is readable");
     let report = summary.report();
     assert!(
-        summary.results.len() >= 2,
+        summary.results.len() >= 80,
         "the suite should hold at least 80 cases, found {}",
         summary.results.len()
     );

@@ -421,7 +421,10 @@ impl Pod {
         for &(i, target) in targets {
             self.servos[i].pos = target;
         }
-        (seconds * 1000.0).ceil() as u64
+        // Round to whole microseconds first, so that float noise in an
+        // exact duration (0.425 s computed as 0.42500000000000004) does not
+        // round up to the next millisecond.
+        ((seconds * 1e6).round() / 1000.0).ceil() as u64
     }
 }
 

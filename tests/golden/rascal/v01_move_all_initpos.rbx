@@ -1,0 +1,1 @@
+move all to initpos

@@ -1,0 +1,1 @@
+jump 1 to maxpos

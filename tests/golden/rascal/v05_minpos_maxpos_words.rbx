@@ -1,0 +1,1 @@
+move 5 to minpos, 6 to maxpos

@@ -1,0 +1,1 @@
+maxspd all 50

@@ -1,0 +1,2 @@
+accel 2 30
+decel 2 15

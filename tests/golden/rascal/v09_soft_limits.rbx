@@ -1,0 +1,2 @@
+minpos 4 -1000
+maxpos 4 1000

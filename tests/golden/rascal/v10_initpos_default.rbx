@@ -1,0 +1,1 @@
+initpos all default

@@ -1,0 +1,1 @@
+invert 6 on

@@ -1,0 +1,3 @@
+digout 1 on
+wait 10
+digout 1 off

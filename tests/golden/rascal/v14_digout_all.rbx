@@ -1,0 +1,1 @@
+digout all off

@@ -1,0 +1,3 @@
+power all 60
+power 2 off
+power 2 on

@@ -1,0 +1,6 @@
+move 1 to -700
+move 1 to 700
+move 1 to -700
+move 1 to 700
+move 1 to -700
+move 1 to 700

@@ -1,0 +1,2 @@
+move 1 to 0
+move 2 to 0
