@@ -337,7 +337,7 @@ impl Token {
     fn starts_statement_after(&self) -> bool {
         matches!(
             self,
-            Token::Newline | Token::Semi | Token::Then | Token::Do | Token::Else
+            Token::Newline | Token::Semi | Token::Then | Token::Do | Token::Else | Token::Catch
         )
     }
 }

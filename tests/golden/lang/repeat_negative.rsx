@@ -22,3 +22,10 @@ let x = 10
 x -1
 let y = x -2
 print(x, y, x - 1, x-1)
+# After `catch` (no name), a statement may follow directly: the rule holds.
+runs = 1
+try
+  try error("x") catch sway -1 end
+catch e
+  print(e, runs)
+end
