@@ -190,14 +190,28 @@ fn as_float(v: &Value) -> Option<f64> {
 /// Ordering for `<` and friends: numbers, strings, and lists of those
 /// (lexicographically).
 pub fn compare(l: &Value, r: &Value) -> Option<Ordering> {
+    compare_at(l, r, 0)
+}
+
+/// How deeply nested lists `compare` follows: lists that contain
+/// themselves cannot be ordered.
+const MAX_COMPARE_DEPTH: usize = 50_000;
+
+fn compare_at(l: &Value, r: &Value, depth: usize) -> Option<Ordering> {
     match (l, r) {
         (Value::Int(a), Value::Int(b)) => Some(a.cmp(b)),
         (Value::Str(a), Value::Str(b)) => Some(a.cmp(b)),
         (Value::Bool(a), Value::Bool(b)) => Some(a.cmp(b)),
         (Value::List(a), Value::List(b)) => {
+            if Rc::ptr_eq(a, b) {
+                return Some(Ordering::Equal);
+            }
+            if depth >= MAX_COMPARE_DEPTH {
+                return None;
+            }
             let (a, b) = (a.borrow(), b.borrow());
             for (x, y) in a.iter().zip(b.iter()) {
-                match compare(x, y)? {
+                match compare_at(x, y, depth + 1)? {
                     Ordering::Equal => {}
                     o => return Some(o),
                 }

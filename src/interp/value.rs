@@ -6,6 +6,7 @@
 //! point.
 
 use std::cell::RefCell;
+use std::collections::HashSet;
 use std::fmt::{self, Write as _};
 use std::rc::Rc;
 
@@ -152,6 +153,16 @@ impl Value {
 
     /// Structural equality; numbers compare by value across int and float.
     pub fn equals(&self, other: &Value) -> bool {
+        self.equals_in(other, 0, &mut None)
+    }
+
+    /// `equals` at nesting `depth`. Below [`CYCLE_CHECK_DEPTH`] it simply
+    /// recurses; deeper, it records the pairs of lists/maps it has entered,
+    /// and meeting a pair again counts as equal (a pair is recorded only
+    /// while it is being compared or once it proved equal: any difference
+    /// ends the whole comparison). So structures that contain themselves
+    /// compare without endless recursion.
+    fn equals_in(&self, other: &Value, depth: usize, seen: &mut Option<HashSet<(usize, usize)>>) -> bool {
         match (self, other) {
             (Value::Nil, Value::Nil) => true,
             (Value::Bool(a), Value::Bool(b)) => a == b,
@@ -159,19 +170,25 @@ impl Value {
             (Value::Float(a), Value::Float(b)) => a == b,
             (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => (*a as f64) == *b,
             (Value::Str(a), Value::Str(b)) => a == b,
+            (Value::List(_) | Value::Map(_), _) if depth >= MAX_EQUALS_DEPTH => false,
             (Value::List(a), Value::List(b)) => {
-                if Rc::ptr_eq(a, b) {
+                if Rc::ptr_eq(a, b) || !enter(seen, depth, Rc::as_ptr(a) as usize, Rc::as_ptr(b) as usize) {
                     return true;
                 }
                 let (a, b) = (a.borrow(), b.borrow());
-                a.len() == b.len() && a.iter().zip(b.iter()).all(|(x, y)| x.equals(y))
+                a.len() == b.len()
+                    && a.iter()
+                        .zip(b.iter())
+                        .all(|(x, y)| x.equals_in(y, depth + 1, seen))
             }
             (Value::Map(a), Value::Map(b)) => {
-                if Rc::ptr_eq(a, b) {
+                if Rc::ptr_eq(a, b) || !enter(seen, depth, Rc::as_ptr(a) as usize, Rc::as_ptr(b) as usize) {
                     return true;
                 }
                 let (a, b) = (a.borrow(), b.borrow());
-                a.len() == b.len() && a.iter().all(|(k, v)| b.get(k).is_some_and(|w| v.equals(w)))
+                a.len() == b.len()
+                    && a.iter()
+                        .all(|(k, v)| b.get(k).is_some_and(|w| v.equals_in(w, depth + 1, seen)))
             }
             (Value::Func(a), Value::Func(b)) => Rc::ptr_eq(a, b),
             (Value::Native(a), Value::Native(b)) => std::ptr::eq(*a, *b),
@@ -254,6 +271,19 @@ impl Value {
             },
         }
     }
+}
+
+/// Nesting depth from which `equals` watches for cycles.
+const CYCLE_CHECK_DEPTH: usize = 32;
+
+/// Deepest nesting `equals` follows (the recursion must fit the stack);
+/// distinct containers nested deeper than this compare unequal.
+const MAX_EQUALS_DEPTH: usize = 50_000;
+
+/// Records that `equals` compares the containers at `a` and `b`; false when
+/// that pair was met before (deep enough to watch for cycles).
+fn enter(seen: &mut Option<HashSet<(usize, usize)>>, depth: usize, a: usize, b: usize) -> bool {
+    depth < CYCLE_CHECK_DEPTH || seen.get_or_insert_with(HashSet::new).insert((a, b))
 }
 
 /// Formats a float so that it always shows a decimal point: `2.0`, `2.5`,
