@@ -152,10 +152,10 @@ pub fn render(map: &SourceMap, diag: &Diagnostic, color: bool, out: &mut dyn Wri
         }
     }
     // ariadne starts a new source group (headed by the primary location)
-    // whenever a label lies above the one before it, so labels go in in
-    // source order (the primary file first): one group per file, with the
-    // right line in its header.
-    labels.sort_by_key(|(s, _, _)| (s.file != span.file, s.file, s.start, s.end));
+    // whenever a label ends on a line above the one before it, so labels go
+    // in in order of where they end (the primary file first): one group per
+    // file, with the right line in its header.
+    labels.sort_by_key(|(s, _, _)| (s.file != span.file, s.file, s.end, s.start));
     for (s, text, c) in labels {
         report = report.with_label(Label::new((s.file, s.range())).with_message(text).with_color(c));
     }

@@ -467,9 +467,22 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
     }
 }
 
+/// What an open bracket or block on the layout stack is.
+#[derive(Clone, Copy, PartialEq)]
+enum Open {
+    /// `(`, `[` or `{`: newlines inside are dropped.
+    Bracket,
+    /// A block that `end` closes (`if`, `while`, `for`, `func`, `macro`,
+    /// `try`): newlines inside separate statements again, also when the
+    /// block sits inside brackets (a multi-line `func (x) ... end` passed
+    /// as an argument).
+    Block,
+}
+
 /// Applies the line rules to a token list:
-/// - a newline inside `(`, `[` or `{`, or after a binary operator or a comma,
-///   does not end the statement and is dropped;
+/// - a newline inside `(`, `[` or `{` (and not inside a block opened
+///   within them), or after a binary operator or a comma, does not end the
+///   statement and is dropped;
 /// - a `:` outside brackets is a statement separator (Rascal's `:`), so it
 ///   becomes `;`;
 /// - at the start of a statement, `name -N` (space before the minus, none
@@ -477,24 +490,44 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
 ///   and the number become one negative integer.
 pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
-    let mut depth: u32 = 0;
+    let mut open: Vec<Open> = Vec::new();
     let mut iter = tokens.into_iter().peekable();
     while let Some((tok, span)) = iter.next() {
+        // A keyword after `.` or before a map key's `:` is a name.
+        let after_dot = matches!(out.last(), Some((Token::Dot, _)));
+        let before_colon = matches!(iter.peek(), Some((Token::Colon, _)));
         match tok {
-            Token::LParen | Token::LBracket | Token::LBrace => depth += 1,
-            Token::RParen | Token::RBracket | Token::RBrace => depth = depth.saturating_sub(1),
+            Token::LParen | Token::LBracket | Token::LBrace => open.push(Open::Bracket),
+            Token::RParen | Token::RBracket | Token::RBrace => {
+                // Blocks left open inside the brackets (a missing `end`,
+                // reported by the parser) close with them.
+                while let Some(o) = open.pop() {
+                    if o == Open::Bracket {
+                        break;
+                    }
+                }
+            }
+            Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try
+                if !after_dot && !before_colon =>
+            {
+                open.push(Open::Block)
+            }
+            Token::End if !after_dot && open.last() == Some(&Open::Block) => {
+                open.pop();
+            }
             _ => {}
         }
+        let in_brackets = open.last() == Some(&Open::Bracket);
         match tok {
             Token::Newline => {
                 let continues = out.last().map(|(t, _)| t.continues_line()).unwrap_or(false);
-                if depth > 0 || continues {
+                if in_brackets || continues {
                     continue;
                 }
                 out.push((Token::Newline, span));
             }
-            Token::Colon if depth == 0 => out.push((Token::Semi, span)),
-            Token::Minus if depth == 0 => {
+            Token::Colon if !in_brackets => out.push((Token::Semi, span)),
+            Token::Minus if !in_brackets => {
                 let at_repeat = match out.as_slice() {
                     [.., (before, _), (Token::Ident(_), name)] => {
                         before.starts_statement_after() && name.end < span.start

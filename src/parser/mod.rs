@@ -177,9 +177,14 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
         RichReason::Custom(msg) => Diagnostic::error(msg.clone(), span),
     };
     for (ctx, cs) in err.contexts() {
+        let what = pattern_text(ctx);
+        let what = what
+            .strip_prefix("a ")
+            .or_else(|| what.strip_prefix("an "))
+            .unwrap_or(&what);
         diag = diag.with_secondary(
             Span::new(file, cs.start, cs.end),
-            format!("while parsing this {}", pattern_text(ctx)),
+            format!("while parsing this {what}"),
         );
     }
     diag
