@@ -601,6 +601,17 @@ mod tests {
     }
 
     #[test]
+    fn blocks_inside_brackets_keep_newlines() {
+        let t = toks("f(func ()\na\nb\nend,\n1)");
+        let newlines = t.iter().filter(|t| **t == Token::Newline).count();
+        assert_eq!(newlines, 3, "{t:?}");
+        // Keywords used as names do not open or close blocks.
+        assert!(!toks("({end: 1,\nif: 2})").contains(&Token::Newline));
+        assert!(!toks("(m.end\n+ m.if)").contains(&Token::Newline));
+        assert_eq!(toks("step"), vec![Token::Ident("step".into())]);
+    }
+
+    #[test]
     fn strings_and_errors() {
         assert_eq!(toks(r#""a\n\"b""#), vec![Token::Str("a\n\"b".into())]);
         let (t, d) = lex("\"abc\nx", FileId(0));
