@@ -24,6 +24,7 @@ pub enum LexError {
     BadFloat,
     Unterminated,
     BadEscape(char),
+    SingleQuoted,
 }
 
 /// Raw tokens as logos sees them (before keyword folding).
@@ -41,6 +42,9 @@ enum Raw {
     Float(f64),
     #[token("\"", lex_string)]
     Str(String),
+    /// `'...'`: a string in the wrong quotes, reported as one error.
+    #[regex(r"'[^'\n]*'?", single_quoted)]
+    SingleQuoted,
     #[token("\n")]
     Newline,
     #[token("+")]
@@ -96,6 +100,10 @@ fn parse_float(lex: &mut logos::Lexer<Raw>) -> Result<f64, LexError> {
         Ok(v) if v.is_finite() => Ok(v),
         _ => Err(LexError::BadFloat),
     }
+}
+
+fn single_quoted(_: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
+    Err(LexError::SingleQuoted)
 }
 
 /// Reads a string literal after its opening quote. A string ends at the
@@ -329,7 +337,7 @@ impl Token {
     fn starts_statement_after(&self) -> bool {
         matches!(
             self,
-            Token::Newline | Token::Semi | Token::Then | Token::Do | Token::Else
+            Token::Newline | Token::Semi | Token::Then | Token::Do | Token::Else | Token::Catch
         )
     }
 }
@@ -402,6 +410,7 @@ fn convert(raw: Raw) -> Token {
         Raw::Int(n) => Token::Int(n),
         Raw::Float(x) => Token::Float(x),
         Raw::Str(s) => Token::Str(s),
+        Raw::SingleQuoted => Token::Error,
         Raw::Newline => Token::Newline,
         Raw::Plus => Token::Plus,
         Raw::Minus => Token::Minus,
@@ -437,8 +446,6 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
                 .with_label("not part of any token");
             if shown.is_alphabetic() {
                 d.with_hint("names use ASCII letters, digits and `_`")
-            } else if shown == '\'' {
-                d.with_hint("strings use double quotes: \"...\"")
             } else {
                 d
             }
@@ -449,6 +456,9 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
         LexError::BadFloat => Diagnostic::error("number literal is out of range", span),
         LexError::Unterminated => Diagnostic::error("unterminated string", span)
             .with_label("this string has no closing `\"` on its line"),
+        LexError::SingleQuoted => Diagnostic::error("strings use double quotes", span)
+            .with_label("single quotes do not make a string")
+            .with_hint("write \"...\""),
         LexError::BadEscape(c) => Diagnostic::error(
             format!("unknown escape `\\{}` in string", c.escape_default()),
             span,
@@ -457,9 +467,22 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
     }
 }
 
+/// What an open bracket or block on the layout stack is.
+#[derive(Clone, Copy, PartialEq)]
+enum Open {
+    /// `(`, `[` or `{`: newlines inside are dropped.
+    Bracket,
+    /// A block that `end` closes (`if`, `while`, `for`, `func`, `macro`,
+    /// `try`): newlines inside separate statements again, also when the
+    /// block sits inside brackets (a multi-line `func (x) ... end` passed
+    /// as an argument).
+    Block,
+}
+
 /// Applies the line rules to a token list:
-/// - a newline inside `(`, `[` or `{`, or after a binary operator or a comma,
-///   does not end the statement and is dropped;
+/// - a newline inside `(`, `[` or `{` (and not inside a block opened
+///   within them), or after a binary operator or a comma, does not end the
+///   statement and is dropped;
 /// - a `:` outside brackets is a statement separator (Rascal's `:`), so it
 ///   becomes `;`;
 /// - at the start of a statement, `name -N` (space before the minus, none
@@ -467,24 +490,44 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
 ///   and the number become one negative integer.
 pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
-    let mut depth: u32 = 0;
+    let mut open: Vec<Open> = Vec::new();
     let mut iter = tokens.into_iter().peekable();
     while let Some((tok, span)) = iter.next() {
+        // A keyword after `.` or before a map key's `:` is a name.
+        let after_dot = matches!(out.last(), Some((Token::Dot, _)));
+        let before_colon = matches!(iter.peek(), Some((Token::Colon, _)));
         match tok {
-            Token::LParen | Token::LBracket | Token::LBrace => depth += 1,
-            Token::RParen | Token::RBracket | Token::RBrace => depth = depth.saturating_sub(1),
+            Token::LParen | Token::LBracket | Token::LBrace => open.push(Open::Bracket),
+            Token::RParen | Token::RBracket | Token::RBrace => {
+                // Blocks left open inside the brackets (a missing `end`,
+                // reported by the parser) close with them.
+                while let Some(o) = open.pop() {
+                    if o == Open::Bracket {
+                        break;
+                    }
+                }
+            }
+            Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try
+                if !after_dot && !before_colon =>
+            {
+                open.push(Open::Block)
+            }
+            Token::End if !after_dot && open.last() == Some(&Open::Block) => {
+                open.pop();
+            }
             _ => {}
         }
+        let in_brackets = open.last() == Some(&Open::Bracket);
         match tok {
             Token::Newline => {
                 let continues = out.last().map(|(t, _)| t.continues_line()).unwrap_or(false);
-                if depth > 0 || continues {
+                if in_brackets || continues {
                     continue;
                 }
                 out.push((Token::Newline, span));
             }
-            Token::Colon if depth == 0 => out.push((Token::Semi, span)),
-            Token::Minus if depth == 0 => {
+            Token::Colon if !in_brackets => out.push((Token::Semi, span)),
+            Token::Minus if !in_brackets => {
                 let at_repeat = match out.as_slice() {
                     [.., (before, _), (Token::Ident(_), name)] => {
                         before.starts_statement_after() && name.end < span.start
@@ -555,6 +598,17 @@ mod tests {
         assert_eq!(toks("x - 2").len(), 3);
         assert_eq!(toks("x-2").len(), 3);
         assert_eq!(toks("y = x -2").len(), 5);
+    }
+
+    #[test]
+    fn blocks_inside_brackets_keep_newlines() {
+        let t = toks("f(func ()\na\nb\nend,\n1)");
+        let newlines = t.iter().filter(|t| **t == Token::Newline).count();
+        assert_eq!(newlines, 3, "{t:?}");
+        // Keywords used as names do not open or close blocks.
+        assert!(!toks("({end: 1,\nif: 2})").contains(&Token::Newline));
+        assert!(!toks("(m.end\n+ m.if)").contains(&Token::Newline));
+        assert_eq!(toks("step"), vec![Token::Ident("step".into())]);
     }
 
     #[test]

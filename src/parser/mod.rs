@@ -43,9 +43,28 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         .parse(simple.as_slice().map(eoi, |(t, s)| (t, s)))
         .into_output_errors();
     let mut incomplete = false;
+    // Where the lexer reported errors: a parse error later on the same line
+    // is a consequence of the same mistake (a string that ran to the end of
+    // the line, say) and is not reported again.
+    let lex_errors: Vec<usize> = diags
+        .iter()
+        .filter_map(|d| d.span)
+        .map(|s| s.start as usize)
+        .collect();
+    let after_lex_error = |at: usize| {
+        // An error at the end of the text belongs to its last line.
+        let at = src.get(..at).map_or(at, |t| t.trim_end().len());
+        lex_errors
+            .iter()
+            .any(|&l| l <= at && !src.get(l..at).is_some_and(|t| t.contains('\n')))
+    };
     for err in errors {
         if err.found().is_none() {
             incomplete = true;
+        }
+        // Text the lexer could not read has its own diagnostic already.
+        if matches!(err.found(), Some(Token::Error)) || after_lex_error(err.span().start) {
+            continue;
         }
         diags.push(to_diagnostic(&err, file));
     }
@@ -158,9 +177,14 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
         RichReason::Custom(msg) => Diagnostic::error(msg.clone(), span),
     };
     for (ctx, cs) in err.contexts() {
+        let what = pattern_text(ctx);
+        let what = what
+            .strip_prefix("a ")
+            .or_else(|| what.strip_prefix("an "))
+            .unwrap_or(&what);
         diag = diag.with_secondary(
             Span::new(file, cs.start, cs.end),
-            format!("while parsing this {}", pattern_text(ctx)),
+            format!("while parsing this {what}"),
         );
     }
     diag
