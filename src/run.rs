@@ -55,6 +55,8 @@ pub struct RunOptions {
     pub world: Option<PathBuf>,
     pub robot: Option<String>,
     pub hub: Option<String>,
+    pub token: Option<String>,
+    pub report_every: Option<i64>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Arguments for the program (`args()`).
@@ -157,8 +159,14 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     };
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
     let mut interp = Interp::new(robot, out, opts.seed);
-    interp.interrupt = interrupt;
+    interp.set_interrupt(interrupt);
     interp.args = opts.args.clone();
+    interp.net_config = crate::net::NetConfig {
+        hub: opts.hub.clone(),
+        robot: opts.robot.clone(),
+        token: opts.token.clone(),
+        report_every: opts.report_every,
+    };
     if opts.trace {
         interp.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
@@ -166,6 +174,9 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let _ = interp.out.flush();
     if let Some(t) = interp.trace.as_mut() {
         let _ = t.flush();
+    }
+    if let Some(net) = interp.net.as_mut() {
+        net.link.close();
     }
     match result {
         Ok(_) => EXIT_OK,

@@ -44,9 +44,15 @@ pub struct CommonArgs {
     /// This robot's name on the message hub
     #[arg(long, value_name = "NAME")]
     pub robot: Option<String>,
-    /// Message hub address (HOST:PORT)
+    /// Message hub address (HOST:PORT), the default for `winsock()`
     #[arg(long, value_name = "ADDR")]
     pub hub: Option<String>,
+    /// Token the hub asks for (when it listens beyond loopback)
+    #[arg(long, value_name = "SECRET")]
+    pub token: Option<String>,
+    /// Broadcast a `position` report every MS of robot time
+    #[arg(long, value_name = "MS")]
+    pub report_every: Option<i64>,
 }
 
 impl CommonArgs {
@@ -60,6 +66,8 @@ impl CommonArgs {
             world: self.world.clone(),
             robot: self.robot.clone(),
             hub: self.hub.clone(),
+            token: self.token.clone(),
+            report_every: self.report_every,
             interrupt: None,
             args: Vec::new(),
         }
@@ -103,6 +111,35 @@ pub enum Command {
     Repl {
         #[command(flatten)]
         common: CommonArgs,
+    },
+    /// Run the message hub robots connect to
+    Hub {
+        /// Address to listen on (a non-loopback address needs --token)
+        #[arg(long, default_value = "127.0.0.1:7070", value_name = "ADDR")]
+        listen: String,
+        /// Every robot must present this token
+        #[arg(long, value_name = "SECRET")]
+        token: Option<String>,
+        /// Also log every message routed
+        #[arg(long)]
+        log_messages: bool,
+    },
+    /// Start the hub and several robots (each with its own program, pod and world) and interleave their logs
+    Scenario {
+        /// The scenario file (TOML)
+        file: PathBuf,
+        /// One shared virtual clock: identical output on every run, no waiting
+        #[arg(long)]
+        virtual_time: bool,
+        /// Log every robot command too
+        #[arg(long)]
+        trace: bool,
+        /// Base seed (each robot gets seed + its index)
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Draw the run as a timeline (SVG; with --virtual-time)
+        #[arg(long, value_name = "FILE.svg")]
+        timeline: Option<PathBuf>,
     },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {
@@ -156,6 +193,42 @@ pub fn dispatch(cli: Cli) -> i32 {
             run::check_programs(&programs, Sinks::stdio())
         }
         Command::Repl { common } => crate::repl::run(&common.options()),
+        Command::Hub {
+            listen,
+            token,
+            log_messages,
+        } => crate::net::hub::run_hub(
+            &listen,
+            crate::net::hub::HubConfig {
+                token,
+                log: true,
+                log_messages,
+                ..Default::default()
+            },
+        ),
+        Command::Scenario {
+            file,
+            virtual_time,
+            trace,
+            seed,
+            timeline,
+        } => {
+            if timeline.is_some() && !virtual_time {
+                return usage_error(
+                    "--timeline needs --virtual-time (the picture is drawn from the recorded run)",
+                );
+            }
+            crate::scenario::run_cli(
+                &file,
+                &crate::scenario::ScenarioOptions {
+                    virtual_time,
+                    trace,
+                    seed,
+                    timeline,
+                    interrupt: None,
+                },
+            )
+        }
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]

@@ -168,7 +168,7 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     let mut interp = Interp::new(Box::new(recorder), out, opts.seed);
     interp.args = opts.args.clone();
     if let Some(flag) = &opts.interrupt {
-        interp.interrupt = flag.clone();
+        interp.set_interrupt(flag.clone());
     }
     let result = interp.run_chunk(chunk);
     let _ = interp.out.flush();

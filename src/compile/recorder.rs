@@ -124,6 +124,13 @@ impl Robot for Recorder {
         self.sim.stop()
     }
 
+    fn messaging_allowed(&self) -> Result<(), String> {
+        Err(
+            "`rsx compile` cannot compile a program that talks to other robots: plain Rascal has no messages"
+                .into(),
+        )
+    }
+
     fn label(&self) -> String {
         self.sim.label()
     }

@@ -42,11 +42,6 @@ pub(crate) enum Flow {
     Return(Value),
 }
 
-/// Per-session extension state for messaging (set by the `net` layer).
-pub trait Extension: std::any::Any {
-    fn as_any(&mut self) -> &mut dyn std::any::Any;
-}
-
 pub struct Interp {
     pub globals: Vec<Value>,
     stack: Vec<Value>,
@@ -64,8 +59,12 @@ pub struct Interp {
     pub rng: ChaCha8Rng,
     pub seed: u64,
     pub interrupt: Arc<AtomicBool>,
-    /// Messaging state, when the program talks to a hub.
-    pub net: Option<Box<dyn Extension>>,
+    /// Messaging state, once the program talks to a hub.
+    pub net: Option<crate::net::Messenger>,
+    /// How to reach the hub (`--hub`, `--robot`, a scenario).
+    pub net_config: crate::net::NetConfig,
+    /// Set when the whole system must halt (a `halt` message).
+    pub halt: crate::net::HaltSignal,
     /// The program's command-line arguments (`args()`).
     pub args: Vec<String>,
     /// Steps between interrupt checks.
@@ -92,6 +91,8 @@ impl Interp {
             seed,
             interrupt: Arc::new(AtomicBool::new(false)),
             net: None,
+            net_config: crate::net::NetConfig::default(),
+            halt: crate::net::HaltSignal::default(),
             args: Vec::new(),
             tick: 0,
         }
@@ -192,9 +193,24 @@ impl Interp {
     fn check_interrupt(&mut self, span: Span) -> RtResult<()> {
         self.tick = self.tick.wrapping_add(1);
         if self.tick & 0x3ff == 0 && self.interrupt.load(Ordering::Relaxed) {
-            return Err(Box::new(RtError::interrupted(span)));
+            return Err(self.stop_error(span));
         }
         Ok(())
+    }
+
+    /// The error that ends a program whose interrupt flag is set: a halt
+    /// when the system was told to halt, else an interruption (Ctrl-C).
+    pub fn stop_error(&self, span: Span) -> Box<RtError> {
+        match self.halt.reason() {
+            Some(reason) => Box::new(RtError::halt(reason, span)),
+            None => Box::new(RtError::interrupted(span)),
+        }
+    }
+
+    /// Makes `halt` share this interpreter's interrupt flag.
+    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
+        self.interrupt = flag.clone();
+        self.halt = crate::net::HaltSignal::new(flag);
     }
 
     /// Writes one line of `print` output.

@@ -162,7 +162,7 @@ impl Interp {
         span: Span,
     ) -> RtResult<()> {
         if self.interrupt.load(std::sync::atomic::Ordering::Relaxed) {
-            return Err(Box::new(RtError::interrupted(span)));
+            return Err(self.stop_error(span));
         }
         let start = self.robot.now_ms();
         match self.robot.exec_at(cmd, span) {
@@ -177,7 +177,7 @@ impl Interp {
                     // A trace that cannot be written must not stop the robot.
                     let _ = t.write_all(line.as_bytes());
                 }
-                Ok(())
+                crate::stdlib::msg::report_if_due(self, span)
             }
             Err(e) => {
                 let at = match e.at {
@@ -190,7 +190,7 @@ impl Interp {
                     ArgRef::Value { group } => spans.get(group).map(|(_, v)| *v).unwrap_or(span),
                 };
                 if e.message == "interrupted" {
-                    return Err(Box::new(RtError::interrupted(at)));
+                    return Err(self.stop_error(at));
                 }
                 let mut err = RtError::new(e.message, at);
                 if let Some(h) = e.hint {

@@ -124,7 +124,9 @@ async fn read_frame(stream: &mut tokio::net::tcp::OwnedReadHalf) -> Result<Optio
 fn valid_name(name: &str) -> bool {
     !name.is_empty()
         && name.len() <= 64
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 fn token_ok(expected: &Option<String>, given: &Option<String>) -> bool {
@@ -176,7 +178,13 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         Ok(Ok(Some(Frame::Hello { name, token }))) => (name, token),
         Ok(Ok(None)) => return,
         Ok(Ok(Some(_))) => {
-            send_now(&mut writer, &Frame::Error { reason: "the first frame must be hello".into() }).await;
+            send_now(
+                &mut writer,
+                &Frame::Error {
+                    reason: "the first frame must be hello".into(),
+                },
+            )
+            .await;
             return;
         }
         Ok(Err(e)) => {
@@ -184,7 +192,13 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
             return;
         }
         Err(_) => {
-            send_now(&mut writer, &Frame::Error { reason: "no hello in time".into() }).await;
+            send_now(
+                &mut writer,
+                &Frame::Error {
+                    reason: "no hello in time".into(),
+                },
+            )
+            .await;
             return;
         }
     };
@@ -192,7 +206,13 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         if config.log {
             eprintln!("hub: refused {peer}: bad token");
         }
-        send_now(&mut writer, &Frame::Refused { reason: "bad token".into() }).await;
+        send_now(
+            &mut writer,
+            &Frame::Refused {
+                reason: "bad token".into(),
+            },
+        )
+        .await;
         return;
     }
     if !valid_name(&name) {
@@ -206,10 +226,28 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         return;
     }
     let (tx, mut rx) = mpsc::channel::<Arc<[u8]>>(config.queue);
-    let (serial, others) = {
+    let registered = {
         let mut guard = lock(&reg);
         if guard.clients.contains_key(&name) {
-            drop(guard);
+            None
+        } else {
+            guard.next_serial += 1;
+            let serial = guard.next_serial;
+            let others: Vec<String> = guard.clients.keys().cloned().collect();
+            guard.clients.insert(
+                name.clone(),
+                Client {
+                    tx: tx.clone(),
+                    tasks: Default::default(),
+                    serial,
+                },
+            );
+            Some((serial, others))
+        }
+    };
+    let (serial, others) = match registered {
+        Some(x) => x,
+        None => {
             if config.log {
                 eprintln!("hub: refused {peer}: the name {name} is taken");
             }
@@ -222,18 +260,6 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
             .await;
             return;
         }
-        guard.next_serial += 1;
-        let serial = guard.next_serial;
-        let others: Vec<String> = guard.clients.keys().cloned().collect();
-        guard.clients.insert(
-            name.clone(),
-            Client {
-                tx: tx.clone(),
-                tasks: Default::default(),
-                serial,
-            },
-        );
-        (serial, others)
     };
     if config.log {
         eprintln!("hub: {name} joined from {peer}");
@@ -392,7 +418,9 @@ fn frame_name(f: &Frame) -> &'static str {
 fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
-    let Ok(bytes) = wire::encode(&Frame::Msg(m)) else { return };
+    let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
+        return;
+    };
     let bytes: Arc<[u8]> = Arc::from(bytes);
     match to {
         None => {
@@ -402,7 +430,10 @@ fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubCo
         Some(target) => {
             let sent = {
                 let guard = lock(reg);
-                guard.clients.get(&target).map(|c| c.tx.try_send(bytes.clone()).is_ok())
+                guard
+                    .clients
+                    .get(&target)
+                    .map(|c| c.tx.try_send(bytes.clone()).is_ok())
             };
             match sent {
                 Some(true) => {}
@@ -446,7 +477,9 @@ impl HubHandle {
                     return;
                 };
                 rt.block_on(async move {
-                    let Ok(listener) = TcpListener::from_std(std_listener) else { return };
+                    let Ok(listener) = TcpListener::from_std(std_listener) else {
+                        return;
+                    };
                     tokio::select! {
                         _ = serve(listener, config) => {}
                         _ = rx => {}

@@ -42,7 +42,9 @@ pub enum Frame {
     Msg(Message),
     /// Robot → hub: the tasks this robot offers (option → valid selections,
     /// `null` for any), for `start()`.
-    Offer { tasks: serde_json::Map<String, serde_json::Value> },
+    Offer {
+        tasks: serde_json::Map<String, serde_json::Value>,
+    },
     /// Robot → hub: what does `robot` offer? Hub → robot: the answer
     /// (`connected` false when no such robot is connected).
     Query { robot: String },

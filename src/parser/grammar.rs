@@ -494,7 +494,32 @@ where
         )))
         .map(StmtKind::Import);
 
-    let catch_var = ident.then_ignore(choice((sep, just(Token::End).ignored())).rewind());
+    // `catch e` names the error unless the word goes on as a statement of
+    // its own (`catch print("x")`, `catch x = 1`): a name after `catch`
+    // followed by `(`, `[`, `.`, `=`, `,` or an operator is the handler's
+    // first statement instead.
+    let continues_statement = one_of([
+        Token::LParen,
+        Token::LBracket,
+        Token::Dot,
+        Token::Assign,
+        Token::Comma,
+        Token::Plus,
+        Token::Minus,
+        Token::Star,
+        Token::Slash,
+        Token::SlashSlash,
+        Token::Percent,
+        Token::EqEq,
+        Token::NotEq,
+        Token::Lt,
+        Token::Le,
+        Token::Gt,
+        Token::Ge,
+        Token::And,
+        Token::Or,
+    ]);
+    let catch_var = ident.then_ignore(continues_statement.not().rewind());
     let try_stmt = just(Token::Try)
         .ignore_then(block.clone())
         .then_ignore(just(Token::Catch))

@@ -61,7 +61,7 @@ impl Session {
         let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         let mut interp = Interp::new(robot, out, opts.seed);
-        interp.interrupt = interrupt.clone();
+        interp.set_interrupt(interrupt.clone());
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.trace = Some(trace);
@@ -215,7 +215,7 @@ impl Session {
     pub fn reset(self) -> (Session, Outcome) {
         let old = self.interp;
         let mut interp = Interp::new(old.robot, old.out, self.seed);
-        interp.interrupt = self.interrupt.clone();
+        interp.set_interrupt(self.interrupt.clone());
         interp.trace = old.trace;
         interp.net = old.net;
         let mut session = Session {

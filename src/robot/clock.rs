@@ -12,6 +12,11 @@ pub trait Clock {
     fn now(&self) -> i64;
     /// Lets `ms` of robot time pass. Fails only when interrupted.
     fn advance(&mut self, ms: i64) -> Result<(), String>;
+    /// `ms` of robot time passed while the robot waited for something
+    /// outside it (a message): the time is already gone, so nothing sleeps.
+    fn passed(&mut self, ms: i64) {
+        let _ = self.advance(ms);
+    }
 }
 
 /// Robot time that runs as fast as the CPU allows.
@@ -58,6 +63,14 @@ impl PacedClock {
 impl Clock for PacedClock {
     fn now(&self) -> i64 {
         self.now
+    }
+
+    fn passed(&mut self, ms: i64) {
+        self.now = self.now.saturating_add(ms.max(0));
+        // Robot time and the wall clock agree again from here.
+        if let Some(start) = Instant::now().checked_sub(Duration::from_millis(self.now as u64)) {
+            self.start = start;
+        }
     }
 
     fn advance(&mut self, ms: i64) -> Result<(), String> {

@@ -46,6 +46,10 @@ impl Robot for EmitRobot {
         self.sim.sleep_ms(ms)
     }
 
+    fn waited(&mut self, ms: i64) {
+        self.sim.waited(ms)
+    }
+
     fn stop(&mut self) {
         self.sim.stop()
     }

@@ -90,6 +90,18 @@ pub trait Robot {
         Ok(self.now_ms())
     }
 
+    /// Whether the program may talk to other robots on this target
+    /// (`compile` refuses: a plain script cannot depend on messages).
+    fn messaging_allowed(&self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// `ms` of robot time passed while the program waited for a message
+    /// (the time is already gone: nothing sleeps).
+    fn waited(&mut self, ms: i64) {
+        let _ = self.sleep_ms(ms);
+    }
+
     /// A macro is about to run `count` times (`count <= 0`: forever).
     /// `plain` is true when its body is plain Rascal (constant commands and
     /// calls of plain macros only); `origin` is the call, `defined` the

@@ -110,6 +110,10 @@ impl Robot for SimRobot {
         self.clock.advance(ms)
     }
 
+    fn waited(&mut self, ms: i64) {
+        self.clock.passed(ms)
+    }
+
     fn stop(&mut self) {}
 
     fn label(&self) -> String {

@@ -398,9 +398,15 @@ fn sensor(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
 
 fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     if args.len() == 2 {
-        return Err(Box::new(RtError::new("No connection", span).with_hint(
-            "`synchronize(robot, ms)` needs the message hub: call `winsock(addr)` first",
-        )));
+        let robot = match &args[0] {
+            Value::Str(s) => s.to_string(),
+            other => return type_err("synchronize", "a robot name and a time in ms", other, span),
+        };
+        let ms = match &args[1] {
+            Value::Int(n) if *n >= 0 => *n,
+            other => return type_err("synchronize", "a time of 0 or more ms", other, span),
+        };
+        return super::msg::synchronize_with(it, &robot, ms, span);
     }
     let ms = match arg(&args, 0) {
         Value::Int(n) => *n,
@@ -415,20 +421,21 @@ fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value>
     }
     it.robot.sleep_ms(ms).map_err(|m| {
         if m == "interrupted" {
-            Box::new(RtError::interrupted(span))
+            it.stop_error(span)
         } else {
             robot_err(m, span)
         }
     })?;
+    super::msg::report_if_due(it, span)?;
     Ok(Value::Nil)
 }
 
-fn winsock(_: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
-    Ok(Value::Bool(false))
+fn winsock(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    super::msg::winsock(it, args, span)
 }
 
-fn start(_: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
-    rt_err("No connection", span)
+fn start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    super::msg::start(it, args, span)
 }
 
 fn sort(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {

@@ -3,6 +3,7 @@
 //! `stdlib/NAME.rsx`, their native half here).
 
 mod core;
+pub mod msg;
 mod world;
 
 use crate::interp::value::NativeDef;
@@ -17,11 +18,18 @@ pub struct ModuleDef {
 }
 
 /// Every standard module.
-pub static MODULES: &[ModuleDef] = &[ModuleDef {
-    name: "world",
-    source: include_str!("../../stdlib/world.rsx"),
-    natives: world::NATIVES,
-}];
+pub static MODULES: &[ModuleDef] = &[
+    ModuleDef {
+        name: "world",
+        source: include_str!("../../stdlib/world.rsx"),
+        natives: world::NATIVES,
+    },
+    ModuleDef {
+        name: "msg",
+        source: include_str!("../../stdlib/msg.rsx"),
+        natives: msg::NATIVES,
+    },
+];
 
 pub fn module(name: &str) -> Option<&'static ModuleDef> {
     MODULES.iter().find(|m| m.name == name)

@@ -1,0 +1,30 @@
+//! The robot side of messaging, whatever carries it: a TCP connection to a
+//! hub ([`TcpLink`](crate::net::client::TcpLink)) or the in-process
+//! scheduler of a virtual-time scenario.
+
+use crate::net::wire::Message;
+
+/// What a robot can ask the hub about another robot: the tasks it offers
+/// (option → valid selections, `null` for any), `None` when that robot is
+/// not connected.
+pub type Tasks = serde_json::Map<String, serde_json::Value>;
+
+/// A robot's connection to the other robots.
+pub trait Link {
+    /// This robot's name on the hub.
+    fn name(&self) -> &str;
+    /// Whether the connection is up.
+    fn connected(&self) -> bool;
+    /// Sends a message (its `from` is set by the hub).
+    fn send(&mut self, msg: Message) -> Result<(), String>;
+    /// Waits up to `ms` of robot time for the next message. Returns it (or
+    /// `None` when the time is up) and the milliseconds of robot time that
+    /// passed which the robot's own clock has not counted yet.
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String>;
+    /// What `robot` offers, or `None` if it is not connected.
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String>;
+    /// Announces the tasks this robot offers.
+    fn offer(&mut self, tasks: Tasks) -> Result<(), String>;
+    /// Leaves the hub.
+    fn close(&mut self);
+}

@@ -1,0 +1,516 @@
+//! `rsx scenario FILE.toml`: the hub and several robots in one process,
+//! each robot an independent interpreter with its own program, pod and
+//! world, and one log that interleaves their output and messages with robot
+//! time and robot name.
+//!
+//! With `--virtual-time` the robots share one virtual clock run by a
+//! deterministic [`sched::Scheduler`]: runs are byte-identical and take
+//! milliseconds. Without it, a real hub listens on a free loopback port and
+//! every robot connects to it over TCP in real time, exactly as separate
+//! `rsx run --hub` processes would.
+//!
+//! ```toml
+//! name = "three agents"
+//! seed = 7                      # optional; each robot gets seed + its index
+//!
+//! [[robot]]
+//! name = "A2"
+//! program = "a2.rsx"            # paths are relative to this file
+//! pod = "arm.toml"              # optional
+//! world = "arena.toml"          # optional
+//! args = ["1", "2"]             # optional: the program's args()
+//! report_every = 1000           # optional: position reports, ms
+//! ```
+
+pub mod link;
+pub mod sched;
+pub mod timeline;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use serde::Deserialize;
+
+use crate::diag;
+use crate::interp::{Interp, StopKind};
+use crate::net::{HaltSignal, Messenger, NetConfig};
+use crate::parser;
+use crate::resolve::Resolver;
+use crate::robot::pod::PodConfig;
+use crate::robot::sim::SimRobot;
+use crate::run::{self, Program, RunOptions, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
+use crate::source::SourceMap;
+use link::{LineSink, SchedClock, SimLink};
+use sched::{Event, Scheduler};
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    pub name: String,
+    pub program: PathBuf,
+    pub pod: Option<PathBuf>,
+    pub world: Option<PathBuf>,
+    #[serde(default)]
+    pub args: Vec<String>,
+    pub report_every: Option<i64>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    pub name: Option<String>,
+    pub seed: Option<u64>,
+    #[serde(rename = "robot")]
+    pub robots: Vec<RobotSpec>,
+}
+
+/// How to run a scenario.
+#[derive(Clone, Debug, Default)]
+pub struct ScenarioOptions {
+    pub virtual_time: bool,
+    pub trace: bool,
+    pub seed: Option<u64>,
+    pub timeline: Option<PathBuf>,
+    pub interrupt: Option<Arc<AtomicBool>>,
+}
+
+/// Reads and checks a scenario file; paths become relative to its folder.
+pub fn load(path: &Path) -> Result<ScenarioFile, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut s: ScenarioFile = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if s.robots.is_empty() {
+        return Err(format!(
+            "{}: a scenario needs at least one [[robot]]",
+            path.display()
+        ));
+    }
+    if s.robots.len() > 64 {
+        return Err(format!("{}: at most 64 robots", path.display()));
+    }
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    for (i, r) in s.robots.iter_mut().enumerate() {
+        if r.name.is_empty()
+            || !r
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(format!("robot {}: a name is letters, digits, `_` or `-`", i + 1));
+        }
+        for p in [Some(&mut r.program), r.pod.as_mut(), r.world.as_mut()]
+            .into_iter()
+            .flatten()
+        {
+            if p.is_relative() {
+                *p = dir.join(&*p);
+            }
+        }
+    }
+    for (i, r) in s.robots.iter().enumerate() {
+        if s.robots[..i].iter().any(|o| o.name == r.name) {
+            return Err(format!("{}: two robots are named {}", path.display(), r.name));
+        }
+    }
+    Ok(s)
+}
+
+/// `[  1.200s] NAME  ` with the name padded to the widest.
+fn prefix(time: i64, name: &str, width: usize) -> String {
+    format!("[{:>8.3}s] {name:<width$}  ", time as f64 / 1000.0)
+}
+
+/// The log lines of a run (what `rsx scenario` prints), in order.
+pub fn format_log(events: &[Event], names: &[String]) -> Vec<String> {
+    let width = names.iter().map(String::len).max().unwrap_or(2);
+    let mut out = Vec::new();
+    for e in events {
+        match e {
+            Event::Line {
+                time,
+                robot,
+                text,
+                trace,
+            } => {
+                let name = names.get(*robot).map(String::as_str).unwrap_or("?");
+                if *trace {
+                    // Drop the interpreter's own time stamp.
+                    let cmd = text.split_once("] ").map(|(_, r)| r).unwrap_or(text);
+                    out.push(format!("{}| {cmd}", prefix(*time, name, width)));
+                } else {
+                    out.push(format!("{}{text}", prefix(*time, name, width)));
+                }
+            }
+            Event::Sent { time, msg, .. } => {
+                let to = msg.to.as_deref().unwrap_or("*");
+                let data = if msg.data.is_null() {
+                    String::new()
+                } else {
+                    format!(" {}", crate::net::convert::from_json(&msg.data).repr())
+                };
+                out.push(format!(
+                    "{}-> {to} {}{data}",
+                    prefix(*time, &msg.from, width),
+                    msg.kind
+                ));
+            }
+            Event::Wait { .. } => {}
+            Event::Finished {
+                time,
+                robot,
+                code,
+                reason,
+            } => {
+                let name = names.get(*robot).map(String::as_str).unwrap_or("?");
+                let what = match (code, reason) {
+                    (0, _) => "finished".to_string(),
+                    (_, Some(r)) => format!("stopped: {r}"),
+                    (c, None) => format!("stopped (exit {c})"),
+                };
+                out.push(format!("{}{what}", prefix(*time, name, width)));
+            }
+        }
+    }
+    out
+}
+
+/// What one robot needs to run.
+struct Prepared {
+    name: String,
+    program: Program,
+    opts: RunOptions,
+}
+
+fn prepare(s: &ScenarioFile, opts: &ScenarioOptions) -> Result<Vec<Prepared>, String> {
+    let base = opts.seed.or(s.seed).unwrap_or(0);
+    s.robots
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let program = Program::load(&r.program)?;
+            Ok(Prepared {
+                name: r.name.clone(),
+                program,
+                opts: RunOptions {
+                    seed: base.wrapping_add(i as u64),
+                    virtual_time: opts.virtual_time,
+                    trace: opts.trace,
+                    pod: r.pod.clone(),
+                    world: r.world.clone(),
+                    robot: Some(r.name.clone()),
+                    report_every: r.report_every,
+                    args: r.args.clone(),
+                    ..RunOptions::default()
+                },
+            })
+        })
+        .collect()
+}
+
+/// Runs one robot of a virtual-time scenario on the calling thread.
+fn run_virtual_robot(
+    p: Prepared,
+    id: usize,
+    sched: Arc<Scheduler>,
+    halt: HaltSignal,
+    err: &mut Vec<u8>,
+) -> (i32, Option<String>) {
+    let mut sources = SourceMap::new();
+    let file = sources.add(
+        p.program.name.clone(),
+        p.program.path.as_deref(),
+        p.program.text.as_str(),
+    );
+    let fail = |sources: &SourceMap, diags: &[diag::Diagnostic], err: &mut Vec<u8>| {
+        let _ = diag::render_all(sources, diags, false, err);
+        (EXIT_ERROR, Some("error".to_string()))
+    };
+    let parsed = parser::parse(&p.program.text, file);
+    if !parsed.diags.is_empty() {
+        return fail(&sources, &parsed.diags, err);
+    }
+    let chunk = match Resolver::new().resolve_main(&parsed.block, file, &mut sources) {
+        Ok(c) => c,
+        Err(d) => return fail(&sources, &d, err),
+    };
+    let pod = match &p.opts.pod {
+        Some(path) => match crate::robot::config::load_pod(path) {
+            Ok(c) => c,
+            Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
+        },
+        None => PodConfig::classic(),
+    };
+    let world = match run::load_world(&p.opts) {
+        Ok(w) => w,
+        Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
+    };
+    let mut sim = SimRobot::new(
+        pod,
+        Box::new(SchedClock {
+            sched: sched.clone(),
+            id,
+        }),
+    );
+    sim.set_world(world);
+    let out = LineSink::new(sched.clone(), id, false);
+    let mut interp = Interp::new(Box::new(sim), Box::new(out), p.opts.seed);
+    interp.halt = halt;
+    interp.args = p.opts.args.clone();
+    if p.opts.trace {
+        interp.trace = Some(Box::new(LineSink::new(sched.clone(), id, true)));
+    }
+    interp.net_config = NetConfig {
+        hub: Some("scenario".into()),
+        robot: Some(p.name.clone()),
+        token: None,
+        report_every: p.opts.report_every,
+    };
+    let link = SimLink {
+        sched: sched.clone(),
+        id,
+        name: p.name.clone(),
+    };
+    interp.net = Some(Messenger::new(
+        Box::new(link),
+        "scenario".into(),
+        p.opts.report_every,
+        0,
+    ));
+    let result = interp.run_chunk(chunk);
+    let _ = interp.out.flush();
+    if let Some(t) = interp.trace.as_mut() {
+        let _ = t.flush();
+    }
+    match result {
+        Ok(_) => (EXIT_OK, None),
+        Err(e) => {
+            interp.robot.stop();
+            match &e.kind {
+                StopKind::Halt(r) => (EXIT_HALT, Some(format!("halted: {r}"))),
+                StopKind::Interrupted => (EXIT_INTERRUPTED, Some("interrupted".into())),
+                StopKind::Error => {
+                    let _ = diag::render(&sources, &e.to_diagnostic(), false, err);
+                    (EXIT_ERROR, Some(e.message.clone()))
+                }
+            }
+        }
+    }
+}
+
+/// Runs a scenario in virtual time; returns the exit code. The log goes to
+/// `out`, robots' diagnostics to `err`.
+pub fn run_virtual(
+    s: &ScenarioFile,
+    opts: &ScenarioOptions,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> i32 {
+    let prepared = match prepare(s, opts) {
+        Ok(p) => p,
+        Err(m) => {
+            let _ = writeln!(err, "error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    let names: Vec<String> = prepared.iter().map(|p| p.name.clone()).collect();
+    let interrupt = opts.interrupt.clone().unwrap_or_default();
+    let halts: Vec<HaltSignal> = names
+        .iter()
+        .map(|_| HaltSignal::new(Arc::new(AtomicBool::new(false))))
+        .collect();
+    let sched = Arc::new(Scheduler::new(names.clone(), halts.clone()));
+    let mut handles = Vec::new();
+    for (id, p) in prepared.into_iter().enumerate() {
+        let sched = sched.clone();
+        let halt = halts[id].clone();
+        let spawned = std::thread::Builder::new()
+            .name(format!("rsx-robot-{}", p.name))
+            .stack_size(crate::cli::STACK_SIZE)
+            .spawn(move || {
+                sched.begin(id);
+                let mut err = Vec::new();
+                let (code, reason) = run_virtual_robot(p, id, sched.clone(), halt, &mut err);
+                sched.finish(id, code, reason);
+                (code, err)
+            });
+        match spawned {
+            Ok(h) => handles.push(h),
+            Err(e) => {
+                let _ = writeln!(err, "error: cannot start a robot thread: {e}");
+                return EXIT_ERROR;
+            }
+        }
+    }
+    // Ctrl-C stops every robot.
+    let watcher = {
+        let halts = halts.clone();
+        let interrupt = interrupt.clone();
+        let sched = sched.clone();
+        std::thread::spawn(move || loop {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            if interrupt.load(std::sync::atomic::Ordering::Relaxed) {
+                for h in &halts {
+                    h.raise("interrupted".into());
+                }
+                let _ = sched.now();
+                return;
+            }
+            if halts.iter().all(|h| h.reason().is_some()) || sched.names().is_empty() {
+                return;
+            }
+        })
+    };
+    let mut codes = Vec::new();
+    for h in handles {
+        match h.join() {
+            Ok((code, e)) => {
+                let _ = err.write_all(&e);
+                codes.push(code);
+            }
+            Err(_) => codes.push(EXIT_ERROR),
+        }
+    }
+    interrupt.store(true, std::sync::atomic::Ordering::Relaxed);
+    let _ = watcher.join();
+    let events = sched.take_events();
+    for line in format_log(&events, &names) {
+        let _ = writeln!(out, "{line}");
+    }
+    if let Some(path) = &opts.timeline {
+        let svg = timeline::render(&events, &names, s.name.as_deref().unwrap_or("scenario"));
+        if let Err(e) = crate::fsutil::write_atomic(path, svg.as_bytes()) {
+            let _ = writeln!(err, "error: cannot write {}: {e}", path.display());
+            return EXIT_ERROR;
+        }
+    }
+    summary_code(&codes)
+}
+
+fn summary_code(codes: &[i32]) -> i32 {
+    if codes.contains(&EXIT_HALT) {
+        EXIT_HALT
+    } else if codes.contains(&EXIT_INTERRUPTED) {
+        EXIT_INTERRUPTED
+    } else if codes.iter().any(|&c| c != EXIT_OK) {
+        EXIT_ERROR
+    } else {
+        EXIT_OK
+    }
+}
+
+/// Runs a scenario in real time: a hub on a free loopback port, each robot
+/// on its own thread connecting over TCP. Output lines are prefixed with the
+/// robot's name as they come.
+pub fn run_real(s: &ScenarioFile, opts: &ScenarioOptions, err: &mut dyn Write) -> i32 {
+    let prepared = match prepare(s, opts) {
+        Ok(p) => p,
+        Err(m) => {
+            let _ = writeln!(err, "error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    let hub = match crate::net::hub::HubHandle::start("127.0.0.1:0", Default::default()) {
+        Ok(h) => h,
+        Err(m) => {
+            let _ = writeln!(err, "error: {m}");
+            return EXIT_ERROR;
+        }
+    };
+    let addr = hub.addr.to_string();
+    let width = prepared.iter().map(|p| p.name.len()).max().unwrap_or(2);
+    let mut handles = Vec::new();
+    for p in prepared {
+        let addr = addr.clone();
+        let interrupt = opts.interrupt.clone();
+        let spawned = std::thread::Builder::new()
+            .stack_size(crate::cli::STACK_SIZE)
+            .spawn(move || {
+                let name = p.name.clone();
+                let mut o = p.opts.clone();
+                o.hub = Some(addr);
+                o.interrupt = interrupt;
+                let sinks = crate::sink::Sinks {
+                    out: Box::new(PrefixedLines::new(format!("{name:<width$}  "), false)),
+                    err: Box::new(PrefixedLines::new(format!("{name:<width$}  "), true)),
+                    emit: Box::new(std::io::sink()),
+                    trace: Box::new(PrefixedLines::new(format!("{name:<width$}  | "), true)),
+                    color: false,
+                };
+                run::run_program(&p.program, &o, sinks)
+            });
+        if let Ok(h) = spawned {
+            handles.push(h);
+        }
+    }
+    let codes: Vec<i32> = handles
+        .into_iter()
+        .map(|h| h.join().unwrap_or(EXIT_ERROR))
+        .collect();
+    hub.stop();
+    summary_code(&codes)
+}
+
+/// Writes whole lines to stdout or stderr with a prefix.
+struct PrefixedLines {
+    prefix: String,
+    to_err: bool,
+    buf: Vec<u8>,
+}
+
+impl PrefixedLines {
+    fn new(prefix: String, to_err: bool) -> PrefixedLines {
+        PrefixedLines {
+            prefix,
+            to_err,
+            buf: Vec::new(),
+        }
+    }
+
+    fn emit(&self, line: &[u8]) {
+        let text = format!("{}{}\n", self.prefix, String::from_utf8_lossy(line));
+        if self.to_err {
+            let _ = std::io::stderr().write_all(text.as_bytes());
+        } else {
+            let _ = std::io::stdout().write_all(text.as_bytes());
+        }
+    }
+}
+
+impl Write for PrefixedLines {
+    fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
+        self.buf.extend_from_slice(data);
+        while let Some(i) = self.buf.iter().position(|&b| b == b'\n') {
+            let line: Vec<u8> = self.buf.drain(..=i).collect();
+            self.emit(&line[..line.len() - 1]);
+        }
+        Ok(data.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        if !self.buf.is_empty() {
+            let line = std::mem::take(&mut self.buf);
+            self.emit(&line);
+        }
+        Ok(())
+    }
+}
+
+/// `rsx scenario`: returns the exit code.
+pub fn run_cli(path: &Path, opts: &ScenarioOptions) -> i32 {
+    let s = match load(path) {
+        Ok(s) => s,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    if opts.virtual_time {
+        let mut out = std::io::stdout();
+        let mut err = std::io::stderr();
+        run_virtual(&s, opts, &mut out, &mut err)
+    } else {
+        let mut err = std::io::stderr();
+        run_real(&s, opts, &mut err)
+    }
+}

@@ -1,0 +1,482 @@
+//! Native half of `import msg`, and the messaging builtins `winsock`,
+//! `start` and `synchronize(robot, ms)` (LANGUAGE.md §5–§6, the seed
+//! paper's §3.1 and §4).
+//!
+//! A message is a map `{from, to, kind, data, time}` (`to` is nil for a
+//! broadcast; `time` is the sender's robot time in ms). Waiting follows the
+//! paper's rule: when an expected message does not come within the
+//! calculated time, the robot broadcasts `warning` and waits once more;
+//! if again nothing comes it broadcasts `task_failure` and `halt`, and
+//! every robot stops (exit code 3).
+
+use indexmap::IndexMap;
+
+use crate::interp::error::{rt_err, RtError, RtResult};
+use crate::interp::value::{Key, NativeDef, Value};
+use crate::interp::Interp;
+use crate::net::client::TcpLink;
+use crate::net::convert::{from_json, to_json};
+use crate::net::wire::Message;
+use crate::net::Messenger;
+use crate::source::Span;
+
+macro_rules! native {
+    ($name:literal, $min:expr, $max:expr, $f:path) => {
+        NativeDef {
+            name: $name,
+            min_args: $min,
+            max_args: $max,
+            func: $f,
+        }
+    };
+}
+
+pub static NATIVES: &[NativeDef] = &[
+    native!("send", 2, Some(3), send),
+    native!("broadcast", 1, Some(2), broadcast),
+    native!("recv", 1, Some(1), recv),
+    native!("expect", 3, Some(3), expect),
+    native!("offer", 1, Some(1), offer),
+    native!("next_task", 1, Some(1), next_task),
+    native!("task_start", 2, Some(2), task_start),
+    native!("task_complete", 2, Some(2), task_complete),
+    native!("task_failure", 2, Some(2), task_failure),
+    native!("position", 1, Some(1), position),
+    native!("name", 0, Some(0), name),
+    native!("connected", 0, Some(0), connected),
+];
+
+/// The default robot name when neither `--robot` nor a scenario gives one.
+const DEFAULT_NAME: &str = "robot";
+
+fn no_connection(span: Span) -> Box<RtError> {
+    Box::new(
+        RtError::new("No connection", span)
+            .with_hint("connect first with `winsock(\"host:port\")`, or run with `--hub ADDR`"),
+    )
+}
+
+fn str_arg(f: &str, v: &Value, span: Span) -> RtResult<String> {
+    match v {
+        Value::Str(s) => Ok(s.to_string()),
+        other => rt_err(format!("`{f}` expects a string, not {}", other.type_name()), span),
+    }
+}
+
+fn ms_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
+    match v {
+        Value::Int(n) if *n >= 0 => Ok(*n),
+        Value::Float(x) if x.is_finite() && *x >= 0.0 => Ok(x.round() as i64),
+        other => rt_err(
+            format!("`{f}` expects a time of 0 or more ms, not {}", other.repr()),
+            span,
+        ),
+    }
+}
+
+/// Connects (or reuses the connection) to the hub at `addr`.
+pub fn connect(it: &mut Interp, addr: Option<&str>, span: Span) -> RtResult<()> {
+    it.robot
+        .messaging_allowed()
+        .map_err(|m| Box::new(RtError::new(m, span)))?;
+    let addr = match addr.map(str::to_string).or_else(|| it.net_config.hub.clone()) {
+        Some(a) => a,
+        None => {
+            return Err(Box::new(RtError::new("No connection", span).with_hint(
+                "give the hub's address: `winsock(\"127.0.0.1:7070\")` or `--hub ADDR`",
+            )))
+        }
+    };
+    if let Some(net) = &it.net {
+        if net.link.connected() && (net.addr == addr || addr.is_empty()) {
+            return Ok(());
+        }
+    }
+    let name = it
+        .net_config
+        .robot
+        .clone()
+        .unwrap_or_else(|| DEFAULT_NAME.to_string());
+    let link = TcpLink::connect(&addr, &name, it.net_config.token.clone(), it.halt.clone())
+        .map_err(|m| Box::new(RtError::new(format!("No connection: {m}"), span)))?;
+    let now = it.robot.now_ms();
+    it.net = Some(Messenger::new(
+        Box::new(link),
+        addr,
+        it.net_config.report_every,
+        now,
+    ));
+    Ok(())
+}
+
+/// The messenger, connecting to the default hub on first use.
+fn net(it: &mut Interp, span: Span) -> RtResult<&mut Messenger> {
+    it.robot
+        .messaging_allowed()
+        .map_err(|m| Box::new(RtError::new(m, span)))?;
+    let usable = it.net.as_ref().is_some_and(|n| n.link.connected());
+    if !usable {
+        if it.net.is_none() && it.net_config.hub.is_some() {
+            connect(it, None, span)?;
+        } else {
+            return Err(no_connection(span));
+        }
+    }
+    it.net.as_mut().ok_or_else(|| no_connection(span))
+}
+
+fn message_value(m: &Message) -> Value {
+    let mut map = IndexMap::new();
+    map.insert(Key::str("from"), Value::str(&m.from));
+    map.insert(
+        Key::str("to"),
+        m.to.as_deref().map(Value::str).unwrap_or(Value::Nil),
+    );
+    map.insert(Key::str("kind"), Value::str(&m.kind));
+    map.insert(Key::str("data"), from_json(&m.data));
+    map.insert(Key::str("time"), Value::Int(m.time));
+    Value::map(map)
+}
+
+/// Sends `kind` with `data` to `to` (or everyone).
+pub fn send_message(
+    it: &mut Interp,
+    to: Option<String>,
+    kind: &str,
+    data: &Value,
+    span: Span,
+) -> RtResult<()> {
+    let data = to_json(data).map_err(|m| Box::new(RtError::new(m, span)))?;
+    let time = it.robot.now_ms();
+    let messenger = net(it, span)?;
+    let msg = Message {
+        from: messenger.name().to_string(),
+        to,
+        kind: kind.to_string(),
+        data,
+        time,
+    };
+    messenger
+        .link
+        .send(msg)
+        .map_err(|m| Box::new(RtError::new(m, span)))
+}
+
+fn is_halt(m: &Message) -> bool {
+    m.kind == "halt"
+}
+
+fn halt_reason(m: &Message) -> String {
+    let reason = m
+        .data
+        .get("reason")
+        .and_then(|r| r.as_str())
+        .map(str::to_string)
+        .unwrap_or_else(|| "halt".to_string());
+    format!("{reason} (from {})", m.from)
+}
+
+/// Waits up to `ms` of robot time for a message `wanted` accepts; others
+/// stay pending. A `halt` ends the program.
+pub fn wait_for(
+    it: &mut Interp,
+    ms: i64,
+    wanted: &dyn Fn(&Message) -> bool,
+    span: Span,
+) -> RtResult<Option<Message>> {
+    let start = it.robot.now_ms();
+    let deadline = start.saturating_add(ms);
+    loop {
+        let messenger = net(it, span)?;
+        if let Some(h) = messenger.take_pending(&is_halt) {
+            return Err(Box::new(RtError::halt(halt_reason(&h), span)));
+        }
+        if let Some(m) = messenger.take_pending(wanted) {
+            return Ok(Some(m));
+        }
+        let left = deadline - it.robot.now_ms();
+        if left <= 0 && it.robot.now_ms() > start {
+            return Ok(None);
+        }
+        let messenger = net(it, span)?;
+        let (got, elapsed) = messenger.link.recv(left.max(0)).map_err(|m| {
+            if m.starts_with("No connection") {
+                Box::new(RtError::new("No connection", span).with_hint(m))
+            } else {
+                Box::new(RtError::new(m, span))
+            }
+        })?;
+        if elapsed > 0 {
+            it.robot.waited(elapsed);
+        }
+        if it.interrupt.load(std::sync::atomic::Ordering::Relaxed) && it.halt.reason().is_none() {
+            return Err(it.stop_error(span));
+        }
+        match got {
+            Some(m) => {
+                if let Some(net) = it.net.as_mut() {
+                    net.pending.push_back(m);
+                }
+            }
+            None => {
+                if it.robot.now_ms() >= deadline {
+                    return Ok(None);
+                }
+            }
+        }
+    }
+}
+
+/// The paper's protocol around one expected message: wait `ms`; on a miss
+/// broadcast `warning` and wait `ms` once more; on a second miss broadcast
+/// `task_failure` and `halt`, and halt.
+pub fn expect_message(
+    it: &mut Interp,
+    from: &str,
+    kind: &str,
+    ms: i64,
+    wanted: &dyn Fn(&Message) -> bool,
+    span: Span,
+) -> RtResult<Message> {
+    if let Some(m) = wait_for(it, ms, wanted, span)? {
+        return Ok(m);
+    }
+    let mut warning = IndexMap::new();
+    warning.insert(Key::str("waiting_for"), Value::str(from));
+    warning.insert(Key::str("kind"), Value::str(kind));
+    warning.insert(Key::str("after_ms"), Value::Int(ms));
+    send_message(it, None, "warning", &Value::map(warning), span)?;
+    if let Some(m) = wait_for(it, ms, wanted, span)? {
+        return Ok(m);
+    }
+    let me = it.net.as_ref().map(|n| n.name().to_string()).unwrap_or_default();
+    let error = format!("no `{kind}` from {from} within {ms} ms, twice");
+    let mut failure = IndexMap::new();
+    failure.insert(Key::str("id"), Value::str(&format!("wait:{from}:{kind}")));
+    failure.insert(Key::str("error"), Value::str(&error));
+    send_message(it, None, "task_failure", &Value::map(failure), span)?;
+    let mut halt = IndexMap::new();
+    halt.insert(Key::str("reason"), Value::str(&error));
+    send_message(it, None, "halt", &Value::map(halt), span)?;
+    Err(Box::new(RtError::halt(format!("{error} (from {me})"), span)))
+}
+
+fn send(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let to = str_arg("send", &args[0], span)?;
+    let kind = str_arg("send", &args[1], span)?;
+    send_message(it, Some(to), &kind, args.get(2).unwrap_or(&Value::Nil), span)?;
+    Ok(Value::Nil)
+}
+
+fn broadcast(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let kind = str_arg("broadcast", &args[0], span)?;
+    send_message(it, None, &kind, args.get(1).unwrap_or(&Value::Nil), span)?;
+    Ok(Value::Nil)
+}
+
+fn recv(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let ms = ms_arg("recv", &args[0], span)?;
+    Ok(wait_for(it, ms, &|_| true, span)?
+        .map(|m| message_value(&m))
+        .unwrap_or(Value::Nil))
+}
+
+fn expect(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let from = str_arg("expect", &args[0], span)?;
+    let kind = str_arg("expect", &args[1], span)?;
+    let ms = ms_arg("expect", &args[2], span)?;
+    let (f, k) = (from.clone(), kind.clone());
+    let m = expect_message(it, &from, &kind, ms, &move |m| m.from == f && m.kind == k, span)?;
+    Ok(message_value(&m))
+}
+
+/// `offer({option: [selections] or nil, ...})`: the tasks `start` may ask
+/// of this robot.
+fn offer(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let serde_json::Value::Object(tasks) = to_json(&args[0]).map_err(|m| Box::new(RtError::new(m, span)))?
+    else {
+        return rt_err("`offer` expects a map of task types to their selections", span);
+    };
+    let messenger = net(it, span)?;
+    messenger
+        .link
+        .offer(tasks)
+        .map_err(|m| Box::new(RtError::new(m, span)))?;
+    Ok(Value::Nil)
+}
+
+/// `next_task(ms)`: waits for a `task_start` addressed to this robot (from
+/// `start()`) and returns it; nil when none comes in time.
+fn next_task(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let ms = ms_arg("next_task", &args[0], span)?;
+    let me = net(it, span)?.name().to_string();
+    let m = wait_for(
+        it,
+        ms,
+        &move |m| m.kind == "task_start" && m.data.get("robot").and_then(|r| r.as_str()) == Some(me.as_str()),
+        span,
+    )?;
+    Ok(m.map(|m| from_json(&m.data)).unwrap_or(Value::Nil))
+}
+
+fn event(it: &mut Interp, kind: &str, fields: &[(&str, Value)], span: Span) -> RtResult<Value> {
+    let me = net(it, span)?.name().to_string();
+    let mut m = IndexMap::new();
+    for (k, v) in fields {
+        m.insert(Key::str(k), v.clone());
+    }
+    m.insert(Key::str("robot"), Value::str(&me));
+    send_message(it, None, kind, &Value::map(m), span)?;
+    Ok(Value::Nil)
+}
+
+fn task_start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    event(
+        it,
+        "task_start",
+        &[("id", args[0].clone()), ("type", args[1].clone())],
+        span,
+    )
+}
+
+fn task_complete(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    event(
+        it,
+        "task_complete",
+        &[("id", args[0].clone()), ("type", args[1].clone())],
+        span,
+    )
+}
+
+fn task_failure(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    event(
+        it,
+        "task_failure",
+        &[("id", args[0].clone()), ("error", args[1].clone())],
+        span,
+    )
+}
+
+/// A position report: the landmark (or nil), plus the pose of a mobile
+/// robot or the servo positions of an arm.
+fn position_fields(it: &mut Interp, landmark: Value) -> Vec<(&'static str, Value)> {
+    let mut fields = vec![("landmark", landmark)];
+    if let Some(p) = it.robot.pose() {
+        fields.push(("x", Value::Float((p.x * 1000.0).round() / 1000.0)));
+        fields.push(("y", Value::Float((p.y * 1000.0).round() / 1000.0)));
+    } else if let Some(pod) = it.robot.pod() {
+        fields.push((
+            "servos",
+            Value::list(pod.servos.iter().map(|s| Value::Int(s.pos)).collect()),
+        ));
+    }
+    fields
+}
+
+fn position(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let fields = position_fields(it, args[0].clone());
+    event(it, "position", &fields, span)
+}
+
+fn name(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(match &it.net {
+        Some(n) => Value::str(n.name()),
+        None => Value::str(it.net_config.robot.as_deref().unwrap_or(DEFAULT_NAME)),
+    })
+}
+
+fn connected(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
+    Ok(Value::Bool(it.net.as_ref().is_some_and(|n| n.link.connected())))
+}
+
+/// Sends the periodic position report when one is due (`--report-every`).
+pub fn report_if_due(it: &mut Interp, span: Span) -> RtResult<()> {
+    let now = it.robot.now_ms();
+    let due = it
+        .net
+        .as_mut()
+        .is_some_and(|n| n.link.connected() && n.report_due(now));
+    if !due {
+        return Ok(());
+    }
+    let here = match (it.robot.world(), it.robot.pose()) {
+        (Some(w), Some(p)) => w.at(p.x, p.y).map(|l| Value::str(&l.name)).unwrap_or(Value::Nil),
+        _ => Value::Nil,
+    };
+    let fields = position_fields(it, here);
+    event(it, "position", &fields, span).map(|_| ())
+}
+
+/// `winsock(addr)`: true when connected.
+pub fn winsock(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let addr = match args.first() {
+        None | Some(Value::Nil) => None,
+        Some(v) => Some(str_arg("winsock", v, span)?),
+    };
+    Ok(Value::Bool(connect(it, addr.as_deref(), span).is_ok()))
+}
+
+/// `synchronize(robot, ms)`: waits for `robot` to report its current task
+/// complete, with `ms` as the calculated limit (warning, then failure and
+/// halt). Returns the completion's data.
+pub fn synchronize_with(it: &mut Interp, robot: &str, ms: i64, span: Span) -> RtResult<Value> {
+    let r = robot.to_string();
+    let m = expect_message(
+        it,
+        robot,
+        "task_complete",
+        ms,
+        &move |m| m.from == r && m.kind == "task_complete",
+        span,
+    )?;
+    Ok(from_json(&m.data))
+}
+
+/// `start(robot, option, selection)`: the paper's Start function.
+pub fn start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let robot = str_arg("start", &args[0], span)?;
+    let fail = |m: &str| Box::new(RtError::new(m, span));
+    let tasks = {
+        let Ok(messenger) = net(it, span) else {
+            return Err(fail("No connection"));
+        };
+        match messenger.link.query(&robot) {
+            Ok(Some(t)) => t,
+            Ok(None) | Err(_) => return Err(fail("No connection")),
+        }
+    };
+    let option = match &args[1] {
+        Value::Str(s) => s.to_string(),
+        _ => return Err(fail("Error user option")),
+    };
+    let Some(selections) = tasks.get(&option) else {
+        return Err(fail("Error user option"));
+    };
+    let selection = &args[2];
+    let sel_json = to_json(selection).map_err(|_| fail("Error user selection"))?;
+    let valid = match selections {
+        serde_json::Value::Null => !sel_json.is_null(),
+        serde_json::Value::Array(items) => items.contains(&sel_json),
+        other => other == &sel_json,
+    };
+    if !valid {
+        return Err(fail("Error user selection"));
+    }
+    // Synchronize: this robot's own motion is complete once a statement
+    // returns, so there is nothing left to wait for here. Then winsock.
+    connect(it, None, span).or_else(|_| {
+        if it.net.is_some() {
+            Ok(())
+        } else {
+            Err(fail("No connection"))
+        }
+    })?;
+    let me = net(it, span)?.name().to_string();
+    let mut data = IndexMap::new();
+    data.insert(Key::str("id"), selection.clone());
+    data.insert(Key::str("type"), Value::str(&option));
+    data.insert(Key::str("robot"), Value::str(&robot));
+    data.insert(Key::str("by"), Value::str(&me));
+    send_message(it, None, "task_start", &Value::map(data), span)?;
+    Ok(Value::Bool(true))
+}
