@@ -495,9 +495,10 @@ where
         .map(StmtKind::Import);
 
     // `catch e` names the error unless the word goes on as a statement of
-    // its own (`catch print("x")`, `catch x = 1`): a name after `catch`
-    // followed by `(`, `[`, `.`, `=`, `,` or an operator is the handler's
-    // first statement instead.
+    // its own (`catch print("x")`, `catch x = 1`, `catch sway -1`): a name
+    // after `catch` followed by `(`, `[`, `.`, `=`, `,`, an operator or a
+    // number is the handler's first statement instead.
+    let number = select! { Token::Int(_) => (), Token::Float(_) => () };
     let continues_statement = one_of([
         Token::LParen,
         Token::LBracket,
@@ -519,7 +520,7 @@ where
         Token::And,
         Token::Or,
     ]);
-    let catch_var = ident.then_ignore(continues_statement.not().rewind());
+    let catch_var = ident.then_ignore(continues_statement.ignored().or(number).not().rewind());
     let try_stmt = just(Token::Try)
         .ignore_then(block.clone())
         .then_ignore(just(Token::Catch))
