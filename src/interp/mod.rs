@@ -63,6 +63,9 @@ pub struct Interp {
     pub trace: Option<Box<dyn Write>>,
     pub rng: ChaCha8Rng,
     pub seed: u64,
+    /// Random streams handed out so far to natives that need a generator
+    /// of their own (`qlearn.train`: stream n of `seed` for its n-th call).
+    pub streams: u64,
     pub interrupt: Arc<AtomicBool>,
     /// Messaging state, when the program talks to a hub.
     pub net: Option<Box<dyn Extension>>,
@@ -88,6 +91,7 @@ impl Interp {
             trace: None,
             rng: ChaCha8Rng::seed_from_u64(seed),
             seed,
+            streams: 0,
             interrupt: Arc::new(AtomicBool::new(false)),
             net: None,
             tick: 0,

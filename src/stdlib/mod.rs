@@ -3,6 +3,7 @@
 //! `stdlib/NAME.rsx`, their native half here).
 
 mod core;
+pub mod qlearn;
 
 use crate::interp::value::NativeDef;
 
@@ -16,7 +17,11 @@ pub struct ModuleDef {
 }
 
 /// Every standard module.
-pub static MODULES: &[ModuleDef] = &[];
+pub static MODULES: &[ModuleDef] = &[ModuleDef {
+    name: "qlearn",
+    source: include_str!("../../stdlib/qlearn.rsx"),
+    natives: qlearn::NATIVES,
+}];
 
 pub fn module(name: &str) -> Option<&'static ModuleDef> {
     MODULES.iter().find(|m| m.name == name)

@@ -1,0 +1,279 @@
+//! `import qlearn`: tabular Q-learning (the seed paper, section 3).
+//!
+//! The rsx-level API and its documentation are in `stdlib/qlearn.rsx`;
+//! this is the native half: building R ([`model`]), training ([`train`]),
+//! following the policy ([`policy`]), the shared map file ([`persist`]),
+//! drawings ([`draw`]) and the progress bar ([`progress`]). [`convert`]
+//! maps the tables to and from their rsx values.
+
+pub mod convert;
+pub mod draw;
+pub mod model;
+pub mod persist;
+pub mod policy;
+pub mod progress;
+pub mod train;
+
+use std::path::Path;
+use std::rc::Rc;
+use std::sync::atomic::Ordering;
+
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::interp::error::{RtError, RtResult};
+use crate::interp::value::{Key, NativeDef, Value};
+use crate::interp::Interp;
+use crate::source::Span;
+
+use convert::{
+    count_of, number_of, qtable_from_value, qtable_to_value, rewards_from_value, rewards_to_value,
+};
+use model::{Meta, QErr, QResult, QTable, Rewards};
+use train::Params;
+
+macro_rules! native {
+    ($name:literal, $min:expr, $max:expr, $f:path) => {
+        NativeDef {
+            name: $name,
+            min_args: $min,
+            max_args: $max,
+            func: $f,
+        }
+    };
+}
+
+/// The natives of `qlearn` (documented in `stdlib/qlearn.rsx`).
+pub static NATIVES: &[NativeDef] = &[
+    native!("rooms", 2, Some(2), rooms),
+    native!("matrix", 2, Some(2), matrix),
+    native!("train", 3, Some(4), train),
+    native!("path", 3, Some(3), path),
+    native!("best", 2, Some(2), best),
+    native!("normalize", 1, Some(1), normalize),
+    native!("save", 2, Some(2), save),
+    native!("load", 1, Some(2), load),
+    native!("to_dot", 1, Some(1), to_dot),
+    native!("to_svg", 1, Some(2), to_svg),
+];
+
+fn arg(args: &[Value], i: usize) -> &Value {
+    args.get(i).unwrap_or(&Value::Nil)
+}
+
+/// Runs `f`, turning its error into a run-time error of `qlearn.name`.
+fn wrap<T>(name: &str, span: Span, f: impl FnOnce() -> QResult<T>) -> RtResult<T> {
+    f().map_err(|e| e.at(name, span))
+}
+
+fn goal_of(model: &model::Graph, v: &Value, what: &str) -> QResult<usize> {
+    let name = convert::state_name(v, what)?;
+    model.lookup(&name, what)
+}
+
+fn file_of(v: &Value) -> QResult<String> {
+    match v {
+        Value::Str(s) if !s.is_empty() => Ok(s.to_string()),
+        Value::Str(_) => Err(QErr::new("the file name is empty")),
+        other => Err(QErr::new(format!(
+            "the file must be a string, not {}",
+            other.type_name()
+        ))),
+    }
+}
+
+fn rooms(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("rooms", span, || {
+        let doors = convert::doors_from_value(arg(&args, 0))?;
+        let goal = convert::state_name(arg(&args, 1), "the goal")?;
+        Ok(rewards_to_value(&Rewards::from_doors(doors, &goal)?))
+    })
+}
+
+fn matrix(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("matrix", span, || {
+        let states = convert::list_items(arg(&args, 0), "the states")?
+            .iter()
+            .map(|s| convert::state_name(s, "every state"))
+            .collect::<QResult<Vec<Rc<str>>>>()?;
+        let rows = convert::matrix_from_value(arg(&args, 1))?;
+        Ok(rewards_to_value(&Rewards::from_matrix(states, rows)?))
+    })
+}
+
+const OPTIONS: &[&str] = &[
+    "alpha",
+    "episodes",
+    "learning_rate",
+    "epsilon",
+    "max_steps",
+    "step_reward",
+];
+
+/// The options form of `train`: `{alpha: .., episodes: .., ...}`.
+fn options(v: &Value) -> QResult<Params> {
+    let Value::Map(m) = v else {
+        return Err(QErr::new("expected alpha and episodes, or a map of options"));
+    };
+    let m = m.borrow();
+    for k in m.keys() {
+        let name = match k {
+            Key::Str(s) => s.to_string(),
+            other => other.to_value().display(),
+        };
+        if !OPTIONS.contains(&name.as_str()) {
+            let mut e = QErr::new(format!("unknown option `{name}`"));
+            let close = OPTIONS.iter().find(|o| strsim::jaro_winkler(o, &name) > 0.8);
+            e = match close {
+                Some(o) => e.hint(format!("did you mean `{o}`?")),
+                None => e.hint(format!("the options are {}", OPTIONS.join(", "))),
+            };
+            return Err(e);
+        }
+    }
+    let get = |k: &str| m.get(&Key::str(k)).filter(|v| !matches!(v, Value::Nil));
+    let need = |k: &str| {
+        get(k).ok_or_else(|| {
+            QErr::new(format!("the options need `{k}`"))
+                .hint("write qlearn.train(R, goal, {alpha: 0.8, episodes: 1000, ...})")
+        })
+    };
+    let mut p = Params::paper(
+        number_of(need("alpha")?, "alpha")?,
+        count_of(need("episodes")?, "episodes")?,
+    );
+    if let Some(v) = get("learning_rate") {
+        p.learning_rate = number_of(v, "learning_rate")?;
+    }
+    if let Some(v) = get("epsilon") {
+        p.epsilon = number_of(v, "epsilon")?;
+    }
+    if let Some(v) = get("max_steps") {
+        p.max_steps = Some(count_of(v, "max_steps")?);
+    }
+    if let Some(v) = get("step_reward") {
+        p.step_reward = number_of(v, "step_reward")?;
+    }
+    Ok(p)
+}
+
+fn train(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    let (model, goal, params) = wrap("train", span, || {
+        let model = rewards_from_value(arg(&args, 0))?;
+        let goal = goal_of(&model.graph, arg(&args, 1), "goal")?;
+        let params = match args.len() {
+            3 => options(arg(&args, 2))?,
+            _ => Params::paper(
+                number_of(arg(&args, 2), "alpha")?,
+                count_of(arg(&args, 3), "episodes")?,
+            ),
+        };
+        params.check(&model, goal)?;
+        Ok((model, goal, params))
+    })?;
+    it.streams += 1;
+    let stream = it.streams;
+    let mut rng = ChaCha8Rng::seed_from_u64(it.seed);
+    rng.set_stream(stream);
+    let interrupt = it.interrupt.clone();
+    let mut progress = progress::Progress::new(params.episodes);
+    let out = train::train(&model, goal, &params, &mut rng, |episode| {
+        progress.update(episode);
+        !interrupt.load(Ordering::Relaxed)
+    });
+    progress.finish();
+    let Some(out) = out else {
+        return Err(Box::new(RtError::interrupted(span)));
+    };
+    let meta = Meta {
+        goal: Some(model.graph.name(goal).clone()),
+        alpha: Some(params.alpha),
+        episodes: Some(params.episodes),
+        seed: Some(it.seed),
+        stream: Some(stream),
+        learning_rate: Some(params.learning_rate),
+        epsilon: Some(params.epsilon),
+        max_steps: params.max_steps,
+        step_reward: Some(params.step_reward),
+    };
+    Ok(qtable_to_value(&QTable {
+        graph: model.graph,
+        q: out.q,
+        meta,
+        ints: false,
+    }))
+}
+
+fn path(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("path", span, || {
+        let t = qtable_from_value(arg(&args, 0))?;
+        let start = goal_of(&t.graph, arg(&args, 1), "start state")?;
+        let goal = goal_of(&t.graph, arg(&args, 2), "goal")?;
+        let p = policy::path(&t, start, goal)?;
+        Ok(Value::list(
+            p.into_iter()
+                .map(|s| Value::Str(t.graph.name(s).clone()))
+                .collect(),
+        ))
+    })
+}
+
+fn best(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("best", span, || {
+        let t = qtable_from_value(arg(&args, 0))?;
+        let s = goal_of(&t.graph, arg(&args, 1), "state")?;
+        Ok(match t.best(s) {
+            Some(a) => Value::Str(t.graph.name(t.graph.targets()[a] as usize).clone()),
+            None => Value::Nil,
+        })
+    })
+}
+
+fn normalize(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("normalize", span, || {
+        Ok(qtable_to_value(&qtable_from_value(arg(&args, 0))?.normalized()))
+    })
+}
+
+fn save(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("save", span, || {
+        let t = qtable_from_value(arg(&args, 0))?;
+        let file = file_of(arg(&args, 1))?;
+        persist::save(&t, Path::new(&file))?;
+        Ok(Value::Nil)
+    })
+}
+
+fn load(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("load", span, || {
+        let file = file_of(arg(&args, 0))?;
+        let t = persist::load(Path::new(&file))?;
+        if let Some(r) = args.get(1) {
+            let r = rewards_from_value(r)?;
+            if let Some(why) = policy::mismatch(&t.graph, &r.graph) {
+                return Err(QErr::new(format!("\"{file}\" does not fit R: {why}"))
+                    .hint("the map was learned on other rooms; train again on this R"));
+            }
+        }
+        Ok(qtable_to_value(&t))
+    })
+}
+
+fn to_dot(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("to_dot", span, || {
+        Ok(Value::str(&draw::to_dot(&qtable_from_value(arg(&args, 0))?)))
+    })
+}
+
+fn to_svg(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    wrap("to_svg", span, || {
+        let t = qtable_from_value(arg(&args, 0))?;
+        let svg = draw::to_svg(&t);
+        if let Some(f) = args.get(1) {
+            let file = file_of(f)?;
+            persist::write_atomic(Path::new(&file), svg.as_bytes())
+                .map_err(|e| QErr::new(format!("cannot write \"{file}\": {e}")))?;
+        }
+        Ok(Value::str(&svg))
+    })
+}
