@@ -271,8 +271,7 @@ fn to_svg(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         let svg = draw::to_svg(&t);
         if let Some(f) = args.get(1) {
             let file = file_of(f)?;
-            persist::write_atomic(Path::new(&file), svg.as_bytes())
-                .map_err(|e| QErr::new(format!("cannot write \"{file}\": {e}")))?;
+            persist::write_file(Path::new(&file), svg.as_bytes())?;
         }
         Ok(Value::str(&svg))
     })

@@ -169,7 +169,17 @@ impl Graph {
 
 /// "unknown state" with the closest name as a hint.
 pub fn unknown_state(name: &str, what: &str, states: &[Rc<str>]) -> QErr {
-    let mut e = QErr::new(format!("unknown {what} \"{name}\""));
+    unknown_state_in(name, what, "", states)
+}
+
+/// "unknown state "X" in PLACE" with the closest name as a hint.
+pub fn unknown_state_in(name: &str, what: &str, place: &str, states: &[Rc<str>]) -> QErr {
+    let place = if place.is_empty() {
+        String::new()
+    } else {
+        format!(" in {place}")
+    };
+    let mut e = QErr::new(format!("unknown {what} \"{name}\"{place}"));
     if let Some(same) = states.iter().find(|s| s.eq_ignore_ascii_case(name)) {
         e = e.hint(format!(
             "did you mean \"{same}\"? State names keep their case (a bare map key like `{{a: ...}}` is lower case; write \"A\" to keep it)"
@@ -200,11 +210,16 @@ pub fn named_table(states: Vec<Rc<str>>, rows: NamedRows, what: &str) -> QResult
     let mut actions: Vec<Vec<(u32, f64)>> = vec![Vec::new(); states.len()];
     for (s, cells) in rows {
         let Some(&i) = index.get(&*s) else {
-            return Err(unknown_state(&s, &format!("state in {what}"), &states));
+            return Err(unknown_state_in(&s, "state", what, &states));
         };
         for (t, x) in cells {
             let Some(&j) = index.get(&*t) else {
-                return Err(unknown_state(&t, &format!("state in {what}[\"{s}\"]"), &states));
+                return Err(unknown_state_in(
+                    &t,
+                    "state",
+                    &format!("{what}[\"{s}\"]"),
+                    &states,
+                ));
             };
             actions[i as usize].push((j, x));
         }
@@ -242,6 +257,9 @@ impl Rewards {
     /// to. A door is worth 0, a door into the goal 100, and the goal gets a
     /// self-loop worth 100 (the paper's Table 1).
     pub fn from_doors(doors: Doors, goal: &str) -> QResult<Rewards> {
+        if doors.is_empty() {
+            return Err(QErr::new("the door map has no rooms"));
+        }
         let states: Vec<Rc<str>> = doors.iter().map(|(s, _)| s.clone()).collect();
         let index: HashMap<&str, u32> = states.iter().enumerate().map(|(i, s)| (&**s, i as u32)).collect();
         let Some(&g) = index.get(goal) else {
@@ -254,13 +272,12 @@ impl Rewards {
                 match index.get(&**t) {
                     Some(&j) => row.push(j),
                     None => {
-                        let e = unknown_state(t, "room", &states);
-                        return Err(QErr {
-                            msg: format!("{} (in the doors of \"{room}\")", e.msg),
-                            hint: e
-                                .hint
-                                .or_else(|| Some("every door must lead to a room of the map".into())),
-                        });
+                        let e = unknown_state_in(t, "room", &format!("the doors of \"{room}\""), &states);
+                        let hint = e
+                            .hint
+                            .clone()
+                            .unwrap_or_else(|| "every door must lead to a room of the map".into());
+                        return Err(e.hint(hint));
                     }
                 }
             }
@@ -464,7 +481,7 @@ mod tests {
     fn unknown_names_get_hints() {
         let doors = vec![(Rc::from("a"), names(&["B"])), (Rc::from("b"), vec![])];
         let e = Rewards::from_doors(doors, "b").unwrap_err();
-        assert!(e.msg.contains("unknown room \"B\""), "{}", e.msg);
+        assert_eq!(e.msg, "unknown room \"B\" in the doors of \"a\"");
         assert!(e.hint.unwrap().contains("did you mean \"b\""));
         let e = paper().graph.lookup("Z", "state").unwrap_err();
         assert!(e.hint.unwrap().contains("\"A\", \"B\""));

@@ -122,7 +122,7 @@ pub fn from_json(text: &str, name: &str) -> QResult<QTable> {
         }
         None => return Err(not_map("it has no \"version\" field".to_string())),
     }
-    let bad = |field: &str, want: &str| not_map(format!("its \"{field}\" must be {want}"));
+    let bad = |field: &str, want: &str| not_map(format!("its {field} must be {want}"));
     let opt = |k: &str| top.get(k).filter(|v| !v.is_null());
     let float = |k: &str| {
         opt(k)
@@ -134,31 +134,32 @@ pub fn from_json(text: &str, name: &str) -> QResult<QTable> {
             .transpose()
     };
     let count = |k: &str| {
+        let q = format!("\"{k}\"");
         opt(k)
-            .map(|v| v.as_u64().ok_or_else(|| bad(k, "a whole number, 0 or more")))
+            .map(|v| v.as_u64().ok_or_else(|| bad(&q, "a whole number, 0 or more")))
             .transpose()
     };
     let text_of = |v: &Json, k: &str| v.as_str().map(Rc::<str>::from).ok_or_else(|| bad(k, "a string"));
 
     let Some(Json::Array(list)) = top.get("states") else {
-        return Err(bad("states", "a list of state names"));
+        return Err(bad("\"states\"", "a list of state names"));
     };
     let states = list
         .iter()
-        .map(|v| text_of(v, "states"))
+        .map(|v| text_of(v, "\"states\""))
         .collect::<QResult<Vec<_>>>()?;
     let Some(Json::Object(rows_in)) = top.get("q") else {
-        return Err(bad("q", "an object of rows: {\"A\": {\"E\": 400.0}, ...}"));
+        return Err(bad("\"q\"", "an object of rows: {\"A\": {\"E\": 400.0}, ...}"));
     };
     let mut ints = true;
     let mut rows = Vec::with_capacity(rows_in.len());
     for (s, cells_in) in rows_in {
         let Json::Object(cells_in) = cells_in else {
-            return Err(bad(&format!("q[\"{s}\"]"), "an object"));
+            return Err(bad(&format!("q[{}]", json(s)), "an object"));
         };
         let mut row = Vec::with_capacity(cells_in.len());
         for (t, x) in cells_in {
-            let field = format!("q[\"{s}\"][\"{t}\"]");
+            let field = format!("q[{}][{}]", json(s), json(t));
             let Json::Number(x) = x else {
                 return Err(bad(&field, "a number"));
             };
@@ -175,7 +176,7 @@ pub fn from_json(text: &str, name: &str) -> QResult<QTable> {
         msg: format!("\"{name}\" is not a valid Q map: {}", e.msg),
         hint: e.hint,
     })?;
-    let goal = opt("goal").map(|v| text_of(v, "goal")).transpose()?;
+    let goal = opt("goal").map(|v| text_of(v, "\"goal\"")).transpose()?;
     if let Some(g) = &goal {
         if graph.find(g).is_none() {
             return Err(not_map(format!("its goal \"{g}\" is not one of its states")));
@@ -202,10 +203,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    // The directory's own error (no such directory, ...) says more than
+    // tempfile's, which names the temporary file.
+    if !std::fs::metadata(dir)?.is_dir() {
+        let msg = format!("\"{}\" is not a directory", dir.display());
+        return Err(std::io::Error::new(std::io::ErrorKind::NotADirectory, msg));
+    }
     let mut tmp = tempfile::Builder::new()
         .prefix(".rsx-")
         .suffix(".tmp")
-        .tempfile_in(dir)?;
+        .tempfile_in(dir)
+        .map_err(|e| std::io::Error::from(e.kind()))?;
     tmp.write_all(bytes)?;
     tmp.flush()?;
     #[cfg(unix)]
@@ -226,11 +234,20 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
+/// The error of a failed write, for the user: about `path`, without the
+/// name of the temporary file.
+pub fn write_error(path: &Path, e: std::io::Error) -> QErr {
+    QErr::new(format!("cannot write \"{}\": {e}", path.display()))
+}
+
+/// Writes `bytes` to `path` atomically, with a user-facing error.
+pub fn write_file(path: &Path, bytes: &[u8]) -> QResult<()> {
+    write_atomic(path, bytes).map_err(|e| write_error(path, e))
+}
+
 /// Saves a Q table to `path`.
 pub fn save(t: &QTable, path: &Path) -> QResult<()> {
-    let text = to_json(t)?;
-    write_atomic(path, text.as_bytes())
-        .map_err(|e| QErr::new(format!("cannot write \"{}\": {e}", path.display())))
+    write_file(path, to_json(t)?.as_bytes())
 }
 
 /// Loads a Q table from `path`.
@@ -304,7 +321,7 @@ mod tests {
         let good = to_json(&table()).unwrap();
         assert!(err(&good.replace("\"states\"", "\"statez\""))
             .contains("its \"states\" must be a list of state names"));
-        assert!(err(&good.replace("\"B\": 500.0", "\"C\": 500.0")).contains("unknown state in its q"));
+        assert!(err(&good.replace("\"B\": 500.0", "\"C\": 500.0")).contains("unknown state \"C\" in its q"));
         assert!(err(&good.replace("500.0", "\"x\"")).contains("not a Q map"));
         assert!(err(&good.replace("\"goal\": \"B\"", "\"goal\": \"Z\"")).contains("goal \"Z\""));
         assert!(err(&good.replace("\"B\"]", "\"A \\\"1\\\"\"]")).contains("twice"));

@@ -221,6 +221,7 @@ mod tests {
     use rand_chacha::rand_core::SeedableRng;
 
     use super::*;
+    use crate::stdlib::qlearn::model::QTable;
 
     fn rooms() -> Rewards {
         let doors = [
@@ -275,6 +276,37 @@ mod tests {
         close("B", "D", 320.0);
         close("D", "C", 256.0);
         assert!(out.updates >= 2000);
+    }
+
+    #[test]
+    fn every_seed_gives_the_tutorial_table_after_1000_episodes() {
+        let m = rooms();
+        for seed in 0..30 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let out = train(&m, 5, &Params::paper(0.8, 1000), &mut rng, |_| true).unwrap();
+            let table = QTable {
+                graph: m.graph.clone(),
+                q: out.q,
+                meta: Default::default(),
+                ints: false,
+            }
+            .normalized();
+            for (s, to, want) in [
+                ("F", "F", 100.0),
+                ("B", "F", 100.0),
+                ("E", "F", 100.0),
+                ("A", "E", 80.0),
+                ("D", "B", 80.0),
+                ("D", "E", 80.0),
+                ("F", "B", 80.0),
+                ("B", "D", 64.0),
+                ("C", "D", 64.0),
+                ("E", "A", 64.0),
+                ("D", "C", 51.0),
+            ] {
+                assert_eq!(value(&m, &table.q, s, to), want, "seed {seed}: {s} -> {to}");
+            }
+        }
     }
 
     #[test]
