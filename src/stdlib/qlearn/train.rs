@@ -8,8 +8,9 @@
 //! least one move, so an episode that starts at the goal learns the goal's
 //! own row (its self-loop and doors) as the published tutorial does.
 //!
-//! Random numbers are drawn only with [`below`] and [`unit`] on
-//! `next_u64`, so a seed gives the same table on every platform.
+//! Random numbers are drawn only with [`below`] (on `next_u32`) and
+//! [`unit`] (on `next_u64`), so a seed gives the same table on every
+//! platform.
 
 use rand_chacha::rand_core::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -102,17 +103,17 @@ impl Params {
 }
 
 /// A uniform integer in `0..n` (n ≥ 1): Lemire's multiply-and-reject on
-/// `next_u64`, exact and portable.
+/// `next_u32`, exact and portable.
 #[inline]
-pub fn below(rng: &mut ChaCha8Rng, n: u64) -> u64 {
-    let mut m = rng.next_u64() as u128 * n as u128;
-    if (m as u64) < n {
+pub fn below(rng: &mut ChaCha8Rng, n: u32) -> u32 {
+    let mut m = rng.next_u32() as u64 * n as u64;
+    if (m as u32) < n {
         let threshold = n.wrapping_neg() % n;
-        while (m as u64) < threshold {
-            m = rng.next_u64() as u128 * n as u128;
+        while (m as u32) < threshold {
+            m = rng.next_u32() as u64 * n as u64;
         }
     }
-    (m >> 64) as u64
+    (m >> 32) as u32
 }
 
 /// A uniform float in `[0, 1)` from the top 53 bits of `next_u64`.
@@ -139,46 +140,68 @@ pub fn train(
     goal: usize,
     p: &Params,
     rng: &mut ChaCha8Rng,
+    tick: impl FnMut(u64) -> bool,
+) -> Option<Outcome> {
+    if p.epsilon >= 1.0 && p.learning_rate == 1.0 {
+        run::<true>(model, goal, p, rng, tick)
+    } else {
+        run::<false>(model, goal, p, rng, tick)
+    }
+}
+
+/// The training loop; `PAPER`: random actions and plain assignment.
+///
+/// `best[s]` caches `max Q(s, ·)` (0 for a state without actions), kept
+/// exact on every update, so the future term is one load.
+fn run<const PAPER: bool>(
+    model: &Rewards,
+    goal: usize,
+    p: &Params,
+    rng: &mut ChaCha8Rng,
     mut tick: impl FnMut(u64) -> bool,
 ) -> Option<Outcome> {
     let g = &model.graph;
-    let n = g.len() as u64;
-    let offsets = g.offsets();
+    let n = g.len() as u32;
+    // (first action, number of actions) of every state.
+    let spans: Vec<(u32, u32)> = g.offsets().windows(2).map(|w| (w[0], w[1] - w[0])).collect();
     let targets = g.targets();
     let r = &model.r;
     let mut q = vec![0.0f64; targets.len()];
-    let paper = p.epsilon >= 1.0 && p.learning_rate == 1.0;
+    let mut best = vec![0.0f64; spans.len()];
     let max_steps = p.max_steps.unwrap_or(u64::MAX);
+    let (alpha, step_reward, lr) = (p.alpha, p.step_reward, p.learning_rate);
     let mut updates: u64 = 0;
     let mut next_tick = TICK;
     for episode in 0..p.episodes {
         let mut s = below(rng, n) as usize;
         let mut steps = 0u64;
         loop {
-            let lo = offsets[s] as usize;
-            let hi = offsets[s + 1] as usize;
-            if lo == hi {
+            let (lo, k) = spans[s];
+            if k == 0 {
                 break;
             }
-            let a = if p.epsilon >= 1.0 || unit(rng) < p.epsilon {
-                lo + below(rng, (hi - lo) as u64) as usize
+            let lo = lo as usize;
+            let a = if PAPER || unit(rng) < p.epsilon {
+                lo + below(rng, k) as usize
             } else {
-                greedy(&q, lo, hi, rng)
+                greedy(&q[lo..lo + k as usize], rng) + lo
             };
             let t = targets[a] as usize;
-            let tlo = offsets[t] as usize;
-            let thi = offsets[t + 1] as usize;
-            let future = if tlo == thi {
-                0.0
+            let target = r[a] + step_reward + alpha * best[t];
+            let old = q[a];
+            let new = if PAPER { target } else { old + lr * (target - old) };
+            q[a] = new;
+            // Branch-free in the common case; a value that went down from
+            // the top (rare: negative rewards) needs the state rescanned.
+            let top = best[s];
+            if new < old && old == top {
+                best[s] = q[lo..lo + k as usize]
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max);
             } else {
-                q[tlo..thi].iter().copied().fold(f64::NEG_INFINITY, f64::max)
-            };
-            let target = r[a] + p.step_reward + p.alpha * future;
-            q[a] = if paper {
-                target
-            } else {
-                q[a] + p.learning_rate * (target - q[a])
-            };
+                best[s] = top.max(new);
+            }
             updates += 1;
             steps += 1;
             s = t;
@@ -196,22 +219,17 @@ pub fn train(
     Some(Outcome { q, updates })
 }
 
-/// The best action in `lo..hi`, ties broken uniformly at random.
+/// The index of the best value in `q`, ties broken uniformly at random.
 #[inline]
-fn greedy(q: &[f64], lo: usize, hi: usize, rng: &mut ChaCha8Rng) -> usize {
-    let best = q[lo..hi].iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let ties = q[lo..hi].iter().filter(|&&v| v == best).count() as u64;
+fn greedy(q: &[f64], rng: &mut ChaCha8Rng) -> usize {
+    let top = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let ties = q.iter().filter(|&&v| v == top).count() as u32;
     let pick = if ties > 1 { below(rng, ties) } else { 0 };
-    let mut seen = 0;
-    for (i, &v) in q[lo..hi].iter().enumerate() {
-        if v == best {
-            if seen == pick {
-                return lo + i;
-            }
-            seen += 1;
-        }
-    }
-    lo
+    q.iter()
+        .enumerate()
+        .filter(|(_, &v)| v == top)
+        .nth(pick as usize)
+        .map_or(0, |(i, _)| i)
 }
 
 #[cfg(test)]
@@ -242,6 +260,77 @@ mod tests {
     fn value(m: &Rewards, q: &[f64], s: &str, t: &str) -> f64 {
         let g = &m.graph;
         q[g.action(g.find(s).unwrap(), g.find(t).unwrap()).unwrap()]
+    }
+
+    /// The algorithm written plainly (max by scanning, no cache), drawing
+    /// the same random numbers in the same order.
+    fn reference(m: &Rewards, goal: usize, p: &Params, rng: &mut ChaCha8Rng) -> Vec<f64> {
+        let g = &m.graph;
+        let mut q = vec![0.0; g.actions()];
+        let max_of = |q: &[f64], s: usize| {
+            let r = g.range(s);
+            if r.is_empty() {
+                0.0
+            } else {
+                q[r].iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            }
+        };
+        let paper = p.epsilon >= 1.0 && p.learning_rate == 1.0;
+        for _ in 0..p.episodes {
+            let mut s = below(rng, g.len() as u32) as usize;
+            let mut steps = 0;
+            while !g.range(s).is_empty() {
+                let r = g.range(s);
+                let a = if paper || unit(rng) < p.epsilon {
+                    r.start + below(rng, r.len() as u32) as usize
+                } else {
+                    r.start + greedy(&q[r.clone()], rng)
+                };
+                let t = g.targets()[a] as usize;
+                let target = m.r[a] + p.step_reward + p.alpha * max_of(&q, t);
+                q[a] = if paper {
+                    target
+                } else {
+                    q[a] + p.learning_rate * (target - q[a])
+                };
+                steps += 1;
+                s = t;
+                if s == goal || Some(steps) == p.max_steps {
+                    break;
+                }
+            }
+        }
+        q
+    }
+
+    #[test]
+    fn the_fast_loop_matches_the_plain_algorithm_exactly() {
+        let m = rooms();
+        let variants = [
+            Params::paper(0.8, 500),
+            Params {
+                step_reward: -3.0,
+                max_steps: Some(7),
+                ..Params::paper(0.9, 12)
+            },
+            Params {
+                learning_rate: 0.3,
+                epsilon: 0.25,
+                step_reward: -1.0,
+                max_steps: Some(30),
+                ..Params::paper(0.7, 800)
+            },
+        ];
+        for (i, p) in variants.iter().enumerate() {
+            let mut a = ChaCha8Rng::seed_from_u64(i as u64);
+            let mut b = ChaCha8Rng::seed_from_u64(i as u64);
+            let fast = train(&m, 5, p, &mut a, |_| true).unwrap().q;
+            assert_eq!(fast, reference(&m, 5, p, &mut b), "variant {i}");
+            if i == 1 {
+                // Values that went down: the cached maxima were rescanned.
+                assert!(fast.iter().any(|&v| v < 0.0), "{fast:?}");
+            }
+        }
     }
 
     #[test]
