@@ -162,9 +162,16 @@ fn run<const PAPER: bool>(
 ) -> Option<Outcome> {
     let g = &model.graph;
     let n = g.len() as u32;
-    // (first action, number of actions) of every state.
-    let spans: Vec<(u32, u32)> = g.offsets().windows(2).map(|w| (w[0], w[1] - w[0])).collect();
+    // Each state's actions as one word: first action | count << 32; and,
+    // for each action, the word of the state it leads to, so the walk
+    // from action to action is one load.
+    let spans: Vec<u64> = g
+        .offsets()
+        .windows(2)
+        .map(|w| w[0] as u64 | ((w[1] - w[0]) as u64) << 32)
+        .collect();
     let targets = g.targets();
+    let next: Vec<u64> = targets.iter().map(|&t| spans[t as usize]).collect();
     let r = &model.r;
     let mut q = vec![0.0f64; targets.len()];
     let mut best = vec![0.0f64; spans.len()];
@@ -174,19 +181,20 @@ fn run<const PAPER: bool>(
     let mut next_tick = TICK;
     for episode in 0..p.episodes {
         let mut s = below(rng, n) as usize;
+        let mut span = spans[s];
         let mut steps = 0u64;
         loop {
-            let (lo, k) = spans[s];
+            let (lo, k) = (span as u32 as usize, (span >> 32) as u32);
             if k == 0 {
                 break;
             }
-            let lo = lo as usize;
             let a = if PAPER || unit(rng) < p.epsilon {
                 lo + below(rng, k) as usize
             } else {
                 greedy(&q[lo..lo + k as usize], rng) + lo
             };
             let t = targets[a] as usize;
+            span = next[a];
             let target = r[a] + step_reward + alpha * best[t];
             let old = q[a];
             let new = if PAPER { target } else { old + lr * (target - old) };
