@@ -96,8 +96,11 @@
 
 # qlearn.to_svg(Q) -> string
 # qlearn.to_svg(Q, file) -> string
-#   The same drawing as a standalone SVG document (up to 16 states on a
-#   circle, more on a grid in state order). With a file, also writes it
+# qlearn.to_svg(Q, file, places) -> string
+#   The same drawing as a standalone SVG document: up to 16 states on a
+#   circle, more on a square grid in state order, or, with places (a map
+#   from every state to its [column, row], e.g. {"r0c0": [0, 0], ...}),
+#   each state where it belongs. With a file (not nil), also writes it
 #   there (atomically, relative to the current directory).
 
 # qlearn.table(M) -> string

@@ -14,7 +14,7 @@ use indexmap::IndexMap;
 
 use crate::interp::value::{Key, Value};
 
-use super::model::{named_table, Doors, Graph, Meta, QErr, QResult, QTable, Rewards};
+use super::model::{named_table, unknown_state_in, Doors, Graph, Meta, QErr, QResult, QTable, Rewards};
 
 /// A number as an rsx value: an int when it is whole (and `ints` asks for
 /// it), else a float.
@@ -243,6 +243,37 @@ pub fn doors_from_value(v: &Value) -> QResult<Doors> {
                 .collect::<QResult<Vec<_>>>()?;
             Ok((room, doors))
         })
+        .collect()
+}
+
+/// The places of `qlearn.to_svg`: state name → [column, row], for every
+/// state.
+pub fn places_from_value(v: &Value, g: &Graph) -> QResult<Vec<(f64, f64)>> {
+    let mut out: Vec<Option<(f64, f64)>> = vec![None; g.len()];
+    for (k, p) in map_entries(v, "the places")
+        .map_err(|e| e.hint("give each state its [column, row]: {\"A\": [0, 0], \"B\": [1, 0], ...}"))?
+    {
+        let name = key_name(&k, "the keys of the places")?;
+        let s = g
+            .find(&name)
+            .ok_or_else(|| unknown_state_in(&name, "state", "the places", g.states()))?;
+        let xy = list_items(&p, &format!("the place of \"{name}\""))?;
+        let [x, y] = xy.as_slice() else {
+            return Err(QErr::new(format!(
+                "the place of \"{name}\" must be [column, row], not {} numbers",
+                xy.len()
+            )));
+        };
+        let what = format!("the place of \"{name}\"");
+        let (x, y) = (number_of(x, &what)?, number_of(y, &what)?);
+        if x.abs() > 1e6 || y.abs() > 1e6 {
+            return Err(QErr::new(format!("{what} is too far out ({x}, {y})")));
+        }
+        out[s] = Some((x, y));
+    }
+    out.iter()
+        .enumerate()
+        .map(|(i, p)| p.ok_or_else(|| QErr::new(format!("the places have no place for \"{}\"", g.name(i)))))
         .collect()
 }
 

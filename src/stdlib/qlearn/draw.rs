@@ -4,7 +4,8 @@
 //! labelled with its normalized value (percent of the largest entry), and
 //! the best actions of each state (all of them on a tie, when the best is
 //! above 0) are bold. The SVG places up to 16 states on a circle and more
-//! on a square grid in state order (row by row), which suits grid worlds.
+//! on a square grid in state order (row by row), unless the caller gives
+//! each state its place.
 
 use std::fmt::Write as _;
 
@@ -194,11 +195,26 @@ fn layout(n: usize) -> (Vec<P>, Vec<P>) {
     }
 }
 
-/// The policy as an SVG document.
-pub fn to_svg(t: &QTable) -> String {
+/// Grid spacing of given places, in pixels.
+pub const PLACE_STEP: f64 = 96.0;
+
+/// The policy as an SVG document. `places`, when given, puts state `i` at
+/// column `places[i].0`, row `places[i].1` (grid units, any numbers).
+pub fn to_svg(t: &QTable, places: Option<&[(f64, f64)]>) -> String {
     let g = &t.graph;
     let (pct, best) = marks(t);
-    let (mut pos, out_dir) = layout(g.len());
+    let (mut pos, out_dir) = match places {
+        Some(pl) => (
+            pl.iter()
+                .map(|&(x, y)| P {
+                    x: x * PLACE_STEP,
+                    y: y * PLACE_STEP,
+                })
+                .collect(),
+            vec![P { x: 0.0, y: -1.0 }; pl.len()],
+        ),
+        None => layout(g.len()),
+    };
     let margin = 110.0;
     let top = 56.0;
     let (min_x, min_y) = pos
@@ -406,13 +422,21 @@ mod tests {
 
     #[test]
     fn svg_is_escaped_and_balanced() {
-        let s = to_svg(&table());
+        let s = to_svg(&table(), None);
         assert!(s.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""));
         assert!(s.contains(">B&lt;&amp;&gt;</text>"));
         assert!(!s.contains("B<&>"));
         assert_eq!(s.matches("<path d=\"M").count(), 3 + 2);
         assert_eq!(s.matches("<g").count(), s.matches("</g>").count());
         assert_eq!(s.matches("stroke-width=\"3\"").count(), 2);
+    }
+
+    #[test]
+    fn places_put_states_where_asked() {
+        let s = to_svg(&table(), Some(&[(0.0, 0.0), (2.0, 1.0)]));
+        // Shifted by the margin (110) and the title (56).
+        assert!(s.contains("<circle cx=\"110.0\" cy=\"166.0\" r=\"22.0\""), "{s}");
+        assert!(s.contains("<circle cx=\"302.0\" cy=\"262.0\" r=\"22.0\""), "{s}");
     }
 
     #[test]

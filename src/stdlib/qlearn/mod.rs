@@ -54,7 +54,7 @@ pub static NATIVES: &[NativeDef] = &[
     native!("save", 2, Some(2), save),
     native!("load", 1, Some(2), load),
     native!("to_dot", 1, Some(1), to_dot),
-    native!("to_svg", 1, Some(2), to_svg),
+    native!("to_svg", 1, Some(3), to_svg),
 ];
 
 fn arg(args: &[Value], i: usize) -> &Value {
@@ -268,10 +268,14 @@ fn to_dot(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
 fn to_svg(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     wrap("to_svg", span, || {
         let t = qtable_from_value(arg(&args, 0))?;
-        let svg = draw::to_svg(&t);
-        if let Some(f) = args.get(1) {
-            let file = file_of(f)?;
-            persist::write_file(Path::new(&file), svg.as_bytes())?;
+        let places = match args.get(2) {
+            None | Some(Value::Nil) => None,
+            Some(v) => Some(convert::places_from_value(v, &t.graph)?),
+        };
+        let svg = draw::to_svg(&t, places.as_deref());
+        match args.get(1) {
+            None | Some(Value::Nil) => {}
+            Some(f) => persist::write_file(Path::new(&file_of(f)?), svg.as_bytes())?,
         }
         Ok(Value::str(&svg))
     })

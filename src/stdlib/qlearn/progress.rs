@@ -40,7 +40,7 @@ impl Progress {
             }
             let bar = ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr());
             let style = ProgressStyle::with_template(
-                "qlearn.train {bar:32.cyan/blue} {pos}/{len} episodes ({per_sec}, {eta} left)",
+                "qlearn.train [{bar:32.cyan/blue}] {human_pos}/{human_len} episodes, {elapsed} elapsed, about {eta} left",
             );
             if let Ok(style) = style {
                 bar.set_style(style.progress_chars("=> "));

@@ -12,3 +12,6 @@ print(svg)
 let W = {states: ["<in>", "\"out\""], goal: "\"out\"", q: {"<in>": {"\"out\"": 1.0}}}
 print(qlearn.to_dot(W))
 print(has(qlearn.to_svg(W), "&lt;in&gt;"), has(qlearn.to_svg(W), "<in>"))
+# Places: each state at [column, row] of a grid (96 px apart); no file.
+let G = qlearn.train(qlearn.rooms({"a": ["b"], "b": ["a"]}, "b"), "b", 0.5, 20)
+print(qlearn.to_svg(G, nil, {"a": [0, 0], "b": [1, 0.5]}))
