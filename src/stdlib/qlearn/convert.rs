@@ -68,7 +68,13 @@ pub fn qtable_to_value(t: &QTable) -> Value {
             out.insert(key(k), v);
         }
     };
-    let int = |n: u64| i64::try_from(n).map(Value::Int).unwrap_or(Value::Float(n as f64));
+    // A count above the largest int (only a huge --seed) is kept exactly,
+    // as a string of digits.
+    let int = |n: u64| {
+        i64::try_from(n)
+            .map(Value::Int)
+            .unwrap_or_else(|_| Value::str(&n.to_string()))
+    };
     put("alpha", m.alpha.map(Value::Float));
     put("episodes", m.episodes.map(int));
     put("seed", m.seed.map(int));
@@ -209,7 +215,16 @@ pub fn qtable_from_value(v: &Value) -> QResult<QTable> {
     let (graph, q) = table_of(states, &rows, "Q.q")?;
     let opt = |name: &str| field(v, name).filter(|x| !matches!(x, Value::Nil));
     let num = |name: &str| opt(name).map(|x| number_of(&x, &format!("Q.{name}"))).transpose();
-    let cnt = |name: &str| opt(name).map(|x| count_of(&x, &format!("Q.{name}"))).transpose();
+    let cnt = |name: &str| {
+        opt(name)
+            .map(|x| match &x {
+                Value::Str(d) => d
+                    .parse::<u64>()
+                    .map_err(|_| QErr::new(format!("Q.{name} must be an int, not \"{d}\""))),
+                _ => count_of(&x, &format!("Q.{name}")),
+            })
+            .transpose()
+    };
     let goal = opt("goal").map(|g| state_name(&g, "Q.goal")).transpose()?;
     if let Some(g) = &goal {
         graph.lookup(g, "goal in Q.goal")?;
@@ -335,6 +350,23 @@ mod tests {
             v.display(),
             "{\"states\": [\"A\", \"B\"], \"goal\": \"B\", \"q\": {\"A\": {\"B\": 100.0}, \"B\": {\"B\": 125.5}}, \"alpha\": 0.8, \"episodes\": 3}"
         );
+        assert_eq!(qtable_from_value(&v).unwrap(), t);
+    }
+
+    #[test]
+    fn a_huge_seed_round_trips_exactly() {
+        let r = Rewards::from_doors(vec![(Rc::from("A"), vec![])], "A").unwrap();
+        let t = QTable {
+            graph: r.graph,
+            q: vec![0.0],
+            meta: Meta {
+                seed: Some(u64::MAX - 1),
+                ..Meta::default()
+            },
+            ints: false,
+        };
+        let v = qtable_to_value(&t);
+        assert!(v.display().contains("\"seed\": \"18446744073709551614\""), "{}", v.display());
         assert_eq!(qtable_from_value(&v).unwrap(), t);
     }
 
