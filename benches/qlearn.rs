@@ -171,10 +171,14 @@ fn main() {
                     let s = v["seconds"].as_f64().unwrap_or(f64::NAN);
                     let py = rate(u, s);
                     println!("python (pure, tabular): {u:>10} updates in {s:7.3} s  = {py:>12.0} updates/s");
+                    println!("speed-up (updates/s, rust native / python): {:.0}x", native / py);
                     if let Some(c) = v["cpu_seconds"].as_f64() {
                         println!("                        cpu {c:.2} s");
+                        if best_cpu.is_finite() && best_cpu > 0.0 {
+                            let by_cpu = rate(updates, best_cpu) / rate(u, c);
+                            println!("speed-up by cpu time (other load on the machine aside): {by_cpu:.0}x");
+                        }
                     }
-                    println!("speed-up (updates/s, rust native / python): {:.0}x", native / py);
                 }
                 Err(e) => println!("python: cannot read its report ({e}): {line}"),
             }

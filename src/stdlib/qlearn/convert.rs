@@ -366,7 +366,11 @@ mod tests {
             ints: false,
         };
         let v = qtable_to_value(&t);
-        assert!(v.display().contains("\"seed\": \"18446744073709551614\""), "{}", v.display());
+        assert!(
+            v.display().contains("\"seed\": \"18446744073709551614\""),
+            "{}",
+            v.display()
+        );
         assert_eq!(qtable_from_value(&v).unwrap(), t);
     }
 
