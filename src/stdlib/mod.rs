@@ -4,6 +4,7 @@
 
 mod core;
 pub mod msg;
+pub mod qlearn;
 mod world;
 
 use crate::interp::value::NativeDef;
@@ -28,6 +29,11 @@ pub static MODULES: &[ModuleDef] = &[
         name: "msg",
         source: include_str!("../../stdlib/msg.rsx"),
         natives: msg::NATIVES,
+    },
+    ModuleDef {
+        name: "qlearn",
+        source: include_str!("../../stdlib/qlearn.rsx"),
+        natives: qlearn::NATIVES,
     },
 ];
 
