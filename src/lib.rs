@@ -13,6 +13,7 @@ pub mod golden;
 pub mod interp;
 pub mod ir;
 pub mod lexer;
+pub mod nexus;
 pub mod parser;
 pub mod resolve;
 pub mod robot;

@@ -1,0 +1,141 @@
+//! The few `java.lang` string rules the Nexus relies on, reproduced
+//! exactly: UTF-16 positions, `Character.isWhitespace`, `String.trim`-like
+//! trimming with it, `equalsIgnoreCase`, and `CommonUtil.parseInt`.
+
+/// Length in UTF-16 code units (Java `String.length()`).
+pub fn len16(s: &str) -> usize {
+    s.chars().map(char::len_utf16).sum()
+}
+
+/// Java `Character.isWhitespace`: Unicode space separators except the
+/// no-break ones, plus `\t \n \u{b} \u{c} \r` and `\u{1c}..\u{1f}`.
+pub fn is_java_whitespace(c: char) -> bool {
+    match c {
+        '\t' | '\n' | '\u{b}' | '\u{c}' | '\r' | '\u{1c}'..='\u{1f}' => true,
+        '\u{a0}' | '\u{2007}' | '\u{202f}' => false,
+        ' ' | '\u{1680}' | '\u{2000}'..='\u{200a}' | '\u{2028}' | '\u{2029}' | '\u{205f}' | '\u{3000}' => {
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Trims Java whitespace from both ends; returns the trimmed text and its
+/// offset (in UTF-16 units) inside `s`.
+pub fn trim_java(s: &str) -> (&str, usize) {
+    let start = s.len() - s.trim_start_matches(is_java_whitespace).len();
+    let t = s[start..].trim_end_matches(is_java_whitespace);
+    (t, len16(&s[..start]))
+}
+
+fn fold(c: char) -> (char, char) {
+    let up = {
+        let mut u = c.to_uppercase();
+        match (u.next(), u.next()) {
+            (Some(x), None) => x,
+            _ => c,
+        }
+    };
+    let low = {
+        let mut l = up.to_lowercase();
+        match (l.next(), l.next()) {
+            (Some(x), None) => x,
+            _ => up,
+        }
+    };
+    (up, low)
+}
+
+/// Java `String.equalsIgnoreCase`: same length, and each pair of chars is
+/// equal after upper-casing or after lower-casing the upper case.
+pub fn eq_ignore_case(a: &str, b: &str) -> bool {
+    if len16(a) != len16(b) {
+        return false;
+    }
+    let mut bi = b.chars();
+    for ca in a.chars() {
+        let Some(cb) = bi.next() else { return false };
+        if ca == cb {
+            continue;
+        }
+        let (ua, la) = fold(ca);
+        let (ub, lb) = fold(cb);
+        if ua != ub && la != lb {
+            return false;
+        }
+    }
+    bi.next().is_none()
+}
+
+/// ASCII-case-insensitive prefix test (all Nexus keywords are ASCII).
+pub fn starts_with_ci(s: &str, prefix: &str) -> bool {
+    s.len() >= prefix.len() && s.as_bytes()[..prefix.len()].eq_ignore_ascii_case(prefix.as_bytes())
+}
+
+/// `CommonUtil.parseInt`: an optional `+` or `-`, then ASCII digits only.
+/// A lone sign reads as 0 (`wait +` is accepted); the empty string and
+/// anything else are invalid. Values must fit a Java `int`.
+pub fn parse_int(s: &str) -> Option<i64> {
+    let (neg, digits) = match s.as_bytes().first() {
+        None => return None,
+        Some(b'-') => (true, &s[1..]),
+        Some(b'+') => (false, &s[1..]),
+        Some(_) => (false, s),
+    };
+    let mut v: i64 = 0;
+    for b in digits.bytes() {
+        if !b.is_ascii_digit() {
+            return None;
+        }
+        v = v.checked_mul(10)?.checked_add(i64::from(b - b'0'))?;
+        if v > i64::from(i32::MAX) + 1 {
+            return None;
+        }
+    }
+    let v = if neg { -v } else { v };
+    (i64::from(i32::MIN)..=i64::from(i32::MAX))
+        .contains(&v)
+        .then_some(v)
+}
+
+/// Like [`parse_int`] but for Java `long` values (`ping time`).
+pub fn parse_long(s: &str) -> Option<i64> {
+    let (neg, digits) = match s.as_bytes().first() {
+        None => return None,
+        Some(b'-') => (true, &s[1..]),
+        Some(b'+') => (false, &s[1..]),
+        Some(_) => (false, s),
+    };
+    if !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    if digits.is_empty() {
+        return Some(0);
+    }
+    let v: i128 = digits.parse().ok()?;
+    let v = if neg { -v } else { v };
+    i64::try_from(v).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn java_rules() {
+        assert_eq!(parse_int("+"), Some(0));
+        assert_eq!(parse_int("-3"), Some(-3));
+        assert_eq!(parse_int(""), None);
+        assert_eq!(parse_int(" 3"), None);
+        assert_eq!(parse_int("1.5"), None);
+        assert_eq!(parse_int("2147483647"), Some(2147483647));
+        assert_eq!(parse_int("2147483648"), None);
+        assert_eq!(parse_int("-2147483648"), Some(-2147483648));
+        assert!(eq_ignore_case("React", "rEACT"));
+        assert!(!eq_ignore_case("react", "reacts"));
+        assert_eq!(trim_java("\r\n  ab c\t"), ("ab c", 4));
+        assert!(!is_java_whitespace('\u{a0}'));
+        assert_eq!(len16("a😀"), 3);
+        assert_eq!(parse_long("1797149166195"), Some(1797149166195));
+    }
+}
