@@ -79,6 +79,24 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
+    Nexus {
+        /// Address to listen on (loopback unless you say otherwise)
+        #[arg(long, default_value = "127.0.0.1:4575", value_name = "ADDR")]
+        listen: String,
+        /// Pod configuration file (TOML) for every pod; default: the Robix Classic pod
+        #[arg(long, value_name = "FILE")]
+        pod: Option<PathBuf>,
+        /// Number of pods on the simulated Usbor
+        #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=16))]
+        pods: u8,
+        /// Serial number (name) of the simulated Usbor
+        #[arg(long, default_value = "SIM00000001")]
+        serial: String,
+        /// Print every message in and out (stderr)
+        #[arg(long)]
+        log: bool,
+    },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {
         /// Test files or directories (default: tests/golden)
@@ -106,6 +124,13 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
+        Command::Nexus {
+            listen,
+            pod,
+            pods,
+            serial,
+            log,
+        } => crate::nexus::server::run_cli(listen, pod.as_deref(), usize::from(pods), serial, log),
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]

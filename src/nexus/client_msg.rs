@@ -441,6 +441,34 @@ impl ClientElem {
         }
     }
 
+    /// The element name on the wire.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ClientElem::Open(_) => "open",
+            ClientElem::IdentifyNexus => "identifyNexus",
+            ClientElem::RefreshNexus => "refreshNexus",
+            ClientElem::SetNhbIntvl { .. } => "setNhbIntvl",
+            ClientElem::Ping { .. } => "ping",
+            ClientElem::Pong { .. } => "pong",
+            ClientElem::SignOff { .. } => "signOff",
+            ClientElem::RunQuickScript(_) => "runQuickScript",
+            ClientElem::AssignMainScript(_) => "assignMainScript",
+            ClientElem::RunMainLines { .. } => "runMainLines",
+            ClientElem::RunMainMacro { .. } => "runMainMacro",
+            ClientElem::RunTeachCmd { .. } => "runTeachCmd",
+            ClientElem::Stp { .. } => "stp",
+            ClientElem::Pse { .. } => "pse",
+            ClientElem::Upse { .. } => "upse",
+            ClientElem::PwrServos { .. } => "pwrServos",
+            ClientElem::AckFlush { .. } => "ackFlush",
+            ClientElem::SetPhbIntvl { .. } => "setPhbIntvl",
+            ClientElem::SetShbIntvl { .. } => "setShbIntvl",
+            ClientElem::RfPd { .. } => "rfPd",
+            ClientElem::RfUb => "rfUb",
+            ClientElem::IdUb => "idUb",
+        }
+    }
+
     /// The pod id of a pod-addressed element.
     pub fn pod(&self) -> Option<i64> {
         match self {

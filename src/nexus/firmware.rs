@@ -234,11 +234,7 @@ impl<'a> P<'a> {
 
 /// Parses one native command against a pod with `servos` servos and
 /// `digouts` digouts.
-pub fn parse(
-    text: &str,
-    servos: usize,
-    digouts: usize,
-) -> Result<(Command, ArgOffs), FwError> {
+pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgOffs), FwError> {
     let toks = tokens(text);
     let len = len16(text);
     if let Some(t) = toks.iter().find(|t| len16(t.text) > MAX_TOKEN) {

@@ -262,6 +262,26 @@ fn content(lx: &mut Lex<'_>, e: &mut Elem, depth: usize) -> Result<(), ProtoErro
     }
 }
 
+/// The request id of a frame's `<msg id="N"` start, if its first bytes
+/// show one (used for frames too large to read whole).
+pub fn peek_id(head: &str) -> Option<i64> {
+    let mut lx = Lex {
+        s: head,
+        i: 0,
+        pos: 0,
+    };
+    if lx.token().0 != "<"
+        || lx.token().0 != "msg"
+        || lx.token().0 != "id"
+        || lx.token().0 != "="
+        || lx.token().0 != "\""
+    {
+        return None;
+    }
+    let (raw, _) = lx.raw_until('"')?;
+    super::javastr::parse_int(raw)
+}
+
 /// Blanks of the Robix lexer (space, tab, CR, LF).
 pub fn is_lexer_blank(s: &str) -> bool {
     s.chars().all(is_blank)

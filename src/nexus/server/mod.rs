@@ -1,1 +1,209 @@
-//! placeholder
+//! `rsx nexus`: a Robix Nexus backed by simulated pods, for the real
+//! Nexway software (and the Robix example programs) and for rsx's own
+//! `--target nexus://`.
+//!
+//! One Usbor (serial `SIM00000001` by default) with 4 pods of the configured
+//! kind, on loopback port 4575 unless told otherwise. Per connection a
+//! reader task (framing, parsing, handling) and a writer task fed by an
+//! unbounded channel whose queued bytes are capped: a client that stops
+//! reading is dropped instead of slowing anyone else. Per pod a Scripter
+//! task runs the queued pod commands round-robin across clients
+//! ([`pod`]); a Usbor task sends the periodic device heartbeats.
+//!
+//! Deviations from the real Nexus, by design: invalid `setPhbIntvl` /
+//! `setShbIntvl` values get error 102 instead of invalidating the Usbor;
+//! a teach command applies at once (no motion time); oversized messages
+//! (over [`crate::nexus::MAX_MSG_BYTES`]) get error 100.
+
+mod conn;
+pub mod device;
+mod hub;
+mod nexus_rep;
+pub mod pod;
+mod usbor_rep;
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use tokio::net::TcpListener;
+
+use crate::robot::pod::PodConfig;
+
+pub use hub::Hub;
+
+/// How a server is set up.
+#[derive(Clone, Debug)]
+pub struct ServerConfig {
+    /// Address to listen on (loopback by default).
+    pub listen: String,
+    /// The configuration of every pod.
+    pub pod: PodConfig,
+    /// Whether `pod` came from a file (the config name `idUb` reports).
+    pub custom_pod: bool,
+    /// How many pods the Usbor has.
+    pub pods: usize,
+    /// The Usbor's serial number (its name).
+    pub serial: String,
+    /// Robot time runs this many times faster than real time (tests).
+    pub time_scale: f64,
+    /// Print every message in and out (stderr).
+    pub log_wire: bool,
+    /// Print connection events (stderr).
+    pub log_events: bool,
+    /// Most connections served at once.
+    pub max_conns: usize,
+}
+
+impl Default for ServerConfig {
+    fn default() -> Self {
+        ServerConfig {
+            listen: format!("127.0.0.1:{}", crate::nexus::DEFAULT_PORT),
+            pod: PodConfig::classic(),
+            custom_pod: false,
+            pods: 4,
+            serial: "SIM00000001".to_string(),
+            time_scale: 1.0,
+            log_wire: false,
+            log_events: false,
+            max_conns: 64,
+        }
+    }
+}
+
+async fn bind(cfg: &ServerConfig) -> Result<TcpListener, String> {
+    TcpListener::bind(&cfg.listen)
+        .await
+        .map_err(|e| format!("cannot listen on {}: {e}", cfg.listen))
+}
+
+async fn accept_loop(hub: Arc<Hub>, listener: TcpListener) {
+    hub.start_tasks();
+    loop {
+        match listener.accept().await {
+            Ok((sock, addr)) => {
+                let _ = sock.set_nodelay(true);
+                tokio::spawn(conn::handle(Arc::clone(&hub), sock, addr));
+            }
+            Err(e) => {
+                // Out of file descriptors and the like: wait a little.
+                if hub.cfg.log_events {
+                    eprintln!("rsx nexus: accept failed: {e}");
+                }
+                tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+            }
+        }
+    }
+}
+
+fn runtime() -> Result<tokio::runtime::Runtime, String> {
+    tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .map_err(|e| format!("cannot start the server runtime: {e}"))
+}
+
+/// Runs a server until the process ends (`rsx nexus`).
+pub fn serve(cfg: ServerConfig) -> Result<(), String> {
+    let rt = runtime()?;
+    rt.block_on(async move {
+        let listener = bind(&cfg).await?;
+        let addr = listener.local_addr().map_err(|e| e.to_string())?;
+        eprintln!(
+            "rsx nexus: listening on {addr}: Usbor {} with {} pod(s) of {} servo(s); Ctrl-C stops",
+            cfg.serial,
+            cfg.pods,
+            cfg.pod.servos.len()
+        );
+        if !addr.ip().is_loopback() {
+            eprintln!("rsx nexus: warning: {addr} is reachable from other machines; the Nexus protocol has no authentication");
+        }
+        accept_loop(Hub::new(cfg), listener).await;
+        Ok(())
+    })
+}
+
+/// `rsx nexus`: builds the configuration, runs the server; exit code.
+pub fn run_cli(listen: String, pod: Option<&std::path::Path>, pods: usize, serial: String, log: bool) -> i32 {
+    let config = match pod {
+        Some(p) => match crate::robot::config::load_pod(p) {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return crate::run::EXIT_USAGE;
+            }
+        },
+        None => PodConfig::classic(),
+    };
+    if serial.is_empty() || serial.chars().any(|c| c == '"' || c.is_control()) {
+        eprintln!("error: the serial number must be plain text");
+        return crate::run::EXIT_USAGE;
+    }
+    let cfg = ServerConfig {
+        listen,
+        custom_pod: pod.is_some(),
+        pod: config,
+        pods,
+        serial,
+        log_wire: log,
+        log_events: true,
+        ..ServerConfig::default()
+    };
+    match serve(cfg) {
+        Ok(()) => crate::run::EXIT_OK,
+        Err(e) => {
+            eprintln!("error: {e}");
+            crate::run::EXIT_ERROR
+        }
+    }
+}
+
+/// A server running on its own thread (tests, embedding).
+pub struct ServerHandle {
+    pub addr: SocketAddr,
+    stop: Option<tokio::sync::oneshot::Sender<()>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl ServerHandle {
+    /// `nexus://ADDR` for this server.
+    pub fn url(&self) -> String {
+        format!("nexus://{}", self.addr)
+    }
+}
+
+impl Drop for ServerHandle {
+    fn drop(&mut self) {
+        if let Some(s) = self.stop.take() {
+            let _ = s.send(());
+        }
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// Starts a server on a background thread; returns once it listens.
+pub fn spawn(cfg: ServerConfig) -> Result<ServerHandle, String> {
+    let rt = runtime()?;
+    let listener = rt.block_on(bind(&cfg))?;
+    let addr = listener.local_addr().map_err(|e| e.to_string())?;
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    let thread = std::thread::Builder::new()
+        .name("rsx-nexus".into())
+        .spawn(move || {
+            rt.block_on(async move {
+                tokio::select! {
+                    _ = accept_loop(Hub::new(cfg), listener) => {}
+                    _ = stopped => {}
+                }
+            });
+            rt.shutdown_background();
+        })
+        .map_err(|e| format!("cannot start the server thread: {e}"))?;
+    Ok(ServerHandle {
+        addr,
+        stop: Some(stop),
+        thread: Some(thread),
+    })
+}

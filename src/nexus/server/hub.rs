@@ -1,0 +1,267 @@
+//! State shared by all connections of one server: the rep registry (names
+//! and the `repList` of `nHb`), the Usbor with its pods and clients, and
+//! the device heartbeat task.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+use tokio::sync::{mpsc, Notify};
+
+use super::device::pod_ident;
+use super::pod::PodCtl;
+use super::ServerConfig;
+use crate::nexus::server_msg::{self, Identity, ServerElem, UHb};
+
+/// Most bytes queued for one client before it counts as stalled.
+pub const MAX_OUTBOX_BYTES: usize = 16 << 20;
+
+/// The sending side of one connection.
+#[derive(Clone)]
+pub struct Peer {
+    pub conn: u64,
+    pub rep: Arc<str>,
+    tx: mpsc::UnboundedSender<Arc<str>>,
+    queued: Arc<AtomicUsize>,
+    kill: Arc<Notify>,
+}
+
+impl Peer {
+    pub fn new(
+        conn: u64,
+        rep: Arc<str>,
+        tx: mpsc::UnboundedSender<Arc<str>>,
+        queued: Arc<AtomicUsize>,
+        kill: Arc<Notify>,
+    ) -> Peer {
+        Peer {
+            conn,
+            rep,
+            tx,
+            queued,
+            kill,
+        }
+    }
+
+    /// Queues a message; a client too far behind is cut off.
+    pub fn send(&self, msg: impl Into<Arc<str>>) {
+        let msg: Arc<str> = msg.into();
+        let n = msg.len();
+        if self.queued.fetch_add(n, Ordering::Relaxed) + n > MAX_OUTBOX_BYTES || self.tx.send(msg).is_err() {
+            self.kill.notify_one();
+        }
+    }
+}
+
+pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The clients bound to the Usbor.
+pub type Clients = Arc<Mutex<Vec<Peer>>>;
+
+pub fn broadcast(clients: &Clients, msg: &str) {
+    let msg: Arc<str> = msg.into();
+    for p in lock(clients).iter() {
+        p.send(Arc::clone(&msg));
+    }
+}
+
+/// Heartbeat intervals of the device (in 1/64 s; 255 = off).
+#[derive(Clone, Copy, Debug)]
+pub struct Intervals {
+    pub phbi: i64,
+    pub shbi: i64,
+    pub uhbi: i64,
+}
+
+pub fn valid_interval(v: i64) -> bool {
+    (5..=63).contains(&v) || v == 255
+}
+
+fn period(v: i64) -> Option<Duration> {
+    (v != 255).then(|| Duration::from_micros(v.max(1) as u64 * 15_625))
+}
+
+pub struct Usbor {
+    pub serial: String,
+    pub identity: Identity,
+    pub pods: Vec<Arc<PodCtl>>,
+    pub clients: Clients,
+    pub intervals: Mutex<Intervals>,
+}
+
+#[derive(Default)]
+struct Registry {
+    name_counts: HashMap<String, u64>,
+    reps: BTreeMap<u64, String>,
+    rep_mod: i64,
+    next_conn: u64,
+    open: usize,
+}
+
+pub struct Hub {
+    pub cfg: ServerConfig,
+    pub start: Instant,
+    pub usbor: Usbor,
+    reg: Mutex<Registry>,
+}
+
+impl Hub {
+    pub fn new(cfg: ServerConfig) -> Arc<Hub> {
+        let start = Instant::now();
+        let clients: Clients = Arc::default();
+        let (mut out_port, mut adc_port) = (0, 0);
+        let mut idents = Vec::new();
+        let mut pods = Vec::new();
+        for i in 1..=cfg.pods.max(1) as i64 {
+            idents.push(pod_ident(i, &cfg.pod, &mut out_port, &mut adc_port));
+            pods.push(Arc::new(PodCtl::new(
+                i,
+                cfg.pod.clone(),
+                Arc::clone(&clients),
+                start,
+                cfg.time_scale,
+            )));
+        }
+        let cfnm = if cfg.custom_pod {
+            format!("Sim{}", cfg.pod.name).chars().take(12).collect()
+        } else {
+            "SimClassic".to_string()
+        };
+        let identity = Identity {
+            name: cfg.serial.clone(),
+            serial_num: cfg.serial.clone(),
+            mver: "1.0.0".into(),
+            cfnm,
+            cfid: 1,
+            pods: idents,
+        };
+        Arc::new(Hub {
+            usbor: Usbor {
+                serial: cfg.serial.clone(),
+                identity,
+                pods,
+                clients,
+                intervals: Mutex::new(Intervals {
+                    phbi: 20,
+                    shbi: 20,
+                    uhbi: 63,
+                }),
+            },
+            cfg,
+            start,
+            reg: Mutex::new(Registry {
+                rep_mod: 1,
+                ..Registry::default()
+            }),
+        })
+    }
+
+    /// The scripters and the heartbeat task.
+    pub fn start_tasks(self: &Arc<Self>) {
+        for p in &self.usbor.pods {
+            tokio::spawn(Arc::clone(p).scripter());
+        }
+        tokio::spawn(heartbeats(Arc::clone(self)));
+    }
+
+    /// Device time (`ubt`, 10 ms ticks, wrapping at 65536).
+    pub fn ubt(&self) -> i64 {
+        ((self.start.elapsed().as_millis() / 10) % 65536) as i64
+    }
+
+    /// A new connection from `host`; `None` when too many are open.
+    pub fn connect(&self, host: &str) -> Option<u64> {
+        let mut r = lock(&self.reg);
+        if r.open >= self.cfg.max_conns {
+            return None;
+        }
+        r.open += 1;
+        r.next_conn += 1;
+        let id = r.next_conn;
+        r.reps.insert(id, format!("Init Rep for {host}"));
+        r.rep_mod += 1;
+        Some(id)
+    }
+
+    pub fn disconnect(&self, conn: u64) {
+        let mut r = lock(&self.reg);
+        r.open = r.open.saturating_sub(1);
+        if r.reps.remove(&conn).is_some() {
+            r.rep_mod += 1;
+        }
+    }
+
+    /// `myName-k`, k counting per name over the server's life.
+    pub fn rep_name(&self, my_name: &str) -> String {
+        let mut r = lock(&self.reg);
+        let k = r.name_counts.entry(my_name.to_string()).or_insert(0);
+        let name = format!("{my_name}-{k}");
+        *k += 1;
+        name
+    }
+
+    pub fn set_rep(&self, conn: u64, desc: String) {
+        let mut r = lock(&self.reg);
+        r.reps.insert(conn, desc);
+        r.rep_mod += 1;
+    }
+
+    /// The rep list and its modification counter.
+    pub fn reps(&self) -> (i64, Vec<String>) {
+        let r = lock(&self.reg);
+        (r.rep_mod, r.reps.values().cloned().collect())
+    }
+
+    pub fn uhb(&self) -> String {
+        let iv = *lock(&self.usbor.intervals);
+        server_msg::one(ServerElem::UHb(UHb {
+            phbi: Some(iv.phbi),
+            shbi: Some(iv.shbi),
+            uhbi: Some(iv.uhbi),
+            ubt: Some(self.ubt()),
+        }))
+    }
+
+    /// A Usbor client has gone; the last one leaving stops every pod.
+    pub fn remove_usbor_client(&self, conn: u64) {
+        let last = {
+            let mut c = lock(&self.usbor.clients);
+            c.retain(|p| p.conn != conn);
+            c.is_empty()
+        };
+        for p in &self.usbor.pods {
+            p.remove_client(conn);
+            if last {
+                p.stop_all("Usbor");
+            }
+        }
+    }
+}
+
+/// Periodic device heartbeats: `pHb` with what changed, `uHb`.
+async fn heartbeats(hub: Arc<Hub>) {
+    let mut tick = tokio::time::interval(Duration::from_millis(50));
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let (mut last_p, mut last_u) = (Instant::now(), Instant::now());
+    loop {
+        tick.tick().await;
+        if lock(&hub.usbor.clients).is_empty() {
+            continue;
+        }
+        let iv = *lock(&hub.usbor.intervals);
+        let now = Instant::now();
+        if period(iv.phbi).is_some_and(|p| now.duration_since(last_p) >= p) {
+            last_p = now;
+            for p in &hub.usbor.pods {
+                p.heartbeat(hub.ubt());
+            }
+        }
+        if period(iv.uhbi).is_some_and(|p| now.duration_since(last_u) >= p) {
+            last_u = now;
+            broadcast(&hub.usbor.clients, &hub.uhb());
+        }
+    }
+}
