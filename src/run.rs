@@ -91,6 +91,9 @@ pub fn make_robot(
     sinks: &mut Sinks,
     interrupt: std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> Result<Box<dyn Robot>, String> {
+    if let TargetSpec::Nexus(url) = &opts.target {
+        return crate::nexus::client::make_robot(url, opts, interrupt);
+    }
     let pod = match &opts.pod {
         Some(p) => crate::robot::config::load_pod(p)?,
         None => PodConfig::classic(),
@@ -107,11 +110,7 @@ pub fn make_robot(
             let emit = std::mem::replace(&mut sinks.emit, Box::new(std::io::sink()));
             Box::new(EmitRobot::new(sim, emit))
         }
-        TargetSpec::Nexus(url) => {
-            return Err(format!(
-                "cannot reach {url}: the Nexus target is not available in this build"
-            ))
-        }
+        TargetSpec::Nexus(url) => return Err(format!("cannot reach {url}")),
     })
 }
 

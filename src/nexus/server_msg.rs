@@ -278,13 +278,27 @@ pub struct UHb {
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ServerElem {
-    OpenAck { kind: OpenKind, rep_name: String },
+    OpenAck {
+        kind: OpenKind,
+        rep_name: String,
+    },
     Ok,
     Err(ErrReply),
-    IdentifyNexus { nexus_ver: String, rbx_xml_ver: String },
+    IdentifyNexus {
+        nexus_ver: String,
+        rbx_xml_ver: String,
+    },
     NHb(NHb),
-    Pong { time: i64 },
-    SignOff { reason: Option<String> },
+    Pong {
+        time: i64,
+    },
+    /// The Nexus never pings, but a client answers one if it comes.
+    Ping {
+        time: i64,
+    },
+    SignOff {
+        reason: Option<String>,
+    },
     IdUb(Box<Identity>),
     Pss(Box<Pss>),
     Psx(Psx),
@@ -630,11 +644,14 @@ fn elem(e: &Elem) -> Result<ServerElem, ProtoError> {
             k.done()?;
             ServerElem::NHb(h)
         }
-        "pong" => {
-            childless(e)?;
+        "pong" | "ping" => {
             let a = e.required(&["time"])?[0];
-            ServerElem::Pong {
-                time: long_at(&a.value, a.end)?,
+            childless(e)?;
+            let time = long_at(&a.value, a.end)?;
+            if e.name == "pong" {
+                ServerElem::Pong { time }
+            } else {
+                ServerElem::Ping { time }
             }
         }
         "signOff" => {
@@ -817,6 +834,9 @@ impl ServerElem {
             }
             ServerElem::Pong { time } => {
                 x.start("pong").attr("time", time).empty();
+            }
+            ServerElem::Ping { time } => {
+                x.start("ping").attr("time", time).empty();
             }
             ServerElem::SignOff { reason } => {
                 x.start("signOff").opt_attr("reason", reason.as_ref()).empty();

@@ -1,1 +1,438 @@
-//! placeholder
+//! `--target nexus://HOST:PORT`: rsx as a Nexway client of a real Robix
+//! Nexus (or of `rsx nexus`), implementing [`Robot`].
+//!
+//! Start-up follows the Nexway (NEXUS.md §1.4–§1.6): nexus connection,
+//! `identifyNexus` (only Robix XML 1.1.0 is accepted), `refreshNexus` for
+//! the Usbor list, then the Usbor connection with `idUb`, `rfUb` and
+//! `rfPd` for the pod.
+//!
+//! Each motion statement is one pod command: its canonical plain Rascal
+//! (`Command`'s Display) goes out as a `runQuickScript`, and the statement
+//! completes when that command's `podCmdFinish` arrives. There is no
+//! batching: the interpreter needs each command's outcome (and `pos()`
+//! after it) before it goes on, and an error must point at its own
+//! statement. A `psx` error becomes a [`RobotError`] with the Robix code
+//! and text, pointed at the argument the Nexus named; the client then
+//! sends `ackFlush` as the Nexway does. `pos()`, `prop()` and `sensor()`
+//! answer from the latest `pHb`/`sHb`. Robot time is wall-clock time since
+//! the connection opened (a real pod cannot run faster).
+//!
+//! I/O is blocking std::net with reader and pinger threads ([`link`]); the
+//! interpreter's thread waits on a condition variable, checking Ctrl-C
+//! every 50 ms (then it sends `stp`).
+
+pub mod link;
+pub mod url;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use crate::nexus::client_msg::{ClientElem, OpenReq, ScriptReq};
+use crate::nexus::codes;
+use crate::nexus::firmware;
+use crate::nexus::server_msg::{PropTag, PsxKind, ScriptErr};
+use crate::nexus::RBX_XML_VERSION;
+use crate::robot::command::{ArgRef, Command};
+use crate::robot::pod::PROP_NAMES;
+use crate::robot::{Robot, RobotError};
+
+use link::{Link, Reply, Shared, WaitErr, NEXUS, USBOR};
+
+/// How long start-up waits for the Nexus's unsolicited parts (the Usbor
+/// list, the first property heartbeat).
+const SETTLE: Duration = Duration::from_secs(5);
+
+pub struct NexusRobot {
+    url: url::NexusUrl,
+    shared: Arc<Shared>,
+    nexus: Arc<Link>,
+    usbor: Arc<Link>,
+    pod: i64,
+    servos: usize,
+    sensors: usize,
+    seq: i64,
+    start: Instant,
+    interrupt: Arc<AtomicBool>,
+    pinger_stop: Arc<AtomicBool>,
+}
+
+fn reply_text(e: &crate::nexus::server_msg::ErrReply) -> String {
+    e.err_msg
+        .clone()
+        .unwrap_or_else(|| codes::text(e.ern).to_string())
+}
+
+fn expect_ok(r: Reply, what: &str) -> Result<(), String> {
+    match r {
+        Reply::Ok => Ok(()),
+        Reply::Err(e) => Err(format!(
+            "the Nexus refused {what}: {} (error {})",
+            reply_text(&e),
+            e.ern
+        )),
+    }
+}
+
+impl NexusRobot {
+    /// Connects to the Nexus named by `url` (`nexus://...`).
+    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, String> {
+        let url = url::parse(url_text)?;
+        let shared = Shared::new(url.timeout);
+        shared.lock().pod = url.pod;
+        let nexus = Link::connect(&url.addr, NEXUS, &shared)?;
+        let r = NexusRobot::start(url, shared, nexus, interrupt);
+        r.map_err(|(e, links)| {
+            for l in links {
+                l.close();
+            }
+            e
+        })
+    }
+
+    fn start(
+        url: url::NexusUrl,
+        shared: Arc<Shared>,
+        nexus: Arc<Link>,
+        interrupt: Arc<AtomicBool>,
+    ) -> Result<NexusRobot, (String, Vec<Arc<Link>>)> {
+        let fail =
+            |e: String, links: &[&Arc<Link>]| (e, links.iter().map(|l| Arc::clone(l)).collect::<Vec<_>>());
+        let at = &url.addr;
+        let r = nexus.call(&[ClientElem::Open(OpenReq::Nexus {
+            my_name: url.name.clone(),
+        })]);
+        r.and_then(|r| expect_ok(r, "the connection"))
+            .map_err(|e| fail(format!("{e} ({at})"), &[&nexus]))?;
+        let r = nexus.call(&[ClientElem::IdentifyNexus]);
+        r.and_then(|r| expect_ok(r, "identifyNexus"))
+            .map_err(|e| fail(e, &[&nexus]))?;
+        let ident = shared.lock().identify.clone();
+        match ident {
+            Some((_, v)) if v == RBX_XML_VERSION => {}
+            Some((nv, v)) => {
+                return Err(fail(
+                    format!(
+                        "the Nexus at {at} (version {nv}) speaks Robix XML {v}; rsx speaks only Robix XML {RBX_XML_VERSION} (Usbor 1.1.0)"
+                    ),
+                    &[&nexus],
+                ))
+            }
+            None => return Err(fail(format!("the Nexus at {at} did not say which version it is"), &[&nexus])),
+        }
+        let r = nexus.call(&[ClientElem::RefreshNexus]);
+        r.and_then(|r| expect_ok(r, "refreshNexus"))
+            .map_err(|e| fail(e, &[&nexus]))?;
+        let usbors = shared
+            .wait_for(Some(Instant::now() + SETTLE), None, |st| st.usbors.clone())
+            .map_err(|_| fail(format!("the Nexus at {at} sent no Usbor list"), &[&nexus]))?;
+        let serial = match &url.usbor {
+            Some(s) if usbors.contains(s) => s.clone(),
+            Some(s) => {
+                let have = if usbors.is_empty() {
+                    "none is connected".to_string()
+                } else {
+                    format!("it has {}", usbors.join(", "))
+                };
+                return Err(fail(
+                    format!("the Nexus at {at} has no Usbor `{s}` ({have})"),
+                    &[&nexus],
+                ));
+            }
+            None => match usbors.first() {
+                Some(s) => s.clone(),
+                None => {
+                    return Err(fail(
+                        format!("no Usbor is connected to the Nexus at {at}"),
+                        &[&nexus],
+                    ))
+                }
+            },
+        };
+        let usbor = Link::connect(&url.addr, USBOR, &shared).map_err(|e| fail(e, &[&nexus]))?;
+        let both = [&nexus, &usbor];
+        let r = usbor.call(&[ClientElem::Open(OpenReq::Usbor {
+            my_name: url.name.clone(),
+            usbor_name: serial.clone(),
+        })]);
+        r.and_then(|r| expect_ok(r, &format!("Usbor `{serial}`")))
+            .map_err(|e| fail(e, &both))?;
+        let rep = shared.lock().open_ack[USBOR].clone();
+        shared.lock().my_rep = rep;
+        let r = usbor.call(&[ClientElem::IdUb]);
+        r.and_then(|r| expect_ok(r, "idUb")).map_err(|e| fail(e, &both))?;
+        let identity = shared
+            .lock()
+            .identity
+            .clone()
+            .ok_or_else(|| fail(format!("Usbor `{serial}` sent no identity"), &both))?;
+        let Some(pod) = identity.pods.iter().find(|p| p.id == url.pod) else {
+            let ids: Vec<String> = identity.pods.iter().map(|p| p.id.to_string()).collect();
+            return Err(fail(
+                format!(
+                    "Usbor `{serial}` has no pod {} (its pods: {})",
+                    url.pod,
+                    ids.join(", ")
+                ),
+                &both,
+            ));
+        };
+        let (servos, sensors) = (pod.servos.len(), pod.sensors.len());
+        let r = usbor.call(&[ClientElem::RfUb]);
+        r.and_then(|r| expect_ok(r, "rfUb")).map_err(|e| fail(e, &both))?;
+        let r = usbor.call(&[ClientElem::RfPd { pod: url.pod }]);
+        r.and_then(|r| expect_ok(r, "rfPd")).map_err(|e| fail(e, &both))?;
+        // Positions come with the first property heartbeat.
+        let _ = shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
+            st.have_phb.then_some(())
+        });
+        let pinger_stop = Arc::new(AtomicBool::new(false));
+        link::start_pinger(
+            Arc::clone(&shared),
+            vec![Arc::clone(&nexus), Arc::clone(&usbor)],
+            Arc::clone(&pinger_stop),
+        );
+        Ok(NexusRobot {
+            pod: url.pod,
+            url,
+            shared,
+            nexus,
+            usbor,
+            servos,
+            sensors,
+            seq: 0,
+            start: Instant::now(),
+            interrupt,
+            pinger_stop,
+        })
+    }
+
+    fn next_seq(&mut self) -> i64 {
+        self.seq = if self.seq >= i64::from(i32::MAX) {
+            1
+        } else {
+            self.seq + 1
+        };
+        self.seq
+    }
+
+    /// `ackFlush` after a psx; errors are ignored (the next command reports
+    /// a dead connection anyway).
+    fn ack_flush(&self) {
+        let _ = self.usbor.call(&[ClientElem::AckFlush { pod: self.pod }]);
+    }
+
+    /// Waits for our command `seq` to finish, briefly (after a psx).
+    fn settle(&self, seq: i64) {
+        let _ = self.shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
+            st.finished.remove(&seq).then_some(())
+        });
+    }
+
+    fn stop_running(&self, seq: i64) {
+        if self.usbor.call(&[ClientElem::Stp { pod: self.pod }]).is_ok() {
+            let _ = self.shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
+                let done = st.finished.remove(&seq);
+                st.psx.clear();
+                done.then_some(())
+            });
+        }
+        self.ack_flush();
+    }
+
+    fn property(&self, servo: i64, tag: PropTag) -> Result<i64, String> {
+        if servo < 1 || servo > self.servos as i64 {
+            return Err(format!(
+                "servo {servo} does not exist: this pod has servos 1 to {}",
+                self.servos
+            ));
+        }
+        self.shared
+            .lock()
+            .props
+            .get(&(link::tag_index(tag), servo))
+            .copied()
+            .ok_or_else(|| {
+                format!(
+                    "the Nexus has not reported servo {servo}'s {} yet",
+                    tag.prop_name()
+                )
+            })
+    }
+}
+
+/// Which argument of `cmd` (as sent, canonical text) the Nexus's error
+/// position `start` names.
+fn error_arg(cmd: &Command, text: &str, start: i64) -> ArgRef {
+    if let Command::Wait { .. } = cmd {
+        return ArgRef::Value { group: 0 };
+    }
+    let Ok((_, offs)) = firmware::parse(text, 32, 32) else {
+        return ArgRef::Whole;
+    };
+    for (group, (items, value)) in offs.iter().enumerate() {
+        if let Some(item) = items.iter().position(|&o| o as i64 == start) {
+            return ArgRef::Servo { group, item };
+        }
+        if *value as i64 == start {
+            return ArgRef::Value { group };
+        }
+    }
+    ArgRef::Whole
+}
+
+fn script_error(cmd: &Command, text: &str, e: &ScriptErr) -> RobotError {
+    let msg = e
+        .err_msg
+        .clone()
+        .unwrap_or_else(|| codes::text(e.ern).to_string());
+    let tok = match &e.ert {
+        Some(t) if !t.is_empty() => format!(" at `{t}`"),
+        _ => String::new(),
+    };
+    RobotError {
+        message: format!("Robix error {}: {msg}{tok}", e.ern),
+        at: error_arg(cmd, text, e.at.start),
+        hint: Some(format!("the Nexus refused `{text}`")),
+    }
+}
+
+impl Robot for NexusRobot {
+    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+        let text = cmd.to_string();
+        let seq = self.next_seq();
+        {
+            let mut st = self.shared.lock();
+            st.psx.clear();
+            st.finished.remove(&seq);
+        }
+        let req = ClientElem::RunQuickScript(ScriptReq {
+            pod: self.pod,
+            seq,
+            script_name: "rsx".into(),
+            text: text.clone(),
+        });
+        match self.usbor.call(&[req]).map_err(RobotError::whole)? {
+            Reply::Ok => {}
+            Reply::Err(e) => {
+                if e.ern == codes::RESYNC {
+                    self.ack_flush();
+                }
+                return Err(RobotError::whole(format!(
+                    "the Nexus refused `{text}`: error {}: {}",
+                    e.ern,
+                    reply_text(&e)
+                )));
+            }
+        }
+        let outcome = self.shared.wait_for(None, Some(&self.interrupt), |st| {
+            if let Some(p) = st.psx.pop_front() {
+                return Some(Err(p));
+            }
+            st.finished.remove(&seq).then_some(Ok(()))
+        });
+        match outcome {
+            Ok(Ok(())) => Ok(()),
+            Ok(Err(psx)) => {
+                self.ack_flush();
+                self.settle(seq);
+                Err(match psx {
+                    PsxKind::Err(e) => script_error(cmd, &text, &e),
+                    PsxKind::Stopped { stopper } => {
+                        RobotError::whole(format!("`{text}` was stopped on the Nexus (by {stopper})"))
+                    }
+                })
+            }
+            Err(WaitErr::Interrupted) => {
+                self.stop_running(seq);
+                Err(RobotError::whole("interrupted"))
+            }
+            Err(WaitErr::Fatal(why)) => Err(RobotError::whole(why)),
+            Err(WaitErr::Timeout) => Err(RobotError::whole("timed out")),
+        }
+    }
+
+    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+        self.property(servo, PropTag::Pos)
+    }
+
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+        match PropTag::from_prop_name(name) {
+            Some(t) => self.property(servo, t),
+            None => Err(format!(
+                "unknown servo property `{name}`; the properties are {}",
+                PROP_NAMES.join(", ")
+            )),
+        }
+    }
+
+    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+        if n < 1 || n > self.sensors as i64 {
+            return Err(format!(
+                "sensor {n} does not exist: this pod has sensors 1 to {}",
+                self.sensors
+            ));
+        }
+        self.shared
+            .lock()
+            .sensors
+            .get(&n)
+            .copied()
+            .ok_or_else(|| format!("the Nexus has not reported sensor {n} yet"))
+    }
+
+    fn now_ms(&self) -> i64 {
+        self.start.elapsed().as_millis() as i64
+    }
+
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+        let until = Instant::now() + Duration::from_millis(ms.max(0) as u64);
+        match self
+            .shared
+            .wait_for(Some(until), Some(&self.interrupt), |_| None::<()>)
+        {
+            Err(WaitErr::Timeout) | Ok(()) => Ok(()),
+            Err(WaitErr::Interrupted) => Err("interrupted".to_string()),
+            Err(WaitErr::Fatal(why)) => Err(why),
+        }
+    }
+
+    fn stop(&mut self) {
+        if self.shared.lock().fatal.is_none() {
+            let _ = self.usbor.call(&[ClientElem::Stp { pod: self.pod }]);
+        }
+    }
+
+    fn label(&self) -> String {
+        format!("pod{}", self.pod)
+    }
+}
+
+/// The robot for `--target nexus://...` (`run::make_robot`).
+pub fn make_robot(
+    url: &str,
+    opts: &crate::run::RunOptions,
+    interrupt: Arc<AtomicBool>,
+) -> Result<Box<dyn Robot>, String> {
+    if opts.virtual_time {
+        return Err(
+            "--virtual-time cannot be used with a Nexus target: a real pod moves in real time".into(),
+        );
+    }
+    if opts.pod.is_some() {
+        return Err(
+            "--pod describes the simulator's pod; a Nexus reports its pods' configuration itself".into(),
+        );
+    }
+    Ok(Box::new(NexusRobot::connect(url, interrupt)?))
+}
+
+impl Drop for NexusRobot {
+    fn drop(&mut self) {
+        self.pinger_stop.store(true, Ordering::Relaxed);
+        self.shared.lock().closing = true;
+        self.usbor.close();
+        self.nexus.close();
+        let _ = &self.url;
+    }
+}
