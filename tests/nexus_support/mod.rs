@@ -116,3 +116,114 @@ pub fn shape(msg: &str) -> String {
     walk(&root, &mut s, 0);
     s
 }
+
+use std::io::{Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::time::{Duration, Instant};
+
+use rsx::nexus::frame::{Frame, Framer};
+use rsx::nexus::server::{self, ServerConfig, ServerHandle};
+
+/// An in-process server on an ephemeral loopback port.
+pub fn server(time_scale: f64) -> ServerHandle {
+    server_with(ServerConfig {
+        listen: "127.0.0.1:0".into(),
+        time_scale,
+        ..ServerConfig::default()
+    })
+}
+
+pub fn server_with(cfg: ServerConfig) -> ServerHandle {
+    server::spawn(cfg).expect("server starts")
+}
+
+/// A raw test client: sends text, collects whole server messages.
+pub struct Raw {
+    pub sock: TcpStream,
+    framer: Framer,
+    pub got: Vec<String>,
+    /// How far `wait_for` has looked.
+    seen: usize,
+    pub eof: bool,
+}
+
+impl Raw {
+    pub fn connect(addr: SocketAddr) -> Raw {
+        let sock = TcpStream::connect(addr).expect("connects");
+        sock.set_read_timeout(Some(Duration::from_millis(10)))
+            .expect("timeout");
+        Raw {
+            sock,
+            framer: Framer::new(rsx::nexus::MAX_MSG_BYTES, rsx::nexus::MAX_DEPTH),
+            got: Vec::new(),
+            seen: 0,
+            eof: false,
+        }
+    }
+
+    pub fn send(&mut self, text: &str) {
+        let _ = self.sock.write_all(text.as_bytes());
+    }
+
+    /// Reads whatever has arrived.
+    pub fn pump(&mut self) {
+        let mut buf = [0u8; 65536];
+        loop {
+            match self.sock.read(&mut buf) {
+                Ok(0) => {
+                    self.eof = true;
+                    return;
+                }
+                Ok(n) => {
+                    for f in self.framer.feed(&buf[..n]) {
+                        if let Frame::Msg(b) = f {
+                            self.got.push(String::from_utf8(b).expect("utf-8"));
+                        }
+                    }
+                }
+                Err(_) => return,
+            }
+        }
+    }
+
+    /// Waits (up to `secs`) for a not yet seen message containing `needle`.
+    pub fn wait_for(&mut self, needle: &str, secs: f64) -> String {
+        let end = Instant::now() + Duration::from_secs_f64(secs);
+        loop {
+            while self.seen < self.got.len() {
+                self.seen += 1;
+                if self.got[self.seen - 1].contains(needle) {
+                    return self.got[self.seen - 1].clone();
+                }
+            }
+            if Instant::now() > end || self.eof {
+                panic!(
+                    "no message with `{needle}` within {secs} s; got:\n{}",
+                    self.got.join("\n")
+                );
+            }
+            self.pump();
+        }
+    }
+
+    /// Reads for `secs` and returns what came.
+    pub fn drain(&mut self, secs: f64) -> Vec<String> {
+        let start = self.got.len();
+        let end = Instant::now() + Duration::from_secs_f64(secs);
+        while Instant::now() < end && !self.eof {
+            self.pump();
+        }
+        self.seen = self.got.len();
+        self.got[start..].to_vec()
+    }
+
+    /// Opens a Usbor connection as `name` and waits for the OK.
+    pub fn usbor(addr: SocketAddr, name: &str) -> Raw {
+        let mut r = Raw::connect(addr);
+        r.send(&format!(
+            "<msg id=\"1\"><open><usbor myName=\"{name}\" usborName=\"SIM00000001\"/></open></msg>"
+        ));
+        r.wait_for("<msg id=\"1\"><OK/>", 5.0);
+        r
+    }
+}
