@@ -348,6 +348,12 @@ fn a_hostile_nexus_ends_the_run_cleanly() {
     });
     let r = run_with("move 1 to 5\n", nexus(&format!("nexus://{addr}")), None);
     assert_eq!(r.code, 1);
-    assert!(r.err.contains("closed the connection"), "{}", r.err);
+    // Closed or reset, depending on when the client's bytes reached it.
+    assert!(
+        r.err.contains("the Nexus closed the connection")
+            || r.err.contains("lost the connection to the Nexus"),
+        "{}",
+        r.err
+    );
     let _ = TcpStream::connect(addr);
 }

@@ -59,7 +59,14 @@ fn replay(files: &[&str]) -> Vec<(String, Vec<String>, Vec<String>, bool)> {
         let mut conns: BTreeMap<u32, Raw> = BTreeMap::new();
         let mut closed: Vec<u32> = Vec::new();
         for l in lines.iter().filter(|l| l.dir == Dir::ToServer) {
-            let due = start + Duration::from_millis(l.ms - t0);
+            // Signing off comes 400 ms late, so that a loaded machine
+            // does not cut the last pod command short.
+            let slack = if l.msg.as_deref().is_none_or(|m| m.contains("<signOff")) {
+                400
+            } else {
+                0
+            };
+            let due = start + Duration::from_millis(l.ms - t0 + slack);
             while Instant::now() < due {
                 for c in conns.values_mut() {
                     c.pump();
