@@ -169,7 +169,7 @@ impl Framer {
                 }
                 if self.name_is_msg() {
                     // A new `<msg` inside an unfinished frame: resync here.
-                    let tail = self.buf.split_off(self.tag_at);
+                    let tail = self.buf.split_off(self.tag_at.min(self.buf.len()));
                     let broken = std::mem::replace(&mut self.buf, tail);
                     out.push(Frame::Broken(broken));
                     self.depth = 0;

@@ -56,6 +56,8 @@ pub struct State {
     pub sensors: HashMap<i64, i64>,
     pub have_phb: bool,
     pub paused: bool,
+    /// The pod's activity (`act code`: 0 idle, 1 working, 2 stopping).
+    pub act: i64,
     /// Our pod commands (by seq) that have finished.
     pub finished: HashSet<i64>,
     /// Scripting exceptions on our pod.
@@ -327,6 +329,9 @@ impl Link {
                         ));
                     }
                     ServerElem::Pss(p) if p.pod == st.pod => {
+                        if let Some(a) = &p.act {
+                            st.act = a.code;
+                        }
                         if let Some(f) = &p.finish {
                             if st.my_rep.as_deref() == Some(f.rep_name.as_str()) {
                                 if st.finished.len() >= MAX_EVENTS {

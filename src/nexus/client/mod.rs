@@ -312,18 +312,21 @@ impl Robot for NexusRobot {
             script_name: "rsx".into(),
             text: text.clone(),
         });
-        match self.usbor.call(&[req]).map_err(RobotError::whole)? {
-            Reply::Ok => {}
-            Reply::Err(e) => {
-                if e.ern == codes::RESYNC {
-                    self.ack_flush();
-                }
-                return Err(RobotError::whole(format!(
-                    "the Nexus refused `{text}`: error {}: {}",
-                    e.ern,
-                    reply_text(&e)
-                )));
-            }
+        let mut reply = self
+            .usbor
+            .call(std::slice::from_ref(&req))
+            .map_err(RobotError::whole)?;
+        if matches!(&reply, Reply::Err(e) if e.ern == codes::RESYNC) {
+            // The Nexus still holds an exception for us: acknowledge, retry once.
+            self.ack_flush();
+            reply = self.usbor.call(&[req]).map_err(RobotError::whole)?;
+        }
+        if let Reply::Err(e) = reply {
+            return Err(RobotError::whole(format!(
+                "the Nexus refused `{text}`: error {}: {}",
+                e.ern,
+                reply_text(&e)
+            )));
         }
         let outcome = self.shared.wait_for(None, Some(&self.interrupt), |st| {
             if let Some(p) = st.psx.pop_front() {
@@ -386,11 +389,9 @@ impl Robot for NexusRobot {
     }
 
     fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
-        let until = Instant::now() + Duration::from_millis(ms.max(0) as u64);
-        match self
-            .shared
-            .wait_for(Some(until), Some(&self.interrupt), |_| None::<()>)
-        {
+        // A time beyond the clock's range waits until interrupted.
+        let until = Instant::now().checked_add(Duration::from_millis(ms.max(0) as u64));
+        match self.shared.wait_for(until, Some(&self.interrupt), |_| None::<()>) {
             Err(WaitErr::Timeout) | Ok(()) => Ok(()),
             Err(WaitErr::Interrupted) => Err("interrupted".to_string()),
             Err(WaitErr::Fatal(why)) => Err(why),

@@ -30,6 +30,8 @@ use crate::robot::pod::PodConfig;
 
 /// Most pod commands one client may have queued on one pod.
 pub const MAX_QUEUED: usize = 256;
+/// The longest motion or wait (about 30 years: `wait 2147483647` fits).
+const MAX_SLEEP: Duration = Duration::from_secs(1_000_000_000);
 /// Most script bytes one client may have queued on one pod.
 pub const MAX_QUEUED_BYTES: usize = 8 << 20;
 
@@ -163,8 +165,11 @@ impl PodCtl {
         ((self.start.elapsed().as_millis() / 10) % 65536) as i64
     }
 
+    /// Device time to real time; capped at [`MAX_SLEEP`].
     fn scaled(&self, ms: u64) -> Duration {
-        Duration::from_secs_f64(ms as f64 / 1000.0 / self.time_scale)
+        Duration::try_from_secs_f64(ms as f64 / 1000.0 / self.time_scale)
+            .unwrap_or(MAX_SLEEP)
+            .min(MAX_SLEEP)
     }
 
     fn pss(&self, p: Pss) -> String {
@@ -501,7 +506,8 @@ impl PodCtl {
             }
             match exec.step() {
                 Step::Done => return Ok(()),
-                Step::Busy => tokio::task::yield_now().await,
+                // Endless empty macros: let everything else run.
+                Step::Busy => tokio::time::sleep(Duration::from_millis(1)).await,
                 Step::Error(e) => {
                     let mut st = self.st();
                     if !st.running.as_ref().is_none_or(|r| r.stopping) {
