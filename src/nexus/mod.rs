@@ -3,7 +3,8 @@
 //! - The wire dialect: [`frame`] cuts the byte stream into `<msg>` frames,
 //!   [`tree`] reads one frame with the token-level rules of the real
 //!   Nexus/Nexway lexer, [`client_msg`] and [`server_msg`] are the typed
-//!   messages of both directions (read and written), [`xml`] writes them.
+//!   messages of both directions (read and written), [`xml`] writes them,
+//!   [`reader`] turns arriving bytes into typed messages.
 //! - The Nexus script engine: [`script`] splits and classifies scripts,
 //!   [`engine`] runs them step by step, [`firmware`] is the stand-in for
 //!   the Usbor firmware's parser of native commands.
@@ -19,6 +20,7 @@ pub mod escape;
 pub mod firmware;
 pub mod frame;
 pub mod javastr;
+pub mod reader;
 pub mod script;
 pub mod server;
 pub mod server_msg;

@@ -19,9 +19,8 @@ use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use crate::nexus::client_msg::{self, ClientElem};
-use crate::nexus::frame::{Frame, Framer};
+use crate::nexus::reader::ServerReader;
 use crate::nexus::server_msg::{self, ErrReply, Identity, PropTag, PsxKind, ServerElem};
-use crate::nexus::{MAX_DEPTH, MAX_MSG_BYTES};
 
 pub const NEXUS: usize = 0;
 pub const USBOR: usize = 1;
@@ -265,7 +264,7 @@ impl Link {
     }
 
     fn read_loop(self: Arc<Self>, mut sock: TcpStream) {
-        let mut framer = Framer::new(MAX_MSG_BYTES, MAX_DEPTH);
+        let mut reader = ServerReader::new();
         let mut buf = vec![0u8; 16 * 1024];
         loop {
             let n = match sock.read(&mut buf) {
@@ -280,13 +279,9 @@ impl Link {
                     return;
                 }
             };
-            for frame in framer.feed(&buf[..n]) {
-                // Broken and oversized frames are dropped, as the Nexway does.
-                if let Frame::Msg(b) = frame {
-                    if let Ok(msg) = server_msg::parse(&String::from_utf8_lossy(&b)) {
-                        self.absorb(msg);
-                    }
-                }
+            // Messages that do not parse are dropped, as the Nexway does.
+            for msg in reader.feed(&buf[..n]).into_iter().flatten() {
+                self.absorb(msg);
             }
         }
     }

@@ -15,11 +15,11 @@ use tokio::sync::{mpsc, Notify};
 
 use super::hub::{lock, Hub, Peer};
 use super::{nexus_rep, usbor_rep};
-use crate::nexus::client_msg::{self, ClientElem, ElemInfo, Incoming, OpenReq};
-use crate::nexus::frame::{Frame, Framer};
+use crate::nexus::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
+use crate::nexus::codes;
+use crate::nexus::reader::{ClientReader, Received};
 use crate::nexus::server_msg::{self, OpenKind, ServerElem};
-use crate::nexus::tree::{self, ProtoError};
-use crate::nexus::{codes, MAX_DEPTH, MAX_MSG_BYTES};
+use crate::nexus::tree::ProtoError;
 
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(60);
 
@@ -114,7 +114,7 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
         binding: Binding::Pending,
         post: Vec::new(),
     };
-    let mut framer = Framer::new(MAX_MSG_BYTES, MAX_DEPTH);
+    let mut reader = ClientReader::new();
     let mut buf = vec![0u8; 16 * 1024];
     let handshake_deadline = tokio::time::Instant::now() + HANDSHAKE_TIMEOUT;
     let mut killed = false;
@@ -130,8 +130,8 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
                     Ok(0) | Err(_) => break 'conn,
                     Ok(n) => n,
                 };
-                for frame in framer.feed(&buf[..n]) {
-                    if !on_frame(&mut c, frame).await {
+                for received in reader.feed(&buf[..n]) {
+                    if !on_message(&mut c, received).await {
                         break 'conn;
                     }
                 }
@@ -171,32 +171,12 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
     }
 }
 
-/// Handles one frame; false to close the connection.
-async fn on_frame(c: &mut Conn, frame: Frame) -> bool {
-    let inc = match frame {
-        Frame::Msg(b) | Frame::Broken(b) => {
-            let text = String::from_utf8_lossy(&b);
-            if c.hub.cfg.log_wire {
-                eprintln!("#{} C>S {text}", c.id);
-            }
-            client_msg::parse(&text)
-        }
-        Frame::Oversized(head) => {
-            let head = String::from_utf8_lossy(&head);
-            if c.hub.cfg.log_wire {
-                eprintln!("#{} C>S {head}... (over {MAX_MSG_BYTES} bytes, dropped)", c.id);
-            }
-            Incoming {
-                id: tree::peek_id(&head),
-                elems: Vec::new(),
-                error: Some(ProtoError {
-                    code: codes::TOKEN_TOO_LONG,
-                    pos: -1,
-                    token: None,
-                }),
-            }
-        }
-    };
+/// Handles one message; false to close the connection.
+async fn on_message(c: &mut Conn, received: Received) -> bool {
+    if c.hub.cfg.log_wire {
+        eprintln!("#{} C>S {}", c.id, received.text);
+    }
+    let inc = received.msg;
     if matches!(c.binding, Binding::Pending) {
         return open(c, inc);
     }
