@@ -263,3 +263,33 @@ fn bad_clients_do_not_disturb_others() {
     drop(junk);
     drop(half);
 }
+
+#[test]
+fn settings_power_and_teach_commands() {
+    let srv = server(10.0);
+    let mut r = Raw::usbor(srv.addr, "s");
+    r.send("<msg id=\"2\"><setPhbIntvl value=\"30\"/></msg>");
+    r.wait_for("<msg id=\"2\"><OK/>", 5.0);
+    r.wait_for("<uHb><phbi>30</phbi><shbi>20</shbi><uhbi>63</uhbi>", 5.0);
+    r.send("<msg id=\"3\"><setShbIntvl value=\"64\"/></msg>");
+    r.wait_for("<msg id=\"3\"><err ern=\"102\" ermp=\"-1\" ert=\"64\"", 5.0);
+    r.send("<msg id=\"4\"><pwrServos podId=\"1\" value=\"maybe\"/></msg>");
+    r.wait_for("<msg id=\"4\"><err ern=\"110\" ermp=\"45\" ert=\"maybe\"", 5.0);
+    r.send("<msg id=\"5\"><runTeachCmd podId=\"1\">jump 1 by 10,3 by -10</runTeachCmd></msg>");
+    r.wait_for("<pos>s1 10 s2 0 s3 -10 ", 5.0);
+    r.wait_for("<msg id=\"5\"><OK/>", 5.0);
+    r.send("<msg id=\"6\"><pwrServos podId=\"1\" value=\"off\"/></msg>");
+    r.wait_for("<pwr>s1 0 s2 0 s3 0 s4 0 s5 0 s6 0</pwr>", 5.0);
+    // An unpowered servo refuses to move (the stand-in firmware's 130).
+    r.send(&quick(1, "move 1 to 50"));
+    assert!(r.wait_for("<psx", 5.0).contains("ern=\"130\""));
+    r.send("<msg id=\"7\"><ackFlush podId=\"1\"/><pwrServos podId=\"1\" value=\"on\"/></msg>");
+    r.wait_for("<msg id=\"7\"><OK/>", 5.0);
+    r.send(&quick(2, "move 1 to 50"));
+    r.wait_for("<podCmdFinish repName=\"s-0\" seq=\"2\"/>", 5.0);
+    let mut n = Raw::connect(srv.addr);
+    n.send("<msg id=\"1\"><open><nexus myName=\"n\"/></open></msg><msg id=\"2\"><setNhbIntvl value=\"100\"/></msg>");
+    n.wait_for("<msg id=\"2\"><OK/>", 5.0);
+    // The first heartbeat has every list.
+    n.wait_for("<msg><nHb><usborList>", 5.0);
+}
