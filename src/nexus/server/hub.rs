@@ -241,7 +241,8 @@ impl Hub {
     }
 }
 
-/// Periodic device heartbeats: `pHb` with what changed, `uHb`.
+/// Periodic device heartbeats: `pHb` with what changed, `uHb`. The
+/// simulated sensors always read 0, so `sHb` only answers `rfPd`.
 async fn heartbeats(hub: Arc<Hub>) {
     let mut tick = tokio::time::interval(Duration::from_millis(50));
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
