@@ -16,6 +16,7 @@ pub mod interp;
 pub mod ir;
 pub mod lexer;
 pub mod net;
+pub mod nexus;
 pub mod parser;
 pub mod repl;
 pub mod resolve;

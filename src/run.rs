@@ -61,6 +61,9 @@ pub struct RunOptions {
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Arguments for the program (`args()`).
     pub args: Vec<String>,
+    /// Put the simulated robot in the built-in arena when no `--world` is
+    /// given (set when the program imports `world`).
+    pub arena: bool,
 }
 
 /// A program's text and where it came from.
@@ -89,11 +92,14 @@ fn render(sources: &SourceMap, diags: &[Diagnostic], sinks: &mut Sinks) {
     let _ = sinks.err.flush();
 }
 
-/// The arena for a run: `--world FILE`, or the built-in one.
+/// The arena for a run: `--world FILE`; else the built-in one when the
+/// run asks for it (`arena`: the program imports `world`, or the REPL);
+/// else none (a stationary robot, whose sensors read 0).
 pub fn load_world(opts: &RunOptions) -> Result<Option<crate::robot::world::World>, String> {
     match &opts.world {
         Some(p) => crate::robot::world::load_world(p).map(Some),
-        None => Ok(Some(crate::robot::world::World::builtin())),
+        None if opts.arena => Ok(Some(crate::robot::world::World::builtin())),
+        None => Ok(None),
     }
 }
 
@@ -103,6 +109,9 @@ pub fn make_robot(
     sinks: &mut Sinks,
     interrupt: std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> Result<Box<dyn Robot>, String> {
+    if let TargetSpec::Nexus(url) = &opts.target {
+        return crate::nexus::client::make_robot(url, opts, interrupt);
+    }
     let pod = match &opts.pod {
         Some(p) => crate::robot::config::load_pod(p)?,
         None => PodConfig::classic(),
@@ -120,11 +129,7 @@ pub fn make_robot(
             let emit = std::mem::replace(&mut sinks.emit, Box::new(std::io::sink()));
             Box::new(EmitRobot::new(sim, emit))
         }
-        TargetSpec::Nexus(url) => {
-            return Err(format!(
-                "cannot reach {url}: the Nexus target is not available in this build"
-            ))
-        }
+        TargetSpec::Nexus(url) => return Err(format!("cannot reach {url}")),
     })
 }
 
@@ -150,6 +155,9 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         }
     };
     let interrupt = opts.interrupt.clone().unwrap_or_default();
+    let mut opts = opts.clone();
+    opts.arena |= resolver.imports_module("world");
+    let opts = &opts;
     let robot = match make_robot(opts, &mut sinks, interrupt.clone()) {
         Ok(r) => r,
         Err(msg) => {

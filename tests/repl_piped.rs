@@ -19,9 +19,11 @@ struct Run {
 
 fn run_case(dir: &Path, input: &[u8], args: &[String]) -> Run {
     let home = tempdir();
+    // A Nexus target runs in real time (`--virtual-time` is refused there).
+    let nexus = args.iter().any(|a| a.starts_with("nexus://"));
     let mut child = Command::new(env!("CARGO_BIN_EXE_rsx"))
         .arg("repl")
-        .arg("--virtual-time")
+        .args(if nexus { None } else { Some("--virtual-time") })
         .args(args)
         .current_dir(dir)
         .env("NO_COLOR", "1")

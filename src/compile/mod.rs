@@ -154,7 +154,9 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
         },
         None => PodConfig::classic(),
     };
-    let world = match crate::run::load_world(opts) {
+    let mut opts = opts.clone();
+    opts.arena |= resolver.imports_module("world");
+    let world = match crate::run::load_world(&opts) {
         Ok(w) => w,
         Err(m) => return fail(&sources, &[Diagnostic::bare(m)], &mut sinks),
     };

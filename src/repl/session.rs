@@ -58,6 +58,11 @@ impl Session {
     /// Builds the robot and the interpreter. `interrupt` is the flag Ctrl-C
     /// sets (shared with the robot's clock).
     pub fn new(opts: &RunOptions, mut sinks: Sinks, interrupt: Arc<AtomicBool>) -> Result<Session, String> {
+        // The REPL's simulated robot stands in the built-in arena (when no
+        // --world is given), so `import world` works at any point.
+        let mut opts = opts.clone();
+        opts.arena = true;
+        let opts = &opts;
         let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         let mut interp = Interp::new(robot, out, opts.seed);

@@ -195,6 +195,11 @@ impl Resolver {
         v
     }
 
+    /// Whether the standard module `name` has been imported.
+    pub fn imports_module(&self, name: &str) -> bool {
+        self.module_keys.contains_key(&format!("std:{name}"))
+    }
+
     /// Members a module exports (REPL completion).
     pub fn module_members(&self, module: &str) -> Vec<String> {
         let mut v: Vec<String> = self

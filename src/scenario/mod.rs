@@ -230,10 +230,13 @@ fn run_virtual_robot(
     if !parsed.diags.is_empty() {
         return fail(&sources, &parsed.diags, err);
     }
-    let chunk = match Resolver::new().resolve_main(&parsed.block, file, &mut sources) {
+    let mut resolver = Resolver::new();
+    let chunk = match resolver.resolve_main(&parsed.block, file, &mut sources) {
         Ok(c) => c,
         Err(d) => return fail(&sources, &d, err),
     };
+    let mut opts = p.opts.clone();
+    opts.arena |= resolver.imports_module("world");
     let pod = match &p.opts.pod {
         Some(path) => match crate::robot::config::load_pod(path) {
             Ok(c) => c,
@@ -241,7 +244,7 @@ fn run_virtual_robot(
         },
         None => PodConfig::classic(),
     };
-    let world = match run::load_world(&p.opts) {
+    let world = match run::load_world(&opts) {
         Ok(w) => w,
         Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
     };
