@@ -91,7 +91,7 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
         let path = entry?.path();
         if path.is_dir() {
             walk(&path, out)?;
-        } else if path.extension().is_some_and(|e| e == "rsx") {
+        } else if path.extension().is_some_and(|e| e == "rsx") || is_scenario_case(&path) {
             out.push(path);
         }
     }
@@ -142,6 +142,15 @@ fn split_args(s: &str) -> Vec<String> {
     out
 }
 
+/// A `NAME.toml` whose header is `# rsx: scenario ...` is a scenario case
+/// (other TOML files, such as pod configurations, are not cases).
+fn is_scenario_case(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e == "toml")
+        && std::fs::read_to_string(path)
+            .map(|t| header_args(&t).first().map(String::as_str) == Some("scenario"))
+            .unwrap_or(false)
+}
+
 fn sibling(path: &Path, ext: &str) -> PathBuf {
     path.with_extension(ext)
 }
@@ -156,7 +165,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let (sub, rest) = match args.first().map(String::as_str) {
-        Some(s @ ("run" | "check" | "compile")) => (s.to_string(), args[1..].to_vec()),
+        Some(s @ ("run" | "check" | "compile" | "scenario")) => (s.to_string(), args[1..].to_vec()),
         _ => ("run".to_string(), args),
     };
     let mut argv = vec!["rsx".to_string(), sub, path.display().to_string()];
@@ -186,6 +195,29 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                 run::run_program(&program, &opts, cap.sinks())
             }
             Command::Check { .. } => run::check_programs(std::slice::from_ref(&program), cap.sinks()),
+            Command::Scenario { trace, seed, .. } => {
+                let opts = crate::scenario::ScenarioOptions {
+                    virtual_time: true,
+                    trace: trace || want_trace,
+                    seed,
+                    timeline: None,
+                    interrupt: Some(flag),
+                };
+                let mut out = Vec::new();
+                let mut err = Vec::new();
+                let code = match crate::scenario::load(&program.path.clone().unwrap_or_default()) {
+                    Ok(sc) => crate::scenario::run_virtual(&sc, &opts, &mut out, &mut err),
+                    Err(m) => {
+                        err.extend_from_slice(format!("error: {m}\n").as_bytes());
+                        run::EXIT_USAGE
+                    }
+                };
+                use std::io::Write as _;
+                let (mut o, mut e) = (cap.out.clone(), cap.err.clone());
+                let _ = o.write_all(&out);
+                let _ = e.write_all(&err);
+                code
+            }
             Command::Compile { annotate, common, .. } => {
                 let mut opts = common.options();
                 relative_to(&mut opts, &dir);

@@ -187,7 +187,8 @@ fn unreachable_target_is_an_error() {
     );
     assert_eq!(run.stdout, "");
     assert!(
-        run.stderr.starts_with("error: cannot connect to the Nexus at 127.0.0.1:9"),
+        run.stderr
+            .starts_with("error: cannot connect to the Nexus at 127.0.0.1:9"),
         "{}",
         run.stderr
     );

@@ -182,6 +182,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             Ok(p) => {
                 let mut opts = common.options();
                 opts.args = args;
+                opts.interrupt = Some(ctrl_c_flag());
                 with_output(output, |sinks| run::run_program(&p, &opts, sinks))
             }
             Err(msg) => usage_error(&msg),
@@ -244,7 +245,7 @@ pub fn dispatch(cli: Cli) -> i32 {
                     trace,
                     seed,
                     timeline,
-                    interrupt: None,
+                    interrupt: Some(ctrl_c_flag()),
                 },
             )
         }
@@ -287,6 +288,22 @@ fn with_output(output: Option<PathBuf>, f: impl FnOnce(Sinks) -> i32) -> i32 {
             run::EXIT_ERROR
         }
     }
+}
+
+/// A flag Ctrl-C sets: the running program stops at its next step, stops
+/// its robot (a Nexus gets `stp`) and exits with code 130. A second Ctrl-C
+/// ends the process at once.
+fn ctrl_c_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let flag = std::sync::Arc::new(AtomicBool::new(false));
+    let handler_flag = flag.clone();
+    // Without a handler (one is already set) Ctrl-C just ends the process.
+    let _ = ctrlc::set_handler(move || {
+        if handler_flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(run::EXIT_INTERRUPTED);
+        }
+    });
+    flag
 }
 
 fn usage_error(msg: &str) -> i32 {

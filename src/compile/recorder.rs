@@ -109,15 +109,11 @@ impl Robot for Recorder {
         Err(CLOCK_REFUSAL.to_string())
     }
 
-    /// `synchronize(ms)` becomes `wait` when `ms` is whole tenths.
+    /// `synchronize(ms)` waits on the robot clock: refused like `time()`.
     fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
-        if ms % 100 != 0 {
-            return Err(format!(
-                "`rsx compile`: synchronize({ms}) is not a whole number of tenths of a second, so it has no `wait` in plain Rascal"
-            ));
-        }
-        let cmd = Command::Wait { tenths: ms / 100 };
-        self.exec_at(&cmd, Span::default()).map_err(|e| e.message)
+        Err(format!(
+            "`rsx compile` cannot compile synchronize({ms}): it waits on the robot clock (use `wait` for a pause)"
+        ))
     }
 
     fn stop(&mut self) {

@@ -50,6 +50,10 @@ use sched::{Event, Scheduler};
 pub struct RobotSpec {
     pub name: String,
     pub program: PathBuf,
+    /// The program's path as the scenario file writes it (shown in
+    /// diagnostics).
+    #[serde(skip)]
+    pub shown: String,
     pub pod: Option<PathBuf>,
     pub world: Option<PathBuf>,
     #[serde(default)]
@@ -91,6 +95,7 @@ pub fn load(path: &Path) -> Result<ScenarioFile, String> {
     }
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     for (i, r) in s.robots.iter_mut().enumerate() {
+        r.shown = r.program.display().to_string();
         if r.name.is_empty()
             || !r
                 .name
@@ -188,7 +193,8 @@ fn prepare(s: &ScenarioFile, opts: &ScenarioOptions) -> Result<Vec<Prepared>, St
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            let program = Program::load(&r.program)?;
+            let mut program = Program::load(&r.program)?;
+            program.name = r.shown.clone();
             Ok(Prepared {
                 name: r.name.clone(),
                 program,

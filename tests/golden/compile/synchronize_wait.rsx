@@ -1,6 +1,7 @@
 # rsx: compile
-# synchronize(ms) in whole tenths becomes `wait`; anything else is refused.
+# synchronize(ms) waits on the robot clock, so compiling it is refused
+# (a plain pause is `wait`).
 move 1 to 500
-synchronize(1500)
+wait 15
 move 1 to 0
-synchronize(250)
+synchronize(1500)
