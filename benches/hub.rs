@@ -112,7 +112,11 @@ fn main() {
     let (r50, r99) = (percentile(&mut raw, 0.5), percentile(&mut raw, 0.99));
     let (h50, h99) = (percentile(&mut hubbed, 0.5), percentile(&mut hubbed, 0.99));
     println!("round trip ({rounds} rounds, {frame_size}-byte frames)");
-    println!("  raw TCP echo     p50 {:>7.1} us  p99 {:>7.1} us", r50.as_secs_f64() * 1e6, r99.as_secs_f64() * 1e6);
+    println!(
+        "  raw TCP echo     p50 {:>7.1} us  p99 {:>7.1} us",
+        r50.as_secs_f64() * 1e6,
+        r99.as_secs_f64() * 1e6
+    );
     println!(
         "  through the hub  p50 {:>7.1} us  p99 {:>7.1} us   ({:.2}x raw at p50; goal <= 2x)",
         h50.as_secs_f64() * 1e6,

@@ -313,6 +313,11 @@ impl Token {
     /// Binary operators and the comma: a newline after them continues the
     /// statement.
     fn continues_line(&self) -> bool {
+        self.is_binary_operator() || *self == Token::Comma
+    }
+
+    /// `+ - * / // % == != < <= > >= and or`.
+    pub fn is_binary_operator(&self) -> bool {
         matches!(
             self,
             Token::Plus
@@ -329,7 +334,6 @@ impl Token {
                 | Token::Ge
                 | Token::And
                 | Token::Or
-                | Token::Comma
         )
     }
 

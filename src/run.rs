@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::diag::{self, Diagnostic};
 use crate::interp::{Interp, StopKind};
 use crate::parser;
-use crate::resolve::Resolver;
+use crate::resolve::{Chunk, Resolver};
 use crate::robot::clock::{Clock, PacedClock, VirtualClock};
 use crate::robot::emit::EmitRobot;
 use crate::robot::pod::PodConfig;
@@ -133,8 +133,22 @@ pub fn make_robot(
     })
 }
 
-/// Parses, resolves and runs one program. Returns the exit code.
-pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i32 {
+/// A program parsed and resolved, ready to run.
+pub struct Loaded {
+    pub sources: SourceMap,
+    pub resolver: Resolver,
+    pub chunk: Chunk,
+}
+
+/// A program that did not parse or resolve: its errors, with the sources
+/// to render them against.
+pub struct Rejected {
+    pub sources: SourceMap,
+    pub diags: Vec<Diagnostic>,
+}
+
+/// The front end every command shares: lex, parse, resolve.
+pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     let mut sources = SourceMap::new();
     let file = sources.add(
         program.name.clone(),
@@ -143,14 +157,32 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     );
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
-        render(&sources, &parsed.diags, &mut sinks);
-        return EXIT_ERROR;
+        return Err(Rejected {
+            sources,
+            diags: parsed.diags,
+        });
     }
     let mut resolver = Resolver::new();
-    let chunk = match resolver.resolve_main(&parsed.block, file, &mut sources) {
-        Ok(c) => c,
-        Err(diags) => {
-            render(&sources, &diags, &mut sinks);
+    match resolver.resolve_main(&parsed.block, file, &mut sources) {
+        Ok(chunk) => Ok(Loaded {
+            sources,
+            resolver,
+            chunk,
+        }),
+        Err(diags) => Err(Rejected { sources, diags }),
+    }
+}
+
+/// Parses, resolves and runs one program. Returns the exit code.
+pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i32 {
+    let Loaded {
+        sources,
+        resolver,
+        chunk,
+    } = match load_program(program) {
+        Ok(l) => l,
+        Err(r) => {
+            render(&r.sources, &r.diags, &mut sinks);
             return EXIT_ERROR;
         }
     };
@@ -213,22 +245,8 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
 pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
     let mut code = EXIT_OK;
     for program in programs {
-        let mut sources = SourceMap::new();
-        let file = sources.add(
-            program.name.clone(),
-            program.path.as_deref(),
-            program.text.as_str(),
-        );
-        let parsed = parser::parse(&program.text, file);
-        let mut diags = parsed.diags;
-        if diags.is_empty() {
-            let mut resolver = Resolver::new();
-            if let Err(d) = resolver.resolve_main(&parsed.block, file, &mut sources) {
-                diags = d;
-            }
-        }
-        if !diags.is_empty() {
-            render(&sources, &diags, &mut sinks);
+        if let Err(r) = load_program(program) {
+            render(&r.sources, &r.diags, &mut sinks);
             code = EXIT_ERROR;
         }
     }

@@ -18,8 +18,6 @@ use std::fmt::Write as _;
 
 use crate::diag::{self, Diagnostic};
 use crate::interp::{Interp, StopKind};
-use crate::parser;
-use crate::resolve::Resolver;
 use crate::robot::clock::VirtualClock;
 use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
@@ -128,24 +126,17 @@ fn render(rec: &Recording, annotate: Option<&SourceMap>) -> String {
 /// Compiles a program; on success the script goes to `sinks.emit`.
 /// Returns the exit code.
 pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut sinks: Sinks) -> i32 {
-    let mut sources = SourceMap::new();
-    let file = sources.add(
-        program.name.clone(),
-        program.path.as_deref(),
-        program.text.as_str(),
-    );
     let fail = |sources: &SourceMap, diags: &[Diagnostic], sinks: &mut Sinks| {
         let _ = diag::render_all(sources, diags, sinks.color, &mut sinks.err);
         EXIT_ERROR
     };
-    let parsed = parser::parse(&program.text, file);
-    if !parsed.diags.is_empty() {
-        return fail(&sources, &parsed.diags, &mut sinks);
-    }
-    let mut resolver = Resolver::new();
-    let chunk = match resolver.resolve_main(&parsed.block, file, &mut sources) {
-        Ok(c) => c,
-        Err(d) => return fail(&sources, &d, &mut sinks),
+    let crate::run::Loaded {
+        sources,
+        resolver,
+        chunk,
+    } = match crate::run::load_program(program) {
+        Ok(l) => l,
+        Err(r) => return fail(&r.sources, &r.diags, &mut sinks),
     };
     let pod = match &opts.pod {
         Some(p) => match crate::robot::config::load_pod(p) {

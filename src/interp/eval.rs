@@ -81,13 +81,12 @@ impl Interp {
     #[inline(never)]
     fn eval_cold(&mut self, e: &Expr) -> RtResult<Value> {
         match e {
-            Expr::Local(slot) => Ok(self.stack[self.base + *slot as usize].clone()),
-            Expr::BinaryInt(op, a, y, span) => {
-                let l = self.eval(a)?;
-                super::ops::binary(*op, l, Value::Int(*y), *span)
-            }
-            Expr::Const(v) => Ok(v.clone()),
-            Expr::Get(place, span) => self.get(*place, *span),
+            Expr::Local(_)
+            | Expr::Const(_)
+            | Expr::Get(..)
+            | Expr::BinaryInt(..)
+            | Expr::Binary(..)
+            | Expr::Call(..) => self.eval(e),
             Expr::List(items) => {
                 let mut out = Vec::with_capacity(items.len());
                 for x in items {
@@ -131,25 +130,6 @@ impl Interp {
                     return Ok(l);
                 }
                 self.eval(b)
-            }
-            Expr::Binary(op, a, b, span) => {
-                let l = self.eval(a)?;
-                let r = self.eval(b)?;
-                super::ops::binary(*op, l, r, *span)
-            }
-            Expr::Call(f, args, span) => {
-                let fv = self.eval(f)?;
-                let base = self.stack.len();
-                for a in args {
-                    match self.eval(a) {
-                        Ok(v) => self.stack.push(v),
-                        Err(e) => {
-                            self.stack.truncate(base);
-                            return Err(e);
-                        }
-                    }
-                }
-                self.call_at(fv, base, args.len(), *span)
             }
             Expr::CallNative(def, args, span) => {
                 let mut vals = Vec::with_capacity(args.len());

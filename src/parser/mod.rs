@@ -93,28 +93,13 @@ fn pattern_text(p: &RichPattern<'_, Token>) -> String {
 /// are listed only when nothing more telling is expected.
 fn is_continuation(p: &RichPattern<'_, Token>) -> bool {
     match p {
-        RichPattern::Token(t) => matches!(
-            &**t,
-            Token::LParen
-                | Token::LBracket
-                | Token::Dot
-                | Token::Comma
-                | Token::Assign
-                | Token::And
-                | Token::Or
-                | Token::Plus
-                | Token::Minus
-                | Token::Star
-                | Token::Slash
-                | Token::SlashSlash
-                | Token::Percent
-                | Token::EqEq
-                | Token::NotEq
-                | Token::Lt
-                | Token::Le
-                | Token::Gt
-                | Token::Ge
-        ),
+        RichPattern::Token(t) => {
+            t.is_binary_operator()
+                || matches!(
+                    &**t,
+                    Token::LParen | Token::LBracket | Token::Dot | Token::Comma | Token::Assign
+                )
+        }
         RichPattern::SomethingElse | RichPattern::Any => true,
         _ => false,
     }

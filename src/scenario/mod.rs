@@ -36,8 +36,6 @@ use serde::Deserialize;
 use crate::diag;
 use crate::interp::{Interp, StopKind};
 use crate::net::{HaltSignal, Messenger, NetConfig};
-use crate::parser;
-use crate::resolve::Resolver;
 use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
 use crate::run::{self, Program, RunOptions, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
@@ -222,24 +220,17 @@ fn run_virtual_robot(
     halt: HaltSignal,
     err: &mut Vec<u8>,
 ) -> (i32, Option<String>) {
-    let mut sources = SourceMap::new();
-    let file = sources.add(
-        p.program.name.clone(),
-        p.program.path.as_deref(),
-        p.program.text.as_str(),
-    );
     let fail = |sources: &SourceMap, diags: &[diag::Diagnostic], err: &mut Vec<u8>| {
         let _ = diag::render_all(sources, diags, false, err);
         (EXIT_ERROR, Some("error".to_string()))
     };
-    let parsed = parser::parse(&p.program.text, file);
-    if !parsed.diags.is_empty() {
-        return fail(&sources, &parsed.diags, err);
-    }
-    let mut resolver = Resolver::new();
-    let chunk = match resolver.resolve_main(&parsed.block, file, &mut sources) {
-        Ok(c) => c,
-        Err(d) => return fail(&sources, &d, err),
+    let run::Loaded {
+        sources,
+        resolver,
+        chunk,
+    } = match run::load_program(&p.program) {
+        Ok(l) => l,
+        Err(r) => return fail(&r.sources, &r.diags, err),
     };
     let mut opts = p.opts.clone();
     opts.arena |= resolver.imports_module("world");

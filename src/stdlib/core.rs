@@ -12,17 +12,6 @@ use crate::source::Span;
 /// Longest list `range` builds (protects memory).
 const MAX_RANGE: i64 = 50_000_000;
 
-macro_rules! native {
-    ($name:literal, $min:expr, $max:expr, $f:path) => {
-        NativeDef {
-            name: $name,
-            min_args: $min,
-            max_args: $max,
-            func: $f,
-        }
-    };
-}
-
 pub static BUILTINS: &[NativeDef] = &[
     native!("print", 0, None, print),
     native!("len", 1, Some(1), len),

@@ -2,6 +2,19 @@
 //! modules a program can `import` (their rsx-level source and docs live in
 //! `stdlib/NAME.rsx`, their native half here).
 
+/// One native function: `native!("name", min_args, max_args, function)`,
+/// `max_args` `None` for any number.
+macro_rules! native {
+    ($name:literal, $min:expr, $max:expr, $f:path) => {
+        $crate::interp::value::NativeDef {
+            name: $name,
+            min_args: $min,
+            max_args: $max,
+            func: $f,
+        }
+    };
+}
+
 mod core;
 pub mod msg;
 pub mod qlearn;

@@ -20,17 +20,6 @@ use crate::net::wire::Message;
 use crate::net::Messenger;
 use crate::source::Span;
 
-macro_rules! native {
-    ($name:literal, $min:expr, $max:expr, $f:path) => {
-        NativeDef {
-            name: $name,
-            min_args: $min,
-            max_args: $max,
-            func: $f,
-        }
-    };
-}
-
 pub static NATIVES: &[NativeDef] = &[
     native!("send", 2, Some(3), send),
     native!("broadcast", 1, Some(2), broadcast),

@@ -10,60 +10,15 @@ use crate::robot::world::{bearing, World};
 use crate::source::Span;
 
 pub static NATIVES: &[NativeDef] = &[
-    NativeDef {
-        name: "dist",
-        min_args: 2,
-        max_args: Some(2),
-        func: dist,
-    },
-    NativeDef {
-        name: "direction",
-        min_args: 2,
-        max_args: Some(2),
-        func: direction,
-    },
-    NativeDef {
-        name: "travel_time",
-        min_args: 2,
-        max_args: Some(2),
-        func: travel_time,
-    },
-    NativeDef {
-        name: "clear",
-        min_args: 2,
-        max_args: Some(2),
-        func: clear,
-    },
-    NativeDef {
-        name: "landmarks",
-        min_args: 0,
-        max_args: Some(0),
-        func: landmarks,
-    },
-    NativeDef {
-        name: "landmark",
-        min_args: 1,
-        max_args: Some(1),
-        func: landmark,
-    },
-    NativeDef {
-        name: "position",
-        min_args: 0,
-        max_args: Some(0),
-        func: position,
-    },
-    NativeDef {
-        name: "here",
-        min_args: 0,
-        max_args: Some(0),
-        func: here,
-    },
-    NativeDef {
-        name: "goto",
-        min_args: 1,
-        max_args: Some(2),
-        func: goto,
-    },
+    native!("dist", 2, Some(2), dist),
+    native!("direction", 2, Some(2), direction),
+    native!("travel_time", 2, Some(2), travel_time),
+    native!("clear", 2, Some(2), clear),
+    native!("landmarks", 0, Some(0), landmarks),
+    native!("landmark", 1, Some(1), landmark),
+    native!("position", 0, Some(0), position),
+    native!("here", 0, Some(0), here),
+    native!("goto", 1, Some(2), goto),
 ];
 
 fn world(it: &Interp, span: Span) -> RtResult<World> {

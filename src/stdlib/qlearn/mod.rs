@@ -32,17 +32,6 @@ use convert::{
 use model::{Meta, QErr, QResult, QTable, Rewards};
 use train::Params;
 
-macro_rules! native {
-    ($name:literal, $min:expr, $max:expr, $f:path) => {
-        NativeDef {
-            name: $name,
-            min_args: $min,
-            max_args: $max,
-            func: $f,
-        }
-    };
-}
-
 /// The natives of `qlearn` (documented in `stdlib/qlearn.rsx`).
 pub static NATIVES: &[NativeDef] = &[
     native!("rooms", 2, Some(2), rooms),
