@@ -29,8 +29,11 @@ pub struct HubConfig {
     pub silence: Duration,
     /// Time a new client has to register.
     pub hello_timeout: Duration,
-    /// Frames queued for one client before it counts as stalled.
+    /// Frames queued for one client.
     pub queue: usize,
+    /// How long a client's queue may stay full before it counts as stalled
+    /// (it does not read) and is disconnected.
+    pub stall: Duration,
     /// Print joins, leaves and refusals (and messages, if `log_messages`).
     pub log: bool,
     pub log_messages: bool,
@@ -43,6 +46,7 @@ impl Default for HubConfig {
             silence: Duration::from_secs(5),
             hello_timeout: Duration::from_secs(5),
             queue: 4096,
+            stall: Duration::from_millis(500),
             log: false,
             log_messages: false,
         }
@@ -51,6 +55,8 @@ impl Default for HubConfig {
 
 struct Client {
     tx: mpsc::Sender<Arc<[u8]>>,
+    /// Wakes the client's connection task to hang up (it stalled).
+    kick: Arc<tokio::sync::Notify>,
     tasks: serde_json::Map<String, serde_json::Value>,
     /// Distinguishes a reconnect under the same name.
     serial: u64,
@@ -146,12 +152,35 @@ async fn send_now(writer: &mut tokio::net::tcp::OwnedWriteHalf, frame: &Frame) {
     }
 }
 
-fn broadcast(reg: &Shared, except: &str, bytes: &Arc<[u8]>) -> Vec<String> {
-    let guard = lock(reg);
+/// Queues a frame for one client. A full queue is a burst, not yet a
+/// stall: the sender waits for room up to [`HubConfig::stall`]; a client
+/// whose queue stays full that long does not read and is reported stalled
+/// (the sender's own traffic is slowed at most that once).
+async fn deliver(tx: &mpsc::Sender<Arc<[u8]>>, bytes: Arc<[u8]>, config: &HubConfig) -> bool {
+    match tx.try_send(bytes) {
+        Ok(()) => true,
+        Err(mpsc::error::TrySendError::Closed(_)) => true,
+        Err(mpsc::error::TrySendError::Full(bytes)) => {
+            matches!(
+                tokio::time::timeout(config.stall, tx.send(bytes)).await,
+                Ok(Ok(())) | Ok(Err(_))
+            )
+        }
+    }
+}
+
+/// Sends a frame to every client but `except`; returns those that stalled.
+async fn broadcast(reg: &Shared, except: &str, bytes: &Arc<[u8]>, config: &HubConfig) -> Vec<String> {
+    let targets: Vec<(String, mpsc::Sender<Arc<[u8]>>)> = lock(reg)
+        .clients
+        .iter()
+        .filter(|(name, _)| name.as_str() != except)
+        .map(|(name, c)| (name.clone(), c.tx.clone()))
+        .collect();
     let mut stalled = Vec::new();
-    for (name, c) in guard.clients.iter() {
-        if name != except && c.tx.try_send(bytes.clone()).is_err() {
-            stalled.push(name.clone());
+    for (name, tx) in targets {
+        if !deliver(&tx, bytes.clone(), config).await {
+            stalled.push(name);
         }
     }
     stalled
@@ -163,9 +192,11 @@ fn drop_clients(reg: &Shared, names: &[String], config: &HubConfig) {
     }
     let mut guard = lock(reg);
     for n in names {
-        // Dropping the sender ends that client's writer, which closes it.
-        if guard.clients.remove(n).is_some() && config.log {
-            eprintln!("hub: {n} dropped: it does not read its messages");
+        if let Some(c) = guard.clients.remove(n) {
+            c.kick.notify_one();
+            if config.log {
+                eprintln!("hub: {n} dropped: it does not read its messages");
+            }
         }
     }
 }
@@ -226,6 +257,7 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         return;
     }
     let (tx, mut rx) = mpsc::channel::<Arc<[u8]>>(config.queue);
+    let kick = Arc::new(tokio::sync::Notify::new());
     let registered = {
         let mut guard = lock(&reg);
         if guard.clients.contains_key(&name) {
@@ -238,6 +270,7 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
                 name.clone(),
                 Client {
                     tx: tx.clone(),
+                    kick: kick.clone(),
                     tasks: Default::default(),
                     serial,
                 },
@@ -301,10 +334,13 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         robot: name.clone(),
         joined: true,
     }) {
-        let stalled = broadcast(&reg, &name, &Arc::from(bytes));
+        let stalled = broadcast(&reg, &name, &Arc::from(bytes), &config).await;
         drop_clients(&reg, &stalled, &config);
     }
-    let reason = serve_client(&mut reader, &name, &tx, &reg, &config).await;
+    let reason = tokio::select! {
+        r = serve_client(&mut reader, &name, &tx, &reg, &config) => r,
+        _ = kick.notified() => Some("it does not read its messages".to_string()),
+    };
     if let Some(r) = &reason {
         if let Ok(bytes) = wire::encode(&Frame::Error { reason: r.clone() }) {
             let _ = tx.try_send(Arc::from(bytes));
@@ -322,7 +358,14 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         }
     };
     // Let the writer flush the last error, then close.
-    let _ = tokio::time::timeout(Duration::from_secs(1), writer_task).await;
+    let writer_abort = writer_task.abort_handle();
+    if tokio::time::timeout(Duration::from_secs(1), writer_task)
+        .await
+        .is_err()
+    {
+        // Still stuck writing to a client that does not read.
+        writer_abort.abort();
+    }
     if removed {
         if config.log {
             eprintln!(
@@ -334,7 +377,7 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
             robot: name.clone(),
             joined: false,
         }) {
-            let stalled = broadcast(&reg, &name, &Arc::from(bytes));
+            let stalled = broadcast(&reg, &name, &Arc::from(bytes), &config).await;
             drop_clients(&reg, &stalled, &config);
         }
     }
@@ -365,7 +408,7 @@ async fn serve_client(
                 if config.log_messages {
                     eprintln!("hub: {} -> {} {}", m.from, m.to.as_deref().unwrap_or("*"), m.kind);
                 }
-                route(m, own, reg, config);
+                route(m, own, reg, config).await;
             }
             Frame::Offer { tasks } => {
                 if let Some(c) = lock(reg).clients.get_mut(name) {
@@ -415,7 +458,7 @@ fn frame_name(f: &Frame) -> &'static str {
     }
 }
 
-fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubConfig) {
+async fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
     let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
@@ -424,20 +467,17 @@ fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubCo
     let bytes: Arc<[u8]> = Arc::from(bytes);
     match to {
         None => {
-            let stalled = broadcast(reg, &from, &bytes);
+            let stalled = broadcast(reg, &from, &bytes, config).await;
             drop_clients(reg, &stalled, config);
         }
         Some(target) => {
-            let sent = {
-                let guard = lock(reg);
-                guard
-                    .clients
-                    .get(&target)
-                    .map(|c| c.tx.try_send(bytes.clone()).is_ok())
-            };
-            match sent {
-                Some(true) => {}
-                Some(false) => drop_clients(reg, &[target], config),
+            let tx = lock(reg).clients.get(&target).map(|c| c.tx.clone());
+            match tx {
+                Some(tx) => {
+                    if !deliver(&tx, bytes, config).await {
+                        drop_clients(reg, &[target], config);
+                    }
+                }
                 None => {
                     if let Ok(err) = wire::encode(&Frame::Error {
                         reason: format!("no robot named {target} is connected"),
