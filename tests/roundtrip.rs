@@ -58,6 +58,45 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// RASCAL.md §7 and a Nexus's own reading: the script is split and
+/// classified by the Nexus's rules, every command is one rsx's firmware
+/// stand-in accepts, in canonical form (lower case, single spaces, no `:`).
+fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {
+    use rsx::nexus::engine::{Exec, Step};
+    use rsx::nexus::script::Script;
+    for line in script.lines() {
+        if line.contains(':') || line.contains(';') {
+            return Err(format!("separator in `{line}`"));
+        }
+        if line != line.to_lowercase() || line.contains("  ") || line != line.trim() {
+            return Err(format!("not canonical: `{line}`"));
+        }
+        if line.starts_with("pause") {
+            return Err("`pause`".into());
+        }
+    }
+    let config = match pod {
+        Some(p) => rsx::robot::config::load_pod(p)?,
+        None => rsx::robot::pod::PodConfig::classic(),
+    };
+    let mut pod = rsx::robot::pod::Pod::new(config);
+    let parsed = std::sync::Arc::new(Script::parse(script));
+    let mut exec = Exec::lines(parsed.clone(), -1, -1);
+    for _ in 0..200_000 {
+        match exec.step() {
+            Step::Native { cmd } => {
+                let text = &parsed.cmds[cmd].text;
+                rsx::nexus::firmware::run(&mut pod, text).map_err(|e| format!("`{text}`: {e:?}"))?;
+            }
+            Step::Wait { .. } | Step::Busy => {}
+            Step::Error(e) => return Err(format!("{e:?}")),
+            Step::Done => return Ok(()),
+        }
+    }
+    // A macro repeated forever: accepted as far as it ran.
+    Ok(())
+}
+
 enum Verdict {
     Refused,
     Endless,
@@ -78,6 +117,12 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
         return Verdict::Refused;
     }
     let script = cap.emit.contents();
+    if let Err(e) = nexus_accepts(&script, opts.pod.as_deref()) {
+        return Verdict::Differs(format!(
+            "{}: a Nexus would reject the compiled script: {e}\n{script}",
+            path.display()
+        ));
+    }
     let source_run = Captured::new();
     let code_a = run::run_program(&program, &opts, source_run.sinks());
     let plain = Program {
