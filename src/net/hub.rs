@@ -304,7 +304,21 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
             tokio::select! {
                 next = rx.recv() => match next {
                     Some(bytes) => {
-                        if writer.write_all(&bytes).await.is_err() {
+                        // Frames that queued up meanwhile go out in the same
+                        // write (each frame is still written whole).
+                        let result = if rx.is_empty() {
+                            writer.write_all(&bytes).await
+                        } else {
+                            let mut batch = bytes.to_vec();
+                            while batch.len() < 256 * 1024 {
+                                match rx.try_recv() {
+                                    Ok(more) => batch.extend_from_slice(&more),
+                                    Err(_) => break,
+                                }
+                            }
+                            writer.write_all(&batch).await
+                        };
+                        if result.is_err() {
                             break;
                         }
                     }
@@ -509,11 +523,9 @@ impl HubHandle {
         let thread = std::thread::Builder::new()
             .name("rsx-hub".into())
             .spawn(move || {
-                let Ok(rt) = tokio::runtime::Builder::new_multi_thread()
-                    .worker_threads(2)
-                    .enable_all()
-                    .build()
-                else {
+                // One thread: a message's hops (read, route, write) need no
+                // wake-up across threads, which keeps the round trip short.
+                let Ok(rt) = tokio::runtime::Builder::new_current_thread().enable_all().build() else {
                     return;
                 };
                 rt.block_on(async move {
@@ -569,7 +581,7 @@ pub fn run_hub(listen: &str, config: HubConfig) -> i32 {
         eprintln!("error: {e}");
         return crate::run::EXIT_USAGE;
     }
-    let rt = match tokio::runtime::Builder::new_multi_thread().enable_all().build() {
+    let rt = match tokio::runtime::Builder::new_current_thread().enable_all().build() {
         Ok(rt) => rt,
         Err(e) => {
             eprintln!("error: cannot start the hub: {e}");
