@@ -211,6 +211,12 @@ impl Interp {
         }
     }
 
+    /// Uses `halt` (shared with whoever may raise it) and its flag.
+    pub fn set_halt(&mut self, halt: crate::net::HaltSignal) {
+        self.interrupt = halt.flag();
+        self.halt = halt;
+    }
+
     /// Makes `halt` share this interpreter's interrupt flag.
     pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
         self.interrupt = flag.clone();

@@ -43,6 +43,11 @@ impl HaltSignal {
         self.interrupt.store(true, Ordering::Relaxed);
     }
 
+    /// The interrupt flag this signal trips.
+    pub fn flag(&self) -> Arc<AtomicBool> {
+        self.interrupt.clone()
+    }
+
     /// Why the system halted, if it did.
     pub fn reason(&self) -> Option<String> {
         self.reason.lock().ok().and_then(|r| r.clone())

@@ -255,7 +255,7 @@ fn run_virtual_robot(
     sim.set_world(world);
     let out = LineSink::new(sched.clone(), id, false);
     let mut interp = Interp::new(Box::new(sim), Box::new(out), p.opts.seed);
-    interp.halt = halt;
+    interp.set_halt(halt);
     interp.args = p.opts.args.clone();
     if p.opts.trace {
         interp.trace = Some(Box::new(LineSink::new(sched.clone(), id, true)));
@@ -351,7 +351,8 @@ pub fn run_virtual(
             std::thread::sleep(std::time::Duration::from_millis(20));
             if interrupt.load(std::sync::atomic::Ordering::Relaxed) {
                 for h in &halts {
-                    h.raise("interrupted".into());
+                    // Trip the flag without a halt reason: an interruption.
+                    h.flag().store(true, std::sync::atomic::Ordering::Relaxed);
                 }
                 let _ = sched.now();
                 return;
