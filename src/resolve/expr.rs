@@ -71,6 +71,7 @@ impl Resolver {
     }
 
     fn binding_value(&mut self, n: &str, b: Binding, span: Span) -> Expr {
+        let n = &self.spelled(n, span);
         match b {
             Binding::Var { slot, .. } | Binding::Func { slot, .. } => Expr::Get(Place::Global(slot), span),
             Binding::Native(def) => Expr::Const(Value::Native(def)),
@@ -99,12 +100,13 @@ impl Resolver {
         let Some(Found::Binding(Binding::Module { id })) = self.lookup(n) else {
             return None;
         };
+        let n = &self.spelled(n, obj.span);
+        let member = self.spelled(&field.name, field.span);
         let module = &self.modules[id as usize];
         match module.exports.get(&field.name).cloned() {
             Some(b) => Some(self.binding_value(&field.name, b, field.span)),
             None => {
-                let mut d =
-                    Diagnostic::error(format!("module `{n}` has no member `{}`", field.name), field.span);
+                let mut d = Diagnostic::error(format!("module `{n}` has no member `{member}`"), field.span);
                 let best = module
                     .exports
                     .keys()
@@ -125,7 +127,9 @@ impl Resolver {
         }
     }
 
-    pub(super) fn check_arity(&mut self, def: &NativeDef, n: usize, span: Span) {
+    /// Checks the argument count of a call of a native; `shown` is its name
+    /// as written at the call.
+    pub(super) fn check_arity(&mut self, def: &NativeDef, shown: &str, n: usize, span: Span) {
         let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
         if !ok {
             let expected = match def.max_args {
@@ -137,10 +141,7 @@ impl Resolver {
             let s = if singular { "" } else { "s" };
             let were = if n == 1 { "was" } else { "were" };
             self.error(Diagnostic::error(
-                format!(
-                    "`{}` takes {expected} argument{s}, but {n} {were} given",
-                    def.name
-                ),
+                format!("`{shown}` takes {expected} argument{s}, but {n} {were} given"),
                 span,
             ));
         }
@@ -149,8 +150,9 @@ impl Resolver {
     fn call(&mut self, f: &ast::Expr, args: &[ast::Expr], span: Span) -> Expr {
         let callee = match &f.kind {
             ExprKind::Name(n) => match self.lookup(n) {
-                Some(Found::Binding(Binding::Native(def))) => Some(def),
+                Some(Found::Binding(Binding::Native(def))) => Some((def, self.spelled(n, f.span))),
                 Some(Found::Binding(Binding::Macro { .. })) => {
+                    let n = self.spelled(n, f.span);
                     self.error(
                         Diagnostic::error(format!("`{n}` is a macro: run it as a statement"), f.span)
                             .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
@@ -165,7 +167,7 @@ impl Resolver {
                 _ => None,
             },
             ExprKind::Field(obj, field) => match self.module_member(obj, field) {
-                Some(Expr::Const(Value::Native(def))) => Some(def),
+                Some(Expr::Const(Value::Native(def))) => Some((def, self.spelled(&field.name, field.span))),
                 Some(member) => {
                     let args = args.iter().map(|a| self.expr(a)).collect();
                     return Expr::Call(Box::new(member), args, span);
@@ -174,8 +176,8 @@ impl Resolver {
             },
             _ => None,
         };
-        if let Some(def) = callee {
-            self.check_arity(def, args.len(), span);
+        if let Some((def, shown)) = callee {
+            self.check_arity(def, &shown, args.len(), span);
             let args = args.iter().map(|a| self.expr(a)).collect();
             return Expr::CallNative(def, args, span);
         }

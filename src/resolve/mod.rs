@@ -155,6 +155,8 @@ pub struct Resolver {
     current_macro: Option<u32>,
     impure_macros: HashSet<u32>,
     depth: u32,
+    /// The text of every file resolved so far, to quote names as spelled.
+    texts: HashMap<FileId, Rc<str>>,
 }
 
 /// Deepest nesting of expressions and blocks the resolver accepts.
@@ -185,6 +187,7 @@ impl Resolver {
             current_macro: None,
             impure_macros: HashSet::new(),
             depth: 0,
+            texts: HashMap::new(),
         }
     }
 
@@ -227,6 +230,9 @@ impl Resolver {
         sources: &mut SourceMap,
     ) -> Result<Chunk, Vec<Diagnostic>> {
         let saved = self.main.clone();
+        if let Some(f) = sources.get(file) {
+            self.texts.insert(file, f.text.clone());
+        }
         let dir = sources
             .get(file)
             .and_then(|f| f.path.as_ref())
@@ -297,8 +303,8 @@ impl Resolver {
                             span: def.name.span,
                         },
                     ) {
-                        self.macro_names
-                            .insert(id, (def.name.name.clone(), def.name.span));
+                        let shown = self.spelled(&def.name.name, def.name.span);
+                        self.macro_names.insert(id, (shown, def.name.span));
                         deferred_macros.push((id, def.clone()));
                     }
                 }
@@ -379,7 +385,8 @@ impl Resolver {
         let frame = self.ns();
         if frame.defined.contains(&name.name) {
             let prev = frame.ns.names.get(&name.name).and_then(binding_span);
-            let mut d = Diagnostic::error(format!("`{}` is defined twice", name.name), name.span)
+            let shown = self.spelled(&name.name, name.span);
+            let mut d = Diagnostic::error(format!("`{shown}` is defined twice"), name.span)
                 .with_label("second definition");
             if let Some(p) = prev {
                 d = d.with_secondary(p, "first defined here");
@@ -431,9 +438,10 @@ impl Resolver {
                     span,
                 }) => {
                     if was_const {
+                        let shown = self.spelled(&name.name, name.span);
                         self.error(
                             Diagnostic::error(
-                                format!("`{}` is a constant and cannot be declared again", name.name),
+                                format!("`{shown}` is a constant and cannot be declared again"),
                                 name.span,
                             )
                             .with_secondary(span, "declared here"),
@@ -453,8 +461,9 @@ impl Resolver {
                 Some(b @ (Binding::Func { .. } | Binding::Macro { .. }))
                     if self.ns().defined.contains(&name.name) =>
                 {
+                    let shown = self.spelled(&name.name, name.span);
                     let mut d = Diagnostic::error(
-                        format!("`{}` is already defined as a {}", name.name, binding_kind(&b)),
+                        format!("`{shown}` is already defined as a {}", binding_kind(&b)),
                         name.span,
                     );
                     if let Some(s) = binding_span(&b) {
@@ -590,14 +599,27 @@ impl Resolver {
     }
 
     fn undeclared(&mut self, name: &str, span: Span, what: &str) {
+        let shown = self.spelled(name, span);
         let mut d =
-            Diagnostic::error(format!("{what} `{name}` is not declared"), span).with_label("not declared");
+            Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
         if let Some(h) = self.suggest(name) {
             d = d.with_hint(h);
         } else if what == "variable" {
-            d = d.with_hint(format!("declare it first: `let {name} = ...`"));
+            d = d.with_hint(format!("declare it first: `let {shown} = ...`"));
         }
         self.error(d);
+    }
+
+    /// A name as the user spelled it at `span` (the lexer folds names to
+    /// lower case; messages quote them as written). Falls back to `name`
+    /// when the span does not cover exactly that name.
+    fn spelled(&self, name: &str, span: Span) -> String {
+        self.texts
+            .get(&span.file)
+            .and_then(|t| t.get(span.range()))
+            .filter(|s| s.eq_ignore_ascii_case(name))
+            .unwrap_or(name)
+            .to_string()
     }
 
     fn enter(&mut self, span: Span) -> bool {
@@ -710,8 +732,9 @@ impl Resolver {
         match target {
             ast::ImportTarget::Module(name) => {
                 let Some(def) = stdlib::module(&name.name) else {
+                    let shown = self.spelled(&name.name, name.span);
                     let mut d =
-                        Diagnostic::error(format!("there is no standard module `{}`", name.name), name.span);
+                        Diagnostic::error(format!("there is no standard module `{shown}`"), name.span);
                     let known: Vec<&str> = stdlib::MODULES.iter().map(|m| m.name).collect();
                     d = d.with_hint(format!("the standard modules are {}", known.join(", ")));
                     self.error(d);
@@ -736,8 +759,10 @@ impl Resolver {
                     .collect();
                 for (name, b) in exports {
                     if self.ns().defined.contains(&name) {
+                        let here = self.ns().ns.names.get(&name).and_then(binding_span);
+                        let shown = here.map_or_else(|| name.clone(), |s| self.spelled(&name, s));
                         self.error(Diagnostic::error(
-                            format!("`{name}` is defined both in this file and in \"{path}\""),
+                            format!("`{shown}` is defined both in this file and in \"{path}\""),
                             *pspan,
                         ));
                         continue;

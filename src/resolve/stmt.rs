@@ -57,8 +57,9 @@ impl Resolver {
                     if let ExprKind::Name(n) = &f.kind {
                         if let Some(Found::Binding(Binding::Macro { id, .. })) = self.lookup(n) {
                             if args.len() > 1 {
+                                let shown = self.spelled(n, f.span);
                                 self.error(Diagnostic::error(
-                                    format!("macro `{n}` takes at most one value: its repeat count"),
+                                    format!("macro `{shown}` takes at most one value: its repeat count"),
                                     e.span,
                                 ));
                                 return;
@@ -234,6 +235,7 @@ impl Resolver {
 
     fn bare(&mut self, name: &ast::Ident, count: Option<&ast::Expr>, span: Span, out: &mut Vec<Stmt>) {
         let found = self.lookup(&name.name);
+        let shown = self.spelled(&name.name, name.span);
         if !matches!(found, Some(Found::Binding(Binding::Macro { .. }))) {
             // A macro that runs a function or reads a variable is not plain.
             if let Some(current) = self.current_macro {
@@ -248,14 +250,14 @@ impl Resolver {
             Some(Found::Binding(b @ (Binding::Func { .. } | Binding::Native(_)))) => {
                 if count.is_some() {
                     self.error(
-                        Diagnostic::error(format!("`{}` is a function, not a macro", name.name), name.span)
-                            .with_hint(format!("call it with parentheses: `{}(...)`", name.name)),
+                        Diagnostic::error(format!("`{shown}` is a function, not a macro"), name.span)
+                            .with_hint(format!("call it with parentheses: `{shown}(...)`")),
                     );
                     return;
                 }
                 let call = match b {
                     Binding::Native(def) => {
-                        self.check_arity(def, 0, name.span);
+                        self.check_arity(def, &shown, 0, name.span);
                         Expr::CallNative(def, Vec::new(), span)
                     }
                     Binding::Func { slot, .. } => Expr::Call(
@@ -269,8 +271,8 @@ impl Resolver {
             }
             Some(Found::Binding(Binding::Module { .. })) => {
                 self.error(
-                    Diagnostic::error(format!("`{}` is a module, not a command", name.name), name.span)
-                        .with_hint(format!("use its members: `{}.name(...)`", name.name)),
+                    Diagnostic::error(format!("`{shown}` is a module, not a command"), name.span)
+                        .with_hint(format!("use its members: `{shown}.name(...)`")),
                 );
             }
             Some(Found::Binding(Binding::Var { slot, .. })) => {
@@ -278,7 +280,7 @@ impl Resolver {
             }
             Some(Found::Place(place, _)) => self.bare_var(place, name, count, span, out),
             None => {
-                let mut d = Diagnostic::error(format!("unknown command `{}`", name.name), name.span)
+                let mut d = Diagnostic::error(format!("unknown command `{shown}`"), name.span)
                     .with_label("no macro, function or variable has this name")
                     .with_note("Rascal: \"Command not recognized.\"");
                 if let Some(h) = self.suggest(&name.name) {
@@ -314,8 +316,14 @@ impl Resolver {
                 out.push(Stmt::Expr(sub));
             }
             Some(_) => self.error(
-                Diagnostic::error(format!("`{}` is a variable, not a macro", name.name), name.span)
-                    .with_hint("only macros take a repeat count (`name N`)"),
+                Diagnostic::error(
+                    format!(
+                        "`{}` is a variable, not a macro",
+                        self.spelled(&name.name, name.span)
+                    ),
+                    name.span,
+                )
+                .with_hint("only macros take a repeat count (`name N`)"),
             ),
         }
     }
@@ -327,17 +335,22 @@ impl Resolver {
                 match self.lookup(n) {
                     Some(Found::Place(place, constant)) => {
                         if constant {
+                            let shown = self.spelled(n, target.span);
                             self.error(
-                                Diagnostic::error(format!("cannot assign to constant `{n}`"), target.span)
-                                    .with_hint("declare it with `let` if it must change"),
+                                Diagnostic::error(
+                                    format!("cannot assign to constant `{shown}`"),
+                                    target.span,
+                                )
+                                .with_hint("declare it with `let` if it must change"),
                             );
                             return;
                         }
                         out.push(Stmt::Set(place, v));
                     }
                     Some(Found::Binding(b)) => {
+                        let shown = self.spelled(n, target.span);
                         self.error(Diagnostic::error(
-                            format!("cannot assign to `{n}`: it is a {}", super::binding_kind(&b)),
+                            format!("cannot assign to `{shown}`: it is a {}", super::binding_kind(&b)),
                             target.span,
                         ));
                     }
@@ -370,7 +383,7 @@ impl Resolver {
         for p in &def.params {
             if !seen.insert(&p.name) {
                 self.error(Diagnostic::error(
-                    format!("parameter `{}` appears twice", p.name),
+                    format!("parameter `{}` appears twice", self.spelled(&p.name, p.span)),
                     p.span,
                 ));
             }
@@ -463,6 +476,9 @@ impl Resolver {
             ModuleSource::File(_, written) => written.clone(),
         };
         let file = sources.add(shown, path.as_deref(), text.as_str());
+        if let Some(f) = sources.get(file) {
+            self.texts.insert(file, f.text.clone());
+        }
         let parsed = parser::parse(&text, file);
         if !parsed.diags.is_empty() {
             self.diags.extend(parsed.diags);
