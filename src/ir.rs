@@ -60,6 +60,9 @@ pub enum Expr {
     /// A frame slot (the most common read, kept apart from `Get`).
     Local(u32),
     Get(Place, Span),
+    /// A global slot, with the name as written at the read (for the error
+    /// when the slot's definition has not run yet).
+    Global(u32, Rc<str>, Span),
     List(Vec<Expr>),
     Map(Vec<(Expr, Expr)>, Span),
     Neg(Box<Expr>, Span),

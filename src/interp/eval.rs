@@ -41,6 +41,10 @@ impl Interp {
             Expr::Local(slot) => Ok(self.stack[self.base + *slot as usize].clone()),
             Expr::Const(v) => Ok(v.clone()),
             Expr::Get(place, span) => self.get(*place, *span),
+            Expr::Global(slot, name, span) => match &self.globals[*slot as usize] {
+                Value::Undef => Err(unset_global(name, *span)),
+                v => Ok(v.clone()),
+            },
             Expr::BinaryInt(op, a, y, span) => {
                 let l = self.eval(a)?;
                 if let Value::Int(x) = l {
@@ -88,6 +92,10 @@ impl Interp {
             }
             Expr::Const(v) => Ok(v.clone()),
             Expr::Get(place, span) => self.get(*place, *span),
+            Expr::Global(slot, name, span) => match &self.globals[*slot as usize] {
+                Value::Undef => Err(unset_global(name, *span)),
+                v => Ok(v.clone()),
+            },
             Expr::List(items) => {
                 let mut out = Vec::with_capacity(items.len());
                 for x in items {
@@ -326,4 +334,15 @@ pub(crate) fn index(o: &Value, i: &Value, span: Span) -> RtResult<Value> {
         }
         other => rt_err(format!("cannot index into {}", other.a_type_name()), span),
     }
+}
+
+/// The error for reading a global whose `let` (or `const`) has not run yet.
+#[cold]
+#[inline(never)]
+fn unset_global(name: &str, span: Span) -> Box<RtError> {
+    Box::new(
+        RtError::new(format!("`{name}` is used before its definition has run"), span).with_hint(format!(
+            "the `let` (or `const`) of `{name}` must run before this is reached"
+        )),
+    )
 }

@@ -61,7 +61,7 @@ impl Resolver {
     fn name(&mut self, n: &str, span: Span) -> Expr {
         match self.lookup(n) {
             Some(Found::Place(Place::Local(slot), _)) => Expr::Local(slot),
-            Some(Found::Place(p, _)) => Expr::Get(p, span),
+            Some(Found::Place(p, _)) => self.read(p, n, span),
             Some(Found::Binding(b)) => self.binding_value(n, b, span),
             None => {
                 self.undeclared(n, span, "variable");
@@ -73,7 +73,7 @@ impl Resolver {
     fn binding_value(&mut self, n: &str, b: Binding, span: Span) -> Expr {
         let n = &self.spelled(n, span);
         match b {
-            Binding::Var { slot, .. } | Binding::Func { slot, .. } => Expr::Get(Place::Global(slot), span),
+            Binding::Var { slot, .. } | Binding::Func { slot, .. } => self.read(Place::Global(slot), n, span),
             Binding::Native(def) => Expr::Const(Value::Native(def)),
             Binding::Macro { .. } => {
                 self.error(
@@ -89,6 +89,14 @@ impl Resolver {
                 );
                 Expr::Const(Value::Nil)
             }
+        }
+    }
+
+    /// Reads a place; a global read keeps the name as written at `span`.
+    pub(super) fn read(&self, place: Place, name: &str, span: Span) -> Expr {
+        match place {
+            Place::Global(slot) => Expr::Global(slot, Rc::from(self.spelled(name, span)), span),
+            _ => Expr::Get(place, span),
         }
     }
 

@@ -261,7 +261,7 @@ impl Resolver {
                         Expr::CallNative(def, Vec::new(), span)
                     }
                     Binding::Func { slot, .. } => Expr::Call(
-                        Box::new(Expr::Get(Place::Global(slot), name.span)),
+                        Box::new(self.read(Place::Global(slot), &name.name, name.span)),
                         Vec::new(),
                         span,
                     ),
@@ -300,7 +300,7 @@ impl Resolver {
         out: &mut Vec<Stmt>,
     ) {
         match count {
-            None => out.push(Stmt::Bare(Expr::Get(place, name.span), span)),
+            None => out.push(Stmt::Bare(self.read(place, &name.name, name.span), span)),
             // `x -1` at the start of a line, with `x` a variable: a
             // subtraction after all.
             Some(ast::Expr {
@@ -309,7 +309,7 @@ impl Resolver {
             }) if *n < 0 => {
                 let sub = Expr::Binary(
                     ast::BinOp::Sub,
-                    Box::new(Expr::Get(place, name.span)),
+                    Box::new(self.read(place, &name.name, name.span)),
                     Box::new(Expr::Const(Value::Int(n.saturating_neg()))),
                     span,
                 );
