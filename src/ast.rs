@@ -86,6 +86,57 @@ pub enum ExprKind {
     Error,
 }
 
+/// Dropping an expression takes its subexpressions apart in a loop, not by
+/// recursion: a flat chain of a million terms (`1 + 1 + ...`) is a tree a
+/// million levels deep, which a recursive drop would overflow the stack on.
+impl Drop for ExprKind {
+    fn drop(&mut self) {
+        let mut pending: Vec<ExprKind> = Vec::new();
+        take_children(self, &mut pending);
+        while let Some(mut kind) = pending.pop() {
+            take_children(&mut kind, &mut pending);
+            // `kind` has no subexpressions left: its own drop is shallow.
+        }
+    }
+}
+
+/// Moves the subexpressions of `kind` (not those inside function bodies,
+/// which nest only as deep as blocks do) to `out`, leaving `Nil` behind.
+fn take_children(kind: &mut ExprKind, out: &mut Vec<ExprKind>) {
+    let mut take = |e: &mut Expr| {
+        if !matches!(
+            e.kind,
+            ExprKind::Nil | ExprKind::Bool(_) | ExprKind::Int(_) | ExprKind::Float(_) | ExprKind::Error
+        ) {
+            out.push(std::mem::replace(&mut e.kind, ExprKind::Nil));
+        }
+    };
+    match kind {
+        ExprKind::Unary(_, x) | ExprKind::Field(x, _) => take(x),
+        ExprKind::Binary(_, a, b) | ExprKind::Index(a, b) => {
+            take(a);
+            take(b);
+        }
+        ExprKind::Call(f, args) => {
+            take(f);
+            args.iter_mut().for_each(take);
+        }
+        ExprKind::List(items) => items.iter_mut().for_each(take),
+        ExprKind::Map(kvs) => kvs.iter_mut().for_each(|(k, v)| {
+            take(k);
+            take(v);
+        }),
+        ExprKind::Nil
+        | ExprKind::Bool(_)
+        | ExprKind::Int(_)
+        | ExprKind::Float(_)
+        | ExprKind::Str(_)
+        | ExprKind::Name(_)
+        | ExprKind::Func(_)
+        | ExprKind::Error => {}
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct FuncDef {
     pub name: Option<Ident>,
@@ -284,4 +335,36 @@ pub enum RobotStmt {
     },
     Wait(Expr),
     Restart,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn leaf() -> Expr {
+        Expr {
+            kind: ExprKind::Int(1),
+            span: Span::default(),
+        }
+    }
+
+    #[test]
+    fn dropping_deep_trees_does_not_recurse() {
+        // A million levels: far more than the test thread's stack allows
+        // for a recursive drop.
+        let mut e = leaf();
+        for i in 0..1_000_000 {
+            let kind = match i % 4 {
+                0 => ExprKind::Binary(BinOp::Add, Box::new(e), Box::new(leaf())),
+                1 => ExprKind::Unary(UnOp::Neg, Box::new(e)),
+                2 => ExprKind::Call(Box::new(e), vec![leaf()]),
+                _ => ExprKind::List(vec![e, leaf()]),
+            };
+            e = Expr {
+                kind,
+                span: Span::default(),
+            };
+        }
+        drop(e);
+    }
 }

@@ -72,12 +72,26 @@ pub enum Expr {
     BinaryInt(BinOp, Box<Expr>, i64, Span),
     And(Box<Expr>, Box<Expr>),
     Or(Box<Expr>, Box<Expr>),
+    /// A long left-leaning operator chain (`a + b - c ...`, `and`, `or`),
+    /// evaluated left to right in a loop rather than by recursion.
+    Chain(Box<Expr>, Vec<(ChainOp, Expr)>),
     Call(Box<Expr>, Vec<Expr>, Span),
     /// A call of a builtin known at resolve time.
     CallNative(&'static NativeDef, Vec<Expr>, Span),
     Index(Box<Expr>, Box<Expr>, Span),
     Field(Box<Expr>, Rc<str>, Span),
     Closure(Rc<FuncProto>, Vec<Capture>),
+}
+
+/// One step of an [`Expr::Chain`]: how the value so far meets the next
+/// operand.
+#[derive(Clone, Copy, Debug)]
+pub enum ChainOp {
+    Binary(BinOp, Span),
+    /// `and`: the next operand only when the value so far is truthy.
+    And,
+    /// `or`: the next operand only when the value so far is falsy.
+    Or,
 }
 
 #[derive(Debug)]

@@ -9,7 +9,7 @@ use super::error::{rt_err, RtError, RtResult};
 use super::exec::list_index;
 use super::value::{Closure, Key, Value};
 use super::{Flow, Interp, MAX_CALL_DEPTH};
-use crate::ir::{Capture, Expr, Place};
+use crate::ir::{Capture, ChainOp, Expr, Place};
 use crate::source::Span;
 
 impl Interp {
@@ -145,6 +145,7 @@ impl Interp {
                 let r = self.eval(b)?;
                 super::ops::binary(*op, l, r, *span)
             }
+            Expr::Chain(first, rest) => self.chain(first, rest),
             Expr::Call(f, args, span) => {
                 let fv = self.eval(f)?;
                 let base = self.stack.len();
@@ -223,9 +224,32 @@ impl Interp {
         }
     }
 
+    /// A long operator chain, left to right in a loop (see [`Expr::Chain`]).
+    fn chain(&mut self, first: &Expr, rest: &[(ChainOp, Expr)]) -> RtResult<Value> {
+        let mut acc = self.eval(first)?;
+        for (op, x) in rest {
+            acc = match op {
+                ChainOp::And if !acc.truthy() => acc,
+                ChainOp::Or if acc.truthy() => acc,
+                ChainOp::And | ChainOp::Or => self.eval(x)?,
+                ChainOp::Binary(op, span) => {
+                    let r = self.eval(x)?;
+                    if let (Value::Int(a), Value::Int(b)) = (&acc, &r) {
+                        if let Some(v) = super::ops::int_fast(*op, *a, *b) {
+                            acc = v;
+                            continue;
+                        }
+                    }
+                    super::ops::binary(*op, acc, r, *span)?
+                }
+            };
+        }
+        Ok(acc)
+    }
+
     /// Calls `f` with the `n` arguments on top of the stack at `base`.
     pub(crate) fn call_at(&mut self, f: Value, base: usize, n: usize, span: Span) -> RtResult<Value> {
-        match f {
+        match &f {
             Value::Func(closure) => {
                 let proto = &closure.proto;
                 if n != proto.arity as usize {

@@ -327,6 +327,74 @@ impl PartialEq for Value {
     }
 }
 
+/// Dropping a value takes nested lists, maps, cells and closures apart in a
+/// loop: a list nested a million deep (`x = [x]` in a loop) would otherwise
+/// be freed by a recursion a million levels deep and overflow the stack.
+impl Drop for Value {
+    fn drop(&mut self) {
+        if !sole_container(self) {
+            return;
+        }
+        let mut pending: Vec<Value> = Vec::new();
+        take_nested(self, &mut pending);
+        while let Some(mut v) = pending.pop() {
+            take_nested(&mut v, &mut pending);
+            // `v` holds no containers any more: dropping it is shallow.
+        }
+    }
+}
+
+/// A list, map, cell or function that this value is the last owner of
+/// (dropping it frees what it holds).
+fn sole_container(v: &Value) -> bool {
+    match v {
+        Value::List(l) => Rc::strong_count(l) == 1,
+        Value::Map(m) => Rc::strong_count(m) == 1,
+        Value::Cell(c) => Rc::strong_count(c) == 1,
+        Value::Func(f) => Rc::strong_count(f) == 1,
+        _ => false,
+    }
+}
+
+/// Moves the containers that `v` alone owns out of it (to `out`), leaving
+/// `nil` in their place.
+fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
+    let mut take = |x: &mut Value| {
+        if sole_container(x) {
+            out.push(std::mem::take(x));
+        }
+    };
+    match v {
+        Value::List(l) if Rc::strong_count(l) == 1 => {
+            if let Ok(mut items) = l.try_borrow_mut() {
+                items.iter_mut().for_each(take);
+            }
+        }
+        Value::Map(m) if Rc::strong_count(m) == 1 => {
+            if let Ok(mut entries) = m.try_borrow_mut() {
+                entries.values_mut().for_each(take);
+            }
+        }
+        Value::Cell(c) if Rc::strong_count(c) == 1 => {
+            if let Ok(mut inner) = c.try_borrow_mut() {
+                take(&mut inner);
+            }
+        }
+        Value::Func(f) => {
+            if let Some(closure) = Rc::get_mut(f) {
+                for cell in closure.upvals.iter_mut() {
+                    if Rc::strong_count(cell) == 1 {
+                        if let Ok(mut inner) = cell.try_borrow_mut() {
+                            take(&mut inner);
+                        }
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -346,5 +414,29 @@ mod tests {
         let mut m = IndexMap::new();
         m.insert(Key::str("k"), Value::Float(1.5));
         assert_eq!(Value::map(m).display(), "{\"k\": 1.5}");
+    }
+
+    #[test]
+    fn dropping_deeply_nested_values_does_not_recurse() {
+        // Far deeper than the test thread's stack allows for a recursive drop.
+        let mut list = Value::list(Vec::new());
+        let mut map = Value::map(IndexMap::new());
+        let mut cell = Value::Nil;
+        for _ in 0..1_000_000 {
+            list = Value::list(vec![Value::Int(1), list]);
+            let mut m = IndexMap::new();
+            m.insert(Key::str("next"), map);
+            map = Value::map(m);
+            cell = Value::Cell(Rc::new(RefCell::new(cell)));
+        }
+        let shared = match &list {
+            Value::List(l) => l.borrow()[1].clone(),
+            _ => Value::Nil,
+        };
+        drop(list);
+        drop(map);
+        drop(cell);
+        // What another owner still holds is intact.
+        assert!(matches!(&shared, Value::List(l) if l.borrow().len() == 2));
     }
 }

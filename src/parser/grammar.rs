@@ -550,10 +550,10 @@ where
                 }
                 StmtKind::Assign { target, value }
             }
-            None => match target.kind {
+            None => match &target.kind {
                 ExprKind::Name(name) => StmtKind::Bare {
                     name: Ident {
-                        name,
+                        name: name.clone(),
                         span: target.span,
                     },
                     count: None,

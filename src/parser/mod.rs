@@ -6,6 +6,7 @@
 //! reported in one run. Grammar: `grammar/rsx.ebnf`.
 
 mod grammar;
+mod nesting;
 
 use chumsky::error::{Rich, RichPattern, RichReason};
 use chumsky::input::Input;
@@ -33,6 +34,14 @@ pub struct Parsed {
 pub fn parse(src: &str, file: FileId) -> Parsed {
     let (tokens, mut diags) = lexer::lex(src, file);
     let tokens = lexer::layout(tokens);
+    if let Some(d) = nesting::check(&tokens) {
+        diags.push(d);
+        return Parsed {
+            block: Vec::new(),
+            diags,
+            incomplete: false,
+        };
+    }
     let simple: Vec<(Token, SimpleSpan)> = tokens
         .into_iter()
         .map(|(t, s)| (t, SimpleSpan::from(s.start as usize..s.end as usize)))

@@ -156,30 +156,35 @@ fn robot(r: &RobotStmt, inside: bool, out: &mut HashSet<String>) {
     }
 }
 
-fn expr(e: &Expr, inside: bool, out: &mut HashSet<String>) {
-    match &e.kind {
-        ExprKind::Name(n) => add(n, inside, out),
-        ExprKind::List(items) => items.iter().for_each(|x| expr(x, inside, out)),
-        ExprKind::Map(kvs) => kvs.iter().for_each(|(k, v)| {
-            expr(k, inside, out);
-            expr(v, inside, out)
-        }),
-        ExprKind::Unary(_, x) => expr(x, inside, out),
-        ExprKind::Binary(_, a, b) | ExprKind::Index(a, b) => {
-            expr(a, inside, out);
-            expr(b, inside, out)
+fn expr(mut e: &Expr, inside: bool, out: &mut HashSet<String>) {
+    // Left-leaning chains (`a + b + c ...`, `a.b.c`, `f(x)(y)`, `not not x`)
+    // are walked in a loop: they may be any length. Only operands nest.
+    loop {
+        match &e.kind {
+            ExprKind::Binary(_, a, b) | ExprKind::Index(a, b) => {
+                expr(b, inside, out);
+                e = a;
+            }
+            ExprKind::Call(f, args) => {
+                args.iter().for_each(|x| expr(x, inside, out));
+                e = f;
+            }
+            ExprKind::Unary(_, x) | ExprKind::Field(x, _) => e = x,
+            ExprKind::Name(n) => return add(n, inside, out),
+            ExprKind::List(items) => return items.iter().for_each(|x| expr(x, inside, out)),
+            ExprKind::Map(kvs) => {
+                return kvs.iter().for_each(|(k, v)| {
+                    expr(k, inside, out);
+                    expr(v, inside, out)
+                })
+            }
+            ExprKind::Func(def) => return func(def, out),
+            ExprKind::Nil
+            | ExprKind::Bool(_)
+            | ExprKind::Int(_)
+            | ExprKind::Float(_)
+            | ExprKind::Str(_)
+            | ExprKind::Error => return,
         }
-        ExprKind::Call(f, args) => {
-            expr(f, inside, out);
-            args.iter().for_each(|x| expr(x, inside, out))
-        }
-        ExprKind::Field(x, _) => expr(x, inside, out),
-        ExprKind::Func(def) => func(def, out),
-        ExprKind::Nil
-        | ExprKind::Bool(_)
-        | ExprKind::Int(_)
-        | ExprKind::Float(_)
-        | ExprKind::Str(_)
-        | ExprKind::Error => {}
     }
 }

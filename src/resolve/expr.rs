@@ -6,8 +6,13 @@ use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
 use crate::interp::value::{NativeDef, Value};
-use crate::ir::{Expr, Place};
+use crate::ir::{ChainOp, Expr, Place};
 use crate::source::Span;
+
+/// Operator chains with at least this many operations become one
+/// [`Expr::Chain`]; shorter ones stay nested [`Expr::Binary`] nodes (the
+/// fast path of the interpreter).
+const CHAIN_MIN: usize = 16;
 
 impl Resolver {
     pub(super) fn expr(&mut self, e: &ast::Expr) -> Expr {
@@ -41,11 +46,7 @@ impl Resolver {
             ),
             ExprKind::Unary(UnOp::Neg, x) => Expr::Neg(Box::new(self.expr(x)), span),
             ExprKind::Unary(UnOp::Not, x) => Expr::Not(Box::new(self.expr(x))),
-            ExprKind::Binary(BinOp::And, a, b) => Expr::And(Box::new(self.expr(a)), Box::new(self.expr(b))),
-            ExprKind::Binary(BinOp::Or, a, b) => Expr::Or(Box::new(self.expr(a)), Box::new(self.expr(b))),
-            ExprKind::Binary(op, a, b) => {
-                Expr::Binary(*op, Box::new(self.expr(a)), Box::new(self.expr(b)), span)
-            }
+            ExprKind::Binary(..) => self.chain(e),
             ExprKind::Call(f, args) => self.call(f, args, span),
             ExprKind::Index(a, i) => Expr::Index(Box::new(self.expr(a)), Box::new(self.expr(i)), span),
             ExprKind::Field(obj, field) => {
@@ -56,6 +57,45 @@ impl Resolver {
             }
             ExprKind::Func(def) => self.function(def),
         }
+    }
+
+    /// A binary operation and the left-leaning chain below it (`a + b - c`
+    /// is `(a + b) - c`): the chain is walked in a loop, so a flat chain of
+    /// any length is one level of nesting; only its operands nest further.
+    /// Long chains become one [`Expr::Chain`] the interpreter runs in a
+    /// loop too.
+    fn chain(&mut self, e: &ast::Expr) -> Expr {
+        let mut spine: Vec<(BinOp, &ast::Expr, Span)> = Vec::new();
+        let mut leftmost = e;
+        while let ExprKind::Binary(op, a, b) = &leftmost.kind {
+            spine.push((*op, b, leftmost.span));
+            leftmost = a;
+        }
+        let first = self.expr(leftmost);
+        // Left to right: the innermost operation of the tree comes first.
+        let steps = spine.into_iter().rev();
+        if steps.len() < CHAIN_MIN {
+            let mut acc = first;
+            for (op, b, span) in steps {
+                let r = Box::new(self.expr(b));
+                acc = match op {
+                    BinOp::And => Expr::And(Box::new(acc), r),
+                    BinOp::Or => Expr::Or(Box::new(acc), r),
+                    op => Expr::Binary(op, Box::new(acc), r, span),
+                };
+            }
+            return acc;
+        }
+        let mut rest = Vec::with_capacity(steps.len());
+        for (op, b, span) in steps {
+            let step = match op {
+                BinOp::And => ChainOp::And,
+                BinOp::Or => ChainOp::Or,
+                op => ChainOp::Binary(op, span),
+            };
+            rest.push((step, self.expr(b)));
+        }
+        Expr::Chain(Box::new(first), rest)
     }
 
     fn name(&mut self, n: &str, span: Span) -> Expr {

@@ -155,6 +155,8 @@ pub struct Resolver {
     current_macro: Option<u32>,
     impure_macros: HashSet<u32>,
     depth: u32,
+    /// The nesting limit was reported for the current top-level statement.
+    too_deep: bool,
     /// The text of every file resolved so far, to quote names as spelled.
     texts: HashMap<FileId, Rc<str>>,
 }
@@ -187,6 +189,7 @@ impl Resolver {
             current_macro: None,
             impure_macros: HashSet::new(),
             depth: 0,
+            too_deep: false,
             texts: HashMap::new(),
         }
     }
@@ -625,7 +628,10 @@ impl Resolver {
     fn enter(&mut self, span: Span) -> bool {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            if self.depth == MAX_DEPTH + 1 {
+            // One report per top-level statement: the other branches that
+            // go as deep are the same problem.
+            if !self.too_deep {
+                self.too_deep = true;
                 self.error(
                     Diagnostic::error("this is nested too deeply", span).with_hint(format!(
                         "rsx accepts up to {MAX_DEPTH} levels of nested expressions and blocks"
@@ -639,6 +645,9 @@ impl Resolver {
 
     fn leave(&mut self) {
         self.depth -= 1;
+        if self.depth == 0 {
+            self.too_deep = false;
+        }
     }
 
     /// Detects macros that call themselves, directly or through others.

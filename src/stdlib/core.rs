@@ -64,7 +64,8 @@ fn type_err<T>(f: &str, expected: &str, got: &Value, span: Span) -> RtResult<T> 
 }
 
 fn arg(args: &[Value], i: usize) -> &Value {
-    args.get(i).unwrap_or(&Value::Nil)
+    const NIL: &Value = &Value::Nil;
+    args.get(i).unwrap_or(NIL)
 }
 
 fn int_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {

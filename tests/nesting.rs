@@ -1,0 +1,218 @@
+//! Long flat programs run; deeply nested ones end in one clean diagnostic.
+//!
+//! Generated programs (too large to keep as golden files) go through the
+//! built `rsx` binary: flat operator chains, lists and argument lists of a
+//! hundred thousand terms work; brackets, blocks, prefix operators and
+//! postfix chains nested a hundred thousand deep are refused with "nested
+//! too deeply" (exit 1, never a crash); values nested a million deep are
+//! freed without overflowing the stack.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+struct Outcome {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+/// Runs `rsx ARGS FILE` on `program`, written to a temporary file.
+fn rsx(args: &[&str], name: &str, program: &str) -> Outcome {
+    let dir = std::env::temp_dir().join(format!("rsx-nesting-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(format!("{name}.rsx"));
+    let mut f = std::fs::File::create(&path).expect("temp file");
+    f.write_all(program.as_bytes()).expect("write program");
+    drop(f);
+    let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(args)
+        .arg(&path)
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::null())
+        .output()
+        .expect("run rsx");
+    let _ = std::fs::remove_file(&path);
+    Outcome {
+        code: out.status.code(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn run(name: &str, program: &str) -> Outcome {
+    rsx(&["run", "--virtual-time"], name, program)
+}
+
+const N: usize = 100_000;
+
+fn assert_too_deep(name: &str, program: &str) {
+    for args in [&["check"][..], &["run", "--virtual-time"][..]] {
+        let o = rsx(args, name, program);
+        assert_eq!(
+            o.code,
+            Some(1),
+            "{name} ({args:?}): exit code; stderr: {}",
+            o.stderr
+        );
+        assert!(
+            o.stderr.contains("this is nested too deeply"),
+            "{name} ({args:?}): {}",
+            o.stderr
+        );
+        assert_eq!(o.stderr.matches("Error:").count(), 1, "{name}: one error only");
+        assert!(o.stdout.is_empty(), "{name}: nothing runs");
+    }
+}
+
+#[test]
+fn flat_sum_of_many_terms() {
+    let program = format!("print({})\n", vec!["1"; N].join(" + "));
+    let o = run("flat_sum", &program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout.trim(), N.to_string());
+}
+
+#[test]
+fn long_mixed_chain_keeps_left_to_right_meaning() {
+    // 1 + 2 - 3 * 4 + 5 - 6 * 7 ... with the usual precedence, checked
+    // against the same sum computed here.
+    let mut text = String::from("1");
+    let mut total: i64 = 1;
+    let mut pending_product: Option<(i64, i64)> = None; // (sign, value)
+    for i in 2..5000i64 {
+        match i % 3 {
+            0 => {
+                text.push_str(&format!(" * {i}"));
+                let (s, v) = pending_product.take().unwrap_or((1, 0));
+                pending_product = Some((s, v * i));
+            }
+            1 => {
+                text.push_str(&format!(" + {i}"));
+                if let Some((s, v)) = pending_product.take() {
+                    total += s * v;
+                }
+                pending_product = Some((1, i));
+            }
+            _ => {
+                text.push_str(&format!(" - {i}"));
+                if let Some((s, v)) = pending_product.take() {
+                    total += s * v;
+                }
+                pending_product = Some((-1, i));
+            }
+        }
+    }
+    if let Some((s, v)) = pending_product {
+        total += s * v;
+    }
+    let o = run("mixed_chain", &format!("print({text})\n"));
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout.trim(), total.to_string());
+}
+
+#[test]
+fn long_and_or_chains_short_circuit() {
+    let ands = vec!["1"; 5000].join(" and ");
+    let ors = vec!["0"; 5000].join(" or ");
+    let program = format!(
+        "print({ands} and \"last\")\nprint({ors} or \"found\")\n\
+         print(0 and {})\nprint(1 or {})\n",
+        vec!["error(\"evaluated\")"; 5000].join(" and "),
+        vec!["error(\"evaluated\")"; 5000].join(" or "),
+    );
+    let o = run("and_or_chain", &program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, "last\nfound\n0\n1\n");
+}
+
+#[test]
+fn error_inside_a_long_chain_points_at_its_operation() {
+    let program = format!("print({} + \"x\" + 1)\n", vec!["1"; 3000].join(" + "));
+    let o = run("chain_error", &program);
+    assert_eq!(o.code, Some(1));
+    assert!(
+        o.stderr.contains("cannot apply `+` to int and string"),
+        "{}",
+        o.stderr
+    );
+    // The span is the operation that failed: the chain up to `"x"`.
+    assert!(o.stderr.contains(":1:7 ]"), "{}", o.stderr);
+}
+
+#[test]
+fn long_lists_and_argument_lists() {
+    let items = (1..=N).map(|i| i.to_string()).collect::<Vec<_>>().join(", ");
+    let program = format!("let l = [{items}]\nprint(len(l), l[-1])\nprint(max({items}))\n");
+    let o = run("long_lists", &program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, format!("{N} {N}\n{N}\n"));
+}
+
+#[test]
+fn deep_parentheses() {
+    assert_too_deep("parens", &format!("print({}1{})\n", "(".repeat(N), ")".repeat(N)));
+    assert_too_deep(
+        "parens_sum",
+        &format!("print({}1{})\n", "(1 + ".repeat(N), ")".repeat(N)),
+    );
+}
+
+#[test]
+fn deep_lists_maps_and_calls() {
+    assert_too_deep("lists", &format!("let x = {}{}\n", "[".repeat(N), "]".repeat(N)));
+    assert_too_deep(
+        "maps",
+        &format!("let x = {}1{}\n", "{a: ".repeat(N), "}".repeat(N)),
+    );
+    assert_too_deep(
+        "calls",
+        &format!("print({}1{})\n", "abs(".repeat(N), ")".repeat(N)),
+    );
+}
+
+#[test]
+fn deep_blocks() {
+    assert_too_deep(
+        "ifs",
+        &format!("{}print(1)\n{}", "if true then\n".repeat(N), "end\n".repeat(N)),
+    );
+    assert_too_deep(
+        "funcs",
+        &format!("{}{}", "func f()\n".repeat(N), "end\n".repeat(N)),
+    );
+}
+
+#[test]
+fn long_prefix_and_postfix_chains() {
+    assert_too_deep("nots", &format!("print({}true)\n", "not ".repeat(N)));
+    assert_too_deep("negs", &format!("let y = 1\nprint({}y)\n", "- ".repeat(N)));
+    assert_too_deep("fields", &format!("let m = {{}}\nprint(m{})\n", ".x".repeat(N)));
+    assert_too_deep("indexes", &format!("let a = [0]\nprint(a{})\n", "[0]".repeat(N)));
+}
+
+#[test]
+fn nesting_just_under_the_limit_works() {
+    let depth = 150;
+    let program = format!(
+        "let x = {}1{}\nlet d = 0\nwhile type(x) == \"list\" do x = x[0]; d = d + 1 end\nprint(d, x)\n",
+        "[".repeat(depth),
+        "]".repeat(depth)
+    );
+    let o = run("nested_150", &program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, format!("{depth} 1\n"));
+}
+
+#[test]
+fn deeply_nested_values_are_freed() {
+    // Three million levels overflowed the interpreter thread's stack when
+    // values were freed by recursion.
+    let program = "let x = []\nfor i = 1 to 3000000 do x = [x] end\n\
+                   let m = {}\nfor i = 1 to 300000 do m = {next: m} end\n\
+                   let f = func () return 0 end\n\
+                   for i = 1 to 300000 do\n  let g = f\n  f = func () return g() end\nend\n\
+                   print(len(x), len(m))\n";
+    let o = run("deep_values", program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, "1 1\n");
+}
