@@ -11,15 +11,19 @@ use crate::source::{FileId, Span};
 
 type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
 
-/// Tokens a statement may never swallow while recovering from an error:
-/// separators and the words that close or continue a block.
-const STOP: [Token; 6] = [
+/// Tokens a statement may never swallow one by one while recovering from an
+/// error: separators and the words that close or continue a block (and
+/// opening brackets, which are skipped as a whole group).
+const STOP: [Token; 9] = [
     Token::Newline,
     Token::Semi,
     Token::End,
     Token::Else,
     Token::Elseif,
     Token::Catch,
+    Token::LParen,
+    Token::LBracket,
+    Token::LBrace,
 ];
 
 pub fn program<'t, I>(file: FileId) -> impl Parser<'t, I, Block, Extra<'t>>
@@ -55,22 +59,77 @@ where
     let mut expr = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
     let mut primary = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
 
-    // A statement that failed to parse: skipped to the end of its line.
-    let recovery = none_of(STOP).repeated().at_least(1).map_with(move |_, e| Stmt {
-        kind: StmtKind::Error,
-        span: sp(e.span()),
-    });
+    // Skipping text while recovering from an error: a bracketed group is
+    // skipped whole, to its closing bracket or the end of the text (inside
+    // brackets a line does not end, and a `func ... end` may sit there).
+    let mut group = Recursive::<chumsky::recursive::Indirect<'t, '_, I, (), Extra<'t>>>::declare();
+    let opening = select! { Token::LParen => (), Token::LBracket => (), Token::LBrace => () };
+    let closing = select! { Token::RParen => (), Token::RBracket => (), Token::RBrace => () };
+    group.define(
+        opening
+            .then(
+                choice((
+                    group.clone(),
+                    none_of([Token::RParen, Token::RBracket, Token::RBrace]).ignored(),
+                ))
+                .repeated(),
+            )
+            .then(closing.or(end()))
+            .ignored(),
+    );
+    let skip_unit = choice((group.clone(), none_of(STOP).ignored())).boxed();
 
-    let block = sep
+    // A statement that failed to parse: skipped to the end of its line.
+    let recovery = skip_unit
+        .clone()
         .repeated()
-        .ignore_then(
+        .at_least(1)
+        .map_with(move |_, e| Stmt {
+            kind: StmtKind::Error,
+            span: sp(e.span()),
+        });
+
+    let mut block = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Block, Extra<'t>>>::declare();
+
+    // A block statement whose first line failed (or that the text ends
+    // inside): its first line is skipped, its body parsed as a block (with
+    // its own errors), and its `else`/`elseif`/`catch` parts and `end` are
+    // taken with it, so they are not reported as misplaced.
+    let block_word = select! {
+        Token::If => (),
+        Token::While => (),
+        Token::For => (),
+        Token::Func => (),
+        Token::Macro => (),
+        Token::Try => (),
+    };
+    let continuation = select! { Token::Else => (), Token::Elseif => (), Token::Catch => () };
+    let block_recovery = block_word
+        .then(skip_unit.clone().repeated())
+        .then(block.clone())
+        .then(
+            continuation
+                .then(skip_unit.clone().repeated())
+                .then(block.clone())
+                .repeated(),
+        )
+        .then(just(Token::End).ignored().or(end()))
+        .map_with(move |_, e| Stmt {
+            kind: StmtKind::Error,
+            span: sp(e.span()),
+        })
+        .boxed();
+
+    block.define(
+        sep.repeated().ignore_then(
             stmt.clone()
+                .recover_with(via_parser(block_recovery.clone()))
                 .recover_with(via_parser(recovery.clone()))
                 .separated_by(sep.repeated().at_least(1))
                 .allow_trailing()
                 .collect::<Vec<_>>(),
-        )
-        .boxed();
+        ),
+    );
 
     let params = ident
         .separated_by(just(Token::Comma))
@@ -609,7 +668,8 @@ where
 
     sep.repeated()
         .ignore_then(
-            stmt.recover_with(via_parser(recovery.clone()))
+            stmt.recover_with(via_parser(block_recovery))
+                .recover_with(via_parser(recovery.clone()))
                 .recover_with(via_parser(top_recovery))
                 .separated_by(sep.repeated().at_least(1))
                 .allow_trailing()

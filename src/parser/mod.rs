@@ -78,12 +78,36 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         diags.push(to_diagnostic(&err, file));
     }
     diags.sort_by_key(|d| d.span.map(|s| (s.start, s.end)));
-    diags.dedup_by(|a, b| a.span == b.span && a.message == b.message);
     Parsed {
         block: block.unwrap_or_default(),
-        diags,
+        diags: merge_duplicates(diags),
         incomplete,
     }
+}
+
+/// One diagnostic per place and message: a failure inside a statement is
+/// reported again by the statements around it while they recover, and
+/// the repeats add only what they were parsing ("while parsing this
+/// function definition").
+fn merge_duplicates(diags: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    let mut out: Vec<Diagnostic> = Vec::with_capacity(diags.len());
+    for d in diags {
+        if let Some(prev) = out.last_mut() {
+            if prev.span == d.span && prev.message == d.message {
+                for l in d.labels {
+                    if !prev.labels.contains(&l) {
+                        prev.labels.push(l);
+                    }
+                }
+                if prev.hint.is_none() {
+                    prev.hint = d.hint;
+                }
+                continue;
+            }
+        }
+        out.push(d);
+    }
+    out
 }
 
 fn pattern_text(p: &RichPattern<'_, Token>) -> String {

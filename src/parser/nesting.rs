@@ -15,15 +15,19 @@ use crate::source::Span;
 /// Deepest nesting of brackets and blocks the parser accepts.
 pub const MAX_NESTING: usize = 200;
 
+/// Whether a keyword is a name here: after `.` and before `:` (a map key).
+fn keyword_as_name(tokens: &[(Token, Span)], i: usize) -> bool {
+    let prev = i.checked_sub(1).map(|j| &tokens[j].0);
+    let next = tokens.get(i + 1).map(|t| &t.0);
+    matches!(prev, Some(Token::Dot)) || matches!(next, Some(Token::Colon))
+}
+
 /// The diagnostic for the first place the text nests more than
 /// [`MAX_NESTING`] levels deep, if it does.
 pub fn check(tokens: &[(Token, Span)]) -> Option<Diagnostic> {
     let mut depth: usize = 0;
     for (i, (tok, span)) in tokens.iter().enumerate() {
-        let prev = i.checked_sub(1).map(|j| &tokens[j].0);
-        let next = tokens.get(i + 1).map(|t| &t.0);
-        // After `.` and before `:` (a map key) a keyword is a name.
-        let as_name = matches!(prev, Some(Token::Dot)) || matches!(next, Some(Token::Colon));
+        let as_name = keyword_as_name(tokens, i);
         match tok {
             Token::LParen | Token::LBracket | Token::LBrace => depth += 1,
             Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try if !as_name => {
