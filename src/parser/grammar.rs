@@ -91,39 +91,65 @@ where
 
     let mut block = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Block, Extra<'t>>>::declare();
 
-    // A block statement whose first line failed (or that the text ends
-    // inside): its first line is skipped, its body parsed as a block (with
-    // its own errors), and its `else`/`elseif`/`catch` parts and `end` are
-    // taken with it, so they are not reported as misplaced.
-    let block_word = select! {
-        Token::If => (),
-        Token::While => (),
-        Token::For => (),
-        Token::Func => (),
-        Token::Macro => (),
-        Token::Try => (),
+    // Errors in and after the body of a block statement are reported and
+    // parsed past without failing the statement: a failed statement is
+    // parsed once more by the error recovery around it, so a block that
+    // failed after its body would be parsed twice per level of nesting.
+    //
+    // The first line (`if COND then`, `while COND do`, ...): when it fails,
+    // the rest of the line is skipped and the body is still parsed as the
+    // statement's block (with its own errors), so its `end` is not
+    // reported as misplaced either.
+    let header_skip = skip_unit.clone().repeated().boxed();
+
+    // An `else`, `elseif` or `catch` part where the statement has none: it
+    // is reported, and skipped with its line and its block.
+    let (parts_skip, parts_block) = (header_skip.clone(), block.clone());
+    let misplaced_part = move |words: &'static [Token]| {
+        one_of(words)
+            .then(parts_skip.clone())
+            .then(parts_block.clone())
+            .ignored()
+            .repeated()
+            .at_least(1)
     };
-    let continuation = select! { Token::Else => (), Token::Elseif => (), Token::Catch => () };
-    let block_recovery = block_word
-        .then(skip_unit.clone().repeated())
-        .then(block.clone())
-        .then(
-            continuation
-                .then(skip_unit.clone().repeated())
-                .then(block.clone())
-                .repeated(),
-        )
-        .then(just(Token::End).ignored().or(end()))
-        .map_with(move |_, e| Stmt {
-            kind: StmtKind::Error,
-            span: sp(e.span()),
-        })
+    const PARTS: &[Token] = &[Token::Else, Token::Elseif, Token::Catch];
+    const IF_PARTS: &[Token] = &[Token::Else, Token::Elseif];
+
+    // The `end` of a block. When the text ends first, that is reported and
+    // the block taken as closed (so an `if` cut off in its `else` is one
+    // error, not also a misplaced `else`).
+    let block_end = just(Token::End)
+        .ignored()
+        .recover_with(via_parser(
+            // (The end of the text first: a failed try adds to what the
+            // error says was expected.)
+            end().or(misplaced_part(PARTS)
+                .then(just(Token::End).ignored().or(end()))
+                .ignored()),
+        ))
+        .boxed();
+
+    // The `catch` of a `try`; when the text ends first or the block ends
+    // with `end`, that is reported and the handler taken as empty.
+    let catch_word = just(Token::Catch)
+        .ignored()
+        .recover_with(via_parser(choice((
+            end(),
+            just(Token::End).ignored().rewind(),
+            misplaced_part(IF_PARTS)
+                .then(choice((
+                    just(Token::Catch).ignored(),
+                    just(Token::End).ignored().rewind(),
+                    end(),
+                )))
+                .ignored(),
+        ))))
         .boxed();
 
     block.define(
         sep.repeated().ignore_then(
             stmt.clone()
-                .recover_with(via_parser(block_recovery.clone()))
                 .recover_with(via_parser(recovery.clone()))
                 .separated_by(sep.repeated().at_least(1))
                 .allow_trailing()
@@ -201,10 +227,15 @@ where
             span: sp(e.span()),
         });
 
+    // A function in an expression that the text ends inside fails, so the
+    // error says what the brackets around it miss too.
+    let lambda_end = just(Token::End)
+        .ignored()
+        .recover_with(via_parser(misplaced_part(PARTS).then(just(Token::End)).ignored()));
     let lambda = just(Token::Func)
         .ignore_then(params.clone())
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(lambda_end)
         .map_with(move |(params, body), e| {
             let span = sp(e.span());
             Expr {
@@ -453,20 +484,38 @@ where
             constant: true,
         });
 
-    let if_stmt = just(Token::If)
-        .ignore_then(expr.clone())
+    // `COND then` / `COND do`; an error there skips the rest of the line.
+    let error_expr = move |e: SimpleSpan| Expr {
+        kind: ExprKind::Error,
+        span: sp(e),
+    };
+    let cond_then = expr
+        .clone()
         .then_ignore(just(Token::Then))
+        .recover_with(via_parser(
+            header_skip.clone().map_with(move |_, e| error_expr(e.span())),
+        ))
+        .boxed();
+    let cond_do = expr
+        .clone()
+        .then_ignore(just(Token::Do))
+        .recover_with(via_parser(
+            header_skip.clone().map_with(move |_, e| error_expr(e.span())),
+        ))
+        .boxed();
+
+    let if_stmt = just(Token::If)
+        .ignore_then(cond_then.clone())
         .then(block.clone())
         .then(
             just(Token::Elseif)
-                .ignore_then(expr.clone())
-                .then_ignore(just(Token::Then))
+                .ignore_then(cond_then)
                 .then(block.clone())
                 .repeated()
                 .collect::<Vec<_>>(),
         )
         .then(just(Token::Else).ignore_then(block.clone()).or_not())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map(|(((cond, body), elifs), otherwise)| {
             let mut arms = vec![(cond, body)];
             arms.extend(elifs);
@@ -476,10 +525,9 @@ where
         .as_context();
 
     let while_stmt = just(Token::While)
-        .ignore_then(expr.clone())
-        .then_ignore(just(Token::Do))
+        .ignore_then(cond_do)
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map(|(cond, body)| StmtKind::While { cond, body })
         .labelled("while loop")
         .as_context();
@@ -496,52 +544,63 @@ where
     let for_in = just(Token::In)
         .ignore_then(expr.clone())
         .map(|iter| (None, Some(iter)));
-    let for_stmt = just(Token::For)
-        .ignore_then(ident)
+    let for_header = ident
         .then(for_range.or(for_in))
         .then_ignore(just(Token::Do))
+        .map(Some)
+        .recover_with(via_parser(header_skip.clone().to(None)));
+    let for_stmt = just(Token::For)
+        .ignore_then(for_header)
         .then(block.clone())
-        .then_ignore(just(Token::End))
-        .map(|((var, header), body)| match header {
-            (Some((from, to, step)), _) => StmtKind::ForRange {
+        .then_ignore(block_end.clone())
+        .map(|(header, body)| match header {
+            Some((var, (Some((from, to, step)), _))) => StmtKind::ForRange {
                 var,
                 from,
                 to,
                 step,
                 body,
             },
-            (None, Some(iter)) => StmtKind::ForIn { var, iter, body },
-            (None, None) => StmtKind::Error,
+            Some((var, (None, Some(iter)))) => StmtKind::ForIn { var, iter, body },
+            Some((_, (None, None))) | None => StmtKind::Error,
         })
         .labelled("for loop")
         .as_context();
 
-    let func_stmt = just(Token::Func)
-        .ignore_then(ident)
+    let func_header = ident
         .then(params)
+        .map(Some)
+        .recover_with(via_parser(header_skip.clone().to(None)));
+    let func_stmt = just(Token::Func)
+        .ignore_then(func_header)
         .then(block.clone())
-        .then_ignore(just(Token::End))
-        .map_with(move |((name, params), body), e| {
-            StmtKind::Func(Rc::new(FuncDef {
+        .then_ignore(block_end.clone())
+        .map_with(move |(header, body), e| match header {
+            Some((name, params)) => StmtKind::Func(Rc::new(FuncDef {
                 name: Some(name),
                 params,
                 body,
                 span: sp(e.span()),
-            }))
+            })),
+            None => StmtKind::Error,
         })
         .labelled("function definition")
         .as_context();
 
+    let macro_header = ident
+        .map(Some)
+        .recover_with(via_parser(header_skip.clone().to(None)));
     let macro_stmt = just(Token::Macro)
-        .ignore_then(ident)
+        .ignore_then(macro_header)
         .then(block.clone())
-        .then_ignore(just(Token::End))
-        .map_with(move |(name, body), e| {
-            StmtKind::Macro(Rc::new(MacroDef {
+        .then_ignore(block_end.clone())
+        .map_with(move |(name, body), e| match name {
+            Some(name) => StmtKind::Macro(Rc::new(MacroDef {
                 name,
                 body,
                 span: sp(e.span()),
-            }))
+            })),
+            None => StmtKind::Error,
         })
         .labelled("macro definition")
         .as_context();
@@ -556,10 +615,10 @@ where
     let catch_var = ident.then_ignore(choice((sep, just(Token::End).ignored())).rewind());
     let try_stmt = just(Token::Try)
         .ignore_then(block.clone())
-        .then_ignore(just(Token::Catch))
+        .then_ignore(catch_word)
         .then(catch_var.or_not())
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map(|((body, var), handler)| StmtKind::Try { body, var, handler })
         .labelled("try statement")
         .as_context();
@@ -652,7 +711,10 @@ where
             kind,
             span: sp(e.span()),
         })
-        .then_ignore(stmt_end)
+        // Text after a complete statement is reported and skipped; the
+        // statement stands (were it parsed again by the recovery of the
+        // statement, a block would be parsed once more per level).
+        .then_ignore(stmt_end.recover_with(via_parser(header_skip.clone().ignored())))
         .labelled("a statement")
         .boxed(),
     );
@@ -668,8 +730,7 @@ where
 
     sep.repeated()
         .ignore_then(
-            stmt.recover_with(via_parser(block_recovery))
-                .recover_with(via_parser(recovery.clone()))
+            stmt.recover_with(via_parser(recovery.clone()))
                 .recover_with(via_parser(top_recovery))
                 .separated_by(sep.repeated().at_least(1))
                 .allow_trailing()

@@ -85,19 +85,18 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
     }
 }
 
-/// One diagnostic per place and message: a failure inside a statement is
-/// reported again by the statements around it while they recover, and
-/// the repeats add only what they were parsing ("while parsing this
-/// function definition").
+/// One diagnostic per place and message: at the end of the text, the
+/// statement that is cut off and each block around it report the same
+/// thing. The first says what was expected; a repeat adds what was being
+/// parsed ("while parsing this function definition") when the first does
+/// not say.
 fn merge_duplicates(diags: Vec<Diagnostic>) -> Vec<Diagnostic> {
     let mut out: Vec<Diagnostic> = Vec::with_capacity(diags.len());
     for d in diags {
         if let Some(prev) = out.last_mut() {
             if prev.span == d.span && prev.message == d.message {
-                for l in d.labels {
-                    if !prev.labels.contains(&l) {
-                        prev.labels.push(l);
-                    }
+                if prev.labels.is_empty() {
+                    prev.labels = d.labels;
                 }
                 if prev.hint.is_none() {
                     prev.hint = d.hint;
@@ -209,7 +208,9 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
         }
         RichReason::Custom(msg) => Diagnostic::error(msg.clone(), span),
     };
-    for (ctx, cs) in err.contexts() {
+    // The innermost construct being parsed (the enclosing ones add little,
+    // and many nested ones make an unreadable picture).
+    if let Some((ctx, cs)) = err.contexts().next() {
         let what = pattern_text(ctx);
         let what = what
             .strip_prefix("a ")
