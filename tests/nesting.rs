@@ -216,3 +216,33 @@ fn deeply_nested_values_are_freed() {
     assert_eq!(o.code, Some(0), "{}", o.stderr);
     assert_eq!(o.stdout, "1 1\n");
 }
+
+/// Broken blocks nested deep: every error is reported once, and each block
+/// is parsed once (error recovery used to parse a failed block again, once
+/// per level: 2^depth attempts, so these never finished).
+#[test]
+fn nested_broken_blocks_report_each_error_once() {
+    let depth = 150;
+    let cases = [
+        (
+            "end_junk",
+            format!("{}{}", "if 1 then\n".repeat(depth), "end x\n".repeat(depth)),
+        ),
+        (
+            "bad_headers",
+            format!("{}{}", "while x = do\n".repeat(depth), "end\n".repeat(depth)),
+        ),
+        (
+            "try_without_catch",
+            format!("{}{}", "try\n  print(1)\n".repeat(depth), "end\n".repeat(depth)),
+        ),
+    ];
+    for (name, program) in cases {
+        let o = rsx(&["check"], name, &program);
+        assert_eq!(o.code, Some(1), "{name}");
+        assert_eq!(o.stderr.matches("Error:").count(), depth, "{name}: {}", o.stderr);
+    }
+    let o = rsx(&["check"], "unclosed", &"if true then\n".repeat(depth));
+    assert_eq!(o.stderr.matches("Error:").count(), 1, "{}", o.stderr);
+    assert!(o.stderr.contains("unexpected end of input"), "{}", o.stderr);
+}
