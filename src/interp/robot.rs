@@ -27,7 +27,8 @@ pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> 
 }
 
 impl Interp {
-    fn eval_list(&mut self, l: &ListIr) -> RtResult<(Servos, Vec<Span>)> {
+    /// Evaluates a servo (or digout: `what`) list.
+    fn eval_list(&mut self, l: &ListIr, what: &str) -> RtResult<(Servos, Vec<Span>)> {
         match l {
             ListIr::All(span) => Ok((Servos::All, vec![*span])),
             ListIr::Items(items) => {
@@ -39,7 +40,7 @@ impl Interp {
                         Value::Int(n) => n,
                         other => {
                             return rt_err(
-                                format!("a servo number must be an int, not {}", other.type_name()),
+                                format!("a {what} number must be an int, not {}", other.type_name()),
                                 *span,
                             )
                         }
@@ -81,7 +82,7 @@ impl Interp {
                     value_span,
                 } in groups
                 {
-                    let (servos, servo_spans) = self.eval_list(servos)?;
+                    let (servos, servo_spans) = self.eval_list(servos, "servo")?;
                     let target = match value {
                         PosIr::Word(w) => Target::Word(*w),
                         PosIr::Expr(e) => {
@@ -105,7 +106,7 @@ impl Interp {
                 )
             }
             RobotIrKind::Prop { prop, servos, value } => {
-                let (servos, servo_spans) = self.eval_list(servos)?;
+                let (servos, servo_spans) = self.eval_list(servos, "servo")?;
                 let value = match value {
                     None => Setting::Default,
                     Some(e) => Setting::Value(self.eval_value(e, prop.text(), r.value_span)?),
@@ -120,7 +121,12 @@ impl Interp {
                 )
             }
             RobotIrKind::Switch { cmd, list, value } => {
-                let (list, spans) = self.eval_list(list)?;
+                let what = if *cmd == SwitchCmd::Digout {
+                    "digout"
+                } else {
+                    "servo"
+                };
+                let (list, spans) = self.eval_list(list, what)?;
                 let cmd = match cmd {
                     SwitchCmd::Invert => Command::Invert {
                         servos: list,
