@@ -144,11 +144,13 @@ fn to_float(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::Float(match arg(&args, 0) {
         Value::Int(n) => *n as f64,
         Value::Float(x) => *x,
+        // Like `int(true)`: 1.0 and 0.0.
+        Value::Bool(b) => f64::from(u8::from(*b)),
         Value::Str(s) => match s.trim().parse::<f64>() {
             Ok(x) => x,
             Err(_) => return rt_err(format!("`float`: \"{s}\" is not a number"), span),
         },
-        other => return type_err("float", "a number or a string", other, span),
+        other => return type_err("float", "a number, a bool or a string", other, span),
     }))
 }
 
