@@ -10,7 +10,9 @@ use std::time::{Duration, Instant};
 pub trait Clock {
     /// Robot time now, in ms.
     fn now(&self) -> i64;
-    /// Lets `ms` of robot time pass. Fails only when interrupted.
+    /// Lets `ms` of robot time pass. Fails only when interrupted; robot
+    /// time ([`now`](Clock::now)) is then where it had got to, so a target
+    /// can tell how far the interrupted command went.
     fn advance(&mut self, ms: i64) -> Result<(), String>;
 }
 

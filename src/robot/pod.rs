@@ -12,6 +12,10 @@
 //! - `jump` has no profile: each servo slews at the pod's mechanical speed
 //!   (`jump_speed`, units/s); the farthest one sets the duration.
 //! - Durations are rounded up to whole milliseconds.
+//! - Along the way (a motion stopped part way, see [`Motion`]): in a `move`
+//!   every servo follows the profile of the slowest one, scaled to its own
+//!   distance, so all arrive together; in a `jump` each servo slews at
+//!   `jump_speed` until it arrives.
 //!
 //! Every command is checked completely before any state changes, so a
 //! rejected command leaves the pod exactly as it was.
@@ -165,6 +169,88 @@ pub struct Pod {
     pub config: PodConfig,
     pub servos: Vec<Servo>,
     pub digouts: Vec<bool>,
+    /// The motion the last command started (see [`Pod::take_motion`]).
+    motion: Option<Motion>,
+}
+
+/// The motion of one command: where each servo set out from and where it is
+/// going, and the profile that takes it there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    /// (servo index, from, to), for the servos that move.
+    servos: Vec<(usize, i64, i64)>,
+    /// Exact duration in seconds (the command's time is this rounded up).
+    seconds: f64,
+    profile: Profile,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Profile {
+    /// Constant slew speed, units per second, for each servo.
+    Jump(f64),
+    /// The pacing servo's velocity trapezoid over `dist` units: every servo
+    /// covers the same fraction of its distance at the same moment.
+    Ramp { dist: f64, v: f64, a: f64, b: f64 },
+}
+
+impl Motion {
+    /// Whether the motion is over `ms` into it.
+    pub fn is_over(&self, ms: i64) -> bool {
+        ms as f64 / 1000.0 >= self.seconds
+    }
+
+    /// Each servo's position `ms` into the motion (at its target once the
+    /// motion is over).
+    pub fn positions_at(&self, ms: i64) -> Vec<(usize, i64)> {
+        let t = (ms.max(0) as f64 / 1000.0).min(self.seconds);
+        let done = t >= self.seconds;
+        self.servos
+            .iter()
+            .map(|&(i, from, to)| {
+                if done {
+                    return (i, to);
+                }
+                let d = (to - from) as f64;
+                let covered = match self.profile {
+                    Profile::Jump(speed) => (speed * t).min(d.abs()) * d.signum(),
+                    Profile::Ramp { dist, v, a, b } => d * (ramp_distance(dist, v, a, b, t) / dist),
+                };
+                // Never past the target (float noise near the end).
+                let pos = (from as f64 + covered).round() as i64;
+                (i, pos.clamp(from.min(to), from.max(to)))
+            })
+            .collect()
+    }
+}
+
+/// Distance covered after `t` seconds of a velocity trapezoid (or triangle)
+/// over `dist` units with top speed `v`, acceleration `a` and deceleration
+/// `b` (the shape of [`Servo::ramp_seconds`]).
+fn ramp_distance(dist: f64, v: f64, a: f64, b: f64, t: f64) -> f64 {
+    if dist <= 0.0 {
+        return 0.0;
+    }
+    let ramp = v * v / (2.0 * a) + v * v / (2.0 * b);
+    // Top speed reached, or the peak of the triangle.
+    let peak = if dist >= ramp {
+        v
+    } else {
+        (2.0 * dist * a * b / (a + b)).sqrt()
+    };
+    let (t_acc, t_dec) = (peak / a, peak / b);
+    let d_acc = peak * peak / (2.0 * a);
+    let t_cruise = (dist - d_acc - peak * peak / (2.0 * b)).max(0.0) / peak;
+    let total = t_acc + t_cruise + t_dec;
+    if t <= t_acc {
+        a * t * t / 2.0
+    } else if t <= t_acc + t_cruise {
+        d_acc + peak * (t - t_acc)
+    } else if t < total {
+        let left = total - t;
+        dist - b * left * left / 2.0
+    } else {
+        dist
+    }
 }
 
 fn err(at: ArgRef, message: impl Into<String>) -> RobotError {
@@ -183,6 +269,7 @@ impl Pod {
             config,
             servos,
             digouts,
+            motion: None,
         }
     }
 
@@ -288,8 +375,11 @@ impl Pod {
     }
 
     /// Checks and performs one command; returns how long it takes in
-    /// milliseconds of robot time. On error nothing has changed.
+    /// milliseconds of robot time. On error nothing has changed. The servos
+    /// are put at their targets at once; [`Pod::take_motion`] tells how
+    /// they get there, for a target that stops them part way.
     pub fn apply(&mut self, cmd: &Command) -> Result<u64, RobotError> {
+        self.motion = None;
         match cmd {
             Command::Move { jump, groups } => self.apply_move(*jump, groups),
             Command::Prop { prop, servos, value } => {
@@ -405,18 +495,56 @@ impl Pod {
         Ok(self.travel(jump, &targets))
     }
 
+    /// The motion the last [`apply`](Pod::apply) started, if it moved
+    /// anything (once: it is taken).
+    pub fn take_motion(&mut self) -> Option<Motion> {
+        self.motion.take()
+    }
+
+    /// Puts the servos of `motion` where they are `ms` into it (a motion
+    /// stopped part way).
+    pub fn stop_motion(&mut self, motion: &Motion, ms: i64) {
+        for (i, pos) in motion.positions_at(ms) {
+            if let Some(s) = self.servos.get_mut(i) {
+                s.pos = pos;
+            }
+        }
+    }
+
     /// Moves servos to their targets; returns the duration in ms.
     fn travel(&mut self, jump: bool, targets: &[(usize, i64)]) -> u64 {
+        let jump_speed = self.config.jump_speed.max(1) as f64;
         let mut seconds: f64 = 0.0;
+        let mut profile = Profile::Jump(jump_speed);
         for &(i, target) in targets {
             let s = &self.servos[i];
             let d = target - s.pos;
             let t = if jump {
-                d.unsigned_abs() as f64 / self.config.jump_speed.max(1) as f64
+                d.unsigned_abs() as f64 / jump_speed
             } else {
                 s.ramp_seconds(d)
             };
+            if t > seconds && !jump {
+                profile = Profile::Ramp {
+                    dist: d.unsigned_abs() as f64,
+                    v: s.maxspd as f64 * SPEED_UNIT,
+                    a: s.accel as f64 * ACCEL_UNIT,
+                    b: s.decel as f64 * ACCEL_UNIT,
+                };
+            }
             seconds = seconds.max(t);
+        }
+        let moving: Vec<(usize, i64, i64)> = targets
+            .iter()
+            .filter(|&&(i, target)| self.servos[i].pos != target)
+            .map(|&(i, target)| (i, self.servos[i].pos, target))
+            .collect();
+        if !moving.is_empty() && seconds > 0.0 {
+            self.motion = Some(Motion {
+                servos: moving,
+                seconds,
+                profile,
+            });
         }
         for &(i, target) in targets {
             self.servos[i].pos = target;
