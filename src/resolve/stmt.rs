@@ -401,10 +401,11 @@ impl Resolver {
             Some(c) => (c.max_slot, c.upvals),
             None => (0, Vec::new()),
         };
+        // As spelled at its definition: run-time messages quote it.
         let name = def
             .name
             .as_ref()
-            .map(|n| n.name.clone())
+            .map(|n| self.spelled(&n.name, n.span))
             .unwrap_or_else(|| "anonymous".to_string());
         let proto = FuncProto {
             name,
