@@ -160,13 +160,14 @@ fn deep_parentheses() {
 #[test]
 fn deep_lists_maps_and_calls() {
     assert_too_deep("lists", &format!("let x = {}{}\n", "[".repeat(N), "]".repeat(N)));
+    let n = 20_000;
     assert_too_deep(
         "maps",
-        &format!("let x = {}1{}\n", "{a: ".repeat(N), "}".repeat(N)),
+        &format!("let x = {}1{}\n", "{a: ".repeat(n), "}".repeat(n)),
     );
     assert_too_deep(
         "calls",
-        &format!("print({}1{})\n", "abs(".repeat(N), ")".repeat(N)),
+        &format!("print({}1{})\n", "abs(".repeat(n), ")".repeat(n)),
     );
 }
 
@@ -184,10 +185,12 @@ fn deep_blocks() {
 
 #[test]
 fn long_prefix_and_postfix_chains() {
-    assert_too_deep("nots", &format!("print({}true)\n", "not ".repeat(N)));
-    assert_too_deep("negs", &format!("let y = 1\nprint({}y)\n", "- ".repeat(N)));
-    assert_too_deep("fields", &format!("let m = {{}}\nprint(m{})\n", ".x".repeat(N)));
-    assert_too_deep("indexes", &format!("let a = [0]\nprint(a{})\n", "[0]".repeat(N)));
+    // Neither brackets nor blocks: the resolver refuses these (one error).
+    let n = 20_000;
+    assert_too_deep("nots", &format!("print({}true)\n", "not ".repeat(n)));
+    assert_too_deep("negs", &format!("let y = 1\nprint({}y)\n", "- ".repeat(n)));
+    assert_too_deep("fields", &format!("let m = {{}}\nprint(m{})\n", ".x".repeat(n)));
+    assert_too_deep("indexes", &format!("let a = [0]\nprint(a{})\n", "[0]".repeat(n)));
 }
 
 #[test]
