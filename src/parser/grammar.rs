@@ -116,9 +116,10 @@ where
     const PARTS: &[Token] = &[Token::Else, Token::Elseif, Token::Catch];
     const IF_PARTS: &[Token] = &[Token::Else, Token::Elseif];
 
-    // The `end` of a block. When the text ends first, that is reported and
-    // the block taken as closed (so an `if` cut off in its `else` is one
-    // error, not also a misplaced `else`).
+    // The `end` of a block (statement or `func ... end` expression). When
+    // the text ends first, that is reported and the block taken as closed
+    // (so an `if` cut off in its `else` is one error, not also a misplaced
+    // `else`); misplaced parts before it are reported and skipped.
     let block_end = just(Token::End)
         .ignored()
         .recover_with(via_parser(
@@ -129,6 +130,12 @@ where
                 .ignored()),
         ))
         .boxed();
+
+    // A closing bracket. When the text ends first, that is reported and the
+    // bracket taken as closed, like a missing `end` (and for the same
+    // reason: what the text ends inside never fails, so it is parsed once).
+    // The reports at the end of the text are merged into one.
+    let closer = |t: Token| just(t).ignored().recover_with(via_parser(end()));
 
     // The `catch` of a `try`; when the text ends first or the block ends
     // with `end`, that is reported and the handler taken as empty.
@@ -161,7 +168,7 @@ where
         .separated_by(just(Token::Comma))
         .allow_trailing()
         .collect::<Vec<_>>()
-        .delimited_by(just(Token::LParen), just(Token::RParen))
+        .delimited_by(just(Token::LParen), closer(Token::RParen))
         .labelled("a parameter list");
 
     // ---- expressions ----------------------------------------------------
@@ -192,7 +199,7 @@ where
 
     let list = items
         .clone()
-        .delimited_by(just(Token::LBracket), just(Token::RBracket))
+        .delimited_by(just(Token::LBracket), closer(Token::RBracket))
         .map_with(move |xs, e| Expr {
             kind: ExprKind::List(xs),
             span: sp(e.span()),
@@ -221,21 +228,16 @@ where
         .separated_by(just(Token::Comma))
         .allow_trailing()
         .collect::<Vec<_>>()
-        .delimited_by(just(Token::LBrace), just(Token::RBrace))
+        .delimited_by(just(Token::LBrace), closer(Token::RBrace))
         .map_with(move |kvs, e| Expr {
             kind: ExprKind::Map(kvs),
             span: sp(e.span()),
         });
 
-    // A function in an expression that the text ends inside fails, so the
-    // error says what the brackets around it miss too.
-    let lambda_end = just(Token::End)
-        .ignored()
-        .recover_with(via_parser(misplaced_part(PARTS).then(just(Token::End)).ignored()));
     let lambda = just(Token::Func)
         .ignore_then(params.clone())
         .then(block.clone())
-        .then_ignore(lambda_end)
+        .then_ignore(block_end.clone())
         .map_with(move |(params, body), e| {
             let span = sp(e.span());
             Expr {
@@ -253,7 +255,7 @@ where
 
     let paren = expr
         .clone()
-        .delimited_by(just(Token::LParen), just(Token::RParen))
+        .delimited_by(just(Token::LParen), closer(Token::RParen))
         .map_with(move |inner: Expr, e| Expr {
             kind: inner.kind,
             span: sp(e.span()),
@@ -269,10 +271,10 @@ where
     let postfix_op = choice((
         items
             .clone()
-            .delimited_by(just(Token::LParen), just(Token::RParen))
+            .delimited_by(just(Token::LParen), closer(Token::RParen))
             .map(Post::Call),
         expr.clone()
-            .delimited_by(just(Token::LBracket), just(Token::RBracket))
+            .delimited_by(just(Token::LBracket), closer(Token::RBracket))
             .map(Post::Index),
         just(Token::Dot).ignore_then(field_name).map(Post::Field),
     ));
@@ -567,22 +569,19 @@ where
         .labelled("for loop")
         .as_context();
 
-    let func_header = ident
-        .then(params)
-        .map(Some)
-        .recover_with(via_parser(header_skip.clone().to(None)));
+    // (Without a name, `func` starts an anonymous function: an expression.)
     let func_stmt = just(Token::Func)
-        .ignore_then(func_header)
+        .ignore_then(ident)
+        .then(params.recover_with(via_parser(header_skip.clone().to(Vec::new()))))
         .then(block.clone())
         .then_ignore(block_end.clone())
-        .map_with(move |(header, body), e| match header {
-            Some((name, params)) => StmtKind::Func(Rc::new(FuncDef {
+        .map_with(move |((name, params), body), e| {
+            StmtKind::Func(Rc::new(FuncDef {
                 name: Some(name),
                 params,
                 body,
                 span: sp(e.span()),
-            })),
-            None => StmtKind::Error,
+            }))
         })
         .labelled("function definition")
         .as_context();
