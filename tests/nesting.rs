@@ -245,7 +245,19 @@ fn nested_broken_blocks_report_each_error_once() {
         assert_eq!(o.code, Some(1), "{name}");
         assert_eq!(o.stderr.matches("Error:").count(), depth, "{name}: {}", o.stderr);
     }
-    let o = rsx(&["check"], "unclosed", &"if true then\n".repeat(depth));
-    assert_eq!(o.stderr.matches("Error:").count(), 1, "{}", o.stderr);
-    assert!(o.stderr.contains("unexpected end of input"), "{}", o.stderr);
+    // Cut off inside blocks, functions and brackets: one error.
+    for (name, program) in [
+        ("unclosed_ifs", "if true then\n".repeat(depth)),
+        ("unclosed_lambdas", "let f = func ()\n".repeat(depth / 2)),
+        ("unclosed_calls", "print(func ()\n".repeat(depth / 2)),
+        ("unclosed_tries", "try\n  print(1)\ncatch e\n".repeat(depth)),
+    ] {
+        let o = rsx(&["check"], name, &program);
+        assert_eq!(o.stderr.matches("Error:").count(), 1, "{name}: {}", o.stderr);
+        assert!(
+            o.stderr.contains("unexpected end of input"),
+            "{name}: {}",
+            o.stderr
+        );
+    }
 }
