@@ -60,6 +60,9 @@ pub enum Expr {
     /// A frame slot (the most common read, kept apart from `Get`).
     Local(u32),
     Get(Place, Span),
+    /// A global slot, with the name as written at the read (for the error
+    /// when the slot's definition has not run yet).
+    Global(u32, Rc<str>, Span),
     List(Vec<Expr>),
     Map(Vec<(Expr, Expr)>, Span),
     Neg(Box<Expr>, Span),
@@ -69,12 +72,26 @@ pub enum Expr {
     BinaryInt(BinOp, Box<Expr>, i64, Span),
     And(Box<Expr>, Box<Expr>),
     Or(Box<Expr>, Box<Expr>),
+    /// A long left-leaning operator chain (`a + b - c ...`, `and`, `or`),
+    /// evaluated left to right in a loop rather than by recursion.
+    Chain(Box<Expr>, Vec<(ChainOp, Expr)>),
     Call(Box<Expr>, Vec<Expr>, Span),
     /// A call of a builtin known at resolve time.
     CallNative(&'static NativeDef, Vec<Expr>, Span),
     Index(Box<Expr>, Box<Expr>, Span),
     Field(Box<Expr>, Rc<str>, Span),
     Closure(Rc<FuncProto>, Vec<Capture>),
+}
+
+/// One step of an [`Expr::Chain`]: how the value so far meets the next
+/// operand.
+#[derive(Clone, Copy, Debug)]
+pub enum ChainOp {
+    Binary(BinOp, Span),
+    /// `and`: the next operand only when the value so far is truthy.
+    And,
+    /// `or`: the next operand only when the value so far is falsy.
+    Or,
 }
 
 #[derive(Debug)]

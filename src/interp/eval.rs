@@ -9,7 +9,7 @@ use super::error::{rt_err, RtError, RtResult};
 use super::exec::list_index;
 use super::value::{Closure, Key, Value};
 use super::{Flow, Interp, MAX_CALL_DEPTH};
-use crate::ir::{Capture, Expr, Place};
+use crate::ir::{Capture, ChainOp, Expr, Place};
 use crate::source::Span;
 
 impl Interp {
@@ -41,6 +41,10 @@ impl Interp {
             Expr::Local(slot) => Ok(self.stack[self.base + *slot as usize].clone()),
             Expr::Const(v) => Ok(v.clone()),
             Expr::Get(place, span) => self.get(*place, *span),
+            Expr::Global(slot, name, span) => match &self.globals[*slot as usize] {
+                Value::Undef => Err(unset_global(name, *span)),
+                v => Ok(v.clone()),
+            },
             Expr::BinaryInt(op, a, y, span) => {
                 let l = self.eval(a)?;
                 if let Value::Int(x) = l {
@@ -84,6 +88,7 @@ impl Interp {
             Expr::Local(_)
             | Expr::Const(_)
             | Expr::Get(..)
+            | Expr::Global(..)
             | Expr::BinaryInt(..)
             | Expr::Binary(..)
             | Expr::Call(..) => self.eval(e),
@@ -131,6 +136,7 @@ impl Interp {
                 }
                 self.eval(b)
             }
+            Expr::Chain(first, rest) => self.chain(first, rest),
             Expr::CallNative(def, args, span) => {
                 let mut vals = Vec::with_capacity(args.len());
                 for a in args {
@@ -195,9 +201,32 @@ impl Interp {
         }
     }
 
+    /// A long operator chain, left to right in a loop (see [`Expr::Chain`]).
+    fn chain(&mut self, first: &Expr, rest: &[(ChainOp, Expr)]) -> RtResult<Value> {
+        let mut acc = self.eval(first)?;
+        for (op, x) in rest {
+            acc = match op {
+                ChainOp::And if !acc.truthy() => acc,
+                ChainOp::Or if acc.truthy() => acc,
+                ChainOp::And | ChainOp::Or => self.eval(x)?,
+                ChainOp::Binary(op, span) => {
+                    let r = self.eval(x)?;
+                    if let (Value::Int(a), Value::Int(b)) = (&acc, &r) {
+                        if let Some(v) = super::ops::int_fast(*op, *a, *b) {
+                            acc = v;
+                            continue;
+                        }
+                    }
+                    super::ops::binary(*op, acc, r, *span)?
+                }
+            };
+        }
+        Ok(acc)
+    }
+
     /// Calls `f` with the `n` arguments on top of the stack at `base`.
     pub(crate) fn call_at(&mut self, f: Value, base: usize, n: usize, span: Span) -> RtResult<Value> {
-        match f {
+        match &f {
             Value::Func(closure) => {
                 let proto = &closure.proto;
                 if n != proto.arity as usize {
@@ -306,4 +335,15 @@ pub(crate) fn index(o: &Value, i: &Value, span: Span) -> RtResult<Value> {
         }
         other => rt_err(format!("cannot index into {}", other.a_type_name()), span),
     }
+}
+
+/// The error for reading a global whose `let` (or `const`) has not run yet.
+#[cold]
+#[inline(never)]
+fn unset_global(name: &str, span: Span) -> Box<RtError> {
+    Box::new(
+        RtError::new(format!("`{name}` is used before its definition has run"), span).with_hint(format!(
+            "the `let` (or `const`) of `{name}` must run before this is reached"
+        )),
+    )
 }

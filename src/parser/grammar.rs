@@ -11,15 +11,19 @@ use crate::source::{FileId, Span};
 
 type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
 
-/// Tokens a statement may never swallow while recovering from an error:
-/// separators and the words that close or continue a block.
-const STOP: [Token; 6] = [
+/// Tokens a statement may never swallow one by one while recovering from an
+/// error: separators and the words that close or continue a block (and
+/// opening brackets, which are skipped as a whole group).
+const STOP: [Token; 9] = [
     Token::Newline,
     Token::Semi,
     Token::End,
     Token::Else,
     Token::Elseif,
     Token::Catch,
+    Token::LParen,
+    Token::LBracket,
+    Token::LBrace,
 ];
 
 pub fn program<'t, I>(file: FileId) -> impl Parser<'t, I, Block, Extra<'t>>
@@ -55,28 +59,116 @@ where
     let mut expr = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
     let mut primary = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
 
-    // A statement that failed to parse: skipped to the end of its line.
-    let recovery = none_of(STOP).repeated().at_least(1).map_with(move |_, e| Stmt {
-        kind: StmtKind::Error,
-        span: sp(e.span()),
-    });
+    // Skipping text while recovering from an error: a bracketed group is
+    // skipped whole, to its closing bracket or the end of the text (inside
+    // brackets a line does not end, and a `func ... end` may sit there).
+    let mut group = Recursive::<chumsky::recursive::Indirect<'t, '_, I, (), Extra<'t>>>::declare();
+    let opening = select! { Token::LParen => (), Token::LBracket => (), Token::LBrace => () };
+    let closing = select! { Token::RParen => (), Token::RBracket => (), Token::RBrace => () };
+    group.define(
+        opening
+            .then(
+                choice((
+                    group.clone(),
+                    none_of([Token::RParen, Token::RBracket, Token::RBrace]).ignored(),
+                ))
+                .repeated(),
+            )
+            .then(closing.or(end()))
+            .ignored(),
+    );
+    let skip_unit = choice((group.clone(), none_of(STOP).ignored())).boxed();
 
-    let block = sep
+    // A statement that failed to parse: skipped to the end of its line.
+    let recovery = skip_unit
+        .clone()
         .repeated()
-        .ignore_then(
+        .at_least(1)
+        .map_with(move |_, e| Stmt {
+            kind: StmtKind::Error,
+            span: sp(e.span()),
+        });
+
+    let mut block = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Block, Extra<'t>>>::declare();
+
+    // Errors in and after the body of a block statement are reported and
+    // parsed past without failing the statement: a failed statement is
+    // parsed once more by the error recovery around it, so a block that
+    // failed after its body would be parsed twice per level of nesting.
+    //
+    // The first line (`if COND then`, `while COND do`, ...): when it fails,
+    // the rest of the line is skipped and the body is still parsed as the
+    // statement's block (with its own errors), so its `end` is not
+    // reported as misplaced either.
+    let header_skip = skip_unit.clone().repeated().boxed();
+
+    // An `else`, `elseif` or `catch` part where the statement has none: it
+    // is reported, and skipped with its line and its block.
+    let (parts_skip, parts_block) = (header_skip.clone(), block.clone());
+    let misplaced_part = move |words: &'static [Token]| {
+        one_of(words)
+            .then(parts_skip.clone())
+            .then(parts_block.clone())
+            .ignored()
+            .repeated()
+            .at_least(1)
+    };
+    const PARTS: &[Token] = &[Token::Else, Token::Elseif, Token::Catch];
+    const IF_PARTS: &[Token] = &[Token::Else, Token::Elseif];
+
+    // The `end` of a block (statement or `func ... end` expression). When
+    // the text ends first, that is reported and the block taken as closed
+    // (so an `if` cut off in its `else` is one error, not also a misplaced
+    // `else`); misplaced parts before it are reported and skipped.
+    let block_end = just(Token::End)
+        .ignored()
+        .recover_with(via_parser(
+            // (The end of the text first: a failed try adds to what the
+            // error says was expected.)
+            end().or(misplaced_part(PARTS)
+                .then(just(Token::End).ignored().or(end()))
+                .ignored()),
+        ))
+        .boxed();
+
+    // A closing bracket. When the text ends first, that is reported and the
+    // bracket taken as closed, like a missing `end` (and for the same
+    // reason: what the text ends inside never fails, so it is parsed once).
+    // The reports at the end of the text are merged into one.
+    let closer = |t: Token| just(t).ignored().recover_with(via_parser(end()));
+
+    // The `catch` of a `try`; when the text ends first or the block ends
+    // with `end`, that is reported and the handler taken as empty.
+    let catch_word = just(Token::Catch)
+        .ignored()
+        .recover_with(via_parser(choice((
+            end(),
+            just(Token::End).ignored().rewind(),
+            misplaced_part(IF_PARTS)
+                .then(choice((
+                    just(Token::Catch).ignored(),
+                    just(Token::End).ignored().rewind(),
+                    end(),
+                )))
+                .ignored(),
+        ))))
+        .boxed();
+
+    block.define(
+        sep.repeated().ignore_then(
             stmt.clone()
                 .recover_with(via_parser(recovery.clone()))
                 .separated_by(sep.repeated().at_least(1))
                 .allow_trailing()
                 .collect::<Vec<_>>(),
-        )
-        .boxed();
+        ),
+    );
 
     let params = ident
         .separated_by(just(Token::Comma))
         .allow_trailing()
         .collect::<Vec<_>>()
-        .delimited_by(just(Token::LParen), just(Token::RParen))
+        .delimited_by(just(Token::LParen), closer(Token::RParen))
         .labelled("a parameter list");
 
     // ---- expressions ----------------------------------------------------
@@ -107,7 +199,7 @@ where
 
     let list = items
         .clone()
-        .delimited_by(just(Token::LBracket), just(Token::RBracket))
+        .delimited_by(just(Token::LBracket), closer(Token::RBracket))
         .map_with(move |xs, e| Expr {
             kind: ExprKind::List(xs),
             span: sp(e.span()),
@@ -136,7 +228,7 @@ where
         .separated_by(just(Token::Comma))
         .allow_trailing()
         .collect::<Vec<_>>()
-        .delimited_by(just(Token::LBrace), just(Token::RBrace))
+        .delimited_by(just(Token::LBrace), closer(Token::RBrace))
         .map_with(move |kvs, e| Expr {
             kind: ExprKind::Map(kvs),
             span: sp(e.span()),
@@ -145,7 +237,7 @@ where
     let lambda = just(Token::Func)
         .ignore_then(params.clone())
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map_with(move |(params, body), e| {
             let span = sp(e.span());
             Expr {
@@ -163,7 +255,7 @@ where
 
     let paren = expr
         .clone()
-        .delimited_by(just(Token::LParen), just(Token::RParen))
+        .delimited_by(just(Token::LParen), closer(Token::RParen))
         .map_with(move |inner: Expr, e| Expr {
             kind: inner.kind,
             span: sp(e.span()),
@@ -179,10 +271,10 @@ where
     let postfix_op = choice((
         items
             .clone()
-            .delimited_by(just(Token::LParen), just(Token::RParen))
+            .delimited_by(just(Token::LParen), closer(Token::RParen))
             .map(Post::Call),
         expr.clone()
-            .delimited_by(just(Token::LBracket), just(Token::RBracket))
+            .delimited_by(just(Token::LBracket), closer(Token::RBracket))
             .map(Post::Index),
         just(Token::Dot).ignore_then(field_name).map(Post::Field),
     ));
@@ -394,20 +486,38 @@ where
             constant: true,
         });
 
-    let if_stmt = just(Token::If)
-        .ignore_then(expr.clone())
+    // `COND then` / `COND do`; an error there skips the rest of the line.
+    let error_expr = move |e: SimpleSpan| Expr {
+        kind: ExprKind::Error,
+        span: sp(e),
+    };
+    let cond_then = expr
+        .clone()
         .then_ignore(just(Token::Then))
+        .recover_with(via_parser(
+            header_skip.clone().map_with(move |_, e| error_expr(e.span())),
+        ))
+        .boxed();
+    let cond_do = expr
+        .clone()
+        .then_ignore(just(Token::Do))
+        .recover_with(via_parser(
+            header_skip.clone().map_with(move |_, e| error_expr(e.span())),
+        ))
+        .boxed();
+
+    let if_stmt = just(Token::If)
+        .ignore_then(cond_then.clone())
         .then(block.clone())
         .then(
             just(Token::Elseif)
-                .ignore_then(expr.clone())
-                .then_ignore(just(Token::Then))
+                .ignore_then(cond_then)
                 .then(block.clone())
                 .repeated()
                 .collect::<Vec<_>>(),
         )
         .then(just(Token::Else).ignore_then(block.clone()).or_not())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map(|(((cond, body), elifs), otherwise)| {
             let mut arms = vec![(cond, body)];
             arms.extend(elifs);
@@ -417,10 +527,9 @@ where
         .as_context();
 
     let while_stmt = just(Token::While)
-        .ignore_then(expr.clone())
-        .then_ignore(just(Token::Do))
+        .ignore_then(cond_do)
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map(|(cond, body)| StmtKind::While { cond, body })
         .labelled("while loop")
         .as_context();
@@ -437,31 +546,35 @@ where
     let for_in = just(Token::In)
         .ignore_then(expr.clone())
         .map(|iter| (None, Some(iter)));
-    let for_stmt = just(Token::For)
-        .ignore_then(ident)
+    let for_header = ident
         .then(for_range.or(for_in))
         .then_ignore(just(Token::Do))
+        .map(Some)
+        .recover_with(via_parser(header_skip.clone().to(None)));
+    let for_stmt = just(Token::For)
+        .ignore_then(for_header)
         .then(block.clone())
-        .then_ignore(just(Token::End))
-        .map(|((var, header), body)| match header {
-            (Some((from, to, step)), _) => StmtKind::ForRange {
+        .then_ignore(block_end.clone())
+        .map(|(header, body)| match header {
+            Some((var, (Some((from, to, step)), _))) => StmtKind::ForRange {
                 var,
                 from,
                 to,
                 step,
                 body,
             },
-            (None, Some(iter)) => StmtKind::ForIn { var, iter, body },
-            (None, None) => StmtKind::Error,
+            Some((var, (None, Some(iter)))) => StmtKind::ForIn { var, iter, body },
+            Some((_, (None, None))) | None => StmtKind::Error,
         })
         .labelled("for loop")
         .as_context();
 
+    // (Without a name, `func` starts an anonymous function: an expression.)
     let func_stmt = just(Token::Func)
         .ignore_then(ident)
-        .then(params)
+        .then(params.recover_with(via_parser(header_skip.clone().to(Vec::new()))))
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map_with(move |((name, params), body), e| {
             StmtKind::Func(Rc::new(FuncDef {
                 name: Some(name),
@@ -473,16 +586,20 @@ where
         .labelled("function definition")
         .as_context();
 
+    let macro_header = ident
+        .map(Some)
+        .recover_with(via_parser(header_skip.clone().to(None)));
     let macro_stmt = just(Token::Macro)
-        .ignore_then(ident)
+        .ignore_then(macro_header)
         .then(block.clone())
-        .then_ignore(just(Token::End))
-        .map_with(move |(name, body), e| {
-            StmtKind::Macro(Rc::new(MacroDef {
+        .then_ignore(block_end.clone())
+        .map_with(move |(name, body), e| match name {
+            Some(name) => StmtKind::Macro(Rc::new(MacroDef {
                 name,
                 body,
                 span: sp(e.span()),
-            }))
+            })),
+            None => StmtKind::Error,
         })
         .labelled("macro definition")
         .as_context();
@@ -523,10 +640,10 @@ where
     let catch_var = ident.then_ignore(continues_statement.ignored().or(number).not().rewind());
     let try_stmt = just(Token::Try)
         .ignore_then(block.clone())
-        .then_ignore(just(Token::Catch))
+        .then_ignore(catch_word)
         .then(catch_var.or_not())
         .then(block.clone())
-        .then_ignore(just(Token::End))
+        .then_ignore(block_end.clone())
         .map(|((body, var), handler)| StmtKind::Try { body, var, handler })
         .labelled("try statement")
         .as_context();
@@ -576,10 +693,10 @@ where
                 }
                 StmtKind::Assign { target, value }
             }
-            None => match target.kind {
+            None => match &target.kind {
                 ExprKind::Name(name) => StmtKind::Bare {
                     name: Ident {
-                        name,
+                        name: name.clone(),
                         span: target.span,
                     },
                     count: None,
@@ -619,7 +736,10 @@ where
             kind,
             span: sp(e.span()),
         })
-        .then_ignore(stmt_end)
+        // Text after a complete statement is reported and skipped; the
+        // statement stands (were it parsed again by the recovery of the
+        // statement, a block would be parsed once more per level).
+        .then_ignore(stmt_end.recover_with(via_parser(header_skip.clone().ignored())))
         .labelled("a statement")
         .boxed(),
     );

@@ -6,6 +6,7 @@
 //! reported in one run. Grammar: `grammar/rsx.ebnf`.
 
 mod grammar;
+mod nesting;
 
 use chumsky::error::{Rich, RichPattern, RichReason};
 use chumsky::input::Input;
@@ -33,6 +34,14 @@ pub struct Parsed {
 pub fn parse(src: &str, file: FileId) -> Parsed {
     let (tokens, mut diags) = lexer::lex(src, file);
     let tokens = lexer::layout(tokens);
+    if let Some(d) = nesting::check(&tokens) {
+        diags.push(d);
+        return Parsed {
+            block: Vec::new(),
+            diags,
+            incomplete: false,
+        };
+    }
     let simple: Vec<(Token, SimpleSpan)> = tokens
         .into_iter()
         .map(|(t, s)| (t, SimpleSpan::from(s.start as usize..s.end as usize)))
@@ -69,12 +78,35 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         diags.push(to_diagnostic(&err, file));
     }
     diags.sort_by_key(|d| d.span.map(|s| (s.start, s.end)));
-    diags.dedup_by(|a, b| a.span == b.span && a.message == b.message);
     Parsed {
         block: block.unwrap_or_default(),
-        diags,
+        diags: merge_duplicates(diags),
         incomplete,
     }
+}
+
+/// One diagnostic per place and message: at the end of the text, the
+/// statement that is cut off and each block around it report the same
+/// thing. The first says what was expected; a repeat adds what was being
+/// parsed ("while parsing this function definition") when the first does
+/// not say.
+fn merge_duplicates(diags: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    let mut out: Vec<Diagnostic> = Vec::with_capacity(diags.len());
+    for d in diags {
+        if let Some(prev) = out.last_mut() {
+            if prev.span == d.span && prev.message == d.message {
+                if prev.labels.is_empty() {
+                    prev.labels = d.labels;
+                }
+                if prev.hint.is_none() {
+                    prev.hint = d.hint;
+                }
+                continue;
+            }
+        }
+        out.push(d);
+    }
+    out
 }
 
 fn pattern_text(p: &RichPattern<'_, Token>) -> String {
@@ -161,7 +193,9 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
         }
         RichReason::Custom(msg) => Diagnostic::error(msg.clone(), span),
     };
-    for (ctx, cs) in err.contexts() {
+    // The innermost construct being parsed (the enclosing ones add little,
+    // and many nested ones make an unreadable picture).
+    if let Some((ctx, cs)) = err.contexts().next() {
         let what = pattern_text(ctx);
         let what = what
             .strip_prefix("a ")

@@ -6,8 +6,13 @@ use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
 use crate::interp::value::{NativeDef, Value};
-use crate::ir::{Expr, Place};
+use crate::ir::{ChainOp, Expr, Place};
 use crate::source::Span;
+
+/// Operator chains with at least this many operations become one
+/// [`Expr::Chain`]; shorter ones stay nested [`Expr::Binary`] nodes (the
+/// fast path of the interpreter).
+const CHAIN_MIN: usize = 16;
 
 impl Resolver {
     pub(super) fn expr(&mut self, e: &ast::Expr) -> Expr {
@@ -41,11 +46,7 @@ impl Resolver {
             ),
             ExprKind::Unary(UnOp::Neg, x) => Expr::Neg(Box::new(self.expr(x)), span),
             ExprKind::Unary(UnOp::Not, x) => Expr::Not(Box::new(self.expr(x))),
-            ExprKind::Binary(BinOp::And, a, b) => Expr::And(Box::new(self.expr(a)), Box::new(self.expr(b))),
-            ExprKind::Binary(BinOp::Or, a, b) => Expr::Or(Box::new(self.expr(a)), Box::new(self.expr(b))),
-            ExprKind::Binary(op, a, b) => {
-                Expr::Binary(*op, Box::new(self.expr(a)), Box::new(self.expr(b)), span)
-            }
+            ExprKind::Binary(..) => self.chain(e),
             ExprKind::Call(f, args) => self.call(f, args, span),
             ExprKind::Index(a, i) => Expr::Index(Box::new(self.expr(a)), Box::new(self.expr(i)), span),
             ExprKind::Field(obj, field) => {
@@ -58,10 +59,49 @@ impl Resolver {
         }
     }
 
+    /// A binary operation and the left-leaning chain below it (`a + b - c`
+    /// is `(a + b) - c`): the chain is walked in a loop, so a flat chain of
+    /// any length is one level of nesting; only its operands nest further.
+    /// Long chains become one [`Expr::Chain`] the interpreter runs in a
+    /// loop too.
+    fn chain(&mut self, e: &ast::Expr) -> Expr {
+        let mut spine: Vec<(BinOp, &ast::Expr, Span)> = Vec::new();
+        let mut leftmost = e;
+        while let ExprKind::Binary(op, a, b) = &leftmost.kind {
+            spine.push((*op, b, leftmost.span));
+            leftmost = a;
+        }
+        let first = self.expr(leftmost);
+        // Left to right: the innermost operation of the tree comes first.
+        let steps = spine.into_iter().rev();
+        if steps.len() < CHAIN_MIN {
+            let mut acc = first;
+            for (op, b, span) in steps {
+                let r = Box::new(self.expr(b));
+                acc = match op {
+                    BinOp::And => Expr::And(Box::new(acc), r),
+                    BinOp::Or => Expr::Or(Box::new(acc), r),
+                    op => Expr::Binary(op, Box::new(acc), r, span),
+                };
+            }
+            return acc;
+        }
+        let mut rest = Vec::with_capacity(steps.len());
+        for (op, b, span) in steps {
+            let step = match op {
+                BinOp::And => ChainOp::And,
+                BinOp::Or => ChainOp::Or,
+                op => ChainOp::Binary(op, span),
+            };
+            rest.push((step, self.expr(b)));
+        }
+        Expr::Chain(Box::new(first), rest)
+    }
+
     fn name(&mut self, n: &str, span: Span) -> Expr {
         match self.lookup(n) {
             Some(Found::Place(Place::Local(slot), _)) => Expr::Local(slot),
-            Some(Found::Place(p, _)) => Expr::Get(p, span),
+            Some(Found::Place(p, _)) => self.read(p, n, span),
             Some(Found::Binding(b)) => self.binding_value(n, b, span),
             None => {
                 self.undeclared(n, span, "variable");
@@ -71,8 +111,9 @@ impl Resolver {
     }
 
     fn binding_value(&mut self, n: &str, b: Binding, span: Span) -> Expr {
+        let n = &self.spelled(n, span);
         match b {
-            Binding::Var { slot, .. } | Binding::Func { slot, .. } => Expr::Get(Place::Global(slot), span),
+            Binding::Var { slot, .. } | Binding::Func { slot, .. } => self.read(Place::Global(slot), n, span),
             Binding::Native(def) => Expr::Const(Value::Native(def)),
             Binding::Macro { .. } => {
                 self.error(
@@ -91,6 +132,14 @@ impl Resolver {
         }
     }
 
+    /// Reads a place; a global read keeps the name as written at `span`.
+    pub(super) fn read(&self, place: Place, name: &str, span: Span) -> Expr {
+        match place {
+            Place::Global(slot) => Expr::Global(slot, Rc::from(self.spelled(name, span)), span),
+            _ => Expr::Get(place, span),
+        }
+    }
+
     /// `module.member`, when `obj` names an imported module.
     fn module_member(&mut self, obj: &ast::Expr, field: &ast::Ident) -> Option<Expr> {
         let ExprKind::Name(n) = &obj.kind else {
@@ -99,12 +148,13 @@ impl Resolver {
         let Some(Found::Binding(Binding::Module { id })) = self.lookup(n) else {
             return None;
         };
+        let n = &self.spelled(n, obj.span);
+        let member = self.spelled(&field.name, field.span);
         let module = &self.modules[id as usize];
         match module.exports.get(&field.name).cloned() {
             Some(b) => Some(self.binding_value(&field.name, b, field.span)),
             None => {
-                let mut d =
-                    Diagnostic::error(format!("module `{n}` has no member `{}`", field.name), field.span);
+                let mut d = Diagnostic::error(format!("module `{n}` has no member `{member}`"), field.span);
                 let best = module
                     .exports
                     .keys()
@@ -125,7 +175,9 @@ impl Resolver {
         }
     }
 
-    pub(super) fn check_arity(&mut self, def: &NativeDef, n: usize, span: Span) {
+    /// Checks the argument count of a call of a native; `shown` is its name
+    /// as written at the call.
+    pub(super) fn check_arity(&mut self, def: &NativeDef, shown: &str, n: usize, span: Span) {
         let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
         if !ok {
             let expected = match def.max_args {
@@ -137,10 +189,7 @@ impl Resolver {
             let s = if singular { "" } else { "s" };
             let were = if n == 1 { "was" } else { "were" };
             self.error(Diagnostic::error(
-                format!(
-                    "`{}` takes {expected} argument{s}, but {n} {were} given",
-                    def.name
-                ),
+                format!("`{shown}` takes {expected} argument{s}, but {n} {were} given"),
                 span,
             ));
         }
@@ -149,8 +198,9 @@ impl Resolver {
     fn call(&mut self, f: &ast::Expr, args: &[ast::Expr], span: Span) -> Expr {
         let callee = match &f.kind {
             ExprKind::Name(n) => match self.lookup(n) {
-                Some(Found::Binding(Binding::Native(def))) => Some(def),
+                Some(Found::Binding(Binding::Native(def))) => Some((def, self.spelled(n, f.span))),
                 Some(Found::Binding(Binding::Macro { .. })) => {
+                    let n = self.spelled(n, f.span);
                     self.error(
                         Diagnostic::error(format!("`{n}` is a macro: run it as a statement"), f.span)
                             .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
@@ -165,7 +215,7 @@ impl Resolver {
                 _ => None,
             },
             ExprKind::Field(obj, field) => match self.module_member(obj, field) {
-                Some(Expr::Const(Value::Native(def))) => Some(def),
+                Some(Expr::Const(Value::Native(def))) => Some((def, self.spelled(&field.name, field.span))),
                 Some(member) => {
                     let args = args.iter().map(|a| self.expr(a)).collect();
                     return Expr::Call(Box::new(member), args, span);
@@ -174,8 +224,8 @@ impl Resolver {
             },
             _ => None,
         };
-        if let Some(def) = callee {
-            self.check_arity(def, args.len(), span);
+        if let Some((def, shown)) = callee {
+            self.check_arity(def, &shown, args.len(), span);
             let args = args.iter().map(|a| self.expr(a)).collect();
             return Expr::CallNative(def, args, span);
         }

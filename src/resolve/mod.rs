@@ -155,6 +155,10 @@ pub struct Resolver {
     current_macro: Option<u32>,
     impure_macros: HashSet<u32>,
     depth: u32,
+    /// The nesting limit was reported for the current top-level statement.
+    too_deep: bool,
+    /// The text of every file resolved so far, to quote names as spelled.
+    texts: HashMap<FileId, Rc<str>>,
 }
 
 /// Deepest nesting of expressions and blocks the resolver accepts.
@@ -185,6 +189,8 @@ impl Resolver {
             current_macro: None,
             impure_macros: HashSet::new(),
             depth: 0,
+            too_deep: false,
+            texts: HashMap::new(),
         }
     }
 
@@ -232,6 +238,9 @@ impl Resolver {
         sources: &mut SourceMap,
     ) -> Result<Chunk, Vec<Diagnostic>> {
         let saved = self.main.clone();
+        if let Some(f) = sources.get(file) {
+            self.texts.insert(file, f.text.clone());
+        }
         let dir = sources
             .get(file)
             .and_then(|f| f.path.as_ref())
@@ -302,8 +311,8 @@ impl Resolver {
                             span: def.name.span,
                         },
                     ) {
-                        self.macro_names
-                            .insert(id, (def.name.name.clone(), def.name.span));
+                        let shown = self.spelled(&def.name.name, def.name.span);
+                        self.macro_names.insert(id, (shown, def.name.span));
                         deferred_macros.push((id, def.clone()));
                     }
                 }
@@ -384,7 +393,8 @@ impl Resolver {
         let frame = self.ns();
         if frame.defined.contains(&name.name) {
             let prev = frame.ns.names.get(&name.name).and_then(binding_span);
-            let mut d = Diagnostic::error(format!("`{}` is defined twice", name.name), name.span)
+            let shown = self.spelled(&name.name, name.span);
+            let mut d = Diagnostic::error(format!("`{shown}` is defined twice"), name.span)
                 .with_label("second definition");
             if let Some(p) = prev {
                 d = d.with_secondary(p, "first defined here");
@@ -436,9 +446,10 @@ impl Resolver {
                     span,
                 }) => {
                     if was_const {
+                        let shown = self.spelled(&name.name, name.span);
                         self.error(
                             Diagnostic::error(
-                                format!("`{}` is a constant and cannot be declared again", name.name),
+                                format!("`{shown}` is a constant and cannot be declared again"),
                                 name.span,
                             )
                             .with_secondary(span, "declared here"),
@@ -458,8 +469,9 @@ impl Resolver {
                 Some(b @ (Binding::Func { .. } | Binding::Macro { .. }))
                     if self.ns().defined.contains(&name.name) =>
                 {
+                    let shown = self.spelled(&name.name, name.span);
                     let mut d = Diagnostic::error(
-                        format!("`{}` is already defined as a {}", name.name, binding_kind(&b)),
+                        format!("`{shown}` is already defined as a {}", binding_kind(&b)),
                         name.span,
                     );
                     if let Some(s) = binding_span(&b) {
@@ -595,20 +607,36 @@ impl Resolver {
     }
 
     fn undeclared(&mut self, name: &str, span: Span, what: &str) {
+        let shown = self.spelled(name, span);
         let mut d =
-            Diagnostic::error(format!("{what} `{name}` is not declared"), span).with_label("not declared");
+            Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
         if let Some(h) = self.suggest(name) {
             d = d.with_hint(h);
         } else if what == "variable" {
-            d = d.with_hint(format!("declare it first: `let {name} = ...`"));
+            d = d.with_hint(format!("declare it first: `let {shown} = ...`"));
         }
         self.error(d);
+    }
+
+    /// A name as the user spelled it at `span` (the lexer folds names to
+    /// lower case; messages quote them as written). Falls back to `name`
+    /// when the span does not cover exactly that name.
+    fn spelled(&self, name: &str, span: Span) -> String {
+        self.texts
+            .get(&span.file)
+            .and_then(|t| t.get(span.range()))
+            .filter(|s| s.eq_ignore_ascii_case(name))
+            .unwrap_or(name)
+            .to_string()
     }
 
     fn enter(&mut self, span: Span) -> bool {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            if self.depth == MAX_DEPTH + 1 {
+            // One report per top-level statement: the other branches that
+            // go as deep are the same problem.
+            if !self.too_deep {
+                self.too_deep = true;
                 self.error(
                     Diagnostic::error("this is nested too deeply", span).with_hint(format!(
                         "rsx accepts up to {MAX_DEPTH} levels of nested expressions and blocks"
@@ -622,6 +650,9 @@ impl Resolver {
 
     fn leave(&mut self) {
         self.depth -= 1;
+        if self.depth == 0 {
+            self.too_deep = false;
+        }
     }
 
     /// Detects macros that call themselves, directly or through others.
@@ -715,8 +746,9 @@ impl Resolver {
         match target {
             ast::ImportTarget::Module(name) => {
                 let Some(def) = stdlib::module(&name.name) else {
+                    let shown = self.spelled(&name.name, name.span);
                     let mut d =
-                        Diagnostic::error(format!("there is no standard module `{}`", name.name), name.span);
+                        Diagnostic::error(format!("there is no standard module `{shown}`"), name.span);
                     let known: Vec<&str> = stdlib::MODULES.iter().map(|m| m.name).collect();
                     d = d.with_hint(format!("the standard modules are {}", known.join(", ")));
                     self.error(d);
@@ -741,8 +773,10 @@ impl Resolver {
                     .collect();
                 for (name, b) in exports {
                     if self.ns().defined.contains(&name) {
+                        let here = self.ns().ns.names.get(&name).and_then(binding_span);
+                        let shown = here.map_or_else(|| name.clone(), |s| self.spelled(&name, s));
                         self.error(Diagnostic::error(
-                            format!("`{name}` is defined both in this file and in \"{path}\""),
+                            format!("`{shown}` is defined both in this file and in \"{path}\""),
                             *pspan,
                         ));
                         continue;

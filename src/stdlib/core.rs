@@ -52,8 +52,10 @@ fn type_err<T>(f: &str, expected: &str, got: &Value, span: Span) -> RtResult<T> 
     rt_err(format!("`{f}` expects {expected}, not {}", got.type_name()), span)
 }
 
-fn arg(args: &[Value], i: usize) -> &Value {
-    args.get(i).unwrap_or(&Value::Nil)
+/// Argument `i`, or nil when it was not given.
+pub(crate) fn arg(args: &[Value], i: usize) -> &Value {
+    const NIL: &Value = &Value::Nil;
+    args.get(i).unwrap_or(NIL)
 }
 
 fn int_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
@@ -132,11 +134,13 @@ fn to_float(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::Float(match arg(&args, 0) {
         Value::Int(n) => *n as f64,
         Value::Float(x) => *x,
+        // Like `int(true)`: 1.0 and 0.0.
+        Value::Bool(b) => f64::from(u8::from(*b)),
         Value::Str(s) => match s.trim().parse::<f64>() {
             Ok(x) => x,
             Err(_) => return rt_err(format!("`float`: \"{s}\" is not a number"), span),
         },
-        other => return type_err("float", "a number or a string", other, span),
+        other => return type_err("float", "a number, a bool or a string", other, span),
     }))
 }
 

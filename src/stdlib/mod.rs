@@ -15,7 +15,7 @@ macro_rules! native {
     };
 }
 
-mod core;
+pub(crate) mod core;
 pub mod msg;
 pub mod qlearn;
 mod world;

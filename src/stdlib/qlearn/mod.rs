@@ -46,9 +46,7 @@ pub static NATIVES: &[NativeDef] = &[
     native!("to_svg", 1, Some(3), to_svg),
 ];
 
-fn arg(args: &[Value], i: usize) -> &Value {
-    args.get(i).unwrap_or(&Value::Nil)
-}
+use crate::stdlib::core::arg;
 
 /// Runs `f`, turning its error into a run-time error of `qlearn.name`.
 fn wrap<T>(name: &str, span: Span, f: impl FnOnce() -> QResult<T>) -> RtResult<T> {
