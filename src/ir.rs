@@ -76,6 +76,8 @@ pub enum Expr {
     /// evaluated left to right in a loop rather than by recursion.
     Chain(Box<Expr>, Vec<(ChainOp, Expr)>),
     Call(Box<Expr>, Vec<Expr>, Span),
+    /// A call of a top-level function (its global slot never changes).
+    CallGlobal(u32, Vec<Expr>, Span),
     /// A call of a builtin known at resolve time.
     CallNative(&'static NativeDef, Vec<Expr>, Span),
     Index(Box<Expr>, Box<Expr>, Span),
@@ -103,32 +105,18 @@ pub enum Stmt {
     /// `let`: initialises a place (a fresh cell for captured variables).
     Let(Place, Expr),
     Set(Place, Expr),
-    SetIndex(Expr, Expr, Expr, Span),
-    SetField(Expr, Rc<str>, Expr, Span),
+    /// `obj[index] = value` (boxed: statements stay small).
+    SetIndex(Box<(Expr, Expr, Expr, Span)>),
+    /// `obj.field = value`.
+    SetField(Box<(Expr, Rc<str>, Expr, Span)>),
     If(Vec<(Expr, Vec<Stmt>)>, Vec<Stmt>),
     While(Expr, Vec<Stmt>),
-    ForRange {
-        var: Place,
-        from: Expr,
-        to: Expr,
-        step: Option<Expr>,
-        body: Vec<Stmt>,
-        span: Span,
-    },
-    ForIn {
-        var: Place,
-        iter: Expr,
-        body: Vec<Stmt>,
-        span: Span,
-    },
+    ForRange(Box<ForRange>),
+    ForIn(Box<ForIn>),
     Break,
     Continue,
     Return(Option<Expr>),
-    Try {
-        body: Vec<Stmt>,
-        var: Option<Place>,
-        handler: Vec<Stmt>,
-    },
+    Try(Box<Try>),
     MacroCall {
         id: u32,
         count: Option<Expr>,
@@ -137,6 +125,31 @@ pub enum Stmt {
     /// Runs a module's top-level code once.
     InitModule(u32),
     Robot(Box<RobotIr>),
+}
+
+#[derive(Debug)]
+pub struct ForRange {
+    pub var: Place,
+    pub from: Expr,
+    pub to: Expr,
+    pub step: Option<Expr>,
+    pub body: Vec<Stmt>,
+    pub span: Span,
+}
+
+#[derive(Debug)]
+pub struct ForIn {
+    pub var: Place,
+    pub iter: Expr,
+    pub body: Vec<Stmt>,
+    pub span: Span,
+}
+
+#[derive(Debug)]
+pub struct Try {
+    pub body: Vec<Stmt>,
+    pub var: Option<Place>,
+    pub handler: Vec<Stmt>,
 }
 
 #[derive(Debug)]

@@ -66,17 +66,11 @@ impl Interp {
             }
             Expr::Call(f, args, span) => {
                 let fv = self.eval(f)?;
-                let base = self.stack.len();
-                for a in args {
-                    match self.eval(a) {
-                        Ok(v) => self.stack.push(v),
-                        Err(e) => {
-                            self.stack.truncate(base);
-                            return Err(e);
-                        }
-                    }
-                }
-                self.call_at(fv, base, args.len(), *span)
+                self.call_with(fv, args, *span)
+            }
+            Expr::CallGlobal(slot, args, span) => {
+                let fv = self.globals[*slot as usize].clone();
+                self.call_with(fv, args, *span)
             }
             _ => self.eval_cold(e),
         }
@@ -91,7 +85,8 @@ impl Interp {
             | Expr::Global(..)
             | Expr::BinaryInt(..)
             | Expr::Binary(..)
-            | Expr::Call(..) => self.eval(e),
+            | Expr::Call(..)
+            | Expr::CallGlobal(..) => self.eval(e),
             Expr::List(items) => {
                 let mut out = Vec::with_capacity(items.len());
                 for x in items {
@@ -225,6 +220,45 @@ impl Interp {
     }
 
     /// Calls `f` with the `n` arguments on top of the stack at `base`.
+    /// Evaluates the arguments onto the stack and calls `f`.
+    #[inline]
+    fn call_with(&mut self, f: Value, args: &[Expr], span: Span) -> RtResult<Value> {
+        let base = self.stack.len();
+        for a in args {
+            match self.eval(a) {
+                Ok(v) => self.stack.push(v),
+                Err(e) => {
+                    self.stack.truncate(base);
+                    return Err(e);
+                }
+            }
+        }
+        self.call_at(f, base, args.len(), span)
+    }
+
+    /// The truth of a condition; comparisons of ints skip making a bool.
+    #[inline]
+    pub(crate) fn truth(&mut self, e: &Expr) -> RtResult<bool> {
+        match e {
+            Expr::BinaryInt(op, a, y, span) if op.is_comparison() => {
+                let l = self.eval(a)?;
+                if let Value::Int(x) = l {
+                    return Ok(op.compare(x.cmp(y)));
+                }
+                Ok(super::ops::binary(*op, l, Value::Int(*y), *span)?.truthy())
+            }
+            Expr::Binary(op, a, b, span) if op.is_comparison() => {
+                let l = self.eval(a)?;
+                let r = self.eval(b)?;
+                if let (Value::Int(x), Value::Int(y)) = (&l, &r) {
+                    return Ok(op.compare(x.cmp(y)));
+                }
+                Ok(super::ops::binary(*op, l, r, *span)?.truthy())
+            }
+            _ => Ok(self.eval(e)?.truthy()),
+        }
+    }
+
     pub(crate) fn call_at(&mut self, f: Value, base: usize, n: usize, span: Span) -> RtResult<Value> {
         match &f {
             Value::Func(closure) => {

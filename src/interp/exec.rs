@@ -62,7 +62,7 @@ impl Interp {
             }
             Stmt::If(arms, otherwise) => {
                 for (cond, body) in arms {
-                    if self.eval(cond)?.truthy() {
+                    if self.truth(cond)? {
                         return self.exec_block(body);
                     }
                 }
@@ -97,13 +97,15 @@ impl Interp {
                 let v = self.eval(e)?;
                 self.set(*place, v);
             }
-            Stmt::SetIndex(obj, idx, val, span) => {
+            Stmt::SetIndex(set) => {
+                let (obj, idx, val, span) = &**set;
                 let o = self.eval(obj)?;
                 let i = self.eval(idx)?;
                 let v = self.eval(val)?;
                 self.set_index(&o, i, v, *span)?;
             }
-            Stmt::SetField(obj, name, val, span) => {
+            Stmt::SetField(set) => {
+                let (obj, name, val, span) = &**set;
                 let o = self.eval(obj)?;
                 let v = self.eval(val)?;
                 match &o {
@@ -123,14 +125,14 @@ impl Interp {
             }
             Stmt::If(arms, otherwise) => {
                 for (cond, body) in arms {
-                    if self.eval(cond)?.truthy() {
+                    if self.truth(cond)? {
                         return self.exec_block(body);
                     }
                 }
                 return self.exec_block(otherwise);
             }
             Stmt::While(cond, body) => {
-                while self.eval(cond)?.truthy() {
+                while self.truth(cond)? {
                     self.check_interrupt(Span::default())?;
                     match self.exec_block(body)? {
                         Flow::Break => break,
@@ -139,20 +141,8 @@ impl Interp {
                     }
                 }
             }
-            Stmt::ForRange {
-                var,
-                from,
-                to,
-                step,
-                body,
-                span,
-            } => return self.for_range(*var, from, to, step.as_ref(), body, *span),
-            Stmt::ForIn {
-                var,
-                iter,
-                body,
-                span,
-            } => return self.for_in(*var, iter, body, *span),
+            Stmt::ForRange(f) => return self.for_range(f.var, &f.from, &f.to, f.step.as_ref(), &f.body, f.span),
+            Stmt::ForIn(f) => return self.for_in(f.var, &f.iter, &f.body, f.span),
             Stmt::Break => return Ok(Flow::Break),
             Stmt::Continue => return Ok(Flow::Continue),
             Stmt::Return(e) => {
@@ -162,7 +152,8 @@ impl Interp {
                 };
                 return Ok(Flow::Return(v));
             }
-            Stmt::Try { body, var, handler } => {
+            Stmt::Try(t) => {
+                let crate::ir::Try { body, var, handler } = &**t;
                 let depth = self.depth;
                 let macros = self.macro_stack.len();
                 let (base, closure) = (self.base, self.closure.clone());

@@ -331,12 +331,23 @@ impl PartialEq for Value {
 /// loop: a list nested a million deep (`x = [x]` in a loop) would otherwise
 /// be freed by a recursion a million levels deep and overflow the stack.
 impl Drop for Value {
+    #[inline]
     fn drop(&mut self) {
-        if !sole_container(self) {
+        if matches!(self, Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)) {
+            drop_container(self);
+        }
+    }
+}
+
+#[inline(never)]
+fn drop_container(v: &mut Value) {
+    {
+        let this = v;
+        if !sole_container(this) {
             return;
         }
         let mut pending: Vec<Value> = Vec::new();
-        take_nested(self, &mut pending);
+        take_nested(this, &mut pending);
         while let Some(mut v) = pending.pop() {
             take_nested(&mut v, &mut pending);
             // `v` holds no containers any more: dropping it is shallow.

@@ -199,6 +199,10 @@ impl Resolver {
         let callee = match &f.kind {
             ExprKind::Name(n) => match self.lookup(n) {
                 Some(Found::Binding(Binding::Native(def))) => Some((def, self.spelled(n, f.span))),
+                Some(Found::Binding(Binding::Func { slot, .. })) => {
+                    let args = args.iter().map(|a| self.expr(a)).collect();
+                    return Expr::CallGlobal(slot, args, span);
+                }
                 Some(Found::Binding(Binding::Macro { .. })) => {
                     let n = self.spelled(n, f.span);
                     self.error(

@@ -116,14 +116,14 @@ impl Resolver {
                 let var_place = self.declare(var, false);
                 let body = self.loop_body(body);
                 self.pop_scope();
-                out.push(Stmt::ForRange {
+                out.push(Stmt::ForRange(Box::new(crate::ir::ForRange {
                     var: var_place,
                     from,
                     to,
                     step,
                     body,
                     span: s.span,
-                });
+                })));
             }
             StmtKind::ForIn { var, iter, body } => {
                 let iter_span = iter.span;
@@ -132,12 +132,12 @@ impl Resolver {
                 let var_place = self.declare(var, false);
                 let body = self.loop_body(body);
                 self.pop_scope();
-                out.push(Stmt::ForIn {
+                out.push(Stmt::ForIn(Box::new(crate::ir::ForIn {
                     var: var_place,
                     iter,
                     body,
                     span: iter_span,
-                });
+                })));
             }
             StmtKind::Break | StmtKind::Continue => {
                 let word = if matches!(s.kind, StmtKind::Break) {
@@ -207,7 +207,7 @@ impl Resolver {
                 let var = var.as_ref().map(|v| self.declare(v, false));
                 let handler = self.block(handler);
                 self.pop_scope();
-                out.push(Stmt::Try { body, var, handler });
+                out.push(Stmt::Try(Box::new(crate::ir::Try { body, var, handler })));
             }
             StmtKind::Bare { name, count } => self.bare(name, count.as_ref(), s.span, out),
             StmtKind::Robot(r) => {
@@ -361,12 +361,12 @@ impl Resolver {
                 let o = self.expr(obj);
                 let i = self.expr(idx);
                 let v = self.expr(value);
-                out.push(Stmt::SetIndex(o, i, v, span));
+                out.push(Stmt::SetIndex(Box::new((o, i, v, span))));
             }
             ExprKind::Field(obj, field) => {
                 let o = self.expr(obj);
                 let v = self.expr(value);
-                out.push(Stmt::SetField(o, Rc::from(field.name.as_str()), v, span));
+                out.push(Stmt::SetField(Box::new((o, Rc::from(field.name.as_str()), v, span))));
             }
             _ => {}
         }
