@@ -141,7 +141,9 @@ impl Interp {
                     }
                 }
             }
-            Stmt::ForRange(f) => return self.for_range(f.var, &f.from, &f.to, f.step.as_ref(), &f.body, f.span),
+            Stmt::ForRange(f) => {
+                return self.for_range(f.var, &f.from, &f.to, f.step.as_ref(), &f.body, f.span)
+            }
             Stmt::ForIn(f) => return self.for_in(f.var, &f.iter, &f.body, f.span),
             Stmt::Break => return Ok(Flow::Break),
             Stmt::Continue => return Ok(Flow::Continue),

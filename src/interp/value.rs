@@ -333,7 +333,10 @@ impl PartialEq for Value {
 impl Drop for Value {
     #[inline]
     fn drop(&mut self) {
-        if matches!(self, Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)) {
+        if matches!(
+            self,
+            Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)
+        ) {
             drop_container(self);
         }
     }

@@ -366,7 +366,12 @@ impl Resolver {
             ExprKind::Field(obj, field) => {
                 let o = self.expr(obj);
                 let v = self.expr(value);
-                out.push(Stmt::SetField(Box::new((o, Rc::from(field.name.as_str()), v, span))));
+                out.push(Stmt::SetField(Box::new((
+                    o,
+                    Rc::from(field.name.as_str()),
+                    v,
+                    span,
+                ))));
             }
             _ => {}
         }
