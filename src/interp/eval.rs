@@ -3,8 +3,6 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use indexmap::IndexMap;
-
 use super::error::{rt_err, RtError, RtResult};
 use super::exec::list_index;
 use super::value::{Closure, Key, Value};
@@ -95,7 +93,7 @@ impl Interp {
                 Ok(Value::list(out))
             }
             Expr::Map(kvs, span) => {
-                let mut m = IndexMap::with_capacity(kvs.len());
+                let mut m = super::value::MapData::with_capacity_and_hasher(kvs.len(), Default::default());
                 for (k, v) in kvs {
                     let kv = self.eval(k)?;
                     let Some(key) = Key::from_value(&kv) else {
@@ -110,7 +108,7 @@ impl Interp {
                     let vv = self.eval(v)?;
                     m.insert(key, vv);
                 }
-                Ok(Value::map(m))
+                Ok(Value::map_data(m))
             }
             Expr::Neg(x, span) => {
                 let v = self.eval(x)?;

@@ -19,7 +19,10 @@ use crate::source::Span;
 use super::error::RtResult;
 
 pub type List = Rc<RefCell<Vec<Value>>>;
-pub type Map = Rc<RefCell<IndexMap<Key, Value>>>;
+/// A map's entries, in insertion order, hashed with a fast fixed-seed
+/// hasher (the order never depends on the hash).
+pub type MapData = IndexMap<Key, Value, foldhash::fast::FixedState>;
+pub type Map = Rc<RefCell<MapData>>;
 
 /// A native (Rust) function: builtins and the native half of stdlib modules.
 pub struct NativeDef {
@@ -101,7 +104,13 @@ impl Value {
         Value::List(Rc::new(RefCell::new(items)))
     }
 
-    pub fn map(entries: IndexMap<Key, Value>) -> Value {
+    /// A map value from entries built with any hasher.
+    pub fn map<S>(entries: IndexMap<Key, Value, S>) -> Value {
+        Value::Map(Rc::new(RefCell::new(entries.into_iter().collect())))
+    }
+
+    /// A map value from ready-made entries.
+    pub fn map_data(entries: MapData) -> Value {
         Value::Map(Rc::new(RefCell::new(entries)))
     }
 
