@@ -1,3 +1,5 @@
+//! Unit tests of the parser: Rascal forms, one-line blocks, recovery, incompleteness.
+
 use super::*;
 use crate::ast::*;
 
