@@ -9,6 +9,7 @@ pub mod error;
 mod eval;
 mod exec;
 mod ops;
+mod report;
 pub use ops::compare;
 mod robot;
 pub mod value;

@@ -183,7 +183,7 @@ impl Interp {
                     // A trace that cannot be written must not stop the robot.
                     let _ = t.write_all(line.as_bytes());
                 }
-                crate::stdlib::msg::report_if_due(self, span)
+                self.report_position_if_due(span)
             }
             Err(e) => {
                 let at = match e.at {

@@ -419,7 +419,7 @@ fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value>
             robot_err(m, span)
         }
     })?;
-    super::msg::report_if_due(it, span)?;
+    it.report_position_if_due(span)?;
     Ok(Value::Nil)
 }
 

@@ -346,25 +346,11 @@ fn task_failure(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value
     )
 }
 
-/// A position report: the landmark (or nil), plus the pose of a mobile
-/// robot or the servo positions of an arm.
-fn position_fields(it: &mut Interp, landmark: Value) -> Vec<(&'static str, Value)> {
-    let mut fields = vec![("landmark", landmark)];
-    if let Some(p) = it.robot.pose() {
-        fields.push(("x", Value::Float((p.x * 1000.0).round() / 1000.0)));
-        fields.push(("y", Value::Float((p.y * 1000.0).round() / 1000.0)));
-    } else if let Some(pod) = it.robot.pod() {
-        fields.push((
-            "servos",
-            Value::list(pod.servos.iter().map(|s| Value::Int(s.pos)).collect()),
-        ));
-    }
-    fields
-}
-
 fn position(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let fields = position_fields(it, args[0].clone());
-    event(it, "position", &fields, span)
+    net(it, span)?;
+    let data = it.position_report(args[0].clone());
+    send_message(it, None, "position", &data, span)?;
+    Ok(Value::Nil)
 }
 
 fn name(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
@@ -376,24 +362,6 @@ fn name(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
 
 fn connected(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
     Ok(Value::Bool(it.net.as_ref().is_some_and(|n| n.link.connected())))
-}
-
-/// Sends the periodic position report when one is due (`--report-every`).
-pub fn report_if_due(it: &mut Interp, span: Span) -> RtResult<()> {
-    let now = it.robot.now_ms();
-    let due = it
-        .net
-        .as_mut()
-        .is_some_and(|n| n.link.connected() && n.report_due(now));
-    if !due {
-        return Ok(());
-    }
-    let here = match (it.robot.world(), it.robot.pose()) {
-        (Some(w), Some(p)) => w.at(p.x, p.y).map(|l| Value::str(&l.name)).unwrap_or(Value::Nil),
-        _ => Value::Nil,
-    };
-    let fields = position_fields(it, here);
-    event(it, "position", &fields, span).map(|_| ())
 }
 
 /// `winsock(addr)`: true when connected.
