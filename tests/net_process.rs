@@ -256,3 +256,33 @@ fn the_three_agents_run_as_processes_as_in_the_scenario() {
         "learned route: C -> D -> B -> F\nroom D reached at w1\nroom B reached at w5\nroom F reached at target\n"
     );
 }
+
+#[test]
+fn a_real_time_scenario_draws_its_timeline_from_the_hub() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("start.svg");
+    let out = rsx()
+        .args(["scenario", "tests/golden/scenario/start.toml", "--timeline"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("caller  done:"), "{text}");
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(picture.starts_with("<svg"));
+    // Both lanes, the `mix` task and arrows for its messages.
+    assert!(
+        picture.contains(">caller<") && picture.contains(">mixer<"),
+        "{picture}"
+    );
+    assert!(
+        picture.contains("task_start at") && picture.contains("task_complete at"),
+        "{picture}"
+    );
+}

@@ -138,7 +138,7 @@ pub enum Command {
         /// Base seed (each robot gets seed + its index)
         #[arg(long)]
         seed: Option<u64>,
-        /// Draw the run as a timeline (SVG; with --virtual-time)
+        /// Draw the run as a timeline (SVG)
         #[arg(long, value_name = "FILE.svg")]
         timeline: Option<PathBuf>,
     },
@@ -232,23 +232,16 @@ pub fn dispatch(cli: Cli) -> i32 {
             trace,
             seed,
             timeline,
-        } => {
-            if timeline.is_some() && !virtual_time {
-                return usage_error(
-                    "--timeline needs --virtual-time (the picture is drawn from the recorded run)",
-                );
-            }
-            crate::scenario::run_cli(
-                &file,
-                &crate::scenario::ScenarioOptions {
-                    virtual_time,
-                    trace,
-                    seed,
-                    timeline,
-                    interrupt: Some(ctrl_c_flag()),
-                },
-            )
-        }
+        } => crate::scenario::run_cli(
+            &file,
+            &crate::scenario::ScenarioOptions {
+                virtual_time,
+                trace,
+                seed,
+                timeline,
+                interrupt: Some(ctrl_c_flag()),
+            },
+        ),
         Command::Nexus {
             listen,
             pod,

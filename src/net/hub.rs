@@ -37,7 +37,13 @@ pub struct HubConfig {
     /// Print joins, leaves and refusals (and messages, if `log_messages`).
     pub log: bool,
     pub log_messages: bool,
+    /// When set, every routed message and its receivers are recorded here
+    /// (a real-time scenario draws its timeline from it).
+    pub record: Option<MessageLog>,
 }
+
+/// Routed messages, in order, each with the names it went to.
+pub type MessageLog = Arc<Mutex<Vec<(Message, Vec<String>)>>>;
 
 impl Default for HubConfig {
     fn default() -> Self {
@@ -49,6 +55,7 @@ impl Default for HubConfig {
             stall: Duration::from_millis(500),
             log: false,
             log_messages: false,
+            record: None,
         }
     }
 }
@@ -475,6 +482,25 @@ fn frame_name(f: &Frame) -> &'static str {
 async fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
+    if let Some(log) = &config.record {
+        let receivers: Vec<String> = match &to {
+            Some(t) => lock(reg)
+                .clients
+                .contains_key(t)
+                .then(|| t.clone())
+                .into_iter()
+                .collect(),
+            None => lock(reg)
+                .clients
+                .keys()
+                .filter(|n| **n != from)
+                .cloned()
+                .collect(),
+        };
+        if let Ok(mut log) = log.lock() {
+            log.push((m.clone(), receivers));
+        }
+    }
     let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
         return;
     };

@@ -411,7 +411,12 @@ pub fn run_real(s: &ScenarioFile, opts: &ScenarioOptions, err: &mut dyn Write) -
             return EXIT_USAGE;
         }
     };
-    let hub = match crate::net::hub::HubHandle::start("127.0.0.1:0", Default::default()) {
+    let record: crate::net::hub::MessageLog = Default::default();
+    let hub_config = crate::net::hub::HubConfig {
+        record: Some(record.clone()),
+        ..Default::default()
+    };
+    let hub = match crate::net::hub::HubHandle::start("127.0.0.1:0", hub_config) {
         Ok(h) => h,
         Err(m) => {
             let _ = writeln!(err, "error: {m}");
@@ -419,6 +424,7 @@ pub fn run_real(s: &ScenarioFile, opts: &ScenarioOptions, err: &mut dyn Write) -
         }
     };
     let addr = hub.addr.to_string();
+    let names: Vec<String> = prepared.iter().map(|p| p.name.clone()).collect();
     let width = prepared.iter().map(|p| p.name.len()).max().unwrap_or(2);
     let mut handles = Vec::new();
     for p in prepared {
@@ -449,7 +455,48 @@ pub fn run_real(s: &ScenarioFile, opts: &ScenarioOptions, err: &mut dyn Write) -
         .map(|h| h.join().unwrap_or(EXIT_ERROR))
         .collect();
     hub.stop();
+    if let Some(path) = &opts.timeline {
+        let log = record.lock().map(|l| l.clone()).unwrap_or_default();
+        let events = real_events(&log, &names, &codes);
+        let svg = timeline::render(&events, &names, s.name.as_deref().unwrap_or("scenario"));
+        if let Err(e) = crate::fsutil::write_atomic(path, svg.as_bytes()) {
+            let _ = writeln!(err, "error: cannot write {}: {e}", path.display());
+            return EXIT_ERROR;
+        }
+    }
     summary_code(&codes)
+}
+
+/// Timeline events of a real-time run, from the hub's record: the messages
+/// at their senders' robot times, and each robot's end at its last message
+/// (the hub does not see waits).
+fn real_events(
+    log: &[(crate::net::wire::Message, Vec<String>)],
+    names: &[String],
+    codes: &[i32],
+) -> Vec<Event> {
+    let index = |n: &str| names.iter().position(|x| x == n);
+    let mut last = vec![0i64; names.len()];
+    let mut events = Vec::new();
+    for (msg, receivers) in log {
+        if let Some(i) = index(&msg.from) {
+            last[i] = last[i].max(msg.time);
+        }
+        events.push(Event::Sent {
+            time: msg.time,
+            msg: msg.clone(),
+            to: receivers.iter().filter_map(|r| index(r)).collect(),
+        });
+    }
+    for (robot, code) in codes.iter().enumerate() {
+        events.push(Event::Finished {
+            time: last.get(robot).copied().unwrap_or(0),
+            robot,
+            code: *code,
+            reason: None,
+        });
+    }
+    events
 }
 
 /// Writes whole lines to stdout or stderr with a prefix.
