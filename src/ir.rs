@@ -7,7 +7,7 @@
 use std::rc::Rc;
 
 use crate::ast::{BinOp, PosWord, PropCmd, SwitchCmd};
-use crate::interp::value::{NativeDef, Value};
+use crate::interp::value::{NativeDef, Text, Value};
 use crate::source::Span;
 
 /// Where a variable lives.
@@ -62,7 +62,7 @@ pub enum Expr {
     Get(Place, Span),
     /// A global slot, with the name as written at the read (for the error
     /// when the slot's definition has not run yet).
-    Global(u32, Rc<str>, Span),
+    Global(u32, Text, Span),
     List(Vec<Expr>),
     Map(Vec<(Expr, Expr)>, Span),
     Neg(Box<Expr>, Span),
@@ -81,7 +81,7 @@ pub enum Expr {
     /// A call of a builtin known at resolve time.
     CallNative(&'static NativeDef, Vec<Expr>, Span),
     Index(Box<Expr>, Box<Expr>, Span),
-    Field(Box<Expr>, Rc<str>, Span),
+    Field(Box<Expr>, Text, Span),
     Closure(Rc<FuncProto>, Vec<Capture>),
 }
 
@@ -108,7 +108,7 @@ pub enum Stmt {
     /// `obj[index] = value` (boxed: statements stay small).
     SetIndex(Box<(Expr, Expr, Expr, Span)>),
     /// `obj.field = value`.
-    SetField(Box<(Expr, Rc<str>, Expr, Span)>),
+    SetField(Box<(Expr, Text, Expr, Span)>),
     If(Vec<(Expr, Vec<Stmt>)>, Vec<Stmt>),
     While(Expr, Vec<Stmt>),
     ForRange(Box<ForRange>),

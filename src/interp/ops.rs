@@ -2,6 +2,7 @@
 //! float division, `//` floor division, `%` floor modulo (the sign of the
 //! divisor, as in Python), `+` also joins strings and lists.
 
+use crate::interp::value::Text;
 use std::cmp::Ordering;
 use std::rc::Rc;
 
@@ -168,7 +169,7 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
             let mut s = String::with_capacity(a.len() + b.len());
             s.push_str(a);
             s.push_str(b);
-            Ok(Value::Str(Rc::from(s)))
+            Ok(Value::Str(Text::from(s)))
         }
         (BinOp::Add, Value::List(a), Value::List(b)) => {
             let mut v = a.borrow().clone();

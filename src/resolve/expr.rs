@@ -1,6 +1,6 @@
 //! Resolving expressions.
 
-use std::rc::Rc;
+use crate::interp::value::Text;
 
 use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
@@ -32,7 +32,7 @@ impl Resolver {
             ExprKind::Bool(b) => Expr::Const(Value::Bool(*b)),
             ExprKind::Int(n) => Expr::Const(Value::Int(*n)),
             ExprKind::Float(x) => Expr::Const(Value::Float(*x)),
-            ExprKind::Str(s) => Expr::Const(Value::Str(Rc::from(s.as_str()))),
+            ExprKind::Str(s) => Expr::Const(Value::Str(Text::from(s.as_str()))),
             ExprKind::Name(n) => self.name(n, span),
             ExprKind::List(items) => Expr::List(items.iter().map(|x| self.expr(x)).collect()),
             ExprKind::Map(kvs) => Expr::Map(
@@ -53,7 +53,7 @@ impl Resolver {
                 if let Some(member) = self.module_member(obj, field) {
                     return member;
                 }
-                Expr::Field(Box::new(self.expr(obj)), Rc::from(field.name.as_str()), span)
+                Expr::Field(Box::new(self.expr(obj)), Text::from(field.name.as_str()), span)
             }
             ExprKind::Func(def) => self.function(def),
         }
@@ -135,7 +135,7 @@ impl Resolver {
     /// Reads a place; a global read keeps the name as written at `span`.
     pub(super) fn read(&self, place: Place, name: &str, span: Span) -> Expr {
         match place {
-            Place::Global(slot) => Expr::Global(slot, Rc::from(self.spelled(name, span)), span),
+            Place::Global(slot) => Expr::Global(slot, Text::from(self.spelled(name, span)), span),
             _ => Expr::Get(place, span),
         }
     }

@@ -1,5 +1,6 @@
 //! Resolving statements, function and macro bodies, and modules.
 
+use crate::interp::value::Text;
 use std::collections::HashSet;
 use std::path::PathBuf;
 use std::rc::Rc;
@@ -368,7 +369,7 @@ impl Resolver {
                 let v = self.expr(value);
                 out.push(Stmt::SetField(Box::new((
                     o,
-                    Rc::from(field.name.as_str()),
+                    Text::from(field.name.as_str()),
                     v,
                     span,
                 ))));

@@ -1,6 +1,6 @@
 //! Builtins (LANGUAGE.md §5): always in scope, shadowable by declarations.
 
-use std::rc::Rc;
+use crate::interp::value::Text;
 
 use rand_chacha::rand_core::Rng;
 
@@ -454,7 +454,7 @@ fn join(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         return rt_err("`join` expects a list and a separator string", span);
     };
     let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
-    Ok(Value::Str(Rc::from(parts.join(sep))))
+    Ok(Value::Str(Text::from(parts.join(sep))))
 }
 
 fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {

@@ -8,6 +8,7 @@
 //! with learned values under `q`, then how it was learned. A missing door
 //! is simply absent from the inner map.
 
+use crate::interp::value::Text;
 use std::rc::Rc;
 
 use indexmap::IndexMap;
@@ -35,15 +36,18 @@ fn table_value(g: &Graph, values: &[f64], ints: bool) -> Value {
     for (s, name) in g.states().iter().enumerate() {
         let mut row = IndexMap::new();
         for (a, &t) in g.range(s).zip(g.targets_of(s)) {
-            row.insert(Key::Str(g.name(t as usize).clone()), number(values[a], ints));
+            row.insert(
+                Key::Str(Text::from(&**g.name(t as usize))),
+                number(values[a], ints),
+            );
         }
-        rows.insert(Key::Str(name.clone()), Value::map(row));
+        rows.insert(Key::Str(Text::from(&**name)), Value::map(row));
     }
     Value::map(rows)
 }
 
 fn states_value(g: &Graph) -> Value {
-    Value::list(g.states().iter().map(|s| Value::Str(s.clone())).collect())
+    Value::list(g.states().iter().map(|s| Value::Str(Text::from(&**s))).collect())
 }
 
 /// R as an rsx value (whole rewards print as ints).
@@ -60,7 +64,7 @@ pub fn qtable_to_value(t: &QTable) -> Value {
     out.insert(key("states"), states_value(&t.graph));
     let m = &t.meta;
     if let Some(g) = &m.goal {
-        out.insert(key("goal"), Value::Str(g.clone()));
+        out.insert(key("goal"), Value::Str(Text::from(&**g)));
     }
     out.insert(key("q"), table_value(&t.graph, &t.q, t.ints));
     let mut put = |k: &str, v: Option<Value>| {
@@ -89,7 +93,7 @@ pub fn qtable_to_value(t: &QTable) -> Value {
 /// A state name given by the program.
 pub fn state_name(v: &Value, what: &str) -> QResult<Rc<str>> {
     match v {
-        Value::Str(s) => Ok(s.clone()),
+        Value::Str(s) => Ok(Rc::from(&**s)),
         other => Err(QErr::new(format!(
             "{what} must be a state name (a string), not {}",
             other.type_name()
@@ -119,7 +123,7 @@ pub fn list_items(v: &Value, what: &str) -> QResult<Vec<Value>> {
 
 fn key_name(k: &Key, what: &str) -> QResult<Rc<str>> {
     match k {
-        Key::Str(s) => Ok(s.clone()),
+        Key::Str(s) => Ok(Rc::from(&**s)),
         other => Err(QErr::new(format!(
             "{what} must be state names (strings), not {}",
             other.to_value().type_name()

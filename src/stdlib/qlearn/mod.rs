@@ -14,6 +14,7 @@ pub mod policy;
 pub mod progress;
 pub mod train;
 
+use crate::interp::value::Text;
 use std::path::Path;
 use std::rc::Rc;
 use std::sync::atomic::Ordering;
@@ -199,7 +200,7 @@ fn path(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         let p = policy::path(&t, start, goal)?;
         Ok(Value::list(
             p.into_iter()
-                .map(|s| Value::Str(t.graph.name(s).clone()))
+                .map(|s| Value::Str(Text::from(&**t.graph.name(s))))
                 .collect(),
         ))
     })
@@ -210,7 +211,7 @@ fn best(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         let t = qtable_from_value(arg(&args, 0))?;
         let s = goal_of(&t.graph, arg(&args, 1), "state")?;
         Ok(match t.best(s) {
-            Some(a) => Value::Str(t.graph.name(t.graph.targets()[a] as usize).clone()),
+            Some(a) => Value::Str(Text::from(&**t.graph.name(t.graph.targets()[a] as usize))),
             None => Value::Nil,
         })
     })
