@@ -46,7 +46,12 @@ pub struct Closure {
     pub upvals: Box<[Rc<RefCell<Value>>]>,
 }
 
+// The tag is a whole word so that every payload starts at offset 8:
+// moving a value then copies two words, never the odd bytes a one-byte
+// tag and a `bool` payload would leave between them (copies like those
+// defeat store-to-load forwarding on every value a call returns).
 #[derive(Clone, Debug, Default)]
+#[repr(u64)]
 pub enum Value {
     #[default]
     Nil,
