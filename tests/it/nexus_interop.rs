@@ -6,15 +6,13 @@
 //! holds motion, and broken, hostile or silent servers end the run with a
 //! clear error instead of a hang.
 
-mod nexus_support;
-
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use nexus_support::{server, Raw};
+use crate::nexus_support::{server, Raw};
 use rsx::nexus::frame::{Frame, Framer};
 use rsx::run::{run_program, Program, RunOptions, TargetSpec};
 use rsx::sink::Captured;

@@ -1,6 +1,5 @@
 //! Shared helpers for the Nexus tests: reading the wire captures in
 //! tests/fixtures/nexus (copied from shared/fixtures/nexus).
-#![allow(dead_code)]
 
 use std::path::PathBuf;
 

@@ -3,9 +3,7 @@
 //! oversized and deeply nested input never panics and never grows memory
 //! past the frame limit.
 
-mod nexus_support;
-
-use nexus_support::{read, Dir, FIXTURES};
+use crate::nexus_support::{read, Dir, FIXTURES};
 use proptest::prelude::*;
 use rsx::nexus::frame::{Frame, Framer};
 use rsx::nexus::{client_msg, server_msg, MAX_DEPTH, MAX_MSG_BYTES};

@@ -6,7 +6,7 @@
 use rsx::parser::parse;
 use rsx::source::FileId;
 
-const GRAMMAR: &str = include_str!("../grammar/rsx.ebnf");
+const GRAMMAR: &str = include_str!("../../grammar/rsx.ebnf");
 
 /// The snippets after `(* TAG:` on each line, up to the last `*)` of that
 /// line, with `⏎` standing for a line break; and the line they are on.

@@ -5,12 +5,10 @@
 //! timing-dependent heartbeats. Replies to requests a capture left out
 //! (one capture dropped its pings) are not expected.
 
-mod nexus_support;
-
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use nexus_support::{read, server_with, shape, Dir, Raw};
+use crate::nexus_support::{read, server_with, shape, Dir, Raw};
 use rsx::nexus::server::ServerConfig;
 use rsx::robot::pod::PodConfig;
 

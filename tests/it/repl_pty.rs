@@ -7,7 +7,6 @@
 //! expected text is one that the typed input does not itself contain (the
 //! line editor echoes what is typed), and nothing depends on the terminal
 //! size (the pty has none; the editor then assumes 80 columns).
-#![cfg(unix)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

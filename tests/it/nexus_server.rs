@@ -5,13 +5,11 @@
 //! `wait`, the last client stopping the pods, and clients that send
 //! garbage, oversized messages or stop reading without disturbing others.
 
-mod nexus_support;
-
 use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
-use nexus_support::{server, Raw};
+use crate::nexus_support::{server, Raw};
 
 fn quick(seq: u32, text: &str) -> String {
     format!("<msg id=\"{}\"><runQuickScript podId=\"1\" seq=\"{seq}\" scriptName=\"t\">{text}</runQuickScript></msg>", seq + 100)

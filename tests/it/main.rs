@@ -1,0 +1,20 @@
+//! The integration tests, as one test binary (one link instead of one per file).
+
+mod golden;
+mod grammar;
+mod nesting;
+mod net_hub;
+mod net_process;
+mod nexus_interop;
+mod nexus_replay;
+mod nexus_server;
+#[allow(dead_code)]
+mod nexus_support;
+mod nexus_wire;
+mod no_panic;
+mod qlearn_interrupt;
+mod repl_piped;
+#[cfg(unix)]
+mod repl_pty;
+mod rooms_example;
+mod roundtrip;
