@@ -7,8 +7,8 @@
 use std::rc::Rc;
 
 use crate::ast::{BinOp, PosWord, PropCmd, SwitchCmd};
-use crate::interp::value::{NativeDef, Text, Value};
 use crate::source::Span;
+use crate::value::{NativeDef, Text, Value};
 
 /// Where a variable lives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

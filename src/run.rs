@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::diag::{self, Diagnostic};
+use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::parser;
 use crate::resolve::{Chunk, Resolver};
@@ -198,30 +199,30 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         }
     };
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
-    let mut interp = Interp::new(robot, out, opts.seed);
-    interp.set_interrupt(interrupt);
-    interp.args = opts.args.clone();
-    interp.net_config = crate::net::NetConfig {
+    let mut interp = Interp::new(Host::new(robot, out, opts.seed));
+    interp.host.set_interrupt(interrupt);
+    interp.host.args = opts.args.clone();
+    crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
         hub: opts.hub.clone(),
         robot: opts.robot.clone(),
         token: opts.token.clone(),
         report_every: opts.report_every,
     };
     if opts.trace {
-        interp.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
+        interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
     let result = interp.run_chunk(chunk);
-    let _ = interp.out.flush();
-    if let Some(t) = interp.trace.as_mut() {
+    let _ = interp.host.out.flush();
+    if let Some(t) = interp.host.trace.as_mut() {
         let _ = t.flush();
     }
-    if let Some(net) = interp.net.as_mut() {
+    if let Some(net) = crate::stdlib::msg::st(&mut interp.host).net.as_mut() {
         net.link.close();
     }
     match result {
         Ok(_) => EXIT_OK,
         Err(e) => {
-            interp.robot.stop();
+            interp.host.robot.stop();
             match &e.kind {
                 StopKind::Halt(reason) => {
                     let _ = writeln!(sinks.err, "halted: {reason}");

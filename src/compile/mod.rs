@@ -17,6 +17,7 @@ use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 
 use crate::diag::{self, Diagnostic};
+use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::robot::clock::VirtualClock;
 use crate::robot::pod::PodConfig;
@@ -158,14 +159,14 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     // What the program prints is not part of the script: it goes to the
     // diagnostics stream.
     let out = std::mem::replace(&mut sinks.err, Box::new(std::io::sink()));
-    let mut interp = Interp::new(Box::new(recorder), out, opts.seed);
-    interp.args = opts.args.clone();
+    let mut interp = Interp::new(Host::new(Box::new(recorder), out, opts.seed));
+    interp.host.args = opts.args.clone();
     if let Some(flag) = &opts.interrupt {
-        interp.set_interrupt(flag.clone());
+        interp.host.set_interrupt(flag.clone());
     }
     let result = interp.run_chunk(chunk);
-    let _ = interp.out.flush();
-    sinks.err = std::mem::replace(&mut interp.out, Box::new(std::io::sink()));
+    let _ = interp.host.out.flush();
+    sinks.err = std::mem::replace(&mut interp.host.out, Box::new(std::io::sink()));
     if let Err(e) = result {
         let d = match &e.kind {
             StopKind::Error => e.to_diagnostic(),

@@ -3,12 +3,13 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use super::error::{rt_err, RtError, RtResult};
 use super::exec::list_index;
-use super::value::{Closure, Key, Value};
 use super::{Flow, Interp, MAX_CALL_DEPTH};
 use crate::ir::{Capture, ChainOp, Expr, Place};
 use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::Ctx;
+use crate::value::{Closure, Key, Value};
 
 impl Interp {
     #[inline]
@@ -46,21 +47,21 @@ impl Interp {
             Expr::BinaryInt(op, a, y, span) => {
                 let l = self.eval(a)?;
                 if let Value::Int(x) = l {
-                    if let Some(v) = super::ops::int_fast(*op, x, *y) {
+                    if let Some(v) = crate::value::ops::int_fast(*op, x, *y) {
                         return Ok(v);
                     }
                 }
-                super::ops::binary(*op, l, Value::Int(*y), *span)
+                crate::value::ops::binary(*op, l, Value::Int(*y), *span)
             }
             Expr::Binary(op, a, b, span) => {
                 let l = self.eval(a)?;
                 let r = self.eval(b)?;
                 if let (Value::Int(x), Value::Int(y)) = (&l, &r) {
-                    if let Some(v) = super::ops::int_fast(*op, *x, *y) {
+                    if let Some(v) = crate::value::ops::int_fast(*op, *x, *y) {
                         return Ok(v);
                     }
                 }
-                super::ops::binary(*op, l, r, *span)
+                crate::value::ops::binary(*op, l, r, *span)
             }
             Expr::Call(f, args, span) => {
                 let fv = self.eval(f)?;
@@ -93,7 +94,7 @@ impl Interp {
                 Ok(Value::list(out))
             }
             Expr::Map(kvs, span) => {
-                let mut m = super::value::MapData::with_capacity_and_hasher(kvs.len(), Default::default());
+                let mut m = crate::value::MapData::with_capacity_and_hasher(kvs.len(), Default::default());
                 for (k, v) in kvs {
                     let kv = self.eval(k)?;
                     let Some(key) = Key::from_value(&kv) else {
@@ -112,7 +113,7 @@ impl Interp {
             }
             Expr::Neg(x, span) => {
                 let v = self.eval(x)?;
-                super::ops::neg(v, *span)
+                crate::value::ops::neg(v, *span)
             }
             Expr::Not(x) => Ok(Value::Bool(!self.eval(x)?.truthy())),
             Expr::And(a, b) => {
@@ -135,7 +136,7 @@ impl Interp {
                 for a in args {
                     vals.push(self.eval(a)?);
                 }
-                (def.func)(self, vals, *span)
+                (def.func)(&mut Ctx::new(self, *span, &[]), &vals, *span)
             }
             Expr::Index(a, i, span) => {
                 let o = self.eval(a)?;
@@ -205,12 +206,12 @@ impl Interp {
                 ChainOp::Binary(op, span) => {
                     let r = self.eval(x)?;
                     if let (Value::Int(a), Value::Int(b)) = (&acc, &r) {
-                        if let Some(v) = super::ops::int_fast(*op, *a, *b) {
+                        if let Some(v) = crate::value::ops::int_fast(*op, *a, *b) {
                             acc = v;
                             continue;
                         }
                     }
-                    super::ops::binary(*op, acc, r, *span)?
+                    crate::value::ops::binary(*op, acc, r, *span)?
                 }
             };
         }
@@ -243,7 +244,7 @@ impl Interp {
                 if let Value::Int(x) = l {
                     return Ok(op.compare(x.cmp(y)));
                 }
-                Ok(super::ops::binary(*op, l, Value::Int(*y), *span)?.truthy())
+                Ok(crate::value::ops::binary(*op, l, Value::Int(*y), *span)?.truthy())
             }
             Expr::Binary(op, a, b, span) if op.is_comparison() => {
                 let l = self.eval(a)?;
@@ -251,7 +252,7 @@ impl Interp {
                 if let (Value::Int(x), Value::Int(y)) = (&l, &r) {
                     return Ok(op.compare(x.cmp(y)));
                 }
-                Ok(super::ops::binary(*op, l, r, *span)?.truthy())
+                Ok(crate::value::ops::binary(*op, l, r, *span)?.truthy())
             }
             _ => Ok(self.eval(e)?.truthy()),
         }
@@ -308,9 +309,8 @@ impl Interp {
                 }
             }
             Value::Native(def) => {
-                let args: Vec<Value> = self.stack.drain(base..).collect();
-                let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
-                if !ok {
+                if !def.takes(n) {
+                    self.stack.truncate(base);
                     return rt_err(
                         format!(
                             "`{}` got {n} argument{}, which it does not take",
@@ -320,7 +320,8 @@ impl Interp {
                         span,
                     );
                 }
-                (def.func)(self, args, span)
+                let args: Vec<Value> = self.stack.drain(base..).collect();
+                (def.func)(&mut Ctx::new(self, span, &[]), &args, span)
             }
             other => {
                 self.stack.truncate(base);

@@ -1,10 +1,10 @@
 //! Executing statements.
 
-use super::error::{rt_err, RtError, RtResult};
-use super::value::{Key, Value};
 use super::{Flow, Interp, MAX_CALL_DEPTH};
 use crate::ir::{Expr, Place, Stmt};
 use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::{Key, Value};
 
 impl Interp {
     pub(crate) fn exec_block(&mut self, stmts: &[Stmt]) -> RtResult<Flow> {
@@ -355,7 +355,7 @@ impl Interp {
             origin: span,
             defined: proto.span,
         };
-        let times = match self.robot.macro_start(call) {
+        let times = match self.host.robot.macro_start(call) {
             crate::robot::MacroAction::Skip => return Ok(()),
             crate::robot::MacroAction::Once => 1,
             crate::robot::MacroAction::Run => times,
@@ -383,11 +383,11 @@ impl Interp {
                     break Err(e);
                 }
             }
-            if let Err(e) = self.robot.macro_step(&proto.name) {
+            if let Err(e) = self.host.robot.macro_step(&proto.name) {
                 break Err(Box::new(RtError::new(e.message, span)));
             }
         };
-        self.robot.macro_end(&proto.name);
+        self.host.robot.macro_end(&proto.name);
         self.stack.truncate(base);
         self.base = saved.0;
         self.closure = saved.1;

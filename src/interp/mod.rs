@@ -5,31 +5,23 @@
 //! shared cells, globals in a vector. Motion statements are evaluated to
 //! typed robot commands and run to completion on the [`Robot`] target.
 
-pub mod error;
 mod eval;
 mod exec;
-mod ops;
-mod report;
-pub use ops::compare;
 mod robot;
-pub mod value;
 
 use std::cell::RefCell;
-use std::io::Write;
 use std::rc::Rc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use rand_chacha::rand_core::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-
+use crate::host::Host;
 use crate::ir::{MacroProto, Stmt};
 use crate::resolve::Chunk;
-use crate::robot::Robot;
 use crate::source::Span;
+use crate::value::native::Engine;
 
-pub use error::{RtError, RtResult, StopKind};
-use value::{Closure, Value};
+pub use crate::value::error::{RtError, RtResult, StopKind};
+use crate::value::{Closure, Value};
 
 /// Deepest call nesting before a clean "too deep" error (the interpreter
 /// runs on a thread with a large stack, see `cli`).
@@ -54,29 +46,14 @@ pub struct Interp {
     module_done: Vec<bool>,
     macro_stack: Vec<u32>,
     depth: usize,
-    pub robot: Box<dyn Robot>,
-    pub out: Box<dyn Write>,
-    pub trace: Option<Box<dyn Write>>,
-    pub rng: ChaCha8Rng,
-    pub seed: u64,
-    /// Random streams handed out so far to natives that need a generator
-    /// of their own (`qlearn.train`: stream n of `seed` for its n-th call).
-    pub streams: u64,
-    pub interrupt: Arc<AtomicBool>,
-    /// Messaging state, once the program talks to a hub.
-    pub net: Option<crate::net::Messenger>,
-    /// How to reach the hub (`--hub`, `--robot`, a scenario).
-    pub net_config: crate::net::NetConfig,
-    /// Set when the whole system must halt (a `halt` message).
-    pub halt: crate::net::HaltSignal,
-    /// The program's command-line arguments (`args()`).
-    pub args: Vec<String>,
+    /// The robot, sinks, random streams and module state.
+    pub host: Host,
     /// Steps between interrupt checks.
     tick: u32,
 }
 
 impl Interp {
-    pub fn new(robot: Box<dyn Robot>, out: Box<dyn Write>, seed: u64) -> Interp {
+    pub fn new(host: Host) -> Interp {
         Interp {
             globals: Vec::new(),
             stack: Vec::with_capacity(1024),
@@ -88,17 +65,7 @@ impl Interp {
             module_done: Vec::new(),
             macro_stack: Vec::new(),
             depth: 0,
-            robot,
-            out,
-            trace: None,
-            rng: ChaCha8Rng::seed_from_u64(seed),
-            seed,
-            streams: 0,
-            interrupt: Arc::new(AtomicBool::new(false)),
-            net: None,
-            net_config: crate::net::NetConfig::default(),
-            halt: crate::net::HaltSignal::default(),
-            args: Vec::new(),
+            host,
             tick: 0,
         }
     }
@@ -182,55 +149,46 @@ impl Interp {
     }
 
     /// Calls any function value (used by natives that take callbacks).
-    pub fn call_value(&mut self, f: &Value, args: Vec<Value>, span: Span) -> RtResult<Value> {
+    pub fn call_value(&mut self, f: &Value, args: &[Value], span: Span) -> RtResult<Value> {
         let base = self.stack.len();
-        let n = args.len();
-        self.stack.extend(args);
-        self.call_at(f.clone(), base, n, span)
+        self.stack.extend_from_slice(args);
+        self.call_at(f.clone(), base, args.len(), span)
     }
 
     /// Asks a running program to stop at its next step.
     pub fn interrupt_handle(&self) -> Arc<AtomicBool> {
-        self.interrupt.clone()
+        self.host.interrupt.clone()
     }
 
     #[inline]
     fn check_interrupt(&mut self, span: Span) -> RtResult<()> {
         self.tick = self.tick.wrapping_add(1);
-        if self.tick & 0x3ff == 0 && self.interrupt.load(Ordering::Relaxed) {
-            return Err(self.stop_error(span));
+        if self.tick & 0x3ff == 0 && self.host.interrupted() {
+            return Err(stop_error(&self.host, span));
         }
         Ok(())
-    }
-
-    /// The error that ends a program whose interrupt flag is set: a halt
-    /// when the system was told to halt, else an interruption (Ctrl-C).
-    pub fn stop_error(&self, span: Span) -> Box<RtError> {
-        match self.halt.reason() {
-            Some(reason) => Box::new(RtError::halt(reason, span)),
-            None => Box::new(RtError::interrupted(span)),
-        }
-    }
-
-    /// Uses `halt` (shared with whoever may raise it) and its flag.
-    pub fn set_halt(&mut self, halt: crate::net::HaltSignal) {
-        self.interrupt = halt.flag();
-        self.halt = halt;
-    }
-
-    /// Makes `halt` share this interpreter's interrupt flag.
-    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
-        self.interrupt = flag.clone();
-        self.halt = crate::net::HaltSignal::new(flag);
-    }
-
-    /// Writes one line of `print` output.
-    pub fn write_out(&mut self, text: &str, span: Span) -> RtResult<()> {
-        let r = self.out.write_all(text.as_bytes());
-        r.map_err(|e| Box::new(RtError::new(format!("cannot write output: {e}"), span)))
     }
 
     pub(crate) fn new_cell(v: Value) -> Value {
         Value::Cell(Rc::new(RefCell::new(v)))
     }
+}
+
+impl Engine for Interp {
+    fn host(&mut self) -> &mut Host {
+        &mut self.host
+    }
+
+    fn call(&mut self, f: &Value, args: &[Value], span: Span) -> RtResult<Value> {
+        self.call_value(f, args, span)
+    }
+
+    fn call_macro(&mut self, name: &str, count: i64, span: Span) -> RtResult<bool> {
+        self.call_macro_named(name, count, span)
+    }
+}
+
+/// The error that ends a program whose interrupt flag is set.
+pub fn stop_error(host: &Host, span: Span) -> Box<RtError> {
+    Box::new(RtError::stopped(&host.halt, span))
 }

@@ -1,12 +1,12 @@
 //! Evaluating motion statements into typed robot commands and running them.
 
-use super::error::{rt_err, RtError, RtResult};
-use super::value::Value;
 use super::Interp;
 use crate::ast::SwitchCmd;
 use crate::ir::{Expr, GroupIr, ListIr, PosIr, RobotIr, RobotIrKind};
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
 use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::Value;
 
 /// Source spans of a command's arguments, per group: the servo items and
 /// the value.
@@ -167,23 +167,23 @@ impl Interp {
         spans: &[(Vec<Span>, Span)],
         span: Span,
     ) -> RtResult<()> {
-        if self.interrupt.load(std::sync::atomic::Ordering::Relaxed) {
-            return Err(self.stop_error(span));
+        if self.host.interrupted() {
+            return Err(super::stop_error(&self.host, span));
         }
-        let start = self.robot.now_ms();
-        match self.robot.exec_at(cmd, span) {
+        let start = self.host.robot.now_ms();
+        match self.host.robot.exec_at(cmd, span) {
             Ok(()) => {
-                if let Some(t) = self.trace.as_mut() {
+                if let Some(t) = self.host.trace.as_mut() {
                     let line = format!(
                         "[{:>7.3}s] {}  {}\n",
                         start as f64 / 1000.0,
-                        self.robot.label(),
+                        self.host.robot.label(),
                         cmd
                     );
                     // A trace that cannot be written must not stop the robot.
                     let _ = t.write_all(line.as_bytes());
                 }
-                self.report_position_if_due(span)
+                crate::stdlib::msg::report_position_if_due(&mut self.host, span)
             }
             Err(e) => {
                 let at = match e.at {
@@ -196,7 +196,7 @@ impl Interp {
                     ArgRef::Value { group } => spans.get(group).map(|(_, v)| *v).unwrap_or(span),
                 };
                 if e.message == "interrupted" {
-                    return Err(self.stop_error(at));
+                    return Err(super::stop_error(&self.host, at));
                 }
                 let mut err = RtError::new(e.message, at);
                 if let Some(h) = e.hint {

@@ -3,7 +3,7 @@
 use indexmap::IndexMap;
 use serde_json::Value as Json;
 
-use crate::interp::value::{Key, Value};
+use crate::value::{Key, Value};
 
 /// JSON for a value: lists, maps (keys become strings), numbers, strings,
 /// booleans and nil. Functions cannot be sent.

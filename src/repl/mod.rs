@@ -63,7 +63,7 @@ pub fn run(opts: &RunOptions) -> i32 {
         println!(
             "rsx {} on {} ({}). Type :help for help, Ctrl-D to leave.",
             env!("CARGO_PKG_VERSION"),
-            session.interp.robot.label(),
+            session.interp.host.robot.label(),
             target_name(opts)
         );
     }

@@ -1,8 +1,8 @@
 //! What the REPL shows: expression results, the `:servos` table and the
 //! `:time` line.
 
-use crate::interp::value::Value;
 use crate::robot::pod::{Pod, ServoKind, PROP_NAMES};
+use crate::value::Value;
 
 /// The text shown for an expression's value, or None for `nil`. Values are
 /// shown as they appear inside a list (`repr`): strings quoted, so `"42"`

@@ -15,6 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use crate::diag::{self, Diagnostic};
+use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::parser;
 use crate::repl::input::{entry_source, is_meta};
@@ -65,11 +66,11 @@ impl Session {
         let opts = &opts;
         let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
-        let mut interp = Interp::new(robot, out, opts.seed);
-        interp.set_interrupt(interrupt.clone());
+        let mut interp = Interp::new(Host::new(robot, out, opts.seed));
+        interp.host.set_interrupt(interrupt.clone());
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
-            interp.trace = Some(trace);
+            interp.host.trace = Some(trace);
             None
         } else {
             Some(trace)
@@ -128,13 +129,13 @@ impl Session {
         match result {
             Ok(value) => {
                 if let Some(shown) = value.as_ref().and_then(output::result_text) {
-                    let _ = writeln!(self.interp.out, "{shown}");
-                    let _ = self.interp.out.flush();
+                    let _ = writeln!(self.interp.host.out, "{shown}");
+                    let _ = self.interp.host.out.flush();
                 }
                 Outcome::Ok
             }
             Err(e) => {
-                self.interp.robot.stop();
+                self.interp.host.robot.stop();
                 self.interrupt.store(false, Ordering::SeqCst);
                 self.resolver.rollback(checkpoint);
                 match &e.kind {
@@ -165,37 +166,41 @@ impl Session {
         };
         match cmd {
             Meta::Help => self.say(&meta::help_text()),
-            Meta::Servos => match self.interp.robot.pod() {
+            Meta::Servos => match self.interp.host.robot.pod() {
                 Some(pod) => {
                     let table = output::servo_table(pod);
                     self.say(&table)
                 }
                 None => {
-                    let label = self.interp.robot.label();
+                    let label = self.interp.host.robot.label();
                     self.say(&format!(
                         "{label}: this target has no simulated pod to show; use prop(servo, name)\n"
                     ))
                 }
             },
             Meta::Time => {
-                let line = output::time_text(self.interp.robot.now_ms());
+                let line = output::time_text(self.interp.host.robot.now_ms());
                 self.say(&format!("{line}\n"))
             }
             Meta::Trace(on) => {
                 match on {
                     Some(true) => {
                         if let Some(t) = self.trace_parked.take() {
-                            self.interp.trace = Some(t);
+                            self.interp.host.trace = Some(t);
                         }
                     }
                     Some(false) => {
-                        if let Some(t) = self.interp.trace.take() {
+                        if let Some(t) = self.interp.host.trace.take() {
                             self.trace_parked = Some(t);
                         }
                     }
                     None => {}
                 }
-                let state = if self.interp.trace.is_some() { "on" } else { "off" };
+                let state = if self.interp.host.trace.is_some() {
+                    "on"
+                } else {
+                    "off"
+                };
                 self.say(&format!("trace {state}\n"))
             }
             Meta::Load(path) => match Program::load(&path) {
@@ -219,10 +224,17 @@ impl Session {
     /// too). Robot time goes on: the robot is the same.
     pub fn reset(self) -> (Session, Outcome) {
         let old = self.interp;
-        let mut interp = Interp::new(old.robot, old.out, self.seed);
-        interp.set_interrupt(self.interrupt.clone());
-        interp.trace = old.trace;
-        interp.net = old.net;
+        let mut old_host = old.host;
+        let mut host = Host::new(old_host.robot, old_host.out, self.seed);
+        host.set_interrupt(self.interrupt.clone());
+        host.trace = old_host.trace;
+        host.ext.insert(
+            old_host
+                .ext
+                .remove::<crate::stdlib::msg::MsgState>()
+                .unwrap_or_default(),
+        );
+        let interp = Interp::new(host);
         let mut session = Session {
             resolver: Resolver::new(),
             interp,
@@ -236,17 +248,17 @@ impl Session {
             interactive: self.interactive,
         };
         session.interrupt.store(false, Ordering::SeqCst);
-        let moved = session.interp.robot.reset();
+        let moved = session.interp.host.robot.reset();
         let interrupted = session.interrupt.swap(false, Ordering::SeqCst);
         let outcome = match moved {
             Ok(()) => session.say("reset: every definition is forgotten; the robot is at initpos\n"),
             Err(_) if interrupted => {
-                session.interp.robot.stop();
+                session.interp.host.robot.stop();
                 session.interrupted();
                 Outcome::Interrupted
             }
             Err(e) => {
-                session.interp.robot.stop();
+                session.interp.host.robot.stop();
                 session.report(&[Diagnostic::bare(format!(
                     "reset: definitions are forgotten, but the robot could not go to initpos: {}",
                     e.message
@@ -259,8 +271,8 @@ impl Session {
 
     /// Writes REPL output (tables, help) to the program's output stream.
     fn say(&mut self, text: &str) -> Outcome {
-        let _ = self.interp.out.write_all(text.as_bytes());
-        let _ = self.interp.out.flush();
+        let _ = self.interp.host.out.write_all(text.as_bytes());
+        let _ = self.interp.host.out.flush();
         Outcome::Ok
     }
 
@@ -286,8 +298,8 @@ impl Session {
 
     /// Flushes printed output and the trace (before a prompt is shown).
     pub fn flush(&mut self) {
-        let _ = self.interp.out.flush();
-        if let Some(t) = self.interp.trace.as_mut() {
+        let _ = self.interp.host.out.flush();
+        if let Some(t) = self.interp.host.trace.as_mut() {
             let _ = t.flush();
         }
     }

@@ -1,13 +1,13 @@
 //! Resolving expressions.
 
-use crate::interp::value::Text;
+use crate::value::Text;
 
 use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
-use crate::interp::value::{NativeDef, Value};
 use crate::ir::{ChainOp, Expr, Place};
 use crate::source::Span;
+use crate::value::{NativeDef, Value};
 
 /// Operator chains with at least this many operations become one
 /// [`Expr::Chain`]; shorter ones stay nested [`Expr::Binary`] nodes (the

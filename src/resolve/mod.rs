@@ -23,10 +23,10 @@ use std::rc::Rc;
 
 use crate::ast::{self, Block, StmtKind};
 use crate::diag::Diagnostic;
-use crate::interp::value::NativeDef;
 use crate::ir::{Capture, MacroProto, Place, Stmt};
 use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
+use crate::value::NativeDef;
 
 /// What a top-level name is bound to.
 #[derive(Clone, Debug)]

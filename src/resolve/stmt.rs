@@ -1,6 +1,6 @@
 //! Resolving statements, function and macro bodies, and modules.
 
-use crate::interp::value::Text;
+use crate::value::Text;
 use std::collections::HashSet;
 use std::path::PathBuf;
 use std::rc::Rc;
@@ -10,11 +10,11 @@ use super::{
 };
 use crate::ast::{self, ExprKind, StmtKind};
 use crate::diag::Diagnostic;
-use crate::interp::value::Value;
 use crate::ir::{Expr, FuncProto, MacroProto, Place, Stmt};
 use crate::parser;
 use crate::source::{SourceMap, Span};
 use crate::stdlib::ModuleDef;
+use crate::value::Value;
 
 /// Where a module's text comes from.
 pub enum ModuleSource {

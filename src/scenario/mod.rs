@@ -34,6 +34,7 @@ use std::sync::Arc;
 use serde::Deserialize;
 
 use crate::diag;
+use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::net::{HaltSignal, Messenger, NetConfig};
 use crate::robot::pod::PodConfig;
@@ -254,13 +255,13 @@ fn run_virtual_robot(
     );
     sim.set_world(world);
     let out = LineSink::new(sched.clone(), id, false);
-    let mut interp = Interp::new(Box::new(sim), Box::new(out), p.opts.seed);
-    interp.set_halt(halt);
-    interp.args = p.opts.args.clone();
+    let mut interp = Interp::new(Host::new(Box::new(sim), Box::new(out), p.opts.seed));
+    interp.host.set_halt(halt);
+    interp.host.args = p.opts.args.clone();
     if p.opts.trace {
-        interp.trace = Some(Box::new(LineSink::new(sched.clone(), id, true)));
+        interp.host.trace = Some(Box::new(LineSink::new(sched.clone(), id, true)));
     }
-    interp.net_config = NetConfig {
+    crate::stdlib::msg::st(&mut interp.host).config = NetConfig {
         hub: Some("scenario".into()),
         robot: Some(p.name.clone()),
         token: None,
@@ -271,21 +272,21 @@ fn run_virtual_robot(
         id,
         name: p.name.clone(),
     };
-    interp.net = Some(Messenger::new(
+    crate::stdlib::msg::st(&mut interp.host).net = Some(Messenger::new(
         Box::new(link),
         "scenario".into(),
         p.opts.report_every,
         0,
     ));
     let result = interp.run_chunk(chunk);
-    let _ = interp.out.flush();
-    if let Some(t) = interp.trace.as_mut() {
+    let _ = interp.host.out.flush();
+    if let Some(t) = interp.host.trace.as_mut() {
         let _ = t.flush();
     }
     match result {
         Ok(_) => (EXIT_OK, None),
         Err(e) => {
-            interp.robot.stop();
+            interp.host.robot.stop();
             match &e.kind {
                 StopKind::Halt(r) => (EXIT_HALT, Some(format!("halted: {r}"))),
                 StopKind::Interrupted => (EXIT_INTERRUPTED, Some("interrupted".into())),

@@ -1,13 +1,15 @@
 //! Builtins (LANGUAGE.md §5): always in scope, shadowable by declarations.
 
-use crate::interp::value::Text;
+use crate::value::Text;
 
 use rand_chacha::rand_core::Rng;
 
-use crate::interp::error::{rt_err, RtError, RtResult};
-use crate::interp::value::{Key, NativeDef, Value};
-use crate::interp::Interp;
+use crate::host::Host;
 use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::Ctx;
+use crate::value::{Key, NativeDef, Value};
+use std::io::Write as _;
 
 /// Longest list `range` builds (protects memory).
 const MAX_RANGE: i64 = 50_000_000;
@@ -73,7 +75,8 @@ fn num_arg(f: &str, v: &Value, span: Span) -> RtResult<f64> {
     }
 }
 
-fn print(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let mut line = String::new();
     for (i, a) in args.iter().enumerate() {
         if i > 0 {
@@ -82,12 +85,14 @@ fn print(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         line.push_str(&a.display());
     }
     line.push('\n');
-    it.write_out(&line, span)?;
+    it.out
+        .write_all(line.as_bytes())
+        .map_err(|e| Box::new(RtError::new(format!("cannot write output: {e}"), span)))?;
     Ok(Value::Nil)
 }
 
-fn len(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let n = match arg(&args, 0) {
+fn len(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let n = match arg(args, 0) {
         Value::Str(s) => s.chars().count(),
         Value::List(l) => l.borrow().len(),
         Value::Map(m) => m.borrow().len(),
@@ -96,8 +101,8 @@ fn len(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::Int(n as i64))
 }
 
-fn to_str(_: &mut Interp, args: Vec<Value>, _: Span) -> RtResult<Value> {
-    Ok(match arg(&args, 0) {
+fn to_str(_: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    Ok(match arg(args, 0) {
         Value::Str(s) => Value::Str(s.clone()),
         other => Value::str(&other.display()),
     })
@@ -108,17 +113,14 @@ fn float_to_int(x: f64, f: &str, span: Span) -> RtResult<i64> {
         Ok(x as i64)
     } else {
         rt_err(
-            format!(
-                "`{f}`: {} does not fit in an int",
-                crate::interp::value::format_float(x)
-            ),
+            format!("`{f}`: {} does not fit in an int", crate::value::format_float(x)),
             span,
         )
     }
 }
 
-fn to_int(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    Ok(Value::Int(match arg(&args, 0) {
+fn to_int(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    Ok(Value::Int(match arg(args, 0) {
         Value::Int(n) => *n,
         Value::Float(x) => float_to_int(x.trunc(), "int", span)?,
         Value::Bool(b) => *b as i64,
@@ -130,8 +132,8 @@ fn to_int(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     }))
 }
 
-fn to_float(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    Ok(Value::Float(match arg(&args, 0) {
+fn to_float(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    Ok(Value::Float(match arg(args, 0) {
         Value::Int(n) => *n as f64,
         Value::Float(x) => *x,
         // Like `int(true)`: 1.0 and 0.0.
@@ -144,8 +146,8 @@ fn to_float(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     }))
 }
 
-fn abs(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    match arg(&args, 0) {
+fn abs(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    match arg(args, 0) {
         Value::Int(n) => match n.checked_abs() {
             Some(m) => Ok(Value::Int(m)),
             None => rt_err("integer overflow in `abs`", span),
@@ -155,10 +157,10 @@ fn abs(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     }
 }
 
-fn extreme(f: &str, args: Vec<Value>, span: Span, want: std::cmp::Ordering) -> RtResult<Value> {
-    let items: Vec<Value> = match args.as_slice() {
+fn extreme(f: &str, args: &[Value], span: Span, want: std::cmp::Ordering) -> RtResult<Value> {
+    let items: Vec<Value> = match args {
         [Value::List(l)] => l.borrow().clone(),
-        _ => args,
+        _ => args.to_vec(),
     };
     let mut best: Option<Value> = None;
     for v in items {
@@ -167,7 +169,7 @@ fn extreme(f: &str, args: Vec<Value>, span: Span, want: std::cmp::Ordering) -> R
         }
         best = match best {
             None => Some(v),
-            Some(b) => match crate::interp::compare(&v, &b) {
+            Some(b) => match crate::value::ops::compare(&v, &b) {
                 Some(o) if o == want => Some(v),
                 Some(_) => Some(b),
                 None => {
@@ -182,16 +184,16 @@ fn extreme(f: &str, args: Vec<Value>, span: Span, want: std::cmp::Ordering) -> R
     best.ok_or_else(|| Box::new(RtError::new(format!("`{f}` of an empty list"), span)))
 }
 
-fn min(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn min(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     extreme("min", args, span, std::cmp::Ordering::Less)
 }
 
-fn max(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn max(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     extreme("max", args, span, std::cmp::Ordering::Greater)
 }
 
-fn sqrt(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let x = num_arg("sqrt", arg(&args, 0), span)?;
+fn sqrt(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let x = num_arg("sqrt", arg(args, 0), span)?;
     if x < 0.0 {
         return rt_err(format!("`sqrt` of a negative number ({x})"), span);
     }
@@ -206,20 +208,20 @@ fn rounding(f: &str, args: &[Value], span: Span, op: fn(f64) -> f64) -> RtResult
     }
 }
 
-fn floor(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    rounding("floor", &args, span, f64::floor)
+fn floor(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    rounding("floor", args, span, f64::floor)
 }
 
-fn ceil(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    rounding("ceil", &args, span, f64::ceil)
+fn ceil(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    rounding("ceil", args, span, f64::ceil)
 }
 
-fn round(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn round(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     // f64::round rounds halves away from zero.
-    rounding("round", &args, span, f64::round)
+    rounding("round", args, span, f64::round)
 }
 
-fn range(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let (a, b, step) = match args.len() {
         1 => (0, int_arg("range", &args[0], span)?, 1),
         2 => (
@@ -259,20 +261,18 @@ fn range(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::list(out))
 }
 
-fn push(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let mut args = args.into_iter();
-    let (l, v) = (args.next().unwrap_or_default(), args.next().unwrap_or_default());
-    match &l {
+fn push(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    match arg(args, 0) {
         Value::List(list) => {
-            list.borrow_mut().push(v);
+            list.borrow_mut().push(arg(args, 1).clone());
             Ok(Value::Nil)
         }
         other => type_err("push", "a list", other, span),
     }
 }
 
-fn pop(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    match arg(&args, 0) {
+fn pop(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    match arg(args, 0) {
         Value::List(l) => l
             .borrow_mut()
             .pop()
@@ -281,23 +281,23 @@ fn pop(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     }
 }
 
-fn keys(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    match arg(&args, 0) {
+fn keys(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    match arg(args, 0) {
         Value::Map(m) => Ok(Value::list(m.borrow().keys().map(Key::to_value).collect())),
         other => type_err("keys", "a map", other, span),
     }
 }
 
-fn values(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    match arg(&args, 0) {
+fn values(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    match arg(args, 0) {
         Value::Map(m) => Ok(Value::list(m.borrow().values().cloned().collect())),
         other => type_err("values", "a map", other, span),
     }
 }
 
-fn has(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let needle = arg(&args, 1);
-    Ok(Value::Bool(match arg(&args, 0) {
+fn has(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let needle = arg(args, 1);
+    Ok(Value::Bool(match arg(args, 0) {
         Value::Map(m) => Key::from_value(needle).is_some_and(|k| m.borrow().contains_key(&k)),
         Value::List(l) => l.borrow().iter().any(|v| v.equals(needle)),
         Value::Str(s) => match needle {
@@ -308,12 +308,12 @@ fn has(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     }))
 }
 
-fn type_of(_: &mut Interp, args: Vec<Value>, _: Span) -> RtResult<Value> {
-    Ok(Value::str(arg(&args, 0).type_name()))
+fn type_of(_: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    Ok(Value::str(arg(args, 0).type_name()))
 }
 
-fn assert(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    if arg(&args, 0).truthy() {
+fn assert(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    if arg(args, 0).truthy() {
         return Ok(Value::Nil);
     }
     let msg = match args.get(1) {
@@ -323,13 +323,13 @@ fn assert(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     rt_err(msg, span)
 }
 
-fn error(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    rt_err(arg(&args, 0).display(), span)
+fn error(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    rt_err(arg(args, 0).display(), span)
 }
 
 /// A uniform integer in `lo..=hi` from the seeded generator, by rejection
 /// sampling on whole 64-bit draws (stable across rand versions).
-pub fn uniform(it: &mut Interp, lo: i64, hi: i64) -> i64 {
+pub fn uniform(it: &mut Host, lo: i64, hi: i64) -> i64 {
     let width = (hi as i128 - lo as i128 + 1) as u128;
     if width > u64::MAX as u128 {
         return it.rng.next_u64() as i64;
@@ -344,9 +344,10 @@ pub fn uniform(it: &mut Interp, lo: i64, hi: i64) -> i64 {
     }
 }
 
-fn random(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let a = int_arg("random", arg(&args, 0), span)?;
-    let b = int_arg("random", arg(&args, 1), span)?;
+fn random(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
+    let a = int_arg("random", arg(args, 0), span)?;
+    let b = int_arg("random", arg(args, 1), span)?;
     if a > b {
         return rt_err(
             format!("`random({a}, {b})`: the first bound is above the second"),
@@ -356,7 +357,8 @@ fn random(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::Int(uniform(it, a, b)))
 }
 
-fn time(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+fn time(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     it.robot
         .read_clock()
         .map(Value::Int)
@@ -367,14 +369,16 @@ fn robot_err(msg: String, span: Span) -> Box<RtError> {
     Box::new(RtError::new(msg, span))
 }
 
-fn pos(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let n = int_arg("pos", arg(&args, 0), span)?;
+fn pos(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
+    let n = int_arg("pos", arg(args, 0), span)?;
     it.robot.pos(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
-fn prop(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let n = int_arg("prop", arg(&args, 0), span)?;
-    let name = match arg(&args, 1) {
+fn prop(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
+    let n = int_arg("prop", arg(args, 0), span)?;
+    let name = match arg(args, 1) {
         Value::Str(s) => s.clone(),
         other => return type_err("prop", "a property name string (\"maxspd\")", other, span),
     };
@@ -384,12 +388,14 @@ fn prop(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         .map_err(|m| robot_err(m, span))
 }
 
-fn sensor(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let n = int_arg("sensor", arg(&args, 0), span)?;
+fn sensor(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
+    let n = int_arg("sensor", arg(args, 0), span)?;
     it.robot.sensor(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
-fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     if args.len() == 2 {
         let robot = match &args[0] {
             Value::Str(s) => s.to_string(),
@@ -401,7 +407,7 @@ fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value>
         };
         return super::msg::synchronize_with(it, &robot, ms, span);
     }
-    let ms = match arg(&args, 0) {
+    let ms = match arg(args, 0) {
         Value::Int(n) => *n,
         Value::Float(x) if x.is_finite() => x.round() as i64,
         other => return type_err("synchronize", "a time in ms", other, span),
@@ -414,31 +420,31 @@ fn synchronize(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value>
     }
     it.robot.sleep_ms(ms).map_err(|m| {
         if m == "interrupted" {
-            it.stop_error(span)
+            Box::new(RtError::stopped(&it.halt, span))
         } else {
             robot_err(m, span)
         }
     })?;
-    it.report_position_if_due(span)?;
+    super::msg::report_position_if_due(it, span)?;
     Ok(Value::Nil)
 }
 
-fn winsock(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    super::msg::winsock(it, args, span)
+fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    super::msg::winsock(cx, args, span)
 }
 
-fn start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    super::msg::start(it, args, span)
+fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    super::msg::start(cx, args, span)
 }
 
-fn sort(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let Value::List(l) = arg(&args, 0) else {
-        return type_err("sort", "a list", arg(&args, 0), span);
+fn sort(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let Value::List(l) = arg(args, 0) else {
+        return type_err("sort", "a list", arg(args, 0), span);
     };
     let mut items = l.borrow().clone();
     let mut failed = false;
     items.sort_by(|a, b| {
-        crate::interp::compare(a, b).unwrap_or_else(|| {
+        crate::value::ops::compare(a, b).unwrap_or_else(|| {
             failed = true;
             std::cmp::Ordering::Equal
         })
@@ -449,16 +455,16 @@ fn sort(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::list(items))
 }
 
-fn join(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let (Value::List(l), Value::Str(sep)) = (arg(&args, 0), arg(&args, 1)) else {
+fn join(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let (Value::List(l), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
         return rt_err("`join` expects a list and a separator string", span);
     };
     let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
     Ok(Value::Str(Text::from(parts.join(sep))))
 }
 
-fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let (Value::Str(s), Value::Str(sep)) = (arg(&args, 0), arg(&args, 1)) else {
+fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let (Value::Str(s), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
         return rt_err("`split` expects a string and a separator string", span);
     };
     if sep.is_empty() {
@@ -467,6 +473,7 @@ fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
 }
 
-fn args_of(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
+fn args_of(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
+    let it = cx.host();
     Ok(Value::list(it.args.iter().map(|a| Value::str(a)).collect()))
 }

@@ -6,7 +6,7 @@
 /// `max_args` `None` for any number.
 macro_rules! native {
     ($name:literal, $min:expr, $max:expr, $f:path) => {
-        $crate::interp::value::NativeDef {
+        $crate::value::NativeDef {
             name: $name,
             min_args: $min,
             max_args: $max,
@@ -20,7 +20,7 @@ pub mod msg;
 pub mod qlearn;
 mod world;
 
-use crate::interp::value::NativeDef;
+use crate::value::NativeDef;
 
 pub use self::core::BUILTINS;
 

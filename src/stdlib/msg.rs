@@ -11,14 +11,15 @@
 
 use indexmap::IndexMap;
 
-use crate::interp::error::{rt_err, RtError, RtResult};
-use crate::interp::value::{Key, NativeDef, Value};
-use crate::interp::Interp;
+use crate::host::Host;
 use crate::net::client::TcpLink;
 use crate::net::convert::{from_json, to_json};
 use crate::net::wire::Message;
-use crate::net::Messenger;
+use crate::net::{Messenger, NetConfig};
 use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::Ctx;
+use crate::value::{Key, NativeDef, Value};
 
 pub static NATIVES: &[NativeDef] = &[
     native!("send", 2, Some(3), send),
@@ -34,6 +35,20 @@ pub static NATIVES: &[NativeDef] = &[
     native!("name", 0, Some(0), name),
     native!("connected", 0, Some(0), connected),
 ];
+
+/// The messaging state a program keeps in its host: the connection, once
+/// it talks to a hub, and how to reach the hub (`--hub`, `--robot`, a
+/// scenario).
+#[derive(Default)]
+pub struct MsgState {
+    pub net: Option<Messenger>,
+    pub config: NetConfig,
+}
+
+/// The host's messaging state.
+pub fn st(host: &mut Host) -> &mut MsgState {
+    host.ext.slot::<MsgState>()
+}
 
 /// The default robot name when neither `--robot` nor a scenario gives one.
 const DEFAULT_NAME: &str = "robot";
@@ -64,11 +79,11 @@ fn ms_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
 }
 
 /// Connects (or reuses the connection) to the hub at `addr`.
-pub fn connect(it: &mut Interp, addr: Option<&str>, span: Span) -> RtResult<()> {
+pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
     it.robot
         .messaging_allowed()
         .map_err(|m| Box::new(RtError::new(m, span)))?;
-    let addr = match addr.map(str::to_string).or_else(|| it.net_config.hub.clone()) {
+    let addr = match addr.map(str::to_string).or_else(|| st(it).config.hub.clone()) {
         Some(a) => a,
         None => {
             return Err(Box::new(RtError::new("No connection", span).with_hint(
@@ -76,42 +91,42 @@ pub fn connect(it: &mut Interp, addr: Option<&str>, span: Span) -> RtResult<()> 
             )))
         }
     };
-    if let Some(net) = &it.net {
+    if let Some(net) = &st(it).net {
         if net.link.connected() && (net.addr == addr || addr.is_empty()) {
             return Ok(());
         }
     }
-    let name = it
-        .net_config
+    let name = st(it)
+        .config
         .robot
         .clone()
         .unwrap_or_else(|| DEFAULT_NAME.to_string());
-    let link = TcpLink::connect(&addr, &name, it.net_config.token.clone(), it.halt.clone())
+    let link = TcpLink::connect(&addr, &name, st(it).config.token.clone(), it.halt.clone())
         .map_err(|m| Box::new(RtError::new(format!("No connection: {m}"), span)))?;
     let now = it.robot.now_ms();
-    it.net = Some(Messenger::new(
+    st(it).net = Some(Messenger::new(
         Box::new(link),
         addr,
-        it.net_config.report_every,
+        st(it).config.report_every,
         now,
     ));
     Ok(())
 }
 
 /// The messenger, connecting to the default hub on first use.
-fn net(it: &mut Interp, span: Span) -> RtResult<&mut Messenger> {
+fn net(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
     it.robot
         .messaging_allowed()
         .map_err(|m| Box::new(RtError::new(m, span)))?;
-    let usable = it.net.as_ref().is_some_and(|n| n.link.connected());
+    let usable = st(it).net.as_ref().is_some_and(|n| n.link.connected());
     if !usable {
-        if it.net.is_none() && it.net_config.hub.is_some() {
+        if st(it).net.is_none() && st(it).config.hub.is_some() {
             connect(it, None, span)?;
         } else {
             return Err(no_connection(span));
         }
     }
-    it.net.as_mut().ok_or_else(|| no_connection(span))
+    st(it).net.as_mut().ok_or_else(|| no_connection(span))
 }
 
 fn message_value(m: &Message) -> Value {
@@ -128,13 +143,7 @@ fn message_value(m: &Message) -> Value {
 }
 
 /// Sends `kind` with `data` to `to` (or everyone).
-pub fn send_message(
-    it: &mut Interp,
-    to: Option<String>,
-    kind: &str,
-    data: &Value,
-    span: Span,
-) -> RtResult<()> {
+pub fn send_message(it: &mut Host, to: Option<String>, kind: &str, data: &Value, span: Span) -> RtResult<()> {
     let data = to_json(data).map_err(|m| Box::new(RtError::new(m, span)))?;
     let time = it.robot.now_ms();
     let messenger = net(it, span)?;
@@ -168,7 +177,7 @@ fn halt_reason(m: &Message) -> String {
 /// Waits up to `ms` of robot time for a message `wanted` accepts; others
 /// stay pending. A `halt` ends the program.
 pub fn wait_for(
-    it: &mut Interp,
+    it: &mut Host,
     ms: i64,
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
@@ -199,11 +208,11 @@ pub fn wait_for(
             it.robot.waited(elapsed);
         }
         if it.interrupt.load(std::sync::atomic::Ordering::Relaxed) && it.halt.reason().is_none() {
-            return Err(it.stop_error(span));
+            return Err(Box::new(RtError::stopped(&it.halt, span)));
         }
         match got {
             Some(m) => {
-                if let Some(net) = it.net.as_mut() {
+                if let Some(net) = st(it).net.as_mut() {
                     net.pending.push_back(m);
                 }
             }
@@ -220,7 +229,7 @@ pub fn wait_for(
 /// broadcast `warning` and wait `ms` once more; on a second miss broadcast
 /// `task_failure` and `halt`, and halt.
 pub fn expect_message(
-    it: &mut Interp,
+    it: &mut Host,
     from: &str,
     kind: &str,
     ms: i64,
@@ -238,7 +247,11 @@ pub fn expect_message(
     if let Some(m) = wait_for(it, ms, wanted, span)? {
         return Ok(m);
     }
-    let me = it.net.as_ref().map(|n| n.name().to_string()).unwrap_or_default();
+    let me = st(it)
+        .net
+        .as_ref()
+        .map(|n| n.name().to_string())
+        .unwrap_or_default();
     let error = format!("no `{kind}` from {from} within {ms} ms, twice");
     let mut failure = IndexMap::new();
     failure.insert(Key::str("id"), Value::str(&format!("wait:{from}:{kind}")));
@@ -250,27 +263,31 @@ pub fn expect_message(
     Err(Box::new(RtError::halt(format!("{error} (from {me})"), span)))
 }
 
-fn send(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn send(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let to = str_arg("send", &args[0], span)?;
     let kind = str_arg("send", &args[1], span)?;
     send_message(it, Some(to), &kind, args.get(2).unwrap_or(&Value::Nil), span)?;
     Ok(Value::Nil)
 }
 
-fn broadcast(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn broadcast(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let kind = str_arg("broadcast", &args[0], span)?;
     send_message(it, None, &kind, args.get(1).unwrap_or(&Value::Nil), span)?;
     Ok(Value::Nil)
 }
 
-fn recv(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn recv(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let ms = ms_arg("recv", &args[0], span)?;
     Ok(wait_for(it, ms, &|_| true, span)?
         .map(|m| message_value(&m))
         .unwrap_or(Value::Nil))
 }
 
-fn expect(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let from = str_arg("expect", &args[0], span)?;
     let kind = str_arg("expect", &args[1], span)?;
     let ms = ms_arg("expect", &args[2], span)?;
@@ -281,7 +298,8 @@ fn expect(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
 
 /// `offer({option: [selections] or nil, ...})`: the tasks `start` may ask
 /// of this robot.
-fn offer(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let serde_json::Value::Object(tasks) = to_json(&args[0]).map_err(|m| Box::new(RtError::new(m, span)))?
     else {
         return rt_err("`offer` expects a map of task types to their selections", span);
@@ -296,7 +314,8 @@ fn offer(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
 
 /// `next_task(ms)`: waits for a `task_start` addressed to this robot (from
 /// `start()`) and returns it; nil when none comes in time.
-fn next_task(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn next_task(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let ms = ms_arg("next_task", &args[0], span)?;
     let me = net(it, span)?.name().to_string();
     let m = wait_for(
@@ -308,7 +327,7 @@ fn next_task(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(m.map(|m| from_json(&m.data)).unwrap_or(Value::Nil))
 }
 
-fn event(it: &mut Interp, kind: &str, fields: &[(&str, Value)], span: Span) -> RtResult<Value> {
+fn event(it: &mut Host, kind: &str, fields: &[(&str, Value)], span: Span) -> RtResult<Value> {
     let me = net(it, span)?.name().to_string();
     let mut m = IndexMap::new();
     for (k, v) in fields {
@@ -319,7 +338,8 @@ fn event(it: &mut Interp, kind: &str, fields: &[(&str, Value)], span: Span) -> R
     Ok(Value::Nil)
 }
 
-fn task_start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn task_start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     event(
         it,
         "task_start",
@@ -328,7 +348,8 @@ fn task_start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> 
     )
 }
 
-fn task_complete(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn task_complete(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     event(
         it,
         "task_complete",
@@ -337,7 +358,8 @@ fn task_complete(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Valu
     )
 }
 
-fn task_failure(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn task_failure(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     event(
         it,
         "task_failure",
@@ -346,26 +368,32 @@ fn task_failure(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value
     )
 }
 
-fn position(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn position(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     net(it, span)?;
-    let data = it.position_report(args[0].clone());
+    let data = position_report(it, args[0].clone());
     send_message(it, None, "position", &data, span)?;
     Ok(Value::Nil)
 }
 
-fn name(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
-    Ok(match &it.net {
+fn name(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
+    let it = cx.host();
+    Ok(match &st(it).net {
         Some(n) => Value::str(n.name()),
-        None => Value::str(it.net_config.robot.as_deref().unwrap_or(DEFAULT_NAME)),
+        None => Value::str(st(it).config.robot.as_deref().unwrap_or(DEFAULT_NAME)),
     })
 }
 
-fn connected(it: &mut Interp, _: Vec<Value>, _: Span) -> RtResult<Value> {
-    Ok(Value::Bool(it.net.as_ref().is_some_and(|n| n.link.connected())))
+fn connected(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
+    let it = cx.host();
+    Ok(Value::Bool(
+        st(it).net.as_ref().is_some_and(|n| n.link.connected()),
+    ))
 }
 
 /// `winsock(addr)`: true when connected.
-pub fn winsock(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let addr = match args.first() {
         None | Some(Value::Nil) => None,
         Some(v) => Some(str_arg("winsock", v, span)?),
@@ -376,7 +404,7 @@ pub fn winsock(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value>
 /// `synchronize(robot, ms)`: waits for `robot` to report its current task
 /// complete, with `ms` as the calculated limit (warning, then failure and
 /// halt). Returns the completion's data.
-pub fn synchronize_with(it: &mut Interp, robot: &str, ms: i64, span: Span) -> RtResult<Value> {
+pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span) -> RtResult<Value> {
     let r = robot.to_string();
     let m = expect_message(
         it,
@@ -390,7 +418,8 @@ pub fn synchronize_with(it: &mut Interp, robot: &str, ms: i64, span: Span) -> Rt
 }
 
 /// `start(robot, option, selection)`: the paper's Start function.
-pub fn start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let robot = str_arg("start", &args[0], span)?;
     let fail = |m: &str| Box::new(RtError::new(m, span));
     let tasks = {
@@ -422,7 +451,7 @@ pub fn start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     // Synchronize: this robot's own motion is complete once a statement
     // returns, so there is nothing left to wait for here. Then winsock.
     connect(it, None, span).or_else(|_| {
-        if it.net.is_some() {
+        if st(it).net.is_some() {
             Ok(())
         } else {
             Err(fail("No connection"))
@@ -436,4 +465,53 @@ pub fn start(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     data.insert(Key::str("by"), Value::str(&me));
     send_message(it, None, "task_start", &Value::map(data), span)?;
     Ok(Value::Bool(true))
+}
+
+/// The data of a `position` message: the landmark (or nil), the robot,
+/// and the pose of a mobile robot or the servo positions of an arm.
+pub fn position_report(host: &mut Host, landmark: Value) -> Value {
+    let mut m = IndexMap::new();
+    m.insert(Key::str("landmark"), landmark);
+    if let Some(p) = host.robot.pose() {
+        m.insert(Key::str("x"), Value::Float((p.x * 1000.0).round() / 1000.0));
+        m.insert(Key::str("y"), Value::Float((p.y * 1000.0).round() / 1000.0));
+    } else if let Some(pod) = host.robot.pod() {
+        m.insert(
+            Key::str("servos"),
+            Value::list(pod.servos.iter().map(|s| Value::Int(s.pos)).collect()),
+        );
+    }
+    if let Some(net) = &st(host).net {
+        m.insert(Key::str("robot"), Value::str(net.name()));
+    }
+    Value::map(m)
+}
+
+/// Broadcasts the periodic position report when one is due
+/// (`--report-every`); the landmark is the one the robot stands on.
+pub fn report_position_if_due(host: &mut Host, span: Span) -> RtResult<()> {
+    let now = host.robot.now_ms();
+    let due = st(host)
+        .net
+        .as_mut()
+        .is_some_and(|n| n.link.connected() && n.report_due(now));
+    if !due {
+        return Ok(());
+    }
+    let here = match (host.robot.world(), host.robot.pose()) {
+        (Some(w), Some(p)) => w.at(p.x, p.y).map(|l| Value::str(&l.name)).unwrap_or(Value::Nil),
+        _ => Value::Nil,
+    };
+    let data = to_json(&position_report(host, here)).map_err(|m| Box::new(RtError::new(m, span)))?;
+    let Some(net) = st(host).net.as_mut() else {
+        return Ok(());
+    };
+    let msg = Message {
+        from: net.name().to_string(),
+        to: None,
+        kind: "position".to_string(),
+        data,
+        time: now,
+    };
+    net.link.send(msg).map_err(|m| Box::new(RtError::new(m, span)))
 }

@@ -3,11 +3,12 @@
 
 use indexmap::IndexMap;
 
-use crate::interp::error::{rt_err, RtError, RtResult};
-use crate::interp::value::{Key, NativeDef, Value};
-use crate::interp::Interp;
+use crate::host::Host;
 use crate::robot::world::{bearing, World};
 use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::Ctx;
+use crate::value::{Key, NativeDef, Value};
 
 pub static NATIVES: &[NativeDef] = &[
     native!("dist", 2, Some(2), dist),
@@ -21,7 +22,7 @@ pub static NATIVES: &[NativeDef] = &[
     native!("goto", 1, Some(2), goto),
 ];
 
-fn world(it: &Interp, span: Span) -> RtResult<World> {
+fn world(it: &Host, span: Span) -> RtResult<World> {
     match it.robot.world() {
         Some(w) => Ok(w.clone()),
         None => rt_err("this robot has no arena (the target has no world map)", span),
@@ -49,40 +50,46 @@ fn err(span: Span) -> impl Fn(String) -> Box<RtError> {
     move |m| Box::new(RtError::new(m, span))
 }
 
-fn dist(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn dist(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(&args, span)?;
+    let (a, b) = pair(args, span)?;
     w.dist(&a, &b).map(Value::Float).map_err(err(span))
 }
 
-fn direction(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn direction(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(&args, span)?;
+    let (a, b) = pair(args, span)?;
     w.direction(&a, &b).map(Value::str).map_err(err(span))
 }
 
 /// Milliseconds, rounded up.
-fn travel_time(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn travel_time(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(&args, span)?;
+    let (a, b) = pair(args, span)?;
     let s = w.travel_time(&a, &b).map_err(err(span))?;
     Ok(Value::Int((s * 1000.0).ceil() as i64))
 }
 
-fn clear(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn clear(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(&args, span)?;
+    let (a, b) = pair(args, span)?;
     w.clear(&a, &b).map(Value::Bool).map_err(err(span))
 }
 
-fn landmarks(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+fn landmarks(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
     Ok(Value::list(
         w.landmarks.iter().map(|l| Value::str(&l.name)).collect(),
     ))
 }
 
-fn landmark(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn landmark(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
     let name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
     let l = w.landmark_or_err(&name).map_err(err(span))?;
@@ -98,7 +105,8 @@ fn round3(x: f64) -> f64 {
     (x * 1000.0).round() / 1000.0
 }
 
-fn position(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+fn position(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
     let Some(p) = it.robot.pose() else {
         return rt_err("this robot has no pose", span);
@@ -114,7 +122,8 @@ fn position(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::map(m))
 }
 
-fn here(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
+fn here(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let w = world(it, span)?;
     let Some(p) = it.robot.pose() else {
         return rt_err("this robot has no pose", span);
@@ -125,11 +134,11 @@ fn here(it: &mut Interp, _: Vec<Value>, span: Span) -> RtResult<Value> {
 /// Most legs `goto` walks before giving up (each leg re-aims at the target).
 const MAX_LEGS: usize = 40;
 
-fn run_gait(it: &mut Interp, name: &str, count: i64, span: Span) -> RtResult<()> {
+fn run_gait(cx: &mut Ctx<'_>, name: &str, count: i64, span: Span) -> RtResult<()> {
     if count <= 0 {
         return Ok(());
     }
-    if !it.call_macro_named(name, count, span)? {
+    if !cx.call_macro(name, count, span)? {
         return Err(Box::new(
             RtError::new(
                 format!("the world's gait macro `{name}` is not defined in this program"),
@@ -145,8 +154,8 @@ fn run_gait(it: &mut Interp, name: &str, count: i64, span: Span) -> RtResult<()>
 /// the straight leg with the gait macros, re-aiming after each part of the
 /// way, until the robot stands on it. Returns the landmarks passed in order
 /// (ending with the target); `on_pass(name)` is called as each is reached.
-fn goto(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
-    let w = world(it, span)?;
+fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let w = world(cx.host(), span)?;
     let target_name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
     let target = w.landmark_or_err(&target_name).map_err(err(span))?.clone();
     let callback = args.get(1).cloned().filter(|v| !matches!(v, Value::Nil));
@@ -158,12 +167,13 @@ fn goto(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     let step = w.gait.step_length;
     let turn = w.gait.turn_angle;
     let mut passed: Vec<String> = Vec::new();
-    let mut last_at = it
+    let mut last_at = cx
+        .host()
         .robot
         .pose()
         .and_then(|p| w.at(p.x, p.y).map(|l| l.name.clone()));
     for _ in 0..MAX_LEGS {
-        let Some(p) = it.robot.pose() else {
+        let Some(p) = cx.host().robot.pose() else {
             return rt_err("this robot has no pose", span);
         };
         let d = ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt();
@@ -178,19 +188,19 @@ fn goto(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
             turns = ((360.0 - diff).rem_euclid(360.0) / per_turn).round() as i64;
         }
         turns = turns.rem_euclid((360.0 / per_turn).round().max(1.0) as i64);
-        run_gait(it, &w.gait.turn_macro, turns, span)?;
+        run_gait(cx, &w.gait.turn_macro, turns, span)?;
         let total = (d / step).round() as i64;
         // Walk half the way (all of it when close), then aim again.
         let k = if total > 4 { total / 2 } else { total.max(1) };
         for _ in 0..k {
-            run_gait(it, &w.gait.step_macro, 1, span)?;
-            if let Some(p) = it.robot.pose() {
+            run_gait(cx, &w.gait.step_macro, 1, span)?;
+            if let Some(p) = cx.host().robot.pose() {
                 let now = w.at(p.x, p.y).map(|l| l.name.clone());
                 if now.is_some() && now != last_at {
                     if let Some(n) = &now {
                         passed.push(n.clone());
                         if let Some(cb) = &callback {
-                            it.call_value(cb, vec![Value::str(n)], span)?;
+                            cx.call(cb, &[Value::str(n)], span)?;
                         }
                     }
                 }
@@ -198,7 +208,8 @@ fn goto(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
             }
         }
     }
-    let arrived = it
+    let arrived = cx
+        .host()
         .robot
         .pose()
         .map(|p| ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt() <= step)
@@ -209,7 +220,7 @@ fn goto(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     if passed.last() != Some(&target.name) {
         passed.push(target.name.clone());
         if let Some(cb) = &callback {
-            it.call_value(cb, vec![Value::str(&target.name)], span)?;
+            cx.call(cb, &[Value::str(&target.name)], span)?;
         }
     }
     Ok(Value::list(passed.into_iter().map(|n| Value::str(&n)).collect()))

@@ -8,12 +8,12 @@
 //! with learned values under `q`, then how it was learned. A missing door
 //! is simply absent from the inner map.
 
-use crate::interp::value::Text;
+use crate::value::Text;
 use std::rc::Rc;
 
 use indexmap::IndexMap;
 
-use crate::interp::value::{Key, Value};
+use crate::value::{Key, Value};
 
 use super::model::{named_table, unknown_state_in, Doors, Graph, Meta, QErr, QResult, QTable, Rewards};
 

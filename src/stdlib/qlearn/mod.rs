@@ -14,7 +14,7 @@ pub mod policy;
 pub mod progress;
 pub mod train;
 
-use crate::interp::value::Text;
+use crate::value::Text;
 use std::path::Path;
 use std::rc::Rc;
 use std::sync::atomic::Ordering;
@@ -22,10 +22,10 @@ use std::sync::atomic::Ordering;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::interp::error::{RtError, RtResult};
-use crate::interp::value::{Key, NativeDef, Value};
-use crate::interp::Interp;
 use crate::source::Span;
+use crate::value::error::{RtError, RtResult};
+use crate::value::Ctx;
+use crate::value::{Key, NativeDef, Value};
 
 use convert::{
     count_of, number_of, qtable_from_value, qtable_to_value, rewards_from_value, rewards_to_value,
@@ -70,21 +70,21 @@ fn file_of(v: &Value) -> QResult<String> {
     }
 }
 
-fn rooms(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn rooms(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("rooms", span, || {
-        let doors = convert::doors_from_value(arg(&args, 0))?;
-        let goal = convert::state_name(arg(&args, 1), "the goal")?;
+        let doors = convert::doors_from_value(arg(args, 0))?;
+        let goal = convert::state_name(arg(args, 1), "the goal")?;
         Ok(rewards_to_value(&Rewards::from_doors(doors, &goal)?))
     })
 }
 
-fn matrix(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn matrix(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("matrix", span, || {
-        let states = convert::list_items(arg(&args, 0), "the states")?
+        let states = convert::list_items(arg(args, 0), "the states")?
             .iter()
             .map(|s| convert::state_name(s, "every state"))
             .collect::<QResult<Vec<Rc<str>>>>()?;
-        let rows = convert::matrix_from_value(arg(&args, 1))?;
+        let rows = convert::matrix_from_value(arg(args, 1))?;
         Ok(rewards_to_value(&Rewards::from_matrix(states, rows)?))
     })
 }
@@ -145,15 +145,16 @@ fn options(v: &Value) -> QResult<Params> {
     Ok(p)
 }
 
-fn train(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
     let (model, goal, params) = wrap("train", span, || {
-        let model = rewards_from_value(arg(&args, 0))?;
-        let goal = goal_of(&model.graph, arg(&args, 1), "goal")?;
+        let model = rewards_from_value(arg(args, 0))?;
+        let goal = goal_of(&model.graph, arg(args, 1), "goal")?;
         let params = match args.len() {
-            3 => options(arg(&args, 2))?,
+            3 => options(arg(args, 2))?,
             _ => Params::paper(
-                number_of(arg(&args, 2), "alpha")?,
-                count_of(arg(&args, 3), "episodes")?,
+                number_of(arg(args, 2), "alpha")?,
+                count_of(arg(args, 3), "episodes")?,
             ),
         };
         params.check(&model, goal)?;
@@ -192,11 +193,11 @@ fn train(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     }))
 }
 
-fn path(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn path(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("path", span, || {
-        let t = qtable_from_value(arg(&args, 0))?;
-        let start = goal_of(&t.graph, arg(&args, 1), "start state")?;
-        let goal = goal_of(&t.graph, arg(&args, 2), "goal")?;
+        let t = qtable_from_value(arg(args, 0))?;
+        let start = goal_of(&t.graph, arg(args, 1), "start state")?;
+        let goal = goal_of(&t.graph, arg(args, 2), "goal")?;
         let p = policy::path(&t, start, goal)?;
         Ok(Value::list(
             p.into_iter()
@@ -206,10 +207,10 @@ fn path(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     })
 }
 
-fn best(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn best(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("best", span, || {
-        let t = qtable_from_value(arg(&args, 0))?;
-        let s = goal_of(&t.graph, arg(&args, 1), "state")?;
+        let t = qtable_from_value(arg(args, 0))?;
+        let s = goal_of(&t.graph, arg(args, 1), "state")?;
         Ok(match t.best(s) {
             Some(a) => Value::Str(Text::from(&**t.graph.name(t.graph.targets()[a] as usize))),
             None => Value::Nil,
@@ -217,24 +218,24 @@ fn best(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     })
 }
 
-fn normalize(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn normalize(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("normalize", span, || {
-        Ok(qtable_to_value(&qtable_from_value(arg(&args, 0))?.normalized()))
+        Ok(qtable_to_value(&qtable_from_value(arg(args, 0))?.normalized()))
     })
 }
 
-fn save(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn save(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("save", span, || {
-        let t = qtable_from_value(arg(&args, 0))?;
-        let file = file_of(arg(&args, 1))?;
+        let t = qtable_from_value(arg(args, 0))?;
+        let file = file_of(arg(args, 1))?;
         persist::save(&t, Path::new(&file))?;
         Ok(Value::Nil)
     })
 }
 
-fn load(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn load(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("load", span, || {
-        let file = file_of(arg(&args, 0))?;
+        let file = file_of(arg(args, 0))?;
         let t = persist::load(Path::new(&file))?;
         if let Some(r) = args.get(1) {
             let r = rewards_from_value(r)?;
@@ -247,15 +248,15 @@ fn load(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     })
 }
 
-fn to_dot(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn to_dot(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("to_dot", span, || {
-        Ok(Value::str(&draw::to_dot(&qtable_from_value(arg(&args, 0))?)))
+        Ok(Value::str(&draw::to_dot(&qtable_from_value(arg(args, 0))?)))
     })
 }
 
-fn to_svg(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
+fn to_svg(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("to_svg", span, || {
-        let t = qtable_from_value(arg(&args, 0))?;
+        let t = qtable_from_value(arg(args, 0))?;
         let places = match args.get(2) {
             None | Some(Value::Nil) => None,
             Some(v) => Some(convert::places_from_value(v, &t.graph)?),

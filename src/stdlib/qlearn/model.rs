@@ -9,8 +9,8 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::interp::error::RtError;
 use crate::source::Span;
+use crate::value::error::RtError;
 
 /// A problem with a model or a call, before it gets a source span.
 #[derive(Clone, Debug, PartialEq)]

@@ -12,32 +12,19 @@ use std::rc::Rc;
 
 use indexmap::IndexMap;
 
-use crate::interp::Interp;
 use crate::ir::FuncProto;
-use crate::source::Span;
 
-use super::error::RtResult;
+pub mod error;
+pub mod native;
+pub mod ops;
+
+pub use native::{Ctx, NativeDef};
 
 pub type List = Rc<RefCell<Vec<Value>>>;
 /// A map's entries, in insertion order, hashed with a fast fixed-seed
 /// hasher (the order never depends on the hash).
 pub type MapData = IndexMap<Key, Value, foldhash::fast::FixedState>;
 pub type Map = Rc<RefCell<MapData>>;
-
-/// A native (Rust) function: builtins and the native half of stdlib modules.
-pub struct NativeDef {
-    pub name: &'static str,
-    pub min_args: usize,
-    /// `None`: any number of arguments.
-    pub max_args: Option<usize>,
-    pub func: fn(&mut Interp, Vec<Value>, Span) -> RtResult<Value>,
-}
-
-impl fmt::Debug for NativeDef {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "<native {}>", self.name)
-    }
-}
 
 /// A function value: its compiled body and the variables it captured.
 #[derive(Debug)]

@@ -71,6 +71,15 @@ impl RtError {
         }
     }
 
+    /// The error that ends a program whose interrupt flag is set: a halt
+    /// when the system was told to halt, else an interruption (Ctrl-C).
+    pub fn stopped(halt: &crate::net::HaltSignal, span: Span) -> RtError {
+        match halt.reason() {
+            Some(reason) => RtError::halt(reason, span),
+            None => RtError::interrupted(span),
+        }
+    }
+
     /// Records that the error passed out of a call of `what` made at
     /// `span`; a call site already in the trace (recursion, direct or
     /// mutual) is counted instead of listed again.

@@ -2,12 +2,12 @@
 //! float division, `//` floor division, `%` floor modulo (the sign of the
 //! divisor, as in Python), `+` also joins strings and lists.
 
-use crate::interp::value::Text;
+use crate::value::Text;
 use std::cmp::Ordering;
 use std::rc::Rc;
 
 use super::error::{rt_err, RtError, RtResult};
-use super::value::Value;
+use super::Value;
 use crate::ast::BinOp;
 use crate::source::Span;
 

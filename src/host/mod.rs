@@ -1,0 +1,89 @@
+//! What a running program touches outside the interpreter: the robot, the
+//! output sinks, the random streams, the program's arguments, the stop
+//! signals, and extension slots where standard modules keep their state
+//! (messaging, Q-learning, ...).
+//!
+//! The host knows nothing of values or bytecode: the interpreter owns a
+//! host and lends it to natives through their context
+//! ([`crate::value::native::Ctx`]). It may use the robot and net layers.
+
+mod ext;
+
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::net::HaltSignal;
+use crate::robot::Robot;
+
+pub use ext::Extensions;
+
+pub struct Host {
+    pub robot: Box<dyn Robot>,
+    /// Where `print` writes.
+    pub out: Box<dyn Write>,
+    /// Where `--trace` lines go, when tracing.
+    pub trace: Option<Box<dyn Write>>,
+    /// The program's own random stream (`random()`).
+    pub rng: ChaCha8Rng,
+    pub seed: u64,
+    /// Random streams handed out so far to natives that need a generator
+    /// of their own (`qlearn.train`: stream n of `seed` for its n-th call).
+    pub streams: u64,
+    /// The program's command-line arguments (`args()`).
+    pub args: Vec<String>,
+    /// Set to stop the program at its next step (Ctrl-C, a halt).
+    pub interrupt: Arc<AtomicBool>,
+    /// Set when the whole system must halt (a `halt` message).
+    pub halt: HaltSignal,
+    /// State of standard modules, one slot per type.
+    pub ext: Extensions,
+}
+
+impl Host {
+    pub fn new(robot: Box<dyn Robot>, out: Box<dyn Write>, seed: u64) -> Host {
+        let interrupt = Arc::new(AtomicBool::new(false));
+        Host {
+            robot,
+            out,
+            trace: None,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            seed,
+            streams: 0,
+            args: Vec::new(),
+            halt: HaltSignal::new(interrupt.clone()),
+            interrupt,
+            ext: Extensions::default(),
+        }
+    }
+
+    /// Whether the program was asked to stop.
+    #[inline]
+    pub fn interrupted(&self) -> bool {
+        self.interrupt.load(Ordering::Relaxed)
+    }
+
+    /// Uses `halt` (shared with whoever may raise it) and its flag.
+    pub fn set_halt(&mut self, halt: HaltSignal) {
+        self.interrupt = halt.flag();
+        self.halt = halt;
+    }
+
+    /// Makes `halt` share the given interrupt flag.
+    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
+        self.interrupt = flag.clone();
+        self.halt = HaltSignal::new(flag);
+    }
+
+    /// Flushes the output and trace sinks (a sink that cannot be flushed
+    /// has nowhere to report it).
+    pub fn flush(&mut self) {
+        let _ = self.out.flush();
+        if let Some(t) = self.trace.as_mut() {
+            let _ = t.flush();
+        }
+    }
+}
