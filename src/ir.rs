@@ -78,8 +78,9 @@ pub enum Expr {
     Call(Box<Expr>, Vec<Expr>, Span),
     /// A call of a top-level function (its global slot never changes).
     CallGlobal(u32, Vec<Expr>, Span),
-    /// A call of a builtin known at resolve time.
-    CallNative(&'static NativeDef, Vec<Expr>, Span),
+    /// A call of a builtin known at resolve time, with the spans of its
+    /// arguments.
+    CallNative(&'static NativeDef, Vec<Expr>, Span, Box<[Span]>),
     Index(Box<Expr>, Box<Expr>, Span),
     Field(Box<Expr>, Text, Span),
     Closure(Rc<FuncProto>, Vec<Capture>),

@@ -28,3 +28,4 @@ pub mod sink;
 pub mod source;
 pub mod stdlib;
 pub mod value;
+pub mod vm;

@@ -131,7 +131,7 @@ impl Interp {
                 self.eval(b)
             }
             Expr::Chain(first, rest) => self.chain(first, rest),
-            Expr::CallNative(def, args, span) => {
+            Expr::CallNative(def, args, span, _) => {
                 let mut vals = Vec::with_capacity(args.len());
                 for a in args {
                     vals.push(self.eval(a)?);
@@ -190,6 +190,7 @@ impl Interp {
                 Ok(Value::Func(Rc::new(Closure {
                     proto: proto.clone(),
                     upvals: upvals.into_boxed_slice(),
+                    func: u32::MAX,
                 })))
             }
         }

@@ -50,6 +50,9 @@ pub struct Interp {
     pub host: Host,
     /// Steps between interrupt checks.
     tick: u32,
+    /// The bytecode VM, which runs the program unless `RSX_ENGINE=walk`
+    /// selects this tree walker (kept while both engines are compared).
+    vm: Option<crate::vm::Vm>,
 }
 
 impl Interp {
@@ -67,6 +70,7 @@ impl Interp {
             depth: 0,
             host,
             tick: 0,
+            vm: (std::env::var("RSX_ENGINE").as_deref() != Ok("walk")).then(crate::vm::Vm::new),
         }
     }
 
@@ -74,6 +78,9 @@ impl Interp {
     /// the value of the last statement when it is an expression (for the
     /// REPL).
     pub fn run_chunk(&mut self, chunk: Chunk) -> RtResult<Option<Value>> {
+        if let Some(vm) = self.vm.as_mut() {
+            return vm.run_chunk(&mut self.host, &chunk);
+        }
         if self.globals.len() < chunk.globals as usize {
             self.globals.resize(chunk.globals as usize, Value::Undef);
         }

@@ -230,8 +230,9 @@ impl Resolver {
         };
         if let Some((def, shown)) = callee {
             self.check_arity(def, &shown, args.len(), span);
+            let spans = args.iter().map(|a| a.span).collect();
             let args = args.iter().map(|a| self.expr(a)).collect();
-            return Expr::CallNative(def, args, span);
+            return Expr::CallNative(def, args, span, spans);
         }
         let f = self.expr(f);
         let args = args.iter().map(|a| self.expr(a)).collect();

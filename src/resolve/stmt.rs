@@ -259,7 +259,7 @@ impl Resolver {
                 let call = match b {
                     Binding::Native(def) => {
                         self.check_arity(def, &shown, 0, name.span);
-                        Expr::CallNative(def, Vec::new(), span)
+                        Expr::CallNative(def, Vec::new(), span, Box::new([]))
                     }
                     Binding::Func { slot, .. } => Expr::Call(
                         Box::new(self.read(Place::Global(slot), &name.name, name.span)),

@@ -31,6 +31,8 @@ pub type Map = Rc<RefCell<MapData>>;
 pub struct Closure {
     pub proto: Rc<FuncProto>,
     pub upvals: Box<[Rc<RefCell<Value>>]>,
+    /// The compiled function, an index into the VM's function table.
+    pub func: u32,
 }
 
 // The tag is a whole word so that every payload starts at offset 8:

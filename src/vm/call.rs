@@ -1,0 +1,476 @@
+//! Entering and leaving frames: calls of closures, macros and modules,
+//! natives on a window of registers, returns, and unwinding to a `try`.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use crate::host::Host;
+use crate::ir::Capture;
+use crate::robot::{MacroAction, MacroCall};
+use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::native::Ctx;
+use crate::value::{Closure, NativeDef, Value};
+
+use super::code::{Code, Kind};
+use super::frame::{Frame, Repeat};
+use super::op::Reg;
+use super::{Running, Vm, MAX_NATIVE_NESTING};
+
+impl Vm {
+    /// Pushes the frame of a call of `closure` whose `argc` arguments are
+    /// at `start` on the stack.
+    pub(super) fn enter(
+        &mut self,
+        closure: Rc<Closure>,
+        start: usize,
+        argc: usize,
+        ret: Reg,
+        span: Span,
+    ) -> RtResult<()> {
+        let Some(code) = self.funcs.get(closure.func as usize).cloned() else {
+            return rt_err("internal error: unknown function", span);
+        };
+        if argc != code.arity as usize {
+            let s = if code.arity == 1 { "" } else { "s" };
+            let were = if argc == 1 { "was" } else { "were" };
+            return rt_err(
+                format!(
+                    "`{}` takes {} argument{s}, but {argc} {were} given",
+                    code.name, code.arity
+                ),
+                span,
+            );
+        }
+        if self.depth >= self.max_depth {
+            return Err(Box::new(
+                RtError::new(
+                    format!("calls are nested too deeply (more than {})", self.max_depth),
+                    span,
+                )
+                .with_hint("is a recursion missing its base case?"),
+            ));
+        }
+        let need = start + code.nregs as usize;
+        if self.stack.len() < need {
+            self.stack.resize(need, Value::Nil);
+        }
+        let cell_base = self.cells.len();
+        if code.ncells > 0 {
+            self.cells.resize(cell_base + code.ncells as usize, None);
+            for &(reg, cell) in code.boxed_params.iter() {
+                let v = std::mem::take(&mut self.stack[start + reg as usize]);
+                if let Some(slot) = self.cells.get_mut(cell_base + cell as usize) {
+                    *slot = Some(Rc::new(RefCell::new(v)));
+                }
+            }
+        }
+        self.depth += 1;
+        self.frames.push(Frame {
+            code,
+            pc: 0,
+            base: start,
+            cell_base,
+            closure: Some(closure),
+            ret,
+            call_span: span,
+            repeat: None,
+            stop: false,
+        });
+        Ok(())
+    }
+
+    /// Pops the top frame as it returns `value` (`None`: `ReturnNil`).
+    /// `Ok(Some(v))` when it was the frame the dispatch loop was started
+    /// for (its result `v`); `Ok(None)` to go on with the caller. A macro
+    /// frame instead runs its body again while repeats are left.
+    pub(super) fn leave(&mut self, host: &mut Host, value: Option<Value>) -> RtResult<Option<Option<Value>>> {
+        let Some(top) = self.frames.last_mut() else {
+            return Ok(Some(value));
+        };
+        if let Some(rep) = top.repeat.as_mut() {
+            rep.done += 1;
+            let (times, done) = (rep.times, rep.done);
+            let name = top.code.name.clone();
+            let span = top.call_span;
+            if let Err(e) = host.robot.macro_step(&name) {
+                self.abandon_frame(host);
+                return Err(Box::new(RtError::new(e.message, span)));
+            }
+            if times <= 0 || done < times {
+                self.tick = self.tick.wrapping_add(1);
+                if self.tick & 0x3ff == 0 && host.interrupted() {
+                    self.abandon_frame(host);
+                    return Err(Box::new(RtError::stopped(&host.halt, span)));
+                }
+                if let Some(top) = self.frames.last_mut() {
+                    top.pc = 0;
+                }
+                return Ok(None);
+            }
+        }
+        let Some(frame) = self.pop_frame(host) else {
+            return Ok(Some(value));
+        };
+        let value = match (value, frame.code.kind) {
+            (Some(v), _) => Some(v),
+            (None, Kind::Main) => None,
+            (None, _) => Some(Value::Nil),
+        };
+        if frame.stop {
+            self.stack.truncate(frame.base);
+            return Ok(Some(value));
+        }
+        if let Some(caller) = self.frames.last() {
+            let end = caller.base + caller.code.nregs as usize;
+            self.stack.truncate(end.max(frame.base));
+            if matches!(frame.code.kind, Kind::Func | Kind::Main) {
+                if let Some(slot) = self.stack.get_mut(caller.base + frame.ret as usize) {
+                    *slot = value.unwrap_or_default();
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    /// Pops the top frame on an error raised on its caller's behalf (a
+    /// macro's step or interruption): no trace entry, its stack freed.
+    fn abandon_frame(&mut self, host: &mut Host) {
+        if let Some(frame) = self.pop_frame(host) {
+            let end = match self.frames.last() {
+                Some(caller) if !frame.stop => caller.base + caller.code.nregs as usize,
+                _ => frame.base,
+            };
+            self.stack.truncate(end);
+        }
+    }
+
+    /// Pops the top frame and what belongs to it (its cells, its `try`
+    /// handlers, a macro's bookkeeping).
+    fn pop_frame(&mut self, host: &mut Host) -> Option<Frame> {
+        let frame = self.frames.pop()?;
+        let index = self.frames.len();
+        while self.handlers.last().is_some_and(|h| h.frame >= index) {
+            self.handlers.pop();
+        }
+        self.cells.truncate(frame.cell_base);
+        match frame.code.kind {
+            Kind::Func => self.depth = self.depth.saturating_sub(1),
+            Kind::Macro { .. } => {
+                self.depth = self.depth.saturating_sub(1);
+                self.macro_stack.pop();
+                host.robot.macro_end(&frame.code.name);
+            }
+            Kind::Main | Kind::Module => {}
+        }
+        Some(frame)
+    }
+
+    /// Handles an error: unwinds to the innermost `try` of the frames this
+    /// dispatch loop runs (`entry` and above) and goes on there, or pops
+    /// them all and returns the error, with the calls it passed out of.
+    pub(super) fn throw(&mut self, host: &mut Host, mut e: Box<RtError>, entry: usize) -> RtResult<()> {
+        loop {
+            if self.frames.len() <= entry {
+                return Err(e);
+            }
+            let top = self.frames.len() - 1;
+            if e.catchable() {
+                if let Some(h) = self.handlers.last() {
+                    if h.frame == top && h.frame >= entry {
+                        let (pc, var) = (h.pc, h.var);
+                        self.handlers.pop();
+                        if let Some(f) = self.frames.last_mut() {
+                            f.pc = pc;
+                            let at = f.base + var as usize;
+                            if let Some(slot) = self.stack.get_mut(at) {
+                                *slot = Value::str(&e.message);
+                            }
+                        }
+                        return Ok(());
+                    }
+                }
+            }
+            let Some(frame) = self.pop_frame(host) else {
+                return Err(e);
+            };
+            match frame.code.kind {
+                Kind::Func => e.push_frame(&format!("`{}`", frame.code.name), frame.call_span),
+                Kind::Macro { .. } => e.push_frame(&format!("macro `{}`", frame.code.name), frame.call_span),
+                Kind::Main | Kind::Module => {}
+            }
+            if frame.stop || self.frames.len() <= entry {
+                self.stack.truncate(frame.base);
+                return Err(e);
+            }
+        }
+    }
+
+    /// Calls a native with the `argc` arguments at `start`, lent as a slice.
+    pub(super) fn call_native(
+        &mut self,
+        host: &mut Host,
+        def: &'static NativeDef,
+        start: usize,
+        argc: usize,
+        span: Span,
+        arg_spans: &[Span],
+    ) -> RtResult<Value> {
+        if !def.takes(argc) {
+            return rt_err(
+                format!(
+                    "`{}` got {argc} argument{}, which it does not take",
+                    def.name,
+                    if argc == 1 { "" } else { "s" }
+                ),
+                span,
+            );
+        }
+        let mut args = self.arg_bufs.pop().unwrap_or_default();
+        let end = (start + argc).min(self.stack.len());
+        if let Some(window) = self.stack.get_mut(start..end) {
+            args.extend(window.iter_mut().map(std::mem::take));
+        }
+        let result = {
+            let mut running = Running { vm: self, host };
+            (def.func)(&mut Ctx::new(&mut running, span, arg_spans), &args, span)
+        };
+        args.clear();
+        self.arg_bufs.push(args);
+        result
+    }
+
+    /// Calls a function value for a native (a callback): a nested dispatch
+    /// loop that returns when the call does.
+    pub(super) fn call_value(
+        &mut self,
+        host: &mut Host,
+        f: &Value,
+        args: &[Value],
+        span: Span,
+    ) -> RtResult<Value> {
+        match f {
+            Value::Func(c) => self.call_closure_nested(host, c.clone(), args, span),
+            Value::Native(def) => {
+                let start = self.stack.len();
+                self.stack.extend_from_slice(args);
+                let r = self.call_native(host, def, start, args.len(), span, &[]);
+                self.stack.truncate(start);
+                r
+            }
+            other => rt_err(
+                format!("cannot call {}: it is not a function", other.a_type_name()),
+                span,
+            ),
+        }
+    }
+
+    pub(super) fn call_closure_nested(
+        &mut self,
+        host: &mut Host,
+        c: Rc<Closure>,
+        args: &[Value],
+        span: Span,
+    ) -> RtResult<Value> {
+        if self.native_nesting >= MAX_NATIVE_NESTING {
+            return rt_err(
+                format!("callbacks are nested too deeply (more than {MAX_NATIVE_NESTING})"),
+                span,
+            );
+        }
+        let start = self.stack.len();
+        self.stack.extend_from_slice(args);
+        if let Err(e) = self.enter(c, start, args.len(), 0, span) {
+            self.stack.truncate(start);
+            return Err(e);
+        }
+        if let Some(f) = self.frames.last_mut() {
+            f.stop = true;
+        }
+        self.native_nesting += 1;
+        let r = self.execute(host);
+        self.native_nesting -= 1;
+        r.map(Option::unwrap_or_default)
+    }
+
+    /// Runs the program's macro `name` `count` times for a native.
+    pub(super) fn call_macro_named(
+        &mut self,
+        host: &mut Host,
+        name: &str,
+        count: i64,
+        span: Span,
+    ) -> RtResult<bool> {
+        let found = self.macros.iter().enumerate().find_map(|(id, f)| {
+            let f = (*f)?;
+            let code = self.funcs.get(f as usize)?;
+            (&*code.name == name).then_some(id as u32)
+        });
+        let Some(id) = found else {
+            return Ok(false);
+        };
+        if self.native_nesting >= MAX_NATIVE_NESTING {
+            return rt_err(
+                format!("callbacks are nested too deeply (more than {MAX_NATIVE_NESTING})"),
+                span,
+            );
+        }
+        let at = self.stack.len();
+        if !self.begin_macro(host, id, count, span, at, true)? {
+            return Ok(true);
+        }
+        self.native_nesting += 1;
+        let r = self.execute(host);
+        self.native_nesting -= 1;
+        r.map(|_| true)
+    }
+
+    /// Starts a call of macro `id` repeated `times` (0 or less: forever),
+    /// its frame at `at`. False when the robot says to skip it.
+    pub(super) fn begin_macro(
+        &mut self,
+        host: &mut Host,
+        id: u32,
+        times: i64,
+        span: Span,
+        at: usize,
+        stop: bool,
+    ) -> RtResult<bool> {
+        let Some(code) = self
+            .macros
+            .get(id as usize)
+            .copied()
+            .flatten()
+            .and_then(|f| self.funcs.get(f as usize).cloned())
+        else {
+            return rt_err("this macro is not defined", span);
+        };
+        if self.macro_stack.contains(&id) {
+            return Err(Box::new(
+                RtError::new(format!("macro `{}` calls itself", code.name), span)
+                    .with_hint("Rascal: \"Cannot call the same macro in its own definition.\""),
+            ));
+        }
+        if self.depth >= self.max_depth {
+            return rt_err("calls are nested too deeply", span);
+        }
+        let plain = matches!(code.kind, Kind::Macro { plain: true });
+        let call = MacroCall {
+            name: &code.name,
+            plain,
+            count: times,
+            origin: span,
+            defined: code.span,
+        };
+        let times = match host.robot.macro_start(call) {
+            MacroAction::Skip => return Ok(false),
+            MacroAction::Once => 1,
+            MacroAction::Run => times,
+        };
+        let need = at + code.nregs as usize;
+        if self.stack.len() < need {
+            self.stack.resize(need, Value::Nil);
+        }
+        let cell_base = self.cells.len();
+        self.cells.resize(cell_base + code.ncells as usize, None);
+        self.macro_stack.push(id);
+        self.depth += 1;
+        self.frames.push(Frame {
+            code,
+            pc: 0,
+            base: at,
+            cell_base,
+            closure: None,
+            ret: 0,
+            call_span: span,
+            repeat: Some(Repeat { times, done: 0 }),
+            stop,
+        });
+        self.tick = self.tick.wrapping_add(1);
+        if self.tick & 0x3ff == 0 && host.interrupted() {
+            self.abandon_frame(host);
+            return Err(Box::new(RtError::stopped(&host.halt, span)));
+        }
+        Ok(true)
+    }
+
+    /// Starts a module's top-level code, the first time; false when it has
+    /// already run.
+    pub(super) fn begin_module(&mut self, id: u32, at: usize) -> bool {
+        let i = id as usize;
+        if self.module_done.get(i).copied().unwrap_or(true) {
+            return false;
+        }
+        if let Some(done) = self.module_done.get_mut(i) {
+            *done = true;
+        }
+        let Some(code) = self
+            .modules
+            .get(i)
+            .copied()
+            .flatten()
+            .and_then(|f| self.funcs.get(f as usize).cloned())
+        else {
+            return false;
+        };
+        let need = at + code.nregs as usize;
+        if self.stack.len() < need {
+            self.stack.resize(need, Value::Nil);
+        }
+        let cell_base = self.cells.len();
+        self.cells.resize(cell_base + code.ncells as usize, None);
+        self.frames.push(Frame {
+            code,
+            pc: 0,
+            base: at,
+            cell_base,
+            closure: None,
+            ret: 0,
+            call_span: Span::default(),
+            repeat: None,
+            stop: false,
+        });
+        true
+    }
+
+    /// A closure of nested function `idx` of `code`, capturing from the
+    /// current frame.
+    pub(super) fn make_closure(&mut self, code: &Code, idx: u16) -> Value {
+        let Some(def) = code.closures.get(idx as usize) else {
+            return Value::Nil;
+        };
+        let cell_base = self.frames.last().map(|f| f.cell_base).unwrap_or(0);
+        let mut upvals = Vec::with_capacity(def.captures.len());
+        for c in def.captures.iter() {
+            let cell = match *c {
+                Capture::Cell(i) => {
+                    let at = cell_base + i as usize;
+                    match self.cells.get_mut(at) {
+                        Some(Some(cell)) => cell.clone(),
+                        Some(slot) => {
+                            let cell = Rc::new(RefCell::new(Value::Nil));
+                            *slot = Some(cell.clone());
+                            cell
+                        }
+                        None => Rc::new(RefCell::new(Value::Nil)),
+                    }
+                }
+                Capture::Upval(i) => match self
+                    .frames
+                    .last()
+                    .and_then(|f| f.closure.as_ref())
+                    .and_then(|c| c.upvals.get(i as usize))
+                {
+                    Some(cell) => cell.clone(),
+                    None => Rc::new(RefCell::new(Value::Nil)),
+                },
+            };
+            upvals.push(cell);
+        }
+        Value::Func(Rc::new(Closure {
+            proto: def.proto.clone(),
+            upvals: upvals.into_boxed_slice(),
+            func: def.func,
+        }))
+    }
+}

@@ -1,0 +1,131 @@
+//! A compiled function: its instructions, constant pool, and the side
+//! tables that only slow paths read (spans per instruction, argument
+//! spans of calls, the shapes of motion statements, names for messages).
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use crate::ast::{PosWord, PropCmd, SwitchCmd};
+use crate::ir::{Capture, FuncProto};
+use crate::source::Span;
+use crate::value::{Text, Value};
+
+use super::op::{Op, Reg};
+
+/// What a unit of code is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A chunk's top-level code (a file, a REPL entry).
+    Main,
+    /// A `func`.
+    Func,
+    /// A macro.
+    Macro { plain: bool },
+    /// A module's top-level code.
+    Module,
+}
+
+#[derive(Debug)]
+pub struct Code {
+    pub name: Text,
+    pub kind: Kind,
+    pub arity: u32,
+    /// Registers the frame needs: parameters, locals, temporaries.
+    pub nregs: u32,
+    /// Cells the frame holds for its captured variables.
+    pub ncells: u32,
+    /// Parameters that closures capture: (register, cell), boxed on entry.
+    pub boxed_params: Box<[(Reg, u16)]>,
+    pub ops: Box<[Op]>,
+    /// The source of each instruction (what an error points at).
+    pub spans: Box<[Span]>,
+    pub consts: Box<[Value]>,
+    /// Nested functions this code makes closures of.
+    pub closures: Box<[ClosureDef]>,
+    /// Motion statements, by index.
+    pub robots: Box<[RobotShape]>,
+    /// Spans of the arguments of calls, by the call's instruction index.
+    pub arg_spans: HashMap<u32, Box<[Span]>>,
+    /// Names as written at global reads, by instruction index (for the
+    /// "used before its definition" error).
+    pub global_names: HashMap<u32, Text>,
+    /// Where the function is defined.
+    pub span: Span,
+}
+
+/// A nested function and where its captured variables come from.
+#[derive(Debug)]
+pub struct ClosureDef {
+    /// Its index in the VM's function table.
+    pub func: u32,
+    pub proto: Rc<FuncProto>,
+    pub captures: Box<[Capture]>,
+}
+
+/// A motion statement with its expressions already evaluated into
+/// consecutive registers (offsets from the instruction's `base`).
+#[derive(Debug)]
+pub struct RobotShape {
+    pub kind: RobotKind,
+    /// The span of the value argument (property and switch commands).
+    pub value_span: Span,
+    pub span: Span,
+}
+
+/// A servo or digout list: `all`, or items in registers.
+#[derive(Debug)]
+pub enum ListShape {
+    All(Span),
+    /// (register offset, span) per item.
+    Items(Box<[(u16, Span)]>),
+}
+
+#[derive(Debug)]
+pub enum PosShape {
+    Word(PosWord),
+    /// The register offset of the value.
+    Value(u16),
+}
+
+#[derive(Debug)]
+pub struct GroupShape {
+    pub servos: ListShape,
+    pub relative: bool,
+    pub value: PosShape,
+    pub value_span: Span,
+}
+
+#[derive(Debug)]
+pub enum RobotKind {
+    Move {
+        jump: bool,
+        groups: Box<[GroupShape]>,
+    },
+    Prop {
+        prop: PropCmd,
+        servos: ListShape,
+        value: Option<u16>,
+    },
+    Switch {
+        cmd: SwitchCmd,
+        list: ListShape,
+        value: u16,
+    },
+    Wait(u16),
+    Restart,
+}
+
+impl Code {
+    /// The span of instruction `pc`.
+    pub fn span_at(&self, pc: usize) -> Span {
+        self.spans.get(pc).copied().unwrap_or(self.span)
+    }
+
+    /// The argument spans of the call at `pc`, if recorded.
+    pub fn args_at(&self, pc: usize) -> &[Span] {
+        self.arg_spans.get(&(pc as u32)).map(|s| &s[..]).unwrap_or(&[])
+    }
+}
+
+/// Shorthand for a shared compiled function.
+pub type CodeRef = Rc<Code>;

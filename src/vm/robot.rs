@@ -1,0 +1,220 @@
+//! Motion statements: the evaluated arguments in registers become a typed
+//! robot command, which runs on the host's robot; a refusal points back at
+//! the argument it is about.
+
+use crate::ast::SwitchCmd;
+use crate::host::Host;
+use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
+use crate::source::Span;
+use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::Value;
+
+use super::code::{Code, GroupShape, ListShape, PosShape, RobotKind};
+use super::Vm;
+
+/// Source spans of a command's arguments, per group: the servo items and
+/// the value.
+type ArgSpans = Vec<(Vec<Span>, Span)>;
+
+/// Motion values are integers: floats round to the nearest (halves away
+/// from zero).
+pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> {
+    match v {
+        Value::Int(n) => Ok(*n),
+        Value::Float(x) if x.is_finite() && x.abs() < 9.0e18 => Ok(x.round() as i64),
+        Value::Float(_) => rt_err(format!("{what} is not a finite number"), span),
+        other => rt_err(
+            format!("{what} must be a number, not {}", other.type_name()),
+            span,
+        ),
+    }
+}
+
+impl Vm {
+    /// Runs motion statement `idx` of `code`, its arguments at `base`.
+    pub(super) fn robot_op(&mut self, host: &mut Host, code: &Code, idx: u16, base: usize) -> RtResult<()> {
+        let Some(shape) = code.robots.get(idx as usize) else {
+            return rt_err("internal error: unknown motion statement", code.span);
+        };
+        let args = self.stack.get(base..).unwrap_or(&[]);
+        let (cmd, spans) = command(&shape.kind, args, shape.value_span)?;
+        run_command(host, &cmd, &spans, shape.span)
+    }
+}
+
+fn arg(args: &[Value], i: u16) -> &Value {
+    const NIL: &Value = &Value::Nil;
+    args.get(i as usize).unwrap_or(NIL)
+}
+
+/// A servo (or digout: `what`) list.
+fn list(l: &ListShape, args: &[Value], what: &str) -> RtResult<(Servos, Vec<Span>)> {
+    match l {
+        ListShape::All(span) => Ok((Servos::All, vec![*span])),
+        ListShape::Items(items) => {
+            let mut out = Vec::with_capacity(items.len());
+            let mut spans = Vec::with_capacity(items.len());
+            for (i, span) in items.iter() {
+                let n = match arg(args, *i) {
+                    Value::Int(n) => *n,
+                    other => {
+                        return rt_err(
+                            format!("a {what} number must be an int, not {}", other.type_name()),
+                            *span,
+                        )
+                    }
+                };
+                out.push(n);
+                spans.push(*span);
+            }
+            Ok((Servos::List(out), spans))
+        }
+    }
+}
+
+fn on_off(v: &Value, what: &str, span: Span) -> RtResult<bool> {
+    match v {
+        Value::Bool(b) => Ok(*b),
+        Value::Int(0) => Ok(false),
+        Value::Int(1) => Ok(true),
+        other => Err(Box::new(
+            RtError::new(format!("{what} needs `on` or `off`, not {}", other.repr()), span)
+                .with_hint("Rascal: \"State expected: on, off.\""),
+        )),
+    }
+}
+
+/// The command a motion statement's shape and arguments make, with the
+/// spans of its arguments.
+fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Command, ArgSpans)> {
+    Ok(match kind {
+        RobotKind::Move { jump, groups } => {
+            let mut out = Vec::with_capacity(groups.len());
+            let mut spans = Vec::with_capacity(groups.len());
+            for GroupShape {
+                servos,
+                relative,
+                value,
+                value_span,
+            } in groups.iter()
+            {
+                let (servos, servo_spans) = list(servos, args, "servo")?;
+                let target = match value {
+                    PosShape::Word(w) => Target::Word(*w),
+                    PosShape::Value(i) => {
+                        let v = to_motion_int(arg(args, *i), "a position", *value_span)?;
+                        if *relative {
+                            Target::By(v)
+                        } else {
+                            Target::To(v)
+                        }
+                    }
+                };
+                out.push(Group { servos, target });
+                spans.push((servo_spans, *value_span));
+            }
+            (
+                Command::Move {
+                    jump: *jump,
+                    groups: out,
+                },
+                spans,
+            )
+        }
+        RobotKind::Prop { prop, servos, value } => {
+            let (servos, servo_spans) = list(servos, args, "servo")?;
+            let value = match value {
+                None => Setting::Default,
+                Some(i) => Setting::Value(to_motion_int(arg(args, *i), prop.text(), value_span)?),
+            };
+            (
+                Command::Prop {
+                    prop: *prop,
+                    servos,
+                    value,
+                },
+                vec![(servo_spans, value_span)],
+            )
+        }
+        RobotKind::Switch { cmd, list: l, value } => {
+            let what = if *cmd == SwitchCmd::Digout {
+                "digout"
+            } else {
+                "servo"
+            };
+            let (l, spans) = list(l, args, what)?;
+            let v = arg(args, *value);
+            let cmd = match cmd {
+                SwitchCmd::Invert => Command::Invert {
+                    servos: l,
+                    on: on_off(v, "invert", value_span)?,
+                },
+                SwitchCmd::Digout => Command::Digout {
+                    list: l,
+                    on: on_off(v, "digout", value_span)?,
+                },
+                SwitchCmd::Power => {
+                    let level = match v {
+                        Value::Bool(true) => Level::On,
+                        Value::Bool(false) => Level::Off,
+                        other => Level::Percent(to_motion_int(other, "power", value_span)?),
+                    };
+                    Command::Power { servos: l, level }
+                }
+            };
+            (cmd, vec![(spans, value_span)])
+        }
+        RobotKind::Wait(i) => {
+            let tenths = to_motion_int(arg(args, *i), "wait", value_span)?;
+            (Command::Wait { tenths }, vec![(Vec::new(), value_span)])
+        }
+        RobotKind::Restart => (Command::Restart, Vec::new()),
+    })
+}
+
+/// Runs one command on the robot, mapping a refusal back to the source.
+pub(crate) fn run_command(
+    host: &mut Host,
+    cmd: &Command,
+    spans: &[(Vec<Span>, Span)],
+    span: Span,
+) -> RtResult<()> {
+    if host.interrupted() {
+        return Err(Box::new(RtError::stopped(&host.halt, span)));
+    }
+    let start = host.robot.now_ms();
+    match host.robot.exec_at(cmd, span) {
+        Ok(()) => {
+            if let Some(t) = host.trace.as_mut() {
+                let line = format!(
+                    "[{:>7.3}s] {}  {}\n",
+                    start as f64 / 1000.0,
+                    host.robot.label(),
+                    cmd
+                );
+                // A trace that cannot be written must not stop the robot.
+                let _ = t.write_all(line.as_bytes());
+            }
+            crate::stdlib::msg::report_position_if_due(host, span)
+        }
+        Err(e) => {
+            let at = match e.at {
+                ArgRef::Whole => span,
+                ArgRef::Servo { group, item } => spans
+                    .get(group)
+                    .and_then(|(s, _)| s.get(item).or(s.first()))
+                    .copied()
+                    .unwrap_or(span),
+                ArgRef::Value { group } => spans.get(group).map(|(_, v)| *v).unwrap_or(span),
+            };
+            if e.message == "interrupted" {
+                return Err(Box::new(RtError::stopped(&host.halt, at)));
+            }
+            let mut err = RtError::new(e.message, at);
+            if let Some(h) = e.hint {
+                err = err.with_hint(h);
+            }
+            Err(Box::new(err))
+        }
+    }
+}
