@@ -151,6 +151,28 @@ impl Key {
 }
 
 impl Value {
+    /// Whether the value owns nothing on the heap (nil, bools, numbers,
+    /// builtins): overwriting it needs no drop.
+    #[inline(always)]
+    pub fn is_scalar(&self) -> bool {
+        matches!(
+            self,
+            Value::Nil | Value::Bool(_) | Value::Int(_) | Value::Float(_) | Value::Native(_)
+        )
+    }
+
+    /// Stores `v` in `slot`, skipping the drop of a scalar it replaces (the
+    /// drop glue of a value is a call; registers are overwritten all the
+    /// time and mostly hold numbers).
+    #[inline(always)]
+    pub fn put(slot: &mut Value, v: Value) {
+        if slot.is_scalar() {
+            std::mem::forget(std::mem::replace(slot, v));
+        } else {
+            *slot = v;
+        }
+    }
+
     pub fn str(s: &str) -> Value {
         Value::Str(Text::from(s))
     }

@@ -59,6 +59,18 @@ pub(crate) fn int_fast(op: BinOp, a: i64, b: i64) -> Option<Value> {
         BinOp::Le => Value::Bool(a <= b),
         BinOp::Gt => Value::Bool(a > b),
         BinOp::Ge => Value::Bool(a >= b),
+        BinOp::Mod if b != 0 => {
+            let r = a.checked_rem(b)?;
+            Value::Int(if r != 0 && ((r < 0) != (b < 0)) { r + b } else { r })
+        }
+        BinOp::FloorDiv if b != 0 => {
+            let q = a.checked_div(b)?;
+            Value::Int(if a % b != 0 && ((a < 0) != (b < 0)) {
+                q - 1
+            } else {
+                q
+            })
+        }
         _ => return None,
     })
 }

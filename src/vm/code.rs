@@ -129,3 +129,18 @@ impl Code {
 
 /// Shorthand for a shared compiled function.
 pub type CodeRef = Rc<Code>;
+
+impl Code {
+    /// A listing of the instructions, one per line (for debugging the
+    /// compiler: `RSX_DUMP_CODE=1`).
+    pub fn listing(&self) -> String {
+        let mut out = format!(
+            "{} ({:?}, {} regs, {} cells)\n",
+            self.name, self.kind, self.nregs, self.ncells
+        );
+        for (i, op) in self.ops.iter().enumerate() {
+            out.push_str(&format!("{i:5}  {op:?}\n"));
+        }
+        out
+    }
+}

@@ -25,24 +25,28 @@ impl Vm {
     /// marked `stop`) returns; its value, `None` for a chunk without one.
     pub(super) fn execute(&mut self, host: &mut Host) -> RtResult<Option<Value>> {
         let entry = self.frames.len().saturating_sub(1);
-        let Some(top) = self.frames.last() else {
-            return Ok(None);
-        };
-        let mut code: Rc<Code> = top.code.clone();
-        let mut pc = top.pc;
-        let mut base = top.base;
+        loop {
+            let Some(top) = self.frames.last() else {
+                return Ok(None);
+            };
+            let (code, pc, base) = (top.code.clone(), top.pc, top.base);
+            match self.run_frame(host, &code, pc, base, entry) {
+                Flow::Reload => {}
+                Flow::Done(v) => return Ok(v),
+                Flow::Failed(e) => return Err(e),
+            }
+        }
+    }
 
+    /// Runs the top frame (`code` from `pc`, registers at `base`) until the
+    /// frame changes: a call, a return or a caught error (`Reload`), the
+    /// end of the loop's entry frame (`Done`), or an uncaught error.
+    fn run_frame(&mut self, host: &mut Host, code: &Code, mut pc: usize, base: usize, entry: usize) -> Flow {
+        let ops = &*code.ops;
         macro_rules! reload {
-            () => {{
-                match self.frames.last() {
-                    Some(f) => {
-                        code = f.code.clone();
-                        pc = f.pc;
-                        base = f.base;
-                    }
-                    None => return Ok(None),
-                }
-            }};
+            () => {
+                return Flow::Reload
+            };
         }
         macro_rules! save {
             () => {
@@ -55,13 +59,10 @@ impl Vm {
             ($e:expr) => {{
                 let e: Box<RtError> = $e;
                 save!();
-                match self.throw(host, e, entry) {
-                    Ok(()) => {
-                        reload!();
-                        continue;
-                    }
-                    Err(e) => return Err(e),
-                }
+                return match self.throw(host, e, entry) {
+                    Ok(()) => Flow::Reload,
+                    Err(e) => Flow::Failed(e),
+                };
             }};
         }
         macro_rules! tri {
@@ -71,6 +72,12 @@ impl Vm {
                     Err(e) => throw!(e),
                 }
             };
+        }
+        macro_rules! set {
+            ($r:expr, $v:expr) => {{
+                let v = $v;
+                Value::put(&mut self.stack[base + $r as usize], v)
+            }};
         }
         macro_rules! r {
             ($r:expr) => {
@@ -97,7 +104,7 @@ impl Vm {
         }
 
         loop {
-            let Some(&op) = code.ops.get(pc) else {
+            let Some(&op) = ops.get(pc) else {
                 throw!(Box::new(RtError::new(
                     "internal error: ran past the end of the code",
                     code.span
@@ -107,26 +114,28 @@ impl Vm {
             match op {
                 Op::Move { dst, src } => {
                     let v = r!(src).clone();
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::Nil { dst } => r!(dst) = Value::Nil,
                 Op::Bool { dst, value } => r!(dst) = Value::Bool(value),
                 Op::Int { dst, value } => r!(dst) = Value::Int(value as i64),
                 Op::Const { dst, k } => {
                     let v = code.consts.get(k as usize).cloned().unwrap_or_default();
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
                     Some(Some(v)) => {
                         let v = v.clone();
-                        r!(dst) = v;
+                        set!(dst, v);
                     }
-                    _ => throw!(unset_global(&code, pc - 1)),
+                    _ => throw!(unset_global(code, pc - 1)),
                 },
                 Op::SetGlobal { src, slot } => {
                     let v = r!(src).clone();
-                    if let Some(g) = self.globals.get_mut(slot as usize) {
-                        *g = Some(v);
+                    match self.globals.get_mut(slot as usize) {
+                        Some(Some(g)) => Value::put(g, v),
+                        Some(g) => *g = Some(v),
+                        None => {}
                     }
                 }
                 Op::GetCell { dst, cell } => {
@@ -135,7 +144,7 @@ impl Vm {
                         Some(Some(c)) => c.borrow().clone(),
                         _ => Value::Nil,
                     };
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::SetCell { cell, src } => {
                     let v = r!(src).clone();
@@ -162,7 +171,7 @@ impl Vm {
                         .and_then(|c| c.upvals.get(up as usize))
                         .map(|c| c.borrow().clone())
                         .unwrap_or_default();
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::SetUpval { up, src } => {
                     let v = r!(src).clone();
@@ -179,27 +188,27 @@ impl Vm {
                 Op::Add { dst, a, b } => {
                     if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
                         if let Some(s) = x.checked_add(*y) {
-                            r!(dst) = Value::Int(s);
+                            set!(dst, Value::Int(s));
                             continue;
                         }
                     }
                     let v = tri!(ops::binary(BinOp::Add, r!(a).clone(), r!(b).clone(), span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::Sub { dst, a, b } => {
                     if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
                         if let Some(s) = x.checked_sub(*y) {
-                            r!(dst) = Value::Int(s);
+                            set!(dst, Value::Int(s));
                             continue;
                         }
                     }
                     let v = tri!(ops::binary(BinOp::Sub, r!(a).clone(), r!(b).clone(), span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::AddInt { dst, a, imm } => {
                     if let Value::Int(x) = r!(a) {
                         if let Some(s) = x.checked_add(imm as i64) {
-                            r!(dst) = Value::Int(s);
+                            set!(dst, Value::Int(s));
                             continue;
                         }
                     }
@@ -209,35 +218,35 @@ impl Vm {
                         Value::Int(imm as i64),
                         span!()
                     ));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::Binary { op, dst, a, b } => {
                     if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
                         if let Some(v) = int_fast(op, *x, *y) {
-                            r!(dst) = v;
+                            set!(dst, v);
                             continue;
                         }
                     }
                     let v = tri!(ops::binary(op, r!(a).clone(), r!(b).clone(), span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::BinaryInt { op, dst, a, imm } => {
                     if let Value::Int(x) = r!(a) {
                         if let Some(v) = int_fast(op, x, imm as i64) {
-                            r!(dst) = v;
+                            set!(dst, v);
                             continue;
                         }
                     }
                     let v = tri!(ops::binary(op, r!(a).clone(), Value::Int(imm as i64), span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::Neg { dst, src } => {
                     let v = tri!(ops::neg(r!(src).clone(), span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::Not { dst, src } => {
                     let v = !r!(src).truthy();
-                    r!(dst) = Value::Bool(v);
+                    set!(dst, Value::Bool(v));
                 }
 
                 Op::Jump { off } => jump!(off),
@@ -284,7 +293,7 @@ impl Vm {
                 Op::ForLoop { base: b, off } => {
                     let b = base + b as usize;
                     if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
-                        self.stack[b + 4] = v;
+                        Value::put(&mut self.stack[b + 4], v);
                         tick!();
                         jump!(off);
                     }
@@ -292,15 +301,15 @@ impl Vm {
                 Op::ForLoopTo { base: b, var, off } => {
                     let b = base + b as usize;
                     if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
-                        r!(var) = v;
+                        set!(var, v);
                         tick!();
                         jump!(off);
                     }
                 }
                 Op::IterPrep { base: b, src } => {
                     let items = tri!(snapshot(&r!(src), span!()));
-                    r!(b) = Value::list(items);
-                    r!(b + 1) = Value::Int(0);
+                    set!(b, Value::list(items));
+                    set!(b + 1, Value::Int(0));
                 }
                 Op::IterNext { base: b, off } => {
                     let (Value::List(items), Value::Int(i)) = (&r!(b), &r!(b + 1)) else {
@@ -309,8 +318,8 @@ impl Vm {
                     let i = *i;
                     let next = items.borrow().get(i as usize).cloned();
                     if let Some(v) = next {
-                        r!(b + 1) = Value::Int(i + 1);
-                        r!(b + 2) = v;
+                        set!(b + 1, Value::Int(i + 1));
+                        set!(b + 2, v);
                         tick!();
                         jump!(off);
                     }
@@ -336,7 +345,7 @@ impl Vm {
                                 span,
                                 code.args_at(pc - 1)
                             ));
-                            r!(dst) = v;
+                            set!(dst, v);
                         }
                         other => throw!(not_callable(other, span!())),
                     }
@@ -362,7 +371,7 @@ impl Vm {
                         Value::Native(def) => {
                             let span = span!();
                             let v = tri!(self.call_native(host, def, start, argc as usize, span, &[]));
-                            r!(dst) = v;
+                            set!(dst, v);
                         }
                         other => throw!(not_callable(other, span!())),
                     }
@@ -386,7 +395,7 @@ impl Vm {
                         span,
                         code.args_at(pc - 1)
                     ));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::CallList { base: b, dst } => {
                     let callee = r!(b).clone();
@@ -408,7 +417,7 @@ impl Vm {
                             let span = span!();
                             let v = self.call_native(host, def, start, n, span, &[]);
                             self.stack.truncate(start);
-                            r!(dst) = tri!(v);
+                            set!(dst, tri!(v));
                         }
                         other => {
                             self.stack.truncate(start);
@@ -424,12 +433,12 @@ impl Vm {
                         Value::Func(c) => {
                             let span = span!();
                             let v = tri!(self.call_closure_nested(host, c.clone(), &[], span));
-                            r!(reg) = v;
+                            set!(reg, v);
                         }
                         Value::Native(def) => {
                             let span = span!();
                             let v = tri!(self.call_native(host, def, start, 0, span, &[]));
-                            r!(reg) = v;
+                            set!(reg, v);
                         }
                         _ => {}
                     }
@@ -438,23 +447,17 @@ impl Vm {
                     let v = std::mem::take(&mut r!(src));
                     save!();
                     match self.leave(host, Some(v)) {
-                        Ok(Some(done)) => return Ok(done),
+                        Ok(Some(done)) => return Flow::Done(done),
                         Ok(None) => reload!(),
-                        Err(e) => match self.throw(host, e, entry) {
-                            Ok(()) => reload!(),
-                            Err(e) => return Err(e),
-                        },
+                        Err(e) => throw!(e),
                     }
                 }
                 Op::ReturnNil => {
                     save!();
                     match self.leave(host, None) {
-                        Ok(Some(done)) => return Ok(done),
+                        Ok(Some(done)) => return Flow::Done(done),
                         Ok(None) => reload!(),
-                        Err(e) => match self.throw(host, e, entry) {
-                            Ok(()) => reload!(),
-                            Err(e) => return Err(e),
-                        },
+                        Err(e) => throw!(e),
                     }
                 }
 
@@ -464,12 +467,12 @@ impl Vm {
                         .iter_mut()
                         .map(std::mem::take)
                         .collect();
-                    r!(dst) = Value::list(items);
+                    set!(dst, Value::list(items));
                 }
                 Op::Map { dst, start, n } => {
                     let s = base + start as usize;
                     let m = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
-                    r!(dst) = Value::map_data(m);
+                    set!(dst, Value::map_data(m));
                 }
                 Op::Extend { dst, start, n } => {
                     let s = base + start as usize;
@@ -487,7 +490,7 @@ impl Vm {
                 }
                 Op::Index { dst, obj, idx } => {
                     let v = tri!(index(&r!(obj), &r!(idx), span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::SetIndex { obj, idx, src } => {
                     let v = r!(src).clone();
@@ -500,7 +503,7 @@ impl Vm {
                         _ => Default::default(),
                     };
                     let v = tri!(field(&r!(obj), &name, span!()));
-                    r!(dst) = v;
+                    set!(dst, v);
                 }
                 Op::SetField { obj, k, src } => {
                     let name = match code.consts.get(k as usize) {
@@ -522,13 +525,13 @@ impl Vm {
                     }
                 }
                 Op::Closure { dst, idx } => {
-                    let v = self.make_closure(&code, idx);
-                    r!(dst) = v;
+                    let v = self.make_closure(code, idx);
+                    set!(dst, v);
                 }
 
                 Op::Robot { idx, base: b } => {
                     save!();
-                    tri!(self.robot_op(host, &code, idx, base + b as usize));
+                    tri!(self.robot_op(host, code, idx, base + b as usize));
                 }
                 Op::Macro { count, id } => {
                     let times = if count == NO_REG {
@@ -569,6 +572,15 @@ impl Vm {
     fn cell_base(&self) -> usize {
         self.frames.last().map(|f| f.cell_base).unwrap_or(0)
     }
+}
+
+/// How a run of one frame ended.
+enum Flow {
+    /// The top frame changed: run the new one.
+    Reload,
+    /// The entry frame returned.
+    Done(Option<Value>),
+    Failed(Box<RtError>),
 }
 
 /// The error for reading a global whose definition has not run yet.
@@ -671,7 +683,7 @@ fn for_step(r: &mut [Value]) -> Option<Value> {
             if (*st > 0 && next > *end) || (*st < 0 && next < *end) {
                 return None;
             }
-            r[0] = Value::Int(next);
+            Value::put(&mut r[0], Value::Int(next));
             Some(Value::Int(next))
         }
         (Value::Float(k), Value::Float(end), Value::Float(st)) => {

@@ -89,6 +89,9 @@ pub fn lower(unit: Unit<'_>, tables: &mut Tables<'_>) -> LResult<u32> {
     };
     result?;
     let code = b.finish()?;
+    if std::env::var_os("RSX_DUMP_CODE").is_some() {
+        eprint!("{}", code.listing());
+    }
     let id = tables.funcs.len() as u32;
     tables.funcs.push(Rc::new(code));
     Ok(id)
