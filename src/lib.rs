@@ -15,6 +15,7 @@ pub mod golden;
 pub mod interp;
 pub mod ir;
 pub mod lexer;
+pub mod limits;
 pub mod net;
 pub mod nexus;
 pub mod parser;

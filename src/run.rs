@@ -57,6 +57,10 @@ pub struct RunOptions {
     pub hub: Option<String>,
     pub token: Option<String>,
     pub report_every: Option<i64>,
+    /// Limits (`docs/limits.md`): steps, wall time, heap (for the process).
+    pub max_steps: Option<u64>,
+    pub timeout_ms: Option<u64>,
+    pub max_memory: Option<usize>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Arguments for the program (`args()`).
@@ -64,6 +68,18 @@ pub struct RunOptions {
     /// Put the simulated robot in the built-in arena when no `--world` is
     /// given (set when the program imports `world`).
     pub arena: bool,
+}
+
+impl RunOptions {
+    /// The step and time budget of one run (applying `--max-memory` to the
+    /// process, where it is shared).
+    pub fn budget(&self) -> crate::limits::Budget {
+        if let Some(bytes) = self.max_memory {
+            crate::limits::set_max_memory(bytes);
+        }
+        let timeout = self.timeout_ms.map(std::time::Duration::from_millis);
+        crate::limits::Budget::new(self.max_steps, timeout)
+    }
 }
 
 /// A program's text and where it came from.
@@ -210,7 +226,10 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     if opts.trace {
         interp.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
-    let result = interp.run_chunk(chunk);
+    interp.budget = opts.budget();
+    let watchdog = interp.budget.watchdog(interp.interrupt_handle());
+    let result = interp.run_chunk(chunk).map_err(|e| interp.budget.explain(e));
+    drop(watchdog);
     let _ = interp.out.flush();
     if let Some(t) = interp.trace.as_mut() {
         let _ = t.flush();

@@ -53,6 +53,15 @@ pub struct CommonArgs {
     /// Broadcast a `position` report every MS of robot time
     #[arg(long, value_name = "MS")]
     pub report_every: Option<i64>,
+    /// Stop the program with an error after N steps (loop iterations and calls)
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
+    /// Stop the program with an error after MS milliseconds of wall time
+    #[arg(long, value_name = "MS")]
+    pub timeout: Option<u64>,
+    /// Most heap the program may use, e.g. 512M or 4G (default 2G)
+    #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
+    pub max_memory: Option<usize>,
 }
 
 impl CommonArgs {
@@ -68,6 +77,9 @@ impl CommonArgs {
             hub: self.hub.clone(),
             token: self.token.clone(),
             report_every: self.report_every,
+            max_steps: self.max_steps,
+            timeout_ms: self.timeout,
+            max_memory: self.max_memory,
             interrupt: None,
             args: Vec::new(),
             arena: false,

@@ -163,7 +163,10 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     if let Some(flag) = &opts.interrupt {
         interp.set_interrupt(flag.clone());
     }
-    let result = interp.run_chunk(chunk);
+    interp.budget = opts.budget();
+    let watchdog = interp.budget.watchdog(interp.interrupt_handle());
+    let result = interp.run_chunk(chunk).map_err(|e| interp.budget.explain(e));
+    drop(watchdog);
     let _ = interp.out.flush();
     sinks.err = std::mem::replace(&mut interp.out, Box::new(std::io::sink()));
     if let Err(e) = result {

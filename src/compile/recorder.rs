@@ -43,6 +43,10 @@ pub struct Recording {
     pub defs: Vec<MacroDef>,
     defined: HashSet<String>,
     stack: Vec<(String, Frame)>,
+    /// The plain macros called to repeat forever that are running now.
+    forever: Vec<String>,
+    /// Why a macro call cannot be compiled (reported after its first run).
+    refused: Option<String>,
 }
 
 pub struct Recorder {
@@ -136,12 +140,26 @@ impl Robot for Recorder {
     }
 
     fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
-        self.rec.borrow_mut().macro_step(name);
+        let mut rec = self.rec.borrow_mut();
+        if let Some(why) = rec.refused.take() {
+            return Err(RobotError::whole(why));
+        }
+        rec.macro_step(name);
+        if rec.forever.last().is_some_and(|n| n == name) {
+            // Its first run is recorded: the later ones are checked here.
+            validate_forever(&self.sim.pod, &rec.defs, name).map_err(RobotError::whole)?;
+        }
+        drop(rec);
         self.sim.macro_step(name)
     }
 
     fn macro_end(&mut self, name: &str) {
-        self.rec.borrow_mut().macro_end(name);
+        let mut rec = self.rec.borrow_mut();
+        if rec.forever.last().is_some_and(|n| n == name) {
+            rec.forever.pop();
+        }
+        rec.macro_end(name);
+        drop(rec);
         self.sim.macro_end(name)
     }
 
@@ -168,6 +186,16 @@ impl Recording {
             defined,
         } = call;
         let quiet = matches!(self.stack.last(), Some((_, Frame::Quiet)));
+        if count <= 0 && !plain {
+            // It would have to be unrolled forever.
+            self.refused = Some(format!(
+                "`rsx compile` cannot compile `{name} {count}`: it repeats `{name}` forever, and `{name}` is not plain Rascal (it computes), so it cannot stay a macro"
+            ));
+            return MacroAction::Once;
+        }
+        if count <= 0 {
+            self.forever.push(name.to_string());
+        }
         if !plain {
             // Inlined: its commands land where the call is.
             if quiet {
@@ -210,4 +238,74 @@ impl Recording {
             self.stack.pop();
         }
     }
+}
+
+/// Most commands [`validate_forever`] replays for one call.
+const MAX_REPLAY: usize = 1_000_000;
+
+/// Checks that the plain macro `name`, called to repeat forever, can: its
+/// recorded body runs again and again on a copy of `pod` (the state after
+/// its first run) until the pod is in a state it was in after an earlier
+/// run — from there every run repeats one already checked — or a run fails.
+fn validate_forever(pod: &Pod, defs: &[MacroDef], name: &str) -> Result<(), String> {
+    let mut pod = pod.clone();
+    let state = |p: &Pod| format!("{:?} {:?}", p.servos, p.digouts);
+    let mut seen = HashSet::new();
+    seen.insert(state(&pod));
+    let mut budget = MAX_REPLAY;
+    for run in 2.. {
+        match replay(&mut pod, defs, name, &mut budget) {
+            Ok(Replay::Done) => {}
+            // A forever repeat inside (checked on its own) never returns.
+            Ok(Replay::Forever) => return Ok(()),
+            Err(e) if budget == 0 => {
+                return Err(format!(
+                    "`rsx compile` cannot check that `{name} 0` can repeat forever: {e}"
+                ))
+            }
+            Err(e) => {
+                return Err(format!(
+                    "`{name} 0` repeats `{name}` forever, but its run {run} would fail: {e}"
+                ))
+            }
+        }
+        if !seen.insert(state(&pod)) {
+            return Ok(());
+        }
+    }
+    Ok(())
+}
+
+enum Replay {
+    Done,
+    /// Reached a call that repeats forever.
+    Forever,
+}
+
+fn replay(pod: &mut Pod, defs: &[MacroDef], name: &str, budget: &mut usize) -> Result<Replay, String> {
+    let Some(def) = defs.iter().find(|d| d.name == name) else {
+        return Ok(Replay::Done);
+    };
+    for line in &def.body {
+        match line {
+            Line::Cmd(cmd, _) => {
+                *budget = budget.checked_sub(1).ok_or(format!(
+                    "it runs more than {MAX_REPLAY} commands without repeating a state"
+                ))?;
+                pod.apply(cmd).map_err(|e| e.message)?;
+            }
+            Line::Call(_, count, _) if *count <= 0 => return Ok(Replay::Forever),
+            Line::Call(inner, count, _) => {
+                for _ in 0..*count {
+                    *budget = budget.checked_sub(1).ok_or(format!(
+                        "it runs more than {MAX_REPLAY} commands without repeating a state"
+                    ))?;
+                    if let Replay::Forever = replay(pod, defs, inner, budget)? {
+                        return Ok(Replay::Forever);
+                    }
+                }
+            }
+        }
+    }
+    Ok(Replay::Done)
 }

@@ -298,6 +298,7 @@ impl Interp {
                 self.base = saved_base;
                 self.closure = saved_closure;
                 self.stack.truncate(base);
+                self.check_interrupt(span)?;
                 match r {
                     Ok(Flow::Return(v)) => Ok(v),
                     Ok(_) => Ok(Value::Nil),

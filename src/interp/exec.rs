@@ -278,10 +278,12 @@ impl Interp {
         let items: Vec<Value> = match &it {
             Value::List(l) => l.borrow().clone(),
             Value::Map(m) => m.borrow().keys().map(|k| k.to_value()).collect(),
-            Value::Str(s) => s
-                .chars()
-                .map(|c| Value::str(c.encode_utf8(&mut [0; 4])))
-                .collect(),
+            Value::Str(s) => {
+                crate::limits::check_items(s.len(), 64, "list of characters", span)?;
+                s.chars()
+                    .map(|c| Value::str(c.encode_utf8(&mut [0; 4])))
+                    .collect()
+            }
             other => {
                 return rt_err(
                     format!(
@@ -414,6 +416,7 @@ impl Interp {
                         span,
                     );
                 };
+                crate::limits::check_grow(m.borrow().len(), "map", span)?;
                 m.borrow_mut().insert(k, v);
                 Ok(())
             }

@@ -71,8 +71,8 @@ pub struct Interp {
     pub halt: crate::net::HaltSignal,
     /// The program's command-line arguments (`args()`).
     pub args: Vec<String>,
-    /// Steps between interrupt checks.
-    tick: u32,
+    /// Steps, time and heap this run may use (checked with Ctrl-C).
+    pub budget: crate::limits::Budget,
 }
 
 impl Interp {
@@ -99,7 +99,7 @@ impl Interp {
             net_config: crate::net::NetConfig::default(),
             halt: crate::net::HaltSignal::default(),
             args: Vec::new(),
-            tick: 0,
+            budget: crate::limits::Budget::default(),
         }
     }
 
@@ -196,9 +196,11 @@ impl Interp {
 
     #[inline]
     fn check_interrupt(&mut self, span: Span) -> RtResult<()> {
-        self.tick = self.tick.wrapping_add(1);
-        if self.tick & 0x3ff == 0 && self.interrupt.load(Ordering::Relaxed) {
-            return Err(self.stop_error(span));
+        if self.budget.tick() {
+            if self.interrupt.load(Ordering::Relaxed) && !self.budget.timed_out() {
+                return Err(self.stop_error(span));
+            }
+            self.budget.refill(span)?;
         }
         Ok(())
     }

@@ -166,12 +166,19 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
     }
     match (op, &l, &r) {
         (BinOp::Add, Value::Str(a), Value::Str(b)) => {
+            crate::limits::check_concat_str(a.len(), b.len(), span)?;
             let mut s = String::with_capacity(a.len() + b.len());
             s.push_str(a);
             s.push_str(b);
             Ok(Value::Str(Text::from(s)))
         }
         (BinOp::Add, Value::List(a), Value::List(b)) => {
+            crate::limits::check_items(
+                a.borrow().len().saturating_add(b.borrow().len()),
+                16,
+                "list",
+                span,
+            )?;
             let mut v = a.borrow().clone();
             v.extend(b.borrow().iter().cloned());
             Ok(Value::list(v))

@@ -286,6 +286,10 @@ impl Value {
     }
 
     fn write_to(&self, out: &mut String, nested: bool, depth: usize) {
+        // Past the longest string, stop: whoever keeps the text refuses it.
+        if out.len() > crate::limits::MAX_STR_BYTES {
+            return;
+        }
         if depth > 64 {
             out.push_str("...");
             return;

@@ -67,6 +67,7 @@ impl Session {
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         let mut interp = Interp::new(robot, out, opts.seed);
         interp.set_interrupt(interrupt.clone());
+        interp.budget = opts.budget();
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.trace = Some(trace);
@@ -122,7 +123,14 @@ impl Session {
             }
         };
         self.interrupt.store(false, Ordering::SeqCst);
-        let result = self.interp.run_chunk(chunk);
+        // Each entry has the whole step and time budget.
+        self.interp.budget.restart();
+        let watchdog = self.interp.budget.watchdog(self.interp.interrupt_handle());
+        let result = self
+            .interp
+            .run_chunk(chunk)
+            .map_err(|e| self.interp.budget.explain(e));
+        drop(watchdog);
         self.interrupt.store(false, Ordering::SeqCst);
         self.flush();
         match result {
@@ -221,6 +229,7 @@ impl Session {
         let old = self.interp;
         let mut interp = Interp::new(old.robot, old.out, self.seed);
         interp.set_interrupt(self.interrupt.clone());
+        interp.budget = old.budget;
         interp.trace = old.trace;
         interp.net = old.net;
         let mut session = Session {

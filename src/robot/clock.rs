@@ -10,15 +10,34 @@ use std::time::{Duration, Instant};
 pub trait Clock {
     /// Robot time now, in ms.
     fn now(&self) -> i64;
-    /// Lets `ms` of robot time pass. Fails only when interrupted; robot
-    /// time ([`now`](Clock::now)) is then where it had got to, so a target
-    /// can tell how far the interrupted command went.
+    /// Lets `ms` of robot time pass. Fails when interrupted; robot time
+    /// ([`now`](Clock::now)) is then where it had got to, so a target can
+    /// tell how far the interrupted command went. Also fails, without
+    /// moving, when robot time would overflow (targets check first, see
+    /// [`Pod::apply_within`](crate::robot::pod::Pod::apply_within)).
     fn advance(&mut self, ms: i64) -> Result<(), String>;
     /// `ms` of robot time passed while the robot waited for something
     /// outside it (a message): the time is already gone, so nothing sleeps.
     fn passed(&mut self, ms: i64) {
         let _ = self.advance(ms);
     }
+}
+
+/// Robot time `ms` after `now` (a negative `ms` is none), or the error
+/// for a clock that would overflow.
+pub fn later(now: i64, ms: i64) -> Result<i64, String> {
+    now.checked_add(ms.max(0)).ok_or_else(|| {
+        format!(
+            "robot time would overflow: {now} ms + {ms} ms is past {} ms",
+            i64::MAX
+        )
+    })
+}
+
+/// The wall-clock instant `ms` after `start` (`None`: beyond what an
+/// `Instant` holds, never).
+fn instant_at(start: Instant, ms: i64) -> Option<Instant> {
+    start.checked_add(Duration::from_millis(u64::try_from(ms).unwrap_or(0)))
 }
 
 /// Robot time that runs as fast as the CPU allows.
@@ -39,7 +58,7 @@ impl Clock for VirtualClock {
     }
 
     fn advance(&mut self, ms: i64) -> Result<(), String> {
-        self.now = self.now.saturating_add(ms.max(0));
+        self.now = later(self.now, ms)?;
         Ok(())
     }
 }
@@ -68,7 +87,8 @@ impl Clock for PacedClock {
     }
 
     fn passed(&mut self, ms: i64) {
-        self.now = self.now.saturating_add(ms.max(0));
+        // Time that really passed: it cannot reach the end of an i64.
+        self.now = later(self.now, ms).unwrap_or(self.now);
         // Robot time and the wall clock agree again from here.
         if let Some(start) = Instant::now().checked_sub(Duration::from_millis(self.now as u64)) {
             self.start = start;
@@ -80,15 +100,16 @@ impl Clock for PacedClock {
         // whichever is later: time spent idle (computing, or at a REPL
         // prompt) is not made up for by running later commands instantly.
         let wall = Instant::now();
-        let prev_end = self.start + Duration::from_millis(self.now as u64);
-        if wall > prev_end {
+        let next = later(self.now, ms)?;
+        if instant_at(self.start, self.now).is_some_and(|prev_end| wall > prev_end) {
             if let Some(start) = wall.checked_sub(Duration::from_millis(self.now as u64)) {
                 self.start = start;
             }
         }
         let before = self.now;
-        self.now = self.now.saturating_add(ms.max(0));
-        let due = self.start + Duration::from_millis(self.now as u64);
+        self.now = next;
+        // `None`: so far ahead that it never comes (only an interrupt ends it).
+        let due = instant_at(self.start, self.now);
         loop {
             if let Some(flag) = &self.interrupt {
                 if flag.load(Ordering::Relaxed) {
@@ -99,11 +120,12 @@ impl Clock for PacedClock {
                 }
             }
             let now = Instant::now();
-            if now >= due {
+            let left = due.map_or(Duration::MAX, |due| due.saturating_duration_since(now));
+            if left.is_zero() {
                 return Ok(());
             }
             // Short slices so Ctrl-C is noticed quickly.
-            std::thread::sleep((due - now).min(Duration::from_millis(20)));
+            std::thread::sleep(left.min(Duration::from_millis(20)));
         }
     }
 }

@@ -253,6 +253,20 @@ fn ramp_distance(dist: f64, v: f64, a: f64, b: f64, t: f64) -> f64 {
     }
 }
 
+/// The end of robot time: the clock counts milliseconds in an `i64`.
+pub const MAX_TIME_MS: u64 = i64::MAX as u64;
+
+/// A command that would run robot time past [`MAX_TIME_MS`] (`room` ms
+/// are left).
+fn past_the_end(at: ArgRef, ms: u64, room: u64) -> RobotError {
+    err(
+        at,
+        format!(
+            "this command takes {ms} ms, but robot time ends in {room} ms (it counts milliseconds up to {MAX_TIME_MS})"
+        ),
+    )
+}
+
 fn err(at: ArgRef, message: impl Into<String>) -> RobotError {
     RobotError {
         message: message.into(),
@@ -379,17 +393,24 @@ impl Pod {
     /// are put at their targets at once; [`Pod::take_motion`] tells how
     /// they get there, for a target that stops them part way.
     pub fn apply(&mut self, cmd: &Command) -> Result<u64, RobotError> {
+        self.apply_within(cmd, MAX_TIME_MS)
+    }
+
+    /// [`apply`](Pod::apply) for a robot clock that has `room` ms left
+    /// before it would overflow: a command that would take longer is
+    /// refused like any other invalid command.
+    pub fn apply_within(&mut self, cmd: &Command, room: u64) -> Result<u64, RobotError> {
         let previous = self.motion.take();
-        let result = self.apply_checked(cmd);
+        let result = self.apply_checked(cmd, room);
         if result.is_err() {
             self.motion = previous;
         }
         result
     }
 
-    fn apply_checked(&mut self, cmd: &Command) -> Result<u64, RobotError> {
+    fn apply_checked(&mut self, cmd: &Command, room: u64) -> Result<u64, RobotError> {
         match cmd {
-            Command::Move { jump, groups } => self.apply_move(*jump, groups),
+            Command::Move { jump, groups } => self.apply_move(*jump, groups, room),
             Command::Prop { prop, servos, value } => {
                 let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
                 let at = ArgRef::Value { group: 0 };
@@ -440,7 +461,24 @@ impl Pod {
                         format!("wait {tenths} is invalid: the time must be 0 or more tenths of a second"),
                     ));
                 }
-                Ok((*tenths as u64).saturating_mul(100))
+                let at = ArgRef::Value { group: 0 };
+                let Some(ms) = u64::try_from(*tenths)
+                    .ok()
+                    .and_then(|t| t.checked_mul(100))
+                    .filter(|&ms| ms <= MAX_TIME_MS)
+                else {
+                    return Err(err(
+                        at,
+                        format!(
+                            "wait {tenths} is too long: robot time counts milliseconds up to {MAX_TIME_MS}, so a wait is at most {} tenths",
+                            MAX_TIME_MS / 100
+                        ),
+                    ));
+                };
+                if ms > room {
+                    return Err(past_the_end(at, ms, room));
+                }
+                Ok(ms)
             }
             Command::Restart => {
                 let targets: Vec<(usize, i64)> = self
@@ -449,12 +487,12 @@ impl Pod {
                     .enumerate()
                     .map(|(i, s)| (i, s.initpos))
                     .collect();
-                Ok(self.travel(false, &targets))
+                self.travel(false, &targets, room)
             }
         }
     }
 
-    fn apply_move(&mut self, jump: bool, groups: &[Group]) -> Result<u64, RobotError> {
+    fn apply_move(&mut self, jump: bool, groups: &[Group], room: u64) -> Result<u64, RobotError> {
         let mut seen = Vec::new();
         let mut targets: Vec<(usize, i64)> = Vec::new();
         for (g, group) in groups.iter().enumerate() {
@@ -500,7 +538,7 @@ impl Pod {
                 targets.push((i, target));
             }
         }
-        Ok(self.travel(jump, &targets))
+        self.travel(jump, &targets, room)
     }
 
     /// The motion the last [`apply`](Pod::apply) started, if it moved
@@ -519,8 +557,9 @@ impl Pod {
         }
     }
 
-    /// Moves servos to their targets; returns the duration in ms.
-    fn travel(&mut self, jump: bool, targets: &[(usize, i64)]) -> u64 {
+    /// Moves servos to their targets; returns the duration in ms (a
+    /// motion longer than `room` ms is refused before anything moves).
+    fn travel(&mut self, jump: bool, targets: &[(usize, i64)], room: u64) -> Result<u64, RobotError> {
         let jump_speed = self.config.jump_speed.max(1) as f64;
         let mut seconds: f64 = 0.0;
         let mut profile = Profile::Jump(jump_speed);
@@ -542,6 +581,13 @@ impl Pod {
             }
             seconds = seconds.max(t);
         }
+        // Round to whole microseconds first, so that float noise in an
+        // exact duration (0.425 s computed as 0.42500000000000004) does not
+        // round up to the next millisecond.
+        let ms = ((seconds * 1e6).round() / 1000.0).ceil();
+        if !(0.0..=room as f64).contains(&ms) {
+            return Err(past_the_end(ArgRef::Whole, ms as u64, room));
+        }
         let moving: Vec<(usize, i64, i64)> = targets
             .iter()
             .filter(|&&(i, target)| self.servos[i].pos != target)
@@ -557,10 +603,7 @@ impl Pod {
         for &(i, target) in targets {
             self.servos[i].pos = target;
         }
-        // Round to whole microseconds first, so that float noise in an
-        // exact duration (0.425 s computed as 0.42500000000000004) does not
-        // round up to the next millisecond.
-        ((seconds * 1e6).round() / 1000.0).ceil() as u64
+        Ok(ms as u64)
     }
 }
 
@@ -626,6 +669,12 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
                     if s.pos < v {
                         return Err(format!("servo {n} is at {}, below the new minpos {v}", s.pos));
                     }
+                    if s.initpos < v {
+                        return Err(format!(
+                            "servo {n}'s initpos {} is below the new minpos {v}",
+                            s.initpos
+                        ));
+                    }
                     s.minpos = v;
                 }
                 PropCmd::Maxpos => {
@@ -634,6 +683,12 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
                     }
                     if s.pos > v {
                         return Err(format!("servo {n} is at {}, above the new maxpos {v}", s.pos));
+                    }
+                    if s.initpos > v {
+                        return Err(format!(
+                            "servo {n}'s initpos {} is above the new maxpos {v}",
+                            s.initpos
+                        ));
                     }
                     s.maxpos = v;
                 }

@@ -67,20 +67,29 @@ impl SimRobot {
     }
 }
 
+/// Milliseconds of robot time left after `now` before the clock would
+/// overflow.
+fn time_left(now: i64) -> u64 {
+    i64::MAX.abs_diff(now.max(0))
+}
+
 impl Robot for SimRobot {
     fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
         // A new command starts from where an interrupted motion stopped.
         self.stop();
         let start = self.clock.now();
-        let ms = self.pod.apply(cmd)?;
+        let ms = self.pod.apply_within(cmd, time_left(start))?;
         let motion = self.pod.take_motion();
-        self.clock.advance(ms as i64).map_err(|e| {
-            if let Some(m) = motion {
-                self.moving = Some((m, start));
-                self.settle();
-            }
-            RobotError::whole(e)
-        })
+        // `apply_within` keeps `ms` within what is left of robot time.
+        self.clock
+            .advance(i64::try_from(ms).unwrap_or(i64::MAX))
+            .map_err(|e| {
+                if let Some(m) = motion {
+                    self.moving = Some((m, start));
+                    self.settle();
+                }
+                RobotError::whole(e)
+            })
     }
 
     fn pos(&mut self, servo: i64) -> Result<i64, String> {
@@ -142,6 +151,13 @@ impl Robot for SimRobot {
     }
 
     fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+        let left = time_left(self.clock.now());
+        if u64::try_from(ms).is_ok_and(|ms| ms > left) {
+            return Err(format!(
+                "{ms} ms would run robot time past its end: {left} ms are left (it counts milliseconds up to {})",
+                i64::MAX
+            ));
+        }
         let r = self.clock.advance(ms);
         self.settle();
         r

@@ -79,7 +79,9 @@ fn print(it: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
         if i > 0 {
             line.push(' ');
         }
-        line.push_str(&a.display());
+        let part = a.display();
+        crate::limits::check_concat_str(line.len(), part.len(), span)?;
+        line.push_str(&part);
     }
     line.push('\n');
     it.write_out(&line, span)?;
@@ -96,10 +98,14 @@ fn len(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(Value::Int(n as i64))
 }
 
-fn to_str(_: &mut Interp, args: Vec<Value>, _: Span) -> RtResult<Value> {
+fn to_str(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     Ok(match arg(&args, 0) {
         Value::Str(s) => Value::Str(s.clone()),
-        other => Value::str(&other.display()),
+        other => {
+            let text = other.display();
+            crate::limits::check_str(text.len(), span)?;
+            Value::str(&text)
+        }
     })
 }
 
@@ -250,6 +256,7 @@ fn range(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
             span,
         );
     }
+    crate::limits::check_items(count as usize, 16, "list", span)?;
     let mut out = Vec::with_capacity(count as usize);
     let mut i = a;
     for _ in 0..count {
@@ -264,6 +271,7 @@ fn push(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     let (l, v) = (args.next().unwrap_or_default(), args.next().unwrap_or_default());
     match &l {
         Value::List(list) => {
+            crate::limits::check_grow(list.borrow().len(), "list", span)?;
             list.borrow_mut().push(v);
             Ok(Value::Nil)
         }
@@ -453,8 +461,15 @@ fn join(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     let (Value::List(l), Value::Str(sep)) = (arg(&args, 0), arg(&args, 1)) else {
         return rt_err("`join` expects a list and a separator string", span);
     };
-    let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
-    Ok(Value::Str(Text::from(parts.join(sep))))
+    let mut out = String::new();
+    for (i, v) in l.borrow().iter().enumerate() {
+        let part = v.display();
+        let sep = if i > 0 { &**sep } else { "" };
+        crate::limits::check_concat_str(out.len(), sep.len().saturating_add(part.len()), span)?;
+        out.push_str(sep);
+        out.push_str(&part);
+    }
+    Ok(Value::Str(Text::from(out)))
 }
 
 fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
@@ -464,6 +479,7 @@ fn split(_: &mut Interp, args: Vec<Value>, span: Span) -> RtResult<Value> {
     if sep.is_empty() {
         return rt_err("`split`: the separator is empty", span);
     }
+    crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
     Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
 }
 

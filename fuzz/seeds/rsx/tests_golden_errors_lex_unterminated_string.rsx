@@ -1,0 +1,2 @@
+# A string must close on its own line.
+print("no closing quote)

@@ -1,0 +1,3 @@
+# Arena navigation (examples/navigate.rsx): landmarks as states, white spots
+# penalized, the black target as goal; the learned path is walked.
+import "../../../examples/navigate.rsx"

@@ -1,0 +1,2 @@
+# I4: wait needs a value (Rascal 101).
+wait

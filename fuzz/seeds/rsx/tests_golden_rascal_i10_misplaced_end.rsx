@@ -1,0 +1,2 @@
+# I10: end outside a definition (Rascal 511 "Misplaced 'end' keyword.").
+end

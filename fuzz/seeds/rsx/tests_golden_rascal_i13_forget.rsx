@@ -1,0 +1,2 @@
+# I13: forget no longer exists (Rascal 104 "Command not recognized.").
+forget

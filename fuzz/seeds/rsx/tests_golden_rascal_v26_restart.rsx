@@ -1,0 +1,3 @@
+# rsx: --target emit
+# V26: restart is a recognised command.
+restart                                      # recognised keyword; args/effect uncertain

@@ -1,0 +1,2 @@
+# minpos may not go above maxpos.
+minpos 1 1500

@@ -1,0 +1,2 @@
+# A position must be a number.
+move 1 to "far"

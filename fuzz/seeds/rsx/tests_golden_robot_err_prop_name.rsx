@@ -1,0 +1,2 @@
+# prop() names one of the Robix properties.
+print(prop(1, "speed"))

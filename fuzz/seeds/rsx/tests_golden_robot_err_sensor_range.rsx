@@ -1,0 +1,2 @@
+# The Classic pod has 8 sensors.
+print(sensor(9))

@@ -1,0 +1,2 @@
+# A servo number must be an int.
+move "one" to 5

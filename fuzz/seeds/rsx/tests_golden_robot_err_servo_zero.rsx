@@ -1,0 +1,2 @@
+# Servos are numbered from 1.
+maxspd 0 50
