@@ -29,8 +29,8 @@ pub enum LexError {
 
 /// Raw tokens as logos sees them (before keyword folding).
 #[derive(Logos, Clone, Debug, PartialEq)]
-#[logos(skip r"[ \t\r\x0C]+")]
-#[logos(skip(r"#[^\n]*", allow_greedy = true))]
+#[logos(skip r"[ \t\x0C]+")]
+#[logos(skip(r"#[^\r\n]*", allow_greedy = true))]
 #[logos(error = LexError)]
 enum Raw {
     #[regex(r"[A-Za-z_][A-Za-z0-9_]*", |lex| lex.slice().to_ascii_lowercase())]
@@ -43,9 +43,10 @@ enum Raw {
     #[token("\"", lex_string)]
     Str(String),
     /// `'...'`: a string in the wrong quotes, reported as one error.
-    #[regex(r"'[^'\n]*'?", single_quoted)]
+    #[regex(r"'[^'\r\n]*'?", single_quoted)]
     SingleQuoted,
-    #[token("\n")]
+    /// A line ends at LF, CRLF or a lone CR (old Mac files).
+    #[regex(r"\n|\r\n?")]
     Newline,
     #[token("+")]
     Plus,
@@ -118,7 +119,7 @@ fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
                 lex.bump(i + 1);
                 return Ok(out);
             }
-            '\n' => {
+            '\n' | '\r' => {
                 lex.bump(i);
                 return Err(LexError::Unterminated);
             }
@@ -132,7 +133,7 @@ fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
                 Some((j, other)) => {
                     // Skip to the end of the string so one bad escape is one error.
                     let end = rest[j..]
-                        .find(['"', '\n'])
+                        .find(['"', '\n', '\r'])
                         .map(|k| {
                             let at = j + k;
                             if rest.as_bytes()[at] == b'"' {
@@ -393,6 +394,10 @@ pub fn lex(src: &str, file: FileId) -> (Vec<(Token, Span)>, Vec<Diagnostic>) {
     let mut tokens = Vec::new();
     let mut diags = Vec::new();
     let mut lexer = Raw::lexer(src);
+    // A byte order mark at the start is not part of the program.
+    if src.starts_with('\u{feff}') {
+        lexer.bump('\u{feff}'.len_utf8());
+    }
     while let Some(result) = lexer.next() {
         let range = lexer.span();
         let span = Span::new(file, range.start, range.end);

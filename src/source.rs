@@ -95,17 +95,17 @@ impl SourceMap {
         self.get(id).map(|f| &*f.text).unwrap_or("")
     }
 
-    /// The 1-based line and column (in characters) of a byte offset.
+    /// The 1-based line and column (in characters) of a byte offset. A
+    /// line ends at LF, CRLF or a lone CR, as in the lexer.
     pub fn line_col(&self, id: FileId, offset: u32) -> (usize, usize) {
         let text = self.text(id);
         let offset = (offset as usize).min(text.len());
+        let bytes = text.as_bytes();
         let mut line = 1;
         let mut line_start = 0;
-        for (i, b) in text.bytes().enumerate() {
-            if i >= offset {
-                break;
-            }
-            if b == b'\n' {
+        for (i, &b) in bytes.iter().enumerate().take(offset) {
+            let ends = b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n'));
+            if ends {
                 line += 1;
                 line_start = i + 1;
             }
@@ -125,5 +125,25 @@ impl SourceMap {
 
     pub fn files(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
         self.files.iter().enumerate().map(|(i, f)| (FileId(i as u32), f))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_end_at_lf_crlf_and_lone_cr() {
+        let mut map = SourceMap::new();
+        let lf = map.add("lf", None, "ab\ncd\nef");
+        let crlf = map.add("crlf", None, "ab\r\ncd\r\nef");
+        let cr = map.add("cr", None, "ab\rcd\ref");
+        assert_eq!(map.line_col(lf, 7), (3, 2));
+        assert_eq!(map.line_col(crlf, 9), (3, 2));
+        assert_eq!(map.line_col(cr, 7), (3, 2));
+        // The CR of a CRLF is still on its line.
+        assert_eq!(map.line_col(crlf, 2), (1, 3));
+        assert_eq!(map.line_col(crlf, 3), (1, 4));
+        assert_eq!(map.line_col(crlf, 4), (2, 1));
     }
 }

@@ -1,0 +1,30 @@
+#!/bin/sh
+# Runs one fuzz target for SECONDS (default 600) under nice, from a scratch
+# folder, with its corpus in corpus/TARGET and the committed seeds; prints
+# the final statistics. Usage: fuzz/run.sh TARGET [SECONDS]
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+target=$1
+secs=${2:-600}
+case $target in
+  parse|check|run|compile) seeds=rsx ;;
+  nexus_wire) seeds=nexus ;;
+  hub_frame) seeds=hub ;;
+  loaders) seeds=loaders ;;
+  *) seeds=$target ;;
+esac
+mkdir -p "$here/corpus/$target"
+scratch=$(mktemp -d)
+cd "$scratch"
+# A nightly toolchain if there is one, else the stable one told to allow
+# the sanitizer flags.
+if rustup run nightly rustc --version >/dev/null 2>&1; then
+  fuzz="cargo +nightly fuzz"
+else
+  fuzz="env RUSTC_BOOTSTRAP=1 cargo fuzz"
+fi
+# detect_leaks=0: chumsky's recursive parsers keep themselves alive (a few
+# KiB per parse), which LeakSanitizer would report on every input.
+nice -n 10 $fuzz run --fuzz-dir "$here" -O "$target" "$here/corpus/$target" "$here/seeds/$seeds" -- \
+  -max_total_time="$secs" -timeout=20 -rss_limit_mb=4096 -detect_leaks=0 -print_final_stats=1
+rm -rf "$scratch"
