@@ -452,9 +452,18 @@ fn sole_container(v: &Value) -> bool {
 /// Moves the containers that `v` alone owns out of it (to `out`), leaving
 /// `nil` in their place.
 fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
+    // Every item is taken out: a shared one is only released (another
+    // owner keeps it, so nothing is freed), which may leave a later item
+    // the last owner (`[l, l]`), so that one is taken apart here too
+    // instead of by a recursive drop.
     let mut take = |x: &mut Value| {
         if sole_container(x) {
             out.push(std::mem::take(x));
+        } else if matches!(
+            x,
+            Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)
+        ) {
+            drop(std::mem::take(x));
         }
     };
     match v {
@@ -507,6 +516,16 @@ mod tests {
         let mut m = IndexMap::new();
         m.insert(Key::str("k"), Value::Float(1.5));
         assert_eq!(Value::map(m).display(), "{\"k\": 1.5}");
+    }
+
+    #[test]
+    fn dropping_a_deeply_shared_list_does_not_recurse() {
+        // `l = [l, l]` a million times: each list holds its child twice.
+        let mut l = Value::list(Vec::new());
+        for _ in 0..1_000_000 {
+            l = Value::list(vec![l.clone(), l]);
+        }
+        drop(l);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 
 mod golden;
 mod grammar;
+mod hostile;
 mod nesting;
 mod net_hub;
 mod net_process;

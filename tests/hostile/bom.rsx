@@ -1,0 +1,1 @@
+﻿print("a file with a byte order mark")

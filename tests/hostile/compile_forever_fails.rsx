@@ -1,0 +1,2 @@
+macro inc; move 1 by 500; end
+inc 0

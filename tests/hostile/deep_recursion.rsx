@@ -1,0 +1,2 @@
+func f(n) return f(n + 1) + 1 end
+f(0)

@@ -1,0 +1,2 @@
+let l = [1, 2]
+while true do l = l + l end

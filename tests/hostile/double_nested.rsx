@@ -1,0 +1,2 @@
+let l = ["abc"]
+while true do l = [l, l] end

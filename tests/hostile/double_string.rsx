@@ -1,0 +1,2 @@
+let s = "ab"
+while true do s = s + s end

@@ -1,0 +1,4 @@
+initpos 1 -1000
+minpos 1 -500
+restart
+print(pos(1))

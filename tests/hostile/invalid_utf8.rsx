@@ -1,0 +1,2 @@
+print("ok")
+ÿþ€ invalid

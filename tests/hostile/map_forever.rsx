@@ -1,0 +1,3 @@
+let m = {}
+let i = 0
+while true do m[i] = [i]; i = i + 1 end

@@ -1,0 +1,2 @@
+let l = []
+while true do push(l, "x" + str(len(l))) end

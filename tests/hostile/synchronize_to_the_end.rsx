@@ -1,0 +1,3 @@
+synchronize(9223372036854775807)
+synchronize(1)
+print(time())

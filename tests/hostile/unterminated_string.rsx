@@ -1,0 +1,3 @@
+let s = "no end
+print(s)
+let t = "\

@@ -1,0 +1,2 @@
+wait 1e17
+print(time())
