@@ -26,8 +26,9 @@ use std::sync::mpsc;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::interp::{RtError, StopKind};
+use crate::host::Host;
 use crate::source::Span;
+use crate::value::error::{RtError, RtResult, StopKind};
 
 /// Longest string, in bytes (256 MiB).
 pub const MAX_STR_BYTES: usize = 256 << 20;
@@ -357,6 +358,28 @@ impl Drop for Watchdog {
             let _ = h.join();
         }
     }
+}
+
+/// Counts one step of the program `host` runs (a loop iteration, a call, a
+/// macro repetition): `Err` when it must stop at `span` — Ctrl-C, a halt,
+/// or a limit of its [`Budget`]. Both engines call it.
+#[inline(always)]
+pub fn step(host: &mut Host, span: Span) -> RtResult<()> {
+    if host.budget.tick() {
+        return check_step(host, span);
+    }
+    Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn check_step(host: &mut Host, span: Span) -> RtResult<()> {
+    // An interrupt the watchdog raised is the time limit, reported as such.
+    if host.interrupted() && !host.budget.timed_out() {
+        return Err(Box::new(RtError::stopped(&host.halt, span)));
+    }
+    host.budget.refill(span)?;
+    Ok(())
 }
 
 /// Parses a `--max-memory` value: bytes, or with a unit `K`, `M`, `G`

@@ -1,13 +1,13 @@
 //! Resolving expressions.
 
-use crate::interp::value::Text;
+use crate::value::Text;
 
 use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
-use crate::interp::value::{NativeDef, Value};
 use crate::ir::{ChainOp, Expr, Place};
 use crate::source::Span;
+use crate::value::{NativeDef, Value};
 
 /// Operator chains with at least this many operations become one
 /// [`Expr::Chain`]; shorter ones stay nested [`Expr::Binary`] nodes (the
@@ -230,8 +230,9 @@ impl Resolver {
         };
         if let Some((def, shown)) = callee {
             self.check_arity(def, &shown, args.len(), span);
+            let spans = args.iter().map(|a| a.span).collect();
             let args = args.iter().map(|a| self.expr(a)).collect();
-            return Expr::CallNative(def, args, span);
+            return Expr::CallNative(def, args, span, spans);
         }
         let f = self.expr(f);
         let args = args.iter().map(|a| self.expr(a)).collect();
