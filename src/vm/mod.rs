@@ -61,7 +61,6 @@ pub struct Vm {
     /// Function and macro frames on the stack.
     depth: usize,
     max_depth: usize,
-    tick: u32,
     /// Argument buffers lent to natives (reused, not reallocated).
     arg_bufs: Vec<Vec<Value>>,
     native_nesting: u32,
@@ -90,7 +89,6 @@ impl Vm {
             macro_stack: Vec::new(),
             depth: 0,
             max_depth: DEFAULT_MAX_DEPTH,
-            tick: 0,
             arg_bufs: Vec::new(),
             native_nesting: 0,
         }

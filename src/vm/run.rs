@@ -96,9 +96,8 @@ impl Vm {
         }
         macro_rules! tick {
             () => {{
-                self.tick = self.tick.wrapping_add(1);
-                if self.tick & 0x3ff == 0 && host.interrupted() {
-                    throw!(Box::new(RtError::stopped(&host.halt, span!())));
+                if let Err(e) = crate::limits::step(host, span!()) {
+                    throw!(e);
                 }
             }};
         }
@@ -708,10 +707,12 @@ fn snapshot(v: &Value, span: crate::source::Span) -> RtResult<Vec<Value>> {
     Ok(match v {
         Value::List(l) => l.borrow().clone(),
         Value::Map(m) => m.borrow().keys().map(|k| k.to_value()).collect(),
-        Value::Str(s) => s
-            .chars()
-            .map(|c| Value::str(c.encode_utf8(&mut [0; 4])))
-            .collect(),
+        Value::Str(s) => {
+            crate::limits::check_items(s.len(), 64, "list of characters", span)?;
+            s.chars()
+                .map(|c| Value::str(c.encode_utf8(&mut [0; 4])))
+                .collect()
+        }
         other => {
             return rt_err(
                 format!(
@@ -799,6 +800,7 @@ fn set_index(o: &Value, i: Value, v: Value, span: crate::source::Span) -> RtResu
                     span,
                 );
             };
+            crate::limits::check_grow(m.borrow().len(), "map", span)?;
             m.borrow_mut().insert(k, v);
             Ok(())
         }
