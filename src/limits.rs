@@ -371,9 +371,11 @@ pub fn step(host: &mut Host, span: Span) -> RtResult<()> {
     Ok(())
 }
 
+/// The check [`step`] makes when the fuel is spent (for a caller that
+/// counted the step itself with [`Budget::tick`]).
 #[cold]
 #[inline(never)]
-fn check_step(host: &mut Host, span: Span) -> RtResult<()> {
+pub fn check_step(host: &mut Host, span: Span) -> RtResult<()> {
     // An interrupt the watchdog raised is the time limit, reported as such.
     if host.interrupted() && !host.budget.timed_out() {
         return Err(Box::new(RtError::stopped(&host.halt, span)));

@@ -20,15 +20,18 @@ use super::{Running, Vm, MAX_NATIVE_NESTING};
 impl Vm {
     /// Pushes the frame of a call of `closure` whose `argc` arguments are
     /// at `start` on the stack.
+    /// (`closure` is kept for its upvalues, when it has any.)
+    #[inline]
     pub(super) fn enter(
         &mut self,
-        closure: Rc<Closure>,
+        func: u32,
+        closure: Option<Rc<Closure>>,
         start: usize,
         argc: usize,
         ret: Reg,
         span: Span,
     ) -> RtResult<()> {
-        let Some(code) = self.funcs.get(closure.func as usize).cloned() else {
+        let Some(code) = self.funcs.get(func as usize).cloned() else {
             return rt_err("internal error: unknown function", span);
         };
         if argc != code.arity as usize {
@@ -68,45 +71,36 @@ impl Vm {
         self.depth += 1;
         self.frames.push(Frame {
             code,
+            closure,
             pc: 0,
-            base: start,
-            cell_base,
-            closure: Some(closure),
+            base: start as u32,
+            cell_base: cell_base as u32,
             ret,
-            call_span: span,
-            repeat: None,
             stop: false,
         });
         Ok(())
+    }
+
+    /// Where the call that made frame `index` was written: the caller's
+    /// current instruction (its `pc` is saved before every call).
+    pub(super) fn call_span(&self, index: usize) -> Span {
+        match index.checked_sub(1).and_then(|i| self.frames.get(i)) {
+            Some(caller) => caller.code.span_at((caller.pc as usize).saturating_sub(1)),
+            None => Span::default(),
+        }
     }
 
     /// Pops the top frame as it returns `value` (`None`: `ReturnNil`).
     /// `Ok(Some(v))` when it was the frame the dispatch loop was started
     /// for (its result `v`); `Ok(None)` to go on with the caller. A macro
     /// frame instead runs its body again while repeats are left.
+    #[inline]
     pub(super) fn leave(&mut self, host: &mut Host, value: Option<Value>) -> RtResult<Option<Option<Value>>> {
-        let Some(top) = self.frames.last_mut() else {
-            return Ok(Some(value));
-        };
-        if let Some(rep) = top.repeat.as_mut() {
+        let top = self.frames.len().saturating_sub(1);
+        if let Some(rep) = self.repeats.last_mut().filter(|r| r.frame as usize == top) {
             rep.done += 1;
             let (times, done) = (rep.times, rep.done);
-            let name = top.code.name.clone();
-            let span = top.call_span;
-            if let Err(e) = host.robot.macro_step(&name) {
-                self.abandon_frame(host);
-                return Err(Box::new(RtError::new(e.message, span)));
-            }
-            if times <= 0 || done < times {
-                if let Err(e) = crate::limits::step(host, span) {
-                    self.abandon_frame(host);
-                    return Err(e);
-                }
-                if let Some(top) = self.frames.last_mut() {
-                    top.pc = 0;
-                }
-                return Ok(None);
-            }
+            return self.repeat_macro(host, top, times, done);
         }
         let Some(frame) = self.pop_frame(host) else {
             return Ok(Some(value));
@@ -117,17 +111,55 @@ impl Vm {
             (None, _) => Some(Value::Nil),
         };
         if frame.stop {
-            self.stack.truncate(frame.base);
+            self.stack.truncate(frame.base as usize);
             return Ok(Some(value));
         }
-        if let Some(caller) = self.frames.last() {
-            let end = caller.base + caller.code.nregs as usize;
-            self.stack.truncate(end.max(frame.base));
-            if matches!(frame.code.kind, Kind::Func | Kind::Main) {
-                if let Some(slot) = self.stack.get_mut(caller.base + frame.ret as usize) {
-                    *slot = value.unwrap_or_default();
+        if matches!(frame.code.kind, Kind::Func | Kind::Main) {
+            if let Some(caller) = self.frames.last() {
+                let at = caller.base as usize + frame.ret as usize;
+                if let Some(slot) = self.stack.get_mut(at) {
+                    Value::put(slot, value.unwrap_or_default());
                 }
             }
+        }
+        Ok(None)
+    }
+
+    /// The end of one run of a macro's body (frame `top`): the robot's
+    /// step, then the body again while repeats are left.
+    #[cold]
+    fn repeat_macro(
+        &mut self,
+        host: &mut Host,
+        top: usize,
+        times: i64,
+        done: i64,
+    ) -> RtResult<Option<Option<Value>>> {
+        let name = match self.frames.get(top) {
+            Some(f) => f.code.name.clone(),
+            None => return Ok(None),
+        };
+        let span = self.call_span(top);
+        if let Err(e) = host.robot.macro_step(&name) {
+            self.abandon_frame(host);
+            return Err(Box::new(RtError::new(e.message, span)));
+        }
+        if times > 0 && done >= times {
+            let stop = self.frames.get(top).is_some_and(|f| f.stop);
+            let base = self.frames.get(top).map(|f| f.base as usize).unwrap_or(0);
+            self.pop_frame(host);
+            if stop {
+                self.stack.truncate(base);
+                return Ok(Some(Some(Value::Nil)));
+            }
+            return Ok(None);
+        }
+        if let Err(e) = crate::limits::step(host, span) {
+            self.abandon_frame(host);
+            return Err(e);
+        }
+        if let Some(f) = self.frames.get_mut(top) {
+            f.pc = 0;
         }
         Ok(None)
     }
@@ -136,28 +168,41 @@ impl Vm {
     /// macro's step or interruption): no trace entry, its stack freed.
     fn abandon_frame(&mut self, host: &mut Host) {
         if let Some(frame) = self.pop_frame(host) {
-            let end = match self.frames.last() {
-                Some(caller) if !frame.stop => caller.base + caller.code.nregs as usize,
-                _ => frame.base,
-            };
-            self.stack.truncate(end);
+            if frame.stop {
+                self.stack.truncate(frame.base as usize);
+            }
         }
     }
 
     /// Pops the top frame and what belongs to it (its cells, its `try`
     /// handlers, a macro's bookkeeping).
+    #[inline]
     fn pop_frame(&mut self, host: &mut Host) -> Option<Frame> {
         let frame = self.frames.pop()?;
         let index = self.frames.len();
+        // Free what the frame's registers hold on the heap; the stack keeps
+        // its length (the scalars left behind are overwritten before use).
+        let base = frame.base as usize;
+        let end = (base + frame.code.nregs as usize).min(self.stack.len());
+        if let Some(window) = self.stack.get_mut(base..end) {
+            for slot in window {
+                if !slot.is_scalar() {
+                    *slot = Value::Nil;
+                }
+            }
+        }
         while self.handlers.last().is_some_and(|h| h.frame >= index) {
             self.handlers.pop();
         }
-        self.cells.truncate(frame.cell_base);
+        self.cells.truncate(frame.cell_base as usize);
         match frame.code.kind {
             Kind::Func => self.depth = self.depth.saturating_sub(1),
             Kind::Macro { .. } => {
                 self.depth = self.depth.saturating_sub(1);
                 self.macro_stack.pop();
+                if self.repeats.last().is_some_and(|r| r.frame as usize == index) {
+                    self.repeats.pop();
+                }
                 host.robot.macro_end(&frame.code.name);
             }
             Kind::Main | Kind::Module => {}
@@ -180,8 +225,8 @@ impl Vm {
                         let (pc, var) = (h.pc, h.var);
                         self.handlers.pop();
                         if let Some(f) = self.frames.last_mut() {
-                            f.pc = pc;
-                            let at = f.base + var as usize;
+                            f.pc = pc as u32;
+                            let at = f.base as usize + var as usize;
                             if let Some(slot) = self.stack.get_mut(at) {
                                 *slot = Value::str(&e.message);
                             }
@@ -190,16 +235,17 @@ impl Vm {
                     }
                 }
             }
+            let call_span = self.call_span(top);
             let Some(frame) = self.pop_frame(host) else {
                 return Err(e);
             };
             match frame.code.kind {
-                Kind::Func => e.push_frame(&format!("`{}`", frame.code.name), frame.call_span),
-                Kind::Macro { .. } => e.push_frame(&format!("macro `{}`", frame.code.name), frame.call_span),
+                Kind::Func => e.push_frame(&format!("`{}`", frame.code.name), call_span),
+                Kind::Macro { .. } => e.push_frame(&format!("macro `{}`", frame.code.name), call_span),
                 Kind::Main | Kind::Module => {}
             }
             if frame.stop || self.frames.len() <= entry {
-                self.stack.truncate(frame.base);
+                self.stack.truncate(frame.base as usize);
                 return Err(e);
             }
         }
@@ -279,7 +325,8 @@ impl Vm {
         }
         let start = self.stack.len();
         self.stack.extend_from_slice(args);
-        if let Err(e) = self.enter(c, start, args.len(), 0, span) {
+        let closure = (!c.upvals.is_empty()).then(|| c.clone());
+        if let Err(e) = self.enter(c.func, closure, start, args.len(), 0, span) {
             self.stack.truncate(start);
             return Err(e);
         }
@@ -374,15 +421,18 @@ impl Vm {
         self.cells.resize(cell_base + code.ncells as usize, None);
         self.macro_stack.push(id);
         self.depth += 1;
+        self.repeats.push(Repeat {
+            frame: self.frames.len() as u32,
+            times,
+            done: 0,
+        });
         self.frames.push(Frame {
             code,
-            pc: 0,
-            base: at,
-            cell_base,
             closure: None,
+            pc: 0,
+            base: at as u32,
+            cell_base: cell_base as u32,
             ret: 0,
-            call_span: span,
-            repeat: Some(Repeat { times, done: 0 }),
             stop,
         });
         if let Err(e) = crate::limits::step(host, span) {
@@ -419,13 +469,11 @@ impl Vm {
         self.cells.resize(cell_base + code.ncells as usize, None);
         self.frames.push(Frame {
             code,
-            pc: 0,
-            base: at,
-            cell_base,
             closure: None,
+            pc: 0,
+            base: at as u32,
+            cell_base: cell_base as u32,
             ret: 0,
-            call_span: Span::default(),
-            repeat: None,
             stop: false,
         });
         true
@@ -437,7 +485,7 @@ impl Vm {
         let Some(def) = code.closures.get(idx as usize) else {
             return Value::Nil;
         };
-        let cell_base = self.frames.last().map(|f| f.cell_base).unwrap_or(0);
+        let cell_base = self.frames.last().map(|f| f.cell_base as usize).unwrap_or(0);
         let mut upvals = Vec::with_capacity(def.captures.len());
         for c in def.captures.iter() {
             let cell = match *c {

@@ -3,37 +3,37 @@
 
 use std::rc::Rc;
 
-use crate::source::Span;
 use crate::value::Closure;
 
 use super::code::Code;
 use super::op::Reg;
 
-/// A running function, macro, module or chunk.
+/// A running function, macro, module or chunk. Kept small (it is pushed
+/// and popped on every call); where a call was made is the caller's
+/// current instruction, so it is not stored.
 pub(crate) struct Frame {
     pub code: Rc<Code>,
-    /// The next instruction.
-    pub pc: usize,
-    /// Where register 0 is on the value stack.
-    pub base: usize,
-    /// Where cell 0 is on the cell stack.
-    pub cell_base: usize,
-    /// The closure being run (its upvalues).
+    /// The closure being run, when it has upvalues.
     pub closure: Option<Rc<Closure>>,
+    /// The next instruction.
+    pub pc: u32,
+    /// Where register 0 is on the value stack.
+    pub base: u32,
+    /// Where cell 0 is on the cell stack.
+    pub cell_base: u32,
     /// The caller's register for the result.
     pub ret: Reg,
-    /// Where the call was made (error traces).
-    pub call_span: Span,
-    /// Repeats of a macro call.
-    pub repeat: Option<Repeat>,
     /// The dispatch loop that pushed this frame returns when it ends (the
     /// entry of a chunk, or a call made by a native).
     pub stop: bool,
 }
 
-/// The repeat count of a macro call.
+/// The repeat count of a running macro call (one per macro frame, on a
+/// stack of their own).
 #[derive(Clone, Copy)]
 pub(crate) struct Repeat {
+    /// The macro's frame (index into the frame stack).
+    pub frame: u32,
     /// 0 or less: until the program is stopped.
     pub times: i64,
     pub done: i64,

@@ -13,6 +13,7 @@
 
 mod call;
 pub mod code;
+mod fast;
 mod frame;
 pub mod lower;
 pub mod op;
@@ -31,7 +32,7 @@ use crate::value::native::Engine;
 use crate::value::{NativeDef, Value};
 
 use code::Code;
-use frame::{Frame, Handler};
+use frame::{Frame, Handler, Repeat};
 use lower::{Tables, Unit};
 
 /// The default limit of nested calls (functions and macros).
@@ -45,6 +46,8 @@ pub struct Vm {
     /// Cells of captured variables, per frame (`None`: not made yet).
     cells: Vec<Option<Rc<RefCell<Value>>>>,
     frames: Vec<Frame>,
+    /// Repeat counts of the running macro calls.
+    repeats: Vec<Repeat>,
     handlers: Vec<Handler>,
     /// Global slots; `None` until the definition has run.
     globals: Vec<Option<Value>>,
@@ -78,6 +81,7 @@ impl Vm {
             stack: Vec::with_capacity(1024),
             cells: Vec::new(),
             frames: Vec::new(),
+            repeats: Vec::new(),
             handlers: Vec::new(),
             globals: Vec::new(),
             funcs: Vec::new(),
@@ -164,6 +168,7 @@ impl Vm {
             return Err(Box::new(RtError::new("no such chunk", Span::default())));
         };
         self.macro_stack.clear();
+        self.repeats.clear();
         self.depth = 0;
         self.native_nesting = 0;
         let base = self.stack.len();
@@ -173,13 +178,11 @@ impl Vm {
         self.cells.resize(cell_base + code.ncells as usize, None);
         self.frames.push(Frame {
             code,
-            pc: 0,
-            base,
-            cell_base,
             closure: None,
+            pc: 0,
+            base: base as u32,
+            cell_base: cell_base as u32,
             ret: 0,
-            call_span: Span::default(),
-            repeat: None,
             stop: true,
         });
         let result = self.execute(host);

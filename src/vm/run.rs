@@ -23,545 +23,565 @@ use super::Vm;
 impl Vm {
     /// Runs until the frame on top of the stack when called (a frame
     /// marked `stop`) returns; its value, `None` for a chunk without one.
+    /// Calls and returns switch the running code in place: this loop is
+    /// the only Rust frame, whatever the depth of rsx calls.
     pub(super) fn execute(&mut self, host: &mut Host) -> RtResult<Option<Value>> {
         let entry = self.frames.len().saturating_sub(1);
-        loop {
-            let Some(top) = self.frames.last() else {
-                return Ok(None);
-            };
-            let (code, pc, base) = (top.code.clone(), top.pc, top.base);
-            match self.run_frame(host, &code, pc, base, entry) {
-                Flow::Reload => {}
-                Flow::Done(v) => return Ok(v),
-                Flow::Failed(e) => return Err(e),
+        let Some(top) = self.frames.last() else {
+            return Ok(None);
+        };
+        let (mut code_rc, mut pc, mut base) = (top.code.clone(), top.pc as usize, top.base as usize);
+        'frames: loop {
+            let code: &Code = &code_rc;
+            let ops = &*code.ops;
+            macro_rules! reload {
+                () => {{
+                    match self.frames.last() {
+                        Some(f) => {
+                            let next = f.code.clone();
+                            pc = f.pc as usize;
+                            base = f.base as usize;
+                            code_rc = next;
+                        }
+                        None => return Ok(None),
+                    }
+                    continue 'frames;
+                }};
             }
-        }
-    }
-
-    /// Runs the top frame (`code` from `pc`, registers at `base`) until the
-    /// frame changes: a call, a return or a caught error (`Reload`), the
-    /// end of the loop's entry frame (`Done`), or an uncaught error.
-    fn run_frame(&mut self, host: &mut Host, code: &Code, mut pc: usize, base: usize, entry: usize) -> Flow {
-        let ops = &*code.ops;
-        macro_rules! reload {
-            () => {
-                return Flow::Reload
-            };
-        }
-        macro_rules! save {
-            () => {
-                if let Some(f) = self.frames.last_mut() {
-                    f.pc = pc;
-                }
-            };
-        }
-        macro_rules! throw {
-            ($e:expr) => {{
-                let e: Box<RtError> = $e;
-                save!();
-                return match self.throw(host, e, entry) {
-                    Ok(()) => Flow::Reload,
-                    Err(e) => Flow::Failed(e),
+            macro_rules! save {
+                () => {
+                    if let Some(f) = self.frames.last_mut() {
+                        f.pc = pc as u32;
+                    }
                 };
-            }};
-        }
-        macro_rules! tri {
-            ($e:expr) => {
-                match $e {
-                    Ok(v) => v,
-                    Err(e) => throw!(e),
-                }
-            };
-        }
-        macro_rules! set {
-            ($r:expr, $v:expr) => {{
-                let v = $v;
-                Value::put(&mut self.stack[base + $r as usize], v)
-            }};
-        }
-        macro_rules! r {
-            ($r:expr) => {
-                self.stack[base + $r as usize]
-            };
-        }
-        macro_rules! span {
-            () => {
-                code.span_at(pc - 1)
-            };
-        }
-        macro_rules! jump {
-            ($off:expr) => {
-                pc = (pc as i64 + $off as i64) as usize
-            };
-        }
-        macro_rules! tick {
-            () => {{
-                if let Err(e) = crate::limits::step(host, span!()) {
-                    throw!(e);
-                }
-            }};
-        }
+            }
+            macro_rules! throw {
+                ($e:expr) => {{
+                    let e: Box<RtError> = $e;
+                    save!();
+                    match self.throw(host, e, entry) {
+                        Ok(()) => reload!(),
+                        Err(e) => return Err(e),
+                    }
+                }};
+            }
+            macro_rules! tri {
+                ($e:expr) => {
+                    match $e {
+                        Ok(v) => v,
+                        Err(e) => throw!(e),
+                    }
+                };
+            }
+            macro_rules! set {
+                ($r:expr, $v:expr) => {{
+                    let v = $v;
+                    Value::put(&mut self.stack[base + $r as usize], v)
+                }};
+            }
+            macro_rules! r {
+                ($r:expr) => {
+                    self.stack[base + $r as usize]
+                };
+            }
+            macro_rules! span {
+                () => {
+                    code.span_at(pc - 1)
+                };
+            }
+            macro_rules! jump {
+                ($off:expr) => {
+                    pc = (pc as i64 + $off as i64) as usize
+                };
+            }
+            macro_rules! tick {
+                () => {{
+                    if let Err(e) = crate::limits::step(host, span!()) {
+                        throw!(e);
+                    }
+                }};
+            }
 
-        loop {
-            let Some(&op) = ops.get(pc) else {
-                throw!(Box::new(RtError::new(
-                    "internal error: ran past the end of the code",
-                    code.span
-                )));
-            };
-            pc += 1;
-            match op {
-                Op::Move { dst, src } => {
-                    let v = r!(src).clone();
-                    set!(dst, v);
+            loop {
+                let nregs = code.nregs as usize;
+                let fast = match self.stack.get_mut(base..base + nregs) {
+                    Some(regs) => super::fast::run(
+                        ops,
+                        &code.consts,
+                        regs,
+                        &mut self.globals,
+                        &mut pc,
+                        &mut host.budget,
+                    ),
+                    None => super::fast::Exit::Slow,
+                };
+                if let super::fast::Exit::Check = fast {
+                    if let Err(e) = crate::limits::check_step(host, code.span_at(pc.saturating_sub(1))) {
+                        throw!(e);
+                    }
+                    continue;
                 }
-                Op::Nil { dst } => r!(dst) = Value::Nil,
-                Op::Bool { dst, value } => r!(dst) = Value::Bool(value),
-                Op::Int { dst, value } => r!(dst) = Value::Int(value as i64),
-                Op::Const { dst, k } => {
-                    let v = code.consts.get(k as usize).cloned().unwrap_or_default();
-                    set!(dst, v);
-                }
-                Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
-                    Some(Some(v)) => {
-                        let v = v.clone();
+                let Some(&op) = ops.get(pc) else {
+                    throw!(Box::new(RtError::new(
+                        "internal error: ran past the end of the code",
+                        code.span
+                    )));
+                };
+                pc += 1;
+                match op {
+                    Op::Move { dst, src } => {
+                        let v = r!(src).clone();
                         set!(dst, v);
                     }
-                    _ => throw!(unset_global(code, pc - 1)),
-                },
-                Op::SetGlobal { src, slot } => {
-                    let v = r!(src).clone();
-                    match self.globals.get_mut(slot as usize) {
-                        Some(Some(g)) => Value::put(g, v),
-                        Some(g) => *g = Some(v),
-                        None => {}
+                    Op::Nil { dst } => r!(dst) = Value::Nil,
+                    Op::Bool { dst, value } => r!(dst) = Value::Bool(value),
+                    Op::Int { dst, value } => r!(dst) = Value::Int(value as i64),
+                    Op::Const { dst, k } => {
+                        let v = code.consts.get(k as usize).cloned().unwrap_or_default();
+                        set!(dst, v);
                     }
-                }
-                Op::GetCell { dst, cell } => {
-                    let at = self.cell_base() + cell as usize;
-                    let v = match self.cells.get(at) {
-                        Some(Some(c)) => c.borrow().clone(),
-                        _ => Value::Nil,
-                    };
-                    set!(dst, v);
-                }
-                Op::SetCell { cell, src } => {
-                    let v = r!(src).clone();
-                    let at = self.cell_base() + cell as usize;
-                    if let Some(slot) = self.cells.get_mut(at) {
-                        match slot {
-                            Some(c) => *c.borrow_mut() = v,
-                            None => *slot = Some(Rc::new(std::cell::RefCell::new(v))),
-                        }
-                    }
-                }
-                Op::InitCell { cell, src } => {
-                    let v = r!(src).clone();
-                    let at = self.cell_base() + cell as usize;
-                    if let Some(slot) = self.cells.get_mut(at) {
-                        *slot = Some(Rc::new(std::cell::RefCell::new(v)));
-                    }
-                }
-                Op::GetUpval { dst, up } => {
-                    let v = self
-                        .frames
-                        .last()
-                        .and_then(|f| f.closure.as_ref())
-                        .and_then(|c| c.upvals.get(up as usize))
-                        .map(|c| c.borrow().clone())
-                        .unwrap_or_default();
-                    set!(dst, v);
-                }
-                Op::SetUpval { up, src } => {
-                    let v = r!(src).clone();
-                    if let Some(c) = self
-                        .frames
-                        .last()
-                        .and_then(|f| f.closure.as_ref())
-                        .and_then(|c| c.upvals.get(up as usize))
-                    {
-                        *c.borrow_mut() = v;
-                    }
-                }
-
-                Op::Add { dst, a, b } => {
-                    if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
-                        if let Some(s) = x.checked_add(*y) {
-                            set!(dst, Value::Int(s));
-                            continue;
-                        }
-                    }
-                    let v = tri!(ops::binary(BinOp::Add, r!(a).clone(), r!(b).clone(), span!()));
-                    set!(dst, v);
-                }
-                Op::Sub { dst, a, b } => {
-                    if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
-                        if let Some(s) = x.checked_sub(*y) {
-                            set!(dst, Value::Int(s));
-                            continue;
-                        }
-                    }
-                    let v = tri!(ops::binary(BinOp::Sub, r!(a).clone(), r!(b).clone(), span!()));
-                    set!(dst, v);
-                }
-                Op::AddInt { dst, a, imm } => {
-                    if let Value::Int(x) = r!(a) {
-                        if let Some(s) = x.checked_add(imm as i64) {
-                            set!(dst, Value::Int(s));
-                            continue;
-                        }
-                    }
-                    let v = tri!(ops::binary(
-                        BinOp::Add,
-                        r!(a).clone(),
-                        Value::Int(imm as i64),
-                        span!()
-                    ));
-                    set!(dst, v);
-                }
-                Op::Binary { op, dst, a, b } => {
-                    if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
-                        if let Some(v) = int_fast(op, *x, *y) {
+                    Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
+                        Some(Some(v)) => {
+                            let v = v.clone();
                             set!(dst, v);
-                            continue;
+                        }
+                        _ => throw!(unset_global(code, pc - 1)),
+                    },
+                    Op::SetGlobal { src, slot } => {
+                        let v = r!(src).clone();
+                        match self.globals.get_mut(slot as usize) {
+                            Some(Some(g)) => Value::put(g, v),
+                            Some(g) => *g = Some(v),
+                            None => {}
                         }
                     }
-                    let v = tri!(ops::binary(op, r!(a).clone(), r!(b).clone(), span!()));
-                    set!(dst, v);
-                }
-                Op::BinaryInt { op, dst, a, imm } => {
-                    if let Value::Int(x) = r!(a) {
-                        if let Some(v) = int_fast(op, x, imm as i64) {
-                            set!(dst, v);
-                            continue;
+                    Op::GetCell { dst, cell } => {
+                        let at = self.cell_base() + cell as usize;
+                        let v = match self.cells.get(at) {
+                            Some(Some(c)) => c.borrow().clone(),
+                            _ => Value::Nil,
+                        };
+                        set!(dst, v);
+                    }
+                    Op::SetCell { cell, src } => {
+                        let v = r!(src).clone();
+                        let at = self.cell_base() + cell as usize;
+                        if let Some(slot) = self.cells.get_mut(at) {
+                            match slot {
+                                Some(c) => *c.borrow_mut() = v,
+                                None => *slot = Some(Rc::new(std::cell::RefCell::new(v))),
+                            }
                         }
                     }
-                    let v = tri!(ops::binary(op, r!(a).clone(), Value::Int(imm as i64), span!()));
-                    set!(dst, v);
-                }
-                Op::Neg { dst, src } => {
-                    let v = tri!(ops::neg(r!(src).clone(), span!()));
-                    set!(dst, v);
-                }
-                Op::Not { dst, src } => {
-                    let v = !r!(src).truthy();
-                    set!(dst, Value::Bool(v));
-                }
+                    Op::InitCell { cell, src } => {
+                        let v = r!(src).clone();
+                        let at = self.cell_base() + cell as usize;
+                        if let Some(slot) = self.cells.get_mut(at) {
+                            *slot = Some(Rc::new(std::cell::RefCell::new(v)));
+                        }
+                    }
+                    Op::GetUpval { dst, up } => {
+                        let v = self
+                            .frames
+                            .last()
+                            .and_then(|f| f.closure.as_ref())
+                            .and_then(|c| c.upvals.get(up as usize))
+                            .map(|c| c.borrow().clone())
+                            .unwrap_or_default();
+                        set!(dst, v);
+                    }
+                    Op::SetUpval { up, src } => {
+                        let v = r!(src).clone();
+                        if let Some(c) = self
+                            .frames
+                            .last()
+                            .and_then(|f| f.closure.as_ref())
+                            .and_then(|c| c.upvals.get(up as usize))
+                        {
+                            *c.borrow_mut() = v;
+                        }
+                    }
 
-                Op::Jump { off } => jump!(off),
-                Op::Loop { off } => {
-                    tick!();
-                    jump!(off);
-                }
-                Op::JumpIfFalse { cond, off } => {
-                    if !r!(cond).truthy() {
-                        jump!(off);
+                    Op::Add { dst, a, b } => {
+                        if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
+                            if let Some(s) = x.checked_add(*y) {
+                                set!(dst, Value::Int(s));
+                                continue;
+                            }
+                        }
+                        let v = tri!(ops::binary(BinOp::Add, r!(a).clone(), r!(b).clone(), span!()));
+                        set!(dst, v);
                     }
-                }
-                Op::JumpIfTrue { cond, off } => {
-                    if r!(cond).truthy() {
-                        jump!(off);
+                    Op::Sub { dst, a, b } => {
+                        if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
+                            if let Some(s) = x.checked_sub(*y) {
+                                set!(dst, Value::Int(s));
+                                continue;
+                            }
+                        }
+                        let v = tri!(ops::binary(BinOp::Sub, r!(a).clone(), r!(b).clone(), span!()));
+                        set!(dst, v);
                     }
-                }
-                Op::JumpUnless { op, a, b, off } => {
-                    let holds = match (&r!(a), &r!(b)) {
-                        (Value::Int(x), Value::Int(y)) => op.compare(x.cmp(y)),
-                        (x, y) => tri!(ops::binary(op, x.clone(), y.clone(), span!())).truthy(),
-                    };
-                    if !holds {
-                        jump!(off);
+                    Op::AddInt { dst, a, imm } => {
+                        if let Value::Int(x) = r!(a) {
+                            if let Some(s) = x.checked_add(imm as i64) {
+                                set!(dst, Value::Int(s));
+                                continue;
+                            }
+                        }
+                        let v = tri!(ops::binary(
+                            BinOp::Add,
+                            r!(a).clone(),
+                            Value::Int(imm as i64),
+                            span!()
+                        ));
+                        set!(dst, v);
                     }
-                }
-                Op::JumpUnlessInt { op, a, imm, off } => {
-                    let holds = match &r!(a) {
-                        Value::Int(x) => op.compare(x.cmp(&(imm as i64))),
-                        x => tri!(ops::binary(op, x.clone(), Value::Int(imm as i64), span!())).truthy(),
-                    };
-                    if !holds {
-                        jump!(off);
+                    Op::Binary { op, dst, a, b } => {
+                        if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
+                            if let Some(v) = int_fast(op, *x, *y) {
+                                set!(dst, v);
+                                continue;
+                            }
+                        }
+                        let v = tri!(ops::binary(op, r!(a).clone(), r!(b).clone(), span!()));
+                        set!(dst, v);
                     }
-                }
+                    Op::BinaryInt { op, dst, a, imm } => {
+                        if let Value::Int(x) = r!(a) {
+                            if let Some(v) = int_fast(op, x, imm as i64) {
+                                set!(dst, v);
+                                continue;
+                            }
+                        }
+                        let v = tri!(ops::binary(op, r!(a).clone(), Value::Int(imm as i64), span!()));
+                        set!(dst, v);
+                    }
+                    Op::Neg { dst, src } => {
+                        let v = tri!(ops::neg(r!(src).clone(), span!()));
+                        set!(dst, v);
+                    }
+                    Op::Not { dst, src } => {
+                        let v = !r!(src).truthy();
+                        set!(dst, Value::Bool(v));
+                    }
 
-                Op::ForPrep { base: b, off } => {
-                    let b = base + b as usize;
-                    match tri!(for_prep(&mut self.stack[b..b + 5], span!())) {
-                        true => {}
-                        false => jump!(off),
-                    }
-                }
-                Op::ForLoop { base: b, off } => {
-                    let b = base + b as usize;
-                    if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
-                        Value::put(&mut self.stack[b + 4], v);
+                    Op::Jump { off } => jump!(off),
+                    Op::Loop { off } => {
                         tick!();
                         jump!(off);
                     }
-                }
-                Op::ForLoopTo { base: b, var, off } => {
-                    let b = base + b as usize;
-                    if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
-                        set!(var, v);
-                        tick!();
-                        jump!(off);
+                    Op::JumpIfFalse { cond, off } => {
+                        if !r!(cond).truthy() {
+                            jump!(off);
+                        }
                     }
-                }
-                Op::IterPrep { base: b, src } => {
-                    let items = tri!(snapshot(&r!(src), span!()));
-                    set!(b, Value::list(items));
-                    set!(b + 1, Value::Int(0));
-                }
-                Op::IterNext { base: b, off } => {
-                    let (Value::List(items), Value::Int(i)) = (&r!(b), &r!(b + 1)) else {
-                        continue;
-                    };
-                    let i = *i;
-                    let next = items.borrow().get(i as usize).cloned();
-                    if let Some(v) = next {
-                        set!(b + 1, Value::Int(i + 1));
-                        set!(b + 2, v);
-                        tick!();
-                        jump!(off);
+                    Op::JumpIfTrue { cond, off } => {
+                        if r!(cond).truthy() {
+                            jump!(off);
+                        }
                     }
-                }
+                    Op::JumpUnless { op, a, b, off } => {
+                        let holds = match (&r!(a), &r!(b)) {
+                            (Value::Int(x), Value::Int(y)) => op.compare(x.cmp(y)),
+                            (x, y) => tri!(ops::binary(op, x.clone(), y.clone(), span!())).truthy(),
+                        };
+                        if !holds {
+                            jump!(off);
+                        }
+                    }
+                    Op::JumpUnlessInt { op, a, imm, off } => {
+                        let holds = match &r!(a) {
+                            Value::Int(x) => op.compare(x.cmp(&(imm as i64))),
+                            x => tri!(ops::binary(op, x.clone(), Value::Int(imm as i64), span!())).truthy(),
+                        };
+                        if !holds {
+                            jump!(off);
+                        }
+                    }
 
-                Op::Call { argc, base: b, dst } => {
-                    let callee = r!(b).clone();
-                    save!();
-                    let start = base + b as usize + 1;
-                    match &callee {
-                        Value::Func(c) => {
-                            tri!(self.enter(c.clone(), start, argc as usize, dst, span!()));
+                    Op::ForPrep { base: b, off } => {
+                        let b = base + b as usize;
+                        match tri!(for_prep(&mut self.stack[b..b + 5], span!())) {
+                            true => {}
+                            false => jump!(off),
+                        }
+                    }
+                    Op::ForLoop { base: b, off } => {
+                        let b = base + b as usize;
+                        if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
+                            Value::put(&mut self.stack[b + 4], v);
                             tick!();
+                            jump!(off);
+                        }
+                    }
+                    Op::ForLoopTo { base: b, var, off } => {
+                        let b = base + b as usize;
+                        if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
+                            set!(var, v);
+                            tick!();
+                            jump!(off);
+                        }
+                    }
+                    Op::IterPrep { base: b, src } => {
+                        let items = tri!(snapshot(&r!(src), span!()));
+                        set!(b, Value::list(items));
+                        set!(b + 1, Value::Int(0));
+                    }
+                    Op::IterNext { base: b, off } => {
+                        let (Value::List(items), Value::Int(i)) = (&r!(b), &r!(b + 1)) else {
+                            continue;
+                        };
+                        let i = *i;
+                        let next = items.borrow().get(i as usize).cloned();
+                        if let Some(v) = next {
+                            set!(b + 1, Value::Int(i + 1));
+                            set!(b + 2, v);
+                            tick!();
+                            jump!(off);
+                        }
+                    }
+
+                    Op::Call { argc, base: b, dst } => {
+                        let callee = callee_of(&r!(b));
+                        save!();
+                        let start = base + b as usize + 1;
+                        match callee {
+                            Callee::Func(func, closure) => {
+                                tri!(self.enter(func, closure, start, argc as usize, dst, span!()));
+                                tick!();
+                                reload!();
+                            }
+                            Callee::Native(def) => {
+                                let span = span!();
+                                let v = tri!(self.call_native(
+                                    host,
+                                    def,
+                                    start,
+                                    argc as usize,
+                                    span,
+                                    code.args_at(pc - 1)
+                                ));
+                                set!(dst, v);
+                            }
+                            Callee::Not(other) => throw!(not_callable(&other, span!())),
+                        }
+                    }
+                    Op::CallGlobal {
+                        argc,
+                        slot,
+                        base: b,
+                        dst,
+                    } => {
+                        let callee = match self.globals.get(slot as usize) {
+                            Some(Some(v)) => callee_of(v),
+                            _ => Callee::Not(Value::Nil),
+                        };
+                        save!();
+                        let start = base + b as usize + 1;
+                        match callee {
+                            Callee::Func(func, closure) => {
+                                tri!(self.enter(func, closure, start, argc as usize, dst, span!()));
+                                tick!();
+                                reload!();
+                            }
+                            Callee::Native(def) => {
+                                let span = span!();
+                                let v = tri!(self.call_native(host, def, start, argc as usize, span, &[]));
+                                set!(dst, v);
+                            }
+                            Callee::Not(other) => throw!(not_callable(&other, span!())),
+                        }
+                    }
+                    Op::CallNative {
+                        argc,
+                        nat,
+                        base: b,
+                        dst,
+                    } => {
+                        let Some(&def) = self.natives.get(nat as usize) else {
+                            throw!(Box::new(RtError::new("internal error: unknown builtin", span!())));
+                        };
+                        save!();
+                        let span = span!();
+                        let v = tri!(self.call_native(
+                            host,
+                            def,
+                            base + b as usize,
+                            argc as usize,
+                            span,
+                            code.args_at(pc - 1)
+                        ));
+                        set!(dst, v);
+                    }
+                    Op::CallList { base: b, dst } => {
+                        let callee = r!(b).clone();
+                        let args = match &r!(b + 1) {
+                            Value::List(l) => l.borrow().clone(),
+                            _ => Vec::new(),
+                        };
+                        save!();
+                        let start = self.stack.len();
+                        let n = args.len();
+                        self.stack.extend(args);
+                        match &callee {
+                            Value::Func(c) => {
+                                let closure = (!c.upvals.is_empty()).then(|| c.clone());
+                                tri!(self.enter(c.func, closure, start, n, dst, span!()));
+                                tick!();
+                                reload!();
+                            }
+                            Value::Native(def) => {
+                                let span = span!();
+                                let v = self.call_native(host, def, start, n, span, &[]);
+                                self.stack.truncate(start);
+                                set!(dst, tri!(v));
+                            }
+                            other => {
+                                self.stack.truncate(start);
+                                throw!(not_callable(other, span!()))
+                            }
+                        }
+                    }
+                    Op::CallIfFunc { reg } => {
+                        let callee = r!(reg).clone();
+                        save!();
+                        let start = self.stack.len();
+                        match &callee {
+                            Value::Func(c) => {
+                                let span = span!();
+                                let v = tri!(self.call_closure_nested(host, c.clone(), &[], span));
+                                set!(reg, v);
+                            }
+                            Value::Native(def) => {
+                                let span = span!();
+                                let v = tri!(self.call_native(host, def, start, 0, span, &[]));
+                                set!(reg, v);
+                            }
+                            _ => {}
+                        }
+                    }
+                    Op::Return { src } => {
+                        let v = std::mem::take(&mut r!(src));
+                        save!();
+                        match self.leave(host, Some(v)) {
+                            Ok(Some(done)) => return Ok(done),
+                            Ok(None) => reload!(),
+                            Err(e) => throw!(e),
+                        }
+                    }
+                    Op::ReturnNil => {
+                        save!();
+                        match self.leave(host, None) {
+                            Ok(Some(done)) => return Ok(done),
+                            Ok(None) => reload!(),
+                            Err(e) => throw!(e),
+                        }
+                    }
+
+                    Op::List { dst, start, n } => {
+                        let s = base + start as usize;
+                        let items: Vec<Value> = self.stack[s..s + n as usize]
+                            .iter_mut()
+                            .map(std::mem::take)
+                            .collect();
+                        set!(dst, Value::list(items));
+                    }
+                    Op::Map { dst, start, n } => {
+                        let s = base + start as usize;
+                        let m = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
+                        set!(dst, Value::map_data(m));
+                    }
+                    Op::Extend { dst, start, n } => {
+                        let s = base + start as usize;
+                        match &r!(dst).clone() {
+                            Value::List(l) => {
+                                let mut l = l.borrow_mut();
+                                l.extend(self.stack[s..s + n as usize].iter_mut().map(std::mem::take));
+                            }
+                            Value::Map(m) => {
+                                let more = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
+                                m.borrow_mut().extend(more);
+                            }
+                            _ => {}
+                        }
+                    }
+                    Op::Index { dst, obj, idx } => {
+                        let v = tri!(index(&r!(obj), &r!(idx), span!()));
+                        set!(dst, v);
+                    }
+                    Op::SetIndex { obj, idx, src } => {
+                        let v = r!(src).clone();
+                        let i = r!(idx).clone();
+                        tri!(set_index(&r!(obj), i, v, span!()));
+                    }
+                    Op::Field { dst, obj, k } => {
+                        let name = match code.consts.get(k as usize) {
+                            Some(Value::Str(s)) => s.clone(),
+                            _ => Default::default(),
+                        };
+                        let v = tri!(field(&r!(obj), &name, span!()));
+                        set!(dst, v);
+                    }
+                    Op::SetField { obj, k, src } => {
+                        let name = match code.consts.get(k as usize) {
+                            Some(Value::Str(s)) => s.clone(),
+                            _ => Default::default(),
+                        };
+                        let v = r!(src).clone();
+                        match &r!(obj) {
+                            Value::Map(m) => {
+                                m.borrow_mut().insert(Key::Str(name), v);
+                            }
+                            other => throw!(Box::new(RtError::new(
+                                format!(
+                                    "cannot set field `{name}` on {}: only maps have fields",
+                                    other.a_type_name()
+                                ),
+                                span!(),
+                            ))),
+                        }
+                    }
+                    Op::Closure { dst, idx } => {
+                        let v = self.make_closure(code, idx);
+                        set!(dst, v);
+                    }
+
+                    Op::Robot { idx, base: b } => {
+                        save!();
+                        tri!(self.robot_op(host, code, idx, base + b as usize));
+                    }
+                    Op::Macro { count, id } => {
+                        let times = if count == NO_REG {
+                            1
+                        } else {
+                            tri!(repeat_count(&r!(count), span!()))
+                        };
+                        save!();
+                        let at = base + code.nregs as usize;
+                        if tri!(self.begin_macro(host, id, times, span!(), at, false)) {
                             reload!();
                         }
-                        Value::Native(def) => {
-                            let span = span!();
-                            let v = tri!(self.call_native(
-                                host,
-                                def,
-                                start,
-                                argc as usize,
-                                span,
-                                code.args_at(pc - 1)
-                            ));
-                            set!(dst, v);
-                        }
-                        other => throw!(not_callable(other, span!())),
                     }
-                }
-                Op::CallGlobal {
-                    argc,
-                    slot,
-                    base: b,
-                    dst,
-                } => {
-                    let callee = match self.globals.get(slot as usize) {
-                        Some(Some(v)) => v.clone(),
-                        _ => Value::Nil,
-                    };
-                    save!();
-                    let start = base + b as usize + 1;
-                    match &callee {
-                        Value::Func(c) => {
-                            tri!(self.enter(c.clone(), start, argc as usize, dst, span!()));
-                            tick!();
+                    Op::InitModule { id } => {
+                        save!();
+                        let at = base + code.nregs as usize;
+                        if self.begin_module(id, at) {
                             reload!();
                         }
-                        Value::Native(def) => {
-                            let span = span!();
-                            let v = tri!(self.call_native(host, def, start, argc as usize, span, &[]));
-                            set!(dst, v);
-                        }
-                        other => throw!(not_callable(other, span!())),
                     }
-                }
-                Op::CallNative {
-                    argc,
-                    nat,
-                    base: b,
-                    dst,
-                } => {
-                    let Some(&def) = self.natives.get(nat as usize) else {
-                        throw!(Box::new(RtError::new("internal error: unknown builtin", span!())));
-                    };
-                    save!();
-                    let span = span!();
-                    let v = tri!(self.call_native(
-                        host,
-                        def,
-                        base + b as usize,
-                        argc as usize,
-                        span,
-                        code.args_at(pc - 1)
-                    ));
-                    set!(dst, v);
-                }
-                Op::CallList { base: b, dst } => {
-                    let callee = r!(b).clone();
-                    let args = match &r!(b + 1) {
-                        Value::List(l) => l.borrow().clone(),
-                        _ => Vec::new(),
-                    };
-                    save!();
-                    let start = self.stack.len();
-                    let n = args.len();
-                    self.stack.extend(args);
-                    match &callee {
-                        Value::Func(c) => {
-                            tri!(self.enter(c.clone(), start, n, dst, span!()));
-                            tick!();
-                            reload!();
-                        }
-                        Value::Native(def) => {
-                            let span = span!();
-                            let v = self.call_native(host, def, start, n, span, &[]);
-                            self.stack.truncate(start);
-                            set!(dst, tri!(v));
-                        }
-                        other => {
-                            self.stack.truncate(start);
-                            throw!(not_callable(other, span!()))
-                        }
-                    }
-                }
-                Op::CallIfFunc { reg } => {
-                    let callee = r!(reg).clone();
-                    save!();
-                    let start = self.stack.len();
-                    match &callee {
-                        Value::Func(c) => {
-                            let span = span!();
-                            let v = tri!(self.call_closure_nested(host, c.clone(), &[], span));
-                            set!(reg, v);
-                        }
-                        Value::Native(def) => {
-                            let span = span!();
-                            let v = tri!(self.call_native(host, def, start, 0, span, &[]));
-                            set!(reg, v);
-                        }
-                        _ => {}
-                    }
-                }
-                Op::Return { src } => {
-                    let v = std::mem::take(&mut r!(src));
-                    save!();
-                    match self.leave(host, Some(v)) {
-                        Ok(Some(done)) => return Flow::Done(done),
-                        Ok(None) => reload!(),
-                        Err(e) => throw!(e),
-                    }
-                }
-                Op::ReturnNil => {
-                    save!();
-                    match self.leave(host, None) {
-                        Ok(Some(done)) => return Flow::Done(done),
-                        Ok(None) => reload!(),
-                        Err(e) => throw!(e),
-                    }
-                }
 
-                Op::List { dst, start, n } => {
-                    let s = base + start as usize;
-                    let items: Vec<Value> = self.stack[s..s + n as usize]
-                        .iter_mut()
-                        .map(std::mem::take)
-                        .collect();
-                    set!(dst, Value::list(items));
-                }
-                Op::Map { dst, start, n } => {
-                    let s = base + start as usize;
-                    let m = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
-                    set!(dst, Value::map_data(m));
-                }
-                Op::Extend { dst, start, n } => {
-                    let s = base + start as usize;
-                    match &r!(dst).clone() {
-                        Value::List(l) => {
-                            let mut l = l.borrow_mut();
-                            l.extend(self.stack[s..s + n as usize].iter_mut().map(std::mem::take));
-                        }
-                        Value::Map(m) => {
-                            let more = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
-                            m.borrow_mut().extend(more);
-                        }
-                        _ => {}
+                    Op::TryBegin { var, off } => {
+                        let target = (pc as i64 + off as i64) as usize;
+                        self.handlers.push(Handler {
+                            frame: self.frames.len() - 1,
+                            pc: target,
+                            var,
+                        });
                     }
-                }
-                Op::Index { dst, obj, idx } => {
-                    let v = tri!(index(&r!(obj), &r!(idx), span!()));
-                    set!(dst, v);
-                }
-                Op::SetIndex { obj, idx, src } => {
-                    let v = r!(src).clone();
-                    let i = r!(idx).clone();
-                    tri!(set_index(&r!(obj), i, v, span!()));
-                }
-                Op::Field { dst, obj, k } => {
-                    let name = match code.consts.get(k as usize) {
-                        Some(Value::Str(s)) => s.clone(),
-                        _ => Default::default(),
-                    };
-                    let v = tri!(field(&r!(obj), &name, span!()));
-                    set!(dst, v);
-                }
-                Op::SetField { obj, k, src } => {
-                    let name = match code.consts.get(k as usize) {
-                        Some(Value::Str(s)) => s.clone(),
-                        _ => Default::default(),
-                    };
-                    let v = r!(src).clone();
-                    match &r!(obj) {
-                        Value::Map(m) => {
-                            m.borrow_mut().insert(Key::Str(name), v);
-                        }
-                        other => throw!(Box::new(RtError::new(
-                            format!(
-                                "cannot set field `{name}` on {}: only maps have fields",
-                                other.a_type_name()
-                            ),
-                            span!(),
-                        ))),
+                    Op::TryEnd => {
+                        self.handlers.pop();
                     }
-                }
-                Op::Closure { dst, idx } => {
-                    let v = self.make_closure(code, idx);
-                    set!(dst, v);
-                }
-
-                Op::Robot { idx, base: b } => {
-                    save!();
-                    tri!(self.robot_op(host, code, idx, base + b as usize));
-                }
-                Op::Macro { count, id } => {
-                    let times = if count == NO_REG {
-                        1
-                    } else {
-                        tri!(repeat_count(&r!(count), span!()))
-                    };
-                    save!();
-                    let at = base + code.nregs as usize;
-                    if tri!(self.begin_macro(host, id, times, span!(), at, false)) {
-                        reload!();
-                    }
-                }
-                Op::InitModule { id } => {
-                    save!();
-                    let at = base + code.nregs as usize;
-                    if self.begin_module(id, at) {
-                        reload!();
-                    }
-                }
-
-                Op::TryBegin { var, off } => {
-                    let target = (pc as i64 + off as i64) as usize;
-                    self.handlers.push(Handler {
-                        frame: self.frames.len() - 1,
-                        pc: target,
-                        var,
-                    });
-                }
-                Op::TryEnd => {
-                    self.handlers.pop();
                 }
             }
         }
@@ -569,17 +589,25 @@ impl Vm {
 
     #[inline]
     fn cell_base(&self) -> usize {
-        self.frames.last().map(|f| f.cell_base).unwrap_or(0)
+        self.frames.last().map(|f| f.cell_base as usize).unwrap_or(0)
     }
 }
 
-/// How a run of one frame ended.
-enum Flow {
-    /// The top frame changed: run the new one.
-    Reload,
-    /// The entry frame returned.
-    Done(Option<Value>),
-    Failed(Box<RtError>),
+/// What a call instruction calls.
+enum Callee {
+    /// A function, with its closure when it has upvalues.
+    Func(u32, Option<Rc<crate::value::Closure>>),
+    Native(&'static crate::value::NativeDef),
+    Not(Value),
+}
+
+#[inline]
+fn callee_of(v: &Value) -> Callee {
+    match v {
+        Value::Func(c) => Callee::Func(c.func, (!c.upvals.is_empty()).then(|| c.clone())),
+        Value::Native(def) => Callee::Native(def),
+        other => Callee::Not(other.clone()),
+    }
 }
 
 /// The error for reading a global whose definition has not run yet.

@@ -72,11 +72,17 @@ impl Builder {
                 let r = self.expr_reg(x, t)?;
                 self.emit(Op::Not { dst, src: r });
             }
-            Expr::Binary(op, a, b, span) => {
-                let ra = self.expr_reg(a, t)?;
-                let rb = self.expr_reg(b, t)?;
-                self.binary(*op, dst, ra, rb, *span);
-            }
+            Expr::Binary(op, a, b, span) => match &**b {
+                Expr::Const(Value::Int(y)) => {
+                    let ra = self.expr_reg(a, t)?;
+                    self.binary_int(*op, dst, ra, *y, *span)?;
+                }
+                _ => {
+                    let ra = self.expr_reg(a, t)?;
+                    let rb = self.expr_reg(b, t)?;
+                    self.binary(*op, dst, ra, rb, *span);
+                }
+            },
             Expr::BinaryInt(op, a, y, span) => {
                 let ra = self.expr_reg(a, t)?;
                 self.binary_int(*op, dst, ra, *y, *span)?;

@@ -1,0 +1,263 @@
+//! The fast path of the dispatch loop.
+//!
+//! It runs the instructions of the current frame that need nothing but the
+//! frame's registers, the globals and the constants — moves, int and float
+//! arithmetic, comparisons and jumps, loop steps, list indexing — over
+//! borrowed slices, so the compiler keeps them in machine registers. It
+//! returns at the first instruction it does not handle, or whose operands
+//! it does not expect (an int overflow, a string `+`), without having
+//! changed anything for it: the general path in [`super::run`] then runs
+//! that one instruction with its full semantics and errors, and enters the
+//! fast path again.
+
+use crate::ast::BinOp;
+use crate::limits::Budget;
+use crate::value::ops::int_fast;
+use crate::value::Value;
+
+use super::op::Op;
+
+/// Why the fast path returned.
+pub(super) enum Exit {
+    /// The instruction at `pc` needs the general path.
+    Slow,
+    /// A loop step used up the step budget's fuel: check the budget (and
+    /// Ctrl-C) before going on at `pc`.
+    Check,
+}
+
+/// A float operation the fast path does itself (no errors possible).
+#[inline(always)]
+fn float_fast(op: BinOp, a: f64, b: f64) -> Option<Value> {
+    if op.is_comparison() && (a.is_nan() || b.is_nan()) {
+        // The general path decides what comparing with NaN means.
+        return None;
+    }
+    Some(match op {
+        BinOp::Add => Value::Float(a + b),
+        BinOp::Sub => Value::Float(a - b),
+        BinOp::Mul => Value::Float(a * b),
+        BinOp::Lt => Value::Bool(a < b),
+        BinOp::Le => Value::Bool(a <= b),
+        BinOp::Gt => Value::Bool(a > b),
+        BinOp::Ge => Value::Bool(a >= b),
+        _ => return None,
+    })
+}
+
+/// `a op b` when the fast path can do it.
+#[inline(always)]
+fn arith(op: BinOp, a: &Value, b: &Value) -> Option<Value> {
+    match (a, b) {
+        (Value::Int(x), Value::Int(y)) => int_fast(op, *x, *y),
+        (Value::Float(x), Value::Float(y)) => float_fast(op, *x, *y),
+        (Value::Int(x), Value::Float(y)) => float_fast(op, *x as f64, *y),
+        (Value::Float(x), Value::Int(y)) => float_fast(op, *x, *y as f64),
+        _ => None,
+    }
+}
+
+/// Whether `a op b` holds, for a comparison the fast path can do.
+#[inline(always)]
+fn holds(op: BinOp, a: &Value, b: &Value) -> Option<bool> {
+    match (a, b) {
+        (Value::Int(x), Value::Int(y)) => Some(op.compare(x.cmp(y))),
+        (Value::Float(x), Value::Float(y)) if !x.is_nan() && !y.is_nan() => Some(match op {
+            BinOp::Lt => x < y,
+            BinOp::Le => x <= y,
+            BinOp::Gt => x > y,
+            BinOp::Ge => x >= y,
+            _ => return None,
+        }),
+        _ => None,
+    }
+}
+
+/// Runs instructions from `*pc` until one needs the general path.
+pub(super) fn run(
+    ops: &[Op],
+    consts: &[Value],
+    regs: &mut [Value],
+    globals: &mut [Option<Value>],
+    pc: &mut usize,
+    budget: &mut Budget,
+) -> Exit {
+    let mut at = *pc;
+    macro_rules! slow {
+        () => {{
+            *pc = at;
+            return Exit::Slow;
+        }};
+    }
+    macro_rules! get {
+        ($r:expr) => {
+            match regs.get($r as usize) {
+                Some(v) => v,
+                None => slow!(),
+            }
+        };
+    }
+    macro_rules! set {
+        ($r:expr, $v:expr) => {{
+            let v = $v;
+            match regs.get_mut($r as usize) {
+                Some(slot) => Value::put(slot, v),
+                None => slow!(),
+            }
+        }};
+    }
+    macro_rules! to {
+        ($off:expr) => {
+            (at as i64 + 1 + $off as i64) as usize
+        };
+    }
+    macro_rules! back_edge {
+        ($target:expr) => {{
+            at = $target;
+            if budget.tick() {
+                *pc = at;
+                return Exit::Check;
+            }
+            continue;
+        }};
+    }
+    loop {
+        let Some(&op) = ops.get(at) else { slow!() };
+        match op {
+            Op::Move { dst, src } => {
+                let v = get!(src).clone();
+                set!(dst, v);
+            }
+            Op::Nil { dst } => set!(dst, Value::Nil),
+            Op::Bool { dst, value } => set!(dst, Value::Bool(value)),
+            Op::Int { dst, value } => set!(dst, Value::Int(value as i64)),
+            Op::Const { dst, k } => match consts.get(k as usize) {
+                Some(v) => set!(dst, v.clone()),
+                None => slow!(),
+            },
+            Op::GetGlobal { dst, slot } => match globals.get(slot as usize) {
+                Some(Some(v)) => set!(dst, v.clone()),
+                _ => slow!(),
+            },
+            Op::SetGlobal { src, slot } => {
+                let v = get!(src).clone();
+                match globals.get_mut(slot as usize) {
+                    Some(Some(g)) => Value::put(g, v),
+                    Some(g) => *g = Some(v),
+                    None => slow!(),
+                }
+            }
+            Op::Add { dst, a, b } => match arith(BinOp::Add, get!(a), get!(b)) {
+                Some(v) => set!(dst, v),
+                None => slow!(),
+            },
+            Op::Sub { dst, a, b } => match arith(BinOp::Sub, get!(a), get!(b)) {
+                Some(v) => set!(dst, v),
+                None => slow!(),
+            },
+            Op::Binary { op, dst, a, b } => match arith(op, get!(a), get!(b)) {
+                Some(v) => set!(dst, v),
+                None => slow!(),
+            },
+            Op::AddInt { dst, a, imm } => match get!(a) {
+                Value::Int(x) => match x.checked_add(imm as i64) {
+                    Some(s) => set!(dst, Value::Int(s)),
+                    None => slow!(),
+                },
+                Value::Float(x) => set!(dst, Value::Float(x + imm as f64)),
+                _ => slow!(),
+            },
+            Op::BinaryInt { op, dst, a, imm } => match arith(op, get!(a), &Value::Int(imm as i64)) {
+                Some(v) => set!(dst, v),
+                None => slow!(),
+            },
+            Op::Not { dst, src } => {
+                let v = !get!(src).truthy();
+                set!(dst, Value::Bool(v));
+            }
+            Op::Jump { off } => {
+                at = to!(off);
+                continue;
+            }
+            Op::Loop { off } => back_edge!(to!(off)),
+            Op::JumpIfFalse { cond, off } => {
+                if !get!(cond).truthy() {
+                    at = to!(off);
+                    continue;
+                }
+            }
+            Op::JumpIfTrue { cond, off } => {
+                if get!(cond).truthy() {
+                    at = to!(off);
+                    continue;
+                }
+            }
+            Op::JumpUnless { op, a, b, off } => match holds(op, get!(a), get!(b)) {
+                Some(true) => {}
+                Some(false) => {
+                    at = to!(off);
+                    continue;
+                }
+                None => slow!(),
+            },
+            Op::JumpUnlessInt { op, a, imm, off } => {
+                let held = match get!(a) {
+                    Value::Int(x) => op.compare(x.cmp(&(imm as i64))),
+                    Value::Float(x) => match holds(op, &Value::Float(*x), &Value::Float(imm as f64)) {
+                        Some(h) => h,
+                        None => slow!(),
+                    },
+                    _ => slow!(),
+                };
+                if !held {
+                    at = to!(off);
+                    continue;
+                }
+            }
+            Op::ForLoopTo { base, var, off } => {
+                let b = base as usize;
+                let next = match regs.get_mut(b..b + 3) {
+                    Some([Value::Int(i), Value::Int(end), Value::Int(st)]) => {
+                        let Some(next) = i.checked_add(*st) else { slow!() };
+                        if (*st > 0 && next > *end) || (*st < 0 && next < *end) {
+                            None
+                        } else {
+                            *i = next;
+                            Some(next)
+                        }
+                    }
+                    _ => slow!(),
+                };
+                if let Some(n) = next {
+                    set!(var, Value::Int(n));
+                    back_edge!(to!(off));
+                }
+            }
+            Op::Index { dst, obj, idx } => {
+                let v = match (get!(obj), get!(idx)) {
+                    (Value::List(l), Value::Int(i)) if *i >= 0 => match l.borrow().get(*i as usize) {
+                        Some(v) => v.clone(),
+                        None => slow!(),
+                    },
+                    _ => slow!(),
+                };
+                set!(dst, v);
+            }
+            Op::SetIndex { obj, idx, src } => {
+                let v = get!(src).clone();
+                match (get!(obj), get!(idx)) {
+                    (Value::List(l), Value::Int(i)) if *i >= 0 => {
+                        let mut l = l.borrow_mut();
+                        match l.get_mut(*i as usize) {
+                            Some(slot) => *slot = v,
+                            None => slow!(),
+                        }
+                    }
+                    _ => slow!(),
+                }
+            }
+            _ => slow!(),
+        }
+        at += 1;
+    }
+}
