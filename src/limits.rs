@@ -271,6 +271,13 @@ impl Budget {
         self.fuel == 0
     }
 
+    /// Whether the next [`Budget::tick`] will ask for a check (a caller
+    /// that cannot check then leaves the step to one that can).
+    #[inline(always)]
+    pub fn due(&self) -> bool {
+        self.fuel <= 1
+    }
+
     /// Checks the steps, the time and the heap, and gives the next steps.
     /// `span` is the operation the error points at.
     pub fn refill(&mut self, span: Span) -> Result<(), Limit> {

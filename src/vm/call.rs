@@ -54,6 +54,13 @@ impl Vm {
                 .with_hint("is a recursion missing its base case?"),
             ));
         }
+        self.push_call(code, closure, start, ret);
+        Ok(())
+    }
+
+    /// Pushes the frame of a call already checked (arity, depth).
+    #[inline]
+    pub(super) fn push_call(&mut self, code: Rc<Code>, closure: Option<Rc<Closure>>, start: usize, ret: Reg) {
         let need = start + code.nregs as usize;
         if self.stack.len() < need {
             self.stack.resize(need, Value::Nil);
@@ -62,7 +69,11 @@ impl Vm {
         if code.ncells > 0 {
             self.cells.resize(cell_base + code.ncells as usize, None);
             for &(reg, cell) in code.boxed_params.iter() {
-                let v = std::mem::take(&mut self.stack[start + reg as usize]);
+                let v = self
+                    .stack
+                    .get_mut(start + reg as usize)
+                    .map(std::mem::take)
+                    .unwrap_or_default();
                 if let Some(slot) = self.cells.get_mut(cell_base + cell as usize) {
                     *slot = Some(Rc::new(RefCell::new(v)));
                 }
@@ -78,7 +89,6 @@ impl Vm {
             ret,
             stop: false,
         });
-        Ok(())
     }
 
     /// Where the call that made frame `index` was written: the caller's

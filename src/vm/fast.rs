@@ -1,21 +1,26 @@
 //! The fast path of the dispatch loop.
 //!
-//! It runs the instructions of the current frame that need nothing but the
-//! frame's registers, the globals and the constants — moves, int and float
-//! arithmetic, comparisons and jumps, loop steps, list indexing — over
-//! borrowed slices, so the compiler keeps them in machine registers. It
-//! returns at the first instruction it does not handle, or whose operands
-//! it does not expect (an int overflow, a string `+`), without having
-//! changed anything for it: the general path in [`super::run`] then runs
-//! that one instruction with its full semantics and errors, and enters the
-//! fast path again.
+//! It runs the instructions that need nothing but the VM's own state —
+//! moves, int and float arithmetic, comparisons and jumps, loop steps,
+//! list indexing, and calls of rsx functions and their returns — with the
+//! current frame's registers borrowed as a slice, so the compiler keeps
+//! them in machine registers. It returns at the first instruction it does
+//! not handle, or whose operands it does not expect (an int overflow, a
+//! string `+`, a wrong number of arguments), without having changed
+//! anything for it: the general path in [`super::run`] then runs that one
+//! instruction with its full semantics and errors, and enters the fast
+//! path again. Nothing here touches the host.
 
 use crate::ast::BinOp;
 use crate::limits::Budget;
 use crate::value::ops::int_fast;
 use crate::value::Value;
 
+use std::rc::Rc;
+
+use super::code::{Code, Kind};
 use super::op::Op;
+use super::Vm;
 
 /// Why the fast path returned.
 pub(super) enum Exit {
@@ -73,191 +78,292 @@ fn holds(op: BinOp, a: &Value, b: &Value) -> Option<bool> {
     }
 }
 
-/// Runs instructions from `*pc` until one needs the general path.
+/// Runs instructions from `*pc` of `*code` (registers at `*base`) until
+/// one needs the general path; calls and returns update the three.
 pub(super) fn run(
-    ops: &[Op],
-    consts: &[Value],
-    regs: &mut [Value],
-    globals: &mut [Option<Value>],
-    pc: &mut usize,
+    vm: &mut Vm,
     budget: &mut Budget,
+    code: &mut Rc<Code>,
+    pc: &mut usize,
+    base: &mut usize,
 ) -> Exit {
-    let mut at = *pc;
-    macro_rules! slow {
-        () => {{
-            *pc = at;
+    'frame: loop {
+        let c: &Code = code;
+        let ops = &*c.ops;
+        let consts = &*c.consts;
+        let mut at = *pc;
+        let Some(regs) = vm.stack.get_mut(*base..*base + c.nregs as usize) else {
             return Exit::Slow;
-        }};
-    }
-    macro_rules! get {
-        ($r:expr) => {
-            match regs.get($r as usize) {
-                Some(v) => v,
-                None => slow!(),
-            }
         };
-    }
-    macro_rules! set {
-        ($r:expr, $v:expr) => {{
-            let v = $v;
-            match regs.get_mut($r as usize) {
-                Some(slot) => Value::put(slot, v),
-                None => slow!(),
-            }
-        }};
-    }
-    macro_rules! to {
-        ($off:expr) => {
-            (at as i64 + 1 + $off as i64) as usize
-        };
-    }
-    macro_rules! back_edge {
-        ($target:expr) => {{
-            at = $target;
-            if budget.tick() {
+        macro_rules! slow {
+            () => {{
                 *pc = at;
-                return Exit::Check;
-            }
-            continue;
-        }};
-    }
-    loop {
-        let Some(&op) = ops.get(at) else { slow!() };
-        match op {
-            Op::Move { dst, src } => {
-                let v = get!(src).clone();
-                set!(dst, v);
-            }
-            Op::Nil { dst } => set!(dst, Value::Nil),
-            Op::Bool { dst, value } => set!(dst, Value::Bool(value)),
-            Op::Int { dst, value } => set!(dst, Value::Int(value as i64)),
-            Op::Const { dst, k } => match consts.get(k as usize) {
-                Some(v) => set!(dst, v.clone()),
-                None => slow!(),
-            },
-            Op::GetGlobal { dst, slot } => match globals.get(slot as usize) {
-                Some(Some(v)) => set!(dst, v.clone()),
-                _ => slow!(),
-            },
-            Op::SetGlobal { src, slot } => {
-                let v = get!(src).clone();
-                match globals.get_mut(slot as usize) {
-                    Some(Some(g)) => Value::put(g, v),
-                    Some(g) => *g = Some(v),
+                return Exit::Slow;
+            }};
+        }
+        macro_rules! get {
+            ($r:expr) => {
+                match regs.get($r as usize) {
+                    Some(v) => v,
                     None => slow!(),
                 }
-            }
-            Op::Add { dst, a, b } => match arith(BinOp::Add, get!(a), get!(b)) {
-                Some(v) => set!(dst, v),
-                None => slow!(),
-            },
-            Op::Sub { dst, a, b } => match arith(BinOp::Sub, get!(a), get!(b)) {
-                Some(v) => set!(dst, v),
-                None => slow!(),
-            },
-            Op::Binary { op, dst, a, b } => match arith(op, get!(a), get!(b)) {
-                Some(v) => set!(dst, v),
-                None => slow!(),
-            },
-            Op::AddInt { dst, a, imm } => match get!(a) {
-                Value::Int(x) => match x.checked_add(imm as i64) {
-                    Some(s) => set!(dst, Value::Int(s)),
+            };
+        }
+        macro_rules! set {
+            ($r:expr, $v:expr) => {{
+                let v = $v;
+                match regs.get_mut($r as usize) {
+                    Some(slot) => Value::put(slot, v),
+                    None => slow!(),
+                }
+            }};
+        }
+        macro_rules! to {
+            ($off:expr) => {
+                (at as i64 + 1 + $off as i64) as usize
+            };
+        }
+        macro_rules! back_edge {
+            ($target:expr) => {{
+                at = $target;
+                if budget.tick() {
+                    *pc = at;
+                    return Exit::Check;
+                }
+                continue;
+            }};
+        }
+        // A call of rsx function `func` with `argc` arguments at register
+        // `first`, its result to `dst`; the general path reports what is
+        // wrong with it (arity, depth) and counts the step when it is due.
+        macro_rules! call {
+            ($func:expr, $closure:expr, $argc:expr, $first:expr, $dst:expr) => {{
+                let Some(callee) = vm.funcs.get($func as usize) else {
+                    slow!()
+                };
+                if callee.arity != $argc as u32 || vm.depth >= vm.max_depth || budget.due() {
+                    slow!();
+                }
+                let callee = callee.clone();
+                budget.tick();
+                if let Some(f) = vm.frames.last_mut() {
+                    f.pc = (at + 1) as u32;
+                }
+                let start = *base + $first as usize;
+                vm.push_call(callee.clone(), $closure, start, $dst);
+                *code = callee;
+                *pc = 0;
+                *base = start;
+                continue 'frame;
+            }};
+        }
+        // A return of `value` from a plain function frame to its caller.
+        macro_rules! ret {
+            ($value:expr) => {{
+                let top = vm.frames.len().wrapping_sub(1);
+                match vm.frames.last() {
+                    Some(f) if !f.stop && f.code.kind == Kind::Func => {}
+                    _ => slow!(),
+                }
+                let value: Value = $value;
+                for slot in regs.iter_mut() {
+                    if !slot.is_scalar() {
+                        *slot = Value::Nil;
+                    }
+                }
+                let Some(frame) = vm.frames.pop() else {
+                    slow!()
+                };
+                while vm.handlers.last().is_some_and(|h| h.frame >= top) {
+                    vm.handlers.pop();
+                }
+                vm.cells.truncate(frame.cell_base as usize);
+                vm.depth = vm.depth.saturating_sub(1);
+                let Some(caller) = vm.frames.last() else {
+                    *pc = at;
+                    return Exit::Slow;
+                };
+                let (caller_code, caller_pc, caller_base) = (
+                    caller.code.clone(),
+                    caller.pc as usize,
+                    caller.base as usize,
+                );
+                if let Some(slot) = vm.stack.get_mut(caller_base + frame.ret as usize) {
+                    Value::put(slot, value);
+                }
+                *code = caller_code;
+                *pc = caller_pc;
+                *base = caller_base;
+                continue 'frame;
+            }};
+        }
+        loop {
+            let Some(&op) = ops.get(at) else { slow!() };
+            match op {
+                Op::Move { dst, src } => {
+                    let v = get!(src).clone();
+                    set!(dst, v);
+                }
+                Op::Nil { dst } => set!(dst, Value::Nil),
+                Op::Bool { dst, value } => set!(dst, Value::Bool(value)),
+                Op::Int { dst, value } => set!(dst, Value::Int(value as i64)),
+                Op::Const { dst, k } => match consts.get(k as usize) {
+                    Some(v) => set!(dst, v.clone()),
                     None => slow!(),
                 },
-                Value::Float(x) => set!(dst, Value::Float(x + imm as f64)),
-                _ => slow!(),
-            },
-            Op::BinaryInt { op, dst, a, imm } => match arith(op, get!(a), &Value::Int(imm as i64)) {
-                Some(v) => set!(dst, v),
-                None => slow!(),
-            },
-            Op::Not { dst, src } => {
-                let v = !get!(src).truthy();
-                set!(dst, Value::Bool(v));
-            }
-            Op::Jump { off } => {
-                at = to!(off);
-                continue;
-            }
-            Op::Loop { off } => back_edge!(to!(off)),
-            Op::JumpIfFalse { cond, off } => {
-                if !get!(cond).truthy() {
-                    at = to!(off);
-                    continue;
-                }
-            }
-            Op::JumpIfTrue { cond, off } => {
-                if get!(cond).truthy() {
-                    at = to!(off);
-                    continue;
-                }
-            }
-            Op::JumpUnless { op, a, b, off } => match holds(op, get!(a), get!(b)) {
-                Some(true) => {}
-                Some(false) => {
-                    at = to!(off);
-                    continue;
-                }
-                None => slow!(),
-            },
-            Op::JumpUnlessInt { op, a, imm, off } => {
-                let held = match get!(a) {
-                    Value::Int(x) => op.compare(x.cmp(&(imm as i64))),
-                    Value::Float(x) => match holds(op, &Value::Float(*x), &Value::Float(imm as f64)) {
-                        Some(h) => h,
-                        None => slow!(),
-                    },
+                Op::GetGlobal { dst, slot } => match vm.globals.get(slot as usize) {
+                    Some(Some(v)) => set!(dst, v.clone()),
                     _ => slow!(),
-                };
-                if !held {
-                    at = to!(off);
-                    continue;
-                }
-            }
-            Op::ForLoopTo { base, var, off } => {
-                let b = base as usize;
-                let next = match regs.get_mut(b..b + 3) {
-                    Some([Value::Int(i), Value::Int(end), Value::Int(st)]) => {
-                        let Some(next) = i.checked_add(*st) else { slow!() };
-                        if (*st > 0 && next > *end) || (*st < 0 && next < *end) {
-                            None
-                        } else {
-                            *i = next;
-                            Some(next)
-                        }
+                },
+                Op::SetGlobal { src, slot } => {
+                    let v = get!(src).clone();
+                    match vm.globals.get_mut(slot as usize) {
+                        Some(Some(g)) => Value::put(g, v),
+                        Some(g) => *g = Some(v),
+                        None => slow!(),
                     }
-                    _ => slow!(),
-                };
-                if let Some(n) = next {
-                    set!(var, Value::Int(n));
-                    back_edge!(to!(off));
                 }
-            }
-            Op::Index { dst, obj, idx } => {
-                let v = match (get!(obj), get!(idx)) {
-                    (Value::List(l), Value::Int(i)) if *i >= 0 => match l.borrow().get(*i as usize) {
-                        Some(v) => v.clone(),
+                Op::Add { dst, a, b } => match arith(BinOp::Add, get!(a), get!(b)) {
+                    Some(v) => set!(dst, v),
+                    None => slow!(),
+                },
+                Op::Sub { dst, a, b } => match arith(BinOp::Sub, get!(a), get!(b)) {
+                    Some(v) => set!(dst, v),
+                    None => slow!(),
+                },
+                Op::Binary { op, dst, a, b } => match arith(op, get!(a), get!(b)) {
+                    Some(v) => set!(dst, v),
+                    None => slow!(),
+                },
+                Op::AddInt { dst, a, imm } => match get!(a) {
+                    Value::Int(x) => match x.checked_add(imm as i64) {
+                        Some(s) => set!(dst, Value::Int(s)),
                         None => slow!(),
                     },
+                    Value::Float(x) => set!(dst, Value::Float(x + imm as f64)),
                     _ => slow!(),
-                };
-                set!(dst, v);
-            }
-            Op::SetIndex { obj, idx, src } => {
-                let v = get!(src).clone();
-                match (get!(obj), get!(idx)) {
-                    (Value::List(l), Value::Int(i)) if *i >= 0 => {
-                        let mut l = l.borrow_mut();
-                        match l.get_mut(*i as usize) {
-                            Some(slot) => *slot = v,
+                },
+                Op::BinaryInt { op, dst, a, imm } => match arith(op, get!(a), &Value::Int(imm as i64)) {
+                    Some(v) => set!(dst, v),
+                    None => slow!(),
+                },
+                Op::Not { dst, src } => {
+                    let v = !get!(src).truthy();
+                    set!(dst, Value::Bool(v));
+                }
+                Op::Jump { off } => {
+                    at = to!(off);
+                    continue;
+                }
+                Op::Loop { off } => back_edge!(to!(off)),
+                Op::JumpIfFalse { cond, off } => {
+                    if !get!(cond).truthy() {
+                        at = to!(off);
+                        continue;
+                    }
+                }
+                Op::JumpIfTrue { cond, off } => {
+                    if get!(cond).truthy() {
+                        at = to!(off);
+                        continue;
+                    }
+                }
+                Op::JumpUnless { op, a, b, off } => match holds(op, get!(a), get!(b)) {
+                    Some(true) => {}
+                    Some(false) => {
+                        at = to!(off);
+                        continue;
+                    }
+                    None => slow!(),
+                },
+                Op::JumpUnlessInt { op, a, imm, off } => {
+                    let held = match get!(a) {
+                        Value::Int(x) => op.compare(x.cmp(&(imm as i64))),
+                        Value::Float(x) => match holds(op, &Value::Float(*x), &Value::Float(imm as f64)) {
+                            Some(h) => h,
                             None => slow!(),
+                        },
+                        _ => slow!(),
+                    };
+                    if !held {
+                        at = to!(off);
+                        continue;
+                    }
+                }
+                Op::ForLoopTo { base: b, var, off } => {
+                    let b = b as usize;
+                    let next = match regs.get_mut(b..b + 3) {
+                        Some([Value::Int(i), Value::Int(end), Value::Int(st)]) => {
+                            let Some(next) = i.checked_add(*st) else { slow!() };
+                            if (*st > 0 && next > *end) || (*st < 0 && next < *end) {
+                                None
+                            } else {
+                                *i = next;
+                                Some(next)
+                            }
                         }
+                        _ => slow!(),
+                    };
+                    if let Some(n) = next {
+                        set!(var, Value::Int(n));
+                        back_edge!(to!(off));
+                    }
+                }
+                Op::Index { dst, obj, idx } => {
+                    let v = match (get!(obj), get!(idx)) {
+                        (Value::List(l), Value::Int(i)) if *i >= 0 => match l.borrow().get(*i as usize) {
+                            Some(v) => v.clone(),
+                            None => slow!(),
+                        },
+                        _ => slow!(),
+                    };
+                    set!(dst, v);
+                }
+                Op::SetIndex { obj, idx, src } => {
+                    let v = get!(src).clone();
+                    match (get!(obj), get!(idx)) {
+                        (Value::List(l), Value::Int(i)) if *i >= 0 => {
+                            let mut l = l.borrow_mut();
+                            match l.get_mut(*i as usize) {
+                                Some(slot) => *slot = v,
+                                None => slow!(),
+                            }
+                        }
+                        _ => slow!(),
+                    }
+                }
+                Op::Call { argc, base: b, dst } => match get!(b) {
+                    Value::Func(f) => {
+                        let closure = (!f.upvals.is_empty()).then(|| f.clone());
+                        call!(f.func, closure, argc, b + 1, dst)
                     }
                     _ => slow!(),
+                },
+                Op::CallGlobal {
+                    argc,
+                    slot,
+                    base: b,
+                    dst,
+                } => match vm.globals.get(slot as usize) {
+                    Some(Some(Value::Func(f))) => {
+                        let closure = (!f.upvals.is_empty()).then(|| f.clone());
+                        call!(f.func, closure, argc, b + 1, dst)
+                    }
+                    _ => slow!(),
+                },
+                Op::Return { src } => {
+                    let v = match regs.get_mut(src as usize) {
+                        Some(slot) if !matches!(vm.frames.last(), Some(f) if f.stop || f.code.kind != Kind::Func) => {
+                            std::mem::take(slot)
+                        }
+                        _ => slow!(),
+                    };
+                    ret!(v)
                 }
+                Op::ReturnNil => ret!(Value::Nil),
+                _ => slow!(),
             }
-            _ => slow!(),
+            at += 1;
         }
-        at += 1;
     }
 }

@@ -31,9 +31,7 @@ impl Vm {
             return Ok(None);
         };
         let (mut code_rc, mut pc, mut base) = (top.code.clone(), top.pc as usize, top.base as usize);
-        'frames: loop {
-            let code: &Code = &code_rc;
-            let ops = &*code.ops;
+        {
             macro_rules! reload {
                 () => {{
                     match self.frames.last() {
@@ -45,7 +43,7 @@ impl Vm {
                         }
                         None => return Ok(None),
                     }
-                    continue 'frames;
+                    continue;
                 }};
             }
             macro_rules! save {
@@ -86,7 +84,7 @@ impl Vm {
             }
             macro_rules! span {
                 () => {
-                    code.span_at(pc - 1)
+                    code_rc.span_at(pc - 1)
                 };
             }
             macro_rules! jump {
@@ -103,18 +101,10 @@ impl Vm {
             }
 
             loop {
-                let nregs = code.nregs as usize;
-                let fast = match self.stack.get_mut(base..base + nregs) {
-                    Some(regs) => super::fast::run(
-                        ops,
-                        &code.consts,
-                        regs,
-                        &mut self.globals,
-                        &mut pc,
-                        &mut host.budget,
-                    ),
-                    None => super::fast::Exit::Slow,
-                };
+                let fast = super::fast::run(self, &mut host.budget, &mut code_rc, &mut pc, &mut base);
+                // The fast path may have switched frames.
+                let code: &Code = &code_rc;
+                let ops = &*code.ops;
                 if let super::fast::Exit::Check = fast {
                     if let Err(e) = crate::limits::check_step(host, code.span_at(pc.saturating_sub(1))) {
                         throw!(e);
