@@ -124,6 +124,12 @@ pub enum Command {
         /// Also log every message routed
         #[arg(long)]
         log_messages: bool,
+        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it
+        #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+        robots: Vec<String>,
+        /// How long a message waits for an expected robot, in ms
+        #[arg(long, value_name = "MS", default_value_t = 30000)]
+        hold: u64,
     },
     /// Start the hub and several robots (each with its own program, pod and world) and interleave their logs
     Scenario {
@@ -217,12 +223,16 @@ pub fn dispatch(cli: Cli) -> i32 {
             listen,
             token,
             log_messages,
+            robots,
+            hold,
         } => crate::net::hub::run_hub(
             &listen,
             crate::net::hub::HubConfig {
                 token,
                 log: true,
                 log_messages,
+                declared: robots,
+                hold: std::time::Duration::from_millis(hold),
                 ..Default::default()
             },
         ),

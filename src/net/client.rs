@@ -1,47 +1,309 @@
-//! [`TcpLink`]: a robot's blocking connection to a hub over TCP.
+//! [`TcpLink`]: a robot's blocking connection to the embedded hub over TCP.
 //!
-//! A reader thread turns frames into a queue the interpreter waits on (and
-//! raises the halt flag the moment a `halt` message arrives, so a robot in
-//! the middle of a motion stops at once); a heartbeat thread keeps the
-//! robot known to the hub. Every frame is one write.
+//! A session thread reads frames into the robot's bounded [`Inbox`] (a
+//! `halt` stops the program the moment it arrives, even in the middle of a
+//! motion); a heartbeat thread keeps the robot known to the hub. Every
+//! frame is one write, with a write timeout, so a sender never blocks for
+//! long on a hub that does not read.
+//!
+//! The hub sends a heartbeat every second: when nothing at all comes for
+//! [`SILENCE`] (three heartbeats) the hub counts as gone, the program hears
+//! `No connection` once, and the link reconnects by itself with a growing
+//! delay ([`BACKOFF_MIN`] doubling to [`BACKOFF_MAX`]), registering under
+//! the same name and offering the same tasks again.
+//!
+//! The link keeps a directory of the robots that are connected and of the
+//! robots the hub expects, so sending to a name that is neither is an
+//! error at once, without a round trip.
+//!
+//! Uses `net::wire`, `net::inbox`, `net::link`.
 
+use std::collections::{HashSet, VecDeque};
 use std::io::Write;
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
+use crate::net::inbox::{self, Inbox, Incoming};
 use crate::net::link::{Link, Tasks};
 use crate::net::wire::{self, Frame, Message};
 use crate::net::HaltSignal;
 
 /// How long connecting and registering may take.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(3);
-/// Heartbeat period.
-const HEARTBEAT: Duration = Duration::from_secs(1);
+/// Heartbeat period (the hub's too).
+pub const HEARTBEAT: Duration = Duration::from_secs(1);
+/// A hub that sends nothing for this long counts as gone.
+pub const SILENCE: Duration = Duration::from_secs(3);
+/// A write that takes longer than this ends the connection.
+const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
+/// First and longest delay between reconnection attempts.
+pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
+pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
-enum Incoming {
-    Msg(Message),
-    Directory(String, bool, Tasks),
-    Closed(String),
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // No code panics while holding these locks; the data stays consistent.
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Describes an I/O error the way a user should read it (a read timeout is
+/// a silent hub, not "Resource temporarily unavailable").
+fn io_reason(e: &std::io::Error, what: &str) -> String {
+    match e.kind() {
+        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut => match what {
+            "read" => format!(
+                "the hub is silent (nothing for {} s, not even a heartbeat)",
+                SILENCE.as_secs()
+            ),
+            _ => format!(
+                "the hub does not take data (a write took over {} s)",
+                WRITE_TIMEOUT.as_secs()
+            ),
+        },
+        std::io::ErrorKind::UnexpectedEof => "the hub closed the connection".to_string(),
+        _ => format!("{e}"),
+    }
+}
+
+#[derive(Default)]
+struct Directory {
+    connected: HashSet<String>,
+    declared: HashSet<String>,
+}
+
+struct Shared {
+    name: String,
+    addr: String,
+    token: Option<String>,
+    inbox: Inbox,
+    /// The current connection (write side), `None` while down.
+    writer: Mutex<Option<TcpStream>>,
+    up: AtomicBool,
+    closing: AtomicBool,
+    dir: Mutex<Directory>,
+    /// Answers to directory queries.
+    answers: Mutex<VecDeque<(String, bool, Tasks)>>,
+    answered: Condvar,
+    /// Why the connection went down, why reconnecting failed, or a message
+    /// that could not be delivered.
+    last_error: Mutex<Option<String>>,
+    /// What this robot offered (offered again after a reconnect).
+    offered: Mutex<Option<Tasks>>,
+}
+
+impl Shared {
+    fn write(&self, frame: &Frame) -> Result<(), String> {
+        let bytes = wire::encode(frame)?;
+        let mut w = lock(&self.writer);
+        let Some(s) = w.as_mut() else {
+            return Err(self.no_connection());
+        };
+        if let Err(e) = s.write_all(&bytes) {
+            // A part of the frame may be out: this connection is done.
+            let _ = s.shutdown(Shutdown::Both);
+            *w = None;
+            self.up.store(false, Ordering::SeqCst);
+            let reason = io_reason(&e, "write");
+            self.set_error(format!("No connection: {reason}"));
+            return Err(format!("No connection: cannot send to the hub: {reason}"));
+        }
+        Ok(())
+    }
+
+    fn no_connection(&self) -> String {
+        match lock(&self.last_error).as_deref() {
+            Some(e) if e.starts_with("No connection") => e.to_string(),
+            Some(e) => format!("No connection: {e}"),
+            None => "No connection".to_string(),
+        }
+    }
+
+    fn set_error(&self, e: String) {
+        *lock(&self.last_error) = Some(e);
+    }
+
+    /// Connects, registers and installs the new connection; returns its
+    /// read side. `first`: a taken name is final (on a reconnect it is
+    /// most likely this robot's old connection, not yet noticed gone).
+    fn handshake(&self) -> Result<TcpStream, String> {
+        let addr = &self.addr;
+        let target = addr
+            .to_socket_addrs()
+            .map_err(|e| format!("bad hub address `{addr}`: {e}"))?
+            .next()
+            .ok_or_else(|| format!("bad hub address `{addr}`"))?;
+        let stream = TcpStream::connect_timeout(&target, CONNECT_TIMEOUT)
+            .map_err(|e| format!("cannot reach the hub at {addr}: {e}"))?;
+        let _ = stream.set_nodelay(true);
+        stream
+            .set_write_timeout(Some(WRITE_TIMEOUT))
+            .map_err(|e| e.to_string())?;
+        stream
+            .set_read_timeout(Some(CONNECT_TIMEOUT))
+            .map_err(|e| e.to_string())?;
+        let mut writer = stream.try_clone().map_err(|e| e.to_string())?;
+        let hello = wire::encode(&Frame::Hello {
+            name: self.name.clone(),
+            token: self.token.clone(),
+        })?;
+        writer
+            .write_all(&hello)
+            .map_err(|e| format!("cannot send to the hub at {addr}: {}", io_reason(&e, "write")))?;
+        let mut reader = stream;
+        let (robots, declared) = match wire::read_frame(&mut reader) {
+            Ok(Some(Frame::Welcome {
+                robots, declared, ..
+            })) => (robots, declared),
+            Ok(Some(Frame::Refused { reason })) => {
+                return Err(format!("the hub refused {}: {reason}", self.name))
+            }
+            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}")),
+            Ok(_) => return Err(format!("{addr} did not answer as a hub")),
+            Err(e) if e.contains("os error 11") || e.contains("timed out") => {
+                return Err(format!(
+                    "no answer from the hub at {addr} within {} s",
+                    CONNECT_TIMEOUT.as_secs()
+                ))
+            }
+            Err(e) => return Err(format!("no answer from the hub at {addr}: {e}")),
+        };
+        reader
+            .set_read_timeout(Some(SILENCE))
+            .map_err(|e| e.to_string())?;
+        {
+            let mut d = lock(&self.dir);
+            d.connected = robots.into_iter().collect();
+            d.declared = declared.into_iter().collect();
+        }
+        *lock(&self.writer) = Some(writer);
+        self.up.store(true, Ordering::SeqCst);
+        if let Some(tasks) = lock(&self.offered).clone() {
+            self.write(&Frame::Offer { tasks })?;
+        }
+        Ok(reader)
+    }
+
+    /// Reads frames until the connection ends; returns why.
+    fn read_until_lost(&self, stream: &mut TcpStream) -> String {
+        loop {
+            let frame = match read_sized(stream) {
+                Ok(Some(f)) => f,
+                Ok(None) => return "the hub closed the connection".into(),
+                Err(e) => return e,
+            };
+            match frame {
+                (Frame::Msg(m), size) => {
+                    if !self.inbox.push(m, size) {
+                        return "closed".into();
+                    }
+                }
+                (
+                    Frame::Directory {
+                        robot,
+                        connected,
+                        tasks,
+                    },
+                    _,
+                ) => {
+                    lock(&self.answers).push_back((robot, connected, tasks));
+                    self.answered.notify_all();
+                }
+                (Frame::Presence { robot, joined, .. }, _) => {
+                    let mut d = lock(&self.dir);
+                    if joined {
+                        d.connected.insert(robot);
+                    } else {
+                        d.connected.remove(&robot);
+                    }
+                }
+                (Frame::Undelivered { reason, .. }, _) => self.set_error(reason),
+                (Frame::Error { reason }, _) => {
+                    // A message to a robot that is not there (an older hub,
+                    // or it left just now): not fatal.
+                    if reason.starts_with("no robot named") {
+                        self.set_error(reason);
+                        continue;
+                    }
+                    return format!("the hub said: {reason}");
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn down(&self, reason: &str) {
+        self.up.store(false, Ordering::SeqCst);
+        if let Some(s) = lock(&self.writer).take() {
+            let _ = s.shutdown(Shutdown::Both);
+        }
+        if !self.closing.load(Ordering::SeqCst) {
+            let msg = format!("No connection: {reason}");
+            self.set_error(msg.clone());
+            self.inbox.lost(msg);
+        }
+    }
+
+    /// Sleeps up to `d`, waking early when the link is closed; returns
+    /// false when it was.
+    fn pause(&self, d: Duration) -> bool {
+        let end = Instant::now() + d;
+        while Instant::now() < end {
+            if self.closing.load(Ordering::SeqCst) {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(20).min(end - Instant::now()));
+        }
+        !self.closing.load(Ordering::SeqCst)
+    }
+}
+
+/// Reads one frame and its size on the wire.
+fn read_sized(r: &mut TcpStream) -> Result<Option<(Frame, usize)>, String> {
+    use std::io::Read;
+    let mut prefix = [0u8; 4];
+    match r.read_exact(&mut prefix) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
+        Err(e) => return Err(io_reason(&e, "read")),
+    }
+    let n = wire::frame_len(prefix)?;
+    let mut body = vec![0u8; n];
+    r.read_exact(&mut body).map_err(|e| io_reason(&e, "read"))?;
+    wire::decode(&body).map(|f| Some((f, n + 4)))
+}
+
+/// The session: read until the connection is lost, then reconnect with
+/// backoff, until the link is closed.
+fn session(shared: Arc<Shared>, mut reader: TcpStream) {
+    loop {
+        let reason = shared.read_until_lost(&mut reader);
+        shared.down(&reason);
+        let mut delay = BACKOFF_MIN;
+        loop {
+            if !shared.pause(delay) {
+                return;
+            }
+            match shared.handshake() {
+                Ok(r) => {
+                    reader = r;
+                    break;
+                }
+                Err(e) => {
+                    let fatal = e.contains("bad token");
+                    shared.set_error(format!("No connection: {e}"));
+                    if fatal {
+                        return;
+                    }
+                    delay = (delay * 2).min(BACKOFF_MAX);
+                }
+            }
+        }
+    }
 }
 
 pub struct TcpLink {
-    name: String,
-    writer: Arc<Mutex<TcpStream>>,
-    rx: Receiver<Incoming>,
-    alive: Arc<AtomicBool>,
-    /// Messages that arrived while waiting for a directory answer.
-    early: std::collections::VecDeque<Message>,
-    closed_reason: Option<String>,
-}
-
-fn write_frame(w: &Mutex<TcpStream>, frame: &Frame) -> Result<(), String> {
-    let bytes = wire::encode(frame)?;
-    let mut s = w.lock().map_err(|_| "the connection is broken".to_string())?;
-    s.write_all(&bytes)
-        .map_err(|e| format!("cannot send to the hub: {e}"))
+    shared: Arc<Shared>,
 }
 
 impl TcpLink {
@@ -52,198 +314,142 @@ impl TcpLink {
         token: Option<String>,
         halt: HaltSignal,
     ) -> Result<TcpLink, String> {
-        let target = addr
-            .to_socket_addrs()
-            .map_err(|e| format!("bad hub address `{addr}`: {e}"))?
-            .next()
-            .ok_or_else(|| format!("bad hub address `{addr}`"))?;
-        let stream = TcpStream::connect_timeout(&target, CONNECT_TIMEOUT)
-            .map_err(|e| format!("cannot reach the hub at {addr}: {e}"))?;
-        let _ = stream.set_nodelay(true);
-        let writer = Arc::new(Mutex::new(stream.try_clone().map_err(|e| e.to_string())?));
-        write_frame(
-            &writer,
-            &Frame::Hello {
-                name: name.to_string(),
-                token,
-            },
-        )?;
-        let mut reader = stream;
-        reader
-            .set_read_timeout(Some(CONNECT_TIMEOUT))
-            .map_err(|e| e.to_string())?;
-        match wire::read_frame(&mut reader) {
-            Ok(Some(Frame::Welcome { .. })) => {}
-            Ok(Some(Frame::Refused { reason })) => return Err(format!("the hub refused {name}: {reason}")),
-            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}")),
-            Ok(_) => return Err("the hub did not answer as a hub".to_string()),
-            Err(e) => return Err(format!("no answer from the hub at {addr}: {e}")),
-        }
-        reader.set_read_timeout(None).map_err(|e| e.to_string())?;
-        let (tx, rx) = mpsc::channel();
-        let alive = Arc::new(AtomicBool::new(true));
+        Self::connect_with(addr, name, token, halt, inbox::DEFAULT_LIMIT)
+    }
+
+    /// [`connect`](Self::connect) with an inbox of `limit` bytes.
+    pub fn connect_with(
+        addr: &str,
+        name: &str,
+        token: Option<String>,
+        halt: HaltSignal,
+        limit: usize,
+    ) -> Result<TcpLink, String> {
+        let shared = Arc::new(Shared {
+            name: name.to_string(),
+            addr: addr.to_string(),
+            token,
+            inbox: Inbox::new(limit, halt),
+            writer: Mutex::new(None),
+            up: AtomicBool::new(false),
+            closing: AtomicBool::new(false),
+            dir: Mutex::default(),
+            answers: Mutex::default(),
+            answered: Condvar::new(),
+            last_error: Mutex::new(None),
+            offered: Mutex::new(None),
+        });
+        let reader = shared.handshake()?;
         {
-            let alive = alive.clone();
+            let shared = shared.clone();
             std::thread::Builder::new()
                 .name("rsx-link-reader".into())
-                .spawn(move || read_loop(reader, tx, alive, halt))
+                .spawn(move || session(shared, reader))
                 .map_err(|e| e.to_string())?;
         }
         {
-            let alive = alive.clone();
-            let writer = writer.clone();
+            let shared = shared.clone();
             std::thread::Builder::new()
                 .name("rsx-link-heartbeat".into())
                 .spawn(move || {
-                    while alive.load(Ordering::Relaxed) {
-                        std::thread::sleep(HEARTBEAT);
-                        if write_frame(&writer, &Frame::Heartbeat).is_err() {
-                            break;
+                    while shared.pause(HEARTBEAT) {
+                        if shared.up.load(Ordering::SeqCst) {
+                            let _ = shared.write(&Frame::Heartbeat);
                         }
                     }
                 })
                 .map_err(|e| e.to_string())?;
         }
-        Ok(TcpLink {
-            name: name.to_string(),
-            writer,
-            rx,
-            alive,
-            early: Default::default(),
-            closed_reason: None,
-        })
+        Ok(TcpLink { shared })
     }
 
-    fn closed(&mut self, reason: String) -> String {
-        self.alive.store(false, Ordering::Relaxed);
-        let msg = format!("No connection: {reason}");
-        self.closed_reason = Some(msg.clone());
-        msg
+    /// Bytes received and not yet taken.
+    pub fn inbox_bytes(&self) -> usize {
+        self.shared.inbox.bytes()
     }
-}
-
-fn read_loop(mut stream: TcpStream, tx: mpsc::Sender<Incoming>, alive: Arc<AtomicBool>, halt: HaltSignal) {
-    loop {
-        match wire::read_frame(&mut stream) {
-            Ok(Some(Frame::Msg(m))) => {
-                if m.kind == "halt" {
-                    let reason = m
-                        .data
-                        .get("reason")
-                        .and_then(|r| r.as_str())
-                        .map(str::to_string)
-                        .unwrap_or_else(|| format!("halt from {}", m.from));
-                    halt.raise(format!("{} (from {})", reason, m.from));
-                }
-                if tx.send(Incoming::Msg(m)).is_err() {
-                    break;
-                }
-            }
-            Ok(Some(Frame::Directory {
-                robot,
-                connected,
-                tasks,
-            })) => {
-                if tx.send(Incoming::Directory(robot, connected, tasks)).is_err() {
-                    break;
-                }
-            }
-            Ok(Some(Frame::Error { reason })) => {
-                // A message to a robot that is not there: not fatal.
-                if reason.starts_with("no robot named") {
-                    continue;
-                }
-                let _ = tx.send(Incoming::Closed(reason));
-                break;
-            }
-            Ok(Some(_)) => {}
-            Ok(None) => {
-                let _ = tx.send(Incoming::Closed("the hub closed the connection".into()));
-                break;
-            }
-            Err(e) => {
-                let _ = tx.send(Incoming::Closed(e));
-                break;
-            }
-        }
-    }
-    alive.store(false, Ordering::Relaxed);
 }
 
 impl Link for TcpLink {
     fn name(&self) -> &str {
-        &self.name
+        &self.shared.name
     }
 
     fn connected(&self) -> bool {
-        self.alive.load(Ordering::Relaxed)
+        self.shared.up.load(Ordering::SeqCst)
     }
 
     fn send(&mut self, msg: Message) -> Result<(), String> {
-        if let Some(r) = &self.closed_reason {
-            return Err(r.clone());
+        if let Some(to) = &msg.to {
+            if self.connected() {
+                let d = lock(&self.shared.dir);
+                if !d.connected.contains(to) && !d.declared.contains(to) && *to != self.shared.name {
+                    return Err(format!("no robot named {to} is connected"));
+                }
+            }
         }
-        write_frame(&self.writer, &Frame::Msg(msg)).map_err(|e| self.closed(e))
+        self.shared.write(&Frame::Msg(msg))
     }
 
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
-        if let Some(m) = self.early.pop_front() {
-            return Ok((Some(m), 0));
-        }
-        if let Some(r) = &self.closed_reason {
-            return Err(r.clone());
-        }
         let start = Instant::now();
-        let deadline = start + Duration::from_millis(ms.max(0) as u64);
-        loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
-            match self.rx.recv_timeout(left) {
-                Ok(Incoming::Msg(m)) => return Ok((Some(m), elapsed())),
-                Ok(Incoming::Directory(..)) => continue,
-                Ok(Incoming::Closed(reason)) => return Err(self.closed(reason)),
-                Err(RecvTimeoutError::Timeout) => return Ok((None, elapsed())),
-                Err(RecvTimeoutError::Disconnected) => return Err(self.closed("the connection ended".into())),
-            }
+        let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
+        let wait = if self.connected() {
+            Duration::from_millis(ms.max(0) as u64)
+        } else {
+            Duration::ZERO
+        };
+        match self.shared.inbox.take(wait) {
+            Some(Incoming::Msg(m)) => Ok((Some(m), elapsed())),
+            Some(Incoming::Lost(reason)) => Err(reason),
+            None if !self.connected() => Err(self.shared.no_connection()),
+            None => Ok((None, elapsed())),
         }
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
-        if let Some(r) = &self.closed_reason {
-            return Err(r.clone());
-        }
-        write_frame(
-            &self.writer,
-            &Frame::Query {
-                robot: robot.to_string(),
-            },
-        )
-        .map_err(|e| self.closed(e))?;
+        lock(&self.shared.answers).clear();
+        self.shared.write(&Frame::Query {
+            robot: robot.to_string(),
+        })?;
         let deadline = Instant::now() + CONNECT_TIMEOUT;
+        let mut answers = lock(&self.shared.answers);
         loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            match self.rx.recv_timeout(left) {
-                Ok(Incoming::Directory(r, connected, tasks)) if r == robot => {
-                    return Ok(connected.then_some(tasks));
-                }
-                Ok(Incoming::Directory(..)) => {}
-                Ok(Incoming::Msg(m)) => self.early.push_back(m),
-                Ok(Incoming::Closed(reason)) => return Err(self.closed(reason)),
-                Err(_) => return Err(self.closed("the hub does not answer".into())),
+            if let Some(i) = answers.iter().position(|(r, ..)| r == robot) {
+                let (_, connected, tasks) = answers.remove(i).unwrap_or_default();
+                return Ok(connected.then_some(tasks));
             }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Err("No connection: the hub does not answer".into());
+            }
+            answers = self
+                .shared
+                .answered
+                .wait_timeout(answers, left)
+                .map(|(g, _)| g)
+                .unwrap_or_else(|e| e.into_inner().0);
         }
     }
 
     fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
-        write_frame(&self.writer, &Frame::Offer { tasks }).map_err(|e| self.closed(e))
+        *lock(&self.shared.offered) = Some(tasks.clone());
+        self.shared.write(&Frame::Offer { tasks })
+    }
+
+    fn last_error(&self) -> Option<String> {
+        lock(&self.shared.last_error).clone()
     }
 
     fn close(&mut self) {
-        let _ = write_frame(&self.writer, &Frame::Bye);
-        self.alive.store(false, Ordering::Relaxed);
-        if let Ok(s) = self.writer.lock() {
+        if self.shared.closing.swap(true, Ordering::SeqCst) {
+            return;
+        }
+        let _ = self.shared.write(&Frame::Bye);
+        self.shared.up.store(false, Ordering::SeqCst);
+        if let Some(s) = lock(&self.shared.writer).take() {
             let _ = s.shutdown(Shutdown::Both);
         }
+        self.shared.inbox.shut();
     }
 }
 

@@ -5,20 +5,41 @@
 //! client that sends garbage or an oversized frame gets an error and is
 //! disconnected; one that says nothing for [`HubConfig::silence`] is dropped
 //! (heartbeats keep live robots in); one that does not read its messages
-//! is dropped when its queue is full, so it never slows the others. Joins
-//! and leaves are broadcast as presence frames.
+//! is dropped when its queue (bounded in bytes) stays full, so it never
+//! slows the others; connections that never say hello are limited in
+//! number (the oldest makes room for a new one). Joins and leaves, drops
+//! included, are broadcast as presence frames.
+//!
+//! A hub may be told which robots to expect ([`HubConfig::declared`]): a
+//! message to one of those that is not connected (not yet, or not at the
+//! moment) waits for it up to [`HubConfig::hold`], then its sender is told
+//! it was not delivered. A message to any other robot that is not
+//! connected is refused at once.
+//!
+//! Uses `net::wire` only (tokio for the sockets).
 
-use std::collections::HashMap;
-use std::net::SocketAddr;
+use std::collections::{HashMap, VecDeque};
+use std::net::{SocketAddr, ToSocketAddrs};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use subtle::ConstantTimeEq;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::mpsc;
+use tokio::sync::{mpsc, Notify, Semaphore, TryAcquireError};
 
 use crate::net::wire::{self, Frame, Message};
+
+/// Called for every routed message with the names it goes to.
+#[derive(Clone)]
+pub struct Hook(pub Arc<dyn Fn(&Message, &[String]) + Send + Sync>);
+
+impl std::fmt::Debug for Hook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Hook")
+    }
+}
 
 /// How the hub behaves.
 #[derive(Clone, Debug)]
@@ -29,21 +50,37 @@ pub struct HubConfig {
     pub silence: Duration,
     /// Time a new client has to register.
     pub hello_timeout: Duration,
-    /// Frames queued for one client.
-    pub queue: usize,
+    /// Connections that have not said hello yet, at most; a new one past
+    /// this closes the oldest.
+    pub max_unregistered: usize,
+    /// Bytes queued for one client, at most.
+    pub queue_bytes: usize,
     /// How long a client's queue may stay full before it counts as stalled
     /// (it does not read) and is disconnected.
     pub stall: Duration,
+    /// The robots this hub expects: messages to one of them that is not
+    /// connected wait for it (up to `hold`).
+    pub declared: Vec<String>,
+    /// How long a message waits for a declared robot.
+    pub hold: Duration,
+    /// Bytes that may wait for one declared robot.
+    pub hold_bytes: usize,
     /// Print joins, leaves and refusals (and messages, if `log_messages`).
     pub log: bool,
     pub log_messages: bool,
     /// When set, every routed message and its receivers are recorded here
     /// (a real-time scenario draws its timeline from it).
     pub record: Option<MessageLog>,
+    /// When set, called for every routed message as it is routed.
+    pub on_message: Option<Hook>,
 }
 
 /// Routed messages, in order, each with the names it went to.
 pub type MessageLog = Arc<Mutex<Vec<(Message, Vec<String>)>>>;
+
+/// How long a message waits for a declared robot that is not connected,
+/// unless told otherwise.
+pub const DEFAULT_HOLD: Duration = Duration::from_secs(30);
 
 impl Default for HubConfig {
     fn default() -> Self {
@@ -51,28 +88,84 @@ impl Default for HubConfig {
             token: None,
             silence: Duration::from_secs(5),
             hello_timeout: Duration::from_secs(5),
-            queue: 4096,
+            max_unregistered: 64,
+            queue_bytes: 8 * 1024 * 1024,
             stall: Duration::from_millis(500),
+            declared: Vec::new(),
+            hold: DEFAULT_HOLD,
+            hold_bytes: 1024 * 1024,
             log: false,
             log_messages: false,
             record: None,
+            on_message: None,
+        }
+    }
+}
+
+/// A client's queue of encoded frames, bounded in bytes: `room` holds one
+/// permit per byte that may still be queued; the writer gives them back.
+#[derive(Clone)]
+struct Outbox {
+    tx: mpsc::UnboundedSender<Arc<[u8]>>,
+    room: Arc<Semaphore>,
+}
+
+impl Outbox {
+    fn new(bytes: usize) -> (Outbox, mpsc::UnboundedReceiver<Arc<[u8]>>) {
+        let (tx, rx) = mpsc::unbounded_channel();
+        // Room for at least one frame of the biggest size.
+        let bytes = bytes.clamp(wire::MAX_FRAME + 4, Semaphore::MAX_PERMITS);
+        (
+            Outbox {
+                tx,
+                room: Arc::new(Semaphore::new(bytes)),
+            },
+            rx,
+        )
+    }
+
+    /// Queues a frame if there is room now.
+    fn try_push(&self, bytes: Arc<[u8]>) -> bool {
+        let n = bytes.len() as u32;
+        match self.room.try_acquire_many(n) {
+            Ok(p) => {
+                p.forget();
+                if self.tx.send(bytes).is_err() {
+                    self.room.add_permits(n as usize);
+                }
+                true
+            }
+            Err(_) => false,
         }
     }
 }
 
 struct Client {
-    tx: mpsc::Sender<Arc<[u8]>>,
+    out: Outbox,
     /// Wakes the client's connection task to hang up (it stalled).
-    kick: Arc<tokio::sync::Notify>,
+    kick: Arc<Notify>,
+    /// Set when the hub dropped the client (so its task announces it).
+    kicked: Arc<AtomicBool>,
     tasks: serde_json::Map<String, serde_json::Value>,
     /// Distinguishes a reconnect under the same name.
     serial: u64,
+}
+
+/// A message waiting for a declared robot.
+struct Held {
+    since: Instant,
+    bytes: Arc<[u8]>,
+    from: String,
+    kind: String,
 }
 
 #[derive(Default)]
 struct Registry {
     clients: HashMap<String, Client>,
     next_serial: u64,
+    held: HashMap<String, VecDeque<Held>>,
+    /// Connections that have not registered yet, oldest first.
+    unregistered: VecDeque<(u64, Arc<Notify>)>,
 }
 
 type Shared = Arc<Mutex<Registry>>;
@@ -90,8 +183,14 @@ pub fn is_loopback(addr: &SocketAddr) -> bool {
 }
 
 /// Checks the listen address against the token rule: a hub reachable from
-/// other machines needs a token.
+/// other machines needs a token, and a token is never empty.
 pub fn check_listen(addr: &SocketAddr, token: &Option<String>) -> Result<(), String> {
+    if token.as_deref().is_some_and(str::is_empty) {
+        return Err(
+            "an empty --token lets anyone in: give a secret of at least one character (or no --token, on loopback only)"
+                .to_string(),
+        );
+    }
     if !is_loopback(addr) && token.is_none() {
         return Err(format!(
             "refusing to listen on {addr}: other machines could reach it; give --token SECRET (every robot must then present it) or listen on 127.0.0.1"
@@ -100,10 +199,26 @@ pub fn check_listen(addr: &SocketAddr, token: &Option<String>) -> Result<(), Str
     Ok(())
 }
 
+/// The address to listen on: `IP:PORT` or `HOST:PORT` (`localhost:7070`).
+pub fn parse_listen(listen: &str) -> Result<SocketAddr, String> {
+    if let Ok(a) = listen.parse() {
+        return Ok(a);
+    }
+    let bad = || format!("`{listen}` is not an address like 127.0.0.1:7070 or localhost:7070");
+    let mut addrs: Vec<SocketAddr> = listen.to_socket_addrs().map_err(|_| bad())?.collect();
+    // IPv4 first, as `localhost` users expect 127.0.0.1.
+    addrs.sort_by_key(|a| !a.is_ipv4());
+    addrs.into_iter().next().ok_or_else(bad)
+}
+
 /// Serves robots on `listener` until the task is dropped.
 pub async fn serve(listener: TcpListener, config: HubConfig) {
     let reg: Shared = Arc::new(Mutex::new(Registry::default()));
     let config = Arc::new(config);
+    if !config.declared.is_empty() {
+        tokio::spawn(expire_held(reg.clone(), config.clone()));
+    }
+    let mut next_conn = 0u64;
     loop {
         let (stream, peer) = match listener.accept().await {
             Ok(x) => x,
@@ -113,11 +228,58 @@ pub async fn serve(listener: TcpListener, config: HubConfig) {
                 continue;
             }
         };
+        next_conn += 1;
+        let id = next_conn;
+        let evict = Arc::new(Notify::new());
+        {
+            let mut guard = lock(&reg);
+            guard.unregistered.push_back((id, evict.clone()));
+            while guard.unregistered.len() > config.max_unregistered.max(1) {
+                if let Some((_, oldest)) = guard.unregistered.pop_front() {
+                    oldest.notify_one();
+                }
+            }
+        }
         let reg = reg.clone();
         let config = config.clone();
         tokio::spawn(async move {
-            handle(stream, peer, reg, config).await;
+            handle(stream, peer, id, evict, reg, config).await;
         });
+    }
+}
+
+/// Tells senders about held messages whose receiver did not come in time.
+async fn expire_held(reg: Shared, config: Arc<HubConfig>) {
+    let mut tick = tokio::time::interval(Duration::from_millis(200));
+    loop {
+        tick.tick().await;
+        let now = Instant::now();
+        let mut notices = Vec::new();
+        {
+            let mut guard = lock(&reg);
+            for (to, queue) in guard.held.iter_mut() {
+                while queue.front().is_some_and(|h| now.duration_since(h.since) >= config.hold) {
+                    if let Some(h) = queue.pop_front() {
+                        notices.push((h.from, to.clone(), h.kind));
+                    }
+                }
+            }
+            guard.held.retain(|_, q| !q.is_empty());
+            for (from, to, kind) in notices {
+                let reason = format!(
+                    "{to} did not join within {} s: the `{kind}` message to it was not delivered",
+                    config.hold.as_secs_f64()
+                );
+                if config.log {
+                    eprintln!("hub: {reason} (from {from})");
+                }
+                if let Some(c) = guard.clients.get(&from) {
+                    if let Ok(bytes) = wire::encode(&Frame::Undelivered { to, kind, reason }) {
+                        c.out.try_push(Arc::from(bytes));
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -148,7 +310,7 @@ fn token_ok(expected: &Option<String>, given: &Option<String>) -> bool {
         Some(want) => {
             let got = given.as_deref().unwrap_or("");
             // Constant time for equal lengths; the length itself is not secret.
-            want.len() == got.len() && bool::from(want.as_bytes().ct_eq(got.as_bytes()))
+            !want.is_empty() && want.len() == got.len() && bool::from(want.as_bytes().ct_eq(got.as_bytes()))
         }
     }
 }
@@ -163,36 +325,46 @@ async fn send_now(writer: &mut tokio::net::tcp::OwnedWriteHalf, frame: &Frame) {
 /// stall: the sender waits for room up to [`HubConfig::stall`]; a client
 /// whose queue stays full that long does not read and is reported stalled
 /// (the sender's own traffic is slowed at most that once).
-async fn deliver(tx: &mpsc::Sender<Arc<[u8]>>, bytes: Arc<[u8]>, config: &HubConfig) -> bool {
-    match tx.try_send(bytes) {
-        Ok(()) => true,
-        Err(mpsc::error::TrySendError::Closed(_)) => true,
-        Err(mpsc::error::TrySendError::Full(bytes)) => {
-            matches!(
-                tokio::time::timeout(config.stall, tx.send(bytes)).await,
-                Ok(Ok(())) | Ok(Err(_))
-            )
+async fn deliver(out: &Outbox, bytes: Arc<[u8]>, config: &HubConfig) -> bool {
+    let n = bytes.len() as u32;
+    let permit = match out.room.try_acquire_many(n) {
+        Ok(p) => p,
+        Err(TryAcquireError::Closed) => return true,
+        Err(TryAcquireError::NoPermits) => {
+            match tokio::time::timeout(config.stall, out.room.acquire_many(n)).await {
+                Ok(Ok(p)) => p,
+                Ok(Err(_)) => return true,
+                Err(_) => return false,
+            }
         }
+    };
+    permit.forget();
+    if out.tx.send(bytes).is_err() {
+        // The client is gone already.
+        out.room.add_permits(n as usize);
     }
+    true
 }
 
 /// Sends a frame to every client but `except`; returns those that stalled.
 async fn broadcast(reg: &Shared, except: &str, bytes: &Arc<[u8]>, config: &HubConfig) -> Vec<String> {
-    let targets: Vec<(String, mpsc::Sender<Arc<[u8]>>)> = lock(reg)
+    let targets: Vec<(String, Outbox)> = lock(reg)
         .clients
         .iter()
         .filter(|(name, _)| name.as_str() != except)
-        .map(|(name, c)| (name.clone(), c.tx.clone()))
+        .map(|(name, c)| (name.clone(), c.out.clone()))
         .collect();
     let mut stalled = Vec::new();
-    for (name, tx) in targets {
-        if !deliver(&tx, bytes.clone(), config).await {
+    for (name, out) in targets {
+        if !deliver(&out, bytes.clone(), config).await {
             stalled.push(name);
         }
     }
     stalled
 }
 
+/// Drops clients that do not read: each one's own task then announces
+/// that it left.
 fn drop_clients(reg: &Shared, names: &[String], config: &HubConfig) {
     if names.is_empty() {
         return;
@@ -200,6 +372,7 @@ fn drop_clients(reg: &Shared, names: &[String], config: &HubConfig) {
     let mut guard = lock(reg);
     for n in names {
         if let Some(c) = guard.clients.remove(n) {
+            c.kicked.store(true, Ordering::SeqCst);
             c.kick.notify_one();
             if config.log {
                 eprintln!("hub: {n} dropped: it does not read its messages");
@@ -208,38 +381,87 @@ fn drop_clients(reg: &Shared, names: &[String], config: &HubConfig) {
     }
 }
 
-async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<HubConfig>) {
-    let _ = stream.set_nodelay(true);
-    let (mut reader, mut writer) = stream.into_split();
-    let hello = tokio::time::timeout(config.hello_timeout, read_frame(&mut reader)).await;
-    let (name, token) = match hello {
-        Ok(Ok(Some(Frame::Hello { name, token }))) => (name, token),
-        Ok(Ok(None)) => return,
-        Ok(Ok(Some(_))) => {
-            send_now(
-                &mut writer,
-                &Frame::Error {
-                    reason: "the first frame must be hello".into(),
-                },
-            )
-            .await;
-            return;
-        }
-        Ok(Err(e)) => {
-            send_now(&mut writer, &Frame::Error { reason: e }).await;
-            return;
-        }
-        Err(_) => {
-            send_now(
-                &mut writer,
-                &Frame::Error {
-                    reason: "no hello in time".into(),
-                },
-            )
-            .await;
-            return;
+/// Waits for the first frame, which must be a hello.
+async fn read_hello(
+    reader: &mut tokio::net::tcp::OwnedReadHalf,
+    writer: &mut tokio::net::tcp::OwnedWriteHalf,
+    evict: &Notify,
+    config: &HubConfig,
+) -> Option<(String, Option<String>)> {
+    let hello = tokio::select! {
+        h = tokio::time::timeout(config.hello_timeout, read_frame(reader)) => h,
+        _ = evict.notified() => {
+            send_now(writer, &Frame::Error { reason: "too many connections that have not said hello".into() }).await;
+            return None;
         }
     };
+    let reason = match hello {
+        Ok(Ok(Some(Frame::Hello { name, token }))) => return Some((name, token)),
+        Ok(Ok(None)) => return None,
+        Ok(Ok(Some(_))) => "the first frame must be hello".to_string(),
+        Ok(Err(e)) => e,
+        Err(_) => "no hello in time".to_string(),
+    };
+    send_now(writer, &Frame::Error { reason }).await;
+    None
+}
+
+/// The writer of one client: one write per frame (or per batch of frames
+/// that queued up meanwhile); heartbeats when idle.
+async fn write_loop(
+    mut writer: tokio::net::tcp::OwnedWriteHalf,
+    mut rx: mpsc::UnboundedReceiver<Arc<[u8]>>,
+    room: Arc<Semaphore>,
+) {
+    let mut beat = tokio::time::interval(Duration::from_secs(1));
+    loop {
+        tokio::select! {
+            next = rx.recv() => match next {
+                Some(bytes) => {
+                    let (result, n) = if rx.is_empty() {
+                        (writer.write_all(&bytes).await, bytes.len())
+                    } else {
+                        let mut batch = bytes.to_vec();
+                        while batch.len() < 256 * 1024 {
+                            match rx.try_recv() {
+                                Ok(more) => batch.extend_from_slice(&more),
+                                Err(_) => break,
+                            }
+                        }
+                        (writer.write_all(&batch).await, batch.len())
+                    };
+                    room.add_permits(n);
+                    if result.is_err() {
+                        break;
+                    }
+                }
+                None => break,
+            },
+            _ = beat.tick() => {
+                if let Ok(bytes) = wire::encode(&Frame::Heartbeat) {
+                    if writer.write_all(&bytes).await.is_err() {
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    let _ = writer.shutdown().await;
+}
+
+async fn handle(
+    stream: TcpStream,
+    peer: SocketAddr,
+    conn: u64,
+    evict: Arc<Notify>,
+    reg: Shared,
+    config: Arc<HubConfig>,
+) {
+    let _ = stream.set_nodelay(true);
+    let (mut reader, mut writer) = stream.into_split();
+    let hello = read_hello(&mut reader, &mut writer, &evict, &config).await;
+    lock(&reg).unregistered.retain(|(id, _)| *id != conn);
+    let Some((name, token)) = hello else { return };
     if !token_ok(&config.token, &token) {
         if config.log {
             eprintln!("hub: refused {peer}: bad token");
@@ -263,8 +485,9 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         .await;
         return;
     }
-    let (tx, mut rx) = mpsc::channel::<Arc<[u8]>>(config.queue);
-    let kick = Arc::new(tokio::sync::Notify::new());
+    let (out, rx) = Outbox::new(config.queue_bytes);
+    let kick = Arc::new(Notify::new());
+    let kicked = Arc::new(AtomicBool::new(false));
     let registered = {
         let mut guard = lock(&reg);
         if guard.clients.contains_key(&name) {
@@ -273,101 +496,59 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
             guard.next_serial += 1;
             let serial = guard.next_serial;
             let others: Vec<String> = guard.clients.keys().cloned().collect();
+            // The welcome first, then what waited for this robot, before
+            // anything routed to it from now on.
+            let welcome = wire::encode(&Frame::Welcome {
+                name: name.clone(),
+                robots: others,
+                declared: config.declared.clone(),
+            })
+            .unwrap_or_default();
+            out.try_push(Arc::from(welcome));
+            for h in guard.held.remove(&name).unwrap_or_default() {
+                out.try_push(h.bytes);
+            }
             guard.clients.insert(
                 name.clone(),
                 Client {
-                    tx: tx.clone(),
+                    out: out.clone(),
                     kick: kick.clone(),
+                    kicked: kicked.clone(),
                     tasks: Default::default(),
                     serial,
                 },
             );
-            Some((serial, others))
+            Some(serial)
         }
     };
-    let (serial, others) = match registered {
-        Some(x) => x,
-        None => {
-            if config.log {
-                eprintln!("hub: refused {peer}: the name {name} is taken");
-            }
-            send_now(
-                &mut writer,
-                &Frame::Refused {
-                    reason: format!("the name {name} is taken"),
-                },
-            )
-            .await;
-            return;
+    let Some(serial) = registered else {
+        if config.log {
+            eprintln!("hub: refused {peer}: the name {name} is taken");
         }
+        send_now(
+            &mut writer,
+            &Frame::Refused {
+                reason: format!("the name {name} is taken"),
+            },
+        )
+        .await;
+        return;
     };
     if config.log {
         eprintln!("hub: {name} joined from {peer}");
     }
-    // The writer: one write per frame; heartbeats when idle.
-    let writer_task = tokio::spawn(async move {
-        let mut beat = tokio::time::interval(Duration::from_secs(1));
-        loop {
-            tokio::select! {
-                next = rx.recv() => match next {
-                    Some(bytes) => {
-                        // Frames that queued up meanwhile go out in the same
-                        // write (each frame is still written whole).
-                        let result = if rx.is_empty() {
-                            writer.write_all(&bytes).await
-                        } else {
-                            let mut batch = bytes.to_vec();
-                            while batch.len() < 256 * 1024 {
-                                match rx.try_recv() {
-                                    Ok(more) => batch.extend_from_slice(&more),
-                                    Err(_) => break,
-                                }
-                            }
-                            writer.write_all(&batch).await
-                        };
-                        if result.is_err() {
-                            break;
-                        }
-                    }
-                    None => break,
-                },
-                _ = beat.tick() => {
-                    if let Ok(bytes) = wire::encode(&Frame::Heartbeat) {
-                        if writer.write_all(&bytes).await.is_err() {
-                            break;
-                        }
-                    }
-                }
-            }
-        }
-        let _ = writer.shutdown().await;
-    });
-    let _ = tx
-        .send(Arc::from(
-            wire::encode(&Frame::Welcome {
-                name: name.clone(),
-                robots: others,
-            })
-            .unwrap_or_default(),
-        ))
-        .await;
-    if let Ok(bytes) = wire::encode(&Frame::Presence {
-        robot: name.clone(),
-        joined: true,
-    }) {
-        let stalled = broadcast(&reg, &name, &Arc::from(bytes), &config).await;
-        drop_clients(&reg, &stalled, &config);
-    }
+    let writer_task = tokio::spawn(write_loop(writer, rx, out.room.clone()));
+    announce(&reg, &name, true, None, &config).await;
     let reason = tokio::select! {
-        r = serve_client(&mut reader, &name, &tx, &reg, &config) => r,
+        r = serve_client(&mut reader, &name, &out, &reg, &config) => r,
         _ = kick.notified() => Some("it does not read its messages".to_string()),
     };
     if let Some(r) = &reason {
         if let Ok(bytes) = wire::encode(&Frame::Error { reason: r.clone() }) {
-            let _ = tx.try_send(Arc::from(bytes));
+            out.try_push(Arc::from(bytes));
         }
     }
-    drop(tx);
+    drop(out);
     let removed = {
         let mut guard = lock(&reg);
         match guard.clients.get(&name) {
@@ -375,7 +556,7 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
                 guard.clients.remove(&name);
                 true
             }
-            _ => false,
+            _ => kicked.load(Ordering::SeqCst),
         }
     };
     // Let the writer flush the last error, then close.
@@ -391,16 +572,22 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
         if config.log {
             eprintln!(
                 "hub: {name} left{}",
-                reason.map(|r| format!(" ({r})")).unwrap_or_default()
+                reason.as_ref().map(|r| format!(" ({r})")).unwrap_or_default()
             );
         }
-        if let Ok(bytes) = wire::encode(&Frame::Presence {
-            robot: name.clone(),
-            joined: false,
-        }) {
-            let stalled = broadcast(&reg, &name, &Arc::from(bytes), &config).await;
-            drop_clients(&reg, &stalled, &config);
-        }
+        announce(&reg, &name, false, reason, &config).await;
+    }
+}
+
+/// Tells every other robot that `name` joined or left.
+async fn announce(reg: &Shared, name: &str, joined: bool, reason: Option<String>, config: &HubConfig) {
+    if let Ok(bytes) = wire::encode(&Frame::Presence {
+        robot: name.to_string(),
+        joined,
+        reason,
+    }) {
+        let stalled = broadcast(reg, name, &Arc::from(bytes), config).await;
+        drop_clients(reg, &stalled, config);
     }
 }
 
@@ -409,13 +596,13 @@ async fn handle(stream: TcpStream, peer: SocketAddr, reg: Shared, config: Arc<Hu
 async fn serve_client(
     reader: &mut tokio::net::tcp::OwnedReadHalf,
     name: &str,
-    own: &mpsc::Sender<Arc<[u8]>>,
+    own: &Outbox,
     reg: &Shared,
     config: &HubConfig,
 ) -> Option<String> {
     loop {
         let frame = match tokio::time::timeout(config.silence, read_frame(reader)).await {
-            Err(_) => return Some(format!("silent for {} s", config.silence.as_secs())),
+            Err(_) => return Some(format!("silent for {} s", config.silence.as_secs_f64())),
             Ok(Err(e)) => return Some(e),
             Ok(Ok(None)) => return None,
             Ok(Ok(Some(f))) => f,
@@ -453,7 +640,7 @@ async fn serve_client(
                     }
                 };
                 if let Ok(bytes) = wire::encode(&answer) {
-                    let _ = own.try_send(Arc::from(bytes));
+                    own.try_push(Arc::from(bytes));
                 }
             }
             other => {
@@ -473,58 +660,95 @@ fn frame_name(f: &Frame) -> &'static str {
         Frame::Query { .. } => "query",
         Frame::Directory { .. } => "directory",
         Frame::Presence { .. } => "presence",
+        Frame::Undelivered { .. } => "undelivered",
         Frame::Heartbeat => "heartbeat",
         Frame::Error { .. } => "error",
         Frame::Bye => "bye",
     }
 }
 
-async fn route(m: Message, own: &mpsc::Sender<Arc<[u8]>>, reg: &Shared, config: &HubConfig) {
+/// Where a directed message goes.
+enum Target {
+    Client(Outbox),
+    /// A declared robot that is not connected: the message waits.
+    Hold,
+    Absent,
+}
+
+async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
-    if let Some(log) = &config.record {
-        let receivers: Vec<String> = match &to {
-            Some(t) => lock(reg)
-                .clients
-                .contains_key(t)
-                .then(|| t.clone())
-                .into_iter()
-                .collect(),
-            None => lock(reg)
-                .clients
-                .keys()
-                .filter(|n| **n != from)
-                .cloned()
-                .collect(),
+    let kind = m.kind.clone();
+    if config.record.is_some() || config.on_message.is_some() {
+        let receivers: Vec<String> = {
+            let guard = lock(reg);
+            match &to {
+                Some(t) => (guard.clients.contains_key(t) || config.declared.contains(t))
+                    .then(|| t.clone())
+                    .into_iter()
+                    .collect(),
+                None => guard.clients.keys().filter(|n| **n != from).cloned().collect(),
+            }
         };
-        if let Ok(mut log) = log.lock() {
-            log.push((m.clone(), receivers));
+        if let Some(hook) = &config.on_message {
+            (hook.0)(&m, &receivers);
+        }
+        if let Some(log) = &config.record {
+            if let Ok(mut log) = log.lock() {
+                log.push((m.clone(), receivers));
+            }
         }
     }
     let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
         return;
     };
     let bytes: Arc<[u8]> = Arc::from(bytes);
-    match to {
-        None => {
-            let stalled = broadcast(reg, &from, &bytes, config).await;
-            drop_clients(reg, &stalled, config);
+    let Some(target) = to else {
+        let stalled = broadcast(reg, &from, &bytes, config).await;
+        drop_clients(reg, &stalled, config);
+        return;
+    };
+    let where_to = {
+        let mut guard = lock(reg);
+        match guard.clients.get(&target) {
+            Some(c) => Target::Client(c.out.clone()),
+            None if config.declared.contains(&target) => {
+                let queue = guard.held.entry(target.clone()).or_default();
+                let waiting: usize = queue.iter().map(|h| h.bytes.len()).sum();
+                if waiting + bytes.len() <= config.hold_bytes {
+                    queue.push_back(Held {
+                        since: Instant::now(),
+                        bytes: bytes.clone(),
+                        from: from.clone(),
+                        kind: kind.clone(),
+                    });
+                    Target::Hold
+                } else {
+                    Target::Absent
+                }
+            }
+            None => Target::Absent,
         }
-        Some(target) => {
-            let tx = lock(reg).clients.get(&target).map(|c| c.tx.clone());
-            match tx {
-                Some(tx) => {
-                    if !deliver(&tx, bytes, config).await {
-                        drop_clients(reg, &[target], config);
-                    }
-                }
-                None => {
-                    if let Ok(err) = wire::encode(&Frame::Error {
-                        reason: format!("no robot named {target} is connected"),
-                    }) {
-                        let _ = own.try_send(Arc::from(err));
-                    }
-                }
+    };
+    match where_to {
+        Target::Client(out) => {
+            if !deliver(&out, bytes, config).await {
+                drop_clients(reg, &[target], config);
+            }
+        }
+        Target::Hold => {}
+        Target::Absent => {
+            let reason = if config.declared.contains(&target) {
+                format!("too many messages wait for {target}: the `{kind}` message was not delivered")
+            } else {
+                format!("no robot named {target} is connected")
+            };
+            if let Ok(err) = wire::encode(&Frame::Undelivered {
+                to: target,
+                kind,
+                reason,
+            }) {
+                own.try_push(Arc::from(err));
             }
         }
     }
@@ -540,10 +764,11 @@ pub struct HubHandle {
 impl HubHandle {
     /// Binds `addr` (port 0 for any free port) and starts serving.
     pub fn start(addr: &str, config: HubConfig) -> Result<HubHandle, String> {
+        let want = parse_listen(addr)?;
+        check_listen(&want, &config.token)?;
         let std_listener =
-            std::net::TcpListener::bind(addr).map_err(|e| format!("cannot listen on {addr}: {e}"))?;
+            std::net::TcpListener::bind(want).map_err(|e| format!("cannot listen on {addr}: {e}"))?;
         let local = std_listener.local_addr().map_err(|e| e.to_string())?;
-        check_listen(&local, &config.token)?;
         std_listener.set_nonblocking(true).map_err(|e| e.to_string())?;
         let (tx, rx) = tokio::sync::oneshot::channel::<()>();
         let thread = std::thread::Builder::new()
@@ -596,10 +821,10 @@ impl Drop for HubHandle {
 
 /// `rsx hub`: serves until killed. Returns an exit code.
 pub fn run_hub(listen: &str, config: HubConfig) -> i32 {
-    let addr: SocketAddr = match listen.parse() {
+    let addr = match parse_listen(listen) {
         Ok(a) => a,
-        Err(_) => {
-            eprintln!("error: `{listen}` is not an address like 127.0.0.1:7070");
+        Err(e) => {
+            eprintln!("error: {e}");
             return crate::run::EXIT_USAGE;
         }
     };
@@ -619,6 +844,13 @@ pub fn run_hub(listen: &str, config: HubConfig) -> i32 {
             Ok(listener) => {
                 let shown = listener.local_addr().map(|a| a.to_string()).unwrap_or_default();
                 eprintln!("hub: listening on {shown}");
+                if !config.declared.is_empty() {
+                    eprintln!(
+                        "hub: expecting {} (messages wait up to {} s for them)",
+                        config.declared.join(", "),
+                        config.hold.as_secs_f64()
+                    );
+                }
                 serve(listener, config).await;
                 crate::run::EXIT_OK
             }

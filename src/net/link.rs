@@ -1,5 +1,6 @@
-//! The robot side of messaging, whatever carries it: a TCP connection to a
-//! hub ([`TcpLink`](crate::net::client::TcpLink)) or the in-process
+//! The robot side of messaging, whatever carries it: a TCP connection to
+//! the embedded hub ([`TcpLink`](crate::net::client::TcpLink)), an MQTT
+//! broker ([`MqttLink`](crate::net::mqtt::MqttLink)) or the in-process
 //! scheduler of a virtual-time scenario.
 
 use crate::net::wire::Message;
@@ -25,6 +26,11 @@ pub trait Link {
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String>;
     /// Announces the tasks this robot offers.
     fn offer(&mut self, tasks: Tasks) -> Result<(), String>;
+    /// Why the last thing that went wrong went wrong (a lost connection, a
+    /// failed reconnection, a message that could not be delivered).
+    fn last_error(&self) -> Option<String> {
+        None
+    }
     /// Leaves the hub.
     fn close(&mut self);
 }

@@ -6,6 +6,7 @@
 pub mod client;
 pub mod convert;
 pub mod hub;
+pub mod inbox;
 pub mod link;
 pub mod messenger;
 pub mod wire;

@@ -33,8 +33,14 @@ pub enum Frame {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         token: Option<String>,
     },
-    /// Hub → robot: registered; the robots connected now.
-    Welcome { name: String, robots: Vec<String> },
+    /// Hub → robot: registered; the robots connected now, and the robots
+    /// the hub was told to expect (messages to those wait for them).
+    Welcome {
+        name: String,
+        robots: Vec<String>,
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        declared: Vec<String>,
+    },
     /// Hub → robot: registration refused (name taken, bad token); the hub
     /// closes the connection.
     Refused { reason: String },
@@ -54,8 +60,17 @@ pub enum Frame {
         #[serde(default)]
         tasks: serde_json::Map<String, serde_json::Value>,
     },
-    /// Hub → robots: a robot joined or left.
-    Presence { robot: String, joined: bool },
+    /// Hub → robots: a robot joined or left (`reason`: why it left, when
+    /// it did not say goodbye).
+    Presence {
+        robot: String,
+        joined: bool,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reason: Option<String>,
+    },
+    /// Hub → robot: a message this robot sent could not be delivered (its
+    /// receiver did not join in time); the connection stays up.
+    Undelivered { to: String, kind: String, reason: String },
     /// Either way, about once a second: "still here".
     Heartbeat,
     /// Hub → robot: something was wrong with what the robot sent; the hub

@@ -127,7 +127,7 @@ fn read_some_frame(s: &mut TcpStream) -> Option<Frame> {
 #[test]
 fn hostile_clients_do_not_disturb_live_robots() {
     let h = hub(HubConfig {
-        queue: 256,
+        queue_bytes: 16 * 1024,
         silence: Duration::from_secs(2),
         ..HubConfig::default()
     });
