@@ -66,14 +66,7 @@ fn link(addr: &str, name: &str) -> TcpLink {
 }
 
 fn main() {
-    let hub = HubHandle::start(
-        "127.0.0.1:0",
-        HubConfig {
-            queue: 1 << 16,
-            ..HubConfig::default()
-        },
-    )
-    .expect("hub");
+    let hub = HubHandle::start("127.0.0.1:0", HubConfig::default()).expect("hub");
     let addr = hub.addr.to_string();
     let frame_size = rsx::net::wire::encode(&rsx::net::wire::Frame::Msg(msg(Some("B"), "ping", 1)))
         .unwrap()

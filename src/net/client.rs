@@ -152,9 +152,7 @@ impl Shared {
             .map_err(|e| format!("cannot send to the hub at {addr}: {}", io_reason(&e, "write")))?;
         let mut reader = stream;
         let (robots, declared) = match wire::read_frame(&mut reader) {
-            Ok(Some(Frame::Welcome {
-                robots, declared, ..
-            })) => (robots, declared),
+            Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
             Ok(Some(Frame::Refused { reason })) => {
                 return Err(format!("the hub refused {}: {reason}", self.name))
             }
@@ -194,7 +192,8 @@ impl Shared {
             };
             match frame {
                 (Frame::Msg(m), size) => {
-                    if !self.inbox.push(m, size) {
+                    let pushed = self.inbox.push(m, size);
+                    if !pushed {
                         return "closed".into();
                     }
                 }

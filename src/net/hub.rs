@@ -31,9 +31,12 @@ use tokio::sync::{mpsc, Notify, Semaphore, TryAcquireError};
 
 use crate::net::wire::{self, Frame, Message};
 
+/// What a [`Hook`] calls: a routed message and the names it goes to.
+pub type HookFn = dyn Fn(&Message, &[String]) + Send + Sync;
+
 /// Called for every routed message with the names it goes to.
 #[derive(Clone)]
-pub struct Hook(pub Arc<dyn Fn(&Message, &[String]) + Send + Sync>);
+pub struct Hook(pub Arc<HookFn>);
 
 impl std::fmt::Debug for Hook {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -258,7 +261,10 @@ async fn expire_held(reg: Shared, config: Arc<HubConfig>) {
         {
             let mut guard = lock(&reg);
             for (to, queue) in guard.held.iter_mut() {
-                while queue.front().is_some_and(|h| now.duration_since(h.since) >= config.hold) {
+                while queue
+                    .front()
+                    .is_some_and(|h| now.duration_since(h.since) >= config.hold)
+                {
                     if let Some(h) = queue.pop_front() {
                         notices.push((h.from, to.clone(), h.kind));
                     }

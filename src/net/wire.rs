@@ -70,7 +70,11 @@ pub enum Frame {
     },
     /// Hub → robot: a message this robot sent could not be delivered (its
     /// receiver did not join in time); the connection stays up.
-    Undelivered { to: String, kind: String, reason: String },
+    Undelivered {
+        to: String,
+        kind: String,
+        reason: String,
+    },
     /// Either way, about once a second: "still here".
     Heartbeat,
     /// Hub → robot: something was wrong with what the robot sent; the hub
