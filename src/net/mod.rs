@@ -1,7 +1,10 @@
-//! Messaging between robots: the hub, the wire format, and the robot side
-//! (a [`Link`] to the other robots plus the [`Messenger`] state the
-//! interpreter keeps). The `msg` standard module and the `winsock`,
-//! `start` and `synchronize(robot, ms)` builtins are built on it.
+//! Messaging between robots: the embedded hub, the wire format, and the
+//! robot side (a [`Link`] to the other robots — over TCP to the hub, or
+//! through an MQTT broker — plus the [`Messenger`] state the interpreter
+//! keeps). The `msg` standard module and the `winsock`, `start` and
+//! `synchronize(robot, ms)` builtins are built on it.
+//!
+//! Uses `interp::value` (for [`convert`]) and nothing else of rsx above it.
 
 pub mod client;
 pub mod convert;
@@ -9,6 +12,8 @@ pub mod hub;
 pub mod inbox;
 pub mod link;
 pub mod messenger;
+pub mod mqtt;
+pub mod url;
 pub mod wire;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -16,6 +21,20 @@ use std::sync::{Arc, Mutex};
 
 pub use link::Link;
 pub use messenger::{Messenger, NetConfig};
+
+/// Opens a robot's link to the hub or broker at `addr` (`HOST:PORT` or an
+/// `mqtt://`/`mqtts://` URL) under `name`. Errors never show a password.
+pub fn open(
+    addr: &str,
+    name: &str,
+    token: Option<String>,
+    halt: HaltSignal,
+) -> Result<Box<dyn Link>, String> {
+    match url::parse(addr, std::env::var("RSX_MQTT_PASSWORD").ok())? {
+        url::HubAddr::Tcp(a) => Ok(Box::new(client::TcpLink::connect(&a, name, token, halt)?)),
+        url::HubAddr::Mqtt(u) => Ok(Box::new(mqtt::MqttLink::connect(&u, name, halt)?)),
+    }
+}
 
 /// Raised when the system must halt: records the reason and trips the
 /// interpreter's interrupt flag so a running program stops at once.

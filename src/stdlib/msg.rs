@@ -14,7 +14,6 @@ use indexmap::IndexMap;
 use crate::interp::error::{rt_err, RtError, RtResult};
 use crate::interp::value::{Key, NativeDef, Value};
 use crate::interp::Interp;
-use crate::net::client::TcpLink;
 use crate::net::convert::{from_json, to_json};
 use crate::net::wire::Message;
 use crate::net::Messenger;
@@ -86,15 +85,10 @@ pub fn connect(it: &mut Interp, addr: Option<&str>, span: Span) -> RtResult<()> 
         .robot
         .clone()
         .unwrap_or_else(|| DEFAULT_NAME.to_string());
-    let link = TcpLink::connect(&addr, &name, it.net_config.token.clone(), it.halt.clone())
+    let link = crate::net::open(&addr, &name, it.net_config.token.clone(), it.halt.clone())
         .map_err(|m| Box::new(RtError::new(format!("No connection: {m}"), span)))?;
     let now = it.robot.now_ms();
-    it.net = Some(Messenger::new(
-        Box::new(link),
-        addr,
-        it.net_config.report_every,
-        now,
-    ));
+    it.net = Some(Messenger::new(link, addr, it.net_config.report_every, now));
     Ok(())
 }
 

@@ -1,0 +1,1085 @@
+//! [`MqttLink`]: a robot's connection to an MQTT broker (Mosquitto or any
+//! MQTT 3.1.1 broker), with the same meaning as the embedded hub. The
+//! topics, under a prefix (default `rsx`; `docs/messaging-mqtt.md` is the
+//! reference for other clients):
+//!
+//! | topic | what | QoS, retained |
+//! |---|---|---|
+//! | `P/inbox/NAME` | messages to robot NAME | 1 (position reports 0) |
+//! | `P/all` | broadcasts (receivers skip their own) | 1 (position reports 0) |
+//! | `P/presence/NAME` | `{robot, online, session, tasks, reason}`; the last will says `online: false` | 1, retained |
+//! | `P/beat/NAME` | a heartbeat every second `{robot, session}` | 0 |
+//! | `P/roster` | the robots to expect `{robots: [...], hold_ms}` | 1, retained |
+//!
+//! A message's payload is the JSON map `{from, to, kind, data, time}` (plus
+//! an optional `id`, which receivers use to drop a duplicate after a
+//! reconnect). A name is refused when its presence says online and that
+//! robot's heartbeats still come. A message to a robot that is not online
+//! waits in the sender for up to the roster's hold time when the robot is
+//! on the roster (brokers only keep messages for sessions they know);
+//! otherwise it is an error at once.
+//!
+//! The session is persistent (clean session off, one client id per run):
+//! with a broker that keeps its state (Mosquitto `persistence true`), a
+//! restart loses no QoS 1 message, and the link reconnects by itself with
+//! a growing delay.
+//!
+//! Uses `net::inbox`, `net::link`, `net::url`, `net::wire`; rumqttc.
+
+use std::collections::{HashMap, HashSet, VecDeque};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+use rumqttc::{
+    AsyncClient, ConnectReturnCode, ConnectionError, Event, EventLoop, LastWill, MqttOptions, Outgoing,
+    Packet, QoS, SubscribeFilter, TlsConfiguration, Transport,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
+use crate::net::inbox::{self, Inbox, Incoming};
+use crate::net::link::{Link, Tasks};
+use crate::net::url::MqttUrl;
+use crate::net::wire::{Message, MAX_FRAME};
+use crate::net::HaltSignal;
+
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(5);
+/// A publish the client cannot hand on within this long fails.
+const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
+/// How long a taken-looking name waits for its owner's heartbeat.
+const NAME_CHECK: Duration = Duration::from_millis(2500);
+/// Bytes of messages that may wait in the sender for robots not online.
+const HOLD_BYTES: usize = 1024 * 1024;
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // No code panics while holding these locks; the data stays consistent.
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The topics of one prefix.
+#[derive(Clone, Debug)]
+pub struct Topics {
+    pub prefix: String,
+}
+
+impl Topics {
+    pub fn inbox(&self, name: &str) -> String {
+        format!("{}/inbox/{name}", self.prefix)
+    }
+    pub fn all(&self) -> String {
+        format!("{}/all", self.prefix)
+    }
+    pub fn presence(&self, name: &str) -> String {
+        format!("{}/presence/{name}", self.prefix)
+    }
+    pub fn beat(&self, name: &str) -> String {
+        format!("{}/beat/{name}", self.prefix)
+    }
+    pub fn roster(&self) -> String {
+        format!("{}/roster", self.prefix)
+    }
+    fn sync(&self, session: &str) -> String {
+        format!("{}/sync/{session}", self.prefix)
+    }
+}
+
+/// A retained presence record.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Presence {
+    pub robot: String,
+    pub online: bool,
+    #[serde(default)]
+    pub session: String,
+    #[serde(default)]
+    pub tasks: Tasks,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+/// The retained roster.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Roster {
+    pub robots: Vec<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_ms: Option<u64>,
+}
+
+#[derive(Serialize)]
+struct Outgoing_<'a> {
+    #[serde(flatten)]
+    msg: &'a Message,
+    id: &'a str,
+}
+
+#[derive(Deserialize)]
+struct IdOnly {
+    #[serde(default)]
+    id: Option<String>,
+}
+
+/// Decodes a message payload: the message and its id, if any.
+pub fn decode_message(payload: &[u8]) -> Option<(Message, Option<String>)> {
+    let msg: Message = serde_json::from_slice(payload).ok()?;
+    let id = serde_json::from_slice::<IdOnly>(payload).ok().and_then(|i| i.id);
+    Some((msg, id))
+}
+
+/// The QoS a message travels with: position reports are periodic and the
+/// next one replaces a lost one.
+pub fn qos_of(kind: &str) -> QoS {
+    if kind == "position" {
+        QoS::AtMostOnce
+    } else {
+        QoS::AtLeastOnce
+    }
+}
+
+/// Ids seen lately, to drop a message delivered twice (QoS 1 is at least
+/// once).
+#[derive(Default)]
+struct Seen {
+    set: HashSet<String>,
+    order: VecDeque<String>,
+}
+
+impl Seen {
+    /// True the first time an id is seen.
+    fn first(&mut self, id: &str) -> bool {
+        if self.set.contains(id) {
+            return false;
+        }
+        self.set.insert(id.to_string());
+        self.order.push_back(id.to_string());
+        if self.order.len() > 4096 {
+            if let Some(old) = self.order.pop_front() {
+                self.set.remove(&old);
+            }
+        }
+        true
+    }
+}
+
+struct HeldOut {
+    since: Instant,
+    to: String,
+    kind: String,
+    qos: QoS,
+    payload: Vec<u8>,
+}
+
+/// How far the first connection got.
+#[derive(Default)]
+struct Handshake {
+    connack: bool,
+    refused: Option<String>,
+    synced: bool,
+    /// A heartbeat for this robot's name from another session.
+    other_beat: bool,
+    /// Unsubscriptions the broker confirmed (when closing).
+    unsubacks: usize,
+}
+
+struct Shared {
+    name: String,
+    session: String,
+    topics: Topics,
+    url: MqttUrl,
+    inbox: Inbox,
+    up: AtomicBool,
+    closing: AtomicBool,
+    /// Set once this robot's name is its own (after the first handshake).
+    joined: AtomicBool,
+    presence: Mutex<HashMap<String, Presence>>,
+    roster: Mutex<Roster>,
+    held: Mutex<VecDeque<HeldOut>>,
+    last_error: Mutex<Option<String>>,
+    offered: Mutex<Tasks>,
+    seen: Mutex<Seen>,
+    hs: Mutex<Handshake>,
+    hs_changed: Condvar,
+    seq: AtomicU64,
+}
+
+impl Shared {
+    fn set_error(&self, e: String) {
+        *lock(&self.last_error) = Some(e);
+    }
+
+    fn no_connection(&self) -> String {
+        match lock(&self.last_error).as_deref() {
+            Some(e) if e.starts_with("No connection") => e.to_string(),
+            Some(e) => format!("No connection: {e}"),
+            None => "No connection".to_string(),
+        }
+    }
+
+    fn presence_payload(&self, online: bool, reason: Option<&str>) -> Vec<u8> {
+        serde_json::to_vec(&Presence {
+            robot: self.name.clone(),
+            online,
+            session: self.session.clone(),
+            tasks: if online {
+                lock(&self.offered).clone()
+            } else {
+                Tasks::new()
+            },
+            reason: reason.map(str::to_string),
+        })
+        .unwrap_or_default()
+    }
+
+    fn hold_time(&self) -> Duration {
+        self.url
+            .hold
+            .or_else(|| lock(&self.roster).hold_ms.map(Duration::from_millis))
+            .unwrap_or(crate::net::hub::DEFAULT_HOLD)
+    }
+
+    fn online(&self, robot: &str) -> bool {
+        lock(&self.presence).get(robot).is_some_and(|p| p.online)
+    }
+
+    fn declared(&self, robot: &str) -> bool {
+        self.url.robots.iter().any(|r| r == robot) || lock(&self.roster).robots.iter().any(|r| r == robot)
+    }
+}
+
+/// Hands a publish to the client, waiting a little while its queue is full.
+fn publish(
+    client: &AsyncClient,
+    topic: String,
+    qos: QoS,
+    retain: bool,
+    payload: Vec<u8>,
+) -> Result<(), String> {
+    let deadline = Instant::now() + WRITE_TIMEOUT;
+    let mut payload = payload;
+    loop {
+        match client.try_publish(topic.clone(), qos, retain, payload) {
+            Ok(()) => return Ok(()),
+            Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(p)))
+                if Instant::now() < deadline =>
+            {
+                payload = p.payload.to_vec();
+                std::thread::sleep(Duration::from_millis(2));
+            }
+            Err(_) => {
+                return Err(format!(
+                    "No connection: the broker does not take messages (nothing went out for {} s)",
+                    WRITE_TIMEOUT.as_secs()
+                ))
+            }
+        }
+    }
+}
+
+fn refused_reason(code: ConnectReturnCode) -> String {
+    match code {
+        ConnectReturnCode::BadUserNamePassword => "bad user name or password".into(),
+        ConnectReturnCode::NotAuthorized => "not authorized".into(),
+        ConnectReturnCode::BadClientId => "the broker refused the client id".into(),
+        ConnectReturnCode::ServiceUnavailable => "the broker is unavailable".into(),
+        ConnectReturnCode::RefusedProtocolVersion => "the broker does not speak MQTT 3.1.1".into(),
+        ConnectReturnCode::Success => "refused".into(),
+    }
+}
+
+fn describe(e: &ConnectionError) -> String {
+    match e {
+        ConnectionError::ConnectionRefused(code) => {
+            format!("the broker refused the connection: {}", refused_reason(*code))
+        }
+        ConnectionError::MqttState(rumqttc::StateError::AwaitPingResp) => {
+            "the broker is silent (no answer to a ping)".to_string()
+        }
+        ConnectionError::MqttState(rumqttc::StateError::Io(e)) | ConnectionError::Io(e) => match e.kind() {
+            std::io::ErrorKind::ConnectionRefused => "nothing listens there (connection refused)".to_string(),
+            std::io::ErrorKind::UnexpectedEof
+            | std::io::ErrorKind::ConnectionReset
+            | std::io::ErrorKind::BrokenPipe => "the broker closed the connection".to_string(),
+            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut => {
+                "the broker does not answer".to_string()
+            }
+            _ => e.to_string(),
+        },
+        ConnectionError::NetworkTimeout => "the broker does not answer".to_string(),
+        ConnectionError::FlushTimeout => "the broker does not take data".to_string(),
+        ConnectionError::Tls(e) => format!("TLS: {e}"),
+        other => other.to_string(),
+    }
+}
+
+fn tls_config() -> Result<TlsConfiguration, String> {
+    let mut roots = rustls::RootCertStore::empty();
+    match std::env::var_os("RSX_MQTT_CA") {
+        Some(path) => {
+            let pem = std::fs::read(&path).map_err(|e| {
+                format!(
+                    "cannot read RSX_MQTT_CA {}: {e}",
+                    std::path::Path::new(&path).display()
+                )
+            })?;
+            for cert in rustls_pemfile::certs(&mut &pem[..]) {
+                let cert = cert.map_err(|e| format!("RSX_MQTT_CA: not a PEM certificate: {e}"))?;
+                roots
+                    .add(cert)
+                    .map_err(|e| format!("RSX_MQTT_CA: unusable certificate: {e}"))?;
+            }
+        }
+        None => {
+            for cert in rustls_native_certs::load_native_certs().certs {
+                let _ = roots.add(cert);
+            }
+        }
+    }
+    if roots.is_empty() {
+        return Err("no CA certificates to check the broker with (set RSX_MQTT_CA to a PEM file)".into());
+    }
+    // ring, not aws-lc-rs: it builds quickly with no C toolchain beyond
+    // cc; it lacks only the post-quantum key exchange, which rustls marks
+    // by deprecating this function.
+    #[allow(deprecated)]
+    let provider = Arc::new(rustls::crypto::ring::default_provider());
+    let config = rustls::ClientConfig::builder_with_provider(provider)
+        .with_safe_default_protocol_versions()
+        .map_err(|e| format!("TLS: {e}"))?
+        .with_root_certificates(roots)
+        .with_no_client_auth();
+    Ok(TlsConfiguration::Rustls(Arc::new(config)))
+}
+
+fn session_id() -> String {
+    use std::hash::{BuildHasher, Hasher};
+    // A random-enough id: the std hasher's per-process random keys, the
+    // clock and the process id.
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u128(
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0),
+    );
+    h.write_u32(std::process::id());
+    format!("{:016x}", h.finish())
+}
+
+/// The MQTT client options of one robot (or observer).
+fn options(url: &MqttUrl, client_id: String, will: Option<LastWill>) -> Result<MqttOptions, String> {
+    let mut o = MqttOptions::new(client_id, url.host.clone(), url.port);
+    o.set_keep_alive(Duration::from_secs(1));
+    o.set_clean_session(false);
+    o.set_max_packet_size(4 * MAX_FRAME, 4 * MAX_FRAME);
+    o.set_inflight(100);
+    if let Some(user) = &url.user {
+        o.set_credentials(user.clone(), url.password.clone().unwrap_or_default());
+    }
+    if let Some(w) = will {
+        o.set_last_will(w);
+    }
+    if url.tls {
+        o.set_transport(Transport::tls_with_config(tls_config()?));
+    }
+    Ok(o)
+}
+
+fn network(eventloop: &mut EventLoop) {
+    let mut n = rumqttc::NetworkOptions::new();
+    n.set_tcp_nodelay(true);
+    n.set_connection_timeout(3);
+    eventloop.set_network_options(n);
+}
+
+/// Prints the warning for a broker beyond this machine without TLS.
+fn warn_plain(url: &MqttUrl) {
+    if !url.tls && !url.is_loopback() {
+        eprintln!(
+            "warning: the broker {} is not on this machine and mqtt:// is not encrypted (names, messages and the password travel in clear): use mqtts://",
+            url.shown()
+        );
+    }
+}
+
+pub struct MqttLink {
+    shared: Arc<Shared>,
+    client: AsyncClient,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl MqttLink {
+    /// Connects to the broker and joins as `name`.
+    pub fn connect(url: &MqttUrl, name: &str, halt: HaltSignal) -> Result<MqttLink, String> {
+        warn_plain(url);
+        let session = session_id();
+        let topics = Topics {
+            prefix: url.prefix.clone(),
+        };
+        let shared = Arc::new(Shared {
+            name: name.to_string(),
+            session: session.clone(),
+            topics: topics.clone(),
+            url: url.clone(),
+            inbox: Inbox::new(inbox::DEFAULT_LIMIT, halt),
+            up: AtomicBool::new(false),
+            closing: AtomicBool::new(false),
+            joined: AtomicBool::new(false),
+            presence: Mutex::default(),
+            roster: Mutex::new(Roster {
+                robots: url.robots.clone(),
+                hold_ms: url.hold.map(|d| d.as_millis() as u64),
+            }),
+            held: Mutex::default(),
+            last_error: Mutex::new(None),
+            offered: Mutex::default(),
+            seen: Mutex::default(),
+            hs: Mutex::default(),
+            hs_changed: Condvar::new(),
+            seq: AtomicU64::new(0),
+        });
+        let will = LastWill::new(
+            topics.presence(name),
+            shared.presence_payload(false, Some("connection lost")),
+            QoS::AtLeastOnce,
+            true,
+        );
+        let opts = options(url, format!("rsx-{name}-{session}"), Some(will))?;
+        let (client, mut eventloop) = AsyncClient::new(opts, 1024);
+        network(&mut eventloop);
+        let thread = {
+            let shared = shared.clone();
+            let client = client.clone();
+            std::thread::Builder::new()
+                .name("rsx-mqtt".into())
+                .spawn(move || event_thread(shared, client, eventloop))
+                .map_err(|e| e.to_string())?
+        };
+        let mut link = MqttLink {
+            shared,
+            client,
+            thread: Some(thread),
+        };
+        if let Err(e) = link.join() {
+            link.close();
+            return Err(e);
+        }
+        Ok(link)
+    }
+
+    /// Waits until `done` holds for the handshake, or `limit` passes.
+    fn wait_hs(&self, limit: Duration, done: impl Fn(&Handshake) -> bool) -> Result<bool, String> {
+        let deadline = Instant::now() + limit;
+        let mut hs = lock(&self.shared.hs);
+        loop {
+            if let Some(r) = &hs.refused {
+                return Err(r.clone());
+            }
+            if done(&hs) {
+                return Ok(true);
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Ok(false);
+            }
+            hs = self
+                .shared
+                .hs_changed
+                .wait_timeout(hs, left)
+                .map(|(g, _)| g)
+                .unwrap_or_else(|e| e.into_inner().0);
+        }
+    }
+
+    /// The first handshake: connect, learn who is online, check the name,
+    /// then subscribe to this robot's messages and say it is online.
+    fn join(&mut self) -> Result<(), String> {
+        let sh = self.shared.clone();
+        let shown = sh.url.shown();
+        let name = &sh.name;
+        if !self.wait_hs(CONNECT_TIMEOUT, |h| h.connack)? {
+            return Err(format!("no answer from the broker at {shown}"));
+        }
+        let t = &sh.topics;
+        self.client
+            .try_subscribe_many(vec![
+                SubscribeFilter::new(t.presence("+"), QoS::AtLeastOnce),
+                SubscribeFilter::new(t.roster(), QoS::AtLeastOnce),
+                SubscribeFilter::new(t.beat(name), QoS::AtMostOnce),
+                SubscribeFilter::new(t.sync(&sh.session), QoS::AtLeastOnce),
+            ])
+            .map_err(|e| format!("cannot subscribe at {shown}: {e}"))?;
+        // Retained records come right after the subscription, so once this
+        // comes back every presence record has arrived.
+        publish(
+            &self.client,
+            t.sync(&sh.session),
+            QoS::AtLeastOnce,
+            false,
+            b"{}".to_vec(),
+        )?;
+        if !self.wait_hs(CONNECT_TIMEOUT, |h| h.synced)? {
+            return Err(format!("the broker at {shown} does not deliver messages"));
+        }
+        let holder = lock(&sh.presence)
+            .get(name.as_str())
+            .filter(|p| p.online && p.session != sh.session)
+            .is_some();
+        if holder && self.wait_hs(NAME_CHECK, |h| h.other_beat)? {
+            return Err(format!(
+                "the broker refused {name}: the name {name} is taken (a robot of that name is online)"
+            ));
+        }
+        sh.joined.store(true, Ordering::SeqCst);
+        self.client
+            .try_subscribe_many(vec![
+                SubscribeFilter::new(t.inbox(name), QoS::AtLeastOnce),
+                SubscribeFilter::new(t.all(), QoS::AtLeastOnce),
+            ])
+            .map_err(|e| format!("cannot subscribe at {shown}: {e}"))?;
+        if !sh.url.robots.is_empty() {
+            let roster = lock(&sh.roster).clone();
+            publish(
+                &self.client,
+                t.roster(),
+                QoS::AtLeastOnce,
+                true,
+                serde_json::to_vec(&roster).unwrap_or_default(),
+            )?;
+        }
+        publish(
+            &self.client,
+            t.presence(name),
+            QoS::AtLeastOnce,
+            true,
+            sh.presence_payload(true, None),
+        )?;
+        sh.up.store(true, Ordering::SeqCst);
+        Ok(())
+    }
+
+    /// Bytes received and not yet taken.
+    pub fn inbox_bytes(&self) -> usize {
+        self.shared.inbox.bytes()
+    }
+}
+
+/// Runs the client's event loop: routes what arrives, sends heartbeats,
+/// expires held messages, and reconnects with backoff.
+fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLoop) {
+    let Ok(rt) = tokio::runtime::Builder::new_current_thread().enable_all().build() else {
+        let mut hs = lock(&shared.hs);
+        hs.refused = Some("cannot start the MQTT client".into());
+        shared.hs_changed.notify_all();
+        return;
+    };
+    rt.block_on(async move {
+        // Heartbeats and expiry run beside the event loop: polling it must
+        // never be cancelled half way (a request taken from the queue
+        // would be lost).
+        tokio::spawn(ticker(shared.clone(), client.clone()));
+        let mut delay = BACKOFF_MIN;
+        loop {
+            match eventloop.poll().await {
+                Ok(ev) => {
+                    delay = BACKOFF_MIN;
+                    if on_event(&shared, &client, ev) {
+                        return;
+                    }
+                }
+                Err(e) => {
+                    if shared.closing.load(Ordering::SeqCst) {
+                        return;
+                    }
+                    let reason = describe(&e);
+                    let first = !lock(&shared.hs).connack;
+                    if first {
+                        // Refused or unreachable on the first try: the
+                        // caller reports it.
+                        let mut hs = lock(&shared.hs);
+                        hs.refused = Some(format!(
+                            "cannot join the broker at {}: {reason}",
+                            shared.url.shown()
+                        ));
+                        shared.hs_changed.notify_all();
+                        return;
+                    }
+                    let msg = format!("No connection: {reason}");
+                    if shared.up.swap(false, Ordering::SeqCst) {
+                        shared.inbox.lost(msg.clone());
+                    }
+                    shared.set_error(msg);
+                    tokio::time::sleep(delay).await;
+                    delay = (delay * 2).min(BACKOFF_MAX);
+                }
+            }
+        }
+    });
+}
+
+/// Every heartbeat period: a heartbeat, and held messages that expired.
+async fn ticker(shared: Arc<Shared>, client: AsyncClient) {
+    let mut beat = tokio::time::interval(HEARTBEAT);
+    loop {
+        beat.tick().await;
+        if shared.closing.load(Ordering::SeqCst) {
+            return;
+        }
+        if shared.up.load(Ordering::SeqCst) {
+            let beat = serde_json::json!({"robot": shared.name, "session": shared.session});
+            let _ = client.try_publish(
+                shared.topics.beat(&shared.name),
+                QoS::AtMostOnce,
+                false,
+                beat.to_string(),
+            );
+        }
+        expire_held(&shared);
+    }
+}
+
+/// Drops held messages whose robot did not come in time.
+fn expire_held(shared: &Shared) {
+    let hold = shared.hold_time();
+    let mut held = lock(&shared.held);
+    while held.front().is_some_and(|h| h.since.elapsed() >= hold) {
+        if let Some(h) = held.pop_front() {
+            shared.set_error(format!(
+                "{} did not join within {} s: the `{}` message to it was not delivered",
+                h.to,
+                hold.as_secs_f64(),
+                h.kind
+            ));
+        }
+    }
+}
+
+/// Handles one event; returns true when the thread should end.
+fn on_event(shared: &Arc<Shared>, client: &AsyncClient, ev: Event) -> bool {
+    match ev {
+        Event::Incoming(Packet::ConnAck(ack)) => {
+            let first = {
+                let mut hs = lock(&shared.hs);
+                let first = !hs.connack;
+                hs.connack = true;
+                shared.hs_changed.notify_all();
+                first
+            };
+            if !first && shared.joined.load(Ordering::SeqCst) {
+                rejoin(shared, client, ack.session_present);
+            }
+        }
+        Event::Incoming(Packet::Publish(p)) => on_publish(shared, client, &p.topic, &p.payload),
+        Event::Incoming(Packet::UnsubAck(_)) => {
+            lock(&shared.hs).unsubacks += 1;
+            shared.hs_changed.notify_all();
+        }
+        Event::Outgoing(Outgoing::Disconnect) => return shared.closing.load(Ordering::SeqCst),
+        _ => {}
+    }
+    false
+}
+
+/// After a reconnect: subscribe again if the broker forgot the session,
+/// and say this robot is online again (its last will may have said not).
+fn rejoin(shared: &Shared, client: &AsyncClient, session_present: bool) {
+    let t = &shared.topics;
+    if !session_present {
+        let _ = client.try_subscribe_many(vec![
+            SubscribeFilter::new(t.presence("+"), QoS::AtLeastOnce),
+            SubscribeFilter::new(t.roster(), QoS::AtLeastOnce),
+            SubscribeFilter::new(t.inbox(&shared.name), QoS::AtLeastOnce),
+            SubscribeFilter::new(t.all(), QoS::AtLeastOnce),
+        ]);
+    }
+    let _ = client.try_publish(
+        t.presence(&shared.name),
+        QoS::AtLeastOnce,
+        true,
+        shared.presence_payload(true, None),
+    );
+    shared.up.store(true, Ordering::SeqCst);
+}
+
+fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: &[u8]) {
+    let t = &shared.topics;
+    let Some(rest) = topic.strip_prefix(&t.prefix).and_then(|r| r.strip_prefix('/')) else {
+        return;
+    };
+    if rest == "all" || rest.strip_prefix("inbox/") == Some(shared.name.as_str()) {
+        let Some((mut msg, id)) = decode_message(payload) else {
+            shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
+            return;
+        };
+        if rest == "all" {
+            if msg.from == shared.name {
+                return;
+            }
+            msg.to = None;
+        } else {
+            msg.to = Some(shared.name.clone());
+        }
+        if let Some(id) = id {
+            if !lock(&shared.seen).first(&format!("{}|{id}", msg.from)) {
+                return;
+            }
+        }
+        if msg.kind == "position" && shared.inbox.full_for(payload.len()) {
+            // A busy robot misses a periodic report rather than stall.
+            return;
+        }
+        shared.inbox.push(msg, payload.len());
+    } else if let Some(robot) = rest.strip_prefix("presence/") {
+        let record: Presence = if payload.is_empty() {
+            Presence {
+                robot: robot.to_string(),
+                ..Presence::default()
+            }
+        } else {
+            match serde_json::from_slice(payload) {
+                Ok(p) => p,
+                Err(_) => return,
+            }
+        };
+        let mut dir = lock(&shared.presence);
+        if !record.online {
+            // A will of an older session must not hide a newer one.
+            if let Some(cur) = dir.get(robot) {
+                if cur.online && !record.session.is_empty() && cur.session != record.session {
+                    return;
+                }
+            }
+        }
+        let online = record.online;
+        dir.insert(robot.to_string(), record);
+        drop(dir);
+        if online {
+            flush_held(shared, client, robot);
+        }
+    } else if rest == "roster" {
+        if let Ok(r) = serde_json::from_slice::<Roster>(payload) {
+            *lock(&shared.roster) = r;
+        }
+    } else if rest.strip_prefix("beat/") == Some(shared.name.as_str()) {
+        let other = serde_json::from_slice::<serde_json::Value>(payload)
+            .ok()
+            .and_then(|v| v.get("session").and_then(|s| s.as_str()).map(str::to_string))
+            .is_some_and(|s| s != shared.session);
+        if other {
+            lock(&shared.hs).other_beat = true;
+            shared.hs_changed.notify_all();
+        }
+    } else if rest.strip_prefix("sync/") == Some(shared.session.as_str()) {
+        lock(&shared.hs).synced = true;
+        shared.hs_changed.notify_all();
+    }
+}
+
+/// Sends what waited for `robot`, now online.
+fn flush_held(shared: &Shared, client: &AsyncClient, robot: &str) {
+    let ready: Vec<HeldOut> = {
+        let mut held = lock(&shared.held);
+        let (go, stay): (VecDeque<_>, VecDeque<_>) = held.drain(..).partition(|h| h.to == robot);
+        *held = stay;
+        go.into_iter().collect()
+    };
+    for h in ready {
+        let _ = client.try_publish(shared.topics.inbox(robot), h.qos, false, h.payload);
+    }
+}
+
+impl Link for MqttLink {
+    fn name(&self) -> &str {
+        &self.shared.name
+    }
+
+    fn connected(&self) -> bool {
+        self.shared.up.load(Ordering::SeqCst)
+    }
+
+    fn send(&mut self, mut msg: Message) -> Result<(), String> {
+        let sh = &self.shared;
+        if !self.connected() {
+            return Err(sh.no_connection());
+        }
+        msg.from = sh.name.clone();
+        let id = format!("{}-{}", sh.session, sh.seq.fetch_add(1, Ordering::Relaxed));
+        let payload = serde_json::to_vec(&Outgoing_ { msg: &msg, id: &id })
+            .map_err(|e| format!("cannot encode a message: {e}"))?;
+        if payload.len() > MAX_FRAME {
+            return Err(format!(
+                "the message is {} bytes; the limit is {MAX_FRAME} bytes",
+                payload.len()
+            ));
+        }
+        let qos = qos_of(&msg.kind);
+        let topic = match &msg.to {
+            None => sh.topics.all(),
+            Some(to) if *to == sh.name || sh.online(to) => sh.topics.inbox(to),
+            Some(to) if sh.declared(to) => {
+                let mut held = lock(&sh.held);
+                let waiting: usize = held.iter().map(|h| h.payload.len()).sum();
+                if waiting + payload.len() > HOLD_BYTES {
+                    return Err(format!(
+                        "too many messages wait for robots that are not online ({to})"
+                    ));
+                }
+                held.push_back(HeldOut {
+                    since: Instant::now(),
+                    to: to.clone(),
+                    kind: msg.kind.clone(),
+                    qos,
+                    payload,
+                });
+                drop(held);
+                // It may have come online meanwhile.
+                if sh.online(to) {
+                    flush_held(sh, &self.client, to);
+                }
+                return Ok(());
+            }
+            Some(to) => return Err(format!("no robot named {to} is connected")),
+        };
+        publish(&self.client, topic, qos, false, payload)
+    }
+
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+        let start = Instant::now();
+        let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
+        let wait = if self.connected() {
+            Duration::from_millis(ms.max(0) as u64)
+        } else {
+            Duration::ZERO
+        };
+        match self.shared.inbox.take(wait) {
+            Some(Incoming::Msg(m)) => Ok((Some(m), elapsed())),
+            Some(Incoming::Lost(reason)) => Err(reason),
+            None if !self.connected() => Err(self.shared.no_connection()),
+            None => Ok((None, elapsed())),
+        }
+    }
+
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+        if !self.connected() {
+            return Err(self.shared.no_connection());
+        }
+        Ok(lock(&self.shared.presence)
+            .get(robot)
+            .filter(|p| p.online)
+            .map(|p| p.tasks.clone()))
+    }
+
+    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+        *lock(&self.shared.offered) = tasks;
+        publish(
+            &self.client,
+            self.shared.topics.presence(&self.shared.name),
+            QoS::AtLeastOnce,
+            true,
+            self.shared.presence_payload(true, None),
+        )
+    }
+
+    fn last_error(&self) -> Option<String> {
+        lock(&self.shared.last_error).clone()
+    }
+
+    fn close(&mut self) {
+        let sh = self.shared.clone();
+        if sh.closing.swap(true, Ordering::SeqCst) {
+            return;
+        }
+        if sh.up.swap(false, Ordering::SeqCst) {
+            let t = &sh.topics;
+            let _ = self.client.try_publish(
+                t.presence(&sh.name),
+                QoS::AtLeastOnce,
+                true,
+                sh.presence_payload(false, Some("left")),
+            );
+            // The session stays on the broker; with no subscriptions
+            // nothing piles up for it. Disconnect once the broker has
+            // taken all that.
+            let topics = [
+                t.inbox(&sh.name),
+                t.all(),
+                t.presence("+"),
+                t.roster(),
+                t.beat(&sh.name),
+            ];
+            let n = topics.len();
+            for topic in topics {
+                let _ = self.client.try_unsubscribe(topic);
+            }
+            let _ = self.wait_hs(Duration::from_secs(1), |h| h.unsubacks >= n);
+        }
+        let _ = self.client.try_disconnect();
+        sh.inbox.shut();
+        if let Some(t) = self.thread.take() {
+            let deadline = Instant::now() + Duration::from_secs(2);
+            while !t.is_finished() && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            if t.is_finished() {
+                let _ = t.join();
+            }
+        }
+    }
+}
+
+impl Drop for MqttLink {
+    fn drop(&mut self) {
+        self.close();
+    }
+}
+
+/// Watches every message of a prefix without taking part (a real-time
+/// scenario draws and logs its run from it).
+pub struct Observer {
+    client: AsyncClient,
+    closing: Arc<AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Observer {
+    /// Subscribes to every message under `url`'s prefix and calls `hook`
+    /// with each message and the robots it goes to.
+    pub fn start(url: &MqttUrl, hook: crate::net::hub::Hook) -> Result<Observer, String> {
+        warn_plain(url);
+        let topics = Topics {
+            prefix: url.prefix.clone(),
+        };
+        let mut opts = options(url, format!("rsx-observer-{}", session_id()), None)?;
+        opts.set_clean_session(true);
+        let (client, mut eventloop) = AsyncClient::new(opts, 64);
+        network(&mut eventloop);
+        client
+            .try_subscribe_many(vec![
+                SubscribeFilter::new(topics.inbox("+"), QoS::AtLeastOnce),
+                SubscribeFilter::new(topics.all(), QoS::AtLeastOnce),
+                SubscribeFilter::new(topics.presence("+"), QoS::AtLeastOnce),
+            ])
+            .map_err(|e| e.to_string())?;
+        let closing = Arc::new(AtomicBool::new(false));
+        let (ready_tx, ready_rx) = std::sync::mpsc::channel::<Result<(), String>>();
+        let thread = {
+            let closing = closing.clone();
+            let shown = url.shown();
+            std::thread::Builder::new()
+                .name("rsx-mqtt-observer".into())
+                .spawn(move || {
+                    let Ok(rt) = tokio::runtime::Builder::new_current_thread().enable_all().build() else {
+                        let _ = ready_tx.send(Err("cannot start the MQTT client".into()));
+                        return;
+                    };
+                    rt.block_on(async move {
+                        let mut online: HashSet<String> = HashSet::new();
+                        let mut ready = Some(ready_tx);
+                        loop {
+                            match eventloop.poll().await {
+                                Ok(Event::Incoming(Packet::SubAck(_))) => {
+                                    if let Some(r) = ready.take() {
+                                        let _ = r.send(Ok(()));
+                                    }
+                                }
+                                Ok(Event::Incoming(Packet::Publish(p))) => {
+                                    observe(&topics, &p.topic, &p.payload, &mut online, &hook)
+                                }
+                                Ok(_) => {}
+                                Err(e) => {
+                                    if closing.load(Ordering::SeqCst) {
+                                        return;
+                                    }
+                                    if let Some(r) = ready.take() {
+                                        let _ = r.send(Err(format!(
+                                            "cannot join the broker at {shown}: {}",
+                                            describe(&e)
+                                        )));
+                                        return;
+                                    }
+                                    tokio::time::sleep(BACKOFF_MAX).await;
+                                }
+                            }
+                        }
+                    });
+                })
+                .map_err(|e| e.to_string())?
+        };
+        let mut obs = Observer {
+            client,
+            closing,
+            thread: Some(thread),
+        };
+        match ready_rx.recv_timeout(CONNECT_TIMEOUT) {
+            Ok(Ok(())) => Ok(obs),
+            Ok(Err(e)) => {
+                obs.stop();
+                Err(e)
+            }
+            Err(_) => {
+                obs.stop();
+                Err(format!("no answer from the broker at {}", url.shown()))
+            }
+        }
+    }
+
+    /// Stops watching.
+    pub fn stop(&mut self) {
+        self.closing.store(true, Ordering::SeqCst);
+        let _ = self.client.try_disconnect();
+        if let Some(t) = self.thread.take() {
+            let deadline = Instant::now() + Duration::from_secs(2);
+            while !t.is_finished() && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            if t.is_finished() {
+                let _ = t.join();
+            }
+        }
+    }
+}
+
+impl Drop for Observer {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+fn observe(
+    topics: &Topics,
+    topic: &str,
+    payload: &[u8],
+    online: &mut HashSet<String>,
+    hook: &crate::net::hub::Hook,
+) {
+    let Some(rest) = topic
+        .strip_prefix(&topics.prefix)
+        .and_then(|r| r.strip_prefix('/'))
+    else {
+        return;
+    };
+    if let Some(robot) = rest.strip_prefix("presence/") {
+        match serde_json::from_slice::<Presence>(payload) {
+            Ok(p) if p.online => {
+                online.insert(robot.to_string());
+            }
+            _ => {
+                online.remove(robot);
+            }
+        }
+        return;
+    }
+    let Some((mut msg, _)) = decode_message(payload) else {
+        return;
+    };
+    let receivers: Vec<String> = if rest == "all" {
+        msg.to = None;
+        let mut r: Vec<String> = online.iter().filter(|n| **n != msg.from).cloned().collect();
+        r.sort();
+        r
+    } else if let Some(to) = rest.strip_prefix("inbox/") {
+        msg.to = Some(to.to_string());
+        vec![to.to_string()]
+    } else {
+        return;
+    };
+    (hook.0)(&msg, &receivers);
+}
