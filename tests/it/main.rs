@@ -2,6 +2,9 @@
 
 mod golden;
 mod grammar;
+mod mqtt;
+#[allow(dead_code)]
+mod mqtt_support;
 mod nesting;
 mod net_hub;
 mod net_process;

@@ -10,13 +10,13 @@ use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn rsx() -> Command {
+pub(crate) fn rsx() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_rsx"));
     c.env("NO_COLOR", "1");
     c
 }
 
-fn free_port() -> u16 {
+pub(crate) fn free_port() -> u16 {
     TcpListener::bind("127.0.0.1:0")
         .unwrap()
         .local_addr()
@@ -24,7 +24,7 @@ fn free_port() -> u16 {
         .port()
 }
 
-struct Killer(Child);
+pub(crate) struct Killer(pub(crate) Child);
 
 impl Drop for Killer {
     fn drop(&mut self) {
@@ -34,7 +34,7 @@ impl Drop for Killer {
 }
 
 /// Starts a hub and waits until it listens.
-fn start_hub() -> (Killer, String) {
+pub(crate) fn start_hub() -> (Killer, String) {
     let port = free_port();
     let addr = format!("127.0.0.1:{port}");
     let child = rsx()
@@ -51,7 +51,7 @@ fn start_hub() -> (Killer, String) {
     (Killer(child), addr)
 }
 
-fn program(dir: &tempfile::TempDir, name: &str, text: &str) -> PathBuf {
+pub(crate) fn program(dir: &tempfile::TempDir, name: &str, text: &str) -> PathBuf {
     let p = dir.path().join(name);
     std::fs::File::create(&p)
         .unwrap()
@@ -60,11 +60,11 @@ fn program(dir: &tempfile::TempDir, name: &str, text: &str) -> PathBuf {
     p
 }
 
-fn robot(name: &str, hub: &str, file: &PathBuf) -> Child {
+pub(crate) fn robot(name: &str, hub: &str, file: &PathBuf) -> Child {
     robot_with(name, hub, file, &[])
 }
 
-fn robot_with(name: &str, hub: &str, file: &PathBuf, flags: &[&str]) -> Child {
+pub(crate) fn robot_with(name: &str, hub: &str, file: &PathBuf, flags: &[&str]) -> Child {
     rsx()
         .args(["run", "--robot", name, "--hub", hub])
         .args(flags)
@@ -75,7 +75,7 @@ fn robot_with(name: &str, hub: &str, file: &PathBuf, flags: &[&str]) -> Child {
         .expect("robot starts")
 }
 
-fn finish(child: Child, limit: Duration) -> (i32, String, String) {
+pub(crate) fn finish(child: Child, limit: Duration) -> (i32, String, String) {
     let start = Instant::now();
     let mut child = child;
     loop {
