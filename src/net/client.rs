@@ -27,6 +27,7 @@ use std::time::{Duration, Instant};
 
 use crate::net::inbox::{self, Inbox, Incoming};
 use crate::net::link::{Link, Tasks};
+use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::wire::{self, Frame, Message};
 use crate::net::HaltSignal;
 
@@ -90,6 +91,7 @@ struct Shared {
     last_error: Mutex<Option<String>>,
     /// What this robot offered (offered again after a reconnect).
     offered: Mutex<Option<Tasks>>,
+    board: TaskBoard,
 }
 
 impl Shared {
@@ -192,6 +194,7 @@ impl Shared {
             };
             match frame {
                 (Frame::Msg(m), size) => {
+                    self.board.note(&m);
                     let pushed = self.inbox.push(m, size);
                     if !pushed {
                         return "closed".into();
@@ -213,6 +216,7 @@ impl Shared {
                     if joined {
                         d.connected.insert(robot);
                     } else {
+                        self.board.gone(&robot);
                         d.connected.remove(&robot);
                     }
                 }
@@ -337,6 +341,7 @@ impl TcpLink {
             answered: Condvar::new(),
             last_error: Mutex::new(None),
             offered: Mutex::new(None),
+            board: TaskBoard::default(),
         });
         let reader = shared.handshake()?;
         {
@@ -377,7 +382,8 @@ impl Link for TcpLink {
         self.shared.up.load(Ordering::SeqCst)
     }
 
-    fn send(&mut self, msg: Message) -> Result<(), String> {
+    fn send(&mut self, mut msg: Message) -> Result<(), String> {
+        msg.from = self.shared.name.clone();
         if let Some(to) = &msg.to {
             if self.connected() {
                 let d = lock(&self.shared.dir);
@@ -386,7 +392,13 @@ impl Link for TcpLink {
                 }
             }
         }
-        self.shared.write(&Frame::Msg(msg))
+        self.shared.write(&Frame::Msg(msg.clone()))?;
+        self.shared.board.note(&msg);
+        Ok(())
+    }
+
+    fn busy(&self, robot: &str) -> Option<Busy> {
+        self.shared.board.busy(robot)
     }
 
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {

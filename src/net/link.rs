@@ -26,6 +26,10 @@ pub trait Link {
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String>;
     /// Announces the tasks this robot offers.
     fn offer(&mut self, tasks: Tasks) -> Result<(), String>;
+    /// The task `robot` is busy with, as far as this link has seen.
+    fn busy(&self, _robot: &str) -> Option<crate::net::tasks::Busy> {
+        None
+    }
     /// Why the last thing that went wrong went wrong (a lost connection, a
     /// failed reconnection, a message that could not be delivered).
     fn last_error(&self) -> Option<String> {

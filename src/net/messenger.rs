@@ -49,6 +49,11 @@ impl Messenger {
         self.pending.remove(i)
     }
 
+    /// Milliseconds from `now` until the next periodic report, if any.
+    pub fn until_report(&self, now: i64) -> Option<i64> {
+        self.report_every.map(|_| (self.next_report - now).max(0))
+    }
+
     /// Whether a periodic report is due at robot time `now` (and schedules
     /// the next one).
     pub fn report_due(&mut self, now: i64) -> bool {

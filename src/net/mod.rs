@@ -4,7 +4,7 @@
 //! keeps). The `msg` standard module and the `winsock`, `start` and
 //! `synchronize(robot, ms)` builtins are built on it.
 //!
-//! Uses `interp::value` (for [`convert`]) and nothing else of rsx above it.
+//! Uses `value` (for [`convert`]) and nothing else of rsx above it.
 
 pub mod client;
 pub mod convert;
@@ -13,6 +13,7 @@ pub mod inbox;
 pub mod link;
 pub mod messenger;
 pub mod mqtt;
+pub mod tasks;
 pub mod url;
 pub mod wire;
 

@@ -40,6 +40,7 @@ use serde::{Deserialize, Serialize};
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::inbox::{self, Inbox, Incoming};
 use crate::net::link::{Link, Tasks};
+use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::url::MqttUrl;
 use crate::net::wire::{Message, MAX_FRAME};
 use crate::net::HaltSignal;
@@ -199,6 +200,7 @@ struct Shared {
     hs: Mutex<Handshake>,
     hs_changed: Condvar,
     seq: AtomicU64,
+    board: TaskBoard,
 }
 
 impl Shared {
@@ -276,8 +278,11 @@ fn publish(
 
 fn refused_reason(code: ConnectReturnCode) -> String {
     match code {
-        ConnectReturnCode::BadUserNamePassword => "bad user name or password".into(),
-        ConnectReturnCode::NotAuthorized => "not authorized".into(),
+        ConnectReturnCode::BadUserNamePassword => "wrong user name or password".into(),
+        // Mosquitto answers a wrong password with this code.
+        ConnectReturnCode::NotAuthorized => {
+            "not authorized (wrong user name or password, or no access)".into()
+        }
         ConnectReturnCode::BadClientId => "the broker refused the client id".into(),
         ConnectReturnCode::ServiceUnavailable => "the broker is unavailable".into(),
         ConnectReturnCode::RefusedProtocolVersion => "the broker does not speak MQTT 3.1.1".into(),
@@ -435,6 +440,7 @@ impl MqttLink {
             hs: Mutex::default(),
             hs_changed: Condvar::new(),
             seq: AtomicU64::new(0),
+            board: TaskBoard::default(),
         });
         let will = LastWill::new(
             topics.presence(name),
@@ -722,6 +728,7 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
                 return;
             }
         }
+        shared.board.note(&msg);
         if msg.kind == "position" && shared.inbox.full_for(payload.len()) {
             // A busy robot misses a periodic report rather than stall.
             return;
@@ -749,6 +756,9 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
             }
         }
         let online = record.online;
+        if !online {
+            shared.board.gone(robot);
+        }
         dir.insert(robot.to_string(), record);
         drop(dir);
         if online {
@@ -811,6 +821,7 @@ impl Link for MqttLink {
             ));
         }
         let qos = qos_of(&msg.kind);
+        sh.board.note(&msg);
         let topic = match &msg.to {
             None => sh.topics.all(),
             Some(to) if *to == sh.name || sh.online(to) => sh.topics.inbox(to),
@@ -880,6 +891,10 @@ impl Link for MqttLink {
 
     fn last_error(&self) -> Option<String> {
         lock(&self.shared.last_error).clone()
+    }
+
+    fn busy(&self, robot: &str) -> Option<Busy> {
+        self.shared.board.busy(robot)
     }
 
     fn close(&mut self) {

@@ -46,8 +46,14 @@ impl Link for SimLink {
     }
 
     fn send(&mut self, msg: Message) -> Result<(), String> {
-        // A message to a robot that is not (or no longer) there is dropped,
-        // as the hub would.
+        // Every robot of the scenario is declared: a message to one that
+        // has finished is dropped (as the hub drops it once its hold time
+        // is over); a name that is not in the scenario is an error.
+        if let Some(to) = &msg.to {
+            if self.sched.index_of(to).is_none() {
+                return Err(format!("no robot named {to} in this scenario"));
+            }
+        }
         self.sched.send(self.id, msg);
         Ok(())
     }

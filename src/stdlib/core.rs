@@ -43,7 +43,7 @@ pub static BUILTINS: &[NativeDef] = &[
     native!("sensor", 1, Some(1), sensor),
     native!("synchronize", 1, Some(2), synchronize),
     native!("winsock", 0, Some(1), winsock),
-    native!("start", 3, Some(3), start),
+    native!("start", 3, Some(4), start),
     native!("args", 0, Some(0), args_of),
     native!("sort", 1, Some(1), sort),
     native!("join", 2, Some(2), join),
@@ -397,15 +397,7 @@ fn sensor(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
     if args.len() == 2 {
-        let robot = match &args[0] {
-            Value::Str(s) => s.to_string(),
-            other => return type_err("synchronize", "a robot name and a time in ms", other, span),
-        };
-        let ms = match &args[1] {
-            Value::Int(n) if *n >= 0 => *n,
-            other => return type_err("synchronize", "a time of 0 or more ms", other, span),
-        };
-        return super::msg::synchronize_with(it, &robot, ms, span);
+        return super::msg::synchronize_robot(it, args, span);
     }
     let ms = match arg(args, 0) {
         Value::Int(n) => *n,

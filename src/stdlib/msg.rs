@@ -33,7 +33,17 @@ pub static NATIVES: &[NativeDef] = &[
     native!("position", 1, Some(1), position),
     native!("name", 0, Some(0), name),
     native!("connected", 0, Some(0), connected),
+    native!("last_error", 0, Some(0), last_error),
 ];
+
+/// Messages received and not yet taken, at most: past this the oldest is
+/// dropped (and `last_error()` says so), so a program that never takes
+/// its messages cannot grow without bound.
+const PENDING_MAX: usize = 10_000;
+
+/// How long `start()` waits for a busy robot's current task when the call
+/// gives no time.
+const START_WAIT_MS: i64 = 30_000;
 
 /// The messaging state a program keeps in its host: the connection, once
 /// it talks to a hub, and how to reach the hub (`--hub`, `--robot`, a
@@ -42,6 +52,12 @@ pub static NATIVES: &[NativeDef] = &[
 pub struct MsgState {
     pub net: Option<Messenger>,
     pub config: NetConfig,
+    /// Why the last `winsock()` failed, or another messaging error that
+    /// the program may ask about (`msg.last_error()`).
+    pub last_error: Option<String>,
+    /// The task id this robot last started on each robot with `start()`
+    /// (`synchronize(robot, ms)` waits for that task's completion).
+    pub started: std::collections::HashMap<String, serde_json::Value>,
 }
 
 /// The host's messaging state.
@@ -100,15 +116,16 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         .robot
         .clone()
         .unwrap_or_else(|| DEFAULT_NAME.to_string());
-    let link = crate::net::open(&addr, &name, st(it).config.token.clone(), it.halt.clone())
-        .map_err(|m| Box::new(RtError::new(format!("No connection: {m}"), span)))?;
+    let link = match crate::net::open(&addr, &name, st(it).config.token.clone(), it.halt.clone()) {
+        Ok(l) => l,
+        Err(m) => {
+            st(it).last_error = Some(m.clone());
+            return Err(Box::new(RtError::new(format!("No connection: {m}"), span)));
+        }
+    };
+    st(it).last_error = None;
     let now = it.robot.now_ms();
-    st(it).net = Some(Messenger::new(
-        link,
-        addr,
-        st(it).config.report_every,
-        now,
-    ));
+    st(it).net = Some(Messenger::new(link, addr, st(it).config.report_every, now));
     Ok(())
 }
 
@@ -195,8 +212,15 @@ pub fn wait_for(
         if left <= 0 && it.robot.now_ms() > start {
             return Ok(None);
         }
+        // Periodic position reports go on while the robot waits.
+        report_position_if_due(it, span)?;
+        let now = it.robot.now_ms();
         let messenger = net(it, span)?;
-        let (got, elapsed) = messenger.link.recv(left.max(0)).map_err(|m| {
+        let chunk = match messenger.until_report(now) {
+            Some(r) if r > 0 => left.max(0).min(r),
+            _ => left.max(0),
+        };
+        let (got, elapsed) = messenger.link.recv(chunk).map_err(|m| {
             if m.starts_with("No connection") {
                 Box::new(RtError::new("No connection", span).with_hint(m))
             } else {
@@ -211,8 +235,17 @@ pub fn wait_for(
         }
         match got {
             Some(m) => {
-                if let Some(net) = st(it).net.as_mut() {
+                let state = st(it);
+                if let Some(net) = state.net.as_mut() {
                     net.pending.push_back(m);
+                    if net.pending.len() > PENDING_MAX {
+                        if let Some(old) = net.pending.pop_front() {
+                            state.last_error = Some(format!(
+                                "more than {PENDING_MAX} messages were waiting to be taken: the oldest (`{}` from {}) was dropped",
+                                old.kind, old.from
+                            ));
+                        }
+                    }
                 }
             }
             None => {
@@ -390,6 +423,18 @@ fn connected(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
     ))
 }
 
+/// `last_error()`: why the last `winsock()` failed, or the last thing that
+/// went wrong on the connection (lost, a message not delivered); nil when
+/// nothing did.
+fn last_error(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
+    let state = st(cx.host());
+    let e = state
+        .last_error
+        .clone()
+        .or_else(|| state.net.as_ref().and_then(|n| n.link.last_error()));
+    Ok(e.map(|e| Value::str(&e)).unwrap_or(Value::Nil))
+}
+
 /// `winsock(addr)`: true when connected.
 pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
@@ -405,15 +450,30 @@ pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
 /// halt). Returns the completion's data.
 pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span) -> RtResult<Value> {
     let r = robot.to_string();
+    // The task this robot started there, if it did: an older completion
+    // from that robot does not count.
+    let task = st(it).started.get(robot).cloned();
     let m = expect_message(
         it,
         robot,
         "task_complete",
         ms,
-        &move |m| m.from == r && m.kind == "task_complete",
+        &move |m| {
+            m.from == r
+                && m.kind == "task_complete"
+                && task.as_ref().is_none_or(|id| m.data.get("id") == Some(id))
+        },
         span,
     )?;
+    st(it).started.remove(robot);
     Ok(from_json(&m.data))
+}
+
+/// `synchronize(robot, ms)` from its arguments.
+pub fn synchronize_robot(it: &mut Host, args: &[Value], span: Span) -> RtResult<Value> {
+    let robot = str_arg("synchronize", &args[0], span)?;
+    let ms = ms_arg("synchronize", &args[1], span)?;
+    synchronize_with(it, &robot, ms, span)
 }
 
 /// `start(robot, option, selection)`: the paper's Start function.
@@ -447,8 +507,18 @@ pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     if !valid {
         return Err(fail("Error user selection"));
     }
-    // Synchronize: this robot's own motion is complete once a statement
-    // returns, so there is nothing left to wait for here. Then winsock.
+    // Synchronize: a robot busy with another task finishes it first (with
+    // the calculated time `ms`, the paper's warning, failure and halt).
+    let ms = match args.get(3) {
+        None | Some(Value::Nil) => START_WAIT_MS,
+        Some(v) => ms_arg("start", v, span)?,
+    };
+    let busy = net(it, span)?.link.busy(&robot);
+    if let Some(task) = busy {
+        st(it).started.insert(robot.clone(), task.id);
+        synchronize_with(it, &robot, ms, span)?;
+    }
+    // Then winsock.
     connect(it, None, span).or_else(|_| {
         if st(it).net.is_some() {
             Ok(())
@@ -463,6 +533,7 @@ pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     data.insert(Key::str("robot"), Value::str(&robot));
     data.insert(Key::str("by"), Value::str(&me));
     send_message(it, None, "task_start", &Value::map(data), span)?;
+    st(it).started.insert(robot, sel_json);
     Ok(Value::Bool(true))
 }
 

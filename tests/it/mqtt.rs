@@ -278,7 +278,7 @@ fn credentials_come_from_the_environment_and_are_never_shown() {
     assert!(out.starts_with("true\n"), "{out}{err}");
     let (out, err) = run("wrong-pw");
     assert!(out.starts_with("false\n"), "{out}");
-    assert!(out.contains("bad user name or password"), "{out}");
+    assert!(out.contains("wrong user name or password"), "{out}");
     assert!(
         !out.contains("wrong-pw") && !err.contains("wrong-pw"),
         "{out}{err}"
@@ -291,6 +291,6 @@ fn credentials_come_from_the_environment_and_are_never_shown() {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(all.contains("bad user name or password"), "{all}");
+    assert!(all.contains("wrong user name or password"), "{all}");
     assert!(!all.contains("wrong-pw"), "{all}");
 }
