@@ -6,6 +6,7 @@ mod mqtt;
 #[allow(dead_code)]
 mod mqtt_support;
 mod nesting;
+mod net_faults;
 mod net_hub;
 mod net_process;
 mod nexus_interop;

@@ -1,0 +1,414 @@
+//! The real-time faults of the messaging issue, each with robots (and the
+//! hub) as separate processes on loopback: messages for robots that have
+//! not joined yet, sends to robots that are not there, bounded memory for
+//! busy robots and slow readers, a frozen hub, idle connections, `start`
+//! on a busy robot, position reports while waiting, and the wording of
+//! the smaller errors.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use rsx::net::client::TcpLink;
+use rsx::net::link::Link;
+use rsx::net::wire::{self, Frame, Message};
+use rsx::net::HaltSignal;
+
+use crate::net_process::{finish, free_port, program, robot, robot_with, rsx, Killer};
+
+fn hub_with(args: &[&str]) -> (Killer, String, u32) {
+    let addr = format!("127.0.0.1:{}", free_port());
+    let child = rsx()
+        .args(["hub", "--listen", &addr])
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("hub starts");
+    let pid = child.id();
+    let end = Instant::now() + Duration::from_secs(10);
+    while TcpStream::connect(&addr).is_err() {
+        assert!(Instant::now() < end, "the hub does not listen");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    (Killer(child), addr, pid)
+}
+
+fn read_line(r: &mut impl BufRead) -> String {
+    let mut line = String::new();
+    r.read_line(&mut line).unwrap();
+    line
+}
+
+/// Resident memory of a process, in MiB.
+fn rss_mib(pid: u32) -> f64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        .map(|kb| kb / 1024.0)
+        .unwrap_or(0.0)
+}
+
+fn signal(pid: u32, sig: &str) {
+    let _ = Command::new("kill").arg(sig).arg(pid.to_string()).status();
+}
+
+fn msg(to: Option<&str>, kind: &str, data: serde_json::Value) -> Message {
+    Message {
+        from: String::new(),
+        to: to.map(str::to_string),
+        kind: kind.to_string(),
+        data,
+        time: 0,
+    }
+}
+
+fn registered(addr: &str, name: &str) -> TcpStream {
+    let mut s = TcpStream::connect(addr).unwrap();
+    s.write_all(
+        &wire::encode(&Frame::Hello {
+            name: name.into(),
+            token: None,
+        })
+        .unwrap(),
+    )
+    .unwrap();
+    s
+}
+
+#[test]
+fn a_hub_that_expects_the_robots_holds_a1s_go_for_a3_in_the_papers_order() {
+    let (_hub, addr, _) = hub_with(&["--robots", "A1,A2,A3"]);
+    let ex = PathBuf::from("examples/three_agents");
+    // A2 (real time, it ticks every 2 s), A1 a second later, A3 four
+    // seconds after that: A1's `go` waits in the hub for A3.
+    let a2 = robot_with("A2", &addr, &ex.join("a2.rsx"), &[]);
+    std::thread::sleep(Duration::from_secs(1));
+    let a1 = robot_with("A1", &addr, &ex.join("a1.rsx"), &["--virtual-time"]);
+    std::thread::sleep(Duration::from_secs(4));
+    let a3 = robot_with("A3", &addr, &ex.join("a3.rsx"), &["--virtual-time"]);
+    let (c1, o1, e1) = finish(a1, Duration::from_secs(60));
+    let (c3, _, e3) = finish(a3, Duration::from_secs(60));
+    let (c2, _, e2) = finish(a2, Duration::from_secs(60));
+    assert_eq!((c1, c2, c3), (0, 0, 0), "A1: {e1}\nA2: {e2}\nA3: {e3}");
+    assert!(o1.contains("A3 is out: evacuate"), "{o1}");
+}
+
+#[test]
+fn a_message_to_a_robot_that_is_not_there_is_an_error_unless_the_hub_expects_it() {
+    let (_hub, addr, _) = hub_with(&["--robots", "LATE", "--hold", "1500"]);
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "s.rsx",
+        "import msg\nwinsock()\nmsg.send(\"LATE\", \"hello\", 1)\nprint(\"held\")\ntry\n  msg.send(\"NOBODY\", \"hello\", 1)\ncatch e\n  print(\"caught:\", e)\nend\nsynchronize(2500)\nprint(msg.last_error())\n",
+    );
+    let (code, out, err) = finish(robot("S", &addr, &p), Duration::from_secs(20));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        out,
+        "held\ncaught: no robot named NOBODY is connected\nLATE did not join within 1.5 s: the `hello` message to it was not delivered\n"
+    );
+    // Sent to LATE before it joins, within the hold time: it gets it.
+    let late = program(
+        &dir,
+        "late.rsx",
+        "import msg\nwinsock()\nprint(msg.recv(3000).data)\n",
+    );
+    let early = program(
+        &dir,
+        "early.rsx",
+        "import msg\nwinsock()\nmsg.send(\"LATE\", \"n\", 42)\n",
+    );
+    let (code, _, err) = finish(robot("E", &addr, &early), Duration::from_secs(20));
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = finish(robot("LATE", &addr, &late), Duration::from_secs(20));
+    assert_eq!((code, out.as_str()), (0, "42\n"), "{err}");
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_busy_robot_flooded_with_messages_stays_small() {
+    let (_hub, addr, _) = hub_with(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "busy.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nsynchronize(6000)\n",
+    );
+    let mut busy = robot("BUSY", &addr, &p);
+    let pid = busy.id();
+    let mut out = BufReader::new(busy.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    let before = rss_mib(pid);
+    let mut sender = TcpLink::connect(&addr, "FLOOD", None, HaltSignal::default()).unwrap();
+    let kib = serde_json::Value::String("x".repeat(1000));
+    let mut sent = 0;
+    let mut peak: f64 = 0.0;
+    let end = Instant::now() + Duration::from_secs(20);
+    while sent < 100_000 && Instant::now() < end {
+        if sender.send(msg(Some("BUSY"), "bulk", kib.clone())).is_err() {
+            break;
+        }
+        sent += 1;
+        if sent % 5000 == 0 {
+            peak = peak.max(rss_mib(pid));
+        }
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    peak = peak.max(rss_mib(pid));
+    // Up to 100 000 KiB frames were headed its way (until the hub dropped
+    // it for not reading); it holds at most its inbox.
+    assert!(sent >= 20_000, "only {sent} messages went out");
+    assert!(
+        peak < before + 40.0,
+        "the busy robot grew from {before:.1} to {peak:.1} MiB ({sent} messages sent)"
+    );
+    let _ = busy.kill();
+    let _ = busy.wait();
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn slow_readers_cost_the_hub_a_bounded_number_of_bytes_and_their_leave_is_announced() {
+    let (_hub, addr, hub_pid) = hub_with(&[]);
+    let watcher = registered(&addr, "WATCH");
+    // Two robots that register and never read.
+    let _slow1 = registered(&addr, "SLOW1");
+    let _slow2 = registered(&addr, "SLOW2");
+    std::thread::sleep(Duration::from_millis(200));
+    let before = rss_mib(hub_pid);
+    // The watcher reads everything (on its own thread).
+    let (tx, rx) = std::sync::mpsc::channel();
+    {
+        let mut w = watcher.try_clone().unwrap();
+        w.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+        std::thread::spawn(move || {
+            while let Ok(Some(f)) = wire::read_frame(&mut w) {
+                if let Frame::Presence {
+                    robot,
+                    joined: false,
+                    reason,
+                } = f
+                {
+                    let _ = tx.send((robot, reason));
+                }
+            }
+        });
+    }
+    let mut sender = TcpLink::connect(&addr, "SEND", None, HaltSignal::default()).unwrap();
+    let big = serde_json::Value::String("y".repeat(60 * 1024));
+    let mut peak: f64 = 0.0;
+    let mut sent = 0;
+    for i in 0..1500 {
+        if sender.send(msg(None, "big", big.clone())).is_err() {
+            break;
+        }
+        sent += 1;
+        if i % 100 == 0 {
+            peak = peak.max(rss_mib(hub_pid));
+        }
+    }
+    std::thread::sleep(Duration::from_millis(1500));
+    peak = peak.max(rss_mib(hub_pid));
+    // 90 MB broadcast to two readers that never read.
+    assert_eq!(sent, 1500);
+    assert!(
+        peak < before + 60.0,
+        "the hub grew from {before:.1} to {peak:.1} MiB"
+    );
+    let mut left = Vec::new();
+    let end = Instant::now() + Duration::from_secs(15);
+    while left.len() < 2 && Instant::now() < end {
+        if let Ok((robot, reason)) = rx.recv_timeout(Duration::from_millis(200)) {
+            left.push((robot, reason));
+        }
+    }
+    left.sort();
+    assert_eq!(
+        left,
+        vec![
+            (
+                "SLOW1".to_string(),
+                Some("it does not read its messages".to_string())
+            ),
+            (
+                "SLOW2".to_string(),
+                Some("it does not read its messages".to_string())
+            )
+        ]
+    );
+    let _ = watcher.shutdown(std::net::Shutdown::Both);
+}
+
+#[test]
+fn a_frozen_hub_is_noticed_within_three_heartbeats_and_robots_come_back_by_themselves() {
+    let (_hub, addr, pid) = hub_with(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\ntry\n  msg.recv(30000)\ncatch e\n  print(\"caught:\", e, msg.connected())\nend\nlet t = 0\nwhile not msg.connected() and t < 150 do\n  synchronize(100)\n  t = t + 1\nend\nprint(\"back\", msg.connected())\nmsg.broadcast(\"still\", 1)\n",
+    );
+    let mut r = robot("R", &addr, &p);
+    let mut out = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    signal(pid, "-STOP");
+    let t0 = Instant::now();
+    let caught = read_line(&mut out);
+    let noticed = t0.elapsed();
+    signal(pid, "-CONT");
+    assert!(
+        caught.starts_with("caught: No connection") && caught.trim_end().ends_with("false"),
+        "{caught}"
+    );
+    assert!(!caught.contains("os error"), "{caught}");
+    assert!(
+        noticed <= Duration::from_millis(4000),
+        "noticed after {noticed:?}"
+    );
+    assert!(
+        noticed >= Duration::from_millis(2000),
+        "noticed too early: {noticed:?}"
+    );
+    let (code, _, err) = finish(r, Duration::from_secs(30));
+    let mut rest = String::new();
+    let _ = out.read_to_string(&mut rest);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rest, "back true\n");
+    let _ = err;
+}
+
+#[test]
+fn hub_flags_an_empty_token_and_a_host_name_to_listen_on() {
+    let out = rsx()
+        .args(["hub", "--listen", "0.0.0.0:0", "--token", ""])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("empty --token"));
+    let port = free_port();
+    let child = rsx()
+        .args(["hub", "--listen", &format!("localhost:{port}")])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let _hub = Killer(child);
+    let addr = format!("127.0.0.1:{port}");
+    let end = Instant::now() + Duration::from_secs(10);
+    while TcpLink::connect(&addr, "X", None, HaltSignal::default()).is_err() {
+        assert!(Instant::now() < end, "no hub on localhost:{port}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn idle_connections_that_never_say_hello_do_not_keep_robots_out() {
+    let (_hub, addr, _) = hub_with(&[]);
+    let idle: Vec<TcpStream> = (0..300).filter_map(|_| TcpStream::connect(&addr).ok()).collect();
+    assert!(idle.len() >= 200);
+    // A robot still gets in at once.
+    let t0 = Instant::now();
+    let link = TcpLink::connect(&addr, "REAL", None, HaltSignal::default());
+    assert!(link.is_ok(), "{:?}", link.err());
+    assert!(t0.elapsed() < Duration::from_secs(2));
+    // The hub closed all but the newest few of the idle ones.
+    let mut closed = 0;
+    for mut s in idle {
+        s.set_read_timeout(Some(Duration::from_millis(50))).unwrap();
+        let mut buf = [0u8; 256];
+        loop {
+            match s.read(&mut buf) {
+                Ok(0) => {
+                    closed += 1;
+                    break;
+                }
+                Ok(_) => continue,
+                Err(_) => break,
+            }
+        }
+    }
+    assert!(closed >= 200, "only {closed} idle connections were closed");
+}
+
+#[test]
+fn start_waits_for_a_busy_robot_and_synchronize_waits_for_the_started_task() {
+    let (_hub, addr, _) = hub_with(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let worker = program(
+        &dir,
+        "w.rsx",
+        "import msg\nwinsock()\nmsg.offer({job: nil})\nprint(\"ready\")\nwhile true do\n  let t = msg.next_task(5000)\n  if t == nil then break end\n  msg.task_start(t.id, t.type)\n  print(\"doing\", t.id)\n  synchronize(1000)\n  msg.task_complete(t.id, t.type)\nend\n",
+    );
+    let caller = program(
+        &dir,
+        "c.rsx",
+        "import msg\nwinsock()\nstart(\"W\", \"job\", 1)\nsynchronize(200)\nlet t0 = time()\nstart(\"W\", \"job\", 2, 3000)\nprint(\"second start after\", time() - t0 >= 700)\nprint(\"done\", synchronize(\"W\", 3000).id)\n",
+    );
+    let mut w = robot("W", &addr, &worker);
+    let mut wout = BufReader::new(w.stdout.take().unwrap());
+    assert_eq!(read_line(&mut wout), "ready\n");
+    let (code, out, err) = finish(robot("C", &addr, &caller), Duration::from_secs(30));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "second start after true\ndone 2\n");
+    let (code, _, err) = finish(w, Duration::from_secs(30));
+    let mut rest = String::new();
+    let _ = wout.read_to_string(&mut rest);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rest, "doing 1\ndoing 2\n");
+}
+
+#[test]
+fn position_reports_go_on_while_a_robot_waits_for_messages() {
+    let (_hub, addr, _) = hub_with(&[]);
+    let mut watcher = TcpLink::connect(&addr, "WATCH", None, HaltSignal::default()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(&dir, "w.rsx", "import msg\nwinsock()\nmsg.recv(2200)\n");
+    let r = robot_with("R", &addr, &p, &["--report-every", "500"]);
+    let mut reports = 0;
+    let end = Instant::now() + Duration::from_secs(6);
+    while Instant::now() < end {
+        if let Ok((Some(m), _)) = watcher.recv(100) {
+            if m.kind == "position" && m.from == "R" {
+                reports += 1;
+            }
+        }
+    }
+    let (code, _, err) = finish(r, Duration::from_secs(10));
+    assert_eq!(code, 0, "{err}");
+    assert!((4..=6).contains(&reports), "{reports} reports in a 2.2 s wait");
+}
+
+#[test]
+fn winsock_says_why_and_synchronize_says_what_it_wants() {
+    let dir = tempfile::tempdir().unwrap();
+    let port = free_port();
+    let p = program(
+        &dir,
+        "r.rsx",
+        &format!("import msg\nprint(winsock(\"127.0.0.1:{port}\"))\nprint(msg.last_error())\nsynchronize(\"A1\", -1)\n"),
+    );
+    let (code, out, err) = finish(
+        rsx()
+            .arg("run")
+            .arg(&p)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap(),
+        Duration::from_secs(10),
+    );
+    assert_eq!(code, 1);
+    assert!(
+        out.starts_with("false\ncannot reach the hub at 127.0.0.1:"),
+        "{out}"
+    );
+    assert!(
+        err.contains("`synchronize` expects a time of 0 or more ms, not -1"),
+        "{err}"
+    );
+}
