@@ -1,14 +1,22 @@
-//! Messaging benchmark (run with `cargo bench --bench hub`):
+//! Messaging benchmark (`cargo bench --bench hub`), everything in one run
+//! on loopback, each transport with the same topology — robot A → relay →
+//! robot B → relay → robot A — and the same frames:
 //!
-//! 1. round trip between two robots through the hub, against a raw TCP
-//!    echo of the same frame size in the same run (goal: p50 <= 2x raw);
-//! 2. one-way throughput from one robot to another (goal >= 100 000 msg/s);
+//! 1. round trip A → B → A: through the embedded hub (its default
+//!    configuration), through Mosquitto (started here on a free port; the
+//!    Debian package `mosquitto` must be installed), and through a raw TCP
+//!    byte relay that only forwards length-prefixed frames (the floor any
+//!    relay has to pay). Goals: the hub within 1.5x the raw relay at p50,
+//!    and faster than Mosquitto.
+//! 2. one-way throughput A → B through the hub (goal >= 200 000 msg/s).
 //! 3. 100 connected robots all broadcasting.
 //!
-//! Everything runs on loopback in this process; figures are printed.
+//! Every answer is checked (right sequence number, nothing missing): a
+//! wrong or missing result ends the run with an error, not a figure.
 
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
+use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -16,8 +24,12 @@ use std::time::{Duration, Instant};
 use rsx::net::client::TcpLink;
 use rsx::net::hub::{HubConfig, HubHandle};
 use rsx::net::link::Link;
-use rsx::net::wire::Message;
+use rsx::net::mqtt::MqttLink;
+use rsx::net::wire::{self, Frame, Message};
 use rsx::net::HaltSignal;
+
+const ROUNDS: usize = 5000;
+const WARMUP: usize = 200;
 
 fn msg(to: Option<&str>, kind: &str, n: i64) -> Message {
     Message {
@@ -34,122 +46,254 @@ fn percentile(v: &mut [Duration], p: f64) -> Duration {
     v[((v.len() as f64 - 1.0) * p) as usize]
 }
 
-fn raw_echo(rounds: usize, size: usize) -> Vec<Duration> {
-    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
-    let addr = listener.local_addr().unwrap();
-    std::thread::spawn(move || {
-        let (mut s, _) = listener.accept().unwrap();
-        s.set_nodelay(true).unwrap();
-        let mut buf = vec![0u8; size];
-        while s.read_exact(&mut buf).is_ok() {
-            if s.write_all(&buf).is_err() {
-                break;
+fn us(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e6
+}
+
+/// Round trips between two robots on any link: B answers every `ping n`
+/// with `pong n`; A checks each answer.
+fn link_round_trips(mut a: Box<dyn Link + Send>, mut b: Box<dyn Link + Send>, what: &str) -> Vec<Duration> {
+    let who = what.to_string();
+    let echo = std::thread::spawn(move || {
+        let what = who;
+        for _ in 0..ROUNDS + WARMUP {
+            match b.recv(10_000) {
+                Ok((Some(m), _)) if m.kind == "ping" => {
+                    let n = m.data["n"].as_i64().unwrap_or(-1);
+                    b.send(msg(Some(&m.from), "pong", n)).expect("pong sent");
+                }
+                other => panic!("{what}: B got {other:?} instead of a ping"),
             }
         }
+        b
     });
-    let mut c = TcpStream::connect(addr).unwrap();
-    c.set_nodelay(true).unwrap();
-    let out = vec![7u8; size];
-    let mut back = vec![0u8; size];
-    let mut times = Vec::with_capacity(rounds);
-    for _ in 0..rounds {
+    let mut times = Vec::with_capacity(ROUNDS);
+    for i in 0..ROUNDS + WARMUP {
         let t = Instant::now();
-        c.write_all(&out).unwrap();
-        c.read_exact(&mut back).unwrap();
-        times.push(t.elapsed());
+        a.send(msg(Some("B"), "ping", i as i64)).expect("ping sent");
+        match a.recv(10_000) {
+            Ok((Some(m), _)) if m.kind == "pong" && m.data["n"] == i as i64 => {}
+            other => panic!("{what}: round {i} got {other:?} instead of pong {i}"),
+        }
+        if i >= WARMUP {
+            times.push(t.elapsed());
+        }
     }
+    let mut b = echo.join().expect("echo thread");
+    b.close();
+    a.close();
     times
 }
 
-fn link(addr: &str, name: &str) -> TcpLink {
-    TcpLink::connect(addr, name, None, HaltSignal::default()).expect("connect")
+fn read_frame(s: &mut TcpStream, buf: &mut Vec<u8>) -> std::io::Result<()> {
+    let mut len = [0u8; 4];
+    s.read_exact(&mut len)?;
+    buf.resize(u32::from_be_bytes(len) as usize, 0);
+    s.read_exact(buf)?;
+    Ok(())
+}
+
+/// A raw relay: two clients connect; every length-prefixed frame from one
+/// goes to the other as one write, nothing parsed.
+fn raw_relay() -> String {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap().to_string();
+    std::thread::spawn(move || {
+        let (a, _) = listener.accept().unwrap();
+        let (b, _) = listener.accept().unwrap();
+        for s in [&a, &b] {
+            s.set_nodelay(true).unwrap();
+        }
+        let forward = |mut from: TcpStream, mut to: TcpStream| {
+            std::thread::spawn(move || {
+                let mut body = Vec::new();
+                let mut out = Vec::new();
+                while read_frame(&mut from, &mut body).is_ok() {
+                    out.clear();
+                    out.extend_from_slice(&(body.len() as u32).to_be_bytes());
+                    out.extend_from_slice(&body);
+                    if to.write_all(&out).is_err() {
+                        break;
+                    }
+                }
+            })
+        };
+        forward(a.try_clone().unwrap(), b.try_clone().unwrap());
+        forward(b, a);
+    });
+    addr
+}
+
+fn raw_round_trips(frame: &[u8]) -> Vec<Duration> {
+    let addr = raw_relay();
+    let mut a = TcpStream::connect(&addr).unwrap();
+    std::thread::sleep(Duration::from_millis(50));
+    let mut b = TcpStream::connect(&addr).unwrap();
+    a.set_nodelay(true).unwrap();
+    b.set_nodelay(true).unwrap();
+    let echo = std::thread::spawn(move || {
+        let mut body = Vec::new();
+        let mut out = Vec::new();
+        for _ in 0..ROUNDS + WARMUP {
+            read_frame(&mut b, &mut body).expect("relay delivers to B");
+            out.clear();
+            out.extend_from_slice(&(body.len() as u32).to_be_bytes());
+            out.extend_from_slice(&body);
+            b.write_all(&out).unwrap();
+        }
+    });
+    let mut times = Vec::with_capacity(ROUNDS);
+    let mut body = Vec::new();
+    for i in 0..ROUNDS + WARMUP {
+        let t = Instant::now();
+        a.write_all(frame).unwrap();
+        read_frame(&mut a, &mut body).expect("relay delivers to A");
+        assert_eq!(body.len() + 4, frame.len(), "the relay changed a frame");
+        if i >= WARMUP {
+            times.push(t.elapsed());
+        }
+    }
+    echo.join().unwrap();
+    times
+}
+
+struct Mosquitto {
+    child: Child,
+    port: u16,
+    _dir: tempfile::TempDir,
+}
+
+impl Drop for Mosquitto {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn mosquitto() -> Mosquitto {
+    let exe = [
+        "/usr/sbin/mosquitto",
+        "/usr/bin/mosquitto",
+        "/usr/local/sbin/mosquitto",
+    ]
+    .into_iter()
+    .find(|p| std::path::Path::new(p).is_file())
+    .unwrap_or_else(|| {
+        panic!("mosquitto is not installed (Debian package `mosquitto`): the benchmark compares against it")
+    });
+    let port = TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let dir = tempfile::tempdir().unwrap();
+    let conf = dir.path().join("m.conf");
+    std::fs::write(
+        &conf,
+        format!("listener {port} 127.0.0.1\nallow_anonymous true\n"),
+    )
+    .unwrap();
+    let child = Command::new(exe)
+        .arg("-c")
+        .arg(&conf)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("mosquitto starts");
+    let end = Instant::now() + Duration::from_secs(10);
+    while TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(Instant::now() < end, "mosquitto does not listen");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Mosquitto {
+        child,
+        port,
+        _dir: dir,
+    }
+}
+
+fn tcp(addr: &str, name: &str) -> Box<dyn Link + Send> {
+    Box::new(TcpLink::connect(addr, name, None, HaltSignal::default()).expect("robot connects to the hub"))
+}
+
+fn report(label: &str, times: &mut [Duration]) -> Duration {
+    let (p50, p99) = (percentile(times, 0.5), percentile(times, 0.99));
+    println!("  {label:<22} p50 {:>7.1} us  p99 {:>7.1} us", us(p50), us(p99));
+    p50
 }
 
 fn main() {
     let hub = HubHandle::start("127.0.0.1:0", HubConfig::default()).expect("hub");
     let addr = hub.addr.to_string();
-    let frame_size = rsx::net::wire::encode(&rsx::net::wire::Frame::Msg(msg(Some("B"), "ping", 1)))
-        .unwrap()
-        .len();
+    let frame = wire::encode(&Frame::Msg(msg(Some("B"), "ping", 1))).unwrap();
 
-    // 1. Round trip.
-    let rounds = 5000;
-    let mut raw = raw_echo(rounds, frame_size);
-    let mut a = link(&addr, "A");
-    let mut b = link(&addr, "B");
-    let echo = std::thread::spawn(move || {
-        let mut n = 0;
-        while n < rounds + 100 {
-            if let Ok((Some(m), _)) = b.recv(5000) {
-                let _ = b.send(msg(Some(&m.from), "pong", n as i64));
-                n += 1;
-            } else {
-                break;
-            }
-        }
-        b
-    });
-    for _ in 0..100 {
-        a.send(msg(Some("B"), "ping", 0)).unwrap();
-        let _ = a.recv(5000).unwrap();
-    }
-    let mut hubbed = Vec::with_capacity(rounds);
-    for i in 0..rounds {
-        let t = Instant::now();
-        a.send(msg(Some("B"), "ping", i as i64)).unwrap();
-        let (m, _) = a.recv(5000).unwrap();
-        assert!(m.is_some(), "no pong");
-        hubbed.push(t.elapsed());
-    }
-    let mut b = echo.join().unwrap();
-    let (r50, r99) = (percentile(&mut raw, 0.5), percentile(&mut raw, 0.99));
-    let (h50, h99) = (percentile(&mut hubbed, 0.5), percentile(&mut hubbed, 0.99));
-    println!("round trip ({rounds} rounds, {frame_size}-byte frames)");
+    // 1. Round trips, three ways.
     println!(
-        "  raw TCP echo     p50 {:>7.1} us  p99 {:>7.1} us",
-        r50.as_secs_f64() * 1e6,
-        r99.as_secs_f64() * 1e6
+        "round trip A -> B -> A ({ROUNDS} rounds after {WARMUP} warm-up, {}-byte frames, each way through a relay)",
+        frame.len()
     );
+    let mut raw = raw_round_trips(&frame);
+    let mut hubbed = link_round_trips(tcp(&addr, "A"), tcp(&addr, "B"), "hub");
+    let broker = mosquitto();
+    let url = match rsx::net::url::parse(&format!("mqtt://127.0.0.1:{}/bench", broker.port), None) {
+        Ok(rsx::net::url::HubAddr::Mqtt(u)) => u,
+        other => panic!("bad broker URL: {other:?}"),
+    };
+    let ma = Box::new(MqttLink::connect(&url, "A", HaltSignal::default()).expect("A joins Mosquitto"));
+    let mb = Box::new(MqttLink::connect(&url, "B", HaltSignal::default()).expect("B joins Mosquitto"));
+    let mut mqtt = link_round_trips(ma, mb, "mosquitto");
+    let r50 = report("raw TCP relay", &mut raw);
+    let h50 = report("embedded hub", &mut hubbed);
+    let m50 = report("Mosquitto (QoS 1)", &mut mqtt);
+    let ratio = h50.as_secs_f64() / r50.as_secs_f64();
     println!(
-        "  through the hub  p50 {:>7.1} us  p99 {:>7.1} us   ({:.2}x raw at p50; goal <= 2x)",
-        h50.as_secs_f64() * 1e6,
-        h99.as_secs_f64() * 1e6,
-        h50.as_secs_f64() / r50.as_secs_f64()
+        "  hub / raw relay at p50: {ratio:.2}x (goal <= 1.5x: {}); hub / Mosquitto: {:.2}x (goal < 1: {})",
+        if ratio <= 1.5 { "met" } else { "MISSED" },
+        h50.as_secs_f64() / m50.as_secs_f64(),
+        if h50 < m50 { "met" } else { "MISSED" }
     );
 
-    // 2. One-way throughput.
-    let total = 200_000;
+    // 2. One-way throughput through the hub.
+    let total = 200_000usize;
+    let mut a = TcpLink::connect(&addr, "TA", None, HaltSignal::default()).expect("TA");
+    let mut b = TcpLink::connect(&addr, "TB", None, HaltSignal::default()).expect("TB");
     let counter = std::thread::spawn(move || {
-        let mut got = 0;
-        let start = Instant::now();
-        while got < total {
-            match b.recv(5000) {
-                Ok((Some(m), _)) if m.kind == "bulk" => got += 1,
+        let mut next = 0i64;
+        while (next as usize) < total {
+            match b.recv(10_000) {
+                Ok((Some(m), _)) if m.kind == "bulk" => {
+                    let n = m.data["n"].as_i64().unwrap_or(-1);
+                    assert_eq!(n, next, "message {next} is missing or out of order");
+                    next += 1;
+                }
                 Ok((Some(_), _)) => {}
-                _ => break,
+                other => panic!("throughput: {next} of {total} received, then {other:?}"),
             }
         }
-        (got, start.elapsed())
+        next as usize
     });
     let t = Instant::now();
     for i in 0..total {
-        a.send(msg(Some("B"), "bulk", i as i64)).unwrap();
+        a.send(msg(Some("TB"), "bulk", i as i64)).expect("bulk send");
     }
     let sent = t.elapsed();
-    let (got, _) = counter.join().unwrap();
+    let got = counter.join().expect("every message arrives, in order");
     let all = t.elapsed();
-    println!("one-way throughput ({total} messages A -> B)");
+    let rate = got as f64 / all.as_secs_f64();
+    println!("one-way throughput through the hub ({total} messages TA -> TB)");
     println!(
-        "  sent in {:.3} s, all {got} received in {:.3} s: {:.0} messages/s (goal >= 100000)",
+        "  sent in {:.3} s, all {got} received in order in {:.3} s: {rate:.0} messages/s (goal >= 200000: {})",
         sent.as_secs_f64(),
         all.as_secs_f64(),
-        got as f64 / all.as_secs_f64()
+        if rate >= 200_000.0 { "met" } else { "MISSED" }
     );
 
     // 3. 100 robots broadcasting.
     let robots = 100;
     let each = 20;
-    let links: Vec<TcpLink> = (0..robots).map(|i| link(&addr, &format!("R{i}"))).collect();
+    let links: Vec<TcpLink> = (0..robots)
+        .map(|i| TcpLink::connect(&addr, &format!("R{i}"), None, HaltSignal::default()).expect("robot"))
+        .collect();
     let received = Arc::new(AtomicUsize::new(0));
     let expected = robots * (robots - 1) * each;
     let t = Instant::now();
@@ -159,7 +303,7 @@ fn main() {
             let received = received.clone();
             std::thread::spawn(move || {
                 for i in 0..each {
-                    l.send(msg(None, "cast", i as i64)).unwrap();
+                    l.send(msg(None, "cast", i as i64)).expect("broadcast");
                 }
                 let mut got = 0;
                 while got < (robots - 1) * each {
@@ -178,6 +322,7 @@ fn main() {
     }
     let took = t.elapsed();
     let n = received.load(Ordering::Relaxed);
+    assert_eq!(n, expected, "broadcast deliveries went missing");
     println!("{robots} robots broadcasting {each} messages each");
     println!(
         "  {n} of {expected} deliveries in {:.3} s: {:.0} deliveries/s",

@@ -202,6 +202,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                     seed,
                     timeline: None,
                     interrupt: Some(flag),
+                    hub: None,
                 };
                 let mut out = Vec::new();
                 let mut err = Vec::new();

@@ -65,6 +65,10 @@ pub struct RunOptions {
     /// Put the simulated robot in the built-in arena when no `--world` is
     /// given (set when the program imports `world`).
     pub arena: bool,
+    /// Join the hub before the program runs, not on first use (a robot of
+    /// a real-time scenario is on the hub from its start, as in virtual
+    /// time, so a `halt` reaches it even if it never sends).
+    pub join_hub: bool,
 }
 
 /// A program's text and where it came from.
@@ -210,6 +214,9 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     };
     if opts.trace {
         interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
+    }
+    if opts.join_hub {
+        crate::stdlib::msg::join_at_start(&mut interp.host);
     }
     let result = interp.run_chunk(chunk);
     let _ = interp.host.out.flush();

@@ -71,6 +71,7 @@ impl CommonArgs {
             interrupt: None,
             args: Vec::new(),
             arena: false,
+            join_hub: false,
         }
     }
 }
@@ -147,6 +148,9 @@ pub enum Command {
         /// Draw the run as a timeline (SVG)
         #[arg(long, value_name = "FILE.svg")]
         timeline: Option<PathBuf>,
+        /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
+        #[arg(long, value_name = "URL")]
+        hub: Option<String>,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
     Nexus {
@@ -242,6 +246,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             trace,
             seed,
             timeline,
+            hub,
         } => crate::scenario::run_cli(
             &file,
             &crate::scenario::ScenarioOptions {
@@ -250,6 +255,7 @@ pub fn dispatch(cli: Cli) -> i32 {
                 seed,
                 timeline,
                 interrupt: Some(ctrl_c_flag()),
+                hub,
             },
         ),
         Command::Nexus {

@@ -5,9 +5,10 @@
 //!
 //! With `--virtual-time` the robots share one virtual clock run by a
 //! deterministic [`sched::Scheduler`]: runs are byte-identical and take
-//! milliseconds. Without it, a real hub listens on a free loopback port and
-//! every robot connects to it over TCP in real time, exactly as separate
-//! `rsx run --hub` processes would.
+//! milliseconds. Without it ([`real`]), a real hub listens on a free
+//! loopback port (or `--hub mqtt://…` names a broker) and every robot
+//! connects to it in real time, exactly as separate `rsx run --hub`
+//! processes would.
 //!
 //! ```toml
 //! name = "three agents"
@@ -23,6 +24,7 @@
 //! ```
 
 pub mod link;
+pub mod real;
 pub mod sched;
 pub mod timeline;
 
@@ -77,6 +79,8 @@ pub struct ScenarioOptions {
     pub seed: Option<u64>,
     pub timeline: Option<PathBuf>,
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// Real time only: the MQTT broker to use instead of an embedded hub.
+    pub hub: Option<String>,
 }
 
 /// Reads and checks a scenario file; paths become relative to its folder.
@@ -401,150 +405,6 @@ fn summary_code(codes: &[i32]) -> i32 {
     }
 }
 
-/// Runs a scenario in real time: a hub on a free loopback port, each robot
-/// on its own thread connecting over TCP. Output lines are prefixed with the
-/// robot's name as they come.
-pub fn run_real(s: &ScenarioFile, opts: &ScenarioOptions, err: &mut dyn Write) -> i32 {
-    let prepared = match prepare(s, opts) {
-        Ok(p) => p,
-        Err(m) => {
-            let _ = writeln!(err, "error: {m}");
-            return EXIT_USAGE;
-        }
-    };
-    let record: crate::net::hub::MessageLog = Default::default();
-    let hub_config = crate::net::hub::HubConfig {
-        record: Some(record.clone()),
-        ..Default::default()
-    };
-    let hub = match crate::net::hub::HubHandle::start("127.0.0.1:0", hub_config) {
-        Ok(h) => h,
-        Err(m) => {
-            let _ = writeln!(err, "error: {m}");
-            return EXIT_ERROR;
-        }
-    };
-    let addr = hub.addr.to_string();
-    let names: Vec<String> = prepared.iter().map(|p| p.name.clone()).collect();
-    let width = prepared.iter().map(|p| p.name.len()).max().unwrap_or(2);
-    let mut handles = Vec::new();
-    for p in prepared {
-        let addr = addr.clone();
-        let interrupt = opts.interrupt.clone();
-        let spawned = std::thread::Builder::new()
-            .stack_size(crate::cli::STACK_SIZE)
-            .spawn(move || {
-                let name = p.name.clone();
-                let mut o = p.opts.clone();
-                o.hub = Some(addr);
-                o.interrupt = interrupt;
-                let sinks = crate::sink::Sinks {
-                    out: Box::new(PrefixedLines::new(format!("{name:<width$}  "), false)),
-                    err: Box::new(PrefixedLines::new(format!("{name:<width$}  "), true)),
-                    emit: Box::new(std::io::sink()),
-                    trace: Box::new(PrefixedLines::new(format!("{name:<width$}  | "), true)),
-                    color: false,
-                };
-                run::run_program(&p.program, &o, sinks)
-            });
-        if let Ok(h) = spawned {
-            handles.push(h);
-        }
-    }
-    let codes: Vec<i32> = handles
-        .into_iter()
-        .map(|h| h.join().unwrap_or(EXIT_ERROR))
-        .collect();
-    hub.stop();
-    if let Some(path) = &opts.timeline {
-        let log = record.lock().map(|l| l.clone()).unwrap_or_default();
-        let events = real_events(&log, &names, &codes);
-        let svg = timeline::render(&events, &names, s.name.as_deref().unwrap_or("scenario"));
-        if let Err(e) = crate::fsutil::write_atomic(path, svg.as_bytes()) {
-            let _ = writeln!(err, "error: cannot write {}: {e}", path.display());
-            return EXIT_ERROR;
-        }
-    }
-    summary_code(&codes)
-}
-
-/// Timeline events of a real-time run, from the hub's record: the messages
-/// at their senders' robot times, and each robot's end at its last message
-/// (the hub does not see waits).
-fn real_events(
-    log: &[(crate::net::wire::Message, Vec<String>)],
-    names: &[String],
-    codes: &[i32],
-) -> Vec<Event> {
-    let index = |n: &str| names.iter().position(|x| x == n);
-    let mut last = vec![0i64; names.len()];
-    let mut events = Vec::new();
-    for (msg, receivers) in log {
-        if let Some(i) = index(&msg.from) {
-            last[i] = last[i].max(msg.time);
-        }
-        events.push(Event::Sent {
-            time: msg.time,
-            msg: msg.clone(),
-            to: receivers.iter().filter_map(|r| index(r)).collect(),
-        });
-    }
-    for (robot, code) in codes.iter().enumerate() {
-        events.push(Event::Finished {
-            time: last.get(robot).copied().unwrap_or(0),
-            robot,
-            code: *code,
-            reason: None,
-        });
-    }
-    events
-}
-
-/// Writes whole lines to stdout or stderr with a prefix.
-struct PrefixedLines {
-    prefix: String,
-    to_err: bool,
-    buf: Vec<u8>,
-}
-
-impl PrefixedLines {
-    fn new(prefix: String, to_err: bool) -> PrefixedLines {
-        PrefixedLines {
-            prefix,
-            to_err,
-            buf: Vec::new(),
-        }
-    }
-
-    fn emit(&self, line: &[u8]) {
-        let text = format!("{}{}\n", self.prefix, String::from_utf8_lossy(line));
-        if self.to_err {
-            let _ = std::io::stderr().write_all(text.as_bytes());
-        } else {
-            let _ = std::io::stdout().write_all(text.as_bytes());
-        }
-    }
-}
-
-impl Write for PrefixedLines {
-    fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
-        self.buf.extend_from_slice(data);
-        while let Some(i) = self.buf.iter().position(|&b| b == b'\n') {
-            let line: Vec<u8> = self.buf.drain(..=i).collect();
-            self.emit(&line[..line.len() - 1]);
-        }
-        Ok(data.len())
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        if !self.buf.is_empty() {
-            let line = std::mem::take(&mut self.buf);
-            self.emit(&line);
-        }
-        Ok(())
-    }
-}
-
 /// `rsx scenario`: returns the exit code.
 pub fn run_cli(path: &Path, opts: &ScenarioOptions) -> i32 {
     let s = match load(path) {
@@ -560,6 +420,6 @@ pub fn run_cli(path: &Path, opts: &ScenarioOptions) -> i32 {
         run_virtual(&s, opts, &mut out, &mut err)
     } else {
         let mut err = std::io::stderr();
-        run_real(&s, opts, &mut err)
+        real::run_real(&s, opts, Box::new(std::io::stdout()), &mut err)
     }
 }

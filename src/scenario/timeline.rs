@@ -48,6 +48,99 @@ fn field(data: &serde_json::Value, key: &str) -> String {
     }
 }
 
+/// Message labels placed so far, to keep new ones off them.
+#[derive(Default)]
+struct Labels {
+    boxes: Vec<(f64, f64, f64)>,
+}
+
+impl Labels {
+    /// A baseline between `top` and `bottom` where a label `w` wide at `x`
+    /// covers no other label, if there is one.
+    fn place(&mut self, x: f64, w: f64, top: f64, bottom: f64) -> Option<f64> {
+        let mut y = top;
+        while y <= bottom {
+            let free = self
+                .boxes
+                .iter()
+                .all(|(bx, by, bw)| (by - y).abs() >= 11.0 || x + w <= *bx || *bx + bw <= x);
+            if free {
+                self.boxes.push((x, y, w));
+                return Some(y);
+            }
+            y += 11.0;
+        }
+        None
+    }
+}
+
+/// The colour of a message's arrow.
+fn arrow_color(kind: &str, directed: bool) -> &'static str {
+    match kind {
+        "halt" | "task_failure" => "#d9534f",
+        "warning" => "#e08e0b",
+        "position" => "#7a7a7a",
+        _ if directed => "#222",
+        _ => "#555",
+    }
+}
+
+/// What the marks mean, along the bottom.
+fn legend(s: &mut String, y: f64) {
+    enum Mark {
+        Bar(&'static str),
+        Hatch,
+        Arrow(&'static str),
+        Dot(&'static str),
+    }
+    let items = [
+        (Mark::Bar("#4a90d9"), "task", 60.0),
+        (Mark::Bar("#d9534f"), "failed task", 90.0),
+        (Mark::Bar("#999"), "unfinished task", 110.0),
+        (Mark::Hatch, "waiting for a message", 150.0),
+        (Mark::Arrow("#222"), "message", 80.0),
+        (Mark::Arrow("#d9534f"), "failure / halt", 105.0),
+        (Mark::Arrow("#e08e0b"), "warning", 75.0),
+        (Mark::Arrow("#7a7a7a"), "position", 75.0),
+        (Mark::Dot("#2e7d32"), "finished", 75.0),
+        (Mark::Dot("#d9534f"), "stopped", 70.0),
+    ];
+    let mut x = LEFT;
+    for (mark, text, width) in items {
+        let _ = match mark {
+            Mark::Bar(c) => write!(
+                s,
+                r#"<rect x="{x:.1}" y="{y:.1}" width="14" height="10" rx="2" fill="{c}" opacity="0.85"/>"#
+            ),
+            Mark::Hatch => write!(
+                s,
+                r##"<rect x="{x:.1}" y="{y:.1}" width="14" height="10" fill="url(#hatch)" stroke="#aaa"/>"##
+            ),
+            Mark::Arrow(c) => write!(
+                s,
+                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{c}" stroke-width="1.5" marker-end="url(#arrow)"/>"#,
+                x + 7.0,
+                y - 2.0,
+                x + 7.0,
+                y + 11.0
+            ),
+            Mark::Dot(c) => write!(
+                s,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="5" fill="{c}"/>"#,
+                x + 7.0,
+                y + 5.0
+            ),
+        };
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#333">{text}</text>"##,
+            x + 18.0,
+            y + 9.0
+        );
+        x += width;
+    }
+}
+
 pub fn render(events: &[Event], names: &[String], title: &str) -> String {
     let end = events
         .iter()
@@ -61,7 +154,7 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
     let plot = WIDTH - LEFT - RIGHT;
     let x = |t: i64| LEFT + (t as f64 / end as f64) * plot;
     let lane_y = |i: usize| TOP + i as f64 * LANE;
-    let height = TOP + names.len() as f64 * LANE + 40.0;
+    let height = TOP + names.len() as f64 * LANE + 62.0;
     let index = |name: &str| names.iter().position(|n| n == name);
 
     // Tasks from their start and end messages.
@@ -163,68 +256,120 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
             );
         }
     }
-    // Tasks.
+    // Tasks: the bar with its type and id; a label that does not fit in a
+    // short bar goes beside it, in dark text.
     for task in &tasks {
         let (stop, color) = match task.end {
             Some((t, true)) => (t, "#4a90d9"),
             Some((t, false)) => (t, "#d9534f"),
             None => (end, "#999"),
         };
-        let y = lane_y(task.robot) + 10.0;
-        let w = (x(stop) - x(task.start)).max(2.0);
+        let y = lane_y(task.robot) + 8.0;
+        let w = (x(stop) - x(task.start)).max(3.0);
+        let label = if task.id.is_empty() || task.id == task.kind {
+            task.kind.clone()
+        } else {
+            format!("{} {}", task.kind, task.id)
+        };
+        let fits = label.chars().count() as f64 * 6.0 + 6.0 <= w;
+        let (tx, fill) = if fits {
+            (x(task.start) + 3.0, "white")
+        } else {
+            (x(task.start) + w + 3.0, "#1f3b5c")
+        };
         let _ = writeln!(
             s,
-            r#"<rect x="{:.1}" y="{y:.1}" width="{w:.1}" height="14" rx="3" fill="{color}" opacity="0.85"><title>{} {} ({} ms)</title></rect><text x="{:.1}" y="{:.1}" font-size="10" fill="white">{}</text>"#,
+            r#"<rect x="{:.1}" y="{y:.1}" width="{w:.1}" height="14" rx="3" fill="{color}" opacity="0.85"><title>{} {} ({} ms)</title></rect><text x="{tx:.1}" y="{:.1}" font-size="10" fill="{fill}">{}</text>"#,
             x(task.start),
             esc(&task.kind),
             esc(&task.id),
             stop - task.start,
-            x(task.start) + 3.0,
             y + 11.0,
-            esc(&task.kind)
+            esc(&label)
         );
     }
-    // Messages.
+    // Messages: an arrow from the sender's lane to each receiver's, at the
+    // moment it was sent (deliveries are instant: the arrows are vertical).
+    let mut labels = Labels::default();
+    let mut wanted = Vec::new();
     for e in events {
         if let Event::Sent { time, msg, to } = e {
             let Some(from) = index(&msg.from) else { continue };
+            let x0 = x(*time);
+            let color = arrow_color(&msg.kind, msg.to.is_some());
+            let y_from = lane_y(from) + LANE / 2.0;
             for &target in to {
-                let (x0, y0) = (x(*time), lane_y(from) + LANE / 2.0);
                 let y1 = lane_y(target) + LANE / 2.0;
-                let (y0, y1) = if y1 > y0 {
-                    (y0 + 3.0, y1 - 3.0)
+                let (y0, y1) = if y1 > y_from {
+                    (y_from + 3.0, y1 - 3.0)
                 } else {
-                    (y0 - 3.0, y1 + 3.0)
-                };
-                let color = match msg.kind.as_str() {
-                    "halt" | "task_failure" => "#d9534f",
-                    "warning" => "#f0ad4e",
-                    _ => "#333",
+                    (y_from - 3.0, y1 + 3.0)
                 };
                 let _ = writeln!(
                     s,
-                    r#"<line x1="{x0:.1}" y1="{y0:.1}" x2="{:.1}" y2="{y1:.1}" stroke="{color}" stroke-width="1.2" marker-end="url(#arrow)" opacity="{}"><title>{} → {}: {} at {} ms</title></line>"#,
-                    x0 + 4.0,
-                    if msg.to.is_some() { "0.9" } else { "0.45" },
+                    r#"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x0:.1}" y2="{y1:.1}" stroke="{color}" stroke-width="1.2" marker-end="url(#arrow)" opacity="{}"><title>{} → {}: {} at {} ms</title></line>"#,
+                    if msg.to.is_some() { "0.9" } else { "0.55" },
                     esc(&msg.from),
                     esc(&names[target]),
                     esc(&msg.kind),
                     time
                 );
             }
+            if let Some(&near) = to.iter().min_by_key(|t| t.abs_diff(from)) {
+                let (lo, hi) = if near > from {
+                    (y_from, lane_y(near) + LANE / 2.0)
+                } else {
+                    (lane_y(near) + LANE / 2.0, y_from)
+                };
+                // Directed messages are labelled first, then task events,
+                // then the rest (periodic reports last).
+                let rank = match msg.kind.as_str() {
+                    _ if msg.to.is_some() => 0,
+                    "halt" | "task_failure" | "warning" => 0,
+                    "task_start" | "task_complete" => 1,
+                    "position" => 3,
+                    _ => 2,
+                };
+                wanted.push((rank, x0, lo, hi, msg.kind.clone(), color));
+            }
         }
     }
-    // Ends.
+    // One label per arrow fan where it fits between the lanes without
+    // covering another; dense runs (periodic reports) thin out by
+    // themselves.
+    wanted.sort_by_key(|w| w.0);
+    for (_, x0, lo, hi, kind, color) in wanted {
+        let w = kind.chars().count() as f64 * 5.2 + 4.0;
+        let lx = (x0 + 3.0).min(WIDTH - RIGHT - w);
+        if let Some(ly) = labels.place(lx, w, lo + 12.0, hi - 4.0) {
+            let _ = writeln!(
+                s,
+                r#"<text x="{lx:.1}" y="{ly:.1}" font-size="9" fill="{color}">{}</text>"#,
+                esc(&kind)
+            );
+        }
+    }
+    // Ends: where each robot's program ended.
     for e in events {
         if let Event::Finished {
             time, robot, code, ..
         } = e
         {
             let (cx, cy) = (x(*time), lane_y(*robot) + LANE / 2.0);
-            let color = if *code == 0 { "#2e7d32" } else { "#d9534f" };
-            let _ = writeln!(s, r#"<circle cx="{cx:.1}" cy="{cy:.1}" r="5" fill="{color}"/>"#);
+            let (color, what) = if *code == 0 {
+                ("#2e7d32", "finished")
+            } else {
+                ("#d9534f", "stopped")
+            };
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{cx:.1}" cy="{cy:.1}" r="5" fill="{color}"><title>{} {what} at {:.3} s</title></circle>"#,
+                esc(&names[*robot]),
+                *time as f64 / 1000.0
+            );
         }
     }
+    legend(&mut s, height - 22.0);
     s.push_str("</svg>\n");
     s
 }

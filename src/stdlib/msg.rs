@@ -129,6 +129,12 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
     Ok(())
 }
 
+/// Joins the default hub before the program runs (a robot of a real-time
+/// scenario); a failure is left for the program's first message to report.
+pub fn join_at_start(it: &mut Host) {
+    let _ = connect(it, None, Span::default());
+}
+
 /// The messenger, connecting to the default hub on first use.
 fn net(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
     it.robot

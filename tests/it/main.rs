@@ -9,6 +9,7 @@ mod nesting;
 mod net_faults;
 mod net_hub;
 mod net_process;
+mod net_scenario;
 mod nexus_interop;
 mod nexus_replay;
 mod nexus_server;
