@@ -384,12 +384,18 @@ impl Link for TcpLink {
 
     fn send(&mut self, mut msg: Message) -> Result<(), String> {
         msg.from = self.shared.name.clone();
-        if let Some(to) = &msg.to {
-            if self.connected() {
+        if let Some(to) = msg.to.clone() {
+            let known = {
                 let d = lock(&self.shared.dir);
-                if !d.connected.contains(to) && !d.declared.contains(to) && *to != self.shared.name {
+                d.connected.contains(&to) || d.declared.contains(&to) || to == self.shared.name
+            };
+            // Not in the directory: it may have joined a moment ago (its
+            // presence not read yet), so ask the hub before calling it absent.
+            if !known && self.connected() {
+                if self.query(&to)?.is_none() {
                     return Err(format!("no robot named {to} is connected"));
                 }
+                lock(&self.shared.dir).connected.insert(to);
             }
         }
         self.shared.write(&Frame::Msg(msg.clone()))?;

@@ -821,6 +821,14 @@ impl Link for MqttLink {
             ));
         }
         let qos = qos_of(&msg.kind);
+        if let Some(to) = &msg.to {
+            // A robot that joined a moment ago: its presence may still be
+            // on the way.
+            let deadline = Instant::now() + Duration::from_millis(300);
+            while !sh.online(to) && !sh.declared(to) && *to != sh.name && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+        }
         sh.board.note(&msg);
         let topic = match &msg.to {
             None => sh.topics.all(),
