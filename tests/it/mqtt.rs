@@ -125,7 +125,7 @@ fn robots_reconnect_after_a_broker_restart_and_lose_no_qos1_message() {
     let sender = program(
         &dir,
         "s.rsx",
-        "import msg\nwinsock()\nprint(\"ready\")\nlet sent = []\nlet failed = 0\nfor i = 0 to 79 do\n  try\n    msg.send(\"R\", \"m\", i)\n    push(sent, i)\n  catch e\n    failed = failed + 1\n  end\n  synchronize(40)\nend\nlet told = false\nwhile not told do\n  try\n    msg.send(\"R\", \"done\", nil)\n    told = true\n  catch e\n    synchronize(200)\n  end\nend\nprint(sent)\nprint(\"failed\", failed)\n",
+        "import msg\nwinsock()\nprint(\"ready\")\nlet sent = []\nlet failed = 0\nfor i = 0 to 399 do\n  try\n    msg.send(\"R\", \"m\", i)\n    push(sent, i)\n  catch e\n    failed = failed + 1\n  end\n  synchronize(8)\nend\nlet told = false\nwhile not told do\n  try\n    msg.send(\"R\", \"done\", nil)\n    told = true\n  catch e\n    synchronize(200)\n  end\nend\nprint(sent)\nprint(\"failed\", failed)\n",
     );
     let mut r = robot_with("R", &url, &receiver, &[]);
     let mut rout = BufReader::new(r.stdout.take().unwrap());
@@ -144,9 +144,9 @@ fn robots_reconnect_after_a_broker_restart_and_lose_no_qos1_message() {
     assert_eq!((cs, cr), (0, 0), "S: {es}\nR: {er}");
     let sent = numbers(s_rest.lines().next().unwrap_or(""));
     let got = numbers(r_rest.lines().next().unwrap_or(""));
-    assert!(sent.len() >= 40, "the sender sent too little: {s_rest}");
+    assert!(sent.len() >= 200, "the sender sent too little: {s_rest}");
     assert!(
-        sent.iter().any(|i| *i > 60),
+        sent.iter().any(|i| *i > 300),
         "nothing sent after the restart: {s_rest}"
     );
     let missing: Vec<i64> = sent.iter().filter(|i| !got.contains(i)).copied().collect();
@@ -293,4 +293,119 @@ fn credentials_come_from_the_environment_and_are_never_shown() {
     );
     assert!(all.contains("wrong user name or password"), "{all}");
     assert!(!all.contains("wrong-pw"), "{all}");
+}
+
+/// A CA and a server certificate for `localhost` / 127.0.0.1, made with
+/// the openssl command-line tool.
+fn make_certs(dir: &std::path::Path) {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new("openssl")
+            .args(args)
+            .current_dir(dir)
+            .output()
+            .expect("openssl runs");
+        assert!(
+            out.status.success(),
+            "openssl {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&[
+        "req",
+        "-x509",
+        "-newkey",
+        "rsa:2048",
+        "-nodes",
+        "-keyout",
+        "ca.key",
+        "-out",
+        "ca.pem",
+        "-days",
+        "2",
+        "-subj",
+        "/CN=rsx test CA",
+    ]);
+    run(&[
+        "req",
+        "-newkey",
+        "rsa:2048",
+        "-nodes",
+        "-keyout",
+        "server.key",
+        "-out",
+        "server.csr",
+        "-subj",
+        "/CN=localhost",
+    ]);
+    std::fs::write(dir.join("san.ext"), "subjectAltName=DNS:localhost,IP:127.0.0.1\n").unwrap();
+    run(&[
+        "x509",
+        "-req",
+        "-in",
+        "server.csr",
+        "-CA",
+        "ca.pem",
+        "-CAkey",
+        "ca.key",
+        "-CAcreateserial",
+        "-out",
+        "server.pem",
+        "-days",
+        "2",
+        "-extfile",
+        "san.ext",
+    ]);
+}
+
+#[test]
+fn mqtts_checks_the_broker_against_the_given_ca() {
+    let certs = tempfile::tempdir().unwrap();
+    make_certs(certs.path());
+    let c = certs.path();
+    let broker = Broker::start_with(&format!(
+        "allow_anonymous true\ncafile {}\ncertfile {}\nkeyfile {}\n",
+        c.join("ca.pem").display(),
+        c.join("server.pem").display(),
+        c.join("server.key").display()
+    ));
+    let url = format!("mqtts://localhost:{}/tls", broker.port);
+    let dir = tempfile::tempdir().unwrap();
+    let b = program(
+        &dir,
+        "b.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nprint(msg.recv(10000).data)\n",
+    );
+    let a = program(
+        &dir,
+        "a.rsx",
+        "import msg\nprint(winsock())\nprint(msg.last_error())\nmsg.send(\"B\", \"n\", 7)\n",
+    );
+    let with_ca = |name: &str, p: &std::path::PathBuf| {
+        rsx()
+            .args(["run", "--robot", name, "--hub", &url])
+            .arg(p)
+            .env("RSX_MQTT_CA", c.join("ca.pem"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let mut rb = with_ca("B", &b);
+    let mut bout = BufReader::new(rb.stdout.take().unwrap());
+    assert_eq!(read_line(&mut bout), "up\n");
+    let (code, out, err) = finish(with_ca("A", &a), Duration::from_secs(20));
+    assert_eq!((code, out.as_str()), (0, "true\nnil\n"), "{err}");
+    let (code, _, err) = finish(rb, Duration::from_secs(20));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(read_line(&mut bout), "7\n");
+    // Without the CA the broker's certificate is not trusted.
+    let out = rsx()
+        .args(["run", "--robot", "C", "--hub", &url])
+        .arg(&a)
+        .env_remove("RSX_MQTT_CA")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("false\n"), "{text}");
+    assert!(text.contains("TLS") || text.contains("certificate"), "{text}");
 }

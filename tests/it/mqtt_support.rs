@@ -80,13 +80,22 @@ impl Broker {
     }
 
     fn launch(&mut self) {
+        // Run as root, Mosquitto would become the `mosquitto` user, which
+        // cannot read this test's private folder.
+        let as_root = std::fs::read_to_string("/proc/self/status")
+            .map(|s| {
+                s.lines()
+                    .any(|l| l.starts_with("Uid:") && l.split_whitespace().nth(1) == Some("0"))
+            })
+            .unwrap_or(false);
+        let user = if as_root { "user root\n" } else { "" };
         let conf = self.dir.path().join("mosquitto.conf");
         let data = self.dir.path().join("data");
         std::fs::create_dir_all(&data).unwrap();
         std::fs::write(
             &conf,
             format!(
-                "listener {} 127.0.0.1\npersistence true\npersistence_location {}/\nautosave_interval 1\nlog_dest stderr\nlog_type error\nlog_type warning\n{}",
+                "{user}listener {} 127.0.0.1\npersistence true\npersistence_location {}/\nautosave_interval 1\nlog_dest stderr\nlog_type error\nlog_type warning\n{}",
                 self.port,
                 data.display(),
                 self.extra
