@@ -190,7 +190,7 @@ fn mosquitto() -> Mosquitto {
     let conf = dir.path().join("m.conf");
     std::fs::write(
         &conf,
-        format!("listener {port} 127.0.0.1\nallow_anonymous true\n"),
+        format!("listener {port} 127.0.0.1\nallow_anonymous true\nset_tcp_nodelay true\n"),
     )
     .unwrap();
     let child = Command::new(exe)

@@ -824,7 +824,7 @@ impl Link for MqttLink {
         if let Some(to) = &msg.to {
             // A robot that joined a moment ago: its presence may still be
             // on the way.
-            let deadline = Instant::now() + Duration::from_millis(300);
+            let deadline = Instant::now() + Duration::from_secs(1);
             while !sh.online(to) && !sh.declared(to) && *to != sh.name && Instant::now() < deadline {
                 std::thread::sleep(Duration::from_millis(5));
             }

@@ -71,6 +71,10 @@ impl Link for SimLink {
         Ok(())
     }
 
+    fn busy(&self, robot: &str) -> Option<crate::net::tasks::Busy> {
+        self.sched.tasks.busy(robot)
+    }
+
     fn close(&mut self) {}
 }
 

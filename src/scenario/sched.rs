@@ -64,6 +64,9 @@ struct Inner {
 pub struct Scheduler {
     inner: Mutex<Inner>,
     turn: Condvar,
+    /// Which robots are busy with a task, from every message sent (for
+    /// `start()` on a busy robot).
+    pub tasks: crate::net::tasks::TaskBoard,
 }
 
 impl Scheduler {
@@ -81,6 +84,7 @@ impl Scheduler {
                 events: Vec::new(),
             }),
             turn: Condvar::new(),
+            tasks: Default::default(),
         }
     }
 
@@ -198,6 +202,7 @@ impl Scheduler {
         let mut inner = self.lock();
         msg.from = inner.names[id].clone();
         msg.time = inner.now;
+        self.tasks.note(&msg);
         let targets: Vec<usize> = match &msg.to {
             Some(name) => match inner.names.iter().position(|n| n == name) {
                 Some(t) if inner.states[t] != State::Done => vec![t],

@@ -409,3 +409,31 @@ fn mqtts_checks_the_broker_against_the_given_ca() {
     assert!(text.starts_with("false\n"), "{text}");
     assert!(text.contains("TLS") || text.contains("certificate"), "{text}");
 }
+
+#[test]
+fn two_links_in_one_process_talk_at_once_after_joining() {
+    use rsx::net::link::Link;
+    use rsx::net::mqtt::MqttLink;
+    let broker = Broker::start();
+    let url = match rsx::net::url::parse(&broker.url("pair", ""), None).unwrap() {
+        rsx::net::url::HubAddr::Mqtt(u) => u,
+        other => panic!("{other:?}"),
+    };
+    let halt = rsx::net::HaltSignal::default();
+    let mut a = MqttLink::connect(&url, "A", halt.clone()).unwrap();
+    let mut b = MqttLink::connect(&url, "B", halt).unwrap();
+    for i in 0..50 {
+        let m = rsx::net::wire::Message {
+            from: String::new(),
+            to: Some("B".into()),
+            kind: "ping".into(),
+            data: serde_json::json!(i),
+            time: 0,
+        };
+        a.send(m).unwrap();
+        let (got, _) = b.recv(5000).unwrap();
+        let got = got.expect("a ping");
+        assert_eq!((got.from.as_str(), got.data.as_i64()), ("A", Some(i)));
+    }
+    assert!(a.connected() && b.connected());
+}

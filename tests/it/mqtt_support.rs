@@ -95,7 +95,7 @@ impl Broker {
         std::fs::write(
             &conf,
             format!(
-                "{user}listener {} 127.0.0.1\npersistence true\npersistence_location {}/\nautosave_interval 1\nlog_dest stderr\nlog_type error\nlog_type warning\n{}",
+                "{user}listener {} 127.0.0.1\nset_tcp_nodelay true\npersistence true\npersistence_location {}/\nautosave_interval 1\nlog_dest stderr\nlog_type error\nlog_type warning\n{}",
                 self.port,
                 data.display(),
                 self.extra
