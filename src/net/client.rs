@@ -92,6 +92,16 @@ struct Shared {
     /// What this robot offered (offered again after a reconnect).
     offered: Mutex<Option<Tasks>>,
     board: TaskBoard,
+    /// The current connection's read side, `None` while down. The program
+    /// reads it itself while it waits in `recv` (no hand-over between
+    /// threads on the way in); the background reader reads it otherwise.
+    rd: Mutex<Option<Reader>>,
+    in_recv: AtomicBool,
+    turn_m: Mutex<()>,
+    turn: Condvar,
+    born: Instant,
+    /// When the hub was last heard, ms after `born`.
+    last_heard: std::sync::atomic::AtomicU64,
 }
 
 impl Shared {
@@ -171,76 +181,180 @@ impl Shared {
         reader
             .set_read_timeout(Some(SILENCE))
             .map_err(|e| e.to_string())?;
+        let peeker = reader.try_clone().map_err(|e| e.to_string())?;
         {
             let mut d = lock(&self.dir);
             d.connected = robots.into_iter().collect();
             d.declared = declared.into_iter().collect();
         }
+        self.heard();
+        *lock(&self.rd) = Some(Reader {
+            buf: std::io::BufReader::with_capacity(64 * 1024, reader),
+            current: Some(SILENCE),
+        });
         *lock(&self.writer) = Some(writer);
         self.up.store(true, Ordering::SeqCst);
         if let Some(tasks) = lock(&self.offered).clone() {
             self.write(&Frame::Offer { tasks })?;
         }
-        Ok(reader)
+        Ok(peeker)
     }
 
-    /// Reads frames until the connection ends; returns why.
-    fn read_until_lost(&self, stream: &mut TcpStream) -> String {
+    /// Handles one frame that is not a message; `Err` when it ends the
+    /// connection.
+    fn control(&self, frame: Frame) -> Result<(), String> {
+        match frame {
+            Frame::Directory {
+                robot,
+                connected,
+                tasks,
+            } => {
+                lock(&self.answers).push_back((robot, connected, tasks));
+                self.answered.notify_all();
+            }
+            Frame::Presence { robot, joined, .. } => {
+                let mut d = lock(&self.dir);
+                if joined {
+                    d.connected.insert(robot);
+                } else {
+                    self.board.gone(&robot);
+                    d.connected.remove(&robot);
+                }
+            }
+            Frame::Undelivered { reason, .. } => self.set_error(reason),
+            Frame::Error { reason } => {
+                // A message to a robot that is not there (an older hub, or
+                // it left just now): not fatal.
+                if reason.starts_with("no robot named") {
+                    self.set_error(reason);
+                } else {
+                    return Err(format!("the hub said: {reason}"));
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Reads the next frame from the connection, waiting up to `wait` for
+    /// its first byte (the rest of a frame, written in one piece, follows
+    /// at once). `Ok(None)`: nothing came in time.
+    fn read_next(&self, r: &mut Reader, wait: Duration) -> Result<Option<(Frame, usize)>, String> {
+        use std::io::BufRead;
+        if r.buf.buffer().is_empty() {
+            r.timeout(wait.clamp(Duration::from_millis(1), SILENCE));
+            match r.buf.fill_buf() {
+                Ok([]) => return Err("the hub closed the connection".into()),
+                Ok(_) => {}
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                    ) =>
+                {
+                    if self.silent_for() >= SILENCE {
+                        return Err(io_reason(&e, "read"));
+                    }
+                    return Ok(None);
+                }
+                Err(e) => return Err(io_reason(&e, "read")),
+            }
+        }
+        r.timeout(SILENCE);
+        let got = read_sized(&mut r.buf)?.ok_or_else(|| "the hub closed the connection".to_string())?;
+        self.heard();
+        Ok(Some(got))
+    }
+
+    /// How long the hub has said nothing.
+    fn silent_for(&self) -> Duration {
+        let last = self.last_heard.load(Ordering::Relaxed);
+        Duration::from_millis(
+            self.born.elapsed().as_millis() as u64 - last.min(self.born.elapsed().as_millis() as u64),
+        )
+    }
+
+    fn heard(&self) {
+        self.last_heard
+            .store(self.born.elapsed().as_millis() as u64, Ordering::Relaxed);
+    }
+
+    /// The background reader of one connection: it reads only while the
+    /// program is not itself reading in `recv`, queues messages in the
+    /// inbox, and returns why the connection ended.
+    fn read_in_background(&self, peeker: &TcpStream) -> String {
         loop {
-            let frame = match read_sized(stream) {
-                Ok(Some(f)) => f,
-                Ok(None) => return "the hub closed the connection".into(),
-                Err(e) => return e,
+            {
+                let mut g = lock(&self.turn_m);
+                while self.in_recv.load(Ordering::SeqCst) && !self.closing.load(Ordering::SeqCst) {
+                    g = self
+                        .turn
+                        .wait_timeout(g, Duration::from_millis(500))
+                        .map(|(g, _)| g)
+                        .unwrap_or_else(|e| e.into_inner().0);
+                }
+            }
+            if self.closing.load(Ordering::SeqCst) {
+                return "closed".into();
+            }
+            let buffered = match lock(&self.rd).as_ref() {
+                None => return "the connection ended".into(),
+                Some(r) => !r.buf.buffer().is_empty(),
             };
-            match frame {
-                (Frame::Msg(m), size) => {
+            if !buffered {
+                // Wait for data without taking it (the program may read it).
+                let mut one = [0u8; 1];
+                match peeker.peek(&mut one) {
+                    Ok(0) => {}
+                    Ok(_) => {}
+                    Err(e)
+                        if matches!(
+                            e.kind(),
+                            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                        ) =>
+                    {
+                        if !self.in_recv.load(Ordering::SeqCst) && self.silent_for() >= SILENCE {
+                            return io_reason(&e, "read");
+                        }
+                        continue;
+                    }
+                    Err(e) => return io_reason(&e, "read"),
+                }
+                if self.in_recv.load(Ordering::SeqCst) {
+                    continue;
+                }
+            }
+            let mut guard = lock(&self.rd);
+            let Some(r) = guard.as_mut() else {
+                return "the connection ended".into();
+            };
+            match self.read_next(r, SILENCE) {
+                Ok(Some((Frame::Msg(m), size))) => {
+                    drop(guard);
                     self.board.note(&m);
-                    let pushed = self.inbox.push(m, size);
-                    if !pushed {
+                    if !self.inbox.push(m, size) {
                         return "closed".into();
                     }
                 }
-                (
-                    Frame::Directory {
-                        robot,
-                        connected,
-                        tasks,
-                    },
-                    _,
-                ) => {
-                    lock(&self.answers).push_back((robot, connected, tasks));
-                    self.answered.notify_all();
-                }
-                (Frame::Presence { robot, joined, .. }, _) => {
-                    let mut d = lock(&self.dir);
-                    if joined {
-                        d.connected.insert(robot);
-                    } else {
-                        self.board.gone(&robot);
-                        d.connected.remove(&robot);
+                Ok(Some((frame, _))) => {
+                    drop(guard);
+                    if let Err(e) = self.control(frame) {
+                        return e;
                     }
                 }
-                (Frame::Undelivered { reason, .. }, _) => self.set_error(reason),
-                (Frame::Error { reason }, _) => {
-                    // A message to a robot that is not there (an older hub,
-                    // or it left just now): not fatal.
-                    if reason.starts_with("no robot named") {
-                        self.set_error(reason);
-                        continue;
-                    }
-                    return format!("the hub said: {reason}");
-                }
-                _ => {}
+                Ok(None) => {}
+                Err(e) => return e,
             }
         }
     }
 
     fn down(&self, reason: &str) {
-        self.up.store(false, Ordering::SeqCst);
+        let was_up = self.up.swap(false, Ordering::SeqCst);
         if let Some(s) = lock(&self.writer).take() {
             let _ = s.shutdown(Shutdown::Both);
         }
-        if !self.closing.load(Ordering::SeqCst) {
+        *lock(&self.rd) = None;
+        if was_up && !self.closing.load(Ordering::SeqCst) {
             let msg = format!("No connection: {reason}");
             self.set_error(msg.clone());
             self.inbox.lost(msg);
@@ -262,8 +376,7 @@ impl Shared {
 }
 
 /// Reads one frame and its size on the wire.
-fn read_sized(r: &mut TcpStream) -> Result<Option<(Frame, usize)>, String> {
-    use std::io::Read;
+fn read_sized(r: &mut impl std::io::Read) -> Result<Option<(Frame, usize)>, String> {
     let mut prefix = [0u8; 4];
     match r.read_exact(&mut prefix) {
         Ok(()) => {}
@@ -276,11 +389,11 @@ fn read_sized(r: &mut TcpStream) -> Result<Option<(Frame, usize)>, String> {
     wire::decode(&body).map(|f| Some((f, n + 4)))
 }
 
-/// The session: read until the connection is lost, then reconnect with
-/// backoff, until the link is closed.
-fn session(shared: Arc<Shared>, mut reader: TcpStream) {
+/// The session: read in the background until the connection is lost,
+/// then reconnect with backoff, until the link is closed.
+fn session(shared: Arc<Shared>, mut peeker: TcpStream) {
     loop {
-        let reason = shared.read_until_lost(&mut reader);
+        let reason = shared.read_in_background(&peeker);
         shared.down(&reason);
         let mut delay = BACKOFF_MIN;
         loop {
@@ -288,8 +401,8 @@ fn session(shared: Arc<Shared>, mut reader: TcpStream) {
                 return;
             }
             match shared.handshake() {
-                Ok(r) => {
-                    reader = r;
+                Ok(p) => {
+                    peeker = p;
                     break;
                 }
                 Err(e) => {
@@ -301,6 +414,21 @@ fn session(shared: Arc<Shared>, mut reader: TcpStream) {
                     delay = (delay * 2).min(BACKOFF_MAX);
                 }
             }
+        }
+    }
+}
+
+/// The read side of a connection, buffered, with its current timeout.
+struct Reader {
+    buf: std::io::BufReader<TcpStream>,
+    current: Option<Duration>,
+}
+
+impl Reader {
+    fn timeout(&mut self, d: Duration) {
+        if self.current != Some(d) {
+            let _ = self.buf.get_ref().set_read_timeout(Some(d));
+            self.current = Some(d);
         }
     }
 }
@@ -342,6 +470,12 @@ impl TcpLink {
             last_error: Mutex::new(None),
             offered: Mutex::new(None),
             board: TaskBoard::default(),
+            rd: Mutex::new(None),
+            in_recv: AtomicBool::new(false),
+            turn_m: Mutex::new(()),
+            turn: Condvar::new(),
+            born: Instant::now(),
+            last_heard: Default::default(),
         });
         let reader = shared.handshake()?;
         {
@@ -410,17 +544,68 @@ impl Link for TcpLink {
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
-        let wait = if self.connected() {
-            Duration::from_millis(ms.max(0) as u64)
-        } else {
-            Duration::ZERO
-        };
-        match self.shared.inbox.take(wait) {
-            Some(Incoming::Msg(m)) => Ok((Some(m), elapsed())),
-            Some(Incoming::Lost(reason)) => Err(reason),
-            None if !self.connected() => Err(self.shared.no_connection()),
-            None => Ok((None, elapsed())),
+        let sh = &self.shared;
+        // What the background reader queued comes first.
+        match sh.inbox.take(Duration::ZERO) {
+            Some(Incoming::Msg(m)) => return Ok((Some(m), elapsed())),
+            Some(Incoming::Lost(reason)) => return Err(reason),
+            None if !self.connected() => return Err(sh.no_connection()),
+            None => {}
         }
+        let deadline = start + Duration::from_millis(ms.max(0) as u64);
+        sh.in_recv.store(true, Ordering::SeqCst);
+        let result = loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            let mut guard = lock(&sh.rd);
+            let Some(r) = guard.as_mut() else {
+                drop(guard);
+                break match sh.inbox.take(Duration::ZERO) {
+                    Some(Incoming::Msg(m)) => Ok(Some(m)),
+                    Some(Incoming::Lost(reason)) => Err(reason),
+                    None => Err(sh.no_connection()),
+                };
+            };
+            // The background reader may have queued something meanwhile.
+            if let Some(item) = sh.inbox.take(Duration::ZERO) {
+                break match item {
+                    Incoming::Msg(m) => Ok(Some(m)),
+                    Incoming::Lost(reason) => Err(reason),
+                };
+            }
+            match sh.read_next(r, left) {
+                Ok(Some((Frame::Msg(m), _))) => {
+                    drop(guard);
+                    sh.board.note(&m);
+                    if m.kind == "halt" {
+                        sh.inbox.raise_halt(&m);
+                    }
+                    break Ok(Some(m));
+                }
+                Ok(Some((frame, _))) => {
+                    drop(guard);
+                    if let Err(e) = sh.control(frame) {
+                        sh.down(&e);
+                    }
+                }
+                Ok(None) if left.is_zero() => break Ok(None),
+                Ok(None) => {}
+                Err(e) => {
+                    drop(guard);
+                    sh.down(&e);
+                }
+            }
+            if left.is_zero() {
+                break Ok(None);
+            }
+        };
+        if let Some(r) = lock(&sh.rd).as_mut() {
+            // The background reader waits with the silence timeout.
+            r.timeout(SILENCE);
+        }
+        sh.in_recv.store(false, Ordering::SeqCst);
+        let _g = lock(&sh.turn_m);
+        sh.turn.notify_all();
+        result.map(|m| (m, elapsed()))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
@@ -466,7 +651,9 @@ impl Link for TcpLink {
         if let Some(s) = lock(&self.shared.writer).take() {
             let _ = s.shutdown(Shutdown::Both);
         }
+        *lock(&self.shared.rd) = None;
         self.shared.inbox.shut();
+        self.shared.turn.notify_all();
     }
 }
 

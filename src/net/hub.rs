@@ -289,7 +289,10 @@ async fn expire_held(reg: Shared, config: Arc<HubConfig>) {
     }
 }
 
-async fn read_frame(stream: &mut tokio::net::tcp::OwnedReadHalf) -> Result<Option<Frame>, String> {
+/// A client's read side, buffered (one read call for many small frames).
+type ReadSide = tokio::io::BufReader<tokio::net::tcp::OwnedReadHalf>;
+
+async fn read_frame(stream: &mut ReadSide) -> Result<Option<Frame>, String> {
     let mut prefix = [0u8; 4];
     match stream.read_exact(&mut prefix).await {
         Ok(_) => {}
@@ -389,7 +392,7 @@ fn drop_clients(reg: &Shared, names: &[String], config: &HubConfig) {
 
 /// Waits for the first frame, which must be a hello.
 async fn read_hello(
-    reader: &mut tokio::net::tcp::OwnedReadHalf,
+    reader: &mut ReadSide,
     writer: &mut tokio::net::tcp::OwnedWriteHalf,
     evict: &Notify,
     config: &HubConfig,
@@ -464,7 +467,8 @@ async fn handle(
     config: Arc<HubConfig>,
 ) {
     let _ = stream.set_nodelay(true);
-    let (mut reader, mut writer) = stream.into_split();
+    let (reader, mut writer) = stream.into_split();
+    let mut reader = tokio::io::BufReader::with_capacity(64 * 1024, reader);
     let hello = read_hello(&mut reader, &mut writer, &evict, &config).await;
     lock(&reg).unregistered.retain(|(id, _)| *id != conn);
     let Some((name, token)) = hello else { return };
@@ -600,7 +604,7 @@ async fn announce(reg: &Shared, name: &str, joined: bool, reason: Option<String>
 /// Reads and routes one client's frames; returns why it ended (`None`
 /// for a clean goodbye or close).
 async fn serve_client(
-    reader: &mut tokio::net::tcp::OwnedReadHalf,
+    reader: &mut ReadSide,
     name: &str,
     own: &Outbox,
     reg: &Shared,

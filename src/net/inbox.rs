@@ -97,6 +97,11 @@ impl Inbox {
         true
     }
 
+    /// Stops the program for a `halt` that did not go through the inbox.
+    pub fn raise_halt(&self, m: &Message) {
+        self.halt.raise(halt_reason(m));
+    }
+
     /// Whether a message of `size` bytes would have to wait for room.
     pub fn full_for(&self, size: usize) -> bool {
         let s = self.lock();
