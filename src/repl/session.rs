@@ -68,6 +68,13 @@ impl Session {
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         let mut interp = Interp::new(Host::new(robot, out, opts.seed));
         interp.host.set_interrupt(interrupt.clone());
+        // `--hub`, `--robot`, `--token`, `--report-every`: as for `rsx run`.
+        crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
+            hub: opts.hub.clone(),
+            robot: opts.robot.clone(),
+            token: opts.token.clone(),
+            report_every: opts.report_every,
+        };
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);

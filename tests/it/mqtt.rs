@@ -437,3 +437,31 @@ fn two_links_in_one_process_talk_at_once_after_joining() {
     }
     assert!(a.connected() && b.connected());
 }
+
+#[test]
+fn the_repl_talks_through_the_broker_of_its_hub_flag() {
+    let broker = Broker::start();
+    let url = broker.url("repl", "");
+    let dir = tempfile::tempdir().unwrap();
+    let peer = program(&dir, "p.rsx", "import msg\nwinsock()\nprint(\"up\")\nlet m = msg.recv(10000)\nmsg.send(m.from, \"echo\", m.data + 1)\n");
+    let mut p = robot_with("PEER", &url, &peer, &[]);
+    let mut pout = BufReader::new(p.stdout.take().unwrap());
+    assert_eq!(read_line(&mut pout), "up\n");
+    let mut repl = rsx()
+        .args(["repl", "--robot", "R1", "--hub", &url])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::io::Write::write_all(
+        repl.stdin.as_mut().unwrap(),
+        b"import msg\nprint(winsock(), msg.name())\nmsg.send(\"PEER\", \"n\", 41)\nprint(msg.expect(\"PEER\", \"echo\", 5000).data)\n",
+    )
+    .unwrap();
+    drop(repl.stdin.take());
+    let (code, out, err) = finish(repl, Duration::from_secs(20));
+    assert_eq!((code, out.as_str()), (0, "true R1\n42\n"), "{err}");
+    let (code, _, err) = finish(p, Duration::from_secs(10));
+    assert_eq!(code, 0, "{err}");
+}
