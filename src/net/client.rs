@@ -330,9 +330,12 @@ impl Shared {
             };
             match self.read_next(r, SILENCE) {
                 Ok(Some((Frame::Msg(m), size))) => {
-                    drop(guard);
+                    // Into the inbox before the read side is free again, so
+                    // a `recv` reading it next cannot overtake this message.
                     self.board.note(&m);
-                    if !self.inbox.push(m, size) {
+                    self.inbox.push_now(m, size);
+                    drop(guard);
+                    if !self.inbox.wait_room() {
                         return "closed".into();
                     }
                 }

@@ -102,6 +102,28 @@ impl Inbox {
         self.halt.raise(halt_reason(m));
     }
 
+    /// Queues a received message at once, even past the limit (by this one
+    /// message); the reader then waits with [`wait_room`](Self::wait_room)
+    /// before it reads the next. A `halt` stops the program at once.
+    pub fn push_now(&self, m: Message, size: usize) {
+        if m.kind == "halt" {
+            self.halt.raise(halt_reason(&m));
+        }
+        let mut s = self.lock();
+        s.bytes += size;
+        s.queue.push_back((Incoming::Msg(m), size));
+        self.arrived.notify_all();
+    }
+
+    /// Waits while the inbox is over its limit; false when it was shut.
+    pub fn wait_room(&self) -> bool {
+        let mut s = self.lock();
+        while !s.shut && s.bytes > self.limit {
+            s = self.room.wait(s).unwrap_or_else(|e| e.into_inner());
+        }
+        !s.shut
+    }
+
     /// Whether a message of `size` bytes would have to wait for room.
     pub fn full_for(&self, size: usize) -> bool {
         let s = self.lock();

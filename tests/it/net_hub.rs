@@ -233,3 +233,31 @@ fn a_silent_client_is_dropped_and_its_leave_announced() {
     }
     assert!(a.connected());
 }
+
+#[test]
+fn a_fast_stream_arrives_complete_and_in_order() {
+    // The receiver alternates between reading in `recv` and being busy,
+    // so both of its readers (itself and the background one) take turns.
+    let h = hub(HubConfig::default());
+    let mut a = link(&h, "A");
+    let mut b = link(&h, "B");
+    let total = 30_000;
+    let reader = std::thread::spawn(move || {
+        let mut next = 0;
+        let end = Instant::now() + Duration::from_secs(60);
+        while next < total && Instant::now() < end {
+            if next % 1000 == 0 {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+            if let Ok((Some(m), _)) = b.recv(1000) {
+                assert_eq!(m.data.as_i64(), Some(next), "missing or out of order");
+                next += 1;
+            }
+        }
+        next
+    });
+    for i in 0..total {
+        a.send(msg(Some("B"), "n", i)).unwrap();
+    }
+    assert_eq!(reader.join().unwrap(), total);
+}
