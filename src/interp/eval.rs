@@ -131,7 +131,7 @@ impl Interp {
                 self.eval(b)
             }
             Expr::Chain(first, rest) => self.chain(first, rest),
-            Expr::CallNative(def, args, span) => {
+            Expr::CallNative(def, args, span, _) => {
                 let mut vals = Vec::with_capacity(args.len());
                 for a in args {
                     vals.push(self.eval(a)?);
@@ -190,6 +190,7 @@ impl Interp {
                 Ok(Value::Func(Rc::new(Closure {
                     proto: proto.clone(),
                     upvals: upvals.into_boxed_slice(),
+                    func: u32::MAX,
                 })))
             }
         }
@@ -299,6 +300,7 @@ impl Interp {
                 self.base = saved_base;
                 self.closure = saved_closure;
                 self.stack.truncate(base);
+                self.check_interrupt(span)?;
                 match r {
                     Ok(Flow::Return(v)) => Ok(v),
                     Ok(_) => Ok(Value::Nil),

@@ -48,8 +48,9 @@ pub struct Interp {
     depth: usize,
     /// The robot, sinks, random streams and module state.
     pub host: Host,
-    /// Steps between interrupt checks.
-    tick: u32,
+    /// The bytecode VM, which runs the program unless `RSX_ENGINE=walk`
+    /// selects this tree walker (kept while both engines are compared).
+    vm: Option<crate::vm::Vm>,
 }
 
 impl Interp {
@@ -66,7 +67,7 @@ impl Interp {
             macro_stack: Vec::new(),
             depth: 0,
             host,
-            tick: 0,
+            vm: (std::env::var("RSX_ENGINE").as_deref() != Ok("walk")).then(crate::vm::Vm::new),
         }
     }
 
@@ -74,6 +75,9 @@ impl Interp {
     /// the value of the last statement when it is an expression (for the
     /// REPL).
     pub fn run_chunk(&mut self, chunk: Chunk) -> RtResult<Option<Value>> {
+        if let Some(vm) = self.vm.as_mut() {
+            return vm.run_chunk(&mut self.host, &chunk);
+        }
         if self.globals.len() < chunk.globals as usize {
             self.globals.resize(chunk.globals as usize, Value::Undef);
         }
@@ -162,11 +166,7 @@ impl Interp {
 
     #[inline]
     fn check_interrupt(&mut self, span: Span) -> RtResult<()> {
-        self.tick = self.tick.wrapping_add(1);
-        if self.tick & 0x3ff == 0 && self.host.interrupted() {
-            return Err(stop_error(&self.host, span));
-        }
-        Ok(())
+        crate::limits::step(&mut self.host, span)
     }
 
     pub(crate) fn new_cell(v: Value) -> Value {

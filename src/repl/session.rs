@@ -75,6 +75,7 @@ impl Session {
             token: opts.token.clone(),
             report_every: opts.report_every,
         };
+        interp.host.budget = opts.budget();
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);
@@ -130,7 +131,18 @@ impl Session {
             }
         };
         self.interrupt.store(false, Ordering::SeqCst);
-        let result = self.interp.run_chunk(chunk);
+        // Each entry has the whole step and time budget.
+        self.interp.host.budget.restart();
+        let watchdog = self
+            .interp
+            .host
+            .budget
+            .watchdog(self.interp.host.interrupt.clone());
+        let result = self
+            .interp
+            .run_chunk(chunk)
+            .map_err(|e| self.interp.host.budget.explain(e));
+        drop(watchdog);
         self.interrupt.store(false, Ordering::SeqCst);
         self.flush();
         match result {
@@ -235,6 +247,7 @@ impl Session {
         let mut host = Host::new(old_host.robot, old_host.out, self.seed);
         host.set_interrupt(self.interrupt.clone());
         host.trace = old_host.trace;
+        host.budget = std::mem::take(&mut old_host.budget);
         host.ext.insert(
             old_host
                 .ext

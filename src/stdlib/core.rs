@@ -82,7 +82,9 @@ fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         if i > 0 {
             line.push(' ');
         }
-        line.push_str(&a.display());
+        let part = a.display();
+        crate::limits::check_concat_str(line.len(), part.len(), span)?;
+        line.push_str(&part);
     }
     line.push('\n');
     it.out
@@ -101,10 +103,14 @@ fn len(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::Int(n as i64))
 }
 
-fn to_str(_: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn to_str(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(match arg(args, 0) {
         Value::Str(s) => Value::Str(s.clone()),
-        other => Value::str(&other.display()),
+        other => {
+            let text = other.display();
+            crate::limits::check_str(text.len(), span)?;
+            Value::str(&text)
+        }
     })
 }
 
@@ -252,6 +258,7 @@ fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
             span,
         );
     }
+    crate::limits::check_items(count as usize, 16, "list", span)?;
     let mut out = Vec::with_capacity(count as usize);
     let mut i = a;
     for _ in 0..count {
@@ -264,6 +271,7 @@ fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn push(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     match arg(args, 0) {
         Value::List(list) => {
+            crate::limits::check_grow(list.borrow().len(), "list", span)?;
             list.borrow_mut().push(arg(args, 1).clone());
             Ok(Value::Nil)
         }
@@ -451,8 +459,15 @@ fn join(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let (Value::List(l), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
         return rt_err("`join` expects a list and a separator string", span);
     };
-    let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
-    Ok(Value::Str(Text::from(parts.join(sep))))
+    let mut out = String::new();
+    for (i, v) in l.borrow().iter().enumerate() {
+        let part = v.display();
+        let sep = if i > 0 { &**sep } else { "" };
+        crate::limits::check_concat_str(out.len(), sep.len().saturating_add(part.len()), span)?;
+        out.push_str(sep);
+        out.push_str(&part);
+    }
+    Ok(Value::Str(Text::from(out)))
 }
 
 fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
@@ -462,6 +477,7 @@ fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     if sep.is_empty() {
         return rt_err("`split`: the separator is empty", span);
     }
+    crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
     Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
 }
 

@@ -59,6 +59,18 @@ pub(crate) fn int_fast(op: BinOp, a: i64, b: i64) -> Option<Value> {
         BinOp::Le => Value::Bool(a <= b),
         BinOp::Gt => Value::Bool(a > b),
         BinOp::Ge => Value::Bool(a >= b),
+        BinOp::Mod if b != 0 => {
+            let r = a.checked_rem(b)?;
+            Value::Int(if r != 0 && ((r < 0) != (b < 0)) { r + b } else { r })
+        }
+        BinOp::FloorDiv if b != 0 => {
+            let q = a.checked_div(b)?;
+            Value::Int(if a % b != 0 && ((a < 0) != (b < 0)) {
+                q - 1
+            } else {
+                q
+            })
+        }
         _ => return None,
     })
 }
@@ -166,12 +178,19 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
     }
     match (op, &l, &r) {
         (BinOp::Add, Value::Str(a), Value::Str(b)) => {
+            crate::limits::check_concat_str(a.len(), b.len(), span)?;
             let mut s = String::with_capacity(a.len() + b.len());
             s.push_str(a);
             s.push_str(b);
             Ok(Value::Str(Text::from(s)))
         }
         (BinOp::Add, Value::List(a), Value::List(b)) => {
+            crate::limits::check_items(
+                a.borrow().len().saturating_add(b.borrow().len()),
+                16,
+                "list",
+                span,
+            )?;
             let mut v = a.borrow().clone();
             v.extend(b.borrow().iter().cloned());
             Ok(Value::list(v))

@@ -2,6 +2,7 @@
 
 mod golden;
 mod grammar;
+mod hostile;
 mod mqtt;
 #[allow(dead_code)]
 mod mqtt_support;
