@@ -69,6 +69,10 @@ pub struct RunOptions {
     /// Put the simulated robot in the built-in arena when no `--world` is
     /// given (set when the program imports `world`).
     pub arena: bool,
+    /// Join the hub before the program runs, not on first use (a robot of
+    /// a real-time scenario is on the hub from its start, as in virtual
+    /// time, so a `halt` reaches it even if it never sends).
+    pub join_hub: bool,
 }
 
 impl RunOptions {
@@ -226,6 +230,9 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     };
     if opts.trace {
         interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
+    }
+    if opts.join_hub {
+        crate::stdlib::msg::join_at_start(&mut interp.host);
     }
     interp.host.budget = opts.budget();
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());

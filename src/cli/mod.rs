@@ -83,6 +83,7 @@ impl CommonArgs {
             interrupt: None,
             args: Vec::new(),
             arena: false,
+            join_hub: false,
         }
     }
 }
@@ -136,6 +137,12 @@ pub enum Command {
         /// Also log every message routed
         #[arg(long)]
         log_messages: bool,
+        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it
+        #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+        robots: Vec<String>,
+        /// How long a message waits for an expected robot, in ms
+        #[arg(long, value_name = "MS", default_value_t = 30000)]
+        hold: u64,
     },
     /// Start the hub and several robots (each with its own program, pod and world) and interleave their logs
     Scenario {
@@ -153,6 +160,9 @@ pub enum Command {
         /// Draw the run as a timeline (SVG)
         #[arg(long, value_name = "FILE.svg")]
         timeline: Option<PathBuf>,
+        /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
+        #[arg(long, value_name = "URL")]
+        hub: Option<String>,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
     Nexus {
@@ -229,12 +239,16 @@ pub fn dispatch(cli: Cli) -> i32 {
             listen,
             token,
             log_messages,
+            robots,
+            hold,
         } => crate::net::hub::run_hub(
             &listen,
             crate::net::hub::HubConfig {
                 token,
                 log: true,
                 log_messages,
+                declared: robots,
+                hold: std::time::Duration::from_millis(hold),
                 ..Default::default()
             },
         ),
@@ -244,6 +258,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             trace,
             seed,
             timeline,
+            hub,
         } => crate::scenario::run_cli(
             &file,
             &crate::scenario::ScenarioOptions {
@@ -252,6 +267,7 @@ pub fn dispatch(cli: Cli) -> i32 {
                 seed,
                 timeline,
                 interrupt: Some(ctrl_c_flag()),
+                hub,
             },
         ),
         Command::Nexus {

@@ -3,9 +3,14 @@
 mod golden;
 mod grammar;
 mod hostile;
+mod mqtt;
+#[allow(dead_code)]
+mod mqtt_support;
 mod nesting;
+mod net_faults;
 mod net_hub;
 mod net_process;
+mod net_scenario;
 mod nexus_interop;
 mod nexus_replay;
 mod nexus_server;
