@@ -4,7 +4,6 @@
 use std::path::{Path, PathBuf};
 
 use crate::diag::{self, Diagnostic};
-use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::parser;
 use crate::resolve::{Chunk, Resolver};
@@ -60,6 +59,8 @@ pub struct RunOptions {
     pub report_every: Option<i64>,
     /// Limits (`docs/limits.md`): steps, wall time, heap (for the process).
     pub max_steps: Option<u64>,
+    /// Most nested calls (`--max-depth`; default 10 000).
+    pub max_depth: Option<usize>,
     pub timeout_ms: Option<u64>,
     pub max_memory: Option<usize>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
@@ -219,22 +220,13 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         }
     };
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
-    let mut interp = Interp::new(Host::new(robot, out, opts.seed));
-    interp.host.set_interrupt(interrupt);
-    interp.host.args = opts.args.clone();
-    crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
-        hub: opts.hub.clone(),
-        robot: opts.robot.clone(),
-        token: opts.token.clone(),
-        report_every: opts.report_every,
-    };
+    let mut interp = Interp::configured(robot, out, opts, interrupt);
     if opts.trace {
         interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
     if opts.join_hub {
         crate::stdlib::msg::join_at_start(&mut interp.host);
     }
-    interp.host.budget = opts.budget();
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
     let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
     drop(watchdog);

@@ -56,6 +56,9 @@ pub struct CommonArgs {
     /// Stop the program with an error after N steps (loop iterations and calls)
     #[arg(long, value_name = "N")]
     pub max_steps: Option<u64>,
+    /// Most nested calls of functions and macros before an error (default 10000)
+    #[arg(long, value_name = "N")]
+    pub max_depth: Option<usize>,
     /// Stop the program with an error after MS milliseconds of wall time
     #[arg(long, value_name = "MS")]
     pub timeout: Option<u64>,
@@ -78,6 +81,7 @@ impl CommonArgs {
             token: self.token.clone(),
             report_every: self.report_every,
             max_steps: self.max_steps,
+            max_depth: self.max_depth,
             timeout_ms: self.timeout,
             max_memory: self.max_memory,
             interrupt: None,
@@ -332,15 +336,19 @@ fn usage_error(msg: &str) -> i32 {
     EXIT_USAGE
 }
 
-/// Parses `std::env::args` and runs on a thread with a large stack (deep
-/// recursion in programs ends in a clean error, never a stack overflow).
+/// Parses `std::env::args` and runs the command on a thread of its own
+/// (a known stack size whatever `ulimit -s` says, and a panic reported as
+/// an internal error rather than a backtrace).
 pub fn main_with_args() -> i32 {
     let cli = Cli::parse();
     run_on_big_stack(move || dispatch(cli))
 }
 
-/// Stack size of the interpreter thread.
-pub const STACK_SIZE: usize = 512 * 1024 * 1024;
+/// Stack size of the command's thread. The VM does not recurse per rsx
+/// call; the parser and the lowering recurse at most once per nesting
+/// level (200). Comparing values still recurses (up to 50 000 levels of
+/// nested lists), which needs this much in a debug build.
+pub const STACK_SIZE: usize = 64 * 1024 * 1024;
 
 pub fn run_on_big_stack<F: FnOnce() -> i32 + Send + 'static>(f: F) -> i32 {
     match std::thread::Builder::new().stack_size(STACK_SIZE).spawn(f) {

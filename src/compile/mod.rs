@@ -17,7 +17,6 @@ use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 
 use crate::diag::{self, Diagnostic};
-use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::robot::clock::VirtualClock;
 use crate::robot::pod::PodConfig;
@@ -159,12 +158,8 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     // What the program prints is not part of the script: it goes to the
     // diagnostics stream.
     let out = std::mem::replace(&mut sinks.err, Box::new(std::io::sink()));
-    let mut interp = Interp::new(Host::new(Box::new(recorder), out, opts.seed));
-    interp.host.args = opts.args.clone();
-    if let Some(flag) = &opts.interrupt {
-        interp.host.set_interrupt(flag.clone());
-    }
-    interp.host.budget = opts.budget();
+    let interrupt = opts.interrupt.clone().unwrap_or_default();
+    let mut interp = Interp::configured(Box::new(recorder), out, &opts, interrupt);
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
     let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
     drop(watchdog);

@@ -16,7 +16,7 @@ fn to_json_depth(v: &Value, depth: usize) -> Result<Json, String> {
         return Err("the value is nested too deeply to send".into());
     }
     Ok(match v {
-        Value::Nil | Value::Undef => Json::Null,
+        Value::Nil => Json::Null,
         Value::Bool(b) => Json::Bool(*b),
         Value::Int(n) => Json::from(*n),
         Value::Float(x) => serde_json::Number::from_f64(*x)
@@ -42,7 +42,6 @@ fn to_json_depth(v: &Value, depth: usize) -> Result<Json, String> {
             Json::Object(out)
         }
         Value::Func(_) | Value::Native(_) => return Err("a function cannot be sent in a message".into()),
-        Value::Cell(c) => to_json_depth(&c.borrow(), depth)?,
     })
 }
 

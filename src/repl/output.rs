@@ -9,8 +9,7 @@ use crate::value::Value;
 /// and `42` look different.
 pub fn result_text(v: &Value) -> Option<String> {
     match v {
-        Value::Nil | Value::Undef => None,
-        Value::Cell(c) => c.try_borrow().ok().and_then(|v| result_text(&v)),
+        Value::Nil => None,
         other => Some(other.repr()),
     }
 }

@@ -66,16 +66,9 @@ impl Session {
         let opts = &opts;
         let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
-        let mut interp = Interp::new(Host::new(robot, out, opts.seed));
-        interp.host.set_interrupt(interrupt.clone());
-        // `--hub`, `--robot`, `--token`, `--report-every`: as for `rsx run`.
-        crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
-            hub: opts.hub.clone(),
-            robot: opts.robot.clone(),
-            token: opts.token.clone(),
-            report_every: opts.report_every,
-        };
-        interp.host.budget = opts.budget();
+        // Every run option as for `rsx run`: hub, robot name, token,
+        // reports, limits, arguments.
+        let mut interp = Interp::configured(robot, out, opts, interrupt.clone());
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);

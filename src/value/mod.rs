@@ -12,8 +12,6 @@ use std::rc::Rc;
 
 use indexmap::IndexMap;
 
-use crate::ir::FuncProto;
-
 pub mod error;
 pub mod native;
 pub mod ops;
@@ -29,10 +27,12 @@ pub type Map = Rc<RefCell<MapData>>;
 /// A function value: its compiled body and the variables it captured.
 #[derive(Debug)]
 pub struct Closure {
-    pub proto: Rc<FuncProto>,
-    pub upvals: Box<[Rc<RefCell<Value>>]>,
+    /// The function's name as written at its definition.
+    pub name: Text,
     /// The compiled function, an index into the VM's function table.
     pub func: u32,
+    /// The cells of the variables it captured.
+    pub upvals: Box<[Rc<RefCell<Value>>]>,
 }
 
 // The tag is a whole word so that every payload starts at offset 8:
@@ -52,10 +52,6 @@ pub enum Value {
     Map(Map),
     Func(Rc<Closure>),
     Native(&'static NativeDef),
-    /// Internal: the box of a variable captured by a closure.
-    Cell(Rc<RefCell<Value>>),
-    /// Internal: a global whose declaration has not run yet.
-    Undef,
 }
 
 /// A map key: the hashable values.
@@ -194,7 +190,7 @@ impl Value {
     /// The name `type(v)` returns.
     pub fn type_name(&self) -> &'static str {
         match self {
-            Value::Nil | Value::Undef => "nil",
+            Value::Nil => "nil",
             Value::Bool(_) => "bool",
             Value::Int(_) => "int",
             Value::Float(_) => "float",
@@ -202,7 +198,6 @@ impl Value {
             Value::List(_) => "list",
             Value::Map(_) => "map",
             Value::Func(_) | Value::Native(_) => "function",
-            Value::Cell(c) => c.borrow().type_name(),
         }
     }
 
@@ -221,7 +216,7 @@ impl Value {
     /// are false; everything else is true (as in Python).
     pub fn truthy(&self) -> bool {
         match self {
-            Value::Nil | Value::Undef => false,
+            Value::Nil => false,
             Value::Bool(b) => *b,
             Value::Int(n) => *n != 0,
             Value::Float(x) => *x != 0.0,
@@ -229,7 +224,6 @@ impl Value {
             Value::List(l) => !l.borrow().is_empty(),
             Value::Map(m) => !m.borrow().is_empty(),
             Value::Func(_) | Value::Native(_) => true,
-            Value::Cell(c) => c.borrow().truthy(),
         }
     }
 
@@ -306,7 +300,7 @@ impl Value {
             return;
         }
         match self {
-            Value::Nil | Value::Undef => out.push_str("nil"),
+            Value::Nil => out.push_str("nil"),
             Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
             Value::Int(n) => {
                 let _ = write!(out, "{n}");
@@ -350,15 +344,11 @@ impl Value {
                 out.push('}');
             }
             Value::Func(c) => {
-                let _ = write!(out, "<func {}>", c.proto.name);
+                let _ = write!(out, "<func {}>", c.name);
             }
             Value::Native(n) => {
                 let _ = write!(out, "<func {}>", n.name);
             }
-            Value::Cell(c) => match c.try_borrow() {
-                Ok(v) => v.write_to(out, nested, depth),
-                Err(_) => out.push_str("..."),
-            },
         }
     }
 }
@@ -417,16 +407,14 @@ impl PartialEq for Value {
     }
 }
 
-/// Dropping a value takes nested lists, maps, cells and closures apart in a
+/// Dropping a value takes nested lists, maps and closures (their captured
+/// cells) apart in a
 /// loop: a list nested a million deep (`x = [x]` in a loop) would otherwise
 /// be freed by a recursion a million levels deep and overflow the stack.
 impl Drop for Value {
     #[inline]
     fn drop(&mut self) {
-        if matches!(
-            self,
-            Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)
-        ) {
+        if matches!(self, Value::List(_) | Value::Map(_) | Value::Func(_)) {
             drop_container(self);
         }
     }
@@ -448,13 +436,12 @@ fn drop_container(v: &mut Value) {
     }
 }
 
-/// A list, map, cell or function that this value is the last owner of
+/// A list, map or function that this value is the last owner of
 /// (dropping it frees what it holds).
 fn sole_container(v: &Value) -> bool {
     match v {
         Value::List(l) => Rc::strong_count(l) == 1,
         Value::Map(m) => Rc::strong_count(m) == 1,
-        Value::Cell(c) => Rc::strong_count(c) == 1,
         Value::Func(f) => Rc::strong_count(f) == 1,
         _ => false,
     }
@@ -470,10 +457,7 @@ fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
     let mut take = |x: &mut Value| {
         if sole_container(x) {
             out.push(std::mem::take(x));
-        } else if matches!(
-            x,
-            Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)
-        ) {
+        } else if matches!(x, Value::List(_) | Value::Map(_) | Value::Func(_)) {
             drop(std::mem::take(x));
         }
     };
@@ -486,11 +470,6 @@ fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
         Value::Map(m) if Rc::strong_count(m) == 1 => {
             if let Ok(mut entries) = m.try_borrow_mut() {
                 entries.values_mut().for_each(take);
-            }
-        }
-        Value::Cell(c) if Rc::strong_count(c) == 1 => {
-            if let Ok(mut inner) = c.try_borrow_mut() {
-                take(&mut inner);
             }
         }
         Value::Func(f) => {
@@ -550,7 +529,11 @@ mod tests {
             let mut m = IndexMap::new();
             m.insert(Key::str("next"), map);
             map = Value::map(m);
-            cell = Value::Cell(Rc::new(RefCell::new(cell)));
+            cell = Value::Func(Rc::new(Closure {
+                name: Text::from("f"),
+                func: 0,
+                upvals: Box::new([Rc::new(RefCell::new(cell))]),
+            }));
         }
         let shared = match &list {
             Value::List(l) => l.borrow()[1].clone(),

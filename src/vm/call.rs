@@ -524,9 +524,9 @@ impl Vm {
             upvals.push(cell);
         }
         Value::Func(Rc::new(Closure {
-            proto: def.proto.clone(),
-            upvals: upvals.into_boxed_slice(),
+            name: def.name.clone(),
             func: def.func,
+            upvals: upvals.into_boxed_slice(),
         }))
     }
 }

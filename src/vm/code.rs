@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::ast::{PosWord, PropCmd, SwitchCmd};
-use crate::ir::{Capture, FuncProto};
+use crate::ir::Capture;
 use crate::source::Span;
 use crate::value::{Text, Value};
 
@@ -58,7 +58,8 @@ pub struct Code {
 pub struct ClosureDef {
     /// Its index in the VM's function table.
     pub func: u32,
-    pub proto: Rc<FuncProto>,
+    /// Its name as written at the definition.
+    pub name: Text,
     pub captures: Box<[Capture]>,
 }
 

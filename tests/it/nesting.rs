@@ -261,3 +261,49 @@ fn nested_broken_blocks_report_each_error_once() {
         );
     }
 }
+
+/// Deeply nested expressions inside a deep recursion: each rsx call is a
+/// heap frame, so nesting times depth never reaches the Rust stack.
+#[test]
+fn nested_expressions_inside_deep_recursion() {
+    let d = 50;
+    let body = format!("{}f(n - 1){}{}", "[".repeat(d), "]".repeat(d), "[0]".repeat(d));
+    let program =
+        format!("func f(n)\n  if n == 0 then return 0 end\n  return {body} + 1\nend\nprint(f(9999))\n");
+    let o = run("deep_recursion_lists", &program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, "9999\n");
+    let neg = format!("{}f(n - 1){}", "-(".repeat(100), ")".repeat(100));
+    let program = format!("func f(n)\n  if n == 0 then return 1 end\n  return {neg}\nend\nprint(f(9999))\n");
+    let o = run("deep_recursion_negations", &program);
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, "1\n");
+}
+
+/// The call-depth limit is a setting: a clean error with the call's span.
+#[test]
+fn the_call_depth_limit_is_a_clean_error_and_a_setting() {
+    let program = "func f(n)\n  if n == 0 then return 0 end\n  return f(n - 1) + 1\nend\nprint(f(50000))\n";
+    let o = run("depth_default", program);
+    assert_eq!(o.code, Some(1), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("calls are nested too deeply (more than 10000)"),
+        "{}",
+        o.stderr
+    );
+    assert!(o.stderr.contains(":3:10"), "{}", o.stderr);
+    let o = rsx(
+        &["run", "--virtual-time", "--max-depth", "60000"],
+        "depth_raised",
+        program,
+    );
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+    assert_eq!(o.stdout, "50000\n");
+    let o = rsx(
+        &["run", "--virtual-time", "--max-depth", "100"],
+        "depth_lowered",
+        program,
+    );
+    assert_eq!(o.code, Some(1), "{}", o.stderr);
+    assert!(o.stderr.contains("more than 100)"), "{}", o.stderr);
+}

@@ -212,7 +212,7 @@ impl Builder {
                     .map_err(|_| Diagnostic::error("too many nested functions", proto.span))?;
                 self.closures.push(ClosureDef {
                     func,
-                    proto: proto.clone(),
+                    name: crate::value::Text::from(proto.name.as_str()),
                     captures,
                 });
                 self.emit(Op::Closure { dst, idx });
