@@ -250,7 +250,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
                     let _ = writeln!(sinks.err, "interrupted");
                     EXIT_INTERRUPTED
                 }
-                StopKind::Error => {
+                StopKind::Error | StopKind::Yield(_) => {
                     render(&sources, &[e.to_diagnostic()], &mut sinks);
                     EXIT_ERROR
                 }

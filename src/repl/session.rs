@@ -159,7 +159,7 @@ impl Session {
                         self.interrupted();
                         Outcome::Interrupted
                     }
-                    StopKind::Error => {
+                    StopKind::Error | StopKind::Yield(_) => {
                         self.report(&[e.to_diagnostic()]);
                         Outcome::Failed
                     }

@@ -294,7 +294,7 @@ fn run_virtual_robot(
             match &e.kind {
                 StopKind::Halt(r) => (EXIT_HALT, Some(format!("halted: {r}"))),
                 StopKind::Interrupted => (EXIT_INTERRUPTED, Some("interrupted".into())),
-                StopKind::Error => {
+                StopKind::Error | StopKind::Yield(_) => {
                     let _ = diag::render(&sources, &e.to_diagnostic(), false, err);
                     (EXIT_ERROR, Some(e.message.clone()))
                 }

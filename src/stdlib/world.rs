@@ -134,11 +134,36 @@ fn here(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
 /// Most legs `goto` walks before giving up (each leg re-aims at the target).
 const MAX_LEGS: usize = 40;
 
-fn run_gait(cx: &mut Ctx<'_>, name: &str, count: i64, span: Span) -> RtResult<()> {
+/// Where a walk of `goto` is: the native runs each gait macro and each
+/// callback by asking for it and is called again afterwards (it never
+/// runs rsx code itself), so it keeps its place here between calls.
+struct Walk {
+    legs: usize,
+    passed: Vec<String>,
+    last_at: Option<String>,
+    phase: Phase,
+}
+
+#[derive(Clone, Copy)]
+enum Phase {
+    /// Aim at the target for the next leg (or stop).
+    Aim,
+    /// Take the leg's next step: `left` of them.
+    Step { left: i64 },
+    /// A step was taken: see where the robot stands.
+    Stepped { left: i64 },
+    /// The walk is over: check the robot arrived.
+    Arrive,
+    /// Return what was passed.
+    Done,
+}
+
+/// Asks for the world's gait macro `name` `count` times (none for 0).
+fn gait(cx: &mut Ctx<'_>, name: &str, count: i64, span: Span) -> RtResult<bool> {
     if count <= 0 {
-        return Ok(());
+        return Ok(false);
     }
-    if !cx.call_macro(name, count, span)? {
+    if !cx.then_macro(name, count) {
         return Err(Box::new(
             RtError::new(
                 format!("the world's gait macro `{name}` is not defined in this program"),
@@ -147,7 +172,7 @@ fn run_gait(cx: &mut Ctx<'_>, name: &str, count: i64, span: Span) -> RtResult<()
             .with_hint(format!("define it: `macro {name} ... end`")),
         ));
     }
-    Ok(())
+    Ok(true)
 }
 
 /// `goto(landmark [, on_pass])`: turns toward the landmark and steps along
@@ -158,70 +183,108 @@ fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let w = world(cx.host(), span)?;
     let target_name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
     let target = w.landmark_or_err(&target_name).map_err(err(span))?.clone();
-    let callback = args.get(1).cloned().filter(|v| !matches!(v, Value::Nil));
-    if let Some(cb) = &callback {
+    let callback = args.get(1).filter(|v| !matches!(v, Value::Nil));
+    if let Some(cb) = callback {
         if !cb.is_callable() {
             return rt_err("the second argument of `goto` must be a function", span);
         }
     }
     let step = w.gait.step_length;
     let turn = w.gait.turn_angle;
-    let mut passed: Vec<String> = Vec::new();
-    let mut last_at = cx
-        .host()
-        .robot
-        .pose()
-        .and_then(|p| w.at(p.x, p.y).map(|l| l.name.clone()));
-    for _ in 0..MAX_LEGS {
-        let Some(p) = cx.host().robot.pose() else {
-            return rt_err("this robot has no pose", span);
-        };
-        let d = ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt();
-        if d <= step / 2.0 {
-            break;
-        }
-        let want = bearing(p.x, p.y, target.x, target.y);
-        let diff = (want - p.heading).rem_euclid(360.0);
-        let per_turn = turn.abs();
-        let mut turns = (diff / per_turn).round() as i64;
-        if turn < 0.0 {
-            turns = ((360.0 - diff).rem_euclid(360.0) / per_turn).round() as i64;
-        }
-        turns = turns.rem_euclid((360.0 / per_turn).round().max(1.0) as i64);
-        run_gait(cx, &w.gait.turn_macro, turns, span)?;
-        let total = (d / step).round() as i64;
-        // Walk half the way (all of it when close), then aim again.
-        let k = if total > 4 { total / 2 } else { total.max(1) };
-        for _ in 0..k {
-            run_gait(cx, &w.gait.step_macro, 1, span)?;
-            if let Some(p) = cx.host().robot.pose() {
-                let now = w.at(p.x, p.y).map(|l| l.name.clone());
-                if now.is_some() && now != last_at {
-                    if let Some(n) = &now {
-                        passed.push(n.clone());
-                        if let Some(cb) = &callback {
-                            cx.call(cb, &[Value::str(n)], span)?;
+    let mut walk = match cx.resume::<Walk>() {
+        Some(walk) => walk,
+        None => Walk {
+            legs: 0,
+            passed: Vec::new(),
+            last_at: cx
+                .host()
+                .robot
+                .pose()
+                .and_then(|p| w.at(p.x, p.y).map(|l| l.name.clone())),
+            phase: Phase::Aim,
+        },
+    };
+    // Asks for a run of rsx code (a macro, the callback), keeps the walk
+    // at `next`, and returns to be called again when it is done.
+    macro_rules! then {
+        ($next:expr) => {{
+            walk.phase = $next;
+            cx.keep(walk);
+            return Err(RtError::again(span));
+        }};
+    }
+    loop {
+        match walk.phase {
+            Phase::Aim => {
+                let Some(p) = cx.host().robot.pose() else {
+                    return rt_err("this robot has no pose", span);
+                };
+                let d = ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt();
+                if walk.legs >= MAX_LEGS || d <= step / 2.0 {
+                    walk.phase = Phase::Arrive;
+                    continue;
+                }
+                walk.legs += 1;
+                let want = bearing(p.x, p.y, target.x, target.y);
+                let diff = (want - p.heading).rem_euclid(360.0);
+                let per_turn = turn.abs();
+                let mut turns = (diff / per_turn).round() as i64;
+                if turn < 0.0 {
+                    turns = ((360.0 - diff).rem_euclid(360.0) / per_turn).round() as i64;
+                }
+                turns = turns.rem_euclid((360.0 / per_turn).round().max(1.0) as i64);
+                let total = (d / step).round() as i64;
+                // Walk half the way (all of it when close), then aim again.
+                let k = if total > 4 { total / 2 } else { total.max(1) };
+                if gait(cx, &w.gait.turn_macro, turns, span)? {
+                    then!(Phase::Step { left: k });
+                }
+                walk.phase = Phase::Step { left: k };
+            }
+            Phase::Step { left } if left <= 0 => walk.phase = Phase::Aim,
+            Phase::Step { left } => {
+                if gait(cx, &w.gait.step_macro, 1, span)? {
+                    then!(Phase::Stepped { left });
+                }
+                walk.phase = Phase::Stepped { left };
+            }
+            Phase::Stepped { left } => {
+                walk.phase = Phase::Step { left: left - 1 };
+                if let Some(p) = cx.host().robot.pose() {
+                    let now = w.at(p.x, p.y).map(|l| l.name.clone());
+                    let reached = now.clone().filter(|_| now != walk.last_at);
+                    walk.last_at = now;
+                    if let Some(n) = reached {
+                        walk.passed.push(n.clone());
+                        if let Some(cb) = callback {
+                            cx.then_call(cb, vec![Value::str(&n)]);
+                            then!(Phase::Step { left: left - 1 });
                         }
                     }
                 }
-                last_at = now;
+            }
+            Phase::Arrive => {
+                let arrived = cx
+                    .host()
+                    .robot
+                    .pose()
+                    .map(|p| ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt() <= step)
+                    .unwrap_or(false);
+                if !arrived {
+                    return rt_err(format!("the robot could not reach `{target_name}`"), span);
+                }
+                walk.phase = Phase::Done;
+                if walk.passed.last() != Some(&target.name) {
+                    walk.passed.push(target.name.clone());
+                    if let Some(cb) = callback {
+                        cx.then_call(cb, vec![Value::str(&target.name)]);
+                        then!(Phase::Done);
+                    }
+                }
+            }
+            Phase::Done => {
+                return Ok(Value::list(walk.passed.iter().map(|n| Value::str(n)).collect()));
             }
         }
     }
-    let arrived = cx
-        .host()
-        .robot
-        .pose()
-        .map(|p| ((target.x - p.x).powi(2) + (target.y - p.y).powi(2)).sqrt() <= step)
-        .unwrap_or(false);
-    if !arrived {
-        return rt_err(format!("the robot could not reach `{target_name}`"), span);
-    }
-    if passed.last() != Some(&target.name) {
-        passed.push(target.name.clone());
-        if let Some(cb) = &callback {
-            cx.call(cb, &[Value::str(&target.name)], span)?;
-        }
-    }
-    Ok(Value::list(passed.into_iter().map(|n| Value::str(&n)).collect()))
 }

@@ -2,10 +2,21 @@
 //!
 //! A native is `fn(&mut Ctx, &[Value], Span) -> RtResult<Value>`: it sees
 //! its arguments as a slice (a window of the caller's registers), the span
-//! of the call, and a context that lends it the [`Host`] and lets it call
-//! back into the program. It never sees the interpreter's internals.
+//! of the call, and a context that lends it the [`Host`]. It never sees the
+//! interpreter's internals.
+//!
+//! A native never runs rsx code itself (that would nest the interpreter
+//! on the Rust stack). One that needs a callback or a macro run asks for
+//! it ([`Ctx::then_call`], [`Ctx::then_macro`]), keeps how far it got
+//! ([`Ctx::keep`]) and returns [`RtError::again`]; the interpreter runs the
+//! call and then calls the native again with the same arguments, where it
+//! takes its state back ([`Ctx::resume`]). A native that would wait (a
+//! scenario robot's message wait) does the same with [`RtError::pause`]:
+//! the program is suspended, and the native called again once it resumes.
 
 use std::fmt;
+
+use std::any::Any;
 
 use super::error::RtResult;
 use super::Value;
@@ -39,11 +50,17 @@ impl NativeDef {
 /// What the interpreter offers a native beyond its arguments.
 pub trait Engine {
     fn host(&mut self) -> &mut Host;
-    /// Calls a function value with `args`.
-    fn call(&mut self, f: &Value, args: &[Value], span: Span) -> RtResult<Value>;
-    /// Runs the program's macro `name` `count` times; `Ok(false)` when the
-    /// program defines no such macro.
-    fn call_macro(&mut self, name: &str, count: i64, span: Span) -> RtResult<bool>;
+    /// Calls the function value `f` with `args` once the native has
+    /// returned [`RtError::again`]; false when `f` is not a function.
+    fn then_call(&mut self, f: &Value, args: Vec<Value>) -> bool;
+    /// Runs the program's macro `name` `count` times once the native has
+    /// returned [`RtError::again`]; false when there is no such macro.
+    fn then_macro(&mut self, name: &str, count: i64) -> bool;
+    /// The state this call of the native kept when it last returned
+    /// early, if any.
+    fn resume(&mut self) -> Option<Box<dyn Any>>;
+    /// Keeps state for the next call of this native at this place.
+    fn keep(&mut self, state: Box<dyn Any>);
 }
 
 /// The context of one native call.
@@ -74,14 +91,29 @@ impl<'a> Ctx<'a> {
         self.arg_spans.get(i).copied().unwrap_or(self.span)
     }
 
-    /// Calls a function value (a callback the program passed in).
-    pub fn call(&mut self, f: &Value, args: &[Value], span: Span) -> RtResult<Value> {
-        self.engine.call(f, args, span)
+    /// Asks for a call of `f(args)` before this native runs again (then
+    /// return [`RtError::again`]); false when `f` is not a function.
+    pub fn then_call(&mut self, f: &Value, args: Vec<Value>) -> bool {
+        self.engine.then_call(f, args)
     }
 
-    /// Runs the program's macro `name` `count` times; `Ok(false)` when
-    /// there is no such macro.
-    pub fn call_macro(&mut self, name: &str, count: i64, span: Span) -> RtResult<bool> {
-        self.engine.call_macro(name, count, span)
+    /// Asks for a run of the program's macro `name`, `count` times, before
+    /// this native runs again (then return [`RtError::again`]); false when
+    /// the program has no such macro.
+    pub fn then_macro(&mut self, name: &str, count: i64) -> bool {
+        self.engine.then_macro(name, count)
+    }
+
+    /// The state this native kept ([`Ctx::keep`]) when it last returned
+    /// early from this call, taken back.
+    pub fn resume<T: 'static>(&mut self) -> Option<T> {
+        let b = self.engine.resume()?;
+        b.downcast::<T>().ok().map(|b| *b)
+    }
+
+    /// Keeps `state` for the next call of this native at this place (it is
+    /// dropped if the call is abandoned, by an error or a halt).
+    pub fn keep<T: 'static>(&mut self, state: T) {
+        self.engine.keep(Box::new(state));
     }
 }

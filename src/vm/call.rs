@@ -15,7 +15,7 @@ use crate::value::{Closure, NativeDef, Value};
 use super::code::{Code, Kind};
 use super::frame::{Frame, Repeat};
 use super::op::Reg;
-use super::{Running, Vm, MAX_NATIVE_NESTING};
+use super::{Action, Running, Vm};
 
 impl Vm {
     /// Pushes the frame of a call of `closure` whose `argc` arguments are
@@ -88,13 +88,16 @@ impl Vm {
             cell_base: cell_base as u32,
             ret,
             stop: false,
+            again: false,
         });
     }
 
     /// Where the call that made frame `index` was written: the caller's
     /// current instruction (its `pc` is saved before every call).
     pub(super) fn call_span(&self, index: usize) -> Span {
+        let again = self.frames.get(index).is_some_and(|f| f.again);
         match index.checked_sub(1).and_then(|i| self.frames.get(i)) {
+            Some(caller) if again => caller.code.span_at(caller.pc as usize),
             Some(caller) => caller.code.span_at((caller.pc as usize).saturating_sub(1)),
             None => Span::default(),
         }
@@ -187,9 +190,12 @@ impl Vm {
     /// Pops the top frame and what belongs to it (its cells, its `try`
     /// handlers, a macro's bookkeeping).
     #[inline]
-    fn pop_frame(&mut self, host: &mut Host) -> Option<Frame> {
+    pub(super) fn pop_frame(&mut self, host: &mut Host) -> Option<Frame> {
         let frame = self.frames.pop()?;
         let index = self.frames.len();
+        if !self.kept.is_empty() {
+            self.kept.retain(|k| (k.frame as usize) < index);
+        }
         // Free what the frame's registers hold on the heap; the stack keeps
         // its length (the scalars left behind are overwritten before use).
         let base = frame.base as usize;
@@ -262,6 +268,8 @@ impl Vm {
     }
 
     /// Calls a native with the `argc` arguments at `start`, lent as a slice.
+    /// A native that yields (to be called again) gets its arguments put
+    /// back, so the instruction can run again as it was.
     pub(super) fn call_native(
         &mut self,
         host: &mut Host,
@@ -286,99 +294,84 @@ impl Vm {
         if let Some(window) = self.stack.get_mut(start..end) {
             args.extend(window.iter_mut().map(std::mem::take));
         }
+        let key = self.native_key();
         let result = {
-            let mut running = Running { vm: self, host };
+            let mut running = Running { vm: self, host, key };
             (def.func)(&mut Ctx::new(&mut running, span, arg_spans), &args, span)
         };
+        if matches!(&result, Err(e) if e.yielded().is_some()) {
+            if let Some(window) = self.stack.get_mut(start..end) {
+                for (slot, v) in window.iter_mut().zip(args.drain(..)) {
+                    *slot = v;
+                }
+            }
+        }
         args.clear();
         self.arg_bufs.push(args);
         result
     }
 
-    /// Calls a function value for a native (a callback): a nested dispatch
-    /// loop that returns when the call does.
-    pub(super) fn call_value(
-        &mut self,
-        host: &mut Host,
-        f: &Value,
-        args: &[Value],
-        span: Span,
-    ) -> RtResult<Value> {
-        match f {
-            Value::Func(c) => self.call_closure_nested(host, c.clone(), args, span),
-            Value::Native(def) => {
-                let start = self.stack.len();
-                self.stack.extend_from_slice(args);
-                let r = self.call_native(host, def, start, args.len(), span, &[]);
-                self.stack.truncate(start);
-                r
+    /// Which call a native's kept state belongs to: its frame and the
+    /// instruction (the caller's saved `pc` is just past it).
+    fn native_key(&self) -> (u32, u32) {
+        let frame = self.frames.len().saturating_sub(1) as u32;
+        let pc = self.frames.last().map(|f| f.pc.saturating_sub(1)).unwrap_or(0);
+        (frame, pc)
+    }
+
+    /// Starts what a native asked for before it runs again (see
+    /// [`crate::value::native`]): a call of a function, its result into
+    /// `ret` (the native's own destination, written again when it
+    /// returns), or a macro run; the new frame goes at `at`, above the
+    /// caller's registers. The caller's `pc` already points back at the
+    /// native's instruction.
+    pub(super) fn start_action(&mut self, host: &mut Host, at: usize, ret: Reg, span: Span) -> RtResult<()> {
+        let before = self.frames.len();
+        let r = self.push_action(host, at, ret, span);
+        if self.frames.len() > before {
+            if let Some(f) = self.frames.last_mut() {
+                f.again = true;
             }
-            other => rt_err(
-                format!("cannot call {}: it is not a function", other.a_type_name()),
+        }
+        r
+    }
+
+    fn push_action(&mut self, host: &mut Host, at: usize, ret: Reg, span: Span) -> RtResult<()> {
+        match self.action.take() {
+            Some(Action::Call(f, args)) => {
+                let need = at + args.len();
+                if self.stack.len() < need {
+                    self.stack.resize(need, Value::Nil);
+                }
+                let n = args.len();
+                for (i, v) in args.into_iter().enumerate() {
+                    if let Some(slot) = self.stack.get_mut(at + i) {
+                        *slot = v;
+                    }
+                }
+                match &f {
+                    Value::Func(c) => {
+                        let closure = (!c.upvals.is_empty()).then(|| c.clone());
+                        self.enter(c.func, closure, at, n, ret, span)
+                    }
+                    Value::Native(def) => match self.call_native(host, def, at, n, span, &[]) {
+                        Err(e) if e.yielded().is_some() => {
+                            rt_err(format!("`{}` cannot be used as this callback", def.name), span)
+                        }
+                        other => other.map(|_| ()),
+                    },
+                    other => rt_err(
+                        format!("cannot call {}: it is not a function", other.a_type_name()),
+                        span,
+                    ),
+                }
+            }
+            Some(Action::Macro(id, count)) => self.begin_macro(host, id, count, span, at, false).map(|_| ()),
+            None => rt_err(
+                "internal error: a native asked to be called again for nothing",
                 span,
             ),
         }
-    }
-
-    pub(super) fn call_closure_nested(
-        &mut self,
-        host: &mut Host,
-        c: Rc<Closure>,
-        args: &[Value],
-        span: Span,
-    ) -> RtResult<Value> {
-        if self.native_nesting >= MAX_NATIVE_NESTING {
-            return rt_err(
-                format!("callbacks are nested too deeply (more than {MAX_NATIVE_NESTING})"),
-                span,
-            );
-        }
-        let start = self.stack.len();
-        self.stack.extend_from_slice(args);
-        let closure = (!c.upvals.is_empty()).then(|| c.clone());
-        if let Err(e) = self.enter(c.func, closure, start, args.len(), 0, span) {
-            self.stack.truncate(start);
-            return Err(e);
-        }
-        if let Some(f) = self.frames.last_mut() {
-            f.stop = true;
-        }
-        self.native_nesting += 1;
-        let r = self.execute(host);
-        self.native_nesting -= 1;
-        r.map(Option::unwrap_or_default)
-    }
-
-    /// Runs the program's macro `name` `count` times for a native.
-    pub(super) fn call_macro_named(
-        &mut self,
-        host: &mut Host,
-        name: &str,
-        count: i64,
-        span: Span,
-    ) -> RtResult<bool> {
-        let found = self.macros.iter().enumerate().find_map(|(id, f)| {
-            let f = (*f)?;
-            let code = self.funcs.get(f as usize)?;
-            (&*code.name == name).then_some(id as u32)
-        });
-        let Some(id) = found else {
-            return Ok(false);
-        };
-        if self.native_nesting >= MAX_NATIVE_NESTING {
-            return rt_err(
-                format!("callbacks are nested too deeply (more than {MAX_NATIVE_NESTING})"),
-                span,
-            );
-        }
-        let at = self.stack.len();
-        if !self.begin_macro(host, id, count, span, at, true)? {
-            return Ok(true);
-        }
-        self.native_nesting += 1;
-        let r = self.execute(host);
-        self.native_nesting -= 1;
-        r.map(|_| true)
     }
 
     /// Starts a call of macro `id` repeated `times` (0 or less: forever),
@@ -444,6 +437,7 @@ impl Vm {
             cell_base: cell_base as u32,
             ret: 0,
             stop,
+            again: false,
         });
         if let Err(e) = crate::limits::step(host, span) {
             self.abandon_frame(host);
@@ -485,6 +479,7 @@ impl Vm {
             cell_base: cell_base as u32,
             ret: 0,
             stop: false,
+            again: false,
         });
         true
     }

@@ -24,8 +24,11 @@ pub(crate) struct Frame {
     /// The caller's register for the result.
     pub ret: Reg,
     /// The dispatch loop that pushed this frame returns when it ends (the
-    /// entry of a chunk, or a call made by a native).
+    /// entry of a chunk).
     pub stop: bool,
+    /// Pushed for a native that runs again when it returns: the caller's
+    /// `pc` is at that native's instruction, not past it.
+    pub again: bool,
 }
 
 /// The repeat count of a running macro call (one per macro frame, on a

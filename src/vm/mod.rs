@@ -3,9 +3,15 @@
 //! [`lower`] turns the resolved IR into flat per-function [`code`]; the
 //! dispatch loop ([`run`]) executes it over one value stack of register
 //! windows, with calls, macro repeats and module initialisation pushed as
-//! heap [`frame`]s. No rsx call, however deep, recurses on the Rust stack;
-//! only a native that calls back into the program (a callback) runs a
-//! nested loop, and those nest at most [`MAX_NATIVE_NESTING`] deep.
+//! heap [`frame`]s. No rsx call, however deep, recurses on the Rust stack:
+//! a native that needs a callback or a macro run asks for it and is called
+//! again afterwards (see [`crate::value::native`]).
+//!
+//! A program can be suspended where it would wait — a scenario robot's
+//! motion or message wait — and resumed ([`Vm::start`], [`Vm::resume`]):
+//! the instruction that would wait is run again on resumption, so the
+//! scheduler of a virtual-time scenario can run every robot as a
+//! coroutine on one thread.
 //!
 //! The VM holds only execution state. Everything a program touches
 //! outside it (robot, output, random streams, arguments, module state) is
@@ -38,8 +44,28 @@ use lower::{Tables, Unit};
 /// The default limit of nested calls (functions and macros).
 pub const DEFAULT_MAX_DEPTH: usize = 10_000;
 
-/// How deeply natives that call back into the program may nest.
-pub const MAX_NATIVE_NESTING: u32 = 200;
+/// How a run of a program's code ended.
+#[derive(Debug)]
+pub enum Exec {
+    /// It ran to its end: the value of the last statement when that is an
+    /// expression.
+    Done(Option<Value>),
+    /// It is suspended where it would wait; [`Vm::resume`] goes on.
+    Paused,
+}
+
+/// What a native asked the interpreter to run before calling it again.
+pub(crate) enum Action {
+    Call(Value, Vec<Value>),
+    Macro(u32, i64),
+}
+
+/// State a native kept for its next call at one place.
+pub(crate) struct Kept {
+    pub frame: u32,
+    pub pc: u32,
+    pub state: Box<dyn std::any::Any>,
+}
 
 pub struct Vm {
     stack: Vec<Value>,
@@ -66,7 +92,15 @@ pub struct Vm {
     max_depth: usize,
     /// Argument buffers lent to natives (reused, not reallocated).
     arg_bufs: Vec<Vec<Value>>,
-    native_nesting: u32,
+    /// What a native asked for before it runs again.
+    action: Option<Action>,
+    /// States natives kept between their calls.
+    kept: Vec<Kept>,
+    /// A motion command that ran but has not reported yet (its robot time
+    /// passes while the program is suspended).
+    after_robot: Option<robot::AfterCommand>,
+    /// The entry frame of the run that was suspended.
+    paused_entry: Option<usize>,
 }
 
 impl Default for Vm {
@@ -94,7 +128,10 @@ impl Vm {
             depth: 0,
             max_depth: DEFAULT_MAX_DEPTH,
             arg_bufs: Vec::new(),
-            native_nesting: 0,
+            action: None,
+            kept: Vec::new(),
+            after_robot: None,
+            paused_entry: None,
         }
     }
 
@@ -161,16 +198,35 @@ impl Vm {
         Ok(main)
     }
 
-    /// Runs the top-level code of a loaded chunk. Returns the value of its
-    /// last statement when that is an expression (for the REPL).
+    /// Runs the top-level code of a loaded chunk to its end. Returns the
+    /// value of its last statement when that is an expression (for the
+    /// REPL). A program run this way never waits by suspending.
     pub fn run_main(&mut self, host: &mut Host, main: u32) -> RtResult<Option<Value>> {
+        match self.start(host, main)? {
+            Exec::Done(v) => Ok(v),
+            Exec::Paused => {
+                self.abandon(host);
+                Err(Box::new(RtError::new(
+                    "internal error: the program was suspended outside a scenario",
+                    Span::default(),
+                )))
+            }
+        }
+    }
+
+    /// Starts the top-level code of a loaded chunk; it runs until its end
+    /// or until it would wait ([`Exec::Paused`]).
+    pub fn start(&mut self, host: &mut Host, main: u32) -> RtResult<Exec> {
         let Some(code) = self.funcs.get(main as usize).cloned() else {
             return Err(Box::new(RtError::new("no such chunk", Span::default())));
         };
         self.macro_stack.clear();
         self.repeats.clear();
+        self.kept.clear();
+        self.action = None;
+        self.after_robot = None;
+        self.paused_entry = None;
         self.depth = 0;
-        self.native_nesting = 0;
         let base = self.stack.len();
         let need = base + code.nregs as usize;
         self.stack.resize(need, Value::Nil);
@@ -184,11 +240,51 @@ impl Vm {
             cell_base: cell_base as u32,
             ret: 0,
             stop: true,
+            again: false,
         });
-        let result = self.execute(host);
-        self.stack.truncate(base);
-        self.cells.truncate(cell_base);
+        let entry = self.frames.len() - 1;
+        let result = self.execute(host, entry);
+        self.finish_run(base, cell_base, &result);
         result
+    }
+
+    /// Goes on with a program suspended by [`Exec::Paused`].
+    pub fn resume(&mut self, host: &mut Host) -> RtResult<Exec> {
+        let Some(entry) = self.paused_entry.take() else {
+            return Ok(Exec::Done(None));
+        };
+        let (base, cell_base) = match self.frames.get(entry) {
+            Some(f) => (f.base as usize, f.cell_base as usize),
+            None => (0, 0),
+        };
+        let result = self.execute(host, entry);
+        self.finish_run(base, cell_base, &result);
+        result
+    }
+
+    /// Frees the stack of a run that ended (or remembers where a
+    /// suspended one goes on).
+    fn finish_run(&mut self, base: usize, cell_base: usize, result: &RtResult<Exec>) {
+        if !matches!(result, Ok(Exec::Paused)) {
+            self.stack.truncate(base);
+            self.cells.truncate(cell_base);
+        }
+    }
+
+    /// Drops a suspended run (its robot will not go on).
+    pub fn abandon(&mut self, host: &mut Host) {
+        if let Some(entry) = self.paused_entry.take() {
+            while self.frames.len() > entry {
+                if self.pop_frame(host).is_none() {
+                    break;
+                }
+            }
+            self.stack.clear();
+            self.cells.clear();
+            self.kept.clear();
+            self.action = None;
+            self.after_robot = None;
+        }
     }
 
     /// Lowers and runs a chunk.
@@ -200,10 +296,12 @@ impl Vm {
     }
 }
 
-/// What the VM lends a native: the host, and calls back into the program.
+/// What the VM lends a native: the host, its requests for calls, and the
+/// state it keeps at its place (`key`: frame and instruction).
 struct Running<'a> {
     vm: &'a mut Vm,
     host: &'a mut Host,
+    key: (u32, u32),
 }
 
 impl Engine for Running<'_> {
@@ -211,11 +309,38 @@ impl Engine for Running<'_> {
         self.host
     }
 
-    fn call(&mut self, f: &Value, args: &[Value], span: Span) -> RtResult<Value> {
-        self.vm.call_value(self.host, f, args, span)
+    fn then_call(&mut self, f: &Value, args: Vec<Value>) -> bool {
+        if !f.is_callable() {
+            return false;
+        }
+        self.vm.action = Some(Action::Call(f.clone(), args));
+        true
     }
 
-    fn call_macro(&mut self, name: &str, count: i64, span: Span) -> RtResult<bool> {
-        self.vm.call_macro_named(self.host, name, count, span)
+    fn then_macro(&mut self, name: &str, count: i64) -> bool {
+        let vm = &mut *self.vm;
+        let found = vm.macros.iter().enumerate().find_map(|(id, f)| {
+            let code = vm.funcs.get((*f)? as usize)?;
+            (&*code.name == name).then_some(id as u32)
+        });
+        match found {
+            Some(id) => {
+                vm.action = Some(Action::Macro(id, count));
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn resume(&mut self) -> Option<Box<dyn std::any::Any>> {
+        let (frame, pc) = self.key;
+        let i = self.vm.kept.iter().position(|k| k.frame == frame && k.pc == pc)?;
+        Some(self.vm.kept.swap_remove(i).state)
+    }
+
+    fn keep(&mut self, state: Box<dyn std::any::Any>) {
+        let (frame, pc) = self.key;
+        self.vm.kept.retain(|k| !(k.frame == frame && k.pc == pc));
+        self.vm.kept.push(Kept { frame, pc, state });
     }
 }

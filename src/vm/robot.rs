@@ -30,15 +30,39 @@ pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> 
     }
 }
 
+/// A command that ran while the program must suspend for its robot time
+/// to pass: what is left to do once it resumes (the trace line, the
+/// position report), with the robot time it started at.
+pub(crate) struct AfterCommand {
+    start: i64,
+    line: String,
+    span: Span,
+}
+
 impl Vm {
-    /// Runs motion statement `idx` of `code`, its arguments at `base`.
+    /// Runs motion statement `idx` of `code`, its arguments at `base`. On
+    /// a clock that cannot wait here it returns [`RtError::pause`] once the
+    /// command ran, and finishes it when run again after the suspension.
     pub(super) fn robot_op(&mut self, host: &mut Host, code: &Code, idx: u16, base: usize) -> RtResult<()> {
+        if let Some(after) = self.after_robot.take() {
+            return finish_command(host, after);
+        }
         let Some(shape) = code.robots.get(idx as usize) else {
             return rt_err("internal error: unknown motion statement", code.span);
         };
         let args = self.stack.get(base..).unwrap_or(&[]);
         let (cmd, spans) = command(&shape.kind, args, shape.value_span)?;
-        run_command(host, &cmd, &spans, shape.span)
+        let start = start_command(host, &cmd, &spans, shape.span)?;
+        let after = AfterCommand {
+            start,
+            line: cmd.to_string(),
+            span: shape.span,
+        };
+        if host.pause.take() {
+            self.after_robot = Some(after);
+            return Err(RtError::pause(shape.span));
+        }
+        finish_command(host, after)
     }
 }
 
@@ -172,31 +196,35 @@ fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Comm
     })
 }
 
-/// Runs one command on the robot, mapping a refusal back to the source.
-pub(crate) fn run_command(
-    host: &mut Host,
-    cmd: &Command,
-    spans: &[(Vec<Span>, Span)],
-    span: Span,
-) -> RtResult<()> {
+/// What is left of a command once its robot time has passed: a halt that
+/// came meanwhile, the trace line, the position report.
+fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
+    if host.interrupted() {
+        return Err(Box::new(RtError::stopped(&host.halt, after.span)));
+    }
+    if let Some(t) = host.trace.as_mut() {
+        let line = format!(
+            "[{:>7.3}s] {}  {}\n",
+            after.start as f64 / 1000.0,
+            host.robot.label(),
+            after.line
+        );
+        // A trace that cannot be written must not stop the robot.
+        let _ = t.write_all(line.as_bytes());
+    }
+    crate::stdlib::msg::report_position_if_due(host, after.span)
+}
+
+/// Starts one command on the robot (it returns when its motion is done,
+/// or at once on a clock that suspends the program); its start time. A
+/// refusal points back at the argument it is about.
+fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], span: Span) -> RtResult<i64> {
     if host.interrupted() {
         return Err(Box::new(RtError::stopped(&host.halt, span)));
     }
     let start = host.robot.now_ms();
     match host.robot.exec_at(cmd, span) {
-        Ok(()) => {
-            if let Some(t) = host.trace.as_mut() {
-                let line = format!(
-                    "[{:>7.3}s] {}  {}\n",
-                    start as f64 / 1000.0,
-                    host.robot.label(),
-                    cmd
-                );
-                // A trace that cannot be written must not stop the robot.
-                let _ = t.write_all(line.as_bytes());
-            }
-            crate::stdlib::msg::report_position_if_due(host, span)
-        }
+        Ok(()) => Ok(start),
         Err(e) => {
             let at = match e.at {
                 ArgRef::Whole => span,

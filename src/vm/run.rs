@@ -11,24 +11,23 @@ use std::rc::Rc;
 
 use crate::ast::BinOp;
 use crate::host::Host;
-use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::error::{rt_err, RtError, RtResult, Yield};
 use crate::value::ops::{self, int_fast};
 use crate::value::{Key, Value};
 
 use super::code::Code;
 use super::frame::Handler;
 use super::op::{Op, NO_REG};
-use super::Vm;
+use super::{Exec, Vm};
 
 impl Vm {
     /// Runs until the frame on top of the stack when called (a frame
     /// marked `stop`) returns; its value, `None` for a chunk without one.
     /// Calls and returns switch the running code in place: this loop is
     /// the only Rust frame, whatever the depth of rsx calls.
-    pub(super) fn execute(&mut self, host: &mut Host) -> RtResult<Option<Value>> {
-        let entry = self.frames.len().saturating_sub(1);
+    pub(super) fn execute(&mut self, host: &mut Host, entry: usize) -> RtResult<Exec> {
         let Some(top) = self.frames.last() else {
-            return Ok(None);
+            return Ok(Exec::Done(None));
         };
         let (mut code_rc, mut pc, mut base) = (top.code.clone(), top.pc as usize, top.base as usize);
         {
@@ -41,7 +40,7 @@ impl Vm {
                             base = f.base as usize;
                             code_rc = next;
                         }
-                        None => return Ok(None),
+                        None => return Ok(Exec::Done(None)),
                     }
                     continue;
                 }};
@@ -70,6 +69,38 @@ impl Vm {
                         Err(e) => throw!(e),
                     }
                 };
+            }
+            // Suspends the program at the instruction just run (it runs
+            // again on resumption).
+            macro_rules! pause {
+                () => {{
+                    pc -= 1;
+                    save!();
+                    self.paused_entry = Some(entry);
+                    return Ok(Exec::Paused);
+                }};
+            }
+            // The result of a native call that writes `dst`: a value, an
+            // error, or a yield (run what it asked for, or suspend, and
+            // call it again afterwards).
+            macro_rules! native {
+                ($result:expr, $dst:expr) => {{
+                    match $result {
+                        Ok(v) => set!($dst, v),
+                        Err(e) => match e.yielded() {
+                            Some(Yield::Again) => {
+                                pc -= 1;
+                                save!();
+                                let at = base + code_rc.nregs as usize;
+                                let span = code_rc.span_at(pc);
+                                tri!(self.start_action(host, at, $dst, span));
+                                reload!();
+                            }
+                            Some(Yield::Pause) => pause!(),
+                            None => throw!(e),
+                        },
+                    }
+                }};
             }
             macro_rules! set {
                 ($r:expr, $v:expr) => {{
@@ -344,15 +375,15 @@ impl Vm {
                             }
                             Callee::Native(def) => {
                                 let span = span!();
-                                let v = tri!(self.call_native(
+                                let v = self.call_native(
                                     host,
                                     def,
                                     start,
                                     argc as usize,
                                     span,
-                                    code.args_at(pc - 1)
-                                ));
-                                set!(dst, v);
+                                    code.args_at(pc - 1),
+                                );
+                                native!(v, dst);
                             }
                             Callee::Not(other) => throw!(not_callable(&other, span!())),
                         }
@@ -377,8 +408,8 @@ impl Vm {
                             }
                             Callee::Native(def) => {
                                 let span = span!();
-                                let v = tri!(self.call_native(host, def, start, argc as usize, span, &[]));
-                                set!(dst, v);
+                                let v = self.call_native(host, def, start, argc as usize, span, &[]);
+                                native!(v, dst);
                             }
                             Callee::Not(other) => throw!(not_callable(&other, span!())),
                         }
@@ -394,15 +425,15 @@ impl Vm {
                         };
                         save!();
                         let span = span!();
-                        let v = tri!(self.call_native(
+                        let v = self.call_native(
                             host,
                             def,
                             base + b as usize,
                             argc as usize,
                             span,
-                            code.args_at(pc - 1)
-                        ));
-                        set!(dst, v);
+                            code.args_at(pc - 1),
+                        );
+                        native!(v, dst);
                     }
                     Op::CallList { base: b, dst } => {
                         let callee = r!(b).clone();
@@ -411,7 +442,9 @@ impl Vm {
                             _ => Vec::new(),
                         };
                         save!();
-                        let start = self.stack.len();
+                        // The arguments go above this frame's registers.
+                        let start = base + code.nregs as usize;
+                        self.stack.truncate(start);
                         let n = args.len();
                         self.stack.extend(args);
                         match &callee {
@@ -425,7 +458,7 @@ impl Vm {
                                 let span = span!();
                                 let v = self.call_native(host, def, start, n, span, &[]);
                                 self.stack.truncate(start);
-                                set!(dst, tri!(v));
+                                native!(v, dst);
                             }
                             other => {
                                 self.stack.truncate(start);
@@ -436,17 +469,18 @@ impl Vm {
                     Op::CallIfFunc { reg } => {
                         let callee = r!(reg).clone();
                         save!();
-                        let start = self.stack.len();
+                        let start = base + code.nregs as usize;
                         match &callee {
                             Value::Func(c) => {
-                                let span = span!();
-                                let v = tri!(self.call_closure_nested(host, c.clone(), &[], span));
-                                set!(reg, v);
+                                let closure = (!c.upvals.is_empty()).then(|| c.clone());
+                                tri!(self.enter(c.func, closure, start, 0, reg, span!()));
+                                tick!();
+                                reload!();
                             }
                             Value::Native(def) => {
                                 let span = span!();
-                                let v = tri!(self.call_native(host, def, start, 0, span, &[]));
-                                set!(reg, v);
+                                let v = self.call_native(host, def, start, 0, span, &[]);
+                                native!(v, reg);
                             }
                             _ => {}
                         }
@@ -455,7 +489,7 @@ impl Vm {
                         let v = std::mem::take(&mut r!(src));
                         save!();
                         match self.leave(host, Some(v)) {
-                            Ok(Some(done)) => return Ok(done),
+                            Ok(Some(done)) => return Ok(Exec::Done(done)),
                             Ok(None) => reload!(),
                             Err(e) => throw!(e),
                         }
@@ -463,7 +497,7 @@ impl Vm {
                     Op::ReturnNil => {
                         save!();
                         match self.leave(host, None) {
-                            Ok(Some(done)) => return Ok(done),
+                            Ok(Some(done)) => return Ok(Exec::Done(done)),
                             Ok(None) => reload!(),
                             Err(e) => throw!(e),
                         }
@@ -539,7 +573,11 @@ impl Vm {
 
                     Op::Robot { idx, base: b } => {
                         save!();
-                        tri!(self.robot_op(host, code, idx, base + b as usize));
+                        match self.robot_op(host, code, idx, base + b as usize) {
+                            Ok(()) => {}
+                            Err(e) if e.yielded() == Some(Yield::Pause) => pause!(),
+                            Err(e) => throw!(e),
+                        }
                     }
                     Op::Macro { count, id } => {
                         let times = if count == NO_REG {
