@@ -4,7 +4,7 @@
 //! keywords are recognised after folding; the original spelling stays
 //! available through the token's span. Newlines and `;` are real tokens
 //! because they end statements. [`layout`] then applies the line rules of
-//! LANGUAGE.md §1: newlines inside brackets or after a binary operator or a
+//! docs/language.md ("Text"): newlines inside brackets or after a binary operator or a
 //! comma do not end a statement, and a `:` outside brackets is Rascal's
 //! other command separator.
 

@@ -7,7 +7,7 @@
 //! called as `name N`; other macros are inlined. A program that reads a
 //! sensor or the clock is refused with an error at the first such read.
 //!
-//! Output follows RASCAL.md §7: lower case, one command per line, single
+//! Output follows docs/rascal.md ("Writing plain Rascal"): lower case, one command per line, single
 //! spaces, lists as `1,2,3`, groups joined by `, `, no `:` separators, no
 //! `pause`, and macro names that a real Nexus cannot misread.
 
@@ -28,7 +28,7 @@ use recorder::{Line, Recorder, Recording};
 use std::cell::RefCell;
 use std::rc::Rc;
 
-/// Words a Nexus reads as its own commands (RASCAL.md §3.3): a macro name
+/// Words a Nexus reads as its own commands (docs/nexus.md, "How a Nexus runs a script"): a macro name
 /// may not be one of the first four nor start with any of the others.
 const HOST_WORDS: &[&str] = &["end", "wait", "pause", "macro"];
 const NATIVE_PREFIXES: &[&str] = &[

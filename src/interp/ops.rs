@@ -1,4 +1,4 @@
-//! Arithmetic and comparison (LANGUAGE.md §4): checked 64-bit ints, `/` is
+//! Arithmetic and comparison (docs/language.md, "Operators"): checked 64-bit ints, `/` is
 //! float division, `//` floor division, `%` floor modulo (the sign of the
 //! divisor, as in Python), `+` also joins strings and lists.
 

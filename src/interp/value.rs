@@ -1,7 +1,7 @@
 //! Run-time values and how they print.
 //!
 //! Lists and maps are shared by reference (`Rc<RefCell<..>>`), maps keep
-//! insertion order. Printing follows LANGUAGE.md §4: strings raw at the top
+//! insertion order. Printing follows docs/language.md: strings raw at the top
 //! level and quoted inside lists and maps, floats always with a decimal
 //! point.
 

@@ -1,4 +1,4 @@
-//! Robix Nexus interop (design: NEXUS.md).
+//! Robix Nexus interop (docs/nexus.md).
 //!
 //! - The wire dialect: [`frame`] cuts the byte stream into `<msg>` frames,
 //!   [`tree`] reads one frame with the token-level rules of the real

@@ -535,7 +535,7 @@ where
         .as_context();
 
     // `step` is a word only here: elsewhere it is an ordinary name
-    // (`move 3 by -step`, LANGUAGE.md §2).
+    // (`move 3 by -step`, docs/language.md).
     let step_word = select! { Token::Ident(n) if n == "step" => () }.labelled("`step`");
     let for_range = just(Token::Assign)
         .ignore_then(expr.clone())

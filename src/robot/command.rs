@@ -1,6 +1,6 @@
 //! Typed robot commands: what a motion statement becomes once its
 //! expressions are evaluated, and their canonical plain-Rascal text
-//! (RASCAL.md §7: lower case, lists as `1,2,3`, groups joined by `, `).
+//! (docs/rascal.md: lower case, lists as `1,2,3`, groups joined by `, `).
 
 use std::fmt;
 

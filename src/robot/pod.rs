@@ -1,4 +1,4 @@
-//! The simulated Robix pod: servos with the property model of RASCAL.md §4,
+//! The simulated Robix pod: servos with the property model of docs/robot.md,
 //! digital outputs and sensors, and the motion timing model.
 //!
 //! Timing model (robot time, milliseconds):

@@ -1,4 +1,4 @@
-//! Builtins (LANGUAGE.md §5): always in scope, shadowable by declarations.
+//! Builtins (docs/language.md): always in scope, shadowable by declarations.
 
 use crate::interp::value::Text;
 

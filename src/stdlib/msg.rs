@@ -1,5 +1,5 @@
 //! Native half of `import msg`, and the messaging builtins `winsock`,
-//! `start` and `synchronize(robot, ms)` (LANGUAGE.md §5–§6, the seed
+//! `start` and `synchronize(robot, ms)` (docs/messaging.md, the seed
 //! paper's §3.1 and §4).
 //!
 //! A message is a map `{from, to, kind, data, time}` (`to` is nil for a

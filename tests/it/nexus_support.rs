@@ -1,5 +1,5 @@
 //! Shared helpers for the Nexus tests: reading the wire captures in
-//! tests/fixtures/nexus (copied from shared/fixtures/nexus).
+//! tests/fixtures/nexus (captures of a real Nexus).
 
 use std::path::PathBuf;
 

@@ -89,3 +89,28 @@ fn rooms_example_learns_the_tutorial_table_and_shares_it() {
     names.sort();
     assert_eq!(names, ["rooms.qmap.json", "rooms.svg"]);
 }
+
+/// `-- DIR` puts the two files into DIR, as the README's command does.
+#[test]
+fn rooms_example_writes_into_the_directory_it_is_given() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::create_dir(dir.path().join("out")).expect("out/");
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/rooms.rsx");
+    let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["run", "--virtual-time"])
+        .arg(&example)
+        .args(["--", "out"])
+        .current_dir(dir.path())
+        .output()
+        .expect("rsx runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout
+            .contains("Saved the shared map to out/rooms.qmap.json and the policy drawing to out/rooms.svg"),
+        "{stdout}"
+    );
+    assert!(dir.path().join("out/rooms.qmap.json").is_file());
+    assert!(dir.path().join("out/rooms.svg").is_file());
+    assert!(!dir.path().join("rooms.svg").exists());
+}

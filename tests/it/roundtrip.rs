@@ -58,7 +58,7 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// RASCAL.md §7 and a Nexus's own reading: the script is split and
+/// docs/rascal.md and a Nexus's own reading: the script is split and
 /// classified by the Nexus's rules, every command is one rsx's firmware
 /// stand-in accepts, in canonical form (lower case, single spaces, no `:`).
 fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {

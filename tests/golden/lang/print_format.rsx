@@ -1,5 +1,5 @@
 # print writes its arguments separated by single spaces and a newline, in
-# the forms of LANGUAGE.md §4: ints, floats always with a decimal point,
+# the forms of docs/language.md: ints, floats always with a decimal point,
 # bools, nil, raw strings at the top level, quoted inside lists and maps.
 print(42, -7, 0)
 print(2.5, 2.0, -0.5, 3.25, 1e3, 1.5e-7, 1e20, 0.1 + 0.2)

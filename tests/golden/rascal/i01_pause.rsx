@@ -1,2 +1,2 @@
-# RASCAL.md 6.2 I1: pause was replaced by wait (Rascal error 517).
+# I1: pause was replaced by wait (Rascal error 517).
 pause 5

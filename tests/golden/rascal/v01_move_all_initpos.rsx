@@ -1,3 +1,3 @@
 # rsx: --target emit
-# RASCAL.md 6.1 V1: move every servo to its initpos; the value word is kept.
+# V1: move every servo to its initpos; the value word is kept.
 move all to initpos
