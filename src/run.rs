@@ -65,6 +65,9 @@ pub struct RunOptions {
     /// Put the simulated robot in the built-in arena when no `--world` is
     /// given (set when the program imports `world`).
     pub arena: bool,
+    /// The directory the program's relative file names point into
+    /// (`None`: the current directory; `rsx test` gives each case its own).
+    pub workdir: Option<PathBuf>,
 }
 
 /// A program's text and where it came from.
@@ -202,6 +205,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let mut interp = Interp::new(Host::new(robot, out, opts.seed));
     interp.host.set_interrupt(interrupt);
     interp.host.args = opts.args.clone();
+    interp.host.files.dir = opts.workdir.clone();
     crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
         hub: opts.hub.clone(),
         robot: opts.robot.clone(),

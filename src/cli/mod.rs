@@ -71,6 +71,7 @@ impl CommonArgs {
             interrupt: None,
             args: Vec::new(),
             arena: false,
+            workdir: None,
         }
     }
 }

@@ -161,6 +161,11 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     let out = std::mem::replace(&mut sinks.err, Box::new(std::io::sink()));
     let mut interp = Interp::new(Host::new(Box::new(recorder), out, opts.seed));
     interp.host.args = opts.args.clone();
+    interp.host.files.dir = opts.workdir.clone();
+    interp.host.files.no_writes = Some(
+        "`rsx compile` writes no files: the compiled script is all it produces (run the program to write it)"
+            .into(),
+    );
     if let Some(flag) = &opts.interrupt {
         interp.host.set_interrupt(flag.clone());
     }

@@ -8,6 +8,7 @@
 //! ([`crate::value::native::Ctx`]). It may use the robot and net layers.
 
 mod ext;
+pub mod files;
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -41,6 +42,8 @@ pub struct Host {
     pub halt: HaltSignal,
     /// State of standard modules, one slot per type.
     pub ext: Extensions,
+    /// Where relative file names point, and whether writing is allowed.
+    pub files: files::Files,
 }
 
 impl Host {
@@ -57,6 +60,7 @@ impl Host {
             halt: HaltSignal::new(interrupt.clone()),
             interrupt,
             ext: Extensions::default(),
+            files: files::Files::default(),
         }
     }
 

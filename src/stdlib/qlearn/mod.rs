@@ -15,7 +15,6 @@ pub mod progress;
 pub mod train;
 
 use crate::value::Text;
-use std::path::Path;
 use std::rc::Rc;
 use std::sync::atomic::Ordering;
 
@@ -224,19 +223,21 @@ fn normalize(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     })
 }
 
-fn save(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn save(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let files = cx.host().files.clone();
     wrap("save", span, || {
         let t = qtable_from_value(arg(args, 0))?;
         let file = file_of(arg(args, 1))?;
-        persist::save(&t, Path::new(&file))?;
+        persist::save_as(&t, &files.writable(&file).map_err(QErr::new)?, &file)?;
         Ok(Value::Nil)
     })
 }
 
-fn load(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn load(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let files = cx.host().files.clone();
     wrap("load", span, || {
         let file = file_of(arg(args, 0))?;
-        let t = persist::load(Path::new(&file))?;
+        let t = persist::load_as(&files.path(&file), &file)?;
         if let Some(r) = args.get(1) {
             let r = rewards_from_value(r)?;
             if let Some(why) = policy::mismatch(&t.graph, &r.graph) {
@@ -254,7 +255,8 @@ fn to_dot(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     })
 }
 
-fn to_svg(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn to_svg(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let files = cx.host().files.clone();
     wrap("to_svg", span, || {
         let t = qtable_from_value(arg(args, 0))?;
         let places = match args.get(2) {
@@ -264,7 +266,11 @@ fn to_svg(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         let svg = draw::to_svg(&t, places.as_deref());
         match args.get(1) {
             None | Some(Value::Nil) => {}
-            Some(f) => persist::write_file(Path::new(&file_of(f)?), svg.as_bytes())?,
+            Some(f) => {
+                let name = file_of(f)?;
+                let path = files.writable(&name).map_err(QErr::new)?;
+                persist::write_file_as(&path, &name, svg.as_bytes())?
+            }
         }
         Ok(Value::str(&svg))
     })

@@ -234,25 +234,39 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
-/// The error of a failed write, for the user: about `path`, without the
-/// name of the temporary file.
-pub fn write_error(path: &Path, e: std::io::Error) -> QErr {
-    QErr::new(format!("cannot write \"{}\": {e}", path.display()))
+/// The error of a failed write, for the user: about `shown` (the name as
+/// the program wrote it), without the name of the temporary file.
+pub fn write_error(shown: &str, e: std::io::Error) -> QErr {
+    QErr::new(format!("cannot write \"{shown}\": {e}"))
 }
 
 /// Writes `bytes` to `path` atomically, with a user-facing error.
 pub fn write_file(path: &Path, bytes: &[u8]) -> QResult<()> {
-    write_atomic(path, bytes).map_err(|e| write_error(path, e))
+    write_file_as(path, &path.display().to_string(), bytes)
+}
+
+/// [`write_file`], naming the file `shown` in errors.
+pub fn write_file_as(path: &Path, shown: &str, bytes: &[u8]) -> QResult<()> {
+    write_atomic(path, bytes).map_err(|e| write_error(shown, e))
 }
 
 /// Saves a Q table to `path`.
 pub fn save(t: &QTable, path: &Path) -> QResult<()> {
-    write_file(path, to_json(t)?.as_bytes())
+    save_as(t, path, &path.display().to_string())
+}
+
+/// [`save`], naming the file `shown` in errors.
+pub fn save_as(t: &QTable, path: &Path, shown: &str) -> QResult<()> {
+    write_file_as(path, shown, to_json(t)?.as_bytes())
 }
 
 /// Loads a Q table from `path`.
 pub fn load(path: &Path) -> QResult<QTable> {
-    let name = path.display().to_string();
+    load_as(path, &path.display().to_string())
+}
+
+/// [`load`], naming the file `name` in errors.
+pub fn load_as(path: &Path, name: &str) -> QResult<QTable> {
     let cannot = |e: std::io::Error| QErr::new(format!("cannot read \"{name}\": {e}"));
     let meta = std::fs::metadata(path).map_err(cannot)?;
     if meta.is_dir() {
@@ -267,7 +281,7 @@ pub fn load(path: &Path) -> QResult<QTable> {
     let bytes = std::fs::read(path).map_err(cannot)?;
     let text = String::from_utf8(bytes)
         .map_err(|_| QErr::new(format!("\"{name}\" is not a Q map: it is not UTF-8 text")))?;
-    from_json(&text, &name)
+    from_json(&text, name)
 }
 
 #[cfg(test)]
