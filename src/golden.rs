@@ -301,8 +301,14 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                 let _ = e.write_all(&err);
                 code
             }
-            Command::Compile { annotate, common, .. } => {
+            Command::Compile {
+                annotate,
+                common,
+                args,
+                ..
+            } => {
                 let mut opts = common.options();
+                opts.args = args;
                 relative_to(&mut opts, &dir);
                 opts.interrupt = Some(flag);
                 opts.workdir = Some(workdir);

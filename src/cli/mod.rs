@@ -24,7 +24,7 @@ pub struct Cli {
 #[derive(Args, Debug, Clone, Default)]
 pub struct CommonArgs {
     /// Robot target: sim (built-in simulator), emit (print plain Rascal) or nexus://HOST:PORT
-    #[arg(long, default_value = "sim", value_parser = TargetSpec::parse)]
+    #[arg(long, default_value = "sim", value_parser = parse_target)]
     pub target: TargetSpec,
     /// Seed for `random` and learning (runs with the same seed are identical)
     #[arg(long, default_value_t = 0)]
@@ -76,6 +76,42 @@ impl CommonArgs {
     }
 }
 
+/// A `--target`: a nexus:// address must be well-formed, with known
+/// options (a usage error otherwise, before anything runs).
+fn parse_target(s: &str) -> Result<TargetSpec, String> {
+    let t = TargetSpec::parse(s)?;
+    if let TargetSpec::Nexus(url) = &t {
+        crate::nexus::client::url::parse(url)?;
+    }
+    Ok(t)
+}
+
+/// The flags of `rsx compile`: only what a compilation uses.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CompileArgs {
+    /// Seed for `random` and learning
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Pod configuration file (TOML) the commands are checked against; default: the Robix Classic pod
+    #[arg(long, value_name = "FILE")]
+    pub pod: Option<PathBuf>,
+    /// Arena/landmark map for the mobile robot (TOML)
+    #[arg(long, value_name = "FILE")]
+    pub world: Option<PathBuf>,
+}
+
+impl CompileArgs {
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            seed: self.seed,
+            virtual_time: true,
+            pod: self.pod.clone(),
+            world: self.world.clone(),
+            ..RunOptions::default()
+        }
+    }
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Run a program (on the simulator unless --target says otherwise)
@@ -102,7 +138,10 @@ pub enum Command {
         #[arg(long)]
         annotate: bool,
         #[command(flatten)]
-        common: CommonArgs,
+        common: CompileArgs,
+        /// Arguments for the program, after `--` (read with `args()`)
+        #[arg(last = true, value_name = "ARGS")]
+        args: Vec<String>,
     },
     /// Parse and resolve programs; report every error; run nothing
     Check {
@@ -179,30 +218,35 @@ pub fn dispatch(cli: Cli) -> i32 {
             output,
             common,
             args,
-        } => match Program::load(&file) {
-            Ok(p) => {
-                let mut opts = common.options();
-                opts.args = args;
-                opts.interrupt = Some(ctrl_c_flag());
-                with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+        } => {
+            if output.is_some() && common.target != TargetSpec::Emit {
+                return usage_error("`-o FILE` is where `--target emit` writes the Rascal lines: add `--target emit` (or use `rsx compile -o`)");
             }
-            Err(msg) => usage_error(&msg),
-        },
+            let p = match Program::load(&file).and_then(|p| check_files(&common.options()).map(|_| p)) {
+                Ok(p) => p,
+                Err(msg) => return usage_error(&msg),
+            };
+            let mut opts = common.options();
+            opts.args = args;
+            opts.interrupt = Some(ctrl_c_flag());
+            with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+        }
         Command::Compile {
             file,
             output,
             annotate,
             common,
-        } => match Program::load(&file) {
-            Ok(p) => {
-                let mut opts = common.options();
-                opts.virtual_time = true;
-                with_output(output, |sinks| {
+            args,
+        } => {
+            let mut opts = common.options();
+            opts.args = args;
+            match Program::load(&file).and_then(|p| check_files(&opts).map(|_| p)) {
+                Ok(p) => with_output(output, |sinks| {
                     crate::compile::compile_program(&p, &opts, annotate, sinks)
-                })
+                }),
+                Err(msg) => usage_error(&msg),
             }
-            Err(msg) => usage_error(&msg),
-        },
+        }
         Command::Check { files } => {
             let mut programs = Vec::new();
             for f in &files {
@@ -213,7 +257,10 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
-        Command::Repl { common } => crate::repl::run(&common.options()),
+        Command::Repl { common } => match check_files(&common.options()) {
+            Ok(()) => crate::repl::run(&common.options()),
+            Err(msg) => usage_error(&msg),
+        },
         Command::Hub {
             listen,
             token,
@@ -249,7 +296,10 @@ pub fn dispatch(cli: Cli) -> i32 {
             pods,
             serial,
             log,
-        } => crate::nexus::server::run_cli(listen, pod.as_deref(), usize::from(pods), serial, log),
+        } => match pod.as_deref().map(crate::robot::config::load_pod).transpose() {
+            Ok(_) => crate::nexus::server::run_cli(listen, pod.as_deref(), usize::from(pods), serial, log),
+            Err(msg) => usage_error(&msg),
+        },
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]
@@ -298,6 +348,18 @@ fn ctrl_c_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
         }
     });
     flag
+}
+
+/// The pod and world files a run names must be readable and valid: a
+/// usage error otherwise (exit code 2), before anything runs.
+fn check_files(opts: &RunOptions) -> Result<(), String> {
+    if let Some(p) = &opts.pod {
+        crate::robot::config::load_pod(p)?;
+    }
+    if let Some(w) = &opts.world {
+        crate::robot::world::load_world(w)?;
+    }
+    Ok(())
 }
 
 fn usage_error(msg: &str) -> i32 {

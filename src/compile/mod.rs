@@ -179,6 +179,14 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
         };
         return fail(&sources, &[d], &mut sinks);
     }
+    if recording.borrow().top.is_empty() {
+        let mut d = Diagnostic::bare(format!(
+            "{} makes no robot command: the compiled script is empty",
+            program.name
+        ));
+        d.severity = diag::Severity::Warning;
+        let _ = diag::render_all(&sources, &[d], sinks.color, &mut sinks.err);
+    }
     let text = render(&recording.borrow(), annotate.then_some(&sources));
     if let Err(e) = sinks
         .emit

@@ -60,8 +60,9 @@ golden_cases! {
         sqrt, str, synchronize, time, type_ = "type.rsx",
     }
     compile {
-        annotate, forever, inline_macro, loops_functions, motion_error, nested_macros, plain_macro,
-        prints_not_in_script, refuse_clock, refuse_sensor, rename, synchronize_wait, value_words,
+        annotate, empty_warning, forever, inline_macro, loops_functions, motion_error, nested_macros,
+        no_file_writes, plain_macro, prints_not_in_script, refuse_clock, refuse_sensor, rename,
+        synchronize_wait, value_words,
     }
     errors {
         arity, arity_runtime, block_header_error, by_maxpos, call_non_function, const_reassign,

@@ -1,5 +1,6 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
+mod cli;
 mod docs_examples;
 mod golden;
 mod grammar;
