@@ -298,6 +298,26 @@ pub const KEYWORDS: &[(&str, Token)] = &[
 ];
 
 impl Token {
+    /// The keywords that open a block closed by `end`: `if`, `while`,
+    /// `for`, `func`, `macro`, `try`. The one list the layout rules, the
+    /// nesting limit and the REPL's line gathering all use.
+    pub fn opens_block(&self) -> bool {
+        matches!(
+            self,
+            Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try
+        )
+    }
+
+    /// `(`, `[` or `{`.
+    pub fn opens_bracket(&self) -> bool {
+        matches!(self, Token::LParen | Token::LBracket | Token::LBrace)
+    }
+
+    /// `)`, `]` or `}`.
+    pub fn closes_bracket(&self) -> bool {
+        matches!(self, Token::RParen | Token::RBracket | Token::RBrace)
+    }
+
     /// The keyword's spelling, if this token is a keyword.
     pub fn keyword_text(&self) -> Option<&'static str> {
         KEYWORDS.iter().find(|(_, t)| t == self).map(|(s, _)| *s)
@@ -471,6 +491,13 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
     }
 }
 
+/// Whether a keyword at this place is a name: after `.` (a field) or
+/// before `:` (a bare map key), where `end` or `if` opens or closes
+/// nothing.
+pub fn is_name_here(prev: Option<&Token>, next: Option<&Token>) -> bool {
+    matches!(prev, Some(Token::Dot)) || matches!(next, Some(Token::Colon))
+}
+
 /// What an open bracket or block on the layout stack is.
 #[derive(Clone, Copy, PartialEq)]
 enum Open {
@@ -498,11 +525,10 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut iter = tokens.into_iter().peekable();
     while let Some((tok, span)) = iter.next() {
         // A keyword after `.` or before a map key's `:` is a name.
-        let after_dot = matches!(out.last(), Some((Token::Dot, _)));
-        let before_colon = matches!(iter.peek(), Some((Token::Colon, _)));
+        let as_name = is_name_here(out.last().map(|(t, _)| t), iter.peek().map(|(t, _)| t));
         match tok {
-            Token::LParen | Token::LBracket | Token::LBrace => open.push(Open::Bracket),
-            Token::RParen | Token::RBracket | Token::RBrace => {
+            ref t if t.opens_bracket() => open.push(Open::Bracket),
+            ref t if t.closes_bracket() => {
                 // Blocks left open inside the brackets (a missing `end`,
                 // reported by the parser) close with them.
                 while let Some(o) = open.pop() {
@@ -511,12 +537,8 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                     }
                 }
             }
-            Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try
-                if !after_dot && !before_colon =>
-            {
-                open.push(Open::Block)
-            }
-            Token::End if !after_dot && open.last() == Some(&Open::Block) => {
+            ref t if t.opens_block() && !as_name => open.push(Open::Block),
+            Token::End if !as_name && open.last() == Some(&Open::Block) => {
                 open.pop();
             }
             _ => {}

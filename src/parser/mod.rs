@@ -8,6 +8,8 @@
 mod grammar;
 mod nesting;
 
+pub use nesting::MAX_NESTING;
+
 use chumsky::error::{Rich, RichPattern, RichReason};
 use chumsky::input::Input;
 use chumsky::span::SimpleSpan;

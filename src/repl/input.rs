@@ -97,15 +97,18 @@ impl Gather {
     fn count(&mut self, line: &str) {
         use crate::lexer::Token;
         // Strings and comments end with their line, so lines lex alone.
-        for (tok, _) in crate::lexer::lex(line, FileId(0)).0 {
-            match tok {
-                Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try => {
-                    self.blocks += 1
-                }
-                Token::End => self.blocks -= 1,
-                Token::LParen | Token::LBracket | Token::LBrace => self.brackets += 1,
-                Token::RParen | Token::RBracket | Token::RBrace => self.brackets -= 1,
-                _ => {}
+        let tokens = crate::lexer::lex(line, FileId(0)).0;
+        for (i, (tok, _)) in tokens.iter().enumerate() {
+            let prev = i.checked_sub(1).map(|j| &tokens[j].0);
+            let as_name = crate::lexer::is_name_here(prev, tokens.get(i + 1).map(|t| &t.0));
+            if tok.opens_block() && !as_name {
+                self.blocks += 1;
+            } else if *tok == Token::End && !as_name {
+                self.blocks -= 1;
+            } else if tok.opens_bracket() {
+                self.brackets += 1;
+            } else if tok.closes_bracket() {
+                self.brackets -= 1;
             }
         }
     }

@@ -161,8 +161,12 @@ pub struct Resolver {
     texts: HashMap<FileId, Rc<str>>,
 }
 
-/// Deepest nesting of expressions and blocks the resolver accepts.
-const MAX_DEPTH: u32 = 200;
+/// Deepest nesting of statements and expressions the resolver accepts: a
+/// backstop. The nesting rule (`parser::nesting`) refuses text deeper than
+/// `MAX_NESTING` levels before it is parsed, and a level of text is at
+/// most two of the syntax tree (an anonymous function: the expression and
+/// its body), so text the rule accepts stays well below this.
+const MAX_DEPTH: u32 = 4 * crate::parser::MAX_NESTING as u32;
 
 impl Default for Resolver {
     fn default() -> Self {

@@ -193,6 +193,58 @@ fn long_prefix_and_postfix_chains() {
     assert_too_deep("indexes", &format!("let a = [0]\nprint(a{})\n", "[0]".repeat(n)));
 }
 
+/// The limit is exactly 200 for every kind of nesting: 200 levels pass
+/// `rsx check` (parser and resolver alike), 201 are refused.
+#[test]
+fn the_limit_is_exactly_200_for_every_kind() {
+    fn nest(open: &str, inner: &str, close: &str, n: usize) -> String {
+        format!("{}{inner}{}", open.repeat(n), close.repeat(n))
+    }
+    let pre = "let x = 0\nlet c = true\nlet m = {}\nfunc f(a) return a end\n";
+    type Nest = Box<dyn Fn(usize) -> String>;
+    let kinds: Vec<(&str, Nest)> = vec![
+        (
+            "parentheses",
+            Box::new(|n| format!("x = {}", nest("(", "1", ")", n))),
+        ),
+        ("lists", Box::new(|n| format!("x = {}", nest("[", "1", "]", n)))),
+        ("maps", Box::new(|n| format!("x = {}", nest("{a: ", "1", "}", n)))),
+        ("calls", Box::new(|n| format!("x = {}", nest("f(", "1", ")", n)))),
+        (
+            "one-line ifs",
+            Box::new(|n| nest("if c then ", "x = 1", " end", n)),
+        ),
+        (
+            "multi-line whiles",
+            Box::new(|n| nest("while c do\n", "x = 1", "\nend", n)),
+        ),
+        (
+            "fors",
+            Box::new(|n| nest("for i = 1 to 2 do ", "x = 1", " end", n)),
+        ),
+        ("trys", Box::new(|n| nest("try\n", "x = 1", "\ncatch e\nend", n))),
+        ("inner funcs", Box::new(|n| nest("func g() ", "x = 1", " end", n))),
+        ("nots", Box::new(|n| format!("x = {}c", "not ".repeat(n)))),
+        ("minus signs", Box::new(|n| format!("x = {}1", "- ".repeat(n)))),
+        ("field chains", Box::new(|n| format!("x = m{}", ".a".repeat(n)))),
+    ];
+    for (what, text) in kinds {
+        let ok = rsx(&["check"], "limit_200", &format!("{pre}{}\n", text(200)));
+        assert!(
+            !ok.stderr.contains("nested too deeply"),
+            "{what}: 200 levels are refused:\n{}",
+            ok.stderr
+        );
+        let deep = rsx(&["check"], "limit_201", &format!("{pre}{}\n", text(201)));
+        assert_eq!(deep.code, Some(1), "{what}: 201 levels: {}", deep.stderr);
+        assert!(
+            deep.stderr.contains("this is nested too deeply"),
+            "{what}: 201 levels pass"
+        );
+        assert_eq!(deep.stderr.matches("Error:").count(), 1, "{what}: one error");
+    }
+}
+
 #[test]
 fn nesting_just_under_the_limit_works() {
     let depth = 150;
