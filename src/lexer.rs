@@ -308,6 +308,39 @@ impl Token {
         )
     }
 
+    /// Words that can only start a statement, never stand inside brackets
+    /// (outside a function body there): a line that starts with one ends a
+    /// bracket left open on the lines before.
+    pub fn starts_statement_only(&self) -> bool {
+        matches!(
+            self,
+            Token::Let
+                | Token::Const
+                | Token::If
+                | Token::While
+                | Token::For
+                | Token::Return
+                | Token::Break
+                | Token::Continue
+                | Token::Macro
+                | Token::Import
+                | Token::Try
+                | Token::Move
+                | Token::Jump
+                | Token::Maxspd
+                | Token::Accel
+                | Token::Decel
+                | Token::Accdec
+                | Token::P0pos
+                | Token::Invert
+                | Token::Power
+                | Token::Digout
+                | Token::Wait
+                | Token::Pause
+                | Token::Restart
+        )
+    }
+
     /// `(`, `[` or `{`.
     pub fn opens_bracket(&self) -> bool {
         matches!(self, Token::LParen | Token::LBracket | Token::LBrace)
@@ -522,10 +555,22 @@ enum Open {
 pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
     let mut open: Vec<Open> = Vec::new();
-    let mut iter = tokens.into_iter().peekable();
-    while let Some((tok, span)) = iter.next() {
+    // The tokens with two of lookahead: `ahead[0]` is the next one.
+    let mut rest = tokens.into_iter();
+    let mut ahead: [Option<(Token, Span)>; 2] = [rest.next(), rest.next()];
+    fn peek(ahead: &[Option<(Token, Span)>; 2], k: usize) -> Option<&Token> {
+        ahead[k].as_ref().map(|(t, _)| t)
+    }
+    let mut advance = |ahead: &mut [Option<(Token, Span)>; 2]| {
+        let second = ahead[1].take();
+        let next = std::mem::replace(&mut ahead[0], second);
+        ahead[1] = rest.next();
+        next
+    };
+    let mut current = advance(&mut ahead);
+    while let Some((tok, span)) = current.take() {
         // A keyword after `.` or before a map key's `:` is a name.
-        let as_name = is_name_here(out.last().map(|(t, _)| t), iter.peek().map(|(t, _)| t));
+        let as_name = is_name_here(out.last().map(|(t, _)| t), peek(&ahead, 0));
         match tok {
             ref t if t.opens_bracket() => open.push(Open::Bracket),
             ref t if t.closes_bracket() => {
@@ -547,10 +592,19 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
         match tok {
             Token::Newline => {
                 let continues = out.last().map(|(t, _)| t.continues_line()).unwrap_or(false);
-                if in_brackets || continues {
-                    continue;
+                // A new statement on the next line: the bracket was left
+                // open by mistake. The line ends here (the parser reports
+                // the missing bracket) and the rest of the file is read as
+                // usual.
+                let unclosed = in_brackets
+                    && peek(&ahead, 0).is_some_and(|t| t.starts_statement_only())
+                    && !is_name_here(Some(&Token::Newline), peek(&ahead, 1));
+                if unclosed {
+                    open.pop();
+                    out.push((Token::Newline, span));
+                } else if !(in_brackets || continues) {
+                    out.push((Token::Newline, span));
                 }
-                out.push((Token::Newline, span));
             }
             Token::Colon if !in_brackets => out.push((Token::Semi, span)),
             Token::Minus if !in_brackets => {
@@ -561,11 +615,11 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                     [(Token::Ident(_), name)] => name.end < span.start,
                     _ => false,
                 };
-                match iter.peek() {
+                match &ahead[0] {
                     Some((Token::Int(n), num)) if at_repeat && num.start == span.end => {
                         let value = n.checked_neg().unwrap_or(i64::MIN);
                         let merged = span.to(*num);
-                        iter.next();
+                        advance(&mut ahead);
                         out.push((Token::Int(value), merged));
                     }
                     _ => out.push((Token::Minus, span)),
@@ -573,6 +627,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
             }
             other => out.push((other, span)),
         }
+        current = advance(&mut ahead);
     }
     out
 }
@@ -624,6 +679,18 @@ mod tests {
         assert_eq!(toks("x - 2").len(), 3);
         assert_eq!(toks("x-2").len(), 3);
         assert_eq!(toks("y = x -2").len(), 5);
+    }
+
+    #[test]
+    fn a_statement_word_ends_an_unclosed_bracket() {
+        let t = toks("f(a,\nb\nlet x = [1\nprint(x)");
+        // Inside the brackets the line goes on; `let` ends the `(`.
+        assert_eq!(t.iter().filter(|t| **t == Token::Newline).count(), 1, "{t:?}");
+        let t = toks("f(a\nlet x = 1\nprint(x)\n");
+        assert_eq!(t.iter().filter(|t| **t == Token::Newline).count(), 3, "{t:?}");
+        // Inside a function body in brackets, lines are statements anyway.
+        let t = toks("f(func ()\nlet y = 1\nend)");
+        assert_eq!(t.iter().filter(|t| **t == Token::Newline).count(), 2, "{t:?}");
     }
 
     #[test]

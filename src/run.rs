@@ -161,10 +161,9 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     );
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
-        return Err(Rejected {
-            sources,
-            diags: parsed.diags,
-        });
+        let mut diags = parsed.diags;
+        diags.extend(Resolver::imported_file_errors(&parsed.block, file, &mut sources));
+        return Err(Rejected { sources, diags });
     }
     let mut resolver = Resolver::new();
     match resolver.resolve_main(&parsed.block, file, &mut sources) {

@@ -11,6 +11,9 @@ use crate::source::{FileId, Span};
 
 type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
 
+/// Separates a custom error's message from its hint.
+pub const HINT: &str = "\nhint: ";
+
 /// Tokens a statement may never swallow one by one while recovering from an
 /// error: separators and the words that close or continue a block (and
 /// opening brackets, which are skipped as a whole group).
@@ -42,16 +45,18 @@ where
         .labelled("a name");
 
     // After `.` or as a map key, keywords are names too (`m.to`, `{end: 1}`).
+    // (A filter, so that anything else is reported as the token it is.)
     let field_name = any()
-        .try_map(move |t: Token, s: SimpleSpan| {
-            let name = match &t {
-                Token::Ident(n) => n.clone(),
-                other => match other.keyword_text() {
-                    Some(k) => k.to_string(),
-                    None => return Err(Rich::custom(s, "expected a field name")),
-                },
+        .filter(|t: &Token| matches!(t, Token::Ident(_)) || t.keyword_text().is_some())
+        .map_with(move |t: Token, e| {
+            let name = match t {
+                Token::Ident(n) => n,
+                other => other.keyword_text().unwrap_or_default().to_string(),
             };
-            Ok(Ident { name, span: sp(s) })
+            Ident {
+                name,
+                span: sp(e.span()),
+            }
         })
         .labelled("a field name");
 
@@ -60,21 +65,33 @@ where
     let mut primary = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
 
     // Skipping text while recovering from an error: a bracketed group is
-    // skipped whole, to its closing bracket or the end of the text (inside
-    // brackets a line does not end, and a `func ... end` may sit there).
+    // skipped whole, to its closing bracket, or to the end of its line
+    // where it was left open (the layout keeps a line end inside brackets
+    // only there), or to the end of the text. A block inside it (a
+    // `func ... end` passed as an argument) is skipped whole too: its lines
+    // do end.
     let mut group = Recursive::<chumsky::recursive::Indirect<'t, '_, I, (), Extra<'t>>>::declare();
+    let mut block_skip = Recursive::<chumsky::recursive::Indirect<'t, '_, I, (), Extra<'t>>>::declare();
     let opening = select! { Token::LParen => (), Token::LBracket => (), Token::LBrace => () };
     let closing = select! { Token::RParen => (), Token::RBracket => (), Token::RBrace => () };
+    let block_word = any().filter(|t: &Token| t.opens_block()).ignored();
+    block_skip.define(
+        block_word
+            .then(choice((block_skip.clone(), group.clone(), none_of([Token::End]).ignored())).repeated())
+            .then(just(Token::End).ignored().or(end()))
+            .ignored(),
+    );
     group.define(
         opening
             .then(
                 choice((
                     group.clone(),
-                    none_of([Token::RParen, Token::RBracket, Token::RBrace]).ignored(),
+                    block_skip.clone(),
+                    none_of([Token::RParen, Token::RBracket, Token::RBrace, Token::Newline]).ignored(),
                 ))
                 .repeated(),
             )
-            .then(closing.or(end()))
+            .then(closing.or(just(Token::Newline).ignored().rewind()).or(end()))
             .ignored(),
     );
     let skip_unit = choice((group.clone(), none_of(STOP).ignored())).boxed();
@@ -572,7 +589,11 @@ where
     // (Without a name, `func` starts an anonymous function: an expression.)
     let func_stmt = just(Token::Func)
         .ignore_then(ident)
-        .then(params.recover_with(via_parser(header_skip.clone().to(Vec::new()))))
+        .then(
+            params
+                .clone()
+                .recover_with(via_parser(header_skip.clone().to(Vec::new()))),
+        )
         .then(block.clone())
         .then_ignore(block_end.clone())
         .map_with(move |((name, params), body), e| {
@@ -586,7 +607,23 @@ where
         .labelled("function definition")
         .as_context();
 
+    // A parameter list after the name is an error of its own (Rascal
+    // macros have none), not a body that starts with `(n)`.
     let macro_header = ident
+        .then(params.clone().map_with(|_, e| e.span()).or_not())
+        .validate(|(name, params): (Ident, Option<SimpleSpan>), _, emitter| {
+            if let Some(span) = params {
+                emitter.emit(Rich::custom(
+                    span,
+                    format!(
+                        "a macro takes no parameters{HINT}to pass values, define a function: \
+                         `func {}(...) ... end`, called as `{}(...)`",
+                        name.name, name.name
+                    ),
+                ));
+            }
+            name
+        })
         .map(Some)
         .recover_with(via_parser(header_skip.clone().to(None)));
     let macro_stmt = just(Token::Macro)

@@ -77,7 +77,7 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         if matches!(err.found(), Some(Token::Error)) || after_lex_error(err.span().start) {
             continue;
         }
-        diags.push(to_diagnostic(&err, file));
+        diags.push(to_diagnostic(&err, file, src));
     }
     diags.sort_by_key(|d| d.span.map(|s| (s.start, s.end)));
     Parsed {
@@ -165,7 +165,61 @@ fn join_alternatives(mut items: Vec<String>) -> String {
     }
 }
 
-fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic {
+/// A hint for a token that is not what the parser expected, from the token
+/// and the text just before it.
+fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) -> Option<String> {
+    let wanted_field = expected
+        .iter()
+        .any(|p| matches!(p, RichPattern::Label(l) if *l == "a field name"));
+    match found {
+        // `if x = 1 then`, `print(x = 1)`: a comparison was meant.
+        Token::Assign
+            if expected.iter().any(|p| {
+                matches!(p, RichPattern::Token(t) if matches!(&**t, Token::Then | Token::Do | Token::RParen | Token::Comma | Token::RBracket))
+            }) =>
+        {
+            Some("`=` assigns a value; to compare, write `==`".to_string())
+        }
+        Token::Ident(w) if w == "elsif" || w == "elif" => Some("write `elseif`".to_string()),
+        // `elif x < 1 then` on a line of its own reads as a statement that
+        // the `then` cannot follow.
+        _ if {
+            let line = before.rsplit('\n').next().unwrap_or("").trim_start();
+            let word: String = line.chars().take_while(|c| c.is_ascii_alphabetic()).collect();
+            let word = word.to_ascii_lowercase();
+            (word == "elsif" || word == "elif") && line.len() > word.len()
+        } =>
+        {
+            Some("write `elseif`".to_string())
+        }
+        Token::Dot if wanted_field && before.ends_with('.') => {
+            Some("rsx has no `..`: count with `for i = 1 to 3 do`, or make a list with `range(1, 4)`".to_string())
+        }
+        _ if wanted_field => {
+            // `1.` or `1.5.2`: the text before the dot is a number.
+            let head = before.strip_suffix('.')?;
+            let number: String = head
+                .chars()
+                .rev()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect();
+            if number.is_empty() || !head.ends_with(|c: char| c.is_ascii_digit()) {
+                return None;
+            }
+            if number.contains('.') {
+                Some("a number has one decimal point at most".to_string())
+            } else {
+                Some(format!(
+                    "a float needs a digit after its point: `{}.0`",
+                    number.chars().rev().collect::<String>()
+                ))
+            }
+        }
+        _ => None,
+    }
+}
+
+fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId, src: &str) -> Diagnostic {
     let s = err.span();
     let span = Span::new(file, s.start, s.end);
     let mut diag = match err.reason() {
@@ -182,8 +236,14 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
             } else {
                 format!("unexpected {found_text}")
             };
+            let before = src.get(..s.start).unwrap_or("").trim_end_matches([' ', '\t']);
+            let hint = found
+                .as_deref()
+                .and_then(|t| hint_for(t, err.expected().cloned().collect::<Vec<_>>().as_slice(), before));
             let d = Diagnostic::error(message, span).with_label(format!("expected {expected}"));
-            if stray_end {
+            if let Some(h) = hint {
+                d.with_hint(h)
+            } else if stray_end {
                 d.with_hint("`end` closes `if`, `while`, `for`, `func`, `macro` and `try`")
             } else if found.is_none() {
                 d.with_hint(
@@ -193,7 +253,10 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic 
                 d
             }
         }
-        RichReason::Custom(msg) => Diagnostic::error(msg.clone(), span),
+        RichReason::Custom(msg) => match msg.split_once(grammar::HINT) {
+            Some((m, h)) => Diagnostic::error(m, span).with_hint(h),
+            None => Diagnostic::error(msg.clone(), span),
+        },
     };
     // The innermost construct being parsed (the enclosing ones add little,
     // and many nested ones make an unreadable picture).

@@ -120,6 +120,12 @@ pub fn check(tokens: &[(Token, Span)]) -> Option<Diagnostic> {
                     break;
                 }
             }
+        } else if *tok == Token::Newline && frames.len() > 1 && frames.last().is_some_and(|f| f.bracket) {
+            // The layout keeps a line end inside a bracket only where the
+            // bracket was left open: it closes there.
+            if let Some(f) = frames.pop() {
+                depth -= f.level + f.operand_levels;
+            }
         } else if *tok == Token::End
             && !as_name
             && frames.len() > 1

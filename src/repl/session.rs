@@ -117,7 +117,12 @@ impl Session {
         let checkpoint = self.resolver.checkpoint();
         let chunk = match self.resolver.resolve_main(&parsed.block, file, &mut self.sources) {
             Ok(c) => c,
-            Err(diags) => {
+            Err(mut diags) => {
+                if let Some(h) = meta_hint(&text) {
+                    for d in diags.iter_mut().filter(|d| d.hint.is_none()) {
+                        d.hint = Some(h.to_string());
+                    }
+                }
                 self.report(&diags);
                 return Outcome::Failed;
             }
@@ -302,5 +307,27 @@ impl Session {
         if let Some(t) = self.interp.host.trace.as_mut() {
             let _ = t.flush();
         }
+    }
+}
+
+/// The meta command meant by an entry that is a word other tools use
+/// (`exit`, `quit`, `help`), when it is not a name the session knows.
+fn meta_hint(entry: &str) -> Option<&'static str> {
+    let word = entry.trim().trim_end_matches("()").trim().to_ascii_lowercase();
+    match word.as_str() {
+        "exit" | "quit" | "bye" | "q" => Some("to leave the REPL, type `:quit` (or press Ctrl-D)"),
+        "help" | "?" => Some("for help, type `:help`"),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod meta_hint_tests {
+    #[test]
+    fn words_of_other_tools_point_at_meta_commands() {
+        assert!(super::meta_hint("exit").is_some_and(|h| h.contains(":quit")));
+        assert!(super::meta_hint(" Quit() ").is_some_and(|h| h.contains(":quit")));
+        assert!(super::meta_hint("help").is_some_and(|h| h.contains(":help")));
+        assert!(super::meta_hint("exit_code").is_none());
     }
 }

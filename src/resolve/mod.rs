@@ -235,6 +235,30 @@ impl Resolver {
 
     /// Resolves a whole program (or one REPL entry) against the main
     /// namespace. On error nothing of it is kept.
+    /// The errors of the files a program imports, for a program that did
+    /// not parse: its import statements are resolved alone, and what is
+    /// wrong in the imported files (their syntax errors included) is
+    /// reported with the program's own syntax errors. Errors of the
+    /// program itself are left out: they would be consequences of its
+    /// syntax errors.
+    pub fn imported_file_errors(block: &Block, file: FileId, sources: &mut SourceMap) -> Vec<Diagnostic> {
+        let imports: Block = block
+            .iter()
+            .filter(|s| matches!(s.kind, crate::ast::StmtKind::Import(_)))
+            .cloned()
+            .collect();
+        if imports.is_empty() {
+            return Vec::new();
+        }
+        match Resolver::new().resolve_main(&imports, file, sources) {
+            Ok(_) => Vec::new(),
+            Err(diags) => diags
+                .into_iter()
+                .filter(|d| d.span.is_some_and(|s| s.file != file))
+                .collect(),
+        }
+    }
+
     pub fn resolve_main(
         &mut self,
         block: &Block,
@@ -483,6 +507,17 @@ impl Resolver {
                     }
                     self.error(d);
                 }
+                Some(Binding::Module { .. }) => {
+                    let shown = self.spelled(&name.name, name.span);
+                    self.error(
+                        Diagnostic::error(
+                            format!("`{shown}` is the name of a module this file imports"),
+                            name.span,
+                        )
+                        .with_label("this would hide the module")
+                        .with_hint("give the variable another name"),
+                    );
+                }
                 _ => {}
             }
             let slot = self.new_global();
@@ -614,7 +649,11 @@ impl Resolver {
         let shown = self.spelled(name, span);
         let mut d =
             Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
-        if let Some(h) = self.suggest(name) {
+        if stdlib::module(name).is_some() {
+            d = d.with_hint(format!(
+                "`{shown}` is a standard module: import it first: `import {name}`"
+            ));
+        } else if let Some(h) = self.suggest(name) {
             d = d.with_hint(h);
         } else if what == "variable" {
             d = d.with_hint(format!("declare it first: `let {shown} = ...`"));
@@ -758,6 +797,30 @@ impl Resolver {
                     self.error(d);
                     return None;
                 };
+                let taken = self
+                    .ns()
+                    .ns
+                    .names
+                    .get(&name.name)
+                    .filter(|b| !matches!(b, Binding::Module { .. }))
+                    .cloned();
+                if let Some(b) = taken {
+                    let shown = self.spelled(&name.name, name.span);
+                    let mut d = Diagnostic::error(
+                        format!("`{shown}` is already a {} in this file", binding_kind(&b)),
+                        name.span,
+                    )
+                    .with_label("the module would take its name")
+                    .with_hint(format!(
+                        "rename the {}: the module is always `{shown}`",
+                        binding_kind(&b)
+                    ));
+                    if let Some(s) = binding_span(&b) {
+                        d = d.with_secondary(s, "declared here");
+                    }
+                    self.error(d);
+                    return None;
+                }
                 let key = format!("std:{}", def.name);
                 let id = self.load_module(key, ModuleSource::Std(def), span, sources)?;
                 let binding = Binding::Module { id };

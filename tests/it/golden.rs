@@ -67,13 +67,15 @@ golden_cases! {
     errors {
         arity, arity_runtime, block_header_error, by_maxpos, call_non_function, const_reassign,
         const_redeclare, deep_recursion, digout_list, division_by_zero, duplicate_definitions,
-        duplicate_servo, error_in_macro, import_missing, index_out_of_range, int_overflow,
-        jumps_outside, lex_bad_char, lex_bad_escape, lex_int_too_large, lex_unterminated_string,
+        duplicate_servo, error_in_macro, hint_assign_in_condition, hint_elseif, import_missing,
+        imported_syntax_error, index_out_of_range, int_overflow, jumps_outside, lex_bad_char,
+        lex_bad_escape, lex_int_too_large, lex_unterminated_string, macro_parameters,
         macro_self_direct, macro_self_indirect, macro_self_through_func, maxspd_zero,
-        misplaced_parts, missing_key, motion_by_out_of_range, motion_out_of_range, mutual_recursion,
-        names_as_spelled, nested_too_deeply, power_out_of_range, runtime_names_as_spelled,
-        servo_out_of_range, servo_zero_and_digout, syntax_in_block, syntax_many, syntax_unclosed,
-        truncated_bracket, truncated_catch, truncated_else, undeclared, used_before_definition,
+        misplaced_parts, misread_numbers, missing_key, module_name_taken, module_not_imported,
+        motion_by_out_of_range, motion_out_of_range, mutual_recursion, names_as_spelled,
+        nested_too_deeply, power_out_of_range, runtime_names_as_spelled, servo_out_of_range,
+        servo_zero_and_digout, syntax_in_block, syntax_many, syntax_unclosed, truncated_bracket,
+        truncated_catch, truncated_else, unclosed_paren, undeclared, used_before_definition,
         used_before_definition_caught, wait_negative, wrong_types,
     }
     lang {
