@@ -23,7 +23,9 @@ pub enum LexError {
     IntTooLarge,
     BadFloat,
     Unterminated,
-    BadEscape(char),
+    /// The character after the backslash, and the backslash's offset from
+    /// the token's start.
+    BadEscape(char, usize),
     SingleQuoted,
 }
 
@@ -143,7 +145,8 @@ fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
                         })
                         .unwrap_or(rest.len());
                     lex.bump(end);
-                    return Err(LexError::BadEscape(other));
+                    // `i` counts from after the opening quote.
+                    return Err(LexError::BadEscape(other, i + 1));
                 }
                 None => {
                     lex.bump(rest.len());
@@ -516,11 +519,17 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
         LexError::SingleQuoted => Diagnostic::error("strings use double quotes", span)
             .with_label("single quotes do not make a string")
             .with_hint("write \"...\""),
-        LexError::BadEscape(c) => Diagnostic::error(
-            format!("unknown escape `\\{}` in string", c.escape_default()),
-            span,
-        )
-        .with_hint("the escapes are \\n \\t \\r \\0 \\\" and \\\\"),
+        LexError::BadEscape(c, at) => {
+            // Underline the escape itself, not the whole string.
+            let start = span.start as usize + at;
+            let escape = Span::new(span.file, start, start + 1 + c.len_utf8());
+            Diagnostic::error(
+                format!("unknown escape `\\{}` in string", c.escape_default()),
+                escape,
+            )
+            .with_label("not an escape")
+            .with_hint("the escapes are \\n \\t \\r \\0 \\\" and \\\\ (write \\\\ for a backslash)")
+        }
     }
 }
 

@@ -131,12 +131,12 @@ impl Interp {
                 self.eval(b)
             }
             Expr::Chain(first, rest) => self.chain(first, rest),
-            Expr::CallNative(def, args, span, _) => {
+            Expr::CallNative(def, args, span, arg_spans) => {
                 let mut vals = Vec::with_capacity(args.len());
                 for a in args {
                     vals.push(self.eval(a)?);
                 }
-                (def.func)(&mut Ctx::new(self, *span, &[]), &vals, *span)
+                (def.func)(&mut Ctx::new(self, *span, arg_spans), &vals, *span)
             }
             Expr::Index(a, i, span) => {
                 let o = self.eval(a)?;

@@ -239,15 +239,7 @@ impl Interp {
                     _ => None,
                 };
                 let (Some(a), Some(b), Some(st)) = (num(&from_v), num(&to_v), num(&step_v)) else {
-                    return rt_err(
-                        format!(
-                            "`for` needs numbers, got {}, {} and step {}",
-                            from_v.type_name(),
-                            to_v.type_name(),
-                            step_v.type_name()
-                        ),
-                        span,
-                    );
+                    return rt_err(crate::value::ops::for_range_error(&from_v, &to_v, &step_v), span);
                 };
                 if st == 0.0 || !st.is_finite() {
                     return rt_err("`for` step must be a non-zero number", span);

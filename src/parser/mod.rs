@@ -181,6 +181,21 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
             Some("`=` assigns a value; to compare, write `==`".to_string())
         }
         Token::Ident(w) if w == "elsif" || w == "elif" => Some("write `elseif`".to_string()),
+        // `aux 1 on` reads as a repeat of a macro `aux`, which `on` cannot
+        // follow.
+        _ if before
+            .rsplit('\n')
+            .next()
+            .unwrap_or("")
+            .trim_start()
+            .to_ascii_lowercase()
+            .starts_with("aux ") =>
+        {
+            Some(
+                "`aux` outputs belong to the parallel-port Robix controller; the USB pod has digital outputs: `digout 1 on`"
+                    .to_string(),
+            )
+        }
         // `elif x < 1 then` on a line of its own reads as a statement that
         // the `then` cannot follow.
         _ if {
@@ -231,12 +246,20 @@ fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId, src: &str) -> 
             let expected = summarize_expected(expected);
             let top_level = err.contexts().next().is_none();
             let stray_end = top_level && matches!(found.as_deref(), Some(Token::End));
+            let before = src.get(..s.start).unwrap_or("").trim_end_matches([' ', '\t']);
+            let line_start = before
+                .rsplit('\n')
+                .next()
+                .unwrap_or("")
+                .trim_start()
+                .to_ascii_lowercase();
             let message = if stray_end {
                 "misplaced `end`: nothing here to close".to_string()
+            } else if line_start.starts_with("aux ") {
+                "`aux` is not a command of the USB pod".to_string()
             } else {
                 format!("unexpected {found_text}")
             };
-            let before = src.get(..s.start).unwrap_or("").trim_end_matches([' ', '\t']);
             let hint = found
                 .as_deref()
                 .and_then(|t| hint_for(t, err.expected().cloned().collect::<Vec<_>>().as_slice(), before));

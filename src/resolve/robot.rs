@@ -69,6 +69,28 @@ impl Resolver {
             RobotStmt::Switch { cmd, list, value } => {
                 let list = self.list(list);
                 let vspan = value.span;
+                // `digout 1 yes`: a word that is no name here is a state
+                // that does not exist, not a variable to declare.
+                if let crate::ast::ExprKind::Name(n) = &value.kind {
+                    if self.lookup(n).is_none() {
+                        let shown = self.spelled(n, vspan);
+                        let states = match cmd {
+                            crate::ast::SwitchCmd::Power => "`on`, `off` or a percentage (0 to 100)",
+                            _ => "`on` or `off`",
+                        };
+                        self.error(
+                            Diagnostic::error(format!("`{shown}` is not a state"), vspan)
+                                .with_label(format!("`{}` takes {states}", cmd.text()))
+                                .with_hint(format!(
+                                    "write `{} ... on` or `{} ... off`",
+                                    cmd.text(),
+                                    cmd.text()
+                                ))
+                                .with_note("Rascal: \"State expected: on, off.\""),
+                        );
+                        return None;
+                    }
+                }
                 (
                     RobotIrKind::Switch {
                         cmd: *cmd,

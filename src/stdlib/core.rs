@@ -91,12 +91,12 @@ fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::Nil)
 }
 
-fn len(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn len(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     let n = match arg(args, 0) {
         Value::Str(s) => s.chars().count(),
         Value::List(l) => l.borrow().len(),
         Value::Map(m) => m.borrow().len(),
-        other => return type_err("len", "a string, list or map", other, span),
+        other => return type_err("len", "a string, list or map", other, cx.arg_span(0)),
     };
     Ok(Value::Int(n as i64))
 }
@@ -119,7 +119,8 @@ fn float_to_int(x: f64, f: &str, span: Span) -> RtResult<i64> {
     }
 }
 
-fn to_int(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn to_int(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     Ok(Value::Int(match arg(args, 0) {
         Value::Int(n) => *n,
         Value::Float(x) => float_to_int(x.trunc(), "int", span)?,
@@ -132,7 +133,8 @@ fn to_int(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }))
 }
 
-fn to_float(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn to_float(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     Ok(Value::Float(match arg(args, 0) {
         Value::Int(n) => *n as f64,
         Value::Float(x) => *x,
@@ -146,7 +148,8 @@ fn to_float(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }))
 }
 
-fn abs(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn abs(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     match arg(args, 0) {
         Value::Int(n) => match n.checked_abs() {
             Some(m) => Ok(Value::Int(m)),
@@ -157,15 +160,23 @@ fn abs(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }
 }
 
-fn extreme(f: &str, args: &[Value], span: Span, want: std::cmp::Ordering) -> RtResult<Value> {
-    let items: Vec<Value> = match args {
-        [Value::List(l)] => l.borrow().clone(),
-        _ => args.to_vec(),
+fn extreme(cx: &Ctx<'_>, f: &str, args: &[Value], span: Span, want: std::cmp::Ordering) -> RtResult<Value> {
+    let (items, one_list): (Vec<Value>, bool) = match args {
+        [Value::List(l)] => (l.borrow().clone(), true),
+        _ => (args.to_vec(), false),
     };
+    // The argument at fault: the list, or the value itself.
+    let at = |i: usize| cx.arg_span(if one_list { 0 } else { i });
     let mut best: Option<Value> = None;
-    for v in items {
+    for (i, v) in items.into_iter().enumerate() {
         if !matches!(v, Value::Int(_) | Value::Float(_) | Value::Str(_)) {
-            return type_err(f, "numbers or strings", &v, span);
+            return type_err(f, "numbers or strings", &v, at(i));
+        }
+        if matches!(v, Value::Float(x) if x.is_nan()) {
+            return rt_err(
+                format!("`{f}`: {}", crate::value::ops::order_error(&v, &v)),
+                at(i),
+            );
         }
         best = match best {
             None => Some(v),
@@ -174,8 +185,8 @@ fn extreme(f: &str, args: &[Value], span: Span, want: std::cmp::Ordering) -> RtR
                 Some(_) => Some(b),
                 None => {
                     return rt_err(
-                        format!("`{f}`: cannot compare {} with {}", v.type_name(), b.type_name()),
-                        span,
+                        format!("`{f}`: {}", crate::value::ops::order_error(&v, &b)),
+                        at(i),
                     )
                 }
             },
@@ -184,18 +195,22 @@ fn extreme(f: &str, args: &[Value], span: Span, want: std::cmp::Ordering) -> RtR
     best.ok_or_else(|| Box::new(RtError::new(format!("`{f}` of an empty list"), span)))
 }
 
-fn min(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    extreme("min", args, span, std::cmp::Ordering::Less)
+fn min(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    extreme(cx, "min", args, span, std::cmp::Ordering::Less)
 }
 
-fn max(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    extreme("max", args, span, std::cmp::Ordering::Greater)
+fn max(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    extreme(cx, "max", args, span, std::cmp::Ordering::Greater)
 }
 
-fn sqrt(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn sqrt(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     let x = num_arg("sqrt", arg(args, 0), span)?;
     if x < 0.0 {
-        return rt_err(format!("`sqrt` of a negative number ({x})"), span);
+        return rt_err(
+            format!("`sqrt` of a negative number ({})", arg(args, 0).repr()),
+            span,
+        );
     }
     Ok(Value::Float(x.sqrt()))
 }
@@ -208,35 +223,28 @@ fn rounding(f: &str, args: &[Value], span: Span, op: fn(f64) -> f64) -> RtResult
     }
 }
 
-fn floor(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    rounding("floor", args, span, f64::floor)
+fn floor(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    rounding("floor", args, cx.arg_span(0), f64::floor)
 }
 
-fn ceil(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    rounding("ceil", args, span, f64::ceil)
+fn ceil(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    rounding("ceil", args, cx.arg_span(0), f64::ceil)
 }
 
-fn round(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn round(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     // f64::round rounds halves away from zero.
-    rounding("round", args, span, f64::round)
+    rounding("round", args, cx.arg_span(0), f64::round)
 }
 
-fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn range(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let int = |i: usize| int_arg("range", arg(args, i), cx.arg_span(i));
     let (a, b, step) = match args.len() {
-        1 => (0, int_arg("range", &args[0], span)?, 1),
-        2 => (
-            int_arg("range", &args[0], span)?,
-            int_arg("range", &args[1], span)?,
-            1,
-        ),
-        _ => (
-            int_arg("range", &args[0], span)?,
-            int_arg("range", &args[1], span)?,
-            int_arg("range", &args[2], span)?,
-        ),
+        1 => (0, int(0)?, 1),
+        2 => (int(0)?, int(1)?, 1),
+        _ => (int(0)?, int(1)?, int(2)?),
     };
     if step == 0 {
-        return rt_err("`range` step is 0", span);
+        return rt_err("`range` step is 0", cx.arg_span(2));
     }
     let count = if step > 0 {
         (b as i128 - a as i128).max(0) as u128 / step as u128
@@ -261,7 +269,8 @@ fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::list(out))
 }
 
-fn push(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn push(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     match arg(args, 0) {
         Value::List(list) => {
             list.borrow_mut().push(arg(args, 1).clone());
@@ -271,7 +280,8 @@ fn push(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }
 }
 
-fn pop(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn pop(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     match arg(args, 0) {
         Value::List(l) => l
             .borrow_mut()
@@ -281,30 +291,32 @@ fn pop(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }
 }
 
-fn keys(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn keys(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     match arg(args, 0) {
         Value::Map(m) => Ok(Value::list(m.borrow().keys().map(Key::to_value).collect())),
         other => type_err("keys", "a map", other, span),
     }
 }
 
-fn values(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn values(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     match arg(args, 0) {
         Value::Map(m) => Ok(Value::list(m.borrow().values().cloned().collect())),
         other => type_err("values", "a map", other, span),
     }
 }
 
-fn has(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn has(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     let needle = arg(args, 1);
     Ok(Value::Bool(match arg(args, 0) {
         Value::Map(m) => Key::from_value(needle).is_some_and(|k| m.borrow().contains_key(&k)),
         Value::List(l) => l.borrow().iter().any(|v| v.equals(needle)),
         Value::Str(s) => match needle {
             Value::Str(sub) => s.contains(&**sub),
-            other => return type_err("has", "a string to look for in a string", other, span),
+            other => return type_err("has", "a string to look for in a string", other, cx.arg_span(1)),
         },
-        other => return type_err("has", "a map, a list or a string", other, span),
+        other => return type_err("has", "a map, a list or a string", other, cx.arg_span(0)),
     }))
 }
 
@@ -345,9 +357,9 @@ pub fn uniform(it: &mut Host, lo: i64, hi: i64) -> i64 {
 }
 
 fn random(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let a = int_arg("random", arg(args, 0), cx.arg_span(0))?;
+    let b = int_arg("random", arg(args, 1), cx.arg_span(1))?;
     let it = cx.host();
-    let a = int_arg("random", arg(args, 0), span)?;
-    let b = int_arg("random", arg(args, 1), span)?;
     if a > b {
         return rt_err(
             format!("`random({a}, {b})`: the first bound is above the second"),
@@ -369,53 +381,62 @@ fn robot_err(msg: String, span: Span) -> Box<RtError> {
     Box::new(RtError::new(msg, span))
 }
 
-fn pos(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
+fn pos(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     let n = int_arg("pos", arg(args, 0), span)?;
+    let it = cx.host();
     it.robot.pos(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
-fn prop(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
-    let n = int_arg("prop", arg(args, 0), span)?;
+fn prop(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let (servo_at, name_at) = (cx.arg_span(0), cx.arg_span(1));
+    let n = int_arg("prop", arg(args, 0), servo_at)?;
     let name = match arg(args, 1) {
         Value::Str(s) => s.clone(),
-        other => return type_err("prop", "a property name string (\"maxspd\")", other, span),
+        other => return type_err("prop", "a property name string (\"maxspd\")", other, name_at),
     };
+    let it = cx.host();
+    // A servo the pod does not have is the servo's fault, anything else
+    // (an unknown property) the name's.
+    if let Err(m) = it.robot.pos(n) {
+        return Err(robot_err(m, servo_at));
+    }
     it.robot
         .prop(n, &name)
         .map(Value::Int)
-        .map_err(|m| robot_err(m, span))
+        .map_err(|m| robot_err(m, name_at))
 }
 
-fn sensor(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
+fn sensor(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     let n = int_arg("sensor", arg(args, 0), span)?;
+    let it = cx.host();
     it.robot.sensor(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
 fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let (first, second) = (cx.arg_span(0), cx.arg_span(1));
     let it = cx.host();
     if args.len() == 2 {
         let robot = match &args[0] {
             Value::Str(s) => s.to_string(),
-            other => return type_err("synchronize", "a robot name and a time in ms", other, span),
+            other => return type_err("synchronize", "a robot name and a time in ms", other, first),
         };
         let ms = match &args[1] {
             Value::Int(n) if *n >= 0 => *n,
-            other => return type_err("synchronize", "a time of 0 or more ms", other, span),
+            other => return type_err("synchronize", "a time of 0 or more ms", other, second),
         };
         return super::msg::synchronize_with(it, &robot, ms, span);
     }
     let ms = match arg(args, 0) {
         Value::Int(n) => *n,
         Value::Float(x) if x.is_finite() => x.round() as i64,
-        other => return type_err("synchronize", "a time in ms", other, span),
+        other => return type_err("synchronize", "a time in ms", other, first),
     };
     if ms < 0 {
         return rt_err(
             format!("`synchronize({ms})`: the time must be 0 or more ms"),
-            span,
+            first,
         );
     }
     it.robot.sleep_ms(ms).map_err(|m| {
@@ -437,38 +458,47 @@ fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     super::msg::start(cx, args, span)
 }
 
-fn sort(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn sort(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+    let span = cx.arg_span(0);
     let Value::List(l) = arg(args, 0) else {
         return type_err("sort", "a list", arg(args, 0), span);
     };
     let mut items = l.borrow().clone();
-    let mut failed = false;
+    let mut failed: Option<String> = None;
     items.sort_by(|a, b| {
         crate::value::ops::compare(a, b).unwrap_or_else(|| {
-            failed = true;
+            failed.get_or_insert_with(|| crate::value::ops::order_error(a, b));
             std::cmp::Ordering::Equal
         })
     });
-    if failed {
-        return rt_err("`sort`: the list holds values that cannot be compared", span);
+    if let Some(why) = failed {
+        return rt_err(
+            format!("`sort`: the list holds values that cannot be ordered: {why}"),
+            span,
+        );
     }
     Ok(Value::list(items))
 }
 
-fn join(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn join(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     let (Value::List(l), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
-        return rt_err("`join` expects a list and a separator string", span);
+        let bad = usize::from(matches!(arg(args, 0), Value::List(_)));
+        return rt_err("`join` expects a list and a separator string", cx.arg_span(bad));
     };
     let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
     Ok(Value::Str(Text::from(parts.join(sep))))
 }
 
-fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn split(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     let (Value::Str(s), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
-        return rt_err("`split` expects a string and a separator string", span);
+        let bad = usize::from(matches!(arg(args, 0), Value::Str(_)));
+        return rt_err(
+            "`split` expects a string and a separator string",
+            cx.arg_span(bad),
+        );
     };
     if sep.is_empty() {
-        return rt_err("`split`: the separator is empty", span);
+        return rt_err("`split`: the separator is empty", cx.arg_span(1));
     }
     Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
 }

@@ -118,10 +118,7 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
         BinOp::Ne => return Ok(Value::Bool(!l.equals(&r))),
         BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => {
             let Some(ord) = compare(&l, &r) else {
-                return Err(Box::new(RtError::new(
-                    format!("cannot compare {} with {}", l.type_name(), r.type_name()),
-                    span,
-                )));
+                return Err(Box::new(RtError::new(order_error(&l, &r), span)));
             };
             let b = match op {
                 BinOp::Lt => ord == Ordering::Less,
@@ -190,6 +187,41 @@ fn as_float(v: &Value) -> Option<f64> {
 
 /// Ordering for `<` and friends: numbers, strings, and lists of those
 /// (lexicographically).
+/// Why two values have no order (`<` and the like, `min`, `sort`).
+pub fn order_error(l: &Value, r: &Value) -> String {
+    let nan = |v: &Value| matches!(v, Value::Float(x) if x.is_nan());
+    if nan(l) || nan(r) {
+        "nan (not a number) has no order: it is neither less nor more than anything; \
+         test for it with `x != x`"
+            .to_string()
+    } else {
+        format!("cannot compare {} with {}", l.type_name(), r.type_name())
+    }
+}
+
+/// A motion value that is a float no int can hold (`move 1 to 1e300`).
+pub fn motion_range_error(what: &str, x: f64) -> String {
+    if x.is_nan() {
+        format!("{what} is nan (not a number)")
+    } else {
+        format!("{what} {} is out of range", crate::value::format_float(x))
+    }
+}
+
+/// What is wrong with the values of `for i = FROM to TO [step STEP]`:
+/// the first that is not a number (the step only when it is one).
+pub fn for_range_error(from: &Value, to: &Value, step: &Value) -> String {
+    let number = |v: &Value| matches!(v, Value::Int(_) | Value::Float(_));
+    let (part, v) = if !number(from) {
+        ("the start value (after `=`)", from)
+    } else if !number(to) {
+        ("the end value (after `to`)", to)
+    } else {
+        ("the step", step)
+    };
+    format!("`for` counts with numbers: {part} is {}", v.a_type_name())
+}
+
 pub fn compare(l: &Value, r: &Value) -> Option<Ordering> {
     compare_at(l, r, 0)
 }

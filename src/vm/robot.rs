@@ -22,7 +22,7 @@ pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> 
     match v {
         Value::Int(n) => Ok(*n),
         Value::Float(x) if x.is_finite() && x.abs() < 9.0e18 => Ok(x.round() as i64),
-        Value::Float(_) => rt_err(format!("{what} is not a finite number"), span),
+        Value::Float(x) => rt_err(crate::value::ops::motion_range_error(what, *x), span),
         other => rt_err(
             format!("{what} must be a number, not {}", other.type_name()),
             span,

@@ -634,15 +634,7 @@ fn for_prep(r: &mut [Value], span: crate::source::Span) -> RtResult<bool> {
                 _ => None,
             };
             let (Some(a), Some(b), Some(st)) = (num(&from), num(&to), num(&step)) else {
-                return rt_err(
-                    format!(
-                        "`for` needs numbers, got {}, {} and step {}",
-                        from.type_name(),
-                        to.type_name(),
-                        step.type_name()
-                    ),
-                    span,
-                );
+                return rt_err(crate::value::ops::for_range_error(&from, &to, &step), span);
             };
             if st == 0.0 || !st.is_finite() {
                 return rt_err("`for` step must be a non-zero number", span);
