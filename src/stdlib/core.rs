@@ -2,7 +2,7 @@
 
 use crate::value::Text;
 
-use rand_chacha::rand_core::Rng;
+use rand::RngExt as _;
 
 use crate::host::Host;
 use crate::source::Span;
@@ -339,21 +339,10 @@ fn error(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     rt_err(arg(args, 0).display(), span)
 }
 
-/// A uniform integer in `lo..=hi` from the seeded generator, by rejection
-/// sampling on whole 64-bit draws (stable across rand versions).
+/// A uniform integer in `lo..=hi` from the program's seeded generator
+/// (`rand`'s uniform sampling over ChaCha8).
 pub fn uniform(it: &mut Host, lo: i64, hi: i64) -> i64 {
-    let width = (hi as i128 - lo as i128 + 1) as u128;
-    if width > u64::MAX as u128 {
-        return it.rng.next_u64() as i64;
-    }
-    let width = width as u64;
-    let zone = u64::MAX - (u64::MAX % width);
-    loop {
-        let x = it.rng.next_u64();
-        if x < zone {
-            return (lo as i128 + (x % width) as i128) as i64;
-        }
-    }
+    it.rng.random_range(lo..=hi)
 }
 
 fn random(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {

@@ -89,8 +89,8 @@ golden_cases! {
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
-        navigate_example, normalize, options, path_best, path_loop, rooms, save_load, table, trap,
-        tutorial,
+        navigate_example, normalize, options, paper_matrix, path_best, path_loop, rooms, save_load,
+        table, trap, tutorial,
     }
     rascal {
         all_valid_emit, crlf_lines, i01_pause, i02_wait_negative, i03_wait_fraction,

@@ -296,6 +296,98 @@ pub fn places_from_value(v: &Value, g: &Graph) -> QResult<Vec<(f64, f64)>> {
         .collect()
 }
 
+/// The states of a matrix: its row numbers, from 0, as names.
+fn index_names(n: usize) -> Vec<Rc<str>> {
+    (0..n).map(|i| Rc::from(i.to_string().as_str())).collect()
+}
+
+/// R from its map form, or from the paper's matrix (a list of rows, -1 or
+/// nil for no door, states numbered from 0); true for the matrix.
+pub fn rewards_from_any(v: &Value) -> QResult<(Rewards, bool)> {
+    match v {
+        Value::List(l) => {
+            let n = l.borrow().len();
+            Ok((Rewards::from_matrix(index_names(n), matrix_from_value(v)?)?, true))
+        }
+        _ => Ok((rewards_from_value(v)?, false)),
+    }
+}
+
+/// Q from its map form, or from a matrix as `train` returns for a matrix
+/// R (nil where there is no action); true for the matrix.
+pub fn qtable_from_any(v: &Value) -> QResult<(QTable, bool)> {
+    let Value::List(l) = v else {
+        return Ok((qtable_from_value(v)?, false));
+    };
+    let rows: Vec<Vec<Value>> = l
+        .borrow()
+        .iter()
+        .enumerate()
+        .map(|(i, row)| list_items(row, &format!("row {i} of Q")))
+        .collect::<QResult<_>>()?;
+    let ints = rows
+        .iter()
+        .flatten()
+        .all(|x| matches!(x, Value::Int(_) | Value::Nil));
+    let cells = rows
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .enumerate()
+                .map(|(j, x)| match x {
+                    Value::Nil => Ok(None),
+                    other => number_of(other, &format!("Q[{i}][{j}]")).map(Some),
+                })
+                .collect()
+        })
+        .collect::<QResult<Vec<Vec<Option<f64>>>>>()?;
+    let table = Rewards::from_matrix(index_names(rows.len()), cells)?;
+    Ok((
+        QTable {
+            graph: table.graph,
+            q: table.r,
+            meta: Meta::default(),
+            ints,
+        },
+        true,
+    ))
+}
+
+/// Q in the form of the paper's matrix: row s, column t holds the value of
+/// moving from s to t, nil where there is no such move.
+pub fn qtable_to_matrix(t: &QTable) -> Value {
+    let g = &t.graph;
+    let rows = (0..g.len())
+        .map(|s| {
+            let mut row = vec![Value::Nil; g.len()];
+            for (a, &to) in g.range(s).zip(g.targets_of(s)) {
+                row[to as usize] = number(t.q[a], t.ints);
+            }
+            Value::list(row)
+        })
+        .collect();
+    Value::list(rows)
+}
+
+/// Q in the form it came in: a matrix for a matrix, else the map.
+pub fn qtable_to_any(t: &QTable, matrix: bool) -> Value {
+    if matrix {
+        qtable_to_matrix(t)
+    } else {
+        qtable_to_value(t)
+    }
+}
+
+/// A state as the program names it: its number in a matrix, else its name.
+pub fn state_value(g: &Graph, s: usize, matrix: bool) -> Value {
+    if matrix {
+        Value::Int(s as i64)
+    } else {
+        Value::Str(Text::from(&**g.name(s)))
+    }
+}
+
 /// The rows of `qlearn.matrix`: numbers, with -1 or nil for "no action".
 pub fn matrix_from_value(rows: &Value) -> QResult<Vec<Vec<Option<f64>>>> {
     list_items(rows, "the rows")?

@@ -14,7 +14,6 @@ pub mod policy;
 pub mod progress;
 pub mod train;
 
-use crate::value::Text;
 use std::rc::Rc;
 use std::sync::atomic::Ordering;
 
@@ -27,7 +26,8 @@ use crate::value::Ctx;
 use crate::value::{Key, NativeDef, Value};
 
 use convert::{
-    count_of, number_of, qtable_from_value, qtable_to_value, rewards_from_value, rewards_to_value,
+    count_of, number_of, qtable_from_any, qtable_to_any, qtable_to_value, rewards_from_any,
+    rewards_from_value, rewards_to_value, state_value,
 };
 use model::{Meta, QErr, QResult, QTable, Rewards};
 use train::Params;
@@ -53,8 +53,19 @@ fn wrap<T>(name: &str, span: Span, f: impl FnOnce() -> QResult<T>) -> RtResult<T
     f().map_err(|e| e.at(name, span))
 }
 
-fn goal_of(model: &model::Graph, v: &Value, what: &str) -> QResult<usize> {
-    let name = convert::state_name(v, what)?;
+/// The state `v` names: a state name, or in a matrix (`matrix`) the
+/// number of its row.
+fn goal_of(model: &model::Graph, v: &Value, what: &str, matrix: bool) -> QResult<usize> {
+    let name = match v {
+        Value::Int(n) if matrix => Rc::from(n.to_string().as_str()),
+        _ if matrix => {
+            return Err(QErr::new(format!(
+                "{what} must be a row number of the matrix, not {}",
+                v.type_name()
+            )))
+        }
+        _ => convert::state_name(v, what)?,
+    };
     model.lookup(&name, what)
 }
 
@@ -146,9 +157,9 @@ fn options(v: &Value) -> QResult<Params> {
 
 fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
-    let (model, goal, params) = wrap("train", span, || {
-        let model = rewards_from_value(arg(args, 0))?;
-        let goal = goal_of(&model.graph, arg(args, 1), "goal")?;
+    let (model, matrix, goal, params) = wrap("train", span, || {
+        let (model, matrix) = rewards_from_any(arg(args, 0))?;
+        let goal = goal_of(&model.graph, arg(args, 1), "goal", matrix)?;
         let params = match args.len() {
             3 => options(arg(args, 2))?,
             _ => Params::paper(
@@ -157,7 +168,7 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
             ),
         };
         params.check(&model, goal)?;
-        Ok((model, goal, params))
+        Ok((model, matrix, goal, params))
     })?;
     it.streams += 1;
     let stream = it.streams;
@@ -184,34 +195,33 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         max_steps: params.max_steps,
         step_reward: Some(params.step_reward),
     };
-    Ok(qtable_to_value(&QTable {
+    let t = QTable {
         graph: model.graph,
         q: out.q,
         meta,
         ints: false,
-    }))
+    };
+    Ok(qtable_to_any(&t, matrix))
 }
 
 fn path(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("path", span, || {
-        let t = qtable_from_value(arg(args, 0))?;
-        let start = goal_of(&t.graph, arg(args, 1), "start state")?;
-        let goal = goal_of(&t.graph, arg(args, 2), "goal")?;
+        let (t, matrix) = qtable_from_any(arg(args, 0))?;
+        let start = goal_of(&t.graph, arg(args, 1), "start state", matrix)?;
+        let goal = goal_of(&t.graph, arg(args, 2), "goal", matrix)?;
         let p = policy::path(&t, start, goal)?;
         Ok(Value::list(
-            p.into_iter()
-                .map(|s| Value::Str(Text::from(&**t.graph.name(s))))
-                .collect(),
+            p.into_iter().map(|s| state_value(&t.graph, s, matrix)).collect(),
         ))
     })
 }
 
 fn best(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("best", span, || {
-        let t = qtable_from_value(arg(args, 0))?;
-        let s = goal_of(&t.graph, arg(args, 1), "state")?;
+        let (t, matrix) = qtable_from_any(arg(args, 0))?;
+        let s = goal_of(&t.graph, arg(args, 1), "state", matrix)?;
         Ok(match t.best(s) {
-            Some(a) => Value::Str(Text::from(&**t.graph.name(t.graph.targets()[a] as usize))),
+            Some(a) => state_value(&t.graph, t.graph.targets()[a] as usize, matrix),
             None => Value::Nil,
         })
     })
@@ -219,14 +229,15 @@ fn best(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 
 fn normalize(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("normalize", span, || {
-        Ok(qtable_to_value(&qtable_from_value(arg(args, 0))?.normalized()))
+        let (t, matrix) = qtable_from_any(arg(args, 0))?;
+        Ok(qtable_to_any(&t.normalized(), matrix))
     })
 }
 
 fn save(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let files = cx.host().files.clone();
     wrap("save", span, || {
-        let t = qtable_from_value(arg(args, 0))?;
+        let (t, _) = qtable_from_any(arg(args, 0))?;
         let file = file_of(arg(args, 1))?;
         persist::save_as(&t, &files.writable(&file).map_err(QErr::new)?, &file)?;
         Ok(Value::Nil)
@@ -251,14 +262,14 @@ fn load(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 
 fn to_dot(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("to_dot", span, || {
-        Ok(Value::str(&draw::to_dot(&qtable_from_value(arg(args, 0))?)))
+        Ok(Value::str(&draw::to_dot(&qtable_from_any(arg(args, 0))?.0)))
     })
 }
 
 fn to_svg(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let files = cx.host().files.clone();
     wrap("to_svg", span, || {
-        let t = qtable_from_value(arg(args, 0))?;
+        let (t, _) = qtable_from_any(arg(args, 0))?;
         let places = match args.get(2) {
             None | Some(Value::Nil) => None,
             Some(v) => Some(convert::places_from_value(v, &t.graph)?),

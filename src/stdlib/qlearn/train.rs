@@ -12,7 +12,7 @@
 //! [`unit`] (on `next_u64`), so a seed gives the same table on every
 //! platform.
 
-use rand_chacha::rand_core::Rng;
+use rand::RngExt as _;
 use rand_chacha::ChaCha8Rng;
 
 use super::model::{QErr, QResult, Rewards};
@@ -102,24 +102,16 @@ impl Params {
     }
 }
 
-/// A uniform integer in `0..n` (n ≥ 1): Lemire's multiply-and-reject on
-/// `next_u32`, exact and portable.
+/// A uniform integer in `0..n` (n ≥ 1), by `rand`'s uniform sampling.
 #[inline]
 pub fn below(rng: &mut ChaCha8Rng, n: u32) -> u32 {
-    let mut m = rng.next_u32() as u64 * n as u64;
-    if (m as u32) < n {
-        let threshold = n.wrapping_neg() % n;
-        while (m as u32) < threshold {
-            m = rng.next_u32() as u64 * n as u64;
-        }
-    }
-    (m >> 32) as u32
+    rng.random_range(0..n)
 }
 
-/// A uniform float in `[0, 1)` from the top 53 bits of `next_u64`.
+/// A uniform float in `[0, 1)`, by `rand`'s standard distribution.
 #[inline]
 pub fn unit(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    rng.random::<f64>()
 }
 
 /// Moves between calls of the `tick` callback.
