@@ -124,11 +124,59 @@ fn read_some_frame(s: &mut TcpStream) -> Option<Frame> {
     wire::read_frame(s).ok().flatten()
 }
 
+/// Whether the hub hangs up on `s` within `limit` (reads until the end of
+/// the stream, discarding what comes).
+fn hung_up_within(s: &mut TcpStream, limit: Duration) -> bool {
+    let end = Instant::now() + limit;
+    let _ = s.set_read_timeout(Some(Duration::from_millis(200)));
+    let mut buf = vec![0u8; 1 << 16];
+    while Instant::now() < end {
+        match s.read(&mut buf) {
+            Ok(0) => return true,
+            Ok(_) => {}
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                ) => {}
+            Err(_) => return true,
+        }
+    }
+    false
+}
+
+fn hello(s: &mut TcpStream, name: &str) {
+    s.write_all(
+        &wire::encode(&Frame::Hello {
+            name: name.into(),
+            token: None,
+        })
+        .unwrap(),
+    )
+    .unwrap();
+}
+
+/// Sends a heartbeat on a clone of `s` every 200 ms until `stop`.
+fn keep_alive(
+    s: &TcpStream,
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> std::thread::JoinHandle<()> {
+    let mut w = s.try_clone().expect("clone the socket");
+    std::thread::spawn(move || {
+        let beat = wire::encode(&Frame::Heartbeat).unwrap();
+        while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            if w.write_all(&beat).is_err() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    })
+}
+
 #[test]
-fn hostile_clients_do_not_disturb_live_robots() {
+fn garbage_oversized_and_half_frames_are_hung_up() {
     let h = hub(HubConfig {
-        queue: 256,
-        silence: Duration::from_secs(2),
+        hello_timeout: Duration::from_millis(800),
         ..HubConfig::default()
     });
     let mut a = link(&h, "A");
@@ -138,16 +186,13 @@ fn hostile_clients_do_not_disturb_live_robots() {
     let mut g = TcpStream::connect(h.addr).unwrap();
     g.write_all(&[0, 0, 0, 5, b'{', b'x', b'!', b'!', b'!']).unwrap();
     assert!(matches!(read_some_frame(&mut g), Some(Frame::Error { .. })));
-    // An oversized frame after registering.
+    assert!(
+        hung_up_within(&mut g, Duration::from_secs(5)),
+        "the garbage client is hung up"
+    );
+    // An oversized frame after registering: an error, then the hang-up.
     let mut o = TcpStream::connect(h.addr).unwrap();
-    o.write_all(
-        &wire::encode(&Frame::Hello {
-            name: "big".into(),
-            token: None,
-        })
-        .unwrap(),
-    )
-    .unwrap();
+    hello(&mut o, "big");
     o.write_all(&(10_000_000u32).to_be_bytes()).unwrap();
     let mut seen_error = false;
     for _ in 0..5 {
@@ -161,75 +206,149 @@ fn hostile_clients_do_not_disturb_live_robots() {
         }
     }
     assert!(seen_error, "an oversized frame gets an error");
-    // A client that registers and then never reads: it falls behind on
-    // broadcasts and is dropped.
-    let mut stalled = TcpStream::connect(h.addr).unwrap();
-    stalled
-        .write_all(
-            &wire::encode(&Frame::Hello {
-                name: "stall".into(),
-                token: None,
-            })
-            .unwrap(),
-        )
-        .unwrap();
-    // A client that sends half a frame and goes quiet.
+    assert!(
+        hung_up_within(&mut o, Duration::from_secs(5)),
+        "the oversized client is hung up"
+    );
+    // Half a length prefix and then silence: no hello comes in time.
     let mut half = TcpStream::connect(h.addr).unwrap();
     half.write_all(&[0, 0]).unwrap();
+    assert!(
+        hung_up_within(&mut half, Duration::from_secs(5)),
+        "the half-frame client is hung up"
+    );
+    // The live robots were not disturbed.
+    a.send(msg(Some("B"), "still", 1)).unwrap();
+    assert_eq!(collect(&mut b, "still", 1, Duration::from_secs(5)), vec![1]);
+}
 
-    // The live robots exchange many messages meanwhile; none is lost.
-    let n = 3000;
-    for i in 0..n {
-        a.send(msg(None, "bulk", i)).unwrap();
+/// A client that keeps sending heartbeats (so it is never silent) but
+/// never reads falls behind on broadcasts: its queue fills and it is
+/// dropped for that, while the live robots lose nothing.
+#[test]
+fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
+    let h = hub(HubConfig {
+        queue: 16,
+        silence: Duration::from_secs(120),
+        stall: Duration::from_millis(300),
+        ..HubConfig::default()
+    });
+    let mut a = link(&h, "A");
+    let mut b = link(&h, "B");
+    let mut stalled = TcpStream::connect(h.addr).unwrap();
+    hello(&mut stalled, "stall");
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let beats = keep_alive(&stalled, stop.clone());
+    // Wait until the hub has it registered.
+    let end = Instant::now() + Duration::from_secs(10);
+    while a.query("stall").unwrap().is_none() {
+        assert!(Instant::now() < end, "the stalled client never registered");
+        std::thread::sleep(Duration::from_millis(50));
     }
-    let got = collect(&mut b, "bulk", n as usize, Duration::from_secs(30));
-    assert_eq!(got.len(), n as usize, "B lost messages");
-    assert!(got.windows(2).all(|w| w[0] + 1 == w[1]), "out of order");
-    b.send(msg(Some("A"), "ack", 1)).unwrap();
-    assert_eq!(collect(&mut a, "ack", 1, Duration::from_secs(5)), vec![1]);
-    // The stalled client has been dropped: its socket ends.
-    stalled.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
-    let mut buf = vec![0u8; 1 << 20];
-    let end = Instant::now() + Duration::from_secs(15);
-    let mut closed = false;
-    while Instant::now() < end {
-        match stalled.read(&mut buf) {
-            Ok(0) | Err(_) => {
-                closed = true;
-                break;
+    // Broadcasts big enough to fill the socket buffers and then its queue.
+    let started = Instant::now();
+    let payload = "x".repeat(8000);
+    let n = 2000;
+    for i in 0..n {
+        a.send(Message {
+            from: String::new(),
+            to: None,
+            kind: "bulk".into(),
+            data: serde_json::json!([i, payload]),
+            time: 0,
+        })
+        .unwrap();
+    }
+    let end = Instant::now() + Duration::from_secs(30);
+    let mut got = Vec::new();
+    while got.len() < n && Instant::now() < end {
+        if let Ok((Some(m), _)) = b.recv(200) {
+            if m.kind == "bulk" {
+                got.push(m.data[0].as_i64().unwrap_or(-1));
             }
-            Ok(_) => {}
         }
     }
-    assert!(closed, "the stalled client is disconnected");
+    assert_eq!(
+        got,
+        (0..n as i64).collect::<Vec<_>>(),
+        "B lost messages or got them out of order"
+    );
+    // Dropped long before any silence limit: it was the full queue.
+    assert!(
+        hung_up_within(&mut stalled, Duration::from_secs(20)),
+        "the stalled client is disconnected"
+    );
+    assert!(started.elapsed() < Duration::from_secs(60));
+    let end = Instant::now() + Duration::from_secs(10);
+    while a.query("stall").unwrap().is_some() {
+        assert!(Instant::now() < end, "the hub still lists the stalled client");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let _ = beats.join();
+}
+
+/// Reads frames from `s` until one satisfies `want`, within `limit`.
+fn wait_frame(s: &mut TcpStream, limit: Duration, want: impl Fn(&Frame) -> bool) -> bool {
+    let end = Instant::now() + limit;
+    let _ = s.set_read_timeout(Some(Duration::from_millis(200)));
+    while Instant::now() < end {
+        match wire::read_frame(s) {
+            Ok(Some(f)) if want(&f) => return true,
+            Ok(Some(_)) => {}
+            Ok(None) => return false,
+            Err(_) => {}
+        }
+    }
+    false
 }
 
 #[test]
 fn a_silent_client_is_dropped_and_its_leave_announced() {
     let h = hub(HubConfig {
-        silence: Duration::from_millis(700),
+        silence: Duration::from_millis(1500),
         ..HubConfig::default()
     });
     let mut a = link(&h, "A");
+    // A watcher that keeps itself alive and reads the presence frames.
+    let mut w = TcpStream::connect(h.addr).unwrap();
+    hello(&mut w, "W");
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let beats = keep_alive(&w, stop.clone());
+    assert!(
+        wait_frame(
+            &mut w,
+            Duration::from_secs(5),
+            |f| matches!(f, Frame::Welcome { name, .. } if name == "W")
+        ),
+        "the watcher is welcomed"
+    );
     let mut quiet = TcpStream::connect(h.addr).unwrap();
-    quiet
-        .write_all(
-            &wire::encode(&Frame::Hello {
-                name: "Q".into(),
-                token: None,
-            })
-            .unwrap(),
-        )
-        .unwrap();
-    // A's own heartbeats keep it in; Q says nothing and is dropped, so a
-    // query about it soon says "not connected".
-    let end = Instant::now() + Duration::from_secs(10);
-    loop {
-        std::thread::sleep(Duration::from_millis(200));
-        if a.query("Q").unwrap().is_none() {
-            break;
-        }
-        assert!(Instant::now() < end, "Q was never dropped");
-    }
+    hello(&mut quiet, "Q");
+    // Q registers: its join is announced and A can see it.
+    assert!(
+        wait_frame(&mut w, Duration::from_secs(5), |f| {
+            matches!(f, Frame::Presence { robot, joined: true } if robot == "Q")
+        }),
+        "Q's join is announced"
+    );
+    assert!(a.query("Q").unwrap().is_some(), "Q is registered");
+    // Q says nothing more and is dropped: its leave is announced, and a
+    // query about it says "not connected".
+    assert!(
+        wait_frame(&mut w, Duration::from_secs(10), |f| {
+            matches!(f, Frame::Presence { robot, joined: false } if robot == "Q")
+        }),
+        "Q's leave is announced"
+    );
+    assert!(a.query("Q").unwrap().is_none(), "Q is no longer listed");
+    assert!(
+        hung_up_within(&mut quiet, Duration::from_secs(5)),
+        "Q's connection is closed"
+    );
+    // A's and the watcher's heartbeats kept them in.
     assert!(a.connected());
+    assert!(a.query("W").unwrap().is_some());
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let _ = beats.join();
 }
