@@ -1,9 +1,12 @@
 //! The round-trip property of `rsx compile`: for every program that
 //! compiles, running the emitted plain Rascal through rsx gives the same
 //! trace (commands and robot times) as running the source. Checked over
-//! every example and every golden case. Programs that run until stopped
-//! (a macro repeated forever) are interrupted after a few seconds and left
-//! out, since their traces never end.
+//! every example and every golden case: every program that compiles must
+//! round-trip. Programs that run until stopped (a macro repeated forever)
+//! are interrupted after a few seconds: then both sides must have run
+//! until stopped, and the shorter trace must be the start of the longer.
+//! A program that `rsx compile` refuses must be one that cannot be
+//! compiled (the refusal names `rsx compile`) or that fails when run.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -41,6 +44,10 @@ fn options_for(path: &Path, text: &str) -> RunOptions {
     o.target = run::TargetSpec::Sim;
     o.virtual_time = true;
     o.trace = true;
+    // What a program writes lands in a scratch directory, never the tree.
+    let scratch = std::env::temp_dir().join(format!("rsx-roundtrip-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&scratch);
+    o.workdir = Some(scratch);
     o
 }
 
@@ -114,7 +121,18 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
     };
     let cap = Captured::new();
     if rsx::compile::compile_program(&program, &opts, false, cap.sinks()) != run::EXIT_OK {
-        return Verdict::Refused;
+        let why = cap.err.contents();
+        if why.contains("rsx compile") {
+            return Verdict::Refused;
+        }
+        let source_run = Captured::new();
+        return match run::run_program(&program, &opts, source_run.sinks()) {
+            run::EXIT_OK => Verdict::Differs(format!(
+                "{}: `rsx compile` refused a program that runs:\n{why}",
+                path.display()
+            )),
+            _ => Verdict::Refused,
+        };
     }
     let script = cap.emit.contents();
     if let Err(e) = nexus_accepts(&script, opts.pod.as_deref()) {
@@ -136,13 +154,36 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
     };
     let plain_run = Captured::new();
     let code_b = run::run_program(&plain, &plain_opts, plain_run.sinks());
-    if code_a == run::EXIT_INTERRUPTED || code_b == run::EXIT_INTERRUPTED {
-        return Verdict::Endless;
+    let (ta, tb) = (source_run.trace.contents(), plain_run.trace.contents());
+    if code_a == run::EXIT_INTERRUPTED && code_b == run::EXIT_INTERRUPTED {
+        // Both ran until stopped, at different moments: one trace is the
+        // start of the other (the last line may have been cut off).
+        let (short, long) = if ta.len() <= tb.len() {
+            (&ta, &tb)
+        } else {
+            (&tb, &ta)
+        };
+        let whole = short.rfind('\n').map_or("", |i| &short[..=i]);
+        if long.starts_with(whole) {
+            return Verdict::Endless;
+        }
+        return Verdict::Differs(format!(
+            "{}: both run until stopped, with different traces",
+            path.display()
+        ));
     }
-    if code_a == run::EXIT_OK
-        && code_b == run::EXIT_OK
-        && source_run.trace.contents() == plain_run.trace.contents()
-    {
+    if code_a == run::EXIT_INTERRUPTED || code_b == run::EXIT_INTERRUPTED {
+        return Verdict::Differs(format!(
+            "{}: only the {} runs until stopped (exit {code_a}/{code_b})",
+            path.display(),
+            if code_a == run::EXIT_INTERRUPTED {
+                "source"
+            } else {
+                "compiled script"
+            }
+        ));
+    }
+    if code_a == run::EXIT_OK && code_b == run::EXIT_OK && ta == tb {
         return Verdict::Same;
     }
     Verdict::Differs(format!(
@@ -191,10 +232,7 @@ fn compiled_scripts_replay_the_same_trace() {
             Verdict::Differs(msg) => failures.push(msg),
         }
     }
-    assert!(
-        same >= 10,
-        "only {same} programs round-tripped ({refused} refused, {endless} endless)"
-    );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(same + endless > 0, "nothing compiled ({refused} refused)");
     println!("{same} round-tripped, {refused} refused, {endless} run until stopped");
 }
