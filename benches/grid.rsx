@@ -40,3 +40,8 @@ let Q = qlearn.train(R, goal, {alpha: 0.8, episodes: 20000, max_steps: 2500})
 let route = qlearn.path(Q, "r0c0", goal)
 print(len(R.states), "free cells;", Q.episodes, "episodes")
 print("moves from r0c0 to the goal:", len(route) - 1)
+let top = 0.0
+for s in keys(Q.q) do
+  for t in keys(Q.q[s]) do top = max(top, Q.q[s][t]) end
+end
+print("largest Q:", top)
