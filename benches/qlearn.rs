@@ -74,7 +74,10 @@ fn rate(updates: u64, seconds: f64) -> f64 {
 }
 
 fn env_u64(name: &str, default: u64) -> u64 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 /// Fails the bench: a wrong or missing result is not a figure.
@@ -129,15 +132,22 @@ fn main() {
         meta: Default::default(),
         ints: false,
     };
-    let start = model.graph.find("r0c0").unwrap_or_else(|| fail("no cell r0c0".into()));
+    let start = model
+        .graph
+        .find("r0c0")
+        .unwrap_or_else(|| fail("no cell r0c0".into()));
     let route = policy::path(&table, start, goal).unwrap_or_else(|e| fail(format!("native route: {e:?}")));
     let q_max = out.q.iter().copied().fold(0.0, f64::max);
-    println!("rust   (native loop):  {updates:>10} updates in {native_secs:7.3} s  = {native:>12.0} updates/s");
+    println!(
+        "rust   (native loop):  {updates:>10} updates in {native_secs:7.3} s  = {native:>12.0} updates/s"
+    );
 
     // The whole rsx program (interpreter builds the grid, calls qlearn.train).
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/grid.rsx");
     let p = Program::load(std::path::Path::new(path)).unwrap_or_else(|e| fail(e));
-    let text = p.text.replace("episodes: 20000", &format!("episodes: {episodes}"));
+    let text = p
+        .text
+        .replace("episodes: 20000", &format!("episodes: {episodes}"));
     if !text.contains(&format!("episodes: {episodes}")) {
         fail("benches/grid.rsx no longer sets `episodes: 20000`".into());
     }
@@ -179,7 +189,11 @@ fn main() {
             .arg("--max-steps")
             .arg(MAX_STEPS.to_string())
             .output()
-            .unwrap_or_else(|e| fail(format!("cannot run {python}: {e} (QLEARN_BENCH_PYTHON=none leaves Python out)")));
+            .unwrap_or_else(|e| {
+                fail(format!(
+                    "cannot run {python}: {e} (QLEARN_BENCH_PYTHON=none leaves Python out)"
+                ))
+            });
         if !o.status.success() {
             fail(format!("python failed: {}", String::from_utf8_lossy(&o.stderr)));
         }
@@ -189,15 +203,24 @@ fn main() {
     });
     // (best_of picked by the wall time of the whole process; the rate uses
     // the training time python measured itself.)
-    let u = report["updates"].as_u64().unwrap_or_else(|| fail("python reported no updates".into()));
-    let s = report["seconds"].as_f64().unwrap_or_else(|| fail("python reported no time".into()));
+    let u = report["updates"]
+        .as_u64()
+        .unwrap_or_else(|| fail("python reported no updates".into()));
+    let s = report["seconds"]
+        .as_f64()
+        .unwrap_or_else(|| fail("python reported no time".into()));
     let states = report["states"].as_u64().unwrap_or(0);
     let py_max = report["q_max"].as_f64().unwrap_or(f64::NAN);
     if states != model.graph.len() as u64 {
-        fail(format!("python's world has {states} cells, rsx's {}", model.graph.len()));
+        fail(format!(
+            "python's world has {states} cells, rsx's {}",
+            model.graph.len()
+        ));
     }
     if (py_max - q_max).abs() > 1e-6 * q_max.max(1.0) {
-        fail(format!("python's largest Q is {py_max}, rsx's {q_max}: not the same algorithm"));
+        fail(format!(
+            "python's largest Q is {py_max}, rsx's {q_max}: not the same algorithm"
+        ));
     }
     let py = rate(u, s);
     println!("python (pure, tabular): {u:>10} updates in {s:7.3} s  = {py:>12.0} updates/s");

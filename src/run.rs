@@ -65,6 +65,10 @@ pub struct RunOptions {
     /// Put the simulated robot in the built-in arena when no `--world` is
     /// given (set when the program imports `world`).
     pub arena: bool,
+    /// Show a one-line status of the robot's command on stderr while a
+    /// real-time run waits for it (set by `rsx run` when stderr is a
+    /// terminal).
+    pub status_line: bool,
     /// The directory the program's relative file names point into
     /// (`None`: the current directory; `rsx test` gives each case its own).
     pub workdir: Option<PathBuf>,
@@ -199,6 +203,12 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
             render(&sources, &[Diagnostic::bare(msg)], &mut sinks);
             return EXIT_ERROR;
         }
+    };
+    // A real-time run on a terminal shows what the robot is doing.
+    let robot: Box<dyn Robot> = if opts.status_line && !opts.virtual_time && opts.target != TargetSpec::Emit {
+        Box::new(crate::robot::status::StatusRobot::new(robot))
+    } else {
+        robot
     };
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
     let mut interp = Interp::new(Host::new(robot, out, opts.seed));

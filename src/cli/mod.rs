@@ -72,6 +72,7 @@ impl CommonArgs {
             args: Vec::new(),
             arena: false,
             workdir: None,
+            status_line: false,
         }
     }
 }
@@ -229,6 +230,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             let mut opts = common.options();
             opts.args = args;
             opts.interrupt = Some(ctrl_c_flag());
+            opts.status_line = std::io::IsTerminal::is_terminal(&std::io::stderr());
             with_output(output, |sinks| run::run_program(&p, &opts, sinks))
         }
         Command::Compile {

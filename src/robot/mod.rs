@@ -12,6 +12,7 @@ pub mod config;
 pub mod emit;
 pub mod pod;
 pub mod sim;
+pub mod status;
 pub mod world;
 
 pub use command::{ArgRef, Command};

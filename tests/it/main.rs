@@ -20,3 +20,5 @@ mod repl_piped;
 mod repl_pty;
 mod rooms_example;
 mod roundtrip;
+#[cfg(unix)]
+mod status_pty;

@@ -40,7 +40,7 @@ impl Progress {
             }
             let bar = ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr());
             let style = ProgressStyle::with_template(
-                "qlearn.train [{bar:32.cyan/blue}] {human_pos}/{human_len} episodes, {elapsed} elapsed, about {eta} left",
+                "qlearn.train [{bar:32.cyan/blue}] {human_pos}/{human_len} episodes, {elapsed} elapsed, {msg}",
             );
             if let Ok(style) = style {
                 bar.set_style(style.progress_chars("=> "));
@@ -49,6 +49,7 @@ impl Progress {
         }
         if let Some(bar) = &self.bar {
             bar.set_position(episode);
+            bar.set_message(estimate(self.start.elapsed(), episode, self.total));
         }
     }
 
@@ -57,5 +58,38 @@ impl Progress {
         if let Some(bar) = self.bar {
             bar.finish_and_clear();
         }
+    }
+}
+
+/// The time left, from the whole time so far and the share of episodes
+/// done (indicatif's own estimate follows the recent rate, and the bar
+/// appears only after a second, with many episodes done at once: it then
+/// says "0s left" at a quarter of the way).
+pub fn estimate(elapsed: Duration, done: u64, total: u64) -> String {
+    if done == 0 || done >= total {
+        return "estimating the time left".to_string();
+    }
+    let left = elapsed.as_secs_f64() * (total - done) as f64 / done as f64;
+    format!(
+        "about {} left",
+        indicatif::HumanDuration(Duration::from_secs_f64(left))
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_estimate_is_in_proportion_to_the_work_done() {
+        // A quarter done in 10 s: 30 s to go.
+        assert_eq!(
+            estimate(Duration::from_secs(10), 250, 1000),
+            "about 30 seconds left"
+        );
+        assert_eq!(
+            estimate(Duration::from_secs(3), 0, 1000),
+            "estimating the time left"
+        );
     }
 }

@@ -1,0 +1,192 @@
+//! A one-line status on the terminal while a real-time run waits for its
+//! robot: the robot time and the command in progress, as the training
+//! progress bar shows the training's. A decorator around any [`Robot`]: the
+//! interpreter knows nothing of it.
+//!
+//! The line appears only while a command has been running for a moment
+//! (short commands never show it) and is cleared before the command
+//! returns, so it never mixes with what the program prints between
+//! commands. Uses the robot layer and indicatif, nothing else.
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::{Command, MacroAction, MacroCall, Robot, RobotError};
+use crate::source::Span;
+
+/// How long a command runs before its status line appears.
+pub const DELAY: Duration = Duration::from_millis(400);
+
+/// The command in progress, as the ticker thread sees it.
+#[derive(Default)]
+struct Current {
+    /// When it started, robot time then (ms), and its text.
+    running: Option<(Instant, i64, String)>,
+    bar: Option<ProgressBar>,
+    done: bool,
+}
+
+pub struct StatusRobot {
+    inner: Box<dyn Robot>,
+    current: Arc<Mutex<Current>>,
+}
+
+/// The status text: robot time (paced to the wall clock, so it moves on
+/// with the time the command has taken) and the command.
+fn line(start_ms: i64, since: Duration, text: &str) -> String {
+    let ms = start_ms.saturating_add(since.as_millis() as i64);
+    format!("robot time {:.1} s · {text}", ms as f64 / 1000.0)
+}
+
+impl StatusRobot {
+    /// Wraps `inner`; a thread keeps the line up to date while commands run.
+    pub fn new(inner: Box<dyn Robot>) -> StatusRobot {
+        let current = Arc::new(Mutex::new(Current::default()));
+        let shared = current.clone();
+        // Without the thread there is simply no status line.
+        let _ = std::thread::Builder::new()
+            .name("rsx-status".into())
+            .spawn(move || ticker(shared));
+        StatusRobot { inner, current }
+    }
+
+    fn begin(&mut self, text: String) {
+        let now = self.inner.now_ms();
+        if let Ok(mut c) = self.current.lock() {
+            c.running = Some((Instant::now(), now, text));
+        }
+    }
+
+    fn end(&mut self) {
+        if let Ok(mut c) = self.current.lock() {
+            c.running = None;
+            if let Some(bar) = c.bar.take() {
+                bar.finish_and_clear();
+            }
+        }
+    }
+
+    fn around<T>(&mut self, text: String, f: impl FnOnce(&mut dyn Robot) -> T) -> T {
+        self.begin(text);
+        let out = f(self.inner.as_mut());
+        self.end();
+        out
+    }
+}
+
+impl Drop for StatusRobot {
+    fn drop(&mut self) {
+        self.end();
+        if let Ok(mut c) = self.current.lock() {
+            c.done = true;
+        }
+    }
+}
+
+/// Shows the line once a command has run for [`DELAY`], and moves its
+/// robot time on every 100 ms.
+fn ticker(shared: Arc<Mutex<Current>>) {
+    loop {
+        std::thread::sleep(Duration::from_millis(100));
+        let Ok(mut c) = shared.lock() else { return };
+        if c.done {
+            return;
+        }
+        let Some((started, start_ms, text)) = c.running.clone() else {
+            continue;
+        };
+        let since = started.elapsed();
+        if since < DELAY {
+            continue;
+        }
+        let msg = line(start_ms, since, &text);
+        match &c.bar {
+            Some(bar) => bar.set_message(msg),
+            None => {
+                let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+                if let Ok(style) = ProgressStyle::with_template("{spinner} {msg}") {
+                    bar.set_style(style);
+                }
+                bar.set_message(msg);
+                bar.tick();
+                c.bar = Some(bar);
+            }
+        }
+    }
+}
+
+impl Robot for StatusRobot {
+    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+        self.around(cmd.to_string(), |r| r.exec(cmd))
+    }
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+        self.around(cmd.to_string(), |r| r.exec_at(cmd, origin))
+    }
+    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+        self.inner.pos(servo)
+    }
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+        self.inner.prop(servo, name)
+    }
+    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+        self.inner.sensor(n)
+    }
+    fn now_ms(&self) -> i64 {
+        self.inner.now_ms()
+    }
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+        self.around(format!("waiting {ms} ms"), |r| r.sleep_ms(ms))
+    }
+    fn stop(&mut self) {
+        self.end();
+        self.inner.stop()
+    }
+    fn label(&self) -> String {
+        self.inner.label()
+    }
+    fn read_clock(&mut self) -> Result<i64, String> {
+        self.inner.read_clock()
+    }
+    fn messaging_allowed(&self) -> Result<(), String> {
+        self.inner.messaging_allowed()
+    }
+    fn waited(&mut self, ms: i64) {
+        self.inner.waited(ms)
+    }
+    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
+        self.inner.macro_start(call)
+    }
+    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
+        self.inner.macro_step(name)
+    }
+    fn macro_end(&mut self, name: &str) {
+        self.inner.macro_end(name)
+    }
+    fn reset(&mut self) -> Result<(), RobotError> {
+        self.around("restart".into(), |r| r.reset())
+    }
+    fn pod(&self) -> Option<&super::pod::Pod> {
+        self.inner.pod()
+    }
+    fn world(&self) -> Option<&super::world::World> {
+        self.inner.world()
+    }
+    fn pose(&self) -> Option<super::world::Pose> {
+        self.inner.pose()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_line_shows_robot_time_and_the_command() {
+        assert_eq!(
+            line(1200, Duration::from_millis(850), "move 1 to 500"),
+            "robot time 2.0 s · move 1 to 500"
+        );
+    }
+}

@@ -1,0 +1,45 @@
+//! On a terminal, a real-time `rsx run` shows a one-line status while the
+//! robot works (robot time and the command), and clears it: the program's
+//! own output is whole. Driven through a pseudo-terminal (rexpect).
+
+use std::process::Command;
+
+use rexpect::session::{spawn_with_options, Options};
+
+#[test]
+fn a_long_command_shows_robot_time_and_the_command() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let program = dir.path().join("slow.rsx");
+    std::fs::write(&program, "print(\"before\")\nwait 15\nprint(\"after\", time())\n").expect("write");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rsx"));
+    cmd.arg("run")
+        .arg(&program)
+        .env("TERM", "xterm")
+        .env("NO_COLOR", "1");
+    let options = Options::new()
+        .timeout_ms(Some(30_000))
+        .strip_ansi_escape_codes(true);
+    let mut p = spawn_with_options(cmd, options).expect("rsx starts on a pty");
+    p.exp_string("before").expect("the first line");
+    p.exp_string("· wait 15")
+        .expect("the status line names the command");
+    p.exp_string("after 1500")
+        .expect("the program goes on after the wait");
+    p.exp_eof().expect("the run ends");
+}
+
+#[test]
+fn short_commands_and_redirected_output_show_no_status() {
+    // Not a terminal: nothing but the program's output on stderr.
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let program = dir.path().join("slow.rsx");
+    std::fs::write(&program, "wait 6\nprint(\"done\")\n").expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .arg("run")
+        .arg(&program)
+        .output()
+        .expect("rsx runs");
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "done\n");
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}
