@@ -113,11 +113,12 @@ golden_cases! {
         err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor,
         macro_recursion_runtime, move_coordinated, move_speed, move_timing, pinned, pod_file,
         posval_words, props_defaults, props_set, restart_initpos, synchronize_time, trace_label,
-        wait_timing, walker_trace, world_errors, world_map,
+        wait_timing, walker_trace, world_errors, world_file, world_map,
     }
     scenario {
         cement = "cement.toml", fault = "fault.toml", pingpong = "pingpong.toml",
-        robot_error = "robot_error.toml", start = "start.toml", three_agents = "three_agents.toml",
+        report_every = "report_every.toml", robot_error = "robot_error.toml", start = "start.toml",
+        sync_fault = "sync_fault.toml", three_agents = "three_agents.toml",
     }
 }
 

@@ -15,6 +15,7 @@ mod nexus_support;
 mod nexus_wire;
 mod no_panic;
 mod qlearn_interrupt;
+mod readme_features;
 mod repl_piped;
 #[cfg(unix)]
 mod repl_pty;
