@@ -44,6 +44,9 @@ pub struct Host {
     pub ext: Extensions,
     /// Where relative file names point, and whether writing is allowed.
     pub files: files::Files,
+    /// The steps and time the program may still use, and the heap check
+    /// (see [`crate::limits::step`]).
+    pub budget: crate::limits::Budget,
 }
 
 impl Host {
@@ -61,6 +64,7 @@ impl Host {
             interrupt,
             ext: Extensions::default(),
             files: files::Files::default(),
+            budget: crate::limits::Budget::default(),
         }
     }
 

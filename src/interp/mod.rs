@@ -48,8 +48,6 @@ pub struct Interp {
     depth: usize,
     /// The robot, sinks, random streams and module state.
     pub host: Host,
-    /// Steps between interrupt checks.
-    tick: u32,
     /// The bytecode VM, which runs the program unless `RSX_ENGINE=walk`
     /// selects this tree walker (kept while both engines are compared).
     vm: Option<crate::vm::Vm>,
@@ -69,7 +67,6 @@ impl Interp {
             macro_stack: Vec::new(),
             depth: 0,
             host,
-            tick: 0,
             vm: (std::env::var("RSX_ENGINE").as_deref() != Ok("walk")).then(crate::vm::Vm::new),
         }
     }
@@ -169,11 +166,7 @@ impl Interp {
 
     #[inline]
     fn check_interrupt(&mut self, span: Span) -> RtResult<()> {
-        self.tick = self.tick.wrapping_add(1);
-        if self.tick & 0x3ff == 0 && self.host.interrupted() {
-            return Err(stop_error(&self.host, span));
-        }
-        Ok(())
+        crate::limits::step(&mut self.host, span)
     }
 
     pub(crate) fn new_cell(v: Value) -> Value {

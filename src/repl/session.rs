@@ -68,6 +68,7 @@ impl Session {
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         let mut interp = Interp::new(Host::new(robot, out, opts.seed));
         interp.host.set_interrupt(interrupt.clone());
+        interp.host.budget = opts.budget();
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);
@@ -128,7 +129,18 @@ impl Session {
             }
         };
         self.interrupt.store(false, Ordering::SeqCst);
-        let result = self.interp.run_chunk(chunk);
+        // Each entry has the whole step and time budget.
+        self.interp.host.budget.restart();
+        let watchdog = self
+            .interp
+            .host
+            .budget
+            .watchdog(self.interp.host.interrupt.clone());
+        let result = self
+            .interp
+            .run_chunk(chunk)
+            .map_err(|e| self.interp.host.budget.explain(e));
+        drop(watchdog);
         self.interrupt.store(false, Ordering::SeqCst);
         self.flush();
         match result {
@@ -233,6 +245,7 @@ impl Session {
         let mut host = Host::new(old_host.robot, old_host.out, self.seed);
         host.set_interrupt(self.interrupt.clone());
         host.trace = old_host.trace;
+        host.budget = std::mem::take(&mut old_host.budget);
         host.ext.insert(
             old_host
                 .ext

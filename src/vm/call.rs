@@ -98,10 +98,9 @@ impl Vm {
                 return Err(Box::new(RtError::new(e.message, span)));
             }
             if times <= 0 || done < times {
-                self.tick = self.tick.wrapping_add(1);
-                if self.tick & 0x3ff == 0 && host.interrupted() {
+                if let Err(e) = crate::limits::step(host, span) {
                     self.abandon_frame(host);
-                    return Err(Box::new(RtError::stopped(&host.halt, span)));
+                    return Err(e);
                 }
                 if let Some(top) = self.frames.last_mut() {
                     top.pc = 0;
@@ -386,10 +385,9 @@ impl Vm {
             repeat: Some(Repeat { times, done: 0 }),
             stop,
         });
-        self.tick = self.tick.wrapping_add(1);
-        if self.tick & 0x3ff == 0 && host.interrupted() {
+        if let Err(e) = crate::limits::step(host, span) {
             self.abandon_frame(host);
-            return Err(Box::new(RtError::stopped(&host.halt, span)));
+            return Err(e);
         }
         Ok(true)
     }

@@ -268,6 +268,7 @@ fn every_docs_page_is_checked() {
 const DOCS_PAGES: &[&str] = &[
     "README.md",
     "language.md",
+    "limits.md",
     "messaging.md",
     "nexus.md",
     "rascal.md",
@@ -282,6 +283,11 @@ fn docs_readme() {
 #[test]
 fn docs_language() {
     assert_file("docs/language.md");
+}
+
+#[test]
+fn docs_limits() {
+    assert_file("docs/limits.md");
 }
 
 #[test]

@@ -4,6 +4,7 @@ mod cli;
 mod docs_examples;
 mod golden;
 mod grammar;
+mod hostile;
 mod nesting;
 mod net_hub;
 mod net_process;
