@@ -74,6 +74,13 @@ pub struct RunOptions {
     /// a real-time scenario is on the hub from its start, as in virtual
     /// time, so a `halt` reaches it even if it never sends).
     pub join_hub: bool,
+    /// Show a one-line status of the robot's command on stderr while a
+    /// real-time run waits for it (set by `rsx run` when stderr is a
+    /// terminal).
+    pub status_line: bool,
+    /// The directory the program's relative file names point into
+    /// (`None`: the current directory; `rsx test` gives each case its own).
+    pub workdir: Option<PathBuf>,
 }
 
 impl RunOptions {
@@ -179,10 +186,9 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     );
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
-        return Err(Rejected {
-            sources,
-            diags: parsed.diags,
-        });
+        let mut diags = parsed.diags;
+        diags.extend(Resolver::imported_file_errors(&parsed.block, file, &mut sources));
+        return Err(Rejected { sources, diags });
     }
     let mut resolver = Resolver::new();
     match resolver.resolve_main(&parsed.block, file, &mut sources) {
@@ -218,6 +224,12 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
             render(&sources, &[Diagnostic::bare(msg)], &mut sinks);
             return EXIT_ERROR;
         }
+    };
+    // A real-time run on a terminal shows what the robot is doing.
+    let robot: Box<dyn Robot> = if opts.status_line && !opts.virtual_time && opts.target != TargetSpec::Emit {
+        Box::new(crate::robot::status::StatusRobot::new(robot))
+    } else {
+        robot
     };
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
     let mut interp = Interp::configured(robot, out, opts, interrupt);

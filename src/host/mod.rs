@@ -8,6 +8,7 @@
 //! ([`crate::value::native::Ctx`]). It may use the robot and net layers.
 
 mod ext;
+pub mod files;
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -62,6 +63,8 @@ pub struct Host {
     pub ext: Extensions,
     /// Asked for by what cannot wait here (see [`Pause`]).
     pub pause: Pause,
+    /// Where relative file names point, and whether writing is allowed.
+    pub files: files::Files,
     /// The steps and time the program may still use, and the heap check
     /// (see [`crate::limits::step`]).
     pub budget: crate::limits::Budget,
@@ -82,6 +85,7 @@ impl Host {
             interrupt,
             ext: Extensions::default(),
             pause: Pause::default(),
+            files: files::Files::default(),
             budget: crate::limits::Budget::default(),
         }
     }

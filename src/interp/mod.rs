@@ -34,6 +34,7 @@ impl Interp {
         let mut host = Host::new(robot, out, opts.seed);
         host.set_interrupt(interrupt);
         host.args = opts.args.clone();
+        host.files.dir = opts.workdir.clone();
         crate::stdlib::msg::st(&mut host).config = crate::net::NetConfig {
             hub: opts.hub.clone(),
             robot: opts.robot.clone(),

@@ -1,5 +1,7 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
+mod cli;
+mod docs_examples;
 mod golden;
 mod grammar;
 mod hostile;
@@ -19,8 +21,11 @@ mod nexus_support;
 mod nexus_wire;
 mod no_panic;
 mod qlearn_interrupt;
+mod readme_features;
 mod repl_piped;
 #[cfg(unix)]
 mod repl_pty;
 mod rooms_example;
 mod roundtrip;
+#[cfg(unix)]
+mod status_pty;
