@@ -1,27 +1,33 @@
 //! What a robot in a virtual-time scenario talks through: its clock, its
-//! messages and its output all go through the shared [`Scheduler`].
+//! messages and its output all go through the shared [`Scheduler`]. Where
+//! the robot would wait, they ask its program to suspend ([`Pause`]); the
+//! scheduler resumes it when the wait is over.
 
 use std::io::{self, Write};
-use std::sync::Arc;
+use std::rc::Rc;
 
+use crate::host::Pause;
 use crate::net::link::{Link, Tasks};
 use crate::net::wire::Message;
 use crate::robot::clock::Clock;
-use crate::scenario::sched::Scheduler;
+use crate::scenario::sched::{Mail, Scheduler};
 
 /// Robot time is the scheduler's shared clock.
 pub struct SchedClock {
-    pub sched: Arc<Scheduler>,
+    pub sched: Rc<Scheduler>,
     pub id: usize,
+    pub pause: Pause,
 }
 
 impl Clock for SchedClock {
     fn now(&self) -> i64 {
-        self.sched.now()
+        self.sched.time_of(self.id)
     }
 
     fn advance(&mut self, ms: i64) -> Result<(), String> {
-        self.sched.sleep(self.id, ms)
+        self.sched.sleep(self.id, ms)?;
+        self.pause.request();
+        Ok(())
     }
 
     fn passed(&mut self, _ms: i64) {
@@ -31,9 +37,10 @@ impl Clock for SchedClock {
 
 /// Messages through the scheduler.
 pub struct SimLink {
-    pub sched: Arc<Scheduler>,
+    pub sched: Rc<Scheduler>,
     pub id: usize,
     pub name: String,
+    pub pause: Pause,
 }
 
 impl Link for SimLink {
@@ -59,7 +66,14 @@ impl Link for SimLink {
     }
 
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
-        Ok((self.sched.recv(self.id, ms), 0))
+        match self.sched.recv(self.id, ms) {
+            Mail::Got(m) => Ok((Some(m), 0)),
+            Mail::None => Ok((None, 0)),
+            Mail::Wait => {
+                self.pause.request();
+                Ok((None, 0))
+            }
+        }
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
@@ -80,14 +94,14 @@ impl Link for SimLink {
 
 /// A robot's printed lines (or trace lines) into the scenario log.
 pub struct LineSink {
-    pub sched: Arc<Scheduler>,
+    pub sched: Rc<Scheduler>,
     pub id: usize,
     pub trace: bool,
     buf: Vec<u8>,
 }
 
 impl LineSink {
-    pub fn new(sched: Arc<Scheduler>, id: usize, trace: bool) -> LineSink {
+    pub fn new(sched: Rc<Scheduler>, id: usize, trace: bool) -> LineSink {
         LineSink {
             sched,
             id,

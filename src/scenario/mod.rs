@@ -30,19 +30,21 @@ pub mod timeline;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use serde::Deserialize;
 
 use crate::diag;
-use crate::host::Host;
+use crate::host::{Host, Pause};
 use crate::interp::{Interp, StopKind};
 use crate::net::{HaltSignal, Messenger, NetConfig};
 use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
 use crate::run::{self, Program, RunOptions, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
 use crate::source::SourceMap;
+use crate::vm::Exec;
 use link::{LineSink, SchedClock, SimLink};
 use sched::{Event, Scheduler};
 
@@ -83,6 +85,11 @@ pub struct ScenarioOptions {
     pub hub: Option<String>,
 }
 
+/// Most robots one scenario may hold (in virtual time every robot is a
+/// coroutine of one thread; a real-time scenario allows fewer, see
+/// [`real::MAX_REAL_ROBOTS`]).
+pub const MAX_ROBOTS: usize = 100_000;
+
 /// Reads and checks a scenario file; paths become relative to its folder.
 pub fn load(path: &Path) -> Result<ScenarioFile, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
@@ -93,8 +100,8 @@ pub fn load(path: &Path) -> Result<ScenarioFile, String> {
             path.display()
         ));
     }
-    if s.robots.len() > 64 {
-        return Err(format!("{}: at most 64 robots", path.display()));
+    if s.robots.len() > MAX_ROBOTS {
+        return Err(format!("{}: at most {MAX_ROBOTS} robots", path.display()));
     }
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     for (i, r) in s.robots.iter_mut().enumerate() {
@@ -217,17 +224,34 @@ fn prepare(s: &ScenarioFile, opts: &ScenarioOptions) -> Result<Vec<Prepared>, St
         .collect()
 }
 
-/// Runs one robot of a virtual-time scenario on the calling thread.
-fn run_virtual_robot(
+/// A robot of a virtual-time scenario: its program loaded on its own VM
+/// and host, or why it could not be.
+enum Robot {
+    Ready {
+        interp: Box<Interp>,
+        main: u32,
+        sources: SourceMap,
+        started: bool,
+    },
+    /// It could not start (its program or files are bad); its exit code and
+    /// reason, given when its turn comes.
+    Failed(i32, Option<String>),
+    Finished,
+}
+
+/// Builds robot `id` of a virtual-time scenario: its clock, messages and
+/// output go through `sched`, and wherever it would wait its program is
+/// suspended.
+fn prepare_robot(
     p: Prepared,
     id: usize,
-    sched: Arc<Scheduler>,
+    sched: &Rc<Scheduler>,
     halt: HaltSignal,
     err: &mut Vec<u8>,
-) -> (i32, Option<String>) {
+) -> Robot {
     let fail = |sources: &SourceMap, diags: &[diag::Diagnostic], err: &mut Vec<u8>| {
         let _ = diag::render_all(sources, diags, false, err);
-        (EXIT_ERROR, Some("error".to_string()))
+        Robot::Failed(EXIT_ERROR, Some("error".to_string()))
     };
     let run::Loaded {
         sources,
@@ -250,17 +274,20 @@ fn run_virtual_robot(
         Ok(w) => w,
         Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
     };
+    let pause = Pause::default();
     let mut sim = SimRobot::new(
         pod,
         Box::new(SchedClock {
             sched: sched.clone(),
             id,
+            pause: pause.clone(),
         }),
     );
     sim.set_world(world);
     let out = LineSink::new(sched.clone(), id, false);
     let mut interp = Interp::new(Host::new(Box::new(sim), Box::new(out), p.opts.seed));
     interp.host.set_halt(halt);
+    interp.host.pause = pause.clone();
     interp.host.args = p.opts.args.clone();
     if p.opts.trace {
         interp.host.trace = Some(Box::new(LineSink::new(sched.clone(), id, true)));
@@ -275,6 +302,7 @@ fn run_virtual_robot(
         sched: sched.clone(),
         id,
         name: p.name.clone(),
+        pause,
     };
     crate::stdlib::msg::st(&mut interp.host).net = Some(Messenger::new(
         Box::new(link),
@@ -282,29 +310,65 @@ fn run_virtual_robot(
         p.opts.report_every,
         0,
     ));
-    let result = interp.run_chunk(chunk);
-    let _ = interp.host.out.flush();
-    if let Some(t) = interp.host.trace.as_mut() {
-        let _ = t.flush();
+    let main = match interp.vm.load(&chunk) {
+        Ok(main) => main,
+        Err(d) => return fail(&sources, &[*d], err),
+    };
+    Robot::Ready {
+        interp: Box::new(interp),
+        main,
+        sources,
+        started: false,
     }
-    match result {
-        Ok(_) => (EXIT_OK, None),
+}
+
+/// Runs robot `id` until its program ends or is suspended; its exit code
+/// and reason once it has ended.
+fn step_robot(robot: &mut Robot, err: &mut Vec<u8>) -> Option<(i32, Option<String>)> {
+    let (interp, main, sources, started) = match robot {
+        Robot::Ready {
+            interp,
+            main,
+            sources,
+            started,
+        } => (interp, *main, sources, started),
+        Robot::Failed(code, reason) => {
+            let end = (*code, reason.take());
+            *robot = Robot::Finished;
+            return Some(end);
+        }
+        Robot::Finished => return Some((EXIT_OK, None)),
+    };
+    let result = if *started {
+        interp.vm.resume(&mut interp.host)
+    } else {
+        *started = true;
+        interp.vm.start(&mut interp.host, main)
+    };
+    let end = match result {
+        Ok(Exec::Paused) => return None,
+        Ok(Exec::Done(_)) => (EXIT_OK, None),
         Err(e) => {
             interp.host.robot.stop();
             match &e.kind {
                 StopKind::Halt(r) => (EXIT_HALT, Some(format!("halted: {r}"))),
                 StopKind::Interrupted => (EXIT_INTERRUPTED, Some("interrupted".into())),
                 StopKind::Error | StopKind::Yield(_) => {
-                    let _ = diag::render(&sources, &e.to_diagnostic(), false, err);
+                    let _ = diag::render(sources, &e.to_diagnostic(), false, err);
                     (EXIT_ERROR, Some(e.message.clone()))
                 }
             }
         }
-    }
+    };
+    interp.host.flush();
+    *robot = Robot::Finished;
+    Some(end)
 }
 
 /// Runs a scenario in virtual time; returns the exit code. The log goes to
-/// `out`, robots' diagnostics to `err`.
+/// `out`, robots' diagnostics to `err`. Every robot is a coroutine on this
+/// thread: the scheduler picks who runs, and a robot runs until it would
+/// wait.
 pub fn run_virtual(
     s: &ScenarioFile,
     opts: &ScenarioOptions,
@@ -324,61 +388,59 @@ pub fn run_virtual(
         .iter()
         .map(|_| HaltSignal::new(Arc::new(AtomicBool::new(false))))
         .collect();
-    let sched = Arc::new(Scheduler::new(names.clone(), halts.clone()));
-    let mut handles = Vec::new();
-    for (id, p) in prepared.into_iter().enumerate() {
-        let sched = sched.clone();
-        let halt = halts[id].clone();
-        let spawned = std::thread::Builder::new()
-            .name(format!("rsx-robot-{}", p.name))
-            .stack_size(crate::cli::STACK_SIZE)
-            .spawn(move || {
-                sched.begin(id);
-                let mut err = Vec::new();
-                let (code, reason) = run_virtual_robot(p, id, sched.clone(), halt, &mut err);
-                sched.finish(id, code, reason);
-                (code, err)
-            });
-        match spawned {
-            Ok(h) => handles.push(h),
-            Err(e) => {
-                let _ = writeln!(err, "error: cannot start a robot thread: {e}");
-                return EXIT_ERROR;
+    let sched = Rc::new(Scheduler::new(names.clone(), halts.clone()));
+    let mut errs: Vec<Vec<u8>> = vec![Vec::new(); names.len()];
+    let mut robots: Vec<Robot> = prepared
+        .into_iter()
+        .enumerate()
+        .map(|(id, p)| {
+            let halt = halts.get(id).cloned().unwrap_or_default();
+            match errs.get_mut(id) {
+                Some(e) => prepare_robot(p, id, &sched, halt, e),
+                None => Robot::Failed(EXIT_ERROR, None),
             }
-        }
-    }
-    // Ctrl-C stops every robot.
+        })
+        .collect();
+    // Ctrl-C stops every robot (the one running sees it at its next step).
+    let done = Arc::new(AtomicBool::new(false));
     let watcher = {
         let halts = halts.clone();
         let interrupt = interrupt.clone();
-        let sched = sched.clone();
-        std::thread::spawn(move || loop {
-            std::thread::sleep(std::time::Duration::from_millis(20));
-            if interrupt.load(std::sync::atomic::Ordering::Relaxed) {
-                for h in &halts {
-                    // Trip the flag without a halt reason: an interruption.
-                    h.flag().store(true, std::sync::atomic::Ordering::Relaxed);
+        let done = done.clone();
+        std::thread::spawn(move || {
+            while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                if interrupt.load(std::sync::atomic::Ordering::Relaxed) {
+                    for h in &halts {
+                        // Trip the flag without a halt reason: an interruption.
+                        h.flag().store(true, std::sync::atomic::Ordering::Relaxed);
+                    }
+                    return;
                 }
-                let _ = sched.now();
-                return;
-            }
-            if halts.iter().all(|h| h.reason().is_some()) || sched.names().is_empty() {
-                return;
             }
         })
     };
-    let mut codes = Vec::new();
-    for h in handles {
-        match h.join() {
-            Ok((code, e)) => {
-                let _ = err.write_all(&e);
-                codes.push(code);
+    let mut codes = vec![EXIT_OK; names.len()];
+    while let Some(id) = sched.pick() {
+        let (Some(robot), Some(e)) = (robots.get_mut(id), errs.get_mut(id)) else {
+            break;
+        };
+        match step_robot(robot, e) {
+            None => sched.suspended(id),
+            Some((code, reason)) => {
+                if let Some(c) = codes.get_mut(id) {
+                    *c = code;
+                }
+                sched.finish(id, code, reason);
             }
-            Err(_) => codes.push(EXIT_ERROR),
         }
     }
-    interrupt.store(true, std::sync::atomic::Ordering::Relaxed);
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
     let _ = watcher.join();
+    drop(robots);
+    for e in &errs {
+        let _ = err.write_all(e);
+    }
     let events = sched.take_events();
     for line in format_log(&events, &names) {
         let _ = writeln!(out, "{line}");

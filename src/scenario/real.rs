@@ -158,12 +158,27 @@ fn with_roster(url: &str, names: &[String]) -> String {
 
 /// Runs a scenario in real time; returns the exit code. The log goes to
 /// `out` as it happens, robots' diagnostics to `err` at the end.
+/// Most robots of a real-time scenario: each runs on a thread of its own
+/// with its own connection to the hub.
+pub const MAX_REAL_ROBOTS: usize = 256;
+
+/// Stack of a real-time robot's thread: the VM does not recurse per call,
+/// and parsing nests at most 200 levels.
+const ROBOT_STACK: usize = 8 * 1024 * 1024;
+
 pub fn run_real(
     s: &ScenarioFile,
     opts: &ScenarioOptions,
     out: Box<dyn Write + Send>,
     err: &mut dyn Write,
 ) -> i32 {
+    if s.robots.len() > MAX_REAL_ROBOTS {
+        let _ = writeln!(
+            err,
+            "error: a real-time scenario runs at most {MAX_REAL_ROBOTS} robots (each is a thread with its own connection); run this one with --virtual-time"
+        );
+        return EXIT_USAGE;
+    }
     let prepared = match prepare(s, opts) {
         Ok(p) => p,
         Err(m) => {
@@ -229,7 +244,7 @@ pub fn run_real(
         let log = log.clone();
         let spawned = std::thread::Builder::new()
             .name(format!("rsx-robot-{}", p.name))
-            .stack_size(crate::cli::STACK_SIZE)
+            .stack_size(ROBOT_STACK)
             .spawn(move || {
                 let mut o = p.opts.clone();
                 o.hub = Some(addr);

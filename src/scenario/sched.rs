@@ -1,15 +1,22 @@
 //! The deterministic scheduler of a virtual-time scenario.
 //!
-//! All robots share one virtual clock. Exactly one robot runs at a time;
-//! when it waits (a motion, a `synchronize`, a `recv`) it hands over to the
-//! lowest-numbered robot that can run. When every robot is waiting, the
-//! clock jumps to the earliest moment one of them wakes. Messages are
-//! delivered the moment they are sent and wake a robot waiting for mail.
-//! Because the order of events depends only on the programs, every run of a
-//! scenario is identical, and minutes of robot time take milliseconds.
+//! All robots share one virtual clock and run as coroutines on one thread:
+//! exactly one robot runs at a time; when it would wait (a motion, a
+//! `synchronize`, a `recv`) its program is suspended and the lowest-numbered
+//! robot that can run goes on. When every robot is waiting, the clock jumps
+//! to the earliest moment one of them wakes. Messages are delivered the
+//! moment they are sent and wake a robot waiting for mail. Because the order
+//! of events depends only on the programs, every run of a scenario is
+//! identical, and minutes of robot time take milliseconds.
+//!
+//! The robots' clocks, message links and output sinks ([`super::link`])
+//! share the [`Scheduler`] through an `Rc`; the scenario's run loop
+//! ([`super::run_virtual`]) picks who runs ([`Scheduler::pick`]) and
+//! resumes that robot's program.
 
+use std::cell::{Cell, RefCell};
 use std::collections::VecDeque;
-use std::sync::{Condvar, Mutex, MutexGuard};
+use std::rc::Rc;
 
 use crate::net::link::Tasks;
 use crate::net::wire::Message;
@@ -50,9 +57,23 @@ pub enum Event {
     },
 }
 
+/// What a robot's `recv` finds.
+pub enum Mail {
+    Got(Message),
+    /// Nothing came in time (or the system halted).
+    None,
+    /// It must wait (its program is suspended).
+    Wait,
+}
+
 struct Inner {
     now: i64,
     states: Vec<State>,
+    /// When a robot that waits for mail began to wait.
+    wait_from: Vec<i64>,
+    /// Whether a robot was woken from a wait for mail (its next `recv`
+    /// reports what the wait brought, instead of waiting again).
+    woke: Vec<bool>,
     names: Vec<String>,
     inboxes: Vec<VecDeque<Message>>,
     offers: Vec<Tasks>,
@@ -62,8 +83,11 @@ struct Inner {
 }
 
 pub struct Scheduler {
-    inner: Mutex<Inner>,
-    turn: Condvar,
+    inner: RefCell<Inner>,
+    /// Each robot's robot time while it runs past the shared clock: a
+    /// command's time is counted at once, and the shared clock catches up
+    /// when the robot is resumed.
+    ahead: Vec<Rc<Cell<Option<i64>>>>,
     /// Which robots are busy with a task, from every message sent (for
     /// `start()` on a busy robot).
     pub tasks: crate::net::tasks::TaskBoard,
@@ -73,9 +97,11 @@ impl Scheduler {
     pub fn new(names: Vec<String>, halts: Vec<HaltSignal>) -> Scheduler {
         let n = names.len();
         Scheduler {
-            inner: Mutex::new(Inner {
+            inner: RefCell::new(Inner {
                 now: 0,
                 states: vec![State::Ready; n],
+                wait_from: vec![0; n],
+                woke: vec![false; n],
                 names,
                 inboxes: vec![VecDeque::new(); n],
                 offers: vec![Tasks::new(); n],
@@ -83,39 +109,47 @@ impl Scheduler {
                 halted: None,
                 events: Vec::new(),
             }),
-            turn: Condvar::new(),
+            ahead: (0..n).map(|_| Rc::new(Cell::new(None))).collect(),
             tasks: Default::default(),
         }
     }
 
-    fn lock(&self) -> MutexGuard<'_, Inner> {
-        // Robot threads never panic while holding the lock (no user code
-        // runs under it), so a poisoned lock still holds consistent state.
-        self.inner.lock().unwrap_or_else(|e| e.into_inner())
+    /// The shared clock.
+    pub fn now(&self) -> i64 {
+        self.inner.borrow().now
     }
 
-    pub fn now(&self) -> i64 {
-        self.lock().now
+    /// Robot `id`'s time: the shared clock, or further on while it runs a
+    /// command whose time has been counted.
+    pub fn time_of(&self, id: usize) -> i64 {
+        match self.ahead.get(id).and_then(|a| a.get()) {
+            Some(t) => t,
+            None => self.now(),
+        }
     }
 
     pub fn names(&self) -> Vec<String> {
-        self.lock().names.clone()
+        self.inner.borrow().names.clone()
     }
 
     pub fn index_of(&self, name: &str) -> Option<usize> {
-        self.lock().names.iter().position(|n| n == name)
+        self.inner.borrow().names.iter().position(|n| n == name)
     }
 
-    /// Picks who runs next (the caller holds the lock and has just stopped
-    /// running). Advances the clock when everyone waits.
-    fn pick(inner: &mut Inner) {
-        if inner.states.contains(&State::Running) {
-            return;
-        }
+    /// Picks who runs next: the lowest-numbered robot that can run, the
+    /// clock advanced to the earliest wake-up when every robot waits.
+    /// `None` when every robot is done.
+    pub fn pick(&self) -> Option<usize> {
+        let mut inner = self.inner.borrow_mut();
         loop {
             if let Some(i) = inner.states.iter().position(|s| *s == State::Ready) {
-                inner.states[i] = State::Running;
-                return;
+                if let Some(s) = inner.states.get_mut(i) {
+                    *s = State::Running;
+                }
+                if let Some(a) = self.ahead.get(i) {
+                    a.set(None);
+                }
+                return Some(i);
             }
             let next = inner
                 .states
@@ -124,98 +158,118 @@ impl Scheduler {
                     State::Sleeping(t) | State::Waiting(t) => Some(*t),
                     _ => None,
                 })
-                .min();
-            let Some(t) = next else { return };
-            inner.now = inner.now.max(t);
-            for s in inner.states.iter_mut() {
+                .min()?;
+            inner.now = inner.now.max(next);
+            let now = inner.now;
+            let Inner { states, woke, .. } = &mut *inner;
+            for (s, w) in states.iter_mut().zip(woke.iter_mut()) {
                 match *s {
-                    State::Sleeping(u) | State::Waiting(u) if u <= inner.now => *s = State::Ready,
+                    State::Sleeping(u) if u <= now => *s = State::Ready,
+                    State::Waiting(u) if u <= now => {
+                        *s = State::Ready;
+                        *w = true;
+                    }
                     _ => {}
                 }
             }
         }
     }
 
-    /// Blocks robot `id` until it is its turn.
-    fn wait_turn<'a>(&'a self, mut inner: MutexGuard<'a, Inner>, id: usize) -> MutexGuard<'a, Inner> {
-        while inner.states[id] != State::Running {
-            inner = self.turn.wait(inner).unwrap_or_else(|e| e.into_inner());
+    /// Robot `id` was suspended: if it did not say what it waits for, it
+    /// just goes back in the queue.
+    pub fn suspended(&self, id: usize) {
+        let mut inner = self.inner.borrow_mut();
+        if let Some(s) = inner.states.get_mut(id) {
+            if *s == State::Running {
+                *s = State::Ready;
+            }
         }
-        inner
     }
 
-    /// Called by each robot thread before it runs anything.
-    pub fn begin(&self, id: usize) {
-        let mut inner = self.lock();
-        Self::pick(&mut inner);
-        self.turn.notify_all();
-        drop(self.wait_turn(inner, id));
-    }
-
-    /// Robot `id` lets `ms` of robot time pass. Fails when the system halted.
+    /// Robot `id` lets `ms` of its robot time pass: it sleeps until then
+    /// once its program is suspended. Fails when the system halted.
     pub fn sleep(&self, id: usize, ms: i64) -> Result<(), String> {
-        let mut inner = self.lock();
-        if inner.halted.is_some() {
+        if self.inner.borrow().halted.is_some() {
             return Err("interrupted".into());
         }
-        let until = inner.now.saturating_add(ms.max(0));
-        inner.states[id] = State::Sleeping(until);
-        Self::pick(&mut inner);
-        self.turn.notify_all();
-        let inner = self.wait_turn(inner, id);
-        if inner.halted.is_some() {
-            return Err("interrupted".into());
+        let until = self.time_of(id).saturating_add(ms.max(0));
+        if let Some(a) = self.ahead.get(id) {
+            a.set(Some(until));
+        }
+        let mut inner = self.inner.borrow_mut();
+        if let Some(s) = inner.states.get_mut(id) {
+            *s = State::Sleeping(until);
         }
         Ok(())
     }
 
-    /// Robot `id` takes its next message, waiting up to `ms` for one.
-    pub fn recv(&self, id: usize, ms: i64) -> Option<Message> {
-        let mut inner = self.lock();
-        if let Some(m) = inner.inboxes[id].pop_front() {
-            return Some(m);
+    /// Robot `id` takes its next message: one, none (its wait is over, or
+    /// the system halted), or it must wait up to `ms` for one once its
+    /// program is suspended.
+    pub fn recv(&self, id: usize, ms: i64) -> Mail {
+        let mut inner = self.inner.borrow_mut();
+        let woke = inner.woke.get_mut(id).map(std::mem::take).unwrap_or(false);
+        if woke {
+            let from = inner.wait_from.get(id).copied().unwrap_or(0);
+            let now = inner.now;
+            if now > from {
+                inner.events.push(Event::Wait {
+                    robot: id,
+                    from,
+                    until: now,
+                });
+            }
         }
-        if inner.halted.is_some() {
-            return None;
+        if let Some(m) = inner.inboxes.get_mut(id).and_then(|q| q.pop_front()) {
+            return Mail::Got(m);
+        }
+        if woke || inner.halted.is_some() {
+            return Mail::None;
         }
         let from = inner.now;
         let until = from.saturating_add(ms.max(0));
-        inner.states[id] = State::Waiting(until);
-        Self::pick(&mut inner);
-        self.turn.notify_all();
-        let mut inner = self.wait_turn(inner, id);
-        let got = inner.inboxes[id].pop_front();
-        let now = inner.now;
-        if now > from {
-            inner.events.push(Event::Wait {
-                robot: id,
-                from,
-                until: now,
-            });
+        if let Some(s) = inner.states.get_mut(id) {
+            *s = State::Waiting(until);
         }
-        got
+        if let Some(f) = inner.wait_from.get_mut(id) {
+            *f = from;
+        }
+        Mail::Wait
     }
 
     /// Delivers a message from robot `id` (to one robot or all others).
     /// Returns false when the receiver does not exist or has finished.
     pub fn send(&self, id: usize, mut msg: Message) -> bool {
-        let mut inner = self.lock();
-        msg.from = inner.names[id].clone();
+        let mut inner = self.inner.borrow_mut();
+        msg.from = inner.names.get(id).cloned().unwrap_or_default();
         msg.time = inner.now;
         self.tasks.note(&msg);
         let targets: Vec<usize> = match &msg.to {
             Some(name) => match inner.names.iter().position(|n| n == name) {
-                Some(t) if inner.states[t] != State::Done => vec![t],
+                Some(t) if inner.states.get(t) != Some(&State::Done) => vec![t],
                 _ => return false,
             },
             None => (0..inner.names.len())
-                .filter(|&t| t != id && inner.states[t] != State::Done)
+                .filter(|&t| t != id && inner.states.get(t) != Some(&State::Done))
                 .collect(),
         };
+        let Inner {
+            inboxes,
+            states,
+            woke,
+            ..
+        } = &mut *inner;
         for &t in &targets {
-            inner.inboxes[t].push_back(msg.clone());
-            if let State::Waiting(_) = inner.states[t] {
-                inner.states[t] = State::Ready;
+            if let Some(q) = inboxes.get_mut(t) {
+                q.push_back(msg.clone());
+            }
+            if let Some(s) = states.get_mut(t) {
+                if let State::Waiting(_) = *s {
+                    *s = State::Ready;
+                    if let Some(w) = woke.get_mut(t) {
+                        *w = true;
+                    }
+                }
             }
         }
         let now = inner.now;
@@ -233,9 +287,15 @@ impl Scheduler {
                     h.raise(reason.clone());
                 }
             }
-            for s in inner.states.iter_mut() {
-                if matches!(s, State::Sleeping(_) | State::Waiting(_)) {
-                    *s = State::Ready;
+            let Inner { states, woke, .. } = &mut *inner;
+            for (s, w) in states.iter_mut().zip(woke.iter_mut()) {
+                match s {
+                    State::Sleeping(_) => *s = State::Ready,
+                    State::Waiting(_) => {
+                        *s = State::Ready;
+                        *w = true;
+                    }
+                    _ => {}
                 }
             }
         }
@@ -248,23 +308,27 @@ impl Scheduler {
     }
 
     pub fn offer(&self, id: usize, tasks: Tasks) {
-        self.lock().offers[id] = tasks;
+        if let Some(o) = self.inner.borrow_mut().offers.get_mut(id) {
+            *o = tasks;
+        }
     }
 
     /// What `robot` offers, `None` if it is unknown or finished.
     pub fn query(&self, robot: &str) -> Option<Tasks> {
-        let inner = self.lock();
+        let inner = self.inner.borrow();
         let i = inner.names.iter().position(|n| n == robot)?;
-        (inner.states[i] != State::Done).then(|| inner.offers[i].clone())
+        (inner.states.get(i) != Some(&State::Done))
+            .then(|| inner.offers.get(i).cloned())
+            .flatten()
     }
 
     pub fn connected(&self, id: usize) -> bool {
-        self.lock().states[id] != State::Done
+        self.inner.borrow().states.get(id) != Some(&State::Done)
     }
 
     /// A line of output from robot `id`.
     pub fn line(&self, id: usize, text: String, trace: bool) {
-        let mut inner = self.lock();
+        let mut inner = self.inner.borrow_mut();
         let time = inner.now;
         inner.events.push(Event::Line {
             time,
@@ -274,27 +338,27 @@ impl Scheduler {
         });
     }
 
-    /// Robot `id` is finished; the next robot runs.
+    /// Robot `id` is finished.
     pub fn finish(&self, id: usize, code: i32, reason: Option<String>) {
-        let mut inner = self.lock();
+        let mut inner = self.inner.borrow_mut();
         let time = inner.now;
-        inner.states[id] = State::Done;
+        if let Some(s) = inner.states.get_mut(id) {
+            *s = State::Done;
+        }
         inner.events.push(Event::Finished {
             time,
             robot: id,
             code,
             reason,
         });
-        Self::pick(&mut inner);
-        self.turn.notify_all();
     }
 
     /// Everything that happened, in order.
     pub fn take_events(&self) -> Vec<Event> {
-        std::mem::take(&mut self.lock().events)
+        std::mem::take(&mut self.inner.borrow_mut().events)
     }
 
     pub fn halted(&self) -> Option<String> {
-        self.lock().halted.clone()
+        self.inner.borrow().halted.clone()
     }
 }

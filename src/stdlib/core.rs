@@ -411,12 +411,25 @@ fn sensor(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     it.robot.sensor(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
+/// A `synchronize(ms)` whose time has been counted, run again after the
+/// program was suspended for it (a robot of a virtual-time scenario).
+struct Slept;
+
 fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let first = cx.arg_span(0);
-    let it = cx.host();
     if args.len() == 2 {
-        return super::msg::synchronize_robot(it, args, span);
+        return super::msg::synchronize_robot(cx, args, span);
     }
+    if cx.resume::<Slept>().is_some() {
+        let it = cx.host();
+        if it.interrupted() {
+            // A halt (or Ctrl-C) cut the wait short.
+            return Err(Box::new(RtError::stopped(&it.halt, span)));
+        }
+        super::msg::report_position_if_due(it, span)?;
+        return Ok(Value::Nil);
+    }
+    let it = cx.host();
     let ms = match arg(args, 0) {
         Value::Int(n) => *n,
         Value::Float(x) if x.is_finite() => x.round() as i64,
@@ -435,6 +448,10 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
             robot_err(m, span)
         }
     })?;
+    if it.pause.take() {
+        cx.keep(Slept);
+        return Err(RtError::pause(span));
+    }
     super::msg::report_position_if_due(it, span)?;
     Ok(Value::Nil)
 }

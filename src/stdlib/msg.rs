@@ -65,6 +65,30 @@ pub fn st(host: &mut Host) -> &mut MsgState {
     host.ext.slot::<MsgState>()
 }
 
+/// How far a call that waits for messages got when the program was
+/// suspended (a robot of a virtual-time scenario suspends where it would
+/// wait); the call is made again on resumption and goes on from here.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Waiting {
+    /// The wait in progress: its start and its deadline, in robot time.
+    wait: Option<(i64, i64)>,
+    /// `expect`'s second round (after the warning).
+    second: bool,
+    /// `start()` is synchronizing with the busy robot.
+    synchronizing: bool,
+}
+
+/// Runs `f` with the waiting state this call kept, and keeps it again
+/// when `f` suspends the program.
+fn resumable<T>(cx: &mut Ctx<'_>, f: impl FnOnce(&mut Host, &mut Waiting) -> RtResult<T>) -> RtResult<T> {
+    let mut w = cx.resume::<Waiting>().unwrap_or_default();
+    let r = f(cx.host(), &mut w);
+    if matches!(&r, Err(e) if e.yielded().is_some()) {
+        cx.keep(w);
+    }
+    r
+}
+
 /// The default robot name when neither `--robot` nor a scenario gives one.
 const DEFAULT_NAME: &str = "robot";
 
@@ -203,9 +227,31 @@ pub fn wait_for(
     ms: i64,
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
+    w: &mut Waiting,
 ) -> RtResult<Option<Message>> {
-    let start = it.robot.now_ms();
-    let deadline = start.saturating_add(ms);
+    let (start, deadline) = match w.wait {
+        Some(wait) => wait,
+        None => {
+            let start = it.robot.now_ms();
+            (start, start.saturating_add(ms))
+        }
+    };
+    w.wait = Some((start, deadline));
+    let r = wait_until(it, start, deadline, wanted, span);
+    if !matches!(&r, Err(e) if e.yielded().is_some()) {
+        w.wait = None;
+    }
+    r
+}
+
+/// [`wait_for`] between `start` and `deadline`.
+fn wait_until(
+    it: &mut Host,
+    start: i64,
+    deadline: i64,
+    wanted: &dyn Fn(&Message) -> bool,
+    span: Span,
+) -> RtResult<Option<Message>> {
     loop {
         let messenger = net(it, span)?;
         if let Some(h) = messenger.take_pending(&is_halt) {
@@ -233,6 +279,10 @@ pub fn wait_for(
                 Box::new(RtError::new(m, span))
             }
         })?;
+        if it.pause.take() {
+            // The wait goes on while the program is suspended.
+            return Err(RtError::pause(span));
+        }
         if elapsed > 0 {
             it.robot.waited(elapsed);
         }
@@ -273,16 +323,20 @@ pub fn expect_message(
     ms: i64,
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
+    w: &mut Waiting,
 ) -> RtResult<Message> {
-    if let Some(m) = wait_for(it, ms, wanted, span)? {
-        return Ok(m);
+    if !w.second {
+        if let Some(m) = wait_for(it, ms, wanted, span, w)? {
+            return Ok(m);
+        }
+        let mut warning = IndexMap::new();
+        warning.insert(Key::str("waiting_for"), Value::str(from));
+        warning.insert(Key::str("kind"), Value::str(kind));
+        warning.insert(Key::str("after_ms"), Value::Int(ms));
+        send_message(it, None, "warning", &Value::map(warning), span)?;
+        w.second = true;
     }
-    let mut warning = IndexMap::new();
-    warning.insert(Key::str("waiting_for"), Value::str(from));
-    warning.insert(Key::str("kind"), Value::str(kind));
-    warning.insert(Key::str("after_ms"), Value::Int(ms));
-    send_message(it, None, "warning", &Value::map(warning), span)?;
-    if let Some(m) = wait_for(it, ms, wanted, span)? {
+    if let Some(m) = wait_for(it, ms, wanted, span, w)? {
         return Ok(m);
     }
     let me = st(it)
@@ -317,20 +371,27 @@ fn broadcast(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn recv(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
     let ms = ms_arg("recv", &args[0], span)?;
-    Ok(wait_for(it, ms, &|_| true, span)?
-        .map(|m| message_value(&m))
-        .unwrap_or(Value::Nil))
+    let m = resumable(cx, |it, w| wait_for(it, ms, &|_| true, span, w))?;
+    Ok(m.map(|m| message_value(&m)).unwrap_or(Value::Nil))
 }
 
 fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
     let from = str_arg("expect", &args[0], span)?;
     let kind = str_arg("expect", &args[1], span)?;
     let ms = ms_arg("expect", &args[2], span)?;
     let (f, k) = (from.clone(), kind.clone());
-    let m = expect_message(it, &from, &kind, ms, &move |m| m.from == f && m.kind == k, span)?;
+    let m = resumable(cx, |it, w| {
+        expect_message(
+            it,
+            &from,
+            &kind,
+            ms,
+            &move |m| m.from == f && m.kind == k,
+            span,
+            w,
+        )
+    })?;
     Ok(message_value(&m))
 }
 
@@ -353,15 +414,19 @@ fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 /// `next_task(ms)`: waits for a `task_start` addressed to this robot (from
 /// `start()`) and returns it; nil when none comes in time.
 fn next_task(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
     let ms = ms_arg("next_task", &args[0], span)?;
-    let me = net(it, span)?.name().to_string();
-    let m = wait_for(
-        it,
-        ms,
-        &move |m| m.kind == "task_start" && m.data.get("robot").and_then(|r| r.as_str()) == Some(me.as_str()),
-        span,
-    )?;
+    let me = net(cx.host(), span)?.name().to_string();
+    let m = resumable(cx, |it, w| {
+        wait_for(
+            it,
+            ms,
+            &move |m| {
+                m.kind == "task_start" && m.data.get("robot").and_then(|r| r.as_str()) == Some(me.as_str())
+            },
+            span,
+            w,
+        )
+    })?;
     Ok(m.map(|m| from_json(&m.data)).unwrap_or(Value::Nil))
 }
 
@@ -454,7 +519,7 @@ pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
 /// `synchronize(robot, ms)`: waits for `robot` to report its current task
 /// complete, with `ms` as the calculated limit (warning, then failure and
 /// halt). Returns the completion's data.
-pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span) -> RtResult<Value> {
+pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span, w: &mut Waiting) -> RtResult<Value> {
     let r = robot.to_string();
     // The task this robot started there, if it did: an older completion
     // from that robot does not count.
@@ -470,21 +535,25 @@ pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span) -> RtRe
                 && task.as_ref().is_none_or(|id| m.data.get("id") == Some(id))
         },
         span,
+        w,
     )?;
     st(it).started.remove(robot);
     Ok(from_json(&m.data))
 }
 
 /// `synchronize(robot, ms)` from its arguments.
-pub fn synchronize_robot(it: &mut Host, args: &[Value], span: Span) -> RtResult<Value> {
+pub fn synchronize_robot(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let robot = str_arg("synchronize", &args[0], span)?;
     let ms = ms_arg("synchronize", &args[1], span)?;
-    synchronize_with(it, &robot, ms, span)
+    resumable(cx, |it, w| synchronize_with(it, &robot, ms, span, w))
 }
 
 /// `start(robot, option, selection)`: the paper's Start function.
 pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
+    resumable(cx, |it, w| start_task(it, args, span, w))
+}
+
+fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtResult<Value> {
     let robot = str_arg("start", &args[0], span)?;
     let fail = |m: &str| Box::new(RtError::new(m, span));
     let tasks = {
@@ -519,10 +588,14 @@ pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         None | Some(Value::Nil) => START_WAIT_MS,
         Some(v) => ms_arg("start", v, span)?,
     };
-    let busy = net(it, span)?.link.busy(&robot);
-    if let Some(task) = busy {
-        st(it).started.insert(robot.clone(), task.id);
-        synchronize_with(it, &robot, ms, span)?;
+    if !w.synchronizing {
+        if let Some(task) = net(it, span)?.link.busy(&robot) {
+            st(it).started.insert(robot.clone(), task.id);
+            w.synchronizing = true;
+        }
+    }
+    if w.synchronizing {
+        synchronize_with(it, &robot, ms, span, w)?;
     }
     // Then winsock.
     connect(it, None, span).or_else(|_| {

@@ -27,5 +27,6 @@ mod repl_piped;
 mod repl_pty;
 mod rooms_example;
 mod roundtrip;
+mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
