@@ -136,6 +136,13 @@ impl Vm {
                 // The fast path may have switched frames.
                 let code: &Code = &code_rc;
                 let ops = &*code.ops;
+                // The frame's registers are always on the stack, and the
+                // verifier checked that every operand is one of them: the
+                // indexing below cannot fail.
+                let end = base + code.nregs as usize;
+                if self.stack.len() < end {
+                    self.stack.resize(end, Value::Nil);
+                }
                 if let super::fast::Exit::Check = fast {
                     if let Err(e) = crate::limits::check_step(host, code.span_at(pc.saturating_sub(1))) {
                         throw!(e);

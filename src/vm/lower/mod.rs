@@ -89,6 +89,12 @@ pub fn lower(unit: Unit<'_>, tables: &mut Tables<'_>) -> LResult<u32> {
     };
     result?;
     let code = b.finish()?;
+    if let Err(m) = super::verify::verify(&code) {
+        return Err(Box::new(Diagnostic::error(
+            format!("internal error: the compiled program is invalid ({m}); this is a bug in rsx"),
+            code.span,
+        )));
+    }
     if std::env::var_os("RSX_DUMP_CODE").is_some() {
         eprint!("{}", code.listing());
     }
