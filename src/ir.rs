@@ -111,7 +111,8 @@ pub enum Stmt {
     /// `obj.field = value`.
     SetField(Box<(Expr, Text, Expr, Span)>),
     If(Vec<(Expr, Vec<Stmt>)>, Vec<Stmt>),
-    While(Expr, Vec<Stmt>),
+    /// `while`, with the span of its head (`while COND do`).
+    While(Expr, Vec<Stmt>, Span),
     ForRange(Box<ForRange>),
     ForIn(Box<ForIn>),
     Break,

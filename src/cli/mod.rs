@@ -170,6 +170,9 @@ pub enum Command {
     Repl {
         #[command(flatten)]
         common: CommonArgs,
+        /// Arguments the session's `args()` returns
+        #[arg(last = true, value_name = "ARGS")]
+        args: Vec<String>,
     },
     /// Run the message hub robots connect to
     Hub {
@@ -285,10 +288,14 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
-        Command::Repl { common } => match check_files(&common.options()) {
-            Ok(()) => crate::repl::run(&common.options()),
-            Err(msg) => usage_error(&msg),
-        },
+        Command::Repl { common, args } => {
+            let mut opts = common.options();
+            opts.args = args;
+            match check_files(&opts) {
+                Ok(()) => crate::repl::run(&opts),
+                Err(msg) => usage_error(&msg),
+            }
+        }
         Command::Hub {
             listen,
             token,

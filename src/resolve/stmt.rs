@@ -99,9 +99,14 @@ impl Resolver {
                 out.push(Stmt::If(arms, otherwise));
             }
             StmtKind::While { cond, body } => {
+                // The loop's head, `while COND`: what a step limit points at.
+                let head = Span {
+                    end: cond.span.end.max(s.span.start),
+                    ..s.span
+                };
                 let cond = self.expr(cond);
                 let body = self.loop_body(body);
-                out.push(Stmt::While(cond, body));
+                out.push(Stmt::While(cond, body, head));
             }
             StmtKind::ForRange {
                 var,

@@ -26,9 +26,9 @@ use super::Vm;
 pub(super) enum Exit {
     /// The instruction at `pc` needs the general path.
     Slow,
-    /// A loop step used up the step budget's fuel: check the budget (and
-    /// Ctrl-C) before going on at `pc`.
-    Check,
+    /// The loop step of instruction `.0` used up the step budget's fuel:
+    /// check the budget (and Ctrl-C) before going on at `pc`.
+    Check(usize),
 }
 
 /// A float operation the fast path does itself (no errors possible).
@@ -125,10 +125,11 @@ pub(super) fn run(
         }
         macro_rules! back_edge {
             ($target:expr) => {{
+                let from = at;
                 at = $target;
                 if budget.tick() {
                     *pc = at;
-                    return Exit::Check;
+                    return Exit::Check(from);
                 }
                 continue;
             }};

@@ -143,8 +143,8 @@ impl Vm {
                 if self.stack.len() < end {
                     self.stack.resize(end, Value::Nil);
                 }
-                if let super::fast::Exit::Check = fast {
-                    if let Err(e) = crate::limits::check_step(host, code.span_at(pc.saturating_sub(1))) {
+                if let super::fast::Exit::Check(at) = fast {
+                    if let Err(e) = crate::limits::check_step(host, code.span_at(at)) {
                         throw!(e);
                     }
                     continue;

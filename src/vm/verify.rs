@@ -19,7 +19,8 @@ pub fn verify(code: &Code) -> Result<(), String> {
     }
     for (at, op) in code.ops.iter().enumerate() {
         // Registers `first .. first + count` must be in the frame.
-        let window = |first: Reg, count: usize| (first as usize).checked_add(count).is_some_and(|end| end <= regs);
+        let window =
+            |first: Reg, count: usize| (first as usize).checked_add(count).is_some_and(|end| end <= regs);
         let reg = |r: Reg| (r as usize) < regs;
         let target = |off: i64| {
             let t = at as i64 + 1 + off;
@@ -32,7 +33,9 @@ pub fn verify(code: &Code) -> Result<(), String> {
             Op::GetGlobal { dst, .. } => reg(dst),
             Op::SetGlobal { src, .. } => reg(src),
             Op::GetCell { dst, cell } => reg(dst) && u32::from(cell) < code.ncells,
-            Op::SetCell { cell, src } | Op::InitCell { cell, src } => reg(src) && u32::from(cell) < code.ncells,
+            Op::SetCell { cell, src } | Op::InitCell { cell, src } => {
+                reg(src) && u32::from(cell) < code.ncells
+            }
             Op::GetUpval { dst, .. } => reg(dst),
             Op::SetUpval { src, .. } => reg(src),
             Op::Binary { dst, a, b, .. } | Op::Add { dst, a, b } | Op::Sub { dst, a, b } => {
@@ -56,7 +59,9 @@ pub fn verify(code: &Code) -> Result<(), String> {
             Op::CallIfFunc { reg: r } => reg(r),
             Op::Return { src } => reg(src),
             Op::ReturnNil | Op::TryEnd | Op::InitModule { .. } => true,
-            Op::List { dst, start, n } | Op::Extend { dst, start, n } => reg(dst) && window(start, n as usize),
+            Op::List { dst, start, n } | Op::Extend { dst, start, n } => {
+                reg(dst) && window(start, n as usize)
+            }
             Op::Map { dst, start, n } => reg(dst) && window(start, 2 * n as usize),
             Op::Index { dst, obj, idx } => reg(dst) && reg(obj) && reg(idx),
             Op::SetIndex { obj, idx, src } => reg(obj) && reg(idx) && reg(src),
@@ -137,7 +142,18 @@ mod tests {
         assert!(verify(&code_of(vec![Op::Move { dst: 0, src: 2 }, Op::ReturnNil], 2)).is_err());
         assert!(verify(&code_of(vec![Op::Jump { off: 5 }, Op::ReturnNil], 1)).is_err());
         assert!(verify(&code_of(vec![Op::Jump { off: -2 }, Op::ReturnNil], 1)).is_err());
-        assert!(verify(&code_of(vec![Op::Call { argc: 3, base: 0, dst: 0 }, Op::ReturnNil], 3)).is_err());
+        assert!(verify(&code_of(
+            vec![
+                Op::Call {
+                    argc: 3,
+                    base: 0,
+                    dst: 0
+                },
+                Op::ReturnNil
+            ],
+            3
+        ))
+        .is_err());
         assert!(verify(&code_of(vec![Op::Move { dst: 0, src: 0 }], 1)).is_err());
         assert!(verify(&code_of(vec![Op::Const { dst: 0, k: 0 }, Op::ReturnNil], 1)).is_err());
     }
@@ -152,6 +168,13 @@ mod tests {
             native_ids: &mut ids,
         };
         let body: Vec<Stmt> = Vec::new();
-        assert!(lower(Unit::Main { body: &body, nslots: 0 }, &mut t).is_ok());
+        assert!(lower(
+            Unit::Main {
+                body: &body,
+                nslots: 0
+            },
+            &mut t
+        )
+        .is_ok());
     }
 }

@@ -22,6 +22,7 @@ mod nexus_wire;
 mod no_panic;
 mod qlearn_interrupt;
 mod readme_features;
+mod repl_flags;
 mod repl_piped;
 #[cfg(unix)]
 mod repl_pty;

@@ -91,7 +91,7 @@ impl Builder {
                     self.patch_here(at)?;
                 }
             }
-            Stmt::While(cond, body) => {
+            Stmt::While(cond, body, span) => {
                 let top = self.here();
                 let exit = self.jump_unless(cond, t)?;
                 self.loops.push(LoopCtx {
@@ -100,7 +100,7 @@ impl Builder {
                     tries: self.tries,
                 });
                 self.block(body, t)?;
-                let back = self.emit(Op::Loop { off: 0 });
+                let back = self.emit_at(Op::Loop { off: 0 }, *span);
                 self.patch(back, top)?;
                 self.patch_here(exit)?;
                 self.close_loop(top)?;
