@@ -1,5 +1,6 @@
+# Recursive calls: fib(32).
 func fib(n)
   if n < 2 then return n end
   return fib(n - 1) + fib(n - 2)
 end
-print(fib(30))
+print(fib(32))

@@ -1,4 +1,4 @@
 s = 0
-for i in range(1, 10000001):
-    s = s + i
+for i in range(1, 30000001):
+    s = s + i % 7
 print(s)

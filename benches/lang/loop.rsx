@@ -1,5 +1,6 @@
+# Arithmetic in a loop: 30 M iterations with `%`.
 let s = 0
-for i = 1 to 10000000 do
-  s = s + i
+for i = 1 to 30000000 do
+  s = s + i % 7
 end
 print(s)
