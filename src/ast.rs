@@ -5,6 +5,9 @@
 
 use std::rc::Rc;
 
+/// Motion words and property commands are the robot's own types.
+pub use crate::robot::command::{PosWord, PropCmd};
+
 use crate::source::Span;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -255,22 +258,6 @@ pub enum ServoList {
 }
 
 /// Rascal's value words after `to`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PosWord {
-    Minpos,
-    Maxpos,
-    Initpos,
-}
-
-impl PosWord {
-    pub fn text(self) -> &'static str {
-        match self {
-            PosWord::Minpos => "minpos",
-            PosWord::Maxpos => "maxpos",
-            PosWord::Initpos => "initpos",
-        }
-    }
-}
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum PosVal {
@@ -295,32 +282,6 @@ pub enum Setting {
 }
 
 /// Servo properties a script can set.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PropCmd {
-    Maxspd,
-    Accel,
-    Decel,
-    Accdec,
-    Minpos,
-    Maxpos,
-    Initpos,
-    P0pos,
-}
-
-impl PropCmd {
-    pub fn text(self) -> &'static str {
-        match self {
-            PropCmd::Maxspd => "maxspd",
-            PropCmd::Accel => "accel",
-            PropCmd::Decel => "decel",
-            PropCmd::Accdec => "accdec",
-            PropCmd::Minpos => "minpos",
-            PropCmd::Maxpos => "maxpos",
-            PropCmd::Initpos => "initpos",
-            PropCmd::P0pos => "p0pos",
-        }
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SwitchCmd {

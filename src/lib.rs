@@ -18,6 +18,7 @@ pub mod lexer;
 pub mod net;
 pub mod nexus;
 pub mod parser;
+pub mod rascal;
 pub mod repl;
 pub mod resolve;
 pub mod robot;

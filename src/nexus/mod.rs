@@ -1,31 +1,19 @@
-//! Robix Nexus interop (design: NEXUS.md).
+//! Robix Nexus interop: the Usbor 1.1.0 TCP protocol from both sides.
 //!
-//! - The wire dialect: [`frame`] cuts the byte stream into `<msg>` frames,
-//!   [`tree`] reads one frame with the token-level rules of the real
-//!   Nexus/Nexway lexer, [`client_msg`] and [`server_msg`] are the typed
-//!   messages of both directions (read and written), [`xml`] writes them,
-//!   [`reader`] turns arriving bytes into typed messages.
-//! - The Nexus script engine: [`script`] splits and classifies scripts,
-//!   [`engine`] runs them step by step, [`firmware`] is the stand-in for
-//!   the Usbor firmware's parser of native commands.
-//! - [`server`]: `rsx nexus`, a Nexus backed by simulated pods.
+//! - [`wire`]: the dialect on the wire — cutting the byte stream into
+//!   `<msg>` frames, reading one frame with the token rules of the real
+//!   Nexus/Nexway lexer, and the typed messages of both directions.
 //! - [`client`]: `--target nexus://HOST:PORT`, a Nexway-style client that
 //!   implements [`crate::robot::Robot`].
+//! - [`server`]: `rsx nexus`, a virtual Nexus whose pods run scripts with
+//!   the Robix host rules of [`crate::rascal`] on simulated pods.
+//!
+//! May use: `rascal` (host rules, error codes, the firmware stand-in),
+//! `robot` (commands, the simulated pod). Nothing above.
 
 pub mod client;
-pub mod client_msg;
-pub mod codes;
-pub mod engine;
-pub mod escape;
-pub mod firmware;
-pub mod frame;
-pub mod javastr;
-pub mod reader;
-pub mod script;
 pub mod server;
-pub mod server_msg;
-pub mod tree;
-pub mod xml;
+pub mod wire;
 
 /// Version strings of the Usbor 1.1.0 software this module speaks.
 pub const NEXUS_VERSION: &str = "1.1.0";

@@ -4,7 +4,51 @@
 
 use std::fmt;
 
-use crate::ast::{PosWord, PropCmd};
+/// `minpos`, `maxpos`, `initpos` as a move target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PosWord {
+    Minpos,
+    Maxpos,
+    Initpos,
+}
+
+impl PosWord {
+    pub fn text(self) -> &'static str {
+        match self {
+            PosWord::Minpos => "minpos",
+            PosWord::Maxpos => "maxpos",
+            PosWord::Initpos => "initpos",
+        }
+    }
+}
+
+/// The property commands that take a servo list and a value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PropCmd {
+    Maxspd,
+    Accel,
+    Decel,
+    Accdec,
+    Minpos,
+    Maxpos,
+    Initpos,
+    P0pos,
+}
+
+impl PropCmd {
+    pub fn text(self) -> &'static str {
+        match self {
+            PropCmd::Maxspd => "maxspd",
+            PropCmd::Accel => "accel",
+            PropCmd::Decel => "decel",
+            PropCmd::Accdec => "accdec",
+            PropCmd::Minpos => "minpos",
+            PropCmd::Maxpos => "maxpos",
+            PropCmd::Initpos => "initpos",
+            PropCmd::P0pos => "p0pos",
+        }
+    }
+}
 
 /// A servo (or digout) list after evaluation.
 #[derive(Clone, Debug, PartialEq, Eq)]

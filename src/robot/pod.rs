@@ -22,8 +22,8 @@
 
 use serde::Deserialize;
 
-use crate::ast::{PosWord, PropCmd};
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
+use crate::robot::command::{PosWord, PropCmd};
 use crate::robot::RobotError;
 
 /// Physical output range of a servo (absolute, p0pos included).

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use crate::nexus_support::{server, Raw};
-use rsx::nexus::frame::{Frame, Framer};
+use rsx::nexus::wire::frame::{Frame, Framer};
 use rsx::run::{run_program, Program, RunOptions, TargetSpec};
 use rsx::sink::Captured;
 

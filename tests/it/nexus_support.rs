@@ -94,9 +94,9 @@ pub fn read(name: &str) -> Vec<Line> {
 /// The skeleton of a message: element names and attribute names in
 /// order, the request id and the error code, without other values.
 pub fn shape(msg: &str) -> String {
-    let root = rsx::nexus::tree::parse_frame(msg).expect("parses");
+    let root = rsx::nexus::wire::tree::parse_frame(msg).expect("parses");
     let mut s = String::new();
-    fn walk(e: &rsx::nexus::tree::Elem, s: &mut String, depth: usize) {
+    fn walk(e: &rsx::nexus::wire::tree::Elem, s: &mut String, depth: usize) {
         s.push('<');
         s.push_str(&e.name);
         for a in &e.attrs {
@@ -120,8 +120,8 @@ use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::time::{Duration, Instant};
 
-use rsx::nexus::frame::{Frame, Framer};
 use rsx::nexus::server::{self, ServerConfig, ServerHandle};
+use rsx::nexus::wire::frame::{Frame, Framer};
 
 /// An in-process server on an ephemeral loopback port.
 pub fn server(time_scale: f64) -> ServerHandle {

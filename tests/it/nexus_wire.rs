@@ -5,8 +5,9 @@
 
 use crate::nexus_support::{read, Dir, FIXTURES};
 use proptest::prelude::*;
-use rsx::nexus::frame::{Frame, Framer};
-use rsx::nexus::{client_msg, server_msg, MAX_DEPTH, MAX_MSG_BYTES};
+use rsx::nexus::wire::frame::{Frame, Framer};
+use rsx::nexus::wire::{client_msg, server_msg};
+use rsx::nexus::{MAX_DEPTH, MAX_MSG_BYTES};
 
 #[test]
 fn every_server_line_parses_and_round_trips() {

@@ -62,8 +62,8 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
 /// classified by the Nexus's rules, every command is one rsx's firmware
 /// stand-in accepts, in canonical form (lower case, single spaces, no `:`).
 fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {
-    use rsx::nexus::engine::{Exec, Step};
-    use rsx::nexus::script::Script;
+    use rsx::rascal::engine::{Exec, Step};
+    use rsx::rascal::script::Script;
     for line in script.lines() {
         if line.contains(':') || line.contains(';') {
             return Err(format!("separator in `{line}`"));
@@ -86,7 +86,7 @@ fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {
         match exec.step() {
             Step::Native { cmd } => {
                 let text = &parsed.cmds[cmd].text;
-                rsx::nexus::firmware::run(&mut pod, text).map_err(|e| format!("`{text}`: {e:?}"))?;
+                rsx::rascal::native::run(&mut pod, text).map_err(|e| format!("`{text}`: {e:?}"))?;
             }
             Step::Wait { .. } | Step::Busy => {}
             Step::Error(e) => return Err(format!("{e:?}")),

@@ -18,9 +18,9 @@ use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use crate::nexus::client_msg::{self, ClientElem};
-use crate::nexus::reader::ServerReader;
-use crate::nexus::server_msg::{self, ErrReply, Identity, PropTag, PsxKind, ServerElem};
+use crate::nexus::wire::client_msg::{self, ClientElem};
+use crate::nexus::wire::reader::ServerReader;
+use crate::nexus::wire::server_msg::{self, ErrReply, Identity, PropTag, PsxKind, ServerElem};
 
 pub const NEXUS: usize = 0;
 pub const USBOR: usize = 1;

@@ -28,11 +28,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::nexus::client_msg::{ClientElem, OpenReq, ScriptReq};
-use crate::nexus::codes;
-use crate::nexus::firmware;
-use crate::nexus::server_msg::{PropTag, PsxKind, ScriptErr};
+use crate::nexus::wire::client_msg::{ClientElem, OpenReq, ScriptReq};
+use crate::nexus::wire::server_msg::{PropTag, PsxKind, ScriptErr};
 use crate::nexus::RBX_XML_VERSION;
+use crate::rascal::codes;
+use crate::rascal::native;
 use crate::robot::command::{ArgRef, Command};
 use crate::robot::pod::PROP_NAMES;
 use crate::robot::{Robot, RobotError};
@@ -57,7 +57,7 @@ pub struct NexusRobot {
     pinger_stop: Arc<AtomicBool>,
 }
 
-fn reply_text(e: &crate::nexus::server_msg::ErrReply) -> String {
+fn reply_text(e: &crate::nexus::wire::server_msg::ErrReply) -> String {
     e.err_msg
         .clone()
         .unwrap_or_else(|| codes::text(e.ern).to_string())
@@ -267,7 +267,7 @@ fn error_arg(cmd: &Command, text: &str, start: i64) -> ArgRef {
     if let Command::Wait { .. } = cmd {
         return ArgRef::Value { group: 0 };
     }
-    let Ok((_, offs)) = firmware::parse(text, 32, 32) else {
+    let Ok((_, offs)) = native::parse(text, 32, 32) else {
         return ArgRef::Whole;
     };
     for (group, (items, value)) in offs.iter().enumerate() {

@@ -15,11 +15,11 @@ use tokio::sync::{mpsc, Notify};
 
 use super::hub::{lock, Hub, Peer};
 use super::{nexus_rep, usbor_rep};
-use crate::nexus::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
-use crate::nexus::codes;
-use crate::nexus::reader::{ClientReader, Received};
-use crate::nexus::server_msg::{self, OpenKind, ServerElem};
-use crate::nexus::tree::ProtoError;
+use crate::nexus::wire::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
+use crate::nexus::wire::reader::{ClientReader, Received};
+use crate::nexus::wire::server_msg::{self, OpenKind, ServerElem};
+use crate::nexus::wire::tree::ProtoError;
+use crate::rascal::codes;
 
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(60);
 

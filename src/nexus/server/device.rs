@@ -6,7 +6,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::nexus::server_msg::{DigIdent, PHb, Pairs, PodIdent, PropTag, SHb, SnsIdent, SrvIdent};
+use crate::nexus::wire::server_msg::{DigIdent, PHb, Pairs, PodIdent, PropTag, SHb, SnsIdent, SrvIdent};
 use crate::robot::pod::{Pod, PodConfig, ServoKind, PHYS_MAX, PHYS_MIN};
 
 /// A motion in progress.
@@ -252,7 +252,7 @@ pub fn pod_ident(id: i64, config: &PodConfig, out_port: &mut i64, adc_port: &mut
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nexus::firmware;
+    use crate::rascal::native;
 
     #[test]
     fn motion_pause_stop_and_heartbeats() {
@@ -262,7 +262,7 @@ mod tests {
         assert_eq!(full.props.len(), 12);
         assert!(d.phb(1, t0, 0, false).is_none());
         let from = d.positions();
-        let ms = firmware::run(&mut d.pod, "move 1 to 1000").unwrap();
+        let ms = native::run(&mut d.pod, "move 1 to 1000").unwrap();
         d.start_motion(from, Duration::from_millis(ms), t0);
         assert_eq!(d.remaining(t0), Some(Duration::from_millis(700)));
         let mid = t0 + Duration::from_millis(350);

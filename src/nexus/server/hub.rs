@@ -12,7 +12,7 @@ use tokio::sync::{mpsc, Notify};
 use super::device::pod_ident;
 use super::pod::PodCtl;
 use super::ServerConfig;
-use crate::nexus::server_msg::{self, Identity, ServerElem, UHb};
+use crate::nexus::wire::server_msg::{self, Identity, ServerElem, UHb};
 
 /// Most bytes queued for one client before it counts as stalled.
 pub const MAX_OUTBOX_BYTES: usize = 16 << 20;

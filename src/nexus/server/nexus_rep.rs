@@ -4,10 +4,11 @@
 use std::time::Duration;
 
 use super::conn::{sign_off, unexpected, Conn, Outcome};
-use crate::nexus::client_msg::{ClientElem, ElemInfo};
-use crate::nexus::server_msg::{self, NHb, ServerElem};
-use crate::nexus::tree::ProtoError;
-use crate::nexus::{codes, NEXUS_VERSION, RBX_XML_VERSION};
+use crate::nexus::wire::client_msg::{ClientElem, ElemInfo};
+use crate::nexus::wire::server_msg::{self, NHb, ServerElem};
+use crate::nexus::wire::tree::ProtoError;
+use crate::nexus::{NEXUS_VERSION, RBX_XML_VERSION};
+use crate::rascal::codes;
 
 use super::hub::Hub;
 

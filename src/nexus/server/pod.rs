@@ -19,13 +19,13 @@ use tokio::sync::{oneshot, watch, Notify};
 
 use super::device::Device;
 use super::hub::{broadcast, lock, Clients, Peer};
-use crate::nexus::codes;
-use crate::nexus::engine::{firmware_span, Exec, ScriptError, Step};
-use crate::nexus::firmware;
-use crate::nexus::script::Script;
-use crate::nexus::server_msg::{
+use crate::nexus::wire::server_msg::{
     self, Act, CmdRef, Pss, Psx, PsxKind, ScriptErr, ScriptPos, ScriptSlot, ServerElem, WaitCount,
 };
+use crate::rascal::codes;
+use crate::rascal::engine::{firmware_span, Exec, ScriptError, Step};
+use crate::rascal::native;
+use crate::rascal::script::Script;
 use crate::robot::pod::PodConfig;
 
 /// Most pod commands one client may have queued on one pod.
@@ -338,9 +338,9 @@ impl PodCtl {
 
     /// Runs one native command at once (teach commands, `pwrServos`).
     /// Returns the firmware error, if any (the Nexus does not report it).
-    pub fn immediate(&self, text: &str) -> Result<(), firmware::FwError> {
+    pub fn immediate(&self, text: &str) -> Result<(), native::FwError> {
         let mut st = self.st();
-        let r = firmware::run(&mut st.dev.pod, text.trim()).map(|_| ());
+        let r = native::run(&mut st.dev.pod, text.trim()).map(|_| ());
         self.send_phb(&mut st, self.ubt());
         r
     }
@@ -492,7 +492,7 @@ impl PodCtl {
         script_mod: i64,
         ev: &mut watch::Receiver<u64>,
     ) -> Result<(), Halt> {
-        let at = |span: crate::nexus::script::Span| ScriptPos {
+        let at = |span: crate::rascal::script::Span| ScriptPos {
             quick,
             script_mod,
             start: span.start,
@@ -524,7 +524,7 @@ impl PodCtl {
                             return Err(Halt::Stopped);
                         }
                         let from = st.dev.positions();
-                        match firmware::run(&mut st.dev.pod, &c.text) {
+                        match native::run(&mut st.dev.pod, &c.text) {
                             Err(fw) => {
                                 let (span, token) = firmware_span(&script, cmd, fw.ersp, fw.ert.as_deref());
                                 let e = ScriptError {

@@ -8,10 +8,10 @@ use std::time::Duration;
 use super::conn::{sign_off, unexpected, Conn, Outcome, Post};
 use super::hub::{broadcast, lock, valid_interval};
 use super::pod::{JobKind, PodCtl};
-use crate::nexus::client_msg::{ClientElem, ElemInfo};
-use crate::nexus::codes;
-use crate::nexus::server_msg::{self, ServerElem};
-use crate::nexus::tree::ProtoError;
+use crate::nexus::wire::client_msg::{ClientElem, ElemInfo};
+use crate::nexus::wire::server_msg::{self, ServerElem};
+use crate::nexus::wire::tree::ProtoError;
+use crate::rascal::codes;
 
 /// How long `stp` waits for the stopped command to wind up.
 const STOP_WAIT: Duration = Duration::from_secs(5);

@@ -2,9 +2,9 @@
 //! read from a frame and written in the exact form the Nexus sends,
 //! including the device heartbeats it relays (`pHb`, `sHb`, `uHb`).
 
-use super::codes;
 use super::tree::{self, int_at, leaf_int, long_at, Elem, MsgError, ProtoError};
 use super::xml::Xml;
+use crate::rascal::codes;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OpenKind {
@@ -370,9 +370,9 @@ fn pairs(e: &Elem, prefix: char) -> Result<Pairs, ProtoError> {
     for w in words.chunks(2) {
         let id = w[0]
             .strip_prefix(prefix)
-            .and_then(super::javastr::parse_int)
+            .and_then(crate::rascal::javastr::parse_int)
             .ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, e.text_pos, w[0]))?;
-        let v = super::javastr::parse_int(w[1])
+        let v = crate::rascal::javastr::parse_int(w[1])
             .ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, e.text_pos, w[1]))?;
         out.push((id, v));
     }

@@ -13,8 +13,8 @@
 //! 102 a value the pod refuses (out of range), 130 anything else the pod
 //! refuses (an unpowered servo).
 
-use crate::ast::{PosWord, PropCmd};
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
+use crate::robot::command::{PosWord, PropCmd};
 use crate::robot::pod::{Pod, ServoKind};
 
 use super::codes;

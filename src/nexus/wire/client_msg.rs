@@ -214,7 +214,11 @@ fn elem(e: &Elem) -> Result<ClientElem, ProtoError> {
             e.no_attrs()?;
             let mut k = e.kids()?;
             let Some(c) = k.next_any() else {
-                return Err(ProtoError::new(super::codes::LITERAL_EXPECTED, e.end, "nexus"));
+                return Err(ProtoError::new(
+                    crate::rascal::codes::LITERAL_EXPECTED,
+                    e.end,
+                    "nexus",
+                ));
             };
             k.done()?;
             let req = match c.name.as_str() {

@@ -4,11 +4,11 @@
 //! server messages ([`ServerReader`]).
 
 use super::client_msg::{self, Incoming};
-use super::codes;
 use super::frame::{Frame, Framer};
 use super::server_msg::{self, ServerMsg};
 use super::tree::{self, MsgError, ProtoError};
-use super::{MAX_DEPTH, MAX_MSG_BYTES};
+use crate::nexus::{MAX_DEPTH, MAX_MSG_BYTES};
+use crate::rascal::codes;
 
 /// A client message as received: its text (for logs) and what it says.
 pub struct Received {

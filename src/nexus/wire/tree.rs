@@ -8,12 +8,12 @@
 //! Positions are Java character offsets (UTF-16 units) from the `<` of
 //! `<msg`, as in the Nexus's `ermp`. The typed layers ([`super::client_msg`],
 //! [`super::server_msg`]) check element and attribute names and order with
-//! the helpers here. Nesting is capped at [`super::MAX_DEPTH`], so hostile
+//! the helpers here. Nesting is capped at [`crate::nexus::MAX_DEPTH`], so hostile
 //! frames cannot exhaust the stack.
 
-use super::codes;
 use super::escape;
-use super::javastr::len16;
+use crate::rascal::codes;
+use crate::rascal::javastr::len16;
 
 /// A protocol error: code, position (`ermp`, -1 when none) and token.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -173,7 +173,7 @@ pub fn parse_frame(frame: &str) -> Result<Elem, MsgError> {
     let self_closing = start_tag_rest(&mut lx, &mut root).map_err(err(None))?;
     if let Some(a) = root.attrs.first() {
         if a.name == "id" {
-            id = super::javastr::parse_int(&a.value);
+            id = crate::rascal::javastr::parse_int(&a.value);
         }
     }
     if !self_closing {
@@ -247,7 +247,7 @@ fn content(lx: &mut Lex<'_>, e: &mut Elem, depth: usize) -> Result<(), ProtoErro
         if name.is_empty() || !name.starts_with(|c: char| is_name(c)) {
             return Err(ProtoError::new(codes::UNEXPECTED_ELEMENT, pos, name));
         }
-        if depth >= super::MAX_DEPTH {
+        if depth >= crate::nexus::MAX_DEPTH {
             return Err(ProtoError::new(codes::UNEXPECTED_ELEMENT, pos, name));
         }
         let mut child = Elem {
@@ -279,7 +279,7 @@ pub fn peek_id(head: &str) -> Option<i64> {
         return None;
     }
     let (raw, _) = lx.raw_until('"')?;
-    super::javastr::parse_int(raw)
+    crate::rascal::javastr::parse_int(raw)
 }
 
 /// Blanks of the Robix lexer (space, tab, CR, LF).
@@ -415,12 +415,12 @@ impl<'a> Children<'a> {
 
 /// An integer attribute or text (`CommonUtil.parseInt`); 101 otherwise.
 pub fn int_at(s: &str, pos: usize) -> Result<i64, ProtoError> {
-    super::javastr::parse_int(s).ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, pos, s))
+    crate::rascal::javastr::parse_int(s).ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, pos, s))
 }
 
 /// A `long` attribute (ping times).
 pub fn long_at(s: &str, pos: usize) -> Result<i64, ProtoError> {
-    super::javastr::parse_long(s).ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, pos, s))
+    crate::rascal::javastr::parse_long(s).ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, pos, s))
 }
 
 /// The integer text of a leaf element.
