@@ -159,6 +159,12 @@ pub enum Command {
         /// Print every message in and out (stderr)
         #[arg(long)]
         log: bool,
+        /// Report a finished motion's positions MS after podCmdFinish, as a real Nexus does
+        #[arg(long, value_name = "MS")]
+        late_heartbeat: Option<u64>,
+        /// List the Usbor only MS after the port opens, as a real Nexus does
+        #[arg(long, value_name = "MS", default_value_t = 0)]
+        usbor_delay: u64,
     },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {
@@ -248,7 +254,17 @@ pub fn dispatch(cli: Cli) -> i32 {
             pods,
             serial,
             log,
-        } => crate::nexus::server::run_cli(listen, pod.as_deref(), usize::from(pods), serial, log),
+            late_heartbeat,
+            usbor_delay,
+        } => crate::nexus::server::run_cli(crate::nexus::server::CliOptions {
+            listen,
+            pod,
+            pods: usize::from(pods),
+            serial,
+            log,
+            late_heartbeat_ms: late_heartbeat,
+            usbor_delay_ms: usbor_delay,
+        }),
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]

@@ -27,8 +27,10 @@ pub struct ScriptError {
 pub enum Step {
     /// Run native command `cmd` on the device.
     Native { cmd: usize },
-    /// Sleep `tenths` tenths of a second (after motion has finished).
-    Wait { cmd: usize, tenths: i64 },
+    /// Sleep `ms` milliseconds after motion has finished: `wait N` is
+    /// N × 100 ms computed in a Java `int`, so it wraps (`wait 42949673`
+    /// sleeps 4 ms); `tenths` is N as the Nexus reports it (`waitCount`).
+    Wait { cmd: usize, tenths: i64, ms: u64 },
     /// The pod command fails here.
     Error(ScriptError),
     /// Work was done but nothing to perform yet (lets the caller check for
@@ -95,9 +97,10 @@ impl Exec {
             return Err(ScriptError {
                 code: codes::NOT_RECOGNIZED,
                 token: Some(name.to_string()),
+                // The Nexus reports no extent for the name (endPos 0).
                 span: Span {
                     start: 0,
-                    end: len16(name) as i64,
+                    end: 0,
                     line: 0,
                     column: 0,
                 },
@@ -199,19 +202,35 @@ impl Exec {
                 });
                 None
             }
-            Kind::Wait { arg, arg_off } => match parse_int(arg) {
-                Some(n) if n >= 0 => Some(Step::Wait { cmd: i, tenths: n }),
-                _ => Some(err(
+            Kind::Wait { arg, arg_off } => match wait_ms(arg) {
+                Some(ms) => Some(Step::Wait {
+                    cmd: i,
+                    tenths: parse_int(arg).unwrap_or(0),
+                    ms,
+                }),
+                // A bare `wait`: the whole command, with an empty token.
+                None if arg.is_empty() => Some(err(codes::NUMBER_INVALID, Some(String::new()), c.whole())),
+                None => Some(err(
                     codes::NUMBER_INVALID,
                     Some(arg.clone()),
                     // The Nexus adds the column twice here.
                     c.token(c.col + arg_off, len16(arg)),
                 )),
             },
-            Kind::Pause => Some(err(codes::PAUSE, None, c.whole())),
+            Kind::Pause => Some(err(codes::PAUSE, Some(String::new()), c.whole())),
             Kind::Native => Some(Step::Native { cmd: i }),
         }
     }
+}
+
+/// How long `wait ARG` sleeps, in ms, or `None` when the Nexus refuses it
+/// (101): ARG must be a Java `int` and ARG × 100, computed in a Java `int`
+/// (so it wraps), must not be negative. Hence the largest plain wait is
+/// 21474836 tenths, `wait 21474837` is refused, and `wait 42949673` wraps
+/// round to 4 ms.
+pub fn wait_ms(arg: &str) -> Option<u64> {
+    let n = i32::try_from(parse_int(arg)?).ok()?;
+    u64::try_from(n.wrapping_mul(100)).ok()
 }
 
 /// The position of a firmware error inside command `cmd`: offset `ersp`
@@ -242,7 +261,7 @@ mod tests {
         for _ in 0..1000 {
             match e.step() {
                 Step::Native { cmd } => seen.push(e.script().cmds[cmd].text.clone()),
-                Step::Wait { tenths, .. } => seen.push(format!("WAIT {tenths}")),
+                Step::Wait { tenths, ms, .. } => seen.push(format!("WAIT {tenths} {ms}")),
                 Step::Error(x) => return (seen, Some(x)),
                 Step::Busy => seen.push("BUSY".into()),
                 Step::Done => return (seen, None),
@@ -266,7 +285,7 @@ mod tests {
                 "move 2 to -300",
                 "move 2 to 300",
                 "move 2 to -300",
-                "WAIT 3"
+                "WAIT 3 300"
             ]
         );
         // Forward reference, nested calls, case-insensitive names.
@@ -310,7 +329,33 @@ mod tests {
         for bad in ["wait -2", "wait 1.5", "wait"] {
             assert_eq!(quick(bad).1.unwrap().code, 101, "{bad}");
         }
-        assert_eq!(quick("wait +").0, ["WAIT 0"]);
+        assert_eq!(quick("wait +").0, ["WAIT 0 0"]);
+        // Robix's wait range: N × 100 ms in a Java int.
+        assert_eq!(quick("wait 21474836").0, ["WAIT 21474836 2147483600"]);
+        assert_eq!(quick("wait 42949673").0, ["WAIT 42949673 4"]);
+        for bad in [
+            "wait 21474837",
+            "wait 42949672",
+            "wait 2147483648",
+            "wait 1e3",
+            "wait -",
+        ] {
+            assert_eq!(quick(bad).1.unwrap().code, 101, "{bad}");
+        }
+        // A bare wait: the whole command, with an empty token.
+        let e = quick("move 1 to 100\nwait").1.unwrap();
+        assert_eq!(
+            (
+                e.span.start,
+                e.span.end,
+                e.span.line,
+                e.span.column,
+                e.token.as_deref()
+            ),
+            (14, 18, 1, 0, Some(""))
+        );
+        let e = quick("pause 3").1.unwrap();
+        assert_eq!((e.span.start, e.span.end, e.token.as_deref()), (0, 7, Some("")));
     }
 
     #[test]

@@ -73,11 +73,14 @@ pub fn starts_with_ci(s: &str, prefix: &str) -> bool {
 }
 
 /// `CommonUtil.parseInt`: an optional `+` or `-`, then ASCII digits only.
-/// A lone sign reads as 0 (`wait +` is accepted); the empty string and
-/// anything else are invalid. Values must fit a Java `int`.
+/// A lone `+` reads as 0 (`wait +` is accepted, `nod +` repeats forever)
+/// but a lone `-` is invalid (`wait -` is 101, `nod -` runs once), as the
+/// real Nexus does; the empty string and anything else are invalid.
+/// Values must fit a Java `int`.
 pub fn parse_int(s: &str) -> Option<i64> {
     let (neg, digits) = match s.as_bytes().first() {
         None => return None,
+        Some(b'-') if s.len() == 1 => return None,
         Some(b'-') => (true, &s[1..]),
         Some(b'+') => (false, &s[1..]),
         Some(_) => (false, s),
@@ -124,6 +127,8 @@ mod tests {
     #[test]
     fn java_rules() {
         assert_eq!(parse_int("+"), Some(0));
+        assert_eq!(parse_int("-"), None);
+        assert_eq!(parse_int("-0"), Some(0));
         assert_eq!(parse_int("-3"), Some(-3));
         assert_eq!(parse_int(""), None);
         assert_eq!(parse_int(" 3"), None);

@@ -16,18 +16,14 @@
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
 use crate::robot::command::{PosWord, PropCmd};
 use crate::robot::pod::{Pod, ServoKind};
+use crate::robot::RobotError;
 
 use super::codes;
 use super::javastr::{is_java_whitespace, len16};
 
-/// A firmware refusal.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FwError {
-    pub code: i64,
-    /// Offset of the offending token in the command text.
-    pub ersp: usize,
-    pub ert: Option<String>,
-}
+/// A firmware refusal: code, offset of the offending token in the command
+/// text (`ersp`), the token.
+pub type FwError = crate::robot::Refusal;
 
 /// Longest token the stand-in accepts.
 const MAX_TOKEN: usize = 32;
@@ -358,55 +354,65 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
 /// ms of device time. On error the pod is unchanged.
 pub fn run(pod: &mut Pod, text: &str) -> Result<u64, FwError> {
     let (cmd, offs) = parse(text, pod.servos.len(), pod.digouts.len())?;
-    let tok_at = |off: usize| -> FwError {
-        let t = tokens(text).into_iter().find(|t| t.off == off);
-        FwError {
-            code: 0,
-            ersp: off,
-            ert: t.map(|t| t.text.to_string()),
-        }
+    check_kinds(pod, text, &cmd, &offs)?;
+    pod.apply(&cmd).map_err(|e| refusal(&e, text, &offs))
+}
+
+fn token_at(text: &str, off: usize, code: i64) -> FwError {
+    let t = tokens(text).into_iter().find(|t| t.off == off);
+    FwError {
+        code,
+        ersp: off,
+        ert: t.map(|t| t.text.to_string()),
+    }
+}
+
+/// 131 for a `move` of a jump servo (the firmware knows its servo kinds).
+pub fn check_kinds(pod: &Pod, text: &str, cmd: &Command, offs: &ArgOffs) -> Result<(), FwError> {
+    let Command::Move { jump: false, groups } = cmd else {
+        return Ok(());
     };
-    if let Command::Move { jump: false, groups } = &cmd {
-        for (g, group) in groups.iter().enumerate() {
-            let ids: Vec<i64> = match &group.servos {
-                Servos::All => (1..=pod.servos.len() as i64).collect(),
-                Servos::List(v) => v.clone(),
-            };
-            for (k, n) in ids.iter().enumerate() {
-                let jump_only = usize::try_from(*n - 1)
-                    .ok()
-                    .and_then(|i| pod.servos.get(i))
-                    .is_some_and(|s| s.config.kind == ServoKind::Jump);
-                if jump_only {
-                    let item = offs[g].0.get(k).or(offs[g].0.first()).copied().unwrap_or(0);
-                    return Err(FwError {
-                        code: codes::WRONG_SERVO_TYPE,
-                        ..tok_at(item)
-                    });
-                }
+    for (g, group) in groups.iter().enumerate() {
+        let ids: Vec<i64> = match &group.servos {
+            Servos::All => (1..=pod.servos.len() as i64).collect(),
+            Servos::List(v) => v.clone(),
+        };
+        for (k, n) in ids.iter().enumerate() {
+            let jump_only = usize::try_from(*n - 1)
+                .ok()
+                .and_then(|i| pod.servos.get(i))
+                .is_some_and(|s| s.config.kind == ServoKind::Jump);
+            if jump_only {
+                let item = offs[g].0.get(k).or(offs[g].0.first()).copied().unwrap_or(0);
+                return Err(token_at(text, item, codes::WRONG_SERVO_TYPE));
             }
         }
     }
-    pod.apply(&cmd).map_err(|e| {
-        let (code, off) = match e.at {
-            ArgRef::Whole => (codes::CANNOT_NOW, None),
-            ArgRef::Servo { group, item } => (
-                codes::CANNOT_NOW,
-                offs.get(group)
-                    .and_then(|(s, _)| s.get(item).or(s.first()))
-                    .copied(),
-            ),
-            ArgRef::Value { group } => (codes::OUT_OF_RANGE, offs.get(group).map(|(_, v)| *v)),
-        };
-        match off {
-            Some(off) => FwError { code, ..tok_at(off) },
-            None => FwError {
-                code,
-                ersp: 0,
-                ert: None,
-            },
-        }
-    })
+    Ok(())
+}
+
+/// The firmware code for a command the simulated pod refused: 102 for a
+/// value out of range, 130 for anything else (an unpowered servo), at
+/// the argument the pod named.
+pub fn refusal(e: &RobotError, text: &str, offs: &ArgOffs) -> FwError {
+    let (code, off) = match e.at {
+        ArgRef::Whole => (codes::CANNOT_NOW, None),
+        ArgRef::Servo { group, item } => (
+            codes::CANNOT_NOW,
+            offs.get(group)
+                .and_then(|(s, _)| s.get(item).or(s.first()))
+                .copied(),
+        ),
+        ArgRef::Value { group } => (codes::OUT_OF_RANGE, offs.get(group).map(|(_, v)| *v)),
+    };
+    match off {
+        Some(off) => token_at(text, off, code),
+        None => FwError {
+            code,
+            ersp: 0,
+            ert: None,
+        },
+    }
 }
 
 #[cfg(test)]

@@ -26,6 +26,22 @@ impl Robot for EmitRobot {
             .map_err(|e| RobotError::whole(format!("cannot write the emitted Rascal: {e}")))
     }
 
+    /// Plain Rascal is emitted as typed (what a Nexus sends its firmware).
+    fn exec_native(
+        &mut self,
+        text: &str,
+        parsed: Result<&Command, &crate::robot::Refusal>,
+    ) -> Result<(), crate::robot::NativeError> {
+        self.sim.exec_native(text, parsed)?;
+        writeln!(self.out, "{text}")
+            .and_then(|_| self.out.flush())
+            .map_err(|e| {
+                crate::robot::NativeError::Robot(RobotError::whole(format!(
+                    "cannot write the emitted Rascal: {e}"
+                )))
+            })
+    }
+
     fn pos(&mut self, servo: i64) -> Result<i64, String> {
         self.sim.pos(servo)
     }

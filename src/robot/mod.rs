@@ -58,6 +58,25 @@ impl RobotError {
     }
 }
 
+/// A native command refused by the device's own parser (the Usbor
+/// firmware, or the stand-in for it): the Robix error code, the offset of
+/// the offending token in the command text (`ersp`) and the token.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    pub code: i64,
+    pub ersp: usize,
+    pub ert: Option<String>,
+}
+
+/// Why a native command of a plain-Rascal script did not run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NativeError {
+    /// The device refused it with a Robix error code.
+    Device(Refusal),
+    /// The target refused it in rsx's own words (the simulator's checks).
+    Robot(RobotError),
+}
+
 /// One robot as the interpreter sees it.
 pub trait Robot {
     /// Runs one command to completion (robot time advances by its duration).
@@ -76,6 +95,19 @@ pub trait Robot {
     fn stop(&mut self);
     /// The name shown in traces (`pod1`).
     fn label(&self) -> String;
+
+    /// Runs a native command of a plain-Rascal script (`.rbx` mode) as
+    /// typed: `text` is the trimmed command, `parsed` what the firmware
+    /// stand-in read it as (or why it refused it). A target with a real
+    /// firmware behind it (a Nexus) sends `text` and lets the device judge;
+    /// the others run the parsed command.
+    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
+        let _ = text;
+        match parsed {
+            Ok(cmd) => self.exec(cmd).map_err(NativeError::Robot),
+            Err(r) => Err(NativeError::Device(r.clone())),
+        }
+    }
 
     /// Runs one command produced by the statement at `origin`. Targets that
     /// record where commands come from (`compile --annotate`) override it.

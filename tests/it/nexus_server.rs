@@ -105,7 +105,7 @@ fn macros_iterations_and_errors_on_the_wire() {
     for (seq, text, want) in [
         (5, "move 1 to 100; wait x", "startPos=\"34\" endPos=\"35\" line=\"0\" column=\"33\" ern=\"101\" ert=\"x\""),
         (6, "move 1 to 1; end", "startPos=\"13\" endPos=\"16\" line=\"0\" column=\"12\" ern=\"511\" errMsg"),
-        (7, "pause 5", "startPos=\"0\" endPos=\"7\" line=\"0\" column=\"0\" ern=\"517\" errMsg=\"Please use 'wait'. 'wait' replaces 'pause'.\""),
+        (7, "pause 5", "startPos=\"0\" endPos=\"7\" line=\"0\" column=\"0\" ern=\"517\" ert=\"\" errMsg=\"Please use 'wait'. 'wait' replaces 'pause'.\""),
         (8, "go\nmacro go\nmacro inner\nend", "startPos=\"12\" endPos=\"17\" line=\"2\" column=\"0\" ern=\"512\" ert=\"macro\""),
         (9, "react", "ern=\"104\" ert=\"react\""),
         (10, "move 1 to 0\nmove 99 to 5", "startPos=\"17\" endPos=\"19\" line=\"1\" column=\"5\" ern=\"503\" ert=\"99\""),

@@ -57,8 +57,14 @@ pub struct State {
     pub paused: bool,
     /// The pod's activity (`act code`: 0 idle, 1 working, 2 stopping).
     pub act: i64,
-    /// Our pod commands (by seq) that have finished.
-    pub finished: HashSet<i64>,
+    /// Our pod commands (by seq) that have finished, with how many
+    /// property heartbeats had arrived by then and when.
+    pub finished: HashMap<i64, (u64, Instant)>,
+    /// Property heartbeats of the followed pod so far.
+    pub phb_count: u64,
+    /// The device's property heartbeat interval (`uHb phbi`, 1/64 s; 255 =
+    /// off), once reported.
+    pub phbi: Option<i64>,
     /// Scripting exceptions on our pod.
     pub psx: VecDeque<PsxKind>,
     /// Why the connection is unusable.
@@ -332,7 +338,7 @@ impl Link {
                                 if st.finished.len() >= MAX_EVENTS {
                                     st.finished.clear();
                                 }
-                                st.finished.insert(f.seq);
+                                st.finished.insert(f.seq, (st.phb_count, Instant::now()));
                             }
                         }
                     }
@@ -354,6 +360,12 @@ impl Link {
                             st.paused = p != 0;
                         }
                         st.have_phb = true;
+                        st.phb_count += 1;
+                    }
+                    ServerElem::UHb(h) => {
+                        if let Some(v) = h.phbi {
+                            st.phbi = Some(v);
+                        }
                     }
                     ServerElem::SHb(h) if h.pod == st.pod => {
                         for (id, v) in h.sns.unwrap_or_default() {

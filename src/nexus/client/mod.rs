@@ -34,8 +34,9 @@ use crate::nexus::RBX_XML_VERSION;
 use crate::rascal::codes;
 use crate::rascal::native;
 use crate::robot::command::{ArgRef, Command};
+use crate::robot::command::{PropCmd, Servos, Setting, Target};
 use crate::robot::pod::PROP_NAMES;
-use crate::robot::{Robot, RobotError};
+use crate::robot::{NativeError, Refusal, Robot, RobotError};
 
 use link::{Link, Reply, Shared, WaitErr, NEXUS, USBOR};
 
@@ -55,6 +56,21 @@ pub struct NexusRobot {
     start: Instant,
     interrupt: Arc<AtomicBool>,
     pinger_stop: Arc<AtomicBool>,
+    /// Our pod command that may still be running (for [`Robot::stop`]).
+    in_flight: Option<i64>,
+}
+
+/// Extra time, beyond one heartbeat period, that a property heartbeat may
+/// take to arrive after `podCmdFinish`.
+const HEARTBEAT_MARGIN: Duration = Duration::from_millis(100);
+
+/// The device's property heartbeat period for `phbi` (1/64 s units;
+/// 255 = off: `None`). Until a `uHb` says, the Nexus's start-up value 20.
+fn heartbeat_period(phbi: Option<i64>) -> Option<Duration> {
+    match phbi.unwrap_or(20) {
+        255 => None,
+        v => Some(Duration::from_micros(v.clamp(1, 254) as u64 * 15_625)),
+    }
 }
 
 fn reply_text(e: &crate::nexus::wire::server_msg::ErrReply) -> String {
@@ -123,9 +139,26 @@ impl NexusRobot {
         let r = nexus.call(&[ClientElem::RefreshNexus]);
         r.and_then(|r| expect_ok(r, "refreshNexus"))
             .map_err(|e| fail(e, &[&nexus]))?;
-        let usbors = shared
-            .wait_for(Some(Instant::now() + SETTLE), None, |st| st.usbors.clone())
-            .map_err(|_| fail(format!("the Nexus at {at} sent no Usbor list"), &[&nexus]))?;
+        // A Nexus that has just started lists its Usbor a second or two
+        // after it opens its port: wait for one (within the timeout) while
+        // none is listed, and a little while for the one asked for.
+        let named_until = Instant::now() + SETTLE;
+        let listed = shared.wait_for(Some(Instant::now() + url.timeout), None, |st| {
+            let list = st.usbors.as_ref()?;
+            let waiting = match &url.usbor {
+                None => list.is_empty(),
+                Some(s) => !list.contains(s) && (list.is_empty() || Instant::now() < named_until),
+            };
+            (!waiting).then(|| list.clone())
+        });
+        let usbors = match listed {
+            Ok(l) => l,
+            Err(WaitErr::Fatal(why)) => return Err(fail(why, &[&nexus])),
+            Err(_) => match shared.lock().usbors.clone() {
+                Some(l) => l,
+                None => return Err(fail(format!("the Nexus at {at} sent no Usbor list"), &[&nexus])),
+            },
+        };
         let serial = match &url.usbor {
             Some(s) if usbors.contains(s) => s.clone(),
             Some(s) => {
@@ -204,6 +237,7 @@ impl NexusRobot {
             start: Instant::now(),
             interrupt,
             pinger_stop,
+            in_flight: None,
         })
     }
 
@@ -225,8 +259,86 @@ impl NexusRobot {
     /// Waits for our command `seq` to finish, briefly (after a psx).
     fn settle(&self, seq: i64) {
         let _ = self.shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
-            st.finished.remove(&seq).then_some(())
+            st.finished.remove(&seq).map(|_| ())
         });
+    }
+
+    /// After our command finished: waits until the pod's properties reflect
+    /// it. A real Nexus announces `podCmdFinish` as soon as its Usbor is
+    /// idle, and the Usbor reports the new positions in its next property
+    /// heartbeat, a little later. The Usbor reports what changed within one
+    /// heartbeat period, and the Nexus relays its messages in order, so the
+    /// first `pHb` after the finish carries the command's effect; when none
+    /// comes within a period (plus a margin) nothing changed. Commands that
+    /// cannot change a reported property (`wait`, a move to where a servo
+    /// already is) do not wait. With heartbeats off (`phbi` 255) the pod is
+    /// asked for a full report (`rfPd`).
+    fn await_report(&self, cmd: &Command, phbs_then: u64, finished_at: Instant) -> Result<(), RobotError> {
+        if !self.may_change(cmd) {
+            return Ok(());
+        }
+        let phbi = self.shared.lock().phbi;
+        let until = match heartbeat_period(phbi) {
+            Some(p) => finished_at + p + HEARTBEAT_MARGIN,
+            None => {
+                let before = self.shared.lock().phb_count;
+                let r = self.usbor.call(&[ClientElem::RfPd { pod: self.pod }]);
+                r.and_then(|r| expect_ok(r, "rfPd")).map_err(RobotError::whole)?;
+                return self.await_phb(before, Instant::now() + SETTLE);
+            }
+        };
+        self.await_phb(phbs_then, until)
+    }
+
+    fn await_phb(&self, seen: u64, until: Instant) -> Result<(), RobotError> {
+        match self.shared.wait_for(Some(until), Some(&self.interrupt), |st| {
+            (st.phb_count > seen).then_some(())
+        }) {
+            Ok(()) | Err(WaitErr::Timeout) => Ok(()),
+            Err(WaitErr::Interrupted) => Err(RobotError::whole("interrupted")),
+            Err(WaitErr::Fatal(why)) => Err(RobotError::whole(why)),
+        }
+    }
+
+    /// Whether `cmd` may change a property the pod reports, judged from
+    /// the last values reported (only sure "no" answers count).
+    fn may_change(&self, cmd: &Command) -> bool {
+        let st = self.shared.lock();
+        let known = |tag: PropTag, servo: i64| st.props.get(&(link::tag_index(tag), servo)).copied();
+        let ids = |s: &Servos| -> Vec<i64> {
+            match s {
+                Servos::All => (1..=self.servos as i64).collect(),
+                Servos::List(v) => v.clone(),
+            }
+        };
+        match cmd {
+            Command::Wait { .. } => false,
+            Command::Move { groups, .. } => groups.iter().any(|g| match g.target {
+                Target::To(v) => ids(&g.servos).iter().any(|&n| known(PropTag::Pos, n) != Some(v)),
+                Target::By(0) => false,
+                _ => true,
+            }),
+            Command::Prop {
+                prop,
+                servos,
+                value: Setting::Value(v),
+            } => {
+                let tags: &[PropTag] = match prop {
+                    PropCmd::Maxspd => &[PropTag::Mxsp],
+                    PropCmd::Accel => &[PropTag::Acl],
+                    PropCmd::Decel => &[PropTag::Dcl],
+                    PropCmd::Accdec => &[PropTag::Acl, PropTag::Dcl],
+                    PropCmd::Minpos => &[PropTag::Mnps],
+                    PropCmd::Maxpos => &[PropTag::Mxps],
+                    PropCmd::Initpos => &[PropTag::Ntps],
+                    PropCmd::P0pos => &[PropTag::P0ps],
+                };
+                ids(servos)
+                    .iter()
+                    .any(|&n| tags.iter().any(|&t| known(t, n) != Some(*v)))
+            }
+            _ => true,
+        }
     }
 
     fn stop_running(&self, seq: i64) {
@@ -234,7 +346,7 @@ impl NexusRobot {
             let _ = self.shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
                 let done = st.finished.remove(&seq);
                 st.psx.clear();
-                done.then_some(())
+                done.map(|_| ())
             });
         }
         self.ack_flush();
@@ -297,9 +409,17 @@ fn script_error(cmd: &Command, text: &str, e: &ScriptErr) -> RobotError {
     }
 }
 
-impl Robot for NexusRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
-        let text = cmd.to_string();
+/// Why a pod command failed.
+enum Failure {
+    /// The Nexus (or its Usbor) refused it: a script error.
+    Refused(ScriptErr),
+    Other(RobotError),
+}
+
+impl NexusRobot {
+    /// Runs `text` as one quick script and waits until it has finished and
+    /// the pod has reported its effect (`cmd`, when known, says which).
+    fn run_quick(&mut self, text: &str, cmd: Option<&Command>) -> Result<(), Failure> {
         let seq = self.next_seq();
         {
             let mut st = self.shared.lock();
@@ -310,49 +430,79 @@ impl Robot for NexusRobot {
             pod: self.pod,
             seq,
             script_name: "rsx".into(),
-            text: text.clone(),
+            text: text.to_string(),
         });
-        let mut reply = self
-            .usbor
-            .call(std::slice::from_ref(&req))
-            .map_err(RobotError::whole)?;
+        let other = |e: String| Failure::Other(RobotError::whole(e));
+        let mut reply = self.usbor.call(std::slice::from_ref(&req)).map_err(other)?;
         if matches!(&reply, Reply::Err(e) if e.ern == codes::RESYNC) {
             // The Nexus still holds an exception for us: acknowledge, retry once.
             self.ack_flush();
-            reply = self.usbor.call(&[req]).map_err(RobotError::whole)?;
+            reply = self.usbor.call(&[req]).map_err(other)?;
         }
         if let Reply::Err(e) = reply {
-            return Err(RobotError::whole(format!(
+            return Err(other(format!(
                 "the Nexus refused `{text}`: error {}: {}",
                 e.ern,
                 reply_text(&e)
             )));
         }
+        self.in_flight = Some(seq);
         let outcome = self.shared.wait_for(None, Some(&self.interrupt), |st| {
             if let Some(p) = st.psx.pop_front() {
                 return Some(Err(p));
             }
-            st.finished.remove(&seq).then_some(Ok(()))
+            st.finished.remove(&seq).map(Ok)
         });
-        match outcome {
-            Ok(Ok(())) => Ok(()),
+        let r = match outcome {
+            Ok(Ok((phbs, at))) => {
+                self.in_flight = None;
+                let report = match cmd {
+                    Some(c) => self.await_report(c, phbs, at),
+                    None => self.await_report(&Command::Restart, phbs, at),
+                };
+                report.map_err(Failure::Other)
+            }
             Ok(Err(psx)) => {
                 self.ack_flush();
                 self.settle(seq);
                 Err(match psx {
-                    PsxKind::Err(e) => script_error(cmd, &text, &e),
+                    PsxKind::Err(e) => Failure::Refused(e),
                     PsxKind::Stopped { stopper } => {
-                        RobotError::whole(format!("`{text}` was stopped on the Nexus (by {stopper})"))
+                        other(format!("`{text}` was stopped on the Nexus (by {stopper})"))
                     }
                 })
             }
             Err(WaitErr::Interrupted) => {
                 self.stop_running(seq);
-                Err(RobotError::whole("interrupted"))
+                Err(other("interrupted".into()))
             }
-            Err(WaitErr::Fatal(why)) => Err(RobotError::whole(why)),
-            Err(WaitErr::Timeout) => Err(RobotError::whole("timed out")),
-        }
+            Err(WaitErr::Fatal(why)) => Err(other(why)),
+            Err(WaitErr::Timeout) => Err(other("timed out".into())),
+        };
+        self.in_flight = None;
+        r
+    }
+}
+
+impl Robot for NexusRobot {
+    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+        let text = cmd.to_string();
+        self.run_quick(&text, Some(cmd)).map_err(|f| match f {
+            Failure::Refused(e) => script_error(cmd, &text, &e),
+            Failure::Other(e) => e,
+        })
+    }
+
+    /// Plain Rascal goes to the Nexus as typed, and its Usbor judges it.
+    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
+        self.run_quick(text, parsed.ok()).map_err(|f| match f {
+            Failure::Refused(e) => NativeError::Device(Refusal {
+                code: e.ern,
+                ersp: usize::try_from(e.at.start).unwrap_or(0),
+                ert: e.ert.filter(|t| !t.is_empty()),
+            }),
+            Failure::Other(e) => NativeError::Robot(e),
+        })
     }
 
     fn pos(&mut self, servo: i64) -> Result<i64, String> {
@@ -398,8 +548,11 @@ impl Robot for NexusRobot {
         }
     }
 
+    /// Stops our pod command if one may still run. After Ctrl-C the
+    /// command has been stopped already (`stp`, then `ackFlush`), so no
+    /// second `stp` goes out, as with the Nexway.
     fn stop(&mut self) {
-        if self.shared.lock().fatal.is_none() {
+        if self.in_flight.take().is_some() && self.shared.lock().fatal.is_none() {
             let _ = self.usbor.call(&[ClientElem::Stp { pod: self.pod }]);
         }
     }

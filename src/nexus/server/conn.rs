@@ -239,7 +239,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     let (kind, my_name) = match &req {
         OpenReq::Nexus { my_name } => (OpenKind::Nexus, my_name),
         OpenReq::Usbor { my_name, usbor_name } => {
-            if *usbor_name != c.hub.usbor.serial {
+            if *usbor_name != c.hub.usbor.serial || !c.hub.usbor_listed() {
                 return fail_open(c, id, codes::UNKNOWN_USBOR, Some(usbor_name.clone()));
             }
             (OpenKind::Usbor, my_name)

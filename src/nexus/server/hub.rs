@@ -92,10 +92,17 @@ pub struct Usbor {
     pub intervals: Mutex<Intervals>,
 }
 
+/// How long a connection's "Init Rep" stays listed after its `open`: the
+/// real Nexus drops it a moment later (0.1 to 2 s), so the `nHb` that
+/// answers the client's first `refreshNexus` still lists it.
+const INIT_REP_LINGER: Duration = Duration::from_millis(500);
+
 #[derive(Default)]
 struct Registry {
     name_counts: HashMap<String, u64>,
-    reps: BTreeMap<u64, String>,
+    /// (connection, 0 = its Init Rep / 1 = the rep it became) -> name, and
+    /// when an Init Rep that has been replaced leaves the list.
+    reps: BTreeMap<(u64, u8), (String, Option<Instant>)>,
     rep_mod: i64,
     next_conn: u64,
     open: usize,
@@ -123,6 +130,7 @@ impl Hub {
                 Arc::clone(&clients),
                 start,
                 cfg.time_scale,
+                cfg.late_heartbeat,
             )));
         }
         let cfnm = if cfg.custom_pod {
@@ -167,6 +175,11 @@ impl Hub {
         tokio::spawn(heartbeats(Arc::clone(self)));
     }
 
+    /// Whether the Usbor is listed yet (see [`ServerConfig::usbor_delay`]).
+    pub fn usbor_listed(&self) -> bool {
+        self.start.elapsed() >= self.cfg.usbor_delay
+    }
+
     /// Device time (`ubt`, 10 ms ticks, wrapping at 65536).
     pub fn ubt(&self) -> i64 {
         ((self.start.elapsed().as_millis() / 10) % 65536) as i64
@@ -181,7 +194,7 @@ impl Hub {
         r.open += 1;
         r.next_conn += 1;
         let id = r.next_conn;
-        r.reps.insert(id, format!("Init Rep for {host}"));
+        r.reps.insert((id, 0), (format!("Init Rep for {host}"), None));
         r.rep_mod += 1;
         Some(id)
     }
@@ -189,7 +202,9 @@ impl Hub {
     pub fn disconnect(&self, conn: u64) {
         let mut r = lock(&self.reg);
         r.open = r.open.saturating_sub(1);
-        if r.reps.remove(&conn).is_some() {
+        let before = r.reps.len();
+        r.reps.retain(|(c, _), _| *c != conn);
+        if r.reps.len() != before {
             r.rep_mod += 1;
         }
     }
@@ -205,14 +220,24 @@ impl Hub {
 
     pub fn set_rep(&self, conn: u64, desc: String) {
         let mut r = lock(&self.reg);
-        r.reps.insert(conn, desc);
+        let gone = Instant::now() + INIT_REP_LINGER;
+        if let Some((_, until)) = r.reps.get_mut(&(conn, 0)) {
+            until.get_or_insert(gone);
+        }
+        r.reps.insert((conn, 1), (desc, None));
         r.rep_mod += 1;
     }
 
     /// The rep list and its modification counter.
     pub fn reps(&self) -> (i64, Vec<String>) {
-        let r = lock(&self.reg);
-        (r.rep_mod, r.reps.values().cloned().collect())
+        let mut r = lock(&self.reg);
+        let now = Instant::now();
+        let before = r.reps.len();
+        r.reps.retain(|_, (_, until)| until.is_none_or(|t| now < t));
+        if r.reps.len() != before {
+            r.rep_mod += 1;
+        }
+        (r.rep_mod, r.reps.values().map(|(n, _)| n.clone()).collect())
     }
 
     pub fn uhb(&self) -> String {

@@ -52,6 +52,13 @@ pub struct ServerConfig {
     pub log_events: bool,
     /// Most connections served at once.
     pub max_conns: usize,
+    /// Send the property heartbeat that reports a finished motion this long
+    /// after `podCmdFinish`, as a real Nexus does (its Usbor reports the
+    /// positions after the Nexus has announced the finish); `None`: before.
+    pub late_heartbeat: Option<std::time::Duration>,
+    /// List the Usbor only this long after the port opens (a real Nexus
+    /// finds its Usbor 1–2 s after it starts listening).
+    pub usbor_delay: std::time::Duration,
 }
 
 impl Default for ServerConfig {
@@ -66,6 +73,8 @@ impl Default for ServerConfig {
             log_wire: false,
             log_events: false,
             max_conns: 64,
+            late_heartbeat: None,
+            usbor_delay: std::time::Duration::ZERO,
         }
     }
 }
@@ -123,9 +132,21 @@ pub fn serve(cfg: ServerConfig) -> Result<(), String> {
     })
 }
 
+/// What `rsx nexus` was asked for on the command line.
+#[derive(Clone, Debug, Default)]
+pub struct CliOptions {
+    pub listen: String,
+    pub pod: Option<std::path::PathBuf>,
+    pub pods: usize,
+    pub serial: String,
+    pub log: bool,
+    pub late_heartbeat_ms: Option<u64>,
+    pub usbor_delay_ms: u64,
+}
+
 /// `rsx nexus`: builds the configuration, runs the server; exit code.
-pub fn run_cli(listen: String, pod: Option<&std::path::Path>, pods: usize, serial: String, log: bool) -> i32 {
-    let config = match pod {
+pub fn run_cli(o: CliOptions) -> i32 {
+    let config = match &o.pod {
         Some(p) => match crate::robot::config::load_pod(p) {
             Ok(c) => c,
             Err(e) => {
@@ -135,18 +156,20 @@ pub fn run_cli(listen: String, pod: Option<&std::path::Path>, pods: usize, seria
         },
         None => PodConfig::classic(),
     };
-    if serial.is_empty() || serial.chars().any(|c| c == '"' || c.is_control()) {
+    if o.serial.is_empty() || o.serial.chars().any(|c| c == '"' || c.is_control()) {
         eprintln!("error: the serial number must be plain text");
         return crate::run::EXIT_USAGE;
     }
     let cfg = ServerConfig {
-        listen,
-        custom_pod: pod.is_some(),
+        listen: o.listen,
+        custom_pod: o.pod.is_some(),
         pod: config,
-        pods,
-        serial,
-        log_wire: log,
+        pods: o.pods,
+        serial: o.serial,
+        log_wire: o.log,
         log_events: true,
+        late_heartbeat: o.late_heartbeat_ms.map(std::time::Duration::from_millis),
+        usbor_delay: std::time::Duration::from_millis(o.usbor_delay_ms),
         ..ServerConfig::default()
     };
     match serve(cfg) {

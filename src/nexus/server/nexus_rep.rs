@@ -21,7 +21,8 @@ pub struct NexusConn {
     seen_reps: i64,
 }
 
-/// The Usbor and camera lists never change in this server.
+/// The camera list never changes in this server; the Usbor list changes
+/// once, when the Usbor appears ([`Hub::usbor_listed`]).
 const LIST_MOD: i64 = 1;
 
 impl NexusConn {
@@ -40,8 +41,13 @@ impl NexusConn {
     pub fn nhb(&mut self, hub: &Hub, full: bool) -> String {
         let (rep_mod, reps) = hub.reps();
         let mut h = NHb::default();
-        if full || self.seen_usbors != LIST_MOD {
-            h.usbors = Some(vec![hub.usbor.serial.clone()]);
+        let (usbor_mod, usbors) = if hub.usbor_listed() {
+            (LIST_MOD + 1, vec![hub.usbor.serial.clone()])
+        } else {
+            (LIST_MOD, Vec::new())
+        };
+        if full || self.seen_usbors != usbor_mod {
+            h.usbors = Some(usbors);
         }
         if full || self.seen_cams != LIST_MOD {
             h.cams = Some(Vec::new());
@@ -49,7 +55,7 @@ impl NexusConn {
         if full || self.seen_reps != rep_mod {
             h.reps = Some(reps);
         }
-        self.seen_usbors = LIST_MOD;
+        self.seen_usbors = usbor_mod;
         self.seen_cams = LIST_MOD;
         self.seen_reps = rep_mod;
         server_msg::one(ServerElem::NHb(h))

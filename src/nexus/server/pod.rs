@@ -116,6 +116,9 @@ struct State {
     wait_mod: i64,
     wait_count: i64,
     act: Act,
+    /// Late-heartbeat mode: a motion has ended and its property heartbeat
+    /// waits until the pod command's `podCmdFinish` has gone out.
+    phb_held: bool,
 }
 
 pub struct PodCtl {
@@ -126,6 +129,9 @@ pub struct PodCtl {
     events: watch::Sender<u64>,
     start: Instant,
     time_scale: f64,
+    /// Send the heartbeat that reports a finished motion this long after
+    /// `podCmdFinish` (as a real Usbor does) instead of before it.
+    late_phb: Option<Duration>,
 }
 
 /// Why a step of a running command did not complete.
@@ -134,7 +140,14 @@ enum Halt {
 }
 
 impl PodCtl {
-    pub fn new(id: i64, config: PodConfig, clients: Clients, start: Instant, time_scale: f64) -> PodCtl {
+    pub fn new(
+        id: i64,
+        config: PodConfig,
+        clients: Clients,
+        start: Instant,
+        time_scale: f64,
+        late_phb: Option<Duration>,
+    ) -> PodCtl {
         PodCtl {
             id,
             clients,
@@ -149,11 +162,13 @@ impl PodCtl {
                 wait_mod: 1,
                 wait_count: 0,
                 act: Act::idle(),
+                phb_held: false,
             }),
             wake: Notify::new(),
             events: watch::channel(0).0,
             start,
             time_scale: if time_scale > 0.0 { time_scale } else { 1.0 },
+            late_phb,
         }
     }
 
@@ -266,9 +281,16 @@ impl PodCtl {
         (p.unwrap_or_default(), s)
     }
 
-    /// A periodic property heartbeat: sent when something changed.
+    /// A periodic property heartbeat: sent when something changed. In
+    /// late-heartbeat mode a motion that has ended is reported only after
+    /// its pod command's `podCmdFinish`.
     pub fn heartbeat(&self, ubt: i64) {
         let mut st = self.st();
+        if self.late_phb.is_some()
+            && (st.phb_held || st.dev.remaining(Instant::now()) == Some(Duration::ZERO))
+        {
+            return;
+        }
         self.send_phb(&mut st, ubt);
     }
 
@@ -325,6 +347,8 @@ impl PodCtl {
         let mut st = self.st();
         if st.running.is_some() {
             st.dev.pause(Instant::now());
+            // The device reports its pause flag at once.
+            self.send_phb(&mut st, self.ubt());
         }
         drop(st);
         self.bump();
@@ -332,7 +356,10 @@ impl PodCtl {
 
     /// `upse`: always forwarded.
     pub fn unpause(&self) {
-        self.st().dev.unpause(Instant::now());
+        let mut st = self.st();
+        st.dev.unpause(Instant::now());
+        self.send_phb(&mut st, self.ubt());
+        drop(st);
         self.bump();
     }
 
@@ -348,20 +375,26 @@ impl PodCtl {
     /// The Scripter: runs queued pod commands one at a time, forever.
     pub async fn scripter(self: Arc<Self>) {
         let mut events = self.events.subscribe();
+        let mut finishing = false;
         loop {
-            let job = self.pick();
+            let job = self.advance(finishing);
+            finishing = job.is_some();
             let Some(job) = job else {
                 self.wake.notified().await;
                 continue;
             };
             self.run_job(job, &mut events).await;
-            self.finish();
         }
     }
 
-    /// The next job, round-robin over the clients; announces it.
-    fn pick(&self) -> Option<(JobKind, Arc<str>)> {
+    /// Ends the running pod command (when `finishing`) and starts the next
+    /// job, round-robin over the clients, in one `pss` as the Nexus does:
+    /// `podCmdFinish` then `podCmdStart` with no activity change between
+    /// two commands, `act` idle or working otherwise.
+    fn advance(self: &Arc<Self>, finishing: bool) -> Option<(JobKind, Arc<str>)> {
         let mut st = self.st();
+        let done = if finishing { st.running.take() } else { None };
+        let mut next = None;
         let n = st.queues.len();
         for k in 0..n {
             let i = (st.rr + k) % n;
@@ -370,53 +403,69 @@ impl PodCtl {
             };
             st.queues[i].bytes = st.queues[i].bytes.saturating_sub(job.kind.bytes());
             st.rr = i + 1;
-            let rep = Arc::clone(&job.peer.rep);
-            broadcast(
-                &self.clients,
-                &self.pss(Pss {
-                    start: Some(CmdRef {
-                        pod_cmd_mod: None,
-                        rep_name: rep.to_string(),
-                        seq: job.seq,
-                    }),
-                    act: Some(Act::working()),
-                    ..Pss::default()
-                }),
-            );
-            st.act = Act::working();
-            st.running = Some(Running {
-                rep: Arc::clone(&rep),
-                seq: job.seq,
-                peer: job.peer,
-                stopping: false,
-                curr: None,
-                acks: Vec::new(),
-            });
-            return Some((job.kind, rep));
+            next = Some(job);
+            break;
         }
-        None
+        if done.is_none() && next.is_none() {
+            return None;
+        }
+        let mut p = Pss::default();
+        if let Some(r) = &done {
+            p.finish = Some(CmdRef {
+                pod_cmd_mod: None,
+                rep_name: r.rep.to_string(),
+                seq: r.seq,
+            });
+            st.wait_count = 0;
+        }
+        if let Some(job) = &next {
+            p.start = Some(CmdRef {
+                pod_cmd_mod: None,
+                rep_name: job.peer.rep.to_string(),
+                seq: job.seq,
+            });
+        }
+        let act = match (&done, &next) {
+            (Some(_), None) => Some(Act::idle()),
+            (None, Some(_)) => Some(Act::working()),
+            _ => None,
+        };
+        if let Some(a) = &act {
+            st.act = a.clone();
+        }
+        p.act = act;
+        broadcast(&self.clients, &self.pss(p));
+        if let Some(r) = done {
+            for a in r.acks {
+                let _ = a.send(());
+            }
+        }
+        if st.phb_held {
+            self.send_late_phb();
+        }
+        let job = next?;
+        let rep = Arc::clone(&job.peer.rep);
+        st.running = Some(Running {
+            rep: Arc::clone(&rep),
+            seq: job.seq,
+            peer: job.peer,
+            stopping: false,
+            curr: None,
+            acks: Vec::new(),
+        });
+        Some((job.kind, rep))
     }
 
-    fn finish(&self) {
-        let mut st = self.st();
-        let Some(r) = st.running.take() else { return };
-        st.act = Act::idle();
-        st.wait_count = 0;
-        broadcast(
-            &self.clients,
-            &self.pss(Pss {
-                finish: Some(CmdRef {
-                    pod_cmd_mod: None,
-                    rep_name: r.rep.to_string(),
-                    seq: r.seq,
-                }),
-                act: Some(Act::idle()),
-                ..Pss::default()
-            }),
-        );
-        for a in r.acks {
-            let _ = a.send(());
-        }
+    /// The held heartbeat, a little after `podCmdFinish`.
+    fn send_late_phb(self: &Arc<Self>) {
+        let delay = self.late_phb.unwrap_or_default();
+        let me = Arc::clone(self);
+        tokio::spawn(async move {
+            tokio::time::sleep(delay).await;
+            let mut st = me.st();
+            st.phb_held = false;
+            me.send_phb(&mut st, me.ubt());
+        });
     }
 
     fn set_slot(&self, st: &mut State, quick: bool, name: String, text: &str, rep: &str) {
@@ -536,6 +585,7 @@ impl PodCtl {
                                 return Ok(());
                             }
                             Ok(ms) => {
+                                st.phb_held = false;
                                 st.dev.start_motion(from, self.scaled(ms), Instant::now());
                                 let pos = at(c.whole());
                                 if let Some(r) = st.running.as_mut() {
@@ -554,9 +604,13 @@ impl PodCtl {
                     self.wait_motion(ev).await?;
                     let mut st = self.st();
                     st.dev.finish_motion();
-                    self.send_phb(&mut st, self.ubt());
+                    if self.late_phb.is_some() {
+                        st.phb_held = true;
+                    } else {
+                        self.send_phb(&mut st, self.ubt());
+                    }
                 }
-                Step::Wait { cmd, tenths } => {
+                Step::Wait { cmd, tenths, ms } => {
                     let c = &exec.script().cmds[cmd];
                     {
                         let mut st = self.st();
@@ -578,7 +632,7 @@ impl PodCtl {
                             }),
                         );
                     }
-                    let d = self.scaled((tenths as u64).saturating_mul(100));
+                    let d = self.scaled(ms);
                     let r = self.sleep(d, ev).await;
                     self.st().wait_count = 0;
                     r?;
@@ -645,9 +699,12 @@ impl PodCtl {
             ert: e.token,
             err_msg: Some(codes::text(e.code).to_string()),
         };
+        // The Nexus repeats the command it last reported before the error.
+        let curr = st.running.as_ref().and_then(|r| r.curr.clone());
         broadcast(
             &self.clients,
             &self.pss(Pss {
+                curr,
                 err: Some(err.clone()),
                 ..Pss::default()
             }),

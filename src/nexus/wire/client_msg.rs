@@ -170,8 +170,9 @@ pub fn parse(frame: &str) -> Incoming {
     inc
 }
 
+/// An integer attribute; a malformed one is 101 at the value.
 fn int(a: &Attr) -> Result<i64, ProtoError> {
-    int_at(&a.value, a.end)
+    int_at(&a.value, a.value_pos)
 }
 
 fn childless(e: &Elem) -> Result<(), ProtoError> {
@@ -270,7 +271,7 @@ fn elem(e: &Elem) -> Result<ClientElem, ProtoError> {
         },
         "ping" | "pong" => {
             let a = attrs_only(e, &["time"])?[0];
-            let time = long_at(&a.value, a.end)?;
+            let time = long_at(&a.value, a.value_pos)?;
             if e.name == "ping" {
                 ClientElem::Ping { time }
             } else {

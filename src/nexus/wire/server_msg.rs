@@ -1019,7 +1019,9 @@ pub fn err(id: i64, ern: i64, ermp: i64, ert: Option<String>, err_msg: Option<St
 
 /// An error reply built from a protocol error (`errMsg` with the token).
 pub fn proto_err(id: i64, e: &ProtoError) -> String {
-    err(id, e.code, e.pos, e.token.clone(), Some(e.message()))
+    // An empty token is left out of `ert` (but still ends errMsg: "... - ").
+    let ert = e.token.clone().filter(|t| !t.is_empty());
+    err(id, e.code, e.pos, ert, Some(e.message()))
 }
 
 /// One message holding one element.

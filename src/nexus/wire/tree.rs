@@ -55,6 +55,10 @@ pub struct Attr {
     pub value: String,
     /// Position of the closing quote.
     pub end: usize,
+    /// Where the Nexus says a malformed value is (`ermp` of a bad number):
+    /// the first character of the value, or 0 when the value is empty or
+    /// holds an entity (the real parser loses the position then).
+    pub value_pos: usize,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -206,11 +210,17 @@ fn start_tag_rest(lx: &mut Lex<'_>, e: &mut Elem) -> Result<bool, ProtoError> {
                 };
                 let end = lx.pos;
                 lx.bump();
+                let value_pos = if raw.is_empty() || raw.contains('&') {
+                    0
+                } else {
+                    vpos
+                };
                 let attr = Attr {
                     name: t.to_string(),
                     pos,
                     value: decode(raw, vpos)?,
                     end,
+                    value_pos,
                 };
                 e.attrs.push(attr);
             }
