@@ -91,7 +91,10 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
         let path = entry?.path();
         if path.is_dir() {
             walk(&path, out)?;
-        } else if path.extension().is_some_and(|e| e == "rsx") || is_scenario_case(&path) {
+        } else if path.extension().is_some_and(|e| e == "rsx")
+            || is_scenario_case(&path)
+            || is_plain_case(&path)
+        {
             out.push(path);
         }
     }
@@ -151,13 +154,22 @@ fn is_scenario_case(path: &Path) -> bool {
             .unwrap_or(false)
 }
 
+/// A plain-Rascal case: a `NAME.rbxScript`, or a `NAME.rbx` with no
+/// `NAME.rsx` beside it (beside one, `NAME.rbx` is that program's
+/// expected emitted Rascal). Its emitted Rascal is not compared (the case
+/// file is where it would go): `NAME.trace` pins its commands.
+fn is_plain_case(path: &Path) -> bool {
+    crate::rascal::file::is_pod_script_path(path)
+        || (crate::rascal::file::is_plain_path(path) && !sibling(path, "rsx").exists())
+}
+
 fn sibling(path: &Path, ext: &str) -> PathBuf {
     path.with_extension(ext)
 }
 
 /// Runs one case in-process and returns what it produced.
 pub fn run_case(path: &Path) -> Result<Outcome, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    let text = Program::load(path)?.text;
     let args = header_args(&text);
     let want_trace = args.iter().any(|a| a == "--trace") || sibling(path, "trace").exists();
     let name = path
@@ -297,7 +309,11 @@ pub fn check_case(path: &Path, bless: bool) -> CaseResult {
                 ("trace", &o.trace),
                 ("exit", &exit),
             ];
+            let plain = is_plain_case(path);
             for (ext, actual) in files {
+                if plain && ext == "rbx" {
+                    continue;
+                }
                 let file = sibling(path, ext);
                 if bless {
                     let keep = file.exists() || !actual.is_empty();

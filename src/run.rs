@@ -64,6 +64,9 @@ pub struct RunOptions {
     /// Put the simulated robot in the built-in arena when no `--world` is
     /// given (set when the program imports `world`).
     pub arena: bool,
+    /// Run the file as plain Rascal, with the Robix host rules (`--rascal`;
+    /// `.rbx` and `.rbxScript` files always are).
+    pub rascal: bool,
 }
 
 /// A program's text and where it came from.
@@ -77,12 +80,27 @@ impl Program {
     /// Reads a program file; the error is a message for the user.
     pub fn load(path: &Path) -> Result<Program, String> {
         let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let text = String::from_utf8(bytes).map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
+        let mut text =
+            String::from_utf8(bytes).map_err(|_| format!("{} is not UTF-8 text", path.display()))?;
+        if crate::rascal::file::is_pod_script_path(path) {
+            text = crate::rascal::file::read_pod_script(&text)
+                .map_err(|e| format!("cannot read {} as a Robix pod script: {e}", path.display()))?
+                .text;
+        }
         Ok(Program {
             name: path.display().to_string(),
             path: Some(path.to_path_buf()),
             text,
         })
+    }
+
+    /// Whether it runs as plain Rascal (`.rbx`, `.rbxScript`, `--rascal`).
+    pub fn is_plain(&self, opts: &RunOptions) -> bool {
+        opts.rascal
+            || self
+                .path
+                .as_deref()
+                .is_some_and(crate::rascal::file::is_plain_path)
     }
 }
 
@@ -175,6 +193,9 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
 
 /// Parses, resolves and runs one program. Returns the exit code.
 pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i32 {
+    if program.is_plain(opts) {
+        return crate::rascal::plain::run_program(program, opts, sinks);
+    }
     let Loaded {
         sources,
         resolver,
@@ -245,6 +266,13 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
 pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
     let mut code = EXIT_OK;
     for program in programs {
+        if program.is_plain(&RunOptions::default()) {
+            if let Err(e) = crate::rascal::plain::check_program(program, PodConfig::classic()) {
+                render(&e.0, &[e.1], &mut sinks);
+                code = EXIT_ERROR;
+            }
+            continue;
+        }
         if let Err(r) = load_program(program) {
             render(&r.sources, &r.diags, &mut sinks);
             code = EXIT_ERROR;

@@ -53,6 +53,9 @@ pub struct CommonArgs {
     /// Broadcast a `position` report every MS of robot time
     #[arg(long, value_name = "MS")]
     pub report_every: Option<i64>,
+    /// Run the file as plain Rascal with the Robix host rules (as .rbx files are)
+    #[arg(long)]
+    pub rascal: bool,
 }
 
 impl CommonArgs {
@@ -71,6 +74,7 @@ impl CommonArgs {
             interrupt: None,
             args: Vec::new(),
             arena: false,
+            rascal: self.rascal,
         }
     }
 }

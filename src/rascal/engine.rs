@@ -20,7 +20,22 @@ use super::script::{Kind, Script, Span};
 pub struct ScriptError {
     pub code: i64,
     pub token: Option<String>,
+    /// Where the Nexus says the error is.
     pub span: Span,
+    /// Where it really is: the same, except for a `wait` argument, which
+    /// the Nexus places beyond it (it counts the column twice).
+    pub at: Span,
+}
+
+impl ScriptError {
+    pub fn new(code: i64, token: Option<String>, span: Span) -> ScriptError {
+        ScriptError {
+            code,
+            token,
+            span,
+            at: span,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -29,7 +44,8 @@ pub enum Step {
     Native { cmd: usize },
     /// Sleep `ms` milliseconds after motion has finished: `wait N` is
     /// N × 100 ms computed in a Java `int`, so it wraps (`wait 42949673`
-    /// sleeps 4 ms); `tenths` is N as the Nexus reports it (`waitCount`).
+    /// sleeps 4 ms); `tenths` is what the Nexus reports as `waitCount`,
+    /// ms / 100 (N, unless it wrapped).
     Wait { cmd: usize, tenths: i64, ms: u64 },
     /// The pod command fails here.
     Error(ScriptError),
@@ -56,13 +72,16 @@ pub struct Exec {
     /// command is a single macro call (`runMainMacro`).
     top: Option<(usize, usize)>,
     frames: Vec<Frame>,
+    /// Run a macro repeated forever just once (`rsx check` walks a script
+    /// without running it for ever).
+    forever_once: bool,
 }
 
 /// How many commands one call of [`Exec::step`] may walk past.
 const SLICE: usize = 10_000;
 
 fn err(code: i64, token: Option<String>, span: Span) -> Step {
-    Step::Error(ScriptError { code, token, span })
+    Step::Error(ScriptError::new(code, token, span))
 }
 
 impl Exec {
@@ -88,23 +107,25 @@ impl Exec {
             script,
             top: Some((first, end.max(first))),
             frames: Vec::new(),
+            forever_once: false,
         }
     }
 
     /// `runMainMacro(name, n)`; unknown names are 104 with the name as token.
     pub fn call(script: Arc<Script>, name: &str, iters: i64) -> Result<Exec, ScriptError> {
         let Some(body) = script.find_macro(name) else {
-            return Err(ScriptError {
-                code: codes::NOT_RECOGNIZED,
-                token: Some(name.to_string()),
-                // The Nexus reports no extent for the name (endPos 0).
-                span: Span {
-                    start: 0,
-                    end: 0,
-                    line: 0,
-                    column: 0,
-                },
-            });
+            // The Nexus reports no extent for the name (endPos 0).
+            let nowhere = Span {
+                start: 0,
+                end: 0,
+                line: 0,
+                column: 0,
+            };
+            return Err(ScriptError::new(
+                codes::NOT_RECOGNIZED,
+                Some(name.to_string()),
+                nowhere,
+            ));
         };
         Ok(Exec {
             script,
@@ -115,7 +136,17 @@ impl Exec {
                 left: (iters > 0).then_some(iters),
                 name: name.to_string(),
             }],
+            forever_once: false,
         })
+    }
+
+    /// Macros repeated forever run once (for checking a script).
+    pub fn forever_once(mut self) -> Exec {
+        self.forever_once = true;
+        if let Some(f) = self.frames.first_mut() {
+            f.left.get_or_insert(1);
+        }
+        self
     }
 
     pub fn script(&self) -> &Arc<Script> {
@@ -194,10 +225,15 @@ impl Exec {
                 let Some(body) = script.find_macro(name) else {
                     return tok(codes::NOT_RECOGNIZED);
                 };
+                let left = if *iters > 0 || self.forever_once {
+                    Some((*iters).max(1))
+                } else {
+                    None
+                };
                 self.frames.push(Frame {
                     body,
                     pc: body,
-                    left: (*iters > 0).then_some(*iters),
+                    left,
                     name: name.clone(),
                 });
                 None
@@ -205,17 +241,18 @@ impl Exec {
             Kind::Wait { arg, arg_off } => match wait_ms(arg) {
                 Some(ms) => Some(Step::Wait {
                     cmd: i,
-                    tenths: parse_int(arg).unwrap_or(0),
+                    tenths: (ms / 100) as i64,
                     ms,
                 }),
                 // A bare `wait`: the whole command, with an empty token.
                 None if arg.is_empty() => Some(err(codes::NUMBER_INVALID, Some(String::new()), c.whole())),
-                None => Some(err(
-                    codes::NUMBER_INVALID,
-                    Some(arg.clone()),
+                None => Some(Step::Error(ScriptError {
+                    code: codes::NUMBER_INVALID,
+                    token: Some(arg.clone()),
                     // The Nexus adds the column twice here.
-                    c.token(c.col + arg_off, len16(arg)),
-                )),
+                    span: c.token(c.col + arg_off, len16(arg)),
+                    at: c.token(*arg_off, len16(arg)),
+                })),
             },
             Kind::Pause => Some(err(codes::PAUSE, Some(String::new()), c.whole())),
             Kind::Native => Some(Step::Native { cmd: i }),
@@ -231,6 +268,12 @@ impl Exec {
 pub fn wait_ms(arg: &str) -> Option<u64> {
     let n = i32::try_from(parse_int(arg)?).ok()?;
     u64::try_from(n.wrapping_mul(100)).ok()
+}
+
+/// A firmware refusal of native command `cmd` as the Nexus reports it.
+pub fn firmware_error(script: &Script, cmd: usize, r: &crate::robot::Refusal) -> ScriptError {
+    let (span, token) = firmware_span(script, cmd, r.ersp, r.ert.as_deref());
+    ScriptError::new(r.code, token, span)
 }
 
 /// The position of a firmware error inside command `cmd`: offset `ersp`
@@ -332,7 +375,7 @@ mod tests {
         assert_eq!(quick("wait +").0, ["WAIT 0 0"]);
         // Robix's wait range: N × 100 ms in a Java int.
         assert_eq!(quick("wait 21474836").0, ["WAIT 21474836 2147483600"]);
-        assert_eq!(quick("wait 42949673").0, ["WAIT 42949673 4"]);
+        assert_eq!(quick("wait 42949673").0, ["WAIT 0 4"]);
         for bad in [
             "wait 21474837",
             "wait 42949672",

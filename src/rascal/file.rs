@@ -146,7 +146,9 @@ impl<'a> Cur<'a> {
 }
 
 fn first_char(s: &str) -> String {
-    s.chars().next().map_or_else(|| "end of file".to_string(), String::from)
+    s.chars()
+        .next()
+        .map_or_else(|| "end of file".to_string(), String::from)
 }
 
 /// Decodes the five XML entities (and, for the `java.beans` form,
@@ -158,7 +160,10 @@ fn decode(raw: &str, numeric: bool) -> Result<String, String> {
         out.push_str(&rest[..i]);
         let after = &rest[i..];
         let Some(semi) = after.find(';') else {
-            return Err(format!("invalid XML escape `{}`", after.chars().take(12).collect::<String>()));
+            return Err(format!(
+                "invalid XML escape `{}`",
+                after.chars().take(12).collect::<String>()
+            ));
         };
         let ent = &after[..=semi];
         let c = match ent {
@@ -170,7 +175,9 @@ fn decode(raw: &str, numeric: bool) -> Result<String, String> {
             _ if numeric && ent.starts_with("&#x") => u32::from_str_radix(&ent[3..ent.len() - 1], 16)
                 .ok()
                 .and_then(char::from_u32),
-            _ if numeric && ent.starts_with("&#") => ent[2..ent.len() - 1].parse().ok().and_then(char::from_u32),
+            _ if numeric && ent.starts_with("&#") => {
+                ent[2..ent.len() - 1].parse().ok().and_then(char::from_u32)
+            }
             _ => None,
         };
         match c {
@@ -212,7 +219,10 @@ pub fn read_pod_script(src: &str) -> Result<PodScript, String> {
             return Ok(script);
         }
         if !c.eat("<") {
-            return Err(format!("unexpected text `{}` in <podScript>", first_char(c.rest())));
+            return Err(format!(
+                "unexpected text `{}` in <podScript>",
+                first_char(c.rest())
+            ));
         }
         let tag = c.name().to_string();
         let empty = c.rest().trim_start().starts_with("/>");
@@ -281,14 +291,22 @@ mod tests {
 
     #[test]
     fn tolerant_where_robix_is() {
-        assert_eq!(text("<podScript><text>a</text><name>n</name></podScript> junk").unwrap(), "a");
-        assert_eq!(text("<!--a--><!--b-->  <podScript   version = \"2\" ><text>a</text></podScript>").unwrap(), "a");
+        assert_eq!(
+            text("<podScript><text>a</text><name>n</name></podScript> junk").unwrap(),
+            "a"
+        );
+        assert_eq!(
+            text("<!--a--><!--b-->  <podScript   version = \"2\" ><text>a</text></podScript>").unwrap(),
+            "a"
+        );
         assert_eq!(text("<podScript><name>x</name></podScript>").unwrap(), "");
         assert_eq!(
             text("<podScript><text>a\r\nb &gt; &apos;&quot;</text></podScript>").unwrap(),
             "a\r\nb > '\""
         );
-        let p = read_pod_script("<podScript><name>x</name><name>y</name><!-- c --><text>a</text></podScript>").unwrap();
+        let p =
+            read_pod_script("<podScript><name>x</name><name>y</name><!-- c --><text>a</text></podScript>")
+                .unwrap();
         assert_eq!(p.name, "y");
     }
 

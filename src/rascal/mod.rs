@@ -14,6 +14,8 @@
 
 pub mod codes;
 pub mod engine;
+pub mod file;
 pub mod javastr;
 pub mod native;
+pub mod plain;
 pub mod script;

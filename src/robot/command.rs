@@ -4,6 +4,10 @@
 
 use std::fmt;
 
+/// The longest `wait` the Robix Nexus accepts, in tenths of a second: it
+/// computes the milliseconds in a Java `int`.
+pub const MAX_WAIT_TENTHS: i64 = 21_474_836;
+
 /// `minpos`, `maxpos`, `initpos` as a move target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PosWord {

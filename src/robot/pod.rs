@@ -23,7 +23,7 @@
 use serde::Deserialize;
 
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
-use crate::robot::command::{PosWord, PropCmd};
+use crate::robot::command::{PosWord, PropCmd, MAX_WAIT_TENTHS};
 use crate::robot::RobotError;
 
 /// Physical output range of a servo (absolute, p0pos included).
@@ -439,6 +439,15 @@ impl Pod {
                         ArgRef::Value { group: 0 },
                         format!("wait {tenths} is invalid: the time must be 0 or more tenths of a second"),
                     ));
+                }
+                if *tenths > MAX_WAIT_TENTHS {
+                    let mut e = err(
+                        ArgRef::Value { group: 0 },
+                        format!("wait {tenths} is too long: at most {MAX_WAIT_TENTHS} tenths of a second (24.8 days)"),
+                    );
+                    e.hint =
+                        Some("the Robix Nexus refuses longer waits (Robix error 101); use several".into());
+                    return Err(e);
                 }
                 Ok((*tenths as u64).saturating_mul(100))
             }

@@ -23,7 +23,7 @@ use crate::nexus::wire::server_msg::{
     self, Act, CmdRef, Pss, Psx, PsxKind, ScriptErr, ScriptPos, ScriptSlot, ServerElem, WaitCount,
 };
 use crate::rascal::codes;
-use crate::rascal::engine::{firmware_span, Exec, ScriptError, Step};
+use crate::rascal::engine::{firmware_error, Exec, ScriptError, Step};
 use crate::rascal::native;
 use crate::rascal::script::Script;
 use crate::robot::pod::PodConfig;
@@ -575,12 +575,7 @@ impl PodCtl {
                         let from = st.dev.positions();
                         match native::run(&mut st.dev.pod, &c.text) {
                             Err(fw) => {
-                                let (span, token) = firmware_span(&script, cmd, fw.ersp, fw.ert.as_deref());
-                                let e = ScriptError {
-                                    code: fw.code,
-                                    token,
-                                    span,
-                                };
+                                let e = firmware_error(&script, cmd, &fw);
                                 self.report(&mut st, e, quick, script_mod);
                                 return Ok(());
                             }

@@ -1,0 +1,427 @@
+//! The plain-Rascal mode: a script run exactly as the Robix Nexus runs it
+//! (`.rbx` and `.rbxScript` files, `--rascal`, the REPL's `:rascal`).
+//!
+//! The script is split and stepped by the same [`engine`] as `rsx nexus`
+//! uses, from the top, the way the Nexus runs a quick script: macro
+//! definitions are inert until called, errors are found only when reached
+//! (after the commands before them have run), and the first error stops
+//! the script. Native commands go to the robot target as typed
+//! ([`Robot::exec_native`]): the simulator and `emit` read them with the
+//! firmware stand-in ([`native`]), a Nexus gets the text itself. A refusal
+//! is reported with the Robix code and text (`Robix error 101: Number is
+//! invalid.`) at the place the Nexus names, and a note gives the line,
+//! column and character range the Nexus itself reports (0-based, with its
+//! column quirks), so they can be matched with the Nexway.
+//!
+//! May use: `rascal` (engine, native, codes), `robot`, `diag`, `source`;
+//! [`run_program`] and [`check_program`] also the driver glue in `run`
+//! (the target factory and exit codes).
+
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use super::codes;
+use super::engine::{firmware_error, Exec, ScriptError, Step};
+use super::native;
+use super::script::{Script, Span as RbxSpan};
+use crate::diag::{self, Diagnostic};
+use crate::robot::command::Command;
+use crate::robot::{NativeError, Robot};
+use crate::source::{FileId, SourceMap, Span};
+
+/// How a plain script run ended.
+#[derive(Debug)]
+pub enum Ended {
+    Done,
+    /// A Robix error (or a failure of the target), ready to render.
+    Failed(Box<Diagnostic>),
+    Interrupted,
+}
+
+/// Byte offset of UTF-16 offset `u16_off` in `text` (clamped to the end).
+fn byte_at(text: &str, u16_off: i64) -> usize {
+    let mut units = 0i64;
+    for (i, c) in text.char_indices() {
+        if units >= u16_off {
+            return i;
+        }
+        units += c.len_utf16() as i64;
+    }
+    text.len()
+}
+
+fn source_span(text: &str, file: FileId, s: RbxSpan) -> Span {
+    let start = byte_at(text, s.start.max(0));
+    let end = byte_at(text, s.end.max(s.start).max(0));
+    Span::new(file, start, end)
+}
+
+/// What went wrong, in rsx's words, under the Robix code.
+fn explain(e: &ScriptError) -> String {
+    let tok = e.token.as_deref().unwrap_or("");
+    match e.code {
+        codes::NUMBER_INVALID if tok.is_empty() => {
+            "`wait` needs a number: tenths of a second, 0 to 21474836".to_string()
+        }
+        codes::NUMBER_INVALID => format!("`{tok}` is not a whole number Robix accepts here"),
+        codes::NOT_RECOGNIZED => {
+            format!("`{tok}` is not a command, and this script defines no macro of that name")
+        }
+        codes::MISPLACED_END => "this `end` closes no macro definition".to_string(),
+        codes::NOT_IN_MACRO => "a macro definition inside a macro that is running".to_string(),
+        codes::RECURSION => format!("`{tok}` is already running: a macro cannot call itself"),
+        codes::PAUSE => "`pause` was replaced by `wait` in Robix".to_string(),
+        c if tok.is_empty() => codes::text(c).to_string(),
+        c => format!("{} `{tok}`", codes::text(c).trim_end_matches('.')),
+    }
+}
+
+fn hint(e: &ScriptError) -> Option<String> {
+    let tok = e.token.as_deref().unwrap_or("");
+    match e.code {
+        codes::NOT_RECOGNIZED if tok.contains('\t') => Some(format!(
+            "a tab after a macro name is part of the name; call it with one space: `{}`",
+            tok.replacen('\t', " ", 1)
+        )),
+        codes::NUMBER_INVALID if tok.contains('.') || tok.contains(['e', 'E']) => {
+            Some("plain Rascal has no fractions: `wait 15` waits 1.5 s".to_string())
+        }
+        codes::PAUSE => Some("`wait N` waits N tenths of a second".to_string()),
+        _ => None,
+    }
+}
+
+/// The diagnostic for a Robix error in `text` (the script in `file`).
+pub fn diagnostic(e: &ScriptError, text: &str, file: FileId) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        format!("Robix error {}: {}", e.code, codes::text(e.code)),
+        source_span(text, file, e.at),
+    )
+    .with_label(explain(e))
+    .with_note(format!(
+        "the Robix Nexus reports it at line {}, column {}, characters {}..{} (0-based)",
+        e.span.line, e.span.column, e.span.start, e.span.end
+    ));
+    if let Some(h) = hint(e) {
+        d = d.with_hint(h);
+    }
+    d
+}
+
+/// What runs a plain script: the robot, where trace lines go, the flag
+/// Ctrl-C sets.
+pub struct Runner<'a> {
+    pub robot: &'a mut dyn Robot,
+    pub trace: Option<&'a mut dyn Write>,
+    pub interrupt: &'a AtomicBool,
+}
+
+impl Runner<'_> {
+    /// Steps `exec` over `script` (whose text is `file`'s) to its end.
+    pub fn run(&mut self, mut exec: Exec, file: FileId) -> Ended {
+        let script = Arc::clone(exec.script());
+        loop {
+            if self.interrupt.load(Ordering::Relaxed) {
+                return Ended::Interrupted;
+            }
+            let r = match exec.step() {
+                Step::Done => return Ended::Done,
+                Step::Busy => {
+                    std::thread::yield_now();
+                    Ok(())
+                }
+                Step::Error(e) => Err(Box::new(diagnostic(&e, &script.text, file))),
+                Step::Native { cmd } => self.native(&script, cmd, file),
+                Step::Wait { cmd, tenths, ms } => self.wait(&script, cmd, tenths, ms, file),
+            };
+            match r {
+                Ok(()) => {}
+                Err(d) if d.message == "interrupted" => return Ended::Interrupted,
+                Err(d) => return Ended::Failed(d),
+            }
+        }
+    }
+
+    fn traced(&mut self, start: i64, text: &str) {
+        if let Some(t) = self.trace.as_mut() {
+            let line = format!(
+                "[{:>7.3}s] {}  {text}\n",
+                start as f64 / 1000.0,
+                self.robot.label()
+            );
+            // A trace that cannot be written must not stop the robot.
+            let _ = t.write_all(line.as_bytes());
+        }
+    }
+
+    fn native(&mut self, script: &Script, cmd: usize, file: FileId) -> Result<(), Box<Diagnostic>> {
+        let c = &script.cmds[cmd];
+        let text = c.text.as_str();
+        // Without a simulated pod (a Nexus) the device checks the numbers.
+        let (servos, digouts) = self
+            .robot
+            .pod()
+            .map_or((32, 32), |p| (p.servos.len(), p.digouts.len()));
+        let parsed = native::parse(text, servos, digouts).and_then(|(cmd, offs)| {
+            if let Some(pod) = self.robot.pod() {
+                native::check_kinds(pod, text, &cmd, &offs)?;
+            }
+            Ok((cmd, offs))
+        });
+        let start = self.robot.now_ms();
+        let simulated = self.robot.pod().is_some();
+        match self.robot.exec_native(text, parsed.as_ref().map(|(c, _)| c)) {
+            Ok(()) => {
+                self.traced(start, text);
+                Ok(())
+            }
+            Err(NativeError::Device(r)) => {
+                let e = firmware_error(script, cmd, &r);
+                Err(Box::new(diagnostic(&e, &script.text, file)))
+            }
+            Err(NativeError::Robot(e)) if e.message == "interrupted" => {
+                Err(Box::new(Diagnostic::bare("interrupted")))
+            }
+            Err(NativeError::Robot(e)) => match &parsed {
+                // The simulated pod refused it: the code the firmware would give.
+                Ok((_, offs)) if simulated => {
+                    let r = native::refusal(&e, text, offs);
+                    let err = firmware_error(script, cmd, &r);
+                    Err(Box::new(
+                        diagnostic(&err, &script.text, file)
+                            .with_note(format!("the simulated pod: {}", e.message)),
+                    ))
+                }
+                _ => {
+                    let at = source_span(&script.text, file, c.whole());
+                    let mut d = Diagnostic::error(e.message, at);
+                    if let Some(h) = e.hint {
+                        d = d.with_hint(h);
+                    }
+                    Err(Box::new(d))
+                }
+            },
+        }
+    }
+
+    fn wait(
+        &mut self,
+        script: &Script,
+        cmd: usize,
+        tenths: i64,
+        ms: u64,
+        file: FileId,
+    ) -> Result<(), Box<Diagnostic>> {
+        let c = &script.cmds[cmd];
+        let start = self.robot.now_ms();
+        let wait = Command::Wait { tenths };
+        let failed = |e: crate::robot::RobotError| {
+            if e.message == "interrupted" {
+                return Box::new(Diagnostic::bare("interrupted"));
+            }
+            Box::new(Diagnostic::error(
+                e.message,
+                source_span(&script.text, file, c.whole()),
+            ))
+        };
+        match self.robot.exec_native(&c.text, Ok(&wait)) {
+            Ok(()) => {}
+            Err(NativeError::Robot(e)) => return Err(failed(e)),
+            Err(NativeError::Device(r)) => {
+                let e = firmware_error(script, cmd, &r);
+                return Err(Box::new(diagnostic(&e, &script.text, file)));
+            }
+        }
+        // `wait N` past 21474836 wraps round to a few milliseconds.
+        if ms % 100 != 0 {
+            self.robot
+                .sleep_ms((ms % 100) as i64)
+                .map_err(|m| failed(crate::robot::RobotError::whole(m)))?;
+        }
+        self.traced(start, &c.text);
+        Ok(())
+    }
+}
+
+fn render(sources: &SourceMap, d: &Diagnostic, sinks: &mut crate::sink::Sinks) {
+    let _ = diag::render(sources, d, sinks.color, &mut sinks.err);
+    let _ = sinks.err.flush();
+}
+
+/// `rsx run` of a plain-Rascal program; the exit code.
+pub fn run_program(
+    program: &crate::run::Program,
+    opts: &crate::run::RunOptions,
+    mut sinks: crate::sink::Sinks,
+) -> i32 {
+    use crate::run::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK};
+    let mut sources = SourceMap::new();
+    let file = sources.add(
+        program.name.clone(),
+        program.path.as_deref(),
+        program.text.as_str(),
+    );
+    let interrupt = opts.interrupt.clone().unwrap_or_default();
+    let mut robot = match crate::run::make_robot(opts, &mut sinks, Arc::clone(&interrupt)) {
+        Ok(r) => r,
+        Err(msg) => {
+            render(&sources, &Diagnostic::bare(msg), &mut sinks);
+            return EXIT_ERROR;
+        }
+    };
+    let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1);
+    let mut trace = opts
+        .trace
+        .then(|| std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
+    let ended = Runner {
+        robot: robot.as_mut(),
+        trace: trace.as_mut().map(|t| t.as_mut() as &mut dyn Write),
+        interrupt: &interrupt,
+    }
+    .run(exec, file);
+    if let Some(t) = trace.as_mut() {
+        let _ = t.flush();
+    }
+    match ended {
+        Ended::Done => EXIT_OK,
+        Ended::Interrupted => {
+            robot.stop();
+            let _ = writeln!(sinks.err, "interrupted");
+            EXIT_INTERRUPTED
+        }
+        Ended::Failed(d) => {
+            robot.stop();
+            render(&sources, &d, &mut sinks);
+            EXIT_ERROR
+        }
+    }
+}
+
+/// `rsx check` of a plain-Rascal program: walks it as the Nexus would run
+/// it, on a simulated pod in virtual time with nothing printed (a macro
+/// repeated forever runs once), and reports the first error it would stop
+/// at; `Ok` when it would run to its end.
+pub fn check_program(
+    program: &crate::run::Program,
+    pod: crate::robot::pod::PodConfig,
+) -> Result<(), Box<(SourceMap, Diagnostic)>> {
+    let mut sources = SourceMap::new();
+    let file = sources.add(
+        program.name.clone(),
+        program.path.as_deref(),
+        program.text.as_str(),
+    );
+    let mut sim = crate::robot::sim::SimRobot::new(pod, Box::new(crate::robot::clock::VirtualClock::new()));
+    let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1).forever_once();
+    let never = AtomicBool::new(false);
+    let ended = Runner {
+        robot: &mut sim,
+        trace: None,
+        interrupt: &never,
+    }
+    .run(exec, file);
+    match ended {
+        Ended::Failed(d) => Err(Box::new((sources, *d))),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::clock::VirtualClock;
+    use crate::robot::pod::PodConfig;
+    use crate::robot::sim::SimRobot;
+
+    fn run(text: &str) -> (String, Option<Diagnostic>) {
+        let mut sources = SourceMap::new();
+        let file = sources.add("t.rbx", None, text);
+        let mut sim = SimRobot::new(PodConfig::classic(), Box::new(VirtualClock::new()));
+        let mut trace = Vec::new();
+        let never = AtomicBool::new(false);
+        let ended = Runner {
+            robot: &mut sim,
+            trace: Some(&mut trace),
+            interrupt: &never,
+        }
+        .run(Exec::lines(Arc::new(Script::parse(text)), -1, -1), file);
+        let d = match ended {
+            Ended::Failed(d) => Some(*d),
+            _ => None,
+        };
+        (String::from_utf8_lossy(&trace).into_owned(), d)
+    }
+
+    fn cmds(trace: &str) -> Vec<&str> {
+        trace
+            .lines()
+            .map(|l| l.split("  ").last().unwrap_or(""))
+            .collect()
+    }
+
+    #[test]
+    fn robix_repeat_counts_and_names() {
+        let (t, d) = run("macro nod\nmove 2 by 10\nend\nnod +2\nnod 3 4\nnod  2\nnod x\n");
+        assert!(d.is_none());
+        assert_eq!(cmds(&t).len(), 5);
+        let (t, d) = run("macro if\nmove 1 by 5\nend\nif 2\nmacro 2x; jump 1 to 0; end\n2x\n");
+        assert!(d.is_none(), "{d:?}");
+        assert_eq!(cmds(&t), ["move 1 by 5", "move 1 by 5", "jump 1 to 0"]);
+        // The first definition wins, silently.
+        let (t, _) = run("macro m; move 1 to 100; end\nmacro m; move 1 to 200; end\nm\n");
+        assert_eq!(cmds(&t), ["move 1 to 100"]);
+    }
+
+    #[test]
+    fn errors_only_when_reached_with_robix_codes() {
+        // A bad macro that is never called is no error.
+        let (t, d) = run("macro x\ndance\npause 5\nend\nmove 1 to 100\n");
+        assert!(d.is_none());
+        assert_eq!(cmds(&t), ["move 1 to 100"]);
+        // The lines before an error run.
+        let (t, d) = run("move 1 to 100; wait x\n");
+        assert_eq!(cmds(&t), ["move 1 to 100"]);
+        let d = d.unwrap();
+        assert_eq!(d.message, "Robix error 101: Number is invalid.");
+        assert_eq!(d.span.map(|s| (s.start, s.end)), Some((20, 21)));
+        assert!(
+            d.notes[0].contains("line 0, column 33, characters 34..35"),
+            "{:?}",
+            d.notes
+        );
+        // 511 at the third `end` of a nested definition.
+        let (_, d) = run("macro outer\nmacro inner; end\nend\nouter\n");
+        let d = d.unwrap();
+        assert_eq!(d.message, "Robix error 511: Misplaced 'end' keyword.");
+        assert_eq!(d.span.map(|s| (s.start, s.end)), Some((29, 32)));
+        let (_, d) = run("nod\t3\n");
+        assert!(d.unwrap().hint.unwrap().contains("`nod 3`"));
+        let (_, d) = run("move 1 to 1500\n");
+        let d = d.unwrap();
+        assert_eq!(d.message, "Robix error 102: Number is out of range.");
+        assert_eq!(d.span.map(|s| (s.start, s.end)), Some((10, 14)));
+    }
+
+    #[test]
+    fn waits_as_robix_counts_them() {
+        let (t, d) = run("wait +2\nwait 42949673\n");
+        assert!(d.is_none());
+        assert_eq!(cmds(&t), ["wait +2", "wait 42949673"]);
+        for bad in ["wait 21474837", "wait 1e3", "wait 1.5", "wait"] {
+            assert_eq!(
+                run(bad).1.map(|d| d.message),
+                Some("Robix error 101: Number is invalid.".to_string()),
+                "{bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn utf16_positions_map_to_bytes() {
+        assert_eq!(byte_at("a😀b", 3), 5);
+        assert_eq!(byte_at("ab", 9), 2);
+        let (_, d) = run("move 1 to 10; 😀 x; wait y\n");
+        assert_eq!(d.unwrap().span.map(|s| (s.start, s.end)), Some((14, 18)));
+    }
+}
