@@ -57,23 +57,51 @@ fn source_span(text: &str, file: FileId, s: RbxSpan) -> Span {
     Span::new(file, start, end)
 }
 
+/// A token as it can be shown (tabs and other controls escaped).
+fn shown(tok: &str) -> String {
+    let mut out = String::with_capacity(tok.len());
+    for c in tok.chars() {
+        if c.is_control() {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Where an error comes from: the Nexus's own rules, or the device's
+/// parser of native commands (with the simulator's reason, if any;
+/// `stand_in` when it is rsx's stand-in for the firmware).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin<'a> {
+    Host,
+    Firmware { why: Option<&'a str>, stand_in: bool },
+}
+
+/// The note on errors of the firmware stand-in.
+pub const STAND_IN_NOTE: &str =
+    "refused by rsx's stand-in for the Usbor firmware (the real firmware's rules are not all known)";
+
 /// What went wrong, in rsx's words, under the Robix code.
-fn explain(e: &ScriptError) -> String {
-    let tok = e.token.as_deref().unwrap_or("");
-    match e.code {
-        codes::NUMBER_INVALID if tok.is_empty() => {
+fn explain(e: &ScriptError, origin: Origin<'_>) -> String {
+    let tok = shown(e.token.as_deref().unwrap_or(""));
+    match (origin, e.code) {
+        (Origin::Firmware { why: Some(why), .. }, _) => why.to_string(),
+        (Origin::Firmware { .. }, _) if tok.is_empty() => "the Usbor refuses this command".to_string(),
+        (Origin::Firmware { .. }, _) => format!("the Usbor refuses `{tok}`"),
+        (_, codes::NUMBER_INVALID) if tok.is_empty() => {
             "`wait` needs a number: tenths of a second, 0 to 21474836".to_string()
         }
-        codes::NUMBER_INVALID => format!("`{tok}` is not a whole number Robix accepts here"),
-        codes::NOT_RECOGNIZED => {
+        (_, codes::NUMBER_INVALID) => format!("`{tok}` is not a whole number Robix accepts here"),
+        (_, codes::NOT_RECOGNIZED) => {
             format!("`{tok}` is not a command, and this script defines no macro of that name")
         }
-        codes::MISPLACED_END => "this `end` closes no macro definition".to_string(),
-        codes::NOT_IN_MACRO => "a macro definition inside a macro that is running".to_string(),
-        codes::RECURSION => format!("`{tok}` is already running: a macro cannot call itself"),
-        codes::PAUSE => "`pause` was replaced by `wait` in Robix".to_string(),
-        c if tok.is_empty() => codes::text(c).to_string(),
-        c => format!("{} `{tok}`", codes::text(c).trim_end_matches('.')),
+        (_, codes::MISPLACED_END) => "this `end` closes no macro definition".to_string(),
+        (_, codes::NOT_IN_MACRO) => "a macro definition inside a macro that is running".to_string(),
+        (_, codes::RECURSION) => format!("`{tok}` is already running: a macro cannot call itself"),
+        (_, codes::PAUSE) => "`pause` was replaced by `wait` in Robix".to_string(),
+        (_, c) => codes::text(c).to_string(),
     }
 }
 
@@ -93,18 +121,21 @@ fn hint(e: &ScriptError) -> Option<String> {
 }
 
 /// The diagnostic for a Robix error in `text` (the script in `file`).
-pub fn diagnostic(e: &ScriptError, text: &str, file: FileId) -> Diagnostic {
+pub fn diagnostic(e: &ScriptError, origin: Origin<'_>, text: &str, file: FileId) -> Diagnostic {
     let mut d = Diagnostic::error(
         format!("Robix error {}: {}", e.code, codes::text(e.code)),
         source_span(text, file, e.at),
     )
-    .with_label(explain(e))
+    .with_label(explain(e, origin))
     .with_note(format!(
         "the Robix Nexus reports it at line {}, column {}, characters {}..{} (0-based)",
         e.span.line, e.span.column, e.span.start, e.span.end
     ));
     if let Some(h) = hint(e) {
         d = d.with_hint(h);
+    }
+    if matches!(origin, Origin::Firmware { stand_in: true, .. }) {
+        d = d.with_note(STAND_IN_NOTE);
     }
     d
 }
@@ -131,7 +162,7 @@ impl Runner<'_> {
                     std::thread::yield_now();
                     Ok(())
                 }
-                Step::Error(e) => Err(Box::new(diagnostic(&e, &script.text, file))),
+                Step::Error(e) => Err(Box::new(diagnostic(&e, Origin::Host, &script.text, file))),
                 Step::Native { cmd } => self.native(&script, cmd, file),
                 Step::Wait { cmd, tenths, ms } => self.wait(&script, cmd, tenths, ms, file),
             };
@@ -178,7 +209,11 @@ impl Runner<'_> {
             }
             Err(NativeError::Device(r)) => {
                 let e = firmware_error(script, cmd, &r);
-                Err(Box::new(diagnostic(&e, &script.text, file)))
+                let origin = Origin::Firmware {
+                    why: None,
+                    stand_in: simulated,
+                };
+                Err(Box::new(diagnostic(&e, origin, &script.text, file)))
             }
             Err(NativeError::Robot(e)) if e.message == "interrupted" => {
                 Err(Box::new(Diagnostic::bare("interrupted")))
@@ -188,10 +223,11 @@ impl Runner<'_> {
                 Ok((_, offs)) if simulated => {
                     let r = native::refusal(&e, text, offs);
                     let err = firmware_error(script, cmd, &r);
-                    Err(Box::new(
-                        diagnostic(&err, &script.text, file)
-                            .with_note(format!("the simulated pod: {}", e.message)),
-                    ))
+                    let origin = Origin::Firmware {
+                        why: Some(&e.message),
+                        stand_in: true,
+                    };
+                    Err(Box::new(diagnostic(&err, origin, &script.text, file)))
                 }
                 _ => {
                     let at = source_span(&script.text, file, c.whole());
@@ -230,7 +266,7 @@ impl Runner<'_> {
             Err(NativeError::Robot(e)) => return Err(failed(e)),
             Err(NativeError::Device(r)) => {
                 let e = firmware_error(script, cmd, &r);
-                return Err(Box::new(diagnostic(&e, &script.text, file)));
+                return Err(Box::new(diagnostic(&e, Origin::Host, &script.text, file)));
             }
         }
         // `wait N` past 21474836 wraps round to a few milliseconds.

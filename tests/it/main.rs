@@ -13,6 +13,7 @@ mod nexus_support;
 mod nexus_wire;
 mod no_panic;
 mod qlearn_interrupt;
+mod rascal_observed;
 mod repl_piped;
 #[cfg(unix)]
 mod repl_pty;

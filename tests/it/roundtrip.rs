@@ -136,21 +136,32 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
     };
     let plain_run = Captured::new();
     let code_b = run::run_program(&plain, &plain_opts, plain_run.sinks());
-    if code_a == run::EXIT_INTERRUPTED || code_b == run::EXIT_INTERRUPTED {
+    // The same script in the plain-Rascal mode, with the Robix host rules.
+    let rbx_run = Captured::new();
+    let rbx_opts = RunOptions {
+        rascal: true,
+        ..plain_opts.clone()
+    };
+    let code_c = run::run_program(&plain, &rbx_opts, rbx_run.sinks());
+    if [code_a, code_b, code_c].contains(&run::EXIT_INTERRUPTED) {
         return Verdict::Endless;
     }
     if code_a == run::EXIT_OK
         && code_b == run::EXIT_OK
+        && code_c == run::EXIT_OK
         && source_run.trace.contents() == plain_run.trace.contents()
+        && source_run.trace.contents() == rbx_run.trace.contents()
     {
         return Verdict::Same;
     }
     Verdict::Differs(format!(
-        "{}: exit {code_a}/{code_b}\n--- source trace\n{}\n--- compiled trace\n{}\n--- script\n{script}\n{}",
+        "{}: exit {code_a}/{code_b}/{code_c}\n--- source trace\n{}\n--- compiled trace\n{}\n--- compiled trace, .rbx mode\n{}\n--- script\n{script}\n{}{}",
         path.display(),
         source_run.trace.contents(),
         plain_run.trace.contents(),
-        plain_run.err.contents()
+        rbx_run.trace.contents(),
+        plain_run.err.contents(),
+        rbx_run.err.contents()
     ))
 }
 

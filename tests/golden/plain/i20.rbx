@@ -1,0 +1,2 @@
+movearm
+# Robix 1.1.0, observed: its Usbor got `movearm`, no error.

@@ -1,0 +1,4 @@
+move 1 to 100
+macro x
+move 1 to 5
+# Robix 1.1.0, observed: its Usbor got `move 1 to 100`, no error.

@@ -1,0 +1,5 @@
+macro nod
+move 2 by 100
+end
+nod  2
+# Robix 1.1.0, observed: its Usbor got `move 2 by 100`, no error.

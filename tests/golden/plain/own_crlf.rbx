@@ -1,0 +1,4 @@
+move 1 to 10
+wait 1
+move 1 to 20
+# Robix 1.1.0, observed: its Usbor got `move 1 to 10`; `move 1 to 20`, waitCount 1, no error.

@@ -1,0 +1,2 @@
+wait 1.5
+# Robix 1.1.0, observed: its Usbor got nothing, then error 101 token "1.5" line 0 column 5 characters 5..8.
