@@ -489,9 +489,9 @@ enum Open {
 ///   statement and is dropped;
 /// - a `:` outside brackets is a statement separator (Rascal's `:`), so it
 ///   becomes `;`;
-/// - at the start of a statement, `name -N` (space before the minus, none
-///   after it) is Rascal's macro repeat with a negative count, so the minus
-///   and the number become one negative integer.
+/// - at the start of a statement, `name -N` or `name +N` (space before
+///   the sign, none after it) is Rascal's macro repeat with a signed
+///   count, so the sign and the number become one integer.
 pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
     let mut open: Vec<Open> = Vec::new();
@@ -531,7 +531,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                 out.push((Token::Newline, span));
             }
             Token::Colon if !in_brackets => out.push((Token::Semi, span)),
-            Token::Minus if !in_brackets => {
+            Token::Minus | Token::Plus if !in_brackets => {
                 let at_repeat = match out.as_slice() {
                     [.., (before, _), (Token::Ident(_), name)] => {
                         before.starts_statement_after() && name.end < span.start
@@ -541,12 +541,16 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                 };
                 match iter.peek() {
                     Some((Token::Int(n), num)) if at_repeat && num.start == span.end => {
-                        let value = n.checked_neg().unwrap_or(i64::MIN);
+                        let value = if tok == Token::Plus {
+                            *n
+                        } else {
+                            n.checked_neg().unwrap_or(i64::MIN)
+                        };
                         let merged = span.to(*num);
                         iter.next();
                         out.push((Token::Int(value), merged));
                     }
-                    _ => out.push((Token::Minus, span)),
+                    _ => out.push((tok, span)),
                 }
             }
             other => out.push((other, span)),
@@ -602,6 +606,8 @@ mod tests {
         assert_eq!(toks("x - 2").len(), 3);
         assert_eq!(toks("x-2").len(), 3);
         assert_eq!(toks("y = x -2").len(), 5);
+        assert_eq!(toks("nod +2"), vec![Token::Ident("nod".into()), Token::Int(2)]);
+        assert_eq!(toks("x + 2").len(), 3);
     }
 
     #[test]

@@ -291,10 +291,14 @@ where
         .labelled("an expression"),
     );
 
-    let unary = just(Token::Minus)
+    // Unary `+` leaves its operand as it is (plain Rascal writes `wait +2`).
+    let unary = choice((just(Token::Minus), just(Token::Plus)))
         .repeated()
-        .foldr_with(primary.clone(), move |_, rhs: Expr, e| {
+        .foldr_with(primary.clone(), move |op, rhs: Expr, e| {
             let span = sp(e.span());
+            if op == Token::Plus {
+                return Expr { kind: rhs.kind, span };
+            }
             // Fold `-literal` right away so `-7` is a constant.
             let kind = match rhs.kind {
                 ExprKind::Int(n) if n != i64::MIN => ExprKind::Int(-n),

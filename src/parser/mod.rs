@@ -42,6 +42,7 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
             incomplete: false,
         };
     }
+    let keyword_names = keyword_macro_names(&tokens);
     let simple: Vec<(Token, SimpleSpan)> = tokens
         .into_iter()
         .map(|(t, s)| (t, SimpleSpan::from(s.start as usize..s.end as usize)))
@@ -77,12 +78,43 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         }
         diags.push(to_diagnostic(&err, file));
     }
+    for d in &mut diags {
+        if let Some(kw) = d
+            .span
+            .and_then(|s| keyword_names.iter().find(|(at, _)| *at == s.start))
+        {
+            d.hint.get_or_insert_with(|| {
+                format!(
+                    "`{}` is a word of rsx, so it cannot name a macro in a .rsx program; plain Rascal \
+                     allows it: run the file as plain Rascal (a .rbx file, or `rsx run --rascal`)",
+                    kw.1
+                )
+            });
+        }
+    }
     diags.sort_by_key(|d| d.span.map(|s| (s.start, s.end)));
     Parsed {
         block: block.unwrap_or_default(),
         diags: merge_duplicates(diags),
         incomplete,
     }
+}
+
+/// Where a keyword follows `macro` (plain Rascal may name a macro `if`;
+/// rsx cannot), with the keyword.
+fn keyword_macro_names(tokens: &[(Token, Span)]) -> Vec<(u32, &'static str)> {
+    tokens
+        .windows(2)
+        .filter(|w| w[0].0 == Token::Macro)
+        .filter_map(|w| w[1].0.keyword_text().map(|k| (w[1].1.start, k)))
+        // Names a Nexus reads as its own commands cannot be called there either.
+        .filter(|(_, k)| {
+            !["macro", "end", "wait", "pause"].contains(k)
+                && !crate::rascal::script::NATIVE_PREFIXES
+                    .iter()
+                    .any(|p| k.starts_with(p))
+        })
+        .collect()
 }
 
 /// One diagnostic per place and message: at the end of the text, the

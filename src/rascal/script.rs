@@ -112,6 +112,20 @@ impl Script {
     }
 }
 
+/// Whether `text` ends inside a macro definition (a `macro` header with
+/// no `end` after it): the REPL's plain mode reads on until it closes.
+pub fn open_definition(text: &str) -> bool {
+    let mut open = false;
+    for c in split(text) {
+        match c.kind {
+            Kind::MacroDef { .. } => open = true,
+            Kind::MacroEnd => open = false,
+            _ => {}
+        }
+    }
+    open
+}
+
 fn is_sep(c: char) -> bool {
     matches!(c, ';' | ':' | '\n' | '#')
 }
@@ -334,6 +348,14 @@ mod tests {
                 iters: 1
             }
         );
+    }
+
+    #[test]
+    fn open_definitions() {
+        assert!(open_definition("macro nod\nmove 1 to 5"));
+        assert!(!open_definition("macro nod; move 1 to 5; end"));
+        assert!(!open_definition("move 1 to 5 # macro x"));
+        assert!(open_definition("macro if"));
     }
 
     #[test]

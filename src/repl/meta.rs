@@ -34,6 +34,11 @@ pub const COMMANDS: &[CommandInfo] = &[
         about: "print one line per robot command with its robot time",
     },
     CommandInfo {
+        name: "rascal",
+        args: "[on|off]",
+        about: "plain Rascal, run with the Robix host rules (alone: switch)",
+    },
+    CommandInfo {
         name: "load",
         args: "FILE",
         about: "run a file into the current session (its definitions stay)",
@@ -58,6 +63,8 @@ pub enum Meta {
     Time,
     /// `:trace` alone shows the state.
     Trace(Option<bool>),
+    /// `:rascal` alone switches.
+    Rascal(Option<bool>),
     Load(PathBuf),
     Reset,
     Quit,
@@ -87,6 +94,12 @@ pub fn parse(line: &str) -> Result<Meta, String> {
             "on" => Ok(Meta::Trace(Some(true))),
             "off" => Ok(Meta::Trace(Some(false))),
             other => Err(format!("`:trace {other}`: use `:trace on` or `:trace off`")),
+        },
+        "rascal" => match arg.to_ascii_lowercase().as_str() {
+            "" => Ok(Meta::Rascal(None)),
+            "on" => Ok(Meta::Rascal(Some(true))),
+            "off" => Ok(Meta::Rascal(Some(false))),
+            other => Err(format!("`:rascal {other}`: use `:rascal on` or `:rascal off`")),
         },
         "load" => {
             if arg.is_empty() {
@@ -139,6 +152,8 @@ mod tests {
         assert_eq!(parse(":trace"), Ok(Meta::Trace(None)));
         assert_eq!(parse(":load a b.rsx"), Ok(Meta::Load("a b.rsx".into())));
         assert_eq!(parse(":load \"x.rsx\""), Ok(Meta::Load("x.rsx".into())));
+        assert_eq!(parse(":rascal"), Ok(Meta::Rascal(None)));
+        assert_eq!(parse(":rascal off"), Ok(Meta::Rascal(Some(false))));
         assert_eq!(parse(":reset"), Ok(Meta::Reset));
         assert_eq!(parse(":quit"), Ok(Meta::Quit));
         assert_eq!(parse(":q"), Ok(Meta::Quit));

@@ -114,7 +114,7 @@ pub fn run_loop(mut session: Session, mut reader: Reader, running: &AtomicBool) 
         if let Some(h) = reader.helper_mut() {
             h.refresh(session.resolver());
         }
-        let entry = match read_entry(&mut reader) {
+        let entry = match read_entry(&mut reader, session.is_plain()) {
             Entry::Text(t) => t,
             Entry::Skip { failed: f } => {
                 failed |= f;
@@ -153,10 +153,14 @@ pub fn run_loop(mut session: Session, mut reader: Reader, running: &AtomicBool) 
     }
 }
 
-/// Reads lines until they make a complete entry.
-fn read_entry(reader: &mut Reader) -> Entry {
+/// The prompt in plain-Rascal mode (`:rascal`).
+const PLAIN_PROMPT: &str = "rbx> ";
+
+/// Reads lines until they make a complete entry (in plain-Rascal mode:
+/// until every `macro` definition has its `end`).
+fn read_entry(reader: &mut Reader, plain: bool) -> Entry {
     let interactive = reader.interactive();
-    let first = match read_line(reader, PROMPT) {
+    let first = match read_line(reader, if plain { PLAIN_PROMPT } else { PROMPT }) {
         Ok(Read::Line(l)) => l,
         Ok(Read::Interrupted) => {
             eprintln!("(Ctrl-C stops a running command; Ctrl-D or :quit leaves)");
@@ -172,7 +176,14 @@ fn read_entry(reader: &mut Reader) -> Entry {
         Err(end) => return end,
     };
     let mut entry = Gather::new(first);
-    while entry.needs_more() {
+    let more = |e: &Gather| {
+        if plain && !crate::repl::input::is_meta(e.text()) {
+            crate::rascal::script::open_definition(e.text())
+        } else {
+            e.needs_more()
+        }
+    };
+    while more(&entry) {
         if entry.len() > MAX_ENTRY_BYTES || entry.lines() >= MAX_ENTRY_LINES {
             eprintln!(
                 "error: this entry is longer than {MAX_ENTRY_LINES} lines or {MAX_ENTRY_BYTES} bytes \

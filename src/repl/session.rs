@@ -53,6 +53,12 @@ pub struct Session {
     trace_parked: Option<Box<dyn Write>>,
     /// On a terminal (Ctrl-C has echoed `^C`: messages start a new line).
     pub interactive: bool,
+    /// Plain-Rascal mode (`:rascal`).
+    plain: bool,
+    /// The script the plain entries have made so far (the Nexus's main
+    /// script): their macros stay callable, also after `:rascal off` and
+    /// on again, until `:reset`.
+    plain_script: String,
 }
 
 impl Session {
@@ -86,6 +92,8 @@ impl Session {
             seed: opts.seed,
             trace_parked,
             interactive: false,
+            plain: false,
+            plain_script: String::new(),
         })
     }
 
@@ -99,6 +107,9 @@ impl Session {
         self.entries += 1;
         if is_meta(text) {
             return self.meta(text);
+        }
+        if self.plain {
+            return self.run_plain(text);
         }
         let name = format!("<repl:{}>", self.entries);
         let file = self.sources.add(name, None, entry_source(text));
@@ -156,6 +167,59 @@ impl Session {
         }
     }
 
+    /// Whether entries are plain Rascal (`:rascal`).
+    pub fn is_plain(&self) -> bool {
+        self.plain
+    }
+
+    /// Runs a plain-Rascal entry: its lines join the session's script
+    /// (so its macros stay callable) and run as the Nexus runs main-script
+    /// lines. An entry that fails or is stopped leaves the script again.
+    fn run_plain(&mut self, text: &str) -> Outcome {
+        let script = &mut self.plain_script;
+        let kept = script.len();
+        let first = script.matches('\n').count() as i64;
+        script.push_str(text);
+        script.push('\n');
+        let last = script.matches('\n').count() as i64 - 1;
+        let parsed = Arc::new(crate::rascal::script::Script::parse(script));
+        let exec = crate::rascal::engine::Exec::lines(parsed, first, last);
+        self.interrupt.store(false, Ordering::SeqCst);
+        // The script's text becomes a source file only if an error needs it.
+        let pending = FileId(u32::MAX);
+        let host = &mut self.interp.host;
+        let ended = crate::rascal::plain::Runner {
+            robot: host.robot.as_mut(),
+            trace: host.trace.as_mut().map(|t| t.as_mut() as &mut dyn Write),
+            interrupt: &self.interrupt,
+        }
+        .run(exec, pending);
+        self.interrupt.store(false, Ordering::SeqCst);
+        self.flush();
+        let outcome = match ended {
+            crate::rascal::plain::Ended::Done => return Outcome::Ok,
+            crate::rascal::plain::Ended::Interrupted => {
+                self.interp.host.robot.stop();
+                self.interrupted();
+                Outcome::Interrupted
+            }
+            crate::rascal::plain::Ended::Failed(mut d) => {
+                self.interp.host.robot.stop();
+                let whole = self.plain_script.clone();
+                let file = self
+                    .sources
+                    .add(format!("<rascal:{}>", self.entries), None, whole);
+                if let Some(sp) = d.span.as_mut() {
+                    sp.file = file;
+                }
+                self.report(&[*d]);
+                Outcome::Failed
+            }
+        };
+        self.plain_script.truncate(kept);
+        outcome
+    }
+
     fn meta(&mut self, line: &str) -> Outcome {
         let cmd = match meta::parse(line) {
             Ok(c) => c,
@@ -203,7 +267,48 @@ impl Session {
                 };
                 self.say(&format!("trace {state}\n"))
             }
+            Meta::Rascal(on) => {
+                let on = on.unwrap_or(!self.plain);
+                self.plain = on;
+                self.say(if on {
+                    "plain Rascal: each entry runs with the Robix host rules (`:rascal off` for rsx)\n"
+                } else {
+                    "rsx: entries are rsx again\n"
+                })
+            }
             Meta::Load(path) => match Program::load(&path) {
+                Ok(p) if p.is_plain(&RunOptions::default()) => {
+                    // A plain script runs on its own, from the top.
+                    let file = self.sources.add(p.name, p.path.as_deref(), p.text.as_str());
+                    let exec = crate::rascal::engine::Exec::lines(
+                        Arc::new(crate::rascal::script::Script::parse(&p.text)),
+                        -1,
+                        -1,
+                    );
+                    self.interrupt.store(false, Ordering::SeqCst);
+                    let host = &mut self.interp.host;
+                    let ended = crate::rascal::plain::Runner {
+                        robot: host.robot.as_mut(),
+                        trace: host.trace.as_mut().map(|t| t.as_mut() as &mut dyn Write),
+                        interrupt: &self.interrupt,
+                    }
+                    .run(exec, file);
+                    self.interrupt.store(false, Ordering::SeqCst);
+                    self.flush();
+                    match ended {
+                        crate::rascal::plain::Ended::Done => Outcome::Ok,
+                        crate::rascal::plain::Ended::Interrupted => {
+                            self.interp.host.robot.stop();
+                            self.interrupted();
+                            Outcome::Interrupted
+                        }
+                        crate::rascal::plain::Ended::Failed(d) => {
+                            self.interp.host.robot.stop();
+                            self.report(&[*d]);
+                            Outcome::Failed
+                        }
+                    }
+                }
                 Ok(p) => {
                     let file = self.sources.add(p.name, p.path.as_deref(), p.text.as_str());
                     self.run_file(file)
@@ -246,6 +351,8 @@ impl Session {
             seed: self.seed,
             trace_parked: self.trace_parked,
             interactive: self.interactive,
+            plain: self.plain,
+            plain_script: String::new(),
         };
         session.interrupt.store(false, Ordering::SeqCst);
         let moved = session.interp.host.robot.reset();

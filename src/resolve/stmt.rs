@@ -302,19 +302,30 @@ impl Resolver {
     ) {
         match count {
             None => out.push(Stmt::Bare(self.read(place, &name.name, name.span), span)),
-            // `x -1` at the start of a line, with `x` a variable: a
-            // subtraction after all.
+            // `x -1` or `x +1` at the start of a line, with `x` a variable:
+            // a subtraction or an addition after all.
             Some(ast::Expr {
                 kind: ExprKind::Int(n),
-                ..
-            }) if *n < 0 => {
-                let sub = Expr::Binary(
-                    ast::BinOp::Sub,
+                span: count_span,
+            }) if *n < 0
+                || self
+                    .texts
+                    .get(&count_span.file)
+                    .and_then(|t| t.get(count_span.range()))
+                    .is_some_and(|t| t.starts_with('+')) =>
+            {
+                let (op, n) = if *n < 0 {
+                    (ast::BinOp::Sub, n.saturating_neg())
+                } else {
+                    (ast::BinOp::Add, *n)
+                };
+                let sum = Expr::Binary(
+                    op,
                     Box::new(self.read(place, &name.name, name.span)),
-                    Box::new(Expr::Const(Value::Int(n.saturating_neg()))),
+                    Box::new(Expr::Const(Value::Int(n))),
                     span,
                 );
-                out.push(Stmt::Expr(sub));
+                out.push(Stmt::Expr(sum));
             }
             Some(_) => self.error(
                 Diagnostic::error(
