@@ -5,6 +5,7 @@ mod grammar;
 mod nesting;
 mod net_hub;
 mod net_process;
+mod nexus_fidelity;
 mod nexus_interop;
 mod nexus_replay;
 mod nexus_server;

@@ -185,3 +185,48 @@ fn nexway_stop_session_gets_the_captured_answers() {
         assert_eq!(multiset(&got), multiset(&expected), "{name}:\n{}", got.join("\n"));
     }
 }
+
+/// The details the Nexway sees (issue 12, item 4), captured from a fresh
+/// real Nexus: every error it sent, and the pss that carries one (with
+/// the last `currCmd` repeated before the `err`), must come from
+/// `rsx nexus` exactly; so must the paused heartbeat and the Init Rep in
+/// the first rep list.
+#[test]
+fn robix_details_get_the_captured_answers() {
+    let files = ["raw_details_nexus.trace", "raw_details_usbor.trace"];
+    let r = replay(&files);
+    for ((name, expected, got, _), file) in r.iter().zip(files) {
+        let (g, e) = (multiset(got), multiset(expected));
+        let missing: Vec<_> = e.iter().filter(|(k, n)| g.get(*k) != Some(n)).collect();
+        let extra: Vec<_> = g.iter().filter(|(k, n)| e.get(*k) != Some(n)).collect();
+        assert!(
+            missing.is_empty() && extra.is_empty(),
+            "{name}: expected {missing:#?}\ngot {extra:#?}"
+        );
+        let exact: Vec<String> = read(file)
+            .into_iter()
+            .filter(|l| l.dir == Dir::ToClient)
+            .filter_map(|l| l.msg)
+            .filter(|m| m.contains("ern=") || m.contains("<pse>1</pse>"))
+            .collect();
+        assert!(!exact.is_empty() || file.contains("nexus"));
+        for m in exact {
+            let found = if m.contains("<pHb") {
+                got.iter()
+                    .any(|g| g.contains("<pHb podId=\"1\">") && g.contains("<pse>1</pse>"))
+            } else {
+                got.contains(&m)
+            };
+            assert!(found, "{name}: missing {m}\n{}", got.join("\n"));
+        }
+    }
+    let (_, _, nexus, _) = &r[0];
+    let first_list = nexus
+        .iter()
+        .find(|m| m.contains("<repList>"))
+        .expect("a rep list");
+    assert!(
+        first_list.contains("<rep name=\"Init Rep for localhost\"/>"),
+        "{first_list}"
+    );
+}
