@@ -131,6 +131,9 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
         let _ = diag::render_all(sources, diags, sinks.color, &mut sinks.err);
         EXIT_ERROR
     };
+    if program.is_plain(opts) {
+        return crate::rascal::plain::compile_program(program, opts, sinks);
+    }
     let crate::run::Loaded {
         sources,
         resolver,

@@ -1,5 +1,5 @@
 //! Error codes shared by the Nexus, its protocol parser and the Usbor
-//! firmware (`com.robix.internal.ParseError`; NEXUS.md §1, RASCAL.md §5),
+//! firmware (`com.robix.internal.ParseError`; docs/robix.md),
 //! with their texts. Texts marked "guess" are not in the design notes; the
 //! numbers are.
 

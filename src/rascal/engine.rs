@@ -1,4 +1,4 @@
-//! Running a script the way the Nexus's Scripter does (NEXUS.md §3.3–§3.5,
+//! Running a script the way the Nexus's Scripter does (docs/robix.md,
 //! `Pod.runMainLines`/`runMacro`), as a step machine: [`Exec::step`] walks
 //! the commands and stops at each native command and each `wait`, which the
 //! caller performs (on the device, in real time), or at the first error,
@@ -426,7 +426,7 @@ mod tests {
 
     #[test]
     fn firmware_positions() {
-        // NEXUS.md §2: `move 99 to 5` at offset 25, ersp 5, ert "99".
+        // docs/robix.md: `move 99 to 5` at offset 25, ersp 5, ert "99".
         let s = Script::parse("move 1 to 50\nmove 1 to 5;move 99 to 5");
         let (span, tok) = firmware_span(&s, 2, 5, Some("99"));
         assert_eq!(

@@ -1,9 +1,9 @@
 //! A stand-in for the Usbor firmware's parser of native commands (the real
-//! one is encrypted; grammar from RASCAL.md §2.2): `move`/`jump` groups,
+//! one is encrypted; grammar from docs/robix.md): `move`/`jump` groups,
 //! the property commands, `invert`, `power`, `digout`, `restart`. It turns
 //! the text into a [`Command`] and runs it on a simulated [`Pod`], or
 //! refuses it with a firmware error code and an `ersp` offset (a character
-//! offset into the command text; NEXUS.md §2).
+//! offset into the command text; docs/robix.md).
 //!
 //! Codes: 104 unknown command word, 508/510 bad servo/digout list,
 //! 503/504 servo/digout id not on the pod, 106/105 duplicates, 107 no

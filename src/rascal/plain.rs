@@ -363,6 +363,43 @@ pub fn check_program(
     }
 }
 
+/// `rsx compile` of a plain-Rascal program: it is plain already, so it is
+/// written out as it is (a `.rbxScript` as its text), once [`check_program`]
+/// has walked it to its end without an error.
+pub fn compile_program(
+    program: &crate::run::Program,
+    opts: &crate::run::RunOptions,
+    mut sinks: crate::sink::Sinks,
+) -> i32 {
+    use crate::run::{EXIT_ERROR, EXIT_OK};
+    let pod = match &opts.pod {
+        Some(p) => match crate::robot::config::load_pod(p) {
+            Ok(p) => p,
+            Err(m) => {
+                render(&SourceMap::new(), &Diagnostic::bare(m), &mut sinks);
+                return EXIT_ERROR;
+            }
+        },
+        None => crate::robot::pod::PodConfig::classic(),
+    };
+    if let Err(e) = check_program(program, pod) {
+        render(&e.0, &e.1, &mut sinks);
+        return EXIT_ERROR;
+    }
+    match sinks
+        .emit
+        .write_all(program.text.as_bytes())
+        .and_then(|_| sinks.emit.flush())
+    {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            let d = Diagnostic::bare(format!("cannot write the script: {e}"));
+            render(&SourceMap::new(), &d, &mut sinks);
+            EXIT_ERROR
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,4 +1,4 @@
-//! Nexus scripts as the Nexus sees them (NEXUS.md §3.1–§3.2,
+//! Nexus scripts as the Nexus sees them (docs/robix.md,
 //! `com.robix.usbor.Script`/`ScriptCmd`): splitting into commands on
 //! `;` `:` newline and `#` comments, the (buggy) column rule, the
 //! classification of each command, and the macro table.

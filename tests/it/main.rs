@@ -14,6 +14,7 @@ mod nexus_support;
 mod nexus_wire;
 mod no_panic;
 mod qlearn_interrupt;
+mod rascal_mode;
 mod rascal_observed;
 mod repl_piped;
 #[cfg(unix)]

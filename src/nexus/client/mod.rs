@@ -1,7 +1,7 @@
 //! `--target nexus://HOST:PORT`: rsx as a Nexway client of a real Robix
 //! Nexus (or of `rsx nexus`), implementing [`Robot`].
 //!
-//! Start-up follows the Nexway (NEXUS.md §1.4–§1.6): nexus connection,
+//! Start-up follows the Nexway (docs/robix.md): nexus connection,
 //! `identifyNexus` (only Robix XML 1.1.0 is accepted), `refreshNexus` for
 //! the Usbor list, then the Usbor connection with `idUb`, `rfUb` and
 //! `rfPd` for the pod.

@@ -1,5 +1,5 @@
 //! One TCP connection to the server: framing and parsing of what the
-//! client sends, the handshake (`<open>`, NEXUS.md §1.4), then the nexus
+//! client sends, the handshake (`<open>`, docs/robix.md), then the nexus
 //! or Usbor handler; a writer task sends what is queued for the client.
 //! A connection that sends no `<open>` within 60 s is closed.
 

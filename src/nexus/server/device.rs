@@ -2,7 +2,7 @@
 //! rsx [`Pod`] model), its motion in real time (pause stops the clock, stop
 //! leaves the servos where they are, interpolated linearly in time), and
 //! its property and sensor heartbeats, which carry only the tags that
-//! changed since the last one (NEXUS.md §1.8).
+//! changed since the last one (docs/robix.md).
 
 use std::time::{Duration, Instant};
 

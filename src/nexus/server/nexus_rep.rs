@@ -1,4 +1,4 @@
-//! The nexus connection (NEXUS.md §1.5): identity, the `nHb` heartbeat with
+//! The nexus connection (docs/robix.md): identity, the `nHb` heartbeat with
 //! the Usbor, camera and rep lists (only the lists that changed), ping.
 
 use std::time::Duration;

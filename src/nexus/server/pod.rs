@@ -1,4 +1,4 @@
-//! One pod of the simulated Usbor and its Scripter (NEXUS.md §1.9): per
+//! One pod of the simulated Usbor and its Scripter (docs/robix.md): per
 //! client FIFO queues served round-robin, one pod command at a time, each
 //! announced with `podCmdStart` and closed with `podCmdFinish`; errors and
 //! stops reported in `pss` to every client and in `psx` to the client whose

@@ -1,4 +1,4 @@
-//! The Usbor connection (NEXUS.md §1.6–§1.7): identity, refreshes, pod
+//! The Usbor connection (docs/robix.md): identity, refreshes, pod
 //! commands (queued on the pod's Scripter), stop, pause, power, teach
 //! commands, heartbeat intervals, ping.
 

@@ -1,4 +1,4 @@
-//! Client -> server messages (Nexway -> Nexus; NEXUS.md §1.4–§1.7): typed,
+//! Client -> server messages (Nexway -> Nexus; docs/robix.md): typed,
 //! read from a frame and written in the exact form the Nexway sends.
 
 use super::tree::{self, int_at, long_at, Attr, Elem, ProtoError};

@@ -1,4 +1,4 @@
-//! The asymmetric escaping of the Nexus dialect (NEXUS.md §1.2): a sender
+//! The asymmetric escaping of the Nexus dialect (docs/robix.md): a sender
 //! escapes only `&` and `"` in attribute values and only `&` and `<` in
 //! text; a receiver decodes the five XML entities and rejects any other
 //! `&...;` (error 516).

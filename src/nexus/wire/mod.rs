@@ -1,4 +1,4 @@
-//! The Nexus wire dialect (design notes in `docs/nexus.md`): [`frame`] cuts
+//! The Nexus wire dialect (notes in `docs/robix.md`): [`frame`] cuts
 //! the byte stream into `<msg>` frames, [`tree`] reads one frame with the
 //! token-level rules of the real Nexus/Nexway lexer ([`escape`] for its
 //! asymmetric entities), [`client_msg`] and [`server_msg`] are the typed

@@ -1,4 +1,4 @@
-//! Server -> client messages (Nexus -> Nexway; NEXUS.md §1.4–§1.9): typed,
+//! Server -> client messages (Nexus -> Nexway; docs/robix.md): typed,
 //! read from a frame and written in the exact form the Nexus sends,
 //! including the device heartbeats it relays (`pHb`, `sHb`, `uHb`).
 

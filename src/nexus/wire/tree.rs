@@ -1,5 +1,5 @@
 //! Reading one `<msg>` frame into a light element tree, with the
-//! token-level rules of the Robix lexer (NEXUS.md §1.2): a token is a run
+//! token-level rules of the Robix lexer (docs/robix.md): a token is a run
 //! of letters, digits and `_` (which may start with `-` or `+`) or one
 //! punctuation character; blanks between tokens are skipped; attribute
 //! values are raw up to the next `"`; text is raw up to the next `<`.
