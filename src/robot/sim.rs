@@ -304,7 +304,7 @@ mod tests {
         );
         // maxspd 1: 20 units/s, so 1000 units take 50 s of robot time.
         let slow = Command::Prop {
-            prop: crate::ast::PropCmd::Maxspd,
+            prop: crate::robot::command::PropCmd::Maxspd,
             servos: Servos::List(vec![1]),
             value: crate::robot::command::Setting::Value(1),
         };
