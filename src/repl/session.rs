@@ -92,7 +92,7 @@ impl Session {
             seed: opts.seed,
             trace_parked,
             interactive: false,
-            plain: false,
+            plain: opts.rascal,
             plain_script: String::new(),
         })
     }
