@@ -12,7 +12,9 @@
 use std::sync::Arc;
 
 use super::codes;
-use super::javastr::{eq_ignore_case, len16, parse_int};
+use std::collections::HashMap;
+
+use super::javastr::{fold_key, len16, parse_int};
 use super::script::{Kind, Script, Span};
 
 /// A script error as the Nexus reports it.
@@ -72,6 +74,8 @@ pub struct Exec {
     /// command is a single macro call (`runMainMacro`).
     top: Option<(usize, usize)>,
     frames: Vec<Frame>,
+    /// How many frames of each macro (folded name) are on the stack.
+    active: HashMap<String, u32>,
     /// Run a macro repeated forever just once (`rsx check` walks a script
     /// without running it for ever).
     forever_once: bool,
@@ -107,6 +111,7 @@ impl Exec {
             script,
             top: Some((first, end.max(first))),
             frames: Vec::new(),
+            active: HashMap::new(),
             forever_once: false,
         }
     }
@@ -136,6 +141,7 @@ impl Exec {
                 left: (iters > 0).then_some(iters),
                 name: name.to_string(),
             }],
+            active: HashMap::from([(fold_key(name), 1)]),
             forever_once: false,
         })
     }
@@ -151,6 +157,14 @@ impl Exec {
 
     pub fn script(&self) -> &Arc<Script> {
         &self.script
+    }
+
+    fn pop_frame(&mut self) {
+        if let Some(f) = self.frames.pop() {
+            if let Some(n) = self.active.get_mut(&fold_key(&f.name)) {
+                *n = n.saturating_sub(1);
+            }
+        }
     }
 
     /// The next thing to do.
@@ -171,7 +185,7 @@ impl Exec {
         let i = if let Some(f) = self.frames.last_mut() {
             if f.pc >= cmds.len() {
                 // A body without `end` runs to the end of the script once.
-                self.frames.pop();
+                self.pop_frame();
                 return None;
             }
             f.pc += 1;
@@ -212,14 +226,14 @@ impl Exec {
                         f.pc = f.body;
                     }
                     Some(_) => {
-                        self.frames.pop();
+                        self.pop_frame();
                     }
                 }
                 None
             }
             Kind::MacroRef { name, iters } => {
                 let tok = |code| Some(err(code, Some(name.clone()), c.token(0, len16(name))));
-                if self.frames.iter().any(|f| eq_ignore_case(&f.name, name)) {
+                if self.active.get(&fold_key(name)).is_some_and(|n| *n > 0) {
                     return tok(codes::RECURSION);
                 }
                 let Some(body) = script.find_macro(name) else {
@@ -230,6 +244,7 @@ impl Exec {
                 } else {
                     None
                 };
+                *self.active.entry(fold_key(name)).or_insert(0) += 1;
                 self.frames.push(Frame {
                     body,
                     pc: body,

@@ -67,6 +67,12 @@ pub fn eq_ignore_case(a: &str, b: &str) -> bool {
     bi.next().is_none()
 }
 
+/// A key under which names that are [`eq_ignore_case`] are equal: every
+/// character as the lower case of its upper case (for hashing macro names).
+pub fn fold_key(s: &str) -> String {
+    s.chars().map(|c| fold(c).1).collect()
+}
+
 /// ASCII-case-insensitive prefix test (all Nexus keywords are ASCII).
 pub fn starts_with_ci(s: &str, prefix: &str) -> bool {
     s.len() >= prefix.len() && s.as_bytes()[..prefix.len()].eq_ignore_ascii_case(prefix.as_bytes())
@@ -138,6 +144,9 @@ mod tests {
         assert_eq!(parse_int("-2147483648"), Some(-2147483648));
         assert!(eq_ignore_case("React", "rEACT"));
         assert!(!eq_ignore_case("react", "reacts"));
+        assert_eq!(fold_key("ReAct"), fold_key("rEACT"));
+        assert_eq!(fold_key("\u{3a3}"), fold_key("\u{3c2}"));
+        assert!(eq_ignore_case("\u{3a3}", "\u{3c2}"));
         assert_eq!(trim_java("\r\n  ab c\t"), ("ab c", 4));
         assert!(!is_java_whitespace('\u{a0}'));
         assert_eq!(len16("a😀"), 3);

@@ -6,7 +6,9 @@
 //! Positions are Java character offsets (UTF-16 units) in the whole
 //! script; lines are 0-based and only `\n` counts.
 
-use super::javastr::{eq_ignore_case, len16, parse_int, starts_with_ci, trim_java};
+use std::collections::HashMap;
+
+use super::javastr::{eq_ignore_case, fold_key, len16, parse_int, starts_with_ci, trim_java};
 
 /// The 14 prefixes that make a command native (sent to the firmware).
 pub const NATIVE_PREFIXES: [&str; 14] = [
@@ -80,20 +82,18 @@ impl Cmd {
 pub struct Script {
     pub text: String,
     pub cmds: Vec<Cmd>,
-    /// Macro name and the index of the first command of its body; the
-    /// first definition of a name wins.
-    pub macros: Vec<(String, usize)>,
+    /// Macro name (folded, see [`fold_key`]) to the index of the first
+    /// command of its body; the first definition of a name wins.
+    pub macros: HashMap<String, usize>,
 }
 
 impl Script {
     pub fn parse(text: &str) -> Script {
         let cmds = split(text);
-        let mut macros: Vec<(String, usize)> = Vec::new();
+        let mut macros = HashMap::new();
         for (i, c) in cmds.iter().enumerate() {
             if let Kind::MacroDef { name } = &c.kind {
-                if !macros.iter().any(|(n, _)| eq_ignore_case(n, name)) {
-                    macros.push((name.clone(), i + 1));
-                }
+                macros.entry(fold_key(name)).or_insert(i + 1);
             }
         }
         Script {
@@ -105,10 +105,7 @@ impl Script {
 
     /// The body start of a macro (case-insensitive name).
     pub fn find_macro(&self, name: &str) -> Option<usize> {
-        self.macros
-            .iter()
-            .find(|(n, _)| eq_ignore_case(n, name))
-            .map(|(_, i)| *i)
+        self.macros.get(&fold_key(name)).copied()
     }
 }
 
