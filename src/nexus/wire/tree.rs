@@ -147,9 +147,14 @@ impl<'a> Lex<'a> {
     }
 }
 
-fn decode(raw: &str, pos: usize) -> Result<String, ProtoError> {
+fn decode(raw: &str) -> Result<String, ProtoError> {
     escape::decode(raw)
-        .map_err(|(at, ent)| ProtoError::new(codes::UNKNOWN_ENTITY, pos + len16(&raw[..at]), ent))
+        // The Nexus gives no position for a bad entity (`ermp="-1"`).
+        .map_err(|(_, ent)| ProtoError {
+            code: codes::UNKNOWN_ENTITY,
+            pos: -1,
+            token: Some(ent),
+        })
 }
 
 /// Parses one frame (as cut by [`super::frame::Framer`]).
@@ -218,7 +223,7 @@ fn start_tag_rest(lx: &mut Lex<'_>, e: &mut Elem) -> Result<bool, ProtoError> {
                 let attr = Attr {
                     name: t.to_string(),
                     pos,
-                    value: decode(raw, vpos)?,
+                    value: decode(raw)?,
                     end,
                     value_pos,
                 };
@@ -240,7 +245,7 @@ fn content(lx: &mut Lex<'_>, e: &mut Elem, depth: usize) -> Result<(), ProtoErro
             if e.text.is_empty() {
                 e.text_pos = tpos;
             }
-            e.text.push_str(&decode(raw, tpos)?);
+            e.text.push_str(&decode(raw)?);
         }
         lx.bump(); // '<'
         lx.skip_blanks();
