@@ -16,6 +16,7 @@ pub mod host;
 pub mod interp;
 pub mod ir;
 pub mod lexer;
+pub mod limits;
 pub mod net;
 pub mod nexus;
 pub mod parser;

@@ -58,6 +58,10 @@ pub struct RunOptions {
     pub hub: Option<String>,
     pub token: Option<String>,
     pub report_every: Option<i64>,
+    /// Limits (`docs/limits.md`): steps, wall time, heap (for the process).
+    pub max_steps: Option<u64>,
+    pub timeout_ms: Option<u64>,
+    pub max_memory: Option<usize>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Arguments for the program (`args()`).
@@ -68,6 +72,22 @@ pub struct RunOptions {
     /// Run the file as plain Rascal, with the Robix host rules (`--rascal`;
     /// `.rbx` and `.rbxScript` files always are).
     pub rascal: bool,
+    /// Join the hub before the program runs, not on first use (a robot of
+    /// a real-time scenario is on the hub from its start, as in virtual
+    /// time, so a `halt` reaches it even if it never sends).
+    pub join_hub: bool,
+}
+
+impl RunOptions {
+    /// The step and time budget of one run (applying `--max-memory` to the
+    /// process, where it is shared).
+    pub fn budget(&self) -> crate::limits::Budget {
+        if let Some(bytes) = self.max_memory {
+            crate::limits::set_max_memory(bytes);
+        }
+        let timeout = self.timeout_ms.map(std::time::Duration::from_millis);
+        crate::limits::Budget::new(self.max_steps, timeout)
+    }
 }
 
 /// A program's text and where it came from.
@@ -232,7 +252,13 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     if opts.trace {
         interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
-    let result = interp.run_chunk(chunk);
+    if opts.join_hub {
+        crate::stdlib::msg::join_at_start(&mut interp.host);
+    }
+    interp.host.budget = opts.budget();
+    let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
+    let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
+    drop(watchdog);
     let _ = interp.host.out.flush();
     if let Some(t) = interp.host.trace.as_mut() {
         let _ = t.flush();

@@ -56,6 +56,15 @@ pub struct CommonArgs {
     /// Run the file as plain Rascal with the Robix host rules (as .rbx files are)
     #[arg(long)]
     pub rascal: bool,
+    /// Stop the program with an error after N steps (loop iterations and calls)
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
+    /// Stop the program with an error after MS milliseconds of wall time
+    #[arg(long, value_name = "MS")]
+    pub timeout: Option<u64>,
+    /// Most heap the program may use, e.g. 512M or 4G (default 2G)
+    #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
+    pub max_memory: Option<usize>,
 }
 
 impl CommonArgs {
@@ -71,10 +80,14 @@ impl CommonArgs {
             hub: self.hub.clone(),
             token: self.token.clone(),
             report_every: self.report_every,
+            max_steps: self.max_steps,
+            timeout_ms: self.timeout,
+            max_memory: self.max_memory,
             interrupt: None,
             args: Vec::new(),
             arena: false,
             rascal: self.rascal,
+            join_hub: false,
         }
     }
 }
@@ -128,6 +141,12 @@ pub enum Command {
         /// Also log every message routed
         #[arg(long)]
         log_messages: bool,
+        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it
+        #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+        robots: Vec<String>,
+        /// How long a message waits for an expected robot, in ms
+        #[arg(long, value_name = "MS", default_value_t = 30000)]
+        hold: u64,
     },
     /// Start the hub and several robots (each with its own program, pod and world) and interleave their logs
     Scenario {
@@ -145,6 +164,9 @@ pub enum Command {
         /// Draw the run as a timeline (SVG)
         #[arg(long, value_name = "FILE.svg")]
         timeline: Option<PathBuf>,
+        /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
+        #[arg(long, value_name = "URL")]
+        hub: Option<String>,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
     Nexus {
@@ -227,12 +249,16 @@ pub fn dispatch(cli: Cli) -> i32 {
             listen,
             token,
             log_messages,
+            robots,
+            hold,
         } => crate::net::hub::run_hub(
             &listen,
             crate::net::hub::HubConfig {
                 token,
                 log: true,
                 log_messages,
+                declared: robots,
+                hold: std::time::Duration::from_millis(hold),
                 ..Default::default()
             },
         ),
@@ -242,6 +268,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             trace,
             seed,
             timeline,
+            hub,
         } => crate::scenario::run_cli(
             &file,
             &crate::scenario::ScenarioOptions {
@@ -250,6 +277,7 @@ pub fn dispatch(cli: Cli) -> i32 {
                 seed,
                 timeline,
                 interrupt: Some(ctrl_c_flag()),
+                hub,
             },
         ),
         Command::Nexus {

@@ -167,7 +167,10 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     if let Some(flag) = &opts.interrupt {
         interp.host.set_interrupt(flag.clone());
     }
-    let result = interp.run_chunk(chunk);
+    interp.host.budget = opts.budget();
+    let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
+    let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
+    drop(watchdog);
     let _ = interp.host.out.flush();
     sinks.err = std::mem::replace(&mut interp.host.out, Box::new(std::io::sink()));
     if let Err(e) = result {

@@ -41,6 +41,9 @@ pub struct Host {
     pub halt: HaltSignal,
     /// State of standard modules, one slot per type.
     pub ext: Extensions,
+    /// The steps and time the program may still use, and the heap check
+    /// (see [`crate::limits::step`]).
+    pub budget: crate::limits::Budget,
 }
 
 impl Host {
@@ -57,6 +60,7 @@ impl Host {
             halt: HaltSignal::new(interrupt.clone()),
             interrupt,
             ext: Extensions::default(),
+            budget: crate::limits::Budget::default(),
         }
     }
 

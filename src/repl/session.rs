@@ -74,6 +74,14 @@ impl Session {
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         let mut interp = Interp::new(Host::new(robot, out, opts.seed));
         interp.host.set_interrupt(interrupt.clone());
+        // `--hub`, `--robot`, `--token`, `--report-every`: as for `rsx run`.
+        crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
+            hub: opts.hub.clone(),
+            robot: opts.robot.clone(),
+            token: opts.token.clone(),
+            report_every: opts.report_every,
+        };
+        interp.host.budget = opts.budget();
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);
@@ -134,7 +142,18 @@ impl Session {
             }
         };
         self.interrupt.store(false, Ordering::SeqCst);
-        let result = self.interp.run_chunk(chunk);
+        // Each entry has the whole step and time budget.
+        self.interp.host.budget.restart();
+        let watchdog = self
+            .interp
+            .host
+            .budget
+            .watchdog(self.interp.host.interrupt.clone());
+        let result = self
+            .interp
+            .run_chunk(chunk)
+            .map_err(|e| self.interp.host.budget.explain(e));
+        drop(watchdog);
         self.interrupt.store(false, Ordering::SeqCst);
         self.flush();
         match result {
@@ -333,6 +352,7 @@ impl Session {
         let mut host = Host::new(old_host.robot, old_host.out, self.seed);
         host.set_interrupt(self.interrupt.clone());
         host.trace = old_host.trace;
+        host.budget = std::mem::take(&mut old_host.budget);
         host.ext.insert(
             old_host
                 .ext

@@ -43,7 +43,7 @@ pub static BUILTINS: &[NativeDef] = &[
     native!("sensor", 1, Some(1), sensor),
     native!("synchronize", 1, Some(2), synchronize),
     native!("winsock", 0, Some(1), winsock),
-    native!("start", 3, Some(3), start),
+    native!("start", 3, Some(4), start),
     native!("args", 0, Some(0), args_of),
     native!("sort", 1, Some(1), sort),
     native!("join", 2, Some(2), join),
@@ -82,7 +82,9 @@ fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         if i > 0 {
             line.push(' ');
         }
-        line.push_str(&a.display());
+        let part = a.display();
+        crate::limits::check_concat_str(line.len(), part.len(), span)?;
+        line.push_str(&part);
     }
     line.push('\n');
     it.out
@@ -101,10 +103,14 @@ fn len(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::Int(n as i64))
 }
 
-fn to_str(_: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn to_str(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(match arg(args, 0) {
         Value::Str(s) => Value::Str(s.clone()),
-        other => Value::str(&other.display()),
+        other => {
+            let text = other.display();
+            crate::limits::check_str(text.len(), span)?;
+            Value::str(&text)
+        }
     })
 }
 
@@ -252,6 +258,7 @@ fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
             span,
         );
     }
+    crate::limits::check_items(count as usize, 16, "list", span)?;
     let mut out = Vec::with_capacity(count as usize);
     let mut i = a;
     for _ in 0..count {
@@ -264,6 +271,7 @@ fn range(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn push(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     match arg(args, 0) {
         Value::List(list) => {
+            crate::limits::check_grow(list.borrow().len(), "list", span)?;
             list.borrow_mut().push(arg(args, 1).clone());
             Ok(Value::Nil)
         }
@@ -397,15 +405,7 @@ fn sensor(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
     if args.len() == 2 {
-        let robot = match &args[0] {
-            Value::Str(s) => s.to_string(),
-            other => return type_err("synchronize", "a robot name and a time in ms", other, span),
-        };
-        let ms = match &args[1] {
-            Value::Int(n) if *n >= 0 => *n,
-            other => return type_err("synchronize", "a time of 0 or more ms", other, span),
-        };
-        return super::msg::synchronize_with(it, &robot, ms, span);
+        return super::msg::synchronize_robot(it, args, span);
     }
     let ms = match arg(args, 0) {
         Value::Int(n) => *n,
@@ -459,8 +459,15 @@ fn join(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let (Value::List(l), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
         return rt_err("`join` expects a list and a separator string", span);
     };
-    let parts: Vec<String> = l.borrow().iter().map(Value::display).collect();
-    Ok(Value::Str(Text::from(parts.join(sep))))
+    let mut out = String::new();
+    for (i, v) in l.borrow().iter().enumerate() {
+        let part = v.display();
+        let sep = if i > 0 { &**sep } else { "" };
+        crate::limits::check_concat_str(out.len(), sep.len().saturating_add(part.len()), span)?;
+        out.push_str(sep);
+        out.push_str(&part);
+    }
+    Ok(Value::Str(Text::from(out)))
 }
 
 fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
@@ -470,6 +477,7 @@ fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     if sep.is_empty() {
         return rt_err("`split`: the separator is empty", span);
     }
+    crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
     Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
 }
 

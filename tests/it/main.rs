@@ -2,9 +2,15 @@
 
 mod golden;
 mod grammar;
+mod hostile;
+mod mqtt;
+#[allow(dead_code)]
+mod mqtt_support;
 mod nesting;
+mod net_faults;
 mod net_hub;
 mod net_process;
+mod net_scenario;
 mod nexus_fidelity;
 mod nexus_interop;
 mod nexus_replay;
