@@ -1,13 +1,15 @@
 //! The Nexus wire protocol both ways: bytes as a client sends them into
 //! the server's reader, bytes as a server sends them into the client's
 //! reader (split at a point the input chooses, so frames arrive in
-//! pieces), and the script and firmware command parsers on the text. A
-//! server message that reads must read the same after it is written.
+//! pieces), and the script, firmware command and Pod GUI file parsers on
+//! the text. A server message that reads must read the same after it is
+//! written.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use rsx::nexus::reader::{ClientReader, ServerReader};
-use rsx::nexus::{client_msg, firmware, script::Script, server_msg};
+use rsx::nexus::wire::reader::{ClientReader, ServerReader};
+use rsx::nexus::wire::{client_msg, server_msg};
+use rsx::rascal::{native, script::Script};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&cut, data)) = data.split_first() else {
@@ -33,6 +35,7 @@ fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
     let _ = Script::parse(&text);
     for line in text.lines().take(64) {
-        let _ = firmware::parse(line, 6, 2);
+        let _ = native::parse(line, 6, 2);
     }
+    let _ = rsx::rascal::file::read_pod_script(&text);
 });
