@@ -34,7 +34,7 @@ use crate::nexus::RBX_XML_VERSION;
 use crate::rascal::codes;
 use crate::rascal::native;
 use crate::robot::command::{ArgRef, Command};
-use crate::robot::command::{PropCmd, Servos, Setting, Target};
+use crate::robot::command::{PosWord, PropCmd, Servos, Setting, Target};
 use crate::robot::pod::PROP_NAMES;
 use crate::robot::{NativeError, Refusal, Robot, RobotError};
 
@@ -58,6 +58,23 @@ pub struct NexusRobot {
     pinger_stop: Arc<AtomicBool>,
     /// Our pod command that may still be running (for [`Robot::stop`]).
     in_flight: Option<i64>,
+}
+
+/// A property (tag index, servo) and the value a command should leave.
+type Expected = ((usize, i64), i64);
+
+/// The heartbeat tags a property command sets.
+fn prop_tags(p: PropCmd) -> &'static [PropTag] {
+    match p {
+        PropCmd::Maxspd => &[PropTag::Mxsp],
+        PropCmd::Accel => &[PropTag::Acl],
+        PropCmd::Decel => &[PropTag::Dcl],
+        PropCmd::Accdec => &[PropTag::Acl, PropTag::Dcl],
+        PropCmd::Minpos => &[PropTag::Mnps],
+        PropCmd::Maxpos => &[PropTag::Mxps],
+        PropCmd::Initpos => &[PropTag::Ntps],
+        PropCmd::P0pos => &[PropTag::P0ps],
+    }
 }
 
 /// Extra time, beyond one heartbeat period, that a property heartbeat may
@@ -271,9 +288,17 @@ impl NexusRobot {
     /// first `pHb` after the finish carries the command's effect; when none
     /// comes within a period (plus a margin) nothing changed. Commands that
     /// cannot change a reported property (`wait`, a move to where a servo
-    /// already is) do not wait. With heartbeats off (`phbi` 255) the pod is
-    /// asked for a full report (`rfPd`).
-    fn await_report(&self, cmd: &Command, phbs_then: u64, finished_at: Instant) -> Result<(), RobotError> {
+    /// already is) do not wait, and a command whose whole effect the pod
+    /// has reported already (every servo at its `to` target, say) waits no
+    /// longer. With heartbeats off (`phbi` 255) the pod is asked for a full
+    /// report (`rfPd`).
+    fn await_report(
+        &self,
+        cmd: &Command,
+        expected: &[Expected],
+        phbs_then: u64,
+        finished_at: Instant,
+    ) -> Result<(), RobotError> {
         if !self.may_change(cmd) {
             return Ok(());
         }
@@ -284,20 +309,68 @@ impl NexusRobot {
                 let before = self.shared.lock().phb_count;
                 let r = self.usbor.call(&[ClientElem::RfPd { pod: self.pod }]);
                 r.and_then(|r| expect_ok(r, "rfPd")).map_err(RobotError::whole)?;
-                return self.await_phb(before, Instant::now() + SETTLE);
+                return self.await_phb(before, &[], Instant::now() + SETTLE);
             }
         };
-        self.await_phb(phbs_then, until)
+        self.await_phb(phbs_then, expected, until)
     }
 
-    fn await_phb(&self, seen: u64, until: Instant) -> Result<(), RobotError> {
+    fn await_phb(&self, seen: u64, expected: &[Expected], until: Instant) -> Result<(), RobotError> {
         match self.shared.wait_for(Some(until), Some(&self.interrupt), |st| {
-            (st.phb_count > seen).then_some(())
+            let reached = !expected.is_empty() && expected.iter().all(|(k, v)| st.props.get(k) == Some(v));
+            (st.phb_count > seen || reached).then_some(())
         }) {
             Ok(()) | Err(WaitErr::Timeout) => Ok(()),
             Err(WaitErr::Interrupted) => Err(RobotError::whole("interrupted")),
             Err(WaitErr::Fatal(why)) => Err(RobotError::whole(why)),
         }
+    }
+
+    /// The property values `cmd` leaves when it does exactly what it says,
+    /// from the values reported before it: the servos of a move at their
+    /// targets, a set property at its value; empty when that is not known.
+    fn expected_effect(&self, cmd: &Command) -> Vec<Expected> {
+        let st = self.shared.lock();
+        let known = |tag: PropTag, servo: i64| st.props.get(&(link::tag_index(tag), servo)).copied();
+        let ids = |s: &Servos| -> Vec<i64> {
+            match s {
+                Servos::All => (1..=self.servos as i64).collect(),
+                Servos::List(v) => v.clone(),
+            }
+        };
+        let mut out = Vec::new();
+        match cmd {
+            Command::Move { groups, .. } => {
+                for g in groups {
+                    for n in ids(&g.servos) {
+                        let v = match g.target {
+                            Target::To(v) => Some(v),
+                            Target::By(d) => known(PropTag::Pos, n).and_then(|p| p.checked_add(d)),
+                            Target::Word(PosWord::Minpos) => known(PropTag::Mnps, n),
+                            Target::Word(PosWord::Maxpos) => known(PropTag::Mxps, n),
+                            Target::Word(PosWord::Initpos) => known(PropTag::Ntps, n),
+                        };
+                        match v {
+                            Some(v) => out.push(((link::tag_index(PropTag::Pos), n), v)),
+                            None => return Vec::new(),
+                        }
+                    }
+                }
+            }
+            Command::Prop {
+                prop,
+                servos,
+                value: Setting::Value(v),
+            } => {
+                for n in ids(servos) {
+                    for t in prop_tags(*prop) {
+                        out.push(((link::tag_index(*t), n), *v));
+                    }
+                }
+            }
+            _ => {}
+        }
+        out
     }
 
     /// Whether `cmd` may change a property the pod reports, judged from
@@ -323,16 +396,7 @@ impl NexusRobot {
                 servos,
                 value: Setting::Value(v),
             } => {
-                let tags: &[PropTag] = match prop {
-                    PropCmd::Maxspd => &[PropTag::Mxsp],
-                    PropCmd::Accel => &[PropTag::Acl],
-                    PropCmd::Decel => &[PropTag::Dcl],
-                    PropCmd::Accdec => &[PropTag::Acl, PropTag::Dcl],
-                    PropCmd::Minpos => &[PropTag::Mnps],
-                    PropCmd::Maxpos => &[PropTag::Mxps],
-                    PropCmd::Initpos => &[PropTag::Ntps],
-                    PropCmd::P0pos => &[PropTag::P0ps],
-                };
+                let tags = prop_tags(*prop);
                 ids(servos)
                     .iter()
                     .any(|&n| tags.iter().any(|&t| known(t, n) != Some(*v)))
@@ -421,6 +485,7 @@ impl NexusRobot {
     /// the pod has reported its effect (`cmd`, when known, says which).
     fn run_quick(&mut self, text: &str, cmd: Option<&Command>) -> Result<(), Failure> {
         let seq = self.next_seq();
+        let expected = cmd.map(|c| self.expected_effect(c)).unwrap_or_default();
         {
             let mut st = self.shared.lock();
             st.psx.clear();
@@ -457,8 +522,8 @@ impl NexusRobot {
             Ok(Ok((phbs, at))) => {
                 self.in_flight = None;
                 let report = match cmd {
-                    Some(c) => self.await_report(c, phbs, at),
-                    None => self.await_report(&Command::Restart, phbs, at),
+                    Some(c) => self.await_report(c, &expected, phbs, at),
+                    None => self.await_report(&Command::Restart, &[], phbs, at),
                 };
                 report.map_err(Failure::Other)
             }
