@@ -4,7 +4,7 @@
 //! keywords are recognised after folding; the original spelling stays
 //! available through the token's span. Newlines and `;` are real tokens
 //! because they end statements. [`layout`] then applies the line rules of
-//! LANGUAGE.md §1: newlines inside brackets or after a binary operator or a
+//! docs/language.md ("Text"): newlines inside brackets or after a binary operator or a
 //! comma do not end a statement, and a `:` outside brackets is Rascal's
 //! other command separator.
 
@@ -23,7 +23,9 @@ pub enum LexError {
     IntTooLarge,
     BadFloat,
     Unterminated,
-    BadEscape(char),
+    /// The character after the backslash, and the backslash's offset from
+    /// the token's start.
+    BadEscape(char, usize),
     SingleQuoted,
 }
 
@@ -144,7 +146,8 @@ fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
                         })
                         .unwrap_or(rest.len());
                     lex.bump(end);
-                    return Err(LexError::BadEscape(other));
+                    // `i` counts from after the opening quote.
+                    return Err(LexError::BadEscape(other, i + 1));
                 }
                 None => {
                     lex.bump(rest.len());
@@ -299,6 +302,59 @@ pub const KEYWORDS: &[(&str, Token)] = &[
 ];
 
 impl Token {
+    /// The keywords that open a block closed by `end`: `if`, `while`,
+    /// `for`, `func`, `macro`, `try`. The one list the layout rules, the
+    /// nesting limit and the REPL's line gathering all use.
+    pub fn opens_block(&self) -> bool {
+        matches!(
+            self,
+            Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try
+        )
+    }
+
+    /// Words that can only start a statement, never stand inside brackets
+    /// (outside a function body there): a line that starts with one ends a
+    /// bracket left open on the lines before.
+    pub fn starts_statement_only(&self) -> bool {
+        matches!(
+            self,
+            Token::Let
+                | Token::Const
+                | Token::If
+                | Token::While
+                | Token::For
+                | Token::Return
+                | Token::Break
+                | Token::Continue
+                | Token::Macro
+                | Token::Import
+                | Token::Try
+                | Token::Move
+                | Token::Jump
+                | Token::Maxspd
+                | Token::Accel
+                | Token::Decel
+                | Token::Accdec
+                | Token::P0pos
+                | Token::Invert
+                | Token::Power
+                | Token::Digout
+                | Token::Wait
+                | Token::Pause
+                | Token::Restart
+        )
+    }
+
+    /// `(`, `[` or `{`.
+    pub fn opens_bracket(&self) -> bool {
+        matches!(self, Token::LParen | Token::LBracket | Token::LBrace)
+    }
+
+    /// `)`, `]` or `}`.
+    pub fn closes_bracket(&self) -> bool {
+        matches!(self, Token::RParen | Token::RBracket | Token::RBrace)
+    }
+
     /// The keyword's spelling, if this token is a keyword.
     pub fn keyword_text(&self) -> Option<&'static str> {
         KEYWORDS.iter().find(|(_, t)| t == self).map(|(s, _)| *s)
@@ -468,12 +524,25 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
         LexError::SingleQuoted => Diagnostic::error("strings use double quotes", span)
             .with_label("single quotes do not make a string")
             .with_hint("write \"...\""),
-        LexError::BadEscape(c) => Diagnostic::error(
-            format!("unknown escape `\\{}` in string", c.escape_default()),
-            span,
-        )
-        .with_hint("the escapes are \\n \\t \\r \\0 \\\" and \\\\"),
+        LexError::BadEscape(c, at) => {
+            // Underline the escape itself, not the whole string.
+            let start = span.start as usize + at;
+            let escape = Span::new(span.file, start, start + 1 + c.len_utf8());
+            Diagnostic::error(
+                format!("unknown escape `\\{}` in string", c.escape_default()),
+                escape,
+            )
+            .with_label("not an escape")
+            .with_hint("the escapes are \\n \\t \\r \\0 \\\" and \\\\ (write \\\\ for a backslash)")
+        }
     }
+}
+
+/// Whether a keyword at this place is a name: after `.` (a field) or
+/// before `:` (a bare map key), where `end` or `if` opens or closes
+/// nothing.
+pub fn is_name_here(prev: Option<&Token>, next: Option<&Token>) -> bool {
+    matches!(prev, Some(Token::Dot)) || matches!(next, Some(Token::Colon))
 }
 
 /// What an open bracket or block on the layout stack is.
@@ -500,14 +569,25 @@ enum Open {
 pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
     let mut open: Vec<Open> = Vec::new();
-    let mut iter = tokens.into_iter().peekable();
-    while let Some((tok, span)) = iter.next() {
+    // The tokens with two of lookahead: `ahead[0]` is the next one.
+    let mut rest = tokens.into_iter();
+    let mut ahead: [Option<(Token, Span)>; 2] = [rest.next(), rest.next()];
+    fn peek(ahead: &[Option<(Token, Span)>; 2], k: usize) -> Option<&Token> {
+        ahead[k].as_ref().map(|(t, _)| t)
+    }
+    let mut advance = |ahead: &mut [Option<(Token, Span)>; 2]| {
+        let second = ahead[1].take();
+        let next = std::mem::replace(&mut ahead[0], second);
+        ahead[1] = rest.next();
+        next
+    };
+    let mut current = advance(&mut ahead);
+    while let Some((tok, span)) = current.take() {
         // A keyword after `.` or before a map key's `:` is a name.
-        let after_dot = matches!(out.last(), Some((Token::Dot, _)));
-        let before_colon = matches!(iter.peek(), Some((Token::Colon, _)));
+        let as_name = is_name_here(out.last().map(|(t, _)| t), peek(&ahead, 0));
         match tok {
-            Token::LParen | Token::LBracket | Token::LBrace => open.push(Open::Bracket),
-            Token::RParen | Token::RBracket | Token::RBrace => {
+            ref t if t.opens_bracket() => open.push(Open::Bracket),
+            ref t if t.closes_bracket() => {
                 // Blocks left open inside the brackets (a missing `end`,
                 // reported by the parser) close with them.
                 while let Some(o) = open.pop() {
@@ -516,12 +596,8 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                     }
                 }
             }
-            Token::If | Token::While | Token::For | Token::Func | Token::Macro | Token::Try
-                if !after_dot && !before_colon =>
-            {
-                open.push(Open::Block)
-            }
-            Token::End if !after_dot && open.last() == Some(&Open::Block) => {
+            ref t if t.opens_block() && !as_name => open.push(Open::Block),
+            Token::End if !as_name && open.last() == Some(&Open::Block) => {
                 open.pop();
             }
             _ => {}
@@ -530,10 +606,19 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
         match tok {
             Token::Newline => {
                 let continues = out.last().map(|(t, _)| t.continues_line()).unwrap_or(false);
-                if in_brackets || continues {
-                    continue;
+                // A new statement on the next line: the bracket was left
+                // open by mistake. The line ends here (the parser reports
+                // the missing bracket) and the rest of the file is read as
+                // usual.
+                let unclosed = in_brackets
+                    && peek(&ahead, 0).is_some_and(|t| t.starts_statement_only())
+                    && !is_name_here(Some(&Token::Newline), peek(&ahead, 1));
+                if unclosed {
+                    open.pop();
+                    out.push((Token::Newline, span));
+                } else if !(in_brackets || continues) {
+                    out.push((Token::Newline, span));
                 }
-                out.push((Token::Newline, span));
             }
             Token::Colon if !in_brackets => out.push((Token::Semi, span)),
             Token::Minus | Token::Plus if !in_brackets => {
@@ -544,7 +629,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                     [(Token::Ident(_), name)] => name.end < span.start,
                     _ => false,
                 };
-                match iter.peek() {
+                match &ahead[0] {
                     Some((Token::Int(n), num)) if at_repeat && num.start == span.end => {
                         let value = if tok == Token::Plus {
                             *n
@@ -552,7 +637,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                             n.checked_neg().unwrap_or(i64::MIN)
                         };
                         let merged = span.to(*num);
-                        iter.next();
+                        advance(&mut ahead);
                         out.push((Token::Int(value), merged));
                     }
                     _ => out.push((tok, span)),
@@ -560,6 +645,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
             }
             other => out.push((other, span)),
         }
+        current = advance(&mut ahead);
     }
     out
 }
@@ -613,6 +699,18 @@ mod tests {
         assert_eq!(toks("y = x -2").len(), 5);
         assert_eq!(toks("nod +2"), vec![Token::Ident("nod".into()), Token::Int(2)]);
         assert_eq!(toks("x + 2").len(), 3);
+    }
+
+    #[test]
+    fn a_statement_word_ends_an_unclosed_bracket() {
+        let t = toks("f(a,\nb\nlet x = [1\nprint(x)");
+        // Inside the brackets the line goes on; `let` ends the `(`.
+        assert_eq!(t.iter().filter(|t| **t == Token::Newline).count(), 1, "{t:?}");
+        let t = toks("f(a\nlet x = 1\nprint(x)\n");
+        assert_eq!(t.iter().filter(|t| **t == Token::Newline).count(), 3, "{t:?}");
+        // Inside a function body in brackets, lines are statements anyway.
+        let t = toks("f(func ()\nlet y = 1\nend)");
+        assert_eq!(t.iter().filter(|t| **t == Token::Newline).count(), 2, "{t:?}");
     }
 
     #[test]

@@ -24,7 +24,7 @@ pub struct Cli {
 #[derive(Args, Debug, Clone, Default)]
 pub struct CommonArgs {
     /// Robot target: sim (built-in simulator), emit (print plain Rascal) or nexus://HOST:PORT
-    #[arg(long, default_value = "sim", value_parser = TargetSpec::parse)]
+    #[arg(long, default_value = "sim", value_parser = parse_target)]
     pub target: TargetSpec,
     /// Seed for `random` and learning (runs with the same seed are identical)
     #[arg(long, default_value_t = 0)]
@@ -59,6 +59,9 @@ pub struct CommonArgs {
     /// Stop the program with an error after N steps (loop iterations and calls)
     #[arg(long, value_name = "N")]
     pub max_steps: Option<u64>,
+    /// Most nested calls of functions and macros before an error (default 10000)
+    #[arg(long, value_name = "N")]
+    pub max_depth: Option<usize>,
     /// Stop the program with an error after MS milliseconds of wall time
     #[arg(long, value_name = "MS")]
     pub timeout: Option<u64>,
@@ -81,6 +84,7 @@ impl CommonArgs {
             token: self.token.clone(),
             report_every: self.report_every,
             max_steps: self.max_steps,
+            max_depth: self.max_depth,
             timeout_ms: self.timeout,
             max_memory: self.max_memory,
             interrupt: None,
@@ -88,6 +92,44 @@ impl CommonArgs {
             arena: false,
             rascal: self.rascal,
             join_hub: false,
+            workdir: None,
+            status_line: false,
+        }
+    }
+}
+
+/// A `--target`: a nexus:// address must be well-formed, with known
+/// options (a usage error otherwise, before anything runs).
+fn parse_target(s: &str) -> Result<TargetSpec, String> {
+    let t = TargetSpec::parse(s)?;
+    if let TargetSpec::Nexus(url) = &t {
+        crate::nexus::client::url::parse(url)?;
+    }
+    Ok(t)
+}
+
+/// The flags of `rsx compile`: only what a compilation uses.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CompileArgs {
+    /// Seed for `random` and learning
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Pod configuration file (TOML) the commands are checked against; default: the Robix Classic pod
+    #[arg(long, value_name = "FILE")]
+    pub pod: Option<PathBuf>,
+    /// Arena/landmark map for the mobile robot (TOML)
+    #[arg(long, value_name = "FILE")]
+    pub world: Option<PathBuf>,
+}
+
+impl CompileArgs {
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            seed: self.seed,
+            virtual_time: true,
+            pod: self.pod.clone(),
+            world: self.world.clone(),
+            ..RunOptions::default()
         }
     }
 }
@@ -118,7 +160,10 @@ pub enum Command {
         #[arg(long)]
         annotate: bool,
         #[command(flatten)]
-        common: CommonArgs,
+        common: CompileArgs,
+        /// Arguments for the program, after `--` (read with `args()`)
+        #[arg(last = true, value_name = "ARGS")]
+        args: Vec<String>,
     },
     /// Parse and resolve programs; report every error; run nothing
     Check {
@@ -210,30 +255,36 @@ pub fn dispatch(cli: Cli) -> i32 {
             output,
             common,
             args,
-        } => match Program::load(&file) {
-            Ok(p) => {
-                let mut opts = common.options();
-                opts.args = args;
-                opts.interrupt = Some(ctrl_c_flag());
-                with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+        } => {
+            if output.is_some() && common.target != TargetSpec::Emit {
+                return usage_error("`-o FILE` is where `--target emit` writes the Rascal lines: add `--target emit` (or use `rsx compile -o`)");
             }
-            Err(msg) => usage_error(&msg),
-        },
+            let p = match Program::load(&file).and_then(|p| check_files(&common.options()).map(|_| p)) {
+                Ok(p) => p,
+                Err(msg) => return usage_error(&msg),
+            };
+            let mut opts = common.options();
+            opts.args = args;
+            opts.interrupt = Some(ctrl_c_flag());
+            opts.status_line = std::io::IsTerminal::is_terminal(&std::io::stderr());
+            with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+        }
         Command::Compile {
             file,
             output,
             annotate,
             common,
-        } => match Program::load(&file) {
-            Ok(p) => {
-                let mut opts = common.options();
-                opts.virtual_time = true;
-                with_output(output, |sinks| {
+            args,
+        } => {
+            let mut opts = common.options();
+            opts.args = args;
+            match Program::load(&file).and_then(|p| check_files(&opts).map(|_| p)) {
+                Ok(p) => with_output(output, |sinks| {
                     crate::compile::compile_program(&p, &opts, annotate, sinks)
-                })
+                }),
+                Err(msg) => usage_error(&msg),
             }
-            Err(msg) => usage_error(&msg),
-        },
+        }
         Command::Check { files } => {
             let mut programs = Vec::new();
             for f in &files {
@@ -244,7 +295,10 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
-        Command::Repl { common } => crate::repl::run(&common.options()),
+        Command::Repl { common } => match check_files(&common.options()) {
+            Ok(()) => crate::repl::run(&common.options()),
+            Err(msg) => usage_error(&msg),
+        },
         Command::Hub {
             listen,
             token,
@@ -288,15 +342,18 @@ pub fn dispatch(cli: Cli) -> i32 {
             log,
             late_heartbeat,
             usbor_delay,
-        } => crate::nexus::server::run_cli(crate::nexus::server::CliOptions {
-            listen,
-            pod,
-            pods: usize::from(pods),
-            serial,
-            log,
-            late_heartbeat_ms: late_heartbeat,
-            usbor_delay_ms: usbor_delay,
-        }),
+        } => match pod.as_deref().map(crate::robot::config::load_pod).transpose() {
+            Ok(_) => crate::nexus::server::run_cli(crate::nexus::server::CliOptions {
+                listen,
+                pod,
+                pods: usize::from(pods),
+                serial,
+                log,
+                late_heartbeat_ms: late_heartbeat,
+                usbor_delay_ms: usbor_delay,
+            }),
+            Err(msg) => usage_error(&msg),
+        },
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]
@@ -347,20 +404,36 @@ fn ctrl_c_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
     flag
 }
 
+/// The pod and world files a run names must be readable and valid: a
+/// usage error otherwise (exit code 2), before anything runs.
+fn check_files(opts: &RunOptions) -> Result<(), String> {
+    if let Some(p) = &opts.pod {
+        crate::robot::config::load_pod(p)?;
+    }
+    if let Some(w) = &opts.world {
+        crate::robot::world::load_world(w)?;
+    }
+    Ok(())
+}
+
 fn usage_error(msg: &str) -> i32 {
     eprintln!("error: {msg}");
     EXIT_USAGE
 }
 
-/// Parses `std::env::args` and runs on a thread with a large stack (deep
-/// recursion in programs ends in a clean error, never a stack overflow).
+/// Parses `std::env::args` and runs the command on a thread of its own
+/// (a known stack size whatever `ulimit -s` says, and a panic reported as
+/// an internal error rather than a backtrace).
 pub fn main_with_args() -> i32 {
     let cli = Cli::parse();
     run_on_big_stack(move || dispatch(cli))
 }
 
-/// Stack size of the interpreter thread.
-pub const STACK_SIZE: usize = 512 * 1024 * 1024;
+/// Stack size of the command's thread. The VM does not recurse per rsx
+/// call; the parser and the lowering recurse at most once per nesting
+/// level (200). Comparing values still recurses (up to 50 000 levels of
+/// nested lists), which needs this much in a debug build.
+pub const STACK_SIZE: usize = 64 * 1024 * 1024;
 
 pub fn run_on_big_stack<F: FnOnce() -> i32 + Send + 'static>(f: F) -> i32 {
     match std::thread::Builder::new().stack_size(STACK_SIZE).spawn(f) {

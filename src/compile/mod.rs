@@ -7,7 +7,7 @@
 //! called as `name N`; other macros are inlined. A program that reads a
 //! sensor or the clock is refused with an error at the first such read.
 //!
-//! Output follows RASCAL.md §7: lower case, one command per line, single
+//! Output follows docs/rascal.md ("Writing plain Rascal"): lower case, one command per line, single
 //! spaces, lists as `1,2,3`, groups joined by `, `, no `:` separators, no
 //! `pause`, and macro names that a real Nexus cannot misread.
 
@@ -17,7 +17,6 @@ use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 
 use crate::diag::{self, Diagnostic};
-use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::robot::clock::VirtualClock;
 use crate::robot::pod::PodConfig;
@@ -29,7 +28,7 @@ use recorder::{Line, Recorder, Recording};
 use std::cell::RefCell;
 use std::rc::Rc;
 
-/// Words a Nexus reads as its own commands (RASCAL.md §3.3): a macro name
+/// Words a Nexus reads as its own commands (docs/nexus.md, "How a Nexus runs a script"): a macro name
 /// may not be one of the first four nor start with any of the others.
 const HOST_WORDS: &[&str] = &["end", "wait", "pause", "macro"];
 const NATIVE_PREFIXES: &[&str] = &[
@@ -162,12 +161,12 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     // What the program prints is not part of the script: it goes to the
     // diagnostics stream.
     let out = std::mem::replace(&mut sinks.err, Box::new(std::io::sink()));
-    let mut interp = Interp::new(Host::new(Box::new(recorder), out, opts.seed));
-    interp.host.args = opts.args.clone();
-    if let Some(flag) = &opts.interrupt {
-        interp.host.set_interrupt(flag.clone());
-    }
-    interp.host.budget = opts.budget();
+    let interrupt = opts.interrupt.clone().unwrap_or_default();
+    let mut interp = Interp::configured(Box::new(recorder), out, &opts, interrupt);
+    interp.host.files.no_writes = Some(
+        "`rsx compile` writes no files: the compiled script is all it produces (run the program to write it)"
+            .into(),
+    );
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
     let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
     drop(watchdog);
@@ -179,6 +178,14 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
             _ => Diagnostic::bare(e.message.clone()),
         };
         return fail(&sources, &[d], &mut sinks);
+    }
+    if recording.borrow().top.is_empty() {
+        let mut d = Diagnostic::bare(format!(
+            "{} makes no robot command: the compiled script is empty",
+            program.name
+        ));
+        d.severity = diag::Severity::Warning;
+        let _ = diag::render_all(&sources, &[d], sinks.color, &mut sinks.err);
     }
     let text = render(&recording.borrow(), annotate.then_some(&sources));
     if let Err(e) = sinks

@@ -1,4 +1,4 @@
-//! Robix Nexus interop: the Usbor 1.1.0 TCP protocol from both sides.
+//! Robix Nexus interop: the Usbor 1.1.0 TCP protocol from both sides (docs/nexus.md, docs/robix.md).
 //!
 //! - [`wire`]: the dialect on the wire — cutting the byte stream into
 //!   `<msg>` frames, reading one frame with the token rules of the real

@@ -1,5 +1,5 @@
 //! Error codes shared by the Nexus, its protocol parser and the Usbor
-//! firmware (docs/robix.md), with their texts: every text here is the one
+//! firmware (docs/rascal.md, "Robix error codes"), with their texts: every text here is the one
 //! the real Nexus sent for that code (observed by making a simulated Usbor
 //! refuse a command with each code); codes it has no text for are
 //! "Unknown error.".

@@ -1,4 +1,4 @@
-//! The nexus connection (docs/robix.md): identity, the `nHb` heartbeat with
+//! The nexus connection (docs/nexus.md, "Start-up"): identity, the `nHb` heartbeat with
 //! the Usbor, camera and rep lists (only the lists that changed), ping.
 
 use std::time::Duration;

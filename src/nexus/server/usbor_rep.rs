@@ -1,4 +1,4 @@
-//! The Usbor connection (docs/robix.md): identity, refreshes, pod
+//! The Usbor connection (docs/nexus.md): identity, refreshes, pod
 //! commands (queued on the pod's Scripter), stop, pause, power, teach
 //! commands, heartbeat intervals, ping.
 
