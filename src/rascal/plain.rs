@@ -306,6 +306,10 @@ pub fn run_program(
             return EXIT_ERROR;
         }
     };
+    // A real-time run on a terminal shows what the robot is doing.
+    if opts.status_line && !opts.virtual_time && opts.target != crate::run::TargetSpec::Emit {
+        robot = Box::new(crate::robot::status::StatusRobot::new(robot));
+    }
     let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1);
     let mut trace = opts
         .trace

@@ -124,6 +124,13 @@ impl Robot for StatusRobot {
     fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
         self.around(cmd.to_string(), |r| r.exec_at(cmd, origin))
     }
+    fn exec_native(
+        &mut self,
+        text: &str,
+        parsed: Result<&Command, &super::Refusal>,
+    ) -> Result<(), super::NativeError> {
+        self.around(text.to_string(), |r| r.exec_native(text, parsed))
+    }
     fn pos(&mut self, servo: i64) -> Result<i64, String> {
         self.inner.pos(servo)
     }
