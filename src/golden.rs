@@ -171,7 +171,10 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
         let path = entry?.path();
         if path.is_dir() {
             walk(&path, out)?;
-        } else if path.extension().is_some_and(|e| e == "rsx") || is_scenario_case(&path) {
+        } else if path.extension().is_some_and(|e| e == "rsx")
+            || is_scenario_case(&path)
+            || is_plain_case(&path)
+        {
             out.push(path);
         }
     }
@@ -231,13 +234,22 @@ fn is_scenario_case(path: &Path) -> bool {
             .unwrap_or(false)
 }
 
+/// A plain-Rascal case: a `NAME.rbxScript`, or a `NAME.rbx` with no
+/// `NAME.rsx` beside it (beside one, `NAME.rbx` is that program's
+/// expected emitted Rascal). Its emitted Rascal is not compared (the case
+/// file is where it would go): `NAME.trace` pins its commands.
+fn is_plain_case(path: &Path) -> bool {
+    crate::rascal::file::is_pod_script_path(path)
+        || (crate::rascal::file::is_plain_path(path) && !sibling(path, "rsx").exists())
+}
+
 fn sibling(path: &Path, ext: &str) -> PathBuf {
     path.with_extension(ext)
 }
 
 /// Runs one case in-process and returns what it produced.
 pub fn run_case(path: &Path) -> Result<Outcome, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    let text = Program::load(path)?.text;
     let args = header_args(&text);
     let want_trace = args.iter().any(|a| a == "--trace") || sibling(path, "trace").exists();
     let name = path
@@ -411,7 +423,15 @@ const STREAMS: [&str; 5] = ["stdout", "stderr", "rbx", "trace", "exit"];
 /// Whether a case has expectations at all (bless always writes the exit
 /// code).
 fn has_expectations(path: &Path) -> bool {
-    STREAMS.iter().any(|ext| sibling(path, ext).exists())
+    STREAMS
+        .iter()
+        .any(|ext| checked(path, ext) && sibling(path, ext).exists())
+}
+
+/// Whether stream `ext` of case `path` is compared: not the emitted Rascal
+/// of a plain-Rascal case, whose `NAME.rbx` is the case itself.
+fn checked(path: &Path, ext: &str) -> bool {
+    !(ext == "rbx" && is_plain_case(path))
 }
 
 /// Compares (or, with `bless`, writes) one case's expectation files.
@@ -442,7 +462,7 @@ fn streams(o: &Outcome) -> [(&'static str, String); 5] {
 /// stream.
 fn compare_case(path: &Path, o: &Outcome) -> Status {
     let mut failures = Vec::new();
-    for (ext, actual) in streams(o) {
+    for (ext, actual) in streams(o).into_iter().filter(|(ext, _)| checked(path, ext)) {
         let file = sibling(path, ext);
         let expected = match std::fs::read_to_string(&file) {
             Ok(t) => t,
@@ -472,7 +492,7 @@ fn compare_case(path: &Path, o: &Outcome) -> Status {
 /// always) and removes the file of every one that is.
 fn bless_case(path: &Path, o: &Outcome) -> Status {
     let mut failures = Vec::new();
-    for (ext, actual) in streams(o) {
+    for (ext, actual) in streams(o).into_iter().filter(|(ext, _)| checked(path, ext)) {
         let file = sibling(path, ext);
         let result = if actual.is_empty() {
             match std::fs::remove_file(&file) {

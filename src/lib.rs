@@ -20,6 +20,7 @@ pub mod limits;
 pub mod net;
 pub mod nexus;
 pub mod parser;
+pub mod rascal;
 pub mod repl;
 pub mod resolve;
 pub mod robot;

@@ -53,6 +53,9 @@ pub struct CommonArgs {
     /// Broadcast a `position` report every MS of robot time
     #[arg(long, value_name = "MS")]
     pub report_every: Option<i64>,
+    /// Run the file as plain Rascal with the Robix host rules (as .rbx files are)
+    #[arg(long)]
+    pub rascal: bool,
     /// Stop the program with an error after N steps (loop iterations and calls)
     #[arg(long, value_name = "N")]
     pub max_steps: Option<u64>,
@@ -87,6 +90,7 @@ impl CommonArgs {
             interrupt: None,
             args: Vec::new(),
             arena: false,
+            rascal: self.rascal,
             join_hub: false,
             workdir: None,
             status_line: false,
@@ -229,6 +233,12 @@ pub enum Command {
         /// Print every message in and out (stderr)
         #[arg(long)]
         log: bool,
+        /// Report a finished motion's positions MS after podCmdFinish, as a real Nexus does
+        #[arg(long, value_name = "MS")]
+        late_heartbeat: Option<u64>,
+        /// List the Usbor only MS after the port opens, as a real Nexus does
+        #[arg(long, value_name = "MS", default_value_t = 0)]
+        usbor_delay: u64,
     },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {
@@ -337,8 +347,18 @@ pub fn dispatch(cli: Cli) -> i32 {
             pods,
             serial,
             log,
+            late_heartbeat,
+            usbor_delay,
         } => match pod.as_deref().map(crate::robot::config::load_pod).transpose() {
-            Ok(_) => crate::nexus::server::run_cli(listen, pod.as_deref(), usize::from(pods), serial, log),
+            Ok(_) => crate::nexus::server::run_cli(crate::nexus::server::CliOptions {
+                listen,
+                pod,
+                pods: usize::from(pods),
+                serial,
+                log,
+                late_heartbeat_ms: late_heartbeat,
+                usbor_delay_ms: usbor_delay,
+            }),
             Err(msg) => usage_error(&msg),
         },
         Command::Test { paths, bless } => {
