@@ -47,11 +47,13 @@ pub enum Value {
     Bool(bool),
     Int(i64),
     Float(f64),
+    // The variants without heap ownership come first, so that telling
+    // them from the others is one comparison of the tag.
+    Native(&'static NativeDef),
     Str(Text),
     List(List),
     Map(Map),
     Func(Rc<Closure>),
-    Native(&'static NativeDef),
 }
 
 /// A map key: the hashable values.

@@ -59,7 +59,7 @@ impl Vm {
     }
 
     /// Pushes the frame of a call already checked (arity, depth).
-    #[inline]
+    #[inline(always)]
     pub(super) fn push_call(&mut self, code: Rc<Code>, closure: Option<Rc<Closure>>, start: usize, ret: Reg) {
         let need = start + code.nregs as usize;
         if self.stack.len() < need {
