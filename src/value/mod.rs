@@ -1,24 +1,27 @@
 //! Run-time values and how they print.
 //!
 //! Lists and maps are shared by reference (`Rc<RefCell<..>>`), maps keep
-//! insertion order. Printing follows LANGUAGE.md §4: strings raw at the top
-//! level and quoted inside lists and maps, floats always with a decimal
-//! point.
+//! insertion order. Equality is in `eq.rs`, ordering in `order.rs`,
+//! printing in `print.rs`; all three walk nested values with an explicit
+//! stack, as dropping does here.
 
 use std::cell::RefCell;
-use std::collections::HashSet;
-use std::fmt::{self, Write as _};
+use std::fmt;
 use std::rc::Rc;
 
 use indexmap::IndexMap;
 
 use crate::ir::FuncProto;
 
+mod eq;
 pub mod error;
 pub mod native;
 pub mod ops;
+pub mod order;
+mod print;
 
 pub use native::{Ctx, NativeDef};
+pub use print::format_float;
 
 pub type List = Rc<RefCell<Vec<Value>>>;
 /// A map's entries, in insertion order, hashed with a fast fixed-seed
@@ -237,178 +240,25 @@ impl Value {
         matches!(self, Value::Func(_) | Value::Native(_))
     }
 
-    /// Structural equality; numbers compare by value across int and float.
+    /// Structural equality (`eq.rs`): numbers compare by value across int
+    /// and float, lists and maps by contents at any depth.
     pub fn equals(&self, other: &Value) -> bool {
-        self.equals_in(other, 0, &mut None)
-    }
-
-    /// `equals` at nesting `depth`. Below [`CYCLE_CHECK_DEPTH`] it simply
-    /// recurses; deeper, it records the pairs of lists/maps it has entered,
-    /// and meeting a pair again counts as equal (a pair is recorded only
-    /// while it is being compared or once it proved equal: any difference
-    /// ends the whole comparison). So structures that contain themselves
-    /// compare without endless recursion.
-    fn equals_in(&self, other: &Value, depth: usize, seen: &mut Option<HashSet<(usize, usize)>>) -> bool {
-        match (self, other) {
-            (Value::Nil, Value::Nil) => true,
-            (Value::Bool(a), Value::Bool(b)) => a == b,
-            (Value::Int(a), Value::Int(b)) => a == b,
-            (Value::Float(a), Value::Float(b)) => a == b,
-            (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => (*a as f64) == *b,
-            (Value::Str(a), Value::Str(b)) => a == b,
-            (Value::List(_) | Value::Map(_), _) if depth >= MAX_EQUALS_DEPTH => false,
-            (Value::List(a), Value::List(b)) => {
-                if Rc::ptr_eq(a, b) || !enter(seen, depth, Rc::as_ptr(a) as usize, Rc::as_ptr(b) as usize) {
-                    return true;
-                }
-                let (a, b) = (a.borrow(), b.borrow());
-                a.len() == b.len()
-                    && a.iter()
-                        .zip(b.iter())
-                        .all(|(x, y)| x.equals_in(y, depth + 1, seen))
-            }
-            (Value::Map(a), Value::Map(b)) => {
-                if Rc::ptr_eq(a, b) || !enter(seen, depth, Rc::as_ptr(a) as usize, Rc::as_ptr(b) as usize) {
-                    return true;
-                }
-                let (a, b) = (a.borrow(), b.borrow());
-                a.len() == b.len()
-                    && a.iter()
-                        .all(|(k, v)| b.get(k).is_some_and(|w| v.equals_in(w, depth + 1, seen)))
-            }
-            (Value::Func(a), Value::Func(b)) => Rc::ptr_eq(a, b),
-            (Value::Native(a), Value::Native(b)) => std::ptr::eq(*a, *b),
-            _ => false,
-        }
+        eq::equals(self, other)
     }
 
     /// The text `print` shows for this value at the top level.
     pub fn display(&self) -> String {
         let mut s = String::new();
-        self.write_to(&mut s, false, 0);
+        print::write_value(&mut s, self, false);
         s
     }
 
     /// The text shown inside a list or map (strings quoted).
     pub fn repr(&self) -> String {
         let mut s = String::new();
-        self.write_to(&mut s, true, 0);
+        print::write_value(&mut s, self, true);
         s
     }
-
-    fn write_to(&self, out: &mut String, nested: bool, depth: usize) {
-        // Past the longest string, stop: whoever keeps the text refuses it.
-        if out.len() > crate::limits::MAX_STR_BYTES {
-            return;
-        }
-        if depth > 64 {
-            out.push_str("...");
-            return;
-        }
-        match self {
-            Value::Nil | Value::Undef => out.push_str("nil"),
-            Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
-            Value::Int(n) => {
-                let _ = write!(out, "{n}");
-            }
-            Value::Float(x) => out.push_str(&format_float(*x)),
-            Value::Str(s) => {
-                if nested {
-                    quote_into(out, s);
-                } else {
-                    out.push_str(s);
-                }
-            }
-            Value::List(l) => {
-                let Ok(items) = l.try_borrow() else {
-                    out.push_str("[...]");
-                    return;
-                };
-                out.push('[');
-                for (i, v) in items.iter().enumerate() {
-                    if i > 0 {
-                        out.push_str(", ");
-                    }
-                    v.write_to(out, true, depth + 1);
-                }
-                out.push(']');
-            }
-            Value::Map(m) => {
-                let Ok(entries) = m.try_borrow() else {
-                    out.push_str("{...}");
-                    return;
-                };
-                out.push('{');
-                for (i, (k, v)) in entries.iter().enumerate() {
-                    if i > 0 {
-                        out.push_str(", ");
-                    }
-                    k.to_value().write_to(out, true, depth + 1);
-                    out.push_str(": ");
-                    v.write_to(out, true, depth + 1);
-                }
-                out.push('}');
-            }
-            Value::Func(c) => {
-                let _ = write!(out, "<func {}>", c.proto.name);
-            }
-            Value::Native(n) => {
-                let _ = write!(out, "<func {}>", n.name);
-            }
-            Value::Cell(c) => match c.try_borrow() {
-                Ok(v) => v.write_to(out, nested, depth),
-                Err(_) => out.push_str("..."),
-            },
-        }
-    }
-}
-
-/// Nesting depth from which `equals` watches for cycles.
-const CYCLE_CHECK_DEPTH: usize = 32;
-
-/// Deepest nesting `equals` follows (the recursion must fit the stack);
-/// distinct containers nested deeper than this compare unequal.
-const MAX_EQUALS_DEPTH: usize = 50_000;
-
-/// Records that `equals` compares the containers at `a` and `b`; false when
-/// that pair was met before (deep enough to watch for cycles).
-fn enter(seen: &mut Option<HashSet<(usize, usize)>>, depth: usize, a: usize, b: usize) -> bool {
-    depth < CYCLE_CHECK_DEPTH || seen.get_or_insert_with(HashSet::new).insert((a, b))
-}
-
-/// Formats a float so that it always shows a decimal point: `2.0`, `2.5`,
-/// `1.0e20`, `inf`, `nan`.
-pub fn format_float(x: f64) -> String {
-    if x.is_nan() {
-        return "nan".to_string();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf" } else { "-inf" }.to_string();
-    }
-    let s = format!("{x:?}");
-    if s.contains('.') {
-        s
-    } else if let Some(e) = s.find('e') {
-        format!("{}.0{}", &s[..e], &s[e..])
-    } else {
-        format!("{s}.0")
-    }
-}
-
-fn quote_into(out: &mut String, s: &str) {
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            '\0' => out.push_str("\\0"),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
 }
 
 impl PartialEq for Value {

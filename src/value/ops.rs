@@ -4,9 +4,9 @@
 
 use crate::value::Text;
 use std::cmp::Ordering;
-use std::rc::Rc;
 
 use super::error::{rt_err, RtError, RtResult};
+use super::order::Unordered;
 use super::Value;
 use crate::ast::BinOp;
 use crate::source::Span;
@@ -129,11 +129,15 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
         BinOp::Eq => return Ok(Value::Bool(l.equals(&r))),
         BinOp::Ne => return Ok(Value::Bool(!l.equals(&r))),
         BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => {
-            let Some(ord) = compare(&l, &r) else {
-                return Err(Box::new(RtError::new(
-                    format!("cannot compare {} with {}", l.type_name(), r.type_name()),
-                    span,
-                )));
+            let ord = match super::order::order(&l, &r) {
+                Ok(ord) => ord,
+                Err(Unordered::Types) => {
+                    return rt_err(
+                        format!("cannot compare {} with {}", l.type_name(), r.type_name()),
+                        span,
+                    )
+                }
+                Err(Unordered::Cycle) => return rt_err("cannot order lists that contain themselves", span),
             };
             let b = match op {
                 BinOp::Lt => ord == Ordering::Less,
@@ -207,40 +211,4 @@ fn as_float(v: &Value) -> Option<f64> {
     }
 }
 
-/// Ordering for `<` and friends: numbers, strings, and lists of those
-/// (lexicographically).
-pub fn compare(l: &Value, r: &Value) -> Option<Ordering> {
-    compare_at(l, r, 0)
-}
-
-/// How deeply nested lists `compare` follows: lists that contain
-/// themselves cannot be ordered.
-const MAX_COMPARE_DEPTH: usize = 50_000;
-
-fn compare_at(l: &Value, r: &Value, depth: usize) -> Option<Ordering> {
-    match (l, r) {
-        (Value::Int(a), Value::Int(b)) => Some(a.cmp(b)),
-        (Value::Str(a), Value::Str(b)) => Some(a.cmp(b)),
-        (Value::Bool(a), Value::Bool(b)) => Some(a.cmp(b)),
-        (Value::List(a), Value::List(b)) => {
-            if Rc::ptr_eq(a, b) {
-                return Some(Ordering::Equal);
-            }
-            if depth >= MAX_COMPARE_DEPTH {
-                return None;
-            }
-            let (a, b) = (a.borrow(), b.borrow());
-            for (x, y) in a.iter().zip(b.iter()) {
-                match compare_at(x, y, depth + 1)? {
-                    Ordering::Equal => {}
-                    o => return Some(o),
-                }
-            }
-            Some(a.len().cmp(&b.len()))
-        }
-        _ => {
-            let (a, b) = (as_float(l)?, as_float(r)?);
-            a.partial_cmp(&b)
-        }
-    }
-}
+pub use super::order::compare;

@@ -1,5 +1,6 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
+mod deep_values;
 mod golden;
 mod grammar;
 mod hostile;
