@@ -35,8 +35,8 @@ pub enum LexError {
 enum Raw {
     #[regex(r"[A-Za-z_][A-Za-z0-9_]*", |lex| lex.slice().to_ascii_lowercase())]
     Word(String),
-    #[regex(r"[0-9]+", |lex| lex.slice().parse::<i64>().map_err(|_| LexError::IntTooLarge))]
-    Int(i64),
+    #[regex(r"[0-9]+", int_literal)]
+    Int(IntLit),
     #[regex(r"[0-9]+\.[0-9]+([eE][+-]?[0-9]+)?", parse_float)]
     #[regex(r"[0-9]+[eE][+-]?[0-9]+", parse_float)]
     Float(f64),
@@ -158,10 +158,40 @@ fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
     Err(LexError::Unterminated)
 }
 
+/// The value of a run of digits.
+#[derive(Clone, Debug, PartialEq)]
+enum IntLit {
+    Fits(i64),
+    /// 9223372036854775808 (2^63): an int only negated (the smallest int).
+    MinMagnitude,
+}
+
+fn int_literal(lex: &mut logos::Lexer<'_, Raw>) -> Result<IntLit, LexError> {
+    let digits = lex.slice();
+    match digits.parse::<i64>() {
+        Ok(n) => Ok(IntLit::Fits(n)),
+        Err(_) if digits.parse::<u64>() == Ok(i64::MIN.unsigned_abs()) => Ok(IntLit::MinMagnitude),
+        Err(_) => Err(LexError::IntTooLarge),
+    }
+}
+
+/// The diagnostic for an integer literal outside the 64-bit range.
+pub(crate) fn int_too_large(span: Span) -> Diagnostic {
+    Diagnostic::error(INT_TOO_LARGE, span)
+        .with_label("does not fit in 64 bits")
+        .with_hint("integers range from -9223372036854775808 to 9223372036854775807")
+}
+
+/// The message of [`int_too_large`] (the parser reports it too).
+pub(crate) const INT_TOO_LARGE: &str = "integer literal is too large";
+
 /// A token of the language.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Token {
     Int(i64),
+    /// The literal 9223372036854775808, which is an int only after a unary
+    /// minus (`-9223372036854775808`, the smallest int).
+    MinIntMagnitude,
     Float(f64),
     Str(String),
     /// A name, folded to lower case.
@@ -354,6 +384,7 @@ impl fmt::Display for Token {
         }
         let s = match self {
             Token::Int(n) => return write!(f, "`{n}`"),
+            Token::MinIntMagnitude => "`9223372036854775808`",
             Token::Float(x) => return write!(f, "`{x}`"),
             Token::Str(_) => "a string",
             Token::Ident(name) => return write!(f, "`{name}`"),
@@ -416,7 +447,8 @@ pub fn lex(src: &str, file: FileId) -> (Vec<(Token, Span)>, Vec<Diagnostic>) {
 fn convert(raw: Raw) -> Token {
     match raw {
         Raw::Word(w) => Token::from_word(w),
-        Raw::Int(n) => Token::Int(n),
+        Raw::Int(IntLit::Fits(n)) => Token::Int(n),
+        Raw::Int(IntLit::MinMagnitude) => Token::MinIntMagnitude,
         Raw::Float(x) => Token::Float(x),
         Raw::Str(s) => Token::Str(s),
         Raw::SingleQuoted => Token::Error,
@@ -459,9 +491,7 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
                 d
             }
         }
-        LexError::IntTooLarge => Diagnostic::error("integer literal is too large", span)
-            .with_label("does not fit in 64 bits")
-            .with_hint("integers range from -9223372036854775808 to 9223372036854775807"),
+        LexError::IntTooLarge => int_too_large(span),
         LexError::BadFloat => Diagnostic::error("number literal is out of range", span),
         LexError::Unterminated => Diagnostic::error("unterminated string", span)
             .with_label("this string has no closing `\"` on its line"),
@@ -551,6 +581,11 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                         iter.next();
                         out.push((Token::Int(value), merged));
                     }
+                    Some((Token::MinIntMagnitude, num)) if at_repeat && num.start == span.end => {
+                        let merged = span.to(*num);
+                        iter.next();
+                        out.push((Token::Int(i64::MIN), merged));
+                    }
                     _ => out.push((Token::Minus, span)),
                 }
             }
@@ -629,6 +664,23 @@ mod tests {
         let (_, d) = lex("x = 1 @ 2 $", FileId(0));
         assert_eq!(d.len(), 2);
         let (_, d) = lex("99999999999999999999", FileId(0));
+        assert_eq!(d.len(), 1);
+    }
+
+    #[test]
+    fn two_to_the_63_is_a_token_of_its_own() {
+        assert_eq!(
+            toks("-9223372036854775808"),
+            vec![Token::Minus, Token::MinIntMagnitude]
+        );
+        assert_eq!(toks("09223372036854775808"), vec![Token::MinIntMagnitude]);
+        assert_eq!(toks("9223372036854775807"), vec![Token::Int(i64::MAX)]);
+        // A repeat count merges with its minus.
+        assert_eq!(
+            toks("sway -9223372036854775808"),
+            vec![Token::Ident("sway".into()), Token::Int(i64::MIN)]
+        );
+        let (_, d) = lex("9223372036854775809", FileId(0));
         assert_eq!(d.len(), 1);
     }
 

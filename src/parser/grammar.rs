@@ -291,10 +291,27 @@ where
         .labelled("an expression"),
     );
 
+    // 9223372036854775808 is an int only right after a minus: the pair is
+    // the smallest int. The flag marks the literal not negated yet.
+    let min_magnitude = select! { Token::MinIntMagnitude => () }.map_with(move |_, e| {
+        let span = sp(e.span());
+        (
+            Expr {
+                kind: ExprKind::Int(i64::MIN),
+                span,
+            },
+            true,
+        )
+    });
+    let operand = choice((min_magnitude, primary.clone().map(|x| (x, false))));
     let unary = just(Token::Minus)
         .repeated()
-        .foldr_with(primary.clone(), move |_, rhs: Expr, e| {
+        .foldr_with(operand, move |_, (rhs, magnitude): (Expr, bool), e| {
             let span = sp(e.span());
+            if magnitude {
+                let kind = ExprKind::Int(i64::MIN);
+                return (Expr { kind, span }, false);
+            }
             // Fold `-literal` right away so `-7` is a constant.
             let kind = match rhs.kind {
                 ExprKind::Int(n) if n != i64::MIN => ExprKind::Int(-n),
@@ -307,7 +324,13 @@ where
                     }),
                 ),
             };
-            Expr { kind, span }
+            (Expr { kind, span }, false)
+        })
+        .validate(|(x, magnitude), e, emitter| {
+            if magnitude {
+                emitter.emit(Rich::custom(e.span(), crate::lexer::INT_TOO_LARGE));
+            }
+            x
         })
         .boxed();
 
@@ -615,7 +638,7 @@ where
     // its own (`catch print("x")`, `catch x = 1`, `catch sway -1`): a name
     // after `catch` followed by `(`, `[`, `.`, `=`, `,`, an operator or a
     // number is the handler's first statement instead.
-    let number = select! { Token::Int(_) => (), Token::Float(_) => () };
+    let number = select! { Token::Int(_) => (), Token::MinIntMagnitude => (), Token::Float(_) => () };
     let continues_statement = one_of([
         Token::LParen,
         Token::LBracket,
@@ -660,6 +683,7 @@ where
     // with something that cannot continue an expression.
     let count_start = select! {
         Token::Int(_) => (),
+        Token::MinIntMagnitude => (),
         Token::Float(_) => (),
         Token::Str(_) => (),
         Token::Ident(_) => (),

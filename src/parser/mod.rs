@@ -166,6 +166,11 @@ fn join_alternatives(mut items: Vec<String>) -> String {
 fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId) -> Diagnostic {
     let s = err.span();
     let span = Span::new(file, s.start, s.end);
+    // 9223372036854775808 without a minus: reported as the lexer reports
+    // any literal too large (what was being parsed adds nothing).
+    if matches!(err.reason(), RichReason::Custom(m) if m == lexer::INT_TOO_LARGE) {
+        return lexer::int_too_large(span);
+    }
     let mut diag = match err.reason() {
         RichReason::ExpectedFound { expected, found } => {
             let found_text = match found {

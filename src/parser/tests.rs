@@ -65,3 +65,29 @@ fn incomplete_input() {
     assert!(parse("print(1,", FileId(0)).incomplete);
     assert!(!parse("print(1)", FileId(0)).incomplete);
 }
+
+#[test]
+fn the_smallest_int_is_a_literal() {
+    let b = ok("let m = -9223372036854775808");
+    match &b[0].kind {
+        StmtKind::Let { value: Some(v), .. } => assert_eq!(v.kind, ExprKind::Int(i64::MIN)),
+        other => panic!("{other:?}"),
+    }
+    // Negated once more it is an expression (that overflows when run).
+    let b = ok("x = --9223372036854775808");
+    match &b[0].kind {
+        StmtKind::Assign { value, .. } => {
+            assert!(matches!(&value.kind, ExprKind::Unary(UnOp::Neg, x) if x.kind == ExprKind::Int(i64::MIN)))
+        }
+        other => panic!("{other:?}"),
+    }
+    for src in [
+        "x = 9223372036854775808",
+        "x = 1 - 9223372036854775808",
+        "x = -(9223372036854775808)",
+    ] {
+        let p = parse(src, FileId(0));
+        assert_eq!(p.diags.len(), 1, "{src}: {:#?}", p.diags);
+        assert_eq!(p.diags[0].message, "integer literal is too large", "{src}");
+    }
+}

@@ -308,10 +308,15 @@ impl Resolver {
                 kind: ExprKind::Int(n),
                 ..
             }) if *n < 0 => {
+                // `x -9223372036854775808`: x - 2^63 is x plus the smallest int.
+                let (op, k) = match n.checked_neg() {
+                    Some(k) => (ast::BinOp::Sub, k),
+                    None => (ast::BinOp::Add, *n),
+                };
                 let sub = Expr::Binary(
-                    ast::BinOp::Sub,
+                    op,
                     Box::new(self.read(place, &name.name, name.span)),
-                    Box::new(Expr::Const(Value::Int(n.saturating_neg()))),
+                    Box::new(Expr::Const(Value::Int(k))),
                     span,
                 );
                 out.push(Stmt::Expr(sub));

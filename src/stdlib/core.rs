@@ -114,8 +114,11 @@ fn to_str(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     })
 }
 
+/// A whole float as an int: every float from -2^63 (the smallest int,
+/// exactly a float) up to, not including, 2^63 fits.
 fn float_to_int(x: f64, f: &str, span: Span) -> RtResult<i64> {
-    if x.is_finite() && x.abs() < 9.2e18 {
+    const TWO_63: f64 = 9_223_372_036_854_775_808.0;
+    if (-TWO_63..TWO_63).contains(&x) {
         Ok(x as i64)
     } else {
         rt_err(
@@ -484,4 +487,23 @@ fn split(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn args_of(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
     let it = cx.host();
     Ok(Value::list(it.args.iter().map(|a| Value::str(a)).collect()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::float_to_int;
+    use crate::source::{FileId, Span};
+
+    #[test]
+    fn floats_from_the_smallest_int_up_to_2_63_fit() {
+        let span = Span::new(FileId(0), 0, 0);
+        let fits = |x: f64| float_to_int(x, "int", span).ok();
+        assert_eq!(fits(-9_223_372_036_854_775_808.0), Some(i64::MIN));
+        assert_eq!(fits(9_223_372_036_854_774_784.0), Some(i64::MAX - 1023));
+        assert_eq!(fits(9.2e18), Some(9_200_000_000_000_000_000));
+        assert_eq!(fits(9_223_372_036_854_775_808.0), None);
+        assert_eq!(fits(-9_223_372_036_854_777_856.0), None);
+        assert_eq!(fits(f64::NAN), None);
+        assert_eq!(fits(f64::NEG_INFINITY), None);
+    }
 }
