@@ -2,7 +2,8 @@
 //!
 //! The resolver binds every name (frame slot, captured cell, global slot,
 //! macro, module member or builtin), hoists top-level `func` and `macro`
-//! definitions, loads imported modules and files, and reports the static
+//! definitions (and the `func`s of every block, `hoist.rs`), loads imported
+//! modules and files, and reports the static
 //! errors: undeclared names (with a did-you-mean hint), assignment to
 //! constants, `break`/`continue` outside loops, `return` outside functions,
 //! duplicate definitions and macros that call themselves.
@@ -14,6 +15,7 @@
 
 mod captures;
 mod expr;
+mod hoist;
 mod robot;
 mod stmt;
 
@@ -85,6 +87,16 @@ struct Local {
     slot: u32,
     boxed: bool,
     constant: bool,
+    /// Where it was declared (for a second definition's message).
+    span: Span,
+    /// Hoisting (`hoist.rs`): the slot is kept for a `let` further down,
+    /// not visible yet.
+    hidden: bool,
+    /// Hoisting: a function of this block.
+    func: bool,
+    /// Hoisting: its cell is made when the block starts (a hoisted
+    /// function may capture it), so `let` assigns to that cell.
+    precelled: bool,
 }
 
 #[derive(Debug)]
@@ -115,7 +127,7 @@ impl FnCtx {
         self.scopes
             .iter()
             .rev()
-            .find_map(|s| s.iter().rev().find(|l| l.name == name))
+            .find_map(|s| s.iter().rev().find(|l| l.name == name && !l.hidden))
     }
 }
 
@@ -493,6 +505,13 @@ impl Resolver {
             );
             return Place::Global(slot);
         }
+        if let Some(func) = self.same_scope_func(&name.name) {
+            let shown = self.spelled(&name.name, name.span);
+            self.error(
+                Diagnostic::error(format!("`{shown}` is already defined as a function"), name.span)
+                    .with_secondary(func, "defined here"),
+            );
+        }
         let ctx = self.ctx();
         let boxed = ctx.captured.contains(&name.name);
         // Same scope: the new declaration reuses the slot.
@@ -500,6 +519,8 @@ impl Resolver {
             if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
                 l.constant = constant;
                 l.boxed = boxed;
+                l.hidden = false;
+                l.func = false;
                 return if boxed {
                     Place::Cell(l.slot)
                 } else {
@@ -519,6 +540,10 @@ impl Resolver {
                 slot,
                 boxed,
                 constant,
+                span: name.span,
+                hidden: false,
+                func: false,
+                precelled: false,
             });
         }
         if boxed {
@@ -581,7 +606,7 @@ impl Resolver {
         let mut names: Vec<String> = Vec::new();
         for ctx in &self.fns {
             for scope in &ctx.scopes {
-                names.extend(scope.iter().map(|l| l.name.clone()));
+                names.extend(scope.iter().filter(|l| !l.hidden).map(|l| l.name.clone()));
             }
         }
         if let Some(frame) = self.files.last() {

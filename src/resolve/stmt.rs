@@ -27,9 +27,7 @@ impl Resolver {
     pub(super) fn block(&mut self, stmts: &[ast::Stmt]) -> Vec<Stmt> {
         self.push_scope();
         let mut out = Vec::with_capacity(stmts.len());
-        for s in stmts {
-            self.stmt(s, &mut out);
-        }
+        self.block_stmts(stmts, &mut out);
         self.pop_scope();
         out
     }
@@ -83,8 +81,14 @@ impl Resolver {
                     Some(v) => self.expr(v),
                     None => Expr::Const(Value::Nil),
                 };
+                // In a block with functions, a captured variable's cell
+                // exists from the block's start (`hoist.rs`).
+                let precelled = !self.at_top_level() && self.precelled(&name.name);
                 let place = self.declare(name, *constant);
-                out.push(Stmt::Let(place, value));
+                out.push(match place {
+                    Place::Cell(_) if precelled => Stmt::Set(place, value),
+                    _ => Stmt::Let(place, value),
+                });
             }
             StmtKind::Assign { target, value } => self.assign(target, value, s.span, out),
             StmtKind::If { arms, otherwise } => {
@@ -173,20 +177,9 @@ impl Resolver {
                 let v = value.as_ref().map(|e| self.expr(e));
                 out.push(Stmt::Return(v));
             }
-            StmtKind::Func(def) => {
-                let Some(name) = &def.name else { return };
-                let place = self.declare(name, false);
-                let closure = self.function(def);
-                match place {
-                    // The closure captures its own cell (recursion), so the
-                    // cell must exist before the closure is made.
-                    Place::Cell(_) => {
-                        out.push(Stmt::Let(place, Expr::Const(Value::Nil)));
-                        out.push(Stmt::Set(place, closure));
-                    }
-                    _ => out.push(Stmt::Let(place, closure)),
-                }
-            }
+            // Definitions are hoisted: `block_stmts` (blocks) and
+            // `resolve_file_body` (the top level) resolve them.
+            StmtKind::Func(_) => {}
             StmtKind::Macro(def) => {
                 self.error(
                     Diagnostic::error(
@@ -403,9 +396,7 @@ impl Resolver {
             }
         }
         let mut body = Vec::with_capacity(def.body.len());
-        for s in &def.body {
-            self.stmt(s, &mut body);
-        }
+        self.block_stmts(&def.body, &mut body);
         self.pop_scope();
         let ctx = self.fns.pop();
         let (nslots, upvals) = match ctx {
