@@ -142,6 +142,9 @@ struct FileFrame {
     dir: Option<PathBuf>,
     ns: Namespace,
     defined: HashSet<String>,
+    /// An import of this file failed (and said so): names it would have
+    /// brought are not reported as undeclared as well.
+    broken_import: bool,
 }
 
 /// A saved main namespace (see [`Resolver::checkpoint`]).
@@ -155,7 +158,9 @@ pub struct Resolver {
     next_macro: u32,
     modules: Vec<ModuleInfo>,
     module_keys: HashMap<String, u32>,
-    loading: Vec<String>,
+    /// The files being resolved, outermost first: their key and their name
+    /// as shown (for the chain of an import cycle).
+    loading: Vec<(String, String)>,
     // Per-call state.
     files: Vec<FileFrame>,
     fns: Vec<FnCtx>,
@@ -267,8 +272,19 @@ impl Resolver {
             dir,
             ns,
             defined: HashSet::new(),
+            broken_import: false,
         });
+        // A file the program imports may not import the program again.
+        let main_key = sources.get(file).and_then(|f| {
+            let path = f.path.as_ref()?;
+            Some((file_key(path), f.name.to_string()))
+        });
+        let loading = main_key.is_some();
+        self.loading.extend(main_key);
         let (body, nslots) = self.resolve_file_body(block, sources);
+        if loading {
+            self.loading.pop();
+        }
         let frame = self.files.pop();
         self.main = frame.map(|f| f.ns).unwrap_or_default();
         self.check_macro_cycles();
@@ -632,6 +648,9 @@ impl Resolver {
     }
 
     fn undeclared(&mut self, name: &str, span: Span, what: &str) {
+        if self.files.last().is_some_and(|f| f.broken_import) {
+            return;
+        }
         let shown = self.spelled(name, span);
         let mut d =
             Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
@@ -738,6 +757,12 @@ impl Resolver {
     }
 }
 
+/// The key of a source file among loaded modules: its canonical path.
+fn file_key(path: &Path) -> String {
+    let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    format!("file:{}", canonical.display())
+}
+
 fn binding_span(b: &Binding) -> Option<Span> {
     match b {
         Binding::Var { span, .. } | Binding::Func { span, .. } | Binding::Macro { span, .. } => Some(*span),
@@ -780,7 +805,10 @@ impl Resolver {
                     return None;
                 };
                 let key = format!("std:{}", def.name);
-                let id = self.load_module(key, ModuleSource::Std(def), span, sources)?;
+                let Some(id) = self.load_module(key, ModuleSource::Std(def), span, sources) else {
+                    self.ns().broken_import = true;
+                    return None;
+                };
                 let binding = Binding::Module { id };
                 self.ns().ns.names.insert(name.name.clone(), binding);
                 Some(Stmt::InitModule(id))
@@ -788,9 +816,12 @@ impl Resolver {
             ast::ImportTarget::File(path, pspan) => {
                 let base = self.files.last().and_then(|f| f.dir.clone()).unwrap_or_default();
                 let full = base.join(path);
-                let canonical = full.canonicalize().unwrap_or_else(|_| full.clone());
-                let key = format!("file:{}", canonical.display());
-                let id = self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)?;
+                let key = file_key(&full);
+                let Some(id) = self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)
+                else {
+                    self.ns().broken_import = true;
+                    return None;
+                };
                 let exports: Vec<(String, Binding)> = self.modules[id as usize]
                     .exports
                     .iter()

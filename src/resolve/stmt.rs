@@ -273,6 +273,8 @@ impl Resolver {
                 self.bare_var(Place::Global(slot), name, count, span, out)
             }
             Some(Found::Place(place, _)) => self.bare_var(place, name, count, span, out),
+            // Perhaps a name the failed import would have brought.
+            None if self.files.last().is_some_and(|f| f.broken_import) => {}
             None => {
                 let mut d = Diagnostic::error(format!("unknown command `{shown}`"), name.span)
                     .with_label("no macro, function or variable has this name")
@@ -445,11 +447,18 @@ impl Resolver {
         if let Some(&id) = self.module_keys.get(&key) {
             return Some(id);
         }
-        if self.loading.contains(&key) {
-            self.error(Diagnostic::error(
-                "import cycle: this file is already being imported",
-                span,
-            ));
+        if let Some(at) = self.loading.iter().position(|(k, _)| *k == key) {
+            // The files from the one imported again to this one, then it.
+            let mut chain: Vec<&str> = self.loading[at..].iter().map(|(_, n)| n.as_str()).collect();
+            let again = match &source {
+                ModuleSource::Std(def) => def.name,
+                ModuleSource::File(_, written) => written.as_str(),
+            };
+            chain.push(again);
+            let d = Diagnostic::error(format!("import cycle: {}", chain.join(" -> ")), span)
+                .with_label("this import closes the cycle")
+                .with_hint("files cannot import each other: move what they share into a file both import");
+            self.error(d);
             return None;
         }
         let (name, text, path, natives, dir) = match &source {
@@ -478,7 +487,7 @@ impl Resolver {
             ModuleSource::Std(def) => format!("stdlib/{}.rsx", def.name),
             ModuleSource::File(_, written) => written.clone(),
         };
-        let file = sources.add(shown, path.as_deref(), text.as_str());
+        let file = sources.add(shown.clone(), path.as_deref(), text.as_str());
         if let Some(f) = sources.get(file) {
             self.texts.insert(file, f.text.clone());
         }
@@ -487,7 +496,7 @@ impl Resolver {
             self.diags.extend(parsed.diags);
             return None;
         }
-        self.loading.push(key.clone());
+        self.loading.push((key.clone(), shown));
         let saved_fns = std::mem::take(&mut self.fns);
         let saved_macro = self.current_macro.take();
         self.files.push(FileFrame {
@@ -497,6 +506,7 @@ impl Resolver {
                 natives,
             },
             defined: HashSet::new(),
+            broken_import: false,
         });
         let (body, nslots) = self.resolve_file_body(&parsed.block, sources);
         let frame = self.files.pop();

@@ -1,0 +1,2 @@
+import "d.inc"
+func fc() return fd() end

@@ -1,0 +1,2 @@
+import "e.inc"
+func fd() return fe() end

@@ -1,0 +1,2 @@
+import "c.inc"
+func fe() return fc() end
