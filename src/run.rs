@@ -4,7 +4,6 @@
 use std::path::{Path, PathBuf};
 
 use crate::diag::{self, Diagnostic};
-use crate::host::Host;
 use crate::interp::{Interp, StopKind};
 use crate::parser;
 use crate::resolve::{Chunk, Resolver};
@@ -60,6 +59,8 @@ pub struct RunOptions {
     pub report_every: Option<i64>,
     /// Limits (`docs/limits.md`): steps, wall time, heap (for the process).
     pub max_steps: Option<u64>,
+    /// Most nested calls (`--max-depth`; default 10 000).
+    pub max_depth: Option<usize>,
     pub timeout_ms: Option<u64>,
     pub max_memory: Option<usize>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
@@ -73,6 +74,13 @@ pub struct RunOptions {
     /// a real-time scenario is on the hub from its start, as in virtual
     /// time, so a `halt` reaches it even if it never sends).
     pub join_hub: bool,
+    /// Show a one-line status of the robot's command on stderr while a
+    /// real-time run waits for it (set by `rsx run` when stderr is a
+    /// terminal).
+    pub status_line: bool,
+    /// The directory the program's relative file names point into
+    /// (`None`: the current directory; `rsx test` gives each case its own).
+    pub workdir: Option<PathBuf>,
 }
 
 impl RunOptions {
@@ -178,10 +186,9 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     );
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
-        return Err(Rejected {
-            sources,
-            diags: parsed.diags,
-        });
+        let mut diags = parsed.diags;
+        diags.extend(Resolver::imported_file_errors(&parsed.block, file, &mut sources));
+        return Err(Rejected { sources, diags });
     }
     let mut resolver = Resolver::new();
     match resolver.resolve_main(&parsed.block, file, &mut sources) {
@@ -218,23 +225,20 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
             return EXIT_ERROR;
         }
     };
-    let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
-    let mut interp = Interp::new(Host::new(robot, out, opts.seed));
-    interp.host.set_interrupt(interrupt);
-    interp.host.args = opts.args.clone();
-    crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
-        hub: opts.hub.clone(),
-        robot: opts.robot.clone(),
-        token: opts.token.clone(),
-        report_every: opts.report_every,
+    // A real-time run on a terminal shows what the robot is doing.
+    let robot: Box<dyn Robot> = if opts.status_line && !opts.virtual_time && opts.target != TargetSpec::Emit {
+        Box::new(crate::robot::status::StatusRobot::new(robot))
+    } else {
+        robot
     };
+    let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+    let mut interp = Interp::configured(robot, out, opts, interrupt);
     if opts.trace {
         interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
     }
     if opts.join_hub {
         crate::stdlib::msg::join_at_start(&mut interp.host);
     }
-    interp.host.budget = opts.budget();
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
     let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
     drop(watchdog);
@@ -258,7 +262,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
                     let _ = writeln!(sinks.err, "interrupted");
                     EXIT_INTERRUPTED
                 }
-                StopKind::Error => {
+                StopKind::Error | StopKind::Yield(_) => {
                     render(&sources, &[e.to_diagnostic()], &mut sinks);
                     EXIT_ERROR
                 }

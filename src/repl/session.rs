@@ -66,16 +66,9 @@ impl Session {
         let opts = &opts;
         let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
-        let mut interp = Interp::new(Host::new(robot, out, opts.seed));
-        interp.host.set_interrupt(interrupt.clone());
-        // `--hub`, `--robot`, `--token`, `--report-every`: as for `rsx run`.
-        crate::stdlib::msg::st(&mut interp.host).config = crate::net::NetConfig {
-            hub: opts.hub.clone(),
-            robot: opts.robot.clone(),
-            token: opts.token.clone(),
-            report_every: opts.report_every,
-        };
-        interp.host.budget = opts.budget();
+        // Every run option as for `rsx run`: hub, robot name, token,
+        // reports, limits, arguments.
+        let mut interp = Interp::configured(robot, out, opts, interrupt.clone());
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);
@@ -125,7 +118,12 @@ impl Session {
         let checkpoint = self.resolver.checkpoint();
         let chunk = match self.resolver.resolve_main(&parsed.block, file, &mut self.sources) {
             Ok(c) => c,
-            Err(diags) => {
+            Err(mut diags) => {
+                if let Some(h) = meta_hint(&text) {
+                    for d in diags.iter_mut().filter(|d| d.hint.is_none()) {
+                        d.hint = Some(h.to_string());
+                    }
+                }
                 self.report(&diags);
                 return Outcome::Failed;
             }
@@ -166,7 +164,7 @@ impl Session {
                         self.interrupted();
                         Outcome::Interrupted
                     }
-                    StopKind::Error => {
+                    StopKind::Error | StopKind::Yield(_) => {
                         self.report(&[e.to_diagnostic()]);
                         Outcome::Failed
                     }
@@ -322,5 +320,27 @@ impl Session {
         if let Some(t) = self.interp.host.trace.as_mut() {
             let _ = t.flush();
         }
+    }
+}
+
+/// The meta command meant by an entry that is a word other tools use
+/// (`exit`, `quit`, `help`), when it is not a name the session knows.
+fn meta_hint(entry: &str) -> Option<&'static str> {
+    let word = entry.trim().trim_end_matches("()").trim().to_ascii_lowercase();
+    match word.as_str() {
+        "exit" | "quit" | "bye" | "q" => Some("to leave the REPL, type `:quit` (or press Ctrl-D)"),
+        "help" | "?" => Some("for help, type `:help`"),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod meta_hint_tests {
+    #[test]
+    fn words_of_other_tools_point_at_meta_commands() {
+        assert!(super::meta_hint("exit").is_some_and(|h| h.contains(":quit")));
+        assert!(super::meta_hint(" Quit() ").is_some_and(|h| h.contains(":quit")));
+        assert!(super::meta_hint("help").is_some_and(|h| h.contains(":help")));
+        assert!(super::meta_hint("exit_code").is_none());
     }
 }

@@ -2,16 +2,16 @@
 //!
 //! Lists and maps are shared by reference (`Rc<RefCell<..>>`), maps keep
 //! insertion order. Equality is in `eq.rs`, ordering in `order.rs`,
-//! printing in `print.rs`; all three walk nested values with an explicit
-//! stack, as dropping does here.
+//! printing in `print.rs` (as docs/language.md says: strings raw at the top
+//! level and quoted inside lists and maps, floats always with a decimal
+//! point); all three walk nested values with an explicit stack, as dropping
+//! does here.
 
 use std::cell::RefCell;
 use std::fmt;
 use std::rc::Rc;
 
 use indexmap::IndexMap;
-
-use crate::ir::FuncProto;
 
 mod eq;
 pub mod error;
@@ -32,10 +32,12 @@ pub type Map = Rc<RefCell<MapData>>;
 /// A function value: its compiled body and the variables it captured.
 #[derive(Debug)]
 pub struct Closure {
-    pub proto: Rc<FuncProto>,
-    pub upvals: Box<[Rc<RefCell<Value>>]>,
+    /// The function's name as written at its definition.
+    pub name: Text,
     /// The compiled function, an index into the VM's function table.
     pub func: u32,
+    /// The cells of the variables it captured.
+    pub upvals: Box<[Rc<RefCell<Value>>]>,
 }
 
 // The tag is a whole word so that every payload starts at offset 8:
@@ -55,10 +57,6 @@ pub enum Value {
     Map(Map),
     Func(Rc<Closure>),
     Native(&'static NativeDef),
-    /// Internal: the box of a variable captured by a closure.
-    Cell(Rc<RefCell<Value>>),
-    /// Internal: a global whose declaration has not run yet.
-    Undef,
 }
 
 /// A map key: the hashable values.
@@ -197,7 +195,7 @@ impl Value {
     /// The name `type(v)` returns.
     pub fn type_name(&self) -> &'static str {
         match self {
-            Value::Nil | Value::Undef => "nil",
+            Value::Nil => "nil",
             Value::Bool(_) => "bool",
             Value::Int(_) => "int",
             Value::Float(_) => "float",
@@ -205,7 +203,6 @@ impl Value {
             Value::List(_) => "list",
             Value::Map(_) => "map",
             Value::Func(_) | Value::Native(_) => "function",
-            Value::Cell(c) => c.borrow().type_name(),
         }
     }
 
@@ -224,7 +221,7 @@ impl Value {
     /// are false; everything else is true (as in Python).
     pub fn truthy(&self) -> bool {
         match self {
-            Value::Nil | Value::Undef => false,
+            Value::Nil => false,
             Value::Bool(b) => *b,
             Value::Int(n) => *n != 0,
             Value::Float(x) => *x != 0.0,
@@ -232,7 +229,6 @@ impl Value {
             Value::List(l) => !l.borrow().is_empty(),
             Value::Map(m) => !m.borrow().is_empty(),
             Value::Func(_) | Value::Native(_) => true,
-            Value::Cell(c) => c.borrow().truthy(),
         }
     }
 
@@ -267,16 +263,14 @@ impl PartialEq for Value {
     }
 }
 
-/// Dropping a value takes nested lists, maps, cells and closures apart in a
+/// Dropping a value takes nested lists, maps and closures (their captured
+/// cells) apart in a
 /// loop: a list nested a million deep (`x = [x]` in a loop) would otherwise
 /// be freed by a recursion a million levels deep and overflow the stack.
 impl Drop for Value {
     #[inline]
     fn drop(&mut self) {
-        if matches!(
-            self,
-            Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)
-        ) {
+        if matches!(self, Value::List(_) | Value::Map(_) | Value::Func(_)) {
             drop_container(self);
         }
     }
@@ -298,13 +292,12 @@ fn drop_container(v: &mut Value) {
     }
 }
 
-/// A list, map, cell or function that this value is the last owner of
+/// A list, map or function that this value is the last owner of
 /// (dropping it frees what it holds).
 fn sole_container(v: &Value) -> bool {
     match v {
         Value::List(l) => Rc::strong_count(l) == 1,
         Value::Map(m) => Rc::strong_count(m) == 1,
-        Value::Cell(c) => Rc::strong_count(c) == 1,
         Value::Func(f) => Rc::strong_count(f) == 1,
         _ => false,
     }
@@ -320,10 +313,7 @@ fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
     let mut take = |x: &mut Value| {
         if sole_container(x) {
             out.push(std::mem::take(x));
-        } else if matches!(
-            x,
-            Value::List(_) | Value::Map(_) | Value::Cell(_) | Value::Func(_)
-        ) {
+        } else if matches!(x, Value::List(_) | Value::Map(_) | Value::Func(_)) {
             drop(std::mem::take(x));
         }
     };
@@ -336,11 +326,6 @@ fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
         Value::Map(m) if Rc::strong_count(m) == 1 => {
             if let Ok(mut entries) = m.try_borrow_mut() {
                 entries.values_mut().for_each(take);
-            }
-        }
-        Value::Cell(c) if Rc::strong_count(c) == 1 => {
-            if let Ok(mut inner) = c.try_borrow_mut() {
-                take(&mut inner);
             }
         }
         Value::Func(f) => {
@@ -400,7 +385,11 @@ mod tests {
             let mut m = IndexMap::new();
             m.insert(Key::str("next"), map);
             map = Value::map(m);
-            cell = Value::Cell(Rc::new(RefCell::new(cell)));
+            cell = Value::Func(Rc::new(Closure {
+                name: Text::from("f"),
+                func: 0,
+                upvals: Box::new([Rc::new(RefCell::new(cell))]),
+            }));
         }
         let shared = match &list {
             Value::List(l) => l.borrow()[1].clone(),

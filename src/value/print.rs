@@ -50,7 +50,7 @@ impl Open {
     /// Writes the next items up to one that is a list or map (returned, to
     /// be opened) or to the end of this container (`None`, its closing
     /// bracket written).
-    fn next(&mut self, out: &mut String) -> Option<Rest> {
+    fn next(&mut self, out: &mut String) -> Option<Open> {
         match self {
             Open::List(l, i) => {
                 let Ok(items) = l.try_borrow() else {
@@ -103,18 +103,11 @@ fn too_long(out: &str) -> bool {
     out.len() > crate::limits::MAX_STR_BYTES
 }
 
-/// What [`write_scalar`] left to the caller.
-enum Rest {
-    Open(Open),
-    /// The value in a cell.
-    Inner(Value),
-}
-
 /// Writes a value that is not a list or map; returns a list or map to open
-/// (or the value in a cell) instead of writing it.
-fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Rest> {
+/// instead of writing it.
+fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Open> {
     match v {
-        Value::Nil | Value::Undef => out.push_str("nil"),
+        Value::Nil => out.push_str("nil"),
         Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
         Value::Int(n) => {
             let _ = write!(out, "{n}");
@@ -128,17 +121,13 @@ fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Rest> {
             }
         }
         Value::Func(c) => {
-            let _ = write!(out, "<func {}>", c.proto.name);
+            let _ = write!(out, "<func {}>", c.name);
         }
         Value::Native(n) => {
             let _ = write!(out, "<func {}>", n.name);
         }
-        Value::List(l) => return Some(Rest::Open(Open::List(l.clone(), 0))),
-        Value::Map(m) => return Some(Rest::Open(Open::Map(m.clone(), 0))),
-        Value::Cell(c) => match c.try_borrow() {
-            Ok(inner) => return Some(Rest::Inner(inner.clone())),
-            Err(_) => out.push_str("..."),
-        },
+        Value::List(l) => return Some(Open::List(l.clone(), 0)),
+        Value::Map(m) => return Some(Open::Map(m.clone(), 0)),
     }
     None
 }
@@ -196,15 +185,8 @@ pub(super) fn write_value(out: &mut String, v: &Value, nested: bool) {
     let mut cuts = 0usize;
     let mut next = write_scalar(out, v, nested);
     loop {
-        // Open the container met (cells are looked through).
-        while let Some(rest) = next.take() {
-            let frame = match rest {
-                Rest::Open(frame) => frame,
-                Rest::Inner(v) => {
-                    next = write_scalar(out, &v, nested || !open.is_empty());
-                    continue;
-                }
-            };
+        // Open the container met.
+        if let Some(frame) = next.take() {
             let id = frame.id();
             let shared = frame.shared();
             if shared {
