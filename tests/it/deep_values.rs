@@ -1,7 +1,8 @@
 //! Values nested far deeper than any recursion could follow compare, order
 //! and print right, through the built `rsx` binary in its own process (the
 //! process's real stack, not a test thread's): lists nested 50 000 deep
-//! (the depth that used to answer `==` wrongly) and two million deep.
+//! (the depth that used to answer `==` wrongly) and a million deep (a
+//! recursive walk would overflow the 64 MiB command thread long before).
 
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -56,10 +57,19 @@ fn lists_50000_deep_print_in_full() {
 }
 
 #[test]
-fn lists_two_million_deep_compare_order_and_print() {
+fn lists_a_million_deep_compare_order_and_print() {
     let out = run(&deep(
-        2_000_000,
+        1_000_000,
         "print(a == b, one < two, two > one, len(str(one)), str(one) == str(two))\n",
     ));
-    assert_eq!(out, "true true true 4000001 false\n");
+    assert_eq!(out, "true true true 2000001 false\n");
+}
+
+#[test]
+fn maps_half_a_million_deep_compare_and_print() {
+    let out = run("let m = {}\nlet n = {}\n\
+         for i = 1 to 500000 do m = {next: m}; n = {next: n} end\n\
+         print(m == n, m == {next: n}, len(str(m)))\n");
+    // `{"next": ` is 9 bytes, `}` one, the innermost `{}` two.
+    assert_eq!(out, "true false 5000002\n");
 }
