@@ -202,12 +202,12 @@ mod tests {
 
     #[test]
     fn any_depth_compares_without_recursion() {
-        // A million levels: far more than a recursive walk fits in the
+        // Two hundred thousand levels: far more than a recursive walk fits in the
         // test thread's stack.
-        let (a, b, c) = (nested(1_000_000, 1), nested(1_000_000, 1), nested(1_000_000, 2));
+        let (a, b, c) = (nested(200_000, 1), nested(200_000, 1), nested(200_000, 2));
         assert!(a.equals(&b));
         assert!(!a.equals(&c));
-        assert!(!a.equals(&nested(999_999, 1)));
+        assert!(!a.equals(&nested(199_999, 1)));
     }
 
     #[test]

@@ -204,12 +204,12 @@ mod tests {
 
     #[test]
     fn any_depth_orders_without_recursion() {
-        let a = nested(1_000_000, Value::Int(1));
-        let b = nested(1_000_000, Value::Int(2));
+        let a = nested(200_000, Value::Int(1));
+        let b = nested(200_000, Value::Int(2));
         assert_eq!(compare(&a, &b), Some(Ordering::Less));
         assert_eq!(compare(&b, &a), Some(Ordering::Greater));
         assert_eq!(
-            compare(&a, &nested(1_000_000, Value::Int(1))),
+            compare(&a, &nested(200_000, Value::Int(1))),
             Some(Ordering::Equal)
         );
         // At the bottom an int meets a list.

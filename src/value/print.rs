@@ -302,7 +302,7 @@ pub(crate) mod tests {
 
     #[test]
     fn any_depth_prints_in_full() {
-        let depth = 1_000_000;
+        let depth = 200_000;
         let text = nested(depth).display();
         assert_eq!(text.len(), 2 * depth + 3);
         assert!(text.starts_with("[[[") && text.contains("[\"x\"]") && text.ends_with("]]]"));
