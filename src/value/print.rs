@@ -135,6 +135,9 @@ fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Open> {
 /// Where an open container's identity is kept (see [`write_value`]).
 #[derive(Clone, Copy, PartialEq)]
 enum Kept {
+    /// The value printed: its identity is kept apart (printing a flat list
+    /// keeps nothing in a collection).
+    Root,
     /// Not kept: owned once, it cannot be met again while open.
     No,
     /// In the short list that is searched directly.
@@ -183,6 +186,9 @@ pub(super) fn write_value(out: &mut String, v: &Value, nested: bool) {
     let mut hashed: HashSet<usize, FixedState> = HashSet::default();
     let mut printed: HashMap<usize, (usize, usize), FixedState> = HashMap::default();
     let mut cuts = 0usize;
+    // The identity of the value printed, once it is open (no container
+    // has identity 0).
+    let mut root = 0usize;
     let mut next = write_scalar(out, v, nested);
     loop {
         // Open the container met.
@@ -199,7 +205,8 @@ pub(super) fn write_value(out: &mut String, v: &Value, nested: bool) {
                 Open::List(l, _) => l.try_borrow().is_err(),
                 Open::Map(m, _) => m.try_borrow().is_err(),
             };
-            let inside = shared && (scanned.contains(&id) || (!hashed.is_empty() && hashed.contains(&id)));
+            let inside = id == root
+                || shared && (scanned.contains(&id) || (!hashed.is_empty() && hashed.contains(&id)));
             let (cut, opening) = match frame {
                 Open::List(..) => ("[...]", '['),
                 Open::Map(..) => ("{...}", '{'),
@@ -211,7 +218,10 @@ pub(super) fn write_value(out: &mut String, v: &Value, nested: bool) {
             }
             let start = out.len();
             out.push(opening);
-            let kept = if !shared {
+            let kept = if open.is_empty() {
+                root = id;
+                Kept::Root
+            } else if !shared {
                 Kept::No
             } else if scanned.len() < SCANNED {
                 scanned.push(id);
@@ -238,7 +248,7 @@ pub(super) fn write_value(out: &mut String, v: &Value, nested: bool) {
         // The container on top is done.
         let Some(done) = open.pop() else { return };
         match done.kept {
-            Kept::No => continue,
+            Kept::Root | Kept::No => continue,
             Kept::Scanned => {
                 scanned.pop();
             }
