@@ -23,10 +23,12 @@ mod nexus_wire;
 mod no_panic;
 mod qlearn_interrupt;
 mod readme_features;
+mod repl_flags;
 mod repl_piped;
 #[cfg(unix)]
 mod repl_pty;
 mod rooms_example;
 mod roundtrip;
+mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
