@@ -593,9 +593,9 @@ enum Open {
 ///   statement and is dropped;
 /// - a `:` outside brackets is a statement separator (Rascal's `:`), so it
 ///   becomes `;`;
-/// - at the start of a statement, `name -N` (space before the minus, none
-///   after it) is Rascal's macro repeat with a negative count, so the minus
-///   and the number become one negative integer.
+/// - at the start of a statement, `name -N` or `name +N` (space before
+///   the sign, none after it) is Rascal's macro repeat with a signed
+///   count, so the sign and the number become one integer.
 pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut out: Vec<(Token, Span)> = Vec::with_capacity(tokens.len());
     let mut open: Vec<Open> = Vec::new();
@@ -651,7 +651,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                 }
             }
             Token::Colon if !in_brackets => out.push((Token::Semi, span)),
-            Token::Minus if !in_brackets => {
+            Token::Minus | Token::Plus if !in_brackets => {
                 let at_repeat = match out.as_slice() {
                     [.., (before, _), (Token::Ident(_), name)] => {
                         before.starts_statement_after() && name.end < span.start
@@ -661,17 +661,23 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
                 };
                 match &ahead[0] {
                     Some((Token::Int(n), num)) if at_repeat && num.start == span.end => {
-                        let value = n.checked_neg().unwrap_or(i64::MIN);
+                        let value = if tok == Token::Plus {
+                            *n
+                        } else {
+                            n.checked_neg().unwrap_or(i64::MIN)
+                        };
                         let merged = span.to(*num);
                         advance(&mut ahead);
                         out.push((Token::Int(value), merged));
                     }
-                    Some((Token::MinIntMagnitude, num)) if at_repeat && num.start == span.end => {
+                    Some((Token::MinIntMagnitude, num))
+                        if tok == Token::Minus && at_repeat && num.start == span.end =>
+                    {
                         let merged = span.to(*num);
                         advance(&mut ahead);
                         out.push((Token::Int(i64::MIN), merged));
                     }
-                    _ => out.push((Token::Minus, span)),
+                    _ => out.push((tok, span)),
                 }
             }
             other => out.push((other, span)),
@@ -728,6 +734,8 @@ mod tests {
         assert_eq!(toks("x - 2").len(), 3);
         assert_eq!(toks("x-2").len(), 3);
         assert_eq!(toks("y = x -2").len(), 5);
+        assert_eq!(toks("nod +2"), vec![Token::Ident("nod".into()), Token::Int(2)]);
+        assert_eq!(toks("x + 2").len(), 3);
     }
 
     #[test]

@@ -321,10 +321,14 @@ where
         )
     });
     let operand = choice((min_magnitude, primary.clone().map(|x| (x, false))));
-    let unary = just(Token::Minus)
+    // Unary `+` leaves its operand as it is (plain Rascal writes `wait +2`).
+    let unary = choice((just(Token::Minus), just(Token::Plus)))
         .repeated()
-        .foldr_with(operand, move |_, (rhs, magnitude): (Expr, bool), e| {
+        .foldr_with(operand, move |op, (rhs, magnitude): (Expr, bool), e| {
             let span = sp(e.span());
+            if op == Token::Plus {
+                return (Expr { kind: rhs.kind, span }, magnitude);
+            }
             if magnitude {
                 let kind = ExprKind::Int(i64::MIN);
                 return (Expr { kind, span }, false);

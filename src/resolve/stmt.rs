@@ -302,24 +302,30 @@ impl Resolver {
     ) {
         match count {
             None => out.push(Stmt::Bare(self.read(place, &name.name, name.span), span)),
-            // `x -1` at the start of a line, with `x` a variable: a
-            // subtraction after all.
+            // `x -1` or `x +1` at the start of a line, with `x` a variable:
+            // a subtraction or an addition after all.
             Some(ast::Expr {
                 kind: ExprKind::Int(n),
-                ..
-            }) if *n < 0 => {
+                span: count_span,
+            }) if *n < 0
+                || self
+                    .texts
+                    .get(&count_span.file)
+                    .and_then(|t| t.get(count_span.range()))
+                    .is_some_and(|t| t.starts_with('+')) =>
+            {
                 // `x -9223372036854775808`: x - 2^63 is x plus the smallest int.
-                let (op, k) = match n.checked_neg() {
-                    Some(k) => (ast::BinOp::Sub, k),
-                    None => (ast::BinOp::Add, *n),
+                let (op, n) = match n.checked_neg() {
+                    Some(k) if *n < 0 => (ast::BinOp::Sub, k),
+                    _ => (ast::BinOp::Add, *n),
                 };
-                let sub = Expr::Binary(
+                let sum = Expr::Binary(
                     op,
                     Box::new(self.read(place, &name.name, name.span)),
-                    Box::new(Expr::Const(Value::Int(k))),
+                    Box::new(Expr::Const(Value::Int(n))),
                     span,
                 );
-                out.push(Stmt::Expr(sub));
+                out.push(Stmt::Expr(sum));
             }
             Some(_) => self.error(
                 Diagnostic::error(

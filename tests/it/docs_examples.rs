@@ -273,6 +273,7 @@ const DOCS_PAGES: &[&str] = &[
     "messaging.md",
     "nexus.md",
     "rascal.md",
+    "robix.md",
     "robot.md",
 ];
 
@@ -309,6 +310,11 @@ fn docs_nexus() {
 #[test]
 fn docs_rascal() {
     assert_file("docs/rascal.md");
+}
+
+#[test]
+fn docs_robix() {
+    assert_file("docs/robix.md");
 }
 
 #[test]

@@ -27,8 +27,23 @@ fn request_id(m: &str) -> Option<String> {
 
 fn multiset(msgs: &[String]) -> BTreeMap<String, usize> {
     let mut m = BTreeMap::new();
+    // A pod command that ends with the next one already queued is one
+    // `podCmdFinish` + `podCmdStart` pss without `act`, as the real Nexus
+    // sends it; in the capture the next one came just late enough to get
+    // its own. Count both ways alike.
+    const MERGED: &str = "<msg><pss podId><podCmdFinish repName seq><podCmdStart repName seq>";
     for s in msgs.iter().filter(|s| !is_heartbeat(s)) {
-        *m.entry(shape(s)).or_insert(0) += 1;
+        let sh = shape(s);
+        if sh == MERGED {
+            for part in [
+                "<msg><pss podId><podCmdFinish repName seq><act code=0 descrip>",
+                "<msg><pss podId><podCmdStart repName seq><act code=1 descrip>",
+            ] {
+                *m.entry(part.to_string()).or_insert(0) += 1;
+            }
+        } else {
+            *m.entry(sh).or_insert(0) += 1;
+        }
     }
     m
 }
@@ -117,7 +132,13 @@ fn replay(files: &[&str]) -> Vec<(String, Vec<String>, Vec<String>, bool)> {
 fn raw_sessions_get_the_captured_answers() {
     let r = replay(&["raw_nexus_session.trace", "raw_usbor_session.trace"]);
     for (name, expected, got, _) in &r {
-        assert_eq!(multiset(got), multiset(expected), "{name}:\n{}", got.join("\n"));
+        let (g, e) = (multiset(got), multiset(expected));
+        let missing: Vec<_> = e.iter().filter(|(k, n)| g.get(*k) != Some(n)).collect();
+        let extra: Vec<_> = g.iter().filter(|(k, n)| e.get(*k) != Some(n)).collect();
+        assert!(
+            missing.is_empty() && extra.is_empty(),
+            "{name}: expected {missing:#?}\ngot {extra:#?}"
+        );
     }
     // Exact answers where the capture is deterministic.
     let (_, _, nexus, eof) = &r[0];
@@ -163,4 +184,49 @@ fn nexway_stop_session_gets_the_captured_answers() {
     for (name, expected, got, _) in replay(&["client_trace_full.trace"]) {
         assert_eq!(multiset(&got), multiset(&expected), "{name}:\n{}", got.join("\n"));
     }
+}
+
+/// The details the Nexway sees (issue 12, item 4), captured from a fresh
+/// real Nexus: every error it sent, and the pss that carries one (with
+/// the last `currCmd` repeated before the `err`), must come from
+/// `rsx nexus` exactly; so must the paused heartbeat and the Init Rep in
+/// the first rep list.
+#[test]
+fn robix_details_get_the_captured_answers() {
+    let files = ["raw_details_nexus.trace", "raw_details_usbor.trace"];
+    let r = replay(&files);
+    for ((name, expected, got, _), file) in r.iter().zip(files) {
+        let (g, e) = (multiset(got), multiset(expected));
+        let missing: Vec<_> = e.iter().filter(|(k, n)| g.get(*k) != Some(n)).collect();
+        let extra: Vec<_> = g.iter().filter(|(k, n)| e.get(*k) != Some(n)).collect();
+        assert!(
+            missing.is_empty() && extra.is_empty(),
+            "{name}: expected {missing:#?}\ngot {extra:#?}"
+        );
+        let exact: Vec<String> = read(file)
+            .into_iter()
+            .filter(|l| l.dir == Dir::ToClient)
+            .filter_map(|l| l.msg)
+            .filter(|m| m.contains("ern=") || m.contains("<pse>1</pse>"))
+            .collect();
+        assert!(!exact.is_empty() || file.contains("nexus"));
+        for m in exact {
+            let found = if m.contains("<pHb") {
+                got.iter()
+                    .any(|g| g.contains("<pHb podId=\"1\">") && g.contains("<pse>1</pse>"))
+            } else {
+                got.contains(&m)
+            };
+            assert!(found, "{name}: missing {m}\n{}", got.join("\n"));
+        }
+    }
+    let (_, _, nexus, _) = &r[0];
+    let first_list = nexus
+        .iter()
+        .find(|m| m.contains("<repList>"))
+        .expect("a rep list");
+    assert!(
+        first_list.contains("<rep name=\"Init Rep for localhost\"/>"),
+        "{first_list}"
+    );
 }

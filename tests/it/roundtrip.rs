@@ -69,8 +69,8 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
 /// classified by the Nexus's rules, every command is one rsx's firmware
 /// stand-in accepts, in canonical form (lower case, single spaces, no `:`).
 fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {
-    use rsx::nexus::engine::{Exec, Step};
-    use rsx::nexus::script::Script;
+    use rsx::rascal::engine::{Exec, Step};
+    use rsx::rascal::script::Script;
     for line in script.lines() {
         if line.contains(':') || line.contains(';') {
             return Err(format!("separator in `{line}`"));
@@ -93,7 +93,7 @@ fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {
         match exec.step() {
             Step::Native { cmd } => {
                 let text = &parsed.cmds[cmd].text;
-                rsx::nexus::firmware::run(&mut pod, text).map_err(|e| format!("`{text}`: {e:?}"))?;
+                rsx::rascal::native::run(&mut pod, text).map_err(|e| format!("`{text}`: {e:?}"))?;
             }
             Step::Wait { .. } | Step::Busy => {}
             Step::Error(e) => return Err(format!("{e:?}")),
@@ -184,7 +184,22 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
         ));
     }
     if code_a == run::EXIT_OK && code_b == run::EXIT_OK && ta == tb {
-        return Verdict::Same;
+        // The same script in the plain-Rascal mode, with the Robix host rules.
+        let rbx_run = Captured::new();
+        let rbx_opts = RunOptions {
+            rascal: true,
+            ..plain_opts.clone()
+        };
+        let code_c = run::run_program(&plain, &rbx_opts, rbx_run.sinks());
+        if code_c == run::EXIT_OK && rbx_run.trace.contents() == ta {
+            return Verdict::Same;
+        }
+        return Verdict::Differs(format!(
+            "{}: in the .rbx mode, exit {code_c}\n--- source trace\n{ta}\n--- .rbx trace\n{}\n--- script\n{script}\n{}",
+            path.display(),
+            rbx_run.trace.contents(),
+            rbx_run.err.contents()
+        ));
     }
     Verdict::Differs(format!(
         "{}: exit {code_a}/{code_b}\n--- source trace\n{}\n--- compiled trace\n{}\n--- script\n{script}\n{}",

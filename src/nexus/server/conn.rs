@@ -15,11 +15,11 @@ use tokio::sync::{mpsc, Notify};
 
 use super::hub::{lock, Hub, Peer};
 use super::{nexus_rep, usbor_rep};
-use crate::nexus::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
-use crate::nexus::codes;
-use crate::nexus::reader::{ClientReader, Received};
-use crate::nexus::server_msg::{self, OpenKind, ServerElem};
-use crate::nexus::tree::ProtoError;
+use crate::nexus::wire::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
+use crate::nexus::wire::reader::{ClientReader, Received};
+use crate::nexus::wire::server_msg::{self, OpenKind, ServerElem};
+use crate::nexus::wire::tree::ProtoError;
+use crate::rascal::codes;
 
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(60);
 
@@ -239,7 +239,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     let (kind, my_name) = match &req {
         OpenReq::Nexus { my_name } => (OpenKind::Nexus, my_name),
         OpenReq::Usbor { my_name, usbor_name } => {
-            if *usbor_name != c.hub.usbor.serial {
+            if *usbor_name != c.hub.usbor.serial || !c.hub.usbor_listed() {
                 return fail_open(c, id, codes::UNKNOWN_USBOR, Some(usbor_name.clone()));
             }
             (OpenKind::Usbor, my_name)
