@@ -269,6 +269,11 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
 fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId, src: &str) -> Diagnostic {
     let s = err.span();
     let span = Span::new(file, s.start, s.end);
+    // 9223372036854775808 without a minus: reported as the lexer reports
+    // any literal too large (what was being parsed adds nothing).
+    if matches!(err.reason(), RichReason::Custom(m) if m == lexer::INT_TOO_LARGE) {
+        return lexer::int_too_large(span);
+    }
     let mut diag = match err.reason() {
         RichReason::ExpectedFound { expected, found } => {
             let found_text = match found {

@@ -49,6 +49,7 @@ fn completes_operand(t: &Token) -> bool {
         t,
         Token::Ident(_)
             | Token::Int(_)
+            | Token::MinIntMagnitude
             | Token::Float(_)
             | Token::Str(_)
             | Token::True

@@ -2,7 +2,8 @@
 //!
 //! The resolver binds every name (frame slot, captured cell, global slot,
 //! macro, module member or builtin), hoists top-level `func` and `macro`
-//! definitions, loads imported modules and files, and reports the static
+//! definitions (and the `func`s of every block, `hoist.rs`), loads imported
+//! modules and files, and reports the static
 //! errors: undeclared names (with a did-you-mean hint), assignment to
 //! constants, `break`/`continue` outside loops, `return` outside functions,
 //! duplicate definitions and macros that call themselves.
@@ -14,6 +15,7 @@
 
 mod captures;
 mod expr;
+mod hoist;
 mod robot;
 mod stmt;
 
@@ -85,6 +87,16 @@ struct Local {
     slot: u32,
     boxed: bool,
     constant: bool,
+    /// Where it was declared (for a second definition's message).
+    span: Span,
+    /// Hoisting (`hoist.rs`): the slot is kept for a `let` further down,
+    /// not visible yet.
+    hidden: bool,
+    /// Hoisting: a function of this block.
+    func: bool,
+    /// Hoisting: its cell is made when the block starts (a hoisted
+    /// function may capture it), so `let` assigns to that cell.
+    precelled: bool,
 }
 
 #[derive(Debug)]
@@ -115,7 +127,7 @@ impl FnCtx {
         self.scopes
             .iter()
             .rev()
-            .find_map(|s| s.iter().rev().find(|l| l.name == name))
+            .find_map(|s| s.iter().rev().find(|l| l.name == name && !l.hidden))
     }
 }
 
@@ -130,6 +142,9 @@ struct FileFrame {
     dir: Option<PathBuf>,
     ns: Namespace,
     defined: HashSet<String>,
+    /// An import of this file failed (and said so): names it would have
+    /// brought are not reported as undeclared as well.
+    broken_import: bool,
 }
 
 /// A saved main namespace (see [`Resolver::checkpoint`]).
@@ -143,7 +158,9 @@ pub struct Resolver {
     next_macro: u32,
     modules: Vec<ModuleInfo>,
     module_keys: HashMap<String, u32>,
-    loading: Vec<String>,
+    /// The files being resolved, outermost first: their key and their name
+    /// as shown (for the chain of an import cycle).
+    loading: Vec<(String, String)>,
     // Per-call state.
     files: Vec<FileFrame>,
     fns: Vec<FnCtx>,
@@ -283,8 +300,19 @@ impl Resolver {
             dir,
             ns,
             defined: HashSet::new(),
+            broken_import: false,
         });
+        // A file the program imports may not import the program again.
+        let main_key = sources.get(file).and_then(|f| {
+            let path = f.path.as_ref()?;
+            Some((file_key(path), f.name.to_string()))
+        });
+        let loading = main_key.is_some();
+        self.loading.extend(main_key);
         let (body, nslots) = self.resolve_file_body(block, sources);
+        if loading {
+            self.loading.pop();
+        }
         let frame = self.files.pop();
         self.main = frame.map(|f| f.ns).unwrap_or_default();
         self.check_macro_cycles();
@@ -532,6 +560,13 @@ impl Resolver {
             );
             return Place::Global(slot);
         }
+        if let Some(func) = self.same_scope_func(&name.name) {
+            let shown = self.spelled(&name.name, name.span);
+            self.error(
+                Diagnostic::error(format!("`{shown}` is already defined as a function"), name.span)
+                    .with_secondary(func, "defined here"),
+            );
+        }
         let ctx = self.ctx();
         let boxed = ctx.captured.contains(&name.name);
         // Same scope: the new declaration reuses the slot.
@@ -539,6 +574,8 @@ impl Resolver {
             if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
                 l.constant = constant;
                 l.boxed = boxed;
+                l.hidden = false;
+                l.func = false;
                 return if boxed {
                     Place::Cell(l.slot)
                 } else {
@@ -558,6 +595,10 @@ impl Resolver {
                 slot,
                 boxed,
                 constant,
+                span: name.span,
+                hidden: false,
+                func: false,
+                precelled: false,
             });
         }
         if boxed {
@@ -620,7 +661,7 @@ impl Resolver {
         let mut names: Vec<String> = Vec::new();
         for ctx in &self.fns {
             for scope in &ctx.scopes {
-                names.extend(scope.iter().map(|l| l.name.clone()));
+                names.extend(scope.iter().filter(|l| !l.hidden).map(|l| l.name.clone()));
             }
         }
         if let Some(frame) = self.files.last() {
@@ -646,6 +687,9 @@ impl Resolver {
     }
 
     fn undeclared(&mut self, name: &str, span: Span, what: &str) {
+        if self.files.last().is_some_and(|f| f.broken_import) {
+            return;
+        }
         let shown = self.spelled(name, span);
         let mut d =
             Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
@@ -756,6 +800,12 @@ impl Resolver {
     }
 }
 
+/// The key of a source file among loaded modules: its canonical path.
+fn file_key(path: &Path) -> String {
+    let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    format!("file:{}", canonical.display())
+}
+
 fn binding_span(b: &Binding) -> Option<Span> {
     match b {
         Binding::Var { span, .. } | Binding::Func { span, .. } | Binding::Macro { span, .. } => Some(*span),
@@ -822,7 +872,10 @@ impl Resolver {
                     return None;
                 }
                 let key = format!("std:{}", def.name);
-                let id = self.load_module(key, ModuleSource::Std(def), span, sources)?;
+                let Some(id) = self.load_module(key, ModuleSource::Std(def), span, sources) else {
+                    self.ns().broken_import = true;
+                    return None;
+                };
                 let binding = Binding::Module { id };
                 self.ns().ns.names.insert(name.name.clone(), binding);
                 Some(Stmt::InitModule(id))
@@ -830,9 +883,12 @@ impl Resolver {
             ast::ImportTarget::File(path, pspan) => {
                 let base = self.files.last().and_then(|f| f.dir.clone()).unwrap_or_default();
                 let full = base.join(path);
-                let canonical = full.canonicalize().unwrap_or_else(|_| full.clone());
-                let key = format!("file:{}", canonical.display());
-                let id = self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)?;
+                let key = file_key(&full);
+                let Some(id) = self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)
+                else {
+                    self.ns().broken_import = true;
+                    return None;
+                };
                 let exports: Vec<(String, Binding)> = self.modules[id as usize]
                     .exports
                     .iter()

@@ -27,9 +27,7 @@ impl Resolver {
     pub(super) fn block(&mut self, stmts: &[ast::Stmt]) -> Vec<Stmt> {
         self.push_scope();
         let mut out = Vec::with_capacity(stmts.len());
-        for s in stmts {
-            self.stmt(s, &mut out);
-        }
+        self.block_stmts(stmts, &mut out);
         self.pop_scope();
         out
     }
@@ -83,8 +81,14 @@ impl Resolver {
                     Some(v) => self.expr(v),
                     None => Expr::Const(Value::Nil),
                 };
+                // In a block with functions, a captured variable's cell
+                // exists from the block's start (`hoist.rs`).
+                let precelled = !self.at_top_level() && self.precelled(&name.name);
                 let place = self.declare(name, *constant);
-                out.push(Stmt::Let(place, value));
+                out.push(match place {
+                    Place::Cell(_) if precelled => Stmt::Set(place, value),
+                    _ => Stmt::Let(place, value),
+                });
             }
             StmtKind::Assign { target, value } => self.assign(target, value, s.span, out),
             StmtKind::If { arms, otherwise } => {
@@ -178,20 +182,9 @@ impl Resolver {
                 let v = value.as_ref().map(|e| self.expr(e));
                 out.push(Stmt::Return(v));
             }
-            StmtKind::Func(def) => {
-                let Some(name) = &def.name else { return };
-                let place = self.declare(name, false);
-                let closure = self.function(def);
-                match place {
-                    // The closure captures its own cell (recursion), so the
-                    // cell must exist before the closure is made.
-                    Place::Cell(_) => {
-                        out.push(Stmt::Let(place, Expr::Const(Value::Nil)));
-                        out.push(Stmt::Set(place, closure));
-                    }
-                    _ => out.push(Stmt::Let(place, closure)),
-                }
-            }
+            // Definitions are hoisted: `block_stmts` (blocks) and
+            // `resolve_file_body` (the top level) resolve them.
+            StmtKind::Func(_) => {}
             StmtKind::Macro(def) => {
                 self.error(
                     Diagnostic::error(
@@ -285,6 +278,8 @@ impl Resolver {
                 self.bare_var(Place::Global(slot), name, count, span, out)
             }
             Some(Found::Place(place, _)) => self.bare_var(place, name, count, span, out),
+            // Perhaps a name the failed import would have brought.
+            None if self.files.last().is_some_and(|f| f.broken_import) => {}
             None => {
                 let mut d = Diagnostic::error(format!("unknown command `{shown}`"), name.span)
                     .with_label("no macro, function or variable has this name")
@@ -319,10 +314,10 @@ impl Resolver {
                     .and_then(|t| t.get(count_span.range()))
                     .is_some_and(|t| t.starts_with('+')) =>
             {
-                let (op, n) = if *n < 0 {
-                    (ast::BinOp::Sub, n.saturating_neg())
-                } else {
-                    (ast::BinOp::Add, *n)
+                // `x -9223372036854775808`: x - 2^63 is x plus the smallest int.
+                let (op, n) = match n.checked_neg() {
+                    Some(k) if *n < 0 => (ast::BinOp::Sub, k),
+                    _ => (ast::BinOp::Add, *n),
                 };
                 let sum = Expr::Binary(
                     op,
@@ -414,9 +409,7 @@ impl Resolver {
             }
         }
         let mut body = Vec::with_capacity(def.body.len());
-        for s in &def.body {
-            self.stmt(s, &mut body);
-        }
+        self.block_stmts(&def.body, &mut body);
         self.pop_scope();
         let ctx = self.fns.pop();
         let (nslots, upvals) = match ctx {
@@ -465,11 +458,18 @@ impl Resolver {
         if let Some(&id) = self.module_keys.get(&key) {
             return Some(id);
         }
-        if self.loading.contains(&key) {
-            self.error(Diagnostic::error(
-                "import cycle: this file is already being imported",
-                span,
-            ));
+        if let Some(at) = self.loading.iter().position(|(k, _)| *k == key) {
+            // The files from the one imported again to this one, then it.
+            let mut chain: Vec<&str> = self.loading[at..].iter().map(|(_, n)| n.as_str()).collect();
+            let again = match &source {
+                ModuleSource::Std(def) => def.name,
+                ModuleSource::File(_, written) => written.as_str(),
+            };
+            chain.push(again);
+            let d = Diagnostic::error(format!("import cycle: {}", chain.join(" -> ")), span)
+                .with_label("this import closes the cycle")
+                .with_hint("files cannot import each other: move what they share into a file both import");
+            self.error(d);
             return None;
         }
         let (name, text, path, natives, dir) = match &source {
@@ -498,7 +498,7 @@ impl Resolver {
             ModuleSource::Std(def) => format!("stdlib/{}.rsx", def.name),
             ModuleSource::File(_, written) => written.clone(),
         };
-        let file = sources.add(shown, path.as_deref(), text.as_str());
+        let file = sources.add(shown.clone(), path.as_deref(), text.as_str());
         if let Some(f) = sources.get(file) {
             self.texts.insert(file, f.text.clone());
         }
@@ -507,7 +507,7 @@ impl Resolver {
             self.diags.extend(parsed.diags);
             return None;
         }
-        self.loading.push(key.clone());
+        self.loading.push((key.clone(), shown));
         let saved_fns = std::mem::take(&mut self.fns);
         let saved_macro = self.current_macro.take();
         self.files.push(FileFrame {
@@ -517,6 +517,7 @@ impl Resolver {
                 natives,
             },
             defined: HashSet::new(),
+            broken_import: false,
         });
         let (body, nslots) = self.resolve_file_body(&parsed.block, sources);
         let frame = self.files.pop();
