@@ -437,10 +437,9 @@ pub fn main_with_args() -> i32 {
 }
 
 /// Stack size of the command's thread. The VM does not recurse per rsx
-/// call; the parser and the lowering recurse at most once per nesting
-/// level (200). Comparing values still recurses (up to 50 000 levels of
-/// nested lists), which needs this much in a debug build.
-pub const STACK_SIZE: usize = 64 * 1024 * 1024;
+/// call, and comparing, printing and dropping values are loops; only the
+/// parser and the lowering recurse, at most once per nesting level (200).
+pub const STACK_SIZE: usize = 8 * 1024 * 1024;
 
 pub fn run_on_big_stack<F: FnOnce() -> i32 + Send + 'static>(f: F) -> i32 {
     match std::thread::Builder::new().stack_size(STACK_SIZE).spawn(f) {
