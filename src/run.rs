@@ -208,7 +208,7 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
         diags.extend(Resolver::imported_file_errors(&parsed.block, file, &mut sources));
         return Err(Rejected { sources, diags });
     }
-    let mut resolver = Resolver::new();
+    let mut resolver = Resolver::for_program();
     match resolver.resolve_main(&parsed.block, file, &mut sources) {
         Ok(chunk) => Ok(Loaded {
             sources,

@@ -19,6 +19,19 @@ pub fn names_in_nested_functions(block: &Block) -> HashSet<String> {
     out
 }
 
+/// Names the top-level definitions of a file use: everything inside its
+/// functions (at any depth) and inside its macro bodies. A top-level
+/// variable none of them names can live in a register of the main frame.
+pub fn names_in_definitions(block: &Block) -> HashSet<String> {
+    let mut out = names_in_nested_functions(block);
+    for s in block {
+        if let StmtKind::Macro(m) = &s.kind {
+            body(&m.body, true, &mut out);
+        }
+    }
+    out
+}
+
 fn add(name: &str, inside: bool, out: &mut HashSet<String>) {
     if inside {
         out.insert(name.to_string());

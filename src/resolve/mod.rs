@@ -106,6 +106,12 @@ struct FnCtx {
     next_slot: u32,
     max_slot: u32,
     captured: HashSet<String>,
+    /// Scopes that belong to the top level itself: 1 when the top-level
+    /// variables of a program live in registers (`scopes[0]`), else 0.
+    top_scopes: usize,
+    /// For such a program: the names its functions and macros use, whose
+    /// top-level variables stay global.
+    shared: HashSet<String>,
     upvals: Vec<(String, Capture, bool)>,
     loop_depth: u32,
 }
@@ -118,6 +124,8 @@ impl FnCtx {
             next_slot: 0,
             max_slot: 0,
             captured,
+            top_scopes: 0,
+            shared: HashSet::new(),
             upvals: Vec::new(),
             loop_depth: 0,
         }
@@ -176,6 +184,9 @@ pub struct Resolver {
     too_deep: bool,
     /// The text of every file resolved so far, to quote names as spelled.
     texts: HashMap<FileId, Rc<str>>,
+    /// Resolving one whole program (not a REPL session): see
+    /// [`Resolver::for_program`].
+    program: bool,
 }
 
 /// Deepest nesting of statements and expressions the resolver accepts: a
@@ -212,6 +223,18 @@ impl Resolver {
             depth: 0,
             too_deep: false,
             texts: HashMap::new(),
+            program: false,
+        }
+    }
+
+    /// A resolver for one whole program. Its top-level variables that no
+    /// function or macro names live in registers of the main frame, like
+    /// the locals of a function (a REPL session keeps every top-level
+    /// variable global: a later entry may use it).
+    pub fn for_program() -> Resolver {
+        Resolver {
+            program: true,
+            ..Resolver::new()
         }
     }
 
@@ -337,7 +360,13 @@ impl Resolver {
     /// top-level functions and macros (which see every global).
     fn resolve_file_body(&mut self, block: &Block, sources: &mut SourceMap) -> (Vec<Stmt>, u32) {
         let captured = captures::names_in_nested_functions(block);
-        self.fns.push(FnCtx::new(FnKind::Main, captured));
+        let mut main = FnCtx::new(FnKind::Main, captured);
+        if self.program && self.files.len() == 1 {
+            main.shared = captures::names_in_definitions(block);
+            main.top_scopes = 1;
+            main.scopes.push(Vec::new());
+        }
+        self.fns.push(main);
         let mut hoisted: Vec<Stmt> = Vec::new();
         let mut deferred_funcs: Vec<(u32, Rc<ast::FuncDef>)> = Vec::new();
         let mut deferred_macros: Vec<(u32, Rc<ast::MacroDef>)> = Vec::new();
@@ -488,7 +517,7 @@ impl Resolver {
     /// True when declarations go to the global namespace (the top level of
     /// a file, outside any block).
     fn at_top_level(&self) -> bool {
-        self.fns.len() == 1 && self.fns.last().is_some_and(|c| c.scopes.is_empty())
+        self.fns.len() == 1 && self.fns.last().is_some_and(|c| c.scopes.len() == c.top_scopes)
     }
 
     /// Declares a variable; returns the place to initialise.
@@ -546,6 +575,7 @@ impl Resolver {
                         .with_hint("give the variable another name"),
                     );
                 }
+                None if self.register_at_top(&name.name) => return self.declare_top_register(name, constant),
                 _ => {}
             }
             let slot = self.new_global();
@@ -606,6 +636,73 @@ impl Resolver {
         } else {
             Place::Local(slot)
         }
+    }
+
+    /// Whether a new top-level variable `name` lives in a register.
+    fn register_at_top(&self, name: &str) -> bool {
+        self.fns
+            .last()
+            .is_some_and(|c| c.top_scopes == 1 && !c.shared.contains(name))
+    }
+
+    /// A top-level variable of that name living in a register, as a
+    /// binding (for the messages about a name already taken).
+    fn top_register(&self, name: &str) -> Option<Binding> {
+        let ctx = self.fns.first().filter(|c| c.top_scopes == 1)?;
+        let l = ctx.scopes.first()?.iter().find(|l| l.name == name)?;
+        Some(Binding::Var {
+            slot: l.slot,
+            constant: l.constant,
+            span: l.span,
+        })
+    }
+
+    /// Declares a top-level variable that lives in a register of the main
+    /// frame (the top-level scope, `scopes[0]`).
+    fn declare_top_register(&mut self, name: &ast::Ident, constant: bool) -> Place {
+        self.ns().defined.insert(name.name.clone());
+        let earlier = self
+            .ctx()
+            .scopes
+            .first()
+            .and_then(|s| s.iter().find(|l| l.name == name.name))
+            .map(|l| (l.constant, l.span));
+        if let Some((true, span)) = earlier {
+            let shown = self.spelled(&name.name, name.span);
+            self.error(
+                Diagnostic::error(
+                    format!("`{shown}` is a constant and cannot be declared again"),
+                    name.span,
+                )
+                .with_secondary(span, "declared here"),
+            );
+        }
+        let ctx = self.ctx();
+        if let Some(l) = ctx
+            .scopes
+            .first_mut()
+            .and_then(|s| s.iter_mut().find(|l| l.name == name.name))
+        {
+            l.constant = constant;
+            l.span = name.span;
+            return Place::Local(l.slot);
+        }
+        let slot = ctx.next_slot;
+        ctx.next_slot += 1;
+        ctx.max_slot = ctx.max_slot.max(ctx.next_slot);
+        if let Some(scope) = ctx.scopes.first_mut() {
+            scope.push(Local {
+                name: name.name.clone(),
+                slot,
+                boxed: false,
+                constant,
+                span: name.span,
+                hidden: false,
+                func: false,
+                precelled: false,
+            });
+        }
+        Place::Local(slot)
     }
 
     /// Finds a variable in function context `k` or the ones enclosing it,
@@ -853,7 +950,8 @@ impl Resolver {
                     .names
                     .get(&name.name)
                     .filter(|b| !matches!(b, Binding::Module { .. }))
-                    .cloned();
+                    .cloned()
+                    .or_else(|| self.top_register(&name.name));
                 if let Some(b) = taken {
                     let shown = self.spelled(&name.name, name.span);
                     let mut d = Diagnostic::error(
@@ -909,5 +1007,56 @@ impl Resolver {
                 Some(Stmt::InitModule(id))
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The places the top-level `let`s of `src` initialise.
+    fn lets(resolver: &mut Resolver, src: &str) -> Vec<Place> {
+        let mut sources = SourceMap::new();
+        let file = sources.add("t.rsx", None, src);
+        let parsed = crate::parser::parse(src, file);
+        assert!(parsed.diags.is_empty(), "{:?}", parsed.diags);
+        let chunk = resolver.resolve_main(&parsed.block, file, &mut sources);
+        let Ok(chunk) = chunk else { panic!("{chunk:?}") };
+        chunk
+            .body
+            .iter()
+            .filter_map(|s| match s {
+                Stmt::Let(p, _) => Some(*p),
+                _ => None,
+            })
+            .collect()
+    }
+
+    const SRC: &str =
+        "let s = 0\nlet g = 1\nfunc f() return g end\nmacro m; print(h); end\nlet h = 2\nlet s = 3\n";
+
+    #[test]
+    fn a_programs_top_level_variables_live_in_registers_unless_a_definition_names_them() {
+        let places = lets(&mut Resolver::for_program(), SRC);
+        // The function first (hoisted), then s, g, h and s again.
+        assert!(
+            matches!(
+                places.as_slice(),
+                [
+                    Place::Global(_),
+                    Place::Local(a),
+                    Place::Global(_),
+                    Place::Global(_),
+                    Place::Local(b)
+                ] if a == b
+            ),
+            "{places:?}"
+        );
+    }
+
+    #[test]
+    fn a_repl_session_keeps_every_top_level_variable_global() {
+        let places = lets(&mut Resolver::new(), SRC);
+        assert!(places.iter().all(|p| matches!(p, Place::Global(_))), "{places:?}");
     }
 }
