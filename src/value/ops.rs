@@ -45,27 +45,62 @@ fn type_error<T>(op: BinOp, l: &Value, r: &Value, span: Span) -> RtResult<T> {
     Err(Box::new(e))
 }
 
+/// The result of an arithmetic or comparison fast path: a number or a
+/// truth value, stored into a register in place ([`Scalar::put`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Scalar {
+    Int(i64),
+    Float(f64),
+    Bool(bool),
+}
+
+impl Scalar {
+    /// Stores the result in `slot`. A slot that holds a value of the same
+    /// kind gets only its payload written (registers keep their kind in
+    /// loops): one store, and no copy through a temporary.
+    #[inline(always)]
+    pub(crate) fn put(self, slot: &mut Value) {
+        match (self, &mut *slot) {
+            (Scalar::Int(n), Value::Int(x)) => *x = n,
+            (Scalar::Float(f), Value::Float(x)) => *x = f,
+            (Scalar::Bool(b), Value::Bool(x)) => *x = b,
+            (s, _) => Value::put(slot, s.into()),
+        }
+    }
+}
+
+impl From<Scalar> for Value {
+    #[inline(always)]
+    fn from(s: Scalar) -> Value {
+        match s {
+            Scalar::Int(n) => Value::Int(n),
+            Scalar::Float(f) => Value::Float(f),
+            Scalar::Bool(b) => Value::Bool(b),
+        }
+    }
+}
+
 /// The common int cases without error paths; `None` sends the operation to
 /// [`binary`] (overflow, division, modulo).
 #[inline(always)]
-pub(crate) fn int_fast(op: BinOp, a: i64, b: i64) -> Option<Value> {
+pub(crate) fn int_fast(op: BinOp, a: i64, b: i64) -> Option<Scalar> {
     Some(match op {
-        BinOp::Add => Value::Int(a.checked_add(b)?),
-        BinOp::Sub => Value::Int(a.checked_sub(b)?),
-        BinOp::Mul => Value::Int(a.checked_mul(b)?),
-        BinOp::Eq => Value::Bool(a == b),
-        BinOp::Ne => Value::Bool(a != b),
-        BinOp::Lt => Value::Bool(a < b),
-        BinOp::Le => Value::Bool(a <= b),
-        BinOp::Gt => Value::Bool(a > b),
-        BinOp::Ge => Value::Bool(a >= b),
+        BinOp::Add => Scalar::Int(a.checked_add(b)?),
+        BinOp::Sub => Scalar::Int(a.checked_sub(b)?),
+        BinOp::Mul => Scalar::Int(a.checked_mul(b)?),
+        BinOp::Eq => Scalar::Bool(a == b),
+        BinOp::Ne => Scalar::Bool(a != b),
+        BinOp::Lt => Scalar::Bool(a < b),
+        BinOp::Le => Scalar::Bool(a <= b),
+        BinOp::Gt => Scalar::Bool(a > b),
+        BinOp::Ge => Scalar::Bool(a >= b),
         BinOp::Mod if b != 0 => {
             let r = a.checked_rem(b)?;
-            Value::Int(if r != 0 && ((r < 0) != (b < 0)) { r + b } else { r })
+            Scalar::Int(if r != 0 && ((r < 0) != (b < 0)) { r + b } else { r })
         }
         BinOp::FloorDiv if b != 0 => {
             let q = a.checked_div(b)?;
-            Value::Int(if a % b != 0 && ((a < 0) != (b < 0)) {
+            Scalar::Int(if a % b != 0 && ((a < 0) != (b < 0)) {
                 q - 1
             } else {
                 q

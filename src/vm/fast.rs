@@ -13,7 +13,7 @@
 
 use crate::ast::BinOp;
 use crate::limits::Budget;
-use crate::value::ops::int_fast;
+use crate::value::ops::{int_fast, Scalar};
 use crate::value::Value;
 
 use std::rc::Rc;
@@ -33,26 +33,26 @@ pub(super) enum Exit {
 
 /// A float operation the fast path does itself (no errors possible).
 #[inline(always)]
-fn float_fast(op: BinOp, a: f64, b: f64) -> Option<Value> {
+fn float_fast(op: BinOp, a: f64, b: f64) -> Option<Scalar> {
     if op.is_comparison() && (a.is_nan() || b.is_nan()) {
         // The general path decides what comparing with NaN means.
         return None;
     }
     Some(match op {
-        BinOp::Add => Value::Float(a + b),
-        BinOp::Sub => Value::Float(a - b),
-        BinOp::Mul => Value::Float(a * b),
-        BinOp::Lt => Value::Bool(a < b),
-        BinOp::Le => Value::Bool(a <= b),
-        BinOp::Gt => Value::Bool(a > b),
-        BinOp::Ge => Value::Bool(a >= b),
+        BinOp::Add => Scalar::Float(a + b),
+        BinOp::Sub => Scalar::Float(a - b),
+        BinOp::Mul => Scalar::Float(a * b),
+        BinOp::Lt => Scalar::Bool(a < b),
+        BinOp::Le => Scalar::Bool(a <= b),
+        BinOp::Gt => Scalar::Bool(a > b),
+        BinOp::Ge => Scalar::Bool(a >= b),
         _ => return None,
     })
 }
 
 /// `a op b` when the fast path can do it.
 #[inline(always)]
-fn arith(op: BinOp, a: &Value, b: &Value) -> Option<Value> {
+fn arith(op: BinOp, a: &Value, b: &Value) -> Option<Scalar> {
     match (a, b) {
         (Value::Int(x), Value::Int(y)) => int_fast(op, *x, *y),
         (Value::Float(x), Value::Float(y)) => float_fast(op, *x, *y),
@@ -80,6 +80,7 @@ fn holds(op: BinOp, a: &Value, b: &Value) -> Option<bool> {
 
 /// Runs instructions from `*pc` of `*code` (registers at `*base`) until
 /// one needs the general path; calls and returns update the three.
+#[inline(never)]
 pub(super) fn run(
     vm: &mut Vm,
     budget: &mut Budget,
@@ -114,6 +115,16 @@ pub(super) fn run(
                 let v = $v;
                 match regs.get_mut($r as usize) {
                     Some(slot) => Value::put(slot, v),
+                    None => slow!(),
+                }
+            }};
+        }
+        // Stores a `Scalar` in place (see `Scalar::put`).
+        macro_rules! put {
+            ($r:expr, $v:expr) => {{
+                let v: Scalar = $v;
+                match regs.get_mut($r as usize) {
+                    Some(slot) => v.put(slot),
                     None => slow!(),
                 }
             }};
@@ -201,13 +212,19 @@ pub(super) fn run(
         loop {
             let Some(&op) = ops.get(at) else { slow!() };
             match op {
-                Op::Move { dst, src } => {
-                    let v = get!(src).clone();
-                    set!(dst, v);
-                }
+                Op::Move { dst, src } => match get!(src) {
+                    // Numbers are copied as numbers: a 16-byte copy of a
+                    // register just written in two halves would stall.
+                    Value::Int(n) => put!(dst, Scalar::Int(*n)),
+                    Value::Float(f) => put!(dst, Scalar::Float(*f)),
+                    v => {
+                        let v = v.clone();
+                        set!(dst, v);
+                    }
+                },
                 Op::Nil { dst } => set!(dst, Value::Nil),
-                Op::Bool { dst, value } => set!(dst, Value::Bool(value)),
-                Op::Int { dst, value } => set!(dst, Value::Int(value as i64)),
+                Op::Bool { dst, value } => put!(dst, Scalar::Bool(value)),
+                Op::Int { dst, value } => put!(dst, Scalar::Int(value as i64)),
                 Op::Const { dst, k } => match consts.get(k as usize) {
                     Some(v) => set!(dst, v.clone()),
                     None => slow!(),
@@ -225,32 +242,39 @@ pub(super) fn run(
                     }
                 }
                 Op::Add { dst, a, b } => match arith(BinOp::Add, get!(a), get!(b)) {
-                    Some(v) => set!(dst, v),
+                    Some(v) => put!(dst, v),
                     None => slow!(),
                 },
                 Op::Sub { dst, a, b } => match arith(BinOp::Sub, get!(a), get!(b)) {
-                    Some(v) => set!(dst, v),
+                    Some(v) => put!(dst, v),
                     None => slow!(),
                 },
                 Op::Binary { op, dst, a, b } => match arith(op, get!(a), get!(b)) {
-                    Some(v) => set!(dst, v),
+                    Some(v) => put!(dst, v),
                     None => slow!(),
                 },
                 Op::AddInt { dst, a, imm } => match get!(a) {
                     Value::Int(x) => match x.checked_add(imm as i64) {
-                        Some(s) => set!(dst, Value::Int(s)),
+                        Some(s) => put!(dst, Scalar::Int(s)),
                         None => slow!(),
                     },
-                    Value::Float(x) => set!(dst, Value::Float(x + imm as f64)),
+                    Value::Float(x) => put!(dst, Scalar::Float(x + imm as f64)),
                     _ => slow!(),
                 },
-                Op::BinaryInt { op, dst, a, imm } => match arith(op, get!(a), &Value::Int(imm as i64)) {
-                    Some(v) => set!(dst, v),
-                    None => slow!(),
-                },
+                Op::BinaryInt { op, dst, a, imm } => {
+                    let v = match get!(a) {
+                        Value::Int(x) => int_fast(op, *x, imm as i64),
+                        Value::Float(x) => float_fast(op, *x, imm as f64),
+                        _ => None,
+                    };
+                    match v {
+                        Some(v) => put!(dst, v),
+                        None => slow!(),
+                    }
+                }
                 Op::Not { dst, src } => {
                     let v = !get!(src).truthy();
-                    set!(dst, Value::Bool(v));
+                    put!(dst, Scalar::Bool(v));
                 }
                 Op::Jump { off } => {
                     at = to!(off);
@@ -293,20 +317,15 @@ pub(super) fn run(
                 }
                 Op::ForLoopTo { base: b, var, off } => {
                     let b = b as usize;
-                    let next = match regs.get_mut(b..b + 3) {
-                        Some([Value::Int(i), Value::Int(end), Value::Int(st)]) => {
-                            let Some(next) = i.checked_add(*st) else { slow!() };
-                            if (*st > 0 && next > *end) || (*st < 0 && next < *end) {
-                                None
-                            } else {
-                                *i = next;
-                                Some(next)
-                            }
-                        }
-                        _ => slow!(),
+                    let (Value::Int(end), Value::Int(st)) = (get!(b + 1), get!(b + 2)) else {
+                        slow!()
                     };
-                    if let Some(n) = next {
-                        set!(var, Value::Int(n));
+                    let (end, st) = (*end, *st);
+                    let Some(Value::Int(i)) = regs.get_mut(b) else { slow!() };
+                    let Some(next) = i.checked_add(st) else { slow!() };
+                    if (st > 0 && next <= end) || (st < 0 && next >= end) {
+                        *i = next;
+                        put!(var, Scalar::Int(next));
                         back_edge!(to!(off));
                     }
                 }

@@ -268,7 +268,7 @@ impl Vm {
                     Op::Binary { op, dst, a, b } => {
                         if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
                             if let Some(v) = int_fast(op, *x, *y) {
-                                set!(dst, v);
+                                set!(dst, v.into());
                                 continue;
                             }
                         }
@@ -278,7 +278,7 @@ impl Vm {
                     Op::BinaryInt { op, dst, a, imm } => {
                         if let Value::Int(x) = r!(a) {
                             if let Some(v) = int_fast(op, x, imm as i64) {
-                                set!(dst, v);
+                                set!(dst, v.into());
                                 continue;
                             }
                         }
