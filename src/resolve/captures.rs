@@ -3,8 +3,10 @@
 //! Before a function body is resolved, every name that appears inside a
 //! function nested in it is collected. A local of the body whose name is in
 //! that set is stored in a cell so closures can share it. The set is an
-//! over-approximation (shadowing is ignored); boxing a variable that no
-//! closure captures costs a little speed, never correctness.
+//! over-approximation (a nested function's parameters are left out, its
+//! `let`s are not: a name used before its `let` is the outer one); boxing a
+//! variable that no closure captures costs a little speed, never
+//! correctness.
 
 use std::collections::HashSet;
 
@@ -44,14 +46,19 @@ fn body(b: &Block, inside: bool, out: &mut HashSet<String>) {
     }
 }
 
+/// The names a nested function uses from outside: every name in its body
+/// (and in the functions nested in it) but its parameters, which are its
+/// own for the whole body. Its own name too: the enclosing block uses it.
 fn func(def: &FuncDef, out: &mut HashSet<String>) {
     if let Some(n) = &def.name {
         out.insert(n.name.clone());
     }
+    let mut inner = HashSet::new();
+    body(&def.body, true, &mut inner);
     for p in &def.params {
-        out.insert(p.name.clone());
+        inner.remove(&p.name);
     }
-    body(&def.body, true, out);
+    out.extend(inner);
 }
 
 fn stmt(s: &Stmt, inside: bool, out: &mut HashSet<String>) {
