@@ -26,10 +26,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::Duration;
 
-use clap::Parser;
-
-use crate::cli::{Cli, Command, STACK_SIZE};
-use crate::run::{self, Program};
+use crate::driver::args::Command;
+use crate::driver::exit::{EXIT_ERROR, EXIT_OK, EXIT_USAGE};
+use crate::driver::header::{header_args, header_command};
+use crate::driver::options::RunOptions;
+use crate::driver::program::Program;
+use crate::driver::stack::STACK_SIZE;
+use crate::run;
 use crate::sink::Captured;
 
 /// How long one case may run before it is interrupted.
@@ -181,50 +184,6 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-/// The arguments a case's header sets.
-pub fn header_args(text: &str) -> Vec<String> {
-    let mut args = Vec::new();
-    for line in text.lines() {
-        let t = line.trim();
-        if let Some(rest) = t.strip_prefix("# rsx:") {
-            args.extend(split_args(rest));
-        } else if !t.is_empty() && !t.starts_with('#') {
-            break;
-        }
-    }
-    args
-}
-
-/// Splits on whitespace, keeping "double-quoted" words together.
-fn split_args(s: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut any = false;
-    for c in s.chars() {
-        match c {
-            '"' => {
-                quoted = !quoted;
-                any = true;
-            }
-            c if c.is_whitespace() && !quoted => {
-                if any {
-                    out.push(std::mem::take(&mut cur));
-                    any = false;
-                }
-            }
-            c => {
-                cur.push(c);
-                any = true;
-            }
-        }
-    }
-    if any {
-        out.push(cur);
-    }
-    out
-}
-
 /// A `NAME.toml` whose header is `# rsx: scenario ...` is a scenario case
 /// (other TOML files, such as pod configurations, are not cases).
 fn is_scenario_case(path: &Path) -> bool {
@@ -256,14 +215,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let (sub, rest) = match args.first().map(String::as_str) {
-        Some(s @ ("run" | "check" | "compile" | "scenario")) => (s.to_string(), args[1..].to_vec()),
-        _ => ("run".to_string(), args),
-    };
-    let mut argv = vec!["rsx".to_string(), sub, path.display().to_string()];
-    argv.extend(rest);
-    let cli =
-        Cli::try_parse_from(&argv).map_err(|e| format!("bad `# rsx:` header: {}", e.to_string().trim()))?;
+    let command = header_command(path, &args)?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
     let full_path = path.to_path_buf();
@@ -278,7 +230,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
             path: Some(full_path),
             text,
         };
-        let exit = match cli.command {
+        let exit = match command {
             Command::Run { common, args, .. } => {
                 let mut opts = common.options();
                 opts.args = args;
@@ -305,7 +257,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                     Ok(sc) => crate::scenario::run_virtual(&sc, &opts, &mut out, &mut err),
                     Err(m) => {
                         err.extend_from_slice(format!("error: {m}\n").as_bytes());
-                        run::EXIT_USAGE
+                        EXIT_USAGE
                     }
                 };
                 use std::io::Write as _;
@@ -327,7 +279,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                 opts.workdir = Some(workdir);
                 crate::compile::compile_program(&program, &opts, annotate, cap.sinks())
             }
-            _ => run::EXIT_USAGE,
+            _ => EXIT_USAGE,
         };
         let _ = tx.send(Outcome {
             stdout: cap.out.contents(),
@@ -387,7 +339,7 @@ fn copy_dir(from: &Path, to: &Path) -> std::io::Result<()> {
 }
 
 /// Files named in a case's header are relative to the case's directory.
-fn relative_to(opts: &mut run::RunOptions, dir: &Path) {
+fn relative_to(opts: &mut RunOptions, dir: &Path) {
     for p in [&mut opts.pod, &mut opts.world].into_iter().flatten() {
         if p.is_relative() {
             *p = dir.join(&*p);
@@ -529,14 +481,14 @@ pub fn run_cli(paths: &[PathBuf], bless: bool) -> i32 {
         Ok(summary) => {
             print!("{}", summary.report());
             if summary.ok() {
-                run::EXIT_OK
+                EXIT_OK
             } else {
-                run::EXIT_ERROR
+                EXIT_ERROR
             }
         }
         Err(msg) => {
             eprintln!("error: {msg}");
-            run::EXIT_USAGE
+            EXIT_USAGE
         }
     }
 }
@@ -553,14 +505,6 @@ mod tests {
 
     fn read(p: &Path) -> Option<String> {
         std::fs::read_to_string(p).ok()
-    }
-
-    #[test]
-    fn headers_are_the_leading_comment_lines() {
-        let text = "# rsx: --seed 7\n#   plain comment\n\n# rsx: --target emit \"-- a b\"\nprint(1)\n# rsx: --trace\n";
-        assert_eq!(header_args(text), ["--seed", "7", "--target", "emit", "-- a b"]);
-        assert!(header_args("print(1)\n# rsx: --seed 1\n").is_empty());
-        assert_eq!(split_args(r#" a  "b c" "" d"#), ["a", "b c", "", "d"]);
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod ast;
 pub mod cli;
 pub mod compile;
 pub mod diag;
+pub mod driver;
 pub mod fsutil;
 pub mod golden;
 pub mod host;

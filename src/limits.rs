@@ -13,12 +13,13 @@
 //! stopped by the heap check of its [`Budget`], which runs every
 //! [`TICK`] steps with the step and time checks.
 //!
-//! Every refusal is a [`Limit`], an ordinary catchable run-time error with
-//! the span of the operation. The step and time limits stay exhausted: a
-//! `catch` may report them, but every later step fails again, so a
-//! program cannot outrun its budget.
+//! Every refusal is a [`Limit`], which becomes an ordinary catchable
+//! run-time error with the span of the operation (`value::error`). The
+//! step and time limits stay exhausted: a `catch` may report them, but
+//! every later step fails again, so a program cannot outrun its budget.
 //!
-//! Uses only `std` and the run-time error type.
+//! Uses only `std` and `source` (for spans): `value::error` makes a
+//! [`Limit`] a run-time error, and the VM counts the steps (`vm::step`).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -26,9 +27,7 @@ use std::sync::mpsc;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::host::Host;
 use crate::source::Span;
-use crate::value::error::{RtError, RtResult, StopKind};
 
 /// Longest string, in bytes (256 MiB).
 pub const MAX_STR_BYTES: usize = 256 << 20;
@@ -105,12 +104,6 @@ pub struct Limit {
     pub message: String,
     pub hint: String,
     pub span: Span,
-}
-
-impl From<Limit> for Box<RtError> {
-    fn from(l: Limit) -> Box<RtError> {
-        Box::new(RtError::new(l.message, l.span).with_hint(l.hint))
-    }
 }
 
 /// A size for messages: `512 MiB`, `1.5 GiB`, `12 KiB`, `40 bytes`.
@@ -318,15 +311,6 @@ impl Budget {
         }
     }
 
-    /// `e` as the program should see it: an interruption that the
-    /// [`Watchdog`] raised is the timeout error.
-    pub fn explain(&self, e: Box<RtError>) -> Box<RtError> {
-        if e.kind == StopKind::Interrupted && self.timed_out() {
-            return self.timeout_error(e.span).into();
-        }
-        e
-    }
-
     /// A watchdog for this budget's time limit: it raises `interrupt` when
     /// the time is up, so that a program waiting (for its robot, for a
     /// message) stops too. `None` without a time limit.
@@ -365,30 +349,6 @@ impl Drop for Watchdog {
             let _ = h.join();
         }
     }
-}
-
-/// Counts one step of the program `host` runs (a loop iteration, a call, a
-/// macro repetition): `Err` when it must stop at `span` — Ctrl-C, a halt,
-/// or a limit of its [`Budget`]. Both engines call it.
-#[inline(always)]
-pub fn step(host: &mut Host, span: Span) -> RtResult<()> {
-    if host.budget.tick() {
-        return check_step(host, span);
-    }
-    Ok(())
-}
-
-/// The check [`step`] makes when the fuel is spent (for a caller that
-/// counted the step itself with [`Budget::tick`]).
-#[cold]
-#[inline(never)]
-pub fn check_step(host: &mut Host, span: Span) -> RtResult<()> {
-    // An interrupt the watchdog raised is the time limit, reported as such.
-    if host.interrupted() && !host.budget.timed_out() {
-        return Err(Box::new(RtError::stopped(&host.halt, span)));
-    }
-    host.budget.refill(span)?;
-    Ok(())
 }
 
 /// Parses a `--max-memory` value: bytes, or with a unit `K`, `M`, `G`

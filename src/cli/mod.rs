@@ -1,254 +1,20 @@
-//! The command line (clap). It only parses arguments and calls into the
-//! library; every subcommand is a library function tests can call.
+//! The command line: parses the arguments (with the grammar in
+//! [`crate::driver::args`]) and calls into the library; every subcommand
+//! is a library function tests can call.
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::Parser;
 
-use crate::run::{self, Program, RunOptions, TargetSpec, EXIT_USAGE};
+use crate::driver::args::{Cli, Command};
+use crate::driver::exit::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
+use crate::driver::options::RunOptions;
+use crate::driver::program::Program;
+use crate::driver::target::TargetSpec;
+use crate::run;
 use crate::sink::Sinks;
 
-#[derive(Parser, Debug)]
-#[command(
-    name = "rsx",
-    version,
-    about = "Rascal eXtended: run, check, compile and test Robix robot programs",
-    propagate_version = true
-)]
-pub struct Cli {
-    #[command(subcommand)]
-    pub command: Command,
-}
-
-/// Flags shared by the commands that run programs.
-#[derive(Args, Debug, Clone, Default)]
-pub struct CommonArgs {
-    /// Robot target: sim (built-in simulator), emit (print plain Rascal) or nexus://HOST:PORT
-    #[arg(long, default_value = "sim", value_parser = parse_target)]
-    pub target: TargetSpec,
-    /// Seed for `random` and learning (runs with the same seed are identical)
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Run robot time as fast as the CPU allows (identical output, no waiting)
-    #[arg(long)]
-    pub virtual_time: bool,
-    /// Print one line per robot command with its robot time (to stderr)
-    #[arg(long)]
-    pub trace: bool,
-    /// Pod configuration file (TOML); default: the Robix Classic pod
-    #[arg(long, value_name = "FILE")]
-    pub pod: Option<PathBuf>,
-    /// Arena/landmark map for the mobile robot (TOML)
-    #[arg(long, value_name = "FILE")]
-    pub world: Option<PathBuf>,
-    /// This robot's name on the message hub
-    #[arg(long, value_name = "NAME")]
-    pub robot: Option<String>,
-    /// Message hub address (HOST:PORT), the default for `winsock()`
-    #[arg(long, value_name = "ADDR")]
-    pub hub: Option<String>,
-    /// Token the hub asks for (when it listens beyond loopback)
-    #[arg(long, value_name = "SECRET")]
-    pub token: Option<String>,
-    /// Broadcast a `position` report every MS of robot time
-    #[arg(long, value_name = "MS")]
-    pub report_every: Option<i64>,
-    /// Run the file as plain Rascal with the Robix host rules (as .rbx files are)
-    #[arg(long)]
-    pub rascal: bool,
-    /// Stop the program with an error after N steps (loop iterations and calls)
-    #[arg(long, value_name = "N")]
-    pub max_steps: Option<u64>,
-    /// Most nested calls of functions and macros before an error (default 10000)
-    #[arg(long, value_name = "N")]
-    pub max_depth: Option<usize>,
-    /// Stop the program with an error after MS milliseconds of wall time
-    #[arg(long, value_name = "MS")]
-    pub timeout: Option<u64>,
-    /// Most heap the program may use, e.g. 512M or 4G (default 2G)
-    #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
-    pub max_memory: Option<usize>,
-}
-
-impl CommonArgs {
-    pub fn options(&self) -> RunOptions {
-        RunOptions {
-            target: self.target.clone(),
-            seed: self.seed,
-            virtual_time: self.virtual_time,
-            trace: self.trace,
-            pod: self.pod.clone(),
-            world: self.world.clone(),
-            robot: self.robot.clone(),
-            hub: self.hub.clone(),
-            token: self.token.clone(),
-            report_every: self.report_every,
-            max_steps: self.max_steps,
-            max_depth: self.max_depth,
-            timeout_ms: self.timeout,
-            max_memory: self.max_memory,
-            interrupt: None,
-            args: Vec::new(),
-            arena: false,
-            rascal: self.rascal,
-            join_hub: false,
-            workdir: None,
-            status_line: false,
-        }
-    }
-}
-
-/// A `--target`: a nexus:// address must be well-formed, with known
-/// options (a usage error otherwise, before anything runs).
-fn parse_target(s: &str) -> Result<TargetSpec, String> {
-    let t = TargetSpec::parse(s)?;
-    if let TargetSpec::Nexus(url) = &t {
-        crate::nexus::client::url::parse(url)?;
-    }
-    Ok(t)
-}
-
-/// The flags of `rsx compile`: only what a compilation uses.
-#[derive(Args, Debug, Clone, Default)]
-pub struct CompileArgs {
-    /// Seed for `random` and learning
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Pod configuration file (TOML) the commands are checked against; default: the Robix Classic pod
-    #[arg(long, value_name = "FILE")]
-    pub pod: Option<PathBuf>,
-    /// Arena/landmark map for the mobile robot (TOML)
-    #[arg(long, value_name = "FILE")]
-    pub world: Option<PathBuf>,
-}
-
-impl CompileArgs {
-    pub fn options(&self) -> RunOptions {
-        RunOptions {
-            seed: self.seed,
-            virtual_time: true,
-            pod: self.pod.clone(),
-            world: self.world.clone(),
-            ..RunOptions::default()
-        }
-    }
-}
-
-#[derive(Subcommand, Debug)]
-pub enum Command {
-    /// Run a program (on the simulator unless --target says otherwise)
-    Run {
-        /// The .rsx program
-        file: PathBuf,
-        /// With --target emit: write the Rascal lines here instead of stdout
-        #[arg(short, long, value_name = "FILE")]
-        output: Option<PathBuf>,
-        #[command(flatten)]
-        common: CommonArgs,
-        /// Arguments for the program, after `--` (read with `args()`)
-        #[arg(last = true, value_name = "ARGS")]
-        args: Vec<String>,
-    },
-    /// Compile a program to a whole plain Rascal script for the Robix Nexway
-    Compile {
-        /// The .rsx program
-        file: PathBuf,
-        /// Write the script here (atomically) instead of to stdout
-        #[arg(short, long, value_name = "OUT.rbx")]
-        output: Option<PathBuf>,
-        /// Add a `# file:line` comment before each line
-        #[arg(long)]
-        annotate: bool,
-        #[command(flatten)]
-        common: CompileArgs,
-        /// Arguments for the program, after `--` (read with `args()`)
-        #[arg(last = true, value_name = "ARGS")]
-        args: Vec<String>,
-    },
-    /// Parse and resolve programs; report every error; run nothing
-    Check {
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-    },
-    /// Interactive control of a robot: type statements and see results line by line
-    Repl {
-        #[command(flatten)]
-        common: CommonArgs,
-        /// Arguments the session's `args()` returns
-        #[arg(last = true, value_name = "ARGS")]
-        args: Vec<String>,
-    },
-    /// Run the message hub robots connect to
-    Hub {
-        /// Address to listen on (a non-loopback address needs --token)
-        #[arg(long, default_value = "127.0.0.1:7070", value_name = "ADDR")]
-        listen: String,
-        /// Every robot must present this token
-        #[arg(long, value_name = "SECRET")]
-        token: Option<String>,
-        /// Also log every message routed
-        #[arg(long)]
-        log_messages: bool,
-        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it
-        #[arg(long, value_name = "NAMES", value_delimiter = ',')]
-        robots: Vec<String>,
-        /// How long a message waits for an expected robot, in ms
-        #[arg(long, value_name = "MS", default_value_t = 30000)]
-        hold: u64,
-    },
-    /// Start the hub and several robots (each with its own program, pod and world) and interleave their logs
-    Scenario {
-        /// The scenario file (TOML)
-        file: PathBuf,
-        /// One shared virtual clock: identical output on every run, no waiting
-        #[arg(long)]
-        virtual_time: bool,
-        /// Log every robot command too
-        #[arg(long)]
-        trace: bool,
-        /// Base seed (each robot gets seed + its index)
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Draw the run as a timeline (SVG)
-        #[arg(long, value_name = "FILE.svg")]
-        timeline: Option<PathBuf>,
-        /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
-        #[arg(long, value_name = "URL")]
-        hub: Option<String>,
-    },
-    /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
-    Nexus {
-        /// Address to listen on (loopback unless you say otherwise)
-        #[arg(long, default_value = "127.0.0.1:4575", value_name = "ADDR")]
-        listen: String,
-        /// Pod configuration file (TOML) for every pod; default: the Robix Classic pod
-        #[arg(long, value_name = "FILE")]
-        pod: Option<PathBuf>,
-        /// Number of pods on the simulated Usbor
-        #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=16))]
-        pods: u8,
-        /// Serial number (name) of the simulated Usbor
-        #[arg(long, default_value = "SIM00000001")]
-        serial: String,
-        /// Print every message in and out (stderr)
-        #[arg(long)]
-        log: bool,
-        /// Report a finished motion's positions MS after podCmdFinish, as a real Nexus does
-        #[arg(long, value_name = "MS")]
-        late_heartbeat: Option<u64>,
-        /// List the Usbor only MS after the port opens, as a real Nexus does
-        #[arg(long, value_name = "MS", default_value_t = 0)]
-        usbor_delay: u64,
-    },
-    /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
-    Test {
-        /// Test files or directories (default: tests/golden)
-        paths: Vec<PathBuf>,
-        /// Write the expectation files from what the programs produce
-        #[arg(long)]
-        bless: bool,
-    },
-}
+pub use crate::driver::stack::{run_on_big_stack, STACK_SIZE};
 
 /// Runs the parsed command line; returns the exit code.
 pub fn dispatch(cli: Cli) -> i32 {
@@ -312,7 +78,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             log_messages,
             robots,
             hold,
-        } => crate::net::hub::run_hub(
+        } => crate::driver::serve::run_hub(
             &listen,
             crate::net::hub::HubConfig {
                 token,
@@ -350,7 +116,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             late_heartbeat,
             usbor_delay,
         } => match pod.as_deref().map(crate::robot::config::load_pod).transpose() {
-            Ok(_) => crate::nexus::server::run_cli(crate::nexus::server::CliOptions {
+            Ok(_) => crate::driver::serve::run_nexus(crate::driver::serve::NexusOptions {
                 listen,
                 pod,
                 pods: usize::from(pods),
@@ -383,14 +149,14 @@ fn with_output(output: Option<PathBuf>, f: impl FnOnce(Sinks) -> i32) -> i32 {
     let mut sinks = Sinks::stdio();
     sinks.emit = Box::new(buf.clone());
     let code = f(sinks);
-    if code != run::EXIT_OK {
+    if code != EXIT_OK {
         return code;
     }
     match crate::fsutil::write_atomic(&path, buf.contents().as_bytes()) {
         Ok(()) => code,
         Err(e) => {
             eprintln!("error: cannot write {}: {e}", path.display());
-            run::EXIT_ERROR
+            EXIT_ERROR
         }
     }
 }
@@ -405,7 +171,7 @@ fn ctrl_c_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
     // Without a handler (one is already set) Ctrl-C just ends the process.
     let _ = ctrlc::set_handler(move || {
         if handler_flag.swap(true, Ordering::SeqCst) {
-            std::process::exit(run::EXIT_INTERRUPTED);
+            std::process::exit(EXIT_INTERRUPTED);
         }
     });
     flag
@@ -434,22 +200,4 @@ fn usage_error(msg: &str) -> i32 {
 pub fn main_with_args() -> i32 {
     let cli = Cli::parse();
     run_on_big_stack(move || dispatch(cli))
-}
-
-/// Stack size of the command's thread. The VM does not recurse per rsx
-/// call, and comparing, printing and dropping values are loops; only the
-/// parser and the lowering recurse, at most once per nesting level (200).
-pub const STACK_SIZE: usize = 8 * 1024 * 1024;
-
-pub fn run_on_big_stack<F: FnOnce() -> i32 + Send + 'static>(f: F) -> i32 {
-    match std::thread::Builder::new().stack_size(STACK_SIZE).spawn(f) {
-        Ok(handle) => handle.join().unwrap_or_else(|_| {
-            eprintln!("error: internal error (this is a bug in rsx; please report it)");
-            run::EXIT_ERROR
-        }),
-        Err(e) => {
-            eprintln!("error: cannot start the interpreter thread: {e}");
-            run::EXIT_ERROR
-        }
-    }
 }

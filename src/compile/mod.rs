@@ -17,11 +17,11 @@ use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 
 use crate::diag::{self, Diagnostic};
-use crate::interp::{Interp, StopKind};
+use crate::driver::exit::{self, EXIT_ERROR, EXIT_OK};
+use crate::driver::options::RunOptions;
+use crate::driver::program::{load_program, Loaded, Program};
+use crate::driver::target::sim;
 use crate::robot::clock::VirtualClock;
-use crate::robot::pod::PodConfig;
-use crate::robot::sim::SimRobot;
-use crate::run::{Program, RunOptions, EXIT_ERROR, EXIT_OK};
 use crate::sink::Sinks;
 use crate::source::{SourceMap, Span};
 use recorder::{Line, Recorder, Recording};
@@ -131,51 +131,42 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
         EXIT_ERROR
     };
     if program.is_plain(opts) {
-        return crate::rascal::plain::compile_program(program, opts, sinks);
+        return crate::driver::plain::compile_program(program, opts, sinks);
     }
-    let crate::run::Loaded {
+    let Loaded {
         sources,
         resolver,
         chunk,
-    } = match crate::run::load_program(program) {
+    } = match load_program(program) {
         Ok(l) => l,
         Err(r) => return fail(&r.sources, &r.diags, &mut sinks),
     };
-    let pod = match &opts.pod {
-        Some(p) => match crate::robot::config::load_pod(p) {
-            Ok(p) => p,
-            Err(m) => return fail(&sources, &[Diagnostic::bare(m)], &mut sinks),
-        },
-        None => PodConfig::classic(),
-    };
     let mut opts = opts.clone();
     opts.arena |= resolver.imports_module("world");
-    let world = match crate::run::load_world(&opts) {
-        Ok(w) => w,
+    let sim = match sim::simulator(&opts, Box::new(VirtualClock::new())) {
+        Ok(s) => s,
         Err(m) => return fail(&sources, &[Diagnostic::bare(m)], &mut sinks),
     };
-    let mut sim = SimRobot::new(pod, Box::new(VirtualClock::new()));
-    sim.set_world(world);
     let recording = Rc::new(RefCell::new(Recording::default()));
     let recorder = Recorder::new(sim, recording.clone());
     // What the program prints is not part of the script: it goes to the
     // diagnostics stream.
     let out = std::mem::replace(&mut sinks.err, Box::new(std::io::sink()));
     let interrupt = opts.interrupt.clone().unwrap_or_default();
-    let mut interp = Interp::configured(Box::new(recorder), out, &opts, interrupt);
+    let mut interp = opts.interp(Box::new(recorder), out, interrupt);
     interp.host.files.no_writes = Some(
         "`rsx compile` writes no files: the compiled script is all it produces (run the program to write it)"
             .into(),
     );
-    let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
-    let result = interp.run_chunk(chunk).map_err(|e| interp.host.budget.explain(e));
-    drop(watchdog);
+    let result = interp.run_limited(chunk);
     let _ = interp.host.out.flush();
     sinks.err = std::mem::replace(&mut interp.host.out, Box::new(std::io::sink()));
+    // A program that does not run to its end has no script: a halt or an
+    // interruption is an error here too, said as a run would say it.
     if let Err(e) = result {
-        let d = match &e.kind {
-            StopKind::Error => e.to_diagnostic(),
-            _ => Diagnostic::bare(e.message.clone()),
+        let d = match exit::stopped(&e.kind).line {
+            Some(line) => Diagnostic::bare(line),
+            None => e.to_diagnostic(),
         };
         return fail(&sources, &[d], &mut sinks);
     }

@@ -66,7 +66,7 @@ pub struct Host {
     /// Where relative file names point, and whether writing is allowed.
     pub files: files::Files,
     /// The steps and time the program may still use, and the heap check
-    /// (see [`crate::limits::step`]).
+    /// (see `vm::step`).
     pub budget: crate::limits::Budget,
 }
 

@@ -1,6 +1,7 @@
 //! A running program: the bytecode [`Vm`](crate::vm::Vm) and the
 //! [`Host`] it runs against, as the front doors (run, REPL, compile,
-//! scenario robots) use them.
+//! scenario robots) use them. The front doors build one from their run
+//! options with `driver::options::RunOptions::interp`.
 
 use crate::host::Host;
 use crate::resolve::Chunk;
@@ -20,39 +21,26 @@ impl Interp {
         Interp { vm: Vm::new(), host }
     }
 
-    /// The one way a front door (run, REPL, compile, a scenario robot)
-    /// builds a running program from its run options: the host around
-    /// `robot` and `out` with the seed, the stop flag, the program's
-    /// arguments, how to reach the hub, the step/time budget, and the VM
-    /// with the call-depth limit.
-    pub fn configured(
-        robot: Box<dyn crate::robot::Robot>,
-        out: Box<dyn std::io::Write>,
-        opts: &crate::run::RunOptions,
-        interrupt: std::sync::Arc<std::sync::atomic::AtomicBool>,
-    ) -> Interp {
-        let mut host = Host::new(robot, out, opts.seed);
-        host.set_interrupt(interrupt);
-        host.args = opts.args.clone();
-        host.files.dir = opts.workdir.clone();
-        crate::stdlib::msg::st(&mut host).config = crate::net::NetConfig {
-            hub: opts.hub.clone(),
-            robot: opts.robot.clone(),
-            token: opts.token.clone(),
-            report_every: opts.report_every,
-        };
-        host.budget = opts.budget();
-        let mut vm = Vm::new();
-        if let Some(depth) = opts.max_depth {
-            vm.set_max_depth(depth);
-        }
-        Interp { vm, host }
-    }
-
     /// Installs what a chunk defines and runs its top-level code. Returns
     /// the value of the last statement when it is an expression (for the
     /// REPL).
     pub fn run_chunk(&mut self, chunk: Chunk) -> RtResult<Option<Value>> {
         self.vm.run_chunk(&mut self.host, &chunk)
+    }
+
+    /// [`run_chunk`](Interp::run_chunk) under the host's time limit: a
+    /// watchdog raises the interrupt flag when the time is up (so a
+    /// program waiting for its robot or a message stops too), and the
+    /// interruption it caused is reported as the timeout.
+    pub fn run_limited(&mut self, chunk: Chunk) -> RtResult<Option<Value>> {
+        let watchdog = self.host.budget.watchdog(self.host.interrupt.clone());
+        let result = self.run_chunk(chunk).map_err(|e| {
+            if e.kind == StopKind::Interrupted && self.host.budget.timed_out() {
+                return self.host.budget.timeout_error(e.span).into();
+            }
+            e
+        });
+        drop(watchdog);
+        result
     }
 }

@@ -4,10 +4,10 @@
 //! keeps). The `msg` standard module and the `winsock`, `start` and
 //! `synchronize(robot, ms)` builtins are built on it.
 //!
-//! Uses `value` (for [`convert`]) and nothing else of rsx above it.
+//! Uses nothing else of rsx: the messages carry JSON, and the `msg`
+//! module converts values to and from it (`stdlib::json`).
 
 pub mod client;
-pub mod convert;
 pub mod hub;
 pub mod inbox;
 pub mod link;

@@ -10,7 +10,8 @@
 //! virtual Nexus (`rsx nexus`, [`crate::nexus::server`]).
 //!
 //! May use: `robot` (typed commands and the simulated pod, for native
-//! commands), and for [`plain`] only `diag`, `source` and `sink`.
+//! commands), and for [`plain`] only `diag` and `source`. The front doors
+//! of the plain-Rascal mode are in [`crate::driver::plain`].
 
 pub mod codes;
 pub mod engine;

@@ -13,9 +13,9 @@
 //! column and character range the Nexus itself reports (0-based, with its
 //! column quirks), so they can be matched with the Nexway.
 //!
-//! May use: `rascal` (engine, native, codes), `robot`, `diag`, `source`;
-//! [`run_program`] and [`check_program`] also the driver glue in `run`
-//! (the target factory and exit codes).
+//! May use: `rascal` (engine, native, codes), `robot`, `diag`, `source`.
+//! The front doors (`rsx run`, `check`, `compile` of a plain program) are
+//! in [`crate::driver::plain`].
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -25,10 +25,10 @@ use super::codes;
 use super::engine::{firmware_error, Exec, ScriptError, Step};
 use super::native;
 use super::script::{Script, Span as RbxSpan};
-use crate::diag::{self, Diagnostic};
+use crate::diag::Diagnostic;
 use crate::robot::command::Command;
 use crate::robot::{NativeError, Robot};
-use crate::source::{FileId, SourceMap, Span};
+use crate::source::{FileId, Span};
 
 /// How a plain script run ended.
 #[derive(Debug)]
@@ -280,136 +280,13 @@ impl Runner<'_> {
     }
 }
 
-fn render(sources: &SourceMap, d: &Diagnostic, sinks: &mut crate::sink::Sinks) {
-    let _ = diag::render(sources, d, sinks.color, &mut sinks.err);
-    let _ = sinks.err.flush();
-}
-
-/// `rsx run` of a plain-Rascal program; the exit code.
-pub fn run_program(
-    program: &crate::run::Program,
-    opts: &crate::run::RunOptions,
-    mut sinks: crate::sink::Sinks,
-) -> i32 {
-    use crate::run::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK};
-    let mut sources = SourceMap::new();
-    let file = sources.add(
-        program.name.clone(),
-        program.path.as_deref(),
-        program.text.as_str(),
-    );
-    let interrupt = opts.interrupt.clone().unwrap_or_default();
-    let mut robot = match crate::run::make_robot(opts, &mut sinks, Arc::clone(&interrupt)) {
-        Ok(r) => r,
-        Err(msg) => {
-            render(&sources, &Diagnostic::bare(msg), &mut sinks);
-            return EXIT_ERROR;
-        }
-    };
-    // A real-time run on a terminal shows what the robot is doing.
-    if opts.status_line && !opts.virtual_time && opts.target != crate::run::TargetSpec::Emit {
-        robot = Box::new(crate::robot::status::StatusRobot::new(robot));
-    }
-    let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1);
-    let mut trace = opts
-        .trace
-        .then(|| std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
-    let ended = Runner {
-        robot: robot.as_mut(),
-        trace: trace.as_mut().map(|t| t.as_mut() as &mut dyn Write),
-        interrupt: &interrupt,
-    }
-    .run(exec, file);
-    if let Some(t) = trace.as_mut() {
-        let _ = t.flush();
-    }
-    match ended {
-        Ended::Done => EXIT_OK,
-        Ended::Interrupted => {
-            robot.stop();
-            let _ = writeln!(sinks.err, "interrupted");
-            EXIT_INTERRUPTED
-        }
-        Ended::Failed(d) => {
-            robot.stop();
-            render(&sources, &d, &mut sinks);
-            EXIT_ERROR
-        }
-    }
-}
-
-/// `rsx check` of a plain-Rascal program: walks it as the Nexus would run
-/// it, on a simulated pod in virtual time with nothing printed (a macro
-/// repeated forever runs once), and reports the first error it would stop
-/// at; `Ok` when it would run to its end.
-pub fn check_program(
-    program: &crate::run::Program,
-    pod: crate::robot::pod::PodConfig,
-) -> Result<(), Box<(SourceMap, Diagnostic)>> {
-    let mut sources = SourceMap::new();
-    let file = sources.add(
-        program.name.clone(),
-        program.path.as_deref(),
-        program.text.as_str(),
-    );
-    let mut sim = crate::robot::sim::SimRobot::new(pod, Box::new(crate::robot::clock::VirtualClock::new()));
-    let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1).forever_once();
-    let never = AtomicBool::new(false);
-    let ended = Runner {
-        robot: &mut sim,
-        trace: None,
-        interrupt: &never,
-    }
-    .run(exec, file);
-    match ended {
-        Ended::Failed(d) => Err(Box::new((sources, *d))),
-        _ => Ok(()),
-    }
-}
-
-/// `rsx compile` of a plain-Rascal program: it is plain already, so it is
-/// written out as it is (a `.rbxScript` as its text), once [`check_program`]
-/// has walked it to its end without an error.
-pub fn compile_program(
-    program: &crate::run::Program,
-    opts: &crate::run::RunOptions,
-    mut sinks: crate::sink::Sinks,
-) -> i32 {
-    use crate::run::{EXIT_ERROR, EXIT_OK};
-    let pod = match &opts.pod {
-        Some(p) => match crate::robot::config::load_pod(p) {
-            Ok(p) => p,
-            Err(m) => {
-                render(&SourceMap::new(), &Diagnostic::bare(m), &mut sinks);
-                return EXIT_ERROR;
-            }
-        },
-        None => crate::robot::pod::PodConfig::classic(),
-    };
-    if let Err(e) = check_program(program, pod) {
-        render(&e.0, &e.1, &mut sinks);
-        return EXIT_ERROR;
-    }
-    match sinks
-        .emit
-        .write_all(program.text.as_bytes())
-        .and_then(|_| sinks.emit.flush())
-    {
-        Ok(()) => EXIT_OK,
-        Err(e) => {
-            let d = Diagnostic::bare(format!("cannot write the script: {e}"));
-            render(&SourceMap::new(), &d, &mut sinks);
-            EXIT_ERROR
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::robot::clock::VirtualClock;
     use crate::robot::pod::PodConfig;
     use crate::robot::sim::SimRobot;
+    use crate::source::SourceMap;
 
     fn run(text: &str) -> (String, Option<Diagnostic>) {
         let mut sources = SourceMap::new();

@@ -24,7 +24,8 @@ use std::io::{self, IsTerminal, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use crate::run::{RunOptions, EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK};
+use crate::driver::exit::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK};
+use crate::driver::options::RunOptions;
 use crate::sink::Sinks;
 use complete::ReplHelper;
 use input::{Gather, Read, Reader, CONTINUE, MAX_ENTRY_BYTES, MAX_ENTRY_LINES, PROMPT};
@@ -64,18 +65,10 @@ pub fn run(opts: &RunOptions) -> i32 {
             "rsx {} on {} ({}). Type :help for help, Ctrl-D to leave.",
             env!("CARGO_PKG_VERSION"),
             session.interp.host.robot.label(),
-            target_name(opts)
+            opts.target.name()
         );
     }
     run_loop(session, reader, &running)
-}
-
-fn target_name(opts: &RunOptions) -> String {
-    match &opts.target {
-        crate::run::TargetSpec::Sim => "simulator".to_string(),
-        crate::run::TargetSpec::Emit => "emit".to_string(),
-        crate::run::TargetSpec::Nexus(url) => url.clone(),
-    }
 }
 
 /// Ctrl-C sets the interrupt flag, which stops the running entry. On a

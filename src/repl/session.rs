@@ -15,14 +15,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use crate::diag::{self, Diagnostic};
+use crate::driver::exit::{self, EXIT_INTERRUPTED};
+use crate::driver::options::RunOptions;
+use crate::driver::program::Program;
 use crate::host::Host;
-use crate::interp::{Interp, StopKind};
+use crate::interp::Interp;
 use crate::parser;
 use crate::repl::input::{entry_source, is_meta};
 use crate::repl::meta::{self, Meta};
 use crate::repl::output;
 use crate::resolve::Resolver;
-use crate::run::{self, Program, RunOptions};
 use crate::sink::Sinks;
 use crate::source::{FileId, SourceMap};
 
@@ -70,11 +72,11 @@ impl Session {
         let mut opts = opts.clone();
         opts.arena = true;
         let opts = &opts;
-        let robot = run::make_robot(opts, &mut sinks, interrupt.clone())?;
+        let robot = crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone())?;
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
         // Every run option as for `rsx run`: hub, robot name, token,
         // reports, limits, arguments.
-        let mut interp = Interp::configured(robot, out, opts, interrupt.clone());
+        let mut interp = opts.interp(robot, out, interrupt.clone());
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);
@@ -142,16 +144,7 @@ impl Session {
         self.interrupt.store(false, Ordering::SeqCst);
         // Each entry has the whole step and time budget.
         self.interp.host.budget.restart();
-        let watchdog = self
-            .interp
-            .host
-            .budget
-            .watchdog(self.interp.host.interrupt.clone());
-        let result = self
-            .interp
-            .run_chunk(chunk)
-            .map_err(|e| self.interp.host.budget.explain(e));
-        drop(watchdog);
+        let result = self.interp.run_limited(chunk);
         self.interrupt.store(false, Ordering::SeqCst);
         self.flush();
         match result {
@@ -166,16 +159,17 @@ impl Session {
                 self.interp.host.robot.stop();
                 self.interrupt.store(false, Ordering::SeqCst);
                 self.resolver.rollback(checkpoint);
-                match &e.kind {
-                    StopKind::Halt(reason) => {
-                        self.message(&format!("halted: {reason}"));
-                        Outcome::Failed
-                    }
-                    StopKind::Interrupted => {
+                let stop = exit::stopped(&e.kind);
+                match stop.line {
+                    _ if stop.code == EXIT_INTERRUPTED => {
                         self.interrupted();
                         Outcome::Interrupted
                     }
-                    StopKind::Error | StopKind::Yield(_) => {
+                    Some(line) => {
+                        self.message(&line);
+                        Outcome::Failed
+                    }
+                    None => {
                         self.report(&[e.to_diagnostic()]);
                         Outcome::Failed
                     }

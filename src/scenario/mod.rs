@@ -37,12 +37,13 @@ use std::sync::Arc;
 use serde::Deserialize;
 
 use crate::diag;
+use crate::driver::exit::{self, EXIT_ERROR, EXIT_OK, EXIT_USAGE};
+use crate::driver::options::RunOptions;
+use crate::driver::program::{load_program, Loaded, Program};
+use crate::driver::target::sim;
 use crate::host::{Host, Pause};
-use crate::interp::{Interp, StopKind};
+use crate::interp::Interp;
 use crate::net::{HaltSignal, Messenger, NetConfig};
-use crate::robot::pod::PodConfig;
-use crate::robot::sim::SimRobot;
-use crate::run::{self, Program, RunOptions, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
 use crate::source::SourceMap;
 use crate::vm::Exec;
 use link::{LineSink, SchedClock, SimLink};
@@ -162,7 +163,7 @@ pub fn format_log(events: &[Event], names: &[String]) -> Vec<String> {
                 let data = if msg.data.is_null() {
                     String::new()
                 } else {
-                    format!(" {}", crate::net::convert::from_json(&msg.data).repr())
+                    format!(" {}", crate::stdlib::json::from_json(&msg.data).repr())
                 };
                 out.push(format!(
                     "{}-> {to} {}{data}",
@@ -253,37 +254,26 @@ fn prepare_robot(
         let _ = diag::render_all(sources, diags, false, err);
         Robot::Failed(EXIT_ERROR, Some("error".to_string()))
     };
-    let run::Loaded {
+    let Loaded {
         sources,
         resolver,
         chunk,
-    } = match run::load_program(&p.program) {
+    } = match load_program(&p.program) {
         Ok(l) => l,
         Err(r) => return fail(&r.sources, &r.diags, err),
     };
     let mut opts = p.opts.clone();
     opts.arena |= resolver.imports_module("world");
-    let pod = match &p.opts.pod {
-        Some(path) => match crate::robot::config::load_pod(path) {
-            Ok(c) => c,
-            Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
-        },
-        None => PodConfig::classic(),
-    };
-    let world = match run::load_world(&opts) {
-        Ok(w) => w,
+    let pause = Pause::default();
+    let clock = Box::new(SchedClock {
+        sched: sched.clone(),
+        id,
+        pause: pause.clone(),
+    });
+    let sim = match sim::simulator(&opts, clock) {
+        Ok(s) => s,
         Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
     };
-    let pause = Pause::default();
-    let mut sim = SimRobot::new(
-        pod,
-        Box::new(SchedClock {
-            sched: sched.clone(),
-            id,
-            pause: pause.clone(),
-        }),
-    );
-    sim.set_world(world);
     let out = LineSink::new(sched.clone(), id, false);
     let mut interp = Interp::new(Host::new(Box::new(sim), Box::new(out), p.opts.seed));
     interp.host.set_halt(halt);
@@ -350,14 +340,12 @@ fn step_robot(robot: &mut Robot, err: &mut Vec<u8>) -> Option<(i32, Option<Strin
         Ok(Exec::Done(_)) => (EXIT_OK, None),
         Err(e) => {
             interp.host.robot.stop();
-            match &e.kind {
-                StopKind::Halt(r) => (EXIT_HALT, Some(format!("halted: {r}"))),
-                StopKind::Interrupted => (EXIT_INTERRUPTED, Some("interrupted".into())),
-                StopKind::Error | StopKind::Yield(_) => {
-                    let _ = diag::render(sources, &e.to_diagnostic(), false, err);
-                    (EXIT_ERROR, Some(e.message.clone()))
-                }
-            }
+            let stop = exit::stopped(&e.kind);
+            let reason = stop.line.or_else(|| {
+                let _ = diag::render(sources, &e.to_diagnostic(), false, err);
+                Some(e.message.clone())
+            });
+            (stop.code, reason)
         }
     };
     interp.host.flush();
@@ -452,19 +440,7 @@ pub fn run_virtual(
             return EXIT_ERROR;
         }
     }
-    summary_code(&codes)
-}
-
-fn summary_code(codes: &[i32]) -> i32 {
-    if codes.contains(&EXIT_HALT) {
-        EXIT_HALT
-    } else if codes.contains(&EXIT_INTERRUPTED) {
-        EXIT_INTERRUPTED
-    } else if codes.iter().any(|&c| c != EXIT_OK) {
-        EXIT_ERROR
-    } else {
-        EXIT_OK
-    }
+    exit::combined(&codes)
 }
 
 /// `rsx scenario`: returns the exit code.

@@ -19,11 +19,13 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use super::sched::Event;
-use super::{format_log, prepare, summary_code, timeline, ScenarioFile, ScenarioOptions};
+use super::{format_log, prepare, timeline, ScenarioFile, ScenarioOptions};
+use crate::driver::exit::{self, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_USAGE};
+use crate::driver::stack::STACK_SIZE;
 use crate::net::hub::{Hook, HubConfig, HubHandle};
 use crate::net::url::HubAddr;
 use crate::net::wire::Message;
-use crate::run::{self, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_USAGE};
+use crate::run;
 
 struct Inner {
     out: Box<dyn Write + Send>,
@@ -162,10 +164,6 @@ fn with_roster(url: &str, names: &[String]) -> String {
 /// with its own connection to the hub.
 pub const MAX_REAL_ROBOTS: usize = 256;
 
-/// Stack of a real-time robot's thread: the VM does not recurse per call,
-/// and parsing nests at most 200 levels.
-const ROBOT_STACK: usize = 8 * 1024 * 1024;
-
 pub fn run_real(
     s: &ScenarioFile,
     opts: &ScenarioOptions,
@@ -244,7 +242,7 @@ pub fn run_real(
         let log = log.clone();
         let spawned = std::thread::Builder::new()
             .name(format!("rsx-robot-{}", p.name))
-            .stack_size(ROBOT_STACK)
+            .stack_size(STACK_SIZE)
             .spawn(move || {
                 let mut o = p.opts.clone();
                 o.hub = Some(addr);
@@ -303,14 +301,14 @@ pub fn run_real(
             return EXIT_ERROR;
         }
     }
-    summary_code(&codes)
+    exit::combined(&codes)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    use crate::run::EXIT_OK;
+    use crate::driver::exit::EXIT_OK;
 
     #[test]
     fn a_robots_end_reads_as_in_virtual_time() {

@@ -16,6 +16,7 @@ macro_rules! native {
 }
 
 pub(crate) mod core;
+pub mod json;
 pub mod msg;
 pub mod qlearn;
 mod world;

@@ -11,8 +11,8 @@
 
 use indexmap::IndexMap;
 
+use super::json::{from_json, to_json};
 use crate::host::Host;
-use crate::net::convert::{from_json, to_json};
 use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
 use crate::source::Span;

@@ -42,6 +42,13 @@ pub struct RtError {
     pub dropped: usize,
 }
 
+/// A limit the program reached (`crate::limits`): a catchable error.
+impl From<crate::limits::Limit> for Box<RtError> {
+    fn from(l: crate::limits::Limit) -> Box<RtError> {
+        Box::new(RtError::new(l.message, l.span).with_hint(l.hint))
+    }
+}
+
 /// How many distinct call frames an error keeps.
 pub const MAX_FRAMES: usize = 64;
 

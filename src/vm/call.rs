@@ -167,7 +167,7 @@ impl Vm {
             }
             return Ok(None);
         }
-        if let Err(e) = crate::limits::step(host, span) {
+        if let Err(e) = super::step::step(host, span) {
             self.abandon_frame(host);
             return Err(e);
         }
@@ -439,7 +439,7 @@ impl Vm {
             stop,
             again: false,
         });
-        if let Err(e) = crate::limits::step(host, span) {
+        if let Err(e) = super::step::step(host, span) {
             self.abandon_frame(host);
             return Err(e);
         }

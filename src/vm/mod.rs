@@ -25,6 +25,7 @@ pub mod lower;
 pub mod op;
 mod robot;
 mod run;
+mod step;
 mod verify;
 
 use std::cell::RefCell;

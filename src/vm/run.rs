@@ -125,7 +125,7 @@ impl Vm {
             }
             macro_rules! tick {
                 () => {{
-                    if let Err(e) = crate::limits::step(host, span!()) {
+                    if let Err(e) = super::step::step(host, span!()) {
                         throw!(e);
                     }
                 }};
@@ -144,7 +144,7 @@ impl Vm {
                     self.stack.resize(end, Value::Nil);
                 }
                 if let super::fast::Exit::Check(at) = fast {
-                    if let Err(e) = crate::limits::check_step(host, code.span_at(at)) {
+                    if let Err(e) = super::step::check_step(host, code.span_at(at)) {
                         throw!(e);
                     }
                     continue;

@@ -14,13 +14,14 @@ use std::sync::{mpsc, Arc};
 use std::time::Duration;
 
 use clap::Parser;
-use rsx::cli::{Cli, Command, STACK_SIZE};
+use rsx::driver::args::{Cli, Command};
+use rsx::driver::stack::STACK_SIZE;
 use rsx::run::{self, Program, RunOptions};
 use rsx::sink::Captured;
 
 fn options_for(path: &Path, text: &str) -> RunOptions {
     let mut argv = vec!["rsx".to_string(), "run".to_string(), path.display().to_string()];
-    let header = rsx::golden::header_args(text);
+    let header = rsx::driver::header::header_args(text);
     if !matches!(
         header.first().map(String::as_str),
         Some("check" | "compile" | "run")

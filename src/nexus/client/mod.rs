@@ -627,25 +627,6 @@ impl Robot for NexusRobot {
     }
 }
 
-/// The robot for `--target nexus://...` (`run::make_robot`).
-pub fn make_robot(
-    url: &str,
-    opts: &crate::run::RunOptions,
-    interrupt: Arc<AtomicBool>,
-) -> Result<Box<dyn Robot>, String> {
-    if opts.virtual_time {
-        return Err(
-            "--virtual-time cannot be used with a Nexus target: a real pod moves in real time".into(),
-        );
-    }
-    if opts.pod.is_some() {
-        return Err(
-            "--pod describes the simulator's pod; a Nexus reports its pods' configuration itself".into(),
-        );
-    }
-    Ok(Box::new(NexusRobot::connect(url, interrupt)?))
-}
-
 impl Drop for NexusRobot {
     fn drop(&mut self) {
         self.pinger_stop.store(true, Ordering::Relaxed);

@@ -132,55 +132,6 @@ pub fn serve(cfg: ServerConfig) -> Result<(), String> {
     })
 }
 
-/// What `rsx nexus` was asked for on the command line.
-#[derive(Clone, Debug, Default)]
-pub struct CliOptions {
-    pub listen: String,
-    pub pod: Option<std::path::PathBuf>,
-    pub pods: usize,
-    pub serial: String,
-    pub log: bool,
-    pub late_heartbeat_ms: Option<u64>,
-    pub usbor_delay_ms: u64,
-}
-
-/// `rsx nexus`: builds the configuration, runs the server; exit code.
-pub fn run_cli(o: CliOptions) -> i32 {
-    let config = match &o.pod {
-        Some(p) => match crate::robot::config::load_pod(p) {
-            Ok(c) => c,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return crate::run::EXIT_USAGE;
-            }
-        },
-        None => PodConfig::classic(),
-    };
-    if o.serial.is_empty() || o.serial.chars().any(|c| c == '"' || c.is_control()) {
-        eprintln!("error: the serial number must be plain text");
-        return crate::run::EXIT_USAGE;
-    }
-    let cfg = ServerConfig {
-        listen: o.listen,
-        custom_pod: o.pod.is_some(),
-        pod: config,
-        pods: o.pods,
-        serial: o.serial,
-        log_wire: o.log,
-        log_events: true,
-        late_heartbeat: o.late_heartbeat_ms.map(std::time::Duration::from_millis),
-        usbor_delay: std::time::Duration::from_millis(o.usbor_delay_ms),
-        ..ServerConfig::default()
-    };
-    match serve(cfg) {
-        Ok(()) => crate::run::EXIT_OK,
-        Err(e) => {
-            eprintln!("error: {e}");
-            crate::run::EXIT_ERROR
-        }
-    }
-}
-
 /// A server running on its own thread (tests, embedding).
 pub struct ServerHandle {
     pub addr: SocketAddr,

@@ -1,4 +1,5 @@
-//! Converting rsx values to JSON for the wire, and back.
+//! Converting rsx values to JSON for the wire, and back (the `msg`
+//! module's messages, the scenario log). Not a standard module itself.
 
 use indexmap::IndexMap;
 use serde_json::Value as Json;

@@ -1,0 +1,32 @@
+//! The driver: the pieces every front door (`rsx run`, `check`,
+//! `compile`, `repl`, `scenario`, `test`, `hub`, `nexus`) shares, in one
+//! place, so the commands cannot drift apart:
+//!
+//! - [`exit`]: the exit codes and the one mapping from why a program
+//!   stopped to its exit code;
+//! - [`options`]: [`RunOptions`](options::RunOptions), and building the
+//!   interpreter from them;
+//! - [`target`]: the target factory (`sim`, `emit`, `nexus://`), one
+//!   module per target;
+//! - [`program`]: a program's text and the front end (parse, resolve);
+//! - [`plain`]: running, checking and compiling plain Rascal;
+//! - [`args`], [`header`]: the command line's grammar, and a case's
+//!   `# rsx:` header parsed with it;
+//! - [`stack`]: the thread a command runs on;
+//! - [`serve`]: `rsx hub` and `rsx nexus`;
+//! - [`report`]: writing diagnostics to a run's sinks.
+//!
+//! The driver sits above the interpreter and every robot target and
+//! below the commands (`run`, `compile`, `repl`, `scenario`, `golden`,
+//! `cli`); nothing under it may use it (`tests/it/layering.rs`).
+
+pub mod args;
+pub mod exit;
+pub mod header;
+pub mod options;
+pub mod plain;
+pub mod program;
+pub mod report;
+pub mod serve;
+pub mod stack;
+pub mod target;

@@ -1,0 +1,31 @@
+//! `--target nexus://HOST:PORT[?options]`: a real (or virtual) Robix Nexus,
+//! through the client in [`crate::nexus::client`]. Real pods move in real
+//! time and report their own configuration, so `--virtual-time` and
+//! `--pod` are refused.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use crate::driver::options::RunOptions;
+use crate::nexus::client::NexusRobot;
+
+/// Checks a `nexus://` address and its options (a usage error otherwise,
+/// before anything runs).
+pub fn check_url(url: &str) -> Result<(), String> {
+    crate::nexus::client::url::parse(url).map(|_| ())
+}
+
+/// The robot for `--target nexus://...`: connects to the Nexus.
+pub fn make(url: &str, opts: &RunOptions, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, String> {
+    if opts.virtual_time {
+        return Err(
+            "--virtual-time cannot be used with a Nexus target: a real pod moves in real time".into(),
+        );
+    }
+    if opts.pod.is_some() {
+        return Err(
+            "--pod describes the simulator's pod; a Nexus reports its pods' configuration itself".into(),
+        );
+    }
+    NexusRobot::connect(url, interrupt)
+}
