@@ -9,6 +9,7 @@
 //! - [`target`]: the target factory (`sim`, `emit`, `nexus://`), one
 //!   module per target;
 //! - [`program`]: a program's text and the front end (parse, resolve);
+//! - [`loader`]: the module loader the resolver is given (file imports);
 //! - [`plain`]: running, checking and compiling plain Rascal;
 //! - [`args`], [`header`]: the command line's grammar, and a case's
 //!   `# rsx:` header parsed with it;
@@ -23,6 +24,7 @@
 pub mod args;
 pub mod exit;
 pub mod header;
+pub mod loader;
 pub mod options;
 pub mod plain;
 pub mod program;

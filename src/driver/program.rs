@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::loader::FsLoader;
 use super::options::RunOptions;
 use crate::diag::Diagnostic;
 use crate::parser;
@@ -66,16 +67,18 @@ pub struct Rejected {
     pub diags: Vec<Diagnostic>,
 }
 
-/// Lexes, parses and resolves a program.
+/// Lexes, parses and resolves a program (its imports from the file
+/// system).
 pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     let (mut sources, file) = program.sources();
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
         let mut diags = parsed.diags;
-        diags.extend(Resolver::imported_file_errors(&parsed.block, file, &mut sources));
+        let imports = Resolver::new().with_loader(Box::new(FsLoader));
+        diags.extend(imports.imported_file_errors(&parsed.block, file, &mut sources));
         return Err(Rejected { sources, diags });
     }
-    let mut resolver = Resolver::new();
+    let mut resolver = Resolver::new().with_loader(Box::new(FsLoader));
     match resolver.resolve_main(&parsed.block, file, &mut sources) {
         Ok(chunk) => Ok(Loaded {
             sources,

@@ -85,7 +85,7 @@ impl Session {
             Some(trace)
         };
         Ok(Session {
-            resolver: Resolver::new(),
+            resolver: crate::driver::loader::resolver(),
             interp,
             sources: SourceMap::new(),
             entries: 0,
@@ -353,7 +353,7 @@ impl Session {
         );
         let interp = Interp::new(host);
         let mut session = Session {
-            resolver: Resolver::new(),
+            resolver: crate::driver::loader::resolver(),
             interp,
             sources: self.sources,
             entries: self.entries,

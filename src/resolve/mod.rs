@@ -3,7 +3,8 @@
 //! The resolver binds every name (frame slot, captured cell, global slot,
 //! macro, module member or builtin), hoists top-level `func` and `macro`
 //! definitions (and the `func`s of every block, `hoist.rs`), loads imported
-//! modules and files, and reports the static
+//! modules and files (files through the [`Loader`] it is given: it reads
+//! nothing itself), and reports the static
 //! errors: undeclared names (with a did-you-mean hint), assignment to
 //! constants, `break`/`continue` outside loops, `return` outside functions,
 //! duplicate definitions and macros that call themselves.
@@ -16,8 +17,11 @@
 mod captures;
 mod expr;
 mod hoist;
+mod loader;
 mod robot;
 mod stmt;
+
+pub use loader::{Loader, NoFiles};
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -158,6 +162,8 @@ pub struct Resolver {
     next_macro: u32,
     modules: Vec<ModuleInfo>,
     module_keys: HashMap<String, u32>,
+    /// Reads the files `import "file.rsx"` names.
+    loader: Box<dyn Loader>,
     /// The files being resolved, outermost first: their key and their name
     /// as shown (for the chain of an import cycle).
     loading: Vec<(String, String)>,
@@ -199,6 +205,7 @@ impl Resolver {
             next_macro: 0,
             modules: Vec::new(),
             module_keys: HashMap::new(),
+            loader: Box::new(NoFiles),
             loading: Vec::new(),
             files: Vec::new(),
             fns: Vec::new(),
@@ -250,15 +257,19 @@ impl Resolver {
         self.main = checkpoint.0;
     }
 
-    /// Resolves a whole program (or one REPL entry) against the main
-    /// namespace. On error nothing of it is kept.
     /// The errors of the files a program imports, for a program that did
-    /// not parse: its import statements are resolved alone, and what is
+    /// not parse: its import statements are resolved alone (by this
+    /// resolver, a fresh one with the program's loader), and what is
     /// wrong in the imported files (their syntax errors included) is
     /// reported with the program's own syntax errors. Errors of the
     /// program itself are left out: they would be consequences of its
     /// syntax errors.
-    pub fn imported_file_errors(block: &Block, file: FileId, sources: &mut SourceMap) -> Vec<Diagnostic> {
+    pub fn imported_file_errors(
+        mut self,
+        block: &Block,
+        file: FileId,
+        sources: &mut SourceMap,
+    ) -> Vec<Diagnostic> {
         let imports: Block = block
             .iter()
             .filter(|s| matches!(s.kind, crate::ast::StmtKind::Import(_)))
@@ -267,7 +278,7 @@ impl Resolver {
         if imports.is_empty() {
             return Vec::new();
         }
-        match Resolver::new().resolve_main(&imports, file, sources) {
+        match self.resolve_main(&imports, file, sources) {
             Ok(_) => Vec::new(),
             Err(diags) => diags
                 .into_iter()
@@ -276,6 +287,8 @@ impl Resolver {
         }
     }
 
+    /// Resolves a whole program (or one REPL entry) against the main
+    /// namespace. On error nothing of it is kept.
     pub fn resolve_main(
         &mut self,
         block: &Block,
@@ -305,7 +318,7 @@ impl Resolver {
         // A file the program imports may not import the program again.
         let main_key = sources.get(file).and_then(|f| {
             let path = f.path.as_ref()?;
-            Some((file_key(path), f.name.to_string()))
+            Some((self.file_key(path), f.name.to_string()))
         });
         let loading = main_key.is_some();
         self.loading.extend(main_key);
@@ -800,12 +813,6 @@ impl Resolver {
     }
 }
 
-/// The key of a source file among loaded modules: its canonical path.
-fn file_key(path: &Path) -> String {
-    let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
-    format!("file:{}", canonical.display())
-}
-
 fn binding_span(b: &Binding) -> Option<Span> {
     match b {
         Binding::Var { span, .. } | Binding::Func { span, .. } | Binding::Macro { span, .. } => Some(*span),
@@ -883,7 +890,7 @@ impl Resolver {
             ast::ImportTarget::File(path, pspan) => {
                 let base = self.files.last().and_then(|f| f.dir.clone()).unwrap_or_default();
                 let full = base.join(path);
-                let key = file_key(&full);
+                let key = self.file_key(&full);
                 let Some(id) = self.load_module(key, ModuleSource::File(full, path.clone()), *pspan, sources)
                 else {
                     self.ns().broken_import = true;

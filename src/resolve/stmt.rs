@@ -480,7 +480,7 @@ impl Resolver {
                 def.natives,
                 None,
             ),
-            ModuleSource::File(full, written) => match std::fs::read_to_string(full) {
+            ModuleSource::File(full, written) => match self.loader.read(full) {
                 Ok(text) => (
                     written.clone(),
                     text,
