@@ -2,9 +2,33 @@
 //! language with variables, conditionals, loops, functions, Q-learning and
 //! robot-to-robot messaging.
 //!
-//! Data flows one way: [`source`] → [`lexer`] → [`parser`] ([`ast`]) →
-//! [`resolve`] ([`ir`]) → [`interp`] → [`robot`] targets. [`diag`] renders
-//! every error; [`stdlib`] holds the builtins and modules.
+//! A program goes [`source`] → [`lexer`] → [`parser`] ([`ast`]) →
+//! [`resolve`] ([`ir`]) → [`vm`] (bytecode, run against a [`host`]) → a
+//! [`robot`] target; [`diag`] renders every error and [`stdlib`] holds the
+//! builtins and modules.
+//!
+//! Data flows one way: a module uses only modules of the layers below its
+//! own (`tests/it/layering.rs` checks every `crate::` path). Lowest first:
+//!
+//! 1. [`source`], [`fsutil`]: texts, spans, atomic writes;
+//! 2. [`diag`] (diagnostics), [`robot`] (the robot model: commands, pods,
+//!    the simulator, clocks);
+//! 3. [`lexer`], [`ast`], [`sink`] (output streams), [`rascal`] (the Robix
+//!    host rules), [`net`] (the hub, links, the wire), [`limits`];
+//! 4. [`parser`], [`nexus`] (the Nexus protocol, client and server),
+//!    [`host`] (what a running program touches: robot, output, random
+//!    streams, module state);
+//! 5. [`value`] (values, run-time errors, the natives' context);
+//! 6. [`ir`], [`stdlib`];
+//! 7. [`resolve`];
+//! 8. [`vm`];
+//! 9. [`interp`] (a VM and its host);
+//! 10. [`driver`]: what every command shares — exit codes and the one
+//!     stop→exit mapping, run options, the target factory, the front end
+//!     and its module loader, the command line's grammar;
+//! 11. the commands: [`run`], [`compile`], [`repl`]; then [`scenario`]
+//!     (its real-time robots are runs), [`golden`] (`rsx test`), and
+//!     [`cli`] on top.
 
 pub mod ast;
 pub mod cli;

@@ -6,6 +6,7 @@ mod docs_examples;
 mod golden;
 mod grammar;
 mod hostile;
+mod layering;
 mod mqtt;
 #[allow(dead_code)]
 mod mqtt_support;
