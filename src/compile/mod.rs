@@ -21,6 +21,7 @@ use crate::driver::exit::{self, EXIT_ERROR, EXIT_OK};
 use crate::driver::options::RunOptions;
 use crate::driver::program::{load_program, Loaded, Program};
 use crate::driver::target::sim;
+use crate::rascal::script::NATIVE_PREFIXES;
 use crate::robot::clock::VirtualClock;
 use crate::sink::Sinks;
 use crate::source::{SourceMap, Span};
@@ -29,12 +30,9 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 /// Words a Nexus reads as its own commands (docs/nexus.md, "How a Nexus runs a script"): a macro name
-/// may not be one of the first four nor start with any of the others.
+/// may not be one of these nor start with a native command's prefix
+/// ([`NATIVE_PREFIXES`], the Nexus's own list).
 const HOST_WORDS: &[&str] = &["end", "wait", "pause", "macro"];
-const NATIVE_PREFIXES: &[&str] = &[
-    "move", "jump", "minpos", "maxpos", "initpos", "p0pos", "maxspd", "accel", "decel", "accdec", "digout",
-    "power", "invert", "restart",
-];
 
 /// A macro name the Nexus will run as a macro call.
 fn safe_name(name: &str) -> bool {
