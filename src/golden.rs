@@ -10,7 +10,8 @@
 //! writes its files. `--bless` writes the file of every stream that is not
 //! empty and removes the file of one that is.
 //!
-//! Header lines at the top of a case set its arguments:
+//! Header lines at the top of a case set its arguments (read by
+//! [`crate::driver::header`] with the command line's own grammar):
 //! `# rsx: --seed 7 --target emit` (flags of `rsx run`), or
 //! `# rsx: check` / `# rsx: compile ...` to test another command. A
 //! `NAME.toml` whose header is `# rsx: scenario` is a scenario case; the

@@ -2,7 +2,7 @@
 //! code (`rsx run`, plain Rascal, the REPL, `rsx compile` and scenario
 //! robots all end through [`stopped`]).
 
-use crate::value::error::StopKind;
+use crate::interp::StopKind;
 
 /// The program ran to its end (or the command did what it was asked).
 pub const EXIT_OK: i32 = 0;

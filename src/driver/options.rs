@@ -10,7 +10,6 @@ use super::target::TargetSpec;
 use crate::host::Host;
 use crate::interp::Interp;
 use crate::robot::Robot;
-use crate::vm::Vm;
 
 /// Everything that configures one run.
 #[derive(Clone, Debug, Default)]
@@ -87,10 +86,10 @@ impl RunOptions {
             report_every: self.report_every,
         };
         host.budget = self.budget();
-        let mut vm = Vm::new();
+        let mut interp = Interp::new(host);
         if let Some(depth) = self.max_depth {
-            vm.set_max_depth(depth);
+            interp.vm.set_max_depth(depth);
         }
-        Interp { vm, host }
+        interp
     }
 }
