@@ -189,7 +189,9 @@ pub(super) fn run(
                 while vm.handlers.last().is_some_and(|h| h.frame >= top) {
                     vm.handlers.pop();
                 }
-                vm.cells.truncate(frame.cell_base as usize);
+                if frame.code.ncells > 0 {
+                    vm.cells.truncate(frame.cell_base as usize);
+                }
                 vm.depth = vm.depth.saturating_sub(1);
                 let Some(caller) = vm.frames.last() else {
                     *pc = at;
@@ -321,7 +323,9 @@ pub(super) fn run(
                         slow!()
                     };
                     let (end, st) = (*end, *st);
-                    let Some(Value::Int(i)) = regs.get_mut(b) else { slow!() };
+                    let Some(Value::Int(i)) = regs.get_mut(b) else {
+                        slow!()
+                    };
                     let Some(next) = i.checked_add(st) else { slow!() };
                     if (st > 0 && next <= end) || (st < 0 && next >= end) {
                         *i = next;
