@@ -7,8 +7,9 @@ use rand::RngExt as _;
 use crate::host::Host;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::native::too_few;
 use crate::value::Ctx;
-use crate::value::{Key, NativeDef, Value};
+use crate::value::{required, Key, NativeDef, Value};
 use std::io::Write as _;
 
 /// Longest list `range` builds (protects memory).
@@ -54,12 +55,6 @@ fn type_err<T>(f: &str, expected: &str, got: &Value, span: Span) -> RtResult<T> 
     rt_err(format!("`{f}` expects {expected}, not {}", got.type_name()), span)
 }
 
-/// Argument `i`, or nil when it was not given.
-pub(crate) fn arg(args: &[Value], i: usize) -> &Value {
-    const NIL: &Value = &Value::Nil;
-    args.get(i).unwrap_or(NIL)
-}
-
 fn int_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
     match v {
         Value::Int(n) => Ok(*n),
@@ -93,8 +88,9 @@ fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::Nil)
 }
 
-fn len(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
-    let n = match arg(args, 0) {
+fn len(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [v] = required::<1>("len", args, span)?;
+    let n = match v {
         Value::Str(s) => s.chars().count(),
         Value::List(l) => l.borrow().len(),
         Value::Map(m) => m.borrow().len(),
@@ -104,7 +100,8 @@ fn len(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
 }
 
 fn to_str(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    Ok(match arg(args, 0) {
+    let [v] = required::<1>("str", args, span)?;
+    Ok(match v {
         Value::Str(s) => Value::Str(s.clone()),
         other => {
             let text = other.display();
@@ -128,9 +125,10 @@ fn float_to_int(x: f64, f: &str, span: Span) -> RtResult<i64> {
     }
 }
 
-fn to_int(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn to_int(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("int", args, call)?;
     let span = cx.arg_span(0);
-    Ok(Value::Int(match arg(args, 0) {
+    Ok(Value::Int(match v {
         Value::Int(n) => *n,
         Value::Float(x) => float_to_int(x.trunc(), "int", span)?,
         Value::Bool(b) => *b as i64,
@@ -142,9 +140,10 @@ fn to_int(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     }))
 }
 
-fn to_float(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn to_float(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("float", args, call)?;
     let span = cx.arg_span(0);
-    Ok(Value::Float(match arg(args, 0) {
+    Ok(Value::Float(match v {
         Value::Int(n) => *n as f64,
         Value::Float(x) => *x,
         // Like `int(true)`: 1.0 and 0.0.
@@ -157,9 +156,10 @@ fn to_float(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     }))
 }
 
-fn abs(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn abs(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("abs", args, call)?;
     let span = cx.arg_span(0);
-    match arg(args, 0) {
+    match v {
         Value::Int(n) => match n.checked_abs() {
             Some(m) => Ok(Value::Int(m)),
             None => rt_err("integer overflow in `abs`", span),
@@ -212,45 +212,46 @@ fn max(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     extreme(cx, "max", args, span, std::cmp::Ordering::Greater)
 }
 
-fn sqrt(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn sqrt(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("sqrt", args, call)?;
     let span = cx.arg_span(0);
-    let x = num_arg("sqrt", arg(args, 0), span)?;
+    let x = num_arg("sqrt", v, span)?;
     if x < 0.0 {
-        return rt_err(
-            format!("`sqrt` of a negative number ({})", arg(args, 0).repr()),
-            span,
-        );
+        return rt_err(format!("`sqrt` of a negative number ({})", v.repr()), span);
     }
     Ok(Value::Float(x.sqrt()))
 }
 
-fn rounding(f: &str, args: &[Value], span: Span, op: fn(f64) -> f64) -> RtResult<Value> {
-    match arg(args, 0) {
+fn rounding(cx: &Ctx<'_>, f: &str, args: &[Value], call: Span, op: fn(f64) -> f64) -> RtResult<Value> {
+    let [v] = required::<1>(f, args, call)?;
+    let span = cx.arg_span(0);
+    match v {
         Value::Int(n) => Ok(Value::Int(*n)),
         Value::Float(x) => Ok(Value::Int(float_to_int(op(*x), f, span)?)),
         other => type_err(f, "a number", other, span),
     }
 }
 
-fn floor(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
-    rounding("floor", args, cx.arg_span(0), f64::floor)
+fn floor(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    rounding(cx, "floor", args, call, f64::floor)
 }
 
-fn ceil(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
-    rounding("ceil", args, cx.arg_span(0), f64::ceil)
+fn ceil(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    rounding(cx, "ceil", args, call, f64::ceil)
 }
 
-fn round(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn round(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
     // f64::round rounds halves away from zero.
-    rounding("round", args, cx.arg_span(0), f64::round)
+    rounding(cx, "round", args, call, f64::round)
 }
 
 fn range(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let int = |i: usize| int_arg("range", arg(args, i), cx.arg_span(i));
-    let (a, b, step) = match args.len() {
-        1 => (0, int(0)?, 1),
-        2 => (int(0)?, int(1)?, 1),
-        _ => (int(0)?, int(1)?, int(2)?),
+    let int = |i: usize, v: &Value| int_arg("range", v, cx.arg_span(i));
+    let (a, b, step) = match args {
+        [] => return Err(too_few("range", 1, 0, span)),
+        [b] => (0, int(0, b)?, 1),
+        [a, b] => (int(0, a)?, int(1, b)?, 1),
+        [a, b, step, ..] => (int(0, a)?, int(1, b)?, int(2, step)?),
     };
     if step == 0 {
         return rt_err("`range` step is 0", cx.arg_span(2));
@@ -279,21 +280,23 @@ fn range(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::list(out))
 }
 
-fn push(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn push(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [target, item] = required::<2>("push", args, call)?;
     let span = cx.arg_span(0);
-    match arg(args, 0) {
+    match target {
         Value::List(list) => {
             crate::limits::check_grow(list.borrow().len(), "list", span)?;
-            list.borrow_mut().push(arg(args, 1).clone());
+            list.borrow_mut().push(item.clone());
             Ok(Value::Nil)
         }
         other => type_err("push", "a list", other, span),
     }
 }
 
-fn pop(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn pop(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("pop", args, call)?;
     let span = cx.arg_span(0);
-    match arg(args, 0) {
+    match v {
         Value::List(l) => l
             .borrow_mut()
             .pop()
@@ -302,25 +305,27 @@ fn pop(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     }
 }
 
-fn keys(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn keys(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("keys", args, call)?;
     let span = cx.arg_span(0);
-    match arg(args, 0) {
+    match v {
         Value::Map(m) => Ok(Value::list(m.borrow().keys().map(Key::to_value).collect())),
         other => type_err("keys", "a map", other, span),
     }
 }
 
-fn values(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn values(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("values", args, call)?;
     let span = cx.arg_span(0);
-    match arg(args, 0) {
+    match v {
         Value::Map(m) => Ok(Value::list(m.borrow().values().cloned().collect())),
         other => type_err("values", "a map", other, span),
     }
 }
 
-fn has(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
-    let needle = arg(args, 1);
-    Ok(Value::Bool(match arg(args, 0) {
+fn has(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [haystack, needle] = required::<2>("has", args, span)?;
+    Ok(Value::Bool(match haystack {
         Value::Map(m) => Key::from_value(needle).is_some_and(|k| m.borrow().contains_key(&k)),
         Value::List(l) => l.borrow().iter().any(|v| v.equals(needle)),
         Value::Str(s) => match needle {
@@ -331,12 +336,14 @@ fn has(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
     }))
 }
 
-fn type_of(_: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
-    Ok(Value::str(arg(args, 0).type_name()))
+fn type_of(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [v] = required::<1>("type", args, span)?;
+    Ok(Value::str(v.type_name()))
 }
 
 fn assert(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    if arg(args, 0).truthy() {
+    let [cond] = required::<1>("assert", args, span)?;
+    if cond.truthy() {
         return Ok(Value::Nil);
     }
     let msg = match args.get(1) {
@@ -347,7 +354,8 @@ fn assert(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn error(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    rt_err(arg(args, 0).display(), span)
+    let [message] = required::<1>("error", args, span)?;
+    rt_err(message.display(), span)
 }
 
 /// A uniform integer in `lo..=hi` from the program's seeded generator
@@ -357,8 +365,9 @@ pub fn uniform(it: &mut Host, lo: i64, hi: i64) -> i64 {
 }
 
 fn random(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let a = int_arg("random", arg(args, 0), cx.arg_span(0))?;
-    let b = int_arg("random", arg(args, 1), cx.arg_span(1))?;
+    let [a, b] = required::<2>("random", args, span)?;
+    let a = int_arg("random", a, cx.arg_span(0))?;
+    let b = int_arg("random", b, cx.arg_span(1))?;
     let it = cx.host();
     if a > b {
         return rt_err(
@@ -381,17 +390,19 @@ fn robot_err(msg: String, span: Span) -> Box<RtError> {
     Box::new(RtError::new(msg, span))
 }
 
-fn pos(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn pos(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [n] = required::<1>("pos", args, call)?;
     let span = cx.arg_span(0);
-    let n = int_arg("pos", arg(args, 0), span)?;
+    let n = int_arg("pos", n, span)?;
     let it = cx.host();
     it.robot.pos(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
 
-fn prop(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn prop(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [n, name] = required::<2>("prop", args, span)?;
     let (servo_at, name_at) = (cx.arg_span(0), cx.arg_span(1));
-    let n = int_arg("prop", arg(args, 0), servo_at)?;
-    let name = match arg(args, 1) {
+    let n = int_arg("prop", n, servo_at)?;
+    let name = match name {
         Value::Str(s) => s.clone(),
         other => return type_err("prop", "a property name string (\"maxspd\")", other, name_at),
     };
@@ -407,9 +418,10 @@ fn prop(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
         .map_err(|m| robot_err(m, name_at))
 }
 
-fn sensor(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn sensor(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [n] = required::<1>("sensor", args, call)?;
     let span = cx.arg_span(0);
-    let n = int_arg("sensor", arg(args, 0), span)?;
+    let n = int_arg("sensor", n, span)?;
     let it = cx.host();
     it.robot.sensor(n).map(Value::Int).map_err(|m| robot_err(m, span))
 }
@@ -432,8 +444,9 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
         super::msg::report_position_if_due(it, span)?;
         return Ok(Value::Nil);
     }
+    let [ms] = required::<1>("synchronize", args, span)?;
     let it = cx.host();
-    let ms = match arg(args, 0) {
+    let ms = match ms {
         Value::Int(n) => *n,
         Value::Float(x) if x.is_finite() => x.round() as i64,
         other => return type_err("synchronize", "a time in ms", other, first),
@@ -467,10 +480,11 @@ fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     super::msg::start(cx, args, span)
 }
 
-fn sort(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
+fn sort(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
+    let [v] = required::<1>("sort", args, call)?;
     let span = cx.arg_span(0);
-    let Value::List(l) = arg(args, 0) else {
-        return type_err("sort", "a list", arg(args, 0), span);
+    let Value::List(l) = v else {
+        return type_err("sort", "a list", v, span);
     };
     let mut items = l.borrow().clone();
     let mut failed: Option<String> = None;
@@ -490,8 +504,9 @@ fn sort(cx: &mut Ctx<'_>, args: &[Value], _: Span) -> RtResult<Value> {
 }
 
 fn join(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let (Value::List(l), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
-        let bad = usize::from(matches!(arg(args, 0), Value::List(_)));
+    let [list, sep] = required::<2>("join", args, span)?;
+    let (Value::List(l), Value::Str(sep)) = (list, sep) else {
+        let bad = usize::from(matches!(list, Value::List(_)));
         return rt_err("`join` expects a list and a separator string", cx.arg_span(bad));
     };
     let mut out = String::new();
@@ -506,8 +521,9 @@ fn join(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn split(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let (Value::Str(s), Value::Str(sep)) = (arg(args, 0), arg(args, 1)) else {
-        let bad = usize::from(matches!(arg(args, 0), Value::Str(_)));
+    let [text, sep] = required::<2>("split", args, span)?;
+    let (Value::Str(s), Value::Str(sep)) = (text, sep) else {
+        let bad = usize::from(matches!(text, Value::Str(_)));
         return rt_err(
             "`split` expects a string and a separator string",
             cx.arg_span(bad),

@@ -18,6 +18,8 @@ macro_rules! native {
 pub(crate) mod core;
 pub mod msg;
 pub mod qlearn;
+#[cfg(test)]
+mod too_few;
 mod world;
 
 use crate::value::NativeDef;

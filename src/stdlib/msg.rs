@@ -18,7 +18,7 @@ use crate::net::{Messenger, NetConfig};
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Ctx;
-use crate::value::{Key, NativeDef, Value};
+use crate::value::{required, Key, NativeDef, Value};
 
 pub static NATIVES: &[NativeDef] = &[
     native!("send", 2, Some(3), send),
@@ -356,30 +356,34 @@ pub fn expect_message(
 }
 
 fn send(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [to, kind] = required::<2>("send", args, span)?;
+    let to = str_arg("send", to, span)?;
+    let kind = str_arg("send", kind, span)?;
     let it = cx.host();
-    let to = str_arg("send", &args[0], span)?;
-    let kind = str_arg("send", &args[1], span)?;
     send_message(it, Some(to), &kind, args.get(2).unwrap_or(&Value::Nil), span)?;
     Ok(Value::Nil)
 }
 
 fn broadcast(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [kind] = required::<1>("broadcast", args, span)?;
+    let kind = str_arg("broadcast", kind, span)?;
     let it = cx.host();
-    let kind = str_arg("broadcast", &args[0], span)?;
     send_message(it, None, &kind, args.get(1).unwrap_or(&Value::Nil), span)?;
     Ok(Value::Nil)
 }
 
 fn recv(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let ms = ms_arg("recv", &args[0], span)?;
+    let [ms] = required::<1>("recv", args, span)?;
+    let ms = ms_arg("recv", ms, span)?;
     let m = resumable(cx, |it, w| wait_for(it, ms, &|_| true, span, w))?;
     Ok(m.map(|m| message_value(&m)).unwrap_or(Value::Nil))
 }
 
 fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let from = str_arg("expect", &args[0], span)?;
-    let kind = str_arg("expect", &args[1], span)?;
-    let ms = ms_arg("expect", &args[2], span)?;
+    let [from, kind, ms] = required::<3>("expect", args, span)?;
+    let from = str_arg("expect", from, span)?;
+    let kind = str_arg("expect", kind, span)?;
+    let ms = ms_arg("expect", ms, span)?;
     let (f, k) = (from.clone(), kind.clone());
     let m = resumable(cx, |it, w| {
         expect_message(
@@ -398,8 +402,9 @@ fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 /// `offer({option: [selections] or nil, ...})`: the tasks `start` may ask
 /// of this robot.
 fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [tasks] = required::<1>("offer", args, span)?;
     let it = cx.host();
-    let serde_json::Value::Object(tasks) = to_json(&args[0]).map_err(|m| Box::new(RtError::new(m, span)))?
+    let serde_json::Value::Object(tasks) = to_json(tasks).map_err(|m| Box::new(RtError::new(m, span)))?
     else {
         return rt_err("`offer` expects a map of task types to their selections", span);
     };
@@ -414,7 +419,8 @@ fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 /// `next_task(ms)`: waits for a `task_start` addressed to this robot (from
 /// `start()`) and returns it; nil when none comes in time.
 fn next_task(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let ms = ms_arg("next_task", &args[0], span)?;
+    let [ms] = required::<1>("next_task", args, span)?;
+    let ms = ms_arg("next_task", ms, span)?;
     let me = net(cx.host(), span)?.name().to_string();
     let m = resumable(cx, |it, w| {
         wait_for(
@@ -442,39 +448,28 @@ fn event(it: &mut Host, kind: &str, fields: &[(&str, Value)], span: Span) -> RtR
 }
 
 fn task_start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
-    event(
-        it,
-        "task_start",
-        &[("id", args[0].clone()), ("type", args[1].clone())],
-        span,
-    )
+    let [id, kind] = required::<2>("task_start", args, span)?;
+    let fields = [("id", id.clone()), ("type", kind.clone())];
+    event(cx.host(), "task_start", &fields, span)
 }
 
 fn task_complete(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
-    event(
-        it,
-        "task_complete",
-        &[("id", args[0].clone()), ("type", args[1].clone())],
-        span,
-    )
+    let [id, kind] = required::<2>("task_complete", args, span)?;
+    let fields = [("id", id.clone()), ("type", kind.clone())];
+    event(cx.host(), "task_complete", &fields, span)
 }
 
 fn task_failure(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let it = cx.host();
-    event(
-        it,
-        "task_failure",
-        &[("id", args[0].clone()), ("error", args[1].clone())],
-        span,
-    )
+    let [id, error] = required::<2>("task_failure", args, span)?;
+    let fields = [("id", id.clone()), ("error", error.clone())];
+    event(cx.host(), "task_failure", &fields, span)
 }
 
 fn position(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [landmark] = required::<1>("position", args, span)?;
     let it = cx.host();
     net(it, span)?;
-    let data = position_report(it, args[0].clone());
+    let data = position_report(it, landmark.clone());
     send_message(it, None, "position", &data, span)?;
     Ok(Value::Nil)
 }
@@ -543,8 +538,9 @@ pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span, w: &mut
 
 /// `synchronize(robot, ms)` from its arguments.
 pub fn synchronize_robot(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    let robot = str_arg("synchronize", &args[0], span)?;
-    let ms = ms_arg("synchronize", &args[1], span)?;
+    let [robot, ms] = required::<2>("synchronize", args, span)?;
+    let robot = str_arg("synchronize", robot, span)?;
+    let ms = ms_arg("synchronize", ms, span)?;
     resumable(cx, |it, w| synchronize_with(it, &robot, ms, span, w))
 }
 
@@ -554,7 +550,8 @@ pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtResult<Value> {
-    let robot = str_arg("start", &args[0], span)?;
+    let [robot, option, selection] = required::<3>("start", args, span)?;
+    let robot = str_arg("start", robot, span)?;
     let fail = |m: &str| Box::new(RtError::new(m, span));
     let tasks = {
         let Ok(messenger) = net(it, span) else {
@@ -565,14 +562,13 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtR
             Ok(None) | Err(_) => return Err(fail("No connection")),
         }
     };
-    let option = match &args[1] {
+    let option = match option {
         Value::Str(s) => s.to_string(),
         _ => return Err(fail("Error user option")),
     };
     let Some(selections) = tasks.get(&option) else {
         return Err(fail("Error user option"));
     };
-    let selection = &args[2];
     let sel_json = to_json(selection).map_err(|_| fail("Error user selection"))?;
     let valid = match selections {
         serde_json::Value::Null => !sel_json.is_null(),

@@ -8,7 +8,7 @@ use crate::robot::world::{bearing, World};
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Ctx;
-use crate::value::{Key, NativeDef, Value};
+use crate::value::{required, Key, NativeDef, Value};
 
 pub static NATIVES: &[NativeDef] = &[
     native!("dist", 2, Some(2), dist),
@@ -39,11 +39,9 @@ fn name_arg(v: &Value, span: Span) -> RtResult<String> {
     }
 }
 
-fn pair(args: &[Value], span: Span) -> RtResult<(String, String)> {
-    Ok((
-        name_arg(args.first().unwrap_or(&Value::Nil), span)?,
-        name_arg(args.get(1).unwrap_or(&Value::Nil), span)?,
-    ))
+/// The two landmark names `world.f(a, b)` is about.
+fn pair([a, b]: &[Value; 2], span: Span) -> RtResult<(String, String)> {
+    Ok((name_arg(a, span)?, name_arg(b, span)?))
 }
 
 fn err(span: Span) -> impl Fn(String) -> Box<RtError> {
@@ -51,32 +49,36 @@ fn err(span: Span) -> impl Fn(String) -> Box<RtError> {
 }
 
 fn dist(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let names = required::<2>("world.dist", args, span)?;
     let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(args, span)?;
+    let (a, b) = pair(names, span)?;
     w.dist(&a, &b).map(Value::Float).map_err(err(span))
 }
 
 fn direction(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let names = required::<2>("world.direction", args, span)?;
     let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(args, span)?;
+    let (a, b) = pair(names, span)?;
     w.direction(&a, &b).map(Value::str).map_err(err(span))
 }
 
 /// Milliseconds, rounded up.
 fn travel_time(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let names = required::<2>("world.travel_time", args, span)?;
     let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(args, span)?;
+    let (a, b) = pair(names, span)?;
     let s = w.travel_time(&a, &b).map_err(err(span))?;
     Ok(Value::Int((s * 1000.0).ceil() as i64))
 }
 
 fn clear(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let names = required::<2>("world.clear", args, span)?;
     let it = cx.host();
     let w = world(it, span)?;
-    let (a, b) = pair(args, span)?;
+    let (a, b) = pair(names, span)?;
     w.clear(&a, &b).map(Value::Bool).map_err(err(span))
 }
 
@@ -89,9 +91,10 @@ fn landmarks(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn landmark(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [name] = required::<1>("world.landmark", args, span)?;
     let it = cx.host();
     let w = world(it, span)?;
-    let name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
+    let name = name_arg(name, span)?;
     let l = w.landmark_or_err(&name).map_err(err(span))?;
     let mut m = IndexMap::new();
     m.insert(Key::str("name"), Value::str(&l.name));
@@ -180,8 +183,9 @@ fn gait(cx: &mut Ctx<'_>, name: &str, count: i64, span: Span) -> RtResult<bool> 
 /// way, until the robot stands on it. Returns the landmarks passed in order
 /// (ending with the target); `on_pass(name)` is called as each is reached.
 fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [target_name] = required::<1>("world.goto", args, span)?;
     let w = world(cx.host(), span)?;
-    let target_name = name_arg(args.first().unwrap_or(&Value::Nil), span)?;
+    let target_name = name_arg(target_name, span)?;
     let target = w.landmark_or_err(&target_name).map_err(err(span))?.clone();
     let callback = args.get(1).filter(|v| !matches!(v, Value::Nil));
     if let Some(cb) = callback {

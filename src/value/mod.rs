@@ -20,7 +20,7 @@ pub mod ops;
 pub mod order;
 mod print;
 
-pub use native::{Ctx, NativeDef};
+pub use native::{required, Ctx, NativeDef};
 pub use print::format_float;
 
 pub type List = Rc<RefCell<Vec<Value>>>;

@@ -18,7 +18,7 @@ use std::fmt;
 
 use std::any::Any;
 
-use super::error::RtResult;
+use super::error::{RtError, RtResult};
 use super::Value;
 use crate::host::Host;
 use crate::source::Span;
@@ -45,6 +45,25 @@ impl NativeDef {
     pub fn takes(&self, n: usize) -> bool {
         n >= self.min_args && self.max_args.is_none_or(|m| n <= m)
     }
+}
+
+/// The first `N` arguments of the native `f`, or a run-time error at the
+/// call (`span`) when fewer were passed. The arity check before a call
+/// rules that out; a wrong arity table still must not become a panic, so
+/// natives read the arguments they need through this, never `args[i]`.
+pub fn required<'v, const N: usize>(f: &str, args: &'v [Value], span: Span) -> RtResult<&'v [Value; N]> {
+    args.first_chunk::<N>()
+        .ok_or_else(|| too_few(f, N, args.len(), span))
+}
+
+/// The error of a native `f` that needs `n` arguments and was passed `got`.
+pub fn too_few(f: &str, n: usize, got: usize, span: Span) -> Box<RtError> {
+    let s = if n == 1 { "" } else { "s" };
+    let were = if got == 1 { "was" } else { "were" };
+    Box::new(RtError::new(
+        format!("`{f}` needs {n} argument{s} here, but {got} {were} passed"),
+        span,
+    ))
 }
 
 /// What the interpreter offers a native beyond its arguments.

@@ -23,7 +23,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::source::Span;
 use crate::value::error::{RtError, RtResult};
 use crate::value::Ctx;
-use crate::value::{Key, NativeDef, Value};
+use crate::value::{required, Key, NativeDef, Value};
 
 use convert::{
     count_of, number_of, qtable_from_any, qtable_to_any, qtable_to_value, rewards_from_any,
@@ -45,8 +45,6 @@ pub static NATIVES: &[NativeDef] = &[
     native!("to_dot", 1, Some(1), to_dot),
     native!("to_svg", 1, Some(3), to_svg),
 ];
-
-use crate::stdlib::core::arg;
 
 /// Runs `f`, turning its error into a run-time error of `qlearn.name`.
 fn wrap<T>(name: &str, span: Span, f: impl FnOnce() -> QResult<T>) -> RtResult<T> {
@@ -81,20 +79,22 @@ fn file_of(v: &Value) -> QResult<String> {
 }
 
 fn rooms(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [doors, goal] = required::<2>("qlearn.rooms", args, span)?;
     wrap("rooms", span, || {
-        let doors = convert::doors_from_value(arg(args, 0))?;
-        let goal = convert::state_name(arg(args, 1), "the goal")?;
+        let doors = convert::doors_from_value(doors)?;
+        let goal = convert::state_name(goal, "the goal")?;
         Ok(rewards_to_value(&Rewards::from_doors(doors, &goal)?))
     })
 }
 
 fn matrix(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [states, rows] = required::<2>("qlearn.matrix", args, span)?;
     wrap("matrix", span, || {
-        let states = convert::list_items(arg(args, 0), "the states")?
+        let states = convert::list_items(states, "the states")?
             .iter()
             .map(|s| convert::state_name(s, "every state"))
             .collect::<QResult<Vec<Rc<str>>>>()?;
-        let rows = convert::matrix_from_value(arg(args, 1))?;
+        let rows = convert::matrix_from_value(rows)?;
         Ok(rewards_to_value(&Rewards::from_matrix(states, rows)?))
     })
 }
@@ -156,16 +156,14 @@ fn options(v: &Value) -> QResult<Params> {
 }
 
 fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [r, goal, third] = required::<3>("qlearn.train", args, span)?;
     let it = cx.host();
     let (model, matrix, goal, params) = wrap("train", span, || {
-        let (model, matrix) = rewards_from_any(arg(args, 0))?;
-        let goal = goal_of(&model.graph, arg(args, 1), "goal", matrix)?;
-        let params = match args.len() {
-            3 => options(arg(args, 2))?,
-            _ => Params::paper(
-                number_of(arg(args, 2), "alpha")?,
-                count_of(arg(args, 3), "episodes")?,
-            ),
+        let (model, matrix) = rewards_from_any(r)?;
+        let goal = goal_of(&model.graph, goal, "goal", matrix)?;
+        let params = match args.get(3) {
+            None => options(third)?,
+            Some(episodes) => Params::paper(number_of(third, "alpha")?, count_of(episodes, "episodes")?),
         };
         params.check(&model, goal)?;
         Ok((model, matrix, goal, params))
@@ -205,10 +203,11 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn path(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [q, start, goal] = required::<3>("qlearn.path", args, span)?;
     wrap("path", span, || {
-        let (t, matrix) = qtable_from_any(arg(args, 0))?;
-        let start = goal_of(&t.graph, arg(args, 1), "start state", matrix)?;
-        let goal = goal_of(&t.graph, arg(args, 2), "goal", matrix)?;
+        let (t, matrix) = qtable_from_any(q)?;
+        let start = goal_of(&t.graph, start, "start state", matrix)?;
+        let goal = goal_of(&t.graph, goal, "goal", matrix)?;
         let p = policy::path(&t, start, goal)?;
         Ok(Value::list(
             p.into_iter().map(|s| state_value(&t.graph, s, matrix)).collect(),
@@ -217,37 +216,41 @@ fn path(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn best(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [q, state] = required::<2>("qlearn.best", args, span)?;
     wrap("best", span, || {
-        let (t, matrix) = qtable_from_any(arg(args, 0))?;
-        let s = goal_of(&t.graph, arg(args, 1), "state", matrix)?;
-        Ok(match t.best(s) {
-            Some(a) => state_value(&t.graph, t.graph.targets()[a] as usize, matrix),
+        let (t, matrix) = qtable_from_any(q)?;
+        let s = goal_of(&t.graph, state, "state", matrix)?;
+        Ok(match t.best(s).and_then(|a| t.graph.targets().get(a)) {
+            Some(&target) => state_value(&t.graph, target as usize, matrix),
             None => Value::Nil,
         })
     })
 }
 
 fn normalize(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [q] = required::<1>("qlearn.normalize", args, span)?;
     wrap("normalize", span, || {
-        let (t, matrix) = qtable_from_any(arg(args, 0))?;
+        let (t, matrix) = qtable_from_any(q)?;
         Ok(qtable_to_any(&t.normalized(), matrix))
     })
 }
 
 fn save(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [q, file] = required::<2>("qlearn.save", args, span)?;
     let files = cx.host().files.clone();
     wrap("save", span, || {
-        let (t, _) = qtable_from_any(arg(args, 0))?;
-        let file = file_of(arg(args, 1))?;
+        let (t, _) = qtable_from_any(q)?;
+        let file = file_of(file)?;
         persist::save_as(&t, &files.writable(&file).map_err(QErr::new)?, &file)?;
         Ok(Value::Nil)
     })
 }
 
 fn load(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [file] = required::<1>("qlearn.load", args, span)?;
     let files = cx.host().files.clone();
     wrap("load", span, || {
-        let file = file_of(arg(args, 0))?;
+        let file = file_of(file)?;
         let t = persist::load_as(&files.path(&file), &file)?;
         if let Some(r) = args.get(1) {
             let r = rewards_from_value(r)?;
@@ -261,15 +264,17 @@ fn load(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 }
 
 fn to_dot(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [q] = required::<1>("qlearn.to_dot", args, span)?;
     wrap("to_dot", span, || {
-        Ok(Value::str(&draw::to_dot(&qtable_from_any(arg(args, 0))?.0)))
+        Ok(Value::str(&draw::to_dot(&qtable_from_any(q)?.0)))
     })
 }
 
 fn to_svg(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [q] = required::<1>("qlearn.to_svg", args, span)?;
     let files = cx.host().files.clone();
     wrap("to_svg", span, || {
-        let (t, _) = qtable_from_any(arg(args, 0))?;
+        let (t, _) = qtable_from_any(q)?;
         let places = match args.get(2) {
             None | Some(Value::Nil) => None,
             Some(v) => Some(convert::places_from_value(v, &t.graph)?),
