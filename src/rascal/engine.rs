@@ -15,7 +15,7 @@ use super::codes;
 use std::collections::HashMap;
 
 use super::javastr::{fold_key, len16, parse_int};
-use super::script::{Kind, Script, Span};
+use super::script::{Cmd, Kind, Script, Span};
 
 /// A script error as the Nexus reports it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -43,12 +43,12 @@ impl ScriptError {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Step {
     /// Run native command `cmd` on the device.
-    Native { cmd: usize },
+    Native { cmd: Box<Cmd> },
     /// Sleep `ms` milliseconds after motion has finished: `wait N` is
     /// N × 100 ms computed in a Java `int`, so it wraps (`wait 42949673`
     /// sleeps 4 ms); `tenths` is what the Nexus reports as `waitCount`,
     /// ms / 100 (N, unless it wrapped).
-    Wait { cmd: usize, tenths: i64, ms: u64 },
+    Wait { cmd: Box<Cmd>, tenths: i64, ms: u64 },
     /// The pod command fails here.
     Error(ScriptError),
     /// Work was done but nothing to perform yet (lets the caller check for
@@ -199,15 +199,19 @@ impl Exec {
                 _ => return Some(Step::Done),
             }
         };
-        let c = &cmds[i];
+        let Some(c) = cmds.get(i) else {
+            // Past the last command (a line range never points there).
+            return Some(Step::Done);
+        };
         match &c.kind {
             Kind::MacroDef { .. } => {
                 if in_macro {
                     return Some(err(codes::NOT_IN_MACRO, Some("macro".into()), c.token(0, 5)));
                 }
                 // Definitions are inert in line flow: skip to the next `end`.
-                let next = cmds[i + 1..]
+                let next = cmds
                     .iter()
+                    .skip(i + 1)
                     .position(|k| k.kind == Kind::MacroEnd)
                     .map_or(cmds.len(), |j| i + 1 + j + 1);
                 if let Some((pc, _)) = &mut self.top {
@@ -255,7 +259,7 @@ impl Exec {
             }
             Kind::Wait { arg, arg_off } => match wait_ms(arg) {
                 Some(ms) => Some(Step::Wait {
-                    cmd: i,
+                    cmd: Box::new(c.clone()),
                     tenths: (ms / 100) as i64,
                     ms,
                 }),
@@ -270,7 +274,9 @@ impl Exec {
                 })),
             },
             Kind::Pause => Some(err(codes::PAUSE, Some(String::new()), c.whole())),
-            Kind::Native => Some(Step::Native { cmd: i }),
+            Kind::Native => Some(Step::Native {
+                cmd: Box::new(c.clone()),
+            }),
         }
     }
 }
@@ -285,16 +291,15 @@ pub fn wait_ms(arg: &str) -> Option<u64> {
     u64::try_from(n.wrapping_mul(100)).ok()
 }
 
-/// A firmware refusal of native command `cmd` as the Nexus reports it.
-pub fn firmware_error(script: &Script, cmd: usize, r: &crate::robot::Refusal) -> ScriptError {
-    let (span, token) = firmware_span(script, cmd, r.ersp, r.ert.as_deref());
+/// A firmware refusal of native command `c` as the Nexus reports it.
+pub fn firmware_error(c: &Cmd, r: &crate::robot::Refusal) -> ScriptError {
+    let (span, token) = firmware_span(c, r.ersp, r.ert.as_deref());
     ScriptError::new(r.code, token, span)
 }
 
-/// The position of a firmware error inside command `cmd`: offset `ersp`
+/// The position of a firmware error inside command `c`: offset `ersp`
 /// (clamped to the command, dropping the token), length of the token.
-pub fn firmware_span(script: &Script, cmd: usize, ersp: usize, ert: Option<&str>) -> (Span, Option<String>) {
-    let c = &script.cmds[cmd];
+pub fn firmware_span(c: &Cmd, ersp: usize, ert: Option<&str>) -> (Span, Option<String>) {
     let len = len16(&c.text);
     let clamped = ersp >= len;
     let off = if clamped { len.saturating_sub(1) } else { ersp };
@@ -318,7 +323,7 @@ mod tests {
         let mut seen = Vec::new();
         for _ in 0..1000 {
             match e.step() {
-                Step::Native { cmd } => seen.push(e.script().cmds[cmd].text.clone()),
+                Step::Native { cmd } => seen.push(cmd.text),
                 Step::Wait { tenths, ms, .. } => seen.push(format!("WAIT {tenths} {ms}")),
                 Step::Error(x) => return (seen, Some(x)),
                 Step::Busy => seen.push("BUSY".into()),
@@ -443,12 +448,12 @@ mod tests {
     fn firmware_positions() {
         // A captured case: `move 99 to 5` at offset 25, ersp 5, ert "99".
         let s = Script::parse("move 1 to 50\nmove 1 to 5;move 99 to 5");
-        let (span, tok) = firmware_span(&s, 2, 5, Some("99"));
+        let (span, tok) = firmware_span(&s.cmds[2], 5, Some("99"));
         assert_eq!(
             (span.start, span.end, span.line, span.column, tok.as_deref()),
             (30, 32, 1, 17, Some("99"))
         );
-        let (span, tok) = firmware_span(&s, 2, 50, Some("99"));
+        let (span, tok) = firmware_span(&s.cmds[2], 50, Some("99"));
         assert_eq!((span.start, span.end, tok), (36, 37, None));
     }
 }

@@ -24,7 +24,7 @@ use std::sync::Arc;
 use super::codes;
 use super::engine::{firmware_error, Exec, ScriptError, Step};
 use super::native;
-use super::script::{Script, Span as RbxSpan};
+use super::script::{Cmd, Script, Span as RbxSpan};
 use crate::diag::{self, Diagnostic};
 use crate::robot::command::Command;
 use crate::robot::{NativeError, Robot};
@@ -163,8 +163,8 @@ impl Runner<'_> {
                     Ok(())
                 }
                 Step::Error(e) => Err(Box::new(diagnostic(&e, Origin::Host, &script.text, file))),
-                Step::Native { cmd } => self.native(&script, cmd, file),
-                Step::Wait { cmd, tenths, ms } => self.wait(&script, cmd, tenths, ms, file),
+                Step::Native { cmd } => self.native(&script, &cmd, file),
+                Step::Wait { cmd, tenths, ms } => self.wait(&script, &cmd, tenths, ms, file),
             };
             match r {
                 Ok(()) => {}
@@ -186,8 +186,7 @@ impl Runner<'_> {
         }
     }
 
-    fn native(&mut self, script: &Script, cmd: usize, file: FileId) -> Result<(), Box<Diagnostic>> {
-        let c = &script.cmds[cmd];
+    fn native(&mut self, script: &Script, c: &Cmd, file: FileId) -> Result<(), Box<Diagnostic>> {
         let text = c.text.as_str();
         // Without a simulated pod (a Nexus) the device checks the numbers.
         let (servos, digouts) = self
@@ -208,7 +207,7 @@ impl Runner<'_> {
                 Ok(())
             }
             Err(NativeError::Device(r)) => {
-                let e = firmware_error(script, cmd, &r);
+                let e = firmware_error(c, &r);
                 let origin = Origin::Firmware {
                     why: None,
                     stand_in: simulated,
@@ -222,7 +221,7 @@ impl Runner<'_> {
                 // The simulated pod refused it: the code the firmware would give.
                 Ok((_, offs)) if simulated => {
                     let r = native::refusal(&e, text, offs);
-                    let err = firmware_error(script, cmd, &r);
+                    let err = firmware_error(c, &r);
                     let origin = Origin::Firmware {
                         why: Some(&e.message),
                         stand_in: true,
@@ -244,12 +243,11 @@ impl Runner<'_> {
     fn wait(
         &mut self,
         script: &Script,
-        cmd: usize,
+        c: &Cmd,
         tenths: i64,
         ms: u64,
         file: FileId,
     ) -> Result<(), Box<Diagnostic>> {
-        let c = &script.cmds[cmd];
         let start = self.robot.now_ms();
         let wait = Command::Wait { tenths };
         let failed = |e: crate::robot::RobotError| {
@@ -265,7 +263,7 @@ impl Runner<'_> {
             Ok(()) => {}
             Err(NativeError::Robot(e)) => return Err(failed(e)),
             Err(NativeError::Device(r)) => {
-                let e = firmware_error(script, cmd, &r);
+                let e = firmware_error(c, &r);
                 return Err(Box::new(diagnostic(&e, Origin::Host, &script.text, file)));
             }
         }

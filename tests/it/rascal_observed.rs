@@ -30,7 +30,7 @@ fn engine_run(script: &str, max_natives: usize) -> Run {
     for _ in 0..100_000 {
         match e.step() {
             Step::Native { cmd } => {
-                natives.push(e.script().cmds[cmd].text.clone());
+                natives.push(cmd.text);
                 if natives.len() >= max_natives {
                     break;
                 }

@@ -92,7 +92,7 @@ fn nexus_accepts(script: &str, pod: Option<&Path>) -> Result<(), String> {
     for _ in 0..200_000 {
         match exec.step() {
             Step::Native { cmd } => {
-                let text = &parsed.cmds[cmd].text;
+                let text = &cmd.text;
                 rsx::rascal::native::run(&mut pod, text).map_err(|e| format!("`{text}`: {e:?}"))?;
             }
             Step::Wait { .. } | Step::Busy => {}

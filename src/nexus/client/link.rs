@@ -286,7 +286,11 @@ impl Link {
                 }
             };
             // Messages that do not parse are dropped, as the Nexway does.
-            for msg in reader.feed(&buf[..n]).into_iter().flatten() {
+            for msg in reader
+                .feed(buf.get(..n).unwrap_or_default())
+                .into_iter()
+                .flatten()
+            {
                 self.absorb(msg);
             }
         }
@@ -311,7 +315,11 @@ impl Link {
                             st.replies.insert(key, r);
                         }
                     }
-                    ServerElem::OpenAck { rep_name, .. } => st.open_ack[self.chan] = Some(rep_name),
+                    ServerElem::OpenAck { rep_name, .. } => {
+                        if let Some(slot) = st.open_ack.get_mut(self.chan) {
+                            *slot = Some(rep_name);
+                        }
+                    }
                     ServerElem::IdentifyNexus {
                         nexus_ver,
                         rbx_xml_ver,

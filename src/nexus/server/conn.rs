@@ -130,7 +130,7 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
                     Ok(0) | Err(_) => break 'conn,
                     Ok(n) => n,
                 };
-                for received in reader.feed(&buf[..n]) {
+                for received in reader.feed(buf.get(..n).unwrap_or_default()) {
                     if !on_message(&mut c, received).await {
                         break 'conn;
                     }

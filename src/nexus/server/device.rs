@@ -156,8 +156,8 @@ impl Device {
                 s.power,
                 0,
             ];
-            for (k, v) in vals.into_iter().enumerate() {
-                props[k].push(v);
+            for (list, v) in props.iter_mut().zip(vals) {
+                list.push(v);
             }
         }
         Snapshot {
@@ -182,9 +182,9 @@ impl Device {
             ubt: Some(ubt),
             ..PHb::default()
         };
-        for (k, t) in PropTag::ALL.into_iter().enumerate() {
-            if last.is_none_or(|l| l.props[k] != snap.props[k]) {
-                h.props.push((t, pairs(&snap.props[k])));
+        for (k, (t, now)) in PropTag::ALL.into_iter().zip(&snap.props).enumerate() {
+            if last.is_none_or(|l| l.props.get(k) != Some(now)) {
+                h.props.push((t, pairs(now)));
             }
         }
         if last.is_none_or(|l| l.dig != snap.dig) {

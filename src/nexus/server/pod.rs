@@ -202,18 +202,21 @@ impl PodCtl {
         if st.dumping.contains(&peer.conn) {
             return Err(codes::RESYNC);
         }
-        let idx = match st.queues.iter().position(|q| q.conn == peer.conn) {
-            Some(i) => i,
+        let q = match st.queues.iter().position(|q| q.conn == peer.conn) {
+            Some(i) => st.queues.get_mut(i),
             None => {
                 st.queues.push(ClientQueue {
                     conn: peer.conn,
                     jobs: VecDeque::new(),
                     bytes: 0,
                 });
-                st.queues.len() - 1
+                st.queues.last_mut()
             }
         };
-        let q = &mut st.queues[idx];
+        // There is a queue now (found or just pushed).
+        let Some(q) = q else {
+            return Err(codes::CANNOT_NOW);
+        };
         let n = kind.bytes();
         if q.jobs.len() >= MAX_QUEUED || q.bytes + n > MAX_QUEUED_BYTES {
             return Err(codes::CANNOT_NOW);
@@ -398,10 +401,13 @@ impl PodCtl {
         let n = st.queues.len();
         for k in 0..n {
             let i = (st.rr + k) % n;
-            let Some(job) = st.queues[i].jobs.pop_front() else {
+            let Some(q) = st.queues.get_mut(i) else {
                 continue;
             };
-            st.queues[i].bytes = st.queues[i].bytes.saturating_sub(job.kind.bytes());
+            let Some(job) = q.jobs.pop_front() else {
+                continue;
+            };
+            q.bytes = q.bytes.saturating_sub(job.kind.bytes());
             st.rr = i + 1;
             next = Some(job);
             break;
@@ -564,9 +570,7 @@ impl PodCtl {
                     }
                     return Ok(());
                 }
-                Step::Native { cmd } => {
-                    let script = Arc::clone(exec.script());
-                    let c = &script.cmds[cmd];
+                Step::Native { cmd: c } => {
                     {
                         let mut st = self.st();
                         if st.running.as_ref().is_none_or(|r| r.stopping) {
@@ -575,7 +579,7 @@ impl PodCtl {
                         let from = st.dev.positions();
                         match native::run(&mut st.dev.pod, &c.text) {
                             Err(fw) => {
-                                let e = firmware_error(&script, cmd, &fw);
+                                let e = firmware_error(&c, &fw);
                                 self.report(&mut st, e, quick, script_mod);
                                 return Ok(());
                             }
@@ -605,8 +609,7 @@ impl PodCtl {
                         self.send_phb(&mut st, self.ubt());
                     }
                 }
-                Step::Wait { cmd, tenths, ms } => {
-                    let c = &exec.script().cmds[cmd];
+                Step::Wait { cmd: c, tenths, ms } => {
                     {
                         let mut st = self.st();
                         st.wait_mod += 1;

@@ -131,8 +131,8 @@ pub fn parse(frame: &str) -> Incoming {
         error: None,
     };
     match root.attrs_in_order(&[("id", false)]) {
-        Ok(a) => {
-            if let Some(a) = a[0] {
+        Ok([a]) => {
+            if let Some(a) = a {
                 match int_at(&a.value, a.end) {
                     Ok(id) => inc.id = Some(id),
                     Err(e) => {
@@ -185,26 +185,28 @@ fn childless(e: &Elem) -> Result<(), ProtoError> {
 
 /// Required attributes (read first, as the start tag comes first), then
 /// no content.
-fn attrs_only<'e>(e: &'e Elem, names: &[&str]) -> Result<Vec<&'e Attr>, ProtoError> {
+fn attrs_only<'e, const N: usize>(e: &'e Elem, names: &[&str; N]) -> Result<[&'e Attr; N], ProtoError> {
     let a = e.required(names)?;
     childless(e)?;
     Ok(a)
 }
 
 fn pod_only(e: &Elem) -> Result<i64, ProtoError> {
-    int(attrs_only(e, &["podId"])?[0])
+    let [pod] = attrs_only(e, &["podId"])?;
+    int(pod)
 }
 
 fn value_only(e: &Elem) -> Result<i64, ProtoError> {
-    int(attrs_only(e, &["value"])?[0])
+    let [value] = attrs_only(e, &["value"])?;
+    int(value)
 }
 
 fn script(e: &Elem) -> Result<ScriptReq, ProtoError> {
-    let a = e.required(&["podId", "seq", "scriptName"])?;
+    let [pod, seq, script_name] = e.required(&["podId", "seq", "scriptName"])?;
     Ok(ScriptReq {
-        pod: int(a[0])?,
-        seq: int(a[1])?,
-        script_name: a[2].value.clone(),
+        pod: int(pod)?,
+        seq: int(seq)?,
+        script_name: script_name.value.clone(),
         text: e.leaf_text()?.to_string(),
     })
 }
@@ -223,21 +225,24 @@ fn elem(e: &Elem) -> Result<ClientElem, ProtoError> {
             };
             k.done()?;
             let req = match c.name.as_str() {
-                "nexus" => OpenReq::Nexus {
-                    my_name: attrs_only(c, &["myName"])?[0].value.clone(),
-                },
+                "nexus" => {
+                    let [my_name] = attrs_only(c, &["myName"])?;
+                    OpenReq::Nexus {
+                        my_name: my_name.value.clone(),
+                    }
+                }
                 "usbor" => {
-                    let a = attrs_only(c, &["myName", "usborName"])?;
+                    let [my_name, usbor_name] = attrs_only(c, &["myName", "usborName"])?;
                     OpenReq::Usbor {
-                        my_name: a[0].value.clone(),
-                        usbor_name: a[1].value.clone(),
+                        my_name: my_name.value.clone(),
+                        usbor_name: usbor_name.value.clone(),
                     }
                 }
                 "camera" => {
-                    let a = attrs_only(c, &["myName", "camName"])?;
+                    let [my_name, cam_name] = attrs_only(c, &["myName", "camName"])?;
                     OpenReq::Camera {
-                        my_name: a[0].value.clone(),
-                        cam_name: a[1].value.clone(),
+                        my_name: my_name.value.clone(),
+                        cam_name: cam_name.value.clone(),
                     }
                 }
                 _ => return Err(c.unexpected()),
@@ -270,7 +275,7 @@ fn elem(e: &Elem) -> Result<ClientElem, ProtoError> {
             value: value_only(e)?,
         },
         "ping" | "pong" => {
-            let a = attrs_only(e, &["time"])?[0];
+            let [a] = attrs_only(e, &["time"])?;
             let time = long_at(&a.value, a.value_pos)?;
             if e.name == "ping" {
                 ClientElem::Ping { time }
@@ -279,35 +284,37 @@ fn elem(e: &Elem) -> Result<ClientElem, ProtoError> {
             }
         }
         "signOff" => {
-            let a = e.attrs_in_order(&[("reason", false), ("reasonEx", false)])?;
+            let [reason, reason_ex] = e.attrs_in_order(&[("reason", false), ("reasonEx", false)])?;
             childless(e)?;
             ClientElem::SignOff {
-                reason: a[0].map(|a| a.value.clone()),
-                reason_ex: a[1].map(|a| a.value.clone()),
+                reason: reason.map(|a| a.value.clone()),
+                reason_ex: reason_ex.map(|a| a.value.clone()),
             }
         }
         "runQuickScript" => ClientElem::RunQuickScript(script(e)?),
         "assignMainScript" => ClientElem::AssignMainScript(script(e)?),
         "runMainLines" => {
-            let a = attrs_only(e, &["podId", "seq", "startLine", "endLine"])?;
+            let [pod, seq, start_line, end_line] = attrs_only(e, &["podId", "seq", "startLine", "endLine"])?;
             ClientElem::RunMainLines {
-                pod: int(a[0])?,
-                seq: int(a[1])?,
-                start_line: int(a[2])?,
-                end_line: int(a[3])?,
+                pod: int(pod)?,
+                seq: int(seq)?,
+                start_line: int(start_line)?,
+                end_line: int(end_line)?,
             }
         }
         "runMainMacro" => {
-            let a = attrs_only(e, &["podId", "seq", "macroName", "macroIter"])?;
+            let [pod, seq, macro_name, macro_iter] =
+                attrs_only(e, &["podId", "seq", "macroName", "macroIter"])?;
             ClientElem::RunMainMacro {
-                pod: int(a[0])?,
-                seq: int(a[1])?,
-                macro_name: a[2].value.clone(),
-                macro_iter: int(a[3])?,
+                pod: int(pod)?,
+                seq: int(seq)?,
+                macro_name: macro_name.value.clone(),
+                macro_iter: int(macro_iter)?,
             }
         }
         "runTeachCmd" => {
-            let pod = int(e.required(&["podId"])?[0])?;
+            let [pod] = e.required(&["podId"])?;
+            let pod = int(pod)?;
             ClientElem::RunTeachCmd {
                 pod,
                 text: e.leaf_text()?.to_string(),
@@ -319,10 +326,10 @@ fn elem(e: &Elem) -> Result<ClientElem, ProtoError> {
         "ackFlush" => ClientElem::AckFlush { pod: pod_only(e)? },
         "rfPd" => ClientElem::RfPd { pod: pod_only(e)? },
         "pwrServos" => {
-            let a = attrs_only(e, &["podId", "value"])?;
+            let [pod, value] = attrs_only(e, &["podId", "value"])?;
             ClientElem::PwrServos {
-                pod: int(a[0])?,
-                value: a[1].value.clone(),
+                pod: int(pod)?,
+                value: value.value.clone(),
             }
         }
         _ => return Err(e.unexpected()),

@@ -123,8 +123,8 @@ impl Framer {
     }
 
     fn push_name(&mut self, b: u8) {
-        if self.name_len < 3 {
-            self.name[self.name_len] = b;
+        if let Some(slot) = self.name.get_mut(self.name_len) {
+            *slot = b;
         }
         self.name_len = (self.name_len + 1).min(4);
     }
@@ -140,7 +140,7 @@ impl Framer {
         }
         self.buf.push(b);
         if self.buf.len() > self.max_bytes {
-            out.push(Frame::Oversized(self.buf[..HEAD.min(self.buf.len())].to_vec()));
+            out.push(Frame::Oversized(self.buf.iter().take(HEAD).copied().collect()));
             self.reset();
             return;
         }
@@ -241,7 +241,7 @@ impl Framer {
                     return;
                 }
                 if self.depth > self.max_depth {
-                    out.push(Frame::Oversized(self.buf[..HEAD.min(self.buf.len())].to_vec()));
+                    out.push(Frame::Oversized(self.buf.iter().take(HEAD).copied().collect()));
                     self.reset();
                     return;
                 }

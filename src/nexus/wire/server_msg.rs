@@ -236,7 +236,20 @@ impl PropTag {
 
     /// The rsx property name (`prop(servo, NAME)`).
     pub fn prop_name(self) -> &'static str {
-        crate::robot::pod::PROP_NAMES[self as usize]
+        match self {
+            PropTag::Pos => "pos",
+            PropTag::Mnps => "minpos",
+            PropTag::Mxps => "maxpos",
+            PropTag::Ntps => "initpos",
+            PropTag::P0ps => "p0pos",
+            PropTag::Mxsp => "maxspd",
+            PropTag::Acl => "accel",
+            PropTag::Dcl => "decel",
+            PropTag::Inv => "invert",
+            PropTag::Pin => "pinned",
+            PropTag::Pwr => "power",
+            PropTag::Absi => "absi",
+        }
     }
 
     pub fn from_prop_name(name: &str) -> Option<PropTag> {
@@ -320,8 +333,8 @@ pub fn parse(frame: &str) -> Result<ServerMsg, MsgError> {
     let root = tree::parse_frame(frame)?;
     let mut id = None;
     let wrap = |id: Option<i64>| move |error: ProtoError| MsgError { id, error };
-    let a = root.attrs_in_order(&[("id", false)]).map_err(wrap(None))?;
-    if let Some(a) = a[0] {
+    let [a] = root.attrs_in_order(&[("id", false)]).map_err(wrap(None))?;
+    if let Some(a) = a {
         id = Some(int_at(&a.value, a.end).map_err(wrap(None))?);
     }
     let mut elems = Vec::new();
@@ -346,7 +359,7 @@ impl<'a> AllKids<'a> for tree::Children<'a> {
 }
 
 fn int_attr(e: &Elem, name: &str) -> Result<i64, ProtoError> {
-    let a = e.required(&[name])?[0];
+    let [a] = e.required(&[name])?;
     int_at(&a.value, a.end)
 }
 
@@ -367,43 +380,44 @@ fn pairs(e: &Elem, prefix: char) -> Result<Pairs, ProtoError> {
         return Err(ProtoError::new(codes::NUMBER_INVALID, e.text_pos, text.trim()));
     }
     let mut out = Vec::with_capacity(words.len() / 2);
-    for w in words.chunks(2) {
-        let id = w[0]
+    for (id, v) in words.iter().step_by(2).zip(words.iter().skip(1).step_by(2)) {
+        let id = id
             .strip_prefix(prefix)
             .and_then(crate::rascal::javastr::parse_int)
-            .ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, e.text_pos, w[0]))?;
-        let v = crate::rascal::javastr::parse_int(w[1])
-            .ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, e.text_pos, w[1]))?;
+            .ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, e.text_pos, *id))?;
+        let v = crate::rascal::javastr::parse_int(v)
+            .ok_or_else(|| ProtoError::new(codes::NUMBER_INVALID, e.text_pos, *v))?;
         out.push((id, v));
     }
     Ok(out)
 }
 
 fn slot(e: &Elem) -> Result<ScriptSlot, ProtoError> {
-    let a = e.required(&["scriptMod", "scriptName", "repName", "seq"])?;
+    let [script_mod, script_name, rep_name, seq] =
+        e.required(&["scriptMod", "scriptName", "repName", "seq"])?;
     Ok(ScriptSlot {
-        script_mod: int_at(&a[0].value, a[0].end)?,
-        script_name: a[1].value.clone(),
-        rep_name: a[2].value.clone(),
-        seq: int_at(&a[3].value, a[3].end)?,
+        script_mod: int_at(&script_mod.value, script_mod.end)?,
+        script_name: script_name.value.clone(),
+        rep_name: rep_name.value.clone(),
+        seq: int_at(&seq.value, seq.end)?,
         text: e.leaf_text()?.to_string(),
     })
 }
 
 fn cmd_ref(e: &Elem, with_mod: bool) -> Result<CmdRef, ProtoError> {
     childless(e)?;
-    let spec: &[(&str, bool)] = if with_mod {
-        &[("podCmdMod", false), ("repName", true), ("seq", true)]
+    let (m, r, s) = if with_mod {
+        let [m, r, s] = e.attrs_in_order(&[("podCmdMod", false), ("repName", true), ("seq", true)])?;
+        (m, r, s)
     } else {
-        &[("repName", true), ("seq", true)]
+        let [r, s] = e.attrs_in_order(&[("repName", true), ("seq", true)])?;
+        (None, r, s)
     };
-    let a = e.attrs_in_order(spec)?;
-    let off = usize::from(with_mod);
-    let pod_cmd_mod = match a.first().copied().flatten().filter(|_| with_mod) {
+    let pod_cmd_mod = match m {
         Some(m) => Some(int_at(&m.value, m.end)?),
         None => None,
     };
-    let (Some(r), Some(s)) = (a[off], a[off + 1]) else {
+    let (Some(r), Some(s)) = (r, s) else {
         return Err(ProtoError::new(codes::LITERAL_EXPECTED, e.pos, "repName"));
     };
     Ok(CmdRef {
@@ -415,32 +429,41 @@ fn cmd_ref(e: &Elem, with_mod: bool) -> Result<CmdRef, ProtoError> {
 
 const POS_ATTRS: [&str; 6] = ["quickScript", "scriptMod", "startPos", "endPos", "line", "column"];
 
-fn script_pos(a: &[&tree::Attr]) -> Result<ScriptPos, ProtoError> {
-    let n = |i: usize| int_at(&a[i].value, a[i].end);
+fn script_pos(
+    [quick, script_mod, start, end, line, column]: &[&tree::Attr; 6],
+) -> Result<ScriptPos, ProtoError> {
+    let n = |a: &tree::Attr| int_at(&a.value, a.end);
     Ok(ScriptPos {
-        quick: n(0)? != 0,
-        script_mod: n(1)?,
-        start: n(2)?,
-        end: n(3)?,
-        line: n(4)?,
-        column: n(5)?,
+        quick: n(quick)? != 0,
+        script_mod: n(script_mod)?,
+        start: n(start)?,
+        end: n(end)?,
+        line: n(line)?,
+        column: n(column)?,
     })
 }
 
 fn script_err(e: &Elem) -> Result<ScriptErr, ProtoError> {
     childless(e)?;
-    let mut spec: Vec<(&str, bool)> = POS_ATTRS.iter().map(|n| (*n, true)).collect();
-    spec.extend([("ern", true), ("ert", false), ("errMsg", false)]);
-    let a = e.attrs_in_order(&spec)?;
-    let req: Vec<&tree::Attr> = a[..7].iter().flatten().copied().collect();
-    if req.len() != 7 {
+    let [pos @ .., ern, ert, err_msg] = e.attrs_in_order(&[
+        ("quickScript", true),
+        ("scriptMod", true),
+        ("startPos", true),
+        ("endPos", true),
+        ("line", true),
+        ("column", true),
+        ("ern", true),
+        ("ert", false),
+        ("errMsg", false),
+    ])?;
+    let ([Some(q), Some(m), Some(s), Some(en), Some(l), Some(c)], Some(ern)) = (pos, ern) else {
         return Err(ProtoError::new(codes::LITERAL_EXPECTED, e.pos, "ern"));
-    }
+    };
     Ok(ScriptErr {
-        at: script_pos(&req[..6])?,
-        ern: int_at(&req[6].value, req[6].end)?,
-        ert: a[7].map(|x| x.value.clone()),
-        err_msg: a[8].map(|x| x.value.clone()),
+        at: script_pos(&[q, m, s, en, l, c])?,
+        ern: int_at(&ern.value, ern.end)?,
+        ert: ert.map(|x| x.value.clone()),
+        err_msg: err_msg.map(|x| x.value.clone()),
     })
 }
 
@@ -459,10 +482,10 @@ fn pss(e: &Elem) -> Result<Pss, ProtoError> {
     }
     if let Some(c) = k.opt("act") {
         childless(c)?;
-        let a = c.required(&["code", "descrip"])?;
+        let [code, descrip] = c.required(&["code", "descrip"])?;
         p.act = Some(Act {
-            code: int_at(&a[0].value, a[0].end)?,
-            descrip: a[1].value.clone(),
+            code: int_at(&code.value, code.end)?,
+            descrip: descrip.value.clone(),
         });
     }
     if let Some(c) = k.opt("mainScript") {
@@ -477,10 +500,10 @@ fn pss(e: &Elem) -> Result<Pss, ProtoError> {
     }
     if let Some(c) = k.opt("waitCount") {
         childless(c)?;
-        let a = c.required(&["waitMod", "waitCount"])?;
+        let [wait_mod, count] = c.required(&["waitMod", "waitCount"])?;
         p.wait = Some(WaitCount {
-            wait_mod: int_at(&a[0].value, a[0].end)?,
-            count: int_at(&a[1].value, a[1].end)?,
+            wait_mod: int_at(&wait_mod.value, wait_mod.end)?,
+            count: int_at(&count.value, count.end)?,
         });
     }
     if let Some(c) = k.opt("err") {
@@ -517,19 +540,21 @@ fn identity(e: &Elem) -> Result<Identity, ProtoError> {
         for s in pk.many("srv") {
             let id = int_attr(s, "id")?;
             let mut sk = s.kids()?;
-            let mut f = [0i64; 6];
-            for (i, n) in ["typ", "port", "cflg", "rflg", "pmin", "pmax"].iter().enumerate() {
-                f[i] = leaf_int(sk.req(n)?)?;
-            }
+            let typ = leaf_int(sk.req("typ")?)?;
+            let port = leaf_int(sk.req("port")?)?;
+            let cflg = leaf_int(sk.req("cflg")?)?;
+            let rflg = leaf_int(sk.req("rflg")?)?;
+            let pmin = leaf_int(sk.req("pmin")?)?;
+            let pmax = leaf_int(sk.req("pmax")?)?;
             sk.done()?;
             pod.servos.push(SrvIdent {
                 id,
-                typ: f[0],
-                port: f[1],
-                cflg: f[2],
-                rflg: f[3],
-                pmin: f[4],
-                pmax: f[5],
+                typ,
+                port,
+                cflg,
+                rflg,
+                pmin,
+                pmax,
             });
         }
         for d in pk.many("dig") {
@@ -573,7 +598,8 @@ fn names(list: &Elem, count: &str, item: &str) -> Result<Vec<String>, ProtoError
     let mut out = Vec::new();
     for c in k.many(item) {
         childless(c)?;
-        out.push(c.required(&["name"])?[0].value.clone());
+        let [name] = c.required(&["name"])?;
+        out.push(name.value.clone());
     }
     k.done()?;
     Ok(out)
@@ -587,15 +613,16 @@ fn elem(e: &Elem) -> Result<ServerElem, ProtoError> {
         }
         "err" => {
             childless(e)?;
-            let a = e.attrs_in_order(&[("ern", true), ("ermp", true), ("ert", false), ("errMsg", false)])?;
-            let (Some(ern), Some(ermp)) = (a[0], a[1]) else {
+            let [ern, ermp, ert, err_msg] =
+                e.attrs_in_order(&[("ern", true), ("ermp", true), ("ert", false), ("errMsg", false)])?;
+            let (Some(ern), Some(ermp)) = (ern, ermp) else {
                 return Err(ProtoError::new(codes::LITERAL_EXPECTED, e.pos, "ern"));
             };
             ServerElem::Err(ErrReply {
                 ern: int_at(&ern.value, ern.end)?,
                 ermp: int_at(&ermp.value, ermp.end)?,
-                ert: a[2].map(|x| x.value.clone()),
-                err_msg: a[3].map(|x| x.value.clone()),
+                ert: ert.map(|x| x.value.clone()),
+                err_msg: err_msg.map(|x| x.value.clone()),
             })
         }
         "openAck" => {
@@ -612,9 +639,10 @@ fn elem(e: &Elem) -> Result<ServerElem, ProtoError> {
                 "camera" => OpenKind::Camera,
                 _ => return Err(c.unexpected()),
             };
+            let [rep_name] = c.required(&["repName"])?;
             ServerElem::OpenAck {
                 kind,
-                rep_name: c.required(&["repName"])?[0].value.clone(),
+                rep_name: rep_name.value.clone(),
             }
         }
         "identifyNexus" => {
@@ -645,7 +673,7 @@ fn elem(e: &Elem) -> Result<ServerElem, ProtoError> {
             ServerElem::NHb(h)
         }
         "pong" | "ping" => {
-            let a = e.required(&["time"])?[0];
+            let [a] = e.required(&["time"])?;
             childless(e)?;
             let time = long_at(&a.value, a.end)?;
             if e.name == "pong" {
@@ -656,9 +684,9 @@ fn elem(e: &Elem) -> Result<ServerElem, ProtoError> {
         }
         "signOff" => {
             childless(e)?;
-            let a = e.attrs_in_order(&[("reason", false)])?;
+            let [reason] = e.attrs_in_order(&[("reason", false)])?;
             ServerElem::SignOff {
-                reason: a[0].map(|x| x.value.clone()),
+                reason: reason.map(|x| x.value.clone()),
             }
         }
         "idUb" => ServerElem::IdUb(Box::new(identity(e)?)),
@@ -668,8 +696,9 @@ fn elem(e: &Elem) -> Result<ServerElem, ProtoError> {
             let mut k = e.kids()?;
             let kind = if let Some(c) = k.opt("stopped") {
                 childless(c)?;
+                let [stopper] = c.required(&["stopper"])?;
                 PsxKind::Stopped {
-                    stopper: c.required(&["stopper"])?[0].value.clone(),
+                    stopper: stopper.value.clone(),
                 }
             } else {
                 PsxKind::Err(script_err(k.req("err")?)?)
@@ -1027,4 +1056,16 @@ pub fn proto_err(id: i64, e: &ProtoError) -> String {
 /// One message holding one element.
 pub fn one(e: ServerElem) -> String {
     write(None, &[e])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PropTag;
+
+    #[test]
+    fn property_tags_name_the_pods_properties_in_their_order() {
+        let names: Vec<&str> = PropTag::ALL.iter().map(|t| t.prop_name()).collect();
+        assert_eq!(names, crate::robot::pod::PROP_NAMES);
+        assert_eq!(PropTag::from_prop_name("MaxSpd"), Some(PropTag::Mxsp));
+    }
 }

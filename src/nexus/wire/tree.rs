@@ -306,30 +306,39 @@ impl Elem {
     /// The attributes in exactly the order given (`true` = required).
     /// A missing or misplaced attribute is 500 (literal expected, token =
     /// the expected name); an extra one is 501 (`>` expected).
-    pub fn attrs_in_order(&self, spec: &[(&str, bool)]) -> Result<Vec<Option<&Attr>>, ProtoError> {
-        let mut out = Vec::with_capacity(spec.len());
-        let mut j = 0;
-        for &(name, required) in spec {
-            match self.attrs.get(j) {
-                Some(a) if a.name == name => {
-                    out.push(Some(a));
-                    j += 1;
-                }
-                _ if !required => out.push(None),
+    pub fn attrs_in_order<const N: usize>(
+        &self,
+        spec: &[(&str, bool); N],
+    ) -> Result<[Option<&Attr>; N], ProtoError> {
+        let mut out = [None; N];
+        let mut rest = self.attrs.iter().peekable();
+        for (slot, &(name, required)) in out.iter_mut().zip(spec) {
+            match rest.peek() {
+                Some(a) if a.name == name => *slot = rest.next(),
+                _ if !required => {}
                 Some(a) => return Err(ProtoError::new(codes::LITERAL_EXPECTED, a.pos, name)),
                 None => return Err(ProtoError::new(codes::LITERAL_EXPECTED, self.tag_end, name)),
             }
         }
-        if let Some(a) = self.attrs.get(j) {
+        if let Some(a) = rest.next() {
             return Err(ProtoError::new(codes::SYMBOL_EXPECTED, a.pos, ">"));
         }
         Ok(out)
     }
 
     /// Required attributes only, in order; their values.
-    pub fn required(&self, names: &[&str]) -> Result<Vec<&Attr>, ProtoError> {
-        let spec: Vec<(&str, bool)> = names.iter().map(|n| (*n, true)).collect();
-        Ok(self.attrs_in_order(&spec)?.into_iter().flatten().collect())
+    pub fn required<const N: usize>(&self, names: &[&str; N]) -> Result<[&Attr; N], ProtoError> {
+        let found: Vec<&Attr> = self
+            .attrs_in_order(&names.map(|n| (n, true)))?
+            .into_iter()
+            .flatten()
+            .collect();
+        // `attrs_in_order` refuses a missing required attribute, so all N
+        // are there; a shorter list would be the same refusal.
+        found.try_into().map_err(|_| {
+            let first = names.first().copied().unwrap_or_default();
+            ProtoError::new(codes::LITERAL_EXPECTED, self.tag_end, first)
+        })
     }
 
     /// No attributes at all.
