@@ -35,11 +35,8 @@ fn table_value(g: &Graph, values: &[f64], ints: bool) -> Value {
     let mut rows = IndexMap::with_capacity(g.len());
     for (s, name) in g.states().iter().enumerate() {
         let mut row = IndexMap::new();
-        for (a, &t) in g.range(s).zip(g.targets_of(s)) {
-            row.insert(
-                Key::Str(Text::from(&**g.name(t as usize))),
-                number(values[a], ints),
-            );
+        for (t, v) in g.row(s, values) {
+            row.insert(Key::Str(Text::from(g.name(t))), number(v, ints));
         }
         rows.insert(Key::Str(Text::from(&**name)), Value::map(row));
     }
@@ -288,7 +285,9 @@ pub fn places_from_value(v: &Value, g: &Graph) -> QResult<Vec<(f64, f64)>> {
         if x.abs() > 1e6 || y.abs() > 1e6 {
             return Err(QErr::new(format!("{what} is too far out ({x}, {y})")));
         }
-        out[s] = Some((x, y));
+        if let Some(slot) = out.get_mut(s) {
+            *slot = Some((x, y));
+        }
     }
     out.iter()
         .enumerate()
@@ -361,8 +360,10 @@ pub fn qtable_to_matrix(t: &QTable) -> Value {
     let rows = (0..g.len())
         .map(|s| {
             let mut row = vec![Value::Nil; g.len()];
-            for (a, &to) in g.range(s).zip(g.targets_of(s)) {
-                row[to as usize] = number(t.q[a], t.ints);
+            for (to, v) in g.row(s, &t.q) {
+                if let Some(cell) = row.get_mut(to) {
+                    *cell = number(v, t.ints);
+                }
             }
             Value::list(row)
         })
@@ -384,7 +385,7 @@ pub fn state_value(g: &Graph, s: usize, matrix: bool) -> Value {
     if matrix {
         Value::Int(s as i64)
     } else {
-        Value::Str(Text::from(&**g.name(s)))
+        Value::Str(Text::from(g.name(s)))
     }
 }
 

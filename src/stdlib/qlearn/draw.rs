@@ -17,21 +17,33 @@ const OTHER_TEXT: &str = "#7a7a7a";
 const GOAL_FILL: &str = "#e3f4e1";
 const GOAL_STROKE: &str = "#2e7d32";
 
-/// For each action: its normalized value and whether it is a best action.
-fn marks(t: &QTable) -> (Vec<i64>, Vec<bool>) {
+/// One action as drawn.
+struct Arrow {
+    from: usize,
+    to: usize,
+    /// Its value as a percentage of the largest.
+    pct: i64,
+    /// Whether it is a best action of its state (of a positive value).
+    best: bool,
+}
+
+/// Every action, state by state.
+fn arrows(t: &QTable) -> Vec<Arrow> {
     let n = t.normalized();
     let g = &t.graph;
-    let mut best = vec![false; g.actions()];
+    let mut out = Vec::with_capacity(g.actions());
     for s in 0..g.len() {
         let top = t.max_of(s);
-        if g.range(s).is_empty() || top <= 0.0 {
-            continue;
-        }
-        for a in g.range(s) {
-            best[a] = t.q[a] == top;
+        for ((to, v), (_, pct)) in g.row(s, &t.q).zip(g.row(s, &n.q)) {
+            out.push(Arrow {
+                from: s,
+                to,
+                pct: pct as i64,
+                best: top > 0.0 && v == top,
+            });
         }
     }
-    (n.q.iter().map(|&x| x as i64).collect(), best)
+    out
 }
 
 fn caption(t: &QTable) -> String {
@@ -71,7 +83,7 @@ fn dot_str(s: &str) -> String {
 /// The policy as a Graphviz digraph.
 pub fn to_dot(t: &QTable) -> String {
     let g = &t.graph;
-    let (pct, best) = marks(t);
+    let arrows = arrows(t);
     let mut out = String::new();
     out.push_str("digraph qlearn {\n");
     out.push_str("  // bold arrows: the best actions; labels: percent of the largest Q value\n");
@@ -97,16 +109,14 @@ pub fn to_dot(t: &QTable) -> String {
             let _ = writeln!(out, "  {};", dot_str(g.name(s)));
         }
     }
-    for s in 0..g.len() {
-        for (a, &to) in g.range(s).zip(g.targets_of(s)) {
-            let (from, to) = (dot_str(g.name(s)), dot_str(g.name(to as usize)));
-            let style = if best[a] {
-                format!("penwidth=3, color=\"{BEST}\", fontcolor=\"{BEST}\"")
-            } else {
-                format!("color=\"{OTHER}\", fontcolor=\"{OTHER_TEXT}\"")
-            };
-            let _ = writeln!(out, "  {from} -> {to} [label=\"{}\", {style}];", pct[a]);
-        }
+    for a in &arrows {
+        let (from, to) = (dot_str(g.name(a.from)), dot_str(g.name(a.to)));
+        let style = if a.best {
+            format!("penwidth=3, color=\"{BEST}\", fontcolor=\"{BEST}\"")
+        } else {
+            format!("color=\"{OTHER}\", fontcolor=\"{OTHER_TEXT}\"")
+        };
+        let _ = writeln!(out, "  {from} -> {to} [label=\"{}\", {style}];", a.pct);
     }
     out.push_str("}\n");
     out
@@ -202,7 +212,7 @@ pub const PLACE_STEP: f64 = 96.0;
 /// column `places[i].0`, row `places[i].1` (grid units, any numbers).
 pub fn to_svg(t: &QTable, places: Option<&[(f64, f64)]>) -> String {
     let g = &t.graph;
-    let (pct, best) = marks(t);
+    let arrows = arrows(t);
     let (mut pos, out_dir) = match places {
         Some(pl) => (
             pl.iter()
@@ -266,35 +276,35 @@ pub fn to_svg(t: &QTable, places: Option<&[(f64, f64)]>) -> String {
     // Other arrows first, best ones on top.
     for pass in [false, true] {
         let _ = writeln!(s, "  <g class=\"{}\">", if pass { "best" } else { "other" });
-        for st in 0..g.len() {
-            for (a, &to) in g.range(st).zip(g.targets_of(st)) {
-                if best[a] != pass {
-                    continue;
-                }
-                let (color, width, marker, text, weight) = if pass {
-                    (BEST, 3.0, "best", BEST, "bold")
-                } else {
-                    (OTHER, 1.3, "other", OTHER_TEXT, "normal")
-                };
-                let to = to as usize;
-                let (path, label) = if to == st {
-                    loop_path(pos[st], out_dir[st], radius(st))
-                } else {
-                    arc_path(pos[st], pos[to], radius(st), radius(to))
-                };
-                let _ = writeln!(
-                    s,
-                    "    <path d=\"{path}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"{width}\" marker-end=\"url(#arrow-{marker})\"><title>{} → {}: {}</title></path>",
-                    xml(g.name(st)),
-                    xml(g.name(to)),
-                    pct[a]
-                );
-                let _ = writeln!(
-                    s,
-                    "    <text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" font-weight=\"{weight}\" fill=\"{text}\" text-anchor=\"middle\" dy=\"0.35em\">{}</text>",
-                    label.x, label.y, pct[a]
-                );
-            }
+        for a in arrows.iter().filter(|a| a.best == pass) {
+            let (st, to, pct) = (a.from, a.to, a.pct);
+            // A place for every state (layout and places give one each).
+            let (Some(&from_at), Some(&dir), Some(&to_at)) = (pos.get(st), out_dir.get(st), pos.get(to))
+            else {
+                continue;
+            };
+            let (color, width, marker, text, weight) = if pass {
+                (BEST, 3.0, "best", BEST, "bold")
+            } else {
+                (OTHER, 1.3, "other", OTHER_TEXT, "normal")
+            };
+            let (path, label) = if to == st {
+                loop_path(from_at, dir, radius(st))
+            } else {
+                arc_path(from_at, to_at, radius(st), radius(to))
+            };
+            let _ = writeln!(
+                s,
+                "    <path d=\"{path}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"{width}\" marker-end=\"url(#arrow-{marker})\"><title>{} → {}: {}</title></path>",
+                xml(g.name(st)),
+                xml(g.name(to)),
+                pct
+            );
+            let _ = writeln!(
+                s,
+                "    <text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" font-weight=\"{weight}\" fill=\"{text}\" text-anchor=\"middle\" dy=\"0.35em\">{}</text>",
+                label.x, label.y, pct
+            );
         }
         s.push_str("  </g>\n");
     }

@@ -183,7 +183,7 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         return Err(Box::new(RtError::interrupted(span)));
     };
     let meta = Meta {
-        goal: Some(model.graph.name(goal).clone()),
+        goal: model.graph.states().get(goal).cloned(),
         alpha: Some(params.alpha),
         episodes: Some(params.episodes),
         seed: Some(it.seed),
@@ -220,8 +220,8 @@ fn best(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     wrap("best", span, || {
         let (t, matrix) = qtable_from_any(q)?;
         let s = goal_of(&t.graph, state, "state", matrix)?;
-        Ok(match t.best(s).and_then(|a| t.graph.targets().get(a)) {
-            Some(&target) => state_value(&t.graph, target as usize, matrix),
+        Ok(match t.best_next(s) {
+            Some(target) => state_value(&t.graph, target, matrix),
             None => Value::Nil,
         })
     })

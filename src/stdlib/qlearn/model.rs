@@ -76,6 +76,13 @@ impl Graph {
                 states.len()
             )));
         }
+        if actions.len() != states.len() {
+            return Err(QErr::new(format!(
+                "{} rows of actions for {} states",
+                actions.len(),
+                states.len()
+            )));
+        }
         let mut index = HashMap::with_capacity(states.len());
         for (i, s) in states.iter().enumerate() {
             if index.insert(s.clone(), i as u32).is_some() {
@@ -88,6 +95,9 @@ impl Graph {
         for row in actions.iter_mut() {
             row.sort_unstable();
             row.dedup();
+            if row.last().is_some_and(|&t| t as usize >= states.len()) {
+                return Err(QErr::new("an action leads to a state that is not listed"));
+            }
             targets.extend_from_slice(row);
             if targets.len() > u32::MAX as usize {
                 return Err(QErr::new("too many actions"));
@@ -114,20 +124,35 @@ impl Graph {
         &self.states
     }
 
-    pub fn name(&self, s: usize) -> &Rc<str> {
-        &self.states[s]
+    /// The name of state `s` (empty for a state the graph does not have).
+    pub fn name(&self, s: usize) -> &str {
+        self.states.get(s).map(|n| &**n).unwrap_or_default()
     }
 
-    /// The action indexes of state `s`.
+    /// The action indexes of state `s` (none for a state the graph does
+    /// not have).
     #[inline]
     pub fn range(&self, s: usize) -> std::ops::Range<usize> {
-        self.offsets[s] as usize..self.offsets[s + 1] as usize
+        match (self.offsets.get(s), self.offsets.get(s + 1)) {
+            (Some(&lo), Some(&hi)) => lo as usize..hi as usize,
+            _ => 0..0,
+        }
     }
 
     /// The states that `s` can move to.
     #[inline]
     pub fn targets_of(&self, s: usize) -> &[u32] {
-        &self.targets[self.range(s)]
+        self.targets.get(self.range(s)).unwrap_or_default()
+    }
+
+    /// The actions of `s` as (the state each leads to, its entry in
+    /// `values`, a per-action vector such as R's rewards or Q's values).
+    pub fn row<'a>(&'a self, s: usize, values: &'a [f64]) -> impl Iterator<Item = (usize, f64)> + 'a {
+        let values = values.get(self.range(s)).unwrap_or_default();
+        self.targets_of(s)
+            .iter()
+            .zip(values)
+            .map(|(&t, &v)| (t as usize, v))
     }
 
     pub fn offsets(&self) -> &[u32] {
@@ -145,9 +170,11 @@ impl Graph {
 
     /// The action of `s` that leads to `t`, if there is one.
     pub fn action(&self, s: usize, t: usize) -> Option<usize> {
-        let r = self.range(s);
-        let start = r.start;
-        self.targets[r].binary_search(&(t as u32)).ok().map(|i| start + i)
+        let start = self.range(s).start;
+        self.targets_of(s)
+            .binary_search(&(t as u32))
+            .ok()
+            .map(|i| start + i)
     }
 
     pub fn find(&self, name: &str) -> Option<usize> {
@@ -209,7 +236,7 @@ pub fn named_table(states: Vec<Rc<str>>, rows: NamedRows, what: &str) -> QResult
     }
     let mut actions: Vec<Vec<(u32, f64)>> = vec![Vec::new(); states.len()];
     for (s, cells) in rows {
-        let Some(&i) = index.get(&*s) else {
+        let Some(row) = index.get(&*s).and_then(|&i| actions.get_mut(i as usize)) else {
             return Err(unknown_state_in(&s, "state", what, &states));
         };
         for (t, x) in cells {
@@ -221,16 +248,14 @@ pub fn named_table(states: Vec<Rc<str>>, rows: NamedRows, what: &str) -> QResult
                     &states,
                 ));
             };
-            actions[i as usize].push((j, x));
+            row.push((j, x));
         }
     }
     for row in actions.iter_mut() {
         row.sort_by_key(|(t, _)| *t);
-        if let Some(w) = row.windows(2).find(|w| w[0].0 == w[1].0) {
-            return Err(QErr::new(format!(
-                "{what} lists an action into \"{}\" twice",
-                states[w[0].0 as usize]
-            )));
+        if let Some((t, _)) = row.iter().zip(row.iter().skip(1)).find(|(a, b)| a.0 == b.0) {
+            let name = states.get(t.0 as usize).map(|n| &**n).unwrap_or_default();
+            return Err(QErr::new(format!("{what} lists an action into \"{name}\" twice")));
         }
     }
     let targets = actions
@@ -304,11 +329,10 @@ impl Rewards {
                     .hint("give one row per state, in the order of the states"),
             );
         }
-        for (i, row) in rows.iter().enumerate() {
+        for (i, (row, state)) in rows.iter().zip(&states).enumerate() {
             if row.len() != n {
                 return Err(QErr::new(format!(
-                    "row {i} (state \"{}\") has {} entries for {n} states",
-                    states[i],
+                    "row {i} (state \"{state}\") has {} entries for {n} states",
                     row.len()
                 ))
                 .hint("the matrix must be square: one column per state"));
@@ -316,12 +340,23 @@ impl Rewards {
         }
         let actions = rows
             .iter()
-            .map(|row| (0..n as u32).filter(|&j| row[j as usize].is_some()).collect())
+            .map(|row| {
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, x)| x.is_some())
+                    .map(|(j, _)| j as u32)
+                    .collect()
+            })
             .collect();
         let graph = Graph::new(states, actions)?;
         let mut r = Vec::with_capacity(graph.actions());
         for (s, row) in rows.iter().enumerate() {
-            r.extend(graph.targets_of(s).iter().filter_map(|&t| row[t as usize]));
+            r.extend(
+                graph
+                    .targets_of(s)
+                    .iter()
+                    .filter_map(|&t| row.get(t as usize).copied().flatten()),
+            );
         }
         Ok(Rewards { graph, r })
     }
@@ -332,16 +367,21 @@ impl Rewards {
         let mut incoming: Vec<Vec<u32>> = vec![Vec::new(); g.len()];
         for s in 0..g.len() {
             for &t in g.targets_of(s) {
-                incoming[t as usize].push(s as u32);
+                if let Some(list) = incoming.get_mut(t as usize) {
+                    list.push(s as u32);
+                }
             }
         }
         let mut seen = vec![false; g.len()];
-        seen[goal] = true;
-        let mut todo = vec![goal as u32];
+        let mut todo = Vec::new();
+        if let Some(at_goal) = seen.get_mut(goal) {
+            *at_goal = true;
+            todo.push(goal as u32);
+        }
         while let Some(t) = todo.pop() {
-            for &s in &incoming[t as usize] {
-                if !seen[s as usize] {
-                    seen[s as usize] = true;
+            for &s in incoming.get(t as usize).map(Vec::as_slice).unwrap_or_default() {
+                if let Some(seen_s) = seen.get_mut(s as usize).filter(|x| !**x) {
+                    *seen_s = true;
                     todo.push(s);
                 }
             }
@@ -378,18 +418,26 @@ impl QTable {
     /// The best action of `s`: the largest value, the first in state order
     /// on a tie; `None` when `s` has no actions.
     pub fn best(&self, s: usize) -> Option<usize> {
-        let mut best: Option<usize> = None;
-        for a in self.graph.range(s) {
-            if best.is_none_or(|b| self.q[a] > self.q[b]) {
-                best = Some(a);
+        let actions = self.graph.range(s);
+        let start = actions.start;
+        let mut best: Option<(usize, f64)> = None;
+        for (i, &v) in self.q.get(actions)?.iter().enumerate() {
+            if best.is_none_or(|(_, b)| v > b) {
+                best = Some((start + i, v));
             }
         }
-        best
+        best.map(|(a, _)| a)
+    }
+
+    /// The state the best action of `s` leads to (see [`QTable::best`]).
+    pub fn best_next(&self, s: usize) -> Option<usize> {
+        let a = self.best(s)?;
+        self.graph.targets().get(a).map(|&t| t as usize)
     }
 
     /// The largest value of `s`'s actions (0 when it has none).
     pub fn max_of(&self, s: usize) -> f64 {
-        self.best(s).map_or(0.0, |a| self.q[a])
+        self.best(s).and_then(|a| self.q.get(a)).copied().unwrap_or(0.0)
     }
 
     /// The largest absolute value in the table.

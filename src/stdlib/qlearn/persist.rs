@@ -82,15 +82,15 @@ pub fn to_json(t: &QTable) -> QResult<String> {
     out.push_str("  \"q\": {");
     for s in 0..g.len() {
         out.push_str(if s == 0 { "\n    " } else { ",\n    " });
-        out.push_str(&json(&**g.name(s)));
+        out.push_str(&json(g.name(s)));
         out.push_str(": {");
-        for (i, (a, &to)) in g.range(s).zip(g.targets_of(s)).enumerate() {
+        for (i, (to, v)) in g.row(s, &t.q).enumerate() {
             if i > 0 {
                 out.push_str(", ");
             }
-            out.push_str(&json(&**g.name(to as usize)));
+            out.push_str(&json(g.name(to)));
             out.push_str(": ");
-            out.push_str(&number(t.q[a], t.ints));
+            out.push_str(&number(v, t.ints));
         }
         out.push('}');
     }

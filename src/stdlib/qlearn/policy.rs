@@ -10,8 +10,8 @@ fn trail(g: &Graph, states: &[usize]) -> String {
     if states.len() <= 12 {
         return states.iter().map(name).collect::<Vec<_>>().join(" -> ");
     }
-    let head: Vec<String> = states[..6].iter().map(name).collect();
-    let tail: Vec<String> = states[states.len() - 4..].iter().map(name).collect();
+    let head: Vec<String> = states.iter().take(6).map(name).collect();
+    let tail: Vec<String> = states.iter().skip(states.len() - 4).map(name).collect();
     format!(
         "{} -> ... ({} more) ... -> {}",
         head.join(" -> "),
@@ -37,8 +37,10 @@ pub fn path(t: &QTable, start: usize, goal: usize) -> QResult<Vec<usize>> {
         )
     };
     while s != goal {
-        seen[s] = true;
-        let Some(a) = t.best(s) else {
+        if let Some(here) = seen.get_mut(s) {
+            *here = true;
+        }
+        let Some(next) = t.best_next(s) else {
             let at = if s == start {
                 format!("\"{}\" has no way out", g.name(s))
             } else {
@@ -55,9 +57,8 @@ pub fn path(t: &QTable, start: usize, goal: usize) -> QResult<Vec<usize>> {
             ))
             .hint(hint()));
         };
-        let next = g.targets()[a] as usize;
         out.push(next);
-        if seen[next] {
+        if seen.get(next) == Some(&true) {
             return Err(QErr::new(format!(
                 "no path from \"{}\" to \"{}\": the policy goes round in a loop ({})",
                 g.name(start),
@@ -72,7 +73,7 @@ pub fn path(t: &QTable, start: usize, goal: usize) -> QResult<Vec<usize>> {
 }
 
 fn names(g: &Graph, list: &[u32]) -> String {
-    let v: Vec<&str> = list.iter().map(|&t| &**g.name(t as usize)).collect();
+    let v: Vec<&str> = list.iter().map(|&t| g.name(t as usize)).collect();
     format!("[{}]", v.join(", "))
 }
 

@@ -90,7 +90,11 @@ impl Params {
         }
         let reach = model.reaches(goal);
         let g = &model.graph;
-        if let Some(s) = (0..g.len()).find(|&s| !reach[s] && !g.range(s).is_empty()) {
+        let stuck = reach
+            .iter()
+            .enumerate()
+            .find(|&(s, &r)| !r && !g.range(s).is_empty());
+        if let Some((s, _)) = stuck {
             return Err(QErr::new(format!(
                 "the goal \"{}\" cannot be reached from \"{}\", so an episode could move forever",
                 g.name(goal),
@@ -157,13 +161,19 @@ fn run<const PAPER: bool>(
     // Each state's actions as one word: first action | count << 32; and,
     // for each action, the word of the state it leads to, so the walk
     // from action to action is one load.
-    let spans: Vec<u64> = g
-        .offsets()
-        .windows(2)
-        .map(|w| w[0] as u64 | ((w[1] - w[0]) as u64) << 32)
+    let offsets = g.offsets();
+    let spans: Vec<u64> = offsets
+        .iter()
+        .zip(offsets.iter().skip(1))
+        .map(|(&lo, &hi)| lo as u64 | ((hi - lo) as u64) << 32)
         .collect();
     let targets = g.targets();
-    let next: Vec<u64> = targets.iter().map(|&t| spans[t as usize]).collect();
+    // A target outside the graph (never: graphs are built from their own
+    // state names) would be a state without actions, where the walk ends.
+    let next: Vec<u64> = targets
+        .iter()
+        .map(|&t| spans.get(t as usize).copied().unwrap_or(0))
+        .collect();
     let r = &model.r;
     let mut q = vec![0.0f64; targets.len()];
     let mut best = vec![0.0f64; spans.len()];
@@ -173,34 +183,43 @@ fn run<const PAPER: bool>(
     let mut next_tick = TICK;
     for episode in 0..p.episodes {
         let mut s = below(rng, n) as usize;
-        let mut span = spans[s];
+        let mut span = spans.get(s).copied().unwrap_or(0);
         let mut steps = 0u64;
         loop {
             let (lo, k) = (span as u32 as usize, (span >> 32) as u32);
             if k == 0 {
                 break;
             }
+            let actions = lo..lo + k as usize;
             let a = if PAPER || unit(rng) < p.epsilon {
                 lo + below(rng, k) as usize
             } else {
-                greedy(&q[lo..lo + k as usize], rng) + lo
+                greedy(q.get(actions.clone()).unwrap_or_default(), rng) + lo
             };
-            let t = targets[a] as usize;
-            span = next[a];
-            let target = r[a] + step_reward + alpha * best[t];
-            let old = q[a];
+            // Every action of the graph has a target, a reward and a value
+            // (the vectors are built to its size): a miss ends the walk.
+            let (Some(&t), Some(&ra), Some(&nx)) = (targets.get(a), r.get(a), next.get(a)) else {
+                break;
+            };
+            let t = t as usize;
+            span = nx;
+            let target = ra + step_reward + alpha * best.get(t).copied().unwrap_or(0.0);
+            let Some(cell) = q.get_mut(a) else {
+                break;
+            };
+            let old = *cell;
             let new = if PAPER { target } else { old + lr * (target - old) };
-            q[a] = new;
+            *cell = new;
             // Branch-free in the common case; a value that went down from
             // the top (rare: negative rewards) needs the state rescanned.
-            let top = best[s];
-            if new < old && old == top {
-                best[s] = q[lo..lo + k as usize]
-                    .iter()
-                    .copied()
-                    .fold(f64::NEG_INFINITY, f64::max);
+            let Some(top) = best.get_mut(s) else {
+                break;
+            };
+            if new < old && old == *top {
+                let row = q.get(actions).unwrap_or_default();
+                *top = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             } else {
-                best[s] = top.max(new);
+                *top = top.max(new);
             }
             updates += 1;
             steps += 1;
