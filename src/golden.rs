@@ -257,7 +257,9 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let (sub, rest) = match args.first().map(String::as_str) {
-        Some(s @ ("run" | "check" | "compile" | "scenario")) => (s.to_string(), args[1..].to_vec()),
+        Some(s @ ("run" | "check" | "compile" | "scenario")) => {
+            (s.to_string(), args.iter().skip(1).cloned().collect())
+        }
         _ => ("run".to_string(), args),
     };
     let mut argv = vec!["rsx".to_string(), sub, path.display().to_string()];

@@ -138,7 +138,7 @@ fn lex_string(lex: &mut logos::Lexer<Raw>) -> Result<String, LexError> {
                         .find(['"', '\n', '\r'])
                         .map(|k| {
                             let at = j + k;
-                            if rest.as_bytes()[at] == b'"' {
+                            if rest.as_bytes().get(at) == Some(&b'"') {
                                 at + 1
                             } else {
                                 at
@@ -603,7 +603,7 @@ pub fn layout(tokens: Vec<(Token, Span)>) -> Vec<(Token, Span)> {
     let mut rest = tokens.into_iter();
     let mut ahead: [Option<(Token, Span)>; 2] = [rest.next(), rest.next()];
     fn peek(ahead: &[Option<(Token, Span)>; 2], k: usize) -> Option<&Token> {
-        ahead[k].as_ref().map(|(t, _)| t)
+        ahead.get(k)?.as_ref().map(|(t, _)| t)
     }
     let mut advance = |ahead: &mut [Option<(Token, Span)>; 2]| {
         let second = ahead[1].take();

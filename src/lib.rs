@@ -5,6 +5,15 @@
 //! Data flows one way: [`source`] → [`lexer`] → [`parser`] ([`ast`]) →
 //! [`resolve`] ([`ir`]) → [`interp`] → [`robot`] targets. [`diag`] renders
 //! every error; [`stdlib`] holds the builtins and modules.
+//!
+//! Outside tests the library may not `unwrap`, `expect` or index with `[]`:
+//! a script, a file or a peer reaches most of this code, and a wrong
+//! assumption there must become a diagnostic, never a panic.
+
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod ast;
 pub mod cli;

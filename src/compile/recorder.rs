@@ -69,8 +69,9 @@ impl Recording {
         match self.stack.last() {
             None => self.top.push(line),
             Some((_, Frame::Def(i))) => {
-                let i = *i;
-                self.defs[i].body.push(line);
+                if let Some(def) = self.defs.get_mut(*i) {
+                    def.body.push(line);
+                }
             }
             Some((_, Frame::Quiet)) => {}
         }

@@ -106,9 +106,10 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
 /// rsx cannot), with the keyword.
 fn keyword_macro_names(tokens: &[(Token, Span)]) -> Vec<(u32, &'static str)> {
     tokens
-        .windows(2)
-        .filter(|w| w[0].0 == Token::Macro)
-        .filter_map(|w| w[1].0.keyword_text().map(|k| (w[1].1.start, k)))
+        .iter()
+        .zip(tokens.iter().skip(1))
+        .filter(|(first, _)| first.0 == Token::Macro)
+        .filter_map(|(_, (name, at))| name.keyword_text().map(|k| (at.start, k)))
         // Names a Nexus reads as its own commands cannot be called there either.
         .filter(|(_, k)| {
             !["macro", "end", "wait", "pause"].contains(k)

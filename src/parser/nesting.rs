@@ -74,13 +74,14 @@ pub fn check(tokens: &[(Token, Span)]) -> Option<Diagnostic> {
     }];
     let mut depth: usize = 0;
     for (i, (tok, span)) in tokens.iter().enumerate() {
-        let prev = i.checked_sub(1).map(|j| &tokens[j].0);
+        let prev = i.checked_sub(1).and_then(|j| tokens.get(j)).map(|t| &t.0);
+        let before_prev = i.checked_sub(2).and_then(|j| tokens.get(j)).map(|t| &t.0);
         let as_name = is_name_here(prev, tokens.get(i + 1).map(|t| &t.0));
         // A keyword after `.` is a field name: it completes an operand too.
-        let field_name = i >= 2 && tokens[i - 2].0 == Token::Dot;
+        let field_name = before_prev == Some(&Token::Dot);
         let after_operand = prev.is_some_and(|p| completes_operand(p) || field_name);
         // A function's parameter list is not a call.
-        let params = prev == Some(&Token::Func) || (i >= 2 && tokens[i - 2].0 == Token::Func);
+        let params = prev == Some(&Token::Func) || before_prev == Some(&Token::Func);
         let suffix = after_operand && !params && matches!(tok, Token::Dot | Token::LParen | Token::LBracket);
         let prefix = *tok == Token::Not || (*tok == Token::Minus && !after_operand);
         // Anything else after a complete operand ends it: its prefix and

@@ -75,7 +75,9 @@ pub fn fold_key(s: &str) -> String {
 
 /// ASCII-case-insensitive prefix test (all Nexus keywords are ASCII).
 pub fn starts_with_ci(s: &str, prefix: &str) -> bool {
-    s.len() >= prefix.len() && s.as_bytes()[..prefix.len()].eq_ignore_ascii_case(prefix.as_bytes())
+    s.as_bytes()
+        .get(..prefix.len())
+        .is_some_and(|head| head.eq_ignore_ascii_case(prefix.as_bytes()))
 }
 
 /// `CommonUtil.parseInt`: an optional `+` or `-`, then ASCII digits only.

@@ -378,12 +378,17 @@ pub fn check_kinds(pod: &Pod, text: &str, cmd: &Command, offs: &ArgOffs) -> Resu
             Servos::List(v) => v.clone(),
         };
         for (k, n) in ids.iter().enumerate() {
-            let jump_only = usize::try_from(*n - 1)
-                .ok()
+            let jump_only = n
+                .checked_sub(1)
+                .and_then(|i| usize::try_from(i).ok())
                 .and_then(|i| pod.servos.get(i))
                 .is_some_and(|s| s.config.kind == ServoKind::Jump);
             if jump_only {
-                let item = offs[g].0.get(k).or(offs[g].0.first()).copied().unwrap_or(0);
+                let item = offs
+                    .get(g)
+                    .and_then(|o| o.0.get(k).or(o.0.first()))
+                    .copied()
+                    .unwrap_or(0);
                 return Err(token_at(text, item, codes::WRONG_SERVO_TYPE));
             }
         }

@@ -99,7 +99,7 @@ impl Gather {
         // Strings and comments end with their line, so lines lex alone.
         let tokens = crate::lexer::lex(line, FileId(0)).0;
         for (i, (tok, _)) in tokens.iter().enumerate() {
-            let prev = i.checked_sub(1).map(|j| &tokens[j].0);
+            let prev = i.checked_sub(1).and_then(|j| tokens.get(j)).map(|t| &t.0);
             let as_name = crate::lexer::is_name_here(prev, tokens.get(i + 1).map(|t| &t.0));
             if tok.opens_block() && !as_name {
                 self.blocks += 1;

@@ -41,15 +41,12 @@ pub fn servo_table(pod: &Pod) -> String {
         );
         rows.push(row);
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|c| {
-            rows.iter()
-                .map(|r| r[c].len())
-                .chain(std::iter::once(header[c].len()))
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
+    let mut widths: Vec<usize> = header.iter().map(String::len).collect();
+    for row in &rows {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.len());
+        }
+    }
     let mut out = String::new();
     for row in std::iter::once(&header).chain(rows.iter()) {
         let cells: Vec<String> = row

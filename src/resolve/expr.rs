@@ -150,7 +150,7 @@ impl Resolver {
         };
         let n = &self.spelled(n, obj.span);
         let member = self.spelled(&field.name, field.span);
-        let module = &self.modules[id as usize];
+        let module = self.modules.get(id as usize)?;
         match module.exports.get(&field.name).cloned() {
             Some(b) => Some(self.binding_value(&field.name, b, field.span)),
             None => {

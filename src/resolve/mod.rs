@@ -437,8 +437,9 @@ impl Resolver {
         slot
     }
 
+    // Never empty: a file frame is pushed for the whole of every resolve call.
+    #[allow(clippy::indexing_slicing)]
     fn ns(&mut self) -> &mut FileFrame {
-        // A file frame is pushed for the whole of every resolve call.
         let last = self.files.len().saturating_sub(1);
         &mut self.files[last]
     }
@@ -467,6 +468,8 @@ impl Resolver {
         self.diags.push(d);
     }
 
+    // Never empty: the main function context is pushed before anything resolves.
+    #[allow(clippy::indexing_slicing)]
     fn ctx(&mut self) -> &mut FnCtx {
         let last = self.fns.len().saturating_sub(1);
         &mut self.fns[last]
@@ -611,7 +614,8 @@ impl Resolver {
     /// Finds a variable in function context `k` or the ones enclosing it,
     /// adding upvalues on the way.
     fn find_var(&mut self, k: usize, name: &str) -> Option<(Place, bool)> {
-        if let Some(l) = self.fns[k].lookup(name) {
+        let f = self.fns.get(k)?;
+        if let Some(l) = f.lookup(name) {
             let place = if l.boxed {
                 Place::Cell(l.slot)
             } else {
@@ -619,8 +623,8 @@ impl Resolver {
             };
             return Some((place, l.constant));
         }
-        if let Some(i) = self.fns[k].upvals.iter().position(|(n, _, _)| n == name) {
-            return Some((Place::Upval(i as u32), self.fns[k].upvals[i].2));
+        if let Some((i, (_, _, constant))) = f.upvals.iter().enumerate().find(|(_, (n, _, _))| n == name) {
+            return Some((Place::Upval(i as u32), *constant));
         }
         if k == 0 {
             return None;
@@ -633,7 +637,7 @@ impl Resolver {
             // is boxed), and globals are never found here.
             Place::Local(_) | Place::Global(_) => return None,
         };
-        let upvals = &mut self.fns[k].upvals;
+        let upvals = &mut self.fns.get_mut(k)?.upvals;
         upvals.push((name.to_string(), capture, constant));
         Some((Place::Upval((upvals.len() - 1) as u32), constant))
     }
@@ -889,11 +893,11 @@ impl Resolver {
                     self.ns().broken_import = true;
                     return None;
                 };
-                let exports: Vec<(String, Binding)> = self.modules[id as usize]
-                    .exports
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.clone()))
-                    .collect();
+                let exports: Vec<(String, Binding)> = self
+                    .modules
+                    .get(id as usize)
+                    .map(|m| m.exports.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+                    .unwrap_or_default();
                 for (name, b) in exports {
                     if self.ns().defined.contains(&name) {
                         let here = self.ns().ns.names.get(&name).and_then(binding_span);

@@ -460,7 +460,7 @@ impl Resolver {
         }
         if let Some(at) = self.loading.iter().position(|(k, _)| *k == key) {
             // The files from the one imported again to this one, then it.
-            let mut chain: Vec<&str> = self.loading[at..].iter().map(|(_, n)| n.as_str()).collect();
+            let mut chain: Vec<&str> = self.loading.iter().skip(at).map(|(_, n)| n.as_str()).collect();
             let again = match &source {
                 ModuleSource::Std(def) => def.name,
                 ModuleSource::File(_, written) => written.as_str(),

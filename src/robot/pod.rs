@@ -415,8 +415,11 @@ impl Pod {
                 let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
                 let at = ArgRef::Value { group: 0 };
                 let mut next = self.servos.clone();
+                // `servo_indexes` gives only servos the pod has.
                 for &i in &idx {
-                    set_prop(&mut next[i], *prop, *value, i + 1).map_err(|m| err(at, m))?;
+                    if let Some(s) = next.get_mut(i) {
+                        set_prop(s, *prop, *value, i + 1).map_err(|m| err(at, m))?;
+                    }
                 }
                 self.servos = next;
                 Ok(0)
@@ -424,7 +427,9 @@ impl Pod {
             Command::Invert { servos, on } => {
                 let idx = self.servo_indexes(servos, 0, &mut Vec::new())?;
                 for i in idx {
-                    self.servos[i].invert = *on;
+                    if let Some(s) = self.servos.get_mut(i) {
+                        s.invert = *on;
+                    }
                 }
                 Ok(0)
             }
@@ -442,7 +447,9 @@ impl Pod {
                     ));
                 }
                 for i in idx {
-                    self.servos[i].power = p;
+                    if let Some(s) = self.servos.get_mut(i) {
+                        s.power = p;
+                    }
                 }
                 Ok(0)
             }
@@ -450,7 +457,9 @@ impl Pod {
                 let count = self.digouts.len();
                 let idx = self.indexes(list, 0, count, &mut Vec::new(), "digout")?;
                 for i in idx {
-                    self.digouts[i] = *on;
+                    if let Some(d) = self.digouts.get_mut(i) {
+                        *d = *on;
+                    }
                 }
                 Ok(0)
             }
@@ -507,8 +516,7 @@ impl Pod {
         for (g, group) in groups.iter().enumerate() {
             let idx = self.servo_indexes(&group.servos, g, &mut seen)?;
             let at = ArgRef::Value { group: g };
-            for i in idx {
-                let s = &self.servos[i];
+            for (i, s) in idx.iter().filter_map(|&i| Some((i, self.servos.get(i)?))) {
                 let n = i + 1;
                 if !jump && s.config.kind == ServoKind::Jump {
                     return Err(RobotError {
@@ -572,8 +580,7 @@ impl Pod {
         let jump_speed = self.config.jump_speed.max(1) as f64;
         let mut seconds: f64 = 0.0;
         let mut profile = Profile::Jump(jump_speed);
-        for &(i, target) in targets {
-            let s = &self.servos[i];
+        for (s, &(_, target)) in targets.iter().filter_map(|t| Some((self.servos.get(t.0)?, t))) {
             let d = target - s.pos;
             let t = if jump {
                 d.unsigned_abs() as f64 / jump_speed
@@ -599,8 +606,8 @@ impl Pod {
         }
         let moving: Vec<(usize, i64, i64)> = targets
             .iter()
-            .filter(|&&(i, target)| self.servos[i].pos != target)
-            .map(|&(i, target)| (i, self.servos[i].pos, target))
+            .filter_map(|&(i, target)| Some((i, self.servos.get(i)?.pos, target)))
+            .filter(|&(_, pos, target)| pos != target)
             .collect();
         if !moving.is_empty() && seconds > 0.0 {
             self.motion = Some(Motion {
@@ -610,7 +617,9 @@ impl Pod {
             });
         }
         for &(i, target) in targets {
-            self.servos[i].pos = target;
+            if let Some(s) = self.servos.get_mut(i) {
+                s.pos = target;
+            }
         }
         Ok(ms as u64)
     }

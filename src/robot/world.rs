@@ -258,8 +258,9 @@ pub fn bearing(x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {
 }
 
 pub fn compass(bearing: f64) -> &'static str {
-    let i = ((bearing.rem_euclid(360.0) + 22.5) / 45.0).floor() as usize % 8;
-    COMPASS[i]
+    let i = ((bearing.rem_euclid(360.0) + 22.5) / 45.0).floor() as usize % COMPASS.len();
+    // `i` is below the length; north is the fallback the lint asks for.
+    COMPASS.get(i).copied().unwrap_or("N")
 }
 
 fn segment_distance(a: (f64, f64), b: (f64, f64), p: (f64, f64)) -> f64 {
@@ -304,8 +305,9 @@ pub fn parse_world(text: &str) -> Result<World, String> {
         }
     }
     for (i, l) in w.landmarks.iter().enumerate() {
-        if w.landmarks[..i]
+        if w.landmarks
             .iter()
+            .take(i)
             .any(|m| m.name.eq_ignore_ascii_case(&l.name))
         {
             return Err(format!("landmark `{}` is named twice", l.name));

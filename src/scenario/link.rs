@@ -115,8 +115,9 @@ impl Write for LineSink {
     fn write(&mut self, data: &[u8]) -> io::Result<usize> {
         self.buf.extend_from_slice(data);
         while let Some(i) = self.buf.iter().position(|&b| b == b'\n') {
-            let line: Vec<u8> = self.buf.drain(..=i).collect();
-            let text = String::from_utf8_lossy(&line[..line.len() - 1]).into_owned();
+            let mut line: Vec<u8> = self.buf.drain(..=i).collect();
+            line.pop();
+            let text = String::from_utf8_lossy(&line).into_owned();
             self.sched.line(self.id, text, self.trace);
         }
         if self.buf.len() > crate::sink::CAPTURE_LIMIT {

@@ -124,7 +124,7 @@ pub fn load(path: &Path) -> Result<ScenarioFile, String> {
         }
     }
     for (i, r) in s.robots.iter().enumerate() {
-        if s.robots[..i].iter().any(|o| o.name == r.name) {
+        if s.robots.iter().take(i).any(|o| o.name == r.name) {
             return Err(format!("{}: two robots are named {}", path.display(), r.name));
         }
     }

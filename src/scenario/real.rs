@@ -104,8 +104,9 @@ impl Write for LogLines {
     fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
         self.buf.extend_from_slice(data);
         while let Some(i) = self.buf.iter().position(|&b| b == b'\n') {
-            let line: Vec<u8> = self.buf.drain(..=i).collect();
-            self.line(&line[..line.len() - 1]);
+            let mut line: Vec<u8> = self.buf.drain(..=i).collect();
+            line.pop();
+            self.line(&line);
         }
         if self.buf.len() > crate::sink::CAPTURE_LIMIT {
             return Err(std::io::Error::other("a line of output is too long"));

@@ -156,6 +156,8 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
     let lane_y = |i: usize| TOP + i as f64 * LANE;
     let height = TOP + names.len() as f64 * LANE + 62.0;
     let index = |name: &str| names.iter().position(|n| n == name);
+    // Robot numbers in the events are positions in `names`.
+    let name_of = |i: usize| names.get(i).map_or("", String::as_str);
 
     // Tasks from their start and end messages.
     let mut tasks: Vec<Task> = Vec::new();
@@ -251,7 +253,7 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
                 r##"<rect x="{:.1}" y="{y:.1}" width="{:.1}" height="12" fill="url(#hatch)" stroke="#aaa"><title>{} waits {} ms</title></rect>"##,
                 x(*from),
                 (x(*until) - x(*from)).max(1.0),
-                esc(&names[*robot]),
+                esc(name_of(*robot)),
                 until - from
             );
         }
@@ -310,7 +312,7 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
                     r#"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x0:.1}" y2="{y1:.1}" stroke="{color}" stroke-width="1.2" marker-end="url(#arrow)" opacity="{}"><title>{} → {}: {} at {} ms</title></line>"#,
                     if msg.to.is_some() { "0.9" } else { "0.55" },
                     esc(&msg.from),
-                    esc(&names[target]),
+                    esc(name_of(target)),
                     esc(&msg.kind),
                     time
                 );
@@ -364,7 +366,7 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
             let _ = writeln!(
                 s,
                 r#"<circle cx="{cx:.1}" cy="{cy:.1}" r="5" fill="{color}"><title>{} {what} at {:.3} s</title></circle>"#,
-                esc(&names[*robot]),
+                esc(name_of(*robot)),
                 *time as f64 / 1000.0
             );
         }

@@ -17,6 +17,9 @@
 //! outside it (robot, output, random streams, arguments, module state) is
 //! the [`Host`] the caller lends to each run.
 
+// register and constant indices are proven in bounds by verify.rs, which runs on every lowered function
+#![allow(clippy::indexing_slicing)]
+
 mod call;
 pub mod code;
 mod fast;
