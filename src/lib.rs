@@ -29,6 +29,15 @@
 //! 11. the commands: [`run`], [`compile`], [`repl`]; then [`scenario`]
 //!     (its real-time robots are runs), [`golden`] (`rsx test`), and
 //!     [`cli`] on top.
+//!
+//! Outside tests the library may not `unwrap`, `expect` or index with `[]`:
+//! a script, a file or a peer reaches most of this code, and a wrong
+//! assumption there must become a diagnostic, never a panic.
+
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)
+)]
 
 pub mod ast;
 pub mod cli;

@@ -61,7 +61,9 @@ fn split_args(s: &str) -> Vec<String> {
 /// starts with `check`, `compile` or `scenario`).
 pub fn header_command(path: &Path, args: &[String]) -> Result<Command, String> {
     let (sub, rest) = match args.first().map(String::as_str) {
-        Some(s @ ("run" | "check" | "compile" | "scenario")) => (s.to_string(), &args[1..]),
+        Some(s @ ("run" | "check" | "compile" | "scenario")) => {
+            (s.to_string(), args.get(1..).unwrap_or_default())
+        }
         _ => ("run".to_string(), args),
     };
     let mut argv = vec!["rsx".to_string(), sub, path.display().to_string()];

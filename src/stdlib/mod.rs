@@ -19,6 +19,8 @@ pub(crate) mod core;
 pub mod json;
 pub mod msg;
 pub mod qlearn;
+#[cfg(test)]
+mod too_few;
 mod world;
 
 use crate::value::NativeDef;
