@@ -349,7 +349,7 @@ pub(super) fn run(
                         (Value::List(l), Value::Int(i)) if *i >= 0 => {
                             let mut l = l.borrow_mut();
                             match l.get_mut(*i as usize) {
-                                Some(slot) => *slot = v,
+                                Some(slot) => Value::put(slot, v),
                                 None => slow!(),
                             }
                         }

@@ -80,10 +80,13 @@ impl Builder {
             }
             Stmt::If(arms, otherwise) => {
                 let mut ends = Vec::new();
-                for (cond, body) in arms {
+                for (i, (cond, body)) in arms.iter().enumerate() {
                     let skip = self.jump_unless(cond, t)?;
                     self.block(body, t)?;
-                    ends.push(self.emit(Op::Jump { off: 0 }));
+                    // The last arm with nothing after it falls through.
+                    if i + 1 < arms.len() || !otherwise.is_empty() {
+                        ends.push(self.emit(Op::Jump { off: 0 }));
+                    }
                     self.patch_here(skip)?;
                 }
                 self.block(otherwise, t)?;
