@@ -345,13 +345,16 @@ impl Session {
         host.set_interrupt(self.interrupt.clone());
         host.trace = old_host.trace;
         host.budget = std::mem::take(&mut old_host.budget);
+        host.args = std::mem::take(&mut old_host.args);
+        host.files.dir = old_host.files.dir.take();
         host.ext.insert(
             old_host
                 .ext
                 .remove::<crate::stdlib::msg::MsgState>()
                 .unwrap_or_default(),
         );
-        let interp = Interp::new(host);
+        let mut interp = Interp::new(host);
+        interp.vm.set_max_depth(old.vm.max_depth());
         let mut session = Session {
             resolver: crate::driver::loader::resolver(),
             interp,

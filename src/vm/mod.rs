@@ -141,6 +141,11 @@ impl Vm {
     }
 
     /// Sets the limit of nested calls.
+    /// The limit of nested calls ([`Vm::set_max_depth`]).
+    pub fn max_depth(&self) -> usize {
+        self.max_depth
+    }
+
     pub fn set_max_depth(&mut self, depth: usize) {
         self.max_depth = depth.max(1);
     }

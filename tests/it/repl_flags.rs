@@ -92,3 +92,27 @@ fn the_repl_joins_the_hub_with_its_name_token_reports_and_arguments() {
     let log = log.lock().expect("the log").clone();
     assert!(log.iter().any(|l| l.contains("hub: A1 joined")), "{log:?}");
 }
+
+#[test]
+fn reset_keeps_the_sessions_arguments_and_call_depth_limit() {
+    let mut repl = rsx()
+        .args(["repl", "--max-depth", "50", "--", "gamma"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the REPL starts");
+    let input = "func f(n); if n == 0 then return 0 end; return f(n - 1); end\n:reset\nfunc g(n); if n == 0 then return 0 end; return g(n - 1); end\nprint(g(40))\nprint(g(60))\nprint(args())\n";
+    repl.stdin
+        .take()
+        .expect("the REPL's input")
+        .write_all(input.as_bytes())
+        .expect("input is written");
+    let (code, out, err) = finish(repl, Duration::from_secs(60));
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(
+        out, "reset: every definition is forgotten; the robot is at initpos\n0\n[\"gamma\"]\n",
+        "{err}"
+    );
+    assert!(err.contains("more than 50"), "{err}");
+}
