@@ -85,3 +85,25 @@ for kind, pattern in [(0, "tests/golden/**/pod*.toml"), (1, "examples/arena.toml
             continue
         rel = os.path.relpath(p, REPO).replace("/", "_")
         write(d, f"{kind}_{rel}", bytes([kind]) + open(p, "rb").read())
+
+# MQTT payloads: the first byte picks message (0), presence (1), roster (2),
+# heartbeat (3), as the broker would deliver them.
+d = fresh("mqtt")
+mqtt = [
+    (0, {"from": "A1", "to": "A2", "kind": "go", "data": {"n": 1, "l": [1.5, "x", None, True]}, "time": 1200, "id": "0123456789abcdef-0"}),
+    (0, {"from": "A1", "kind": "position", "data": {"x": 0.25, "y": -3, "robot": "A1"}, "time": 0, "id": "s-7"}),
+    (0, {"from": "A2", "kind": "task_start", "data": {"id": 3, "type": "mix", "robot": "B"}, "time": 5}),
+    (0, {"from": "B", "kind": "task_complete", "data": {"id": 3, "robot": "B"}}),
+    (0, {"from": "A1", "kind": "big", "data": 18446744073709551615, "time": -9223372036854775808, "id": None}),
+    (1, {"robot": "R", "online": True, "session": "0123456789abcdef", "tasks": {"mix": ["1:2:3"], "any": None}}),
+    (1, {"robot": "R", "online": False, "session": "0123456789abcdef", "tasks": {}, "reason": "connection lost"}),
+    (1, {"robot": "R", "online": False}),
+    (2, {"robots": ["A1", "A2", "B"], "hold_ms": 30000}),
+    (2, {"robots": []}),
+    (3, {"robot": "R", "session": "0123456789abcdef"}),
+]
+for i, (kind, m) in enumerate(mqtt):
+    write(d, f"{i:02}_{kind}", bytes([kind]) + json.dumps(m).encode())
+write(d, "presence_cleared", bytes([1]))
+write(d, "message_not_a_map", bytes([0]) + b"[1, 2, 3]")
+write(d, "message_truncated", bytes([0]) + json.dumps(mqtt[0][1]).encode()[:30])

@@ -24,7 +24,8 @@
 //! restart loses no QoS 1 message, and the link reconnects by itself with
 //! a growing delay.
 //!
-//! Uses `net::inbox`, `net::link`, `net::url`, `net::wire`; rumqttc.
+//! Uses `net::inbox`, `net::link`, `net::mqtt_payload` (the payloads), `net::url`,
+//! `net::wire`; rumqttc.
 
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -35,11 +36,14 @@ use rumqttc::{
     AsyncClient, ConnectReturnCode, ConnectionError, Event, EventLoop, LastWill, MqttOptions, Outgoing,
     Packet, QoS, SubscribeFilter, TlsConfiguration, Transport,
 };
-use serde::{Deserialize, Serialize};
 
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::inbox::{self, Inbox, Incoming};
 use crate::net::link::{Link, Tasks};
+use crate::net::mqtt_payload::{
+    beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
+};
+pub use crate::net::mqtt_payload::{decode_message, Presence, Roster};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::url::MqttUrl;
 use crate::net::wire::{Message, MAX_FRAME};
@@ -83,47 +87,6 @@ impl Topics {
     fn sync(&self, session: &str) -> String {
         format!("{}/sync/{session}", self.prefix)
     }
-}
-
-/// A retained presence record.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct Presence {
-    pub robot: String,
-    pub online: bool,
-    #[serde(default)]
-    pub session: String,
-    #[serde(default)]
-    pub tasks: Tasks,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub reason: Option<String>,
-}
-
-/// The retained roster.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct Roster {
-    pub robots: Vec<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hold_ms: Option<u64>,
-}
-
-#[derive(Serialize)]
-struct Outgoing_<'a> {
-    #[serde(flatten)]
-    msg: &'a Message,
-    id: &'a str,
-}
-
-#[derive(Deserialize)]
-struct IdOnly {
-    #[serde(default)]
-    id: Option<String>,
-}
-
-/// Decodes a message payload: the message and its id, if any.
-pub fn decode_message(payload: &[u8]) -> Option<(Message, Option<String>)> {
-    let msg: Message = serde_json::from_slice(payload).ok()?;
-    let id = serde_json::from_slice::<IdOnly>(payload).ok().and_then(|i| i.id);
-    Some((msg, id))
 }
 
 /// The QoS a message travels with: position reports are periodic and the
@@ -217,7 +180,7 @@ impl Shared {
     }
 
     fn presence_payload(&self, online: bool, reason: Option<&str>) -> Vec<u8> {
-        serde_json::to_vec(&Presence {
+        encode_presence(&Presence {
             robot: self.name.clone(),
             online,
             session: self.session.clone(),
@@ -228,7 +191,6 @@ impl Shared {
             },
             reason: reason.map(str::to_string),
         })
-        .unwrap_or_default()
     }
 
     fn hold_time(&self) -> Duration {
@@ -548,7 +510,7 @@ impl MqttLink {
                 t.roster(),
                 QoS::AtLeastOnce,
                 true,
-                serde_json::to_vec(&roster).unwrap_or_default(),
+                encode_roster(&roster),
             )?;
         }
         publish(
@@ -630,12 +592,11 @@ async fn ticker(shared: Arc<Shared>, client: AsyncClient) {
             return;
         }
         if shared.up.load(Ordering::SeqCst) {
-            let beat = serde_json::json!({"robot": shared.name, "session": shared.session});
             let _ = client.try_publish(
                 shared.topics.beat(&shared.name),
                 QoS::AtMostOnce,
                 false,
-                beat.to_string(),
+                encode_beat(&shared.name, &shared.session),
             );
         }
         expire_held(&shared);
@@ -735,16 +696,8 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
         }
         shared.inbox.push(msg, payload.len());
     } else if let Some(robot) = rest.strip_prefix("presence/") {
-        let record: Presence = if payload.is_empty() {
-            Presence {
-                robot: robot.to_string(),
-                ..Presence::default()
-            }
-        } else {
-            match serde_json::from_slice(payload) {
-                Ok(p) => p,
-                Err(_) => return,
-            }
+        let Some(record) = decode_presence(robot, payload) else {
+            return;
         };
         let mut dir = lock(&shared.presence);
         if !record.online {
@@ -765,14 +718,11 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
             flush_held(shared, client, robot);
         }
     } else if rest == "roster" {
-        if let Ok(r) = serde_json::from_slice::<Roster>(payload) {
+        if let Some(r) = decode_roster(payload) {
             *lock(&shared.roster) = r;
         }
     } else if rest.strip_prefix("beat/") == Some(shared.name.as_str()) {
-        let other = serde_json::from_slice::<serde_json::Value>(payload)
-            .ok()
-            .and_then(|v| v.get("session").and_then(|s| s.as_str()).map(str::to_string))
-            .is_some_and(|s| s != shared.session);
+        let other = beat_session(payload).is_some_and(|s| s != shared.session);
         if other {
             lock(&shared.hs).other_beat = true;
             shared.hs_changed.notify_all();
@@ -812,8 +762,7 @@ impl Link for MqttLink {
         }
         msg.from = sh.name.clone();
         let id = format!("{}-{}", sh.session, sh.seq.fetch_add(1, Ordering::Relaxed));
-        let payload = serde_json::to_vec(&Outgoing_ { msg: &msg, id: &id })
-            .map_err(|e| format!("cannot encode a message: {e}"))?;
+        let payload = encode_message(&msg, &id)?;
         if payload.len() > MAX_FRAME {
             return Err(format!(
                 "the message is {} bytes; the limit is {MAX_FRAME} bytes",
@@ -1080,8 +1029,8 @@ fn observe(
         return;
     };
     if let Some(robot) = rest.strip_prefix("presence/") {
-        match serde_json::from_slice::<Presence>(payload) {
-            Ok(p) if p.online => {
+        match decode_presence(robot, payload) {
+            Some(p) if p.online => {
                 online.insert(robot.to_string());
             }
             _ => {

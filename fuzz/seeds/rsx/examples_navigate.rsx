@@ -61,7 +61,9 @@ let total = 0
 for i = 1 to len(path) - 1 do
   total = total + world.travel_time(path[i - 1], path[i])
 end
-print("estimated walking time:", total, "ms")
+# world.travel_time is the straight leg at the arena's speed: it leaves out
+# the turns, and the robot turns only clockwise, 15 degrees a turn.
+print("straight-line walking time (turns not counted):", total, "ms")
 
 for i = 1 to len(path) - 1 do
   world.goto(path[i])

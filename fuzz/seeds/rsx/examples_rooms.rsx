@@ -4,9 +4,11 @@
 # into F is worth 100, any other door 0. After training, the learned map
 # is saved where the other robots can load it, and drawn.
 #
-#   cargo run --release -- run examples/rooms.rsx
+#   rsx run examples/rooms.rsx            # writes into the current directory
+#   rsx run examples/rooms.rsx -- out     # writes into out/
 #
-# writes rooms.qmap.json and rooms.svg in the current directory.
+# writes rooms.qmap.json (the shared map) and rooms.svg (the policy drawing)
+# into the directory given as its argument, or the current directory.
 
 import qlearn
 
@@ -47,9 +49,11 @@ print()
 
 # The learned map is shared: save it (atomically) for the other robots,
 # then load it back as they would, checked against the same rooms.
-qlearn.save(Q, "rooms.qmap.json")
-qlearn.to_svg(Q, "rooms.svg")
-let shared = qlearn.load("rooms.qmap.json", R)
+let dir = ""
+if len(args()) > 0 then dir = args()[0] + "/" end
+qlearn.save(Q, dir + "rooms.qmap.json")
+qlearn.to_svg(Q, dir + "rooms.svg")
+let shared = qlearn.load(dir + "rooms.qmap.json", R)
 assert(shared == Q, "the shared map differs from the learned one")
-print("Saved the shared map to rooms.qmap.json and the policy drawing to rooms.svg")
+print("Saved the shared map to " + dir + "rooms.qmap.json and the policy drawing to " + dir + "rooms.svg")
 print("Route from C on the shared map:", qlearn.route(shared, "C", GOAL))

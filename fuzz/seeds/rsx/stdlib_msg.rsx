@@ -1,6 +1,6 @@
-# msg — messages between robots through the hub (`rsx hub`, or the hub a
-# scenario runs). A robot connects with `winsock(addr)` (or `--hub ADDR`;
-# its name is `--robot NAME`). A message is a map
+# msg — messages between robots through the hub (`rsx hub`, the hub a
+# scenario runs, or an MQTT broker: `mqtt://HOST/PREFIX`). A robot connects
+# with `winsock(addr)` (or `--hub ADDR`; its name is `--robot NAME`). A message is a map
 #   {from: "A2", to: "A1" or nil, kind: "tick", data: ..., time: ms}
 # where `time` is the sender's robot time.
 #
@@ -23,7 +23,14 @@
 #   position(landmark)        broadcast a position report (with x, y for a mobile
 #                             robot, servo positions for an arm)
 #   name()                    this robot's name
-#   connected()               whether the hub connection is up
+#   connected()               whether the hub connection is up (a lost
+#                             connection comes back by itself)
+#   last_error()              why winsock() failed, or the last thing that went
+#                             wrong on the connection (lost, not delivered); nil
+#
+# send() to a robot that is neither connected nor expected by the hub (a
+# scenario's robots, `rsx hub --robots`, `?robots=` of a broker) is an error;
+# a message to an expected robot waits for it (30 s by default).
 #
 # Messages that arrive while a robot waits for another stay queued for the
 # next recv/expect; a `halt` from any robot stops this one at once.

@@ -37,6 +37,14 @@
 #   matrix must be square, one row and one column per state. (To give a
 #   real reward of -1, use rooms() or edit R.r.)
 
+# The paper's matrix form. R may also be the matrix itself, a list of
+#   rows with -1 (or nil) where there is no door, its states numbered from
+#   0: train(R, 5, 0.8, 1000) then returns Q as a matrix too (nil where
+#   there is no door), and normalize, path, best, route, table, save,
+#   to_dot and to_svg take it as it is, so the paper's example reads as
+#   printed: N = normalize(Q); N[3][1] is 80. (A matrix Q holds only the
+#   values: how it was learned is not kept with it.)
+
 # qlearn.train(R, goal, alpha, episodes) -> Q
 # qlearn.train(R, goal, {alpha: .., episodes: .., learning_rate: ..,
 #                        epsilon: .., max_steps: .., step_reward: ..}) -> Q
@@ -55,7 +63,8 @@
 #     step_reward    added to the reward of every move, e.g. -1     (0)
 #   Without max_steps, training refuses a model where some state with
 #   actions cannot reach the goal (it could move forever), and epsilon 0.
-#   Random choices come from a ChaCha8 generator seeded with --seed: the
+#   Random choices come from a ChaCha8 generator seeded with --seed (drawn
+#   with rand's random_range and random): the
 #   n-th call of train in a program uses stream n, so a program trains the
 #   same tables on every run and every platform. On a terminal, a training
 #   that runs longer than about a second shows a progress bar on stderr.
@@ -106,8 +115,13 @@
 # qlearn.table(M) -> string
 #   R or Q as a text table with the state names along both sides, one row
 #   per state and one column per state it could move to; "-" where there
-#   is no action. Floats are shown to two decimals.
+#   is no action. Floats are shown to two decimals. A matrix (R as the
+#   paper writes it, or Q trained from one) is shown the same way, its
+#   states numbered from 0.
 func table(m)
+  if type(m) == "list" then
+    return table(_matrix_map(m))
+  end
   if type(m) != "map" or not has(m, "states") then
     error("`qlearn.table` expects R or Q, not " + type(m))
   end
@@ -146,6 +160,26 @@ func table(m)
     end
   end
   return out
+end
+
+# A matrix (R as the paper writes it, or Q learned from one) in the map
+# form of R: states numbered from 0, nil or -1 meaning no door.
+func _matrix_map(m)
+  let states = []
+  let rows = {}
+  for i = 0 to len(m) - 1 do
+    if type(m[i]) != "list" then
+      error("`qlearn.table` expects R or Q; row " + str(i) + " of the matrix is " + type(m[i]))
+    end
+    push(states, str(i))
+    let row = {}
+    for j = 0 to len(m[i]) - 1 do
+      let v = m[i][j]
+      if v != nil and v != -1 then row[str(j)] = v end
+    end
+    rows[str(i)] = row
+  end
+  return {states: states, r: rows}
 end
 
 # qlearn.route(Q, start, goal) -> string

@@ -7,7 +7,9 @@
 # Native functions (always available as world.NAME):
 #   dist(a, b)          straight-line distance between landmarks, metres (float)
 #   direction(a, b)     compass direction from a to b: "N", "NE", "E", ... "NW"
-#   travel_time(a, b)   milliseconds to walk from a to b at the robot's speed (int)
+#   travel_time(a, b)   milliseconds to walk the straight leg from a to b at the
+#                       arena's speed (int); turns are not counted, so it is the
+#                       time of a leg the robot already faces
 #   clear(a, b)         true when the straight leg a -> b keeps clear of every
 #                       white spot other than its ends
 #   landmarks()         the landmark names, in the world file's order

@@ -6,7 +6,7 @@ let R = qlearn.rooms({"A": ["B"], "B": ["A", "C"], "C": ["B"]}, "C")
 let Q = qlearn.train(R, "C", 0.5, 200)
 print(qlearn.table(qlearn.normalize(Q)))
 print(qlearn.to_dot(Q))
-let svg = qlearn.to_svg(Q, "tests/golden/qlearn/data/draw.svg")
+let svg = qlearn.to_svg(Q, "data/draw.svg")
 print(svg)
 # Names are escaped in both.
 let W = {states: ["<in>", "\"out\""], goal: "\"out\"", q: {"<in>": {"\"out\"": 1.0}}}

@@ -65,9 +65,9 @@ check("Q value not a number", func() qlearn.best({states: ["a"], q: {"a": {"a": 
 
 # save, to_svg
 check("file not a string", func() qlearn.save(Q, 3) end)
-check("no such directory", func() qlearn.save(Q, "tests/golden/qlearn/no/such/dir/q.json") end)
-check("onto a directory", func() qlearn.save(Q, "tests/golden/qlearn/data") end)
-check("svg no such directory", func() qlearn.to_svg(Q, "tests/golden/qlearn/no/such/dir/q.svg") end)
+check("no such directory", func() qlearn.save(Q, "no/such/dir/q.json") end)
+check("onto a directory", func() qlearn.save(Q, "data") end)
+check("svg no such directory", func() qlearn.to_svg(Q, "no/such/dir/q.svg") end)
 check("places missing", func() qlearn.to_svg(Q, nil, {"A": [0, 0]}) end)
 check("place not a pair", func() qlearn.to_svg(Q, nil, {"A": [0]}) end)
 check("place unknown", func() qlearn.to_svg(Q, nil, {"Z": [0, 0]}) end)

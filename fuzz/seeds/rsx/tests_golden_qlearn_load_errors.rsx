@@ -4,7 +4,7 @@ import qlearn
 
 func try_load(name)
   try
-    qlearn.load("tests/golden/qlearn/data/" + name)
+    qlearn.load("data/" + name)
     print(name, "loaded")
   catch e
     print(name + ":", e)
@@ -23,7 +23,7 @@ try_load("not_a_number.qmap.json")
 try_load("bad_goal.qmap.json")
 try_load("bad_episodes.qmap.json")
 try_load("dup_state.qmap.json")
-for bad in ["", 42, "tests/golden/qlearn/data"] do
+for bad in ["", 42, "data"] do
   try
     qlearn.load(bad)
   catch e
@@ -33,7 +33,7 @@ end
 
 # A good map that does not fit other rooms.
 let R = qlearn.rooms({"A": ["B"], "B": ["A"]}, "B")
-let map = "tests/golden/qlearn/data/two_rooms.qmap.json"
+let map = "data/two_rooms.qmap.json"
 print(qlearn.load(map, R).q)
 let R2 = qlearn.rooms({"A": [], "B": ["A"]}, "B")
 try

@@ -1,13 +1,12 @@
 # qlearn.save / qlearn.load: a round trip within one program. The file is
-# written beside this case (run from the repository root, as `cargo test`
-# and `rsx test tests/golden` do) and overwritten with the same bytes on
-# every run.
+# written into the case's own working directory (rsx test gives every case
+# a fresh one), so the source tree is never touched.
 import qlearn
 
 let doors = {"A": ["E"], "B": ["D", "F"], "C": ["D"], "D": ["B", "C", "E"], "E": ["A", "D", "F"], "F": ["B", "E", "F"]}
 let R = qlearn.rooms(doors, "F")
 let Q = qlearn.train(R, "F", 0.8, 200)
-let file = "tests/golden/qlearn/data/save_load.qmap.json"
+let file = "save_load.qmap.json"
 print(qlearn.save(Q, file))
 let L = qlearn.load(file)
 print(L == Q)
@@ -19,5 +18,3 @@ print(qlearn.load(file, R) == Q)
 let N = qlearn.normalize(Q)
 qlearn.save(N, file)
 print(qlearn.load(file) == N, qlearn.load(file).q["B"])
-# Leave the file as the first save wrote it.
-qlearn.save(Q, file)
