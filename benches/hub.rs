@@ -13,6 +13,9 @@
 //!
 //! Every answer is checked (right sequence number, nothing missing): a
 //! wrong or missing result ends the run with an error, not a figure.
+//!
+//! `cargo bench --bench hub -- raw hub mosquitto throughput broadcast` runs
+//! only the parts named (for profiling one path); no names: all of them.
 
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
@@ -222,18 +225,7 @@ fn report(label: &str, times: &mut [Duration]) -> Duration {
     p50
 }
 
-fn main() {
-    let hub = HubHandle::start("127.0.0.1:0", HubConfig::default()).expect("hub");
-    let addr = hub.addr.to_string();
-    let frame = wire::encode(&Frame::Msg(msg(Some("B"), "ping", 1))).unwrap();
-
-    // 1. Round trips, three ways.
-    println!(
-        "round trip A -> B -> A ({ROUNDS} rounds after {WARMUP} warm-up, {}-byte frames, each way through a relay)",
-        frame.len()
-    );
-    let mut raw = raw_round_trips(&frame);
-    let mut hubbed = link_round_trips(tcp(&addr, "A"), tcp(&addr, "B"), "hub");
+fn mosquitto_round_trips() -> Vec<Duration> {
     let broker = mosquitto();
     let url = match rsx::net::url::parse(&format!("mqtt://127.0.0.1:{}/bench", broker.port), None) {
         Ok(rsx::net::url::HubAddr::Mqtt(u)) => u,
@@ -241,22 +233,59 @@ fn main() {
     };
     let ma = Box::new(MqttLink::connect(&url, "A", HaltSignal::default()).expect("A joins Mosquitto"));
     let mb = Box::new(MqttLink::connect(&url, "B", HaltSignal::default()).expect("B joins Mosquitto"));
-    let mut mqtt = link_round_trips(ma, mb, "mosquitto");
-    let r50 = report("raw TCP relay", &mut raw);
-    let h50 = report("embedded hub", &mut hubbed);
-    let m50 = report("Mosquitto (QoS 1)", &mut mqtt);
-    let ratio = h50.as_secs_f64() / r50.as_secs_f64();
-    println!(
-        "  hub / raw relay at p50: {ratio:.2}x (goal <= 1.5x: {}); hub / Mosquitto: {:.2}x (goal < 1: {})",
-        if ratio <= 1.5 { "met" } else { "MISSED" },
-        h50.as_secs_f64() / m50.as_secs_f64(),
-        if h50 < m50 { "met" } else { "MISSED" }
-    );
+    link_round_trips(ma, mb, "mosquitto")
+}
 
-    // 2. One-way throughput through the hub.
+const PARTS: [&str; 5] = ["raw", "hub", "mosquitto", "throughput", "broadcast"];
+
+fn main() {
+    // `cargo bench` passes `--bench`; any other word names a part to run.
+    let named: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    if let Some(bad) = named.iter().find(|a| !PARTS.contains(&a.as_str())) {
+        eprintln!("unknown part `{bad}`; the parts are {}", PARTS.join(", "));
+        std::process::exit(2);
+    }
+    let run = |part: &str| named.is_empty() || named.iter().any(|a| a == part);
+    let hub = HubHandle::start("127.0.0.1:0", HubConfig::default()).expect("hub");
+    let addr = hub.addr.to_string();
+    let frame = wire::encode(&Frame::Msg(msg(Some("B"), "ping", 1))).unwrap();
+
+    // 1. Round trips, three ways.
+    if run("raw") || run("hub") || run("mosquitto") {
+        println!(
+            "round trip A -> B -> A ({ROUNDS} rounds after {WARMUP} warm-up, {}-byte frames, each way through a relay)",
+            frame.len()
+        );
+        let raw = run("raw").then(|| raw_round_trips(&frame));
+        let hubbed = run("hub").then(|| link_round_trips(tcp(&addr, "A"), tcp(&addr, "B"), "hub"));
+        let mqtt = run("mosquitto").then(mosquitto_round_trips);
+        let r50 = raw.map(|mut t| report("raw TCP relay", &mut t));
+        let h50 = hubbed.map(|mut t| report("embedded hub", &mut t));
+        let m50 = mqtt.map(|mut t| report("Mosquitto (QoS 1)", &mut t));
+        if let (Some(r50), Some(h50), Some(m50)) = (r50, h50, m50) {
+            let ratio = h50.as_secs_f64() / r50.as_secs_f64();
+            println!(
+                "  hub / raw relay at p50: {ratio:.2}x (goal <= 1.5x: {}); hub / Mosquitto: {:.2}x (goal < 1: {})",
+                if ratio <= 1.5 { "met" } else { "MISSED" },
+                h50.as_secs_f64() / m50.as_secs_f64(),
+                if h50 < m50 { "met" } else { "MISSED" }
+            );
+        }
+    }
+    if run("throughput") {
+        throughput(&addr);
+    }
+    if run("broadcast") {
+        broadcast(&addr);
+    }
+    hub.stop();
+}
+
+/// 2. One-way throughput through the hub.
+fn throughput(addr: &str) {
     let total = 200_000usize;
-    let mut a = TcpLink::connect(&addr, "TA", None, HaltSignal::default()).expect("TA");
-    let mut b = TcpLink::connect(&addr, "TB", None, HaltSignal::default()).expect("TB");
+    let mut a = TcpLink::connect(addr, "TA", None, HaltSignal::default()).expect("TA");
+    let mut b = TcpLink::connect(addr, "TB", None, HaltSignal::default()).expect("TB");
     let counter = std::thread::spawn(move || {
         let mut next = 0i64;
         while (next as usize) < total {
@@ -287,12 +316,15 @@ fn main() {
         all.as_secs_f64(),
         if rate >= 200_000.0 { "met" } else { "MISSED" }
     );
+    drop(a);
+}
 
-    // 3. 100 robots broadcasting.
+/// 3. 100 robots broadcasting.
+fn broadcast(addr: &str) {
     let robots = 100;
     let each = 20;
     let links: Vec<TcpLink> = (0..robots)
-        .map(|i| TcpLink::connect(&addr, &format!("R{i}"), None, HaltSignal::default()).expect("robot"))
+        .map(|i| TcpLink::connect(addr, &format!("R{i}"), None, HaltSignal::default()).expect("robot"))
         .collect();
     let received = Arc::new(AtomicUsize::new(0));
     let expected = robots * (robots - 1) * each;
@@ -329,6 +361,4 @@ fn main() {
         took.as_secs_f64(),
         n as f64 / took.as_secs_f64()
     );
-    drop(a);
-    hub.stop();
 }
