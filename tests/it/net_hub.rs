@@ -245,10 +245,25 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
         assert!(Instant::now() < end, "the stalled client never registered");
         std::thread::sleep(Duration::from_millis(50));
     }
-    // Broadcasts big enough to fill the socket buffers and then its queue.
+    // Broadcasts big enough to fill the socket buffers and then its queue,
+    // while B reads them as a live robot does (were B only to read after
+    // the last send, its own inbox and socket buffers would have to hold
+    // all 16 MB, and B would count as stalled too).
     let started = Instant::now();
     let payload = "x".repeat(8000);
     let n = 2000;
+    let reader = std::thread::spawn(move || {
+        let end = Instant::now() + Duration::from_secs(30);
+        let mut got = Vec::new();
+        while got.len() < n && Instant::now() < end {
+            if let Ok((Some(m), _)) = b.recv(200) {
+                if m.kind == "bulk" {
+                    got.push(m.data[0].as_i64().unwrap_or(-1));
+                }
+            }
+        }
+        got
+    });
     for i in 0..n {
         a.send(Message {
             from: String::new(),
@@ -259,15 +274,7 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
         })
         .unwrap();
     }
-    let end = Instant::now() + Duration::from_secs(30);
-    let mut got = Vec::new();
-    while got.len() < n && Instant::now() < end {
-        if let Ok((Some(m), _)) = b.recv(200) {
-            if m.kind == "bulk" {
-                got.push(m.data[0].as_i64().unwrap_or(-1));
-            }
-        }
-    }
+    let got = reader.join().unwrap();
     assert_eq!(
         got,
         (0..n as i64).collect::<Vec<_>>(),
