@@ -13,6 +13,7 @@ pub mod inbox;
 pub mod link;
 pub mod messenger;
 pub mod mqtt;
+pub mod msg_frame;
 pub mod tasks;
 pub mod url;
 pub mod wire;

@@ -2,8 +2,13 @@
 //! that many bytes of JSON (a [`Frame`]). Frames are capped at
 //! [`MAX_FRAME`] bytes; a bigger length, or bytes that are not a frame,
 //! end the connection with an error.
+//!
+//! Msg frames are read in one pass by `net::msg_frame` (the same result as
+//! serde's reading of [`Frame`], faster).
 
 use serde::{Deserialize, Serialize};
+
+use crate::net::msg_frame;
 
 /// Largest frame payload, in bytes.
 pub const MAX_FRAME: usize = 64 * 1024;
@@ -86,16 +91,17 @@ pub enum Frame {
 
 /// Encodes a frame with its length prefix, ready for one write.
 pub fn encode(frame: &Frame) -> Result<Vec<u8>, String> {
-    let body = serde_json::to_vec(frame).map_err(|e| format!("cannot encode a frame: {e}"))?;
-    if body.len() > MAX_FRAME {
+    // The body is written after room for its prefix (no second copy).
+    let mut out = Vec::with_capacity(128);
+    out.extend_from_slice(&[0; 4]);
+    serde_json::to_writer(&mut out, frame).map_err(|e| format!("cannot encode a frame: {e}"))?;
+    let n = out.len() - 4;
+    if n > MAX_FRAME {
         return Err(format!(
-            "the message is {} bytes; the limit is {MAX_FRAME} bytes",
-            body.len()
+            "the message is {n} bytes; the limit is {MAX_FRAME} bytes"
         ));
     }
-    let mut out = Vec::with_capacity(4 + body.len());
-    out.extend_from_slice(&(body.len() as u32).to_be_bytes());
-    out.extend_from_slice(&body);
+    out[..4].copy_from_slice(&(n as u32).to_be_bytes());
     Ok(out)
 }
 
@@ -109,6 +115,20 @@ pub fn frame_len(prefix: [u8; 4]) -> Result<usize, String> {
 }
 
 pub fn decode(body: &[u8]) -> Result<Frame, String> {
+    if let Some(m) = msg_frame::read::<String, serde_json::Value>(body) {
+        return Ok(Frame::Msg(Message {
+            from: m.from,
+            to: m.to,
+            kind: m.kind,
+            data: m.data,
+            time: m.time,
+        }));
+    }
+    decode_buffered(body)
+}
+
+/// Decodes any frame the way serde reads [`Frame`] (buffered).
+fn decode_buffered(body: &[u8]) -> Result<Frame, String> {
     serde_json::from_slice(body).map_err(|e| format!("not a valid frame: {e}"))
 }
 
@@ -158,5 +178,214 @@ mod tests {
             time: 0,
         });
         assert!(encode(&big).is_err());
+    }
+
+    /// What the one-pass reader makes of `body` agrees with serde's
+    /// buffered reading of a [`Frame`]: whenever it accepts a frame, the
+    /// buffered reader accepts it too, as the same message, and the
+    /// routing head reads the same sender, receiver and kind.
+    fn agrees(body: &[u8]) -> bool {
+        let fast = msg_frame::read::<String, serde_json::Value>(body);
+        let head = msg_frame::head(body);
+        assert_eq!(
+            fast.is_some(),
+            head.is_some(),
+            "{}",
+            String::from_utf8_lossy(body)
+        );
+        let (Some(m), Some(h)) = (fast, head) else {
+            return false;
+        };
+        assert_eq!(
+            (
+                h.from.0.as_ref(),
+                h.to.as_ref().map(|t| t.0.as_ref()),
+                h.kind.0.as_ref(),
+                h.time
+            ),
+            (m.from.as_str(), m.to.as_deref(), m.kind.as_str(), m.time)
+        );
+        let m = Message {
+            from: m.from,
+            to: m.to,
+            kind: m.kind,
+            data: m.data,
+            time: m.time,
+        };
+        assert_eq!(
+            decode_buffered(body),
+            Ok(Frame::Msg(m)),
+            "{}",
+            String::from_utf8_lossy(body)
+        );
+        true
+    }
+
+    #[test]
+    fn one_pass_reading_of_msg_frames_agrees_with_serde() {
+        let plain = encode(&Frame::Msg(Message {
+            from: "A1".into(),
+            to: Some("A2".into()),
+            kind: "ready".into(),
+            data: serde_json::json!({"n": 1, "list": [1.5, -2, "é", null, true], "deep": {"x": {}}}),
+            time: 42,
+        }))
+        .unwrap();
+        assert!(agrees(&plain[4..]), "an ordinary msg frame takes the fast path");
+        let accepted: &[&str] = &[
+            r#"{"type":"msg","from":"A","kind":"k"}"#,
+            r#" {"kind":"k","from":"A","to":null,"type":"msg","x":[1,{"y":2}]} "#,
+            r#"{"type":"m\u0073g","fr\u006fm":"A\n","to":"B\u00e9","kind":"k","data":1e300,"time":-5}"#,
+            r#"{"type":"msg","from":"A","kind":"k","data":18446744073709551615,"time":9223372036854775807}"#,
+            r#"{"type":"msg","from":"A","kind":"k","data":{"a":1,"a":2},"name":7}"#,
+        ];
+        for body in accepted {
+            assert!(agrees(body.as_bytes()), "{body}");
+        }
+        // Left to the buffered reader (which accepts some and refuses most).
+        let declined: &[&[u8]] = &[
+            br#"["msg","A","B","k",null,0]"#,
+            br#"{"type":"hello","name":"A"}"#,
+            br#"{"type":{"msg":null},"from":"A","kind":"k"}"#,
+            br#"{"type":"msg","type":"msg","from":"A","kind":"k"}"#,
+            br#"{"type":"msg","from":"A","from":"B","kind":"k"}"#,
+            br#"{"type":"msg","from":"A","kind":"k","time":1.0}"#,
+            br#"{"type":"msg","from":"A","kind":"k","time":9223372036854775808}"#,
+            br#"{"type":"msg","from":"A","kind":"k","x":1e400}"#,
+            br#"{"type":"msg","from":"A","kind":"k","x":"\ud800"}"#,
+            b"{\"type\":\"msg\",\"from\":\"A\",\"kind\":\"k\",\"x\":\"\xff\"}",
+            br#"{"type":"msg","from":"A","kind":"k"} x"#,
+            br#"{"type":"msg","from":"A"}"#,
+            br#"{"from":"A","kind":"k"}"#,
+            br#"{"type":"msg","from":5,"kind":"k"}"#,
+        ];
+        for body in declined {
+            assert!(!agrees(body), "{}", String::from_utf8_lossy(body));
+        }
+        // From the sixth on, the buffered reader refuses them too.
+        for body in &declined[5..] {
+            assert!(
+                decode_buffered(body).is_err(),
+                "{}",
+                String::from_utf8_lossy(body)
+            );
+        }
+    }
+
+    use proptest::prelude::*;
+
+    const PIECES: &[&str] = &[
+        "\"msg\"",
+        "\"hello\"",
+        "\"A\"",
+        "\"B\\u0041\"",
+        "null",
+        "0",
+        "-1",
+        "1.5",
+        "1e400",
+        "18446744073709551615",
+        "9223372036854775808",
+        "-9223372036854775809",
+        "{\"n\":1}",
+        "[1,[2,{}]]",
+        "\"\\ud800\"",
+        "\"\\ud83d\\ude00\"",
+        "true",
+        "{\"msg\":null}",
+        "\"\u{e9}\"",
+        "\"\\q\"",
+        "[",
+        "}",
+        "{\"a\":1e400}",
+        "1.0",
+        "\"\\u00\"",
+        "01",
+    ];
+    const KEYS: &[&str] = &[
+        "\"type\"",
+        "\"from\"",
+        "\"to\"",
+        "\"kind\"",
+        "\"data\"",
+        "\"time\"",
+        "\"name\"",
+        "\"x\"",
+        "\"fr\\u006fm\"",
+        "\"typ\"",
+        "1",
+    ];
+
+    /// Objects made of msg-like keys and awkward values: the one-pass
+    /// reader never accepts what serde refuses, nor reads it otherwise;
+    /// and it does take many of them (the test would not notice a reader
+    /// that declines everything otherwise).
+    #[test]
+    fn one_pass_reading_agrees_on_msg_like_objects() {
+        use rand::RngExt as _;
+        use rand_chacha::rand_core::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        let tails = ["", " ", "x", ",", "}"];
+        let (mut taken, mut left) = (0, 0);
+        for _ in 0..20_000 {
+            let mut parts: Vec<String> = (0..rng.random_range(0..6))
+                .map(|_| {
+                    let k = KEYS[rng.random_range(0..KEYS.len())];
+                    let v = PIECES[rng.random_range(0..PIECES.len())];
+                    format!("{k}:{v}")
+                })
+                .collect();
+            if rng.random_range(0..4) > 0 {
+                parts.insert(rng.random_range(0..=parts.len()), "\"type\":\"msg\"".into());
+                parts.insert(rng.random_range(0..=parts.len()), "\"from\":\"A\"".into());
+                parts.insert(rng.random_range(0..=parts.len()), "\"kind\":\"k\"".into());
+            }
+            let tail = if rng.random_range(0..4) == 0 {
+                tails[rng.random_range(0..tails.len())]
+            } else {
+                ""
+            };
+            let body = format!("{{{}}}{tail}", parts.join(","));
+            if agrees(body.as_bytes()) {
+                taken += 1;
+            } else {
+                left += 1;
+            }
+        }
+        assert!(taken > 2000 && left > 2000, "taken {taken}, left {left}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+
+        /// A real msg frame with bytes changed, inserted or cut.
+        #[test]
+        fn one_pass_reading_agrees_on_damaged_frames(
+            edits in prop::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0..3u8), 1..4),
+        ) {
+            let mut body = encode(&Frame::Msg(Message {
+                from: "A1".into(),
+                to: Some("A2".into()),
+                kind: "ready".into(),
+                data: serde_json::json!({"n": 12, "s": "x\u{e9}y", "l": [1.25, null]}),
+                time: 42,
+            }))
+            .unwrap()[4..]
+                .to_vec();
+            for (at, byte, op) in edits {
+                let i = at.index(body.len());
+                match op {
+                    0 => body[i] = byte,
+                    1 => body.insert(i, byte),
+                    _ => {
+                        body.remove(i);
+                    }
+                }
+                if body.is_empty() {
+                    break;
+                }
+            }
+            agrees(&body);
+        }
     }
 }
