@@ -16,7 +16,12 @@
 //! it was not delivered. A message to any other robot that is not
 //! connected is refused at once.
 //!
-//! Uses `net::wire` only (tokio for the sockets).
+//! A msg frame whose sender is named right is checked and forwarded as
+//! the bytes that came (`net::msg_frame` reads its routing part); one that
+//! must change, or that a watcher ([`HubConfig::record`],
+//! [`HubConfig::on_message`]) must see, is decoded and encoded again.
+//!
+//! Uses `net::wire` and `net::msg_frame` only (tokio for the sockets).
 
 use std::collections::{HashMap, VecDeque};
 use std::net::{SocketAddr, ToSocketAddrs};
@@ -29,6 +34,7 @@ use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{mpsc, Notify, Semaphore, TryAcquireError};
 
+use crate::net::msg_frame;
 use crate::net::wire::{self, Frame, Message};
 
 /// What a [`Hook`] calls: a routed message and the names it goes to.
@@ -292,7 +298,9 @@ async fn expire_held(reg: Shared, config: Arc<HubConfig>) {
 /// A client's read side, buffered (one read call for many small frames).
 type ReadSide = tokio::io::BufReader<tokio::net::tcp::OwnedReadHalf>;
 
-async fn read_frame(stream: &mut ReadSide) -> Result<Option<Frame>, String> {
+/// Reads one frame's bytes, length prefix included (as it would be sent
+/// on); `Ok(None)` at a clean end of stream.
+async fn read_bytes(stream: &mut ReadSide) -> Result<Option<Vec<u8>>, String> {
     let mut prefix = [0u8; 4];
     match stream.read_exact(&mut prefix).await {
         Ok(_) => {}
@@ -300,9 +308,20 @@ async fn read_frame(stream: &mut ReadSide) -> Result<Option<Frame>, String> {
         Err(e) => return Err(e.to_string()),
     }
     let n = wire::frame_len(prefix)?;
-    let mut body = vec![0u8; n];
-    stream.read_exact(&mut body).await.map_err(|e| e.to_string())?;
-    wire::decode(&body).map(Some)
+    let mut bytes = vec![0u8; 4 + n];
+    bytes[..4].copy_from_slice(&prefix);
+    stream
+        .read_exact(&mut bytes[4..])
+        .await
+        .map_err(|e| e.to_string())?;
+    Ok(Some(bytes))
+}
+
+async fn read_frame(stream: &mut ReadSide) -> Result<Option<Frame>, String> {
+    match read_bytes(stream).await? {
+        Some(bytes) => wire::decode(&bytes[4..]).map(Some),
+        None => Ok(None),
+    }
 }
 
 fn valid_name(name: &str) -> bool {
@@ -610,12 +629,35 @@ async fn serve_client(
     reg: &Shared,
     config: &HubConfig,
 ) -> Option<String> {
+    // Whether messages must be decoded in full for a watcher.
+    let watched = config.record.is_some() || config.on_message.is_some();
     loop {
-        let frame = match tokio::time::timeout(config.silence, read_frame(reader)).await {
+        let bytes = match tokio::time::timeout(config.silence, read_bytes(reader)).await {
             Err(_) => return Some(format!("silent for {} s", config.silence.as_secs_f64())),
-            Ok(Err(e)) => return Some(e),
-            Ok(Ok(None)) => return None,
-            Ok(Ok(Some(f))) => f,
+            Ok(r) => r,
+        };
+        let bytes: Arc<[u8]> = match bytes {
+            Err(e) => return Some(e),
+            Ok(None) => return None,
+            Ok(Some(b)) => Arc::from(b),
+        };
+        if !watched {
+            // A message that already names its sender right goes on as the
+            // bytes that came, once it is known to be a valid frame.
+            if let Some(head) = msg_frame::head(&bytes[4..]) {
+                if head.from.0 == name {
+                    let to = head.to.as_ref().map(|t| t.0.as_ref());
+                    if config.log_messages {
+                        eprintln!("hub: {name} -> {} {}", to.unwrap_or("*"), head.kind.0);
+                    }
+                    route_bytes(name, to, &head.kind.0, bytes.clone(), own, reg, config).await;
+                    continue;
+                }
+            }
+        }
+        let frame = match wire::decode(&bytes[4..]) {
+            Ok(f) => f,
+            Err(e) => return Some(e),
         };
         match frame {
             Frame::Heartbeat => {}
@@ -685,6 +727,8 @@ enum Target {
     Absent,
 }
 
+/// Routes a message the hub decoded (and may have changed): watchers see
+/// it, then it goes on encoded again.
 async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
@@ -712,25 +756,39 @@ async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
     let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
         return;
     };
-    let bytes: Arc<[u8]> = Arc::from(bytes);
+    route_bytes(&from, to.as_deref(), &kind, Arc::from(bytes), own, reg, config).await;
+}
+
+/// Sends an encoded msg frame from `from` on: to `to`, or to every other
+/// robot when `to` is `None`.
+async fn route_bytes(
+    from: &str,
+    to: Option<&str>,
+    kind: &str,
+    bytes: Arc<[u8]>,
+    own: &Outbox,
+    reg: &Shared,
+    config: &HubConfig,
+) {
     let Some(target) = to else {
-        let stalled = broadcast(reg, &from, &bytes, config).await;
+        let stalled = broadcast(reg, from, &bytes, config).await;
         drop_clients(reg, &stalled, config);
         return;
     };
+    let declared = || config.declared.iter().any(|d| d == target);
     let where_to = {
         let mut guard = lock(reg);
-        match guard.clients.get(&target) {
+        match guard.clients.get(target) {
             Some(c) => Target::Client(c.out.clone()),
-            None if config.declared.contains(&target) => {
-                let queue = guard.held.entry(target.clone()).or_default();
+            None if declared() => {
+                let queue = guard.held.entry(target.to_string()).or_default();
                 let waiting: usize = queue.iter().map(|h| h.bytes.len()).sum();
                 if waiting + bytes.len() <= config.hold_bytes {
                     queue.push_back(Held {
                         since: Instant::now(),
                         bytes: bytes.clone(),
-                        from: from.clone(),
-                        kind: kind.clone(),
+                        from: from.to_string(),
+                        kind: kind.to_string(),
                     });
                     Target::Hold
                 } else {
@@ -743,19 +801,19 @@ async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
     match where_to {
         Target::Client(out) => {
             if !deliver(&out, bytes, config).await {
-                drop_clients(reg, &[target], config);
+                drop_clients(reg, &[target.to_string()], config);
             }
         }
         Target::Hold => {}
         Target::Absent => {
-            let reason = if config.declared.contains(&target) {
+            let reason = if declared() {
                 format!("too many messages wait for {target}: the `{kind}` message was not delivered")
             } else {
                 format!("no robot named {target} is connected")
             };
             if let Ok(err) = wire::encode(&Frame::Undelivered {
-                to: target,
-                kind,
+                to: target.to_string(),
+                kind: kind.to_string(),
                 reason,
             }) {
                 own.try_push(Arc::from(err));

@@ -222,6 +222,81 @@ fn garbage_oversized_and_half_frames_are_hung_up() {
     assert_eq!(collect(&mut b, "still", 1, Duration::from_secs(5)), vec![1]);
 }
 
+fn raw_frame(body: &str) -> Vec<u8> {
+    let mut out = (body.len() as u32).to_be_bytes().to_vec();
+    out.extend_from_slice(body.as_bytes());
+    out
+}
+
+/// What the hub forwards as the bytes that came and what it rewrites:
+/// a message naming another sender arrives with its real sender; one in
+/// unusual but valid JSON (spaces, escapes, extra keys) arrives as the
+/// same message; one whose data is not valid JSON for a message (a number
+/// out of range) is a protocol error, and the client is hung up.
+#[test]
+fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
+    let h = hub(HubConfig::default());
+    let mut b = link(&h, "B");
+    let mut r = TcpStream::connect(h.addr).unwrap();
+    hello(&mut r, "R");
+    assert!(matches!(read_some_frame(&mut r), Some(Frame::Welcome { .. })));
+    r.write_all(&raw_frame(
+        r#"{"type":"msg","from":"B","to":"B","kind":"forged","data":1}"#,
+    ))
+    .unwrap();
+    r.write_all(&raw_frame(
+        r#" { "kind" : "odd", "extra": [1, {"x": null}], "to":"\u0042", "data": {"s":"\u00e9\n"},
+            "type": "msg", "from": "R", "time": 7 } "#,
+    ))
+    .unwrap();
+    r.write_all(&raw_frame(
+        r#"{"type":"msg","from":"R","to":"B","kind":"bad","data":1e400}"#,
+    ))
+    .unwrap();
+    let end = Instant::now() + Duration::from_secs(5);
+    let mut got = Vec::new();
+    while got.len() < 2 && Instant::now() < end {
+        if let Ok((Some(m), _)) = b.recv(200) {
+            if m.kind != "presence" {
+                got.push(m);
+            }
+        }
+    }
+    assert_eq!(got.len(), 2, "{got:?}");
+    assert_eq!((got[0].from.as_str(), got[0].kind.as_str()), ("R", "forged"));
+    assert_eq!(got[0].data, serde_json::json!(1));
+    assert_eq!(
+        got[1],
+        Message {
+            from: "R".into(),
+            to: Some("B".into()),
+            kind: "odd".into(),
+            data: serde_json::json!({"s": "\u{e9}\n"}),
+            time: 7,
+        }
+    );
+    let mut refused = false;
+    for _ in 0..5 {
+        match read_some_frame(&mut r) {
+            Some(Frame::Error { reason }) => {
+                assert!(reason.contains("not a valid frame"), "{reason}");
+                refused = true;
+                break;
+            }
+            Some(_) => continue,
+            None => break,
+        }
+    }
+    assert!(refused, "the out-of-range number is a protocol error");
+    assert!(hung_up_within(&mut r, Duration::from_secs(5)), "and R is hung up");
+    assert!(
+        b.recv(300)
+            .map(|(m, _)| m.is_none_or(|m| m.kind != "bad"))
+            .unwrap_or(true),
+        "the bad frame went nowhere"
+    );
+}
+
 /// A client that keeps sending heartbeats (so it is never silent) but
 /// never reads falls behind on broadcasts: its queue fills and it is
 /// dropped for that, while the live robots lose nothing.
