@@ -629,12 +629,29 @@ async fn serve_client(
     reg: &Shared,
     config: &HubConfig,
 ) -> Option<String> {
+    // One timer for the silence rule, moved on only when it goes off (not
+    // set and cancelled for every frame): a client is silent when no frame
+    // came for `silence` since the hub was last ready to read one.
+    let silence = tokio::time::sleep(config.silence);
+    tokio::pin!(silence);
     // Whether messages must be decoded in full for a watcher.
     let watched = config.record.is_some() || config.on_message.is_some();
     loop {
-        let bytes = match tokio::time::timeout(config.silence, read_bytes(reader)).await {
-            Err(_) => return Some(format!("silent for {} s", config.silence.as_secs_f64())),
-            Ok(r) => r,
+        let waiting_since = tokio::time::Instant::now();
+        let next = read_bytes(reader);
+        tokio::pin!(next);
+        let bytes = loop {
+            tokio::select! {
+                biased;
+                r = &mut next => break r,
+                () = &mut silence => {
+                    let due = waiting_since + config.silence;
+                    if tokio::time::Instant::now() >= due {
+                        return Some(format!("silent for {} s", config.silence.as_secs_f64()));
+                    }
+                    silence.as_mut().reset(due);
+                }
+            }
         };
         let bytes: Arc<[u8]> = match bytes {
             Err(e) => return Some(e),
