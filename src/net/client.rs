@@ -1,8 +1,10 @@
 //! [`TcpLink`]: a robot's blocking connection to the embedded hub over TCP.
 //!
-//! A session thread reads frames into the robot's bounded [`Inbox`] (a
-//! `halt` stops the program the moment it arrives, even in the middle of a
-//! motion); a heartbeat thread keeps the robot known to the hub. Every
+//! The program reads the connection itself while it waits in `recv`; the
+//! rest of the time a session thread reads frames into the robot's bounded
+//! [`Inbox`] (a `halt` stops the program the moment it arrives, even in
+//! the middle of a motion), woken by a [`Watch`] only while the program is
+//! not reading; a heartbeat thread keeps the robot known to the hub. Every
 //! frame is one write, with a write timeout, so a sender never blocks for
 //! long on a hub that does not read.
 //!
@@ -16,7 +18,7 @@
 //! robots the hub expects, so sending to a name that is neither is an
 //! error at once, without a round trip.
 //!
-//! Uses `net::wire`, `net::inbox`, `net::link`.
+//! Uses `net::wire`, `net::inbox`, `net::link`, `net::watch`.
 
 use std::collections::{HashSet, VecDeque};
 use std::io::Write;
@@ -28,6 +30,7 @@ use std::time::{Duration, Instant};
 use crate::net::inbox::{self, Inbox, Incoming};
 use crate::net::link::{Link, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
+use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
 use crate::net::HaltSignal;
 
@@ -97,8 +100,9 @@ struct Shared {
     /// threads on the way in); the background reader reads it otherwise.
     rd: Mutex<Option<Reader>>,
     in_recv: AtomicBool,
-    turn_m: Mutex<()>,
-    turn: Condvar,
+    /// Wakes the background reader for data while the program is not in
+    /// `recv`.
+    watch: Watch,
     born: Instant,
     /// When the hub was last heard, ms after `born`.
     last_heard: std::sync::atomic::AtomicU64,
@@ -135,10 +139,8 @@ impl Shared {
         *lock(&self.last_error) = Some(e);
     }
 
-    /// Connects, registers and installs the new connection; returns its
-    /// read side. `first`: a taken name is final (on a reconnect it is
-    /// most likely this robot's old connection, not yet noticed gone).
-    fn handshake(&self) -> Result<TcpStream, String> {
+    /// Connects, registers and installs the new connection.
+    fn handshake(&self) -> Result<(), String> {
         let addr = &self.addr;
         let target = addr
             .to_socket_addrs()
@@ -181,23 +183,27 @@ impl Shared {
         reader
             .set_read_timeout(Some(SILENCE))
             .map_err(|e| e.to_string())?;
-        let peeker = reader.try_clone().map_err(|e| e.to_string())?;
         {
             let mut d = lock(&self.dir);
             d.connected = robots.into_iter().collect();
             d.declared = declared.into_iter().collect();
         }
         self.heard();
+        self.watch.attach(&reader);
         *lock(&self.rd) = Some(Reader {
             buf: std::io::BufReader::with_capacity(64 * 1024, reader),
             current: Some(SILENCE),
         });
         *lock(&self.writer) = Some(writer);
         self.up.store(true, Ordering::SeqCst);
+        // A program in `recv` hands the connection over when it is done.
+        if !self.in_recv.load(Ordering::SeqCst) && !self.watch.arm() {
+            self.watch.wake();
+        }
         if let Some(tasks) = lock(&self.offered).clone() {
             self.write(&Frame::Offer { tasks })?;
         }
-        Ok(peeker)
+        Ok(())
     }
 
     /// Handles one frame that is not a message; `Err` when it ends the
@@ -282,81 +288,77 @@ impl Shared {
     /// The background reader of one connection: it reads only while the
     /// program is not itself reading in `recv`, queues messages in the
     /// inbox, and returns why the connection ended.
-    fn read_in_background(&self, peeker: &TcpStream) -> String {
+    fn read_in_background(&self, waiter: &mut Waiter) -> String {
         loop {
-            {
-                let mut g = lock(&self.turn_m);
-                while self.in_recv.load(Ordering::SeqCst) && !self.closing.load(Ordering::SeqCst) {
-                    g = self
-                        .turn
-                        .wait_timeout(g, Duration::from_millis(500))
-                        .map(|(g, _)| g)
-                        .unwrap_or_else(|e| e.into_inner().0);
-                }
-            }
             if self.closing.load(Ordering::SeqCst) {
                 return "closed".into();
             }
-            let buffered = match lock(&self.rd).as_ref() {
-                None => return "the connection ended".into(),
-                Some(r) => !r.buf.buffer().is_empty(),
-            };
-            if !buffered {
-                // Wait for data without taking it (the program may read it).
-                let mut one = [0u8; 1];
-                match peeker.peek(&mut one) {
-                    Ok(0) => {}
-                    Ok(_) => {}
-                    Err(e)
-                        if matches!(
-                            e.kind(),
-                            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-                        ) =>
-                    {
-                        if !self.in_recv.load(Ordering::SeqCst) && self.silent_for() >= SILENCE {
-                            return io_reason(&e, "read");
-                        }
-                        continue;
-                    }
-                    Err(e) => return io_reason(&e, "read"),
-                }
-                if self.in_recv.load(Ordering::SeqCst) {
-                    continue;
-                }
+            if lock(&self.rd).is_none() {
+                return "the connection ended".into();
             }
+            let woken = waiter.wait(Duration::from_millis(500));
+            if self.closing.load(Ordering::SeqCst) {
+                return "closed".into();
+            }
+            if self.in_recv.load(Ordering::SeqCst) {
+                continue;
+            }
+            if !woken {
+                if self.silent_for() >= SILENCE {
+                    return io_reason(&std::io::ErrorKind::TimedOut.into(), "read");
+                }
+                continue;
+            }
+            if let Err(e) = self.read_available() {
+                return e;
+            }
+        }
+    }
+
+    /// Reads a frame the connection has while the program does not read
+    /// it, and any more already buffered; then waits to be told of more.
+    fn read_available(&self) -> Result<(), String> {
+        let mut first = true;
+        loop {
             let mut guard = lock(&self.rd);
             let Some(r) = guard.as_mut() else {
-                return "the connection ended".into();
+                return Err("the connection ended".into());
             };
-            match self.read_next(r, SILENCE) {
-                Ok(Some((Frame::Msg(m), size))) => {
+            if self.in_recv.load(Ordering::SeqCst) || (!first && r.buf.buffer().is_empty()) {
+                break;
+            }
+            first = false;
+            match self.read_next(r, Duration::from_millis(1))? {
+                Some((Frame::Msg(m), size)) => {
                     // Into the inbox before the read side is free again, so
                     // a `recv` reading it next cannot overtake this message.
                     self.board.note(&m);
                     self.inbox.push_now(m, size);
                     drop(guard);
                     if !self.inbox.wait_room() {
-                        return "closed".into();
+                        return Err("closed".into());
                     }
                 }
-                Ok(Some((frame, _))) => {
+                Some((frame, _)) => {
                     drop(guard);
-                    if let Err(e) = self.control(frame) {
-                        return e;
-                    }
+                    self.control(frame)?;
                 }
-                Ok(None) => {}
-                Err(e) => return e,
+                None => break,
             }
         }
+        self.watch.rearm();
+        Ok(())
     }
 
     fn down(&self, reason: &str) {
         let was_up = self.up.swap(false, Ordering::SeqCst);
+        self.watch.detach();
         if let Some(s) = lock(&self.writer).take() {
             let _ = s.shutdown(Shutdown::Both);
         }
         *lock(&self.rd) = None;
+        // The background reader notices at once.
+        self.watch.wake();
         if was_up && !self.closing.load(Ordering::SeqCst) {
             let msg = format!("No connection: {reason}");
             self.set_error(msg.clone());
@@ -394,9 +396,9 @@ fn read_sized(r: &mut impl std::io::Read) -> Result<Option<(Frame, usize)>, Stri
 
 /// The session: read in the background until the connection is lost,
 /// then reconnect with backoff, until the link is closed.
-fn session(shared: Arc<Shared>, mut peeker: TcpStream) {
+fn session(shared: Arc<Shared>, mut waiter: Waiter) {
     loop {
-        let reason = shared.read_in_background(&peeker);
+        let reason = shared.read_in_background(&mut waiter);
         shared.down(&reason);
         let mut delay = BACKOFF_MIN;
         loop {
@@ -404,10 +406,7 @@ fn session(shared: Arc<Shared>, mut peeker: TcpStream) {
                 return;
             }
             match shared.handshake() {
-                Ok(p) => {
-                    peeker = p;
-                    break;
-                }
+                Ok(()) => break,
                 Err(e) => {
                     let fatal = e.contains("bad token");
                     shared.set_error(format!("No connection: {e}"));
@@ -459,6 +458,7 @@ impl TcpLink {
         halt: HaltSignal,
         limit: usize,
     ) -> Result<TcpLink, String> {
+        let (watch, waiter) = watch::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
         let shared = Arc::new(Shared {
             name: name.to_string(),
             addr: addr.to_string(),
@@ -475,17 +475,16 @@ impl TcpLink {
             board: TaskBoard::default(),
             rd: Mutex::new(None),
             in_recv: AtomicBool::new(false),
-            turn_m: Mutex::new(()),
-            turn: Condvar::new(),
+            watch,
             born: Instant::now(),
             last_heard: Default::default(),
         });
-        let reader = shared.handshake()?;
+        shared.handshake()?;
         {
             let shared = shared.clone();
             std::thread::Builder::new()
                 .name("rsx-link-reader".into())
-                .spawn(move || session(shared, reader))
+                .spawn(move || session(shared, waiter))
                 .map_err(|e| e.to_string())?;
         }
         {
@@ -535,8 +534,11 @@ impl Link for TcpLink {
                 lock(&self.shared.dir).connected.insert(to);
             }
         }
-        self.shared.write(&Frame::Msg(msg.clone()))?;
-        self.shared.board.note(&msg);
+        let frame = Frame::Msg(msg);
+        self.shared.write(&frame)?;
+        if let Frame::Msg(m) = &frame {
+            self.shared.board.note(m);
+        }
         Ok(())
     }
 
@@ -557,6 +559,7 @@ impl Link for TcpLink {
         }
         let deadline = start + Duration::from_millis(ms.max(0) as u64);
         sh.in_recv.store(true, Ordering::SeqCst);
+        sh.watch.disarm();
         let result = loop {
             let left = deadline.saturating_duration_since(Instant::now());
             let mut guard = lock(&sh.rd);
@@ -601,13 +604,20 @@ impl Link for TcpLink {
                 break Ok(None);
             }
         };
-        if let Some(r) = lock(&sh.rd).as_mut() {
-            // The background reader waits with the silence timeout.
-            r.timeout(SILENCE);
-        }
+        let buffered = match lock(&sh.rd).as_mut() {
+            Some(r) => {
+                // The background reader reads with the silence timeout.
+                r.timeout(SILENCE);
+                !r.buf.buffer().is_empty()
+            }
+            None => false,
+        };
         sh.in_recv.store(false, Ordering::SeqCst);
-        let _g = lock(&sh.turn_m);
-        sh.turn.notify_all();
+        // The background reader takes over: woken by data that comes (or
+        // came meanwhile), or now for what is already buffered.
+        if !sh.watch.arm() || buffered {
+            sh.watch.wake();
+        }
         result.map(|m| (m, elapsed()))
     }
 
@@ -656,7 +666,7 @@ impl Link for TcpLink {
         }
         *lock(&self.shared.rd) = None;
         self.shared.inbox.shut();
-        self.shared.turn.notify_all();
+        self.shared.watch.wake();
     }
 }
 

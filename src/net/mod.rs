@@ -16,6 +16,7 @@ pub mod mqtt;
 pub mod msg_frame;
 pub mod tasks;
 pub mod url;
+pub mod watch;
 pub mod wire;
 
 use std::sync::atomic::{AtomicBool, Ordering};

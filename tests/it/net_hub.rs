@@ -462,3 +462,54 @@ fn a_fast_stream_arrives_complete_and_in_order() {
     }
     assert_eq!(reader.join().unwrap(), total);
 }
+
+/// A halt that came in the same read as the message `recv` returned waits
+/// in the link's buffer, not on the socket: the background reader must
+/// still take it at once (not when the next bytes, a heartbeat a second
+/// later, arrive), so a program that goes on computing is stopped.
+#[test]
+fn a_halt_buffered_behind_a_received_message_stops_the_program_at_once() {
+    let h = hub(HubConfig::default());
+    let mut s = TcpStream::connect(h.addr).unwrap();
+    hello(&mut s, "S");
+    assert!(matches!(read_some_frame(&mut s), Some(Frame::Welcome { .. })));
+    for round in 0..4 {
+        let halt = HaltSignal::default();
+        let name = format!("L{round}");
+        let mut l = TcpLink::connect(&h.addr.to_string(), &name, None, halt.clone()).unwrap();
+        // Both frames in one write, so they arrive together.
+        let frame = |kind: &str| {
+            wire::encode(&Frame::Msg(Message {
+                from: "S".into(),
+                to: Some(name.clone()),
+                kind: kind.into(),
+                data: serde_json::json!({"reason": "stop"}),
+                time: 0,
+            }))
+            .unwrap()
+        };
+        let mut both = frame("first");
+        both.extend(frame("halt"));
+        // L waits in `recv` first (so it, not the background reader,
+        // reads the two frames off the socket).
+        let waiting = std::thread::spawn(move || {
+            let got = l.recv(5000);
+            (l, got)
+        });
+        std::thread::sleep(Duration::from_millis(100));
+        s.write_all(&both).unwrap();
+        let (mut l, got) = waiting.join().unwrap();
+        let (m, _) = got.unwrap();
+        assert_eq!(m.map(|m| m.kind), Some("first".to_string()));
+        let end = Instant::now() + Duration::from_millis(200);
+        while halt.reason().is_none() {
+            assert!(
+                Instant::now() < end,
+                "round {round}: the halt waited in the buffer"
+            );
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert_eq!(halt.reason().as_deref(), Some("stop (from S)"));
+        l.close();
+    }
+}
