@@ -14,8 +14,10 @@ pub mod link;
 pub mod messenger;
 pub mod mqtt;
 pub mod mqtt_payload;
+pub mod msg_frame;
 pub mod tasks;
 pub mod url;
+pub mod watch;
 pub mod wire;
 
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -222,6 +222,81 @@ fn garbage_oversized_and_half_frames_are_hung_up() {
     assert_eq!(collect(&mut b, "still", 1, Duration::from_secs(5)), vec![1]);
 }
 
+fn raw_frame(body: &str) -> Vec<u8> {
+    let mut out = (body.len() as u32).to_be_bytes().to_vec();
+    out.extend_from_slice(body.as_bytes());
+    out
+}
+
+/// What the hub forwards as the bytes that came and what it rewrites:
+/// a message naming another sender arrives with its real sender; one in
+/// unusual but valid JSON (spaces, escapes, extra keys) arrives as the
+/// same message; one whose data is not valid JSON for a message (a number
+/// out of range) is a protocol error, and the client is hung up.
+#[test]
+fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
+    let h = hub(HubConfig::default());
+    let mut b = link(&h, "B");
+    let mut r = TcpStream::connect(h.addr).unwrap();
+    hello(&mut r, "R");
+    assert!(matches!(read_some_frame(&mut r), Some(Frame::Welcome { .. })));
+    r.write_all(&raw_frame(
+        r#"{"type":"msg","from":"B","to":"B","kind":"forged","data":1}"#,
+    ))
+    .unwrap();
+    r.write_all(&raw_frame(
+        r#" { "kind" : "odd", "extra": [1, {"x": null}], "to":"\u0042", "data": {"s":"\u00e9\n"},
+            "type": "msg", "from": "R", "time": 7 } "#,
+    ))
+    .unwrap();
+    r.write_all(&raw_frame(
+        r#"{"type":"msg","from":"R","to":"B","kind":"bad","data":1e400}"#,
+    ))
+    .unwrap();
+    let end = Instant::now() + Duration::from_secs(5);
+    let mut got = Vec::new();
+    while got.len() < 2 && Instant::now() < end {
+        if let Ok((Some(m), _)) = b.recv(200) {
+            if m.kind != "presence" {
+                got.push(m);
+            }
+        }
+    }
+    assert_eq!(got.len(), 2, "{got:?}");
+    assert_eq!((got[0].from.as_str(), got[0].kind.as_str()), ("R", "forged"));
+    assert_eq!(got[0].data, serde_json::json!(1));
+    assert_eq!(
+        got[1],
+        Message {
+            from: "R".into(),
+            to: Some("B".into()),
+            kind: "odd".into(),
+            data: serde_json::json!({"s": "\u{e9}\n"}),
+            time: 7,
+        }
+    );
+    let mut refused = false;
+    for _ in 0..5 {
+        match read_some_frame(&mut r) {
+            Some(Frame::Error { reason }) => {
+                assert!(reason.contains("not a valid frame"), "{reason}");
+                refused = true;
+                break;
+            }
+            Some(_) => continue,
+            None => break,
+        }
+    }
+    assert!(refused, "the out-of-range number is a protocol error");
+    assert!(hung_up_within(&mut r, Duration::from_secs(5)), "and R is hung up");
+    assert!(
+        b.recv(300)
+            .map(|(m, _)| m.is_none_or(|m| m.kind != "bad"))
+            .unwrap_or(true),
+        "the bad frame went nowhere"
+    );
+}
+
 /// A client that keeps sending heartbeats (so it is never silent) but
 /// never reads falls behind on broadcasts: its queue fills and it is
 /// dropped for that, while the live robots lose nothing.
@@ -245,10 +320,25 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
         assert!(Instant::now() < end, "the stalled client never registered");
         std::thread::sleep(Duration::from_millis(50));
     }
-    // Broadcasts big enough to fill the socket buffers and then its queue.
+    // Broadcasts big enough to fill the socket buffers and then its queue,
+    // while B reads them as a live robot does (were B only to read after
+    // the last send, its own inbox and socket buffers would have to hold
+    // all 16 MB, and B would count as stalled too).
     let started = Instant::now();
     let payload = "x".repeat(8000);
     let n = 2000;
+    let reader = std::thread::spawn(move || {
+        let end = Instant::now() + Duration::from_secs(30);
+        let mut got = Vec::new();
+        while got.len() < n && Instant::now() < end {
+            if let Ok((Some(m), _)) = b.recv(200) {
+                if m.kind == "bulk" {
+                    got.push(m.data[0].as_i64().unwrap_or(-1));
+                }
+            }
+        }
+        got
+    });
     for i in 0..n {
         a.send(Message {
             from: String::new(),
@@ -259,15 +349,7 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
         })
         .unwrap();
     }
-    let end = Instant::now() + Duration::from_secs(30);
-    let mut got = Vec::new();
-    while got.len() < n && Instant::now() < end {
-        if let Ok((Some(m), _)) = b.recv(200) {
-            if m.kind == "bulk" {
-                got.push(m.data[0].as_i64().unwrap_or(-1));
-            }
-        }
-    }
+    let got = reader.join().unwrap();
     assert_eq!(
         got,
         (0..n as i64).collect::<Vec<_>>(),
@@ -379,4 +461,55 @@ fn a_fast_stream_arrives_complete_and_in_order() {
         a.send(msg(Some("B"), "n", i)).unwrap();
     }
     assert_eq!(reader.join().unwrap(), total);
+}
+
+/// A halt that came in the same read as the message `recv` returned waits
+/// in the link's buffer, not on the socket: the background reader must
+/// still take it at once (not when the next bytes, a heartbeat a second
+/// later, arrive), so a program that goes on computing is stopped.
+#[test]
+fn a_halt_buffered_behind_a_received_message_stops_the_program_at_once() {
+    let h = hub(HubConfig::default());
+    let mut s = TcpStream::connect(h.addr).unwrap();
+    hello(&mut s, "S");
+    assert!(matches!(read_some_frame(&mut s), Some(Frame::Welcome { .. })));
+    for round in 0..4 {
+        let halt = HaltSignal::default();
+        let name = format!("L{round}");
+        let mut l = TcpLink::connect(&h.addr.to_string(), &name, None, halt.clone()).unwrap();
+        // Both frames in one write, so they arrive together.
+        let frame = |kind: &str| {
+            wire::encode(&Frame::Msg(Message {
+                from: "S".into(),
+                to: Some(name.clone()),
+                kind: kind.into(),
+                data: serde_json::json!({"reason": "stop"}),
+                time: 0,
+            }))
+            .unwrap()
+        };
+        let mut both = frame("first");
+        both.extend(frame("halt"));
+        // L waits in `recv` first (so it, not the background reader,
+        // reads the two frames off the socket).
+        let waiting = std::thread::spawn(move || {
+            let got = l.recv(5000);
+            (l, got)
+        });
+        std::thread::sleep(Duration::from_millis(100));
+        s.write_all(&both).unwrap();
+        let (mut l, got) = waiting.join().unwrap();
+        let (m, _) = got.unwrap();
+        assert_eq!(m.map(|m| m.kind), Some("first".to_string()));
+        let end = Instant::now() + Duration::from_millis(200);
+        while halt.reason().is_none() {
+            assert!(
+                Instant::now() < end,
+                "round {round}: the halt waited in the buffer"
+            );
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert_eq!(halt.reason().as_deref(), Some("stop (from S)"));
+        l.close();
+    }
 }
