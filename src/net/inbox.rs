@@ -34,6 +34,11 @@ struct State {
     bytes: usize,
     /// Set when the link is closed for good: readers stop waiting for room.
     shut: bool,
+    /// Threads waiting for something to arrive, and for room: a condition
+    /// variable is signalled only when someone waits on it (signalling is
+    /// a system call even when no one does).
+    wait_arrival: usize,
+    wait_room: usize,
 }
 
 pub struct Inbox {
@@ -64,6 +69,8 @@ impl Inbox {
                 queue: VecDeque::new(),
                 bytes: 0,
                 shut: false,
+                wait_arrival: 0,
+                wait_room: 0,
             }),
             arrived: Condvar::new(),
             room: Condvar::new(),
@@ -86,15 +93,28 @@ impl Inbox {
         }
         let mut s = self.lock();
         while !s.shut && !s.queue.is_empty() && s.bytes + size > self.limit {
-            s = self.room.wait(s).unwrap_or_else(|e| e.into_inner());
+            s = self.wait_for_room(s);
         }
         if s.shut {
             return false;
         }
         s.bytes += size;
         s.queue.push_back((Incoming::Msg(m), size));
-        self.arrived.notify_all();
+        self.tell_arrival(&s);
         true
+    }
+
+    fn wait_for_room<'a>(&self, mut s: MutexGuard<'a, State>) -> MutexGuard<'a, State> {
+        s.wait_room += 1;
+        let mut s = self.room.wait(s).unwrap_or_else(|e| e.into_inner());
+        s.wait_room -= 1;
+        s
+    }
+
+    fn tell_arrival(&self, s: &State) {
+        if s.wait_arrival > 0 {
+            self.arrived.notify_all();
+        }
     }
 
     /// Stops the program for a `halt` that did not go through the inbox.
@@ -112,14 +132,14 @@ impl Inbox {
         let mut s = self.lock();
         s.bytes += size;
         s.queue.push_back((Incoming::Msg(m), size));
-        self.arrived.notify_all();
+        self.tell_arrival(&s);
     }
 
     /// Waits while the inbox is over its limit; false when it was shut.
     pub fn wait_room(&self) -> bool {
         let mut s = self.lock();
         while !s.shut && s.bytes > self.limit {
-            s = self.room.wait(s).unwrap_or_else(|e| e.into_inner());
+            s = self.wait_for_room(s);
         }
         !s.shut
     }
@@ -137,7 +157,7 @@ impl Inbox {
         if !s.queue.iter().any(|(i, _)| matches!(i, Incoming::Lost(_))) {
             s.queue.push_back((Incoming::Lost(reason), 0));
         }
-        self.arrived.notify_all();
+        self.tell_arrival(&s);
     }
 
     /// Takes the next item, waiting up to `wait`.
@@ -147,18 +167,22 @@ impl Inbox {
         loop {
             if let Some((item, size)) = s.queue.pop_front() {
                 s.bytes -= size;
-                self.room.notify_all();
+                if s.wait_room > 0 {
+                    self.room.notify_all();
+                }
                 return Some(item);
             }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() || s.shut {
                 return None;
             }
+            s.wait_arrival += 1;
             s = self
                 .arrived
                 .wait_timeout(s, left)
                 .map(|(g, _)| g)
                 .unwrap_or_else(|e| e.into_inner().0);
+            s.wait_arrival -= 1;
         }
     }
 
@@ -205,6 +229,42 @@ mod tests {
         assert!(reader.join().unwrap());
         assert!(matches!(inbox.take(Duration::from_secs(1)), Some(Incoming::Msg(x)) if x.kind == "b"));
         assert!(inbox.take(Duration::from_millis(10)).is_none());
+    }
+
+    /// Signals go only to threads that wait: one waiting to take, and
+    /// one waiting for room, are both woken at once, not at their timeout.
+    #[test]
+    fn waiting_takers_and_pushers_are_woken_at_once() {
+        let inbox = Arc::new(Inbox::new(100, HaltSignal::default()));
+        let taker = {
+            let inbox = inbox.clone();
+            std::thread::spawn(move || {
+                let t = Instant::now();
+                let got = inbox.take(Duration::from_secs(20));
+                (
+                    got.map(|i| matches!(i, Incoming::Msg(m) if m.kind == "a")),
+                    t.elapsed(),
+                )
+            })
+        };
+        std::thread::sleep(Duration::from_millis(100));
+        inbox.push_now(m("a"), 10);
+        let (got, took) = taker.join().unwrap();
+        assert_eq!(got, Some(true));
+        assert!(took < Duration::from_secs(10), "the taker slept to its timeout");
+        inbox.push_now(m("b"), 200);
+        let (tx, rx) = std::sync::mpsc::channel();
+        {
+            let inbox = inbox.clone();
+            std::thread::spawn(move || tx.send(inbox.wait_room()));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+        assert!(inbox.take(Duration::ZERO).is_some());
+        assert_eq!(
+            rx.recv_timeout(Duration::from_secs(10)),
+            Ok(true),
+            "the pusher was not woken"
+        );
     }
 
     #[test]
