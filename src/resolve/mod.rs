@@ -547,14 +547,7 @@ impl Resolver {
                     span,
                 }) => {
                     if was_const {
-                        let shown = self.spelled(&name.name, name.span);
-                        self.error(
-                            Diagnostic::error(
-                                format!("`{shown}` is a constant and cannot be declared again"),
-                                name.span,
-                            )
-                            .with_secondary(span, "declared here"),
-                        );
+                        self.constant_declared_again(name, span);
                     }
                     self.ns().defined.insert(name.name.clone());
                     self.ns().ns.names.insert(
@@ -673,6 +666,18 @@ impl Resolver {
         })
     }
 
+    /// The error for a second `let` of a top-level constant.
+    fn constant_declared_again(&mut self, name: &ast::Ident, first: Span) {
+        let shown = self.spelled(&name.name, name.span);
+        self.error(
+            Diagnostic::error(
+                format!("`{shown}` is a constant and cannot be declared again"),
+                name.span,
+            )
+            .with_secondary(first, "declared here"),
+        );
+    }
+
     /// Declares a top-level variable that lives in a register of the main
     /// frame (the top-level scope, `scopes[0]`).
     fn declare_top_register(&mut self, name: &ast::Ident, constant: bool) -> Place {
@@ -684,14 +689,7 @@ impl Resolver {
             .and_then(|s| s.iter().find(|l| l.name == name.name))
             .map(|l| (l.constant, l.span));
         if let Some((true, span)) = earlier {
-            let shown = self.spelled(&name.name, name.span);
-            self.error(
-                Diagnostic::error(
-                    format!("`{shown}` is a constant and cannot be declared again"),
-                    name.span,
-                )
-                .with_secondary(span, "declared here"),
-            );
+            self.constant_declared_again(name, span);
         }
         let ctx = self.ctx();
         if let Some(l) = ctx
