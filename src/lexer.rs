@@ -500,6 +500,33 @@ pub fn lex(src: &str, file: FileId) -> (Vec<(Token, Span)>, Vec<Diagnostic>) {
     (tokens, diags)
 }
 
+/// The comments of `src` in order, each from its `#` to the end of its
+/// line (the line break not included). [`lex`] skips them; the formatter
+/// keeps them. A comment is whatever the lexer skipped from a `#` on (the
+/// text between two tokens is only blanks and at most one comment), so a
+/// `#` inside a string is never one.
+pub fn comments(src: &str, file: FileId) -> Vec<Span> {
+    let mut out = Vec::new();
+    let mut lexer = Raw::lexer(src);
+    let mut gap_start = 0;
+    if src.starts_with('\u{feff}') {
+        lexer.bump('\u{feff}'.len_utf8());
+        gap_start = '\u{feff}'.len_utf8();
+    }
+    let gap = |from: usize, to: usize, out: &mut Vec<Span>| {
+        if let Some(at) = src.get(from..to).and_then(|g| g.find('#')) {
+            out.push(Span::new(file, from + at, to));
+        }
+    };
+    while lexer.next().is_some() {
+        let range = lexer.span();
+        gap(gap_start, range.start, &mut out);
+        gap_start = range.end;
+    }
+    gap(gap_start, src.len(), &mut out);
+    out
+}
+
 fn convert(raw: Raw) -> Token {
     match raw {
         Raw::Word(w) => Token::from_word(w),
@@ -788,6 +815,15 @@ mod tests {
         );
         let (_, d) = lex("9223372036854775809", FileId(0));
         assert_eq!(d.len(), 1);
+    }
+
+    #[test]
+    fn comments_are_what_the_lexer_skips() {
+        let src = "x = 1 # one\n# two\nprint(\"# not\") #three\r\n'#' # four";
+        let texts: Vec<&str> = comments(src, FileId(0)).iter().map(|s| &src[s.range()]).collect();
+        assert_eq!(texts, ["# one", "# two", "#three", "# four"]);
+        assert!(comments("\u{feff}#bom", FileId(0)).len() == 1);
+        assert!(comments("x = \"#", FileId(0)).is_empty());
     }
 
     #[test]

@@ -18,7 +18,8 @@
 //! 4. [`parser`], [`nexus`] (the Nexus protocol, client and server),
 //!    [`host`] (what a running program touches: robot, output, random
 //!    streams, module state);
-//! 5. [`value`] (values, run-time errors, the natives' context);
+//! 5. [`value`] (values, run-time errors, the natives' context), [`fmt`]
+//!    (the formatter);
 //! 6. [`ir`], [`stdlib`];
 //! 7. [`resolve`];
 //! 8. [`vm`];
@@ -44,6 +45,7 @@ pub mod cli;
 pub mod compile;
 pub mod diag;
 pub mod driver;
+pub mod fmt;
 pub mod fsutil;
 pub mod golden;
 pub mod host;

@@ -2,6 +2,8 @@
 //! [`crate::driver::args`]) and calls into the library; every subcommand
 //! is a library function tests can call.
 
+mod fmt;
+
 use std::path::PathBuf;
 
 use clap::Parser;
@@ -127,6 +129,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             }),
             Err(msg) => usage_error(&msg),
         },
+        Command::Fmt { check, rascal, files } => fmt::run(&files, check, rascal),
         Command::Test { paths, bless } => {
             let paths = if paths.is_empty() {
                 vec![PathBuf::from("tests/golden")]

@@ -242,6 +242,17 @@ pub enum Command {
         #[arg(long, value_name = "MS", default_value_t = 0)]
         usbor_delay: u64,
     },
+    /// Format programs in the canonical layout: in place, or standard input to standard output
+    Fmt {
+        /// Rewrite nothing: list the files that would change (exit 1 if any)
+        #[arg(long)]
+        check: bool,
+        /// Read standard input as plain Rascal (left as it is), as .rbx files are
+        #[arg(long)]
+        rascal: bool,
+        /// The programs (none, or `-`: standard input to standard output)
+        files: Vec<PathBuf>,
+    },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {
         /// Test files or directories (default: tests/golden)

@@ -20,7 +20,7 @@ const LAYERS: &[(&str, &[&str])] = &[
         "parser, Nexus protocol, the host of a run",
         &["parser", "nexus", "host"],
     ),
-    ("values and natives", &["value"]),
+    ("values and natives, the formatter", &["value", "fmt"]),
     ("IR, standard library", &["ir", "stdlib"]),
     ("name resolution", &["resolve"]),
     ("the bytecode VM", &["vm"]),

@@ -1,0 +1,224 @@
+//! The shape of a syntax tree: the tree without its spans, as a flat list
+//! of nodes in prefix order (each with its number of children, so two
+//! lists are equal exactly when the trees are). The formatter compares
+//! the shape of what it read with the shape of what it wrote: equal
+//! shapes mean the same program. Built with an explicit stack, since a
+//! flat chain of a million terms is a tree a million levels deep.
+
+use crate::ast::{
+    Block, Expr, ExprKind, ImportTarget, MoveGroup, PosVal, RobotStmt, ServoList, Setting, Stmt, StmtKind,
+};
+
+enum Node<'a> {
+    Block(&'a [Stmt]),
+    Stmt(&'a Stmt),
+    Expr(&'a Expr),
+    OptExpr(Option<&'a Expr>),
+    Servos(&'a ServoList),
+    Group(&'a MoveGroup),
+}
+
+/// The shape of `block`.
+pub fn shape(block: &Block) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![Node::Block(block)];
+    while let Some(node) = stack.pop() {
+        // Children are pushed in reverse so they come out in order.
+        let mut kids: Vec<Node> = Vec::new();
+        let tag = match node {
+            Node::Block(stmts) => {
+                kids.extend(stmts.iter().map(Node::Stmt));
+                format!("block {}", stmts.len())
+            }
+            Node::OptExpr(e) => match e {
+                Some(e) => {
+                    kids.push(Node::Expr(e));
+                    "some".to_string()
+                }
+                None => "none".to_string(),
+            },
+            Node::Servos(ServoList::All(_)) => "all".to_string(),
+            Node::Servos(ServoList::Items(xs)) => {
+                kids.extend(xs.iter().map(Node::Expr));
+                format!("servos {}", xs.len())
+            }
+            Node::Group(g) => {
+                kids.push(Node::Servos(&g.servos));
+                match &g.value {
+                    PosVal::Word(w, _) => format!("group {} {}", g.relative, w.text()),
+                    PosVal::Expr(e) => {
+                        kids.push(Node::Expr(e));
+                        format!("group {} expr", g.relative)
+                    }
+                }
+            }
+            Node::Stmt(s) => stmt(s, &mut kids),
+            Node::Expr(e) => expr(e, &mut kids),
+        };
+        out.push(tag);
+        stack.extend(kids.into_iter().rev());
+    }
+    out
+}
+
+fn stmt<'a>(s: &'a Stmt, kids: &mut Vec<Node<'a>>) -> String {
+    match &s.kind {
+        StmtKind::Expr(e) => {
+            kids.push(Node::Expr(e));
+            "expr".into()
+        }
+        StmtKind::Let {
+            name,
+            value,
+            constant,
+        } => {
+            kids.push(Node::OptExpr(value.as_ref()));
+            format!("let {} {constant}", name.name)
+        }
+        StmtKind::Assign { target, value } => {
+            kids.push(Node::Expr(target));
+            kids.push(Node::Expr(value));
+            "assign".into()
+        }
+        StmtKind::If { arms, otherwise } => {
+            for (c, b) in arms {
+                kids.push(Node::Expr(c));
+                kids.push(Node::Block(b));
+            }
+            if let Some(b) = otherwise {
+                kids.push(Node::Block(b));
+            }
+            format!("if {} {}", arms.len(), otherwise.is_some())
+        }
+        StmtKind::While { cond, body } => {
+            kids.push(Node::Expr(cond));
+            kids.push(Node::Block(body));
+            "while".into()
+        }
+        StmtKind::ForRange {
+            var,
+            from,
+            to,
+            step,
+            body,
+        } => {
+            kids.push(Node::Expr(from));
+            kids.push(Node::Expr(to));
+            kids.push(Node::OptExpr(step.as_ref()));
+            kids.push(Node::Block(body));
+            format!("for {} =", var.name)
+        }
+        StmtKind::ForIn { var, iter, body } => {
+            kids.push(Node::Expr(iter));
+            kids.push(Node::Block(body));
+            format!("for {} in", var.name)
+        }
+        StmtKind::Break => "break".into(),
+        StmtKind::Continue => "continue".into(),
+        StmtKind::Return(e) => {
+            kids.push(Node::OptExpr(e.as_ref()));
+            "return".into()
+        }
+        StmtKind::Func(f) => {
+            kids.push(Node::Block(&f.body));
+            let params: Vec<&str> = f.params.iter().map(|p| p.name.as_str()).collect();
+            let name = f.name.as_ref().map_or("", |n| n.name.as_str());
+            format!("func {name} ({})", params.join(","))
+        }
+        StmtKind::Macro(m) => {
+            kids.push(Node::Block(&m.body));
+            format!("macro {}", m.name.name)
+        }
+        StmtKind::Import(ImportTarget::Module(m)) => format!("import module {}", m.name),
+        StmtKind::Import(ImportTarget::File(f, _)) => format!("import file {f:?}"),
+        StmtKind::Try { body, var, handler } => {
+            kids.push(Node::Block(body));
+            kids.push(Node::Block(handler));
+            format!("try {:?}", var.as_ref().map(|v| v.name.as_str()))
+        }
+        StmtKind::Bare { name, count } => {
+            kids.push(Node::OptExpr(count.as_ref()));
+            format!("bare {}", name.name)
+        }
+        StmtKind::Robot(r) => match r {
+            RobotStmt::Move { jump, groups } => {
+                kids.extend(groups.iter().map(Node::Group));
+                format!("move {jump} {}", groups.len())
+            }
+            RobotStmt::Prop { prop, servos, value } => {
+                kids.push(Node::Servos(servos));
+                match value {
+                    Setting::Default(_) => format!("prop {} default", prop.text()),
+                    Setting::Expr(e) => {
+                        kids.push(Node::Expr(e));
+                        format!("prop {} expr", prop.text())
+                    }
+                }
+            }
+            RobotStmt::Switch { cmd, list, value } => {
+                kids.push(Node::Servos(list));
+                kids.push(Node::Expr(value));
+                format!("switch {}", cmd.text())
+            }
+            RobotStmt::Wait(e) => {
+                kids.push(Node::Expr(e));
+                "wait".into()
+            }
+            RobotStmt::Restart => "restart".into(),
+        },
+        StmtKind::Pause => "pause".into(),
+        StmtKind::Error => "error".into(),
+    }
+}
+
+fn expr<'a>(e: &'a Expr, kids: &mut Vec<Node<'a>>) -> String {
+    match &e.kind {
+        ExprKind::Nil => "nil".into(),
+        ExprKind::Bool(b) => format!("bool {b}"),
+        ExprKind::Int(n) => format!("int {n}"),
+        // The bits: -0.0 and 0.0 are different literals.
+        ExprKind::Float(x) => format!("float {:x}", x.to_bits()),
+        ExprKind::Str(s) => format!("str {s:?}"),
+        ExprKind::Name(n) => format!("name {n}"),
+        ExprKind::List(xs) => {
+            kids.extend(xs.iter().map(Node::Expr));
+            format!("list {}", xs.len())
+        }
+        ExprKind::Map(kvs) => {
+            for (k, v) in kvs {
+                kids.push(Node::Expr(k));
+                kids.push(Node::Expr(v));
+            }
+            format!("map {}", kvs.len())
+        }
+        ExprKind::Unary(op, x) => {
+            kids.push(Node::Expr(x));
+            format!("unary {op:?}")
+        }
+        ExprKind::Binary(op, a, b) => {
+            kids.push(Node::Expr(a));
+            kids.push(Node::Expr(b));
+            format!("binary {op:?}")
+        }
+        ExprKind::Call(f, args) => {
+            kids.push(Node::Expr(f));
+            kids.extend(args.iter().map(Node::Expr));
+            format!("call {}", args.len())
+        }
+        ExprKind::Index(a, i) => {
+            kids.push(Node::Expr(a));
+            kids.push(Node::Expr(i));
+            "index".into()
+        }
+        ExprKind::Field(a, f) => {
+            kids.push(Node::Expr(a));
+            format!("field {}", f.name)
+        }
+        ExprKind::Func(f) => {
+            kids.push(Node::Block(&f.body));
+            let params: Vec<&str> = f.params.iter().map(|p| p.name.as_str()).collect();
+            format!("lambda ({})", params.join(","))
+        }
+        ExprKind::Error => "error".into(),
+    }
+}
