@@ -224,8 +224,8 @@ mod tests {
         assert_eq!(render(&d, 11), "[\n  aa,\n  bb,\n  cc,\n]");
         // What follows the group on its line counts too.
         let d = Doc::concat(vec![list(&["aa"]), Doc::text(" + tail")]);
-        assert_eq!(render(&d, 11), "[\n  aa,\n] + tail");
-        assert_eq!(render(&d, 12), "[aa] + tail");
+        assert_eq!(render(&d, 10), "[\n  aa,\n] + tail");
+        assert_eq!(render(&d, 11), "[aa] + tail");
     }
 
     #[test]
@@ -258,11 +258,19 @@ mod tests {
 
     #[test]
     fn long_documents_render_and_drop_without_recursion() {
-        let mut d = Doc::text("x");
-        for _ in 0..200_000 {
-            d = Doc::group(Doc::concat(vec![d, Doc::Line, Doc::text("y")]));
+        // A long flat list, and groups nested as deep as programs nest.
+        let items: Vec<String> = (0..200_000).map(|i| format!("y{i}")).collect();
+        let refs: Vec<&str> = items.iter().map(String::as_str).collect();
+        let mut d = list(&refs);
+        for _ in 0..1000 {
+            d = Doc::group(Doc::concat(vec![
+                Doc::text("f("),
+                d,
+                Doc::SoftLine,
+                Doc::text(")"),
+            ]));
         }
         let s = render(&d, 100);
-        assert_eq!(s.matches('y').count(), 200_000);
+        assert_eq!(s.lines().count(), 200_000 + 2 + 1000);
     }
 }

@@ -348,18 +348,12 @@ impl Printer<'_, '_> {
         (self.seq("(", ")", open, close, items), close)
     }
 
-    /// `func (params) ... end`. A body of one simple statement may stay on
-    /// the line: `func (x) return x * 2 end`.
+    /// `func (params) ... end`. A body that only returns a value may stay
+    /// on the line: `func (x) return x * 2 end`.
     fn lambda(&mut self, f: &FuncDef) -> Doc {
         let start = f.span.start as usize;
         let (params, header_end) = self.params(f, start);
-        let simple = matches!(
-            f.body.as_slice(),
-            [s] if matches!(
-                s.kind,
-                StmtKind::Return(_) | StmtKind::Expr(_) | StmtKind::Assign { .. } | StmtKind::Break | StmtKind::Continue
-            )
-        );
+        let simple = matches!(f.body.as_slice(), [s] if matches!(s.kind, StmtKind::Return(Some(_))));
         let (close, _) = self.closing_word(&f.body, header_end);
         let body = self.block(&f.body, Some(header_end), close);
         let mut parts = vec![Doc::text("func "), params];

@@ -14,6 +14,9 @@
 //! - ```` ```repl [FLAGS] ```` is a session on a terminal: what follows the
 //!   `rsx> ` and `...> ` prompts is typed, a `^C` line is Ctrl-C, the rest
 //!   is what the REPL shows.
+//! - ```` ```fmt ```` is a program as someone typed it; the next block is
+//!   ```` ```rsx ```` and must be exactly what `rsx fmt` makes of it (and
+//!   `rsx fmt` must leave that one as it is).
 //! - ```` ```toml pod ```` and ```` ```toml world ```` must be valid pod
 //!   and arena files.
 //! - ```` ```sh ````, ```` ```text ````, ```` ```toml ````, ```` ```ebnf ````
@@ -24,13 +27,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 /// One fenced code block.
-struct Block {
+pub(crate) struct Block {
     /// `file:line` of the opening fence.
-    at: String,
-    kind: String,
+    pub(crate) at: String,
+    pub(crate) kind: String,
     /// The info string's words after the kind.
     words: Vec<String>,
-    text: String,
+    pub(crate) text: String,
 }
 
 fn repo() -> PathBuf {
@@ -39,7 +42,7 @@ fn repo() -> PathBuf {
 
 /// The fenced blocks of a Markdown file (fences may be indented, as in a
 /// list item; the indentation is removed from the block's lines).
-fn blocks(path: &Path) -> Vec<Block> {
+pub(crate) fn blocks(path: &Path) -> Vec<Block> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let shown = path.strip_prefix(repo()).unwrap_or(path).display().to_string();
     let mut out = Vec::new();
@@ -149,6 +152,29 @@ fn check_program(program: &Block) -> Option<String> {
     (!out.ends_with("CHECKED\n")).then(|| format!("`rsx check` refuses it:\n{out}"))
 }
 
+/// What `rsx fmt` prints for `text` on its standard input (with its
+/// diagnostics, if it has any).
+fn format_text(text: &str) -> String {
+    use std::io::Write;
+    let mut child = Command::new(rsx_bin())
+        .arg("fmt")
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rsx runs");
+    if let Some(mut stdin) = child.stdin.take() {
+        stdin.write_all(text.as_bytes()).expect("write stdin");
+    }
+    let out = child.wait_with_output().expect("rsx ends");
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
 /// Runs the `$ ` lines of a console block; returns the transcript as it
 /// should read.
 fn run_console(block: &Block) -> String {
@@ -208,7 +234,17 @@ fn check_file(path: &Path) -> Vec<String> {
     let mut prev_kind = String::new();
     for (i, b) in blocks.iter().enumerate() {
         match b.kind.as_str() {
+            "fmt" => {
+                if blocks.get(i + 1).is_none_or(|n| n.kind != "rsx") {
+                    failures.push(format!("{}: a fmt block without an rsx block after it", b.at));
+                }
+            }
             "rsx" => {
+                if prev_kind == "fmt" {
+                    let before = blocks.get(i - 1).map_or("", |p| p.text.as_str());
+                    failures.extend(compare(b, &b.text, &format_text(before)));
+                    failures.extend(compare(b, &b.text, &format_text(&b.text)));
+                }
                 program = Some(b);
                 let followed = blocks.get(i + 1).is_some_and(|n| n.kind == "output");
                 if !followed {
@@ -267,6 +303,7 @@ fn every_docs_page_is_checked() {
 
 const DOCS_PAGES: &[&str] = &[
     "README.md",
+    "editor.md",
     "language.md",
     "limits.md",
     "messaging-mqtt.md",
@@ -280,6 +317,11 @@ const DOCS_PAGES: &[&str] = &[
 #[test]
 fn docs_readme() {
     assert_file("docs/README.md");
+}
+
+#[test]
+fn docs_editor() {
+    assert_file("docs/editor.md");
 }
 
 #[test]

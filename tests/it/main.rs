@@ -3,6 +3,8 @@
 mod cli;
 mod deep_values;
 mod docs_examples;
+mod fmt;
+mod fmt_props;
 mod golden;
 mod grammar;
 mod hostile;
