@@ -173,6 +173,28 @@ impl Printer<'_, '_> {
         }
     }
 
+    /// Whether `e` is printed ending with the `end` of a function.
+    fn ends_with_end(&self, e: &Expr) -> bool {
+        let mut cur = e;
+        loop {
+            if std::ptr::eq(cur, e) || !self.t.parenthesized(cur.span) {
+                match &cur.kind {
+                    ExprKind::Func(_) => return true,
+                    ExprKind::Binary(_, _, r) => {
+                        cur = r;
+                        continue;
+                    }
+                    ExprKind::Unary(_, x) => {
+                        cur = x;
+                        continue;
+                    }
+                    _ => {}
+                }
+            }
+            return false;
+        }
+    }
+
     /// A map key: a bare word as written (`{end: 1}`), else an expression;
     /// a name in parentheses, since a bare name is a string key.
     fn key(&mut self, k: &Expr) -> Doc {
@@ -184,7 +206,9 @@ impl Printer<'_, '_> {
                 }
             }
         }
-        if matches!(k.kind, ExprKind::Name(_)) && !self.t.parenthesized(k.span) {
+        // A key that ends with a function's `end` needs them too: `end`
+        // before `:` is a word, not the end of the function.
+        if (matches!(k.kind, ExprKind::Name(_)) || self.ends_with_end(k)) && !self.t.parenthesized(k.span) {
             return Doc::concat(vec![Doc::text("("), self.expr(k), Doc::text(")")]);
         }
         self.expr(k)

@@ -45,7 +45,7 @@ impl Kind {
     /// The kind a file's name says: `.rbx` and `.rbxScript` are plain
     /// Rascal, anything else `.rsx`.
     pub fn for_path(path: &Path) -> Kind {
-        if crate::rascal::file::is_plain_path(path) || crate::rascal::file::is_pod_script_path(path) {
+        if crate::rascal::file::is_plain_path(path) {
             Kind::Rascal
         } else {
             Kind::Rsx
@@ -72,7 +72,7 @@ pub fn format_source(text: &str, kind: Kind) -> Result<String, Vec<Diagnostic>> 
     if !out.is_empty() {
         out.push('\n');
     }
-    check_same(&parsed.block, trivia.all_comments(), &out)?;
+    check_same(&parsed.block, text, trivia.all_comments(), &out)?;
     if text.starts_with('\u{feff}') {
         out.insert(0, '\u{feff}');
     }
@@ -102,7 +102,12 @@ fn uses_crlf(text: &str) -> bool {
 
 /// The formatted text must mean what the original does: the same tree,
 /// the same comments.
-fn check_same(before: &Block, comments: &[trivia::Comment], out: &str) -> Result<(), Vec<Diagnostic>> {
+fn check_same(
+    before: &Block,
+    text: &str,
+    comments: &[trivia::Comment],
+    out: &str,
+) -> Result<(), Vec<Diagnostic>> {
     let again = parser::parse(out, FileId(0));
     let mut want: Vec<&str> = comments.iter().map(|c| c.text.as_str()).collect();
     let found = crate::lexer::comments(out, FileId(0));
@@ -112,7 +117,10 @@ fn check_same(before: &Block, comments: &[trivia::Comment], out: &str) -> Result
         .collect();
     want.sort_unstable();
     got.sort_unstable();
-    if again.diags.is_empty() && want == got && shape::shape(&again.block) == shape::shape(before) {
+    if again.diags.is_empty()
+        && want == got
+        && shape::shape(&again.block, Some(out)) == shape::shape(before, Some(text))
+    {
         Ok(())
     } else {
         Err(vec![Diagnostic::bare(

@@ -162,6 +162,12 @@ impl<'t, 's> Printer<'t, 's> {
         close_end
     }
 
+    /// An expression on a block's first line: its continuation lines go
+    /// one level further in than the body's, to stand apart from it.
+    fn header_expr(&mut self, e: &crate::ast::Expr) -> Doc {
+        Doc::indent(self.expr(e))
+    }
+
     /// A name as the program spelled it.
     pub(super) fn ident(&self, id: &Ident) -> String {
         match self.t.single(id.span) {
@@ -196,7 +202,7 @@ impl<'t, 's> Printer<'t, 's> {
                 let mut parts = Vec::new();
                 for (i, (cond, body)) in arms.iter().enumerate() {
                     parts.push(Doc::text(if i == 0 { "if " } else { "elseif " }));
-                    parts.push(self.expr(cond));
+                    parts.push(self.header_expr(cond));
                     parts.push(Doc::text(" then"));
                     let cond_end = cond.span.end as usize;
                     let then_end = self.t.end_of_next(cond_end, &Token::Then).unwrap_or(cond_end);
@@ -212,7 +218,7 @@ impl<'t, 's> Printer<'t, 's> {
                 Doc::concat(parts)
             }
             StmtKind::While { cond, body } => {
-                let mut parts = vec![Doc::text("while "), self.expr(cond), Doc::text(" do")];
+                let mut parts = vec![Doc::text("while "), self.header_expr(cond), Doc::text(" do")];
                 let end = cond.span.end as usize;
                 let do_end = self.t.end_of_next(end, &Token::Do).unwrap_or(end);
                 self.body(&mut parts, body, do_end);
@@ -228,13 +234,13 @@ impl<'t, 's> Printer<'t, 's> {
             } => {
                 let mut parts = vec![
                     Doc::text(format!("for {} = ", self.ident(var))),
-                    self.expr(from),
+                    self.header_expr(from),
                     Doc::text(" to "),
-                    self.expr(to),
+                    self.header_expr(to),
                 ];
                 if let Some(st) = step {
                     parts.push(Doc::text(" step "));
-                    parts.push(self.expr(st));
+                    parts.push(self.header_expr(st));
                 }
                 parts.push(Doc::text(" do"));
                 let last = step.as_ref().unwrap_or(to).span.end as usize;
@@ -246,7 +252,7 @@ impl<'t, 's> Printer<'t, 's> {
             StmtKind::ForIn { var, iter, body } => {
                 let mut parts = vec![
                     Doc::text(format!("for {} in ", self.ident(var))),
-                    self.expr(iter),
+                    self.header_expr(iter),
                     Doc::text(" do"),
                 ];
                 let end = iter.span.end as usize;
@@ -286,7 +292,14 @@ impl<'t, 's> Printer<'t, 's> {
                 match count {
                     // `name -2` stays one token pair: a space before the
                     // sign and none after it (a repeat, docs/language.md).
-                    Some(c) => Doc::concat(vec![name, Doc::text(" "), self.expr(c)]),
+                    // `x +1` keeps its plus: with `x` a variable it is an
+                    // addition, where `x 1` is an error.
+                    Some(c) => match (&c.kind, self.t.plus_signed(c.span)) {
+                        (crate::ast::ExprKind::Int(_), Some(digits)) => {
+                            Doc::concat(vec![name, Doc::text(format!(" +{digits}"))])
+                        }
+                        _ => Doc::concat(vec![name, Doc::text(" "), self.expr(c)]),
+                    },
                     None => name,
                 }
             }

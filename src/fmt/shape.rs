@@ -4,10 +4,17 @@
 //! the shape of what it read with the shape of what it wrote: equal
 //! shapes mean the same program. Built with an explicit stack, since a
 //! flat chain of a million terms is a tree a million levels deep.
+//!
+//! Given the text, the shape also holds the two things the resolver reads
+//! from it: names as spelled (diagnostics quote them so) and whether a
+//! repeat count was written with a `+` (`x +1`, with `x` a variable, is an
+//! addition; `x 1` is an error).
 
 use crate::ast::{
-    Block, Expr, ExprKind, ImportTarget, MoveGroup, PosVal, RobotStmt, ServoList, Setting, Stmt, StmtKind,
+    Block, Expr, ExprKind, Ident, ImportTarget, MoveGroup, PosVal, RobotStmt, ServoList, Setting, Stmt,
+    StmtKind,
 };
+use crate::source::Span;
 
 enum Node<'a> {
     Block(&'a [Stmt]),
@@ -18,8 +25,10 @@ enum Node<'a> {
     Group(&'a MoveGroup),
 }
 
-/// The shape of `block`.
-pub fn shape(block: &Block) -> Vec<String> {
+/// The shape of `block`; with `text` (the text it was parsed from), names
+/// as spelled and signed counts too.
+pub fn shape(block: &Block, text: Option<&str>) -> Vec<String> {
+    let t = Text(text);
     let mut out = Vec::new();
     let mut stack = vec![Node::Block(block)];
     while let Some(node) = stack.pop() {
@@ -52,8 +61,8 @@ pub fn shape(block: &Block) -> Vec<String> {
                     }
                 }
             }
-            Node::Stmt(s) => stmt(s, &mut kids),
-            Node::Expr(e) => expr(e, &mut kids),
+            Node::Stmt(s) => stmt(s, &t, &mut kids),
+            Node::Expr(e) => expr(e, &t, &mut kids),
         };
         out.push(tag);
         stack.extend(kids.into_iter().rev());
@@ -61,7 +70,30 @@ pub fn shape(block: &Block) -> Vec<String> {
     out
 }
 
-fn stmt<'a>(s: &'a Stmt, kids: &mut Vec<Node<'a>>) -> String {
+/// The text a tree came from, if known.
+struct Text<'s>(Option<&'s str>);
+
+impl Text<'_> {
+    fn at(&self, span: Span) -> &str {
+        self.0.and_then(|t| t.get(span.range())).unwrap_or("")
+    }
+
+    /// A name as the resolver quotes it.
+    fn spelled<'n>(&'n self, name: &'n str, span: Span) -> &'n str {
+        let s = self.at(span);
+        if s.eq_ignore_ascii_case(name) {
+            s
+        } else {
+            name
+        }
+    }
+
+    fn id<'n>(&'n self, id: &'n Ident) -> &'n str {
+        self.spelled(&id.name, id.span)
+    }
+}
+
+fn stmt<'a>(s: &'a Stmt, t: &Text, kids: &mut Vec<Node<'a>>) -> String {
     match &s.kind {
         StmtKind::Expr(e) => {
             kids.push(Node::Expr(e));
@@ -73,7 +105,7 @@ fn stmt<'a>(s: &'a Stmt, kids: &mut Vec<Node<'a>>) -> String {
             constant,
         } => {
             kids.push(Node::OptExpr(value.as_ref()));
-            format!("let {} {constant}", name.name)
+            format!("let {} {constant}", t.id(name))
         }
         StmtKind::Assign { target, value } => {
             kids.push(Node::Expr(target));
@@ -106,12 +138,12 @@ fn stmt<'a>(s: &'a Stmt, kids: &mut Vec<Node<'a>>) -> String {
             kids.push(Node::Expr(to));
             kids.push(Node::OptExpr(step.as_ref()));
             kids.push(Node::Block(body));
-            format!("for {} =", var.name)
+            format!("for {} =", t.id(var))
         }
         StmtKind::ForIn { var, iter, body } => {
             kids.push(Node::Expr(iter));
             kids.push(Node::Block(body));
-            format!("for {} in", var.name)
+            format!("for {} in", t.id(var))
         }
         StmtKind::Break => "break".into(),
         StmtKind::Continue => "continue".into(),
@@ -121,24 +153,27 @@ fn stmt<'a>(s: &'a Stmt, kids: &mut Vec<Node<'a>>) -> String {
         }
         StmtKind::Func(f) => {
             kids.push(Node::Block(&f.body));
-            let params: Vec<&str> = f.params.iter().map(|p| p.name.as_str()).collect();
-            let name = f.name.as_ref().map_or("", |n| n.name.as_str());
+            let params: Vec<&str> = f.params.iter().map(|p| t.id(p)).collect();
+            let name = f.name.as_ref().map_or("", |n| t.id(n));
             format!("func {name} ({})", params.join(","))
         }
         StmtKind::Macro(m) => {
             kids.push(Node::Block(&m.body));
-            format!("macro {}", m.name.name)
+            format!("macro {}", t.id(&m.name))
         }
-        StmtKind::Import(ImportTarget::Module(m)) => format!("import module {}", m.name),
+        StmtKind::Import(ImportTarget::Module(m)) => format!("import module {}", t.id(m)),
         StmtKind::Import(ImportTarget::File(f, _)) => format!("import file {f:?}"),
         StmtKind::Try { body, var, handler } => {
             kids.push(Node::Block(body));
             kids.push(Node::Block(handler));
-            format!("try {:?}", var.as_ref().map(|v| v.name.as_str()))
+            format!("try {:?}", var.as_ref().map(|v| t.id(v)))
         }
         StmtKind::Bare { name, count } => {
             kids.push(Node::OptExpr(count.as_ref()));
-            format!("bare {}", name.name)
+            let plus = count
+                .as_ref()
+                .is_some_and(|c| matches!(c.kind, ExprKind::Int(_)) && t.at(c.span).starts_with('+'));
+            format!("bare {} {plus}", t.id(name))
         }
         StmtKind::Robot(r) => match r {
             RobotStmt::Move { jump, groups } => {
@@ -171,7 +206,7 @@ fn stmt<'a>(s: &'a Stmt, kids: &mut Vec<Node<'a>>) -> String {
     }
 }
 
-fn expr<'a>(e: &'a Expr, kids: &mut Vec<Node<'a>>) -> String {
+fn expr<'a>(e: &'a Expr, t: &Text, kids: &mut Vec<Node<'a>>) -> String {
     match &e.kind {
         ExprKind::Nil => "nil".into(),
         ExprKind::Bool(b) => format!("bool {b}"),
@@ -179,7 +214,7 @@ fn expr<'a>(e: &'a Expr, kids: &mut Vec<Node<'a>>) -> String {
         // The bits: -0.0 and 0.0 are different literals.
         ExprKind::Float(x) => format!("float {:x}", x.to_bits()),
         ExprKind::Str(s) => format!("str {s:?}"),
-        ExprKind::Name(n) => format!("name {n}"),
+        ExprKind::Name(n) => format!("name {}", t.spelled(n, e.span)),
         ExprKind::List(xs) => {
             kids.extend(xs.iter().map(Node::Expr));
             format!("list {}", xs.len())
@@ -212,11 +247,11 @@ fn expr<'a>(e: &'a Expr, kids: &mut Vec<Node<'a>>) -> String {
         }
         ExprKind::Field(a, f) => {
             kids.push(Node::Expr(a));
-            format!("field {}", f.name)
+            format!("field {}", t.id(f))
         }
         ExprKind::Func(f) => {
             kids.push(Node::Block(&f.body));
-            let params: Vec<&str> = f.params.iter().map(|p| p.name.as_str()).collect();
+            let params: Vec<&str> = f.params.iter().map(|p| t.id(p)).collect();
             format!("lambda ({})", params.join(","))
         }
         ExprKind::Error => "error".into(),

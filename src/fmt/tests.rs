@@ -46,7 +46,7 @@ fn keywords_lower_case_names_and_literals_as_written() {
     // The Rascal shape of motion and the repeat count with its sign.
     assert_eq!(
         fmt("move 1 to 500,2 to -250\njump 3,4 by +10\nmaxspd ALL default\nsway -2\nnod +3"),
-        "move 1 to 500, 2 to -250\njump 3, 4 by 10\nmaxspd all default\nsway -2\nnod 3\n"
+        "move 1 to 500, 2 to -250\njump 3, 4 by 10\nmaxspd all default\nsway -2\nnod +3\n"
     );
     assert_eq!(
         fmt("w = {end: 1, \"s\": 2, (q): 3, Key: 4}"),
@@ -116,6 +116,14 @@ fn long_lines_break_at_the_width() {
         "{out}"
     );
     assert!(out.lines().all(|l| l.len() <= super::WIDTH));
+    // The first line of a block continues further in than its body.
+    let conds: Vec<String> = (1..=8).map(|i| format!("condition_number_{i}")).collect();
+    let out = fmt(&format!("if {} then\n  go()\nend", conds.join(" and ")));
+    assert!(
+        out.starts_with("if condition_number_1 and\n    condition_number_2 and\n"),
+        "{out}"
+    );
+    assert!(out.ends_with(" then\n  go()\nend\n"), "{out}");
     // A function as the last argument keeps the call on its first line.
     assert_eq!(
         fmt("world.goto(\"target\", func (p)\n  print(p)\nend)"),
@@ -150,8 +158,14 @@ fn what_does_not_parse_is_refused_and_plain_rascal_left_alone() {
 fn a_result_that_would_mean_something_else_is_refused() {
     let before = crate::parser::parse("x = 1 # c\n", crate::source::FileId(0)).block;
     let comments = super::trivia::Trivia::new("x = 1 # c\n").all_comments().to_vec();
-    assert!(super::check_same(&before, &comments, "x = 1 # c\n").is_ok());
-    assert!(super::check_same(&before, &comments, "x = 2 # c\n").is_err());
-    assert!(super::check_same(&before, &comments, "x = 1\n").is_err());
-    assert!(super::check_same(&before, &comments, "x = (1\n").is_err());
+    let text = "x = 1 # c\n";
+    assert!(super::check_same(&before, text, &comments, "x = 1 # c\n").is_ok());
+    assert!(super::check_same(&before, text, &comments, "x = 2 # c\n").is_err());
+    assert!(super::check_same(&before, text, &comments, "x = 1\n").is_err());
+    assert!(super::check_same(&before, text, &comments, "x = (1\n").is_err());
+    // Spelling and a count's `+` are part of what a program means.
+    assert!(super::check_same(&before, text, &comments, "X = 1 # c\n").is_err());
+    let before = crate::parser::parse("x +1\n", crate::source::FileId(0)).block;
+    assert!(super::check_same(&before, "x +1\n", &[], "x +1\n").is_ok());
+    assert!(super::check_same(&before, "x +1\n", &[], "x 1\n").is_err());
 }

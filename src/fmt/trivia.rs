@@ -226,6 +226,14 @@ impl<'s> Trivia<'s> {
         }
     }
 
+    /// The digits after the `+` of a count written `+N`.
+    pub fn plus_signed(&self, span: Span) -> Option<&'s str> {
+        match self.unwrapped(span).0 {
+            [(Token::Plus, p), (Token::Int(_), s)] if p.end == s.start => self.src.get(s.range()),
+            _ => None,
+        }
+    }
+
     /// The texts of the tokens of `span`.
     pub fn token_texts(&self, span: Span) -> Vec<&'s str> {
         let (start, end) = (span.start as usize, span.end as usize);

@@ -124,10 +124,89 @@ fn idempotent_on_every_program_in_the_documentation() {
     );
 }
 
-/// Golden cases whose expected output names line or column positions
-/// (or shows source lines) that the new layout moves. Each is checked:
-/// it must fail only in its stderr.
-const MOVED_POSITIONS: &[&str] = &[];
+/// Golden cases whose expected diagnostics name line and column positions
+/// (and show source lines) that the new layout moves, mostly because a
+/// one-line block (`try f() catch e print(e) end`) opens up. Each must
+/// still give the same output and exit code, and the same diagnostics:
+/// the same messages, labels, hints and notes, only elsewhere.
+const MOVED_POSITIONS: &[&str] = &[
+    "builtins/abs.rsx",
+    "builtins/assert.rsx",
+    "builtins/error.rsx",
+    "builtins/float.rsx",
+    "builtins/floor_ceil_round.rsx",
+    "builtins/int.rsx",
+    "builtins/keys_has.rsx",
+    "builtins/len.rsx",
+    "builtins/min_max.rsx",
+    "builtins/pos_prop.rsx",
+    "builtins/push_pop.rsx",
+    "builtins/random_bounds.rsx",
+    "builtins/range.rsx",
+    "builtins/sensor.rsx",
+    "builtins/sqrt.rsx",
+    "builtins/synchronize.rsx",
+    "errors/arity_runtime.rsx",
+    "errors/call_non_function.rsx",
+    "errors/digout_list.rsx",
+    "errors/division_by_zero.rsx",
+    "errors/duplicate_definitions.rsx",
+    "errors/duplicate_servo.rsx",
+    "errors/for_range_types.rsx",
+    "errors/import_missing.rsx",
+    "errors/index_out_of_range.rsx",
+    "errors/int_overflow.rsx",
+    "errors/jumps_outside.rsx",
+    "errors/macro_self_indirect.rsx",
+    "errors/macro_self_through_func.rsx",
+    "errors/maxspd_zero.rsx",
+    "errors/missing_key.rsx",
+    "errors/module_name_taken.rsx",
+    "errors/motion_by_out_of_range.rsx",
+    "errors/motion_out_of_range.rsx",
+    "errors/mutual_recursion.rsx",
+    "errors/names_as_spelled.rsx",
+    "errors/nan_compare.rsx",
+    "errors/nested_definitions_twice.rsx",
+    "errors/runtime_names_as_spelled.rsx",
+    "errors/servo_zero_and_digout.rsx",
+    "errors/undeclared.rsx",
+    "errors/used_before_definition.rsx",
+    "errors/wrong_types.rsx",
+    "rascal/i08_duplicate_servo.rsx",
+    "rascal/i09_duplicate_digout.rsx",
+    "rascal/i11_macro_recursion.rsx",
+    "rascal/i12_nested_macro.rsx",
+];
+
+/// What a rendered diagnostic says, without where: per diagnostic, its
+/// message line, then its labels, hints and notes (sorted: they come in
+/// the order of their positions).
+fn messages(stderr: &str) -> Vec<Vec<String>> {
+    let mut out: Vec<Vec<String>> = Vec::new();
+    for line in stderr.lines() {
+        if !line.starts_with(|c: char| c.is_whitespace() || ('\u{2500}'..='\u{257f}').contains(&c)) {
+            out.push(vec![line.to_string()]);
+            continue;
+        }
+        let said = if let Some(at) = line.find('\u{2570}') {
+            line[at + '\u{2570}'.len_utf8()..]
+                .trim_start_matches('\u{2500}')
+                .trim()
+        } else if let Some(at) = line.find("Help: ").or_else(|| line.find("Note: ")) {
+            line[at..].trim()
+        } else {
+            ""
+        };
+        if let (false, Some(last)) = (said.is_empty(), out.last_mut()) {
+            last.push(said.to_string());
+        }
+    }
+    for d in &mut out {
+        d[1..].sort();
+    }
+    out
+}
 
 fn copy_tree(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).expect("mkdir");
@@ -144,11 +223,15 @@ fn copy_tree(from: &Path, to: &Path) {
 
 #[test]
 fn the_golden_suite_formatted_in_place_still_passes() {
+    // The cases import and run examples/ as `../../../examples/...`: the
+    // copy keeps that layout, and the examples are formatted too.
     let dir = tempfile::tempdir().expect("a temporary directory");
-    let golden = dir.path().join("golden");
+    let golden = dir.path().join("tests/golden");
     copy_tree(&repo().join("tests/golden"), &golden);
+    copy_tree(&repo().join("examples"), &dir.path().join("examples"));
     let mut files = Vec::new();
     rsx_files(&golden, &mut files);
+    rsx_files(&dir.path().join("examples"), &mut files);
     let before: Vec<String> = files
         .iter()
         .map(|f| std::fs::read_to_string(f).expect("readable"))
@@ -199,6 +282,17 @@ fn the_golden_suite_formatted_in_place_still_passes() {
                     why.iter().all(|w| w.starts_with("stderr")),
                     "{name} differs in more than where its errors are: {why:?}"
                 );
+                let expected = std::fs::read_to_string(case.with_extension("stderr")).unwrap_or_default();
+                let got = rsx::golden::run_case(case).expect("the case runs").stderr;
+                assert!(
+                    !messages(&expected).is_empty(),
+                    "{name}: no diagnostics in {expected}"
+                );
+                assert_eq!(
+                    messages(&got),
+                    messages(&expected),
+                    "{name}: other diagnostics\n{got}"
+                );
                 moved_seen.push(name);
             }
             other => failures.push(format!("{name}: {other:?}")),
@@ -243,7 +337,7 @@ fn rsx_fmt(dir: &Path, args: &[&str], stdin: &str) -> Out {
 
 const MESSY: &str = "let  x=1 # one\nif x>0 then print( x ) end\n";
 const TIDY: &str = "let x = 1 # one\nif x > 0 then\n  print(x)\nend\n";
-const BROKEN: &str = "let x = (1 +\nprint(x)\n";
+const BROKEN: &str = "print((1 + 2)\n";
 
 #[test]
 fn standard_input_to_standard_output() {

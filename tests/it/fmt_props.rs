@@ -363,8 +363,8 @@ proptest! {
         let text = rsx::fmt::print_tree(&block);
         let parsed = rsx::parser::parse(&text, FileId(0));
         prop_assert!(parsed.diags.is_empty(), "{:?}\n{}", parsed.diags, text);
-        let want = rsx::fmt::shape::shape(&block);
-        let got = rsx::fmt::shape::shape(&parsed.block);
+        let want = rsx::fmt::shape::shape(&block, None);
+        let got = rsx::fmt::shape::shape(&parsed.block, None);
         prop_assert_eq!(got, want, "\n{}", text);
         let again = rsx::fmt::format_source(&text, rsx::fmt::Kind::Rsx);
         prop_assert_eq!(again.as_deref(), Ok(text.as_str()));
