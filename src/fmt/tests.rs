@@ -52,6 +52,12 @@ fn keywords_lower_case_names_and_literals_as_written() {
         fmt("w = {end: 1, \"s\": 2, (q): 3, Key: 4}"),
         "w = {end: 1, \"s\": 2, (q): 3, Key: 4}\n"
     );
+    // A key ending with a function's `end` keeps its parentheses: `end:`
+    // would be a word.
+    assert_eq!(
+        fmt("w = {(func () return 1 end): 1}"),
+        "w = {(func () return 1 end): 1}\n"
+    );
 }
 
 #[test]
