@@ -277,3 +277,27 @@ pub fn for_range_error(from: &Value, to: &Value, step: &Value) -> String {
     };
     format!("`for` counts with numbers: {part} is {}", v.a_type_name())
 }
+
+/// Why a float `for` from `a` to `b` (not nan, in the step's direction) by
+/// `st` could not end: a step too small to change the start, or more
+/// rounds than its counter (a float, exact up to 2^53) can count.
+pub fn for_float_error(a: f64, b: f64, st: f64) -> Option<String> {
+    let f = crate::value::format_float;
+    if a + st == a {
+        return Some(format!(
+            "`for` step {} is too small to change {}: the loop would never end",
+            f(st),
+            f(a)
+        ));
+    }
+    let rounds = (b - a) / st;
+    if rounds.is_nan() || rounds >= 9_007_199_254_740_992.0 {
+        return Some(format!(
+            "`for` from {} to {} by {} would count more than 2^53 rounds: the loop would never end",
+            f(a),
+            f(b),
+            f(st)
+        ));
+    }
+    None
+}

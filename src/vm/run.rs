@@ -713,8 +713,18 @@ fn for_prep(r: &mut [Value], span: crate::source::Span) -> RtResult<bool> {
             if st == 0.0 || !st.is_finite() {
                 return rt_err("`for` step must be a non-zero number", span);
             }
+            if a.is_nan() || b.is_nan() {
+                let part = if a.is_nan() { "start" } else { "end" };
+                return rt_err(
+                    format!("`for` {part} value is nan: the loop could never end"),
+                    span,
+                );
+            }
             if (st > 0.0 && a > b) || (st < 0.0 && a < b) {
                 return Ok(false);
+            }
+            if let Some(why) = crate::value::ops::for_float_error(a, b, st) {
+                return rt_err(why, span);
             }
             // Float mode: the counter counts steps, the value is
             // start + k * step (no drift from repeated addition).

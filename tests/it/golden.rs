@@ -80,6 +80,7 @@ golden_cases! {
         state_words, syntax_in_block, syntax_many, syntax_unclosed, truncated_bracket,
         truncated_catch, truncated_else, unclosed_paren, undeclared, used_before_definition,
         used_before_definition_caught, wait_negative, wrong_types,
+        for_never_ends,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
