@@ -122,6 +122,18 @@ pub struct CompileArgs {
     /// Arena/landmark map for the mobile robot (TOML)
     #[arg(long, value_name = "FILE")]
     pub world: Option<PathBuf>,
+    /// Stop the compilation with an error after N steps (loop iterations and calls)
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
+    /// Most nested calls of functions and macros before an error (default 10000)
+    #[arg(long, value_name = "N")]
+    pub max_depth: Option<usize>,
+    /// Stop the compilation with an error after MS milliseconds of wall time
+    #[arg(long, value_name = "MS")]
+    pub timeout: Option<u64>,
+    /// Most heap the compilation may use, e.g. 512M or 4G (default 2G)
+    #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
+    pub max_memory: Option<usize>,
 }
 
 impl CompileArgs {
@@ -131,6 +143,10 @@ impl CompileArgs {
             virtual_time: true,
             pod: self.pod.clone(),
             world: self.world.clone(),
+            max_steps: self.max_steps,
+            max_depth: self.max_depth,
+            timeout_ms: self.timeout,
+            max_memory: self.max_memory,
             ..RunOptions::default()
         }
     }

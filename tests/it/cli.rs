@@ -2,7 +2,8 @@
 //! usage errors (an unreadable or invalid `--pod`/`--world`, a bad
 //! `nexus://` option, `-o` without `--target emit`) exit 2 before anything
 //! runs; `rsx compile` offers only the flags it uses, writes no files and
-//! writes its script atomically with `-o`; `rsx check` of several files.
+//! writes its script atomically with `-o` and is bounded by the limits of
+//! `rsx run`; `rsx check` of several files.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -97,7 +98,17 @@ fn output_file_needs_target_emit() {
 fn compile_offers_only_the_flags_it_uses() {
     let o = rsx_in(Path::new("."), &["compile", "--help"]);
     assert_eq!(o.code, Some(0));
-    for used in ["--output", "--annotate", "--seed", "--pod", "--world"] {
+    for used in [
+        "--output",
+        "--annotate",
+        "--seed",
+        "--pod",
+        "--world",
+        "--max-steps",
+        "--max-depth",
+        "--timeout",
+        "--max-memory",
+    ] {
         assert!(o.stdout.contains(used), "{used}: {}", o.stdout);
     }
     for unused in [
@@ -114,6 +125,35 @@ fn compile_offers_only_the_flags_it_uses() {
     let dir = temp_with(&[MOVE]);
     let o = rsx_in(dir.path(), &["compile", "--target", "emit", "m.rsx"]);
     assert_eq!(o.code, Some(2), "{}", o.stderr);
+}
+
+/// `rsx compile` takes the limits of `rsx run` (docs/limits.md): a
+/// program that never ends, grows without bound or recurses too deeply
+/// stops with the limit's error, exit 1 and no script.
+#[test]
+fn compile_is_bounded_by_the_limits_of_run() {
+    let dir = temp_with(&[
+        ("forever.rsx", "while true do end\n"),
+        ("grow.rsx", "let l = []\nwhile true do push(l, [1, 2, 3]) end\n"),
+        ("deep.rsx", "func d(n) return d(n + 1) end\nmove 1 to 10\nd(0)\n"),
+    ]);
+    for (args, said) in [
+        (
+            &["compile", "--max-steps", "5000", "forever.rsx"][..],
+            "more than 5000 steps",
+        ),
+        (
+            &["compile", "--timeout", "200", "forever.rsx"],
+            "longer than 200 ms",
+        ),
+        (&["compile", "--max-memory", "64M", "grow.rsx"], "out of memory"),
+        (&["compile", "--max-depth", "50", "deep.rsx"], "more than 50"),
+    ] {
+        let o = rsx_in(dir.path(), args);
+        assert_eq!(o.code, Some(1), "{args:?}: {}", o.stderr);
+        assert!(o.stderr.contains(said), "{args:?}: {}", o.stderr);
+        assert!(o.stdout.is_empty(), "{args:?}: no script: {}", o.stdout);
+    }
 }
 
 #[test]
