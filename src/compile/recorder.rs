@@ -125,6 +125,10 @@ impl Robot for Recorder {
         self.sim.stop()
     }
 
+    fn refuses_reads(&self) -> bool {
+        true
+    }
+
     fn messaging_allowed(&self) -> Result<(), String> {
         Err(
             "`rsx compile` cannot compile a program that talks to other robots: plain Rascal has no messages"

@@ -36,7 +36,7 @@ pub fn stopped(kind: &StopKind) -> Stopped {
             line: Some("interrupted".to_string()),
         },
         // A yield never leaves the VM; were one to, it is an error.
-        StopKind::Error | StopKind::Yield(_) => Stopped {
+        StopKind::Error | StopKind::Refused | StopKind::Yield(_) => Stopped {
             code: EXIT_ERROR,
             line: None,
         },

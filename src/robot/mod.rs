@@ -123,6 +123,15 @@ pub trait Robot {
         Ok(self.now_ms())
     }
 
+    /// Whether an error of [`sensor`](Robot::sensor),
+    /// [`read_clock`](Robot::read_clock) or [`sleep_ms`](Robot::sleep_ms)
+    /// is this target refusing the read itself (`compile` does: a plain
+    /// script cannot depend on it), which ends the program: `try` cannot
+    /// catch it, so a program cannot go on differently from a run.
+    fn refuses_reads(&self) -> bool {
+        false
+    }
+
     /// Whether the program may talk to other robots on this target
     /// (`compile` refuses: a plain script cannot depend on messages).
     fn messaging_allowed(&self) -> Result<(), String> {

@@ -159,6 +159,9 @@ impl Robot for StatusRobot {
     fn messaging_allowed(&self) -> Result<(), String> {
         self.inner.messaging_allowed()
     }
+    fn refuses_reads(&self) -> bool {
+        self.inner.refuses_reads()
+    }
     fn waited(&mut self, ms: i64) {
         self.inner.waited(ms)
     }

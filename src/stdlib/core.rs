@@ -380,14 +380,25 @@ fn random(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 
 fn time(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
+    let refuses = it.robot.refuses_reads();
     it.robot
         .read_clock()
         .map(Value::Int)
-        .map_err(|m| robot_err(m, span))
+        .map_err(|m| read_err(refuses, m, span))
 }
 
 fn robot_err(msg: String, span: Span) -> Box<RtError> {
     Box::new(RtError::new(msg, span))
+}
+
+/// The error of a read the robot did not do: the target's refusal of the
+/// read itself ends the program (see [`crate::robot::Robot::refuses_reads`]).
+fn read_err(refuses: bool, msg: String, span: Span) -> Box<RtError> {
+    if refuses {
+        RtError::refused(msg, span)
+    } else {
+        robot_err(msg, span)
+    }
 }
 
 fn pos(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
@@ -423,7 +434,11 @@ fn sensor(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
     let span = cx.arg_span(0);
     let n = int_arg("sensor", n, span)?;
     let it = cx.host();
-    it.robot.sensor(n).map(Value::Int).map_err(|m| robot_err(m, span))
+    let refuses = it.robot.refuses_reads();
+    it.robot
+        .sensor(n)
+        .map(Value::Int)
+        .map_err(|m| read_err(refuses, m, span))
 }
 
 /// A `synchronize(ms)` whose time has been counted, run again after the
@@ -438,8 +453,8 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
     if cx.resume::<Slept>().is_some() {
         let it = cx.host();
         if it.interrupted() {
-            // A halt (or Ctrl-C) cut the wait short.
-            return Err(Box::new(RtError::stopped(&it.halt, span)));
+            // A halt, Ctrl-C or the time limit cut the wait short.
+            return Err(RtError::stopped_in(it, span));
         }
         super::msg::report_position_if_due(it, span)?;
         return Ok(Value::Nil);
@@ -457,13 +472,14 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
             first,
         );
     }
-    it.robot.sleep_ms(ms).map_err(|m| {
-        if m == "interrupted" {
-            Box::new(RtError::stopped(&it.halt, span))
+    let refuses = it.robot.refuses_reads();
+    if let Err(m) = it.robot.sleep_ms(ms) {
+        return Err(if m == "interrupted" {
+            RtError::stopped_in(it, span)
         } else {
-            robot_err(m, span)
-        }
-    })?;
+            read_err(refuses, m, span)
+        });
+    }
     if it.pause.take() {
         cx.keep(Slept);
         return Err(RtError::pause(span));

@@ -121,7 +121,7 @@ fn ms_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
 pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
     it.robot
         .messaging_allowed()
-        .map_err(|m| Box::new(RtError::new(m, span)))?;
+        .map_err(|m| RtError::refused(m, span))?;
     let addr = match addr.map(str::to_string).or_else(|| st(it).config.hub.clone()) {
         Some(a) => a,
         None => {
@@ -163,7 +163,7 @@ pub fn join_at_start(it: &mut Host) {
 fn net(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
     it.robot
         .messaging_allowed()
-        .map_err(|m| Box::new(RtError::new(m, span)))?;
+        .map_err(|m| RtError::refused(m, span))?;
     let usable = st(it).net.as_ref().is_some_and(|n| n.link.connected());
     if !usable {
         if st(it).net.is_none() && st(it).config.hub.is_some() {
@@ -287,7 +287,7 @@ fn wait_until(
             it.robot.waited(elapsed);
         }
         if it.interrupt.load(std::sync::atomic::Ordering::Relaxed) && it.halt.reason().is_none() {
-            return Err(Box::new(RtError::stopped(&it.halt, span)));
+            return Err(RtError::stopped_in(it, span));
         }
         match got {
             Some(m) => {

@@ -11,6 +11,11 @@ pub enum StopKind {
     Halt(String),
     /// Ctrl-C.
     Interrupted,
+    /// The target refused what the program asked of it, for good: a read
+    /// `rsx compile` cannot write down (a sensor, the clock, a message, a
+    /// file write). Not catchable: a program that caught it would go on
+    /// differently from the same program run, so the error ends it.
+    Refused,
     /// Not an error: a native asks the interpreter to retry it later
     /// (never seen outside the VM; see [`Yield`]).
     Yield(Yield),
@@ -79,6 +84,26 @@ impl RtError {
             trace: Vec::new(),
             dropped: 0,
         }
+    }
+
+    /// The target's refusal of a read it cannot do (see
+    /// [`StopKind::Refused`]): it ends the program, `try` cannot catch it.
+    pub fn refused(message: impl Into<String>, span: Span) -> Box<RtError> {
+        Box::new(RtError {
+            kind: StopKind::Refused,
+            ..RtError::new(message, span)
+        })
+    }
+
+    /// The error of a program that found its interrupt flag set at `span`:
+    /// the time limit when it is up (an ordinary, catchable limit error,
+    /// wherever the program was: in a loop, in a paced `wait` or a
+    /// `synchronize`), else a halt or Ctrl-C.
+    pub fn stopped_in(host: &crate::host::Host, span: Span) -> Box<RtError> {
+        if host.halt.reason().is_none() && host.budget.timed_out() {
+            return host.budget.timeout_error(span).into();
+        }
+        Box::new(RtError::stopped(&host.halt, span))
     }
 
     pub fn interrupted(span: Span) -> RtError {

@@ -200,7 +200,7 @@ fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Comm
 /// came meanwhile, the trace line, the position report.
 fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
     if host.interrupted() {
-        return Err(Box::new(RtError::stopped(&host.halt, after.span)));
+        return Err(RtError::stopped_in(host, after.span));
     }
     if let Some(t) = host.trace.as_mut() {
         let line = format!(
@@ -220,7 +220,7 @@ fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
 /// refusal points back at the argument it is about.
 fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], span: Span) -> RtResult<i64> {
     if host.interrupted() {
-        return Err(Box::new(RtError::stopped(&host.halt, span)));
+        return Err(RtError::stopped_in(host, span));
     }
     let start = host.robot.now_ms();
     match host.robot.exec_at(cmd, span) {
@@ -236,7 +236,7 @@ fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], sp
                 ArgRef::Value { group } => spans.get(group).map(|(_, v)| *v).unwrap_or(span),
             };
             if e.message == "interrupted" {
-                return Err(Box::new(RtError::stopped(&host.halt, at)));
+                return Err(RtError::stopped_in(host, at));
             }
             let mut err = RtError::new(e.message, at);
             if let Some(h) = e.hint {

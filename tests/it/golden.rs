@@ -63,6 +63,7 @@ golden_cases! {
         annotate, empty_warning, forever, inline_macro, loops_functions, motion_error, nested_macros,
         no_file_writes, plain_macro, prints_not_in_script, refuse_clock, refuse_sensor, rename,
         synchronize_wait, value_words,
+        refuse_caught, refuse_clock_caught, refuse_write_caught,
     }
     errors {
         arity, arity_runtime, bad_escape, block_header_error, by_maxpos, call_non_function,

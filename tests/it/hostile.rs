@@ -221,6 +221,32 @@ fn steps_and_time_are_bounded() {
     assert!(start.elapsed() < Duration::from_secs(20));
 }
 
+/// A time limit that expires while the program waits on the paced robot
+/// clock (`wait`, `synchronize`) is the same catchable error as in a loop
+/// (docs/limits.md), and it stays spent: the next wait fails at once.
+#[test]
+fn a_timeout_in_a_paced_wait_is_catchable() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let prog = dir.path().join("caught.rsx");
+    std::fs::write(
+        &prog,
+        "try wait 100000 catch e print(\"wait:\", e) end\n\
+         try synchronize(100000) catch e print(\"synchronize:\", e) end\n\
+         try wait 10 catch e print(\"again:\", e) end\n",
+    )
+    .expect("write");
+    let start = Instant::now();
+    let o = rsx(&["run", "--timeout", "300", &prog.to_string_lossy()]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert_eq!(
+        o.stdout,
+        "wait: the program ran for longer than 300 ms\n\
+         synchronize: the program ran for longer than 300 ms\n\
+         again: the program ran for longer than 300 ms\n"
+    );
+    assert!(start.elapsed() < Duration::from_secs(20));
+}
+
 #[test]
 fn robot_time_never_overflows_or_saturates() {
     run_case("wait_1e17.rsx", &[], 1, "wait 100000000000000000 is too long");

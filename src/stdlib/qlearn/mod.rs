@@ -180,7 +180,7 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     });
     progress.finish();
     let Some(out) = out else {
-        return Err(Box::new(RtError::interrupted(span)));
+        return Err(RtError::stopped_in(it, span));
     };
     let meta = Meta {
         goal: model.graph.states().get(goal).cloned(),
@@ -238,12 +238,23 @@ fn normalize(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn save(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [q, file] = required::<2>("qlearn.save", args, span)?;
     let files = cx.host().files.clone();
+    refuse_writes(&files, "save", span)?;
     wrap("save", span, || {
         let (t, _) = qtable_from_any(q)?;
         let file = file_of(file)?;
         persist::save_as(&t, &files.writable(&file).map_err(QErr::new)?, &file)?;
         Ok(Value::Nil)
     })
+}
+
+/// A program that may write no files (`rsx compile`) ends at a write:
+/// `try` cannot catch the refusal, so it cannot go on differently from a
+/// run that wrote the file.
+fn refuse_writes(files: &crate::host::files::Files, func: &str, span: Span) -> RtResult<()> {
+    match &files.no_writes {
+        Some(why) => Err(RtError::refused(format!("`qlearn.{func}`: {why}"), span)),
+        None => Ok(()),
+    }
 }
 
 fn load(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
@@ -273,6 +284,9 @@ fn to_dot(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn to_svg(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [q] = required::<1>("qlearn.to_svg", args, span)?;
     let files = cx.host().files.clone();
+    if !matches!(args.get(1), None | Some(Value::Nil)) {
+        refuse_writes(&files, "to_svg", span)?;
+    }
     wrap("to_svg", span, || {
         let (t, _) = qtable_from_any(q)?;
         let places = match args.get(2) {
