@@ -82,7 +82,10 @@ impl Resolver {
 
     /// Gives a variable that the block declares with `let`, and that a
     /// nested function may capture, its cell when the block starts; the
-    /// name stays hidden until its `let`.
+    /// name stays hidden until its `let`. Every `let` gets a cell of its
+    /// own, so a second `let` of a name makes a new variable here too (a
+    /// function made before it keeps the first; the hoisted functions,
+    /// resolved after the block, see the last).
     fn reserve(&mut self, name: &ast::Ident, prelude: &mut Vec<Stmt>) {
         let ctx = self.ctx();
         if !ctx.captured.contains(&name.name) {
@@ -91,13 +94,6 @@ impl Resolver {
         let Some(scope) = ctx.scopes.last_mut() else {
             return;
         };
-        if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
-            // A parameter (its cell exists) or a `let` met before.
-            if l.boxed {
-                l.precelled = true;
-            }
-            return;
-        }
         let slot = ctx.next_slot;
         ctx.next_slot += 1;
         ctx.max_slot = ctx.max_slot.max(ctx.next_slot);
@@ -168,11 +164,11 @@ impl Resolver {
     }
 
     /// Whether `let name` in the current block assigns to a cell made when
-    /// the block started.
+    /// the block started (one [`reserve`](Resolver::reserve) kept for it).
     pub(super) fn precelled(&self, name: &str) -> bool {
         self.fns
             .last()
             .and_then(|c| c.scopes.last())
-            .is_some_and(|s| s.iter().any(|l| l.name == name && l.precelled))
+            .is_some_and(|s| s.iter().any(|l| l.name == name && l.precelled && l.hidden))
     }
 }

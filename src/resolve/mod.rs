@@ -50,6 +50,8 @@ pub struct Namespace {
     pub names: HashMap<String, Binding>,
     /// Natives private to a standard-library module.
     pub natives: &'static [NativeDef],
+    /// The names an `import "file.rsx"` brought, with the file as written.
+    pub imported: HashMap<String, String>,
 }
 
 /// A loaded module: its names, and what it exports.
@@ -539,6 +541,19 @@ impl Resolver {
     /// Declares a variable; returns the place to initialise.
     fn declare(&mut self, name: &ast::Ident, constant: bool) -> Place {
         if self.at_top_level() {
+            if let Some(path) = self.ns().ns.imported.get(&name.name).cloned() {
+                // As a `let` above the import is (order does not matter).
+                let shown = self.spelled(&name.name, name.span);
+                self.error(
+                    Diagnostic::error(
+                        format!("`{shown}` is defined both in this file and in \"{path}\""),
+                        name.span,
+                    )
+                    .with_label(format!("\"{path}\" defines it"))
+                    .with_hint("give it another name; assigning the imported variable changes it"),
+                );
+                return Place::Global(self.new_global());
+            }
             let existing = self.ns().ns.names.get(&name.name).cloned();
             match existing {
                 Some(Binding::Var {
@@ -549,6 +564,14 @@ impl Resolver {
                     if was_const {
                         self.constant_declared_again(name, span);
                     }
+                    // A second `let` in this file makes a new variable: a
+                    // function made before it keeps the first. (A REPL
+                    // entry's `let` of an earlier entry's name sets it.)
+                    let slot = if self.ns().defined.contains(&name.name) {
+                        self.new_global()
+                    } else {
+                        slot
+                    };
                     self.ns().defined.insert(name.name.clone());
                     self.ns().ns.names.insert(
                         name.name.clone(),
@@ -608,9 +631,16 @@ impl Resolver {
         }
         let ctx = self.ctx();
         let boxed = ctx.captured.contains(&name.name);
-        // Same scope: the new declaration reuses the slot.
+        // Same scope: the new declaration takes the cell reserved for it
+        // when the block started (`hoist.rs`), or reuses the slot (a new
+        // cell when it is boxed).
         if let Some(scope) = ctx.scopes.last_mut() {
-            if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
+            let reserved = scope.iter().position(|l| l.name == name.name && l.hidden);
+            let found = match reserved {
+                Some(i) => scope.get_mut(i),
+                None => scope.iter_mut().find(|l| l.name == name.name),
+            };
+            if let Some(l) = found {
                 l.constant = constant;
                 l.boxed = boxed;
                 l.hidden = false;
@@ -1011,6 +1041,7 @@ impl Resolver {
                         ));
                         continue;
                     }
+                    self.ns().ns.imported.insert(name.clone(), path.clone());
                     self.ns().ns.names.insert(name, b);
                 }
                 Some(Stmt::InitModule(id))

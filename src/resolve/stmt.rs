@@ -515,6 +515,7 @@ impl Resolver {
             ns: Namespace {
                 names: Default::default(),
                 natives,
+                imported: Default::default(),
             },
             defined: HashSet::new(),
             broken_import: false,

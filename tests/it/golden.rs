@@ -82,6 +82,7 @@ golden_cases! {
         truncated_catch, truncated_else, unclosed_paren, undeclared, used_before_definition,
         used_before_definition_caught, wait_negative, wrong_types,
         for_never_ends,
+        import_then_let, let_then_import,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
@@ -91,6 +92,7 @@ golden_cases! {
         nested_funcs,
         numbers, one_line_blocks, precedence, print_format, repeat_negative, separators,
         string_escapes, strings, truthiness, try_catch, while_loop,
+        let_again,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
