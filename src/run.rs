@@ -66,6 +66,10 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         Ok(_) => EXIT_OK,
         Err(e) => {
             interp.host.robot.stop();
+            if sinks.closed.is_set() {
+                // Nobody reads the output any more (`| head`): end quietly.
+                return EXIT_OK;
+            }
             let stop = exit::stopped(&e.kind);
             match &stop.line {
                 Some(line) => {

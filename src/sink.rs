@@ -4,6 +4,8 @@
 use std::cell::RefCell;
 use std::io::{self, Write};
 use std::rc::Rc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Most bytes a [`SharedBuf`] holds; writing more fails, so a runaway
 /// program cannot fill memory with captured output.
@@ -58,18 +60,71 @@ pub struct Sinks {
     pub trace: Box<dyn Write>,
     /// Colour in diagnostics.
     pub color: bool,
+    /// Set once a write to standard output found it closed.
+    pub closed: Closed,
+}
+
+/// Whether standard output was found closed (a broken pipe, as in
+/// `rsx run x.rsx --target emit | head -5`). A run whose output nobody
+/// reads any more ends quietly with exit code 0, as command-line tools do,
+/// instead of reporting the failed write as an error of the program.
+#[derive(Clone, Debug, Default)]
+pub struct Closed(Arc<AtomicBool>);
+
+impl Closed {
+    pub fn is_set(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    /// A writer that passes everything to `inner` and notes a broken pipe
+    /// here (the error itself still goes back to the caller, which stops).
+    pub fn watch<W: Write + 'static>(&self, inner: W) -> Box<dyn Write> {
+        Box::new(Watched {
+            inner,
+            closed: self.clone(),
+        })
+    }
+
+    fn note<T>(&self, r: io::Result<T>) -> io::Result<T> {
+        if let Err(e) = &r {
+            if e.kind() == io::ErrorKind::BrokenPipe {
+                self.0.store(true, Ordering::Relaxed);
+            }
+        }
+        r
+    }
+}
+
+/// A writer whose broken pipe is noted in a [`Closed`].
+struct Watched<W> {
+    inner: W,
+    closed: Closed,
+}
+
+impl<W: Write> Write for Watched<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.closed.note(r)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let r = self.inner.flush();
+        self.closed.note(r)
+    }
 }
 
 impl Sinks {
     /// Standard output for program text, Rascal and... standard error for
     /// diagnostics and traces.
     pub fn stdio() -> Sinks {
+        let closed = Closed::default();
         Sinks {
-            out: Box::new(io::LineWriter::new(io::stdout())),
+            out: closed.watch(io::LineWriter::new(io::stdout())),
             err: Box::new(io::stderr()),
-            emit: Box::new(io::LineWriter::new(io::stdout())),
+            emit: closed.watch(io::LineWriter::new(io::stdout())),
             trace: Box::new(io::stderr()),
             color: crate::diag::stderr_wants_color(),
+            closed,
         }
     }
 }
@@ -95,6 +150,7 @@ impl Captured {
             emit: Box::new(self.emit.clone()),
             trace: Box::new(self.trace.clone()),
             color: false,
+            closed: Closed::default(),
         }
     }
 }

@@ -182,6 +182,9 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
         .write_all(text.as_bytes())
         .and_then(|_| sinks.emit.flush())
     {
+        if sinks.closed.is_set() {
+            return EXIT_OK;
+        }
         return fail(
             &sources,
             &[Diagnostic::bare(format!("cannot write the compiled script: {e}"))],

@@ -58,6 +58,11 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
             }
             stop.code
         }
+        Ended::Failed(_) if sinks.closed.is_set() => {
+            // Nobody reads the output any more (`| head`): end quietly.
+            robot.stop();
+            EXIT_OK
+        }
         Ended::Failed(d) => {
             robot.stop();
             report(&sources, &[*d], &mut sinks);
@@ -108,6 +113,7 @@ pub fn compile_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -
         .and_then(|_| sinks.emit.flush())
     {
         Ok(()) => EXIT_OK,
+        Err(_) if sinks.closed.is_set() => EXIT_OK,
         Err(e) => {
             let d = Diagnostic::bare(format!("cannot write the script: {e}"));
             report(&SourceMap::new(), &[d], &mut sinks);

@@ -125,6 +125,10 @@ pub fn run_loop(mut session: Session, mut reader: Reader, running: &AtomicBool) 
             (session, outcome) = session.reset();
         }
         running.store(false, Ordering::SeqCst);
+        if session.output_closed() {
+            // Nobody reads the output any more (`rsx repl | head`).
+            return EXIT_OK;
+        }
         match outcome {
             Outcome::Ok | Outcome::Reset => {}
             Outcome::Failed => failed = true,

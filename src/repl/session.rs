@@ -61,6 +61,8 @@ pub struct Session {
     /// script): their macros stay callable, also after `:rascal off` and
     /// on again, until `:reset`.
     plain_script: String,
+    /// Set once standard output is found closed (`rsx repl | head`).
+    closed: crate::sink::Closed,
 }
 
 impl Session {
@@ -97,6 +99,7 @@ impl Session {
             interactive: false,
             plain: opts.rascal,
             plain_script: String::new(),
+            closed: sinks.closed,
         })
     }
 
@@ -161,6 +164,8 @@ impl Session {
                 self.resolver.rollback(checkpoint);
                 let stop = exit::stopped(&e.kind);
                 match stop.line {
+                    // Nobody reads the output any more: no report.
+                    _ if self.closed.is_set() => Outcome::Failed,
                     _ if stop.code == EXIT_INTERRUPTED => {
                         self.interrupted();
                         Outcome::Interrupted
@@ -176,6 +181,11 @@ impl Session {
                 }
             }
         }
+    }
+
+    /// Whether standard output was found closed: the REPL ends quietly.
+    pub fn output_closed(&self) -> bool {
+        self.closed.is_set()
     }
 
     /// Whether entries are plain Rascal (`:rascal`).
@@ -368,6 +378,7 @@ impl Session {
             interactive: self.interactive,
             plain: self.plain,
             plain_script: String::new(),
+            closed: self.closed,
         };
         session.interrupt.store(false, Ordering::SeqCst);
         let moved = session.interp.host.robot.reset();

@@ -264,6 +264,7 @@ pub fn run_real(
                     emit: Box::new(std::io::sink()),
                     trace: lines(true),
                     color: false,
+                    closed: crate::sink::Closed::default(),
                 };
                 let code = run::run_program(&p.program, &o, sinks);
                 let (reason, rest) = ending(code, &captured.contents());

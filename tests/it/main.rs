@@ -1,6 +1,7 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
 mod cli;
+mod closed_pipe;
 mod deep_values;
 mod docs_examples;
 mod golden;
