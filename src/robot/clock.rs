@@ -134,6 +134,21 @@ impl Clock for PacedClock {
 mod tests {
     use super::*;
 
+    /// Time spent waiting for a message is counted on either clock, at
+    /// once: a wait that timed out leaves robot time at its deadline.
+    #[test]
+    fn time_that_passed_outside_the_robot_is_counted_without_sleeping() {
+        let mut v = VirtualClock::new();
+        v.passed(500);
+        v.passed(-5);
+        assert_eq!(v.now(), 500);
+        let mut p = PacedClock::new(None);
+        let t = Instant::now();
+        p.passed(1000);
+        assert_eq!(p.now(), 1000);
+        assert!(t.elapsed() < Duration::from_millis(500), "{:?}", t.elapsed());
+    }
+
     #[test]
     fn paced_commands_take_their_time_even_after_idling() {
         let mut c = PacedClock::new(None);

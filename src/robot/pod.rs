@@ -750,6 +750,39 @@ mod tests {
         assert_eq!(t, 200);
     }
 
+    /// `accel` shapes the start of a move and `decel` its end, in the
+    /// duration and in where a servo is part way (a motion stopped early).
+    #[test]
+    fn acceleration_and_deceleration_each_shape_their_own_end() {
+        let mut pod = Pod::new(PodConfig::classic());
+        pod.servos[0].pos = -1400;
+        pod.servos[0].accel = 5; // 5000 units/s²: 0.4 s to top speed, 400 units
+        pod.servos[0].decel = 20; // 20000 units/s²: 0.1 s from it, 100 units
+                                  // 2800 units: 0.4 + (2800 - 500) / 2000 + 0.1 = 1.65 s.
+        assert_eq!(pod.apply(&mv(vec![1], Target::To(1400))).unwrap(), 1650);
+        let m = pod.take_motion().unwrap();
+        let at = |ms| m.positions_at(ms)[0].1 + 1400;
+        // Speeding up: 5000 * t² / 2.
+        assert_eq!(at(200), 100);
+        assert_eq!(at(400), 400);
+        // At top speed.
+        assert_eq!(at(1000), 400 + 1200);
+        assert_eq!(at(1550), 2700);
+        // Slowing down: 2800 - 20000 * (1.65 - t)² / 2.
+        assert_eq!(at(1600), 2775);
+        assert_eq!(at(1640), 2799);
+        assert!(!m.is_over(1649) && m.is_over(1650));
+        assert_eq!(at(1650), 2800);
+        // Too short for top speed: a triangle, the peak where the two
+        // ramps meet (p = sqrt(2 * 200 * 5000 * 20000 / 25000) = 1264.9).
+        pod.servos[0].accel = 20;
+        pod.servos[0].decel = 5;
+        assert_eq!(pod.apply(&mv(vec![1], Target::By(-200))).unwrap(), 317);
+        let m = pod.take_motion().unwrap();
+        // The fast ramp first now: 20000 * t² / 2 after 50 ms.
+        assert_eq!(m.positions_at(50)[0].1, 1400 - 25);
+    }
+
     #[test]
     fn rejects_without_changing() {
         let mut pod = Pod::new(PodConfig::classic());

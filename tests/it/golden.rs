@@ -88,7 +88,7 @@ golden_cases! {
         let_const, line_continuation, lists_maps, long_chains, macro_motion, macros, min_int,
         nested_funcs,
         numbers, one_line_blocks, precedence, print_format, repeat_negative, separators,
-        string_escapes, strings, truthiness, try_catch, while_loop,
+        string_escapes, strings, truthiness, try_catch, while_loop, every_escape,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
@@ -136,7 +136,7 @@ golden_cases! {
         err_invert_value, err_limit_physical, err_minpos_above_max, err_p0pos_range,
         err_position_range, err_position_type, err_power_range, err_prop_name, err_rate_range,
         err_sensor_range, err_servo_range, err_servo_twice, err_servo_type, err_servo_zero,
-        err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor,
+        err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor, accel_decel_differ,
         macro_recursion_runtime, move_coordinated, move_speed, move_timing, pinned, pod_file,
         posval_words, props_defaults, props_set, restart_initpos, synchronize_time, trace_label,
         wait_timing, walker_trace, world_errors, world_file, world_map,

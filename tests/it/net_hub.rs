@@ -87,15 +87,27 @@ fn a_taken_name_and_a_bad_token_are_refused() {
         token: Some("s3cret".into()),
         ..HubConfig::default()
     });
-    let err = TcpLink::connect(
-        &secure.addr.to_string(),
-        "X",
-        Some("wrong".into()),
-        HaltSignal::default(),
-    )
-    .err()
-    .unwrap();
-    assert!(err.contains("bad token"), "{err}");
+    // Another token, one of the right length that differs in one byte,
+    // a prefix of the real one, the real one and more, an empty one, none.
+    for given in [
+        Some("wrong"),
+        Some("s3creT"),
+        Some("t3cret"),
+        Some("s3cre"),
+        Some("s3cret!"),
+        Some(""),
+        None,
+    ] {
+        let err = TcpLink::connect(
+            &secure.addr.to_string(),
+            "X",
+            given.map(str::to_string),
+            HaltSignal::default(),
+        )
+        .err()
+        .unwrap_or_else(|| panic!("the token {given:?} is accepted"));
+        assert!(err.contains("bad token"), "{given:?}: {err}");
+    }
     assert!(TcpLink::connect(
         &secure.addr.to_string(),
         "X",

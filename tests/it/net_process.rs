@@ -286,3 +286,25 @@ fn a_real_time_scenario_draws_its_timeline_from_the_hub() {
         "{picture}"
     );
 }
+
+/// A message wait that times out in a process whose robot clock is virtual
+/// (`--virtual-time`): the time waited passes on the robot clock too, so
+/// the wait ends after its 500 ms (of the wall clock, which is what the
+/// wait took) and robot time has moved on by as much.
+#[test]
+fn a_timed_out_message_wait_ends_in_virtual_time_too() {
+    let (_hub, addr) = start_hub();
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "w.rsx",
+        "import msg\nwinsock()\nlet t0 = time()\nprint(msg.recv(500))\nlet t = time() - t0\nprint(t >= 500, t < 5000)\nprint(msg.expect(\"Z\", \"go\", 300) == nil)\n",
+    );
+    let started = Instant::now();
+    let r = robot_with("W", &addr, &p, &["--virtual-time"]);
+    let (code, out, err) = finish(r, Duration::from_secs(20));
+    // The expect misses twice (warning, then failure and halt): exit 3.
+    assert_eq!((code, out.as_str()), (3, "nil\ntrue true\n"), "{err}");
+    assert!(err.contains("halted"), "{err}");
+    assert!(started.elapsed() >= Duration::from_millis(500 + 600));
+}
