@@ -1,6 +1,7 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
 mod cli;
+mod closed_pipe;
 mod deep_values;
 mod docs_examples;
 mod golden;
@@ -23,6 +24,7 @@ mod nexus_server;
 mod nexus_support;
 mod nexus_wire;
 mod no_panic;
+mod ops_differential;
 mod qlearn_interrupt;
 mod rascal_mode;
 mod rascal_observed;
