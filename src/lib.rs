@@ -20,7 +20,8 @@
 //!    streams, module state);
 //! 5. [`value`] (values, run-time errors, the natives' context);
 //! 6. [`ir`], [`stdlib`];
-//! 7. [`resolve`];
+//! 7. [`resolve`], [`complete`] (the completer of the REPL and the
+//!    language server);
 //! 8. [`vm`];
 //! 9. [`interp`] (a VM and its host);
 //! 10. [`driver`]: what every command shares — exit codes and the one
@@ -42,6 +43,7 @@
 pub mod ast;
 pub mod cli;
 pub mod compile;
+pub mod complete;
 pub mod diag;
 pub mod driver;
 pub mod fsutil;

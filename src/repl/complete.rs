@@ -1,5 +1,6 @@
 //! Tab completion: keywords, builtins, names defined so far, module members
-//! after `name.`, standard modules after `import`, and meta commands.
+//! after `name.`, standard modules after `import` (the completer the
+//! language server uses too, [`crate::complete`]), and meta commands.
 //!
 //! The session refreshes the helper's name lists before every prompt (the
 //! line editor owns the helper, so it cannot look at the resolver itself).
@@ -12,10 +13,9 @@ use rustyline::hint::Hinter;
 use rustyline::validate::Validator;
 use rustyline::{Context, Helper};
 
-use crate::lexer::KEYWORDS;
+use crate::complete::{complete, Place, Scope};
 use crate::repl::meta::COMMANDS;
 use crate::resolve::Resolver;
-use crate::stdlib::{BUILTINS, MODULES};
 
 /// What completion offers; refreshed from the session's resolver.
 #[derive(Debug, Default, Clone)]
@@ -38,61 +38,36 @@ impl ReplHelper {
             .collect();
     }
 
-    /// The start of the word being completed and the candidates for it.
+    /// The start of the word being completed and the candidates for it:
+    /// meta commands after `:` at the start of the line, else what the
+    /// shared completer ([`crate::complete`]) offers; a word not begun
+    /// yet is completed only after `module.` and `import`.
     pub fn candidates(&self, line: &str, pos: usize) -> (usize, Vec<String>) {
         let pos = floor_boundary(line, pos);
-        let before = &line[..pos];
-        let start = before
-            .char_indices()
-            .rev()
-            .take_while(|(_, c)| is_word_char(*c))
-            .last()
-            .map(|(i, _)| i)
-            .unwrap_or(pos);
-        let word = before[start..].to_ascii_lowercase();
-        let head = &before[..start];
+        let before = line.get(..pos).unwrap_or("");
+        let scope = Scope {
+            names: &self.names,
+            members: &self.members,
+        };
+        let c = complete(before, scope);
+        let head = before.get(..c.start).unwrap_or("");
         // A meta command at the start of the line.
         if head.trim_start() == ":" {
-            return (start, matching(COMMANDS.iter().map(|c| c.name), &word));
+            let mut v: Vec<String> = COMMANDS
+                .iter()
+                .map(|m| m.name)
+                .filter(|n| n.starts_with(&c.word))
+                .map(str::to_string)
+                .collect();
+            v.sort();
+            v.dedup();
+            return (c.start, v);
         }
-        if head.trim_start().starts_with(':') {
-            return (start, Vec::new());
+        if head.trim_start().starts_with(':') || (c.place == Place::Word && c.word.is_empty()) {
+            return (c.start, Vec::new());
         }
-        // `module.member`
-        if let Some(module_end) = head.strip_suffix('.') {
-            let mstart = module_end
-                .char_indices()
-                .rev()
-                .take_while(|(_, c)| is_word_char(*c))
-                .last()
-                .map(|(i, _)| i)
-                .unwrap_or(module_end.len());
-            let module = module_end[mstart..].to_ascii_lowercase();
-            let members = self.members.get(&module).map(Vec::as_slice).unwrap_or(&[]);
-            return (start, matching(members.iter().map(String::as_str), &word));
-        }
-        // `import name`
-        if head.trim_end().to_ascii_lowercase().ends_with("import") && head.ends_with(char::is_whitespace) {
-            let before_import = head.trim_end();
-            let before_import = &before_import[..before_import.len() - "import".len()];
-            if before_import.chars().last().is_none_or(|c| !is_word_char(c)) {
-                return (start, matching(MODULES.iter().map(|m| m.name), &word));
-            }
-        }
-        if word.is_empty() {
-            return (start, Vec::new());
-        }
-        let all = KEYWORDS
-            .iter()
-            .map(|(k, _)| *k)
-            .chain(BUILTINS.iter().map(|b| b.name))
-            .chain(self.names.iter().map(String::as_str));
-        (start, matching(all, &word))
+        (c.start, c.items.into_iter().map(|i| i.label).collect())
     }
-}
-
-fn is_word_char(c: char) -> bool {
-    c.is_alphanumeric() || c == '_'
 }
 
 fn floor_boundary(s: &str, mut i: usize) -> usize {
@@ -101,17 +76,6 @@ fn floor_boundary(s: &str, mut i: usize) -> usize {
         i -= 1;
     }
     i
-}
-
-/// The candidates starting with `prefix`, sorted, without duplicates.
-fn matching<'a>(items: impl Iterator<Item = &'a str>, prefix: &str) -> Vec<String> {
-    let mut v: Vec<String> = items
-        .filter(|s| s.starts_with(prefix))
-        .map(str::to_string)
-        .collect();
-    v.sort();
-    v.dedup();
-    v
 }
 
 impl Completer for ReplHelper {
@@ -143,6 +107,7 @@ impl Helper for ReplHelper {}
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stdlib::MODULES;
 
     fn helper() -> ReplHelper {
         let mut h = ReplHelper {

@@ -22,7 +22,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("values and natives", &["value"]),
     ("IR, standard library", &["ir", "stdlib"]),
-    ("name resolution", &["resolve"]),
+    ("name resolution, completion", &["resolve", "complete"]),
     ("the bytecode VM", &["vm"]),
     ("a running program", &["interp"]),
     ("the driver: exit codes, options, targets, loader", &["driver"]),
