@@ -162,7 +162,7 @@ fn after_import(head: &str) -> bool {
 
 /// Whether the end of `line` is inside a `#` comment or a string (strings
 /// are on one line and have the escapes `\"` and `\\`).
-fn in_comment_or_string(line: &str) -> bool {
+pub fn in_comment_or_string(line: &str) -> bool {
     let mut in_string = false;
     let mut chars = line.chars();
     while let Some(c) = chars.next() {

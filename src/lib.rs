@@ -27,7 +27,8 @@
 //! 10. [`driver`]: what every command shares — exit codes and the one
 //!     stop→exit mapping, run options, the target factory, the front end
 //!     and its module loader, the command line's grammar;
-//! 11. the commands: [`run`], [`compile`], [`repl`]; then [`scenario`]
+//! 11. the commands: [`run`], [`compile`], [`repl`], [`lsp`] (the
+//!     language server); then [`scenario`]
 //!     (its real-time robots are runs), [`golden`] (`rsx test`), and
 //!     [`cli`] on top.
 //!
@@ -53,6 +54,7 @@ pub mod interp;
 pub mod ir;
 pub mod lexer;
 pub mod limits;
+pub mod lsp;
 pub mod net;
 pub mod nexus;
 pub mod parser;

@@ -19,7 +19,7 @@
 #                             {id, type, robot, by}, or nil
 #   task_start(id, type)      broadcast the events of the paper ...
 #   task_complete(id, type)   ... (`synchronize(robot, ms)` waits for this one)
-#   task_failure(id, err)
+#   task_failure(id, err)     ... and this one when a task failed, with why (err)
 #   position(landmark)        broadcast a position report (with x, y for a mobile
 #                             robot, servo positions for an arm)
 #   name()                    this robot's name

@@ -64,6 +64,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
+        Command::Lsp => crate::lsp::run(),
         Command::Repl { common, args } => {
             let mut opts = common.options();
             opts.args = args;

@@ -172,6 +172,8 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// A language server on standard input and output (diagnostics, hover, go to definition, completion)
+    Lsp,
     /// Interactive control of a robot: type statements and see results line by line
     Repl {
         #[command(flatten)]

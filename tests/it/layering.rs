@@ -26,7 +26,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("the bytecode VM", &["vm"]),
     ("a running program", &["interp"]),
     ("the driver: exit codes, options, targets, loader", &["driver"]),
-    ("the commands", &["run", "compile", "repl"]),
+    ("the commands", &["run", "compile", "repl", "lsp"]),
     ("scenarios (their real-time robots are `rsx run`s)", &["scenario"]),
     ("golden tests", &["golden"]),
     ("the command line", &["cli"]),
