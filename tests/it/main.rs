@@ -7,6 +7,7 @@ mod golden;
 mod grammar;
 mod hostile;
 mod layering;
+mod lsp;
 mod mqtt;
 #[allow(dead_code)]
 mod mqtt_support;
