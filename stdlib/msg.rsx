@@ -27,13 +27,21 @@
 #                             connection comes back by itself)
 #   last_error()              why winsock() failed, or the last thing that went
 #                             wrong on the connection (lost, not delivered); nil
+#   stats()                   what the messaging counted: {sent, received,
+#                             dropped, dropped_kinds, oversized, duplicates,
+#                             reconnects, pending}
 #
 # send() to a robot that is neither connected nor expected by the hub (a
 # scenario's robots, `rsx hub --robots`, `?robots=` of a broker) is an error;
 # a message to an expected robot waits for it (30 s by default).
 #
 # Messages that arrive while a robot waits for another stay queued for the
-# next recv/expect; a `halt` from any robot stops this one at once.
+# next recv/expect; a `halt` from any robot stops this one at once. A robot
+# that does not take its messages keeps the newest: past 8 MiB (or 10 000
+# messages) the oldest are dropped unread, counted in stats().
+# A lost connection comes back by itself: a wait goes on meanwhile (and is
+# `No connection` only if its time is up with the link still down); a send
+# waits up to 5 s for the link.
 
 # Waits for the next message of one kind (from anyone), or nil after ms.
 func recv_kind(kind, ms)

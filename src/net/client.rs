@@ -20,14 +20,14 @@
 //!
 //! Uses `net::wire`, `net::inbox`, `net::link`, `net::watch`.
 
-use std::collections::{HashSet, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::io::Write;
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
-use crate::net::inbox::{self, Inbox, Incoming};
+use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{Link, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
@@ -46,10 +46,7 @@ const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
 pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    // No code panics while holding these locks; the data stays consistent.
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
+use crate::net::lock;
 
 /// Describes an I/O error the way a user should read it (a read timeout is
 /// a silent hub, not "Resource temporarily unavailable").
@@ -74,6 +71,9 @@ fn io_reason(e: &std::io::Error, what: &str) -> String {
 struct Directory {
     connected: HashSet<String>,
     declared: HashSet<String>,
+    /// The newest session each robot's presence named: news of an older
+    /// one is stale.
+    sessions: HashMap<String, u64>,
 }
 
 struct Shared {
@@ -105,7 +105,11 @@ struct Shared {
     watch: Watch,
     born: Instant,
     /// When the hub was last heard, ms after `born`.
-    last_heard: std::sync::atomic::AtomicU64,
+    last_heard: AtomicU64,
+    /// Messages the program read itself in `recv` (the inbox counts the
+    /// others), and connections made again after a loss.
+    received: AtomicU64,
+    reconnects: AtomicU64,
 }
 
 impl Shared {
@@ -218,8 +222,19 @@ impl Shared {
                 lock(&self.answers).push_back((robot, connected, tasks));
                 self.answered.notify_all();
             }
-            Frame::Presence { robot, joined, .. } => {
+            Frame::Presence {
+                robot,
+                joined,
+                session,
+                ..
+            } => {
                 let mut d = lock(&self.dir);
+                if let Some(s) = session {
+                    if d.sessions.get(&robot).is_some_and(|cur| s < *cur) {
+                        return Ok(());
+                    }
+                    d.sessions.insert(robot.clone(), s);
+                }
                 if joined {
                     d.connected.insert(robot);
                 } else {
@@ -248,10 +263,14 @@ impl Shared {
     fn read_next(&self, r: &mut Reader, wait: Duration) -> Result<Option<(Frame, usize)>, String> {
         use std::io::BufRead;
         if r.buf.buffer().is_empty() {
-            r.timeout(wait.clamp(Duration::from_millis(1), SILENCE));
+            // In slices, so that an interrupt ends the wait soon.
+            r.timeout(wait.clamp(Duration::from_millis(1), SLICE));
             match r.buf.fill_buf() {
                 Ok([]) => return Err("the hub closed the connection".into()),
                 Ok(_) => {}
+                // A signal (a stop and continue, SIGSTOP/SIGCONT, makes a
+                // read with a timeout fail so) is not a lost connection.
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => return Ok(None),
                 Err(e)
                     if matches!(
                         e.kind(),
@@ -333,11 +352,7 @@ impl Shared {
                     // Into the inbox before the read side is free again, so
                     // a `recv` reading it next cannot overtake this message.
                     self.board.note(&m);
-                    self.inbox.push_now(m, size);
-                    drop(guard);
-                    if !self.inbox.wait_room() {
-                        return Err("closed".into());
-                    }
+                    self.inbox.push(m, size);
                 }
                 Some((frame, _)) => {
                     drop(guard);
@@ -360,9 +375,7 @@ impl Shared {
         // The background reader notices at once.
         self.watch.wake();
         if was_up && !self.closing.load(Ordering::SeqCst) {
-            let msg = format!("No connection: {reason}");
-            self.set_error(msg.clone());
-            self.inbox.lost(msg);
+            self.set_error(format!("No connection: {reason}"));
         }
     }
 
@@ -406,7 +419,10 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                 return;
             }
             match shared.handshake() {
-                Ok(()) => break,
+                Ok(()) => {
+                    shared.reconnects.fetch_add(1, Ordering::Relaxed);
+                    break;
+                }
                 Err(e) => {
                     let fatal = e.contains("bad token");
                     shared.set_error(format!("No connection: {e}"));
@@ -478,6 +494,8 @@ impl TcpLink {
             watch,
             born: Instant::now(),
             last_heard: Default::default(),
+            received: Default::default(),
+            reconnects: Default::default(),
         });
         shared.handshake()?;
         {
@@ -551,41 +569,41 @@ impl Link for TcpLink {
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
         // What the background reader queued comes first.
-        match sh.inbox.take(Duration::ZERO) {
-            Some(Incoming::Msg(m)) => return Ok((Some(m), elapsed())),
-            Some(Incoming::Lost(reason)) => return Err(reason),
-            None if !self.connected() => return Err(sh.no_connection()),
-            None => {}
+        if let Some(m) = sh.inbox.take(Duration::ZERO) {
+            return Ok((Some(m), elapsed()));
         }
         let deadline = start + Duration::from_millis(ms.max(0) as u64);
         sh.in_recv.store(true, Ordering::SeqCst);
         sh.watch.disarm();
         let result = loop {
+            if sh.inbox.stopping() {
+                break None;
+            }
             let left = deadline.saturating_duration_since(Instant::now());
             let mut guard = lock(&sh.rd);
             let Some(r) = guard.as_mut() else {
+                // Down: the session thread reconnects meanwhile, and the
+                // wait goes on (in slices) until the time is up.
                 drop(guard);
-                break match sh.inbox.take(Duration::ZERO) {
-                    Some(Incoming::Msg(m)) => Ok(Some(m)),
-                    Some(Incoming::Lost(reason)) => Err(reason),
-                    None => Err(sh.no_connection()),
-                };
+                match sh.inbox.take(left.min(SLICE)) {
+                    Some(m) => break Some(m),
+                    None if left.is_zero() => break None,
+                    None => continue,
+                }
             };
             // The background reader may have queued something meanwhile.
-            if let Some(item) = sh.inbox.take(Duration::ZERO) {
-                break match item {
-                    Incoming::Msg(m) => Ok(Some(m)),
-                    Incoming::Lost(reason) => Err(reason),
-                };
+            if let Some(m) = sh.inbox.take(Duration::ZERO) {
+                break Some(m);
             }
             match sh.read_next(r, left) {
                 Ok(Some((Frame::Msg(m), _))) => {
                     drop(guard);
                     sh.board.note(&m);
-                    if m.kind == "halt" {
+                    if crate::net::route::is_halt(&m) {
                         sh.inbox.raise_halt(&m);
                     }
-                    break Ok(Some(m));
+                    sh.received.fetch_add(1, Ordering::Relaxed);
+                    break Some(m);
                 }
                 Ok(Some((frame, _))) => {
                     drop(guard);
@@ -593,7 +611,6 @@ impl Link for TcpLink {
                         sh.down(&e);
                     }
                 }
-                Ok(None) if left.is_zero() => break Ok(None),
                 Ok(None) => {}
                 Err(e) => {
                     drop(guard);
@@ -601,7 +618,7 @@ impl Link for TcpLink {
                 }
             }
             if left.is_zero() {
-                break Ok(None);
+                break None;
             }
         };
         let buffered = match lock(&sh.rd).as_mut() {
@@ -618,7 +635,7 @@ impl Link for TcpLink {
         if !sh.watch.arm() || buffered {
             sh.watch.wake();
         }
-        result.map(|m| (m, elapsed()))
+        Ok((result, elapsed()))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
@@ -633,6 +650,9 @@ impl Link for TcpLink {
                 let (_, connected, tasks) = answers.remove(i).unwrap_or_default();
                 return Ok(connected.then_some(tasks));
             }
+            if self.shared.inbox.stopping() {
+                return Err("interrupted".into());
+            }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
                 return Err("No connection: the hub does not answer".into());
@@ -640,7 +660,7 @@ impl Link for TcpLink {
             answers = self
                 .shared
                 .answered
-                .wait_timeout(answers, left)
+                .wait_timeout(answers, left.min(SLICE))
                 .map(|(g, _)| g)
                 .unwrap_or_else(|e| e.into_inner().0);
         }
@@ -653,6 +673,13 @@ impl Link for TcpLink {
 
     fn last_error(&self) -> Option<String> {
         lock(&self.shared.last_error).clone()
+    }
+
+    fn stats(&self) -> Stats {
+        let mut s = self.shared.inbox.stats();
+        s.received += self.shared.received.load(Ordering::Relaxed);
+        s.reconnects = self.shared.reconnects.load(Ordering::Relaxed);
+        s
     }
 
     fn close(&mut self) {

@@ -5,10 +5,17 @@
 //! client that sends garbage or an oversized frame gets an error and is
 //! disconnected; one that says nothing for [`HubConfig::silence`] is dropped
 //! (heartbeats keep live robots in); one that does not read its messages
-//! is dropped when its queue (bounded in bytes) stays full, so it never
-//! slows the others; connections that never say hello are limited in
-//! number (the oldest makes room for a new one). Joins and leaves, drops
-//! included, are broadcast as presence frames.
+//! is dropped the moment its queue (bounded in bytes, `net::outbox`) is
+//! full — routing never waits for a client, so a slow one costs the others
+//! nothing; connections that never say hello are limited in number (the
+//! oldest makes room for a new one). Joins and leaves, drops included, are
+//! broadcast as presence frames, each with the session number of the
+//! connection it is about (so a late "left" of an old connection cannot
+//! hide the robot's new one).
+//!
+//! A `halt` is kept for the robots it could not reach: every robot that was
+//! registered before it and is not connected when it is routed gets it
+//! when it registers again (as an MQTT broker keeps it in the session).
 //!
 //! A hub may be told which robots to expect ([`HubConfig::declared`]): a
 //! message to one of those that is not connected (not yet, or not at the
@@ -21,9 +28,10 @@
 //! must change, or that a watcher ([`HubConfig::record`],
 //! [`HubConfig::on_message`]) must see, is decoded and encoded again.
 //!
-//! Uses `net::wire` and `net::msg_frame` only (tokio for the sockets).
+//! Uses `net::wire`, `net::msg_frame`, `net::outbox` and `net::route`
+//! (tokio for the sockets).
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -32,10 +40,11 @@ use std::time::{Duration, Instant};
 use subtle::ConstantTimeEq;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{mpsc, Notify, Semaphore, TryAcquireError};
+use tokio::sync::Notify;
 
-use crate::net::msg_frame;
+use crate::net::outbox::{self, Drain, Outbox};
 use crate::net::wire::{self, Frame, Message};
+use crate::net::{msg_frame, route};
 
 /// What a [`Hook`] calls: a routed message and the names it goes to.
 pub type HookFn = dyn Fn(&Message, &[String]) + Send + Sync;
@@ -62,11 +71,9 @@ pub struct HubConfig {
     /// Connections that have not said hello yet, at most; a new one past
     /// this closes the oldest.
     pub max_unregistered: usize,
-    /// Bytes queued for one client, at most.
+    /// Bytes queued for one client, at most: a client whose queue is full
+    /// does not read, and is disconnected.
     pub queue_bytes: usize,
-    /// How long a client's queue may stay full before it counts as stalled
-    /// (it does not read) and is disconnected.
-    pub stall: Duration,
     /// The robots this hub expects: messages to one of them that is not
     /// connected wait for it (up to `hold`).
     pub declared: Vec<String>,
@@ -99,7 +106,6 @@ impl Default for HubConfig {
             hello_timeout: Duration::from_secs(5),
             max_unregistered: 64,
             queue_bytes: 8 * 1024 * 1024,
-            stall: Duration::from_millis(500),
             declared: Vec::new(),
             hold: DEFAULT_HOLD,
             hold_bytes: 1024 * 1024,
@@ -111,46 +117,16 @@ impl Default for HubConfig {
     }
 }
 
-/// A client's queue of encoded frames, bounded in bytes: `room` holds one
-/// permit per byte that may still be queued; the writer gives them back.
-#[derive(Clone)]
-struct Outbox {
-    tx: mpsc::UnboundedSender<Arc<[u8]>>,
-    room: Arc<Semaphore>,
-}
+/// A client's queue of encoded frames.
+type Out = Outbox<Arc<[u8]>>;
 
-impl Outbox {
-    fn new(bytes: usize) -> (Outbox, mpsc::UnboundedReceiver<Arc<[u8]>>) {
-        let (tx, rx) = mpsc::unbounded_channel();
-        // Room for at least one frame of the biggest size.
-        let bytes = bytes.clamp(wire::MAX_FRAME + 4, Semaphore::MAX_PERMITS);
-        (
-            Outbox {
-                tx,
-                room: Arc::new(Semaphore::new(bytes)),
-            },
-            rx,
-        )
-    }
-
-    /// Queues a frame if there is room now.
-    fn try_push(&self, bytes: Arc<[u8]>) -> bool {
-        let n = bytes.len() as u32;
-        match self.room.try_acquire_many(n) {
-            Ok(p) => {
-                p.forget();
-                if self.tx.send(bytes).is_err() {
-                    self.room.add_permits(n as usize);
-                }
-                true
-            }
-            Err(_) => false,
-        }
-    }
+/// A client's queue, with room for at least one frame of the biggest size.
+fn out_queue(bytes: usize) -> (Out, Drain<Arc<[u8]>>) {
+    outbox::new(bytes.max(wire::MAX_FRAME + 4))
 }
 
 struct Client {
-    out: Outbox,
+    out: Out,
     /// Wakes the client's connection task to hang up (it stalled).
     kick: Arc<Notify>,
     /// Set when the hub dropped the client (so its task announces it).
@@ -173,17 +149,26 @@ struct Registry {
     clients: HashMap<String, Client>,
     next_serial: u64,
     held: HashMap<String, VecDeque<Held>>,
+    /// Robots whose connection was lost (no goodbye) and that have not
+    /// registered again, at most [`KNOWN_MAX`].
+    lost: HashSet<String>,
+    /// A halt each of these robots did not get (they were away when it was
+    /// routed): sent when they register again.
+    owed_halt: HashMap<String, Arc<[u8]>>,
     /// Connections that have not registered yet, oldest first.
     unregistered: VecDeque<(u64, Arc<Notify>)>,
 }
 
 type Shared = Arc<Mutex<Registry>>;
 
+/// Lost robots the hub remembers (to keep a halt for them), at most.
+const KNOWN_MAX: usize = 65_536;
+
 fn lock(reg: &Shared) -> std::sync::MutexGuard<'_, Registry> {
     // A poisoned lock only means another connection task panicked; the
     // registry itself is still consistent (every update is one insert or
     // remove), so keep serving.
-    reg.lock().unwrap_or_else(|e| e.into_inner())
+    crate::net::lock(reg)
 }
 
 /// Whether an address is one only this machine can reach.
@@ -287,7 +272,7 @@ async fn expire_held(reg: Shared, config: Arc<HubConfig>) {
                 }
                 if let Some(c) = guard.clients.get(&from) {
                     if let Ok(bytes) = wire::encode(&Frame::Undelivered { to, kind, reason }) {
-                        c.out.try_push(Arc::from(bytes));
+                        c.out.push(Arc::from(bytes));
                     }
                 }
             }
@@ -354,43 +339,14 @@ async fn send_now(writer: &mut tokio::net::tcp::OwnedWriteHalf, frame: &Frame) {
     }
 }
 
-/// Queues a frame for one client. A full queue is a burst, not yet a
-/// stall: the sender waits for room up to [`HubConfig::stall`]; a client
-/// whose queue stays full that long does not read and is reported stalled
-/// (the sender's own traffic is slowed at most that once).
-async fn deliver(out: &Outbox, bytes: Arc<[u8]>, config: &HubConfig) -> bool {
-    let n = bytes.len() as u32;
-    let permit = match out.room.try_acquire_many(n) {
-        Ok(p) => p,
-        Err(TryAcquireError::Closed) => return true,
-        Err(TryAcquireError::NoPermits) => {
-            match tokio::time::timeout(config.stall, out.room.acquire_many(n)).await {
-                Ok(Ok(p)) => p,
-                Ok(Err(_)) => return true,
-                Err(_) => return false,
-            }
-        }
-    };
-    permit.forget();
-    if out.tx.send(bytes).is_err() {
-        // The client is gone already.
-        out.room.add_permits(n as usize);
-    }
-    true
-}
-
-/// Sends a frame to every client but `except`; returns those that stalled.
-async fn broadcast(reg: &Shared, except: &str, bytes: &Arc<[u8]>, config: &HubConfig) -> Vec<String> {
-    let targets: Vec<(String, Outbox)> = lock(reg)
-        .clients
-        .iter()
-        .filter(|(name, _)| name.as_str() != except)
-        .map(|(name, c)| (name.clone(), c.out.clone()))
-        .collect();
+/// Sends a frame to every client but `except`; returns those whose
+/// queue was full (they do not read: the caller drops them). Never waits.
+fn broadcast(reg: &Shared, except: &str, bytes: &Arc<[u8]>) -> Vec<String> {
+    let guard = lock(reg);
     let mut stalled = Vec::new();
-    for (name, out) in targets {
-        if !deliver(&out, bytes.clone(), config).await {
-            stalled.push(name);
+    for (name, c) in guard.clients.iter() {
+        if route::goes_to(except, None, name) && !c.out.push(bytes.clone()) {
+            stalled.push(name.clone());
         }
     }
     stalled
@@ -441,11 +397,7 @@ async fn read_hello(
 
 /// The writer of one client: one write per frame (or per batch of frames
 /// that queued up meanwhile); heartbeats when idle.
-async fn write_loop(
-    mut writer: tokio::net::tcp::OwnedWriteHalf,
-    mut rx: mpsc::UnboundedReceiver<Arc<[u8]>>,
-    room: Arc<Semaphore>,
-) {
+async fn write_loop(mut writer: tokio::net::tcp::OwnedWriteHalf, mut rx: Drain<Arc<[u8]>>) {
     let mut beat = tokio::time::interval(Duration::from_secs(1));
     loop {
         tokio::select! {
@@ -457,13 +409,13 @@ async fn write_loop(
                         let mut batch = bytes.to_vec();
                         while batch.len() < 256 * 1024 {
                             match rx.try_recv() {
-                                Ok(more) => batch.extend_from_slice(&more),
-                                Err(_) => break,
+                                Some(more) => batch.extend_from_slice(&more),
+                                None => break,
                             }
                         }
                         (writer.write_all(&batch).await, batch.len())
                     };
-                    room.add_permits(n);
+                    rx.written(n);
                     if result.is_err() {
                         break;
                     }
@@ -519,7 +471,7 @@ async fn handle(
         .await;
         return;
     }
-    let (out, rx) = Outbox::new(config.queue_bytes);
+    let (out, rx) = out_queue(config.queue_bytes);
     let kick = Arc::new(Notify::new());
     let kicked = Arc::new(AtomicBool::new(false));
     let registered = {
@@ -538,10 +490,15 @@ async fn handle(
                 declared: config.declared.clone(),
             })
             .unwrap_or_default();
-            out.try_push(Arc::from(welcome));
+            out.push(Arc::from(welcome));
             for h in guard.held.remove(&name).unwrap_or_default() {
-                out.try_push(h.bytes);
+                out.push(h.bytes);
             }
+            // A halt it missed while it was away stops it now.
+            if let Some(halt) = guard.owed_halt.remove(&name) {
+                out.push(halt);
+            }
+            guard.lost.remove(&name);
             guard.clients.insert(
                 name.clone(),
                 Client {
@@ -571,28 +528,44 @@ async fn handle(
     if config.log {
         eprintln!("hub: {name} joined from {peer}");
     }
-    let writer_task = tokio::spawn(write_loop(writer, rx, out.room.clone()));
-    announce(&reg, &name, true, None, &config).await;
+    let writer_task = tokio::spawn(write_loop(writer, rx));
+    announce(&reg, &name, serial, true, None, &config);
+    let mut bye = false;
     let reason = tokio::select! {
-        r = serve_client(&mut reader, &name, &out, &reg, &config) => r,
+        r = serve_client(&mut reader, &name, &out, &reg, &config, &mut bye) => r,
         _ = kick.notified() => Some("it does not read its messages".to_string()),
     };
     if let Some(r) = &reason {
         if let Ok(bytes) = wire::encode(&Frame::Error { reason: r.clone() }) {
-            out.try_push(Arc::from(bytes));
+            out.push(Arc::from(bytes));
         }
     }
     drop(out);
     let removed = {
         let mut guard = lock(&reg);
-        match guard.clients.get(&name) {
+        let removed = match guard.clients.get(&name) {
             Some(c) if c.serial == serial => {
                 guard.clients.remove(&name);
                 true
             }
             _ => kicked.load(Ordering::SeqCst),
+        };
+        // Gone without a goodbye: it may come back, and a halt routed
+        // meanwhile is kept for it.
+        if removed && !bye && (guard.lost.len() < KNOWN_MAX || guard.lost.contains(&name)) {
+            guard.lost.insert(name.clone());
         }
+        removed
     };
+    if removed {
+        if config.log {
+            eprintln!(
+                "hub: {name} left{}",
+                reason.as_ref().map(|r| format!(" ({r})")).unwrap_or_default()
+            );
+        }
+        announce(&reg, &name, serial, false, reason, &config);
+    }
     // Let the writer flush the last error, then close.
     let writer_abort = writer_task.abort_handle();
     if tokio::time::timeout(Duration::from_secs(1), writer_task)
@@ -602,25 +575,24 @@ async fn handle(
         // Still stuck writing to a client that does not read.
         writer_abort.abort();
     }
-    if removed {
-        if config.log {
-            eprintln!(
-                "hub: {name} left{}",
-                reason.as_ref().map(|r| format!(" ({r})")).unwrap_or_default()
-            );
-        }
-        announce(&reg, &name, false, reason, &config).await;
-    }
 }
 
 /// Tells every other robot that `name` joined or left.
-async fn announce(reg: &Shared, name: &str, joined: bool, reason: Option<String>, config: &HubConfig) {
+fn announce(
+    reg: &Shared,
+    name: &str,
+    session: u64,
+    joined: bool,
+    reason: Option<String>,
+    config: &HubConfig,
+) {
     if let Ok(bytes) = wire::encode(&Frame::Presence {
         robot: name.to_string(),
         joined,
         reason,
+        session: Some(session),
     }) {
-        let stalled = broadcast(reg, name, &Arc::from(bytes), config).await;
+        let stalled = broadcast(reg, name, &Arc::from(bytes));
         drop_clients(reg, &stalled, config);
     }
 }
@@ -630,9 +602,10 @@ async fn announce(reg: &Shared, name: &str, joined: bool, reason: Option<String>
 async fn serve_client(
     reader: &mut ReadSide,
     name: &str,
-    own: &Outbox,
+    own: &Out,
     reg: &Shared,
     config: &HubConfig,
+    bye: &mut bool,
 ) -> Option<String> {
     // One timer for the silence rule, moved on only when it goes off (not
     // set and cancelled for every frame): a client is silent when no frame
@@ -672,7 +645,7 @@ async fn serve_client(
                     if config.log_messages {
                         eprintln!("hub: {name} -> {} {}", to.unwrap_or("*"), head.kind.0);
                     }
-                    route_bytes(name, to, &head.kind.0, bytes.clone(), own, reg, config).await;
+                    route_bytes(name, to, &head.kind.0, bytes.clone(), own, reg, config);
                     continue;
                 }
             }
@@ -683,14 +656,17 @@ async fn serve_client(
         };
         match frame {
             Frame::Heartbeat => {}
-            Frame::Bye => return None,
+            Frame::Bye => {
+                *bye = true;
+                return None;
+            }
             Frame::Msg(mut m) => {
                 // A robot speaks only for itself.
                 m.from = name.to_string();
                 if config.log_messages {
                     eprintln!("hub: {} -> {} {}", m.from, m.to.as_deref().unwrap_or("*"), m.kind);
                 }
-                route(m, own, reg, config).await;
+                route(m, own, reg, config);
             }
             Frame::Offer { tasks } => {
                 if let Some(c) = lock(reg).clients.get_mut(name) {
@@ -714,7 +690,7 @@ async fn serve_client(
                     }
                 };
                 if let Ok(bytes) = wire::encode(&answer) {
-                    own.try_push(Arc::from(bytes));
+                    own.push(Arc::from(bytes));
                 }
             }
             other => {
@@ -743,7 +719,7 @@ fn frame_name(f: &Frame) -> &'static str {
 
 /// Where a directed message goes.
 enum Target {
-    Client(Outbox),
+    Client(Out),
     /// A declared robot that is not connected: the message waits.
     Hold,
     Absent,
@@ -751,7 +727,7 @@ enum Target {
 
 /// Routes a message the hub decoded (and may have changed): watchers see
 /// it, then it goes on encoded again.
-async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
+fn route(m: Message, own: &Out, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
     let kind = m.kind.clone();
@@ -763,7 +739,9 @@ async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
                     .then(|| t.clone())
                     .into_iter()
                     .collect(),
-                None => guard.clients.keys().filter(|n| **n != from).cloned().collect(),
+                None => route::receivers(&from, None, guard.clients.keys().map(String::as_str))
+                    .map(str::to_string)
+                    .collect(),
             }
         };
         if let Some(hook) = &config.on_message {
@@ -778,22 +756,25 @@ async fn route(m: Message, own: &Outbox, reg: &Shared, config: &HubConfig) {
     let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
         return;
     };
-    route_bytes(&from, to.as_deref(), &kind, Arc::from(bytes), own, reg, config).await;
+    route_bytes(&from, to.as_deref(), &kind, Arc::from(bytes), own, reg, config);
 }
 
 /// Sends an encoded msg frame from `from` on: to `to`, or to every other
 /// robot when `to` is `None`.
-async fn route_bytes(
+fn route_bytes(
     from: &str,
     to: Option<&str>,
     kind: &str,
     bytes: Arc<[u8]>,
-    own: &Outbox,
+    own: &Out,
     reg: &Shared,
     config: &HubConfig,
 ) {
+    if kind == "halt" {
+        keep_halt(reg, from, to, &bytes);
+    }
     let Some(target) = to else {
-        let stalled = broadcast(reg, from, &bytes, config).await;
+        let stalled = broadcast(reg, from, &bytes);
         drop_clients(reg, &stalled, config);
         return;
     };
@@ -822,7 +803,7 @@ async fn route_bytes(
     };
     match where_to {
         Target::Client(out) => {
-            if !deliver(&out, bytes, config).await {
+            if !out.push(bytes) {
                 drop_clients(reg, &[target.to_string()], config);
             }
         }
@@ -838,8 +819,20 @@ async fn route_bytes(
                 kind: kind.to_string(),
                 reason,
             }) {
-                own.try_push(Arc::from(err));
+                own.push(Arc::from(err));
             }
+        }
+    }
+}
+
+/// Keeps a halt for the robots it goes to whose connection was lost:
+/// they get it when they register again.
+fn keep_halt(reg: &Shared, from: &str, to: Option<&str>, bytes: &Arc<[u8]>) {
+    let mut guard = lock(reg);
+    let Registry { lost, owed_halt, .. } = &mut *guard;
+    for name in route::receivers(from, to, lost.iter().map(String::as_str)) {
+        if !owed_halt.contains_key(name) {
+            owed_halt.insert(name.to_string(), bytes.clone());
         }
     }
 }

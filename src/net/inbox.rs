@@ -1,65 +1,90 @@
 //! A robot's inbox: what a link's reader thread received and the program
-//! has not taken yet, bounded in bytes. When it is full the reader waits
-//! (so it stops reading, and the hub's or broker's rule for a client that
-//! does not read applies) instead of growing without limit.
+//! has not taken yet, bounded in bytes. When a message does not fit, the
+//! oldest messages make room for it: they are dropped and counted by kind
+//! ([`Stats`], which `msg.stats()` reports), so a robot that never reads —
+//! one that only sends — keeps reading its link and is never cut off
+//! from the others, and its memory stays bounded. A `halt` is never
+//! dropped, and it stops the program the moment it is pushed.
 //!
-//! Besides messages it carries the events a program must hear about once:
-//! the connection was lost (`recv` reports `No connection` once), and the
-//! answers of directory queries. A `halt` raises the halt signal the moment
-//! it is pushed, before it waits for room.
+//! Waiting ([`Inbox::take`]) ends early, within [`SLICE`], when the
+//! program's interrupt flag is set (Ctrl-C, a halt).
 //!
-//! Uses only `net::wire` and `net::HaltSignal`.
+//! Uses only `net::wire`, `net::route` and `net::HaltSignal`.
 
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 use std::sync::{Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
+use crate::net::route::halt_reason;
 use crate::net::wire::Message;
 use crate::net::HaltSignal;
 
-/// Bytes an inbox holds before its reader waits: a robot busy for a while
-/// may fall this far behind.
+/// Bytes an inbox holds before its oldest messages are dropped: a robot
+/// busy for a while may fall this far behind.
 pub const DEFAULT_LIMIT: usize = 8 * 1024 * 1024;
 
-/// What `Inbox::take` hands out.
-#[derive(Debug)]
-pub enum Incoming {
-    Msg(Message),
-    /// The connection went down (the link may come back by itself).
-    Lost(String),
+/// The longest a blocking wait goes without looking at the interrupt flag.
+pub const SLICE: Duration = Duration::from_millis(20);
+
+/// What a link counted: messages received, and those dropped unread (by
+/// kind) because the robot did not take them in time, or because they
+/// were over the size limit.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    pub received: u64,
+    pub dropped: u64,
+    pub dropped_kinds: BTreeMap<String, u64>,
+    /// Messages refused for their size (counted in `dropped` too).
+    pub oversized: u64,
+    /// Messages received twice and dropped the second time.
+    pub duplicates: u64,
+    /// Connections made again after a loss.
+    pub reconnects: u64,
+}
+
+impl Stats {
+    /// Counts a message dropped unread.
+    pub fn drop_kind(&mut self, kind: &str) {
+        self.dropped += 1;
+        match self.dropped_kinds.get_mut(kind) {
+            Some(n) => *n += 1,
+            None => {
+                self.dropped_kinds.insert(kind.to_string(), 1);
+            }
+        }
+    }
+
+    /// Adds `other`'s counts to these.
+    pub fn add(&mut self, other: &Stats) {
+        self.received += other.received;
+        self.dropped += other.dropped;
+        self.oversized += other.oversized;
+        self.duplicates += other.duplicates;
+        self.reconnects += other.reconnects;
+        for (k, n) in &other.dropped_kinds {
+            *self.dropped_kinds.entry(k.clone()).or_default() += n;
+        }
+    }
 }
 
 struct State {
-    queue: VecDeque<(Incoming, usize)>,
+    queue: VecDeque<(Message, usize)>,
     bytes: usize,
-    /// Set when the link is closed for good: readers stop waiting for room.
+    /// Set when the link is closed for good.
     shut: bool,
-    /// Threads waiting for something to arrive, and for room: a condition
-    /// variable is signalled only when someone waits on it (signalling is
-    /// a system call even when no one does).
-    wait_arrival: usize,
-    wait_room: usize,
+    /// Threads waiting for something to arrive: the condition variable is
+    /// signalled only when someone waits on it (signalling is a system
+    /// call even when no one does).
+    waiting: usize,
+    stats: Stats,
 }
 
 pub struct Inbox {
     state: Mutex<State>,
     /// Signalled when something arrives.
     arrived: Condvar,
-    /// Signalled when room is made.
-    room: Condvar,
     limit: usize,
     halt: HaltSignal,
-}
-
-/// The reason a halt message gives, with its sender.
-pub fn halt_reason(m: &Message) -> String {
-    let reason = m
-        .data
-        .get("reason")
-        .and_then(|r| r.as_str())
-        .map(str::to_string)
-        .unwrap_or_else(|| "halt".to_string());
-    format!("{reason} (from {})", m.from)
 }
 
 impl Inbox {
@@ -69,52 +94,57 @@ impl Inbox {
                 queue: VecDeque::new(),
                 bytes: 0,
                 shut: false,
-                wait_arrival: 0,
-                wait_room: 0,
+                waiting: 0,
+                stats: Stats::default(),
             }),
             arrived: Condvar::new(),
-            room: Condvar::new(),
             limit: limit.max(1),
             halt,
         }
     }
 
     fn lock(&self) -> MutexGuard<'_, State> {
-        // Nothing panics while holding it; the queue stays consistent.
-        self.state.lock().unwrap_or_else(|e| e.into_inner())
+        crate::net::lock(&self.state)
     }
 
-    /// Queues a received message of `size` wire bytes, waiting while the
-    /// inbox is full. A `halt` stops the program at once. Returns false when
-    /// the inbox was shut meanwhile.
-    pub fn push(&self, m: Message, size: usize) -> bool {
-        if m.kind == "halt" {
+    /// Queues a received message of `size` wire bytes; never waits. When
+    /// the inbox is over its limit the oldest messages (never a `halt`)
+    /// are dropped and counted. A `halt` stops the program at once.
+    pub fn push(&self, m: Message, size: usize) {
+        if crate::net::route::is_halt(&m) {
             self.halt.raise(halt_reason(&m));
         }
         let mut s = self.lock();
-        while !s.shut && !s.queue.is_empty() && s.bytes + size > self.limit {
-            s = self.wait_for_room(s);
-        }
         if s.shut {
-            return false;
+            return;
         }
+        s.stats.received += 1;
         s.bytes += size;
-        s.queue.push_back((Incoming::Msg(m), size));
-        self.tell_arrival(&s);
-        true
-    }
-
-    fn wait_for_room<'a>(&self, mut s: MutexGuard<'a, State>) -> MutexGuard<'a, State> {
-        s.wait_room += 1;
-        let mut s = self.room.wait(s).unwrap_or_else(|e| e.into_inner());
-        s.wait_room -= 1;
-        s
-    }
-
-    fn tell_arrival(&self, s: &State) {
-        if s.wait_arrival > 0 {
+        s.queue.push_back((m, size));
+        while s.bytes > self.limit {
+            let oldest = s.queue.iter().position(|(m, _)| !crate::net::route::is_halt(m));
+            let Some((old, n)) = oldest.and_then(|i| s.queue.remove(i)) else {
+                break;
+            };
+            s.bytes -= n;
+            s.stats.drop_kind(&old.kind);
+        }
+        if s.waiting > 0 {
             self.arrived.notify_all();
         }
+    }
+
+    /// Counts a message that was never queued (over the size limit).
+    pub fn refused(&self, kind: &str) {
+        let mut s = self.lock();
+        s.stats.received += 1;
+        s.stats.oversized += 1;
+        s.stats.drop_kind(kind);
+    }
+
+    /// Counts a message received a second time (and dropped).
+    pub fn duplicate(&self) {
+        self.lock().stats.duplicates += 1;
     }
 
     /// Stops the program for a `halt` that did not go through the inbox.
@@ -122,67 +152,32 @@ impl Inbox {
         self.halt.raise(halt_reason(m));
     }
 
-    /// Queues a received message at once, even past the limit (by this one
-    /// message); the reader then waits with [`wait_room`](Self::wait_room)
-    /// before it reads the next. A `halt` stops the program at once.
-    pub fn push_now(&self, m: Message, size: usize) {
-        if m.kind == "halt" {
-            self.halt.raise(halt_reason(&m));
-        }
-        let mut s = self.lock();
-        s.bytes += size;
-        s.queue.push_back((Incoming::Msg(m), size));
-        self.tell_arrival(&s);
+    /// Whether the program was told to stop (Ctrl-C, a halt): waits end.
+    pub fn stopping(&self) -> bool {
+        self.halt.stopping()
     }
 
-    /// Waits while the inbox is over its limit; false when it was shut.
-    pub fn wait_room(&self) -> bool {
-        let mut s = self.lock();
-        while !s.shut && s.bytes > self.limit {
-            s = self.wait_for_room(s);
-        }
-        !s.shut
-    }
-
-    /// Whether a message of `size` bytes would have to wait for room.
-    pub fn full_for(&self, size: usize) -> bool {
-        let s = self.lock();
-        !s.queue.is_empty() && s.bytes + size > self.limit
-    }
-
-    /// Reports a lost connection (never waits for room).
-    pub fn lost(&self, reason: String) {
-        let mut s = self.lock();
-        // One pending report is enough.
-        if !s.queue.iter().any(|(i, _)| matches!(i, Incoming::Lost(_))) {
-            s.queue.push_back((Incoming::Lost(reason), 0));
-        }
-        self.tell_arrival(&s);
-    }
-
-    /// Takes the next item, waiting up to `wait`.
-    pub fn take(&self, wait: Duration) -> Option<Incoming> {
+    /// Takes the next message, waiting up to `wait`; `None` also when the
+    /// program is told to stop meanwhile.
+    pub fn take(&self, wait: Duration) -> Option<Message> {
         let deadline = Instant::now() + wait;
         let mut s = self.lock();
         loop {
             if let Some((item, size)) = s.queue.pop_front() {
                 s.bytes -= size;
-                if s.wait_room > 0 {
-                    self.room.notify_all();
-                }
                 return Some(item);
             }
             let left = deadline.saturating_duration_since(Instant::now());
-            if left.is_zero() || s.shut {
+            if left.is_zero() || s.shut || self.stopping() {
                 return None;
             }
-            s.wait_arrival += 1;
+            s.waiting += 1;
             s = self
                 .arrived
-                .wait_timeout(s, left)
+                .wait_timeout(s, left.min(SLICE))
                 .map(|(g, _)| g)
                 .unwrap_or_else(|e| e.into_inner().0);
-            s.wait_arrival -= 1;
+            s.waiting -= 1;
         }
     }
 
@@ -191,11 +186,25 @@ impl Inbox {
         self.lock().bytes
     }
 
-    /// Closes the inbox: readers waiting for room give up.
+    /// Messages waiting now.
+    pub fn len(&self) -> usize {
+        self.lock().queue.len()
+    }
+
+    /// Whether nothing waits.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// What was counted so far.
+    pub fn stats(&self) -> Stats {
+        self.lock().stats.clone()
+    }
+
+    /// Closes the inbox: waiting readers give up.
     pub fn shut(&self) {
         let mut s = self.lock();
         s.shut = true;
-        self.room.notify_all();
         self.arrived.notify_all();
     }
 }
@@ -203,6 +212,7 @@ impl Inbox {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::Arc;
 
     fn m(kind: &str) -> Message {
@@ -215,73 +225,79 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_full_inbox_makes_the_reader_wait_until_room_is_made() {
-        let inbox = Arc::new(Inbox::new(100, HaltSignal::default()));
-        assert!(inbox.push(m("a"), 60));
-        let reader = {
-            let inbox = inbox.clone();
-            std::thread::spawn(move || inbox.push(m("b"), 60))
-        };
-        std::thread::sleep(Duration::from_millis(100));
-        assert_eq!(inbox.bytes(), 60, "the second message waits");
-        assert!(matches!(inbox.take(Duration::ZERO), Some(Incoming::Msg(x)) if x.kind == "a"));
-        assert!(reader.join().unwrap());
-        assert!(matches!(inbox.take(Duration::from_secs(1)), Some(Incoming::Msg(x)) if x.kind == "b"));
-        assert!(inbox.take(Duration::from_millis(10)).is_none());
+    fn kind(i: Option<Message>) -> Option<String> {
+        i.map(|m| m.kind)
     }
 
-    /// Signals go only to threads that wait: one waiting to take, and
-    /// one waiting for room, are both woken at once, not at their timeout.
     #[test]
-    fn waiting_takers_and_pushers_are_woken_at_once() {
+    fn a_full_inbox_drops_its_oldest_messages_and_counts_them_by_kind() {
+        let inbox = Inbox::new(100, HaltSignal::default());
+        inbox.push(m("a"), 40);
+        inbox.push(m("b"), 40);
+        inbox.push(m("c"), 40);
+        inbox.push(m("c"), 40);
+        assert_eq!(inbox.bytes(), 80);
+        assert_eq!(kind(inbox.take(Duration::ZERO)).as_deref(), Some("c"));
+        let s = inbox.stats();
+        assert_eq!((s.received, s.dropped), (4, 2));
+        assert_eq!(
+            s.dropped_kinds.into_iter().collect::<Vec<_>>(),
+            vec![("a".to_string(), 1), ("b".to_string(), 1)]
+        );
+    }
+
+    #[test]
+    fn a_halt_is_never_dropped_and_stops_the_program_at_once() {
+        let flag = Arc::new(AtomicBool::new(false));
+        let halt = HaltSignal::new(flag.clone());
+        let inbox = Inbox::new(20, halt.clone());
+        inbox.push(m("halt"), 10);
+        assert!(flag.load(Ordering::SeqCst));
+        assert_eq!(halt.reason().as_deref(), Some("halt (from A)"));
+        for _ in 0..5 {
+            inbox.push(m("x"), 10);
+        }
+        assert_eq!(kind(inbox.take(Duration::ZERO)).as_deref(), Some("halt"));
+        assert_eq!(kind(inbox.take(Duration::ZERO)).as_deref(), Some("x"));
+        assert!(inbox.take(Duration::ZERO).is_none());
+        assert_eq!(inbox.stats().dropped, 4);
+    }
+
+    #[test]
+    fn a_waiting_taker_is_woken_at_once() {
         let inbox = Arc::new(Inbox::new(100, HaltSignal::default()));
         let taker = {
             let inbox = inbox.clone();
             std::thread::spawn(move || {
                 let t = Instant::now();
-                let got = inbox.take(Duration::from_secs(20));
-                (
-                    got.map(|i| matches!(i, Incoming::Msg(m) if m.kind == "a")),
-                    t.elapsed(),
-                )
+                (kind(inbox.take(Duration::from_secs(20))), t.elapsed())
             })
         };
         std::thread::sleep(Duration::from_millis(100));
-        inbox.push_now(m("a"), 10);
+        inbox.push(m("a"), 10);
         let (got, took) = taker.join().unwrap();
-        assert_eq!(got, Some(true));
+        assert_eq!(got.as_deref(), Some("a"));
         assert!(took < Duration::from_secs(10), "the taker slept to its timeout");
-        inbox.push_now(m("b"), 200);
-        let (tx, rx) = std::sync::mpsc::channel();
-        {
-            let inbox = inbox.clone();
-            std::thread::spawn(move || tx.send(inbox.wait_room()));
-        }
-        std::thread::sleep(Duration::from_millis(100));
-        assert!(inbox.take(Duration::ZERO).is_some());
-        assert_eq!(
-            rx.recv_timeout(Duration::from_secs(10)),
-            Ok(true),
-            "the pusher was not woken"
-        );
     }
 
     #[test]
-    fn a_halt_stops_the_program_even_when_the_inbox_is_full() {
-        let halt = HaltSignal::default();
-        let inbox = Arc::new(Inbox::new(10, halt.clone()));
-        assert!(inbox.push(m("x"), 10));
-        let reader = {
+    fn an_interrupt_ends_a_wait_within_a_slice() {
+        let flag = Arc::new(AtomicBool::new(false));
+        let inbox = Arc::new(Inbox::new(100, HaltSignal::new(flag.clone())));
+        let taker = {
             let inbox = inbox.clone();
-            std::thread::spawn(move || inbox.push(m("halt"), 10))
+            std::thread::spawn(move || {
+                let t = Instant::now();
+                (inbox.take(Duration::from_secs(30)).is_none(), t.elapsed())
+            })
         };
-        let end = Instant::now() + Duration::from_secs(5);
-        while halt.reason().is_none() {
-            assert!(Instant::now() < end, "no halt");
-            std::thread::sleep(Duration::from_millis(5));
-        }
-        inbox.shut();
-        assert!(!reader.join().unwrap());
+        std::thread::sleep(Duration::from_millis(100));
+        let t = Instant::now();
+        flag.store(true, Ordering::SeqCst);
+        let (none, _) = taker.join().unwrap();
+        assert!(none);
+        // Scheduling on a loaded machine may add to the slice; 30 s is
+        // what an uninterruptible wait would take.
+        assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
     }
 }

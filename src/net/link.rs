@@ -19,8 +19,11 @@ pub trait Link {
     /// Sends a message (its `from` is set by the hub).
     fn send(&mut self, msg: Message) -> Result<(), String>;
     /// Waits up to `ms` of robot time for the next message. Returns it (or
-    /// `None` when the time is up) and the milliseconds of robot time that
-    /// passed which the robot's own clock has not counted yet.
+    /// `None` when the time is up, or the program was told to stop) and
+    /// the milliseconds of robot time that passed which the robot's own
+    /// clock has not counted yet. A connection that is down is no error
+    /// here: the wait goes on while the link reconnects (the caller asks
+    /// [`connected`](Link::connected) when its wait is over).
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String>;
     /// What `robot` offers, or `None` if it is not connected.
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String>;
@@ -34,6 +37,16 @@ pub trait Link {
     /// failed reconnection, a message that could not be delivered).
     fn last_error(&self) -> Option<String> {
         None
+    }
+    /// What the link counted: messages received and dropped unread.
+    fn stats(&self) -> crate::net::inbox::Stats {
+        crate::net::inbox::Stats::default()
+    }
+    /// Whether waits on this link take real time (every link but the
+    /// in-process scheduler of a virtual-time scenario): a wait's deadline
+    /// is then an instant of the wall clock.
+    fn real_time(&self) -> bool {
+        true
     }
     /// Leaves the hub.
     fn close(&mut self);

@@ -1,10 +1,17 @@
 //! What a robot keeps about its messaging: the link, messages that arrived
-//! while it waited for others, and the periodic position reports.
+//! while it waited for others (at most [`PENDING_MAX`]: past that the
+//! oldest are dropped and counted), and the periodic position reports.
 
 use std::collections::VecDeque;
 
+use crate::net::inbox::Stats;
 use crate::net::link::Link;
 use crate::net::wire::Message;
+
+/// Messages received and not yet taken, at most: past this the oldest is
+/// dropped (and counted), so a program that never takes its messages
+/// cannot grow without bound.
+pub const PENDING_MAX: usize = 10_000;
 
 /// How a robot reaches the hub (from the command line or a scenario).
 #[derive(Clone, Debug, Default)]
@@ -26,6 +33,12 @@ pub struct Messenger {
     pub pending: VecDeque<Message>,
     pub report_every: Option<i64>,
     next_report: i64,
+    /// Messages dropped from `pending` (the link counts its own).
+    pub dropped: Stats,
+    /// Messages this robot sent.
+    pub sent: u64,
+    /// Drops already told in the trace.
+    pub told_drops: u64,
 }
 
 impl Messenger {
@@ -36,7 +49,30 @@ impl Messenger {
             pending: VecDeque::new(),
             report_every: report_every.filter(|ms| *ms > 0),
             next_report: now,
+            dropped: Stats::default(),
+            sent: 0,
+            told_drops: 0,
         }
+    }
+
+    /// Keeps a message for a later `recv` or `expect`; past
+    /// [`PENDING_MAX`] the oldest is dropped and counted. Returns the one
+    /// dropped.
+    pub fn keep(&mut self, m: Message) -> Option<Message> {
+        self.pending.push_back(m);
+        if self.pending.len() <= PENDING_MAX {
+            return None;
+        }
+        let old = self.pending.pop_front()?;
+        self.dropped.drop_kind(&old.kind);
+        Some(old)
+    }
+
+    /// Everything counted: the link's and the pending queue's drops.
+    pub fn stats(&self) -> Stats {
+        let mut s = self.link.stats();
+        s.add(&self.dropped);
+        s
     }
 
     pub fn name(&self) -> &str {

@@ -15,13 +15,15 @@ pub mod messenger;
 pub mod mqtt;
 pub mod mqtt_payload;
 pub mod msg_frame;
+pub mod outbox;
+pub mod route;
 pub mod tasks;
 pub mod url;
 pub mod watch;
 pub mod wire;
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 pub use link::Link;
 pub use messenger::{Messenger, NetConfig};
@@ -67,6 +69,13 @@ impl HaltSignal {
         self.interrupt.store(true, Ordering::Relaxed);
     }
 
+    /// Whether the program was told to stop (Ctrl-C or a halt): every
+    /// blocking wait of a link looks at this at least every
+    /// [`inbox::SLICE`] and ends.
+    pub fn stopping(&self) -> bool {
+        self.interrupt.load(Ordering::Relaxed)
+    }
+
     /// The interrupt flag this signal trips.
     pub fn flag(&self) -> Arc<AtomicBool> {
         self.interrupt.clone()
@@ -76,4 +85,11 @@ impl HaltSignal {
     pub fn reason(&self) -> Option<String> {
         self.reason.lock().ok().and_then(|r| r.clone())
     }
+}
+
+/// Locks a mutex whose data stays consistent even if a thread panicked
+/// while holding it (every update under these locks is one step), so a
+/// poisoned lock is used as it is rather than spreading the panic.
+pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
 }

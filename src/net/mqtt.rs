@@ -29,7 +29,7 @@
 
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use rumqttc::{
@@ -38,7 +38,7 @@ use rumqttc::{
 };
 
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
-use crate::net::inbox::{self, Inbox, Incoming};
+use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{Link, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
@@ -56,11 +56,20 @@ const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
 const NAME_CHECK: Duration = Duration::from_millis(2500);
 /// Bytes of messages that may wait in the sender for robots not online.
 const HOLD_BYTES: usize = 1024 * 1024;
+/// The keepalive unless the address says (`?keepalive=S`): the hub's
+/// silence rule. A ping's answer may queue behind every message the
+/// broker has for a busy robot, so a short one kills robots under load.
+pub const KEEPALIVE: Duration = Duration::from_secs(5);
+/// The largest packet the client takes: a message payload at its limit
+/// plus room for the topic and header. A bigger one is read once (up to
+/// [`POISON_MAX`]), dropped, counted and acknowledged, so that the broker
+/// does not deliver it again and again.
+const INCOMING_MAX: usize = MAX_FRAME + 1024;
+/// The largest packet read just to drop it; the broker's own
+/// `max_packet_size` keeps bigger ones away (docs/messaging-mqtt.md).
+const POISON_MAX: usize = 16 * 1024 * 1024;
 
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    // No code panics while holding these locks; the data stays consistent.
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
+use crate::net::lock;
 
 /// The topics of one prefix.
 #[derive(Clone, Debug)]
@@ -164,6 +173,11 @@ struct Shared {
     hs_changed: Condvar,
     seq: AtomicU64,
     board: TaskBoard,
+    /// Ctrl-C or a halt: waits end.
+    halt: HaltSignal,
+    reconnects: AtomicU64,
+    /// Retained messages on message topics, ignored.
+    retained: AtomicU64,
 }
 
 impl Shared {
@@ -209,19 +223,24 @@ impl Shared {
     }
 }
 
-/// Hands a publish to the client, waiting a little while its queue is full.
+/// Hands a publish to the client, waiting a little while its queue is
+/// full; the wait ends at once when `stop` is set (Ctrl-C, a halt).
 fn publish(
     client: &AsyncClient,
     topic: String,
     qos: QoS,
     retain: bool,
     payload: Vec<u8>,
+    stop: &HaltSignal,
 ) -> Result<(), String> {
     let deadline = Instant::now() + WRITE_TIMEOUT;
     let mut payload = payload;
     loop {
         match client.try_publish(topic.clone(), qos, retain, payload) {
             Ok(()) => return Ok(()),
+            Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(_))) if stop.stopping() => {
+                return Err("interrupted".into())
+            }
             Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(p)))
                 if Instant::now() < deadline =>
             {
@@ -334,9 +353,9 @@ fn session_id() -> String {
 /// The MQTT client options of one robot (or observer).
 fn options(url: &MqttUrl, client_id: String, will: Option<LastWill>) -> Result<MqttOptions, String> {
     let mut o = MqttOptions::new(client_id, url.host.clone(), url.port);
-    o.set_keep_alive(Duration::from_secs(1));
+    o.set_keep_alive(url.keepalive.unwrap_or(KEEPALIVE));
     o.set_clean_session(false);
-    o.set_max_packet_size(4 * MAX_FRAME, 4 * MAX_FRAME);
+    o.set_max_packet_size(INCOMING_MAX, INCOMING_MAX);
     o.set_inflight(100);
     if let Some(user) = &url.user {
         o.set_credentials(user.clone(), url.password.clone().unwrap_or_default());
@@ -386,7 +405,7 @@ impl MqttLink {
             session: session.clone(),
             topics: topics.clone(),
             url: url.clone(),
-            inbox: Inbox::new(inbox::DEFAULT_LIMIT, halt),
+            inbox: Inbox::new(inbox::DEFAULT_LIMIT, halt.clone()),
             up: AtomicBool::new(false),
             closing: AtomicBool::new(false),
             joined: AtomicBool::new(false),
@@ -403,6 +422,9 @@ impl MqttLink {
             hs_changed: Condvar::new(),
             seq: AtomicU64::new(0),
             board: TaskBoard::default(),
+            halt,
+            reconnects: AtomicU64::new(0),
+            retained: AtomicU64::new(0),
         });
         let will = LastWill::new(
             topics.presence(name),
@@ -444,6 +466,9 @@ impl MqttLink {
             if done(&hs) {
                 return Ok(true);
             }
+            if self.shared.halt.stopping() {
+                return Err("interrupted".into());
+            }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
                 return Ok(false);
@@ -451,7 +476,7 @@ impl MqttLink {
             hs = self
                 .shared
                 .hs_changed
-                .wait_timeout(hs, left)
+                .wait_timeout(hs, left.min(SLICE))
                 .map(|(g, _)| g)
                 .unwrap_or_else(|e| e.into_inner().0);
         }
@@ -483,6 +508,7 @@ impl MqttLink {
             QoS::AtLeastOnce,
             false,
             b"{}".to_vec(),
+            &sh.halt,
         )?;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.synced)? {
             return Err(format!("the broker at {shown} does not deliver messages"));
@@ -511,6 +537,7 @@ impl MqttLink {
                 QoS::AtLeastOnce,
                 true,
                 encode_roster(&roster),
+                &sh.halt,
             )?;
         }
         publish(
@@ -519,6 +546,7 @@ impl MqttLink {
             QoS::AtLeastOnce,
             true,
             sh.presence_payload(true, None),
+            &sh.halt,
         )?;
         sh.up.store(true, Ordering::SeqCst);
         Ok(())
@@ -548,7 +576,14 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
         loop {
             match eventloop.poll().await {
                 Ok(ev) => {
-                    delay = BACKOFF_MIN;
+                    if matches!(ev, Event::Incoming(Packet::ConnAck(_))) {
+                        // A bigger limit (to drop a poison message) holds
+                        // for the connection that reads it only.
+                        let out = eventloop.mqtt_options.max_packet_size();
+                        eventloop.mqtt_options.set_max_packet_size(INCOMING_MAX, out.max(INCOMING_MAX));
+                    } else {
+                        delay = BACKOFF_MIN;
+                    }
                     if on_event(&shared, &client, ev) {
                         return;
                     }
@@ -556,6 +591,17 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                 Err(e) => {
                     if shared.closing.load(Ordering::SeqCst) {
                         return;
+                    }
+                    if let Some(n) = oversized(&e) {
+                        if n <= POISON_MAX {
+                            // Read it on the next connection, to drop it and
+                            // acknowledge it (else it comes back forever).
+                            eventloop.mqtt_options.set_max_packet_size(n + 16, INCOMING_MAX);
+                        } else {
+                            shared.set_error(format!(
+                                "the broker delivers a message of {n} bytes, over the {POISON_MAX} bytes this robot reads: set the broker's max_packet_size (docs/messaging-mqtt.md)"
+                            ));
+                        }
                     }
                     let reason = describe(&e);
                     let first = !lock(&shared.hs).connack;
@@ -570,17 +616,27 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                         shared.hs_changed.notify_all();
                         return;
                     }
-                    let msg = format!("No connection: {reason}");
-                    if shared.up.swap(false, Ordering::SeqCst) {
-                        shared.inbox.lost(msg.clone());
+                    shared.up.store(false, Ordering::SeqCst);
+                    if oversized(&e).is_none() {
+                        shared.set_error(format!("No connection: {reason}"));
                     }
-                    shared.set_error(msg);
                     tokio::time::sleep(delay).await;
                     delay = (delay * 2).min(BACKOFF_MAX);
                 }
             }
         }
     });
+}
+
+/// The size of an incoming packet over the client's limit, when that is
+/// what ended the connection.
+fn oversized(e: &ConnectionError) -> Option<usize> {
+    match e {
+        ConnectionError::MqttState(rumqttc::StateError::Deserialization(
+            rumqttc::mqttbytes::Error::PayloadSizeLimitExceeded(n),
+        )) => Some(*n),
+        _ => None,
+    }
 }
 
 /// Every heartbeat period: a heartbeat, and held messages that expired.
@@ -631,10 +687,11 @@ fn on_event(shared: &Arc<Shared>, client: &AsyncClient, ev: Event) -> bool {
                 first
             };
             if !first && shared.joined.load(Ordering::SeqCst) {
+                shared.reconnects.fetch_add(1, Ordering::Relaxed);
                 rejoin(shared, client, ack.session_present);
             }
         }
-        Event::Incoming(Packet::Publish(p)) => on_publish(shared, client, &p.topic, &p.payload),
+        Event::Incoming(Packet::Publish(p)) => on_publish(shared, client, &p.topic, &p.payload, p.retain),
         Event::Incoming(Packet::UnsubAck(_)) => {
             lock(&shared.hs).unsubacks += 1;
             shared.hs_changed.notify_all();
@@ -666,12 +723,31 @@ fn rejoin(shared: &Shared, client: &AsyncClient, session_present: bool) {
     shared.up.store(true, Ordering::SeqCst);
 }
 
-fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: &[u8]) {
+fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: &[u8], retained: bool) {
     let t = &shared.topics;
     let Some(rest) = topic.strip_prefix(&t.prefix).and_then(|r| r.strip_prefix('/')) else {
         return;
     };
     if rest == "all" || rest.strip_prefix("inbox/") == Some(shared.name.as_str()) {
+        if payload.len() > MAX_FRAME {
+            // Acknowledged (rumqttc does, once this returns) and dropped.
+            let kind = decode_message(payload)
+                .map(|(m, _)| m.kind)
+                .unwrap_or_else(|| "?".into());
+            shared.inbox.refused(&kind);
+            shared.set_error(format!(
+                "a `{kind}` message of {} bytes on {topic} is over the {MAX_FRAME}-byte limit: dropped",
+                payload.len()
+            ));
+            return;
+        }
+        if retained {
+            // Only presence is retained: a retained message would be obeyed
+            // by every robot that joins, long after it was sent.
+            shared.retained.fetch_add(1, Ordering::Relaxed);
+            shared.set_error(format!("a retained message on {topic} was ignored"));
+            return;
+        }
         let Some((mut msg, id)) = decode_message(payload) else {
             shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
             return;
@@ -686,14 +762,13 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
         }
         if let Some(id) = id {
             if !lock(&shared.seen).first(&format!("{}|{id}", msg.from)) {
+                shared.inbox.duplicate();
                 return;
             }
         }
         shared.board.note(&msg);
-        if msg.kind == "position" && shared.inbox.full_for(payload.len()) {
-            // A busy robot misses a periodic report rather than stall.
-            return;
-        }
+        // Never waits: a full inbox drops its oldest messages (counted),
+        // so the event loop goes on answering the broker's pings.
         shared.inbox.push(msg, payload.len());
     } else if let Some(robot) = rest.strip_prefix("presence/") {
         let Some(record) = decode_presence(robot, payload) else {
@@ -775,6 +850,9 @@ impl Link for MqttLink {
             // on the way.
             let deadline = Instant::now() + Duration::from_secs(1);
             while !sh.online(to) && !sh.declared(to) && *to != sh.name && Instant::now() < deadline {
+                if sh.halt.stopping() {
+                    return Err("interrupted".into());
+                }
                 std::thread::sleep(Duration::from_millis(5));
             }
         }
@@ -806,23 +884,15 @@ impl Link for MqttLink {
             }
             Some(to) => return Err(format!("no robot named {to} is connected")),
         };
-        publish(&self.client, topic, qos, false, payload)
+        publish(&self.client, topic, qos, false, payload, &sh.halt)
     }
 
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
-        let wait = if self.connected() {
-            Duration::from_millis(ms.max(0) as u64)
-        } else {
-            Duration::ZERO
-        };
-        match self.shared.inbox.take(wait) {
-            Some(Incoming::Msg(m)) => Ok((Some(m), elapsed())),
-            Some(Incoming::Lost(reason)) => Err(reason),
-            None if !self.connected() => Err(self.shared.no_connection()),
-            None => Ok((None, elapsed())),
-        }
+        // Down or not: the event loop reconnects meanwhile.
+        let m = self.shared.inbox.take(Duration::from_millis(ms.max(0) as u64));
+        Ok((m, elapsed()))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
@@ -843,6 +913,7 @@ impl Link for MqttLink {
             QoS::AtLeastOnce,
             true,
             self.shared.presence_payload(true, None),
+            &self.shared.halt,
         )
     }
 
@@ -852,6 +923,18 @@ impl Link for MqttLink {
 
     fn busy(&self, robot: &str) -> Option<Busy> {
         self.shared.board.busy(robot)
+    }
+
+    fn stats(&self) -> Stats {
+        let mut s = self.shared.inbox.stats();
+        let retained = self.shared.retained.load(Ordering::Relaxed);
+        s.received += retained;
+        s.dropped += retained;
+        if retained > 0 {
+            s.dropped_kinds.insert("(retained)".into(), retained);
+        }
+        s.reconnects = self.shared.reconnects.load(Ordering::Relaxed);
+        s
     }
 
     fn close(&mut self) {

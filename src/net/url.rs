@@ -31,6 +31,10 @@ pub struct MqttUrl {
     pub robots: Vec<String>,
     /// How long a message waits for an expected robot (`?hold=MS`).
     pub hold: Option<Duration>,
+    /// The MQTT keepalive (`?keepalive=S`, whole seconds): a broker that
+    /// does not answer a ping within it counts as gone, and the broker
+    /// counts this robot gone after one and a half of it.
+    pub keepalive: Option<Duration>,
 }
 
 impl std::fmt::Debug for MqttUrl {
@@ -172,6 +176,7 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
     }
     let mut robots = Vec::new();
     let mut hold = None;
+    let mut keepalive = None;
     for pair in query.unwrap_or("").split('&').filter(|p| !p.is_empty()) {
         let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
         match k {
@@ -188,9 +193,19 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
                     .map_err(|_| format!("`hold={v}`: the time a message waits is in ms"))?;
                 hold = Some(Duration::from_millis(ms));
             }
+            "keepalive" => {
+                let secs: u64 = v
+                    .parse()
+                    .ok()
+                    .filter(|s| (1..=65535).contains(s))
+                    .ok_or_else(|| {
+                        format!("`keepalive={v}`: the MQTT keepalive is 1 to 65535 whole seconds")
+                    })?;
+                keepalive = Some(Duration::from_secs(secs));
+            }
             other => {
                 return Err(format!(
-                    "unknown option `{other}` in the hub address (robots, hold)"
+                    "unknown option `{other}` in the hub address (robots, hold, keepalive)"
                 ))
             }
         }
@@ -204,6 +219,7 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
         prefix,
         robots,
         hold,
+        keepalive,
     }))
 }
 

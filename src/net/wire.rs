@@ -72,6 +72,10 @@ pub enum Frame {
         joined: bool,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         reason: Option<String>,
+        /// The session number of the connection it is about (growing):
+        /// a "left" older than the robot's last "joined" is stale.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        session: Option<u64>,
     },
     /// Hub → robot: a message this robot sent could not be delivered (its
     /// receiver did not join in time); the connection stays up.

@@ -89,6 +89,10 @@ impl Link for SimLink {
         self.sched.tasks.busy(robot)
     }
 
+    fn real_time(&self) -> bool {
+        false
+    }
+
     fn close(&mut self) {}
 }
 

@@ -7,12 +7,22 @@
 //! paper's rule: when an expected message does not come within the
 //! calculated time, the robot broadcasts `warning` and waits once more;
 //! if again nothing comes it broadcasts `task_failure` and `halt`, and
-//! every robot stops (exit code 3).
+//! every robot stops (exit code 3). Over a real link the calculated time
+//! is a deadline of the wall clock, whatever else arrives meanwhile.
+//!
+//! A lost connection is no error while it may come back: a wait goes on
+//! while the link reconnects (and fails with `No connection` only when
+//! its time is up with the link still down), and a send waits up to
+//! [`REJOIN_WAIT`] for the link to be back. Every blocking call ends
+//! within a few tens of ms of Ctrl-C.
+
+use std::time::{Duration, Instant};
 
 use indexmap::IndexMap;
 
 use super::json::{from_json, to_json};
 use crate::host::Host;
+use crate::net::route::{halt_reason, is_halt};
 use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
 use crate::source::Span;
@@ -34,12 +44,13 @@ pub static NATIVES: &[NativeDef] = &[
     native!("name", 0, Some(0), name),
     native!("connected", 0, Some(0), connected),
     native!("last_error", 0, Some(0), last_error),
+    native!("stats", 0, Some(0), stats),
 ];
 
-/// Messages received and not yet taken, at most: past this the oldest is
-/// dropped (and `last_error()` says so), so a program that never takes
-/// its messages cannot grow without bound.
-const PENDING_MAX: usize = 10_000;
+/// How long a send waits for a lost connection to come back before it
+/// fails with `No connection`: the link notices a silent hub within 3 s
+/// and retries at least every 2 s.
+pub const REJOIN_WAIT: Duration = Duration::from_secs(5);
 
 /// How long `start()` waits for a busy robot's current task when the call
 /// gives no time.
@@ -131,8 +142,9 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         }
     };
     if let Some(net) = &st(it).net {
-        if net.link.connected() && (net.addr == addr || addr.is_empty()) {
-            return Ok(());
+        if net.addr == addr || addr.is_empty() {
+            // The same hub: a link that is down reconnects by itself.
+            return rejoin(it, span, REJOIN_WAIT);
         }
     }
     let name = st(it)
@@ -159,20 +171,72 @@ pub fn join_at_start(it: &mut Host) {
     let _ = connect(it, None, Span::default());
 }
 
-/// The messenger, connecting to the default hub on first use.
-fn net(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
+/// The messenger, connecting to the default hub on first use; the link
+/// may be down (reconnecting).
+fn messenger(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
     it.robot
         .messaging_allowed()
         .map_err(|m| Box::new(RtError::new(m, span)))?;
-    let usable = st(it).net.as_ref().is_some_and(|n| n.link.connected());
-    if !usable {
-        if st(it).net.is_none() && st(it).config.hub.is_some() {
+    if st(it).net.is_none() {
+        if st(it).config.hub.is_some() {
             connect(it, None, span)?;
         } else {
             return Err(no_connection(span));
         }
     }
     st(it).net.as_mut().ok_or_else(|| no_connection(span))
+}
+
+/// The messenger with its link up: a link that is down gets
+/// [`REJOIN_WAIT`] to come back.
+fn net(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
+    messenger(it, span)?;
+    rejoin(it, span, REJOIN_WAIT)?;
+    messenger(it, span)
+}
+
+/// Waits up to `limit` for a link that is down to come back; `No
+/// connection` (with why) when it does not.
+fn rejoin(it: &mut Host, span: Span, limit: Duration) -> RtResult<()> {
+    let end = Instant::now() + limit;
+    loop {
+        if it.interrupted() {
+            return Err(Box::new(RtError::stopped(&it.halt, span)));
+        }
+        let Some(n) = st(it).net.as_ref() else {
+            return Err(no_connection(span));
+        };
+        if n.link.connected() {
+            return Ok(());
+        }
+        if Instant::now() >= end {
+            let why = n.link.last_error();
+            return Err(lost(why, span));
+        }
+        std::thread::sleep(crate::net::inbox::SLICE);
+    }
+}
+
+/// `No connection`, with why the link is down as the hint.
+fn lost(why: Option<String>, span: Span) -> Box<RtError> {
+    match why {
+        Some(why) => Box::new(RtError::new("No connection", span).with_hint(format!(
+            "{why}; the link keeps trying to reconnect by itself (`try` the call again later)"
+        ))),
+        None => no_connection(span),
+    }
+}
+
+/// The error of a link call: the stop when the program was told to stop
+/// meanwhile (the link gave up its wait for it).
+fn link_error(it: &Host, m: String, span: Span) -> Box<RtError> {
+    if it.interrupted() {
+        return Box::new(RtError::stopped(&it.halt, span));
+    }
+    if let Some(why) = m.strip_prefix("No connection: ") {
+        return Box::new(RtError::new("No connection", span).with_hint(why.to_string()));
+    }
+    Box::new(RtError::new(m, span))
 }
 
 fn message_value(m: &Message) -> Value {
@@ -200,24 +264,9 @@ pub fn send_message(it: &mut Host, to: Option<String>, kind: &str, data: &Value,
         data,
         time,
     };
-    messenger
-        .link
-        .send(msg)
-        .map_err(|m| Box::new(RtError::new(m, span)))
-}
-
-fn is_halt(m: &Message) -> bool {
-    m.kind == "halt"
-}
-
-fn halt_reason(m: &Message) -> String {
-    let reason = m
-        .data
-        .get("reason")
-        .and_then(|r| r.as_str())
-        .map(str::to_string)
-        .unwrap_or_else(|| "halt".to_string());
-    format!("{reason} (from {})", m.from)
+    messenger.sent += 1;
+    let r = messenger.link.send(msg);
+    r.map_err(|m| link_error(it, m, span))
 }
 
 /// Waits up to `ms` of robot time for a message `wanted` accepts; others
@@ -244,7 +293,13 @@ pub fn wait_for(
     r
 }
 
-/// [`wait_for`] between `start` and `deadline`.
+/// [`wait_for`] between `start` and `deadline` (robot time). Over a link
+/// that takes real time the deadline is an instant of the wall clock, and
+/// robot time is moved on to the time that really passed, counted from
+/// the start of the wait (so nothing that arrives meanwhile, nor the time
+/// taken to look at it, stretches the wait). Each message that arrives is
+/// looked at once: the wanted one ends the wait, a `halt` ends the
+/// program, the others are kept for later.
 fn wait_until(
     it: &mut Host,
     start: i64,
@@ -252,64 +307,119 @@ fn wait_until(
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
 ) -> RtResult<Option<Message>> {
+    let net = messenger(it, span)?;
+    if let Some(h) = net.take_pending(&is_halt) {
+        return Err(Box::new(RtError::halt(halt_reason(&h), span)));
+    }
+    if let Some(m) = net.take_pending(wanted) {
+        return Ok(Some(m));
+    }
+    let real = net.link.real_time();
+    let robot0 = it.robot.now_ms();
+    let wall0 = Instant::now();
+    let wall_end = wall0 + Duration::from_millis(u64::try_from(deadline - robot0).unwrap_or(0));
+    let mut looked = false;
     loop {
-        let messenger = net(it, span)?;
-        if let Some(h) = messenger.take_pending(&is_halt) {
-            return Err(Box::new(RtError::halt(halt_reason(&h), span)));
+        let now = it.robot.now_ms();
+        let left = if real {
+            i64::try_from(wall_end.saturating_duration_since(Instant::now()).as_millis()).unwrap_or(i64::MAX)
+        } else {
+            deadline - now
+        };
+        let over = if real { looked } else { now > start };
+        if left <= 0 && over {
+            return wait_over(it, span);
         }
-        if let Some(m) = messenger.take_pending(wanted) {
-            return Ok(Some(m));
-        }
-        let left = deadline - it.robot.now_ms();
-        if left <= 0 && it.robot.now_ms() > start {
-            return Ok(None);
-        }
+        looked = true;
         // Periodic position reports go on while the robot waits.
         report_position_if_due(it, span)?;
         let now = it.robot.now_ms();
-        let messenger = net(it, span)?;
-        let chunk = match messenger.until_report(now) {
+        let net = messenger(it, span)?;
+        let chunk = match net.until_report(now) {
             Some(r) if r > 0 => left.max(0).min(r),
             _ => left.max(0),
         };
-        let (got, elapsed) = messenger.link.recv(chunk).map_err(|m| {
-            if m.starts_with("No connection") {
-                Box::new(RtError::new("No connection", span).with_hint(m))
-            } else {
-                Box::new(RtError::new(m, span))
-            }
-        })?;
+        let got = net.link.recv(chunk);
         if it.pause.take() {
             // The wait goes on while the program is suspended.
             return Err(RtError::pause(span));
         }
-        if elapsed > 0 {
+        let (got, elapsed) = got.map_err(|m| link_error(it, m, span))?;
+        if real {
+            // Robot time is the time that passed since the wait began.
+            let passed = i64::try_from(wall0.elapsed().as_millis()).unwrap_or(i64::MAX);
+            let behind = robot0.saturating_add(passed) - it.robot.now_ms();
+            if behind > 0 {
+                it.robot.waited(behind);
+            }
+        } else if elapsed > 0 {
             it.robot.waited(elapsed);
         }
-        if it.interrupt.load(std::sync::atomic::Ordering::Relaxed) && it.halt.reason().is_none() {
+        if it.interrupted() {
             return Err(Box::new(RtError::stopped(&it.halt, span)));
         }
         match got {
+            Some(m) if is_halt(&m) => return Err(Box::new(RtError::halt(halt_reason(&m), span))),
+            Some(m) if wanted(&m) => return Ok(Some(m)),
             Some(m) => {
                 let state = st(it);
-                if let Some(net) = state.net.as_mut() {
-                    net.pending.push_back(m);
-                    if net.pending.len() > PENDING_MAX {
-                        if let Some(old) = net.pending.pop_front() {
-                            state.last_error = Some(format!(
-                                "more than {PENDING_MAX} messages were waiting to be taken: the oldest (`{}` from {}) was dropped",
-                                old.kind, old.from
-                            ));
-                        }
-                    }
+                if let Some(old) = state.net.as_mut().and_then(|n| n.keep(m)) {
+                    state.last_error = Some(format!(
+                        "more than {} messages were waiting to be taken: the oldest (`{}` from {}) was dropped",
+                        crate::net::messenger::PENDING_MAX,
+                        old.kind,
+                        old.from
+                    ));
                 }
             }
-            None => {
-                if it.robot.now_ms() >= deadline {
-                    return Ok(None);
-                }
-            }
+            None if !real && it.robot.now_ms() >= deadline => return wait_over(it, span),
+            None => {}
         }
+    }
+}
+
+/// A wait whose time is up: nothing came (`nil`), or `No connection` when
+/// the link is still down. Messages dropped unread meanwhile are told in
+/// the trace.
+fn wait_over(it: &mut Host, span: Span) -> RtResult<Option<Message>> {
+    trace_drops(it);
+    let Some(n) = st(it).net.as_ref() else {
+        return Err(no_connection(span));
+    };
+    if n.link.connected() {
+        return Ok(None);
+    }
+    let why = n.link.last_error();
+    Err(lost(why, span))
+}
+
+/// With `--trace`: a line when messages were dropped unread since the
+/// last such line.
+fn trace_drops(it: &mut Host) {
+    if it.trace.is_none() {
+        return;
+    }
+    let now = it.robot.now_ms();
+    let label = it.robot.label();
+    let Some(net) = st(it).net.as_mut() else {
+        return;
+    };
+    let s = net.stats();
+    if s.dropped <= net.told_drops {
+        return;
+    }
+    let new = s.dropped - net.told_drops;
+    net.told_drops = s.dropped;
+    let kinds: Vec<String> = s.dropped_kinds.iter().map(|(k, n)| format!("{k} {n}")).collect();
+    let line = format!(
+        "[{:>7.3}s] {label}  {new} messages dropped unread ({} so far: {})\n",
+        now as f64 / 1000.0,
+        s.dropped,
+        kinds.join(", ")
+    );
+    if let Some(t) = it.trace.as_mut() {
+        // A trace that cannot be written must not stop the robot.
+        let _ = std::io::Write::write_all(t, line.as_bytes());
     }
 }
 
@@ -501,6 +611,35 @@ fn last_error(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
     Ok(e.map(|e| Value::str(&e)).unwrap_or(Value::Nil))
 }
 
+/// `stats()`: what this robot's messaging counted — `sent`, `received`,
+/// `dropped` (unread: the inbox or the pending queue was full, or the
+/// message was over the size limit), `dropped_kinds` (by kind),
+/// `oversized`, `duplicates` (delivered twice, dropped), `reconnects`,
+/// and `pending` (received, not taken yet).
+fn stats(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
+    let it = cx.host();
+    let net = messenger(it, span)?;
+    let s = net.stats();
+    let mut kinds = IndexMap::new();
+    for (k, n) in &s.dropped_kinds {
+        kinds.insert(Key::str(k), count(*n));
+    }
+    let mut m = IndexMap::new();
+    m.insert(Key::str("sent"), count(net.sent));
+    m.insert(Key::str("received"), count(s.received));
+    m.insert(Key::str("dropped"), count(s.dropped));
+    m.insert(Key::str("dropped_kinds"), Value::map(kinds));
+    m.insert(Key::str("oversized"), count(s.oversized));
+    m.insert(Key::str("duplicates"), count(s.duplicates));
+    m.insert(Key::str("reconnects"), count(s.reconnects));
+    m.insert(Key::str("pending"), count(net.pending.len() as u64));
+    Ok(Value::map(m))
+}
+
+fn count(n: u64) -> Value {
+    Value::Int(i64::try_from(n).unwrap_or(i64::MAX))
+}
+
 /// `winsock(addr)`: true when connected.
 pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
@@ -559,6 +698,7 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtR
         };
         match messenger.link.query(&robot) {
             Ok(Some(t)) => t,
+            Err(_) if it.interrupted() => return Err(Box::new(RtError::stopped(&it.halt, span))),
             Ok(None) | Err(_) => return Err(fail("No connection")),
         }
     };

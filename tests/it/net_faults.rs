@@ -130,15 +130,25 @@ fn a_message_to_a_robot_that_is_not_there_is_an_error_unless_the_hub_expects_it(
     assert_eq!((code, out.as_str()), (0, "42\n"), "{err}");
 }
 
+/// A robot that does not read (it only sends, like A2 of the three
+/// agents) is flooded with 20 MB: it keeps the newest 8 MiB, drops the
+/// oldest (counted), stays connected, and its memory stays bounded. No
+/// timing: the flood is a number of messages, however long it takes.
 #[cfg(target_os = "linux")]
 #[test]
 fn a_busy_robot_flooded_with_messages_stays_small() {
     let (_hub, addr, _) = hub_with(&[]);
     let dir = tempfile::tempdir().unwrap();
+    let n = 20_000;
+    // It counts what arrived without taking it (stats), then takes the
+    // last message, which the dropping of the oldest kept.
     let p = program(
         &dir,
         "busy.rsx",
-        "import msg\nwinsock()\nprint(\"up\")\nsynchronize(6000)\n",
+        &format!(
+            "import msg\nwinsock()\nprint(\"up\")\nwhile msg.stats().received < {} do synchronize(50) end\nlet s = msg.stats()\nprint(s.dropped > 5000, s.dropped_kinds.bulk == s.dropped, msg.connected())\nprint(msg.expect(\"FLOOD\", \"last\", 30000).data)\n",
+            n + 1
+        ),
     );
     let mut busy = robot("BUSY", &addr, &p);
     let pid = busy.id();
@@ -147,29 +157,28 @@ fn a_busy_robot_flooded_with_messages_stays_small() {
     let before = rss_mib(pid);
     let mut sender = TcpLink::connect(&addr, "FLOOD", None, HaltSignal::default()).unwrap();
     let kib = serde_json::Value::String("x".repeat(1000));
-    let mut sent = 0;
     let mut peak: f64 = 0.0;
-    let end = Instant::now() + Duration::from_secs(20);
-    while sent < 100_000 && Instant::now() < end {
-        if sender.send(msg(Some("BUSY"), "bulk", kib.clone())).is_err() {
-            break;
-        }
-        sent += 1;
-        if sent % 5000 == 0 {
+    for i in 0..n {
+        sender
+            .send(msg(Some("BUSY"), "bulk", kib.clone()))
+            .unwrap_or_else(|e| panic!("message {i}: {e}"));
+        if i % 2000 == 0 {
             peak = peak.max(rss_mib(pid));
         }
     }
-    std::thread::sleep(Duration::from_millis(500));
-    peak = peak.max(rss_mib(pid));
-    // Up to 100 000 KiB frames were headed its way (until the hub dropped
-    // it for not reading); it holds at most its inbox.
-    assert!(sent >= 20_000, "only {sent} messages went out");
+    sender
+        .send(msg(Some("BUSY"), "last", serde_json::json!(n)))
+        .unwrap();
+    let (code, _, err) = finish(busy, Duration::from_secs(180));
+    let mut rest = String::new();
+    let _ = out.read_to_string(&mut rest);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rest, format!("true true true\n{n}\n"));
+    // 20 MB were headed its way; it holds at most its 8 MiB inbox.
     assert!(
         peak < before + 40.0,
-        "the busy robot grew from {before:.1} to {peak:.1} MiB ({sent} messages sent)"
+        "the busy robot grew from {before:.1} to {peak:.1} MiB"
     );
-    let _ = busy.kill();
-    let _ = busy.wait();
 }
 
 #[cfg(target_os = "linux")]
@@ -193,6 +202,7 @@ fn slow_readers_cost_the_hub_a_bounded_number_of_bytes_and_their_leave_is_announ
                     robot,
                     joined: false,
                     reason,
+                    ..
                 } = f
                 {
                     let _ = tx.send((robot, reason));
@@ -245,42 +255,41 @@ fn slow_readers_cost_the_hub_a_bounded_number_of_bytes_and_their_leave_is_announ
     let _ = watcher.shutdown(std::net::Shutdown::Both);
 }
 
+/// A frozen hub (SIGSTOP) is noticed within three heartbeats (the link
+/// says so in `last_error()`); a robot waiting meanwhile rides it out: the
+/// link reconnects by itself once the hub goes on, and the wait gets the
+/// message sent afterwards.
 #[test]
-fn a_frozen_hub_is_noticed_within_three_heartbeats_and_robots_come_back_by_themselves() {
+fn a_frozen_hub_is_ridden_out_by_a_waiting_robot_that_reconnects_by_itself() {
     let (_hub, addr, pid) = hub_with(&[]);
     let dir = tempfile::tempdir().unwrap();
     let p = program(
         &dir,
         "r.rsx",
-        "import msg\nwinsock()\nprint(\"up\")\ntry\n  msg.recv(30000)\ncatch e\n  print(\"caught:\", e, msg.connected())\nend\nlet t = 0\nwhile not msg.connected() and t < 150 do\n  synchronize(100)\n  t = t + 1\nend\nprint(\"back\", msg.connected())\nmsg.broadcast(\"still\", 1)\n",
+        "import msg\nwinsock()\nprint(\"up\")\nlet m = msg.recv(60000)\nprint(\"got\", m.kind, msg.connected(), msg.stats().reconnects >= 1)\nprint(msg.last_error())\n",
     );
     let mut r = robot("R", &addr, &p);
     let mut out = BufReader::new(r.stdout.take().unwrap());
     assert_eq!(read_line(&mut out), "up\n");
     signal(pid, "-STOP");
-    let t0 = Instant::now();
-    let caught = read_line(&mut out);
-    let noticed = t0.elapsed();
+    // Longer than the link's silence limit (3 s).
+    std::thread::sleep(Duration::from_secs(5));
     signal(pid, "-CONT");
-    assert!(
-        caught.starts_with("caught: No connection") && caught.trim_end().ends_with("false"),
-        "{caught}"
-    );
-    assert!(!caught.contains("os error"), "{caught}");
-    assert!(
-        noticed <= Duration::from_millis(4000),
-        "noticed after {noticed:?}"
-    );
-    assert!(
-        noticed >= Duration::from_millis(2000),
-        "noticed too early: {noticed:?}"
-    );
+    let mut x = TcpLink::connect(&addr, "X", None, HaltSignal::default()).unwrap();
+    let end = Instant::now() + Duration::from_secs(30);
+    while x.send(msg(Some("R"), "ping", serde_json::json!(1))).is_err() {
+        assert!(Instant::now() < end, "R never came back");
+        std::thread::sleep(Duration::from_millis(100));
+    }
     let (code, _, err) = finish(r, Duration::from_secs(30));
     let mut rest = String::new();
     let _ = out.read_to_string(&mut rest);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(rest, "back true\n");
-    let _ = err;
+    let mut lines = rest.lines();
+    assert_eq!(lines.next(), Some("got ping true true"), "{rest}");
+    let why = lines.next().unwrap_or("");
+    assert!(why.starts_with("No connection: the hub is silent"), "{rest}");
+    assert!(!why.contains("os error"), "{why}");
 }
 
 #[test]

@@ -299,13 +299,13 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
 
 /// A client that keeps sending heartbeats (so it is never silent) but
 /// never reads falls behind on broadcasts: its queue fills and it is
-/// dropped for that, while the live robots lose nothing.
+/// dropped for that at once, while the live robots lose nothing (their
+/// queue holds what a short pause of theirs lets pile up).
 #[test]
 fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
     let h = hub(HubConfig {
-        queue_bytes: 16 * 8192,
+        queue_bytes: 4 * 1024 * 1024,
         silence: Duration::from_secs(120),
-        stall: Duration::from_millis(300),
         ..HubConfig::default()
     });
     let mut a = link(&h, "A");
@@ -323,10 +323,12 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
     // Broadcasts big enough to fill the socket buffers and then its queue,
     // while B reads them as a live robot does (were B only to read after
     // the last send, its own inbox and socket buffers would have to hold
-    // all 16 MB, and B would count as stalled too).
+    // all 32 MB, and B would count as stalled too).
     let started = Instant::now();
     let payload = "x".repeat(8000);
-    let n = 2000;
+    // 32 MB: more than the queue and the socket buffers of the client that
+    // does not read.
+    let n = 4000;
     let reader = std::thread::spawn(move || {
         let end = Instant::now() + Duration::from_secs(30);
         let mut got = Vec::new();

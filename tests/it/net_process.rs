@@ -178,6 +178,9 @@ fn a_killed_robot_makes_the_waiter_halt_everyone_in_time() {
     );
 }
 
+/// A killed hub: a wait goes on to its end (the link tries to reconnect
+/// meanwhile) and then fails with `No connection`; `winsock()` and a send
+/// give the link a few seconds to come back, then report it gone.
 #[test]
 fn a_killed_hub_leaves_robots_without_connection_not_hanging() {
     let (mut hub, addr) = start_hub();
@@ -185,7 +188,7 @@ fn a_killed_hub_leaves_robots_without_connection_not_hanging() {
     let p = program(
         &dir,
         "r.rsx",
-        "import msg\nwinsock()\nprint(\"up\")\ntry\n  msg.recv(30000)\ncatch e\n  print(\"caught:\", e)\nend\nprint(winsock())\nmsg.broadcast(\"x\", 1)\n",
+        "import msg\nwinsock()\nprint(\"up\")\nlet t0 = time()\ntry\n  msg.recv(2000)\ncatch e\n  print(\"caught:\", e, time() - t0 >= 1900)\nend\nprint(winsock())\nmsg.broadcast(\"x\", 1)\n",
     );
     let mut r = robot("R", &addr, &p);
     let mut out = BufReader::new(r.stdout.take().unwrap());
@@ -194,18 +197,19 @@ fn a_killed_hub_leaves_robots_without_connection_not_hanging() {
     let _ = hub.0.kill();
     let _ = hub.0.wait();
     let t0 = Instant::now();
-    let (code, _, err) = finish(r, Duration::from_secs(10));
+    let (code, _, err) = finish(r, Duration::from_secs(30));
     let mut rest = String::new();
     let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+    // 2 s of waiting, then 5 s for winsock() and 5 s for the send.
     assert!(
-        t0.elapsed() < Duration::from_secs(3),
+        t0.elapsed() < Duration::from_secs(25),
         "noticed late: {:?}",
         t0.elapsed()
     );
-    assert!(rest.contains("caught: No connection"), "{rest}");
-    assert!(rest.contains("false"), "winsock() reports the hub gone: {rest}");
+    assert_eq!(rest, "caught: No connection true\nfalse\n");
     assert_eq!(code, 1);
     assert!(err.contains("No connection"), "{err}");
+    assert!(err.contains("reconnect"), "the hint says the link retries: {err}");
 }
 
 #[test]

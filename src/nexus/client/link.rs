@@ -76,7 +76,15 @@ pub struct Shared {
     m: Mutex<State>,
     cv: Condvar,
     pub timeout: Duration,
+    /// Ctrl-C: a request waiting for its reply gives up (see
+    /// [`Link::call`]).
+    interrupt: Mutex<Option<Arc<AtomicBool>>>,
 }
+
+/// How long a request made after Ctrl-C (the `stp` that stops the pod,
+/// `ackFlush`) waits for its reply: the run is ending, and a Nexus that
+/// does not answer must not hold it up.
+pub const STOP_WAIT: Duration = Duration::from_secs(1);
 
 /// Why a wait ended without its result.
 #[derive(Debug, PartialEq, Eq)]
@@ -92,7 +100,17 @@ impl Shared {
             m: Mutex::new(State::default()),
             cv: Condvar::new(),
             timeout,
+            interrupt: Mutex::new(None),
         })
+    }
+
+    /// Makes every [`Link::call`] end when `flag` is set.
+    pub fn set_interrupt(&self, flag: Arc<AtomicBool>) {
+        *self.interrupt.lock().unwrap_or_else(|e| e.into_inner()) = Some(flag);
+    }
+
+    fn interrupt(&self) -> Option<Arc<AtomicBool>> {
+        self.interrupt.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
 
     pub fn lock(&self) -> MutexGuard<'_, State> {
@@ -237,21 +255,39 @@ impl Link {
         Ok(id)
     }
 
-    /// Sends a request and waits for its OK or err.
+    /// Sends a request and waits for its OK or err, until the Nexus's
+    /// timeout or Ctrl-C (then the error is `interrupted`).
     pub fn call(&self, elems: &[ClientElem]) -> Result<Reply, String> {
+        let flag = self.shared.interrupt();
+        self.call_within(elems, self.shared.timeout, flag.as_deref())
+    }
+
+    /// A request that must go out even after Ctrl-C (stopping the pod):
+    /// it waits [`STOP_WAIT`] at most.
+    pub fn call_stopping(&self, elems: &[ClientElem]) -> Result<Reply, String> {
+        self.call_within(elems, STOP_WAIT.min(self.shared.timeout), None)
+    }
+
+    fn call_within(
+        &self,
+        elems: &[ClientElem],
+        limit: Duration,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<Reply, String> {
         let id = self.request(elems, true)?;
-        let deadline = Instant::now() + self.shared.timeout;
+        let deadline = Instant::now() + limit;
         let key = (self.chan, id);
         let r = self
             .shared
-            .wait_for(Some(deadline), None, |st| st.replies.remove(&key));
+            .wait_for(Some(deadline), interrupt, |st| st.replies.remove(&key));
         self.shared.lock().wanted.remove(&key);
         r.map_err(|e| match e {
             WaitErr::Fatal(why) => why,
-            _ => format!(
+            WaitErr::Interrupted => "interrupted".to_string(),
+            WaitErr::Timeout => format!(
                 "the Nexus did not answer `{}` within {} s",
                 elems.first().map_or("?", |e| e.name()),
-                self.shared.timeout.as_secs_f64()
+                limit.as_secs_f64()
             ),
         })
     }

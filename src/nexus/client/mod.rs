@@ -112,6 +112,7 @@ impl NexusRobot {
     pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, String> {
         let url = url::parse(url_text)?;
         let shared = Shared::new(url.timeout);
+        shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
         let nexus = Link::connect(&url.addr, NEXUS, &shared)?;
         let r = NexusRobot::start(url, shared, nexus, interrupt);
@@ -270,7 +271,9 @@ impl NexusRobot {
     /// `ackFlush` after a psx; errors are ignored (the next command reports
     /// a dead connection anyway).
     fn ack_flush(&self) {
-        let _ = self.usbor.call(&[ClientElem::AckFlush { pod: self.pod }]);
+        let _ = self
+            .usbor
+            .call_stopping(&[ClientElem::AckFlush { pod: self.pod }]);
     }
 
     /// Waits for our command `seq` to finish, briefly (after a psx).
@@ -406,7 +409,11 @@ impl NexusRobot {
     }
 
     fn stop_running(&self, seq: i64) {
-        if self.usbor.call(&[ClientElem::Stp { pod: self.pod }]).is_ok() {
+        if self
+            .usbor
+            .call_stopping(&[ClientElem::Stp { pod: self.pod }])
+            .is_ok()
+        {
             let _ = self.shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
                 let done = st.finished.remove(&seq);
                 st.psx.clear();
@@ -618,7 +625,7 @@ impl Robot for NexusRobot {
     /// second `stp` goes out, as with the Nexway.
     fn stop(&mut self) {
         if self.in_flight.take().is_some() && self.shared.lock().fatal.is_none() {
-            let _ = self.usbor.call(&[ClientElem::Stp { pod: self.pod }]);
+            let _ = self.usbor.call_stopping(&[ClientElem::Stp { pod: self.pod }]);
         }
     }
 

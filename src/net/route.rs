@@ -1,0 +1,73 @@
+//! Routing, as pure functions every carrier shares (the embedded hub, the
+//! MQTT link and observer, the virtual-time scheduler): who a message goes
+//! to, and the halt rule — a `halt` from any robot stops every robot, with
+//! the reason its data gives.
+//!
+//! Uses `net::wire` only.
+
+use crate::net::wire::Message;
+
+/// Whether `name` receives a message from `from` to `to`: the named
+/// robot, or every robot but the sender for a broadcast (`to` `None`).
+pub fn goes_to(from: &str, to: Option<&str>, name: &str) -> bool {
+    match to {
+        Some(t) => t == name,
+        None => name != from,
+    }
+}
+
+/// The names of `names` that receive a message from `from` to `to`.
+pub fn receivers<'a>(
+    from: &'a str,
+    to: Option<&'a str>,
+    names: impl IntoIterator<Item = &'a str> + 'a,
+) -> impl Iterator<Item = &'a str> + 'a {
+    names.into_iter().filter(move |n| goes_to(from, to, n))
+}
+
+/// Whether a message stops the whole system.
+pub fn is_halt(m: &Message) -> bool {
+    m.kind == "halt"
+}
+
+/// The reason a halt message gives, with its sender.
+pub fn halt_reason(m: &Message) -> String {
+    let reason = m.data.get("reason").and_then(|r| r.as_str()).unwrap_or("halt");
+    format!("{reason} (from {})", m.from)
+}
+
+/// Messages the receiver must get at least once (resent after a lost
+/// connection, duplicates dropped): the task protocol and the halt rule.
+/// Periodic reports (`position`, heartbeats) may be lost; the next one
+/// replaces them.
+pub fn must_arrive(kind: &str) -> bool {
+    kind != "position"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_broadcast_goes_to_all_others_and_a_directed_message_to_one() {
+        let names = ["A", "B", "C"];
+        assert_eq!(receivers("A", None, names).collect::<Vec<_>>(), ["B", "C"]);
+        assert_eq!(receivers("A", Some("C"), names).collect::<Vec<_>>(), ["C"]);
+        assert_eq!(receivers("A", Some("A"), names).collect::<Vec<_>>(), ["A"]);
+    }
+
+    #[test]
+    fn a_halt_names_its_reason_and_sender() {
+        let mut m = Message {
+            from: "A1".into(),
+            to: None,
+            kind: "halt".into(),
+            data: serde_json::json!({"reason": "no go"}),
+            time: 0,
+        };
+        assert!(is_halt(&m));
+        assert_eq!(halt_reason(&m), "no go (from A1)");
+        m.data = serde_json::Value::Null;
+        assert_eq!(halt_reason(&m), "halt (from A1)");
+    }
+}
