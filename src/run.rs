@@ -39,6 +39,11 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let opts = &opts;
     let robot = match crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone()) {
         Ok(r) => r,
+        // Ctrl-C while connecting to the robot (a Nexus that does not answer).
+        Err(_) if interrupt.load(std::sync::atomic::Ordering::SeqCst) => {
+            report(&sources, &[Diagnostic::bare("interrupted")], &mut sinks);
+            return EXIT_INTERRUPTED;
+        }
         Err(msg) => {
             report(&sources, &[Diagnostic::bare(msg)], &mut sinks);
             return EXIT_ERROR;

@@ -28,6 +28,11 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let interrupt = opts.interrupt.clone().unwrap_or_default();
     let robot = match super::target::make_robot(opts, &mut sinks, Arc::clone(&interrupt)) {
         Ok(r) => r,
+        // Ctrl-C while connecting to the robot (a Nexus that does not answer).
+        Err(_) if interrupt.load(std::sync::atomic::Ordering::SeqCst) => {
+            report(&sources, &[Diagnostic::bare("interrupted")], &mut sinks);
+            return exit::EXIT_INTERRUPTED;
+        }
         Err(msg) => {
             report(&sources, &[Diagnostic::bare(msg)], &mut sinks);
             return EXIT_ERROR;

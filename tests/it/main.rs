@@ -6,6 +6,7 @@ mod docs_examples;
 mod golden;
 mod grammar;
 mod hostile;
+mod interrupt_waits;
 mod layering;
 mod mqtt;
 #[allow(dead_code)]
@@ -14,6 +15,7 @@ mod nesting;
 mod net_faults;
 mod net_hub;
 mod net_process;
+mod net_rules;
 mod net_scenario;
 mod nexus_fidelity;
 mod nexus_interop;

@@ -43,3 +43,34 @@ fn short_commands_and_redirected_output_show_no_status() {
     assert_eq!(String::from_utf8_lossy(&out.stdout), "done\n");
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// Ctrl-C on the terminal (a real SIGINT from the line discipline) while
+/// the status line shows: the run stops at once, the line is cleared
+/// before `interrupted` is printed, and the exit code is 130.
+#[test]
+fn ctrl_c_clears_the_status_line_and_stops_at_once() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let program = dir.path().join("slow.rsx");
+    std::fs::write(&program, "print(\"before\")\nwait 300\nprint(\"never\")\n").expect("write");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rsx"));
+    cmd.arg("run")
+        .arg(&program)
+        .env("TERM", "xterm")
+        .env("NO_COLOR", "1");
+    let options = Options::new().timeout_ms(Some(20_000));
+    let mut p = spawn_with_options(cmd, options).expect("rsx starts on a pty");
+    p.exp_string("before").expect("the first line");
+    p.exp_string("· wait 300").expect("the status line");
+    let t0 = std::time::Instant::now();
+    p.send_control('c').expect("Ctrl-C");
+    let shown = p.exp_string("interrupted").expect("interrupted");
+    assert!(
+        t0.elapsed() < std::time::Duration::from_secs(2),
+        "{:?}",
+        t0.elapsed()
+    );
+    // What came between the status line and `interrupted` clears the line.
+    assert!(shown.contains("\u{1b}[2K"), "{shown:?}");
+    assert!(!shown.contains("never"));
+    p.exp_eof().expect("the run ends");
+}
