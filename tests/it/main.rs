@@ -9,6 +9,7 @@ mod hostile;
 mod interrupt_waits;
 mod layering;
 mod mqtt;
+mod mqtt_faults;
 #[allow(dead_code)]
 mod mqtt_support;
 mod nesting;

@@ -120,7 +120,7 @@ fn robots_reconnect_after_a_broker_restart_and_lose_no_qos1_message() {
     let receiver = program(
         &dir,
         "r.rsx",
-        "import msg\nwinsock()\nprint(\"ready\")\nlet got = []\nlet lost = 0\nwhile true do\n  try\n    let m = msg.recv(1000)\n    if m != nil then\n      if m.kind == \"done\" then break end\n      if m.kind == \"m\" then push(got, m.data) end\n    end\n  catch e\n    lost = lost + 1\n  end\nend\nprint(got)\nprint(\"noticed\", lost > 0)\n",
+        "import msg\nwinsock()\nprint(\"ready\")\nlet got = []\nlet lost = 0\nwhile true do\n  try\n    let m = msg.recv(1000)\n    if m != nil then\n      if m.kind == \"done\" then break end\n      if m.kind == \"m\" then push(got, m.data) end\n    end\n  catch e\n    lost = lost + 1\n  end\nend\nprint(got)\nprint(\"noticed\", msg.stats().reconnects >= 1, lost)\n",
     );
     let sender = program(
         &dir,
@@ -156,7 +156,7 @@ fn robots_reconnect_after_a_broker_restart_and_lose_no_qos1_message() {
     assert_eq!(unique.len(), got.len(), "a message came twice: {got:?}");
     assert!(
         r_rest.contains("noticed true"),
-        "the receiver did not notice: {r_rest}"
+        "the receiver did not reconnect: {r_rest}"
     );
 }
 

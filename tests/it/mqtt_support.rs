@@ -155,22 +155,38 @@ impl Broker {
 
     /// Publishes one message with `mosquitto_pub` (QoS 1).
     pub fn publish(&self, topic: &str, payload: &str) {
-        let status = Command::new(tool("mosquitto_pub"))
-            .args([
-                "-h",
-                "127.0.0.1",
-                "-p",
-                &self.port.to_string(),
-                "-q",
-                "1",
-                "-t",
-                topic,
-                "-m",
-                payload,
-            ])
-            .status()
-            .expect("mosquitto_pub runs");
-        assert!(status.success(), "mosquitto_pub failed");
+        assert!(self.try_publish(topic, payload, false), "mosquitto_pub failed");
+    }
+
+    /// Publishes one retained message (QoS 1).
+    pub fn publish_retained(&self, topic: &str, payload: &str) {
+        assert!(self.try_publish(topic, payload, true), "mosquitto_pub failed");
+    }
+
+    /// Publishes one message (QoS 1), from a file (payloads of any size);
+    /// whether `mosquitto_pub` succeeded.
+    pub fn try_publish(&self, topic: &str, payload: &str, retain: bool) -> bool {
+        let file = self.dir.path().join("payload");
+        std::fs::write(&file, payload).unwrap();
+        let mut c = Command::new(tool("mosquitto_pub"));
+        c.args([
+            "-h",
+            "127.0.0.1",
+            "-p",
+            &self.port.to_string(),
+            "-q",
+            "1",
+            "-t",
+            topic,
+        ])
+        .arg("-f")
+        .arg(&file)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+        if retain {
+            c.arg("-r");
+        }
+        c.status().expect("mosquitto_pub runs").success()
     }
 }
 

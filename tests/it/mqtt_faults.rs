@@ -1,0 +1,146 @@
+//! MQTT faults with a real Mosquitto and robots as processes: a message
+//! over the size limit (a poison message the persistent session would
+//! deliver again and again), a retained message on a message topic, and a
+//! flood that fills a robot's inbox while its keepalive must go on.
+
+use std::io::{BufRead, BufReader, Read};
+use std::time::{Duration, Instant};
+
+use rsx::net::link::Link;
+use rsx::net::mqtt::MqttLink;
+use rsx::net::wire::Message;
+use rsx::net::HaltSignal;
+
+use crate::mqtt_support::Broker;
+use crate::net_process::{finish, program, robot};
+
+fn read_line(r: &mut impl BufRead) -> String {
+    let mut line = String::new();
+    r.read_line(&mut line).unwrap();
+    line
+}
+
+/// A message map of about `size` bytes from S to R.
+fn payload(kind: &str, size: usize) -> String {
+    format!(
+        "{{\"from\": \"S\", \"to\": \"R\", \"kind\": \"{kind}\", \"data\": \"{}\", \"time\": 0}}",
+        "x".repeat(size)
+    )
+}
+
+/// Runs R, which waits for S's `after` and prints what it counted, while
+/// the broker gets a 300 KB message for R and then `after`.
+fn poison_run(broker: &Broker) -> (i32, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nlet m = msg.expect(\"S\", \"after\", 30000)\nlet s = msg.stats()\nprint(len(m.data), s.oversized, s.dropped_kinds, s.reconnects <= 2)\n",
+    );
+    let mut r = robot("R", &broker.url("poison", ""), &p);
+    let mut out = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    let _ = broker.try_publish("poison/inbox/R", &payload("big", 300_000), false);
+    broker.publish("poison/inbox/R", &payload("after", 10));
+    let (code, _, err) = finish(r, Duration::from_secs(60));
+    let mut rest = String::new();
+    let _ = out.read_to_string(&mut rest);
+    (code, rest, err)
+}
+
+/// Over rsx's limit (64 KiB), a message is read once, dropped, counted and
+/// acknowledged: the robot goes on and gets the next message, instead of
+/// reconnecting forever to the same message.
+#[test]
+fn a_message_over_the_limit_is_dropped_and_counted_not_delivered_forever() {
+    let broker = Broker::start();
+    let (code, out, err) = poison_run(&broker);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "10 1 {\"big\": 1} true\n");
+}
+
+/// With the `max_packet_size` docs/messaging-mqtt.md gives, the broker
+/// itself refuses the oversized message: it never reaches the robot.
+#[test]
+fn the_documented_max_packet_size_keeps_oversized_messages_off_the_broker() {
+    let broker = Broker::start_with("allow_anonymous true\nmax_packet_size 68608\n");
+    let (code, out, err) = poison_run(&broker);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "10 0 {} true\n");
+}
+
+/// A retained `halt` on the broadcast topic (left by any client) would
+/// halt every robot that joins later: robots ignore the retain flag on
+/// message topics, and count what they ignored.
+#[test]
+fn a_retained_message_on_a_message_topic_is_ignored() {
+    let broker = Broker::start();
+    broker.publish_retained(
+        "ret/all",
+        "{\"from\": \"X\", \"kind\": \"halt\", \"data\": {\"reason\": \"old\"}, \"time\": 0}",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nlet m = msg.expect(\"S\", \"after\", 30000)\nprint(m.data, msg.stats().dropped_kinds)\n",
+    );
+    let mut r = robot("R", &broker.url("ret", ""), &p);
+    let mut out = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    broker.publish(
+        "ret/inbox/R",
+        "{\"from\": \"S\", \"to\": \"R\", \"kind\": \"after\", \"data\": 5, \"time\": 0}",
+    );
+    let (code, _, err) = finish(r, Duration::from_secs(30));
+    let mut rest = String::new();
+    let _ = out.read_to_string(&mut rest);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rest, "5 {\"(retained)\": 1}\n");
+}
+
+/// A robot busy elsewhere while 20 MB of messages come for it: its inbox
+/// drops the oldest (counted) instead of stopping the MQTT event loop, so
+/// the keepalive goes on and the robot never loses its connection.
+#[test]
+fn a_flooded_robot_keeps_its_broker_connection() {
+    let broker = Broker::start();
+    let url = broker.url("flood", "");
+    let n = 20_000;
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        &format!(
+            "import msg\nwinsock()\nprint(\"up\")\nwhile msg.stats().received < {n} do synchronize(50) end\nlet s = msg.stats()\nprint(s.dropped > 5000, s.reconnects, msg.connected())\n"
+        ),
+    );
+    let mut r = robot("R", &url, &p);
+    let mut out = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    let url = match rsx::net::url::parse(&url, None).unwrap() {
+        rsx::net::url::HubAddr::Mqtt(u) => u,
+        _ => unreachable!(),
+    };
+    let mut s = MqttLink::connect(&url, "S", HaltSignal::default()).unwrap();
+    let kib = serde_json::Value::String("x".repeat(1000));
+    let end = Instant::now() + Duration::from_secs(120);
+    for i in 0..n {
+        let m = Message {
+            from: String::new(),
+            to: Some("R".into()),
+            kind: "bulk".into(),
+            data: kib.clone(),
+            time: 0,
+        };
+        while let Err(e) = s.send(m.clone()) {
+            assert!(Instant::now() < end, "message {i}: {e}");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+    let (code, _, err) = finish(r, Duration::from_secs(120));
+    let mut rest = String::new();
+    let _ = out.read_to_string(&mut rest);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rest, "true 0 true\n");
+}
