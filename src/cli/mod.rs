@@ -75,20 +75,33 @@ pub fn dispatch(cli: Cli) -> i32 {
         Command::Hub {
             listen,
             token,
+            token_file,
+            credentials,
+            max_robots,
             log_messages,
             robots,
             hold,
-        } => crate::driver::serve::run_hub(
-            &listen,
-            crate::net::hub::HubConfig {
-                token,
-                log: true,
-                log_messages,
-                declared: robots,
-                hold: std::time::Duration::from_millis(hold),
-                ..Default::default()
-            },
-        ),
+        } => match crate::driver::serve::hub_identity(
+            token,
+            token_file.as_deref(),
+            credentials.as_deref(),
+            &robots,
+        ) {
+            Ok((token, declared, secrets)) => crate::driver::serve::run_hub(
+                &listen,
+                crate::net::hub::HubConfig {
+                    token,
+                    secrets,
+                    max_robots,
+                    log: true,
+                    log_messages,
+                    declared,
+                    hold: std::time::Duration::from_millis(hold),
+                    ..Default::default()
+                },
+            ),
+            Err(msg) => usage_error(&msg),
+        },
         Command::Scenario {
             file,
             virtual_time,

@@ -49,7 +49,7 @@ pub struct CommonArgs {
     /// Message hub address (HOST:PORT), the default for `winsock()`
     #[arg(long, value_name = "ADDR")]
     pub hub: Option<String>,
-    /// Token the hub asks for (when it listens beyond loopback)
+    /// Token the hub asks for (when it listens beyond loopback); default: $RSX_HUB_TOKEN
     #[arg(long, value_name = "SECRET")]
     pub token: Option<String>,
     /// Broadcast a `position` report every MS of robot time
@@ -83,7 +83,10 @@ impl CommonArgs {
             world: self.world.clone(),
             robot: self.robot.clone(),
             hub: self.hub.clone(),
-            token: self.token.clone(),
+            token: self
+                .token
+                .clone()
+                .or_else(|| std::env::var("RSX_HUB_TOKEN").ok().filter(|t| !t.is_empty())),
             report_every: self.report_every,
             max_steps: self.max_steps,
             max_depth: self.max_depth,
@@ -185,13 +188,22 @@ pub enum Command {
         /// Address to listen on (a non-loopback address needs --token)
         #[arg(long, default_value = "127.0.0.1:7070", value_name = "ADDR")]
         listen: String,
-        /// Every robot must present this token
+        /// Every robot must present this token (at least 16 characters beyond loopback); default: $RSX_HUB_TOKEN
         #[arg(long, value_name = "SECRET")]
         token: Option<String>,
+        /// Read the token from the first line of FILE (kept off the command line)
+        #[arg(long, value_name = "FILE", conflicts_with = "token")]
+        token_file: Option<PathBuf>,
+        /// Robots with secrets of their own: lines `NAME:SECRET` (expected, as with --robots)
+        #[arg(long, value_name = "FILE")]
+        credentials: Option<PathBuf>,
+        /// Registered robots at most
+        #[arg(long, value_name = "N", default_value_t = crate::net::hub::DEFAULT_MAX_ROBOTS)]
+        max_robots: usize,
         /// Also log every message routed
         #[arg(long)]
         log_messages: bool,
-        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it
+        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it; NAME:SECRET binds a name to its own secret
         #[arg(long, value_name = "NAMES", value_delimiter = ',')]
         robots: Vec<String>,
         /// How long a message waits for an expected robot, in ms

@@ -7,6 +7,67 @@ use super::exit::{EXIT_ERROR, EXIT_OK, EXIT_USAGE};
 use crate::net::hub;
 use crate::nexus::server;
 
+/// The hub's token (`--token`, the first line of `--token-file`, or
+/// `$RSX_HUB_TOKEN`), the robots it expects and their own secrets (from
+/// `--robots NAME:SECRET` and `--credentials FILE`, lines `NAME:SECRET`;
+/// `#` starts a comment).
+#[allow(clippy::type_complexity)]
+pub fn hub_identity(
+    token: Option<String>,
+    token_file: Option<&std::path::Path>,
+    credentials: Option<&std::path::Path>,
+    robots: &[String],
+) -> Result<
+    (
+        Option<String>,
+        Vec<String>,
+        std::collections::HashMap<String, String>,
+    ),
+    String,
+> {
+    let read = |p: &std::path::Path| {
+        std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+    };
+    let token = match (token, token_file) {
+        (Some(t), _) => Some(t),
+        (None, Some(f)) => Some(read(f)?.lines().next().unwrap_or("").trim().to_string()),
+        (None, None) => std::env::var("RSX_HUB_TOKEN").ok().filter(|t| !t.is_empty()),
+    };
+    let mut entries: Vec<(String, String)> = Vec::new();
+    if let Some(f) = credentials {
+        for (n, line) in read(f)?.lines().enumerate() {
+            let line = line.split('#').next().unwrap_or("").trim();
+            if line.is_empty() {
+                continue;
+            }
+            entries.push((line.to_string(), format!("{}:{}", f.display(), n + 1)));
+        }
+    }
+    entries.extend(robots.iter().map(|r| (r.clone(), "--robots".to_string())));
+    let mut declared = Vec::new();
+    let mut secrets = std::collections::HashMap::new();
+    for (entry, at) in entries {
+        let (name, secret) = match entry.split_once(':') {
+            Some((n, s)) => (n.trim().to_string(), Some(s.trim().to_string())),
+            None => (entry.trim().to_string(), None),
+        };
+        if let Some(secret) = secret {
+            if secret.chars().count() < hub::MIN_TOKEN {
+                return Err(format!(
+                    "{at}: the secret of {name} has {} characters; give one of at least {}",
+                    secret.chars().count(),
+                    hub::MIN_TOKEN
+                ));
+            }
+            secrets.insert(name.clone(), secret);
+        }
+        if !declared.contains(&name) {
+            declared.push(name);
+        }
+    }
+    Ok((token, declared, secrets))
+}
+
 /// `rsx hub`: serves until killed. Returns an exit code.
 pub fn run_hub(listen: &str, config: hub::HubConfig) -> i32 {
     let addr = match hub::parse_listen(listen) {

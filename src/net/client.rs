@@ -110,6 +110,8 @@ struct Shared {
     /// others), and connections made again after a loss.
     received: AtomicU64,
     reconnects: AtomicU64,
+    /// The key the hub's last welcome gave (presented on reconnecting).
+    resume: Mutex<Option<String>>,
 }
 
 impl Shared {
@@ -164,13 +166,22 @@ impl Shared {
         let hello = wire::encode(&Frame::Hello {
             name: self.name.clone(),
             token: self.token.clone(),
+            resume: lock(&self.resume).clone(),
         })?;
         writer
             .write_all(&hello)
             .map_err(|e| format!("cannot send to the hub at {addr}: {}", io_reason(&e, "write")))?;
         let mut reader = stream;
         let (robots, declared) = match wire::read_frame(&mut reader) {
-            Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
+            Ok(Some(Frame::Welcome {
+                robots,
+                declared,
+                resume,
+                ..
+            })) => {
+                *lock(&self.resume) = resume;
+                (robots, declared)
+            }
             Ok(Some(Frame::Refused { reason })) => {
                 return Err(format!("the hub refused {}: {reason}", self.name))
             }
@@ -496,6 +507,7 @@ impl TcpLink {
             last_heard: Default::default(),
             received: Default::default(),
             reconnects: Default::default(),
+            resume: Mutex::new(None),
         });
         shared.handshake()?;
         {

@@ -31,7 +31,7 @@
 //! Uses `net::wire`, `net::msg_frame`, `net::outbox` and `net::route`
 //! (tokio for the sockets).
 
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::{HashMap, VecDeque};
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -64,6 +64,17 @@ impl std::fmt::Debug for Hook {
 pub struct HubConfig {
     /// When set, every robot must present this token.
     pub token: Option<String>,
+    /// Robots bound to a secret of their own (`--robots A1:SECRET`, or a
+    /// credentials file): only a client presenting it may register under
+    /// that name, and it needs no other token.
+    pub secrets: HashMap<String, String>,
+    /// How long a name whose connection was lost (no goodbye) stays
+    /// reserved for that connection coming back (it presents the resume
+    /// key its welcome gave it); a robot with a secret of its own proves
+    /// itself instead.
+    pub reserve: Duration,
+    /// Registered robots, at most.
+    pub max_robots: usize,
     /// A client silent this long is disconnected.
     pub silence: Duration,
     /// Time a new client has to register.
@@ -98,10 +109,22 @@ pub type MessageLog = Arc<Mutex<Vec<(Message, Vec<String>)>>>;
 /// unless told otherwise.
 pub const DEFAULT_HOLD: Duration = Duration::from_secs(30);
 
+/// How long the name of a lost robot stays reserved for it.
+pub const DEFAULT_RESERVE: Duration = Duration::from_secs(30);
+
+/// Registered robots a hub takes, unless told otherwise.
+pub const DEFAULT_MAX_ROBOTS: usize = 1024;
+
+/// The shortest token a hub reachable from other machines accepts.
+pub const MIN_TOKEN: usize = 16;
+
 impl Default for HubConfig {
     fn default() -> Self {
         HubConfig {
             token: None,
+            secrets: HashMap::new(),
+            reserve: DEFAULT_RESERVE,
+            max_robots: DEFAULT_MAX_ROBOTS,
             silence: Duration::from_secs(5),
             hello_timeout: Duration::from_secs(5),
             max_unregistered: 64,
@@ -150,8 +173,9 @@ struct Registry {
     next_serial: u64,
     held: HashMap<String, VecDeque<Held>>,
     /// Robots whose connection was lost (no goodbye) and that have not
-    /// registered again, at most [`KNOWN_MAX`].
-    lost: HashSet<String>,
+    /// registered again, at most [`KNOWN_MAX`]: when, and the resume key
+    /// their connection was given.
+    lost: HashMap<String, (Instant, String)>,
     /// A halt each of these robots did not get (they were away when it was
     /// routed): sent when they register again.
     owed_halt: HashMap<String, Arc<[u8]>>,
@@ -177,7 +201,8 @@ pub fn is_loopback(addr: &SocketAddr) -> bool {
 }
 
 /// Checks the listen address against the token rule: a hub reachable from
-/// other machines needs a token, and a token is never empty.
+/// other machines needs a token of at least [`MIN_TOKEN`] characters, and a
+/// token is never empty.
 pub fn check_listen(addr: &SocketAddr, token: &Option<String>) -> Result<(), String> {
     if token.as_deref().is_some_and(str::is_empty) {
         return Err(
@@ -185,10 +210,21 @@ pub fn check_listen(addr: &SocketAddr, token: &Option<String>) -> Result<(), Str
                 .to_string(),
         );
     }
-    if !is_loopback(addr) && token.is_none() {
-        return Err(format!(
-            "refusing to listen on {addr}: other machines could reach it; give --token SECRET (every robot must then present it) or listen on 127.0.0.1"
-        ));
+    if !is_loopback(addr) {
+        match token {
+            None => {
+                return Err(format!(
+                    "refusing to listen on {addr}: other machines could reach it; give --token SECRET (every robot must then present it) or listen on 127.0.0.1"
+                ))
+            }
+            Some(t) if t.chars().count() < MIN_TOKEN => {
+                return Err(format!(
+                    "refusing to listen on {addr} with a token of {} characters: other machines could guess it; give one of at least {MIN_TOKEN}",
+                    t.chars().count()
+                ))
+            }
+            Some(_) => {}
+        }
     }
     Ok(())
 }
@@ -376,7 +412,7 @@ async fn read_hello(
     writer: &mut tokio::net::tcp::OwnedWriteHalf,
     evict: &Notify,
     config: &HubConfig,
-) -> Option<(String, Option<String>)> {
+) -> Option<(String, Option<String>, Option<String>)> {
     let hello = tokio::select! {
         h = tokio::time::timeout(config.hello_timeout, read_frame(reader)) => h,
         _ = evict.notified() => {
@@ -385,7 +421,7 @@ async fn read_hello(
         }
     };
     let reason = match hello {
-        Ok(Ok(Some(Frame::Hello { name, token }))) => return Some((name, token)),
+        Ok(Ok(Some(Frame::Hello { name, token, resume }))) => return Some((name, token, resume)),
         Ok(Ok(None)) => return None,
         Ok(Ok(Some(_))) => "the first frame must be hello".to_string(),
         Ok(Err(e)) => e,
@@ -447,10 +483,15 @@ async fn handle(
     let mut reader = tokio::io::BufReader::with_capacity(64 * 1024, reader);
     let hello = read_hello(&mut reader, &mut writer, &evict, &config).await;
     lock(&reg).unregistered.retain(|(id, _)| *id != conn);
-    let Some((name, token)) = hello else { return };
-    if !token_ok(&config.token, &token) {
+    let Some((name, token, resume)) = hello else {
+        return;
+    };
+    // A robot with a secret of its own presents that; the others the token.
+    let own = config.secrets.get(&name).cloned();
+    let expected = own.clone().or_else(|| config.token.clone());
+    if !token_ok(&expected, &token) {
         if config.log {
-            eprintln!("hub: refused {peer}: bad token");
+            eprintln!("hub: refused {peer}: bad token for {name}");
         }
         send_now(
             &mut writer,
@@ -474,10 +515,26 @@ async fn handle(
     let (out, rx) = out_queue(config.queue_bytes);
     let kick = Arc::new(Notify::new());
     let kicked = Arc::new(AtomicBool::new(false));
+    let key = crate::net::session_key();
     let registered = {
         let mut guard = lock(&reg);
+        let reserved = match guard.lost.get(&name) {
+            // Its own secret proves who it is.
+            _ if own.is_some() => None,
+            Some((since, k)) if since.elapsed() < config.reserve && resume.as_deref() != Some(k.as_str()) => {
+                Some(config.reserve.saturating_sub(since.elapsed()))
+            }
+            _ => None,
+        };
         if guard.clients.contains_key(&name) {
-            None
+            Err(format!("the name {name} is taken"))
+        } else if let Some(left) = reserved {
+            Err(format!(
+                "the name {name} is reserved for its lost connection for {:.0} s more (a robot of its own secret, `--robots {name}:SECRET`, may take it at once)",
+                left.as_secs_f64().ceil()
+            ))
+        } else if guard.clients.len() >= config.max_robots {
+            Err(format!("the hub is full ({} robots)", config.max_robots))
         } else {
             guard.next_serial += 1;
             let serial = guard.next_serial;
@@ -488,6 +545,7 @@ async fn handle(
                 name: name.clone(),
                 robots: others,
                 declared: config.declared.clone(),
+                resume: Some(key.clone()),
             })
             .unwrap_or_default();
             out.push(Arc::from(welcome));
@@ -509,21 +567,18 @@ async fn handle(
                     serial,
                 },
             );
-            Some(serial)
+            Ok(serial)
         }
     };
-    let Some(serial) = registered else {
-        if config.log {
-            eprintln!("hub: refused {peer}: the name {name} is taken");
+    let serial = match registered {
+        Ok(serial) => serial,
+        Err(reason) => {
+            if config.log {
+                eprintln!("hub: refused {peer}: {reason}");
+            }
+            send_now(&mut writer, &Frame::Refused { reason }).await;
+            return;
         }
-        send_now(
-            &mut writer,
-            &Frame::Refused {
-                reason: format!("the name {name} is taken"),
-            },
-        )
-        .await;
-        return;
     };
     if config.log {
         eprintln!("hub: {name} joined from {peer}");
@@ -552,8 +607,8 @@ async fn handle(
         };
         // Gone without a goodbye: it may come back, and a halt routed
         // meanwhile is kept for it.
-        if removed && !bye && (guard.lost.len() < KNOWN_MAX || guard.lost.contains(&name)) {
-            guard.lost.insert(name.clone());
+        if removed && !bye && (guard.lost.len() < KNOWN_MAX || guard.lost.contains_key(&name)) {
+            guard.lost.insert(name.clone(), (Instant::now(), key.clone()));
         }
         removed
     };
@@ -830,7 +885,7 @@ fn route_bytes(
 fn keep_halt(reg: &Shared, from: &str, to: Option<&str>, bytes: &Arc<[u8]>) {
     let mut guard = lock(reg);
     let Registry { lost, owed_halt, .. } = &mut *guard;
-    for name in route::receivers(from, to, lost.iter().map(String::as_str)) {
+    for name in route::receivers(from, to, lost.keys().map(String::as_str)) {
         if !owed_halt.contains_key(name) {
             owed_halt.insert(name.to_string(), bytes.clone());
         }

@@ -37,6 +37,10 @@ pub enum Frame {
         name: String,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         token: Option<String>,
+        /// The key the last welcome gave, to take the name back after a
+        /// lost connection.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        resume: Option<String>,
     },
     /// Hub → robot: registered; the robots connected now, and the robots
     /// the hub was told to expect (messages to those wait for them).
@@ -45,6 +49,10 @@ pub enum Frame {
         robots: Vec<String>,
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         declared: Vec<String>,
+        /// What the robot presents in its next hello after a lost
+        /// connection: the name stays reserved for it a while.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        resume: Option<String>,
     },
     /// Hub → robot: registration refused (name taken, bad token); the hub
     /// closes the connection.

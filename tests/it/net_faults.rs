@@ -73,6 +73,7 @@ fn registered(addr: &str, name: &str) -> TcpStream {
         &wire::encode(&Frame::Hello {
             name: name.into(),
             token: None,
+            resume: None,
         })
         .unwrap(),
     )
@@ -181,32 +182,65 @@ fn a_busy_robot_flooded_with_messages_stays_small() {
     );
 }
 
+/// Two clients that never read, while 90 MB are broadcast: the hub holds
+/// at most their queues, drops them (announced), and the reader that keeps
+/// up loses nothing. The sender goes at the pace of that reader (never
+/// more than 20 frames ahead of it), so no timing of the machine's
+/// scheduling decides who counts as slow.
 #[cfg(target_os = "linux")]
 #[test]
 fn slow_readers_cost_the_hub_a_bounded_number_of_bytes_and_their_leave_is_announced() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
     let (_hub, addr, hub_pid) = hub_with(&[]);
     let watcher = registered(&addr, "WATCH");
-    // Two robots that register and never read.
+    // Two robots that register and never read (but are not silent).
     let _slow1 = registered(&addr, "SLOW1");
     let _slow2 = registered(&addr, "SLOW2");
+    for s in [&_slow1, &_slow2] {
+        let mut beat = s.try_clone().unwrap();
+        std::thread::spawn(move || {
+            let hb = wire::encode(&Frame::Heartbeat).unwrap();
+            while beat.write_all(&hb).is_ok() {
+                std::thread::sleep(Duration::from_millis(500));
+            }
+        });
+    }
     std::thread::sleep(Duration::from_millis(200));
     let before = rss_mib(hub_pid);
-    // The watcher reads everything (on its own thread).
+    // The watcher reads everything on its own thread (decoding only the
+    // small frames) and says it is alive every second.
     let (tx, rx) = std::sync::mpsc::channel();
+    let big_seen = std::sync::Arc::new(AtomicUsize::new(0));
     {
         let mut w = watcher.try_clone().unwrap();
-        w.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+        let big_seen = big_seen.clone();
+        w.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+        std::thread::spawn(move || loop {
+            let mut prefix = [0u8; 4];
+            if w.read_exact(&mut prefix).is_err() {
+                return;
+            }
+            let mut body = vec![0u8; u32::from_be_bytes(prefix) as usize];
+            if w.read_exact(&mut body).is_err() {
+                return;
+            }
+            if body.len() > 1000 {
+                big_seen.fetch_add(1, Ordering::Relaxed);
+            } else if let Ok(Frame::Presence {
+                robot,
+                joined: false,
+                reason,
+                ..
+            }) = wire::decode(&body)
+            {
+                let _ = tx.send((robot, reason));
+            }
+        });
+        let mut beat = watcher.try_clone().unwrap();
         std::thread::spawn(move || {
-            while let Ok(Some(f)) = wire::read_frame(&mut w) {
-                if let Frame::Presence {
-                    robot,
-                    joined: false,
-                    reason,
-                    ..
-                } = f
-                {
-                    let _ = tx.send((robot, reason));
-                }
+            let hb = wire::encode(&Frame::Heartbeat).unwrap();
+            while beat.write_all(&hb).is_ok() {
+                std::thread::sleep(Duration::from_millis(500));
             }
         });
     }
@@ -215,6 +249,11 @@ fn slow_readers_cost_the_hub_a_bounded_number_of_bytes_and_their_leave_is_announ
     let mut peak: f64 = 0.0;
     let mut sent = 0;
     for i in 0..1500 {
+        let end = Instant::now() + Duration::from_secs(60);
+        while big_seen.load(Ordering::Relaxed) + 20 < i {
+            assert!(Instant::now() < end, "the watcher stopped reading at {i}");
+            std::thread::sleep(Duration::from_millis(1));
+        }
         if sender.send(msg(None, "big", big.clone())).is_err() {
             break;
         }

@@ -109,10 +109,18 @@ fn a_taken_name_and_a_bad_token_are_refused() {
 fn a_public_address_needs_a_token() {
     let r = HubHandle::start("0.0.0.0:0", HubConfig::default());
     assert!(r.is_err());
+    let short = HubHandle::start(
+        "0.0.0.0:0",
+        HubConfig {
+            token: Some("fifteen-chars-x".into()),
+            ..HubConfig::default()
+        },
+    );
+    assert!(short.err().is_some_and(|e| e.contains("at least 16")));
     assert!(HubHandle::start(
         "0.0.0.0:0",
         HubConfig {
-            token: Some("t".into()),
+            token: Some("a-token-of-16-chars".into()),
             ..HubConfig::default()
         }
     )
@@ -150,6 +158,7 @@ fn hello(s: &mut TcpStream, name: &str) {
         &wire::encode(&Frame::Hello {
             name: name.into(),
             token: None,
+            resume: None,
         })
         .unwrap(),
     )
