@@ -151,6 +151,10 @@ struct Handshake {
     other_beat: bool,
     /// Unsubscriptions the broker confirmed (when closing).
     unsubacks: usize,
+    /// Subscriptions the broker answered.
+    subacks: usize,
+    /// This session's own presence came back from the broker (it took it).
+    own_presence: bool,
 }
 
 struct Shared {
@@ -522,13 +526,17 @@ impl MqttLink {
                 "the broker refused {name}: the name {name} is taken (a robot of that name is online)"
             ));
         }
-        sh.joined.store(true, Ordering::SeqCst);
         self.client
             .try_subscribe_many(vec![
                 SubscribeFilter::new(t.inbox(name), QoS::AtLeastOnce),
                 SubscribeFilter::new(t.all(), QoS::AtLeastOnce),
             ])
             .map_err(|e| format!("cannot subscribe at {shown}: {e}"))?;
+        // Both subscriptions answered, neither refused.
+        if !self.wait_hs(CONNECT_TIMEOUT, |h| h.subacks >= 2)? {
+            return Err(format!("the broker at {shown} does not answer subscriptions"));
+        }
+        sh.joined.store(true, Ordering::SeqCst);
         if !sh.url.robots.is_empty() {
             let roster = lock(&sh.roster).clone();
             publish(
@@ -548,6 +556,13 @@ impl MqttLink {
             sh.presence_payload(true, None),
             &sh.halt,
         )?;
+        // A broker whose access control refuses this name drops the record
+        // without a word (MQTT 3.1.1): it must come back.
+        if !self.wait_hs(CONNECT_TIMEOUT, |h| h.own_presence)? {
+            return Err(format!(
+                "the broker at {shown} does not take {name}'s presence (access control: may this user use the name {name}?)"
+            ));
+        }
         sh.up.store(true, Ordering::SeqCst);
         Ok(())
     }
@@ -696,6 +711,23 @@ fn on_event(shared: &Arc<Shared>, client: &AsyncClient, ev: Event) -> bool {
             lock(&shared.hs).unsubacks += 1;
             shared.hs_changed.notify_all();
         }
+        Event::Incoming(Packet::SubAck(ack)) => {
+            let mut hs = lock(&shared.hs);
+            hs.subacks += 1;
+            let denied = ack
+                .return_codes
+                .iter()
+                .any(|c| matches!(c, rumqttc::SubscribeReasonCode::Failure));
+            if denied && !shared.joined.load(Ordering::SeqCst) && hs.refused.is_none() {
+                hs.refused = Some(format!(
+                    "the broker at {} refused {}'s subscriptions (access control: may this user use the name {}?)",
+                    shared.url.shown(),
+                    shared.name,
+                    shared.name
+                ));
+            }
+            shared.hs_changed.notify_all();
+        }
         Event::Outgoing(Outgoing::Disconnect) => return shared.closing.load(Ordering::SeqCst),
         _ => {}
     }
@@ -784,6 +816,10 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
             }
         }
         let online = record.online;
+        if online && robot == shared.name && record.session == shared.session {
+            lock(&shared.hs).own_presence = true;
+            shared.hs_changed.notify_all();
+        }
         if !online {
             shared.board.gone(robot);
         }

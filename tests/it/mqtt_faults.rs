@@ -144,3 +144,63 @@ fn a_flooded_robot_keeps_its_broker_connection() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(rest, "true 0 true\n");
 }
+
+/// With the example ACL (examples/mosquitto/acl) and a user per robot,
+/// robots talk as usual, and a client logged in as another user cannot
+/// take a robot's name: its subscriptions are refused and `winsock()`
+/// says so.
+#[test]
+fn the_example_acl_binds_each_robot_to_its_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let passwd = dir.path().join("passwd");
+    for (i, (user, pw)) in [("A1", "pw-a1"), ("A2", "pw-a2")].iter().enumerate() {
+        let mut c = std::process::Command::new(crate::mqtt_support::tool("mosquitto_passwd"));
+        if i == 0 {
+            c.arg("-c");
+        }
+        let st = c.arg("-b").arg(&passwd).args([user, pw]).status().unwrap();
+        assert!(st.success());
+    }
+    let acl = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mosquitto/acl");
+    let broker = Broker::start_with(&format!(
+        "allow_anonymous false\npassword_file {}\nacl_file {}\n",
+        passwd.display(),
+        acl.display()
+    ));
+    let url = |user: &str, pw: &str| format!("mqtt://{user}:{pw}@127.0.0.1:{}/lab", broker.port);
+    let a2 = program(
+        &dir,
+        "a2.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nprint(msg.expect(\"A1\", \"hello\", 20000).data)\n",
+    );
+    let a1 = program(
+        &dir,
+        "a1.rsx",
+        "import msg\nwinsock()\nmsg.send(\"A2\", \"hello\", 42)\nprint(\"sent\")\n",
+    );
+    let mut r2 = robot("A2", &url("A2", "pw-a2"), &a2);
+    let mut out2 = BufReader::new(r2.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out2), "up\n");
+    let (c1, o1, e1) = finish(robot("A1", &url("A1", "pw-a1"), &a1), Duration::from_secs(30));
+    assert_eq!((c1, o1.as_str()), (0, "sent\n"), "{e1}");
+    let (c2, _, e2) = finish(r2, Duration::from_secs(30));
+    let mut rest = String::new();
+    let _ = out2.read_to_string(&mut rest);
+    assert_eq!((c2, rest.as_str()), (0, "42\n"), "{e2}");
+    // User A2 trying to be robot A1.
+    let impostor = program(
+        &dir,
+        "i.rsx",
+        "import msg\nprint(winsock())\nprint(msg.last_error())\n",
+    );
+    let (c, o, e) = finish(
+        robot("A1", &url("A2", "pw-a2"), &impostor),
+        Duration::from_secs(30),
+    );
+    assert_eq!(c, 0, "{e}");
+    assert!(o.starts_with("false\n"), "{o}");
+    assert!(
+        o.contains("(access control: may this user use the name A1?)"),
+        "{o}"
+    );
+}
