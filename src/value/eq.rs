@@ -111,7 +111,9 @@ fn shallow(a: &Value, b: &Value) -> Step {
         (Value::Bool(a), Value::Bool(b)) => same(a == b),
         (Value::Int(a), Value::Int(b)) => same(a == b),
         (Value::Float(a), Value::Float(b)) => same(a == b),
-        (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => same((*a as f64) == *b),
+        (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => {
+            same(super::order::cmp_int_float(*a, *b) == Some(std::cmp::Ordering::Equal))
+        }
         (Value::Str(a), Value::Str(b)) => same(a == b),
         (Value::List(a), Value::List(b)) => {
             if Rc::ptr_eq(a, b) {

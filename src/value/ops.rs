@@ -194,18 +194,13 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
                 if b == 0.0 {
                     return rt_err("division by zero", span);
                 }
-                Ok(Value::Float((a / b).floor()))
+                Ok(Value::Float(float_divmod(a, b).0))
             }
             BinOp::Mod => {
                 if b == 0.0 {
                     return rt_err("modulo by zero", span);
                 }
-                let m = a % b;
-                Ok(Value::Float(if m != 0.0 && (m < 0.0) != (b < 0.0) {
-                    m + b
-                } else {
-                    m
-                }))
+                Ok(Value::Float(float_divmod(a, b).1))
             }
             _ => type_error(op, &l, &r, span),
         };
@@ -231,6 +226,34 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
         }
         _ => type_error(op, &l, &r, span),
     }
+}
+
+/// Float `a // b` and `a % b` (`b` not 0) as Python's `divmod` computes
+/// them: the remainder exact (`fmod`) with the divisor's sign (a zero one
+/// too), the quotient from it, so `(a // b) * b + a % b` is `a` up to
+/// rounding (`1 // 0.1` is `9.0`, as `1 % 0.1` is almost `0.1`).
+fn float_divmod(a: f64, b: f64) -> (f64, f64) {
+    let mut m = a % b;
+    let mut div = (a - m) / b;
+    if m != 0.0 {
+        if (b < 0.0) != (m < 0.0) {
+            m += b;
+            div -= 1.0;
+        }
+    } else {
+        m = 0.0f64.copysign(b);
+    }
+    let q = if div != 0.0 {
+        let f = div.floor();
+        if div - f > 0.5 {
+            f + 1.0
+        } else {
+            f
+        }
+    } else {
+        0.0f64.copysign(a / b)
+    };
+    (q, m)
 }
 
 fn as_float(v: &Value) -> Option<f64> {

@@ -87,12 +87,27 @@ impl Pair {
     }
 }
 
-fn as_float(v: &Value) -> Option<f64> {
-    match v {
-        Value::Int(n) => Some(*n as f64),
-        Value::Float(x) => Some(*x),
-        _ => None,
+/// The exact order of an int and a float (`None` for nan), as Python and
+/// Lua 5.4 compare them: the int is not rounded to a float first, so
+/// `9007199254740993 > 9007199254740992.0` and equality stays transitive.
+pub fn cmp_int_float(i: i64, f: f64) -> Option<Ordering> {
+    // 2^63: the first float above every int.
+    const TOP: f64 = 9_223_372_036_854_775_808.0;
+    if f.is_nan() {
+        return None;
     }
+    if f >= TOP {
+        return Some(Ordering::Less);
+    }
+    if f < -TOP {
+        return Some(Ordering::Greater);
+    }
+    // In range: the floor is an int exactly.
+    let fl = f.floor();
+    Some(match i.cmp(&(fl as i64)) {
+        Ordering::Equal if f > fl => Ordering::Less,
+        o => o,
+    })
 }
 
 /// Orders two values without descending into lists.
@@ -108,10 +123,12 @@ fn shallow(l: &Value, r: &Value) -> Step {
                 Step::Open(Pair::new(a, b))
             }
         }
-        _ => match (as_float(l), as_float(r)) {
-            (Some(a), Some(b)) => a.partial_cmp(&b).map_or(Step::Unordered, Step::Decided),
-            _ => Step::Unordered,
-        },
+        (Value::Float(a), Value::Float(b)) => a.partial_cmp(b).map_or(Step::Unordered, Step::Decided),
+        (Value::Int(a), Value::Float(b)) => cmp_int_float(*a, *b).map_or(Step::Unordered, Step::Decided),
+        (Value::Float(a), Value::Int(b)) => cmp_int_float(*b, *a)
+            .map(Ordering::reverse)
+            .map_or(Step::Unordered, Step::Decided),
+        _ => Step::Unordered,
     }
 }
 
@@ -165,6 +182,24 @@ pub fn compare(l: &Value, r: &Value) -> Option<Ordering> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ints_and_floats_compare_exactly() {
+        use Ordering::*;
+        let two53 = 9_007_199_254_740_992i64;
+        assert_eq!(cmp_int_float(two53 + 1, two53 as f64), Some(Greater));
+        assert_eq!(cmp_int_float(two53, two53 as f64), Some(Equal));
+        assert_eq!(cmp_int_float(i64::MAX, 9_223_372_036_854_775_808.0), Some(Less));
+        assert_eq!(cmp_int_float(i64::MIN, -9_223_372_036_854_775_808.0), Some(Equal));
+        assert_eq!(cmp_int_float(i64::MIN, -1.0e19), Some(Greater));
+        assert_eq!(cmp_int_float(3, 3.5), Some(Less));
+        assert_eq!(cmp_int_float(-3, -2.5), Some(Less));
+        assert_eq!(cmp_int_float(-3, -3.5), Some(Greater));
+        assert_eq!(cmp_int_float(0, -0.0), Some(Equal));
+        assert_eq!(cmp_int_float(1, f64::INFINITY), Some(Less));
+        assert_eq!(cmp_int_float(1, f64::NEG_INFINITY), Some(Greater));
+        assert_eq!(cmp_int_float(1, f64::NAN), None);
+    }
 
     fn nested(depth: usize, leaf: Value) -> Value {
         let mut v = leaf;

@@ -56,6 +56,8 @@ fn arith(op: BinOp, a: &Value, b: &Value) -> Option<Scalar> {
     match (a, b) {
         (Value::Int(x), Value::Int(y)) => int_fast(op, *x, *y),
         (Value::Float(x), Value::Float(y)) => float_fast(op, *x, *y),
+        // An int and a float compare exactly (the general path).
+        (Value::Int(_), Value::Float(_)) | (Value::Float(_), Value::Int(_)) if op.is_comparison() => None,
         (Value::Int(x), Value::Float(y)) => float_fast(op, *x as f64, *y),
         (Value::Float(x), Value::Int(y)) => float_fast(op, *x, *y as f64),
         _ => None,

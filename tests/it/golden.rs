@@ -93,6 +93,7 @@ golden_cases! {
         numbers, one_line_blocks, precedence, print_format, repeat_negative, separators,
         string_escapes, strings, truthiness, try_catch, while_loop,
         let_again,
+        float_divmod, int_float_compare,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
