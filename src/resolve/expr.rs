@@ -195,11 +195,32 @@ impl Resolver {
         }
     }
 
+    /// Checks the argument count of a call of the top-level function in
+    /// global slot `slot` (defined at `defined`), as a run would.
+    pub(super) fn check_func_arity(&mut self, slot: u32, shown: &str, n: usize, span: Span, defined: Span) {
+        let Some(&arity) = self.func_arity.get(&slot) else {
+            return;
+        };
+        if n != arity {
+            let s = if arity == 1 { "" } else { "s" };
+            let were = if n == 1 { "was" } else { "were" };
+            self.error(
+                Diagnostic::error(
+                    format!("`{shown}` takes {arity} argument{s}, but {n} {were} given"),
+                    span,
+                )
+                .with_secondary(defined, "defined here"),
+            );
+        }
+    }
+
     fn call(&mut self, f: &ast::Expr, args: &[ast::Expr], span: Span) -> Expr {
         let callee = match &f.kind {
             ExprKind::Name(n) => match self.lookup(n) {
                 Some(Found::Binding(Binding::Native(def))) => Some((def, self.spelled(n, f.span))),
-                Some(Found::Binding(Binding::Func { slot, .. })) => {
+                Some(Found::Binding(Binding::Func { slot, span: defined })) => {
+                    let shown = self.spelled(n, f.span);
+                    self.check_func_arity(slot, &shown, args.len(), span, defined);
                     let args = args.iter().map(|a| self.expr(a)).collect();
                     return Expr::CallGlobal(slot, args, span);
                 }

@@ -187,6 +187,9 @@ pub struct Resolver {
     macro_names: HashMap<u32, (String, Span)>,
     current_macro: Option<u32>,
     impure_macros: HashSet<u32>,
+    /// The number of parameters of each top-level `func`, by its global
+    /// slot: a call by name is checked before the program runs.
+    func_arity: HashMap<u32, usize>,
     depth: u32,
     /// The nesting limit was reported for the current top-level statement.
     too_deep: bool,
@@ -229,6 +232,7 @@ impl Resolver {
             macro_names: HashMap::new(),
             current_macro: None,
             impure_macros: HashSet::new(),
+            func_arity: HashMap::new(),
             depth: 0,
             too_deep: false,
             texts: HashMap::new(),
@@ -390,6 +394,7 @@ impl Resolver {
                 StmtKind::Func(def) => {
                     if let Some(name) = &def.name {
                         let slot = self.new_global();
+                        self.func_arity.insert(slot, def.params.len());
                         if self.define_top(
                             name,
                             Binding::Func {

@@ -259,11 +259,14 @@ impl Resolver {
                         self.check_arity(def, &shown, 0, name.span);
                         Expr::CallNative(def, Vec::new(), span, Box::new([]))
                     }
-                    Binding::Func { slot, .. } => Expr::Call(
-                        Box::new(self.read(Place::Global(slot), &name.name, name.span)),
-                        Vec::new(),
-                        span,
-                    ),
+                    Binding::Func { slot, span: defined } => {
+                        self.check_func_arity(slot, &shown, 0, name.span, defined);
+                        Expr::Call(
+                            Box::new(self.read(Place::Global(slot), &name.name, name.span)),
+                            Vec::new(),
+                            span,
+                        )
+                    }
                     _ => return,
                 };
                 out.push(Stmt::Expr(call));

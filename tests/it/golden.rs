@@ -83,6 +83,7 @@ golden_cases! {
         used_before_definition_caught, wait_negative, wrong_types,
         for_never_ends,
         import_then_let, let_then_import,
+        arity_func,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
