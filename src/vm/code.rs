@@ -46,9 +46,6 @@ pub struct Code {
     pub robots: Box<[RobotShape]>,
     /// Spans of the arguments of calls, by the call's instruction index.
     pub arg_spans: HashMap<u32, Box<[Span]>>,
-    /// Names as written at global reads, by instruction index (for the
-    /// "used before its definition" error).
-    pub global_names: HashMap<u32, Text>,
     /// Where the function is defined.
     pub span: Span,
 }

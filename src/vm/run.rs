@@ -168,13 +168,15 @@ impl Vm {
                         let v = code.consts.get(k as usize).cloned().unwrap_or_default();
                         set!(dst, v);
                     }
-                    Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
-                        Some(Some(v)) => {
-                            let v = v.clone();
-                            set!(dst, v);
-                        }
-                        _ => throw!(unset_global(code, pc - 1)),
-                    },
+                    // A global whose `let` has not run yet (read by a hoisted
+                    // function) is nil, as a block's variable is.
+                    Op::GetGlobal { dst, slot } => {
+                        let v = match self.globals.get(slot as usize) {
+                            Some(Some(v)) => v.clone(),
+                            _ => Value::Nil,
+                        };
+                        set!(dst, v);
+                    }
                     Op::SetGlobal { src, slot } => {
                         let v = r!(src).clone();
                         match self.globals.get_mut(slot as usize) {
@@ -642,24 +644,6 @@ fn callee_of(v: &Value) -> Callee {
         Value::Func(c) => Callee::Func(c.func, (!c.upvals.is_empty()).then(|| c.clone())),
         Value::Native(def) => Callee::Native(def),
         other => Callee::Not(other.clone()),
-    }
-}
-
-/// The error for reading a global whose definition has not run yet.
-#[cold]
-#[inline(never)]
-fn unset_global(code: &Code, pc: usize) -> Box<RtError> {
-    let span = code.span_at(pc);
-    match code.global_names.get(&(pc as u32)) {
-        Some(name) => Box::new(
-            RtError::new(format!("`{name}` is used before its definition has run"), span).with_hint(format!(
-                "the `let` (or `const`) of `{name}` must run before this is reached"
-            )),
-        ),
-        None => Box::new(RtError::new(
-            "this name is used before its definition has run",
-            span,
-        )),
     }
 }
 

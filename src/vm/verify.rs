@@ -131,7 +131,6 @@ mod tests {
             closures: Box::new([]),
             robots: Box::new([]),
             arg_spans: Default::default(),
-            global_names: Default::default(),
             span: Default::default(),
         }
     }

@@ -79,8 +79,8 @@ golden_cases! {
         nested_too_deeply,
         power_out_of_range, runtime_names_as_spelled, servo_out_of_range, servo_zero_and_digout,
         state_words, syntax_in_block, syntax_many, syntax_unclosed, truncated_bracket,
-        truncated_catch, truncated_else, unclosed_paren, undeclared, used_before_definition,
-        used_before_definition_caught, wait_negative, wrong_types,
+        truncated_catch, truncated_else, unclosed_paren, undeclared,
+        wait_negative, wrong_types,
         for_never_ends,
         import_then_let, let_then_import,
         arity_func,
@@ -95,6 +95,7 @@ golden_cases! {
         string_escapes, strings, truthiness, try_catch, while_loop,
         let_again,
         float_divmod, int_float_compare,
+        hoisting_before_let,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,

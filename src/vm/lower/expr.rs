@@ -53,9 +53,8 @@ impl Builder {
                 self.load_place(*place, dst)?;
                 self.cur = saved;
             }
-            Expr::Global(slot, name, span) => {
-                let at = self.emit_at(Op::GetGlobal { dst, slot: *slot }, *span);
-                self.global_names.insert(at as u32, name.clone());
+            Expr::Global(slot, _, span) => {
+                self.emit_at(Op::GetGlobal { dst, slot: *slot }, *span);
             }
             Expr::List(items) => self.collection(items.iter().map(Item::One), items.len(), dst, t, false)?,
             Expr::Map(kvs, span) => {

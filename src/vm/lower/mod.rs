@@ -126,7 +126,6 @@ struct Builder {
     closures: Vec<ClosureDef>,
     robots: Vec<RobotShape>,
     arg_spans: HashMap<u32, Box<[Span]>>,
-    global_names: HashMap<u32, Text>,
     cells: HashMap<u32, u16>,
     boxed_params: Vec<u32>,
     loops: Vec<LoopCtx>,
@@ -161,7 +160,6 @@ impl Builder {
             closures: Vec::new(),
             robots: Vec::new(),
             arg_spans: HashMap::new(),
-            global_names: HashMap::new(),
             cells: HashMap::new(),
             boxed_params: Vec::new(),
             loops: Vec::new(),
@@ -201,7 +199,6 @@ impl Builder {
             closures: self.closures.into_boxed_slice(),
             robots: self.robots.into_boxed_slice(),
             arg_spans: self.arg_spans,
-            global_names: self.global_names,
             span: self.span,
         })
     }
