@@ -176,7 +176,9 @@ fn the_size_limit_is_catchable_and_points_at_the_operation() {
 #[test]
 fn slow_growth_stops_at_max_memory() {
     for file in ["push_forever.rsx", "map_forever.rsx"] {
-        run_case(file, &["--max-memory", "200M"], 1, "out of memory");
+        // (32 MiB: the limit works the same at any size, and a debug
+        // build takes seconds, not minutes, to grow that far.)
+        run_case(file, &["--max-memory", "32M"], 1, "out of memory");
     }
     let o = rsx(&[
         "run",
@@ -239,81 +241,210 @@ fn robot_time_never_overflows_or_saturates() {
     }
 }
 
-#[test]
-fn a_servo_can_never_be_outside_its_limits() {
-    run_case(
+/// What one command does with one hostile file: its exit code and the
+/// texts its output must hold (stderr; stdout too when it succeeded).
+type Expect = (i32, &'static [&'static str]);
+
+/// Every file of `tests/hostile/`, and what `rsx check`, `rsx run` (in
+/// virtual time, at most 20 000 steps) and `rsx compile` must do with it.
+/// `None` for compile: the program never ends by itself, and `rsx compile`
+/// takes no limits. The growing programs (`double_`, `push_`, `map_`,
+/// `print_`) have tests of their own above, and are only checked here.
+const EXPECTED: &[(&str, Expect, Option<Expect>, Option<Expect>)] = &[
+    (
+        "bom.rsx",
+        (0, &[]),
+        Some((0, &["a file with a byte order mark"])),
+        Some((0, &["bom.rsx makes no robot command"])),
+    ),
+    (
+        "compile_forever_computed.rsx",
+        (0, &[]),
+        Some((1, &["more than 20000 steps"])),
+        Some((1, &["cannot compile `nod 0`"])),
+    ),
+    (
+        "compile_forever_fails.rsx",
+        (0, &[]),
+        Some((1, &["position 1500 is out of range for servo 1"])),
+        Some((1, &["its run 3 would fail"])),
+    ),
+    (
+        "compile_forever_ok.rsx",
+        (0, &[]),
+        Some((1, &["more than 20000 steps"])),
+        Some((0, &["move 1 to 500\nmove 1 to -500\nend\nsway 0\n"])),
+    ),
+    (
+        "cr_only.rsx",
+        (1, &["variable `oops` is not declared", "cr_only.rsx:3:7"]),
+        None,
+        None,
+    ),
+    (
+        "crlf.rsx",
+        (1, &["variable `oops` is not declared", "crlf.rsx:3:7"]),
+        None,
+        None,
+    ),
+    (
+        "deep_recursion.rsx",
+        (0, &[]),
+        Some((1, &["calls are nested too deeply (more than 10000)"])),
+        Some((1, &["calls are nested too deeply"])),
+    ),
+    ("double_caught.rsx", (0, &[]), None, None),
+    ("double_join.rsx", (0, &[]), None, None),
+    ("double_list.rsx", (0, &[]), None, None),
+    ("double_nested.rsx", (0, &[]), None, None),
+    ("double_string.rsx", (0, &[]), None, None),
+    (
+        "endless_loop.rsx",
+        (0, &[]),
+        Some((1, &["more than 20000 steps"])),
+        None,
+    ),
+    (
+        "exponential_calls.rsx",
+        (0, &[]),
+        Some((1, &["more than 20000 steps"])),
+        None,
+    ),
+    (
+        "huge_numbers.rsx",
+        (
+            1,
+            &["integer literal is too large", "number literal is out of range"],
+        ),
+        None,
+        None,
+    ),
+    (
         "initpos_maxpos.rsx",
-        &[],
-        1,
-        "servo 1's initpos 1000 is above the new maxpos 500",
-    );
-    run_case(
+        (0, &[]),
+        Some((1, &["servo 1's initpos 1000 is above the new maxpos 500"])),
+        Some((1, &["servo 1's initpos 1000 is above the new maxpos 500"])),
+    ),
+    (
         "initpos_minpos.rsx",
-        &[],
-        1,
-        "servo 1's initpos -1000 is below the new minpos -500",
+        (0, &[]),
+        Some((1, &["servo 1's initpos -1000 is below the new minpos -500"])),
+        Some((1, &["servo 1's initpos -1000 is below the new minpos -500"])),
+    ),
+    (
+        "int_overflow.rsx",
+        (0, &[]),
+        Some((1, &["integer overflow in `*`"])),
+        Some((1, &["integer overflow in `*`"])),
+    ),
+    (
+        "invalid_utf8.rsx",
+        (2, &["invalid_utf8.rsx is not UTF-8 text"]),
+        None,
+        None,
+    ),
+    (
+        "keyword_soup.rsx",
+        (
+            1,
+            &["unexpected `then`", "misplaced `end`", "unterminated string"],
+        ),
+        None,
+        None,
+    ),
+    ("map_forever.rsx", (0, &[]), None, None),
+    ("print_shared.rsx", (0, &[]), None, None),
+    ("push_forever.rsx", (0, &[]), None, None),
+    (
+        "synchronize_to_the_end.rsx",
+        (0, &[]),
+        Some((1, &["1 ms would run robot time past its end"])),
+        Some((1, &["cannot compile synchronize(9223372036854775807)"])),
+    ),
+    (
+        "unterminated_single.rsx",
+        (1, &["strings use double quotes"]),
+        None,
+        None,
+    ),
+    (
+        "unterminated_string.rsx",
+        (1, &["unterminated string"]),
+        None,
+        None,
+    ),
+    (
+        "wait_1e17.rsx",
+        (0, &[]),
+        Some((1, &["wait 100000000000000000 is too long"])),
+        Some((1, &["wait 100000000000000000 is too long"])),
+    ),
+    (
+        "wait_to_the_end.rsx",
+        (0, &[]),
+        Some((1, &["robot time ends in 7 ms"])),
+        Some((1, &["cannot compile synchronize(9223372036854775800)"])),
+    ),
+    (
+        "wait_too_long.rsx",
+        (0, &[]),
+        Some((1, &["wait 92233720368547759 is too long"])),
+        Some((1, &["wait 92233720368547759 is too long"])),
+    ),
+];
+
+fn assert_expected(o: &Outcome, what: &str, (code, needles): Expect) {
+    assert_eq!(
+        o.code, code,
+        "{what}: stdout:\n{}\nstderr:\n{}",
+        o.stdout, o.stderr
     );
+    for n in needles {
+        assert!(
+            o.stderr.contains(n) || (code == 0 && o.stdout.contains(n)),
+            "{what}: no `{n}` in:\n{}{}",
+            o.stdout,
+            o.stderr
+        );
+    }
 }
 
 #[test]
-fn compile_validates_or_refuses_a_forever_repeat() {
-    let compile = |file: &str| rsx(&["compile", &hostile(file).to_string_lossy()]);
-    let o = compile("compile_forever_computed.rsx");
-    assert_eq!(o.code, 1);
-    assert!(o.stderr.contains("cannot compile `nod 0`"), "{}", o.stderr);
-    let o = compile("compile_forever_fails.rsx");
-    assert_eq!(o.code, 1);
-    assert!(o.stderr.contains("its run 3 would fail"), "{}", o.stderr);
-    let o = compile("compile_forever_ok.rsx");
-    assert_eq!(o.code, 0, "{}", o.stderr);
-    assert!(o.stdout.ends_with("sway 0\n"), "{}", o.stdout);
-}
-
-#[test]
-fn bom_and_line_ends() {
-    let o = run_case("bom.rsx", &[], 0, "");
-    assert_eq!(o.stdout, "a file with a byte order mark\n");
-    run_case("cr_only.rsx", &[], 1, "cr_only.rsx:3:7");
-    run_case("crlf.rsx", &[], 1, "crlf.rsx:3:7");
-}
-
-#[test]
-fn every_hostile_file_checks_runs_and_compiles_sanely() {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(hostile(""))
+fn every_hostile_file_checks_runs_and_compiles_as_expected() {
+    let mut files: Vec<String> = std::fs::read_dir(hostile(""))
         .expect("tests/hostile")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "rsx"))
+        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+        .filter(|n| n.ends_with(".rsx"))
         .collect();
     files.sort();
-    assert!(files.len() >= 20);
-    for f in &files {
-        // The growing programs have tests of their own above.
-        let name = f
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
+    let listed: Vec<&str> = EXPECTED.iter().map(|e| e.0).collect();
+    assert_eq!(
+        files, listed,
+        "every file of tests/hostile/ has its expectations here"
+    );
+    for &(name, check, run, compile) in EXPECTED {
+        let f = hostile(name);
         let f = f.to_string_lossy();
-        rsx(&["check", &f]);
-        if ["double_", "push_", "map_", "print_"]
-            .iter()
-            .any(|p| name.starts_with(p))
-        {
-            continue;
+        assert_expected(&rsx(&["check", &f]), &format!("check {name}"), check);
+        // A file that check refuses runs and compiles to the same error.
+        let run = run.or((check.0 != 0).then_some(check));
+        let compile = compile.or((check.0 != 0).then_some(check));
+        if let Some(e) = run {
+            let o = rsx(&[
+                "run",
+                "--virtual-time",
+                "--max-steps",
+                "20000",
+                "--timeout",
+                "10000",
+                &f,
+            ]);
+            assert_expected(&o, &format!("run {name}"), e);
         }
-        rsx(&[
-            "run",
-            "--virtual-time",
-            "--max-steps",
-            "2000000",
-            "--timeout",
-            "5000",
-            &f,
-        ]);
-        rsx(&["compile", "--max-steps", "2000000", "--timeout", "5000", &f]);
+        if let Some(e) = compile {
+            assert_expected(&rsx(&["compile", &f]), &format!("compile {name}"), e);
+        }
     }
-    let o = rsx(&["run", &hostile("invalid_utf8.rsx").to_string_lossy()]);
-    assert_eq!(o.code, 2);
-    assert!(o.stderr.contains("not UTF-8"), "{}", o.stderr);
 }
 
 /// Programs made here: random bytes, random tokens, very long lines, and
@@ -400,12 +531,9 @@ fn generated_hostile_programs_end_sanely() {
         let path = dir.path().join(&name);
         std::fs::write(&path, &bytes).expect("write");
         let p = path.to_string_lossy();
-        let o = rsx(&["check", &p]);
-        // (A chain of `-` folds into one number: it nests nothing.)
-        if name.starts_with("deep_") && name != "deep_neg.rsx" {
-            assert!(o.stderr.contains("nested too deeply"), "{name}: {}", o.stderr);
-        }
-        rsx(&[
+        // `rsx run` parses and resolves as `rsx check` does (the same
+        // front end, the same diagnostics), then runs what passed.
+        let o = rsx(&[
             "run",
             "--virtual-time",
             "--max-steps",
@@ -414,6 +542,10 @@ fn generated_hostile_programs_end_sanely() {
             "10000",
             &p,
         ]);
+        // (A chain of `-` folds into one number: it nests nothing.)
+        if name.starts_with("deep_") && name != "deep_neg.rsx" {
+            assert!(o.stderr.contains("nested too deeply"), "{name}: {}", o.stderr);
+        }
     }
 }
 

@@ -4,7 +4,8 @@
 //! means stderr must be empty) and `NAME.exit` (the exit code; missing means
 //! 0). A first line `# args: FLAGS` adds flags after `rsx repl
 //! --virtual-time`. The cases run in `tests/repl/`, so `:load FILE` is
-//! relative to it. `RSX_BLESS=1` writes the expectation files instead.
+//! relative to it. `RSX_BLESS=1` writes the expectation files instead, and
+//! then fails, so that a run with it set can never pass as a check.
 
 use std::fs;
 use std::io::Write;
@@ -106,6 +107,7 @@ fn piped_cases() {
             } else {
                 fs::write(&exit, format!("{}\n", run.code)).expect("write .exit");
             }
+            failures.push(format!("{}: blessed", case.display()));
             continue;
         }
         let name = case
