@@ -12,7 +12,9 @@
 //! 3. 100 connected robots all broadcasting.
 //!
 //! Every answer is checked (right sequence number, nothing missing): a
-//! wrong or missing result ends the run with an error, not a figure.
+//! wrong or missing result ends the run with an error, not a figure. A
+//! goal that is MISSED fails the bench too (exit code 1, after every part
+//! has printed its figures).
 //!
 //! `cargo bench --bench hub -- raw hub mosquitto throughput broadcast` runs
 //! only the parts named (for profiling one path); no names: all of them.
@@ -249,6 +251,7 @@ fn main() {
     let hub = HubHandle::start("127.0.0.1:0", HubConfig::default()).expect("hub");
     let addr = hub.addr.to_string();
     let frame = wire::encode(&Frame::Msg(msg(Some("B"), "ping", 1))).unwrap();
+    let mut missed: Vec<&str> = Vec::new();
 
     // 1. Round trips, three ways.
     if run("raw") || run("hub") || run("mosquitto") {
@@ -266,23 +269,38 @@ fn main() {
             let ratio = h50.as_secs_f64() / r50.as_secs_f64();
             println!(
                 "  hub / raw relay at p50: {ratio:.2}x (goal <= 1.5x: {}); hub / Mosquitto: {:.2}x (goal < 1: {})",
-                if ratio <= 1.5 { "met" } else { "MISSED" },
+                goal(ratio <= 1.5, "hub within 1.5x the raw relay", &mut missed),
                 h50.as_secs_f64() / m50.as_secs_f64(),
-                if h50 < m50 { "met" } else { "MISSED" }
+                goal(h50 < m50, "hub faster than Mosquitto", &mut missed)
             );
         }
     }
     if run("throughput") {
-        throughput(&addr);
+        let rate = throughput(&addr);
+        goal(rate >= 200_000.0, "200 000 messages/s one way", &mut missed);
     }
     if run("broadcast") {
         broadcast(&addr);
     }
     hub.stop();
+    if !missed.is_empty() {
+        eprintln!("goals MISSED: {}", missed.join("; "));
+        std::process::exit(1);
+    }
 }
 
-/// 2. One-way throughput through the hub.
-fn throughput(addr: &str) {
+/// "met" or "MISSED" for a goal, noting a missed one.
+fn goal(met: bool, what: &'static str, missed: &mut Vec<&'static str>) -> &'static str {
+    if met {
+        "met"
+    } else {
+        missed.push(what);
+        "MISSED"
+    }
+}
+
+/// 2. One-way throughput through the hub; messages per second.
+fn throughput(addr: &str) -> f64 {
     let total = 200_000usize;
     let mut a = TcpLink::connect(addr, "TA", None, HaltSignal::default()).expect("TA");
     let mut b = TcpLink::connect(addr, "TB", None, HaltSignal::default()).expect("TB");
@@ -317,6 +335,7 @@ fn throughput(addr: &str) {
         if rate >= 200_000.0 { "met" } else { "MISSED" }
     );
     drop(a);
+    rate
 }
 
 /// 3. 100 robots broadcasting.

@@ -2,10 +2,10 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use rsx::source::FileId;
 
-fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = std::str::from_utf8(data) {
-        let _ = rsx::parser::parse(text, FileId(0));
-    }
-});
+#[allow(dead_code)]
+mod targets {
+    include!("../targets.rs");
+}
+
+fuzz_target!(|data: &[u8]| targets::parse(data));

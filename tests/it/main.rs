@@ -4,6 +4,7 @@ mod cli;
 mod closed_pipe;
 mod deep_values;
 mod docs_examples;
+mod fuzz_seeds;
 mod golden;
 mod grammar;
 mod hostile;
