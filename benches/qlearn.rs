@@ -12,10 +12,17 @@
 //! best run counts; the native loop trains with the seed and stream the rsx
 //! program's `train` uses, so the two make exactly the same updates, and
 //! the results are compared: the rsx program must learn the same table as
-//! the native loop (its route from r0c0 and its largest value), and Python
-//! the same world (states) and the same converged largest value. A wrong or
-//! missing result (Python not found included) fails the bench with a
-//! message; `QLEARN_BENCH_PYTHON=none` leaves Python out on purpose.
+//! the native loop (its route from r0c0 and its largest value). Python
+//! draws from its own generator, so its table is another sample of the same
+//! process; that it runs the same algorithm is checked two ways, at any
+//! number of episodes: given the very random numbers rsx's training drew
+//! for its first [`REPLAYED`] episodes (`--replay`), Python must learn
+//! exactly the table the native loop learns in those episodes, and over
+//! the timed run its moves per episode must agree with rsx's within five
+//! standard errors (a z test: episodes are independent, so a false alarm
+//! has odds below one in a million). A wrong or missing result (Python not
+//! found included) fails the bench with a message;
+//! `QLEARN_BENCH_PYTHON=none` leaves Python out on purpose.
 //! `QLEARN_BENCH_EPISODES` makes a shorter run.
 
 use std::process::Command;
@@ -34,6 +41,8 @@ use rsx::stdlib::qlearn::train::{train, Params};
 const SIZE: usize = 50;
 const MAX_STEPS: u64 = 2500;
 const ALPHA: f64 = 0.8;
+/// Episodes Python replays with rsx's random numbers.
+const REPLAYED: u64 = 300;
 
 /// The walls of `benches/qlearn_grid.py` and `benches/grid.rsx`.
 fn wall(r: usize, c: usize) -> bool {
@@ -84,6 +93,120 @@ fn env_u64(name: &str, default: u64) -> u64 {
 fn fail(msg: String) -> ! {
     eprintln!("qlearn bench FAILED: {msg}");
     std::process::exit(1);
+}
+
+/// The random numbers the paper's training draws, replayed with the
+/// generator `train` gets: a start per episode (`below(n)`), then an action
+/// per move (`below(k)` of the state's k actions) until the goal or
+/// `MAX_STEPS`. Returns the moves of each episode and, for the first
+/// `keep` episodes, every draw as a float in [0, 1) that Python's
+/// `int(random() * k)` turns into the same choice.
+fn draws(model: &Rewards, goal: usize, episodes: u64, keep: u64) -> (Vec<u64>, Vec<f64>) {
+    use rsx::stdlib::qlearn::train::below;
+    let g = &model.graph;
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    rng.set_stream(1);
+    let (mut steps, mut kept) = (Vec::new(), Vec::new());
+    let as_float = |i: u32, k: u32| (f64::from(i) + 0.5) / f64::from(k);
+    for e in 0..episodes {
+        let n = g.len() as u32;
+        let start = below(&mut rng, n);
+        if e < keep {
+            kept.push(as_float(start, n));
+        }
+        let mut s = start as usize;
+        let mut moves = 0;
+        loop {
+            let targets = g.targets_of(s);
+            let k = targets.len() as u32;
+            if k == 0 {
+                break;
+            }
+            let a = below(&mut rng, k);
+            if e < keep {
+                kept.push(as_float(a, k));
+            }
+            s = targets[a as usize] as usize;
+            moves += 1;
+            if s == goal || moves >= MAX_STEPS {
+                break;
+            }
+        }
+        steps.push(moves);
+    }
+    (steps, kept)
+}
+
+fn mean_and_variance(v: &[u64]) -> (f64, f64) {
+    let n = v.len().max(1) as f64;
+    let mean = v.iter().sum::<u64>() as f64 / n;
+    let var = v.iter().map(|&x| (x as f64 - mean).powi(2)).sum::<f64>() / n;
+    (mean, var)
+}
+
+/// Python trained with rsx's random numbers for `episodes` episodes must
+/// learn exactly the table the native loop learns.
+fn replay_in_python(python: &str, script: &str, model: &Rewards, goal: usize, episodes: u64, kept: &[f64]) {
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    rng.set_stream(1);
+    let params = Params {
+        max_steps: Some(MAX_STEPS),
+        ..Params::paper(ALPHA, episodes)
+    };
+    let native =
+        train(model, goal, &params, &mut rng, |_| true).unwrap_or_else(|| fail("training stopped".into()));
+    let mut file = tempfile::NamedTempFile::new().unwrap_or_else(|e| fail(format!("a temporary file: {e}")));
+    // As 32-bit floats, little-endian: exact enough for `int(x * k)`.
+    let bytes: Vec<u8> = kept.iter().flat_map(|&x| (x as f32).to_le_bytes()).collect();
+    std::io::Write::write_all(&mut file, &bytes).unwrap_or_else(|e| fail(format!("write the draws: {e}")));
+    let o = Command::new(python)
+        .arg(script)
+        .args([
+            "--episodes",
+            &episodes.to_string(),
+            "--max-steps",
+            &MAX_STEPS.to_string(),
+        ])
+        .arg("--replay")
+        .arg(file.path())
+        .output()
+        .unwrap_or_else(|e| {
+            fail(format!(
+                "cannot run {python}: {e} (QLEARN_BENCH_PYTHON=none leaves Python out)"
+            ))
+        });
+    if !o.status.success() {
+        fail(format!(
+            "python --replay failed: {}",
+            String::from_utf8_lossy(&o.stderr)
+        ));
+    }
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| fail(format!("cannot read python's replay ({e})")));
+    let q: Vec<f64> = report["q"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|v| v.as_f64()).collect())
+        .unwrap_or_default();
+    if report["updates"].as_u64() != Some(native.updates) {
+        fail(format!(
+            "replaying rsx's random numbers, python made {} updates, rsx {}: not the same algorithm",
+            report["updates"], native.updates
+        ));
+    }
+    if q != native.q {
+        let first = q.iter().zip(&native.q).position(|(a, b)| a != b);
+        fail(format!(
+            "replaying rsx's random numbers, python learned another table ({} values, rsx {}; first difference at action {first:?}): not the same algorithm",
+            q.len(),
+            native.q.len()
+        ));
+    }
+    println!(
+        "python replaying rsx's random numbers: the same {} updates and all {} values of the table ({} not 0) after {episodes} episodes",
+        native.updates,
+        q.len(),
+        q.iter().filter(|&&v| v != 0.0).count()
+    );
 }
 
 /// The best (lowest) wall time of `runs` runs of `f`, with its result.
@@ -181,6 +304,12 @@ fn main() {
         return;
     }
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/qlearn_grid.py");
+    let replayed = REPLAYED.min(episodes);
+    let (steps, kept) = draws(&model, goal, episodes, replayed);
+    if steps.iter().sum::<u64>() != updates {
+        fail("the replayed draws do not give the native loop's moves: the bench no longer knows how `train` draws".into());
+    }
+    replay_in_python(&python, script, &model, goal, replayed, &kept);
     let (_, report) = best_of(runs, || {
         let o = Command::new(&python)
             .arg(script)
@@ -210,16 +339,26 @@ fn main() {
         .as_f64()
         .unwrap_or_else(|| fail("python reported no time".into()));
     let states = report["states"].as_u64().unwrap_or(0);
-    let py_max = report["q_max"].as_f64().unwrap_or(f64::NAN);
     if states != model.graph.len() as u64 {
         fail(format!(
             "python's world has {states} cells, rsx's {}",
             model.graph.len()
         ));
     }
-    if (py_max - q_max).abs() > 1e-6 * q_max.max(1.0) {
+    // The moves per episode: the same distribution, whatever the generator.
+    let (rs_mean, rs_var) = mean_and_variance(&steps);
+    let py_mean = report["steps_mean"].as_f64().unwrap_or(f64::NAN);
+    let py_var = report["steps_variance"].as_f64().unwrap_or(f64::NAN);
+    let e = episodes.max(1) as f64;
+    let z = (py_mean - rs_mean).abs() / ((py_var + rs_var) / e).sqrt().max(1e-9);
+    println!(
+        "moves per episode: python {py_mean:.1}, rsx {rs_mean:.1} (standard deviations {:.1} and {:.1}; z = {z:.2}, at most 5)",
+        py_var.sqrt(),
+        rs_var.sqrt()
+    );
+    if z.is_nan() || z > 5.0 {
         fail(format!(
-            "python's largest Q is {py_max}, rsx's {q_max}: not the same algorithm"
+            "python's episodes make {py_mean:.1} moves on average, rsx's {rs_mean:.1} (z = {z:.1}): not the same algorithm"
         ));
     }
     let py = rate(u, s);

@@ -9,14 +9,21 @@ Q(s, a) = R(s, a) + alpha * max Q(s', .) after each, until it reaches the
 goal or has made max_steps moves. A move into the goal is worth 100, the
 goal has a self-loop worth 100, every other move 0.
 
-Prints one JSON line: {"updates": N, "seconds": S, "updates_per_second": U, ...}.
-Standard library only; written for speed within plain Python (lists, bound
-locals, random.random).
+Prints one JSON line: {"updates": N, "seconds": S, "updates_per_second": U, ...}
+with the mean and variance of the moves per episode. Standard library only;
+written for speed within plain Python (lists, bound locals, random.random).
+
+`--replay FILE` trains with the random numbers in FILE (floats in [0, 1),
+32-bit little-endian) instead of its own generator, and prints the learned Q table (every
+action's value, state by state): `cargo bench --bench qlearn` gives it the
+draws rsx's training made, and the two tables must be the same.
 """
 
 import argparse
+import array
 import json
 import random
+import sys
 import time
 
 SIZE = 50
@@ -63,11 +70,11 @@ def reaches_goal(actions, goal):
     return len(seen) == len(actions)
 
 
-def train(actions, rewards, goal, alpha, episodes, max_steps, seed):
-    rnd = random.Random(seed).random
+def train(actions, rewards, goal, alpha, episodes, max_steps, rnd):
     q = [[0.0] * len(a) for a in actions]
     n = len(actions)
     updates = 0
+    squares = 0
     for _ in range(episodes):
         s = int(rnd() * n)
         steps = 0
@@ -85,7 +92,8 @@ def train(actions, rewards, goal, alpha, episodes, max_steps, seed):
             if s == goal or steps >= max_steps:
                 break
         updates += steps
-    return q, updates
+        squares += steps * steps
+    return q, updates, squares
 
 
 def main():
@@ -94,14 +102,29 @@ def main():
     ap.add_argument("--max-steps", type=int, default=2500)
     ap.add_argument("--alpha", type=float, default=0.8)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--replay", metavar="FILE", help="train with the random numbers in FILE; print Q")
     args = ap.parse_args()
     cells, actions, rewards, goal = grid_world()
     assert reaches_goal(actions, goal), "the walls cut some cells off the goal"
+    if args.replay:
+        draws = array.array("f")
+        with open(args.replay, "rb") as f:
+            draws.frombytes(f.read())
+        if sys.byteorder == "big":
+            draws.byteswap()
+        rnd = iter(draws).__next__
+        q, updates, _ = train(actions, rewards, goal, args.alpha, args.episodes, args.max_steps, rnd)
+        print(json.dumps({"updates": updates, "q": [v for row in q for v in row]}))
+        return
+    rnd = random.Random(args.seed).random
     start, cpu = time.perf_counter(), time.process_time()
-    q, updates = train(actions, rewards, goal, args.alpha, args.episodes, args.max_steps, args.seed)
+    q, updates, squares = train(actions, rewards, goal, args.alpha, args.episodes, args.max_steps, rnd)
     seconds = time.perf_counter() - start
     cpu_seconds = time.process_time() - cpu
+    mean = updates / args.episodes
     print(json.dumps({
+        "steps_mean": mean,
+        "steps_variance": squares / args.episodes - mean * mean,
         "impl": "python",
         "states": len(cells),
         "episodes": args.episodes,
