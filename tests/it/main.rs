@@ -4,6 +4,8 @@ mod cli;
 mod closed_pipe;
 mod deep_values;
 mod docs_examples;
+mod fmt;
+mod fmt_props;
 mod fuzz_seeds;
 mod golden;
 mod grammar;
