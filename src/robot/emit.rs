@@ -89,4 +89,8 @@ impl Robot for EmitRobot {
     fn pose(&self) -> Option<crate::robot::world::Pose> {
         self.sim.pose()
     }
+
+    fn motion(&self) -> Option<(&crate::robot::pod::Motion, i64)> {
+        self.sim.motion()
+    }
 }

@@ -10,6 +10,7 @@ pub mod clock;
 pub mod command;
 pub mod config;
 pub mod emit;
+pub mod observe;
 pub mod pod;
 pub mod sim;
 pub mod status;
@@ -175,6 +176,13 @@ pub trait Robot {
 
     /// The mobile robot's current pose in its arena.
     fn pose(&self) -> Option<world::Pose> {
+        None
+    }
+
+    /// The motion the last command started on a simulated pod, and the
+    /// robot time it started at (what an observer samples, see
+    /// [`observe`]).
+    fn motion(&self) -> Option<(&pod::Motion, i64)> {
         None
     }
 }

@@ -201,6 +201,20 @@ impl Motion {
 
     /// Each servo's position `ms` into the motion (at its target once the
     /// motion is over).
+    /// The motion's length in robot time (its command's duration).
+    pub fn duration_ms(&self) -> i64 {
+        ((self.seconds * 1e6).round() / 1000.0).ceil() as i64
+    }
+
+    /// Where servo `index` (from 0) set out from and where it is going, if
+    /// it moves in this motion.
+    pub fn path(&self, index: usize) -> Option<(i64, i64)> {
+        self.servos
+            .iter()
+            .find(|&&(i, _, _)| i == index)
+            .map(|&(_, from, to)| (from, to))
+    }
+
     pub fn positions_at(&self, ms: i64) -> Vec<(usize, i64)> {
         let t = (ms.max(0) as f64 / 1000.0).min(self.seconds);
         let done = t >= self.seconds;

@@ -20,6 +20,8 @@ pub struct SimRobot {
     /// A motion that was interrupted and not stopped yet, with the robot
     /// time it started at.
     moving: Option<(Motion, i64)>,
+    /// The motion of the last command, with its start (for observers).
+    last: Option<(Motion, i64)>,
 }
 
 impl SimRobot {
@@ -34,6 +36,7 @@ impl SimRobot {
                 heading: 0.0,
             },
             moving: None,
+            last: None,
         }
     }
 
@@ -77,15 +80,16 @@ impl Robot for SimRobot {
     fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
         // A new command starts from where an interrupted motion stopped.
         self.stop();
+        self.last = None;
         let start = self.clock.now();
         let ms = self.pod.apply_within(cmd, time_left(start))?;
-        let motion = self.pod.take_motion();
+        self.last = self.pod.take_motion().map(|m| (m, start));
         // `apply_within` keeps `ms` within what is left of robot time.
         self.clock
             .advance(i64::try_from(ms).unwrap_or(i64::MAX))
             .map_err(|e| {
-                if let Some(m) = motion {
-                    self.moving = Some((m, start));
+                if let Some(m) = &self.last {
+                    self.moving = Some(m.clone());
                     self.settle();
                 }
                 RobotError::whole(e)
@@ -192,6 +196,10 @@ impl Robot for SimRobot {
 
     fn pod(&self) -> Option<&Pod> {
         Some(&self.pod)
+    }
+
+    fn motion(&self) -> Option<(&Motion, i64)> {
+        self.last.as_ref().map(|(m, start)| (m, *start))
     }
 }
 

@@ -183,6 +183,9 @@ impl Robot for StatusRobot {
     fn pose(&self) -> Option<super::world::Pose> {
         self.inner.pose()
     }
+    fn motion(&self) -> Option<(&super::pod::Motion, i64)> {
+        self.inner.motion()
+    }
 }
 
 #[cfg(test)]

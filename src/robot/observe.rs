@@ -1,0 +1,461 @@
+//! Watching a robot: the [`Observer`] that the recorder (MCAP, the live
+//! view) and tests implement, and [`ObservedRobot`], the decorator around
+//! any [`Robot`] that reports to it. The interpreter knows nothing of
+//! either: a run that records wraps its robot, its output and its message
+//! link (`net::observed`); a run that does not pays nothing.
+//!
+//! What the decorator reports, all in robot time (ms):
+//! - every servo a command names: its state when the command starts (with
+//!   the command, and the property it changed), along the motion at a
+//!   steady [`SAMPLE_MS`] grid, and where it ended;
+//! - the arena and the mobile robot's pose, when the pose changes;
+//! - robot time itself, so lines and messages reported without a time
+//!   ([`Observer::log`], [`Observer::message`]) get the robot's time.
+//!
+//! Uses the robot model only; the observer gets plain data.
+
+use std::sync::Arc;
+
+use super::command::{Command, Servos};
+use super::pod::{Motion, Pod};
+use super::world::{Pose, World};
+use super::{MacroAction, MacroCall, NativeError, Refusal, Robot, RobotError};
+use crate::source::Span;
+
+/// The sampling grid of a motion, in robot time: 20 samples a second.
+pub const SAMPLE_MS: i64 = 50;
+
+/// One servo's state at one moment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ServoSample {
+    /// The servo's number (from 1).
+    pub servo: usize,
+    pub pos: i64,
+    /// Where it is going (its position when it is not moving).
+    pub target: i64,
+    /// `maxspd`.
+    pub speed: i64,
+    pub accel: i64,
+    pub decel: i64,
+    pub minpos: i64,
+    pub maxpos: i64,
+    pub power: i64,
+    pub invert: bool,
+    pub moving: bool,
+    /// The property the command changed (`maxspd`, `power`, ...).
+    pub changed: Option<&'static str>,
+    /// The command, on the sample taken when it starts.
+    pub command: Option<String>,
+}
+
+/// How much a line of the log matters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    /// Trace lines.
+    Debug,
+    /// What the program prints.
+    Info,
+    /// A halt or an interruption.
+    Warning,
+    /// Diagnostics.
+    Error,
+}
+
+/// A line of the log, and where in the program it comes from if known.
+#[derive(Clone, Copy, Debug)]
+pub struct LogLine<'a> {
+    pub level: Level,
+    pub text: &'a str,
+    pub file: Option<&'a str>,
+    pub line: u32,
+}
+
+/// Whether a message went out or came in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    Sent,
+    Received,
+}
+
+/// A message between robots, as the observer sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Mail<'a> {
+    pub direction: Direction,
+    pub from: &'a str,
+    /// `None`: a broadcast.
+    pub to: Option<&'a str>,
+    pub kind: &'a str,
+    pub data: &'a serde_json::Value,
+    /// The sender's robot time when it sent it.
+    pub time: i64,
+}
+
+/// Where a Q-learning training is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Training {
+    /// Episodes finished so far, and how many there are.
+    pub episode: u64,
+    pub episodes: u64,
+    /// Moves made so far (Q updates).
+    pub steps: u64,
+    /// Moves and total reward of the last finished episode.
+    pub episode_steps: u64,
+    pub reward: f64,
+}
+
+/// What watches a robot. Every method has a default that ignores the
+/// event, so an observer implements only what it shows. Methods without a
+/// time stand at the robot time last given to [`Observer::time`].
+pub trait Observer: Send + Sync {
+    /// Robot time has reached `ms` (never called with an earlier time).
+    fn time(&self, ms: i64) {
+        let _ = ms;
+    }
+    /// A servo's state at robot time `ms`.
+    fn servo(&self, ms: i64, sample: &ServoSample) {
+        let _ = (ms, sample);
+    }
+    /// The mobile robot stands at `pose` in `world` at robot time `ms`.
+    fn arena(&self, ms: i64, world: &World, pose: Pose) {
+        let _ = (ms, world, pose);
+    }
+    /// A line of output, a trace line or a diagnostic.
+    fn log(&self, line: &LogLine<'_>) {
+        let _ = line;
+    }
+    /// A message sent or received.
+    fn message(&self, mail: &Mail<'_>) {
+        let _ = mail;
+    }
+    /// Progress of a Q-learning training.
+    fn training(&self, t: &Training) {
+        let _ = t;
+    }
+}
+
+/// An observer shared by whoever reports to it.
+pub type Shared = Arc<dyn Observer>;
+
+/// The servos (indexes from 0) a command names.
+fn servos_of(cmd: &Command, count: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut add = |list: &Servos| match list {
+        Servos::All => out.extend(0..count),
+        Servos::List(items) => out.extend(
+            items
+                .iter()
+                .filter_map(|&n| usize::try_from(n).ok()?.checked_sub(1))
+                .filter(|&i| i < count),
+        ),
+    };
+    match cmd {
+        Command::Move { groups, .. } => groups.iter().for_each(|g| add(&g.servos)),
+        Command::Prop { servos, .. } | Command::Invert { servos, .. } | Command::Power { servos, .. } => {
+            add(servos)
+        }
+        Command::Restart => add(&Servos::All),
+        Command::Digout { .. } | Command::Wait { .. } => {}
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// The property a command changes, if it is a property command.
+fn changed_by(cmd: &Command) -> Option<&'static str> {
+    match cmd {
+        Command::Prop { prop, .. } => Some(prop.text()),
+        Command::Invert { .. } => Some("invert"),
+        Command::Power { .. } => Some("power"),
+        _ => None,
+    }
+}
+
+/// A servo's sample from the pod's state, at `pos` heading for `target`.
+fn sample(pod: &Pod, i: usize, pos: i64, target: i64) -> Option<ServoSample> {
+    let s = pod.servos.get(i)?;
+    Some(ServoSample {
+        servo: i + 1,
+        pos,
+        target,
+        speed: s.maxspd,
+        accel: s.accel,
+        decel: s.decel,
+        minpos: s.minpos,
+        maxpos: s.maxpos,
+        power: s.power,
+        invert: s.invert,
+        moving: pos != target,
+        changed: None,
+        command: None,
+    })
+}
+
+/// A robot whose commands, motions and pose an [`Observer`] sees.
+pub struct ObservedRobot {
+    inner: Box<dyn Robot>,
+    obs: Shared,
+    pose: Option<Pose>,
+}
+
+impl ObservedRobot {
+    /// Wraps `inner`; the arena (if any) is reported at once.
+    pub fn new(inner: Box<dyn Robot>, obs: Shared) -> ObservedRobot {
+        let mut r = ObservedRobot {
+            inner,
+            obs,
+            pose: None,
+        };
+        r.obs.time(r.inner.now_ms());
+        r.report_pose();
+        r
+    }
+
+    fn report_pose(&mut self) {
+        let (Some(world), Some(pose)) = (self.inner.world(), self.inner.pose()) else {
+            return;
+        };
+        if self.pose != Some(pose) {
+            self.pose = Some(pose);
+            self.obs.arena(self.inner.now_ms(), world, pose);
+        }
+    }
+
+    /// Runs one command on the inner robot and reports it.
+    fn around<T>(&mut self, cmd: Option<&Command>, f: impl FnOnce(&mut dyn Robot) -> T) -> T {
+        let t0 = self.inner.now_ms();
+        let out = f(self.inner.as_mut());
+        if let Some(cmd) = cmd {
+            self.report(cmd, t0);
+        } else {
+            self.obs.time(self.inner.now_ms());
+        }
+        out
+    }
+
+    /// The samples of a command that started at `t0`: its servos when it
+    /// started, along its motion, and where they are now.
+    fn report(&mut self, cmd: &Command, t0: i64) {
+        let now = self.inner.now_ms();
+        let Some(pod) = self.inner.pod() else {
+            self.obs.time(now);
+            return;
+        };
+        let servos = servos_of(cmd, pod.servos.len());
+        // The motion this command started (a robot in a virtual-time
+        // scenario returns before its clock has moved: the motion's own
+        // length says when it ends).
+        let motion: Option<&Motion> = self
+            .inner
+            .motion()
+            .filter(|&(_, start)| start == t0)
+            .map(|(m, _)| m);
+        let end = motion.map_or(now, |m| now.max(t0.saturating_add(m.duration_ms())));
+        let changed = changed_by(cmd);
+        let text = cmd.to_string();
+        for &i in &servos {
+            let (from, to) = motion
+                .and_then(|m| m.path(i))
+                .unwrap_or_else(|| pod.servos.get(i).map_or((0, 0), |s| (s.pos, s.pos)));
+            if let Some(mut s) = sample(pod, i, from, to) {
+                s.changed = changed;
+                s.command = Some(text.clone());
+                self.obs.servo(t0, &s);
+            }
+        }
+        if let Some(m) = motion {
+            let mut t = (t0 / SAMPLE_MS + 1).saturating_mul(SAMPLE_MS);
+            while t < end {
+                for (i, pos) in m.positions_at(t - t0) {
+                    let to = m.path(i).map_or(pos, |(_, to)| to);
+                    if let Some(s) = sample(pod, i, pos, to) {
+                        self.obs.servo(t, &s);
+                    }
+                }
+                t = t.saturating_add(SAMPLE_MS);
+            }
+            if end > t0 {
+                for &i in &servos {
+                    let pos = pod.servos.get(i).map_or(0, |s| s.pos);
+                    if let Some(s) = sample(pod, i, pos, pos) {
+                        self.obs.servo(end, &s);
+                    }
+                }
+            }
+        }
+        self.obs.time(end);
+    }
+}
+
+impl Robot for ObservedRobot {
+    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+        self.around(Some(cmd), |r| r.exec(cmd))
+    }
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+        self.around(Some(cmd), |r| r.exec_at(cmd, origin))
+    }
+    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
+        self.around(parsed.ok(), |r| r.exec_native(text, parsed))
+    }
+    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+        self.inner.pos(servo)
+    }
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+        self.inner.prop(servo, name)
+    }
+    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+        self.inner.sensor(n)
+    }
+    fn now_ms(&self) -> i64 {
+        let t = self.inner.now_ms();
+        self.obs.time(t);
+        t
+    }
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+        let t0 = self.inner.now_ms();
+        let r = self.inner.sleep_ms(ms);
+        // A robot of a virtual-time scenario sleeps after it returns.
+        let now = self.inner.now_ms();
+        self.obs.time(if r.is_ok() {
+            now.max(t0.saturating_add(ms))
+        } else {
+            now
+        });
+        r
+    }
+    fn stop(&mut self) {
+        self.inner.stop();
+        self.obs.time(self.inner.now_ms());
+    }
+    fn label(&self) -> String {
+        self.inner.label()
+    }
+    fn read_clock(&mut self) -> Result<i64, String> {
+        self.inner.read_clock()
+    }
+    fn messaging_allowed(&self) -> Result<(), String> {
+        self.inner.messaging_allowed()
+    }
+    fn waited(&mut self, ms: i64) {
+        self.around(None, |r| r.waited(ms))
+    }
+    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
+        self.inner.macro_start(call)
+    }
+    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
+        let r = self.inner.macro_step(name);
+        self.report_pose();
+        r
+    }
+    fn macro_end(&mut self, name: &str) {
+        self.inner.macro_end(name)
+    }
+    fn reset(&mut self) -> Result<(), RobotError> {
+        let r = self.around(Some(&Command::Restart), |r| r.reset());
+        self.report_pose();
+        r
+    }
+    fn pod(&self) -> Option<&Pod> {
+        self.inner.pod()
+    }
+    fn world(&self) -> Option<&World> {
+        self.inner.world()
+    }
+    fn pose(&self) -> Option<Pose> {
+        self.inner.pose()
+    }
+    fn motion(&self) -> Option<(&Motion, i64)> {
+        self.inner.motion()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Mutex;
+
+    use super::*;
+    use crate::robot::clock::VirtualClock;
+    use crate::robot::command::{Group, PropCmd, Setting, Target};
+    use crate::robot::pod::PodConfig;
+    use crate::robot::sim::SimRobot;
+
+    #[derive(Default)]
+    struct Probe {
+        samples: Mutex<Vec<(i64, ServoSample)>>,
+        time: Mutex<i64>,
+    }
+
+    impl Observer for Probe {
+        fn time(&self, ms: i64) {
+            *self.time.lock().unwrap() = ms;
+        }
+        fn servo(&self, ms: i64, s: &ServoSample) {
+            self.samples.lock().unwrap().push((ms, s.clone()));
+        }
+    }
+
+    fn robot() -> (ObservedRobot, Arc<Probe>) {
+        let probe = Arc::new(Probe::default());
+        let sim = SimRobot::new(PodConfig::classic(), Box::new(VirtualClock::new()));
+        (ObservedRobot::new(Box::new(sim), probe.clone()), probe)
+    }
+
+    fn mv(servo: i64, to: i64) -> Command {
+        Command::Move {
+            jump: false,
+            groups: vec![Group {
+                servos: Servos::List(vec![servo]),
+                target: Target::To(to),
+            }],
+        }
+    }
+
+    #[test]
+    fn a_move_is_sampled_at_twenty_hertz_of_robot_time() {
+        let (mut r, probe) = robot();
+        // 700 ms: 100 ms accelerating, 500 at 2000 units/s, 100 braking.
+        r.exec(&mv(1, 1000)).unwrap();
+        let samples = probe.samples.lock().unwrap();
+        let times: Vec<i64> = samples.iter().map(|(t, _)| *t).collect();
+        assert_eq!(times, (0..=14).map(|k| k * 50).collect::<Vec<_>>());
+        let (_, first) = &samples[0];
+        assert_eq!((first.pos, first.target, first.moving), (0, 1000, true));
+        assert_eq!(first.command.as_deref(), Some("move 1 to 1000"));
+        // Halfway in time is halfway in distance.
+        assert_eq!(samples[7].1.pos, 500);
+        let (_, last) = samples.last().unwrap();
+        assert_eq!((last.pos, last.target, last.moving), (1000, 1000, false));
+        assert_eq!(*probe.time.lock().unwrap(), 700);
+    }
+
+    #[test]
+    fn a_property_command_reports_what_it_changed() {
+        let (mut r, probe) = robot();
+        let cmd = Command::Prop {
+            prop: PropCmd::Maxspd,
+            servos: Servos::List(vec![2, 3]),
+            value: Setting::Value(40),
+        };
+        r.exec(&cmd).unwrap();
+        let samples = probe.samples.lock().unwrap();
+        assert_eq!(samples.len(), 2);
+        assert!(samples
+            .iter()
+            .all(|(t, s)| *t == 0 && s.speed == 40 && s.changed == Some("maxspd")));
+        assert_eq!(samples[1].1.servo, 3);
+    }
+
+    #[test]
+    fn a_command_that_does_not_move_has_one_sample_per_servo() {
+        let (mut r, probe) = robot();
+        r.exec(&mv(4, 0)).unwrap();
+        r.exec(&Command::Wait { tenths: 3 }).unwrap();
+        let samples = probe.samples.lock().unwrap();
+        assert_eq!(samples.len(), 1);
+        assert_eq!(
+            (samples[0].0, samples[0].1.servo, samples[0].1.moving),
+            (0, 4, false)
+        );
+        assert_eq!(*probe.time.lock().unwrap(), 300);
+    }
+}
