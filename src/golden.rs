@@ -251,6 +251,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
                     timeline: None,
                     interrupt: Some(flag),
                     hub: None,
+                    ..Default::default()
                 };
                 let mut out = Vec::new();
                 let mut err = Vec::new();

@@ -14,7 +14,8 @@
 //! 2. [`diag`] (diagnostics), [`robot`] (the robot model: commands, pods,
 //!    the simulator, clocks);
 //! 3. [`lexer`], [`ast`], [`sink`] (output streams), [`rascal`] (the Robix
-//!    host rules), [`net`] (the hub, links, the wire), [`limits`];
+//!    host rules), [`net`] (the hub, links, the wire), [`limits`],
+//!    `viewer` (recordings and the live view, with the `viewer` feature);
 //! 4. [`parser`], [`nexus`] (the Nexus protocol, client and server),
 //!    [`host`] (what a running program touches: robot, output, random
 //!    streams, module state);
@@ -64,4 +65,6 @@ pub mod sink;
 pub mod source;
 pub mod stdlib;
 pub mod value;
+#[cfg(feature = "viewer")]
+pub mod viewer;
 pub mod vm;

@@ -8,7 +8,9 @@ use std::io::Write as _;
 use crate::diag::Diagnostic;
 use crate::driver::exit;
 use crate::driver::report::report;
+use crate::driver::view;
 use crate::interp::Interp;
+use crate::robot::observe::Level;
 use crate::robot::pod::PodConfig;
 use crate::sink::Sinks;
 
@@ -30,6 +32,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         Ok(l) => l,
         Err(r) => {
             report(&r.sources, &r.diags, &mut sinks);
+            view::observe_diagnostics(view::observer(opts).as_ref(), &r.sources, &r.diags);
             return EXIT_ERROR;
         }
     };
@@ -40,16 +43,22 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let robot = match crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone()) {
         Ok(r) => r,
         Err(msg) => {
-            report(&sources, &[Diagnostic::bare(msg)], &mut sinks);
+            let diags = [Diagnostic::bare(msg)];
+            report(&sources, &diags, &mut sinks);
+            view::observe_diagnostics(view::observer(opts).as_ref(), &sources, &diags);
             return EXIT_ERROR;
         }
     };
     // A real-time run on a terminal shows what the robot is doing.
     let robot = crate::driver::target::with_status_line(robot, opts);
+    // `--record`, `--live`: the robot, the output and the trace observed.
+    let robot = view::observed_robot(robot, opts);
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+    let out = view::observed_lines(out, opts, Level::Info);
     let mut interp: Interp = opts.interp(robot, out, interrupt);
     if opts.trace {
-        interp.host.trace = Some(std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
+        let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
+        interp.host.trace = Some(view::observed_lines(trace, opts, Level::Debug));
     }
     if opts.join_hub {
         crate::stdlib::msg::join_at_start(&mut interp.host);
@@ -67,11 +76,17 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         Err(e) => {
             interp.host.robot.stop();
             let stop = exit::stopped(&e.kind);
+            let obs = view::observer(opts);
             match &stop.line {
                 Some(line) => {
                     let _ = writeln!(sinks.err, "{line}");
+                    view::observe_stop(obs.as_ref(), line);
                 }
-                None => report(&sources, &[e.to_diagnostic()], &mut sinks),
+                None => {
+                    let diags = [e.to_diagnostic()];
+                    report(&sources, &diags, &mut sinks);
+                    view::observe_diagnostics(obs.as_ref(), &sources, &diags);
+                }
             }
             stop.code
         }

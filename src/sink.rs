@@ -98,3 +98,103 @@ impl Captured {
         }
     }
 }
+
+/// A writer that passes everything to `inner` and shows each whole line
+/// to an observer at `level` (a recording's `/rsx/log`): `print` output at
+/// info, trace lines at debug.
+pub struct ObservedLines {
+    inner: Box<dyn Write>,
+    obs: crate::robot::observe::Shared,
+    level: crate::robot::observe::Level,
+    buf: Vec<u8>,
+}
+
+impl ObservedLines {
+    pub fn new(
+        inner: Box<dyn Write>,
+        obs: crate::robot::observe::Shared,
+        level: crate::robot::observe::Level,
+    ) -> ObservedLines {
+        ObservedLines {
+            inner,
+            obs,
+            level,
+            buf: Vec::new(),
+        }
+    }
+
+    fn line(&self, bytes: &[u8]) {
+        let text = String::from_utf8_lossy(bytes);
+        self.obs.log(&crate::robot::observe::LogLine {
+            level: self.level,
+            text: &text,
+            file: None,
+            line: 0,
+        });
+    }
+}
+
+impl Write for ObservedLines {
+    fn write(&mut self, data: &[u8]) -> io::Result<usize> {
+        let n = self.inner.write(data)?;
+        let written = data.get(..n).unwrap_or(data);
+        let mut rest = written;
+        while let Some(i) = rest.iter().position(|&b| b == b'\n') {
+            let (head, tail) = rest.split_at(i);
+            if self.buf.is_empty() {
+                self.line(head);
+            } else {
+                self.buf.extend_from_slice(head);
+                let line = std::mem::take(&mut self.buf);
+                self.line(&line);
+            }
+            rest = tail.get(1..).unwrap_or_default();
+        }
+        // A line longer than the capture limit is shown in pieces.
+        if self.buf.len() + rest.len() > CAPTURE_LIMIT {
+            let line = std::mem::take(&mut self.buf);
+            self.line(&line);
+        }
+        self.buf.extend_from_slice(rest);
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        if !self.buf.is_empty() {
+            let line = std::mem::take(&mut self.buf);
+            self.line(&line);
+        }
+        self.inner.flush()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::{Arc, Mutex};
+
+    use super::*;
+    use crate::robot::observe::{Level, LogLine, Observer};
+
+    #[derive(Default)]
+    struct Lines(Mutex<Vec<String>>);
+
+    impl Observer for Lines {
+        fn log(&self, line: &LogLine<'_>) {
+            assert_eq!(line.level, Level::Info);
+            self.0.lock().unwrap().push(line.text.to_string());
+        }
+    }
+
+    #[test]
+    fn observed_lines_pass_the_text_on_and_show_whole_lines() {
+        let out = SharedBuf::new();
+        let seen = Arc::new(Lines::default());
+        let mut w = ObservedLines::new(Box::new(out.clone()), seen.clone(), Level::Info);
+        w.write_all(b"one\ntw").unwrap();
+        w.write_all(b"o\n\nthree").unwrap();
+        assert_eq!(*seen.0.lock().unwrap(), ["one", "two", ""]);
+        w.flush().unwrap();
+        assert_eq!(*seen.0.lock().unwrap(), ["one", "two", "", "three"]);
+        assert_eq!(out.contents(), "one\ntwo\n\nthree");
+    }
+}

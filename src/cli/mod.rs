@@ -6,11 +6,12 @@ use std::path::PathBuf;
 
 use clap::Parser;
 
-use crate::driver::args::{Cli, Command};
+use crate::driver::args::{Cli, Command, ViewFlags};
 use crate::driver::exit::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
 use crate::driver::options::RunOptions;
 use crate::driver::program::Program;
 use crate::driver::target::TargetSpec;
+use crate::driver::view::View;
 use crate::run;
 use crate::sink::Sinks;
 
@@ -36,7 +37,9 @@ pub fn dispatch(cli: Cli) -> i32 {
             opts.args = args;
             opts.interrupt = Some(ctrl_c_flag());
             opts.status_line = std::io::IsTerminal::is_terminal(&std::io::stderr());
-            with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+            viewed(&common.view, &mut opts, |opts| {
+                with_output(output, |sinks| run::run_program(&p, opts, sinks))
+            })
         }
         Command::Compile {
             file,
@@ -68,7 +71,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             let mut opts = common.options();
             opts.args = args;
             match check_files(&opts) {
-                Ok(()) => crate::repl::run(&opts),
+                Ok(()) => viewed(&common.view, &mut opts, |opts| crate::repl::run(opts)),
                 Err(msg) => usage_error(&msg),
             }
         }
@@ -96,6 +99,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             seed,
             timeline,
             hub,
+            view,
         } => crate::scenario::run_cli(
             &file,
             &crate::scenario::ScenarioOptions {
@@ -105,6 +109,8 @@ pub fn dispatch(cli: Cli) -> i32 {
                 timeline,
                 interrupt: Some(ctrl_c_flag()),
                 hub,
+                view: view.args(),
+                watch: None,
             },
         ),
         Command::Nexus {
@@ -187,6 +193,23 @@ fn check_files(opts: &RunOptions) -> Result<(), String> {
         crate::robot::world::load_world(w)?;
     }
     Ok(())
+}
+
+/// Runs `f` with the run watched as `flags` ask (`--record`, `--live`):
+/// the recording and live server are opened first (a usage error if they
+/// cannot be), and closed, the recording complete, however `f` ends.
+fn viewed(flags: &ViewFlags, opts: &mut RunOptions, f: impl FnOnce(&RunOptions) -> i32) -> i32 {
+    let view = match View::open(&flags.args()) {
+        Ok(v) => v,
+        Err(msg) => return usage_error(&msg),
+    };
+    opts.observer = view.as_ref().map(|v| v.robot(None));
+    let code = f(opts);
+    opts.observer = None;
+    match view {
+        Some(v) => v.finish(code),
+        None => code,
+    }
 }
 
 fn usage_error(msg: &str) -> i32 {

@@ -70,6 +70,28 @@ pub struct CommonArgs {
     /// Most heap the program may use, e.g. 512M or 4G (default 2G)
     #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
     pub max_memory: Option<usize>,
+    #[command(flatten)]
+    pub view: ViewFlags,
+}
+
+/// `--record` and `--live` (docs/viewer.md).
+#[derive(Args, Debug, Clone, Default)]
+pub struct ViewFlags {
+    /// Record the run for Foxglove: servo positions, log, arena, messages (an MCAP file)
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+    /// Serve a live view for Foxglove on HOST:PORT (WebSocket, plain text: loopback unless you name another address)
+    #[arg(long, value_name = "HOST:PORT")]
+    pub live: Option<String>,
+}
+
+impl ViewFlags {
+    pub fn args(&self) -> super::view::ViewArgs {
+        super::view::ViewArgs {
+            record: self.record.clone(),
+            live: self.live.clone(),
+        }
+    }
 }
 
 impl CommonArgs {
@@ -96,6 +118,7 @@ impl CommonArgs {
             join_hub: false,
             workdir: None,
             status_line: false,
+            observer: None,
         }
     }
 }
@@ -217,6 +240,8 @@ pub enum Command {
         /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
         #[arg(long, value_name = "URL")]
         hub: Option<String>,
+        #[command(flatten)]
+        view: ViewFlags,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
     Nexus {

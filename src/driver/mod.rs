@@ -15,7 +15,8 @@
 //!   `# rsx:` header parsed with it;
 //! - [`stack`]: the thread a command runs on;
 //! - [`serve`]: `rsx hub` and `rsx nexus`;
-//! - [`report`]: writing diagnostics to a run's sinks.
+//! - [`report`]: writing diagnostics to a run's sinks;
+//! - [`view`]: `--record` and `--live`, and observing a run for them.
 //!
 //! The driver sits above the interpreter and every robot target and
 //! below the commands (`run`, `compile`, `repl`, `scenario`, `golden`,
@@ -32,3 +33,4 @@ pub mod report;
 pub mod serve;
 pub mod stack;
 pub mod target;
+pub mod view;

@@ -51,6 +51,8 @@ pub struct RunOptions {
     /// The directory the program's relative file names point into
     /// (`None`: the current directory; `rsx test` gives each case its own).
     pub workdir: Option<PathBuf>,
+    /// What watches the run (`--record`, `--live`; see `driver::view`).
+    pub observer: Option<crate::robot::observe::Watch>,
 }
 
 impl RunOptions {
@@ -86,6 +88,7 @@ impl RunOptions {
             report_every: self.report_every,
         };
         host.budget = self.budget();
+        host.observer = self.observer.as_ref().map(|w| w.0.clone());
         let mut interp = Interp::new(host);
         if let Some(depth) = self.max_depth {
             interp.vm.set_max_depth(depth);

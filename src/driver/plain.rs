@@ -34,11 +34,14 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         }
     };
     // A real-time run on a terminal shows what the robot is doing.
-    let mut robot = super::target::with_status_line(robot, opts);
+    let robot = super::target::with_status_line(robot, opts);
+    // `--record`, `--live`: the robot and the trace observed.
+    let mut robot = super::view::observed_robot(robot, opts);
     let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1);
-    let mut trace = opts
-        .trace
-        .then(|| std::mem::replace(&mut sinks.trace, Box::new(std::io::sink())));
+    let mut trace = opts.trace.then(|| {
+        let t = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
+        super::view::observed_lines(t, opts, crate::robot::observe::Level::Debug)
+    });
     let ended = Runner {
         robot: robot.as_mut(),
         trace: trace.as_mut().map(|t| t.as_mut() as &mut dyn Write),
@@ -55,12 +58,15 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
             let stop = exit::stopped(&StopKind::Interrupted);
             if let Some(line) = &stop.line {
                 let _ = writeln!(sinks.err, "{line}");
+                super::view::observe_stop(super::view::observer(opts).as_ref(), line);
             }
             stop.code
         }
         Ended::Failed(d) => {
             robot.stop();
-            report(&sources, &[*d], &mut sinks);
+            let diags = [*d];
+            report(&sources, &diags, &mut sinks);
+            super::view::observe_diagnostics(super::view::observer(opts).as_ref(), &sources, &diags);
             EXIT_ERROR
         }
     }

@@ -68,6 +68,9 @@ pub struct Host {
     /// The steps and time the program may still use, and the heap check
     /// (see `vm::step`).
     pub budget: crate::limits::Budget,
+    /// What watches the run (`--record`, `--live`): the standard modules
+    /// report their messages and training to it.
+    pub observer: Option<crate::robot::observe::Shared>,
 }
 
 impl Host {
@@ -87,6 +90,7 @@ impl Host {
             pause: Pause::default(),
             files: files::Files::default(),
             budget: crate::limits::Budget::default(),
+            observer: None,
         }
     }
 

@@ -4,8 +4,9 @@
 //! keeps). The `msg` standard module and the `winsock`, `start` and
 //! `synchronize(robot, ms)` builtins are built on it.
 //!
-//! Uses nothing else of rsx: the messages carry JSON, and the `msg`
-//! module converts values to and from it (`stdlib::json`).
+//! Uses nothing else of rsx but the robot's observer (for [`observed`]):
+//! the messages carry JSON, and the `msg` module converts values to and
+//! from it (`stdlib::json`).
 
 pub mod client;
 pub mod hub;
@@ -15,6 +16,7 @@ pub mod messenger;
 pub mod mqtt;
 pub mod mqtt_payload;
 pub mod msg_frame;
+pub mod observed;
 pub mod tasks;
 pub mod url;
 pub mod watch;

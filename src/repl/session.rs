@@ -18,6 +18,7 @@ use crate::diag::{self, Diagnostic};
 use crate::driver::exit::{self, EXIT_INTERRUPTED};
 use crate::driver::options::RunOptions;
 use crate::driver::program::Program;
+use crate::driver::view;
 use crate::host::Host;
 use crate::interp::Interp;
 use crate::parser;
@@ -25,6 +26,7 @@ use crate::repl::input::{entry_source, is_meta};
 use crate::repl::meta::{self, Meta};
 use crate::repl::output;
 use crate::resolve::Resolver;
+use crate::robot::observe::Level;
 use crate::sink::Sinks;
 use crate::source::{FileId, SourceMap};
 
@@ -73,11 +75,15 @@ impl Session {
         opts.arena = true;
         let opts = &opts;
         let robot = crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone())?;
+        // `--record`, `--live`: the robot, the output and the trace observed.
+        let robot = view::observed_robot(robot, opts);
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
+        let out = view::observed_lines(out, opts, Level::Info);
         // Every run option as for `rsx run`: hub, robot name, token,
         // reports, limits, arguments.
         let mut interp = opts.interp(robot, out, interrupt.clone());
         let trace = std::mem::replace(&mut sinks.trace, Box::new(std::io::sink()));
+        let trace = view::observed_lines(trace, opts, Level::Debug);
         let trace_parked = if opts.trace {
             interp.host.trace = Some(trace);
             None
@@ -167,6 +173,7 @@ impl Session {
                     }
                     Some(line) => {
                         self.message(&line);
+                        view::observe_stop(self.interp.host.observer.as_ref(), &line);
                         Outcome::Failed
                     }
                     None => {
@@ -347,6 +354,7 @@ impl Session {
         host.budget = std::mem::take(&mut old_host.budget);
         host.args = std::mem::take(&mut old_host.args);
         host.files.dir = old_host.files.dir.take();
+        host.observer = old_host.observer.take();
         host.ext.insert(
             old_host
                 .ext
@@ -405,6 +413,7 @@ impl Session {
             "interrupted"
         };
         self.message(text);
+        view::observe_stop(self.interp.host.observer.as_ref(), "interrupted");
     }
 
     /// A one-line message on the diagnostics stream.
@@ -416,6 +425,7 @@ impl Session {
     fn report(&mut self, diags: &[Diagnostic]) {
         let _ = diag::render_all(&self.sources, diags, self.color, &mut self.err);
         let _ = self.err.flush();
+        view::observe_diagnostics(self.interp.host.observer.as_ref(), &self.sources, diags);
     }
 
     /// Flushes printed output and the trace (before a prompt is shown).

@@ -136,6 +136,16 @@ pub trait Observer: Send + Sync {
 /// An observer shared by whoever reports to it.
 pub type Shared = Arc<dyn Observer>;
 
+/// An observer in a run's options (which are `Debug`).
+#[derive(Clone)]
+pub struct Watch(pub Shared);
+
+impl std::fmt::Debug for Watch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Watch(..)")
+    }
+}
+
 /// The servos (indexes from 0) a command names.
 fn servos_of(cmd: &Command, count: usize) -> Vec<usize> {
     let mut out = Vec::new();

@@ -41,9 +41,11 @@ use crate::driver::exit::{self, EXIT_ERROR, EXIT_OK, EXIT_USAGE};
 use crate::driver::options::RunOptions;
 use crate::driver::program::{load_program, Loaded, Program};
 use crate::driver::target::sim;
+use crate::driver::view::{self, View, ViewArgs};
 use crate::host::{Host, Pause};
 use crate::interp::Interp;
 use crate::net::{HaltSignal, Messenger, NetConfig};
+use crate::robot::observe::Level;
 use crate::source::SourceMap;
 use crate::vm::Exec;
 use link::{LineSink, SchedClock, SimLink};
@@ -84,6 +86,11 @@ pub struct ScenarioOptions {
     pub interrupt: Option<Arc<AtomicBool>>,
     /// Real time only: the MQTT broker to use instead of an embedded hub.
     pub hub: Option<String>,
+    /// `--record`, `--live`: what [`run_cli`] opens before the robots start.
+    pub view: ViewArgs,
+    /// The open recording and live view every robot reports to (each
+    /// under its own name).
+    pub watch: Option<View>,
 }
 
 /// Most robots one scenario may hold (in virtual time every robot is a
@@ -218,6 +225,7 @@ fn prepare(s: &ScenarioFile, opts: &ScenarioOptions) -> Result<Vec<Prepared>, St
                     robot: Some(r.name.clone()),
                     report_every: r.report_every,
                     args: r.args.clone(),
+                    observer: opts.watch.as_ref().map(|v| v.robot(Some(&r.name))),
                     ..RunOptions::default()
                 },
             })
@@ -274,13 +282,21 @@ fn prepare_robot(
         Ok(s) => s,
         Err(m) => return fail(&sources, &[diag::Diagnostic::bare(m)], err),
     };
-    let out = LineSink::new(sched.clone(), id, false);
-    let mut interp = Interp::new(Host::new(Box::new(sim), Box::new(out), p.opts.seed));
+    // `--record`, `--live`: the robot, its output and its trace observed.
+    let robot = view::observed_robot(Box::new(sim), &opts);
+    let out = view::observed_lines(
+        Box::new(LineSink::new(sched.clone(), id, false)),
+        &opts,
+        Level::Info,
+    );
+    let mut interp = Interp::new(Host::new(robot, out, p.opts.seed));
     interp.host.set_halt(halt);
     interp.host.pause = pause.clone();
     interp.host.args = p.opts.args.clone();
+    interp.host.observer = view::observer(&opts);
     if p.opts.trace {
-        interp.host.trace = Some(Box::new(LineSink::new(sched.clone(), id, true)));
+        let trace = Box::new(LineSink::new(sched.clone(), id, true));
+        interp.host.trace = Some(view::observed_lines(trace, &opts, Level::Debug));
     }
     crate::stdlib::msg::st(&mut interp.host).config = NetConfig {
         hub: Some("scenario".into()),
@@ -294,12 +310,12 @@ fn prepare_robot(
         name: p.name.clone(),
         pause,
     };
-    crate::stdlib::msg::st(&mut interp.host).net = Some(Messenger::new(
-        Box::new(link),
-        "scenario".into(),
-        p.opts.report_every,
-        0,
-    ));
+    let link: Box<dyn crate::net::Link> = match view::observer(&opts) {
+        Some(obs) => Box::new(crate::net::observed::ObservedLink::new(Box::new(link), obs)),
+        None => Box::new(link),
+    };
+    crate::stdlib::msg::st(&mut interp.host).net =
+        Some(Messenger::new(link, "scenario".into(), p.opts.report_every, 0));
     let main = match interp.vm.load(&chunk) {
         Ok(main) => main,
         Err(d) => return fail(&sources, &[*d], err),
@@ -341,8 +357,14 @@ fn step_robot(robot: &mut Robot, err: &mut Vec<u8>) -> Option<(i32, Option<Strin
         Err(e) => {
             interp.host.robot.stop();
             let stop = exit::stopped(&e.kind);
+            let obs = interp.host.observer.clone();
+            if let Some(line) = &stop.line {
+                view::observe_stop(obs.as_ref(), line);
+            }
             let reason = stop.line.or_else(|| {
-                let _ = diag::render(sources, &e.to_diagnostic(), false, err);
+                let d = e.to_diagnostic();
+                let _ = diag::render(sources, &d, false, err);
+                view::observe_diagnostics(obs.as_ref(), sources, std::slice::from_ref(&d));
                 Some(e.message.clone())
             });
             (stop.code, reason)
@@ -452,12 +474,27 @@ pub fn run_cli(path: &Path, opts: &ScenarioOptions) -> i32 {
             return EXIT_USAGE;
         }
     };
-    if opts.virtual_time {
+    let watch = match View::open(&opts.view) {
+        Ok(v) => v,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_USAGE;
+        }
+    };
+    let opts = &ScenarioOptions {
+        watch: watch.clone(),
+        ..opts.clone()
+    };
+    let code = if opts.virtual_time {
         let mut out = std::io::stdout();
         let mut err = std::io::stderr();
         run_virtual(&s, opts, &mut out, &mut err)
     } else {
         let mut err = std::io::stderr();
         real::run_real(&s, opts, Box::new(std::io::stdout()), &mut err)
+    };
+    match watch {
+        Some(v) => v.finish(code),
+        None => code,
     }
 }

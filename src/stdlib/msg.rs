@@ -148,6 +148,10 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         }
     };
     st(it).last_error = None;
+    let link: Box<dyn crate::net::Link> = match it.observer.clone() {
+        Some(obs) => Box::new(crate::net::observed::ObservedLink::new(link, obs)),
+        None => link,
+    };
     let now = it.robot.now_ms();
     st(it).net = Some(Messenger::new(link, addr, st(it).config.report_every, now));
     Ok(())

@@ -13,8 +13,8 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("text and files", &["source", "fsutil"]),
     ("diagnostics, the robot model", &["diag", "robot"]),
     (
-        "tokens, syntax tree, output sinks, Robix host rules, messaging, limits",
-        &["lexer", "ast", "sink", "rascal", "net", "limits"],
+        "tokens, syntax tree, output sinks, Robix host rules, messaging, limits, the viewer",
+        &["lexer", "ast", "sink", "rascal", "net", "limits", "viewer"],
     ),
     (
         "parser, Nexus protocol, the host of a run",

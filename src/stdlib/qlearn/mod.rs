@@ -174,8 +174,20 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     rng.set_stream(stream);
     let interrupt = it.interrupt.clone();
     let mut progress = progress::Progress::new(params.episodes);
-    let out = train::train(&model, goal, &params, &mut rng, |episode| {
-        progress.update(episode);
+    // `--record`, `--live`: the progress on `/rsx/qlearn`.
+    let observer = it.observer.clone();
+    let episodes = params.episodes;
+    let out = train::train(&model, goal, &params, &mut rng, |t| {
+        progress.update(t.episode);
+        if let Some(obs) = &observer {
+            obs.training(&crate::robot::observe::Training {
+                episode: t.episode,
+                episodes,
+                steps: t.updates,
+                episode_steps: t.episode_steps,
+                reward: t.reward,
+            });
+        }
         !interrupt.load(Ordering::Relaxed)
     });
     progress.finish();

@@ -129,14 +129,26 @@ pub struct Outcome {
     pub updates: u64,
 }
 
-/// Trains a Q table. `tick(episode)` is called every [`TICK`] moves; when
-/// it returns false training stops and `None` is returned.
+/// Where training is when `tick` is called.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Tick {
+    /// Episodes finished.
+    pub episode: u64,
+    /// Moves (Q updates) so far.
+    pub updates: u64,
+    /// Moves and total reward of the last finished episode.
+    pub episode_steps: u64,
+    pub reward: f64,
+}
+
+/// Trains a Q table. `tick` is called every [`TICK`] moves; when it
+/// returns false training stops and `None` is returned.
 pub fn train(
     model: &Rewards,
     goal: usize,
     p: &Params,
     rng: &mut ChaCha8Rng,
-    tick: impl FnMut(u64) -> bool,
+    tick: impl FnMut(&Tick) -> bool,
 ) -> Option<Outcome> {
     if p.epsilon >= 1.0 && p.learning_rate == 1.0 {
         run::<true>(model, goal, p, rng, tick)
@@ -154,7 +166,7 @@ fn run<const PAPER: bool>(
     goal: usize,
     p: &Params,
     rng: &mut ChaCha8Rng,
-    mut tick: impl FnMut(u64) -> bool,
+    mut tick: impl FnMut(&Tick) -> bool,
 ) -> Option<Outcome> {
     let g = &model.graph;
     let n = g.len() as u32;
@@ -181,10 +193,12 @@ fn run<const PAPER: bool>(
     let (alpha, step_reward, lr) = (p.alpha, p.step_reward, p.learning_rate);
     let mut updates: u64 = 0;
     let mut next_tick = TICK;
+    let mut last = Tick::default();
     for episode in 0..p.episodes {
         let mut s = below(rng, n) as usize;
         let mut span = spans.get(s).copied().unwrap_or(0);
         let mut steps = 0u64;
+        let mut reward = 0.0;
         loop {
             let (lo, k) = (span as u32 as usize, (span >> 32) as u32);
             if k == 0 {
@@ -203,6 +217,7 @@ fn run<const PAPER: bool>(
             };
             let t = t as usize;
             span = nx;
+            reward += ra + step_reward;
             let target = ra + step_reward + alpha * best.get(t).copied().unwrap_or(0.0);
             let Some(cell) = q.get_mut(a) else {
                 break;
@@ -226,7 +241,9 @@ fn run<const PAPER: bool>(
             s = t;
             if updates == next_tick {
                 next_tick += TICK;
-                if !tick(episode) {
+                last.episode = episode;
+                last.updates = updates;
+                if !tick(&last) {
                     return None;
                 }
             }
@@ -234,6 +251,14 @@ fn run<const PAPER: bool>(
                 break;
             }
         }
+        last.episode_steps = steps;
+        last.reward = reward;
+    }
+    last.episode = p.episodes;
+    last.updates = updates;
+    // The last call: training is over.
+    if !tick(&last) {
+        return None;
     }
     Some(Outcome { q, updates })
 }

@@ -1,0 +1,248 @@
+//! One robot's topics ([`RobotView`]): the observer a run's robot, output
+//! and message link report to, writing what they report to the viewer's
+//! channels at robot time. Channels are made on first use, so a recording
+//! has a `/rsx/servo/N` for exactly the servos the program used and an
+//! `/rsx/arena` only when there is an arena.
+
+use std::sync::atomic::{AtomicI64, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use foxglove::messages::{log::Level as FoxLevel, Log, SceneUpdate, Timestamp};
+use foxglove::{Channel, PartialMetadata, RawChannel};
+use serde::Serialize;
+
+use super::{nanos, scene, schema, Viewer};
+use crate::robot::observe::{Direction, Level, LogLine, Mail, Observer, ServoSample, Training};
+use crate::robot::world::{Pose, World};
+
+/// Most points of the robot's path the arena scene draws (the latest).
+const PATH_POINTS: usize = 2000;
+
+#[derive(Serialize)]
+struct ServoJson<'a> {
+    servo: usize,
+    pos: i64,
+    target: i64,
+    speed: i64,
+    accel: i64,
+    decel: i64,
+    minpos: i64,
+    maxpos: i64,
+    power: i64,
+    invert: bool,
+    moving: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    changed: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    command: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+struct MessageJson<'a> {
+    direction: &'static str,
+    from: &'a str,
+    to: Option<&'a str>,
+    kind: &'a str,
+    data: &'a serde_json::Value,
+    time: i64,
+}
+
+#[derive(Serialize)]
+struct TrainingJson {
+    episode: u64,
+    episodes: u64,
+    steps: u64,
+    episode_steps: u64,
+    reward: f64,
+}
+
+/// The observer of one robot.
+pub struct RobotView {
+    viewer: Arc<Viewer>,
+    /// `/rsx` or `/rsx/NAME`.
+    prefix: String,
+    /// The name in log lines.
+    name: String,
+    /// A robot of a scenario (`/rsx/NAME/...`).
+    scenario: bool,
+    /// Robot time, ms, as far as it has been reported.
+    now: AtomicI64,
+    servos: Mutex<Vec<Option<Arc<RawChannel>>>>,
+    log: Channel<Log>,
+    arena: OnceLock<Channel<SceneUpdate>>,
+    path: Mutex<Vec<(f64, f64)>>,
+    qlearn: OnceLock<Option<Arc<RawChannel>>>,
+}
+
+impl RobotView {
+    pub(super) fn new(viewer: Arc<Viewer>, name: Option<&str>) -> RobotView {
+        let prefix = match name {
+            Some(n) => format!("/rsx/{n}"),
+            None => "/rsx".to_string(),
+        };
+        let log = viewer.ctx.channel_builder(format!("{prefix}/log")).build::<Log>();
+        RobotView {
+            viewer,
+            name: name.unwrap_or("rsx").to_string(),
+            scenario: name.is_some(),
+            prefix,
+            now: AtomicI64::new(0),
+            servos: Mutex::new(Vec::new()),
+            log,
+            arena: OnceLock::new(),
+            path: Mutex::new(Vec::new()),
+            qlearn: OnceLock::new(),
+        }
+    }
+
+    fn now(&self) -> i64 {
+        self.now.load(Ordering::Relaxed)
+    }
+
+    /// The channel of servo `n` (from 1), made on first use.
+    fn servo_channel(&self, n: usize) -> Option<Arc<RawChannel>> {
+        let mut servos = self.servos.lock().ok()?;
+        if servos.len() < n {
+            servos.resize(n, None);
+        }
+        let slot = servos.get_mut(n.checked_sub(1)?)?;
+        if slot.is_none() {
+            *slot = self
+                .viewer
+                .json_channel(&format!("{}/servo/{n}", self.prefix), &schema::SERVO);
+        }
+        slot.clone()
+    }
+}
+
+fn write_json(channel: &RawChannel, ms: i64, value: &impl Serialize) {
+    if !channel.has_sinks() {
+        return;
+    }
+    if let Ok(bytes) = serde_json::to_vec(value) {
+        channel.log_with_meta(&bytes, PartialMetadata::with_log_time(nanos(ms)));
+    }
+}
+
+/// Robot time as a message's own timestamp.
+pub(super) fn stamp(ms: i64) -> Timestamp {
+    let ms = u64::try_from(ms).unwrap_or(0);
+    Timestamp::new(
+        u32::try_from(ms / 1000).unwrap_or(u32::MAX),
+        ((ms % 1000) * 1_000_000) as u32,
+    )
+}
+
+impl Observer for RobotView {
+    fn time(&self, ms: i64) {
+        self.now.fetch_max(ms, Ordering::Relaxed);
+    }
+
+    fn servo(&self, ms: i64, s: &ServoSample) {
+        let Some(channel) = self.servo_channel(s.servo) else {
+            return;
+        };
+        let json = ServoJson {
+            servo: s.servo,
+            pos: s.pos,
+            target: s.target,
+            speed: s.speed,
+            accel: s.accel,
+            decel: s.decel,
+            minpos: s.minpos,
+            maxpos: s.maxpos,
+            power: s.power,
+            invert: s.invert,
+            moving: s.moving,
+            changed: s.changed,
+            command: s.command.as_deref(),
+        };
+        write_json(&channel, ms, &json);
+    }
+
+    fn arena(&self, ms: i64, world: &World, pose: Pose) {
+        let channel = self.arena.get_or_init(|| {
+            self.viewer
+                .ctx
+                .channel_builder(format!("{}/arena", self.prefix))
+                .build::<SceneUpdate>()
+        });
+        let Ok(mut path) = self.path.lock() else {
+            return;
+        };
+        if path.len() >= PATH_POINTS {
+            path.remove(0);
+        }
+        path.push((pose.x, pose.y));
+        if channel.has_sinks() {
+            let update = scene::arena(world, pose, &path, stamp(ms));
+            channel.log_with_time(&update, nanos(ms));
+        }
+    }
+
+    fn log(&self, line: &LogLine<'_>) {
+        if !self.log.has_sinks() {
+            return;
+        }
+        let ms = self.now();
+        let level = match line.level {
+            Level::Debug => FoxLevel::Debug,
+            Level::Info => FoxLevel::Info,
+            Level::Warning => FoxLevel::Warning,
+            Level::Error => FoxLevel::Error,
+        };
+        let log = Log {
+            timestamp: Some(stamp(ms)),
+            level: level as i32,
+            message: line.text.to_string(),
+            name: self.name.clone(),
+            file: line.file.unwrap_or_default().to_string(),
+            line: line.line,
+        };
+        self.log.log_with_time(&log, nanos(ms));
+    }
+
+    fn message(&self, m: &Mail<'_>) {
+        // In a scenario every robot is observed: a message is shown once,
+        // by its sender, on the shared `/rsx/messages`.
+        if self.scenario && m.direction == Direction::Received {
+            return;
+        }
+        let Some(channel) = self.viewer.messages() else {
+            return;
+        };
+        let json = MessageJson {
+            direction: match m.direction {
+                Direction::Sent => "sent",
+                Direction::Received => "received",
+            },
+            from: m.from,
+            to: m.to,
+            kind: m.kind,
+            data: m.data,
+            time: m.time,
+        };
+        write_json(channel, self.now(), &json);
+    }
+
+    fn training(&self, t: &Training) {
+        let channel = self
+            .qlearn
+            .get_or_init(|| {
+                self.viewer
+                    .json_channel(&format!("{}/qlearn", self.prefix), &schema::TRAINING)
+            })
+            .as_ref();
+        let Some(channel) = channel else {
+            return;
+        };
+        let json = TrainingJson {
+            episode: t.episode,
+            episodes: t.episodes,
+            steps: t.steps,
+            episode_steps: t.episode_steps,
+            reward: t.reward,
+        };
+        write_json(channel, self.now(), &json);
+    }
+}
