@@ -71,7 +71,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             let mut opts = common.options();
             opts.args = args;
             match check_files(&opts) {
-                Ok(()) => viewed(&common.view, &mut opts, |opts| crate::repl::run(opts)),
+                Ok(()) => viewed(&common.view, &mut opts, crate::repl::run),
                 Err(msg) => usage_error(&msg),
             }
         }

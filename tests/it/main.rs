@@ -36,3 +36,5 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
+#[cfg(feature = "viewer")]
+mod viewer;
