@@ -1,0 +1,101 @@
+//! Benchmark: what `--record FILE.mcap` costs a motion-heavy program in
+//! virtual time (docs/viewer.md; the target is at most 20 % more time).
+//!
+//!     cargo bench --bench viewer
+//!
+//! The program moves two servos back and forth (`VIEWER_BENCH_MOVES`
+//! times, default 20 000; each move takes about 600 ms of robot time, so
+//! the recording holds about 25 servo samples per move) and prints every
+//! hundredth move. It runs in-process, in virtual time, without and with a
+//! recording to a temporary file; each is timed `VIEWER_BENCH_RUNS` times
+//! (default 5) and its best run counts. The recording is read back and
+//! must hold every sample: a run that recorded less fails the bench.
+
+use std::time::{Duration, Instant};
+
+use rsx::driver::view::{View, ViewArgs};
+use rsx::run::{run_program, Program, RunOptions};
+use rsx::sink::Captured;
+
+fn env_or(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+fn fail(msg: String) -> ! {
+    eprintln!("viewer bench: {msg}");
+    std::process::exit(1)
+}
+
+fn program(moves: u64) -> Program {
+    let text = format!(
+        "for i = 1 to {moves} do\n  let to = (i % 2) * 1000 - 500\n  move 1 to to, 2 to -to\n  if i % 100 == 0 then\n    print(\"move\", i)\n  end\nend\n"
+    );
+    Program {
+        name: "bench.rsx".into(),
+        path: None,
+        text,
+    }
+}
+
+/// One run; its wall time, and the recording's size when it records.
+fn run(p: &Program, record: Option<&std::path::Path>) -> (Duration, Option<u64>) {
+    let mut opts = RunOptions {
+        virtual_time: true,
+        ..RunOptions::default()
+    };
+    let args = ViewArgs {
+        record: record.map(|p| p.to_path_buf()),
+        live: None,
+    };
+    let started = Instant::now();
+    let view = View::open(&args).unwrap_or_else(|e| fail(e));
+    opts.observer = view.as_ref().map(|v| v.robot(None));
+    let cap = Captured::new();
+    let code = run_program(p, &opts, cap.sinks());
+    drop(opts);
+    if let Some(v) = &view {
+        v.close().unwrap_or_else(|e| fail(e));
+    }
+    let took = started.elapsed();
+    if code != 0 {
+        fail(format!("the program failed: {}", cap.err.contents()));
+    }
+    (took, record.map(|p| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0)))
+}
+
+fn main() {
+    let moves = env_or("VIEWER_BENCH_MOVES", 20_000);
+    let runs = env_or("VIEWER_BENCH_RUNS", 5).max(1);
+    let p = program(moves);
+    let dir = tempfile::tempdir().unwrap_or_else(|e| fail(e.to_string()));
+    let file = dir.path().join("bench.mcap");
+    let mut plain = Duration::MAX;
+    let mut recorded = Duration::MAX;
+    let mut size = 0;
+    for _ in 0..runs {
+        plain = plain.min(run(&p, None).0);
+        let (t, s) = run(&p, Some(&file));
+        recorded = recorded.min(t);
+        size = s.unwrap_or(0);
+    }
+    let bytes = std::fs::read(&file).unwrap_or_else(|e| fail(e.to_string()));
+    let summary = mcap::Summary::read(&bytes)
+        .ok()
+        .flatten()
+        .unwrap_or_else(|| fail("the recording has no summary".into()));
+    let messages = summary.stats.map(|s| s.message_count).unwrap_or(0);
+    // Each move: a start and an end sample per servo, and the samples
+    // every 50 ms in between (about 11 per servo for 1000 units).
+    if messages < moves * 2 * 12 {
+        fail(format!("only {messages} messages recorded for {moves} moves"));
+    }
+    let overhead = recorded.as_secs_f64() / plain.as_secs_f64() - 1.0;
+    println!("viewer bench: {moves} moves in virtual time, best of {runs}");
+    println!("  without --record: {:>8.1} ms", plain.as_secs_f64() * 1000.0);
+    println!(
+        "  with --record:    {:>8.1} ms  ({messages} messages, {:.1} MB)",
+        recorded.as_secs_f64() * 1000.0,
+        size as f64 / 1e6
+    );
+    println!("  cost of recording: {:+.1} %", overhead * 100.0);
+}
