@@ -18,7 +18,10 @@ use rsx::run::{run_program, Program, RunOptions};
 use rsx::sink::Captured;
 
 fn env_or(name: &str, default: u64) -> u64 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 fn fail(msg: String) -> ! {
@@ -60,7 +63,10 @@ fn run(p: &Program, record: Option<&std::path::Path>) -> (Duration, Option<u64>)
     if code != 0 {
         fail(format!("the program failed: {}", cap.err.contents()));
     }
-    (took, record.map(|p| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0)))
+    (
+        took,
+        record.map(|p| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0)),
+    )
 }
 
 fn main() {

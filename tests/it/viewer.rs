@@ -648,3 +648,58 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
         "intermediate positions"
     );
 }
+
+#[test]
+fn the_layout_shows_topics_rsx_writes() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("editors/foxglove/rsx.json");
+    let layout: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let configs = layout["configById"].as_object().unwrap();
+    // Every panel of the arrangement is configured, and the four kinds
+    // the docs promise are there.
+    fn panels(node: &serde_json::Value, out: &mut Vec<String>) {
+        match node {
+            serde_json::Value::String(id) => out.push(id.clone()),
+            serde_json::Value::Object(m) => {
+                for key in ["first", "second"] {
+                    if let Some(n) = m.get(key) {
+                        panels(n, out);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut ids = Vec::new();
+    panels(&layout["layout"], &mut ids);
+    ids.sort();
+    let mut configured: Vec<String> = configs.keys().cloned().collect();
+    configured.sort();
+    assert_eq!(ids, configured);
+    let kinds: Vec<&str> = ids.iter().map(|id| id.split('!').next().unwrap()).collect();
+    assert_eq!(kinds, ["3D", "Plot", "RawMessages", "RosOut"]);
+    // Their topics are rsx's.
+    let rsx_topic = |t: &str| {
+        ["/rsx/log", "/rsx/arena", "/rsx/messages", "/rsx/qlearn"].contains(&t)
+            || t.strip_prefix("/rsx/servo/")
+                .is_some_and(|n| n.parse::<u32>().is_ok())
+    };
+    let mut topics: Vec<String> = Vec::new();
+    for (id, c) in configs {
+        match id.split('!').next().unwrap() {
+            "Plot" => {
+                for p in c["paths"].as_array().unwrap() {
+                    let v = p["value"].as_str().unwrap();
+                    let (topic, field) = v.split_once('.').unwrap();
+                    assert_eq!(field, "pos");
+                    topics.push(topic.to_string());
+                }
+            }
+            "3D" => topics.extend(c["topics"].as_object().unwrap().keys().cloned()),
+            "RosOut" => topics.push(c["topicToRender"].as_str().unwrap().to_string()),
+            "RawMessages" => topics.push(c["topicPath"].as_str().unwrap().to_string()),
+            other => panic!("unexpected panel {other}"),
+        }
+    }
+    assert!(topics.iter().all(|t| rsx_topic(t)), "{topics:?}");
+    assert!(topics.contains(&"/rsx/servo/1".to_string()) && topics.contains(&"/rsx/arena".to_string()));
+}
