@@ -21,13 +21,15 @@
 //!    streams, module state);
 //! 5. [`value`] (values, run-time errors, the natives' context);
 //! 6. [`ir`], [`stdlib`];
-//! 7. [`resolve`];
+//! 7. [`resolve`], [`complete`] (the completer of the REPL and the
+//!    language server);
 //! 8. [`vm`];
 //! 9. [`interp`] (a VM and its host);
 //! 10. [`driver`]: what every command shares — exit codes and the one
 //!     stop→exit mapping, run options, the target factory, the front end
 //!     and its module loader, the command line's grammar;
-//! 11. the commands: [`run`], [`compile`], [`repl`]; then [`scenario`]
+//! 11. the commands: [`run`], [`compile`], [`repl`], [`lsp`] (the
+//!     language server); then [`scenario`]
 //!     (its real-time robots are runs), [`golden`] (`rsx test`), and
 //!     [`cli`] on top.
 //!
@@ -43,6 +45,7 @@
 pub mod ast;
 pub mod cli;
 pub mod compile;
+pub mod complete;
 pub mod diag;
 pub mod driver;
 pub mod fsutil;
@@ -52,6 +55,7 @@ pub mod interp;
 pub mod ir;
 pub mod lexer;
 pub mod limits;
+pub mod lsp;
 pub mod net;
 pub mod nexus;
 pub mod parser;

@@ -1,12 +1,14 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
 mod cli;
+mod closed_pipe;
 mod deep_values;
 mod docs_examples;
 mod golden;
 mod grammar;
 mod hostile;
 mod layering;
+mod lsp;
 mod mqtt;
 #[allow(dead_code)]
 mod mqtt_support;
@@ -23,6 +25,7 @@ mod nexus_server;
 mod nexus_support;
 mod nexus_wire;
 mod no_panic;
+mod ops_differential;
 mod qlearn_interrupt;
 mod rascal_mode;
 mod rascal_observed;
