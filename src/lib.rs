@@ -14,20 +14,23 @@
 //! 2. [`diag`] (diagnostics), [`robot`] (the robot model: commands, pods,
 //!    the simulator, clocks);
 //! 3. [`lexer`], [`ast`], [`sink`] (output streams), [`rascal`] (the Robix
-//!    host rules), [`net`] (the hub, links, the wire), [`limits`];
+//!    host rules), [`net`] (the hub, links, the wire), [`limits`],
+//!    `viewer` (recordings and the live view, with the `viewer` feature);
 //! 4. [`parser`], [`nexus`] (the Nexus protocol, client and server),
 //!    [`host`] (what a running program touches: robot, output, random
 //!    streams, module state);
 //! 5. [`value`] (values, run-time errors, the natives' context), [`fmt`]
 //!    (the formatter);
 //! 6. [`ir`], [`stdlib`];
-//! 7. [`resolve`];
+//! 7. [`resolve`], [`complete`] (the completer of the REPL and the
+//!    language server);
 //! 8. [`vm`];
 //! 9. [`interp`] (a VM and its host);
 //! 10. [`driver`]: what every command shares — exit codes and the one
 //!     stop→exit mapping, run options, the target factory, the front end
 //!     and its module loader, the command line's grammar;
-//! 11. the commands: [`run`], [`compile`], [`repl`]; then [`scenario`]
+//! 11. the commands: [`run`], [`compile`], [`repl`], [`lsp`] (the
+//!     language server); then [`scenario`]
 //!     (its real-time robots are runs), [`golden`] (`rsx test`), and
 //!     [`cli`] on top.
 //!
@@ -43,6 +46,7 @@
 pub mod ast;
 pub mod cli;
 pub mod compile;
+pub mod complete;
 pub mod diag;
 pub mod driver;
 pub mod fmt;
@@ -53,6 +57,7 @@ pub mod interp;
 pub mod ir;
 pub mod lexer;
 pub mod limits;
+pub mod lsp;
 pub mod net;
 pub mod nexus;
 pub mod parser;
@@ -66,4 +71,6 @@ pub mod sink;
 pub mod source;
 pub mod stdlib;
 pub mod value;
+#[cfg(feature = "viewer")]
+pub mod viewer;
 pub mod vm;

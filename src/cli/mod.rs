@@ -8,11 +8,12 @@ use std::path::PathBuf;
 
 use clap::Parser;
 
-use crate::driver::args::{Cli, Command};
+use crate::driver::args::{Cli, Command, ViewFlags};
 use crate::driver::exit::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
 use crate::driver::options::RunOptions;
 use crate::driver::program::Program;
 use crate::driver::target::TargetSpec;
+use crate::driver::view::View;
 use crate::run;
 use crate::sink::Sinks;
 
@@ -38,7 +39,9 @@ pub fn dispatch(cli: Cli) -> i32 {
             opts.args = args;
             opts.interrupt = Some(ctrl_c_flag());
             opts.status_line = std::io::IsTerminal::is_terminal(&std::io::stderr());
-            with_output(output, |sinks| run::run_program(&p, &opts, sinks))
+            viewed(&common.view, &mut opts, |opts| {
+                with_output(output, |sinks| run::run_program(&p, opts, sinks))
+            })
         }
         Command::Compile {
             file,
@@ -66,31 +69,45 @@ pub fn dispatch(cli: Cli) -> i32 {
             }
             run::check_programs(&programs, Sinks::stdio())
         }
+        Command::Lsp => crate::lsp::run(),
         Command::Repl { common, args } => {
             let mut opts = common.options();
             opts.args = args;
             match check_files(&opts) {
-                Ok(()) => crate::repl::run(&opts),
+                Ok(()) => viewed(&common.view, &mut opts, crate::repl::run),
                 Err(msg) => usage_error(&msg),
             }
         }
         Command::Hub {
             listen,
             token,
+            token_file,
+            credentials,
+            max_robots,
             log_messages,
             robots,
             hold,
-        } => crate::driver::serve::run_hub(
-            &listen,
-            crate::net::hub::HubConfig {
-                token,
-                log: true,
-                log_messages,
-                declared: robots,
-                hold: std::time::Duration::from_millis(hold),
-                ..Default::default()
-            },
-        ),
+        } => match crate::driver::serve::hub_identity(
+            token,
+            token_file.as_deref(),
+            credentials.as_deref(),
+            &robots,
+        ) {
+            Ok((token, declared, secrets)) => crate::driver::serve::run_hub(
+                &listen,
+                crate::net::hub::HubConfig {
+                    token,
+                    secrets,
+                    max_robots,
+                    log: true,
+                    log_messages,
+                    declared,
+                    hold: std::time::Duration::from_millis(hold),
+                    ..Default::default()
+                },
+            ),
+            Err(msg) => usage_error(&msg),
+        },
         Command::Scenario {
             file,
             virtual_time,
@@ -98,6 +115,7 @@ pub fn dispatch(cli: Cli) -> i32 {
             seed,
             timeline,
             hub,
+            view,
         } => crate::scenario::run_cli(
             &file,
             &crate::scenario::ScenarioOptions {
@@ -107,6 +125,8 @@ pub fn dispatch(cli: Cli) -> i32 {
                 timeline,
                 interrupt: Some(ctrl_c_flag()),
                 hub,
+                view: view.args(),
+                watch: None,
             },
         ),
         Command::Nexus {
@@ -190,6 +210,23 @@ fn check_files(opts: &RunOptions) -> Result<(), String> {
         crate::robot::world::load_world(w)?;
     }
     Ok(())
+}
+
+/// Runs `f` with the run watched as `flags` ask (`--record`, `--live`):
+/// the recording and live server are opened first (a usage error if they
+/// cannot be), and closed, the recording complete, however `f` ends.
+fn viewed(flags: &ViewFlags, opts: &mut RunOptions, f: impl FnOnce(&RunOptions) -> i32) -> i32 {
+    let view = match View::open(&flags.args()) {
+        Ok(v) => v,
+        Err(msg) => return usage_error(&msg),
+    };
+    opts.observer = view.as_ref().map(|v| v.robot(None));
+    let code = f(opts);
+    opts.observer = None;
+    match view {
+        Some(v) => v.finish(code),
+        None => code,
+    }
 }
 
 fn usage_error(msg: &str) -> i32 {

@@ -49,7 +49,7 @@ pub struct CommonArgs {
     /// Message hub address (HOST:PORT), the default for `winsock()`
     #[arg(long, value_name = "ADDR")]
     pub hub: Option<String>,
-    /// Token the hub asks for (when it listens beyond loopback)
+    /// Token the hub asks for (when it listens beyond loopback); default: $RSX_HUB_TOKEN
     #[arg(long, value_name = "SECRET")]
     pub token: Option<String>,
     /// Broadcast a `position` report every MS of robot time
@@ -70,6 +70,28 @@ pub struct CommonArgs {
     /// Most heap the program may use, e.g. 512M or 4G (default 2G)
     #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
     pub max_memory: Option<usize>,
+    #[command(flatten)]
+    pub view: ViewFlags,
+}
+
+/// `--record` and `--live` (docs/viewer.md).
+#[derive(Args, Debug, Clone, Default)]
+pub struct ViewFlags {
+    /// Record the run for Foxglove: servo positions, log, arena, messages (an MCAP file)
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+    /// Serve a live view for Foxglove on HOST:PORT (WebSocket, plain text: loopback unless you name another address)
+    #[arg(long, value_name = "HOST:PORT")]
+    pub live: Option<String>,
+}
+
+impl ViewFlags {
+    pub fn args(&self) -> super::view::ViewArgs {
+        super::view::ViewArgs {
+            record: self.record.clone(),
+            live: self.live.clone(),
+        }
+    }
 }
 
 impl CommonArgs {
@@ -83,7 +105,10 @@ impl CommonArgs {
             world: self.world.clone(),
             robot: self.robot.clone(),
             hub: self.hub.clone(),
-            token: self.token.clone(),
+            token: self
+                .token
+                .clone()
+                .or_else(|| std::env::var("RSX_HUB_TOKEN").ok().filter(|t| !t.is_empty())),
             report_every: self.report_every,
             max_steps: self.max_steps,
             max_depth: self.max_depth,
@@ -96,6 +121,7 @@ impl CommonArgs {
             join_hub: false,
             workdir: None,
             status_line: false,
+            observer: None,
         }
     }
 }
@@ -122,6 +148,18 @@ pub struct CompileArgs {
     /// Arena/landmark map for the mobile robot (TOML)
     #[arg(long, value_name = "FILE")]
     pub world: Option<PathBuf>,
+    /// Stop the compilation with an error after N steps (loop iterations and calls)
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
+    /// Most nested calls of functions and macros before an error (default 10000)
+    #[arg(long, value_name = "N")]
+    pub max_depth: Option<usize>,
+    /// Stop the compilation with an error after MS milliseconds of wall time
+    #[arg(long, value_name = "MS")]
+    pub timeout: Option<u64>,
+    /// Most heap the compilation may use, e.g. 512M or 4G (default 2G)
+    #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
+    pub max_memory: Option<usize>,
 }
 
 impl CompileArgs {
@@ -131,6 +169,10 @@ impl CompileArgs {
             virtual_time: true,
             pod: self.pod.clone(),
             world: self.world.clone(),
+            max_steps: self.max_steps,
+            max_depth: self.max_depth,
+            timeout_ms: self.timeout,
+            max_memory: self.max_memory,
             ..RunOptions::default()
         }
     }
@@ -172,6 +214,8 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// A language server on standard input and output (diagnostics, hover, go to definition, completion)
+    Lsp,
     /// Interactive control of a robot: type statements and see results line by line
     Repl {
         #[command(flatten)]
@@ -185,13 +229,22 @@ pub enum Command {
         /// Address to listen on (a non-loopback address needs --token)
         #[arg(long, default_value = "127.0.0.1:7070", value_name = "ADDR")]
         listen: String,
-        /// Every robot must present this token
+        /// Every robot must present this token (at least 16 characters beyond loopback); default: $RSX_HUB_TOKEN
         #[arg(long, value_name = "SECRET")]
         token: Option<String>,
+        /// Read the token from the first line of FILE (kept off the command line)
+        #[arg(long, value_name = "FILE", conflicts_with = "token")]
+        token_file: Option<PathBuf>,
+        /// Robots with secrets of their own: lines `NAME:SECRET` (expected, as with --robots)
+        #[arg(long, value_name = "FILE")]
+        credentials: Option<PathBuf>,
+        /// Registered robots at most
+        #[arg(long, value_name = "N", default_value_t = crate::net::hub::DEFAULT_MAX_ROBOTS)]
+        max_robots: usize,
         /// Also log every message routed
         #[arg(long)]
         log_messages: bool,
-        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it
+        /// The robots to expect (A1,A2,A3): a message to one not connected waits for it; NAME:SECRET binds a name to its own secret
         #[arg(long, value_name = "NAMES", value_delimiter = ',')]
         robots: Vec<String>,
         /// How long a message waits for an expected robot, in ms
@@ -217,6 +270,8 @@ pub enum Command {
         /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
         #[arg(long, value_name = "URL")]
         hub: Option<String>,
+        #[command(flatten)]
+        view: ViewFlags,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
     Nexus {

@@ -159,6 +159,9 @@ impl Robot for StatusRobot {
     fn messaging_allowed(&self) -> Result<(), String> {
         self.inner.messaging_allowed()
     }
+    fn refuses_reads(&self) -> bool {
+        self.inner.refuses_reads()
+    }
     fn waited(&mut self, ms: i64) {
         self.inner.waited(ms)
     }
@@ -182,6 +185,9 @@ impl Robot for StatusRobot {
     }
     fn pose(&self) -> Option<super::world::Pose> {
         self.inner.pose()
+    }
+    fn motion(&self) -> Option<(&super::pod::Motion, i64)> {
+        self.inner.motion()
     }
 }
 

@@ -1,21 +1,28 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
 mod cli;
+mod closed_pipe;
 mod deep_values;
 mod docs_examples;
 mod fmt;
 mod fmt_props;
+mod fuzz_seeds;
 mod golden;
 mod grammar;
 mod hostile;
+mod interrupt_waits;
 mod layering;
+mod lsp;
 mod mqtt;
+mod mqtt_faults;
 #[allow(dead_code)]
 mod mqtt_support;
 mod nesting;
 mod net_faults;
 mod net_hub;
+mod net_identity;
 mod net_process;
+mod net_rules;
 mod net_scenario;
 mod nexus_fidelity;
 mod nexus_interop;
@@ -25,6 +32,7 @@ mod nexus_server;
 mod nexus_support;
 mod nexus_wire;
 mod no_panic;
+mod ops_differential;
 mod qlearn_interrupt;
 mod rascal_mode;
 mod rascal_observed;
@@ -38,3 +46,5 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
+#[cfg(feature = "viewer")]
+mod viewer;
