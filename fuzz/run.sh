@@ -7,7 +7,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 target=$1
 secs=${2:-600}
 case $target in
-  parse|check|run|compile) seeds=rsx ;;
+  parse|check|run|compile|lsp) seeds=rsx ;;
   nexus_wire) seeds=nexus ;;
   hub_frame) seeds=hub ;;
   loaders) seeds=loaders ;;

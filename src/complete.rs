@@ -181,15 +181,14 @@ pub fn in_comment_or_string(line: &str) -> bool {
 /// The candidates starting with `prefix`, sorted, one per label (the
 /// first kind given wins).
 fn matching<'a>(items: impl Iterator<Item = (&'a str, Kind)>, prefix: &str) -> Vec<Candidate> {
-    let mut v: Vec<Candidate> = Vec::new();
-    for (label, kind) in items.filter(|(s, _)| s.starts_with(prefix)) {
-        if !v.iter().any(|c| c.label == label) {
-            v.push(Candidate {
-                label: label.to_string(),
-                kind,
-            });
-        }
-    }
+    let mut seen = std::collections::HashSet::new();
+    let mut v: Vec<Candidate> = items
+        .filter(|(s, _)| s.starts_with(prefix) && seen.insert(*s))
+        .map(|(label, kind)| Candidate {
+            label: label.to_string(),
+            kind,
+        })
+        .collect();
     v.sort_by(|a, b| a.label.cmp(&b.label));
     v
 }

@@ -12,7 +12,7 @@
 //! ([`super::diagnostics`]). This is the index hover, go to definition,
 //! completion and document symbols read.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use crate::ast::{
@@ -109,6 +109,7 @@ impl Analysis {
         let file = sources.add("document", path, text);
         let parsed = crate::parser::parse(text, file);
         let mut w = Walker {
+            names: HashMap::new(),
             defs: Vec::new(),
             refs: Vec::new(),
             scopes: vec![Vec::new()],
@@ -167,7 +168,8 @@ impl Analysis {
     /// the definition of each (the innermost).
     pub fn visible_at(&self, offset: usize) -> Vec<(String, usize)> {
         let off = u32::try_from(offset).unwrap_or(u32::MAX);
-        let mut out: Vec<(String, usize, u32)> = Vec::new();
+        // For each name: the definition whose visibility starts last.
+        let mut best: HashMap<&str, (usize, u32)> = HashMap::new();
         for (id, d) in self.defs.iter().enumerate() {
             let from = if d.name_span.file != self.file {
                 Some(0)
@@ -179,13 +181,15 @@ impl Analysis {
                     .max()
             };
             let Some(from) = from else { continue };
-            match out.iter_mut().find(|(n, _, _)| *n == d.name) {
-                Some(slot) if slot.2 <= from => *slot = (d.name.clone(), id, from),
-                Some(_) => {}
-                None => out.push((d.name.clone(), id, from)),
+            let slot = best.entry(d.name.as_str()).or_insert((id, from));
+            if slot.1 <= from {
+                *slot = (id, from);
             }
         }
-        out.into_iter().map(|(n, id, _)| (n, id)).collect()
+        let mut out: Vec<(String, usize)> =
+            best.into_iter().map(|(n, (id, _))| (n.to_string(), id)).collect();
+        out.sort();
+        out
     }
 
     /// The text a span covers, as spelled.
@@ -289,8 +293,10 @@ fn declared_words(text: &str, file: FileId) -> Vec<String> {
 struct Walker {
     defs: Vec<Def>,
     refs: Vec<Ref>,
-    /// Innermost last; each holds (name, definition).
-    scopes: Vec<Vec<(String, usize)>>,
+    /// Each name's definitions in scope, innermost last.
+    names: HashMap<String, Vec<usize>>,
+    /// The names each open scope declared, innermost last.
+    scopes: Vec<Vec<String>>,
     container: Option<usize>,
     depth: u32,
     dir: Option<PathBuf>,
@@ -312,15 +318,25 @@ impl Walker {
 
     fn declare(&mut self, name: &str, id: usize) {
         if let Some(s) = self.scopes.last_mut() {
-            s.push((name.to_string(), id));
+            s.push(name.to_string());
+            self.names.entry(name.to_string()).or_default().push(id);
         }
     }
 
     fn lookup(&self, name: &str) -> Option<usize> {
-        self.scopes
-            .iter()
-            .rev()
-            .find_map(|s| s.iter().rev().find(|(n, _)| n == name).map(|(_, id)| *id))
+        self.names.get(name).and_then(|ids| ids.last()).copied()
+    }
+
+    fn open_scope(&mut self) {
+        self.scopes.push(Vec::new());
+    }
+
+    fn close_scope(&mut self) {
+        for name in self.scopes.pop().unwrap_or_default() {
+            if let Some(ids) = self.names.get_mut(&name) {
+                ids.pop();
+            }
+        }
     }
 
     fn reference(&mut self, span: Span, target: Target) {
@@ -351,7 +367,7 @@ impl Walker {
 
     /// A block whose text runs over `region`.
     fn block(&mut self, block: &Block, region: (u32, u32), top: bool) {
-        self.scopes.push(Vec::new());
+        self.open_scope();
         let mut vars = BlockVars::default();
         let mut hoisted: Vec<(&FuncDef, usize)> = Vec::new();
         let mut macros: Vec<(&Block, Span, usize)> = Vec::new();
@@ -394,7 +410,7 @@ impl Walker {
                 d.visible.extend(vars.bodies.iter().copied());
             }
         }
-        self.scopes.pop();
+        self.close_scope();
     }
 
     /// A function's parameters and body; `id` is a named function's
@@ -405,14 +421,14 @@ impl Walker {
         if id.is_some() {
             self.container = id;
         }
-        self.scopes.push(Vec::new());
+        self.open_scope();
         for p in &def.params {
             let mut d = self.new_def(p, DefKind::Param, def.span, region);
             d.owner = id;
             self.define(d);
         }
         self.block(&def.body, region, false);
-        self.scopes.pop();
+        self.close_scope();
         self.container = saved;
     }
 
@@ -496,14 +512,14 @@ impl Walker {
                 let handler_start = handler.first().map_or(s.span.end, |h| h.span.start);
                 let body_end = var.as_ref().map_or(handler_start, |v| v.span.start);
                 self.block(body, (s.span.start, body_end), false);
-                self.scopes.push(Vec::new());
+                self.open_scope();
                 let start = var.as_ref().map_or(body_end, |v| v.span.end);
                 if let Some(v) = var {
                     let d = self.new_def(v, DefKind::CatchVar, v.span, (start, s.span.end));
                     self.define(d);
                 }
                 self.block(handler, (start, s.span.end), false);
-                self.scopes.pop();
+                self.close_scope();
             }
             StmtKind::Bare { name, count } => {
                 self.name(&name.name, name.span);
@@ -523,11 +539,11 @@ impl Walker {
     }
 
     fn loop_body(&mut self, var: &crate::ast::Ident, span: Span, header: u32, body: &Block) {
-        self.scopes.push(Vec::new());
+        self.open_scope();
         let d = self.new_def(var, DefKind::LoopVar, span, (header, span.end));
         self.define(d);
         self.block(body, (header, span.end), false);
-        self.scopes.pop();
+        self.close_scope();
     }
 
     fn robot(&mut self, r: &RobotStmt) {

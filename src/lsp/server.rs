@@ -15,10 +15,10 @@ use lsp_types::request::{
     Completion, DocumentSymbolRequest, GotoDefinition, HoverRequest, Request as _, Shutdown,
 };
 use lsp_types::{
-    CompletionOptions, CompletionParams, CompletionResponse, DocumentSymbolParams, DocumentSymbolResponse,
-    GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents, HoverParams, HoverProviderCapability,
-    Location, MarkupContent, MarkupKind, OneOf, Position, PublishDiagnosticsParams, Range,
-    ServerCapabilities, TextDocumentSyncCapability, TextDocumentSyncKind, Uri,
+    CompletionList, CompletionOptions, CompletionParams, CompletionResponse, DocumentSymbolParams,
+    DocumentSymbolResponse, GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents, HoverParams,
+    HoverProviderCapability, Location, MarkupContent, MarkupKind, OneOf, Position, PublishDiagnosticsParams,
+    Range, ServerCapabilities, TextDocumentSyncCapability, TextDocumentSyncKind, Uri,
 };
 
 use super::analysis::{Analysis, Target};
@@ -40,6 +40,9 @@ pub fn capabilities() -> ServerCapabilities {
         ..Default::default()
     }
 }
+
+/// The most candidates one completion answer lists.
+const MAX_COMPLETIONS: usize = 1000;
 
 /// How a document is read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,6 +97,13 @@ impl Document {
 
     fn offset(&self, pos: Position) -> usize {
         self.lines.offset(&self.text, pos)
+    }
+
+    /// The offset of a position on a line of the text (past the last
+    /// line, nothing is there).
+    fn offset_on_a_line(&self, pos: Position) -> Option<usize> {
+        self.lines.line_range(&self.text, pos.line as usize)?;
+        Some(self.offset(pos))
     }
 
     fn range(&self, start: usize, end: usize) -> Range {
@@ -295,7 +305,9 @@ impl Server {
     fn hover(&mut self, p: HoverParams) -> Result<Option<Hover>, Failure> {
         let uri = p.text_document_position_params.text_document.uri;
         let doc = self.indexed(&uri)?;
-        let offset = doc.offset(p.text_document_position_params.position);
+        let Some(offset) = doc.offset_on_a_line(p.text_document_position_params.position) else {
+            return Ok(None);
+        };
         let found = match (&doc.analysis, &doc.plain) {
             (Some(a), _) => hover::hover(a, offset),
             (_, Some(ix)) => ix.hover(&doc.text, offset),
@@ -313,7 +325,9 @@ impl Server {
     fn definition(&mut self, p: GotoDefinitionParams) -> Result<Option<GotoDefinitionResponse>, Failure> {
         let uri = p.text_document_position_params.text_document.uri;
         let doc = self.indexed(&uri)?;
-        let offset = doc.offset(p.text_document_position_params.position);
+        let Some(offset) = doc.offset_on_a_line(p.text_document_position_params.position) else {
+            return Ok(None);
+        };
         let location = match (&doc.analysis, &doc.plain) {
             (Some(a), _) => match a.at(offset).map(|r| &r.target) {
                 Some(Target::Def(id)) => a.defs.get(*id).and_then(|d| {
@@ -352,12 +366,18 @@ impl Server {
         let uri = p.text_document_position.text_document.uri;
         let doc = self.indexed(&uri)?;
         let offset = doc.offset(p.text_document_position.position);
-        let items = match (&doc.analysis, &doc.plain) {
+        let mut items = match (&doc.analysis, &doc.plain) {
             (Some(a), _) => completion::completion(a, offset, &|s, e| doc.range(s, e)),
             (_, Some(ix)) => ix.completion(),
             _ => Vec::new(),
         };
-        Ok(Some(CompletionResponse::Array(items)))
+        // The editor asks again as the word grows.
+        let is_incomplete = items.len() > MAX_COMPLETIONS;
+        items.truncate(MAX_COMPLETIONS);
+        Ok(Some(CompletionResponse::List(CompletionList {
+            is_incomplete,
+            items,
+        })))
     }
 
     fn symbols(&mut self, p: DocumentSymbolParams) -> Result<Option<DocumentSymbolResponse>, Failure> {

@@ -2,6 +2,8 @@
 //! own functions nested under it) and its top-level constants and
 //! variables.
 
+use std::collections::HashMap;
+
 use lsp_types::{DocumentSymbol, SymbolKind};
 
 use super::analysis::{Analysis, DefKind};
@@ -10,20 +12,30 @@ use super::lines::Lines;
 
 /// The outline of a document.
 pub fn symbols(a: &Analysis, lines: &Lines) -> Vec<DocumentSymbol> {
-    children(a, lines, None, 0)
+    let mut by_container: HashMap<Option<usize>, Vec<usize>> = HashMap::new();
+    for (id, d) in a.defs.iter().enumerate() {
+        if d.name_span.file == a.file {
+            by_container.entry(d.container).or_default().push(id);
+        }
+    }
+    children(a, lines, &by_container, None, 0)
 }
 
 /// Nested at most this deep (the nesting rule keeps real text far
 /// below).
 const MAX_DEPTH: usize = 64;
 
-fn children(a: &Analysis, lines: &Lines, container: Option<usize>, depth: usize) -> Vec<DocumentSymbol> {
+fn children(
+    a: &Analysis,
+    lines: &Lines,
+    by_container: &HashMap<Option<usize>, Vec<usize>>,
+    container: Option<usize>,
+    depth: usize,
+) -> Vec<DocumentSymbol> {
     let text = a.text(a.file);
     let mut out = Vec::new();
-    for (id, d) in a.defs.iter().enumerate() {
-        if d.name_span.file != a.file || d.container != container {
-            continue;
-        }
+    for &id in by_container.get(&container).map(Vec::as_slice).unwrap_or(&[]) {
+        let Some(d) = a.defs.get(id) else { continue };
         let kind = match d.kind {
             DefKind::Func | DefKind::Macro => SymbolKind::FUNCTION,
             DefKind::Const if d.top_level => SymbolKind::CONSTANT,
@@ -31,7 +43,7 @@ fn children(a: &Analysis, lines: &Lines, container: Option<usize>, depth: usize)
             _ => continue,
         };
         let nested = if depth < MAX_DEPTH && matches!(d.kind, DefKind::Func | DefKind::Macro) {
-            children(a, lines, Some(id), depth + 1)
+            children(a, lines, by_container, Some(id), depth + 1)
         } else {
             Vec::new()
         };

@@ -275,7 +275,8 @@ fn a_session_over_pipes() {
 
     // Completion: names in scope after `sp`, members after `msg.`.
     let labels = |v: &Value| -> Vec<String> {
-        v.as_array()
+        v["items"]
+            .as_array()
             .map(|a| {
                 a.iter()
                     .filter_map(|i| i["label"].as_str().map(String::from))
@@ -354,4 +355,49 @@ fn exit_without_shutdown_is_exit_code_1_and_a_closed_pipe_ends_the_server() {
     // The client goes away: its end of the pipe closes.
     c.stdin = None;
     assert_eq!(c.wait(), Some(1));
+}
+
+#[test]
+fn a_document_of_a_megabyte_and_positions_past_its_end_are_answered() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("big.rsx");
+    let mut text = String::new();
+    for i in 0..200 {
+        text.push_str(&format!(
+            "func f{i}(a, b)\n  return a + b * {i}\nend\nlet v{i} = f{i}(1, 2)\n"
+        ));
+    }
+    while text.len() < 1 << 20 {
+        text.push_str(
+            "# a long comment line to make the file one megabyte long, as a log or a generated table might\n",
+        );
+    }
+    text.push_str("print(v19");
+    let uri = uri_of(&path);
+    let mut c = Client::start(dir.path());
+    c.result("initialize", json!({"capabilities": {}}));
+    c.notify("initialized", json!({}));
+    c.open(&uri, &text);
+    let diags = c.diagnostics(&uri);
+    assert_eq!(diags.len(), 1, "the unclosed bracket: {diags:?}");
+    let last = text.lines().count() as u32 - 1;
+    let items = c.result("textDocument/completion", at(&uri, last, 9));
+    assert!(
+        items["items"]
+            .as_array()
+            .is_some_and(|a| a.iter().any(|i| i["label"] == "v19")),
+        "{items}"
+    );
+    let symbols = c.result(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    assert_eq!(symbols.as_array().map(Vec::len), Some(400));
+    assert_eq!(c.result("textDocument/hover", at(&uri, last + 5, 0)), Value::Null);
+    // Past the end of a line is its end: right after `v19`.
+    let def = c.result("textDocument/definition", at(&uri, last, 4000));
+    assert_eq!(def["range"]["start"], json!({"line": 19 * 4 + 3, "character": 4}));
+    assert_eq!(c.result("shutdown", Value::Null), Value::Null);
+    c.notify("exit", Value::Null);
+    assert_eq!(c.wait(), Some(0));
 }

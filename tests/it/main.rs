@@ -37,3 +37,4 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
+mod vscode_grammar;

@@ -1,0 +1,61 @@
+// The rsx extension: the grammar and language configuration are declared
+// in package.json; this starts the language server, `rsx lsp`, for .rsx
+// and plain Rascal documents, from the `rsx.server.path` setting (default:
+// `rsx` on PATH), and restarts it when that setting changes.
+"use strict";
+
+const vscode = require("vscode");
+const { LanguageClient } = require("vscode-languageclient/node");
+
+let client;
+
+function serverOptions() {
+  const command = vscode.workspace.getConfiguration("rsx").get("server.path") || "rsx";
+  return { command, args: ["lsp"] };
+}
+
+async function start() {
+  if (!vscode.workspace.getConfiguration("rsx").get("server.enable", true)) {
+    return;
+  }
+  client = new LanguageClient("rsx", "rsx language server", serverOptions(), {
+    documentSelector: [
+      { scheme: "file", language: "rsx" },
+      { scheme: "untitled", language: "rsx" },
+      { scheme: "file", language: "rascal" },
+    ],
+  });
+  try {
+    await client.start();
+  } catch (err) {
+    vscode.window.showErrorMessage(
+      `rsx: cannot start \`${serverOptions().command} lsp\` (${err}). Set "rsx.server.path" to the rsx binary.`
+    );
+  }
+}
+
+async function stop() {
+  if (client) {
+    const c = client;
+    client = undefined;
+    await c.stop();
+  }
+}
+
+function activate(context) {
+  context.subscriptions.push(
+    vscode.workspace.onDidChangeConfiguration(async (e) => {
+      if (e.affectsConfiguration("rsx.server")) {
+        await stop();
+        await start();
+      }
+    })
+  );
+  return start();
+}
+
+function deactivate() {
+  return stop();
+}
+
+module.exports = { activate, deactivate };
