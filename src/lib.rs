@@ -18,7 +18,8 @@
 //! 4. [`parser`], [`nexus`] (the Nexus protocol, client and server),
 //!    [`host`] (what a running program touches: robot, output, random
 //!    streams, module state);
-//! 5. [`value`] (values, run-time errors, the natives' context);
+//! 5. [`value`] (values, run-time errors, the natives' context), [`fmt`]
+//!    (the formatter);
 //! 6. [`ir`], [`stdlib`];
 //! 7. [`resolve`], [`complete`] (the completer of the REPL and the
 //!    language server);
@@ -47,6 +48,7 @@ pub mod compile;
 pub mod complete;
 pub mod diag;
 pub mod driver;
+pub mod fmt;
 pub mod fsutil;
 pub mod golden;
 pub mod host;
