@@ -12,13 +12,14 @@ use lsp_types::notification::{
     DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Notification as _, PublishDiagnostics,
 };
 use lsp_types::request::{
-    Completion, DocumentSymbolRequest, GotoDefinition, HoverRequest, Request as _, Shutdown,
+    Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, Request as _, Shutdown,
 };
 use lsp_types::{
-    CompletionList, CompletionOptions, CompletionParams, CompletionResponse, DocumentSymbolParams,
-    DocumentSymbolResponse, GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents, HoverParams,
-    HoverProviderCapability, Location, MarkupContent, MarkupKind, OneOf, Position, PublishDiagnosticsParams,
-    Range, ServerCapabilities, TextDocumentSyncCapability, TextDocumentSyncKind, Uri,
+    CompletionList, CompletionOptions, CompletionParams, CompletionResponse, DocumentFormattingParams,
+    DocumentSymbolParams, DocumentSymbolResponse, GotoDefinitionParams, GotoDefinitionResponse, Hover,
+    HoverContents, HoverParams, HoverProviderCapability, Location, MarkupContent, MarkupKind, OneOf,
+    Position, PublishDiagnosticsParams, Range, ServerCapabilities, TextDocumentSyncCapability,
+    TextDocumentSyncKind, TextEdit, Uri,
 };
 
 use super::analysis::{Analysis, Target};
@@ -37,6 +38,7 @@ pub fn capabilities() -> ServerCapabilities {
             ..Default::default()
         }),
         document_symbol_provider: Some(OneOf::Left(true)),
+        document_formatting_provider: Some(OneOf::Left(true)),
         ..Default::default()
     }
 }
@@ -172,6 +174,7 @@ impl Server {
             GotoDefinition::METHOD => self.answer::<GotoDefinition>(req, Server::definition),
             Completion::METHOD => self.answer::<Completion>(req, Server::completion),
             DocumentSymbolRequest::METHOD => self.answer::<DocumentSymbolRequest>(req, Server::symbols),
+            Formatting::METHOD => self.answer::<Formatting>(req, Server::format),
             Shutdown::METHOD => {
                 self.shut_down = true;
                 Ok(serde_json::Value::Null)
@@ -388,6 +391,27 @@ impl Server {
             _ => Vec::new(),
         };
         Ok(Some(DocumentSymbolResponse::Nested(list)))
+    }
+
+    /// `rsx fmt` of the document: one edit, the whole text, or none when
+    /// it is formatted already. A document that does not parse is left as
+    /// it is (its diagnostics say why).
+    fn format(&mut self, p: DocumentFormattingParams) -> Result<Option<Vec<TextEdit>>, Failure> {
+        let doc = self.doc(&p.text_document.uri)?;
+        let kind = match doc.language {
+            Language::Rsx => crate::fmt::Kind::Rsx,
+            Language::Plain | Language::PodScript => crate::fmt::Kind::Rascal,
+        };
+        let Ok(formatted) = crate::fmt::format_source(&doc.text, kind) else {
+            return Ok(None);
+        };
+        if formatted == doc.text {
+            return Ok(Some(Vec::new()));
+        }
+        Ok(Some(vec![TextEdit {
+            range: doc.range(0, doc.text.len()),
+            new_text: formatted,
+        }]))
     }
 }
 

@@ -1,8 +1,8 @@
 //! `rsx lsp` end to end: a scripted client talks to the built binary over
 //! pipes, in the protocol's own framing — initialize, didOpen and the
-//! diagnostics, hover, definition, completion, symbols, didChange (the
-//! diagnostics cleared once the error is fixed), requests the server must
-//! refuse, shutdown and exit.
+//! diagnostics, hover, definition, completion, symbols, formatting,
+//! didChange (the diagnostics cleared once the error is fixed), requests
+//! the server must refuse, shutdown and exit.
 
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
@@ -298,6 +298,31 @@ fn a_session_over_pipes() {
     );
     assert_eq!(labels_of_symbols(&symbols), ["area", "speed"]);
 
+    // Formatting: rsx fmt's layout, as one edit of the whole text.
+    let edits = c.result(
+        "textDocument/formatting",
+        json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+    );
+    let edits = edits.as_array().cloned().unwrap_or_default();
+    assert_eq!(edits.len(), 1, "{edits:?}");
+    assert_eq!(edits[0]["range"]["start"], json!({"line": 0, "character": 0}));
+    let formatted = edits[0]["newText"].as_str().unwrap_or("");
+    assert!(
+        formatted.contains("func area(w, h)\n  return w * h\nend\n"),
+        "{formatted}"
+    );
+    let fmt = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["fmt", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .and_then(|mut child| {
+            child.stdin.take().map(|mut i| i.write_all(MAIN.as_bytes()));
+            child.wait_with_output()
+        })
+        .expect("rsx fmt runs");
+    assert_eq!(formatted, String::from_utf8_lossy(&fmt.stdout));
+
     // Refused: an unknown method, bad parameters, a document not open; a
     // position past the end is answered.
     let r = c.call("textDocument/noSuchThing", json!({}));
@@ -400,4 +425,26 @@ fn a_document_of_a_megabyte_and_positions_past_its_end_are_answered() {
     assert_eq!(c.result("shutdown", Value::Null), Value::Null);
     c.notify("exit", Value::Null);
     assert_eq!(c.wait(), Some(0));
+}
+
+/// docs/editor.md's example of a published diagnostic is what the server
+/// publishes for the program above it.
+#[test]
+fn the_diagnostic_in_the_docs_is_the_one_published() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/editor.md");
+    let blocks = crate::docs_examples::blocks(&path);
+    let i = blocks
+        .iter()
+        .position(|b| b.kind == "json")
+        .expect("docs/editor.md shows a diagnostic");
+    let program = &blocks[i - 1];
+    assert_eq!(program.kind, "text");
+    let shown: Value = serde_json::from_str(&blocks[i].text).expect("the example is JSON");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let uri = uri_of(&dir.path().join("example.rsx"));
+    let mut c = Client::start(dir.path());
+    c.result("initialize", json!({"capabilities": {}}));
+    c.notify("initialized", json!({}));
+    c.open(&uri, &program.text);
+    assert_eq!(c.diagnostics(&uri), vec![shown]);
 }
