@@ -468,3 +468,198 @@ fn document_diagnostics(doc: &Document) -> Vec<lsp_types::Diagnostic> {
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::{json, Value};
+
+    fn notify(s: &mut Server, method: &str, params: Value) {
+        s.handle(Message::Notification(Notification::new(
+            method.to_string(),
+            params,
+        )));
+    }
+
+    fn open(s: &mut Server, uri: &str, text: &str) {
+        notify(
+            s,
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": uri, "languageId": "rsx", "version": 1, "text": text}}),
+        );
+    }
+
+    fn call(s: &mut Server, method: &str, params: Value) -> Value {
+        let out = s.handle(Message::Request(Request::new(
+            RequestId::from(1),
+            method.to_string(),
+            params,
+        )));
+        match out.as_slice() {
+            [Message::Response(r)] => match &r.response_result {
+                Ok(v) => v.clone(),
+                Err(e) => json!({"error": e.code}),
+            },
+            other => panic!("one response: {other:?}"),
+        }
+    }
+
+    /// The diagnostics published by a flush, by URI.
+    fn published(s: &mut Server) -> Vec<(String, Value)> {
+        s.flush()
+            .into_iter()
+            .filter_map(|m| match m {
+                Message::Notification(n) => Some((
+                    n.params["uri"].as_str().unwrap_or("").to_string(),
+                    n.params["diagnostics"].clone(),
+                )),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn at(uri: &str, line: u32, character: u32) -> Value {
+        json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}})
+    }
+
+    #[test]
+    fn ranged_changes_closing_and_one_check_per_burst() {
+        let mut s = Server::new();
+        let uri = "untitled:a.rsx";
+        open(&mut s, uri, "let x = 1\nprint(y)\n");
+        // Two edits before the flush: one check, of the last text.
+        notify(
+            &mut s,
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [
+                {"range": {"start": {"line": 1, "character": 6}, "end": {"line": 1, "character": 7}}, "text": "z"}
+            ]}),
+        );
+        notify(
+            &mut s,
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": 3}, "contentChanges": [
+                {"range": {"start": {"line": 1, "character": 6}, "end": {"line": 1, "character": 7}}, "text": "x"}
+            ]}),
+        );
+        assert_eq!(published(&mut s), [(uri.to_string(), json!([]))]);
+        assert!(published(&mut s).is_empty());
+        notify(
+            &mut s,
+            "textDocument/didClose",
+            json!({"textDocument": {"uri": uri}}),
+        );
+        assert_eq!(published(&mut s), [(uri.to_string(), json!([]))]);
+        assert_eq!(
+            call(&mut s, "textDocument/hover", at(uri, 0, 4)),
+            json!({"error": -32602})
+        );
+    }
+
+    #[test]
+    fn an_error_in_an_imported_file_is_shown_on_the_import() {
+        let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+        let lib = dir.path().join("lib.rsx");
+        std::fs::write(&lib, "func twice(x)\n  return 2 *\nend\n").unwrap_or_else(|e| panic!("{e}"));
+        let main = dir.path().join("main.rsx");
+        let uri = uri::from_path(&main)
+            .map(|u| u.as_str().to_string())
+            .unwrap_or_default();
+        let mut s = Server::new();
+        open(&mut s, &uri, "let a = 1\nimport \"lib.rsx\"\nprint(twice(a))\n");
+        let list = published(&mut s);
+        let diags = list[0].1.as_array().cloned().unwrap_or_default();
+        assert!(!diags.is_empty());
+        let d = &diags[0];
+        assert_eq!(d["range"]["start"]["line"], 1);
+        assert!(
+            d["message"]
+                .as_str()
+                .is_some_and(|m| m.starts_with("in lib.rsx: ")),
+            "{d}"
+        );
+        let related = &d["relatedInformation"][0]["location"];
+        assert_eq!(
+            related["uri"],
+            uri::from_path(&lib)
+                .map(|u| u.as_str().to_string())
+                .unwrap_or_default()
+        );
+        assert_eq!(related["range"]["start"]["line"], 2);
+    }
+
+    #[test]
+    fn plain_rascal_documents() {
+        let mut s = Server::new();
+        let uri = "untitled:arm.rbx";
+        let text = "# Nod twice.\nmacro nod; move 2 by 100; end\nnod 2\nwait x\n";
+        open(&mut s, uri, text);
+        let list = published(&mut s);
+        let d = &list[0].1[0];
+        assert!(
+            d["message"]
+                .as_str()
+                .is_some_and(|m| m.contains("Robix error 101")),
+            "{d}"
+        );
+        assert_eq!(d["range"]["start"], json!({"line": 3, "character": 5}));
+        let def = call(&mut s, "textDocument/definition", at(uri, 2, 1));
+        assert_eq!(def["range"]["start"], json!({"line": 1, "character": 6}));
+        let hover = call(&mut s, "textDocument/hover", at(uri, 2, 1));
+        assert_eq!(
+            hover["contents"]["value"],
+            "```rascal\nmacro nod\n```\n\nNod twice."
+        );
+        let symbols = call(
+            &mut s,
+            "textDocument/documentSymbol",
+            json!({"textDocument": {"uri": uri}}),
+        );
+        assert_eq!(symbols[0]["name"], "nod");
+        let items = call(&mut s, "textDocument/completion", at(uri, 3, 0));
+        let labels: Vec<&str> = items["items"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(|i| i["label"].as_str())
+            .collect();
+        assert!(
+            labels.contains(&"nod") && labels.contains(&"maxspd"),
+            "{labels:?}"
+        );
+        // Formatting leaves plain Rascal as it is.
+        let edits = call(
+            &mut s,
+            "textDocument/formatting",
+            json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+        );
+        assert_eq!(edits, json!([]));
+    }
+
+    #[test]
+    fn a_plain_script_that_would_run_for_ages_is_checked_for_a_few_seconds() {
+        let mut s = Server::new();
+        let text = "macro a; move 1 to 10; move 1 to 0; end\nmacro b; a 1000000; end\nb 1000000\n";
+        open(&mut s, "untitled:long.rbx", text);
+        let t = std::time::Instant::now();
+        assert_eq!(published(&mut s)[0].1, json!([]));
+        let took = t.elapsed();
+        assert!(took < PLAIN_LIMIT_FOR_TESTS, "{took:?}");
+        assert!(
+            took >= std::time::Duration::from_secs(2),
+            "the walk really was long: {took:?}"
+        );
+    }
+
+    const PLAIN_LIMIT_FOR_TESTS: std::time::Duration = std::time::Duration::from_secs(20);
+
+    #[test]
+    fn after_shutdown_requests_are_refused() {
+        let mut s = Server::new();
+        assert_eq!(call(&mut s, "shutdown", Value::Null), Value::Null);
+        assert_eq!(
+            call(&mut s, "textDocument/hover", at("untitled:x.rsx", 0, 0)),
+            json!({"error": -32600})
+        );
+    }
+}
