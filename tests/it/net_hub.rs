@@ -87,15 +87,27 @@ fn a_taken_name_and_a_bad_token_are_refused() {
         token: Some("s3cret".into()),
         ..HubConfig::default()
     });
-    let err = TcpLink::connect(
-        &secure.addr.to_string(),
-        "X",
-        Some("wrong".into()),
-        HaltSignal::default(),
-    )
-    .err()
-    .unwrap();
-    assert!(err.contains("bad token"), "{err}");
+    // Another token, one of the right length that differs in one byte,
+    // a prefix of the real one, the real one and more, an empty one, none.
+    for given in [
+        Some("wrong"),
+        Some("s3creT"),
+        Some("t3cret"),
+        Some("s3cre"),
+        Some("s3cret!"),
+        Some(""),
+        None,
+    ] {
+        let err = TcpLink::connect(
+            &secure.addr.to_string(),
+            "X",
+            given.map(str::to_string),
+            HaltSignal::default(),
+        )
+        .err()
+        .unwrap_or_else(|| panic!("the token {given:?} is accepted"));
+        assert!(err.contains("bad token"), "{given:?}: {err}");
+    }
     assert!(TcpLink::connect(
         &secure.addr.to_string(),
         "X",
@@ -109,10 +121,18 @@ fn a_taken_name_and_a_bad_token_are_refused() {
 fn a_public_address_needs_a_token() {
     let r = HubHandle::start("0.0.0.0:0", HubConfig::default());
     assert!(r.is_err());
+    let short = HubHandle::start(
+        "0.0.0.0:0",
+        HubConfig {
+            token: Some("fifteen-chars-x".into()),
+            ..HubConfig::default()
+        },
+    );
+    assert!(short.err().is_some_and(|e| e.contains("at least 16")));
     assert!(HubHandle::start(
         "0.0.0.0:0",
         HubConfig {
-            token: Some("t".into()),
+            token: Some("a-token-of-16-chars".into()),
             ..HubConfig::default()
         }
     )
@@ -150,6 +170,7 @@ fn hello(s: &mut TcpStream, name: &str) {
         &wire::encode(&Frame::Hello {
             name: name.into(),
             token: None,
+            resume: None,
         })
         .unwrap(),
     )
@@ -299,13 +320,13 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
 
 /// A client that keeps sending heartbeats (so it is never silent) but
 /// never reads falls behind on broadcasts: its queue fills and it is
-/// dropped for that, while the live robots lose nothing.
+/// dropped for that at once, while the live robots lose nothing (their
+/// queue holds what a short pause of theirs lets pile up).
 #[test]
 fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
     let h = hub(HubConfig {
-        queue_bytes: 16 * 8192,
+        queue_bytes: 4 * 1024 * 1024,
         silence: Duration::from_secs(120),
-        stall: Duration::from_millis(300),
         ..HubConfig::default()
     });
     let mut a = link(&h, "A");
@@ -323,10 +344,12 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
     // Broadcasts big enough to fill the socket buffers and then its queue,
     // while B reads them as a live robot does (were B only to read after
     // the last send, its own inbox and socket buffers would have to hold
-    // all 16 MB, and B would count as stalled too).
+    // all 32 MB, and B would count as stalled too).
     let started = Instant::now();
     let payload = "x".repeat(8000);
-    let n = 2000;
+    // 32 MB: more than the queue and the socket buffers of the client that
+    // does not read.
+    let n = 4000;
     let reader = std::thread::spawn(move || {
         let end = Instant::now() + Duration::from_secs(30);
         let mut got = Vec::new();
