@@ -366,9 +366,9 @@ fn lsp_line_count(text: &str) -> usize {
     1 + text.matches('\n').count() + text.matches('\r').count() - text.matches("\r\n").count()
 }
 
-fn lsp_check_ranges(msgs: &[Message], lines: usize) {
+fn lsp_check_ranges(msgs: &[lsp_server::Message], lines: usize) {
     for m in msgs {
-        if let Message::Notification(n) = m {
+        if let lsp_server::Message::Notification(n) = m {
             for d in n.params["diagnostics"].as_array().into_iter().flatten() {
                 for end in ["start", "end"] {
                     let line = d["range"][end]["line"].as_u64().unwrap_or(u64::MAX);

@@ -46,6 +46,6 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
-mod vscode_grammar;
 #[cfg(feature = "viewer")]
 mod viewer;
+mod vscode_grammar;
