@@ -1,8 +1,8 @@
 //! `rsx lsp` end to end: a scripted client talks to the built binary over
 //! pipes, in the protocol's own framing — initialize, didOpen and the
-//! diagnostics, hover, definition, completion, symbols, didChange (the
-//! diagnostics cleared once the error is fixed), requests the server must
-//! refuse, shutdown and exit.
+//! diagnostics, hover, definition, completion, symbols, formatting,
+//! didChange (the diagnostics cleared once the error is fixed), requests
+//! the server must refuse, shutdown and exit.
 
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
@@ -275,7 +275,8 @@ fn a_session_over_pipes() {
 
     // Completion: names in scope after `sp`, members after `msg.`.
     let labels = |v: &Value| -> Vec<String> {
-        v.as_array()
+        v["items"]
+            .as_array()
             .map(|a| {
                 a.iter()
                     .filter_map(|i| i["label"].as_str().map(String::from))
@@ -296,6 +297,31 @@ fn a_session_over_pipes() {
         json!({"textDocument": {"uri": uri}}),
     );
     assert_eq!(labels_of_symbols(&symbols), ["area", "speed"]);
+
+    // Formatting: rsx fmt's layout, as one edit of the whole text.
+    let edits = c.result(
+        "textDocument/formatting",
+        json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+    );
+    let edits = edits.as_array().cloned().unwrap_or_default();
+    assert_eq!(edits.len(), 1, "{edits:?}");
+    assert_eq!(edits[0]["range"]["start"], json!({"line": 0, "character": 0}));
+    let formatted = edits[0]["newText"].as_str().unwrap_or("");
+    assert!(
+        formatted.contains("func area(w, h)\n  return w * h\nend\n"),
+        "{formatted}"
+    );
+    let fmt = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["fmt", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .and_then(|mut child| {
+            child.stdin.take().map(|mut i| i.write_all(MAIN.as_bytes()));
+            child.wait_with_output()
+        })
+        .expect("rsx fmt runs");
+    assert_eq!(formatted, String::from_utf8_lossy(&fmt.stdout));
 
     // Refused: an unknown method, bad parameters, a document not open; a
     // position past the end is answered.
@@ -354,4 +380,71 @@ fn exit_without_shutdown_is_exit_code_1_and_a_closed_pipe_ends_the_server() {
     // The client goes away: its end of the pipe closes.
     c.stdin = None;
     assert_eq!(c.wait(), Some(1));
+}
+
+#[test]
+fn a_document_of_a_megabyte_and_positions_past_its_end_are_answered() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("big.rsx");
+    let mut text = String::new();
+    for i in 0..200 {
+        text.push_str(&format!(
+            "func f{i}(a, b)\n  return a + b * {i}\nend\nlet v{i} = f{i}(1, 2)\n"
+        ));
+    }
+    while text.len() < 1 << 20 {
+        text.push_str(
+            "# a long comment line to make the file one megabyte long, as a log or a generated table might\n",
+        );
+    }
+    text.push_str("print(v19");
+    let uri = uri_of(&path);
+    let mut c = Client::start(dir.path());
+    c.result("initialize", json!({"capabilities": {}}));
+    c.notify("initialized", json!({}));
+    c.open(&uri, &text);
+    let diags = c.diagnostics(&uri);
+    assert_eq!(diags.len(), 1, "the unclosed bracket: {diags:?}");
+    let last = text.lines().count() as u32 - 1;
+    let items = c.result("textDocument/completion", at(&uri, last, 9));
+    assert!(
+        items["items"]
+            .as_array()
+            .is_some_and(|a| a.iter().any(|i| i["label"] == "v19")),
+        "{items}"
+    );
+    let symbols = c.result(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    assert_eq!(symbols.as_array().map(Vec::len), Some(400));
+    assert_eq!(c.result("textDocument/hover", at(&uri, last + 5, 0)), Value::Null);
+    // Past the end of a line is its end: right after `v19`.
+    let def = c.result("textDocument/definition", at(&uri, last, 4000));
+    assert_eq!(def["range"]["start"], json!({"line": 19 * 4 + 3, "character": 4}));
+    assert_eq!(c.result("shutdown", Value::Null), Value::Null);
+    c.notify("exit", Value::Null);
+    assert_eq!(c.wait(), Some(0));
+}
+
+/// docs/editor.md's example of a published diagnostic is what the server
+/// publishes for the program above it.
+#[test]
+fn the_diagnostic_in_the_docs_is_the_one_published() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/editor.md");
+    let blocks = crate::docs_examples::blocks(&path);
+    let i = blocks
+        .iter()
+        .position(|b| b.kind == "json")
+        .expect("docs/editor.md shows a diagnostic");
+    let program = &blocks[i - 1];
+    assert_eq!(program.kind, "text");
+    let shown: Value = serde_json::from_str(&blocks[i].text).expect("the example is JSON");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let uri = uri_of(&dir.path().join("example.rsx"));
+    let mut c = Client::start(dir.path());
+    c.result("initialize", json!({"capabilities": {}}));
+    c.notify("initialized", json!({}));
+    c.open(&uri, &program.text);
+    assert_eq!(c.diagnostics(&uri), vec![shown]);
 }

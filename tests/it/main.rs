@@ -48,3 +48,4 @@ mod scenario_many;
 mod status_pty;
 #[cfg(feature = "viewer")]
 mod viewer;
+mod vscode_grammar;
