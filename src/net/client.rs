@@ -18,6 +18,13 @@
 //! robots the hub expects, so sending to a name that is neither is an
 //! error at once, without a round trip.
 //!
+//! Every message but a periodic `position` report goes at least once: it
+//! is numbered within this link's session and kept until the hub
+//! acknowledges it, and what was not acknowledged when a connection is
+//! lost is sent again, in order, on the next one. The hub routes each
+//! number once; a receiver drops a copy all the same (after a hub
+//! restart the new hub cannot know what the old one routed).
+//!
 //! Uses `net::wire`, `net::inbox`, `net::link`, `net::watch`.
 
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -42,6 +49,11 @@ pub const HEARTBEAT: Duration = Duration::from_secs(1);
 pub const SILENCE: Duration = Duration::from_secs(3);
 /// A write that takes longer than this ends the connection.
 const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
+/// Messages that may wait for the hub's acknowledgement, at most: past
+/// this a send fails (the hub is not taking them).
+pub const UNACKED_MAX: usize = 10_000;
+/// How long closing waits for the hub to acknowledge what was sent.
+const CLOSE_WAIT: Duration = Duration::from_millis(500);
 /// First and longest delay between reconnection attempts.
 pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
@@ -110,18 +122,29 @@ struct Shared {
     /// others), and connections made again after a loss.
     received: AtomicU64,
     reconnects: AtomicU64,
-    /// The key the hub's last welcome gave (presented on reconnecting).
-    resume: Mutex<Option<String>>,
+    /// A secret of this link's own, in every hello: the hub keeps a lost
+    /// connection's name for the robot that presents it again.
+    resume: String,
+    /// This link's session, the number of its next tracked message, and
+    /// the tracked messages the hub has not acknowledged (encoded).
+    session: String,
+    next_n: AtomicU64,
+    unacked: Mutex<VecDeque<(u64, Arc<[u8]>)>>,
+    /// Each sender's session and the last tracked number taken from it.
+    seen: Mutex<HashMap<String, (String, u64)>>,
 }
 
 impl Shared {
     fn write(&self, frame: &Frame) -> Result<(), String> {
-        let bytes = wire::encode(frame)?;
+        self.write_bytes(&wire::encode(frame)?)
+    }
+
+    fn write_bytes(&self, bytes: &[u8]) -> Result<(), String> {
         let mut w = lock(&self.writer);
         let Some(s) = w.as_mut() else {
             return Err(self.no_connection());
         };
-        if let Err(e) = s.write_all(&bytes) {
+        if let Err(e) = s.write_all(bytes) {
             // A part of the frame may be out: this connection is done.
             let _ = s.shutdown(Shutdown::Both);
             *w = None;
@@ -166,22 +189,14 @@ impl Shared {
         let hello = wire::encode(&Frame::Hello {
             name: self.name.clone(),
             token: self.token.clone(),
-            resume: lock(&self.resume).clone(),
+            resume: Some(self.resume.clone()),
         })?;
         writer
             .write_all(&hello)
             .map_err(|e| format!("cannot send to the hub at {addr}: {}", io_reason(&e, "write")))?;
         let mut reader = stream;
         let (robots, declared) = match wire::read_frame(&mut reader) {
-            Ok(Some(Frame::Welcome {
-                robots,
-                declared,
-                resume,
-                ..
-            })) => {
-                *lock(&self.resume) = resume;
-                (robots, declared)
-            }
+            Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
             Ok(Some(Frame::Refused { reason })) => {
                 return Err(format!("the hub refused {}: {reason}", self.name))
             }
@@ -209,7 +224,19 @@ impl Shared {
             buf: std::io::BufReader::with_capacity(64 * 1024, reader),
             current: Some(SILENCE),
         });
-        *lock(&self.writer) = Some(writer);
+        {
+            // What the hub has not acknowledged goes again, in order, before
+            // anything sent from now on (sends wait for this lock).
+            let mut w = lock(&self.writer);
+            let again: Vec<Arc<[u8]>> = lock(&self.unacked).iter().map(|(_, b)| b.clone()).collect();
+            let mut writer = writer;
+            for b in again {
+                writer
+                    .write_all(&b)
+                    .map_err(|e| format!("cannot send to the hub at {addr}: {}", io_reason(&e, "write")))?;
+            }
+            *w = Some(writer);
+        }
         self.up.store(true, Ordering::SeqCst);
         // A program in `recv` hands the connection over when it is done.
         if !self.in_recv.load(Ordering::SeqCst) && !self.watch.arm() {
@@ -254,6 +281,12 @@ impl Shared {
                 }
             }
             Frame::Undelivered { reason, .. } => self.set_error(reason),
+            Frame::Ack { session, n } if session == self.session => {
+                let mut u = lock(&self.unacked);
+                while u.front().is_some_and(|(m, _)| *m <= n) {
+                    u.pop_front();
+                }
+            }
             Frame::Error { reason } => {
                 // A message to a robot that is not there (an older hub, or
                 // it left just now): not fatal.
@@ -365,6 +398,13 @@ impl Shared {
                     self.board.note(&m);
                     self.inbox.push(m, size);
                 }
+                Some((Frame::Tracked { session, n, msg }, size)) => match self.first_copy(session, n, msg) {
+                    Some(m) => {
+                        self.board.note(&m);
+                        self.inbox.push(m, size);
+                    }
+                    None => self.inbox.duplicate(),
+                },
                 Some((frame, _)) => {
                     drop(guard);
                     self.control(frame)?;
@@ -374,6 +414,24 @@ impl Shared {
         }
         self.watch.rearm();
         Ok(())
+    }
+
+    /// A tracked message the first time its number comes from its sender's
+    /// session; `None` for a copy.
+    fn first_copy(&self, session: String, n: u64, m: Message) -> Option<Message> {
+        let mut seen = lock(&self.seen);
+        match seen.get_mut(&m.from) {
+            Some(last) if last.0 == session => {
+                if n <= last.1 {
+                    return None;
+                }
+                last.1 = n;
+            }
+            _ => {
+                seen.insert(m.from.clone(), (session, n));
+            }
+        }
+        Some(m)
     }
 
     fn down(&self, reason: &str) {
@@ -507,7 +565,11 @@ impl TcpLink {
             last_heard: Default::default(),
             received: Default::default(),
             reconnects: Default::default(),
-            resume: Mutex::new(None),
+            resume: crate::net::session_key(),
+            session: crate::net::session_key(),
+            next_n: AtomicU64::new(1),
+            unacked: Mutex::default(),
+            seen: Mutex::default(),
         });
         shared.handshake()?;
         {
@@ -537,6 +599,11 @@ impl TcpLink {
     pub fn inbox_bytes(&self) -> usize {
         self.shared.inbox.bytes()
     }
+
+    /// Tracked messages the hub has not acknowledged yet.
+    pub fn unacked(&self) -> usize {
+        lock(&self.shared.unacked).len()
+    }
 }
 
 impl Link for TcpLink {
@@ -564,12 +631,46 @@ impl Link for TcpLink {
                 lock(&self.shared.dir).connected.insert(to);
             }
         }
-        let frame = Frame::Msg(msg);
-        self.shared.write(&frame)?;
-        if let Frame::Msg(m) = &frame {
-            self.shared.board.note(m);
+        let sh = &self.shared;
+        if !crate::net::route::must_arrive(&msg.kind) {
+            sh.write(&Frame::Msg(msg.clone()))?;
+            sh.board.note(&msg);
+            return Ok(());
         }
-        Ok(())
+        sh.board.note(&msg);
+        let n = sh.next_n.fetch_add(1, Ordering::Relaxed);
+        let bytes: Arc<[u8]> = Arc::from(wire::encode(&Frame::Tracked {
+            session: sh.session.clone(),
+            n,
+            msg,
+        })?);
+        // A window of messages in flight: a sender ahead of the hub by
+        // that many waits for its acknowledgements.
+        let end = Instant::now() + WRITE_TIMEOUT;
+        loop {
+            let mut u = lock(&sh.unacked);
+            if u.len() < UNACKED_MAX {
+                u.push_back((n, bytes.clone()));
+                break;
+            }
+            drop(u);
+            if sh.inbox.stopping() {
+                return Err("interrupted".into());
+            }
+            if Instant::now() >= end {
+                return Err(format!(
+                    "No connection: {UNACKED_MAX} messages wait for the hub to acknowledge them (for over {} s)",
+                    WRITE_TIMEOUT.as_secs()
+                ));
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        match sh.write_bytes(&bytes) {
+            Ok(()) => Ok(()),
+            // Kept: it goes again when the link is back.
+            Err(_) if !sh.closing.load(Ordering::SeqCst) => Ok(()),
+            Err(e) => Err(e),
+        }
     }
 
     fn busy(&self, robot: &str) -> Option<Busy> {
@@ -608,6 +709,20 @@ impl Link for TcpLink {
                 break Some(m);
             }
             match sh.read_next(r, left) {
+                Ok(Some((Frame::Tracked { session, n, msg }, _))) => {
+                    drop(guard);
+                    match sh.first_copy(session, n, msg) {
+                        Some(m) => {
+                            sh.board.note(&m);
+                            if crate::net::route::is_halt(&m) {
+                                sh.inbox.raise_halt(&m);
+                            }
+                            sh.received.fetch_add(1, Ordering::Relaxed);
+                            break Some(m);
+                        }
+                        None => sh.inbox.duplicate(),
+                    }
+                }
                 Ok(Some((Frame::Msg(m), _))) => {
                     drop(guard);
                     sh.board.note(&m);
@@ -695,6 +810,11 @@ impl Link for TcpLink {
     }
 
     fn close(&mut self) {
+        // What was sent reaches the hub first (while it answers).
+        let end = Instant::now() + CLOSE_WAIT;
+        while self.connected() && self.unacked() > 0 && Instant::now() < end {
+            std::thread::sleep(Duration::from_millis(2));
+        }
         if self.shared.closing.swap(true, Ordering::SeqCst) {
             return;
         }

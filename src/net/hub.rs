@@ -174,11 +174,15 @@ struct Registry {
     held: HashMap<String, VecDeque<Held>>,
     /// Robots whose connection was lost (no goodbye) and that have not
     /// registered again, at most [`KNOWN_MAX`]: when, and the resume key
-    /// their connection was given.
-    lost: HashMap<String, (Instant, String)>,
+    /// their connection presented.
+    lost: HashMap<String, (Instant, Option<String>)>,
     /// A halt each of these robots did not get (they were away when it was
     /// routed): sent when they register again.
     owed_halt: HashMap<String, Arc<[u8]>>,
+    /// Each sender's session and the last tracked message number routed:
+    /// a number not above it is a copy (sent again after a lost
+    /// connection) and is only acknowledged.
+    tracked: HashMap<String, (String, u64)>,
     /// Connections that have not registered yet, oldest first.
     unregistered: VecDeque<(u64, Arc<Notify>)>,
 }
@@ -515,13 +519,17 @@ async fn handle(
     let (out, rx) = out_queue(config.queue_bytes);
     let kick = Arc::new(Notify::new());
     let kicked = Arc::new(AtomicBool::new(false));
-    let key = crate::net::session_key();
+    // What this connection's robot presents to take its name back after a
+    // loss (a secret of its own making); none: nothing to check it by.
+    let key = resume.clone();
     let registered = {
         let mut guard = lock(&reg);
         let reserved = match guard.lost.get(&name) {
             // Its own secret proves who it is.
             _ if own.is_some() => None,
-            Some((since, k)) if since.elapsed() < config.reserve && resume.as_deref() != Some(k.as_str()) => {
+            Some((since, Some(k)))
+                if since.elapsed() < config.reserve && resume.as_deref() != Some(k.as_str()) =>
+            {
                 Some(config.reserve.saturating_sub(since.elapsed()))
             }
             _ => None,
@@ -545,7 +553,6 @@ async fn handle(
                 name: name.clone(),
                 robots: others,
                 declared: config.declared.clone(),
-                resume: Some(key.clone()),
             })
             .unwrap_or_default();
             out.push(Arc::from(welcome));
@@ -721,7 +728,43 @@ async fn serve_client(
                 if config.log_messages {
                     eprintln!("hub: {} -> {} {}", m.from, m.to.as_deref().unwrap_or("*"), m.kind);
                 }
-                route(m, own, reg, config);
+                route(m, None, own, reg, config);
+            }
+            Frame::Tracked {
+                session,
+                n,
+                msg: mut m,
+            } => {
+                let fresh = {
+                    let mut guard = lock(reg);
+                    let last = guard
+                        .tracked
+                        .entry(name.to_string())
+                        .or_insert_with(|| (session.clone(), 0));
+                    if last.0 != session {
+                        *last = (session.clone(), 0);
+                    }
+                    let fresh = n > last.1;
+                    last.1 = last.1.max(n);
+                    fresh
+                };
+                if fresh {
+                    if config.log_messages {
+                        eprintln!("hub: {name} -> {} {}", m.to.as_deref().unwrap_or("*"), m.kind);
+                    }
+                    if !watched && m.from == name {
+                        // Named right: on as the bytes that came.
+                        let (to, kind) = (m.to.take(), std::mem::take(&mut m.kind));
+                        route_bytes(name, to.as_deref(), &kind, bytes.clone(), own, reg, config);
+                    } else {
+                        // A robot speaks only for itself.
+                        m.from = name.to_string();
+                        route(m, Some((session.clone(), n)), own, reg, config);
+                    }
+                }
+                if let Ok(bytes) = wire::encode(&Frame::Ack { session, n }) {
+                    own.push(Arc::from(bytes));
+                }
             }
             Frame::Offer { tasks } => {
                 if let Some(c) = lock(reg).clients.get_mut(name) {
@@ -761,6 +804,8 @@ fn frame_name(f: &Frame) -> &'static str {
         Frame::Welcome { .. } => "welcome",
         Frame::Refused { .. } => "refused",
         Frame::Msg(_) => "msg",
+        Frame::Tracked { .. } => "tracked",
+        Frame::Ack { .. } => "ack",
         Frame::Offer { .. } => "offer",
         Frame::Query { .. } => "query",
         Frame::Directory { .. } => "directory",
@@ -781,8 +826,9 @@ enum Target {
 }
 
 /// Routes a message the hub decoded (and may have changed): watchers see
-/// it, then it goes on encoded again.
-fn route(m: Message, own: &Out, reg: &Shared, config: &HubConfig) {
+/// it, then it goes on encoded again (as a tracked frame when it came as
+/// one, so that its receiver can drop a copy).
+fn route(m: Message, tracked: Option<(String, u64)>, own: &Out, reg: &Shared, config: &HubConfig) {
     let from = m.from.clone();
     let to = m.to.clone();
     let kind = m.kind.clone();
@@ -808,7 +854,11 @@ fn route(m: Message, own: &Out, reg: &Shared, config: &HubConfig) {
             }
         }
     }
-    let Ok(bytes) = wire::encode(&Frame::Msg(m)) else {
+    let frame = match tracked {
+        Some((session, n)) => Frame::Tracked { session, n, msg: m },
+        None => Frame::Msg(m),
+    };
+    let Ok(bytes) = wire::encode(&frame) else {
         return;
     };
     route_bytes(&from, to.as_deref(), &kind, Arc::from(bytes), own, reg, config);

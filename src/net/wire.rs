@@ -37,8 +37,8 @@ pub enum Frame {
         name: String,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         token: Option<String>,
-        /// The key the last welcome gave, to take the name back after a
-        /// lost connection.
+        /// A secret of the robot's own making, the same in every hello of
+        /// one run: it takes the name back after a lost connection.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         resume: Option<String>,
     },
@@ -49,16 +49,20 @@ pub enum Frame {
         robots: Vec<String>,
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         declared: Vec<String>,
-        /// What the robot presents in its next hello after a lost
-        /// connection: the name stays reserved for it a while.
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        resume: Option<String>,
     },
     /// Hub → robot: registration refused (name taken, bad token); the hub
     /// closes the connection.
     Refused { reason: String },
     /// A message, either way.
     Msg(Message),
+    /// A message that must arrive (everything but periodic reports):
+    /// robot → hub numbered `n` within the sender's `session`, kept by the
+    /// sender until the hub's [`Frame::Ack`] and sent again after a lost
+    /// connection; the hub routes a number once, and passes the frame on
+    /// (its `from` set), so a receiver drops a copy too.
+    Tracked { session: String, n: u64, msg: Message },
+    /// Hub → robot: the tracked messages of `session` up to `n` are routed.
+    Ack { session: String, n: u64 },
     /// Robot → hub: the tasks this robot offers (option → valid selections,
     /// `null` for any), for `start()`.
     Offer {
@@ -138,7 +142,27 @@ pub fn decode(body: &[u8]) -> Result<Frame, String> {
             time: m.time,
         }));
     }
+    // A tracked frame is a plain struct: read in one pass too.
+    if let Ok(t) = serde_json::from_slice::<TrackedFrame>(body) {
+        if t.kind == "tracked" {
+            return Ok(Frame::Tracked {
+                session: t.session,
+                n: t.n,
+                msg: t.msg,
+            });
+        }
+    }
     decode_buffered(body)
+}
+
+/// A tracked frame's fields, read without the enum's buffering.
+#[derive(Deserialize)]
+struct TrackedFrame {
+    #[serde(rename = "type")]
+    kind: String,
+    session: String,
+    n: u64,
+    msg: Message,
 }
 
 /// Decodes any frame the way serde reads [`Frame`] (buffered).

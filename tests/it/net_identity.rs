@@ -35,14 +35,15 @@ fn hub(args: &[&str], env: &[(&str, &str)]) -> (Killer, String) {
     (Killer(child), addr)
 }
 
-/// Registers `name` on a raw connection and returns it with the welcome.
-fn register(addr: &str, name: &str, token: Option<&str>) -> (TcpStream, Frame) {
+/// Registers `name` on a raw connection (with a resume key) and returns
+/// it with the hub's answer.
+fn register(addr: &str, name: &str, token: Option<&str>, resume: &str) -> (TcpStream, Frame) {
     let mut s = TcpStream::connect(addr).unwrap();
     s.write_all(
         &wire::encode(&Frame::Hello {
             name: name.into(),
             token: token.map(str::to_string),
-            resume: None,
+            resume: Some(resume.into()),
         })
         .unwrap(),
     )
@@ -63,13 +64,8 @@ fn refusal(r: Result<TcpLink, String>) -> String {
 fn a_lost_robots_name_is_reserved_for_it_unless_it_has_a_secret_of_its_own() {
     let (_hub, addr) = hub(&["--robots", "B:bbbbbbbbbbbbbbbbbbbb"], &[]);
     // A registers and its connection is lost (no goodbye).
-    let (a, welcome) = register(&addr, "A", None);
-    let Frame::Welcome {
-        resume: Some(key), ..
-    } = welcome
-    else {
-        panic!("{welcome:?}")
-    };
+    let (a, welcome) = register(&addr, "A", None, "key-of-a");
+    assert!(matches!(welcome, Frame::Welcome { .. }), "{welcome:?}");
     drop(a);
     std::thread::sleep(Duration::from_millis(300));
     // Another client may not take the name now.
@@ -78,24 +74,15 @@ fn a_lost_robots_name_is_reserved_for_it_unless_it_has_a_secret_of_its_own() {
         e.contains("the name A is reserved for its lost connection"),
         "{e}"
     );
+    let (_, other) = register(&addr, "A", None, "a-guess");
+    assert!(matches!(other, Frame::Refused { .. }), "{other:?}");
     // A's own connection, with its key, takes it back.
-    let mut s = TcpStream::connect(&addr).unwrap();
-    s.write_all(
-        &wire::encode(&Frame::Hello {
-            name: "A".into(),
-            token: None,
-            resume: Some(key),
-        })
-        .unwrap(),
-    )
-    .unwrap();
-    s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
-    let back = wire::read_frame(&mut s).unwrap().unwrap();
+    let (_back, back) = register(&addr, "A", None, "key-of-a");
     assert!(matches!(back, Frame::Welcome { .. }), "{back:?}");
     // B has a secret of its own: only it gets in, and at once after a loss.
     let e = refusal(TcpLink::connect(&addr, "B", None, HaltSignal::default()));
     assert!(e.contains("bad token"), "{e}");
-    let (b, welcome) = register(&addr, "B", Some("bbbbbbbbbbbbbbbbbbbb"));
+    let (b, welcome) = register(&addr, "B", Some("bbbbbbbbbbbbbbbbbbbb"), "key-of-b");
     assert!(matches!(welcome, Frame::Welcome { .. }), "{welcome:?}");
     drop(b);
     std::thread::sleep(Duration::from_millis(300));

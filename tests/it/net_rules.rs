@@ -267,3 +267,109 @@ fn the_pending_queue_counts_what_it_drops() {
         "50 50 10000\nmore than 10000 messages were waiting to be taken: the oldest (`noise` from S) was dropped\n"
     );
 }
+
+/// A TCP proxy to `target` that can be paused (nothing goes either way
+/// while it is): a partition between one robot and the hub.
+fn pausing_proxy(target: String) -> (String, Arc<AtomicBool>) {
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap().to_string();
+    let paused = Arc::new(AtomicBool::new(false));
+    let flag = paused.clone();
+    std::thread::spawn(move || {
+        for client in listener.incoming().flatten() {
+            let Ok(server) = std::net::TcpStream::connect(&target) else {
+                continue;
+            };
+            for (from, to) in [
+                (client.try_clone().unwrap(), server.try_clone().unwrap()),
+                (server, client),
+            ] {
+                let paused = flag.clone();
+                std::thread::spawn(move || pump(from, to, &paused));
+            }
+        }
+    });
+    (addr, paused)
+}
+
+fn pump(mut from: std::net::TcpStream, mut to: std::net::TcpStream, paused: &AtomicBool) {
+    use std::io::Write;
+    let _ = from.set_read_timeout(Some(Duration::from_millis(20)));
+    let mut buf = [0u8; 16 * 1024];
+    loop {
+        if paused.load(Ordering::Relaxed) {
+            std::thread::sleep(Duration::from_millis(10));
+            continue;
+        }
+        match from.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => {
+                if to.write_all(&buf[..n]).is_err() {
+                    break;
+                }
+            }
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                ) => {}
+            Err(_) => break,
+        }
+    }
+    let _ = to.shutdown(std::net::Shutdown::Both);
+}
+
+/// Task messages a robot sends while it is cut off from the hub (a
+/// partition of 6 s, longer than both sides' silence limits) all arrive,
+/// once each and in order, once it is back: the sender keeps what the hub
+/// has not acknowledged and sends it again on its next connection (all
+/// of them were lost before).
+#[test]
+fn task_messages_sent_through_a_partition_arrive_once_each_when_it_heals() {
+    let addr = format!("127.0.0.1:{}", crate::net_process::free_port());
+    let child = rsx()
+        .args(["hub", "--listen", &addr, "--robots", "R,S"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let _hub = Killer(child);
+    let end = Instant::now() + Duration::from_secs(10);
+    while std::net::TcpStream::connect(&addr).is_err() {
+        assert!(Instant::now() < end, "the hub does not listen");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let (via, paused) = pausing_proxy(addr.clone());
+    let dir = tempfile::tempdir().unwrap();
+    let receiver = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nlet got = []\nfor i = 1 to 10 do push(got, msg.expect(\"S\", \"job\", 30000).data) end\nprint(got)\n",
+    );
+    let sender = program(
+        &dir,
+        "s.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nmsg.expect(\"T\", \"go\", 30000)\nfor i = 1 to 10 do\n  msg.send(\"R\", \"job\", i)\n  synchronize(500)\nend\nprint(\"sent\", msg.stats().reconnects >= 1)\n",
+    );
+    let mut r = robot("R", &addr, &receiver);
+    let mut rout = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut rout), "up\n");
+    let mut s = robot("S", &via, &sender);
+    let mut sout = BufReader::new(s.stdout.take().unwrap());
+    assert_eq!(read_line(&mut sout), "up\n");
+    let mut t = TcpLink::connect(&addr, "T", None, HaltSignal::default()).unwrap();
+    send_when_there(&mut t, "S", "go", serde_json::json!(0));
+    // S sends for 5 s; the partition starts at about its first message.
+    std::thread::sleep(Duration::from_millis(200));
+    paused.store(true, Ordering::Relaxed);
+    std::thread::sleep(Duration::from_secs(6));
+    paused.store(false, Ordering::Relaxed);
+    let (cs, _, es) = finish(s, Duration::from_secs(60));
+    let (cr, _, er) = finish(r, Duration::from_secs(60));
+    let (mut srest, mut rrest) = (String::new(), String::new());
+    let _ = sout.read_to_string(&mut srest);
+    let _ = rout.read_to_string(&mut rrest);
+    assert_eq!((cs, cr), (0, 0), "S: {es}\nR: {er}");
+    assert_eq!(srest, "sent true\n");
+    assert_eq!(rrest, "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n");
+}
