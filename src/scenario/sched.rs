@@ -9,13 +9,18 @@
 //! of events depends only on the programs, every run of a scenario is
 //! identical, and minutes of robot time take milliseconds.
 //!
+//! Every step costs the same whatever the number of robots: the robots
+//! that can run are kept in an ordered set, the wake-up times in a heap,
+//! and names in a map (a ring of 10 000 robots runs in linear time).
+//!
 //! The robots' clocks, message links and output sinks ([`super::link`])
 //! share the [`Scheduler`] through an `Rc`; the scenario's run loop
 //! ([`super::run_virtual`]) picks who runs ([`Scheduler::pick`]) and
 //! resumes that robot's program.
 
 use std::cell::{Cell, RefCell};
-use std::collections::VecDeque;
+use std::cmp::Reverse;
+use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
 use std::rc::Rc;
 
 use crate::net::link::Tasks;
@@ -69,6 +74,13 @@ pub enum Mail {
 struct Inner {
     now: i64,
     states: Vec<State>,
+    /// The robots whose state is `Ready`, lowest first.
+    ready: BTreeSet<usize>,
+    /// Wake-up times of sleeping and waiting robots; an entry whose robot
+    /// is no longer in that state at that time is stale and skipped.
+    timers: BinaryHeap<Reverse<(i64, usize)>>,
+    /// Each robot's number by name.
+    index: HashMap<String, usize>,
     /// When a robot that waits for mail began to wait.
     wait_from: Vec<i64>,
     /// Whether a robot was woken from a wait for mail (its next `recv`
@@ -80,6 +92,62 @@ struct Inner {
     halts: Vec<HaltSignal>,
     halted: Option<String>,
     events: Vec<Event>,
+}
+
+impl Inner {
+    /// Puts robot `id` in `state`, keeping the ready set and the timers.
+    fn set(&mut self, id: usize, state: State) {
+        let Some(s) = self.states.get_mut(id) else {
+            return;
+        };
+        *s = state;
+        if state == State::Ready {
+            self.ready.insert(id);
+        } else {
+            self.ready.remove(&id);
+        }
+        if let State::Sleeping(t) | State::Waiting(t) = state {
+            self.timers.push(Reverse((t, id)));
+        }
+    }
+
+    fn state(&self, id: usize) -> Option<State> {
+        self.states.get(id).copied()
+    }
+
+    /// Wakes every robot whose time has come by the shared clock (a mail
+    /// wait that runs out is woken to hear it got nothing).
+    fn wake_due(&mut self) {
+        while let Some(&Reverse((t, id))) = self.timers.peek() {
+            if t > self.now {
+                break;
+            }
+            self.timers.pop();
+            match self.state(id) {
+                Some(State::Sleeping(u)) if u == t => self.set(id, State::Ready),
+                Some(State::Waiting(u)) if u == t => {
+                    self.set(id, State::Ready);
+                    if let Some(w) = self.woke.get_mut(id) {
+                        *w = true;
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The earliest wake-up of a robot that still waits for it.
+    fn next_wake(&mut self) -> Option<i64> {
+        while let Some(&Reverse((t, id))) = self.timers.peek() {
+            match self.state(id) {
+                Some(State::Sleeping(u) | State::Waiting(u)) if u == t => return Some(t),
+                _ => {
+                    self.timers.pop();
+                }
+            }
+        }
+        None
+    }
 }
 
 pub struct Scheduler {
@@ -100,6 +168,9 @@ impl Scheduler {
             inner: RefCell::new(Inner {
                 now: 0,
                 states: vec![State::Ready; n],
+                ready: (0..n).collect(),
+                timers: BinaryHeap::new(),
+                index: names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect(),
                 wait_from: vec![0; n],
                 woke: vec![false; n],
                 names,
@@ -133,7 +204,7 @@ impl Scheduler {
     }
 
     pub fn index_of(&self, name: &str) -> Option<usize> {
-        self.inner.borrow().names.iter().position(|n| n == name)
+        self.inner.borrow().index.get(name).copied()
     }
 
     /// Picks who runs next: the lowest-numbered robot that can run, the
@@ -142,36 +213,16 @@ impl Scheduler {
     pub fn pick(&self) -> Option<usize> {
         let mut inner = self.inner.borrow_mut();
         loop {
-            if let Some(i) = inner.states.iter().position(|s| *s == State::Ready) {
-                if let Some(s) = inner.states.get_mut(i) {
-                    *s = State::Running;
-                }
+            if let Some(&i) = inner.ready.iter().next() {
+                inner.set(i, State::Running);
                 if let Some(a) = self.ahead.get(i) {
                     a.set(None);
                 }
                 return Some(i);
             }
-            let next = inner
-                .states
-                .iter()
-                .filter_map(|s| match s {
-                    State::Sleeping(t) | State::Waiting(t) => Some(*t),
-                    _ => None,
-                })
-                .min()?;
+            let next = inner.next_wake()?;
             inner.now = inner.now.max(next);
-            let now = inner.now;
-            let Inner { states, woke, .. } = &mut *inner;
-            for (s, w) in states.iter_mut().zip(woke.iter_mut()) {
-                match *s {
-                    State::Sleeping(u) if u <= now => *s = State::Ready,
-                    State::Waiting(u) if u <= now => {
-                        *s = State::Ready;
-                        *w = true;
-                    }
-                    _ => {}
-                }
-            }
+            inner.wake_due();
         }
     }
 
@@ -179,10 +230,8 @@ impl Scheduler {
     /// just goes back in the queue.
     pub fn suspended(&self, id: usize) {
         let mut inner = self.inner.borrow_mut();
-        if let Some(s) = inner.states.get_mut(id) {
-            if *s == State::Running {
-                *s = State::Ready;
-            }
+        if inner.state(id) == Some(State::Running) {
+            inner.set(id, State::Ready);
         }
     }
 
@@ -196,10 +245,7 @@ impl Scheduler {
         if let Some(a) = self.ahead.get(id) {
             a.set(Some(until));
         }
-        let mut inner = self.inner.borrow_mut();
-        if let Some(s) = inner.states.get_mut(id) {
-            *s = State::Sleeping(until);
-        }
+        self.inner.borrow_mut().set(id, State::Sleeping(until));
         Ok(())
     }
 
@@ -228,9 +274,7 @@ impl Scheduler {
         }
         let from = inner.now;
         let until = from.saturating_add(ms.max(0));
-        if let Some(s) = inner.states.get_mut(id) {
-            *s = State::Waiting(until);
-        }
+        inner.set(id, State::Waiting(until));
         if let Some(f) = inner.wait_from.get_mut(id) {
             *f = from;
         }
@@ -245,30 +289,22 @@ impl Scheduler {
         msg.time = inner.now;
         self.tasks.note(&msg);
         let targets: Vec<usize> = match &msg.to {
-            Some(name) => match inner.names.iter().position(|n| n == name) {
-                Some(t) if inner.states.get(t) != Some(&State::Done) => vec![t],
+            Some(name) => match inner.index.get(name).copied() {
+                Some(t) if inner.state(t) != Some(State::Done) => vec![t],
                 _ => return false,
             },
             None => (0..inner.names.len())
-                .filter(|&t| t != id && inner.states.get(t) != Some(&State::Done))
+                .filter(|&t| t != id && inner.state(t) != Some(State::Done))
                 .collect(),
         };
-        let Inner {
-            inboxes,
-            states,
-            woke,
-            ..
-        } = &mut *inner;
         for &t in &targets {
-            if let Some(q) = inboxes.get_mut(t) {
+            if let Some(q) = inner.inboxes.get_mut(t) {
                 q.push_back(msg.clone());
             }
-            if let Some(s) = states.get_mut(t) {
-                if let State::Waiting(_) = *s {
-                    *s = State::Ready;
-                    if let Some(w) = woke.get_mut(t) {
-                        *w = true;
-                    }
+            if let Some(State::Waiting(_)) = inner.state(t) {
+                inner.set(t, State::Ready);
+                if let Some(w) = inner.woke.get_mut(t) {
+                    *w = true;
                 }
             }
         }
@@ -287,13 +323,14 @@ impl Scheduler {
                     h.raise(reason.clone());
                 }
             }
-            let Inner { states, woke, .. } = &mut *inner;
-            for (s, w) in states.iter_mut().zip(woke.iter_mut()) {
-                match s {
-                    State::Sleeping(_) => *s = State::Ready,
-                    State::Waiting(_) => {
-                        *s = State::Ready;
-                        *w = true;
+            for t in 0..inner.states.len() {
+                match inner.state(t) {
+                    Some(State::Sleeping(_)) => inner.set(t, State::Ready),
+                    Some(State::Waiting(_)) => {
+                        inner.set(t, State::Ready);
+                        if let Some(w) = inner.woke.get_mut(t) {
+                            *w = true;
+                        }
                     }
                     _ => {}
                 }
@@ -316,7 +353,7 @@ impl Scheduler {
     /// What `robot` offers, `None` if it is unknown or finished.
     pub fn query(&self, robot: &str) -> Option<Tasks> {
         let inner = self.inner.borrow();
-        let i = inner.names.iter().position(|n| n == robot)?;
+        let i = inner.index.get(robot).copied()?;
         (inner.states.get(i) != Some(&State::Done))
             .then(|| inner.offers.get(i).cloned())
             .flatten()
@@ -342,9 +379,7 @@ impl Scheduler {
     pub fn finish(&self, id: usize, code: i32, reason: Option<String>) {
         let mut inner = self.inner.borrow_mut();
         let time = inner.now;
-        if let Some(s) = inner.states.get_mut(id) {
-            *s = State::Done;
-        }
+        inner.set(id, State::Done);
         inner.events.push(Event::Finished {
             time,
             robot: id,
