@@ -70,6 +70,28 @@ pub struct CommonArgs {
     /// Most heap the program may use, e.g. 512M or 4G (default 2G)
     #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
     pub max_memory: Option<usize>,
+    #[command(flatten)]
+    pub view: ViewFlags,
+}
+
+/// `--record` and `--live` (docs/viewer.md).
+#[derive(Args, Debug, Clone, Default)]
+pub struct ViewFlags {
+    /// Record the run for Foxglove: servo positions, log, arena, messages (an MCAP file)
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+    /// Serve a live view for Foxglove on HOST:PORT (WebSocket, plain text: loopback unless you name another address)
+    #[arg(long, value_name = "HOST:PORT")]
+    pub live: Option<String>,
+}
+
+impl ViewFlags {
+    pub fn args(&self) -> super::view::ViewArgs {
+        super::view::ViewArgs {
+            record: self.record.clone(),
+            live: self.live.clone(),
+        }
+    }
 }
 
 impl CommonArgs {
@@ -99,6 +121,7 @@ impl CommonArgs {
             join_hub: false,
             workdir: None,
             status_line: false,
+            observer: None,
         }
     }
 }
@@ -125,6 +148,18 @@ pub struct CompileArgs {
     /// Arena/landmark map for the mobile robot (TOML)
     #[arg(long, value_name = "FILE")]
     pub world: Option<PathBuf>,
+    /// Stop the compilation with an error after N steps (loop iterations and calls)
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
+    /// Most nested calls of functions and macros before an error (default 10000)
+    #[arg(long, value_name = "N")]
+    pub max_depth: Option<usize>,
+    /// Stop the compilation with an error after MS milliseconds of wall time
+    #[arg(long, value_name = "MS")]
+    pub timeout: Option<u64>,
+    /// Most heap the compilation may use, e.g. 512M or 4G (default 2G)
+    #[arg(long, value_name = "SIZE", value_parser = crate::limits::parse_size)]
+    pub max_memory: Option<usize>,
 }
 
 impl CompileArgs {
@@ -134,6 +169,10 @@ impl CompileArgs {
             virtual_time: true,
             pod: self.pod.clone(),
             world: self.world.clone(),
+            max_steps: self.max_steps,
+            max_depth: self.max_depth,
+            timeout_ms: self.timeout,
+            max_memory: self.max_memory,
             ..RunOptions::default()
         }
     }
@@ -175,6 +214,8 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// A language server on standard input and output (diagnostics, hover, go to definition, completion)
+    Lsp,
     /// Interactive control of a robot: type statements and see results line by line
     Repl {
         #[command(flatten)]
@@ -229,6 +270,8 @@ pub enum Command {
         /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
         #[arg(long, value_name = "URL")]
         hub: Option<String>,
+        #[command(flatten)]
+        view: ViewFlags,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods
     Nexus {
@@ -253,6 +296,17 @@ pub enum Command {
         /// List the Usbor only MS after the port opens, as a real Nexus does
         #[arg(long, value_name = "MS", default_value_t = 0)]
         usbor_delay: u64,
+    },
+    /// Format programs in the canonical layout: in place, or standard input to standard output
+    Fmt {
+        /// Rewrite nothing: list the files that would change (exit 1 if any)
+        #[arg(long)]
+        check: bool,
+        /// Read standard input as plain Rascal (left as it is), as .rbx files are
+        #[arg(long)]
+        rascal: bool,
+        /// The programs (none, or `-`: standard input to standard output)
+        files: Vec<PathBuf>,
     },
     /// Run golden-file tests: every NAME.rsx against NAME.stdout/.stderr/.rbx/.trace/.exit
     Test {

@@ -201,6 +201,20 @@ impl Motion {
 
     /// Each servo's position `ms` into the motion (at its target once the
     /// motion is over).
+    /// The motion's length in robot time (its command's duration).
+    pub fn duration_ms(&self) -> i64 {
+        ((self.seconds * 1e6).round() / 1000.0).ceil() as i64
+    }
+
+    /// Where servo `index` (from 0) set out from and where it is going, if
+    /// it moves in this motion.
+    pub fn path(&self, index: usize) -> Option<(i64, i64)> {
+        self.servos
+            .iter()
+            .find(|&&(i, _, _)| i == index)
+            .map(|&(_, from, to)| (from, to))
+    }
+
     pub fn positions_at(&self, ms: i64) -> Vec<(usize, i64)> {
         let t = (ms.max(0) as f64 / 1000.0).min(self.seconds);
         let done = t >= self.seconds;
@@ -748,6 +762,39 @@ mod tests {
         // Short move: triangle profile.
         let t = pod.apply(&mv(vec![1], Target::By(-100))).unwrap();
         assert_eq!(t, 200);
+    }
+
+    /// `accel` shapes the start of a move and `decel` its end, in the
+    /// duration and in where a servo is part way (a motion stopped early).
+    #[test]
+    fn acceleration_and_deceleration_each_shape_their_own_end() {
+        let mut pod = Pod::new(PodConfig::classic());
+        pod.servos[0].pos = -1400;
+        pod.servos[0].accel = 5; // 5000 units/s²: 0.4 s to top speed, 400 units
+        pod.servos[0].decel = 20; // 20000 units/s²: 0.1 s from it, 100 units
+                                  // 2800 units: 0.4 + (2800 - 500) / 2000 + 0.1 = 1.65 s.
+        assert_eq!(pod.apply(&mv(vec![1], Target::To(1400))).unwrap(), 1650);
+        let m = pod.take_motion().unwrap();
+        let at = |ms| m.positions_at(ms)[0].1 + 1400;
+        // Speeding up: 5000 * t² / 2.
+        assert_eq!(at(200), 100);
+        assert_eq!(at(400), 400);
+        // At top speed.
+        assert_eq!(at(1000), 400 + 1200);
+        assert_eq!(at(1550), 2700);
+        // Slowing down: 2800 - 20000 * (1.65 - t)² / 2.
+        assert_eq!(at(1600), 2775);
+        assert_eq!(at(1640), 2799);
+        assert!(!m.is_over(1649) && m.is_over(1650));
+        assert_eq!(at(1650), 2800);
+        // Too short for top speed: a triangle, the peak where the two
+        // ramps meet (p = sqrt(2 * 200 * 5000 * 20000 / 25000) = 1264.9).
+        pod.servos[0].accel = 20;
+        pod.servos[0].decel = 5;
+        assert_eq!(pod.apply(&mv(vec![1], Target::By(-200))).unwrap(), 317);
+        let m = pod.take_motion().unwrap();
+        // The fast ramp first now: 20000 * t² / 2 after 50 ms.
+        assert_eq!(m.positions_at(50)[0].1, 1400 - 25);
     }
 
     #[test]

@@ -132,7 +132,7 @@ fn ms_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
 pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
     it.robot
         .messaging_allowed()
-        .map_err(|m| Box::new(RtError::new(m, span)))?;
+        .map_err(|m| RtError::refused(m, span))?;
     let addr = match addr.map(str::to_string).or_else(|| st(it).config.hub.clone()) {
         Some(a) => a,
         None => {
@@ -160,6 +160,10 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         }
     };
     st(it).last_error = None;
+    let link: Box<dyn crate::net::Link> = match it.observer.clone() {
+        Some(obs) => Box::new(crate::net::observed::ObservedLink::new(link, obs)),
+        None => link,
+    };
     let now = it.robot.now_ms();
     st(it).net = Some(Messenger::new(link, addr, st(it).config.report_every, now));
     Ok(())
@@ -176,7 +180,7 @@ pub fn join_at_start(it: &mut Host) {
 fn messenger(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
     it.robot
         .messaging_allowed()
-        .map_err(|m| Box::new(RtError::new(m, span)))?;
+        .map_err(|m| RtError::refused(m, span))?;
     if st(it).net.is_none() {
         if st(it).config.hub.is_some() {
             connect(it, None, span)?;
@@ -201,7 +205,7 @@ fn rejoin(it: &mut Host, span: Span, limit: Duration) -> RtResult<()> {
     let end = Instant::now() + limit;
     loop {
         if it.interrupted() {
-            return Err(Box::new(RtError::stopped(&it.halt, span)));
+            return Err(RtError::stopped_in(it, span));
         }
         let Some(n) = st(it).net.as_ref() else {
             return Err(no_connection(span));
@@ -231,7 +235,7 @@ fn lost(why: Option<String>, span: Span) -> Box<RtError> {
 /// meanwhile (the link gave up its wait for it).
 fn link_error(it: &Host, m: String, span: Span) -> Box<RtError> {
     if it.interrupted() {
-        return Box::new(RtError::stopped(&it.halt, span));
+        return RtError::stopped_in(it, span);
     }
     if let Some(why) = m.strip_prefix("No connection: ") {
         return Box::new(RtError::new("No connection", span).with_hint(why.to_string()));
@@ -356,7 +360,7 @@ fn wait_until(
             it.robot.waited(elapsed);
         }
         if it.interrupted() {
-            return Err(Box::new(RtError::stopped(&it.halt, span)));
+            return Err(RtError::stopped_in(it, span));
         }
         match got {
             Some(m) if is_halt(&m) => return Err(Box::new(RtError::halt(halt_reason(&m), span))),
@@ -698,7 +702,7 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtR
         };
         match messenger.link.query(&robot) {
             Ok(Some(t)) => t,
-            Err(_) if it.interrupted() => return Err(Box::new(RtError::stopped(&it.halt, span))),
+            Err(_) if it.interrupted() => return Err(RtError::stopped_in(it, span)),
             Ok(None) | Err(_) => return Err(fail("No connection")),
         }
     };

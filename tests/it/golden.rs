@@ -63,6 +63,7 @@ golden_cases! {
         annotate, empty_warning, forever, inline_macro, loops_functions, motion_error, nested_macros,
         no_file_writes, plain_macro, prints_not_in_script, refuse_clock, refuse_sensor, rename,
         synchronize_wait, value_words,
+        refuse_caught, refuse_clock_caught, refuse_write_caught,
     }
     errors {
         arity, arity_runtime, bad_escape, block_header_error, by_maxpos, call_non_function,
@@ -78,8 +79,11 @@ golden_cases! {
         nested_too_deeply,
         power_out_of_range, runtime_names_as_spelled, servo_out_of_range, servo_zero_and_digout,
         state_words, syntax_in_block, syntax_many, syntax_unclosed, truncated_bracket,
-        truncated_catch, truncated_else, unclosed_paren, undeclared, used_before_definition,
-        used_before_definition_caught, wait_negative, wrong_types,
+        truncated_catch, truncated_else, unclosed_paren, undeclared,
+        wait_negative, wrong_types,
+        for_never_ends,
+        import_then_let, let_then_import,
+        arity_func,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
@@ -88,7 +92,10 @@ golden_cases! {
         let_const, line_continuation, lists_maps, long_chains, macro_motion, macros, min_int,
         nested_funcs,
         numbers, one_line_blocks, precedence, print_format, repeat_negative, separators,
-        string_escapes, strings, truthiness, try_catch, while_loop,
+        string_escapes, strings, truthiness, try_catch, while_loop, every_escape,
+        let_again,
+        float_divmod, int_float_compare,
+        hoisting_before_let,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
@@ -136,7 +143,7 @@ golden_cases! {
         err_invert_value, err_limit_physical, err_minpos_above_max, err_p0pos_range,
         err_position_range, err_position_type, err_power_range, err_prop_name, err_rate_range,
         err_sensor_range, err_servo_range, err_servo_twice, err_servo_type, err_servo_zero,
-        err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor,
+        err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor, accel_decel_differ,
         macro_recursion_runtime, move_coordinated, move_speed, move_timing, pinned, pod_file,
         posval_words, props_defaults, props_set, restart_initpos, synchronize_time, trace_label,
         wait_timing, walker_trace, world_errors, world_file, world_map,

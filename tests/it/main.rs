@@ -1,13 +1,18 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
 mod cli;
+mod closed_pipe;
 mod deep_values;
 mod docs_examples;
+mod fmt;
+mod fmt_props;
+mod fuzz_seeds;
 mod golden;
 mod grammar;
 mod hostile;
 mod interrupt_waits;
 mod layering;
+mod lsp;
 mod mqtt;
 mod mqtt_faults;
 #[allow(dead_code)]
@@ -27,6 +32,7 @@ mod nexus_server;
 mod nexus_support;
 mod nexus_wire;
 mod no_panic;
+mod ops_differential;
 mod qlearn_interrupt;
 mod rascal_mode;
 mod rascal_observed;
@@ -40,3 +46,5 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
+#[cfg(feature = "viewer")]
+mod viewer;
