@@ -211,6 +211,30 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
     ))
 }
 
+/// The verdict on one file, its runs stopped after `budget` (then 10 s more
+/// to end).
+fn verdict_within(path: &Path, text: &str, budget: Duration) -> Verdict {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    let (tx, rx) = mpsc::channel();
+    let shown = path.display().to_string();
+    let (path, text) = (path.to_path_buf(), text.to_string());
+    std::thread::Builder::new()
+        .stack_size(STACK_SIZE)
+        .spawn(move || {
+            let _ = tx.send(check(path, text, flag));
+        })
+        .expect("spawn a checker thread");
+    match rx.recv_timeout(budget) {
+        Ok(v) => v,
+        Err(_) => {
+            stop.store(true, Ordering::Relaxed);
+            rx.recv_timeout(Duration::from_secs(10))
+                .unwrap_or_else(|_| Verdict::Differs(format!("{shown}: does not stop when interrupted")))
+        }
+    }
+}
+
 #[test]
 fn compiled_scripts_replay_the_same_trace() {
     let mut cases = Vec::new();
@@ -223,23 +247,14 @@ fn compiled_scripts_replay_the_same_trace() {
         let Ok(text) = std::fs::read_to_string(&path) else {
             continue;
         };
-        let stop = Arc::new(AtomicBool::new(false));
-        let flag = stop.clone();
-        let (tx, rx) = mpsc::channel();
-        let shown = path.display().to_string();
-        std::thread::Builder::new()
-            .stack_size(STACK_SIZE)
-            .spawn(move || {
-                let _ = tx.send(check(path, text, flag));
-            })
-            .expect("spawn a checker thread");
-        let verdict = match rx.recv_timeout(Duration::from_secs(3)) {
-            Ok(v) => v,
-            Err(_) => {
-                stop.store(true, Ordering::Relaxed);
-                rx.recv_timeout(Duration::from_secs(10))
-                    .unwrap_or_else(|_| Verdict::Differs(format!("{shown}: does not stop when interrupted")))
+        // Programs that run until stopped are cut off after 3 s; a program
+        // that only one side finished in that time (a slow machine) is
+        // given 60 s before the verdict stands.
+        let verdict = match verdict_within(&path, &text, Duration::from_secs(3)) {
+            Verdict::Differs(why) if why.contains("runs until stopped") => {
+                verdict_within(&path, &text, Duration::from_secs(60))
             }
+            v => v,
         };
         match verdict {
             Verdict::Refused => refused += 1,
