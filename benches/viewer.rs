@@ -31,7 +31,7 @@ fn fail(msg: String) -> ! {
 
 fn program(moves: u64) -> Program {
     let text = format!(
-        "for i = 1 to {moves} do\n  let to = (i % 2) * 1000 - 500\n  move 1 to to, 2 to -to\n  if i % 100 == 0 then\n    print(\"move\", i)\n  end\nend\n"
+        "for i = 1 to {moves} do\n  let p = (i % 2) * 1000 - 500\n  move 1 to p, 2 to -p\n  if i % 100 == 0 then\n    print(\"move\", i)\n  end\nend\n"
     );
     Program {
         name: "bench.rsx".into(),
