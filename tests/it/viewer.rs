@@ -600,28 +600,39 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
     if let tungstenite::stream::MaybeTlsStream::Plain(s) = ws.get_ref() {
         s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
     }
+    let subscribe = |id: u64| {
+        let sub = serde_json::json!({
+            "op": "subscribe",
+            "subscriptions": [{"id": 7, "channelId": id}],
+        });
+        Message::text(sub.to_string())
+    };
     let deadline = Instant::now() + Duration::from_secs(30);
     let mut channel = None;
     let mut samples: Vec<(u64, serde_json::Value)> = Vec::new();
     while samples.len() < 30 {
         assert!(Instant::now() < deadline, "no servo frames in time");
         match ws.read().expect("a frame") {
-            Message::Text(text) => {
-                if let Ok(ServerMessage::Advertise(ad)) = ServerMessage::parse_json(text.as_str()) {
+            Message::Text(text) => match ServerMessage::parse_json(text.as_str()) {
+                Ok(ServerMessage::Advertise(ad)) => {
                     for c in &ad.channels {
                         if c.topic == "/rsx/servo/1" {
                             assert_eq!(c.encoding, "json");
                             assert_eq!(c.schema_name, "rsx.Servo");
                             channel = Some(c.id);
-                            let sub = serde_json::json!({
-                                "op": "subscribe",
-                                "subscriptions": [{"id": 7, "channelId": c.id}],
-                            });
-                            ws.send(Message::text(sub.to_string())).unwrap();
+                            ws.send(subscribe(c.id)).unwrap();
                         }
                     }
                 }
-            }
+                // A channel advertised a moment ago may not be known to
+                // the connection yet: ask again.
+                Ok(ServerMessage::Status(st)) if st.message.starts_with("Unknown channel ID") => {
+                    std::thread::sleep(Duration::from_millis(50));
+                    ws.send(subscribe(channel.expect("a channel was advertised")))
+                        .unwrap();
+                }
+                _ => {}
+            },
             Message::Binary(bytes) => {
                 if let Ok(ServerMessage::MessageData(m)) = ServerMessage::parse_binary(&bytes) {
                     assert_eq!(m.subscription_id, 7);
