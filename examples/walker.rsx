@@ -6,7 +6,9 @@
 #   rsx run examples/walker.rsx --virtual-time --trace
 #
 # The arena names the gait: `step` takes one 5 cm step forward, `turn`
-# turns 15 degrees clockwise. Running them moves the simulated robot.
+# turns 15 degrees clockwise and `turn_left` 15 degrees the other way.
+# Running them moves the simulated robot; `world.goto` turns the shorter
+# way round.
 import world
 
 # Legs: servos 1-3 lift and swing the three legs, 4-5 twist the hips.
@@ -21,6 +23,11 @@ end
 
 macro turn
   move 4 to 350, 5 to 350
+  move 4 to 0, 5 to 0
+end
+
+macro turn_left
+  move 4 to -350, 5 to -350
   move 4 to 0, 5 to 0
 end
 

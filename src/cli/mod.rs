@@ -62,7 +62,14 @@ pub fn dispatch(cli: Cli) -> i32 {
                     Err(msg) => return usage_error(&msg),
                 }
             }
-            run::check_programs(&programs, Sinks::stdio())
+            let code = run::check_programs(&programs, Sinks::stdio());
+            // On a terminal, a summary (as `cargo check` gives); piped,
+            // nothing: success is the exit code.
+            if code == EXIT_OK && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                let n = programs.len();
+                eprintln!("ok: {n} file{}", if n == 1 { "" } else { "s" });
+            }
+            code
         }
         Command::Repl { common, args } => {
             let mut opts = common.options();

@@ -214,6 +214,18 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
             Some("`=` assigns a value; to compare, write `==`".to_string())
         }
         Token::Ident(w) if w == "elsif" || w == "elif" => Some("write `elseif`".to_string()),
+        // `move i+1 to 0`: the servo list ended at `i`.
+        Token::Plus | Token::Minus | Token::Star | Token::Slash | Token::SlashSlash | Token::Percent
+            if expected
+                .iter()
+                .any(|p| matches!(p, RichPattern::Label(l) if l.starts_with("`to` or `by`"))) =>
+        {
+            Some(
+                "a servo in a servo list is a number, a name or a call: put a computed servo in parentheses, \
+                 as in `move (i + 1) to 0`"
+                    .to_string(),
+            )
+        }
         // `aux 1 on` reads as a repeat of a macro `aux`, which `on` cannot
         // follow.
         _ if before

@@ -829,6 +829,15 @@ impl Resolver {
             .to_string()
     }
 
+    /// Whether the text right after `span` starts with `c` (no blank
+    /// between): `lower(2)` rather than `lower (2)`.
+    fn followed_by(&self, span: Span, c: char) -> bool {
+        self.texts
+            .get(&span.file)
+            .and_then(|t| t.get(span.range().end..))
+            .is_some_and(|rest| rest.starts_with(c))
+    }
+
     fn enter(&mut self, span: Span) -> bool {
         self.depth += 1;
         if self.depth > MAX_DEPTH {

@@ -51,10 +51,33 @@ impl Resolver {
     fn stmt_inner(&mut self, s: &ast::Stmt, out: &mut Vec<Stmt>) {
         match &s.kind {
             StmtKind::Expr(e) => {
-                // `react(n)` as a statement is a macro repeat too.
+                // `react (n + 1)` as a statement is a macro repeat with a
+                // count in brackets; `react(2)`, brackets right after the
+                // name, reads as a call with an argument, which a macro
+                // does not take.
                 if let ExprKind::Call(f, args) = &e.kind {
                     if let ExprKind::Name(n) = &f.kind {
                         if let Some(Found::Binding(Binding::Macro { id, .. })) = self.lookup(n) {
+                            if !args.is_empty() && self.followed_by(f.span, '(') {
+                                let shown = self.spelled(n, f.span);
+                                let count = match args.as_slice() {
+                                    [a] => self
+                                        .texts
+                                        .get(&a.span.file)
+                                        .and_then(|t| t.get(a.span.range()))
+                                        .unwrap_or("3")
+                                        .to_string(),
+                                    _ => "3".to_string(),
+                                };
+                                self.error(
+                                    Diagnostic::error(format!("macro `{shown}` takes no arguments"), e.span)
+                                        .with_hint(format!(
+                                            "a repeat count goes after a space: `{shown} {count}`; \
+                                         to pass values, define a function (`func {shown}(...) ... end`)"
+                                        )),
+                                );
+                                return;
+                            }
                             if args.len() > 1 {
                                 let shown = self.spelled(n, f.span);
                                 self.error(Diagnostic::error(

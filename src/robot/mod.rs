@@ -14,6 +14,7 @@ pub mod pod;
 pub mod sim;
 pub mod status;
 pub mod world;
+pub mod world_file;
 
 pub use command::{ArgRef, Command};
 

@@ -134,6 +134,13 @@ impl Robot for SimRobot {
             self.pose.y = y.clamp(0.0, w.area.height);
         } else if name.eq_ignore_ascii_case(&w.gait.turn_macro) {
             self.pose.heading = (self.pose.heading + w.gait.turn_angle).rem_euclid(360.0);
+        } else if w
+            .gait
+            .counter_turn_macro
+            .as_deref()
+            .is_some_and(|m| name.eq_ignore_ascii_case(m))
+        {
+            self.pose.heading = (self.pose.heading - w.gait.turn_angle).rem_euclid(360.0);
         }
         Ok(())
     }

@@ -22,6 +22,7 @@
 //! step_length = 0.05     # ... of this many metres
 //! turn_macro = "turn"    # one turn ...
 //! turn_angle = 15.0      # ... of this many degrees clockwise
+//! counter_turn_macro = "turn_back"  # (optional) one turn the other way
 //!
 //! [sensor]
 //! light = 1              # sensor number of the light sensor
@@ -36,6 +37,10 @@
 //! y = 0.2
 //! kind = "origin"        # origin | white | black | plain
 //! ```
+//!
+//! Only `area` and each landmark's `name`, `x` and `y` are required; the
+//! rest defaults to the built-in arena's values (see
+//! [`super::world_file`], which reads the file).
 
 use serde::Deserialize;
 
@@ -59,8 +64,7 @@ impl LandmarkKind {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Landmark {
     pub name: String,
     pub x: f64,
@@ -68,33 +72,30 @@ pub struct Landmark {
     pub kind: LandmarkKind,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Area {
     pub width: f64,
     pub height: f64,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RobotStart {
     pub start: String,
-    #[serde(default)]
     pub heading: f64,
     pub speed: f64,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Gait {
     pub step_macro: String,
     pub step_length: f64,
     pub turn_macro: String,
     pub turn_angle: f64,
+    /// The macro for one turn of `turn_angle` the other way, if any.
+    pub counter_turn_macro: Option<String>,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct LightSensor {
     pub light: i64,
     pub radius: f64,
@@ -103,14 +104,12 @@ pub struct LightSensor {
     pub ambient: i64,
 }
 
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct World {
     pub area: Area,
     pub robot: RobotStart,
     pub gait: Gait,
     pub sensor: LightSensor,
-    #[serde(rename = "landmark")]
     pub landmarks: Vec<Landmark>,
 }
 
@@ -149,6 +148,7 @@ impl World {
                 step_length: 0.05,
                 turn_macro: "turn".into(),
                 turn_angle: 15.0,
+                counter_turn_macro: None,
             },
             sensor: LightSensor {
                 light: 1,
@@ -277,7 +277,7 @@ fn segment_distance(a: (f64, f64), b: (f64, f64), p: (f64, f64)) -> f64 {
 
 /// Parses and checks a world file.
 pub fn parse_world(text: &str) -> Result<World, String> {
-    let w: World = toml::from_str(text).map_err(|e| e.to_string())?;
+    let w = super::world_file::read(text)?;
     let pos = |v: f64, what: &str| -> Result<(), String> {
         if v.is_finite() && v > 0.0 {
             Ok(())

@@ -178,6 +178,24 @@ fn gait(cx: &mut Ctx<'_>, name: &str, count: i64, span: Span) -> RtResult<bool> 
     Ok(true)
 }
 
+/// Which turn macro and how many runs of it face the robot `clockwise`
+/// degrees further clockwise: `(true, n)` for the counter turn when
+/// `both_ways` and the gait has one and it takes fewer runs, else
+/// `(false, n)` for the turn macro.
+fn aim(g: &crate::robot::world::Gait, clockwise: f64, both_ways: bool) -> (bool, i64) {
+    let per_turn = g.turn_angle.abs();
+    let full = (360.0 / per_turn).round().max(1.0) as i64;
+    let cw = ((clockwise / per_turn).round() as i64).rem_euclid(full);
+    let ccw = (full - cw).rem_euclid(full);
+    // Runs of the turn macro, and of the counter turn, that get there.
+    let (own, other) = if g.turn_angle > 0.0 { (cw, ccw) } else { (ccw, cw) };
+    if both_ways && g.counter_turn_macro.is_some() && other < own {
+        (true, other)
+    } else {
+        (false, own)
+    }
+}
+
 /// `goto(landmark [, on_pass])`: turns toward the landmark and steps along
 /// the straight leg with the gait macros, re-aiming after each part of the
 /// way, until the robot stands on it. Returns the landmarks passed in order
@@ -194,7 +212,6 @@ fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         }
     }
     let step = w.gait.step_length;
-    let turn = w.gait.turn_angle;
     let mut walk = match cx.resume::<Walk>() {
         Some(walk) => walk,
         None => Walk {
@@ -230,16 +247,22 @@ fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
                 }
                 walk.legs += 1;
                 let want = bearing(p.x, p.y, target.x, target.y);
-                let diff = (want - p.heading).rem_euclid(360.0);
-                let per_turn = turn.abs();
-                let mut turns = (diff / per_turn).round() as i64;
-                if turn < 0.0 {
-                    turns = ((360.0 - diff).rem_euclid(360.0) / per_turn).round() as i64;
-                }
-                turns = turns.rem_euclid((360.0 / per_turn).round().max(1.0) as i64);
+                let clockwise = (want - p.heading).rem_euclid(360.0);
                 let total = (d / step).round() as i64;
                 // Walk half the way (all of it when close), then aim again.
                 let k = if total > 4 { total / 2 } else { total.max(1) };
+                // The counter turn when it is shorter and the program has
+                // it (it is optional), else the turn macro.
+                let (counter, turns) = aim(&w.gait, clockwise, true);
+                if let Some(name) = (counter && turns > 0)
+                    .then_some(w.gait.counter_turn_macro.as_deref())
+                    .flatten()
+                {
+                    if cx.then_macro(name, turns) {
+                        then!(Phase::Step { left: k });
+                    }
+                }
+                let (_, turns) = aim(&w.gait, clockwise, false);
                 if gait(cx, &w.gait.turn_macro, turns, span)? {
                     then!(Phase::Step { left: k });
                 }
@@ -290,5 +313,37 @@ fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
                 return Ok(Value::list(walk.passed.iter().map(|n| Value::str(n)).collect()));
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::aim;
+    use crate::robot::world::Gait;
+
+    fn gait(turn_angle: f64, counter: bool) -> Gait {
+        Gait {
+            step_macro: "step".into(),
+            step_length: 0.05,
+            turn_macro: "turn".into(),
+            turn_angle,
+            counter_turn_macro: counter.then(|| "back".into()),
+        }
+    }
+
+    #[test]
+    fn the_shorter_way_round_when_the_gait_turns_both_ways() {
+        // From heading 90 to 0: 270 degrees clockwise.
+        assert_eq!(aim(&gait(30.0, false), 270.0, true), (false, 9));
+        assert_eq!(aim(&gait(30.0, true), 270.0, true), (true, 3));
+        assert_eq!(aim(&gait(30.0, true), 270.0, false), (false, 9));
+        assert_eq!(aim(&gait(30.0, true), 90.0, true), (false, 3));
+        // Half way round: the turn macro; already facing it: no turn.
+        assert_eq!(aim(&gait(30.0, true), 180.0, true), (false, 6));
+        assert_eq!(aim(&gait(30.0, true), 0.0, true), (false, 0));
+        assert_eq!(aim(&gait(30.0, true), 359.0, true), (false, 0));
+        // A turn macro that turns counter-clockwise.
+        assert_eq!(aim(&gait(-30.0, false), 270.0, true), (false, 3));
+        assert_eq!(aim(&gait(-30.0, true), 90.0, true), (true, 3));
     }
 }

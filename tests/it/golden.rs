@@ -65,7 +65,8 @@ golden_cases! {
         synchronize_wait, value_words,
     }
     errors {
-        arity, arity_runtime, bad_escape, block_header_error, by_maxpos, call_non_function,
+        arity, arity_runtime, bad_escape, block_header_error, by_maxpos, call_non_function, computed_servo,
+        macro_arguments,
         const_reassign, const_redeclare, deep_recursion, digout_list, division_by_zero,
         duplicate_definitions, duplicate_servo, error_in_macro, for_range_types,
         hint_assign_in_condition, hint_elseif, import_cycle, import_cycle_three, import_missing,
@@ -136,7 +137,7 @@ golden_cases! {
         err_invert_value, err_limit_physical, err_minpos_above_max, err_p0pos_range,
         err_position_range, err_position_type, err_power_range, err_prop_name, err_rate_range,
         err_sensor_range, err_servo_range, err_servo_twice, err_servo_type, err_servo_zero,
-        err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor, accel_decel_differ,
+        err_unpowered, err_wait_negative, float_rounding, jump_timing, light_sensor, accel_decel_differ, world_counter_turn,
         macro_recursion_runtime, move_coordinated, move_speed, move_timing, pinned, pod_file,
         posval_words, props_defaults, props_set, restart_initpos, synchronize_time, trace_label,
         wait_timing, walker_trace, world_errors, world_file, world_map,

@@ -43,3 +43,34 @@ fn short_commands_and_redirected_output_show_no_status() {
     assert_eq!(String::from_utf8_lossy(&out.stdout), "done\n");
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// `rsx check` says `ok: N files` on a terminal, and nothing when its
+/// output is not one (success is the exit code).
+#[test]
+fn check_sums_up_on_a_terminal_only() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    for name in ["a.rsx", "b.rsx"] {
+        std::fs::write(dir.path().join(name), "print(1)\n").expect("write");
+    }
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rsx"));
+    cmd.args(["check", "a.rsx", "b.rsx"])
+        .current_dir(dir.path())
+        .env("TERM", "xterm")
+        .env("NO_COLOR", "1");
+    let options = Options::new()
+        .timeout_ms(Some(30_000))
+        .strip_ansi_escape_codes(true);
+    let mut p = spawn_with_options(cmd, options).expect("rsx starts on a pty");
+    p.exp_string("ok: 2 files").expect("the summary");
+    p.exp_eof().expect("the check ends");
+    let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["check", "a.rsx"])
+        .current_dir(dir.path())
+        .output()
+        .expect("rsx runs");
+    assert!(out.status.success());
+    assert_eq!(
+        (out.stdout.as_slice(), out.stderr.as_slice()),
+        (&b""[..], &b""[..])
+    );
+}

@@ -1,5 +1,6 @@
 # Macros: no parameters, a body of any statements, run by a bare name;
-# `name N` repeats N times, and so do `name (expr)` and `name(expr)`.
+# `name N` repeats N times, and so does `name (expr)` (`name(expr)`, no
+# blank, is an error: errors/macro_arguments.rsx).
 let count = 0
 macro tick
   count = count + 1
@@ -12,7 +13,7 @@ tick
 tick 2
 let n = 1
 tick (n + 1)
-tick(1)
+tick()
 twice_tick
 let k = 3
 tick k
