@@ -46,8 +46,8 @@ pub struct CommonArgs {
     /// This robot's name on the message hub
     #[arg(long, value_name = "NAME")]
     pub robot: Option<String>,
-    /// Message hub address (HOST:PORT), the default for `winsock()`
-    #[arg(long, value_name = "ADDR")]
+    // (The help says whether this rsx was built with MQTT.)
+    #[arg(long, value_name = "ADDR", help = crate::net::url::HUB_HELP)]
     pub hub: Option<String>,
     /// Token the hub asks for (when it listens beyond loopback)
     #[arg(long, value_name = "SECRET")]
@@ -214,8 +214,8 @@ pub enum Command {
         /// Draw the run as a timeline (SVG)
         #[arg(long, value_name = "FILE.svg")]
         timeline: Option<PathBuf>,
-        /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
-        #[arg(long, value_name = "URL")]
+        // (The help says whether this rsx was built with MQTT.)
+        #[arg(long, value_name = "URL", help = crate::net::url::BROKER_HELP)]
         hub: Option<String>,
     },
     /// Run a virtual Robix Nexus (Usbor 1.1.0 protocol) backed by simulated pods

@@ -12,6 +12,7 @@ pub mod hub;
 pub mod inbox;
 pub mod link;
 pub mod messenger;
+#[cfg(feature = "mqtt")]
 pub mod mqtt;
 pub mod mqtt_payload;
 pub mod msg_frame;
@@ -36,7 +37,10 @@ pub fn open(
 ) -> Result<Box<dyn Link>, String> {
     match url::parse(addr, std::env::var("RSX_MQTT_PASSWORD").ok())? {
         url::HubAddr::Tcp(a) => Ok(Box::new(client::TcpLink::connect(&a, name, token, halt)?)),
+        #[cfg(feature = "mqtt")]
         url::HubAddr::Mqtt(u) => Ok(Box::new(mqtt::MqttLink::connect(&u, name, halt)?)),
+        #[cfg(not(feature = "mqtt"))]
+        url::HubAddr::Mqtt(_) => Err(url::WITHOUT_MQTT.to_string()),
     }
 }
 

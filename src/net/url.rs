@@ -9,6 +9,26 @@
 use std::net::ToSocketAddrs;
 use std::time::Duration;
 
+/// What an `mqtt://` address gets from an rsx built without the `mqtt`
+/// feature (`cargo build --no-default-features`).
+pub const WITHOUT_MQTT: &str = "this rsx was built without MQTT (cargo's default feature `mqtt`): \
+     mqtt:// and mqtts:// addresses need a build with it";
+
+/// The `--hub` flag's help.
+#[cfg(feature = "mqtt")]
+pub const HUB_HELP: &str = "Message hub address (HOST:PORT of `rsx hub`, or mqtt://… / mqtts://… for a broker), the default for `winsock()`";
+#[cfg(not(feature = "mqtt"))]
+pub const HUB_HELP: &str =
+    "Message hub address (HOST:PORT of `rsx hub`; built without MQTT), the default for `winsock()`";
+
+/// The help of `rsx scenario --hub`.
+#[cfg(feature = "mqtt")]
+pub const BROKER_HELP: &str =
+    "Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub";
+#[cfg(not(feature = "mqtt"))]
+pub const BROKER_HELP: &str =
+    "Real time: talk through an MQTT broker instead of an embedded hub (built without MQTT)";
+
 /// Where a robot's messages go.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HubAddr {

@@ -268,7 +268,7 @@ impl Runner<'_> {
             }
         }
         // `wait N` past 21474836 wraps round to a few milliseconds.
-        if ms % 100 != 0 {
+        if !ms.is_multiple_of(100) {
             self.robot
                 .sleep_ms((ms % 100) as i64)
                 .map_err(|m| failed(crate::robot::RobotError::whole(m)))?;

@@ -151,6 +151,7 @@ fn ending(code: i32, err: &str) -> (Option<String>, String) {
 }
 
 /// `url` with the scenario's robots as its roster.
+#[cfg(feature = "mqtt")]
 fn with_roster(url: &str, names: &[String]) -> String {
     if url.contains("robots=") {
         return url.to_string();
@@ -193,6 +194,7 @@ pub fn run_real(
     };
     // The hub or broker, and the address the robots use.
     let given = opts.hub.as_deref().map(|h| crate::net::url::parse(h, None));
+    #[cfg(feature = "mqtt")]
     let mut _observer = None;
     let mut _hub = None;
     let addr = match given {
@@ -200,6 +202,12 @@ pub fn run_real(
             let _ = writeln!(err, "error: {m}");
             return EXIT_USAGE;
         }
+        #[cfg(not(feature = "mqtt"))]
+        Some(Ok(HubAddr::Mqtt(_))) => {
+            let _ = writeln!(err, "error: {}", crate::net::url::WITHOUT_MQTT);
+            return EXIT_ERROR;
+        }
+        #[cfg(feature = "mqtt")]
         Some(Ok(HubAddr::Mqtt(url))) => match crate::net::mqtt::Observer::start(&url, hook) {
             Ok(o) => {
                 _observer = Some(o);
@@ -295,6 +303,7 @@ pub fn run_real(
         }
     }
     drop(_hub);
+    #[cfg(feature = "mqtt")]
     drop(_observer);
     if let Some(path) = &opts.timeline {
         let svg = timeline::render(&log.events(), &names, s.name.as_deref().unwrap_or("scenario"));
@@ -324,6 +333,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg(feature = "mqtt")]
     fn the_roster_joins_the_broker_address() {
         let names = vec!["A1".to_string(), "A2".to_string()];
         assert_eq!(with_roster("mqtt://h/p", &names), "mqtt://h/p?robots=A1,A2");

@@ -258,11 +258,11 @@ fn range(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }
     let count = if step > 0 {
         (b as i128 - a as i128).max(0) as u128 / step as u128
-            + u128::from((b as i128 - a as i128).max(0) as u128 % step as u128 != 0)
+            + u128::from(!((b as i128 - a as i128).max(0) as u128).is_multiple_of(step as u128))
     } else {
         let d = (a as i128 - b as i128).max(0) as u128;
         let s = (-(step as i128)) as u128;
-        d / s + u128::from(d % s != 0)
+        d / s + u128::from(!d.is_multiple_of(s))
     };
     if count > MAX_RANGE as u128 {
         return rt_err(

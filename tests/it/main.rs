@@ -1,5 +1,6 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
+mod cargo_metadata;
 mod cli;
 mod closed_pipe;
 mod deep_values;
@@ -9,7 +10,9 @@ mod golden;
 mod grammar;
 mod hostile;
 mod layering;
+#[cfg(feature = "mqtt")]
 mod mqtt;
+#[cfg(feature = "mqtt")]
 #[allow(dead_code)]
 mod mqtt_support;
 mod nesting;

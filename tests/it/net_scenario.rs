@@ -2,8 +2,7 @@
 //! real Mosquitto: the same log as in virtual time (time stamps and
 //! message lines; only the times differ), and a timeline.
 
-use std::time::Duration;
-
+#[cfg(feature = "mqtt")]
 use crate::mqtt_support::Broker;
 use crate::net_process::rsx;
 
@@ -56,6 +55,7 @@ fn a_real_time_scenario_logs_what_virtual_time_logs() {
     check_fault_log(&real, &virt);
 }
 
+#[cfg(feature = "mqtt")]
 #[test]
 fn a_real_time_scenario_runs_over_mosquitto_with_its_timeline() {
     let broker = Broker::start();
@@ -71,5 +71,4 @@ fn a_real_time_scenario_runs_over_mosquitto_with_its_timeline() {
     assert!(picture.contains(">halt<"), "the halt arrows are labelled");
     // The quiet robot's end is drawn where it ended (about 3 s), not at 0.
     assert!(picture.contains("quiet stopped at 3."), "{picture}");
-    let _ = Duration::ZERO;
 }

@@ -376,7 +376,7 @@ fn pairs(e: &Elem, prefix: char) -> Result<Pairs, ProtoError> {
     e.no_attrs()?;
     let text = e.leaf_text()?;
     let words: Vec<&str> = text.split_ascii_whitespace().collect();
-    if words.len() % 2 != 0 {
+    if !words.len().is_multiple_of(2) {
         return Err(ProtoError::new(codes::NUMBER_INVALID, e.text_pos, text.trim()));
     }
     let mut out = Vec::with_capacity(words.len() / 2);
