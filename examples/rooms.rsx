@@ -4,11 +4,11 @@
 # into F is worth 100, any other door 0. After training, the learned map
 # is saved where the other robots can load it, and drawn.
 #
-#   rsx run examples/rooms.rsx            # writes into the current directory
-#   rsx run examples/rooms.rsx -- out     # writes into out/
+#   rsx run examples/rooms.rsx            # writes into out/ (the repository has one)
+#   rsx run examples/rooms.rsx -- maps    # writes into maps/
 #
 # writes rooms.qmap.json (the shared map) and rooms.svg (the policy drawing)
-# into the directory given as its argument, or the current directory.
+# into the folder given as its argument, or out/ (`-- .`: the current one).
 
 import qlearn
 
@@ -49,7 +49,7 @@ print()
 
 # The learned map is shared: save it (atomically) for the other robots,
 # then load it back as they would, checked against the same rooms.
-let dir = ""
+let dir = "out/"
 if len(args()) > 0 then dir = args()[0] + "/" end
 qlearn.save(Q, dir + "rooms.qmap.json")
 qlearn.to_svg(Q, dir + "rooms.svg")

@@ -275,6 +275,7 @@ const DOCS_PAGES: &[&str] = &[
     "rascal.md",
     "robix.md",
     "robot.md",
+    "tutorial.md",
 ];
 
 #[test]
@@ -320,6 +321,11 @@ fn docs_robix() {
 #[test]
 fn docs_robot() {
     assert_file("docs/robot.md");
+}
+
+#[test]
+fn docs_tutorial() {
+    assert_file("docs/tutorial.md");
 }
 
 /// The project's text points only at its own files: no design notes kept

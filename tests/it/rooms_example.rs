@@ -25,6 +25,7 @@ fn rooms_example_learns_the_tutorial_table_and_shares_it() {
     let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
         .arg("run")
         .arg(&example)
+        .args(["--", "."])
         .current_dir(dir.path())
         .output()
         .expect("rsx runs");
@@ -90,16 +91,16 @@ fn rooms_example_learns_the_tutorial_table_and_shares_it() {
     assert_eq!(names, ["rooms.qmap.json", "rooms.svg"]);
 }
 
-/// `-- DIR` puts the two files into DIR, as the README's command does.
+/// Without an argument the two files go into `out/`, as the README's first
+/// command does (`-- .` above: the current folder).
 #[test]
-fn rooms_example_writes_into_the_directory_it_is_given() {
+fn rooms_example_writes_into_out_by_default() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     std::fs::create_dir(dir.path().join("out")).expect("out/");
     let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/rooms.rsx");
     let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
         .args(["run", "--virtual-time"])
         .arg(&example)
-        .args(["--", "out"])
         .current_dir(dir.path())
         .output()
         .expect("rsx runs");
