@@ -55,7 +55,7 @@ pub struct CommonArgs {
     /// Broadcast a `position` report every MS of robot time
     #[arg(long, value_name = "MS")]
     pub report_every: Option<i64>,
-    /// Run the file as plain Rascal with the Robix host rules (as .rbx files are)
+    /// Plain Rascal with the Robix host rules: the file (`rsx run`, as .rbx files are), or every entry (`rsx repl`, as `:rascal on`)
     #[arg(long)]
     pub rascal: bool,
     /// Stop the program with an error after N steps (loop iterations and calls)
@@ -140,7 +140,7 @@ impl CompileArgs {
 pub enum Command {
     /// Run a program (on the simulator unless --target says otherwise)
     Run {
-        /// The .rsx program
+        /// The program: an .rsx program, or a plain Rascal script (.rbx, .rbxScript, or any file with --rascal)
         file: PathBuf,
         /// With --target emit: write the Rascal lines here instead of stdout
         #[arg(short, long, value_name = "FILE")]
@@ -153,7 +153,7 @@ pub enum Command {
     },
     /// Compile a program to a whole plain Rascal script for the Robix Nexway
     Compile {
-        /// The .rsx program
+        /// The .rsx program (a plain .rbx or .rbxScript script is checked and written unchanged)
         file: PathBuf,
         /// Write the script here (atomically) instead of to stdout
         #[arg(short, long, value_name = "OUT.rbx")]
@@ -169,7 +169,8 @@ pub enum Command {
     },
     /// Parse and resolve programs; report every error; run nothing
     Check {
-        #[arg(required = true)]
+        /// The programs: .rsx programs, or plain Rascal scripts (.rbx, .rbxScript)
+        #[arg(required = true, value_name = "FILES")]
         files: Vec<PathBuf>,
     },
     /// Interactive control of a robot: type statements and see results line by line

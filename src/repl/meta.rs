@@ -127,13 +127,20 @@ pub fn help_text() -> String {
          Tab completes names;\nCtrl-R searches the history; Ctrl-C stops a running command; \
          Ctrl-D leaves.\n\n",
     );
-    for c in COMMANDS {
-        let head = if c.args.is_empty() {
-            format!(":{}", c.name)
-        } else {
-            format!(":{} {}", c.name, c.args)
-        };
-        s.push_str(&format!("  {head:<14} {}\n", c.about));
+    let heads: Vec<String> = COMMANDS
+        .iter()
+        .map(|c| {
+            if c.args.is_empty() {
+                format!(":{}", c.name)
+            } else {
+                format!(":{} {}", c.name, c.args)
+            }
+        })
+        .collect();
+    // One column for the descriptions, as wide as the longest command.
+    let width = heads.iter().map(|h| h.chars().count()).max().unwrap_or(0);
+    for (c, head) in COMMANDS.iter().zip(&heads) {
+        s.push_str(&format!("  {head:<width$}  {}\n", c.about));
     }
     s
 }
@@ -141,6 +148,22 @@ pub fn help_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_help_lines_up_in_two_columns() {
+        let text = help_text();
+        let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("  :")).collect();
+        assert_eq!(rows.len(), COMMANDS.len());
+        // Where the description starts: after the command and its gap.
+        let column = |l: &str| {
+            let gap = l[2..].find("  ").map_or(0, |i| i + 2);
+            gap + (l[gap..].len() - l[gap..].trim_start().len())
+        };
+        let first = column(rows[0]);
+        for r in &rows {
+            assert_eq!(column(r), first, "{r:?}");
+        }
+    }
 
     #[test]
     fn parses_every_command() {
