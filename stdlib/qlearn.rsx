@@ -109,7 +109,8 @@
 #   The same drawing as a standalone SVG document: up to 16 states on a
 #   circle, more on a square grid in state order, or, with places (a map
 #   from every state to its [column, row], e.g. {"r0c0": [0, 0], ...}),
-#   each state where it belongs. With a file (not nil), also writes it
+#   each state where it belongs: columns count from left to right and rows
+#   from the top down (row 0 is the top row, as a grid is printed). With a file (not nil), also writes it
 #   there (atomically, relative to the current directory).
 
 # qlearn.table(M) -> string

@@ -202,7 +202,20 @@ fn compare(block: &Block, expected: &str, actual: &str) -> Option<String> {
 
 /// Checks every block of one Markdown file; returns the failures.
 fn check_file(path: &Path) -> Vec<String> {
+    check_file_counting(path).0
+}
+
+/// [`check_file`], and how many blocks were run or checked (an `rsx`,
+/// `output`, `console` or `repl` block, or a `toml pod`/`toml world`).
+fn check_file_counting(path: &Path) -> (Vec<String>, usize) {
     let blocks = blocks(path);
+    let checked = blocks
+        .iter()
+        .filter(|b| {
+            matches!(b.kind.as_str(), "rsx" | "output" | "console" | "repl")
+                || (b.kind == "toml" && matches!(b.words.first().map(String::as_str), Some("pod" | "world")))
+        })
+        .count();
     let mut failures = Vec::new();
     let mut program: Option<&Block> = None;
     let mut prev_kind = String::new();
@@ -239,12 +252,31 @@ fn check_file(path: &Path) -> Vec<String> {
         }
         prev_kind = b.kind.clone();
     }
-    failures
+    (failures, checked)
 }
 
+/// Every block of the page is right, and the page has at least one block
+/// that is run or checked (a test of a page with none would check nothing).
 fn assert_file(rel: &str) {
-    let failures = check_file(&repo().join(rel));
+    let (failures, checked) = check_file_counting(&repo().join(rel));
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+    assert!(
+        checked > 0,
+        "{rel} has no block that is run or checked: give it an example, or list it in NOTHING_TO_RUN"
+    );
+}
+
+/// Pages of measurements and design, with no example to run: their test
+/// checks that they have none (and no block of an unknown kind).
+const NOTHING_TO_RUN: &[&str] = &["architecture.md", "benchmarks.md"];
+
+#[test]
+fn pages_of_measurements_and_design_have_nothing_to_run() {
+    for page in NOTHING_TO_RUN {
+        let (failures, checked) = check_file_counting(&repo().join("docs").join(page));
+        assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+        assert_eq!(checked, 0, "{page} has examples now: give it a test of its own");
+    }
 }
 
 #[test]
@@ -263,18 +295,27 @@ fn every_docs_page_is_checked() {
         .collect();
     pages.sort();
     assert_eq!(pages, DOCS_PAGES, "docs/ pages and the tests in docs_examples.rs");
+    for page in NOTHING_TO_RUN {
+        assert!(DOCS_PAGES.contains(page), "{page}");
+    }
 }
 
 const DOCS_PAGES: &[&str] = &[
     "README.md",
+    "architecture.md",
+    "benchmarks.md",
+    "cli.md",
     "language.md",
     "limits.md",
     "messaging-mqtt.md",
     "messaging.md",
     "nexus.md",
+    "qlearn.md",
     "rascal.md",
+    "repl.md",
     "robix.md",
     "robot.md",
+    "testing.md",
     "tutorial.md",
 ];
 
@@ -321,6 +362,26 @@ fn docs_robix() {
 #[test]
 fn docs_robot() {
     assert_file("docs/robot.md");
+}
+
+#[test]
+fn docs_cli() {
+    assert_file("docs/cli.md");
+}
+
+#[test]
+fn docs_qlearn() {
+    assert_file("docs/qlearn.md");
+}
+
+#[test]
+fn docs_repl() {
+    assert_file("docs/repl.md");
+}
+
+#[test]
+fn docs_testing() {
+    assert_file("docs/testing.md");
 }
 
 #[test]
