@@ -1,5 +1,7 @@
-//! Entering and leaving frames: calls of closures, macros and modules,
-//! natives on a window of registers, returns, and unwinding to a `try`.
+//! Entering and leaving frames out of the dispatch loop's fast path:
+//! calls of values (callbacks, long argument lists), macros and modules,
+//! natives on a window of registers, the general return, and unwinding to
+//! a `try`.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -15,119 +17,189 @@ use crate::value::{Closure, NativeDef, Value};
 use super::code::{Code, Kind};
 use super::frame::{Frame, Repeat};
 use super::op::Reg;
-use super::{Action, Running, Vm};
+use super::{Action, Machine, Program, Running};
 
-impl Vm {
-    /// Pushes the frame of a call of `closure` whose `argc` arguments are
-    /// at `start` on the stack.
-    /// (`closure` is kept for its upvalues, when it has any.)
-    #[inline]
-    pub(super) fn enter(
-        &mut self,
-        func: u32,
-        closure: Option<Rc<Closure>>,
-        start: usize,
-        argc: usize,
-        ret: Reg,
-        span: Span,
-    ) -> RtResult<()> {
-        let Some(code) = self.funcs.get(func as usize).cloned() else {
-            return rt_err("internal error: unknown function", span);
-        };
+/// What a call of a value did.
+pub(super) enum Called {
+    /// It pushed the frame of an rsx function (or failed to).
+    Frame(RtResult<()>),
+    /// It called a native, with this result.
+    Native(RtResult<Value>),
+}
+
+impl Machine {
+    /// Pushes the frame of a call of function `func` (`code`) already
+    /// checked (arity, depth), its arguments at `start` on the stack. The
+    /// dispatch loop makes room for its registers.
+    #[inline(always)]
+    pub(super) fn push_call(&mut self, func: u32, code: &Code, start: usize, ret: Reg) {
+        let cell_base = self.cells.len();
+        if code.ncells > 0 {
+            self.box_params(code, start, cell_base);
+        }
+        self.depth += 1;
+        self.frames.push(Frame::new(func, start, cell_base, ret, 0));
+    }
+
+    /// Makes the cells of a function frame, with the parameters that
+    /// closures capture moved into theirs.
+    #[cold]
+    #[inline(never)]
+    fn box_params(&mut self, code: &Code, start: usize, cell_base: usize) {
+        self.cells.resize(cell_base + code.ncells as usize, None);
+        for &(reg, cell) in code.boxed_params.iter() {
+            let v = self
+                .stack
+                .get_mut(start + reg as usize)
+                .map(std::mem::take)
+                .unwrap_or_default();
+            if let Some(slot) = self.cells.get_mut(cell_base + cell as usize) {
+                *slot = Some(Rc::new(RefCell::new(v)));
+            }
+        }
+    }
+
+    /// Why a call of `code` with `argc` arguments cannot be made: a wrong
+    /// number of arguments, or calls nested too deeply.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn call_error(&self, code: &Code, argc: usize, span: Span) -> Box<RtError> {
         if argc != code.arity as usize {
             let s = if code.arity == 1 { "" } else { "s" };
             let were = if argc == 1 { "was" } else { "were" };
-            return rt_err(
+            return Box::new(RtError::new(
                 format!(
                     "`{}` takes {} argument{s}, but {argc} {were} given",
                     code.name, code.arity
                 ),
                 span,
-            );
-        }
-        if self.depth >= self.max_depth {
-            return Err(Box::new(
-                RtError::new(
-                    format!("calls are nested too deeply (more than {})", self.max_depth),
-                    span,
-                )
-                .with_hint("is a recursion missing its base case?"),
             ));
         }
-        self.push_call(code, closure, start, ret);
-        Ok(())
+        Box::new(
+            RtError::new(
+                format!("calls are nested too deeply (more than {})", self.max_depth),
+                span,
+            )
+            .with_hint("is a recursion missing its base case?"),
+        )
     }
 
-    /// Pushes the frame of a call already checked (arity, depth).
-    #[inline(always)]
-    pub(super) fn push_call(&mut self, code: Rc<Code>, closure: Option<Rc<Closure>>, start: usize, ret: Reg) {
+    /// Pushes the frame of a call of function `func` whose `argc`
+    /// arguments are at `start` on the stack (its closure, if it has
+    /// upvalues, at `start - 1`), after checking the call.
+    pub(super) fn enter(
+        &mut self,
+        prog: &Program,
+        func: u32,
+        start: usize,
+        argc: usize,
+        ret: Reg,
+        span: Span,
+    ) -> RtResult<()> {
+        let Some(code) = prog.code(func) else {
+            return rt_err("internal error: unknown function", span);
+        };
+        if argc != code.arity as usize || self.depth >= self.max_depth {
+            return Err(self.call_error(code, argc, span));
+        }
         let need = start + code.nregs as usize;
         if self.stack.len() < need {
             self.stack.resize(need, Value::Nil);
         }
-        let cell_base = self.cells.len();
-        if code.ncells > 0 {
-            self.cells.resize(cell_base + code.ncells as usize, None);
-            for &(reg, cell) in code.boxed_params.iter() {
-                let v = self
-                    .stack
-                    .get_mut(start + reg as usize)
-                    .map(std::mem::take)
-                    .unwrap_or_default();
-                if let Some(slot) = self.cells.get_mut(cell_base + cell as usize) {
-                    *slot = Some(Rc::new(RefCell::new(v)));
-                }
+        self.push_call(func, code, start, ret);
+        Ok(())
+    }
+
+    /// Calls the value `callee` with `args`, which go at `start + 1` on the
+    /// stack (above the caller's registers), the callee itself at `start`.
+    /// An rsx function's frame is pushed and its step counted; a native
+    /// is called at once.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn call_value(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        callee: Value,
+        args: Vec<Value>,
+        start: usize,
+        ret: Reg,
+        span: Span,
+    ) -> Called {
+        let n = args.len();
+        let need = start + 1 + n;
+        if self.stack.len() < need {
+            self.stack.resize(need, Value::Nil);
+        }
+        for (i, v) in args.into_iter().enumerate() {
+            if let Some(slot) = self.stack.get_mut(start + 1 + i) {
+                *slot = v;
             }
         }
-        self.depth += 1;
-        self.frames.push(Frame {
-            code,
-            closure,
-            pc: 0,
-            base: start as u32,
-            cell_base: cell_base as u32,
-            ret,
-            stop: false,
-            again: false,
-        });
+        match &callee {
+            Value::Func(c) => {
+                let func = c.func;
+                if let Some(slot) = self.stack.get_mut(start) {
+                    *slot = callee;
+                }
+                Called::Frame(
+                    self.enter(prog, func, start + 1, n, ret, span)
+                        .and_then(|()| super::step::step(host, span)),
+                )
+            }
+            Value::Native(def) => Called::Native(self.call_native(prog, host, def, start + 1, n, span, &[])),
+            other => Called::Frame(Err(super::data::not_callable(other, span))),
+        }
     }
 
     /// Where the call that made frame `index` was written: the caller's
     /// current instruction (its `pc` is saved before every call).
-    pub(super) fn call_span(&self, index: usize) -> Span {
-        let again = self.frames.get(index).is_some_and(|f| f.again);
-        match index.checked_sub(1).and_then(|i| self.frames.get(i)) {
-            Some(caller) if again => caller.code.span_at(caller.pc as usize),
-            Some(caller) => caller.code.span_at((caller.pc as usize).saturating_sub(1)),
-            None => Span::default(),
+    pub(super) fn call_span(&self, prog: &Program, index: usize) -> Span {
+        let again = self.frames.get(index).is_some_and(|f| f.again());
+        let Some(caller) = index.checked_sub(1).and_then(|i| self.frames.get(i)) else {
+            return Span::default();
+        };
+        let Some(code) = prog.code(caller.func) else {
+            return Span::default();
+        };
+        if again {
+            code.span_at(caller.pc as usize)
+        } else {
+            code.span_at((caller.pc as usize).saturating_sub(1))
         }
     }
 
-    /// Pops the top frame as it returns `value` (`None`: `ReturnNil`).
+    /// Pops the top frame as it returns `value` (`None`: `ReturnNil`),
+    /// for the frames the dispatch loop does not return from itself.
     /// `Ok(Some(v))` when it was the frame the dispatch loop was started
     /// for (its result `v`); `Ok(None)` to go on with the caller. A macro
     /// frame instead runs its body again while repeats are left.
-    #[inline]
-    pub(super) fn leave(&mut self, host: &mut Host, value: Option<Value>) -> RtResult<Option<Option<Value>>> {
+    #[inline(never)]
+    pub(super) fn leave(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        value: Option<Value>,
+    ) -> RtResult<Option<Option<Value>>> {
         let top = self.frames.len().saturating_sub(1);
         if let Some(rep) = self.repeats.last_mut().filter(|r| r.frame as usize == top) {
             rep.done += 1;
             let (times, done) = (rep.times, rep.done);
-            return self.repeat_macro(host, top, times, done);
+            return self.repeat_macro(prog, host, top, times, done);
         }
-        let Some(frame) = self.pop_frame(host) else {
+        let Some(frame) = self.pop_frame(prog, host) else {
             return Ok(Some(value));
         };
-        let value = match (value, frame.code.kind) {
+        let kind = prog.code(frame.func).map(|c| c.kind);
+        let value = match (value, kind) {
             (Some(v), _) => Some(v),
-            (None, Kind::Main) => None,
+            (None, Some(Kind::Main)) => None,
             (None, _) => Some(Value::Nil),
         };
-        if frame.stop {
-            self.stack.truncate(frame.base as usize);
+        if frame.stop() {
+            self.stack.truncate((frame.base as usize).saturating_sub(1));
             return Ok(Some(value));
         }
-        if matches!(frame.code.kind, Kind::Func | Kind::Main) {
+        if matches!(kind, Some(Kind::Func | Kind::Main)) {
             if let Some(caller) = self.frames.last() {
                 let at = caller.base as usize + frame.ret as usize;
                 if let Some(slot) = self.stack.get_mut(at) {
@@ -143,32 +215,32 @@ impl Vm {
     #[cold]
     fn repeat_macro(
         &mut self,
+        prog: &Program,
         host: &mut Host,
         top: usize,
         times: i64,
         done: i64,
     ) -> RtResult<Option<Option<Value>>> {
-        let name = match self.frames.get(top) {
-            Some(f) => f.code.name.clone(),
+        let name = match self.frames.get(top).and_then(|f| prog.code(f.func)) {
+            Some(code) => code.name.clone(),
             None => return Ok(None),
         };
-        let span = self.call_span(top);
+        let span = self.call_span(prog, top);
         if let Err(e) = host.robot.macro_step(&name) {
-            self.abandon_frame(host);
+            self.abandon_frame(prog, host);
             return Err(Box::new(RtError::new(e.message, span)));
         }
         if times > 0 && done >= times {
-            let stop = self.frames.get(top).is_some_and(|f| f.stop);
-            let base = self.frames.get(top).map(|f| f.base as usize).unwrap_or(0);
-            self.pop_frame(host);
-            if stop {
-                self.stack.truncate(base);
+            let frame = self.frames.get(top).copied();
+            self.pop_frame(prog, host);
+            if let Some(f) = frame.filter(|f| f.stop()) {
+                self.stack.truncate((f.base as usize).saturating_sub(1));
                 return Ok(Some(Some(Value::Nil)));
             }
             return Ok(None);
         }
         if let Err(e) = super::step::step(host, span) {
-            self.abandon_frame(host);
+            self.abandon_frame(prog, host);
             return Err(e);
         }
         if let Some(f) = self.frames.get_mut(top) {
@@ -179,27 +251,28 @@ impl Vm {
 
     /// Pops the top frame on an error raised on its caller's behalf (a
     /// macro's step or interruption): no trace entry, its stack freed.
-    fn abandon_frame(&mut self, host: &mut Host) {
-        if let Some(frame) = self.pop_frame(host) {
-            if frame.stop {
-                self.stack.truncate(frame.base as usize);
+    fn abandon_frame(&mut self, prog: &Program, host: &mut Host) {
+        if let Some(frame) = self.pop_frame(prog, host) {
+            if frame.stop() {
+                self.stack.truncate((frame.base as usize).saturating_sub(1));
             }
         }
     }
 
     /// Pops the top frame and what belongs to it (its cells, its `try`
     /// handlers, a macro's bookkeeping).
-    #[inline]
-    pub(super) fn pop_frame(&mut self, host: &mut Host) -> Option<Frame> {
+    pub(super) fn pop_frame(&mut self, prog: &Program, host: &mut Host) -> Option<Frame> {
         let frame = self.frames.pop()?;
         let index = self.frames.len();
         if !self.kept.is_empty() {
             self.kept.retain(|k| (k.frame as usize) < index);
         }
+        let code = prog.code(frame.func);
         // Free what the frame's registers hold on the heap; the stack keeps
         // its length (the scalars left behind are overwritten before use).
         let base = frame.base as usize;
-        let end = (base + frame.code.nregs as usize).min(self.stack.len());
+        let nregs = code.map_or(0, |c| c.nregs as usize);
+        let end = (base + nregs).min(self.stack.len());
         if let Some(window) = self.stack.get_mut(base..end) {
             for slot in window {
                 if !slot.is_scalar() {
@@ -211,17 +284,19 @@ impl Vm {
             self.handlers.pop();
         }
         self.cells.truncate(frame.cell_base as usize);
-        match frame.code.kind {
-            Kind::Func => self.depth = self.depth.saturating_sub(1),
-            Kind::Macro { .. } => {
+        match code.map(|c| c.kind) {
+            Some(Kind::Func) => self.depth = self.depth.saturating_sub(1),
+            Some(Kind::Macro { .. }) => {
                 self.depth = self.depth.saturating_sub(1);
                 self.macro_stack.pop();
                 if self.repeats.last().is_some_and(|r| r.frame as usize == index) {
                     self.repeats.pop();
                 }
-                host.robot.macro_end(&frame.code.name);
+                if let Some(code) = code {
+                    host.robot.macro_end(&code.name);
+                }
             }
-            Kind::Main | Kind::Module => {}
+            Some(Kind::Main | Kind::Module) | None => {}
         }
         Some(frame)
     }
@@ -229,7 +304,15 @@ impl Vm {
     /// Handles an error: unwinds to the innermost `try` of the frames this
     /// dispatch loop runs (`entry` and above) and goes on there, or pops
     /// them all and returns the error, with the calls it passed out of.
-    pub(super) fn throw(&mut self, host: &mut Host, mut e: Box<RtError>, entry: usize) -> RtResult<()> {
+    #[cold]
+    #[inline(never)]
+    pub(super) fn throw(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        mut e: Box<RtError>,
+        entry: usize,
+    ) -> RtResult<()> {
         loop {
             if self.frames.len() <= entry {
                 return Err(e);
@@ -251,17 +334,19 @@ impl Vm {
                     }
                 }
             }
-            let call_span = self.call_span(top);
-            let Some(frame) = self.pop_frame(host) else {
+            let call_span = self.call_span(prog, top);
+            let Some(frame) = self.pop_frame(prog, host) else {
                 return Err(e);
             };
-            match frame.code.kind {
-                Kind::Func => e.push_frame(&format!("`{}`", frame.code.name), call_span),
-                Kind::Macro { .. } => e.push_frame(&format!("macro `{}`", frame.code.name), call_span),
-                Kind::Main | Kind::Module => {}
+            if let Some(code) = prog.code(frame.func) {
+                match code.kind {
+                    Kind::Func => e.push_frame(&format!("`{}`", code.name), call_span),
+                    Kind::Macro { .. } => e.push_frame(&format!("macro `{}`", code.name), call_span),
+                    Kind::Main | Kind::Module => {}
+                }
             }
-            if frame.stop || self.frames.len() <= entry {
-                self.stack.truncate(frame.base as usize);
+            if frame.stop() || self.frames.len() <= entry {
+                self.stack.truncate((frame.base as usize).saturating_sub(1));
                 return Err(e);
             }
         }
@@ -270,8 +355,11 @@ impl Vm {
     /// Calls a native with the `argc` arguments at `start`, lent as a slice.
     /// A native that yields (to be called again) gets its arguments put
     /// back, so the instruction can run again as it was.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     pub(super) fn call_native(
         &mut self,
+        prog: &Program,
         host: &mut Host,
         def: &'static NativeDef,
         start: usize,
@@ -296,7 +384,12 @@ impl Vm {
         }
         let key = self.native_key();
         let result = {
-            let mut running = Running { vm: self, host, key };
+            let mut running = Running {
+                m: self,
+                prog,
+                host,
+                key,
+            };
             (def.func)(&mut Ctx::new(&mut running, span, arg_spans), &args, span)
         };
         if matches!(&result, Err(e) if e.yielded().is_some()) {
@@ -325,48 +418,64 @@ impl Vm {
     /// returns), or a macro run; the new frame goes at `at`, above the
     /// caller's registers. The caller's `pc` already points back at the
     /// native's instruction.
-    pub(super) fn start_action(&mut self, host: &mut Host, at: usize, ret: Reg, span: Span) -> RtResult<()> {
+    pub(super) fn start_action(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        at: usize,
+        ret: Reg,
+        span: Span,
+    ) -> RtResult<()> {
         let before = self.frames.len();
-        let r = self.push_action(host, at, ret, span);
+        let r = self.push_action(prog, host, at, ret, span);
         if self.frames.len() > before {
             if let Some(f) = self.frames.last_mut() {
-                f.again = true;
+                f.flags |= Frame::AGAIN;
             }
         }
         r
     }
 
-    fn push_action(&mut self, host: &mut Host, at: usize, ret: Reg, span: Span) -> RtResult<()> {
+    fn push_action(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        at: usize,
+        ret: Reg,
+        span: Span,
+    ) -> RtResult<()> {
         match self.action.take() {
-            Some(Action::Call(f, args)) => {
-                let need = at + args.len();
-                if self.stack.len() < need {
-                    self.stack.resize(need, Value::Nil);
-                }
-                let n = args.len();
-                for (i, v) in args.into_iter().enumerate() {
-                    if let Some(slot) = self.stack.get_mut(at + i) {
-                        *slot = v;
+            Some(Action::Call(f, args)) => match &f {
+                Value::Func(_) => match self.call_value(prog, host, f, args, at, ret, span) {
+                    Called::Frame(r) => r,
+                    Called::Native(r) => r.map(|_| ()),
+                },
+                Value::Native(def) => {
+                    let n = args.len();
+                    let need = at + n;
+                    if self.stack.len() < need {
+                        self.stack.resize(need, Value::Nil);
                     }
-                }
-                match &f {
-                    Value::Func(c) => {
-                        let closure = (!c.upvals.is_empty()).then(|| c.clone());
-                        self.enter(c.func, closure, at, n, ret, span)
+                    for (i, v) in args.into_iter().enumerate() {
+                        if let Some(slot) = self.stack.get_mut(at + i) {
+                            *slot = v;
+                        }
                     }
-                    Value::Native(def) => match self.call_native(host, def, at, n, span, &[]) {
+                    match self.call_native(prog, host, def, at, n, span, &[]) {
                         Err(e) if e.yielded().is_some() => {
                             rt_err(format!("`{}` cannot be used as this callback", def.name), span)
                         }
                         other => other.map(|_| ()),
-                    },
-                    other => rt_err(
-                        format!("cannot call {}: it is not a function", other.a_type_name()),
-                        span,
-                    ),
+                    }
                 }
-            }
-            Some(Action::Macro(id, count)) => self.begin_macro(host, id, count, span, at, false).map(|_| ()),
+                other => rt_err(
+                    format!("cannot call {}: it is not a function", other.a_type_name()),
+                    span,
+                ),
+            },
+            Some(Action::Macro(id, count)) => self
+                .begin_macro(prog, host, id, count, span, at, false)
+                .map(|_| ()),
             None => rt_err(
                 "internal error: a native asked to be called again for nothing",
                 span,
@@ -376,8 +485,10 @@ impl Vm {
 
     /// Starts a call of macro `id` repeated `times` (0 or less: forever),
     /// its frame at `at`. False when the robot says to skip it.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn begin_macro(
         &mut self,
+        prog: &Program,
         host: &mut Host,
         id: u32,
         times: i64,
@@ -385,12 +496,12 @@ impl Vm {
         at: usize,
         stop: bool,
     ) -> RtResult<bool> {
-        let Some(code) = self
+        let Some((func, code)) = prog
             .macros
             .get(id as usize)
             .copied()
             .flatten()
-            .and_then(|f| self.funcs.get(f as usize).cloned())
+            .and_then(|f| Some((f, prog.code(f)?)))
         else {
             return rt_err("this macro is not defined", span);
         };
@@ -416,7 +527,9 @@ impl Vm {
             MacroAction::Once => 1,
             MacroAction::Run => times,
         };
-        let need = at + code.nregs as usize;
+        // A slot below the registers, as every frame has.
+        let base = at + 1;
+        let need = base + code.nregs as usize;
         if self.stack.len() < need {
             self.stack.resize(need, Value::Nil);
         }
@@ -429,18 +542,10 @@ impl Vm {
             times,
             done: 0,
         });
-        self.frames.push(Frame {
-            code,
-            closure: None,
-            pc: 0,
-            base: at as u32,
-            cell_base: cell_base as u32,
-            ret: 0,
-            stop,
-            again: false,
-        });
+        let flags = Frame::OTHER | if stop { Frame::STOP } else { 0 };
+        self.frames.push(Frame::new(func, base, cell_base, 0, flags));
         if let Err(e) = super::step::step(host, span) {
-            self.abandon_frame(host);
+            self.abandon_frame(prog, host);
             return Err(e);
         }
         Ok(true)
@@ -448,7 +553,7 @@ impl Vm {
 
     /// Starts a module's top-level code, the first time; false when it has
     /// already run.
-    pub(super) fn begin_module(&mut self, id: u32, at: usize) -> bool {
+    pub(super) fn begin_module(&mut self, prog: &Program, id: u32, at: usize) -> bool {
         let i = id as usize;
         if self.module_done.get(i).copied().unwrap_or(true) {
             return false;
@@ -456,72 +561,67 @@ impl Vm {
         if let Some(done) = self.module_done.get_mut(i) {
             *done = true;
         }
-        let Some(code) = self
+        let Some((func, code)) = prog
             .modules
             .get(i)
             .copied()
             .flatten()
-            .and_then(|f| self.funcs.get(f as usize).cloned())
+            .and_then(|f| Some((f, prog.code(f)?)))
         else {
             return false;
         };
-        let need = at + code.nregs as usize;
+        let base = at + 1;
+        let need = base + code.nregs as usize;
         if self.stack.len() < need {
             self.stack.resize(need, Value::Nil);
         }
         let cell_base = self.cells.len();
         self.cells.resize(cell_base + code.ncells as usize, None);
-        self.frames.push(Frame {
-            code,
-            closure: None,
-            pc: 0,
-            base: at as u32,
-            cell_base: cell_base as u32,
-            ret: 0,
-            stop: false,
-            again: false,
-        });
+        self.frames
+            .push(Frame::new(func, base, cell_base, 0, Frame::OTHER));
         true
     }
+}
 
-    /// A closure of nested function `idx` of `code`, capturing from the
-    /// current frame.
-    pub(super) fn make_closure(&mut self, code: &Code, idx: u16) -> Value {
-        let Some(def) = code.closures.get(idx as usize) else {
-            return Value::Nil;
-        };
-        let cell_base = self.frames.last().map(|f| f.cell_base as usize).unwrap_or(0);
-        let mut upvals = Vec::with_capacity(def.captures.len());
-        for c in def.captures.iter() {
-            let cell = match *c {
-                Capture::Cell(i) => {
-                    let at = cell_base + i as usize;
-                    match self.cells.get_mut(at) {
-                        Some(Some(cell)) => cell.clone(),
-                        Some(slot) => {
-                            let cell = Rc::new(RefCell::new(Value::Nil));
-                            *slot = Some(cell.clone());
-                            cell
-                        }
-                        None => Rc::new(RefCell::new(Value::Nil)),
-                    }
+/// A closure of nested function `idx` of `code`, capturing from the
+/// current frame: its cells (from `cell_base` in `cells`) and the upvalues
+/// of the closure it runs (`current`).
+pub(super) fn make_closure(
+    cells: &mut [Option<Rc<RefCell<Value>>>],
+    cell_base: usize,
+    current: Option<&Value>,
+    code: &Code,
+    idx: u16,
+) -> Value {
+    let Some(def) = code.closures.get(idx as usize) else {
+        return Value::Nil;
+    };
+    let upvals_of_current = match current {
+        Some(Value::Func(c)) => &c.upvals[..],
+        _ => &[],
+    };
+    let mut upvals = Vec::with_capacity(def.captures.len());
+    for c in def.captures.iter() {
+        let cell = match *c {
+            Capture::Cell(i) => match cells.get_mut(cell_base + i as usize) {
+                Some(Some(cell)) => cell.clone(),
+                Some(slot) => {
+                    let cell = Rc::new(RefCell::new(Value::Nil));
+                    *slot = Some(cell.clone());
+                    cell
                 }
-                Capture::Upval(i) => match self
-                    .frames
-                    .last()
-                    .and_then(|f| f.closure.as_ref())
-                    .and_then(|c| c.upvals.get(i as usize))
-                {
-                    Some(cell) => cell.clone(),
-                    None => Rc::new(RefCell::new(Value::Nil)),
-                },
-            };
-            upvals.push(cell);
-        }
-        Value::Func(Rc::new(Closure {
-            name: def.name.clone(),
-            func: def.func,
-            upvals: upvals.into_boxed_slice(),
-        }))
+                None => Rc::new(RefCell::new(Value::Nil)),
+            },
+            Capture::Upval(i) => match upvals_of_current.get(i as usize) {
+                Some(cell) => cell.clone(),
+                None => Rc::new(RefCell::new(Value::Nil)),
+            },
+        };
+        upvals.push(cell);
     }
+    Value::Func(Rc::new(Closure {
+        name: def.name.clone(),
+        func: def.func,
+        upvals: upvals.into_boxed_slice(),
+    }))
 }

@@ -13,16 +13,21 @@
 //! scheduler of a virtual-time scenario can run every robot as a
 //! coroutine on one thread.
 //!
-//! The VM holds only execution state. Everything a program touches
-//! outside it (robot, output, random streams, arguments, module state) is
-//! the [`Host`] the caller lends to each run.
+//! A [`Vm`] is a `Program` (the compiled functions, builtins, macro and
+//! module tables: only [`Vm::load`] changes it, between runs) and a
+//! `Machine` (the stacks, frames, globals and the bookkeeping of natives
+//! and suspension). The dispatch loop borrows the program while it changes
+//! the machine, so it runs `&Code` with nothing reference-counted per call.
+//! Everything a program touches outside the VM (robot, output, random
+//! streams, arguments, module state) is the [`Host`] the caller lends to
+//! each run.
 
 // register and constant indices are proven in bounds by verify.rs, which runs on every lowered function
 #![allow(clippy::indexing_slicing)]
 
 mod call;
 pub mod code;
-mod fast;
+mod data;
 mod frame;
 pub mod lower;
 pub mod op;
@@ -72,7 +77,38 @@ pub(crate) struct Kept {
     pub state: Box<dyn std::any::Any>,
 }
 
+/// A loaded program and the machine that runs it.
 pub struct Vm {
+    prog: Program,
+    m: Machine,
+}
+
+/// What a run reads and never changes: the compiled functions, the
+/// builtins they call, the macro and module tables. Only [`Vm::load`]
+/// adds to it, between runs; the dispatch loop holds `&Code` borrowed from
+/// here, so nothing is reference-counted per call.
+pub(crate) struct Program {
+    funcs: Vec<Code>,
+    natives: Vec<&'static NativeDef>,
+    native_ids: HashMap<usize, u16>,
+    /// Macro id → function index.
+    macros: Vec<Option<u32>>,
+    /// Module id → function index.
+    modules: Vec<Option<u32>>,
+}
+
+impl Program {
+    /// The code of function `func`.
+    #[inline(always)]
+    pub(crate) fn code(&self, func: u32) -> Option<&Code> {
+        self.funcs.get(func as usize)
+    }
+}
+
+/// The execution state: the value stack of register windows, the cells of
+/// captured variables, the frames, handlers, globals and the bookkeeping
+/// of macros, natives and suspension.
+pub(crate) struct Machine {
     stack: Vec<Value>,
     /// Cells of captured variables, per frame (`None`: not made yet).
     cells: Vec<Option<Rc<RefCell<Value>>>>,
@@ -82,13 +118,6 @@ pub struct Vm {
     handlers: Vec<Handler>,
     /// Global slots; `None` until the definition has run.
     globals: Vec<Option<Value>>,
-    funcs: Vec<Rc<Code>>,
-    natives: Vec<&'static NativeDef>,
-    native_ids: HashMap<usize, u16>,
-    /// Macro id → function index.
-    macros: Vec<Option<u32>>,
-    /// Module id → function index.
-    modules: Vec<Option<u32>>,
     module_done: Vec<bool>,
     /// Macros being run (a macro may not call itself).
     macro_stack: Vec<u32>,
@@ -114,52 +143,59 @@ impl Default for Vm {
     }
 }
 
+/// Frames reserved up front (the frame stack grows past it as needed).
+const FRAMES: usize = 256;
+
 impl Vm {
     pub fn new() -> Vm {
         Vm {
-            stack: Vec::with_capacity(1024),
-            cells: Vec::new(),
-            frames: Vec::new(),
-            repeats: Vec::new(),
-            handlers: Vec::new(),
-            globals: Vec::new(),
-            funcs: Vec::new(),
-            natives: Vec::new(),
-            native_ids: HashMap::new(),
-            macros: Vec::new(),
-            modules: Vec::new(),
-            module_done: Vec::new(),
-            macro_stack: Vec::new(),
-            depth: 0,
-            max_depth: DEFAULT_MAX_DEPTH,
-            arg_bufs: Vec::new(),
-            action: None,
-            kept: Vec::new(),
-            after_robot: None,
-            paused_entry: None,
+            prog: Program {
+                funcs: Vec::new(),
+                natives: Vec::new(),
+                native_ids: HashMap::new(),
+                macros: Vec::new(),
+                modules: Vec::new(),
+            },
+            m: Machine {
+                stack: Vec::with_capacity(1024),
+                cells: Vec::new(),
+                frames: Vec::with_capacity(FRAMES),
+                repeats: Vec::new(),
+                handlers: Vec::new(),
+                globals: Vec::new(),
+                module_done: Vec::new(),
+                macro_stack: Vec::new(),
+                depth: 0,
+                max_depth: DEFAULT_MAX_DEPTH,
+                arg_bufs: Vec::new(),
+                action: None,
+                kept: Vec::new(),
+                after_robot: None,
+                paused_entry: None,
+            },
         }
     }
 
-    /// Sets the limit of nested calls.
     /// The limit of nested calls ([`Vm::set_max_depth`]).
     pub fn max_depth(&self) -> usize {
-        self.max_depth
+        self.m.max_depth
     }
 
+    /// Sets the limit of nested calls.
     pub fn set_max_depth(&mut self, depth: usize) {
-        self.max_depth = depth.max(1);
+        self.m.max_depth = depth.max(1);
     }
 
     /// A global's value, if its definition has run.
     pub fn global(&self, slot: u32) -> Option<&Value> {
-        self.globals.get(slot as usize)?.as_ref()
+        self.m.globals.get(slot as usize)?.as_ref()
     }
 
     fn tables(&mut self) -> Tables<'_> {
         Tables {
-            funcs: &mut self.funcs,
-            natives: &mut self.natives,
-            native_ids: &mut self.native_ids,
+            funcs: &mut self.prog.funcs,
+            natives: &mut self.prog.natives,
+            native_ids: &mut self.prog.native_ids,
         }
     }
 
@@ -187,23 +223,25 @@ impl Vm {
             },
             &mut self.tables(),
         )?;
-        if self.globals.len() < chunk.globals as usize {
-            self.globals.resize(chunk.globals as usize, None);
+        let m = &mut self.m;
+        if m.globals.len() < chunk.globals as usize {
+            m.globals.resize(chunk.globals as usize, None);
         }
+        let prog = &mut self.prog;
         for (id, f) in macros {
             let i = id as usize;
-            if self.macros.len() <= i {
-                self.macros.resize(i + 1, None);
+            if prog.macros.len() <= i {
+                prog.macros.resize(i + 1, None);
             }
-            self.macros[i] = Some(f);
+            prog.macros[i] = Some(f);
         }
         for (id, f) in modules {
             let i = id as usize;
-            if self.modules.len() <= i {
-                self.modules.resize(i + 1, None);
-                self.module_done.resize(i + 1, false);
+            if prog.modules.len() <= i {
+                prog.modules.resize(i + 1, None);
+                m.module_done.resize(i + 1, false);
             }
-            self.modules[i] = Some(f);
+            prog.modules[i] = Some(f);
         }
         Ok(main)
     }
@@ -227,73 +265,67 @@ impl Vm {
     /// Starts the top-level code of a loaded chunk; it runs until its end
     /// or until it would wait ([`Exec::Paused`]).
     pub fn start(&mut self, host: &mut Host, main: u32) -> RtResult<Exec> {
-        let Some(code) = self.funcs.get(main as usize).cloned() else {
+        let Some(code) = self.prog.code(main) else {
             return Err(Box::new(RtError::new("no such chunk", Span::default())));
         };
-        self.macro_stack.clear();
-        self.repeats.clear();
-        self.kept.clear();
-        self.action = None;
-        self.after_robot = None;
-        self.paused_entry = None;
-        self.depth = 0;
-        let base = self.stack.len();
-        let need = base + code.nregs as usize;
-        self.stack.resize(need, Value::Nil);
-        let cell_base = self.cells.len();
-        self.cells.resize(cell_base + code.ncells as usize, None);
-        self.frames.push(Frame {
-            code,
-            closure: None,
-            pc: 0,
-            base: base as u32,
-            cell_base: cell_base as u32,
-            ret: 0,
-            stop: true,
-            again: false,
-        });
-        let entry = self.frames.len() - 1;
-        let result = self.execute(host, entry);
-        self.finish_run(base, cell_base, &result);
+        let m = &mut self.m;
+        m.macro_stack.clear();
+        m.repeats.clear();
+        m.kept.clear();
+        m.action = None;
+        m.after_robot = None;
+        m.paused_entry = None;
+        m.depth = 0;
+        let base = m.stack.len();
+        // The slot below the registers is where a function frame keeps its
+        // closure; a chunk has none.
+        m.stack.push(Value::Nil);
+        let need = base + 1 + code.nregs as usize;
+        m.stack.resize(need, Value::Nil);
+        let cell_base = m.cells.len();
+        m.cells.resize(cell_base + code.ncells as usize, None);
+        m.frames.push(Frame::new(
+            main,
+            base + 1,
+            cell_base,
+            0,
+            Frame::STOP | Frame::OTHER,
+        ));
+        let entry = m.frames.len() - 1;
+        let result = m.execute(&self.prog, host, entry);
+        m.finish_run(base, cell_base, &result);
         result
     }
 
     /// Goes on with a program suspended by [`Exec::Paused`].
     pub fn resume(&mut self, host: &mut Host) -> RtResult<Exec> {
-        let Some(entry) = self.paused_entry.take() else {
+        let m = &mut self.m;
+        let Some(entry) = m.paused_entry.take() else {
             return Ok(Exec::Done(None));
         };
-        let (base, cell_base) = match self.frames.get(entry) {
-            Some(f) => (f.base as usize, f.cell_base as usize),
+        let (base, cell_base) = match m.frames.get(entry) {
+            Some(f) => ((f.base as usize).saturating_sub(1), f.cell_base as usize),
             None => (0, 0),
         };
-        let result = self.execute(host, entry);
-        self.finish_run(base, cell_base, &result);
+        let result = m.execute(&self.prog, host, entry);
+        m.finish_run(base, cell_base, &result);
         result
-    }
-
-    /// Frees the stack of a run that ended (or remembers where a
-    /// suspended one goes on).
-    fn finish_run(&mut self, base: usize, cell_base: usize, result: &RtResult<Exec>) {
-        if !matches!(result, Ok(Exec::Paused)) {
-            self.stack.truncate(base);
-            self.cells.truncate(cell_base);
-        }
     }
 
     /// Drops a suspended run (its robot will not go on).
     pub fn abandon(&mut self, host: &mut Host) {
-        if let Some(entry) = self.paused_entry.take() {
-            while self.frames.len() > entry {
-                if self.pop_frame(host).is_none() {
+        let m = &mut self.m;
+        if let Some(entry) = m.paused_entry.take() {
+            while m.frames.len() > entry {
+                if m.pop_frame(&self.prog, host).is_none() {
                     break;
                 }
             }
-            self.stack.clear();
-            self.cells.clear();
-            self.kept.clear();
-            self.action = None;
-            self.after_robot = None;
+            m.stack.clear();
+            m.cells.clear();
+            m.kept.clear();
+            m.action = None;
+            m.after_robot = None;
         }
     }
 
@@ -306,10 +338,22 @@ impl Vm {
     }
 }
 
+impl Machine {
+    /// Frees the stack of a run that ended (or remembers where a
+    /// suspended one goes on).
+    fn finish_run(&mut self, base: usize, cell_base: usize, result: &RtResult<Exec>) {
+        if !matches!(result, Ok(Exec::Paused)) {
+            self.stack.truncate(base);
+            self.cells.truncate(cell_base);
+        }
+    }
+}
+
 /// What the VM lends a native: the host, its requests for calls, and the
 /// state it keeps at its place (`key`: frame and instruction).
 struct Running<'a> {
-    vm: &'a mut Vm,
+    m: &'a mut Machine,
+    prog: &'a Program,
     host: &'a mut Host,
     key: (u32, u32),
 }
@@ -323,19 +367,19 @@ impl Engine for Running<'_> {
         if !f.is_callable() {
             return false;
         }
-        self.vm.action = Some(Action::Call(f.clone(), args));
+        self.m.action = Some(Action::Call(f.clone(), args));
         true
     }
 
     fn then_macro(&mut self, name: &str, count: i64) -> bool {
-        let vm = &mut *self.vm;
-        let found = vm.macros.iter().enumerate().find_map(|(id, f)| {
-            let code = vm.funcs.get((*f)? as usize)?;
+        let prog = self.prog;
+        let found = prog.macros.iter().enumerate().find_map(|(id, f)| {
+            let code = prog.code((*f)?)?;
             (&*code.name == name).then_some(id as u32)
         });
         match found {
             Some(id) => {
-                vm.action = Some(Action::Macro(id, count));
+                self.m.action = Some(Action::Macro(id, count));
                 true
             }
             None => false,
@@ -344,13 +388,13 @@ impl Engine for Running<'_> {
 
     fn resume(&mut self) -> Option<Box<dyn std::any::Any>> {
         let (frame, pc) = self.key;
-        let i = self.vm.kept.iter().position(|k| k.frame == frame && k.pc == pc)?;
-        Some(self.vm.kept.swap_remove(i).state)
+        let i = self.m.kept.iter().position(|k| k.frame == frame && k.pc == pc)?;
+        Some(self.m.kept.swap_remove(i).state)
     }
 
     fn keep(&mut self, state: Box<dyn std::any::Any>) {
         let (frame, pc) = self.key;
-        self.vm.kept.retain(|k| !(k.frame == frame && k.pc == pc));
-        self.vm.kept.push(Kept { frame, pc, state });
+        self.m.kept.retain(|k| !(k.frame == frame && k.pc == pc));
+        self.m.kept.push(Kept { frame, pc, state });
     }
 }

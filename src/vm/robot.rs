@@ -10,7 +10,7 @@ use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Value;
 
 use super::code::{Code, GroupShape, ListShape, PosShape, RobotKind};
-use super::Vm;
+use super::Machine;
 
 /// Source spans of a command's arguments, per group: the servo items and
 /// the value.
@@ -39,7 +39,7 @@ pub(crate) struct AfterCommand {
     span: Span,
 }
 
-impl Vm {
+impl Machine {
     /// Runs motion statement `idx` of `code`, its arguments at `base`. On
     /// a clock that cannot wait here it returns [`RtError::pause`] once the
     /// command ran, and finishes it when run again after the suspension.

@@ -1,65 +1,227 @@
-//! The dispatch loop.
+//! The dispatch loop: one `match` per instruction, the only loop that runs
+//! code.
 //!
-//! One `match` per instruction over the current frame's registers. The
-//! loop keeps the running code, the instruction index and the register
-//! base in locals, and reloads them from the top frame whenever a call,
-//! a return or a caught error changes frames. The common int cases of
-//! arithmetic and comparisons are handled inline; everything else goes to
-//! the value operations of [`crate::value::ops`].
-
-use std::rc::Rc;
+//! The loop keeps the running code (`&Code`, borrowed from the
+//! [`Program`]), the instruction index and the register base in locals,
+//! with the current frame's registers borrowed as a slice, so the compiler
+//! keeps them in machine registers. Calls and returns of rsx functions
+//! switch frames in place: no Rust frame per rsx call, and nothing
+//! reference-counted per call (a [`Frame`] is plain data, written in place
+//! on the frame stack).
+//!
+//! The common cases — int and float arithmetic, compare-and-jump, loop
+//! steps, list indexing, cells and upvalues, calls and returns — are done
+//! inline; every other case (an overflow, a string `+`, a wrong number of
+//! arguments, an error) goes to a `#[cold]` helper with the full
+//! semantics. Whatever needs the whole machine (natives, macros, errors)
+//! is a call after which the loop takes the frame's registers again.
+//!
+//! A function frame's closure is the value just below its registers (the
+//! callee of a `Call`, or a copy the call puts there): upvalue reads go
+//! through it.
 
 use crate::ast::BinOp;
 use crate::host::Host;
-use crate::value::error::{rt_err, RtError, RtResult, Yield};
-use crate::value::ops::{self, int_fast};
+use crate::source::Span;
+use crate::value::error::{RtError, RtResult, Yield};
+use crate::value::ops::{self, int_fast, Scalar};
 use crate::value::{Key, Value};
 
-use super::code::Code;
+use super::call::Called;
+use super::code::{Code, Kind};
+use super::data::{self, for_prep, for_step};
 use super::frame::Handler;
-use super::op::{Op, NO_REG};
-use super::{Exec, Vm};
+use super::op::{Op, Reg, NO_REG};
+use super::step::check_step;
+use super::{Exec, Machine, Program};
 
-impl Vm {
+/// A float operation done inline (no errors possible).
+#[inline(always)]
+fn float_fast(op: BinOp, a: f64, b: f64) -> Option<Scalar> {
+    if op.is_comparison() && (a.is_nan() || b.is_nan()) {
+        // The general path decides what comparing with NaN means.
+        return None;
+    }
+    Some(match op {
+        BinOp::Add => Scalar::Float(a + b),
+        BinOp::Sub => Scalar::Float(a - b),
+        BinOp::Mul => Scalar::Float(a * b),
+        BinOp::Lt => Scalar::Bool(a < b),
+        BinOp::Le => Scalar::Bool(a <= b),
+        BinOp::Gt => Scalar::Bool(a > b),
+        BinOp::Ge => Scalar::Bool(a >= b),
+        _ => return None,
+    })
+}
+
+/// `a op b` when it is done inline.
+#[inline(always)]
+fn arith(op: BinOp, a: &Value, b: &Value) -> Option<Scalar> {
+    match (a, b) {
+        (Value::Int(x), Value::Int(y)) => int_fast(op, *x, *y),
+        (Value::Float(x), Value::Float(y)) => float_fast(op, *x, *y),
+        (Value::Int(x), Value::Float(y)) => float_fast(op, *x as f64, *y),
+        (Value::Float(x), Value::Int(y)) => float_fast(op, *x, *y as f64),
+        _ => None,
+    }
+}
+
+/// Whether `a op b` holds, for a comparison done inline.
+#[inline(always)]
+fn holds(op: BinOp, a: &Value, b: &Value) -> Option<bool> {
+    match (a, b) {
+        (Value::Int(x), Value::Int(y)) => Some(op.compare(x.cmp(y))),
+        (Value::Float(x), Value::Float(y)) if !x.is_nan() && !y.is_nan() => Some(match op {
+            BinOp::Lt => x < y,
+            BinOp::Le => x <= y,
+            BinOp::Gt => x > y,
+            BinOp::Ge => x >= y,
+            _ => return None,
+        }),
+        _ => None,
+    }
+}
+
+/// `a op b` with its full semantics and errors (the cases not done
+/// inline).
+#[cold]
+#[inline(never)]
+fn binary_slow(op: BinOp, a: &Value, b: &Value, span: Span) -> RtResult<Value> {
+    ops::binary(op, a.clone(), b.clone(), span)
+}
+
+/// Whether `a op b` holds, for a comparison not done inline.
+#[cold]
+#[inline(never)]
+fn holds_slow(op: BinOp, a: &Value, b: &Value, span: Span) -> RtResult<bool> {
+    Ok(ops::binary(op, a.clone(), b.clone(), span)?.truthy())
+}
+
+/// The code of function `func`, or the internal error of a frame that
+/// names none.
+#[inline(always)]
+fn code_of(prog: &Program, func: u32) -> RtResult<&Code> {
+    match prog.code(func) {
+        Some(c) => Ok(c),
+        None => Err(unknown_function()),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn unknown_function() -> Box<RtError> {
+    Box::new(RtError::new("internal error: unknown function", Span::default()))
+}
+
+/// What a native call came to, for the loop.
+enum Native {
+    /// It returned a value for `dst`.
+    Value(Value),
+    /// It was suspended or asked for a call: the frames changed.
+    Reload,
+    /// It would wait: the program is suspended.
+    Paused,
+}
+
+impl Machine {
     /// Runs until the frame on top of the stack when called (a frame
-    /// marked `stop`) returns; its value, `None` for a chunk without one.
-    /// Calls and returns switch the running code in place: this loop is
-    /// the only Rust frame, whatever the depth of rsx calls.
-    pub(super) fn execute(&mut self, host: &mut Host, entry: usize) -> RtResult<Exec> {
+    /// marked [`super::frame::Frame::STOP`]) returns; its value, `None` for a chunk
+    /// without one. Calls and returns switch the running code in place:
+    /// this loop is the only Rust frame, whatever the depth of rsx calls.
+    pub(super) fn execute(&mut self, prog: &Program, host: &mut Host, entry: usize) -> RtResult<Exec> {
         let Some(top) = self.frames.last() else {
             return Ok(Exec::Done(None));
         };
-        let (mut code_rc, mut pc, mut base) = (top.code.clone(), top.pc as usize, top.base as usize);
-        {
+        let mut code: &Code = code_of(prog, top.func)?;
+        let mut pc = top.pc as usize;
+        let mut base = top.base as usize;
+        'frame: loop {
+            let ops = &*code.ops;
+            let consts = &*code.consts;
+            let mut at = pc;
+            let end = base + code.nregs as usize;
+            if self.stack.len() < end {
+                self.grow_stack(end);
+            }
+            // Every frame has a slot below its registers (its closure).
+            let (below, window) = self.stack.split_at_mut(base);
+            let Some(regs) = window.get_mut(..code.nregs as usize) else {
+                return Err(unknown_function());
+            };
+            // Registers are indexed with Rust's checks, which never fail:
+            // the verifier proved every operand inside the frame, and
+            // `regs` is exactly the frame's registers.
+            macro_rules! r {
+                ($r:expr) => {
+                    regs[$r as usize]
+                };
+            }
+            macro_rules! set {
+                ($r:expr, $v:expr) => {{
+                    let v = $v;
+                    Value::put(&mut regs[$r as usize], v)
+                }};
+            }
+            // Stores a `Scalar` in place (see `Scalar::put`).
+            macro_rules! put {
+                ($r:expr, $v:expr) => {{
+                    let v: Scalar = $v;
+                    v.put(&mut regs[$r as usize])
+                }};
+            }
+            macro_rules! cell_base {
+                () => {
+                    self.frames.last().map_or(0, |f| f.cell_base as usize)
+                };
+            }
+            macro_rules! span {
+                () => {
+                    code.span_at(at)
+                };
+            }
+            macro_rules! to {
+                ($off:expr) => {
+                    (at as i64 + 1 + $off as i64) as usize
+                };
+            }
+            // Takes the top frame again after the frames changed.
             macro_rules! reload {
                 () => {{
                     match self.frames.last() {
                         Some(f) => {
-                            let next = f.code.clone();
+                            code = code_of(prog, f.func)?;
                             pc = f.pc as usize;
                             base = f.base as usize;
-                            code_rc = next;
                         }
                         None => return Ok(Exec::Done(None)),
                     }
-                    continue;
+                    continue 'frame;
                 }};
             }
-            macro_rules! save {
-                () => {
-                    if let Some(f) = self.frames.last_mut() {
-                        f.pc = pc as u32;
+            // Goes on at instruction `$pc` of this frame after a call that
+            // needed the whole machine.
+            macro_rules! resume_at {
+                ($pc:expr) => {{
+                    pc = $pc;
+                    continue 'frame;
+                }};
+            }
+            // Unwinds to a `try` or out of this run (the frame's `pc` is
+            // already saved).
+            macro_rules! unwind {
+                ($e:expr) => {{
+                    let e: Box<RtError> = $e;
+                    match self.throw(prog, host, e, entry) {
+                        Ok(()) => reload!(),
+                        Err(e) => return Err(e),
                     }
-                };
+                }};
             }
             macro_rules! throw {
                 ($e:expr) => {{
                     let e: Box<RtError> = $e;
-                    save!();
-                    match self.throw(host, e, entry) {
-                        Ok(()) => reload!(),
-                        Err(e) => return Err(e),
-                    }
+                    self.save_pc(at + 1);
+                    unwind!(e)
                 }};
             }
             macro_rules! tri {
@@ -70,102 +232,136 @@ impl Vm {
                     }
                 };
             }
-            // Suspends the program at the instruction just run (it runs
-            // again on resumption).
-            macro_rules! pause {
-                () => {{
-                    pc -= 1;
-                    save!();
-                    self.paused_entry = Some(entry);
-                    return Ok(Exec::Paused);
+            // A backward jump: one step of the budget.
+            macro_rules! back_edge {
+                ($target:expr) => {{
+                    let from = at;
+                    at = $target;
+                    if host.budget.tick() {
+                        if let Some(f) = self.frames.last_mut() {
+                            f.pc = at as u32;
+                        }
+                        if let Err(e) = check_step(host, code.span_at(from)) {
+                            unwind!(e);
+                        }
+                    }
+                    continue;
                 }};
             }
-            // The result of a native call that writes `dst`: a value, an
-            // error, or a yield (run what it asked for, or suspend, and
-            // call it again afterwards).
+            // A call of rsx function `func` with `argc` arguments at
+            // register `first` (its closure, when it has upvalues, in the
+            // register before), the result to `dst`.
+            macro_rules! call {
+                ($func:expr, $argc:expr, $first:expr, $dst:expr) => {{
+                    let func: u32 = $func;
+                    let Some(callee) = prog.code(func) else {
+                        throw!(unknown_function())
+                    };
+                    if callee.arity != $argc as u32 || self.depth >= self.max_depth {
+                        throw!(self.call_error(callee, $argc as usize, span!()));
+                    }
+                    self.save_pc(at + 1);
+                    let start = base + $first as usize;
+                    self.push_call(func, callee, start, $dst);
+                    if host.budget.tick() {
+                        if let Err(e) = check_step(host, span!()) {
+                            unwind!(e);
+                        }
+                    }
+                    code = callee;
+                    pc = 0;
+                    base = start;
+                    continue 'frame;
+                }};
+            }
+            // A native call's result for `dst`.
             macro_rules! native {
                 ($result:expr, $dst:expr) => {{
-                    match $result {
-                        Ok(v) => set!($dst, v),
-                        Err(e) => match e.yielded() {
-                            Some(Yield::Again) => {
-                                pc -= 1;
-                                save!();
-                                let at = base + code_rc.nregs as usize;
-                                let span = code_rc.span_at(pc);
-                                tri!(self.start_action(host, at, $dst, span));
-                                reload!();
+                    let result = $result;
+                    match self.native_done(prog, host, result, at, base, code, $dst, entry) {
+                        Ok(Native::Value(v)) => {
+                            if let Some(slot) = self.stack.get_mut(base + $dst as usize) {
+                                Value::put(slot, v);
                             }
-                            Some(Yield::Pause) => pause!(),
-                            None => throw!(e),
-                        },
+                            resume_at!(at + 1)
+                        }
+                        Ok(Native::Reload) => reload!(),
+                        Ok(Native::Paused) => return Ok(Exec::Paused),
+                        Err(e) => unwind!(e),
                     }
                 }};
             }
-            macro_rules! set {
-                ($r:expr, $v:expr) => {{
-                    let v = $v;
-                    Value::put(&mut self.stack[base + $r as usize], v)
-                }};
-            }
-            macro_rules! r {
-                ($r:expr) => {
-                    self.stack[base + $r as usize]
-                };
-            }
-            macro_rules! span {
-                () => {
-                    code_rc.span_at(pc - 1)
-                };
-            }
-            macro_rules! jump {
-                ($off:expr) => {
-                    pc = (pc as i64 + $off as i64) as usize
-                };
-            }
-            macro_rules! tick {
-                () => {{
-                    if let Err(e) = super::step::step(host, span!()) {
-                        throw!(e);
+            // A return of `value` (`None`: `ReturnNil`). A plain function
+            // frame returns here; the others (a chunk, a macro that repeats,
+            // a frame a native waits for) in `leave`.
+            macro_rules! ret {
+                ($value:expr) => {{
+                    let value: Option<Value> = $value;
+                    let frame = match self.frames.last() {
+                        Some(f) if f.flags == 0 && self.kept.is_empty() => *f,
+                        _ => {
+                            self.save_pc(at + 1);
+                            match self.leave(prog, host, value) {
+                                Ok(Some(done)) => return Ok(Exec::Done(done)),
+                                Ok(None) => reload!(),
+                                Err(e) => unwind!(e),
+                            }
+                        }
+                    };
+                    let value = value.unwrap_or_default();
+                    // Free what the registers hold on the heap; the stack
+                    // keeps its length (scalars left behind are overwritten
+                    // before they are read).
+                    for slot in regs.iter_mut() {
+                        if !slot.is_scalar() {
+                            *slot = Value::Nil;
+                        }
                     }
+                    self.frames.pop();
+                    let top = self.frames.len();
+                    if self.handlers.last().is_some_and(|h| h.frame >= top) {
+                        self.drop_handlers(top);
+                    }
+                    if self.cells.len() > frame.cell_base as usize {
+                        self.cells.truncate(frame.cell_base as usize);
+                    }
+                    self.depth = self.depth.saturating_sub(1);
+                    let Some(caller) = self.frames.last() else {
+                        return Ok(Exec::Done(Some(value)));
+                    };
+                    code = code_of(prog, caller.func)?;
+                    pc = caller.pc as usize;
+                    base = caller.base as usize;
+                    if let Some(slot) = self.stack.get_mut(base + frame.ret as usize) {
+                        Value::put(slot, value);
+                    }
+                    continue 'frame;
                 }};
             }
 
             loop {
-                let fast = super::fast::run(self, &mut host.budget, &mut code_rc, &mut pc, &mut base);
-                // The fast path may have switched frames.
-                let code: &Code = &code_rc;
-                let ops = &*code.ops;
-                // The frame's registers are always on the stack, and the
-                // verifier checked that every operand is one of them: the
-                // indexing below cannot fail.
-                let end = base + code.nregs as usize;
-                if self.stack.len() < end {
-                    self.stack.resize(end, Value::Nil);
-                }
-                if let super::fast::Exit::Check(at) = fast {
-                    if let Err(e) = super::step::check_step(host, code.span_at(at)) {
-                        throw!(e);
-                    }
-                    continue;
-                }
-                let Some(&op) = ops.get(pc) else {
+                let Some(&op) = ops.get(at) else {
                     throw!(Box::new(RtError::new(
                         "internal error: ran past the end of the code",
                         code.span
                     )));
                 };
-                pc += 1;
                 match op {
-                    Op::Move { dst, src } => {
-                        let v = r!(src).clone();
-                        set!(dst, v);
-                    }
-                    Op::Nil { dst } => r!(dst) = Value::Nil,
-                    Op::Bool { dst, value } => r!(dst) = Value::Bool(value),
-                    Op::Int { dst, value } => r!(dst) = Value::Int(value as i64),
+                    Op::Move { dst, src } => match &r!(src) {
+                        // Numbers are copied as numbers: a 16-byte copy of a
+                        // register just written in two halves would stall.
+                        Value::Int(n) => put!(dst, Scalar::Int(*n)),
+                        Value::Float(f) => put!(dst, Scalar::Float(*f)),
+                        v => {
+                            let v = v.clone();
+                            set!(dst, v);
+                        }
+                    },
+                    Op::Nil { dst } => set!(dst, Value::Nil),
+                    Op::Bool { dst, value } => put!(dst, Scalar::Bool(value)),
+                    Op::Int { dst, value } => put!(dst, Scalar::Int(value as i64)),
                     Op::Const { dst, k } => {
-                        let v = code.consts.get(k as usize).cloned().unwrap_or_default();
+                        let v = consts[k as usize].clone();
                         set!(dst, v);
                     }
                     Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
@@ -173,7 +369,7 @@ impl Vm {
                             let v = v.clone();
                             set!(dst, v);
                         }
-                        _ => throw!(unset_global(code, pc - 1)),
+                        _ => throw!(data::unset_global(code, at)),
                     },
                     Op::SetGlobal { src, slot } => {
                         let v = r!(src).clone();
@@ -184,7 +380,7 @@ impl Vm {
                         }
                     }
                     Op::GetCell { dst, cell } => {
-                        let at = self.cell_base() + cell as usize;
+                        let at = cell_base!() + cell as usize;
                         let v = match self.cells.get(at) {
                             Some(Some(c)) => c.borrow().clone(),
                             _ => Value::Nil,
@@ -193,254 +389,264 @@ impl Vm {
                     }
                     Op::SetCell { cell, src } => {
                         let v = r!(src).clone();
-                        let at = self.cell_base() + cell as usize;
+                        let at = cell_base!() + cell as usize;
                         if let Some(slot) = self.cells.get_mut(at) {
                             match slot {
                                 Some(c) => *c.borrow_mut() = v,
-                                None => *slot = Some(Rc::new(std::cell::RefCell::new(v))),
+                                None => *slot = Some(std::rc::Rc::new(std::cell::RefCell::new(v))),
                             }
                         }
                     }
                     Op::InitCell { cell, src } => {
                         let v = r!(src).clone();
-                        let at = self.cell_base() + cell as usize;
+                        let at = cell_base!() + cell as usize;
                         if let Some(slot) = self.cells.get_mut(at) {
-                            *slot = Some(Rc::new(std::cell::RefCell::new(v)));
+                            *slot = Some(std::rc::Rc::new(std::cell::RefCell::new(v)));
                         }
                     }
                     Op::GetUpval { dst, up } => {
-                        let v = self
-                            .frames
-                            .last()
-                            .and_then(|f| f.closure.as_ref())
-                            .and_then(|c| c.upvals.get(up as usize))
-                            .map(|c| c.borrow().clone())
-                            .unwrap_or_default();
+                        let v = match below.last() {
+                            Some(Value::Func(c)) => match c.upvals.get(up as usize) {
+                                Some(cell) => cell.borrow().clone(),
+                                None => Value::Nil,
+                            },
+                            _ => Value::Nil,
+                        };
                         set!(dst, v);
                     }
                     Op::SetUpval { up, src } => {
                         let v = r!(src).clone();
-                        if let Some(c) = self
-                            .frames
-                            .last()
-                            .and_then(|f| f.closure.as_ref())
-                            .and_then(|c| c.upvals.get(up as usize))
-                        {
-                            *c.borrow_mut() = v;
+                        if let Some(Value::Func(c)) = below.last() {
+                            if let Some(cell) = c.upvals.get(up as usize) {
+                                *cell.borrow_mut() = v;
+                            }
                         }
                     }
 
-                    Op::Add { dst, a, b } => {
-                        if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
-                            if let Some(s) = x.checked_add(*y) {
-                                set!(dst, Value::Int(s));
-                                continue;
-                            }
+                    Op::Add { dst, a, b } => match arith(BinOp::Add, &r!(a), &r!(b)) {
+                        Some(v) => put!(dst, v),
+                        None => {
+                            let v = tri!(binary_slow(BinOp::Add, &r!(a), &r!(b), span!()));
+                            set!(dst, v);
                         }
-                        let v = tri!(ops::binary(BinOp::Add, r!(a).clone(), r!(b).clone(), span!()));
-                        set!(dst, v);
-                    }
-                    Op::Sub { dst, a, b } => {
-                        if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
-                            if let Some(s) = x.checked_sub(*y) {
-                                set!(dst, Value::Int(s));
-                                continue;
-                            }
+                    },
+                    Op::Sub { dst, a, b } => match arith(BinOp::Sub, &r!(a), &r!(b)) {
+                        Some(v) => put!(dst, v),
+                        None => {
+                            let v = tri!(binary_slow(BinOp::Sub, &r!(a), &r!(b), span!()));
+                            set!(dst, v);
                         }
-                        let v = tri!(ops::binary(BinOp::Sub, r!(a).clone(), r!(b).clone(), span!()));
-                        set!(dst, v);
-                    }
-                    Op::AddInt { dst, a, imm } => {
-                        if let Value::Int(x) = r!(a) {
-                            if let Some(s) = x.checked_add(imm as i64) {
-                                set!(dst, Value::Int(s));
-                                continue;
-                            }
+                    },
+                    Op::Binary { op, dst, a, b } => match arith(op, &r!(a), &r!(b)) {
+                        Some(v) => put!(dst, v),
+                        None => {
+                            let v = tri!(binary_slow(op, &r!(a), &r!(b), span!()));
+                            set!(dst, v);
                         }
-                        let v = tri!(ops::binary(
-                            BinOp::Add,
-                            r!(a).clone(),
-                            Value::Int(imm as i64),
-                            span!()
-                        ));
-                        set!(dst, v);
-                    }
-                    Op::Binary { op, dst, a, b } => {
-                        if let (Value::Int(x), Value::Int(y)) = (&r!(a), &r!(b)) {
-                            if let Some(v) = int_fast(op, *x, *y) {
-                                set!(dst, v.into());
-                                continue;
-                            }
+                    },
+                    Op::AddInt { dst, a, imm } => match &r!(a) {
+                        Value::Int(x) if x.checked_add(imm as i64).is_some() => {
+                            put!(dst, Scalar::Int(x.wrapping_add(imm as i64)))
                         }
-                        let v = tri!(ops::binary(op, r!(a).clone(), r!(b).clone(), span!()));
-                        set!(dst, v);
-                    }
+                        Value::Float(x) => put!(dst, Scalar::Float(x + imm as f64)),
+                        x => {
+                            let v = tri!(binary_slow(BinOp::Add, x, &Value::Int(imm as i64), span!()));
+                            set!(dst, v);
+                        }
+                    },
                     Op::BinaryInt { op, dst, a, imm } => {
-                        if let Value::Int(x) = r!(a) {
-                            if let Some(v) = int_fast(op, x, imm as i64) {
-                                set!(dst, v.into());
-                                continue;
+                        let v = match &r!(a) {
+                            Value::Int(x) => int_fast(op, *x, imm as i64),
+                            Value::Float(x) => float_fast(op, *x, imm as f64),
+                            _ => None,
+                        };
+                        match v {
+                            Some(v) => put!(dst, v),
+                            None => {
+                                let v = tri!(binary_slow(op, &r!(a), &Value::Int(imm as i64), span!()));
+                                set!(dst, v);
                             }
                         }
-                        let v = tri!(ops::binary(op, r!(a).clone(), Value::Int(imm as i64), span!()));
-                        set!(dst, v);
                     }
-                    Op::Neg { dst, src } => {
-                        let v = tri!(ops::neg(r!(src).clone(), span!()));
-                        set!(dst, v);
-                    }
+                    Op::Neg { dst, src } => match &r!(src) {
+                        Value::Int(n) if *n != i64::MIN => put!(dst, Scalar::Int(-*n)),
+                        Value::Float(x) => put!(dst, Scalar::Float(-*x)),
+                        v => {
+                            let v = tri!(ops::neg(v.clone(), span!()));
+                            set!(dst, v);
+                        }
+                    },
                     Op::Not { dst, src } => {
                         let v = !r!(src).truthy();
-                        set!(dst, Value::Bool(v));
+                        put!(dst, Scalar::Bool(v));
                     }
 
-                    Op::Jump { off } => jump!(off),
-                    Op::Loop { off } => {
-                        tick!();
-                        jump!(off);
+                    Op::Jump { off } => {
+                        at = to!(off);
+                        continue;
                     }
+                    Op::Loop { off } => back_edge!(to!(off)),
                     Op::JumpIfFalse { cond, off } => {
                         if !r!(cond).truthy() {
-                            jump!(off);
+                            at = to!(off);
+                            continue;
                         }
                     }
                     Op::JumpIfTrue { cond, off } => {
                         if r!(cond).truthy() {
-                            jump!(off);
+                            at = to!(off);
+                            continue;
                         }
                     }
                     Op::JumpUnless { op, a, b, off } => {
-                        let holds = match (&r!(a), &r!(b)) {
-                            (Value::Int(x), Value::Int(y)) => op.compare(x.cmp(y)),
-                            (x, y) => tri!(ops::binary(op, x.clone(), y.clone(), span!())).truthy(),
+                        let held = match holds(op, &r!(a), &r!(b)) {
+                            Some(h) => h,
+                            None => tri!(holds_slow(op, &r!(a), &r!(b), span!())),
                         };
-                        if !holds {
-                            jump!(off);
+                        if !held {
+                            at = to!(off);
+                            continue;
                         }
                     }
                     Op::JumpUnlessInt { op, a, imm, off } => {
-                        let holds = match &r!(a) {
+                        let held = match &r!(a) {
                             Value::Int(x) => op.compare(x.cmp(&(imm as i64))),
-                            x => tri!(ops::binary(op, x.clone(), Value::Int(imm as i64), span!())).truthy(),
+                            x => match holds(op, x, &Value::Float(imm as f64)) {
+                                Some(h) => h,
+                                None => tri!(holds_slow(op, x, &Value::Int(imm as i64), span!())),
+                            },
                         };
-                        if !holds {
-                            jump!(off);
+                        if !held {
+                            at = to!(off);
+                            continue;
                         }
                     }
 
                     Op::ForPrep { base: b, off } => {
-                        let b = base + b as usize;
-                        match tri!(for_prep(&mut self.stack[b..b + 5], span!())) {
-                            true => {}
-                            false => jump!(off),
+                        let b = b as usize;
+                        if !tri!(for_prep(&mut regs[b..b + 5], span!())) {
+                            at = to!(off);
+                            continue;
                         }
                     }
                     Op::ForLoop { base: b, off } => {
-                        let b = base + b as usize;
-                        if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
-                            Value::put(&mut self.stack[b + 4], v);
-                            tick!();
-                            jump!(off);
+                        let b = b as usize;
+                        if let Some(v) = for_step(&mut regs[b..b + 4]) {
+                            set!(b + 4, v);
+                            back_edge!(to!(off));
                         }
                     }
                     Op::ForLoopTo { base: b, var, off } => {
-                        let b = base + b as usize;
-                        if let Some(v) = for_step(&mut self.stack[b..b + 4]) {
+                        let b = b as usize;
+                        if let (Value::Int(i), Value::Int(end), Value::Int(st)) =
+                            (&r!(b), &r!(b + 1), &r!(b + 2))
+                        {
+                            let (i, end, st) = (*i, *end, *st);
+                            match i.checked_add(st) {
+                                Some(next) if (st > 0 && next <= end) || (st < 0 && next >= end) => {
+                                    put!(b, Scalar::Int(next));
+                                    put!(var, Scalar::Int(next));
+                                    back_edge!(to!(off));
+                                }
+                                _ => {}
+                            }
+                        } else if let Some(v) = for_step(&mut regs[b..b + 4]) {
                             set!(var, v);
-                            tick!();
-                            jump!(off);
+                            back_edge!(to!(off));
                         }
                     }
                     Op::IterPrep { base: b, src } => {
-                        let items = tri!(snapshot(&r!(src), span!()));
+                        let items = tri!(data::snapshot(&r!(src), span!()));
                         set!(b, Value::list(items));
                         set!(b + 1, Value::Int(0));
                     }
                     Op::IterNext { base: b, off } => {
-                        let (Value::List(items), Value::Int(i)) = (&r!(b), &r!(b + 1)) else {
-                            continue;
+                        let next = match (&r!(b), &r!(b + 1)) {
+                            (Value::List(items), Value::Int(i)) => {
+                                items.borrow().get(*i as usize).cloned().map(|v| (*i, v))
+                            }
+                            _ => None,
                         };
-                        let i = *i;
-                        let next = items.borrow().get(i as usize).cloned();
-                        if let Some(v) = next {
-                            set!(b + 1, Value::Int(i + 1));
+                        if let Some((i, v)) = next {
+                            put!(b + 1, Scalar::Int(i + 1));
                             set!(b + 2, v);
-                            tick!();
-                            jump!(off);
+                            back_edge!(to!(off));
                         }
                     }
 
-                    Op::Call { argc, base: b, dst } => {
-                        let callee = callee_of(&r!(b));
-                        save!();
-                        let start = base + b as usize + 1;
-                        match callee {
-                            Callee::Func(func, closure) => {
-                                tri!(self.enter(func, closure, start, argc as usize, dst, span!()));
-                                tick!();
-                                reload!();
-                            }
-                            Callee::Native(def) => {
-                                let span = span!();
-                                let v = self.call_native(
-                                    host,
-                                    def,
-                                    start,
-                                    argc as usize,
-                                    span,
-                                    code.args_at(pc - 1),
-                                );
-                                native!(v, dst);
-                            }
-                            Callee::Not(other) => throw!(not_callable(&other, span!())),
+                    Op::Call { argc, base: b, dst } => match &r!(b) {
+                        Value::Func(f) => {
+                            let func = f.func;
+                            call!(func, argc, b + 1, dst)
                         }
-                    }
+                        Value::Native(def) => {
+                            let def = *def;
+                            self.save_pc(at + 1);
+                            let v = self.call_native(
+                                prog,
+                                host,
+                                def,
+                                base + b as usize + 1,
+                                argc as usize,
+                                span!(),
+                                code.args_at(at),
+                            );
+                            native!(v, dst)
+                        }
+                        other => throw!(data::not_callable(other, span!())),
+                    },
                     Op::CallGlobal {
                         argc,
                         slot,
                         base: b,
                         dst,
-                    } => {
-                        let callee = match self.globals.get(slot as usize) {
-                            Some(Some(v)) => callee_of(v),
-                            _ => Callee::Not(Value::Nil),
-                        };
-                        save!();
-                        let start = base + b as usize + 1;
-                        match callee {
-                            Callee::Func(func, closure) => {
-                                tri!(self.enter(func, closure, start, argc as usize, dst, span!()));
-                                tick!();
-                                reload!();
+                    } => match self.globals.get(slot as usize) {
+                        Some(Some(Value::Func(f))) => {
+                            let func = f.func;
+                            if !f.upvals.is_empty() {
+                                // The frame's closure goes below its registers.
+                                let f = Value::Func(f.clone());
+                                set!(b, f);
                             }
-                            Callee::Native(def) => {
-                                let span = span!();
-                                let v = self.call_native(host, def, start, argc as usize, span, &[]);
-                                native!(v, dst);
-                            }
-                            Callee::Not(other) => throw!(not_callable(&other, span!())),
+                            call!(func, argc, b + 1, dst)
                         }
-                    }
+                        Some(Some(Value::Native(def))) => {
+                            let def = *def;
+                            self.save_pc(at + 1);
+                            let v = self.call_native(
+                                prog,
+                                host,
+                                def,
+                                base + b as usize + 1,
+                                argc as usize,
+                                span!(),
+                                &[],
+                            );
+                            native!(v, dst)
+                        }
+                        Some(Some(other)) => throw!(data::not_callable(other, span!())),
+                        _ => throw!(data::not_callable(&Value::Nil, span!())),
+                    },
                     Op::CallNative {
                         argc,
                         nat,
                         base: b,
                         dst,
                     } => {
-                        let Some(&def) = self.natives.get(nat as usize) else {
+                        let Some(&def) = prog.natives.get(nat as usize) else {
                             throw!(Box::new(RtError::new("internal error: unknown builtin", span!())));
                         };
-                        save!();
-                        let span = span!();
+                        self.save_pc(at + 1);
                         let v = self.call_native(
+                            prog,
                             host,
                             def,
                             base + b as usize,
                             argc as usize,
-                            span,
-                            code.args_at(pc - 1),
+                            span!(),
+                            code.args_at(at),
                         );
-                        native!(v, dst);
+                        native!(v, dst)
                     }
                     Op::CallList { base: b, dst } => {
                         let callee = r!(b).clone();
@@ -448,114 +654,101 @@ impl Vm {
                             Value::List(l) => l.borrow().clone(),
                             _ => Vec::new(),
                         };
-                        save!();
-                        // The arguments go above this frame's registers.
+                        self.save_pc(at + 1);
+                        // The callee and the arguments go above this frame's
+                        // registers.
                         let start = base + code.nregs as usize;
-                        self.stack.truncate(start);
-                        let n = args.len();
-                        self.stack.extend(args);
-                        match &callee {
-                            Value::Func(c) => {
-                                let closure = (!c.upvals.is_empty()).then(|| c.clone());
-                                tri!(self.enter(c.func, closure, start, n, dst, span!()));
-                                tick!();
-                                reload!();
-                            }
-                            Value::Native(def) => {
-                                let span = span!();
-                                let v = self.call_native(host, def, start, n, span, &[]);
-                                self.stack.truncate(start);
-                                native!(v, dst);
-                            }
-                            other => {
-                                self.stack.truncate(start);
-                                throw!(not_callable(other, span!()))
-                            }
+                        match self.call_value(prog, host, callee, args, start, dst, span!()) {
+                            Called::Native(v) => native!(v, dst),
+                            Called::Frame(Ok(())) => reload!(),
+                            Called::Frame(Err(e)) => unwind!(e),
                         }
                     }
                     Op::CallIfFunc { reg } => {
-                        let callee = r!(reg).clone();
-                        save!();
-                        let start = base + code.nregs as usize;
-                        match &callee {
-                            Value::Func(c) => {
-                                let closure = (!c.upvals.is_empty()).then(|| c.clone());
-                                tri!(self.enter(c.func, closure, start, 0, reg, span!()));
-                                tick!();
-                                reload!();
+                        if r!(reg).is_callable() {
+                            let callee = r!(reg).clone();
+                            self.save_pc(at + 1);
+                            let start = base + code.nregs as usize;
+                            match self.call_value(prog, host, callee, Vec::new(), start, reg, span!()) {
+                                Called::Native(v) => native!(v, reg),
+                                Called::Frame(Ok(())) => reload!(),
+                                Called::Frame(Err(e)) => unwind!(e),
                             }
-                            Value::Native(def) => {
-                                let span = span!();
-                                let v = self.call_native(host, def, start, 0, span, &[]);
-                                native!(v, reg);
-                            }
-                            _ => {}
                         }
                     }
                     Op::Return { src } => {
                         let v = std::mem::take(&mut r!(src));
-                        save!();
-                        match self.leave(host, Some(v)) {
-                            Ok(Some(done)) => return Ok(Exec::Done(done)),
-                            Ok(None) => reload!(),
-                            Err(e) => throw!(e),
-                        }
+                        ret!(Some(v))
                     }
-                    Op::ReturnNil => {
-                        save!();
-                        match self.leave(host, None) {
-                            Ok(Some(done)) => return Ok(Exec::Done(done)),
-                            Ok(None) => reload!(),
-                            Err(e) => throw!(e),
-                        }
-                    }
+                    Op::ReturnNil => ret!(None),
 
                     Op::List { dst, start, n } => {
-                        let s = base + start as usize;
-                        let items: Vec<Value> = self.stack[s..s + n as usize]
-                            .iter_mut()
-                            .map(std::mem::take)
-                            .collect();
+                        let s = start as usize;
+                        let items: Vec<Value> =
+                            regs[s..s + n as usize].iter_mut().map(std::mem::take).collect();
                         set!(dst, Value::list(items));
                     }
                     Op::Map { dst, start, n } => {
-                        let s = base + start as usize;
-                        let m = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
+                        let s = start as usize;
+                        let m = tri!(data::build_map(&mut regs[s..s + 2 * n as usize], span!()));
                         set!(dst, Value::map_data(m));
                     }
                     Op::Extend { dst, start, n } => {
-                        let s = base + start as usize;
+                        let s = start as usize;
                         match &r!(dst).clone() {
                             Value::List(l) => {
                                 let mut l = l.borrow_mut();
-                                l.extend(self.stack[s..s + n as usize].iter_mut().map(std::mem::take));
+                                l.extend(regs[s..s + n as usize].iter_mut().map(std::mem::take));
                             }
                             Value::Map(m) => {
-                                let more = tri!(build_map(&mut self.stack[s..s + 2 * n as usize], span!()));
+                                let more = tri!(data::build_map(&mut regs[s..s + 2 * n as usize], span!()));
                                 m.borrow_mut().extend(more);
                             }
                             _ => {}
                         }
                     }
                     Op::Index { dst, obj, idx } => {
-                        let v = tri!(index(&r!(obj), &r!(idx), span!()));
+                        let v = match (&r!(obj), &r!(idx)) {
+                            (Value::List(l), Value::Int(i)) if *i >= 0 => {
+                                l.borrow().get(*i as usize).cloned()
+                            }
+                            _ => None,
+                        };
+                        let v = match v {
+                            Some(v) => v,
+                            None => tri!(data::index(&r!(obj), &r!(idx), span!())),
+                        };
                         set!(dst, v);
                     }
                     Op::SetIndex { obj, idx, src } => {
                         let v = r!(src).clone();
-                        let i = r!(idx).clone();
-                        tri!(set_index(&r!(obj), i, v, span!()));
+                        let left = match (&r!(obj), &r!(idx)) {
+                            (Value::List(l), Value::Int(i)) if *i >= 0 => {
+                                match l.borrow_mut().get_mut(*i as usize) {
+                                    Some(slot) => {
+                                        Value::put(slot, v);
+                                        None
+                                    }
+                                    None => Some(v),
+                                }
+                            }
+                            _ => Some(v),
+                        };
+                        if let Some(v) = left {
+                            let i = r!(idx).clone();
+                            tri!(data::set_index(&r!(obj), i, v, span!()));
+                        }
                     }
                     Op::Field { dst, obj, k } => {
-                        let name = match code.consts.get(k as usize) {
+                        let name = match consts.get(k as usize) {
                             Some(Value::Str(s)) => s.clone(),
                             _ => Default::default(),
                         };
-                        let v = tri!(field(&r!(obj), &name, span!()));
+                        let v = tri!(data::field(&r!(obj), &name, span!()));
                         set!(dst, v);
                     }
                     Op::SetField { obj, k, src } => {
-                        let name = match code.consts.get(k as usize) {
+                        let name = match consts.get(k as usize) {
                             Some(Value::Str(s)) => s.clone(),
                             _ => Default::default(),
                         };
@@ -574,43 +767,55 @@ impl Vm {
                         }
                     }
                     Op::Closure { dst, idx } => {
-                        let v = self.make_closure(code, idx);
+                        let cell_base = cell_base!();
+                        let current = if code.kind == Kind::Func {
+                            below.last()
+                        } else {
+                            None
+                        };
+                        let v = super::call::make_closure(&mut self.cells, cell_base, current, code, idx);
                         set!(dst, v);
                     }
 
                     Op::Robot { idx, base: b } => {
-                        save!();
+                        self.save_pc(at + 1);
                         match self.robot_op(host, code, idx, base + b as usize) {
-                            Ok(()) => {}
-                            Err(e) if e.yielded() == Some(Yield::Pause) => pause!(),
-                            Err(e) => throw!(e),
+                            Ok(()) => resume_at!(at + 1),
+                            Err(e) if e.yielded() == Some(Yield::Pause) => {
+                                self.save_pc(at);
+                                self.paused_entry = Some(entry);
+                                return Ok(Exec::Paused);
+                            }
+                            Err(e) => unwind!(e),
                         }
                     }
                     Op::Macro { count, id } => {
                         let times = if count == NO_REG {
                             1
                         } else {
-                            tri!(repeat_count(&r!(count), span!()))
+                            tri!(data::repeat_count(&r!(count), span!()))
                         };
-                        save!();
-                        let at = base + code.nregs as usize;
-                        if tri!(self.begin_macro(host, id, times, span!(), at, false)) {
-                            reload!();
+                        self.save_pc(at + 1);
+                        let start = base + code.nregs as usize;
+                        match self.begin_macro(prog, host, id, times, span!(), start, false) {
+                            Ok(true) => reload!(),
+                            Ok(false) => resume_at!(at + 1),
+                            Err(e) => unwind!(e),
                         }
                     }
                     Op::InitModule { id } => {
-                        save!();
-                        let at = base + code.nregs as usize;
-                        if self.begin_module(id, at) {
+                        self.save_pc(at + 1);
+                        let start = base + code.nregs as usize;
+                        if self.begin_module(prog, id, start) {
                             reload!();
                         }
+                        resume_at!(at + 1)
                     }
 
                     Op::TryBegin { var, off } => {
-                        let target = (pc as i64 + off as i64) as usize;
                         self.handlers.push(Handler {
                             frame: self.frames.len() - 1,
-                            pc: target,
+                            pc: to!(off),
                             var,
                         });
                     }
@@ -618,294 +823,69 @@ impl Vm {
                         self.handlers.pop();
                     }
                 }
+                at += 1;
             }
         }
     }
 
-    #[inline]
-    fn cell_base(&self) -> usize {
-        self.frames.last().map(|f| f.cell_base as usize).unwrap_or(0)
-    }
-}
-
-/// What a call instruction calls.
-enum Callee {
-    /// A function, with its closure when it has upvalues.
-    Func(u32, Option<Rc<crate::value::Closure>>),
-    Native(&'static crate::value::NativeDef),
-    Not(Value),
-}
-
-#[inline]
-fn callee_of(v: &Value) -> Callee {
-    match v {
-        Value::Func(c) => Callee::Func(c.func, (!c.upvals.is_empty()).then(|| c.clone())),
-        Value::Native(def) => Callee::Native(def),
-        other => Callee::Not(other.clone()),
-    }
-}
-
-/// The error for reading a global whose definition has not run yet.
-#[cold]
-#[inline(never)]
-fn unset_global(code: &Code, pc: usize) -> Box<RtError> {
-    let span = code.span_at(pc);
-    match code.global_names.get(&(pc as u32)) {
-        Some(name) => Box::new(
-            RtError::new(format!("`{name}` is used before its definition has run"), span).with_hint(format!(
-                "the `let` (or `const`) of `{name}` must run before this is reached"
-            )),
-        ),
-        None => Box::new(RtError::new(
-            "this name is used before its definition has run",
-            span,
-        )),
-    }
-}
-
-#[cold]
-fn not_callable(v: &Value, span: crate::source::Span) -> Box<RtError> {
-    Box::new(RtError::new(
-        format!("cannot call {}: it is not a function", v.a_type_name()),
-        span,
-    ))
-}
-
-/// A macro's repeat count: an int, or a float rounded.
-fn repeat_count(v: &Value, span: crate::source::Span) -> RtResult<i64> {
-    match v {
-        Value::Int(n) => Ok(*n),
-        Value::Float(x) if x.is_finite() => Ok(x.round() as i64),
-        other => rt_err(
-            format!(
-                "a macro's repeat count must be a number, not {}",
-                other.type_name()
-            ),
-            span,
-        ),
-    }
-}
-
-/// Sets up a numeric `for` in `r` (counter, limit, step, start, value):
-/// false when the loop runs no times.
-fn for_prep(r: &mut [Value], span: crate::source::Span) -> RtResult<bool> {
-    let (from, to, step) = (r[0].clone(), r[1].clone(), r[2].clone());
-    match (&from, &to, &step) {
-        (Value::Int(a), Value::Int(b), Value::Int(st)) => {
-            if *st == 0 {
-                return rt_err("`for` step is 0: the loop would never end", span);
-            }
-            if (*st > 0 && a > b) || (*st < 0 && a < b) {
-                return Ok(false);
-            }
-            r[4] = Value::Int(*a);
-            Ok(true)
-        }
-        _ => {
-            let num = |v: &Value| match v {
-                Value::Int(n) => Some(*n as f64),
-                Value::Float(x) => Some(*x),
-                _ => None,
-            };
-            let (Some(a), Some(b), Some(st)) = (num(&from), num(&to), num(&step)) else {
-                return rt_err(crate::value::ops::for_range_error(&from, &to, &step), span);
-            };
-            if st == 0.0 || !st.is_finite() {
-                return rt_err("`for` step must be a non-zero number", span);
-            }
-            if (st > 0.0 && a > b) || (st < 0.0 && a < b) {
-                return Ok(false);
-            }
-            // Float mode: the counter counts steps, the value is
-            // start + k * step (no drift from repeated addition).
-            r[0] = Value::Float(0.0);
-            r[1] = Value::Float(b);
-            r[2] = Value::Float(st);
-            r[3] = Value::Float(a);
-            r[4] = Value::Float(a);
-            Ok(true)
+    /// Saves the current frame's next instruction.
+    #[inline(always)]
+    fn save_pc(&mut self, pc: usize) {
+        if let Some(f) = self.frames.last_mut() {
+            f.pc = pc as u32;
         }
     }
-}
 
-/// Steps a numeric `for`: the next value, or `None` when it is done.
-#[inline]
-fn for_step(r: &mut [Value]) -> Option<Value> {
-    match (&r[0], &r[1], &r[2]) {
-        (Value::Int(i), Value::Int(end), Value::Int(st)) => {
-            let next = i.checked_add(*st)?;
-            if (*st > 0 && next > *end) || (*st < 0 && next < *end) {
-                return None;
-            }
-            Value::put(&mut r[0], Value::Int(next));
-            Some(Value::Int(next))
-        }
-        (Value::Float(k), Value::Float(end), Value::Float(st)) => {
-            let (k, end, st) = (*k + 1.0, *end, *st);
-            let a = match r[3] {
-                Value::Float(a) => a,
-                _ => return None,
-            };
-            let x = a + k * st;
-            if (st > 0.0 && x > end) || (st < 0.0 && x < end) {
-                return None;
-            }
-            r[0] = Value::Float(k);
-            Some(Value::Float(x))
-        }
-        _ => None,
+    /// Makes room for registers up to `end` on the value stack.
+    #[cold]
+    #[inline(never)]
+    fn grow_stack(&mut self, end: usize) {
+        self.stack.resize(end, Value::Nil);
     }
-}
 
-/// The items `for x in v` walks: a snapshot, so the body may change `v`.
-fn snapshot(v: &Value, span: crate::source::Span) -> RtResult<Vec<Value>> {
-    Ok(match v {
-        Value::List(l) => l.borrow().clone(),
-        Value::Map(m) => m.borrow().keys().map(|k| k.to_value()).collect(),
-        Value::Str(s) => {
-            crate::limits::check_items(s.len(), 64, "list of characters", span)?;
-            s.chars()
-                .map(|c| Value::str(c.encode_utf8(&mut [0; 4])))
-                .collect()
+    /// Pops the `try` handlers of frames from `top` up.
+    #[cold]
+    #[inline(never)]
+    fn drop_handlers(&mut self, top: usize) {
+        while self.handlers.last().is_some_and(|h| h.frame >= top) {
+            self.handlers.pop();
         }
-        other => {
-            return rt_err(
-                format!(
-                    "cannot loop over {}: `for ... in` takes a list, a map or a string",
-                    other.a_type_name()
-                ),
-                span,
-            )
-        }
-    })
-}
+    }
 
-/// A map from key/value pairs in consecutive registers.
-fn build_map(regs: &mut [Value], span: crate::source::Span) -> RtResult<crate::value::MapData> {
-    let mut m = crate::value::MapData::with_capacity_and_hasher(regs.len() / 2, Default::default());
-    for pair in regs.chunks_mut(2) {
-        let [k, v] = pair else { continue };
-        let Some(key) = Key::from_value(k) else {
-            return rt_err(
-                format!(
-                    "a map key must be a string, an int or a bool, not {}",
-                    k.type_name()
-                ),
-                span,
-            );
+    /// Sorts out a native's result: a value for its destination, or a
+    /// yield (run what it asked for, or suspend, and call it again
+    /// afterwards). The caller's `pc` is past the native's instruction
+    /// `at`; an error comes back with it saved for unwinding.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn native_done(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        result: RtResult<Value>,
+        at: usize,
+        base: usize,
+        code: &Code,
+        dst: Reg,
+        entry: usize,
+    ) -> RtResult<Native> {
+        let e = match result {
+            Ok(v) => return Ok(Native::Value(v)),
+            Err(e) => e,
         };
-        m.insert(key, std::mem::take(v));
-    }
-    Ok(m)
-}
-
-/// `a[i]` on lists, maps and strings.
-pub(crate) fn index(o: &Value, i: &Value, span: crate::source::Span) -> RtResult<Value> {
-    match o {
-        Value::List(l) => {
-            let l = l.borrow();
-            let idx = list_index(i, l.len(), "list", span)?;
-            Ok(l.get(idx).cloned().unwrap_or_default())
-        }
-        Value::Map(m) => {
-            let Some(k) = Key::from_value(i) else {
-                return rt_err(
-                    format!(
-                        "a map key must be a string, an int or a bool, not {}",
-                        i.type_name()
-                    ),
-                    span,
-                );
-            };
-            match m.borrow().get(&k) {
-                Some(v) => Ok(v.clone()),
-                None => Err(Box::new(
-                    RtError::new(format!("key {} is not in the map", k.to_value().repr()), span)
-                        .with_hint("check with `has(m, k)` first"),
-                )),
+        match e.yielded() {
+            Some(Yield::Again) => {
+                self.save_pc(at);
+                let start = base + code.nregs as usize;
+                self.start_action(prog, host, start, dst, code.span_at(at))?;
+                Ok(Native::Reload)
             }
-        }
-        Value::Str(s) => {
-            let n = s.chars().count();
-            let idx = list_index(i, n, "string", span)?;
-            let c = s.chars().nth(idx).unwrap_or(' ');
-            Ok(Value::str(c.encode_utf8(&mut [0; 4])))
-        }
-        other => rt_err(format!("cannot index into {}", other.a_type_name()), span),
-    }
-}
-
-fn set_index(o: &Value, i: Value, v: Value, span: crate::source::Span) -> RtResult<()> {
-    match o {
-        Value::List(l) => {
-            let mut l = l.borrow_mut();
-            let idx = list_index(&i, l.len(), "list", span)?;
-            if let Some(slot) = l.get_mut(idx) {
-                *slot = v;
+            Some(Yield::Pause) => {
+                self.save_pc(at);
+                self.paused_entry = Some(entry);
+                Ok(Native::Paused)
             }
-            Ok(())
+            None => Err(e),
         }
-        Value::Map(m) => {
-            let Some(k) = Key::from_value(&i) else {
-                return rt_err(
-                    format!(
-                        "a map key must be a string, an int or a bool, not {}",
-                        i.type_name()
-                    ),
-                    span,
-                );
-            };
-            crate::limits::check_grow(m.borrow().len(), "map", span)?;
-            m.borrow_mut().insert(k, v);
-            Ok(())
-        }
-        Value::Str(_) => rt_err("strings cannot be changed in place", span),
-        other => rt_err(format!("cannot index into {}", other.a_type_name()), span),
-    }
-}
-
-fn field(o: &Value, name: &crate::value::Text, span: crate::source::Span) -> RtResult<Value> {
-    match o {
-        Value::Map(m) => match m.borrow().get(&Key::Str(name.clone())) {
-            Some(v) => Ok(v.clone()),
-            None => Err(Box::new(
-                RtError::new(format!("the map has no field `{name}`"), span)
-                    .with_hint(format!("check with `has(m, \"{name}\")` first")),
-            )),
-        },
-        other => rt_err(
-            format!(
-                "cannot read field `{name}` of {}: only maps have fields",
-                other.a_type_name()
-            ),
-            span,
-        ),
-    }
-}
-
-/// An index into a list or string (`what`; negative counts from the end)
-/// checked against `len`.
-pub(crate) fn list_index(i: &Value, len: usize, what: &str, span: crate::source::Span) -> RtResult<usize> {
-    let Value::Int(n) = i else {
-        return rt_err(
-            format!("a {what} index must be an int, not {}", i.type_name()),
-            span,
-        );
-    };
-    let n = *n;
-    let idx = if n < 0 {
-        (len as i64).checked_add(n)
-    } else {
-        Some(n)
-    };
-    match idx {
-        Some(k) if k >= 0 && (k as usize) < len => Ok(k as usize),
-        _ => Err(Box::new(
-            RtError::new(
-                format!("index {n} is out of range for a {what} of length {len}"),
-                span,
-            )
-            .with_hint(format!("{what}s are indexed from 0; -1 is the last item")),
-        )),
     }
 }

@@ -2,11 +2,12 @@
 //! before it can run. Every register an instruction names (with the
 //! windows of calls, lists, loops) lies inside the frame, every jump lands
 //! on an instruction, and every constant, nested function and motion
-//! statement it refers to exists. The dispatch loop relies on this, with
-//! the frame's registers always on the stack, to index registers without
-//! a check that could fail.
+//! statement it refers to exists. The dispatch loop relies on this: it
+//! borrows exactly the frame's registers as a slice and indexes it with
+//! Rust's bounds checks, which therefore never fail (a failing one would
+//! be a bug of the lowering or of this verifier, never of a program).
 
-use super::code::{Code, ListShape, PosShape, RobotKind};
+use super::code::{Code, Kind, ListShape, PosShape, RobotKind};
 use super::op::{Op, Reg, NO_REG};
 
 /// What is wrong with a function's code (a bug of the lowering).
@@ -36,8 +37,10 @@ pub fn verify(code: &Code) -> Result<(), String> {
             Op::SetCell { cell, src } | Op::InitCell { cell, src } => {
                 reg(src) && u32::from(cell) < code.ncells
             }
-            Op::GetUpval { dst, .. } => reg(dst),
-            Op::SetUpval { src, .. } => reg(src),
+            // Only a function runs with a closure (the value below its
+            // registers).
+            Op::GetUpval { dst, .. } => reg(dst) && code.kind == Kind::Func,
+            Op::SetUpval { src, .. } => reg(src) && code.kind == Kind::Func,
             Op::Binary { dst, a, b, .. } | Op::Add { dst, a, b } | Op::Sub { dst, a, b } => {
                 reg(dst) && reg(a) && reg(b)
             }
@@ -114,7 +117,6 @@ fn robot_args(kind: &RobotKind) -> usize {
 mod tests {
     use super::*;
     use crate::ir::Stmt;
-    use crate::vm::code::Kind;
     use crate::vm::lower::{lower, Tables, Unit};
 
     fn code_of(ops: Vec<Op>, nregs: u32) -> Code {

@@ -28,7 +28,7 @@ use super::op::{Op, Reg};
 
 /// Where lowered functions and interned natives go: the VM's tables.
 pub struct Tables<'a> {
-    pub funcs: &'a mut Vec<Rc<Code>>,
+    pub funcs: &'a mut Vec<Code>,
     pub natives: &'a mut Vec<&'static NativeDef>,
     pub native_ids: &'a mut HashMap<usize, u16>,
 }
@@ -99,7 +99,7 @@ pub fn lower(unit: Unit<'_>, tables: &mut Tables<'_>) -> LResult<u32> {
         eprint!("{}", code.listing());
     }
     let id = tables.funcs.len() as u32;
-    tables.funcs.push(Rc::new(code));
+    tables.funcs.push(code);
     Ok(id)
 }
 
