@@ -22,7 +22,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LANG = os.path.join(ROOT, "benches", "lang")
 RSX = os.path.join(ROOT, "target", "release", "rsx")
-PROGRAMS = ["fib", "loop", "sieve", "strmap", "qlearn", "strings", "closures"]
+PROGRAMS = ["fib", "loop", "sieve", "strmap", "qlearn", "strings", "closures", "strindex"]
 RUNS = 3
 
 
@@ -104,6 +104,18 @@ def msg_loop():
         hub.wait()
 
 
+def many_lets(n=100_000):
+    """Seconds `rsx check` takes for a program of `n` distinct top-level `let`s
+    (the front end must not be quadratic in the names of one block)."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "lets.rsx")
+        with open(path, "w") as f:
+            f.write("".join(f"let v{i} = {i}\n" for i in range(n)))
+            f.write("print(v7)\n")
+        return statistics.median(run([RSX, "check", path])[0] for _ in range(RUNS))
+
+
 def main():
     subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     found = peers()
@@ -127,6 +139,7 @@ def main():
         print(f"{p:<10} {t:>7.3f}s {cells}   {ratios}")
         if p == "sieve":
             peak = {"rsx": rss, **{n: row[n][1] for n in row}}
+    print(f"check of 100 000 distinct lets: {many_lets():.3f}s")
     m = msg_loop()
     print(f"{'msg':<10} {m:>7.3f}s " + " ".join(f"{'-':>8}" for _ in names))
     print("peak RSS of the sieve: " + ", ".join(f"{n} {kb / 1024:.0f} MiB" for n, kb in peak.items())

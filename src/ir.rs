@@ -68,8 +68,6 @@ pub enum Expr {
     Neg(Box<Expr>, Span),
     Not(Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>, Span),
-    /// A binary operation whose right operand is an int constant.
-    BinaryInt(BinOp, Box<Expr>, i64, Span),
     And(Box<Expr>, Box<Expr>),
     Or(Box<Expr>, Box<Expr>),
     /// A long left-leaning operator chain (`a + b - c ...`, `and`, `or`),

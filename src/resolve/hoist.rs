@@ -91,7 +91,7 @@ impl Resolver {
         let Some(scope) = ctx.scopes.last_mut() else {
             return;
         };
-        if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
+        if let Some(l) = scope.find_mut(&name.name) {
             // A parameter (its cell exists) or a `let` met before.
             if l.boxed {
                 l.precelled = true;
@@ -121,7 +121,7 @@ impl Resolver {
             .fns
             .last()
             .and_then(|c| c.scopes.last())
-            .and_then(|s| s.iter().find(|l| l.name == name.name))
+            .and_then(|s| s.find(&name.name))
             .map(|l| l.span);
         if let Some(first) = first {
             let shown = self.spelled(&name.name, name.span);
@@ -160,11 +160,7 @@ impl Resolver {
     /// if the block has one.
     pub(super) fn same_scope_func(&self, name: &str) -> Option<Span> {
         let ctx = self.fns.last()?;
-        ctx.scopes
-            .last()?
-            .iter()
-            .find(|l| l.name == name && l.func)
-            .map(|l| l.span)
+        ctx.scopes.last()?.find(name).filter(|l| l.func).map(|l| l.span)
     }
 
     /// Whether `let name` in the current block assigns to a cell made when
@@ -173,6 +169,6 @@ impl Resolver {
         self.fns
             .last()
             .and_then(|c| c.scopes.last())
-            .is_some_and(|s| s.iter().any(|l| l.name == name && l.precelled))
+            .is_some_and(|s| s.find(name).is_some_and(|l| l.precelled))
     }
 }

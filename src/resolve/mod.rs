@@ -19,6 +19,7 @@ mod expr;
 mod hoist;
 mod loader;
 mod robot;
+mod scope;
 mod stmt;
 
 pub use loader::{Loader, NoFiles};
@@ -33,6 +34,8 @@ use crate::ir::{Capture, MacroProto, Place, Stmt};
 use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::value::NativeDef;
+
+use scope::{Local, Scope};
 
 /// What a top-level name is bound to.
 #[derive(Clone, Debug)]
@@ -86,27 +89,9 @@ enum FnKind {
 }
 
 #[derive(Debug)]
-struct Local {
-    name: String,
-    slot: u32,
-    boxed: bool,
-    constant: bool,
-    /// Where it was declared (for a second definition's message).
-    span: Span,
-    /// Hoisting (`hoist.rs`): the slot is kept for a `let` further down,
-    /// not visible yet.
-    hidden: bool,
-    /// Hoisting: a function of this block.
-    func: bool,
-    /// Hoisting: its cell is made when the block starts (a hoisted
-    /// function may capture it), so `let` assigns to that cell.
-    precelled: bool,
-}
-
-#[derive(Debug)]
 struct FnCtx {
     kind: FnKind,
-    scopes: Vec<Vec<Local>>,
+    scopes: Vec<Scope>,
     next_slot: u32,
     max_slot: u32,
     captured: HashSet<String>,
@@ -139,7 +124,7 @@ impl FnCtx {
         self.scopes
             .iter()
             .rev()
-            .find_map(|s| s.iter().rev().find(|l| l.name == name && !l.hidden))
+            .find_map(|s| s.find(name).filter(|l| !l.hidden))
     }
 }
 
@@ -377,7 +362,7 @@ impl Resolver {
         if self.program && self.files.len() == 1 {
             main.shared = captures::names_in_definitions(block);
             main.top_scopes = 1;
-            main.scopes.push(Vec::new());
+            main.scopes.push(Scope::default());
         }
         self.fns.push(main);
         let mut hoisted: Vec<Stmt> = Vec::new();
@@ -518,7 +503,7 @@ impl Resolver {
     }
 
     fn push_scope(&mut self) {
-        self.ctx().scopes.push(Vec::new());
+        self.ctx().scopes.push(Scope::default());
     }
 
     fn pop_scope(&mut self) {
@@ -610,7 +595,7 @@ impl Resolver {
         let boxed = ctx.captured.contains(&name.name);
         // Same scope: the new declaration reuses the slot.
         if let Some(scope) = ctx.scopes.last_mut() {
-            if let Some(l) = scope.iter_mut().find(|l| l.name == name.name) {
+            if let Some(l) = scope.find_mut(&name.name) {
                 l.constant = constant;
                 l.boxed = boxed;
                 l.hidden = false;
@@ -626,7 +611,7 @@ impl Resolver {
         ctx.next_slot += 1;
         ctx.max_slot = ctx.max_slot.max(ctx.next_slot);
         if ctx.scopes.is_empty() {
-            ctx.scopes.push(Vec::new());
+            ctx.scopes.push(Scope::default());
         }
         if let Some(scope) = ctx.scopes.last_mut() {
             scope.push(Local {
@@ -658,7 +643,7 @@ impl Resolver {
     /// binding (for the messages about a name already taken).
     fn top_register(&self, name: &str) -> Option<Binding> {
         let ctx = self.fns.first().filter(|c| c.top_scopes == 1)?;
-        let l = ctx.scopes.first()?.iter().find(|l| l.name == name)?;
+        let l = ctx.scopes.first()?.find(name)?;
         Some(Binding::Var {
             slot: l.slot,
             constant: l.constant,
@@ -686,17 +671,13 @@ impl Resolver {
             .ctx()
             .scopes
             .first()
-            .and_then(|s| s.iter().find(|l| l.name == name.name))
+            .and_then(|s| s.find(&name.name))
             .map(|l| (l.constant, l.span));
         if let Some((true, span)) = earlier {
             self.constant_declared_again(name, span);
         }
         let ctx = self.ctx();
-        if let Some(l) = ctx
-            .scopes
-            .first_mut()
-            .and_then(|s| s.iter_mut().find(|l| l.name == name.name))
-        {
+        if let Some(l) = ctx.scopes.first_mut().and_then(|s| s.find_mut(&name.name)) {
             l.constant = constant;
             l.span = name.span;
             return Place::Local(l.slot);

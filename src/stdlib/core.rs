@@ -91,7 +91,7 @@ fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn len(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [v] = required::<1>("len", args, span)?;
     let n = match v {
-        Value::Str(s) => s.chars().count(),
+        Value::Str(s) => s.char_count(),
         Value::List(l) => l.borrow().len(),
         Value::Map(m) => m.borrow().len(),
         other => return type_err("len", "a string, list or map", other, cx.arg_span(0)),

@@ -61,6 +61,9 @@ pub enum Value {
     Func(Rc<Closure>),
 }
 
+// Registers are copied all the time: a value is two words, and stays so.
+const _: () = assert!(std::mem::size_of::<Value>() == 16);
+
 /// A map key: the hashable values.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Key {
@@ -70,39 +73,106 @@ pub enum Key {
 }
 
 /// An immutable shared string one pointer wide, so that a [`Value`] is 16
-/// bytes (a fat `Rc<str>` would make it 24).
-#[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
-pub struct Text(Rc<Box<str>>);
+/// bytes (a fat `Rc<str>` would make it 24). It knows whether it is all
+/// ASCII (found once, when it is made), so that indexing and `len` of an
+/// ASCII string take constant time.
+#[derive(Clone, Default)]
+pub struct Text(Rc<TextBox>);
+
+#[derive(Default)]
+struct TextBox {
+    ascii: bool,
+    s: Box<str>,
+}
+
+impl Text {
+    fn new(s: Box<str>) -> Text {
+        Text(Rc::new(TextBox {
+            ascii: s.is_ascii(),
+            s,
+        }))
+    }
+
+    /// Whether every character is ASCII (one byte each).
+    #[inline]
+    pub fn is_ascii(&self) -> bool {
+        self.0.ascii
+    }
+
+    /// The number of characters.
+    pub fn char_count(&self) -> usize {
+        if self.is_ascii() {
+            self.len()
+        } else {
+            self.chars().count()
+        }
+    }
+
+    /// Character `i` (counted from 0).
+    pub fn char_at(&self, i: usize) -> Option<char> {
+        if self.is_ascii() {
+            self.as_bytes().get(i).map(|&b| char::from(b))
+        } else {
+            self.chars().nth(i)
+        }
+    }
+}
+
+impl PartialEq for Text {
+    fn eq(&self, other: &Text) -> bool {
+        **self == **other
+    }
+}
+
+impl Eq for Text {}
+
+impl std::hash::Hash for Text {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        (**self).hash(h)
+    }
+}
+
+impl PartialOrd for Text {
+    fn partial_cmp(&self, other: &Text) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Text {
+    fn cmp(&self, other: &Text) -> std::cmp::Ordering {
+        (**self).cmp(&**other)
+    }
+}
 
 impl std::ops::Deref for Text {
     type Target = str;
     #[inline]
     fn deref(&self) -> &str {
-        &self.0
+        &self.0.s
     }
 }
 
 impl AsRef<str> for Text {
     fn as_ref(&self) -> &str {
-        &self.0
+        self
     }
 }
 
 impl std::borrow::Borrow<str> for Text {
     fn borrow(&self) -> &str {
-        &self.0
+        self
     }
 }
 
 impl From<&str> for Text {
     fn from(s: &str) -> Text {
-        Text(Rc::new(Box::from(s)))
+        Text::new(Box::from(s))
     }
 }
 
 impl From<String> for Text {
     fn from(s: String) -> Text {
-        Text(Rc::new(s.into_boxed_str()))
+        Text::new(s.into_boxed_str())
     }
 }
 
@@ -272,7 +342,9 @@ impl PartialEq for Value {
 impl Drop for Value {
     #[inline]
     fn drop(&mut self) {
-        if matches!(self, Value::List(_) | Value::Map(_) | Value::Func(_)) {
+        // Only the last owner of a container takes it apart; releasing a
+        // shared one is the reference count's decrement alone.
+        if sole_container(self) {
             drop_container(self);
         }
     }
@@ -296,6 +368,7 @@ fn drop_container(v: &mut Value) {
 
 /// A list, map or function that this value is the last owner of
 /// (dropping it frees what it holds).
+#[inline(always)]
 fn sole_container(v: &Value) -> bool {
     match v {
         Value::List(l) => Rc::strong_count(l) == 1,

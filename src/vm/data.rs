@@ -188,9 +188,9 @@ pub(crate) fn index(o: &Value, i: &Value, span: crate::source::Span) -> RtResult
             }
         }
         Value::Str(s) => {
-            let n = s.chars().count();
+            let n = s.char_count();
             let idx = list_index(i, n, "string", span)?;
-            let c = s.chars().nth(idx).unwrap_or(' ');
+            let c = s.char_at(idx).unwrap_or(' ');
             Ok(Value::str(c.encode_utf8(&mut [0; 4])))
         }
         other => rt_err(format!("cannot index into {}", other.a_type_name()), span),

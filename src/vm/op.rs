@@ -100,6 +100,11 @@ pub enum Op {
         a: Reg,
         imm: i16,
     },
+    SubInt {
+        dst: Reg,
+        a: Reg,
+        imm: i16,
+    },
     Neg {
         dst: Reg,
         src: Reg,

@@ -137,7 +137,6 @@ impl Machine {
         let mut base = top.base as usize;
         'frame: loop {
             let ops = &*code.ops;
-            let consts = &*code.consts;
             let mut at = pc;
             let end = base + code.nregs as usize;
             if self.stack.len() < end {
@@ -361,7 +360,7 @@ impl Machine {
                     Op::Bool { dst, value } => put!(dst, Scalar::Bool(value)),
                     Op::Int { dst, value } => put!(dst, Scalar::Int(value as i64)),
                     Op::Const { dst, k } => {
-                        let v = consts[k as usize].clone();
+                        let v = code.consts[k as usize].clone();
                         set!(dst, v);
                     }
                     Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
@@ -451,6 +450,16 @@ impl Machine {
                         Value::Float(x) => put!(dst, Scalar::Float(x + imm as f64)),
                         x => {
                             let v = tri!(binary_slow(BinOp::Add, x, &Value::Int(imm as i64), span!()));
+                            set!(dst, v);
+                        }
+                    },
+                    Op::SubInt { dst, a, imm } => match &r!(a) {
+                        Value::Int(x) if x.checked_sub(imm as i64).is_some() => {
+                            put!(dst, Scalar::Int(x.wrapping_sub(imm as i64)))
+                        }
+                        Value::Float(x) => put!(dst, Scalar::Float(x - imm as f64)),
+                        x => {
+                            let v = tri!(binary_slow(BinOp::Sub, x, &Value::Int(imm as i64), span!()));
                             set!(dst, v);
                         }
                     },
@@ -740,7 +749,7 @@ impl Machine {
                         }
                     }
                     Op::Field { dst, obj, k } => {
-                        let name = match consts.get(k as usize) {
+                        let name = match code.consts.get(k as usize) {
                             Some(Value::Str(s)) => s.clone(),
                             _ => Default::default(),
                         };
@@ -748,7 +757,7 @@ impl Machine {
                         set!(dst, v);
                     }
                     Op::SetField { obj, k, src } => {
-                        let name = match consts.get(k as usize) {
+                        let name = match code.consts.get(k as usize) {
                             Some(Value::Str(s)) => s.clone(),
                             _ => Default::default(),
                         };

@@ -44,7 +44,9 @@ pub fn verify(code: &Code) -> Result<(), String> {
             Op::Binary { dst, a, b, .. } | Op::Add { dst, a, b } | Op::Sub { dst, a, b } => {
                 reg(dst) && reg(a) && reg(b)
             }
-            Op::BinaryInt { dst, a, .. } | Op::AddInt { dst, a, .. } => reg(dst) && reg(a),
+            Op::BinaryInt { dst, a, .. } | Op::AddInt { dst, a, .. } | Op::SubInt { dst, a, .. } => {
+                reg(dst) && reg(a)
+            }
             Op::Neg { dst, src } | Op::Not { dst, src } => reg(dst) && reg(src),
             Op::Jump { off } | Op::Loop { off } => target(off.into()),
             Op::JumpIfFalse { cond, off } | Op::JumpIfTrue { cond, off } => reg(cond) && target(off.into()),

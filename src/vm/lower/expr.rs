@@ -83,10 +83,6 @@ impl Builder {
                     self.binary(*op, dst, ra, rb, *span);
                 }
             },
-            Expr::BinaryInt(op, a, y, span) => {
-                let ra = self.expr_reg(a, t)?;
-                self.binary_int(*op, dst, ra, *y, *span)?;
-            }
             Expr::And(a, b) => {
                 self.expr_to(a, dst, t)?;
                 let skip = self.emit(Op::JumpIfFalse { cond: dst, off: 0 });
@@ -283,6 +279,9 @@ impl Builder {
             Ok(imm) if op == BinOp::Add => {
                 self.emit_at(Op::AddInt { dst, a, imm }, span);
             }
+            Ok(imm) if op == BinOp::Sub => {
+                self.emit_at(Op::SubInt { dst, a, imm }, span);
+            }
             Ok(imm) => {
                 self.emit_at(Op::BinaryInt { op, dst, a, imm }, span);
             }
@@ -372,9 +371,9 @@ impl Builder {
     pub(super) fn jump_unless(&mut self, cond: &Expr, t: &mut Tables<'_>) -> LResult<usize> {
         let mark = self.mark();
         let at = match cond {
-            Expr::BinaryInt(op, a, y, span) if op.is_comparison() && i16::try_from(*y).is_ok() => {
+            Expr::Binary(op, a, b, span) if op.is_comparison() && small_int(b).is_some() => {
                 let ra = self.expr_reg(a, t)?;
-                let imm = *y as i16;
+                let imm = small_int(b).unwrap_or_default();
                 self.emit_at(
                     Op::JumpUnlessInt {
                         op: *op,
@@ -409,6 +408,14 @@ impl Builder {
         };
         self.release(mark);
         Ok(at)
+    }
+}
+
+/// The value of an int constant that fits an instruction's immediate.
+fn small_int(e: &Expr) -> Option<i16> {
+    match e {
+        Expr::Const(Value::Int(y)) => i16::try_from(*y).ok(),
+        _ => None,
     }
 }
 
