@@ -21,7 +21,9 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LANG = os.path.join(ROOT, "benches", "lang")
-RSX = os.path.join(ROOT, "target", "release", "rsx")
+# RSX_BIN=path runs that binary (a `--profile profiling` build, say)
+# instead of building and running the release one.
+RSX = os.environ.get("RSX_BIN") or os.path.join(ROOT, "target", "release", "rsx")
 PROGRAMS = ["fib", "loop", "sieve", "strmap", "qlearn", "strings", "closures", "strindex"]
 RUNS = 3
 
@@ -117,7 +119,8 @@ def many_lets(n=100_000):
 
 
 def main():
-    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    if not os.environ.get("RSX_BIN"):
+        subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     found = peers()
     names = list(found)
     head = f"{'program':<10} {'rsx':>8} " + " ".join(f"{n:>8}" for n in names)
