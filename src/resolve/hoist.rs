@@ -82,7 +82,10 @@ impl Resolver {
 
     /// Gives a variable that the block declares with `let`, and that a
     /// nested function may capture, its cell when the block starts; the
-    /// name stays hidden until its `let`.
+    /// name stays hidden until its `let`. Every `let` gets a cell of its
+    /// own, so a second `let` of a name makes a new variable here too (a
+    /// function made before it keeps the first; the hoisted functions,
+    /// resolved after the block, see the last).
     fn reserve(&mut self, name: &ast::Ident, prelude: &mut Vec<Stmt>) {
         let ctx = self.ctx();
         if !ctx.captured.contains(&name.name) {
@@ -91,13 +94,6 @@ impl Resolver {
         let Some(scope) = ctx.scopes.last_mut() else {
             return;
         };
-        if let Some(l) = scope.find_mut(&name.name) {
-            // A parameter (its cell exists) or a `let` met before.
-            if l.boxed {
-                l.precelled = true;
-            }
-            return;
-        }
         let slot = ctx.next_slot;
         ctx.next_slot += 1;
         ctx.max_slot = ctx.max_slot.max(ctx.next_slot);
@@ -160,15 +156,15 @@ impl Resolver {
     /// if the block has one.
     pub(super) fn same_scope_func(&self, name: &str) -> Option<Span> {
         let ctx = self.fns.last()?;
-        ctx.scopes.last()?.find(name).filter(|l| l.func).map(|l| l.span)
+        ctx.scopes.last()?.all(name).find(|l| l.func).map(|l| l.span)
     }
 
     /// Whether `let name` in the current block assigns to a cell made when
-    /// the block started.
+    /// the block started (one [`reserve`](Resolver::reserve) kept for it).
     pub(super) fn precelled(&self, name: &str) -> bool {
         self.fns
             .last()
             .and_then(|c| c.scopes.last())
-            .is_some_and(|s| s.find(name).is_some_and(|l| l.precelled))
+            .is_some_and(|s| s.all(name).any(|l| l.precelled && l.hidden))
     }
 }

@@ -24,27 +24,67 @@ pub(super) struct Local {
     pub precelled: bool,
 }
 
-/// The variables of one block, in the order they were declared; a name
-/// is declared at most once per block (a second `let` reuses the first).
+/// The variables of one block, in the order they were declared. A name
+/// may have several entries (each `let` of a captured name gets a cell of
+/// its own, reserved hidden when the block starts).
 #[derive(Debug, Default)]
 pub(super) struct Scope {
     locals: Vec<Local>,
-    /// Name → index into `locals`.
-    index: HashMap<String, usize>,
+    /// Name → its entries' indices into `locals`, in order.
+    index: HashMap<String, Entries>,
+}
+
+#[derive(Debug)]
+struct Entries {
+    first: usize,
+    more: Vec<usize>,
 }
 
 impl Scope {
+    /// The entries of `name`, first declared first.
+    pub fn all<'s>(&'s self, name: &str) -> impl DoubleEndedIterator<Item = &'s Local> + 's {
+        let e = self.index.get(name);
+        let first = e.map(|e| e.first);
+        let more = e.map_or(&[][..], |e| &e.more[..]);
+        first
+            .into_iter()
+            .chain(more.iter().copied())
+            .filter_map(|i| self.locals.get(i))
+    }
+
+    /// The first entry of `name`.
     pub fn find(&self, name: &str) -> Option<&Local> {
-        self.locals.get(*self.index.get(name)?)
+        self.locals.get(self.index.get(name)?.first)
     }
 
+    /// The first entry of `name` that `pred` accepts.
+    pub fn find_mut_where(&mut self, name: &str, pred: impl Fn(&Local) -> bool) -> Option<&mut Local> {
+        let e = self.index.get(name)?;
+        let at = std::iter::once(e.first)
+            .chain(e.more.iter().copied())
+            .find(|&i| self.locals.get(i).is_some_and(&pred))?;
+        self.locals.get_mut(at)
+    }
+
+    /// The first entry of `name`.
     pub fn find_mut(&mut self, name: &str) -> Option<&mut Local> {
-        self.locals.get_mut(*self.index.get(name)?)
+        self.find_mut_where(name, |_| true)
     }
 
-    /// Adds a variable whose name the block does not have yet.
     pub fn push(&mut self, local: Local) {
-        self.index.insert(local.name.clone(), self.locals.len());
+        let at = self.locals.len();
+        match self.index.get_mut(&local.name) {
+            Some(e) => e.more.push(at),
+            None => {
+                self.index.insert(
+                    local.name.clone(),
+                    Entries {
+                        first: at,
+                        more: Vec::new(),
+                    },
+                );
+            }
+        }
         self.locals.push(local);
     }
 
@@ -84,5 +124,13 @@ mod tests {
         assert!(s.find("v3").is_some_and(|l| l.constant));
         let order: Vec<u32> = s.iter().take(3).map(|l| l.slot).collect();
         assert_eq!(order, [0, 1, 2]);
+        // A second entry of a name: both are kept, in order.
+        let mut hidden = local("v5", 2000);
+        hidden.hidden = true;
+        s.push(hidden);
+        let slots: Vec<u32> = s.all("v5").map(|l| l.slot).collect();
+        assert_eq!(slots, [5, 2000]);
+        assert_eq!(s.find_mut_where("v5", |l| l.hidden).map(|l| l.slot), Some(2000));
+        assert_eq!(s.all("v5").rev().find(|l| !l.hidden).map(|l| l.slot), Some(5));
     }
 }

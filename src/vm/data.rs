@@ -1,29 +1,10 @@
 //! The operations on values that the dispatch loop calls out of line:
 //! indexing and fields of lists, maps and strings, literals, the set-up
-//! and steps of `for` loops, and the errors of globals and calls.
+//! and steps of `for` loops, and the error of calling what is not a
+//! function.
 
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::{Key, Value};
-
-use super::code::Code;
-
-/// The error for reading a global whose definition has not run yet.
-#[cold]
-#[inline(never)]
-pub(super) fn unset_global(code: &Code, pc: usize) -> Box<RtError> {
-    let span = code.span_at(pc);
-    match code.global_names.get(&(pc as u32)) {
-        Some(name) => Box::new(
-            RtError::new(format!("`{name}` is used before its definition has run"), span).with_hint(format!(
-                "the `let` (or `const`) of `{name}` must run before this is reached"
-            )),
-        ),
-        None => Box::new(RtError::new(
-            "this name is used before its definition has run",
-            span,
-        )),
-    }
-}
 
 #[cold]
 pub(super) fn not_callable(v: &Value, span: crate::source::Span) -> Box<RtError> {
@@ -75,8 +56,18 @@ pub(super) fn for_prep(r: &mut [Value], span: crate::source::Span) -> RtResult<b
             if st == 0.0 || !st.is_finite() {
                 return rt_err("`for` step must be a non-zero number", span);
             }
+            if a.is_nan() || b.is_nan() {
+                let part = if a.is_nan() { "start" } else { "end" };
+                return rt_err(
+                    format!("`for` {part} value is nan: the loop could never end"),
+                    span,
+                );
+            }
             if (st > 0.0 && a > b) || (st < 0.0 && a < b) {
                 return Ok(false);
+            }
+            if let Some(why) = crate::value::ops::for_float_error(a, b, st) {
+                return rt_err(why, span);
             }
             // Float mode: the counter counts steps, the value is
             // start + k * step (no drift from repeated addition).

@@ -60,6 +60,8 @@ fn arith(op: BinOp, a: &Value, b: &Value) -> Option<Scalar> {
     match (a, b) {
         (Value::Int(x), Value::Int(y)) => int_fast(op, *x, *y),
         (Value::Float(x), Value::Float(y)) => float_fast(op, *x, *y),
+        // An int and a float compare exactly (the general path).
+        (Value::Int(_), Value::Float(_)) | (Value::Float(_), Value::Int(_)) if op.is_comparison() => None,
         (Value::Int(x), Value::Float(y)) => float_fast(op, *x as f64, *y),
         (Value::Float(x), Value::Int(y)) => float_fast(op, *x, *y as f64),
         _ => None,
@@ -363,13 +365,15 @@ impl Machine {
                         let v = code.consts[k as usize].clone();
                         set!(dst, v);
                     }
-                    Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
-                        Some(Some(v)) => {
-                            let v = v.clone();
-                            set!(dst, v);
-                        }
-                        _ => throw!(data::unset_global(code, at)),
-                    },
+                    // A global whose `let` has not run yet (read by a hoisted
+                    // function) is nil, as a block's variable is.
+                    Op::GetGlobal { dst, slot } => {
+                        let v = match self.globals.get(slot as usize) {
+                            Some(Some(v)) => v.clone(),
+                            _ => Value::Nil,
+                        };
+                        set!(dst, v);
+                    }
                     Op::SetGlobal { src, slot } => {
                         let v = r!(src).clone();
                         match self.globals.get_mut(slot as usize) {
