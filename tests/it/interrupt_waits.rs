@@ -10,6 +10,7 @@ use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+#[cfg(feature = "mqtt")]
 use crate::mqtt_support::Broker;
 use crate::net_process::{free_port, program, robot, rsx, start_hub};
 
@@ -120,6 +121,7 @@ fn ctrl_c_ends_a_paced_wait_and_a_start_on_a_busy_robot() {
     let _ = w.wait();
 }
 
+#[cfg(feature = "mqtt")]
 #[test]
 fn ctrl_c_ends_a_wait_for_a_message_over_mqtt() {
     let broker = Broker::start();
