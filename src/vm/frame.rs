@@ -20,10 +20,15 @@ pub(crate) struct Frame {
     pub cell_base: u32,
     /// The caller's register for the result.
     pub ret: Reg,
-    /// [`Frame::STOP`], [`Frame::AGAIN`], [`Frame::OTHER`]: a frame with
-    /// none of them is a plain function call, whose return the dispatch
-    /// loop does itself.
+    /// [`Frame::STOP`], [`Frame::AGAIN`], [`Frame::OTHER`],
+    /// [`Frame::HANDLER`]: a frame with none of them is a plain function
+    /// call, whose return the dispatch loop does itself.
     pub flags: u8,
+    /// Whether the frame may have stored a heap value (a string, list,
+    /// map or closure) in its registers: saved at each call it makes, so
+    /// that its return clears registers only when there can be something
+    /// to free (see [`super::run`]).
+    pub heap: bool,
 }
 
 impl Frame {
@@ -35,6 +40,9 @@ impl Frame {
     pub const AGAIN: u8 = 2;
     /// Not a function: a chunk, a macro or a module.
     pub const OTHER: u8 = 4;
+    /// A `try` of this frame has been entered: its handlers are popped by
+    /// the general return.
+    pub const HANDLER: u8 = 8;
 
     /// A frame of function `func` with its registers at `base`.
     #[inline(always)]
@@ -46,6 +54,7 @@ impl Frame {
             cell_base: cell_base as u32,
             ret,
             flags,
+            heap: true,
         }
     }
 

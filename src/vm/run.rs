@@ -115,6 +115,16 @@ fn unknown_function() -> Box<RtError> {
     Box::new(RtError::new("internal error: unknown function", Span::default()))
 }
 
+/// Frees what registers hold on the heap (a returning frame's).
+#[inline(never)]
+fn clear_heap(regs: &mut [Value]) {
+    for slot in regs.iter_mut() {
+        if !slot.is_scalar() {
+            *slot = Value::Nil;
+        }
+    }
+}
+
 /// What a native call came to, for the loop.
 enum Native {
     /// It returned a value for `dst`.
@@ -137,13 +147,14 @@ impl Machine {
         let mut code: &Code = code_of(prog, top.func)?;
         let mut pc = top.pc as usize;
         let mut base = top.base as usize;
+        // Whether the running frame may have stored a heap value in its
+        // registers since it was entered (or last made a call): when not,
+        // its return has only its parameters to clear. Unknown on entry.
+        let mut heap = true;
+        self.grow_stack(base + code.nregs as usize);
         'frame: loop {
             let ops = &*code.ops;
             let mut at = pc;
-            let end = base + code.nregs as usize;
-            if self.stack.len() < end {
-                self.grow_stack(end);
-            }
             // Every frame has a slot below its registers (its closure).
             let (below, window) = self.stack.split_at_mut(base);
             let Some(regs) = window.get_mut(..code.nregs as usize) else {
@@ -160,6 +171,7 @@ impl Machine {
             macro_rules! set {
                 ($r:expr, $v:expr) => {{
                     let v = $v;
+                    heap = true;
                     Value::put(&mut regs[$r as usize], v)
                 }};
             }
@@ -168,6 +180,17 @@ impl Machine {
                 ($r:expr, $v:expr) => {{
                     let v: Scalar = $v;
                     v.put(&mut regs[$r as usize])
+                }};
+            }
+            // Saves the frame's next instruction (and whether it may hold
+            // heap values) before the machine changes hands.
+            macro_rules! save {
+                ($pc:expr) => {{
+                    let pc: usize = $pc;
+                    if let Some(f) = self.frames.last_mut() {
+                        f.pc = pc as u32;
+                        f.heap = heap;
+                    }
                 }};
             }
             macro_rules! cell_base {
@@ -196,6 +219,9 @@ impl Machine {
                         }
                         None => return Ok(Exec::Done(None)),
                     }
+                    // The frames changed out of this loop's sight.
+                    heap = true;
+                    self.grow_stack(base + code.nregs as usize);
                     continue 'frame;
                 }};
             }
@@ -221,7 +247,7 @@ impl Machine {
             macro_rules! throw {
                 ($e:expr) => {{
                     let e: Box<RtError> = $e;
-                    self.save_pc(at + 1);
+                    save!(at + 1);
                     unwind!(e)
                 }};
             }
@@ -261,8 +287,9 @@ impl Machine {
                     if callee.arity != $argc as u32 || self.depth >= self.max_depth {
                         throw!(self.call_error(callee, $argc as usize, span!()));
                     }
-                    self.save_pc(at + 1);
+                    save!(at + 1);
                     let start = base + $first as usize;
+                    self.grow_stack(start + callee.nregs as usize);
                     self.push_call(func, callee, start, $dst);
                     if host.budget.tick() {
                         if let Err(e) = check_step(host, span!()) {
@@ -272,6 +299,9 @@ impl Machine {
                     code = callee;
                     pc = 0;
                     base = start;
+                    // Its parameters are the caller's registers: the
+                    // caller has marked itself if they hold heap values.
+                    heap = false;
                     continue 'frame;
                 }};
             }
@@ -281,6 +311,7 @@ impl Machine {
                     let result = $result;
                     match self.native_done(prog, host, result, at, base, code, $dst, entry) {
                         Ok(Native::Value(v)) => {
+                            heap = true;
                             if let Some(slot) = self.stack.get_mut(base + $dst as usize) {
                                 Value::put(slot, v);
                             }
@@ -301,7 +332,7 @@ impl Machine {
                     let frame = match self.frames.last() {
                         Some(f) if f.flags == 0 && self.kept.is_empty() => *f,
                         _ => {
-                            self.save_pc(at + 1);
+                            save!(at + 1);
                             match self.leave(prog, host, value) {
                                 Ok(Some(done)) => return Ok(Exec::Done(done)),
                                 Ok(None) => reload!(),
@@ -310,19 +341,21 @@ impl Machine {
                         }
                     };
                     let value = value.unwrap_or_default();
-                    // Free what the registers hold on the heap; the stack
+                    // Free what the registers hold on the heap: the
+                    // parameters (the caller may have passed any value) and,
+                    // if the frame stored a heap value, the rest. The stack
                     // keeps its length (scalars left behind are overwritten
                     // before they are read).
-                    for slot in regs.iter_mut() {
+                    let (params, rest) = regs.split_at_mut((code.arity as usize).min(regs.len()));
+                    for slot in params.iter_mut() {
                         if !slot.is_scalar() {
                             *slot = Value::Nil;
                         }
                     }
-                    self.frames.pop();
-                    let top = self.frames.len();
-                    if self.handlers.last().is_some_and(|h| h.frame >= top) {
-                        self.drop_handlers(top);
+                    if heap {
+                        clear_heap(rest);
                     }
+                    self.frames.pop();
                     if self.cells.len() > frame.cell_base as usize {
                         self.cells.truncate(frame.cell_base as usize);
                     }
@@ -333,6 +366,7 @@ impl Machine {
                     code = code_of(prog, caller.func)?;
                     pc = caller.pc as usize;
                     base = caller.base as usize;
+                    heap = caller.heap || !value.is_scalar();
                     if let Some(slot) = self.stack.get_mut(base + frame.ret as usize) {
                         Value::put(slot, value);
                     }
@@ -410,12 +444,19 @@ impl Machine {
                     Op::GetUpval { dst, up } => {
                         let v = match below.last() {
                             Some(Value::Func(c)) => match c.upvals.get(up as usize) {
-                                Some(cell) => cell.borrow().clone(),
-                                None => Value::Nil,
+                                Some(cell) => match &*cell.borrow() {
+                                    Value::Int(n) => Ok(Scalar::Int(*n)),
+                                    Value::Float(f) => Ok(Scalar::Float(*f)),
+                                    v => Err(v.clone()),
+                                },
+                                None => Err(Value::Nil),
                             },
-                            _ => Value::Nil,
+                            _ => Err(Value::Nil),
                         };
-                        set!(dst, v);
+                        match v {
+                            Ok(n) => put!(dst, n),
+                            Err(v) => set!(dst, v),
+                        }
                     }
                     Op::SetUpval { up, src } => {
                         let v = r!(src).clone();
@@ -571,7 +612,7 @@ impl Machine {
                     Op::IterPrep { base: b, src } => {
                         let items = tri!(data::snapshot(&r!(src), span!()));
                         set!(b, Value::list(items));
-                        set!(b + 1, Value::Int(0));
+                        put!(b + 1, Scalar::Int(0));
                     }
                     Op::IterNext { base: b, off } => {
                         let next = match (&r!(b), &r!(b + 1)) {
@@ -594,7 +635,7 @@ impl Machine {
                         }
                         Value::Native(def) => {
                             let def = *def;
-                            self.save_pc(at + 1);
+                            save!(at + 1);
                             let v = self.call_native(
                                 prog,
                                 host,
@@ -625,7 +666,7 @@ impl Machine {
                         }
                         Some(Some(Value::Native(def))) => {
                             let def = *def;
-                            self.save_pc(at + 1);
+                            save!(at + 1);
                             let v = self.call_native(
                                 prog,
                                 host,
@@ -649,7 +690,7 @@ impl Machine {
                         let Some(&def) = prog.natives.get(nat as usize) else {
                             throw!(Box::new(RtError::new("internal error: unknown builtin", span!())));
                         };
-                        self.save_pc(at + 1);
+                        save!(at + 1);
                         let v = self.call_native(
                             prog,
                             host,
@@ -667,7 +708,7 @@ impl Machine {
                             Value::List(l) => l.borrow().clone(),
                             _ => Vec::new(),
                         };
-                        self.save_pc(at + 1);
+                        save!(at + 1);
                         // The callee and the arguments go above this frame's
                         // registers.
                         let start = base + code.nregs as usize;
@@ -680,7 +721,7 @@ impl Machine {
                     Op::CallIfFunc { reg } => {
                         if r!(reg).is_callable() {
                             let callee = r!(reg).clone();
-                            self.save_pc(at + 1);
+                            save!(at + 1);
                             let start = base + code.nregs as usize;
                             match self.call_value(prog, host, callee, Vec::new(), start, reg, span!()) {
                                 Called::Native(v) => native!(v, reg),
@@ -791,11 +832,11 @@ impl Machine {
                     }
 
                     Op::Robot { idx, base: b } => {
-                        self.save_pc(at + 1);
+                        save!(at + 1);
                         match self.robot_op(host, code, idx, base + b as usize) {
                             Ok(()) => resume_at!(at + 1),
                             Err(e) if e.yielded() == Some(Yield::Pause) => {
-                                self.save_pc(at);
+                                save!(at);
                                 self.paused_entry = Some(entry);
                                 return Ok(Exec::Paused);
                             }
@@ -808,7 +849,7 @@ impl Machine {
                         } else {
                             tri!(data::repeat_count(&r!(count), span!()))
                         };
-                        self.save_pc(at + 1);
+                        save!(at + 1);
                         let start = base + code.nregs as usize;
                         match self.begin_macro(prog, host, id, times, span!(), start, false) {
                             Ok(true) => reload!(),
@@ -817,7 +858,7 @@ impl Machine {
                         }
                     }
                     Op::InitModule { id } => {
-                        self.save_pc(at + 1);
+                        save!(at + 1);
                         let start = base + code.nregs as usize;
                         if self.begin_module(prog, id, start) {
                             reload!();
@@ -826,6 +867,11 @@ impl Machine {
                     }
 
                     Op::TryBegin { var, off } => {
+                        // The frame's return pops its handlers (the general
+                        // return).
+                        if let Some(f) = self.frames.last_mut() {
+                            f.flags |= super::frame::Frame::HANDLER;
+                        }
                         self.handlers.push(Handler {
                             frame: self.frames.len() - 1,
                             pc: to!(off),
@@ -850,19 +896,17 @@ impl Machine {
     }
 
     /// Makes room for registers up to `end` on the value stack.
-    #[cold]
-    #[inline(never)]
+    #[inline(always)]
     fn grow_stack(&mut self, end: usize) {
-        self.stack.resize(end, Value::Nil);
+        if self.stack.len() < end {
+            self.resize_stack(end);
+        }
     }
 
-    /// Pops the `try` handlers of frames from `top` up.
     #[cold]
     #[inline(never)]
-    fn drop_handlers(&mut self, top: usize) {
-        while self.handlers.last().is_some_and(|h| h.frame >= top) {
-            self.handlers.pop();
-        }
+    fn resize_stack(&mut self, end: usize) {
+        self.stack.resize(end, Value::Nil);
     }
 
     /// Sorts out a native's result: a value for its destination, or a
