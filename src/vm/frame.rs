@@ -21,7 +21,7 @@ pub(crate) struct Frame {
     /// The caller's register for the result.
     pub ret: Reg,
     /// [`Frame::STOP`], [`Frame::AGAIN`], [`Frame::OTHER`],
-    /// [`Frame::HANDLER`]: a frame with none of them is a plain function
+    /// [`Frame::HANDLER`], [`Frame::KEPT`]: a frame with none of them is a plain function
     /// call, whose return the dispatch loop does itself.
     pub flags: u8,
     /// Whether the frame may have stored a heap value (a string, list,
@@ -43,6 +43,8 @@ impl Frame {
     /// A `try` of this frame has been entered: its handlers are popped by
     /// the general return.
     pub const HANDLER: u8 = 8;
+    /// A native called by this frame kept state for its next call.
+    pub const KEPT: u8 = 16;
 
     /// A frame of function `func` with its registers at `base`.
     #[inline(always)]

@@ -396,5 +396,9 @@ impl Engine for Running<'_> {
         let (frame, pc) = self.key;
         self.m.kept.retain(|k| !(k.frame == frame && k.pc == pc));
         self.m.kept.push(Kept { frame, pc, state });
+        // Its frame returns the general way, which drops what it kept.
+        if let Some(f) = self.m.frames.get_mut(frame as usize) {
+            f.flags |= Frame::KEPT;
+        }
     }
 }

@@ -330,7 +330,7 @@ impl Machine {
                 ($value:expr) => {{
                     let value: Option<Value> = $value;
                     let frame = match self.frames.last() {
-                        Some(f) if f.flags == 0 && self.kept.is_empty() => *f,
+                        Some(f) if f.flags == 0 => *f,
                         _ => {
                             save!(at + 1);
                             match self.leave(prog, host, value) {
@@ -366,7 +366,7 @@ impl Machine {
                     code = code_of(prog, caller.func)?;
                     pc = caller.pc as usize;
                     base = caller.base as usize;
-                    heap = caller.heap || !value.is_scalar();
+                    heap = caller.heap | !value.is_scalar();
                     if let Some(slot) = self.stack.get_mut(base + frame.ret as usize) {
                         Value::put(slot, value);
                     }
@@ -731,7 +731,13 @@ impl Machine {
                         }
                     }
                     Op::Return { src } => {
-                        let v = std::mem::take(&mut r!(src));
+                        // A number is copied (its register is a scalar left
+                        // behind); anything else is moved out.
+                        let v = match &r!(src) {
+                            Value::Int(n) => Value::Int(*n),
+                            Value::Float(f) => Value::Float(*f),
+                            _ => std::mem::take(&mut r!(src)),
+                        };
                         ret!(Some(v))
                     }
                     Op::ReturnNil => ret!(None),
