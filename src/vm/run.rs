@@ -19,6 +19,15 @@
 //! A function frame's closure is the value just below its registers (the
 //! callee of a `Call`, or a copy the call puts there): upvalue reads go
 //! through it.
+//!
+//! A return frees what the frame's registers hold on the heap, so that a
+//! value lives no longer than the call that held it. Its parameters are
+//! always looked at (the caller may pass anything); the other registers
+//! only when the frame may have stored a heap value in one (`heap`: set by
+//! every store of a value that is not a number, and by anything done out
+//! of the loop's sight), so a function that computes with numbers returns
+//! without a loop over its registers. A frame's flag is saved in its
+//! [`super::frame::Frame`] whenever it hands over to another.
 
 use crate::ast::BinOp;
 use crate::host::Host;
