@@ -179,7 +179,23 @@ impl<'t, 's> Printer<'t, 's> {
     fn stmt(&mut self, s: &Stmt) -> Doc {
         let start = s.span.start as usize;
         match &s.kind {
-            StmtKind::Expr(e) => self.expr(e),
+            // `name (x)` as a statement is a macro repeated `x` times where
+            // `name(x)` is a call (an error for a macro): the space stays.
+            StmtKind::Expr(e) => match &e.kind {
+                crate::ast::ExprKind::Call(f, args)
+                    if matches!(f.kind, crate::ast::ExprKind::Name(_))
+                        && args.len() == 1
+                        && !self.t.char_at(f.span.end as usize, '(') =>
+                {
+                    let callee = self.expr(f);
+                    let arg = args.iter().map(|a| self.expr(a)).collect::<Vec<_>>();
+                    let mut parts = vec![callee, Doc::text(" (")];
+                    parts.extend(arg);
+                    parts.push(Doc::text(")"));
+                    Doc::concat(parts)
+                }
+                _ => self.expr(e),
+            },
             StmtKind::Let {
                 name,
                 value,

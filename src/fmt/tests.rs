@@ -48,6 +48,12 @@ fn keywords_lower_case_names_and_literals_as_written() {
         fmt("move 1 to 500,2 to -250\njump 3,4 by +10\nmaxspd ALL default\nsway -2\nnod +3"),
         "move 1 to 500, 2 to -250\njump 3, 4 by 10\nmaxspd all default\nsway -2\nnod +3\n"
     );
+    // A bracketed count after a space is a repeat, brackets right after
+    // the name a call: the space is kept (`lower (n + 1)` ≠ `lower(n + 1)`).
+    assert_eq!(
+        fmt("lower  (n+1)\nlower(n+1)\nf (x)\nprint(f (x))"),
+        "lower (n + 1)\nlower(n + 1)\nf (x)\nprint(f(x))\n"
+    );
     assert_eq!(
         fmt("w = {end: 1, \"s\": 2, (q): 3, Key: 4}"),
         "w = {end: 1, \"s\": 2, (q): 3, Key: 4}\n"

@@ -234,6 +234,11 @@ impl<'s> Trivia<'s> {
         }
     }
 
+    /// Whether the text at `pos` starts with `c`.
+    pub fn char_at(&self, pos: usize, c: char) -> bool {
+        self.src.get(pos..).is_some_and(|rest| rest.starts_with(c))
+    }
+
     /// The texts of the tokens of `span`.
     pub fn token_texts(&self, span: Span) -> Vec<&'s str> {
         let (start, end) = (span.start as usize, span.end as usize);

@@ -69,6 +69,6 @@ fn the_license_and_the_registry_fields_are_there() {
         assert!(rsx[field].as_array().is_some_and(|a| !a.is_empty()), "no {field}");
     }
     assert!(rsx["description"].as_str().is_some_and(|d| !d.is_empty()));
-    // MQTT is a default feature that `--no-default-features` leaves out.
-    assert_eq!(rsx["features"]["default"], serde_json::json!(["mqtt"]));
+    // MQTT and the viewer are default features that `--no-default-features` leaves out.
+    assert_eq!(rsx["features"]["default"], serde_json::json!(["mqtt", "viewer"]));
 }

@@ -156,7 +156,12 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
     let plain_run = Captured::new();
     let code_b = run::run_program(&plain, &plain_opts, plain_run.sinks());
     let (ta, tb) = (source_run.trace.contents(), plain_run.trace.contents());
-    if code_a == run::EXIT_INTERRUPTED && code_b == run::EXIT_INTERRUPTED {
+    // A step limit counts the steps of each program, and a compiled script
+    // takes other steps than its source: stopped by it, both traces are
+    // compared as those of programs stopped at different moments.
+    let step_limited = |c: &Captured| c.err.contents().contains("the program ran for more than");
+    let both_step_limited = code_a == code_b && step_limited(&source_run) && step_limited(&plain_run);
+    if (code_a == run::EXIT_INTERRUPTED && code_b == run::EXIT_INTERRUPTED) || both_step_limited {
         // Both ran until stopped, at different moments: one trace is the
         // start of the other (the last line may have been cut off).
         let (short, long) = if ta.len() <= tb.len() {
