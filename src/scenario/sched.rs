@@ -82,6 +82,30 @@ struct Inner {
     events: Vec<Event>,
 }
 
+impl Inner {
+    /// Ends robot `t`'s wait for mail, if it waits: it may be picked, its
+    /// next `recv` reports what the wait brought, and the wait goes on the
+    /// timeline now (a wait that timed out may be the program's last).
+    fn wake(&mut self, t: usize) {
+        let Some(s) = self.states.get_mut(t) else { return };
+        if !matches!(*s, State::Waiting(_)) {
+            return;
+        }
+        *s = State::Ready;
+        if let Some(w) = self.woke.get_mut(t) {
+            *w = true;
+        }
+        let from = self.wait_from.get(t).copied().unwrap_or(0);
+        if self.now > from {
+            self.events.push(Event::Wait {
+                robot: t,
+                from,
+                until: self.now,
+            });
+        }
+    }
+}
+
 pub struct Scheduler {
     inner: RefCell<Inner>,
     /// Each robot's robot time while it runs past the shared clock: a
@@ -161,14 +185,14 @@ impl Scheduler {
                 .min()?;
             inner.now = inner.now.max(next);
             let now = inner.now;
-            let Inner { states, woke, .. } = &mut *inner;
-            for (s, w) in states.iter_mut().zip(woke.iter_mut()) {
-                match *s {
-                    State::Sleeping(u) if u <= now => *s = State::Ready,
-                    State::Waiting(u) if u <= now => {
-                        *s = State::Ready;
-                        *w = true;
+            for t in 0..inner.states.len() {
+                match inner.states.get(t).copied() {
+                    Some(State::Sleeping(u)) if u <= now => {
+                        if let Some(s) = inner.states.get_mut(t) {
+                            *s = State::Ready;
+                        }
                     }
+                    Some(State::Waiting(u)) if u <= now => inner.wake(t),
                     _ => {}
                 }
             }
@@ -209,17 +233,6 @@ impl Scheduler {
     pub fn recv(&self, id: usize, ms: i64) -> Mail {
         let mut inner = self.inner.borrow_mut();
         let woke = inner.woke.get_mut(id).map(std::mem::take).unwrap_or(false);
-        if woke {
-            let from = inner.wait_from.get(id).copied().unwrap_or(0);
-            let now = inner.now;
-            if now > from {
-                inner.events.push(Event::Wait {
-                    robot: id,
-                    from,
-                    until: now,
-                });
-            }
-        }
         if let Some(m) = inner.inboxes.get_mut(id).and_then(|q| q.pop_front()) {
             return Mail::Got(m);
         }
@@ -253,24 +266,11 @@ impl Scheduler {
                 .filter(|&t| t != id && inner.states.get(t) != Some(&State::Done))
                 .collect(),
         };
-        let Inner {
-            inboxes,
-            states,
-            woke,
-            ..
-        } = &mut *inner;
         for &t in &targets {
-            if let Some(q) = inboxes.get_mut(t) {
+            if let Some(q) = inner.inboxes.get_mut(t) {
                 q.push_back(msg.clone());
             }
-            if let Some(s) = states.get_mut(t) {
-                if let State::Waiting(_) = *s {
-                    *s = State::Ready;
-                    if let Some(w) = woke.get_mut(t) {
-                        *w = true;
-                    }
-                }
-            }
+            inner.wake(t);
         }
         let now = inner.now;
         if msg.kind == "halt" && inner.halted.is_none() {
@@ -287,14 +287,14 @@ impl Scheduler {
                     h.raise(reason.clone());
                 }
             }
-            let Inner { states, woke, .. } = &mut *inner;
-            for (s, w) in states.iter_mut().zip(woke.iter_mut()) {
-                match s {
-                    State::Sleeping(_) => *s = State::Ready,
-                    State::Waiting(_) => {
-                        *s = State::Ready;
-                        *w = true;
+            for t in 0..inner.states.len() {
+                match inner.states.get(t).copied() {
+                    Some(State::Sleeping(_)) => {
+                        if let Some(s) = inner.states.get_mut(t) {
+                            *s = State::Ready;
+                        }
                     }
+                    Some(State::Waiting(_)) => inner.wake(t),
                     _ => {}
                 }
             }

@@ -48,27 +48,48 @@ fn field(data: &serde_json::Value, key: &str) -> String {
     }
 }
 
-/// Message labels placed so far, to keep new ones off them.
+/// Message labels placed so far, and the arrows, to keep new labels off
+/// both.
 #[derive(Default)]
 struct Labels {
+    /// (x, baseline, width) of each label.
     boxes: Vec<(f64, f64, f64)>,
+    /// (x, top, bottom) of each arrow.
+    arrows: Vec<(f64, f64, f64)>,
 }
 
+/// How far a label's text reaches above and below its baseline.
+const ABOVE: f64 = 9.0;
+const BELOW: f64 = 2.0;
+
 impl Labels {
-    /// A baseline between `top` and `bottom` where a label `w` wide at `x`
-    /// covers no other label, if there is one.
-    fn place(&mut self, x: f64, w: f64, top: f64, bottom: f64) -> Option<f64> {
+    /// Whether a label `w` wide at `x` with baseline `y` is clear of every
+    /// label and arrow.
+    fn free(&self, x: f64, y: f64, w: f64) -> bool {
+        self.boxes
+            .iter()
+            .all(|(bx, by, bw)| (by - y).abs() >= ABOVE + BELOW || x + w <= *bx || *bx + bw <= x)
+            && self.arrows.iter().all(|(ax, top, bottom)| {
+                *ax <= x - 1.0 || *ax >= x + w + 1.0 || *bottom <= y - ABOVE || *top >= y + BELOW
+            })
+    }
+
+    /// Where a label `w` wide goes for the arrow at `x`, with its baseline
+    /// between `top` and `bottom`: right of the arrow, or else left of it,
+    /// on the first line clear of other labels and arrows; `None` when no
+    /// place is clear (the label is left out).
+    fn place(&mut self, x: f64, w: f64, top: f64, bottom: f64) -> Option<(f64, f64)> {
+        let right = (x + 3.0).min(WIDTH - RIGHT - w);
+        let left = x - 3.0 - w;
         let mut y = top;
         while y <= bottom {
-            let free = self
-                .boxes
-                .iter()
-                .all(|(bx, by, bw)| (by - y).abs() >= 11.0 || x + w <= *bx || *bx + bw <= x);
-            if free {
-                self.boxes.push((x, y, w));
-                return Some(y);
+            for lx in [right, left] {
+                if lx >= LEFT && self.free(lx, y, w) {
+                    self.boxes.push((lx, y, w));
+                    return Some((lx, y));
+                }
             }
-            y += 11.0;
+            y += ABOVE + BELOW;
         }
         None
     }
@@ -307,6 +328,7 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
                 } else {
                     (y_from - 3.0, y1 + 3.0)
                 };
+                labels.arrows.push((x0, y0.min(y1), y0.max(y1)));
                 let _ = writeln!(
                     s,
                     r#"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x0:.1}" y2="{y1:.1}" stroke="{color}" stroke-width="1.2" marker-end="url(#arrow)" opacity="{}"><title>{} → {}: {} at {} ms</title></line>"#,
@@ -342,8 +364,7 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
     wanted.sort_by_key(|w| w.0);
     for (_, x0, lo, hi, kind, color) in wanted {
         let w = kind.chars().count() as f64 * 5.2 + 4.0;
-        let lx = (x0 + 3.0).min(WIDTH - RIGHT - w);
-        if let Some(ly) = labels.place(lx, w, lo + 12.0, hi - 4.0) {
+        if let Some((lx, ly)) = labels.place(x0, w, lo + 12.0, hi - 4.0) {
             let _ = writeln!(
                 s,
                 r#"<text x="{lx:.1}" y="{ly:.1}" font-size="9" fill="{color}">{}</text>"#,
@@ -374,4 +395,125 @@ pub fn render(events: &[Event], names: &[String], title: &str) -> String {
     legend(&mut s, height - 22.0);
     s.push_str("</svg>\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::net::wire::Message;
+
+    /// The texts of the message labels of a drawing: (x, baseline, text).
+    fn labels(svg: &str) -> Vec<(f64, f64, String)> {
+        svg.lines()
+            .filter(|l| l.starts_with("<text x=") && l.contains("font-size=\"9\""))
+            .filter_map(|l| {
+                let num = |key: &str| -> Option<f64> {
+                    let at = l.find(key)? + key.len();
+                    l.get(at..)?.split('"').next()?.parse().ok()
+                };
+                let text = l.split('>').nth(1)?.split('<').next()?.to_string();
+                Some((num("x=\"")?, num("y=\"")?, text))
+            })
+            .collect()
+    }
+
+    /// Six messages `gap` ms apart on a 10 s timeline; the drawing and
+    /// the arrows' x.
+    fn burst(gap: i64) -> (String, Vec<f64>) {
+        let names: Vec<String> = ["A", "B", "C"].iter().map(|s| s.to_string()).collect();
+        let mut events = Vec::new();
+        let mut arrow_x = Vec::new();
+        for (i, (from, to, kind)) in [
+            ("B", None, "tick"),
+            ("A", None, "task_start"),
+            ("A", Some("C"), "go"),
+            ("C", None, "task_complete"),
+            ("B", None, "tick"),
+            ("C", None, "position"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let targets: Vec<usize> = match to {
+                Some(_) => vec![2],
+                None => (0..3).filter(|&t| names[t] != from).collect(),
+            };
+            let time = gap * i as i64;
+            arrow_x.push(LEFT + (time as f64 / 10_000.0) * (WIDTH - LEFT - RIGHT));
+            events.push(Event::Sent {
+                time,
+                msg: Message {
+                    from: from.into(),
+                    to: to.map(str::to_string),
+                    kind: kind.into(),
+                    data: serde_json::json!({}),
+                    time: 0,
+                },
+                to: targets,
+            });
+        }
+        events.push(Event::Finished {
+            time: 10_000,
+            robot: 0,
+            code: 0,
+            reason: None,
+        });
+        (render(&events, &names, "burst"), arrow_x)
+    }
+
+    fn assert_clear(placed: &[(f64, f64, String)], arrow_x: &[f64]) {
+        for (i, (x, y, text)) in placed.iter().enumerate() {
+            let w = text.chars().count() as f64 * 5.2 + 4.0;
+            for (x2, y2, text2) in placed.iter().skip(i + 1) {
+                let w2 = text2.chars().count() as f64 * 5.2 + 4.0;
+                let apart = (y - y2).abs() >= ABOVE + BELOW || x + w <= *x2 || x2 + w2 <= *x;
+                assert!(apart, "`{text}` and `{text2}` overlap");
+            }
+            for ax in arrow_x {
+                assert!(
+                    *ax <= x - 1.0 || *ax >= x + w + 1.0,
+                    "`{text}` at {x} lies on the arrow at {ax}"
+                );
+            }
+            assert!(*x >= LEFT, "`{text}` runs into the robots' names");
+        }
+    }
+
+    #[test]
+    fn message_labels_keep_off_each_other_and_off_the_arrows() {
+        // A second apart: every message has its label, clear of the rest.
+        let (svg, arrows) = burst(1000);
+        let placed = labels(&svg);
+        assert_eq!(placed.len(), 6, "{placed:?}");
+        assert_clear(&placed, &arrows);
+        // A burst 150 ms apart, as at the start of a run: fewer labels fit,
+        // and those that do are still clear (each arrow keeps its kind in
+        // its tooltip).
+        let (svg, arrows) = burst(150);
+        let placed = labels(&svg);
+        assert!(!placed.is_empty());
+        assert_clear(&placed, &arrows);
+        for kind in ["tick", "task_start", "go", "task_complete", "position"] {
+            assert!(svg.contains(&format!(": {kind} at ")), "no tooltip for {kind}");
+        }
+    }
+
+    #[test]
+    fn a_wait_that_ends_a_program_is_drawn() {
+        let names = vec!["waiter".to_string()];
+        let events = vec![
+            Event::Wait {
+                robot: 0,
+                from: 0,
+                until: 1500,
+            },
+            Event::Wait {
+                robot: 0,
+                from: 1500,
+                until: 3000,
+            },
+        ];
+        let svg = render(&events, &names, "waits");
+        assert_eq!(svg.matches("waiter waits 1500 ms").count(), 2);
+    }
 }

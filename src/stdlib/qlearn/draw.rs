@@ -214,15 +214,17 @@ pub fn to_svg(t: &QTable, places: Option<&[(f64, f64)]>) -> String {
     let g = &t.graph;
     let arrows = arrows(t);
     let (mut pos, out_dir) = match places {
-        Some(pl) => (
-            pl.iter()
+        Some(pl) => {
+            let pos: Vec<P> = pl
+                .iter()
                 .map(|&(x, y)| P {
                     x: x * PLACE_STEP,
                     y: y * PLACE_STEP,
                 })
-                .collect(),
-            vec![P { x: 0.0, y: -1.0 }; pl.len()],
-        ),
+                .collect();
+            let dirs = away_from_neighbours(g, &pos);
+            (pos, dirs)
+        }
         None => layout(g.len()),
     };
     let margin = 110.0;
@@ -371,6 +373,41 @@ fn arc_path(a: P, b: P, ra: f64, rb: f64) -> (String, P) {
     )
 }
 
+/// For each state of a laid-out grid, the direction its self-loop points:
+/// away from the states it has actions to or from (their arrows and labels
+/// lie that way), upwards when they balance out.
+fn away_from_neighbours(g: &super::model::Graph, pos: &[P]) -> Vec<P> {
+    let mut pull = vec![P { x: 0.0, y: 0.0 }; pos.len()];
+    for s in 0..g.len() {
+        for &t in g.targets_of(s) {
+            let t = t as usize;
+            let (Some(&a), Some(&b)) = (pos.get(s), pos.get(t)) else {
+                continue;
+            };
+            if t == s || a.to(b).len() < 1e-9 {
+                continue;
+            }
+            let d = a.to(b).unit();
+            if let Some(p) = pull.get_mut(s) {
+                *p = p.add(d, 1.0);
+            }
+            if let Some(p) = pull.get_mut(t) {
+                *p = p.add(d, -1.0);
+            }
+        }
+    }
+    pull.into_iter()
+        .map(|p| {
+            if p.len() < 1e-6 {
+                P { x: 0.0, y: -1.0 }
+            } else {
+                // Opposite to where the neighbours are.
+                P { x: -p.x, y: -p.y }.unit()
+            }
+        })
+        .collect()
+}
+
 /// A loop from a node back to itself, pointing `dir`, and its label spot.
 fn loop_path(c: P, dir: P, r: f64) -> (String, P) {
     let ang = dir.y.atan2(dir.x);
@@ -447,6 +484,34 @@ mod tests {
         // Shifted by the margin (110) and the title (56).
         assert!(s.contains("<circle cx=\"110.0\" cy=\"166.0\" r=\"22.0\""), "{s}");
         assert!(s.contains("<circle cx=\"302.0\" cy=\"262.0\" r=\"22.0\""), "{s}");
+    }
+
+    /// In a grid laid out by `places`, a self-loop and its label point
+    /// away from the state's neighbours, not into their arrows.
+    #[test]
+    fn a_self_loop_points_away_from_the_neighbours() {
+        // B (the goal, with its self-loop) at the lower right of A.
+        let s = to_svg(&table(), Some(&[(0.0, 0.0), (1.0, 1.0)]));
+        let lines: Vec<&str> = s.lines().collect();
+        let at = lines
+            .iter()
+            .position(|l| l.contains("<title>B&lt;&amp;&gt; → B&lt;&amp;&gt;"))
+            .expect("the self-loop");
+        let label = lines[at + 1];
+        let num = |key: &str| -> f64 {
+            let from = label.find(key).unwrap() + key.len();
+            label[from..].split('"').next().unwrap().parse().unwrap()
+        };
+        // B's centre: (1, 1) grid units from A at (110, 166).
+        let (bx, by) = (110.0 + PLACE_STEP, 166.0 + PLACE_STEP);
+        assert!(num("x=\"") > bx + 20.0 && num("y=\"") > by + 20.0, "{label}");
+        let dirs = away_from_neighbours(&table().graph, &[P { x: 0.0, y: 0.0 }, P { x: 1.0, y: 1.0 }]);
+        assert!(
+            (dirs[1].x - dirs[1].y).abs() < 1e-9 && dirs[1].x > 0.0,
+            "({}, {})",
+            dirs[1].x,
+            dirs[1].y
+        );
     }
 
     #[test]
