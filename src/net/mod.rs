@@ -4,8 +4,9 @@
 //! keeps). The `msg` standard module and the `winsock`, `start` and
 //! `synchronize(robot, ms)` builtins are built on it.
 //!
-//! Uses nothing else of rsx: the messages carry JSON, and the `msg`
-//! module converts values to and from it (`stdlib::json`).
+//! Uses nothing else of rsx but the robot's observer (for [`observed`]):
+//! the messages carry JSON, and the `msg` module converts values to and
+//! from it (`stdlib::json`).
 
 pub mod client;
 pub mod hub;
@@ -16,13 +17,16 @@ pub mod messenger;
 pub mod mqtt;
 pub mod mqtt_payload;
 pub mod msg_frame;
+pub mod observed;
+pub mod outbox;
+pub mod route;
 pub mod tasks;
 pub mod url;
 pub mod watch;
 pub mod wire;
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 pub use link::Link;
 pub use messenger::{Messenger, NetConfig};
@@ -71,6 +75,13 @@ impl HaltSignal {
         self.interrupt.store(true, Ordering::Relaxed);
     }
 
+    /// Whether the program was told to stop (Ctrl-C or a halt): every
+    /// blocking wait of a link looks at this at least every
+    /// [`inbox::SLICE`] and ends.
+    pub fn stopping(&self) -> bool {
+        self.interrupt.load(Ordering::Relaxed)
+    }
+
     /// The interrupt flag this signal trips.
     pub fn flag(&self) -> Arc<AtomicBool> {
         self.interrupt.clone()
@@ -80,4 +91,35 @@ impl HaltSignal {
     pub fn reason(&self) -> Option<String> {
         self.reason.lock().ok().and_then(|r| r.clone())
     }
+}
+
+/// Locks a mutex whose data stays consistent even if a thread panicked
+/// while holding it (every update under these locks is one step), so a
+/// poisoned lock is used as it is rather than spreading the panic.
+pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A fresh random key (32 hex digits): the std hasher's per-process random
+/// keys over the clock, the process id and a counter — unguessable by
+/// another client, though not meant for cryptography.
+pub fn session_key() -> String {
+    use std::hash::{BuildHasher, Hasher};
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = NEXT.fetch_add(1, Ordering::Relaxed);
+    let mut out = String::with_capacity(32);
+    for half in 0..2u8 {
+        let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+        h.write_u128(
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_nanos())
+                .unwrap_or(0),
+        );
+        h.write_u32(std::process::id());
+        h.write_u64(n);
+        h.write_u8(half);
+        out.push_str(&format!("{:016x}", h.finish()));
+    }
+    out
 }

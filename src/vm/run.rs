@@ -168,13 +168,15 @@ impl Vm {
                         let v = code.consts.get(k as usize).cloned().unwrap_or_default();
                         set!(dst, v);
                     }
-                    Op::GetGlobal { dst, slot } => match self.globals.get(slot as usize) {
-                        Some(Some(v)) => {
-                            let v = v.clone();
-                            set!(dst, v);
-                        }
-                        _ => throw!(unset_global(code, pc - 1)),
-                    },
+                    // A global whose `let` has not run yet (read by a hoisted
+                    // function) is nil, as a block's variable is.
+                    Op::GetGlobal { dst, slot } => {
+                        let v = match self.globals.get(slot as usize) {
+                            Some(Some(v)) => v.clone(),
+                            _ => Value::Nil,
+                        };
+                        set!(dst, v);
+                    }
                     Op::SetGlobal { src, slot } => {
                         let v = r!(src).clone();
                         match self.globals.get_mut(slot as usize) {
@@ -645,24 +647,6 @@ fn callee_of(v: &Value) -> Callee {
     }
 }
 
-/// The error for reading a global whose definition has not run yet.
-#[cold]
-#[inline(never)]
-fn unset_global(code: &Code, pc: usize) -> Box<RtError> {
-    let span = code.span_at(pc);
-    match code.global_names.get(&(pc as u32)) {
-        Some(name) => Box::new(
-            RtError::new(format!("`{name}` is used before its definition has run"), span).with_hint(format!(
-                "the `let` (or `const`) of `{name}` must run before this is reached"
-            )),
-        ),
-        None => Box::new(RtError::new(
-            "this name is used before its definition has run",
-            span,
-        )),
-    }
-}
-
 #[cold]
 fn not_callable(v: &Value, span: crate::source::Span) -> Box<RtError> {
     Box::new(RtError::new(
@@ -713,8 +697,18 @@ fn for_prep(r: &mut [Value], span: crate::source::Span) -> RtResult<bool> {
             if st == 0.0 || !st.is_finite() {
                 return rt_err("`for` step must be a non-zero number", span);
             }
+            if a.is_nan() || b.is_nan() {
+                let part = if a.is_nan() { "start" } else { "end" };
+                return rt_err(
+                    format!("`for` {part} value is nan: the loop could never end"),
+                    span,
+                );
+            }
             if (st > 0.0 && a > b) || (st < 0.0 && a < b) {
                 return Ok(false);
+            }
+            if let Some(why) = crate::value::ops::for_float_error(a, b, st) {
+                return rt_err(why, span);
             }
             // Float mode: the counter counts steps, the value is
             // start + k * step (no drift from repeated addition).

@@ -63,6 +63,7 @@ golden_cases! {
         annotate, empty_warning, forever, inline_macro, loops_functions, motion_error, nested_macros,
         no_file_writes, plain_macro, prints_not_in_script, refuse_clock, refuse_sensor, rename,
         synchronize_wait, value_words,
+        refuse_caught, refuse_clock_caught, refuse_write_caught,
     }
     errors {
         arity, arity_runtime, bad_escape, block_header_error, by_maxpos, call_non_function, computed_servo,
@@ -79,8 +80,11 @@ golden_cases! {
         nested_too_deeply,
         power_out_of_range, runtime_names_as_spelled, servo_out_of_range, servo_zero_and_digout,
         state_words, syntax_in_block, syntax_many, syntax_unclosed, truncated_bracket,
-        truncated_catch, truncated_else, unclosed_paren, undeclared, used_before_definition,
-        used_before_definition_caught, wait_negative, wrong_types,
+        truncated_catch, truncated_else, unclosed_paren, undeclared,
+        wait_negative, wrong_types,
+        for_never_ends,
+        import_then_let, let_then_import,
+        arity_func,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
@@ -90,6 +94,9 @@ golden_cases! {
         nested_funcs,
         numbers, one_line_blocks, precedence, print_format, repeat_negative, separators,
         string_escapes, strings, truthiness, try_catch, while_loop, every_escape,
+        let_again,
+        float_divmod, int_float_compare,
+        hoisting_before_let,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,

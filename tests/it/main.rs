@@ -5,20 +5,28 @@ mod cli;
 mod closed_pipe;
 mod deep_values;
 mod docs_examples;
+mod fmt;
+mod fmt_props;
 mod fuzz_seeds;
 mod golden;
 mod grammar;
 mod hostile;
+mod interrupt_waits;
 mod layering;
+mod lsp;
 #[cfg(feature = "mqtt")]
 mod mqtt;
+#[cfg(feature = "mqtt")]
+mod mqtt_faults;
 #[cfg(feature = "mqtt")]
 #[allow(dead_code)]
 mod mqtt_support;
 mod nesting;
 mod net_faults;
 mod net_hub;
+mod net_identity;
 mod net_process;
+mod net_rules;
 mod net_scenario;
 mod nexus_fidelity;
 mod nexus_interop;
@@ -42,3 +50,6 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
+#[cfg(feature = "viewer")]
+mod viewer;
+mod vscode_grammar;

@@ -174,13 +174,25 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     rng.set_stream(stream);
     let interrupt = it.interrupt.clone();
     let mut progress = progress::Progress::new(params.episodes);
-    let out = train::train(&model, goal, &params, &mut rng, |episode| {
-        progress.update(episode);
+    // `--record`, `--live`: the progress on `/rsx/qlearn`.
+    let observer = it.observer.clone();
+    let episodes = params.episodes;
+    let out = train::train(&model, goal, &params, &mut rng, |t| {
+        progress.update(t.episode);
+        if let Some(obs) = &observer {
+            obs.training(&crate::robot::observe::Training {
+                episode: t.episode,
+                episodes,
+                steps: t.updates,
+                episode_steps: t.episode_steps,
+                reward: t.reward,
+            });
+        }
         !interrupt.load(Ordering::Relaxed)
     });
     progress.finish();
     let Some(out) = out else {
-        return Err(Box::new(RtError::interrupted(span)));
+        return Err(RtError::stopped_in(it, span));
     };
     let meta = Meta {
         goal: model.graph.states().get(goal).cloned(),
@@ -238,12 +250,23 @@ fn normalize(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn save(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [q, file] = required::<2>("qlearn.save", args, span)?;
     let files = cx.host().files.clone();
+    refuse_writes(&files, "save", span)?;
     wrap("save", span, || {
         let (t, _) = qtable_from_any(q)?;
         let file = file_of(file)?;
         persist::save_as(&t, &files.writable(&file).map_err(QErr::new)?, &file)?;
         Ok(Value::Nil)
     })
+}
+
+/// A program that may write no files (`rsx compile`) ends at a write:
+/// `try` cannot catch the refusal, so it cannot go on differently from a
+/// run that wrote the file.
+fn refuse_writes(files: &crate::host::files::Files, func: &str, span: Span) -> RtResult<()> {
+    match &files.no_writes {
+        Some(why) => Err(RtError::refused(format!("`qlearn.{func}`: {why}"), span)),
+        None => Ok(()),
+    }
 }
 
 fn load(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
@@ -273,6 +296,9 @@ fn to_dot(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn to_svg(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [q] = required::<1>("qlearn.to_svg", args, span)?;
     let files = cx.host().files.clone();
+    if !matches!(args.get(1), None | Some(Value::Nil)) {
+        refuse_writes(&files, "to_svg", span)?;
+    }
     wrap("to_svg", span, || {
         let (t, _) = qtable_from_any(q)?;
         let places = match args.get(2) {
