@@ -115,6 +115,25 @@ impl Inner {
         self.states.get(id).copied()
     }
 
+    /// Ends robot `id`'s wait for mail: it may be picked, its next `recv`
+    /// reports what the wait brought, and the wait goes on the timeline
+    /// now (a wait that timed out may be the program's last: the second
+    /// wait after a warning is).
+    fn end_wait(&mut self, id: usize) {
+        self.set(id, State::Ready);
+        if let Some(w) = self.woke.get_mut(id) {
+            *w = true;
+        }
+        let from = self.wait_from.get(id).copied().unwrap_or(0);
+        if self.now > from {
+            self.events.push(Event::Wait {
+                robot: id,
+                from,
+                until: self.now,
+            });
+        }
+    }
+
     /// Wakes every robot whose time has come by the shared clock (a mail
     /// wait that runs out is woken to hear it got nothing).
     fn wake_due(&mut self) {
@@ -125,12 +144,7 @@ impl Inner {
             self.timers.pop();
             match self.state(id) {
                 Some(State::Sleeping(u)) if u == t => self.set(id, State::Ready),
-                Some(State::Waiting(u)) if u == t => {
-                    self.set(id, State::Ready);
-                    if let Some(w) = self.woke.get_mut(id) {
-                        *w = true;
-                    }
-                }
+                Some(State::Waiting(u)) if u == t => self.end_wait(id),
                 _ => {}
             }
         }
@@ -255,17 +269,6 @@ impl Scheduler {
     pub fn recv(&self, id: usize, ms: i64) -> Mail {
         let mut inner = self.inner.borrow_mut();
         let woke = inner.woke.get_mut(id).map(std::mem::take).unwrap_or(false);
-        if woke {
-            let from = inner.wait_from.get(id).copied().unwrap_or(0);
-            let now = inner.now;
-            if now > from {
-                inner.events.push(Event::Wait {
-                    robot: id,
-                    from,
-                    until: now,
-                });
-            }
-        }
         if let Some(m) = inner.inboxes.get_mut(id).and_then(|q| q.pop_front()) {
             return Mail::Got(m);
         }
@@ -302,10 +305,7 @@ impl Scheduler {
                 q.push_back(msg.clone());
             }
             if let Some(State::Waiting(_)) = inner.state(t) {
-                inner.set(t, State::Ready);
-                if let Some(w) = inner.woke.get_mut(t) {
-                    *w = true;
-                }
+                inner.end_wait(t);
             }
         }
         let now = inner.now;
@@ -326,12 +326,7 @@ impl Scheduler {
             for t in 0..inner.states.len() {
                 match inner.state(t) {
                     Some(State::Sleeping(_)) => inner.set(t, State::Ready),
-                    Some(State::Waiting(_)) => {
-                        inner.set(t, State::Ready);
-                        if let Some(w) = inner.woke.get_mut(t) {
-                            *w = true;
-                        }
-                    }
+                    Some(State::Waiting(_)) => inner.end_wait(t),
                     _ => {}
                 }
             }
