@@ -104,7 +104,10 @@ fn a_retained_message_on_a_message_topic_is_ignored() {
 /// the keepalive goes on and the robot never loses its connection.
 #[test]
 fn a_flooded_robot_keeps_its_broker_connection() {
-    let broker = Broker::start();
+    // The broker queues every message for the robot (its default of 1000
+    // queued messages drops the rest when the robot reads slowly, on a
+    // loaded machine): the dropping tested is the robot's own.
+    let broker = Broker::start_with("allow_anonymous true\nmax_queued_messages 0\n");
     let url = broker.url("flood", "");
     let n = 20_000;
     let dir = tempfile::tempdir().unwrap();

@@ -68,7 +68,13 @@ fn a_real_time_scenario_runs_over_mosquitto_with_its_timeline() {
     assert_eq!(code, 3, "{err}");
     check_fault_log(&real, &virt);
     let picture = std::fs::read_to_string(&svg).unwrap();
-    assert!(picture.contains(">halt<"), "the halt arrows are labelled");
+    // The halt arrow is drawn with its kind in its tooltip (a label is left
+    // out where it would cover another one: the failure sent at the same
+    // moment may take its place).
+    assert!(
+        picture.contains("waiter → quiet: halt at"),
+        "a halt arrow:\n{picture}"
+    );
     // The quiet robot's end is drawn where it ended (about 3 s), not at 0.
     assert!(picture.contains("quiet stopped at 3."), "{picture}");
 }
