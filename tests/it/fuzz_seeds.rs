@@ -27,6 +27,7 @@ const FOLDERS: &[(&str, &[Target])] = &[
             ("run", targets::run),
             ("compile", targets::compile),
             ("lsp", targets::lsp),
+            ("fmt", targets::fmt),
         ],
     ),
 ];
