@@ -719,6 +719,28 @@ mod tests {
     }
 
     #[test]
+    fn macros_and_constants_are_definitions_too() {
+        let text = "const MAX = 3\nmacro Wave\n  move 1 to MAX\nend\nwave 2\nprint(max)\n";
+        let a = analyse(text);
+        let max_decl = text.find("MAX =").map(|i| i as u32);
+        let wave_decl = text.find("Wave").map(|i| i as u32);
+        // `MAX` inside the macro and `max` below (names fold case) are the
+        // constant; `wave 2` is the macro `Wave`.
+        assert_eq!(
+            def_line(&a, target_of(&a, text, "MAX", 1)),
+            max_decl.map(|p| (DefKind::Const, p))
+        );
+        assert_eq!(
+            def_line(&a, target_of(&a, text, "max)", 0)),
+            max_decl.map(|p| (DefKind::Const, p))
+        );
+        assert_eq!(
+            def_line(&a, target_of(&a, text, "wave 2", 0)),
+            wave_decl.map(|p| (DefKind::Macro, p))
+        );
+    }
+
+    #[test]
     fn visible_names_follow_blocks() {
         let text = "let a = 1\nif a then\n  let b = 2\n  \nend\n\nfunc g(p)\n  \nend\nlet c = 3\n";
         let a = analyse(text);
