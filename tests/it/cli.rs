@@ -3,7 +3,8 @@
 //! `nexus://` option, `-o` without `--target emit`) exit 2 before anything
 //! runs; `rsx compile` offers only the flags it uses, writes no files and
 //! writes its script atomically with `-o` and is bounded by the limits of
-//! `rsx run`; `rsx check` of several files.
+//! `rsx run`; `rsx check` of several files; the README's command table lists every
+//! flag of the rows that spell their flags out.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -229,4 +230,38 @@ fn check_reports_every_file() {
     assert_eq!(o.code, Some(0), "{}", o.stderr);
     let o = rsx_in(dir.path(), &["check", "ok.rsx", "missing.rsx"]);
     assert_eq!(o.code, Some(2), "{}", o.stderr);
+}
+
+/// The README's command table lists every flag of the commands whose row
+/// spells out their flags (`rsx nexus`, `rsx hub`, `rsx scenario`): a flag
+/// added to `--help` and not to the table fails here.
+#[test]
+fn the_readme_command_table_lists_every_flag() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).expect("README.md");
+    for cmd in ["nexus", "hub", "scenario"] {
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| `rsx {cmd} ")))
+            .unwrap_or_else(|| panic!("no README row for rsx {cmd}"));
+        let help = rsx_in(root, &[cmd, "--help"]);
+        assert_eq!(help.code, Some(0), "{}", help.stderr);
+        let flags: Vec<&str> = help
+            .stdout
+            .lines()
+            .filter_map(|l| {
+                l.trim_start()
+                    .split([' ', ',', '='])
+                    .find(|w| w.starts_with("--"))
+            })
+            .filter(|f| !matches!(*f, "--help" | "--version"))
+            .collect();
+        assert!(flags.len() >= 3, "rsx {cmd} --help: {}", help.stdout);
+        for flag in flags {
+            let listed = row
+                .split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+                .any(|w| w == flag);
+            assert!(listed, "README's rsx {cmd} row lacks {flag}:\n{row}");
+        }
+    }
 }
