@@ -978,6 +978,10 @@ impl Link for MqttLink {
         if sh.closing.swap(true, Ordering::SeqCst) {
             return;
         }
+        // After Ctrl-C (a stop with no halt reason) the goodbye is sent but
+        // not waited for: the run ends within a moment even when the
+        // broker does not answer.
+        let hurry = sh.halt.stopping() && sh.halt.reason().is_none();
         if sh.up.swap(false, Ordering::SeqCst) {
             let t = &sh.topics;
             let _ = self.client.try_publish(
@@ -1000,12 +1004,19 @@ impl Link for MqttLink {
             for topic in topics {
                 let _ = self.client.try_unsubscribe(topic);
             }
-            let _ = self.wait_hs(Duration::from_secs(1), |h| h.unsubacks >= n);
+            if !hurry {
+                let _ = self.wait_hs(Duration::from_secs(1), |h| h.unsubacks >= n);
+            }
         }
         let _ = self.client.try_disconnect();
         sh.inbox.shut();
         if let Some(t) = self.thread.take() {
-            let deadline = Instant::now() + Duration::from_secs(2);
+            let wait = if hurry {
+                Duration::from_millis(100)
+            } else {
+                Duration::from_secs(2)
+            };
+            let deadline = Instant::now() + wait;
             while !t.is_finished() && Instant::now() < deadline {
                 std::thread::sleep(Duration::from_millis(5));
             }

@@ -135,6 +135,32 @@ fn ctrl_c_ends_a_wait_for_a_message_over_mqtt() {
     check("recv over MQTT", interrupt_after_first_line(robot("R", &url, &p)));
 }
 
+/// A robot that sends as fast as it can to a frozen broker (SIGSTOP): its
+/// publishes wait for room in the client's queue, and Ctrl-C ends that wait.
+#[cfg(feature = "mqtt")]
+#[test]
+fn ctrl_c_ends_a_publish_to_a_frozen_broker() {
+    let broker = Broker::start();
+    let url = broker.url("frozen", "");
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nlet big = \"\"\nfor i = 1 to 1000 do big = big + \"0123456789\" end\nprint(\"up\")\nwhile true do\n  try msg.broadcast(\"bulk\", big) catch e end\nend\n",
+    );
+    let mut child = robot("R", &url, &p);
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    out.read_line(&mut line).unwrap();
+    assert_eq!(line, "up\n");
+    broker.signal("STOP");
+    // Long enough for the socket and the client's queue to fill.
+    std::thread::sleep(Duration::from_millis(1500));
+    let result = interrupt(child);
+    broker.signal("CONT");
+    check("a publish to a frozen broker", result);
+}
+
 /// A "Nexus" that takes the connection and never answers: the run waits
 /// for the reply to its `open` (up to the Nexway's 60 s) until Ctrl-C.
 #[test]
@@ -158,4 +184,50 @@ fn ctrl_c_ends_a_wait_for_a_nexus_reply() {
     let (code, took, err) = interrupt(child);
     assert_eq!(code, 130, "{err}");
     assert!(took < BOUND, "ended {took:?} after Ctrl-C: {err}");
+}
+
+/// A real-time scenario: one robot waits for a message, the other in a
+/// paced wait; Ctrl-C stops both at once and the scenario ends with 130.
+#[test]
+fn ctrl_c_ends_a_real_time_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    program(
+        &dir,
+        "a.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nmsg.recv(30000)\n",
+    );
+    program(&dir, "b.rsx", "print(\"up\")\nsynchronize(30000)\n");
+    let toml = program(
+        &dir,
+        "s.toml",
+        "[[robot]]\nname = \"a\"\nprogram = \"a.rsx\"\n[[robot]]\nname = \"b\"\nprogram = \"b.rsx\"\n",
+    );
+    let mut child = rsx()
+        .arg("scenario")
+        .arg(&toml)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut seen = String::new();
+    for _ in 0..2 {
+        let mut line = String::new();
+        out.read_line(&mut line).unwrap();
+        assert!(line.ends_with("  up\n"), "{line}");
+        seen.push_str(&line);
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let (code, took, err) = interrupt(child);
+    let mut rest = String::new();
+    let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+    assert_eq!(code, 130, "{seen}{rest}{err}");
+    for robot in ["a", "b"] {
+        assert!(
+            rest.contains(&format!("{robot}  stopped: interrupted")),
+            "{seen}{rest}{err}"
+        );
+    }
+    eprintln!("scenario: ended {took:?} after Ctrl-C");
+    assert!(took < BOUND, "scenario: ended {took:?} after Ctrl-C");
 }

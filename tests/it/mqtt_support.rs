@@ -136,6 +136,17 @@ impl Broker {
         }
     }
 
+    /// Sends the broker process a signal (`STOP` freezes it, `CONT` lets
+    /// it go on).
+    pub fn signal(&self, sig: &str) {
+        if let Some(c) = &self.child {
+            let _ = Command::new("kill")
+                .arg(format!("-{sig}"))
+                .arg(c.id().to_string())
+                .status();
+        }
+    }
+
     /// Stops and starts again on the same port with the same state.
     pub fn restart(&mut self) {
         self.stop();
