@@ -41,6 +41,28 @@ pub struct FuncProto {
     pub boxed_params: Vec<u32>,
     pub body: Vec<Stmt>,
     pub span: Span,
+    /// Its variables' names (for the debugger).
+    pub names: Names,
+}
+
+/// A variable's name and where it lives, for the debugger: a frame slot
+/// (`boxed`: the slot's cell), visible from its declaration `from` to byte
+/// `to` of the same file (the end of its block).
+#[derive(Clone, Debug)]
+pub struct LocalName {
+    pub name: String,
+    pub slot: u32,
+    pub boxed: bool,
+    pub from: Span,
+    pub to: u32,
+}
+
+/// The names of a unit's variables and of the upvalues it captures, by
+/// upvalue index (debug information: nothing runs from it).
+#[derive(Clone, Debug, Default)]
+pub struct Names {
+    pub locals: Vec<LocalName>,
+    pub upvals: Vec<String>,
 }
 
 #[derive(Debug)]
@@ -52,6 +74,7 @@ pub struct MacroProto {
     pub nslots: u32,
     pub body: Vec<Stmt>,
     pub span: Span,
+    pub names: Names,
 }
 
 #[derive(Debug)]
@@ -99,6 +122,9 @@ pub enum ChainOp {
 
 #[derive(Debug)]
 pub enum Stmt {
+    /// Where the next statement of the program's text starts: no code, a
+    /// line the debugger can stop at.
+    At(Span),
     Expr(Expr),
     /// A bare variable: called if it holds a function, else its value is the
     /// statement's result (shown by the REPL).

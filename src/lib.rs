@@ -26,9 +26,10 @@
 //! 10. [`driver`]: what every command shares — exit codes and the one
 //!     stop→exit mapping, run options, the target factory, the front end
 //!     and its module loader, the command line's grammar;
-//! 11. the commands: [`run`], [`compile`], [`repl`]; then [`scenario`]
-//!     (its real-time robots are runs), [`golden`] (`rsx test`), and
-//!     [`cli`] on top.
+//! 11. the commands: [`run`], [`compile`], [`repl`]; then [`debug`]
+//!     (`rsx debug` and `rsx dap`: its terminal uses the REPL's line
+//!     editor), [`scenario`] (its real-time robots are runs), [`golden`]
+//!     (`rsx test`), and [`cli`] on top.
 //!
 //! Outside tests the library may not `unwrap`, `expect` or index with `[]`:
 //! a script, a file or a peer reaches most of this code, and a wrong
@@ -42,6 +43,7 @@
 pub mod ast;
 pub mod cli;
 pub mod compile;
+pub mod debug;
 pub mod diag;
 pub mod driver;
 pub mod fsutil;

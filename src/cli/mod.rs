@@ -72,6 +72,17 @@ pub fn dispatch(cli: Cli) -> i32 {
                 Err(msg) => usage_error(&msg),
             }
         }
+        Command::Debug { file, common, args } => {
+            let p = match Program::load(&file).and_then(|p| check_files(&common.options()).map(|_| p)) {
+                Ok(p) => p,
+                Err(msg) => return usage_error(&msg),
+            };
+            let mut opts = common.options();
+            opts.args = args;
+            opts.interrupt = Some(Default::default());
+            crate::debug::term::run(&p, &opts)
+        }
+        Command::Dap => crate::debug::dap::serve_stdio(),
         Command::Hub {
             listen,
             token,

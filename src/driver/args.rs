@@ -180,6 +180,18 @@ pub enum Command {
         #[arg(last = true, value_name = "ARGS")]
         args: Vec<String>,
     },
+    /// Debug a program in the terminal: breakpoints, stepping, variables, the robot
+    Debug {
+        /// The .rsx program
+        file: PathBuf,
+        #[command(flatten)]
+        common: CommonArgs,
+        /// Arguments for the program, after `--` (read with `args()`)
+        #[arg(last = true, value_name = "ARGS")]
+        args: Vec<String>,
+    },
+    /// The Debug Adapter Protocol on stdin and stdout, for editors (VS Code launches it)
+    Dap,
     /// Run the message hub robots connect to
     Hub {
         /// Address to listen on (a non-loopback address needs --token)

@@ -164,6 +164,12 @@ pub enum Reader {
 impl Reader {
     /// A line editor on the terminal, with the history file loaded.
     pub fn editor(helper: ReplHelper) -> Result<Reader, String> {
+        Reader::editor_with(helper, history_path())
+    }
+
+    /// A line editor whose history is kept in `history` (`rsx debug`
+    /// keeps its own).
+    pub fn editor_with(helper: ReplHelper, history: Option<PathBuf>) -> Result<Reader, String> {
         let config = Config::builder()
             .auto_add_history(false)
             .history_ignore_space(true)
@@ -175,7 +181,6 @@ impl Reader {
         let mut editor: Editor<ReplHelper, FileHistory> =
             Editor::with_config(config).map_err(|e| format!("cannot set up the line editor: {e}"))?;
         editor.set_helper(Some(helper));
-        let history = history_path();
         if let Some(path) = &history {
             // A missing file is the normal first start; an unreadable one only
             // costs the old history.

@@ -29,7 +29,7 @@ use std::rc::Rc;
 
 use crate::ast::{self, Block, StmtKind};
 use crate::diag::Diagnostic;
-use crate::ir::{Capture, MacroProto, Place, Stmt};
+use crate::ir::{Capture, LocalName, MacroProto, Names, Place, Stmt};
 use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::value::NativeDef;
@@ -65,6 +65,7 @@ pub struct ModuleInit {
     pub id: u32,
     pub body: Vec<Stmt>,
     pub nslots: u32,
+    pub names: Names,
 }
 
 /// One resolved program (or REPL entry), ready for the interpreter.
@@ -72,6 +73,8 @@ pub struct ModuleInit {
 pub struct Chunk {
     pub body: Vec<Stmt>,
     pub nslots: u32,
+    /// The names of its top-level code's variables (for the debugger).
+    pub names: Names,
     /// Total number of global slots after this chunk.
     pub globals: u32,
     pub macros: Vec<(u32, Rc<MacroProto>)>,
@@ -118,6 +121,11 @@ struct FnCtx {
     shared: HashSet<String>,
     upvals: Vec<(String, Capture, bool)>,
     loop_depth: u32,
+    /// The variables of the scopes closed so far (for the debugger).
+    names: Vec<LocalName>,
+    /// The end of the last statement resolved here (a closing scope's
+    /// variables are visible up to it).
+    last_end: u32,
 }
 
 impl FnCtx {
@@ -132,6 +140,20 @@ impl FnCtx {
             shared: HashSet::new(),
             upvals: Vec::new(),
             loop_depth: 0,
+            names: Vec::new(),
+            last_end: 0,
+        }
+    }
+
+    /// The names of its variables (the scopes still open are visible to
+    /// the end) and upvalues, once it is resolved.
+    fn into_names(mut self) -> Names {
+        for scope in std::mem::take(&mut self.scopes) {
+            close_scope(&mut self.names, scope, u32::MAX);
+        }
+        Names {
+            locals: self.names,
+            upvals: self.upvals.into_iter().map(|(n, _, _)| n).collect(),
         }
     }
 
@@ -140,6 +162,22 @@ impl FnCtx {
             .iter()
             .rev()
             .find_map(|s| s.iter().rev().find(|l| l.name == name && !l.hidden))
+    }
+}
+
+/// Records the variables of a scope that closes at byte `to` (hoisted
+/// names never declared are left out).
+fn close_scope(names: &mut Vec<LocalName>, scope: Vec<Local>, to: u32) {
+    for l in scope {
+        if !l.hidden {
+            names.push(LocalName {
+                name: l.name,
+                slot: l.slot,
+                boxed: l.boxed,
+                from: l.span,
+                to,
+            });
+        }
     }
 }
 
@@ -252,6 +290,40 @@ impl Resolver {
         v
     }
 
+    /// The top-level variables and functions, with their global slots and
+    /// where they are defined (the debugger's globals), by name.
+    pub fn global_slots(&self) -> Vec<(String, u32, Span)> {
+        let mut v: Vec<(String, u32, Span)> = self
+            .main
+            .names
+            .iter()
+            .filter_map(|(n, b)| match b {
+                Binding::Var { slot, span, .. } | Binding::Func { slot, span } => {
+                    Some((n.clone(), *slot, *span))
+                }
+                _ => None,
+            })
+            .collect();
+        v.sort_by(|a, b| a.0.cmp(&b.0));
+        v
+    }
+
+    /// Makes `name` a top-level variable with a global slot of its own
+    /// (the debugger evaluates an expression with the stopped frame's
+    /// variables put there); undone by [`rollback`](Resolver::rollback).
+    pub fn bind_for_debug(&mut self, name: &str) -> u32 {
+        let slot = self.new_global();
+        self.main.names.insert(
+            name.to_string(),
+            Binding::Var {
+                slot,
+                constant: false,
+                span: Span::default(),
+            },
+        );
+        slot
+    }
+
     /// Whether the standard module `name` has been imported.
     pub fn imports_module(&self, name: &str) -> bool {
         self.module_keys.contains_key(&format!("std:{name}"))
@@ -345,7 +417,7 @@ impl Resolver {
         });
         let loading = main_key.is_some();
         self.loading.extend(main_key);
-        let (body, nslots) = self.resolve_file_body(block, sources);
+        let (body, nslots, names) = self.resolve_file_body(block, sources);
         if loading {
             self.loading.pop();
         }
@@ -356,6 +428,7 @@ impl Resolver {
             Ok(Chunk {
                 body,
                 nslots,
+                names,
                 globals: self.next_global,
                 macros: std::mem::take(&mut self.out_macros),
                 modules: std::mem::take(&mut self.out_modules),
@@ -371,7 +444,7 @@ impl Resolver {
     /// Resolves the top level of the file on top of `self.files`:
     /// hoists definitions, resolves statements in order, then the bodies of
     /// top-level functions and macros (which see every global).
-    fn resolve_file_body(&mut self, block: &Block, sources: &mut SourceMap) -> (Vec<Stmt>, u32) {
+    fn resolve_file_body(&mut self, block: &Block, sources: &mut SourceMap) -> (Vec<Stmt>, u32, Names) {
         let captured = captures::names_in_nested_functions(block);
         let mut main = FnCtx::new(FnKind::Main, captured);
         if self.program && self.files.len() == 1 {
@@ -470,7 +543,10 @@ impl Resolver {
         }
         let ctx = self.fns.pop();
         hoisted.extend(body);
-        (hoisted, ctx.map(|c| c.max_slot).unwrap_or(0))
+        match ctx {
+            Some(c) => (hoisted, c.max_slot, c.into_names()),
+            None => (hoisted, 0, Names::default()),
+        }
     }
 
     fn new_global(&mut self) -> u32 {
@@ -527,6 +603,7 @@ impl Resolver {
             if let Some(first) = scope.iter().map(|l| l.slot).min() {
                 ctx.next_slot = first;
             }
+            close_scope(&mut ctx.names, scope, ctx.last_end);
         }
     }
 

@@ -10,7 +10,7 @@ use super::{
 };
 use crate::ast::{self, ExprKind, StmtKind};
 use crate::diag::Diagnostic;
-use crate::ir::{Expr, FuncProto, MacroProto, Place, Stmt};
+use crate::ir::{Expr, FuncProto, MacroProto, Names, Place, Stmt};
 use crate::parser;
 use crate::source::{SourceMap, Span};
 use crate::stdlib::ModuleDef;
@@ -44,7 +44,14 @@ impl Resolver {
             self.leave();
             return;
         }
+        let before = out.len();
         self.stmt_inner(s, out);
+        if out.len() > before {
+            // Where the statement starts, for the debugger's line table.
+            out.insert(before, Stmt::At(s.span));
+            let ctx = self.ctx();
+            ctx.last_end = ctx.last_end.max(s.span.end);
+        }
         self.leave();
     }
 
@@ -412,9 +419,13 @@ impl Resolver {
         self.block_stmts(&def.body, &mut body);
         self.pop_scope();
         let ctx = self.fns.pop();
-        let (nslots, upvals) = match ctx {
-            Some(c) => (c.max_slot, c.upvals),
-            None => (0, Vec::new()),
+        let (nslots, upvals, names) = match ctx {
+            Some(c) => {
+                let nslots = c.max_slot;
+                let upvals: Vec<_> = c.upvals.iter().map(|(_, cap, _)| *cap).collect();
+                (nslots, upvals, c.into_names())
+            }
+            None => (0, Vec::new(), Names::default()),
         };
         // As spelled at its definition: run-time messages quote it.
         let name = def
@@ -429,21 +440,26 @@ impl Resolver {
             boxed_params,
             body,
             span: def.span,
+            names,
         };
-        Expr::Closure(Rc::new(proto), upvals.into_iter().map(|(_, c, _)| c).collect())
+        Expr::Closure(Rc::new(proto), upvals)
     }
 
     pub(super) fn macro_body(&mut self, def: &ast::MacroDef) -> MacroProto {
         let captured = captures::names_in_nested_functions(&def.body);
         self.fns.push(FnCtx::new(FnKind::Macro, captured));
         let body = self.block(&def.body);
-        let nslots = self.fns.pop().map(|c| c.max_slot).unwrap_or(0);
+        let (nslots, names) = match self.fns.pop() {
+            Some(c) => (c.max_slot, c.into_names()),
+            None => (0, Names::default()),
+        };
         MacroProto {
             name: def.name.name.clone(),
             plain: plain_body(&def.body),
             nslots,
             body,
             span: def.span,
+            names,
         }
     }
 
@@ -519,7 +535,7 @@ impl Resolver {
             defined: HashSet::new(),
             broken_import: false,
         });
-        let (body, nslots) = self.resolve_file_body(&parsed.block, sources);
+        let (body, nslots, names) = self.resolve_file_body(&parsed.block, sources);
         let frame = self.files.pop();
         self.fns = saved_fns;
         self.current_macro = saved_macro;
@@ -539,7 +555,12 @@ impl Resolver {
         let id = self.modules.len() as u32;
         self.modules.push(ModuleInfo { name, exports });
         self.module_keys.insert(key, id);
-        self.out_modules.push(ModuleInit { id, body, nslots });
+        self.out_modules.push(ModuleInit {
+            id,
+            body,
+            nslots,
+            names,
+        });
         Some(id)
     }
 }

@@ -51,6 +51,31 @@ pub struct Code {
     pub global_names: HashMap<u32, Text>,
     /// Where the function is defined.
     pub span: Span,
+    /// Where the statements of the program's text start: (instruction,
+    /// the statement's span), by instruction (the debugger's line table).
+    pub stmts: Box<[(u32, Span)]>,
+    /// The names of the frame's variables (for the debugger).
+    pub locals: Box<[LocalInfo]>,
+    /// The names of the upvalues, by index (for the debugger).
+    pub upval_names: Box<[Text]>,
+}
+
+/// Where a frame keeps a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    Reg(Reg),
+    /// A cell of the frame (a variable a closure captures).
+    Cell(u16),
+}
+
+/// A variable of a frame, visible from its declaration `from` to byte
+/// `to` of the same file.
+#[derive(Debug)]
+pub struct LocalInfo {
+    pub name: Text,
+    pub slot: Slot,
+    pub from: Span,
+    pub to: u32,
 }
 
 /// A nested function and where its captured variables come from.

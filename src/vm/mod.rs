@@ -22,6 +22,7 @@
 
 mod call;
 pub mod code;
+pub mod debug;
 mod fast;
 mod frame;
 pub mod lower;
@@ -106,6 +107,8 @@ pub struct Vm {
     after_robot: Option<robot::AfterCommand>,
     /// The entry frame of the run that was suspended.
     paused_entry: Option<usize>,
+    /// The debugger, when one is attached ([`debug`]).
+    debug: Option<Box<debug::Attached>>,
 }
 
 impl Default for Vm {
@@ -137,6 +140,7 @@ impl Vm {
             kept: Vec::new(),
             after_robot: None,
             paused_entry: None,
+            debug: None,
         }
     }
 
@@ -177,6 +181,7 @@ impl Vm {
                 body: &m.body,
                 nslots: m.nslots,
                 name: &name,
+                names: &m.names,
             };
             modules.push((m.id, lower::lower(unit, &mut self.tables())?));
         }
@@ -184,6 +189,7 @@ impl Vm {
             Unit::Main {
                 body: &chunk.body,
                 nslots: chunk.nslots,
+                names: &chunk.names,
             },
             &mut self.tables(),
         )?;

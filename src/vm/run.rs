@@ -26,6 +26,16 @@ impl Vm {
     /// Calls and returns switch the running code in place: this loop is
     /// the only Rust frame, whatever the depth of rsx calls.
     pub(super) fn execute(&mut self, host: &mut Host, entry: usize) -> RtResult<Exec> {
+        if self.debugging() {
+            self.dispatch::<true>(host, entry)
+        } else {
+            self.dispatch::<false>(host, entry)
+        }
+    }
+
+    /// The loop itself; `DEBUG`: the copy that calls the debugger's hook
+    /// ([`super::debug`]), the other has none of its checks.
+    fn dispatch<const DEBUG: bool>(&mut self, host: &mut Host, entry: usize) -> RtResult<Exec> {
         let Some(top) = self.frames.last() else {
             return Ok(Exec::Done(None));
         };
@@ -54,8 +64,13 @@ impl Vm {
             }
             macro_rules! throw {
                 ($e:expr) => {{
-                    let e: Box<RtError> = $e;
+                    let mut e: Box<RtError> = $e;
                     save!();
+                    if DEBUG {
+                        if let Some(end) = self.debug_raised(host, &e, entry, pc.saturating_sub(1)) {
+                            e = end;
+                        }
+                    }
                     match self.throw(host, e, entry) {
                         Ok(()) => reload!(),
                         Err(e) => return Err(e),
@@ -132,7 +147,11 @@ impl Vm {
             }
 
             loop {
-                let fast = super::fast::run(self, &mut host.budget, &mut code_rc, &mut pc, &mut base);
+                let fast = if DEBUG && self.watching() {
+                    super::fast::Exit::Slow
+                } else {
+                    super::fast::run(self, &mut host.budget, &mut code_rc, &mut pc, &mut base)
+                };
                 // The fast path may have switched frames.
                 let code: &Code = &code_rc;
                 let ops = &*code.ops;
@@ -148,6 +167,12 @@ impl Vm {
                         throw!(e);
                     }
                     continue;
+                }
+                if DEBUG && self.watching() {
+                    save!();
+                    if let Err(e) = self.debug_instruction(host, pc) {
+                        throw!(e);
+                    }
                 }
                 let Some(&op) = ops.get(pc) else {
                     throw!(Box::new(RtError::new(

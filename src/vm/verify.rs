@@ -133,6 +133,9 @@ mod tests {
             arg_spans: Default::default(),
             global_names: Default::default(),
             span: Default::default(),
+            stmts: Box::new([]),
+            locals: Box::new([]),
+            upval_names: Box::new([]),
         }
     }
 
@@ -171,7 +174,8 @@ mod tests {
         assert!(lower(
             Unit::Main {
                 body: &body,
-                nslots: 0
+                nslots: 0,
+                names: &Default::default(),
             },
             &mut t
         )

@@ -19,11 +19,11 @@ use crate::diag::Diagnostic;
 
 /// A lowering result: a boxed diagnostic on failure.
 pub type LResult<T> = Result<T, Box<Diagnostic>>;
-use crate::ir::{Capture, FuncProto, MacroProto, Place, Stmt};
+use crate::ir::{Capture, FuncProto, MacroProto, Names, Place, Stmt};
 use crate::source::Span;
 use crate::value::{NativeDef, Text, Value};
 
-use super::code::{ClosureDef, Code, Kind, RobotShape};
+use super::code::{ClosureDef, Code, Kind, LocalInfo, RobotShape, Slot};
 use super::op::{Op, Reg};
 
 /// Where lowered functions and interned natives go: the VM's tables.
@@ -52,6 +52,7 @@ pub enum Unit<'a> {
     Main {
         body: &'a [Stmt],
         nslots: u32,
+        names: &'a Names,
     },
     Func(&'a Rc<FuncProto>),
     Macro(&'a MacroProto),
@@ -59,26 +60,39 @@ pub enum Unit<'a> {
         body: &'a [Stmt],
         nslots: u32,
         name: &'a str,
+        names: &'a Names,
     },
 }
 
 /// Lowers one unit and adds it (and the functions nested in it) to the
 /// function table; returns its index.
 pub fn lower(unit: Unit<'_>, tables: &mut Tables<'_>) -> LResult<u32> {
-    let (mut b, body) = match unit {
-        Unit::Main { body, nslots } => (Builder::new("main", Kind::Main, 0, nslots, Span::default()), body),
+    let (mut b, body, names) = match unit {
+        Unit::Main { body, nslots, names } => (
+            Builder::new("main", Kind::Main, 0, nslots, Span::default()),
+            body,
+            names,
+        ),
         Unit::Func(p) => {
             let mut b = Builder::new(&p.name, Kind::Func, p.arity, p.nslots, p.span);
             b.boxed_params = p.boxed_params.clone();
-            (b, &p.body[..])
+            (b, &p.body[..], &p.names)
         }
         Unit::Macro(m) => (
             Builder::new(&m.name, Kind::Macro { plain: m.plain }, 0, m.nslots, m.span),
             &m.body[..],
+            &m.names,
         ),
-        Unit::Module { body, nslots, name } => {
-            (Builder::new(name, Kind::Module, 0, nslots, Span::default()), body)
-        }
+        Unit::Module {
+            body,
+            nslots,
+            name,
+            names,
+        } => (
+            Builder::new(name, Kind::Module, 0, nslots, Span::default()),
+            body,
+            names,
+        ),
     };
     let result = if b.kind == Kind::Main {
         b.main_body(body, tables)
@@ -88,7 +102,7 @@ pub fn lower(unit: Unit<'_>, tables: &mut Tables<'_>) -> LResult<u32> {
         })
     };
     result?;
-    let code = b.finish()?;
+    let code = b.finish(names)?;
     if let Err(m) = super::verify::verify(&code) {
         return Err(Box::new(Diagnostic::error(
             format!("internal error: the compiled program is invalid ({m}); this is a bug in rsx"),
@@ -132,6 +146,8 @@ struct Builder {
     loops: Vec<LoopCtx>,
     tries: u32,
     cur: Span,
+    /// Statement starts: (instruction, span).
+    stmts: Vec<(u32, Span)>,
 }
 
 fn too_large() -> Box<Diagnostic> {
@@ -167,10 +183,34 @@ impl Builder {
             loops: Vec::new(),
             tries: 0,
             cur: span,
+            stmts: Vec::new(),
         }
     }
 
-    fn finish(mut self) -> LResult<Code> {
+    /// Where the variables of `names` live in this code: their registers,
+    /// or their cells (a captured variable never stored has none, and is
+    /// left out).
+    fn locals(&self, names: &Names) -> Box<[LocalInfo]> {
+        names
+            .locals
+            .iter()
+            .filter_map(|l| {
+                let slot = if l.boxed {
+                    Slot::Cell(*self.cells.get(&l.slot)?)
+                } else {
+                    Slot::Reg(Reg::try_from(l.slot).ok()?)
+                };
+                Some(LocalInfo {
+                    name: Text::from(l.name.as_str()),
+                    slot,
+                    from: l.from,
+                    to: l.to,
+                })
+            })
+            .collect()
+    }
+
+    fn finish(mut self, names: &Names) -> LResult<Code> {
         if self.max > MAX_REGS {
             return Err(Box::new(
                 Diagnostic::error(
@@ -188,6 +228,7 @@ impl Builder {
             let cell = self.cell(slot)?;
             boxed.push((slot as Reg, cell));
         }
+        let locals = self.locals(names);
         Ok(Code {
             name: self.name,
             kind: self.kind,
@@ -203,6 +244,9 @@ impl Builder {
             arg_spans: self.arg_spans,
             global_names: self.global_names,
             span: self.span,
+            stmts: self.stmts.into_boxed_slice(),
+            locals,
+            upval_names: names.upvals.iter().map(|n| Text::from(n.as_str())).collect(),
         })
     }
 

@@ -46,6 +46,7 @@ impl Builder {
     fn stmt(&mut self, s: &Stmt, t: &mut Tables<'_>) -> LResult<()> {
         let mark = self.mark();
         match s {
+            Stmt::At(span) => self.stmts.push((self.here() as u32, *span)),
             Stmt::Expr(e) => {
                 let r = self.temp()?;
                 self.expr_to(e, r, t)?;
