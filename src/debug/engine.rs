@@ -23,7 +23,7 @@ use crate::vm::debug::{Hook, Paused};
 
 use super::breakpoints::Breakpoints;
 use super::inspect::Handles;
-use super::lines::{starts_at, CodeLines, LineIndex};
+use super::lines::{starts_at, statement_at, CodeLines, LineIndex};
 
 /// Why the program stopped.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,18 +103,25 @@ pub struct Exceptions {
 pub(super) enum Step {
     Run,
     /// Stop at the next statement (stop on entry, step in); `depth`: the
-    /// frames when it started (a return stops too).
+    /// frames when it started (a return stops too); `from`: the line it
+    /// started from (a statement on that line of that frame does not
+    /// stop it).
     In {
         depth: usize,
         entry: bool,
+        from: Option<Line>,
     },
     Over {
         depth: usize,
+        from: Option<Line>,
     },
     Out {
         depth: usize,
     },
 }
+
+/// A line of a frame: (frames, file, line).
+pub(super) type Line = (usize, FileId, u32);
 
 /// Everything the debugger knows besides the VM.
 pub struct Session {
@@ -126,6 +133,9 @@ pub struct Session {
     pub exceptions: Exceptions,
     pub(super) step: Step,
     pub(super) handles: Handles,
+    /// The last statement start each frame ran: (code, line, instruction),
+    /// by frame (see [`Session::arrives`]).
+    lasts: Vec<Option<(usize, u32, usize)>>,
     /// The pod the robot scope lists when the target has no simulated one.
     pub(super) pod: PodConfig,
     /// The program runs against a real arm (`nexus://`).
@@ -147,6 +157,7 @@ impl Session {
             exceptions: Exceptions::default(),
             step: Step::Run,
             handles: Handles::default(),
+            lasts: Vec::new(),
             pod,
             real_arm: false,
             attention: Arc::new(AtomicBool::new(false)),
@@ -169,7 +180,36 @@ impl Session {
         self.step = Step::In {
             depth: 0,
             entry: true,
+            from: None,
         };
+    }
+
+    /// Whether the statement starting at instruction `pc` of `code`, in
+    /// the frame `depth` deep, arrives at a line: it is on another line
+    /// than the frame's last statement, or the frame jumped back to it
+    /// (a loop). A `for` line's own steps (the loop's start, its
+    /// iteration) are one arrival. Only seen while the VM watches every
+    /// instruction.
+    fn arrives(
+        &mut self,
+        depth: usize,
+        code: &Rc<crate::vm::code::Code>,
+        pc: usize,
+        starts: &[(u32, crate::source::Span)],
+    ) -> bool {
+        let Some((_, span)) = starts.last() else {
+            return false;
+        };
+        let line = self.line(span.file, span.start);
+        let id = Rc::as_ptr(code) as usize;
+        self.lasts.truncate(depth);
+        self.lasts.resize(depth, None);
+        let Some(last) = depth.checked_sub(1).and_then(|i| self.lasts.get_mut(i)) else {
+            return true;
+        };
+        let again = matches!(*last, Some((c, l, p)) if c == id && l == line && pc > p);
+        *last = Some((id, line, pc));
+        !again
     }
 
     /// Whether the VM must call the hook at every instruction.
@@ -273,7 +313,7 @@ impl<F: Frontend> Engine<F> {
             return Ok(());
         };
         let starts = starts_at(&code, at.pc());
-        let is_start = !starts.is_empty();
+        let is_start = !starts.is_empty() && self.session.arrives(depth, &code, at.pc(), starts);
         if is_start && !self.session.breakpoints.is_empty() {
             let mut ids = Vec::new();
             for (_, span) in starts {
@@ -297,12 +337,30 @@ impl<F: Frontend> Engine<F> {
                 }
             }
         }
+        // A statement on another line than the one the step started from.
+        let elsewhere = |from: Option<Line>, session: &mut Session| {
+            let Some(from) = from else {
+                return is_start;
+            };
+            starts.iter().any(|(_, span)| {
+                let line = session.line(span.file, span.start);
+                (depth, span.file, line) != from
+            })
+        };
         let stop = match self.session.step {
             Step::Run => None,
-            Step::In { depth: d, entry } => {
-                (is_start || depth < d).then_some(if entry { Why::Entry } else { Why::Step })
+            Step::In {
+                depth: d,
+                entry,
+                from,
+            } => (depth < d || elsewhere(from, &mut self.session)).then_some(if entry {
+                Why::Entry
+            } else {
+                Why::Step
+            }),
+            Step::Over { depth: d, from } => {
+                (depth < d || (depth <= d && elsewhere(from, &mut self.session))).then_some(Why::Step)
             }
-            Step::Over { depth: d } => (depth < d || (is_start && depth <= d)).then_some(Why::Step),
             Step::Out { depth: d } => (depth < d).then_some(Why::Step),
         };
         match stop {
@@ -324,10 +382,18 @@ impl<F: Frontend> Engine<F> {
         };
         self.session.handles.clear();
         let depth = at.depth();
+        let from = at.code().and_then(|c| statement_at(c, at.pc())).map(|span| {
+            let line = self.session.line(span.file, span.start);
+            (depth, span.file, line)
+        });
         self.session.step = match resume {
             Resume::Continue | Resume::Kill => Step::Run,
-            Resume::StepIn => Step::In { depth, entry: false },
-            Resume::Next => Step::Over { depth },
+            Resume::StepIn => Step::In {
+                depth,
+                entry: false,
+                from,
+            },
+            Resume::Next => Step::Over { depth, from },
             Resume::StepOut => Step::Out { depth },
         };
         at.watch(self.session.needs_every());

@@ -1,7 +1,8 @@
 //! `rsx debug FILE [-- ARGS]`: the engine in a terminal, with gdb-like
 //! commands. Lines come from the REPL's line editor (history, completion)
 //! when standard input is a terminal, and are read plainly when it is
-//! piped. Ctrl-C while the program runs stops it where it is. At the end
+//! piped (each echoed after the prompt, so the output reads as a
+//! transcript). Ctrl-C while the program runs stops it where it is. At the end
 //! `rsx debug` exits with the program's exit code.
 
 use std::io::{self, IsTerminal, Write};
@@ -78,6 +79,9 @@ pub fn run(program: &Program, opts: &RunOptions) -> i32 {
     } else {
         Reader::piped(Box::new(io::stdin().lock()))
     };
+    // As pdb does: an error nothing catches stops the program where it is
+    // raised, to be looked at, before it ends it.
+    prepared.session.exceptions.uncaught = true;
     let pause = Arc::new(AtomicBool::new(false));
     install_ctrlc(
         pause.clone(),
@@ -134,7 +138,10 @@ impl Term {
         loop {
             match self.reader.read(PROMPT) {
                 Ok(Read::Line(l)) => {
-                    if !l.trim().is_empty() {
+                    if !self.reader.interactive() {
+                        // A piped session reads as a transcript.
+                        println!("{PROMPT}{l}");
+                    } else if !l.trim().is_empty() {
                         self.reader.add_history(&l);
                     }
                     return Some(l);

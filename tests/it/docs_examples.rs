@@ -14,6 +14,11 @@
 //! - ```` ```repl [FLAGS] ```` is a session on a terminal: what follows the
 //!   `rsx> ` and `...> ` prompts is typed, a `^C` line is Ctrl-C, the rest
 //!   is what the REPL shows.
+//! - ```` ```debug [FLAGS] ```` after a program block is an `rsx debug`
+//!   session of that program: what follows each `(rsx) ` prompt is piped
+//!   in (`rsx debug NAME.rsx --virtual-time FLAGS`), and what it printed
+//!   (it echoes each command after its prompt; stdout and stderr, no
+//!   colour) must be the block.
 //! - ```` ```toml pod ```` and ```` ```toml world ```` must be valid pod
 //!   and arena files.
 //! - ```` ```sh ````, ```` ```text ````, ```` ```toml ````, ```` ```ebnf ````
@@ -142,6 +147,35 @@ fn run_program(program: &Block, flags: &[String]) -> String {
     shell(&dir.0, &line.join(" "))
 }
 
+/// Runs a debug block's commands in `rsx debug` on its program; returns
+/// what it printed.
+fn run_debug(program: &Block, session: &Block) -> String {
+    let mut name = "example.rsx".to_string();
+    for w in &program.words {
+        if let Some(f) = w.strip_prefix("file=") {
+            name = f.to_string();
+        }
+    }
+    let dir = TempDir::new("debug");
+    std::fs::write(dir.0.join(&name), &program.text).expect("write the program");
+    let input: String = session
+        .text
+        .lines()
+        .filter_map(|l| l.strip_prefix("(rsx) ").or_else(|| (l == "(rsx)").then_some("")))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(dir.0.join("commands.txt"), input).expect("write the commands");
+    let mut cmd = vec![
+        "rsx".to_string(),
+        "debug".to_string(),
+        name,
+        "--virtual-time".to_string(),
+    ];
+    cmd.extend(session.words.iter().cloned());
+    let line: Vec<String> = cmd.iter().map(|w| quote(w)).collect();
+    shell(&dir.0, &format!("{} < commands.txt", line.join(" ")))
+}
+
 fn check_program(program: &Block) -> Option<String> {
     let dir = TempDir::new("check");
     std::fs::write(dir.0.join("example.rsx"), &program.text).expect("write the program");
@@ -210,7 +244,9 @@ fn check_file(path: &Path) -> Vec<String> {
         match b.kind.as_str() {
             "rsx" => {
                 program = Some(b);
-                let followed = blocks.get(i + 1).is_some_and(|n| n.kind == "output");
+                let followed = blocks
+                    .get(i + 1)
+                    .is_some_and(|n| n.kind == "output" || n.kind == "debug");
                 if !followed {
                     failures.extend(check_program(b).map(|m| format!("{}: {m}", b.at)));
                 }
@@ -221,6 +257,13 @@ fn check_file(path: &Path) -> Vec<String> {
                     failures.extend(compare(b, &b.text, &actual));
                 }
                 _ => failures.push(format!("{}: an output block without a program above it", b.at)),
+            },
+            "debug" => match program {
+                Some(p) if prev_kind == "rsx" || prev_kind == "debug" => {
+                    let actual = run_debug(p, b);
+                    failures.extend(compare(b, &b.text, &actual));
+                }
+                _ => failures.push(format!("{}: a debug block without a program above it", b.at)),
             },
             "console" => {
                 let actual = run_console(b);
@@ -267,6 +310,7 @@ fn every_docs_page_is_checked() {
 
 const DOCS_PAGES: &[&str] = &[
     "README.md",
+    "debugging.md",
     "language.md",
     "limits.md",
     "messaging-mqtt.md",
@@ -280,6 +324,11 @@ const DOCS_PAGES: &[&str] = &[
 #[test]
 fn docs_readme() {
     assert_file("docs/README.md");
+}
+
+#[test]
+fn docs_debugging() {
+    assert_file("docs/debugging.md");
 }
 
 #[test]

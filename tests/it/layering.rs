@@ -27,7 +27,10 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("a running program", &["interp"]),
     ("the driver: exit codes, options, targets, loader", &["driver"]),
     ("the commands", &["run", "compile", "repl"]),
-    ("the debugger (its terminal front end uses the REPL's line editor)", &["debug"]),
+    (
+        "the debugger (its terminal front end uses the REPL's line editor)",
+        &["debug"],
+    ),
     ("scenarios (their real-time robots are `rsx run`s)", &["scenario"]),
     ("golden tests", &["golden"]),
     ("the command line", &["cli"]),

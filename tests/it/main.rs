@@ -1,6 +1,8 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
 mod cli;
+mod debug_dap;
+mod debug_term;
 mod deep_values;
 mod docs_examples;
 mod golden;

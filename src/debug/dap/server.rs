@@ -387,10 +387,14 @@ impl Dap {
                     .skip(start)
                     .take(levels)
                     .map(|f| {
+                        let short = Path::new(&f.file_name)
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_else(|| f.file_name.clone());
                         json!({
                             "id": f.index as i64 + 1,
                             "name": f.name,
-                            "source": { "name": f.file_name, "path": f.path },
+                            "source": { "name": short, "path": f.path },
                             "line": f.line,
                             "column": f.column,
                         })

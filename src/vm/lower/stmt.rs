@@ -220,6 +220,9 @@ impl Builder {
         };
         self.block(&f.body, t)?;
         let cont = self.here();
+        // The loop's step is a statement of the `for` line (each iteration
+        // passes it, as a debugger shows).
+        self.stmts.push((cont as u32, f.span));
         let back_off = top as i64 - (cont as i64 + 1);
         match direct {
             Some(var) if i16::try_from(back_off).is_ok() => {
@@ -260,6 +263,7 @@ impl Builder {
         self.store(f.var, base + 2, true)?;
         self.block(&f.body, t)?;
         let next = self.here();
+        self.stmts.push((next as u32, f.span));
         self.patch(first, next)?;
         let at = self.emit_at(Op::IterNext { base, off: 0 }, f.span);
         self.patch(at, top)?;
