@@ -53,14 +53,14 @@ fn request(path: &str, a: u8, b: u8) -> (&'static str, Json) {
     let e = EXPRS[b as usize % EXPRS.len()];
     let n = i64::from(b % 16);
     match a % 18 {
-        0 => ("setBreakpoints", json!({ "source": { "path": path }, "breakpoints": [{ "line": n, "condition": e, "hitCondition": ["2", "% 3", "x", ">= 1"][b as usize % 4] }] })),
-        1 => ("setExceptionBreakpoints", json!({ "filters": [["uncaught", "raised", "x"][b as usize % 3]] })),
+        0 => ("setBreakpoints", json!({ "source": { "path": path }, "breakpoints": [{ "line": n, "condition": e, "hitCondition": (["2", "% 3", "x", ">= 1"][b as usize % 4]) }] })),
+        1 => ("setExceptionBreakpoints", json!({ "filters": [(["uncaught", "raised", "x"][b as usize % 3])] })),
         2 => ("configurationDone", Json::Null),
         3 => ("stackTrace", json!({ "threadId": 1, "startFrame": n % 3, "levels": n % 4 })),
         4 => ("scopes", json!({ "frameId": n % 5 })),
         5 => ("variables", json!({ "variablesReference": n })),
-        6 => ("evaluate", json!({ "expression": e, "frameId": n % 4, "context": ["repl", "hover", "watch"][b as usize % 3] })),
-        7 => ("setVariable", json!({ "variablesReference": n, "name": ["n", "[0]", "\"n\"", "i"][b as usize % 4], "value": e })),
+        6 => ("evaluate", json!({ "expression": e, "frameId": n % 4, "context": (["repl", "hover", "watch"][b as usize % 3]) })),
+        7 => ("setVariable", json!({ "variablesReference": n, "name": (["n", "[0]", "\"n\"", "i"][b as usize % 4]), "value": e })),
         8 => ("next", json!({ "threadId": 1 })),
         9 => ("stepIn", json!({ "threadId": 1 })),
         10 => ("stepOut", json!({ "threadId": 1 })),

@@ -19,7 +19,7 @@ use crate::resolve::Resolver;
 use crate::robot::pod::PodConfig;
 use crate::source::{FileId, SourceMap};
 use crate::value::error::{RtError, RtResult};
-use crate::vm::debug::{Hook, Paused};
+use crate::vm::debug::{Hook, Look, Paused, Verdict};
 
 use super::breakpoints::Breakpoints;
 use super::inspect::Handles;
@@ -190,18 +190,12 @@ impl Session {
     /// (a loop). A `for` line's own steps (the loop's start, its
     /// iteration) are one arrival. Only seen while the VM watches every
     /// instruction.
-    fn arrives(
-        &mut self,
-        depth: usize,
-        code: &Rc<crate::vm::code::Code>,
-        pc: usize,
-        starts: &[(u32, crate::source::Span)],
-    ) -> bool {
+    fn arrives(&mut self, depth: usize, func: u32, pc: usize, starts: &[(u32, crate::source::Span)]) -> bool {
         let Some((_, span)) = starts.last() else {
             return false;
         };
         let line = self.line(span.file, span.start);
-        let id = Rc::as_ptr(code) as usize;
+        let id = func as usize;
         self.lasts.truncate(depth);
         self.lasts.resize(depth, None);
         let Some(last) = depth.checked_sub(1).and_then(|i| self.lasts.get_mut(i)) else {
@@ -267,6 +261,18 @@ impl Session {
 pub struct Engine<F: Frontend> {
     pub session: Session,
     pub front: F,
+    /// What the last check found.
+    found: Option<Found>,
+}
+
+impl<F: Frontend> Engine<F> {
+    pub fn new(session: Session, front: F) -> Engine<F> {
+        Engine {
+            session,
+            front,
+            found: None,
+        }
+    }
 }
 
 /// A shared engine: the VM holds one handle as its hook, the launcher
@@ -274,11 +280,18 @@ pub struct Engine<F: Frontend> {
 pub struct Shared<F: Frontend>(pub Rc<RefCell<Engine<F>>>);
 
 impl<F: Frontend> Hook for Shared<F> {
-    fn instruction(&mut self, at: &mut Paused<'_>) -> RtResult<()> {
+    fn check(&mut self, at: &Look<'_>) -> Verdict {
+        match self.0.try_borrow_mut() {
+            Ok(mut e) => e.check(at),
+            Err(_) => Verdict::default(),
+        }
+    }
+
+    fn stop(&mut self, at: &mut Paused<'_>) -> RtResult<()> {
         let Ok(mut e) = self.0.try_borrow_mut() else {
             return Ok(());
         };
-        e.instruction(at)
+        e.stopped(at)
     }
 
     fn raised(&mut self, at: &mut Paused<'_>, error: &RtError, caught: bool) -> RtResult<()> {
@@ -297,44 +310,43 @@ impl<F: Frontend> Hook for Shared<F> {
     }
 }
 
+/// What [`Engine::check`] found, for [`Engine::stopped`] to act on.
+#[derive(Clone, Debug, PartialEq)]
+enum Found {
+    /// Stop for this.
+    Stop(Why),
+    /// Breakpoints reached (their conditions and hit counts still to be
+    /// seen), and the step's own stop, if it stops here too.
+    Breakpoints(Vec<u32>, Option<Why>),
+    /// End the program.
+    Kill,
+}
+
 impl<F: Frontend> Engine<F> {
-    fn instruction(&mut self, at: &mut Paused<'_>) -> RtResult<()> {
+    /// Whether the program stops before this instruction (what for goes
+    /// to `found`).
+    fn check(&mut self, at: &Look<'_>) -> Verdict {
+        let mut verdict = Verdict::default();
         if self.session.attention.swap(false, Ordering::SeqCst) {
-            match self.front.attend(&mut self.session) {
+            let attend = self.front.attend(&mut self.session);
+            verdict.watch = Some((self.session.needs_every(), self.session.needs_raises()));
+            match attend {
                 Attend::Go => {}
-                Attend::Pause => return self.stop(at, Why::Pause),
-                Attend::Kill => return Err(Box::new(RtError::interrupted(Default::default()))),
+                Attend::Pause => return self.found(verdict, Found::Stop(Why::Pause)),
+                Attend::Kill => return self.found(verdict, Found::Kill),
             }
-            at.watch(self.session.needs_every());
-            at.watch_raises(self.session.needs_raises());
         }
         let depth = at.depth();
-        let Some(code) = at.code().cloned() else {
-            return Ok(());
+        let Some((func, code)) = at.code() else {
+            return verdict;
         };
-        let starts = starts_at(&code, at.pc());
-        let is_start = !starts.is_empty() && self.session.arrives(depth, &code, at.pc(), starts);
+        let starts = starts_at(code, at.pc());
+        let is_start = !starts.is_empty() && self.session.arrives(depth, func, at.pc(), starts);
+        let mut ids = Vec::new();
         if is_start && !self.session.breakpoints.is_empty() {
-            let mut ids = Vec::new();
             for (_, span) in starts {
                 let line = self.session.line(span.file, span.start);
                 ids.extend(self.session.breakpoints.at(span.file, line));
-            }
-            if !ids.is_empty() {
-                let hit = super::inspect::breakpoints_hit(&mut self.session, at, &ids);
-                match hit {
-                    Ok(hit) if !hit.is_empty() => return self.stop(at, Why::Breakpoint(hit)),
-                    Ok(_) => {}
-                    Err(message) => {
-                        return self.stop(
-                            at,
-                            Why::Exception {
-                                message,
-                                uncaught: false,
-                            },
-                        )
-                    }
-                }
             }
         }
         // A statement on another line than the one the step started from.
@@ -342,12 +354,13 @@ impl<F: Frontend> Engine<F> {
             let Some(from) = from else {
                 return is_start;
             };
-            starts.iter().any(|(_, span)| {
-                let line = session.line(span.file, span.start);
-                (depth, span.file, line) != from
-            })
+            is_start
+                && starts.iter().any(|(_, span)| {
+                    let line = session.line(span.file, span.start);
+                    (depth, span.file, line) != from
+                })
         };
-        let stop = match self.session.step {
+        let step = match self.session.step {
             Step::Run => None,
             Step::In {
                 depth: d,
@@ -363,12 +376,42 @@ impl<F: Frontend> Engine<F> {
             }
             Step::Out { depth: d } => (depth < d).then_some(Why::Step),
         };
-        match stop {
-            Some(why) => self.stop(at, why),
-            None => Ok(()),
+        match (ids.is_empty(), step) {
+            (false, step) => self.found(verdict, Found::Breakpoints(ids, step)),
+            (true, Some(why)) => self.found(verdict, Found::Stop(why)),
+            (true, None) => verdict,
         }
     }
 
+    fn found(&mut self, mut verdict: Verdict, found: Found) -> Verdict {
+        self.found = Some(found);
+        verdict.stop = true;
+        verdict
+    }
+
+    /// The program left the loop where [`Engine::check`] said: stops it
+    /// (unless its breakpoints' conditions say otherwise).
+    fn stopped(&mut self, at: &mut Paused<'_>) -> RtResult<()> {
+        let why = match self.found.take() {
+            None => return Ok(()),
+            Some(Found::Kill) => return Err(Box::new(RtError::interrupted(Default::default()))),
+            Some(Found::Stop(why)) => why,
+            Some(Found::Breakpoints(ids, step)) => {
+                match super::inspect::breakpoints_hit(&mut self.session, at, &ids) {
+                    Ok(hit) if !hit.is_empty() => Why::Breakpoint(hit),
+                    Ok(_) => match step {
+                        Some(why) => why,
+                        None => return Ok(()),
+                    },
+                    Err(message) => Why::Exception {
+                        message,
+                        uncaught: false,
+                    },
+                }
+            }
+        };
+        self.stop(at, why)
+    }
     /// Hands the stopped program to the front end; then goes on as it says.
     fn stop(&mut self, at: &mut Paused<'_>, why: Why) -> RtResult<()> {
         self.session.handles.clear();
@@ -382,10 +425,13 @@ impl<F: Frontend> Engine<F> {
         };
         self.session.handles.clear();
         let depth = at.depth();
-        let from = at.code().and_then(|c| statement_at(c, at.pc())).map(|span| {
-            let line = self.session.line(span.file, span.start);
-            (depth, span.file, line)
-        });
+        let from = at
+            .top_code()
+            .and_then(|(_, c)| statement_at(c, at.pc()))
+            .map(|span| {
+                let line = self.session.line(span.file, span.start);
+                (depth, span.file, line)
+            });
         self.session.step = match resume {
             Resume::Continue | Resume::Kill => Step::Run,
             Resume::StepIn => Step::In {
@@ -396,8 +442,7 @@ impl<F: Frontend> Engine<F> {
             Resume::Next => Step::Over { depth, from },
             Resume::StepOut => Step::Out { depth },
         };
-        at.watch(self.session.needs_every());
-        at.watch_raises(self.session.needs_raises());
+        at.watch(self.session.needs_every(), self.session.needs_raises());
         if resume == Resume::Kill {
             return Err(Box::new(RtError::interrupted(Default::default())));
         }

@@ -106,15 +106,25 @@ pub fn shown(v: &Value) -> String {
     }
 }
 
-/// The statement frame `f` is at (where its position and visible names
-/// are taken from).
-fn position(f: &FrameAt) -> Span {
-    statement_at(&f.code, f.pc).unwrap_or(f.code.span)
+/// The statement a frame of `code` at instruction `pc` is at (where its
+/// position and visible names are taken from).
+fn position(code: &Code, pc: usize) -> Span {
+    statement_at(code, pc).unwrap_or(code.span)
+}
+
+/// A variable visible in a frame: its name, where it lives, where it was
+/// declared, the end of its scope.
+#[derive(Clone)]
+struct Seen {
+    name: String,
+    slot: Slot,
+    from: Span,
+    to: u32,
 }
 
 /// The variables of `code` visible at `pos`, innermost declaration of
 /// each name, in the order they were declared.
-fn visible(code: &Code, pos: Span) -> Vec<&LocalInfo> {
+fn visible(code: &Code, pos: Span) -> Vec<Seen> {
     let mut by_name: HashMap<&str, &LocalInfo> = HashMap::new();
     for l in code.locals.iter() {
         let seen = l.from.file == pos.file && l.from.start <= pos.start && pos.start <= l.to;
@@ -130,17 +140,37 @@ fn visible(code: &Code, pos: Span) -> Vec<&LocalInfo> {
     }
     let mut out: Vec<&LocalInfo> = by_name.into_values().collect();
     out.sort_by_key(|l| l.from.start);
-    out
+    out.into_iter()
+        .map(|l| Seen {
+            name: l.name.to_string(),
+            slot: l.slot,
+            from: l.from,
+            to: l.to,
+        })
+        .collect()
 }
 
 impl Stop<'_, '_> {
     /// The frames, innermost first.
     pub fn frames(&mut self) -> Vec<FrameInfo> {
-        self.paused
-            .frames()
-            .into_iter()
-            .map(|f| frame_info(self.session, &f))
-            .collect()
+        let mut out = Vec::new();
+        for f in self.paused.frames() {
+            if let Some(code) = self.paused.code(f.func) {
+                out.push(frame_info(self.session, code, &f));
+            }
+        }
+        out
+    }
+
+    /// The variables visible in frame `f`, and the names of its upvalues.
+    fn seen(&self, f: &FrameAt) -> (Vec<Seen>, Vec<String>) {
+        match self.paused.code(f.func) {
+            Some(code) => (
+                visible(code, position(code, f.pc)),
+                code.upval_names.iter().map(|n| n.to_string()).collect(),
+            ),
+            None => (Vec::new(), Vec::new()),
+        }
     }
 
     fn frame(&self, index: usize) -> Option<FrameAt> {
@@ -169,21 +199,24 @@ impl Stop<'_, '_> {
     pub(super) fn names(&self, index: usize) -> Vec<(String, Place)> {
         let mut out = Vec::new();
         if index != 0 {
-            if let Some(main) = self.frame(0).filter(|f| f.code.kind == Kind::Main) {
-                let pos = position(&main);
-                for l in visible(&main.code, pos) {
+            let main = self
+                .frame(0)
+                .filter(|f| self.paused.code(f.func).is_some_and(|c| c.kind == Kind::Main));
+            if let Some(main) = main {
+                for l in self.seen(&main).0 {
                     if l.to == u32::MAX {
-                        out.push((l.name.to_string(), Place::Local(0, l.slot)));
+                        out.push((l.name, Place::Local(0, l.slot)));
                     }
                 }
             }
         }
         if let Some(f) = self.frame(index) {
-            for (i, n) in f.code.upval_names.iter().enumerate() {
-                out.push((n.to_string(), Place::Upval(index, i)));
+            let (locals, upvals) = self.seen(&f);
+            for (i, n) in upvals.into_iter().enumerate() {
+                out.push((n, Place::Upval(index, i)));
             }
-            for l in visible(&f.code, position(&f)) {
-                out.push((l.name.to_string(), Place::Local(index, l.slot)));
+            for l in locals {
+                out.push((l.name, Place::Local(index, l.slot)));
             }
         }
         out
@@ -256,11 +289,12 @@ impl Stop<'_, '_> {
             return Vec::new();
         };
         let mut out = Vec::new();
-        for (i, n) in f.code.upval_names.iter().enumerate() {
+        let (locals, upvals) = self.seen(&f);
+        for (i, n) in upvals.into_iter().enumerate() {
             let v = self.paused.upval(index, i).unwrap_or_default();
-            out.push(self.var(n.to_string(), &v));
+            out.push(self.var(n, &v));
         }
-        for l in visible(&f.code, position(&f)) {
+        for l in locals {
             let v = self.paused.read(index, l.slot).unwrap_or_default();
             let name = self.spelled(&l.name, l.from);
             out.push(self.var(name, &v));
@@ -422,8 +456,8 @@ impl Stop<'_, '_> {
 }
 
 /// The frame's function name, file and line.
-fn frame_info(session: &mut Session, f: &FrameAt) -> FrameInfo {
-    let pos = position(f);
+fn frame_info(session: &mut Session, code: &Code, f: &FrameAt) -> FrameInfo {
+    let pos = position(code, f.pc);
     let file = pos.file;
     let line = session.line(file, pos.start);
     let line_start = session.index.start_of(&session.sources, file, line).unwrap_or(0);
@@ -433,10 +467,10 @@ fn frame_info(session: &mut Session, f: &FrameAt) -> FrameInfo {
         .get(line_start as usize..pos.start as usize)
         .map(|s| s.chars().count() as u32 + 1)
         .unwrap_or(1);
-    let name = match f.code.kind {
+    let name = match code.kind {
         Kind::Main => "main".to_string(),
-        Kind::Func => f.code.name.to_string(),
-        Kind::Macro { .. } => format!("macro {}", f.code.name),
+        Kind::Func => code.name.to_string(),
+        Kind::Macro { .. } => format!("macro {}", code.name),
         Kind::Module => format!("module {}", session.sources.name(file)),
     };
     let src = session.sources.get(file);

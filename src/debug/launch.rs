@@ -68,7 +68,7 @@ pub fn prepare(program: &Program, opts: &RunOptions, sinks: &mut Sinks) -> Resul
     };
     let main_file = sources.files().next().map(|(id, _)| id).unwrap_or_default();
     let mut session = Session::new(sources, resolver, main_file, pod);
-    session.learn(interp.vm.functions().iter().map(|c| &**c));
+    session.learn(interp.vm.functions().iter());
     session.real_arm = matches!(opts.target, TargetSpec::Nexus(_));
     Ok(Prepared {
         session,
@@ -89,7 +89,7 @@ pub fn run<F: Frontend + 'static>(prepared: Prepared, front: F, sinks: &mut Sink
     } = prepared;
     let attention = session.attention.clone();
     let (every, raises) = (session.needs_every(), session.needs_raises());
-    let engine = Rc::new(RefCell::new(Engine { session, front }));
+    let engine = Rc::new(RefCell::new(Engine::new(session, front)));
     interp.vm.attach(Box::new(Shared(engine.clone())), attention);
     interp.vm.set_watch(every, raises);
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());

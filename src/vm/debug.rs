@@ -1,18 +1,20 @@
 //! The debugger's hold on the VM: an observer at instruction boundaries.
 //!
-//! A [`Hook`] attached to a VM ([`Vm::attach`]) is called before an
-//! instruction runs while the VM *watches* (the hook asked for every
+//! A [`Hook`] attached to a VM ([`Vm::attach`]) is asked before an
+//! instruction runs, while the VM *watches* (the hook asked for every
 //! instruction: stepping, breakpoints set; or its attention flag was
-//! raised from another thread: a pause, a new breakpoint), and when an
-//! error is raised (if it asked for that). It sees the stopped program
-//! through [`Paused`]: the frames, their variables, the globals, the host,
-//! and a way to evaluate an expression on top of the stopped frames.
+//! raised from another thread: a pause, a new breakpoint), whether the
+//! program stops there ([`Hook::check`], with a read-only [`Look`] at the
+//! machine). When it does, and when an error is raised (if the hook asked
+//! for those), the dispatch loop leaves as a suspended run does, and the
+//! hook gets the whole stopped program ([`Hook::stop`], [`Hook::raised`],
+//! through [`Paused`]): the frames, their variables, the globals, the host,
+//! a way to evaluate a chunk on top of the stopped frames. Then the run
+//! goes on where it stopped.
 //!
 //! The dispatch loop is compiled twice (`const DEBUG: bool`): a VM with no
 //! hook runs the copy without any of these checks, so a plain run pays
-//! nothing. The debugging copy runs the fast path as usual while it does
-//! not watch, and only the general path, one instruction at a time, while
-//! it does.
+//! nothing.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -25,155 +27,176 @@ use crate::value::Value;
 
 use super::code::{Code, Slot};
 use super::frame::Frame;
-use super::{Exec, Vm};
+use super::{Exec, Machine, Program, Vm};
 
 /// What the debugger does at the VM's instruction boundaries.
 pub trait Hook {
-    /// Before the instruction [`Paused::pc`] of the innermost frame runs
-    /// (only while the VM watches). The program is stopped for as long as
-    /// this runs.
-    /// An error ends the program with it (the front end said to end it).
-    fn instruction(&mut self, at: &mut Paused<'_>) -> RtResult<()>;
+    /// Whether the program stops before instruction [`Look::pc`] of the
+    /// innermost frame (asked only while the VM watches); it may also say
+    /// what to watch from now on.
+    fn check(&mut self, at: &Look<'_>) -> Verdict;
+    /// The program stopped where [`Hook::check`] said: it stays stopped
+    /// for as long as this runs. An error ends the program with it (the
+    /// front end said to end it).
+    fn stop(&mut self, at: &mut Paused<'_>) -> RtResult<()>;
     /// `error` was raised by the innermost frame's instruction
-    /// [`Paused::pc`] (only when the hook asked, see
-    /// [`Paused::watch_raises`]); `caught` when a `try` of the program
-    /// will handle it. The frames are still as they were when it was
-    /// raised.
-    /// An error replaces the one raised (the front end said to end it).
+    /// [`Paused::pc`] (only when the hook asked, see [`Verdict::watch`]);
+    /// `caught` when a `try` of the program will handle it. The frames are
+    /// as they were when it was raised. An error replaces the one raised.
     fn raised(&mut self, at: &mut Paused<'_>, error: &RtError, caught: bool) -> RtResult<()>;
+}
+
+/// What [`Hook::check`] decided.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Verdict {
+    /// Stop before the instruction.
+    pub stop: bool,
+    /// From now on: (watch every instruction, be told about raised errors).
+    pub watch: Option<(bool, bool)>,
+}
+
+/// Why the loop left for the debugger.
+enum Pending {
+    /// Before instruction `pc` of the innermost frame.
+    Instruction(usize),
+    /// An error raised at instruction `pc` of the innermost frame.
+    Raise {
+        error: Box<RtError>,
+        caught: bool,
+        pc: usize,
+    },
 }
 
 /// A hook and what it asked the VM to watch.
 pub(super) struct Attached {
-    /// `None` while it runs (it is lent the VM).
+    /// `None` while it runs.
     hook: Option<Box<dyn Hook>>,
     every: bool,
     raises: bool,
-    /// Raised from anywhere to have the hook called at the next instruction.
+    /// Raised from anywhere to have the hook asked at the next instruction.
     attention: Arc<AtomicBool>,
+    pending: Option<Pending>,
+    /// Where the run goes on after a stop (frames, instruction): the hook
+    /// is not asked again there.
+    resumed: Option<(usize, usize)>,
 }
 
 impl Vm {
     /// Attaches a debugger; `attention`, raised from any thread, has it
-    /// called before the next instruction.
+    /// asked before the next instruction.
     pub fn attach(&mut self, hook: Box<dyn Hook>, attention: Arc<AtomicBool>) {
-        self.debug = Some(Box::new(Attached {
+        self.m.debug = Some(Box::new(Attached {
             hook: Some(hook),
             every: false,
             raises: false,
             attention,
+            pending: None,
+            resumed: None,
         }));
     }
 
     /// Takes the debugger off (the next runs are plain again).
     pub fn detach(&mut self) -> Option<Box<dyn Hook>> {
-        self.debug.take().and_then(|d| d.hook)
+        self.m.debug.take().and_then(|d| d.hook)
     }
 
     /// What the attached debugger watches: every instruction, raised errors.
     pub fn set_watch(&mut self, every: bool, raises: bool) {
-        if let Some(d) = self.debug.as_mut() {
+        if let Some(d) = self.m.debug.as_mut() {
             d.every = every;
             d.raises = raises;
         }
     }
 
-    /// Every function lowered so far (the debugger's line tables).
-    pub fn functions(&self) -> &[Rc<Code>] {
-        &self.funcs
+    /// Every function lowered so far, by index (the debugger's line
+    /// tables).
+    pub fn functions(&self) -> &[Code] {
+        &self.prog.funcs
     }
 
-    /// Whether the dispatch loop should run the debugging copy.
-    #[inline]
-    pub(super) fn debugging(&self) -> bool {
-        self.debug.as_ref().is_some_and(|d| d.hook.is_some())
-    }
-
-    /// Whether the debugging copy calls the hook before this instruction.
-    #[inline(always)]
-    pub(super) fn watching(&self) -> bool {
-        match &self.debug {
-            Some(d) => d.every || d.attention.load(Ordering::Relaxed),
-            None => false,
+    /// Runs the frames from `entry` up until they end or suspend; with a
+    /// debugger, its stops in between (each leaves the loop, is handed to
+    /// the hook, and the loop goes on where it was).
+    pub(super) fn run_entry(&mut self, host: &mut Host, entry: usize) -> RtResult<Exec> {
+        loop {
+            let result = self.m.execute(&self.prog, host, entry);
+            let Some(pending) = self.m.debug.as_mut().and_then(|d| d.pending.take()) else {
+                return result;
+            };
+            let Some(mut hook) = self.m.debug.as_mut().and_then(|d| d.hook.take()) else {
+                return result;
+            };
+            let (pc, error) = match pending {
+                Pending::Instruction(pc) => (pc, None),
+                Pending::Raise { error, caught, pc } => (pc, Some((error, caught))),
+            };
+            let outcome = {
+                let mut at = Paused { vm: self, host, pc };
+                match &error {
+                    None => hook.stop(&mut at),
+                    Some((e, caught)) => hook.raised(&mut at, e, *caught),
+                }
+            };
+            let depth = self.m.frames.len();
+            if let Some(d) = self.m.debug.as_mut() {
+                d.hook = Some(hook);
+                d.resumed = error.is_none().then_some((depth, pc));
+            }
+            let unwinding = match (outcome, error) {
+                (Ok(()), None) => None,
+                (Ok(()), Some((e, _))) => Some(e),
+                (Err(end), _) => Some(end),
+            };
+            if let Some(e) = unwinding {
+                if let Some(d) = self.m.debug.as_mut() {
+                    d.resumed = None;
+                }
+                self.m.save_pc(pc + 1);
+                self.m.throw(&self.prog, host, e, entry)?;
+            }
         }
-    }
-
-    /// Calls the hook before instruction `pc` of the innermost frame.
-    #[cold]
-    #[inline(never)]
-    pub(super) fn debug_instruction(&mut self, host: &mut Host, pc: usize) -> RtResult<()> {
-        let Some(mut hook) = self.debug.as_mut().and_then(|d| d.hook.take()) else {
-            return Ok(());
-        };
-        let r = hook.instruction(&mut Paused { vm: self, host, pc });
-        if let Some(d) = self.debug.as_mut() {
-            d.hook = Some(hook);
-        }
-        r
-    }
-
-    /// Tells the hook about an error raised at instruction `pc` of the
-    /// innermost frame, if it asked; the dispatch loop started at frame
-    /// `entry` unwinds it afterwards.
-    #[cold]
-    #[inline(never)]
-    /// `Some`: the error that replaces it (the front end ended the program).
-    pub(super) fn debug_raised(
-        &mut self,
-        host: &mut Host,
-        e: &RtError,
-        entry: usize,
-        pc: usize,
-    ) -> Option<Box<RtError>> {
-        if e.kind != StopKind::Error || !self.debug.as_ref().is_some_and(|d| d.raises) {
-            return None;
-        }
-        let caught = self.handlers.last().is_some_and(|h| h.frame >= entry);
-        let mut hook = self.debug.as_mut().and_then(|d| d.hook.take())?;
-        let r = hook.raised(&mut Paused { vm: self, host, pc }, e, caught);
-        if let Some(d) = self.debug.as_mut() {
-            d.hook = Some(hook);
-        }
-        r.err()
     }
 
     /// Runs function `main` (a chunk lowered by [`Vm::load`]) on top of
     /// the frames there are, to its end, without the debugger.
     fn run_nested(&mut self, host: &mut Host, main: u32) -> RtResult<Option<Value>> {
-        let Some(code) = self.funcs.get(main as usize).cloned() else {
+        let Some(code) = self.prog.code(main) else {
             return Err(Box::new(RtError::new("no such chunk", Span::default())));
         };
-        let action = self.action.take();
-        let after = self.after_robot.take();
-        let depth = self.depth;
-        let base = self.stack.len();
-        self.stack.resize(base + code.nregs as usize, Value::Nil);
-        let cell_base = self.cells.len();
-        self.cells.resize(cell_base + code.ncells as usize, None);
-        self.frames.push(Frame {
-            code,
-            closure: None,
-            pc: 0,
-            base: base as u32,
-            cell_base: cell_base as u32,
-            ret: 0,
-            stop: true,
-            again: false,
-        });
-        let entry = self.frames.len() - 1;
-        let result = self.execute(host, entry);
+        let (nregs, ncells) = (code.nregs as usize, code.ncells as usize);
+        let m = &mut self.m;
+        let action = m.action.take();
+        let after = m.after_robot.take();
+        let depth = m.depth;
+        let base = m.stack.len();
+        // The slot below the registers (a chunk has no closure).
+        m.stack.push(Value::Nil);
+        m.stack.resize(base + 1 + nregs, Value::Nil);
+        let cell_base = m.cells.len();
+        m.cells.resize(cell_base + ncells, None);
+        m.frames.push(Frame::new(
+            main,
+            base + 1,
+            cell_base,
+            0,
+            Frame::STOP | Frame::OTHER,
+        ));
+        let entry = m.frames.len() - 1;
+        let result = m.execute(&self.prog, host, entry);
+        let m = &mut self.m;
         // A run that suspended (it cannot here) leaves its frames: drop them.
-        while self.frames.len() > entry {
-            if self.pop_frame(host).is_none() {
+        while m.frames.len() > entry {
+            if m.pop_frame(&self.prog, host).is_none() {
                 break;
             }
         }
-        self.kept.retain(|k| (k.frame as usize) < entry);
-        self.stack.truncate(base);
-        self.cells.truncate(cell_base);
-        self.depth = depth;
-        self.action = action;
-        self.after_robot = after;
+        m.kept.retain(|k| (k.frame as usize) < entry);
+        m.stack.truncate(base);
+        m.cells.truncate(cell_base);
+        m.depth = depth;
+        m.action = action;
+        m.after_robot = after;
+        m.paused_entry = None;
         match result? {
             Exec::Done(v) => Ok(v),
             Exec::Paused => Err(Box::new(RtError::new(
@@ -184,24 +207,113 @@ impl Vm {
     }
 }
 
-use std::rc::Rc;
+/// Whether the debugging copy asks the hook before the next instruction.
+#[inline(always)]
+pub(super) fn watching(debug: &Option<Box<Attached>>) -> bool {
+    match debug {
+        Some(d) => d.every || d.attention.load(Ordering::Relaxed),
+        None => false,
+    }
+}
+
+/// Whether the hook was asked about instruction `pc` of the innermost of
+/// `depth` frames just before (the loop took the registers again after
+/// asking, or went on after a stop there): it is not asked twice.
+#[inline]
+pub(super) fn asked(debug: &mut Option<Box<Attached>>, depth: usize, pc: usize) -> bool {
+    match debug {
+        Some(d) => d.resumed.take() == Some((depth, pc)),
+        None => true,
+    }
+}
+
+impl Machine {
+    /// Whether the dispatch loop should run the debugging copy.
+    #[inline]
+    pub(super) fn debugging(&self) -> bool {
+        self.debug.as_ref().is_some_and(|d| d.hook.is_some())
+    }
+
+    /// Asks the hook about instruction `pc` of the innermost frame; true
+    /// when the loop must leave for it to stop there.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn debug_check(&mut self, prog: &Program, pc: usize) -> bool {
+        let Some(d) = self.debug.as_mut() else {
+            return false;
+        };
+        let Some(mut hook) = d.hook.take() else {
+            return false;
+        };
+        let verdict = hook.check(&Look { m: self, prog, pc });
+        let Some(d) = self.debug.as_mut() else {
+            return false;
+        };
+        d.hook = Some(hook);
+        if let Some((every, raises)) = verdict.watch {
+            d.every = every;
+            d.raises = raises;
+        }
+        if verdict.stop {
+            d.pending = Some(Pending::Instruction(pc));
+        } else {
+            d.resumed = Some((self.frames.len(), pc));
+        }
+        verdict.stop
+    }
+
+    /// An error raised at instruction `pc`: `None` when the loop must
+    /// leave for the hook to see it first (it unwinds afterwards), else
+    /// the error to unwind now.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn debug_raise(&mut self, e: Box<RtError>, pc: usize, entry: usize) -> Option<Box<RtError>> {
+        let caught = e.catchable() && self.handlers.last().is_some_and(|h| h.frame >= entry);
+        match self.debug.as_mut() {
+            Some(d) if d.raises && d.hook.is_some() && e.kind == StopKind::Error => {
+                d.pending = Some(Pending::Raise { error: e, caught, pc });
+                None
+            }
+            _ => Some(e),
+        }
+    }
+}
+
+/// The machine as [`Hook::check`] sees it, between two instructions.
+pub struct Look<'a> {
+    m: &'a Machine,
+    prog: &'a Program,
+    pc: usize,
+}
+
+impl Look<'_> {
+    /// The innermost frame's next instruction.
+    pub fn pc(&self) -> usize {
+        self.pc
+    }
+
+    /// How many frames there are.
+    pub fn depth(&self) -> usize {
+        self.m.frames.len()
+    }
+
+    /// The innermost frame's function (an index) and code.
+    pub fn code(&self) -> Option<(u32, &Code)> {
+        let f = self.m.frames.last()?;
+        Some((f.func, self.prog.code(f.func)?))
+    }
+}
 
 /// One frame of a stopped program.
-#[derive(Clone)]
+#[derive(Clone, Copy, Debug)]
 pub struct FrameAt {
     /// Its index on the frame stack (0: the outermost).
     pub index: usize,
-    pub code: Rc<Code>,
-    /// The instruction it is at: the innermost frame's next one, a
-    /// caller's call.
+    /// Its function, an index into [`Vm::functions`].
+    pub func: u32,
+    /// The instruction it is at: the innermost frame's next one (or the
+    /// one that raised), a caller's call.
     pub pc: usize,
-}
-
-impl FrameAt {
-    /// The source of the instruction it is at.
-    pub fn span(&self) -> Span {
-        self.code.span_at(self.pc)
-    }
 }
 
 /// A stopped program, as a [`Hook`] sees it.
@@ -219,30 +331,36 @@ impl Paused<'_> {
 
     /// How many frames there are.
     pub fn depth(&self) -> usize {
-        self.vm.frames.len()
+        self.vm.m.frames.len()
     }
 
-    /// The innermost frame's code.
-    pub fn code(&self) -> Option<&Rc<Code>> {
-        self.vm.frames.last().map(|f| &f.code)
+    /// The code of function `func`.
+    pub fn code(&self, func: u32) -> Option<&Code> {
+        self.vm.prog.code(func)
+    }
+
+    /// The innermost frame's function and code.
+    pub fn top_code(&self) -> Option<(u32, &Code)> {
+        let f = self.vm.m.frames.last()?;
+        Some((f.func, self.vm.prog.code(f.func)?))
     }
 
     /// The frames, innermost first.
     pub fn frames(&self) -> Vec<FrameAt> {
-        let frames = &self.vm.frames;
+        let frames = &self.vm.m.frames;
         let top = frames.len().saturating_sub(1);
         let mut out = Vec::with_capacity(frames.len());
         for (index, f) in frames.iter().enumerate().rev() {
             let pc = if index == top {
                 self.pc
-            } else if frames.get(index + 1).is_some_and(|callee| callee.again) {
+            } else if frames.get(index + 1).is_some_and(|callee| callee.again()) {
                 f.pc as usize
             } else {
                 (f.pc as usize).saturating_sub(1)
             };
             out.push(FrameAt {
                 index,
-                code: f.code.clone(),
+                func: f.func,
                 pc,
             });
         }
@@ -251,11 +369,12 @@ impl Paused<'_> {
 
     /// The value of a variable of frame `index`.
     pub fn read(&self, index: usize, slot: Slot) -> Option<Value> {
-        let f = self.vm.frames.get(index)?;
+        let m = &self.vm.m;
+        let f = m.frames.get(index)?;
         match slot {
-            Slot::Reg(r) => self.vm.stack.get(f.base as usize + r as usize).cloned(),
+            Slot::Reg(r) => m.stack.get(f.base as usize + r as usize).cloned(),
             Slot::Cell(c) => {
-                let cell = self.vm.cells.get(f.cell_base as usize + c as usize)?.as_ref()?;
+                let cell = m.cells.get(f.cell_base as usize + c as usize)?.as_ref()?;
                 Some(cell.borrow().clone())
             }
         }
@@ -263,18 +382,19 @@ impl Paused<'_> {
 
     /// Sets a variable of frame `index`; false when it has no such one.
     pub fn write(&mut self, index: usize, slot: Slot, v: Value) -> bool {
-        let Some(f) = self.vm.frames.get(index) else {
+        let m = &mut self.vm.m;
+        let Some(f) = m.frames.get(index) else {
             return false;
         };
         match slot {
-            Slot::Reg(r) => match self.vm.stack.get_mut(f.base as usize + r as usize) {
+            Slot::Reg(r) => match m.stack.get_mut(f.base as usize + r as usize) {
                 Some(s) => {
                     *s = v;
                     true
                 }
                 None => false,
             },
-            Slot::Cell(c) => match self.vm.cells.get(f.cell_base as usize + c as usize) {
+            Slot::Cell(c) => match m.cells.get(f.cell_base as usize + c as usize) {
                 Some(Some(cell)) => {
                     *cell.borrow_mut() = v;
                     true
@@ -284,22 +404,26 @@ impl Paused<'_> {
         }
     }
 
+    /// The cell of upvalue `i` of the closure frame `index` runs (kept
+    /// just below the frame's registers).
+    fn upval_cell(&self, index: usize, i: usize) -> Option<&std::rc::Rc<std::cell::RefCell<Value>>> {
+        let m = &self.vm.m;
+        let f = m.frames.get(index)?;
+        let below = (f.base as usize).checked_sub(1)?;
+        match m.stack.get(below)? {
+            Value::Func(c) => c.upvals.get(i),
+            _ => None,
+        }
+    }
+
     /// Upvalue `i` of the closure frame `index` runs.
     pub fn upval(&self, index: usize, i: usize) -> Option<Value> {
-        let f = self.vm.frames.get(index)?;
-        let cell = f.closure.as_ref()?.upvals.get(i)?;
-        Some(cell.borrow().clone())
+        self.upval_cell(index, i).map(|c| c.borrow().clone())
     }
 
     /// Sets upvalue `i` of the closure frame `index` runs.
     pub fn set_upval(&mut self, index: usize, i: usize, v: Value) -> bool {
-        let cell = self
-            .vm
-            .frames
-            .get(index)
-            .and_then(|f| f.closure.as_ref())
-            .and_then(|c| c.upvals.get(i));
-        match cell {
+        match self.upval_cell(index, i) {
             Some(cell) => {
                 *cell.borrow_mut() = v;
                 true
@@ -315,7 +439,12 @@ impl Paused<'_> {
 
     /// Sets a global (defined or not).
     pub fn set_global(&mut self, slot: u32, v: Value) -> bool {
-        match self.vm.globals.get_mut(slot as usize) {
+        let globals = &mut self.vm.m.globals;
+        let i = slot as usize;
+        if globals.len() <= i {
+            globals.resize(i + 1, None);
+        }
+        match globals.get_mut(i) {
             Some(g) => {
                 *g = Some(v);
                 true
@@ -329,49 +458,23 @@ impl Paused<'_> {
         self.host
     }
 
+    /// What the VM watches from now on: every instruction, raised errors.
+    pub fn watch(&mut self, every: bool, raises: bool) {
+        self.vm.set_watch(every, raises);
+    }
+
     /// Evaluates a resolved chunk on top of the stopped frames (without
     /// the debugger): `inject` sets global slots first (the stopped
-    /// frame's variables, under names the chunk was resolved with). Its
-    /// value, `nil` when its last statement is not an expression.
+    /// frame's variables, under the names the chunk was resolved with).
+    /// Its value, `nil` when its last statement is not an expression.
     pub fn eval(&mut self, chunk: &Chunk, inject: &[(u32, Value)]) -> RtResult<Value> {
         let main = self
             .vm
             .load(chunk)
             .map_err(|d| Box::new(RtError::new(d.message.clone(), d.span.unwrap_or_default())))?;
-        self.run_loaded(main, inject)
-    }
-
-    /// Runs function `main`, loaded before (a condition evaluated again),
-    /// with `inject` set first; see [`Paused::eval`].
-    pub fn run_loaded(&mut self, main: u32, inject: &[(u32, Value)]) -> RtResult<Value> {
         for (slot, v) in inject {
-            let i = *slot as usize;
-            if self.vm.globals.len() <= i {
-                self.vm.globals.resize(i + 1, None);
-            }
             self.set_global(*slot, v.clone());
         }
         Ok(self.vm.run_nested(self.host, main)?.unwrap_or_default())
-    }
-
-    /// The function [`Paused::eval`] last loaded would be: for a caller
-    /// that keeps a compiled condition ([`Paused::run_loaded`]).
-    pub fn load(&mut self, chunk: &Chunk) -> Result<u32, Box<crate::diag::Diagnostic>> {
-        self.vm.load(chunk)
-    }
-
-    /// Watch every instruction (`true`), or only when the attention flag
-    /// is raised.
-    pub fn watch(&mut self, every: bool) {
-        if let Some(d) = self.vm.debug.as_mut() {
-            d.every = every;
-        }
-    }
-
-    /// Be told about raised errors ([`Hook::raised`]).
-    pub fn watch_raises(&mut self, raises: bool) {
-        if let Some(d) = self.vm.debug.as_mut() {
-            d.raises = raises;
-        }
     }
 }

@@ -8,7 +8,7 @@
 //!
 //! Every wait has a generous limit: a hang fails the test with what came.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{channel, Receiver};
@@ -595,12 +595,12 @@ fn random_request_sequences_are_each_answered_once() {
                 0 => (
                     "setBreakpoints",
                     json!({ "source": { "path": path }, "breakpoints": [
-                    { "line": next(14) }, { "line": next(14), "condition": exprs[next(9) as usize], "hitCondition": ["2", "% 3", "x"][next(3) as usize] }
+                    { "line": next(14) }, { "line": next(14), "condition": exprs[next(9) as usize], "hitCondition": (["2", "% 3", "x"][next(3) as usize]) }
                 ] }),
                 ),
                 1 => (
                     "setExceptionBreakpoints",
-                    json!({ "filters": [["uncaught", "raised", "other"][next(3) as usize]] }),
+                    json!({ "filters": [(["uncaught", "raised", "other"][next(3) as usize])] }),
                 ),
                 2 => ("configurationDone", Json::Null),
                 3 => ("stackTrace", json!({ "threadId": 1, "levels": next(3) })),
@@ -612,7 +612,7 @@ fn random_request_sequences_are_each_answered_once() {
                 ),
                 7 => (
                     "setVariable",
-                    json!({ "variablesReference": reference, "name": ["n", "[0]", "\"n\"", "zz"][next(4) as usize], "value": exprs[next(9) as usize] }),
+                    json!({ "variablesReference": reference, "name": (["n", "[0]", "\"n\"", "zz"][next(4) as usize]), "value": exprs[next(9) as usize] }),
                 ),
                 8 => ("next", json!({ "threadId": 1 })),
                 9 => ("stepIn", json!({ "threadId": 1 })),
