@@ -19,7 +19,7 @@ use crate::resolve::Resolver;
 use crate::robot::pod::PodConfig;
 use crate::source::{FileId, SourceMap};
 use crate::value::error::{RtError, RtResult};
-use crate::vm::debug::{Hook, Look, Paused, Verdict};
+use crate::vm::debug::{Hook, Look, Paused, Verdict, Watch};
 
 use super::breakpoints::Breakpoints;
 use super::inspect::Handles;
@@ -129,6 +129,8 @@ pub struct Session {
     pub(super) resolver: Resolver,
     pub(super) index: LineIndex,
     pub(super) code_lines: CodeLines,
+    /// The lines of each function's statements, by function index.
+    func_lines: Vec<Vec<(FileId, u32)>>,
     pub breakpoints: Breakpoints,
     pub exceptions: Exceptions,
     pub(super) step: Step,
@@ -153,6 +155,7 @@ impl Session {
             resolver,
             index: LineIndex::default(),
             code_lines: CodeLines::default(),
+            func_lines: Vec::new(),
             breakpoints: Breakpoints::default(),
             exceptions: Exceptions::default(),
             step: Step::Run,
@@ -167,8 +170,20 @@ impl Session {
 
     /// Learns the statements of the lowered program (before breakpoints
     /// are set).
-    pub fn learn<'a>(&mut self, codes: impl Iterator<Item = &'a crate::vm::code::Code>) {
-        self.code_lines = CodeLines::new(codes, &self.sources, &mut self.index);
+    pub fn learn(&mut self, codes: &[crate::vm::code::Code]) {
+        self.code_lines = CodeLines::new(codes.iter(), &self.sources, &mut self.index);
+        self.func_lines = codes
+            .iter()
+            .map(|c| {
+                let mut lines: Vec<(FileId, u32)> = c
+                    .stmts
+                    .iter()
+                    .map(|(_, s)| (s.file, self.index.line(&self.sources, s.file, s.start)))
+                    .collect();
+                lines.dedup();
+                lines
+            })
+            .collect();
     }
 
     pub fn code_lines(&self) -> &CodeLines {
@@ -206,14 +221,26 @@ impl Session {
         !again
     }
 
-    /// Whether the VM must call the hook at every instruction.
-    pub fn needs_every(&self) -> bool {
-        self.step != Step::Run || !self.breakpoints.is_empty()
-    }
-
-    /// Whether the hook must hear about raised errors.
-    pub fn needs_raises(&self) -> bool {
-        self.exceptions.uncaught || self.exceptions.raised
+    /// What the VM must ask the hook about: every instruction while
+    /// stepping, else those of the functions with a breakpoint; raised
+    /// errors when an exception filter is on.
+    pub fn watch(&self) -> Watch {
+        let every = self.step != Step::Run;
+        let funcs = if every || self.breakpoints.is_empty() {
+            Vec::new()
+        } else {
+            self.func_lines
+                .iter()
+                .enumerate()
+                .filter(|(_, lines)| lines.iter().any(|&(f, l)| !self.breakpoints.at(f, l).is_empty()))
+                .map(|(i, _)| i as u32)
+                .collect()
+        };
+        Watch {
+            every,
+            funcs,
+            raises: self.exceptions.uncaught || self.exceptions.raised,
+        }
     }
 
     /// The file of a path as an editor names it (the same file, however
@@ -329,7 +356,7 @@ impl<F: Frontend> Engine<F> {
         let mut verdict = Verdict::default();
         if self.session.attention.swap(false, Ordering::SeqCst) {
             let attend = self.front.attend(&mut self.session);
-            verdict.watch = Some((self.session.needs_every(), self.session.needs_raises()));
+            verdict.watch = Some(self.session.watch());
             match attend {
                 Attend::Go => {}
                 Attend::Pause => return self.found(verdict, Found::Stop(Why::Pause)),
@@ -442,7 +469,7 @@ impl<F: Frontend> Engine<F> {
             Resume::Next => Step::Over { depth, from },
             Resume::StepOut => Step::Out { depth },
         };
-        at.watch(self.session.needs_every(), self.session.needs_raises());
+        at.watch(&self.session.watch());
         if resume == Resume::Kill {
             return Err(Box::new(RtError::interrupted(Default::default())));
         }

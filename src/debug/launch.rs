@@ -68,7 +68,7 @@ pub fn prepare(program: &Program, opts: &RunOptions, sinks: &mut Sinks) -> Resul
     };
     let main_file = sources.files().next().map(|(id, _)| id).unwrap_or_default();
     let mut session = Session::new(sources, resolver, main_file, pod);
-    session.learn(interp.vm.functions().iter());
+    session.learn(interp.vm.functions());
     session.real_arm = matches!(opts.target, TargetSpec::Nexus(_));
     Ok(Prepared {
         session,
@@ -88,10 +88,10 @@ pub fn run<F: Frontend + 'static>(prepared: Prepared, front: F, sinks: &mut Sink
         main,
     } = prepared;
     let attention = session.attention.clone();
-    let (every, raises) = (session.needs_every(), session.needs_raises());
+    let watch = session.watch();
     let engine = Rc::new(RefCell::new(Engine::new(session, front)));
     interp.vm.attach(Box::new(Shared(engine.clone())), attention);
-    interp.vm.set_watch(every, raises);
+    interp.vm.set_watch(&watch);
     let watchdog = interp.host.budget.watchdog(interp.host.interrupt.clone());
     let result = interp.vm.run_main(&mut interp.host, main).map_err(|e| {
         if e.kind == StopKind::Interrupted && interp.host.budget.timed_out() {

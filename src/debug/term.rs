@@ -35,6 +35,8 @@ step (s)               go on to the next statement, into a call
 next (n)               go on to the next statement of this function
 finish                 go on until this function returns
 print EXPR (p)         show the value of EXPR here
+display EXPR           show the value of EXPR at every stop (watch it)
+undisplay [N]          stop showing display N (all of them without N)
 set NAME = EXPR        change a variable
 where (bt)             the stack, innermost first
 frame N                look at frame N of `where` (0: the innermost)
@@ -52,6 +54,8 @@ pub struct Term {
     selected: usize,
     /// Where `list` goes on from.
     listed: Option<(FileId, u32)>,
+    /// The expressions shown at every stop.
+    displays: Vec<String>,
 }
 
 /// Runs `rsx debug`; the exit code.
@@ -93,6 +97,7 @@ pub fn run(program: &Program, opts: &RunOptions) -> i32 {
         pause,
         selected: 0,
         listed: None,
+        displays: Vec::new(),
     };
     if interactive {
         println!(
@@ -299,6 +304,16 @@ impl Term {
         println!("{:>5}  {}", top.line, text.trim_end());
     }
 
+    /// The displayed expressions' values in frame `index`.
+    fn show_displays(&mut self, stop: &mut Stop<'_, '_>, index: usize) {
+        for (i, e) in self.displays.iter().enumerate() {
+            match stop.evaluate(index, e) {
+                Ok(v) => println!("{}: {e} = {}", i + 1, super::inspect::shown(&v)),
+                Err(err) => println!("{}: {e}: {err}", i + 1),
+            }
+        }
+    }
+
     /// `robot`: the robot scope, servos with their target and speed.
     fn robot(&mut self, stop: &mut Stop<'_, '_>) {
         let scopes = stop.scopes(stop.top());
@@ -360,6 +375,7 @@ impl Frontend for Term {
         self.selected = 0;
         self.listed = None;
         self.announce(stop, &top);
+        self.show_displays(stop, top.index);
         loop {
             let _ = io::stdout().flush();
             let Some(line) = self.read() else {
@@ -378,6 +394,22 @@ impl Frontend for Term {
                 "print" | "p" => match stop.evaluate(frame.index, rest) {
                     Ok(v) => println!("{}", super::inspect::shown(&v)),
                     Err(e) => println!("error: {e}"),
+                },
+                "display" if rest.is_empty() => self.show_displays(stop, frame.index),
+                "display" => {
+                    self.displays.push(rest.to_string());
+                    let n = self.displays.len();
+                    match stop.evaluate(frame.index, rest) {
+                        Ok(v) => println!("{n}: {rest} = {}", super::inspect::shown(&v)),
+                        Err(e) => println!("{n}: {rest}: {e}"),
+                    }
+                }
+                "undisplay" => match rest.parse::<usize>() {
+                    Ok(n) if n >= 1 && n <= self.displays.len() => {
+                        self.displays.remove(n - 1);
+                    }
+                    _ if rest.is_empty() => self.displays.clear(),
+                    _ => println!("there is no display {rest}"),
                 },
                 "set" => match super::eval::set(stop, frame.index, rest) {
                     Ok(v) => println!(

@@ -47,12 +47,24 @@ pub trait Hook {
 }
 
 /// What [`Hook::check`] decided.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Verdict {
     /// Stop before the instruction.
     pub stop: bool,
-    /// From now on: (watch every instruction, be told about raised errors).
-    pub watch: Option<(bool, bool)>,
+    /// What to watch from now on.
+    pub watch: Option<Watch>,
+}
+
+/// What the VM asks the hook about.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Watch {
+    /// Every instruction (stepping).
+    pub every: bool,
+    /// The instructions of these functions (by index: where breakpoints
+    /// are); the others run without asking.
+    pub funcs: Vec<u32>,
+    /// Raised errors ([`Hook::raised`]).
+    pub raises: bool,
 }
 
 /// Why the loop left for the debugger.
@@ -73,6 +85,8 @@ pub(super) struct Attached {
     hook: Option<Box<dyn Hook>>,
     every: bool,
     raises: bool,
+    /// Functions whose instructions are watched, by index.
+    funcs: Vec<bool>,
     /// Raised from anywhere to have the hook asked at the next instruction.
     attention: Arc<AtomicBool>,
     pending: Option<Pending>,
@@ -89,6 +103,7 @@ impl Vm {
             hook: Some(hook),
             every: false,
             raises: false,
+            funcs: Vec::new(),
             attention,
             pending: None,
             resumed: None,
@@ -100,11 +115,10 @@ impl Vm {
         self.m.debug.take().and_then(|d| d.hook)
     }
 
-    /// What the attached debugger watches: every instruction, raised errors.
-    pub fn set_watch(&mut self, every: bool, raises: bool) {
+    /// What the attached debugger watches.
+    pub fn set_watch(&mut self, watch: &Watch) {
         if let Some(d) = self.m.debug.as_mut() {
-            d.every = every;
-            d.raises = raises;
+            d.set(watch);
         }
     }
 
@@ -207,11 +221,36 @@ impl Vm {
     }
 }
 
-/// Whether the debugging copy asks the hook before the next instruction.
+impl Attached {
+    fn set(&mut self, watch: &Watch) {
+        self.every = watch.every;
+        self.raises = watch.raises;
+        self.funcs.clear();
+        for &f in &watch.funcs {
+            let i = f as usize;
+            if self.funcs.len() <= i {
+                self.funcs.resize(i + 1, false);
+            }
+            if let Some(w) = self.funcs.get_mut(i) {
+                *w = true;
+            }
+        }
+    }
+}
+
+/// Whether the debugging copy asks the hook before the next instruction
+/// of the innermost of `frames`.
 #[inline(always)]
-pub(super) fn watching(debug: &Option<Box<Attached>>) -> bool {
+pub(super) fn watching(debug: &Option<Box<Attached>>, frames: &[Frame]) -> bool {
     match debug {
-        Some(d) => d.every || d.attention.load(Ordering::Relaxed),
+        Some(d) => {
+            d.every
+                || d.attention.load(Ordering::Relaxed)
+                || (!d.funcs.is_empty()
+                    && frames
+                        .last()
+                        .is_some_and(|f| d.funcs.get(f.func as usize).copied().unwrap_or(false)))
+        }
         None => false,
     }
 }
@@ -250,9 +289,8 @@ impl Machine {
             return false;
         };
         d.hook = Some(hook);
-        if let Some((every, raises)) = verdict.watch {
-            d.every = every;
-            d.raises = raises;
+        if let Some(w) = &verdict.watch {
+            d.set(w);
         }
         if verdict.stop {
             d.pending = Some(Pending::Instruction(pc));
@@ -458,9 +496,9 @@ impl Paused<'_> {
         self.host
     }
 
-    /// What the VM watches from now on: every instruction, raised errors.
-    pub fn watch(&mut self, every: bool, raises: bool) {
-        self.vm.set_watch(every, raises);
+    /// What the VM watches from now on.
+    pub fn watch(&mut self, watch: &Watch) {
+        self.vm.set_watch(watch);
     }
 
     /// Evaluates a resolved chunk on top of the stopped frames (without

@@ -367,7 +367,7 @@ impl Machine {
 
             loop {
                 if DEBUG
-                    && super::debug::watching(&self.debug)
+                    && super::debug::watching(&self.debug, &self.frames)
                     && !super::debug::asked(&mut self.debug, self.frames.len(), at)
                 {
                     // The hook looks at the whole machine: the registers are

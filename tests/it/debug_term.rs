@@ -208,3 +208,85 @@ mod pty {
         );
     }
 }
+
+#[test]
+fn frames_name_macros_and_imported_files() {
+    let dir = TempDir::new("frames");
+    std::fs::write(
+        dir.0.join("lib.rsx"),
+        "let scale = 3\nfunc grow(x)\n  let y = x * scale\n  return y\nend\n",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.0.join("prog.rsx"),
+        "import \"lib.rsx\"\nmacro wave\n  move 1 to grow(10)\n  move 1 to 0\nend\nwave 2\nprint(grow(2))\n",
+    )
+    .expect("write");
+    let input = "break lib.rsx:1\nbreak lib.rsx:3\nrun\nwhere\ncontinue\nwhere\nlocals\nprint scale * x\ndelete\ncontinue\n";
+    let (code, out, err) = piped(&dir.0, "prog.rsx", input, &[]);
+    assert_eq!(code, 0, "{out}{err}");
+    let expected = "\
+(rsx) break lib.rsx:1
+breakpoint 1 at lib.rsx:1
+(rsx) break lib.rsx:3
+breakpoint 2 at lib.rsx:3
+(rsx) run
+breakpoint 1: module lib.rsx at lib.rsx:1
+    1  let scale = 3
+(rsx) where
+lib.rsx:1 in module lib.rsx
+prog.rsx:1 in main
+(rsx) continue
+breakpoint 2: grow at lib.rsx:3
+    3    let y = x * scale
+(rsx) where
+lib.rsx:3 in grow
+prog.rsx:3 in macro wave
+prog.rsx:6 in main
+(rsx) locals
+x = 10
+(rsx) print scale * x
+30
+(rsx) delete
+deleted every breakpoint
+(rsx) continue
+6
+the program ended with exit code 0
+";
+    assert_eq!(out, expected);
+}
+
+/// On a real arm (here the virtual Nexus) the program stops between
+/// commands, and says that the arm is not stopped mid-move; the robot
+/// scope reads the device.
+#[test]
+fn on_a_nexus_the_stop_is_between_commands() {
+    use std::io::Write;
+    let srv = crate::nexus_support::server(10.0);
+    let dir = TempDir::new("nexus");
+    std::fs::write(dir.0.join("arm.rsx"), "move 1 to 300\nprint(pos(1))\n").expect("write");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["debug", "arm.rsx", "--target", &srv.url()])
+        .current_dir(&dir.0)
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rsx debug starts");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(b"break 2\nrun\nrobot\ncontinue\n")
+        .expect("write the commands");
+    let out = child.wait_with_output().expect("rsx debug ends");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        text.contains("breakpoint 1: main at arm.rsx:2\n(the arm finished its last command: it is never stopped mid-move)\n"),
+        "{text}"
+    );
+    assert!(text.contains("servo 1: 300 "), "the device's position: {text}");
+    assert!(text.contains("300\nthe program ended with exit code 0\n"), "{text}");
+}

@@ -220,6 +220,30 @@ pub struct LaunchArgs {
     pub timeout: Option<u64>,
 }
 
+impl LaunchArgs {
+    /// The fields `launch` takes, as an editor writes them (the VS Code
+    /// extension's launch attributes are these).
+    pub const FIELDS: &'static [&'static str] = &[
+        "program",
+        "args",
+        "cwd",
+        "stopOnEntry",
+        "noDebug",
+        "virtualTime",
+        "target",
+        "pod",
+        "world",
+        "hub",
+        "robot",
+        "token",
+        "seed",
+        "trace",
+        "maxSteps",
+        "maxDepth",
+        "timeout",
+    ];
+}
+
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(rename_all = "camelCase", default)]
 pub struct SourceArg {
@@ -328,6 +352,24 @@ mod tests {
         assert_eq!(read_message(&mut input).expect("end"), None);
         let mut huge: &[u8] = b"Content-Length: 999999999999\r\n\r\n";
         assert!(read_message(&mut huge).is_err());
+    }
+
+    #[test]
+    fn every_launch_field_is_read() {
+        let blank = format!("{:?}", LaunchArgs::default());
+        for f in LaunchArgs::FIELDS {
+            let mut read = None;
+            for v in [json!("x"), json!(["x"]), json!(true), json!(7)] {
+                if let Ok(a) = serde_json::from_value::<LaunchArgs>(json!({ *f: v })) {
+                    if format!("{a:?}") != blank {
+                        read = Some(a);
+                    }
+                }
+            }
+            assert!(read.is_some(), "`{f}` is not a field of launch");
+        }
+        let a: LaunchArgs = serde_json::from_value(json!({ "nosuch": 1 })).expect("others are ignored");
+        assert_eq!(format!("{a:?}"), blank);
     }
 
     #[test]
