@@ -84,7 +84,7 @@ impl HitCondition {
             HitCondition::Gt(n) => count > n,
             HitCondition::Lt(n) => count < n,
             HitCondition::Le(n) => count <= n,
-            HitCondition::Every(n) => count % n == 0,
+            HitCondition::Every(n) => count.is_multiple_of(n),
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod clock;
 pub mod command;
 pub mod config;
 pub mod emit;
+pub mod observe;
 pub mod pod;
 pub mod sim;
 pub mod status;
@@ -123,6 +124,15 @@ pub trait Robot {
         Ok(self.now_ms())
     }
 
+    /// Whether an error of [`sensor`](Robot::sensor),
+    /// [`read_clock`](Robot::read_clock) or [`sleep_ms`](Robot::sleep_ms)
+    /// is this target refusing the read itself (`compile` does: a plain
+    /// script cannot depend on it), which ends the program: `try` cannot
+    /// catch it, so a program cannot go on differently from a run.
+    fn refuses_reads(&self) -> bool {
+        false
+    }
+
     /// Whether the program may talk to other robots on this target
     /// (`compile` refuses: a plain script cannot depend on messages).
     fn messaging_allowed(&self) -> Result<(), String> {
@@ -175,6 +185,13 @@ pub trait Robot {
 
     /// The mobile robot's current pose in its arena.
     fn pose(&self) -> Option<world::Pose> {
+        None
+    }
+
+    /// The motion the last command started on a simulated pod, and the
+    /// robot time it started at (what an observer samples, see
+    /// [`observe`]).
+    fn motion(&self) -> Option<(&pod::Motion, i64)> {
         None
     }
 }

@@ -661,3 +661,54 @@ fn random_request_sequences_are_each_answered_once() {
         assert_eq!(answered.get(&1), Some(&1), "round {round}: initialize answered");
     }
 }
+
+/// The VS Code extension contributes the debugger: type `rsx`, the launch
+/// attributes the adapter reads (no more, no fewer), a launch
+/// configuration and a snippet that use only those, breakpoints in `.rsx`
+/// files, and `rsx dap` as the adapter.
+#[test]
+fn the_vscode_extension_contributes_the_rsx_debugger() {
+    use rsx::debug::dap::protocol::LaunchArgs;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("editors/vscode");
+    let pkg: Json =
+        serde_json::from_str(&std::fs::read_to_string(root.join("package.json")).expect("package.json"))
+            .expect("JSON");
+    let debuggers = pkg["contributes"]["debuggers"].as_array().expect("debuggers");
+    assert_eq!(debuggers.len(), 1);
+    let d = &debuggers[0];
+    assert_eq!(d["type"], "rsx");
+    let launch = &d["configurationAttributes"]["launch"];
+    assert_eq!(launch["required"], json!(["program"]));
+    let mut attrs: Vec<&str> = launch["properties"]
+        .as_object()
+        .expect("properties")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let mut fields = LaunchArgs::FIELDS.to_vec();
+    attrs.sort_unstable();
+    fields.sort_unstable();
+    assert_eq!(
+        attrs, fields,
+        "package.json's launch attributes and the adapter's"
+    );
+    let known = |c: &Json| {
+        c.as_object().expect("a configuration").keys().all(|k| {
+            ["type", "request", "name"].contains(&k.as_str()) || LaunchArgs::FIELDS.contains(&k.as_str())
+        })
+    };
+    let initial = &d["initialConfigurations"][0];
+    assert_eq!(
+        (initial["type"].clone(), initial["request"].clone()),
+        (json!("rsx"), json!("launch"))
+    );
+    assert!(known(initial), "{initial}");
+    assert!(known(&d["configurationSnippets"][0]["body"]));
+    assert_eq!(pkg["contributes"]["breakpoints"], json!([{ "language": "rsx" }]));
+    let js = std::fs::read_to_string(root.join("extension.js")).expect("extension.js");
+    assert!(
+        js.contains(r#"registerDebugAdapterDescriptorFactory("rsx""#),
+        "the adapter factory"
+    );
+    assert!(js.contains(r#"new vscode.DebugAdapterExecutable(serverOptions().command, ["dap"])"#));
+}

@@ -282,11 +282,19 @@ fn on_a_nexus_the_stop_is_between_commands() {
         .expect("write the commands");
     let out = child.wait_with_output().expect("rsx debug ends");
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(out.status.code(), Some(0), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(
         text.contains("breakpoint 1: main at arm.rsx:2\n(the arm finished its last command: it is never stopped mid-move)\n"),
         "{text}"
     );
     assert!(text.contains("servo 1: 300 "), "the device's position: {text}");
-    assert!(text.contains("300\nthe program ended with exit code 0\n"), "{text}");
+    assert!(
+        text.contains("300\nthe program ended with exit code 0\n"),
+        "{text}"
+    );
 }

@@ -81,6 +81,7 @@ impl Dap {
             emit: Box::new(Output::new(self.wire.clone(), "stdout")),
             trace: Box::new(Output::new(self.wire.clone(), "stderr")),
             color: false,
+            closed: Default::default(),
         }
     }
 
