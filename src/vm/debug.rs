@@ -1,9 +1,11 @@
 //! The debugger's hold on the VM: an observer at instruction boundaries.
 //!
 //! A [`Hook`] attached to a VM ([`Vm::attach`]) is asked before an
-//! instruction runs, while the VM *watches* (the hook asked for every
-//! instruction: stepping, breakpoints set; or its attention flag was
-//! raised from another thread: a pause, a new breakpoint), whether the
+//! instruction runs, while the VM *watches* it (the hook asked for every
+//! instruction: stepping; or for the instructions of some functions:
+//! those with a breakpoint; or its attention flag was raised from another
+//! thread: a pause, a new breakpoint — seen at the next call, return or
+//! backward jump), whether the
 //! program stops there ([`Hook::check`], with a read-only [`Look`] at the
 //! machine). When it does, and when an error is raised (if the hook asked
 //! for those), the dispatch loop leaves as a suspended run does, and the
@@ -253,6 +255,12 @@ pub(super) fn watching(debug: &Option<Box<Attached>>, frames: &[Frame]) -> bool 
         }
         None => false,
     }
+}
+
+/// Whether the attention flag is raised.
+#[inline(always)]
+pub(super) fn attention(debug: &Option<Box<Attached>>) -> bool {
+    debug.as_ref().is_some_and(|d| d.attention.load(Ordering::Relaxed))
 }
 
 /// Whether the hook was asked about instruction `pc` of the innermost of

@@ -158,6 +158,11 @@ impl Machine {
             let ops = &*code.ops;
             let consts = &*code.consts;
             let mut at = pc;
+            // The debugging copy asks its hook about this frame's
+            // instructions only if it watches them (decided again at every
+            // call, return and stop, and when the attention flag is seen
+            // at a backward jump).
+            let watched = DEBUG && super::debug::watching(&self.debug, &self.frames);
             let end = base + code.nregs as usize;
             if self.stack.len() < end {
                 self.grow_stack(end);
@@ -273,6 +278,9 @@ impl Machine {
                             unwind!(e);
                         }
                     }
+                    if DEBUG && !watched && super::debug::attention(&self.debug) {
+                        resume_at!(at)
+                    }
                     continue;
                 }};
             }
@@ -368,10 +376,7 @@ impl Machine {
             }
 
             loop {
-                if DEBUG
-                    && super::debug::watching(&self.debug, &self.frames)
-                    && !super::debug::asked(&mut self.debug, self.frames.len(), at)
-                {
+                if watched && !super::debug::asked(&mut self.debug, self.frames.len(), at) {
                     // The hook looks at the whole machine: the registers are
                     // taken again afterwards (and it is not asked again here).
                     if let Some(f) = self.frames.last_mut() {
