@@ -1,6 +1,7 @@
 //! The operations on values that the dispatch loop calls out of line:
 //! indexing and fields of lists, maps and strings, literals, the set-up
-//! and steps of `for` loops, and the errors of globals and calls.
+//! and steps of `for` loops, and the error of calling what is not a
+//! function.
 
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::{Key, Value};
@@ -178,9 +179,9 @@ pub(crate) fn index(o: &Value, i: &Value, span: crate::source::Span) -> RtResult
             }
         }
         Value::Str(s) => {
-            let n = s.chars().count();
+            let n = s.char_count();
             let idx = list_index(i, n, "string", span)?;
-            let c = s.chars().nth(idx).unwrap_or(' ');
+            let c = s.char_at(idx).unwrap_or(' ');
             Ok(Value::str(c.encode_utf8(&mut [0; 4])))
         }
         other => rt_err(format!("cannot index into {}", other.a_type_name()), span),

@@ -260,7 +260,9 @@ pub(super) fn watching(debug: &Option<Box<Attached>>, frames: &[Frame]) -> bool 
 /// Whether the attention flag is raised.
 #[inline(always)]
 pub(super) fn attention(debug: &Option<Box<Attached>>) -> bool {
-    debug.as_ref().is_some_and(|d| d.attention.load(Ordering::Relaxed))
+    debug
+        .as_ref()
+        .is_some_and(|d| d.attention.load(Ordering::Relaxed))
 }
 
 /// Whether the hook was asked about instruction `pc` of the innermost of

@@ -156,7 +156,6 @@ impl Machine {
         let mut base = top.base as usize;
         'frame: loop {
             let ops = &*code.ops;
-            let consts = &*code.consts;
             let mut at = pc;
             // The debugging copy asks its hook about this frame's
             // instructions only if it watches them (decided again at every
@@ -408,7 +407,7 @@ impl Machine {
                     Op::Bool { dst, value } => put!(dst, Scalar::Bool(value)),
                     Op::Int { dst, value } => put!(dst, Scalar::Int(value as i64)),
                     Op::Const { dst, k } => {
-                        let v = consts[k as usize].clone();
+                        let v = code.consts[k as usize].clone();
                         set!(dst, v);
                     }
                     // A global whose `let` has not run yet (read by a hoisted
@@ -500,6 +499,16 @@ impl Machine {
                         Value::Float(x) => put!(dst, Scalar::Float(x + imm as f64)),
                         x => {
                             let v = tri!(binary_slow(BinOp::Add, x, &Value::Int(imm as i64), span!()));
+                            set!(dst, v);
+                        }
+                    },
+                    Op::SubInt { dst, a, imm } => match &r!(a) {
+                        Value::Int(x) if x.checked_sub(imm as i64).is_some() => {
+                            put!(dst, Scalar::Int(x.wrapping_sub(imm as i64)))
+                        }
+                        Value::Float(x) => put!(dst, Scalar::Float(x - imm as f64)),
+                        x => {
+                            let v = tri!(binary_slow(BinOp::Sub, x, &Value::Int(imm as i64), span!()));
                             set!(dst, v);
                         }
                     },
@@ -789,7 +798,7 @@ impl Machine {
                         }
                     }
                     Op::Field { dst, obj, k } => {
-                        let name = match consts.get(k as usize) {
+                        let name = match code.consts.get(k as usize) {
                             Some(Value::Str(s)) => s.clone(),
                             _ => Default::default(),
                         };
@@ -797,7 +806,7 @@ impl Machine {
                         set!(dst, v);
                     }
                     Op::SetField { obj, k, src } => {
-                        let name = match consts.get(k as usize) {
+                        let name = match code.consts.get(k as usize) {
                             Some(Value::Str(s)) => s.clone(),
                             _ => Default::default(),
                         };

@@ -1,5 +1,6 @@
 //! The integration tests, as one test binary (one link instead of one per file).
 
+mod cargo_metadata;
 mod cli;
 mod closed_pipe;
 mod debug_dap;
@@ -15,8 +16,11 @@ mod hostile;
 mod interrupt_waits;
 mod layering;
 mod lsp;
+#[cfg(feature = "mqtt")]
 mod mqtt;
+#[cfg(feature = "mqtt")]
 mod mqtt_faults;
+#[cfg(feature = "mqtt")]
 #[allow(dead_code)]
 mod mqtt_support;
 mod nesting;

@@ -74,3 +74,34 @@ fn ctrl_c_clears_the_status_line_and_stops_at_once() {
     assert!(!shown.contains("never"));
     p.exp_eof().expect("the run ends");
 }
+
+/// `rsx check` says `ok: N files` on a terminal, and nothing when its
+/// output is not one (success is the exit code).
+#[test]
+fn check_sums_up_on_a_terminal_only() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    for name in ["a.rsx", "b.rsx"] {
+        std::fs::write(dir.path().join(name), "print(1)\n").expect("write");
+    }
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rsx"));
+    cmd.args(["check", "a.rsx", "b.rsx"])
+        .current_dir(dir.path())
+        .env("TERM", "xterm")
+        .env("NO_COLOR", "1");
+    let options = Options::new()
+        .timeout_ms(Some(30_000))
+        .strip_ansi_escape_codes(true);
+    let mut p = spawn_with_options(cmd, options).expect("rsx starts on a pty");
+    p.exp_string("ok: 2 files").expect("the summary");
+    p.exp_eof().expect("the check ends");
+    let out = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["check", "a.rsx"])
+        .current_dir(dir.path())
+        .output()
+        .expect("rsx runs");
+    assert!(out.status.success());
+    assert_eq!(
+        (out.stdout.as_slice(), out.stderr.as_slice()),
+        (&b""[..], &b""[..])
+    );
+}
