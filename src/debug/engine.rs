@@ -135,6 +135,8 @@ pub struct Session {
     pub exceptions: Exceptions,
     pub(super) step: Step,
     pub(super) handles: Handles,
+    /// Texts evaluated before, compiled (see [`super::eval::Compiled`]).
+    pub(super) evals: std::collections::HashMap<(String, Vec<String>), Result<super::eval::Compiled, String>>,
     /// The last statement start each frame ran: (code, line, instruction),
     /// by frame (see [`Session::arrives`]).
     lasts: Vec<Option<(usize, u32, usize)>>,
@@ -160,6 +162,7 @@ impl Session {
             exceptions: Exceptions::default(),
             step: Step::Run,
             handles: Handles::default(),
+            evals: Default::default(),
             lasts: Vec::new(),
             pod,
             real_arm: false,

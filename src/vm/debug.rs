@@ -511,15 +511,15 @@ impl Paused<'_> {
         self.vm.set_watch(watch);
     }
 
-    /// Evaluates a resolved chunk on top of the stopped frames (without
-    /// the debugger): `inject` sets global slots first (the stopped
-    /// frame's variables, under the names the chunk was resolved with).
-    /// Its value, `nil` when its last statement is not an expression.
-    pub fn eval(&mut self, chunk: &Chunk, inject: &[(u32, Value)]) -> RtResult<Value> {
-        let main = self
-            .vm
-            .load(chunk)
-            .map_err(|d| Box::new(RtError::new(d.message.clone(), d.span.unwrap_or_default())))?;
+    /// Loads a resolved chunk; its function, for [`Paused::run_loaded`].
+    pub fn load(&mut self, chunk: &Chunk) -> Result<u32, Box<crate::diag::Diagnostic>> {
+        self.vm.load(chunk)
+    }
+
+    /// Runs function `main` (a chunk [`Paused::load`]ed) on top of the
+    /// stopped frames (without the debugger), `inject` set first; its
+    /// value, `nil` when its last statement is not an expression.
+    pub fn run_loaded(&mut self, main: u32, inject: &[(u32, Value)]) -> RtResult<Value> {
         for (slot, v) in inject {
             self.set_global(*slot, v.clone());
         }
