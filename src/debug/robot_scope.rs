@@ -169,22 +169,29 @@ fn inbox_len(stop: &mut Stop<'_, '_>) -> Option<usize> {
     Some(net.pending.len())
 }
 
-/// The messages received and not taken yet, oldest first.
-pub(super) fn inbox(stop: &mut Stop<'_, '_>) -> Vec<Var> {
+/// The messages received and not taken yet, oldest first, each as
+/// `KIND from SENDER: DATA` (the data as `print` shows it in a list).
+pub(super) fn messages(stop: &mut Stop<'_, '_>) -> Vec<String> {
     let st = crate::stdlib::msg::st(stop.paused.host());
     let Some(net) = st.net.as_ref() else {
         return Vec::new();
     };
-    let msgs: Vec<(String, String, String)> = net
-        .pending
+    net.pending
         .iter()
-        .map(|m| (m.from.clone(), m.kind.clone(), m.data.to_string()))
-        .collect();
-    msgs.into_iter()
+        .map(|m| {
+            let data = super::inspect::shown(&crate::stdlib::json::from_json(&m.data));
+            format!("{} from {}: {data}", m.kind, m.from)
+        })
+        .collect()
+}
+
+/// The inbox's variables: its messages, oldest first.
+pub(super) fn inbox(stop: &mut Stop<'_, '_>) -> Vec<Var> {
+    messages(stop)
+        .into_iter()
         .enumerate()
-        .map(|(i, (from, kind, data))| {
-            let v = Value::str(&format!("{kind} from {from}: {data}"));
-            let mut var = stop.var(format!("[{i}]"), &v);
+        .map(|(i, text)| {
+            let mut var = stop.var(format!("[{i}]"), &Value::str(&text));
             var.type_name = "message".to_string();
             var
         })

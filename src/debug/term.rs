@@ -264,6 +264,11 @@ impl Term {
         }
         .max(1);
         let last = session.line_count(file);
+        if from > last {
+            let name = session.sources.name(file).to_string();
+            println!("(the end of {name})");
+            return;
+        }
         let to = (from + 9).min(last);
         for n in from..=to {
             let text = session.line_text(file, n).unwrap_or_default();
@@ -341,6 +346,11 @@ impl Term {
                 );
             } else {
                 println!("{}: {}", v.name, v.value);
+                if v.name == "inbox" {
+                    for m in super::robot_scope::messages(stop) {
+                        println!("  {m}");
+                    }
+                }
             }
         }
     }

@@ -712,3 +712,80 @@ fn the_vscode_extension_contributes_the_rsx_debugger() {
     );
     assert!(js.contains(r#"new vscode.DebugAdapterExecutable(serverOptions().command, ["dap"])"#));
 }
+
+const CAUGHT: &str = "\
+func risky(i)
+  if i == 2 then
+    return [][i]
+  end
+  return i
+end
+let n = 0
+for i = 1 to 5 do
+  try
+    n = n + risky(i)
+  catch e
+    n = n + 100
+  end
+end
+print(n)
+";
+
+/// The capabilities the adapter advertises, a hit count, a watch, and the
+/// two exception filters: "raised" stops at an error a `try` catches
+/// (break mode "always"), "uncaught" alone does not.
+#[test]
+fn hit_counts_watches_and_the_raised_filter() {
+    let dir = TempDir::new("raised");
+    let prog = dir.0.join("caught.rsx");
+    std::fs::write(&prog, CAUGHT).expect("write the program");
+    let path = prog.display().to_string();
+    for filter in ["raised", "uncaught"] {
+        let mut c = Client::start();
+        let caps = c.ok("initialize", json!({ "adapterID": "rsx", "linesStartAt1": true }));
+        for cap in [
+            "supportsConfigurationDoneRequest",
+            "supportsConditionalBreakpoints",
+            "supportsHitConditionalBreakpoints",
+            "supportsEvaluateForHovers",
+            "supportsExceptionInfoRequest",
+            "supportsSetVariable",
+        ] {
+            assert_eq!(caps[cap], true, "{cap}: {caps}");
+        }
+        c.ok("launch", json!({ "program": path, "virtualTime": true }));
+        c.event("initialized");
+        // The third time line 10 is reached (i = 3: the error of i = 2
+        // came before).
+        let bps = c.ok(
+            "setBreakpoints",
+            json!({ "source": { "path": path }, "breakpoints": [{ "line": 10, "hitCondition": "3" }] }),
+        );
+        assert_eq!(bps["breakpoints"][0]["verified"], true);
+        c.ok("setExceptionBreakpoints", json!({ "filters": [filter] }));
+        c.ok("configurationDone", Json::Null);
+        let stopped = c.event("stopped");
+        if filter == "raised" {
+            assert_eq!(stopped["body"]["reason"], "exception", "{stopped}");
+            let info = c.ok("exceptionInfo", json!({ "threadId": 1 }));
+            assert_eq!(info["breakMode"], "always", "{info}");
+            let stack = c.stack();
+            assert_eq!((stack[0].0.as_str(), stack[0].1), ("risky", 3));
+            assert_eq!(c.eval(stack[0].2, "i")["body"]["result"], "2");
+            c.ok("continue", json!({ "threadId": 1 }));
+            assert_eq!(c.event("stopped")["body"]["reason"], "breakpoint");
+        } else {
+            assert_eq!(stopped["body"]["reason"], "breakpoint", "{stopped}");
+        }
+        let top = c.stack()[0].2;
+        let watch = c.request(
+            "evaluate",
+            json!({ "expression": "n * 10 + i", "frameId": top, "context": "watch" }),
+        );
+        assert_eq!(watch["body"]["result"], "1013", "{watch}");
+        c.ok("continue", json!({ "threadId": 1 }));
+        assert_eq!(c.event("exited")["body"]["exitCode"], 0);
+        assert_eq!(c.output("stdout"), "113\n");
+        c.finish();
+    }
+}

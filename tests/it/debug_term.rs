@@ -298,3 +298,182 @@ fn on_a_nexus_the_stop_is_between_commands() {
         "{text}"
     );
 }
+
+/// The robot scope of a mobile robot in an arena shows its pose, and
+/// `list` shows the program around the stop, then the next lines.
+#[test]
+fn the_robot_scope_has_the_arena_pose_and_list_goes_on() {
+    let dir = TempDir::new("arena");
+    let arena = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/arena.toml");
+    let lines: Vec<String> = (1..=14).map(|i| format!("let v{i} = {i}\n")).collect();
+    std::fs::write(
+        dir.0.join("w.rsx"),
+        format!("import world\n{}print(world.here())\n", lines.concat()),
+    )
+    .expect("write");
+    let world = arena.display().to_string();
+    let (code, out, err) = piped(
+        &dir.0,
+        "w.rsx",
+        "break 3\nrun\nrobot\nlist\nlist\nlist\ncontinue\n",
+        &["--world", &world],
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("arena pose: x 0.2, y 0.2, heading 0.0\nrobot time: 0 ms\n"),
+        "{out}"
+    );
+    let listed = "\
+(rsx) list
+    1  import world
+    2  let v1 = 1
+>   3  let v2 = 2
+    4  let v3 = 3
+    5  let v4 = 4
+    6  let v5 = 5
+    7  let v6 = 6
+    8  let v7 = 7
+    9  let v8 = 8
+   10  let v9 = 9
+(rsx) list
+   11  let v10 = 10
+   12  let v11 = 11
+   13  let v12 = 12
+   14  let v13 = 13
+   15  let v14 = 14
+   16  print(world.here())
+(rsx) list
+(the end of w.rsx)
+";
+    assert!(out.contains(listed), "{out}");
+}
+
+/// A robot on a hub: the robot scope lists the messages that came and
+/// were not taken yet (here one that came while the program waited for
+/// another). Real time, as robots on a hub run.
+#[test]
+fn the_robot_scope_lists_the_inbox_on_a_hub() {
+    use crate::net_process::{free_port, rsx, Killer};
+    use std::io::Write;
+    let dir = TempDir::new("inbox");
+    let addr = format!("127.0.0.1:{}", free_port());
+    // The hub expects both robots: a message to one not connected yet waits.
+    let hub = Killer(
+        rsx()
+            .args(["hub", "--listen", &addr, "--robots", "a,b"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the hub starts"),
+    );
+    let end = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    while std::net::TcpStream::connect(&addr).is_err() {
+        assert!(std::time::Instant::now() < end, "the hub does not listen");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::fs::write(
+        dir.0.join("b.rsx"),
+        "import msg\nlet go = msg.expect(\"a\", \"go\", 20000)\nprint(go[\"data\"])\n",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.0.join("a.rsx"),
+        "import msg\nmsg.send(\"b\", \"hello\", [1, \"two\"])\nmsg.send(\"b\", \"go\", 7)\n",
+    )
+    .expect("write");
+    let mut b = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["debug", "b.rsx", "--robot", "b", "--hub", &addr])
+        .current_dir(&dir.0)
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rsx debug starts");
+    b.stdin
+        .take()
+        .expect("stdin")
+        .write_all(b"break 3\nrun\nrobot\ncontinue\n")
+        .expect("write the commands");
+    let a = rsx()
+        .args(["run", "a.rsx", "--robot", "a", "--hub", &addr])
+        .current_dir(&dir.0)
+        .output()
+        .expect("robot a runs");
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    let out = b.wait_with_output().expect("rsx debug ends");
+    drop(hub);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("inbox: 1 message\n  hello from a: [1, \"two\"]\n(rsx) continue\n7\n"),
+        "{text}"
+    );
+}
+
+/// Stepping in real time (a paced run, no `--virtual-time`): a step over
+/// a motion waits for it as `rsx run` would, and robot time is the motion's.
+/// (`finish` stops where the caller goes on: here the call's value went
+/// straight into `a`, so that is the next line.)
+#[test]
+fn stepping_works_in_real_time() {
+    use std::io::Write;
+    let dir = TempDir::new("paced");
+    std::fs::write(
+        dir.0.join("p.rsx"),
+        "func go(n)\n  move 1 to n\n  return pos(1)\nend\nlet a = go(100)\nprint(a)\n",
+    )
+    .expect("write");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rsx"))
+        .args(["debug", "p.rsx"])
+        .current_dir(&dir.0)
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rsx debug starts");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(b"break 5\nrun\nstep\nnext\nprint pos(1)\nprint time()\nfinish\nnext\n")
+        .expect("write the commands");
+    let started = std::time::Instant::now();
+    let out = child.wait_with_output().expect("rsx debug ends");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    let expected = "\
+(rsx) break 5
+breakpoint 1 at p.rsx:5
+(rsx) run
+breakpoint 1: main at p.rsx:5
+    5  let a = go(100)
+(rsx) step
+go at p.rsx:2
+    2    move 1 to n
+(rsx) next
+go at p.rsx:3
+    3    return pos(1)
+(rsx) print pos(1)
+100
+(rsx) print time()
+200
+(rsx) finish
+main at p.rsx:6
+    6  print(a)
+(rsx) next
+100
+the program ended with exit code 0
+";
+    assert_eq!(text, expected);
+    assert!(
+        started.elapsed() >= std::time::Duration::from_millis(190),
+        "the motion took its time on the wall clock"
+    );
+}
