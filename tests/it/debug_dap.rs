@@ -789,3 +789,41 @@ fn hit_counts_watches_and_the_raised_filter() {
         c.finish();
     }
 }
+
+/// A launch with `cwd` (the program named relative to it), `args` and a
+/// `target`: a virtual Nexus. A pause asked for while the arm moves takes
+/// effect between commands — the servo is at the end of a move, never in
+/// between — and the console says that the arm is not stopped mid-move.
+#[test]
+fn on_a_nexus_a_pause_waits_for_the_command_and_says_so() {
+    let srv = crate::nexus_support::server(1.0);
+    let dir = TempDir::new("nexus");
+    std::fs::write(
+        dir.0.join("arm.rsx"),
+        "print(args())\nwhile true do\n  move 1 to 300\n  move 1 to -300\nend\n",
+    )
+    .expect("write the program");
+    let mut c = Client::start();
+    c.launch(
+        Path::new("arm.rsx"),
+        json!({ "cwd": dir.0.display().to_string(), "args": ["a", "b"], "target": srv.url() }),
+    );
+    c.ok("configurationDone", Json::Null);
+    std::thread::sleep(Duration::from_millis(500));
+    c.ok("pause", json!({ "threadId": 1 }));
+    assert_eq!(c.event("stopped")["body"]["reason"], "pause");
+    assert!(
+        c.output("console").contains("never stops it mid-move"),
+        "{}",
+        c.output("console")
+    );
+    assert_eq!(c.output("stdout"), "[\"a\", \"b\"]\n");
+    let top = c.stack()[0].2;
+    let robot = c.scope(top, "Robot");
+    let pos = find(&robot, "servo 1").1.clone();
+    assert!(
+        pos == "300" || pos == "-300",
+        "between commands: servo 1 at {pos}"
+    );
+    c.finish();
+}
