@@ -30,9 +30,9 @@
 //!     stop→exit mapping, run options, the target factory, the front end
 //!     and its module loader, the command line's grammar;
 //! 11. the commands: [`run`], [`compile`], [`repl`], [`lsp`] (the
-//!     language server); then [`scenario`]
-//!     (its real-time robots are runs), [`golden`] (`rsx test`), and
-//!     [`cli`] on top.
+//!     language server); then [`debug`] (`rsx debug` and `rsx dap`: its
+//!     terminal uses the REPL's line editor), [`scenario`] (its real-time
+//!     robots are runs), [`golden`] (`rsx test`), and [`cli`] on top.
 //!
 //! Outside tests the library may not `unwrap`, `expect` or index with `[]`:
 //! a script, a file or a peer reaches most of this code, and a wrong
@@ -47,6 +47,7 @@ pub mod ast;
 pub mod cli;
 pub mod compile;
 pub mod complete;
+pub mod debug;
 pub mod diag;
 pub mod driver;
 pub mod fmt;

@@ -28,6 +28,7 @@
 mod call;
 pub mod code;
 mod data;
+pub mod debug;
 mod frame;
 pub mod lower;
 pub mod op;
@@ -135,6 +136,8 @@ pub(crate) struct Machine {
     after_robot: Option<robot::AfterCommand>,
     /// The entry frame of the run that was suspended.
     paused_entry: Option<usize>,
+    /// The debugger, when one is attached ([`debug`]).
+    debug: Option<Box<debug::Attached>>,
 }
 
 impl Default for Vm {
@@ -172,6 +175,7 @@ impl Vm {
                 kept: Vec::new(),
                 after_robot: None,
                 paused_entry: None,
+                debug: None,
             },
         }
     }
@@ -213,6 +217,7 @@ impl Vm {
                 body: &m.body,
                 nslots: m.nslots,
                 name: &name,
+                names: &m.names,
             };
             modules.push((m.id, lower::lower(unit, &mut self.tables())?));
         }
@@ -220,6 +225,7 @@ impl Vm {
             Unit::Main {
                 body: &chunk.body,
                 nslots: chunk.nslots,
+                names: &chunk.names,
             },
             &mut self.tables(),
         )?;
@@ -292,8 +298,8 @@ impl Vm {
             Frame::STOP | Frame::OTHER,
         ));
         let entry = m.frames.len() - 1;
-        let result = m.execute(&self.prog, host, entry);
-        m.finish_run(base, cell_base, &result);
+        let result = self.run_entry(host, entry);
+        self.m.finish_run(base, cell_base, &result);
         result
     }
 
@@ -307,8 +313,8 @@ impl Vm {
             Some(f) => ((f.base as usize).saturating_sub(1), f.cell_base as usize),
             None => (0, 0),
         };
-        let result = m.execute(&self.prog, host, entry);
-        m.finish_run(base, cell_base, &result);
+        let result = self.run_entry(host, entry);
+        self.m.finish_run(base, cell_base, &result);
         result
     }
 
