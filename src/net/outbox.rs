@@ -13,6 +13,29 @@ use std::sync::Arc;
 
 use tokio::sync::mpsc;
 
+/// What an outbox holds: frames that know their size in bytes.
+pub trait Measured {
+    fn size(&self) -> usize;
+}
+
+impl Measured for Arc<[u8]> {
+    fn size(&self) -> usize {
+        self.len()
+    }
+}
+
+impl Measured for Arc<str> {
+    fn size(&self) -> usize {
+        self.len()
+    }
+}
+
+impl Measured for Vec<u8> {
+    fn size(&self) -> usize {
+        self.len()
+    }
+}
+
 /// The routing side (cheap to clone).
 pub struct Outbox<T> {
     tx: mpsc::UnboundedSender<T>,
@@ -37,7 +60,7 @@ pub struct Drain<T> {
 }
 
 /// A queue of at most `limit` bytes.
-pub fn new<T: AsRef<[u8]>>(limit: usize) -> (Outbox<T>, Drain<T>) {
+pub fn new<T: Measured>(limit: usize) -> (Outbox<T>, Drain<T>) {
     let (tx, rx) = mpsc::unbounded_channel();
     let queued = Arc::new(AtomicUsize::new(0));
     (
@@ -50,11 +73,11 @@ pub fn new<T: AsRef<[u8]>>(limit: usize) -> (Outbox<T>, Drain<T>) {
     )
 }
 
-impl<T: AsRef<[u8]>> Outbox<T> {
+impl<T: Measured> Outbox<T> {
     /// Queues a frame; false when it does not fit (the client is too far
     /// behind) or the writer is gone.
     pub fn push(&self, frame: T) -> bool {
-        let n = frame.as_ref().len();
+        let n = frame.size();
         let before = self.queued.fetch_add(n, Ordering::Relaxed);
         if before.saturating_add(n) > self.limit {
             self.queued.fetch_sub(n, Ordering::Relaxed);
@@ -73,7 +96,7 @@ impl<T: AsRef<[u8]>> Outbox<T> {
     }
 }
 
-impl<T: AsRef<[u8]>> Drain<T> {
+impl<T: Measured> Drain<T> {
     /// The next frame; `None` once every routing side is dropped.
     pub async fn recv(&mut self) -> Option<T> {
         self.rx.recv().await

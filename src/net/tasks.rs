@@ -33,7 +33,7 @@ impl TaskBoard {
             .and_then(|r| r.as_str())
             .unwrap_or(&m.from)
             .to_string();
-        let mut busy = self.busy.lock().unwrap_or_else(|e| e.into_inner());
+        let mut busy = crate::net::lock(&self.busy);
         match m.kind.as_str() {
             "task_start" => {
                 busy.insert(
@@ -53,16 +53,12 @@ impl TaskBoard {
 
     /// Forgets a robot (it left).
     pub fn gone(&self, robot: &str) {
-        self.busy.lock().unwrap_or_else(|e| e.into_inner()).remove(robot);
+        crate::net::lock(&self.busy).remove(robot);
     }
 
     /// The task `robot` is busy with, if any.
     pub fn busy(&self, robot: &str) -> Option<Busy> {
-        self.busy
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(robot)
-            .cloned()
+        crate::net::lock(&self.busy).get(robot).cloned()
     }
 }
 

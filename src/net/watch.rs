@@ -80,7 +80,7 @@ mod poller {
     impl Watch {
         fn lock(&self) -> MutexGuard<'_, State> {
             // Nothing panics while holding it.
-            self.state.lock().unwrap_or_else(|e| e.into_inner())
+            crate::net::lock(&self.state)
         }
 
         /// Watches a new connection (unregistered until [`arm`](Self::arm)).

@@ -58,7 +58,7 @@ impl RealLog {
 
     /// Prints an event's log lines and keeps it for the timeline.
     fn push(&self, e: Event) {
-        let mut inner = self.inner.lock().unwrap_or_else(|e| e.into_inner());
+        let mut inner = crate::net::lock(&self.inner);
         for line in format_log(std::slice::from_ref(&e), &self.names) {
             let _ = writeln!(inner.out, "{line}");
         }

@@ -106,15 +106,15 @@ impl Shared {
 
     /// Makes every [`Link::call`] end when `flag` is set.
     pub fn set_interrupt(&self, flag: Arc<AtomicBool>) {
-        *self.interrupt.lock().unwrap_or_else(|e| e.into_inner()) = Some(flag);
+        *crate::net::lock(&self.interrupt) = Some(flag);
     }
 
     fn interrupt(&self) -> Option<Arc<AtomicBool>> {
-        self.interrupt.lock().unwrap_or_else(|e| e.into_inner()).clone()
+        crate::net::lock(&self.interrupt).clone()
     }
 
     pub fn lock(&self) -> MutexGuard<'_, State> {
-        self.m.lock().unwrap_or_else(|e| e.into_inner())
+        crate::net::lock(&self.m)
     }
 
     fn fail(&self, why: String) {
@@ -227,7 +227,7 @@ impl Link {
     }
 
     fn write(&self, text: &str) -> Result<(), String> {
-        let mut w = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let mut w = crate::net::lock(&self.writer);
         w.write_all(text.as_bytes()).map_err(|e| {
             let why = format!("lost the connection to the Nexus: {e}");
             self.shared.fail(why.clone());

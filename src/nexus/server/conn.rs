@@ -4,62 +4,25 @@
 //! A connection that sends no `<open>` within 60 s is closed.
 
 use std::net::SocketAddr;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::tcp::OwnedWriteHalf;
 use tokio::net::TcpStream;
-use tokio::sync::{mpsc, Notify};
+use tokio::sync::Notify;
 
-use super::hub::{lock, Hub, Peer};
+use super::peer::{lock, Peer};
+use super::session::{Binding, Conn, NexusConn, Outcome};
+use super::state::ServerState;
 use super::{nexus_rep, usbor_rep};
-use crate::nexus::wire::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
+use crate::net::outbox::Drain;
+use crate::nexus::wire::client_msg::{ClientElem, Incoming, OpenReq};
 use crate::nexus::wire::reader::{ClientReader, Received};
 use crate::nexus::wire::server_msg::{self, OpenKind, ServerElem};
-use crate::nexus::wire::tree::ProtoError;
 use crate::rascal::codes;
 
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(60);
-
-/// What a connection is bound to.
-pub enum Binding {
-    Pending,
-    Nexus(nexus_rep::NexusConn),
-    Usbor,
-}
-
-/// The result of handling one element.
-pub enum Outcome {
-    Done,
-    /// Stop processing the message and answer with this error.
-    Fail(ProtoError),
-    /// Close the connection (after what was queued has been written).
-    Close,
-}
-
-/// Work deferred until after the reply to a message.
-pub enum Post {
-    Wake(usize),
-    FullHeartbeats(usize),
-    UsborHeartbeat,
-}
-
-pub struct Conn {
-    pub hub: Arc<Hub>,
-    pub id: u64,
-    pub host: String,
-    pub peer: Peer,
-    pub binding: Binding,
-    pub post: Vec<Post>,
-}
-
-impl Conn {
-    pub fn send(&self, msg: impl Into<Arc<str>>) {
-        self.peer.send(msg);
-    }
-}
 
 fn host_name(addr: &SocketAddr) -> String {
     if addr.ip().is_loopback() {
@@ -69,12 +32,7 @@ fn host_name(addr: &SocketAddr) -> String {
     }
 }
 
-async fn write_loop(
-    mut wr: OwnedWriteHalf,
-    mut rx: mpsc::UnboundedReceiver<Arc<str>>,
-    queued: Arc<AtomicUsize>,
-    log: Option<u64>,
-) {
+async fn write_loop(mut wr: OwnedWriteHalf, mut rx: Drain<Arc<str>>, log: Option<u64>) {
     while let Some(m) = rx.recv().await {
         if let Some(n) = log {
             eprintln!("#{n} S>C {m}");
@@ -82,13 +40,13 @@ async fn write_loop(
         if wr.write_all(m.as_bytes()).await.is_err() {
             break;
         }
-        queued.fetch_sub(m.len(), Ordering::Relaxed);
+        rx.written(m.len());
     }
     let _ = wr.shutdown().await;
 }
 
 /// Serves one connection to its end.
-pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
+pub async fn handle(hub: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
     let host = host_name(&addr);
     let Some(id) = hub.connect(&host) else {
         if hub.cfg.log_events {
@@ -100,12 +58,10 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
         eprintln!("rsx nexus: #{id} connected from {addr}");
     }
     let (mut rd, wr) = sock.into_split();
-    let (tx, rx) = mpsc::unbounded_channel();
-    let queued = Arc::new(AtomicUsize::new(0));
     let kill = Arc::new(Notify::new());
     let log = hub.cfg.log_wire.then_some(id);
-    let mut writer = tokio::spawn(write_loop(wr, rx, Arc::clone(&queued), log));
-    let peer = Peer::new(id, Arc::from(""), tx, queued, Arc::clone(&kill));
+    let (peer, drain) = Peer::new(id, Arc::from(""), Arc::clone(&kill));
+    let mut writer = tokio::spawn(write_loop(wr, drain, log));
     let mut c = Conn {
         hub: Arc::clone(&hub),
         id,
@@ -258,7 +214,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     match kind {
         OpenKind::Nexus => {
             c.hub.set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host));
-            c.binding = Binding::Nexus(nexus_rep::NexusConn::new());
+            c.binding = Binding::Nexus(NexusConn::new());
         }
         _ => {
             c.hub.set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host));
@@ -270,19 +226,4 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
         eprintln!("rsx nexus: #{} opened {} as {rep}", c.id, kind.tag());
     }
     true
-}
-
-/// An element this connection does not take: 124 at its name.
-pub fn unexpected(el: &ClientElem, info: &ElemInfo) -> Outcome {
-    Outcome::Fail(ProtoError::new(codes::UNEXPECTED_ELEMENT, info.pos, el.name()))
-}
-
-/// The server's answer to `signOff`.
-pub fn sign_off(c: &Conn, reason: &Option<String>) -> Outcome {
-    let text = match reason {
-        Some(r) => format!("Connection closed by peer.\n Reason: {r}"),
-        None => "Connection closed by peer.".to_string(),
-    };
-    c.send(server_msg::one(ServerElem::SignOff { reason: Some(text) }));
-    Outcome::Close
 }

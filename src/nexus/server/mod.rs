@@ -4,11 +4,14 @@
 //!
 //! One Usbor (serial `SIM00000001` by default) with 4 pods of the configured
 //! kind, on loopback port 4575 unless told otherwise. Per connection a
-//! reader task (framing, parsing, handling) and a writer task fed by an
-//! unbounded channel whose queued bytes are capped: a client that stops
-//! reading is dropped instead of slowing anyone else. Per pod a Scripter
-//! task runs the queued pod commands round-robin across clients
-//! ([`pod`]); a Usbor task sends the periodic device heartbeats.
+//! reader task (`conn`: framing, parsing, handling as a nexus or Usbor rep
+//! over the connection's `session`) and a writer task fed by the
+//! connection's `peer` outbox (`net::outbox`, capped in bytes): a client
+//! that stops reading is dropped instead of slowing anyone else. What all
+//! connections share is the server's `state`. Per pod a Scripter task runs
+//! the queued pod commands round-robin across clients ([`pod`]); a Usbor
+//! task sends the periodic device heartbeats. The modules' imports form
+//! no circle: `conn` → the reps → `session` → `state` → `pod` → `peer`.
 //!
 //! Deviations from the real Nexus, by design: invalid `setPhbIntvl` /
 //! `setShbIntvl` values get error 102 instead of invalidating the Usbor;
@@ -17,9 +20,11 @@
 
 mod conn;
 pub mod device;
-mod hub;
 mod nexus_rep;
+mod peer;
 pub mod pod;
+mod session;
+mod state;
 mod usbor_rep;
 
 use std::net::SocketAddr;
@@ -29,7 +34,7 @@ use tokio::net::TcpListener;
 
 use crate::robot::pod::PodConfig;
 
-pub use hub::Hub;
+pub use state::ServerState;
 
 /// How a server is set up.
 #[derive(Clone, Debug)]
@@ -85,7 +90,7 @@ async fn bind(cfg: &ServerConfig) -> Result<TcpListener, String> {
         .map_err(|e| format!("cannot listen on {}: {e}", cfg.listen))
 }
 
-async fn accept_loop(hub: Arc<Hub>, listener: TcpListener) {
+async fn accept_loop(hub: Arc<ServerState>, listener: TcpListener) {
     hub.start_tasks();
     loop {
         match listener.accept().await {
@@ -127,7 +132,7 @@ pub fn serve(cfg: ServerConfig) -> Result<(), String> {
         if !addr.ip().is_loopback() {
             eprintln!("rsx nexus: warning: {addr} is reachable from other machines; the Nexus protocol has no authentication");
         }
-        accept_loop(Hub::new(cfg), listener).await;
+        accept_loop(ServerState::new(cfg), listener).await;
         Ok(())
     })
 }
@@ -168,7 +173,7 @@ pub fn spawn(cfg: ServerConfig) -> Result<ServerHandle, String> {
         .spawn(move || {
             rt.block_on(async move {
                 tokio::select! {
-                    _ = accept_loop(Hub::new(cfg), listener) => {}
+                    _ = accept_loop(ServerState::new(cfg), listener) => {}
                     _ = stopped => {}
                 }
             });

@@ -3,64 +3,12 @@
 
 use std::time::Duration;
 
-use super::conn::{sign_off, unexpected, Conn, Outcome};
+use super::session::{sign_off, unexpected, Binding, Conn, Outcome};
 use crate::nexus::wire::client_msg::{ClientElem, ElemInfo};
-use crate::nexus::wire::server_msg::{self, NHb, ServerElem};
+use crate::nexus::wire::server_msg::{self, ServerElem};
 use crate::nexus::wire::tree::ProtoError;
 use crate::nexus::{NEXUS_VERSION, RBX_XML_VERSION};
 use crate::rascal::codes;
-
-use super::hub::Hub;
-
-pub struct NexusConn {
-    pub period: Duration,
-    pub next_nhb: tokio::time::Instant,
-    /// Modification counters of the lists last sent (0 = never).
-    seen_usbors: i64,
-    seen_cams: i64,
-    seen_reps: i64,
-}
-
-/// The camera list never changes in this server; the Usbor list changes
-/// once, when the Usbor appears ([`Hub::usbor_listed`]).
-const LIST_MOD: i64 = 1;
-
-impl NexusConn {
-    pub fn new() -> NexusConn {
-        let period = Duration::from_secs(1);
-        NexusConn {
-            period,
-            next_nhb: tokio::time::Instant::now() + period,
-            seen_usbors: 0,
-            seen_cams: 0,
-            seen_reps: 0,
-        }
-    }
-
-    /// The next `nHb`: everything when `full`, else what changed.
-    pub fn nhb(&mut self, hub: &Hub, full: bool) -> String {
-        let (rep_mod, reps) = hub.reps();
-        let mut h = NHb::default();
-        let (usbor_mod, usbors) = if hub.usbor_listed() {
-            (LIST_MOD + 1, vec![hub.usbor.serial.clone()])
-        } else {
-            (LIST_MOD, Vec::new())
-        };
-        if full || self.seen_usbors != usbor_mod {
-            h.usbors = Some(usbors);
-        }
-        if full || self.seen_cams != LIST_MOD {
-            h.cams = Some(Vec::new());
-        }
-        if full || self.seen_reps != rep_mod {
-            h.reps = Some(reps);
-        }
-        self.seen_usbors = usbor_mod;
-        self.seen_cams = LIST_MOD;
-        self.seen_reps = rep_mod;
-        server_msg::one(ServerElem::NHb(h))
-    }
-}
 
 pub fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
     match el {
@@ -70,7 +18,7 @@ pub fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
         })),
         ClientElem::RefreshNexus => {
             let hub = std::sync::Arc::clone(&c.hub);
-            if let super::conn::Binding::Nexus(n) = &mut c.binding {
+            if let Binding::Nexus(n) = &mut c.binding {
                 let msg = n.nhb(&hub, true);
                 c.send(msg);
             }
@@ -83,7 +31,7 @@ pub fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
                     token: Some(value.to_string()),
                 });
             }
-            if let super::conn::Binding::Nexus(n) = &mut c.binding {
+            if let Binding::Nexus(n) = &mut c.binding {
                 n.period = Duration::from_millis((*value as u64).saturating_mul(10).min(86_400_000));
                 n.next_nhb = tokio::time::Instant::now() + n.period;
             }

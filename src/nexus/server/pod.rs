@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 use tokio::sync::{oneshot, watch, Notify};
 
 use super::device::Device;
-use super::hub::{broadcast, lock, Clients, Peer};
+use super::peer::{broadcast, lock, Clients, Peer};
 use crate::nexus::wire::server_msg::{
     self, Act, CmdRef, Pss, Psx, PsxKind, ScriptErr, ScriptPos, ScriptSlot, ServerElem, WaitCount,
 };

@@ -5,9 +5,10 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use super::conn::{sign_off, unexpected, Conn, Outcome, Post};
-use super::hub::{broadcast, lock, valid_interval};
+use super::peer::{broadcast, lock};
 use super::pod::{JobKind, PodCtl};
+use super::session::{sign_off, unexpected, Conn, Outcome, Post};
+use super::state::valid_interval;
 use crate::nexus::wire::client_msg::{ClientElem, ElemInfo};
 use crate::nexus::wire::server_msg::{self, ServerElem};
 use crate::nexus::wire::tree::ProtoError;

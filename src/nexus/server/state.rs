@@ -1,72 +1,16 @@
-//! State shared by all connections of one server: the rep registry (names
-//! and the `repList` of `nHb`), the Usbor with its pods and clients, and
-//! the device heartbeat task.
+//! [`ServerState`]: what all connections of one server share — the rep
+//! registry (names and the `repList` of `nHb`), the Usbor with its pods
+//! and clients, and the device heartbeat task.
 
 use std::collections::{BTreeMap, HashMap};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use tokio::sync::{mpsc, Notify};
-
 use super::device::pod_ident;
+use super::peer::{broadcast, lock, Clients};
 use super::pod::PodCtl;
 use super::ServerConfig;
 use crate::nexus::wire::server_msg::{self, Identity, ServerElem, UHb};
-
-/// Most bytes queued for one client before it counts as stalled.
-pub const MAX_OUTBOX_BYTES: usize = 16 << 20;
-
-/// The sending side of one connection.
-#[derive(Clone)]
-pub struct Peer {
-    pub conn: u64,
-    pub rep: Arc<str>,
-    tx: mpsc::UnboundedSender<Arc<str>>,
-    queued: Arc<AtomicUsize>,
-    kill: Arc<Notify>,
-}
-
-impl Peer {
-    pub fn new(
-        conn: u64,
-        rep: Arc<str>,
-        tx: mpsc::UnboundedSender<Arc<str>>,
-        queued: Arc<AtomicUsize>,
-        kill: Arc<Notify>,
-    ) -> Peer {
-        Peer {
-            conn,
-            rep,
-            tx,
-            queued,
-            kill,
-        }
-    }
-
-    /// Queues a message; a client too far behind is cut off.
-    pub fn send(&self, msg: impl Into<Arc<str>>) {
-        let msg: Arc<str> = msg.into();
-        let n = msg.len();
-        if self.queued.fetch_add(n, Ordering::Relaxed) + n > MAX_OUTBOX_BYTES || self.tx.send(msg).is_err() {
-            self.kill.notify_one();
-        }
-    }
-}
-
-pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// The clients bound to the Usbor.
-pub type Clients = Arc<Mutex<Vec<Peer>>>;
-
-pub fn broadcast(clients: &Clients, msg: &str) {
-    let msg: Arc<str> = msg.into();
-    for p in lock(clients).iter() {
-        p.send(Arc::clone(&msg));
-    }
-}
 
 /// Heartbeat intervals of the device (in 1/64 s; 255 = off).
 #[derive(Clone, Copy, Debug)]
@@ -108,15 +52,15 @@ struct Registry {
     open: usize,
 }
 
-pub struct Hub {
+pub struct ServerState {
     pub cfg: ServerConfig,
     pub start: Instant,
     pub usbor: Usbor,
     reg: Mutex<Registry>,
 }
 
-impl Hub {
-    pub fn new(cfg: ServerConfig) -> Arc<Hub> {
+impl ServerState {
+    pub fn new(cfg: ServerConfig) -> Arc<ServerState> {
         let start = Instant::now();
         let clients: Clients = Arc::default();
         let (mut out_port, mut adc_port) = (0, 0);
@@ -146,7 +90,7 @@ impl Hub {
             cfid: 1,
             pods: idents,
         };
-        Arc::new(Hub {
+        Arc::new(ServerState {
             usbor: Usbor {
                 serial: cfg.serial.clone(),
                 identity,
@@ -268,7 +212,7 @@ impl Hub {
 
 /// Periodic device heartbeats: `pHb` with what changed, `uHb`. The
 /// simulated sensors always read 0, so `sHb` only answers `rfPd`.
-async fn heartbeats(hub: Arc<Hub>) {
+async fn heartbeats(hub: Arc<ServerState>) {
     let mut tick = tokio::time::interval(Duration::from_millis(50));
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let (mut last_p, mut last_u) = (Instant::now(), Instant::now());
