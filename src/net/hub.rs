@@ -875,7 +875,9 @@ fn route_bytes(
     reg: &Shared,
     config: &HubConfig,
 ) {
-    if kind == "halt" {
+    if kind == "halt"
+    /* route::is_halt, by kind */
+    {
         keep_halt(reg, from, to, &bytes);
     }
     let Some(target) = to else {

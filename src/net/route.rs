@@ -27,7 +27,12 @@ pub fn receivers<'a>(
 
 /// Whether a message stops the whole system.
 pub fn is_halt(m: &Message) -> bool {
-    m.kind == "halt"
+    is_halt_kind(&m.kind)
+}
+
+/// Whether messages of this kind stop the whole system.
+pub fn is_halt_kind(kind: &str) -> bool {
+    kind == "halt"
 }
 
 /// The reason a halt message gives, with its sender.

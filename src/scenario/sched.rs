@@ -24,6 +24,7 @@ use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
 use std::rc::Rc;
 
 use crate::net::link::Tasks;
+use crate::net::route;
 use crate::net::wire::Message;
 use crate::net::HaltSignal;
 
@@ -294,7 +295,10 @@ impl Scheduler {
                 _ => return false,
             },
             None => (0..inner.names.len())
-                .filter(|&t| t != id && inner.state(t) != Some(State::Done))
+                .filter(|&t| {
+                    let to = inner.names.get(t).map(String::as_str).unwrap_or("");
+                    route::goes_to(&msg.from, None, to) && inner.state(t) != Some(State::Done)
+                })
                 .collect(),
         };
         for &t in &targets {
@@ -309,14 +313,8 @@ impl Scheduler {
             }
         }
         let now = inner.now;
-        if msg.kind == "halt" && inner.halted.is_none() {
-            let reason = msg
-                .data
-                .get("reason")
-                .and_then(|r| r.as_str())
-                .unwrap_or("halt")
-                .to_string();
-            let reason = format!("{reason} (from {})", msg.from);
+        if route::is_halt(&msg) && inner.halted.is_none() {
+            let reason = route::halt_reason(&msg);
             inner.halted = Some(reason.clone());
             for (t, h) in inner.halts.iter().enumerate() {
                 if t != id {
