@@ -875,9 +875,7 @@ fn route_bytes(
     reg: &Shared,
     config: &HubConfig,
 ) {
-    if kind == "halt"
-    /* route::is_halt, by kind */
-    {
+    if route::is_halt_kind(kind) {
         keep_halt(reg, from, to, &bytes);
     }
     let Some(target) = to else {
