@@ -46,8 +46,8 @@ pub struct CommonArgs {
     /// This robot's name on the message hub
     #[arg(long, value_name = "NAME")]
     pub robot: Option<String>,
-    /// Message hub address (HOST:PORT), the default for `winsock()`
-    #[arg(long, value_name = "ADDR")]
+    // (The help says whether this rsx was built with MQTT.)
+    #[arg(long, value_name = "ADDR", help = crate::net::url::HUB_HELP)]
     pub hub: Option<String>,
     /// Token the hub asks for (when it listens beyond loopback); default: $RSX_HUB_TOKEN
     #[arg(long, value_name = "SECRET")]
@@ -55,7 +55,7 @@ pub struct CommonArgs {
     /// Broadcast a `position` report every MS of robot time
     #[arg(long, value_name = "MS")]
     pub report_every: Option<i64>,
-    /// Run the file as plain Rascal with the Robix host rules (as .rbx files are)
+    /// Plain Rascal with the Robix host rules: the file (`rsx run`, as .rbx files are), or every entry (`rsx repl`, as `:rascal on`)
     #[arg(long)]
     pub rascal: bool,
     /// Stop the program with an error after N steps (loop iterations and calls)
@@ -182,7 +182,7 @@ impl CompileArgs {
 pub enum Command {
     /// Run a program (on the simulator unless --target says otherwise)
     Run {
-        /// The .rsx program
+        /// The program: an .rsx program, or a plain Rascal script (.rbx, .rbxScript, or any file with --rascal)
         file: PathBuf,
         /// With --target emit: write the Rascal lines here instead of stdout
         #[arg(short, long, value_name = "FILE")]
@@ -195,7 +195,7 @@ pub enum Command {
     },
     /// Compile a program to a whole plain Rascal script for the Robix Nexway
     Compile {
-        /// The .rsx program
+        /// The .rsx program (a plain .rbx or .rbxScript script is checked and written unchanged)
         file: PathBuf,
         /// Write the script here (atomically) instead of to stdout
         #[arg(short, long, value_name = "OUT.rbx")]
@@ -211,7 +211,8 @@ pub enum Command {
     },
     /// Parse and resolve programs; report every error; run nothing
     Check {
-        #[arg(required = true)]
+        /// The programs: .rsx programs, or plain Rascal scripts (.rbx, .rbxScript)
+        #[arg(required = true, value_name = "FILES")]
         files: Vec<PathBuf>,
     },
     /// A language server on standard input and output (diagnostics, hover, go to definition, completion)
@@ -267,8 +268,8 @@ pub enum Command {
         /// Draw the run as a timeline (SVG)
         #[arg(long, value_name = "FILE.svg")]
         timeline: Option<PathBuf>,
-        /// Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub
-        #[arg(long, value_name = "URL")]
+        // (The help says whether this rsx was built with MQTT.)
+        #[arg(long, value_name = "URL", help = crate::net::url::BROKER_HELP)]
         hub: Option<String>,
         #[command(flatten)]
         view: ViewFlags,

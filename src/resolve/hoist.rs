@@ -117,7 +117,7 @@ impl Resolver {
             .fns
             .last()
             .and_then(|c| c.scopes.last())
-            .and_then(|s| s.iter().find(|l| l.name == name.name))
+            .and_then(|s| s.find(&name.name))
             .map(|l| l.span);
         if let Some(first) = first {
             let shown = self.spelled(&name.name, name.span);
@@ -156,11 +156,7 @@ impl Resolver {
     /// if the block has one.
     pub(super) fn same_scope_func(&self, name: &str) -> Option<Span> {
         let ctx = self.fns.last()?;
-        ctx.scopes
-            .last()?
-            .iter()
-            .find(|l| l.name == name && l.func)
-            .map(|l| l.span)
+        ctx.scopes.last()?.all(name).find(|l| l.func).map(|l| l.span)
     }
 
     /// Whether `let name` in the current block assigns to a cell made when
@@ -169,6 +165,6 @@ impl Resolver {
         self.fns
             .last()
             .and_then(|c| c.scopes.last())
-            .is_some_and(|s| s.iter().any(|l| l.name == name && l.precelled && l.hidden))
+            .is_some_and(|s| s.all(name).any(|l| l.precelled && l.hidden))
     }
 }

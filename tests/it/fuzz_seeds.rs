@@ -26,6 +26,7 @@ const FOLDERS: &[(&str, &[Target])] = &[
             ("check", targets::check),
             ("run", targets::run),
             ("compile", targets::compile),
+            ("lsp", targets::lsp),
         ],
     ),
 ];
