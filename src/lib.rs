@@ -70,6 +70,7 @@ pub mod scenario;
 pub mod sink;
 pub mod source;
 pub mod stdlib;
+pub mod sync;
 pub mod value;
 #[cfg(feature = "viewer")]
 pub mod viewer;

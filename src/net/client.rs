@@ -34,12 +34,12 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{Link, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
-use crate::net::HaltSignal;
 
 /// How long connecting and registering may take.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(3);
@@ -58,7 +58,7 @@ const CLOSE_WAIT: Duration = Duration::from_millis(500);
 pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
-use crate::net::lock;
+use crate::sync::lock;
 
 /// Describes an I/O error the way a user should read it (a read timeout is
 /// a silent hub, not "Resource temporarily unavailable").
@@ -565,8 +565,8 @@ impl TcpLink {
             last_heard: Default::default(),
             received: Default::default(),
             reconnects: Default::default(),
-            resume: crate::net::session_key(),
-            session: crate::net::session_key(),
+            resume: crate::net::key::session_key(),
+            session: crate::net::key::session_key(),
             next_n: AtomicU64::new(1),
             unacked: Mutex::default(),
             seen: Mutex::default(),
@@ -784,12 +784,7 @@ impl Link for TcpLink {
             if left.is_zero() {
                 return Err("No connection: the hub does not answer".into());
             }
-            answers = self
-                .shared
-                .answered
-                .wait_timeout(answers, left.min(SLICE))
-                .map(|(g, _)| g)
-                .unwrap_or_else(|e| e.into_inner().0);
+            answers = crate::sync::wait_timeout(&self.shared.answered, answers, left.min(SLICE));
         }
     }
 

@@ -45,6 +45,7 @@ use tokio::sync::Notify;
 use crate::net::outbox::{self, Drain, Outbox};
 use crate::net::wire::{self, Frame, Message};
 use crate::net::{msg_frame, route};
+use crate::sync::lock;
 
 /// What a [`Hook`] calls: a routed message and the names it goes to.
 pub type HookFn = dyn Fn(&Message, &[String]) + Send + Sync;
@@ -191,13 +192,6 @@ type Shared = Arc<Mutex<Registry>>;
 
 /// Lost robots the hub remembers (to keep a halt for them), at most.
 const KNOWN_MAX: usize = 65_536;
-
-fn lock(reg: &Shared) -> std::sync::MutexGuard<'_, Registry> {
-    // A poisoned lock only means another connection task panicked; the
-    // registry itself is still consistent (every update is one insert or
-    // remove), so keep serving.
-    crate::net::lock(reg)
-}
 
 /// Whether an address is one only this machine can reach.
 pub fn is_loopback(addr: &SocketAddr) -> bool {
@@ -849,9 +843,7 @@ fn route(m: Message, tracked: Option<(String, u64)>, own: &Out, reg: &Shared, co
             (hook.0)(&m, &receivers);
         }
         if let Some(log) = &config.record {
-            if let Ok(mut log) = log.lock() {
-                log.push((m.clone(), receivers));
-            }
+            lock(log).push((m.clone(), receivers));
         }
     }
     let frame = match tracked {

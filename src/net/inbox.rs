@@ -15,9 +15,9 @@ use std::collections::{BTreeMap, VecDeque};
 use std::sync::{Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
+use crate::net::halt::HaltSignal;
 use crate::net::route::halt_reason;
 use crate::net::wire::Message;
-use crate::net::HaltSignal;
 
 /// Bytes an inbox holds before its oldest messages are dropped: a robot
 /// busy for a while may fall this far behind.
@@ -104,7 +104,7 @@ impl Inbox {
     }
 
     fn lock(&self) -> MutexGuard<'_, State> {
-        crate::net::lock(&self.state)
+        crate::sync::lock(&self.state)
     }
 
     /// Queues a received message of `size` wire bytes; never waits. When
@@ -172,11 +172,7 @@ impl Inbox {
                 return None;
             }
             s.waiting += 1;
-            s = self
-                .arrived
-                .wait_timeout(s, left.min(SLICE))
-                .map(|(g, _)| g)
-                .unwrap_or_else(|e| e.into_inner().0);
+            s = crate::sync::wait_timeout(&self.arrived, s, left.min(SLICE));
             s.waiting -= 1;
         }
     }

@@ -38,16 +38,17 @@ use rumqttc::{
 };
 
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
+use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{Link, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
 };
 pub use crate::net::mqtt_payload::{decode_message, Presence, Roster};
+use crate::net::route;
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::url::MqttUrl;
 use crate::net::wire::{Message, MAX_FRAME};
-use crate::net::HaltSignal;
 
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(5);
 /// A publish the client cannot hand on within this long fails.
@@ -69,7 +70,7 @@ const INCOMING_MAX: usize = MAX_FRAME + 1024;
 /// `max_packet_size` keeps bigger ones away (docs/messaging-mqtt.md).
 const POISON_MAX: usize = 16 * 1024 * 1024;
 
-use crate::net::lock;
+use crate::sync::lock;
 
 /// The topics of one prefix.
 #[derive(Clone, Debug)]
@@ -477,12 +478,7 @@ impl MqttLink {
             if left.is_zero() {
                 return Ok(false);
             }
-            hs = self
-                .shared
-                .hs_changed
-                .wait_timeout(hs, left.min(SLICE))
-                .map(|(g, _)| g)
-                .unwrap_or_else(|e| e.into_inner().0);
+            hs = crate::sync::wait_timeout(&self.shared.hs_changed, hs, left.min(SLICE));
         }
     }
 
@@ -784,13 +780,10 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
             shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
             return;
         };
-        if rest == "all" {
-            if msg.from == shared.name {
-                return;
-            }
-            msg.to = None;
-        } else {
-            msg.to = Some(shared.name.clone());
+        // The broker delivers `P/all` to its sender too.
+        msg.to = (rest != "all").then(|| shared.name.clone());
+        if !route::goes_to(&msg.from, msg.to.as_deref(), &shared.name) {
+            return;
         }
         if let Some(id) = id {
             if !lock(&shared.seen).first(&format!("{}|{id}", msg.from)) {
@@ -1161,16 +1154,20 @@ fn observe(
     let Some((mut msg, _)) = decode_message(payload) else {
         return;
     };
-    let receivers: Vec<String> = if rest == "all" {
-        msg.to = None;
-        let mut r: Vec<String> = online.iter().filter(|n| **n != msg.from).cloned().collect();
-        r.sort();
-        r
+    msg.to = if rest == "all" {
+        None
     } else if let Some(to) = rest.strip_prefix("inbox/") {
-        msg.to = Some(to.to_string());
-        vec![to.to_string()]
+        Some(to.to_string())
     } else {
         return;
     };
+    let mut receivers: Vec<String> = match &msg.to {
+        // A directed message is seen whether or not its robot is online.
+        Some(to) => vec![to.clone()],
+        None => route::receivers(&msg.from, None, online.iter().map(String::as_str))
+            .map(str::to_string)
+            .collect(),
+    };
+    receivers.sort();
     (hook.0)(&msg, &receivers);
 }

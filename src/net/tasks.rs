@@ -33,7 +33,7 @@ impl TaskBoard {
             .and_then(|r| r.as_str())
             .unwrap_or(&m.from)
             .to_string();
-        let mut busy = crate::net::lock(&self.busy);
+        let mut busy = crate::sync::lock(&self.busy);
         match m.kind.as_str() {
             "task_start" => {
                 busy.insert(
@@ -53,12 +53,12 @@ impl TaskBoard {
 
     /// Forgets a robot (it left).
     pub fn gone(&self, robot: &str) {
-        crate::net::lock(&self.busy).remove(robot);
+        crate::sync::lock(&self.busy).remove(robot);
     }
 
     /// The task `robot` is busy with, if any.
     pub fn busy(&self, robot: &str) -> Option<Busy> {
-        crate::net::lock(&self.busy).get(robot).cloned()
+        crate::sync::lock(&self.busy).get(robot).cloned()
     }
 }
 

@@ -17,8 +17,6 @@
 //!
 //! Uses mio only.
 
-use std::time::Duration;
-
 #[cfg(unix)]
 pub use poller::{new, Waiter, Watch};
 
@@ -27,9 +25,9 @@ pub use polling::{new, Waiter, Watch};
 
 #[cfg(unix)]
 mod poller {
-    use super::Duration;
     use std::os::fd::{AsRawFd, RawFd};
     use std::sync::{Mutex, MutexGuard};
+    use std::time::Duration;
 
     use mio::unix::SourceFd;
     use mio::{Events, Interest, Poll, Registry, Token, Waker};
@@ -80,7 +78,7 @@ mod poller {
     impl Watch {
         fn lock(&self) -> MutexGuard<'_, State> {
             // Nothing panics while holding it.
-            crate::net::lock(&self.state)
+            crate::sync::lock(&self.state)
         }
 
         /// Watches a new connection (unregistered until [`arm`](Self::arm)).
@@ -167,7 +165,7 @@ mod poller {
 
 #[cfg(not(unix))]
 mod polling {
-    use super::Duration;
+    use std::time::Duration;
 
     pub struct Watch;
     pub struct Waiter;

@@ -58,7 +58,7 @@ impl RealLog {
 
     /// Prints an event's log lines and keeps it for the timeline.
     fn push(&self, e: Event) {
-        let mut inner = crate::net::lock(&self.inner);
+        let mut inner = crate::sync::lock(&self.inner);
         for line in format_log(std::slice::from_ref(&e), &self.names) {
             let _ = writeln!(inner.out, "{line}");
         }
@@ -79,7 +79,7 @@ impl RealLog {
     }
 
     fn events(&self) -> Vec<Event> {
-        self.inner.lock().map(|i| i.events.clone()).unwrap_or_default()
+        crate::sync::lock(&self.inner).events.clone()
     }
 }
 

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 /// The layers, lowest first. A module may use the modules of the layers
 /// below its own, never its own layer's nor a higher one's.
 const LAYERS: &[(&str, &[&str])] = &[
-    ("text and files", &["source", "fsutil"]),
+    ("text and files, locks", &["source", "fsutil", "sync"]),
     ("diagnostics, the robot model", &["diag", "robot"]),
     (
         "tokens, syntax tree, output sinks, Robix host rules, messaging, limits, the viewer",
@@ -495,4 +495,102 @@ fn after() { crate::after::y() }
     // Two levels down, `super::super::up` is the crate's `up`.
     assert_eq!(names(2), want(&[("up", 10)]));
     assert_eq!(names(3), want(&[]));
+}
+
+/// Inside one directory of `src/` (`dir`, whose modules other files name
+/// as `crate::PATH::`): the sibling modules each file names, and the
+/// names it takes from the directory's own `mod.rs` instead (as
+/// `src/FILE:LINE: NAME`).
+fn siblings(dir: &str, path: &str) -> (BTreeMap<String, BTreeSet<String>>, Vec<String>) {
+    let root = src().join(dir);
+    let mut files = Vec::new();
+    rust_files(&root, &mut files);
+    files.retain(|p| p.parent() == Some(root.as_path()));
+    let stem = |p: &Path| p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
+    let names: BTreeSet<String> = files.iter().map(|p| stem(p)).filter(|s| s != "mod").collect();
+    let mut edges = BTreeMap::new();
+    let mut from_parent = Vec::new();
+    for p in files.iter().filter(|p| stem(p) != "mod") {
+        let text = std::fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()));
+        let (code, _) = without_tests(&code_only(&text));
+        // Only paths into this directory keep the `crate::` the scan
+        // looks for.
+        let code = code
+            .replace("crate::", "CRATE::")
+            .replace(&format!("CRATE::{path}::"), "crate::")
+            .replace("super::", "crate::");
+        let mut used = BTreeSet::new();
+        for r in crate_refs(&code, 1) {
+            if names.contains(&r.module) {
+                used.insert(r.module);
+            } else {
+                from_parent.push(format!("src/{dir}/{}.rs:{}: {}", stem(p), r.line, r.module));
+            }
+        }
+        edges.insert(stem(p), used);
+    }
+    (edges, from_parent)
+}
+
+/// A circle in `edges`, as the names along it, if there is one.
+fn circle(edges: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        n: &str,
+        edges: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = path.iter().position(|p| p == n) {
+            let mut c = path[at..].to_vec();
+            c.push(n.to_string());
+            return Some(c);
+        }
+        if done.contains(n) {
+            return None;
+        }
+        path.push(n.to_string());
+        for m in edges.get(n).into_iter().flatten() {
+            if let Some(c) = visit(m, edges, path, done) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        done.insert(n.to_string());
+        None
+    }
+    let mut done = BTreeSet::new();
+    edges
+        .keys()
+        .find_map(|n| visit(n, edges, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn the_messaging_core_and_the_nexus_server_import_no_circle() {
+    for (dir, path) in [("net", "net"), ("nexus/server", "nexus::server")] {
+        let (edges, from_parent) = siblings(dir, path);
+        assert!(edges.len() > 5, "src/{dir} has its modules: {edges:?}");
+        assert!(
+            from_parent.is_empty(),
+            "modules of src/{dir} take these from its mod.rs, which names them back (put them in a module of their own):\n{}",
+            from_parent.join("\n")
+        );
+        if let Some(c) = circle(&edges) {
+            panic!("the modules of src/{dir} import in a circle: {}", c.join(" -> "));
+        }
+    }
+}
+
+#[test]
+fn a_circle_between_siblings_is_found() {
+    let e = |pairs: &[(&str, &[&str])]| -> BTreeMap<String, BTreeSet<String>> {
+        pairs
+            .iter()
+            .map(|(k, vs)| (k.to_string(), vs.iter().map(|v| v.to_string()).collect()))
+            .collect()
+    };
+    assert_eq!(circle(&e(&[("a", &["b"]), ("b", &["c"]), ("c", &[])])), None);
+    assert_eq!(
+        circle(&e(&[("a", &["b"]), ("b", &["c"]), ("c", &["b"])])),
+        Some(vec!["b".to_string(), "c".to_string(), "b".to_string()])
+    );
 }

@@ -106,15 +106,15 @@ impl Shared {
 
     /// Makes every [`Link::call`] end when `flag` is set.
     pub fn set_interrupt(&self, flag: Arc<AtomicBool>) {
-        *crate::net::lock(&self.interrupt) = Some(flag);
+        *crate::sync::lock(&self.interrupt) = Some(flag);
     }
 
     fn interrupt(&self) -> Option<Arc<AtomicBool>> {
-        crate::net::lock(&self.interrupt).clone()
+        crate::sync::lock(&self.interrupt).clone()
     }
 
     pub fn lock(&self) -> MutexGuard<'_, State> {
-        crate::net::lock(&self.m)
+        crate::sync::lock(&self.m)
     }
 
     fn fail(&self, why: String) {
@@ -153,10 +153,7 @@ impl Shared {
                 }
                 slice = slice.min(d - now);
             }
-            st = match self.cv.wait_timeout(st, slice) {
-                Ok((g, _)) => g,
-                Err(e) => e.into_inner().0,
-            };
+            st = crate::sync::wait_timeout(&self.cv, st, slice);
         }
     }
 }
@@ -227,7 +224,7 @@ impl Link {
     }
 
     fn write(&self, text: &str) -> Result<(), String> {
-        let mut w = crate::net::lock(&self.writer);
+        let mut w = crate::sync::lock(&self.writer);
         w.write_all(text.as_bytes()).map_err(|e| {
             let why = format!("lost the connection to the Nexus: {e}");
             self.shared.fail(why.clone());

@@ -12,7 +12,7 @@ use tokio::net::tcp::OwnedWriteHalf;
 use tokio::net::TcpStream;
 use tokio::sync::Notify;
 
-use super::peer::{lock, Peer};
+use super::peer::Peer;
 use super::session::{Binding, Conn, NexusConn, Outcome};
 use super::state::ServerState;
 use super::{nexus_rep, usbor_rep};
@@ -21,6 +21,7 @@ use crate::nexus::wire::client_msg::{ClientElem, Incoming, OpenReq};
 use crate::nexus::wire::reader::{ClientReader, Received};
 use crate::nexus::wire::server_msg::{self, OpenKind, ServerElem};
 use crate::rascal::codes;
+use crate::sync::lock;
 
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(60);
 
@@ -46,24 +47,24 @@ async fn write_loop(mut wr: OwnedWriteHalf, mut rx: Drain<Arc<str>>, log: Option
 }
 
 /// Serves one connection to its end.
-pub async fn handle(hub: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
+pub async fn handle(server: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
     let host = host_name(&addr);
-    let Some(id) = hub.connect(&host) else {
-        if hub.cfg.log_events {
+    let Some(id) = server.connect(&host) else {
+        if server.cfg.log_events {
             eprintln!("rsx nexus: refused {addr}: too many connections");
         }
         return;
     };
-    if hub.cfg.log_events {
+    if server.cfg.log_events {
         eprintln!("rsx nexus: #{id} connected from {addr}");
     }
     let (mut rd, wr) = sock.into_split();
     let kill = Arc::new(Notify::new());
-    let log = hub.cfg.log_wire.then_some(id);
+    let log = server.cfg.log_wire.then_some(id);
     let (peer, drain) = Peer::new(id, Arc::from(""), Arc::clone(&kill));
     let mut writer = tokio::spawn(write_loop(wr, drain, log));
     let mut c = Conn {
-        hub: Arc::clone(&hub),
+        server: Arc::clone(&server),
         id,
         host,
         peer,
@@ -98,7 +99,7 @@ pub async fn handle(hub: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
             }
             _ = tokio::time::sleep_until(nhb_due.unwrap_or(handshake_deadline)), if nhb_due.is_some() => {
                 if let Binding::Nexus(n) = &mut c.binding {
-                    let msg = n.nhb(&c.hub, false);
+                    let msg = n.nhb(&c.server, false);
                     n.next_nhb += n.period;
                     c.peer.send(msg);
                 }
@@ -107,9 +108,9 @@ pub async fn handle(hub: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
         }
     }
     if matches!(c.binding, Binding::Usbor) {
-        hub.remove_usbor_client(id);
+        server.remove_usbor_client(id);
     }
-    hub.disconnect(id);
+    server.disconnect(id);
     drop(c);
     // A stalled client is cut off at once; others get 2 s to take the rest.
     let flushed = !killed
@@ -119,7 +120,7 @@ pub async fn handle(hub: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
     if !flushed {
         writer.abort();
     }
-    if hub.cfg.log_events {
+    if server.cfg.log_events {
         eprintln!(
             "rsx nexus: #{id} closed{}",
             if killed { " (client too slow)" } else { "" }
@@ -129,7 +130,7 @@ pub async fn handle(hub: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
 
 /// Handles one message; false to close the connection.
 async fn on_message(c: &mut Conn, received: Received) -> bool {
-    if c.hub.cfg.log_wire {
+    if c.server.cfg.log_wire {
         eprintln!("#{} C>S {}", c.id, received.text);
     }
     let inc = received.msg;
@@ -195,7 +196,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     let (kind, my_name) = match &req {
         OpenReq::Nexus { my_name } => (OpenKind::Nexus, my_name),
         OpenReq::Usbor { my_name, usbor_name } => {
-            if *usbor_name != c.hub.usbor.serial || !c.hub.usbor_listed() {
+            if *usbor_name != c.server.usbor.serial || !c.server.usbor_listed() {
                 return fail_open(c, id, codes::UNKNOWN_USBOR, Some(usbor_name.clone()));
             }
             (OpenKind::Usbor, my_name)
@@ -204,7 +205,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
             return fail_open(c, id, codes::UNKNOWN_CAMERA, Some(cam_name.clone()));
         }
     };
-    let rep = c.hub.rep_name(my_name);
+    let rep = c.server.rep_name(my_name);
     c.peer.rep = Arc::from(rep.as_str());
     c.send(server_msg::one(ServerElem::OpenAck {
         kind,
@@ -213,16 +214,18 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     c.send(server_msg::ok(id));
     match kind {
         OpenKind::Nexus => {
-            c.hub.set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host));
+            c.server
+                .set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host));
             c.binding = Binding::Nexus(NexusConn::new());
         }
         _ => {
-            c.hub.set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host));
-            lock(&c.hub.usbor.clients).push(c.peer.clone());
+            c.server
+                .set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host));
+            lock(&c.server.usbor.clients).push(c.peer.clone());
             c.binding = Binding::Usbor;
         }
     }
-    if c.hub.cfg.log_events {
+    if c.server.cfg.log_events {
         eprintln!("rsx nexus: #{} opened {} as {rep}", c.id, kind.tag());
     }
     true

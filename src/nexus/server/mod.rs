@@ -18,6 +18,7 @@
 //! a teach command applies at once (no motion time); oversized messages
 //! (over [`crate::nexus::MAX_MSG_BYTES`]) get error 100.
 
+mod config;
 mod conn;
 pub mod device;
 mod nexus_rep;
@@ -32,57 +33,8 @@ use std::sync::Arc;
 
 use tokio::net::TcpListener;
 
-use crate::robot::pod::PodConfig;
-
+pub use config::ServerConfig;
 pub use state::ServerState;
-
-/// How a server is set up.
-#[derive(Clone, Debug)]
-pub struct ServerConfig {
-    /// Address to listen on (loopback by default).
-    pub listen: String,
-    /// The configuration of every pod.
-    pub pod: PodConfig,
-    /// Whether `pod` came from a file (the config name `idUb` reports).
-    pub custom_pod: bool,
-    /// How many pods the Usbor has.
-    pub pods: usize,
-    /// The Usbor's serial number (its name).
-    pub serial: String,
-    /// Robot time runs this many times faster than real time (tests).
-    pub time_scale: f64,
-    /// Print every message in and out (stderr).
-    pub log_wire: bool,
-    /// Print connection events (stderr).
-    pub log_events: bool,
-    /// Most connections served at once.
-    pub max_conns: usize,
-    /// Send the property heartbeat that reports a finished motion this long
-    /// after `podCmdFinish`, as a real Nexus does (its Usbor reports the
-    /// positions after the Nexus has announced the finish); `None`: before.
-    pub late_heartbeat: Option<std::time::Duration>,
-    /// List the Usbor only this long after the port opens (a real Nexus
-    /// finds its Usbor 1–2 s after it starts listening).
-    pub usbor_delay: std::time::Duration,
-}
-
-impl Default for ServerConfig {
-    fn default() -> Self {
-        ServerConfig {
-            listen: format!("127.0.0.1:{}", crate::nexus::DEFAULT_PORT),
-            pod: PodConfig::classic(),
-            custom_pod: false,
-            pods: 4,
-            serial: "SIM00000001".to_string(),
-            time_scale: 1.0,
-            log_wire: false,
-            log_events: false,
-            max_conns: 64,
-            late_heartbeat: None,
-            usbor_delay: std::time::Duration::ZERO,
-        }
-    }
-}
 
 async fn bind(cfg: &ServerConfig) -> Result<TcpListener, String> {
     TcpListener::bind(&cfg.listen)
@@ -90,17 +42,17 @@ async fn bind(cfg: &ServerConfig) -> Result<TcpListener, String> {
         .map_err(|e| format!("cannot listen on {}: {e}", cfg.listen))
 }
 
-async fn accept_loop(hub: Arc<ServerState>, listener: TcpListener) {
-    hub.start_tasks();
+async fn accept_loop(server: Arc<ServerState>, listener: TcpListener) {
+    server.start_tasks();
     loop {
         match listener.accept().await {
             Ok((sock, addr)) => {
                 let _ = sock.set_nodelay(true);
-                tokio::spawn(conn::handle(Arc::clone(&hub), sock, addr));
+                tokio::spawn(conn::handle(Arc::clone(&server), sock, addr));
             }
             Err(e) => {
                 // Out of file descriptors and the like: wait a little.
-                if hub.cfg.log_events {
+                if server.cfg.log_events {
                     eprintln!("rsx nexus: accept failed: {e}");
                 }
                 tokio::time::sleep(std::time::Duration::from_millis(50)).await;

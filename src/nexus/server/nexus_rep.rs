@@ -17,9 +17,9 @@ pub fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
             rbx_xml_ver: RBX_XML_VERSION.into(),
         })),
         ClientElem::RefreshNexus => {
-            let hub = std::sync::Arc::clone(&c.hub);
+            let server = std::sync::Arc::clone(&c.server);
             if let Binding::Nexus(n) = &mut c.binding {
-                let msg = n.nhb(&hub, true);
+                let msg = n.nhb(&server, true);
                 c.send(msg);
             }
         }

@@ -7,8 +7,8 @@ use std::sync::{Arc, Mutex};
 
 use tokio::sync::Notify;
 
-pub use crate::net::lock;
 use crate::net::outbox::{Drain, Outbox};
+pub use crate::sync::lock;
 
 /// Most bytes queued for one client before it counts as stalled.
 pub const MAX_OUTBOX_BYTES: usize = 16 << 20;

@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 use tokio::sync::{oneshot, watch, Notify};
 
 use super::device::Device;
-use super::peer::{broadcast, lock, Clients, Peer};
+use super::peer::{broadcast, Clients, Peer};
 use crate::nexus::wire::server_msg::{
     self, Act, CmdRef, Pss, Psx, PsxKind, ScriptErr, ScriptPos, ScriptSlot, ServerElem, WaitCount,
 };
@@ -27,6 +27,7 @@ use crate::rascal::engine::{firmware_error, Exec, ScriptError, Step};
 use crate::rascal::native;
 use crate::rascal::script::Script;
 use crate::robot::pod::PodConfig;
+use crate::sync::lock;
 
 /// Most pod commands one client may have queued on one pod.
 pub const MAX_QUEUED: usize = 256;

@@ -38,7 +38,7 @@ pub enum Post {
 }
 
 pub struct Conn {
-    pub hub: Arc<ServerState>,
+    pub server: Arc<ServerState>,
     pub id: u64,
     pub host: String,
     pub peer: Peer,
@@ -79,11 +79,11 @@ impl NexusConn {
     }
 
     /// The next `nHb`: everything when `full`, else what changed.
-    pub fn nhb(&mut self, hub: &ServerState, full: bool) -> String {
-        let (rep_mod, reps) = hub.reps();
+    pub fn nhb(&mut self, server: &ServerState, full: bool) -> String {
+        let (rep_mod, reps) = server.reps();
         let mut h = NHb::default();
-        let (usbor_mod, usbors) = if hub.usbor_listed() {
-            (LIST_MOD + 1, vec![hub.usbor.serial.clone()])
+        let (usbor_mod, usbors) = if server.usbor_listed() {
+            (LIST_MOD + 1, vec![server.usbor.serial.clone()])
         } else {
             (LIST_MOD, Vec::new())
         };

@@ -6,11 +6,12 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use super::config::ServerConfig;
 use super::device::pod_ident;
-use super::peer::{broadcast, lock, Clients};
+use super::peer::{broadcast, Clients};
 use super::pod::PodCtl;
-use super::ServerConfig;
 use crate::nexus::wire::server_msg::{self, Identity, ServerElem, UHb};
+use crate::sync::lock;
 
 /// Heartbeat intervals of the device (in 1/64 s; 255 = off).
 #[derive(Clone, Copy, Debug)]
@@ -212,26 +213,26 @@ impl ServerState {
 
 /// Periodic device heartbeats: `pHb` with what changed, `uHb`. The
 /// simulated sensors always read 0, so `sHb` only answers `rfPd`.
-async fn heartbeats(hub: Arc<ServerState>) {
+async fn heartbeats(server: Arc<ServerState>) {
     let mut tick = tokio::time::interval(Duration::from_millis(50));
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let (mut last_p, mut last_u) = (Instant::now(), Instant::now());
     loop {
         tick.tick().await;
-        if lock(&hub.usbor.clients).is_empty() {
+        if lock(&server.usbor.clients).is_empty() {
             continue;
         }
-        let iv = *lock(&hub.usbor.intervals);
+        let iv = *lock(&server.usbor.intervals);
         let now = Instant::now();
         if period(iv.phbi).is_some_and(|p| now.duration_since(last_p) >= p) {
             last_p = now;
-            for p in &hub.usbor.pods {
-                p.heartbeat(hub.ubt());
+            for p in &server.usbor.pods {
+                p.heartbeat(server.ubt());
             }
         }
         if period(iv.uhbi).is_some_and(|p| now.duration_since(last_u) >= p) {
             last_u = now;
-            broadcast(&hub.usbor.clients, &hub.uhb());
+            broadcast(&server.usbor.clients, &server.uhb());
         }
     }
 }

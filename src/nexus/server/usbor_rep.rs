@@ -5,7 +5,7 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use super::peer::{broadcast, lock};
+use super::peer::broadcast;
 use super::pod::{JobKind, PodCtl};
 use super::session::{sign_off, unexpected, Conn, Outcome, Post};
 use super::state::valid_interval;
@@ -13,12 +13,13 @@ use crate::nexus::wire::client_msg::{ClientElem, ElemInfo};
 use crate::nexus::wire::server_msg::{self, ServerElem};
 use crate::nexus::wire::tree::ProtoError;
 use crate::rascal::codes;
+use crate::sync::lock;
 
 /// How long `stp` waits for the stopped command to wind up.
 const STOP_WAIT: Duration = Duration::from_secs(5);
 
 fn pod(c: &Conn, id: i64, info: &ElemInfo) -> Result<(usize, Arc<PodCtl>), Outcome> {
-    let pods = &c.hub.usbor.pods;
+    let pods = &c.server.usbor.pods;
     usize::try_from(id)
         .ok()
         .and_then(|i| i.checked_sub(1))
@@ -53,7 +54,7 @@ fn queue(c: &mut Conn, pod_id: i64, seq: i64, kind: JobKind, info: &ElemInfo) ->
 pub async fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
     match el {
         ClientElem::IdUb => c.send(server_msg::one(ServerElem::IdUb(Box::new(
-            c.hub.usbor.identity.clone(),
+            c.server.usbor.identity.clone(),
         )))),
         ClientElem::RfUb => c.post.push(Post::UsborHeartbeat),
         ClientElem::RfPd { pod: id } => {
@@ -61,7 +62,7 @@ pub async fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
                 Ok(p) => p,
                 Err(o) => return o,
             };
-            broadcast(&c.hub.usbor.clients, &p.full_pss());
+            broadcast(&c.server.usbor.clients, &p.full_pss());
             c.post.push(Post::FullHeartbeats(i));
         }
         ClientElem::SetPhbIntvl { value } | ClientElem::SetShbIntvl { value } => {
@@ -72,7 +73,7 @@ pub async fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
                     token: Some(value.to_string()),
                 });
             }
-            let mut iv = lock(&c.hub.usbor.intervals);
+            let mut iv = lock(&c.server.usbor.intervals);
             if matches!(el, ClientElem::SetPhbIntvl { .. }) {
                 iv.phbi = *value;
             } else {
@@ -137,7 +138,7 @@ pub async fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
                 let _ = tokio::time::timeout(STOP_WAIT, done).await;
             }
             if let Err(e) = p.immediate(text) {
-                if c.hub.cfg.log_events {
+                if c.server.cfg.log_events {
                     eprintln!(
                         "rsx nexus: pod {id}: teach command `{text}` refused: {}",
                         codes::text(e.code)
@@ -189,17 +190,17 @@ pub async fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
 pub fn post(c: &Conn, p: Post) {
     match p {
         Post::Wake(i) => {
-            if let Some(p) = c.hub.usbor.pods.get(i) {
+            if let Some(p) = c.server.usbor.pods.get(i) {
                 p.wake();
             }
         }
         Post::FullHeartbeats(i) => {
-            if let Some(p) = c.hub.usbor.pods.get(i) {
+            if let Some(p) = c.server.usbor.pods.get(i) {
                 let (ph, sh) = p.full_heartbeats();
-                broadcast(&c.hub.usbor.clients, &ph);
-                broadcast(&c.hub.usbor.clients, &sh);
+                broadcast(&c.server.usbor.clients, &ph);
+                broadcast(&c.server.usbor.clients, &sh);
             }
         }
-        Post::UsborHeartbeat => broadcast(&c.hub.usbor.clients, &c.hub.uhb()),
+        Post::UsborHeartbeat => broadcast(&c.server.usbor.clients, &c.server.uhb()),
     }
 }
