@@ -152,3 +152,68 @@ fn the_hub_takes_at_most_max_robots() {
     let e = refusal(TcpLink::connect(&addr, "C", None, HaltSignal::default()));
     assert!(e.contains("the hub is full (2 robots)"), "{e}");
 }
+
+/// A hub of the test's own: welcomes one robot, then sends it `frames`,
+/// and answers every directory question with "not connected".
+fn scripted_hub(frames: Vec<Frame>) -> String {
+    let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = l.local_addr().unwrap().to_string();
+    std::thread::spawn(move || {
+        let (mut s, _) = l.accept().unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+        let _hello = wire::read_frame(&mut s);
+        let welcome = Frame::Welcome {
+            name: "W".into(),
+            robots: vec![],
+            declared: vec![],
+        };
+        for f in std::iter::once(welcome).chain(frames) {
+            s.write_all(&wire::encode(&f).unwrap()).unwrap();
+        }
+        while let Ok(Some(f)) = wire::read_frame(&mut s) {
+            if let Frame::Query { robot } = f {
+                let answer = Frame::Directory {
+                    robot,
+                    connected: false,
+                    tasks: Default::default(),
+                };
+                s.write_all(&wire::encode(&answer).unwrap()).unwrap();
+            }
+        }
+    });
+    addr
+}
+
+fn presence(joined: bool, session: u64) -> Frame {
+    Frame::Presence {
+        robot: "X".into(),
+        joined,
+        reason: None,
+        session: Some(session),
+    }
+}
+
+#[test]
+fn an_old_connections_leave_after_the_new_ones_join_is_stale() {
+    use rsx::net::link::Link;
+    let send_to_x = |frames: Vec<Frame>| {
+        let addr = scripted_hub(frames);
+        let mut w = TcpLink::connect(&addr, "W", None, HaltSignal::default()).unwrap();
+        // The presence frames arrive before the send looks at them.
+        std::thread::sleep(Duration::from_millis(300));
+        w.send(rsx::net::wire::Message {
+            from: String::new(),
+            to: Some("X".into()),
+            kind: "go".into(),
+            data: serde_json::Value::Null,
+            time: 0,
+        })
+    };
+    // X's new connection (session 7) joined; its old one's (session 6)
+    // leave comes after: X is still there, so the message goes.
+    let r = send_to_x(vec![presence(true, 6), presence(true, 7), presence(false, 6)]);
+    assert!(r.is_ok(), "{r:?}");
+    // A leave of the newest session is believed.
+    let r = send_to_x(vec![presence(true, 7), presence(false, 7)]);
+    assert!(r.as_ref().is_err_and(|e| e.contains("no robot named X")), "{r:?}");
+}
