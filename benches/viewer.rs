@@ -69,6 +69,30 @@ fn run(p: &Program, record: Option<&std::path::Path>) -> (Duration, Option<u64>)
     )
 }
 
+/// The floor: `count` messages of a lean servo sample's size logged
+/// through the Foxglove SDK to an MCAP file with rsx's writer options and
+/// nothing else (no interpreter, no sampling, no JSON).
+fn sdk_floor(file: &std::path::Path, count: u64) -> Duration {
+    let ctx = foxglove::Context::new();
+    let started = Instant::now();
+    let out = std::fs::File::create(file).unwrap_or_else(|e| fail(e.to_string()));
+    let writer = ctx
+        .mcap_writer_with_options(rsx::viewer::write_options())
+        .create(std::io::BufWriter::new(out))
+        .unwrap_or_else(|e| fail(e.to_string()));
+    let channel = ctx
+        .channel_builder("/floor")
+        .message_encoding("json")
+        .build_raw()
+        .unwrap_or_else(|e| fail(e.to_string()));
+    let payload = br#"{"servo":1,"pos":-123,"target":500,"speed":100,"moving":true}"#;
+    for i in 0..count {
+        channel.log_with_meta(payload, foxglove::PartialMetadata::with_log_time(i * 50_000_000));
+    }
+    writer.close().unwrap_or_else(|e| fail(e.to_string()));
+    started.elapsed()
+}
+
 fn main() {
     let moves = env_or("VIEWER_BENCH_MOVES", 20_000);
     let runs = env_or("VIEWER_BENCH_RUNS", 5).max(1);
@@ -104,4 +128,13 @@ fn main() {
         size as f64 / 1e6
     );
     println!("  cost of recording: {:+.1} %", overhead * 100.0);
+    let floor = (0..runs)
+        .map(|_| sdk_floor(&file, messages))
+        .min()
+        .unwrap_or_default();
+    println!(
+        "  the SDK alone, {messages} such messages: {:.1} ms ({:.0} ns a message)",
+        floor.as_secs_f64() * 1000.0,
+        floor.as_secs_f64() * 1e9 / messages.max(1) as f64
+    );
 }

@@ -179,6 +179,12 @@ pub trait Robot {
         None
     }
 
+    /// How many servos the pod has, when the target knows (a simulated
+    /// pod, a Nexus pod).
+    fn servo_count(&self) -> Option<usize> {
+        self.pod().map(|p| p.servos.len())
+    }
+
     /// The arena of a mobile robot, if the target has one.
     fn world(&self) -> Option<&world::World> {
         None

@@ -16,7 +16,7 @@
 
 use std::sync::Arc;
 
-use super::command::{Command, Servos};
+use super::command::{Command, Servos, Target};
 use super::pod::{Motion, Pod};
 use super::world::{Pose, World};
 use super::{MacroAction, MacroCall, NativeError, Refusal, Robot, RobotError};
@@ -181,6 +181,24 @@ fn changed_by(cmd: &Command) -> Option<&'static str> {
     }
 }
 
+/// Where servo `i` (from 0), now at `pos`, goes in `cmd`, if it moves
+/// (`prop` reads a reported property).
+fn target_of(cmd: &Command, i: usize, pos: i64, prop: &mut impl FnMut(&str) -> Option<i64>) -> Option<i64> {
+    let Command::Move { groups, .. } = cmd else {
+        return None;
+    };
+    let names = |list: &Servos| match list {
+        Servos::All => true,
+        Servos::List(items) => items.iter().any(|&n| usize::try_from(n).ok() == Some(i + 1)),
+    };
+    // The last group that names the servo decides, as in the pod.
+    match &groups.iter().rev().find(|g| names(&g.servos))?.target {
+        Target::To(p) => Some(*p),
+        Target::By(d) => Some(pos.saturating_add(*d)),
+        Target::Word(w) => prop(w.text()),
+    }
+}
+
 /// A servo's sample from the pod's state, at `pos` heading for `target`.
 fn sample(pod: &Pod, i: usize, pos: i64, target: i64) -> Option<ServoSample> {
     let s = pod.servos.get(i)?;
@@ -234,13 +252,78 @@ impl ObservedRobot {
     /// Runs one command on the inner robot and reports it.
     fn around<T>(&mut self, cmd: Option<&Command>, f: impl FnOnce(&mut dyn Robot) -> T) -> T {
         let t0 = self.inner.now_ms();
+        // A target without a simulated pod (a Nexus) is seen through what
+        // it reports: its servos before the command and after it.
+        let before = match cmd {
+            Some(cmd) if self.inner.pod().is_none() => self.reported(cmd, true),
+            _ => Vec::new(),
+        };
         let out = f(self.inner.as_mut());
-        if let Some(cmd) = cmd {
-            self.report(cmd, t0);
-        } else {
-            self.obs.time(self.inner.now_ms());
+        match cmd {
+            Some(cmd) if self.inner.pod().is_none() => self.report_reported(cmd, t0, &before),
+            Some(cmd) => self.report(cmd, t0),
+            None => self.obs.time(self.inner.now_ms()),
         }
         out
+    }
+
+    /// The reported state of the servos `cmd` names (those the target has
+    /// reported): heading for the command's targets (before it runs), or
+    /// standing where they are (after it).
+    fn reported(&mut self, cmd: &Command, heading: bool) -> Vec<ServoSample> {
+        let Some(count) = self.inner.servo_count() else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for i in servos_of(cmd, count) {
+            let n = i64::try_from(i + 1).unwrap_or(i64::MAX);
+            let mut prop = |name: &str| self.inner.prop(n, name).ok();
+            let Some(pos) = prop("pos") else { continue };
+            let mut s = ServoSample {
+                servo: i + 1,
+                pos,
+                target: pos,
+                speed: prop("maxspd").unwrap_or(0),
+                accel: prop("accel").unwrap_or(0),
+                decel: prop("decel").unwrap_or(0),
+                minpos: prop("minpos").unwrap_or(0),
+                maxpos: prop("maxpos").unwrap_or(0),
+                power: prop("power").unwrap_or(0),
+                invert: prop("invert").unwrap_or(0) != 0,
+                moving: false,
+                changed: None,
+                command: None,
+            };
+            if heading {
+                if let Some(target) = target_of(cmd, i, pos, &mut prop) {
+                    s.target = target;
+                    s.moving = target != pos;
+                }
+            }
+            out.push(s);
+        }
+        out
+    }
+
+    /// A command on a target without a simulated pod: the reported state
+    /// of its servos when it started (`before`, heading for its targets)
+    /// and when it ended.
+    fn report_reported(&mut self, cmd: &Command, t0: i64, before: &[ServoSample]) {
+        let text = cmd.to_string();
+        let changed = changed_by(cmd);
+        for s in before {
+            let mut s = s.clone();
+            s.changed = changed;
+            s.command = Some(text.clone());
+            self.obs.servo(t0, &s);
+        }
+        let now = self.inner.now_ms();
+        if now > t0 {
+            for s in self.reported(cmd, false) {
+                self.obs.servo(now, &s);
+            }
+        }
+        self.obs.time(now);
     }
 
     /// The samples of a command that started at `t0`: its servos when it
@@ -276,8 +359,7 @@ impl ObservedRobot {
         if let Some(m) = motion {
             let mut t = (t0 / SAMPLE_MS + 1).saturating_mul(SAMPLE_MS);
             while t < end {
-                for (i, pos) in m.positions_at(t - t0) {
-                    let to = m.path(i).map_or(pos, |(_, to)| to);
+                for (i, pos, to) in m.along(t - t0) {
                     if let Some(s) = sample(pod, i, pos, to) {
                         self.obs.servo(t, &s);
                     }
@@ -367,6 +449,9 @@ impl Robot for ObservedRobot {
     }
     fn pod(&self) -> Option<&Pod> {
         self.inner.pod()
+    }
+    fn servo_count(&self) -> Option<usize> {
+        self.inner.servo_count()
     }
     fn world(&self) -> Option<&World> {
         self.inner.world()

@@ -199,8 +199,6 @@ impl Motion {
         ms as f64 / 1000.0 >= self.seconds
     }
 
-    /// Each servo's position `ms` into the motion (at its target once the
-    /// motion is over).
     /// The motion's length in robot time (its command's duration).
     pub fn duration_ms(&self) -> i64 {
         ((self.seconds * 1e6).round() / 1000.0).ceil() as i64
@@ -215,25 +213,30 @@ impl Motion {
             .map(|&(_, from, to)| (from, to))
     }
 
+    /// Each servo's position `ms` into the motion (at its target once the
+    /// motion is over).
     pub fn positions_at(&self, ms: i64) -> Vec<(usize, i64)> {
+        self.along(ms).map(|(i, pos, _)| (i, pos)).collect()
+    }
+
+    /// Each moving servo `ms` into the motion: its index, its position and
+    /// its target (what [`Motion::positions_at`] collects, without a `Vec`).
+    pub fn along(&self, ms: i64) -> impl Iterator<Item = (usize, i64, i64)> + '_ {
         let t = (ms.max(0) as f64 / 1000.0).min(self.seconds);
         let done = t >= self.seconds;
-        self.servos
-            .iter()
-            .map(|&(i, from, to)| {
-                if done {
-                    return (i, to);
-                }
-                let d = (to - from) as f64;
-                let covered = match self.profile {
-                    Profile::Jump(speed) => (speed * t).min(d.abs()) * d.signum(),
-                    Profile::Ramp { dist, v, a, b } => d * (ramp_distance(dist, v, a, b, t) / dist),
-                };
-                // Never past the target (float noise near the end).
-                let pos = (from as f64 + covered).round() as i64;
-                (i, pos.clamp(from.min(to), from.max(to)))
-            })
-            .collect()
+        self.servos.iter().map(move |&(i, from, to)| {
+            if done {
+                return (i, to, to);
+            }
+            let d = (to - from) as f64;
+            let covered = match self.profile {
+                Profile::Jump(speed) => (speed * t).min(d.abs()) * d.signum(),
+                Profile::Ramp { dist, v, a, b } => d * (ramp_distance(dist, v, a, b, t) / dist),
+            };
+            // Never past the target (float noise near the end).
+            let pos = (from as f64 + covered).round() as i64;
+            (i, pos.clamp(from.min(to), from.max(to)), to)
+        })
     }
 }
 

@@ -180,6 +180,9 @@ impl Robot for StatusRobot {
     fn pod(&self) -> Option<&super::pod::Pod> {
         self.inner.pod()
     }
+    fn servo_count(&self) -> Option<usize> {
+        self.inner.servo_count()
+    }
     fn world(&self) -> Option<&super::world::World> {
         self.inner.world()
     }

@@ -16,6 +16,7 @@
 //!
 //! Built only with the `viewer` cargo feature; uses the robot model.
 
+pub mod json;
 pub mod robot;
 pub mod scene;
 pub mod schema;
@@ -136,12 +137,16 @@ impl Drop for Viewer {
 fn create_recording(ctx: &Arc<Context>, path: &Path) -> Result<McapWriterHandle<BufWriter<File>>, String> {
     let file =
         File::create(path).map_err(|e| format!("cannot write the recording {}: {e}", path.display()))?;
-    let options = McapWriteOptions::default()
-        .compression(None)
-        .chunk_size(Some(CHUNK_BYTES));
-    ctx.mcap_writer_with_options(options)
+    ctx.mcap_writer_with_options(write_options())
         .create(BufWriter::new(file))
         .map_err(|e| format!("cannot write the recording {}: {e}", path.display()))
+}
+
+/// How a recording is written: in small chunks, not compressed.
+pub fn write_options() -> McapWriteOptions {
+    McapWriteOptions::default()
+        .compression(None)
+        .chunk_size(Some(CHUNK_BYTES))
 }
 
 /// Robot time in ms as a recording's nanoseconds.

@@ -11,31 +11,12 @@ use foxglove::messages::{log::Level as FoxLevel, Log, SceneUpdate, Timestamp};
 use foxglove::{Channel, PartialMetadata, RawChannel};
 use serde::Serialize;
 
-use super::{nanos, scene, schema, Viewer};
+use super::{json, nanos, scene, schema, Viewer};
 use crate::robot::observe::{Direction, Level, LogLine, Mail, Observer, ServoSample, Training};
 use crate::robot::world::{Pose, World};
 
 /// Most points of the robot's path the arena scene draws (the latest).
 const PATH_POINTS: usize = 2000;
-
-#[derive(Serialize)]
-struct ServoJson<'a> {
-    servo: usize,
-    pos: i64,
-    target: i64,
-    speed: i64,
-    accel: i64,
-    decel: i64,
-    minpos: i64,
-    maxpos: i64,
-    power: i64,
-    invert: bool,
-    moving: bool,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    changed: Option<&'static str>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    command: Option<&'a str>,
-}
 
 #[derive(Serialize)]
 struct MessageJson<'a> {
@@ -56,6 +37,14 @@ struct TrainingJson {
     reward: f64,
 }
 
+/// The servo channels (made on first use) and the buffer their samples
+/// are written into.
+#[derive(Default)]
+struct Servos {
+    channels: Vec<Option<Arc<RawChannel>>>,
+    buf: Vec<u8>,
+}
+
 /// The observer of one robot.
 pub struct RobotView {
     viewer: Arc<Viewer>,
@@ -67,7 +56,7 @@ pub struct RobotView {
     scenario: bool,
     /// Robot time, ms, as far as it has been reported.
     now: AtomicI64,
-    servos: Mutex<Vec<Option<Arc<RawChannel>>>>,
+    servos: Mutex<Servos>,
     log: Channel<Log>,
     arena: OnceLock<Channel<SceneUpdate>>,
     path: Mutex<Vec<(f64, f64)>>,
@@ -87,7 +76,7 @@ impl RobotView {
             scenario: name.is_some(),
             prefix,
             now: AtomicI64::new(0),
-            servos: Mutex::new(Vec::new()),
+            servos: Mutex::new(Servos::default()),
             log,
             arena: OnceLock::new(),
             path: Mutex::new(Vec::new()),
@@ -98,21 +87,23 @@ impl RobotView {
     fn now(&self) -> i64 {
         self.now.load(Ordering::Relaxed)
     }
+}
 
-    /// The channel of servo `n` (from 1), made on first use.
-    fn servo_channel(&self, n: usize) -> Option<Arc<RawChannel>> {
-        let mut servos = self.servos.lock().ok()?;
-        if servos.len() < n {
-            servos.resize(n, None);
-        }
-        let slot = servos.get_mut(n.checked_sub(1)?)?;
-        if slot.is_none() {
-            *slot = self
-                .viewer
-                .json_channel(&format!("{}/servo/{n}", self.prefix), &schema::SERVO);
-        }
-        slot.clone()
+/// The channel of servo `n` (from 1) in `channels`, made on first use.
+fn servo_channel<'a>(
+    viewer: &Viewer,
+    prefix: &str,
+    channels: &'a mut Vec<Option<Arc<RawChannel>>>,
+    n: usize,
+) -> Option<&'a RawChannel> {
+    if channels.len() < n {
+        channels.resize(n, None);
     }
+    let slot = channels.get_mut(n.checked_sub(1)?)?;
+    if slot.is_none() {
+        *slot = viewer.json_channel(&format!("{prefix}/servo/{n}"), &schema::SERVO);
+    }
+    slot.as_deref()
 }
 
 fn write_json(channel: &RawChannel, ms: i64, value: &impl Serialize) {
@@ -139,25 +130,17 @@ impl Observer for RobotView {
     }
 
     fn servo(&self, ms: i64, s: &ServoSample) {
-        let Some(channel) = self.servo_channel(s.servo) else {
+        let Ok(mut servos) = self.servos.lock() else {
             return;
         };
-        let json = ServoJson {
-            servo: s.servo,
-            pos: s.pos,
-            target: s.target,
-            speed: s.speed,
-            accel: s.accel,
-            decel: s.decel,
-            minpos: s.minpos,
-            maxpos: s.maxpos,
-            power: s.power,
-            invert: s.invert,
-            moving: s.moving,
-            changed: s.changed,
-            command: s.command.as_deref(),
+        let Servos { channels, buf } = &mut *servos;
+        let Some(channel) = servo_channel(&self.viewer, &self.prefix, channels, s.servo) else {
+            return;
         };
-        write_json(&channel, ms, &json);
+        if channel.has_sinks() {
+            json::servo(buf, s);
+            channel.log_with_meta(buf, PartialMetadata::with_log_time(nanos(ms)));
+        }
     }
 
     fn arena(&self, ms: i64, world: &World, pose: Pose) {

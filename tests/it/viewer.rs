@@ -714,3 +714,95 @@ fn the_layout_shows_topics_rsx_writes() {
     assert!(topics.iter().all(|t| rsx_topic(t)), "{topics:?}");
     assert!(topics.contains(&"/rsx/servo/1".to_string()) && topics.contains(&"/rsx/arena".to_string()));
 }
+
+/// A virtual Nexus (`rsx nexus`) on a free loopback port, stopped when
+/// dropped.
+struct Nexus(Child, u16);
+
+impl Nexus {
+    fn start() -> Nexus {
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .and_then(|l| l.local_addr())
+            .map(|a| a.port())
+            .expect("a free port");
+        let pod = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/arm.toml");
+        let child = Command::new(env!("CARGO_BIN_EXE_rsx"))
+            .args(["nexus", "--listen", &format!("127.0.0.1:{port}")])
+            .args(["--pods", "2", "--serial", "TEST0000042", "--pod", pod])
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the virtual Nexus starts");
+        let nexus = Nexus(child, port);
+        let end = Instant::now() + Duration::from_secs(20);
+        while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+            assert!(Instant::now() < end, "the virtual Nexus listens");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        nexus
+    }
+}
+
+impl Drop for Nexus {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn a_nexus_target_records_the_servo_states_it_reports() {
+    let nexus = Nexus::start();
+    let dir = temp_with(&[(
+        "arm.rsx",
+        "move 1 to 100, 2 by 50\nmaxspd 1 30\nmove 1 to 300\nprint(pos(1))\n",
+    )]);
+    let target = format!("nexus://127.0.0.1:{}?usbor=TEST0000042&pod=2", nexus.1);
+    let out = rsx_in(
+        dir.path(),
+        &["run", "--target", &target, "--record", "nx.mcap", "arm.rsx"],
+        "",
+    );
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    assert_eq!(out.stdout, "300\n");
+    let rec = Recording::read(&dir.path().join("nx.mcap"));
+    let state = |m: &Msg| {
+        let j = m.json();
+        let n = |k: &str| j[k].as_i64().unwrap_or(i64::MIN);
+        (
+            n("pos"),
+            n("target"),
+            n("speed"),
+            j["moving"] == true,
+            j["command"].as_str().map(String::from),
+        )
+    };
+    let s1: Vec<_> = rec.on("/rsx/servo/1").iter().map(state).collect();
+    let cmd = |s: &str| Some(s.to_string());
+    assert_eq!(
+        s1,
+        [
+            // Each command: the reported state when it starts, heading for
+            // its target, and when it has ended (the arm's maxspd is 150).
+            (0, 100, 150, true, cmd("move 1 to 100, 2 by 50")),
+            (100, 100, 150, false, None),
+            (100, 100, 150, false, cmd("maxspd 1 30")),
+            (100, 100, 30, false, None),
+            (100, 300, 30, true, cmd("move 1 to 300")),
+            (300, 300, 30, false, None),
+        ]
+    );
+    let s2: Vec<_> = rec.on("/rsx/servo/2").iter().map(state).collect();
+    assert_eq!(
+        s2,
+        [
+            (0, 50, 100, true, cmd("move 1 to 100, 2 by 50")),
+            (50, 50, 100, false, None)
+        ]
+    );
+    let times: Vec<u64> = rec.on("/rsx/servo/1").iter().map(Msg::ms).collect();
+    assert!(times.windows(2).all(|w| w[0] <= w[1]), "{times:?}");
+    assert!(
+        times.last() > times.first(),
+        "the moves take robot time: {times:?}"
+    );
+}

@@ -632,6 +632,10 @@ impl Robot for NexusRobot {
     fn label(&self) -> String {
         format!("pod{}", self.pod)
     }
+
+    fn servo_count(&self) -> Option<usize> {
+        Some(self.servos)
+    }
 }
 
 impl Drop for NexusRobot {
