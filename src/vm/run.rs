@@ -131,6 +131,23 @@ impl Machine {
     /// without one. Calls and returns switch the running code in place:
     /// this loop is the only Rust frame, whatever the depth of rsx calls.
     pub(super) fn execute(&mut self, prog: &Program, host: &mut Host, entry: usize) -> RtResult<Exec> {
+        if self.debugging() {
+            self.dispatch::<true>(prog, host, entry)
+        } else {
+            self.dispatch::<false>(prog, host, entry)
+        }
+    }
+
+    /// The loop itself. `DEBUG`: the copy that calls the debugger's hook
+    /// ([`super::debug`]) at instruction boundaries while it watches, and
+    /// leaves the loop (as a suspension) when it would stop; the other
+    /// copy has none of its checks.
+    fn dispatch<const DEBUG: bool>(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        entry: usize,
+    ) -> RtResult<Exec> {
         let Some(top) = self.frames.last() else {
             return Ok(Exec::Done(None));
         };
@@ -140,6 +157,11 @@ impl Machine {
         'frame: loop {
             let ops = &*code.ops;
             let mut at = pc;
+            // The debugging copy asks its hook about this frame's
+            // instructions only if it watches them (decided again at every
+            // call, return and stop, and when the attention flag is seen
+            // at a backward jump).
+            let watched = DEBUG && super::debug::watching(&self.debug, &self.frames);
             let end = base + code.nregs as usize;
             if self.stack.len() < end {
                 self.grow_stack(end);
@@ -212,6 +234,15 @@ impl Machine {
             macro_rules! unwind {
                 ($e:expr) => {{
                     let e: Box<RtError> = $e;
+                    // The debugger sees the error before anything unwinds.
+                    let e = if DEBUG {
+                        match self.debug_raise(e, at, entry) {
+                            Some(e) => e,
+                            None => return Ok(Exec::Paused),
+                        }
+                    } else {
+                        e
+                    };
                     match self.throw(prog, host, e, entry) {
                         Ok(()) => reload!(),
                         Err(e) => return Err(e),
@@ -245,6 +276,9 @@ impl Machine {
                         if let Err(e) = check_step(host, code.span_at(from)) {
                             unwind!(e);
                         }
+                    }
+                    if DEBUG && !watched && super::debug::attention(&self.debug) {
+                        resume_at!(at)
                     }
                     continue;
                 }};
@@ -341,6 +375,17 @@ impl Machine {
             }
 
             loop {
+                if watched && !super::debug::asked(&mut self.debug, self.frames.len(), at) {
+                    // The hook looks at the whole machine: the registers are
+                    // taken again afterwards (and it is not asked again here).
+                    if let Some(f) = self.frames.last_mut() {
+                        f.pc = at as u32;
+                    }
+                    if self.debug_check(prog, at) {
+                        return Ok(Exec::Paused);
+                    }
+                    resume_at!(at)
+                }
                 let Some(&op) = ops.get(at) else {
                     throw!(Box::new(RtError::new(
                         "internal error: ran past the end of the code",
@@ -843,7 +888,7 @@ impl Machine {
 
     /// Saves the current frame's next instruction.
     #[inline(always)]
-    fn save_pc(&mut self, pc: usize) {
+    pub(super) fn save_pc(&mut self, pc: usize) {
         if let Some(f) = self.frames.last_mut() {
             f.pc = pc as u32;
         }

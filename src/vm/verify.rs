@@ -136,6 +136,9 @@ mod tests {
             robots: Box::new([]),
             arg_spans: Default::default(),
             span: Default::default(),
+            stmts: Box::new([]),
+            locals: Box::new([]),
+            upval_names: Box::new([]),
         }
     }
 
@@ -174,7 +177,8 @@ mod tests {
         assert!(lower(
             Unit::Main {
                 body: &body,
-                nslots: 0
+                nslots: 0,
+                names: &Default::default(),
             },
             &mut t
         )
