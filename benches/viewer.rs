@@ -10,6 +10,9 @@
 //! recording to a temporary file; each is timed `VIEWER_BENCH_RUNS` times
 //! (default 5) and its best run counts. The recording is read back and
 //! must hold every sample: a run that recorded less fails the bench.
+//! Last, the Foxglove SDK alone writes as many messages of a lean
+//! sample's size: the floor of what a recording with one message per
+//! sample can cost.
 
 use std::time::{Duration, Instant};
 
