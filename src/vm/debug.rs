@@ -14,9 +14,14 @@
 //! a way to evaluate a chunk on top of the stopped frames. Then the run
 //! goes on where it stopped.
 //!
-//! The dispatch loop is compiled twice (`const DEBUG: bool`): a VM with no
-//! hook runs the copy without any of these checks, so a plain run pays
-//! nothing.
+//! The dispatch loop is compiled three times (`const DEBUG, WATCH:
+//! bool`): a VM with no hook runs the copy without any of these checks, so
+//! a plain run pays nothing; a debugged run that watches nothing (no
+//! breakpoint, not stepping) runs a copy that sees raised errors and looks
+//! at the attention flag only at calls, returns, builtins, robot commands
+//! and budget checks (every [`crate::limits::TICK`] steps), and it
+//! changes to the watching copy (leaving the loop and coming back) when
+//! that is raised or there is something to watch.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -95,6 +100,9 @@ pub(super) struct Attached {
     /// Where the run goes on after a stop (frames, instruction): the hook
     /// is not asked again there.
     resumed: Option<(usize, usize)>,
+    /// The loop left only to go on in its other debugging copy (see
+    /// [`wants_watch`]).
+    switch: bool,
 }
 
 impl Vm {
@@ -109,6 +117,7 @@ impl Vm {
             attention,
             pending: None,
             resumed: None,
+            switch: false,
         }));
     }
 
@@ -257,6 +266,18 @@ pub(super) fn watching(debug: &Option<Box<Attached>>, frames: &[Frame]) -> bool 
     }
 }
 
+/// Whether the debugging run needs the copy of the loop that can ask the
+/// hook before instructions (stepping, breakpoints somewhere, or the
+/// attention flag raised); without, it runs the copy that only sees
+/// raised errors and, at calls, returns, builtins, robot commands and
+/// every budget check, the attention flag.
+#[inline(always)]
+pub(super) fn wants_watch(debug: &Option<Box<Attached>>) -> bool {
+    debug
+        .as_ref()
+        .is_some_and(|d| d.every || !d.funcs.is_empty() || d.attention.load(Ordering::Relaxed))
+}
+
 /// Whether the attention flag is raised.
 #[inline(always)]
 pub(super) fn attention(debug: &Option<Box<Attached>>) -> bool {
@@ -277,6 +298,33 @@ pub(super) fn asked(debug: &mut Option<Box<Attached>>, depth: usize, pc: usize) 
 }
 
 impl Machine {
+    /// Leaves the loop to go on in the other debugging copy.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn switch_copy(&mut self, pc: usize) {
+        if let Some(f) = self.frames.last_mut() {
+            f.pc = pc as u32;
+        }
+        if let Some(d) = self.debug.as_mut() {
+            d.switch = true;
+        }
+    }
+
+    /// Whether the loop left only to change copies (and forgets it); a
+    /// run going on in the copy that never asks the hook forgets where
+    /// it was asked last.
+    pub(super) fn take_switch(&mut self) -> bool {
+        self.debug.as_mut().is_some_and(|d| std::mem::take(&mut d.switch))
+    }
+
+    /// Forgets where the hook was asked last (the copy that never asks
+    /// runs next).
+    pub(super) fn forget_asked(&mut self) {
+        if let Some(d) = self.debug.as_mut() {
+            d.resumed = None;
+        }
+    }
+
     /// Whether the dispatch loop should run the debugging copy.
     #[inline]
     pub(super) fn debugging(&self) -> bool {

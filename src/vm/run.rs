@@ -131,18 +131,32 @@ impl Machine {
     /// without one. Calls and returns switch the running code in place:
     /// this loop is the only Rust frame, whatever the depth of rsx calls.
     pub(super) fn execute(&mut self, prog: &Program, host: &mut Host, entry: usize) -> RtResult<Exec> {
-        if self.debugging() {
-            self.dispatch::<true>(prog, host, entry)
-        } else {
-            self.dispatch::<false>(prog, host, entry)
+        if !self.debugging() {
+            return self.dispatch::<false, false>(prog, host, entry);
+        }
+        loop {
+            let result = if super::debug::wants_watch(&self.debug) {
+                self.dispatch::<true, true>(prog, host, entry)
+            } else {
+                self.forget_asked();
+                self.dispatch::<true, false>(prog, host, entry)
+            };
+            if matches!(result, Ok(Exec::Paused)) && self.take_switch() {
+                continue;
+            }
+            return result;
         }
     }
 
-    /// The loop itself. `DEBUG`: the copy that calls the debugger's hook
-    /// ([`super::debug`]) at instruction boundaries while it watches, and
-    /// leaves the loop (as a suspension) when it would stop; the other
-    /// copy has none of its checks.
-    fn dispatch<const DEBUG: bool>(
+    /// The loop itself. `DEBUG`: a copy for a debugged run, that shows
+    /// raised errors to the debugger's hook ([`super::debug`]); `WATCH`
+    /// (with `DEBUG`): the copy that also asks it at instruction
+    /// boundaries while it watches, and leaves the loop (as a suspension)
+    /// when it would stop. A debugging copy leaves the loop for the other
+    /// at the start of a frame (a call, a return, after a builtin or a
+    /// robot command) when [`super::debug::wants_watch`] changed. The
+    /// plain copy has none of these checks.
+    fn dispatch<const DEBUG: bool, const WATCH: bool>(
         &mut self,
         prog: &Program,
         host: &mut Host,
@@ -157,11 +171,15 @@ impl Machine {
         'frame: loop {
             let ops = &*code.ops;
             let mut at = pc;
-            // The debugging copy asks its hook about this frame's
+            // The watching copy asks its hook about this frame's
             // instructions only if it watches them (decided again at every
             // call, return and stop, and when the attention flag is seen
             // at a backward jump).
-            let watched = DEBUG && super::debug::watching(&self.debug, &self.frames);
+            if DEBUG && super::debug::wants_watch(&self.debug) != WATCH {
+                self.switch_copy(pc);
+                return Ok(Exec::Paused);
+            }
+            let watched = WATCH && super::debug::watching(&self.debug, &self.frames);
             let end = base + code.nregs as usize;
             if self.stack.len() < end {
                 self.grow_stack(end);
@@ -276,8 +294,13 @@ impl Machine {
                         if let Err(e) = check_step(host, code.span_at(from)) {
                             unwind!(e);
                         }
+                        // The copy that does not watch sees the attention
+                        // flag here (and at the start of every frame).
+                        if DEBUG && !WATCH && super::debug::attention(&self.debug) {
+                            resume_at!(at)
+                        }
                     }
-                    if DEBUG && !watched && super::debug::attention(&self.debug) {
+                    if WATCH && !watched && super::debug::attention(&self.debug) {
                         resume_at!(at)
                     }
                     continue;

@@ -827,3 +827,56 @@ fn on_a_nexus_a_pause_waits_for_the_command_and_says_so() {
     );
     c.finish();
 }
+
+const SPIN: &str = "\
+func bump(n)
+  return n + 1
+end
+let i = 0
+while true do
+  i = bump(i)
+end
+";
+
+/// A breakpoint set while the program runs with none is seen at once (the
+/// run changes to the loop that watches), and once it is gone the run goes
+/// on without watching and a pause still stops it.
+#[test]
+fn a_breakpoint_set_while_running_stops_the_program() {
+    let dir = TempDir::new("late");
+    let prog = dir.0.join("spin.rsx");
+    std::fs::write(&prog, SPIN).expect("write the program");
+    let path = prog.display().to_string();
+    let mut c = Client::start();
+    c.launch(&prog, json!({ "virtualTime": true }));
+    c.ok("configurationDone", Json::Null);
+    std::thread::sleep(Duration::from_millis(200));
+    c.ok(
+        "setBreakpoints",
+        json!({ "source": { "path": path }, "breakpoints": [{ "line": 2 }] }),
+    );
+    assert_eq!(c.event("stopped")["body"]["reason"], "breakpoint");
+    let stack = c.stack();
+    assert_eq!((stack[0].0.as_str(), stack[0].1), ("bump", 2));
+    let at_break: i64 = c.eval(stack[0].2, "n")["body"]["result"]
+        .as_str()
+        .unwrap_or("")
+        .parse()
+        .expect("a number");
+    c.ok(
+        "setBreakpoints",
+        json!({ "source": { "path": path }, "breakpoints": [] }),
+    );
+    c.ok("continue", json!({ "threadId": 1 }));
+    std::thread::sleep(Duration::from_millis(200));
+    c.ok("pause", json!({ "threadId": 1 }));
+    assert_eq!(c.event("stopped")["body"]["reason"], "pause");
+    let top = c.stack()[0].2;
+    let i: i64 = c.eval(top, "i")["body"]["result"]
+        .as_str()
+        .unwrap_or("")
+        .parse()
+        .expect("a number");
+    assert!(i > at_break + 1, "the loop went on: {i} after {at_break}");
+    c.finish();
+}
