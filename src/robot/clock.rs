@@ -63,6 +63,10 @@ impl Clock for VirtualClock {
     }
 }
 
+/// How late a paced command may start and still end on time (see
+/// [`PacedClock::advance`]).
+pub const SLACK: Duration = Duration::from_millis(50);
+
 /// Robot time paced to the wall clock.
 #[derive(Debug)]
 pub struct PacedClock {
@@ -99,9 +103,13 @@ impl Clock for PacedClock {
         // A command starts when the previous one has finished or now,
         // whichever is later: time spent idle (computing, or at a REPL
         // prompt) is not made up for by running later commands instantly.
+        // Up to SLACK late (waking up, a little computing between
+        // commands) is made up for, so a robot that does `synchronize(100)`
+        // in a loop keeps 10 Hz of the wall clock, not of the wall clock
+        // less every step's overhead.
         let wall = Instant::now();
         let next = later(self.now, ms)?;
-        if instant_at(self.start, self.now).is_some_and(|prev_end| wall > prev_end) {
+        if instant_at(self.start, self.now).is_some_and(|prev_end| wall > prev_end + SLACK) {
             if let Some(start) = wall.checked_sub(Duration::from_millis(self.now as u64)) {
                 self.start = start;
             }
@@ -157,6 +165,25 @@ mod tests {
         assert!(c.advance(50).is_ok());
         assert!(t.elapsed() >= Duration::from_millis(50));
         assert_eq!(c.now(), 50);
+    }
+
+    #[test]
+    fn a_little_lateness_is_made_up_for_and_a_long_idle_is_not() {
+        let mut c = PacedClock::new(None);
+        assert!(c.advance(20).is_ok());
+        let anchor = c.start;
+        // A step's overhead, well under SLACK: robot time keeps the wall
+        // clock's pace from the same start.
+        std::thread::sleep(Duration::from_millis(2));
+        assert!(c.advance(20).is_ok());
+        assert_eq!(c.start, anchor, "re-anchored after a little lateness");
+        // Idle for longer than SLACK: robot time starts again from now.
+        std::thread::sleep(SLACK + Duration::from_millis(30));
+        let t = Instant::now();
+        assert!(c.advance(20).is_ok());
+        assert!(c.start > anchor);
+        assert!(t.elapsed() >= Duration::from_millis(20));
+        assert_eq!(c.now(), 60);
     }
 
     #[test]
