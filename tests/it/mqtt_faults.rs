@@ -204,3 +204,84 @@ fn the_example_acl_binds_each_robot_to_its_name() {
         "{o}"
     );
 }
+
+/// The failure rule over Mosquitto: a robot waiting in `expect(…, 2000)`
+/// while another sends it about 2000 messages a second warns after 2 s and
+/// halts after 4 s (it was 4.1 s and 7.1 s): the deadline is an instant,
+/// whatever arrives meanwhile.
+#[test]
+fn unrelated_traffic_does_not_stretch_the_failure_rule_over_mqtt() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Arc;
+    let broker = Broker::start();
+    let addr = broker.url("rule", "");
+    let link = |name: &str| {
+        let url = match rsx::net::url::parse(&addr, None).unwrap() {
+            rsx::net::url::HubAddr::Mqtt(u) => u,
+            _ => unreachable!(),
+        };
+        MqttLink::connect(&url, name, HaltSignal::default()).unwrap()
+    };
+    let mut watch = link("WATCH");
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "w.rsx",
+        "import msg\nwinsock()\nprint(\"waiting\")\nmsg.expect(\"V\", \"done\", 2000)\n",
+    );
+    let mut w = robot("W", &addr, &p);
+    let mut out = BufReader::new(w.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "waiting\n");
+    let stop = Arc::new(AtomicBool::new(false));
+    let sent = Arc::new(AtomicUsize::new(0));
+    let mut f = link("F");
+    let flood = {
+        let (stop, sent) = (stop.clone(), sent.clone());
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                for i in 0..20 {
+                    let m = Message {
+                        from: String::new(),
+                        to: Some("W".into()),
+                        kind: "noise".into(),
+                        data: serde_json::json!(i),
+                        time: 0,
+                    };
+                    if f.send(m).is_ok() {
+                        sent.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+                std::thread::sleep(Duration::from_millis(10));
+            }
+        })
+    };
+    let t0 = Instant::now();
+    let (mut warned, mut halted) = (None, None);
+    while halted.is_none() && t0.elapsed() < Duration::from_secs(20) {
+        if let Ok((Some(m), _)) = watch.recv(20) {
+            match (m.from.as_str(), m.kind.as_str()) {
+                ("W", "warning") => warned = Some(t0.elapsed()),
+                ("W", "halt") => halted = Some(t0.elapsed()),
+                _ => {}
+            }
+        }
+    }
+    let during = sent.load(Ordering::Relaxed);
+    stop.store(true, Ordering::Relaxed);
+    let _ = flood.join();
+    let (code, _, err) = finish(w, Duration::from_secs(20));
+    assert_eq!(code, 3, "{err}");
+    let (warned, halted) = (warned.expect("no warning"), halted.expect("no halt"));
+    assert!(during >= 2000, "only {during} messages flooded the wait");
+    // The calculated time is 2 s, then 2 s more; "waiting" is read a
+    // little after the wait began, never before, and the flood starts
+    // just after it; the margins are for a loaded machine.
+    assert!(
+        warned >= Duration::from_millis(1700) && warned <= Duration::from_millis(2900),
+        "warned after {warned:?}"
+    );
+    assert!(
+        halted >= Duration::from_millis(3700) && halted <= Duration::from_millis(5000),
+        "halted after {halted:?}"
+    );
+}
