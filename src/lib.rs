@@ -8,31 +8,9 @@
 //! builtins and modules.
 //!
 //! Data flows one way: a module uses only modules of the layers below its
-//! own (`tests/it/layering.rs` checks every `crate::` path). Lowest first:
-//!
-//! 1. [`source`], [`fsutil`]: texts, spans, atomic writes;
-//! 2. [`diag`] (diagnostics), [`robot`] (the robot model: commands, pods,
-//!    the simulator, clocks);
-//! 3. [`lexer`], [`ast`], [`sink`] (output streams), [`rascal`] (the Robix
-//!    host rules), [`net`] (the hub, links, the wire), [`limits`],
-//!    `viewer` (recordings and the live view, with the `viewer` feature);
-//! 4. [`parser`], [`nexus`] (the Nexus protocol, client and server),
-//!    [`host`] (what a running program touches: robot, output, random
-//!    streams, module state);
-//! 5. [`value`] (values, run-time errors, the natives' context), [`fmt`]
-//!    (the formatter);
-//! 6. [`ir`], [`stdlib`];
-//! 7. [`resolve`], [`complete`] (the completer of the REPL and the
-//!    language server);
-//! 8. [`vm`];
-//! 9. [`interp`] (a VM and its host);
-//! 10. [`driver`]: what every command shares — exit codes and the one
-//!     stop→exit mapping, run options, the target factory, the front end
-//!     and its module loader, the command line's grammar;
-//! 11. the commands: [`run`], [`compile`], [`repl`], [`lsp`] (the
-//!     language server); then [`scenario`]
-//!     (its real-time robots are runs), [`golden`] (`rsx test`), and
-//!     [`cli`] on top.
+//! own. The layers are written once, in the Layers table of
+//! `docs/architecture.md` (a code map with the rules each part keeps);
+//! `tests/it/layering.rs` reads that table and checks every `crate::` path.
 //!
 //! Outside tests the library may not `unwrap`, `expect` or index with `[]`:
 //! a script, a file or a peer reaches most of this code, and a wrong

@@ -1,36 +1,54 @@
 //! The layering of `src/` ("data flows one way", `src/lib.rs`): every
 //! `crate::MODULE` a module names outside its `#[cfg(test)]` code must be
 //! in a lower layer than the module itself, or be one of the named
-//! exceptions below. A new module goes into a layer here; a new edge
-//! upwards or sideways fails with the file, the line and the edge.
+//! exceptions below. The layers are written once, in the Layers table of
+//! docs/architecture.md, which this test reads: a new module goes into a
+//! layer there; a new edge upwards or sideways fails with the file, the
+//! line and the edge.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// The layers, lowest first. A module may use the modules of the layers
-/// below its own, never its own layer's nor a higher one's.
-const LAYERS: &[(&str, &[&str])] = &[
-    ("text and files, locks", &["source", "fsutil", "sync"]),
-    ("diagnostics, the robot model", &["diag", "robot"]),
-    (
-        "tokens, syntax tree, output sinks, Robix host rules, messaging, limits, the viewer",
-        &["lexer", "ast", "sink", "rascal", "net", "limits", "viewer"],
-    ),
-    (
-        "parser, Nexus protocol, the host of a run",
-        &["parser", "nexus", "host"],
-    ),
-    ("values and natives, the formatter", &["value", "fmt"]),
-    ("IR, standard library", &["ir", "stdlib"]),
-    ("name resolution, completion", &["resolve", "complete"]),
-    ("the bytecode VM", &["vm"]),
-    ("a running program", &["interp"]),
-    ("the driver: exit codes, options, targets, loader", &["driver"]),
-    ("the commands", &["run", "compile", "repl", "lsp"]),
-    ("scenarios (their real-time robots are `rsx run`s)", &["scenario"]),
-    ("golden tests", &["golden"]),
-    ("the command line", &["cli"]),
-];
+/// The layers, lowest first, as docs/architecture.md writes them once
+/// (its "Layers" table: a row per layer, the modules in backticks in the
+/// second column). A module may use the modules of the layers below its
+/// own, never its own layer's nor a higher one's.
+fn layers() -> &'static [Vec<String>] {
+    static LAYERS: std::sync::OnceLock<Vec<Vec<String>>> = std::sync::OnceLock::new();
+    LAYERS.get_or_init(|| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md");
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let layers = layer_table(&text);
+        assert!(
+            layers.len() >= 10,
+            "docs/architecture.md has no Layers table: {layers:?}"
+        );
+        layers
+    })
+}
+
+/// The rows of the table under `## Layers`: the backticked names of each
+/// row's second column.
+fn layer_table(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .skip_while(|l| l.trim() != "## Layers")
+        .skip(1)
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .filter(|l| !l.starts_with("|---"))
+        .skip(1)
+        .map(|row| {
+            let modules = row.split('|').nth(2).unwrap_or("");
+            modules
+                .split('`')
+                .skip(1)
+                .step_by(2)
+                .map(str::to_string)
+                .collect()
+        })
+        .collect()
+}
 
 /// Edges the layers do not allow but the design needs: (from, to, why).
 /// None today; an entry needs its reason.
@@ -374,7 +392,7 @@ fn edges() -> BTreeMap<(String, String), Vec<String>> {
 }
 
 fn layer_of(module: &str) -> Option<usize> {
-    LAYERS.iter().position(|(_, ms)| ms.contains(&module))
+    layers().iter().position(|ms| ms.iter().any(|m| m == module))
 }
 
 /// The top-level modules `src/` has (files and directories).
@@ -398,20 +416,20 @@ fn modules_on_disk() -> BTreeSet<String> {
 fn every_module_is_in_exactly_one_layer() {
     let on_disk = modules_on_disk();
     let mut listed = BTreeSet::new();
-    for (_, ms) in LAYERS {
-        for m in *ms {
-            assert!(listed.insert(m.to_string()), "`{m}` is in two layers");
+    for ms in layers() {
+        for m in ms {
+            assert!(listed.insert(m.clone()), "`{m}` is in two layers");
         }
     }
     let missing: Vec<_> = on_disk.difference(&listed).collect();
     assert!(
         missing.is_empty(),
-        "put these modules into a layer of LAYERS: {missing:?}"
+        "put these modules into a layer of docs/architecture.md's Layers table: {missing:?}"
     );
     let stale: Vec<_> = listed.difference(&on_disk).collect();
     assert!(
         stale.is_empty(),
-        "LAYERS names modules src/ does not have: {stale:?}"
+        "docs/architecture.md's Layers table names modules src/ does not have: {stale:?}"
     );
     for (from, to, why) in EXCEPTIONS {
         assert!(
@@ -440,7 +458,7 @@ fn data_flows_one_way() {
         };
         if !allowed {
             let why = match (layer_of(from), layer_of(to)) {
-                (_, None) => format!("`crate::{to}` is not a module in LAYERS"),
+                (_, None) => format!("`crate::{to}` is not a module of the Layers table"),
                 (Some(f), Some(t)) if t == f => format!("{from} and {to} are in the same layer"),
                 _ => format!("{to} is in a higher layer than {from}"),
             };
@@ -451,7 +469,7 @@ fn data_flows_one_way() {
     }
     assert!(
         wrong.is_empty(),
-        "edges against the layering (tests/it/layering.rs):\n{}",
+        "edges against the layering (docs/architecture.md, Layers):\n{}",
         wrong.join("\n")
     );
 }
@@ -593,4 +611,10 @@ fn a_circle_between_siblings_is_found() {
         circle(&e(&[("a", &["b"]), ("b", &["c"]), ("c", &["b"])])),
         Some(vec!["b".to_string(), "c".to_string(), "b".to_string()])
     );
+}
+
+#[test]
+fn the_layers_table_is_read_row_by_row() {
+    let text = "# A\n\n| x |\n|---|\n\n## Layers\n\ntext\n\n| layer | modules | what |\n|---|---|---|\n| 1 | `a`, `b` | the `c` |\n| 2 | `d` | d |\n\n| 9 | `z` | after the table |\n";
+    assert_eq!(layer_table(text), [vec!["a", "b"], vec!["d"]]);
 }
