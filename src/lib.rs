@@ -25,6 +25,7 @@ pub mod ast;
 pub mod cli;
 pub mod compile;
 pub mod complete;
+pub mod debug;
 pub mod diag;
 pub mod driver;
 pub mod fmt;
