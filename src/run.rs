@@ -78,7 +78,8 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     }
 }
 
-/// `rsx check`: parses and resolves every file, reports every error, runs
+/// `rsx check`: parses, resolves and compiles to bytecode every file (so a
+/// limit of one function's size is found too), reports every error, runs
 /// nothing. Returns the exit code.
 pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
     let mut code = EXIT_OK;
@@ -90,9 +91,17 @@ pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
             }
             continue;
         }
-        if let Err(r) = load_program(program) {
-            report(&r.sources, &r.diags, &mut sinks);
-            code = EXIT_ERROR;
+        match load_program(program) {
+            Err(r) => {
+                report(&r.sources, &r.diags, &mut sinks);
+                code = EXIT_ERROR;
+            }
+            Ok(loaded) => {
+                if let Err(d) = crate::vm::Vm::new().load(&loaded.chunk) {
+                    report(&loaded.sources, &[*d], &mut sinks);
+                    code = EXIT_ERROR;
+                }
+            }
         }
     }
     code

@@ -40,6 +40,9 @@ pub struct Code {
     /// The source of each instruction (what an error points at).
     pub spans: Box<[Span]>,
     pub consts: Box<[Value]>,
+    /// The field names of `obj.name` and `obj.name = v`, by the index in
+    /// the instruction.
+    pub fields: Box<[Text]>,
     /// Nested functions this code makes closures of.
     pub closures: Box<[ClosureDef]>,
     /// Motion statements, by index.

@@ -240,7 +240,7 @@ pub enum Op {
         idx: Reg,
         src: Reg,
     },
-    /// `obj.name`, the name being constant `k`.
+    /// `obj.name`, the name being field name `k` (`Code::fields`).
     Field {
         dst: Reg,
         obj: Reg,

@@ -549,18 +549,12 @@ impl Vm {
                         tri!(set_index(&r!(obj), i, v, span!()));
                     }
                     Op::Field { dst, obj, k } => {
-                        let name = match code.consts.get(k as usize) {
-                            Some(Value::Str(s)) => s.clone(),
-                            _ => Default::default(),
-                        };
+                        let name = code.fields.get(k as usize).cloned().unwrap_or_default();
                         let v = tri!(field(&r!(obj), &name, span!()));
                         set!(dst, v);
                     }
                     Op::SetField { obj, k, src } => {
-                        let name = match code.consts.get(k as usize) {
-                            Some(Value::Str(s)) => s.clone(),
-                            _ => Default::default(),
-                        };
+                        let name = code.fields.get(k as usize).cloned().unwrap_or_default();
                         let v = r!(src).clone();
                         match &r!(obj) {
                             Value::Map(m) => {

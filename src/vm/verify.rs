@@ -65,8 +65,8 @@ pub fn verify(code: &Code) -> Result<(), String> {
             Op::Map { dst, start, n } => reg(dst) && window(start, 2 * n as usize),
             Op::Index { dst, obj, idx } => reg(dst) && reg(obj) && reg(idx),
             Op::SetIndex { obj, idx, src } => reg(obj) && reg(idx) && reg(src),
-            Op::Field { dst, obj, k } => reg(dst) && reg(obj) && (k as usize) < code.consts.len(),
-            Op::SetField { obj, k, src } => reg(obj) && reg(src) && (k as usize) < code.consts.len(),
+            Op::Field { dst, obj, k } => reg(dst) && reg(obj) && (k as usize) < code.fields.len(),
+            Op::SetField { obj, k, src } => reg(obj) && reg(src) && (k as usize) < code.fields.len(),
             Op::Closure { dst, idx } => reg(dst) && (idx as usize) < code.closures.len(),
             Op::Robot { idx, base } => match code.robots.get(idx as usize) {
                 Some(shape) => window(base, robot_args(&shape.kind)),
@@ -128,6 +128,7 @@ mod tests {
             spans: vec![Default::default(); ops.len()].into_boxed_slice(),
             ops: ops.into_boxed_slice(),
             consts: Box::new([]),
+            fields: Box::new([]),
             closures: Box::new([]),
             robots: Box::new([]),
             arg_spans: Default::default(),

@@ -156,6 +156,52 @@ fn compile_is_bounded_by_the_limits_of_run() {
     }
 }
 
+/// The limits of one function's size (docs/limits.md) are errors before
+/// anything runs, `rsx check` included, at the use that does not fit; the
+/// field names are counted on their own (other constants do not count).
+#[test]
+fn function_size_limits_are_found_before_anything_runs() {
+    let mut fields = String::from("print(\"ran\")\nlet m = {}\n");
+    let mut one_field = String::from("let m = {}\n");
+    let mut funcs = String::from("print(\"ran\")\nlet l = []\n");
+    for i in 0..=65_536 {
+        fields.push_str(&format!("m.f{i} = 1\n"));
+        one_field.push_str(&format!("m.f = \"s{i}\"\n"));
+        funcs.push_str(&format!("push(l, func () return {i} end)\n"));
+    }
+    one_field.push_str("print(m.f)\n");
+    let dir = temp_with(&[
+        ("fields.rsx", &fields),
+        ("one.rsx", &one_field),
+        ("funcs.rsx", &funcs),
+    ]);
+    for (cmd, file, said, at) in [
+        (
+            "check",
+            "fields.rsx",
+            "at most 65536 different field names",
+            "fields.rsx:65539:1",
+        ),
+        (
+            "check",
+            "funcs.rsx",
+            "at most 65536 functions directly in its body",
+            "funcs.rsx:65539:9",
+        ),
+    ] {
+        let o = rsx_in(dir.path(), &[cmd, file]);
+        assert_eq!(o.code, Some(1), "{cmd} {file}: {}", o.stderr);
+        assert!(
+            o.stderr.contains(said) && o.stderr.contains(at),
+            "{cmd} {file}: {}",
+            o.stderr
+        );
+        assert!(o.stdout.is_empty(), "nothing ran: {}", o.stdout);
+    }
+    let o = rsx_in(dir.path(), &["run", "one.rsx"]);
+    assert_eq!((o.code, o.stdout.as_str()), (Some(0), "s65536\n"), "{}", o.stderr);
+}
+
 #[test]
 fn compile_writes_no_files_and_output_is_atomic() {
     let dir = temp_with(&[

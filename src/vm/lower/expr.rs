@@ -201,14 +201,24 @@ impl Builder {
             }
             Expr::Field(obj, name, span) => {
                 let o = self.expr_reg(obj, t)?;
-                let k = self.string_const(name)?;
+                let k = self.field_name(name, *span)?;
                 self.emit_at(Op::Field { dst, obj: o, k }, *span);
             }
             Expr::Closure(proto, captures) => {
                 let func = super::lower(super::Unit::Func(proto), t)?;
                 let captures = self.captures(captures)?;
-                let idx = u16::try_from(self.closures.len())
-                    .map_err(|_| Diagnostic::error("too many nested functions", proto.span))?;
+                let idx = u16::try_from(self.closures.len()).map_err(|_| {
+                    Diagnostic::error(
+                        format!(
+                            "a function may define at most {} functions directly in its body",
+                            1 << 16
+                        ),
+                        proto.span,
+                    )
+                    .with_hint(
+                        "`func` definitions and `func (...)` values count; split it into smaller functions",
+                    )
+                })?;
                 self.closures.push(ClosureDef {
                     func,
                     name: crate::value::Text::from(proto.name.as_str()),

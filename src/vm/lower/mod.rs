@@ -123,6 +123,8 @@ struct Builder {
     spans: Vec<Span>,
     consts: Vec<Value>,
     str_consts: HashMap<String, u32>,
+    fields: Vec<Text>,
+    field_ids: HashMap<Text, u16>,
     closures: Vec<ClosureDef>,
     robots: Vec<RobotShape>,
     arg_spans: HashMap<u32, Box<[Span]>>,
@@ -157,6 +159,8 @@ impl Builder {
             spans: Vec::new(),
             consts: Vec::new(),
             str_consts: HashMap::new(),
+            fields: Vec::new(),
+            field_ids: HashMap::new(),
             closures: Vec::new(),
             robots: Vec::new(),
             arg_spans: HashMap::new(),
@@ -196,6 +200,7 @@ impl Builder {
             ops: self.ops.into_boxed_slice(),
             spans: self.spans.into_boxed_slice(),
             consts: self.consts.into_boxed_slice(),
+            fields: self.fields.into_boxed_slice(),
             closures: self.closures.into_boxed_slice(),
             robots: self.robots.into_boxed_slice(),
             arg_spans: self.arg_spans,
@@ -288,14 +293,23 @@ impl Builder {
         Ok(self.consts.len() as u32 - 1)
     }
 
-    fn string_const(&mut self, s: &Text) -> LResult<u16> {
-        let k = self.constant(Value::Str(s.clone()))?;
-        u16::try_from(k).map_err(|_| {
-            Box::new(Diagnostic::error(
-                "too many field names in one function",
-                self.cur,
-            ))
-        })
+    /// The index of field name `s` in this function's table of them.
+    fn field_name(&mut self, s: &Text, span: Span) -> LResult<u16> {
+        if let Some(&k) = self.field_ids.get(s) {
+            return Ok(k);
+        }
+        let k = u16::try_from(self.fields.len()).map_err(|_| {
+            Box::new(
+                Diagnostic::error(
+                    format!("a function may use at most {} different field names", 1 << 16),
+                    span,
+                )
+                .with_hint("split it into smaller functions, or index the map with strings: `m[\"name\"]`"),
+            )
+        })?;
+        self.fields.push(s.clone());
+        self.field_ids.insert(s.clone(), k);
+        Ok(k)
     }
 
     /// Points jump `at` to the next instruction. A fused compare-and-jump

@@ -75,7 +75,7 @@ impl Builder {
                 let (obj, name, val, span) = &**set;
                 let o = self.expr_reg(obj, t)?;
                 let v = self.expr_reg(val, t)?;
-                let k = self.string_const(name)?;
+                let k = self.field_name(name, *span)?;
                 self.emit_at(Op::SetField { obj: o, k, src: v }, *span);
             }
             Stmt::If(arms, otherwise) => {
