@@ -294,19 +294,41 @@ where
             .delimited_by(just(Token::LBracket), closer(Token::RBracket))
             .map(Post::Index),
         just(Token::Dot).ignore_then(field_name).map(Post::Field),
-    ));
+    ))
+    .map_with(move |op, e| (op, sp(e.span())));
+    let fold = |lhs: Expr, (op, at): (Post, Span)| {
+        let span = Span {
+            end: at.end,
+            ..lhs.span
+        };
+        let kind = match op {
+            Post::Call(args) => ExprKind::Call(Box::new(lhs), args),
+            Post::Index(i) => ExprKind::Index(Box::new(lhs), Box::new(i)),
+            Post::Field(f) => ExprKind::Field(Box::new(lhs), f),
+        };
+        Expr { kind, span }
+    };
     primary.define(
-        atom.foldl_with(postfix_op.repeated(), move |lhs, op, e| {
-            let span = sp(e.span());
-            let kind = match op {
-                Post::Call(args) => ExprKind::Call(Box::new(lhs), args),
-                Post::Index(i) => ExprKind::Index(Box::new(lhs), Box::new(i)),
-                Post::Field(f) => ExprKind::Field(Box::new(lhs), f),
-            };
-            Expr { kind, span }
-        })
-        .labelled("an expression"),
+        atom.clone()
+            .foldl(postfix_op.clone().repeated(), fold)
+            .labelled("an expression"),
     );
+    // The last servo of a command whose value follows the list directly,
+    // with that value: in `maxspd 1 (s + 10)` or `invert n (1 > 2)` the
+    // bracket after the servo is the value, not a call (tried when the
+    // list read with the call leaves no value).
+    let servo_and_value = atom
+        .then(postfix_op.repeated().collect::<Vec<_>>())
+        .try_map(move |(lhs, mut ops), span| {
+            let Some((Post::Call(mut args), _)) = ops.pop() else {
+                return Err(Rich::custom(span, "expected a servo and a value"));
+            };
+            match (args.pop(), args.is_empty()) {
+                (Some(value), true) => Ok((ops.into_iter().fold(lhs, fold), value)),
+                _ => Err(Rich::custom(span, "expected a servo and a value")),
+            }
+        })
+        .boxed();
 
     // 9223372036854775808 is an int only right after a minus: the pair is
     // the smallest int. The flag marks the literal not negated yet.
@@ -434,6 +456,18 @@ where
     ))
     .labelled("a servo list")
     .boxed();
+    // A servo list and a bracketed value after it (`servo_and_value`).
+    let servos_then_bracket = primary
+        .clone()
+        .then_ignore(just(Token::Comma))
+        .repeated()
+        .collect::<Vec<_>>()
+        .then(servo_and_value)
+        .map(|(mut items, (last, value))| {
+            items.push(last);
+            (ServoList::Items(items), value)
+        })
+        .boxed();
 
     let pos_word = select! {
         Token::Minpos => PosWord::Minpos,
@@ -481,18 +515,22 @@ where
         Token::Initpos => PropCmd::Initpos,
         Token::P0pos => PropCmd::P0pos,
     }
-    .then(servo_list.clone())
-    .then(setting)
-    .map(|((prop, servos), value)| RobotStmt::Prop { prop, servos, value });
+    .then(choice((
+        servo_list.clone().then(setting.clone()),
+        servos_then_bracket.clone().map(|(l, v)| (l, Setting::Expr(v))),
+    )))
+    .map(|(prop, (servos, value))| RobotStmt::Prop { prop, servos, value });
 
     let switch_cmd = select! {
         Token::Invert => SwitchCmd::Invert,
         Token::Power => SwitchCmd::Power,
         Token::Digout => SwitchCmd::Digout,
     }
-    .then(servo_list)
-    .then(expr.clone().labelled("`on`, `off` or a value"))
-    .map(|((cmd, list), value)| RobotStmt::Switch { cmd, list, value });
+    .then(choice((
+        servo_list.then(expr.clone().labelled("`on`, `off` or a value")),
+        servos_then_bracket,
+    )))
+    .map(|(cmd, (list, value))| RobotStmt::Switch { cmd, list, value });
 
     let wait_cmd = just(Token::Wait)
         .ignore_then(expr.clone().labelled("a time in tenths of a second"))

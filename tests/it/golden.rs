@@ -96,6 +96,7 @@ golden_cases! {
         let_again,
         float_divmod, int_float_compare,
         hoisting_before_let,
+        servo_then_bracket,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
