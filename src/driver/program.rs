@@ -74,8 +74,9 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
         let mut diags = parsed.diags;
-        let imports = Resolver::new().with_loader(Box::new(FsLoader));
-        diags.extend(imports.imported_file_errors(&parsed.block, file, &mut sources));
+        let resolver = Resolver::for_program().with_loader(Box::new(FsLoader));
+        diags.extend(resolver.errors_beside_syntax_errors(&parsed.block, file, &mut sources));
+        diags.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
         return Err(Rejected { sources, diags });
     }
     let mut resolver = Resolver::for_program().with_loader(Box::new(FsLoader));

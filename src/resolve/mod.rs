@@ -190,6 +190,9 @@ pub struct Resolver {
     /// The number of parameters of each top-level `func`, by its global
     /// slot: a call by name is checked before the program runs.
     func_arity: HashMap<u32, usize>,
+    /// Every name reported undeclared, with the use (see
+    /// [`Resolver::errors_beside_syntax_errors`]).
+    undeclared_log: Vec<(String, Span)>,
     depth: u32,
     /// The nesting limit was reported for the current top-level statement.
     too_deep: bool,
@@ -233,6 +236,7 @@ impl Resolver {
             current_macro: None,
             impure_macros: HashSet::new(),
             func_arity: HashMap::new(),
+            undeclared_log: Vec::new(),
             depth: 0,
             too_deep: false,
             texts: HashMap::new(),
@@ -286,34 +290,45 @@ impl Resolver {
         self.main = checkpoint.0;
     }
 
-    /// The errors of the files a program imports, for a program that did
-    /// not parse: its import statements are resolved alone (by this
-    /// resolver, a fresh one with the program's loader), and what is
-    /// wrong in the imported files (their syntax errors included) is
-    /// reported with the program's own syntax errors. Errors of the
-    /// program itself are left out: they would be consequences of its
-    /// syntax errors.
-    pub fn imported_file_errors(
+    /// The errors worth reporting beside the syntax errors of a program
+    /// whose parse failed: those of the files it imports, and the names it
+    /// uses that are declared nowhere. `block` is what the parser
+    /// recovered; a name is reported only when every place the text names
+    /// it is a use the resolver found undeclared, so a declaration lost in
+    /// a statement that did not parse never makes a false report.
+    pub fn errors_beside_syntax_errors(
         mut self,
         block: &Block,
         file: FileId,
         sources: &mut SourceMap,
     ) -> Vec<Diagnostic> {
-        let imports: Block = block
+        self.undeclared_log.clear();
+        let diags = match self.resolve_main(block, file, sources) {
+            Ok(_) => return Vec::new(),
+            Err(diags) => diags,
+        };
+        let mut uses: HashMap<String, usize> = HashMap::new();
+        if let Some(f) = sources.get(file) {
+            for (tok, _) in crate::lexer::lex(&f.text, file).0 {
+                if let crate::lexer::Token::Ident(name) = tok {
+                    *uses.entry(name).or_default() += 1;
+                }
+            }
+        }
+        let mut reported: HashMap<&str, usize> = HashMap::new();
+        for (name, _) in &self.undeclared_log {
+            *reported.entry(name.as_str()).or_default() += 1;
+        }
+        let undeclared: HashSet<Span> = self
+            .undeclared_log
             .iter()
-            .filter(|s| matches!(s.kind, crate::ast::StmtKind::Import(_)))
-            .cloned()
+            .filter(|(name, _)| uses.get(name) == reported.get(name.as_str()))
+            .map(|(_, span)| *span)
             .collect();
-        if imports.is_empty() {
-            return Vec::new();
-        }
-        match self.resolve_main(&imports, file, sources) {
-            Ok(_) => Vec::new(),
-            Err(diags) => diags
-                .into_iter()
-                .filter(|d| d.span.is_some_and(|s| s.file != file))
-                .collect(),
-        }
+        diags
+            .into_iter()
+            .filter(|d| d.span.is_some_and(|s| s.file != file || undeclared.contains(&s)))
+            .collect()
     }
 
     /// Resolves a whole program (or one REPL entry) against the main
@@ -837,6 +852,7 @@ impl Resolver {
         if self.files.last().is_some_and(|f| f.broken_import) {
             return;
         }
+        self.undeclared_log.push((name.to_string(), span));
         let shown = self.spelled(name, span);
         let mut d =
             Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");

@@ -84,6 +84,7 @@ golden_cases! {
         for_never_ends,
         import_then_let, let_then_import,
         arity_func,
+        syntax_and_names,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
