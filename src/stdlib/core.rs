@@ -34,6 +34,7 @@ pub static BUILTINS: &[NativeDef] = &[
     native!("keys", 1, Some(1), keys),
     native!("values", 1, Some(1), values),
     native!("has", 2, Some(2), has),
+    native!("remove", 2, Some(2), remove),
     native!("type", 1, Some(1), type_of),
     native!("assert", 1, Some(2), assert),
     native!("error", 1, Some(1), error),
@@ -334,6 +335,31 @@ fn has(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         },
         other => return type_err("has", "a map, a list or a string", other, cx.arg_span(0)),
     }))
+}
+
+/// `remove(map, key)`: takes the key out of the map (the others keep their
+/// order) and returns its value; a key the map does not have is an error,
+/// as reading it is.
+fn remove(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [map, key] = required::<2>("remove", args, span)?;
+    let Value::Map(m) = map else {
+        return type_err("remove", "a map", map, cx.arg_span(0));
+    };
+    let Some(k) = Key::from_value(key) else {
+        return type_err(
+            "remove",
+            "a key (a string, an int or a bool)",
+            key,
+            cx.arg_span(1),
+        );
+    };
+    let removed = m.borrow_mut().shift_remove(&k);
+    removed.ok_or_else(|| {
+        Box::new(RtError::new(
+            format!("key {} is not in the map", key.repr()),
+            cx.arg_span(1),
+        ))
+    })
 }
 
 fn type_of(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {

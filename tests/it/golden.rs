@@ -58,6 +58,7 @@ golden_cases! {
         abs, assert, error, float, floor_ceil_round, int, keys_has, len, min_max, pos_prop, print,
         push_pop, random_bounds, random_seed7, random_seed7_again, random_seed8, range, sensor,
         sqrt, str, synchronize, time, type_ = "type.rsx",
+        remove,
     }
     compile {
         annotate, empty_warning, forever, inline_macro, loops_functions, motion_error, nested_macros,
