@@ -46,6 +46,14 @@ impl Diagnostic {
         }
     }
 
+    /// A warning at `span`: reported, but the program runs.
+    pub fn warning(message: impl Into<String>, span: Span) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(message, span)
+        }
+    }
+
     /// An error that belongs to no place in the source (a missing file, say).
     pub fn bare(message: impl Into<String>) -> Diagnostic {
         Diagnostic {

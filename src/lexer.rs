@@ -96,6 +96,107 @@ enum Raw {
     Colon,
     #[token(";")]
     Semi,
+    /// Operators of other languages, each read as the rsx one it stands
+    /// for, with an error that says so (see [`foreign`]).
+    #[token("&&")]
+    AndAnd,
+    #[token("&")]
+    Amp,
+    #[token("||")]
+    OrOr,
+    #[token("|")]
+    Pipe,
+    #[token("!")]
+    Bang,
+    #[token("<>")]
+    LtGt,
+    #[token("=!")]
+    EqBang,
+    #[token("+=")]
+    PlusEq,
+    #[token("-=")]
+    MinusEq,
+    #[token("*=")]
+    StarEq,
+    #[token("/=")]
+    SlashEq,
+    #[token("%=")]
+    PercentEq,
+}
+
+/// An operator of another language (C, Python, Pascal): the rsx token it
+/// is read as, so parsing goes on as meant, and the error that reports it.
+/// `text` is the source, `at` the operator's place in it.
+fn foreign(raw: &Raw, text: &str, at: std::ops::Range<usize>, span: Span) -> Option<(Token, Diagnostic)> {
+    let said = |msg: String, hint: String| Diagnostic::error(msg, span).with_hint(hint);
+    let (token, d) = match raw {
+        Raw::AndAnd | Raw::Amp => (
+            Token::And,
+            said(
+                format!("rsx writes `and`, not `{}`", text.get(at.clone()).unwrap_or("&&")),
+                "`a and b`: true when both are".into(),
+            ),
+        ),
+        Raw::OrOr | Raw::Pipe => (
+            Token::Or,
+            said(
+                format!("rsx writes `or`, not `{}`", text.get(at.clone()).unwrap_or("||")),
+                "`a or b`: true when either is".into(),
+            ),
+        ),
+        Raw::Bang => (
+            Token::Not,
+            said(
+                "rsx writes `not`, not `!`".into(),
+                "`not done`; `!=` is \"not equal\"".into(),
+            ),
+        ),
+        Raw::LtGt => (
+            Token::NotEq,
+            said(
+                "rsx writes `!=` for \"not equal\", not `<>`".into(),
+                "`a != b`".into(),
+            ),
+        ),
+        Raw::EqBang => (
+            Token::NotEq,
+            said(
+                "`=!` is not an operator: \"not equal\" is `!=`".into(),
+                "`a != b`".into(),
+            ),
+        ),
+        Raw::PlusEq | Raw::MinusEq | Raw::StarEq | Raw::SlashEq | Raw::PercentEq => {
+            let op = text.get(at.start..at.end - 1).unwrap_or("+");
+            let line_start = text
+                .get(..at.start)
+                .map_or(0, |b| b.rfind('\n').map_or(0, |i| i + 1));
+            let target = text.get(line_start..at.start).unwrap_or("").trim();
+            let target = if target.is_empty() || target.len() > 40 {
+                "x"
+            } else {
+                target
+            };
+            let line_end = text
+                .get(at.end..)
+                .and_then(|r| r.find(['\n', ';', '#']))
+                .map_or(text.len(), |i| at.end + i);
+            let value = text.get(at.end..line_end).unwrap_or("").trim();
+            let value = if value.is_empty() || value.len() > 40 {
+                "..."
+            } else {
+                value
+            };
+            (
+                Token::Assign,
+                said(
+                    format!("rsx has no `{op}=`"),
+                    format!("write `{target} = {target} {op} {value}`"),
+                ),
+            )
+        }
+        _ => return None,
+    };
+    Some((token, d.with_label("not an rsx operator")))
 }
 
 fn parse_float(lex: &mut logos::Lexer<Raw>) -> Result<f64, LexError> {
@@ -489,7 +590,13 @@ pub fn lex(src: &str, file: FileId) -> (Vec<(Token, Span)>, Vec<Diagnostic>) {
         let range = lexer.span();
         let span = Span::new(file, range.start, range.end);
         let token = match result {
-            Ok(raw) => convert(raw),
+            Ok(raw) => match foreign(&raw, src, range.clone(), span) {
+                Some((token, d)) => {
+                    diags.push(d);
+                    token
+                }
+                None => convert(raw),
+            },
             Err(err) => {
                 diags.push(lex_error(err, span, &src[range.clone()]));
                 Token::Error
@@ -532,6 +639,12 @@ fn convert(raw: Raw) -> Token {
         Raw::Dot => Token::Dot,
         Raw::Colon => Token::Colon,
         Raw::Semi => Token::Semi,
+        // Read by `foreign` (never reaches here).
+        Raw::AndAnd | Raw::Amp => Token::And,
+        Raw::OrOr | Raw::Pipe => Token::Or,
+        Raw::Bang => Token::Not,
+        Raw::LtGt | Raw::EqBang => Token::NotEq,
+        Raw::PlusEq | Raw::MinusEq | Raw::StarEq | Raw::SlashEq | Raw::PercentEq => Token::Assign,
     }
 }
 
@@ -539,7 +652,12 @@ fn lex_error(err: LexError, span: Span, text: &str) -> Diagnostic {
     match err {
         LexError::BadChar => {
             let shown = text.chars().next().unwrap_or('?');
-            let d = Diagnostic::error(format!("unexpected character `{}`", shown.escape_default()), span)
+            let shown_text = if shown.is_control() || shown.is_whitespace() {
+                shown.escape_default().to_string()
+            } else {
+                shown.to_string()
+            };
+            let d = Diagnostic::error(format!("unexpected character `{shown_text}`"), span)
                 .with_label("not part of any token");
             if shown.is_alphabetic() {
                 d.with_hint("names use ASCII letters, digits and `_`")

@@ -25,7 +25,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let Loaded {
         sources,
         resolver,
-        chunk,
+        mut chunk,
     } = match load_program(program) {
         Ok(l) => l,
         Err(r) => {
@@ -33,6 +33,7 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
             return EXIT_ERROR;
         }
     };
+    report(&sources, &std::mem::take(&mut chunk.warnings), &mut sinks);
     let interrupt = opts.interrupt.clone().unwrap_or_default();
     let mut opts = opts.clone();
     opts.arena |= resolver.imports_module("world");
@@ -97,6 +98,7 @@ pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
                 code = EXIT_ERROR;
             }
             Ok(loaded) => {
+                report(&loaded.sources, &loaded.chunk.warnings, &mut sinks);
                 if let Err(d) = crate::vm::Vm::new().load(&loaded.chunk) {
                     report(&loaded.sources, &[*d], &mut sinks);
                     code = EXIT_ERROR;

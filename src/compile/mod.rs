@@ -134,11 +134,13 @@ pub fn compile_program(program: &Program, opts: &RunOptions, annotate: bool, mut
     let Loaded {
         sources,
         resolver,
-        chunk,
+        mut chunk,
     } = match load_program(program) {
         Ok(l) => l,
         Err(r) => return fail(&r.sources, &r.diags, &mut sinks),
     };
+    let warnings = std::mem::take(&mut chunk.warnings);
+    let _ = diag::render_all(&sources, &warnings, sinks.color, &mut sinks.err);
     let mut opts = opts.clone();
     opts.arena |= resolver.imports_module("world");
     let sim = match sim::simulator(&opts, Box::new(VirtualClock::new())) {

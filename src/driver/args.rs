@@ -62,7 +62,7 @@ pub struct CommonArgs {
     #[arg(long, value_name = "N")]
     pub max_steps: Option<u64>,
     /// Most nested calls of functions and macros before an error (default 10000)
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_depth)]
     pub max_depth: Option<usize>,
     /// Stop the program with an error after MS milliseconds of wall time
     #[arg(long, value_name = "MS")]
@@ -100,6 +100,16 @@ impl CommonArgs {
     }
 }
 
+/// A `--max-depth`: at least 1 (0 would allow no call at all, and was
+/// once taken for 1).
+fn parse_depth(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("the call depth must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 /// A `--target`: a nexus:// address must be well-formed, with known
 /// options (a usage error otherwise, before anything runs).
 fn parse_target(s: &str) -> Result<TargetSpec, String> {
@@ -126,7 +136,7 @@ pub struct CompileArgs {
     #[arg(long, value_name = "N")]
     pub max_steps: Option<u64>,
     /// Most nested calls of functions and macros before an error (default 10000)
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_depth)]
     pub max_depth: Option<usize>,
     /// Stop the compilation with an error after MS milliseconds of wall time
     #[arg(long, value_name = "MS")]

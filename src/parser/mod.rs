@@ -6,7 +6,9 @@
 //! reported in one run. Grammar: `grammar/rsx.ebnf`.
 
 mod grammar;
+mod mistakes;
 mod nesting;
+mod unclosed;
 
 pub use nesting::MAX_NESTING;
 
@@ -34,7 +36,8 @@ pub struct Parsed {
 
 /// Lexes and parses `src` as file `file`.
 pub fn parse(src: &str, file: FileId) -> Parsed {
-    let (tokens, mut diags) = lexer::lex(src, file);
+    let (mut tokens, mut diags) = lexer::lex(src, file);
+    diags.extend(mistakes::repair(&mut tokens, src));
     let tokens = lexer::layout(tokens);
     if let Some(d) = nesting::check(&tokens) {
         diags.push(d);
@@ -70,6 +73,10 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
             .iter()
             .any(|&l| l <= at && !src.get(l..at).is_some_and(|t| t.contains('\n')))
     };
+    // Where a word of rsx stands for a name: the parser's other errors
+    // there (a misplaced `end`, say) are that one mistake again.
+    let mut word_as_name: Vec<usize> = Vec::new();
+    let mut parse_diags = Vec::new();
     for err in errors {
         if err.found().is_none() {
             incomplete = true;
@@ -78,8 +85,26 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         if matches!(err.found(), Some(Token::Error)) || after_lex_error(err.span().start) {
             continue;
         }
-        diags.push(to_diagnostic(&err, file, src));
+        let d = to_diagnostic(&err, file, src, &simple);
+        if d.message.ends_with("cannot be a name") {
+            word_as_name.push(err.span().start);
+        }
+        parse_diags.push((err.span().start, d));
     }
+    // At the end of the text, several constructs may be cut off at once:
+    // when one says what it lacks there (an operand), the block around it
+    // is not reported at its start as well.
+    let block_guess = |d: &Diagnostic| d.message.ends_with("has no `end`");
+    let plain_end = parse_diags
+        .iter()
+        .any(|(_, d)| d.message == "unexpected end of input");
+    diags.extend(
+        parse_diags
+            .into_iter()
+            .filter(|(at, d)| !word_as_name.contains(at) || d.message.ends_with("cannot be a name"))
+            .filter(|(_, d)| !(plain_end && block_guess(d)))
+            .map(|(_, d)| d),
+    );
     for d in &mut diags {
         if let Some(kw) = d
             .span
@@ -251,6 +276,21 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
                 .rev()
                 .take_while(|c| c.is_ascii_digit() || *c == '.')
                 .collect();
+            if let (true, Token::Int(n)) = (number.is_empty(), found) {
+                // `l.0`: a list indexed as in some other languages.
+                let name: String = head
+                    .chars()
+                    .rev()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .rev()
+                    .collect();
+                let name = if name.is_empty() { "l".to_string() } else { name };
+                return Some(format!(
+                    "`.` reads a map's field by its name; index a list with brackets: `{name}[{n}]`"
+                ));
+            }
             if number.is_empty() || !head.ends_with(|c: char| c.is_ascii_digit()) {
                 return None;
             }
@@ -267,9 +307,96 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
     }
 }
 
-fn to_diagnostic(err: &Rich<'_, Token, SimpleSpan>, file: FileId, src: &str) -> Diagnostic {
+/// The error for something missing that the parser noticed only later (a
+/// block's `end`, a closing bracket), pointed at what was left open; or
+/// for a word of rsx where a name must be.
+fn misplaced(
+    err: &Rich<'_, Token, SimpleSpan>,
+    file: FileId,
+    src: &str,
+    tokens: &[(Token, SimpleSpan)],
+) -> Option<Diagnostic> {
     let s = err.span();
     let span = Span::new(file, s.start, s.end);
+    let RichReason::ExpectedFound { expected, found } = err.reason() else {
+        return None;
+    };
+    let wants = |t: Token| {
+        expected
+            .iter()
+            .any(|p| matches!(p, RichPattern::Token(x) if **x == t))
+    };
+    let wants_name = expected
+        .iter()
+        .any(|p| matches!(p, RichPattern::Label(l) if *l == "a name"));
+    // A macro's name has its own hint (plain Rascal allows these words).
+    let after_macro = tokens
+        .iter()
+        .take_while(|(_, t)| t.start < s.start)
+        .last()
+        .is_some_and(|(t, _)| *t == Token::Macro);
+    if let (true, false, Some(word)) = (
+        wants_name,
+        after_macro,
+        found.as_deref().and_then(Token::keyword_text),
+    ) {
+        return Some(
+            Diagnostic::error(format!("`{word}` is a word of rsx and cannot be a name"), span)
+                .with_label("a word of rsx")
+                .with_hint(format!(
+                    "the words of rsx and of Rascal (`if`, `end`, `move`, `wait`, ...) cannot name a variable, a function or a parameter: choose another, such as `{word}_1`"
+                )),
+        );
+    }
+    let closer = [Token::RParen, Token::RBracket, Token::RBrace]
+        .into_iter()
+        .find(|t| wants(t.clone()));
+    if let Some(closer) = closer {
+        let (open, at) = unclosed::unclosed_bracket(tokens, s.start)?;
+        if !unclosed::between(src, at.end, s.start).contains('\n') {
+            return None;
+        }
+        let here = Span::new(file, at.start, at.end);
+        return Some(
+            Diagnostic::error(format!("this {open} is not closed"), here)
+                .with_label(format!("opened here; {closer} is missing"))
+                .with_secondary(span, format!("expected {closer} before this"))
+                .with_hint("a bracket may go on over several lines, but it must be closed"),
+        );
+    }
+    // (After an operator, the missing operand is the thing to say.)
+    let wants_operand = expected
+        .iter()
+        .any(|p| matches!(p, RichPattern::Label(l) if *l == "an expression"));
+    if found.is_none() && wants(Token::End) && !wants_operand {
+        let block = unclosed::unclosed_block(tokens, src)?;
+        let word = block.keyword.keyword_text().unwrap_or("block");
+        let here = Span::new(file, block.span.start, block.span.end);
+        let d = Diagnostic::error(format!("this `{word}` has no `end`"), here)
+            .with_label("opened here")
+            .with_secondary(span, "the text ends here, inside it");
+        return Some(if block.after_else {
+            d.with_hint(
+                "`else if` starts a new `if` inside the `else`, which needs its own `end`: write `elseif`",
+            )
+        } else {
+            d.with_hint(format!("add the `end` of this `{word}` where its block stops"))
+        });
+    }
+    None
+}
+
+fn to_diagnostic(
+    err: &Rich<'_, Token, SimpleSpan>,
+    file: FileId,
+    src: &str,
+    tokens: &[(Token, SimpleSpan)],
+) -> Diagnostic {
+    let s = err.span();
+    let span = Span::new(file, s.start, s.end);
+    if let Some(d) = misplaced(err, file, src, tokens) {
+        return d;
+    }
     // 9223372036854775808 without a minus: reported as the lexer reports
     // any literal too large (what was being parsed adds nothing).
     if matches!(err.reason(), RichReason::Custom(m) if m == lexer::INT_TOO_LARGE) {

@@ -78,6 +78,9 @@ pub struct Chunk {
     pub globals: u32,
     pub macros: Vec<(u32, Rc<MacroProto>)>,
     pub modules: Vec<ModuleInit>,
+    /// Warnings: what is legal but almost certainly not meant (a statement
+    /// that computes a value and drops it). The program runs anyway.
+    pub warnings: Vec<Diagnostic>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -193,6 +196,8 @@ pub struct Resolver {
     /// Every name reported undeclared, with the use (see
     /// [`Resolver::errors_beside_syntax_errors`]).
     undeclared_log: Vec<(String, Span)>,
+    /// See [`Chunk::warnings`].
+    warnings: Vec<Diagnostic>,
     depth: u32,
     /// The nesting limit was reported for the current top-level statement.
     too_deep: bool,
@@ -237,6 +242,7 @@ impl Resolver {
             impure_macros: HashSet::new(),
             func_arity: HashMap::new(),
             undeclared_log: Vec::new(),
+            warnings: Vec::new(),
             depth: 0,
             too_deep: false,
             texts: HashMap::new(),
@@ -348,6 +354,7 @@ impl Resolver {
             .and_then(|f| f.path.as_ref())
             .and_then(|p| p.parent().map(Path::to_path_buf));
         self.diags.clear();
+        self.warnings.clear();
         self.out_macros.clear();
         self.out_modules.clear();
         self.macro_calls.clear();
@@ -373,6 +380,8 @@ impl Resolver {
         let frame = self.files.pop();
         self.main = frame.map(|f| f.ns).unwrap_or_default();
         self.check_macro_cycles();
+        let mut warnings = std::mem::take(&mut self.warnings);
+        warnings.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
         if self.diags.is_empty() {
             Ok(Chunk {
                 body,
@@ -380,10 +389,12 @@ impl Resolver {
                 globals: self.next_global,
                 macros: std::mem::take(&mut self.out_macros),
                 modules: std::mem::take(&mut self.out_modules),
+                warnings,
             })
         } else {
             self.main = saved;
             let mut d = std::mem::take(&mut self.diags);
+            d.extend(warnings);
             d.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
             Err(d)
         }
@@ -856,7 +867,14 @@ impl Resolver {
         let shown = self.spelled(name, span);
         let mut d =
             Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
-        if stdlib::module(name).is_some() {
+        let later = self.declared_later(name, span);
+        if let Some((at, line)) = later {
+            d = d.with_secondary(at, "declared here, after the use").with_hint(format!(
+                "`{shown}` is declared on line {line}, below this use: a variable exists from its `let` on (move the `let` up)"
+            ));
+        } else if ["null", "none", "undefined", "nul", "nothing"].contains(&name) {
+            d = d.with_hint("rsx writes `nil` for \"no value\"");
+        } else if stdlib::module(name).is_some() {
             d = d.with_hint(format!(
                 "`{shown}` is a standard module: import it first: `import {name}`"
             ));
@@ -866,6 +884,23 @@ impl Resolver {
             d = d.with_hint(format!("declare it first: `let {shown} = ...`"));
         }
         self.error(d);
+    }
+
+    /// The `let` or `const` of `name` in the file of `span`, after it, with
+    /// its line: a variable used above its declaration.
+    fn declared_later(&self, name: &str, span: Span) -> Option<(Span, usize)> {
+        let text = self.texts.get(&span.file)?;
+        let (tokens, _) = crate::lexer::lex(text, span.file);
+        let at = tokens.windows(2).find_map(|w| match w {
+            [(crate::lexer::Token::Let | crate::lexer::Token::Const, _), (crate::lexer::Token::Ident(n), s)]
+                if n == name && s.start > span.start =>
+            {
+                Some(*s)
+            }
+            _ => None,
+        })?;
+        let line = text.get(..at.start as usize)?.matches('\n').count() + 1;
+        Some((at, line))
     }
 
     /// A name as the user spelled it at `span` (the lexer folds names to

@@ -69,6 +69,9 @@ impl Resolver {
                         }
                     }
                 }
+                if self.program && !has_effect(e) {
+                    self.no_effect(e);
+                }
                 let e = self.expr(e);
                 out.push(Stmt::Expr(e));
             }
@@ -588,4 +591,42 @@ pub(super) fn plain_body(body: &ast::Block) -> bool {
         StmtKind::Bare { count, .. } => count.as_ref().is_none_or(lit),
         _ => false,
     })
+}
+
+/// Whether evaluating `e` can do anything but compute a value: a call
+/// anywhere in it (or a part that did not parse, so as not to warn about
+/// it). Walked with a stack: an expression may be a million levels deep.
+fn has_effect(e: &ast::Expr) -> bool {
+    let mut todo = vec![e];
+    while let Some(e) = todo.pop() {
+        match &e.kind {
+            ExprKind::Call(..) | ExprKind::Error => return true,
+            ExprKind::List(items) => todo.extend(items),
+            ExprKind::Map(kvs) => todo.extend(kvs.iter().flat_map(|(k, v)| [k, v])),
+            ExprKind::Unary(_, a) => todo.push(a),
+            ExprKind::Binary(_, a, b) | ExprKind::Index(a, b) => todo.extend([&**a, &**b]),
+            ExprKind::Field(a, _) => todo.push(a),
+            _ => {}
+        }
+    }
+    false
+}
+
+impl Resolver {
+    /// The warning for a statement that computes a value and drops it.
+    fn no_effect(&mut self, e: &ast::Expr) {
+        let d = match &e.kind {
+            ExprKind::Binary(crate::ast::BinOp::Eq, ..) => {
+                Diagnostic::warning("this comparison has no effect: its result is dropped", e.span)
+                    .with_hint("to assign, write `=`: `x = 2`; to test, use `if`")
+            }
+            ExprKind::Binary(op, ..) if op.is_comparison() => {
+                Diagnostic::warning("this comparison has no effect: its result is dropped", e.span)
+                    .with_hint("to test it, use `if`")
+            }
+            _ => Diagnostic::warning("this expression has no effect: its value is dropped", e.span)
+                .with_hint("assign it (`let y = ...`) or print it (`print(...)`)"),
+        };
+        self.warnings.push(d);
+    }
 }

@@ -257,11 +257,12 @@ fn prepare_robot(
     let Loaded {
         sources,
         resolver,
-        chunk,
+        mut chunk,
     } = match load_program(&p.program) {
         Ok(l) => l,
         Err(r) => return fail(&r.sources, &r.diags, err),
     };
+    let _ = diag::render_all(&sources, &std::mem::take(&mut chunk.warnings), false, err);
     let mut opts = p.opts.clone();
     opts.arena |= resolver.imports_module("world");
     let pause = Pause::default();

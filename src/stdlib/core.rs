@@ -135,6 +135,12 @@ fn to_int(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
         Value::Bool(b) => *b as i64,
         Value::Str(s) => match s.trim().parse::<i64>() {
             Ok(n) => n,
+            Err(e) if matches!(e.kind(), std::num::IntErrorKind::PosOverflow | std::num::IntErrorKind::NegOverflow) => {
+                return rt_err(
+                    format!("`int`: \"{}\" is too large for an int (ints range from -9223372036854775808 to 9223372036854775807)", s.trim()),
+                    span,
+                )
+            }
             Err(_) => return rt_err(format!("`int`: \"{s}\" is not an integer"), span),
         },
         other => return type_err("int", "a number, a bool or a string", other, span),

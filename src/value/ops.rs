@@ -273,9 +273,57 @@ pub fn order_error(l: &Value, r: &Value) -> String {
         "nan (not a number) has no order: it is neither less nor more than anything; \
          test for it with `x != x`"
             .to_string()
+    } else if let Some((x, y)) = unordered_items(l, r, 0) {
+        let shown = |v: &Value| {
+            let s = v.repr();
+            if s.chars().count() > 30 {
+                v.type_name().to_string()
+            } else {
+                s
+            }
+        };
+        let why = if nan(&x) || nan(&y) {
+            "nan has no order".to_string()
+        } else {
+            format!("{} and {} have no order", x.a_type_name(), y.a_type_name())
+        };
+        format!(
+            "cannot compare {} with {}: they differ first at the items {} and {} ({why})",
+            l.type_name(),
+            r.type_name(),
+            shown(&x),
+            shown(&y)
+        )
     } else {
         format!("cannot compare {} with {}", l.type_name(), r.type_name())
     }
+}
+
+/// The first pair of items of lists `l` and `r` (nested up to a depth)
+/// that has no order: the pair ordering the lists stumbled on.
+fn unordered_items(l: &Value, r: &Value, depth: usize) -> Option<(Value, Value)> {
+    let (Value::List(a), Value::List(b)) = (l, r) else {
+        return None;
+    };
+    if depth > 64 || std::rc::Rc::ptr_eq(a, b) {
+        return None;
+    }
+    let (a, b) = (a.borrow(), b.borrow());
+    for (x, y) in a.iter().zip(b.iter()) {
+        if let (Value::List(_), Value::List(_)) = (x, y) {
+            match unordered_items(x, y, depth + 1) {
+                Some(p) => return Some(p),
+                None if x.equals(y) => continue,
+                None => return None,
+            }
+        }
+        match super::order::order(x, y) {
+            Ok(std::cmp::Ordering::Equal) => continue,
+            Ok(_) => return None,
+            Err(_) => return Some((x.clone(), y.clone())),
+        }
+    }
+    None
 }
 
 /// A motion value that is a float no int can hold (`move 1 to 1e300`).

@@ -202,6 +202,24 @@ fn function_size_limits_are_found_before_anything_runs() {
     assert_eq!((o.code, o.stdout.as_str()), (Some(0), "s65536\n"), "{}", o.stderr);
 }
 
+/// `--max-depth 0` would allow no call at all (it once allowed one): it
+/// is refused as a usage error, before anything runs.
+#[test]
+fn max_depth_zero_is_a_usage_error() {
+    let dir = temp_with(&[MOVE]);
+    for cmd in ["run", "compile"] {
+        let o = rsx_in(dir.path(), &[cmd, "--max-depth", "0", "m.rsx"]);
+        assert_eq!(o.code, Some(2), "{cmd}: {}", o.stderr);
+        assert!(o.stderr.contains("at least 1"), "{cmd}: {}", o.stderr);
+        assert!(o.stdout.is_empty(), "{cmd}: {}", o.stdout);
+    }
+    let o = rsx_in(
+        dir.path(),
+        &["run", "--max-depth", "1", "--virtual-time", "m.rsx"],
+    );
+    assert_eq!(o.code, Some(0), "{}", o.stderr);
+}
+
 #[test]
 fn compile_writes_no_files_and_output_is_atomic() {
     let dir = temp_with(&[

@@ -86,6 +86,7 @@ golden_cases! {
         import_then_let, let_then_import,
         arity_func,
         syntax_and_names,
+        hint_operators, hint_words, missing_inner_end, else_if, unclosed_bracket_next_line, declared_later, runtime_messages,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
@@ -99,6 +100,7 @@ golden_cases! {
         float_divmod, int_float_compare,
         hoisting_before_let,
         servo_then_bracket,
+        no_effect_warning,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,

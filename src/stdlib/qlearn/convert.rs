@@ -147,7 +147,10 @@ pub fn number_of(v: &Value, what: &str) -> QResult<f64> {
     match v {
         Value::Int(n) => Ok(*n as f64),
         Value::Float(x) if x.is_finite() => Ok(*x),
-        Value::Float(x) => Err(QErr::new(format!("{what} must be a finite number, not {x}"))),
+        Value::Float(x) => Err(QErr::new(format!(
+            "{what} must be a finite number, not {}",
+            crate::value::format_float(*x)
+        ))),
         other => Err(QErr::new(format!(
             "{what} must be a number, not {}",
             other.type_name()

@@ -56,7 +56,10 @@ impl Params {
             if ok && v.is_finite() {
                 Ok(())
             } else {
-                Err(QErr::new(format!("{name} must be {want}, not {v}")))
+                Err(QErr::new(format!(
+                    "{name} must be {want}, not {}",
+                    crate::value::format_float(v)
+                )))
             }
         };
         range(
