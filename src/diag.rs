@@ -3,6 +3,9 @@
 //! Lexer, parser, resolver and interpreter all report problems as a
 //! [`Diagnostic`]; [`render`] turns them into ariadne reports (byte-indexed
 //! spans, file:line:col header, underlined source, message and hint).
+//! Long source lines are cut around the place shown ([`cut`]).
+
+mod cut;
 
 use std::collections::HashMap;
 use std::fmt;
@@ -100,10 +103,12 @@ pub fn stderr_wants_color() -> bool {
     std::env::var_os("NO_COLOR").is_none() && io::stderr().is_terminal()
 }
 
-/// An ariadne cache over a [`SourceMap`].
+/// An ariadne cache over a [`SourceMap`] (with the long lines of some
+/// files cut).
 struct MapCache<'a> {
     map: &'a SourceMap,
     sources: HashMap<FileId, Source<Rc<str>>>,
+    cut: &'a HashMap<FileId, cut::Cut>,
 }
 
 impl Cache<FileId> for MapCache<'_> {
@@ -111,11 +116,12 @@ impl Cache<FileId> for MapCache<'_> {
 
     fn fetch(&mut self, id: &FileId) -> Result<&Source<Rc<str>>, impl fmt::Debug> {
         let map = self.map;
+        let cut = self.cut;
         match map.get(*id) {
-            Some(file) => Ok(self
-                .sources
-                .entry(*id)
-                .or_insert_with(|| Source::from(file.text.clone()))),
+            Some(file) => Ok(self.sources.entry(*id).or_insert_with(|| match cut.get(id) {
+                Some(c) => Source::from(Rc::from(c.text.as_str())),
+                None => Source::from(file.text.clone()),
+            })),
             None => Err(format!("no source file {}", id.0)),
         }
     }
@@ -164,7 +170,35 @@ pub fn render(map: &SourceMap, diag: &Diagnostic, color: bool, out: &mut dyn Wri
     // in in order of where they end (the primary file first): one group per
     // file, with the right line in its header.
     labels.sort_by_key(|(s, _, _)| (s.file != span.file, s.file, s.end, s.start));
+    // Files with long lines are shown cut, with the labels moved into the
+    // cut text.
+    let mut cuts: HashMap<FileId, cut::Cut> = HashMap::new();
+    for (s, _, _) in &labels {
+        if cuts.contains_key(&s.file) {
+            continue;
+        }
+        let starts: Vec<usize> = labels
+            .iter()
+            .filter(|(l, _, _)| l.file == s.file)
+            .map(|(l, _, _)| l.start as usize)
+            .collect();
+        if let Some(c) = cut::Cut::new(map.text(s.file), &starts) {
+            cuts.insert(s.file, c);
+        }
+    }
+    let moved = |s: Span| match cuts.get(&s.file) {
+        Some(c) => Span::new(s.file, c.map(s.start as usize), c.map(s.end as usize)),
+        None => s,
+    };
+    if !cuts.is_empty() {
+        let at = moved(span);
+        report = Report::build(kind, (at.file, at.range()))
+            .with_config(config)
+            .with_message(&diag.message);
+    }
+    let starts: Vec<Span> = labels.iter().map(|(s, _, _)| *s).collect();
     for (s, text, c) in labels {
+        let s = moved(s);
         report = report.with_label(Label::new((s.file, s.range())).with_message(text).with_color(c));
     }
     if let Some(hint) = &diag.hint {
@@ -176,8 +210,22 @@ pub fn render(map: &SourceMap, diag: &Diagnostic, color: bool, out: &mut dyn Wri
     let cache = MapCache {
         map,
         sources: HashMap::new(),
+        cut: &cuts,
     };
-    report.finish().write(cache, out)
+    if cuts.is_empty() {
+        return report.finish().write(cache, out);
+    }
+    // The renderer counted columns in the cut text: put the real ones in
+    // its headers.
+    let mut buf = Vec::new();
+    report.finish().write(cache, &mut buf)?;
+    let mut text = String::from_utf8_lossy(&buf).into_owned();
+    for s in starts {
+        if let Some(c) = cuts.get(&s.file) {
+            text = c.fix_header(text, map.name(s.file), map.text(s.file), s.start as usize);
+        }
+    }
+    out.write_all(text.as_bytes())
 }
 
 /// Keeps a span inside its file's text and on character boundaries, so a
@@ -209,4 +257,26 @@ pub fn render_to_string(map: &SourceMap, diags: &[Diagnostic]) -> String {
     // Writing to a Vec cannot fail.
     let _ = render_all(map, diags, false, &mut buf);
     String::from_utf8_lossy(&buf).into_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A diagnostic on a line of a million characters shows a window of it
+    /// with the real line and column, however long the line.
+    #[test]
+    fn a_long_line_is_shown_cut_with_the_real_column() {
+        let mut map = SourceMap::new();
+        let text = format!("let x = 1\nlet s = {}q\nprint(x)\n", "1 + ".repeat(250_000));
+        let at = text.find('q').expect("q");
+        let file = map.add("long.rsx", None, text.as_str());
+        let d = Diagnostic::error("variable `q` is not declared", Span::new(file, at, at + 1))
+            .with_secondary(Span::new(file, 0, 3), "here");
+        let shown = render_to_string(&map, &[d]);
+        assert!(shown.len() < 2_000, "{} bytes", shown.len());
+        assert!(shown.contains("long.rsx:2:1000009 "), "{shown}");
+        assert!(shown.contains("…1 + 1"), "{shown}");
+        assert!(shown.contains("+ q\n"), "{shown}");
+    }
 }
