@@ -28,22 +28,43 @@ pub fn trim_java(s: &str) -> (&str, usize) {
     (t, len16(&s[..start]))
 }
 
+/// Java `Character.toUpperCase(char)`: the simple (one-character) case
+/// mapping. Rust's `to_uppercase` is the full one; where that gives
+/// several characters, the simple mapping is the character itself except
+/// for the Greek letters with ypogegrammeni, which map to their
+/// prosgegrammeni capitals (checked against Java 17 for every UTF-16
+/// unit; `fold_is_javas_simple_mapping` keeps the cases that differ).
+fn simple_upper(c: char) -> char {
+    let shifted = |d: u32| char::from_u32(c as u32 + d).unwrap_or(c);
+    match c {
+        '\u{1f80}'..='\u{1f87}' | '\u{1f90}'..='\u{1f97}' | '\u{1fa0}'..='\u{1fa7}' => shifted(8),
+        '\u{1fb3}' | '\u{1fc3}' | '\u{1ff3}' => shifted(9),
+        _ => {
+            let mut u = c.to_uppercase();
+            match (u.next(), u.next()) {
+                (Some(x), None) => x,
+                _ => c,
+            }
+        }
+    }
+}
+
+/// Java `Character.toLowerCase(char)`: the simple case mapping (only the
+/// capital dotted I has a longer full one: its simple lower case is `i`).
+fn simple_lower(c: char) -> char {
+    if c == '\u{130}' {
+        return 'i';
+    }
+    let mut l = c.to_lowercase();
+    match (l.next(), l.next()) {
+        (Some(x), None) => x,
+        _ => c,
+    }
+}
+
 fn fold(c: char) -> (char, char) {
-    let up = {
-        let mut u = c.to_uppercase();
-        match (u.next(), u.next()) {
-            (Some(x), None) => x,
-            _ => c,
-        }
-    };
-    let low = {
-        let mut l = up.to_lowercase();
-        match (l.next(), l.next()) {
-            (Some(x), None) => x,
-            _ => up,
-        }
-    };
-    (up, low)
+    let up = simple_upper(c);
+    (up, simple_lower(up))
 }
 
 /// Java `String.equalsIgnoreCase`: same length, and each pair of chars is
@@ -133,6 +154,36 @@ mod tests {
     use super::*;
 
     #[test]
+    fn fold_is_javas_simple_mapping() {
+        // (c, Character.toUpperCase(c), Character.toLowerCase(of that)),
+        // as Java 17 gives them.
+        let java = [
+            ('\u{41}', '\u{41}', '\u{61}'),
+            ('\u{61}', '\u{41}', '\u{61}'),
+            ('\u{df}', '\u{df}', '\u{df}'),
+            ('\u{1c5}', '\u{1c4}', '\u{1c6}'),
+            ('\u{17f}', '\u{53}', '\u{73}'),
+            ('\u{212a}', '\u{212a}', '\u{6b}'),
+            ('\u{b5}', '\u{39c}', '\u{3bc}'),
+            ('\u{130}', '\u{130}', '\u{69}'),
+            ('\u{131}', '\u{49}', '\u{69}'),
+            ('\u{1f80}', '\u{1f88}', '\u{1f80}'),
+            ('\u{1f97}', '\u{1f9f}', '\u{1f97}'),
+            ('\u{1fa7}', '\u{1faf}', '\u{1fa7}'),
+            ('\u{1f88}', '\u{1f88}', '\u{1f80}'),
+            ('\u{1fb3}', '\u{1fbc}', '\u{1fb3}'),
+            ('\u{1fc3}', '\u{1fcc}', '\u{1fc3}'),
+            ('\u{1ff3}', '\u{1ffc}', '\u{1ff3}'),
+            ('\u{1fbc}', '\u{1fbc}', '\u{1fb3}'),
+            ('\u{3c2}', '\u{3a3}', '\u{3c3}'),
+            ('\u{1e9e}', '\u{1e9e}', '\u{df}'),
+        ];
+        for (c, up, low) in java {
+            assert_eq!(fold(c), (up, low), "{c}");
+        }
+    }
+
+    #[test]
     fn java_rules() {
         assert_eq!(parse_int("+"), Some(0));
         assert_eq!(parse_int("-"), None);
@@ -145,6 +196,14 @@ mod tests {
         assert_eq!(parse_int("2147483648"), None);
         assert_eq!(parse_int("-2147483648"), Some(-2147483648));
         assert!(eq_ignore_case("React", "rEACT"));
+        // Java's simple mappings: the capital dotted I lower-cases to `i`,
+        // ypogegrammeni to prosgegrammeni.
+        assert!(eq_ignore_case("\u{130}nc", "inc"));
+        assert!(eq_ignore_case("\u{130}NC", "Inc"));
+        assert_eq!(fold_key("\u{130}nc"), fold_key("INC"));
+        assert!(eq_ignore_case("\u{1f80}", "\u{1f88}"));
+        assert!(eq_ignore_case("\u{1fb3}", "\u{1fbc}"));
+        assert!(!eq_ignore_case("\u{df}", "ss"));
         assert!(!eq_ignore_case("react", "reacts"));
         assert_eq!(fold_key("ReAct"), fold_key("rEACT"));
         assert_eq!(fold_key("\u{3a3}"), fold_key("\u{3c2}"));

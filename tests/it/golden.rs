@@ -142,6 +142,7 @@ golden_cases! {
         wait_bare_line = "wait_bare_line.rbx", wait_bare_tab = "wait_bare_tab.rbx",
         wait_minus = "wait_minus.rbx", wait_plus = "wait_plus.rbx",
         wait_plus_alone = "wait_plus_alone.rbx", wait_x_after = "wait_x_after.rbx",
+        macro_dotted_i = "macro_dotted_i.rbx",
     }
     robot {
         accdec, arm_trace, digout_state, err_accel_range, err_by_range, err_by_word,
