@@ -15,10 +15,14 @@
 //! </podScript>
 //! ```
 //!
-//! Read the way the Robix software reads it: comments and blanks between
-//! elements are skipped, the `version` attribute is optional, `<name>` and
-//! `<text>` may come in any order (a later one replaces an earlier one, a
-//! missing one is empty), anything after `</podScript>` is ignored; inside
+//! Read the way the Robix software reads it: an XML declaration
+//! (`<?xml version="1.0" encoding="UTF-8"?>`) may come first, comments and
+//! blanks between elements are skipped, the `version` attribute is
+//! optional, `<name>` and `<text>` may come in any order (a later one
+//! replaces an earlier one, a missing one is empty, but an empty element
+//! `<text/>` is refused, as the Pod GUI refuses it), anything after
+//! `</podScript>` is ignored; a byte order mark before it all makes the
+//! file unreadable, as it does for the Pod GUI; inside
 //! the text only `&amp; &lt; &gt; &quot; &apos;` are entities and every
 //! other character, CR included, is kept. Any other element, entity or
 //! construct makes the file unreadable. The older form the Pod GUI also
@@ -192,11 +196,24 @@ fn decode(raw: &str, numeric: bool) -> Result<String, String> {
 
 /// Reads the text of a `.rbxScript` file; the error says what is wrong.
 pub fn read_pod_script(src: &str) -> Result<PodScript, String> {
-    let src = src.strip_prefix('\u{feff}').unwrap_or(src);
+    if src.starts_with('\u{feff}') {
+        return Err(
+            "it starts with a byte order mark (U+FEFF), which the Robix Pod GUI cannot read: save it without one"
+                .into(),
+        );
+    }
     let mut c = Cur { s: src, i: 0 };
     c.skip_misc()?;
     if c.rest().starts_with("<?xml") {
-        return read_beans(src);
+        // The declaration, then either form.
+        match c.rest().find("?>") {
+            Some(n) => c.i += n + 2,
+            None => return Err("the XML declaration is not closed".into()),
+        }
+        c.skip_misc()?;
+        if c.rest().starts_with("<java") {
+            return read_beans(src);
+        }
     }
     if !c.eat("<podScript") || c.rest().starts_with(|ch: char| ch.is_ascii_alphanumeric()) {
         return Err("it is not a Robix pod script (no <podScript> element)".into());
@@ -231,6 +248,9 @@ pub fn read_pod_script(src: &str) -> Result<PodScript, String> {
             c.eat("/>");
         } else {
             c.attrs()?;
+        }
+        if empty && tag == "text" {
+            return Err("its <text/> is empty (an empty script is written <text></text>)".into());
         }
         let value = if empty {
             String::new()
@@ -300,6 +320,13 @@ mod tests {
             "a"
         );
         assert_eq!(text("<podScript><name>x</name></podScript>").unwrap(), "");
+        assert_eq!(text("<podScript><name/><text></text></podScript>").unwrap(), "");
+        // An XML declaration first, as the Pod GUI reads it.
+        assert_eq!(
+            text("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Robix Pod Script -->\n<podScript version=\"1.0.0\"><text>move 1 to 5</text></podScript>")
+                .unwrap(),
+            "move 1 to 5"
+        );
         assert_eq!(
             text("<podScript><text>a\r\nb &gt; &apos;&quot;</text></podScript>").unwrap(),
             "a\r\nb > '\""
@@ -319,6 +346,12 @@ mod tests {
             "<podScript><text>a</text><extra/></podScript>",
             "<podScript><text>a</text>",
             "<podScript><text><![CDATA[a]]></text></podScript>",
+            // As the Pod GUI: a byte order mark, an empty <text/>.
+            "\u{feff}<podScript><text>a</text></podScript>",
+            "\u{feff}<?xml version=\"1.0\"?><podScript><text>a</text></podScript>",
+            "<podScript><name>n</name><text/></podScript>",
+            "<podScript><text /></podScript>",
+            "<?xml version=\"1.0\"<podScript><text>a</text></podScript>",
         ] {
             assert!(read_pod_script(bad).is_err(), "{bad}");
         }

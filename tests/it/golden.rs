@@ -143,6 +143,7 @@ golden_cases! {
         wait_minus = "wait_minus.rbx", wait_plus = "wait_plus.rbx",
         wait_plus_alone = "wait_plus_alone.rbx", wait_x_after = "wait_x_after.rbx",
         macro_dotted_i = "macro_dotted_i.rbx",
+        pod_script_xml_declaration = "pod_script_xml_declaration.rbxScript",
     }
     robot {
         accdec, arm_trace, digout_state, err_accel_range, err_by_range, err_by_word,

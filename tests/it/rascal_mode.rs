@@ -76,6 +76,49 @@ fn files_flags_and_subcommands() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// The files the Robix Pod GUI reads and refuses (checked against it): an
+/// XML declaration before the script is read; a byte order mark before it,
+/// or an empty `<text/>`, makes the file unreadable (a usage error).
+#[test]
+fn pod_scripts_read_and_refused_as_the_pod_gui_does() {
+    let d = dir().join("gui");
+    std::fs::create_dir_all(&d).expect("dir");
+    let body = "<!-- Robix Pod Script -->\n<podScript version=\"1.0.0\">\n <name>x</name>\n <text>move 1 to 100</text>\n</podScript>\n";
+    let cases = [
+        (
+            "declared.rbxScript",
+            format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}"),
+            0,
+            "move 1 to 100\n",
+        ),
+        ("bom.rbxScript", format!("\u{feff}{body}"), 2, "byte order mark"),
+        (
+            "bom_declared.rbxScript",
+            format!("\u{feff}<?xml version=\"1.0\"?>\n{body}"),
+            2,
+            "byte order mark",
+        ),
+        (
+            "empty.rbxScript",
+            body.replace("<text>move 1 to 100</text>", "<text/>"),
+            2,
+            "<text/> is empty",
+        ),
+    ];
+    for (name, text, want, said) in cases {
+        let path = d.join(name);
+        std::fs::write(&path, text).expect("write");
+        let (code, stdout, err) = rsx(&["run", path.to_str().expect("path"), "--target", "emit"]);
+        assert_eq!(code, want, "{name}: {err}");
+        if want == 0 {
+            assert_eq!(stdout, said, "{name}");
+        } else {
+            assert!(err.contains(said), "{name}: {err}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_script_that_repeats_forever_stops_on_ctrl_c_and_checks_once() {
     let d = dir().join("forever");
