@@ -291,3 +291,45 @@ fn settings_power_and_teach_commands() {
     // The first heartbeat has every list.
     n.wait_for("<msg><nHb><usborList>", 5.0);
 }
+
+/// The rep lists a nexus connection gets, in order.
+fn rep_lists(msgs: &[String]) -> Vec<String> {
+    msgs.iter()
+        .filter_map(|m| m.find("<repList>").map(|i| m[i..].to_string()))
+        .collect()
+}
+
+/// As the real Nexus: every new connection (a Usbor client's too) has an
+/// "Init Rep" that the nexus connections list for two heartbeats after its
+/// `open` (the connection's own list included), then it leaves (a list is
+/// sent when it changes).
+#[test]
+fn init_reps_are_listed_by_every_nexus_connection_for_two_heartbeats() {
+    let srv = server(10.0);
+    let mut a = Raw::connect(srv.addr);
+    a.send("<msg id=\"1\"><open><nexus myName=\"a\"/></open></msg>");
+    a.wait_for("<msg id=\"1\"><OK/>", 5.0);
+    a.send("<msg id=\"3\"><refreshNexus/></msg>");
+    let init = |l: &String| l.matches("Init Rep for").count();
+    // Its own: in the first list (and the heartbeat after it), then gone.
+    let own = rep_lists(&a.drain(3.5));
+    assert_eq!(own.len(), 2, "{own:?}");
+    assert_eq!(init(&own[0]), 1, "{own:?}");
+    assert!(
+        init(&own[1]) == 0 && own[1].contains("Nexus Rep for a-0"),
+        "{own:?}"
+    );
+    // A Usbor client's Init Rep shows in the nexus connection's lists too,
+    // for as long: opened just after a heartbeat, it is still there at the
+    // next one, a second later.
+    a.wait_for("<nHb", 3.0);
+    let _u = Raw::usbor(srv.addr, "u");
+    let after = rep_lists(&a.drain(3.5));
+    assert!(after.iter().any(|l| init(l) == 1), "{after:?}");
+    assert!(
+        after
+            .last()
+            .is_some_and(|l| init(l) == 0 && l.contains("Usbor Rep for u-0")),
+        "{after:?}"
+    );
+}

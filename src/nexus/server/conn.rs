@@ -142,7 +142,7 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
             }
             _ = tokio::time::sleep_until(nhb_due.unwrap_or(handshake_deadline)), if nhb_due.is_some() => {
                 if let Binding::Nexus(n) = &mut c.binding {
-                    let msg = n.nhb(&c.hub, false);
+                    let msg = n.nhb(&c.hub, c.id, false);
                     n.next_nhb += n.period;
                     c.peer.send(msg);
                 }
@@ -257,11 +257,13 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     c.send(server_msg::ok(id));
     match kind {
         OpenKind::Nexus => {
-            c.hub.set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host));
+            c.hub
+                .set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host), true);
             c.binding = Binding::Nexus(nexus_rep::NexusConn::new());
         }
         _ => {
-            c.hub.set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host));
+            c.hub
+                .set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host), false);
             lock(&c.hub.usbor.clients).push(c.peer.clone());
             c.binding = Binding::Usbor;
         }

@@ -2,7 +2,7 @@
 //! and the `repList` of `nHb`), the Usbor with its pods and clients, and
 //! the device heartbeat task.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
@@ -92,17 +92,29 @@ pub struct Usbor {
     pub intervals: Mutex<Intervals>,
 }
 
-/// How long a connection's "Init Rep" stays listed after its `open`: the
-/// real Nexus drops it a moment later (0.1 to 2 s), so the `nHb` that
-/// answers the client's first `refreshNexus` still lists it.
-const INIT_REP_LINGER: Duration = Duration::from_millis(500);
+/// How many `nHb` rep lists of each nexus connection show a connection's
+/// "Init Rep" after its `open`: the real Nexus lists it for one to two
+/// heartbeats, for the connection itself and for every other nexus
+/// connection (the Usbor connections' Init Reps too), then drops it.
+const INIT_REP_LISTS: u8 = 2;
+/// The longest an Init Rep stays after its `open`, whatever the viewers.
+const INIT_REP_MAX: Duration = Duration::from_secs(30);
+
+/// An Init Rep whose connection has opened: the lists still to show it.
+struct Linger {
+    /// Nexus connection -> how many of its lists are still to show it.
+    views: HashMap<u64, u8>,
+    until: Instant,
+}
 
 #[derive(Default)]
 struct Registry {
     name_counts: HashMap<String, u64>,
     /// (connection, 0 = its Init Rep / 1 = the rep it became) -> name, and
-    /// when an Init Rep that has been replaced leaves the list.
-    reps: BTreeMap<(u64, u8), (String, Option<Instant>)>,
+    /// for an Init Rep that has been replaced, who is still to see it.
+    reps: BTreeMap<(u64, u8), (String, Option<Linger>)>,
+    /// The nexus connections (those that get `nHb`).
+    viewers: HashSet<u64>,
     rep_mod: i64,
     next_conn: u64,
     open: usize,
@@ -207,6 +219,12 @@ impl Hub {
         if r.reps.len() != before {
             r.rep_mod += 1;
         }
+        r.viewers.remove(&conn);
+        for (_, linger) in r.reps.values_mut() {
+            if let Some(l) = linger {
+                l.views.remove(&conn);
+            }
+        }
     }
 
     /// `myName-k`, k counting per name over the server's life.
@@ -218,26 +236,50 @@ impl Hub {
         name
     }
 
-    pub fn set_rep(&self, conn: u64, desc: String) {
+    /// Connection `conn` opened as the rep `desc` (a nexus connection when
+    /// `nexus`): its Init Rep stays for the next lists of every nexus
+    /// connection ([`INIT_REP_LISTS`]).
+    pub fn set_rep(&self, conn: u64, desc: String, nexus: bool) {
         let mut r = lock(&self.reg);
-        let gone = Instant::now() + INIT_REP_LINGER;
-        if let Some((_, until)) = r.reps.get_mut(&(conn, 0)) {
-            until.get_or_insert(gone);
+        if nexus {
+            r.viewers.insert(conn);
+        }
+        let views: HashMap<u64, u8> = r.viewers.iter().map(|v| (*v, INIT_REP_LISTS)).collect();
+        if let Some((_, linger)) = r.reps.get_mut(&(conn, 0)) {
+            linger.get_or_insert(Linger {
+                views,
+                until: Instant::now() + INIT_REP_MAX,
+            });
         }
         r.reps.insert((conn, 1), (desc, None));
         r.rep_mod += 1;
     }
 
-    /// The rep list and its modification counter.
-    pub fn reps(&self) -> (i64, Vec<String>) {
+    /// The rep list nexus connection `viewer` shows next, and the list's
+    /// modification counter. An Init Rep every viewer has shown often
+    /// enough leaves the list after this one.
+    pub fn reps(&self, viewer: u64) -> (i64, Vec<String>) {
         let mut r = lock(&self.reg);
+        let list = (r.rep_mod, r.reps.values().map(|(n, _)| n.clone()).collect());
         let now = Instant::now();
+        for (_, linger) in r.reps.values_mut() {
+            if let Some(l) = linger {
+                if let Some(n) = l.views.get_mut(&viewer) {
+                    *n = n.saturating_sub(1);
+                }
+                l.views.retain(|_, n| *n > 0);
+            }
+        }
         let before = r.reps.len();
-        r.reps.retain(|_, (_, until)| until.is_none_or(|t| now < t));
+        r.reps.retain(|_, (_, linger)| {
+            linger
+                .as_ref()
+                .is_none_or(|l| !l.views.is_empty() && now < l.until)
+        });
         if r.reps.len() != before {
             r.rep_mod += 1;
         }
-        (r.rep_mod, r.reps.values().map(|(n, _)| n.clone()).collect())
+        list
     }
 
     pub fn uhb(&self) -> String {

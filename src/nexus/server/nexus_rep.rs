@@ -38,8 +38,8 @@ impl NexusConn {
     }
 
     /// The next `nHb`: everything when `full`, else what changed.
-    pub fn nhb(&mut self, hub: &Hub, full: bool) -> String {
-        let (rep_mod, reps) = hub.reps();
+    pub fn nhb(&mut self, hub: &Hub, conn: u64, full: bool) -> String {
+        let (rep_mod, reps) = hub.reps(conn);
         let mut h = NHb::default();
         let (usbor_mod, usbors) = if hub.usbor_listed() {
             (LIST_MOD + 1, vec![hub.usbor.serial.clone()])
@@ -71,7 +71,7 @@ pub fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
         ClientElem::RefreshNexus => {
             let hub = std::sync::Arc::clone(&c.hub);
             if let super::conn::Binding::Nexus(n) = &mut c.binding {
-                let msg = n.nhb(&hub, true);
+                let msg = n.nhb(&hub, c.id, true);
                 c.send(msg);
             }
         }
