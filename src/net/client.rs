@@ -18,16 +18,23 @@
 //! robots the hub expects, so sending to a name that is neither is an
 //! error at once, without a round trip.
 //!
+//! Every message but a periodic `position` report goes at least once: it
+//! is numbered within this link's session and kept until the hub
+//! acknowledges it, and what was not acknowledged when a connection is
+//! lost is sent again, in order, on the next one. The hub routes each
+//! number once; a receiver drops a copy all the same (after a hub
+//! restart the new hub cannot know what the old one routed).
+//!
 //! Uses `net::wire`, `net::inbox`, `net::link`, `net::watch`.
 
-use std::collections::{HashSet, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::io::Write;
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
-use crate::net::inbox::{self, Inbox, Incoming};
+use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{Link, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
@@ -42,14 +49,16 @@ pub const HEARTBEAT: Duration = Duration::from_secs(1);
 pub const SILENCE: Duration = Duration::from_secs(3);
 /// A write that takes longer than this ends the connection.
 const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
+/// Messages that may wait for the hub's acknowledgement, at most: past
+/// this a send fails (the hub is not taking them).
+pub const UNACKED_MAX: usize = 10_000;
+/// How long closing waits for the hub to acknowledge what was sent.
+const CLOSE_WAIT: Duration = Duration::from_millis(500);
 /// First and longest delay between reconnection attempts.
 pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    // No code panics while holding these locks; the data stays consistent.
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
+use crate::net::lock;
 
 /// Describes an I/O error the way a user should read it (a read timeout is
 /// a silent hub, not "Resource temporarily unavailable").
@@ -74,6 +83,9 @@ fn io_reason(e: &std::io::Error, what: &str) -> String {
 struct Directory {
     connected: HashSet<String>,
     declared: HashSet<String>,
+    /// The newest session each robot's presence named: news of an older
+    /// one is stale.
+    sessions: HashMap<String, u64>,
 }
 
 struct Shared {
@@ -105,17 +117,34 @@ struct Shared {
     watch: Watch,
     born: Instant,
     /// When the hub was last heard, ms after `born`.
-    last_heard: std::sync::atomic::AtomicU64,
+    last_heard: AtomicU64,
+    /// Messages the program read itself in `recv` (the inbox counts the
+    /// others), and connections made again after a loss.
+    received: AtomicU64,
+    reconnects: AtomicU64,
+    /// A secret of this link's own, in every hello: the hub keeps a lost
+    /// connection's name for the robot that presents it again.
+    resume: String,
+    /// This link's session, the number of its next tracked message, and
+    /// the tracked messages the hub has not acknowledged (encoded).
+    session: String,
+    next_n: AtomicU64,
+    unacked: Mutex<VecDeque<(u64, Arc<[u8]>)>>,
+    /// Each sender's session and the last tracked number taken from it.
+    seen: Mutex<HashMap<String, (String, u64)>>,
 }
 
 impl Shared {
     fn write(&self, frame: &Frame) -> Result<(), String> {
-        let bytes = wire::encode(frame)?;
+        self.write_bytes(&wire::encode(frame)?)
+    }
+
+    fn write_bytes(&self, bytes: &[u8]) -> Result<(), String> {
         let mut w = lock(&self.writer);
         let Some(s) = w.as_mut() else {
             return Err(self.no_connection());
         };
-        if let Err(e) = s.write_all(&bytes) {
+        if let Err(e) = s.write_all(bytes) {
             // A part of the frame may be out: this connection is done.
             let _ = s.shutdown(Shutdown::Both);
             *w = None;
@@ -160,6 +189,7 @@ impl Shared {
         let hello = wire::encode(&Frame::Hello {
             name: self.name.clone(),
             token: self.token.clone(),
+            resume: Some(self.resume.clone()),
         })?;
         writer
             .write_all(&hello)
@@ -194,7 +224,19 @@ impl Shared {
             buf: std::io::BufReader::with_capacity(64 * 1024, reader),
             current: Some(SILENCE),
         });
-        *lock(&self.writer) = Some(writer);
+        {
+            // What the hub has not acknowledged goes again, in order, before
+            // anything sent from now on (sends wait for this lock).
+            let mut w = lock(&self.writer);
+            let again: Vec<Arc<[u8]>> = lock(&self.unacked).iter().map(|(_, b)| b.clone()).collect();
+            let mut writer = writer;
+            for b in again {
+                writer
+                    .write_all(&b)
+                    .map_err(|e| format!("cannot send to the hub at {addr}: {}", io_reason(&e, "write")))?;
+            }
+            *w = Some(writer);
+        }
         self.up.store(true, Ordering::SeqCst);
         // A program in `recv` hands the connection over when it is done.
         if !self.in_recv.load(Ordering::SeqCst) && !self.watch.arm() {
@@ -218,8 +260,19 @@ impl Shared {
                 lock(&self.answers).push_back((robot, connected, tasks));
                 self.answered.notify_all();
             }
-            Frame::Presence { robot, joined, .. } => {
+            Frame::Presence {
+                robot,
+                joined,
+                session,
+                ..
+            } => {
                 let mut d = lock(&self.dir);
+                if let Some(s) = session {
+                    if d.sessions.get(&robot).is_some_and(|cur| s < *cur) {
+                        return Ok(());
+                    }
+                    d.sessions.insert(robot.clone(), s);
+                }
                 if joined {
                     d.connected.insert(robot);
                 } else {
@@ -228,6 +281,12 @@ impl Shared {
                 }
             }
             Frame::Undelivered { reason, .. } => self.set_error(reason),
+            Frame::Ack { session, n } if session == self.session => {
+                let mut u = lock(&self.unacked);
+                while u.front().is_some_and(|(m, _)| *m <= n) {
+                    u.pop_front();
+                }
+            }
             Frame::Error { reason } => {
                 // A message to a robot that is not there (an older hub, or
                 // it left just now): not fatal.
@@ -248,10 +307,14 @@ impl Shared {
     fn read_next(&self, r: &mut Reader, wait: Duration) -> Result<Option<(Frame, usize)>, String> {
         use std::io::BufRead;
         if r.buf.buffer().is_empty() {
-            r.timeout(wait.clamp(Duration::from_millis(1), SILENCE));
+            // In slices, so that an interrupt ends the wait soon.
+            r.timeout(wait.clamp(Duration::from_millis(1), SLICE));
             match r.buf.fill_buf() {
                 Ok([]) => return Err("the hub closed the connection".into()),
                 Ok(_) => {}
+                // A signal (a stop and continue, SIGSTOP/SIGCONT, makes a
+                // read with a timeout fail so) is not a lost connection.
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => return Ok(None),
                 Err(e)
                     if matches!(
                         e.kind(),
@@ -333,12 +396,15 @@ impl Shared {
                     // Into the inbox before the read side is free again, so
                     // a `recv` reading it next cannot overtake this message.
                     self.board.note(&m);
-                    self.inbox.push_now(m, size);
-                    drop(guard);
-                    if !self.inbox.wait_room() {
-                        return Err("closed".into());
-                    }
+                    self.inbox.push(m, size);
                 }
+                Some((Frame::Tracked { session, n, msg }, size)) => match self.first_copy(session, n, msg) {
+                    Some(m) => {
+                        self.board.note(&m);
+                        self.inbox.push(m, size);
+                    }
+                    None => self.inbox.duplicate(),
+                },
                 Some((frame, _)) => {
                     drop(guard);
                     self.control(frame)?;
@@ -348,6 +414,24 @@ impl Shared {
         }
         self.watch.rearm();
         Ok(())
+    }
+
+    /// A tracked message the first time its number comes from its sender's
+    /// session; `None` for a copy.
+    fn first_copy(&self, session: String, n: u64, m: Message) -> Option<Message> {
+        let mut seen = lock(&self.seen);
+        match seen.get_mut(&m.from) {
+            Some(last) if last.0 == session => {
+                if n <= last.1 {
+                    return None;
+                }
+                last.1 = n;
+            }
+            _ => {
+                seen.insert(m.from.clone(), (session, n));
+            }
+        }
+        Some(m)
     }
 
     fn down(&self, reason: &str) {
@@ -360,9 +444,7 @@ impl Shared {
         // The background reader notices at once.
         self.watch.wake();
         if was_up && !self.closing.load(Ordering::SeqCst) {
-            let msg = format!("No connection: {reason}");
-            self.set_error(msg.clone());
-            self.inbox.lost(msg);
+            self.set_error(format!("No connection: {reason}"));
         }
     }
 
@@ -406,7 +488,10 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                 return;
             }
             match shared.handshake() {
-                Ok(()) => break,
+                Ok(()) => {
+                    shared.reconnects.fetch_add(1, Ordering::Relaxed);
+                    break;
+                }
                 Err(e) => {
                     let fatal = e.contains("bad token");
                     shared.set_error(format!("No connection: {e}"));
@@ -478,6 +563,13 @@ impl TcpLink {
             watch,
             born: Instant::now(),
             last_heard: Default::default(),
+            received: Default::default(),
+            reconnects: Default::default(),
+            resume: crate::net::session_key(),
+            session: crate::net::session_key(),
+            next_n: AtomicU64::new(1),
+            unacked: Mutex::default(),
+            seen: Mutex::default(),
         });
         shared.handshake()?;
         {
@@ -507,6 +599,11 @@ impl TcpLink {
     pub fn inbox_bytes(&self) -> usize {
         self.shared.inbox.bytes()
     }
+
+    /// Tracked messages the hub has not acknowledged yet.
+    pub fn unacked(&self) -> usize {
+        lock(&self.shared.unacked).len()
+    }
 }
 
 impl Link for TcpLink {
@@ -534,12 +631,46 @@ impl Link for TcpLink {
                 lock(&self.shared.dir).connected.insert(to);
             }
         }
-        let frame = Frame::Msg(msg);
-        self.shared.write(&frame)?;
-        if let Frame::Msg(m) = &frame {
-            self.shared.board.note(m);
+        let sh = &self.shared;
+        if !crate::net::route::must_arrive(&msg.kind) {
+            sh.write(&Frame::Msg(msg.clone()))?;
+            sh.board.note(&msg);
+            return Ok(());
         }
-        Ok(())
+        sh.board.note(&msg);
+        let n = sh.next_n.fetch_add(1, Ordering::Relaxed);
+        let bytes: Arc<[u8]> = Arc::from(wire::encode(&Frame::Tracked {
+            session: sh.session.clone(),
+            n,
+            msg,
+        })?);
+        // A window of messages in flight: a sender ahead of the hub by
+        // that many waits for its acknowledgements.
+        let end = Instant::now() + WRITE_TIMEOUT;
+        loop {
+            let mut u = lock(&sh.unacked);
+            if u.len() < UNACKED_MAX {
+                u.push_back((n, bytes.clone()));
+                break;
+            }
+            drop(u);
+            if sh.inbox.stopping() {
+                return Err("interrupted".into());
+            }
+            if Instant::now() >= end {
+                return Err(format!(
+                    "No connection: {UNACKED_MAX} messages wait for the hub to acknowledge them (for over {} s)",
+                    WRITE_TIMEOUT.as_secs()
+                ));
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        match sh.write_bytes(&bytes) {
+            Ok(()) => Ok(()),
+            // Kept: it goes again when the link is back.
+            Err(_) if !sh.closing.load(Ordering::SeqCst) => Ok(()),
+            Err(e) => Err(e),
+        }
     }
 
     fn busy(&self, robot: &str) -> Option<Busy> {
@@ -551,41 +682,55 @@ impl Link for TcpLink {
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
         // What the background reader queued comes first.
-        match sh.inbox.take(Duration::ZERO) {
-            Some(Incoming::Msg(m)) => return Ok((Some(m), elapsed())),
-            Some(Incoming::Lost(reason)) => return Err(reason),
-            None if !self.connected() => return Err(sh.no_connection()),
-            None => {}
+        if let Some(m) = sh.inbox.take(Duration::ZERO) {
+            return Ok((Some(m), elapsed()));
         }
         let deadline = start + Duration::from_millis(ms.max(0) as u64);
         sh.in_recv.store(true, Ordering::SeqCst);
         sh.watch.disarm();
         let result = loop {
+            if sh.inbox.stopping() {
+                break None;
+            }
             let left = deadline.saturating_duration_since(Instant::now());
             let mut guard = lock(&sh.rd);
             let Some(r) = guard.as_mut() else {
+                // Down: the session thread reconnects meanwhile, and the
+                // wait goes on (in slices) until the time is up.
                 drop(guard);
-                break match sh.inbox.take(Duration::ZERO) {
-                    Some(Incoming::Msg(m)) => Ok(Some(m)),
-                    Some(Incoming::Lost(reason)) => Err(reason),
-                    None => Err(sh.no_connection()),
-                };
+                match sh.inbox.take(left.min(SLICE)) {
+                    Some(m) => break Some(m),
+                    None if left.is_zero() => break None,
+                    None => continue,
+                }
             };
             // The background reader may have queued something meanwhile.
-            if let Some(item) = sh.inbox.take(Duration::ZERO) {
-                break match item {
-                    Incoming::Msg(m) => Ok(Some(m)),
-                    Incoming::Lost(reason) => Err(reason),
-                };
+            if let Some(m) = sh.inbox.take(Duration::ZERO) {
+                break Some(m);
             }
             match sh.read_next(r, left) {
+                Ok(Some((Frame::Tracked { session, n, msg }, _))) => {
+                    drop(guard);
+                    match sh.first_copy(session, n, msg) {
+                        Some(m) => {
+                            sh.board.note(&m);
+                            if crate::net::route::is_halt(&m) {
+                                sh.inbox.raise_halt(&m);
+                            }
+                            sh.received.fetch_add(1, Ordering::Relaxed);
+                            break Some(m);
+                        }
+                        None => sh.inbox.duplicate(),
+                    }
+                }
                 Ok(Some((Frame::Msg(m), _))) => {
                     drop(guard);
                     sh.board.note(&m);
-                    if m.kind == "halt" {
+                    if crate::net::route::is_halt(&m) {
                         sh.inbox.raise_halt(&m);
                     }
-                    break Ok(Some(m));
+                    sh.received.fetch_add(1, Ordering::Relaxed);
+                    break Some(m);
                 }
                 Ok(Some((frame, _))) => {
                     drop(guard);
@@ -593,7 +738,6 @@ impl Link for TcpLink {
                         sh.down(&e);
                     }
                 }
-                Ok(None) if left.is_zero() => break Ok(None),
                 Ok(None) => {}
                 Err(e) => {
                     drop(guard);
@@ -601,7 +745,7 @@ impl Link for TcpLink {
                 }
             }
             if left.is_zero() {
-                break Ok(None);
+                break None;
             }
         };
         let buffered = match lock(&sh.rd).as_mut() {
@@ -618,7 +762,7 @@ impl Link for TcpLink {
         if !sh.watch.arm() || buffered {
             sh.watch.wake();
         }
-        result.map(|m| (m, elapsed()))
+        Ok((result, elapsed()))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
@@ -633,6 +777,9 @@ impl Link for TcpLink {
                 let (_, connected, tasks) = answers.remove(i).unwrap_or_default();
                 return Ok(connected.then_some(tasks));
             }
+            if self.shared.inbox.stopping() {
+                return Err("interrupted".into());
+            }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
                 return Err("No connection: the hub does not answer".into());
@@ -640,7 +787,7 @@ impl Link for TcpLink {
             answers = self
                 .shared
                 .answered
-                .wait_timeout(answers, left)
+                .wait_timeout(answers, left.min(SLICE))
                 .map(|(g, _)| g)
                 .unwrap_or_else(|e| e.into_inner().0);
         }
@@ -655,7 +802,19 @@ impl Link for TcpLink {
         lock(&self.shared.last_error).clone()
     }
 
+    fn stats(&self) -> Stats {
+        let mut s = self.shared.inbox.stats();
+        s.received += self.shared.received.load(Ordering::Relaxed);
+        s.reconnects = self.shared.reconnects.load(Ordering::Relaxed);
+        s
+    }
+
     fn close(&mut self) {
+        // What was sent reaches the hub first (while it answers).
+        let end = Instant::now() + CLOSE_WAIT;
+        while self.connected() && self.unacked() > 0 && Instant::now() < end {
+            std::thread::sleep(Duration::from_millis(2));
+        }
         if self.shared.closing.swap(true, Ordering::SeqCst) {
             return;
         }

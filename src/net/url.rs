@@ -9,6 +9,26 @@
 use std::net::ToSocketAddrs;
 use std::time::Duration;
 
+/// What an `mqtt://` address gets from an rsx built without the `mqtt`
+/// feature (`cargo build --no-default-features`).
+pub const WITHOUT_MQTT: &str = "this rsx was built without MQTT (cargo's default feature `mqtt`): \
+     mqtt:// and mqtts:// addresses need a build with it";
+
+/// The `--hub` flag's help.
+#[cfg(feature = "mqtt")]
+pub const HUB_HELP: &str = "Message hub address (HOST:PORT of `rsx hub`, or mqtt://… / mqtts://… for a broker), the default for `winsock()`";
+#[cfg(not(feature = "mqtt"))]
+pub const HUB_HELP: &str =
+    "Message hub address (HOST:PORT of `rsx hub`; built without MQTT), the default for `winsock()`";
+
+/// The help of `rsx scenario --hub`.
+#[cfg(feature = "mqtt")]
+pub const BROKER_HELP: &str =
+    "Real time: talk through this MQTT broker (mqtt://…) instead of an embedded hub";
+#[cfg(not(feature = "mqtt"))]
+pub const BROKER_HELP: &str =
+    "Real time: talk through an MQTT broker instead of an embedded hub (built without MQTT)";
+
 /// Where a robot's messages go.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HubAddr {
@@ -31,6 +51,10 @@ pub struct MqttUrl {
     pub robots: Vec<String>,
     /// How long a message waits for an expected robot (`?hold=MS`).
     pub hold: Option<Duration>,
+    /// The MQTT keepalive (`?keepalive=S`, whole seconds): a broker that
+    /// does not answer a ping within it counts as gone, and the broker
+    /// counts this robot gone after one and a half of it.
+    pub keepalive: Option<Duration>,
 }
 
 impl std::fmt::Debug for MqttUrl {
@@ -172,6 +196,7 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
     }
     let mut robots = Vec::new();
     let mut hold = None;
+    let mut keepalive = None;
     for pair in query.unwrap_or("").split('&').filter(|p| !p.is_empty()) {
         let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
         match k {
@@ -188,9 +213,19 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
                     .map_err(|_| format!("`hold={v}`: the time a message waits is in ms"))?;
                 hold = Some(Duration::from_millis(ms));
             }
+            "keepalive" => {
+                let secs: u64 = v
+                    .parse()
+                    .ok()
+                    .filter(|s| (1..=65535).contains(s))
+                    .ok_or_else(|| {
+                        format!("`keepalive={v}`: the MQTT keepalive is 1 to 65535 whole seconds")
+                    })?;
+                keepalive = Some(Duration::from_secs(secs));
+            }
             other => {
                 return Err(format!(
-                    "unknown option `{other}` in the hub address (robots, hold)"
+                    "unknown option `{other}` in the hub address (robots, hold, keepalive)"
                 ))
             }
         }
@@ -204,6 +239,7 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
         prefix,
         robots,
         hold,
+        keepalive,
     }))
 }
 

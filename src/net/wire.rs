@@ -37,6 +37,10 @@ pub enum Frame {
         name: String,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         token: Option<String>,
+        /// A secret of the robot's own making, the same in every hello of
+        /// one run: it takes the name back after a lost connection.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        resume: Option<String>,
     },
     /// Hub → robot: registered; the robots connected now, and the robots
     /// the hub was told to expect (messages to those wait for them).
@@ -51,6 +55,14 @@ pub enum Frame {
     Refused { reason: String },
     /// A message, either way.
     Msg(Message),
+    /// A message that must arrive (everything but periodic reports):
+    /// robot → hub numbered `n` within the sender's `session`, kept by the
+    /// sender until the hub's [`Frame::Ack`] and sent again after a lost
+    /// connection; the hub routes a number once, and passes the frame on
+    /// (its `from` set), so a receiver drops a copy too.
+    Tracked { session: String, n: u64, msg: Message },
+    /// Hub → robot: the tracked messages of `session` up to `n` are routed.
+    Ack { session: String, n: u64 },
     /// Robot → hub: the tasks this robot offers (option → valid selections,
     /// `null` for any), for `start()`.
     Offer {
@@ -72,6 +84,10 @@ pub enum Frame {
         joined: bool,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         reason: Option<String>,
+        /// The session number of the connection it is about (growing):
+        /// a "left" older than the robot's last "joined" is stale.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        session: Option<u64>,
     },
     /// Hub → robot: a message this robot sent could not be delivered (its
     /// receiver did not join in time); the connection stays up.
@@ -126,7 +142,27 @@ pub fn decode(body: &[u8]) -> Result<Frame, String> {
             time: m.time,
         }));
     }
+    // A tracked frame is a plain struct: read in one pass too.
+    if let Ok(t) = serde_json::from_slice::<TrackedFrame>(body) {
+        if t.kind == "tracked" {
+            return Ok(Frame::Tracked {
+                session: t.session,
+                n: t.n,
+                msg: t.msg,
+            });
+        }
+    }
     decode_buffered(body)
+}
+
+/// A tracked frame's fields, read without the enum's buffering.
+#[derive(Deserialize)]
+struct TrackedFrame {
+    #[serde(rename = "type")]
+    kind: String,
+    session: String,
+    n: u64,
+    msg: Message,
 }
 
 /// Decodes any frame the way serde reads [`Frame`] (buffered).

@@ -19,6 +19,7 @@ mod expr;
 mod hoist;
 mod loader;
 mod robot;
+mod scope;
 mod stmt;
 
 pub use loader::{Loader, NoFiles};
@@ -33,6 +34,8 @@ use crate::ir::{Capture, MacroProto, Place, Stmt};
 use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::value::NativeDef;
+
+use scope::{Local, Scope};
 
 /// What a top-level name is bound to.
 #[derive(Clone, Debug)]
@@ -91,27 +94,9 @@ enum FnKind {
 }
 
 #[derive(Debug)]
-struct Local {
-    name: String,
-    slot: u32,
-    boxed: bool,
-    constant: bool,
-    /// Where it was declared (for a second definition's message).
-    span: Span,
-    /// Hoisting (`hoist.rs`): the slot is kept for a `let` further down,
-    /// not visible yet.
-    hidden: bool,
-    /// Hoisting: a function of this block.
-    func: bool,
-    /// Hoisting: its cell is made when the block starts (a hoisted
-    /// function may capture it), so `let` assigns to that cell.
-    precelled: bool,
-}
-
-#[derive(Debug)]
 struct FnCtx {
     kind: FnKind,
-    scopes: Vec<Vec<Local>>,
+    scopes: Vec<Scope>,
     next_slot: u32,
     max_slot: u32,
     captured: HashSet<String>,
@@ -144,7 +129,7 @@ impl FnCtx {
         self.scopes
             .iter()
             .rev()
-            .find_map(|s| s.iter().rev().find(|l| l.name == name && !l.hidden))
+            .find_map(|s| s.all(name).rev().find(|l| !l.hidden))
     }
 }
 
@@ -409,7 +394,7 @@ impl Resolver {
         if self.program && self.files.len() == 1 {
             main.shared = captures::names_in_definitions(block);
             main.top_scopes = 1;
-            main.scopes.push(Vec::new());
+            main.scopes.push(Scope::default());
         }
         self.fns.push(main);
         let mut hoisted: Vec<Stmt> = Vec::new();
@@ -551,7 +536,7 @@ impl Resolver {
     }
 
     fn push_scope(&mut self) {
-        self.ctx().scopes.push(Vec::new());
+        self.ctx().scopes.push(Scope::default());
     }
 
     fn pop_scope(&mut self) {
@@ -666,10 +651,10 @@ impl Resolver {
         // when the block started (`hoist.rs`), or reuses the slot (a new
         // cell when it is boxed).
         if let Some(scope) = ctx.scopes.last_mut() {
-            let reserved = scope.iter().position(|l| l.name == name.name && l.hidden);
+            let reserved = scope.all(&name.name).any(|l| l.hidden);
             let found = match reserved {
-                Some(i) => scope.get_mut(i),
-                None => scope.iter_mut().find(|l| l.name == name.name),
+                true => scope.find_mut_where(&name.name, |l| l.hidden),
+                false => scope.find_mut(&name.name),
             };
             if let Some(l) = found {
                 l.constant = constant;
@@ -687,7 +672,7 @@ impl Resolver {
         ctx.next_slot += 1;
         ctx.max_slot = ctx.max_slot.max(ctx.next_slot);
         if ctx.scopes.is_empty() {
-            ctx.scopes.push(Vec::new());
+            ctx.scopes.push(Scope::default());
         }
         if let Some(scope) = ctx.scopes.last_mut() {
             scope.push(Local {
@@ -719,7 +704,7 @@ impl Resolver {
     /// binding (for the messages about a name already taken).
     fn top_register(&self, name: &str) -> Option<Binding> {
         let ctx = self.fns.first().filter(|c| c.top_scopes == 1)?;
-        let l = ctx.scopes.first()?.iter().find(|l| l.name == name)?;
+        let l = ctx.scopes.first()?.find(name)?;
         Some(Binding::Var {
             slot: l.slot,
             constant: l.constant,
@@ -747,17 +732,13 @@ impl Resolver {
             .ctx()
             .scopes
             .first()
-            .and_then(|s| s.iter().find(|l| l.name == name.name))
+            .and_then(|s| s.find(&name.name))
             .map(|l| (l.constant, l.span));
         if let Some((true, span)) = earlier {
             self.constant_declared_again(name, span);
         }
         let ctx = self.ctx();
-        if let Some(l) = ctx
-            .scopes
-            .first_mut()
-            .and_then(|s| s.iter_mut().find(|l| l.name == name.name))
-        {
+        if let Some(l) = ctx.scopes.first_mut().and_then(|s| s.find_mut(&name.name)) {
             l.constant = constant;
             l.span = name.span;
             return Place::Local(l.slot);
@@ -913,6 +894,15 @@ impl Resolver {
             .filter(|s| s.eq_ignore_ascii_case(name))
             .unwrap_or(name)
             .to_string()
+    }
+
+    /// Whether the text right after `span` starts with `c` (no blank
+    /// between): `lower(2)` rather than `lower (2)`.
+    fn followed_by(&self, span: Span, c: char) -> bool {
+        self.texts
+            .get(&span.file)
+            .and_then(|t| t.get(span.range().end..))
+            .is_some_and(|rest| rest.starts_with(c))
     }
 
     fn enter(&mut self, span: Span) -> bool {

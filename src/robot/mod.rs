@@ -10,10 +10,12 @@ pub mod clock;
 pub mod command;
 pub mod config;
 pub mod emit;
+pub mod observe;
 pub mod pod;
 pub mod sim;
 pub mod status;
 pub mod world;
+pub mod world_file;
 
 pub use command::{ArgRef, Command};
 
@@ -184,6 +186,13 @@ pub trait Robot {
 
     /// The mobile robot's current pose in its arena.
     fn pose(&self) -> Option<world::Pose> {
+        None
+    }
+
+    /// The motion the last command started on a simulated pod, and the
+    /// robot time it started at (what an observer samples, see
+    /// [`observe`]).
+    fn motion(&self) -> Option<(&pod::Motion, i64)> {
         None
     }
 }

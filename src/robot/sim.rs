@@ -20,6 +20,8 @@ pub struct SimRobot {
     /// A motion that was interrupted and not stopped yet, with the robot
     /// time it started at.
     moving: Option<(Motion, i64)>,
+    /// The motion of the last command, with its start (for observers).
+    last: Option<(Motion, i64)>,
 }
 
 impl SimRobot {
@@ -34,6 +36,7 @@ impl SimRobot {
                 heading: 0.0,
             },
             moving: None,
+            last: None,
         }
     }
 
@@ -77,15 +80,16 @@ impl Robot for SimRobot {
     fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
         // A new command starts from where an interrupted motion stopped.
         self.stop();
+        self.last = None;
         let start = self.clock.now();
         let ms = self.pod.apply_within(cmd, time_left(start))?;
-        let motion = self.pod.take_motion();
+        self.last = self.pod.take_motion().map(|m| (m, start));
         // `apply_within` keeps `ms` within what is left of robot time.
         self.clock
             .advance(i64::try_from(ms).unwrap_or(i64::MAX))
             .map_err(|e| {
-                if let Some(m) = motion {
-                    self.moving = Some((m, start));
+                if let Some(m) = &self.last {
+                    self.moving = Some(m.clone());
                     self.settle();
                 }
                 RobotError::whole(e)
@@ -134,6 +138,13 @@ impl Robot for SimRobot {
             self.pose.y = y.clamp(0.0, w.area.height);
         } else if name.eq_ignore_ascii_case(&w.gait.turn_macro) {
             self.pose.heading = (self.pose.heading + w.gait.turn_angle).rem_euclid(360.0);
+        } else if w
+            .gait
+            .counter_turn_macro
+            .as_deref()
+            .is_some_and(|m| name.eq_ignore_ascii_case(m))
+        {
+            self.pose.heading = (self.pose.heading - w.gait.turn_angle).rem_euclid(360.0);
         }
         Ok(())
     }
@@ -192,6 +203,10 @@ impl Robot for SimRobot {
 
     fn pod(&self) -> Option<&Pod> {
         Some(&self.pod)
+    }
+
+    fn motion(&self) -> Option<(&Motion, i64)> {
+        self.last.as_ref().map(|(m, start)| (m, *start))
     }
 }
 

@@ -92,7 +92,7 @@ fn print(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 fn len(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [v] = required::<1>("len", args, span)?;
     let n = match v {
-        Value::Str(s) => s.chars().count(),
+        Value::Str(s) => s.char_count(),
         Value::List(l) => l.borrow().len(),
         Value::Map(m) => m.borrow().len(),
         other => return type_err("len", "a string, list or map", other, cx.arg_span(0)),
@@ -265,11 +265,11 @@ fn range(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     }
     let count = if step > 0 {
         (b as i128 - a as i128).max(0) as u128 / step as u128
-            + u128::from((b as i128 - a as i128).max(0) as u128 % step as u128 != 0)
+            + u128::from(!((b as i128 - a as i128).max(0) as u128).is_multiple_of(step as u128))
     } else {
         let d = (a as i128 - b as i128).max(0) as u128;
         let s = (-(step as i128)) as u128;
-        d / s + u128::from(d % s != 0)
+        d / s + u128::from(!d.is_multiple_of(s))
     };
     if count > MAX_RANGE as u128 {
         return rt_err(

@@ -14,6 +14,9 @@
 //! - ```` ```repl [FLAGS] ```` is a session on a terminal: what follows the
 //!   `rsx> ` and `...> ` prompts is typed, a `^C` line is Ctrl-C, the rest
 //!   is what the REPL shows.
+//! - ```` ```fmt ```` is a program as someone typed it; the next block is
+//!   ```` ```rsx ```` and must be exactly what `rsx fmt` makes of it (and
+//!   `rsx fmt` must leave that one as it is).
 //! - ```` ```toml pod ```` and ```` ```toml world ```` must be valid pod
 //!   and arena files.
 //! - ```` ```sh ````, ```` ```text ````, ```` ```toml ````, ```` ```ebnf ````
@@ -24,13 +27,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 /// One fenced code block.
-struct Block {
+pub(crate) struct Block {
     /// `file:line` of the opening fence.
-    at: String,
-    kind: String,
+    pub(crate) at: String,
+    pub(crate) kind: String,
     /// The info string's words after the kind.
     words: Vec<String>,
-    text: String,
+    pub(crate) text: String,
 }
 
 fn repo() -> PathBuf {
@@ -39,7 +42,7 @@ fn repo() -> PathBuf {
 
 /// The fenced blocks of a Markdown file (fences may be indented, as in a
 /// list item; the indentation is removed from the block's lines).
-fn blocks(path: &Path) -> Vec<Block> {
+pub(crate) fn blocks(path: &Path) -> Vec<Block> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let shown = path.strip_prefix(repo()).unwrap_or(path).display().to_string();
     let mut out = Vec::new();
@@ -149,6 +152,29 @@ fn check_program(program: &Block) -> Option<String> {
     (!out.ends_with("CHECKED\n")).then(|| format!("`rsx check` refuses it:\n{out}"))
 }
 
+/// What `rsx fmt` prints for `text` on its standard input (with its
+/// diagnostics, if it has any).
+fn format_text(text: &str) -> String {
+    use std::io::Write;
+    let mut child = Command::new(rsx_bin())
+        .arg("fmt")
+        .env("NO_COLOR", "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("rsx runs");
+    if let Some(mut stdin) = child.stdin.take() {
+        stdin.write_all(text.as_bytes()).expect("write stdin");
+    }
+    let out = child.wait_with_output().expect("rsx ends");
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
 /// Runs the `$ ` lines of a console block; returns the transcript as it
 /// should read.
 fn run_console(block: &Block) -> String {
@@ -202,13 +228,36 @@ fn compare(block: &Block, expected: &str, actual: &str) -> Option<String> {
 
 /// Checks every block of one Markdown file; returns the failures.
 fn check_file(path: &Path) -> Vec<String> {
+    check_file_counting(path).0
+}
+
+/// [`check_file`], and how many blocks were run or checked (an `rsx`,
+/// `output`, `console` or `repl` block, or a `toml pod`/`toml world`).
+fn check_file_counting(path: &Path) -> (Vec<String>, usize) {
     let blocks = blocks(path);
+    let checked = blocks
+        .iter()
+        .filter(|b| {
+            matches!(b.kind.as_str(), "rsx" | "output" | "console" | "repl")
+                || (b.kind == "toml" && matches!(b.words.first().map(String::as_str), Some("pod" | "world")))
+        })
+        .count();
     let mut failures = Vec::new();
     let mut program: Option<&Block> = None;
     let mut prev_kind = String::new();
     for (i, b) in blocks.iter().enumerate() {
         match b.kind.as_str() {
+            "fmt" => {
+                if blocks.get(i + 1).is_none_or(|n| n.kind != "rsx") {
+                    failures.push(format!("{}: a fmt block without an rsx block after it", b.at));
+                }
+            }
             "rsx" => {
+                if prev_kind == "fmt" {
+                    let before = blocks.get(i - 1).map_or("", |p| p.text.as_str());
+                    failures.extend(compare(b, &b.text, &format_text(before)));
+                    failures.extend(compare(b, &b.text, &format_text(&b.text)));
+                }
                 program = Some(b);
                 let followed = blocks.get(i + 1).is_some_and(|n| n.kind == "output");
                 if !followed {
@@ -239,12 +288,31 @@ fn check_file(path: &Path) -> Vec<String> {
         }
         prev_kind = b.kind.clone();
     }
-    failures
+    (failures, checked)
 }
 
+/// Every block of the page is right, and the page has at least one block
+/// that is run or checked (a test of a page with none would check nothing).
 fn assert_file(rel: &str) {
-    let failures = check_file(&repo().join(rel));
+    let (failures, checked) = check_file_counting(&repo().join(rel));
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+    assert!(
+        checked > 0,
+        "{rel} has no block that is run or checked: give it an example, or list it in NOTHING_TO_RUN"
+    );
+}
+
+/// Pages of measurements and design, with no example to run: their test
+/// checks that they have none (and no block of an unknown kind).
+const NOTHING_TO_RUN: &[&str] = &["architecture.md", "benchmarks.md"];
+
+#[test]
+fn pages_of_measurements_and_design_have_nothing_to_run() {
+    for page in NOTHING_TO_RUN {
+        let (failures, checked) = check_file_counting(&repo().join("docs").join(page));
+        assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+        assert_eq!(checked, 0, "{page} has examples now: give it a test of its own");
+    }
 }
 
 #[test]
@@ -263,23 +331,40 @@ fn every_docs_page_is_checked() {
         .collect();
     pages.sort();
     assert_eq!(pages, DOCS_PAGES, "docs/ pages and the tests in docs_examples.rs");
+    for page in NOTHING_TO_RUN {
+        assert!(DOCS_PAGES.contains(page), "{page}");
+    }
 }
 
 const DOCS_PAGES: &[&str] = &[
     "README.md",
+    "architecture.md",
+    "benchmarks.md",
+    "cli.md",
+    "editor.md",
     "language.md",
     "limits.md",
     "messaging-mqtt.md",
     "messaging.md",
     "nexus.md",
+    "qlearn.md",
     "rascal.md",
+    "repl.md",
     "robix.md",
     "robot.md",
+    "testing.md",
+    "tutorial.md",
+    "viewer.md",
 ];
 
 #[test]
 fn docs_readme() {
     assert_file("docs/README.md");
+}
+
+#[test]
+fn docs_editor() {
+    assert_file("docs/editor.md");
 }
 
 #[test]
@@ -320,6 +405,36 @@ fn docs_robix() {
 #[test]
 fn docs_robot() {
     assert_file("docs/robot.md");
+}
+
+#[test]
+fn docs_viewer() {
+    assert_file("docs/viewer.md");
+}
+
+#[test]
+fn docs_cli() {
+    assert_file("docs/cli.md");
+}
+
+#[test]
+fn docs_qlearn() {
+    assert_file("docs/qlearn.md");
+}
+
+#[test]
+fn docs_repl() {
+    assert_file("docs/repl.md");
+}
+
+#[test]
+fn docs_testing() {
+    assert_file("docs/testing.md");
+}
+
+#[test]
+fn docs_tutorial() {
+    assert_file("docs/tutorial.md");
 }
 
 /// The project's text points only at its own files: no design notes kept
