@@ -12,6 +12,9 @@
 //! per-value limits apply. A program that grows slowly (a `push` loop) is
 //! stopped by the heap check of its [`Budget`], which runs every
 //! [`TICK`] steps with the step and time checks.
+//! Before the heap check refuses anything it lets the cycle collector
+//! (`value::cycles`, installed with [`set_reclaim`]) free what only
+//! reference cycles hold.
 //!
 //! Every refusal is a [`Limit`], which becomes an ordinary catchable
 //! run-time error with the span of the operation (`value::error`). The
@@ -24,7 +27,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use crate::source::Span;
@@ -80,6 +83,26 @@ unsafe impl GlobalAlloc for CountingAlloc {
         }
         p
     }
+}
+
+/// What frees unreachable memory before an allocation is refused (the
+/// cycle collector, `value::cycles`, installed by the VM): true when it
+/// freed some.
+static RECLAIM: OnceLock<fn() -> bool> = OnceLock::new();
+
+/// Installs the function that frees unreachable memory before
+/// `--max-memory` refuses an allocation (the first one installed stays).
+pub fn set_reclaim(f: fn() -> bool) {
+    let _ = RECLAIM.set(f);
+}
+
+/// Whether the heap is over `max` after freeing what can be freed.
+fn over(more: usize, max: usize) -> bool {
+    if heap_in_use().saturating_add(more) <= max {
+        return false;
+    }
+    let freed = RECLAIM.get().is_some_and(|f| f());
+    !freed || heap_in_use().saturating_add(more) > max
 }
 
 /// Bytes of heap in use now (0 without [`CountingAlloc`]).
@@ -174,9 +197,9 @@ pub fn check_grow(len: usize, what: &str, span: Span) -> Result<(), Limit> {
 /// `bytes` more of heap may be allocated without passing `--max-memory`.
 #[inline]
 pub fn check_alloc(bytes: usize, span: Span) -> Result<(), Limit> {
-    let (used, max) = (heap_in_use(), max_memory());
-    if used.saturating_add(bytes) > max {
-        return Err(out_of_memory(Some(bytes), used, max, span));
+    let max = max_memory();
+    if over(bytes, max) {
+        return Err(out_of_memory(Some(bytes), heap_in_use(), max, span));
     }
     Ok(())
 }
@@ -289,9 +312,9 @@ impl Budget {
         if self.timed_out() {
             return Err(self.timeout_error(span));
         }
-        let (used, max) = (heap_in_use(), max_memory());
-        if used > max {
-            return Err(out_of_memory(None, used, max, span));
+        let max = max_memory();
+        if over(0, max) {
+            return Err(out_of_memory(None, heap_in_use(), max, span));
         }
         Ok(())
     }

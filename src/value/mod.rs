@@ -13,6 +13,7 @@ use std::rc::Rc;
 
 use indexmap::IndexMap;
 
+pub mod cycles;
 mod eq;
 pub mod error;
 pub mod native;
@@ -251,17 +252,23 @@ impl Value {
     }
 
     pub fn list(items: Vec<Value>) -> Value {
-        Value::List(Rc::new(RefCell::new(items)))
+        Value::List(cycles::new_list(items))
     }
 
     /// A map value from entries built with any hasher.
     pub fn map<S>(entries: IndexMap<Key, Value, S>) -> Value {
-        Value::Map(Rc::new(RefCell::new(entries.into_iter().collect())))
+        Value::Map(cycles::new_map(entries.into_iter().collect()))
     }
 
     /// A map value from ready-made entries.
     pub fn map_data(entries: MapData) -> Value {
-        Value::Map(Rc::new(RefCell::new(entries)))
+        Value::Map(cycles::new_map(entries))
+    }
+
+    /// A function value of `closure` (registered with the cycle
+    /// collector, as every list, map and captured cell is).
+    pub fn closure(closure: Closure) -> Value {
+        Value::Func(cycles::new_closure(closure))
     }
 
     /// The name `type(v)` returns.
@@ -403,13 +410,13 @@ fn take_nested(v: &mut Value, out: &mut Vec<Value>) {
                 entries.values_mut().for_each(take);
             }
         }
-        Value::Func(f) => {
-            if let Some(closure) = Rc::get_mut(f) {
-                for cell in closure.upvals.iter_mut() {
-                    if Rc::strong_count(cell) == 1 {
-                        if let Ok(mut inner) = cell.try_borrow_mut() {
-                            take(&mut inner);
-                        }
+        // Not `Rc::get_mut`: the cycle collector's registry holds a weak
+        // reference to every closure.
+        Value::Func(f) if Rc::strong_count(f) == 1 => {
+            for cell in f.upvals.iter() {
+                if Rc::strong_count(cell) == 1 {
+                    if let Ok(mut inner) = cell.try_borrow_mut() {
+                        take(&mut inner);
                     }
                 }
             }

@@ -54,7 +54,7 @@ impl Machine {
                 .map(std::mem::take)
                 .unwrap_or_default();
             if let Some(slot) = self.cells.get_mut(cell_base + cell as usize) {
-                *slot = Some(Rc::new(RefCell::new(v)));
+                *slot = Some(crate::value::cycles::new_cell(v));
             }
         }
     }
@@ -329,6 +329,8 @@ impl Machine {
                             if let Some(slot) = self.stack.get_mut(at) {
                                 *slot = Value::str(&e.message);
                             }
+                            let end = f.base as usize + prog.code(f.func).map_or(0, |c| c.nregs as usize);
+                            self.shrink_stacks(end);
                         }
                         return Ok(());
                     }
@@ -606,7 +608,7 @@ pub(super) fn make_closure(
             Capture::Cell(i) => match cells.get_mut(cell_base + i as usize) {
                 Some(Some(cell)) => cell.clone(),
                 Some(slot) => {
-                    let cell = Rc::new(RefCell::new(Value::Nil));
+                    let cell = crate::value::cycles::new_cell(Value::Nil);
                     *slot = Some(cell.clone());
                     cell
                 }
@@ -619,9 +621,9 @@ pub(super) fn make_closure(
         };
         upvals.push(cell);
     }
-    Value::Func(Rc::new(Closure {
+    Value::closure(Closure {
         name: def.name.clone(),
         func: def.func,
         upvals: upvals.into_boxed_slice(),
-    }))
+    })
 }

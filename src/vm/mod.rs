@@ -29,6 +29,7 @@ mod call;
 pub mod code;
 mod data;
 mod frame;
+mod grow;
 pub mod lower;
 pub mod op;
 mod robot;
@@ -148,6 +149,7 @@ const FRAMES: usize = 256;
 
 impl Vm {
     pub fn new() -> Vm {
+        crate::limits::set_reclaim(crate::value::cycles::reclaim);
         Vm {
             prog: Program {
                 funcs: Vec::new(),

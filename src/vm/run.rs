@@ -396,7 +396,7 @@ impl Machine {
                         if let Some(slot) = self.cells.get_mut(at) {
                             match slot {
                                 Some(c) => *c.borrow_mut() = v,
-                                None => *slot = Some(std::rc::Rc::new(std::cell::RefCell::new(v))),
+                                None => *slot = Some(crate::value::cycles::new_cell(v)),
                             }
                         }
                     }
@@ -404,7 +404,7 @@ impl Machine {
                         let v = r!(src).clone();
                         let at = cell_base!() + cell as usize;
                         if let Some(slot) = self.cells.get_mut(at) {
-                            *slot = Some(std::rc::Rc::new(std::cell::RefCell::new(v)));
+                            *slot = Some(crate::value::cycles::new_cell(v));
                         }
                     }
                     Op::GetUpval { dst, up } => {
@@ -843,11 +843,12 @@ impl Machine {
         }
     }
 
-    /// Makes room for registers up to `end` on the value stack.
+    /// Makes room for registers up to `end` on the value stack (see
+    /// [`super::grow`]).
     #[cold]
     #[inline(never)]
     fn grow_stack(&mut self, end: usize) {
-        self.stack.resize(end, Value::Nil);
+        self.grow_stacks(end);
     }
 
     /// Pops the `try` handlers of frames from `top` up.

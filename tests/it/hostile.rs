@@ -373,7 +373,7 @@ const EXPECTED: &[(&str, Expect, Option<Expect>, Option<Expect>)] = &[
         "keyword_soup.rsx",
         (
             1,
-            &["unexpected `then`", "misplaced `end`", "unterminated string"],
+            &["unexpected `then`", "unexpected `while`", "unterminated string"],
         ),
         None,
         None,

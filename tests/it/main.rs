@@ -3,6 +3,7 @@
 mod cargo_metadata;
 mod cli;
 mod closed_pipe;
+mod cycles;
 mod deep_values;
 mod docs_examples;
 mod fmt;
