@@ -24,6 +24,7 @@ use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
 use std::rc::Rc;
 
 use crate::net::link::Tasks;
+use crate::net::route;
 use crate::net::wire::Message;
 use crate::net::HaltSignal;
 
@@ -115,6 +116,25 @@ impl Inner {
         self.states.get(id).copied()
     }
 
+    /// Ends robot `id`'s wait for mail: it may be picked, its next `recv`
+    /// reports what the wait brought, and the wait goes on the timeline
+    /// now (a wait that timed out may be the program's last: the second
+    /// wait after a warning is).
+    fn end_wait(&mut self, id: usize) {
+        self.set(id, State::Ready);
+        if let Some(w) = self.woke.get_mut(id) {
+            *w = true;
+        }
+        let from = self.wait_from.get(id).copied().unwrap_or(0);
+        if self.now > from {
+            self.events.push(Event::Wait {
+                robot: id,
+                from,
+                until: self.now,
+            });
+        }
+    }
+
     /// Wakes every robot whose time has come by the shared clock (a mail
     /// wait that runs out is woken to hear it got nothing).
     fn wake_due(&mut self) {
@@ -125,12 +145,7 @@ impl Inner {
             self.timers.pop();
             match self.state(id) {
                 Some(State::Sleeping(u)) if u == t => self.set(id, State::Ready),
-                Some(State::Waiting(u)) if u == t => {
-                    self.set(id, State::Ready);
-                    if let Some(w) = self.woke.get_mut(id) {
-                        *w = true;
-                    }
-                }
+                Some(State::Waiting(u)) if u == t => self.end_wait(id),
                 _ => {}
             }
         }
@@ -255,17 +270,6 @@ impl Scheduler {
     pub fn recv(&self, id: usize, ms: i64) -> Mail {
         let mut inner = self.inner.borrow_mut();
         let woke = inner.woke.get_mut(id).map(std::mem::take).unwrap_or(false);
-        if woke {
-            let from = inner.wait_from.get(id).copied().unwrap_or(0);
-            let now = inner.now;
-            if now > from {
-                inner.events.push(Event::Wait {
-                    robot: id,
-                    from,
-                    until: now,
-                });
-            }
-        }
         if let Some(m) = inner.inboxes.get_mut(id).and_then(|q| q.pop_front()) {
             return Mail::Got(m);
         }
@@ -294,7 +298,10 @@ impl Scheduler {
                 _ => return false,
             },
             None => (0..inner.names.len())
-                .filter(|&t| t != id && inner.state(t) != Some(State::Done))
+                .filter(|&t| {
+                    let to = inner.names.get(t).map(String::as_str).unwrap_or("");
+                    route::goes_to(&msg.from, None, to) && inner.state(t) != Some(State::Done)
+                })
                 .collect(),
         };
         for &t in &targets {
@@ -302,21 +309,12 @@ impl Scheduler {
                 q.push_back(msg.clone());
             }
             if let Some(State::Waiting(_)) = inner.state(t) {
-                inner.set(t, State::Ready);
-                if let Some(w) = inner.woke.get_mut(t) {
-                    *w = true;
-                }
+                inner.end_wait(t);
             }
         }
         let now = inner.now;
-        if msg.kind == "halt" && inner.halted.is_none() {
-            let reason = msg
-                .data
-                .get("reason")
-                .and_then(|r| r.as_str())
-                .unwrap_or("halt")
-                .to_string();
-            let reason = format!("{reason} (from {})", msg.from);
+        if route::is_halt(&msg) && inner.halted.is_none() {
+            let reason = route::halt_reason(&msg);
             inner.halted = Some(reason.clone());
             for (t, h) in inner.halts.iter().enumerate() {
                 if t != id {
@@ -326,12 +324,7 @@ impl Scheduler {
             for t in 0..inner.states.len() {
                 match inner.state(t) {
                     Some(State::Sleeping(_)) => inner.set(t, State::Ready),
-                    Some(State::Waiting(_)) => {
-                        inner.set(t, State::Ready);
-                        if let Some(w) = inner.woke.get_mut(t) {
-                            *w = true;
-                        }
-                    }
+                    Some(State::Waiting(_)) => inner.end_wait(t),
                     _ => {}
                 }
             }

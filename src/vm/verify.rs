@@ -137,6 +137,9 @@ mod tests {
             robots: Box::new([]),
             arg_spans: Default::default(),
             span: Default::default(),
+            stmts: Box::new([]),
+            locals: Box::new([]),
+            upval_names: Box::new([]),
         }
     }
 
@@ -175,7 +178,8 @@ mod tests {
         assert!(lower(
             Unit::Main {
                 body: &body,
-                nslots: 0
+                nslots: 0,
+                names: &Default::default(),
             },
             &mut t
         )

@@ -1,36 +1,54 @@
 //! The layering of `src/` ("data flows one way", `src/lib.rs`): every
 //! `crate::MODULE` a module names outside its `#[cfg(test)]` code must be
 //! in a lower layer than the module itself, or be one of the named
-//! exceptions below. A new module goes into a layer here; a new edge
-//! upwards or sideways fails with the file, the line and the edge.
+//! exceptions below. The layers are written once, in the Layers table of
+//! docs/architecture.md, which this test reads: a new module goes into a
+//! layer there; a new edge upwards or sideways fails with the file, the
+//! line and the edge.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// The layers, lowest first. A module may use the modules of the layers
-/// below its own, never its own layer's nor a higher one's.
-const LAYERS: &[(&str, &[&str])] = &[
-    ("text and files", &["source", "fsutil"]),
-    ("diagnostics, the robot model", &["diag", "robot"]),
-    (
-        "tokens, syntax tree, output sinks, Robix host rules, messaging, limits, the viewer",
-        &["lexer", "ast", "sink", "rascal", "net", "limits", "viewer"],
-    ),
-    (
-        "parser, Nexus protocol, the host of a run",
-        &["parser", "nexus", "host"],
-    ),
-    ("values and natives, the formatter", &["value", "fmt"]),
-    ("IR, standard library", &["ir", "stdlib"]),
-    ("name resolution, completion", &["resolve", "complete"]),
-    ("the bytecode VM", &["vm"]),
-    ("a running program", &["interp"]),
-    ("the driver: exit codes, options, targets, loader", &["driver"]),
-    ("the commands", &["run", "compile", "repl", "lsp"]),
-    ("scenarios (their real-time robots are `rsx run`s)", &["scenario"]),
-    ("golden tests", &["golden"]),
-    ("the command line", &["cli"]),
-];
+/// The layers, lowest first, as docs/architecture.md writes them once
+/// (its "Layers" table: a row per layer, the modules in backticks in the
+/// second column). A module may use the modules of the layers below its
+/// own, never its own layer's nor a higher one's.
+fn layers() -> &'static [Vec<String>] {
+    static LAYERS: std::sync::OnceLock<Vec<Vec<String>>> = std::sync::OnceLock::new();
+    LAYERS.get_or_init(|| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md");
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let layers = layer_table(&text);
+        assert!(
+            layers.len() >= 10,
+            "docs/architecture.md has no Layers table: {layers:?}"
+        );
+        layers
+    })
+}
+
+/// The rows of the table under `## Layers`: the backticked names of each
+/// row's second column.
+fn layer_table(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .skip_while(|l| l.trim() != "## Layers")
+        .skip(1)
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .filter(|l| !l.starts_with("|---"))
+        .skip(1)
+        .map(|row| {
+            let modules = row.split('|').nth(2).unwrap_or("");
+            modules
+                .split('`')
+                .skip(1)
+                .step_by(2)
+                .map(str::to_string)
+                .collect()
+        })
+        .collect()
+}
 
 /// Edges the layers do not allow but the design needs: (from, to, why).
 /// None today; an entry needs its reason.
@@ -374,7 +392,7 @@ fn edges() -> BTreeMap<(String, String), Vec<String>> {
 }
 
 fn layer_of(module: &str) -> Option<usize> {
-    LAYERS.iter().position(|(_, ms)| ms.contains(&module))
+    layers().iter().position(|ms| ms.iter().any(|m| m == module))
 }
 
 /// The top-level modules `src/` has (files and directories).
@@ -398,20 +416,20 @@ fn modules_on_disk() -> BTreeSet<String> {
 fn every_module_is_in_exactly_one_layer() {
     let on_disk = modules_on_disk();
     let mut listed = BTreeSet::new();
-    for (_, ms) in LAYERS {
-        for m in *ms {
-            assert!(listed.insert(m.to_string()), "`{m}` is in two layers");
+    for ms in layers() {
+        for m in ms {
+            assert!(listed.insert(m.clone()), "`{m}` is in two layers");
         }
     }
     let missing: Vec<_> = on_disk.difference(&listed).collect();
     assert!(
         missing.is_empty(),
-        "put these modules into a layer of LAYERS: {missing:?}"
+        "put these modules into a layer of docs/architecture.md's Layers table: {missing:?}"
     );
     let stale: Vec<_> = listed.difference(&on_disk).collect();
     assert!(
         stale.is_empty(),
-        "LAYERS names modules src/ does not have: {stale:?}"
+        "docs/architecture.md's Layers table names modules src/ does not have: {stale:?}"
     );
     for (from, to, why) in EXCEPTIONS {
         assert!(
@@ -440,7 +458,7 @@ fn data_flows_one_way() {
         };
         if !allowed {
             let why = match (layer_of(from), layer_of(to)) {
-                (_, None) => format!("`crate::{to}` is not a module in LAYERS"),
+                (_, None) => format!("`crate::{to}` is not a module of the Layers table"),
                 (Some(f), Some(t)) if t == f => format!("{from} and {to} are in the same layer"),
                 _ => format!("{to} is in a higher layer than {from}"),
             };
@@ -451,7 +469,7 @@ fn data_flows_one_way() {
     }
     assert!(
         wrong.is_empty(),
-        "edges against the layering (tests/it/layering.rs):\n{}",
+        "edges against the layering (docs/architecture.md, Layers):\n{}",
         wrong.join("\n")
     );
 }
@@ -495,4 +513,108 @@ fn after() { crate::after::y() }
     // Two levels down, `super::super::up` is the crate's `up`.
     assert_eq!(names(2), want(&[("up", 10)]));
     assert_eq!(names(3), want(&[]));
+}
+
+/// Inside one directory of `src/` (`dir`, whose modules other files name
+/// as `crate::PATH::`): the sibling modules each file names, and the
+/// names it takes from the directory's own `mod.rs` instead (as
+/// `src/FILE:LINE: NAME`).
+fn siblings(dir: &str, path: &str) -> (BTreeMap<String, BTreeSet<String>>, Vec<String>) {
+    let root = src().join(dir);
+    let mut files = Vec::new();
+    rust_files(&root, &mut files);
+    files.retain(|p| p.parent() == Some(root.as_path()));
+    let stem = |p: &Path| p.file_stem().and_then(|s| s.to_str()).unwrap_or("").to_string();
+    let names: BTreeSet<String> = files.iter().map(|p| stem(p)).filter(|s| s != "mod").collect();
+    let mut edges = BTreeMap::new();
+    let mut from_parent = Vec::new();
+    for p in files.iter().filter(|p| stem(p) != "mod") {
+        let text = std::fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()));
+        let (code, _) = without_tests(&code_only(&text));
+        // Only paths into this directory keep the `crate::` the scan
+        // looks for.
+        let code = code
+            .replace("crate::", "CRATE::")
+            .replace(&format!("CRATE::{path}::"), "crate::")
+            .replace("super::", "crate::");
+        let mut used = BTreeSet::new();
+        for r in crate_refs(&code, 1) {
+            if names.contains(&r.module) {
+                used.insert(r.module);
+            } else {
+                from_parent.push(format!("src/{dir}/{}.rs:{}: {}", stem(p), r.line, r.module));
+            }
+        }
+        edges.insert(stem(p), used);
+    }
+    (edges, from_parent)
+}
+
+/// A circle in `edges`, as the names along it, if there is one.
+fn circle(edges: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        n: &str,
+        edges: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = path.iter().position(|p| p == n) {
+            let mut c = path[at..].to_vec();
+            c.push(n.to_string());
+            return Some(c);
+        }
+        if done.contains(n) {
+            return None;
+        }
+        path.push(n.to_string());
+        for m in edges.get(n).into_iter().flatten() {
+            if let Some(c) = visit(m, edges, path, done) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        done.insert(n.to_string());
+        None
+    }
+    let mut done = BTreeSet::new();
+    edges
+        .keys()
+        .find_map(|n| visit(n, edges, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn the_messaging_core_and_the_nexus_server_import_no_circle() {
+    for (dir, path) in [("net", "net"), ("nexus/server", "nexus::server")] {
+        let (edges, from_parent) = siblings(dir, path);
+        assert!(edges.len() > 5, "src/{dir} has its modules: {edges:?}");
+        assert!(
+            from_parent.is_empty(),
+            "modules of src/{dir} take these from its mod.rs, which names them back (put them in a module of their own):\n{}",
+            from_parent.join("\n")
+        );
+        if let Some(c) = circle(&edges) {
+            panic!("the modules of src/{dir} import in a circle: {}", c.join(" -> "));
+        }
+    }
+}
+
+#[test]
+fn a_circle_between_siblings_is_found() {
+    let e = |pairs: &[(&str, &[&str])]| -> BTreeMap<String, BTreeSet<String>> {
+        pairs
+            .iter()
+            .map(|(k, vs)| (k.to_string(), vs.iter().map(|v| v.to_string()).collect()))
+            .collect()
+    };
+    assert_eq!(circle(&e(&[("a", &["b"]), ("b", &["c"]), ("c", &[])])), None);
+    assert_eq!(
+        circle(&e(&[("a", &["b"]), ("b", &["c"]), ("c", &["b"])])),
+        Some(vec!["b".to_string(), "c".to_string(), "b".to_string()])
+    );
+}
+
+#[test]
+fn the_layers_table_is_read_row_by_row() {
+    let text = "# A\n\n| x |\n|---|\n\n## Layers\n\ntext\n\n| layer | modules | what |\n|---|---|---|\n| 1 | `a`, `b` | the `c` |\n| 2 | `d` | d |\n\n| 9 | `z` | after the table |\n";
+    assert_eq!(layer_table(text), [vec!["a", "b"], vec!["d"]]);
 }

@@ -4,6 +4,8 @@ mod cargo_metadata;
 mod cli;
 mod closed_pipe;
 mod cycles;
+mod debug_dap;
+mod debug_term;
 mod deep_values;
 mod docs_examples;
 mod fmt;

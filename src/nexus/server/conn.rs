@@ -4,62 +4,26 @@
 //! A connection that sends no `<open>` within 60 s is closed.
 
 use std::net::SocketAddr;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::tcp::OwnedWriteHalf;
 use tokio::net::TcpStream;
-use tokio::sync::{mpsc, Notify};
+use tokio::sync::Notify;
 
-use super::hub::{lock, Hub, Peer};
+use super::peer::Peer;
+use super::session::{Binding, Conn, NexusConn, Outcome};
+use super::state::ServerState;
 use super::{nexus_rep, usbor_rep};
-use crate::nexus::wire::client_msg::{ClientElem, ElemInfo, Incoming, OpenReq};
+use crate::net::outbox::Drain;
+use crate::nexus::wire::client_msg::{ClientElem, Incoming, OpenReq};
 use crate::nexus::wire::reader::{ClientReader, Received};
 use crate::nexus::wire::server_msg::{self, OpenKind, ServerElem};
-use crate::nexus::wire::tree::ProtoError;
 use crate::rascal::codes;
+use crate::sync::lock;
 
 const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(60);
-
-/// What a connection is bound to.
-pub enum Binding {
-    Pending,
-    Nexus(nexus_rep::NexusConn),
-    Usbor,
-}
-
-/// The result of handling one element.
-pub enum Outcome {
-    Done,
-    /// Stop processing the message and answer with this error.
-    Fail(ProtoError),
-    /// Close the connection (after what was queued has been written).
-    Close,
-}
-
-/// Work deferred until after the reply to a message.
-pub enum Post {
-    Wake(usize),
-    FullHeartbeats(usize),
-    UsborHeartbeat,
-}
-
-pub struct Conn {
-    pub hub: Arc<Hub>,
-    pub id: u64,
-    pub host: String,
-    pub peer: Peer,
-    pub binding: Binding,
-    pub post: Vec<Post>,
-}
-
-impl Conn {
-    pub fn send(&self, msg: impl Into<Arc<str>>) {
-        self.peer.send(msg);
-    }
-}
 
 fn host_name(addr: &SocketAddr) -> String {
     if addr.ip().is_loopback() {
@@ -69,12 +33,7 @@ fn host_name(addr: &SocketAddr) -> String {
     }
 }
 
-async fn write_loop(
-    mut wr: OwnedWriteHalf,
-    mut rx: mpsc::UnboundedReceiver<Arc<str>>,
-    queued: Arc<AtomicUsize>,
-    log: Option<u64>,
-) {
+async fn write_loop(mut wr: OwnedWriteHalf, mut rx: Drain<Arc<str>>, log: Option<u64>) {
     while let Some(m) = rx.recv().await {
         if let Some(n) = log {
             eprintln!("#{n} S>C {m}");
@@ -82,32 +41,30 @@ async fn write_loop(
         if wr.write_all(m.as_bytes()).await.is_err() {
             break;
         }
-        queued.fetch_sub(m.len(), Ordering::Relaxed);
+        rx.written(m.len());
     }
     let _ = wr.shutdown().await;
 }
 
 /// Serves one connection to its end.
-pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
+pub async fn handle(server: Arc<ServerState>, sock: TcpStream, addr: SocketAddr) {
     let host = host_name(&addr);
-    let Some(id) = hub.connect(&host) else {
-        if hub.cfg.log_events {
+    let Some(id) = server.connect(&host) else {
+        if server.cfg.log_events {
             eprintln!("rsx nexus: refused {addr}: too many connections");
         }
         return;
     };
-    if hub.cfg.log_events {
+    if server.cfg.log_events {
         eprintln!("rsx nexus: #{id} connected from {addr}");
     }
     let (mut rd, wr) = sock.into_split();
-    let (tx, rx) = mpsc::unbounded_channel();
-    let queued = Arc::new(AtomicUsize::new(0));
     let kill = Arc::new(Notify::new());
-    let log = hub.cfg.log_wire.then_some(id);
-    let mut writer = tokio::spawn(write_loop(wr, rx, Arc::clone(&queued), log));
-    let peer = Peer::new(id, Arc::from(""), tx, queued, Arc::clone(&kill));
+    let log = server.cfg.log_wire.then_some(id);
+    let (peer, drain) = Peer::new(id, Arc::from(""), Arc::clone(&kill));
+    let mut writer = tokio::spawn(write_loop(wr, drain, log));
     let mut c = Conn {
-        hub: Arc::clone(&hub),
+        server: Arc::clone(&server),
         id,
         host,
         peer,
@@ -142,7 +99,7 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
             }
             _ = tokio::time::sleep_until(nhb_due.unwrap_or(handshake_deadline)), if nhb_due.is_some() => {
                 if let Binding::Nexus(n) = &mut c.binding {
-                    let msg = n.nhb(&c.hub, c.id, false);
+                    let msg = n.nhb(&c.server, c.id, false);
                     n.next_nhb += n.period;
                     c.peer.send(msg);
                 }
@@ -151,9 +108,9 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
         }
     }
     if matches!(c.binding, Binding::Usbor) {
-        hub.remove_usbor_client(id);
+        server.remove_usbor_client(id);
     }
-    hub.disconnect(id);
+    server.disconnect(id);
     drop(c);
     // A stalled client is cut off at once; others get 2 s to take the rest.
     let flushed = !killed
@@ -163,7 +120,7 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
     if !flushed {
         writer.abort();
     }
-    if hub.cfg.log_events {
+    if server.cfg.log_events {
         eprintln!(
             "rsx nexus: #{id} closed{}",
             if killed { " (client too slow)" } else { "" }
@@ -173,7 +130,7 @@ pub async fn handle(hub: Arc<Hub>, sock: TcpStream, addr: SocketAddr) {
 
 /// Handles one message; false to close the connection.
 async fn on_message(c: &mut Conn, received: Received) -> bool {
-    if c.hub.cfg.log_wire {
+    if c.server.cfg.log_wire {
         eprintln!("#{} C>S {}", c.id, received.text);
     }
     let inc = received.msg;
@@ -239,7 +196,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     let (kind, my_name) = match &req {
         OpenReq::Nexus { my_name } => (OpenKind::Nexus, my_name),
         OpenReq::Usbor { my_name, usbor_name } => {
-            if *usbor_name != c.hub.usbor.serial || !c.hub.usbor_listed() {
+            if *usbor_name != c.server.usbor.serial || !c.server.usbor_listed() {
                 return fail_open(c, id, codes::UNKNOWN_USBOR, Some(usbor_name.clone()));
             }
             (OpenKind::Usbor, my_name)
@@ -248,7 +205,7 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
             return fail_open(c, id, codes::UNKNOWN_CAMERA, Some(cam_name.clone()));
         }
     };
-    let rep = c.hub.rep_name(my_name);
+    let rep = c.server.rep_name(my_name);
     c.peer.rep = Arc::from(rep.as_str());
     c.send(server_msg::one(ServerElem::OpenAck {
         kind,
@@ -257,34 +214,19 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     c.send(server_msg::ok(id));
     match kind {
         OpenKind::Nexus => {
-            c.hub
+            c.server
                 .set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host), true);
-            c.binding = Binding::Nexus(nexus_rep::NexusConn::new());
+            c.binding = Binding::Nexus(NexusConn::new());
         }
         _ => {
-            c.hub
+            c.server
                 .set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host), false);
-            lock(&c.hub.usbor.clients).push(c.peer.clone());
+            lock(&c.server.usbor.clients).push(c.peer.clone());
             c.binding = Binding::Usbor;
         }
     }
-    if c.hub.cfg.log_events {
+    if c.server.cfg.log_events {
         eprintln!("rsx nexus: #{} opened {} as {rep}", c.id, kind.tag());
     }
     true
-}
-
-/// An element this connection does not take: 124 at its name.
-pub fn unexpected(el: &ClientElem, info: &ElemInfo) -> Outcome {
-    Outcome::Fail(ProtoError::new(codes::UNEXPECTED_ELEMENT, info.pos, el.name()))
-}
-
-/// The server's answer to `signOff`.
-pub fn sign_off(c: &Conn, reason: &Option<String>) -> Outcome {
-    let text = match reason {
-        Some(r) => format!("Connection closed by peer.\n Reason: {r}"),
-        None => "Connection closed by peer.".to_string(),
-    };
-    c.send(server_msg::one(ServerElem::SignOff { reason: Some(text) }));
-    Outcome::Close
 }
