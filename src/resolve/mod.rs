@@ -84,6 +84,9 @@ pub struct Chunk {
     pub globals: u32,
     pub macros: Vec<(u32, Rc<MacroProto>)>,
     pub modules: Vec<ModuleInit>,
+    /// Warnings: what is legal but almost certainly not meant (a statement
+    /// that computes a value and drops it). The program runs anyway.
+    pub warnings: Vec<Diagnostic>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -213,6 +216,11 @@ pub struct Resolver {
     /// The number of parameters of each top-level `func`, by its global
     /// slot: a call by name is checked before the program runs.
     func_arity: HashMap<u32, usize>,
+    /// Every name reported undeclared, with the use (see
+    /// [`Resolver::errors_beside_syntax_errors`]).
+    undeclared_log: Vec<(String, Span)>,
+    /// See [`Chunk::warnings`].
+    warnings: Vec<Diagnostic>,
     depth: u32,
     /// The nesting limit was reported for the current top-level statement.
     too_deep: bool,
@@ -256,6 +264,8 @@ impl Resolver {
             current_macro: None,
             impure_macros: HashSet::new(),
             func_arity: HashMap::new(),
+            undeclared_log: Vec::new(),
+            warnings: Vec::new(),
             depth: 0,
             too_deep: false,
             texts: HashMap::new(),
@@ -343,34 +353,45 @@ impl Resolver {
         self.main = checkpoint.0;
     }
 
-    /// The errors of the files a program imports, for a program that did
-    /// not parse: its import statements are resolved alone (by this
-    /// resolver, a fresh one with the program's loader), and what is
-    /// wrong in the imported files (their syntax errors included) is
-    /// reported with the program's own syntax errors. Errors of the
-    /// program itself are left out: they would be consequences of its
-    /// syntax errors.
-    pub fn imported_file_errors(
+    /// The errors worth reporting beside the syntax errors of a program
+    /// whose parse failed: those of the files it imports, and the names it
+    /// uses that are declared nowhere. `block` is what the parser
+    /// recovered; a name is reported only when every place the text names
+    /// it is a use the resolver found undeclared, so a declaration lost in
+    /// a statement that did not parse never makes a false report.
+    pub fn errors_beside_syntax_errors(
         mut self,
         block: &Block,
         file: FileId,
         sources: &mut SourceMap,
     ) -> Vec<Diagnostic> {
-        let imports: Block = block
+        self.undeclared_log.clear();
+        let diags = match self.resolve_main(block, file, sources) {
+            Ok(_) => return Vec::new(),
+            Err(diags) => diags,
+        };
+        let mut uses: HashMap<String, usize> = HashMap::new();
+        if let Some(f) = sources.get(file) {
+            for (tok, _) in crate::lexer::lex(&f.text, file).0 {
+                if let crate::lexer::Token::Ident(name) = tok {
+                    *uses.entry(name).or_default() += 1;
+                }
+            }
+        }
+        let mut reported: HashMap<&str, usize> = HashMap::new();
+        for (name, _) in &self.undeclared_log {
+            *reported.entry(name.as_str()).or_default() += 1;
+        }
+        let undeclared: HashSet<Span> = self
+            .undeclared_log
             .iter()
-            .filter(|s| matches!(s.kind, crate::ast::StmtKind::Import(_)))
-            .cloned()
+            .filter(|(name, _)| uses.get(name) == reported.get(name.as_str()))
+            .map(|(_, span)| *span)
             .collect();
-        if imports.is_empty() {
-            return Vec::new();
-        }
-        match self.resolve_main(&imports, file, sources) {
-            Ok(_) => Vec::new(),
-            Err(diags) => diags
-                .into_iter()
-                .filter(|d| d.span.is_some_and(|s| s.file != file))
-                .collect(),
-        }
+        diags
+            .into_iter()
+            .filter(|d| d.span.is_some_and(|s| s.file != file || undeclared.contains(&s)))
+            .collect()
     }
 
     /// Resolves a whole program (or one REPL entry) against the main
@@ -390,6 +411,7 @@ impl Resolver {
             .and_then(|f| f.path.as_ref())
             .and_then(|p| p.parent().map(Path::to_path_buf));
         self.diags.clear();
+        self.warnings.clear();
         self.out_macros.clear();
         self.out_modules.clear();
         self.macro_calls.clear();
@@ -415,6 +437,8 @@ impl Resolver {
         let frame = self.files.pop();
         self.main = frame.map(|f| f.ns).unwrap_or_default();
         self.check_macro_cycles();
+        let mut warnings = std::mem::take(&mut self.warnings);
+        warnings.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
         if self.diags.is_empty() {
             Ok(Chunk {
                 body,
@@ -423,10 +447,12 @@ impl Resolver {
                 globals: self.next_global,
                 macros: std::mem::take(&mut self.out_macros),
                 modules: std::mem::take(&mut self.out_modules),
+                warnings,
             })
         } else {
             self.main = saved;
             let mut d = std::mem::take(&mut self.diags);
+            d.extend(warnings);
             d.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
             Err(d)
         }
@@ -895,10 +921,18 @@ impl Resolver {
         if self.files.last().is_some_and(|f| f.broken_import) {
             return;
         }
+        self.undeclared_log.push((name.to_string(), span));
         let shown = self.spelled(name, span);
         let mut d =
             Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
-        if stdlib::module(name).is_some() {
+        let later = self.declared_later(name, span);
+        if let Some((at, line)) = later {
+            d = d.with_secondary(at, "declared here, after the use").with_hint(format!(
+                "`{shown}` is declared on line {line}, below this use: a variable exists from its `let` on (move the `let` up)"
+            ));
+        } else if ["null", "none", "undefined", "nul", "nothing"].contains(&name) {
+            d = d.with_hint("rsx writes `nil` for \"no value\"");
+        } else if stdlib::module(name).is_some() {
             d = d.with_hint(format!(
                 "`{shown}` is a standard module: import it first: `import {name}`"
             ));
@@ -908,6 +942,23 @@ impl Resolver {
             d = d.with_hint(format!("declare it first: `let {shown} = ...`"));
         }
         self.error(d);
+    }
+
+    /// The `let` or `const` of `name` in the file of `span`, after it, with
+    /// its line: a variable used above its declaration.
+    fn declared_later(&self, name: &str, span: Span) -> Option<(Span, usize)> {
+        let text = self.texts.get(&span.file)?;
+        let (tokens, _) = crate::lexer::lex(text, span.file);
+        let at = tokens.windows(2).find_map(|w| match w {
+            [(crate::lexer::Token::Let | crate::lexer::Token::Const, _), (crate::lexer::Token::Ident(n), s)]
+                if n == name && s.start > span.start =>
+            {
+                Some(*s)
+            }
+            _ => None,
+        })?;
+        let line = text.get(..at.start as usize)?.matches('\n').count() + 1;
+        Some((at, line))
     }
 
     /// A name as the user spelled it at `span` (the lexer folds names to

@@ -34,6 +34,7 @@ pub static BUILTINS: &[NativeDef] = &[
     native!("keys", 1, Some(1), keys),
     native!("values", 1, Some(1), values),
     native!("has", 2, Some(2), has),
+    native!("remove", 2, Some(2), remove),
     native!("type", 1, Some(1), type_of),
     native!("assert", 1, Some(2), assert),
     native!("error", 1, Some(1), error),
@@ -134,6 +135,12 @@ fn to_int(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
         Value::Bool(b) => *b as i64,
         Value::Str(s) => match s.trim().parse::<i64>() {
             Ok(n) => n,
+            Err(e) if matches!(e.kind(), std::num::IntErrorKind::PosOverflow | std::num::IntErrorKind::NegOverflow) => {
+                return rt_err(
+                    format!("`int`: \"{}\" is too large for an int (ints range from -9223372036854775808 to 9223372036854775807)", s.trim()),
+                    span,
+                )
+            }
             Err(_) => return rt_err(format!("`int`: \"{s}\" is not an integer"), span),
         },
         other => return type_err("int", "a number, a bool or a string", other, span),
@@ -334,6 +341,31 @@ fn has(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         },
         other => return type_err("has", "a map, a list or a string", other, cx.arg_span(0)),
     }))
+}
+
+/// `remove(map, key)`: takes the key out of the map (the others keep their
+/// order) and returns its value; a key the map does not have is an error,
+/// as reading it is.
+fn remove(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+    let [map, key] = required::<2>("remove", args, span)?;
+    let Value::Map(m) = map else {
+        return type_err("remove", "a map", map, cx.arg_span(0));
+    };
+    let Some(k) = Key::from_value(key) else {
+        return type_err(
+            "remove",
+            "a key (a string, an int or a bool)",
+            key,
+            cx.arg_span(1),
+        );
+    };
+    let removed = m.borrow_mut().shift_remove(&k);
+    removed.ok_or_else(|| {
+        Box::new(RtError::new(
+            format!("key {} is not in the map", key.repr()),
+            cx.arg_span(1),
+        ))
+    })
 }
 
 fn type_of(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {

@@ -30,6 +30,7 @@ pub mod code;
 mod data;
 pub mod debug;
 mod frame;
+mod grow;
 pub mod lower;
 pub mod op;
 mod robot;
@@ -151,6 +152,7 @@ const FRAMES: usize = 256;
 
 impl Vm {
     pub fn new() -> Vm {
+        crate::limits::set_reclaim(crate::value::cycles::reclaim);
         Vm {
             prog: Program {
                 funcs: Vec::new(),

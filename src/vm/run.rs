@@ -509,7 +509,7 @@ impl Machine {
                         if let Some(slot) = self.cells.get_mut(at) {
                             match slot {
                                 Some(c) => *c.borrow_mut() = v,
-                                None => *slot = Some(std::rc::Rc::new(std::cell::RefCell::new(v))),
+                                None => *slot = Some(crate::value::cycles::new_cell(v)),
                             }
                         }
                     }
@@ -517,7 +517,7 @@ impl Machine {
                         let v = r!(src).clone();
                         let at = cell_base!() + cell as usize;
                         if let Some(slot) = self.cells.get_mut(at) {
-                            *slot = Some(std::rc::Rc::new(std::cell::RefCell::new(v)));
+                            *slot = Some(crate::value::cycles::new_cell(v));
                         }
                     }
                     Op::GetUpval { dst, up } => {
@@ -879,18 +879,12 @@ impl Machine {
                         }
                     }
                     Op::Field { dst, obj, k } => {
-                        let name = match code.consts.get(k as usize) {
-                            Some(Value::Str(s)) => s.clone(),
-                            _ => Default::default(),
-                        };
+                        let name = code.fields.get(k as usize).cloned().unwrap_or_default();
                         let v = tri!(data::field(&r!(obj), &name, span!()));
                         set!(dst, v);
                     }
                     Op::SetField { obj, k, src } => {
-                        let name = match code.consts.get(k as usize) {
-                            Some(Value::Str(s)) => s.clone(),
-                            _ => Default::default(),
-                        };
+                        let name = code.fields.get(k as usize).cloned().unwrap_or_default();
                         let v = r!(src).clone();
                         match &r!(obj) {
                             Value::Map(m) => {
@@ -991,7 +985,9 @@ impl Machine {
     #[cold]
     #[inline(never)]
     fn resize_stack(&mut self, end: usize) {
-        self.stack.resize(end, Value::Nil);
+        // By a quarter once big, and only what is needed near the memory
+        // limit (see [`super::grow`]).
+        self.grow_stacks(end);
     }
 
     /// Sorts out a native's result: a value for its destination, or a

@@ -58,6 +58,7 @@ golden_cases! {
         abs, assert, error, float, floor_ceil_round, int, keys_has, len, min_max, pos_prop, print,
         push_pop, random_bounds, random_seed7, random_seed7_again, random_seed8, range, sensor,
         sqrt, str, synchronize, time, type_ = "type.rsx",
+        remove,
     }
     compile {
         annotate, empty_warning, forever, inline_macro, loops_functions, motion_error, nested_macros,
@@ -85,6 +86,8 @@ golden_cases! {
         for_never_ends,
         import_then_let, let_then_import,
         arity_func,
+        syntax_and_names,
+        hint_operators, hint_words, missing_inner_end, else_if, unclosed_bracket_next_line, declared_later, runtime_messages,
     }
     lang {
         arithmetic, assign_targets, bare_names, break_continue, case_insensitive, closures,
@@ -97,6 +100,8 @@ golden_cases! {
         let_again,
         float_divmod, int_float_compare,
         hoisting_before_let,
+        servo_then_bracket,
+        no_effect_warning,
     }
     qlearn {
         bad_shape, bare_keys, determinism, determinism_seed0, draw, errors, load_errors, matrix,
@@ -138,6 +143,8 @@ golden_cases! {
         wait_bare_line = "wait_bare_line.rbx", wait_bare_tab = "wait_bare_tab.rbx",
         wait_minus = "wait_minus.rbx", wait_plus = "wait_plus.rbx",
         wait_plus_alone = "wait_plus_alone.rbx", wait_x_after = "wait_x_after.rbx",
+        macro_dotted_i = "macro_dotted_i.rbx",
+        pod_script_xml_declaration = "pod_script_xml_declaration.rbxScript",
     }
     robot {
         accdec, arm_trace, digout_state, err_accel_range, err_by_range, err_by_word,

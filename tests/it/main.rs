@@ -3,6 +3,7 @@
 mod cargo_metadata;
 mod cli;
 mod closed_pipe;
+mod cycles;
 mod debug_dap;
 mod debug_term;
 mod deep_values;

@@ -99,7 +99,7 @@ pub async fn handle(server: Arc<ServerState>, sock: TcpStream, addr: SocketAddr)
             }
             _ = tokio::time::sleep_until(nhb_due.unwrap_or(handshake_deadline)), if nhb_due.is_some() => {
                 if let Binding::Nexus(n) = &mut c.binding {
-                    let msg = n.nhb(&c.server, false);
+                    let msg = n.nhb(&c.server, c.id, false);
                     n.next_nhb += n.period;
                     c.peer.send(msg);
                 }
@@ -215,12 +215,12 @@ fn open(c: &mut Conn, inc: Incoming) -> bool {
     match kind {
         OpenKind::Nexus => {
             c.server
-                .set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host));
+                .set_rep(c.id, format!("Nexus Rep for {rep} @ {}", c.host), true);
             c.binding = Binding::Nexus(NexusConn::new());
         }
         _ => {
             c.server
-                .set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host));
+                .set_rep(c.id, format!("Usbor Rep for {rep} @ {}", c.host), false);
             lock(&c.server.usbor.clients).push(c.peer.clone());
             c.binding = Binding::Usbor;
         }

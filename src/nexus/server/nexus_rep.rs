@@ -19,7 +19,7 @@ pub fn handle(c: &mut Conn, el: &ClientElem, info: &ElemInfo) -> Outcome {
         ClientElem::RefreshNexus => {
             let server = std::sync::Arc::clone(&c.server);
             if let Binding::Nexus(n) = &mut c.binding {
-                let msg = n.nhb(&server, true);
+                let msg = n.nhb(&server, c.id, true);
                 c.send(msg);
             }
         }

@@ -79,8 +79,8 @@ impl NexusConn {
     }
 
     /// The next `nHb`: everything when `full`, else what changed.
-    pub fn nhb(&mut self, server: &ServerState, full: bool) -> String {
-        let (rep_mod, reps) = server.reps();
+    pub fn nhb(&mut self, server: &ServerState, conn: u64, full: bool) -> String {
+        let (rep_mod, reps) = server.reps(conn);
         let mut h = NHb::default();
         let (usbor_mod, usbors) = if server.usbor_listed() {
             (LIST_MOD + 1, vec![server.usbor.serial.clone()])
