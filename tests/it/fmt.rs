@@ -177,6 +177,7 @@ const MOVED_POSITIONS: &[&str] = &[
     "errors/servo_zero_and_digout.rsx",
     "errors/undeclared.rsx",
     "errors/wrong_types.rsx",
+    "lang/try_catch.rsx",
     "rascal/i08_duplicate_servo.rsx",
     "rascal/i09_duplicate_digout.rsx",
     "rascal/i11_macro_recursion.rsx",
