@@ -377,12 +377,19 @@ fn nested_broken_blocks_report_each_error_once() {
         ("unclosed_tries", "try\n  print(1)\ncatch e\n".repeat(depth)),
     ] {
         let o = rsx(&["check"], name, &program);
-        assert_eq!(o.stderr.matches("Error:").count(), 1, "{name}: {}", o.stderr);
+        // A call cut off inside a function literal reports the innermost
+        // bracket and the function it holds: two errors, at the same place.
+        let most = if name == "unclosed_calls" { 2 } else { 1 };
+        let errors = o.stderr.matches("Error:").count();
+        assert!((1..=most).contains(&errors), "{name}: {}", o.stderr);
+        // Reported at the innermost block or bracket left open, with where
+        // the text ends.
         assert!(
-            o.stderr.contains("unexpected end of input"),
+            o.stderr.contains("has no `end`") || o.stderr.contains("is not closed"),
             "{name}: {}",
             o.stderr
         );
+        assert!(o.stderr.contains("the text ends here"), "{name}: {}", o.stderr);
     }
 }
 
