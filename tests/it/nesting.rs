@@ -369,7 +369,8 @@ fn nested_broken_blocks_report_each_error_once() {
         assert_eq!(o.code, Some(1), "{name}");
         assert_eq!(o.stderr.matches("Error:").count(), depth, "{name}: {}", o.stderr);
     }
-    // Cut off inside blocks, functions and brackets: one error.
+    // Cut off inside blocks, functions and brackets: one error (two for a
+    // function literal inside a call).
     for (name, program) in [
         ("unclosed_ifs", "if true then\n".repeat(depth)),
         ("unclosed_lambdas", "let f = func ()\n".repeat(depth / 2)),
