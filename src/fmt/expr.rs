@@ -404,18 +404,6 @@ impl Printer<'_, '_> {
 /// A string literal for `s` (the escapes of docs/language.md, "Text").
 fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            '\0' => out.push_str("\\0"),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
+    crate::lexer::quote_into(&mut out, s);
     out
 }

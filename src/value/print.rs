@@ -115,7 +115,7 @@ fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Open> {
         Value::Float(x) => out.push_str(&format_float(*x)),
         Value::Str(s) => {
             if nested {
-                quote_into(out, s);
+                crate::lexer::quote_into(out, s);
             } else {
                 out.push_str(s);
             }
@@ -279,22 +279,6 @@ pub fn format_float(x: f64) -> String {
     } else {
         format!("{s}.0")
     }
-}
-
-fn quote_into(out: &mut String, s: &str) {
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            '\0' => out.push_str("\\0"),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
 }
 
 #[cfg(test)]
