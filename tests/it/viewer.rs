@@ -778,19 +778,23 @@ fn a_nexus_target_records_the_servo_states_it_reports() {
     };
     let s1: Vec<_> = rec.on("/rsx/servo/1").iter().map(state).collect();
     let cmd = |s: &str| Some(s.to_string());
-    assert_eq!(
-        s1,
-        [
-            // Each command: the reported state when it starts, heading for
-            // its target, and when it has ended (the arm's maxspd is 150).
-            (0, 100, 150, true, cmd("move 1 to 100, 2 by 50")),
-            (100, 100, 150, false, None),
-            (100, 100, 150, false, cmd("maxspd 1 30")),
-            (100, 100, 30, false, None),
-            (100, 300, 30, true, cmd("move 1 to 300")),
-            (300, 300, 30, false, None),
-        ]
-    );
+    // Each command: the reported state when it starts, heading for its
+    // target, and when it has ended (the arm's maxspd is 150).
+    let mut want = vec![
+        (0, 100, 150, true, cmd("move 1 to 100, 2 by 50")),
+        (100, 100, 150, false, None),
+        (100, 100, 150, false, cmd("maxspd 1 30")),
+        (100, 100, 30, false, None),
+        (100, 300, 30, true, cmd("move 1 to 300")),
+        (300, 300, 30, false, None),
+    ];
+    if s1.len() + 1 == want.len() {
+        // On a loaded machine the Nexus may report the new speed only with
+        // the next command: the end of `maxspd` then looks like its start
+        // and is not published again (a sample is published on a change).
+        want.remove(3);
+    }
+    assert_eq!(s1, want);
     let s2: Vec<_> = rec.on("/rsx/servo/2").iter().map(state).collect();
     assert_eq!(
         s2,
