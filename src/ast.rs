@@ -5,8 +5,10 @@
 
 use std::rc::Rc;
 
-/// Motion words and property commands are the robot's own types.
-pub use crate::robot::command::{PosWord, PropCmd};
+/// Motion words and commands, and the shape of a motion statement, are the
+/// robot's own types.
+pub use crate::robot::command::{PosWord, PropCmd, SwitchCmd};
+pub use crate::robot::shape::{self, Group, Servos, Stage, Statement, Target};
 
 use crate::source::Span;
 
@@ -250,76 +252,33 @@ pub enum StmtKind {
     Error,
 }
 
-/// A servo (or digout) list: `all` or items separated by commas.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ServoList {
-    All(Span),
-    Items(Vec<Expr>),
+/// The syntax tree's stage of a motion statement: values are expressions,
+/// words keep their spans.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Syntax;
+
+impl Stage for Syntax {
+    type Value = Expr;
+    type At = Span;
+    type WordAt = WordAt;
 }
 
-/// Rascal's value words after `to`.
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum PosVal {
-    Word(PosWord, Span),
-    Expr(Expr),
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct MoveGroup {
-    pub servos: ServoList,
-    /// `true` for `by` (relative), `false` for `to`.
-    pub relative: bool,
-    pub value: PosVal,
+/// Where a position word (`to maxpos`) was written, and whether it came
+/// after `by` (kept for the formatter; the resolver refuses it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WordAt {
     pub span: Span,
+    pub by: bool,
 }
 
+/// A servo (or digout) list: `all` or items separated by commas.
+pub type ServoList = Servos<Syntax>;
+/// One group of a `move`/`jump`.
+pub type MoveGroup = Group<Syntax>;
 /// The value of a property command: an expression or `default`.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Setting {
-    Default(Span),
-    Expr(Expr),
-}
-
-/// Servo properties a script can set.
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SwitchCmd {
-    Invert,
-    Power,
-    Digout,
-}
-
-impl SwitchCmd {
-    pub fn text(self) -> &'static str {
-        match self {
-            SwitchCmd::Invert => "invert",
-            SwitchCmd::Power => "power",
-            SwitchCmd::Digout => "digout",
-        }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum RobotStmt {
-    Move {
-        jump: bool,
-        groups: Vec<MoveGroup>,
-    },
-    Prop {
-        prop: PropCmd,
-        servos: ServoList,
-        value: Setting,
-    },
-    /// `invert`, `power`, `digout`: a list and an on/off (or level) value.
-    Switch {
-        cmd: SwitchCmd,
-        list: ServoList,
-        value: Expr,
-    },
-    Wait(Expr),
-    Restart,
-}
+pub type Setting = shape::Setting<Syntax>;
+/// A motion statement as written.
+pub type RobotStmt = Statement<Syntax>;
 
 #[cfg(test)]
 mod tests {

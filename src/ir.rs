@@ -6,7 +6,8 @@
 
 use std::rc::Rc;
 
-use crate::ast::{BinOp, PosWord, PropCmd, SwitchCmd};
+use crate::ast::{BinOp, Statement};
+use crate::robot::shape::Args;
 use crate::source::Span;
 use crate::value::{NativeDef, Text, Value};
 
@@ -178,50 +179,12 @@ pub struct Try {
     pub handler: Vec<Stmt>,
 }
 
-#[derive(Debug)]
-pub enum ListIr {
-    All(Span),
-    Items(Vec<(Expr, Span)>),
-}
-
-#[derive(Debug)]
-pub enum PosIr {
-    Word(PosWord),
-    Expr(Expr),
-}
-
-#[derive(Debug)]
-pub struct GroupIr {
-    pub servos: ListIr,
-    pub relative: bool,
-    pub value: PosIr,
-    pub value_span: Span,
-}
-
-#[derive(Debug)]
-pub enum RobotIrKind {
-    Move {
-        jump: bool,
-        groups: Vec<GroupIr>,
-    },
-    Prop {
-        prop: PropCmd,
-        servos: ListIr,
-        value: Option<Expr>,
-    },
-    Switch {
-        cmd: SwitchCmd,
-        list: ListIr,
-        value: Expr,
-    },
-    Wait(Expr),
-    Restart,
-}
-
+/// A motion statement: its shape, whose values are numbered arguments,
+/// and the expressions of those arguments in the order they are written
+/// (and evaluated).
 #[derive(Debug)]
 pub struct RobotIr {
-    pub kind: RobotIrKind,
-    /// Span of the value argument (for property and switch commands).
-    pub value_span: Span,
+    pub kind: Statement<Args>,
+    pub args: Vec<Expr>,
     pub span: Span,
 }

@@ -18,7 +18,7 @@ use std::rc::Rc;
 use super::doc::Doc;
 use super::trivia::Trivia;
 use crate::ast::{
-    Block, FuncDef, Ident, ImportTarget, MacroDef, PosVal, RobotStmt, ServoList, Setting, Stmt, StmtKind,
+    Block, FuncDef, Ident, ImportTarget, MacroDef, RobotStmt, ServoList, Setting, Stmt, StmtKind, Target,
 };
 use crate::lexer::Token;
 
@@ -359,11 +359,12 @@ impl<'t, 's> Printer<'t, 's> {
                 let mut forced = false;
                 for (i, g) in groups.iter().enumerate() {
                     let servos = self.servos(&g.servos);
-                    let value = match &g.value {
-                        PosVal::Word(w, _) => Doc::text(w.text()),
-                        PosVal::Expr(e) => self.expr(e),
+                    let (by, value) = match &g.target {
+                        Target::Word(w, at) => (at.by, Doc::text(w.text())),
+                        Target::To(e) => (false, self.expr(e)),
+                        Target::By(e) => (true, self.expr(e)),
                     };
-                    let kw = if g.relative { " by " } else { " to " };
+                    let kw = if by { " by " } else { " to " };
                     let doc = Doc::concat(vec![servos, Doc::text(kw), value]);
                     if i == 0 {
                         first = Some(doc);
@@ -372,7 +373,7 @@ impl<'t, 's> Printer<'t, 's> {
                     }
                     if let Some(next) = groups.get(i + 1) {
                         let mut sep = vec![Doc::text(",")];
-                        forced |= self.gap_comments(&mut sep, g.span.end as usize, next.span.start as usize);
+                        forced |= self.gap_comments(&mut sep, g.at.end as usize, next.at.start as usize);
                         sep.push(Doc::Line);
                         rest.push(Doc::concat(sep));
                     }
@@ -387,7 +388,7 @@ impl<'t, 's> Printer<'t, 's> {
                 let servos = self.servos(servos);
                 let value = match value {
                     Setting::Default(_) => Doc::text("default"),
-                    Setting::Expr(e) => self.expr(e),
+                    Setting::Value(e) => self.expr(e),
                 };
                 Doc::concat(vec![
                     Doc::text(format!("{} ", prop.text())),
@@ -420,7 +421,7 @@ impl<'t, 's> Printer<'t, 's> {
     fn servos(&mut self, list: &ServoList) -> Doc {
         match list {
             ServoList::All(_) => Doc::text("all"),
-            ServoList::Items(xs) => {
+            ServoList::List(xs) => {
                 let mut parts = Vec::new();
                 for (i, x) in xs.iter().enumerate() {
                     if i > 0 {

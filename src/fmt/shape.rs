@@ -11,8 +11,8 @@
 //! addition; `x 1` is an error).
 
 use crate::ast::{
-    Block, Expr, ExprKind, Ident, ImportTarget, MoveGroup, PosVal, RobotStmt, ServoList, Setting, Stmt,
-    StmtKind,
+    Block, Expr, ExprKind, Ident, ImportTarget, MoveGroup, RobotStmt, ServoList, Setting, Stmt, StmtKind,
+    Target,
 };
 use crate::source::Span;
 
@@ -47,17 +47,17 @@ pub fn shape(block: &Block, text: Option<&str>) -> Vec<String> {
                 None => "none".to_string(),
             },
             Node::Servos(ServoList::All(_)) => "all".to_string(),
-            Node::Servos(ServoList::Items(xs)) => {
+            Node::Servos(ServoList::List(xs)) => {
                 kids.extend(xs.iter().map(Node::Expr));
                 format!("servos {}", xs.len())
             }
             Node::Group(g) => {
                 kids.push(Node::Servos(&g.servos));
-                match &g.value {
-                    PosVal::Word(w, _) => format!("group {} {}", g.relative, w.text()),
-                    PosVal::Expr(e) => {
+                match &g.target {
+                    Target::Word(w, at) => format!("group {} {}", at.by, w.text()),
+                    Target::To(e) | Target::By(e) => {
                         kids.push(Node::Expr(e));
-                        format!("group {} expr", g.relative)
+                        format!("group {} expr", g.target.relative())
                     }
                 }
             }
@@ -184,7 +184,7 @@ fn stmt<'a>(s: &'a Stmt, t: &Text, kids: &mut Vec<Node<'a>>) -> String {
                 kids.push(Node::Servos(servos));
                 match value {
                     Setting::Default(_) => format!("prop {} default", prop.text()),
-                    Setting::Expr(e) => {
+                    Setting::Value(e) => {
                         kids.push(Node::Expr(e));
                         format!("prop {} expr", prop.text())
                     }

@@ -15,9 +15,7 @@
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
-use crate::ast::{
-    Block, Expr, ExprKind, FuncDef, ImportTarget, PosVal, RobotStmt, ServoList, Setting, Stmt, StmtKind,
-};
+use crate::ast::{Block, Expr, ExprKind, FuncDef, ImportTarget, RobotStmt, Stmt, StmtKind};
 use crate::lexer::Token;
 use crate::source::{FileId, SourceMap, Span};
 
@@ -547,32 +545,8 @@ impl Walker {
     }
 
     fn robot(&mut self, r: &RobotStmt) {
-        let list = |w: &mut Walker, l: &ServoList| {
-            if let ServoList::Items(items) = l {
-                items.iter().for_each(|e| w.expr(e));
-            }
-        };
-        match r {
-            RobotStmt::Move { groups, .. } => {
-                for g in groups {
-                    list(self, &g.servos);
-                    if let PosVal::Expr(e) = &g.value {
-                        self.expr(e);
-                    }
-                }
-            }
-            RobotStmt::Prop { servos, value, .. } => {
-                list(self, servos);
-                if let Setting::Expr(e) = value {
-                    self.expr(e);
-                }
-            }
-            RobotStmt::Switch { list: l, value, .. } => {
-                list(self, l);
-                self.expr(value);
-            }
-            RobotStmt::Wait(e) => self.expr(e),
-            RobotStmt::Restart => {}
+        for e in r.values() {
+            self.expr(e);
         }
     }
 

@@ -452,7 +452,7 @@ where
             .separated_by(just(Token::Comma))
             .at_least(1)
             .collect::<Vec<_>>()
-            .map(ServoList::Items),
+            .map(ServoList::List),
     ))
     .labelled("a servo list")
     .boxed();
@@ -465,7 +465,7 @@ where
         .then(servo_and_value)
         .map(|(mut items, (last, value))| {
             items.push(last);
-            (ServoList::Items(items), value)
+            (ServoList::List(items), value)
         })
         .boxed();
 
@@ -474,8 +474,9 @@ where
         Token::Maxpos => PosWord::Maxpos,
         Token::Initpos => PosWord::Initpos,
     }
-    .map_with(move |w, e| PosVal::Word(w, sp(e.span())));
-    let pos_val = pos_word.or(expr.clone().map(PosVal::Expr));
+    .map_with(move |w, e| (w, sp(e.span())));
+    // A position word, or an expression.
+    let pos_val = pos_word.map(Ok).or(expr.clone().map(Err));
 
     let move_group = servo_list
         .clone()
@@ -484,11 +485,14 @@ where
                 .labelled("`to` or `by` (Rascal: \"Move type required: to, by.\")"),
         )
         .then(pos_val)
-        .map_with(move |((servos, relative), value), e| MoveGroup {
+        .map_with(move |((servos, by), value), e| MoveGroup {
             servos,
-            relative,
-            value,
-            span: sp(e.span()),
+            target: match value {
+                Ok((w, span)) => Target::Word(w, WordAt { span, by }),
+                Err(v) if by => Target::By(v),
+                Err(v) => Target::To(v),
+            },
+            at: sp(e.span()),
         });
 
     let move_cmd = select! { Token::Move => false, Token::Jump => true }
@@ -502,7 +506,7 @@ where
 
     let setting = just(Token::Default)
         .map_with(move |_, e| Setting::Default(sp(e.span())))
-        .or(expr.clone().map(Setting::Expr))
+        .or(expr.clone().map(Setting::Value))
         .labelled("a value or `default`");
 
     let prop_cmd = select! {
@@ -517,7 +521,7 @@ where
     }
     .then(choice((
         servo_list.clone().then(setting.clone()),
-        servos_then_bracket.clone().map(|(l, v)| (l, Setting::Expr(v))),
+        servos_then_bracket.clone().map(|(l, v)| (l, Setting::Value(v))),
     )))
     .map(|(prop, (servos, value))| RobotStmt::Prop { prop, servos, value });
 

@@ -20,8 +20,8 @@ fn parses_rascal_move() {
     match &b[0].kind {
         StmtKind::Robot(RobotStmt::Move { jump: false, groups }) => {
             assert_eq!(groups.len(), 2);
-            assert!(!groups[0].relative);
-            assert!(groups[1].relative);
+            assert!(!groups[0].target.relative());
+            assert!(groups[1].target.relative());
         }
         other => panic!("{other:?}"),
     }
@@ -33,8 +33,8 @@ fn minpos_keeps_rascal_meaning() {
     match &b[0].kind {
         StmtKind::Robot(RobotStmt::Prop {
             prop: PropCmd::Minpos,
-            servos: ServoList::Items(items),
-            value: Setting::Expr(v),
+            servos: ServoList::List(items),
+            value: Setting::Value(v),
         }) => {
             assert_eq!(items.len(), 1);
             assert_eq!(v.kind, ExprKind::Int(-1000));

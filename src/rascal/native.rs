@@ -175,7 +175,7 @@ impl<'a> P<'a> {
                 return Err(self.fail_at(dup, Some(&t)));
             }
             seen.extend(all);
-            return Ok((Servos::All, vec![t.off]));
+            return Ok((Servos::All(()), vec![t.off]));
         }
         let mut items = Vec::new();
         let mut offs = Vec::new();
@@ -269,7 +269,7 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
                 let voff = vt.as_ref().map_or(len, |t| t.off);
                 let target = match word {
                     Some(_) if relative => return Err(p.fail_at(codes::TO_NOT_BY, vt.as_ref())),
-                    Some(w) => Target::Word(w),
+                    Some(w) => Target::Word(w, ()),
                     None => {
                         let (v, _) = p.int(vt)?;
                         if relative {
@@ -279,7 +279,11 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
                         }
                     }
                 };
-                groups.push(Group { servos, target });
+                groups.push(Group {
+                    servos,
+                    target,
+                    at: (),
+                });
                 offs.push((items, voff));
                 match p.peek() {
                     None => break,
@@ -309,7 +313,7 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
             let vt = p.next();
             let voff = vt.as_ref().map_or(len, |t| t.off);
             let value = if vt.as_ref().is_some_and(|t| t.lc == "default") {
-                Setting::Default
+                Setting::Default(())
             } else {
                 Setting::Value(p.int(vt)?.0)
             };
@@ -374,7 +378,7 @@ pub fn check_kinds(pod: &Pod, text: &str, cmd: &Command, offs: &ArgOffs) -> Resu
     };
     for (g, group) in groups.iter().enumerate() {
         let ids: Vec<i64> = match &group.servos {
-            Servos::All => (1..=pod.servos.len() as i64).collect(),
+            Servos::All(()) => (1..=pod.servos.len() as i64).collect(),
             Servos::List(v) => v.clone(),
         };
         for (k, n) in ids.iter().enumerate() {

@@ -143,36 +143,9 @@ fn stmt(s: &Stmt, inside: bool, out: &mut HashSet<String>) {
     }
 }
 
-fn list(l: &ServoList, inside: bool, out: &mut HashSet<String>) {
-    if let ServoList::Items(items) = l {
-        for e in items {
-            expr(e, inside, out);
-        }
-    }
-}
-
 fn robot(r: &RobotStmt, inside: bool, out: &mut HashSet<String>) {
-    match r {
-        RobotStmt::Move { groups, .. } => {
-            for g in groups {
-                list(&g.servos, inside, out);
-                if let PosVal::Expr(e) = &g.value {
-                    expr(e, inside, out);
-                }
-            }
-        }
-        RobotStmt::Prop { servos, value, .. } => {
-            list(servos, inside, out);
-            if let Setting::Expr(e) = value {
-                expr(e, inside, out);
-            }
-        }
-        RobotStmt::Switch { list: l, value, .. } => {
-            list(l, inside, out);
-            expr(value, inside, out);
-        }
-        RobotStmt::Wait(e) => expr(e, inside, out),
-        RobotStmt::Restart => {}
+    for e in r.values() {
+        expr(e, inside, out);
     }
 }
 

@@ -606,32 +606,8 @@ pub(super) fn plain_body(body: &ast::Block) -> bool {
             _ => false,
         }
     }
-    fn list(l: &ast::ServoList) -> bool {
-        match l {
-            ast::ServoList::All(_) => true,
-            ast::ServoList::Items(items) => items.iter().all(lit),
-        }
-    }
     body.iter().all(|s| match &s.kind {
-        StmtKind::Robot(r) => match r {
-            ast::RobotStmt::Move { groups, .. } => groups.iter().all(|g| {
-                list(&g.servos)
-                    && match &g.value {
-                        ast::PosVal::Word(..) => true,
-                        ast::PosVal::Expr(e) => lit(e),
-                    }
-            }),
-            ast::RobotStmt::Prop { servos, value, .. } => {
-                list(servos)
-                    && match value {
-                        ast::Setting::Default(_) => true,
-                        ast::Setting::Expr(e) => lit(e),
-                    }
-            }
-            ast::RobotStmt::Switch { list: l, value, .. } => list(l) && lit(value),
-            ast::RobotStmt::Wait(e) => lit(e),
-            ast::RobotStmt::Restart => true,
-        },
+        StmtKind::Robot(r) => r.values().into_iter().all(lit),
         StmtKind::Bare { count, .. } => count.as_ref().is_none_or(lit),
         _ => false,
     })

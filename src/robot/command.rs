@@ -4,6 +4,8 @@
 
 use std::fmt;
 
+pub use super::shape::{Group, Num, Servos, Setting, Target};
+
 /// The longest `wait` the Robix Nexus accepts, in tenths of a second: it
 /// computes the milliseconds in a Java `int`.
 pub const MAX_WAIT_TENTHS: i64 = 21_474_836;
@@ -22,6 +24,25 @@ impl PosWord {
             PosWord::Minpos => "minpos",
             PosWord::Maxpos => "maxpos",
             PosWord::Initpos => "initpos",
+        }
+    }
+}
+
+/// `invert`, `power`, `digout`: the commands that take a list and a
+/// switch value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SwitchCmd {
+    Invert,
+    Power,
+    Digout,
+}
+
+impl SwitchCmd {
+    pub fn text(self) -> &'static str {
+        match self {
+            SwitchCmd::Invert => "invert",
+            SwitchCmd::Power => "power",
+            SwitchCmd::Digout => "digout",
         }
     }
 }
@@ -52,35 +73,6 @@ impl PropCmd {
             PropCmd::P0pos => "p0pos",
         }
     }
-}
-
-/// A servo (or digout) list after evaluation.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Servos {
-    All,
-    List(Vec<i64>),
-}
-
-/// Where one group of a `move`/`jump` goes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Target {
-    To(i64),
-    By(i64),
-    /// `to minpos`, `to maxpos`, `to initpos`: kept as written.
-    Word(PosWord),
-}
-
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Group {
-    pub servos: Servos,
-    pub target: Target,
-}
-
-/// The value of a property command.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Setting {
-    Value(i64),
-    Default,
 }
 
 /// The argument of `power`.
@@ -141,7 +133,7 @@ pub enum ArgRef {
 impl fmt::Display for Servos {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Servos::All => f.write_str("all"),
+            Servos::All(()) => f.write_str("all"),
             Servos::List(items) => {
                 for (i, n) in items.iter().enumerate() {
                     if i > 0 {
@@ -160,7 +152,7 @@ impl fmt::Display for Group {
         match self.target {
             Target::To(v) => write!(f, "{} to {v}", self.servos),
             Target::By(v) => write!(f, "{} by {v}", self.servos),
-            Target::Word(w) => write!(f, "{} to {}", self.servos, w.text()),
+            Target::Word(w, ()) => write!(f, "{} to {}", self.servos, w.text()),
         }
     }
 }
@@ -169,7 +161,7 @@ impl fmt::Display for Setting {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Setting::Value(v) => write!(f, "{v}"),
-            Setting::Default => f.write_str("default"),
+            Setting::Default(()) => f.write_str("default"),
         }
     }
 }
@@ -221,23 +213,25 @@ mod tests {
                 Group {
                     servos: Servos::List(vec![1, 2]),
                     target: Target::To(500),
+                    at: (),
                 },
                 Group {
                     servos: Servos::List(vec![3]),
                     target: Target::By(-250),
+                    at: (),
                 },
             ],
         };
         assert_eq!(c.to_string(), "move 1,2 to 500, 3 by -250");
         let c = Command::Prop {
             prop: PropCmd::Maxpos,
-            servos: Servos::All,
-            value: Setting::Default,
+            servos: Servos::All(()),
+            value: Setting::Default(()),
         };
         assert_eq!(c.to_string(), "maxpos all default");
         assert_eq!(
             Command::Power {
-                servos: Servos::All,
+                servos: Servos::All(()),
                 level: Level::Percent(60)
             }
             .to_string(),

@@ -12,6 +12,7 @@ pub mod config;
 pub mod emit;
 pub mod observe;
 pub mod pod;
+pub mod shape;
 pub mod sim;
 pub mod status;
 pub mod world;

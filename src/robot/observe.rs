@@ -150,7 +150,7 @@ impl std::fmt::Debug for Watch {
 fn servos_of(cmd: &Command, count: usize) -> Vec<usize> {
     let mut out = Vec::new();
     let mut add = |list: &Servos| match list {
-        Servos::All => out.extend(0..count),
+        Servos::All(()) => out.extend(0..count),
         Servos::List(items) => out.extend(
             items
                 .iter()
@@ -163,7 +163,7 @@ fn servos_of(cmd: &Command, count: usize) -> Vec<usize> {
         Command::Prop { servos, .. } | Command::Invert { servos, .. } | Command::Power { servos, .. } => {
             add(servos)
         }
-        Command::Restart => add(&Servos::All),
+        Command::Restart => add(&Servos::All(())),
         Command::Digout { .. } | Command::Wait { .. } => {}
     }
     out.sort_unstable();
@@ -188,14 +188,14 @@ fn target_of(cmd: &Command, i: usize, pos: i64, prop: &mut impl FnMut(&str) -> O
         return None;
     };
     let names = |list: &Servos| match list {
-        Servos::All => true,
+        Servos::All(()) => true,
         Servos::List(items) => items.iter().any(|&n| usize::try_from(n).ok() == Some(i + 1)),
     };
     // The last group that names the servo decides, as in the pod.
     match &groups.iter().rev().find(|g| names(&g.servos))?.target {
         Target::To(p) => Some(*p),
         Target::By(d) => Some(pos.saturating_add(*d)),
-        Target::Word(w) => prop(w.text()),
+        Target::Word(w, ()) => prop(w.text()),
     }
 }
 
@@ -501,6 +501,7 @@ mod tests {
             groups: vec![Group {
                 servos: Servos::List(vec![servo]),
                 target: Target::To(to),
+                at: (),
             }],
         }
     }

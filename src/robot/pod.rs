@@ -360,7 +360,7 @@ impl Pod {
         what: &str,
     ) -> Result<Vec<usize>, RobotError> {
         match list {
-            Servos::All => {
+            Servos::All(()) => {
                 let all: Vec<usize> = (0..count).collect();
                 if let Some(dup) = all.iter().find(|i| seen.contains(i)) {
                     return Err(err(
@@ -548,9 +548,9 @@ impl Pod {
                         .pos
                         .checked_add(d)
                         .ok_or_else(|| err(at, "position overflows"))?,
-                    Target::Word(PosWord::Minpos) => s.minpos,
-                    Target::Word(PosWord::Maxpos) => s.maxpos,
-                    Target::Word(PosWord::Initpos) => s.initpos,
+                    Target::Word(PosWord::Minpos, ()) => s.minpos,
+                    Target::Word(PosWord::Maxpos, ()) => s.maxpos,
+                    Target::Word(PosWord::Initpos, ()) => s.initpos,
                 };
                 if target < s.minpos || target > s.maxpos {
                     return Err(RobotError {
@@ -645,7 +645,7 @@ impl Pod {
 fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<(), String> {
     let rate = |v: Setting, configured: i64, name: &str| -> Result<i64, String> {
         match v {
-            Setting::Default => Ok(configured),
+            Setting::Default(()) => Ok(configured),
             Setting::Value(x) if (RATE_MIN..=RATE_MAX).contains(&x) => Ok(x),
             Setting::Value(x) => Err(format!(
                 "{name} {x} is out of range: it must be {RATE_MIN}..{RATE_MAX}"
@@ -662,7 +662,7 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
         }
         PropCmd::P0pos => {
             let v = match value {
-                Setting::Default => s.config.p0pos,
+                Setting::Default(()) => s.config.p0pos,
                 Setting::Value(v) => v,
             };
             if !(PHYS_MIN..=PHYS_MAX).contains(&v) {
@@ -686,7 +686,7 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
                 _ => ("initpos", s.config.initpos),
             };
             let v = match value {
-                Setting::Default => configured,
+                Setting::Default(()) => configured,
                 Setting::Value(v) => v,
             };
             let (lo, hi) = (PHYS_MIN - s.p0pos, PHYS_MAX - s.p0pos);
@@ -752,6 +752,7 @@ mod tests {
             groups: vec![Group {
                 servos: Servos::List(servos),
                 target,
+                at: (),
             }],
         }
     }

@@ -255,6 +255,7 @@ mod tests {
                 .map(|&(servo, target)| Group {
                     servos: Servos::List(vec![servo]),
                     target,
+                    at: (),
                 })
                 .collect(),
         }

@@ -5,8 +5,9 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::ast::{PosWord, PropCmd, SwitchCmd};
+use crate::ast::Statement;
 use crate::ir::Capture;
+use crate::robot::shape::Args;
 use crate::source::Span;
 use crate::value::{Text, Value};
 
@@ -89,56 +90,12 @@ pub struct ClosureDef {
 }
 
 /// A motion statement with its expressions already evaluated into
-/// consecutive registers (offsets from the instruction's `base`).
+/// consecutive registers: argument `i` of the shape (numbered as the
+/// resolver numbered them) is register `base + i` of the instruction.
 #[derive(Debug)]
 pub struct RobotShape {
-    pub kind: RobotKind,
-    /// The span of the value argument (property and switch commands).
-    pub value_span: Span,
+    pub kind: Statement<Args>,
     pub span: Span,
-}
-
-/// A servo or digout list: `all`, or items in registers.
-#[derive(Debug)]
-pub enum ListShape {
-    All(Span),
-    /// (register offset, span) per item.
-    Items(Box<[(u16, Span)]>),
-}
-
-#[derive(Debug)]
-pub enum PosShape {
-    Word(PosWord),
-    /// The register offset of the value.
-    Value(u16),
-}
-
-#[derive(Debug)]
-pub struct GroupShape {
-    pub servos: ListShape,
-    pub relative: bool,
-    pub value: PosShape,
-    pub value_span: Span,
-}
-
-#[derive(Debug)]
-pub enum RobotKind {
-    Move {
-        jump: bool,
-        groups: Box<[GroupShape]>,
-    },
-    Prop {
-        prop: PropCmd,
-        servos: ListShape,
-        value: Option<u16>,
-    },
-    Switch {
-        cmd: SwitchCmd,
-        list: ListShape,
-        value: u16,
-    },
-    Wait(u16),
-    Restart,
 }
 
 impl Code {

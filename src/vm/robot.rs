@@ -2,14 +2,15 @@
 //! robot command, which runs on the host's robot; a refusal points back at
 //! the argument it is about.
 
-use crate::ast::SwitchCmd;
+use crate::ast::{Statement, SwitchCmd};
 use crate::host::Host;
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
+use crate::robot::shape::Args;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Value;
 
-use super::code::{Code, GroupShape, ListShape, PosShape, RobotKind};
+use super::code::Code;
 use super::Machine;
 
 /// Source spans of a command's arguments, per group: the servo items and
@@ -51,7 +52,7 @@ impl Machine {
             return rt_err("internal error: unknown motion statement", code.span);
         };
         let args = self.stack.get(base..).unwrap_or(&[]);
-        let (cmd, spans) = command(&shape.kind, args, shape.value_span)?;
+        let (cmd, spans) = command(&shape.kind, args)?;
         let start = start_command(host, &cmd, &spans, shape.span)?;
         let after = AfterCommand {
             start,
@@ -66,30 +67,30 @@ impl Machine {
     }
 }
 
-fn arg(args: &[Value], i: u16) -> &Value {
+fn arg(args: &[Value], i: u32) -> &Value {
     const NIL: &Value = &Value::Nil;
     args.get(i as usize).unwrap_or(NIL)
 }
 
 /// A servo (or digout: `what`) list.
-fn list(l: &ListShape, args: &[Value], what: &str) -> RtResult<(Servos, Vec<Span>)> {
+fn list(l: &Servos<Args>, args: &[Value], what: &str) -> RtResult<(Servos, Vec<Span>)> {
     match l {
-        ListShape::All(span) => Ok((Servos::All, vec![*span])),
-        ListShape::Items(items) => {
+        Servos::All(span) => Ok((Servos::All(()), vec![*span])),
+        Servos::List(items) => {
             let mut out = Vec::with_capacity(items.len());
             let mut spans = Vec::with_capacity(items.len());
-            for (i, span) in items.iter() {
-                let n = match arg(args, *i) {
+            for a in items.iter() {
+                let n = match arg(args, a.index) {
                     Value::Int(n) => *n,
                     other => {
                         return rt_err(
                             format!("a {what} number must be an int, not {}", other.type_name()),
-                            *span,
+                            a.span,
                         )
                     }
                 };
                 out.push(n);
-                spans.push(*span);
+                spans.push(a.span);
             }
             Ok((Servos::List(out), spans))
         }
@@ -110,32 +111,30 @@ fn on_off(v: &Value, what: &str, span: Span) -> RtResult<bool> {
 
 /// The command a motion statement's shape and arguments make, with the
 /// spans of its arguments.
-fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Command, ArgSpans)> {
+fn command(kind: &Statement<Args>, args: &[Value]) -> RtResult<(Command, ArgSpans)> {
     Ok(match kind {
-        RobotKind::Move { jump, groups } => {
+        Statement::Move { jump, groups } => {
             let mut out = Vec::with_capacity(groups.len());
             let mut spans = Vec::with_capacity(groups.len());
-            for GroupShape {
-                servos,
-                relative,
-                value,
-                value_span,
-            } in groups.iter()
-            {
-                let (servos, servo_spans) = list(servos, args, "servo")?;
-                let target = match value {
-                    PosShape::Word(w) => Target::Word(*w),
-                    PosShape::Value(i) => {
-                        let v = to_motion_int(arg(args, *i), "a position", *value_span)?;
-                        if *relative {
-                            Target::By(v)
-                        } else {
-                            Target::To(v)
-                        }
-                    }
+            for g in groups.iter() {
+                let (servos, servo_spans) = list(&g.servos, args, "servo")?;
+                let (target, value_span) = match &g.target {
+                    Target::Word(w, span) => (Target::Word(*w, ()), *span),
+                    Target::To(a) => (
+                        Target::To(to_motion_int(arg(args, a.index), "a position", a.span)?),
+                        a.span,
+                    ),
+                    Target::By(a) => (
+                        Target::By(to_motion_int(arg(args, a.index), "a position", a.span)?),
+                        a.span,
+                    ),
                 };
-                out.push(Group { servos, target });
-                spans.push((servo_spans, *value_span));
+                out.push(Group {
+                    servos,
+                    target,
+                    at: (),
+                });
+                spans.push((servo_spans, value_span));
             }
             (
                 Command::Move {
@@ -145,11 +144,14 @@ fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Comm
                 spans,
             )
         }
-        RobotKind::Prop { prop, servos, value } => {
+        Statement::Prop { prop, servos, value } => {
             let (servos, servo_spans) = list(servos, args, "servo")?;
-            let value = match value {
-                None => Setting::Default,
-                Some(i) => Setting::Value(to_motion_int(arg(args, *i), prop.text(), value_span)?),
+            let (value, value_span) = match value {
+                Setting::Default(span) => (Setting::Default(()), *span),
+                Setting::Value(a) => (
+                    Setting::Value(to_motion_int(arg(args, a.index), prop.text(), a.span)?),
+                    a.span,
+                ),
             };
             (
                 Command::Prop {
@@ -160,14 +162,15 @@ fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Comm
                 vec![(servo_spans, value_span)],
             )
         }
-        RobotKind::Switch { cmd, list: l, value } => {
+        Statement::Switch { cmd, list: l, value } => {
             let what = if *cmd == SwitchCmd::Digout {
                 "digout"
             } else {
                 "servo"
             };
             let (l, spans) = list(l, args, what)?;
-            let v = arg(args, *value);
+            let v = arg(args, value.index);
+            let value_span = value.span;
             let cmd = match cmd {
                 SwitchCmd::Invert => Command::Invert {
                     servos: l,
@@ -188,11 +191,11 @@ fn command(kind: &RobotKind, args: &[Value], value_span: Span) -> RtResult<(Comm
             };
             (cmd, vec![(spans, value_span)])
         }
-        RobotKind::Wait(i) => {
-            let tenths = to_motion_int(arg(args, *i), "wait", value_span)?;
-            (Command::Wait { tenths }, vec![(Vec::new(), value_span)])
+        Statement::Wait(a) => {
+            let tenths = to_motion_int(arg(args, a.index), "wait", a.span)?;
+            (Command::Wait { tenths }, vec![(Vec::new(), a.span)])
         }
-        RobotKind::Restart => (Command::Restart, Vec::new()),
+        Statement::Restart => (Command::Restart, Vec::new()),
     })
 }
 

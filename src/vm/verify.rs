@@ -7,8 +7,10 @@
 //! Rust's bounds checks, which therefore never fail (a failing one would
 //! be a bug of the lowering or of this verifier, never of a program).
 
-use super::code::{Code, Kind, ListShape, PosShape, RobotKind};
+use super::code::{Code, Kind};
 use super::op::{Op, Reg, NO_REG};
+use crate::ast::Statement;
+use crate::robot::shape::Args;
 
 /// What is wrong with a function's code (a bug of the lowering).
 pub fn verify(code: &Code) -> Result<(), String> {
@@ -91,28 +93,12 @@ pub fn verify(code: &Code) -> Result<(), String> {
 }
 
 /// How many argument registers a motion statement reads.
-fn robot_args(kind: &RobotKind) -> usize {
-    let list = |l: &ListShape| match l {
-        ListShape::All(_) => 0,
-        ListShape::Items(items) => items.iter().map(|(i, _)| *i as usize + 1).max().unwrap_or(0),
-    };
-    match kind {
-        RobotKind::Move { groups, .. } => groups
-            .iter()
-            .map(|g| {
-                let v = match g.value {
-                    PosShape::Value(i) => i as usize + 1,
-                    PosShape::Word(_) => 0,
-                };
-                list(&g.servos).max(v)
-            })
-            .max()
-            .unwrap_or(0),
-        RobotKind::Prop { servos, value, .. } => list(servos).max(value.map_or(0, |v| v as usize + 1)),
-        RobotKind::Switch { list: l, value, .. } => list(l).max(*value as usize + 1),
-        RobotKind::Wait(i) => *i as usize + 1,
-        RobotKind::Restart => 0,
-    }
+fn robot_args(kind: &Statement<Args>) -> usize {
+    kind.values()
+        .iter()
+        .map(|a| a.index as usize + 1)
+        .max()
+        .unwrap_or(0)
 }
 
 #[cfg(test)]

@@ -198,7 +198,7 @@ fn count(e: BoxedStrategy<Expr>) -> impl Strategy<Value = Expr> {
 fn servos(e: BoxedStrategy<Expr>) -> impl Strategy<Value = ServoList> {
     prop_oneof![
         Just(ServoList::All(sp())),
-        prop::collection::vec(e, 1..3).prop_map(ServoList::Items),
+        prop::collection::vec(e, 1..3).prop_map(ServoList::List),
     ]
 }
 
@@ -207,15 +207,17 @@ fn robot(e: BoxedStrategy<Expr>) -> impl Strategy<Value = RobotStmt> {
         .clone()
         .prop_filter("not a bracket after a servo list", |v| !starts_with_bracket(v));
     let pos = prop_oneof![
-        prop::sample::select(vec![PosWord::Minpos, PosWord::Maxpos, PosWord::Initpos])
-            .prop_map(|w| PosVal::Word(w, sp())),
-        e.clone().prop_map(PosVal::Expr),
+        prop::sample::select(vec![PosWord::Minpos, PosWord::Maxpos, PosWord::Initpos]).prop_map(Ok),
+        e.clone().prop_map(Err),
     ];
-    let group = (servos(e.clone()), any::<bool>(), pos).prop_map(|(servos, relative, value)| MoveGroup {
+    let group = (servos(e.clone()), any::<bool>(), pos).prop_map(|(servos, by, value)| MoveGroup {
         servos,
-        relative,
-        value,
-        span: sp(),
+        target: match value {
+            Ok(w) => Target::Word(w, WordAt { span: sp(), by }),
+            Err(v) if by => Target::By(v),
+            Err(v) => Target::To(v),
+        },
+        at: sp(),
     });
     let prop_cmd = prop::sample::select(vec![
         PropCmd::Maxspd,
@@ -229,7 +231,7 @@ fn robot(e: BoxedStrategy<Expr>) -> impl Strategy<Value = RobotStmt> {
     ]);
     let setting = prop_oneof![
         Just(Setting::Default(sp())),
-        value.clone().prop_map(Setting::Expr)
+        value.clone().prop_map(Setting::Value)
     ];
     prop_oneof![
         (any::<bool>(), prop::collection::vec(group, 1..4))

@@ -337,7 +337,7 @@ impl NexusRobot {
         let known = |tag: PropTag, servo: i64| st.props.get(&(link::tag_index(tag), servo)).copied();
         let ids = |s: &Servos| -> Vec<i64> {
             match s {
-                Servos::All => (1..=self.servos as i64).collect(),
+                Servos::All(()) => (1..=self.servos as i64).collect(),
                 Servos::List(v) => v.clone(),
             }
         };
@@ -349,9 +349,9 @@ impl NexusRobot {
                         let v = match g.target {
                             Target::To(v) => Some(v),
                             Target::By(d) => known(PropTag::Pos, n).and_then(|p| p.checked_add(d)),
-                            Target::Word(PosWord::Minpos) => known(PropTag::Mnps, n),
-                            Target::Word(PosWord::Maxpos) => known(PropTag::Mxps, n),
-                            Target::Word(PosWord::Initpos) => known(PropTag::Ntps, n),
+                            Target::Word(PosWord::Minpos, ()) => known(PropTag::Mnps, n),
+                            Target::Word(PosWord::Maxpos, ()) => known(PropTag::Mxps, n),
+                            Target::Word(PosWord::Initpos, ()) => known(PropTag::Ntps, n),
                         };
                         match v {
                             Some(v) => out.push(((link::tag_index(PropTag::Pos), n), v)),
@@ -383,7 +383,7 @@ impl NexusRobot {
         let known = |tag: PropTag, servo: i64| st.props.get(&(link::tag_index(tag), servo)).copied();
         let ids = |s: &Servos| -> Vec<i64> {
             match s {
-                Servos::All => (1..=self.servos as i64).collect(),
+                Servos::All(()) => (1..=self.servos as i64).collect(),
                 Servos::List(v) => v.clone(),
             }
         };
