@@ -11,7 +11,7 @@
 use std::collections::HashMap;
 
 use crate::ast::StmtKind;
-use crate::lexer::KEYWORDS;
+use crate::lexer::keywords;
 use crate::stdlib::{BUILTINS, MODULES};
 
 /// What a candidate is.
@@ -95,9 +95,8 @@ pub fn complete(before: &str, scope: Scope<'_>) -> Completion {
         let items = matching(MODULES.iter().map(|m| (m.name, Kind::Module)), &word);
         return done(Place::Import, items);
     }
-    let all = KEYWORDS
-        .iter()
-        .map(|(k, _)| (*k, Kind::Keyword))
+    let all = keywords()
+        .map(|k| (k, Kind::Keyword))
         .chain(BUILTINS.iter().map(|b| (b.name, Kind::Builtin)))
         .chain(scope.names.iter().map(|n| (n.as_str(), Kind::Name)));
     let items = matching(all, &word);

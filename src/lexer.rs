@@ -13,6 +13,7 @@ use std::fmt;
 use logos::Logos;
 
 use crate::diag::Diagnostic;
+use crate::robot::words::{Verb, COMMANDS};
 use crate::source::{FileId, Span};
 
 /// Why a piece of text is not a token.
@@ -348,23 +349,10 @@ pub enum Token {
     False,
     Nil,
 
-    // Rascal command and value words.
-    Move,
-    Jump,
-    Maxspd,
-    Accel,
-    Decel,
-    Accdec,
-    Minpos,
-    Maxpos,
-    Initpos,
-    P0pos,
-    Invert,
-    Power,
-    Digout,
-    Wait,
-    Pause,
-    Restart,
+    /// A Rascal command word (`move`, `maxspd`, `wait`, ...: the table
+    /// `robot::words::COMMANDS`).
+    Command(Verb),
+    // Rascal value words.
     All,
     By,
     Default,
@@ -400,7 +388,9 @@ pub enum Token {
     Error,
 }
 
-/// Every keyword, in the order of [`Token`], with its spelling.
+/// Every keyword but the command words (which are the table
+/// `robot::words::COMMANDS`), in the order of [`Token`], with its
+/// spelling.
 pub const KEYWORDS: &[(&str, Token)] = &[
     ("let", Token::Let),
     ("const", Token::Const),
@@ -428,28 +418,20 @@ pub const KEYWORDS: &[(&str, Token)] = &[
     ("true", Token::True),
     ("false", Token::False),
     ("nil", Token::Nil),
-    ("move", Token::Move),
-    ("jump", Token::Jump),
-    ("maxspd", Token::Maxspd),
-    ("accel", Token::Accel),
-    ("decel", Token::Decel),
-    ("accdec", Token::Accdec),
-    ("minpos", Token::Minpos),
-    ("maxpos", Token::Maxpos),
-    ("initpos", Token::Initpos),
-    ("p0pos", Token::P0pos),
-    ("invert", Token::Invert),
-    ("power", Token::Power),
-    ("digout", Token::Digout),
-    ("wait", Token::Wait),
-    ("pause", Token::Pause),
-    ("restart", Token::Restart),
     ("all", Token::All),
     ("by", Token::By),
     ("default", Token::Default),
     ("on", Token::On),
     ("off", Token::Off),
 ];
+
+/// The spelling of every keyword, the command words included.
+pub fn keywords() -> impl Iterator<Item = &'static str> {
+    KEYWORDS
+        .iter()
+        .map(|(k, _)| *k)
+        .chain(COMMANDS.iter().map(|c| c.word))
+}
 
 impl Token {
     /// The keywords that open a block closed by `end`: `if`, `while`,
@@ -479,20 +461,7 @@ impl Token {
                 | Token::Macro
                 | Token::Import
                 | Token::Try
-                | Token::Move
-                | Token::Jump
-                | Token::Maxspd
-                | Token::Accel
-                | Token::Decel
-                | Token::Accdec
-                | Token::P0pos
-                | Token::Invert
-                | Token::Power
-                | Token::Digout
-                | Token::Wait
-                | Token::Pause
-                | Token::Restart
-        )
+        ) || matches!(self, Token::Command(v) if v.statement_only())
     }
 
     /// `(`, `[` or `{`.
@@ -507,12 +476,18 @@ impl Token {
 
     /// The keyword's spelling, if this token is a keyword.
     pub fn keyword_text(&self) -> Option<&'static str> {
-        KEYWORDS.iter().find(|(_, t)| t == self).map(|(s, _)| *s)
+        match self {
+            Token::Command(v) => Some(v.word()),
+            _ => KEYWORDS.iter().find(|(_, t)| t == self).map(|(s, _)| *s),
+        }
     }
 
     fn from_word(word: String) -> Token {
-        match KEYWORDS.iter().find(|(s, _)| *s == word) {
-            Some((_, t)) => t.clone(),
+        if let Some((_, t)) = KEYWORDS.iter().find(|(s, _)| *s == word) {
+            return t.clone();
+        }
+        match Verb::from_word(&word) {
+            Some(v) => Token::Command(v),
             None => Token::Ident(word),
         }
     }
@@ -865,7 +840,12 @@ mod tests {
     fn keywords_fold_case() {
         assert_eq!(
             toks("MOVE All To InitPos"),
-            vec![Token::Move, Token::All, Token::To, Token::Initpos]
+            vec![
+                Token::Command(Verb::Move { jump: false }),
+                Token::All,
+                Token::To,
+                Token::Command(Verb::Prop(crate::robot::words::PropCmd::Initpos))
+            ]
         );
         assert_eq!(toks("Speed"), vec![Token::Ident("speed".into())]);
     }

@@ -21,8 +21,8 @@ use crate::driver::exit::{self, EXIT_ERROR, EXIT_OK};
 use crate::driver::options::RunOptions;
 use crate::driver::program::{load_program, Loaded, Program};
 use crate::driver::target::sim;
-use crate::rascal::script::NATIVE_PREFIXES;
 use crate::robot::clock::VirtualClock;
+use crate::robot::words::native_words;
 use crate::sink::Sinks;
 use crate::source::{SourceMap, Span};
 use recorder::{Line, Recorder, Recording};
@@ -31,12 +31,12 @@ use std::rc::Rc;
 
 /// Words a Nexus reads as its own commands (docs/nexus.md, "How a Nexus runs a script"): a macro name
 /// may not be one of these nor start with a native command's prefix
-/// ([`NATIVE_PREFIXES`], the Nexus's own list).
+/// ([`native_words`], the Nexus's own list).
 const HOST_WORDS: &[&str] = &["end", "wait", "pause", "macro"];
 
 /// A macro name the Nexus will run as a macro call.
 fn safe_name(name: &str) -> bool {
-    !HOST_WORDS.contains(&name) && !NATIVE_PREFIXES.iter().any(|p| name.starts_with(p))
+    !HOST_WORDS.contains(&name) && !native_words().any(|p| name.starts_with(p))
 }
 
 /// Picks Rascal names for the recorded macros (renaming unsafe ones).

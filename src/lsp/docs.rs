@@ -366,7 +366,6 @@ fn add_word_run(s: &mut String, words: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lexer::KEYWORDS;
     use crate::stdlib::BUILTINS;
 
     #[test]
@@ -392,9 +391,9 @@ mod tests {
             }
             assert!(ix.modules.get(m.name).is_some_and(|d| d.text.len() > 20));
         }
-        for word in crate::rascal::script::NATIVE_PREFIXES.iter().chain(&["wait"]) {
-            assert!(KEYWORDS.iter().any(|(k, _)| k == word));
-            let d = ix.commands.get(*word);
+        for word in crate::robot::words::native_words().chain(["wait"]) {
+            assert!(crate::lexer::keywords().any(|k| k == word));
+            let d = ix.commands.get(word);
             assert!(d.is_some_and(|d| !d.text.is_empty()), "command {word} has no doc");
         }
     }

@@ -7,6 +7,7 @@ use chumsky::prelude::*;
 
 use crate::ast::*;
 use crate::lexer::Token;
+use crate::robot::words::Verb;
 use crate::source::{FileId, Span};
 
 type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
@@ -470,9 +471,9 @@ where
         .boxed();
 
     let pos_word = select! {
-        Token::Minpos => PosWord::Minpos,
-        Token::Maxpos => PosWord::Maxpos,
-        Token::Initpos => PosWord::Initpos,
+        Token::Command(Verb::Prop(PropCmd::Minpos)) => PosWord::Minpos,
+        Token::Command(Verb::Prop(PropCmd::Maxpos)) => PosWord::Maxpos,
+        Token::Command(Verb::Prop(PropCmd::Initpos)) => PosWord::Initpos,
     }
     .map_with(move |w, e| (w, sp(e.span())));
     // A position word, or an expression.
@@ -495,7 +496,7 @@ where
             at: sp(e.span()),
         });
 
-    let move_cmd = select! { Token::Move => false, Token::Jump => true }
+    let move_cmd = select! { Token::Command(Verb::Move { jump }) => jump }
         .then(
             move_group
                 .separated_by(just(Token::Comma))
@@ -509,45 +510,32 @@ where
         .or(expr.clone().map(Setting::Value))
         .labelled("a value or `default`");
 
-    let prop_cmd = select! {
-        Token::Maxspd => PropCmd::Maxspd,
-        Token::Accel => PropCmd::Accel,
-        Token::Decel => PropCmd::Decel,
-        Token::Accdec => PropCmd::Accdec,
-        Token::Minpos => PropCmd::Minpos,
-        Token::Maxpos => PropCmd::Maxpos,
-        Token::Initpos => PropCmd::Initpos,
-        Token::P0pos => PropCmd::P0pos,
-    }
-    .then(choice((
-        servo_list.clone().then(setting.clone()),
-        servos_then_bracket.clone().map(|(l, v)| (l, Setting::Value(v))),
-    )))
-    .map(|(prop, (servos, value))| RobotStmt::Prop { prop, servos, value });
+    let prop_cmd = select! { Token::Command(Verb::Prop(p)) => p }
+        .then(choice((
+            servo_list.clone().then(setting.clone()),
+            servos_then_bracket.clone().map(|(l, v)| (l, Setting::Value(v))),
+        )))
+        .map(|(prop, (servos, value))| RobotStmt::Prop { prop, servos, value });
 
-    let switch_cmd = select! {
-        Token::Invert => SwitchCmd::Invert,
-        Token::Power => SwitchCmd::Power,
-        Token::Digout => SwitchCmd::Digout,
-    }
-    .then(choice((
-        servo_list.then(expr.clone().labelled("`on`, `off` or a value")),
-        servos_then_bracket,
-    )))
-    .map(|(cmd, (list, value))| RobotStmt::Switch { cmd, list, value });
+    let switch_cmd = select! { Token::Command(Verb::Switch(c)) => c }
+        .then(choice((
+            servo_list.then(expr.clone().labelled("`on`, `off` or a value")),
+            servos_then_bracket,
+        )))
+        .map(|(cmd, (list, value))| RobotStmt::Switch { cmd, list, value });
 
-    let wait_cmd = just(Token::Wait)
+    let wait_cmd = just(Token::Command(Verb::Wait))
         .ignore_then(expr.clone().labelled("a time in tenths of a second"))
         .map(RobotStmt::Wait);
 
-    let restart_cmd = just(Token::Restart).to(RobotStmt::Restart);
+    let restart_cmd = just(Token::Command(Verb::Restart)).to(RobotStmt::Restart);
 
     let robot = choice((move_cmd, prop_cmd, switch_cmd, wait_cmd, restart_cmd))
         .map(StmtKind::Robot)
         .labelled("a Rascal command")
         .boxed();
 
-    let pause = just(Token::Pause)
+    let pause = just(Token::Command(Verb::Pause))
         .then(none_of([Token::Newline, Token::Semi]).repeated())
         .to(StmtKind::Pause);
 

@@ -14,7 +14,7 @@
 //! refuses (an unpowered servo).
 
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
-use crate::robot::command::{PosWord, PropCmd};
+use crate::robot::command::{PosWord, SwitchCmd, Verb};
 use crate::robot::pod::{Pod, ServoKind};
 use crate::robot::RobotError;
 
@@ -248,8 +248,8 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
     };
     let mut offs: ArgOffs = Vec::new();
     let mut seen = Vec::new();
-    let cmd = match head.lc.as_str() {
-        "move" | "jump" => {
+    let cmd = match Verb::from_word(&head.lc).filter(|v| v.native()) {
+        Some(Verb::Move { jump }) => {
             let mut groups = Vec::new();
             loop {
                 let (servos, items) = p.list(false, &mut seen)?;
@@ -260,12 +260,7 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
                     _ => return Err(p.fail_at(codes::MOVE_TYPE, kw.as_ref())),
                 };
                 let vt = p.next();
-                let word = vt.as_ref().and_then(|t| match t.lc.as_str() {
-                    "minpos" => Some(PosWord::Minpos),
-                    "maxpos" => Some(PosWord::Maxpos),
-                    "initpos" => Some(PosWord::Initpos),
-                    _ => None,
-                });
+                let word = vt.as_ref().and_then(|t| PosWord::from_word(&t.lc));
                 let voff = vt.as_ref().map_or(len, |t| t.off);
                 let target = match word {
                     Some(_) if relative => return Err(p.fail_at(codes::TO_NOT_BY, vt.as_ref())),
@@ -293,22 +288,9 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
                     Some(t) => return Err(p.fail_at(codes::END_EXPECTED, Some(t))),
                 }
             }
-            Command::Move {
-                jump: head.lc == "jump",
-                groups,
-            }
+            Command::Move { jump, groups }
         }
-        "maxspd" | "accel" | "decel" | "accdec" | "minpos" | "maxpos" | "initpos" | "p0pos" => {
-            let prop = match head.lc.as_str() {
-                "maxspd" => PropCmd::Maxspd,
-                "accel" => PropCmd::Accel,
-                "decel" => PropCmd::Decel,
-                "accdec" => PropCmd::Accdec,
-                "minpos" => PropCmd::Minpos,
-                "maxpos" => PropCmd::Maxpos,
-                "initpos" => PropCmd::Initpos,
-                _ => PropCmd::P0pos,
-            };
+        Some(Verb::Prop(prop)) => {
             let (servos, items) = p.list(false, &mut seen)?;
             let vt = p.next();
             let voff = vt.as_ref().map_or(len, |t| t.off);
@@ -320,19 +302,19 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
             offs.push((items, voff));
             Command::Prop { prop, servos, value }
         }
-        "invert" => {
+        Some(Verb::Switch(SwitchCmd::Invert)) => {
             let (servos, items) = p.list(false, &mut seen)?;
             let (on, voff) = p.on_off()?;
             offs.push((items, voff));
             Command::Invert { servos, on }
         }
-        "digout" => {
+        Some(Verb::Switch(SwitchCmd::Digout)) => {
             let (list, items) = p.list(true, &mut seen)?;
             let (on, voff) = p.on_off()?;
             offs.push((items, voff));
             Command::Digout { list, on }
         }
-        "power" => {
+        Some(Verb::Switch(SwitchCmd::Power)) => {
             let (servos, items) = p.list(false, &mut seen)?;
             let vt = p.next();
             let voff = vt.as_ref().map_or(len, |t| t.off);
@@ -347,7 +329,7 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
             offs.push((items, voff));
             Command::Power { servos, level }
         }
-        "restart" => Command::Restart,
+        Some(Verb::Restart) => Command::Restart,
         _ => return Err(fail(codes::NOT_RECOGNIZED, Some(&head), len)),
     };
     p.end()?;

@@ -10,11 +10,9 @@ use std::collections::HashMap;
 
 use super::javastr::{eq_ignore_case, fold_key, len16, parse_int, starts_with_ci, trim_java};
 
-/// The 14 prefixes that make a command native (sent to the firmware).
-pub const NATIVE_PREFIXES: [&str; 14] = [
-    "move", "jump", "minpos", "maxpos", "initpos", "p0pos", "maxspd", "accel", "decel", "accdec", "digout",
-    "power", "invert", "restart",
-];
+/// The 14 prefixes that make a command native (sent to the firmware):
+/// the firmware's words of the command table.
+pub use crate::robot::words::native_words;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -216,7 +214,7 @@ pub fn classify(t: &str) -> Kind {
     if keyword(t, "pause") {
         return Kind::Pause;
     }
-    if NATIVE_PREFIXES.iter().any(|p| starts_with_ci(t, p)) {
+    if native_words().any(|p| starts_with_ci(t, p)) {
         return Kind::Native;
     }
     let (name, iters) = match t.find(' ') {

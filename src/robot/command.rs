@@ -5,75 +5,11 @@
 use std::fmt;
 
 pub use super::shape::{Group, Num, Servos, Setting, Target};
+pub use super::words::{PosWord, PropCmd, SwitchCmd, Verb};
 
 /// The longest `wait` the Robix Nexus accepts, in tenths of a second: it
 /// computes the milliseconds in a Java `int`.
 pub const MAX_WAIT_TENTHS: i64 = 21_474_836;
-
-/// `minpos`, `maxpos`, `initpos` as a move target.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PosWord {
-    Minpos,
-    Maxpos,
-    Initpos,
-}
-
-impl PosWord {
-    pub fn text(self) -> &'static str {
-        match self {
-            PosWord::Minpos => "minpos",
-            PosWord::Maxpos => "maxpos",
-            PosWord::Initpos => "initpos",
-        }
-    }
-}
-
-/// `invert`, `power`, `digout`: the commands that take a list and a
-/// switch value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SwitchCmd {
-    Invert,
-    Power,
-    Digout,
-}
-
-impl SwitchCmd {
-    pub fn text(self) -> &'static str {
-        match self {
-            SwitchCmd::Invert => "invert",
-            SwitchCmd::Power => "power",
-            SwitchCmd::Digout => "digout",
-        }
-    }
-}
-
-/// The property commands that take a servo list and a value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PropCmd {
-    Maxspd,
-    Accel,
-    Decel,
-    Accdec,
-    Minpos,
-    Maxpos,
-    Initpos,
-    P0pos,
-}
-
-impl PropCmd {
-    pub fn text(self) -> &'static str {
-        match self {
-            PropCmd::Maxspd => "maxspd",
-            PropCmd::Accel => "accel",
-            PropCmd::Decel => "decel",
-            PropCmd::Accdec => "accdec",
-            PropCmd::Minpos => "minpos",
-            PropCmd::Maxpos => "maxpos",
-            PropCmd::Initpos => "initpos",
-            PropCmd::P0pos => "p0pos",
-        }
-    }
-}
 
 /// The argument of `power`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

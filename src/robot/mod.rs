@@ -15,6 +15,7 @@ pub mod pod;
 pub mod shape;
 pub mod sim;
 pub mod status;
+pub mod words;
 pub mod world;
 pub mod world_file;
 

@@ -55,4 +55,5 @@ mod scenario_many;
 mod status_pty;
 #[cfg(feature = "viewer")]
 mod viewer;
+mod vocabulary;
 mod vscode_grammar;
