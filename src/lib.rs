@@ -49,6 +49,7 @@ pub mod scenario;
 pub mod sink;
 pub mod source;
 pub mod stdlib;
+pub mod stop;
 pub mod sync;
 pub mod value;
 #[cfg(feature = "viewer")]

@@ -115,10 +115,10 @@ impl Robot for Recorder {
     }
 
     /// `synchronize(ms)` waits on the robot clock: refused like `time()`.
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
-        Err(format!(
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+        Err(crate::stop::Stop::Failed(format!(
             "`rsx compile` cannot compile synchronize({ms}): it waits on the robot clock (use `wait` for a pause)"
-        ))
+        )))
     }
 
     fn stop(&mut self) {
@@ -297,7 +297,7 @@ fn replay(pod: &mut Pod, defs: &[MacroDef], name: &str, budget: &mut usize) -> R
                 *budget = budget.checked_sub(1).ok_or(format!(
                     "it runs more than {MAX_REPLAY} commands without repeating a state"
                 ))?;
-                pod.apply(cmd).map_err(|e| e.message)?;
+                pod.apply(cmd).map_err(|e| e.to_string())?;
             }
             Line::Call(_, count, _) if *count <= 0 => return Ok(Replay::Forever),
             Line::Call(inner, count, _) => {

@@ -355,7 +355,11 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
 pub fn run(pod: &mut Pod, text: &str) -> Result<u64, FwError> {
     let (cmd, offs) = parse(text, pod.servos.len(), pod.digouts.len())?;
     check_kinds(pod, text, &cmd, &offs)?;
-    pod.apply(&cmd).map_err(|e| refusal(&e, text, &offs))
+    pod.apply(&cmd).map_err(|e| match e {
+        RobotError::Refused { at, .. } => refusal(at, text, &offs),
+        // A pod never stops by itself (only a clock does).
+        RobotError::Interrupted => refusal(ArgRef::Whole, text, &offs),
+    })
 }
 
 fn token_at(text: &str, off: usize, code: i64) -> FwError {
@@ -399,8 +403,8 @@ pub fn check_kinds(pod: &Pod, text: &str, cmd: &Command, offs: &ArgOffs) -> Resu
 /// The firmware code for a command the simulated pod refused: 102 for a
 /// value out of range, 130 for anything else (an unpowered servo), at
 /// the argument the pod named.
-pub fn refusal(e: &RobotError, text: &str, offs: &ArgOffs) -> FwError {
-    let (code, off) = match e.at {
+pub fn refusal(at: ArgRef, text: &str, offs: &ArgOffs) -> FwError {
+    let (code, off) = match at {
         ArgRef::Whole => (codes::CANNOT_NOW, None),
         ArgRef::Servo { group, item } => (
             codes::CANNOT_NOW,

@@ -27,7 +27,7 @@ use super::native;
 use super::script::{Cmd, Script, Span as RbxSpan};
 use crate::diag::Diagnostic;
 use crate::robot::command::Command;
-use crate::robot::{NativeError, Robot};
+use crate::robot::{NativeError, Robot, RobotError};
 use crate::source::{FileId, Span};
 
 /// How a plain script run ended.
@@ -162,14 +162,17 @@ impl Runner<'_> {
                     std::thread::yield_now();
                     Ok(())
                 }
-                Step::Error(e) => Err(Box::new(diagnostic(&e, Origin::Host, &script.text, file))),
+                Step::Error(e) => Err(Ended::Failed(Box::new(diagnostic(
+                    &e,
+                    Origin::Host,
+                    &script.text,
+                    file,
+                )))),
                 Step::Native { cmd } => self.native(&script, &cmd, file),
                 Step::Wait { cmd, tenths, ms } => self.wait(&script, &cmd, tenths, ms, file),
             };
-            match r {
-                Ok(()) => {}
-                Err(d) if d.message == "interrupted" => return Ended::Interrupted,
-                Err(d) => return Ended::Failed(d),
+            if let Err(end) = r {
+                return end;
             }
         }
     }
@@ -186,7 +189,8 @@ impl Runner<'_> {
         }
     }
 
-    fn native(&mut self, script: &Script, c: &Cmd, file: FileId) -> Result<(), Box<Diagnostic>> {
+    /// Runs a native command; `Err` is how the script ends there.
+    fn native(&mut self, script: &Script, c: &Cmd, file: FileId) -> Result<(), Ended> {
         let text = c.text.as_str();
         // Without a simulated pod (a Nexus) the device checks the numbers.
         let (servos, digouts) = self
@@ -212,66 +216,70 @@ impl Runner<'_> {
                     why: None,
                     stand_in: simulated,
                 };
-                Err(Box::new(diagnostic(&e, origin, &script.text, file)))
+                Err(Ended::Failed(Box::new(diagnostic(
+                    &e,
+                    origin,
+                    &script.text,
+                    file,
+                ))))
             }
-            Err(NativeError::Robot(e)) if e.message == "interrupted" => {
-                Err(Box::new(Diagnostic::bare("interrupted")))
-            }
-            Err(NativeError::Robot(e)) => match &parsed {
+            Err(NativeError::Robot(RobotError::Interrupted)) => Err(Ended::Interrupted),
+            Err(NativeError::Robot(RobotError::Refused { message, at, hint })) => match &parsed {
                 // The simulated pod refused it: the code the firmware would give.
                 Ok((_, offs)) if simulated => {
-                    let r = native::refusal(&e, text, offs);
+                    let r = native::refusal(at, text, offs);
                     let err = firmware_error(c, &r);
                     let origin = Origin::Firmware {
-                        why: Some(&e.message),
+                        why: Some(&message),
                         stand_in: true,
                     };
-                    Err(Box::new(diagnostic(&err, origin, &script.text, file)))
+                    Err(Ended::Failed(Box::new(diagnostic(
+                        &err,
+                        origin,
+                        &script.text,
+                        file,
+                    ))))
                 }
                 _ => {
                     let at = source_span(&script.text, file, c.whole());
-                    let mut d = Diagnostic::error(e.message, at);
-                    if let Some(h) = e.hint {
+                    let mut d = Diagnostic::error(message, at);
+                    if let Some(h) = hint {
                         d = d.with_hint(h);
                     }
-                    Err(Box::new(d))
+                    Err(Ended::Failed(Box::new(d)))
                 }
             },
         }
     }
 
-    fn wait(
-        &mut self,
-        script: &Script,
-        c: &Cmd,
-        tenths: i64,
-        ms: u64,
-        file: FileId,
-    ) -> Result<(), Box<Diagnostic>> {
+    fn wait(&mut self, script: &Script, c: &Cmd, tenths: i64, ms: u64, file: FileId) -> Result<(), Ended> {
         let start = self.robot.now_ms();
         let wait = Command::Wait { tenths };
-        let failed = |e: crate::robot::RobotError| {
-            if e.message == "interrupted" {
-                return Box::new(Diagnostic::bare("interrupted"));
-            }
-            Box::new(Diagnostic::error(
-                e.message,
+        let failed = |e: RobotError| match e {
+            RobotError::Interrupted => Ended::Interrupted,
+            RobotError::Refused { message, .. } => Ended::Failed(Box::new(Diagnostic::error(
+                message,
                 source_span(&script.text, file, c.whole()),
-            ))
+            ))),
         };
         match self.robot.exec_native(&c.text, Ok(&wait)) {
             Ok(()) => {}
             Err(NativeError::Robot(e)) => return Err(failed(e)),
             Err(NativeError::Device(r)) => {
                 let e = firmware_error(c, &r);
-                return Err(Box::new(diagnostic(&e, Origin::Host, &script.text, file)));
+                return Err(Ended::Failed(Box::new(diagnostic(
+                    &e,
+                    Origin::Host,
+                    &script.text,
+                    file,
+                ))));
             }
         }
         // `wait N` past 21474836 wraps round to a few milliseconds.
         if !ms.is_multiple_of(100) {
             self.robot
                 .sleep_ms((ms % 100) as i64)
-                .map_err(|m| failed(crate::robot::RobotError::whole(m)))?;
+                .map_err(|s| failed(RobotError::from(s)))?;
         }
         self.traced(start, &c.text);
         Ok(())

@@ -401,8 +401,7 @@ impl Session {
             Err(e) => {
                 session.interp.host.robot.stop();
                 session.report(&[Diagnostic::bare(format!(
-                    "reset: definitions are forgotten, but the robot could not go to initpos: {}",
-                    e.message
+                    "reset: definitions are forgotten, but the robot could not go to initpos: {e}"
                 ))]);
                 Outcome::Failed
             }

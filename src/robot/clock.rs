@@ -7,15 +7,18 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use crate::stop::Stop;
+
 pub trait Clock {
     /// Robot time now, in ms.
     fn now(&self) -> i64;
-    /// Lets `ms` of robot time pass. Fails when interrupted; robot time
-    /// ([`now`](Clock::now)) is then where it had got to, so a target can
-    /// tell how far the interrupted command went. Also fails, without
-    /// moving, when robot time would overflow (targets check first, see
+    /// Lets `ms` of robot time pass. Stops with [`Stop::Interrupted`]
+    /// when the interrupt flag is raised; robot time ([`now`](Clock::now))
+    /// is then where it had got to, so a target can tell how far the
+    /// interrupted command went. Fails, without moving, when robot time
+    /// would overflow (targets check first, see
     /// [`Pod::apply_within`](crate::robot::pod::Pod::apply_within)).
-    fn advance(&mut self, ms: i64) -> Result<(), String>;
+    fn advance(&mut self, ms: i64) -> Result<(), Stop>;
     /// `ms` of robot time passed while the robot waited for something
     /// outside it (a message): the time is already gone, so nothing sleeps.
     fn passed(&mut self, ms: i64) {
@@ -57,7 +60,7 @@ impl Clock for VirtualClock {
         self.now
     }
 
-    fn advance(&mut self, ms: i64) -> Result<(), String> {
+    fn advance(&mut self, ms: i64) -> Result<(), Stop> {
         self.now = later(self.now, ms)?;
         Ok(())
     }
@@ -99,7 +102,7 @@ impl Clock for PacedClock {
         }
     }
 
-    fn advance(&mut self, ms: i64) -> Result<(), String> {
+    fn advance(&mut self, ms: i64) -> Result<(), Stop> {
         // A command starts when the previous one has finished or now,
         // whichever is later: time spent idle (computing, or at a REPL
         // prompt) is not made up for by running later commands instantly.
@@ -124,7 +127,7 @@ impl Clock for PacedClock {
                     // Robot time stops where the interrupted command was.
                     let reached = i64::try_from(self.start.elapsed().as_millis()).unwrap_or(i64::MAX);
                     self.now = reached.clamp(before, self.now);
-                    return Err("interrupted".to_string());
+                    return Err(Stop::Interrupted);
                 }
             }
             let now = Instant::now();
@@ -198,7 +201,7 @@ mod tests {
                 flag.store(true, Ordering::SeqCst);
             })
         };
-        assert!(c.advance(600_000).is_err());
+        assert_eq!(c.advance(600_000), Err(Stop::Interrupted));
         let _ = setter.join();
         assert!(c.now() >= 10 && c.now() < 600_000, "robot time {}", c.now());
     }

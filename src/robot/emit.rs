@@ -58,7 +58,7 @@ impl Robot for EmitRobot {
         self.sim.now_ms()
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
         self.sim.sleep_ms(ms)
     }
 

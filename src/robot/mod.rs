@@ -20,6 +20,7 @@ pub mod world_file;
 pub use command::{ArgRef, Command};
 
 use crate::source::Span;
+use crate::stop::Stop;
 
 /// A macro call as the interpreter reports it to the target.
 #[derive(Clone, Copy, Debug)]
@@ -43,20 +44,41 @@ pub enum MacroAction {
     Once,
 }
 
-/// A command the robot refused, and which argument it is about.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RobotError {
-    pub message: String,
-    pub at: ArgRef,
-    pub hint: Option<String>,
+/// Why a command did not run to its end: the run was stopped while it
+/// ran, or the robot refused it.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RobotError {
+    /// The interrupt flag cut the command short (see [`Stop`]); the motion
+    /// is left where robot time stopped.
+    #[error("interrupted")]
+    Interrupted,
+    /// The robot refused the command: why, and which argument it is about.
+    #[error("{message}")]
+    Refused {
+        message: String,
+        at: ArgRef,
+        hint: Option<String>,
+    },
 }
 
 impl RobotError {
+    /// A refusal of the whole command.
     pub fn whole(message: impl Into<String>) -> RobotError {
-        RobotError {
+        RobotError::Refused {
             message: message.into(),
             at: ArgRef::Whole,
             hint: None,
+        }
+    }
+}
+
+/// A device's stop becomes the command's: an interruption stays one, a
+/// failure is a refusal of the whole command.
+impl From<Stop> for RobotError {
+    fn from(s: Stop) -> RobotError {
+        match s {
+            Stop::Interrupted => RobotError::Interrupted,
+            Stop::Failed(m) => RobotError::whole(m),
         }
     }
 }
@@ -92,8 +114,9 @@ pub trait Robot {
     fn sensor(&mut self, n: i64) -> Result<i64, String>;
     /// Milliseconds of robot time since the program started.
     fn now_ms(&self) -> i64;
-    /// Lets `ms` of robot time pass (no motion is running afterwards).
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String>;
+    /// Lets `ms` of robot time pass (no motion is running afterwards);
+    /// [`Stop::Interrupted`] when the interrupt flag cut it short.
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop>;
     /// Stops all motion (after an error, a halt or Ctrl-C).
     fn stop(&mut self);
     /// The name shown in traces (`pod1`).

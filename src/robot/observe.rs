@@ -403,7 +403,7 @@ impl Robot for ObservedRobot {
         self.obs.time(t);
         t
     }
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
         let t0 = self.inner.now_ms();
         let r = self.inner.sleep_ms(ms);
         // A robot of a virtual-time scenario sleeps after it returns.

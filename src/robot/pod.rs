@@ -285,7 +285,7 @@ fn past_the_end(at: ArgRef, ms: u64, room: u64) -> RobotError {
 }
 
 fn err(at: ArgRef, message: impl Into<String>) -> RobotError {
-    RobotError {
+    RobotError::Refused {
         message: message.into(),
         at,
         hint: None,
@@ -488,13 +488,13 @@ impl Pod {
                     ));
                 }
                 if *tenths > MAX_WAIT_TENTHS {
-                    let mut e = err(
-                        ArgRef::Value { group: 0 },
-                        format!("wait {tenths} is too long: at most {MAX_WAIT_TENTHS} tenths of a second (24.8 days)"),
-                    );
-                    e.hint =
-                        Some("the Robix Nexus refuses longer waits (Robix error 101); use several".into());
-                    return Err(e);
+                    return Err(RobotError::Refused {
+                        message: format!(
+                            "wait {tenths} is too long: at most {MAX_WAIT_TENTHS} tenths of a second (24.8 days)"
+                        ),
+                        at: ArgRef::Value { group: 0 },
+                        hint: Some("the Robix Nexus refuses longer waits (Robix error 101); use several".into()),
+                    });
                 }
                 let at = ArgRef::Value { group: 0 };
                 let Some(ms) = u64::try_from(*tenths)
@@ -536,7 +536,7 @@ impl Pod {
             for (i, s) in idx.iter().filter_map(|&i| Some((i, self.servos.get(i)?))) {
                 let n = i + 1;
                 if !jump && s.config.kind == ServoKind::Jump {
-                    return Err(RobotError {
+                    return Err(RobotError::Refused {
                         message: format!("servo {n} is a jump servo: it cannot `move`"),
                         at: ArgRef::Servo { group: g, item: 0 },
                         hint: Some("use `jump` for this servo".into()),
@@ -553,7 +553,7 @@ impl Pod {
                     Target::Word(PosWord::Initpos) => s.initpos,
                 };
                 if target < s.minpos || target > s.maxpos {
-                    return Err(RobotError {
+                    return Err(RobotError::Refused {
                         message: format!(
                             "position {target} is out of range for servo {n} (minpos {}, maxpos {})",
                             s.minpos, s.maxpos
@@ -563,7 +563,7 @@ impl Pod {
                     });
                 }
                 if s.power == 0 && target != s.pos {
-                    return Err(RobotError {
+                    return Err(RobotError::Refused {
                         message: format!("servo {n} has no power and cannot move"),
                         at: ArgRef::Servo { group: g, item: 0 },
                         hint: Some(format!("switch it on first: `power {n} on`")),

@@ -92,7 +92,7 @@ impl Robot for SimRobot {
                     self.moving = Some(m.clone());
                     self.settle();
                 }
-                RobotError::whole(e)
+                RobotError::from(e)
             })
     }
 
@@ -161,13 +161,13 @@ impl Robot for SimRobot {
         self.clock.now()
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
         let left = time_left(self.clock.now());
         if u64::try_from(ms).is_ok_and(|ms| ms > left) {
-            return Err(format!(
+            return Err(crate::stop::Stop::Failed(format!(
                 "{ms} ms would run robot time past its end: {left} ms are left (it counts milliseconds up to {})",
                 i64::MAX
-            ));
+            )));
         }
         let r = self.clock.advance(ms);
         self.settle();
@@ -226,11 +226,11 @@ mod tests {
             self.now
         }
 
-        fn advance(&mut self, ms: i64) -> Result<(), String> {
+        fn advance(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
             let end = self.now.saturating_add(ms.max(0));
             if self.now < self.at && end > self.at {
                 self.now = self.at;
-                return Err("interrupted".to_string());
+                return Err(crate::stop::Stop::Interrupted);
             }
             self.now = end;
             Ok(())
@@ -265,7 +265,7 @@ mod tests {
     fn interrupted_at(at: i64) -> SimRobot {
         let mut r = robot(at);
         let e = r.exec(&motion(false, &[(1, Target::To(1000))]));
-        assert_eq!(e.map_err(|e| e.message), Err("interrupted".to_string()));
+        assert_eq!(e, Err(RobotError::Interrupted));
         assert_eq!(r.now_ms(), at);
         r
     }

@@ -143,7 +143,7 @@ impl Robot for StatusRobot {
     fn now_ms(&self) -> i64 {
         self.inner.now_ms()
     }
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
         self.around(format!("waiting {ms} ms"), |r| r.sleep_ms(ms))
     }
     fn stop(&mut self) {

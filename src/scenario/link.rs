@@ -24,7 +24,7 @@ impl Clock for SchedClock {
         self.sched.time_of(self.id)
     }
 
-    fn advance(&mut self, ms: i64) -> Result<(), String> {
+    fn advance(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
         self.sched.sleep(self.id, ms)?;
         self.pause.request();
         Ok(())

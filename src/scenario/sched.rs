@@ -252,9 +252,9 @@ impl Scheduler {
 
     /// Robot `id` lets `ms` of its robot time pass: it sleeps until then
     /// once its program is suspended. Fails when the system halted.
-    pub fn sleep(&self, id: usize, ms: i64) -> Result<(), String> {
+    pub fn sleep(&self, id: usize, ms: i64) -> Result<(), crate::stop::Stop> {
         if self.inner.borrow().halted.is_some() {
-            return Err("interrupted".into());
+            return Err(crate::stop::Stop::Interrupted);
         }
         let until = self.time_of(id).saturating_add(ms.max(0));
         if let Some(a) = self.ahead.get(id) {

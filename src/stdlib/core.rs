@@ -6,6 +6,7 @@ use rand::RngExt as _;
 
 use crate::host::Host;
 use crate::source::Span;
+use crate::stop::Stop;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::native::too_few;
 use crate::value::Ctx;
@@ -505,12 +506,10 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
         );
     }
     let refuses = it.robot.refuses_reads();
-    if let Err(m) = it.robot.sleep_ms(ms) {
-        return Err(if m == "interrupted" {
-            RtError::stopped_in(it, span)
-        } else {
-            read_err(refuses, m, span)
-        });
+    match it.robot.sleep_ms(ms) {
+        Ok(()) => {}
+        Err(Stop::Interrupted) => return Err(RtError::stopped_in(it, span)),
+        Err(Stop::Failed(m)) => return Err(read_err(refuses, m, span)),
     }
     if it.pause.take() {
         cx.keep(Slept);

@@ -228,7 +228,7 @@ impl Machine {
         let span = self.call_span(prog, top);
         if let Err(e) = host.robot.macro_step(&name) {
             self.abandon_frame(prog, host);
-            return Err(Box::new(RtError::new(e.message, span)));
+            return Err(super::robot::robot_error(host, e, span));
         }
         if times > 0 && done >= times {
             let frame = self.frames.get(top).copied();

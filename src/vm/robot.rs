@@ -5,6 +5,7 @@
 use crate::ast::SwitchCmd;
 use crate::host::Host;
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
+use crate::robot::RobotError;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Value;
@@ -225,8 +226,9 @@ fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], sp
     let start = host.robot.now_ms();
     match host.robot.exec_at(cmd, span) {
         Ok(()) => Ok(start),
-        Err(e) => {
-            let at = match e.at {
+        Err(RobotError::Interrupted) => Err(RtError::stopped_in(host, span)),
+        Err(RobotError::Refused { message, at, hint }) => {
+            let at = match at {
                 ArgRef::Whole => span,
                 ArgRef::Servo { group, item } => spans
                     .get(group)
@@ -235,14 +237,26 @@ fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], sp
                     .unwrap_or(span),
                 ArgRef::Value { group } => spans.get(group).map(|(_, v)| *v).unwrap_or(span),
             };
-            if e.message == "interrupted" {
-                return Err(RtError::stopped_in(host, at));
-            }
-            let mut err = RtError::new(e.message, at);
-            if let Some(h) = e.hint {
-                err = err.with_hint(h);
-            }
-            Err(Box::new(err))
+            Err(refused(message, hint, at))
         }
+    }
+}
+
+/// The error of a robot that refused at `at` (its message and hint).
+fn refused(message: String, hint: Option<String>, at: Span) -> Box<RtError> {
+    let mut err = RtError::new(message, at);
+    if let Some(h) = hint {
+        err = err.with_hint(h);
+    }
+    Box::new(err)
+}
+
+/// The run-time error of a robot command that did not run to its end at
+/// `span`: a stop of the run (a halt, Ctrl-C, the time limit: the host
+/// says which) or the robot's refusal.
+pub(super) fn robot_error(host: &crate::host::Host, e: RobotError, span: Span) -> Box<RtError> {
+    match e {
+        RobotError::Interrupted => RtError::stopped_in(host, span),
+        RobotError::Refused { message, hint, .. } => refused(message, hint, span),
     }
 }

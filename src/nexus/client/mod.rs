@@ -324,7 +324,7 @@ impl NexusRobot {
             (st.phb_count > seen || reached).then_some(())
         }) {
             Ok(()) | Err(WaitErr::Timeout) => Ok(()),
-            Err(WaitErr::Interrupted) => Err(RobotError::whole("interrupted")),
+            Err(WaitErr::Interrupted) => Err(RobotError::Interrupted),
             Err(WaitErr::Fatal(why)) => Err(RobotError::whole(why)),
         }
     }
@@ -473,7 +473,7 @@ fn script_error(cmd: &Command, text: &str, e: &ScriptErr) -> RobotError {
         Some(t) if !t.is_empty() => format!(" at `{t}`"),
         _ => String::new(),
     };
-    RobotError {
+    RobotError::Refused {
         message: format!("Robix error {}: {msg}{tok}", e.ern),
         at: error_arg(cmd, text, e.at.start),
         hint: Some(format!("the Nexus refused `{text}`")),
@@ -546,7 +546,7 @@ impl NexusRobot {
             }
             Err(WaitErr::Interrupted) => {
                 self.stop_running(seq);
-                Err(other("interrupted".into()))
+                Err(Failure::Other(RobotError::Interrupted))
             }
             Err(WaitErr::Fatal(why)) => Err(other(why)),
             Err(WaitErr::Timeout) => Err(other("timed out".into())),
@@ -610,13 +610,13 @@ impl Robot for NexusRobot {
         self.start.elapsed().as_millis() as i64
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), String> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
         // A time beyond the clock's range waits until interrupted.
         let until = Instant::now().checked_add(Duration::from_millis(ms.max(0) as u64));
         match self.shared.wait_for(until, Some(&self.interrupt), |_| None::<()>) {
             Err(WaitErr::Timeout) | Ok(()) => Ok(()),
-            Err(WaitErr::Interrupted) => Err("interrupted".to_string()),
-            Err(WaitErr::Fatal(why)) => Err(why),
+            Err(WaitErr::Interrupted) => Err(crate::stop::Stop::Interrupted),
+            Err(WaitErr::Fatal(why)) => Err(crate::stop::Stop::Failed(why)),
         }
     }
 
