@@ -35,8 +35,7 @@ pub fn stopped(kind: &StopKind) -> Stopped {
             code: EXIT_INTERRUPTED,
             line: Some("interrupted".to_string()),
         },
-        // A yield never leaves the VM; were one to, it is an error.
-        StopKind::Error | StopKind::Refused | StopKind::Yield(_) => Stopped {
+        StopKind::Error | StopKind::Refused => Stopped {
             code: EXIT_ERROR,
             line: None,
         },
@@ -60,7 +59,6 @@ pub fn combined(codes: &[i32]) -> i32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::value::error::Yield;
 
     #[test]
     fn every_stop_has_its_code_and_line() {
@@ -69,7 +67,7 @@ mod tests {
         let int = stopped(&StopKind::Interrupted);
         assert_eq!((int.code, int.line.as_deref()), (130, Some("interrupted")));
         assert_eq!(stopped(&StopKind::Error), Stopped { code: 1, line: None });
-        assert_eq!(stopped(&StopKind::Yield(Yield::Pause)).code, 1);
+        assert_eq!(stopped(&StopKind::Refused).code, 1);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use crate::host::Host;
 use crate::source::Span;
 use crate::stop::Stop;
 use crate::value::error::{rt_err, RtError, RtResult};
-use crate::value::native::too_few;
+use crate::value::native::{too_few, Flow};
 use crate::value::Ctx;
 use crate::value::{required, Key, NativeDef, Value};
 use std::io::Write as _;
@@ -44,9 +44,9 @@ pub static BUILTINS: &[NativeDef] = &[
     native!("pos", 1, Some(1), pos),
     native!("prop", 2, Some(2), prop),
     native!("sensor", 1, Some(1), sensor),
-    native!("synchronize", 1, Some(2), synchronize),
+    native!(flow "synchronize", 1, Some(2), synchronize),
     native!("winsock", 0, Some(1), winsock),
-    native!("start", 3, Some(4), start),
+    native!(flow "start", 3, Some(4), start),
     native!("args", 0, Some(0), args_of),
     native!("sort", 1, Some(1), sort),
     native!("join", 2, Some(2), join),
@@ -478,7 +478,7 @@ fn sensor(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
 /// program was suspended for it (a robot of a virtual-time scenario).
 struct Slept;
 
-fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let first = cx.arg_span(0);
     if args.len() == 2 {
         return super::msg::synchronize_robot(cx, args, span);
@@ -490,7 +490,7 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
             return Err(RtError::stopped_in(it, span));
         }
         super::msg::report_position_if_due(it, span)?;
-        return Ok(Value::Nil);
+        return Ok(Flow::Value(Value::Nil));
     }
     let [ms] = required::<1>("synchronize", args, span)?;
     let it = cx.host();
@@ -513,17 +513,17 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
     }
     if it.pause.take() {
         cx.keep(Slept);
-        return Err(RtError::pause(span));
+        return Ok(Flow::Pause);
     }
     super::msg::report_position_if_due(it, span)?;
-    Ok(Value::Nil)
+    Ok(Flow::Value(Value::Nil))
 }
 
 fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     super::msg::winsock(cx, args, span)
 }
 
-fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     super::msg::start(cx, args, span)
 }
 

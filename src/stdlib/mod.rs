@@ -3,14 +3,24 @@
 //! `stdlib/NAME.rsx`, their native half here).
 
 /// One native function: `native!("name", min_args, max_args, function)`,
-/// `max_args` `None` for any number.
+/// `max_args` `None` for any number; `native!(flow "name", ...)` for one
+/// that returns a [`Flow`](crate::value::native::Flow) (it may ask for a
+/// call first, or to suspend).
 macro_rules! native {
     ($name:literal, $min:expr, $max:expr, $f:path) => {
         $crate::value::NativeDef {
             name: $name,
             min_args: $min,
             max_args: $max,
-            func: $f,
+            func: $crate::value::native::NativeFn::Value($f),
+        }
+    };
+    (flow $name:literal, $min:expr, $max:expr, $f:path) => {
+        $crate::value::NativeDef {
+            name: $name,
+            min_args: $min,
+            max_args: $max,
+            func: $crate::value::native::NativeFn::Flow($f),
         }
     };
 }

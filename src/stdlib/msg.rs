@@ -16,6 +16,7 @@
 //! [`REJOIN_WAIT`] for the link to be back. Every blocking call ends
 //! within a few tens of ms of Ctrl-C.
 
+use std::task::{ready, Poll};
 use std::time::{Duration, Instant};
 
 use indexmap::IndexMap;
@@ -27,16 +28,17 @@ use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::native::Flow;
 use crate::value::Ctx;
 use crate::value::{required, Key, NativeDef, Value};
 
 pub static NATIVES: &[NativeDef] = &[
     native!("send", 2, Some(3), send),
     native!("broadcast", 1, Some(2), broadcast),
-    native!("recv", 1, Some(1), recv),
-    native!("expect", 3, Some(3), expect),
+    native!(flow "recv", 1, Some(1), recv),
+    native!(flow "expect", 3, Some(3), expect),
     native!("offer", 1, Some(1), offer),
-    native!("next_task", 1, Some(1), next_task),
+    native!(flow "next_task", 1, Some(1), next_task),
     native!("task_start", 2, Some(2), task_start),
     native!("task_complete", 2, Some(2), task_complete),
     native!("task_failure", 2, Some(2), task_failure),
@@ -90,11 +92,14 @@ pub struct Waiting {
 }
 
 /// Runs `f` with the waiting state this call kept, and keeps it again
-/// when `f` suspends the program.
-fn resumable<T>(cx: &mut Ctx<'_>, f: impl FnOnce(&mut Host, &mut Waiting) -> RtResult<T>) -> RtResult<T> {
+/// when `f` is still pending (the program suspends).
+fn resumable<T>(
+    cx: &mut Ctx<'_>,
+    f: impl FnOnce(&mut Host, &mut Waiting) -> Poll<RtResult<T>>,
+) -> Poll<RtResult<T>> {
     let mut w = cx.resume::<Waiting>().unwrap_or_default();
     let r = f(cx.host(), &mut w);
-    if matches!(&r, Err(e) if e.yielded().is_some()) {
+    if r.is_pending() {
         cx.keep(w);
     }
     r
@@ -281,7 +286,7 @@ pub fn wait_for(
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
     w: &mut Waiting,
-) -> RtResult<Option<Message>> {
+) -> Poll<RtResult<Option<Message>>> {
     let (start, deadline) = match w.wait {
         Some(wait) => wait,
         None => {
@@ -291,7 +296,7 @@ pub fn wait_for(
     };
     w.wait = Some((start, deadline));
     let r = wait_until(it, start, deadline, wanted, span);
-    if !matches!(&r, Err(e) if e.yielded().is_some()) {
+    if r.is_ready() {
         w.wait = None;
     }
     r
@@ -310,13 +315,13 @@ fn wait_until(
     deadline: i64,
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
-) -> RtResult<Option<Message>> {
+) -> Poll<RtResult<Option<Message>>> {
     let net = messenger(it, span)?;
     if let Some(h) = net.take_pending(&is_halt) {
-        return Err(Box::new(RtError::halt(halt_reason(&h), span)));
+        return Poll::Ready(Err(Box::new(RtError::halt(halt_reason(&h), span))));
     }
     if let Some(m) = net.take_pending(wanted) {
-        return Ok(Some(m));
+        return Poll::Ready(Ok(Some(m)));
     }
     let real = net.link.real_time();
     let robot0 = it.robot.now_ms();
@@ -332,7 +337,7 @@ fn wait_until(
         };
         let over = if real { looked } else { now > start };
         if left <= 0 && over {
-            return wait_over(it, span);
+            return Poll::Ready(wait_over(it, span));
         }
         looked = true;
         // Periodic position reports go on while the robot waits.
@@ -346,7 +351,7 @@ fn wait_until(
         let got = net.link.recv(chunk);
         if it.pause.take() {
             // The wait goes on while the program is suspended.
-            return Err(RtError::pause(span));
+            return Poll::Pending;
         }
         let (got, elapsed) = got.map_err(|m| link_error(it, m, span))?;
         if real {
@@ -360,11 +365,13 @@ fn wait_until(
             it.robot.waited(elapsed);
         }
         if it.interrupted() {
-            return Err(RtError::stopped_in(it, span));
+            return Poll::Ready(Err(RtError::stopped_in(it, span)));
         }
         match got {
-            Some(m) if is_halt(&m) => return Err(Box::new(RtError::halt(halt_reason(&m), span))),
-            Some(m) if wanted(&m) => return Ok(Some(m)),
+            Some(m) if is_halt(&m) => {
+                return Poll::Ready(Err(Box::new(RtError::halt(halt_reason(&m), span))))
+            }
+            Some(m) if wanted(&m) => return Poll::Ready(Ok(Some(m))),
             Some(m) => {
                 let state = st(it);
                 if let Some(old) = state.net.as_mut().and_then(|n| n.keep(m)) {
@@ -376,7 +383,7 @@ fn wait_until(
                     ));
                 }
             }
-            None if !real && it.robot.now_ms() >= deadline => return wait_over(it, span),
+            None if !real && it.robot.now_ms() >= deadline => return Poll::Ready(wait_over(it, span)),
             None => {}
         }
     }
@@ -438,10 +445,10 @@ pub fn expect_message(
     wanted: &dyn Fn(&Message) -> bool,
     span: Span,
     w: &mut Waiting,
-) -> RtResult<Message> {
+) -> Poll<RtResult<Message>> {
     if !w.second {
-        if let Some(m) = wait_for(it, ms, wanted, span, w)? {
-            return Ok(m);
+        if let Some(m) = ready!(wait_for(it, ms, wanted, span, w))? {
+            return Poll::Ready(Ok(m));
         }
         let mut warning = IndexMap::new();
         warning.insert(Key::str("waiting_for"), Value::str(from));
@@ -450,8 +457,8 @@ pub fn expect_message(
         send_message(it, None, "warning", &Value::map(warning), span)?;
         w.second = true;
     }
-    if let Some(m) = wait_for(it, ms, wanted, span, w)? {
-        return Ok(m);
+    if let Some(m) = ready!(wait_for(it, ms, wanted, span, w))? {
+        return Poll::Ready(Ok(m));
     }
     let me = st(it)
         .net
@@ -466,7 +473,7 @@ pub fn expect_message(
     let mut halt = IndexMap::new();
     halt.insert(Key::str("reason"), Value::str(&error));
     send_message(it, None, "halt", &Value::map(halt), span)?;
-    Err(Box::new(RtError::halt(format!("{error} (from {me})"), span)))
+    Poll::Ready(Err(Box::new(RtError::halt(format!("{error} (from {me})"), span))))
 }
 
 fn send(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
@@ -486,14 +493,14 @@ fn broadcast(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     Ok(Value::Nil)
 }
 
-fn recv(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn recv(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let [ms] = required::<1>("recv", args, span)?;
     let ms = ms_arg("recv", ms, span)?;
-    let m = resumable(cx, |it, w| wait_for(it, ms, &|_| true, span, w))?;
-    Ok(m.map(|m| message_value(&m)).unwrap_or(Value::Nil))
+    let m = resumable(cx, |it, w| wait_for(it, ms, &|_| true, span, w));
+    Flow::of(m.map_ok(|m| m.map(|m| message_value(&m)).unwrap_or(Value::Nil)))
 }
 
-fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let [from, kind, ms] = required::<3>("expect", args, span)?;
     let from = str_arg("expect", from, span)?;
     let kind = str_arg("expect", kind, span)?;
@@ -509,8 +516,8 @@ fn expect(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
             span,
             w,
         )
-    })?;
-    Ok(message_value(&m))
+    });
+    Flow::of(m.map_ok(|m| message_value(&m)))
 }
 
 /// `offer({option: [selections] or nil, ...})`: the tasks `start` may ask
@@ -532,7 +539,7 @@ fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 
 /// `next_task(ms)`: waits for a `task_start` addressed to this robot (from
 /// `start()`) and returns it; nil when none comes in time.
-fn next_task(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn next_task(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let [ms] = required::<1>("next_task", args, span)?;
     let ms = ms_arg("next_task", ms, span)?;
     let me = net(cx.host(), span)?.name().to_string();
@@ -546,8 +553,8 @@ fn next_task(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
             span,
             w,
         )
-    })?;
-    Ok(m.map(|m| from_json(&m.data)).unwrap_or(Value::Nil))
+    });
+    Flow::of(m.map_ok(|m| m.map(|m| from_json(&m.data)).unwrap_or(Value::Nil)))
 }
 
 fn event(it: &mut Host, kind: &str, fields: &[(&str, Value)], span: Span) -> RtResult<Value> {
@@ -657,12 +664,18 @@ pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
 /// `synchronize(robot, ms)`: waits for `robot` to report its current task
 /// complete, with `ms` as the calculated limit (warning, then failure and
 /// halt). Returns the completion's data.
-pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span, w: &mut Waiting) -> RtResult<Value> {
+pub fn synchronize_with(
+    it: &mut Host,
+    robot: &str,
+    ms: i64,
+    span: Span,
+    w: &mut Waiting,
+) -> Poll<RtResult<Value>> {
     let r = robot.to_string();
     // The task this robot started there, if it did: an older completion
     // from that robot does not count.
     let task = st(it).started.get(robot).cloned();
-    let m = expect_message(
+    let m = ready!(expect_message(
         it,
         robot,
         "task_complete",
@@ -674,44 +687,44 @@ pub fn synchronize_with(it: &mut Host, robot: &str, ms: i64, span: Span, w: &mut
         },
         span,
         w,
-    )?;
+    ))?;
     st(it).started.remove(robot);
-    Ok(from_json(&m.data))
+    Poll::Ready(Ok(from_json(&m.data)))
 }
 
 /// `synchronize(robot, ms)` from its arguments.
-pub fn synchronize_robot(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+pub fn synchronize_robot(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let [robot, ms] = required::<2>("synchronize", args, span)?;
     let robot = str_arg("synchronize", robot, span)?;
     let ms = ms_arg("synchronize", ms, span)?;
-    resumable(cx, |it, w| synchronize_with(it, &robot, ms, span, w))
+    Flow::of(resumable(cx, |it, w| synchronize_with(it, &robot, ms, span, w)))
 }
 
 /// `start(robot, option, selection)`: the paper's Start function.
-pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
-    resumable(cx, |it, w| start_task(it, args, span, w))
+pub fn start(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
+    Flow::of(resumable(cx, |it, w| start_task(it, args, span, w)))
 }
 
-fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtResult<Value> {
+fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> Poll<RtResult<Value>> {
     let [robot, option, selection] = required::<3>("start", args, span)?;
     let robot = str_arg("start", robot, span)?;
     let fail = |m: &str| Box::new(RtError::new(m, span));
     let tasks = {
         let Ok(messenger) = net(it, span) else {
-            return Err(fail("No connection"));
+            return Poll::Ready(Err(fail("No connection")));
         };
         match messenger.link.query(&robot) {
             Ok(Some(t)) => t,
-            Err(_) if it.interrupted() => return Err(RtError::stopped_in(it, span)),
-            Ok(None) | Err(_) => return Err(fail("No connection")),
+            Err(_) if it.interrupted() => return Poll::Ready(Err(RtError::stopped_in(it, span))),
+            Ok(None) | Err(_) => return Poll::Ready(Err(fail("No connection"))),
         }
     };
     let option = match option {
         Value::Str(s) => s.to_string(),
-        _ => return Err(fail("Error user option")),
+        _ => return Poll::Ready(Err(fail("Error user option"))),
     };
     let Some(selections) = tasks.get(&option) else {
-        return Err(fail("Error user option"));
+        return Poll::Ready(Err(fail("Error user option")));
     };
     let sel_json = to_json(selection).map_err(|_| fail("Error user selection"))?;
     let valid = match selections {
@@ -720,7 +733,7 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtR
         other => other == &sel_json,
     };
     if !valid {
-        return Err(fail("Error user selection"));
+        return Poll::Ready(Err(fail("Error user selection")));
     }
     // Synchronize: a robot busy with another task finishes it first (with
     // the calculated time `ms`, the paper's warning, failure and halt).
@@ -735,7 +748,7 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtR
         }
     }
     if w.synchronizing {
-        synchronize_with(it, &robot, ms, span, w)?;
+        ready!(synchronize_with(it, &robot, ms, span, w))?;
     }
     // Then winsock.
     connect(it, None, span).or_else(|_| {
@@ -753,7 +766,7 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> RtR
     data.insert(Key::str("by"), Value::str(&me));
     send_message(it, None, "task_start", &Value::map(data), span)?;
     st(it).started.insert(robot, sel_json);
-    Ok(Value::Bool(true))
+    Poll::Ready(Ok(Value::Bool(true)))
 }
 
 /// The data of a `position` message: the landmark (or nil), the robot,

@@ -11,7 +11,7 @@ use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
 use crate::source::{FileId, Span};
 use crate::value::error::{RtResult, StopKind};
-use crate::value::native::Engine;
+use crate::value::native::{Engine, Flow};
 use crate::value::{Ctx, NativeDef, Value};
 
 /// An engine that runs nothing: just a host with a simulated pod.
@@ -39,11 +39,11 @@ fn bare() -> Bare {
 }
 
 /// Calls `def` with `args` and no argument spans; `None` when it panicked.
-fn call(def: &NativeDef, args: &[Value]) -> Option<RtResult<Value>> {
+fn call(def: &NativeDef, args: &[Value]) -> Option<RtResult<Flow>> {
     let span = Span::new(FileId(0), 3, 9);
     let mut engine = bare();
     catch_unwind(AssertUnwindSafe(|| {
-        (def.func)(&mut Ctx::new(&mut engine, span, &[]), args, span)
+        def.call(&mut Ctx::new(&mut engine, span, &[]), args, span)
     }))
     .ok()
 }
@@ -135,7 +135,7 @@ fn a_missing_argument_is_named_in_the_error() {
     for (name, args, want) in cases {
         match call(by_name(name), args) {
             Some(Err(e)) => assert_eq!(&e.message, want),
-            Some(Ok(v)) => panic!("`{name}` returned {}", v.repr()),
+            Some(Ok(v)) => panic!("`{name}` returned {v:?}"),
             None => panic!("`{name}` panicked"),
         }
     }
@@ -148,5 +148,8 @@ fn a_native_given_enough_arguments_still_runs() {
         .find(|(name, _)| name == "len")
         .map(|(_, d)| d);
     let result = len.and_then(|d| call(d, &[Value::str("abc")]));
-    assert!(matches!(result, Some(Ok(Value::Int(3)))), "{result:?}");
+    assert!(
+        matches!(result, Some(Ok(Flow::Value(Value::Int(3))))),
+        "{result:?}"
+    );
 }

@@ -7,6 +7,7 @@ use crate::host::Host;
 use crate::robot::world::{bearing, World};
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::native::Flow;
 use crate::value::Ctx;
 use crate::value::{required, Key, NativeDef, Value};
 
@@ -19,7 +20,7 @@ pub static NATIVES: &[NativeDef] = &[
     native!("landmark", 1, Some(1), landmark),
     native!("position", 0, Some(0), position),
     native!("here", 0, Some(0), here),
-    native!("goto", 1, Some(2), goto),
+    native!(flow "goto", 1, Some(2), goto),
 ];
 
 fn world(it: &Host, span: Span) -> RtResult<World> {
@@ -200,7 +201,7 @@ fn aim(g: &crate::robot::world::Gait, clockwise: f64, both_ways: bool) -> (bool,
 /// the straight leg with the gait macros, re-aiming after each part of the
 /// way, until the robot stands on it. Returns the landmarks passed in order
 /// (ending with the target); `on_pass(name)` is called as each is reached.
-fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
+fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let [target_name] = required::<1>("world.goto", args, span)?;
     let w = world(cx.host(), span)?;
     let target_name = name_arg(target_name, span)?;
@@ -231,7 +232,7 @@ fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
         ($next:expr) => {{
             walk.phase = $next;
             cx.keep(walk);
-            return Err(RtError::again(span));
+            return Ok(Flow::Again);
         }};
     }
     loop {
@@ -310,7 +311,9 @@ fn goto(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
                 }
             }
             Phase::Done => {
-                return Ok(Value::list(walk.passed.iter().map(|n| Value::str(n)).collect()));
+                return Ok(Flow::Value(Value::list(
+                    walk.passed.iter().map(|n| Value::str(n)).collect(),
+                )));
             }
         }
     }

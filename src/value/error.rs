@@ -16,20 +16,6 @@ pub enum StopKind {
     /// file write). Not catchable: a program that caught it would go on
     /// differently from the same program run, so the error ends it.
     Refused,
-    /// Not an error: a native asks the interpreter to retry it later
-    /// (never seen outside the VM; see [`Yield`]).
-    Yield(Yield),
-}
-
-/// Why a native returns before it is done.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Yield {
-    /// It would wait (a scenario robot's motion or message wait): the
-    /// program is suspended and the native called again when it resumes.
-    Pause,
-    /// It asked for a call of rsx code first (a callback, a macro); it is
-    /// called again when that returns.
-    Again,
 }
 
 /// Why a program stopped before its end.
@@ -138,39 +124,6 @@ impl RtError {
             self.trace.push((what.to_string(), span, 1));
         } else {
             self.dropped += 1;
-        }
-    }
-
-    /// The signal of a native that would wait (see [`Yield::Pause`]).
-    pub fn pause(span: Span) -> Box<RtError> {
-        Box::new(RtError {
-            kind: StopKind::Yield(Yield::Pause),
-            message: "waiting".to_string(),
-            span,
-            hint: None,
-            trace: Vec::new(),
-            dropped: 0,
-        })
-    }
-
-    /// The signal of a native that asked for a call first (see
-    /// [`Yield::Again`]).
-    pub fn again(span: Span) -> Box<RtError> {
-        Box::new(RtError {
-            kind: StopKind::Yield(Yield::Again),
-            message: "calling".to_string(),
-            span,
-            hint: None,
-            trace: Vec::new(),
-            dropped: 0,
-        })
-    }
-
-    /// The yield this is, if it is one.
-    pub fn yielded(&self) -> Option<Yield> {
-        match self.kind {
-            StopKind::Yield(y) => Some(y),
-            _ => None,
         }
     }
 

@@ -1,22 +1,28 @@
 //! Native (Rust) functions and the context they run in.
 //!
-//! A native is `fn(&mut Ctx, &[Value], Span) -> RtResult<Value>`: it sees
-//! its arguments as a slice (a window of the caller's registers), the span
-//! of the call, and a context that lends it the [`Host`]. It never sees the
-//! interpreter's internals.
+//! A native is `fn(&mut Ctx, &[Value], Span)`: it sees its arguments as a
+//! slice (a window of the caller's registers), the span of the call, and a
+//! context that lends it the [`Host`]. It never sees the interpreter's
+//! internals. Nearly every native only computes and returns its value
+//! ([`NativeFn::Value`]); the few that need the interpreter's help return
+//! a [`Flow`] instead ([`NativeFn::Flow`]), as piccolo's callbacks return a
+//! `CallbackReturn`.
 //!
 //! A native never runs rsx code itself (that would nest the interpreter
 //! on the Rust stack). One that needs a callback or a macro run asks for
 //! it ([`Ctx::then_call`], [`Ctx::then_macro`]), keeps how far it got
-//! ([`Ctx::keep`]) and returns [`RtError::again`]; the interpreter runs the
+//! ([`Ctx::keep`]) and returns [`Flow::Again`]; the interpreter runs the
 //! call and then calls the native again with the same arguments, where it
 //! takes its state back ([`Ctx::resume`]). A native that would wait (a
-//! scenario robot's message wait) does the same with [`RtError::pause`]:
-//! the program is suspended, and the native called again once it resumes.
+//! scenario robot's message wait) does the same with [`Flow::Pause`]: the
+//! program is suspended, and the native called again once it resumes. An
+//! error is only ever an error: nothing that means "suspend" travels in a
+//! [`RtError`].
 
 use std::fmt;
 
 use std::any::Any;
+use std::task::Poll;
 
 use super::error::{RtError, RtResult};
 use super::Value;
@@ -32,7 +38,39 @@ pub struct NativeDef {
     pub func: NativeFn,
 }
 
-pub type NativeFn = fn(&mut Ctx<'_>, &[Value], Span) -> RtResult<Value>;
+/// The function of a native, by what it may return.
+#[derive(Clone, Copy)]
+pub enum NativeFn {
+    /// It computes its value (nearly every native).
+    Value(fn(&mut Ctx<'_>, &[Value], Span) -> RtResult<Value>),
+    /// It may ask the interpreter for a call first, or to suspend.
+    Flow(fn(&mut Ctx<'_>, &[Value], Span) -> RtResult<Flow>),
+}
+
+/// What a call of a native comes to, besides an error.
+#[derive(Debug, PartialEq)]
+pub enum Flow {
+    /// It is done: its result.
+    Value(Value),
+    /// It asked for a call of rsx code ([`Ctx::then_call`],
+    /// [`Ctx::then_macro`]); call it again, with the same arguments, once
+    /// that returns.
+    Again,
+    /// It would wait where it cannot (a robot of a virtual-time scenario):
+    /// suspend the program, and call it again once it resumes.
+    Pause,
+}
+
+impl Flow {
+    /// The flow of a wait that is ready (its result) or still pending
+    /// (suspend, see [`Flow::Pause`]).
+    pub fn of(waited: Poll<RtResult<Value>>) -> RtResult<Flow> {
+        match waited {
+            Poll::Ready(r) => r.map(Flow::Value),
+            Poll::Pending => Ok(Flow::Pause),
+        }
+    }
+}
 
 impl fmt::Debug for NativeDef {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -41,6 +79,15 @@ impl fmt::Debug for NativeDef {
 }
 
 impl NativeDef {
+    /// Calls the native on `args` (the call at `span`).
+    #[inline]
+    pub fn call(&self, cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
+        match self.func {
+            NativeFn::Value(f) => f(cx, args, span).map(Flow::Value),
+            NativeFn::Flow(f) => f(cx, args, span),
+        }
+    }
+
     /// Whether `n` arguments are acceptable.
     pub fn takes(&self, n: usize) -> bool {
         n >= self.min_args && self.max_args.is_none_or(|m| n <= m)
@@ -70,10 +117,10 @@ pub fn too_few(f: &str, n: usize, got: usize, span: Span) -> Box<RtError> {
 pub trait Engine {
     fn host(&mut self) -> &mut Host;
     /// Calls the function value `f` with `args` once the native has
-    /// returned [`RtError::again`]; false when `f` is not a function.
+    /// returned [`Flow::Again`]; false when `f` is not a function.
     fn then_call(&mut self, f: &Value, args: Vec<Value>) -> bool;
     /// Runs the program's macro `name` `count` times once the native has
-    /// returned [`RtError::again`]; false when there is no such macro.
+    /// returned [`Flow::Again`]; false when there is no such macro.
     fn then_macro(&mut self, name: &str, count: i64) -> bool;
     /// The state this call of the native kept when it last returned
     /// early, if any.
@@ -111,13 +158,13 @@ impl<'a> Ctx<'a> {
     }
 
     /// Asks for a call of `f(args)` before this native runs again (then
-    /// return [`RtError::again`]); false when `f` is not a function.
+    /// return [`Flow::Again`]); false when `f` is not a function.
     pub fn then_call(&mut self, f: &Value, args: Vec<Value>) -> bool {
         self.engine.then_call(f, args)
     }
 
     /// Asks for a run of the program's macro `name`, `count` times, before
-    /// this native runs again (then return [`RtError::again`]); false when
+    /// this native runs again (then return [`Flow::Again`]); false when
     /// the program has no such macro.
     pub fn then_macro(&mut self, name: &str, count: i64) -> bool {
         self.engine.then_macro(name, count)

@@ -11,7 +11,7 @@ use crate::ir::Capture;
 use crate::robot::{MacroAction, MacroCall};
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
-use crate::value::native::Ctx;
+use crate::value::native::{Ctx, Flow};
 use crate::value::{Closure, NativeDef, Value};
 
 use super::code::{Code, Kind};
@@ -24,7 +24,7 @@ pub(super) enum Called {
     /// It pushed the frame of an rsx function (or failed to).
     Frame(RtResult<()>),
     /// It called a native, with this result.
-    Native(RtResult<Value>),
+    Native(RtResult<Flow>),
 }
 
 impl Machine {
@@ -368,7 +368,7 @@ impl Machine {
         argc: usize,
         span: Span,
         arg_spans: &[Span],
-    ) -> RtResult<Value> {
+    ) -> RtResult<Flow> {
         if !def.takes(argc) {
             return rt_err(
                 format!(
@@ -392,9 +392,9 @@ impl Machine {
                 host,
                 key,
             };
-            (def.func)(&mut Ctx::new(&mut running, span, arg_spans), &args, span)
+            def.call(&mut Ctx::new(&mut running, span, arg_spans), &args, span)
         };
-        if matches!(&result, Err(e) if e.yielded().is_some()) {
+        if matches!(&result, Ok(Flow::Again | Flow::Pause)) {
             if let Some(window) = self.stack.get_mut(start..end) {
                 for (slot, v) in window.iter_mut().zip(args.drain(..)) {
                     *slot = v;
@@ -464,7 +464,7 @@ impl Machine {
                         }
                     }
                     match self.call_native(prog, host, def, at, n, span, &[]) {
-                        Err(e) if e.yielded().is_some() => {
+                        Ok(Flow::Again | Flow::Pause) => {
                             rt_err(format!("`{}` cannot be used as this callback", def.name), span)
                         }
                         other => other.map(|_| ()),

@@ -2,6 +2,8 @@
 //! robot command, which runs on the host's robot; a refusal points back at
 //! the argument it is about.
 
+use std::task::Poll;
+
 use crate::ast::SwitchCmd;
 use crate::host::Host;
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
@@ -42,14 +44,21 @@ pub(crate) struct AfterCommand {
 
 impl Machine {
     /// Runs motion statement `idx` of `code`, its arguments at `base`. On
-    /// a clock that cannot wait here it returns [`RtError::pause`] once the
-    /// command ran, and finishes it when run again after the suspension.
-    pub(super) fn robot_op(&mut self, host: &mut Host, code: &Code, idx: u16, base: usize) -> RtResult<()> {
+    /// a clock that cannot wait here it is pending once the command ran
+    /// (the program suspends), and finishes it when run again after the
+    /// suspension.
+    pub(super) fn robot_op(
+        &mut self,
+        host: &mut Host,
+        code: &Code,
+        idx: u16,
+        base: usize,
+    ) -> Poll<RtResult<()>> {
         if let Some(after) = self.after_robot.take() {
-            return finish_command(host, after);
+            return Poll::Ready(finish_command(host, after));
         }
         let Some(shape) = code.robots.get(idx as usize) else {
-            return rt_err("internal error: unknown motion statement", code.span);
+            return Poll::Ready(rt_err("internal error: unknown motion statement", code.span));
         };
         let args = self.stack.get(base..).unwrap_or(&[]);
         let (cmd, spans) = command(&shape.kind, args, shape.value_span)?;
@@ -61,9 +70,9 @@ impl Machine {
         };
         if host.pause.take() {
             self.after_robot = Some(after);
-            return Err(RtError::pause(shape.span));
+            return Poll::Pending;
         }
-        finish_command(host, after)
+        Poll::Ready(finish_command(host, after))
     }
 }
 

@@ -29,10 +29,13 @@
 //! without a loop over its registers. A frame's flag is saved in its
 //! [`super::frame::Frame`] whenever it hands over to another.
 
+use std::task::Poll;
+
 use crate::ast::BinOp;
 use crate::host::Host;
 use crate::source::Span;
-use crate::value::error::{RtError, RtResult, Yield};
+use crate::value::error::{RtError, RtResult};
+use crate::value::native::Flow;
 use crate::value::ops::{self, int_fast, Scalar};
 use crate::value::{Key, Value};
 
@@ -913,13 +916,13 @@ impl Machine {
                     Op::Robot { idx, base: b } => {
                         save!(at + 1);
                         match self.robot_op(host, code, idx, base + b as usize) {
-                            Ok(()) => resume_at!(at + 1),
-                            Err(e) if e.yielded() == Some(Yield::Pause) => {
+                            Poll::Ready(Ok(())) => resume_at!(at + 1),
+                            Poll::Pending => {
                                 save!(at);
                                 self.paused_entry = Some(entry);
                                 return Ok(Exec::Paused);
                             }
-                            Err(e) => unwind!(e),
+                            Poll::Ready(Err(e)) => unwind!(e),
                         }
                     }
                     Op::Macro { count, id } => {
@@ -1000,30 +1003,26 @@ impl Machine {
         &mut self,
         prog: &Program,
         host: &mut Host,
-        result: RtResult<Value>,
+        result: RtResult<Flow>,
         at: usize,
         base: usize,
         code: &Code,
         dst: Reg,
         entry: usize,
     ) -> RtResult<Native> {
-        let e = match result {
-            Ok(v) => return Ok(Native::Value(v)),
-            Err(e) => e,
-        };
-        match e.yielded() {
-            Some(Yield::Again) => {
+        match result? {
+            Flow::Value(v) => Ok(Native::Value(v)),
+            Flow::Again => {
                 self.save_pc(at);
                 let start = base + code.nregs as usize;
                 self.start_action(prog, host, start, dst, code.span_at(at))?;
                 Ok(Native::Reload)
             }
-            Some(Yield::Pause) => {
+            Flow::Pause => {
                 self.save_pc(at);
                 self.paused_entry = Some(entry);
                 Ok(Native::Paused)
             }
-            None => Err(e),
         }
     }
 }
