@@ -119,6 +119,11 @@ pub const DEFAULT_MAX_ROBOTS: usize = 1024;
 /// The shortest token a hub reachable from other machines accepts.
 pub const MIN_TOKEN: usize = 16;
 
+/// A robot silent this long counts as gone (the hub drops it, and the
+/// others hear that it left): the robot's timeout, which an MQTT robot's
+/// keepalive follows too.
+pub const DEFAULT_SILENCE: Duration = Duration::from_secs(5);
+
 impl Default for HubConfig {
     fn default() -> Self {
         HubConfig {
@@ -126,7 +131,7 @@ impl Default for HubConfig {
             secrets: HashMap::new(),
             reserve: DEFAULT_RESERVE,
             max_robots: DEFAULT_MAX_ROBOTS,
-            silence: Duration::from_secs(5),
+            silence: DEFAULT_SILENCE,
             hello_timeout: Duration::from_secs(5),
             max_unregistered: 64,
             queue_bytes: 8 * 1024 * 1024,

@@ -24,7 +24,12 @@
 //! restart loses no QoS 1 message, and the link reconnects by itself with
 //! a growing delay.
 //!
-//! Uses `net::inbox`, `net::link`, `net::mqtt_payload` (the payloads), `net::url`,
+//! Both ends follow the robot's timeout ([`TIMEOUT`], `?timeout=MS`): the
+//! keepalive is derived from it ([`keepalive_for`]), and a broker that
+//! sends nothing at all for that long counts as gone (any packet counts,
+//! not only a ping's answer, which under load queues behind messages).
+//!
+//! Uses `net::hub` (its silence rule), `net::inbox`, `net::link`, `net::mqtt_payload` (the payloads), `net::url`,
 //! `net::wire`; rumqttc.
 
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -57,10 +62,29 @@ const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
 const NAME_CHECK: Duration = Duration::from_millis(2500);
 /// Bytes of messages that may wait in the sender for robots not online.
 const HOLD_BYTES: usize = 1024 * 1024;
-/// The keepalive unless the address says (`?keepalive=S`): the hub's
-/// silence rule. A ping's answer may queue behind every message the
-/// broker has for a busy robot, so a short one kills robots under load.
-pub const KEEPALIVE: Duration = Duration::from_secs(5);
+/// The robot's timeout unless the address says (`?timeout=MS`): the
+/// hub's silence rule. A robot silent this long counts as gone to the
+/// others (the broker's keepalive is derived from it), and a broker that
+/// sends nothing at all for this long counts as gone to the robot.
+pub const TIMEOUT: Duration = crate::net::hub::DEFAULT_SILENCE;
+
+/// The keepalive of a robot whose timeout is `timeout`: the broker counts
+/// a robot gone after one and a half keepalives without a packet from it,
+/// so this is the longest whole number of seconds (MQTT's unit) for which
+/// that stays within the timeout, at least 1 s. The robot sends a packet
+/// at least every second anyway (its heartbeat), so a long keepalive
+/// costs nothing while it lives.
+pub fn keepalive_for(timeout: Duration) -> Duration {
+    let secs = (timeout.as_millis() * 2 / 3 / 1000).clamp(1, 65_535);
+    Duration::from_secs(secs as u64)
+}
+
+/// The keepalive and the timeout of a broker address.
+pub fn timing(url: &MqttUrl) -> (Duration, Duration) {
+    let timeout = url.timeout.unwrap_or(TIMEOUT);
+    (url.keepalive.unwrap_or_else(|| keepalive_for(timeout)), timeout)
+}
+
 /// The largest packet the client takes: a message payload at its limit
 /// plus room for the topic and header. A bigger one is read once (up to
 /// [`POISON_MAX`]), dropped, counted and acknowledged, so that the broker
@@ -358,7 +382,7 @@ fn session_id() -> String {
 /// The MQTT client options of one robot (or observer).
 fn options(url: &MqttUrl, client_id: String, will: Option<LastWill>) -> Result<MqttOptions, String> {
     let mut o = MqttOptions::new(client_id, url.host.clone(), url.port);
-    o.set_keep_alive(url.keepalive.unwrap_or(KEEPALIVE));
+    o.set_keep_alive(timing(url).0);
     o.set_clean_session(false);
     o.set_max_packet_size(INCOMING_MAX, INCOMING_MAX);
     o.set_inflight(100);
@@ -579,14 +603,48 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
         return;
     };
     rt.block_on(async move {
-        // Heartbeats and expiry run beside the event loop: polling it must
-        // never be cancelled half way (a request taken from the queue
-        // would be lost).
+        // Heartbeats and expiry run beside the event loop.
         tokio::spawn(ticker(shared.clone(), client.clone()));
+        let timeout = timing(&shared.url).1;
         let mut delay = BACKOFF_MIN;
+        // When the broker last sent anything (a packet of any kind).
+        let mut heard = tokio::time::Instant::now();
         loop {
-            match eventloop.poll().await {
+            // The silence rule below is the only one: rumqttc's own (no
+            // answer to the last ping by the next one) would count a
+            // broker gone whose answer queues behind the messages it
+            // sends a busy robot.
+            eventloop.state.await_pingresp = false;
+            let polled = if eventloop.network.is_some() {
+                // The silence rule: nothing at all from the broker for the
+                // timeout. The robot hears its own heartbeat every second
+                // from a live broker, and under load every message counts
+                // too: a ping's answer queued behind them does not make a
+                // busy broker silent.
+                match tokio::time::timeout_at(heard + timeout, eventloop.poll()).await {
+                    Ok(r) => r.map_err(|e| (describe(&e), oversized(&e))),
+                    Err(_) => {
+                        // Dropping the poll half way loses at most a QoS 0
+                        // packet on a connection that is given up anyway;
+                        // QoS 1 ones go again on the next.
+                        eventloop.clean();
+                        Err((
+                            format!(
+                                "the broker is silent (nothing for {} s)",
+                                timeout.as_secs_f64()
+                            ),
+                            None,
+                        ))
+                    }
+                }
+            } else {
+                eventloop.poll().await.map_err(|e| (describe(&e), oversized(&e)))
+            };
+            match polled {
                 Ok(ev) => {
+                    if let Event::Incoming(_) = ev {
+                        heard = tokio::time::Instant::now();
+                    }
                     if matches!(ev, Event::Incoming(Packet::ConnAck(_))) {
                         // A bigger limit (to drop a poison message) holds
                         // for the connection that reads it only.
@@ -599,11 +657,11 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                         return;
                     }
                 }
-                Err(e) => {
+                Err((reason, over)) => {
                     if shared.closing.load(Ordering::SeqCst) {
                         return;
                     }
-                    if let Some(n) = oversized(&e) {
+                    if let Some(n) = over {
                         if n <= POISON_MAX {
                             // Read it on the next connection, to drop it and
                             // acknowledge it (else it comes back forever).
@@ -614,7 +672,6 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                             ));
                         }
                     }
-                    let reason = describe(&e);
                     let first = !lock(&shared.hs).connack;
                     if first {
                         // Refused or unreachable on the first try: the
@@ -627,12 +684,15 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                         shared.hs_changed.notify_all();
                         return;
                     }
-                    shared.up.store(false, Ordering::SeqCst);
-                    if oversized(&e).is_none() {
+                    // The reason first: a program that sees the link down
+                    // reads it at once.
+                    if over.is_none() {
                         shared.set_error(format!("No connection: {reason}"));
                     }
+                    shared.up.store(false, Ordering::SeqCst);
                     tokio::time::sleep(delay).await;
                     delay = (delay * 2).min(BACKOFF_MAX);
+                    heard = tokio::time::Instant::now();
                 }
             }
         }
@@ -738,6 +798,7 @@ fn rejoin(shared: &Shared, client: &AsyncClient, session_present: bool) {
         let _ = client.try_subscribe_many(vec![
             SubscribeFilter::new(t.presence("+"), QoS::AtLeastOnce),
             SubscribeFilter::new(t.roster(), QoS::AtLeastOnce),
+            SubscribeFilter::new(t.beat(&shared.name), QoS::AtMostOnce),
             SubscribeFilter::new(t.inbox(&shared.name), QoS::AtLeastOnce),
             SubscribeFilter::new(t.all(), QoS::AtLeastOnce),
         ]);

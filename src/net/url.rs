@@ -1,5 +1,5 @@
 //! Hub addresses: `HOST:PORT` is the embedded hub (`rsx hub`);
-//! `mqtt://[USER[:PASS]@]HOST[:PORT][/PREFIX][?robots=A,B&hold=MS]` and
+//! `mqtt://[USER[:PASS]@]HOST[:PORT][/PREFIX][?robots=A,B&hold=MS&timeout=MS&keepalive=S]` and
 //! `mqtts://…` (TLS) are an MQTT broker. A password comes from the URL or
 //! from `RSX_MQTT_PASSWORD`, and is never shown: [`MqttUrl::shown`] is
 //! the address without it.
@@ -29,6 +29,11 @@ pub const BROKER_HELP: &str =
 pub const BROKER_HELP: &str =
     "Real time: talk through an MQTT broker instead of an embedded hub (built without MQTT)";
 
+/// The shortest and longest `?timeout=MS`: at least the 1 s heartbeat
+/// and the 1 s shortest keepalive, at most what a keepalive can express.
+pub const TIMEOUT_MIN_MS: u64 = 1500;
+pub const TIMEOUT_MAX_MS: u64 = 65_535_000;
+
 /// Where a robot's messages go.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HubAddr {
@@ -51,9 +56,13 @@ pub struct MqttUrl {
     pub robots: Vec<String>,
     /// How long a message waits for an expected robot (`?hold=MS`).
     pub hold: Option<Duration>,
-    /// The MQTT keepalive (`?keepalive=S`, whole seconds): a broker that
-    /// does not answer a ping within it counts as gone, and the broker
-    /// counts this robot gone after one and a half of it.
+    /// The robot's timeout (`?timeout=MS`): a broker that sends nothing
+    /// at all for this long counts as gone, and the keepalive is derived
+    /// from it so that the broker counts a silent robot gone within it.
+    pub timeout: Option<Duration>,
+    /// The MQTT keepalive (`?keepalive=S`, whole seconds), overriding the
+    /// one derived from the timeout: the broker counts this robot gone
+    /// after one and a half of it.
     pub keepalive: Option<Duration>,
 }
 
@@ -197,6 +206,7 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
     let mut robots = Vec::new();
     let mut hold = None;
     let mut keepalive = None;
+    let mut timeout = None;
     for pair in query.unwrap_or("").split('&').filter(|p| !p.is_empty()) {
         let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
         match k {
@@ -223,9 +233,21 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
                     })?;
                 keepalive = Some(Duration::from_secs(secs));
             }
+            "timeout" => {
+                let ms: u64 = v
+                    .parse()
+                    .ok()
+                    .filter(|ms| (TIMEOUT_MIN_MS..=TIMEOUT_MAX_MS).contains(ms))
+                    .ok_or_else(|| {
+                        format!(
+                            "`timeout={v}`: the robot's timeout is {TIMEOUT_MIN_MS} to {TIMEOUT_MAX_MS} ms"
+                        )
+                    })?;
+                timeout = Some(Duration::from_millis(ms));
+            }
             other => {
                 return Err(format!(
-                    "unknown option `{other}` in the hub address (robots, hold, keepalive)"
+                    "unknown option `{other}` in the hub address (robots, hold, timeout, keepalive)"
                 ))
             }
         }
@@ -239,6 +261,7 @@ pub fn parse(addr: &str, env_password: Option<String>) -> Result<HubAddr, String
         prefix,
         robots,
         hold,
+        timeout,
         keepalive,
     }))
 }
@@ -276,6 +299,10 @@ mod tests {
         assert_eq!((u.port, u.prefix.as_str(), u.tls), (9999, "lab/fleet", true));
         assert_eq!(u.robots, vec!["A1", "A2"]);
         assert_eq!(u.hold, Some(Duration::from_secs(5)));
+        assert_eq!((u.timeout, u.keepalive), (None, None));
+        let u = mqtt("mqtt://h?timeout=8000&keepalive=2");
+        assert_eq!(u.timeout, Some(Duration::from_secs(8)));
+        assert_eq!(u.keepalive, Some(Duration::from_secs(2)));
         assert_eq!(mqtt("mqtts://h").port, 8883);
         assert_eq!(mqtt("mqtt://[::1]:1884").host, "::1");
         assert!(mqtt("mqtt://localhost:1").is_loopback());
@@ -304,6 +331,9 @@ mod tests {
             "mqtt://h/a//b",
             "mqtt://h?x=1",
             "mqtt://h?hold=soon",
+            "mqtt://h?timeout=1000",
+            "mqtt://h?timeout=soon",
+            "mqtt://h?keepalive=0",
             "mqtt://u:%zz@h",
         ] {
             assert!(parse(bad, None).is_err(), "{bad}");

@@ -1,7 +1,9 @@
 //! MQTT faults with a real Mosquitto and robots as processes: a message
 //! over the size limit (a poison message the persistent session would
 //! deliver again and again), a retained message on a message topic, and a
-//! flood that fills a robot's inbox while its keepalive must go on.
+//! flood that fills a robot's inbox while its keepalive must go on, and
+//! the robot's timeout (`?timeout=MS`) that its keepalive and its silence
+//! rule follow: a frozen robot or a frozen broker is noticed within it.
 
 use std::io::{BufRead, BufReader, Read};
 use std::time::{Duration, Instant};
@@ -108,7 +110,9 @@ fn a_flooded_robot_keeps_its_broker_connection() {
     // queued messages drops the rest when the robot reads slowly, on a
     // loaded machine): the dropping tested is the robot's own.
     let broker = Broker::start_with("allow_anonymous true\nmax_queued_messages 0\n");
-    let url = broker.url("flood", "");
+    // The shortest timeout (a keepalive of 1 s): pings answered behind
+    // megabytes of messages must not count the broker silent.
+    let url = broker.url("flood", "?timeout=1500");
     let n = 20_000;
     let dir = tempfile::tempdir().unwrap();
     let p = program(
@@ -287,4 +291,140 @@ fn unrelated_traffic_does_not_stretch_the_failure_rule_over_mqtt() {
         halted >= Duration::from_millis(3700) && halted <= Duration::from_millis(5000),
         "halted after {halted:?}"
     );
+}
+
+fn signal(pid: u32, sig: &str) {
+    let _ = std::process::Command::new("kill")
+        .arg(format!("-{sig}"))
+        .arg(pid.to_string())
+        .status();
+}
+
+fn mqtt_url(s: &str) -> rsx::net::url::MqttUrl {
+    match rsx::net::url::parse(s, None).unwrap() {
+        rsx::net::url::HubAddr::Mqtt(u) => u,
+        _ => unreachable!(),
+    }
+}
+
+/// The keepalive a robot gives the broker in its CONNECT packet, read by
+/// a listener standing in for the broker.
+fn connect_keepalive(query: &str) -> u16 {
+    use std::io::Read;
+    let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = l.local_addr().unwrap().port();
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(&dir, "r.rsx", "import msg\nprint(winsock())\n");
+    let r = robot("R", &format!("mqtt://127.0.0.1:{port}/ka{query}"), &p);
+    let (mut s, _) = l.accept().unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+    // The fixed header (type, then the remaining length in 7-bit groups),
+    // the protocol name (2 + 4 bytes), level and flags, then the keepalive.
+    let mut byte = [0u8; 1];
+    s.read_exact(&mut byte).unwrap();
+    assert_eq!(byte[0], 0x10, "a CONNECT packet");
+    loop {
+        s.read_exact(&mut byte).unwrap();
+        if byte[0] & 0x80 == 0 {
+            break;
+        }
+    }
+    let mut head = [0u8; 10];
+    s.read_exact(&mut head).unwrap();
+    assert_eq!(&head[2..6], b"MQTT");
+    drop(s);
+    drop(l);
+    let _ = finish(r, Duration::from_secs(30));
+    u16::from_be_bytes([head[8], head[9]])
+}
+
+/// The keepalive follows the robot's timeout (`?timeout=MS`, default the
+/// hub's 5 s): 1 s for 2 s, 3 s by default; `?keepalive=S` overrides it.
+#[test]
+fn the_keepalive_sent_to_the_broker_follows_the_timeout() {
+    assert_eq!(connect_keepalive(""), 3);
+    assert_eq!(connect_keepalive("?timeout=2000"), 1);
+    assert_eq!(connect_keepalive("?timeout=30000"), 20);
+    assert_eq!(connect_keepalive("?timeout=2000&keepalive=7"), 7);
+}
+
+/// A frozen robot whose timeout is 2 s (a keepalive of 1 s) is counted
+/// gone by the broker, and its last will tells the others, within 1.5 s
+/// plus Mosquitto's keepalive check (2.0 looks every 5 s) — not after the
+/// 7.5 s and more of the old fixed keepalive.
+#[test]
+fn a_frozen_robot_is_counted_gone_after_its_keepalive() {
+    let broker = Broker::start();
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nsynchronize(60000)\n",
+    );
+    let mut r = robot("R", &broker.url("frz", "?timeout=2000"), &p);
+    let mut out = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    let mut w = MqttLink::connect(&mqtt_url(&broker.url("frz", "")), "W", HaltSignal::default()).unwrap();
+    assert!(w.query("R").unwrap().is_some(), "R is online");
+    signal(r.id(), "STOP");
+    let frozen = Instant::now();
+    while w.query("R").unwrap().is_some() {
+        assert!(frozen.elapsed() < Duration::from_secs(15), "R is still online");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let gone = frozen.elapsed();
+    signal(r.id(), "CONT");
+    let _ = r.kill();
+    let _ = r.wait();
+    assert!(
+        gone >= Duration::from_millis(1000) && gone < Duration::from_millis(7000),
+        "counted gone after {gone:?}"
+    );
+}
+
+/// A robot whose timeout is 2 s counts a frozen broker gone once nothing at
+/// all came for 2 s (a live broker echoes its heartbeat every second), and
+/// says so; it reconnects once the broker goes on.
+#[test]
+fn a_frozen_broker_is_noticed_within_the_robots_timeout() {
+    let broker = Broker::start();
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nprint(\"up\")\nwhile msg.connected() do synchronize(20) end\nprint(msg.last_error())\nwhile not msg.connected() do synchronize(20) end\nprint(\"back\", msg.stats().reconnects)\n",
+    );
+    let mut r = robot("R", &broker.url("silent", "?timeout=2000"), &p);
+    let mut out = BufReader::new(r.stdout.take().unwrap());
+    assert_eq!(read_line(&mut out), "up\n");
+    // Its first heartbeats go round.
+    std::thread::sleep(Duration::from_millis(1500));
+    broker.signal("STOP");
+    let frozen = Instant::now();
+    let why = read_line(&mut out);
+    let noticed = frozen.elapsed();
+    broker.signal("CONT");
+    assert_eq!(why, "No connection: the broker is silent (nothing for 2 s)\n");
+    assert!(
+        noticed >= Duration::from_millis(900) && noticed < Duration::from_millis(3500),
+        "noticed after {noticed:?}"
+    );
+    assert_eq!(read_line(&mut out), "back 1\n");
+    let (code, _, err) = finish(r, Duration::from_secs(30));
+    assert_eq!(code, 0, "{err}");
+}
+
+/// The keepalive for a timeout: the longest whole number of seconds
+/// whose one and a half stays within it; `?keepalive=S` overrides it.
+#[test]
+fn the_keepalive_is_derived_from_the_timeout() {
+    use rsx::net::mqtt::{keepalive_for, timing, TIMEOUT};
+    assert_eq!(TIMEOUT, Duration::from_secs(5));
+    assert_eq!(keepalive_for(TIMEOUT), Duration::from_secs(3));
+    assert_eq!(keepalive_for(Duration::from_millis(1500)), Duration::from_secs(1));
+    assert_eq!(keepalive_for(Duration::from_secs(30)), Duration::from_secs(20));
+    let u = mqtt_url("mqtt://h?timeout=9000");
+    assert_eq!(timing(&u), (Duration::from_secs(6), Duration::from_secs(9)));
+    let u = mqtt_url("mqtt://h?timeout=9000&keepalive=2");
+    assert_eq!(timing(&u), (Duration::from_secs(2), Duration::from_secs(9)));
 }
