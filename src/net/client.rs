@@ -25,6 +25,10 @@
 //! number once; a receiver drops a copy all the same (after a hub
 //! restart the new hub cannot know what the old one routed).
 //!
+//! The others' broadcast `position` reports are not sent to the robot
+//! until the program first waits for a message (`Frame::Reports`): nobody
+//! would take them before, and they are most of a fleet's traffic.
+//!
 //! Uses `net::wire`, `net::inbox`, `net::link`, `net::watch`.
 
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -132,6 +136,10 @@ struct Shared {
     unacked: Mutex<VecDeque<(u64, Arc<[u8]>)>>,
     /// Each sender's session and the last tracked number taken from it.
     seen: Mutex<HashMap<String, (String, u64)>>,
+    /// Set the first time the program waits for a message: from then on
+    /// the hub sends this robot the others' broadcast `position` reports
+    /// (before, nobody would take them).
+    reads: AtomicBool,
 }
 
 impl Shared {
@@ -186,10 +194,12 @@ impl Shared {
             .set_read_timeout(Some(CONNECT_TIMEOUT))
             .map_err(|e| e.to_string())?;
         let mut writer = stream.try_clone().map_err(|e| e.to_string())?;
+        let reads = self.reads.load(Ordering::SeqCst);
         let hello = wire::encode(&Frame::Hello {
             name: self.name.clone(),
             token: self.token.clone(),
             resume: Some(self.resume.clone()),
+            reports: Some(reads),
         })?;
         writer
             .write_all(&hello)
@@ -244,6 +254,10 @@ impl Shared {
         }
         if let Some(tasks) = lock(&self.offered).clone() {
             self.write(&Frame::Offer { tasks })?;
+        }
+        // The program began reading while this connection was made.
+        if !reads && self.reads.load(Ordering::SeqCst) {
+            self.write(&Frame::Reports)?;
         }
         Ok(())
     }
@@ -570,6 +584,7 @@ impl TcpLink {
             next_n: AtomicU64::new(1),
             unacked: Mutex::default(),
             seen: Mutex::default(),
+            reads: AtomicBool::new(false),
         });
         shared.handshake()?;
         {
@@ -681,6 +696,10 @@ impl Link for TcpLink {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
+        if !sh.reads.swap(true, Ordering::SeqCst) {
+            // Down, the next hello says so.
+            let _ = sh.write(&Frame::Reports);
+        }
         // What the background reader queued comes first.
         if let Some(m) = sh.inbox.take(Duration::ZERO) {
             return Ok((Some(m), elapsed()));

@@ -163,6 +163,9 @@ struct Client {
     tasks: serde_json::Map<String, serde_json::Value>,
     /// Distinguishes a reconnect under the same name.
     serial: u64,
+    /// Whether it gets the others' broadcast reports (`route::is_report`):
+    /// from its hello, or once it says it reads (`Frame::Reports`).
+    reports: bool,
 }
 
 /// A message waiting for a declared robot.
@@ -319,6 +322,9 @@ async fn expire_held(reg: Shared, config: Arc<HubConfig>) {
     }
 }
 
+/// A hello: name, token, resume key, whether it wants reports.
+type Hello = (String, Option<String>, Option<String>, bool);
+
 /// A client's read side, buffered (one read call for many small frames).
 type ReadSide = tokio::io::BufReader<tokio::net::tcp::OwnedReadHalf>;
 
@@ -378,13 +384,17 @@ async fn send_now(writer: &mut tokio::net::tcp::OwnedWriteHalf, frame: &Frame) {
     }
 }
 
-/// Sends a frame to every client but `except`; returns those whose
-/// queue was full (they do not read: the caller drops them). Never waits.
-fn broadcast(reg: &Shared, except: &str, bytes: &Arc<[u8]>) -> Vec<String> {
+/// Sends a frame of `kind` to every client but `except` (a report only to
+/// those that read, `route::broadcast_to`); returns those whose queue was
+/// full (they do not read: the caller drops them). Never waits.
+fn broadcast(reg: &Shared, except: &str, kind: &str, bytes: &Arc<[u8]>) -> Vec<String> {
     let guard = lock(reg);
     let mut stalled = Vec::new();
     for (name, c) in guard.clients.iter() {
-        if route::goes_to(except, None, name) && !c.out.push(bytes.clone()) {
+        if route::goes_to(except, None, name)
+            && route::broadcast_to(kind, c.reports)
+            && !c.out.push(bytes.clone())
+        {
             stalled.push(name.clone());
         }
     }
@@ -415,7 +425,7 @@ async fn read_hello(
     writer: &mut tokio::net::tcp::OwnedWriteHalf,
     evict: &Notify,
     config: &HubConfig,
-) -> Option<(String, Option<String>, Option<String>)> {
+) -> Option<Hello> {
     let hello = tokio::select! {
         h = tokio::time::timeout(config.hello_timeout, read_frame(reader)) => h,
         _ = evict.notified() => {
@@ -424,7 +434,12 @@ async fn read_hello(
         }
     };
     let reason = match hello {
-        Ok(Ok(Some(Frame::Hello { name, token, resume }))) => return Some((name, token, resume)),
+        Ok(Ok(Some(Frame::Hello {
+            name,
+            token,
+            resume,
+            reports,
+        }))) => return Some((name, token, resume, reports.unwrap_or(true))),
         Ok(Ok(None)) => return None,
         Ok(Ok(Some(_))) => "the first frame must be hello".to_string(),
         Ok(Err(e)) => e,
@@ -486,7 +501,7 @@ async fn handle(
     let mut reader = tokio::io::BufReader::with_capacity(64 * 1024, reader);
     let hello = read_hello(&mut reader, &mut writer, &evict, &config).await;
     lock(&reg).unregistered.retain(|(id, _)| *id != conn);
-    let Some((name, token, resume)) = hello else {
+    let Some((name, token, resume, reports)) = hello else {
         return;
     };
     // A robot with a secret of its own presents that; the others the token.
@@ -571,6 +586,7 @@ async fn handle(
                     kicked: kicked.clone(),
                     tasks: Default::default(),
                     serial,
+                    reports,
                 },
             );
             Ok(serial)
@@ -653,7 +669,7 @@ fn announce(
         reason,
         session: Some(session),
     }) {
-        let stalled = broadcast(reg, name, &Arc::from(bytes));
+        let stalled = broadcast(reg, name, "presence", &Arc::from(bytes));
         drop_clients(reg, &stalled, config);
     }
 }
@@ -770,6 +786,11 @@ async fn serve_client(
                     c.tasks = tasks;
                 }
             }
+            Frame::Reports => {
+                if let Some(c) = lock(reg).clients.get_mut(name) {
+                    c.reports = true;
+                }
+            }
             Frame::Query { robot } => {
                 let answer = {
                     let guard = lock(reg);
@@ -813,6 +834,7 @@ fn frame_name(f: &Frame) -> &'static str {
         Frame::Heartbeat => "heartbeat",
         Frame::Error { .. } => "error",
         Frame::Bye => "bye",
+        Frame::Reports => "reports",
     }
 }
 
@@ -839,8 +861,11 @@ fn route(m: Message, tracked: Option<(String, u64)>, own: &Out, reg: &Shared, co
                     .then(|| t.clone())
                     .into_iter()
                     .collect(),
-                None => route::receivers(&from, None, guard.clients.keys().map(String::as_str))
-                    .map(str::to_string)
+                None => guard
+                    .clients
+                    .iter()
+                    .filter(|(n, c)| route::goes_to(&from, None, n) && route::broadcast_to(&kind, c.reports))
+                    .map(|(n, _)| n.clone())
                     .collect(),
             }
         };
@@ -876,7 +901,7 @@ fn route_bytes(
         keep_halt(reg, from, to, &bytes);
     }
     let Some(target) = to else {
-        let stalled = broadcast(reg, from, &bytes);
+        let stalled = broadcast(reg, from, kind, &bytes);
         drop_clients(reg, &stalled, config);
         return;
     };

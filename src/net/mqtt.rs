@@ -6,7 +6,8 @@
 //! | topic | what | QoS, retained |
 //! |---|---|---|
 //! | `P/inbox/NAME` | messages to robot NAME | 1 (position reports 0) |
-//! | `P/all` | broadcasts (receivers skip their own) | 1 (position reports 0) |
+//! | `P/all` | broadcasts (receivers skip their own) but position reports | 1 |
+//! | `P/position/NAME` | NAME's broadcast position reports, read by robots once they wait for messages | 0 |
 //! | `P/presence/NAME` | `{robot, online, session, tasks, reason}`; the last will says `online: false` | 1, retained |
 //! | `P/beat/NAME` | a heartbeat every second `{robot, session}` | 0 |
 //! | `P/roster` | the robots to expect `{robots: [...], hold_ms}` | 1, retained |
@@ -109,6 +110,10 @@ impl Topics {
     pub fn all(&self) -> String {
         format!("{}/all", self.prefix)
     }
+    /// Where `name` broadcasts its position reports (`+`: everyone's).
+    pub fn position(&self, name: &str) -> String {
+        format!("{}/position/{name}", self.prefix)
+    }
     pub fn presence(&self, name: &str) -> String {
         format!("{}/presence/{name}", self.prefix)
     }
@@ -207,6 +212,10 @@ struct Shared {
     reconnects: AtomicU64,
     /// Retained messages on message topics, ignored.
     retained: AtomicU64,
+    /// Set the first time the program waits for a message: from then on
+    /// the robot subscribes to the others' position reports (before,
+    /// nobody would take them).
+    reads: AtomicBool,
 }
 
 impl Shared {
@@ -454,6 +463,7 @@ impl MqttLink {
             halt,
             reconnects: AtomicU64::new(0),
             retained: AtomicU64::new(0),
+            reads: AtomicBool::new(false),
         });
         let will = LastWill::new(
             topics.presence(name),
@@ -802,6 +812,9 @@ fn rejoin(shared: &Shared, client: &AsyncClient, session_present: bool) {
             SubscribeFilter::new(t.inbox(&shared.name), QoS::AtLeastOnce),
             SubscribeFilter::new(t.all(), QoS::AtLeastOnce),
         ]);
+        if shared.reads.load(Ordering::SeqCst) {
+            let _ = client.try_subscribe(t.position("+"), QoS::AtMostOnce);
+        }
     }
     let _ = client.try_publish(
         t.presence(&shared.name),
@@ -817,7 +830,8 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
     let Some(rest) = topic.strip_prefix(&t.prefix).and_then(|r| r.strip_prefix('/')) else {
         return;
     };
-    if rest == "all" || rest.strip_prefix("inbox/") == Some(shared.name.as_str()) {
+    let broadcast = rest == "all" || rest.starts_with("position/");
+    if broadcast || rest.strip_prefix("inbox/") == Some(shared.name.as_str()) {
         if payload.len() > MAX_FRAME {
             // Acknowledged (rumqttc does, once this returns) and dropped.
             let kind = decode_message(payload)
@@ -841,8 +855,8 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
             shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
             return;
         };
-        // The broker delivers `P/all` to its sender too.
-        msg.to = (rest != "all").then(|| shared.name.clone());
+        // The broker delivers broadcasts to their sender too.
+        msg.to = (!broadcast).then(|| shared.name.clone());
         if !route::goes_to(&msg.from, msg.to.as_deref(), &shared.name) {
             return;
         }
@@ -948,6 +962,7 @@ impl Link for MqttLink {
         }
         sh.board.note(&msg);
         let topic = match &msg.to {
+            None if route::is_report(&msg.kind) => sh.topics.position(&sh.name),
             None => sh.topics.all(),
             Some(to) if *to == sh.name || sh.online(to) => sh.topics.inbox(to),
             Some(to) if sh.declared(to) => {
@@ -980,6 +995,12 @@ impl Link for MqttLink {
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
+        if !self.shared.reads.swap(true, Ordering::SeqCst) {
+            // Down, the reconnection subscribes.
+            let _ = self
+                .client
+                .try_subscribe(self.shared.topics.position("+"), QoS::AtMostOnce);
+        }
         // Down or not: the event loop reconnects meanwhile.
         let m = self.shared.inbox.take(Duration::from_millis(ms.max(0) as u64));
         Ok((m, elapsed()))
@@ -1047,13 +1068,16 @@ impl Link for MqttLink {
             // The session stays on the broker; with no subscriptions
             // nothing piles up for it. Disconnect once the broker has
             // taken all that.
-            let topics = [
+            let mut topics = vec![
                 t.inbox(&sh.name),
                 t.all(),
                 t.presence("+"),
                 t.roster(),
                 t.beat(&sh.name),
             ];
+            if sh.reads.load(Ordering::SeqCst) {
+                topics.push(t.position("+"));
+            }
             let n = topics.len();
             for topic in topics {
                 let _ = self.client.try_unsubscribe(topic);
@@ -1111,6 +1135,7 @@ impl Observer {
             .try_subscribe_many(vec![
                 SubscribeFilter::new(topics.inbox("+"), QoS::AtLeastOnce),
                 SubscribeFilter::new(topics.all(), QoS::AtLeastOnce),
+                SubscribeFilter::new(topics.position("+"), QoS::AtMostOnce),
                 SubscribeFilter::new(topics.presence("+"), QoS::AtLeastOnce),
             ])
             .map_err(|e| e.to_string())?;
@@ -1226,7 +1251,7 @@ fn observe(
     let Some((mut msg, _)) = decode_message(payload) else {
         return;
     };
-    msg.to = if rest == "all" {
+    msg.to = if rest == "all" || rest.starts_with("position/") {
         None
     } else if let Some(to) = rest.strip_prefix("inbox/") {
         Some(to.to_string())

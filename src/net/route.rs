@@ -46,7 +46,20 @@ pub fn halt_reason(m: &Message) -> String {
 /// Periodic reports (`position`, heartbeats) may be lost; the next one
 /// replaces them.
 pub fn must_arrive(kind: &str) -> bool {
-    kind != "position"
+    !is_report(kind)
+}
+
+/// Periodic reports (`position`): a broadcast one goes only to the robots
+/// that read their messages (that have waited for one), as nobody else
+/// would ever take it, and reports are most of the traffic of a fleet.
+pub fn is_report(kind: &str) -> bool {
+    kind == "position"
+}
+
+/// Whether a broadcast of `kind` goes to a robot that `reads` (has waited
+/// for a message) or not.
+pub fn broadcast_to(kind: &str, reads: bool) -> bool {
+    reads || !is_report(kind)
 }
 
 #[cfg(test)]

@@ -41,6 +41,11 @@ pub enum Frame {
         /// one run: it takes the name back after a lost connection.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         resume: Option<String>,
+        /// Whether to send this client the others' broadcast `position`
+        /// reports (absent: yes). A robot says no until it first waits for
+        /// a message, then sends [`Frame::Reports`].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reports: Option<bool>,
     },
     /// Hub → robot: registered; the robots connected now, and the robots
     /// the hub was told to expect (messages to those wait for them).
@@ -103,6 +108,9 @@ pub enum Frame {
     Error { reason: String },
     /// Robot → hub: leaving.
     Bye,
+    /// Robot → hub: send me the others' broadcast `position` reports from
+    /// now on (it waits for messages now).
+    Reports,
 }
 
 /// Encodes a frame with its length prefix, ready for one write.

@@ -428,3 +428,31 @@ fn the_keepalive_is_derived_from_the_timeout() {
     let u = mqtt_url("mqtt://h?timeout=9000&keepalive=2");
     assert_eq!(timing(&u), (Duration::from_secs(2), Duration::from_secs(9)));
 }
+
+/// Over MQTT too, the others' position reports (`P/position/NAME`) reach a
+/// robot once it waits for a message: it subscribes to them then.
+#[test]
+fn position_reports_reach_a_robot_once_it_reads_over_mqtt() {
+    let broker = Broker::start();
+    let url = broker.url("rep", "");
+    let dir = tempfile::tempdir().unwrap();
+    let reporter = program(
+        &dir,
+        "r.rsx",
+        "import msg\nwinsock()\nfor i = 1 to 40 do\n  synchronize(100)\nend\n",
+    );
+    let late = program(
+        &dir,
+        "l.rsx",
+        "import msg\nwinsock()\nsynchronize(1500)\nprint(msg.stats().received)\nlet n = 0\nfor i = 1 to 15 do\n  let m = msg.recv(100)\n  if m != nil and m.kind == \"position\" then\n    n = n + 1\n  end\nend\nprint(n >= 8)\n",
+    );
+    let r = crate::net_process::robot_with("R", &url, &reporter, &["--report-every", "100"]);
+    let l = robot("L", &url, &late);
+    let topic = broker.sub("rep/position/R", 5, 10);
+    assert_eq!(topic.lines().count(), 5, "{topic}");
+    let (code, out, err) = finish(l, Duration::from_secs(30));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "0\ntrue\n");
+    let (code, _, err) = finish(r, Duration::from_secs(30));
+    assert_eq!(code, 0, "{err}");
+}

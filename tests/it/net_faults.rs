@@ -74,6 +74,7 @@ fn registered(addr: &str, name: &str) -> TcpStream {
             name: name.into(),
             token: None,
             resume: None,
+            reports: None,
         })
         .unwrap(),
     )
@@ -459,4 +460,42 @@ fn winsock_says_why_and_synchronize_says_what_it_wants() {
         err.contains("`synchronize` expects a time of 0 or more ms, not -1"),
         "{err}"
     );
+}
+
+/// A program that reports position every 100 ms for about 4 s.
+const REPORTER: &str = "import msg\nwinsock()\nfor i = 1 to 40 do\n  synchronize(100)\nend\n";
+
+/// A program that takes nothing for 1.5 s (nothing is sent to it: the
+/// count of what it received is 0), then reads position reports for 1.5 s.
+const LATE_READER: &str = "import msg\nwinsock()\nsynchronize(1500)\nprint(msg.stats().received)\nlet n = 0\nfor i = 1 to 15 do\n  let m = msg.recv(100)\n  if m != nil and m.kind == \"position\" then\n    n = n + 1\n  end\nend\nprint(n >= 8)\n";
+
+/// The others' broadcast position reports go to a robot once it waits for
+/// a message, not before (nobody would take them: they are most of a
+/// fleet's traffic); a client whose hello does not say (another program
+/// speaking the wire protocol) gets them all.
+#[test]
+fn position_reports_reach_a_robot_once_it_reads() {
+    let (_hub, addr, _) = hub_with(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let reporter = program(&dir, "r.rsx", REPORTER);
+    let late = program(&dir, "l.rsx", LATE_READER);
+    let mut raw = registered(&addr, "RAW");
+    raw.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    let r = robot_with("R", &addr, &reporter, &["--report-every", "100"]);
+    let l = robot("L", &addr, &late);
+    let mut positions = 0;
+    let end = Instant::now() + Duration::from_secs(2);
+    while Instant::now() < end {
+        match wire::read_frame(&mut raw) {
+            Ok(Some(Frame::Msg(m))) if m.kind == "position" && m.from == "R" => positions += 1,
+            Ok(Some(_)) => {}
+            other => panic!("{other:?}"),
+        }
+    }
+    let (code, out, err) = finish(l, Duration::from_secs(30));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "0\ntrue\n");
+    let (code, _, err) = finish(r, Duration::from_secs(30));
+    assert_eq!(code, 0, "{err}");
+    assert!(positions >= 10, "{positions} reports in 2 s at 10 Hz");
 }

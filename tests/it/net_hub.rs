@@ -171,6 +171,7 @@ fn hello(s: &mut TcpStream, name: &str) {
             name: name.into(),
             token: None,
             resume: None,
+            reports: None,
         })
         .unwrap(),
     )

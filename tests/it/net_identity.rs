@@ -44,6 +44,7 @@ fn register(addr: &str, name: &str, token: Option<&str>, resume: &str) -> (TcpSt
             name: name.into(),
             token: token.map(str::to_string),
             resume: Some(resume.into()),
+            reports: None,
         })
         .unwrap(),
     )
