@@ -6,7 +6,8 @@
 //! | topic | what | QoS, retained |
 //! |---|---|---|
 //! | `P/inbox/NAME` | messages to robot NAME | 1 (position reports 0) |
-//! | `P/all` | broadcasts (receivers skip their own) | 1 (position reports 0) |
+//! | `P/all` | broadcasts (receivers skip their own) but position reports | 1 |
+//! | `P/position/NAME` | NAME's broadcast position reports, read by robots once they wait for messages | 0 |
 //! | `P/presence/NAME` | `{robot, online, session, tasks, reason}`; the last will says `online: false` | 1, retained |
 //! | `P/beat/NAME` | a heartbeat every second `{robot, session}` | 0 |
 //! | `P/roster` | the robots to expect `{robots: [...], hold_ms}` | 1, retained |
@@ -24,7 +25,12 @@
 //! restart loses no QoS 1 message, and the link reconnects by itself with
 //! a growing delay.
 //!
-//! Uses `net::inbox`, `net::link`, `net::mqtt_payload` (the payloads), `net::url`,
+//! Both ends follow the robot's timeout ([`TIMEOUT`], `?timeout=MS`): the
+//! keepalive is derived from it ([`keepalive_for`]), and a broker that
+//! sends nothing at all for that long counts as gone (any packet counts,
+//! not only a ping's answer, which under load queues behind messages).
+//!
+//! Uses `net::hub` (its silence rule), `net::inbox`, `net::link`, `net::mqtt_payload` (the payloads), `net::url`,
 //! `net::wire`; rumqttc.
 
 use std::collections::{HashMap, HashSet, VecDeque};
@@ -57,10 +63,29 @@ const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
 const NAME_CHECK: Duration = Duration::from_millis(2500);
 /// Bytes of messages that may wait in the sender for robots not online.
 const HOLD_BYTES: usize = 1024 * 1024;
-/// The keepalive unless the address says (`?keepalive=S`): the hub's
-/// silence rule. A ping's answer may queue behind every message the
-/// broker has for a busy robot, so a short one kills robots under load.
-pub const KEEPALIVE: Duration = Duration::from_secs(5);
+/// The robot's timeout unless the address says (`?timeout=MS`): the
+/// hub's silence rule. A robot silent this long counts as gone to the
+/// others (the broker's keepalive is derived from it), and a broker that
+/// sends nothing at all for this long counts as gone to the robot.
+pub const TIMEOUT: Duration = crate::net::hub::DEFAULT_SILENCE;
+
+/// The keepalive of a robot whose timeout is `timeout`: the broker counts
+/// a robot gone after one and a half keepalives without a packet from it,
+/// so this is the longest whole number of seconds (MQTT's unit) for which
+/// that stays within the timeout, at least 1 s. The robot sends a packet
+/// at least every second anyway (its heartbeat), so a long keepalive
+/// costs nothing while it lives.
+pub fn keepalive_for(timeout: Duration) -> Duration {
+    let secs = (timeout.as_millis() * 2 / 3 / 1000).clamp(1, 65_535);
+    Duration::from_secs(secs as u64)
+}
+
+/// The keepalive and the timeout of a broker address.
+pub fn timing(url: &MqttUrl) -> (Duration, Duration) {
+    let timeout = url.timeout.unwrap_or(TIMEOUT);
+    (url.keepalive.unwrap_or_else(|| keepalive_for(timeout)), timeout)
+}
+
 /// The largest packet the client takes: a message payload at its limit
 /// plus room for the topic and header. A bigger one is read once (up to
 /// [`POISON_MAX`]), dropped, counted and acknowledged, so that the broker
@@ -84,6 +109,10 @@ impl Topics {
     }
     pub fn all(&self) -> String {
         format!("{}/all", self.prefix)
+    }
+    /// Where `name` broadcasts its position reports (`+`: everyone's).
+    pub fn position(&self, name: &str) -> String {
+        format!("{}/position/{name}", self.prefix)
     }
     pub fn presence(&self, name: &str) -> String {
         format!("{}/presence/{name}", self.prefix)
@@ -183,6 +212,10 @@ struct Shared {
     reconnects: AtomicU64,
     /// Retained messages on message topics, ignored.
     retained: AtomicU64,
+    /// Set the first time the program waits for a message: from then on
+    /// the robot subscribes to the others' position reports (before,
+    /// nobody would take them).
+    reads: AtomicBool,
 }
 
 impl Shared {
@@ -358,7 +391,7 @@ fn session_id() -> String {
 /// The MQTT client options of one robot (or observer).
 fn options(url: &MqttUrl, client_id: String, will: Option<LastWill>) -> Result<MqttOptions, String> {
     let mut o = MqttOptions::new(client_id, url.host.clone(), url.port);
-    o.set_keep_alive(url.keepalive.unwrap_or(KEEPALIVE));
+    o.set_keep_alive(timing(url).0);
     o.set_clean_session(false);
     o.set_max_packet_size(INCOMING_MAX, INCOMING_MAX);
     o.set_inflight(100);
@@ -430,6 +463,7 @@ impl MqttLink {
             halt,
             reconnects: AtomicU64::new(0),
             retained: AtomicU64::new(0),
+            reads: AtomicBool::new(false),
         });
         let will = LastWill::new(
             topics.presence(name),
@@ -579,14 +613,48 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
         return;
     };
     rt.block_on(async move {
-        // Heartbeats and expiry run beside the event loop: polling it must
-        // never be cancelled half way (a request taken from the queue
-        // would be lost).
+        // Heartbeats and expiry run beside the event loop.
         tokio::spawn(ticker(shared.clone(), client.clone()));
+        let timeout = timing(&shared.url).1;
         let mut delay = BACKOFF_MIN;
+        // When the broker last sent anything (a packet of any kind).
+        let mut heard = tokio::time::Instant::now();
         loop {
-            match eventloop.poll().await {
+            // The silence rule below is the only one: rumqttc's own (no
+            // answer to the last ping by the next one) would count a
+            // broker gone whose answer queues behind the messages it
+            // sends a busy robot.
+            eventloop.state.await_pingresp = false;
+            let polled = if eventloop.network.is_some() {
+                // The silence rule: nothing at all from the broker for the
+                // timeout. The robot hears its own heartbeat every second
+                // from a live broker, and under load every message counts
+                // too: a ping's answer queued behind them does not make a
+                // busy broker silent.
+                match tokio::time::timeout_at(heard + timeout, eventloop.poll()).await {
+                    Ok(r) => r.map_err(|e| (describe(&e), oversized(&e))),
+                    Err(_) => {
+                        // Dropping the poll half way loses at most a QoS 0
+                        // packet on a connection that is given up anyway;
+                        // QoS 1 ones go again on the next.
+                        eventloop.clean();
+                        Err((
+                            format!(
+                                "the broker is silent (nothing for {} s)",
+                                timeout.as_secs_f64()
+                            ),
+                            None,
+                        ))
+                    }
+                }
+            } else {
+                eventloop.poll().await.map_err(|e| (describe(&e), oversized(&e)))
+            };
+            match polled {
                 Ok(ev) => {
+                    if let Event::Incoming(_) = ev {
+                        heard = tokio::time::Instant::now();
+                    }
                     if matches!(ev, Event::Incoming(Packet::ConnAck(_))) {
                         // A bigger limit (to drop a poison message) holds
                         // for the connection that reads it only.
@@ -599,11 +667,11 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                         return;
                     }
                 }
-                Err(e) => {
+                Err((reason, over)) => {
                     if shared.closing.load(Ordering::SeqCst) {
                         return;
                     }
-                    if let Some(n) = oversized(&e) {
+                    if let Some(n) = over {
                         if n <= POISON_MAX {
                             // Read it on the next connection, to drop it and
                             // acknowledge it (else it comes back forever).
@@ -614,7 +682,6 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                             ));
                         }
                     }
-                    let reason = describe(&e);
                     let first = !lock(&shared.hs).connack;
                     if first {
                         // Refused or unreachable on the first try: the
@@ -627,12 +694,15 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                         shared.hs_changed.notify_all();
                         return;
                     }
-                    shared.up.store(false, Ordering::SeqCst);
-                    if oversized(&e).is_none() {
+                    // The reason first: a program that sees the link down
+                    // reads it at once.
+                    if over.is_none() {
                         shared.set_error(format!("No connection: {reason}"));
                     }
+                    shared.up.store(false, Ordering::SeqCst);
                     tokio::time::sleep(delay).await;
                     delay = (delay * 2).min(BACKOFF_MAX);
+                    heard = tokio::time::Instant::now();
                 }
             }
         }
@@ -738,9 +808,13 @@ fn rejoin(shared: &Shared, client: &AsyncClient, session_present: bool) {
         let _ = client.try_subscribe_many(vec![
             SubscribeFilter::new(t.presence("+"), QoS::AtLeastOnce),
             SubscribeFilter::new(t.roster(), QoS::AtLeastOnce),
+            SubscribeFilter::new(t.beat(&shared.name), QoS::AtMostOnce),
             SubscribeFilter::new(t.inbox(&shared.name), QoS::AtLeastOnce),
             SubscribeFilter::new(t.all(), QoS::AtLeastOnce),
         ]);
+        if shared.reads.load(Ordering::SeqCst) {
+            let _ = client.try_subscribe(t.position("+"), QoS::AtMostOnce);
+        }
     }
     let _ = client.try_publish(
         t.presence(&shared.name),
@@ -756,7 +830,8 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
     let Some(rest) = topic.strip_prefix(&t.prefix).and_then(|r| r.strip_prefix('/')) else {
         return;
     };
-    if rest == "all" || rest.strip_prefix("inbox/") == Some(shared.name.as_str()) {
+    let broadcast = rest == "all" || rest.starts_with("position/");
+    if broadcast || rest.strip_prefix("inbox/") == Some(shared.name.as_str()) {
         if payload.len() > MAX_FRAME {
             // Acknowledged (rumqttc does, once this returns) and dropped.
             let kind = decode_message(payload)
@@ -780,8 +855,8 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
             shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
             return;
         };
-        // The broker delivers `P/all` to its sender too.
-        msg.to = (rest != "all").then(|| shared.name.clone());
+        // The broker delivers broadcasts to their sender too.
+        msg.to = (!broadcast).then(|| shared.name.clone());
         if !route::goes_to(&msg.from, msg.to.as_deref(), &shared.name) {
             return;
         }
@@ -887,6 +962,7 @@ impl Link for MqttLink {
         }
         sh.board.note(&msg);
         let topic = match &msg.to {
+            None if route::is_report(&msg.kind) => sh.topics.position(&sh.name),
             None => sh.topics.all(),
             Some(to) if *to == sh.name || sh.online(to) => sh.topics.inbox(to),
             Some(to) if sh.declared(to) => {
@@ -919,6 +995,12 @@ impl Link for MqttLink {
     fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
+        if !self.shared.reads.swap(true, Ordering::SeqCst) {
+            // Down, the reconnection subscribes.
+            let _ = self
+                .client
+                .try_subscribe(self.shared.topics.position("+"), QoS::AtMostOnce);
+        }
         // Down or not: the event loop reconnects meanwhile.
         let m = self.shared.inbox.take(Duration::from_millis(ms.max(0) as u64));
         Ok((m, elapsed()))
@@ -986,13 +1068,16 @@ impl Link for MqttLink {
             // The session stays on the broker; with no subscriptions
             // nothing piles up for it. Disconnect once the broker has
             // taken all that.
-            let topics = [
+            let mut topics = vec![
                 t.inbox(&sh.name),
                 t.all(),
                 t.presence("+"),
                 t.roster(),
                 t.beat(&sh.name),
             ];
+            if sh.reads.load(Ordering::SeqCst) {
+                topics.push(t.position("+"));
+            }
             let n = topics.len();
             for topic in topics {
                 let _ = self.client.try_unsubscribe(topic);
@@ -1050,6 +1135,7 @@ impl Observer {
             .try_subscribe_many(vec![
                 SubscribeFilter::new(topics.inbox("+"), QoS::AtLeastOnce),
                 SubscribeFilter::new(topics.all(), QoS::AtLeastOnce),
+                SubscribeFilter::new(topics.position("+"), QoS::AtMostOnce),
                 SubscribeFilter::new(topics.presence("+"), QoS::AtLeastOnce),
             ])
             .map_err(|e| e.to_string())?;
@@ -1165,7 +1251,7 @@ fn observe(
     let Some((mut msg, _)) = decode_message(payload) else {
         return;
     };
-    msg.to = if rest == "all" {
+    msg.to = if rest == "all" || rest.starts_with("position/") {
         None
     } else if let Some(to) = rest.strip_prefix("inbox/") {
         Some(to.to_string())

@@ -2,10 +2,13 @@
 //! robot command, which runs on the host's robot; a refusal points back at
 //! the argument it is about.
 
+use std::task::Poll;
+
 use crate::ast::{Statement, SwitchCmd};
 use crate::host::Host;
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
 use crate::robot::shape::Args;
+use crate::robot::RobotError;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Value;
@@ -42,14 +45,21 @@ pub(crate) struct AfterCommand {
 
 impl Machine {
     /// Runs motion statement `idx` of `code`, its arguments at `base`. On
-    /// a clock that cannot wait here it returns [`RtError::pause`] once the
-    /// command ran, and finishes it when run again after the suspension.
-    pub(super) fn robot_op(&mut self, host: &mut Host, code: &Code, idx: u16, base: usize) -> RtResult<()> {
+    /// a clock that cannot wait here it is pending once the command ran
+    /// (the program suspends), and finishes it when run again after the
+    /// suspension.
+    pub(super) fn robot_op(
+        &mut self,
+        host: &mut Host,
+        code: &Code,
+        idx: u16,
+        base: usize,
+    ) -> Poll<RtResult<()>> {
         if let Some(after) = self.after_robot.take() {
-            return finish_command(host, after);
+            return Poll::Ready(finish_command(host, after));
         }
         let Some(shape) = code.robots.get(idx as usize) else {
-            return rt_err("internal error: unknown motion statement", code.span);
+            return Poll::Ready(rt_err("internal error: unknown motion statement", code.span));
         };
         let args = self.stack.get(base..).unwrap_or(&[]);
         let (cmd, spans) = command(&shape.kind, args)?;
@@ -61,9 +71,9 @@ impl Machine {
         };
         if host.pause.take() {
             self.after_robot = Some(after);
-            return Err(RtError::pause(shape.span));
+            return Poll::Pending;
         }
-        finish_command(host, after)
+        Poll::Ready(finish_command(host, after))
     }
 }
 
@@ -228,8 +238,9 @@ fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], sp
     let start = host.robot.now_ms();
     match host.robot.exec_at(cmd, span) {
         Ok(()) => Ok(start),
-        Err(e) => {
-            let at = match e.at {
+        Err(RobotError::Interrupted) => Err(RtError::stopped_in(host, span)),
+        Err(RobotError::Refused { message, at, hint }) => {
+            let at = match at {
                 ArgRef::Whole => span,
                 ArgRef::Servo { group, item } => spans
                     .get(group)
@@ -238,14 +249,26 @@ fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], sp
                     .unwrap_or(span),
                 ArgRef::Value { group } => spans.get(group).map(|(_, v)| *v).unwrap_or(span),
             };
-            if e.message == "interrupted" {
-                return Err(RtError::stopped_in(host, at));
-            }
-            let mut err = RtError::new(e.message, at);
-            if let Some(h) = e.hint {
-                err = err.with_hint(h);
-            }
-            Err(Box::new(err))
+            Err(refused(message, hint, at))
         }
+    }
+}
+
+/// The error of a robot that refused at `at` (its message and hint).
+fn refused(message: String, hint: Option<String>, at: Span) -> Box<RtError> {
+    let mut err = RtError::new(message, at);
+    if let Some(h) = hint {
+        err = err.with_hint(h);
+    }
+    Box::new(err)
+}
+
+/// The run-time error of a robot command that did not run to its end at
+/// `span`: a stop of the run (a halt, Ctrl-C, the time limit: the host
+/// says which) or the robot's refusal.
+pub(super) fn robot_error(host: &crate::host::Host, e: RobotError, span: Span) -> Box<RtError> {
+    match e {
+        RobotError::Interrupted => RtError::stopped_in(host, span),
+        RobotError::Refused { message, hint, .. } => refused(message, hint, span),
     }
 }
