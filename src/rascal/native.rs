@@ -248,7 +248,7 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
     };
     let mut offs: ArgOffs = Vec::new();
     let mut seen = Vec::new();
-    let cmd = match Verb::from_word(&head.lc).filter(|v| v.native()) {
+    let cmd = match Verb::from_word(&head.lc) {
         Some(Verb::Move { jump }) => {
             let mut groups = Vec::new();
             loop {
@@ -330,7 +330,8 @@ pub fn parse(text: &str, servos: usize, digouts: usize) -> Result<(Command, ArgO
             Command::Power { servos, level }
         }
         Some(Verb::Restart) => Command::Restart,
-        _ => return Err(fail(codes::NOT_RECOGNIZED, Some(&head), len)),
+        // The Nexus's own words, and words that are no command.
+        Some(Verb::Wait | Verb::Pause) | None => return Err(fail(codes::NOT_RECOGNIZED, Some(&head), len)),
     };
     p.end()?;
     Ok((cmd, offs))

@@ -111,10 +111,11 @@ fn on_off(on: bool) -> &'static str {
 }
 
 impl fmt::Display for Command {
+    /// The words are the table's ([`super::words::COMMANDS`]).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Command::Move { jump, groups } => {
-                f.write_str(if *jump { "jump " } else { "move " })?;
+                write!(f, "{} ", Verb::Move { jump: *jump }.word())?;
                 for (i, g) in groups.iter().enumerate() {
                     if i > 0 {
                         f.write_str(", ")?;
@@ -124,15 +125,22 @@ impl fmt::Display for Command {
                 Ok(())
             }
             Command::Prop { prop, servos, value } => write!(f, "{} {servos} {value}", prop.text()),
-            Command::Invert { servos, on } => write!(f, "invert {servos} {}", on_off(*on)),
-            Command::Power { servos, level } => match level {
-                Level::On => write!(f, "power {servos} on"),
-                Level::Off => write!(f, "power {servos} off"),
-                Level::Percent(p) => write!(f, "power {servos} {p}"),
-            },
-            Command::Digout { list, on } => write!(f, "digout {list} {}", on_off(*on)),
-            Command::Wait { tenths } => write!(f, "wait {tenths}"),
-            Command::Restart => f.write_str("restart"),
+            Command::Invert { servos, on } => {
+                write!(f, "{} {servos} {}", SwitchCmd::Invert.text(), on_off(*on))
+            }
+            Command::Power { servos, level } => {
+                let power = SwitchCmd::Power.text();
+                match level {
+                    Level::On => write!(f, "{power} {servos} on"),
+                    Level::Off => write!(f, "{power} {servos} off"),
+                    Level::Percent(p) => write!(f, "{power} {servos} {p}"),
+                }
+            }
+            Command::Digout { list, on } => {
+                write!(f, "{} {list} {}", SwitchCmd::Digout.text(), on_off(*on))
+            }
+            Command::Wait { tenths } => write!(f, "{} {tenths}", Verb::Wait.word()),
+            Command::Restart => f.write_str(Verb::Restart.word()),
         }
     }
 }

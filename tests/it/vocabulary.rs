@@ -143,3 +143,38 @@ fn every_command_compiles_to_itself_and_is_documented() {
         );
     }
 }
+
+#[test]
+fn no_part_knows_a_command_word_the_table_does_not() {
+    // The lexer's other keywords are no command words, and each word is
+    // one token.
+    let all: Vec<&str> = keywords().collect();
+    for (i, k) in all.iter().enumerate() {
+        assert!(!all[..i].contains(k), "{k} is two keywords");
+    }
+    for (k, tok) in rsx::lexer::KEYWORDS {
+        assert!(
+            COMMANDS.iter().all(|c| c.word != *k),
+            "{k} is a command word and a keyword of its own"
+        );
+        assert!(!matches!(tok, Token::Command(_)), "{k}");
+    }
+    // The firmware recognises no word beyond the table's, and the Nexus
+    // sends no other line to it.
+    for word in ["speed", "home", "stop", "moves1", "maxspeed"] {
+        let text = format!("{word} 1 50");
+        assert!(native::parse(&text, 6, 2).is_err(), "{text}");
+    }
+    for word in ["speed", "home", "stop", "macro"] {
+        assert_ne!(classify(&format!("{word} 1 50")), Kind::Native, "{word}");
+    }
+    // docs/rascal.md documents no command the table lacks (but the
+    // Nexus's own `macro` … `end`).
+    let docs = rsx::lsp::docs::index();
+    for word in docs.commands.keys() {
+        assert!(
+            COMMANDS.iter().any(|c| c.word == word) || ["macro", "end"].contains(&word.as_str()),
+            "docs/rascal.md documents `{word}`, which is not in robot::words::COMMANDS"
+        );
+    }
+}
