@@ -69,7 +69,8 @@ impl RunOptions {
     /// The one way a front door (run, REPL, compile) builds a running
     /// program from its run options: the host around `robot` and `out`
     /// with the seed, the stop flag, the program's arguments and working
-    /// directory, how to reach the hub, the step/time budget, and the VM
+    /// directory, how to reach the hub (and the position reports, which
+    /// decorate `robot`), the step/time budget, and the VM
     /// with the call-depth limit.
     pub fn interp(
         &self,
@@ -77,6 +78,9 @@ impl RunOptions {
         out: Box<dyn std::io::Write>,
         interrupt: Arc<AtomicBool>,
     ) -> Interp {
+        // `--report-every`: the robot reports its position (over the link
+        // the program opens).
+        let (robot, reports) = crate::net::report::Reports::decorate(robot, self.report_every);
         let mut host = Host::new(robot, out, self.seed);
         host.set_interrupt(interrupt);
         host.args = self.args.clone();
@@ -85,7 +89,7 @@ impl RunOptions {
             hub: self.hub.clone(),
             robot: self.robot.clone(),
             token: self.token.clone(),
-            report_every: self.report_every,
+            reports,
         };
         host.budget = self.budget();
         host.observer = self.observer.as_ref().map(|w| w.0.clone());

@@ -1,6 +1,7 @@
 //! What a robot keeps about its messaging: the link, messages that arrived
 //! while it waited for others (at most [`PENDING_MAX`]: past that the
-//! oldest are dropped and counted), and the periodic position reports.
+//! oldest are dropped and counted). The periodic position reports are
+//! the robot's (`net::report`), over the same link.
 
 use std::collections::VecDeque;
 
@@ -21,8 +22,9 @@ pub struct NetConfig {
     /// This robot's name.
     pub robot: Option<String>,
     pub token: Option<String>,
-    /// Send a `position` report every this many ms of robot time.
-    pub report_every: Option<i64>,
+    /// The robot's position reports (`--report-every`), which share the
+    /// link this robot opens: `None` when it does not report.
+    pub reports: Option<crate::net::report::Reports>,
 }
 
 pub struct Messenger {
@@ -31,8 +33,6 @@ pub struct Messenger {
     pub addr: String,
     /// Received but not yet taken by `recv`/`expect`.
     pub pending: VecDeque<Message>,
-    pub report_every: Option<i64>,
-    next_report: i64,
     /// Messages dropped from `pending` (the link counts its own).
     pub dropped: Stats,
     /// Messages this robot sent.
@@ -42,13 +42,11 @@ pub struct Messenger {
 }
 
 impl Messenger {
-    pub fn new(link: Box<dyn Link>, addr: String, report_every: Option<i64>, now: i64) -> Messenger {
+    pub fn new(link: Box<dyn Link>, addr: String) -> Messenger {
         Messenger {
             link,
             addr,
             pending: VecDeque::new(),
-            report_every: report_every.filter(|ms| *ms > 0),
-            next_report: now,
             dropped: Stats::default(),
             sent: 0,
             told_drops: 0,
@@ -83,25 +81,5 @@ impl Messenger {
     pub fn take_pending(&mut self, wanted: &dyn Fn(&Message) -> bool) -> Option<Message> {
         let i = self.pending.iter().position(wanted)?;
         self.pending.remove(i)
-    }
-
-    /// Milliseconds from `now` until the next periodic report, if any.
-    pub fn until_report(&self, now: i64) -> Option<i64> {
-        self.report_every.map(|_| (self.next_report - now).max(0))
-    }
-
-    /// Whether a periodic report is due at robot time `now` (and schedules
-    /// the next one).
-    pub fn report_due(&mut self, now: i64) -> bool {
-        let Some(every) = self.report_every else {
-            return false;
-        };
-        if now < self.next_report {
-            return false;
-        }
-        while self.next_report <= now {
-            self.next_report = self.next_report.saturating_add(every);
-        }
-        true
     }
 }

@@ -4,9 +4,10 @@
 //! keeps). The `msg` standard module and the `winsock`, `start` and
 //! `synchronize(robot, ms)` builtins are built on it.
 //!
-//! Uses nothing else of rsx but the robot's observer (for [`observed`]):
-//! the messages carry JSON, and the `msg` module converts values to and
-//! from it (`stdlib::json`).
+//! Uses nothing else of rsx but the robot: its observer (for
+//! [`observed`]) and the robot trait (for [`report`], the periodic
+//! position reports, a decorator of the robot). The messages carry JSON,
+//! and the `msg` module converts values to and from it (`stdlib::json`).
 
 pub mod client;
 pub mod halt;
@@ -21,6 +22,7 @@ pub mod mqtt_payload;
 pub mod msg_frame;
 pub mod observed;
 pub mod outbox;
+pub mod report;
 pub mod route;
 pub mod tasks;
 pub mod url;

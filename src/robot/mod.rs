@@ -171,6 +171,22 @@ pub trait Robot {
         let _ = self.sleep_ms(ms);
     }
 
+    /// The robot time of a command, or of a wait for a message, has
+    /// passed: the interpreter says so once a command's time is over (after
+    /// a suspension too) and as a wait for a message goes on. A decorator
+    /// that acts on robot time acts here (`net::report`'s position
+    /// reports); what it returns is the command's (or the wait's) error.
+    fn time_passed(&mut self) -> Result<(), RobotError> {
+        Ok(())
+    }
+
+    /// The robot time at which this target next wants
+    /// [`time_passed`](Robot::time_passed), if any: a long wait for a
+    /// message wakes then.
+    fn next_wake(&self) -> Option<i64> {
+        None
+    }
+
     /// A macro is about to run `count` times (`count <= 0`: forever).
     /// `plain` is true when its body is plain Rascal (constant commands and
     /// calls of plain macros only); `origin` is the call, `defined` the

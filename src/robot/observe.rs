@@ -431,6 +431,12 @@ impl Robot for ObservedRobot {
     fn waited(&mut self, ms: i64) {
         self.around(None, |r| r.waited(ms))
     }
+    fn time_passed(&mut self) -> Result<(), RobotError> {
+        self.inner.time_passed()
+    }
+    fn next_wake(&self) -> Option<i64> {
+        self.inner.next_wake()
+    }
     fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
         self.inner.macro_start(call)
     }

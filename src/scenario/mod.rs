@@ -285,6 +285,8 @@ fn prepare_robot(
     };
     // `--record`, `--live`: the robot, its output and its trace observed.
     let robot = view::observed_robot(Box::new(sim), &opts);
+    // `report_every`: the robot reports its position over its link.
+    let (robot, reports) = crate::net::report::Reports::decorate(robot, p.opts.report_every);
     let out = view::observed_lines(
         Box::new(LineSink::new(sched.clone(), id, false)),
         &opts,
@@ -303,7 +305,7 @@ fn prepare_robot(
         hub: Some("scenario".into()),
         robot: Some(p.name.clone()),
         token: None,
-        report_every: p.opts.report_every,
+        reports: reports.clone(),
     };
     let link = SimLink {
         sched: sched.clone(),
@@ -315,8 +317,11 @@ fn prepare_robot(
         Some(obs) => Box::new(crate::net::observed::ObservedLink::new(Box::new(link), obs)),
         None => Box::new(link),
     };
-    crate::stdlib::msg::st(&mut interp.host).net =
-        Some(Messenger::new(link, "scenario".into(), p.opts.report_every, 0));
+    let link = match &reports {
+        Some(r) => r.attach(link, 0),
+        None => link,
+    };
+    crate::stdlib::msg::st(&mut interp.host).net = Some(Messenger::new(link, "scenario".into()));
     let main = match interp.vm.load(&chunk) {
         Ok(main) => main,
         Err(d) => return fail(&sources, &[*d], err),

@@ -489,7 +489,7 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
             // A halt, Ctrl-C or the time limit cut the wait short.
             return Err(RtError::stopped_in(it, span));
         }
-        super::msg::report_position_if_due(it, span)?;
+        super::msg::time_passed(it, span)?;
         return Ok(Flow::Value(Value::Nil));
     }
     let [ms] = required::<1>("synchronize", args, span)?;
@@ -515,7 +515,7 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
         cx.keep(Slept);
         return Ok(Flow::Pause);
     }
-    super::msg::report_position_if_due(it, span)?;
+    super::msg::time_passed(it, span)?;
     Ok(Flow::Value(Value::Nil))
 }
 

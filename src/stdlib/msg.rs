@@ -23,9 +23,11 @@ use indexmap::IndexMap;
 
 use super::json::{from_json, to_json};
 use crate::host::Host;
+use crate::net::report::position_data;
 use crate::net::route::{halt_reason, is_halt};
 use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
+use crate::robot::RobotError;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::native::Flow;
@@ -169,8 +171,13 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         Some(obs) => Box::new(crate::net::observed::ObservedLink::new(link, obs)),
         None => link,
     };
+    // The robot's position reports, if it makes them, go over this link too.
     let now = it.robot.now_ms();
-    st(it).net = Some(Messenger::new(link, addr, st(it).config.report_every, now));
+    let link = match &st(it).config.reports {
+        Some(r) => r.attach(link, now),
+        None => link,
+    };
+    st(it).net = Some(Messenger::new(link, addr));
     Ok(())
 }
 
@@ -264,6 +271,17 @@ fn message_value(m: &Message) -> Value {
 /// Sends `kind` with `data` to `to` (or everyone).
 pub fn send_message(it: &mut Host, to: Option<String>, kind: &str, data: &Value, span: Span) -> RtResult<()> {
     let data = to_json(data).map_err(|m| Box::new(RtError::new(m, span)))?;
+    send_json(it, to, kind, data, span)
+}
+
+/// [`send_message`] of data already in JSON.
+fn send_json(
+    it: &mut Host,
+    to: Option<String>,
+    kind: &str,
+    data: serde_json::Value,
+    span: Span,
+) -> RtResult<()> {
     let time = it.robot.now_ms();
     let messenger = net(it, span)?;
     let msg = Message {
@@ -276,6 +294,21 @@ pub fn send_message(it: &mut Host, to: Option<String>, kind: &str, data: &Value,
     messenger.sent += 1;
     let r = messenger.link.send(msg);
     r.map_err(|m| link_error(it, m, span))
+}
+
+/// Tells the robot that the time of a wait passed (a decorated robot acts
+/// on it: the position reports of `net::report`); its error is the wait's.
+pub fn time_passed(it: &mut Host, span: Span) -> RtResult<()> {
+    it.robot.time_passed().map_err(|e| match e {
+        RobotError::Interrupted => RtError::stopped_in(it, span),
+        RobotError::Refused { message, hint, .. } => {
+            let err = RtError::new(message, span);
+            Box::new(match hint {
+                Some(h) => err.with_hint(h),
+                None => err,
+            })
+        }
+    })
 }
 
 /// Waits up to `ms` of robot time for a message `wanted` accepts; others
@@ -340,14 +373,15 @@ fn wait_until(
             return Poll::Ready(wait_over(it, span));
         }
         looked = true;
-        // Periodic position reports go on while the robot waits.
-        report_position_if_due(it, span)?;
+        // What acts on robot time (position reports) goes on while the
+        // robot waits, and wakes the wait when it is next due.
+        time_passed(it, span)?;
         let now = it.robot.now_ms();
-        let net = messenger(it, span)?;
-        let chunk = match net.until_report(now) {
+        let chunk = match it.robot.next_wake().map(|t| t - now) {
             Some(r) if r > 0 => left.max(0).min(r),
             _ => left.max(0),
         };
+        let net = messenger(it, span)?;
         let got = net.link.recv(chunk);
         if it.pause.take() {
             // The wait goes on while the program is suspended.
@@ -589,9 +623,11 @@ fn task_failure(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value>
 fn position(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [landmark] = required::<1>("position", args, span)?;
     let it = cx.host();
-    net(it, span)?;
-    let data = position_report(it, landmark.clone());
-    send_message(it, None, "position", &data, span)?;
+    let name = net(it, span)?.name().to_string();
+    let data = to_json(landmark)
+        .and_then(|landmark| position_data(&*it.robot, landmark, Some(&name)))
+        .map_err(|m| Box::new(RtError::new(m, span)))?;
+    send_json(it, None, "position", data, span)?;
     Ok(Value::Nil)
 }
 
@@ -767,53 +803,4 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> Pol
     send_message(it, None, "task_start", &Value::map(data), span)?;
     st(it).started.insert(robot, sel_json);
     Poll::Ready(Ok(Value::Bool(true)))
-}
-
-/// The data of a `position` message: the landmark (or nil), the robot,
-/// and the pose of a mobile robot or the servo positions of an arm.
-pub fn position_report(host: &mut Host, landmark: Value) -> Value {
-    let mut m = IndexMap::new();
-    m.insert(Key::str("landmark"), landmark);
-    if let Some(p) = host.robot.pose() {
-        m.insert(Key::str("x"), Value::Float((p.x * 1000.0).round() / 1000.0));
-        m.insert(Key::str("y"), Value::Float((p.y * 1000.0).round() / 1000.0));
-    } else if let Some(pod) = host.robot.pod() {
-        m.insert(
-            Key::str("servos"),
-            Value::list(pod.servos.iter().map(|s| Value::Int(s.pos)).collect()),
-        );
-    }
-    if let Some(net) = &st(host).net {
-        m.insert(Key::str("robot"), Value::str(net.name()));
-    }
-    Value::map(m)
-}
-
-/// Broadcasts the periodic position report when one is due
-/// (`--report-every`); the landmark is the one the robot stands on.
-pub fn report_position_if_due(host: &mut Host, span: Span) -> RtResult<()> {
-    let now = host.robot.now_ms();
-    let due = st(host)
-        .net
-        .as_mut()
-        .is_some_and(|n| n.link.connected() && n.report_due(now));
-    if !due {
-        return Ok(());
-    }
-    let here = match (host.robot.world(), host.robot.pose()) {
-        (Some(w), Some(p)) => w.at(p.x, p.y).map(|l| Value::str(&l.name)).unwrap_or(Value::Nil),
-        _ => Value::Nil,
-    };
-    let data = to_json(&position_report(host, here)).map_err(|m| Box::new(RtError::new(m, span)))?;
-    let Some(net) = st(host).net.as_mut() else {
-        return Ok(());
-    };
-    let msg = Message {
-        from: net.name().to_string(),
-        to: None,
-        kind: "position".to_string(),
-        data,
-        time: now,
-    };
-    net.link.send(msg).map_err(|m| Box::new(RtError::new(m, span)))
 }

@@ -35,8 +35,8 @@ pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> 
 }
 
 /// A command that ran while the program must suspend for its robot time
-/// to pass: what is left to do once it resumes (the trace line, the
-/// position report), with the robot time it started at.
+/// to pass: what is left to do once it resumes (the trace line, telling
+/// the robot the time passed), with the robot time it started at.
 pub(crate) struct AfterCommand {
     start: i64,
     line: String,
@@ -210,7 +210,8 @@ fn command(kind: &Statement<Args>, args: &[Value]) -> RtResult<(Command, ArgSpan
 }
 
 /// What is left of a command once its robot time has passed: a halt that
-/// came meanwhile, the trace line, the position report.
+/// came meanwhile, the trace line, and telling the robot that the time
+/// passed.
 fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
     if host.interrupted() {
         return Err(RtError::stopped_in(host, after.span));
@@ -225,7 +226,10 @@ fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
         // A trace that cannot be written must not stop the robot.
         let _ = t.write_all(line.as_bytes());
     }
-    crate::stdlib::msg::report_position_if_due(host, after.span)
+    // A decorated robot acts on the time that passed (position reports).
+    host.robot
+        .time_passed()
+        .map_err(|e| robot_error(host, e, after.span))
 }
 
 /// Starts one command on the robot (it returns when its motion is done,
