@@ -998,3 +998,74 @@ impl Drop for HubHandle {
         self.stop_inner();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn some(s: &str) -> Option<String> {
+        Some(s.to_string())
+    }
+
+    /// Only the real token opens the hub: not one of the same length that
+    /// differs in one byte (first, middle or last), not a prefix of it, not
+    /// it with more after it, not an empty one and not none.
+    #[test]
+    fn only_the_exact_token_is_accepted() {
+        let want = some("s3cret-token");
+        assert!(token_ok(&want, &some("s3cret-token")));
+        for wrong in [
+            "t3cret-token",
+            "s3cret_token",
+            "s3cret-tokeN",
+            "s3cret-toke",
+            "s3cret-token!",
+            "s",
+            "",
+        ] {
+            assert!(!token_ok(&want, &some(wrong)), "{wrong:?} is accepted");
+        }
+        assert!(!token_ok(&want, &None), "no token is accepted");
+        // An empty expected token lets nobody in, not even with an empty one.
+        assert!(!token_ok(&some(""), &some("")));
+        assert!(!token_ok(&some(""), &None));
+        // No token set: everyone is let in, with or without one.
+        assert!(token_ok(&None, &None));
+        assert!(token_ok(&None, &some("anything")));
+    }
+
+    fn addr(s: &str) -> SocketAddr {
+        s.parse().unwrap()
+    }
+
+    /// Loopback needs no token; any other address a token of at least
+    /// MIN_TOKEN characters (counted as characters, not bytes); an empty
+    /// token is refused everywhere.
+    #[test]
+    fn the_listen_address_decides_the_token_needed() {
+        let local = addr("127.0.0.1:7070");
+        let local6 = addr("[::1]:7070");
+        let public = addr("0.0.0.0:7070");
+        assert!(is_loopback(&local) && is_loopback(&local6) && !is_loopback(&public));
+        assert_eq!(check_listen(&local, &None), Ok(()));
+        assert_eq!(check_listen(&local6, &some("x")), Ok(()));
+        let empty = check_listen(&local, &some("")).unwrap_err();
+        assert!(empty.contains("empty --token"), "{empty}");
+        assert!(check_listen(&public, &some(""))
+            .unwrap_err()
+            .contains("empty --token"));
+        let none = check_listen(&public, &None).unwrap_err();
+        assert!(none.contains("give --token SECRET"), "{none}");
+        let exact = "x".repeat(MIN_TOKEN);
+        assert_eq!(check_listen(&public, &Some(exact.clone())), Ok(()));
+        let short = check_listen(&public, &Some(exact[1..].to_string())).unwrap_err();
+        assert!(
+            short.contains(&format!("a token of {} characters", MIN_TOKEN - 1)),
+            "{short}"
+        );
+        // 15 characters of two bytes each: 30 bytes, still too short.
+        let wide = "é".repeat(MIN_TOKEN - 1);
+        assert!(check_listen(&public, &Some(wide)).is_err());
+        assert_eq!(check_listen(&public, &Some("é".repeat(MIN_TOKEN))), Ok(()));
+    }
+}

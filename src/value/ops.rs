@@ -372,3 +372,399 @@ pub fn for_float_error(a: f64, b: f64, st: f64) -> Option<String> {
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    //! The operators against a reference computed independently: i128
+    //! arithmetic for ints, Python's `divmod` for floats.
+
+    use super::*;
+    use BinOp::*;
+
+    const ALL: [BinOp; 12] = [Add, Sub, Mul, Div, FloorDiv, Mod, Eq, Ne, Lt, Le, Gt, Ge];
+
+    fn run(op: BinOp, l: Value, r: Value) -> Result<Value, String> {
+        binary(op, l, r, Span::default()).map_err(|e| e.message)
+    }
+
+    fn ints() -> Vec<i64> {
+        vec![
+            0,
+            1,
+            -1,
+            2,
+            -2,
+            3,
+            -3,
+            6,
+            -6,
+            7,
+            -7,
+            1 << 40,
+            i64::MAX,
+            i64::MIN,
+            i64::MAX - 1,
+            i64::MIN + 1,
+        ]
+    }
+
+    /// What `a op b` is for ints, from i128 arithmetic: `//` and `%` round
+    /// towards minus infinity (the remainder takes the divisor's sign).
+    fn int_reference(op: BinOp, a: i64, b: i64) -> Result<Value, String> {
+        let (x, y) = (i128::from(a), i128::from(b));
+        let int = |v: i128, sym: &str| {
+            i64::try_from(v)
+                .map(Value::Int)
+                .map_err(|_| format!("integer overflow in `{sym}`"))
+        };
+        let floor_div = |x: i128, y: i128| x.div_euclid(y) - i128::from(y < 0 && x.rem_euclid(y) != 0);
+        Ok(match op {
+            Add => int(x + y, "+")?,
+            Sub => int(x - y, "-")?,
+            Mul => int(x * y, "*")?,
+            Div if y == 0 => return Err("division by zero".into()),
+            Div => Value::Float(a as f64 / b as f64),
+            FloorDiv if y == 0 => return Err("division by zero".into()),
+            FloorDiv => int(floor_div(x, y), "//")?,
+            Mod if y == 0 => return Err("modulo by zero".into()),
+            // With an i128 remainder even i64::MIN % -1 is exact (0).
+            Mod => Value::Int(i64::try_from(x - y * floor_div(x, y)).unwrap()),
+            Eq => Value::Bool(x == y),
+            Ne => Value::Bool(x != y),
+            Lt => Value::Bool(x < y),
+            Le => Value::Bool(x <= y),
+            Gt => Value::Bool(x > y),
+            Ge => Value::Bool(x >= y),
+            And | Or => Value::Nil,
+        })
+    }
+
+    fn same(a: &Result<Value, String>, b: &Result<Value, String>) -> bool {
+        match (a, b) {
+            (Ok(Value::Float(x)), Ok(Value::Float(y))) => x.to_bits() == y.to_bits(),
+            (Ok(x), Ok(y)) => std::mem::discriminant(x) == std::mem::discriminant(y) && x.equals(y),
+            (Err(x), Err(y)) => x == y,
+            _ => false,
+        }
+    }
+
+    #[test]
+    fn int_operators_match_exact_arithmetic() {
+        let mut wrong = Vec::new();
+        for op in ALL {
+            for &a in &ints() {
+                for &b in &ints() {
+                    let got = run(op, Value::Int(a), Value::Int(b));
+                    let want = int_reference(op, a, b);
+                    if !same(&got, &want) {
+                        wrong.push(format!("{a} {} {b}: {got:?}, expected {want:?}", op.symbol()));
+                    }
+                }
+            }
+        }
+        assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    }
+
+    /// The fast path gives what the general one does whenever it answers,
+    /// and answers every case it exists for: `+ - *` without overflow, the
+    /// comparisons, `//` and `%` by a divisor other than 0 (never `/`).
+    #[test]
+    fn the_int_fast_path_takes_its_cases_and_agrees() {
+        for op in ALL {
+            for &a in &ints() {
+                for &b in &ints() {
+                    let general = run(op, Value::Int(a), Value::Int(b));
+                    let fast = int_fast(op, a, b);
+                    let expected_fast = match op {
+                        Div => false,
+                        Add | Sub | Mul | FloorDiv => general.is_ok(),
+                        Mod => b != 0 && a.checked_rem(b).is_some(),
+                        _ => true,
+                    };
+                    assert_eq!(fast.is_some(), expected_fast, "{a} {} {b}: {fast:?}", op.symbol());
+                    if let Some(s) = fast {
+                        assert!(
+                            same(&Ok(s.into()), &general),
+                            "{a} {} {b}: {s:?} {general:?}",
+                            op.symbol()
+                        );
+                    }
+                }
+            }
+            assert_eq!(int_fast(And, 1, 2), None);
+        }
+    }
+
+    /// Python's `divmod(a, b)` of these floats (the sign of a zero counts).
+    const DIVMOD: [(f64, f64, f64, f64); 19] = [
+        (7.5, 2.0, 3.0, 1.5),
+        (-7.5, 2.0, -4.0, 0.5),
+        (7.5, -2.0, -4.0, -0.5),
+        (-7.5, -2.0, 3.0, -1.5),
+        (6.0, 2.0, 3.0, 0.0),
+        (6.0, -2.0, -3.0, -0.0),
+        (-6.0, 2.0, -3.0, 0.0),
+        (1.0, 0.1, 9.0, 0.09999999999999995),
+        (0.3, 0.01, 29.0, 0.009999999999999983),
+        (2.2, 0.7, 3.0, 0.10000000000000031),
+        (0.7, -0.1, -7.0, -8.326672684688674e-17),
+        (0.5, 2.0, 0.0, 0.5),
+        (0.5, -2.0, -1.0, -1.5),
+        (-0.5, 2.0, -1.0, 1.5),
+        (0.0, -1.0, -0.0, -0.0),
+        (-0.0, 1.0, -0.0, 0.0),
+        (-0.0, -1.0, 0.0, -0.0),
+        (0.0, 1.0, 0.0, 0.0),
+        (5.0, 0.5, 10.0, 0.0),
+    ];
+
+    #[test]
+    fn float_floor_division_and_modulo_are_pythons() {
+        let bits = |v: Result<Value, String>| match v {
+            Ok(Value::Float(x)) => x.to_bits(),
+            other => panic!("{other:?}"),
+        };
+        for (a, b, q, m) in DIVMOD {
+            assert_eq!(
+                bits(run(FloorDiv, Value::Float(a), Value::Float(b))),
+                q.to_bits(),
+                "{a} // {b}"
+            );
+            assert_eq!(
+                bits(run(Mod, Value::Float(a), Value::Float(b))),
+                m.to_bits(),
+                "{a} % {b}"
+            );
+        }
+        // An int on either side is a float.
+        assert_eq!(
+            bits(run(FloorDiv, Value::Int(7), Value::Float(2.0))),
+            3.0f64.to_bits()
+        );
+        assert_eq!(
+            bits(run(Mod, Value::Float(-7.5), Value::Int(2))),
+            0.5f64.to_bits()
+        );
+        for op in [Div, FloorDiv] {
+            assert_eq!(
+                run(op, Value::Float(1.0), Value::Float(0.0)),
+                Err("division by zero".into())
+            );
+            assert_eq!(
+                run(op, Value::Float(1.0), Value::Int(0)),
+                Err("division by zero".into())
+            );
+        }
+        assert_eq!(
+            run(Mod, Value::Float(1.0), Value::Float(-0.0)),
+            Err("modulo by zero".into())
+        );
+    }
+
+    #[test]
+    fn float_and_mixed_arithmetic() {
+        let f = |op, l, r| match run(op, l, r) {
+            Ok(Value::Float(x)) => x,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(f(Add, Value::Float(1.5), Value::Float(0.25)), 1.75);
+        assert_eq!(f(Sub, Value::Float(1.5), Value::Float(0.25)), 1.25);
+        assert_eq!(f(Mul, Value::Float(1.5), Value::Float(0.25)), 0.375);
+        assert_eq!(f(Div, Value::Float(1.5), Value::Float(0.25)), 6.0);
+        assert_eq!(f(Add, Value::Int(2), Value::Float(0.5)), 2.5);
+        assert_eq!(f(Sub, Value::Float(0.5), Value::Int(2)), -1.5);
+        assert_eq!(f(Mul, Value::Int(3), Value::Float(0.5)), 1.5);
+        assert_eq!(f(Div, Value::Int(3), Value::Int(4)), 0.75);
+        assert_eq!(f(Div, Value::Int(-3), Value::Float(4.0)), -0.75);
+    }
+
+    #[test]
+    fn comparisons_of_floats_mixed_numbers_strings_and_lists() {
+        let b = |op, l, r| match run(op, l, r) {
+            Ok(Value::Bool(x)) => x,
+            other => panic!("{other:?}"),
+        };
+        let (lo, hi) = (Value::Float(1.5), Value::Float(2.5));
+        let cases = [
+            (lo.clone(), hi.clone()),
+            (hi.clone(), lo.clone()),
+            (lo.clone(), lo.clone()),
+            (Value::Int(1), Value::Float(1.5)),
+            (Value::Float(2.0), Value::Int(2)),
+            (Value::str("abc"), Value::str("abd")),
+            (Value::str("b"), Value::str("a")),
+            (
+                Value::list(vec![Value::Int(1), Value::Int(2)]),
+                Value::list(vec![Value::Int(1), Value::Int(3)]),
+            ),
+        ];
+        for (l, r) in cases {
+            let ord = compare(&l, &r).unwrap();
+            let label = format!("{} vs {}", l.repr(), r.repr());
+            assert_eq!(b(Lt, l.clone(), r.clone()), ord.is_lt(), "{label}");
+            assert_eq!(b(Le, l.clone(), r.clone()), ord.is_le(), "{label}");
+            assert_eq!(b(Gt, l.clone(), r.clone()), ord.is_gt(), "{label}");
+            assert_eq!(b(Ge, l.clone(), r.clone()), ord.is_ge(), "{label}");
+            assert_eq!(b(Eq, l.clone(), r.clone()), ord.is_eq(), "{label}");
+            assert_eq!(b(Ne, l.clone(), r.clone()), ord.is_ne(), "{label}");
+        }
+        // Equality needs no order: nan is unequal even to itself, and
+        // values of different types are unequal.
+        let nan = Value::Float(f64::NAN);
+        assert!(!b(Eq, nan.clone(), nan.clone()) && b(Ne, nan.clone(), nan.clone()));
+        assert!(!b(Eq, Value::str("1"), Value::Int(1)) && b(Ne, Value::str("1"), Value::Int(1)));
+        assert!(b(Eq, Value::Nil, Value::Nil) && !b(Ne, Value::Nil, Value::Nil));
+        for op in [Lt, Le, Gt, Ge] {
+            let e = run(op, nan.clone(), Value::Float(1.0)).unwrap_err();
+            assert!(e.starts_with("nan (not a number) has no order"), "{e}");
+            let e = run(op, Value::str("a"), Value::Int(1)).unwrap_err();
+            assert_eq!(e, "cannot compare string with int");
+        }
+    }
+
+    #[test]
+    fn strings_and_lists_join_and_other_types_are_refused() {
+        let joined = run(Add, Value::str("ab"), Value::str("cd")).unwrap();
+        assert_eq!(joined.display(), "abcd");
+        let list = |items: &[i64]| Value::list(items.iter().map(|&n| Value::Int(n)).collect());
+        let both = run(Add, list(&[1, 2]), list(&[3])).unwrap();
+        assert!(both.equals(&list(&[1, 2, 3])), "{}", both.repr());
+        let err = |op, l, r| binary(op, l, r, Span::default()).unwrap_err();
+        // Joining text and a number hints at `str(x)`, either way round;
+        // nothing else does.
+        let e = err(Add, Value::str("n = "), Value::Int(1));
+        assert_eq!(e.message, "cannot apply `+` to string and int");
+        assert!(e.hint.as_deref().is_some_and(|h| h.contains("str(x)")));
+        assert!(err(Add, Value::Int(1), Value::str("x")).hint.is_some());
+        for (op, l, r) in [
+            (Sub, Value::str("a"), Value::Int(1)),
+            (Mul, Value::str("a"), Value::str("b")),
+            (Add, Value::Nil, Value::Int(1)),
+            (Add, list(&[1]), Value::Int(1)),
+        ] {
+            let e = err(op, l, r);
+            assert!(e.message.starts_with("cannot apply"), "{}", e.message);
+            assert_eq!(e.hint, None, "{}", e.message);
+        }
+    }
+
+    #[test]
+    fn negation() {
+        let neg = |v| super::neg(v, Span::default()).map_err(|e| e.message);
+        assert!(same(&neg(Value::Int(5)), &Ok(Value::Int(-5))));
+        assert!(same(&neg(Value::Int(i64::MAX)), &Ok(Value::Int(-i64::MAX))));
+        assert!(same(&neg(Value::Float(1.5)), &Ok(Value::Float(-1.5))));
+        assert!(same(&neg(Value::Float(0.0)), &Ok(Value::Float(-0.0))));
+        assert_eq!(neg(Value::Int(i64::MIN)).unwrap_err(), "integer overflow in `-`");
+        assert_eq!(neg(Value::str("a")).unwrap_err(), "cannot negate a string");
+    }
+
+    /// A result stored into a register: in place when the kind is the
+    /// same, replacing the value otherwise.
+    #[test]
+    fn a_scalar_is_stored_whatever_the_slot_held() {
+        for s in [Scalar::Int(7), Scalar::Float(2.5), Scalar::Bool(true)] {
+            for mut slot in [
+                Value::Int(1),
+                Value::Float(1.0),
+                Value::Bool(false),
+                Value::Nil,
+                Value::str("x"),
+            ] {
+                s.put(&mut slot);
+                assert!(
+                    same(&Ok(slot.clone()), &Ok(Value::from(s))),
+                    "{s:?} into {}",
+                    slot.repr()
+                );
+            }
+        }
+        assert!(matches!(Value::from(Scalar::Int(3)), Value::Int(3)));
+        assert!(matches!(Value::from(Scalar::Bool(false)), Value::Bool(false)));
+        assert!(matches!(Value::from(Scalar::Float(0.5)), Value::Float(x) if x == 0.5));
+    }
+
+    #[test]
+    fn why_values_have_no_order() {
+        let nan = Value::Float(f64::NAN);
+        assert!(order_error(&nan, &Value::Int(1)).starts_with("nan (not a number) has no order"));
+        assert!(order_error(&Value::Int(1), &nan).starts_with("nan (not a number) has no order"));
+        assert_eq!(
+            order_error(&Value::Nil, &Value::Int(1)),
+            "cannot compare nil with int"
+        );
+        let l = |items: Vec<Value>| Value::list(items);
+        // Lists: the first pair of items that has no order, nested too.
+        let a = l(vec![Value::Int(1), Value::str("x"), Value::Int(9)]);
+        let b = l(vec![Value::Int(1), Value::Int(2), Value::Int(0)]);
+        assert_eq!(
+            order_error(&a, &b),
+            "cannot compare list with list: they differ first at the items \"x\" and 2 (a string and an int have no order)"
+        );
+        let a = l(vec![l(vec![Value::Int(1), nan.clone()])]);
+        let b = l(vec![l(vec![Value::Int(1), Value::Float(2.0)])]);
+        assert!(
+            order_error(&a, &b).ends_with("the items nan and 2.0 (nan has no order)"),
+            "{}",
+            order_error(&a, &b)
+        );
+        // An equal nested list is passed over to the pair after it.
+        let a = l(vec![l(vec![Value::Int(1)]), Value::Nil]);
+        let b = l(vec![l(vec![Value::Int(1)]), Value::Int(3)]);
+        assert!(
+            order_error(&a, &b).contains("the items nil and 3"),
+            "{}",
+            order_error(&a, &b)
+        );
+        // Long items are named by their type.
+        let long = Value::str(&"y".repeat(40));
+        let a = l(vec![long]);
+        let b = l(vec![Value::Int(3)]);
+        assert!(
+            order_error(&a, &b).contains("the items string and 3"),
+            "{}",
+            order_error(&a, &b)
+        );
+        // Lists that order up to a pair of other lists that differ: no
+        // pair to blame.
+        let a = l(vec![l(vec![Value::Int(1)]), Value::Nil]);
+        let b = l(vec![l(vec![Value::Int(2)]), Value::Nil]);
+        assert_eq!(order_error(&a, &b), "cannot compare list with list");
+    }
+
+    #[test]
+    fn why_a_motion_or_a_for_loop_cannot_run() {
+        assert_eq!(
+            motion_range_error("position", f64::NAN),
+            "position is nan (not a number)"
+        );
+        assert_eq!(
+            motion_range_error("position", 1e300),
+            "position 1.0e300 is out of range"
+        );
+        let (i, s) = (Value::Int(1), Value::str("s"));
+        assert_eq!(
+            for_range_error(&s, &i, &i),
+            "`for` counts with numbers: the start value (after `=`) is a string"
+        );
+        assert_eq!(
+            for_range_error(&i, &Value::Bool(true), &s),
+            "`for` counts with numbers: the end value (after `to`) is a bool"
+        );
+        assert_eq!(
+            for_range_error(&i, &Value::Float(2.0), &s),
+            "`for` counts with numbers: the step is a string"
+        );
+        assert_eq!(for_float_error(0.0, 1.0, 0.5), None);
+        assert_eq!(for_float_error(1.0, 0.0, -0.25), None);
+        let tiny = for_float_error(1e20, 2e20, 1.0).unwrap();
+        assert!(tiny.contains("step 1.0 is too small to change"), "{tiny}");
+        let many = for_float_error(0.0, 1e300, 1e-10).unwrap();
+        assert!(many.contains("more than 2^53 rounds"), "{many}");
+        // Exactly 2^53 rounds is too many; one fewer is not.
+        let two53 = 9_007_199_254_740_992.0;
+        assert!(for_float_error(0.0, two53, 1.0).is_some());
+        assert_eq!(for_float_error(0.0, two53 - 1.0, 1.0), None);
+        assert!(for_float_error(0.0, f64::NAN, 1.0).is_some());
+    }
+}
