@@ -56,6 +56,9 @@ fn operands() -> Vec<Num> {
         I(i64::MAX),
         I(i64::MIN),
         I(1 << 53),
+        // 2^53 + 1: no float holds it, so comparing it with 2^53 as floats
+        // would say "equal" (ints and floats compare exactly).
+        I((1 << 53) + 1),
         F(0.0),
         F(-0.0),
         F(1.5),
@@ -63,6 +66,8 @@ fn operands() -> Vec<Num> {
         F(-2.5),
         F(1e300),
         F(9007199254740992.0),
+        // 2^63: i64::MAX rounds to it as a float, yet is less.
+        F(9223372036854775808.0),
         F(f64::INFINITY),
         F(f64::NEG_INFINITY),
         F(f64::NAN),
@@ -72,14 +77,36 @@ fn operands() -> Vec<Num> {
 const COMPARISONS: [&str; 6] = ["==", "!=", "<", "<=", ">", ">="];
 const ARITHMETIC: [&str; 6] = ["+", "-", "*", "/", "//", "%"];
 
-/// What the reference says a comparison gives: ints compare exactly, an int
-/// and a float as floats, `==`/`!=` of nan are false/true, and ordering nan
-/// is an error.
+/// What the reference says a comparison gives: numbers compare exactly (an
+/// int is not rounded to a float: `2^53 + 1 > 2^53` as ints and floats
+/// alike), `==`/`!=` of nan are false/true, and ordering nan is an error.
 fn expected_comparison(op: &str, a: Num, b: Num) -> String {
     use std::cmp::Ordering;
+    // An int against a float, exactly: the float's floor as an i128 (every
+    // float below 2^64 in size has one), then its fraction.
+    let int_float = |i: i64, f: f64| -> Option<Ordering> {
+        if f.is_nan() {
+            return None;
+        }
+        if f.abs() >= 18446744073709551616.0 {
+            return Some(if f > 0.0 {
+                Ordering::Less
+            } else {
+                Ordering::Greater
+            });
+        }
+        let fl = f.floor();
+        Some(
+            i128::from(i)
+                .cmp(&(fl as i128))
+                .then(if f > fl { Ordering::Less } else { Ordering::Equal }),
+        )
+    };
     let ord = match (a, b) {
         (Num::Int(x), Num::Int(y)) => Some(x.cmp(&y)),
-        _ => a.as_f64().partial_cmp(&b.as_f64()),
+        (Num::Int(x), Num::Float(y)) => int_float(x, y),
+        (Num::Float(x), Num::Int(y)) => int_float(y, x).map(Ordering::reverse),
+        (Num::Float(x), Num::Float(y)) => x.partial_cmp(&y),
     };
     let Some(ord) = ord else {
         return match op {
@@ -99,6 +126,25 @@ fn expected_comparison(op: &str, a: Num, b: Num) -> String {
         _ => ord != Ordering::Less,
     };
     holds.to_string()
+}
+
+/// The result of `+ - * /` on floats (an int beside a float is one), and of
+/// `/` on ints, as IEEE arithmetic gives it (`str` of the float), or the
+/// error of a division by zero; `None` for the other cases.
+fn expected_float_arithmetic(op: &str, a: Num, b: Num) -> Option<String> {
+    if matches!((a, b), (Num::Int(_), Num::Int(_))) && op != "/" {
+        return None;
+    }
+    let (x, y) = (a.as_f64(), b.as_f64());
+    let v = match op {
+        "+" => x + y,
+        "-" => x - y,
+        "*" => x * y,
+        "/" if y == 0.0 => return Some("division by zero".into()),
+        "/" => x / y,
+        _ => return None,
+    };
+    Some(rsx::value::format_float(v))
 }
 
 /// The exact result of int arithmetic (checked, floor division and modulo),
@@ -288,7 +334,7 @@ fn every_operator_agrees_as_a_value_and_as_a_jump() {
         let expected = if COMPARISONS.contains(&op) {
             Some(expected_comparison(op, a, b))
         } else {
-            expected_int_arithmetic(op, a, b)
+            expected_int_arithmetic(op, a, b).or_else(|| expected_float_arithmetic(op, a, b))
         };
         if got.iter().any(|f| f != first) {
             wrong.push(format!("{label}: the forms disagree: {got:?}"));
@@ -314,5 +360,61 @@ fn every_operator_agrees_as_a_value_and_as_a_jump() {
         "nan (not a number)",
     ] {
         assert!(out.contains(needle), "no case gave {needle:?}");
+    }
+}
+
+/// Negation of every operand, from a register, a global and a literal:
+/// ints exactly (`-i64::MIN` is an overflow), floats by their sign.
+#[test]
+fn negation_agrees_in_every_form() {
+    let nums = operands();
+    let mut p = String::from("let g = nil\nfunc n(a)\n  let out = []\n");
+    p.push_str(&value("-a"));
+    p.push_str("  g = a\n");
+    p.push_str(&value("-g"));
+    p.push_str(&attempt("let x = a; x = -x; push(out, str(x))"));
+    p.push_str("  return join(out, \"|\")\nend\n");
+    for a in &nums {
+        let lit = match a {
+            // A literal's minus is part of the number: negate a register.
+            Num::Int(i64::MIN) => "-a".to_string(),
+            _ => format!("-({})", a.expr()),
+        };
+        p.push_str(&format!(
+            "let a = {}\nlet o = []\n{}print(n(a) + \"|\" + join(o, \"|\"))\n",
+            a.expr(),
+            value(&lit).replace("out", "o")
+        ));
+    }
+    let cap = Captured::new();
+    let code = run::run_program(
+        &Program {
+            name: "neg.rsx".into(),
+            path: None,
+            text: p,
+        },
+        &RunOptions {
+            virtual_time: true,
+            ..RunOptions::default()
+        },
+        cap.sinks(),
+    );
+    assert_eq!(code, 0, "{}", cap.err.contents());
+    let out = cap.out.contents();
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), nums.len(), "{out}");
+    for (line, a) in lines.iter().zip(&nums) {
+        let want = match *a {
+            Num::Int(n) => n
+                .checked_neg()
+                .map_or("integer overflow in `-`".to_string(), |m| m.to_string()),
+            Num::Float(x) => rsx::value::format_float(-x),
+        };
+        let forms: Vec<&str> = line.split('|').collect();
+        assert_eq!(forms.len(), 4, "{line}");
+        assert!(
+            forms.iter().all(|f| *f == want),
+            "-{a:?}: {line}, expected {want}"
+        );
     }
 }
