@@ -285,7 +285,7 @@ fn past_the_end(at: ArgRef, ms: u64, room: u64) -> RobotError {
 }
 
 fn err(at: ArgRef, message: impl Into<String>) -> RobotError {
-    RobotError {
+    RobotError::Refused {
         message: message.into(),
         at,
         hint: None,
@@ -360,7 +360,7 @@ impl Pod {
         what: &str,
     ) -> Result<Vec<usize>, RobotError> {
         match list {
-            Servos::All => {
+            Servos::All(()) => {
                 let all: Vec<usize> = (0..count).collect();
                 if let Some(dup) = all.iter().find(|i| seen.contains(i)) {
                     return Err(err(
@@ -488,13 +488,13 @@ impl Pod {
                     ));
                 }
                 if *tenths > MAX_WAIT_TENTHS {
-                    let mut e = err(
-                        ArgRef::Value { group: 0 },
-                        format!("wait {tenths} is too long: at most {MAX_WAIT_TENTHS} tenths of a second (24.8 days)"),
-                    );
-                    e.hint =
-                        Some("the Robix Nexus refuses longer waits (Robix error 101); use several".into());
-                    return Err(e);
+                    return Err(RobotError::Refused {
+                        message: format!(
+                            "wait {tenths} is too long: at most {MAX_WAIT_TENTHS} tenths of a second (24.8 days)"
+                        ),
+                        at: ArgRef::Value { group: 0 },
+                        hint: Some("the Robix Nexus refuses longer waits (Robix error 101); use several".into()),
+                    });
                 }
                 let at = ArgRef::Value { group: 0 };
                 let Some(ms) = u64::try_from(*tenths)
@@ -536,7 +536,7 @@ impl Pod {
             for (i, s) in idx.iter().filter_map(|&i| Some((i, self.servos.get(i)?))) {
                 let n = i + 1;
                 if !jump && s.config.kind == ServoKind::Jump {
-                    return Err(RobotError {
+                    return Err(RobotError::Refused {
                         message: format!("servo {n} is a jump servo: it cannot `move`"),
                         at: ArgRef::Servo { group: g, item: 0 },
                         hint: Some("use `jump` for this servo".into()),
@@ -548,12 +548,12 @@ impl Pod {
                         .pos
                         .checked_add(d)
                         .ok_or_else(|| err(at, "position overflows"))?,
-                    Target::Word(PosWord::Minpos) => s.minpos,
-                    Target::Word(PosWord::Maxpos) => s.maxpos,
-                    Target::Word(PosWord::Initpos) => s.initpos,
+                    Target::Word(PosWord::Minpos, ()) => s.minpos,
+                    Target::Word(PosWord::Maxpos, ()) => s.maxpos,
+                    Target::Word(PosWord::Initpos, ()) => s.initpos,
                 };
                 if target < s.minpos || target > s.maxpos {
-                    return Err(RobotError {
+                    return Err(RobotError::Refused {
                         message: format!(
                             "position {target} is out of range for servo {n} (minpos {}, maxpos {})",
                             s.minpos, s.maxpos
@@ -563,7 +563,7 @@ impl Pod {
                     });
                 }
                 if s.power == 0 && target != s.pos {
-                    return Err(RobotError {
+                    return Err(RobotError::Refused {
                         message: format!("servo {n} has no power and cannot move"),
                         at: ArgRef::Servo { group: g, item: 0 },
                         hint: Some(format!("switch it on first: `power {n} on`")),
@@ -645,7 +645,7 @@ impl Pod {
 fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<(), String> {
     let rate = |v: Setting, configured: i64, name: &str| -> Result<i64, String> {
         match v {
-            Setting::Default => Ok(configured),
+            Setting::Default(()) => Ok(configured),
             Setting::Value(x) if (RATE_MIN..=RATE_MAX).contains(&x) => Ok(x),
             Setting::Value(x) => Err(format!(
                 "{name} {x} is out of range: it must be {RATE_MIN}..{RATE_MAX}"
@@ -662,7 +662,7 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
         }
         PropCmd::P0pos => {
             let v = match value {
-                Setting::Default => s.config.p0pos,
+                Setting::Default(()) => s.config.p0pos,
                 Setting::Value(v) => v,
             };
             if !(PHYS_MIN..=PHYS_MAX).contains(&v) {
@@ -686,7 +686,7 @@ fn set_prop(s: &mut Servo, prop: PropCmd, value: Setting, n: usize) -> Result<()
                 _ => ("initpos", s.config.initpos),
             };
             let v = match value {
-                Setting::Default => configured,
+                Setting::Default(()) => configured,
                 Setting::Value(v) => v,
             };
             let (lo, hi) = (PHYS_MIN - s.p0pos, PHYS_MAX - s.p0pos);
@@ -752,6 +752,7 @@ mod tests {
             groups: vec![Group {
                 servos: Servos::List(servos),
                 target,
+                at: (),
             }],
         }
     }
