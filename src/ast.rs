@@ -5,6 +5,7 @@
 
 use std::rc::Rc;
 
+pub use crate::lang::BinOp;
 /// Motion words and commands, and the shape of a motion statement, are the
 /// robot's own types.
 pub use crate::robot::command::{PosWord, PropCmd, SwitchCmd};
@@ -16,68 +17,6 @@ use crate::source::Span;
 pub struct Ident {
     pub name: String,
     pub span: Span,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BinOp {
-    Add,
-    Sub,
-    Mul,
-    Div,
-    FloorDiv,
-    Mod,
-    Eq,
-    Ne,
-    Lt,
-    Le,
-    Gt,
-    Ge,
-    And,
-    Or,
-}
-
-impl BinOp {
-    /// `== != < <= > >=`.
-    pub fn is_comparison(self) -> bool {
-        matches!(
-            self,
-            BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge
-        )
-    }
-
-    /// A comparison's answer for an ordering (false for other operators).
-    #[inline]
-    pub fn compare(self, ord: std::cmp::Ordering) -> bool {
-        use std::cmp::Ordering::*;
-        match self {
-            BinOp::Eq => ord == Equal,
-            BinOp::Ne => ord != Equal,
-            BinOp::Lt => ord == Less,
-            BinOp::Le => ord != Greater,
-            BinOp::Gt => ord == Greater,
-            BinOp::Ge => ord != Less,
-            _ => false,
-        }
-    }
-
-    pub fn symbol(self) -> &'static str {
-        match self {
-            BinOp::Add => "+",
-            BinOp::Sub => "-",
-            BinOp::Mul => "*",
-            BinOp::Div => "/",
-            BinOp::FloorDiv => "//",
-            BinOp::Mod => "%",
-            BinOp::Eq => "==",
-            BinOp::Ne => "!=",
-            BinOp::Lt => "<",
-            BinOp::Le => "<=",
-            BinOp::Gt => ">",
-            BinOp::Ge => ">=",
-            BinOp::And => "and",
-            BinOp::Or => "or",
-        }
-    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -6,13 +6,15 @@
 //!
 //! The caller says which names are in scope (the REPL: its session's
 //! top-level names; the server: the names visible at the cursor) and which
-//! members each module name has; nothing here looks at a resolver.
+//! members each module name has, and the builtins and standard modules
+//! there are (the resolver's [`Library`]); nothing here looks at a
+//! resolver.
 
 use std::collections::HashMap;
 
 use crate::ast::StmtKind;
 use crate::lexer::keywords;
-use crate::stdlib::{BUILTINS, MODULES};
+use crate::resolve::Library;
 
 /// What a candidate is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -64,6 +66,8 @@ pub struct Completion {
 pub struct Scope<'a> {
     pub names: &'a [String],
     pub members: &'a HashMap<String, Vec<String>>,
+    /// The builtins and the standard modules.
+    pub library: &'a Library,
 }
 
 /// Completion for a line whose text before the cursor is `before`.
@@ -92,12 +96,15 @@ pub fn complete(before: &str, scope: Scope<'_>) -> Completion {
     }
     // `import name`
     if after_import(head) {
-        let items = matching(MODULES.iter().map(|m| (m.name, Kind::Module)), &word);
+        let items = matching(
+            scope.library.modules.iter().map(|m| (m.name, Kind::Module)),
+            &word,
+        );
         return done(Place::Import, items);
     }
     let all = keywords()
         .map(|k| (k, Kind::Keyword))
-        .chain(BUILTINS.iter().map(|b| (b.name, Kind::Builtin)))
+        .chain(scope.library.builtins.iter().map(|b| (b.name, Kind::Builtin)))
         .chain(scope.names.iter().map(|n| (n.as_str(), Kind::Name)));
     let items = matching(all, &word);
     done(Place::Word, items)
@@ -106,8 +113,9 @@ pub fn complete(before: &str, scope: Scope<'_>) -> Completion {
 /// The standard modules' members, by module name: what each exports, as
 /// the resolver has it — its natives (but the `__` ones) and the top-level
 /// names of its `stdlib/NAME.rsx` source (but the `_` ones).
-pub fn stdlib_members() -> HashMap<String, Vec<String>> {
-    MODULES
+pub fn stdlib_members(library: &Library) -> HashMap<String, Vec<String>> {
+    library
+        .modules
         .iter()
         .map(|m| {
             let mut names: Vec<String> = m
@@ -203,10 +211,11 @@ mod tests {
     #[test]
     fn words_members_imports_and_text() {
         let names = vec!["speed".to_string(), "msg".to_string()];
-        let members = stdlib_members();
+        let members = stdlib_members(crate::stdlib::library());
         let scope = Scope {
             names: &names,
             members: &members,
+            library: crate::stdlib::library(),
         };
         let c = complete("let s = sp", scope);
         assert_eq!((c.start, c.word.as_str(), &c.place), (8, "sp", &Place::Word));
@@ -233,7 +242,7 @@ mod tests {
 
     #[test]
     fn stdlib_members_hold_natives_and_rsx_functions() {
-        let m = stdlib_members();
+        let m = stdlib_members(crate::stdlib::library());
         let msg = m.get("msg").cloned().unwrap_or_default();
         assert!(msg.contains(&"send".to_string()) && msg.contains(&"recv_kind".to_string()));
         let q = m.get("qlearn").cloned().unwrap_or_default();

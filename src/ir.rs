@@ -8,8 +8,9 @@ use std::rc::Rc;
 
 use crate::ast::{BinOp, Statement};
 use crate::robot::shape::Args;
+use crate::sig::NativeSig;
 use crate::source::Span;
-use crate::value::{NativeDef, Text, Value};
+use crate::value::{Text, Value};
 
 /// Where a variable lives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -102,7 +103,7 @@ pub enum Expr {
     CallGlobal(u32, Vec<Expr>, Span),
     /// A call of a builtin known at resolve time, with the spans of its
     /// arguments.
-    CallNative(&'static NativeDef, Vec<Expr>, Span, Box<[Span]>),
+    CallNative(&'static NativeSig, Vec<Expr>, Span, Box<[Span]>),
     Index(Box<Expr>, Box<Expr>, Span),
     Field(Box<Expr>, Text, Span),
     Closure(Rc<FuncProto>, Vec<Capture>),

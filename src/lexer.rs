@@ -13,6 +13,7 @@ use std::fmt;
 use logos::Logos;
 
 use crate::diag::Diagnostic;
+pub use crate::lang::quote_into;
 use crate::robot::words::{Verb, COMMANDS};
 use crate::source::{FileId, Span};
 
@@ -209,25 +210,6 @@ fn parse_float(lex: &mut logos::Lexer<Raw>) -> Result<f64, LexError> {
 
 fn single_quoted(_: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
     Err(LexError::SingleQuoted)
-}
-
-/// Writes `s` as a string literal that the lexer reads back as `s`
-/// (the escapes `\"`, `\\`, `\n`, `\t`, `\r`, `\0`): how `print` shows a
-/// string inside a list and how the formatter writes one.
-pub fn quote_into(out: &mut String, s: &str) {
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            '\0' => out.push_str("\\0"),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
 }
 
 /// Reads a string literal after its opening quote. A string ends at the

@@ -123,7 +123,7 @@ pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
             }
             Ok(loaded) => {
                 report(&loaded.sources, &loaded.chunk.warnings, &mut sinks);
-                if let Err(d) = crate::vm::Vm::new().load(&loaded.chunk) {
+                if let Err(d) = crate::vm::Vm::new(crate::stdlib::NATIVES).load(&loaded.chunk) {
                     report(&loaded.sources, &[*d], &mut sinks);
                     code = EXIT_ERROR;
                 }

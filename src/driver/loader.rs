@@ -23,7 +23,7 @@ impl Loader for FsLoader {
 
 /// A resolver that imports files from the file system.
 pub fn resolver() -> Resolver {
-    Resolver::new().with_loader(Box::new(FsLoader))
+    Resolver::new(crate::stdlib::library()).with_loader(Box::new(FsLoader))
 }
 
 #[cfg(test)]
@@ -79,7 +79,7 @@ mod tests {
             files,
             asked: asked.clone(),
         };
-        let mut r = Resolver::new().with_loader(Box::new(mem));
+        let mut r = Resolver::new(crate::stdlib::library()).with_loader(Box::new(mem));
         let text = "import \"lib.rsx\"\nimport \"lib.rsx\"\nprint(twice(2))\n";
         assert_eq!(resolve(&mut r, text), Ok(()));
         // Relative to the importing file's folder, and read once.
@@ -92,11 +92,14 @@ mod tests {
 
     #[test]
     fn without_a_loader_no_file_can_be_imported() {
-        let mut r = Resolver::new().with_loader(Box::new(NoFiles));
+        let mut r = Resolver::new(crate::stdlib::library()).with_loader(Box::new(NoFiles));
         assert_eq!(
             resolve(&mut r, "import \"lib.rsx\"\n"),
             Err("cannot read \"lib.rsx\": no files can be imported here".to_string())
         );
-        assert_eq!(resolve(&mut Resolver::new(), "import qlearn\n"), Ok(()));
+        assert_eq!(
+            resolve(&mut Resolver::new(crate::stdlib::library()), "import qlearn\n"),
+            Ok(())
+        );
     }
 }

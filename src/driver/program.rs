@@ -74,12 +74,12 @@ pub fn load_program(program: &Program) -> Result<Loaded, Rejected> {
     let parsed = parser::parse(&program.text, file);
     if !parsed.diags.is_empty() {
         let mut diags = parsed.diags;
-        let resolver = Resolver::for_program().with_loader(Box::new(FsLoader));
+        let resolver = Resolver::for_program(crate::stdlib::library()).with_loader(Box::new(FsLoader));
         diags.extend(resolver.errors_beside_syntax_errors(&parsed.block, file, &mut sources));
         diags.sort_by_key(|d| d.span.map(|s| (s.file, s.start)));
         return Err(Rejected { sources, diags });
     }
-    let mut resolver = Resolver::for_program().with_loader(Box::new(FsLoader));
+    let mut resolver = Resolver::for_program(crate::stdlib::library()).with_loader(Box::new(FsLoader));
     match resolver.resolve_main(&parsed.block, file, &mut sources) {
         Ok(chunk) => Ok(Loaded {
             sources,

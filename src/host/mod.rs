@@ -5,7 +5,7 @@
 //!
 //! The host knows nothing of values or bytecode: the interpreter owns a
 //! host and lends it to natives through their context
-//! ([`crate::value::native::Ctx`]). It may use the robot and net layers.
+//! ([`crate::native::Ctx`]). It may use the robot and net layers.
 
 mod ext;
 pub mod files;

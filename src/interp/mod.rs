@@ -18,7 +18,10 @@ pub struct Interp {
 
 impl Interp {
     pub fn new(host: Host) -> Interp {
-        Interp { vm: Vm::new(), host }
+        Interp {
+            vm: Vm::new(crate::stdlib::NATIVES),
+            host,
+        }
     }
 
     /// Installs what a chunk defines and runs its top-level code. Returns

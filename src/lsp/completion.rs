@@ -31,7 +31,7 @@ pub fn completion(a: &Analysis, offset: usize, range: &dyn Fn(usize, usize) -> R
     let defs: HashMap<&str, usize> = visible.iter().map(|(n, id)| (n.as_str(), *id)).collect();
     // Members: of the standard modules, under the name each is known by
     // here (a name that is something else here has none).
-    let mut members = stdlib_members();
+    let mut members = stdlib_members(crate::stdlib::library());
     members.retain(|m, _| {
         defs.get(m.as_str())
             .is_none_or(|id| a.defs.get(*id).is_some_and(|d| d.kind == DefKind::Module))
@@ -41,6 +41,7 @@ pub fn completion(a: &Analysis, offset: usize, range: &dyn Fn(usize, usize) -> R
         Scope {
             names: &names,
             members: &members,
+            library: crate::stdlib::library(),
         },
     );
     let replace = range(line_start + c.start, offset);

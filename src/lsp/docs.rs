@@ -372,6 +372,7 @@ mod tests {
     fn every_builtin_native_and_command_is_documented() {
         let ix = index();
         for b in BUILTINS {
+            let b = &b.sig;
             let d = ix.builtins.get(b.name);
             assert!(
                 d.is_some_and(|d| !d.text.is_empty()),
@@ -380,7 +381,12 @@ mod tests {
             );
         }
         for m in MODULES {
-            for n in m.natives.iter().filter(|n| !n.name.starts_with("__")) {
+            for n in m
+                .natives
+                .iter()
+                .map(|n| &n.sig)
+                .filter(|n| !n.name.starts_with("__"))
+            {
                 let d = ix.members.get(&(m.name.to_string(), n.name.to_string()));
                 assert!(
                     d.is_some_and(|d| !d.text.is_empty() && d.signature.contains(n.name)),

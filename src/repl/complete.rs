@@ -48,6 +48,7 @@ impl ReplHelper {
         let scope = Scope {
             names: &self.names,
             members: &self.members,
+            library: crate::stdlib::library(),
         };
         let c = complete(before, scope);
         let head = before.get(..c.start).unwrap_or("");
@@ -187,7 +188,7 @@ mod tests {
         let text = "let alpha = 1\nfunc beta() return 2 end";
         let file = sources.add("<t>", None, text);
         let parsed = crate::parser::parse(text, file);
-        let mut r = Resolver::new();
+        let mut r = Resolver::new(crate::stdlib::library());
         assert!(r.resolve_main(&parsed.block, file, &mut sources).is_ok());
         let mut h = ReplHelper::default();
         h.refresh(&r);

@@ -6,8 +6,9 @@ use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
 use crate::ir::{ChainOp, Expr, Place};
+use crate::sig::NativeSig;
 use crate::source::Span;
-use crate::value::{NativeDef, Value};
+use crate::value::Value;
 
 /// Operator chains with at least this many operations become one
 /// [`Expr::Chain`]; shorter ones stay nested [`Expr::Binary`] nodes (the
@@ -177,9 +178,8 @@ impl Resolver {
 
     /// Checks the argument count of a call of a native; `shown` is its name
     /// as written at the call.
-    pub(super) fn check_arity(&mut self, def: &NativeDef, shown: &str, n: usize, span: Span) {
-        let ok = n >= def.min_args && def.max_args.is_none_or(|m| n <= m);
-        if !ok {
+    pub(super) fn check_arity(&mut self, def: &NativeSig, shown: &str, n: usize, span: Span) {
+        if !def.takes(n) {
             let expected = match def.max_args {
                 Some(m) if m == def.min_args => format!("{m}"),
                 Some(m) => format!("{} to {m}", def.min_args),

@@ -17,11 +17,13 @@
 mod captures;
 mod expr;
 mod hoist;
+mod library;
 mod loader;
 mod robot;
 mod scope;
 mod stmt;
 
+pub use library::{Library, StdModule};
 pub use loader::{Loader, NoFiles};
 
 use std::collections::{HashMap, HashSet};
@@ -31,9 +33,8 @@ use std::rc::Rc;
 use crate::ast::{self, Block, StmtKind};
 use crate::diag::Diagnostic;
 use crate::ir::{Capture, LocalName, MacroProto, Names, Place, Stmt};
+use crate::sig::NativeSig;
 use crate::source::{FileId, SourceMap, Span};
-use crate::stdlib;
-use crate::value::NativeDef;
 
 use scope::{Local, Scope};
 
@@ -44,7 +45,7 @@ pub enum Binding {
     Func { slot: u32, span: Span },
     Macro { id: u32, span: Span },
     Module { id: u32 },
-    Native(&'static NativeDef),
+    Native(&'static NativeSig),
 }
 
 /// The top-level names of one file (a program, a module, the REPL).
@@ -52,7 +53,7 @@ pub enum Binding {
 pub struct Namespace {
     pub names: HashMap<String, Binding>,
     /// Natives private to a standard-library module.
-    pub natives: &'static [NativeDef],
+    pub natives: &'static [&'static NativeSig],
     /// The names an `import "file.rsx"` brought, with the file as written.
     pub imported: HashMap<String, String>,
 }
@@ -200,6 +201,8 @@ pub struct Resolver {
     module_keys: HashMap<String, u32>,
     /// Reads the files `import "file.rsx"` names.
     loader: Box<dyn Loader>,
+    /// The builtins and the standard modules.
+    library: &'static Library,
     /// The files being resolved, outermost first: their key and their name
     /// as shown (for the chain of an import cycle).
     loading: Vec<(String, String)>,
@@ -238,14 +241,10 @@ pub struct Resolver {
 /// its body), so text the rule accepts stays well below this.
 const MAX_DEPTH: u32 = 4 * crate::parser::MAX_NESTING as u32;
 
-impl Default for Resolver {
-    fn default() -> Self {
-        Resolver::new()
-    }
-}
-
 impl Resolver {
-    pub fn new() -> Resolver {
+    /// A resolver for a REPL session (or anything resolved a piece at a
+    /// time) that binds the natives of `library`.
+    pub fn new(library: &'static Library) -> Resolver {
         Resolver {
             main: Namespace::default(),
             next_global: 0,
@@ -253,6 +252,7 @@ impl Resolver {
             modules: Vec::new(),
             module_keys: HashMap::new(),
             loader: Box::new(NoFiles),
+            library,
             loading: Vec::new(),
             files: Vec::new(),
             fns: Vec::new(),
@@ -277,10 +277,10 @@ impl Resolver {
     /// function or macro names live in registers of the main frame, like
     /// the locals of a function (a REPL session keeps every top-level
     /// variable global: a later entry may use it).
-    pub fn for_program() -> Resolver {
+    pub fn for_program(library: &'static Library) -> Resolver {
         Resolver {
             program: true,
-            ..Resolver::new()
+            ..Resolver::new(library)
         }
     }
 
@@ -881,10 +881,12 @@ impl Resolver {
                 other => Found::Binding(other.clone()),
             });
         }
-        if let Some(n) = frame.ns.natives.iter().find(|n| n.name == name) {
+        if let Some(&n) = frame.ns.natives.iter().find(|n| n.name == name) {
             return Some(Found::Binding(Binding::Native(n)));
         }
-        stdlib::builtin(name).map(|n| Found::Binding(Binding::Native(n)))
+        self.library
+            .builtin(name)
+            .map(|n| Found::Binding(Binding::Native(n)))
     }
 
     /// Names visible here, for did-you-mean hints.
@@ -899,7 +901,7 @@ impl Resolver {
             names.extend(frame.ns.names.keys().cloned());
             names.extend(frame.ns.natives.iter().map(|n| n.name.to_string()));
         }
-        names.extend(stdlib::BUILTINS.iter().map(|n| n.name.to_string()));
+        names.extend(self.library.builtins.iter().map(|n| n.name.to_string()));
         names
     }
 
@@ -932,7 +934,7 @@ impl Resolver {
             ));
         } else if ["null", "none", "undefined", "nul", "nothing"].contains(&name) {
             d = d.with_hint("rsx writes `nil` for \"no value\"");
-        } else if stdlib::module(name).is_some() {
+        } else if self.library.module(name).is_some() {
             d = d.with_hint(format!(
                 "`{shown}` is a standard module: import it first: `import {name}`"
             ));
@@ -1097,11 +1099,12 @@ impl Resolver {
         }
         match target {
             ast::ImportTarget::Module(name) => {
-                let Some(def) = stdlib::module(&name.name) else {
+                let library = self.library;
+                let Some(def) = library.module(&name.name) else {
                     let shown = self.spelled(&name.name, name.span);
                     let mut d =
                         Diagnostic::error(format!("there is no standard module `{shown}`"), name.span);
-                    let known: Vec<&str> = stdlib::MODULES.iter().map(|m| m.name).collect();
+                    let known: Vec<&str> = library.modules.iter().map(|m| m.name).collect();
                     d = d.with_hint(format!("the standard modules are {}", known.join(", ")));
                     self.error(d);
                     return None;
@@ -1200,7 +1203,7 @@ mod tests {
 
     #[test]
     fn a_programs_top_level_variables_live_in_registers_unless_a_definition_names_them() {
-        let places = lets(&mut Resolver::for_program(), SRC);
+        let places = lets(&mut Resolver::for_program(crate::stdlib::library()), SRC);
         // The function first (hoisted), then s, g, h and s again.
         assert!(
             matches!(
@@ -1219,7 +1222,7 @@ mod tests {
 
     #[test]
     fn a_repl_session_keeps_every_top_level_variable_global() {
-        let places = lets(&mut Resolver::new(), SRC);
+        let places = lets(&mut Resolver::new(crate::stdlib::library()), SRC);
         assert!(places.iter().all(|p| matches!(p, Place::Global(_))), "{places:?}");
     }
 }

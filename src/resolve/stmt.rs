@@ -5,6 +5,7 @@ use std::collections::HashSet;
 use std::path::PathBuf;
 use std::rc::Rc;
 
+use super::StdModule;
 use super::{
     captures, Binding, FileFrame, FnCtx, FnKind, Found, ModuleInfo, ModuleInit, Namespace, Resolver,
 };
@@ -13,12 +14,11 @@ use crate::diag::Diagnostic;
 use crate::ir::{Expr, FuncProto, MacroProto, Names, Place, Stmt};
 use crate::parser;
 use crate::source::{SourceMap, Span};
-use crate::stdlib::ModuleDef;
 use crate::value::Value;
 
 /// Where a module's text comes from.
 pub enum ModuleSource {
-    Std(&'static ModuleDef),
+    Std(&'static StdModule),
     /// Full path, and the path as written in the import.
     File(PathBuf, String),
 }
@@ -522,7 +522,7 @@ impl Resolver {
                 def.name.to_string(),
                 def.source.to_string(),
                 None,
-                def.natives,
+                &def.natives[..],
                 None,
             ),
             ModuleSource::File(full, written) => match self.loader.read(full) {
@@ -577,7 +577,7 @@ impl Resolver {
             .into_iter()
             .filter(|(n, b)| !n.starts_with('_') && !matches!(b, Binding::Module { .. }))
             .collect();
-        for n in natives {
+        for &n in natives {
             if !n.name.starts_with("__") {
                 exports.entry(n.name.to_string()).or_insert(Binding::Native(n));
             }

@@ -5,53 +5,57 @@ use crate::value::Text;
 use rand::RngExt as _;
 
 use crate::host::Host;
+use crate::native::Ctx;
+use crate::native::{required, NativeDef};
+use crate::native::{too_few, Flow};
 use crate::source::Span;
 use crate::stop::Stop;
 use crate::value::error::{rt_err, RtError, RtResult};
-use crate::value::native::{too_few, Flow};
-use crate::value::Ctx;
-use crate::value::{required, Key, NativeDef, Value};
+use crate::value::{Key, Value};
 use std::io::Write as _;
 
 /// Longest list `range` builds (protects memory).
 const MAX_RANGE: i64 = 50_000_000;
 
-pub static BUILTINS: &[NativeDef] = &[
-    native!("print", 0, None, print),
-    native!("len", 1, Some(1), len),
-    native!("str", 1, Some(1), to_str),
-    native!("int", 1, Some(1), to_int),
-    native!("float", 1, Some(1), to_float),
-    native!("abs", 1, Some(1), abs),
-    native!("min", 1, None, min),
-    native!("max", 1, None, max),
-    native!("sqrt", 1, Some(1), sqrt),
-    native!("floor", 1, Some(1), floor),
-    native!("ceil", 1, Some(1), ceil),
-    native!("round", 1, Some(1), round),
-    native!("range", 1, Some(3), range),
-    native!("push", 2, Some(2), push),
-    native!("pop", 1, Some(1), pop),
-    native!("keys", 1, Some(1), keys),
-    native!("values", 1, Some(1), values),
-    native!("has", 2, Some(2), has),
-    native!("remove", 2, Some(2), remove),
-    native!("type", 1, Some(1), type_of),
-    native!("assert", 1, Some(2), assert),
-    native!("error", 1, Some(1), error),
-    native!("random", 2, Some(2), random),
-    native!("time", 0, Some(0), time),
-    native!("pos", 1, Some(1), pos),
-    native!("prop", 2, Some(2), prop),
-    native!("sensor", 1, Some(1), sensor),
-    native!(flow "synchronize", 1, Some(2), synchronize),
-    native!("winsock", 0, Some(1), winsock),
-    native!(flow "start", 3, Some(4), start),
-    native!("args", 0, Some(0), args_of),
-    native!("sort", 1, Some(1), sort),
-    native!("join", 2, Some(2), join),
-    native!("split", 2, Some(2), split),
-];
+pub static BUILTINS: &[NativeDef] = &crate::native::table(
+    0,
+    [
+        native!("print", 0, None, print),
+        native!("len", 1, Some(1), len),
+        native!("str", 1, Some(1), to_str),
+        native!("int", 1, Some(1), to_int),
+        native!("float", 1, Some(1), to_float),
+        native!("abs", 1, Some(1), abs),
+        native!("min", 1, None, min),
+        native!("max", 1, None, max),
+        native!("sqrt", 1, Some(1), sqrt),
+        native!("floor", 1, Some(1), floor),
+        native!("ceil", 1, Some(1), ceil),
+        native!("round", 1, Some(1), round),
+        native!("range", 1, Some(3), range),
+        native!("push", 2, Some(2), push),
+        native!("pop", 1, Some(1), pop),
+        native!("keys", 1, Some(1), keys),
+        native!("values", 1, Some(1), values),
+        native!("has", 2, Some(2), has),
+        native!("remove", 2, Some(2), remove),
+        native!("type", 1, Some(1), type_of),
+        native!("assert", 1, Some(2), assert),
+        native!("error", 1, Some(1), error),
+        native!("random", 2, Some(2), random),
+        native!("time", 0, Some(0), time),
+        native!("pos", 1, Some(1), pos),
+        native!("prop", 2, Some(2), prop),
+        native!("sensor", 1, Some(1), sensor),
+        native!(flow "synchronize", 1, Some(2), synchronize),
+        native!("winsock", 0, Some(1), winsock),
+        native!(flow "start", 3, Some(4), start),
+        native!("args", 0, Some(0), args_of),
+        native!("sort", 1, Some(1), sort),
+        native!("join", 2, Some(2), join),
+        native!("split", 2, Some(2), split),
+    ],
+);
 
 fn type_err<T>(f: &str, expected: &str, got: &Value, span: Span) -> RtResult<T> {
     rt_err(format!("`{f}` expects {expected}, not {}", got.type_name()), span)
@@ -487,7 +491,7 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
         let it = cx.host();
         if it.interrupted() {
             // A halt, Ctrl-C or the time limit cut the wait short.
-            return Err(RtError::stopped_in(it, span));
+            return Err(crate::native::stopped_in(it, span));
         }
         super::msg::time_passed(it, span)?;
         return Ok(Flow::Value(Value::Nil));
@@ -508,7 +512,7 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
     let refuses = it.robot.refuses_reads();
     match it.robot.sleep_ms(ms) {
         Ok(()) => {}
-        Err(Stop::Interrupted) => return Err(RtError::stopped_in(it, span)),
+        Err(Stop::Interrupted) => return Err(crate::native::stopped_in(it, span)),
         Err(Stop::Failed(m)) => return Err(read_err(refuses, m, span)),
     }
     if it.pause.take() {

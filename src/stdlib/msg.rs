@@ -23,6 +23,9 @@ use indexmap::IndexMap;
 
 use super::json::{from_json, to_json};
 use crate::host::Host;
+use crate::native::Ctx;
+use crate::native::Flow;
+use crate::native::{required, NativeDef};
 use crate::net::report::position_data;
 use crate::net::route::{halt_reason, is_halt};
 use crate::net::wire::Message;
@@ -30,26 +33,27 @@ use crate::net::{Messenger, NetConfig};
 use crate::robot::RobotError;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
-use crate::value::native::Flow;
-use crate::value::Ctx;
-use crate::value::{required, Key, NativeDef, Value};
+use crate::value::{Key, Value};
 
-pub static NATIVES: &[NativeDef] = &[
-    native!("send", 2, Some(3), send),
-    native!("broadcast", 1, Some(2), broadcast),
-    native!(flow "recv", 1, Some(1), recv),
-    native!(flow "expect", 3, Some(3), expect),
-    native!("offer", 1, Some(1), offer),
-    native!(flow "next_task", 1, Some(1), next_task),
-    native!("task_start", 2, Some(2), task_start),
-    native!("task_complete", 2, Some(2), task_complete),
-    native!("task_failure", 2, Some(2), task_failure),
-    native!("position", 1, Some(1), position),
-    native!("name", 0, Some(0), name),
-    native!("connected", 0, Some(0), connected),
-    native!("last_error", 0, Some(0), last_error),
-    native!("stats", 0, Some(0), stats),
-];
+pub static NATIVES: &[NativeDef] = &crate::native::table(
+    2,
+    [
+        native!("send", 2, Some(3), send),
+        native!("broadcast", 1, Some(2), broadcast),
+        native!(flow "recv", 1, Some(1), recv),
+        native!(flow "expect", 3, Some(3), expect),
+        native!("offer", 1, Some(1), offer),
+        native!(flow "next_task", 1, Some(1), next_task),
+        native!("task_start", 2, Some(2), task_start),
+        native!("task_complete", 2, Some(2), task_complete),
+        native!("task_failure", 2, Some(2), task_failure),
+        native!("position", 1, Some(1), position),
+        native!("name", 0, Some(0), name),
+        native!("connected", 0, Some(0), connected),
+        native!("last_error", 0, Some(0), last_error),
+        native!("stats", 0, Some(0), stats),
+    ],
+);
 
 /// How long a send waits for a lost connection to come back before it
 /// fails with `No connection`: the link notices a silent hub within 3 s
@@ -217,7 +221,7 @@ fn rejoin(it: &mut Host, span: Span, limit: Duration) -> RtResult<()> {
     let end = Instant::now() + limit;
     loop {
         if it.interrupted() {
-            return Err(RtError::stopped_in(it, span));
+            return Err(crate::native::stopped_in(it, span));
         }
         let Some(n) = st(it).net.as_ref() else {
             return Err(no_connection(span));
@@ -247,7 +251,7 @@ fn lost(why: Option<String>, span: Span) -> Box<RtError> {
 /// meanwhile (the link gave up its wait for it).
 fn link_error(it: &Host, m: String, span: Span) -> Box<RtError> {
     if it.interrupted() {
-        return RtError::stopped_in(it, span);
+        return crate::native::stopped_in(it, span);
     }
     if let Some(why) = m.strip_prefix("No connection: ") {
         return Box::new(RtError::new("No connection", span).with_hint(why.to_string()));
@@ -300,7 +304,7 @@ fn send_json(
 /// on it: the position reports of `net::report`); its error is the wait's.
 pub fn time_passed(it: &mut Host, span: Span) -> RtResult<()> {
     it.robot.time_passed().map_err(|e| match e {
-        RobotError::Interrupted => RtError::stopped_in(it, span),
+        RobotError::Interrupted => crate::native::stopped_in(it, span),
         RobotError::Refused { message, hint, .. } => {
             let err = RtError::new(message, span);
             Box::new(match hint {
@@ -399,7 +403,7 @@ fn wait_until(
             it.robot.waited(elapsed);
         }
         if it.interrupted() {
-            return Poll::Ready(Err(RtError::stopped_in(it, span)));
+            return Poll::Ready(Err(crate::native::stopped_in(it, span)));
         }
         match got {
             Some(m) if is_halt(&m) => {
@@ -751,7 +755,7 @@ fn start_task(it: &mut Host, args: &[Value], span: Span, w: &mut Waiting) -> Pol
         };
         match messenger.link.query(&robot) {
             Ok(Some(t)) => t,
-            Err(_) if it.interrupted() => return Poll::Ready(Err(RtError::stopped_in(it, span))),
+            Err(_) if it.interrupted() => return Poll::Ready(Err(crate::native::stopped_in(it, span))),
             Ok(None) | Err(_) => return Poll::Ready(Err(fail("No connection"))),
         }
     };

@@ -6,13 +6,14 @@ use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::host::Host;
+use crate::native::{Ctx, NativeDef};
+use crate::native::{Engine, Flow};
 use crate::robot::clock::VirtualClock;
 use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
 use crate::source::{FileId, Span};
 use crate::value::error::{RtResult, StopKind};
-use crate::value::native::{Engine, Flow};
-use crate::value::{Ctx, NativeDef, Value};
+use crate::value::Value;
 
 /// An engine that runs nothing: just a host with a simulated pod.
 struct Bare(Host);
@@ -51,9 +52,16 @@ fn call(def: &NativeDef, args: &[Value]) -> Option<RtResult<Flow>> {
 /// Every builtin and every native of a standard module, with the name a
 /// program calls it by.
 fn every_native() -> Vec<(String, &'static NativeDef)> {
-    let mut all: Vec<_> = super::BUILTINS.iter().map(|d| (d.name.to_string(), d)).collect();
+    let mut all: Vec<_> = super::BUILTINS
+        .iter()
+        .map(|d| (d.sig.name.to_string(), d))
+        .collect();
     for m in super::MODULES {
-        all.extend(m.natives.iter().map(|d| (format!("{}.{}", m.name, d.name), d)));
+        all.extend(
+            m.natives
+                .iter()
+                .map(|d| (format!("{}.{}", m.name, d.sig.name), d)),
+        );
     }
     all
 }
@@ -63,7 +71,7 @@ fn every_native_refuses_too_few_arguments_without_panicking() {
     let fillers = [Value::Nil, Value::Int(1), Value::str("a"), Value::list(vec![])];
     let mut checked = 0;
     for (name, def) in every_native() {
-        for given in 0..def.min_args {
+        for given in 0..def.sig.min_args {
             for filler in &fillers {
                 let args = vec![filler.clone(); given];
                 let Some(result) = call(def, &args) else {

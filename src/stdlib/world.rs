@@ -4,24 +4,28 @@
 use indexmap::IndexMap;
 
 use crate::host::Host;
+use crate::native::Ctx;
+use crate::native::Flow;
+use crate::native::{required, NativeDef};
 use crate::robot::world::{bearing, World};
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
-use crate::value::native::Flow;
-use crate::value::Ctx;
-use crate::value::{required, Key, NativeDef, Value};
+use crate::value::{Key, Value};
 
-pub static NATIVES: &[NativeDef] = &[
-    native!("dist", 2, Some(2), dist),
-    native!("direction", 2, Some(2), direction),
-    native!("travel_time", 2, Some(2), travel_time),
-    native!("clear", 2, Some(2), clear),
-    native!("landmarks", 0, Some(0), landmarks),
-    native!("landmark", 1, Some(1), landmark),
-    native!("position", 0, Some(0), position),
-    native!("here", 0, Some(0), here),
-    native!(flow "goto", 1, Some(2), goto),
-];
+pub static NATIVES: &[NativeDef] = &crate::native::table(
+    1,
+    [
+        native!("dist", 2, Some(2), dist),
+        native!("direction", 2, Some(2), direction),
+        native!("travel_time", 2, Some(2), travel_time),
+        native!("clear", 2, Some(2), clear),
+        native!("landmarks", 0, Some(0), landmarks),
+        native!("landmark", 1, Some(1), landmark),
+        native!("position", 0, Some(0), position),
+        native!("here", 0, Some(0), here),
+        native!(flow "goto", 1, Some(2), goto),
+    ],
+);
 
 fn world(it: &Host, span: Span) -> RtResult<World> {
     match it.robot.world() {

@@ -134,7 +134,7 @@ fn shallow(a: &Value, b: &Value) -> Step {
             }
         }
         (Value::Func(a), Value::Func(b)) => same(Rc::ptr_eq(a, b)),
-        (Value::Native(a), Value::Native(b)) => same(std::ptr::eq(*a, *b)),
+        (Value::Native(a), Value::Native(b)) => same(a.id == b.id),
         _ => Step::Differ,
     }
 }

@@ -81,17 +81,6 @@ impl RtError {
         })
     }
 
-    /// The error of a program that found its interrupt flag set at `span`:
-    /// the time limit when it is up (an ordinary, catchable limit error,
-    /// wherever the program was: in a loop, in a paced `wait` or a
-    /// `synchronize`), else a halt or Ctrl-C.
-    pub fn stopped_in(host: &crate::host::Host, span: Span) -> Box<RtError> {
-        if host.halt.reason().is_none() && host.budget.timed_out() {
-            return host.budget.timeout_error(span).into();
-        }
-        Box::new(RtError::stopped(&host.halt, span))
-    }
-
     pub fn interrupted(span: Span) -> RtError {
         RtError {
             kind: StopKind::Interrupted,
@@ -100,15 +89,6 @@ impl RtError {
             hint: None,
             trace: Vec::new(),
             dropped: 0,
-        }
-    }
-
-    /// The error that ends a program whose interrupt flag is set: a halt
-    /// when the system was told to halt, else an interruption (Ctrl-C).
-    pub fn stopped(halt: &crate::net::HaltSignal, span: Span) -> RtError {
-        match halt.reason() {
-            Some(reason) => RtError::halt(reason, span),
-            None => RtError::interrupted(span),
         }
     }
 

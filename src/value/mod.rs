@@ -16,12 +16,11 @@ use indexmap::IndexMap;
 pub mod cycles;
 mod eq;
 pub mod error;
-pub mod native;
 pub mod ops;
 pub mod order;
 mod print;
 
-pub use native::{required, Ctx, NativeDef};
+use crate::sig::NativeSig;
 pub use print::format_float;
 
 pub type List = Rc<RefCell<Vec<Value>>>;
@@ -55,7 +54,9 @@ pub enum Value {
     Float(f64),
     // The variants without heap ownership come first, so that telling
     // them from the others is one comparison of the tag.
-    Native(&'static NativeDef),
+    /// A native function, by its signature (the function is found by its
+    /// id: `native::Natives`).
+    Native(&'static NativeSig),
     Str(Text),
     List(List),
     Map(Map),

@@ -8,7 +8,7 @@ use std::cmp::Ordering;
 use super::error::{rt_err, RtError, RtResult};
 use super::order::Unordered;
 use super::Value;
-use crate::ast::BinOp;
+use crate::lang::BinOp;
 use crate::source::Span;
 
 pub(crate) fn neg(v: Value, span: Span) -> RtResult<Value> {

@@ -115,7 +115,7 @@ fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Open> {
         Value::Float(x) => out.push_str(&format_float(*x)),
         Value::Str(s) => {
             if nested {
-                crate::lexer::quote_into(out, s);
+                crate::lang::quote_into(out, s);
             } else {
                 out.push_str(s);
             }

@@ -8,11 +8,12 @@ use std::rc::Rc;
 
 use crate::host::Host;
 use crate::ir::Capture;
+use crate::native::{Ctx, Flow, NativeDef};
 use crate::robot::{MacroAction, MacroCall};
+use crate::sig::NativeSig;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
-use crate::value::native::{Ctx, Flow};
-use crate::value::{Closure, NativeDef, Value};
+use crate::value::{Closure, Value};
 
 use super::code::{Code, Kind};
 use super::frame::{Frame, Repeat};
@@ -146,7 +147,7 @@ impl Machine {
                         .and_then(|()| super::step::step(host, span)),
                 )
             }
-            Value::Native(def) => Called::Native(self.call_native(prog, host, def, start + 1, n, span, &[])),
+            Value::Native(sig) => Called::Native(self.call_sig(prog, host, sig, start + 1, n, span, &[])),
             other => Called::Frame(Err(super::data::not_callable(other, span))),
         }
     }
@@ -357,6 +358,31 @@ impl Machine {
     /// Calls a native with the `argc` arguments at `start`, lent as a slice.
     /// A native that yields (to be called again) gets its arguments put
     /// back, so the instruction can run again as it was.
+    /// Calls the native a native value names, its function found by id.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    pub(super) fn call_sig(
+        &mut self,
+        prog: &Program,
+        host: &mut Host,
+        sig: &'static NativeSig,
+        start: usize,
+        argc: usize,
+        span: Span,
+        arg_spans: &[Span],
+    ) -> RtResult<Flow> {
+        match prog.registry.get(sig.id) {
+            Some(def) => self.call_native(prog, host, def, start, argc, span, arg_spans),
+            None => rt_err(
+                format!(
+                    "internal error: `{}` is not a native of this interpreter",
+                    sig.name
+                ),
+                span,
+            ),
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     #[inline(never)]
     pub(super) fn call_native(
@@ -373,7 +399,7 @@ impl Machine {
             return rt_err(
                 format!(
                     "`{}` got {argc} argument{}, which it does not take",
-                    def.name,
+                    def.sig.name,
                     if argc == 1 { "" } else { "s" }
                 ),
                 span,
@@ -415,7 +441,7 @@ impl Machine {
     }
 
     /// Starts what a native asked for before it runs again (see
-    /// [`crate::value::native`]): a call of a function, its result into
+    /// [`crate::native`]): a call of a function, its result into
     /// `ret` (the native's own destination, written again when it
     /// returns), or a macro run; the new frame goes at `at`, above the
     /// caller's registers. The caller's `pc` already points back at the
@@ -463,7 +489,7 @@ impl Machine {
                             *slot = v;
                         }
                     }
-                    match self.call_native(prog, host, def, at, n, span, &[]) {
+                    match self.call_sig(prog, host, def, at, n, span, &[]) {
                         Ok(Flow::Again | Flow::Pause) => {
                             rt_err(format!("`{}` cannot be used as this callback", def.name), span)
                         }

@@ -5,7 +5,7 @@
 //! windows, with calls, macro repeats and module initialisation pushed as
 //! heap [`frame`]s. No rsx call, however deep, recurses on the Rust stack:
 //! a native that needs a callback or a macro run asks for it and is called
-//! again afterwards (see [`crate::value::native`]).
+//! again afterwards (see [`crate::native`]).
 //!
 //! A program can be suspended where it would wait — a scenario robot's
 //! motion or message wait — and resumed ([`Vm::start`], [`Vm::resume`]):
@@ -43,11 +43,11 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::host::Host;
+use crate::native::{Engine, NativeDef, Natives};
 use crate::resolve::Chunk;
 use crate::source::Span;
 use crate::value::error::{RtError, RtResult};
-use crate::value::native::Engine;
-use crate::value::{NativeDef, Value};
+use crate::value::Value;
 
 use code::Code;
 use frame::{Frame, Handler, Repeat};
@@ -93,6 +93,10 @@ pub(crate) struct Program {
     funcs: Vec<Code>,
     natives: Vec<&'static NativeDef>,
     native_ids: HashMap<usize, u16>,
+    /// Every native there is, by id: where the lowering finds the
+    /// function of a native the program names, and a call of a native
+    /// value its function.
+    registry: Natives,
     /// Macro id → function index.
     macros: Vec<Option<u32>>,
     /// Module id → function index.
@@ -141,23 +145,19 @@ pub(crate) struct Machine {
     debug: Option<Box<debug::Attached>>,
 }
 
-impl Default for Vm {
-    fn default() -> Vm {
-        Vm::new()
-    }
-}
-
 /// Frames reserved up front (the frame stack grows past it as needed).
 const FRAMES: usize = 256;
 
 impl Vm {
-    pub fn new() -> Vm {
+    /// A VM whose programs may call the natives of `natives`.
+    pub fn new(natives: Natives) -> Vm {
         crate::limits::set_reclaim(crate::value::cycles::reclaim);
         Vm {
             prog: Program {
                 funcs: Vec::new(),
                 natives: Vec::new(),
                 native_ids: HashMap::new(),
+                registry: natives,
                 macros: Vec::new(),
                 modules: Vec::new(),
             },
@@ -202,6 +202,7 @@ impl Vm {
             funcs: &mut self.prog.funcs,
             natives: &mut self.prog.natives,
             native_ids: &mut self.prog.native_ids,
+            registry: self.prog.registry,
         }
     }
 

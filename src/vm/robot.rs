@@ -214,7 +214,7 @@ fn command(kind: &Statement<Args>, args: &[Value]) -> RtResult<(Command, ArgSpan
 /// passed.
 fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
     if host.interrupted() {
-        return Err(RtError::stopped_in(host, after.span));
+        return Err(crate::native::stopped_in(host, after.span));
     }
     if let Some(t) = host.trace.as_mut() {
         let line = format!(
@@ -237,12 +237,12 @@ fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
 /// refusal points back at the argument it is about.
 fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], span: Span) -> RtResult<i64> {
     if host.interrupted() {
-        return Err(RtError::stopped_in(host, span));
+        return Err(crate::native::stopped_in(host, span));
     }
     let start = host.robot.now_ms();
     match host.robot.exec_at(cmd, span) {
         Ok(()) => Ok(start),
-        Err(RobotError::Interrupted) => Err(RtError::stopped_in(host, span)),
+        Err(RobotError::Interrupted) => Err(crate::native::stopped_in(host, span)),
         Err(RobotError::Refused { message, at, hint }) => {
             let at = match at {
                 ArgRef::Whole => span,
@@ -272,7 +272,7 @@ fn refused(message: String, hint: Option<String>, at: Span) -> Box<RtError> {
 /// says which) or the robot's refusal.
 pub(super) fn robot_error(host: &crate::host::Host, e: RobotError, span: Span) -> Box<RtError> {
     match e {
-        RobotError::Interrupted => RtError::stopped_in(host, span),
+        RobotError::Interrupted => crate::native::stopped_in(host, span),
         RobotError::Refused { message, hint, .. } => refused(message, hint, span),
     }
 }

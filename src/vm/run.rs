@@ -33,9 +33,9 @@ use std::task::Poll;
 
 use crate::ast::BinOp;
 use crate::host::Host;
+use crate::native::Flow;
 use crate::source::Span;
 use crate::value::error::{RtError, RtResult};
-use crate::value::native::Flow;
 use crate::value::ops::{self, int_fast, Scalar};
 use crate::value::{Key, Value};
 
@@ -718,7 +718,7 @@ impl Machine {
                         Value::Native(def) => {
                             let def = *def;
                             save!(at + 1);
-                            let v = self.call_native(
+                            let v = self.call_sig(
                                 prog,
                                 host,
                                 def,
@@ -749,7 +749,7 @@ impl Machine {
                         Some(Some(Value::Native(def))) => {
                             let def = *def;
                             save!(at + 1);
-                            let v = self.call_native(
+                            let v = self.call_sig(
                                 prog,
                                 host,
                                 def,

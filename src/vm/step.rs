@@ -5,7 +5,7 @@
 
 use crate::host::Host;
 use crate::source::Span;
-use crate::value::error::{RtError, RtResult};
+use crate::value::error::RtResult;
 
 /// Counts one step of the program `host` runs (a loop iteration, a call, a
 /// macro repetition): `Err` when it must stop at `span` — Ctrl-C, a halt,
@@ -25,7 +25,7 @@ pub fn step(host: &mut Host, span: Span) -> RtResult<()> {
 pub fn check_step(host: &mut Host, span: Span) -> RtResult<()> {
     // An interrupt the watchdog raised is the time limit, reported as such.
     if host.interrupted() && !host.budget.timed_out() {
-        return Err(Box::new(RtError::stopped(&host.halt, span)));
+        return Err(Box::new(crate::native::stopped(&host.halt, span)));
     }
     host.budget.refill(span)?;
     Ok(())

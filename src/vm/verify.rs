@@ -159,6 +159,7 @@ mod tests {
             funcs: &mut funcs,
             natives: &mut natives,
             native_ids: &mut ids,
+            registry: crate::native::Natives::NONE,
         };
         let body: Vec<Stmt> = Vec::new();
         assert!(lower(

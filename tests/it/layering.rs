@@ -4,7 +4,9 @@
 //! exceptions below. The layers are written once, in the Layers table of
 //! docs/architecture.md, which this test reads: a new module goes into a
 //! layer there; a new edge upwards or sideways fails with the file, the
-//! line and the edge.
+//! line and the edge. Each module is in a column too (base, front end,
+//! runtime, devices, joins, tools, top): the invariants of the columns
+//! (docs/architecture.md, under the table) are checked here as well.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -48,6 +50,59 @@ fn layer_table(text: &str) -> Vec<Vec<String>> {
                 .collect()
         })
         .collect()
+}
+
+/// The column of every module, from the same table: a row's modules
+/// are written `COLUMN: `a`, `b`; COLUMN: `c``.
+fn columns() -> &'static BTreeMap<String, String> {
+    static COLUMNS: std::sync::OnceLock<BTreeMap<String, String>> = std::sync::OnceLock::new();
+    COLUMNS.get_or_init(|| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md");
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        column_table(&text)
+    })
+}
+
+/// The column of each module in the rows of the table under `## Layers`.
+fn column_table(text: &str) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    let rows = text
+        .lines()
+        .skip_while(|l| l.trim() != "## Layers")
+        .skip(1)
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .filter(|l| !l.starts_with("|---"))
+        .skip(1);
+    for row in rows {
+        for part in row.split('|').nth(2).unwrap_or("").split(';') {
+            let (column, modules) = part.split_once(':').unwrap_or(("", part));
+            for m in modules.split('`').skip(1).step_by(2) {
+                out.insert(m.to_string(), column.trim().to_string());
+            }
+        }
+    }
+    out
+}
+
+/// The columns, and the columns (or single modules) each may use besides
+/// its own and the base's: the invariants docs/architecture.md writes
+/// under the Layers table. `None`: any lower row.
+fn may_use(column: &str) -> Option<&'static [&'static str]> {
+    match column {
+        "base" => Some(&[]),
+        // The motion vocabulary of `robot` (only that: see
+        // `the_front_end_takes_only_the_motion_vocabulary_of_robot`), and
+        // values for the resolved program's constants.
+        "front end" => Some(&["robot", "value"]),
+        // `value` uses the base only (`value_is_plain_data`); the VM lowers
+        // the resolved program and runs it with the host it is lent.
+        "runtime" => Some(&["front end", "devices", "host", "native"]),
+        "devices" => Some(&[]),
+        "joins" | "tools" | "top" => None,
+        _ => panic!("docs/architecture.md's Layers table has no column `{column}`"),
+    }
 }
 
 /// Edges the layers do not allow but the design needs: (from, to, why).
@@ -475,6 +530,91 @@ fn data_flows_one_way() {
 }
 
 #[test]
+fn the_columns_keep_their_invariants() {
+    let columns = columns();
+    for ms in layers() {
+        for m in ms {
+            let c = columns.get(m).unwrap_or_else(|| panic!("`{m}` has no column"));
+            may_use(c);
+        }
+    }
+    let mut wrong = Vec::new();
+    for ((from, to), places) in &edges() {
+        let (Some(fc), Some(tc)) = (columns.get(from), columns.get(to)) else {
+            continue;
+        };
+        let allowed = tc == "base"
+            || fc == tc
+            || may_use(fc).is_none_or(|ok| ok.contains(&tc.as_str()) || ok.contains(&to.as_str()));
+        if !allowed {
+            for p in places {
+                wrong.push(format!("{p}: {from} ({fc}) -> {to} ({tc})"));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "edges against the columns' invariants (docs/architecture.md, Layers):\n{}",
+        wrong.join("\n")
+    );
+}
+
+#[test]
+fn value_is_plain_data() {
+    let columns = columns();
+    assert_eq!(columns.get("value").map(String::as_str), Some("runtime"));
+    let uses: Vec<String> = edges()
+        .into_iter()
+        .filter(|((from, to), _)| from == "value" && columns.get(to).map(String::as_str) != Some("base"))
+        .map(|((_, to), places)| format!("{to}: {}", places.join(", ")))
+        .collect();
+    assert!(
+        uses.is_empty(),
+        "`value` uses only the base; it names:\n{}",
+        uses.join("\n")
+    );
+}
+
+#[test]
+fn the_front_end_takes_only_the_motion_vocabulary_of_robot() {
+    let columns = columns();
+    let root = src();
+    let mut files = Vec::new();
+    rust_files(&root, &mut files);
+    let mut wrong = Vec::new();
+    for path in files {
+        let rel = path.strip_prefix(&root).expect("under src").to_path_buf();
+        let top = rel
+            .iter()
+            .next()
+            .map(|c| c.to_string_lossy().trim_end_matches(".rs").to_string());
+        if top.as_ref().and_then(|t| columns.get(t)).map(String::as_str) != Some("front end") {
+            continue;
+        }
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let (code, _) = without_tests(&code_only(&text));
+        for (i, line) in code.lines().enumerate() {
+            for (at, _) in line.match_indices("crate::robot") {
+                let rest = &line[at + "crate::robot".len()..];
+                let ok = ["::words", "::shape", "::command"].iter().any(|m| {
+                    rest.starts_with(m)
+                        && !rest[m.len()..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
+                });
+                if !ok {
+                    wrong.push(format!("src/{}:{}: {}", rel.display(), i + 1, line.trim()));
+                }
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "the front end names `robot::words`, `robot::shape` and `robot::command` only:\n{}",
+        wrong.join("\n")
+    );
+}
+
+#[test]
 fn the_scan_sees_code_only() {
     let text = r##"
 use crate::a::X;
@@ -617,4 +757,10 @@ fn a_circle_between_siblings_is_found() {
 fn the_layers_table_is_read_row_by_row() {
     let text = "# A\n\n| x |\n|---|\n\n## Layers\n\ntext\n\n| layer | modules | what |\n|---|---|---|\n| 1 | `a`, `b` | the `c` |\n| 2 | `d` | d |\n\n| 9 | `z` | after the table |\n";
     assert_eq!(layer_table(text), [vec!["a", "b"], vec!["d"]]);
+    let text = "## Layers\n\n| layer | modules | what |\n|---|---|---|\n| 1 | base: `a`, `b`; front end: `c` | the `x` |\n| 2 | `d` | d |\n";
+    let want: BTreeMap<String, String> = [("a", "base"), ("b", "base"), ("c", "front end"), ("d", "")]
+        .into_iter()
+        .map(|(m, c)| (m.to_string(), c.to_string()))
+        .collect();
+    assert_eq!(column_table(text), want);
 }

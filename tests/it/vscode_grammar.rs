@@ -54,6 +54,9 @@ fn the_grammar_has_every_keyword_and_builtin() {
     in_grammar.extend(["macro", "import"].map(String::from));
     let lexer: BTreeSet<String> = rsx::lexer::keywords().map(|k| k.to_string()).collect();
     assert_eq!(in_grammar, lexer);
-    let builtins: BTreeSet<String> = rsx::stdlib::BUILTINS.iter().map(|b| b.name.to_string()).collect();
+    let builtins: BTreeSet<String> = rsx::stdlib::BUILTINS
+        .iter()
+        .map(|b| b.sig.name.to_string())
+        .collect();
     assert_eq!(repository_words(&g, "call"), builtins);
 }

@@ -20,10 +20,11 @@ use std::sync::atomic::Ordering;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::native::Ctx;
+use crate::native::{required, NativeDef};
 use crate::source::Span;
 use crate::value::error::{RtError, RtResult};
-use crate::value::Ctx;
-use crate::value::{required, Key, NativeDef, Value};
+use crate::value::{Key, Value};
 
 use convert::{
     count_of, number_of, qtable_from_any, qtable_to_any, qtable_to_value, rewards_from_any,
@@ -33,18 +34,21 @@ use model::{Meta, QErr, QResult, QTable, Rewards};
 use train::Params;
 
 /// The natives of `qlearn` (documented in `stdlib/qlearn.rsx`).
-pub static NATIVES: &[NativeDef] = &[
-    native!("rooms", 2, Some(2), rooms),
-    native!("matrix", 2, Some(2), matrix),
-    native!("train", 3, Some(4), train),
-    native!("path", 3, Some(3), path),
-    native!("best", 2, Some(2), best),
-    native!("normalize", 1, Some(1), normalize),
-    native!("save", 2, Some(2), save),
-    native!("load", 1, Some(2), load),
-    native!("to_dot", 1, Some(1), to_dot),
-    native!("to_svg", 1, Some(3), to_svg),
-];
+pub static NATIVES: &[NativeDef] = &crate::native::table(
+    3,
+    [
+        native!("rooms", 2, Some(2), rooms),
+        native!("matrix", 2, Some(2), matrix),
+        native!("train", 3, Some(4), train),
+        native!("path", 3, Some(3), path),
+        native!("best", 2, Some(2), best),
+        native!("normalize", 1, Some(1), normalize),
+        native!("save", 2, Some(2), save),
+        native!("load", 1, Some(2), load),
+        native!("to_dot", 1, Some(1), to_dot),
+        native!("to_svg", 1, Some(3), to_svg),
+    ],
+);
 
 /// Runs `f`, turning its error into a run-time error of `qlearn.name`.
 fn wrap<T>(name: &str, span: Span, f: impl FnOnce() -> QResult<T>) -> RtResult<T> {
@@ -192,7 +196,7 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     });
     progress.finish();
     let Some(out) = out else {
-        return Err(RtError::stopped_in(it, span));
+        return Err(crate::native::stopped_in(it, span));
     };
     let meta = Meta {
         goal: model.graph.states().get(goal).cloned(),

@@ -20,8 +20,10 @@ use crate::diag::Diagnostic;
 /// A lowering result: a boxed diagnostic on failure.
 pub type LResult<T> = Result<T, Box<Diagnostic>>;
 use crate::ir::{Capture, FuncProto, MacroProto, Names, Place, Stmt};
+use crate::native::{NativeDef, Natives};
+use crate::sig::NativeSig;
 use crate::source::Span;
-use crate::value::{NativeDef, Text, Value};
+use crate::value::{Text, Value};
 
 use super::code::{ClosureDef, Code, Kind, LocalInfo, RobotShape, Slot};
 use super::op::{Op, Reg};
@@ -31,14 +33,22 @@ pub struct Tables<'a> {
     pub funcs: &'a mut Vec<Code>,
     pub natives: &'a mut Vec<&'static NativeDef>,
     pub native_ids: &'a mut HashMap<usize, u16>,
+    /// Where the natives the program names are found, by id.
+    pub registry: Natives,
 }
 
 impl Tables<'_> {
-    fn native(&mut self, def: &'static NativeDef) -> LResult<u16> {
-        let key = def as *const NativeDef as usize;
+    fn native(&mut self, sig: &'static NativeSig) -> LResult<u16> {
+        let key = (usize::from(sig.id.table) << 16) | usize::from(sig.id.index);
         if let Some(&id) = self.native_ids.get(&key) {
             return Ok(id);
         }
+        let def = self.registry.get(sig.id).ok_or_else(|| {
+            Diagnostic::bare(format!(
+                "internal error: `{}` is not a native of this interpreter",
+                sig.name
+            ))
+        })?;
         let id = u16::try_from(self.natives.len())
             .map_err(|_| Diagnostic::bare("the program uses too many builtins"))?;
         self.natives.push(def);

@@ -1,4 +1,12 @@
-//! Native (Rust) functions and the context they run in.
+//! Native (Rust) functions, the context they run in, and the table the
+//! runtime finds them in by id.
+//!
+//! This module joins the runtime and the host: a value names a native by
+//! its plain signature ([`NativeSig`]), and only here does a signature
+//! meet its function ([`NativeDef`]) and the [`Host`] the function is
+//! lent. The VM looks a native up by its id ([`Natives::get`]) once per
+//! call site, when it lowers the program, and calls it through its
+//! [`NativeDef`] from then on.
 //!
 //! A native is `fn(&mut Ctx, &[Value], Span)`: it sees its arguments as a
 //! slice (a window of the caller's registers), the span of the call, and a
@@ -24,18 +32,62 @@ use std::fmt;
 use std::any::Any;
 use std::task::Poll;
 
-use super::error::{RtError, RtResult};
-use super::Value;
 use crate::host::Host;
+use crate::net::HaltSignal;
+pub use crate::sig::{NativeId, NativeSig};
 use crate::source::Span;
+use crate::value::error::{RtError, RtResult};
+use crate::value::Value;
 
 /// A native function: builtins and the native half of stdlib modules.
 pub struct NativeDef {
-    pub name: &'static str,
-    pub min_args: usize,
-    /// `None`: any number of arguments.
-    pub max_args: Option<usize>,
+    /// Its name, arity and place in [`Natives`].
+    pub sig: NativeSig,
     pub func: NativeFn,
+}
+
+/// Numbers the rows of native table `table` (their [`NativeId`]s), at
+/// compile time: `static T: &[NativeDef] = &table(1, [...]);`.
+pub const fn table<const N: usize>(table: u16, mut defs: [NativeDef; N]) -> [NativeDef; N] {
+    let mut i = 0;
+    while i < N {
+        defs[i].sig.id = NativeId {
+            table,
+            index: i as u16,
+        };
+        i += 1;
+    }
+    defs
+}
+
+/// Every native there is, as tables numbered by [`table`]: what a
+/// [`NativeId`] points into.
+#[derive(Clone, Copy)]
+pub struct Natives(pub &'static [&'static [NativeDef]]);
+
+impl Natives {
+    /// No natives at all.
+    pub const NONE: Natives = Natives(&[]);
+
+    /// The native `id` names, if there is one.
+    #[inline]
+    pub fn get(&self, id: NativeId) -> Option<&'static NativeDef> {
+        let tables: &'static [&'static [NativeDef]] = self.0;
+        let def = tables.get(usize::from(id.table))?.get(usize::from(id.index))?;
+        (def.sig.id == id).then_some(def)
+    }
+
+    /// Every native, table by table.
+    pub fn iter(&self) -> impl Iterator<Item = &'static NativeDef> {
+        let tables: &'static [&'static [NativeDef]] = self.0;
+        tables.iter().flat_map(|t| t.iter())
+    }
+}
+
+impl fmt::Debug for Natives {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "<{} natives>", self.iter().count())
+    }
 }
 
 /// The function of a native, by what it may return.
@@ -74,7 +126,7 @@ impl Flow {
 
 impl fmt::Debug for NativeDef {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "<native {}>", self.name)
+        write!(f, "<native {}>", self.sig.name)
     }
 }
 
@@ -90,7 +142,27 @@ impl NativeDef {
 
     /// Whether `n` arguments are acceptable.
     pub fn takes(&self, n: usize) -> bool {
-        n >= self.min_args && self.max_args.is_none_or(|m| n <= m)
+        self.sig.takes(n)
+    }
+}
+
+/// The error of a program that found its interrupt flag set at `span`:
+/// the time limit when it is up (an ordinary, catchable limit error,
+/// wherever the program was: in a loop, in a paced `wait` or a
+/// `synchronize`), else a halt or Ctrl-C.
+pub fn stopped_in(host: &Host, span: Span) -> Box<RtError> {
+    if host.halt.reason().is_none() && host.budget.timed_out() {
+        return host.budget.timeout_error(span).into();
+    }
+    Box::new(stopped(&host.halt, span))
+}
+
+/// The error that ends a program whose interrupt flag is set: a halt
+/// when the system was told to halt, else an interruption (Ctrl-C).
+pub fn stopped(halt: &HaltSignal, span: Span) -> RtError {
+    match halt.reason() {
+        Some(reason) => RtError::halt(reason, span),
+        None => RtError::interrupted(span),
     }
 }
 
