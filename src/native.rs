@@ -49,13 +49,13 @@ pub struct NativeDef {
 /// Numbers the rows of native table `table` (their [`NativeId`]s), at
 /// compile time: `static T: &[NativeDef] = &table(1, [...]);`.
 pub const fn table<const N: usize>(table: u16, mut defs: [NativeDef; N]) -> [NativeDef; N] {
-    let mut i = 0;
-    while i < N {
-        defs[i].sig.id = NativeId {
-            table,
-            index: i as u16,
-        };
-        i += 1;
+    let mut rest: &mut [NativeDef] = &mut defs;
+    let mut index = 0;
+    while let [def, tail @ ..] = rest {
+        def.sig.id = NativeId { table, index };
+        // More than `u16::MAX` rows fail to compile here.
+        index += 1;
+        rest = tail;
     }
     defs
 }
