@@ -21,6 +21,11 @@ pub trait Clock {
     fn passed(&mut self, ms: i64) {
         let _ = self.advance(ms);
     }
+    /// Whether robot time keeps step with the wall clock (a command's
+    /// [`advance`](Clock::advance) sleeps while it runs).
+    fn paced(&self) -> bool {
+        false
+    }
 }
 
 /// Robot time `ms` after `now` (a negative `ms` is none), or the error
@@ -88,6 +93,10 @@ impl PacedClock {
 impl Clock for PacedClock {
     fn now(&self) -> i64 {
         self.now
+    }
+
+    fn paced(&self) -> bool {
+        true
     }
 
     fn passed(&mut self, ms: i64) {

@@ -201,4 +201,16 @@ pub trait Robot {
     fn motion(&self) -> Option<(&pod::Motion, i64)> {
         None
     }
+
+    /// Asks a target whose commands take real time (a simulated pod on the
+    /// paced clock) to call `hook` with each motion and the robot time it
+    /// starts at, as it starts: an observer can then show it while it runs
+    /// (see [`observe`]). Other targets ignore it.
+    fn watch_motions(&mut self, hook: MotionHook) {
+        let _ = hook;
+    }
 }
+
+/// What [`Robot::watch_motions`] calls: the pod (its servos already at the
+/// motion's targets), the motion, and the robot time it starts at.
+pub type MotionHook = Box<dyn FnMut(&pod::Pod, &pod::Motion, i64) + Send>;

@@ -6,8 +6,12 @@
 //!
 //! What the decorator reports, all in robot time (ms):
 //! - every servo a command names: its state when the command starts (with
-//!   the command, and the property it changed), along the motion at a
-//!   steady [`SAMPLE_MS`] grid, and where it ended;
+//!   the command, and the property it changed), along the motion, and
+//!   where it ended ([`Run`], whose samples along a motion are the ends of
+//!   the profile's pieces and a [`SAMPLE_MS`] grid along its ramps: a
+//!   plot's straight lines between them draw the profile; on the paced
+//!   clock the motion is also reported as it starts, [`Observer::started`],
+//!   so a live view can show it while it runs);
 //! - the arena and the mobile robot's pose, when the pose changes;
 //! - robot time itself, so lines and messages reported without a time
 //!   ([`Observer::log`], [`Observer::message`]) get the robot's time.
@@ -15,6 +19,8 @@
 //! Uses the robot model only; the observer gets plain data.
 
 use std::sync::Arc;
+
+use std::sync::Mutex;
 
 use super::command::{Command, Servos, Target};
 use super::pod::{Motion, Pod};
@@ -46,6 +52,132 @@ pub struct ServoSample {
     pub changed: Option<&'static str>,
     /// The command, on the sample taken when it starts.
     pub command: Option<String>,
+}
+
+/// One command on a simulated pod, as an observer samples it: the servos
+/// it names as it starts and the motion it starts.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// Robot time it starts at.
+    pub t0: i64,
+    /// Each servo the command names as it starts, heading for its target
+    /// (without the command: [`Run::report`] adds it).
+    pub start: Vec<ServoSample>,
+    pub command: Command,
+    /// The property the command changes.
+    pub changed: Option<&'static str>,
+    /// What it moves, if it moves anything.
+    pub motion: Option<Motion>,
+}
+
+impl Run {
+    /// `cmd` on `pod` (its servos already where `motion` takes them) at
+    /// robot time `t0`.
+    pub fn new(pod: &Pod, cmd: Command, motion: Option<&Motion>, t0: i64) -> Run {
+        let start = servos_of(&cmd, pod.servos.len())
+            .into_iter()
+            .filter_map(|i| {
+                let (from, to) = motion
+                    .and_then(|m| m.path(i))
+                    .unwrap_or_else(|| pod.servos.get(i).map_or((0, 0), |s| (s.pos, s.pos)));
+                sample(pod, i, from, to)
+            })
+            .collect();
+        Run {
+            t0,
+            start,
+            changed: changed_by(&cmd),
+            command: cmd,
+            motion: motion.cloned(),
+        }
+    }
+
+    /// The moments strictly between the start and `end` where the motion
+    /// is sampled: the ends of the pieces of its profile, and the
+    /// [`SAMPLE_MS`] grid of robot time along its curved pieces (its
+    /// ramps), so straight lines between the samples draw the profile:
+    /// exactly along a cruise, within a few units along a ramp. `steady`
+    /// (a motion shown while it runs): the grid along the whole motion.
+    pub fn sample_times(&self, end: i64, steady: bool) -> Vec<i64> {
+        let Some(m) = &self.motion else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for p in m.pieces() {
+            let (from, to) = (self.t0.saturating_add(p.from), self.t0.saturating_add(p.to));
+            if p.curved || steady {
+                let mut t = (from / SAMPLE_MS).saturating_add(1).saturating_mul(SAMPLE_MS);
+                while t < to && t < end {
+                    out.push(t);
+                    t = t.saturating_add(SAMPLE_MS);
+                }
+            }
+            if to < end {
+                out.push(to);
+            }
+        }
+        out
+    }
+
+    /// The servos the command names as it starts, with the command.
+    pub fn starts(&self, mut f: impl FnMut(i64, &ServoSample)) {
+        let text = self.command.to_string();
+        for s in &self.start {
+            let mut s = s.clone();
+            s.changed = self.changed;
+            s.command = Some(text.clone());
+            f(self.t0, &s);
+        }
+    }
+
+    /// The moving servos at robot time `t` along the motion.
+    pub fn along(&self, t: i64, mut f: impl FnMut(i64, &ServoSample)) {
+        let Some(m) = &self.motion else { return };
+        for (i, pos, to) in m.along(t.saturating_sub(self.t0)) {
+            if let Some(s) = self.start.iter().find(|s| s.servo == i + 1) {
+                let s = ServoSample {
+                    pos,
+                    target: to,
+                    moving: pos != to,
+                    ..s.clone()
+                };
+                f(t, &s);
+            }
+        }
+    }
+
+    /// The servos the command names where the motion ended, at `end`
+    /// (nothing when nothing moved).
+    pub fn ends(&self, end: i64, mut f: impl FnMut(i64, &ServoSample)) {
+        let Some(m) = &self.motion else { return };
+        if end <= self.t0 {
+            return;
+        }
+        let along: Vec<(usize, i64)> = m.positions_at(end.saturating_sub(self.t0));
+        for s in &self.start {
+            let pos = along
+                .iter()
+                .find(|&&(i, _)| i + 1 == s.servo)
+                .map_or(s.pos, |&(_, p)| p);
+            let s = ServoSample {
+                pos,
+                target: pos,
+                moving: false,
+                ..s.clone()
+            };
+            f(end, &s);
+        }
+    }
+
+    /// Every sample of the run that ended at `end`: as it starts, along
+    /// its motion ([`Run::sample_times`]) and where it ended.
+    pub fn report(&self, end: i64, steady: bool, mut f: impl FnMut(i64, &ServoSample)) {
+        self.starts(&mut f);
+        for t in self.sample_times(end, steady) {
+            self.along(t, &mut f);
+        }
+        self.ends(end, &mut f);
+    }
 }
 
 /// How much a line of the log matters.
@@ -114,6 +246,18 @@ pub trait Observer: Send + Sync {
     /// A servo's state at robot time `ms`.
     fn servo(&self, ms: i64, sample: &ServoSample) {
         let _ = (ms, sample);
+    }
+    /// A command on a simulated pod starts a motion on the paced clock,
+    /// before its robot time passes: the motion may be shown while it
+    /// runs. [`Observer::ran`] follows when it has ended.
+    fn started(&self, run: &Run) {
+        let _ = run;
+    }
+    /// A command on a simulated pod has run, its motion (if any) ending at
+    /// robot time `end` (where it stopped, when it was interrupted). The
+    /// default reports [`Run::report`]'s samples to [`Observer::servo`].
+    fn ran(&self, run: Run, end: i64) {
+        run.report(end, false, |t, s| self.servo(t, s));
     }
     /// The mobile robot stands at `pose` in `world` at robot time `ms`.
     fn arena(&self, ms: i64, world: &World, pose: Pose) {
@@ -224,6 +368,15 @@ pub struct ObservedRobot {
     inner: Box<dyn Robot>,
     obs: Shared,
     pose: Option<Pose>,
+    /// The command running, and its run if its motion was reported as it
+    /// started (the hook of [`Robot::watch_motions`]).
+    running: Arc<Mutex<Running>>,
+}
+
+#[derive(Default)]
+struct Running {
+    cmd: Option<Command>,
+    run: Option<Run>,
 }
 
 impl ObservedRobot {
@@ -233,7 +386,18 @@ impl ObservedRobot {
             inner,
             obs,
             pose: None,
+            running: Arc::default(),
         };
+        let (running, obs) = (r.running.clone(), r.obs.clone());
+        r.inner
+            .watch_motions(Box::new(move |pod: &Pod, m: &Motion, t0: i64| {
+                let Ok(mut now) = running.lock() else { return };
+                if let Some(cmd) = now.cmd.take() {
+                    let run = Run::new(pod, cmd, Some(m), t0);
+                    obs.started(&run);
+                    now.run = Some(run);
+                }
+            }));
         r.obs.time(r.inner.now_ms());
         r.report_pose();
         r
@@ -258,6 +422,10 @@ impl ObservedRobot {
             Some(cmd) if self.inner.pod().is_none() => self.reported(cmd, true),
             _ => Vec::new(),
         };
+        if let (Some(cmd), Ok(mut running)) = (cmd, self.running.lock()) {
+            running.cmd = Some(cmd.clone());
+            running.run = None;
+        }
         let out = f(self.inner.as_mut());
         match cmd {
             Some(cmd) if self.inner.pod().is_none() => self.report_reported(cmd, t0, &before),
@@ -334,47 +502,32 @@ impl ObservedRobot {
             self.obs.time(now);
             return;
         };
-        let servos = servos_of(cmd, pod.servos.len());
-        // The motion this command started (a robot in a virtual-time
-        // scenario returns before its clock has moved: the motion's own
-        // length says when it ends).
+        // The motion this command started. One that was interrupted ends
+        // now, where its servos stopped; one that arrived at its own
+        // length's end (a robot in a virtual-time scenario returns before
+        // its clock has moved).
         let motion: Option<&Motion> = self
             .inner
             .motion()
             .filter(|&(_, start)| start == t0)
             .map(|(m, _)| m);
-        let end = motion.map_or(now, |m| now.max(t0.saturating_add(m.duration_ms())));
-        let changed = changed_by(cmd);
-        let text = cmd.to_string();
-        for &i in &servos {
-            let (from, to) = motion
-                .and_then(|m| m.path(i))
-                .unwrap_or_else(|| pod.servos.get(i).map_or((0, 0), |s| (s.pos, s.pos)));
-            if let Some(mut s) = sample(pod, i, from, to) {
-                s.changed = changed;
-                s.command = Some(text.clone());
-                self.obs.servo(t0, &s);
-            }
-        }
-        if let Some(m) = motion {
-            let mut t = (t0 / SAMPLE_MS + 1).saturating_mul(SAMPLE_MS);
-            while t < end {
-                for (i, pos, to) in m.along(t - t0) {
-                    if let Some(s) = sample(pod, i, pos, to) {
-                        self.obs.servo(t, &s);
-                    }
-                }
-                t = t.saturating_add(SAMPLE_MS);
-            }
-            if end > t0 {
-                for &i in &servos {
-                    let pos = pod.servos.get(i).map_or(0, |s| s.pos);
-                    if let Some(s) = sample(pod, i, pos, pos) {
-                        self.obs.servo(end, &s);
-                    }
-                }
-            }
-        }
+        let arrived = |m: &Motion| {
+            m.along(i64::MAX)
+                .all(|(i, _, to)| pod.servos.get(i).is_none_or(|s| s.pos == to))
+        };
+        let end = match motion {
+            Some(m) if arrived(m) => now.max(t0.saturating_add(m.duration_ms())),
+            _ => now,
+        };
+        let (pending, started) = match self.running.lock() {
+            Ok(mut r) => (r.cmd.take(), r.run.take()),
+            Err(_) => (None, None),
+        };
+        let run = match started {
+            Some(run) if run.t0 == t0 => run,
+            _ => Run::new(pod, pending.unwrap_or_else(|| cmd.clone()), motion, t0),
+        };
+        self.obs.ran(run, end);
         self.obs.time(end);
     }
 }
@@ -506,21 +659,164 @@ mod tests {
     }
 
     #[test]
-    fn a_move_is_sampled_at_twenty_hertz_of_robot_time() {
+    fn a_move_is_sampled_at_twenty_hertz_along_its_ramps_and_at_the_ends_of_its_cruise() {
         let (mut r, probe) = robot();
-        // 700 ms: 100 ms accelerating, 500 at 2000 units/s, 100 braking.
+        // 700 ms: 200 ms accelerating (10000 units/s² up to 2000 units/s),
+        // 300 ms cruising, 200 ms braking.
         r.exec(&mv(1, 1000)).unwrap();
         let samples = probe.samples.lock().unwrap();
         let times: Vec<i64> = samples.iter().map(|(t, _)| *t).collect();
-        assert_eq!(times, (0..=14).map(|k| k * 50).collect::<Vec<_>>());
+        assert_eq!(times, [0, 50, 100, 150, 200, 500, 550, 600, 650, 700]);
         let (_, first) = &samples[0];
         assert_eq!((first.pos, first.target, first.moving), (0, 1000, true));
         assert_eq!(first.command.as_deref(), Some("move 1 to 1000"));
-        // Halfway in time is halfway in distance.
-        assert_eq!(samples[7].1.pos, 500);
+        // The cruise from 200 units at 200 ms to 800 at 500 ms.
+        let pos: Vec<i64> = samples.iter().map(|(_, s)| s.pos).collect();
+        assert_eq!(pos, [0, 13, 50, 113, 200, 800, 888, 950, 988, 1000]);
         let (_, last) = samples.last().unwrap();
         assert_eq!((last.pos, last.target, last.moving), (1000, 1000, false));
         assert_eq!(*probe.time.lock().unwrap(), 700);
+    }
+
+    /// Where the straight lines between `samples` (time, position) are at
+    /// robot time `t`.
+    fn drawn(samples: &[(i64, i64)], t: i64) -> f64 {
+        let k = samples
+            .partition_point(|&(s, _)| s <= t)
+            .clamp(1, samples.len() - 1);
+        let ((t1, p1), (t2, p2)) = (samples[k - 1], samples[k]);
+        if t2 == t1 {
+            return p2 as f64;
+        }
+        p1 as f64 + (p2 - p1) as f64 * (t - t1) as f64 / (t2 - t1) as f64
+    }
+
+    /// Runs `cmds` and checks, for every ms of every motion and each servo
+    /// it moves, that the plot of its samples is the simulator's profile:
+    /// within a unit (rounding) along a cruise, and along a ramp within
+    /// what a chord of the 50 ms grid can miss of a parabola (a·Δ²/8).
+    fn the_samples_draw_the_profile(setup: &[Command], cmds: &[Command]) {
+        let (mut r, probe) = robot();
+        for c in setup {
+            r.exec(c).unwrap();
+        }
+        for cmd in cmds {
+            probe.samples.lock().unwrap().clear();
+            let t0 = r.now_ms();
+            r.exec(cmd).unwrap();
+            let (m, start) = r.motion().map(|(m, s)| (m.clone(), s)).unwrap();
+            assert_eq!(start, t0);
+            let samples = probe.samples.lock().unwrap().clone();
+            let pieces = m.pieces();
+            let (first, last) = (pieces[0], *pieces.last().unwrap());
+            assert_eq!((first.from, last.to), (0, m.duration_ms()), "{cmd}");
+            assert!(pieces.windows(2).all(|w| w[0].to == w[1].from), "{pieces:?}");
+            for (servo, _) in m.positions_at(0) {
+                let s = &r.pod().unwrap().servos[servo];
+                let a = (s.accel.max(s.decel) * 1000) as f64;
+                let ramp = a * 0.05 * 0.05 / 8.0 + 1.0;
+                let mine: Vec<(i64, i64)> = samples
+                    .iter()
+                    .filter(|(_, x)| x.servo == servo + 1)
+                    .map(|(t, x)| (*t, x.pos))
+                    .collect();
+                assert!(mine.windows(2).all(|w| w[0].0 <= w[1].0), "{mine:?}");
+                for p in &pieces {
+                    let tol = if p.curved { ramp } else { 1.0 };
+                    for ms in p.from..=p.to {
+                        let truth = m.positions_at(ms).iter().find(|x| x.0 == servo).unwrap().1;
+                        let plot = drawn(&mine, t0 + ms);
+                        assert!(
+                            (plot - truth as f64).abs() <= tol,
+                            "{cmd}: servo {} at {ms} ms is at {truth}, drawn at {plot:.1} ({p:?}, {mine:?})",
+                            servo + 1
+                        );
+                    }
+                    if p.curved {
+                        // Along a ramp at least every 50 ms.
+                        let inside: Vec<i64> = mine
+                            .iter()
+                            .map(|&(t, _)| t - t0)
+                            .filter(|&t| t >= p.from && t <= p.to)
+                            .collect();
+                        assert!(inside.windows(2).all(|w| w[1] - w[0] <= SAMPLE_MS), "{inside:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    fn set(prop: PropCmd, servo: i64, value: i64) -> Command {
+        Command::Prop {
+            prop,
+            servos: Servos::List(vec![servo]),
+            value: Setting::Value(value),
+        }
+    }
+
+    fn moves(jump: bool, targets: &[(i64, i64)]) -> Command {
+        Command::Move {
+            jump,
+            groups: targets
+                .iter()
+                .map(|&(servo, to)| Group {
+                    servos: Servos::List(vec![servo]),
+                    target: Target::To(to),
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn the_samples_of_a_move_draw_its_velocity_trapezoid() {
+        the_samples_draw_the_profile(
+            &[],
+            &[
+                mv(1, 1000),
+                mv(1, -1333),
+                moves(false, &[(1, 0), (2, 777)]),
+                mv(2, 765),
+            ],
+        );
+    }
+
+    #[test]
+    fn the_samples_of_uneven_ramps_a_triangle_and_a_slowed_servo_draw_their_profile() {
+        the_samples_draw_the_profile(
+            &[
+                set(PropCmd::Accel, 1, 3),
+                set(PropCmd::Decel, 1, 25),
+                set(PropCmd::Maxspd, 2, 7),
+            ],
+            &[
+                mv(1, 1300),
+                mv(1, 1250),
+                moves(false, &[(1, -200), (2, 400), (3, -90)]),
+            ],
+        );
+    }
+
+    #[test]
+    fn the_samples_of_a_jump_draw_each_servo_slewing_to_its_target() {
+        the_samples_draw_the_profile(&[], &[moves(true, &[(1, 1200), (2, -300), (3, 600)])]);
+    }
+
+    #[test]
+    fn a_motion_watched_while_it_runs_is_sampled_at_twenty_hertz_throughout() {
+        let (mut r, probe) = robot();
+        r.exec(&set(PropCmd::Maxspd, 1, 20)).unwrap();
+        probe.samples.lock().unwrap().clear();
+        r.exec(&mv(1, 1000)).unwrap();
+        let (m, t0) = r.motion().map(|(m, s)| (m.clone(), s)).unwrap();
+        let run = Run::new(r.pod().unwrap(), mv(1, 1000), Some(&m), t0);
+        let end = t0 + m.duration_ms();
+        let lean = run.sample_times(end, false);
+        let steady = run.sample_times(end, true);
+        assert!(lean.iter().all(|t| steady.contains(t)), "{lean:?} {steady:?}");
+        assert!(steady.windows(2).all(|w| w[1] - w[0] <= SAMPLE_MS), "{steady:?}");
+        assert!(lean.len() * 3 < steady.len(), "{lean:?} {steady:?}");
+        // What a plain observer is given is the lean sampling.
+        assert_eq!(probe.samples.lock().unwrap().len(), lean.len() + 2);
     }
 
     #[test]

@@ -9,7 +9,7 @@
 use crate::robot::clock::Clock;
 use crate::robot::pod::{Motion, Pod, PodConfig};
 use crate::robot::world::{Pose, World};
-use crate::robot::{Command, Robot, RobotError};
+use crate::robot::{Command, MotionHook, Robot, RobotError};
 
 pub struct SimRobot {
     pub pod: Pod,
@@ -22,6 +22,8 @@ pub struct SimRobot {
     moving: Option<(Motion, i64)>,
     /// The motion of the last command, with its start (for observers).
     last: Option<(Motion, i64)>,
+    /// Told of each motion as it starts, on a paced clock (for observers).
+    hook: Option<MotionHook>,
 }
 
 impl SimRobot {
@@ -37,6 +39,7 @@ impl SimRobot {
             },
             moving: None,
             last: None,
+            hook: None,
         }
     }
 
@@ -84,6 +87,9 @@ impl Robot for SimRobot {
         let start = self.clock.now();
         let ms = self.pod.apply_within(cmd, time_left(start))?;
         self.last = self.pod.take_motion().map(|m| (m, start));
+        if let (Some(hook), Some((m, start)), true) = (&mut self.hook, &self.last, self.clock.paced()) {
+            hook(&self.pod, m, *start);
+        }
         // `apply_within` keeps `ms` within what is left of robot time.
         self.clock
             .advance(i64::try_from(ms).unwrap_or(i64::MAX))
@@ -207,6 +213,10 @@ impl Robot for SimRobot {
 
     fn motion(&self) -> Option<(&Motion, i64)> {
         self.last.as_ref().map(|(m, start)| (m, *start))
+    }
+
+    fn watch_motions(&mut self, hook: MotionHook) {
+        self.hook = Some(hook);
     }
 }
 

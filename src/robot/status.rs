@@ -192,6 +192,9 @@ impl Robot for StatusRobot {
     fn motion(&self) -> Option<(&super::pod::Motion, i64)> {
         self.inner.motion()
     }
+    fn watch_motions(&mut self, hook: super::MotionHook) {
+        self.inner.watch_motions(hook)
+    }
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@
 
 pub mod json;
 pub mod robot;
+pub mod sampler;
 pub mod scene;
 pub mod schema;
 
@@ -25,7 +26,10 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::mpsc::SyncSender;
 use std::sync::{Arc, Mutex, OnceLock};
+use std::thread::JoinHandle;
 
 use foxglove::{Context, McapWriteOptions, McapWriterHandle, RawChannel, WebSocketServerHandle};
 
@@ -50,6 +54,11 @@ pub struct Viewer {
     /// The live server's address (its port, when port 0 was asked for).
     pub live: Option<SocketAddr>,
     messages: OnceLock<Arc<RawChannel>>,
+    /// The servo writer ([`sampler`]): its control end, the flag its
+    /// outboxes see once it has stopped, and the thread.
+    sampler: SyncSender<sampler::Ctl>,
+    closed: Arc<AtomicBool>,
+    thread: Mutex<Option<JoinHandle<()>>>,
 }
 
 impl Viewer {
@@ -75,12 +84,20 @@ impl Viewer {
             }
             None => (None, None),
         };
+        let sampler::Running {
+            tx: sampler,
+            closed,
+            thread,
+        } = sampler::start(ctx.clone())?;
         Ok(Arc::new(Viewer {
             ctx,
             mcap: Mutex::new(mcap),
             server: Mutex::new(server),
             live,
             messages: OnceLock::new(),
+            sampler,
+            closed,
+            thread: Mutex::new(Some(thread)),
         }))
     }
 
@@ -92,12 +109,12 @@ impl Viewer {
 
     /// A JSON channel with its schema on this viewer's context.
     fn json_channel(&self, topic: &str, schema: &(&'static str, &'static str)) -> Option<Arc<RawChannel>> {
-        self.ctx
-            .channel_builder(topic)
-            .message_encoding("json")
-            .schema(foxglove::Schema::new(schema.0, "jsonschema", schema.1.as_bytes()))
-            .build_raw()
-            .ok()
+        sampler::json_channel(&self.ctx, topic, schema)
+    }
+
+    /// A new robot view's outbox to the servo writer.
+    fn outbox(&self, prefix: String) -> Arc<sampler::Outbox> {
+        sampler::outbox(&self.sampler, &self.closed, prefix)
     }
 
     /// `/rsx/messages`, made on first use.
@@ -112,6 +129,15 @@ impl Viewer {
     /// Finishes the recording (its summary and index written, the file
     /// flushed) and stops the live server. Later calls do nothing.
     pub fn close(&self) -> Result<(), String> {
+        // The servo writer first: what the robots reported is written.
+        let thread = self.thread.lock().map(|mut t| t.take()).unwrap_or(None);
+        if let Some(thread) = thread {
+            let (done, wait) = std::sync::mpsc::sync_channel(1);
+            if self.sampler.send(sampler::Ctl::Finish(done)).is_ok() {
+                let _ = wait.recv();
+            }
+            let _ = thread.join();
+        }
         let server = self.server.lock().map(|mut s| s.take()).unwrap_or(None);
         if let Some(s) = server {
             s.stop().wait_blocking();

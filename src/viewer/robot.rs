@@ -1,18 +1,21 @@
 //! One robot's topics ([`RobotView`]): the observer a run's robot, output
 //! and message link report to, writing what they report to the viewer's
-//! channels at robot time. Channels are made on first use, so a recording
-//! has a `/rsx/servo/N` for exactly the servos the program used and an
-//! `/rsx/arena` only when there is an arena.
+//! channels at robot time (the servos through the viewer's servo writer,
+//! [`sampler`](super::sampler)). Channels are made on first use, so a
+//! recording has a `/rsx/servo/N` for exactly the servos the program used
+//! and an `/rsx/arena` only when there is an arena.
 
-use std::sync::atomic::{AtomicI64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Instant;
 
 use foxglove::messages::{log::Level as FoxLevel, Log, SceneUpdate, Timestamp};
 use foxglove::{Channel, PartialMetadata, RawChannel};
 use serde::Serialize;
 
-use super::{json, nanos, scene, schema, Viewer};
-use crate::robot::observe::{Direction, Level, LogLine, Mail, Observer, ServoSample, Training};
+use super::sampler::{Job, Outbox};
+use super::{nanos, scene, schema, Viewer};
+use crate::robot::observe::{Direction, Level, LogLine, Mail, Observer, Run, ServoSample, Training};
 use crate::robot::world::{Pose, World};
 
 /// Most points of the robot's path the arena scene draws (the latest).
@@ -37,14 +40,6 @@ struct TrainingJson {
     reward: f64,
 }
 
-/// The servo channels (made on first use) and the buffer their samples
-/// are written into.
-#[derive(Default)]
-struct Servos {
-    channels: Vec<Option<Arc<RawChannel>>>,
-    buf: Vec<u8>,
-}
-
 /// The observer of one robot.
 pub struct RobotView {
     viewer: Arc<Viewer>,
@@ -56,7 +51,9 @@ pub struct RobotView {
     scenario: bool,
     /// Robot time, ms, as far as it has been reported.
     now: AtomicI64,
-    servos: Mutex<Servos>,
+    /// The servo writer's jobs, and whether a motion is being streamed.
+    servos: Arc<Outbox>,
+    streaming: AtomicBool,
     log: Channel<Log>,
     arena: OnceLock<Channel<SceneUpdate>>,
     path: Mutex<Vec<(f64, f64)>>,
@@ -70,13 +67,15 @@ impl RobotView {
             None => "/rsx".to_string(),
         };
         let log = viewer.ctx.channel_builder(format!("{prefix}/log")).build::<Log>();
+        let servos = viewer.outbox(prefix.clone());
         RobotView {
             viewer,
             name: name.unwrap_or("rsx").to_string(),
             scenario: name.is_some(),
             prefix,
             now: AtomicI64::new(0),
-            servos: Mutex::new(Servos::default()),
+            servos,
+            streaming: AtomicBool::new(false),
             log,
             arena: OnceLock::new(),
             path: Mutex::new(Vec::new()),
@@ -87,23 +86,6 @@ impl RobotView {
     fn now(&self) -> i64 {
         self.now.load(Ordering::Relaxed)
     }
-}
-
-/// The channel of servo `n` (from 1) in `channels`, made on first use.
-fn servo_channel<'a>(
-    viewer: &Viewer,
-    prefix: &str,
-    channels: &'a mut Vec<Option<Arc<RawChannel>>>,
-    n: usize,
-) -> Option<&'a RawChannel> {
-    if channels.len() < n {
-        channels.resize(n, None);
-    }
-    let slot = channels.get_mut(n.checked_sub(1)?)?;
-    if slot.is_none() {
-        *slot = viewer.json_channel(&format!("{prefix}/servo/{n}"), &schema::SERVO);
-    }
-    slot.as_deref()
 }
 
 fn write_json(channel: &RawChannel, ms: i64, value: &impl Serialize) {
@@ -130,17 +112,18 @@ impl Observer for RobotView {
     }
 
     fn servo(&self, ms: i64, s: &ServoSample) {
-        let Ok(mut servos) = self.servos.lock() else {
-            return;
-        };
-        let Servos { channels, buf } = &mut *servos;
-        let Some(channel) = servo_channel(&self.viewer, &self.prefix, channels, s.servo) else {
-            return;
-        };
-        if channel.has_sinks() {
-            json::servo(buf, s);
-            channel.log_with_meta(buf, PartialMetadata::with_log_time(nanos(ms)));
-        }
+        self.servos.push(Job::Sample(ms, s.clone()), false);
+    }
+
+    fn started(&self, run: &Run) {
+        self.streaming.store(true, Ordering::Relaxed);
+        self.servos.push(Job::Started(run.clone(), Instant::now()), true);
+    }
+
+    fn ran(&self, run: Run, end: i64) {
+        // The end of a streamed motion is shown at once.
+        let streamed = self.streaming.swap(false, Ordering::Relaxed);
+        self.servos.push(Job::Ran(run, end), streamed);
     }
 
     fn arena(&self, ms: i64, world: &World, pose: Pose) {

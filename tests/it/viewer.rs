@@ -138,8 +138,9 @@ const INFO: i32 = 2;
 const WARNING: i32 = 3;
 const ERROR: i32 = 4;
 
-/// Two moves: 700 ms for servo 1 alone, then servo 1 and a slowed servo 2
-/// together (servo 2 sets the time: 950 ms).
+/// Two moves: 700 ms for servo 1 alone (200 ms accelerating, 300 cruising,
+/// 200 braking), then servo 1 and a slowed servo 2 together (servo 1 sets
+/// the time: 950 ms, 550 of them cruising).
 const ARM: &str =
     "print(\"start\")\nmove 1 to 1000\nmaxspd 2 50\nmove 1 to -500, 2 to 800\nprint(\"done\")\n";
 
@@ -167,33 +168,43 @@ fn a_recording_has_each_servo_the_log_their_schemas_and_robot_times() {
     let stats = rec.summary.stats.as_ref().expect("statistics");
     assert_eq!(stats.message_count as usize, rec.messages.len());
 
-    // Servo 1: the first move sampled every 50 ms from 0 to 700, then the
-    // second from 700 to 1650: start, 18 samples, end.
+    // Servo 1: each move where it starts, every 50 ms along its ramps, at
+    // the ends of its cruise (a plot's straight line between them is the
+    // cruise) and where it ends.
     let s1 = rec.on("/rsx/servo/1");
     let times: Vec<u64> = s1.iter().map(Msg::ms).collect();
-    let mut expected: Vec<u64> = (0..=14).map(|k| k * 50).collect();
-    expected.extend((14..=33).map(|k| k * 50));
-    assert_eq!(times, expected);
+    assert_eq!(
+        times,
+        [
+            0, 50, 100, 150, 200, 500, 550, 600, 650, 700, 700, 750, 800, 850, 900, 1450, 1500, 1550, 1600,
+            1650
+        ]
+    );
     let first = s1[0].json();
     assert_eq!(
         (&first["pos"], &first["target"], &first["speed"], &first["moving"]),
         (&0.into(), &1000.into(), &100.into(), &true.into())
     );
     assert_eq!(first["command"], "move 1 to 1000");
-    // Halfway in time is halfway in distance; the end is where it went.
-    assert_eq!(s1[7].json()["pos"], 500);
-    assert_eq!(s1[14].json()["pos"], 1000);
+    // The cruise from 200 units to 800 at 2000 units/s; the end is where
+    // it went.
+    assert_eq!(
+        (s1[4].json()["pos"].clone(), s1[5].json()["pos"].clone()),
+        (200.into(), 800.into())
+    );
+    assert_eq!(s1[9].json()["pos"], 1000);
     assert_eq!(s1.last().unwrap().json()["pos"], -500);
     // Positions along a motion only ever approach the target.
-    let along: Vec<i64> = s1[14..]
+    let along: Vec<i64> = s1[9..]
         .iter()
         .map(|m| m.json()["pos"].as_i64().unwrap())
         .collect();
     assert!(along.windows(2).all(|w| w[1] <= w[0]), "{along:?}");
 
-    // Servo 2: the property change (what changed, at 700), then its move.
+    // Servo 2: the property change (what changed, at 700), then its move:
+    // its start, four samples along each ramp of servo 1's profile, its end.
     let s2 = rec.on("/rsx/servo/2");
-    assert_eq!(s2.len(), 21);
+    assert_eq!(s2.len(), 11);
     let changed = s2[0].json();
     assert_eq!(
         (changed["changed"].as_str(), &changed["speed"], s2[0].ms()),
@@ -222,18 +233,38 @@ fn a_virtual_run_records_the_timeline_of_the_real_run() {
         "the real run takes its time"
     );
     assert_eq!((v.code, r.code), (Some(0), Some(0)), "{}{}", v.stderr, r.stderr);
-    let shown = |rec: &Recording| -> Vec<(String, u64, Vec<u8>)> {
-        rec.messages
-            .iter()
-            .filter(|m| m.topic.starts_with("/rsx/servo/"))
-            .map(|m| (m.topic.clone(), m.log_time, m.data.clone()))
-            .collect()
-    };
     let (virt, real) = (
         Recording::read(&dir.path().join("v.mcap")),
         Recording::read(&dir.path().join("r.mcap")),
     );
-    assert_eq!(shown(&virt), shown(&real));
+    // The real run streams its motions at 20 Hz of robot time throughout
+    // (a live view draws them as they move); the virtual run has every one
+    // of its samples, and the rest lie on the lines its samples draw.
+    for topic in ["/rsx/servo/1", "/rsx/servo/2"] {
+        let (v, r) = (virt.on(topic), real.on(topic));
+        let key = |m: &Msg| (m.log_time, m.data.clone());
+        let real_keys: Vec<_> = r.iter().map(key).collect();
+        assert!(v.iter().all(|m| real_keys.contains(&key(m))), "{topic}");
+        assert!(r.len() >= v.len() + 10, "{topic}: {} and {}", r.len(), v.len());
+        let line: Vec<(u64, i64)> = v
+            .iter()
+            .map(|m| (m.ms(), m.json()["pos"].as_i64().unwrap()))
+            .collect();
+        for m in &r {
+            let (t, pos) = (m.ms(), m.json()["pos"].as_i64().unwrap());
+            let k = line.partition_point(|&(s, _)| s <= t).clamp(1, line.len() - 1);
+            let ((t1, p1), (t2, p2)) = (line[k - 1], line[k]);
+            let drawn = p1 as f64 + (p2 - p1) as f64 * (t - t1) as f64 / (t2 - t1).max(1) as f64;
+            // A cruise within rounding, a ramp within a chord of its 50 ms
+            // grid (10000 units/s²: 3 units).
+            assert!(
+                (drawn - pos as f64).abs() <= 5.0,
+                "{topic} at {t} ms: {pos}, drawn {drawn}"
+            );
+        }
+        let steps: Vec<u64> = r.windows(2).map(|w| w[1].ms() - w[0].ms()).collect();
+        assert!(steps.iter().all(|&s| s <= 50), "{topic}: {steps:?}");
+    }
     assert_eq!(virt.log_lines("/rsx/log"), real.log_lines("/rsx/log"));
 }
 
@@ -302,6 +333,13 @@ fn a_recording_is_complete_after_a_step_or_time_limit() {
         out.stderr
     );
     assert!(servo.len() >= 3, "samples up to where it stopped");
+    // Where it stopped is the last of them: nothing along the rest of the
+    // motion it never made.
+    let stopped = servo.last().unwrap();
+    assert_eq!(stopped.json()["moving"], false);
+    assert!(servo.iter().all(|m| m.log_time <= stopped.log_time));
+    let before = servo[servo.len() - 2].json()["pos"].as_i64().unwrap();
+    assert!(before <= pos, "{before} then {pos}");
 }
 
 #[test]
@@ -334,8 +372,14 @@ fn a_recording_is_complete_after_ctrl_c() {
         logs.last().map(|l| (l.1, l.2.as_str())),
         Some((WARNING, "interrupted"))
     );
-    let end = rec.on("/rsx/servo/1").last().unwrap().json();
-    assert!(end["pos"].as_i64().unwrap() < 1000);
+    let servo = rec.on("/rsx/servo/1");
+    let end = servo.last().unwrap();
+    let pos = end.json()["pos"].as_i64().unwrap();
+    assert!(pos > 0 && pos < 1000, "{pos}");
+    assert_eq!(end.json()["moving"], false);
+    // Streamed at 20 Hz up to where it stopped, nothing after it.
+    assert!(servo.iter().all(|m| m.log_time <= end.log_time));
+    assert!(servo.len() >= 4, "{}", servo.len());
 }
 
 #[test]
@@ -610,6 +654,7 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
     let deadline = Instant::now() + Duration::from_secs(30);
     let mut channel = None;
     let mut samples: Vec<(u64, serde_json::Value)> = Vec::new();
+    let mut arrived: Vec<Instant> = Vec::new();
     while samples.len() < 30 {
         assert!(Instant::now() < deadline, "no servo frames in time");
         match ws.read().expect("a frame") {
@@ -638,6 +683,7 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
                     assert_eq!(m.subscription_id, 7);
                     let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
                     samples.push((m.log_time / 1_000_000, v));
+                    arrived.push(Instant::now());
                 }
             }
             _ => {}
@@ -657,6 +703,23 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
     assert!(
         positions.iter().any(|&p| p != 800 && p != -800),
         "intermediate positions"
+    );
+    // Streamed while the servo moves: the samples along a motion come as
+    // robot time reaches them, not all at once when it has ended.
+    let (mut robot, mut wall, mut pairs) = (0u64, Duration::ZERO, 0);
+    for k in 1..samples.len() {
+        let ((t1, a), (t2, b)) = (&samples[k - 1], &samples[k]);
+        let along = |v: &serde_json::Value| v["moving"] == true && v.get("command").is_none();
+        if along(a) && along(b) && a["target"] == b["target"] {
+            robot += t2 - t1;
+            wall += arrived[k] - arrived[k - 1];
+            pairs += 1;
+        }
+    }
+    assert!(pairs >= 15, "{times:?}");
+    assert!(
+        wall.as_millis() as u64 * 2 >= robot,
+        "{pairs} samples along motions {robot} ms of robot time apart came within {wall:?}"
     );
 }
 
