@@ -6,21 +6,17 @@
 //!
 //! What the decorator reports, all in robot time (ms):
 //! - every servo a command names: its state when the command starts (with
-//!   the command, and the property it changed), along the motion, and
-//!   where it ended ([`Run`], whose samples along a motion are the ends of
-//!   the profile's pieces and a [`SAMPLE_MS`] grid along its ramps: a
-//!   plot's straight lines between them draw the profile; on the paced
-//!   clock the motion is also reported as it starts, [`Observer::started`],
-//!   so a live view can show it while it runs);
+//!   the command, and the property it changed), along the motion at a
+//!   steady [`SAMPLE_MS`] grid of robot time, and where it ended ([`Run`];
+//!   on the paced clock the motion is also reported as it starts,
+//!   [`Observer::started`], so a live view can show it while it runs);
 //! - the arena and the mobile robot's pose, when the pose changes;
 //! - robot time itself, so lines and messages reported without a time
 //!   ([`Observer::log`], [`Observer::message`]) get the robot's time.
 //!
 //! Uses the robot model only; the observer gets plain data.
 
-use std::sync::Arc;
-
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use super::command::{Command, Servos, Target};
 use super::pod::{Motion, Pod};
@@ -93,30 +89,15 @@ impl Run {
     }
 
     /// The moments strictly between the start and `end` where the motion
-    /// is sampled: the ends of the pieces of its profile, and the
-    /// [`SAMPLE_MS`] grid of robot time along its curved pieces (its
-    /// ramps), so straight lines between the samples draw the profile:
-    /// exactly along a cruise, within a few units along a ramp. `steady`
-    /// (a motion shown while it runs): the grid along the whole motion.
-    pub fn sample_times(&self, end: i64, steady: bool) -> Vec<i64> {
-        let Some(m) = &self.motion else {
-            return Vec::new();
+    /// is sampled: the [`SAMPLE_MS`] grid of robot time (20 Hz), so a
+    /// plot's straight lines between the samples draw the profile.
+    pub fn sample_times(&self, end: i64) -> impl Iterator<Item = i64> + use<> {
+        let end = match &self.motion {
+            Some(m) => end.min(self.t0.saturating_add(m.duration_ms())),
+            None => self.t0,
         };
-        let mut out = Vec::new();
-        for p in m.pieces() {
-            let (from, to) = (self.t0.saturating_add(p.from), self.t0.saturating_add(p.to));
-            if p.curved || steady {
-                let mut t = (from / SAMPLE_MS).saturating_add(1).saturating_mul(SAMPLE_MS);
-                while t < to && t < end {
-                    out.push(t);
-                    t = t.saturating_add(SAMPLE_MS);
-                }
-            }
-            if to < end {
-                out.push(to);
-            }
-        }
-        out
+        let first = (self.t0 / SAMPLE_MS).saturating_add(1).saturating_mul(SAMPLE_MS);
+        std::iter::successors(Some(first), |t| t.checked_add(SAMPLE_MS)).take_while(move |&t| t < end)
     }
 
     /// The servos the command names as it starts, with the command.
@@ -171,9 +152,9 @@ impl Run {
 
     /// Every sample of the run that ended at `end`: as it starts, along
     /// its motion ([`Run::sample_times`]) and where it ended.
-    pub fn report(&self, end: i64, steady: bool, mut f: impl FnMut(i64, &ServoSample)) {
+    pub fn report(&self, end: i64, mut f: impl FnMut(i64, &ServoSample)) {
         self.starts(&mut f);
-        for t in self.sample_times(end, steady) {
+        for t in self.sample_times(end) {
             self.along(t, &mut f);
         }
         self.ends(end, &mut f);
@@ -257,7 +238,7 @@ pub trait Observer: Send + Sync {
     /// robot time `end` (where it stopped, when it was interrupted). The
     /// default reports [`Run::report`]'s samples to [`Observer::servo`].
     fn ran(&self, run: Run, end: i64) {
-        run.report(end, false, |t, s| self.servo(t, s));
+        run.report(end, |t, s| self.servo(t, s));
     }
     /// The mobile robot stands at `pose` in `world` at robot time `ms`.
     fn arena(&self, ms: i64, world: &World, pose: Pose) {
@@ -660,20 +641,23 @@ mod tests {
     }
 
     #[test]
-    fn a_move_is_sampled_at_twenty_hertz_along_its_ramps_and_at_the_ends_of_its_cruise() {
+    fn a_move_is_sampled_at_twenty_hertz_of_robot_time() {
         let (mut r, probe) = robot();
         // 700 ms: 200 ms accelerating (10000 units/s² up to 2000 units/s),
         // 300 ms cruising, 200 ms braking.
         r.exec(&mv(1, 1000)).unwrap();
         let samples = probe.samples.lock().unwrap();
         let times: Vec<i64> = samples.iter().map(|(t, _)| *t).collect();
-        assert_eq!(times, [0, 50, 100, 150, 200, 500, 550, 600, 650, 700]);
+        assert_eq!(times, (0..=14).map(|k| k * 50).collect::<Vec<_>>());
         let (_, first) = &samples[0];
         assert_eq!((first.pos, first.target, first.moving), (0, 1000, true));
         assert_eq!(first.command.as_deref(), Some("move 1 to 1000"));
-        // The cruise from 200 units at 200 ms to 800 at 500 ms.
         let pos: Vec<i64> = samples.iter().map(|(_, s)| s.pos).collect();
-        assert_eq!(pos, [0, 13, 50, 113, 200, 800, 888, 950, 988, 1000]);
+        assert_eq!(
+            pos,
+            [0, 13, 50, 113, 200, 300, 400, 500, 600, 700, 800, 888, 950, 988, 1000]
+        );
+        assert!(samples[1..14].iter().all(|(_, s)| s.moving && s.command.is_none()));
         let (_, last) = samples.last().unwrap();
         assert_eq!((last.pos, last.target, last.moving), (1000, 1000, false));
         assert_eq!(*probe.time.lock().unwrap(), 700);
@@ -694,8 +678,8 @@ mod tests {
 
     /// Runs `cmds` and checks, for every ms of every motion and each servo
     /// it moves, that the plot of its samples is the simulator's profile:
-    /// within a unit (rounding) along a cruise, and along a ramp within
-    /// what a chord of the 50 ms grid can miss of a parabola (a·Δ²/8).
+    /// within what a chord of the 50 ms grid can miss of a ramp's parabola
+    /// (a·Δ²/8, and a unit of rounding), with a sample at least every 50 ms.
     fn the_samples_draw_the_profile(setup: &[Command], cmds: &[Command]) {
         let (mut r, probe) = robot();
         for c in setup {
@@ -708,40 +692,27 @@ mod tests {
             let (m, start) = r.motion().map(|(m, s)| (m.clone(), s)).unwrap();
             assert_eq!(start, t0);
             let samples = probe.samples.lock().unwrap().clone();
-            let pieces = m.pieces();
-            let (first, last) = (pieces[0], *pieces.last().unwrap());
-            assert_eq!((first.from, last.to), (0, m.duration_ms()), "{cmd}");
-            assert!(pieces.windows(2).all(|w| w[0].to == w[1].from), "{pieces:?}");
             for (servo, _) in m.positions_at(0) {
                 let s = &r.pod().unwrap().servos[servo];
                 let a = (s.accel.max(s.decel) * 1000) as f64;
-                let ramp = a * 0.05 * 0.05 / 8.0 + 1.0;
+                let tol = a * 0.05 * 0.05 / 8.0 + 1.0;
                 let mine: Vec<(i64, i64)> = samples
                     .iter()
                     .filter(|(_, x)| x.servo == servo + 1)
                     .map(|(t, x)| (*t, x.pos))
                     .collect();
-                assert!(mine.windows(2).all(|w| w[0].0 <= w[1].0), "{mine:?}");
-                for p in &pieces {
-                    let tol = if p.curved { ramp } else { 1.0 };
-                    for ms in p.from..=p.to {
-                        let truth = m.positions_at(ms).iter().find(|x| x.0 == servo).unwrap().1;
-                        let plot = drawn(&mine, t0 + ms);
-                        assert!(
-                            (plot - truth as f64).abs() <= tol,
-                            "{cmd}: servo {} at {ms} ms is at {truth}, drawn at {plot:.1} ({p:?}, {mine:?})",
-                            servo + 1
-                        );
-                    }
-                    if p.curved {
-                        // Along a ramp at least every 50 ms.
-                        let inside: Vec<i64> = mine
-                            .iter()
-                            .map(|&(t, _)| t - t0)
-                            .filter(|&t| t >= p.from && t <= p.to)
-                            .collect();
-                        assert!(inside.windows(2).all(|w| w[1] - w[0] <= SAMPLE_MS), "{inside:?}");
-                    }
+                assert_eq!(mine.first().map(|x| x.0), Some(t0));
+                assert_eq!(mine.last().map(|x| x.0), Some(t0 + m.duration_ms()));
+                assert!(mine.windows(2).all(|w| w[0].0 < w[1].0), "{mine:?}");
+                assert!(mine.windows(2).all(|w| w[1].0 - w[0].0 <= SAMPLE_MS), "{mine:?}");
+                for ms in 0..=m.duration_ms() {
+                    let truth = m.positions_at(ms).iter().find(|x| x.0 == servo).unwrap().1;
+                    let plot = drawn(&mine, t0 + ms);
+                    assert!(
+                        (plot - truth as f64).abs() <= tol,
+                        "{cmd}: servo {} at {ms} ms is at {truth}, drawn at {plot:.1} ({mine:?})",
+                        servo + 1
+                    );
                 }
             }
         }
@@ -763,6 +734,7 @@ mod tests {
                 .map(|&(servo, to)| Group {
                     servos: Servos::List(vec![servo]),
                     target: Target::To(to),
+                    at: (),
                 })
                 .collect(),
         }
@@ -800,24 +772,6 @@ mod tests {
     #[test]
     fn the_samples_of_a_jump_draw_each_servo_slewing_to_its_target() {
         the_samples_draw_the_profile(&[], &[moves(true, &[(1, 1200), (2, -300), (3, 600)])]);
-    }
-
-    #[test]
-    fn a_motion_watched_while_it_runs_is_sampled_at_twenty_hertz_throughout() {
-        let (mut r, probe) = robot();
-        r.exec(&set(PropCmd::Maxspd, 1, 20)).unwrap();
-        probe.samples.lock().unwrap().clear();
-        r.exec(&mv(1, 1000)).unwrap();
-        let (m, t0) = r.motion().map(|(m, s)| (m.clone(), s)).unwrap();
-        let run = Run::new(r.pod().unwrap(), mv(1, 1000), Some(&m), t0);
-        let end = t0 + m.duration_ms();
-        let lean = run.sample_times(end, false);
-        let steady = run.sample_times(end, true);
-        assert!(lean.iter().all(|t| steady.contains(t)), "{lean:?} {steady:?}");
-        assert!(steady.windows(2).all(|w| w[1] - w[0] <= SAMPLE_MS), "{steady:?}");
-        assert!(lean.len() * 3 < steady.len(), "{lean:?} {steady:?}");
-        // What a plain observer is given is the lean sampling.
-        assert_eq!(probe.samples.lock().unwrap().len(), lean.len() + 2);
     }
 
     #[test]

@@ -184,16 +184,6 @@ pub struct Motion {
     profile: Profile,
 }
 
-/// A piece of a motion's curve (see [`Motion::pieces`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Piece {
-    /// From and to, ms from the motion's start.
-    pub from: i64,
-    pub to: i64,
-    /// Accelerating or braking: the position is a parabola in time.
-    pub curved: bool,
-}
-
 #[derive(Clone, Debug, PartialEq)]
 enum Profile {
     /// Constant slew speed, units per second, for each servo.
@@ -221,60 +211,6 @@ impl Motion {
             .iter()
             .find(|&&(i, _, _)| i == index)
             .map(|&(_, from, to)| (from, to))
-    }
-
-    /// The pieces of the motion's curve in time, in ms from its start
-    /// (rounded to whole ms; the last ends where the motion ends): along a
-    /// piece that is not `curved` every servo moves at constant speed (its
-    /// position is a straight line in time), along a curved one it
-    /// accelerates or brakes (a parabola). A `move` has up to three
-    /// (accelerating, cruising, braking), a `jump` a straight piece up to
-    /// each servo's arrival.
-    pub fn pieces(&self) -> Vec<Piece> {
-        let end = self.duration_ms();
-        // To the nearest ms; the motion's own end where its command ends.
-        let ms = |s: f64| {
-            if s >= self.seconds {
-                end
-            } else {
-                ((s * 1000.0).round() as i64).min(end)
-            }
-        };
-        let mut out: Vec<Piece> = Vec::new();
-        let mut push = |to: f64, curved: bool| {
-            let from = out.last().map_or(0, |p| p.to);
-            let to = ms(to);
-            if to > from {
-                out.push(Piece { from, to, curved });
-            }
-        };
-        match self.profile {
-            Profile::Ramp { dist, v, a, b } => {
-                let ramp = v * v / (2.0 * a) + v * v / (2.0 * b);
-                let peak = if dist >= ramp {
-                    v
-                } else {
-                    (2.0 * dist * a * b / (a + b)).sqrt()
-                };
-                let t_acc = peak / a;
-                let t_cruise = (dist - peak * peak / (2.0 * a) - peak * peak / (2.0 * b)).max(0.0) / peak;
-                push(t_acc, true);
-                push(t_acc + t_cruise, false);
-                push(self.seconds, true);
-            }
-            Profile::Jump(speed) => {
-                let mut arrivals: Vec<f64> = self
-                    .servos
-                    .iter()
-                    .map(|&(_, from, to)| from.abs_diff(to) as f64 / speed)
-                    .collect();
-                arrivals.sort_by(f64::total_cmp);
-                for t in arrivals {
-                    push(t, false);
-                }
-            }
-        }
-        out
     }
 
     /// Each servo's position `ms` into the motion (at its target once the

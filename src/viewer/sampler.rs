@@ -122,15 +122,14 @@ struct Stream {
     run: Run,
     /// The wall-clock instant of its start.
     at: Instant,
-    /// Robot times of the samples along it, and how many are written.
-    times: Vec<i64>,
-    done: usize,
+    /// The robot times of the samples along it not yet written.
+    times: std::iter::Peekable<Box<dyn Iterator<Item = i64> + Send>>,
 }
 
 impl Stream {
     /// When the next sample is due on the wall clock.
-    fn due(&self) -> Option<Instant> {
-        let t = *self.times.get(self.done)?;
+    fn due(&mut self) -> Option<Instant> {
+        let t = *self.times.peek()?;
         let ms = u64::try_from(t.saturating_sub(self.run.t0)).unwrap_or(0);
         self.at.checked_add(Duration::from_millis(ms))
     }
@@ -241,8 +240,8 @@ impl Sampler {
         worked
     }
 
-    fn next_due(&self) -> Option<Instant> {
-        self.views.iter().filter_map(|v| v.stream.as_ref()?.due()).min()
+    fn next_due(&mut self) -> Option<Instant> {
+        self.views.iter_mut().filter_map(|v| v.stream.as_mut()?.due()).min()
     }
 }
 
@@ -252,27 +251,21 @@ impl View {
             Job::Sample(ms, s) => self.write(ctx, ms, &s),
             Job::Started(run, at) => {
                 run.starts(|t, s| self.write(ctx, t, s));
-                let end = run
-                    .t0
-                    .saturating_add(run.motion.as_ref().map_or(0, |m| m.duration_ms()));
-                let times = run.sample_times(end, true);
+                let times: Box<dyn Iterator<Item = i64> + Send> = Box::new(run.sample_times(i64::MAX));
                 self.stream = Some(Stream {
                     run,
                     at,
-                    times,
-                    done: 0,
+                    times: times.peekable(),
                 });
             }
             Job::Ran(run, end) => match self.stream.take() {
                 Some(st) if st.run.t0 == run.t0 => {
-                    for &t in st.times.get(st.done..).unwrap_or_default() {
-                        if t < end {
-                            st.run.along(t, |t, s| self.write(ctx, t, s));
-                        }
+                    for t in st.times.take_while(|&t| t < end) {
+                        st.run.along(t, |t, s| self.write(ctx, t, s));
                     }
                     st.run.ends(end, |t, s| self.write(ctx, t, s));
                 }
-                _ => run.report(end, false, |t, s| self.write(ctx, t, s)),
+                _ => run.report(end, |t, s| self.write(ctx, t, s)),
             },
         }
     }
@@ -283,10 +276,9 @@ impl View {
             return;
         };
         while st.due().is_some_and(|due| due <= now) {
-            if let Some(&t) = st.times.get(st.done) {
+            if let Some(t) = st.times.next() {
                 st.run.along(t, |t, s| self.write(ctx, t, s));
             }
-            st.done += 1;
         }
         self.stream = Some(st);
     }
