@@ -3,6 +3,9 @@
 //!
 //!     cargo bench --bench viewer
 //!
+//! Prints the cost and exits non-zero when it is over the target
+//! (`VIEWER_BENCH_LIMIT`, percent, default 20).
+//!
 //! The program moves two servos back and forth (`VIEWER_BENCH_MOVES`
 //! times, default 20 000; each move takes about 600 ms of robot time, so
 //! the recording holds about 25 servo samples per move) and prints every
@@ -75,12 +78,12 @@ fn run(p: &Program, record: Option<&std::path::Path>) -> (Duration, Option<u64>)
 /// The floor: `count` messages of a lean servo sample's size logged
 /// through the Foxglove SDK to an MCAP file with rsx's writer options and
 /// nothing else (no interpreter, no sampling, no JSON).
-fn sdk_floor(file: &std::path::Path, count: u64) -> Duration {
+fn sdk_floor(file: &std::path::Path, count: u64, options: foxglove::McapWriteOptions) -> Duration {
     let ctx = foxglove::Context::new();
     let started = Instant::now();
     let out = std::fs::File::create(file).unwrap_or_else(|e| fail(e.to_string()));
     let writer = ctx
-        .mcap_writer_with_options(rsx::viewer::write_options())
+        .mcap_writer_with_options(options)
         .create(std::io::BufWriter::new(out))
         .unwrap_or_else(|e| fail(e.to_string()));
     let channel = ctx
@@ -130,14 +133,39 @@ fn main() {
         recorded.as_secs_f64() * 1000.0,
         size as f64 / 1e6
     );
-    println!("  cost of recording: {:+.1} %", overhead * 100.0);
+    let limit = env_or("VIEWER_BENCH_LIMIT", 20) as f64;
+    println!(
+        "  cost of recording: {:+.1} % (the target: at most {limit} %)",
+        overhead * 100.0
+    );
     let floor = (0..runs)
-        .map(|_| sdk_floor(&file, messages))
+        .map(|_| sdk_floor(&file, messages, rsx::viewer::write_options()))
         .min()
         .unwrap_or_default();
+    if std::env::var_os("VIEWER_BENCH_FLOORS").is_some() {
+        let crc = rsx::viewer::write_options()
+            .calculate_chunk_crcs(true)
+            .calculate_data_section_crc(true);
+        let no_crc = rsx::viewer::write_options()
+            .calculate_chunk_crcs(false)
+            .calculate_data_section_crc(false);
+        for (name, o) in [("with CRCs", crc), ("without CRCs", no_crc)] {
+            let t = (0..runs)
+                .map(|_| sdk_floor(&file, messages, o.clone()))
+                .min()
+                .unwrap_or_default();
+            println!("  the SDK alone {name}: {:.1} ms", t.as_secs_f64() * 1000.0);
+        }
+    }
     println!(
         "  the SDK alone, {messages} such messages: {:.1} ms ({:.0} ns a message)",
         floor.as_secs_f64() * 1000.0,
         floor.as_secs_f64() * 1e9 / messages.max(1) as f64
     );
+    if overhead * 100.0 > limit {
+        fail(format!(
+            "recording costs {:+.1} %, over the target of {limit} %",
+            overhead * 100.0
+        ));
+    }
 }

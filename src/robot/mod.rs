@@ -236,5 +236,6 @@ pub trait Robot {
 }
 
 /// What [`Robot::watch_motions`] calls: the pod (its servos already at the
-/// motion's targets), the motion, and the robot time it starts at.
-pub type MotionHook = Box<dyn FnMut(&pod::Pod, &pod::Motion, i64) + Send>;
+/// motion's targets), the command, its motion, and the robot time it
+/// starts at.
+pub type MotionHook = Box<dyn FnMut(&pod::Pod, &Command, &pod::Motion, i64) + Send>;

@@ -349,15 +349,9 @@ pub struct ObservedRobot {
     inner: Box<dyn Robot>,
     obs: Shared,
     pose: Option<Pose>,
-    /// The command running, and its run if its motion was reported as it
+    /// The run of the command running, if its motion was reported as it
     /// started (the hook of [`Robot::watch_motions`]).
-    running: Arc<Mutex<Running>>,
-}
-
-#[derive(Default)]
-struct Running {
-    cmd: Option<Command>,
-    run: Option<Run>,
+    running: Arc<Mutex<Option<Run>>>,
 }
 
 impl ObservedRobot {
@@ -371,12 +365,11 @@ impl ObservedRobot {
         };
         let (running, obs) = (r.running.clone(), r.obs.clone());
         r.inner
-            .watch_motions(Box::new(move |pod: &Pod, m: &Motion, t0: i64| {
-                let Ok(mut now) = running.lock() else { return };
-                if let Some(cmd) = now.cmd.take() {
-                    let run = Run::new(pod, cmd, Some(m), t0);
-                    obs.started(&run);
-                    now.run = Some(run);
+            .watch_motions(Box::new(move |pod: &Pod, cmd: &Command, m: &Motion, t0: i64| {
+                let run = Run::new(pod, cmd.clone(), Some(m), t0);
+                obs.started(&run);
+                if let Ok(mut now) = running.lock() {
+                    *now = Some(run);
                 }
             }));
         r.obs.time(r.inner.now_ms());
@@ -403,10 +396,6 @@ impl ObservedRobot {
             Some(cmd) if self.inner.pod().is_none() => self.reported(cmd, true),
             _ => Vec::new(),
         };
-        if let (Some(cmd), Ok(mut running)) = (cmd, self.running.lock()) {
-            running.cmd = Some(cmd.clone());
-            running.run = None;
-        }
         let out = f(self.inner.as_mut());
         match cmd {
             Some(cmd) if self.inner.pod().is_none() => self.report_reported(cmd, t0, &before),
@@ -500,13 +489,10 @@ impl ObservedRobot {
             Some(m) if arrived(m) => now.max(t0.saturating_add(m.duration_ms())),
             _ => now,
         };
-        let (pending, started) = match self.running.lock() {
-            Ok(mut r) => (r.cmd.take(), r.run.take()),
-            Err(_) => (None, None),
-        };
+        let started = self.running.lock().ok().and_then(|mut r| r.take());
         let run = match started {
             Some(run) if run.t0 == t0 => run,
-            _ => Run::new(pod, pending.unwrap_or_else(|| cmd.clone()), motion, t0),
+            _ => Run::new(pod, cmd.clone(), motion, t0),
         };
         self.obs.ran(run, end);
         self.obs.time(end);
@@ -657,7 +643,9 @@ mod tests {
             pos,
             [0, 13, 50, 113, 200, 300, 400, 500, 600, 700, 800, 888, 950, 988, 1000]
         );
-        assert!(samples[1..14].iter().all(|(_, s)| s.moving && s.command.is_none()));
+        assert!(samples[1..14]
+            .iter()
+            .all(|(_, s)| s.moving && s.command.is_none()));
         let (_, last) = samples.last().unwrap();
         assert_eq!((last.pos, last.target, last.moving), (1000, 1000, false));
         assert_eq!(*probe.time.lock().unwrap(), 700);

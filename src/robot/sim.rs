@@ -88,7 +88,7 @@ impl Robot for SimRobot {
         let ms = self.pod.apply_within(cmd, time_left(start))?;
         self.last = self.pod.take_motion().map(|m| (m, start));
         if let (Some(hook), Some((m, start)), true) = (&mut self.hook, &self.last, self.clock.paced()) {
-            hook(&self.pod, m, *start);
+            hook(&self.pod, cmd, m, *start);
         }
         // `apply_within` keeps `ms` within what is left of robot time.
         self.clock

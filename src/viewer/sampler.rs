@@ -31,6 +31,10 @@ pub const BATCH: usize = 256;
 pub const CAP: usize = 16 * BATCH;
 /// The longest a job waits when nothing else wakes the thread.
 pub const IDLE: Duration = Duration::from_millis(20);
+/// How far a streamed sample trails the wall clock: a motion interrupted
+/// (Ctrl-C) ends where the robot's clock noticed, and the robot reports
+/// that end within this, so nothing is streamed past it.
+pub const LAG: Duration = Duration::from_millis(20);
 
 /// What a robot reports of its servos.
 pub enum Job {
@@ -124,14 +128,17 @@ struct Stream {
     at: Instant,
     /// The robot times of the samples along it not yet written.
     times: std::iter::Peekable<Box<dyn Iterator<Item = i64> + Send>>,
+    /// The robot time of the last sample written.
+    last: i64,
 }
 
 impl Stream {
-    /// When the next sample is due on the wall clock.
+    /// When the next sample is due on the wall clock ([`LAG`] after robot
+    /// time has reached it).
     fn due(&mut self) -> Option<Instant> {
         let t = *self.times.peek()?;
         let ms = u64::try_from(t.saturating_sub(self.run.t0)).unwrap_or(0);
-        self.at.checked_add(Duration::from_millis(ms))
+        self.at.checked_add(Duration::from_millis(ms))?.checked_add(LAG)
     }
 }
 
@@ -241,7 +248,10 @@ impl Sampler {
     }
 
     fn next_due(&mut self) -> Option<Instant> {
-        self.views.iter_mut().filter_map(|v| v.stream.as_mut()?.due()).min()
+        self.views
+            .iter_mut()
+            .filter_map(|v| v.stream.as_mut()?.due())
+            .min()
     }
 }
 
@@ -253,6 +263,7 @@ impl View {
                 run.starts(|t, s| self.write(ctx, t, s));
                 let times: Box<dyn Iterator<Item = i64> + Send> = Box::new(run.sample_times(i64::MAX));
                 self.stream = Some(Stream {
+                    last: run.t0,
                     run,
                     at,
                     times: times.peekable(),
@@ -263,7 +274,11 @@ impl View {
                     for t in st.times.take_while(|&t| t < end) {
                         st.run.along(t, |t, s| self.write(ctx, t, s));
                     }
-                    st.run.ends(end, |t, s| self.write(ctx, t, s));
+                    // Where it stopped, never before what was streamed (the
+                    // robot was slow to report an interruption): the
+                    // samples stay in order.
+                    let last = st.last;
+                    st.run.ends(end, |t, s| self.write(ctx, t.max(last), s));
                 }
                 _ => run.report(end, |t, s| self.write(ctx, t, s)),
             },
@@ -278,6 +293,7 @@ impl View {
         while st.due().is_some_and(|due| due <= now) {
             if let Some(t) = st.times.next() {
                 st.run.along(t, |t, s| self.write(ctx, t, s));
+                st.last = t;
             }
         }
         self.stream = Some(st);

@@ -168,43 +168,36 @@ fn a_recording_has_each_servo_the_log_their_schemas_and_robot_times() {
     let stats = rec.summary.stats.as_ref().expect("statistics");
     assert_eq!(stats.message_count as usize, rec.messages.len());
 
-    // Servo 1: each move where it starts, every 50 ms along its ramps, at
-    // the ends of its cruise (a plot's straight line between them is the
-    // cruise) and where it ends.
+    // Servo 1: the first move sampled every 50 ms of robot time from 0 to
+    // 700, then the second from 700 to 1650: its start, 18 samples, its end.
     let s1 = rec.on("/rsx/servo/1");
     let times: Vec<u64> = s1.iter().map(Msg::ms).collect();
-    assert_eq!(
-        times,
-        [
-            0, 50, 100, 150, 200, 500, 550, 600, 650, 700, 700, 750, 800, 850, 900, 1450, 1500, 1550, 1600,
-            1650
-        ]
-    );
+    let mut expected: Vec<u64> = (0..=14).map(|k| k * 50).collect();
+    expected.extend((14..=33).map(|k| k * 50));
+    assert_eq!(times, expected);
     let first = s1[0].json();
     assert_eq!(
         (&first["pos"], &first["target"], &first["speed"], &first["moving"]),
         (&0.into(), &1000.into(), &100.into(), &true.into())
     );
     assert_eq!(first["command"], "move 1 to 1000");
-    // The cruise from 200 units to 800 at 2000 units/s; the end is where
-    // it went.
+    // The cruise from 200 units at 200 ms to 800 at 500 ms at 2000 units/s
+    // (100 units every 50 ms); the end is where it went.
+    let pos = |m: &Msg| m.json()["pos"].as_i64().unwrap();
     assert_eq!(
-        (s1[4].json()["pos"].clone(), s1[5].json()["pos"].clone()),
-        (200.into(), 800.into())
+        s1[4..=10].iter().map(pos).collect::<Vec<_>>(),
+        [200, 300, 400, 500, 600, 700, 800]
     );
-    assert_eq!(s1[9].json()["pos"], 1000);
+    assert_eq!(s1[14].json()["pos"], 1000);
     assert_eq!(s1.last().unwrap().json()["pos"], -500);
     // Positions along a motion only ever approach the target.
-    let along: Vec<i64> = s1[9..]
-        .iter()
-        .map(|m| m.json()["pos"].as_i64().unwrap())
-        .collect();
+    let along: Vec<i64> = s1[14..].iter().map(pos).collect();
     assert!(along.windows(2).all(|w| w[1] <= w[0]), "{along:?}");
 
     // Servo 2: the property change (what changed, at 700), then its move:
-    // its start, four samples along each ramp of servo 1's profile, its end.
+    // its start, 18 samples, its end.
     let s2 = rec.on("/rsx/servo/2");
-    assert_eq!(s2.len(), 11);
+    assert_eq!(s2.len(), 21);
     let changed = s2[0].json();
     assert_eq!(
         (changed["changed"].as_str(), &changed["speed"], s2[0].ms()),
@@ -237,35 +230,74 @@ fn a_virtual_run_records_the_timeline_of_the_real_run() {
         Recording::read(&dir.path().join("v.mcap")),
         Recording::read(&dir.path().join("r.mcap")),
     );
-    // The real run streams its motions at 20 Hz of robot time throughout
-    // (a live view draws them as they move); the virtual run has every one
-    // of its samples, and the rest lie on the lines its samples draw.
-    for topic in ["/rsx/servo/1", "/rsx/servo/2"] {
-        let (v, r) = (virt.on(topic), real.on(topic));
-        let key = |m: &Msg| (m.log_time, m.data.clone());
-        let real_keys: Vec<_> = r.iter().map(key).collect();
-        assert!(v.iter().all(|m| real_keys.contains(&key(m))), "{topic}");
-        assert!(r.len() >= v.len() + 10, "{topic}: {} and {}", r.len(), v.len());
-        let line: Vec<(u64, i64)> = v
+    // The real run streams its motions while they run (a live view draws
+    // them as they move), on the same 20 Hz grid of robot time.
+    let shown = |rec: &Recording| -> Vec<(String, u64, Vec<u8>)> {
+        rec.messages
             .iter()
-            .map(|m| (m.ms(), m.json()["pos"].as_i64().unwrap()))
-            .collect();
-        for m in &r {
-            let (t, pos) = (m.ms(), m.json()["pos"].as_i64().unwrap());
-            let k = line.partition_point(|&(s, _)| s <= t).clamp(1, line.len() - 1);
-            let ((t1, p1), (t2, p2)) = (line[k - 1], line[k]);
-            let drawn = p1 as f64 + (p2 - p1) as f64 * (t - t1) as f64 / (t2 - t1).max(1) as f64;
-            // A cruise within rounding, a ramp within a chord of its 50 ms
-            // grid (10000 units/s²: 3 units).
-            assert!(
-                (drawn - pos as f64).abs() <= 5.0,
-                "{topic} at {t} ms: {pos}, drawn {drawn}"
-            );
-        }
-        let steps: Vec<u64> = r.windows(2).map(|w| w[1].ms() - w[0].ms()).collect();
-        assert!(steps.iter().all(|&s| s <= 50), "{topic}: {steps:?}");
-    }
+            .filter(|m| m.topic.starts_with("/rsx/servo/"))
+            .map(|m| (m.topic.clone(), m.log_time, m.data.clone()))
+            .collect()
+    };
+    assert_eq!(shown(&virt), shown(&real));
     assert_eq!(virt.log_lines("/rsx/log"), real.log_lines("/rsx/log"));
+}
+
+/// One long move, about 2.2 s of robot time: a slowed servo (500 units/s)
+/// crossing 1000 units after a short one.
+const LONG_MOVE: &str = "move 1 to 30\nmaxspd 1 25\nmove 1 to 1030\n";
+
+/// The samples of servo 1 during the long move of [`LONG_MOVE`], as (robot
+/// time ms, pos), checked to be 20 Hz of robot time: its start, a sample
+/// at every multiple of 50 ms while it moves, its end.
+fn steady_long_move(rec: &Recording) -> Vec<(u64, i64)> {
+    let s1 = rec.on("/rsx/servo/1");
+    let start = s1
+        .iter()
+        .position(|m| m.json()["command"] == "move 1 to 1030")
+        .expect("the long move's start");
+    let samples: Vec<(u64, i64)> = s1[start..]
+        .iter()
+        .map(|m| (m.ms(), m.json()["pos"].as_i64().unwrap()))
+        .collect();
+    let (t0, end) = (samples[0].0, samples.last().unwrap().0);
+    assert!(end - t0 >= 2000, "a long move: {samples:?}");
+    // Every multiple of 50 ms of robot time strictly inside the move.
+    let inside: Vec<u64> = samples[1..samples.len() - 1].iter().map(|s| s.0).collect();
+    let grid: Vec<u64> = (t0 / 50 + 1..).map(|k| k * 50).take_while(|&t| t < end).collect();
+    assert_eq!(inside, grid, "{samples:?}");
+    let steps: Vec<u64> = samples.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    assert!(steps.iter().all(|&d| d > 0 && d <= 50), "{steps:?}");
+    // Along the move, from 30 to 1030 and never back.
+    assert_eq!((samples[0].1, samples.last().unwrap().1), (30, 1030));
+    assert!(
+        samples.windows(2).all(|w| w[0].1 < w[1].1 || w[1].1 == 1030),
+        "{samples:?}"
+    );
+    // Along the motion, only what the plot needs; where it ends, the whole state.
+    let along = s1[start + 1].json();
+    assert_eq!(
+        (along["moving"].clone(), along.get("command")),
+        (true.into(), None)
+    );
+    assert_eq!(s1.last().unwrap().json()["moving"], false);
+    samples
+}
+
+#[test]
+fn a_long_move_is_sampled_at_twenty_hertz_of_robot_time_in_virtual_time_and_paced() {
+    let dir = temp_with(&[("long.rsx", LONG_MOVE)]);
+    let v = rsx_in(
+        dir.path(),
+        &["run", "--virtual-time", "--record", "v.mcap", "long.rsx"],
+        "",
+    );
+    let r = rsx_in(dir.path(), &["run", "--record", "r.mcap", "long.rsx"], "");
+    assert_eq!((v.code, r.code), (Some(0), Some(0)), "{}{}", v.stderr, r.stderr);
+    let virt = steady_long_move(&Recording::read(&dir.path().join("v.mcap")));
+    let real = steady_long_move(&Recording::read(&dir.path().join("r.mcap")));
+    assert!(virt.len() >= 42, "{virt:?}");
+    assert_eq!(virt, real);
 }
 
 #[test]
