@@ -168,11 +168,15 @@ fn create_recording(ctx: &Arc<Context>, path: &Path) -> Result<McapWriterHandle<
         .map_err(|e| format!("cannot write the recording {}: {e}", path.display()))
 }
 
-/// How a recording is written: in small chunks, not compressed.
+/// How a recording is written: in small chunks, not compressed, without
+/// CRCs (a CRC of 0 is "not computed" in MCAP; computing them is a fifth of
+/// the writer's work per message, benches/viewer.rs).
 pub fn write_options() -> McapWriteOptions {
     McapWriteOptions::default()
         .compression(None)
         .chunk_size(Some(CHUNK_BYTES))
+        .calculate_chunk_crcs(false)
+        .calculate_data_section_crc(false)
 }
 
 /// Robot time in ms as a recording's nanoseconds.
