@@ -7,15 +7,16 @@
 //! (`VIEWER_BENCH_LIMIT`, percent, default 20).
 //!
 //! The program moves two servos back and forth (`VIEWER_BENCH_MOVES`
-//! times, default 20 000; each move takes about 600 ms of robot time, so
-//! the recording holds about 25 servo samples per move) and prints every
+//! times, default 20 000; each move takes about 700 ms of robot time, so
+//! the recording holds about 30 servo samples per move) and prints every
 //! hundredth move. It runs in-process, in virtual time, without and with a
 //! recording to a temporary file; each is timed `VIEWER_BENCH_RUNS` times
 //! (default 5) and its best run counts. The recording is read back and
 //! must hold every sample: a run that recorded less fails the bench.
 //! Last, the Foxglove SDK alone writes as many messages of a lean
 //! sample's size: the floor of what a recording with one message per
-//! sample can cost.
+//! sample can cost (`VIEWER_BENCH_FLOORS=1`: also with and without the
+//! MCAP CRCs).
 
 use std::time::{Duration, Instant};
 
