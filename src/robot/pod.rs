@@ -810,4 +810,45 @@ mod tests {
         assert!(pod.apply(&mv(vec![2], Target::To(1500))).is_err());
         assert_eq!(pod, before);
     }
+    /// A move's duration from its formula against the same motion stepped
+    /// through in small slices of time (speed up at `accel` until top speed
+    /// or until it must slow down at `decel` to stop on the target), for
+    /// distances on both sides of where a move first reaches top speed,
+    /// with `accel` and `decel` equal and not, and after a `maxspd` change.
+    #[test]
+    fn durations_agree_with_a_stepped_motion_around_the_top_speed_threshold() {
+        // Speeds up (or keeps top speed) in steps of `dt` until stopping
+        // from the speed reached takes all the distance left; stopping
+        // from speed `s` at `b` takes `s / b`.
+        fn stepped(d: f64, v: f64, a: f64, b: f64) -> f64 {
+            let dt = 1e-6;
+            let (mut x, mut s, mut t) = (0.0f64, 0.0f64, 0.0f64);
+            while s * s / (2.0 * b) < d - x {
+                let s_next = (s + a * dt).min(v);
+                x += (s + s_next) / 2.0 * dt;
+                s = s_next;
+                t += dt;
+            }
+            t + s / b
+        }
+        let mut servo = Pod::new(PodConfig::classic()).servos[0].clone();
+        for (maxspd, accel, decel) in [(100, 10, 10), (100, 5, 20), (100, 20, 5), (40, 10, 3)] {
+            servo.maxspd = maxspd;
+            servo.accel = accel;
+            servo.decel = decel;
+            let v = maxspd as f64 * SPEED_UNIT;
+            let (a, b) = (accel as f64 * ACCEL_UNIT, decel as f64 * ACCEL_UNIT);
+            let threshold = v * v / (2.0 * a) + v * v / (2.0 * b);
+            for k in [0.25, 0.5, 0.75, 0.9, 0.99, 1.01, 1.1, 1.5, 2.0, 4.0] {
+                let d = (threshold * k).round().max(1.0);
+                let want = stepped(d, v, a, b);
+                let got = servo.ramp_seconds(d as i64);
+                assert!(
+                    (got - want).abs() < 2e-4,
+                    "maxspd {maxspd} accel {accel} decel {decel}, {d} units: {got} s, stepped {want} s"
+                );
+                assert_eq!(servo.ramp_seconds(-(d as i64)), got, "the way back takes as long");
+            }
+        }
+    }
 }
