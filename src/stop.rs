@@ -10,11 +10,16 @@
 //! text `interrupted` is what [`Stop::Interrupted`] shows, never what
 //! decides.
 
+/// What an interruption says to the user (on stderr, in a REPL, in a
+/// scenario's log): the one place the text is written. Code never compares
+/// with it; `tests/it/stop_text.rs` fails if any comes to.
+pub const INTERRUPTED: &str = "interrupted";
+
 /// Why a device did not finish what it was asked to do.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum Stop {
     /// The run's interrupt flag was raised while it waited or moved.
-    #[error("interrupted")]
+    #[error("{}", INTERRUPTED)]
     Interrupted,
     /// It failed; the message says why (a clock that would overflow, a
     /// connection that was lost).

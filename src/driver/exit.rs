@@ -3,6 +3,7 @@
 //! robots all end through [`stopped`]).
 
 use crate::interp::StopKind;
+use crate::stop::INTERRUPTED;
 
 /// The program ran to its end (or the command did what it was asked).
 pub const EXIT_OK: i32 = 0;
@@ -29,16 +30,31 @@ pub fn stopped(kind: &StopKind) -> Stopped {
     match kind {
         StopKind::Halt(reason) => Stopped {
             code: EXIT_HALT,
-            line: Some(format!("halted: {reason}")),
+            line: Some(format!("{HALTED}{reason}")),
         },
         StopKind::Interrupted => Stopped {
             code: EXIT_INTERRUPTED,
-            line: Some("interrupted".to_string()),
+            line: Some(INTERRUPTED.to_string()),
         },
         StopKind::Error | StopKind::Refused => Stopped {
             code: EXIT_ERROR,
             line: None,
         },
+    }
+}
+
+/// What the line of a halt starts with (`halted: REASON`).
+const HALTED: &str = "halted: ";
+
+/// Whether `line`, from the stderr of an rsx that exited with `code`, is
+/// the line [`stopped`] wrote for that code. A scenario's real-time robots
+/// are processes of their own: the exit code says how one stopped, and
+/// this line, found by it, says why (a halt's reason is only text there).
+pub fn is_stop_line(code: i32, line: &str) -> bool {
+    match code {
+        EXIT_HALT => line.starts_with(HALTED),
+        EXIT_INTERRUPTED => line == INTERRUPTED,
+        _ => false,
     }
 }
 

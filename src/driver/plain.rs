@@ -30,7 +30,11 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
         Ok(r) => r,
         // Ctrl-C while connecting to the robot (a Nexus that does not answer).
         Err(_) if interrupt.load(std::sync::atomic::Ordering::SeqCst) => {
-            report(&sources, &[Diagnostic::bare("interrupted")], &mut sinks);
+            report(
+                &sources,
+                &[Diagnostic::bare(crate::stop::INTERRUPTED)],
+                &mut sinks,
+            );
             return exit::EXIT_INTERRUPTED;
         }
         Err(msg) => {

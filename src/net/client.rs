@@ -36,7 +36,7 @@ use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
@@ -135,11 +135,11 @@ struct Shared {
 }
 
 impl Shared {
-    fn write(&self, frame: &Frame) -> Result<(), String> {
+    fn write(&self, frame: &Frame) -> Result<(), LinkError> {
         self.write_bytes(&wire::encode(frame)?)
     }
 
-    fn write_bytes(&self, bytes: &[u8]) -> Result<(), String> {
+    fn write_bytes(&self, bytes: &[u8]) -> Result<(), LinkError> {
         let mut w = lock(&self.writer);
         let Some(s) = w.as_mut() else {
             return Err(self.no_connection());
@@ -151,17 +151,15 @@ impl Shared {
             self.up.store(false, Ordering::SeqCst);
             let reason = io_reason(&e, "write");
             self.set_error(format!("No connection: {reason}"));
-            return Err(format!("No connection: cannot send to the hub: {reason}"));
+            return Err(LinkError::NoConnection(Some(format!(
+                "cannot send to the hub: {reason}"
+            ))));
         }
         Ok(())
     }
 
-    fn no_connection(&self) -> String {
-        match lock(&self.last_error).as_deref() {
-            Some(e) if e.starts_with("No connection") => e.to_string(),
-            Some(e) => format!("No connection: {e}"),
-            None => "No connection".to_string(),
-        }
+    fn no_connection(&self) -> LinkError {
+        LinkError::down(lock(&self.last_error).as_deref())
     }
 
     fn set_error(&self, e: String) {
@@ -243,7 +241,9 @@ impl Shared {
             self.watch.wake();
         }
         if let Some(tasks) = lock(&self.offered).clone() {
-            self.write(&Frame::Offer { tasks })?;
+            // The handshake's error is its message (the session thread
+            // records it).
+            self.write(&Frame::Offer { tasks }).map_err(|e| e.to_string())?;
         }
         Ok(())
     }
@@ -615,7 +615,7 @@ impl Link for TcpLink {
         self.shared.up.load(Ordering::SeqCst)
     }
 
-    fn send(&mut self, mut msg: Message) -> Result<(), String> {
+    fn send(&mut self, mut msg: Message) -> Result<(), LinkError> {
         msg.from = self.shared.name.clone();
         if let Some(to) = msg.to.clone() {
             let known = {
@@ -626,7 +626,7 @@ impl Link for TcpLink {
             // presence not read yet), so ask the hub before calling it absent.
             if !known && self.connected() {
                 if self.query(&to)?.is_none() {
-                    return Err(format!("no robot named {to} is connected"));
+                    return Err(LinkError::Failed(format!("no robot named {to} is connected")));
                 }
                 lock(&self.shared.dir).connected.insert(to);
             }
@@ -655,13 +655,13 @@ impl Link for TcpLink {
             }
             drop(u);
             if sh.inbox.stopping() {
-                return Err("interrupted".into());
+                return Err(LinkError::Interrupted);
             }
             if Instant::now() >= end {
-                return Err(format!(
-                    "No connection: {UNACKED_MAX} messages wait for the hub to acknowledge them (for over {} s)",
+                return Err(LinkError::NoConnection(Some(format!(
+                    "{UNACKED_MAX} messages wait for the hub to acknowledge them (for over {} s)",
                     WRITE_TIMEOUT.as_secs()
-                ));
+                ))));
             }
             std::thread::sleep(Duration::from_millis(1));
         }
@@ -677,7 +677,7 @@ impl Link for TcpLink {
         self.shared.board.busy(robot)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
@@ -765,7 +765,7 @@ impl Link for TcpLink {
         Ok((result, elapsed()))
     }
 
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
         lock(&self.shared.answers).clear();
         self.shared.write(&Frame::Query {
             robot: robot.to_string(),
@@ -778,17 +778,17 @@ impl Link for TcpLink {
                 return Ok(connected.then_some(tasks));
             }
             if self.shared.inbox.stopping() {
-                return Err("interrupted".into());
+                return Err(LinkError::Interrupted);
             }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
-                return Err("No connection: the hub does not answer".into());
+                return Err(LinkError::NoConnection(Some("the hub does not answer".into())));
             }
             answers = crate::sync::wait_timeout(&self.shared.answered, answers, left.min(SLICE));
         }
     }
 
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
         *lock(&self.shared.offered) = Some(tasks.clone());
         self.shared.write(&Frame::Offer { tasks })
     }

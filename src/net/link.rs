@@ -10,6 +10,42 @@ use crate::net::wire::Message;
 /// not connected.
 pub type Tasks = serde_json::Map<String, serde_json::Value>;
 
+/// Why a link call did not do what it was asked.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum LinkError {
+    /// The run's interrupt flag (Ctrl-C, a halt, the time limit) ended
+    /// its wait.
+    #[error("{}", crate::stop::INTERRUPTED)]
+    Interrupted,
+    /// The hub or broker cannot be reached; why, when the link knows.
+    #[error("No connection{}", .0.as_deref().map(|why| format!(": {why}")).unwrap_or_default())]
+    NoConnection(Option<String>),
+    /// It failed otherwise; the message says why.
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl LinkError {
+    /// The error of a link that is down, from what it last recorded (`No
+    /// connection: why`, or any other reason it was given).
+    pub fn down(last_error: Option<&str>) -> LinkError {
+        match last_error {
+            None | Some("No connection") => LinkError::NoConnection(None),
+            Some(e) => {
+                let why = e.strip_prefix("No connection: ").unwrap_or(e);
+                LinkError::NoConnection(Some(why.to_string()))
+            }
+        }
+    }
+}
+
+/// A failure that is only a message (a frame that cannot be encoded).
+impl From<String> for LinkError {
+    fn from(message: String) -> LinkError {
+        LinkError::Failed(message)
+    }
+}
+
 /// A robot's connection to the other robots.
 pub trait Link {
     /// This robot's name on the hub.
@@ -17,18 +53,18 @@ pub trait Link {
     /// Whether the connection is up.
     fn connected(&self) -> bool;
     /// Sends a message (its `from` is set by the hub).
-    fn send(&mut self, msg: Message) -> Result<(), String>;
+    fn send(&mut self, msg: Message) -> Result<(), LinkError>;
     /// Waits up to `ms` of robot time for the next message. Returns it (or
     /// `None` when the time is up, or the program was told to stop) and
     /// the milliseconds of robot time that passed which the robot's own
     /// clock has not counted yet. A connection that is down is no error
     /// here: the wait goes on while the link reconnects (the caller asks
     /// [`connected`](Link::connected) when its wait is over).
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String>;
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError>;
     /// What `robot` offers, or `None` if it is not connected.
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String>;
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError>;
     /// Announces the tasks this robot offers.
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String>;
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError>;
     /// The task `robot` is busy with, as far as this link has seen.
     fn busy(&self, _robot: &str) -> Option<crate::net::tasks::Busy> {
         None

@@ -40,7 +40,7 @@ use rumqttc::{
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
 };
@@ -190,12 +190,8 @@ impl Shared {
         *lock(&self.last_error) = Some(e);
     }
 
-    fn no_connection(&self) -> String {
-        match lock(&self.last_error).as_deref() {
-            Some(e) if e.starts_with("No connection") => e.to_string(),
-            Some(e) => format!("No connection: {e}"),
-            None => "No connection".to_string(),
-        }
+    fn no_connection(&self) -> LinkError {
+        LinkError::down(lock(&self.last_error).as_deref())
     }
 
     fn presence_payload(&self, online: bool, reason: Option<&str>) -> Vec<u8> {
@@ -237,14 +233,14 @@ fn publish(
     retain: bool,
     payload: Vec<u8>,
     stop: &HaltSignal,
-) -> Result<(), String> {
+) -> Result<(), LinkError> {
     let deadline = Instant::now() + WRITE_TIMEOUT;
     let mut payload = payload;
     loop {
         match client.try_publish(topic.clone(), qos, retain, payload) {
             Ok(()) => return Ok(()),
             Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(_))) if stop.stopping() => {
-                return Err("interrupted".into())
+                return Err(LinkError::Interrupted)
             }
             Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(p)))
                 if Instant::now() < deadline =>
@@ -253,10 +249,10 @@ fn publish(
                 std::thread::sleep(Duration::from_millis(2));
             }
             Err(_) => {
-                return Err(format!(
-                    "No connection: the broker does not take messages (nothing went out for {} s)",
+                return Err(LinkError::NoConnection(Some(format!(
+                    "the broker does not take messages (nothing went out for {} s)",
                     WRITE_TIMEOUT.as_secs()
-                ))
+                ))))
             }
         }
     }
@@ -472,7 +468,8 @@ impl MqttLink {
                 return Ok(true);
             }
             if self.shared.halt.stopping() {
-                return Err("interrupted".into());
+                // Joining fails with a message (`No connection: ...`).
+                return Err(LinkError::Interrupted.to_string());
             }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
@@ -509,7 +506,8 @@ impl MqttLink {
             false,
             b"{}".to_vec(),
             &sh.halt,
-        )?;
+        )
+        .map_err(|e| e.to_string())?;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.synced)? {
             return Err(format!("the broker at {shown} does not deliver messages"));
         }
@@ -542,7 +540,8 @@ impl MqttLink {
                 true,
                 encode_roster(&roster),
                 &sh.halt,
-            )?;
+            )
+            .map_err(|e| e.to_string())?;
         }
         publish(
             &self.client,
@@ -551,7 +550,8 @@ impl MqttLink {
             true,
             sh.presence_payload(true, None),
             &sh.halt,
-        )?;
+        )
+        .map_err(|e| e.to_string())?;
         // A broker whose access control refuses this name drops the record
         // without a word (MQTT 3.1.1): it must come back.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.own_presence)? {
@@ -859,7 +859,7 @@ impl Link for MqttLink {
         self.shared.up.load(Ordering::SeqCst)
     }
 
-    fn send(&mut self, mut msg: Message) -> Result<(), String> {
+    fn send(&mut self, mut msg: Message) -> Result<(), LinkError> {
         let sh = &self.shared;
         if !self.connected() {
             return Err(sh.no_connection());
@@ -868,10 +868,10 @@ impl Link for MqttLink {
         let id = format!("{}-{}", sh.session, sh.seq.fetch_add(1, Ordering::Relaxed));
         let payload = encode_message(&msg, &id)?;
         if payload.len() > MAX_FRAME {
-            return Err(format!(
+            return Err(LinkError::Failed(format!(
                 "the message is {} bytes; the limit is {MAX_FRAME} bytes",
                 payload.len()
-            ));
+            )));
         }
         let qos = qos_of(&msg.kind);
         if let Some(to) = &msg.to {
@@ -880,7 +880,7 @@ impl Link for MqttLink {
             let deadline = Instant::now() + Duration::from_secs(1);
             while !sh.online(to) && !sh.declared(to) && *to != sh.name && Instant::now() < deadline {
                 if sh.halt.stopping() {
-                    return Err("interrupted".into());
+                    return Err(LinkError::Interrupted);
                 }
                 std::thread::sleep(Duration::from_millis(5));
             }
@@ -893,9 +893,9 @@ impl Link for MqttLink {
                 let mut held = lock(&sh.held);
                 let waiting: usize = held.iter().map(|h| h.payload.len()).sum();
                 if waiting + payload.len() > HOLD_BYTES {
-                    return Err(format!(
+                    return Err(LinkError::Failed(format!(
                         "too many messages wait for robots that are not online ({to})"
-                    ));
+                    )));
                 }
                 held.push_back(HeldOut {
                     since: Instant::now(),
@@ -911,12 +911,12 @@ impl Link for MqttLink {
                 }
                 return Ok(());
             }
-            Some(to) => return Err(format!("no robot named {to} is connected")),
+            Some(to) => return Err(LinkError::Failed(format!("no robot named {to} is connected"))),
         };
         publish(&self.client, topic, qos, false, payload, &sh.halt)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         // Down or not: the event loop reconnects meanwhile.
@@ -924,7 +924,7 @@ impl Link for MqttLink {
         Ok((m, elapsed()))
     }
 
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
         if !self.connected() {
             return Err(self.shared.no_connection());
         }
@@ -934,7 +934,7 @@ impl Link for MqttLink {
             .map(|p| p.tasks.clone()))
     }
 
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
         *lock(&self.shared.offered) = tasks;
         publish(
             &self.client,

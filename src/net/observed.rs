@@ -2,7 +2,7 @@
 //! `/rsx/messages`): every message the robot sends and every message it
 //! receives, which pass unchanged.
 
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::wire::Message;
 use crate::robot::observe::{Direction, Mail, Shared};
 
@@ -35,7 +35,7 @@ impl Link for ObservedLink {
     fn connected(&self) -> bool {
         self.inner.connected()
     }
-    fn send(&mut self, msg: Message) -> Result<(), String> {
+    fn send(&mut self, msg: Message) -> Result<(), LinkError> {
         let mut shown = msg.clone();
         self.inner.send(msg)?;
         if shown.from.is_empty() {
@@ -44,17 +44,17 @@ impl Link for ObservedLink {
         report(&self.obs, Direction::Sent, &shown);
         Ok(())
     }
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
         let got = self.inner.recv(ms)?;
         if let Some(m) = &got.0 {
             report(&self.obs, Direction::Received, m);
         }
         Ok(got)
     }
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
         self.inner.query(robot)
     }
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
         self.inner.offer(tasks)
     }
     fn busy(&self, robot: &str) -> Option<crate::net::tasks::Busy> {

@@ -29,6 +29,7 @@ use crate::resolve::Resolver;
 use crate::robot::observe::Level;
 use crate::sink::Sinks;
 use crate::source::{FileId, SourceMap};
+use crate::stop::INTERRUPTED;
 
 /// How an entry went.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -418,12 +419,12 @@ impl Session {
 
     fn interrupted(&mut self) {
         let text = if self.interactive {
-            "\ninterrupted"
+            format!("\n{INTERRUPTED}")
         } else {
-            "interrupted"
+            INTERRUPTED.to_string()
         };
-        self.message(text);
-        view::observe_stop(self.interp.host.observer.as_ref(), "interrupted");
+        self.message(&text);
+        view::observe_stop(self.interp.host.observer.as_ref(), INTERRUPTED);
     }
 
     /// A one-line message on the diagnostics stream.

@@ -50,7 +50,7 @@ pub enum MacroAction {
 pub enum RobotError {
     /// The interrupt flag cut the command short (see [`Stop`]); the motion
     /// is left where robot time stopped.
-    #[error("interrupted")]
+    #[error("{}", crate::stop::INTERRUPTED)]
     Interrupted,
     /// The robot refused the command: why, and which argument it is about.
     #[error("{message}")]

@@ -7,7 +7,7 @@ use std::io::{self, Write};
 use std::rc::Rc;
 
 use crate::host::Pause;
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::wire::Message;
 use crate::robot::clock::Clock;
 use crate::scenario::sched::{Mail, Scheduler};
@@ -52,20 +52,20 @@ impl Link for SimLink {
         true
     }
 
-    fn send(&mut self, msg: Message) -> Result<(), String> {
+    fn send(&mut self, msg: Message) -> Result<(), LinkError> {
         // Every robot of the scenario is declared: a message to one that
         // has finished is dropped (as the hub drops it once its hold time
         // is over); a name that is not in the scenario is an error.
         if let Some(to) = &msg.to {
             if self.sched.index_of(to).is_none() {
-                return Err(format!("no robot named {to} in this scenario"));
+                return Err(LinkError::Failed(format!("no robot named {to} in this scenario")));
             }
         }
         self.sched.send(self.id, msg);
         Ok(())
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
         match self.sched.recv(self.id, ms) {
             Mail::Got(m) => Ok((Some(m), 0)),
             Mail::None => Ok((None, 0)),
@@ -76,11 +76,11 @@ impl Link for SimLink {
         }
     }
 
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
         Ok(self.sched.query(robot))
     }
 
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
         self.sched.offer(self.id, tasks);
         Ok(())
     }

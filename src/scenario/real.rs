@@ -20,7 +20,7 @@ use std::time::Instant;
 
 use super::sched::Event;
 use super::{format_log, prepare, timeline, ScenarioFile, ScenarioOptions};
-use crate::driver::exit::{self, EXIT_ERROR, EXIT_HALT, EXIT_INTERRUPTED, EXIT_USAGE};
+use crate::driver::exit::{self, EXIT_ERROR, EXIT_USAGE};
 use crate::driver::stack::STACK_SIZE;
 use crate::net::hub::{Hook, HubConfig, HubHandle};
 use crate::net::url::HubAddr;
@@ -131,9 +131,7 @@ fn ending(code: i32, err: &str) -> (Option<String>, String) {
     let mut reason = None;
     let mut rest = String::new();
     for line in err.lines() {
-        let ends = (line.starts_with("halted: ") && code == EXIT_HALT)
-            || (line == "interrupted" && code == EXIT_INTERRUPTED);
-        if ends {
+        if exit::is_stop_line(code, line) {
             reason = Some(line.to_string());
         } else {
             rest.push_str(line);
@@ -319,7 +317,7 @@ pub fn run_real(
 mod tests {
     use super::*;
 
-    use crate::driver::exit::EXIT_OK;
+    use crate::driver::exit::{EXIT_HALT, EXIT_INTERRUPTED, EXIT_OK};
 
     #[test]
     fn a_robots_end_reads_as_in_virtual_time() {
@@ -330,6 +328,12 @@ mod tests {
         assert_eq!(r.as_deref(), Some("No connection"));
         assert!(rest.starts_with("Error: No connection"));
         assert_eq!(ending(EXIT_OK, "").0, None);
+        // The exit code decides what the line is: the same text from a
+        // robot that failed is only output.
+        let (r, rest) = ending(EXIT_INTERRUPTED, "interrupted\n");
+        assert_eq!((r.as_deref(), rest.as_str()), (Some("interrupted"), ""));
+        let (r, rest) = ending(EXIT_OK, "halted: no\ninterrupted\n");
+        assert_eq!((r, rest.as_str()), (None, "halted: no\ninterrupted\n"));
     }
 
     #[test]

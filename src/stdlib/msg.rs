@@ -23,6 +23,7 @@ use indexmap::IndexMap;
 
 use super::json::{from_json, to_json};
 use crate::host::Host;
+use crate::net::link::LinkError;
 use crate::net::route::{halt_reason, is_halt};
 use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
@@ -237,15 +238,23 @@ fn lost(why: Option<String>, span: Span) -> Box<RtError> {
 }
 
 /// The error of a link call: the stop when the program was told to stop
-/// meanwhile (the link gave up its wait for it).
-fn link_error(it: &Host, m: String, span: Span) -> Box<RtError> {
+/// meanwhile (the link gave up its wait for it, or failed as it was cut
+/// off), else `No connection` with why as the hint, or the failure.
+fn link_error(it: &Host, e: LinkError, span: Span) -> Box<RtError> {
     if it.interrupted() {
         return RtError::stopped_in(it, span);
     }
-    if let Some(why) = m.strip_prefix("No connection: ") {
-        return Box::new(RtError::new("No connection", span).with_hint(why.to_string()));
+    match e {
+        LinkError::Interrupted => RtError::stopped_in(it, span),
+        LinkError::NoConnection(None) => no_connection_error(span),
+        LinkError::NoConnection(Some(why)) => Box::new(RtError::new("No connection", span).with_hint(why)),
+        LinkError::Failed(m) => Box::new(RtError::new(m, span)),
     }
-    Box::new(RtError::new(m, span))
+}
+
+/// `No connection`, no more said.
+fn no_connection_error(span: Span) -> Box<RtError> {
+    Box::new(RtError::new("No connection", span))
 }
 
 fn message_value(m: &Message) -> Value {
@@ -533,7 +542,7 @@ fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     messenger
         .link
         .offer(tasks)
-        .map_err(|m| Box::new(RtError::new(m, span)))?;
+        .map_err(|e| Box::new(RtError::new(e.to_string(), span)))?;
     Ok(Value::Nil)
 }
 
@@ -815,5 +824,7 @@ pub fn report_position_if_due(host: &mut Host, span: Span) -> RtResult<()> {
         data,
         time: now,
     };
-    net.link.send(msg).map_err(|m| Box::new(RtError::new(m, span)))
+    net.link
+        .send(msg)
+        .map_err(|e| Box::new(RtError::new(e.to_string(), span)))
 }

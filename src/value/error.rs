@@ -95,7 +95,7 @@ impl RtError {
     pub fn interrupted(span: Span) -> RtError {
         RtError {
             kind: StopKind::Interrupted,
-            message: "interrupted".to_string(),
+            message: crate::stop::INTERRUPTED.to_string(),
             span,
             hint: None,
             trace: Vec::new(),

@@ -53,6 +53,7 @@ mod roundtrip;
 mod scenario_many;
 #[cfg(unix)]
 mod status_pty;
+mod stop_text;
 #[cfg(feature = "viewer")]
 mod viewer;
 mod vscode_grammar;

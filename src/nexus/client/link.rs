@@ -21,6 +21,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use crate::nexus::wire::client_msg::{self, ClientElem};
 use crate::nexus::wire::reader::ServerReader;
 use crate::nexus::wire::server_msg::{self, ErrReply, Identity, PropTag, PsxKind, ServerElem};
+use crate::stop::Stop;
 
 pub const NEXUS: usize = 0;
 pub const USBOR: usize = 1;
@@ -253,15 +254,15 @@ impl Link {
     }
 
     /// Sends a request and waits for its OK or err, until the Nexus's
-    /// timeout or Ctrl-C (then the error is `interrupted`).
-    pub fn call(&self, elems: &[ClientElem]) -> Result<Reply, String> {
+    /// timeout or Ctrl-C (then it stops with [`Stop::Interrupted`]).
+    pub fn call(&self, elems: &[ClientElem]) -> Result<Reply, Stop> {
         let flag = self.shared.interrupt();
         self.call_within(elems, self.shared.timeout, flag.as_deref())
     }
 
     /// A request that must go out even after Ctrl-C (stopping the pod):
     /// it waits [`STOP_WAIT`] at most.
-    pub fn call_stopping(&self, elems: &[ClientElem]) -> Result<Reply, String> {
+    pub fn call_stopping(&self, elems: &[ClientElem]) -> Result<Reply, Stop> {
         self.call_within(elems, STOP_WAIT.min(self.shared.timeout), None)
     }
 
@@ -270,7 +271,7 @@ impl Link {
         elems: &[ClientElem],
         limit: Duration,
         interrupt: Option<&AtomicBool>,
-    ) -> Result<Reply, String> {
+    ) -> Result<Reply, Stop> {
         let id = self.request(elems, true)?;
         let deadline = Instant::now() + limit;
         let key = (self.chan, id);
@@ -279,13 +280,13 @@ impl Link {
             .wait_for(Some(deadline), interrupt, |st| st.replies.remove(&key));
         self.shared.lock().wanted.remove(&key);
         r.map_err(|e| match e {
-            WaitErr::Fatal(why) => why,
-            WaitErr::Interrupted => "interrupted".to_string(),
-            WaitErr::Timeout => format!(
+            WaitErr::Fatal(why) => Stop::Failed(why),
+            WaitErr::Interrupted => Stop::Interrupted,
+            WaitErr::Timeout => Stop::Failed(format!(
                 "the Nexus did not answer `{}` within {} s",
                 elems.first().map_or("?", |e| e.name()),
                 limit.as_secs_f64()
-            ),
+            )),
         })
     }
 

@@ -37,6 +37,7 @@ use crate::robot::command::{ArgRef, Command};
 use crate::robot::command::{PosWord, PropCmd, Servos, Setting, Target};
 use crate::robot::pod::PROP_NAMES;
 use crate::robot::{NativeError, Refusal, Robot, RobotError};
+use crate::stop::Stop;
 
 use link::{Link, Reply, Shared, WaitErr, NEXUS, USBOR};
 
@@ -96,8 +97,8 @@ fn reply_text(e: &crate::nexus::wire::server_msg::ErrReply) -> String {
         .unwrap_or_else(|| codes::text(e.ern).to_string())
 }
 
-fn expect_ok(r: Reply, what: &str) -> Result<(), String> {
-    match r {
+fn expect_ok(r: Result<Reply, Stop>, what: &str) -> Result<(), String> {
+    match r.map_err(|e| e.to_string())? {
         Reply::Ok => Ok(()),
         Reply::Err(e) => Err(format!(
             "the Nexus refused {what}: {} (error {})",
@@ -136,11 +137,9 @@ impl NexusRobot {
         let r = nexus.call(&[ClientElem::Open(OpenReq::Nexus {
             my_name: url.name.clone(),
         })]);
-        r.and_then(|r| expect_ok(r, "the connection"))
-            .map_err(|e| fail(format!("{e} ({at})"), &[&nexus]))?;
+        expect_ok(r, "the connection").map_err(|e| fail(format!("{e} ({at})"), &[&nexus]))?;
         let r = nexus.call(&[ClientElem::IdentifyNexus]);
-        r.and_then(|r| expect_ok(r, "identifyNexus"))
-            .map_err(|e| fail(e, &[&nexus]))?;
+        expect_ok(r, "identifyNexus").map_err(|e| fail(e, &[&nexus]))?;
         let ident = shared.lock().identify.clone();
         match ident {
             Some((_, v)) if v == RBX_XML_VERSION => {}
@@ -155,8 +154,7 @@ impl NexusRobot {
             None => return Err(fail(format!("the Nexus at {at} did not say which version it is"), &[&nexus])),
         }
         let r = nexus.call(&[ClientElem::RefreshNexus]);
-        r.and_then(|r| expect_ok(r, "refreshNexus"))
-            .map_err(|e| fail(e, &[&nexus]))?;
+        expect_ok(r, "refreshNexus").map_err(|e| fail(e, &[&nexus]))?;
         // A Nexus that has just started lists its Usbor a second or two
         // after it opens its port: wait for one (within the timeout) while
         // none is listed, and a little while for the one asked for.
@@ -206,12 +204,11 @@ impl NexusRobot {
             my_name: url.name.clone(),
             usbor_name: serial.clone(),
         })]);
-        r.and_then(|r| expect_ok(r, &format!("Usbor `{serial}`")))
-            .map_err(|e| fail(e, &both))?;
+        expect_ok(r, &format!("Usbor `{serial}`")).map_err(|e| fail(e, &both))?;
         let rep = shared.lock().open_ack[USBOR].clone();
         shared.lock().my_rep = rep;
         let r = usbor.call(&[ClientElem::IdUb]);
-        r.and_then(|r| expect_ok(r, "idUb")).map_err(|e| fail(e, &both))?;
+        expect_ok(r, "idUb").map_err(|e| fail(e, &both))?;
         let identity = shared
             .lock()
             .identity
@@ -230,9 +227,9 @@ impl NexusRobot {
         };
         let (servos, sensors) = (pod.servos.len(), pod.sensors.len());
         let r = usbor.call(&[ClientElem::RfUb]);
-        r.and_then(|r| expect_ok(r, "rfUb")).map_err(|e| fail(e, &both))?;
+        expect_ok(r, "rfUb").map_err(|e| fail(e, &both))?;
         let r = usbor.call(&[ClientElem::RfPd { pod: url.pod }]);
-        r.and_then(|r| expect_ok(r, "rfPd")).map_err(|e| fail(e, &both))?;
+        expect_ok(r, "rfPd").map_err(|e| fail(e, &both))?;
         // Positions come with the first property heartbeat.
         let _ = shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
             st.have_phb.then_some(())
@@ -311,7 +308,7 @@ impl NexusRobot {
             None => {
                 let before = self.shared.lock().phb_count;
                 let r = self.usbor.call(&[ClientElem::RfPd { pod: self.pod }]);
-                r.and_then(|r| expect_ok(r, "rfPd")).map_err(RobotError::whole)?;
+                expect_ok(Ok(r.map_err(RobotError::from)?), "rfPd").map_err(RobotError::whole)?;
                 return self.await_phb(before, &[], Instant::now() + SETTLE);
             }
         };
@@ -505,11 +502,12 @@ impl NexusRobot {
             text: text.to_string(),
         });
         let other = |e: String| Failure::Other(RobotError::whole(e));
-        let mut reply = self.usbor.call(std::slice::from_ref(&req)).map_err(other)?;
+        let stopped = |e: Stop| Failure::Other(RobotError::from(e));
+        let mut reply = self.usbor.call(std::slice::from_ref(&req)).map_err(stopped)?;
         if matches!(&reply, Reply::Err(e) if e.ern == codes::RESYNC) {
             // The Nexus still holds an exception for us: acknowledge, retry once.
             self.ack_flush();
-            reply = self.usbor.call(&[req]).map_err(other)?;
+            reply = self.usbor.call(&[req]).map_err(stopped)?;
         }
         if let Reply::Err(e) = reply {
             return Err(other(format!(
@@ -610,13 +608,13 @@ impl Robot for NexusRobot {
         self.start.elapsed().as_millis() as i64
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop> {
         // A time beyond the clock's range waits until interrupted.
         let until = Instant::now().checked_add(Duration::from_millis(ms.max(0) as u64));
         match self.shared.wait_for(until, Some(&self.interrupt), |_| None::<()>) {
             Err(WaitErr::Timeout) | Ok(()) => Ok(()),
-            Err(WaitErr::Interrupted) => Err(crate::stop::Stop::Interrupted),
-            Err(WaitErr::Fatal(why)) => Err(crate::stop::Stop::Failed(why)),
+            Err(WaitErr::Interrupted) => Err(Stop::Interrupted),
+            Err(WaitErr::Fatal(why)) => Err(Stop::Failed(why)),
         }
     }
 
