@@ -44,15 +44,12 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let robot = match crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone()) {
         Ok(r) => r,
         // Ctrl-C while connecting to the robot (a Nexus that does not answer).
-        Err(_) if interrupt.load(std::sync::atomic::Ordering::SeqCst) => {
-            report(
-                &sources,
-                &[Diagnostic::bare(crate::stop::INTERRUPTED)],
-                &mut sinks,
-            );
+        Err(stop @ crate::stop::Stop::Interrupted) => {
+            report(&sources, &[Diagnostic::bare(stop.to_string())], &mut sinks);
             return EXIT_INTERRUPTED;
         }
-        Err(msg) => {
+        Err(stop) => {
+            let msg = stop.to_string();
             let diags = [Diagnostic::bare(msg)];
             report(&sources, &diags, &mut sinks);
             view::observe_diagnostics(view::observer(opts).as_ref(), &sources, &diags);

@@ -1,7 +1,9 @@
 //! How a device says it was stopped: the one type a clock, a robot target
-//! or a message link returns when the run's interrupt flag (Ctrl-C, a
-//! halt, the time limit) cut short what it was doing, beside the ordinary
-//! failure that is only a message.
+//! (its waits, its reads, its start-up) returns when the run's interrupt
+//! flag (Ctrl-C, a halt, the time limit) cut short what it was doing,
+//! beside the target's refusal for good and the ordinary failure that is
+//! only a message. A message link says the same with its own type
+//! (`net::link::LinkError`), which also knows a connection that is down.
 //!
 //! A device cannot tell those three causes apart — it sees one flag — so it
 //! says [`Stop::Interrupted`] and the interpreter, which knows the host's
@@ -21,8 +23,13 @@ pub enum Stop {
     /// The run's interrupt flag was raised while it waited or moved.
     #[error("{}", INTERRUPTED)]
     Interrupted,
+    /// The target refuses this kind of request for good (`rsx compile`
+    /// cannot write down a sensor read, the clock or a wait on it): the
+    /// program ends, `try` cannot catch it (`StopKind::Refused`).
+    #[error("{0}")]
+    Refused(String),
     /// It failed; the message says why (a clock that would overflow, a
-    /// connection that was lost).
+    /// connection that was lost, a servo the pod does not have).
     #[error("{0}")]
     Failed(String),
 }

@@ -94,29 +94,29 @@ impl Robot for Recorder {
         Ok(())
     }
 
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
         self.sim.pos(servo)
     }
 
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
         self.sim.prop(servo, name)
     }
 
-    fn sensor(&mut self, _n: i64) -> Result<i64, String> {
-        Err(SENSOR_REFUSAL.to_string())
+    fn sensor(&mut self, _n: i64) -> Result<i64, crate::stop::Stop> {
+        Err(crate::stop::Stop::Refused(SENSOR_REFUSAL.to_string()))
     }
 
     fn now_ms(&self) -> i64 {
         self.sim.now_ms()
     }
 
-    fn read_clock(&mut self) -> Result<i64, String> {
-        Err(CLOCK_REFUSAL.to_string())
+    fn read_clock(&mut self) -> Result<i64, crate::stop::Stop> {
+        Err(crate::stop::Stop::Refused(CLOCK_REFUSAL.to_string()))
     }
 
     /// `synchronize(ms)` waits on the robot clock: refused like `time()`.
     fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
-        Err(crate::stop::Stop::Failed(format!(
+        Err(crate::stop::Stop::Refused(format!(
             "`rsx compile` cannot compile synchronize({ms}): it waits on the robot clock (use `wait` for a pause)"
         )))
     }
@@ -125,15 +125,11 @@ impl Robot for Recorder {
         self.sim.stop()
     }
 
-    fn refuses_reads(&self) -> bool {
-        true
-    }
-
-    fn messaging_allowed(&self) -> Result<(), String> {
-        Err(
+    fn messaging_allowed(&self) -> Result<(), crate::stop::Stop> {
+        Err(crate::stop::Stop::Refused(
             "`rsx compile` cannot compile a program that talks to other robots: plain Rascal has no messages"
                 .into(),
-        )
+        ))
     }
 
     fn label(&self) -> String {

@@ -47,8 +47,8 @@ pub fn prepare(program: &Program, opts: &RunOptions, sinks: &mut Sinks) -> Resul
         report(&sources, &[Diagnostic::bare(m)], sinks);
         EXIT_USAGE
     })?;
-    let robot = crate::driver::target::make_robot(&opts, sinks, interrupt.clone()).map_err(|m| {
-        report(&sources, &[Diagnostic::bare(m)], sinks);
+    let robot = crate::driver::target::make_robot(&opts, sinks, interrupt.clone()).map_err(|e| {
+        report(&sources, &[Diagnostic::bare(e.to_string())], sinks);
         EXIT_ERROR
     })?;
     let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));

@@ -108,7 +108,7 @@ pub(super) fn servo(stop: &mut Stop<'_, '_>, n: i64) -> Vec<Var> {
     let robot = &mut stop.paused.host().robot;
     let mut out = Vec::new();
     let pos = robot.pos(n);
-    let text = |r: &Result<i64, String>| match r {
+    let text = |r: &Result<i64, crate::stop::Stop>| match r {
         Ok(v) => v.to_string(),
         Err(e) => format!("({e})"),
     };

@@ -29,15 +29,12 @@ pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i3
     let robot = match super::target::make_robot(opts, &mut sinks, Arc::clone(&interrupt)) {
         Ok(r) => r,
         // Ctrl-C while connecting to the robot (a Nexus that does not answer).
-        Err(_) if interrupt.load(std::sync::atomic::Ordering::SeqCst) => {
-            report(
-                &sources,
-                &[Diagnostic::bare(crate::stop::INTERRUPTED)],
-                &mut sinks,
-            );
+        Err(stop @ crate::stop::Stop::Interrupted) => {
+            report(&sources, &[Diagnostic::bare(stop.to_string())], &mut sinks);
             return exit::EXIT_INTERRUPTED;
         }
-        Err(msg) => {
+        Err(stop) => {
+            let msg = stop.to_string();
             report(&sources, &[Diagnostic::bare(msg)], &mut sinks);
             return EXIT_ERROR;
         }

@@ -257,7 +257,7 @@ impl Shared {
         }
         // The program began reading while this connection was made.
         if !reads && self.reads.load(Ordering::SeqCst) {
-            self.write(&Frame::Reports)?;
+            self.write(&Frame::Reports).map_err(|e| e.to_string())?;
         }
         Ok(())
     }

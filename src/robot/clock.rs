@@ -26,14 +26,14 @@ pub trait Clock {
     }
 }
 
-/// Robot time `ms` after `now` (a negative `ms` is none), or the error
-/// for a clock that would overflow.
-pub fn later(now: i64, ms: i64) -> Result<i64, String> {
+/// Robot time `ms` after `now` (a negative `ms` is none), or the
+/// failure of a clock that would overflow.
+pub fn later(now: i64, ms: i64) -> Result<i64, Stop> {
     now.checked_add(ms.max(0)).ok_or_else(|| {
-        format!(
+        Stop::Failed(format!(
             "robot time would overflow: {now} ms + {ms} ms is past {} ms",
             i64::MAX
-        )
+        ))
     })
 }
 

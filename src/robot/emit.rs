@@ -42,15 +42,15 @@ impl Robot for EmitRobot {
             })
     }
 
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
         self.sim.pos(servo)
     }
 
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
         self.sim.prop(servo, name)
     }
 
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, crate::stop::Stop> {
         self.sim.sensor(n)
     }
 

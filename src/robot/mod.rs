@@ -74,12 +74,12 @@ impl RobotError {
 }
 
 /// A device's stop becomes the command's: an interruption stays one, a
-/// failure is a refusal of the whole command.
+/// refusal or a failure is a refusal of the whole command.
 impl From<Stop> for RobotError {
     fn from(s: Stop) -> RobotError {
         match s {
             Stop::Interrupted => RobotError::Interrupted,
-            Stop::Failed(m) => RobotError::whole(m),
+            Stop::Refused(m) | Stop::Failed(m) => RobotError::whole(m),
         }
     }
 }
@@ -108,11 +108,12 @@ pub trait Robot {
     /// Runs one command to completion (robot time advances by its duration).
     fn exec(&mut self, cmd: &Command) -> Result<(), RobotError>;
     /// Current position of a servo.
-    fn pos(&mut self, servo: i64) -> Result<i64, String>;
+    fn pos(&mut self, servo: i64) -> Result<i64, Stop>;
     /// Any servo property by name (`pos`, `minpos`, ... `absi`).
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String>;
-    /// A sensor reading.
-    fn sensor(&mut self, n: i64) -> Result<i64, String>;
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, Stop>;
+    /// A sensor reading; [`Stop::Refused`] from a target that cannot
+    /// depend on one (`compile`).
+    fn sensor(&mut self, n: i64) -> Result<i64, Stop>;
     /// Milliseconds of robot time since the program started.
     fn now_ms(&self) -> i64;
     /// Lets `ms` of robot time pass (no motion is running afterwards);
@@ -143,24 +144,18 @@ pub trait Robot {
         self.exec(cmd)
     }
 
-    /// Robot time for `time()`; a target may refuse (`compile` does, since
-    /// a compiled script cannot depend on the clock).
-    fn read_clock(&mut self) -> Result<i64, String> {
+    /// Robot time for `time()`; a target may refuse with
+    /// [`Stop::Refused`] (`compile` does, since a compiled script cannot
+    /// depend on the clock), which ends the program: `try` cannot catch
+    /// it, so a program cannot go on differently from a run.
+    fn read_clock(&mut self) -> Result<i64, Stop> {
         Ok(self.now_ms())
     }
 
-    /// Whether an error of [`sensor`](Robot::sensor),
-    /// [`read_clock`](Robot::read_clock) or [`sleep_ms`](Robot::sleep_ms)
-    /// is this target refusing the read itself (`compile` does: a plain
-    /// script cannot depend on it), which ends the program: `try` cannot
-    /// catch it, so a program cannot go on differently from a run.
-    fn refuses_reads(&self) -> bool {
-        false
-    }
-
     /// Whether the program may talk to other robots on this target
-    /// (`compile` refuses: a plain script cannot depend on messages).
-    fn messaging_allowed(&self) -> Result<(), String> {
+    /// (`compile` refuses with [`Stop::Refused`]: a plain script cannot
+    /// depend on messages).
+    fn messaging_allowed(&self) -> Result<(), Stop> {
         Ok(())
     }
 

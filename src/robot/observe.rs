@@ -389,13 +389,13 @@ impl Robot for ObservedRobot {
     fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
         self.around(parsed.ok(), |r| r.exec_native(text, parsed))
     }
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
         self.inner.pos(servo)
     }
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
         self.inner.prop(servo, name)
     }
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, crate::stop::Stop> {
         self.inner.sensor(n)
     }
     fn now_ms(&self) -> i64 {
@@ -422,10 +422,10 @@ impl Robot for ObservedRobot {
     fn label(&self) -> String {
         self.inner.label()
     }
-    fn read_clock(&mut self) -> Result<i64, String> {
+    fn read_clock(&mut self) -> Result<i64, crate::stop::Stop> {
         self.inner.read_clock()
     }
-    fn messaging_allowed(&self) -> Result<(), String> {
+    fn messaging_allowed(&self) -> Result<(), crate::stop::Stop> {
         self.inner.messaging_allowed()
     }
     fn waited(&mut self, ms: i64) {

@@ -96,22 +96,22 @@ impl Robot for SimRobot {
             })
     }
 
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
         self.settle();
         Ok(self.pod.servo(servo)?.pos)
     }
 
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
         self.settle();
-        self.pod.prop(servo, name)
+        Ok(self.pod.prop(servo, name)?)
     }
 
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, crate::stop::Stop> {
         if n < 1 || n as usize > self.pod.config.sensors {
-            return Err(format!(
+            return Err(crate::stop::Stop::Failed(format!(
                 "sensor {n} does not exist: this pod has sensors 1 to {}",
                 self.pod.config.sensors
-            ));
+            )));
         }
         match &self.world {
             Some(w) if w.sensor.light == n => Ok(w.light_at(self.pose.x, self.pose.y)),

@@ -131,13 +131,13 @@ impl Robot for StatusRobot {
     ) -> Result<(), super::NativeError> {
         self.around(text.to_string(), |r| r.exec_native(text, parsed))
     }
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
         self.inner.pos(servo)
     }
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
         self.inner.prop(servo, name)
     }
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, crate::stop::Stop> {
         self.inner.sensor(n)
     }
     fn now_ms(&self) -> i64 {
@@ -153,14 +153,11 @@ impl Robot for StatusRobot {
     fn label(&self) -> String {
         self.inner.label()
     }
-    fn read_clock(&mut self) -> Result<i64, String> {
+    fn read_clock(&mut self) -> Result<i64, crate::stop::Stop> {
         self.inner.read_clock()
     }
-    fn messaging_allowed(&self) -> Result<(), String> {
+    fn messaging_allowed(&self) -> Result<(), crate::stop::Stop> {
         self.inner.messaging_allowed()
-    }
-    fn refuses_reads(&self) -> bool {
-        self.inner.refuses_reads()
     }
     fn waited(&mut self, ms: i64) {
         self.inner.waited(ms)

@@ -6,7 +6,6 @@ use rand::RngExt as _;
 
 use crate::host::Host;
 use crate::source::Span;
-use crate::stop::Stop;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::native::{too_few, Flow};
 use crate::value::Ctx;
@@ -413,25 +412,10 @@ fn random(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
 
 fn time(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
-    let refuses = it.robot.refuses_reads();
     it.robot
         .read_clock()
         .map(Value::Int)
-        .map_err(|m| read_err(refuses, m, span))
-}
-
-fn robot_err(msg: String, span: Span) -> Box<RtError> {
-    Box::new(RtError::new(msg, span))
-}
-
-/// The error of a read the robot did not do: the target's refusal of the
-/// read itself ends the program (see [`crate::robot::Robot::refuses_reads`]).
-fn read_err(refuses: bool, msg: String, span: Span) -> Box<RtError> {
-    if refuses {
-        RtError::refused(msg, span)
-    } else {
-        robot_err(msg, span)
-    }
+        .map_err(|s| RtError::of_stop(it, s, span))
 }
 
 fn pos(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
@@ -439,7 +423,7 @@ fn pos(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
     let span = cx.arg_span(0);
     let n = int_arg("pos", n, span)?;
     let it = cx.host();
-    it.robot.pos(n).map(Value::Int).map_err(|m| robot_err(m, span))
+    it.robot.pos(n).map(Value::Int).map_err(|s| RtError::of_stop(it, s, span))
 }
 
 fn prop(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
@@ -453,13 +437,13 @@ fn prop(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
     // A servo the pod does not have is the servo's fault, anything else
     // (an unknown property) the name's.
-    if let Err(m) = it.robot.pos(n) {
-        return Err(robot_err(m, servo_at));
+    if let Err(s) = it.robot.pos(n) {
+        return Err(RtError::of_stop(it, s, servo_at));
     }
     it.robot
         .prop(n, &name)
         .map(Value::Int)
-        .map_err(|m| robot_err(m, name_at))
+        .map_err(|s| RtError::of_stop(it, s, name_at))
 }
 
 fn sensor(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
@@ -467,11 +451,10 @@ fn sensor(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
     let span = cx.arg_span(0);
     let n = int_arg("sensor", n, span)?;
     let it = cx.host();
-    let refuses = it.robot.refuses_reads();
     it.robot
         .sensor(n)
         .map(Value::Int)
-        .map_err(|m| read_err(refuses, m, span))
+        .map_err(|s| RtError::of_stop(it, s, span))
 }
 
 /// A `synchronize(ms)` whose time has been counted, run again after the
@@ -505,11 +488,8 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
             first,
         );
     }
-    let refuses = it.robot.refuses_reads();
-    match it.robot.sleep_ms(ms) {
-        Ok(()) => {}
-        Err(Stop::Interrupted) => return Err(RtError::stopped_in(it, span)),
-        Err(Stop::Failed(m)) => return Err(read_err(refuses, m, span)),
+    if let Err(s) = it.robot.sleep_ms(ms) {
+        return Err(RtError::of_stop(it, s, span));
     }
     if it.pause.take() {
         cx.keep(Slept);

@@ -136,9 +136,9 @@ fn ms_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
 
 /// Connects (or reuses the connection) to the hub at `addr`.
 pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
-    it.robot
-        .messaging_allowed()
-        .map_err(|m| RtError::refused(m, span))?;
+    if let Err(s) = it.robot.messaging_allowed() {
+        return Err(RtError::of_stop(it, s, span));
+    }
     let addr = match addr.map(str::to_string).or_else(|| st(it).config.hub.clone()) {
         Some(a) => a,
         None => {
@@ -184,9 +184,9 @@ pub fn join_at_start(it: &mut Host) {
 /// The messenger, connecting to the default hub on first use; the link
 /// may be down (reconnecting).
 fn messenger(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
-    it.robot
-        .messaging_allowed()
-        .map_err(|m| RtError::refused(m, span))?;
+    if let Err(s) = it.robot.messaging_allowed() {
+        return Err(RtError::of_stop(it, s, span));
+    }
     if st(it).net.is_none() {
         if st(it).config.hub.is_some() {
             connect(it, None, span)?;

@@ -92,6 +92,18 @@ impl RtError {
         Box::new(RtError::stopped(&host.halt, span))
     }
 
+    /// The error of what a device (a robot, its clock) did not do, at
+    /// `span`: its interruption is the run's stop ([`stopped_in`](Self::stopped_in):
+    /// a halt, Ctrl-C or the time limit), its refusal for good ends the
+    /// program ([`StopKind::Refused`]), its failure is an ordinary error.
+    pub fn of_stop(host: &crate::host::Host, stop: crate::stop::Stop, span: Span) -> Box<RtError> {
+        match stop {
+            crate::stop::Stop::Interrupted => RtError::stopped_in(host, span),
+            crate::stop::Stop::Refused(m) => RtError::refused(m, span),
+            crate::stop::Stop::Failed(m) => Box::new(RtError::new(m, span)),
+        }
+    }
+
     pub fn interrupted(span: Span) -> RtError {
         RtError {
             kind: StopKind::Interrupted,

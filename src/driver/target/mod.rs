@@ -13,6 +13,7 @@ use std::sync::Arc;
 use super::options::RunOptions;
 use crate::robot::Robot;
 use crate::sink::Sinks;
+use crate::stop::Stop;
 
 /// Which robot runs the program.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -48,12 +49,13 @@ impl TargetSpec {
 }
 
 /// Builds the robot a run uses. `interrupt` stops a paced clock's waits
-/// (and a Nexus's); `emit` takes `sinks.emit` for its Rascal lines.
+/// (and a Nexus's, whose start-up it can cut short: [`Stop::Interrupted`]);
+/// `emit` takes `sinks.emit` for its Rascal lines.
 pub fn make_robot(
     opts: &RunOptions,
     sinks: &mut Sinks,
     interrupt: Arc<AtomicBool>,
-) -> Result<Box<dyn Robot>, String> {
+) -> Result<Box<dyn Robot>, Stop> {
     match &opts.target {
         TargetSpec::Sim => Ok(Box::new(sim::make(opts, interrupt)?)),
         TargetSpec::Emit => Ok(Box::new(emit::make(opts, sinks)?)),

@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use crate::driver::options::RunOptions;
 use crate::nexus::client::NexusRobot;
+use crate::stop::Stop;
 
 /// Checks a `nexus://` address and its options (a usage error otherwise,
 /// before anything runs).
@@ -15,17 +16,18 @@ pub fn check_url(url: &str) -> Result<(), String> {
     crate::nexus::client::url::parse(url).map(|_| ())
 }
 
-/// The robot for `--target nexus://...`: connects to the Nexus.
-pub fn make(url: &str, opts: &RunOptions, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, String> {
+/// The robot for `--target nexus://...`: connects to the Nexus
+/// ([`Stop::Interrupted`] when Ctrl-C cut that short).
+pub fn make(url: &str, opts: &RunOptions, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, Stop> {
     if opts.virtual_time {
-        return Err(
+        return Err(Stop::Failed(
             "--virtual-time cannot be used with a Nexus target: a real pod moves in real time".into(),
-        );
+        ));
     }
     if opts.pod.is_some() {
-        return Err(
+        return Err(Stop::Failed(
             "--pod describes the simulator's pod; a Nexus reports its pods' configuration itself".into(),
-        );
+        ));
     }
     NexusRobot::connect(url, interrupt)
 }

@@ -97,31 +97,47 @@ fn reply_text(e: &crate::nexus::wire::server_msg::ErrReply) -> String {
         .unwrap_or_else(|| codes::text(e.ern).to_string())
 }
 
-fn expect_ok(r: Result<Reply, Stop>, what: &str) -> Result<(), String> {
-    match r.map_err(|e| e.to_string())? {
+fn expect_ok(r: Result<Reply, Stop>, what: &str) -> Result<(), Stop> {
+    match r? {
         Reply::Ok => Ok(()),
-        Reply::Err(e) => Err(format!(
+        Reply::Err(e) => Err(Stop::Failed(format!(
             "the Nexus refused {what}: {} (error {})",
             reply_text(&e),
             e.ern
-        )),
+        ))),
     }
+}
+
+/// A start-up failure, with the connections to close.
+fn fail(e: impl Into<Stop>, links: &[&Arc<Link>]) -> (Stop, Vec<Arc<Link>>) {
+    (e.into(), links.iter().map(|l| Arc::clone(l)).collect())
 }
 
 impl NexusRobot {
     /// Connects to the Nexus named by `url` (`nexus://...`).
-    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, String> {
+    /// [`Stop::Interrupted`] when the interrupt flag (Ctrl-C) was raised
+    /// before the robot was ready, whatever the wait it cut short.
+    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, Stop> {
         let url = url::parse(url_text)?;
         let shared = Shared::new(url.timeout);
         shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
-        let nexus = Link::connect(&url.addr, NEXUS, &shared)?;
-        let r = NexusRobot::start(url, shared, nexus, interrupt);
-        r.map_err(|(e, links)| {
-            for l in links {
-                l.close();
+        let started = Link::connect(&url.addr, NEXUS, &shared)
+            .map_err(Stop::Failed)
+            .and_then(|nexus| {
+                NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
+                    for l in links {
+                        l.close();
+                    }
+                    e
+                })
+            });
+        started.map_err(|e| {
+            if interrupt.load(Ordering::SeqCst) {
+                Stop::Interrupted
+            } else {
+                e
             }
-            e
         })
     }
 
@@ -130,14 +146,15 @@ impl NexusRobot {
         shared: Arc<Shared>,
         nexus: Arc<Link>,
         interrupt: Arc<AtomicBool>,
-    ) -> Result<NexusRobot, (String, Vec<Arc<Link>>)> {
-        let fail =
-            |e: String, links: &[&Arc<Link>]| (e, links.iter().map(|l| Arc::clone(l)).collect::<Vec<_>>());
+    ) -> Result<NexusRobot, (Stop, Vec<Arc<Link>>)> {
         let at = &url.addr;
         let r = nexus.call(&[ClientElem::Open(OpenReq::Nexus {
             my_name: url.name.clone(),
         })]);
-        expect_ok(r, "the connection").map_err(|e| fail(format!("{e} ({at})"), &[&nexus]))?;
+        expect_ok(r, "the connection").map_err(|e| match e {
+            Stop::Failed(m) => fail(format!("{m} ({at})"), &[&nexus]),
+            other => fail(other, &[&nexus]),
+        })?;
         let r = nexus.call(&[ClientElem::IdentifyNexus]);
         expect_ok(r, "identifyNexus").map_err(|e| fail(e, &[&nexus]))?;
         let ident = shared.lock().identify.clone();
@@ -308,7 +325,7 @@ impl NexusRobot {
             None => {
                 let before = self.shared.lock().phb_count;
                 let r = self.usbor.call(&[ClientElem::RfPd { pod: self.pod }]);
-                expect_ok(Ok(r.map_err(RobotError::from)?), "rfPd").map_err(RobotError::whole)?;
+                expect_ok(r, "rfPd")?;
                 return self.await_phb(before, &[], Instant::now() + SETTLE);
             }
         };
@@ -420,12 +437,12 @@ impl NexusRobot {
         self.ack_flush();
     }
 
-    fn property(&self, servo: i64, tag: PropTag) -> Result<i64, String> {
+    fn property(&self, servo: i64, tag: PropTag) -> Result<i64, Stop> {
         if servo < 1 || servo > self.servos as i64 {
-            return Err(format!(
+            return Err(Stop::Failed(format!(
                 "servo {servo} does not exist: this pod has servos 1 to {}",
                 self.servos
-            ));
+            )));
         }
         self.shared
             .lock()
@@ -433,10 +450,10 @@ impl NexusRobot {
             .get(&(link::tag_index(tag), servo))
             .copied()
             .ok_or_else(|| {
-                format!(
+                Stop::Failed(format!(
                     "the Nexus has not reported servo {servo}'s {} yet",
                     tag.prop_name()
-                )
+                ))
             })
     }
 }
@@ -575,33 +592,33 @@ impl Robot for NexusRobot {
         })
     }
 
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
         self.property(servo, PropTag::Pos)
     }
 
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, Stop> {
         match PropTag::from_prop_name(name) {
             Some(t) => self.property(servo, t),
-            None => Err(format!(
+            None => Err(Stop::Failed(format!(
                 "unknown servo property `{name}`; the properties are {}",
                 PROP_NAMES.join(", ")
-            )),
+            ))),
         }
     }
 
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, Stop> {
         if n < 1 || n > self.sensors as i64 {
-            return Err(format!(
+            return Err(Stop::Failed(format!(
                 "sensor {n} does not exist: this pod has sensors 1 to {}",
                 self.sensors
-            ));
+            )));
         }
         self.shared
             .lock()
             .sensors
             .get(&n)
             .copied()
-            .ok_or_else(|| format!("the Nexus has not reported sensor {n} yet"))
+            .ok_or_else(|| Stop::Failed(format!("the Nexus has not reported sensor {n} yet")))
     }
 
     fn now_ms(&self) -> i64 {
