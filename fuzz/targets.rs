@@ -158,7 +158,7 @@ pub fn hub_frame(data: &[u8]) {
             Ok(Some(frame)) => {
                 if let Ok(bytes) = wire::encode(&frame) {
                     let again = wire::read_frame(&mut &bytes[..]);
-                    assert_eq!(again, Ok(Some(frame)));
+                    assert_eq!(again.ok(), Some(Some(frame)));
                 }
             }
             Ok(None) | Err(_) => break,

@@ -64,6 +64,31 @@ pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
 use crate::sync::lock;
 
+/// Why a connection to the hub was not made.
+#[derive(Debug, thiserror::Error)]
+enum HandshakeError {
+    /// The hub answered the hello with a refusal (its reason).
+    #[error("the hub refused {name}: {reason}")]
+    Refused { name: String, reason: String },
+    /// It could not be made; the message says why.
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl HandshakeError {
+    /// Whether trying again cannot help: the hub refused the token.
+    fn is_final(&self) -> bool {
+        matches!(self, HandshakeError::Refused { reason, .. } if reason == wire::BAD_TOKEN)
+    }
+}
+
+/// A failure that is only a message.
+impl From<String> for HandshakeError {
+    fn from(message: String) -> HandshakeError {
+        HandshakeError::Failed(message)
+    }
+}
+
 /// Describes an I/O error the way a user should read it (a read timeout is
 /// a silent hub, not "Resource temporarily unavailable").
 fn io_reason(e: &std::io::Error, what: &str) -> String {
@@ -175,7 +200,7 @@ impl Shared {
     }
 
     /// Connects, registers and installs the new connection.
-    fn handshake(&self) -> Result<(), String> {
+    fn handshake(&self) -> Result<(), HandshakeError> {
         let addr = &self.addr;
         let target = addr
             .to_socket_addrs()
@@ -206,17 +231,21 @@ impl Shared {
         let (robots, declared) = match wire::read_frame(&mut reader) {
             Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
             Ok(Some(Frame::Refused { reason })) => {
-                return Err(format!("the hub refused {}: {reason}", self.name))
+                return Err(HandshakeError::Refused {
+                    name: self.name.clone(),
+                    reason,
+                })
             }
-            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}")),
-            Ok(_) => return Err(format!("{addr} did not answer as a hub")),
-            Err(e) if e.contains("os error 11") || e.contains("timed out") => {
+            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}").into()),
+            Ok(_) => return Err(format!("{addr} did not answer as a hub").into()),
+            Err(e) if e.timed_out() => {
                 return Err(format!(
                     "no answer from the hub at {addr} within {} s",
                     CONNECT_TIMEOUT.as_secs()
-                ))
+                )
+                .into())
             }
-            Err(e) => return Err(format!("no answer from the hub at {addr}: {e}")),
+            Err(e) => return Err(format!("no answer from the hub at {addr}: {e}").into()),
         };
         reader
             .set_read_timeout(Some(SILENCE))
@@ -484,10 +513,12 @@ fn read_sized(r: &mut impl std::io::Read) -> Result<Option<(Frame, usize)>, Stri
         Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
         Err(e) => return Err(io_reason(&e, "read")),
     }
-    let n = wire::frame_len(prefix)?;
+    let n = wire::frame_len(prefix).map_err(|e| e.to_string())?;
     let mut body = vec![0u8; n];
     r.read_exact(&mut body).map_err(|e| io_reason(&e, "read"))?;
-    wire::decode(&body).map(|f| Some((f, n + 4)))
+    wire::decode(&body)
+        .map(|f| Some((f, n + 4)))
+        .map_err(|e| e.to_string())
 }
 
 /// The session: read in the background until the connection is lost,
@@ -507,7 +538,7 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                     break;
                 }
                 Err(e) => {
-                    let fatal = e.contains("bad token");
+                    let fatal = e.is_final();
                     shared.set_error(format!("No connection: {e}"));
                     if fatal {
                         return;
@@ -586,7 +617,7 @@ impl TcpLink {
             seen: Mutex::default(),
             reads: AtomicBool::new(false),
         });
-        shared.handshake()?;
+        shared.handshake().map_err(|e| e.to_string())?;
         {
             let shared = shared.clone();
             std::thread::Builder::new()

@@ -337,7 +337,7 @@ async fn read_bytes(stream: &mut ReadSide) -> Result<Option<Vec<u8>>, String> {
         Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
         Err(e) => return Err(e.to_string()),
     }
-    let n = wire::frame_len(prefix)?;
+    let n = wire::frame_len(prefix).map_err(|e| e.to_string())?;
     let mut bytes = Vec::with_capacity(4 + n);
     bytes.extend_from_slice(&prefix);
     bytes.resize(4 + n, 0);
@@ -349,7 +349,7 @@ async fn read_bytes(stream: &mut ReadSide) -> Result<Option<Vec<u8>>, String> {
 
 async fn read_frame(stream: &mut ReadSide) -> Result<Option<Frame>, String> {
     match read_bytes(stream).await? {
-        Some(bytes) => wire::decode(body(&bytes)).map(Some),
+        Some(bytes) => wire::decode(body(&bytes)).map(Some).map_err(|e| e.to_string()),
         None => Ok(None),
     }
 }
@@ -514,7 +514,7 @@ async fn handle(
         send_now(
             &mut writer,
             &Frame::Refused {
-                reason: "bad token".into(),
+                reason: wire::BAD_TOKEN.into(),
             },
         )
         .await;
@@ -729,7 +729,7 @@ async fn serve_client(
         }
         let frame = match wire::decode(body(&bytes)) {
             Ok(f) => f,
-            Err(e) => return Some(e),
+            Err(e) => return Some(e.to_string()),
         };
         match frame {
             Frame::Heartbeat => {}

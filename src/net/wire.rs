@@ -131,16 +131,45 @@ pub fn encode(frame: &Frame) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
+/// The reason of the [`Frame::Refused`] a hub sends a robot whose token
+/// is wrong: a refusal no reconnection can mend.
+pub const BAD_TOKEN: &str = "bad token";
+
+/// Why a frame could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum WireError {
+    /// The connection failed under it (a read timeout is one:
+    /// [`timed_out`](WireError::timed_out)).
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// Its length prefix is over [`MAX_FRAME`].
+    #[error("frame of {0} bytes is over the limit of {MAX_FRAME}")]
+    TooLarge(usize),
+    /// Its body is not a frame.
+    #[error("not a valid frame: {0}")]
+    Invalid(String),
+}
+
+impl WireError {
+    /// Whether the read ended because nothing came in time.
+    pub fn timed_out(&self) -> bool {
+        matches!(self, WireError::Io(e) if matches!(
+            e.kind(),
+            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+        ))
+    }
+}
+
 /// Checks a length prefix.
-pub fn frame_len(prefix: [u8; 4]) -> Result<usize, String> {
+pub fn frame_len(prefix: [u8; 4]) -> Result<usize, WireError> {
     let n = u32::from_be_bytes(prefix) as usize;
     if n > MAX_FRAME {
-        return Err(format!("frame of {n} bytes is over the limit of {MAX_FRAME}"));
+        return Err(WireError::TooLarge(n));
     }
     Ok(n)
 }
 
-pub fn decode(body: &[u8]) -> Result<Frame, String> {
+pub fn decode(body: &[u8]) -> Result<Frame, WireError> {
     if let Some(m) = msg_frame::read::<String, serde_json::Value>(body) {
         return Ok(Frame::Msg(Message {
             from: m.from,
@@ -174,22 +203,22 @@ struct TrackedFrame {
 }
 
 /// Decodes any frame the way serde reads [`Frame`] (buffered).
-fn decode_buffered(body: &[u8]) -> Result<Frame, String> {
-    serde_json::from_slice(body).map_err(|e| format!("not a valid frame: {e}"))
+fn decode_buffered(body: &[u8]) -> Result<Frame, WireError> {
+    serde_json::from_slice(body).map_err(|e| WireError::Invalid(e.to_string()))
 }
 
 /// Reads one frame from a blocking reader. `Ok(None)` at a clean end of
 /// stream.
-pub fn read_frame(r: &mut impl std::io::Read) -> Result<Option<Frame>, String> {
+pub fn read_frame(r: &mut impl std::io::Read) -> Result<Option<Frame>, WireError> {
     let mut prefix = [0u8; 4];
     match r.read_exact(&mut prefix) {
         Ok(()) => {}
         Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
-        Err(e) => return Err(e.to_string()),
+        Err(e) => return Err(e.into()),
     }
     let n = frame_len(prefix)?;
     let mut body = vec![0u8; n];
-    r.read_exact(&mut body).map_err(|e| e.to_string())?;
+    r.read_exact(&mut body)?;
     decode(&body).map(Some)
 }
 
@@ -209,6 +238,22 @@ mod tests {
         let bytes = encode(&f).unwrap();
         let mut r = &bytes[..];
         assert_eq!(read_frame(&mut r).unwrap(), Some(f));
+    }
+
+    #[test]
+    fn a_read_that_timed_out_is_told_by_its_kind_not_its_text() {
+        struct Silent(std::io::ErrorKind);
+        impl std::io::Read for Silent {
+            fn read(&mut self, _: &mut [u8]) -> std::io::Result<usize> {
+                Err(self.0.into())
+            }
+        }
+        for kind in [std::io::ErrorKind::WouldBlock, std::io::ErrorKind::TimedOut] {
+            assert!(read_frame(&mut Silent(kind)).is_err_and(|e| e.timed_out()), "{kind:?}");
+        }
+        let reset = read_frame(&mut Silent(std::io::ErrorKind::ConnectionReset));
+        assert!(reset.is_err_and(|e| !e.timed_out()));
+        assert!(!WireError::TooLarge(MAX_FRAME + 1).timed_out());
     }
 
     #[test]
@@ -259,8 +304,8 @@ mod tests {
             time: m.time,
         };
         assert_eq!(
-            decode_buffered(body),
-            Ok(Frame::Msg(m)),
+            decode_buffered(body).ok(),
+            Some(Frame::Msg(m)),
             "{}",
             String::from_utf8_lossy(body)
         );
