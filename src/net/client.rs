@@ -576,7 +576,7 @@ impl TcpLink {
         name: &str,
         token: Option<String>,
         halt: HaltSignal,
-    ) -> Result<TcpLink, String> {
+    ) -> Result<TcpLink, LinkError> {
         Self::connect_with(addr, name, token, halt, inbox::DEFAULT_LIMIT)
     }
 
@@ -587,7 +587,7 @@ impl TcpLink {
         token: Option<String>,
         halt: HaltSignal,
         limit: usize,
-    ) -> Result<TcpLink, String> {
+    ) -> Result<TcpLink, LinkError> {
         let (watch, waiter) = watch::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
         let shared = Arc::new(Shared {
             name: name.to_string(),

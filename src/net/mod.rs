@@ -28,22 +28,24 @@ pub mod watch;
 pub mod wire;
 
 pub use halt::HaltSignal;
-pub use link::Link;
+pub use link::{Link, LinkError};
 pub use messenger::{Messenger, NetConfig};
 
 /// Opens a robot's link to the hub or broker at `addr` (`HOST:PORT` or an
-/// `mqtt://`/`mqtts://` URL) under `name`. Errors never show a password.
+/// `mqtt://`/`mqtts://` URL) under `name`. Errors never show a password;
+/// [`LinkError::Interrupted`] when the run was told to stop while it
+/// waited for the broker.
 pub fn open(
     addr: &str,
     name: &str,
     token: Option<String>,
     halt: HaltSignal,
-) -> Result<Box<dyn Link>, String> {
+) -> Result<Box<dyn Link>, LinkError> {
     match url::parse(addr, std::env::var("RSX_MQTT_PASSWORD").ok())? {
         url::HubAddr::Tcp(a) => Ok(Box::new(client::TcpLink::connect(&a, name, token, halt)?)),
         #[cfg(feature = "mqtt")]
         url::HubAddr::Mqtt(u) => Ok(Box::new(mqtt::MqttLink::connect(&u, name, halt)?)),
         #[cfg(not(feature = "mqtt"))]
-        url::HubAddr::Mqtt(_) => Err(url::WITHOUT_MQTT.to_string()),
+        url::HubAddr::Mqtt(_) => Err(LinkError::Failed(url::WITHOUT_MQTT.to_string())),
     }
 }

@@ -428,7 +428,9 @@ pub struct MqttLink {
 
 impl MqttLink {
     /// Connects to the broker and joins as `name`.
-    pub fn connect(url: &MqttUrl, name: &str, halt: HaltSignal) -> Result<MqttLink, String> {
+    /// [`LinkError::Interrupted`] when the run's interrupt flag (Ctrl-C, a
+    /// halt) ended the wait for the broker.
+    pub fn connect(url: &MqttUrl, name: &str, halt: HaltSignal) -> Result<MqttLink, LinkError> {
         warn_plain(url);
         let session = session_id();
         let topics = Topics {
@@ -491,19 +493,18 @@ impl MqttLink {
     }
 
     /// Waits until `done` holds for the handshake, or `limit` passes.
-    fn wait_hs(&self, limit: Duration, done: impl Fn(&Handshake) -> bool) -> Result<bool, String> {
+    fn wait_hs(&self, limit: Duration, done: impl Fn(&Handshake) -> bool) -> Result<bool, LinkError> {
         let deadline = Instant::now() + limit;
         let mut hs = lock(&self.shared.hs);
         loop {
             if let Some(r) = &hs.refused {
-                return Err(r.clone());
+                return Err(LinkError::Failed(r.clone()));
             }
             if done(&hs) {
                 return Ok(true);
             }
             if self.shared.halt.stopping() {
-                // Joining fails with a message (`No connection: ...`).
-                return Err(LinkError::Interrupted.to_string());
+                return Err(LinkError::Interrupted);
             }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
@@ -515,12 +516,12 @@ impl MqttLink {
 
     /// The first handshake: connect, learn who is online, check the name,
     /// then subscribe to this robot's messages and say it is online.
-    fn join(&mut self) -> Result<(), String> {
+    fn join(&mut self) -> Result<(), LinkError> {
         let sh = self.shared.clone();
         let shown = sh.url.shown();
         let name = &sh.name;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.connack)? {
-            return Err(format!("no answer from the broker at {shown}"));
+            return Err(LinkError::Failed(format!("no answer from the broker at {shown}")));
         }
         let t = &sh.topics;
         self.client
@@ -543,16 +544,16 @@ impl MqttLink {
         )
         .map_err(|e| e.to_string())?;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.synced)? {
-            return Err(format!("the broker at {shown} does not deliver messages"));
+            return Err(LinkError::Failed(format!("the broker at {shown} does not deliver messages")));
         }
         let holder = lock(&sh.presence)
             .get(name.as_str())
             .filter(|p| p.online && p.session != sh.session)
             .is_some();
         if holder && self.wait_hs(NAME_CHECK, |h| h.other_beat)? {
-            return Err(format!(
+            return Err(LinkError::Failed(format!(
                 "the broker refused {name}: the name {name} is taken (a robot of that name is online)"
-            ));
+            )));
         }
         self.client
             .try_subscribe_many(vec![
@@ -562,7 +563,7 @@ impl MqttLink {
             .map_err(|e| format!("cannot subscribe at {shown}: {e}"))?;
         // Both subscriptions answered, neither refused.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.subacks >= 2)? {
-            return Err(format!("the broker at {shown} does not answer subscriptions"));
+            return Err(LinkError::Failed(format!("the broker at {shown} does not answer subscriptions")));
         }
         sh.joined.store(true, Ordering::SeqCst);
         if !sh.url.robots.is_empty() {
@@ -589,9 +590,9 @@ impl MqttLink {
         // A broker whose access control refuses this name drops the record
         // without a word (MQTT 3.1.1): it must come back.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.own_presence)? {
-            return Err(format!(
+            return Err(LinkError::Failed(format!(
                 "the broker at {shown} does not take {name}'s presence (access control: may this user use the name {name}?)"
-            ));
+            )));
         }
         sh.up.store(true, Ordering::SeqCst);
         Ok(())

@@ -28,7 +28,7 @@ use crate::net::route::{halt_reason, is_halt};
 use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
 use crate::source::Span;
-use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::error::{rt_err, RtError, RtResult, StopKind};
 use crate::value::native::Flow;
 use crate::value::Ctx;
 use crate::value::{required, Key, NativeDef, Value};
@@ -160,7 +160,10 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         .unwrap_or_else(|| DEFAULT_NAME.to_string());
     let link = match crate::net::open(&addr, &name, st(it).config.token.clone(), it.halt.clone()) {
         Ok(l) => l,
-        Err(m) => {
+        // Ctrl-C or a halt while it waited for the broker: the run's stop.
+        Err(LinkError::Interrupted) => return Err(RtError::stopped_in(it, span)),
+        Err(e) => {
+            let m = e.to_string();
             st(it).last_error = Some(m.clone());
             return Err(Box::new(RtError::new(format!("No connection: {m}"), span)));
         }
@@ -667,7 +670,13 @@ pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
         None | Some(Value::Nil) => None,
         Some(v) => Some(str_arg("winsock", v, span)?),
     };
-    Ok(Value::Bool(connect(it, addr.as_deref(), span).is_ok()))
+    match connect(it, addr.as_deref(), span) {
+        Ok(()) => Ok(Value::Bool(true)),
+        // Ctrl-C or a halt while it joined is the run's stop, not a
+        // connection that failed.
+        Err(e) if matches!(e.kind, StopKind::Interrupted | StopKind::Halt(_)) => Err(e),
+        Err(_) => Ok(Value::Bool(false)),
+    }
 }
 
 /// `synchronize(robot, ms)`: waits for `robot` to report its current task

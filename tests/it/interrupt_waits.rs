@@ -135,6 +135,44 @@ fn ctrl_c_ends_a_wait_for_a_message_over_mqtt() {
     check("recv over MQTT", interrupt_after_first_line(robot("R", &url, &p)));
 }
 
+/// A "broker" that takes the connection and never answers: Ctrl-C while
+/// the robot joins is the run's stop (130, `interrupted`), not a failed
+/// connection (`No connection: interrupted`, 1) — the link says
+/// `LinkError::Interrupted` and the interpreter stops.
+#[cfg(feature = "mqtt")]
+#[test]
+fn ctrl_c_while_joining_a_silent_broker_is_an_interruption() {
+    let port = free_port();
+    let listener = std::net::TcpListener::bind(("127.0.0.1", port)).unwrap();
+    let held = std::thread::spawn(move || listener.accept().map(|(s, _)| s));
+    let dir = tempfile::tempdir().unwrap();
+    let p = program(
+        &dir,
+        "r.rsx",
+        &format!("print(\"up\")\ntry winsock(\"mqtt://127.0.0.1:{port}\") catch e print(\"caught\") end\nprint(\"after\")\n"),
+    );
+    let child = rsx()
+        .arg("run")
+        .arg(&p)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut child = child;
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    out.read_line(&mut line).unwrap();
+    assert_eq!(line, "up\n");
+    let _conn = held.join().unwrap().unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let result = interrupt(child);
+    let mut rest = String::new();
+    let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+    assert_eq!(rest, "", "the program went on after Ctrl-C");
+    assert!(!result.2.contains("No connection"), "{}", result.2);
+    check("joining a silent broker", result);
+}
+
 /// A robot that sends as fast as it can to a frozen broker (SIGSTOP): its
 /// publishes wait for room in the client's queue, and Ctrl-C ends that wait.
 #[cfg(feature = "mqtt")]

@@ -81,7 +81,8 @@ fn a_taken_name_and_a_bad_token_are_refused() {
     let _a = link(&h, "A");
     let err = TcpLink::connect(&h.addr.to_string(), "A", None, HaltSignal::default())
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(err.contains("taken"), "{err}");
     let secure = hub(HubConfig {
         token: Some("s3cret".into()),
@@ -105,7 +106,8 @@ fn a_taken_name_and_a_bad_token_are_refused() {
             HaltSignal::default(),
         )
         .err()
-        .unwrap_or_else(|| panic!("the token {given:?} is accepted"));
+        .unwrap_or_else(|| panic!("the token {given:?} is accepted"))
+        .to_string();
         assert!(err.contains("bad token"), "{given:?}: {err}");
     }
     assert!(TcpLink::connect(

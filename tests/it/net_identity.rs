@@ -11,6 +11,7 @@ use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use rsx::net::client::TcpLink;
+use rsx::net::link::LinkError;
 use rsx::net::wire::{self, Frame};
 use rsx::net::HaltSignal;
 
@@ -54,10 +55,10 @@ fn register(addr: &str, name: &str, token: Option<&str>, resume: &str) -> (TcpSt
     (s, f)
 }
 
-fn refusal(r: Result<TcpLink, String>) -> String {
+fn refusal(r: Result<TcpLink, LinkError>) -> String {
     match r {
         Ok(_) => "registered".into(),
-        Err(e) => e,
+        Err(e) => e.to_string(),
     }
 }
 

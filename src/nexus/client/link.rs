@@ -176,7 +176,7 @@ fn now_millis() -> i64 {
 
 impl Link {
     /// Connects and starts the reader thread.
-    pub fn connect(addr: &str, chan: usize, shared: &Arc<Shared>) -> Result<Arc<Link>, String> {
+    pub fn connect(addr: &str, chan: usize, shared: &Arc<Shared>) -> Result<Arc<Link>, Stop> {
         let addrs: Vec<_> = addr
             .to_socket_addrs()
             .map_err(|e| format!("cannot find the Nexus host `{addr}`: {e}"))?
@@ -201,7 +201,7 @@ impl Link {
                 Some(e) => e.to_string(),
                 None => "no address".to_string(),
             };
-            return Err(format!("cannot connect to the Nexus at {addr}: {why}"));
+            return Err(Stop::Failed(format!("cannot connect to the Nexus at {addr}: {why}")));
         };
         let _ = sock.set_nodelay(true);
         let _ = sock.set_write_timeout(Some(Duration::from_secs(10)));
@@ -224,22 +224,22 @@ impl Link {
         Ok(link)
     }
 
-    fn write(&self, text: &str) -> Result<(), String> {
+    fn write(&self, text: &str) -> Result<(), Stop> {
         let mut w = crate::sync::lock(&self.writer);
         w.write_all(text.as_bytes()).map_err(|e| {
             let why = format!("lost the connection to the Nexus: {e}");
             self.shared.fail(why.clone());
-            why
+            Stop::Failed(why)
         })
     }
 
     /// Sends a message without an id (no reply).
-    pub fn notify(&self, elems: &[ClientElem]) -> Result<(), String> {
+    pub fn notify(&self, elems: &[ClientElem]) -> Result<(), Stop> {
         self.write(&client_msg::write(None, elems))
     }
 
     /// Sends a request (ids 1..255, wrapping); returns its id.
-    pub fn request(&self, elems: &[ClientElem], wanted: bool) -> Result<i64, String> {
+    pub fn request(&self, elems: &[ClientElem], wanted: bool) -> Result<i64, Stop> {
         let id = self.next_id.fetch_add(1, Ordering::Relaxed) % 255 + 1;
         {
             let mut st = self.shared.lock();
@@ -290,7 +290,7 @@ impl Link {
         })
     }
 
-    pub fn ping(&self) -> Result<(), String> {
+    pub fn ping(&self) -> Result<(), Stop> {
         self.request(&[ClientElem::Ping { time: now_millis() }], false)
             .map(|_| ())
     }

@@ -122,9 +122,7 @@ impl NexusRobot {
         let shared = Shared::new(url.timeout);
         shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
-        let started = Link::connect(&url.addr, NEXUS, &shared)
-            .map_err(Stop::Failed)
-            .and_then(|nexus| {
+        let started = Link::connect(&url.addr, NEXUS, &shared).and_then(|nexus| {
                 NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
                     for l in links {
                         l.close();
