@@ -541,10 +541,11 @@ impl MqttLink {
             false,
             b"{}".to_vec(),
             &sh.halt,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.synced)? {
-            return Err(LinkError::Failed(format!("the broker at {shown} does not deliver messages")));
+            return Err(LinkError::Failed(format!(
+                "the broker at {shown} does not deliver messages"
+            )));
         }
         let holder = lock(&sh.presence)
             .get(name.as_str())
@@ -563,7 +564,9 @@ impl MqttLink {
             .map_err(|e| format!("cannot subscribe at {shown}: {e}"))?;
         // Both subscriptions answered, neither refused.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.subacks >= 2)? {
-            return Err(LinkError::Failed(format!("the broker at {shown} does not answer subscriptions")));
+            return Err(LinkError::Failed(format!(
+                "the broker at {shown} does not answer subscriptions"
+            )));
         }
         sh.joined.store(true, Ordering::SeqCst);
         if !sh.url.robots.is_empty() {
@@ -575,8 +578,7 @@ impl MqttLink {
                 true,
                 encode_roster(&roster),
                 &sh.halt,
-            )
-            .map_err(|e| e.to_string())?;
+            )?;
         }
         publish(
             &self.client,
@@ -585,8 +587,7 @@ impl MqttLink {
             true,
             sh.presence_payload(true, None),
             &sh.halt,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         // A broker whose access control refuses this name drops the record
         // without a word (MQTT 3.1.1): it must come back.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.own_presence)? {

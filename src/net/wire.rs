@@ -249,7 +249,10 @@ mod tests {
             }
         }
         for kind in [std::io::ErrorKind::WouldBlock, std::io::ErrorKind::TimedOut] {
-            assert!(read_frame(&mut Silent(kind)).is_err_and(|e| e.timed_out()), "{kind:?}");
+            assert!(
+                read_frame(&mut Silent(kind)).is_err_and(|e| e.timed_out()),
+                "{kind:?}"
+            );
         }
         let reset = read_frame(&mut Silent(std::io::ErrorKind::ConnectionReset));
         assert!(reset.is_err_and(|e| !e.timed_out()));

@@ -77,8 +77,8 @@ impl Session {
         let mut opts = opts.clone();
         opts.arena = true;
         let opts = &opts;
-        let robot =
-            crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone()).map_err(|e| e.to_string())?;
+        let robot = crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone())
+            .map_err(|e| e.to_string())?;
         // `--record`, `--live`: the robot, the output and the trace observed.
         let robot = view::observed_robot(robot, opts);
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));

@@ -423,7 +423,10 @@ fn pos(cx: &mut Ctx<'_>, args: &[Value], call: Span) -> RtResult<Value> {
     let span = cx.arg_span(0);
     let n = int_arg("pos", n, span)?;
     let it = cx.host();
-    it.robot.pos(n).map(Value::Int).map_err(|s| RtError::of_stop(it, s, span))
+    it.robot
+        .pos(n)
+        .map(Value::Int)
+        .map_err(|s| RtError::of_stop(it, s, span))
 }
 
 fn prop(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {

@@ -217,5 +217,9 @@ fn an_old_connections_leave_after_the_new_ones_join_is_stale() {
     assert!(r.is_ok(), "{r:?}");
     // A leave of the newest session is believed.
     let r = send_to_x(vec![presence(true, 7), presence(false, 7)]);
-    assert!(r.as_ref().is_err_and(|e| e.to_string().contains("no robot named X")), "{r:?}");
+    assert!(
+        r.as_ref()
+            .is_err_and(|e| e.to_string().contains("no robot named X")),
+        "{r:?}"
+    );
 }

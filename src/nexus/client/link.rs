@@ -201,7 +201,9 @@ impl Link {
                 Some(e) => e.to_string(),
                 None => "no address".to_string(),
             };
-            return Err(Stop::Failed(format!("cannot connect to the Nexus at {addr}: {why}")));
+            return Err(Stop::Failed(format!(
+                "cannot connect to the Nexus at {addr}: {why}"
+            )));
         };
         let _ = sock.set_nodelay(true);
         let _ = sock.set_write_timeout(Some(Duration::from_secs(10)));

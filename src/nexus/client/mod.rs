@@ -123,13 +123,13 @@ impl NexusRobot {
         shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
         let started = Link::connect(&url.addr, NEXUS, &shared).and_then(|nexus| {
-                NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
-                    for l in links {
-                        l.close();
-                    }
-                    e
-                })
-            });
+            NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
+                for l in links {
+                    l.close();
+                }
+                e
+            })
+        });
         started.map_err(|e| {
             if interrupt.load(Ordering::SeqCst) {
                 Stop::Interrupted
