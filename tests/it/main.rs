@@ -56,4 +56,5 @@ mod status_pty;
 mod stop_text;
 #[cfg(feature = "viewer")]
 mod viewer;
+mod vocabulary;
 mod vscode_grammar;
