@@ -23,13 +23,14 @@ use indexmap::IndexMap;
 
 use super::json::{from_json, to_json};
 use crate::host::Host;
+use crate::net::link::LinkError;
 use crate::net::report::position_data;
 use crate::net::route::{halt_reason, is_halt};
 use crate::net::wire::Message;
 use crate::net::{Messenger, NetConfig};
 use crate::robot::RobotError;
 use crate::source::Span;
-use crate::value::error::{rt_err, RtError, RtResult};
+use crate::value::error::{rt_err, RtError, RtResult, StopKind};
 use crate::value::native::Flow;
 use crate::value::Ctx;
 use crate::value::{required, Key, NativeDef, Value};
@@ -137,9 +138,9 @@ fn ms_arg(f: &str, v: &Value, span: Span) -> RtResult<i64> {
 
 /// Connects (or reuses the connection) to the hub at `addr`.
 pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
-    it.robot
-        .messaging_allowed()
-        .map_err(|m| RtError::refused(m, span))?;
+    if let Err(s) = it.robot.messaging_allowed() {
+        return Err(RtError::of_stop(it, s, span));
+    }
     let addr = match addr.map(str::to_string).or_else(|| st(it).config.hub.clone()) {
         Some(a) => a,
         None => {
@@ -161,7 +162,10 @@ pub fn connect(it: &mut Host, addr: Option<&str>, span: Span) -> RtResult<()> {
         .unwrap_or_else(|| DEFAULT_NAME.to_string());
     let link = match crate::net::open(&addr, &name, st(it).config.token.clone(), it.halt.clone()) {
         Ok(l) => l,
-        Err(m) => {
+        // Ctrl-C or a halt while it waited for the broker: the run's stop.
+        Err(LinkError::Interrupted) => return Err(RtError::stopped_in(it, span)),
+        Err(e) => {
+            let m = e.to_string();
             st(it).last_error = Some(m.clone());
             return Err(Box::new(RtError::new(format!("No connection: {m}"), span)));
         }
@@ -190,9 +194,9 @@ pub fn join_at_start(it: &mut Host) {
 /// The messenger, connecting to the default hub on first use; the link
 /// may be down (reconnecting).
 fn messenger(it: &mut Host, span: Span) -> RtResult<&mut Messenger> {
-    it.robot
-        .messaging_allowed()
-        .map_err(|m| RtError::refused(m, span))?;
+    if let Err(s) = it.robot.messaging_allowed() {
+        return Err(RtError::of_stop(it, s, span));
+    }
     if st(it).net.is_none() {
         if st(it).config.hub.is_some() {
             connect(it, None, span)?;
@@ -244,15 +248,23 @@ fn lost(why: Option<String>, span: Span) -> Box<RtError> {
 }
 
 /// The error of a link call: the stop when the program was told to stop
-/// meanwhile (the link gave up its wait for it).
-fn link_error(it: &Host, m: String, span: Span) -> Box<RtError> {
+/// meanwhile (the link gave up its wait for it, or failed as it was cut
+/// off), else `No connection` with why as the hint, or the failure.
+fn link_error(it: &Host, e: LinkError, span: Span) -> Box<RtError> {
     if it.interrupted() {
         return RtError::stopped_in(it, span);
     }
-    if let Some(why) = m.strip_prefix("No connection: ") {
-        return Box::new(RtError::new("No connection", span).with_hint(why.to_string()));
+    match e {
+        LinkError::Interrupted => RtError::stopped_in(it, span),
+        LinkError::NoConnection(None) => no_connection_error(span),
+        LinkError::NoConnection(Some(why)) => Box::new(RtError::new("No connection", span).with_hint(why)),
+        LinkError::Failed(m) => Box::new(RtError::new(m, span)),
     }
-    Box::new(RtError::new(m, span))
+}
+
+/// `No connection`, no more said.
+fn no_connection_error(span: Span) -> Box<RtError> {
+    Box::new(RtError::new("No connection", span))
 }
 
 fn message_value(m: &Message) -> Value {
@@ -567,7 +579,7 @@ fn offer(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     messenger
         .link
         .offer(tasks)
-        .map_err(|m| Box::new(RtError::new(m, span)))?;
+        .map_err(|e| Box::new(RtError::new(e.to_string(), span)))?;
     Ok(Value::Nil)
 }
 
@@ -694,7 +706,13 @@ pub fn winsock(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> 
         None | Some(Value::Nil) => None,
         Some(v) => Some(str_arg("winsock", v, span)?),
     };
-    Ok(Value::Bool(connect(it, addr.as_deref(), span).is_ok()))
+    match connect(it, addr.as_deref(), span) {
+        Ok(()) => Ok(Value::Bool(true)),
+        // Ctrl-C or a halt while it joined is the run's stop, not a
+        // connection that failed.
+        Err(e) if matches!(e.kind, StopKind::Interrupted | StopKind::Halt(_)) => Err(e),
+        Err(_) => Ok(Value::Bool(false)),
+    }
 }
 
 /// `synchronize(robot, ms)`: waits for `robot` to report its current task
