@@ -40,7 +40,7 @@ use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
@@ -63,6 +63,31 @@ pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
 use crate::sync::lock;
+
+/// Why a connection to the hub was not made.
+#[derive(Debug, thiserror::Error)]
+enum HandshakeError {
+    /// The hub answered the hello with a refusal (its reason).
+    #[error("the hub refused {name}: {reason}")]
+    Refused { name: String, reason: String },
+    /// It could not be made; the message says why.
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl HandshakeError {
+    /// Whether trying again cannot help: the hub refused the token.
+    fn is_final(&self) -> bool {
+        matches!(self, HandshakeError::Refused { reason, .. } if reason == wire::BAD_TOKEN)
+    }
+}
+
+/// A failure that is only a message.
+impl From<String> for HandshakeError {
+    fn from(message: String) -> HandshakeError {
+        HandshakeError::Failed(message)
+    }
+}
 
 /// Describes an I/O error the way a user should read it (a read timeout is
 /// a silent hub, not "Resource temporarily unavailable").
@@ -143,11 +168,11 @@ struct Shared {
 }
 
 impl Shared {
-    fn write(&self, frame: &Frame) -> Result<(), String> {
+    fn write(&self, frame: &Frame) -> Result<(), LinkError> {
         self.write_bytes(&wire::encode(frame)?)
     }
 
-    fn write_bytes(&self, bytes: &[u8]) -> Result<(), String> {
+    fn write_bytes(&self, bytes: &[u8]) -> Result<(), LinkError> {
         let mut w = lock(&self.writer);
         let Some(s) = w.as_mut() else {
             return Err(self.no_connection());
@@ -159,17 +184,15 @@ impl Shared {
             self.up.store(false, Ordering::SeqCst);
             let reason = io_reason(&e, "write");
             self.set_error(format!("No connection: {reason}"));
-            return Err(format!("No connection: cannot send to the hub: {reason}"));
+            return Err(LinkError::NoConnection(Some(format!(
+                "cannot send to the hub: {reason}"
+            ))));
         }
         Ok(())
     }
 
-    fn no_connection(&self) -> String {
-        match lock(&self.last_error).as_deref() {
-            Some(e) if e.starts_with("No connection") => e.to_string(),
-            Some(e) => format!("No connection: {e}"),
-            None => "No connection".to_string(),
-        }
+    fn no_connection(&self) -> LinkError {
+        LinkError::down(lock(&self.last_error).as_deref())
     }
 
     fn set_error(&self, e: String) {
@@ -177,7 +200,7 @@ impl Shared {
     }
 
     /// Connects, registers and installs the new connection.
-    fn handshake(&self) -> Result<(), String> {
+    fn handshake(&self) -> Result<(), HandshakeError> {
         let addr = &self.addr;
         let target = addr
             .to_socket_addrs()
@@ -208,17 +231,21 @@ impl Shared {
         let (robots, declared) = match wire::read_frame(&mut reader) {
             Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
             Ok(Some(Frame::Refused { reason })) => {
-                return Err(format!("the hub refused {}: {reason}", self.name))
+                return Err(HandshakeError::Refused {
+                    name: self.name.clone(),
+                    reason,
+                })
             }
-            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}")),
-            Ok(_) => return Err(format!("{addr} did not answer as a hub")),
-            Err(e) if e.contains("os error 11") || e.contains("timed out") => {
+            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}").into()),
+            Ok(_) => return Err(format!("{addr} did not answer as a hub").into()),
+            Err(e) if e.timed_out() => {
                 return Err(format!(
                     "no answer from the hub at {addr} within {} s",
                     CONNECT_TIMEOUT.as_secs()
-                ))
+                )
+                .into())
             }
-            Err(e) => return Err(format!("no answer from the hub at {addr}: {e}")),
+            Err(e) => return Err(format!("no answer from the hub at {addr}: {e}").into()),
         };
         reader
             .set_read_timeout(Some(SILENCE))
@@ -253,11 +280,13 @@ impl Shared {
             self.watch.wake();
         }
         if let Some(tasks) = lock(&self.offered).clone() {
-            self.write(&Frame::Offer { tasks })?;
+            // The handshake's error is its message (the session thread
+            // records it).
+            self.write(&Frame::Offer { tasks }).map_err(|e| e.to_string())?;
         }
         // The program began reading while this connection was made.
         if !reads && self.reads.load(Ordering::SeqCst) {
-            self.write(&Frame::Reports)?;
+            self.write(&Frame::Reports).map_err(|e| e.to_string())?;
         }
         Ok(())
     }
@@ -484,10 +513,12 @@ fn read_sized(r: &mut impl std::io::Read) -> Result<Option<(Frame, usize)>, Stri
         Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => return Ok(None),
         Err(e) => return Err(io_reason(&e, "read")),
     }
-    let n = wire::frame_len(prefix)?;
+    let n = wire::frame_len(prefix).map_err(|e| e.to_string())?;
     let mut body = vec![0u8; n];
     r.read_exact(&mut body).map_err(|e| io_reason(&e, "read"))?;
-    wire::decode(&body).map(|f| Some((f, n + 4)))
+    wire::decode(&body)
+        .map(|f| Some((f, n + 4)))
+        .map_err(|e| e.to_string())
 }
 
 /// The session: read in the background until the connection is lost,
@@ -507,7 +538,7 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                     break;
                 }
                 Err(e) => {
-                    let fatal = e.contains("bad token");
+                    let fatal = e.is_final();
                     shared.set_error(format!("No connection: {e}"));
                     if fatal {
                         return;
@@ -545,7 +576,7 @@ impl TcpLink {
         name: &str,
         token: Option<String>,
         halt: HaltSignal,
-    ) -> Result<TcpLink, String> {
+    ) -> Result<TcpLink, LinkError> {
         Self::connect_with(addr, name, token, halt, inbox::DEFAULT_LIMIT)
     }
 
@@ -556,7 +587,7 @@ impl TcpLink {
         token: Option<String>,
         halt: HaltSignal,
         limit: usize,
-    ) -> Result<TcpLink, String> {
+    ) -> Result<TcpLink, LinkError> {
         let (watch, waiter) = watch::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
         let shared = Arc::new(Shared {
             name: name.to_string(),
@@ -586,7 +617,7 @@ impl TcpLink {
             seen: Mutex::default(),
             reads: AtomicBool::new(false),
         });
-        shared.handshake()?;
+        shared.handshake().map_err(|e| e.to_string())?;
         {
             let shared = shared.clone();
             std::thread::Builder::new()
@@ -630,7 +661,7 @@ impl Link for TcpLink {
         self.shared.up.load(Ordering::SeqCst)
     }
 
-    fn send(&mut self, mut msg: Message) -> Result<(), String> {
+    fn send(&mut self, mut msg: Message) -> Result<(), LinkError> {
         msg.from = self.shared.name.clone();
         if let Some(to) = msg.to.clone() {
             let known = {
@@ -641,7 +672,7 @@ impl Link for TcpLink {
             // presence not read yet), so ask the hub before calling it absent.
             if !known && self.connected() {
                 if self.query(&to)?.is_none() {
-                    return Err(format!("no robot named {to} is connected"));
+                    return Err(LinkError::Failed(format!("no robot named {to} is connected")));
                 }
                 lock(&self.shared.dir).connected.insert(to);
             }
@@ -670,13 +701,13 @@ impl Link for TcpLink {
             }
             drop(u);
             if sh.inbox.stopping() {
-                return Err("interrupted".into());
+                return Err(LinkError::Interrupted);
             }
             if Instant::now() >= end {
-                return Err(format!(
-                    "No connection: {UNACKED_MAX} messages wait for the hub to acknowledge them (for over {} s)",
+                return Err(LinkError::NoConnection(Some(format!(
+                    "{UNACKED_MAX} messages wait for the hub to acknowledge them (for over {} s)",
                     WRITE_TIMEOUT.as_secs()
-                ));
+                ))));
             }
             std::thread::sleep(Duration::from_millis(1));
         }
@@ -692,7 +723,7 @@ impl Link for TcpLink {
         self.shared.board.busy(robot)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
@@ -784,7 +815,7 @@ impl Link for TcpLink {
         Ok((result, elapsed()))
     }
 
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
         lock(&self.shared.answers).clear();
         self.shared.write(&Frame::Query {
             robot: robot.to_string(),
@@ -797,17 +828,17 @@ impl Link for TcpLink {
                 return Ok(connected.then_some(tasks));
             }
             if self.shared.inbox.stopping() {
-                return Err("interrupted".into());
+                return Err(LinkError::Interrupted);
             }
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
-                return Err("No connection: the hub does not answer".into());
+                return Err(LinkError::NoConnection(Some("the hub does not answer".into())));
             }
             answers = crate::sync::wait_timeout(&self.shared.answered, answers, left.min(SLICE));
         }
     }
 
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
         *lock(&self.shared.offered) = Some(tasks.clone());
         self.shared.write(&Frame::Offer { tasks })
     }

@@ -11,6 +11,7 @@ use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use rsx::net::client::TcpLink;
+use rsx::net::link::LinkError;
 use rsx::net::wire::{self, Frame};
 use rsx::net::HaltSignal;
 
@@ -54,10 +55,10 @@ fn register(addr: &str, name: &str, token: Option<&str>, resume: &str) -> (TcpSt
     (s, f)
 }
 
-fn refusal(r: Result<TcpLink, String>) -> String {
+fn refusal(r: Result<TcpLink, LinkError>) -> String {
     match r {
         Ok(_) => "registered".into(),
-        Err(e) => e,
+        Err(e) => e.to_string(),
     }
 }
 
@@ -216,5 +217,9 @@ fn an_old_connections_leave_after_the_new_ones_join_is_stale() {
     assert!(r.is_ok(), "{r:?}");
     // A leave of the newest session is believed.
     let r = send_to_x(vec![presence(true, 7), presence(false, 7)]);
-    assert!(r.as_ref().is_err_and(|e| e.contains("no robot named X")), "{r:?}");
+    assert!(
+        r.as_ref()
+            .is_err_and(|e| e.to_string().contains("no robot named X")),
+        "{r:?}"
+    );
 }

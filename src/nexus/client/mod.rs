@@ -37,6 +37,7 @@ use crate::robot::command::{ArgRef, Command};
 use crate::robot::command::{PosWord, PropCmd, Servos, Setting, Target};
 use crate::robot::pod::PROP_NAMES;
 use crate::robot::{NativeError, Refusal, Robot, RobotError};
+use crate::stop::Stop;
 
 use link::{Link, Reply, Shared, WaitErr, NEXUS, USBOR};
 
@@ -96,31 +97,45 @@ fn reply_text(e: &crate::nexus::wire::server_msg::ErrReply) -> String {
         .unwrap_or_else(|| codes::text(e.ern).to_string())
 }
 
-fn expect_ok(r: Reply, what: &str) -> Result<(), String> {
-    match r {
+fn expect_ok(r: Result<Reply, Stop>, what: &str) -> Result<(), Stop> {
+    match r? {
         Reply::Ok => Ok(()),
-        Reply::Err(e) => Err(format!(
+        Reply::Err(e) => Err(Stop::Failed(format!(
             "the Nexus refused {what}: {} (error {})",
             reply_text(&e),
             e.ern
-        )),
+        ))),
     }
+}
+
+/// A start-up failure, with the connections to close.
+fn fail(e: impl Into<Stop>, links: &[&Arc<Link>]) -> (Stop, Vec<Arc<Link>>) {
+    (e.into(), links.iter().map(|l| Arc::clone(l)).collect())
 }
 
 impl NexusRobot {
     /// Connects to the Nexus named by `url` (`nexus://...`).
-    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, String> {
+    /// [`Stop::Interrupted`] when the interrupt flag (Ctrl-C) was raised
+    /// before the robot was ready, whatever the wait it cut short.
+    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, Stop> {
         let url = url::parse(url_text)?;
         let shared = Shared::new(url.timeout);
         shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
-        let nexus = Link::connect(&url.addr, NEXUS, &shared)?;
-        let r = NexusRobot::start(url, shared, nexus, interrupt);
-        r.map_err(|(e, links)| {
-            for l in links {
-                l.close();
+        let started = Link::connect(&url.addr, NEXUS, &shared).and_then(|nexus| {
+            NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
+                for l in links {
+                    l.close();
+                }
+                e
+            })
+        });
+        started.map_err(|e| {
+            if interrupt.load(Ordering::SeqCst) {
+                Stop::Interrupted
+            } else {
+                e
             }
-            e
         })
     }
 
@@ -129,18 +144,17 @@ impl NexusRobot {
         shared: Arc<Shared>,
         nexus: Arc<Link>,
         interrupt: Arc<AtomicBool>,
-    ) -> Result<NexusRobot, (String, Vec<Arc<Link>>)> {
-        let fail =
-            |e: String, links: &[&Arc<Link>]| (e, links.iter().map(|l| Arc::clone(l)).collect::<Vec<_>>());
+    ) -> Result<NexusRobot, (Stop, Vec<Arc<Link>>)> {
         let at = &url.addr;
         let r = nexus.call(&[ClientElem::Open(OpenReq::Nexus {
             my_name: url.name.clone(),
         })]);
-        r.and_then(|r| expect_ok(r, "the connection"))
-            .map_err(|e| fail(format!("{e} ({at})"), &[&nexus]))?;
+        expect_ok(r, "the connection").map_err(|e| match e {
+            Stop::Failed(m) => fail(format!("{m} ({at})"), &[&nexus]),
+            other => fail(other, &[&nexus]),
+        })?;
         let r = nexus.call(&[ClientElem::IdentifyNexus]);
-        r.and_then(|r| expect_ok(r, "identifyNexus"))
-            .map_err(|e| fail(e, &[&nexus]))?;
+        expect_ok(r, "identifyNexus").map_err(|e| fail(e, &[&nexus]))?;
         let ident = shared.lock().identify.clone();
         match ident {
             Some((_, v)) if v == RBX_XML_VERSION => {}
@@ -155,8 +169,7 @@ impl NexusRobot {
             None => return Err(fail(format!("the Nexus at {at} did not say which version it is"), &[&nexus])),
         }
         let r = nexus.call(&[ClientElem::RefreshNexus]);
-        r.and_then(|r| expect_ok(r, "refreshNexus"))
-            .map_err(|e| fail(e, &[&nexus]))?;
+        expect_ok(r, "refreshNexus").map_err(|e| fail(e, &[&nexus]))?;
         // A Nexus that has just started lists its Usbor a second or two
         // after it opens its port: wait for one (within the timeout) while
         // none is listed, and a little while for the one asked for.
@@ -206,12 +219,11 @@ impl NexusRobot {
             my_name: url.name.clone(),
             usbor_name: serial.clone(),
         })]);
-        r.and_then(|r| expect_ok(r, &format!("Usbor `{serial}`")))
-            .map_err(|e| fail(e, &both))?;
+        expect_ok(r, &format!("Usbor `{serial}`")).map_err(|e| fail(e, &both))?;
         let rep = shared.lock().open_ack[USBOR].clone();
         shared.lock().my_rep = rep;
         let r = usbor.call(&[ClientElem::IdUb]);
-        r.and_then(|r| expect_ok(r, "idUb")).map_err(|e| fail(e, &both))?;
+        expect_ok(r, "idUb").map_err(|e| fail(e, &both))?;
         let identity = shared
             .lock()
             .identity
@@ -230,9 +242,9 @@ impl NexusRobot {
         };
         let (servos, sensors) = (pod.servos.len(), pod.sensors.len());
         let r = usbor.call(&[ClientElem::RfUb]);
-        r.and_then(|r| expect_ok(r, "rfUb")).map_err(|e| fail(e, &both))?;
+        expect_ok(r, "rfUb").map_err(|e| fail(e, &both))?;
         let r = usbor.call(&[ClientElem::RfPd { pod: url.pod }]);
-        r.and_then(|r| expect_ok(r, "rfPd")).map_err(|e| fail(e, &both))?;
+        expect_ok(r, "rfPd").map_err(|e| fail(e, &both))?;
         // Positions come with the first property heartbeat.
         let _ = shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
             st.have_phb.then_some(())
@@ -311,7 +323,7 @@ impl NexusRobot {
             None => {
                 let before = self.shared.lock().phb_count;
                 let r = self.usbor.call(&[ClientElem::RfPd { pod: self.pod }]);
-                r.and_then(|r| expect_ok(r, "rfPd")).map_err(RobotError::whole)?;
+                expect_ok(r, "rfPd")?;
                 return self.await_phb(before, &[], Instant::now() + SETTLE);
             }
         };
@@ -423,12 +435,12 @@ impl NexusRobot {
         self.ack_flush();
     }
 
-    fn property(&self, servo: i64, tag: PropTag) -> Result<i64, String> {
+    fn property(&self, servo: i64, tag: PropTag) -> Result<i64, Stop> {
         if servo < 1 || servo > self.servos as i64 {
-            return Err(format!(
+            return Err(Stop::Failed(format!(
                 "servo {servo} does not exist: this pod has servos 1 to {}",
                 self.servos
-            ));
+            )));
         }
         self.shared
             .lock()
@@ -436,10 +448,10 @@ impl NexusRobot {
             .get(&(link::tag_index(tag), servo))
             .copied()
             .ok_or_else(|| {
-                format!(
+                Stop::Failed(format!(
                     "the Nexus has not reported servo {servo}'s {} yet",
                     tag.prop_name()
-                )
+                ))
             })
     }
 }
@@ -505,11 +517,12 @@ impl NexusRobot {
             text: text.to_string(),
         });
         let other = |e: String| Failure::Other(RobotError::whole(e));
-        let mut reply = self.usbor.call(std::slice::from_ref(&req)).map_err(other)?;
+        let stopped = |e: Stop| Failure::Other(RobotError::from(e));
+        let mut reply = self.usbor.call(std::slice::from_ref(&req)).map_err(stopped)?;
         if matches!(&reply, Reply::Err(e) if e.ern == codes::RESYNC) {
             // The Nexus still holds an exception for us: acknowledge, retry once.
             self.ack_flush();
-            reply = self.usbor.call(&[req]).map_err(other)?;
+            reply = self.usbor.call(&[req]).map_err(stopped)?;
         }
         if let Reply::Err(e) = reply {
             return Err(other(format!(
@@ -577,46 +590,46 @@ impl Robot for NexusRobot {
         })
     }
 
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
         self.property(servo, PropTag::Pos)
     }
 
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, Stop> {
         match PropTag::from_prop_name(name) {
             Some(t) => self.property(servo, t),
-            None => Err(format!(
+            None => Err(Stop::Failed(format!(
                 "unknown servo property `{name}`; the properties are {}",
                 PROP_NAMES.join(", ")
-            )),
+            ))),
         }
     }
 
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, Stop> {
         if n < 1 || n > self.sensors as i64 {
-            return Err(format!(
+            return Err(Stop::Failed(format!(
                 "sensor {n} does not exist: this pod has sensors 1 to {}",
                 self.sensors
-            ));
+            )));
         }
         self.shared
             .lock()
             .sensors
             .get(&n)
             .copied()
-            .ok_or_else(|| format!("the Nexus has not reported sensor {n} yet"))
+            .ok_or_else(|| Stop::Failed(format!("the Nexus has not reported sensor {n} yet")))
     }
 
     fn now_ms(&self) -> i64 {
         self.start.elapsed().as_millis() as i64
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop> {
         // A time beyond the clock's range waits until interrupted.
         let until = Instant::now().checked_add(Duration::from_millis(ms.max(0) as u64));
         match self.shared.wait_for(until, Some(&self.interrupt), |_| None::<()>) {
             Err(WaitErr::Timeout) | Ok(()) => Ok(()),
-            Err(WaitErr::Interrupted) => Err(crate::stop::Stop::Interrupted),
-            Err(WaitErr::Fatal(why)) => Err(crate::stop::Stop::Failed(why)),
+            Err(WaitErr::Interrupted) => Err(Stop::Interrupted),
+            Err(WaitErr::Fatal(why)) => Err(Stop::Failed(why)),
         }
     }
 
