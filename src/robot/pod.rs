@@ -790,6 +790,7 @@ mod tests {
         assert_eq!(at(1600), 2775);
         assert_eq!(at(1640), 2799);
         assert!(!m.is_over(1649) && m.is_over(1650));
+        assert_eq!(m.duration_ms(), 1650, "the motion lasts as long as its command");
         assert_eq!(at(1650), 2800);
         // Too short for top speed: a triangle, the peak where the two
         // ramps meet (p = sqrt(2 * 200 * 5000 * 20000 / 25000) = 1264.9).
@@ -797,6 +798,7 @@ mod tests {
         pod.servos[0].decel = 5;
         assert_eq!(pod.apply(&mv(vec![1], Target::By(-200))).unwrap(), 317);
         let m = pod.take_motion().unwrap();
+        assert_eq!(m.duration_ms(), 317);
         // The fast ramp first now: 20000 * t² / 2 after 50 ms.
         assert_eq!(m.positions_at(50)[0].1, 1400 - 25);
     }
