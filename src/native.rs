@@ -157,6 +157,18 @@ pub fn stopped_in(host: &Host, span: Span) -> Box<RtError> {
     Box::new(stopped(&host.halt, span))
 }
 
+/// The error of what a device (a robot, its clock) did not do, at
+/// `span`: its interruption is the run's stop ([`stopped_in`]: a halt,
+/// Ctrl-C or the time limit), its refusal for good ends the program
+/// (`StopKind::Refused`), its failure is an ordinary error.
+pub fn of_stop(host: &Host, stop: crate::stop::Stop, span: Span) -> Box<RtError> {
+    match stop {
+        crate::stop::Stop::Interrupted => stopped_in(host, span),
+        crate::stop::Stop::Refused(m) => RtError::refused(m, span),
+        crate::stop::Stop::Failed(m) => Box::new(RtError::new(m, span)),
+    }
+}
+
 /// The error that ends a program whose interrupt flag is set: a halt
 /// when the system was told to halt, else an interruption (Ctrl-C).
 pub fn stopped(halt: &HaltSignal, span: Span) -> RtError {

@@ -29,6 +29,7 @@ use crate::resolve::Resolver;
 use crate::robot::observe::Level;
 use crate::sink::Sinks;
 use crate::source::{FileId, SourceMap};
+use crate::stop::INTERRUPTED;
 
 /// How an entry went.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,7 +77,8 @@ impl Session {
         let mut opts = opts.clone();
         opts.arena = true;
         let opts = &opts;
-        let robot = crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone())?;
+        let robot = crate::driver::target::make_robot(opts, &mut sinks, interrupt.clone())
+            .map_err(|e| e.to_string())?;
         // `--record`, `--live`: the robot, the output and the trace observed.
         let robot = view::observed_robot(robot, opts);
         let out = std::mem::replace(&mut sinks.out, Box::new(std::io::sink()));
@@ -418,12 +420,12 @@ impl Session {
 
     fn interrupted(&mut self) {
         let text = if self.interactive {
-            "\ninterrupted"
+            format!("\n{INTERRUPTED}")
         } else {
-            "interrupted"
+            INTERRUPTED.to_string()
         };
-        self.message(text);
-        view::observe_stop(self.interp.host.observer.as_ref(), "interrupted");
+        self.message(&text);
+        view::observe_stop(self.interp.host.observer.as_ref(), INTERRUPTED);
     }
 
     /// A one-line message on the diagnostics stream.

@@ -24,16 +24,21 @@ pub trait Clock {
     fn passed(&mut self, ms: i64) {
         let _ = self.advance(ms);
     }
+    /// Whether robot time keeps step with the wall clock (a command's
+    /// [`advance`](Clock::advance) sleeps while it runs).
+    fn paced(&self) -> bool {
+        false
+    }
 }
 
-/// Robot time `ms` after `now` (a negative `ms` is none), or the error
-/// for a clock that would overflow.
-pub fn later(now: i64, ms: i64) -> Result<i64, String> {
+/// Robot time `ms` after `now` (a negative `ms` is none), or the
+/// failure of a clock that would overflow.
+pub fn later(now: i64, ms: i64) -> Result<i64, Stop> {
     now.checked_add(ms.max(0)).ok_or_else(|| {
-        format!(
+        Stop::Failed(format!(
             "robot time would overflow: {now} ms + {ms} ms is past {} ms",
             i64::MAX
-        )
+        ))
     })
 }
 
@@ -91,6 +96,10 @@ impl PacedClock {
 impl Clock for PacedClock {
     fn now(&self) -> i64 {
         self.now
+    }
+
+    fn paced(&self) -> bool {
+        true
     }
 
     fn passed(&mut self, ms: i64) {

@@ -790,6 +790,7 @@ mod tests {
         assert_eq!(at(1600), 2775);
         assert_eq!(at(1640), 2799);
         assert!(!m.is_over(1649) && m.is_over(1650));
+        assert_eq!(m.duration_ms(), 1650, "the motion lasts as long as its command");
         assert_eq!(at(1650), 2800);
         // Too short for top speed: a triangle, the peak where the two
         // ramps meet (p = sqrt(2 * 200 * 5000 * 20000 / 25000) = 1264.9).
@@ -797,6 +798,7 @@ mod tests {
         pod.servos[0].decel = 5;
         assert_eq!(pod.apply(&mv(vec![1], Target::By(-200))).unwrap(), 317);
         let m = pod.take_motion().unwrap();
+        assert_eq!(m.duration_ms(), 317);
         // The fast ramp first now: 20000 * t² / 2 after 50 ms.
         assert_eq!(m.positions_at(50)[0].1, 1400 - 25);
     }
@@ -809,5 +811,46 @@ mod tests {
         assert!(pod.apply(&mv(vec![1, 1], Target::To(0))).is_err());
         assert!(pod.apply(&mv(vec![2], Target::To(1500))).is_err());
         assert_eq!(pod, before);
+    }
+    /// A move's duration from its formula against the same motion stepped
+    /// through in small slices of time (speed up at `accel` until top speed
+    /// or until it must slow down at `decel` to stop on the target), for
+    /// distances on both sides of where a move first reaches top speed,
+    /// with `accel` and `decel` equal and not, and after a `maxspd` change.
+    #[test]
+    fn durations_agree_with_a_stepped_motion_around_the_top_speed_threshold() {
+        // Speeds up (or keeps top speed) in steps of `dt` until stopping
+        // from the speed reached takes all the distance left; stopping
+        // from speed `s` at `b` takes `s / b`.
+        fn stepped(d: f64, v: f64, a: f64, b: f64) -> f64 {
+            let dt = 1e-6;
+            let (mut x, mut s, mut t) = (0.0f64, 0.0f64, 0.0f64);
+            while s * s / (2.0 * b) < d - x {
+                let s_next = (s + a * dt).min(v);
+                x += (s + s_next) / 2.0 * dt;
+                s = s_next;
+                t += dt;
+            }
+            t + s / b
+        }
+        let mut servo = Pod::new(PodConfig::classic()).servos[0].clone();
+        for (maxspd, accel, decel) in [(100, 10, 10), (100, 5, 20), (100, 20, 5), (40, 10, 3)] {
+            servo.maxspd = maxspd;
+            servo.accel = accel;
+            servo.decel = decel;
+            let v = maxspd as f64 * SPEED_UNIT;
+            let (a, b) = (accel as f64 * ACCEL_UNIT, decel as f64 * ACCEL_UNIT);
+            let threshold = v * v / (2.0 * a) + v * v / (2.0 * b);
+            for k in [0.25, 0.5, 0.75, 0.9, 0.99, 1.01, 1.1, 1.5, 2.0, 4.0] {
+                let d = (threshold * k).round().max(1.0);
+                let want = stepped(d, v, a, b);
+                let got = servo.ramp_seconds(d as i64);
+                assert!(
+                    (got - want).abs() < 2e-4,
+                    "maxspd {maxspd} accel {accel} decel {decel}, {d} units: {got} s, stepped {want} s"
+                );
+                assert_eq!(servo.ramp_seconds(-(d as i64)), got, "the way back takes as long");
+            }
+        }
     }
 }

@@ -138,8 +138,9 @@ const INFO: i32 = 2;
 const WARNING: i32 = 3;
 const ERROR: i32 = 4;
 
-/// Two moves: 700 ms for servo 1 alone, then servo 1 and a slowed servo 2
-/// together (servo 2 sets the time: 950 ms).
+/// Two moves: 700 ms for servo 1 alone (200 ms accelerating, 300 cruising,
+/// 200 braking), then servo 1 and a slowed servo 2 together (servo 1 sets
+/// the time: 950 ms, 550 of them cruising).
 const ARM: &str =
     "print(\"start\")\nmove 1 to 1000\nmaxspd 2 50\nmove 1 to -500, 2 to 800\nprint(\"done\")\n";
 
@@ -167,8 +168,8 @@ fn a_recording_has_each_servo_the_log_their_schemas_and_robot_times() {
     let stats = rec.summary.stats.as_ref().expect("statistics");
     assert_eq!(stats.message_count as usize, rec.messages.len());
 
-    // Servo 1: the first move sampled every 50 ms from 0 to 700, then the
-    // second from 700 to 1650: start, 18 samples, end.
+    // Servo 1: the first move sampled every 50 ms of robot time from 0 to
+    // 700, then the second from 700 to 1650: its start, 18 samples, its end.
     let s1 = rec.on("/rsx/servo/1");
     let times: Vec<u64> = s1.iter().map(Msg::ms).collect();
     let mut expected: Vec<u64> = (0..=14).map(|k| k * 50).collect();
@@ -180,18 +181,21 @@ fn a_recording_has_each_servo_the_log_their_schemas_and_robot_times() {
         (&0.into(), &1000.into(), &100.into(), &true.into())
     );
     assert_eq!(first["command"], "move 1 to 1000");
-    // Halfway in time is halfway in distance; the end is where it went.
-    assert_eq!(s1[7].json()["pos"], 500);
+    // The cruise from 200 units at 200 ms to 800 at 500 ms at 2000 units/s
+    // (100 units every 50 ms); the end is where it went.
+    let pos = |m: &Msg| m.json()["pos"].as_i64().unwrap();
+    assert_eq!(
+        s1[4..=10].iter().map(pos).collect::<Vec<_>>(),
+        [200, 300, 400, 500, 600, 700, 800]
+    );
     assert_eq!(s1[14].json()["pos"], 1000);
     assert_eq!(s1.last().unwrap().json()["pos"], -500);
     // Positions along a motion only ever approach the target.
-    let along: Vec<i64> = s1[14..]
-        .iter()
-        .map(|m| m.json()["pos"].as_i64().unwrap())
-        .collect();
+    let along: Vec<i64> = s1[14..].iter().map(pos).collect();
     assert!(along.windows(2).all(|w| w[1] <= w[0]), "{along:?}");
 
-    // Servo 2: the property change (what changed, at 700), then its move.
+    // Servo 2: the property change (what changed, at 700), then its move:
+    // its start, 18 samples, its end.
     let s2 = rec.on("/rsx/servo/2");
     assert_eq!(s2.len(), 21);
     let changed = s2[0].json();
@@ -222,6 +226,12 @@ fn a_virtual_run_records_the_timeline_of_the_real_run() {
         "the real run takes its time"
     );
     assert_eq!((v.code, r.code), (Some(0), Some(0)), "{}{}", v.stderr, r.stderr);
+    let (virt, real) = (
+        Recording::read(&dir.path().join("v.mcap")),
+        Recording::read(&dir.path().join("r.mcap")),
+    );
+    // The real run streams its motions while they run (a live view draws
+    // them as they move), on the same 20 Hz grid of robot time.
     let shown = |rec: &Recording| -> Vec<(String, u64, Vec<u8>)> {
         rec.messages
             .iter()
@@ -229,12 +239,65 @@ fn a_virtual_run_records_the_timeline_of_the_real_run() {
             .map(|m| (m.topic.clone(), m.log_time, m.data.clone()))
             .collect()
     };
-    let (virt, real) = (
-        Recording::read(&dir.path().join("v.mcap")),
-        Recording::read(&dir.path().join("r.mcap")),
-    );
     assert_eq!(shown(&virt), shown(&real));
     assert_eq!(virt.log_lines("/rsx/log"), real.log_lines("/rsx/log"));
+}
+
+/// One long move, about 2.2 s of robot time: a slowed servo (500 units/s)
+/// crossing 1000 units after a short one.
+const LONG_MOVE: &str = "move 1 to 30\nmaxspd 1 25\nmove 1 to 1030\n";
+
+/// The samples of servo 1 during the long move of [`LONG_MOVE`], as (robot
+/// time ms, pos), checked to be 20 Hz of robot time: its start, a sample
+/// at every multiple of 50 ms while it moves, its end.
+fn steady_long_move(rec: &Recording) -> Vec<(u64, i64)> {
+    let s1 = rec.on("/rsx/servo/1");
+    let start = s1
+        .iter()
+        .position(|m| m.json()["command"] == "move 1 to 1030")
+        .expect("the long move's start");
+    let samples: Vec<(u64, i64)> = s1[start..]
+        .iter()
+        .map(|m| (m.ms(), m.json()["pos"].as_i64().unwrap()))
+        .collect();
+    let (t0, end) = (samples[0].0, samples.last().unwrap().0);
+    assert!(end - t0 >= 2000, "a long move: {samples:?}");
+    // Every multiple of 50 ms of robot time strictly inside the move.
+    let inside: Vec<u64> = samples[1..samples.len() - 1].iter().map(|s| s.0).collect();
+    let grid: Vec<u64> = (t0 / 50 + 1..).map(|k| k * 50).take_while(|&t| t < end).collect();
+    assert_eq!(inside, grid, "{samples:?}");
+    let steps: Vec<u64> = samples.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    assert!(steps.iter().all(|&d| d > 0 && d <= 50), "{steps:?}");
+    // Along the move, from 30 to 1030 and never back.
+    assert_eq!((samples[0].1, samples.last().unwrap().1), (30, 1030));
+    assert!(
+        samples.windows(2).all(|w| w[0].1 < w[1].1 || w[1].1 == 1030),
+        "{samples:?}"
+    );
+    // Along the motion, only what the plot needs; where it ends, the whole state.
+    let along = s1[start + 1].json();
+    assert_eq!(
+        (along["moving"].clone(), along.get("command")),
+        (true.into(), None)
+    );
+    assert_eq!(s1.last().unwrap().json()["moving"], false);
+    samples
+}
+
+#[test]
+fn a_long_move_is_sampled_at_twenty_hertz_of_robot_time_in_virtual_time_and_paced() {
+    let dir = temp_with(&[("long.rsx", LONG_MOVE)]);
+    let v = rsx_in(
+        dir.path(),
+        &["run", "--virtual-time", "--record", "v.mcap", "long.rsx"],
+        "",
+    );
+    let r = rsx_in(dir.path(), &["run", "--record", "r.mcap", "long.rsx"], "");
+    assert_eq!((v.code, r.code), (Some(0), Some(0)), "{}{}", v.stderr, r.stderr);
+    let virt = steady_long_move(&Recording::read(&dir.path().join("v.mcap")));
+    let real = steady_long_move(&Recording::read(&dir.path().join("r.mcap")));
+    assert!(virt.len() >= 42, "{virt:?}");
+    assert_eq!(virt, real);
 }
 
 #[test]
@@ -302,6 +365,13 @@ fn a_recording_is_complete_after_a_step_or_time_limit() {
         out.stderr
     );
     assert!(servo.len() >= 3, "samples up to where it stopped");
+    // Where it stopped is the last of them: nothing along the rest of the
+    // motion it never made.
+    let stopped = servo.last().unwrap();
+    assert_eq!(stopped.json()["moving"], false);
+    assert!(servo.iter().all(|m| m.log_time <= stopped.log_time));
+    let before = servo[servo.len() - 2].json()["pos"].as_i64().unwrap();
+    assert!(before <= pos, "{before} then {pos}");
 }
 
 #[test]
@@ -334,8 +404,14 @@ fn a_recording_is_complete_after_ctrl_c() {
         logs.last().map(|l| (l.1, l.2.as_str())),
         Some((WARNING, "interrupted"))
     );
-    let end = rec.on("/rsx/servo/1").last().unwrap().json();
-    assert!(end["pos"].as_i64().unwrap() < 1000);
+    let servo = rec.on("/rsx/servo/1");
+    let end = servo.last().unwrap();
+    let pos = end.json()["pos"].as_i64().unwrap();
+    assert!(pos > 0 && pos < 1000, "{pos}");
+    assert_eq!(end.json()["moving"], false);
+    // Streamed at 20 Hz up to where it stopped, nothing after it.
+    assert!(servo.iter().all(|m| m.log_time <= end.log_time));
+    assert!(servo.len() >= 4, "{}", servo.len());
 }
 
 #[test]
@@ -610,6 +686,7 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
     let deadline = Instant::now() + Duration::from_secs(30);
     let mut channel = None;
     let mut samples: Vec<(u64, serde_json::Value)> = Vec::new();
+    let mut arrived: Vec<Instant> = Vec::new();
     while samples.len() < 30 {
         assert!(Instant::now() < deadline, "no servo frames in time");
         match ws.read().expect("a frame") {
@@ -638,6 +715,7 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
                     assert_eq!(m.subscription_id, 7);
                     let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
                     samples.push((m.log_time / 1_000_000, v));
+                    arrived.push(Instant::now());
                 }
             }
             _ => {}
@@ -657,6 +735,23 @@ fn the_live_view_serves_a_subscribed_servo_as_binary_frames() {
     assert!(
         positions.iter().any(|&p| p != 800 && p != -800),
         "intermediate positions"
+    );
+    // Streamed while the servo moves: the samples along a motion come as
+    // robot time reaches them, not all at once when it has ended.
+    let (mut robot, mut wall, mut pairs) = (0u64, Duration::ZERO, 0);
+    for k in 1..samples.len() {
+        let ((t1, a), (t2, b)) = (&samples[k - 1], &samples[k]);
+        let along = |v: &serde_json::Value| v["moving"] == true && v.get("command").is_none();
+        if along(a) && along(b) && a["target"] == b["target"] {
+            robot += t2 - t1;
+            wall += arrived[k] - arrived[k - 1];
+            pairs += 1;
+        }
+    }
+    assert!(pairs >= 15, "{times:?}");
+    assert!(
+        wall.as_millis() as u64 * 2 >= robot,
+        "{pairs} samples along motions {robot} ms of robot time apart came within {wall:?}"
     );
 }
 
