@@ -29,16 +29,17 @@ pub(super) enum Called {
 
 impl Machine {
     /// Pushes the frame of a call of function `func` (`code`) already
-    /// checked (arity, depth), its arguments at `start` on the stack. The
-    /// dispatch loop makes room for its registers.
+    /// checked (arity, depth), its arguments at `start` on the stack and
+    /// its closure at `closure` (below `start`). The dispatch loop makes
+    /// room for its registers.
     #[inline(always)]
-    pub(super) fn push_call(&mut self, func: u32, code: &Code, start: usize, ret: Reg) {
+    pub(super) fn push_call(&mut self, func: u32, code: &Code, start: usize, closure: usize, ret: Reg) {
         let cell_base = self.cells.len();
         if code.ncells > 0 {
             self.box_params(code, start, cell_base);
         }
         self.depth += 1;
-        self.frames.push(Frame::new(func, start, cell_base, ret, 0));
+        self.frames.push(Frame::call(func, start, closure, cell_base, ret, 0));
     }
 
     /// Makes the cells of a function frame, with the parameters that
@@ -106,7 +107,7 @@ impl Machine {
         if self.stack.len() < need {
             self.stack.resize(need, Value::Nil);
         }
-        self.push_call(func, code, start, ret);
+        self.push_call(func, code, start, start.saturating_sub(1), ret);
         Ok(())
     }
 

@@ -501,12 +501,14 @@ impl Paused<'_> {
     }
 
     /// The cell of upvalue `i` of the closure frame `index` runs (kept
-    /// just below the frame's registers).
+    /// below the frame's registers).
     fn upval_cell(&self, index: usize, i: usize) -> Option<&std::rc::Rc<std::cell::RefCell<Value>>> {
         let m = &self.vm.m;
         let f = m.frames.get(index)?;
-        let below = (f.base as usize).checked_sub(1)?;
-        match m.stack.get(below)? {
+        if f.closure >= f.base {
+            return None;
+        }
+        match m.stack.get(f.closure as usize)? {
             Value::Func(c) => c.upvals.get(i),
             _ => None,
         }

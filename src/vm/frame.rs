@@ -6,8 +6,9 @@ use super::op::Reg;
 /// A running function, macro, module or chunk: plain data (no reference
 /// count, no drop), written in place on the frame stack at every call.
 /// Where a call was made is the caller's current instruction, so it is not
-/// stored; the closure being run is the value just below the frame's
-/// registers (see [`super::run`]).
+/// stored; the closure being run is a value below the frame's registers
+/// (`closure`: the caller's register it was called from, or the slot just
+/// below the frame).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Frame {
     /// The running code: an index into the program's function table.
@@ -18,6 +19,8 @@ pub(crate) struct Frame {
     pub base: u32,
     /// Where cell 0 is on the cell stack.
     pub cell_base: u32,
+    /// Where the running closure is on the value stack (below `base`).
+    pub closure: u32,
     /// The caller's register for the result.
     pub ret: Reg,
     /// [`Frame::STOP`], [`Frame::AGAIN`], [`Frame::OTHER`],
@@ -46,14 +49,23 @@ impl Frame {
     /// A native called by this frame kept state for its next call.
     pub const KEPT: u8 = 16;
 
-    /// A frame of function `func` with its registers at `base`.
+    /// A frame of function `func` with its registers at `base` (its
+    /// closure, if any, in the slot just below).
     #[inline(always)]
     pub fn new(func: u32, base: usize, cell_base: usize, ret: Reg, flags: u8) -> Frame {
+        Frame::call(func, base, base.saturating_sub(1), cell_base, ret, flags)
+    }
+
+    /// A frame of function `func` with its registers at `base` and its
+    /// closure at `closure`.
+    #[inline(always)]
+    pub fn call(func: u32, base: usize, closure: usize, cell_base: usize, ret: Reg, flags: u8) -> Frame {
         Frame {
             func,
             pc: 0,
             base: base as u32,
             cell_base: cell_base as u32,
+            closure: closure as u32,
             ret,
             flags,
             heap: true,
@@ -93,8 +105,8 @@ pub(crate) struct Handler {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn a_frame_is_twenty_bytes_of_plain_data() {
-        assert_eq!(std::mem::size_of::<super::Frame>(), 20);
+    fn a_frame_is_twenty_four_bytes_of_plain_data() {
+        assert_eq!(std::mem::size_of::<super::Frame>(), 24);
         assert!(!std::mem::needs_drop::<super::Frame>());
     }
 }

@@ -177,10 +177,12 @@ pub enum Op {
         off: i32,
     },
 
-    /// Calls the function in `base` with the `argc` arguments after it;
-    /// the result goes to `dst`.
+    /// Calls the function in `callee` with the `argc` arguments in
+    /// `base..`; the result goes to `dst`. The callee stays where it is
+    /// (a register below `base`), and is the frame's closure while it runs.
     Call {
         argc: u8,
+        callee: Reg,
         base: Reg,
         dst: Reg,
     },

@@ -16,9 +16,10 @@
 //! semantics. Whatever needs the whole machine (natives, macros, errors)
 //! is a call after which the loop takes the frame's registers again.
 //!
-//! A function frame's closure is the value just below its registers (the
-//! callee of a `Call`, or a copy the call puts there): upvalue reads go
-//! through it.
+//! A function frame's closure is a value below its registers: the
+//! caller's register it was called from (a `Call` copies nothing), or the
+//! slot just below the frame where a call of a global puts it. Its place
+//! is kept in the frame; upvalue reads go through it.
 //!
 //! A return frees what the frame's registers hold on the heap, so that a
 //! value lives no longer than the call that held it. Its parameters are
@@ -187,6 +188,8 @@ impl Machine {
         let mut code: &Code = code_of(prog, top.func)?;
         let mut pc = top.pc as usize;
         let mut base = top.base as usize;
+        // Where the running closure is on the stack (below `base`).
+        let mut clo = top.closure as usize;
         // Whether the running frame may have stored a heap value in its
         // registers since it was entered (or last made a call): when not,
         // its return has only its parameters to clear. Unknown on entry.
@@ -204,7 +207,7 @@ impl Machine {
                 return Ok(Exec::Paused);
             }
             let watched = WATCH && super::debug::watching(&self.debug, &self.frames);
-            // Every frame has a slot below its registers (its closure).
+            // A frame's closure is below its registers.
             let (below, window) = self.stack.split_at_mut(base);
             let Some(regs) = window.get_mut(..code.nregs as usize) else {
                 return Err(unknown_function());
@@ -265,6 +268,7 @@ impl Machine {
                             code = code_of(prog, f.func)?;
                             pc = f.pc as usize;
                             base = f.base as usize;
+                            clo = f.closure as usize;
                         }
                         None => return Ok(Exec::Done(None)),
                     }
@@ -342,10 +346,10 @@ impl Machine {
                 }};
             }
             // A call of rsx function `func` with `argc` arguments at
-            // register `first` (its closure, when it has upvalues, in the
-            // register before), the result to `dst`.
+            // register `first`, its closure (when it has upvalues) at
+            // `closure` on the stack, the result to `dst`.
             macro_rules! call {
-                ($func:expr, $argc:expr, $first:expr, $dst:expr) => {{
+                ($func:expr, $argc:expr, $first:expr, $dst:expr, $closure:expr) => {{
                     let func: u32 = $func;
                     let Some(callee) = prog.code(func) else {
                         throw!(unknown_function())
@@ -356,7 +360,8 @@ impl Machine {
                     save!(at + 1);
                     let start = base + $first as usize;
                     self.grow_stack(start + callee.nregs as usize);
-                    self.push_call(func, callee, start, $dst);
+                    let closure: usize = $closure;
+                    self.push_call(func, callee, start, closure, $dst);
                     if host.budget.tick() {
                         if let Err(e) = check_step(host, span!()) {
                             unwind!(e);
@@ -365,6 +370,7 @@ impl Machine {
                     code = callee;
                     pc = 0;
                     base = start;
+                    clo = closure;
                     // Its parameters are the caller's registers: the
                     // caller has marked itself if they hold heap values.
                     heap = false;
@@ -432,6 +438,7 @@ impl Machine {
                     code = code_of(prog, caller.func)?;
                     pc = caller.pc as usize;
                     base = caller.base as usize;
+                    clo = caller.closure as usize;
                     heap = caller.heap | !value.is_scalar();
                     if let Some(slot) = self.stack.get_mut(base + frame.ret as usize) {
                         Value::put(slot, value);
@@ -521,7 +528,7 @@ impl Machine {
                         }
                     }
                     Op::GetUpval { dst, up } => {
-                        let v = match below.last() {
+                        let v = match below.get(clo) {
                             Some(Value::Func(c)) => match c.upvals.get(up as usize) {
                                 Some(cell) => match &*cell.borrow() {
                                     Value::Int(n) => Ok(Scalar::Int(*n)),
@@ -539,7 +546,7 @@ impl Machine {
                     }
                     Op::SetUpval { up, src } => {
                         let v = r!(src).clone();
-                        if let Some(Value::Func(c)) = below.last() {
+                        if let Some(Value::Func(c)) = below.get(clo) {
                             if let Some(cell) = c.upvals.get(up as usize) {
                                 *cell.borrow_mut() = v;
                             }
@@ -707,10 +714,15 @@ impl Machine {
                         }
                     }
 
-                    Op::Call { argc, base: b, dst } => match &r!(b) {
+                    Op::Call {
+                        argc,
+                        callee,
+                        base: b,
+                        dst,
+                    } => match &r!(callee) {
                         Value::Func(f) => {
                             let func = f.func;
-                            call!(func, argc, b + 1, dst)
+                            call!(func, argc, b, dst, base + callee as usize)
                         }
                         Value::Native(def) => {
                             let def = *def;
@@ -719,7 +731,7 @@ impl Machine {
                                 prog,
                                 host,
                                 def,
-                                base + b as usize + 1,
+                                base + b as usize,
                                 argc as usize,
                                 span!(),
                                 code.args_at(at),
@@ -741,7 +753,7 @@ impl Machine {
                                 let f = Value::Func(f.clone());
                                 set!(b, f);
                             }
-                            call!(func, argc, b + 1, dst)
+                            call!(func, argc, b + 1, dst, base + b as usize)
                         }
                         Some(Some(Value::Native(def))) => {
                             let def = *def;
@@ -902,7 +914,7 @@ impl Machine {
                     Op::Closure { dst, idx } => {
                         let cell_base = cell_base!();
                         let current = if code.kind == Kind::Func {
-                            below.last()
+                            below.get(clo)
                         } else {
                             None
                         };

@@ -57,7 +57,13 @@ pub fn verify(code: &Code) -> Result<(), String> {
             Op::ForLoopTo { base, var, off } => window(base, 5) && reg(var) && target(off.into()),
             Op::IterPrep { base, src } => window(base, 3) && reg(src),
             Op::IterNext { base, off } => window(base, 3) && target(off.into()),
-            Op::Call { argc, base, dst } => window(base, 1 + argc as usize) && reg(dst),
+            // The callee lies below the callee's frame (which starts at `base`).
+            Op::Call {
+                argc,
+                callee,
+                base,
+                dst,
+            } => callee < base && window(base, argc as usize) && reg(dst),
             Op::CallGlobal { argc, base, dst, .. } => window(base, 1 + argc as usize) && reg(dst),
             Op::CallNative { argc, base, dst, .. } => window(base, argc as usize) && reg(dst),
             Op::CallList { base, dst } => window(base, 2) && reg(dst),
@@ -153,7 +159,8 @@ mod tests {
             vec![
                 Op::Call {
                     argc: 3,
-                    base: 0,
+                    callee: 0,
+                    base: 1,
                     dst: 0
                 },
                 Op::ReturnNil

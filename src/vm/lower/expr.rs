@@ -146,11 +146,22 @@ impl Builder {
                 self.emit_at(Op::CallList { base, dst }, *span);
             }
             Expr::Call(f, args, span) => {
-                let base = self.temps(1 + args.len() as u32)?;
-                self.expr_to(f, base, t)?;
-                self.args(args, base + 1, t)?;
+                // A variable is called where it is (no copy of the
+                // closure); anything else is evaluated first, into a
+                // temporary below the arguments.
+                let callee = self.expr_reg(f, t)?;
+                let base = self.temps(args.len() as u32)?;
+                self.args(args, base, t)?;
                 let argc = self.argc(args.len())?;
-                self.emit_at(Op::Call { argc, base, dst }, *span);
+                self.emit_at(
+                    Op::Call {
+                        argc,
+                        callee,
+                        base,
+                        dst,
+                    },
+                    *span,
+                );
             }
             Expr::CallGlobal(slot, args, span) => {
                 let base = self.temps(1 + args.len() as u32)?;
@@ -176,7 +187,15 @@ impl Builder {
                             },
                             *span,
                         );
-                        self.emit_at(Op::Call { argc, base, dst }, *span);
+                        self.emit_at(
+                            Op::Call {
+                                argc,
+                                callee: base,
+                                base: base + 1,
+                                dst,
+                            },
+                            *span,
+                        );
                     }
                 }
             }
