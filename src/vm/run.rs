@@ -128,6 +128,44 @@ fn unknown_function() -> Box<RtError> {
     Box::new(RtError::new("internal error: unknown function", Span::default()))
 }
 
+// The dispatch loop's register operands and instruction fetches are not
+// bounds-checked: every function is verified before it can run
+// (`super::verify`, called by the lowering, the only maker of a `Code`),
+// which proves that every register an instruction names is below the
+// frame's `nregs`, that every jump lands on an instruction and that the
+// code ends with a return or a jump, so that falling through never runs
+// past its end. The loop borrows exactly `nregs` registers as `regs`, and
+// every instruction index it runs comes from a jump, from an instruction
+// that falls through, from 0 or from a `pc` saved past a call (never the
+// last instruction). Debug builds (the tests) check both anyway.
+
+/// Register `r` of the running frame.
+#[inline(always)]
+fn reg(regs: &[Value], r: usize) -> &Value {
+    debug_assert!(r < regs.len(), "register {r} outside a frame of {}", regs.len());
+    // SAFETY: `r` is an operand of verified code, below the frame's
+    // `nregs`, which is `regs.len()` (see above).
+    unsafe { regs.get_unchecked(r) }
+}
+
+/// Register `r` of the running frame, to write.
+#[inline(always)]
+fn reg_mut(regs: &mut [Value], r: usize) -> &mut Value {
+    debug_assert!(r < regs.len(), "register {r} outside a frame of {}", regs.len());
+    // SAFETY: as for `reg`.
+    unsafe { regs.get_unchecked_mut(r) }
+}
+
+/// Instruction `at` of the running code.
+#[inline(always)]
+fn fetch(ops: &[Op], at: usize) -> Op {
+    debug_assert!(at < ops.len(), "instruction {at} past the end of {}", ops.len());
+    // SAFETY: verified code is entered at 0 or at a saved `pc` past a
+    // call, jumps land on instructions, and its last instruction never
+    // falls through (see above).
+    unsafe { *ops.get_unchecked(at) }
+}
+
 /// Frees what registers hold on the heap (a returning frame's).
 #[inline(never)]
 fn clear_heap(regs: &mut [Value]) {
@@ -215,26 +253,26 @@ impl Machine {
             let Some(regs) = window.get_mut(..code.nregs as usize) else {
                 return Err(unknown_function());
             };
-            // Registers are indexed with Rust's checks, which never fail:
-            // the verifier proved every operand inside the frame, and
-            // `regs` is exactly the frame's registers.
+            // A register operand: `regs` is exactly the frame's registers,
+            // and the verifier proved every operand of this code inside
+            // them (see `reg`).
             macro_rules! r {
                 ($r:expr) => {
-                    regs[$r as usize]
+                    (*reg(regs, $r as usize))
                 };
             }
             macro_rules! set {
                 ($r:expr, $v:expr) => {{
                     let v = $v;
                     heap = true;
-                    Value::put(&mut regs[$r as usize], v)
+                    Value::put(reg_mut(regs, $r as usize), v)
                 }};
             }
             // Stores a `Scalar` in place (see `Scalar::put`).
             macro_rules! put {
                 ($r:expr, $v:expr) => {{
                     let v: Scalar = $v;
-                    v.put(&mut regs[$r as usize])
+                    v.put(reg_mut(regs, $r as usize))
                 }};
             }
             // Saves the frame's next instruction (and whether it may hold
@@ -464,12 +502,7 @@ impl Machine {
                     heap = true;
                     resume_at!(at)
                 }
-                let Some(&op) = ops.get(at) else {
-                    throw!(Box::new(RtError::new(
-                        "internal error: ran past the end of the code",
-                        code.span
-                    )));
-                };
+                let op = fetch(ops, at);
                 match op {
                     Op::Move { dst, src } => match &r!(src) {
                         // Numbers are copied as numbers: a 16-byte copy of a
@@ -830,7 +863,7 @@ impl Machine {
                         let v = match &r!(src) {
                             Value::Int(n) => Value::Int(*n),
                             Value::Float(f) => Value::Float(*f),
-                            _ => std::mem::take(&mut r!(src)),
+                            _ => std::mem::take(reg_mut(regs, src as usize)),
                         };
                         ret!(Some(v))
                     }
