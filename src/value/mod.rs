@@ -74,30 +74,83 @@ pub enum Key {
 }
 
 /// An immutable shared string one pointer wide, so that a [`Value`] is 16
-/// bytes (a fat `Rc<str>` would make it 24). It knows whether it is all
-/// ASCII (found once, when it is made), so that indexing and `len` of an
-/// ASCII string take constant time.
+/// bytes (a fat `Rc<str>` would make it 24). A short string (up to
+/// [`Text::SMALL`] bytes, most of what programs build: words, numbers,
+/// the pieces of a `split`) is kept inside the shared block itself, so it
+/// takes one allocation; a longer one has a block of its own. It knows
+/// whether it is all ASCII (found once, when it is made), so that indexing
+/// and `len` of an ASCII string take constant time.
 #[derive(Clone, Default)]
 pub struct Text(Rc<TextBox>);
 
-#[derive(Default)]
-struct TextBox {
-    ascii: bool,
-    s: Box<str>,
+enum TextBox {
+    /// The first `len` bytes of `buf`, copied from a `str`.
+    Small { ascii: bool, len: u8, buf: [u8; Text::SMALL] },
+    Large { ascii: bool, s: Box<str> },
+}
+
+// The shared block is the two counts and 24 bytes: a 40-byte allocation.
+const _: () = assert!(std::mem::size_of::<TextBox>() == 24);
+
+impl Default for TextBox {
+    fn default() -> TextBox {
+        TextBox::Small {
+            ascii: true,
+            len: 0,
+            buf: [0; Text::SMALL],
+        }
+    }
+}
+
+impl TextBox {
+    /// `s` kept inline, if it is short enough.
+    #[inline]
+    fn small(parts: &[&str]) -> Option<TextBox> {
+        let len: usize = parts.iter().map(|p| p.len()).sum();
+        if len > Text::SMALL {
+            return None;
+        }
+        let mut buf = [0; Text::SMALL];
+        let mut at = 0;
+        for p in parts {
+            buf[at..at + p.len()].copy_from_slice(p.as_bytes());
+            at += p.len();
+        }
+        Some(TextBox::Small {
+            ascii: buf[..len].is_ascii(),
+            len: len as u8,
+            buf,
+        })
+    }
+
+    fn large(s: Box<str>) -> TextBox {
+        TextBox::Large { ascii: s.is_ascii(), s }
+    }
 }
 
 impl Text {
-    fn new(s: Box<str>) -> Text {
-        Text(Rc::new(TextBox {
-            ascii: s.is_ascii(),
-            s,
-        }))
+    /// The longest string kept inside its shared block.
+    pub const SMALL: usize = 21;
+
+    /// `a` followed by `b`, made in place when it is short.
+    pub fn concat(a: &str, b: &str) -> Text {
+        match TextBox::small(&[a, b]) {
+            Some(t) => Text(Rc::new(t)),
+            None => {
+                let mut s = String::with_capacity(a.len() + b.len());
+                s.push_str(a);
+                s.push_str(b);
+                Text(Rc::new(TextBox::large(s.into_boxed_str())))
+            }
+        }
     }
 
     /// Whether every character is ASCII (one byte each).
     #[inline]
     pub fn is_ascii(&self) -> bool {
-        self.0.ascii
+        match &*self.0 {
+            TextBox::Small { ascii, .. } | TextBox::Large { ascii, .. } => *ascii,
+        }
     }
 
     /// The number of characters.
@@ -149,7 +202,15 @@ impl std::ops::Deref for Text {
     type Target = str;
     #[inline]
     fn deref(&self) -> &str {
-        &self.0.s
+        match &*self.0 {
+            TextBox::Small { len, buf, .. } => {
+                let bytes = buf.get(..*len as usize).unwrap_or_default();
+                // SAFETY: the bytes of a small string are copied from
+                // whole `str`s (`TextBox::small`), so they are UTF-8.
+                unsafe { std::str::from_utf8_unchecked(bytes) }
+            }
+            TextBox::Large { s, .. } => s,
+        }
     }
 }
 
@@ -167,13 +228,16 @@ impl std::borrow::Borrow<str> for Text {
 
 impl From<&str> for Text {
     fn from(s: &str) -> Text {
-        Text::new(Box::from(s))
+        Text(Rc::new(TextBox::small(&[s]).unwrap_or_else(|| TextBox::large(Box::from(s)))))
     }
 }
 
 impl From<String> for Text {
     fn from(s: String) -> Text {
-        Text::new(s.into_boxed_str())
+        Text(Rc::new(match TextBox::small(&[&s]) {
+            Some(t) => t,
+            None => TextBox::large(s.into_boxed_str()),
+        }))
     }
 }
 
@@ -444,6 +508,32 @@ mod tests {
         let mut m = IndexMap::new();
         m.insert(Key::str("k"), Value::Float(1.5));
         assert_eq!(Value::map(m).display(), "{\"k\": 1.5}");
+    }
+
+    #[test]
+    fn texts_short_and_long_keep_their_characters() {
+        let short = "x".repeat(Text::SMALL);
+        let long = "y".repeat(Text::SMALL + 1);
+        for s in ["", "a", "héllo", short.as_str(), long.as_str(), "日本語のテキストはとても長い"] {
+            let t = Text::from(s);
+            assert_eq!(&*t, s);
+            assert_eq!(t.is_ascii(), s.is_ascii());
+            assert_eq!(t.char_count(), s.chars().count());
+            assert_eq!(&*Text::from(s.to_string()), s);
+        }
+        assert_eq!(&*Text::default(), "");
+        assert!(matches!(*Text::from(short.as_str()).0, TextBox::Small { .. }));
+        assert!(matches!(*Text::from(long.as_str()).0, TextBox::Large { .. }));
+        // A concatenation fills the inline bytes up to the limit, then
+        // takes a block of its own.
+        let (a, b) = short.split_at(10);
+        let t = Text::concat(a, b);
+        assert_eq!(&*t, short);
+        assert!(matches!(*t.0, TextBox::Small { .. }));
+        let t = Text::concat(&short, "é");
+        assert_eq!(&*t, format!("{short}é"));
+        assert!(!t.is_ascii());
+        assert_eq!(t.char_at(Text::SMALL), Some('é'));
     }
 
     #[test]

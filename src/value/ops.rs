@@ -208,10 +208,7 @@ pub(crate) fn binary(op: BinOp, l: Value, r: Value, span: Span) -> RtResult<Valu
     match (op, &l, &r) {
         (BinOp::Add, Value::Str(a), Value::Str(b)) => {
             crate::limits::check_concat_str(a.len(), b.len(), span)?;
-            let mut s = String::with_capacity(a.len() + b.len());
-            s.push_str(a);
-            s.push_str(b);
-            Ok(Value::Str(Text::from(s)))
+            Ok(Value::Str(Text::concat(a, b)))
         }
         (BinOp::Add, Value::List(a), Value::List(b)) => {
             crate::limits::check_items(
