@@ -27,11 +27,11 @@ pub(crate) struct Frame {
     /// [`Frame::HANDLER`], [`Frame::KEPT`]: a frame with none of them is a plain function
     /// call, whose return the dispatch loop does itself.
     pub flags: u8,
-    /// Whether the frame may have stored a heap value (a string, list,
-    /// map or closure) in its registers: saved at each call it makes, so
-    /// that its return clears registers only when there can be something
-    /// to free (see [`super::run`]).
-    pub heap: bool,
+    /// Where the frame's registers may hold a heap value (a string, list,
+    /// map or closure): [`super::run::STORED`], [`super::run::PARAMS`];
+    /// saved at each call it makes, so that its return clears registers
+    /// only where there can be something to free (see [`super::run`]).
+    pub heap: u8,
 }
 
 impl Frame {
@@ -68,7 +68,7 @@ impl Frame {
             closure: closure as u32,
             ret,
             flags,
-            heap: true,
+            heap: super::run::UNKNOWN,
         }
     }
 

@@ -22,12 +22,15 @@
 //! is kept in the frame; upvalue reads go through it.
 //!
 //! A return frees what the frame's registers hold on the heap, so that a
-//! value lives no longer than the call that held it. Its parameters are
-//! always looked at (the caller may pass anything); the other registers
-//! only when the frame may have stored a heap value in one (`heap`: set by
-//! every store of a value that is not a number, and by anything done out
-//! of the loop's sight), so a function that computes with numbers returns
-//! without a loop over its registers. A frame's flag is saved in its
+//! value lives no longer than the call that held it, and looks only where
+//! there can be something to free (`heap`, two bits): the registers past
+//! the parameters when the frame may have stored a heap value in one
+//! ([`STORED`]: set by every store of a value that is not a number, and by
+//! anything done out of the loop's sight), the parameters when its caller
+//! had ([`PARAMS`]: the arguments are registers the caller wrote, and the
+//! stack above a frame holds no heap value). So a function that computes
+//! with numbers, called by one that does too, returns without looking at
+//! its registers. A frame's bits are saved in its
 //! [`super::frame::Frame`] whenever it hands over to another.
 
 use std::task::Poll;
@@ -47,6 +50,15 @@ use super::frame::Handler;
 use super::op::{Op, Reg, NO_REG};
 use super::step::check_step;
 use super::{Exec, Machine, Program};
+
+/// `heap` bit: the frame may have stored a heap value in its registers
+/// since it was entered.
+pub(super) const STORED: u8 = 1;
+/// `heap` bit: the frame's parameters may hold heap values (its caller had
+/// [`STORED`] when it made the call).
+pub(super) const PARAMS: u8 = 2;
+/// What a frame entered out of the loop's sight may hold: anything.
+pub(super) const UNKNOWN: u8 = STORED | PARAMS;
 
 /// A float operation done inline (no errors possible).
 #[inline(always)]
@@ -231,10 +243,9 @@ impl Machine {
         let mut base = top.base as usize;
         // Where the running closure is on the stack (below `base`).
         let mut clo = top.closure as usize;
-        // Whether the running frame may have stored a heap value in its
-        // registers since it was entered (or last made a call): when not,
-        // its return has only its parameters to clear. Unknown on entry.
-        let mut heap = true;
+        // Where the running frame's registers may hold heap values
+        // ([`STORED`], [`PARAMS`]): where its return has to look.
+        let mut heap = UNKNOWN;
         self.grow_stack(base + code.nregs as usize);
         'frame: loop {
             let ops = &*code.ops;
@@ -264,7 +275,7 @@ impl Machine {
             macro_rules! set {
                 ($r:expr, $v:expr) => {{
                     let v = $v;
-                    heap = true;
+                    heap |= STORED;
                     Value::put(reg_mut(regs, $r as usize), v)
                 }};
             }
@@ -314,7 +325,7 @@ impl Machine {
                         None => return Ok(Exec::Done(None)),
                     }
                     // The frames changed out of this loop's sight.
-                    heap = true;
+                    heap = UNKNOWN;
                     self.grow_stack(base + code.nregs as usize);
                     continue 'frame;
                 }};
@@ -412,9 +423,9 @@ impl Machine {
                     pc = 0;
                     base = start;
                     clo = closure;
-                    // Its parameters are the caller's registers: the
-                    // caller has marked itself if they hold heap values.
-                    heap = false;
+                    // Its parameters are the caller's registers: they may
+                    // hold heap values only if the caller stored some.
+                    heap = (heap & STORED) << 1;
                     continue 'frame;
                 }};
             }
@@ -424,7 +435,7 @@ impl Machine {
                     let result = $result;
                     match self.native_done(prog, host, result, at, base, code, $dst, entry) {
                         Ok(Native::Value(v)) => {
-                            heap = true;
+                            heap = UNKNOWN;
                             if let Some(slot) = self.stack.get_mut(base + $dst as usize) {
                                 Value::put(slot, v);
                             }
@@ -455,18 +466,30 @@ impl Machine {
                     };
                     let value = value.unwrap_or_default();
                     // Free what the registers hold on the heap: the
-                    // parameters (the caller may have passed any value) and,
-                    // if the frame stored a heap value, the rest. The stack
+                    // parameters if the caller may have passed a heap value,
+                    // the rest if the frame may have stored one. The stack
                     // keeps its length (scalars left behind are overwritten
                     // before they are read).
-                    let (params, rest) = regs.split_at_mut((code.arity as usize).min(regs.len()));
-                    for slot in params.iter_mut() {
-                        if !slot.is_scalar() {
-                            *slot = Value::Nil;
-                        }
+                    #[cfg(debug_assertions)]
+                    {
+                        // The bits never miss a heap value (checked in
+                        // debug builds, the tests).
+                        let (params, rest) = regs.split_at((code.arity as usize).min(regs.len()));
+                        debug_assert!(heap & PARAMS != 0 || params.iter().all(Value::is_scalar));
+                        debug_assert!(heap & STORED != 0 || rest.iter().all(Value::is_scalar));
                     }
-                    if heap {
-                        clear_heap(rest);
+                    if heap != 0 {
+                        let (params, rest) = regs.split_at_mut((code.arity as usize).min(regs.len()));
+                        if heap & PARAMS != 0 {
+                            for slot in params.iter_mut() {
+                                if !slot.is_scalar() {
+                                    *slot = Value::Nil;
+                                }
+                            }
+                        }
+                        if heap & STORED != 0 {
+                            clear_heap(rest);
+                        }
                     }
                     self.frames.pop();
                     if self.cells.len() > frame.cell_base as usize {
@@ -480,7 +503,7 @@ impl Machine {
                     pc = caller.pc as usize;
                     base = caller.base as usize;
                     clo = caller.closure as usize;
-                    heap = caller.heap | !value.is_scalar();
+                    heap = caller.heap | u8::from(!value.is_scalar());
                     if let Some(slot) = self.stack.get_mut(base + frame.ret as usize) {
                         Value::put(slot, value);
                     }
@@ -499,7 +522,7 @@ impl Machine {
                         return Ok(Exec::Paused);
                     }
                     // It may have stored any value in a register.
-                    heap = true;
+                    heap = UNKNOWN;
                     resume_at!(at)
                 }
                 let op = fetch(ops, at);
