@@ -85,8 +85,15 @@ pub struct Text(Rc<TextBox>);
 
 enum TextBox {
     /// The first `len` bytes of `buf`, copied from a `str`.
-    Small { ascii: bool, len: u8, buf: [u8; Text::SMALL] },
-    Large { ascii: bool, s: Box<str> },
+    Small {
+        ascii: bool,
+        len: u8,
+        buf: [u8; Text::SMALL],
+    },
+    Large {
+        ascii: bool,
+        s: Box<str>,
+    },
 }
 
 // The shared block is the two counts and 24 bytes: a 40-byte allocation.
@@ -113,18 +120,23 @@ impl TextBox {
         let mut buf = [0; Text::SMALL];
         let mut at = 0;
         for p in parts {
-            buf[at..at + p.len()].copy_from_slice(p.as_bytes());
+            if let Some(dst) = buf.get_mut(at..at + p.len()) {
+                dst.copy_from_slice(p.as_bytes());
+            }
             at += p.len();
         }
         Some(TextBox::Small {
-            ascii: buf[..len].is_ascii(),
+            ascii: parts.iter().all(|p| p.is_ascii()),
             len: len as u8,
             buf,
         })
     }
 
     fn large(s: Box<str>) -> TextBox {
-        TextBox::Large { ascii: s.is_ascii(), s }
+        TextBox::Large {
+            ascii: s.is_ascii(),
+            s,
+        }
     }
 }
 
@@ -228,7 +240,9 @@ impl std::borrow::Borrow<str> for Text {
 
 impl From<&str> for Text {
     fn from(s: &str) -> Text {
-        Text(Rc::new(TextBox::small(&[s]).unwrap_or_else(|| TextBox::large(Box::from(s)))))
+        Text(Rc::new(
+            TextBox::small(&[s]).unwrap_or_else(|| TextBox::large(Box::from(s))),
+        ))
     }
 }
 
@@ -514,7 +528,14 @@ mod tests {
     fn texts_short_and_long_keep_their_characters() {
         let short = "x".repeat(Text::SMALL);
         let long = "y".repeat(Text::SMALL + 1);
-        for s in ["", "a", "héllo", short.as_str(), long.as_str(), "日本語のテキストはとても長い"] {
+        for s in [
+            "",
+            "a",
+            "héllo",
+            short.as_str(),
+            long.as_str(),
+            "日本語のテキストはとても長い",
+        ] {
             let t = Text::from(s);
             assert_eq!(&*t, s);
             assert_eq!(t.is_ascii(), s.is_ascii());

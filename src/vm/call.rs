@@ -39,7 +39,8 @@ impl Machine {
             self.box_params(code, start, cell_base);
         }
         self.depth += 1;
-        self.frames.push(Frame::call(func, start, closure, cell_base, ret, 0));
+        self.frames
+            .push(Frame::call(func, start, closure, cell_base, ret, 0));
     }
 
     /// Makes the cells of a function frame, with the parameters that
