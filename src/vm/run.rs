@@ -16,17 +16,21 @@
 //! semantics. Whatever needs the whole machine (natives, macros, errors)
 //! is a call after which the loop takes the frame's registers again.
 //!
-//! A function frame's closure is the value just below its registers (the
-//! callee of a `Call`, or a copy the call puts there): upvalue reads go
-//! through it.
+//! A function frame's closure is a value below its registers: the
+//! caller's register it was called from (a `Call` copies nothing), or the
+//! slot just below the frame where a call of a global puts it. Its place
+//! is kept in the frame; upvalue reads go through it.
 //!
 //! A return frees what the frame's registers hold on the heap, so that a
-//! value lives no longer than the call that held it. Its parameters are
-//! always looked at (the caller may pass anything); the other registers
-//! only when the frame may have stored a heap value in one (`heap`: set by
-//! every store of a value that is not a number, and by anything done out
-//! of the loop's sight), so a function that computes with numbers returns
-//! without a loop over its registers. A frame's flag is saved in its
+//! value lives no longer than the call that held it, and looks only where
+//! there can be something to free (`heap`, two bits): the registers past
+//! the parameters when the frame may have stored a heap value in one
+//! ([`STORED`]: set by every store of a value that is not a number, and by
+//! anything done out of the loop's sight), the parameters when its caller
+//! had ([`PARAMS`]: the arguments are registers the caller wrote, and the
+//! stack above a frame holds no heap value). So a function that computes
+//! with numbers, called by one that does too, returns without looking at
+//! its registers. A frame's bits are saved in its
 //! [`super::frame::Frame`] whenever it hands over to another.
 
 use std::task::Poll;
@@ -46,6 +50,15 @@ use super::frame::Handler;
 use super::op::{Op, Reg, NO_REG};
 use super::step::check_step;
 use super::{Exec, Machine, Program};
+
+/// `heap` bit: the frame may have stored a heap value in its registers
+/// since it was entered.
+pub(super) const STORED: u8 = 1;
+/// `heap` bit: the frame's parameters may hold heap values (its caller had
+/// [`STORED`] when it made the call).
+pub(super) const PARAMS: u8 = 2;
+/// What a frame entered out of the loop's sight may hold: anything.
+pub(super) const UNKNOWN: u8 = STORED | PARAMS;
 
 /// A float operation done inline (no errors possible).
 #[inline(always)]
@@ -127,6 +140,44 @@ fn unknown_function() -> Box<RtError> {
     Box::new(RtError::new("internal error: unknown function", Span::default()))
 }
 
+// The dispatch loop's register operands and instruction fetches are not
+// bounds-checked: every function is verified before it can run
+// (`super::verify`, called by the lowering, the only maker of a `Code`),
+// which proves that every register an instruction names is below the
+// frame's `nregs`, that every jump lands on an instruction and that the
+// code ends with a return or a jump, so that falling through never runs
+// past its end. The loop borrows exactly `nregs` registers as `regs`, and
+// every instruction index it runs comes from a jump, from an instruction
+// that falls through, from 0 or from a `pc` saved past a call (never the
+// last instruction). Debug builds (the tests) check both anyway.
+
+/// Register `r` of the running frame.
+#[inline(always)]
+fn reg(regs: &[Value], r: usize) -> &Value {
+    debug_assert!(r < regs.len(), "register {r} outside a frame of {}", regs.len());
+    // SAFETY: `r` is an operand of verified code, below the frame's
+    // `nregs`, which is `regs.len()` (see above).
+    unsafe { regs.get_unchecked(r) }
+}
+
+/// Register `r` of the running frame, to write.
+#[inline(always)]
+fn reg_mut(regs: &mut [Value], r: usize) -> &mut Value {
+    debug_assert!(r < regs.len(), "register {r} outside a frame of {}", regs.len());
+    // SAFETY: as for `reg`.
+    unsafe { regs.get_unchecked_mut(r) }
+}
+
+/// Instruction `at` of the running code.
+#[inline(always)]
+fn fetch(ops: &[Op], at: usize) -> Op {
+    debug_assert!(at < ops.len(), "instruction {at} past the end of {}", ops.len());
+    // SAFETY: verified code is entered at 0 or at a saved `pc` past a
+    // call, jumps land on instructions, and its last instruction never
+    // falls through (see above).
+    unsafe { *ops.get_unchecked(at) }
+}
+
 /// Frees what registers hold on the heap (a returning frame's).
 #[inline(never)]
 fn clear_heap(regs: &mut [Value]) {
@@ -190,10 +241,11 @@ impl Machine {
         let mut code: &Code = code_of(prog, top.func)?;
         let mut pc = top.pc as usize;
         let mut base = top.base as usize;
-        // Whether the running frame may have stored a heap value in its
-        // registers since it was entered (or last made a call): when not,
-        // its return has only its parameters to clear. Unknown on entry.
-        let mut heap = true;
+        // Where the running closure is on the stack (below `base`).
+        let mut clo = top.closure as usize;
+        // Where the running frame's registers may hold heap values
+        // ([`STORED`], [`PARAMS`]): where its return has to look.
+        let mut heap = UNKNOWN;
         self.grow_stack(base + code.nregs as usize);
         'frame: loop {
             let ops = &*code.ops;
@@ -207,31 +259,31 @@ impl Machine {
                 return Ok(Exec::Paused);
             }
             let watched = WATCH && super::debug::watching(&self.debug, &self.frames);
-            // Every frame has a slot below its registers (its closure).
+            // A frame's closure is below its registers.
             let (below, window) = self.stack.split_at_mut(base);
             let Some(regs) = window.get_mut(..code.nregs as usize) else {
                 return Err(unknown_function());
             };
-            // Registers are indexed with Rust's checks, which never fail:
-            // the verifier proved every operand inside the frame, and
-            // `regs` is exactly the frame's registers.
+            // A register operand: `regs` is exactly the frame's registers,
+            // and the verifier proved every operand of this code inside
+            // them (see `reg`).
             macro_rules! r {
                 ($r:expr) => {
-                    regs[$r as usize]
+                    (*reg(regs, $r as usize))
                 };
             }
             macro_rules! set {
                 ($r:expr, $v:expr) => {{
                     let v = $v;
-                    heap = true;
-                    Value::put(&mut regs[$r as usize], v)
+                    heap |= STORED;
+                    Value::put(reg_mut(regs, $r as usize), v)
                 }};
             }
             // Stores a `Scalar` in place (see `Scalar::put`).
             macro_rules! put {
                 ($r:expr, $v:expr) => {{
                     let v: Scalar = $v;
-                    v.put(&mut regs[$r as usize])
+                    v.put(reg_mut(regs, $r as usize))
                 }};
             }
             // Saves the frame's next instruction (and whether it may hold
@@ -268,11 +320,12 @@ impl Machine {
                             code = code_of(prog, f.func)?;
                             pc = f.pc as usize;
                             base = f.base as usize;
+                            clo = f.closure as usize;
                         }
                         None => return Ok(Exec::Done(None)),
                     }
                     // The frames changed out of this loop's sight.
-                    heap = true;
+                    heap = UNKNOWN;
                     self.grow_stack(base + code.nregs as usize);
                     continue 'frame;
                 }};
@@ -345,10 +398,10 @@ impl Machine {
                 }};
             }
             // A call of rsx function `func` with `argc` arguments at
-            // register `first` (its closure, when it has upvalues, in the
-            // register before), the result to `dst`.
+            // register `first`, its closure (when it has upvalues) at
+            // `closure` on the stack, the result to `dst`.
             macro_rules! call {
-                ($func:expr, $argc:expr, $first:expr, $dst:expr) => {{
+                ($func:expr, $argc:expr, $first:expr, $dst:expr, $closure:expr) => {{
                     let func: u32 = $func;
                     let Some(callee) = prog.code(func) else {
                         throw!(unknown_function())
@@ -359,7 +412,8 @@ impl Machine {
                     save!(at + 1);
                     let start = base + $first as usize;
                     self.grow_stack(start + callee.nregs as usize);
-                    self.push_call(func, callee, start, $dst);
+                    let closure: usize = $closure;
+                    self.push_call(func, callee, start, closure, $dst);
                     if host.budget.tick() {
                         if let Err(e) = check_step(host, span!()) {
                             unwind!(e);
@@ -368,9 +422,10 @@ impl Machine {
                     code = callee;
                     pc = 0;
                     base = start;
-                    // Its parameters are the caller's registers: the
-                    // caller has marked itself if they hold heap values.
-                    heap = false;
+                    clo = closure;
+                    // Its parameters are the caller's registers: they may
+                    // hold heap values only if the caller stored some.
+                    heap = (heap & STORED) << 1;
                     continue 'frame;
                 }};
             }
@@ -380,7 +435,7 @@ impl Machine {
                     let result = $result;
                     match self.native_done(prog, host, result, at, base, code, $dst, entry) {
                         Ok(Native::Value(v)) => {
-                            heap = true;
+                            heap = UNKNOWN;
                             if let Some(slot) = self.stack.get_mut(base + $dst as usize) {
                                 Value::put(slot, v);
                             }
@@ -411,18 +466,30 @@ impl Machine {
                     };
                     let value = value.unwrap_or_default();
                     // Free what the registers hold on the heap: the
-                    // parameters (the caller may have passed any value) and,
-                    // if the frame stored a heap value, the rest. The stack
+                    // parameters if the caller may have passed a heap value,
+                    // the rest if the frame may have stored one. The stack
                     // keeps its length (scalars left behind are overwritten
                     // before they are read).
-                    let (params, rest) = regs.split_at_mut((code.arity as usize).min(regs.len()));
-                    for slot in params.iter_mut() {
-                        if !slot.is_scalar() {
-                            *slot = Value::Nil;
-                        }
+                    #[cfg(debug_assertions)]
+                    {
+                        // The bits never miss a heap value (checked in
+                        // debug builds, the tests).
+                        let (params, rest) = regs.split_at((code.arity as usize).min(regs.len()));
+                        debug_assert!(heap & PARAMS != 0 || params.iter().all(Value::is_scalar));
+                        debug_assert!(heap & STORED != 0 || rest.iter().all(Value::is_scalar));
                     }
-                    if heap {
-                        clear_heap(rest);
+                    if heap != 0 {
+                        let (params, rest) = regs.split_at_mut((code.arity as usize).min(regs.len()));
+                        if heap & PARAMS != 0 {
+                            for slot in params.iter_mut() {
+                                if !slot.is_scalar() {
+                                    *slot = Value::Nil;
+                                }
+                            }
+                        }
+                        if heap & STORED != 0 {
+                            clear_heap(rest);
+                        }
                     }
                     self.frames.pop();
                     if self.cells.len() > frame.cell_base as usize {
@@ -435,7 +502,8 @@ impl Machine {
                     code = code_of(prog, caller.func)?;
                     pc = caller.pc as usize;
                     base = caller.base as usize;
-                    heap = caller.heap | !value.is_scalar();
+                    clo = caller.closure as usize;
+                    heap = caller.heap | u8::from(!value.is_scalar());
                     if let Some(slot) = self.stack.get_mut(base + frame.ret as usize) {
                         Value::put(slot, value);
                     }
@@ -454,15 +522,10 @@ impl Machine {
                         return Ok(Exec::Paused);
                     }
                     // It may have stored any value in a register.
-                    heap = true;
+                    heap = UNKNOWN;
                     resume_at!(at)
                 }
-                let Some(&op) = ops.get(at) else {
-                    throw!(Box::new(RtError::new(
-                        "internal error: ran past the end of the code",
-                        code.span
-                    )));
-                };
+                let op = fetch(ops, at);
                 match op {
                     Op::Move { dst, src } => match &r!(src) {
                         // Numbers are copied as numbers: a 16-byte copy of a
@@ -524,7 +587,7 @@ impl Machine {
                         }
                     }
                     Op::GetUpval { dst, up } => {
-                        let v = match below.last() {
+                        let v = match below.get(clo) {
                             Some(Value::Func(c)) => match c.upvals.get(up as usize) {
                                 Some(cell) => match &*cell.borrow() {
                                     Value::Int(n) => Ok(Scalar::Int(*n)),
@@ -542,7 +605,7 @@ impl Machine {
                     }
                     Op::SetUpval { up, src } => {
                         let v = r!(src).clone();
-                        if let Some(Value::Func(c)) = below.last() {
+                        if let Some(Value::Func(c)) = below.get(clo) {
                             if let Some(cell) = c.upvals.get(up as usize) {
                                 *cell.borrow_mut() = v;
                             }
@@ -710,10 +773,15 @@ impl Machine {
                         }
                     }
 
-                    Op::Call { argc, base: b, dst } => match &r!(b) {
+                    Op::Call {
+                        argc,
+                        callee,
+                        base: b,
+                        dst,
+                    } => match &r!(callee) {
                         Value::Func(f) => {
                             let func = f.func;
-                            call!(func, argc, b + 1, dst)
+                            call!(func, argc, b, dst, base + callee as usize)
                         }
                         Value::Native(def) => {
                             let def = *def;
@@ -722,7 +790,7 @@ impl Machine {
                                 prog,
                                 host,
                                 def,
-                                base + b as usize + 1,
+                                base + b as usize,
                                 argc as usize,
                                 span!(),
                                 code.args_at(at),
@@ -744,7 +812,7 @@ impl Machine {
                                 let f = Value::Func(f.clone());
                                 set!(b, f);
                             }
-                            call!(func, argc, b + 1, dst)
+                            call!(func, argc, b + 1, dst, base + b as usize)
                         }
                         Some(Some(Value::Native(def))) => {
                             let def = *def;
@@ -818,7 +886,7 @@ impl Machine {
                         let v = match &r!(src) {
                             Value::Int(n) => Value::Int(*n),
                             Value::Float(f) => Value::Float(*f),
-                            _ => std::mem::take(&mut r!(src)),
+                            _ => std::mem::take(reg_mut(regs, src as usize)),
                         };
                         ret!(Some(v))
                     }
@@ -905,7 +973,7 @@ impl Machine {
                     Op::Closure { dst, idx } => {
                         let cell_base = cell_base!();
                         let current = if code.kind == Kind::Func {
-                            below.last()
+                            below.get(clo)
                         } else {
                             None
                         };
