@@ -3,9 +3,13 @@
 //! (`--report-every 100`, a program that does `synchronize(100)` in a
 //! loop), through the embedded hub (`rsx hub`, its own process) and through
 //! Mosquitto (started here on a free port; the Debian package `mosquitto`
-//! must be installed). Every report is a broadcast, so each robot also
-//! receives every other robot's reports, as in a real fleet; an observer in
-//! this process receives them all and measures:
+//! must be installed). Every report is a broadcast; a robot receives the
+//! others' reports only once it waits for messages (docs/messaging.md), so
+//! these robots, which never do, receive none, while an observer in this
+//! process receives them all. With `readers` every robot also takes every
+//! message that came each turn (`msg.recv(0)` until there is none), so
+//! each receives every other robot's reports: N² deliveries a second.
+//! The observer measures:
 //!
 //! - delivered/s at the observer, lost reports (each robot sends exactly
 //!   one per loop turn: a robot time missing at the observer is lost),
@@ -26,7 +30,8 @@
 //! code 1, after every run has printed its figures).
 //!
 //! `cargo bench --bench fleet -- hub mosquitto 50 100 200 --secs 30` (the
-//! defaults); name only the carriers or counts to run fewer.
+//! defaults); name only the carriers or counts to run fewer; add `readers`
+//! for robots that read every report (the goals are for those that do not).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::net::{TcpListener, TcpStream};
@@ -188,13 +193,18 @@ fn robot(addr: &str, name: &str, file: &std::path::Path) -> Child {
         .expect("a robot starts")
 }
 
-fn fleet(carrier: &str, n: usize, secs: u64) -> Run {
+fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let steps = secs * 10;
     let file = dir.path().join("reporter.rsx");
+    let read = if readers {
+        "  while msg.recv(0) != nil do\n  end\n"
+    } else {
+        ""
+    };
     std::fs::write(
         &file,
-        format!("import msg\nwinsock()\nfor i = 1 to {steps} do\n  synchronize(100)\nend\n"),
+        format!("import msg\nwinsock()\nfor i = 1 to {steps} do\n  synchronize(100)\n{read}end\n"),
     )
     .expect("the robot program is written");
     let (server, addr) = match carrier {
@@ -300,11 +310,13 @@ fn main() {
     let mut secs = 30;
     let mut carriers = Vec::new();
     let mut counts = Vec::new();
+    let mut readers = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--secs" => secs = it.next().and_then(|s| s.parse().ok()).expect("--secs N"),
             "hub" | "mosquitto" => carriers.push(a.clone()),
+            "readers" => readers = true,
             n => counts.push(
                 n.parse::<usize>()
                     .unwrap_or_else(|_| panic!("unknown argument `{n}`")),
@@ -318,12 +330,17 @@ fn main() {
         counts = vec![50, 100, 200];
     }
     println!(
-        "fleet: N robots (separate processes) reporting position at 10 Hz for {secs} s, every report to all"
+        "fleet: N robots (separate processes) reporting position at 10 Hz for {secs} s, every report to {}",
+        if readers {
+            "all (every robot reads)"
+        } else {
+            "the observer (robots that never read get none)"
+        }
     );
     let mut missed = Vec::new();
     for carrier in &carriers {
         for &n in &counts {
-            let r = fleet(carrier, n, secs);
+            let r = fleet(carrier, n, secs, readers);
             println!(
                 "  {carrier:<9} {n:>4} robots  {:>8.0} delivered/s  lost {:>5}  dup {:>3}  dead {:>3}  p50 {:>7.1} ms  p99 {:>7.1} ms  lag {:>6.0} ms  {} {:>6.1} MiB",
                 r.delivered_per_s,
@@ -336,7 +353,7 @@ fn main() {
                 if carrier == "hub" { "hub" } else { "broker" },
                 r.peak_mib
             );
-            if n >= 200 {
+            if n >= 200 && !readers {
                 let limit = if carrier == "hub" { 100.0 } else { 250.0 };
                 let met = r.lost == 0 && r.dead == 0 && r.p99 < limit;
                 println!(
