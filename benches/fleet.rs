@@ -71,8 +71,9 @@ fn wait_listening(addr: &str, what: &str) {
 }
 
 /// The hub as its own process; its address.
-fn hub(robots: usize) -> (Killer, String) {
+fn hub(robots: usize, dir: &std::path::Path) -> (Killer, String) {
     let addr = format!("127.0.0.1:{}", free_port());
+    let log = std::fs::File::create(dir.join("hub.log")).expect("the hub's log is created");
     let child = Command::new(RSX)
         .args([
             "hub",
@@ -82,7 +83,7 @@ fn hub(robots: usize) -> (Killer, String) {
             &(robots + 8).to_string(),
         ])
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(log)
         .spawn()
         .expect("rsx hub starts");
     wait_listening(&addr, "the hub");
@@ -156,7 +157,7 @@ fn observe(
     mut link: Box<dyn Link + Send>,
     start: Instant,
     done: Arc<AtomicBool>,
-) -> std::thread::JoinHandle<Seen> {
+) -> std::thread::JoinHandle<(Seen, rsx::net::inbox::Stats)> {
     std::thread::spawn(move || {
         let mut seen = Seen::new();
         let mut quiet_since: Option<Instant> = None;
@@ -174,7 +175,7 @@ fn observe(
                         // arrives within a second.
                         let q = *quiet_since.get_or_insert_with(Instant::now);
                         if q.elapsed() > Duration::from_secs(1) {
-                            return seen;
+                            return (seen, link.stats());
                         }
                     }
                 }
@@ -183,12 +184,16 @@ fn observe(
     })
 }
 
-fn robot(addr: &str, name: &str, file: &std::path::Path) -> Child {
+/// A robot process; what it prints goes to NAME.out and NAME.err in `dir`
+/// (a pipe nobody reads until the end would stop a robot that says much).
+fn robot(addr: &str, name: &str, file: &std::path::Path, dir: &std::path::Path) -> Child {
+    let out = std::fs::File::create(dir.join(format!("{name}.out"))).expect("a robot's output file");
+    let err = std::fs::File::create(dir.join(format!("{name}.err"))).expect("a robot's error file");
     Command::new(RSX)
         .args(["run", "--robot", name, "--hub", addr, "--report-every", "100"])
         .arg(file)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stdout(out)
+        .stderr(err)
         .spawn()
         .expect("a robot starts")
 }
@@ -204,11 +209,11 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     };
     std::fs::write(
         &file,
-        format!("import msg\nwinsock()\nfor i = 1 to {steps} do\n  synchronize(100)\n{read}end\n"),
+        format!("import msg\nwinsock()\nfor i = 1 to {steps} do\n  synchronize(100)\n{read}end\nprint(msg.stats())\n"),
     )
     .expect("the robot program is written");
     let (server, addr) = match carrier {
-        "hub" => hub(n),
+        "hub" => hub(n, dir.path()),
         _ => mosquitto(dir.path()),
     };
     let observer: Box<dyn Link + Send> = match carrier {
@@ -232,7 +237,7 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     let seen = observe(observer, start, done.clone());
     let mut robots = Vec::new();
     for i in 0..n {
-        robots.push(robot(&addr, &format!("R{i}"), &file));
+        robots.push(robot(&addr, &format!("R{i}"), &file, dir.path()));
         // A fleet does not start in one instant.
         std::thread::sleep(Duration::from_millis(5));
     }
@@ -242,10 +247,7 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
         let status: ExitStatus = r.wait().expect("a robot ends");
         if !status.success() {
             dead += 1;
-            let mut err = String::new();
-            if let Some(mut e) = r.stderr.take() {
-                let _ = std::io::Read::read_to_string(&mut e, &mut err);
-            }
+            let err = std::fs::read_to_string(dir.path().join(format!("R{i}.err"))).unwrap_or_default();
             if let Ok(mut f) = failures.lock() {
                 f.push(format!("R{i}: {status}: {}", err.lines().last().unwrap_or("")));
             }
@@ -253,8 +255,25 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     }
     done.store(true, Ordering::Relaxed);
     let peak = peak_mib(server.0.id());
-    let seen = seen.join().expect("the observer ends");
+    let (seen, obs_stats) = seen.join().expect("the observer ends");
     drop(server);
+    let why = std::env::var_os("FLEET_WHY").is_some();
+    if why {
+        eprintln!("  observer: {obs_stats:?}");
+        for i in 0..n {
+            let p = dir.path().join(format!("R{i}"));
+            let out = std::fs::read_to_string(p.with_extension("out")).unwrap_or_default();
+            let err = std::fs::read_to_string(p.with_extension("err")).unwrap_or_default();
+            if !err.trim().is_empty() || !out.contains("dropped: 0") {
+                eprintln!("  R{i}: {} | {}", out.trim(), err.trim().replace('\n', " / "));
+            }
+        }
+        if let Ok(log) = std::fs::read_to_string(dir.path().join("hub.log")) {
+            for line in log.lines().filter(|l| !l.contains(" joined from ")).take(20) {
+                eprintln!("  hub: {line}");
+            }
+        }
+    }
     if let Ok(f) = failures.lock() {
         for line in f.iter().take(5) {
             eprintln!("  dead: {line}");
@@ -272,6 +291,14 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
         let reports = by_robot.get(name.as_str()).map(Vec::as_slice).unwrap_or(&[]);
         let distinct: BTreeSet<i64> = reports.iter().map(|(t, _)| *t).collect();
         lost += (steps as usize).saturating_sub(distinct.len());
+        if why && distinct.len() < steps as usize {
+            let missing: Vec<i64> = (1..=steps as i64)
+                .map(|i| i * 100)
+                .filter(|t| !distinct.contains(t))
+                .take(12)
+                .collect();
+            eprintln!("  {name} lost {}: {missing:?}", steps as usize - distinct.len());
+        }
         duplicates += reports.len() - distinct.len();
         let mut offsets: Vec<f64> = {
             let mut by_time: Vec<(i64, f64)> = reports.to_vec();

@@ -393,12 +393,21 @@ fn broadcast(reg: &Shared, except: &str, kind: &str, bytes: &Arc<[u8]>) -> Vec<S
     for (name, c) in guard.clients.iter() {
         if route::goes_to(except, None, name)
             && route::broadcast_to(kind, c.reports)
-            && !c.out.push(bytes.clone())
+            && stalls(&c.out, bytes.clone())
         {
             stalled.push(name.clone());
         }
     }
     stalled
+}
+
+/// Queues a frame for a client; true when its queue is full (it does not
+/// read). A client whose writer is gone (the connection no longer takes
+/// writes: it closed, or ended after its last frames) is not dropped for
+/// it: its own task still reads what it sent up to the end (a robot's
+/// last reports and its goodbye), then ends.
+fn stalls(out: &Out, bytes: Arc<[u8]>) -> bool {
+    !out.push(bytes) && !out.closed()
 }
 
 /// Drops clients that do not read: each one's own task then announces
@@ -930,7 +939,7 @@ fn route_bytes(
     };
     match where_to {
         Target::Client(out) => {
-            if !out.push(bytes) {
+            if stalls(&out, bytes) {
                 drop_clients(reg, &[target.to_string()], config);
             }
         }

@@ -90,6 +90,13 @@ impl<T: Measured> Outbox<T> {
         true
     }
 
+    /// Whether the writer is gone (its connection failed to take a write):
+    /// a push then fails because the connection is ending, not because
+    /// its client does not read.
+    pub fn closed(&self) -> bool {
+        self.tx.is_closed()
+    }
+
     /// Bytes queued and not written yet.
     pub fn queued(&self) -> usize {
         self.queued.load(Ordering::Relaxed)
@@ -131,7 +138,9 @@ mod tests {
         let f = drain.try_recv().unwrap();
         drain.written(f.len());
         assert!(out.push(vec![0; 6]));
+        assert!(!out.closed());
         drop(drain);
         assert!(!out.push(vec![0; 1]), "the writer is gone");
+        assert!(out.closed());
     }
 }

@@ -499,3 +499,78 @@ fn position_reports_reach_a_robot_once_it_reads() {
     assert_eq!(code, 0, "{err}");
     assert!(positions >= 10, "{positions} reports in 2 s at 10 Hz");
 }
+
+/// A robot that sends its last reports and its goodbye and hangs up at
+/// once (its socket closed with the hub's frames unread, so the hub's
+/// next write to it fails) has every one of them routed: the hub's
+/// writer finding the connection gone is not a robot that does not read,
+/// and the hub reads what the robot sent up to the end.
+#[test]
+fn the_last_reports_of_a_robot_that_hangs_up_at_once_are_all_routed() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let (_hub, addr, hub_pid) = hub_with(&[]);
+    let mut obs = TcpLink::connect(&addr, "OBS", None, HaltSignal::default()).unwrap();
+    // It reads: the others' reports come to it.
+    let _ = obs.recv(0).unwrap();
+    // Keeps the hub writing to every robot.
+    let stop = Arc::new(AtomicBool::new(false));
+    let chatter = {
+        let stop = stop.clone();
+        let mut chat = TcpLink::connect(&addr, "CHAT", None, HaltSignal::default()).unwrap();
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let _ = chat.send(msg(None, "note", serde_json::json!({})));
+                std::thread::sleep(Duration::from_millis(1));
+            }
+        })
+    };
+    const ROUNDS: usize = 20;
+    const REPORTS: i64 = 300;
+    let mut robots = Vec::new();
+    for round in 0..ROUNDS {
+        let name = format!("S{round}");
+        let mut s = registered(&addr, &name);
+        s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        assert!(matches!(
+            wire::read_frame(&mut s),
+            Ok(Some(Frame::Welcome { .. }))
+        ));
+        robots.push((name, s));
+    }
+    // Frames come to them from now on (the chatter's notes), unread. With
+    // the hub frozen, what they send and their hanging up wait in its
+    // sockets, so that it finds their connections gone as it writes to
+    // them with their frames still to be read.
+    std::thread::sleep(Duration::from_millis(50));
+    signal(hub_pid, "-STOP");
+    for (name, mut s) in robots {
+        let mut batch = Vec::new();
+        for t in 1..=REPORTS {
+            let mut m = msg(None, "position", serde_json::json!({"x": t}));
+            m.from = name.clone();
+            m.time = t;
+            batch.extend(wire::encode(&Frame::Msg(m)).unwrap());
+        }
+        batch.extend(wire::encode(&Frame::Bye).unwrap());
+        s.write_all(&batch).unwrap();
+        drop(s);
+    }
+    std::thread::sleep(Duration::from_millis(100));
+    signal(hub_pid, "-CONT");
+    let mut got = std::collections::HashMap::<String, std::collections::BTreeSet<i64>>::new();
+    let end = Instant::now() + Duration::from_secs(20);
+    while got.values().map(|v| v.len()).sum::<usize>() < ROUNDS * REPORTS as usize && Instant::now() < end {
+        if let Ok((Some(m), _)) = obs.recv(200) {
+            if m.kind == "position" {
+                got.entry(m.from).or_default().insert(m.time);
+            }
+        }
+    }
+    stop.store(true, Ordering::Relaxed);
+    chatter.join().unwrap();
+    for round in 0..ROUNDS {
+        let n = got.get(&format!("S{round}")).map_or(0, |v| v.len());
+        assert_eq!(n, REPORTS as usize, "S{round}: {n} of {REPORTS} reports routed");
+    }
+}
