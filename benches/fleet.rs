@@ -26,8 +26,13 @@
 //!   peak memory (VmHWM) of the hub or broker process.
 //!
 //! Goals (200 robots): nothing lost, no robot dead, p99 under 100 ms on the
-//! hub and under 250 ms on Mosquitto; a MISSED goal fails the bench (exit
-//! code 1, after every run has printed its figures).
+//! hub and under 250 ms on Mosquitto, every robot holding its 10 Hz (lag
+//! under one period); a MISSED goal fails the bench (exit code 1, after
+//! every run has printed its figures). A robot that cannot join is dead
+//! (its program asserts `winsock()`). `FLEET_WHY=1` also prints where the
+//! losses are: each robot's missing reports, what the observer's link
+//! dropped, the reports robots did not send (link down, `msg.stats()`),
+//! the hub's log of leaves and drops.
 //!
 //! `cargo bench --bench fleet -- hub mosquitto 50 100 200 --secs 30` (the
 //! defaults); name only the carriers or counts to run fewer; add `readers`
@@ -45,6 +50,10 @@ use rsx::net::HaltSignal;
 
 const RSX: &str = env!("CARGO_BIN_EXE_rsx");
 
+/// A robot holds its 10 Hz when its time falls less than one period
+/// behind the wall clock over the run.
+const LAG_MAX: f64 = 100.0;
+
 /// A child process that is killed when dropped.
 struct Killer(Child);
 
@@ -53,6 +62,11 @@ impl Drop for Killer {
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
+}
+
+/// `FLEET_WHY=1`: print where the losses are.
+fn why_mode() -> bool {
+    std::env::var_os("FLEET_WHY").is_some()
 }
 
 fn free_port() -> u16 {
@@ -70,11 +84,34 @@ fn wait_listening(addr: &str, what: &str) {
     }
 }
 
+/// The command that starts the hub or the broker: in a session of its own
+/// (`setsid`, when there is one), as it would run on a machine of its own.
+/// Linux groups a session's processes for the scheduler (autogroup), so in
+/// the bench's session the one thread of the hub or of Mosquitto would get
+/// a share of the CPU beside 200 robot processes (measured: Mosquitto
+/// runnable, using 4 % of a core, its sockets 1.4 MB behind), and the bench
+/// would measure how the robots starve it.
+fn server(exe: &str) -> Command {
+    let setsid = ["/usr/bin/setsid", "/bin/setsid"]
+        .into_iter()
+        .find(|p| std::path::Path::new(p).is_file());
+    match setsid {
+        // setsid runs the program in place (same process id) when, as
+        // here, it is not a process group leader.
+        Some(s) => {
+            let mut c = Command::new(s);
+            c.arg(exe);
+            c
+        }
+        None => Command::new(exe),
+    }
+}
+
 /// The hub as its own process; its address.
 fn hub(robots: usize, dir: &std::path::Path) -> (Killer, String) {
     let addr = format!("127.0.0.1:{}", free_port());
     let log = std::fs::File::create(dir.join("hub.log")).expect("the hub's log is created");
-    let child = Command::new(RSX)
+    let child = server(RSX)
         .args([
             "hub",
             "--listen",
@@ -105,11 +142,11 @@ fn mosquitto(dir: &std::path::Path) -> (Killer, String) {
     std::fs::write(
         &conf,
         format!(
-            "listener {port} 127.0.0.1\nallow_anonymous true\nset_tcp_nodelay true\nmax_packet_size 66560\n"
+            "listener {port} 127.0.0.1\nallow_anonymous true\nset_tcp_nodelay true\nmax_packet_size 66560\nsys_interval 1\n"
         ),
     )
     .expect("the broker's config is written");
-    let child = Command::new(exe)
+    let child = server(exe)
         .arg("-c")
         .arg(&conf)
         .stdout(Stdio::null())
@@ -209,7 +246,7 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     };
     std::fs::write(
         &file,
-        format!("import msg\nwinsock()\nfor i = 1 to {steps} do\n  synchronize(100)\n{read}end\nprint(msg.stats())\n"),
+        format!("import msg\nassert(winsock(), msg.last_error())\nfor i = 1 to {steps} do\n  synchronize(100)\n{read}end\nprint(msg.stats())\n"),
     )
     .expect("the robot program is written");
     let (server, addr) = match carrier {
@@ -232,6 +269,21 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
             )
         }
     };
+    // The broker's own count of messages it dropped (a client's queue
+    // full), when the Mosquitto clients are installed.
+    let sys = (why_mode() && carrier != "hub")
+        .then(|| {
+            let port = addr.rsplit(':').next()?.split('/').next()?.to_string();
+            let out = std::fs::File::create(dir.path().join("sys.txt")).ok()?;
+            Command::new("mosquitto_sub")
+                .args(["-p", &port, "-v", "-t", "$SYS/broker/publish/messages/dropped"])
+                .stdout(out)
+                .stderr(Stdio::null())
+                .spawn()
+                .ok()
+                .map(Killer)
+        })
+        .flatten();
     let start = Instant::now();
     let done = Arc::new(AtomicBool::new(false));
     let seen = observe(observer, start, done.clone());
@@ -256,15 +308,33 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     done.store(true, Ordering::Relaxed);
     let peak = peak_mib(server.0.id());
     let (seen, obs_stats) = seen.join().expect("the observer ends");
+    drop(sys);
     drop(server);
-    let why = std::env::var_os("FLEET_WHY").is_some();
+    let why = why_mode();
+    if let Ok(sys) = std::fs::read_to_string(dir.path().join("sys.txt")) {
+        eprintln!("  broker: {}", sys.lines().last().unwrap_or("(no $SYS count)"));
+    }
     if why {
         eprintln!("  observer: {obs_stats:?}");
+        let (mut sent, mut missed) = (0, 0);
+        for i in 0..n {
+            let out = std::fs::read_to_string(dir.path().join(format!("R{i}.out"))).unwrap_or_default();
+            let count = |key: &str| -> u64 {
+                out.split(&format!("\"{key}\": "))
+                    .nth(1)
+                    .and_then(|r| r.split([',', '}']).next())
+                    .and_then(|v| v.trim().parse().ok())
+                    .unwrap_or(0)
+            };
+            sent += count("reports");
+            missed += count("reports_missed");
+        }
+        eprintln!("  robots: {sent} reports sent, {missed} due while their link was down");
         for i in 0..n {
             let p = dir.path().join(format!("R{i}"));
             let out = std::fs::read_to_string(p.with_extension("out")).unwrap_or_default();
             let err = std::fs::read_to_string(p.with_extension("err")).unwrap_or_default();
-            if !err.trim().is_empty() || !out.contains("dropped: 0") {
+            if !err.trim().is_empty() || !out.contains("\"reports_missed\": 0") {
                 eprintln!("  R{i}: {} | {}", out.trim(), err.trim().replace('\n', " / "));
             }
         }
@@ -278,6 +348,16 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
         for line in f.iter().take(5) {
             eprintln!("  dead: {line}");
         }
+    }
+    if why {
+        let mut per_s = BTreeMap::<u64, usize>::new();
+        for (_, _, at) in &seen {
+            *per_s.entry((*at / 1000.0) as u64).or_default() += 1;
+        }
+        eprintln!(
+            "  arrivals per second at the observer: {:?}",
+            per_s.values().collect::<Vec<_>>()
+        );
     }
     let mut by_robot: BTreeMap<&str, Vec<(i64, f64)>> = BTreeMap::new();
     for (from, time, at) in &seen {
@@ -382,9 +462,9 @@ fn main() {
             );
             if n >= 200 && !readers {
                 let limit = if carrier == "hub" { 100.0 } else { 250.0 };
-                let met = r.lost == 0 && r.dead == 0 && r.p99 < limit;
+                let met = r.lost == 0 && r.dead == 0 && r.p99 < limit && r.lag < LAG_MAX;
                 println!(
-                    "    goal (0 lost, 0 dead, p99 < {limit} ms): {}",
+                    "    goal (0 lost, 0 dead, p99 < {limit} ms, lag < {LAG_MAX} ms): {}",
                     if met { "met" } else { "MISSED" }
                 );
                 if !met {

@@ -101,6 +101,9 @@ struct Shared {
     writer: Mutex<Option<TcpStream>>,
     up: AtomicBool,
     closing: AtomicBool,
+    /// Set with `closing`; wakes the threads that pause.
+    closed: Mutex<bool>,
+    closed_cv: Condvar,
     dir: Mutex<Directory>,
     /// Answers to directory queries.
     answers: Mutex<VecDeque<(String, bool, Tasks)>>,
@@ -462,17 +465,21 @@ impl Shared {
         }
     }
 
-    /// Sleeps up to `d`, waking early when the link is closed; returns
-    /// false when it was.
+    /// Sleeps up to `d`, woken at once when the link is closed; returns
+    /// false when it was. One wake-up per pause, not one per slice: a
+    /// fleet of robot processes on one machine pays for every wake-up of
+    /// each (a 20 ms slice was 50 a second per robot, 10 000 for 200).
     fn pause(&self, d: Duration) -> bool {
         let end = Instant::now() + d;
-        while Instant::now() < end {
-            if self.closing.load(Ordering::SeqCst) {
-                return false;
+        let mut closed = lock(&self.closed);
+        while !*closed {
+            let left = end.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                break;
             }
-            std::thread::sleep(Duration::from_millis(20).min(end - Instant::now()));
+            closed = crate::sync::wait_timeout(&self.closed_cv, closed, left);
         }
-        !self.closing.load(Ordering::SeqCst)
+        !*closed
     }
 }
 
@@ -566,6 +573,8 @@ impl TcpLink {
             writer: Mutex::new(None),
             up: AtomicBool::new(false),
             closing: AtomicBool::new(false),
+            closed: Mutex::new(false),
+            closed_cv: Condvar::new(),
             dir: Mutex::default(),
             answers: Mutex::default(),
             answered: Condvar::new(),
@@ -832,6 +841,8 @@ impl Link for TcpLink {
         if self.shared.closing.swap(true, Ordering::SeqCst) {
             return;
         }
+        *lock(&self.shared.closed) = true;
+        self.shared.closed_cv.notify_all();
         let _ = self.shared.write(&Frame::Bye);
         self.shared.up.store(false, Ordering::SeqCst);
         if let Some(s) = lock(&self.shared.writer).take() {

@@ -37,6 +37,11 @@ pub struct Messenger {
     pub dropped: Stats,
     /// Messages this robot sent.
     pub sent: u64,
+    /// Periodic position reports sent, and those that were due while the
+    /// link was down (not sent: the next one replaces them, but they are
+    /// counted, `msg.stats()`).
+    pub reports: u64,
+    pub reports_missed: u64,
     /// Drops already told in the trace.
     pub told_drops: u64,
 }
@@ -51,6 +56,8 @@ impl Messenger {
             next_report: now,
             dropped: Stats::default(),
             sent: 0,
+            reports: 0,
+            reports_missed: 0,
             told_drops: 0,
         }
     }

@@ -57,6 +57,9 @@ use crate::net::url::MqttUrl;
 use crate::net::wire::{Message, MAX_FRAME};
 
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(5);
+/// A step of joining whose answer has not come in [`CONNECT_TIMEOUT`]
+/// waits on while the broker is heard, up to this many times as long.
+const JOIN_PATIENCE: u32 = 6;
 /// A publish the client cannot hand on within this long fails.
 const WRITE_TIMEOUT: Duration = Duration::from_secs(2);
 /// How long a taken-looking name waits for its owner's heartbeat.
@@ -216,6 +219,10 @@ struct Shared {
     /// the robot subscribes to the others' position reports (before,
     /// nobody would take them).
     reads: AtomicBool,
+    /// When the broker last sent anything, ms after `born` (a join step
+    /// waits while a busy broker is heard).
+    born: Instant,
+    heard: AtomicU64,
 }
 
 impl Shared {
@@ -464,6 +471,8 @@ impl MqttLink {
             reconnects: AtomicU64::new(0),
             retained: AtomicU64::new(0),
             reads: AtomicBool::new(false),
+            born: Instant::now(),
+            heard: AtomicU64::new(0),
         });
         let will = LastWill::new(
             topics.presence(name),
@@ -494,9 +503,26 @@ impl MqttLink {
         Ok(link)
     }
 
-    /// Waits until `done` holds for the handshake, or `limit` passes.
+    /// Waits until `done` holds for the handshake, or `limit` passes with
+    /// nothing at all from the broker: a broker that is busy (a fleet
+    /// joining at once sends every robot every other's presence) but
+    /// delivers other packets meanwhile is waited for, up to
+    /// [`JOIN_PATIENCE`] times `limit`.
     fn wait_hs(&self, limit: Duration, done: impl Fn(&Handshake) -> bool) -> Result<bool, String> {
-        let deadline = Instant::now() + limit;
+        self.wait_hs_within(limit, JOIN_PATIENCE, done)
+    }
+
+    /// [`wait_hs`](Self::wait_hs), waiting for a busy broker up to
+    /// `patience` times `limit` (1: not at all).
+    fn wait_hs_within(
+        &self,
+        limit: Duration,
+        patience: u32,
+        done: impl Fn(&Handshake) -> bool,
+    ) -> Result<bool, String> {
+        let start = Instant::now();
+        let mut deadline = start + limit;
+        let last = start + limit * patience.max(1);
         let mut hs = lock(&self.shared.hs);
         loop {
             if let Some(r) = &hs.refused {
@@ -508,10 +534,17 @@ impl MqttLink {
             if self.shared.halt.stopping() {
                 return Err("interrupted".into());
             }
-            let left = deadline.saturating_duration_since(Instant::now());
-            if left.is_zero() {
-                return Ok(false);
+            let now = Instant::now();
+            if now >= deadline {
+                // Heard within the limit: busy, not silent.
+                let heard =
+                    self.shared.born + Duration::from_millis(self.shared.heard.load(Ordering::Relaxed));
+                if heard + limit <= now || now >= last {
+                    return Ok(false);
+                }
+                deadline = (heard + limit).min(last);
             }
+            let left = deadline.saturating_duration_since(now);
             hs = crate::sync::wait_timeout(&self.shared.hs_changed, hs, left.min(SLICE));
         }
     }
@@ -551,7 +584,7 @@ impl MqttLink {
             .get(name.as_str())
             .filter(|p| p.online && p.session != sh.session)
             .is_some();
-        if holder && self.wait_hs(NAME_CHECK, |h| h.other_beat)? {
+        if holder && self.wait_hs_within(NAME_CHECK, 1, |h| h.other_beat)? {
             return Err(format!(
                 "the broker refused {name}: the name {name} is taken (a robot of that name is online)"
             ));
@@ -654,6 +687,8 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                 Ok(ev) => {
                     if let Event::Incoming(_) = ev {
                         heard = tokio::time::Instant::now();
+                        let ms = shared.born.elapsed().as_millis().min(u64::MAX as u128) as u64;
+                        shared.heard.store(ms, Ordering::Relaxed);
                     }
                     if matches!(ev, Event::Incoming(Packet::ConnAck(_))) {
                         // A bigger limit (to drop a poison message) holds
@@ -1083,7 +1118,7 @@ impl Link for MqttLink {
                 let _ = self.client.try_unsubscribe(topic);
             }
             if !hurry {
-                let _ = self.wait_hs(Duration::from_secs(1), |h| h.unsubacks >= n);
+                let _ = self.wait_hs_within(Duration::from_secs(1), 1, |h| h.unsubacks >= n);
             }
         }
         let _ = self.client.try_disconnect();

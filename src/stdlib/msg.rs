@@ -637,6 +637,8 @@ fn stats(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
     }
     let mut m = IndexMap::new();
     m.insert(Key::str("sent"), count(net.sent));
+    m.insert(Key::str("reports"), count(net.reports));
+    m.insert(Key::str("reports_missed"), count(net.reports_missed));
     m.insert(Key::str("received"), count(s.received));
     m.insert(Key::str("dropped"), count(s.dropped));
     m.insert(Key::str("dropped_kinds"), Value::map(kinds));
@@ -793,10 +795,16 @@ pub fn position_report(host: &mut Host, landmark: Value) -> Value {
 /// (`--report-every`); the landmark is the one the robot stands on.
 pub fn report_position_if_due(host: &mut Host, span: Span) -> RtResult<()> {
     let now = host.robot.now_ms();
-    let due = st(host)
-        .net
-        .as_mut()
-        .is_some_and(|n| n.link.connected() && n.report_due(now));
+    let due = st(host).net.as_mut().is_some_and(|n| {
+        if n.link.connected() {
+            return n.report_due(now);
+        }
+        // Down: the report is not sent, but it is counted.
+        if n.report_due(now) {
+            n.reports_missed += 1;
+        }
+        false
+    });
     if !due {
         return Ok(());
     }
@@ -815,5 +823,6 @@ pub fn report_position_if_due(host: &mut Host, span: Span) -> RtResult<()> {
         data,
         time: now,
     };
+    net.reports += 1;
     net.link.send(msg).map_err(|m| Box::new(RtError::new(m, span)))
 }
