@@ -574,3 +574,27 @@ fn the_last_reports_of_a_robot_that_hangs_up_at_once_are_all_routed() {
         assert_eq!(n, REPORTS as usize, "S{round}: {n} of {REPORTS} reports routed");
     }
 }
+
+/// Position reports are counted: those sent, and those that were due
+/// while the link was down (the hub frozen for 5 s: the link notices
+/// within three heartbeats and reconnects once it goes on), never sent
+/// and never silently gone: `msg.stats()` has one or the other for every
+/// turn of the loop.
+#[test]
+fn position_reports_due_while_the_link_is_down_are_counted() {
+    let (_hub, addr, hub_pid) = hub_with(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let file = program(
+        &dir,
+        "r.rsx",
+        "import msg\nassert(winsock(), msg.last_error())\nfor i = 1 to 100 do\n  synchronize(100)\nend\nlet s = msg.stats()\nprint(s.reports + s.reports_missed)\nprint(s.reports_missed > 0)\nprint(s.reports > 0)\n",
+    );
+    let r = robot_with("R", &addr, &file, &["--report-every", "100"]);
+    std::thread::sleep(Duration::from_millis(1500));
+    signal(hub_pid, "-STOP");
+    std::thread::sleep(Duration::from_secs(5));
+    signal(hub_pid, "-CONT");
+    let (code, out, err) = finish(r, Duration::from_secs(60));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, "100\ntrue\ntrue\n", "{err}");
+}
