@@ -5,75 +5,11 @@
 use std::fmt;
 
 pub use super::shape::{Group, Num, Servos, Setting, Target};
+pub use super::words::{PosWord, PropCmd, SwitchCmd, Verb};
 
 /// The longest `wait` the Robix Nexus accepts, in tenths of a second: it
 /// computes the milliseconds in a Java `int`.
 pub const MAX_WAIT_TENTHS: i64 = 21_474_836;
-
-/// `minpos`, `maxpos`, `initpos` as a move target.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PosWord {
-    Minpos,
-    Maxpos,
-    Initpos,
-}
-
-impl PosWord {
-    pub fn text(self) -> &'static str {
-        match self {
-            PosWord::Minpos => "minpos",
-            PosWord::Maxpos => "maxpos",
-            PosWord::Initpos => "initpos",
-        }
-    }
-}
-
-/// `invert`, `power`, `digout`: the commands that take a list and a
-/// switch value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SwitchCmd {
-    Invert,
-    Power,
-    Digout,
-}
-
-impl SwitchCmd {
-    pub fn text(self) -> &'static str {
-        match self {
-            SwitchCmd::Invert => "invert",
-            SwitchCmd::Power => "power",
-            SwitchCmd::Digout => "digout",
-        }
-    }
-}
-
-/// The property commands that take a servo list and a value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PropCmd {
-    Maxspd,
-    Accel,
-    Decel,
-    Accdec,
-    Minpos,
-    Maxpos,
-    Initpos,
-    P0pos,
-}
-
-impl PropCmd {
-    pub fn text(self) -> &'static str {
-        match self {
-            PropCmd::Maxspd => "maxspd",
-            PropCmd::Accel => "accel",
-            PropCmd::Decel => "decel",
-            PropCmd::Accdec => "accdec",
-            PropCmd::Minpos => "minpos",
-            PropCmd::Maxpos => "maxpos",
-            PropCmd::Initpos => "initpos",
-            PropCmd::P0pos => "p0pos",
-        }
-    }
-}
 
 /// The argument of `power`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -175,10 +111,11 @@ fn on_off(on: bool) -> &'static str {
 }
 
 impl fmt::Display for Command {
+    /// The words are the table's ([`super::words::COMMANDS`]).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Command::Move { jump, groups } => {
-                f.write_str(if *jump { "jump " } else { "move " })?;
+                write!(f, "{} ", Verb::Move { jump: *jump }.word())?;
                 for (i, g) in groups.iter().enumerate() {
                     if i > 0 {
                         f.write_str(", ")?;
@@ -188,15 +125,22 @@ impl fmt::Display for Command {
                 Ok(())
             }
             Command::Prop { prop, servos, value } => write!(f, "{} {servos} {value}", prop.text()),
-            Command::Invert { servos, on } => write!(f, "invert {servos} {}", on_off(*on)),
-            Command::Power { servos, level } => match level {
-                Level::On => write!(f, "power {servos} on"),
-                Level::Off => write!(f, "power {servos} off"),
-                Level::Percent(p) => write!(f, "power {servos} {p}"),
-            },
-            Command::Digout { list, on } => write!(f, "digout {list} {}", on_off(*on)),
-            Command::Wait { tenths } => write!(f, "wait {tenths}"),
-            Command::Restart => f.write_str("restart"),
+            Command::Invert { servos, on } => {
+                write!(f, "{} {servos} {}", SwitchCmd::Invert.text(), on_off(*on))
+            }
+            Command::Power { servos, level } => {
+                let power = SwitchCmd::Power.text();
+                match level {
+                    Level::On => write!(f, "{power} {servos} on"),
+                    Level::Off => write!(f, "{power} {servos} off"),
+                    Level::Percent(p) => write!(f, "{power} {servos} {p}"),
+                }
+            }
+            Command::Digout { list, on } => {
+                write!(f, "{} {list} {}", SwitchCmd::Digout.text(), on_off(*on))
+            }
+            Command::Wait { tenths } => write!(f, "{} {tenths}", Verb::Wait.word()),
+            Command::Restart => f.write_str(Verb::Restart.word()),
         }
     }
 }
