@@ -219,8 +219,8 @@ struct Shared {
     /// the robot subscribes to the others' position reports (before,
     /// nobody would take them).
     reads: AtomicBool,
-    /// When the broker last sent anything, ms after `born` (a join step
-    /// waits while a busy broker is heard).
+    /// When the broker last delivered a message, ms after `born` (a join
+    /// step waits while a busy broker delivers others).
     born: Instant,
     heard: AtomicU64,
 }
@@ -504,7 +504,7 @@ impl MqttLink {
     }
 
     /// Waits until `done` holds for the handshake, or `limit` passes with
-    /// nothing at all from the broker: a broker that is busy (a fleet
+    /// no message from the broker: a broker that is busy (a fleet
     /// joining at once sends every robot every other's presence) but
     /// delivers other packets meanwhile is waited for, up to
     /// [`JOIN_PATIENCE`] times `limit`.
@@ -687,6 +687,11 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                 Ok(ev) => {
                     if let Event::Incoming(_) = ev {
                         heard = tokio::time::Instant::now();
+                    }
+                    if let Event::Incoming(Packet::Publish(_)) = ev {
+                        // Delivering messages: busy. (Not a ping's answer:
+                        // a broker that answers pings and drops this
+                        // robot's presence, say, is not busy.)
                         let ms = shared.born.elapsed().as_millis().min(u64::MAX as u128) as u64;
                         shared.heard.store(ms, Ordering::Relaxed);
                     }
