@@ -46,7 +46,7 @@ use rumqttc::{
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
 };
@@ -230,12 +230,8 @@ impl Shared {
         *lock(&self.last_error) = Some(e);
     }
 
-    fn no_connection(&self) -> String {
-        match lock(&self.last_error).as_deref() {
-            Some(e) if e.starts_with("No connection") => e.to_string(),
-            Some(e) => format!("No connection: {e}"),
-            None => "No connection".to_string(),
-        }
+    fn no_connection(&self) -> LinkError {
+        LinkError::down(lock(&self.last_error).as_deref())
     }
 
     fn presence_payload(&self, online: bool, reason: Option<&str>) -> Vec<u8> {
@@ -277,14 +273,14 @@ fn publish(
     retain: bool,
     payload: Vec<u8>,
     stop: &HaltSignal,
-) -> Result<(), String> {
+) -> Result<(), LinkError> {
     let deadline = Instant::now() + WRITE_TIMEOUT;
     let mut payload = payload;
     loop {
         match client.try_publish(topic.clone(), qos, retain, payload) {
             Ok(()) => return Ok(()),
             Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(_))) if stop.stopping() => {
-                return Err("interrupted".into())
+                return Err(LinkError::Interrupted)
             }
             Err(rumqttc::ClientError::TryRequest(rumqttc::Request::Publish(p)))
                 if Instant::now() < deadline =>
@@ -293,10 +289,10 @@ fn publish(
                 std::thread::sleep(Duration::from_millis(2));
             }
             Err(_) => {
-                return Err(format!(
-                    "No connection: the broker does not take messages (nothing went out for {} s)",
+                return Err(LinkError::NoConnection(Some(format!(
+                    "the broker does not take messages (nothing went out for {} s)",
                     WRITE_TIMEOUT.as_secs()
-                ))
+                ))))
             }
         }
     }
@@ -439,7 +435,9 @@ pub struct MqttLink {
 
 impl MqttLink {
     /// Connects to the broker and joins as `name`.
-    pub fn connect(url: &MqttUrl, name: &str, halt: HaltSignal) -> Result<MqttLink, String> {
+    /// [`LinkError::Interrupted`] when the run's interrupt flag (Ctrl-C, a
+    /// halt) ended the wait for the broker.
+    pub fn connect(url: &MqttUrl, name: &str, halt: HaltSignal) -> Result<MqttLink, LinkError> {
         warn_plain(url);
         let session = session_id();
         let topics = Topics {
@@ -508,7 +506,7 @@ impl MqttLink {
     /// joining at once sends every robot every other's presence) but
     /// delivers other packets meanwhile is waited for, up to
     /// [`JOIN_PATIENCE`] times `limit`.
-    fn wait_hs(&self, limit: Duration, done: impl Fn(&Handshake) -> bool) -> Result<bool, String> {
+    fn wait_hs(&self, limit: Duration, done: impl Fn(&Handshake) -> bool) -> Result<bool, LinkError> {
         self.wait_hs_within(limit, JOIN_PATIENCE, done)
     }
 
@@ -519,20 +517,20 @@ impl MqttLink {
         limit: Duration,
         patience: u32,
         done: impl Fn(&Handshake) -> bool,
-    ) -> Result<bool, String> {
+    ) -> Result<bool, LinkError> {
         let start = Instant::now();
         let mut deadline = start + limit;
         let last = start + limit * patience.max(1);
         let mut hs = lock(&self.shared.hs);
         loop {
             if let Some(r) = &hs.refused {
-                return Err(r.clone());
+                return Err(LinkError::Failed(r.clone()));
             }
             if done(&hs) {
                 return Ok(true);
             }
             if self.shared.halt.stopping() {
-                return Err("interrupted".into());
+                return Err(LinkError::Interrupted);
             }
             let now = Instant::now();
             if now >= deadline {
@@ -551,12 +549,12 @@ impl MqttLink {
 
     /// The first handshake: connect, learn who is online, check the name,
     /// then subscribe to this robot's messages and say it is online.
-    fn join(&mut self) -> Result<(), String> {
+    fn join(&mut self) -> Result<(), LinkError> {
         let sh = self.shared.clone();
         let shown = sh.url.shown();
         let name = &sh.name;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.connack)? {
-            return Err(format!("no answer from the broker at {shown}"));
+            return Err(LinkError::Failed(format!("no answer from the broker at {shown}")));
         }
         let t = &sh.topics;
         self.client
@@ -578,16 +576,18 @@ impl MqttLink {
             &sh.halt,
         )?;
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.synced)? {
-            return Err(format!("the broker at {shown} does not deliver messages"));
+            return Err(LinkError::Failed(format!(
+                "the broker at {shown} does not deliver messages"
+            )));
         }
         let holder = lock(&sh.presence)
             .get(name.as_str())
             .filter(|p| p.online && p.session != sh.session)
             .is_some();
         if holder && self.wait_hs_within(NAME_CHECK, 1, |h| h.other_beat)? {
-            return Err(format!(
+            return Err(LinkError::Failed(format!(
                 "the broker refused {name}: the name {name} is taken (a robot of that name is online)"
-            ));
+            )));
         }
         self.client
             .try_subscribe_many(vec![
@@ -597,7 +597,9 @@ impl MqttLink {
             .map_err(|e| format!("cannot subscribe at {shown}: {e}"))?;
         // Both subscriptions answered, neither refused.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.subacks >= 2)? {
-            return Err(format!("the broker at {shown} does not answer subscriptions"));
+            return Err(LinkError::Failed(format!(
+                "the broker at {shown} does not answer subscriptions"
+            )));
         }
         sh.joined.store(true, Ordering::SeqCst);
         if !sh.url.robots.is_empty() {
@@ -622,9 +624,9 @@ impl MqttLink {
         // A broker whose access control refuses this name drops the record
         // without a word (MQTT 3.1.1): it must come back.
         if !self.wait_hs(CONNECT_TIMEOUT, |h| h.own_presence)? {
-            return Err(format!(
+            return Err(LinkError::Failed(format!(
                 "the broker at {shown} does not take {name}'s presence (access control: may this user use the name {name}?)"
-            ));
+            )));
         }
         sh.up.store(true, Ordering::SeqCst);
         Ok(())
@@ -974,7 +976,7 @@ impl Link for MqttLink {
         self.shared.up.load(Ordering::SeqCst)
     }
 
-    fn send(&mut self, mut msg: Message) -> Result<(), String> {
+    fn send(&mut self, mut msg: Message) -> Result<(), LinkError> {
         let sh = &self.shared;
         if !self.connected() {
             return Err(sh.no_connection());
@@ -983,10 +985,10 @@ impl Link for MqttLink {
         let id = format!("{}-{}", sh.session, sh.seq.fetch_add(1, Ordering::Relaxed));
         let payload = encode_message(&msg, &id)?;
         if payload.len() > MAX_FRAME {
-            return Err(format!(
+            return Err(LinkError::Failed(format!(
                 "the message is {} bytes; the limit is {MAX_FRAME} bytes",
                 payload.len()
-            ));
+            )));
         }
         let qos = qos_of(&msg.kind);
         if let Some(to) = &msg.to {
@@ -995,7 +997,7 @@ impl Link for MqttLink {
             let deadline = Instant::now() + Duration::from_secs(1);
             while !sh.online(to) && !sh.declared(to) && *to != sh.name && Instant::now() < deadline {
                 if sh.halt.stopping() {
-                    return Err("interrupted".into());
+                    return Err(LinkError::Interrupted);
                 }
                 std::thread::sleep(Duration::from_millis(5));
             }
@@ -1009,9 +1011,9 @@ impl Link for MqttLink {
                 let mut held = lock(&sh.held);
                 let waiting: usize = held.iter().map(|h| h.payload.len()).sum();
                 if waiting + payload.len() > HOLD_BYTES {
-                    return Err(format!(
+                    return Err(LinkError::Failed(format!(
                         "too many messages wait for robots that are not online ({to})"
-                    ));
+                    )));
                 }
                 held.push_back(HeldOut {
                     since: Instant::now(),
@@ -1027,12 +1029,12 @@ impl Link for MqttLink {
                 }
                 return Ok(());
             }
-            Some(to) => return Err(format!("no robot named {to} is connected")),
+            Some(to) => return Err(LinkError::Failed(format!("no robot named {to} is connected"))),
         };
         publish(&self.client, topic, qos, false, payload, &sh.halt)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         if !self.shared.reads.swap(true, Ordering::SeqCst) {
@@ -1046,7 +1048,7 @@ impl Link for MqttLink {
         Ok((m, elapsed()))
     }
 
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
         if !self.connected() {
             return Err(self.shared.no_connection());
         }
@@ -1056,7 +1058,7 @@ impl Link for MqttLink {
             .map(|p| p.tasks.clone()))
     }
 
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
         *lock(&self.shared.offered) = tasks;
         publish(
             &self.client,

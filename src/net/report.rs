@@ -20,7 +20,7 @@ use std::rc::Rc;
 
 use serde_json::Value as Json;
 
-use crate::net::link::{Link, Tasks};
+use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::wire::Message;
 use crate::robot::command::Command;
 use crate::robot::pod::{Motion, Pod};
@@ -105,7 +105,7 @@ impl Reports {
     /// Sends the report due at robot time `now`, if one is, over a link
     /// that is up: the robot's position as [`position_data`] gives it,
     /// with the landmark the robot stands on.
-    fn report_if_due(&self, robot: &dyn Robot, now: i64) -> Result<(), String> {
+    fn report_if_due(&self, robot: &dyn Robot, now: i64) -> Result<(), LinkError> {
         let Ok(mut s) = self.0.try_borrow_mut() else {
             return Ok(());
         };
@@ -227,17 +227,17 @@ impl Link for SharedLink {
     fn connected(&self) -> bool {
         self.with(false, |l| l.connected())
     }
-    fn send(&mut self, msg: Message) -> Result<(), String> {
-        self.with(Err(IN_USE.into()), |l| l.send(msg))
+    fn send(&mut self, msg: Message) -> Result<(), LinkError> {
+        self.with(Err(LinkError::Failed(IN_USE.into())), |l| l.send(msg))
     }
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), String> {
-        self.with(Err(IN_USE.into()), |l| l.recv(ms))
+    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+        self.with(Err(LinkError::Failed(IN_USE.into())), |l| l.recv(ms))
     }
-    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, String> {
-        self.with(Err(IN_USE.into()), |l| l.query(robot))
+    fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
+        self.with(Err(LinkError::Failed(IN_USE.into())), |l| l.query(robot))
     }
-    fn offer(&mut self, tasks: Tasks) -> Result<(), String> {
-        self.with(Err(IN_USE.into()), |l| l.offer(tasks))
+    fn offer(&mut self, tasks: Tasks) -> Result<(), LinkError> {
+        self.with(Err(LinkError::Failed(IN_USE.into())), |l| l.offer(tasks))
     }
     fn busy(&self, robot: &str) -> Option<crate::net::tasks::Busy> {
         self.with(None, |l| l.busy(robot))
@@ -273,13 +273,13 @@ impl Robot for Reporting {
     fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
         self.inner.exec_native(text, parsed)
     }
-    fn pos(&mut self, servo: i64) -> Result<i64, String> {
+    fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
         self.inner.pos(servo)
     }
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, String> {
+    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, Stop> {
         self.inner.prop(servo, name)
     }
-    fn sensor(&mut self, n: i64) -> Result<i64, String> {
+    fn sensor(&mut self, n: i64) -> Result<i64, Stop> {
         self.inner.sensor(n)
     }
     fn now_ms(&self) -> i64 {
@@ -294,13 +294,10 @@ impl Robot for Reporting {
     fn label(&self) -> String {
         self.inner.label()
     }
-    fn read_clock(&mut self) -> Result<i64, String> {
+    fn read_clock(&mut self) -> Result<i64, Stop> {
         self.inner.read_clock()
     }
-    fn refuses_reads(&self) -> bool {
-        self.inner.refuses_reads()
-    }
-    fn messaging_allowed(&self) -> Result<(), String> {
+    fn messaging_allowed(&self) -> Result<(), Stop> {
         self.inner.messaging_allowed()
     }
     fn waited(&mut self, ms: i64) {
@@ -309,9 +306,13 @@ impl Robot for Reporting {
     fn time_passed(&mut self) -> Result<(), RobotError> {
         self.inner.time_passed()?;
         let now = self.inner.now_ms();
+        // The link's stop (Ctrl-C, a halt while a send waited) stays one.
         self.reports
             .report_if_due(&*self.inner, now)
-            .map_err(RobotError::whole)
+            .map_err(|e| match e {
+                LinkError::Interrupted => RobotError::Interrupted,
+                e => RobotError::whole(e.to_string()),
+            })
     }
     fn next_wake(&self) -> Option<i64> {
         match (self.inner.next_wake(), self.reports.next()) {
@@ -361,13 +362,13 @@ mod tests {
         fn exec(&mut self, _: &Command) -> Result<(), RobotError> {
             Ok(())
         }
-        fn pos(&mut self, _: i64) -> Result<i64, String> {
+        fn pos(&mut self, _: i64) -> Result<i64, Stop> {
             Ok(0)
         }
-        fn prop(&mut self, _: i64, _: &str) -> Result<i64, String> {
+        fn prop(&mut self, _: i64, _: &str) -> Result<i64, Stop> {
             Ok(0)
         }
-        fn sensor(&mut self, _: i64) -> Result<i64, String> {
+        fn sensor(&mut self, _: i64) -> Result<i64, Stop> {
             Ok(0)
         }
         fn now_ms(&self) -> i64 {
@@ -400,17 +401,17 @@ mod tests {
         fn connected(&self) -> bool {
             !self.0.down.get()
         }
-        fn send(&mut self, msg: Message) -> Result<(), String> {
+        fn send(&mut self, msg: Message) -> Result<(), LinkError> {
             self.0.sent.borrow_mut().push(msg);
             Ok(())
         }
-        fn recv(&mut self, _: i64) -> Result<(Option<Message>, i64), String> {
+        fn recv(&mut self, _: i64) -> Result<(Option<Message>, i64), LinkError> {
             Ok((None, 0))
         }
-        fn query(&mut self, _: &str) -> Result<Option<Tasks>, String> {
+        fn query(&mut self, _: &str) -> Result<Option<Tasks>, LinkError> {
             Ok(None)
         }
-        fn offer(&mut self, _: Tasks) -> Result<(), String> {
+        fn offer(&mut self, _: Tasks) -> Result<(), LinkError> {
             Ok(())
         }
         fn close(&mut self) {}

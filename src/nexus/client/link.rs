@@ -21,6 +21,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use crate::nexus::wire::client_msg::{self, ClientElem};
 use crate::nexus::wire::reader::ServerReader;
 use crate::nexus::wire::server_msg::{self, ErrReply, Identity, PropTag, PsxKind, ServerElem};
+use crate::stop::Stop;
 
 pub const NEXUS: usize = 0;
 pub const USBOR: usize = 1;
@@ -175,7 +176,7 @@ fn now_millis() -> i64 {
 
 impl Link {
     /// Connects and starts the reader thread.
-    pub fn connect(addr: &str, chan: usize, shared: &Arc<Shared>) -> Result<Arc<Link>, String> {
+    pub fn connect(addr: &str, chan: usize, shared: &Arc<Shared>) -> Result<Arc<Link>, Stop> {
         let addrs: Vec<_> = addr
             .to_socket_addrs()
             .map_err(|e| format!("cannot find the Nexus host `{addr}`: {e}"))?
@@ -200,7 +201,9 @@ impl Link {
                 Some(e) => e.to_string(),
                 None => "no address".to_string(),
             };
-            return Err(format!("cannot connect to the Nexus at {addr}: {why}"));
+            return Err(Stop::Failed(format!(
+                "cannot connect to the Nexus at {addr}: {why}"
+            )));
         };
         let _ = sock.set_nodelay(true);
         let _ = sock.set_write_timeout(Some(Duration::from_secs(10)));
@@ -223,22 +226,22 @@ impl Link {
         Ok(link)
     }
 
-    fn write(&self, text: &str) -> Result<(), String> {
+    fn write(&self, text: &str) -> Result<(), Stop> {
         let mut w = crate::sync::lock(&self.writer);
         w.write_all(text.as_bytes()).map_err(|e| {
             let why = format!("lost the connection to the Nexus: {e}");
             self.shared.fail(why.clone());
-            why
+            Stop::Failed(why)
         })
     }
 
     /// Sends a message without an id (no reply).
-    pub fn notify(&self, elems: &[ClientElem]) -> Result<(), String> {
+    pub fn notify(&self, elems: &[ClientElem]) -> Result<(), Stop> {
         self.write(&client_msg::write(None, elems))
     }
 
     /// Sends a request (ids 1..255, wrapping); returns its id.
-    pub fn request(&self, elems: &[ClientElem], wanted: bool) -> Result<i64, String> {
+    pub fn request(&self, elems: &[ClientElem], wanted: bool) -> Result<i64, Stop> {
         let id = self.next_id.fetch_add(1, Ordering::Relaxed) % 255 + 1;
         {
             let mut st = self.shared.lock();
@@ -253,15 +256,15 @@ impl Link {
     }
 
     /// Sends a request and waits for its OK or err, until the Nexus's
-    /// timeout or Ctrl-C (then the error is `interrupted`).
-    pub fn call(&self, elems: &[ClientElem]) -> Result<Reply, String> {
+    /// timeout or Ctrl-C (then it stops with [`Stop::Interrupted`]).
+    pub fn call(&self, elems: &[ClientElem]) -> Result<Reply, Stop> {
         let flag = self.shared.interrupt();
         self.call_within(elems, self.shared.timeout, flag.as_deref())
     }
 
     /// A request that must go out even after Ctrl-C (stopping the pod):
     /// it waits [`STOP_WAIT`] at most.
-    pub fn call_stopping(&self, elems: &[ClientElem]) -> Result<Reply, String> {
+    pub fn call_stopping(&self, elems: &[ClientElem]) -> Result<Reply, Stop> {
         self.call_within(elems, STOP_WAIT.min(self.shared.timeout), None)
     }
 
@@ -270,7 +273,7 @@ impl Link {
         elems: &[ClientElem],
         limit: Duration,
         interrupt: Option<&AtomicBool>,
-    ) -> Result<Reply, String> {
+    ) -> Result<Reply, Stop> {
         let id = self.request(elems, true)?;
         let deadline = Instant::now() + limit;
         let key = (self.chan, id);
@@ -279,17 +282,17 @@ impl Link {
             .wait_for(Some(deadline), interrupt, |st| st.replies.remove(&key));
         self.shared.lock().wanted.remove(&key);
         r.map_err(|e| match e {
-            WaitErr::Fatal(why) => why,
-            WaitErr::Interrupted => "interrupted".to_string(),
-            WaitErr::Timeout => format!(
+            WaitErr::Fatal(why) => Stop::Failed(why),
+            WaitErr::Interrupted => Stop::Interrupted,
+            WaitErr::Timeout => Stop::Failed(format!(
                 "the Nexus did not answer `{}` within {} s",
                 elems.first().map_or("?", |e| e.name()),
                 limit.as_secs_f64()
-            ),
+            )),
         })
     }
 
-    pub fn ping(&self) -> Result<(), String> {
+    pub fn ping(&self) -> Result<(), Stop> {
         self.request(&[ClientElem::Ping { time: now_millis() }], false)
             .map(|_| ())
     }
