@@ -11,7 +11,8 @@
 //! the decorator share: the `msg` module hands the link it opens to
 //! [`Reports::attach`] and keeps what that gives back. Before the program
 //! joins a hub, and while its link is down, nothing is reported (and no
-//! report is owed for that time). The data of a report ([`position_data`])
+//! report is owed for that time); the reports due while it was down are
+//! counted ([`Reports::counts`], `msg.stats()`). The data of a report ([`position_data`])
 //! is also what `msg.position(landmark)` sends.
 
 use std::cell::RefCell;
@@ -42,6 +43,10 @@ struct Schedule {
     /// Which [`Reports::attach`] the link came from: only the messenger's
     /// side of that one drops it.
     attached: u64,
+    /// Reports sent, and reports due while the link was down (not sent:
+    /// the next one replaces them, but none goes uncounted).
+    sent: u64,
+    missed: u64,
 }
 
 impl std::fmt::Debug for Reports {
@@ -65,6 +70,8 @@ impl Reports {
                     next: 0,
                     link: None,
                     attached: 0,
+                    sent: 0,
+                    missed: 0,
                 })));
                 let robot = Box::new(Reporting {
                     inner: robot,
@@ -106,12 +113,19 @@ impl Reports {
         let Some(link) = s.link.as_mut() else {
             return Ok(());
         };
-        if !link.connected() || now < s.next {
+        if now < s.next {
             return Ok(());
         }
+        let up = link.connected();
         while s.next <= now {
             s.next = s.next.saturating_add(s.every);
         }
+        if !up {
+            // Counted, and not owed: the schedule goes on.
+            s.missed += 1;
+            return Ok(());
+        }
+        s.sent += 1;
         let here = match (robot.world(), robot.pose()) {
             (Some(w), Some(p)) => w
                 .at(p.x, p.y)
@@ -126,6 +140,12 @@ impl Reports {
             time: now,
         };
         link.send(msg)
+    }
+
+    /// Reports sent so far, and reports that were due while the link was
+    /// down (`msg.stats()`: `reports`, `reports_missed`).
+    pub fn counts(&self) -> (u64, u64) {
+        self.0.try_borrow().map_or((0, 0), |s| (s.sent, s.missed))
     }
 
     /// The robot time of the next report, once there is a link.

@@ -677,6 +677,7 @@ fn last_error(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
 /// and `pending` (received, not taken yet).
 fn stats(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
     let it = cx.host();
+    let (reports, missed) = st(it).config.reports.as_ref().map_or((0, 0), |r| r.counts());
     let net = messenger(it, span)?;
     let s = net.stats();
     let mut kinds = IndexMap::new();
@@ -685,6 +686,8 @@ fn stats(cx: &mut Ctx<'_>, _: &[Value], span: Span) -> RtResult<Value> {
     }
     let mut m = IndexMap::new();
     m.insert(Key::str("sent"), count(net.sent));
+    m.insert(Key::str("reports"), count(reports));
+    m.insert(Key::str("reports_missed"), count(missed));
     m.insert(Key::str("received"), count(s.received));
     m.insert(Key::str("dropped"), count(s.dropped));
     m.insert(Key::str("dropped_kinds"), Value::map(kinds));
