@@ -3,9 +3,13 @@
 //! (`--report-every 100`, a program that does `synchronize(100)` in a
 //! loop), through the embedded hub (`rsx hub`, its own process) and through
 //! Mosquitto (started here on a free port; the Debian package `mosquitto`
-//! must be installed). Every report is a broadcast, so each robot also
-//! receives every other robot's reports, as in a real fleet; an observer in
-//! this process receives them all and measures:
+//! must be installed). Every report is a broadcast; a robot receives the
+//! others' reports only once it waits for messages (docs/messaging.md), so
+//! these robots, which never do, receive none, while an observer in this
+//! process receives them all. With `readers` every robot also takes every
+//! message that came each turn (`msg.recv(0)` until there is none), so
+//! each receives every other robot's reports: N² deliveries a second.
+//! The observer measures:
 //!
 //! - delivered/s at the observer, lost reports (each robot sends exactly
 //!   one per loop turn: a robot time missing at the observer is lost),
@@ -22,11 +26,17 @@
 //!   peak memory (VmHWM) of the hub or broker process.
 //!
 //! Goals (200 robots): nothing lost, no robot dead, p99 under 100 ms on the
-//! hub and under 250 ms on Mosquitto; a MISSED goal fails the bench (exit
-//! code 1, after every run has printed its figures).
+//! hub and under 250 ms on Mosquitto, every robot holding its 10 Hz (lag
+//! under one period); a MISSED goal fails the bench (exit code 1, after
+//! every run has printed its figures). A robot that cannot join is dead
+//! (its program asserts `winsock()`). `FLEET_WHY=1` also prints where the
+//! losses are: each robot's missing reports, what the observer's link
+//! dropped, the reports robots did not send (link down, `msg.stats()`),
+//! the hub's log of leaves and drops.
 //!
 //! `cargo bench --bench fleet -- hub mosquitto 50 100 200 --secs 30` (the
-//! defaults); name only the carriers or counts to run fewer.
+//! defaults); name only the carriers or counts to run fewer; add `readers`
+//! for robots that read every report (the goals are for those that do not).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::net::{TcpListener, TcpStream};
@@ -40,6 +50,10 @@ use rsx::net::HaltSignal;
 
 const RSX: &str = env!("CARGO_BIN_EXE_rsx");
 
+/// A robot holds its 10 Hz when its time falls less than one period
+/// behind the wall clock over the run.
+const LAG_MAX: f64 = 100.0;
+
 /// A child process that is killed when dropped.
 struct Killer(Child);
 
@@ -48,6 +62,11 @@ impl Drop for Killer {
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
+}
+
+/// `FLEET_WHY=1`: print where the losses are.
+fn why_mode() -> bool {
+    std::env::var_os("FLEET_WHY").is_some()
 }
 
 fn free_port() -> u16 {
@@ -65,10 +84,34 @@ fn wait_listening(addr: &str, what: &str) {
     }
 }
 
+/// The command that starts the hub or the broker: in a session of its own
+/// (`setsid`, when there is one), as it would run on a machine of its own.
+/// Linux groups a session's processes for the scheduler (autogroup), so in
+/// the bench's session the one thread of the hub or of Mosquitto would get
+/// a share of the CPU beside 200 robot processes (measured: Mosquitto
+/// runnable, using 4 % of a core, its sockets 1.4 MB behind), and the bench
+/// would measure how the robots starve it.
+fn server(exe: &str) -> Command {
+    let setsid = ["/usr/bin/setsid", "/bin/setsid"]
+        .into_iter()
+        .find(|p| std::path::Path::new(p).is_file());
+    match setsid {
+        // setsid runs the program in place (same process id) when, as
+        // here, it is not a process group leader.
+        Some(s) => {
+            let mut c = Command::new(s);
+            c.arg(exe);
+            c
+        }
+        None => Command::new(exe),
+    }
+}
+
 /// The hub as its own process; its address.
-fn hub(robots: usize) -> (Killer, String) {
+fn hub(robots: usize, dir: &std::path::Path) -> (Killer, String) {
     let addr = format!("127.0.0.1:{}", free_port());
-    let child = Command::new(RSX)
+    let log = std::fs::File::create(dir.join("hub.log")).expect("the hub's log is created");
+    let child = server(RSX)
         .args([
             "hub",
             "--listen",
@@ -77,7 +120,7 @@ fn hub(robots: usize) -> (Killer, String) {
             &(robots + 8).to_string(),
         ])
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(log)
         .spawn()
         .expect("rsx hub starts");
     wait_listening(&addr, "the hub");
@@ -99,11 +142,11 @@ fn mosquitto(dir: &std::path::Path) -> (Killer, String) {
     std::fs::write(
         &conf,
         format!(
-            "listener {port} 127.0.0.1\nallow_anonymous true\nset_tcp_nodelay true\nmax_packet_size 66560\n"
+            "listener {port} 127.0.0.1\nallow_anonymous true\nset_tcp_nodelay true\nmax_packet_size 66560\nsys_interval 1\n"
         ),
     )
     .expect("the broker's config is written");
-    let child = Command::new(exe)
+    let child = server(exe)
         .arg("-c")
         .arg(&conf)
         .stdout(Stdio::null())
@@ -151,7 +194,7 @@ fn observe(
     mut link: Box<dyn Link + Send>,
     start: Instant,
     done: Arc<AtomicBool>,
-) -> std::thread::JoinHandle<Seen> {
+) -> std::thread::JoinHandle<(Seen, rsx::net::inbox::Stats)> {
     std::thread::spawn(move || {
         let mut seen = Seen::new();
         let mut quiet_since: Option<Instant> = None;
@@ -169,7 +212,7 @@ fn observe(
                         // arrives within a second.
                         let q = *quiet_since.get_or_insert_with(Instant::now);
                         if q.elapsed() > Duration::from_secs(1) {
-                            return seen;
+                            return (seen, link.stats());
                         }
                     }
                 }
@@ -178,27 +221,36 @@ fn observe(
     })
 }
 
-fn robot(addr: &str, name: &str, file: &std::path::Path) -> Child {
+/// A robot process; what it prints goes to NAME.out and NAME.err in `dir`
+/// (a pipe nobody reads until the end would stop a robot that says much).
+fn robot(addr: &str, name: &str, file: &std::path::Path, dir: &std::path::Path) -> Child {
+    let out = std::fs::File::create(dir.join(format!("{name}.out"))).expect("a robot's output file");
+    let err = std::fs::File::create(dir.join(format!("{name}.err"))).expect("a robot's error file");
     Command::new(RSX)
         .args(["run", "--robot", name, "--hub", addr, "--report-every", "100"])
         .arg(file)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
+        .stdout(out)
+        .stderr(err)
         .spawn()
         .expect("a robot starts")
 }
 
-fn fleet(carrier: &str, n: usize, secs: u64) -> Run {
+fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let steps = secs * 10;
     let file = dir.path().join("reporter.rsx");
+    let read = if readers {
+        "  while msg.recv(0) != nil do\n  end\n"
+    } else {
+        ""
+    };
     std::fs::write(
         &file,
-        format!("import msg\nwinsock()\nfor i = 1 to {steps} do\n  synchronize(100)\nend\n"),
+        format!("import msg\nassert(winsock(), msg.last_error())\nfor i = 1 to {steps} do\n  synchronize(100)\n{read}end\nprint(msg.stats())\n"),
     )
     .expect("the robot program is written");
     let (server, addr) = match carrier {
-        "hub" => hub(n),
+        "hub" => hub(n, dir.path()),
         _ => mosquitto(dir.path()),
     };
     let observer: Box<dyn Link + Send> = match carrier {
@@ -217,12 +269,27 @@ fn fleet(carrier: &str, n: usize, secs: u64) -> Run {
             )
         }
     };
+    // The broker's own count of messages it dropped (a client's queue
+    // full), when the Mosquitto clients are installed.
+    let sys = (why_mode() && carrier != "hub")
+        .then(|| {
+            let port = addr.rsplit(':').next()?.split('/').next()?.to_string();
+            let out = std::fs::File::create(dir.path().join("sys.txt")).ok()?;
+            Command::new("mosquitto_sub")
+                .args(["-p", &port, "-v", "-t", "$SYS/broker/publish/messages/dropped"])
+                .stdout(out)
+                .stderr(Stdio::null())
+                .spawn()
+                .ok()
+                .map(Killer)
+        })
+        .flatten();
     let start = Instant::now();
     let done = Arc::new(AtomicBool::new(false));
     let seen = observe(observer, start, done.clone());
     let mut robots = Vec::new();
     for i in 0..n {
-        robots.push(robot(&addr, &format!("R{i}"), &file));
+        robots.push(robot(&addr, &format!("R{i}"), &file, dir.path()));
         // A fleet does not start in one instant.
         std::thread::sleep(Duration::from_millis(5));
     }
@@ -232,10 +299,7 @@ fn fleet(carrier: &str, n: usize, secs: u64) -> Run {
         let status: ExitStatus = r.wait().expect("a robot ends");
         if !status.success() {
             dead += 1;
-            let mut err = String::new();
-            if let Some(mut e) = r.stderr.take() {
-                let _ = std::io::Read::read_to_string(&mut e, &mut err);
-            }
+            let err = std::fs::read_to_string(dir.path().join(format!("R{i}.err"))).unwrap_or_default();
             if let Ok(mut f) = failures.lock() {
                 f.push(format!("R{i}: {status}: {}", err.lines().last().unwrap_or("")));
             }
@@ -243,12 +307,57 @@ fn fleet(carrier: &str, n: usize, secs: u64) -> Run {
     }
     done.store(true, Ordering::Relaxed);
     let peak = peak_mib(server.0.id());
-    let seen = seen.join().expect("the observer ends");
+    let (seen, obs_stats) = seen.join().expect("the observer ends");
+    drop(sys);
     drop(server);
+    let why = why_mode();
+    if let Ok(sys) = std::fs::read_to_string(dir.path().join("sys.txt")) {
+        eprintln!("  broker: {}", sys.lines().last().unwrap_or("(no $SYS count)"));
+    }
+    if why {
+        eprintln!("  observer: {obs_stats:?}");
+        let (mut sent, mut missed) = (0, 0);
+        for i in 0..n {
+            let out = std::fs::read_to_string(dir.path().join(format!("R{i}.out"))).unwrap_or_default();
+            let count = |key: &str| -> u64 {
+                out.split(&format!("\"{key}\": "))
+                    .nth(1)
+                    .and_then(|r| r.split([',', '}']).next())
+                    .and_then(|v| v.trim().parse().ok())
+                    .unwrap_or(0)
+            };
+            sent += count("reports");
+            missed += count("reports_missed");
+        }
+        eprintln!("  robots: {sent} reports sent, {missed} due while their link was down");
+        for i in 0..n {
+            let p = dir.path().join(format!("R{i}"));
+            let out = std::fs::read_to_string(p.with_extension("out")).unwrap_or_default();
+            let err = std::fs::read_to_string(p.with_extension("err")).unwrap_or_default();
+            if !err.trim().is_empty() || !out.contains("\"reports_missed\": 0") {
+                eprintln!("  R{i}: {} | {}", out.trim(), err.trim().replace('\n', " / "));
+            }
+        }
+        if let Ok(log) = std::fs::read_to_string(dir.path().join("hub.log")) {
+            for line in log.lines().filter(|l| !l.contains(" joined from ")).take(20) {
+                eprintln!("  hub: {line}");
+            }
+        }
+    }
     if let Ok(f) = failures.lock() {
         for line in f.iter().take(5) {
             eprintln!("  dead: {line}");
         }
+    }
+    if why {
+        let mut per_s = BTreeMap::<u64, usize>::new();
+        for (_, _, at) in &seen {
+            *per_s.entry((*at / 1000.0) as u64).or_default() += 1;
+        }
+        eprintln!(
+            "  arrivals per second at the observer: {:?}",
+            per_s.values().collect::<Vec<_>>()
+        );
     }
     let mut by_robot: BTreeMap<&str, Vec<(i64, f64)>> = BTreeMap::new();
     for (from, time, at) in &seen {
@@ -262,6 +371,14 @@ fn fleet(carrier: &str, n: usize, secs: u64) -> Run {
         let reports = by_robot.get(name.as_str()).map(Vec::as_slice).unwrap_or(&[]);
         let distinct: BTreeSet<i64> = reports.iter().map(|(t, _)| *t).collect();
         lost += (steps as usize).saturating_sub(distinct.len());
+        if why && distinct.len() < steps as usize {
+            let missing: Vec<i64> = (1..=steps as i64)
+                .map(|i| i * 100)
+                .filter(|t| !distinct.contains(t))
+                .take(12)
+                .collect();
+            eprintln!("  {name} lost {}: {missing:?}", steps as usize - distinct.len());
+        }
         duplicates += reports.len() - distinct.len();
         let mut offsets: Vec<f64> = {
             let mut by_time: Vec<(i64, f64)> = reports.to_vec();
@@ -300,11 +417,13 @@ fn main() {
     let mut secs = 30;
     let mut carriers = Vec::new();
     let mut counts = Vec::new();
+    let mut readers = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--secs" => secs = it.next().and_then(|s| s.parse().ok()).expect("--secs N"),
             "hub" | "mosquitto" => carriers.push(a.clone()),
+            "readers" => readers = true,
             n => counts.push(
                 n.parse::<usize>()
                     .unwrap_or_else(|_| panic!("unknown argument `{n}`")),
@@ -318,12 +437,17 @@ fn main() {
         counts = vec![50, 100, 200];
     }
     println!(
-        "fleet: N robots (separate processes) reporting position at 10 Hz for {secs} s, every report to all"
+        "fleet: N robots (separate processes) reporting position at 10 Hz for {secs} s, every report to {}",
+        if readers {
+            "all (every robot reads)"
+        } else {
+            "the observer (robots that never read get none)"
+        }
     );
     let mut missed = Vec::new();
     for carrier in &carriers {
         for &n in &counts {
-            let r = fleet(carrier, n, secs);
+            let r = fleet(carrier, n, secs, readers);
             println!(
                 "  {carrier:<9} {n:>4} robots  {:>8.0} delivered/s  lost {:>5}  dup {:>3}  dead {:>3}  p50 {:>7.1} ms  p99 {:>7.1} ms  lag {:>6.0} ms  {} {:>6.1} MiB",
                 r.delivered_per_s,
@@ -336,11 +460,11 @@ fn main() {
                 if carrier == "hub" { "hub" } else { "broker" },
                 r.peak_mib
             );
-            if n >= 200 {
+            if n >= 200 && !readers {
                 let limit = if carrier == "hub" { 100.0 } else { 250.0 };
-                let met = r.lost == 0 && r.dead == 0 && r.p99 < limit;
+                let met = r.lost == 0 && r.dead == 0 && r.p99 < limit && r.lag < LAG_MAX;
                 println!(
-                    "    goal (0 lost, 0 dead, p99 < {limit} ms): {}",
+                    "    goal (0 lost, 0 dead, p99 < {limit} ms, lag < {LAG_MAX} ms): {}",
                     if met { "met" } else { "MISSED" }
                 );
                 if !met {
