@@ -29,6 +29,8 @@ mod call;
 pub mod code;
 mod data;
 pub mod debug;
+#[cfg(test)]
+mod differential_tests;
 mod frame;
 mod grow;
 pub mod lower;

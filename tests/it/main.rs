@@ -39,7 +39,6 @@ mod nexus_server;
 mod nexus_support;
 mod nexus_wire;
 mod no_panic;
-mod ops_differential;
 mod qlearn_interrupt;
 mod rascal_mode;
 mod rascal_observed;

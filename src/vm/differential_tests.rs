@@ -9,9 +9,13 @@
 //! the same answer, or the same error; comparisons must also give what the
 //! language reference says (docs/language.md, "Operators"), computed here
 //! independently, and int arithmetic its exact checked result.
+//!
+//! A unit test of the VM (it runs whole programs through `crate::run`)
+//! so that `cargo mutants -C --lib` checks the dispatch loop's compare and
+//! arithmetic paths against it without building the integration tests.
 
-use rsx::run::{self, Program, RunOptions};
-use rsx::sink::Captured;
+use crate::run::{self, Program, RunOptions};
+use crate::sink::Captured;
 
 /// One operand: its value as rsx text when it can be written as a literal,
 /// and an expression that builds it.
@@ -144,7 +148,7 @@ fn expected_float_arithmetic(op: &str, a: Num, b: Num) -> Option<String> {
         "/" => x / y,
         _ => return None,
     };
-    Some(rsx::value::format_float(v))
+    Some(crate::value::format_float(v))
 }
 
 /// The exact result of int arithmetic (checked, floor division and modulo),
@@ -408,7 +412,7 @@ fn negation_agrees_in_every_form() {
             Num::Int(n) => n
                 .checked_neg()
                 .map_or("integer overflow in `-`".to_string(), |m| m.to_string()),
-            Num::Float(x) => rsx::value::format_float(-x),
+            Num::Float(x) => crate::value::format_float(-x),
         };
         let forms: Vec<&str> = line.split('|').collect();
         assert_eq!(forms.len(), 4, "{line}");
