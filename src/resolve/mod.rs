@@ -241,6 +241,12 @@ pub struct Resolver {
 /// its body), so text the rule accepts stays well below this.
 const MAX_DEPTH: u32 = 4 * crate::parser::MAX_NESTING as u32;
 
+/// How many of a program's top-level variables live in registers of its
+/// main code (the fast place); the ones declared after them are globals,
+/// so a file of very many `let`s runs rather than overflow the register
+/// file (`vm::lower`'s limit, which temporaries and block variables share).
+const TOP_REGISTERS: u32 = 16_384;
+
 impl Resolver {
     /// A resolver for a REPL session (or anything resolved a piece at a
     /// time) that binds the natives of `library`.
@@ -774,7 +780,7 @@ impl Resolver {
     fn register_at_top(&self, name: &str) -> bool {
         self.fns
             .last()
-            .is_some_and(|c| c.top_scopes == 1 && !c.shared.contains(name))
+            .is_some_and(|c| c.top_scopes == 1 && !c.shared.contains(name) && c.next_slot < TOP_REGISTERS)
     }
 
     /// A top-level variable of that name living in a register, as a
@@ -1218,6 +1224,40 @@ mod tests {
             ),
             "{places:?}"
         );
+    }
+
+    /// Past `TOP_REGISTERS` top-level variables the rest are globals, and
+    /// a program of that many `let`s runs (it used to overflow `main`'s
+    /// registers).
+    #[test]
+    fn a_program_of_very_many_lets_keeps_the_first_in_registers_and_runs() {
+        let n = TOP_REGISTERS as usize + 2;
+        let mut src: String = (0..n).map(|i| format!("let v{i} = {i}\n")).collect();
+        let places = lets(&mut Resolver::for_program(crate::stdlib::library()), &src);
+        assert_eq!(places.len(), n);
+        assert!(places[..TOP_REGISTERS as usize]
+            .iter()
+            .all(|p| matches!(p, Place::Local(_))));
+        assert!(
+            places[TOP_REGISTERS as usize..]
+                .iter()
+                .all(|p| matches!(p, Place::Global(_))),
+            "{:?}",
+            &places[TOP_REGISTERS as usize..]
+        );
+        src.push_str(&format!("v0 = v{} + v1\nprint(v0, v{})\n", n - 1, n - 2));
+        let cap = crate::sink::Captured::new();
+        let code = crate::run::run_program(
+            &crate::run::Program {
+                name: "lets.rsx".into(),
+                path: None,
+                text: src,
+            },
+            &crate::run::RunOptions::default(),
+            cap.sinks(),
+        );
+        assert_eq!(code, 0, "{}", cap.err.contents());
+        assert_eq!(cap.out.contents(), format!("{} {}\n", n, n - 2));
     }
 
     #[test]
