@@ -803,6 +803,38 @@ mod tests {
         assert_eq!(m.positions_at(50)[0].1, 1400 - 25);
     }
 
+    /// A jump slews every servo at `jump_speed` until it arrives: part way
+    /// through, each has gone speed × time towards its target.
+    #[test]
+    fn a_jump_slews_at_jump_speed_until_each_servo_arrives() {
+        let mut pod = Pod::new(PodConfig::classic());
+        pod.servos[0].pos = 0;
+        pod.servos[1].pos = 0;
+        let jump = Command::Move {
+            jump: true,
+            groups: vec![
+                Group {
+                    servos: Servos::List(vec![1]),
+                    target: Target::To(1200),
+                    at: (),
+                },
+                Group {
+                    servos: Servos::List(vec![2]),
+                    target: Target::To(-300),
+                    at: (),
+                },
+            ],
+        };
+        // 1200 units at 6000 units/s: 200 ms, set by the farther servo.
+        assert_eq!(pod.apply(&jump).unwrap(), 200);
+        let m = pod.take_motion().unwrap();
+        let at = |ms| m.positions_at(ms);
+        assert_eq!(at(0), vec![(0, 0), (1, 0)]);
+        assert_eq!(at(25), vec![(0, 150), (1, -150)]);
+        assert_eq!(at(100), vec![(0, 600), (1, -300)]);
+        assert_eq!(at(200), vec![(0, 1200), (1, -300)]);
+    }
+
     #[test]
     fn rejects_without_changing() {
         let mut pod = Pod::new(PodConfig::classic());
