@@ -803,6 +803,49 @@ mod tests {
         assert_eq!(m.positions_at(50)[0].1, 1400 - 25);
     }
 
+    /// Where a move is part way through, from its formula, against the same
+    /// motion stepped through in slices of 1 µs, for distances on both
+    /// sides of where a move first reaches top speed.
+    #[test]
+    fn positions_agree_with_a_stepped_motion_around_the_top_speed_threshold() {
+        // Distance covered after `t` s: speed up at `a` (up to `v`) until
+        // stopping at `b` takes all the distance left, then slow down.
+        fn stepped(d: f64, v: f64, a: f64, b: f64, t: f64) -> f64 {
+            let dt = 1e-6;
+            let (mut x, mut s) = (0.0f64, 0.0f64);
+            for _ in 0..(t / dt).round() as u64 {
+                let s_next = if s * s / (2.0 * b) >= d - x {
+                    (s - b * dt).max(0.0)
+                } else {
+                    (s + a * dt).min(v)
+                };
+                x += (s + s_next) / 2.0 * dt;
+                s = s_next;
+            }
+            x.min(d)
+        }
+        for (maxspd, accel, decel) in [(100, 10, 10), (100, 5, 20), (40, 10, 3)] {
+            let v = maxspd as f64 * SPEED_UNIT;
+            let (a, b) = (accel as f64 * ACCEL_UNIT, decel as f64 * ACCEL_UNIT);
+            let threshold = v * v / (2.0 * a) + v * v / (2.0 * b);
+            for k in [0.5, 0.9, 1.1, 2.0] {
+                let d = (threshold * k).round();
+                let mut servo = Pod::new(PodConfig::classic()).servos[0].clone();
+                (servo.maxspd, servo.accel, servo.decel) = (maxspd, accel, decel);
+                let total = servo.ramp_seconds(d as i64);
+                for f in [0.1, 0.3, 0.5, 0.7, 0.9] {
+                    let t = total * f;
+                    let want = stepped(d, v, a, b, t);
+                    let got = ramp_distance(d, v, a, b, t);
+                    assert!(
+                        (got - want).abs() < 0.5,
+                        "maxspd {maxspd} accel {accel} decel {decel}, {d} units at {t} s: {got}, stepped {want}"
+                    );
+                }
+            }
+        }
+    }
+
     /// A jump slews every servo at `jump_speed` until it arrives: part way
     /// through, each has gone speed × time towards its target.
     #[test]
