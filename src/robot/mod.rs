@@ -12,6 +12,8 @@ pub mod config;
 pub mod emit;
 pub mod observe;
 pub mod pod;
+#[cfg(test)]
+mod pod_rules_tests;
 pub mod shape;
 pub mod sim;
 pub mod status;

@@ -13,8 +13,9 @@
 //!   (`jump_speed`, units/s); the farthest one sets the duration.
 //! - Durations are rounded up to whole milliseconds.
 //! - Along the way (a motion stopped part way, see [`Motion`]): in a `move`
-//!   every servo follows the profile of the slowest one, scaled to its own
-//!   distance, so all arrive together; in a `jump` each servo slews at
+//!   every servo follows the profile of the slowest one (the first named,
+//!   of several as slow), scaled to its own distance, so all arrive
+//!   together; in a `jump` each servo slews at
 //!   `jump_speed` until it arrives.
 //!
 //! Every command is checked completely before any state changes, so a
