@@ -34,6 +34,8 @@ mod differential_tests;
 mod frame;
 mod grow;
 pub mod lower;
+#[cfg(test)]
+mod not_value_tests;
 pub mod op;
 mod robot;
 mod run;

@@ -1094,3 +1094,7 @@ impl Machine {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "run_fast_tests.rs"]
+mod fast_tests;
