@@ -43,6 +43,7 @@ use std::net::{TcpListener, TcpStream};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use rsx::net::link::Link;
@@ -200,13 +201,14 @@ fn observe(
         let mut quiet_since: Option<Instant> = None;
         loop {
             match link.recv(200) {
-                Ok((Some(m), _)) => {
+                Ok(Poll::Ready((Some(m), _))) => {
                     quiet_since = None;
                     if m.kind == "position" {
                         seen.push((m.from, m.time, start.elapsed().as_secs_f64() * 1000.0));
                     }
                 }
-                Ok((None, _)) | Err(_) => {
+                // A TCP link never says Pending; it would be nothing yet.
+                Ok(Poll::Ready((None, _)) | Poll::Pending) | Err(_) => {
                     if done.load(Ordering::Relaxed) {
                         // The robots are done: what is still on the way
                         // arrives within a second.

@@ -24,6 +24,7 @@ use std::net::{TcpListener, TcpStream};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use rsx::net::client::TcpLink;
@@ -63,7 +64,7 @@ fn link_round_trips(mut a: Box<dyn Link + Send>, mut b: Box<dyn Link + Send>, wh
         let what = who;
         for _ in 0..ROUNDS + WARMUP {
             match b.recv(10_000) {
-                Ok((Some(m), _)) if m.kind == "ping" => {
+                Ok(Poll::Ready((Some(m), _))) if m.kind == "ping" => {
                     let n = m.data["n"].as_i64().unwrap_or(-1);
                     b.send(msg(Some(&m.from), "pong", n)).expect("pong sent");
                 }
@@ -77,7 +78,7 @@ fn link_round_trips(mut a: Box<dyn Link + Send>, mut b: Box<dyn Link + Send>, wh
         let t = Instant::now();
         a.send(msg(Some("B"), "ping", i as i64)).expect("ping sent");
         match a.recv(10_000) {
-            Ok((Some(m), _)) if m.kind == "pong" && m.data["n"] == i as i64 => {}
+            Ok(Poll::Ready((Some(m), _))) if m.kind == "pong" && m.data["n"] == i as i64 => {}
             other => panic!("{what}: round {i} got {other:?} instead of pong {i}"),
         }
         if i >= WARMUP {
@@ -308,12 +309,12 @@ fn throughput(addr: &str) -> f64 {
         let mut next = 0i64;
         while (next as usize) < total {
             match b.recv(10_000) {
-                Ok((Some(m), _)) if m.kind == "bulk" => {
+                Ok(Poll::Ready((Some(m), _))) if m.kind == "bulk" => {
                     let n = m.data["n"].as_i64().unwrap_or(-1);
                     assert_eq!(n, next, "message {next} is missing or out of order");
                     next += 1;
                 }
-                Ok((Some(_), _)) => {}
+                Ok(Poll::Ready((Some(_), _))) => {}
                 other => panic!("throughput: {next} of {total} received, then {other:?}"),
             }
         }
@@ -359,8 +360,8 @@ fn broadcast(addr: &str) {
                 let mut got = 0;
                 while got < (robots - 1) * each {
                     match l.recv(10_000) {
-                        Ok((Some(m), _)) if m.kind == "cast" => got += 1,
-                        Ok((Some(_), _)) => {}
+                        Ok(Poll::Ready((Some(m), _))) if m.kind == "cast" => got += 1,
+                        Ok(Poll::Ready((Some(_), _))) => {}
                         _ => break,
                     }
                 }

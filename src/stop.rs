@@ -11,6 +11,14 @@
 //! (`native::stopped_in`). Nothing recognises a stop by its text: the
 //! text `interrupted` is what [`Stop::Interrupted`] shows, never what
 //! decides.
+//!
+//! Something that takes robot time (a clock's advance, a robot's command
+//! or sleep) says how it went in its return value, [`Timed`]: over where
+//! it was called, or to go on while the program is suspended, or stopped.
+//! That value is the one way a device asks for a suspension; nothing is
+//! set on the side for the interpreter to look at afterwards.
+
+use std::task::Poll;
 
 /// What an interruption says to the user (on stderr, in a REPL, in a
 /// scenario's log): the one place the text is written. Code never compares
@@ -40,6 +48,21 @@ impl Stop {
         matches!(self, Stop::Interrupted)
     }
 }
+
+/// What a device returns from something that takes robot time:
+///
+/// - `Ok(Poll::Ready(()))`: the time has passed where it was called (a
+///   virtual clock counted it, a paced one slept, a live robot moved);
+/// - `Ok(Poll::Pending)`: it cannot wait where it is called (a robot of a
+///   virtual-time scenario, whose time passes while the scheduler runs the
+///   others): the program must suspend here, and it is resumed once the
+///   time has passed. Every layer between the device and the
+///   interpreter hands this on as it is (decorators of a robot too);
+/// - `Err(e)`: it was stopped or failed ([`Stop`], or a robot's own error).
+///
+/// A message link says "would wait" the same way, with a `Poll` of what it
+/// received (`net::link::Link::recv`).
+pub type Timed<E = Stop> = Result<Poll<()>, E>;
 
 /// A failure that is only a message.
 impl From<String> for Stop {

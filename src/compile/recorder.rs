@@ -84,14 +84,14 @@ const CLOCK_REFUSAL: &str =
     "`rsx compile` cannot compile a program that reads the robot clock: plain Rascal has no clock";
 
 impl Robot for Recorder {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.exec_at(cmd, Span::default())
     }
 
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
-        self.sim.exec(cmd)?;
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> crate::stop::Timed<RobotError> {
+        let ran = self.sim.exec(cmd)?;
         self.record(Line::Cmd(cmd.clone(), origin));
-        Ok(())
+        Ok(ran)
     }
 
     fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
@@ -115,7 +115,7 @@ impl Robot for Recorder {
     }
 
     /// `synchronize(ms)` waits on the robot clock: refused like `time()`.
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         Err(crate::stop::Stop::Refused(format!(
             "`rsx compile` cannot compile synchronize({ms}): it waits on the robot clock (use `wait` for a pause)"
         )))

@@ -162,7 +162,7 @@ fn inbox_len(stop: &mut Stop<'_, '_>) -> Option<usize> {
     let net = st.net.as_mut()?;
     for _ in 0..1000 {
         match net.link.recv(0) {
-            Ok((Some(m), _)) => net.pending.push_back(m),
+            Ok(std::task::Poll::Ready((Some(m), _))) => net.pending.push_back(m),
             _ => break,
         }
     }

@@ -22,25 +22,6 @@ use crate::robot::Robot;
 
 pub use ext::Extensions;
 
-/// Set by a clock or a message link that cannot wait where it is called
-/// (a robot of a virtual-time scenario: its robot time passes, and its
-/// messages arrive, while the scheduler runs the other robots). The
-/// program then suspends at the operation that waited.
-#[derive(Clone, Debug, Default)]
-pub struct Pause(std::rc::Rc<std::cell::Cell<bool>>);
-
-impl Pause {
-    /// Asks the running program to suspend.
-    pub fn request(&self) {
-        self.0.set(true);
-    }
-
-    /// Whether a suspension was asked for; clears the request.
-    pub fn take(&self) -> bool {
-        self.0.replace(false)
-    }
-}
-
 pub struct Host {
     pub robot: Box<dyn Robot>,
     /// Where `print` writes.
@@ -61,8 +42,6 @@ pub struct Host {
     pub halt: HaltSignal,
     /// State of standard modules, one slot per type.
     pub ext: Extensions,
-    /// Asked for by what cannot wait here (see [`Pause`]).
-    pub pause: Pause,
     /// Where relative file names point, and whether writing is allowed.
     pub files: files::Files,
     /// The steps and time the program may still use, and the heap check
@@ -87,7 +66,6 @@ impl Host {
             halt: HaltSignal::new(interrupt.clone()),
             interrupt,
             ext: Extensions::default(),
-            pause: Pause::default(),
             files: files::Files::default(),
             budget: crate::limits::Budget::default(),
             observer: None,

@@ -36,11 +36,12 @@ use std::io::Write;
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::link::{Link, LinkError, Received, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
@@ -732,7 +733,7 @@ impl Link for TcpLink {
         self.shared.board.busy(robot)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
@@ -742,7 +743,7 @@ impl Link for TcpLink {
         }
         // What the background reader queued comes first.
         if let Some(m) = sh.inbox.take(Duration::ZERO) {
-            return Ok((Some(m), elapsed()));
+            return Ok(Poll::Ready((Some(m), elapsed())));
         }
         let deadline = start + Duration::from_millis(ms.max(0) as u64);
         sh.in_recv.store(true, Ordering::SeqCst);
@@ -821,7 +822,7 @@ impl Link for TcpLink {
         if !sh.watch.arm() || buffered {
             sh.watch.wake();
         }
-        Ok((result, elapsed()))
+        Ok(Poll::Ready((result, elapsed())))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {

@@ -3,7 +3,14 @@
 //! broker ([`MqttLink`](crate::net::mqtt::MqttLink)) or the in-process
 //! scheduler of a virtual-time scenario.
 
+use std::task::Poll;
+
 use crate::net::wire::Message;
+
+/// What [`Link::recv`] got: the message (`None` when the time is up, or
+/// the program was told to stop) and the milliseconds of robot time that
+/// passed which the robot's own clock has not counted yet.
+pub type Received = (Option<Message>, i64);
 
 /// What a robot can ask the hub about another robot: the tasks it offers
 /// (option → valid selections, `null` for any), `None` when that robot is
@@ -54,13 +61,15 @@ pub trait Link {
     fn connected(&self) -> bool;
     /// Sends a message (its `from` is set by the hub).
     fn send(&mut self, msg: Message) -> Result<(), LinkError>;
-    /// Waits up to `ms` of robot time for the next message. Returns it (or
-    /// `None` when the time is up, or the program was told to stop) and
-    /// the milliseconds of robot time that passed which the robot's own
-    /// clock has not counted yet. A connection that is down is no error
-    /// here: the wait goes on while the link reconnects (the caller asks
-    /// [`connected`](Link::connected) when its wait is over).
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError>;
+    /// Waits up to `ms` of robot time for the next message: `Ready` with
+    /// what it got ([`Received`]), or `Pending` when the robot cannot wait
+    /// here (a robot of a virtual-time scenario: its program suspends, and
+    /// the scheduler resumes it when a message comes or the time is up, as
+    /// [`crate::stop::Timed`] says for robot time). A connection that is
+    /// down is no error here: the wait goes on while the link reconnects
+    /// (the caller asks [`connected`](Link::connected) when its wait is
+    /// over).
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError>;
     /// What `robot` offers, or `None` if it is not connected.
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError>;
     /// Announces the tasks this robot offers.

@@ -36,6 +36,7 @@
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use rumqttc::{
@@ -46,7 +47,7 @@ use rumqttc::{
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::link::{Link, LinkError, Received, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
 };
@@ -1034,7 +1035,7 @@ impl Link for MqttLink {
         publish(&self.client, topic, qos, false, payload, &sh.halt)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         if !self.shared.reads.swap(true, Ordering::SeqCst) {
@@ -1045,7 +1046,7 @@ impl Link for MqttLink {
         }
         // Down or not: the event loop reconnects meanwhile.
         let m = self.shared.inbox.take(Duration::from_millis(ms.max(0) as u64));
-        Ok((m, elapsed()))
+        Ok(Poll::Ready((m, elapsed())))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {

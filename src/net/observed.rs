@@ -2,7 +2,9 @@
 //! `/rsx/messages`): every message the robot sends and every message it
 //! receives, which pass unchanged.
 
-use crate::net::link::{Link, LinkError, Tasks};
+use std::task::Poll;
+
+use crate::net::link::{Link, LinkError, Received, Tasks};
 use crate::net::wire::Message;
 use crate::robot::observe::{Direction, Mail, Shared};
 
@@ -44,9 +46,9 @@ impl Link for ObservedLink {
         report(&self.obs, Direction::Sent, &shown);
         Ok(())
     }
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError> {
         let got = self.inner.recv(ms)?;
-        if let Some(m) = &got.0 {
+        if let Poll::Ready((Some(m), _)) = &got {
             report(&self.obs, Direction::Received, m);
         }
         Ok(got)

@@ -17,10 +17,11 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::task::Poll;
 
 use serde_json::Value as Json;
 
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::link::{Link, LinkError, Received, Tasks};
 use crate::net::wire::Message;
 use crate::robot::command::Command;
 use crate::robot::pod::{Motion, Pod};
@@ -230,7 +231,7 @@ impl Link for SharedLink {
     fn send(&mut self, msg: Message) -> Result<(), LinkError> {
         self.with(Err(LinkError::Failed(IN_USE.into())), |l| l.send(msg))
     }
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError> {
         self.with(Err(LinkError::Failed(IN_USE.into())), |l| l.recv(ms))
     }
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
@@ -264,13 +265,17 @@ struct Reporting {
 }
 
 impl Robot for Reporting {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.inner.exec(cmd)
     }
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> crate::stop::Timed<RobotError> {
         self.inner.exec_at(cmd, origin)
     }
-    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
+    fn exec_native(
+        &mut self,
+        text: &str,
+        parsed: Result<&Command, &Refusal>,
+    ) -> crate::stop::Timed<NativeError> {
         self.inner.exec_native(text, parsed)
     }
     fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
@@ -285,7 +290,7 @@ impl Robot for Reporting {
     fn now_ms(&self) -> i64 {
         self.inner.now_ms()
     }
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         self.inner.sleep_ms(ms)
     }
     fn stop(&mut self) {
@@ -329,7 +334,7 @@ impl Robot for Reporting {
     fn macro_end(&mut self, name: &str) {
         self.inner.macro_end(name)
     }
-    fn reset(&mut self) -> Result<(), RobotError> {
+    fn reset(&mut self) -> crate::stop::Timed<RobotError> {
         self.inner.reset()
     }
     fn pod(&self) -> Option<&Pod> {
@@ -359,8 +364,8 @@ mod tests {
     struct Still(Rc<Cell<i64>>);
 
     impl Robot for Still {
-        fn exec(&mut self, _: &Command) -> Result<(), RobotError> {
-            Ok(())
+        fn exec(&mut self, _: &Command) -> crate::stop::Timed<RobotError> {
+            Ok(Poll::Ready(()))
         }
         fn pos(&mut self, _: i64) -> Result<i64, Stop> {
             Ok(0)
@@ -374,9 +379,9 @@ mod tests {
         fn now_ms(&self) -> i64 {
             self.0.get()
         }
-        fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop> {
+        fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
             self.0.set(self.0.get() + ms);
-            Ok(())
+            Ok(Poll::Ready(()))
         }
         fn stop(&mut self) {}
         fn label(&self) -> String {
@@ -405,8 +410,8 @@ mod tests {
             self.0.sent.borrow_mut().push(msg);
             Ok(())
         }
-        fn recv(&mut self, _: i64) -> Result<(Option<Message>, i64), LinkError> {
-            Ok((None, 0))
+        fn recv(&mut self, _: i64) -> Result<Poll<Received>, LinkError> {
+            Ok(Poll::Ready((None, 0)))
         }
         fn query(&mut self, _: &str) -> Result<Option<Tasks>, LinkError> {
             Ok(None)

@@ -205,8 +205,11 @@ impl Runner<'_> {
         });
         let start = self.robot.now_ms();
         let simulated = self.robot.pod().is_some();
+        // The engine never suspends: its targets (the simulator, `emit`, a
+        // Nexus) are done when they return (`Ready`), and a `Pending` is
+        // time that passes without it, as it would after a suspension.
         match self.robot.exec_native(text, parsed.as_ref().map(|(c, _)| c)) {
-            Ok(()) => {
+            Ok(_) => {
                 self.traced(start, text);
                 Ok(())
             }
@@ -262,8 +265,9 @@ impl Runner<'_> {
                 source_span(&script.text, file, c.whole()),
             ))),
         };
+        // Done when it returns (see `native`).
         match self.robot.exec_native(&c.text, Ok(&wait)) {
-            Ok(()) => {}
+            Ok(_) => {}
             Err(NativeError::Robot(e)) => return Err(failed(e)),
             Err(NativeError::Device(r)) => {
                 let e = firmware_error(c, &r);
@@ -277,7 +281,9 @@ impl Runner<'_> {
         }
         // `wait N` past 21474836 wraps round to a few milliseconds.
         if !ms.is_multiple_of(100) {
-            self.robot
+            // Done when it returns (see `native`).
+            let _slept = self
+                .robot
                 .sleep_ms((ms % 100) as i64)
                 .map_err(|s| failed(RobotError::from(s)))?;
         }

@@ -394,7 +394,8 @@ impl Session {
         let moved = session.interp.host.robot.reset();
         let interrupted = session.interrupt.swap(false, Ordering::SeqCst);
         let outcome = match moved {
-            Ok(()) => session.say("reset: every definition is forgotten; the robot is at initpos\n"),
+            // The REPL's robot is done when it returns (it never suspends).
+            Ok(_) => session.say("reset: every definition is forgotten; the robot is at initpos\n"),
             Err(_) if interrupted => {
                 session.interp.host.robot.stop();
                 session.interrupted();

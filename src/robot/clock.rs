@@ -7,18 +7,20 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::stop::Stop;
+use crate::stop::{Stop, Timed};
 
 pub trait Clock {
     /// Robot time now, in ms.
     fn now(&self) -> i64;
-    /// Lets `ms` of robot time pass. Stops with [`Stop::Interrupted`]
-    /// when the interrupt flag is raised; robot time ([`now`](Clock::now))
-    /// is then where it had got to, so a target can tell how far the
-    /// interrupted command went. Fails, without moving, when robot time
-    /// would overflow (targets check first, see
+    /// Lets `ms` of robot time pass: `Ready` once it has passed here,
+    /// `Pending` when it passes while the program is suspended (a robot of
+    /// a virtual-time scenario, see [`Timed`]). Stops with
+    /// [`Stop::Interrupted`] when the interrupt flag is raised; robot time
+    /// ([`now`](Clock::now)) is then where it had got to, so a target can
+    /// tell how far the interrupted command went. Fails, without moving,
+    /// when robot time would overflow (targets check first, see
     /// [`Pod::apply_within`](crate::robot::pod::Pod::apply_within)).
-    fn advance(&mut self, ms: i64) -> Result<(), Stop>;
+    fn advance(&mut self, ms: i64) -> Timed;
     /// `ms` of robot time passed while the robot waited for something
     /// outside it (a message): the time is already gone, so nothing sleeps.
     fn passed(&mut self, ms: i64) {
@@ -65,9 +67,9 @@ impl Clock for VirtualClock {
         self.now
     }
 
-    fn advance(&mut self, ms: i64) -> Result<(), Stop> {
+    fn advance(&mut self, ms: i64) -> Timed {
         self.now = later(self.now, ms)?;
-        Ok(())
+        Ok(std::task::Poll::Ready(()))
     }
 }
 
@@ -111,7 +113,7 @@ impl Clock for PacedClock {
         }
     }
 
-    fn advance(&mut self, ms: i64) -> Result<(), Stop> {
+    fn advance(&mut self, ms: i64) -> Timed {
         // A command starts when the previous one has finished or now,
         // whichever is later: time spent idle (computing, or at a REPL
         // prompt) is not made up for by running later commands instantly.
@@ -142,7 +144,7 @@ impl Clock for PacedClock {
             let now = Instant::now();
             let left = due.map_or(Duration::MAX, |due| due.saturating_duration_since(now));
             if left.is_zero() {
-                return Ok(());
+                return Ok(std::task::Poll::Ready(()));
             }
             // Short slices so Ctrl-C is noticed quickly.
             std::thread::sleep(left.min(Duration::from_millis(20)));

@@ -6,6 +6,7 @@ use std::io::Write;
 
 use crate::robot::sim::SimRobot;
 use crate::robot::{Command, Robot, RobotError};
+use crate::stop::Timed;
 
 pub struct EmitRobot {
     sim: SimRobot,
@@ -19,11 +20,12 @@ impl EmitRobot {
 }
 
 impl Robot for EmitRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
-        self.sim.exec(cmd)?;
+    fn exec(&mut self, cmd: &Command) -> Timed<RobotError> {
+        let ran = self.sim.exec(cmd)?;
         writeln!(self.out, "{cmd}")
             .and_then(|_| self.out.flush())
-            .map_err(|e| RobotError::whole(format!("cannot write the emitted Rascal: {e}")))
+            .map_err(|e| RobotError::whole(format!("cannot write the emitted Rascal: {e}")))?;
+        Ok(ran)
     }
 
     /// Plain Rascal is emitted as typed (what a Nexus sends its firmware).
@@ -31,15 +33,16 @@ impl Robot for EmitRobot {
         &mut self,
         text: &str,
         parsed: Result<&Command, &crate::robot::Refusal>,
-    ) -> Result<(), crate::robot::NativeError> {
-        self.sim.exec_native(text, parsed)?;
+    ) -> Timed<crate::robot::NativeError> {
+        let ran = self.sim.exec_native(text, parsed)?;
         writeln!(self.out, "{text}")
             .and_then(|_| self.out.flush())
             .map_err(|e| {
                 crate::robot::NativeError::Robot(RobotError::whole(format!(
                     "cannot write the emitted Rascal: {e}"
                 )))
-            })
+            })?;
+        Ok(ran)
     }
 
     fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
@@ -58,7 +61,7 @@ impl Robot for EmitRobot {
         self.sim.now_ms()
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> Timed {
         self.sim.sleep_ms(ms)
     }
 

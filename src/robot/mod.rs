@@ -4,7 +4,9 @@
 //! The interpreter evaluates a motion statement to a typed [`Command`] and
 //! hands it to a [`Robot`]: the simulator ([`sim`]), the plain-Rascal
 //! emitter ([`emit`]), or a live Nexus. A command returns when its motion
-//! is complete in robot time.
+//! is complete in robot time, or at once with `Poll::Pending` when that
+//! time passes while the program is suspended (a robot of a virtual-time
+//! scenario, see [`Timed`]); a decorator of a robot hands the value on.
 
 pub mod clock;
 pub mod command;
@@ -22,7 +24,7 @@ pub mod world_file;
 pub use command::{ArgRef, Command};
 
 use crate::source::Span;
-use crate::stop::Stop;
+use crate::stop::{Stop, Timed};
 
 /// A macro call as the interpreter reports it to the target.
 #[derive(Clone, Copy, Debug)]
@@ -106,8 +108,10 @@ pub enum NativeError {
 
 /// One robot as the interpreter sees it.
 pub trait Robot {
-    /// Runs one command to completion (robot time advances by its duration).
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError>;
+    /// Runs one command to completion (robot time advances by its
+    /// duration), or starts it and says `Pending` when its time passes
+    /// while the program is suspended ([`Timed`]).
+    fn exec(&mut self, cmd: &Command) -> Timed<RobotError>;
     /// Current position of a servo.
     fn pos(&mut self, servo: i64) -> Result<i64, Stop>;
     /// Any servo property by name (`pos`, `minpos`, ... `absi`).
@@ -117,9 +121,11 @@ pub trait Robot {
     fn sensor(&mut self, n: i64) -> Result<i64, Stop>;
     /// Milliseconds of robot time since the program started.
     fn now_ms(&self) -> i64;
-    /// Lets `ms` of robot time pass (no motion is running afterwards);
-    /// [`Stop::Interrupted`] when the interrupt flag cut it short.
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop>;
+    /// Lets `ms` of robot time pass (no motion is running afterwards), or
+    /// says `Pending` when it passes while the program is suspended
+    /// ([`Timed`]); [`Stop::Interrupted`] when the interrupt flag cut it
+    /// short.
+    fn sleep_ms(&mut self, ms: i64) -> Timed;
     /// Stops all motion (after an error, a halt or Ctrl-C).
     fn stop(&mut self);
     /// The name shown in traces (`pod1`).
@@ -130,7 +136,7 @@ pub trait Robot {
     /// stand-in read it as (or why it refused it). A target with a real
     /// firmware behind it (a Nexus) sends `text` and lets the device judge;
     /// the others run the parsed command.
-    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
+    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Timed<NativeError> {
         let _ = text;
         match parsed {
             Ok(cmd) => self.exec(cmd).map_err(NativeError::Robot),
@@ -140,7 +146,7 @@ pub trait Robot {
 
     /// Runs one command produced by the statement at `origin`. Targets that
     /// record where commands come from (`compile --annotate`) override it.
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Timed<RobotError> {
         let _ = origin;
         self.exec(cmd)
     }
@@ -163,6 +169,8 @@ pub trait Robot {
     /// `ms` of robot time passed while the program waited for a message
     /// (the time is already gone: nothing sleeps).
     fn waited(&mut self, ms: i64) {
+        // Nothing is left to wait for, so whether the sleep would suspend
+        // does not matter (a target whose clock suspends overrides this).
         let _ = self.sleep_ms(ms);
     }
 
@@ -203,9 +211,10 @@ pub trait Robot {
     }
 
     /// Back to the start of a session (the REPL's `:reset`): every servo
-    /// travels to its initpos. Targets that keep the servo properties
-    /// themselves (the simulator) also restore their configured values.
-    fn reset(&mut self) -> Result<(), RobotError> {
+    /// travels to its initpos (a command: [`Timed`] as [`exec`](Robot::exec)
+    /// is). Targets that keep the servo properties themselves (the
+    /// simulator) also restore their configured values.
+    fn reset(&mut self) -> Timed<RobotError> {
         self.exec(&Command::Restart)
     }
 

@@ -500,13 +500,17 @@ impl ObservedRobot {
 }
 
 impl Robot for ObservedRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.around(Some(cmd), |r| r.exec(cmd))
     }
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> crate::stop::Timed<RobotError> {
         self.around(Some(cmd), |r| r.exec_at(cmd, origin))
     }
-    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
+    fn exec_native(
+        &mut self,
+        text: &str,
+        parsed: Result<&Command, &Refusal>,
+    ) -> crate::stop::Timed<NativeError> {
         self.around(parsed.ok(), |r| r.exec_native(text, parsed))
     }
     fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
@@ -523,7 +527,7 @@ impl Robot for ObservedRobot {
         self.obs.time(t);
         t
     }
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         let t0 = self.inner.now_ms();
         let r = self.inner.sleep_ms(ms);
         // A robot of a virtual-time scenario sleeps after it returns.
@@ -568,7 +572,7 @@ impl Robot for ObservedRobot {
     fn macro_end(&mut self, name: &str) {
         self.inner.macro_end(name)
     }
-    fn reset(&mut self) -> Result<(), RobotError> {
+    fn reset(&mut self) -> crate::stop::Timed<RobotError> {
         let r = self.around(Some(&Command::Restart), |r| r.reset());
         self.report_pose();
         r
@@ -599,6 +603,7 @@ mod tests {
     use crate::robot::command::{Group, PropCmd, Setting, Target};
     use crate::robot::pod::PodConfig;
     use crate::robot::sim::SimRobot;
+    use std::task::Poll;
 
     #[derive(Default)]
     struct Probe {
@@ -637,7 +642,7 @@ mod tests {
         let (mut r, probe) = robot();
         // 700 ms: 200 ms accelerating (10000 units/s² up to 2000 units/s),
         // 300 ms cruising, 200 ms braking.
-        r.exec(&mv(1, 1000)).unwrap();
+        assert_eq!(r.exec(&mv(1, 1000)), Ok(Poll::Ready(())));
         let samples = probe.samples.lock().unwrap();
         let times: Vec<i64> = samples.iter().map(|(t, _)| *t).collect();
         assert_eq!(times, (0..=14).map(|k| k * 50).collect::<Vec<_>>());
@@ -677,12 +682,12 @@ mod tests {
     fn the_samples_draw_the_profile(setup: &[Command], cmds: &[Command]) {
         let (mut r, probe) = robot();
         for c in setup {
-            r.exec(c).unwrap();
+            assert_eq!(r.exec(c), Ok(Poll::Ready(())));
         }
         for cmd in cmds {
             probe.samples.lock().unwrap().clear();
             let t0 = r.now_ms();
-            r.exec(cmd).unwrap();
+            assert_eq!(r.exec(cmd), Ok(Poll::Ready(())));
             let (m, start) = r.motion().map(|(m, s)| (m.clone(), s)).unwrap();
             assert_eq!(start, t0);
             let samples = probe.samples.lock().unwrap().clone();
@@ -776,7 +781,7 @@ mod tests {
             servos: Servos::List(vec![2, 3]),
             value: Setting::Value(40),
         };
-        r.exec(&cmd).unwrap();
+        assert_eq!(r.exec(&cmd), Ok(Poll::Ready(())));
         let samples = probe.samples.lock().unwrap();
         assert_eq!(samples.len(), 2);
         assert!(samples
@@ -788,8 +793,8 @@ mod tests {
     #[test]
     fn a_command_that_does_not_move_has_one_sample_per_servo() {
         let (mut r, probe) = robot();
-        r.exec(&mv(4, 0)).unwrap();
-        r.exec(&Command::Wait { tenths: 3 }).unwrap();
+        assert_eq!(r.exec(&mv(4, 0)), Ok(Poll::Ready(())));
+        assert_eq!(r.exec(&Command::Wait { tenths: 3 }), Ok(Poll::Ready(())));
         let samples = probe.samples.lock().unwrap();
         assert_eq!(samples.len(), 1);
         assert_eq!(

@@ -10,6 +10,7 @@ use crate::robot::clock::Clock;
 use crate::robot::pod::{Motion, Pod, PodConfig};
 use crate::robot::world::{Pose, World};
 use crate::robot::{Command, MotionHook, Robot, RobotError};
+use crate::stop::Timed;
 
 pub struct SimRobot {
     pub pod: Pod,
@@ -80,7 +81,7 @@ fn time_left(now: i64) -> u64 {
 }
 
 impl Robot for SimRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> Timed<RobotError> {
         // A new command starts from where an interrupted motion stopped.
         self.stop();
         self.last = None;
@@ -167,7 +168,7 @@ impl Robot for SimRobot {
         self.clock.now()
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> Timed {
         let left = time_left(self.clock.now());
         if u64::try_from(ms).is_ok_and(|ms| ms > left) {
             return Err(crate::stop::Stop::Failed(format!(
@@ -195,7 +196,7 @@ impl Robot for SimRobot {
         self.pod.config.name.clone()
     }
 
-    fn reset(&mut self) -> Result<(), RobotError> {
+    fn reset(&mut self) -> Timed<RobotError> {
         // Properties back to the configuration, then a real (timed) travel
         // from where the servos are to their initpos.
         self.stop();
@@ -236,14 +237,14 @@ mod tests {
             self.now
         }
 
-        fn advance(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+        fn advance(&mut self, ms: i64) -> Timed {
             let end = self.now.saturating_add(ms.max(0));
             if self.now < self.at && end > self.at {
                 self.now = self.at;
                 return Err(crate::stop::Stop::Interrupted);
             }
             self.now = end;
-            Ok(())
+            Ok(std::task::Poll::Ready(()))
         }
     }
 

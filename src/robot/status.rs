@@ -118,17 +118,17 @@ fn ticker(shared: Arc<Mutex<Current>>) {
 }
 
 impl Robot for StatusRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.around(cmd.to_string(), |r| r.exec(cmd))
     }
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> crate::stop::Timed<RobotError> {
         self.around(cmd.to_string(), |r| r.exec_at(cmd, origin))
     }
     fn exec_native(
         &mut self,
         text: &str,
         parsed: Result<&Command, &super::Refusal>,
-    ) -> Result<(), super::NativeError> {
+    ) -> crate::stop::Timed<super::NativeError> {
         self.around(text.to_string(), |r| r.exec_native(text, parsed))
     }
     fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
@@ -143,7 +143,7 @@ impl Robot for StatusRobot {
     fn now_ms(&self) -> i64 {
         self.inner.now_ms()
     }
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         self.around(format!("waiting {ms} ms"), |r| r.sleep_ms(ms))
     }
     fn stop(&mut self) {
@@ -177,7 +177,7 @@ impl Robot for StatusRobot {
     fn macro_end(&mut self, name: &str) {
         self.inner.macro_end(name)
     }
-    fn reset(&mut self) -> Result<(), RobotError> {
+    fn reset(&mut self) -> crate::stop::Timed<RobotError> {
         self.around("restart".into(), |r| r.reset())
     }
     fn pod(&self) -> Option<&super::pod::Pod> {

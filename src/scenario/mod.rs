@@ -42,7 +42,7 @@ use crate::driver::options::RunOptions;
 use crate::driver::program::{load_program, Loaded, Program};
 use crate::driver::target::sim;
 use crate::driver::view::{self, View, ViewArgs};
-use crate::host::{Host, Pause};
+use crate::host::Host;
 use crate::interp::Interp;
 use crate::net::{HaltSignal, Messenger, NetConfig};
 use crate::robot::observe::Level;
@@ -273,11 +273,9 @@ fn prepare_robot(
     let _ = diag::render_all(&sources, &std::mem::take(&mut chunk.warnings), false, err);
     let mut opts = p.opts.clone();
     opts.arena |= resolver.imports_module("world");
-    let pause = Pause::default();
     let clock = Box::new(SchedClock {
         sched: sched.clone(),
         id,
-        pause: pause.clone(),
     });
     let sim = match sim::simulator(&opts, clock) {
         Ok(s) => s,
@@ -294,7 +292,6 @@ fn prepare_robot(
     );
     let mut interp = Interp::new(Host::new(robot, out, p.opts.seed));
     interp.host.set_halt(halt);
-    interp.host.pause = pause.clone();
     interp.host.args = p.opts.args.clone();
     interp.host.observer = view::observer(&opts);
     if p.opts.trace {
@@ -311,7 +308,6 @@ fn prepare_robot(
         sched: sched.clone(),
         id,
         name: p.name.clone(),
-        pause,
     };
     let link: Box<dyn crate::net::Link> = match view::observer(&opts) {
         Some(obs) => Box::new(crate::net::observed::ObservedLink::new(Box::new(link), obs)),

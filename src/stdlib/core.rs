@@ -12,6 +12,7 @@ use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::{Key, Value};
 use std::io::Write as _;
+use std::task::Poll;
 
 /// Longest list `range` builds (protects memory).
 const MAX_RANGE: i64 = 50_000_000;
@@ -495,12 +496,14 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
             first,
         );
     }
-    if let Err(s) = it.robot.sleep_ms(ms) {
-        return Err(crate::native::of_stop(it, s, span));
-    }
-    if it.pause.take() {
-        cx.keep(Slept);
-        return Ok(Flow::Pause);
+    match it.robot.sleep_ms(ms) {
+        Err(s) => return Err(crate::native::of_stop(it, s, span)),
+        // The time passes while the program is suspended.
+        Ok(Poll::Pending) => {
+            cx.keep(Slept);
+            return Ok(Flow::Pause);
+        }
+        Ok(Poll::Ready(())) => {}
     }
     super::msg::time_passed(it, span)?;
     Ok(Flow::Value(Value::Nil))

@@ -398,12 +398,12 @@ fn wait_until(
             _ => left.max(0),
         };
         let net = messenger(it, span)?;
-        let got = net.link.recv(chunk);
-        if it.pause.take() {
+        let (got, elapsed) = match net.link.recv(chunk) {
+            Ok(Poll::Ready(got)) => got,
             // The wait goes on while the program is suspended.
-            return Poll::Pending;
-        }
-        let (got, elapsed) = got.map_err(|m| link_error(it, m, span))?;
+            Ok(Poll::Pending) => return Poll::Pending,
+            Err(m) => return Poll::Ready(Err(link_error(it, m, span))),
+        };
         if real {
             // Robot time is the time that passed since the wait began.
             let passed = i64::try_from(wall0.elapsed().as_millis()).unwrap_or(i64::MAX);

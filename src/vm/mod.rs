@@ -138,8 +138,10 @@ pub(crate) struct Machine {
     action: Option<Action>,
     /// States natives kept between their calls.
     kept: Vec<Kept>,
-    /// A motion command that ran but has not reported yet (its robot time
-    /// passes while the program is suspended).
+    /// A motion command whose robot said `Pending` and that has not
+    /// finished yet (its robot time passes while the program is
+    /// suspended): the motion instruction's continuation, see
+    /// [`robot::AfterCommand`].
     after_robot: Option<robot::AfterCommand>,
     /// The entry frame of the run that was suspended.
     paused_entry: Option<usize>,

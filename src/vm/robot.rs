@@ -34,9 +34,16 @@ pub(crate) fn to_motion_int(v: &Value, what: &str, span: Span) -> RtResult<i64> 
     }
 }
 
-/// A command that ran while the program must suspend for its robot time
-/// to pass: what is left to do once it resumes (the trace line, telling
-/// the robot the time passed), with the robot time it started at.
+/// A command whose robot said `Pending` (its time passes while the program
+/// is suspended, see [`crate::stop::Timed`]): what is left to do once the
+/// program resumes (the trace line, telling the robot the time passed),
+/// with the robot time it started at.
+///
+/// It is the motion instruction's continuation, not a second way to
+/// suspend: the robot's `Pending` alone decides that. The instruction is
+/// run again on resume, and it must then finish this command rather than
+/// start it anew, so the machine keeps this (as a native keeps its state
+/// with `Ctx::keep`) in `Machine::after_robot`.
 pub(crate) struct AfterCommand {
     start: i64,
     line: String,
@@ -44,10 +51,10 @@ pub(crate) struct AfterCommand {
 }
 
 impl Machine {
-    /// Runs motion statement `idx` of `code`, its arguments at `base`. On
-    /// a clock that cannot wait here it is pending once the command ran
-    /// (the program suspends), and finishes it when run again after the
-    /// suspension.
+    /// Runs motion statement `idx` of `code`, its arguments at `base`.
+    /// When the robot says its time passes while the program is suspended
+    /// it is pending (the program suspends), and finishes the command when
+    /// run again after the suspension.
     pub(super) fn robot_op(
         &mut self,
         host: &mut Host,
@@ -63,13 +70,13 @@ impl Machine {
         };
         let args = self.stack.get(base..).unwrap_or(&[]);
         let (cmd, spans) = command(&shape.kind, args)?;
-        let start = start_command(host, &cmd, &spans, shape.span)?;
+        let (start, ran) = start_command(host, &cmd, &spans, shape.span)?;
         let after = AfterCommand {
             start,
             line: cmd.to_string(),
             span: shape.span,
         };
-        if host.pause.take() {
+        if ran.is_pending() {
             self.after_robot = Some(after);
             return Poll::Pending;
         }
@@ -233,15 +240,21 @@ fn finish_command(host: &mut Host, after: AfterCommand) -> RtResult<()> {
 }
 
 /// Starts one command on the robot (it returns when its motion is done,
-/// or at once on a clock that suspends the program); its start time. A
-/// refusal points back at the argument it is about.
-fn start_command(host: &mut Host, cmd: &Command, spans: &[(Vec<Span>, Span)], span: Span) -> RtResult<i64> {
+/// or at once, `Pending`, on a clock that suspends the program); its start
+/// time and whether its time has passed. A refusal points back at the
+/// argument it is about.
+fn start_command(
+    host: &mut Host,
+    cmd: &Command,
+    spans: &[(Vec<Span>, Span)],
+    span: Span,
+) -> RtResult<(i64, Poll<()>)> {
     if host.interrupted() {
         return Err(crate::native::stopped_in(host, span));
     }
     let start = host.robot.now_ms();
     match host.robot.exec_at(cmd, span) {
-        Ok(()) => Ok(start),
+        Ok(ran) => Ok((start, ran)),
         Err(RobotError::Interrupted) => Err(crate::native::stopped_in(host, span)),
         Err(RobotError::Refused { message, at, hint }) => {
             let at = match at {

@@ -675,7 +675,7 @@ fn the_hub_survives_truncated_oversized_and_random_frames() {
     let end = Instant::now() + Duration::from_secs(10);
     let mut got = false;
     while !got && Instant::now() < end {
-        if let Ok((Some(m), _)) = b.recv(200) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(200) {
             got = m.kind == "ping";
         }
     }

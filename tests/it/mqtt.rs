@@ -431,7 +431,9 @@ fn two_links_in_one_process_talk_at_once_after_joining() {
             time: 0,
         };
         a.send(m).unwrap();
-        let (got, _) = b.recv(5000).unwrap();
+        let std::task::Poll::Ready((got, _)) = b.recv(5000).unwrap() else {
+            panic!("an MQTT link never suspends")
+        };
         let got = got.expect("a ping");
         assert_eq!((got.from.as_str(), got.data.as_i64()), ("A", Some(i)));
     }

@@ -421,7 +421,7 @@ fn position_reports_go_on_while_a_robot_waits_for_messages() {
     let mut reports = 0;
     let end = Instant::now() + Duration::from_secs(6);
     while Instant::now() < end {
-        if let Ok((Some(m), _)) = watcher.recv(100) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = watcher.recv(100) {
             if m.kind == "position" && m.from == "R" {
                 reports += 1;
             }
@@ -561,7 +561,7 @@ fn the_last_reports_of_a_robot_that_hangs_up_at_once_are_all_routed() {
     let mut got = std::collections::HashMap::<String, std::collections::BTreeSet<i64>>::new();
     let end = Instant::now() + Duration::from_secs(20);
     while got.values().map(|v| v.len()).sum::<usize>() < ROUNDS * REPORTS as usize && Instant::now() < end {
-        if let Ok((Some(m), _)) = obs.recv(200) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = obs.recv(200) {
             if m.kind == "position" {
                 got.entry(m.from).or_default().insert(m.time);
             }

@@ -35,7 +35,7 @@ fn collect(l: &mut TcpLink, kind: &str, count: usize, limit: Duration) -> Vec<i6
     let end = Instant::now() + limit;
     let mut got = Vec::new();
     while got.len() < count && Instant::now() < end {
-        if let Ok((Some(m), _)) = l.recv(200) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = l.recv(200) {
             if m.kind == kind {
                 got.push(m.data.as_i64().unwrap_or(-1));
             }
@@ -64,7 +64,9 @@ fn routes_directed_and_broadcast_messages_in_order() {
     a.send(msg(Some("C"), "who", 1)).unwrap();
     let end = Instant::now() + Duration::from_secs(5);
     loop {
-        let (m, _) = c.recv(200).unwrap();
+        let std::task::Poll::Ready((m, _)) = c.recv(200).unwrap() else {
+            panic!("a TCP link never suspends")
+        };
         if let Some(m) = m {
             if m.kind == "who" {
                 assert_eq!(m.from, "A");
@@ -280,7 +282,7 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
     let end = Instant::now() + Duration::from_secs(5);
     let mut got = Vec::new();
     while got.len() < 2 && Instant::now() < end {
-        if let Ok((Some(m), _)) = b.recv(200) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(200) {
             if m.kind != "presence" {
                 got.push(m);
             }
@@ -315,7 +317,10 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
     assert!(hung_up_within(&mut r, Duration::from_secs(5)), "and R is hung up");
     assert!(
         b.recv(300)
-            .map(|(m, _)| m.is_none_or(|m| m.kind != "bad"))
+            .map(|got| match got {
+                std::task::Poll::Ready((m, _)) => m.is_none_or(|m| m.kind != "bad"),
+                std::task::Poll::Pending => true,
+            })
             .unwrap_or(true),
         "the bad frame went nowhere"
     );
@@ -357,7 +362,7 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
         let end = Instant::now() + Duration::from_secs(30);
         let mut got = Vec::new();
         while got.len() < n && Instant::now() < end {
-            if let Ok((Some(m), _)) = b.recv(200) {
+            if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(200) {
                 if m.kind == "bulk" {
                     got.push(m.data[0].as_i64().unwrap_or(-1));
                 }
@@ -476,7 +481,7 @@ fn a_fast_stream_arrives_complete_and_in_order() {
             if next % 1000 == 0 {
                 std::thread::sleep(Duration::from_millis(2));
             }
-            if let Ok((Some(m), _)) = b.recv(1000) {
+            if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(1000) {
                 assert_eq!(m.data.as_i64(), Some(next), "missing or out of order");
                 next += 1;
             }
@@ -525,7 +530,9 @@ fn a_halt_buffered_behind_a_received_message_stops_the_program_at_once() {
         std::thread::sleep(Duration::from_millis(100));
         s.write_all(&both).unwrap();
         let (mut l, got) = waiting.join().unwrap();
-        let (m, _) = got.unwrap();
+        let std::task::Poll::Ready((m, _)) = got.unwrap() else {
+            panic!("a TCP link never suspends")
+        };
         assert_eq!(m.map(|m| m.kind), Some("first".to_string()));
         let end = Instant::now() + Duration::from_millis(200);
         while halt.reason().is_none() {

@@ -87,7 +87,7 @@ fn unrelated_traffic_does_not_stretch_the_failure_rule() {
     let t0 = Instant::now();
     let (mut warned, mut halted) = (None, None);
     while halted.is_none() && t0.elapsed() < Duration::from_secs(20) {
-        if let Ok((Some(m), _)) = watch.recv(20) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = watch.recv(20) {
             match (m.from.as_str(), m.kind.as_str()) {
                 ("W", "warning") => warned = Some(t0.elapsed()),
                 ("W", "halt") => halted = Some(t0.elapsed()),

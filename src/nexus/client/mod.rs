@@ -26,6 +26,7 @@ pub mod url;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use crate::nexus::wire::client_msg::{ClientElem, OpenReq, ScriptReq};
@@ -570,24 +571,33 @@ impl NexusRobot {
 }
 
 impl Robot for NexusRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         let text = cmd.to_string();
-        self.run_quick(&text, Some(cmd)).map_err(|f| match f {
-            Failure::Refused(e) => script_error(cmd, &text, &e),
-            Failure::Other(e) => e,
-        })
+        // A live robot's command is over when it returns.
+        self.run_quick(&text, Some(cmd))
+            .map(Poll::Ready)
+            .map_err(|f| match f {
+                Failure::Refused(e) => script_error(cmd, &text, &e),
+                Failure::Other(e) => e,
+            })
     }
 
     /// Plain Rascal goes to the Nexus as typed, and its Usbor judges it.
-    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
-        self.run_quick(text, parsed.ok()).map_err(|f| match f {
-            Failure::Refused(e) => NativeError::Device(Refusal {
-                code: e.ern,
-                ersp: usize::try_from(e.at.start).unwrap_or(0),
-                ert: e.ert.filter(|t| !t.is_empty()),
-            }),
-            Failure::Other(e) => NativeError::Robot(e),
-        })
+    fn exec_native(
+        &mut self,
+        text: &str,
+        parsed: Result<&Command, &Refusal>,
+    ) -> crate::stop::Timed<NativeError> {
+        self.run_quick(text, parsed.ok())
+            .map(Poll::Ready)
+            .map_err(|f| match f {
+                Failure::Refused(e) => NativeError::Device(Refusal {
+                    code: e.ern,
+                    ersp: usize::try_from(e.at.start).unwrap_or(0),
+                    ert: e.ert.filter(|t| !t.is_empty()),
+                }),
+                Failure::Other(e) => NativeError::Robot(e),
+            })
     }
 
     fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
@@ -623,11 +633,11 @@ impl Robot for NexusRobot {
         self.start.elapsed().as_millis() as i64
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         // A time beyond the clock's range waits until interrupted.
         let until = Instant::now().checked_add(Duration::from_millis(ms.max(0) as u64));
         match self.shared.wait_for(until, Some(&self.interrupt), |_| None::<()>) {
-            Err(WaitErr::Timeout) | Ok(()) => Ok(()),
+            Err(WaitErr::Timeout) | Ok(()) => Ok(Poll::Ready(())),
             Err(WaitErr::Interrupted) => Err(Stop::Interrupted),
             Err(WaitErr::Fatal(why)) => Err(Stop::Failed(why)),
         }
