@@ -23,7 +23,9 @@
 //! call and then calls the native again with the same arguments, where it
 //! takes its state back ([`Ctx::resume`]). A native that would wait (a
 //! scenario robot's message wait) does the same with [`Flow::Pause`]: the
-//! program is suspended, and the native called again once it resumes. An
+//! program is suspended, and the native called again once it resumes. It
+//! knows it would wait from what the device returned (`Poll::Pending`,
+//! see [`crate::stop::Timed`]), never from anything set on the side. An
 //! error is only ever an error: nothing that means "suspend" travels in a
 //! [`RtError`].
 
