@@ -168,6 +168,17 @@ fn reg_mut(regs: &mut [Value], r: usize) -> &mut Value {
     unsafe { regs.get_unchecked_mut(r) }
 }
 
+/// What a cell holds, to copy out at once: a read without the borrow
+/// count's increment and decrement (`None` while it is borrowed to write,
+/// which the loop never leaves it).
+#[inline(always)]
+fn peek<T>(cell: &std::cell::RefCell<T>) -> Option<&T> {
+    // SAFETY: the reference is used only to copy a number or clone a
+    // value (a reference count's increment) before the loop does anything
+    // else: nothing can borrow the cell to write while it lives.
+    unsafe { cell.try_borrow_unguarded().ok() }
+}
+
 /// Instruction `at` of the running code.
 #[inline(always)]
 fn fetch(ops: &[Op], at: usize) -> Op {
@@ -589,10 +600,11 @@ impl Machine {
                     Op::GetUpval { dst, up } => {
                         let v = match below.get(clo) {
                             Some(Value::Func(c)) => match c.upvals.get(up as usize) {
-                                Some(cell) => match &*cell.borrow() {
-                                    Value::Int(n) => Ok(Scalar::Int(*n)),
-                                    Value::Float(f) => Ok(Scalar::Float(*f)),
-                                    v => Err(v.clone()),
+                                Some(cell) => match peek(cell) {
+                                    Some(Value::Int(n)) => Ok(Scalar::Int(*n)),
+                                    Some(Value::Float(f)) => Ok(Scalar::Float(*f)),
+                                    Some(v) => Err(v.clone()),
+                                    None => Err(cell.borrow().clone()),
                                 },
                                 None => Err(Value::Nil),
                             },
@@ -920,7 +932,7 @@ impl Machine {
                     Op::Index { dst, obj, idx } => {
                         let v = match (&r!(obj), &r!(idx)) {
                             (Value::List(l), Value::Int(i)) if *i >= 0 => {
-                                l.borrow().get(*i as usize).cloned()
+                                peek(l).and_then(|items| items.get(*i as usize)).cloned()
                             }
                             _ => None,
                         };
