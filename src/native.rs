@@ -215,15 +215,46 @@ pub trait Engine {
     fn keep(&mut self, state: Box<dyn Any>);
 }
 
+/// Where the arguments of a native call are written: looked up in its
+/// code's table of call sites only when a native asks (to point an error
+/// at an argument), so a call that goes well costs nothing for them.
+#[derive(Clone, Copy)]
+pub struct ArgSpans<'a> {
+    /// Call sites by instruction index, sorted, each with its arguments'
+    /// spans.
+    sites: &'a [(u32, Box<[Span]>)],
+    at: u32,
+}
+
+impl<'a> ArgSpans<'a> {
+    /// No spans known (every argument is the whole call).
+    pub const NONE: ArgSpans<'static> = ArgSpans { sites: &[], at: 0 };
+
+    /// The spans of the call at instruction `at` in `sites` (sorted by
+    /// instruction).
+    pub fn at(sites: &'a [(u32, Box<[Span]>)], at: usize) -> ArgSpans<'a> {
+        ArgSpans {
+            sites,
+            at: u32::try_from(at).unwrap_or(u32::MAX),
+        }
+    }
+
+    /// The span of argument `i`, if known.
+    pub fn get(&self, i: usize) -> Option<Span> {
+        let site = self.sites.binary_search_by_key(&self.at, |(at, _)| *at).ok()?;
+        self.sites.get(site)?.1.get(i).copied()
+    }
+}
+
 /// The context of one native call.
 pub struct Ctx<'a> {
     engine: &'a mut dyn Engine,
     span: Span,
-    arg_spans: &'a [Span],
+    arg_spans: ArgSpans<'a>,
 }
 
 impl<'a> Ctx<'a> {
-    pub fn new(engine: &'a mut dyn Engine, span: Span, arg_spans: &'a [Span]) -> Ctx<'a> {
+    pub fn new(engine: &'a mut dyn Engine, span: Span, arg_spans: ArgSpans<'a>) -> Ctx<'a> {
         Ctx {
             engine,
             span,
@@ -240,7 +271,7 @@ impl<'a> Ctx<'a> {
     /// The span of argument `i` as written at the call (the whole call when
     /// it is not known).
     pub fn arg_span(&self, i: usize) -> Span {
-        self.arg_spans.get(i).copied().unwrap_or(self.span)
+        self.arg_spans.get(i).unwrap_or(self.span)
     }
 
     /// Asks for a call of `f(args)` before this native runs again (then
@@ -267,5 +298,31 @@ impl<'a> Ctx<'a> {
     /// dropped if the call is abandoned, by an error or a halt).
     pub fn keep<T: 'static>(&mut self, state: T) {
         self.engine.keep(Box::new(state));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ArgSpans;
+    use crate::source::{FileId, Span};
+
+    fn span(at: usize) -> Span {
+        Span::new(FileId::default(), at, at + 1)
+    }
+
+    #[test]
+    fn a_call_sites_argument_spans_are_found_by_its_instruction() {
+        let sites: Vec<(u32, Box<[Span]>)> = vec![
+            (3, vec![span(10), span(12)].into()),
+            (7, vec![span(20)].into()),
+            (40, vec![span(30), span(32), span(34)].into()),
+        ];
+        assert_eq!(ArgSpans::at(&sites, 3).get(1), Some(span(12)));
+        assert_eq!(ArgSpans::at(&sites, 7).get(0), Some(span(20)));
+        assert_eq!(ArgSpans::at(&sites, 40).get(2), Some(span(34)));
+        // An argument past those written, and a call with none recorded.
+        assert_eq!(ArgSpans::at(&sites, 7).get(1), None);
+        assert_eq!(ArgSpans::at(&sites, 5).get(0), None);
+        assert_eq!(ArgSpans::NONE.get(0), None);
     }
 }

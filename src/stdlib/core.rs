@@ -569,8 +569,20 @@ fn split(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     if sep.is_empty() {
         return rt_err("`split`: the separator is empty", cx.arg_span(1));
     }
-    crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
-    Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
+    // A one-character separator (the usual case) is found with `memchr`,
+    // a longer one with the general substring search.
+    let mut one = sep.chars();
+    let parts: Vec<Value> = match (one.next(), one.next()) {
+        (Some(c), None) => {
+            crate::limits::check_items(s.matches(c).count().saturating_add(1), 64, "list", span)?;
+            s.split(c).map(Value::str).collect()
+        }
+        _ => {
+            crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
+            s.split(&**sep).map(Value::str).collect()
+        }
+    };
+    Ok(Value::list(parts))
 }
 
 fn args_of(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {

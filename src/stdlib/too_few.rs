@@ -44,7 +44,11 @@ fn call(def: &NativeDef, args: &[Value]) -> Option<RtResult<Flow>> {
     let span = Span::new(FileId(0), 3, 9);
     let mut engine = bare();
     catch_unwind(AssertUnwindSafe(|| {
-        def.call(&mut Ctx::new(&mut engine, span, &[]), args, span)
+        def.call(
+            &mut Ctx::new(&mut engine, span, crate::native::ArgSpans::NONE),
+            args,
+            span,
+        )
     }))
     .ok()
 }

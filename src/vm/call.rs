@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use crate::host::Host;
 use crate::ir::Capture;
-use crate::native::{Ctx, Flow, NativeDef};
+use crate::native::{ArgSpans, Ctx, Flow, NativeDef};
 use crate::robot::{MacroAction, MacroCall};
 use crate::sig::NativeSig;
 use crate::source::Span;
@@ -149,7 +149,9 @@ impl Machine {
                         .and_then(|()| super::step::step(host, span)),
                 )
             }
-            Value::Native(sig) => Called::Native(self.call_sig(prog, host, sig, start + 1, n, span, &[])),
+            Value::Native(sig) => {
+                Called::Native(self.call_sig(prog, host, sig, start + 1, n, span, ArgSpans::NONE))
+            }
             other => Called::Frame(Err(super::data::not_callable(other, span))),
         }
     }
@@ -371,7 +373,7 @@ impl Machine {
         start: usize,
         argc: usize,
         span: Span,
-        arg_spans: &[Span],
+        arg_spans: ArgSpans<'_>,
     ) -> RtResult<Flow> {
         match prog.registry.get(sig.id) {
             Some(def) => self.call_native(prog, host, def, start, argc, span, arg_spans),
@@ -395,7 +397,7 @@ impl Machine {
         start: usize,
         argc: usize,
         span: Span,
-        arg_spans: &[Span],
+        arg_spans: ArgSpans<'_>,
     ) -> RtResult<Flow> {
         if !def.takes(argc) {
             return rt_err(
@@ -491,7 +493,7 @@ impl Machine {
                             *slot = v;
                         }
                     }
-                    match self.call_sig(prog, host, def, at, n, span, &[]) {
+                    match self.call_sig(prog, host, def, at, n, span, ArgSpans::NONE) {
                         Ok(Flow::Again | Flow::Pause) => {
                             rt_err(format!("`{}` cannot be used as this callback", def.name), span)
                         }

@@ -2,11 +2,11 @@
 //! tables that only slow paths read (spans per instruction, argument
 //! spans of calls, the shapes of motion statements, names for messages).
 
-use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::ast::Statement;
 use crate::ir::Capture;
+use crate::native::ArgSpans;
 use crate::robot::shape::Args;
 use crate::source::Span;
 use crate::value::{Text, Value};
@@ -48,8 +48,9 @@ pub struct Code {
     pub closures: Box<[ClosureDef]>,
     /// Motion statements, by index.
     pub robots: Box<[RobotShape]>,
-    /// Spans of the arguments of calls, by the call's instruction index.
-    pub arg_spans: HashMap<u32, Box<[Span]>>,
+    /// Spans of the arguments of calls, by the call's instruction index
+    /// (sorted by it; looked up only when a builtin reports an error).
+    pub arg_spans: Box<[(u32, Box<[Span]>)]>,
     /// Where the function is defined.
     pub span: Span,
     /// Where the statements of the program's text start: (instruction,
@@ -105,8 +106,8 @@ impl Code {
     }
 
     /// The argument spans of the call at `pc`, if recorded.
-    pub fn args_at(&self, pc: usize) -> &[Span] {
-        self.arg_spans.get(&(pc as u32)).map(|s| &s[..]).unwrap_or(&[])
+    pub fn args_at(&self, pc: usize) -> ArgSpans<'_> {
+        ArgSpans::at(&self.arg_spans, pc)
     }
 }
 

@@ -836,7 +836,7 @@ impl Machine {
                                 base + b as usize + 1,
                                 argc as usize,
                                 span!(),
-                                &[],
+                                crate::native::ArgSpans::NONE,
                             );
                             native!(v, dst)
                         }

@@ -206,7 +206,7 @@ impl Builder {
                 let nat = t.native(def)?;
                 let at = self.emit_at(Op::CallNative { argc, nat, base, dst }, *span);
                 if !arg_spans.is_empty() {
-                    self.arg_spans.insert(at as u32, arg_spans.clone());
+                    self.arg_spans.push((at as u32, arg_spans.clone()));
                 }
             }
             Expr::Index(a, i, span) => {

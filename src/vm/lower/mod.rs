@@ -151,7 +151,7 @@ struct Builder {
     field_ids: HashMap<Text, u16>,
     closures: Vec<ClosureDef>,
     robots: Vec<RobotShape>,
-    arg_spans: HashMap<u32, Box<[Span]>>,
+    arg_spans: Vec<(u32, Box<[Span]>)>,
     cells: HashMap<u32, u16>,
     boxed_params: Vec<u32>,
     loops: Vec<LoopCtx>,
@@ -189,7 +189,7 @@ impl Builder {
             field_ids: HashMap::new(),
             closures: Vec::new(),
             robots: Vec::new(),
-            arg_spans: HashMap::new(),
+            arg_spans: Vec::new(),
             cells: HashMap::new(),
             boxed_params: Vec::new(),
             loops: Vec::new(),
@@ -254,7 +254,11 @@ impl Builder {
             fields: self.fields.into_boxed_slice(),
             closures: self.closures.into_boxed_slice(),
             robots: self.robots.into_boxed_slice(),
-            arg_spans: self.arg_spans,
+            arg_spans: {
+                let mut sites = self.arg_spans;
+                sites.sort_unstable_by_key(|(at, _)| *at);
+                sites.into_boxed_slice()
+            },
             span: self.span,
             stmts: self.stmts.into_boxed_slice(),
             locals,
