@@ -10,7 +10,6 @@ use crate::ast::{BinOp, Statement};
 use crate::robot::shape::Args;
 use crate::sig::NativeSig;
 use crate::source::Span;
-use crate::value::{Text, Value};
 
 /// Where a variable lives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,15 +78,30 @@ pub struct MacroProto {
     pub names: Names,
 }
 
+/// A constant of the program's text, as the resolver leaves it. The VM
+/// turns each into a run-time value once, when it lowers the code
+/// (`vm::lower`), so the front end never builds a value and a run pays
+/// nothing for the difference.
+#[derive(Clone, Debug)]
+pub enum Literal {
+    Nil,
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Str(Box<str>),
+    /// A builtin named as a value (`f = print`, `m.member`).
+    Native(&'static NativeSig),
+}
+
 #[derive(Debug)]
 pub enum Expr {
-    Const(Value),
+    Const(Literal),
     /// A frame slot (the most common read, kept apart from `Get`).
     Local(u32),
     Get(Place, Span),
     /// A global slot, with the name as written at the read (for the error
     /// when the slot's definition has not run yet).
-    Global(u32, Text, Span),
+    Global(u32, Box<str>, Span),
     List(Vec<Expr>),
     Map(Vec<(Expr, Expr)>, Span),
     Neg(Box<Expr>, Span),
@@ -105,7 +119,7 @@ pub enum Expr {
     /// arguments.
     CallNative(&'static NativeSig, Vec<Expr>, Span, Box<[Span]>),
     Index(Box<Expr>, Box<Expr>, Span),
-    Field(Box<Expr>, Text, Span),
+    Field(Box<Expr>, Box<str>, Span),
     Closure(Rc<FuncProto>, Vec<Capture>),
 }
 
@@ -135,7 +149,7 @@ pub enum Stmt {
     /// `obj[index] = value` (boxed: statements stay small).
     SetIndex(Box<(Expr, Expr, Expr, Span)>),
     /// `obj.field = value`.
-    SetField(Box<(Expr, Text, Expr, Span)>),
+    SetField(Box<(Expr, Box<str>, Expr, Span)>),
     If(Vec<(Expr, Vec<Stmt>)>, Vec<Stmt>),
     /// `while`, with the span of its head (`while COND do`).
     While(Expr, Vec<Stmt>, Span),

@@ -1,14 +1,11 @@
 //! Resolving expressions.
 
-use crate::value::Text;
-
 use super::{Binding, Found, Resolver};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
-use crate::ir::{ChainOp, Expr, Place};
+use crate::ir::{ChainOp, Expr, Literal, Place};
 use crate::sig::NativeSig;
 use crate::source::Span;
-use crate::value::Value;
 
 /// Operator chains with at least this many operations become one
 /// [`Expr::Chain`]; shorter ones stay nested [`Expr::Binary`] nodes (the
@@ -19,7 +16,7 @@ impl Resolver {
     pub(super) fn expr(&mut self, e: &ast::Expr) -> Expr {
         if !self.enter(e.span) {
             self.leave();
-            return Expr::Const(Value::Nil);
+            return Expr::Const(Literal::Nil);
         }
         let out = self.expr_inner(e);
         self.leave();
@@ -29,11 +26,11 @@ impl Resolver {
     fn expr_inner(&mut self, e: &ast::Expr) -> Expr {
         let span = e.span;
         match &e.kind {
-            ExprKind::Nil | ExprKind::Error => Expr::Const(Value::Nil),
-            ExprKind::Bool(b) => Expr::Const(Value::Bool(*b)),
-            ExprKind::Int(n) => Expr::Const(Value::Int(*n)),
-            ExprKind::Float(x) => Expr::Const(Value::Float(*x)),
-            ExprKind::Str(s) => Expr::Const(Value::Str(Text::from(s.as_str()))),
+            ExprKind::Nil | ExprKind::Error => Expr::Const(Literal::Nil),
+            ExprKind::Bool(b) => Expr::Const(Literal::Bool(*b)),
+            ExprKind::Int(n) => Expr::Const(Literal::Int(*n)),
+            ExprKind::Float(x) => Expr::Const(Literal::Float(*x)),
+            ExprKind::Str(s) => Expr::Const(Literal::Str(s.as_str().into())),
             ExprKind::Name(n) => self.name(n, span),
             ExprKind::List(items) => Expr::List(items.iter().map(|x| self.expr(x)).collect()),
             ExprKind::Map(kvs) => Expr::Map(
@@ -54,7 +51,7 @@ impl Resolver {
                 if let Some(member) = self.module_member(obj, field) {
                     return member;
                 }
-                Expr::Field(Box::new(self.expr(obj)), Text::from(field.name.as_str()), span)
+                Expr::Field(Box::new(self.expr(obj)), field.name.as_str().into(), span)
             }
             ExprKind::Func(def) => self.function(def),
         }
@@ -106,7 +103,7 @@ impl Resolver {
             Some(Found::Binding(b)) => self.binding_value(n, b, span),
             None => {
                 self.undeclared(n, span, "variable");
-                Expr::Const(Value::Nil)
+                Expr::Const(Literal::Nil)
             }
         }
     }
@@ -115,20 +112,20 @@ impl Resolver {
         let n = &self.spelled(n, span);
         match b {
             Binding::Var { slot, .. } | Binding::Func { slot, .. } => self.read(Place::Global(slot), n, span),
-            Binding::Native(def) => Expr::Const(Value::Native(def)),
+            Binding::Native(def) => Expr::Const(Literal::Native(def)),
             Binding::Macro { .. } => {
                 self.error(
                     Diagnostic::error(format!("`{n}` is a macro, not a value"), span)
                         .with_hint(format!("run it as a statement: `{n}` or `{n} 3`")),
                 );
-                Expr::Const(Value::Nil)
+                Expr::Const(Literal::Nil)
             }
             Binding::Module { .. } => {
                 self.error(
                     Diagnostic::error(format!("module `{n}` is not a value"), span)
                         .with_hint(format!("use its members: `{n}.name`")),
                 );
-                Expr::Const(Value::Nil)
+                Expr::Const(Literal::Nil)
             }
         }
     }
@@ -136,7 +133,7 @@ impl Resolver {
     /// Reads a place; a global read keeps the name as written at `span`.
     pub(super) fn read(&self, place: Place, name: &str, span: Span) -> Expr {
         match place {
-            Place::Global(slot) => Expr::Global(slot, Text::from(self.spelled(name, span)), span),
+            Place::Global(slot) => Expr::Global(slot, self.spelled(name, span).into(), span),
             _ => Expr::Get(place, span),
         }
     }
@@ -171,7 +168,7 @@ impl Resolver {
                     d = d.with_hint(format!("its members are {}", list.join(", ")));
                 }
                 self.error(d);
-                Some(Expr::Const(Value::Nil))
+                Some(Expr::Const(Literal::Nil))
             }
         }
     }
@@ -230,17 +227,17 @@ impl Resolver {
                         Diagnostic::error(format!("`{n}` is a macro: run it as a statement"), f.span)
                             .with_hint(format!("`{n}` runs it once, `{n} 3` three times")),
                     );
-                    return Expr::Const(Value::Nil);
+                    return Expr::Const(Literal::Nil);
                 }
                 None => {
                     self.undeclared(n, f.span, "function");
                     let _: Vec<Expr> = args.iter().map(|a| self.expr(a)).collect();
-                    return Expr::Const(Value::Nil);
+                    return Expr::Const(Literal::Nil);
                 }
                 _ => None,
             },
             ExprKind::Field(obj, field) => match self.module_member(obj, field) {
-                Some(Expr::Const(Value::Native(def))) => Some((def, self.spelled(&field.name, field.span))),
+                Some(Expr::Const(Literal::Native(def))) => Some((def, self.spelled(&field.name, field.span))),
                 Some(member) => {
                     let args = args.iter().map(|a| self.expr(a)).collect();
                     return Expr::Call(Box::new(member), args, span);

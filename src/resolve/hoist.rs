@@ -20,9 +20,8 @@ use std::rc::Rc;
 use super::Resolver;
 use crate::ast::{self, StmtKind};
 use crate::diag::Diagnostic;
-use crate::ir::{Expr, Place, Stmt};
+use crate::ir::{Expr, Literal, Place, Stmt};
 use crate::source::Span;
-use crate::value::Value;
 
 impl Resolver {
     /// Resolves the statements of a block into `out`, in the scope just
@@ -58,7 +57,7 @@ impl Resolver {
         for def in funcs {
             let Some(name) = &def.name else { continue };
             if let Some(place) = self.declare_func(name) {
-                prelude.push(Stmt::Let(place, Expr::Const(Value::Nil)));
+                prelude.push(Stmt::Let(place, Expr::Const(Literal::Nil)));
                 hoisted.push((place, def));
             }
         }
@@ -107,7 +106,7 @@ impl Resolver {
             func: false,
             precelled: true,
         });
-        prelude.push(Stmt::Let(Place::Cell(slot), Expr::Const(Value::Nil)));
+        prelude.push(Stmt::Let(Place::Cell(slot), Expr::Const(Literal::Nil)));
     }
 
     /// Declares a function of the block; `None` (and a diagnostic) when

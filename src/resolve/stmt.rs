@@ -1,6 +1,5 @@
 //! Resolving statements, function and macro bodies, and modules.
 
-use crate::value::Text;
 use std::collections::HashSet;
 use std::path::PathBuf;
 use std::rc::Rc;
@@ -11,10 +10,9 @@ use super::{
 };
 use crate::ast::{self, ExprKind, StmtKind};
 use crate::diag::Diagnostic;
-use crate::ir::{Expr, FuncProto, MacroProto, Names, Place, Stmt};
+use crate::ir::{Expr, FuncProto, Literal, MacroProto, Names, Place, Stmt};
 use crate::parser;
 use crate::source::{SourceMap, Span};
-use crate::value::Value;
 
 /// Where a module's text comes from.
 pub enum ModuleSource {
@@ -112,7 +110,7 @@ impl Resolver {
             } => {
                 let value = match value {
                     Some(v) => self.expr(v),
-                    None => Expr::Const(Value::Nil),
+                    None => Expr::Const(Literal::Nil),
                 };
                 // In a block with functions, a captured variable's cell
                 // exists from the block's start (`hoist.rs`).
@@ -358,7 +356,7 @@ impl Resolver {
                 let sum = Expr::Binary(
                     op,
                     Box::new(self.read(place, &name.name, name.span)),
-                    Box::new(Expr::Const(Value::Int(n))),
+                    Box::new(Expr::Const(Literal::Int(n))),
                     span,
                 );
                 out.push(Stmt::Expr(sum));
@@ -414,12 +412,7 @@ impl Resolver {
             ExprKind::Field(obj, field) => {
                 let o = self.expr(obj);
                 let v = self.expr(value);
-                out.push(Stmt::SetField(Box::new((
-                    o,
-                    Text::from(field.name.as_str()),
-                    v,
-                    span,
-                ))));
+                out.push(Stmt::SetField(Box::new((o, field.name.as_str().into(), v, span))));
             }
             _ => {}
         }

@@ -93,9 +93,9 @@ fn may_use(column: &str) -> Option<&'static [&'static str]> {
     match column {
         "base" => Some(&[]),
         // The motion vocabulary of `robot` (only that: see
-        // `the_front_end_takes_only_the_motion_vocabulary_of_robot`), and
-        // values for the resolved program's constants.
-        "front end" => Some(&["robot", "value"]),
+        // `the_front_end_takes_only_the_motion_vocabulary_of_robot`). Its
+        // constants are `ir::Literal`s, never run-time values.
+        "front end" => Some(&["robot"]),
         // `value` uses the base only (`value_is_plain_data`); the VM lowers
         // the resolved program and runs it with the host it is lent.
         "runtime" => Some(&["front end", "devices", "host", "native"]),

@@ -3,8 +3,8 @@
 
 use crate::ast::BinOp;
 use crate::diag::Diagnostic;
-use crate::ir::{ChainOp, Expr, Place};
-use crate::value::Value;
+use crate::ir::{ChainOp, Expr, Literal, Place};
+use crate::value::{Text, Value};
 
 use super::{Builder, LResult, Tables};
 use crate::vm::code::ClosureDef;
@@ -72,7 +72,7 @@ impl Builder {
                 self.emit(Op::Not { dst, src: r });
             }
             Expr::Binary(op, a, b, span) => match &**b {
-                Expr::Const(Value::Int(y)) => {
+                Expr::Const(Literal::Int(y)) => {
                     let ra = self.expr_reg(a, t)?;
                     self.binary_int(*op, dst, ra, *y, *span)?;
                 }
@@ -110,7 +110,7 @@ impl Builder {
                         ChainOp::Binary(op, span) => {
                             let m = self.mark();
                             match x {
-                                Expr::Const(Value::Int(y)) => self.binary_int(*op, dst, dst, *y, *span)?,
+                                Expr::Const(Literal::Int(y)) => self.binary_int(*op, dst, dst, *y, *span)?,
                                 _ => {
                                     let r = self.expr_reg(x, t)?;
                                     self.binary(*op, dst, dst, r, *span);
@@ -141,7 +141,7 @@ impl Builder {
             }
             Expr::CallNative(def, args, span, _) if args.len() > MAX_ARGS => {
                 let base = self.temps(2)?;
-                self.load_const(&Value::Native(def), base)?;
+                self.load_const(&Literal::Native(def), base)?;
                 self.collection(args.iter().map(Item::One), args.len(), base + 1, t, false)?;
                 self.emit_at(Op::CallList { base, dst }, *span);
             }
@@ -236,7 +236,7 @@ impl Builder {
                 })?;
                 self.closures.push(ClosureDef {
                     func,
-                    name: crate::value::Text::from(proto.name.as_str()),
+                    name: Text::from(proto.name.as_str()),
                     captures,
                 });
                 self.emit(Op::Closure { dst, idx });
@@ -252,25 +252,32 @@ impl Builder {
         }
     }
 
-    fn load_const(&mut self, v: &Value, dst: Reg) -> LResult<()> {
-        match v {
-            Value::Nil => {
+    /// Loads a constant of the text: nil, a bool and an int that fits 32
+    /// bits are instructions of their own; anything else becomes a value
+    /// of the constant pool here, once, and is read from it at run time.
+    fn load_const(&mut self, lit: &Literal, dst: Reg) -> LResult<()> {
+        let value = match lit {
+            Literal::Nil => {
                 self.emit(Op::Nil { dst });
+                return Ok(());
             }
-            Value::Bool(b) => {
+            Literal::Bool(b) => {
                 self.emit(Op::Bool { dst, value: *b });
+                return Ok(());
             }
-            Value::Int(n) if i32::try_from(*n).is_ok() => {
-                self.emit(Op::Int {
-                    dst,
-                    value: *n as i32,
-                });
-            }
-            other => {
-                let k = self.constant(other.clone())?;
-                self.emit(Op::Const { dst, k });
-            }
-        }
+            Literal::Int(n) => match i32::try_from(*n) {
+                Ok(value) => {
+                    self.emit(Op::Int { dst, value });
+                    return Ok(());
+                }
+                Err(_) => Value::Int(*n),
+            },
+            Literal::Float(x) => Value::Float(*x),
+            Literal::Str(s) => Value::Str(Text::from(&**s)),
+            Literal::Native(def) => Value::Native(def),
+        };
+        let k = self.constant(value)?;
+        self.emit(Op::Const { dst, k });
         Ok(())
     }
 
@@ -316,7 +323,7 @@ impl Builder {
             Err(_) => {
                 let m = self.mark();
                 let r = self.temp()?;
-                self.load_const(&Value::Int(y), r)?;
+                self.load_const(&Literal::Int(y), r)?;
                 self.binary(op, dst, a, r, span);
                 self.release(m);
             }
@@ -442,7 +449,7 @@ impl Builder {
 /// The value of an int constant that fits an instruction's immediate.
 fn small_int(e: &Expr) -> Option<i16> {
     match e {
-        Expr::Const(Value::Int(y)) => i16::try_from(*y).ok(),
+        Expr::Const(Literal::Int(y)) => i16::try_from(*y).ok(),
         _ => None,
     }
 }

@@ -11,6 +11,8 @@
 mod expr;
 mod robot;
 mod stmt;
+#[cfg(test)]
+mod tests;
 
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -148,7 +150,7 @@ struct Builder {
     consts: Vec<Value>,
     str_consts: HashMap<String, u32>,
     fields: Vec<Text>,
-    field_ids: HashMap<Text, u16>,
+    field_ids: HashMap<Box<str>, u16>,
     closures: Vec<ClosureDef>,
     robots: Vec<RobotShape>,
     arg_spans: HashMap<u32, Box<[Span]>>,
@@ -348,7 +350,7 @@ impl Builder {
     }
 
     /// The index of field name `s` in this function's table of them.
-    fn field_name(&mut self, s: &Text, span: Span) -> LResult<u16> {
+    fn field_name(&mut self, s: &str, span: Span) -> LResult<u16> {
         if let Some(&k) = self.field_ids.get(s) {
             return Ok(k);
         }
@@ -361,8 +363,8 @@ impl Builder {
                 .with_hint("split it into smaller functions, or index the map with strings: `m[\"name\"]`"),
             )
         })?;
-        self.fields.push(s.clone());
-        self.field_ids.insert(s.clone(), k);
+        self.fields.push(Text::from(s));
+        self.field_ids.insert(s.into(), k);
         Ok(k)
     }
 
