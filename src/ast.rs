@@ -6,10 +6,10 @@
 use std::rc::Rc;
 
 pub use crate::lang::BinOp;
-/// Motion words and commands, and the shape of a motion statement, are the
-/// robot's own types.
-pub use crate::robot::command::{PosWord, PropCmd, SwitchCmd};
-pub use crate::robot::shape::{self, Group, Servos, Stage, Statement, Target};
+/// Motion words and the shape of a motion statement are the motion
+/// vocabulary's, which the robot devices share.
+pub use crate::vocab::shape::{self, Group, Servos, Stage, Statement, Target};
+pub use crate::vocab::words::{PosWord, PropCmd, SwitchCmd};
 
 use crate::source::Span;
 

@@ -7,9 +7,9 @@
 use std::rc::Rc;
 
 use crate::ast::{BinOp, Statement};
-use crate::robot::shape::Args;
 use crate::sig::NativeSig;
 use crate::source::Span;
+use crate::vocab::shape::Args;
 
 /// Where a variable lives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -14,8 +14,8 @@ use logos::Logos;
 
 use crate::diag::Diagnostic;
 pub use crate::lang::quote_into;
-use crate::robot::words::{Verb, COMMANDS};
 use crate::source::{FileId, Span};
+use crate::vocab::words::{Verb, COMMANDS};
 
 /// Why a piece of text is not a token.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -332,7 +332,7 @@ pub enum Token {
     Nil,
 
     /// A Rascal command word (`move`, `maxspd`, `wait`, ...: the table
-    /// `robot::words::COMMANDS`).
+    /// `vocab::words::COMMANDS`).
     Command(Verb),
     // Rascal value words.
     All,
@@ -371,7 +371,7 @@ pub enum Token {
 }
 
 /// Every keyword but the command words (which are the table
-/// `robot::words::COMMANDS`), in the order of [`Token`], with its
+/// `vocab::words::COMMANDS`), in the order of [`Token`], with its
 /// spelling.
 pub const KEYWORDS: &[(&str, Token)] = &[
     ("let", Token::Let),
@@ -826,7 +826,7 @@ mod tests {
                 Token::Command(Verb::Move { jump: false }),
                 Token::All,
                 Token::To,
-                Token::Command(Verb::Prop(crate::robot::words::PropCmd::Initpos))
+                Token::Command(Verb::Prop(crate::vocab::words::PropCmd::Initpos))
             ]
         );
         assert_eq!(toks("Speed"), vec![Token::Ident("speed".into())]);

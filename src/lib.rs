@@ -58,3 +58,4 @@ pub mod value;
 #[cfg(feature = "viewer")]
 pub mod viewer;
 pub mod vm;
+pub mod vocab;

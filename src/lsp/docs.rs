@@ -397,7 +397,7 @@ mod tests {
             }
             assert!(ix.modules.get(m.name).is_some_and(|d| d.text.len() > 20));
         }
-        for word in crate::robot::words::native_words().chain(["wait"]) {
+        for word in crate::vocab::words::native_words().chain(["wait"]) {
             assert!(crate::lexer::keywords().any(|k| k == word));
             let d = ix.commands.get(word);
             assert!(d.is_some_and(|d| !d.text.is_empty()), "command {word} has no doc");

@@ -7,8 +7,8 @@ use chumsky::prelude::*;
 
 use crate::ast::*;
 use crate::lexer::Token;
-use crate::robot::words::Verb;
 use crate::source::{FileId, Span};
+use crate::vocab::words::Verb;
 
 type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
 

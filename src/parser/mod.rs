@@ -138,7 +138,7 @@ fn keyword_macro_names(tokens: &[(Token, Span)]) -> Vec<(u32, &'static str)> {
         // Names a Nexus reads as its own commands cannot be called there either.
         .filter(|(_, k)| {
             !["macro", "end", "wait", "pause"].contains(k)
-                && !crate::robot::words::native_words().any(|p| k.starts_with(p))
+                && !crate::vocab::words::native_words().any(|p| k.starts_with(p))
         })
         .collect()
 }

@@ -12,7 +12,7 @@ use super::javastr::{eq_ignore_case, fold_key, len16, parse_int, starts_with_ci,
 
 /// The 14 prefixes that make a command native (sent to the firmware):
 /// the firmware's words of the command table.
-pub use crate::robot::words::native_words;
+pub use crate::vocab::words::native_words;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Kind {

@@ -1,13 +1,13 @@
 //! Resolving Rascal commands: the statement keeps its shape; its
 //! expressions are resolved in the order they are written and become its
-//! numbered arguments (`robot::shape::Args`).
+//! numbered arguments (`vocab::shape::Args`).
 
 use super::Resolver;
 use crate::ast::{self, PosWord, RobotStmt, Statement, Syntax, WordAt};
 use crate::diag::Diagnostic;
 use crate::ir::{Expr, RobotIr};
-use crate::robot::shape::{Arg, Args, Restage};
 use crate::source::Span;
+use crate::vocab::shape::{Arg, Args, Restage};
 
 /// Resolves each value into the statement's argument list.
 struct Lift<'r> {

@@ -4,8 +4,8 @@
 
 use std::fmt;
 
-pub use super::shape::{Group, Num, Servos, Setting, Target};
-pub use super::words::{PosWord, PropCmd, SwitchCmd, Verb};
+pub use crate::vocab::shape::{Group, Num, Servos, Setting, Target};
+pub use crate::vocab::words::{PosWord, PropCmd, SwitchCmd, Verb};
 
 /// The longest `wait` the Robix Nexus accepts, in tenths of a second: it
 /// computes the milliseconds in a Java `int`.
@@ -111,7 +111,7 @@ fn on_off(on: bool) -> &'static str {
 }
 
 impl fmt::Display for Command {
-    /// The words are the table's ([`super::words::COMMANDS`]).
+    /// The words are the table's ([`crate::vocab::words::COMMANDS`]).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Command::Move { jump, groups } => {

@@ -12,10 +12,8 @@ pub mod config;
 pub mod emit;
 pub mod observe;
 pub mod pod;
-pub mod shape;
 pub mod sim;
 pub mod status;
-pub mod words;
 pub mod world;
 pub mod world_file;
 

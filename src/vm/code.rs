@@ -7,9 +7,9 @@ use std::rc::Rc;
 
 use crate::ast::Statement;
 use crate::ir::Capture;
-use crate::robot::shape::Args;
 use crate::source::Span;
 use crate::value::{Text, Value};
+use crate::vocab::shape::Args;
 
 use super::op::{Op, Reg};
 

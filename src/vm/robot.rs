@@ -7,11 +7,11 @@ use std::task::Poll;
 use crate::ast::{Statement, SwitchCmd};
 use crate::host::Host;
 use crate::robot::command::{ArgRef, Command, Group, Level, Servos, Setting, Target};
-use crate::robot::shape::Args;
 use crate::robot::RobotError;
 use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::Value;
+use crate::vocab::shape::Args;
 
 use super::code::Code;
 use super::Machine;

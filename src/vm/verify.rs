@@ -10,7 +10,7 @@
 use super::code::{Code, Kind};
 use super::op::{Op, Reg, NO_REG};
 use crate::ast::Statement;
-use crate::robot::shape::Args;
+use crate::vocab::shape::Args;
 
 /// What is wrong with a function's code (a bug of the lowering).
 pub fn verify(code: &Code) -> Result<(), String> {

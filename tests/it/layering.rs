@@ -92,10 +92,11 @@ fn column_table(text: &str) -> BTreeMap<String, String> {
 fn may_use(column: &str) -> Option<&'static [&'static str]> {
     match column {
         "base" => Some(&[]),
-        // The motion vocabulary of `robot` (only that: see
-        // `the_front_end_takes_only_the_motion_vocabulary_of_robot`). Its
-        // constants are `ir::Literal`s, never run-time values.
-        "front end" => Some(&["robot"]),
+        // Nothing but the base: the motion vocabulary it shares with the
+        // devices is the base's `vocab` (see
+        // `the_front_end_and_the_devices_meet_only_in_the_vocabulary`), and
+        // its constants are `ir::Literal`s, never run-time values.
+        "front end" => Some(&[]),
         // `value` uses the base only (`value_is_plain_data`); the VM lowers
         // the resolved program and runs it with the host it is lent.
         "runtime" => Some(&["front end", "devices", "host", "native"]),
@@ -576,40 +577,34 @@ fn value_is_plain_data() {
 }
 
 #[test]
-fn the_front_end_takes_only_the_motion_vocabulary_of_robot() {
+fn the_front_end_and_the_devices_meet_only_in_the_vocabulary() {
     let columns = columns();
-    let root = src();
-    let mut files = Vec::new();
-    rust_files(&root, &mut files);
-    let mut wrong = Vec::new();
-    for path in files {
-        let rel = path.strip_prefix(&root).expect("under src").to_path_buf();
-        let top = rel
-            .iter()
-            .next()
-            .map(|c| c.to_string_lossy().trim_end_matches(".rs").to_string());
-        if top.as_ref().and_then(|t| columns.get(t)).map(String::as_str) != Some("front end") {
-            continue;
-        }
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-        let (code, _) = without_tests(&code_only(&text));
-        for (i, line) in code.lines().enumerate() {
-            for (at, _) in line.match_indices("crate::robot") {
-                let rest = &line[at + "crate::robot".len()..];
-                let ok = ["::words", "::shape", "::command"].iter().any(|m| {
-                    rest.starts_with(m)
-                        && !rest[m.len()..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
-                });
-                if !ok {
-                    wrong.push(format!("src/{}:{}: {}", rel.display(), i + 1, line.trim()));
-                }
-            }
-        }
+    let column = |m: &str| columns.get(m).map(String::as_str);
+    assert_eq!(
+        column("vocab"),
+        Some("base"),
+        "the motion vocabulary is in the base"
+    );
+    let edges = edges();
+    for user in ["lexer", "parser", "robot", "rascal"] {
+        assert!(
+            edges.contains_key(&(user.to_string(), "vocab".to_string())),
+            "`{user}` reads its command words or motion shapes from `vocab`"
+        );
     }
+    let wrong: Vec<String> = edges
+        .iter()
+        .filter(|((from, to), _)| {
+            matches!(
+                (column(from), column(to)),
+                (Some("front end"), Some("devices")) | (Some("devices"), Some("front end"))
+            )
+        })
+        .flat_map(|((from, to), places)| places.iter().map(move |p| format!("{p}: {from} -> {to}")))
+        .collect();
     assert!(
         wrong.is_empty(),
-        "the front end names `robot::words`, `robot::shape` and `robot::command` only:\n{}",
+        "the front end and the devices share the motion vocabulary (`vocab`), never each other:\n{}",
         wrong.join("\n")
     );
 }

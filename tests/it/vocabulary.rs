@@ -1,4 +1,4 @@
-//! The command table (`robot::words::COMMANDS`) against every part that
+//! The command table (`vocab::words::COMMANDS`) against every part that
 //! reads command words: a row that one of them does not know — a command
 //! added halfway — fails here.
 
@@ -10,8 +10,8 @@ use rsx::rascal::native;
 use rsx::rascal::script::{classify, Kind};
 use rsx::robot::command::{Command, PropCmd, SwitchCmd, Verb};
 use rsx::robot::pod::{Pod, PodConfig};
-use rsx::robot::words::COMMANDS;
 use rsx::source::FileId;
+use rsx::vocab::words::COMMANDS;
 
 /// A statement of each command, in the canonical text the Rascal writer
 /// gives back.
@@ -174,7 +174,7 @@ fn no_part_knows_a_command_word_the_table_does_not() {
     for word in docs.commands.keys() {
         assert!(
             COMMANDS.iter().any(|c| c.word == word) || ["macro", "end"].contains(&word.as_str()),
-            "docs/rascal.md documents `{word}`, which is not in robot::words::COMMANDS"
+            "docs/rascal.md documents `{word}`, which is not in vocab::words::COMMANDS"
         );
     }
 }

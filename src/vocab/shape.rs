@@ -14,7 +14,7 @@
 
 use std::fmt;
 
-use super::command::{PosWord, PropCmd, SwitchCmd};
+use super::words::{PosWord, PropCmd, SwitchCmd};
 use crate::source::Span;
 
 /// What a stage of a motion statement holds.
