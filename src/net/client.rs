@@ -40,7 +40,7 @@ use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::link::{LastError, Link, LinkError, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
@@ -135,7 +135,7 @@ struct Shared {
     answered: Condvar,
     /// Why the connection went down, why reconnecting failed, or a message
     /// that could not be delivered.
-    last_error: Mutex<Option<String>>,
+    last_error: Mutex<Option<LastError>>,
     /// What this robot offered (offered again after a reconnect).
     offered: Mutex<Option<Tasks>>,
     board: TaskBoard,
@@ -186,7 +186,7 @@ impl Shared {
             *w = None;
             self.up.store(false, Ordering::SeqCst);
             let reason = io_reason(&e, "write");
-            self.set_error(format!("No connection: {reason}"));
+            self.set_error(LastError::Lost(reason.clone()));
             return Err(LinkError::NoConnection(Some(format!(
                 "cannot send to the hub: {reason}"
             ))));
@@ -195,10 +195,10 @@ impl Shared {
     }
 
     fn no_connection(&self) -> LinkError {
-        LinkError::down(lock(&self.last_error).as_deref())
+        LinkError::down(lock(&self.last_error).as_ref())
     }
 
-    fn set_error(&self, e: String) {
+    fn set_error(&self, e: LastError) {
         *lock(&self.last_error) = Some(e);
     }
 
@@ -326,7 +326,7 @@ impl Shared {
                     d.connected.remove(&robot);
                 }
             }
-            Frame::Undelivered { reason, .. } => self.set_error(reason),
+            Frame::Undelivered { reason, .. } => self.set_error(LastError::Other(reason)),
             Frame::Ack { session, n } if session == self.session => {
                 let mut u = lock(&self.unacked);
                 while u.front().is_some_and(|(m, _)| *m <= n) {
@@ -337,7 +337,7 @@ impl Shared {
                 // A message to a robot that is not there (an older hub, or
                 // it left just now): not fatal.
                 if reason.starts_with("no robot named") {
-                    self.set_error(reason);
+                    self.set_error(LastError::Other(reason));
                 } else {
                     return Err(format!("the hub said: {reason}"));
                 }
@@ -490,7 +490,7 @@ impl Shared {
         // The background reader notices at once.
         self.watch.wake();
         if was_up && !self.closing.load(Ordering::SeqCst) {
-            self.set_error(format!("No connection: {reason}"));
+            self.set_error(LastError::Lost(reason.to_string()));
         }
     }
 
@@ -546,7 +546,7 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                 }
                 Err(e) => {
                     let fatal = e.is_final();
-                    shared.set_error(format!("No connection: {e}"));
+                    shared.set_error(LastError::Lost(e.to_string()));
                     if fatal {
                         return;
                     }
@@ -852,7 +852,7 @@ impl Link for TcpLink {
         self.shared.write(&Frame::Offer { tasks })
     }
 
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<LastError> {
         lock(&self.shared.last_error).clone()
     }
 

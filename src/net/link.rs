@@ -26,15 +26,32 @@ pub enum LinkError {
 }
 
 impl LinkError {
-    /// The error of a link that is down, from what it last recorded (`No
-    /// connection: why`, or any other reason it was given).
-    pub fn down(last_error: Option<&str>) -> LinkError {
-        match last_error {
-            None | Some("No connection") => LinkError::NoConnection(None),
-            Some(e) => {
-                let why = e.strip_prefix("No connection: ").unwrap_or(e);
-                LinkError::NoConnection(Some(why.to_string()))
-            }
+    /// The error of a link that is down, from what it last recorded: why
+    /// the connection was lost, or whatever else it was told last.
+    pub fn down(last_error: Option<&LastError>) -> LinkError {
+        LinkError::NoConnection(last_error.map(|e| e.reason().to_string()))
+    }
+}
+
+/// What a link recorded last that went wrong ([`Link::last_error`]), kept
+/// as what it is, so the error of a link that is down is built from it
+/// rather than read back from its text.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum LastError {
+    /// The connection was lost, or could not be made again: why.
+    #[error("No connection: {0}")]
+    Lost(String),
+    /// Something else went wrong, the connection up or not: a message the
+    /// hub could not deliver, one the link dropped or ignored.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl LastError {
+    /// Why, without the `No connection` a lost connection is shown with.
+    pub fn reason(&self) -> &str {
+        match self {
+            LastError::Lost(why) | LastError::Other(why) => why,
         }
     }
 }
@@ -71,7 +88,7 @@ pub trait Link {
     }
     /// Why the last thing that went wrong went wrong (a lost connection, a
     /// failed reconnection, a message that could not be delivered).
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<LastError> {
         None
     }
     /// What the link counted: messages received and dropped unread.

@@ -46,7 +46,7 @@ use rumqttc::{
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::link::{LastError, Link, LinkError, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
 };
@@ -203,7 +203,7 @@ struct Shared {
     presence: Mutex<HashMap<String, Presence>>,
     roster: Mutex<Roster>,
     held: Mutex<VecDeque<HeldOut>>,
-    last_error: Mutex<Option<String>>,
+    last_error: Mutex<Option<LastError>>,
     offered: Mutex<Tasks>,
     seen: Mutex<Seen>,
     hs: Mutex<Handshake>,
@@ -226,12 +226,12 @@ struct Shared {
 }
 
 impl Shared {
-    fn set_error(&self, e: String) {
+    fn set_error(&self, e: LastError) {
         *lock(&self.last_error) = Some(e);
     }
 
     fn no_connection(&self) -> LinkError {
-        LinkError::down(lock(&self.last_error).as_deref())
+        LinkError::down(lock(&self.last_error).as_ref())
     }
 
     fn presence_payload(&self, online: bool, reason: Option<&str>) -> Vec<u8> {
@@ -719,9 +719,9 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                             // acknowledge it (else it comes back forever).
                             eventloop.mqtt_options.set_max_packet_size(n + 16, INCOMING_MAX);
                         } else {
-                            shared.set_error(format!(
+                            shared.set_error(LastError::Other(format!(
                                 "the broker delivers a message of {n} bytes, over the {POISON_MAX} bytes this robot reads: set the broker's max_packet_size (docs/messaging-mqtt.md)"
-                            ));
+                            )));
                         }
                     }
                     let first = !lock(&shared.hs).connack;
@@ -739,7 +739,7 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                     // The reason first: a program that sees the link down
                     // reads it at once.
                     if over.is_none() {
-                        shared.set_error(format!("No connection: {reason}"));
+                        shared.set_error(LastError::Lost(reason.to_string()));
                     }
                     shared.up.store(false, Ordering::SeqCst);
                     tokio::time::sleep(delay).await;
@@ -788,12 +788,12 @@ fn expire_held(shared: &Shared) {
     let mut held = lock(&shared.held);
     while held.front().is_some_and(|h| h.since.elapsed() >= hold) {
         if let Some(h) = held.pop_front() {
-            shared.set_error(format!(
+            shared.set_error(LastError::Other(format!(
                 "{} did not join within {} s: the `{}` message to it was not delivered",
                 h.to,
                 hold.as_secs_f64(),
                 h.kind
-            ));
+            )));
         }
     }
 }
@@ -880,21 +880,25 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
                 .map(|(m, _)| m.kind)
                 .unwrap_or_else(|| "?".into());
             shared.inbox.refused(&kind);
-            shared.set_error(format!(
+            shared.set_error(LastError::Other(format!(
                 "a `{kind}` message of {} bytes on {topic} is over the {MAX_FRAME}-byte limit: dropped",
                 payload.len()
-            ));
+            )));
             return;
         }
         if retained {
             // Only presence is retained: a retained message would be obeyed
             // by every robot that joins, long after it was sent.
             shared.retained.fetch_add(1, Ordering::Relaxed);
-            shared.set_error(format!("a retained message on {topic} was ignored"));
+            shared.set_error(LastError::Other(format!(
+                "a retained message on {topic} was ignored"
+            )));
             return;
         }
         let Some((mut msg, id)) = decode_message(payload) else {
-            shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
+            shared.set_error(LastError::Other(format!(
+                "a message on {topic} is not a message map (ignored)"
+            )));
             return;
         };
         // The broker delivers broadcasts to their sender too.
@@ -1070,7 +1074,7 @@ impl Link for MqttLink {
         )
     }
 
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<LastError> {
         lock(&self.shared.last_error).clone()
     }
 

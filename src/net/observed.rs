@@ -60,7 +60,7 @@ impl Link for ObservedLink {
     fn busy(&self, robot: &str) -> Option<crate::net::tasks::Busy> {
         self.inner.busy(robot)
     }
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<crate::net::link::LastError> {
         self.inner.last_error()
     }
     fn close(&mut self) {

@@ -242,7 +242,7 @@ impl Link for SharedLink {
     fn busy(&self, robot: &str) -> Option<crate::net::tasks::Busy> {
         self.with(None, |l| l.busy(robot))
     }
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<crate::net::link::LastError> {
         self.with(None, |l| l.last_error())
     }
     fn stats(&self) -> crate::net::inbox::Stats {

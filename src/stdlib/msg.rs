@@ -234,7 +234,7 @@ fn rejoin(it: &mut Host, span: Span, limit: Duration) -> RtResult<()> {
             return Ok(());
         }
         if Instant::now() >= end {
-            let why = n.link.last_error();
+            let why = n.link.last_error().map(|e| e.to_string());
             return Err(lost(why, span));
         }
         std::thread::sleep(crate::net::inbox::SLICE);
@@ -450,7 +450,7 @@ fn wait_over(it: &mut Host, span: Span) -> RtResult<Option<Message>> {
     if n.link.connected() {
         return Ok(None);
     }
-    let why = n.link.last_error();
+    let why = n.link.last_error().map(|e| e.to_string());
     Err(lost(why, span))
 }
 
@@ -667,10 +667,13 @@ fn connected(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
 /// nothing did.
 fn last_error(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
     let state = st(cx.host());
-    let e = state
-        .last_error
-        .clone()
-        .or_else(|| state.net.as_ref().and_then(|n| n.link.last_error()));
+    let e = state.last_error.clone().or_else(|| {
+        state
+            .net
+            .as_ref()
+            .and_then(|n| n.link.last_error())
+            .map(|e| e.to_string())
+    });
     Ok(e.map(|e| Value::str(&e)).unwrap_or(Value::Nil))
 }
 

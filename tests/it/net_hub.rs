@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use rsx::net::client::TcpLink;
 use rsx::net::hub::{HubConfig, HubHandle};
-use rsx::net::link::Link;
+use rsx::net::link::{LastError, Link, LinkError};
 use rsx::net::wire::{self, Frame, Message};
 use rsx::net::HaltSignal;
 
@@ -117,6 +117,40 @@ fn a_taken_name_and_a_bad_token_are_refused() {
         HaltSignal::default()
     )
     .is_ok());
+}
+
+/// A link whose hub goes away records why as a lost connection, and what
+/// it then writes (an offer) fails with that reason (typed, not read back
+/// from text).
+#[test]
+fn a_link_that_lost_its_hub_reports_the_typed_reason() {
+    let h = hub(HubConfig::default());
+    let mut a = link(&h, "A");
+    assert_eq!(a.last_error(), None);
+    h.stop();
+    let end = Instant::now() + Duration::from_secs(10);
+    while a.connected() {
+        assert!(Instant::now() < end, "the link never saw its hub go");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let last = a.last_error();
+    let Some(LastError::Lost(why)) = &last else {
+        panic!("not a lost connection: {last:?}");
+    };
+    assert!(!why.is_empty() && !why.contains("No connection"), "{why}");
+    assert_eq!(
+        last.as_ref().map(ToString::to_string),
+        Some(format!("No connection: {why}"))
+    );
+    match a.offer(Default::default()) {
+        Err(LinkError::NoConnection(Some(reason))) => {
+            assert!(
+                !reason.is_empty() && !reason.contains("No connection"),
+                "{reason}"
+            )
+        }
+        other => panic!("an offer over a lost link: {other:?}"),
+    }
 }
 
 #[test]
