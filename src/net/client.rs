@@ -43,7 +43,7 @@ use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{LastError, Link, LinkError, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
-use crate::net::wire::{self, Frame, Message};
+use crate::net::wire::{self, Frame, Message, Refusal};
 
 /// How long connecting and registering may take.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(3);
@@ -67,18 +67,23 @@ use crate::sync::lock;
 /// Why a connection to the hub was not made.
 #[derive(Debug, thiserror::Error)]
 enum HandshakeError {
-    /// The hub answered the hello with a refusal (its reason).
+    /// The hub answered the hello with a refusal (its code and reason).
     #[error("the hub refused {name}: {reason}")]
-    Refused { name: String, reason: String },
+    Refused {
+        name: String,
+        code: Refusal,
+        reason: String,
+    },
     /// It could not be made; the message says why.
     #[error("{0}")]
     Failed(String),
 }
 
 impl HandshakeError {
-    /// Whether trying again cannot help: the hub refused the token.
+    /// Whether trying again cannot help: the hub refused what will not
+    /// change (the token).
     fn is_final(&self) -> bool {
-        matches!(self, HandshakeError::Refused { reason, .. } if reason == wire::BAD_TOKEN)
+        matches!(self, HandshakeError::Refused { code, .. } if code.is_final())
     }
 }
 
@@ -233,9 +238,10 @@ impl Shared {
         let mut reader = stream;
         let (robots, declared) = match wire::read_frame(&mut reader) {
             Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
-            Ok(Some(Frame::Refused { reason })) => {
+            Ok(Some(Frame::Refused { code, reason })) => {
                 return Err(HandshakeError::Refused {
                     name: self.name.clone(),
+                    code,
                     reason,
                 })
             }

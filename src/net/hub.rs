@@ -43,7 +43,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::Notify;
 
 use crate::net::outbox::{self, Drain, Outbox};
-use crate::net::wire::{self, Frame, Message};
+use crate::net::wire::{self, Frame, Message, Refusal};
 use crate::net::{msg_frame, route};
 use crate::sync::lock;
 
@@ -523,7 +523,8 @@ async fn handle(
         send_now(
             &mut writer,
             &Frame::Refused {
-                reason: wire::BAD_TOKEN.into(),
+                code: Refusal::BadToken,
+                reason: "bad token".into(),
             },
         )
         .await;
@@ -533,6 +534,7 @@ async fn handle(
         send_now(
             &mut writer,
             &Frame::Refused {
+                code: Refusal::BadName,
                 reason: "a robot name is 1 to 64 letters, digits, `_` or `-`".into(),
             },
         )
@@ -558,14 +560,17 @@ async fn handle(
             _ => None,
         };
         if guard.clients.contains_key(&name) {
-            Err(format!("the name {name} is taken"))
+            Err((Refusal::Taken, format!("the name {name} is taken")))
         } else if let Some(left) = reserved {
-            Err(format!(
+            Err((Refusal::Reserved, format!(
                 "the name {name} is reserved for its lost connection for {:.0} s more (a robot of its own secret, `--robots {name}:SECRET`, may take it at once)",
                 left.as_secs_f64().ceil()
-            ))
+            )))
         } else if guard.clients.len() >= config.max_robots {
-            Err(format!("the hub is full ({} robots)", config.max_robots))
+            Err((
+                Refusal::Full,
+                format!("the hub is full ({} robots)", config.max_robots),
+            ))
         } else {
             guard.next_serial += 1;
             let serial = guard.next_serial;
@@ -603,11 +608,11 @@ async fn handle(
     };
     let serial = match registered {
         Ok(serial) => serial,
-        Err(reason) => {
+        Err((code, reason)) => {
             if config.log {
                 eprintln!("hub: refused {peer}: {reason}");
             }
-            send_now(&mut writer, &Frame::Refused { reason }).await;
+            send_now(&mut writer, &Frame::Refused { code, reason }).await;
             return;
         }
     };

@@ -56,8 +56,14 @@ pub enum Frame {
         declared: Vec<String>,
     },
     /// Hub → robot: registration refused (name taken, bad token); the hub
-    /// closes the connection.
-    Refused { reason: String },
+    /// closes the connection. A robot acts on the `code`; the `reason` is
+    /// for people. A hub that sends no code (an older one) refused for a
+    /// reason the robot does not know ([`Refusal::Other`]).
+    Refused {
+        #[serde(default)]
+        code: Refusal,
+        reason: String,
+    },
     /// A message, either way.
     Msg(Message),
     /// A message that must arrive (everything but periodic reports):
@@ -131,9 +137,35 @@ pub fn encode(frame: &Frame) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
-/// The reason of the [`Frame::Refused`] a hub sends a robot whose token
-/// is wrong: a refusal no reconnection can mend.
-pub const BAD_TOKEN: &str = "bad token";
+/// Why a hub refused a robot's hello ([`Frame::Refused`]'s `code`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Refusal {
+    /// The token (or the robot's own secret) is wrong.
+    BadToken,
+    /// The name is not a robot name (1 to 64 letters, digits, `_`, `-`).
+    BadName,
+    /// Another robot has the name.
+    Taken,
+    /// The name is kept for a robot whose connection was lost.
+    Reserved,
+    /// The hub has as many robots as it takes.
+    Full,
+    /// Anything else: what a hub that sends no code, or a code this robot
+    /// does not know, means.
+    #[default]
+    #[serde(other)]
+    Other,
+}
+
+impl Refusal {
+    /// Whether trying again cannot help: the hub will refuse the same
+    /// hello for the same reason (the others may clear: a name is freed,
+    /// a reservation runs out, a robot leaves a full hub).
+    pub fn is_final(self) -> bool {
+        matches!(self, Refusal::BadToken | Refusal::BadName)
+    }
+}
 
 /// Why a frame could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -238,6 +270,38 @@ mod tests {
         let bytes = encode(&f).unwrap();
         let mut r = &bytes[..];
         assert_eq!(read_frame(&mut r).unwrap(), Some(f));
+    }
+
+    #[test]
+    fn a_refusal_carries_its_code_and_old_or_unknown_codes_read_as_other() {
+        let f = Frame::Refused {
+            code: Refusal::BadToken,
+            reason: "bad token".into(),
+        };
+        let bytes = encode(&f).unwrap();
+        let body = std::str::from_utf8(&bytes[4..]).unwrap();
+        assert!(body.contains(r#""code":"bad_token""#), "{body}");
+        assert_eq!(decode(&bytes[4..]).unwrap(), f);
+        // An older hub sends no code; a newer one may send a code this
+        // robot does not know: both still read, as `Other`.
+        for body in [
+            r#"{"type":"refused","reason":"bad token"}"#,
+            r#"{"type":"refused","code":"too_early","reason":"come back later"}"#,
+        ] {
+            match decode(body.as_bytes()) {
+                Ok(Frame::Refused { code, .. }) => assert_eq!(code, Refusal::Other, "{body}"),
+                other => panic!("{body}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn only_a_refusal_that_cannot_change_is_final() {
+        assert!(Refusal::BadToken.is_final());
+        assert!(Refusal::BadName.is_final());
+        for code in [Refusal::Taken, Refusal::Reserved, Refusal::Full, Refusal::Other] {
+            assert!(!code.is_final(), "{code:?}");
+        }
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use rsx::net::client::TcpLink;
 use rsx::net::hub::{HubConfig, HubHandle};
 use rsx::net::link::{LastError, Link, LinkError};
-use rsx::net::wire::{self, Frame, Message};
+use rsx::net::wire::{self, Frame, Message, Refusal};
 use rsx::net::HaltSignal;
 
 fn hub(config: HubConfig) -> HubHandle {
@@ -117,6 +117,65 @@ fn a_taken_name_and_a_bad_token_are_refused() {
         HaltSignal::default()
     )
     .is_ok());
+}
+
+/// The hub's answer to a hello of `name` (with `token` and a resume key
+/// of its own) on a raw connection, and the connection.
+fn answer(h: &HubHandle, name: &str, token: Option<&str>, resume: &str) -> (TcpStream, Option<Frame>) {
+    let mut s = TcpStream::connect(h.addr).expect("connect to the hub");
+    s.write_all(
+        &wire::encode(&Frame::Hello {
+            name: name.into(),
+            token: token.map(str::to_string),
+            resume: Some(resume.into()),
+            reports: None,
+        })
+        .unwrap(),
+    )
+    .unwrap();
+    let f = read_some_frame(&mut s);
+    (s, f)
+}
+
+/// The code of a refusal, or what came instead.
+fn code(f: Option<Frame>) -> Result<Refusal, String> {
+    match f {
+        Some(Frame::Refused { code, .. }) => Ok(code),
+        other => Err(format!("not a refusal: {other:?}")),
+    }
+}
+
+#[test]
+fn every_refusal_says_its_code() {
+    let h = hub(HubConfig {
+        token: Some("s3cret".into()),
+        max_robots: 2,
+        ..HubConfig::default()
+    });
+    let t = Some("s3cret");
+    assert_eq!(code(answer(&h, "X", Some("wrong"), "k").1), Ok(Refusal::BadToken));
+    assert_eq!(code(answer(&h, "X", None, "k").1), Ok(Refusal::BadToken));
+    assert_eq!(code(answer(&h, "no spaces", t, "k").1), Ok(Refusal::BadName));
+    let (_a, welcome) = answer(&h, "A", t, "key-of-a");
+    assert!(matches!(welcome, Some(Frame::Welcome { .. })), "{welcome:?}");
+    assert_eq!(code(answer(&h, "A", t, "another").1), Ok(Refusal::Taken));
+    // B's connection is lost: its name is kept for it a while.
+    let (b, welcome) = answer(&h, "B", t, "key-of-b");
+    assert!(matches!(welcome, Some(Frame::Welcome { .. })), "{welcome:?}");
+    drop(b);
+    let end = Instant::now() + Duration::from_secs(5);
+    loop {
+        match code(answer(&h, "B", t, "a-guess").1) {
+            Ok(Refusal::Reserved) => break,
+            // The hub has not seen B go yet.
+            Ok(Refusal::Taken) => assert!(Instant::now() < end, "B is never seen gone"),
+            other => panic!("B while reserved: {other:?}"),
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let (_c, welcome) = answer(&h, "C", t, "key-of-c");
+    assert!(matches!(welcome, Some(Frame::Welcome { .. })), "{welcome:?}");
+    assert_eq!(code(answer(&h, "D", t, "key-of-d").1), Ok(Refusal::Full));
 }
 
 /// A link whose hub goes away records why as a lost connection, and what
