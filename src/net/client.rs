@@ -41,10 +41,10 @@ use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Received, Tasks};
+use crate::net::link::{LastError, Link, LinkError, Received, Tasks};
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
-use crate::net::wire::{self, Frame, Message};
+use crate::net::wire::{self, Frame, Message, Refusal};
 
 /// How long connecting and registering may take.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(3);
@@ -68,18 +68,23 @@ use crate::sync::lock;
 /// Why a connection to the hub was not made.
 #[derive(Debug, thiserror::Error)]
 enum HandshakeError {
-    /// The hub answered the hello with a refusal (its reason).
+    /// The hub answered the hello with a refusal (its code and reason).
     #[error("the hub refused {name}: {reason}")]
-    Refused { name: String, reason: String },
+    Refused {
+        name: String,
+        code: Refusal,
+        reason: String,
+    },
     /// It could not be made; the message says why.
     #[error("{0}")]
     Failed(String),
 }
 
 impl HandshakeError {
-    /// Whether trying again cannot help: the hub refused the token.
+    /// Whether trying again cannot help: the hub refused what will not
+    /// change (the token).
     fn is_final(&self) -> bool {
-        matches!(self, HandshakeError::Refused { reason, .. } if reason == wire::BAD_TOKEN)
+        matches!(self, HandshakeError::Refused { code, .. } if code.is_final())
     }
 }
 
@@ -136,7 +141,7 @@ struct Shared {
     answered: Condvar,
     /// Why the connection went down, why reconnecting failed, or a message
     /// that could not be delivered.
-    last_error: Mutex<Option<String>>,
+    last_error: Mutex<Option<LastError>>,
     /// What this robot offered (offered again after a reconnect).
     offered: Mutex<Option<Tasks>>,
     board: TaskBoard,
@@ -187,7 +192,7 @@ impl Shared {
             *w = None;
             self.up.store(false, Ordering::SeqCst);
             let reason = io_reason(&e, "write");
-            self.set_error(format!("No connection: {reason}"));
+            self.set_error(LastError::Lost(reason.clone()));
             return Err(LinkError::NoConnection(Some(format!(
                 "cannot send to the hub: {reason}"
             ))));
@@ -196,10 +201,10 @@ impl Shared {
     }
 
     fn no_connection(&self) -> LinkError {
-        LinkError::down(lock(&self.last_error).as_deref())
+        LinkError::down(lock(&self.last_error).as_ref())
     }
 
-    fn set_error(&self, e: String) {
+    fn set_error(&self, e: LastError) {
         *lock(&self.last_error) = Some(e);
     }
 
@@ -234,9 +239,10 @@ impl Shared {
         let mut reader = stream;
         let (robots, declared) = match wire::read_frame(&mut reader) {
             Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
-            Ok(Some(Frame::Refused { reason })) => {
+            Ok(Some(Frame::Refused { code, reason })) => {
                 return Err(HandshakeError::Refused {
                     name: self.name.clone(),
+                    code,
                     reason,
                 })
             }
@@ -327,7 +333,7 @@ impl Shared {
                     d.connected.remove(&robot);
                 }
             }
-            Frame::Undelivered { reason, .. } => self.set_error(reason),
+            Frame::Undelivered { reason, .. } => self.set_error(LastError::Other(reason)),
             Frame::Ack { session, n } if session == self.session => {
                 let mut u = lock(&self.unacked);
                 while u.front().is_some_and(|(m, _)| *m <= n) {
@@ -338,7 +344,7 @@ impl Shared {
                 // A message to a robot that is not there (an older hub, or
                 // it left just now): not fatal.
                 if reason.starts_with("no robot named") {
-                    self.set_error(reason);
+                    self.set_error(LastError::Other(reason));
                 } else {
                     return Err(format!("the hub said: {reason}"));
                 }
@@ -491,7 +497,7 @@ impl Shared {
         // The background reader notices at once.
         self.watch.wake();
         if was_up && !self.closing.load(Ordering::SeqCst) {
-            self.set_error(format!("No connection: {reason}"));
+            self.set_error(LastError::Lost(reason.to_string()));
         }
     }
 
@@ -547,7 +553,7 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                 }
                 Err(e) => {
                     let fatal = e.is_final();
-                    shared.set_error(format!("No connection: {e}"));
+                    shared.set_error(LastError::Lost(e.to_string()));
                     if fatal {
                         return;
                     }
@@ -853,7 +859,7 @@ impl Link for TcpLink {
         self.shared.write(&Frame::Offer { tasks })
     }
 
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<LastError> {
         lock(&self.shared.last_error).clone()
     }
 
