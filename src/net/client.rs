@@ -246,7 +246,7 @@ impl Shared {
                     reason,
                 })
             }
-            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}").into()),
+            Ok(Some(Frame::Error { reason, .. })) => return Err(format!("the hub said: {reason}").into()),
             Ok(_) => return Err(format!("{addr} did not answer as a hub").into()),
             Err(e) if e.timed_out() => {
                 return Err(format!(
@@ -340,14 +340,15 @@ impl Shared {
                     u.pop_front();
                 }
             }
-            Frame::Error { reason } => {
-                // A message to a robot that is not there (an older hub, or
-                // it left just now): not fatal.
-                if reason.starts_with("no robot named") {
-                    self.set_error(LastError::Other(reason));
-                } else {
+            Frame::Error { code, reason } => {
+                if code.ends_connection() {
                     return Err(format!("the hub said: {reason}"));
                 }
+                // No code this robot knows: an older hub's word on a message
+                // to a robot that was not there (it kept the connection), or
+                // a newer hub's. Kept as the last error; if the hub hangs up,
+                // reading finds out.
+                self.set_error(LastError::Other(reason));
             }
             _ => {}
         }

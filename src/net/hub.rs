@@ -43,7 +43,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::Notify;
 
 use crate::net::outbox::{self, Drain, Outbox};
-use crate::net::wire::{self, Frame, Message, Refusal};
+use crate::net::wire::{self, Fault, Frame, Message, Refusal};
 use crate::net::{msg_frame, route};
 use crate::sync::lock;
 
@@ -438,11 +438,12 @@ async fn read_hello(
     let hello = tokio::select! {
         h = tokio::time::timeout(config.hello_timeout, read_frame(reader)) => h,
         _ = evict.notified() => {
-            send_now(writer, &Frame::Error { reason: "too many connections that have not said hello".into() }).await;
+            let reason = "too many connections that have not said hello".into();
+            send_now(writer, &Frame::Error { code: Fault::Crowded, reason }).await;
             return None;
         }
     };
-    let reason = match hello {
+    let (code, reason) = match hello {
         Ok(Ok(Some(Frame::Hello {
             name,
             token,
@@ -450,11 +451,11 @@ async fn read_hello(
             reports,
         }))) => return Some((name, token, resume, reports.unwrap_or(true))),
         Ok(Ok(None)) => return None,
-        Ok(Ok(Some(_))) => "the first frame must be hello".to_string(),
-        Ok(Err(e)) => e,
-        Err(_) => "no hello in time".to_string(),
+        Ok(Ok(Some(_))) => (Fault::NoHello, "the first frame must be hello".to_string()),
+        Ok(Err(e)) => (Fault::BadFrame, e),
+        Err(_) => (Fault::NoHello, "no hello in time".to_string()),
     };
-    send_now(writer, &Frame::Error { reason }).await;
+    send_now(writer, &Frame::Error { code, reason }).await;
     None
 }
 
@@ -622,15 +623,19 @@ async fn handle(
     let writer_task = tokio::spawn(write_loop(writer, rx));
     announce(&reg, &name, serial, true, None, &config);
     let mut bye = false;
-    let reason = tokio::select! {
+    let ended = tokio::select! {
         r = serve_client(&mut reader, &name, &out, &reg, &config, &mut bye) => r,
-        _ = kick.notified() => Some("it does not read its messages".to_string()),
+        _ = kick.notified() => Some((Fault::NotReading, "it does not read its messages".to_string())),
     };
-    if let Some(r) = &reason {
-        if let Ok(bytes) = wire::encode(&Frame::Error { reason: r.clone() }) {
+    let reason = ended.map(|(code, reason)| {
+        if let Ok(bytes) = wire::encode(&Frame::Error {
+            code,
+            reason: reason.clone(),
+        }) {
             out.push(Arc::from(bytes));
         }
-    }
+        reason
+    });
     drop(out);
     let removed = {
         let mut guard = lock(&reg);
@@ -689,7 +694,7 @@ fn announce(
 }
 
 /// Reads and routes one client's frames; returns why it ended (`None`
-/// for a clean goodbye or close).
+/// for a clean goodbye or close), as the error to send it.
 async fn serve_client(
     reader: &mut ReadSide,
     name: &str,
@@ -697,7 +702,7 @@ async fn serve_client(
     reg: &Shared,
     config: &HubConfig,
     bye: &mut bool,
-) -> Option<String> {
+) -> Option<(Fault, String)> {
     // One timer for the silence rule, moved on only when it goes off (not
     // set and cancelled for every frame): a client is silent when no frame
     // came for `silence` since the hub was last ready to read one.
@@ -716,14 +721,14 @@ async fn serve_client(
                 () = &mut silence => {
                     let due = waiting_since + config.silence;
                     if tokio::time::Instant::now() >= due {
-                        return Some(format!("silent for {} s", config.silence.as_secs_f64()));
+                        return Some((Fault::Silent, format!("silent for {} s", config.silence.as_secs_f64())));
                     }
                     silence.as_mut().reset(due);
                 }
             }
         };
         let bytes: Arc<[u8]> = match bytes {
-            Err(e) => return Some(e),
+            Err(e) => return Some((Fault::BadFrame, e)),
             Ok(None) => return None,
             Ok(Some(b)) => Arc::from(b),
         };
@@ -743,7 +748,7 @@ async fn serve_client(
         }
         let frame = match wire::decode(body(&bytes)) {
             Ok(f) => f,
-            Err(e) => return Some(e.to_string()),
+            Err(e) => return Some((Fault::BadFrame, e.to_string())),
         };
         match frame {
             Frame::Heartbeat => {}
@@ -826,7 +831,10 @@ async fn serve_client(
                 }
             }
             other => {
-                return Some(format!("unexpected {} frame", frame_name(&other)));
+                return Some((
+                    Fault::Unexpected,
+                    format!("unexpected {} frame", frame_name(&other)),
+                ));
             }
         }
     }

@@ -109,9 +109,16 @@ pub enum Frame {
     },
     /// Either way, about once a second: "still here".
     Heartbeat,
-    /// Hub → robot: something was wrong with what the robot sent; the hub
-    /// closes the connection after a protocol error.
-    Error { reason: String },
+    /// Hub → robot: something was wrong; the hub closes the connection
+    /// after every error it sends now. A robot acts on the `code`; the
+    /// `reason` is for people. A hub that sends no code (an older one,
+    /// which also said so of a message to a robot that was not there and
+    /// kept the connection) reads as [`Fault::Other`].
+    Error {
+        #[serde(default)]
+        code: Fault,
+        reason: String,
+    },
     /// Robot → hub: leaving.
     Bye,
     /// Robot → hub: send me the others' broadcast `position` reports from
@@ -164,6 +171,40 @@ impl Refusal {
     /// a reservation runs out, a robot leaves a full hub).
     pub fn is_final(self) -> bool {
         matches!(self, Refusal::BadToken | Refusal::BadName)
+    }
+}
+
+/// What a hub's [`Frame::Error`] is about (its `code`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fault {
+    /// The first frame was not a hello, or none came in time.
+    NoHello,
+    /// Too many connections had not said hello: this one was dropped.
+    Crowded,
+    /// A frame could not be read (over the size limit, not a frame, or the
+    /// connection failed under it).
+    BadFrame,
+    /// A frame a robot does not send (a `welcome`, say).
+    Unexpected,
+    /// Nothing came from the robot for the hub's silence limit.
+    Silent,
+    /// The robot does not read its messages: its queue on the hub is full.
+    NotReading,
+    /// Anything else: what a hub that sends no code, or a code this robot
+    /// does not know, means.
+    #[default]
+    #[serde(other)]
+    Other,
+}
+
+impl Fault {
+    /// Whether the hub hangs up after saying so: every code it sends now.
+    /// An error of no code it knows (an older hub's, or a newer hub's) is
+    /// not taken to end the connection: if the hub does hang up, reading
+    /// finds out.
+    pub fn ends_connection(self) -> bool {
+        !matches!(self, Fault::Other)
     }
 }
 
@@ -293,6 +334,59 @@ mod tests {
                 other => panic!("{body}: {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn an_error_carries_its_code_and_old_or_unknown_codes_read_as_other() {
+        for code in [
+            Fault::NoHello,
+            Fault::Crowded,
+            Fault::BadFrame,
+            Fault::Unexpected,
+            Fault::Silent,
+            Fault::NotReading,
+            Fault::Other,
+        ] {
+            let f = Frame::Error {
+                code,
+                reason: "why".into(),
+            };
+            let bytes = encode(&f).unwrap();
+            assert_eq!(decode(&bytes[4..]).unwrap(), f);
+        }
+        let bytes = encode(&Frame::Error {
+            code: Fault::NotReading,
+            reason: "it does not read its messages".into(),
+        })
+        .unwrap();
+        let body = std::str::from_utf8(&bytes[4..]).unwrap();
+        assert!(body.contains(r#""code":"not_reading""#), "{body}");
+        // An older hub sends no code (and said "no robot named …" so); a
+        // newer one may send a code this robot does not know.
+        for body in [
+            r#"{"type":"error","reason":"no robot named A9 is connected"}"#,
+            r#"{"type":"error","code":"too_loud","reason":"hush"}"#,
+        ] {
+            match decode(body.as_bytes()) {
+                Ok(Frame::Error { code, .. }) => assert_eq!(code, Fault::Other, "{body}"),
+                other => panic!("{body}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn every_error_code_but_other_ends_the_connection() {
+        for code in [
+            Fault::NoHello,
+            Fault::Crowded,
+            Fault::BadFrame,
+            Fault::Unexpected,
+            Fault::Silent,
+            Fault::NotReading,
+        ] {
+            assert!(code.ends_connection(), "{code:?}");
+        }
+        assert!(!Fault::Other.ends_connection());
     }
 
     #[test]

@@ -27,6 +27,7 @@ mod mqtt_support;
 mod nesting;
 mod net_faults;
 mod net_hub;
+mod net_hub_error;
 mod net_identity;
 mod net_process;
 mod net_rules;

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use rsx::net::client::TcpLink;
 use rsx::net::hub::{HubConfig, HubHandle};
 use rsx::net::link::{LastError, Link, LinkError};
-use rsx::net::wire::{self, Frame, Message, Refusal};
+use rsx::net::wire::{self, Fault, Frame, Message, Refusal};
 use rsx::net::HaltSignal;
 
 fn hub(config: HubConfig) -> HubHandle {
@@ -397,8 +397,8 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
     let mut refused = false;
     for _ in 0..5 {
         match read_some_frame(&mut r) {
-            Some(Frame::Error { reason }) => {
-                assert!(reason.contains("not a valid frame"), "{reason}");
+            Some(Frame::Error { code, reason }) => {
+                assert_eq!(code, Fault::BadFrame, "{reason}");
                 refused = true;
                 break;
             }
