@@ -85,25 +85,22 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         if matches!(err.found(), Some(Token::Error)) || after_lex_error(err.span().start) {
             continue;
         }
-        let d = to_diagnostic(&err, file, src, &simple);
-        if d.message.ends_with("cannot be a name") {
+        let (kind, d) = to_diagnostic(&err, file, src, &simple);
+        if kind == Found::WordAsName {
             word_as_name.push(err.span().start);
         }
-        parse_diags.push((err.span().start, d));
+        parse_diags.push((err.span().start, kind, d));
     }
     // At the end of the text, several constructs may be cut off at once:
     // when one says what it lacks there (an operand), the block around it
     // is not reported at its start as well.
-    let block_guess = |d: &Diagnostic| d.message.ends_with("has no `end`");
-    let plain_end = parse_diags
-        .iter()
-        .any(|(_, d)| d.message == "unexpected end of input");
+    let plain_end = parse_diags.iter().any(|(_, k, _)| *k == Found::EndOfInput);
     diags.extend(
         parse_diags
             .into_iter()
-            .filter(|(at, d)| !word_as_name.contains(at) || d.message.ends_with("cannot be a name"))
-            .filter(|(_, d)| !(plain_end && block_guess(d)))
-            .map(|(_, d)| d),
+            .filter(|(at, k, _)| !word_as_name.contains(at) || *k == Found::WordAsName)
+            .filter(|(_, k, _)| !(plain_end && *k == Found::NoEnd))
+            .map(|(_, _, d)| d),
     );
     for d in &mut diags {
         if let Some(kw) = d
@@ -317,6 +314,19 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
     }
 }
 
+/// What a parse error was found to be, for choosing which errors of a
+/// file to report (told by this, never by the message's text).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Found {
+    /// A word of rsx where a name must be.
+    WordAsName,
+    /// A block with no `end`, the text ending inside it.
+    NoEnd,
+    /// The text ended where something else was expected.
+    EndOfInput,
+    Other,
+}
+
 /// The error for something missing that the parser noticed only later (a
 /// block's `end`, a closing bracket), pointed at what was left open; or
 /// for a word of rsx where a name must be.
@@ -325,7 +335,7 @@ fn misplaced(
     file: FileId,
     src: &str,
     tokens: &[(Token, SimpleSpan)],
-) -> Option<Diagnostic> {
+) -> Option<(Found, Diagnostic)> {
     let s = err.span();
     let span = Span::new(file, s.start, s.end);
     let RichReason::ExpectedFound { expected, found } = err.reason() else {
@@ -350,13 +360,14 @@ fn misplaced(
         after_macro,
         found.as_deref().and_then(Token::keyword_text),
     ) {
-        return Some(
+        return Some((
+            Found::WordAsName,
             Diagnostic::error(format!("`{word}` is a word of rsx and cannot be a name"), span)
                 .with_label("a word of rsx")
                 .with_hint(format!(
                     "the words of rsx and of Rascal (`if`, `end`, `move`, `wait`, ...) cannot name a variable, a function or a parameter: choose another, such as `{word}_1`"
                 )),
-        );
+        ));
     }
     let closer = [Token::RParen, Token::RBracket, Token::RBrace]
         .into_iter()
@@ -367,12 +378,13 @@ fn misplaced(
             return None;
         }
         let here = Span::new(file, at.start, at.end);
-        return Some(
+        return Some((
+            Found::Other,
             Diagnostic::error(format!("this {open} is not closed"), here)
                 .with_label(format!("opened here; {closer} is missing"))
                 .with_secondary(span, format!("expected {closer} before this"))
                 .with_hint("a bracket may go on over several lines, but it must be closed"),
-        );
+        ));
     }
     // (After an operator, the missing operand is the thing to say.)
     let wants_operand = expected
@@ -385,13 +397,16 @@ fn misplaced(
         let d = Diagnostic::error(format!("this `{word}` has no `end`"), here)
             .with_label("opened here")
             .with_secondary(span, "the text ends here, inside it");
-        return Some(if block.after_else {
-            d.with_hint(
-                "`else if` starts a new `if` inside the `else`, which needs its own `end`: write `elseif`",
-            )
-        } else {
-            d.with_hint(format!("add the `end` of this `{word}` where its block stops"))
-        });
+        return Some((
+            Found::NoEnd,
+            if block.after_else {
+                d.with_hint(
+                    "`else if` starts a new `if` inside the `else`, which needs its own `end`: write `elseif`",
+                )
+            } else {
+                d.with_hint(format!("add the `end` of this `{word}` where its block stops"))
+            },
+        ));
     }
     None
 }
@@ -401,17 +416,18 @@ fn to_diagnostic(
     file: FileId,
     src: &str,
     tokens: &[(Token, SimpleSpan)],
-) -> Diagnostic {
+) -> (Found, Diagnostic) {
     let s = err.span();
     let span = Span::new(file, s.start, s.end);
-    if let Some(d) = misplaced(err, file, src, tokens) {
-        return d;
+    if let Some(found) = misplaced(err, file, src, tokens) {
+        return found;
     }
     // 9223372036854775808 without a minus: reported as the lexer reports
     // any literal too large (what was being parsed adds nothing).
     if matches!(err.reason(), RichReason::Custom(m) if m == lexer::INT_TOO_LARGE) {
-        return lexer::int_too_large(span);
+        return (Found::Other, lexer::int_too_large(span));
     }
+    let mut kind = Found::Other;
     let mut diag = match err.reason() {
         RichReason::ExpectedFound { expected, found } => {
             let found_text = match found {
@@ -433,6 +449,9 @@ fn to_diagnostic(
             } else if line_start.starts_with("aux ") {
                 "`aux` is not a command of the USB pod".to_string()
             } else {
+                if found.is_none() {
+                    kind = Found::EndOfInput;
+                }
                 format!("unexpected {found_text}")
             };
             let hint = found
@@ -469,7 +488,7 @@ fn to_diagnostic(
             format!("while parsing this {what}"),
         );
     }
-    diag
+    (kind, diag)
 }
 
 #[cfg(test)]

@@ -91,3 +91,30 @@ fn the_smallest_int_is_a_literal() {
         assert_eq!(p.diags[0].message, "integer literal is too large", "{src}");
     }
 }
+
+fn messages(src: &str) -> Vec<String> {
+    parse(src, FileId(0))
+        .diags
+        .into_iter()
+        .map(|d| d.message)
+        .collect()
+}
+
+/// Which of a file's parse errors are reported is chosen by what each was
+/// found to be: a block cut off where an operand is missing is that one
+/// error (not also the block's missing `end`); a block cut off alone is
+/// its `end`; a word of rsx as a name is that error alone.
+#[test]
+fn the_errors_reported_are_chosen_by_kind() {
+    assert_eq!(messages("if 1 then\n  print(1 +"), ["unexpected end of input"]);
+    assert_eq!(
+        messages("if 1 then\n  print(2)\nelse"),
+        ["this `if` has no `end`"]
+    );
+    let word = messages("func f(x, while)\n  return x\nend\n");
+    assert_eq!(
+        word,
+        ["`while` is a word of rsx and cannot be a name"],
+        "{word:?}"
+    );
+}
