@@ -53,6 +53,34 @@ pub struct Var {
     pub reference: u32,
 }
 
+/// A frame's scopes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    Locals,
+    Globals,
+    Robot,
+}
+
+impl Scope {
+    /// Its name as shown.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scope::Locals => "Locals",
+            Scope::Globals => "Globals",
+            Scope::Robot => "Robot",
+        }
+    }
+}
+
+/// A part of the robot scope a front end may show in its own way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotPart {
+    /// `servo N`: its position, target, speed and properties.
+    Servo(i64),
+    /// The messages waiting.
+    Inbox,
+}
+
 /// What a handle stands for.
 #[derive(Clone)]
 pub(super) enum Node {
@@ -182,15 +210,25 @@ impl Stop<'_, '_> {
         self.paused.depth().saturating_sub(1)
     }
 
-    /// The scopes of a frame: (name, handle). The robot's is the same for
+    /// The scopes of a frame: (which, handle). The robot's is the same for
     /// every frame.
-    pub fn scopes(&mut self, index: usize) -> Vec<(&'static str, u32)> {
+    pub fn scopes(&mut self, index: usize) -> Vec<(Scope, u32)> {
         let h = &mut self.session.handles;
         vec![
-            ("Locals", h.add(Node::Locals(index))),
-            ("Globals", h.add(Node::Globals(index))),
-            ("Robot", h.add(Node::Robot)),
+            (Scope::Locals, h.add(Node::Locals(index))),
+            (Scope::Globals, h.add(Node::Globals(index))),
+            (Scope::Robot, h.add(Node::Robot)),
         ]
+    }
+
+    /// What a variable's handle lists, for a front end that treats some
+    /// parts of the robot scope apart (`None`: a value, or no parts).
+    pub fn part(&self, handle: u32) -> Option<RobotPart> {
+        match self.session.handles.get(handle)? {
+            Node::Servo(n) => Some(RobotPart::Servo(*n)),
+            Node::Inbox => Some(RobotPart::Inbox),
+            _ => None,
+        }
     }
 
     /// The names visible in frame `index` besides the program's globals

@@ -19,7 +19,7 @@ use crate::source::FileId;
 
 use super::breakpoints::{Breakpoint, Wanted};
 use super::engine::{Attend, Frontend, Resume, Session, Why};
-use super::inspect::{FrameInfo, Stop};
+use super::inspect::{FrameInfo, RobotPart, Scope, Stop};
 
 /// The prompt.
 pub const PROMPT: &str = "(rsx) ";
@@ -322,11 +322,12 @@ impl Term {
     /// `robot`: the robot scope, servos with their target and speed.
     fn robot(&mut self, stop: &mut Stop<'_, '_>) {
         let scopes = stop.scopes(stop.top());
-        let Some(&(_, handle)) = scopes.iter().find(|(n, _)| *n == "Robot") else {
+        let Some(&(_, handle)) = scopes.iter().find(|(s, _)| *s == Scope::Robot) else {
             return;
         };
         for v in stop.variables(handle).unwrap_or_default() {
-            if v.name.starts_with("servo ") && v.reference != 0 {
+            let part = stop.part(v.reference);
+            if matches!(part, Some(RobotPart::Servo(_))) {
                 let parts = stop.variables(v.reference).unwrap_or_default();
                 let get = |n: &str| {
                     parts
@@ -346,7 +347,7 @@ impl Term {
                 );
             } else {
                 println!("{}: {}", v.name, v.value);
-                if v.name == "inbox" {
+                if part == Some(RobotPart::Inbox) {
                     for m in super::robot_scope::messages(stop) {
                         println!("  {m}");
                     }
@@ -357,7 +358,7 @@ impl Term {
 
     fn locals(&mut self, stop: &mut Stop<'_, '_>, frame: usize) {
         let scopes = stop.scopes(frame);
-        let Some(&(_, handle)) = scopes.iter().find(|(n, _)| *n == "Locals") else {
+        let Some(&(_, handle)) = scopes.iter().find(|(s, _)| *s == Scope::Locals) else {
             return;
         };
         let vars = stop.variables(handle).unwrap_or_default();

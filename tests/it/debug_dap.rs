@@ -304,6 +304,27 @@ fn a_session_from_breakpoint_to_exit_code() {
     assert_eq!(stopped["body"]["hitBreakpointIds"], json!([bps[0]["id"]]));
     let stack = c.stack();
     assert_eq!((stack[0].0.as_str(), stack[0].1), ("main", 7));
+    // The scopes, in order; only the locals are hinted as such.
+    let scopes = c.ok("scopes", json!({ "frameId": stack[0].2 }));
+    let shown: Vec<(Json, Json)> = scopes["scopes"]
+        .as_array()
+        .expect("scopes")
+        .iter()
+        .map(|s| {
+            (
+                s["name"].clone(),
+                s.get("presentationHint").cloned().unwrap_or(Json::Null),
+            )
+        })
+        .collect();
+    assert_eq!(
+        shown,
+        [
+            (json!("Locals"), json!("locals")),
+            (json!("Globals"), Json::Null),
+            (json!("Robot"), Json::Null)
+        ]
+    );
     let locals = c.scope(stack[0].2, "Locals");
     assert_eq!(
         locals.iter().map(|v| v.0.as_str()).collect::<Vec<_>>(),

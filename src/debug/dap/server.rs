@@ -23,7 +23,7 @@ use super::protocol::{
 };
 use crate::debug::breakpoints::Wanted;
 use crate::debug::engine::{Attend, Exceptions, Frontend, Resume, Session, Why};
-use crate::debug::inspect::{Stop, Var};
+use crate::debug::inspect::{Scope, Stop, Var};
 use crate::debug::launch::{self, Prepared};
 
 /// The only thread a program has.
@@ -413,9 +413,10 @@ impl Dap {
                 let scopes: Vec<Json> = stop
                     .scopes(index)
                     .into_iter()
-                    .map(|(name, h)| {
-                        let mut s = json!({ "name": name, "variablesReference": h, "expensive": false });
-                        if name == "Locals" {
+                    .map(|(scope, h)| {
+                        let mut s =
+                            json!({ "name": scope.name(), "variablesReference": h, "expensive": false });
+                        if scope == Scope::Locals {
                             put(&mut s, "presentationHint", json!("locals"));
                         }
                         s
