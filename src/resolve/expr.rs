@@ -1,6 +1,6 @@
 //! Resolving expressions.
 
-use super::{Binding, Found, Resolver};
+use super::{Binding, Found, Resolver, Undeclared};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Diagnostic;
 use crate::ir::{ChainOp, Expr, Literal, Place};
@@ -102,7 +102,7 @@ impl Resolver {
             Some(Found::Place(p, _)) => self.read(p, n, span),
             Some(Found::Binding(b)) => self.binding_value(n, b, span),
             None => {
-                self.undeclared(n, span, "variable");
+                self.undeclared(n, span, Undeclared::Variable);
                 Expr::Const(Literal::Nil)
             }
         }
@@ -230,7 +230,7 @@ impl Resolver {
                     return Expr::Const(Literal::Nil);
                 }
                 None => {
-                    self.undeclared(n, f.span, "function");
+                    self.undeclared(n, f.span, Undeclared::Function);
                     let _: Vec<Expr> = args.iter().map(|a| self.expr(a)).collect();
                     return Expr::Const(Literal::Nil);
                 }

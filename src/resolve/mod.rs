@@ -925,14 +925,14 @@ impl Resolver {
         best.map(|(_, n)| format!("did you mean `{n}`?"))
     }
 
-    fn undeclared(&mut self, name: &str, span: Span, what: &str) {
+    fn undeclared(&mut self, name: &str, span: Span, what: Undeclared) {
         if self.files.last().is_some_and(|f| f.broken_import) {
             return;
         }
         self.undeclared_log.push((name.to_string(), span));
         let shown = self.spelled(name, span);
-        let mut d =
-            Diagnostic::error(format!("{what} `{shown}` is not declared"), span).with_label("not declared");
+        let mut d = Diagnostic::error(format!("{} `{shown}` is not declared", what.word()), span)
+            .with_label("not declared");
         let later = self.declared_later(name, span);
         if let Some((at, line)) = later {
             d = d.with_secondary(at, "declared here, after the use").with_hint(format!(
@@ -946,7 +946,7 @@ impl Resolver {
             ));
         } else if let Some(h) = self.suggest(name) {
             d = d.with_hint(h);
-        } else if what == "variable" {
+        } else if what == Undeclared::Variable {
             d = d.with_hint(format!("declare it first: `let {shown} = ...`"));
         }
         self.error(d);
@@ -1178,6 +1178,23 @@ impl Resolver {
                 }
                 Some(Stmt::InitModule(id))
             }
+        }
+    }
+}
+
+/// What a name that is not declared was used as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Undeclared {
+    Variable,
+    Function,
+}
+
+impl Undeclared {
+    /// The word for it in the error.
+    fn word(self) -> &'static str {
+        match self {
+            Undeclared::Variable => "variable",
+            Undeclared::Function => "function",
         }
     }
 }

@@ -7,6 +7,7 @@ use std::rc::Rc;
 use super::StdModule;
 use super::{
     captures, Binding, FileFrame, FnCtx, FnKind, Found, ModuleInfo, ModuleInit, Namespace, Resolver,
+    Undeclared,
 };
 use crate::ast::{self, ExprKind, StmtKind};
 use crate::diag::Diagnostic;
@@ -193,7 +194,7 @@ impl Resolver {
                     );
                     return;
                 }
-                out.push(if word == "break" {
+                out.push(if matches!(s.kind, StmtKind::Break) {
                     Stmt::Break
                 } else {
                     Stmt::Continue
@@ -400,7 +401,7 @@ impl Resolver {
                             target.span,
                         ));
                     }
-                    None => self.undeclared(n, target.span, "variable"),
+                    None => self.undeclared(n, target.span, Undeclared::Variable),
                 }
             }
             ExprKind::Index(obj, idx) => {
