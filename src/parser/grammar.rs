@@ -15,6 +15,17 @@ type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
 /// Separates a custom error's message from its hint.
 pub const HINT: &str = "\nhint: ";
 
+/// The labels of what the parser expected that the error hints look for
+/// (chumsky's `Rich` errors carry a label only as its text: one constant
+/// for the grammar that labels and the hint that looks, so they cannot
+/// drift apart).
+pub mod label {
+    pub const NAME: &str = "a name";
+    pub const FIELD_NAME: &str = "a field name";
+    pub const EXPRESSION: &str = "an expression";
+    pub const MOVE_TYPE: &str = "`to` or `by` (Rascal: \"Move type required: to, by.\")";
+}
+
 /// Tokens a statement may never swallow one by one while recovering from an
 /// error: separators and the words that close or continue a block (and
 /// opening brackets, which are skipped as a whole group).
@@ -43,7 +54,7 @@ where
             name,
             span: sp(e.span()),
         })
-        .labelled("a name");
+        .labelled(label::NAME);
 
     // After `.` or as a map key, keywords are names too (`m.to`, `{end: 1}`).
     // (A filter, so that anything else is reported as the token it is.)
@@ -59,7 +70,7 @@ where
                 span: sp(e.span()),
             }
         })
-        .labelled("a field name");
+        .labelled(label::FIELD_NAME);
 
     let mut stmt = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Stmt, Extra<'t>>>::declare();
     let mut expr = Recursive::<chumsky::recursive::Indirect<'t, '_, I, Expr, Extra<'t>>>::declare();
@@ -312,7 +323,7 @@ where
     primary.define(
         atom.clone()
             .foldl(postfix_op.clone().repeated(), fold)
-            .labelled("an expression"),
+            .labelled(label::EXPRESSION),
     );
     // The last servo of a command whose value follows the list directly,
     // with that value: in `maxspd 1 (s + 10)` or `invert n (1 > 2)` the
@@ -442,7 +453,7 @@ where
             binary(BinOp::Or, l, r, sp(e.span()))
         });
 
-    expr.define(or.labelled("an expression"));
+    expr.define(or.labelled(label::EXPRESSION));
 
     // ---- Rascal commands ------------------------------------------------
 
@@ -481,10 +492,7 @@ where
 
     let move_group = servo_list
         .clone()
-        .then(
-            select! { Token::To => false, Token::By => true }
-                .labelled("`to` or `by` (Rascal: \"Move type required: to, by.\")"),
-        )
+        .then(select! { Token::To => false, Token::By => true }.labelled(label::MOVE_TYPE))
         .then(pos_val)
         .map_with(move |((servos, by), value), e| MoveGroup {
             servos,

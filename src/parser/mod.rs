@@ -223,7 +223,7 @@ fn join_alternatives(mut items: Vec<String>) -> String {
 fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) -> Option<String> {
     let wanted_field = expected
         .iter()
-        .any(|p| matches!(p, RichPattern::Label(l) if *l == "a field name"));
+        .any(|p| matches!(p, RichPattern::Label(l) if *l == grammar::label::FIELD_NAME));
     match found {
         // `if x = 1 then`, `print(x = 1)`: a comparison was meant.
         Token::Assign
@@ -238,7 +238,7 @@ fn hint_for(found: &Token, expected: &[RichPattern<'_, Token>], before: &str) ->
         Token::Plus | Token::Minus | Token::Star | Token::Slash | Token::SlashSlash | Token::Percent
             if expected
                 .iter()
-                .any(|p| matches!(p, RichPattern::Label(l) if l.starts_with("`to` or `by`"))) =>
+                .any(|p| matches!(p, RichPattern::Label(l) if *l == grammar::label::MOVE_TYPE)) =>
         {
             Some(
                 "a servo in a servo list is a number, a name or a call: put a computed servo in parentheses, \
@@ -348,7 +348,7 @@ fn misplaced(
     };
     let wants_name = expected
         .iter()
-        .any(|p| matches!(p, RichPattern::Label(l) if *l == "a name"));
+        .any(|p| matches!(p, RichPattern::Label(l) if *l == grammar::label::NAME));
     // A macro's name has its own hint (plain Rascal allows these words).
     let after_macro = tokens
         .iter()
@@ -389,7 +389,7 @@ fn misplaced(
     // (After an operator, the missing operand is the thing to say.)
     let wants_operand = expected
         .iter()
-        .any(|p| matches!(p, RichPattern::Label(l) if *l == "an expression"));
+        .any(|p| matches!(p, RichPattern::Label(l) if *l == grammar::label::EXPRESSION));
     if found.is_none() && wants(Token::End) && !wants_operand {
         let block = unclosed::unclosed_block(tokens, src)?;
         let word = block.keyword.keyword_text().unwrap_or("block");
