@@ -23,8 +23,7 @@
 //! without touching the source tree.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc};
+use std::sync::mpsc;
 use std::time::Duration;
 
 use crate::driver::args::Command;
@@ -35,6 +34,7 @@ use crate::driver::program::Program;
 use crate::driver::stack::STACK_SIZE;
 use crate::run;
 use crate::sink::Captured;
+use crate::sync::Interrupt;
 
 /// How long one case may run before it is interrupted.
 const CASE_TIMEOUT: Duration = Duration::from_secs(20);
@@ -217,7 +217,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let command = header_command(path, &args)?;
-    let interrupt = Arc::new(AtomicBool::new(false));
+    let interrupt = Interrupt::new();
     let flag = interrupt.clone();
     let full_path = path.to_path_buf();
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -299,7 +299,7 @@ pub fn run_case(path: &Path) -> Result<Outcome, String> {
     match result {
         Ok(o) => Ok(o),
         Err(mpsc::RecvTimeoutError::Timeout) => {
-            interrupt.store(true, Ordering::Relaxed);
+            interrupt.raise();
             match rx.recv_timeout(Duration::from_secs(5)) {
                 Ok(_) => Err(format!("did not finish within {}s", CASE_TIMEOUT.as_secs())),
                 Err(_) => Err("hangs and does not stop when interrupted".to_string()),

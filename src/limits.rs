@@ -31,6 +31,7 @@ use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use crate::source::Span;
+use crate::sync::Interrupt;
 
 /// Longest string, in bytes (256 MiB).
 pub const MAX_STR_BYTES: usize = 256 << 20;
@@ -337,7 +338,7 @@ impl Budget {
     /// A watchdog for this budget's time limit: it raises `interrupt` when
     /// the time is up, so that a program waiting (for its robot, for a
     /// message) stops too. `None` without a time limit.
-    pub fn watchdog(&self, interrupt: Arc<AtomicBool>) -> Option<Watchdog> {
+    pub fn watchdog(&self, interrupt: Interrupt) -> Option<Watchdog> {
         let deadline = self.deadline?;
         let expired = self.expired.clone();
         let (tx, rx) = mpsc::channel::<()>();
@@ -347,7 +348,7 @@ impl Budget {
                 let wait = deadline.saturating_duration_since(Instant::now());
                 if let Err(mpsc::RecvTimeoutError::Timeout) = rx.recv_timeout(wait) {
                     expired.store(true, Ordering::SeqCst);
-                    interrupt.store(true, Ordering::SeqCst);
+                    interrupt.raise();
                 }
             });
         spawned.ok().map(|handle| Watchdog {
@@ -437,19 +438,19 @@ mod tests {
     #[test]
     fn time_runs_out_and_the_watchdog_raises_the_flag() {
         let b = Budget::new(None, Some(Duration::from_millis(30)));
-        let flag = Arc::new(AtomicBool::new(false));
+        let flag = Interrupt::new();
         let dog = b.watchdog(flag.clone());
         assert!(!b.timed_out());
         std::thread::sleep(Duration::from_millis(80));
         assert!(b.timed_out());
-        assert!(flag.load(Ordering::SeqCst));
+        assert!(flag.is_raised());
         drop(dog);
         // A cancelled watchdog raises nothing.
         let b = Budget::new(None, Some(Duration::from_millis(30)));
-        let flag = Arc::new(AtomicBool::new(false));
+        let flag = Interrupt::new();
         drop(b.watchdog(flag.clone()));
         std::thread::sleep(Duration::from_millis(60));
-        assert!(!flag.load(Ordering::SeqCst));
+        assert!(!flag.is_raised());
     }
 
     #[test]

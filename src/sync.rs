@@ -2,9 +2,15 @@
 //! lock. Every update made under these locks is one step (an insert, a
 //! remove, a field set), so the data stays consistent even when a thread
 //! panicked while holding the lock; the lock is used as it is rather than
-//! spreading the panic to every other connection or robot.
+//! spreading the panic to every other connection or robot. The
+//! interrupt flag that stops a program wakes its sleepers with them
+//! ([`Interrupt`], in `interrupt`).
 //!
 //! Uses only the standard library.
+
+mod interrupt;
+
+pub use interrupt::{Interrupt, Wake, Woke};
 
 use std::sync::{Condvar, Mutex, MutexGuard};
 use std::time::Duration;
@@ -21,6 +27,12 @@ pub fn wait_timeout<'a, T>(cv: &Condvar, guard: MutexGuard<'a, T>, dur: Duration
         Ok((g, _)) => g,
         Err(e) => e.into_inner().0,
     }
+}
+
+/// Waits on `cv` until it is signalled (or wakes spuriously) and gives the
+/// guard back, poisoned or not.
+pub fn wait<'a, T>(cv: &Condvar, guard: MutexGuard<'a, T>) -> MutexGuard<'a, T> {
+    cv.wait(guard).unwrap_or_else(|e| e.into_inner())
 }
 
 #[cfg(test)]

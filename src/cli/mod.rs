@@ -205,13 +205,13 @@ fn with_output(output: Option<PathBuf>, f: impl FnOnce(Sinks) -> i32) -> i32 {
 /// A flag Ctrl-C sets: the running program stops at its next step, stops
 /// its robot (a Nexus gets `stp`) and exits with code 130. A second Ctrl-C
 /// ends the process at once.
-fn ctrl_c_flag() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
-    use std::sync::atomic::{AtomicBool, Ordering};
-    let flag = std::sync::Arc::new(AtomicBool::new(false));
+fn ctrl_c_flag() -> crate::sync::Interrupt {
+    let flag = crate::sync::Interrupt::new();
     let handler_flag = flag.clone();
     // Without a handler (one is already set) Ctrl-C just ends the process.
+    // The handler runs on a thread of its own: a raise wakes every sleeper.
     let _ = ctrlc::set_handler(move || {
-        if handler_flag.swap(true, Ordering::SeqCst) {
+        if handler_flag.raise() {
             std::process::exit(EXIT_INTERRUPTED);
         }
     });

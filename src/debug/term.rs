@@ -16,6 +16,7 @@ use crate::repl::complete::ReplHelper;
 use crate::repl::input::{history_path, Read, Reader};
 use crate::sink::Sinks;
 use crate::source::FileId;
+use crate::sync::Interrupt;
 
 use super::breakpoints::{Breakpoint, Wanted};
 use super::engine::{Attend, Frontend, Resume, Session, Why};
@@ -116,11 +117,13 @@ pub fn run(program: &Program, opts: &RunOptions) -> i32 {
 
 /// Ctrl-C while the program runs stops it (a pause); a second one before
 /// it has stopped ends it.
-fn install_ctrlc(pause: Arc<AtomicBool>, attention: Arc<AtomicBool>, interrupt: Option<Arc<AtomicBool>>) {
+fn install_ctrlc(pause: Arc<AtomicBool>, attention: Arc<AtomicBool>, interrupt: Option<Interrupt>) {
     let _ = ctrlc::set_handler(move || {
         if pause.swap(true, Ordering::SeqCst) {
             match &interrupt {
-                Some(i) => i.store(true, Ordering::SeqCst),
+                Some(i) => {
+                    i.raise();
+                }
                 None => std::process::exit(EXIT_INTERRUPTED),
             }
         }

@@ -3,13 +3,12 @@
 //! front door turns them into a running program ([`RunOptions::interp`]).
 
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 use super::target::TargetSpec;
 use crate::host::Host;
 use crate::interp::Interp;
 use crate::robot::Robot;
+use crate::sync::Interrupt;
 
 /// Everything that configures one run.
 #[derive(Clone, Debug, Default)]
@@ -31,7 +30,7 @@ pub struct RunOptions {
     pub timeout_ms: Option<u64>,
     pub max_memory: Option<usize>,
     /// Set from outside to stop the run (Ctrl-C, a test's time limit).
-    pub interrupt: Option<Arc<AtomicBool>>,
+    pub interrupt: Option<Interrupt>,
     /// Arguments for the program (`args()`).
     pub args: Vec<String>,
     /// Put the simulated robot in the built-in arena when no `--world` is
@@ -76,7 +75,7 @@ impl RunOptions {
         &self,
         robot: Box<dyn Robot>,
         out: Box<dyn std::io::Write>,
-        interrupt: Arc<AtomicBool>,
+        interrupt: Interrupt,
     ) -> Interp {
         // `--report-every`: the robot reports its position (over the link
         // the program opens).

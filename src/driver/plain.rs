@@ -4,7 +4,6 @@
 //! [`crate::rascal::plain::Runner`].
 
 use std::io::Write;
-use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use super::exit::{self, EXIT_ERROR, EXIT_OK};
@@ -21,12 +20,13 @@ use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
 use crate::sink::Sinks;
 use crate::source::SourceMap;
+use crate::sync::Interrupt;
 
 /// `rsx run` of a plain-Rascal program; the exit code.
 pub fn run_program(program: &Program, opts: &RunOptions, mut sinks: Sinks) -> i32 {
     let (sources, file) = program.sources();
     let interrupt = opts.interrupt.clone().unwrap_or_default();
-    let robot = match super::target::make_robot(opts, &mut sinks, Arc::clone(&interrupt)) {
+    let robot = match super::target::make_robot(opts, &mut sinks, interrupt.clone()) {
         Ok(r) => r,
         // Ctrl-C while connecting to the robot (a Nexus that does not answer).
         Err(stop @ crate::stop::Stop::Interrupted) => {
@@ -91,7 +91,7 @@ pub fn check_program(program: &Program, pod: PodConfig) -> Result<(), Box<(Sourc
     let (sources, file) = program.sources();
     let mut sim = SimRobot::new(pod, Box::new(VirtualClock::new()));
     let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1).forever_once();
-    let never = AtomicBool::new(false);
+    let never = Interrupt::new();
     let ended = Runner {
         robot: &mut sim,
         trace: None,

@@ -11,14 +11,13 @@ mod ext;
 pub mod files;
 
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::net::HaltSignal;
 use crate::robot::Robot;
+use crate::sync::Interrupt;
 
 pub use ext::Extensions;
 
@@ -56,7 +55,7 @@ pub struct Host {
     /// The program's command-line arguments (`args()`).
     pub args: Vec<String>,
     /// Set to stop the program at its next step (Ctrl-C, a halt).
-    pub interrupt: Arc<AtomicBool>,
+    pub interrupt: Interrupt,
     /// Set when the whole system must halt (a `halt` message).
     pub halt: HaltSignal,
     /// State of standard modules, one slot per type.
@@ -75,7 +74,7 @@ pub struct Host {
 
 impl Host {
     pub fn new(robot: Box<dyn Robot>, out: Box<dyn Write>, seed: u64) -> Host {
-        let interrupt = Arc::new(AtomicBool::new(false));
+        let interrupt = Interrupt::new();
         Host {
             robot,
             out,
@@ -97,7 +96,7 @@ impl Host {
     /// Whether the program was asked to stop.
     #[inline]
     pub fn interrupted(&self) -> bool {
-        self.interrupt.load(Ordering::Relaxed)
+        self.interrupt.is_raised()
     }
 
     /// Uses `halt` (shared with whoever may raise it) and its flag.
@@ -107,7 +106,7 @@ impl Host {
     }
 
     /// Makes `halt` share the given interrupt flag.
-    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
+    pub fn set_interrupt(&mut self, flag: Interrupt) {
         self.interrupt = flag.clone();
         self.halt = HaltSignal::new(flag);
     }

@@ -9,9 +9,8 @@
 
 use std::path::Path;
 use std::str::FromStr;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use lsp_types::{DiagnosticRelatedInformation, DiagnosticSeverity, Location, Range, Uri};
 
@@ -66,22 +65,20 @@ fn check_plain(program: &Program) -> Checked {
     use crate::robot::clock::VirtualClock;
     use crate::robot::pod::PodConfig;
     use crate::robot::sim::SimRobot;
+    use crate::sync::Interrupt;
 
     let (sources, file) = program.sources();
     let mut sim = SimRobot::new(PodConfig::classic(), Box::new(VirtualClock::new()));
     let exec = Exec::lines(Arc::new(Script::parse(&program.text)), -1, -1).forever_once();
-    let stop = Arc::new(AtomicBool::new(false));
-    let done = Arc::new(AtomicBool::new(false));
+    let stop = Interrupt::new();
+    let done = Interrupt::new();
     let watchdog = {
-        let (stop, done) = (Arc::clone(&stop), Arc::clone(&done));
+        let (stop, done) = (stop.clone(), done.clone());
+        let end = Instant::now() + PLAIN_CHECK_TIME;
+        // One wait, ended early when the walk is done.
         std::thread::spawn(move || {
-            let step = Duration::from_millis(10);
-            let mut waited = Duration::ZERO;
-            while waited < PLAIN_CHECK_TIME && !done.load(Ordering::SeqCst) {
-                std::thread::sleep(step);
-                waited += step;
-            }
-            stop.store(true, Ordering::SeqCst);
+            done.sleep_until(end);
+            stop.raise();
         })
     };
     let ended = Runner {
@@ -90,7 +87,7 @@ fn check_plain(program: &Program) -> Checked {
         interrupt: &stop,
     }
     .run(exec, file);
-    done.store(true, Ordering::SeqCst);
+    done.raise();
     let _ = watchdog.join();
     let diags = match ended {
         Ended::Failed(d) => vec![*d],

@@ -4,20 +4,21 @@
 //!
 //! Uses the one lock rule (`sync`) only.
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
+
+use crate::sync::Interrupt;
 
 /// Raised when the system must halt: records the reason and trips the
 /// interpreter's interrupt flag so a running program stops at once.
 #[derive(Clone, Debug, Default)]
 pub struct HaltSignal {
     reason: Arc<Mutex<Option<String>>>,
-    interrupt: Arc<AtomicBool>,
+    interrupt: Interrupt,
 }
 
 impl HaltSignal {
     /// A signal that trips `interrupt`.
-    pub fn new(interrupt: Arc<AtomicBool>) -> HaltSignal {
+    pub fn new(interrupt: Interrupt) -> HaltSignal {
         HaltSignal {
             reason: Arc::default(),
             interrupt,
@@ -31,18 +32,18 @@ impl HaltSignal {
             *r = Some(reason);
         }
         drop(r);
-        self.interrupt.store(true, Ordering::Relaxed);
+        self.interrupt.raise();
     }
 
     /// Whether the program was told to stop (Ctrl-C or a halt): every
     /// blocking wait of a link looks at this at least every
     /// [`inbox::SLICE`] and ends.
     pub fn stopping(&self) -> bool {
-        self.interrupt.load(Ordering::Relaxed)
+        self.interrupt.is_raised()
     }
 
     /// The interrupt flag this signal trips.
-    pub fn flag(&self) -> Arc<AtomicBool> {
+    pub fn flag(&self) -> Interrupt {
         self.interrupt.clone()
     }
 

@@ -6,24 +6,27 @@
 //! from the others, and its memory stays bounded. A `halt` is never
 //! dropped, and it stops the program the moment it is pushed.
 //!
-//! Waiting ([`Inbox::take`]) ends early, within [`SLICE`], when the
-//! program's interrupt flag is set (Ctrl-C, a halt).
+//! Waiting ([`Inbox::take`]) is one sleep, to the deadline or until a
+//! message comes; it ends at once when the program's interrupt is raised
+//! (Ctrl-C, a halt), which wakes it ([`Wake`]).
 //!
-//! Uses only `net::wire`, `net::route` and `net::HaltSignal`.
+//! Uses only `net::wire`, `net::route`, `net::HaltSignal` and the base.
 
 use std::collections::{BTreeMap, VecDeque};
-use std::sync::{Condvar, Mutex, MutexGuard};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, Weak};
 use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::route::halt_reason;
 use crate::net::wire::Message;
+use crate::sync::Wake;
 
 /// Bytes an inbox holds before its oldest messages are dropped: a robot
 /// busy for a while may fall this far behind.
 pub const DEFAULT_LIMIT: usize = 8 * 1024 * 1024;
 
-/// The longest a blocking wait goes without looking at the interrupt flag.
+/// The longest a blocking wait that cannot be woken by the interrupt (a
+/// socket read) goes without looking at it.
 pub const SLICE: Duration = Duration::from_millis(20);
 
 /// What a link counted: messages received, and those dropped unread (by
@@ -80,16 +83,33 @@ struct State {
 }
 
 pub struct Inbox {
-    state: Mutex<State>,
-    /// Signalled when something arrives.
-    arrived: Condvar,
+    core: Arc<Core>,
     limit: usize,
     halt: HaltSignal,
 }
 
+/// What a waiting taker sleeps on; the interrupt wakes it too.
+struct Core {
+    state: Mutex<State>,
+    /// Signalled when something arrives, and when the program is
+    /// interrupted.
+    arrived: Condvar,
+}
+
+impl Wake for Core {
+    fn wake(&self) {
+        // Under the lock: a taker between its look at the flag and its
+        // wait is not missed.
+        let s = crate::sync::lock(&self.state);
+        if s.waiting > 0 {
+            self.arrived.notify_all();
+        }
+    }
+}
+
 impl Inbox {
     pub fn new(limit: usize, halt: HaltSignal) -> Inbox {
-        Inbox {
+        let core = Arc::new(Core {
             state: Mutex::new(State {
                 queue: VecDeque::new(),
                 bytes: 0,
@@ -98,13 +118,19 @@ impl Inbox {
                 stats: Stats::default(),
             }),
             arrived: Condvar::new(),
+        });
+        let waker: Arc<dyn Wake> = core.clone();
+        let waker: Weak<dyn Wake> = Arc::downgrade(&waker);
+        halt.flag().on_raise(waker);
+        Inbox {
+            core,
             limit: limit.max(1),
             halt,
         }
     }
 
     fn lock(&self) -> MutexGuard<'_, State> {
-        crate::sync::lock(&self.state)
+        crate::sync::lock(&self.core.state)
     }
 
     /// Queues a received message of `size` wire bytes; never waits. When
@@ -130,7 +156,7 @@ impl Inbox {
             s.stats.drop_kind(&old.kind);
         }
         if s.waiting > 0 {
-            self.arrived.notify_all();
+            self.core.arrived.notify_all();
         }
     }
 
@@ -172,7 +198,7 @@ impl Inbox {
                 return None;
             }
             s.waiting += 1;
-            s = crate::sync::wait_timeout(&self.arrived, s, left.min(SLICE));
+            s = crate::sync::wait_timeout(&self.core.arrived, s, left);
             s.waiting -= 1;
         }
     }
@@ -201,15 +227,14 @@ impl Inbox {
     pub fn shut(&self) {
         let mut s = self.lock();
         s.shut = true;
-        self.arrived.notify_all();
+        self.core.arrived.notify_all();
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::atomic::{AtomicBool, Ordering};
-    use std::sync::Arc;
+    use crate::sync::Interrupt;
 
     fn m(kind: &str) -> Message {
         Message {
@@ -244,11 +269,11 @@ mod tests {
 
     #[test]
     fn a_halt_is_never_dropped_and_stops_the_program_at_once() {
-        let flag = Arc::new(AtomicBool::new(false));
+        let flag = Interrupt::new();
         let halt = HaltSignal::new(flag.clone());
         let inbox = Inbox::new(20, halt.clone());
         inbox.push(m("halt"), 10);
-        assert!(flag.load(Ordering::SeqCst));
+        assert!(flag.is_raised());
         assert_eq!(halt.reason().as_deref(), Some("halt (from A)"));
         for _ in 0..5 {
             inbox.push(m("x"), 10);
@@ -277,8 +302,8 @@ mod tests {
     }
 
     #[test]
-    fn an_interrupt_ends_a_wait_within_a_slice() {
-        let flag = Arc::new(AtomicBool::new(false));
+    fn an_interrupt_ends_a_wait_at_once() {
+        let flag = Interrupt::new();
         let inbox = Arc::new(Inbox::new(100, HaltSignal::new(flag.clone())));
         let taker = {
             let inbox = inbox.clone();
@@ -289,11 +314,11 @@ mod tests {
         };
         std::thread::sleep(Duration::from_millis(100));
         let t = Instant::now();
-        flag.store(true, Ordering::SeqCst);
+        flag.raise();
         let (none, _) = taker.join().unwrap();
         assert!(none);
-        // Scheduling on a loaded machine may add to the slice; 30 s is
-        // what an uninterruptible wait would take.
+        // Scheduling on a loaded machine may add to it; 30 s is what an
+        // uninterruptible wait would take.
         assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
     }
 }

@@ -18,7 +18,6 @@
 //! in [`crate::driver::plain`].
 
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use super::codes;
@@ -29,6 +28,7 @@ use crate::diag::Diagnostic;
 use crate::robot::command::Command;
 use crate::robot::{NativeError, Robot, RobotError};
 use crate::source::{FileId, Span};
+use crate::sync::Interrupt;
 
 /// How a plain script run ended.
 #[derive(Debug)]
@@ -145,7 +145,7 @@ pub fn diagnostic(e: &ScriptError, origin: Origin<'_>, text: &str, file: FileId)
 pub struct Runner<'a> {
     pub robot: &'a mut dyn Robot,
     pub trace: Option<&'a mut dyn Write>,
-    pub interrupt: &'a AtomicBool,
+    pub interrupt: &'a Interrupt,
 }
 
 impl Runner<'_> {
@@ -153,7 +153,7 @@ impl Runner<'_> {
     pub fn run(&mut self, mut exec: Exec, file: FileId) -> Ended {
         let script = Arc::clone(exec.script());
         loop {
-            if self.interrupt.load(Ordering::Relaxed) {
+            if self.interrupt.is_raised() {
                 return Ended::Interrupted;
             }
             let r = match exec.step() {
@@ -299,7 +299,7 @@ mod tests {
         let file = sources.add("t.rbx", None, text);
         let mut sim = SimRobot::new(PodConfig::classic(), Box::new(VirtualClock::new()));
         let mut trace = Vec::new();
-        let never = AtomicBool::new(false);
+        let never = Interrupt::new();
         let ended = Runner {
             robot: &mut sim,
             trace: Some(&mut trace),

@@ -27,6 +27,7 @@ use std::sync::Arc;
 use crate::driver::exit::{EXIT_ERROR, EXIT_INTERRUPTED, EXIT_OK};
 use crate::driver::options::RunOptions;
 use crate::sink::Sinks;
+use crate::sync::Interrupt;
 use complete::ReplHelper;
 use input::{Gather, Read, Reader, CONTINUE, MAX_ENTRY_BYTES, MAX_ENTRY_LINES, PROMPT};
 use session::{Outcome, Session};
@@ -74,14 +75,14 @@ pub fn run(opts: &RunOptions) -> i32 {
 /// Ctrl-C sets the interrupt flag, which stops the running entry. On a
 /// terminal Ctrl-C at the prompt is a key the line editor reads; with piped
 /// input, Ctrl-C while no entry runs ends the REPL.
-fn install_ctrlc(interactive: bool, interrupt: Arc<AtomicBool>, running: Arc<AtomicBool>) {
+fn install_ctrlc(interactive: bool, interrupt: Interrupt, running: Arc<AtomicBool>) {
     // Fails only when a handler is already installed (the process already
     // reacts to Ctrl-C then).
     let _ = ctrlc::set_handler(move || {
         if !interactive && !running.load(Ordering::SeqCst) {
             std::process::exit(EXIT_INTERRUPTED);
         }
-        interrupt.store(true, Ordering::SeqCst);
+        interrupt.raise();
     });
 }
 

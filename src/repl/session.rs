@@ -11,7 +11,6 @@
 //! variables and to the robot remain, as in any language).
 
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use crate::diag::{self, Diagnostic};
@@ -30,6 +29,7 @@ use crate::robot::observe::Level;
 use crate::sink::Sinks;
 use crate::source::{FileId, SourceMap};
 use crate::stop::INTERRUPTED;
+use crate::sync::Interrupt;
 
 /// How an entry went.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,7 +50,7 @@ pub struct Session {
     pub interp: Interp,
     sources: SourceMap,
     entries: u32,
-    interrupt: Arc<AtomicBool>,
+    interrupt: Interrupt,
     err: Box<dyn Write>,
     color: bool,
     seed: u64,
@@ -71,7 +71,7 @@ pub struct Session {
 impl Session {
     /// Builds the robot and the interpreter. `interrupt` is the flag Ctrl-C
     /// sets (shared with the robot's clock).
-    pub fn new(opts: &RunOptions, mut sinks: Sinks, interrupt: Arc<AtomicBool>) -> Result<Session, String> {
+    pub fn new(opts: &RunOptions, mut sinks: Sinks, interrupt: Interrupt) -> Result<Session, String> {
         // The REPL's simulated robot stands in the built-in arena (when no
         // --world is given), so `import world` works at any point.
         let mut opts = opts.clone();
@@ -152,11 +152,11 @@ impl Session {
                 return Outcome::Failed;
             }
         };
-        self.interrupt.store(false, Ordering::SeqCst);
+        self.interrupt.clear();
         // Each entry has the whole step and time budget.
         self.interp.host.budget.restart();
         let result = self.interp.run_limited(chunk);
-        self.interrupt.store(false, Ordering::SeqCst);
+        self.interrupt.clear();
         self.flush();
         match result {
             Ok(value) => {
@@ -168,7 +168,7 @@ impl Session {
             }
             Err(e) => {
                 self.interp.host.robot.stop();
-                self.interrupt.store(false, Ordering::SeqCst);
+                self.interrupt.clear();
                 self.resolver.rollback(checkpoint);
                 let stop = exit::stopped(&e.kind);
                 match stop.line {
@@ -214,7 +214,7 @@ impl Session {
         let last = script.matches('\n').count() as i64 - 1;
         let parsed = Arc::new(crate::rascal::script::Script::parse(script));
         let exec = crate::rascal::engine::Exec::lines(parsed, first, last);
-        self.interrupt.store(false, Ordering::SeqCst);
+        self.interrupt.clear();
         // The script's text becomes a source file only if an error needs it.
         let pending = FileId(u32::MAX);
         let host = &mut self.interp.host;
@@ -224,7 +224,7 @@ impl Session {
             interrupt: &self.interrupt,
         }
         .run(exec, pending);
-        self.interrupt.store(false, Ordering::SeqCst);
+        self.interrupt.clear();
         self.flush();
         let outcome = match ended {
             crate::rascal::plain::Ended::Done => return Outcome::Ok,
@@ -315,7 +315,7 @@ impl Session {
                         -1,
                         -1,
                     );
-                    self.interrupt.store(false, Ordering::SeqCst);
+                    self.interrupt.clear();
                     let host = &mut self.interp.host;
                     let ended = crate::rascal::plain::Runner {
                         robot: host.robot.as_mut(),
@@ -323,7 +323,7 @@ impl Session {
                         interrupt: &self.interrupt,
                     }
                     .run(exec, file);
-                    self.interrupt.store(false, Ordering::SeqCst);
+                    self.interrupt.clear();
                     self.flush();
                     match ended {
                         crate::rascal::plain::Ended::Done => Outcome::Ok,
@@ -390,9 +390,9 @@ impl Session {
             plain_script: String::new(),
             closed: self.closed,
         };
-        session.interrupt.store(false, Ordering::SeqCst);
+        session.interrupt.clear();
         let moved = session.interp.host.robot.reset();
-        let interrupted = session.interrupt.swap(false, Ordering::SeqCst);
+        let interrupted = session.interrupt.clear();
         let outcome = match moved {
             Ok(()) => session.say("reset: every definition is forgotten; the robot is at initpos\n"),
             Err(_) if interrupted => {

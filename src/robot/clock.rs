@@ -3,11 +3,10 @@
 //! that robot time keeps step with the wall clock (people can watch); a
 //! virtual clock does not sleep, so runs are instant and identical.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use crate::stop::Stop;
+use crate::sync::{Interrupt, Woke};
 
 pub trait Clock {
     /// Robot time now, in ms.
@@ -80,16 +79,23 @@ pub const SLACK: Duration = Duration::from_millis(50);
 pub struct PacedClock {
     now: i64,
     start: Instant,
-    interrupt: Option<Arc<AtomicBool>>,
+    /// What ends a wait early (`None` given: one never raised).
+    interrupt: Interrupt,
 }
 
 impl PacedClock {
-    pub fn new(interrupt: Option<Arc<AtomicBool>>) -> PacedClock {
+    pub fn new(interrupt: Option<Interrupt>) -> PacedClock {
         PacedClock {
             now: 0,
             start: Instant::now(),
-            interrupt,
+            interrupt: interrupt.unwrap_or_default(),
         }
+    }
+
+    /// Sleeps until `due` (`None`: never), in one wait that a raised
+    /// interrupt ends at once.
+    fn sleep_until(&self, due: Option<Instant>) -> Woke {
+        self.interrupt.sleep_until_or_never(due)
     }
 }
 
@@ -130,23 +136,13 @@ impl Clock for PacedClock {
         self.now = next;
         // `None`: so far ahead that it never comes (only an interrupt ends it).
         let due = instant_at(self.start, self.now);
-        loop {
-            if let Some(flag) = &self.interrupt {
-                if flag.load(Ordering::Relaxed) {
-                    // Robot time stops where the interrupted command was.
-                    let reached = i64::try_from(self.start.elapsed().as_millis()).unwrap_or(i64::MAX);
-                    self.now = reached.clamp(before, self.now);
-                    return Err(Stop::Interrupted);
-                }
-            }
-            let now = Instant::now();
-            let left = due.map_or(Duration::MAX, |due| due.saturating_duration_since(now));
-            if left.is_zero() {
-                return Ok(());
-            }
-            // Short slices so Ctrl-C is noticed quickly.
-            std::thread::sleep(left.min(Duration::from_millis(20)));
+        if self.sleep_until(due) == Woke::Raised {
+            // Robot time stops where the interrupted command was.
+            let reached = i64::try_from(self.start.elapsed().as_millis()).unwrap_or(i64::MAX);
+            self.now = reached.clamp(before, self.now);
+            return Err(Stop::Interrupted);
         }
+        Ok(())
     }
 }
 
@@ -200,18 +196,59 @@ mod tests {
 
     #[test]
     fn interrupted_advance_stops_robot_time_where_it_was() {
-        let flag = Arc::new(AtomicBool::new(false));
+        let flag = Interrupt::new();
         let mut c = PacedClock::new(Some(flag.clone()));
         assert!(c.advance(10).is_ok());
         let setter = {
             let flag = flag.clone();
             std::thread::spawn(move || {
                 std::thread::sleep(Duration::from_millis(50));
-                flag.store(true, Ordering::SeqCst);
+                flag.raise();
             })
         };
         assert_eq!(c.advance(600_000), Err(Stop::Interrupted));
         let _ = setter.join();
         assert!(c.now() >= 10 && c.now() < 600_000, "robot time {}", c.now());
+    }
+
+    /// A paced wait of seconds ends as soon as another thread raises the
+    /// interrupt: well before its deadline, robot time where it had got to.
+    #[test]
+    fn a_paced_wait_of_seconds_ends_promptly_when_raised() {
+        let flag = Interrupt::new();
+        let mut c = PacedClock::new(Some(flag.clone()));
+        let raiser = {
+            let flag = flag.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(Duration::from_millis(100));
+                flag.raise();
+            })
+        };
+        let t = Instant::now();
+        assert_eq!(c.advance(5_000), Err(Stop::Interrupted));
+        let took = t.elapsed();
+        let _ = raiser.join();
+        assert!(
+            took >= Duration::from_millis(100),
+            "ended before the raise: {took:?}"
+        );
+        assert!(
+            took < Duration::from_millis(2_500),
+            "slept on past the raise: {took:?}"
+        );
+        assert!((100..2_500).contains(&c.now()), "robot time {}", c.now());
+    }
+
+    /// Raised before the command: it does not sleep, and robot time stays
+    /// where the wall clock is (not at the command's end).
+    #[test]
+    fn a_paced_wait_raised_before_it_starts_returns_at_once() {
+        let flag = Interrupt::new();
+        flag.raise();
+        let mut c = PacedClock::new(Some(flag));
+        let t = Instant::now();
+        assert_eq!(c.advance(5_000), Err(Stop::Interrupted));
+        assert!(t.elapsed() < Duration::from_millis(2_500), "{:?}", t.elapsed());
+        assert!(c.now() < 2_500, "robot time {}", c.now());
     }
 }

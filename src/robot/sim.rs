@@ -336,10 +336,7 @@ mod tests {
     #[test]
     fn ctrl_c_on_the_paced_clock_leaves_the_servo_part_way() {
         use crate::robot::clock::PacedClock;
-        use std::sync::atomic::{AtomicBool, Ordering};
-        use std::sync::Arc;
-
-        let flag = Arc::new(AtomicBool::new(false));
+        let flag = crate::sync::Interrupt::new();
         let mut r = SimRobot::new(
             PodConfig::classic(),
             Box::new(PacedClock::new(Some(flag.clone()))),
@@ -353,7 +350,7 @@ mod tests {
         assert!(r.exec(&slow).is_ok());
         let setter = std::thread::spawn(move || {
             std::thread::sleep(std::time::Duration::from_millis(100));
-            flag.store(true, Ordering::SeqCst);
+            flag.raise();
         });
         let e = r.exec(&motion(false, &[(1, Target::To(1000))]));
         let _ = setter.join();

@@ -31,7 +31,6 @@ pub mod timeline;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
-use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -47,6 +46,7 @@ use crate::interp::Interp;
 use crate::net::{HaltSignal, Messenger, NetConfig};
 use crate::robot::observe::Level;
 use crate::source::SourceMap;
+use crate::sync::{Interrupt, Wake};
 use crate::vm::Exec;
 use link::{LineSink, SchedClock, SimLink};
 use sched::{Event, Scheduler};
@@ -83,7 +83,7 @@ pub struct ScenarioOptions {
     pub trace: bool,
     pub seed: Option<u64>,
     pub timeline: Option<PathBuf>,
-    pub interrupt: Option<Arc<AtomicBool>>,
+    pub interrupt: Option<Interrupt>,
     /// Real time only: the MQTT broker to use instead of an embedded hub.
     pub hub: Option<String>,
     /// `--record`, `--live`: what [`run_cli`] opens before the robots start.
@@ -400,10 +400,7 @@ pub fn run_virtual(
     };
     let names: Vec<String> = prepared.iter().map(|p| p.name.clone()).collect();
     let interrupt = opts.interrupt.clone().unwrap_or_default();
-    let halts: Vec<HaltSignal> = names
-        .iter()
-        .map(|_| HaltSignal::new(Arc::new(AtomicBool::new(false))))
-        .collect();
+    let halts: Vec<HaltSignal> = names.iter().map(|_| HaltSignal::new(Interrupt::new())).collect();
     let sched = Rc::new(Scheduler::new(names.clone(), halts.clone()));
     let mut errs: Vec<Vec<u8>> = vec![Vec::new(); names.len()];
     let mut robots: Vec<Robot> = prepared
@@ -417,25 +414,13 @@ pub fn run_virtual(
             }
         })
         .collect();
-    // Ctrl-C stops every robot (the one running sees it at its next step).
-    let done = Arc::new(AtomicBool::new(false));
-    let watcher = {
-        let halts = halts.clone();
-        let interrupt = interrupt.clone();
-        let done = done.clone();
-        std::thread::spawn(move || {
-            while !done.load(std::sync::atomic::Ordering::Relaxed) {
-                std::thread::sleep(std::time::Duration::from_millis(20));
-                if interrupt.load(std::sync::atomic::Ordering::Relaxed) {
-                    for h in &halts {
-                        // Trip the flag without a halt reason: an interruption.
-                        h.flag().store(true, std::sync::atomic::Ordering::Relaxed);
-                    }
-                    return;
-                }
-            }
-        })
-    };
+    // Ctrl-C stops every robot (the one running sees it at its next step),
+    // from the thread that raises it: nothing watches in between.
+    let fanout: Arc<dyn Wake> = Arc::new(Fanout(halts.clone()));
+    interrupt.on_raise(Arc::downgrade(&fanout));
+    if interrupt.is_raised() {
+        fanout.wake();
+    }
     let mut codes = vec![EXIT_OK; names.len()];
     while let Some(id) = sched.pick() {
         let (Some(robot), Some(e)) = (robots.get_mut(id), errs.get_mut(id)) else {
@@ -451,8 +436,7 @@ pub fn run_virtual(
             }
         }
     }
-    done.store(true, std::sync::atomic::Ordering::Relaxed);
-    let _ = watcher.join();
+    drop(fanout);
     drop(robots);
     for e in &errs {
         let _ = err.write_all(e);
@@ -502,5 +486,17 @@ pub fn run_cli(path: &Path, opts: &ScenarioOptions) -> i32 {
     match watch {
         Some(v) => v.finish(code),
         None => code,
+    }
+}
+
+/// Interrupts every robot of a virtual-time scenario when the scenario
+/// is interrupted: each robot's flag is raised without a halt reason.
+struct Fanout(Vec<HaltSignal>);
+
+impl Wake for Fanout {
+    fn wake(&self) {
+        for h in &self.0 {
+            h.flag().raise();
+        }
     }
 }

@@ -635,7 +635,7 @@ fn random_request_sequences_are_each_answered_once() {
         input.extend_from_slice(b"Content-Length: x\r\n\r\n");
         let (tx, rx) = std::sync::mpsc::channel();
         let attention = Arc::new(AtomicBool::new(false));
-        let interrupt = Arc::new(AtomicBool::new(false));
+        let interrupt = rsx::sync::Interrupt::new();
         read_requests(&mut &input[..], &tx, &attention, &interrupt);
         if round % 2 == 0 {
             attention.store(false, std::sync::atomic::Ordering::SeqCst);

@@ -7,7 +7,6 @@
 
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -15,6 +14,7 @@ use crate::nexus_support::{server_with, Raw};
 use rsx::nexus::server::ServerConfig;
 use rsx::run::{run_program, Program, RunOptions, TargetSpec};
 use rsx::sink::Captured;
+use rsx::sync::Interrupt;
 
 fn config(time_scale: f64) -> ServerConfig {
     ServerConfig {
@@ -24,7 +24,7 @@ fn config(time_scale: f64) -> ServerConfig {
     }
 }
 
-fn run(name: &str, text: &str, url: &str, interrupt: Option<Arc<AtomicBool>>) -> (i32, String, String) {
+fn run(name: &str, text: &str, url: &str, interrupt: Option<Interrupt>) -> (i32, String, String) {
     let cap = Captured::new();
     let program = Program {
         name: name.into(),
@@ -151,11 +151,11 @@ fn recording_proxy(to: SocketAddr) -> (SocketAddr, Arc<Mutex<Vec<u8>>>) {
 fn ctrl_c_sends_one_stp() {
     let srv = server_with(config(1.0));
     let (addr, seen) = recording_proxy(srv.addr);
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = Arc::clone(&flag);
+    let flag = Interrupt::new();
+    let f = flag.clone();
     let t = std::thread::spawn(move || {
         std::thread::sleep(Duration::from_millis(700));
-        f.store(true, Ordering::Relaxed);
+        f.raise();
     });
     let (code, _, err) = run("p.rsx", "wait 100\n", &format!("nexus://{addr}"), Some(flag));
     let _ = t.join();

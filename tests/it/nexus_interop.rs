@@ -8,14 +8,13 @@
 
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use crate::nexus_support::{server, Raw};
 use rsx::nexus::wire::frame::{Frame, Framer};
 use rsx::run::{run_program, Program, RunOptions, TargetSpec};
 use rsx::sink::Captured;
+use rsx::sync::Interrupt;
 
 struct Outcome {
     code: i32,
@@ -24,7 +23,7 @@ struct Outcome {
     trace: String,
 }
 
-fn run_with(text: &str, target: TargetSpec, interrupt: Option<Arc<AtomicBool>>) -> Outcome {
+fn run_with(text: &str, target: TargetSpec, interrupt: Option<Interrupt>) -> Outcome {
     let cap = Captured::new();
     let program = Program {
         name: "prog.rsx".into(),
@@ -142,11 +141,11 @@ fn refused_commands_point_at_the_statement() {
 fn ctrl_c_stops_the_pod() {
     let srv = server(1.0);
     let mut watch = Raw::usbor(srv.addr, "watcher");
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = Arc::clone(&flag);
+    let flag = Interrupt::new();
+    let f = flag.clone();
     let t = std::thread::spawn(move || {
         std::thread::sleep(Duration::from_millis(700));
-        f.store(true, Ordering::Relaxed);
+        f.raise();
     });
     let start = Instant::now();
     let r = run_with(

@@ -2,17 +2,16 @@
 //! the lexer, parser, resolver and (with a time limit) the interpreter, and
 //! every outcome is an exit code with diagnostics, never a panic.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::Duration;
 
 use proptest::prelude::*;
 use rsx::run::{self, Program, RunOptions};
 use rsx::sink::Captured;
+use rsx::sync::Interrupt;
 
 /// Runs a program to completion or for at most 300 ms, on a big stack.
 fn run_limited(text: String) -> i32 {
-    let stop = Arc::new(AtomicBool::new(false));
+    let stop = Interrupt::new();
     let flag = stop.clone();
     let handle = std::thread::Builder::new()
         .stack_size(rsx::cli::STACK_SIZE)
@@ -38,7 +37,7 @@ fn run_limited(text: String) -> i32 {
         let stop = stop.clone();
         std::thread::spawn(move || {
             std::thread::sleep(Duration::from_millis(300));
-            stop.store(true, Ordering::Relaxed);
+            stop.raise();
         })
     };
     let code = handle.join().expect("the interpreter panicked");

@@ -1,12 +1,11 @@
 //! A training that is told to stop (Ctrl-C, a test's time limit) stops at
 //! its next check and the run ends as interrupted, without output.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use rsx::run::{run_program, Program, RunOptions, EXIT_INTERRUPTED};
 use rsx::sink::Captured;
+use rsx::sync::Interrupt;
 
 #[test]
 fn an_endless_training_stops_when_interrupted() {
@@ -22,11 +21,11 @@ print("finished")
         path: None,
         text: text.into(),
     };
-    let flag = Arc::new(AtomicBool::new(false));
+    let flag = Interrupt::new();
     let raise = flag.clone();
     let raiser = std::thread::spawn(move || {
         std::thread::sleep(Duration::from_millis(200));
-        raise.store(true, Ordering::Relaxed);
+        raise.raise();
     });
     let opts = RunOptions {
         virtual_time: true,

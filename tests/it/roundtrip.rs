@@ -9,8 +9,7 @@
 //! compiled (the refusal names `rsx compile`) or that fails when run.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc};
+use std::sync::mpsc;
 use std::time::Duration;
 
 use clap::Parser;
@@ -18,6 +17,7 @@ use rsx::driver::args::{Cli, Command};
 use rsx::driver::stack::STACK_SIZE;
 use rsx::run::{self, Program, RunOptions};
 use rsx::sink::Captured;
+use rsx::sync::Interrupt;
 
 fn options_for(path: &Path, text: &str) -> RunOptions {
     let mut argv = vec!["rsx".to_string(), "run".to_string(), path.display().to_string()];
@@ -112,7 +112,7 @@ enum Verdict {
     Differs(String),
 }
 
-fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
+fn check(path: PathBuf, text: String, stop: Interrupt) -> Verdict {
     let mut opts = options_for(&path, &text);
     opts.interrupt = Some(stop);
     let program = Program {
@@ -219,7 +219,7 @@ fn check(path: PathBuf, text: String, stop: Arc<AtomicBool>) -> Verdict {
 /// The verdict on one file, its runs stopped after `budget` (then 10 s more
 /// to end).
 fn verdict_within(path: &Path, text: &str, budget: Duration) -> Verdict {
-    let stop = Arc::new(AtomicBool::new(false));
+    let stop = Interrupt::new();
     let flag = stop.clone();
     let (tx, rx) = mpsc::channel();
     let shown = path.display().to_string();
@@ -233,7 +233,7 @@ fn verdict_within(path: &Path, text: &str, budget: Duration) -> Verdict {
     match rx.recv_timeout(budget) {
         Ok(v) => v,
         Err(_) => {
-            stop.store(true, Ordering::Relaxed);
+            stop.raise();
             rx.recv_timeout(Duration::from_secs(10))
                 .unwrap_or_else(|_| Verdict::Differs(format!("{shown}: does not stop when interrupted")))
         }

@@ -15,6 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::sync::Arc;
 
+use crate::sync::Interrupt;
 use protocol::{read_message, Request, Wire};
 
 /// Serves one session on stdin and stdout; the exit code.
@@ -22,7 +23,7 @@ pub fn serve_stdio() -> i32 {
     let wire = Wire::shared(Box::new(io::stdout()));
     let (tx, rx) = mpsc::channel::<Option<Request>>();
     let attention = Arc::new(AtomicBool::new(false));
-    let interrupt = Arc::new(AtomicBool::new(false));
+    let interrupt = Interrupt::new();
     let (a, i) = (attention.clone(), interrupt.clone());
     // The reader ends with the input; the process does not wait for it.
     std::thread::spawn(move || {
@@ -39,7 +40,7 @@ pub fn read_requests(
     input: &mut dyn io::BufRead,
     tx: &mpsc::Sender<Option<Request>>,
     attention: &AtomicBool,
-    interrupt: &AtomicBool,
+    interrupt: &Interrupt,
 ) {
     loop {
         match read_message(input) {
@@ -49,7 +50,7 @@ pub fn read_requests(
                     continue;
                 };
                 if server::interrupts(&req) {
-                    interrupt.store(true, Ordering::SeqCst);
+                    interrupt.raise();
                 }
                 if tx.send(Some(req)).is_err() {
                     return;
@@ -57,7 +58,7 @@ pub fn read_requests(
                 attention.store(true, Ordering::SeqCst);
             }
             Ok(None) | Err(_) => {
-                interrupt.store(true, Ordering::SeqCst);
+                interrupt.raise();
                 let _ = tx.send(None);
                 attention.store(true, Ordering::SeqCst);
                 return;

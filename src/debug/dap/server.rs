@@ -16,6 +16,7 @@ use crate::driver::options::RunOptions;
 use crate::driver::program::Program;
 use crate::driver::target::TargetSpec;
 use crate::sink::Sinks;
+use crate::sync::Interrupt;
 
 use super::protocol::{
     capabilities, event, put, respond, EvaluateArgs, ExceptionArgs, FrameArgs, LaunchArgs, Output, Request,
@@ -46,7 +47,7 @@ pub fn serve(
     wire: SharedWire,
     rx: Receiver<Option<Request>>,
     attention: Arc<AtomicBool>,
-    interrupt: Arc<AtomicBool>,
+    interrupt: Interrupt,
 ) -> i32 {
     let mut dap = Dap {
         wire,
@@ -98,7 +99,7 @@ impl Dap {
     /// `initialize` and `launch`; the program loaded, or `None` when the
     /// session ended first (or the program cannot run: said in the
     /// response and a `terminated` event).
-    fn until_launched(&mut self, interrupt: &Arc<AtomicBool>) -> Option<Prepared> {
+    fn until_launched(&mut self, interrupt: &Interrupt) -> Option<Prepared> {
         loop {
             let req = self.next()?;
             match req.command.as_str() {
@@ -144,7 +145,7 @@ impl Dap {
     }
 
     /// Loads the program `launch` names, with its run flags.
-    fn launch(&mut self, a: &LaunchArgs, interrupt: &Arc<AtomicBool>) -> Result<Prepared, String> {
+    fn launch(&mut self, a: &LaunchArgs, interrupt: &Interrupt) -> Result<Prepared, String> {
         let cwd = a.cwd.as_ref().map(PathBuf::from);
         let within = |p: &str| -> PathBuf {
             match &cwd {

@@ -7,13 +7,11 @@ pub mod emit;
 pub mod nexus;
 pub mod sim;
 
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
-
 use super::options::RunOptions;
 use crate::robot::Robot;
 use crate::sink::Sinks;
 use crate::stop::Stop;
+use crate::sync::Interrupt;
 
 /// Which robot runs the program.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -54,7 +52,7 @@ impl TargetSpec {
 pub fn make_robot(
     opts: &RunOptions,
     sinks: &mut Sinks,
-    interrupt: Arc<AtomicBool>,
+    interrupt: Interrupt,
 ) -> Result<Box<dyn Robot>, Stop> {
     match &opts.target {
         TargetSpec::Sim => Ok(Box::new(sim::make(opts, interrupt)?)),

@@ -3,12 +3,10 @@
 //! time and report their own configuration, so `--virtual-time` and
 //! `--pod` are refused.
 
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
-
 use crate::driver::options::RunOptions;
 use crate::nexus::client::NexusRobot;
 use crate::stop::Stop;
+use crate::sync::Interrupt;
 
 /// Checks a `nexus://` address and its options (a usage error otherwise,
 /// before anything runs).
@@ -18,7 +16,7 @@ pub fn check_url(url: &str) -> Result<(), String> {
 
 /// The robot for `--target nexus://...`: connects to the Nexus
 /// ([`Stop::Interrupted`] when Ctrl-C cut that short).
-pub fn make(url: &str, opts: &RunOptions, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, Stop> {
+pub fn make(url: &str, opts: &RunOptions, interrupt: Interrupt) -> Result<NexusRobot, Stop> {
     if opts.virtual_time {
         return Err(Stop::Failed(
             "--virtual-time cannot be used with a Nexus target: a real pod moves in real time".into(),

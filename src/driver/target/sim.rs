@@ -3,14 +3,12 @@
 //! `rsx compile` and scenario robots build their simulator from the same
 //! pieces ([`pod`], [`load_world`]).
 
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
-
 use crate::driver::options::RunOptions;
 use crate::robot::clock::{Clock, PacedClock, VirtualClock};
 use crate::robot::pod::PodConfig;
 use crate::robot::sim::SimRobot;
 use crate::robot::world::World;
+use crate::sync::Interrupt;
 
 /// The pod a run's simulator has: `--pod FILE`, else the Robix Classic pod.
 pub fn pod(opts: &RunOptions) -> Result<PodConfig, String> {
@@ -39,7 +37,7 @@ pub fn simulator(opts: &RunOptions, clock: Box<dyn Clock>) -> Result<SimRobot, S
 }
 
 /// The simulator of `--target sim`: paced unless `--virtual-time`.
-pub fn make(opts: &RunOptions, interrupt: Arc<AtomicBool>) -> Result<SimRobot, String> {
+pub fn make(opts: &RunOptions, interrupt: Interrupt) -> Result<SimRobot, String> {
     let clock: Box<dyn Clock> = if opts.virtual_time {
         Box::new(VirtualClock::new())
     } else {

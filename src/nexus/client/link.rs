@@ -14,7 +14,7 @@
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::io::{Read, Write};
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
-use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
+use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
@@ -22,6 +22,7 @@ use crate::nexus::wire::client_msg::{self, ClientElem};
 use crate::nexus::wire::reader::ServerReader;
 use crate::nexus::wire::server_msg::{self, ErrReply, Identity, PropTag, PsxKind, ServerElem};
 use crate::stop::Stop;
+use crate::sync::{Interrupt, Wake, Woke};
 
 pub const NEXUS: usize = 0;
 pub const USBOR: usize = 1;
@@ -79,7 +80,7 @@ pub struct Shared {
     pub timeout: Duration,
     /// Ctrl-C: a request waiting for its reply gives up (see
     /// [`Link::call`]).
-    interrupt: Mutex<Option<Arc<AtomicBool>>>,
+    interrupt: Mutex<Option<Interrupt>>,
 }
 
 /// How long a request made after Ctrl-C (the `stp` that stops the pod,
@@ -105,12 +106,15 @@ impl Shared {
         })
     }
 
-    /// Makes every [`Link::call`] end when `flag` is set.
-    pub fn set_interrupt(&self, flag: Arc<AtomicBool>) {
+    /// Makes every [`Link::call`] end when `flag` is raised, and a raise
+    /// wake every wait (they sleep to their deadline, not in slices).
+    pub fn set_interrupt(self: &Arc<Self>, flag: Interrupt) {
+        let waker: Arc<dyn Wake> = self.clone();
+        flag.on_raise(Arc::downgrade(&waker));
         *crate::sync::lock(&self.interrupt) = Some(flag);
     }
 
-    fn interrupt(&self) -> Option<Arc<AtomicBool>> {
+    fn interrupt(&self) -> Option<Interrupt> {
         crate::sync::lock(&self.interrupt).clone()
     }
 
@@ -128,11 +132,12 @@ impl Shared {
     }
 
     /// Waits until `f` yields a value, the deadline passes, the connection
-    /// fails or `interrupt` is set.
+    /// fails or `interrupt` is raised (the one given to
+    /// [`set_interrupt`](Shared::set_interrupt), which wakes the wait).
     pub fn wait_for<T>(
         &self,
         deadline: Option<Instant>,
-        interrupt: Option<&AtomicBool>,
+        interrupt: Option<&Interrupt>,
         mut f: impl FnMut(&mut State) -> Option<T>,
     ) -> Result<T, WaitErr> {
         let mut st = self.lock();
@@ -143,19 +148,29 @@ impl Shared {
             if let Some(why) = &st.fatal {
                 return Err(WaitErr::Fatal(why.clone()));
             }
-            if interrupt.is_some_and(|i| i.load(Ordering::Relaxed)) {
+            if interrupt.is_some_and(|i| i.is_raised()) {
                 return Err(WaitErr::Interrupted);
             }
-            let mut slice = Duration::from_millis(50);
-            if let Some(d) = deadline {
-                let now = Instant::now();
-                if now >= d {
-                    return Err(WaitErr::Timeout);
+            st = match deadline {
+                Some(d) => {
+                    let now = Instant::now();
+                    if now >= d {
+                        return Err(WaitErr::Timeout);
+                    }
+                    crate::sync::wait_timeout(&self.cv, st, d - now)
                 }
-                slice = slice.min(d - now);
-            }
-            st = crate::sync::wait_timeout(&self.cv, st, slice);
+                None => crate::sync::wait(&self.cv, st),
+            };
         }
+    }
+}
+
+impl Wake for Shared {
+    fn wake(&self) {
+        // Under the lock: a wait between its look at the flag and its
+        // sleep is not missed.
+        drop(self.lock());
+        self.cv.notify_all();
     }
 }
 
@@ -259,7 +274,7 @@ impl Link {
     /// timeout or Ctrl-C (then it stops with [`Stop::Interrupted`]).
     pub fn call(&self, elems: &[ClientElem]) -> Result<Reply, Stop> {
         let flag = self.shared.interrupt();
-        self.call_within(elems, self.shared.timeout, flag.as_deref())
+        self.call_within(elems, self.shared.timeout, flag.as_ref())
     }
 
     /// A request that must go out even after Ctrl-C (stopping the pod):
@@ -272,7 +287,7 @@ impl Link {
         &self,
         elems: &[ClientElem],
         limit: Duration,
-        interrupt: Option<&AtomicBool>,
+        interrupt: Option<&Interrupt>,
     ) -> Result<Reply, Stop> {
         let id = self.request(elems, true)?;
         let deadline = Instant::now() + limit;
@@ -431,15 +446,13 @@ impl Link {
 
 /// Pings every link each second until closing; fails the connection when a
 /// request has waited longer than the timeout.
-pub fn start_pinger(shared: Arc<Shared>, links: Vec<Arc<Link>>, stop: Arc<AtomicBool>) {
+pub fn start_pinger(shared: Arc<Shared>, links: Vec<Arc<Link>>, stop: Interrupt) {
     let _ = std::thread::Builder::new()
         .name("rsx-nexus-pinger".into())
         .spawn(move || loop {
-            for _ in 0..20 {
-                std::thread::sleep(Duration::from_millis(50));
-                if stop.load(Ordering::Relaxed) {
-                    return;
-                }
+            // One sleep a second, ended at once by `stop`.
+            if stop.sleep_until(Instant::now() + Duration::from_secs(1)) == Woke::Raised {
+                return;
             }
             let late = {
                 let st = shared.lock();

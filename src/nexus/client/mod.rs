@@ -24,7 +24,6 @@
 pub mod link;
 pub mod url;
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -38,6 +37,7 @@ use crate::robot::command::{PosWord, PropCmd, Servos, Setting, Target};
 use crate::robot::pod::PROP_NAMES;
 use crate::robot::{NativeError, Refusal, Robot, RobotError};
 use crate::stop::Stop;
+use crate::sync::Interrupt;
 
 use link::{Link, Reply, Shared, WaitErr, NEXUS, USBOR};
 
@@ -55,8 +55,9 @@ pub struct NexusRobot {
     sensors: usize,
     seq: i64,
     start: Instant,
-    interrupt: Arc<AtomicBool>,
-    pinger_stop: Arc<AtomicBool>,
+    interrupt: Interrupt,
+    /// Raised to end the pinger (at once).
+    pinger_stop: Interrupt,
     /// Our pod command that may still be running (for [`Robot::stop`]).
     in_flight: Option<i64>,
 }
@@ -117,13 +118,13 @@ impl NexusRobot {
     /// Connects to the Nexus named by `url` (`nexus://...`).
     /// [`Stop::Interrupted`] when the interrupt flag (Ctrl-C) was raised
     /// before the robot was ready, whatever the wait it cut short.
-    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, Stop> {
+    pub fn connect(url_text: &str, interrupt: Interrupt) -> Result<NexusRobot, Stop> {
         let url = url::parse(url_text)?;
         let shared = Shared::new(url.timeout);
         shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
         let started = Link::connect(&url.addr, NEXUS, &shared).and_then(|nexus| {
-            NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
+            NexusRobot::start(url, shared, nexus, interrupt.clone()).map_err(|(e, links)| {
                 for l in links {
                     l.close();
                 }
@@ -131,7 +132,7 @@ impl NexusRobot {
             })
         });
         started.map_err(|e| {
-            if interrupt.load(Ordering::SeqCst) {
+            if interrupt.is_raised() {
                 Stop::Interrupted
             } else {
                 e
@@ -143,7 +144,7 @@ impl NexusRobot {
         url: url::NexusUrl,
         shared: Arc<Shared>,
         nexus: Arc<Link>,
-        interrupt: Arc<AtomicBool>,
+        interrupt: Interrupt,
     ) -> Result<NexusRobot, (Stop, Vec<Arc<Link>>)> {
         let at = &url.addr;
         let r = nexus.call(&[ClientElem::Open(OpenReq::Nexus {
@@ -249,11 +250,11 @@ impl NexusRobot {
         let _ = shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
             st.have_phb.then_some(())
         });
-        let pinger_stop = Arc::new(AtomicBool::new(false));
+        let pinger_stop = Interrupt::new();
         link::start_pinger(
             Arc::clone(&shared),
             vec![Arc::clone(&nexus), Arc::clone(&usbor)],
-            Arc::clone(&pinger_stop),
+            pinger_stop.clone(),
         );
         Ok(NexusRobot {
             pod: url.pod,
@@ -653,7 +654,7 @@ impl Robot for NexusRobot {
 
 impl Drop for NexusRobot {
     fn drop(&mut self) {
-        self.pinger_stop.store(true, Ordering::Relaxed);
+        self.pinger_stop.raise();
         self.shared.lock().closing = true;
         self.usbor.close();
         self.nexus.close();

@@ -15,7 +15,6 @@ pub mod progress;
 pub mod train;
 
 use std::rc::Rc;
-use std::sync::atomic::Ordering;
 
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -192,7 +191,7 @@ fn train(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
                 reward: t.reward,
             });
         }
-        !interrupt.load(Ordering::Relaxed)
+        !interrupt.is_raised()
     });
     progress.finish();
     let Some(out) = out else {
