@@ -20,6 +20,11 @@
 //!   spent computing or waking up late is not made up for, so that lag
 //!   only grows); over the smallest such difference of the robot's later
 //!   reports it is the delay beyond the fastest report (1 ms resolution);
+//! - the steady p99: the same over the reports that arrived while every
+//!   robot was on (from the first report of the last robot to join to
+//!   the last report of the first robot to end), without the join storm
+//!   (N robots starting, every join announced to every other) and the
+//!   leaving at the end;
 //! - lag: the most a robot's time fell behind the wall clock over the run
 //!   (a robot holding its 10 Hz has none);
 //! - dead robots (a process that did not end with exit code 0) and the
@@ -185,6 +190,8 @@ struct Run {
     dead: usize,
     p50: f64,
     p99: f64,
+    /// p99 while every robot was on (see the module's doc).
+    steady_p99: f64,
     peak_mib: f64,
     /// The most a robot's time fell behind the wall clock, ms.
     lag: f64,
@@ -363,8 +370,19 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
     for (from, time, at) in &seen {
         by_robot.entry(from).or_default().push((*time, *at));
     }
+    // While every robot was on: from the last robot's first report to
+    // the first robot's last one.
+    let on_from = by_robot
+        .values()
+        .map(|r| r.iter().map(|(_, at)| *at).fold(f64::INFINITY, f64::min))
+        .fold(0.0, f64::max);
+    let on_to = by_robot
+        .values()
+        .map(|r| r.iter().map(|(_, at)| *at).fold(0.0, f64::max))
+        .fold(f64::INFINITY, f64::min);
     let (mut lost, mut duplicates) = (0, 0);
     let mut lat = Vec::new();
+    let mut steady = Vec::new();
     let mut lags = Vec::new();
     for i in 0..n {
         let name = format!("R{i}");
@@ -380,18 +398,19 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
             eprintln!("  {name} lost {}: {missing:?}", steps as usize - distinct.len());
         }
         duplicates += reports.len() - distinct.len();
-        let mut offsets: Vec<f64> = {
-            let mut by_time: Vec<(i64, f64)> = reports.to_vec();
-            by_time.sort_by_key(|(t, _)| *t);
-            by_time.iter().map(|(t, at)| at - *t as f64).collect()
-        };
+        let mut by_time: Vec<(i64, f64)> = reports.to_vec();
+        by_time.sort_by_key(|(t, _)| *t);
+        let mut offsets: Vec<f64> = by_time.iter().map(|(t, at)| at - *t as f64).collect();
         // The offset is the latency plus the robot's lag so far, which
         // only grows: over the smallest offset from here on, it is the
         // latency beyond the fastest report.
         let mut floor = f64::INFINITY;
-        for o in offsets.iter_mut().rev() {
+        for (o, (_, at)) in offsets.iter_mut().zip(&by_time).rev() {
             floor = floor.min(*o);
             lat.push(*o - floor);
+            if (on_from..=on_to).contains(at) {
+                steady.push(*o - floor);
+            }
             *o = floor;
         }
         if let (Some(first), Some(last)) = (offsets.first(), offsets.last()) {
@@ -407,6 +426,7 @@ fn fleet(carrier: &str, n: usize, secs: u64, readers: bool) -> Run {
         dead,
         p50: percentile(&mut lat, 0.5),
         p99: percentile(&mut lat, 0.99),
+        steady_p99: percentile(&mut steady, 0.99),
         peak_mib: peak,
         lag: lags.iter().copied().fold(0.0, f64::max),
     }
@@ -449,13 +469,14 @@ fn main() {
         for &n in &counts {
             let r = fleet(carrier, n, secs, readers);
             println!(
-                "  {carrier:<9} {n:>4} robots  {:>8.0} delivered/s  lost {:>5}  dup {:>3}  dead {:>3}  p50 {:>7.1} ms  p99 {:>7.1} ms  lag {:>6.0} ms  {} {:>6.1} MiB",
+                "  {carrier:<9} {n:>4} robots  {:>8.0} delivered/s  lost {:>5}  dup {:>3}  dead {:>3}  p50 {:>7.1} ms  p99 {:>7.1} ms  steady p99 {:>7.1} ms  lag {:>6.0} ms  {} {:>6.1} MiB",
                 r.delivered_per_s,
                 r.lost,
                 r.duplicates,
                 r.dead,
                 r.p50,
                 r.p99,
+                r.steady_p99,
                 r.lag,
                 if carrier == "hub" { "hub" } else { "broker" },
                 r.peak_mib

@@ -62,7 +62,7 @@ const CLOSE_WAIT: Duration = Duration::from_millis(500);
 pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
-use crate::sync::lock;
+use crate::sync::{lock, Wake};
 
 /// Why a connection to the hub was not made.
 #[derive(Debug, thiserror::Error)]
@@ -168,6 +168,17 @@ struct Shared {
     /// the hub sends this robot the others' broadcast `position` reports
     /// (before, nobody would take them).
     reads: AtomicBool,
+}
+
+/// A raise of the program's interrupt ends a wait for the hub's answer
+/// at once (the wait is one sleep to its deadline).
+impl Wake for Shared {
+    fn wake(&self) {
+        // Under the lock: a wait between its look at the flag and its
+        // sleep is not missed.
+        drop(lock(&self.answers));
+        self.answered.notify_all();
+    }
 }
 
 impl Shared {
@@ -596,6 +607,7 @@ impl TcpLink {
         limit: usize,
     ) -> Result<TcpLink, LinkError> {
         let (watch, waiter) = watch::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
+        let interrupt = halt.flag();
         let shared = Arc::new(Shared {
             name: name.to_string(),
             addr: addr.to_string(),
@@ -626,6 +638,8 @@ impl TcpLink {
             seen: Mutex::default(),
             reads: AtomicBool::new(false),
         });
+        let waker: Arc<dyn Wake> = shared.clone();
+        interrupt.on_raise(Arc::downgrade(&waker));
         shared.handshake().map_err(|e| e.to_string())?;
         {
             let shared = shared.clone();
@@ -843,7 +857,7 @@ impl Link for TcpLink {
             if left.is_zero() {
                 return Err(LinkError::NoConnection(Some("the hub does not answer".into())));
             }
-            answers = crate::sync::wait_timeout(&self.shared.answered, answers, left.min(SLICE));
+            answers = crate::sync::wait_timeout(&self.shared.answered, answers, left);
         }
     }
 

@@ -35,9 +35,10 @@ impl HaltSignal {
         self.interrupt.raise();
     }
 
-    /// Whether the program was told to stop (Ctrl-C or a halt): every
-    /// blocking wait of a link looks at this at least every
-    /// [`inbox::SLICE`] and ends.
+    /// Whether the program was told to stop (Ctrl-C or a halt): a link's
+    /// waits on its condition variables are woken by the raise
+    /// ([`Interrupt::on_raise`]) and end at once; a socket read looks at
+    /// this at least every [`SLICE`](crate::net::inbox::SLICE).
     pub fn stopping(&self) -> bool {
         self.interrupt.is_raised()
     }

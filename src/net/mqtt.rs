@@ -45,7 +45,7 @@ use rumqttc::{
 
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::halt::HaltSignal;
-use crate::net::inbox::{self, Inbox, Stats, SLICE};
+use crate::net::inbox::{self, Inbox, Stats};
 use crate::net::link::{Link, LinkError, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
@@ -98,7 +98,7 @@ const INCOMING_MAX: usize = MAX_FRAME + 1024;
 /// `max_packet_size` keeps bigger ones away (docs/messaging-mqtt.md).
 const POISON_MAX: usize = 16 * 1024 * 1024;
 
-use crate::sync::lock;
+use crate::sync::{lock, Wake};
 
 /// The topics of one prefix.
 #[derive(Clone, Debug)]
@@ -223,6 +223,17 @@ struct Shared {
     /// step waits while a busy broker delivers others).
     born: Instant,
     heard: AtomicU64,
+}
+
+/// A raise of the program's interrupt ends a wait for the handshake at
+/// once (the wait is one sleep to its deadline).
+impl Wake for Shared {
+    fn wake(&self) {
+        // Under the lock: a wait between its look at the flag and its
+        // sleep is not missed.
+        drop(lock(&self.hs));
+        self.hs_changed.notify_all();
+    }
 }
 
 impl Shared {
@@ -472,6 +483,8 @@ impl MqttLink {
             born: Instant::now(),
             heard: AtomicU64::new(0),
         });
+        let waker: Arc<dyn Wake> = shared.clone();
+        shared.halt.flag().on_raise(Arc::downgrade(&waker));
         let will = LastWill::new(
             topics.presence(name),
             shared.presence_payload(false, Some("connection lost")),
@@ -543,7 +556,7 @@ impl MqttLink {
                 deadline = (heard + limit).min(last);
             }
             let left = deadline.saturating_duration_since(now);
-            hs = crate::sync::wait_timeout(&self.shared.hs_changed, hs, left.min(SLICE));
+            hs = crate::sync::wait_timeout(&self.shared.hs_changed, hs, left);
         }
     }
 

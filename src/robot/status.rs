@@ -6,18 +6,24 @@
 //! The line appears only while a command has been running for a moment
 //! (short commands never show it) and is cleared before the command
 //! returns, so it never mixes with what the program prints between
-//! commands. Uses the robot layer and indicatif, nothing else.
+//! commands. Its thread sleeps while no command runs (a command that
+//! starts wakes it) and ticks only while one shows its line. Uses the
+//! robot layer, the base's locks and indicatif, nothing else.
 
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{Command, MacroAction, MacroCall, Robot, RobotError};
 use crate::source::Span;
+use crate::sync::{lock, wait, wait_timeout};
 
 /// How long a command runs before its status line appears.
 pub const DELAY: Duration = Duration::from_millis(400);
+
+/// How often a line that shows moves its robot time on.
+const TICK: Duration = Duration::from_millis(100);
 
 /// The command in progress, as the ticker thread sees it.
 #[derive(Default)]
@@ -26,11 +32,20 @@ struct Current {
     running: Option<(Instant, i64, String)>,
     bar: Option<ProgressBar>,
     done: bool,
+    /// The ticker sleeps until told (no command runs).
+    idle: bool,
+}
+
+/// The command in progress and what wakes the ticker.
+#[derive(Default)]
+struct Shared {
+    current: Mutex<Current>,
+    changed: Condvar,
 }
 
 pub struct StatusRobot {
     inner: Box<dyn Robot>,
-    current: Arc<Mutex<Current>>,
+    shared: Arc<Shared>,
 }
 
 /// The status text: robot time (paced to the wall clock, so it moves on
@@ -43,28 +58,29 @@ fn line(start_ms: i64, since: Duration, text: &str) -> String {
 impl StatusRobot {
     /// Wraps `inner`; a thread keeps the line up to date while commands run.
     pub fn new(inner: Box<dyn Robot>) -> StatusRobot {
-        let current = Arc::new(Mutex::new(Current::default()));
-        let shared = current.clone();
+        let shared = Arc::new(Shared::default());
+        let ticking = shared.clone();
         // Without the thread there is simply no status line.
         let _ = std::thread::Builder::new()
             .name("rsx-status".into())
-            .spawn(move || ticker(shared));
-        StatusRobot { inner, current }
+            .spawn(move || ticker(ticking));
+        StatusRobot { inner, shared }
     }
 
     fn begin(&mut self, text: String) {
         let now = self.inner.now_ms();
-        if let Ok(mut c) = self.current.lock() {
-            c.running = Some((Instant::now(), now, text));
+        let mut c = lock(&self.shared.current);
+        c.running = Some((Instant::now(), now, text));
+        if c.idle {
+            self.shared.changed.notify_one();
         }
     }
 
     fn end(&mut self) {
-        if let Ok(mut c) = self.current.lock() {
-            c.running = None;
-            if let Some(bar) = c.bar.take() {
-                bar.finish_and_clear();
-            }
+        let mut c = lock(&self.shared.current);
+        c.running = None;
+        if let Some(bar) = c.bar.take() {
+            bar.finish_and_clear();
         }
     }
 
@@ -79,26 +95,28 @@ impl StatusRobot {
 impl Drop for StatusRobot {
     fn drop(&mut self) {
         self.end();
-        if let Ok(mut c) = self.current.lock() {
-            c.done = true;
-        }
+        lock(&self.shared.current).done = true;
+        self.shared.changed.notify_one();
     }
 }
 
 /// Shows the line once a command has run for [`DELAY`], and moves its
-/// robot time on every 100 ms.
-fn ticker(shared: Arc<Mutex<Current>>) {
+/// robot time on every [`TICK`]; sleeps while no command runs.
+fn ticker(shared: Arc<Shared>) {
+    let mut c = lock(&shared.current);
     loop {
-        std::thread::sleep(Duration::from_millis(100));
-        let Ok(mut c) = shared.lock() else { return };
         if c.done {
             return;
         }
         let Some((started, start_ms, text)) = c.running.clone() else {
+            c.idle = true;
+            c = wait(&shared.changed, c);
+            c.idle = false;
             continue;
         };
         let since = started.elapsed();
         if since < DELAY {
+            c = wait_timeout(&shared.changed, c, DELAY - since);
             continue;
         }
         let msg = line(start_ms, since, &text);
@@ -114,6 +132,7 @@ fn ticker(shared: Arc<Mutex<Current>>) {
                 c.bar = Some(bar);
             }
         }
+        c = wait_timeout(&shared.changed, c, TICK);
     }
 }
 

@@ -237,7 +237,10 @@ fn rejoin(it: &mut Host, span: Span, limit: Duration) -> RtResult<()> {
             let why = n.link.last_error();
             return Err(lost(why, span));
         }
-        std::thread::sleep(crate::net::inbox::SLICE);
+        // The link has no signal for coming back: look again in a slice,
+        // woken at once by an interrupt.
+        it.interrupt
+            .sleep_until(Instant::now() + crate::net::inbox::SLICE);
     }
 }
 
