@@ -41,6 +41,7 @@ use std::time::{Duration, Instant};
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
 use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::readable::Readable;
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
 use crate::net::wire::{self, Frame, Message};
@@ -147,6 +148,9 @@ struct Shared {
     /// Wakes the background reader for data while the program is not in
     /// `recv`.
     watch: Watch,
+    /// The program's sleep in `recv` once nothing came for a slice: woken
+    /// by data or by the interrupt.
+    readable: Readable,
     born: Instant,
     /// When the hub was last heard, ms after `born`.
     last_heard: AtomicU64,
@@ -171,13 +175,14 @@ struct Shared {
 }
 
 /// A raise of the program's interrupt ends a wait for the hub's answer
-/// at once (the wait is one sleep to its deadline).
+/// or for a message at once (each is one sleep to its deadline).
 impl Wake for Shared {
     fn wake(&self) {
         // Under the lock: a wait between its look at the flag and its
         // sleep is not missed.
         drop(lock(&self.answers));
         self.answered.notify_all();
+        self.readable.wake();
     }
 }
 
@@ -608,6 +613,7 @@ impl TcpLink {
     ) -> Result<TcpLink, LinkError> {
         let (watch, waiter) = watch::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
         let interrupt = halt.flag();
+        let readable = Readable::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
         let shared = Arc::new(Shared {
             name: name.to_string(),
             addr: addr.to_string(),
@@ -627,6 +633,7 @@ impl TcpLink {
             rd: Mutex::new(None),
             in_recv: AtomicBool::new(false),
             watch,
+            readable,
             born: Instant::now(),
             last_heard: Default::default(),
             received: Default::default(),
@@ -761,6 +768,8 @@ impl Link for TcpLink {
         let deadline = start + Duration::from_millis(ms.max(0) as u64);
         sh.in_recv.store(true, Ordering::SeqCst);
         sh.watch.disarm();
+        // Nothing came in the last slice read: sleep instead of reading on.
+        let mut quiet = false;
         let result = loop {
             if sh.inbox.stopping() {
                 break None;
@@ -781,6 +790,16 @@ impl Link for TcpLink {
             if let Some(m) = sh.inbox.take(Duration::ZERO) {
                 break Some(m);
             }
+            if quiet && r.buf.buffer().is_empty() {
+                // One sleep until data comes, the time is up, the hub has
+                // been silent for too long, or the interrupt wakes it.
+                let silence = SILENCE.saturating_sub(sh.silent_for());
+                sh.readable.wait(r.buf.get_ref(), left.min(silence));
+                if sh.inbox.stopping() {
+                    break None;
+                }
+            }
+            quiet = false;
             match sh.read_next(r, left) {
                 Ok(Some((Frame::Tracked { session, n, msg }, _))) => {
                     drop(guard);
@@ -811,7 +830,7 @@ impl Link for TcpLink {
                         sh.down(&e);
                     }
                 }
-                Ok(None) => {}
+                Ok(None) => quiet = true,
                 Err(e) => {
                     drop(guard);
                     sh.down(&e);

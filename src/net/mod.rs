@@ -22,6 +22,7 @@ pub mod mqtt_payload;
 pub mod msg_frame;
 pub mod observed;
 pub mod outbox;
+pub mod readable;
 pub mod report;
 pub mod route;
 pub mod tasks;

@@ -3,8 +3,9 @@
 //! `synchronize`), for a busy robot (`start`), for an MQTT broker, or for
 //! a Nexus that does not answer. The run ends with exit code 130 well
 //! within a second (an uninterruptible wait took its full 30 s); the
-//! bound has a margin for a loaded machine, the waits themselves look at
-//! the flag every 20 ms.
+//! bound has a margin for a loaded machine: the waits themselves are
+//! woken by the raise (`rsx::sync::Interrupt`), a socket read looks at the
+//! flag every 20 ms.
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};

@@ -478,3 +478,35 @@ pub fn start_pinger(shared: Arc<Shared>, links: Vec<Arc<Link>>, stop: Interrupt)
 pub fn tag_index(t: PropTag) -> usize {
     t as usize
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wait for a reply is one sleep to its deadline: the raise of the
+    /// interrupt given to `set_interrupt` is what ends it early (without
+    /// the wake it would sleep its 10 s).
+    #[test]
+    fn a_raise_ends_a_wait_for_a_reply_at_once() {
+        let shared = Shared::new(Duration::from_secs(30));
+        let flag = Interrupt::new();
+        shared.set_interrupt(flag.clone());
+        let raiser = {
+            let flag = flag.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(Duration::from_millis(100));
+                flag.raise();
+            })
+        };
+        let t = Instant::now();
+        let r = shared.wait_for(Some(t + Duration::from_secs(10)), Some(&flag), |_| None::<()>);
+        let took = t.elapsed();
+        let _ = raiser.join();
+        assert_eq!(r, Err(WaitErr::Interrupted));
+        assert!(
+            took >= Duration::from_millis(100),
+            "ended before the raise: {took:?}"
+        );
+        assert!(took < Duration::from_secs(5), "slept on past the raise: {took:?}");
+    }
+}
