@@ -11,35 +11,15 @@ mod ext;
 pub mod files;
 
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::net::HaltSignal;
 use crate::robot::Robot;
+use crate::sync::Interrupt;
 
 pub use ext::Extensions;
-
-/// Set by a clock or a message link that cannot wait where it is called
-/// (a robot of a virtual-time scenario: its robot time passes, and its
-/// messages arrive, while the scheduler runs the other robots). The
-/// program then suspends at the operation that waited.
-#[derive(Clone, Debug, Default)]
-pub struct Pause(std::rc::Rc<std::cell::Cell<bool>>);
-
-impl Pause {
-    /// Asks the running program to suspend.
-    pub fn request(&self) {
-        self.0.set(true);
-    }
-
-    /// Whether a suspension was asked for; clears the request.
-    pub fn take(&self) -> bool {
-        self.0.replace(false)
-    }
-}
 
 pub struct Host {
     pub robot: Box<dyn Robot>,
@@ -56,13 +36,11 @@ pub struct Host {
     /// The program's command-line arguments (`args()`).
     pub args: Vec<String>,
     /// Set to stop the program at its next step (Ctrl-C, a halt).
-    pub interrupt: Arc<AtomicBool>,
+    pub interrupt: Interrupt,
     /// Set when the whole system must halt (a `halt` message).
     pub halt: HaltSignal,
     /// State of standard modules, one slot per type.
     pub ext: Extensions,
-    /// Asked for by what cannot wait here (see [`Pause`]).
-    pub pause: Pause,
     /// Where relative file names point, and whether writing is allowed.
     pub files: files::Files,
     /// The steps and time the program may still use, and the heap check
@@ -75,7 +53,7 @@ pub struct Host {
 
 impl Host {
     pub fn new(robot: Box<dyn Robot>, out: Box<dyn Write>, seed: u64) -> Host {
-        let interrupt = Arc::new(AtomicBool::new(false));
+        let interrupt = Interrupt::new();
         Host {
             robot,
             out,
@@ -87,7 +65,6 @@ impl Host {
             halt: HaltSignal::new(interrupt.clone()),
             interrupt,
             ext: Extensions::default(),
-            pause: Pause::default(),
             files: files::Files::default(),
             budget: crate::limits::Budget::default(),
             observer: None,
@@ -97,7 +74,7 @@ impl Host {
     /// Whether the program was asked to stop.
     #[inline]
     pub fn interrupted(&self) -> bool {
-        self.interrupt.load(Ordering::Relaxed)
+        self.interrupt.is_raised()
     }
 
     /// Uses `halt` (shared with whoever may raise it) and its flag.
@@ -107,7 +84,7 @@ impl Host {
     }
 
     /// Makes `halt` share the given interrupt flag.
-    pub fn set_interrupt(&mut self, flag: Arc<AtomicBool>) {
+    pub fn set_interrupt(&mut self, flag: Interrupt) {
         self.interrupt = flag.clone();
         self.halt = HaltSignal::new(flag);
     }

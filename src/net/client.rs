@@ -36,14 +36,16 @@ use std::io::Write;
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use crate::net::halt::HaltSignal;
 use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::link::{LastError, Link, LinkError, Received, Tasks};
+use crate::net::readable::Readable;
 use crate::net::tasks::{Busy, TaskBoard};
 use crate::net::watch::{self, Waiter, Watch};
-use crate::net::wire::{self, Frame, Message};
+use crate::net::wire::{self, Frame, Message, Refusal};
 
 /// How long connecting and registering may take.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(3);
@@ -62,23 +64,28 @@ const CLOSE_WAIT: Duration = Duration::from_millis(500);
 pub const BACKOFF_MIN: Duration = Duration::from_millis(100);
 pub const BACKOFF_MAX: Duration = Duration::from_secs(2);
 
-use crate::sync::lock;
+use crate::sync::{lock, Wake};
 
 /// Why a connection to the hub was not made.
 #[derive(Debug, thiserror::Error)]
 enum HandshakeError {
-    /// The hub answered the hello with a refusal (its reason).
+    /// The hub answered the hello with a refusal (its code and reason).
     #[error("the hub refused {name}: {reason}")]
-    Refused { name: String, reason: String },
+    Refused {
+        name: String,
+        code: Refusal,
+        reason: String,
+    },
     /// It could not be made; the message says why.
     #[error("{0}")]
     Failed(String),
 }
 
 impl HandshakeError {
-    /// Whether trying again cannot help: the hub refused the token.
+    /// Whether trying again cannot help: the hub refused what will not
+    /// change (the token).
     fn is_final(&self) -> bool {
-        matches!(self, HandshakeError::Refused { reason, .. } if reason == wire::BAD_TOKEN)
+        matches!(self, HandshakeError::Refused { code, .. } if code.is_final())
     }
 }
 
@@ -135,7 +142,7 @@ struct Shared {
     answered: Condvar,
     /// Why the connection went down, why reconnecting failed, or a message
     /// that could not be delivered.
-    last_error: Mutex<Option<String>>,
+    last_error: Mutex<Option<LastError>>,
     /// What this robot offered (offered again after a reconnect).
     offered: Mutex<Option<Tasks>>,
     board: TaskBoard,
@@ -147,6 +154,9 @@ struct Shared {
     /// Wakes the background reader for data while the program is not in
     /// `recv`.
     watch: Watch,
+    /// The program's sleep in `recv` once nothing came for a slice: woken
+    /// by data or by the interrupt.
+    readable: Readable,
     born: Instant,
     /// When the hub was last heard, ms after `born`.
     last_heard: AtomicU64,
@@ -170,6 +180,18 @@ struct Shared {
     reads: AtomicBool,
 }
 
+/// A raise of the program's interrupt ends a wait for the hub's answer
+/// or for a message at once (each is one sleep to its deadline).
+impl Wake for Shared {
+    fn wake(&self) {
+        // Under the lock: a wait between its look at the flag and its
+        // sleep is not missed.
+        drop(lock(&self.answers));
+        self.answered.notify_all();
+        self.readable.wake();
+    }
+}
+
 impl Shared {
     fn write(&self, frame: &Frame) -> Result<(), LinkError> {
         self.write_bytes(&wire::encode(frame)?)
@@ -186,7 +208,7 @@ impl Shared {
             *w = None;
             self.up.store(false, Ordering::SeqCst);
             let reason = io_reason(&e, "write");
-            self.set_error(format!("No connection: {reason}"));
+            self.set_error(LastError::Lost(reason.clone()));
             return Err(LinkError::NoConnection(Some(format!(
                 "cannot send to the hub: {reason}"
             ))));
@@ -195,10 +217,10 @@ impl Shared {
     }
 
     fn no_connection(&self) -> LinkError {
-        LinkError::down(lock(&self.last_error).as_deref())
+        LinkError::down(lock(&self.last_error).as_ref())
     }
 
-    fn set_error(&self, e: String) {
+    fn set_error(&self, e: LastError) {
         *lock(&self.last_error) = Some(e);
     }
 
@@ -233,13 +255,14 @@ impl Shared {
         let mut reader = stream;
         let (robots, declared) = match wire::read_frame(&mut reader) {
             Ok(Some(Frame::Welcome { robots, declared, .. })) => (robots, declared),
-            Ok(Some(Frame::Refused { reason })) => {
+            Ok(Some(Frame::Refused { code, reason })) => {
                 return Err(HandshakeError::Refused {
                     name: self.name.clone(),
+                    code,
                     reason,
                 })
             }
-            Ok(Some(Frame::Error { reason })) => return Err(format!("the hub said: {reason}").into()),
+            Ok(Some(Frame::Error { reason, .. })) => return Err(format!("the hub said: {reason}").into()),
             Ok(_) => return Err(format!("{addr} did not answer as a hub").into()),
             Err(e) if e.timed_out() => {
                 return Err(format!(
@@ -326,21 +349,22 @@ impl Shared {
                     d.connected.remove(&robot);
                 }
             }
-            Frame::Undelivered { reason, .. } => self.set_error(reason),
+            Frame::Undelivered { reason, .. } => self.set_error(LastError::Other(reason)),
             Frame::Ack { session, n } if session == self.session => {
                 let mut u = lock(&self.unacked);
                 while u.front().is_some_and(|(m, _)| *m <= n) {
                     u.pop_front();
                 }
             }
-            Frame::Error { reason } => {
-                // A message to a robot that is not there (an older hub, or
-                // it left just now): not fatal.
-                if reason.starts_with("no robot named") {
-                    self.set_error(reason);
-                } else {
+            Frame::Error { code, reason } => {
+                if code.ends_connection() {
                     return Err(format!("the hub said: {reason}"));
                 }
+                // No code this robot knows: an older hub's word on a message
+                // to a robot that was not there (it kept the connection), or
+                // a newer hub's. Kept as the last error; if the hub hangs up,
+                // reading finds out.
+                self.set_error(LastError::Other(reason));
             }
             _ => {}
         }
@@ -490,7 +514,7 @@ impl Shared {
         // The background reader notices at once.
         self.watch.wake();
         if was_up && !self.closing.load(Ordering::SeqCst) {
-            self.set_error(format!("No connection: {reason}"));
+            self.set_error(LastError::Lost(reason.to_string()));
         }
     }
 
@@ -546,7 +570,7 @@ fn session(shared: Arc<Shared>, mut waiter: Waiter) {
                 }
                 Err(e) => {
                     let fatal = e.is_final();
-                    shared.set_error(format!("No connection: {e}"));
+                    shared.set_error(LastError::Lost(e.to_string()));
                     if fatal {
                         return;
                     }
@@ -596,6 +620,8 @@ impl TcpLink {
         limit: usize,
     ) -> Result<TcpLink, LinkError> {
         let (watch, waiter) = watch::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
+        let interrupt = halt.flag();
+        let readable = Readable::new().map_err(|e| format!("cannot watch a connection: {e}"))?;
         let shared = Arc::new(Shared {
             name: name.to_string(),
             addr: addr.to_string(),
@@ -615,6 +641,7 @@ impl TcpLink {
             rd: Mutex::new(None),
             in_recv: AtomicBool::new(false),
             watch,
+            readable,
             born: Instant::now(),
             last_heard: Default::default(),
             received: Default::default(),
@@ -626,6 +653,8 @@ impl TcpLink {
             seen: Mutex::default(),
             reads: AtomicBool::new(false),
         });
+        let waker: Arc<dyn Wake> = shared.clone();
+        interrupt.on_raise(Arc::downgrade(&waker));
         shared.handshake().map_err(|e| e.to_string())?;
         {
             let shared = shared.clone();
@@ -732,7 +761,7 @@ impl Link for TcpLink {
         self.shared.board.busy(robot)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         let sh = &self.shared;
@@ -742,11 +771,13 @@ impl Link for TcpLink {
         }
         // What the background reader queued comes first.
         if let Some(m) = sh.inbox.take(Duration::ZERO) {
-            return Ok((Some(m), elapsed()));
+            return Ok(Poll::Ready((Some(m), elapsed())));
         }
         let deadline = start + Duration::from_millis(ms.max(0) as u64);
         sh.in_recv.store(true, Ordering::SeqCst);
         sh.watch.disarm();
+        // Nothing came in the last slice read: sleep instead of reading on.
+        let mut quiet = false;
         let result = loop {
             if sh.inbox.stopping() {
                 break None;
@@ -767,6 +798,16 @@ impl Link for TcpLink {
             if let Some(m) = sh.inbox.take(Duration::ZERO) {
                 break Some(m);
             }
+            if quiet && r.buf.buffer().is_empty() {
+                // One sleep until data comes, the time is up, the hub has
+                // been silent for too long, or the interrupt wakes it.
+                let silence = SILENCE.saturating_sub(sh.silent_for());
+                sh.readable.wait(r.buf.get_ref(), left.min(silence));
+                if sh.inbox.stopping() {
+                    break None;
+                }
+            }
+            quiet = false;
             match sh.read_next(r, left) {
                 Ok(Some((Frame::Tracked { session, n, msg }, _))) => {
                     drop(guard);
@@ -797,7 +838,7 @@ impl Link for TcpLink {
                         sh.down(&e);
                     }
                 }
-                Ok(None) => {}
+                Ok(None) => quiet = true,
                 Err(e) => {
                     drop(guard);
                     sh.down(&e);
@@ -821,7 +862,7 @@ impl Link for TcpLink {
         if !sh.watch.arm() || buffered {
             sh.watch.wake();
         }
-        Ok((result, elapsed()))
+        Ok(Poll::Ready((result, elapsed())))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
@@ -843,7 +884,7 @@ impl Link for TcpLink {
             if left.is_zero() {
                 return Err(LinkError::NoConnection(Some("the hub does not answer".into())));
             }
-            answers = crate::sync::wait_timeout(&self.shared.answered, answers, left.min(SLICE));
+            answers = crate::sync::wait_timeout(&self.shared.answered, answers, left);
         }
     }
 
@@ -852,7 +893,7 @@ impl Link for TcpLink {
         self.shared.write(&Frame::Offer { tasks })
     }
 
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<LastError> {
         lock(&self.shared.last_error).clone()
     }
 

@@ -43,7 +43,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::Notify;
 
 use crate::net::outbox::{self, Drain, Outbox};
-use crate::net::wire::{self, Frame, Message};
+use crate::net::wire::{self, Fault, Frame, Message, Refusal};
 use crate::net::{msg_frame, route};
 use crate::sync::lock;
 
@@ -438,11 +438,12 @@ async fn read_hello(
     let hello = tokio::select! {
         h = tokio::time::timeout(config.hello_timeout, read_frame(reader)) => h,
         _ = evict.notified() => {
-            send_now(writer, &Frame::Error { reason: "too many connections that have not said hello".into() }).await;
+            let reason = "too many connections that have not said hello".into();
+            send_now(writer, &Frame::Error { code: Fault::Crowded, reason }).await;
             return None;
         }
     };
-    let reason = match hello {
+    let (code, reason) = match hello {
         Ok(Ok(Some(Frame::Hello {
             name,
             token,
@@ -450,11 +451,11 @@ async fn read_hello(
             reports,
         }))) => return Some((name, token, resume, reports.unwrap_or(true))),
         Ok(Ok(None)) => return None,
-        Ok(Ok(Some(_))) => "the first frame must be hello".to_string(),
-        Ok(Err(e)) => e,
-        Err(_) => "no hello in time".to_string(),
+        Ok(Ok(Some(_))) => (Fault::NoHello, "the first frame must be hello".to_string()),
+        Ok(Err(e)) => (Fault::BadFrame, e),
+        Err(_) => (Fault::NoHello, "no hello in time".to_string()),
     };
-    send_now(writer, &Frame::Error { reason }).await;
+    send_now(writer, &Frame::Error { code, reason }).await;
     None
 }
 
@@ -523,7 +524,8 @@ async fn handle(
         send_now(
             &mut writer,
             &Frame::Refused {
-                reason: wire::BAD_TOKEN.into(),
+                code: Refusal::BadToken,
+                reason: "bad token".into(),
             },
         )
         .await;
@@ -533,6 +535,7 @@ async fn handle(
         send_now(
             &mut writer,
             &Frame::Refused {
+                code: Refusal::BadName,
                 reason: "a robot name is 1 to 64 letters, digits, `_` or `-`".into(),
             },
         )
@@ -558,14 +561,17 @@ async fn handle(
             _ => None,
         };
         if guard.clients.contains_key(&name) {
-            Err(format!("the name {name} is taken"))
+            Err((Refusal::Taken, format!("the name {name} is taken")))
         } else if let Some(left) = reserved {
-            Err(format!(
+            Err((Refusal::Reserved, format!(
                 "the name {name} is reserved for its lost connection for {:.0} s more (a robot of its own secret, `--robots {name}:SECRET`, may take it at once)",
                 left.as_secs_f64().ceil()
-            ))
+            )))
         } else if guard.clients.len() >= config.max_robots {
-            Err(format!("the hub is full ({} robots)", config.max_robots))
+            Err((
+                Refusal::Full,
+                format!("the hub is full ({} robots)", config.max_robots),
+            ))
         } else {
             guard.next_serial += 1;
             let serial = guard.next_serial;
@@ -603,11 +609,11 @@ async fn handle(
     };
     let serial = match registered {
         Ok(serial) => serial,
-        Err(reason) => {
+        Err((code, reason)) => {
             if config.log {
                 eprintln!("hub: refused {peer}: {reason}");
             }
-            send_now(&mut writer, &Frame::Refused { reason }).await;
+            send_now(&mut writer, &Frame::Refused { code, reason }).await;
             return;
         }
     };
@@ -617,15 +623,19 @@ async fn handle(
     let writer_task = tokio::spawn(write_loop(writer, rx));
     announce(&reg, &name, serial, true, None, &config);
     let mut bye = false;
-    let reason = tokio::select! {
+    let ended = tokio::select! {
         r = serve_client(&mut reader, &name, &out, &reg, &config, &mut bye) => r,
-        _ = kick.notified() => Some("it does not read its messages".to_string()),
+        _ = kick.notified() => Some((Fault::NotReading, "it does not read its messages".to_string())),
     };
-    if let Some(r) = &reason {
-        if let Ok(bytes) = wire::encode(&Frame::Error { reason: r.clone() }) {
+    let reason = ended.map(|(code, reason)| {
+        if let Ok(bytes) = wire::encode(&Frame::Error {
+            code,
+            reason: reason.clone(),
+        }) {
             out.push(Arc::from(bytes));
         }
-    }
+        reason
+    });
     drop(out);
     let removed = {
         let mut guard = lock(&reg);
@@ -684,7 +694,7 @@ fn announce(
 }
 
 /// Reads and routes one client's frames; returns why it ended (`None`
-/// for a clean goodbye or close).
+/// for a clean goodbye or close), as the error to send it.
 async fn serve_client(
     reader: &mut ReadSide,
     name: &str,
@@ -692,7 +702,7 @@ async fn serve_client(
     reg: &Shared,
     config: &HubConfig,
     bye: &mut bool,
-) -> Option<String> {
+) -> Option<(Fault, String)> {
     // One timer for the silence rule, moved on only when it goes off (not
     // set and cancelled for every frame): a client is silent when no frame
     // came for `silence` since the hub was last ready to read one.
@@ -711,14 +721,14 @@ async fn serve_client(
                 () = &mut silence => {
                     let due = waiting_since + config.silence;
                     if tokio::time::Instant::now() >= due {
-                        return Some(format!("silent for {} s", config.silence.as_secs_f64()));
+                        return Some((Fault::Silent, format!("silent for {} s", config.silence.as_secs_f64())));
                     }
                     silence.as_mut().reset(due);
                 }
             }
         };
         let bytes: Arc<[u8]> = match bytes {
-            Err(e) => return Some(e),
+            Err(e) => return Some((Fault::BadFrame, e)),
             Ok(None) => return None,
             Ok(Some(b)) => Arc::from(b),
         };
@@ -738,7 +748,7 @@ async fn serve_client(
         }
         let frame = match wire::decode(body(&bytes)) {
             Ok(f) => f,
-            Err(e) => return Some(e.to_string()),
+            Err(e) => return Some((Fault::BadFrame, e.to_string())),
         };
         match frame {
             Frame::Heartbeat => {}
@@ -821,7 +831,10 @@ async fn serve_client(
                 }
             }
             other => {
-                return Some(format!("unexpected {} frame", frame_name(&other)));
+                return Some((
+                    Fault::Unexpected,
+                    format!("unexpected {} frame", frame_name(&other)),
+                ));
             }
         }
     }

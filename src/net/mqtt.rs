@@ -36,6 +36,7 @@
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use rumqttc::{
@@ -45,8 +46,8 @@ use rumqttc::{
 
 use crate::net::client::{BACKOFF_MAX, BACKOFF_MIN, HEARTBEAT};
 use crate::net::halt::HaltSignal;
-use crate::net::inbox::{self, Inbox, Stats, SLICE};
-use crate::net::link::{Link, LinkError, Tasks};
+use crate::net::inbox::{self, Inbox, Stats};
+use crate::net::link::{LastError, Link, LinkError, Received, Tasks};
 use crate::net::mqtt_payload::{
     beat_session, decode_presence, decode_roster, encode_beat, encode_message, encode_presence, encode_roster,
 };
@@ -98,7 +99,7 @@ const INCOMING_MAX: usize = MAX_FRAME + 1024;
 /// `max_packet_size` keeps bigger ones away (docs/messaging-mqtt.md).
 const POISON_MAX: usize = 16 * 1024 * 1024;
 
-use crate::sync::lock;
+use crate::sync::{lock, Wake};
 
 /// The topics of one prefix.
 #[derive(Clone, Debug)]
@@ -203,7 +204,7 @@ struct Shared {
     presence: Mutex<HashMap<String, Presence>>,
     roster: Mutex<Roster>,
     held: Mutex<VecDeque<HeldOut>>,
-    last_error: Mutex<Option<String>>,
+    last_error: Mutex<Option<LastError>>,
     offered: Mutex<Tasks>,
     seen: Mutex<Seen>,
     hs: Mutex<Handshake>,
@@ -225,13 +226,24 @@ struct Shared {
     heard: AtomicU64,
 }
 
+/// A raise of the program's interrupt ends a wait for the handshake at
+/// once (the wait is one sleep to its deadline).
+impl Wake for Shared {
+    fn wake(&self) {
+        // Under the lock: a wait between its look at the flag and its
+        // sleep is not missed.
+        drop(lock(&self.hs));
+        self.hs_changed.notify_all();
+    }
+}
+
 impl Shared {
-    fn set_error(&self, e: String) {
+    fn set_error(&self, e: LastError) {
         *lock(&self.last_error) = Some(e);
     }
 
     fn no_connection(&self) -> LinkError {
-        LinkError::down(lock(&self.last_error).as_deref())
+        LinkError::down(lock(&self.last_error).as_ref())
     }
 
     fn presence_payload(&self, online: bool, reason: Option<&str>) -> Vec<u8> {
@@ -472,6 +484,8 @@ impl MqttLink {
             born: Instant::now(),
             heard: AtomicU64::new(0),
         });
+        let waker: Arc<dyn Wake> = shared.clone();
+        shared.halt.flag().on_raise(Arc::downgrade(&waker));
         let will = LastWill::new(
             topics.presence(name),
             shared.presence_payload(false, Some("connection lost")),
@@ -543,7 +557,7 @@ impl MqttLink {
                 deadline = (heard + limit).min(last);
             }
             let left = deadline.saturating_duration_since(now);
-            hs = crate::sync::wait_timeout(&self.shared.hs_changed, hs, left.min(SLICE));
+            hs = crate::sync::wait_timeout(&self.shared.hs_changed, hs, left);
         }
     }
 
@@ -719,9 +733,9 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                             // acknowledge it (else it comes back forever).
                             eventloop.mqtt_options.set_max_packet_size(n + 16, INCOMING_MAX);
                         } else {
-                            shared.set_error(format!(
+                            shared.set_error(LastError::Other(format!(
                                 "the broker delivers a message of {n} bytes, over the {POISON_MAX} bytes this robot reads: set the broker's max_packet_size (docs/messaging-mqtt.md)"
-                            ));
+                            )));
                         }
                     }
                     let first = !lock(&shared.hs).connack;
@@ -739,7 +753,7 @@ fn event_thread(shared: Arc<Shared>, client: AsyncClient, mut eventloop: EventLo
                     // The reason first: a program that sees the link down
                     // reads it at once.
                     if over.is_none() {
-                        shared.set_error(format!("No connection: {reason}"));
+                        shared.set_error(LastError::Lost(reason.to_string()));
                     }
                     shared.up.store(false, Ordering::SeqCst);
                     tokio::time::sleep(delay).await;
@@ -788,12 +802,12 @@ fn expire_held(shared: &Shared) {
     let mut held = lock(&shared.held);
     while held.front().is_some_and(|h| h.since.elapsed() >= hold) {
         if let Some(h) = held.pop_front() {
-            shared.set_error(format!(
+            shared.set_error(LastError::Other(format!(
                 "{} did not join within {} s: the `{}` message to it was not delivered",
                 h.to,
                 hold.as_secs_f64(),
                 h.kind
-            ));
+            )));
         }
     }
 }
@@ -880,21 +894,25 @@ fn on_publish(shared: &Arc<Shared>, client: &AsyncClient, topic: &str, payload: 
                 .map(|(m, _)| m.kind)
                 .unwrap_or_else(|| "?".into());
             shared.inbox.refused(&kind);
-            shared.set_error(format!(
+            shared.set_error(LastError::Other(format!(
                 "a `{kind}` message of {} bytes on {topic} is over the {MAX_FRAME}-byte limit: dropped",
                 payload.len()
-            ));
+            )));
             return;
         }
         if retained {
             // Only presence is retained: a retained message would be obeyed
             // by every robot that joins, long after it was sent.
             shared.retained.fetch_add(1, Ordering::Relaxed);
-            shared.set_error(format!("a retained message on {topic} was ignored"));
+            shared.set_error(LastError::Other(format!(
+                "a retained message on {topic} was ignored"
+            )));
             return;
         }
         let Some((mut msg, id)) = decode_message(payload) else {
-            shared.set_error(format!("a message on {topic} is not a message map (ignored)"));
+            shared.set_error(LastError::Other(format!(
+                "a message on {topic} is not a message map (ignored)"
+            )));
             return;
         };
         // The broker delivers broadcasts to their sender too.
@@ -1034,7 +1052,7 @@ impl Link for MqttLink {
         publish(&self.client, topic, qos, false, payload, &sh.halt)
     }
 
-    fn recv(&mut self, ms: i64) -> Result<(Option<Message>, i64), LinkError> {
+    fn recv(&mut self, ms: i64) -> Result<Poll<Received>, LinkError> {
         let start = Instant::now();
         let elapsed = || start.elapsed().as_millis().min(i64::MAX as u128) as i64;
         if !self.shared.reads.swap(true, Ordering::SeqCst) {
@@ -1045,7 +1063,7 @@ impl Link for MqttLink {
         }
         // Down or not: the event loop reconnects meanwhile.
         let m = self.shared.inbox.take(Duration::from_millis(ms.max(0) as u64));
-        Ok((m, elapsed()))
+        Ok(Poll::Ready((m, elapsed())))
     }
 
     fn query(&mut self, robot: &str) -> Result<Option<Tasks>, LinkError> {
@@ -1070,7 +1088,7 @@ impl Link for MqttLink {
         )
     }
 
-    fn last_error(&self) -> Option<String> {
+    fn last_error(&self) -> Option<LastError> {
         lock(&self.shared.last_error).clone()
     }
 

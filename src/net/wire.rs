@@ -56,8 +56,14 @@ pub enum Frame {
         declared: Vec<String>,
     },
     /// Hub → robot: registration refused (name taken, bad token); the hub
-    /// closes the connection.
-    Refused { reason: String },
+    /// closes the connection. A robot acts on the `code`; the `reason` is
+    /// for people. A hub that sends no code (an older one) refused for a
+    /// reason the robot does not know ([`Refusal::Other`]).
+    Refused {
+        #[serde(default)]
+        code: Refusal,
+        reason: String,
+    },
     /// A message, either way.
     Msg(Message),
     /// A message that must arrive (everything but periodic reports):
@@ -103,9 +109,16 @@ pub enum Frame {
     },
     /// Either way, about once a second: "still here".
     Heartbeat,
-    /// Hub → robot: something was wrong with what the robot sent; the hub
-    /// closes the connection after a protocol error.
-    Error { reason: String },
+    /// Hub → robot: something was wrong; the hub closes the connection
+    /// after every error it sends now. A robot acts on the `code`; the
+    /// `reason` is for people. A hub that sends no code (an older one,
+    /// which also said so of a message to a robot that was not there and
+    /// kept the connection) reads as [`Fault::Other`].
+    Error {
+        #[serde(default)]
+        code: Fault,
+        reason: String,
+    },
     /// Robot → hub: leaving.
     Bye,
     /// Robot → hub: send me the others' broadcast `position` reports from
@@ -131,9 +144,69 @@ pub fn encode(frame: &Frame) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
-/// The reason of the [`Frame::Refused`] a hub sends a robot whose token
-/// is wrong: a refusal no reconnection can mend.
-pub const BAD_TOKEN: &str = "bad token";
+/// Why a hub refused a robot's hello ([`Frame::Refused`]'s `code`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Refusal {
+    /// The token (or the robot's own secret) is wrong.
+    BadToken,
+    /// The name is not a robot name (1 to 64 letters, digits, `_`, `-`).
+    BadName,
+    /// Another robot has the name.
+    Taken,
+    /// The name is kept for a robot whose connection was lost.
+    Reserved,
+    /// The hub has as many robots as it takes.
+    Full,
+    /// Anything else: what a hub that sends no code, or a code this robot
+    /// does not know, means.
+    #[default]
+    #[serde(other)]
+    Other,
+}
+
+impl Refusal {
+    /// Whether trying again cannot help: the hub will refuse the same
+    /// hello for the same reason (the others may clear: a name is freed,
+    /// a reservation runs out, a robot leaves a full hub).
+    pub fn is_final(self) -> bool {
+        matches!(self, Refusal::BadToken | Refusal::BadName)
+    }
+}
+
+/// What a hub's [`Frame::Error`] is about (its `code`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fault {
+    /// The first frame was not a hello, or none came in time.
+    NoHello,
+    /// Too many connections had not said hello: this one was dropped.
+    Crowded,
+    /// A frame could not be read (over the size limit, not a frame, or the
+    /// connection failed under it).
+    BadFrame,
+    /// A frame a robot does not send (a `welcome`, say).
+    Unexpected,
+    /// Nothing came from the robot for the hub's silence limit.
+    Silent,
+    /// The robot does not read its messages: its queue on the hub is full.
+    NotReading,
+    /// Anything else: what a hub that sends no code, or a code this robot
+    /// does not know, means.
+    #[default]
+    #[serde(other)]
+    Other,
+}
+
+impl Fault {
+    /// Whether the hub hangs up after saying so: every code it sends now.
+    /// An error of no code it knows (an older hub's, or a newer hub's) is
+    /// not taken to end the connection: if the hub does hang up, reading
+    /// finds out.
+    pub fn ends_connection(self) -> bool {
+        !matches!(self, Fault::Other)
+    }
+}
 
 /// Why a frame could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -238,6 +311,91 @@ mod tests {
         let bytes = encode(&f).unwrap();
         let mut r = &bytes[..];
         assert_eq!(read_frame(&mut r).unwrap(), Some(f));
+    }
+
+    #[test]
+    fn a_refusal_carries_its_code_and_old_or_unknown_codes_read_as_other() {
+        let f = Frame::Refused {
+            code: Refusal::BadToken,
+            reason: "bad token".into(),
+        };
+        let bytes = encode(&f).unwrap();
+        let body = std::str::from_utf8(&bytes[4..]).unwrap();
+        assert!(body.contains(r#""code":"bad_token""#), "{body}");
+        assert_eq!(decode(&bytes[4..]).unwrap(), f);
+        // An older hub sends no code; a newer one may send a code this
+        // robot does not know: both still read, as `Other`.
+        for body in [
+            r#"{"type":"refused","reason":"bad token"}"#,
+            r#"{"type":"refused","code":"too_early","reason":"come back later"}"#,
+        ] {
+            match decode(body.as_bytes()) {
+                Ok(Frame::Refused { code, .. }) => assert_eq!(code, Refusal::Other, "{body}"),
+                other => panic!("{body}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn an_error_carries_its_code_and_old_or_unknown_codes_read_as_other() {
+        for code in [
+            Fault::NoHello,
+            Fault::Crowded,
+            Fault::BadFrame,
+            Fault::Unexpected,
+            Fault::Silent,
+            Fault::NotReading,
+            Fault::Other,
+        ] {
+            let f = Frame::Error {
+                code,
+                reason: "why".into(),
+            };
+            let bytes = encode(&f).unwrap();
+            assert_eq!(decode(&bytes[4..]).unwrap(), f);
+        }
+        let bytes = encode(&Frame::Error {
+            code: Fault::NotReading,
+            reason: "it does not read its messages".into(),
+        })
+        .unwrap();
+        let body = std::str::from_utf8(&bytes[4..]).unwrap();
+        assert!(body.contains(r#""code":"not_reading""#), "{body}");
+        // An older hub sends no code (and said "no robot named …" so); a
+        // newer one may send a code this robot does not know.
+        for body in [
+            r#"{"type":"error","reason":"no robot named A9 is connected"}"#,
+            r#"{"type":"error","code":"too_loud","reason":"hush"}"#,
+        ] {
+            match decode(body.as_bytes()) {
+                Ok(Frame::Error { code, .. }) => assert_eq!(code, Fault::Other, "{body}"),
+                other => panic!("{body}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn every_error_code_but_other_ends_the_connection() {
+        for code in [
+            Fault::NoHello,
+            Fault::Crowded,
+            Fault::BadFrame,
+            Fault::Unexpected,
+            Fault::Silent,
+            Fault::NotReading,
+        ] {
+            assert!(code.ends_connection(), "{code:?}");
+        }
+        assert!(!Fault::Other.ends_connection());
+    }
+
+    #[test]
+    fn only_a_refusal_that_cannot_change_is_final() {
+        assert!(Refusal::BadToken.is_final());
+        assert!(Refusal::BadName.is_final());
+        for code in [Refusal::Taken, Refusal::Reserved, Refusal::Full, Refusal::Other] {
+            assert!(!code.is_final(), "{code:?}");
+        }
     }
 
     #[test]

@@ -18,7 +18,6 @@
 //! in [`crate::driver::plain`].
 
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use super::codes;
@@ -29,6 +28,7 @@ use crate::diag::Diagnostic;
 use crate::robot::command::Command;
 use crate::robot::{NativeError, Robot, RobotError};
 use crate::source::{FileId, Span};
+use crate::sync::Interrupt;
 
 /// How a plain script run ended.
 #[derive(Debug)]
@@ -145,7 +145,7 @@ pub fn diagnostic(e: &ScriptError, origin: Origin<'_>, text: &str, file: FileId)
 pub struct Runner<'a> {
     pub robot: &'a mut dyn Robot,
     pub trace: Option<&'a mut dyn Write>,
-    pub interrupt: &'a AtomicBool,
+    pub interrupt: &'a Interrupt,
 }
 
 impl Runner<'_> {
@@ -153,7 +153,7 @@ impl Runner<'_> {
     pub fn run(&mut self, mut exec: Exec, file: FileId) -> Ended {
         let script = Arc::clone(exec.script());
         loop {
-            if self.interrupt.load(Ordering::Relaxed) {
+            if self.interrupt.is_raised() {
                 return Ended::Interrupted;
             }
             let r = match exec.step() {
@@ -205,8 +205,11 @@ impl Runner<'_> {
         });
         let start = self.robot.now_ms();
         let simulated = self.robot.pod().is_some();
+        // The engine never suspends: its targets (the simulator, `emit`, a
+        // Nexus) are done when they return (`Ready`), and a `Pending` is
+        // time that passes without it, as it would after a suspension.
         match self.robot.exec_native(text, parsed.as_ref().map(|(c, _)| c)) {
-            Ok(()) => {
+            Ok(_) => {
                 self.traced(start, text);
                 Ok(())
             }
@@ -262,8 +265,9 @@ impl Runner<'_> {
                 source_span(&script.text, file, c.whole()),
             ))),
         };
+        // Done when it returns (see `native`).
         match self.robot.exec_native(&c.text, Ok(&wait)) {
-            Ok(()) => {}
+            Ok(_) => {}
             Err(NativeError::Robot(e)) => return Err(failed(e)),
             Err(NativeError::Device(r)) => {
                 let e = firmware_error(c, &r);
@@ -277,7 +281,9 @@ impl Runner<'_> {
         }
         // `wait N` past 21474836 wraps round to a few milliseconds.
         if !ms.is_multiple_of(100) {
-            self.robot
+            // Done when it returns (see `native`).
+            let _slept = self
+                .robot
                 .sleep_ms((ms % 100) as i64)
                 .map_err(|s| failed(RobotError::from(s)))?;
         }
@@ -299,7 +305,7 @@ mod tests {
         let file = sources.add("t.rbx", None, text);
         let mut sim = SimRobot::new(PodConfig::classic(), Box::new(VirtualClock::new()));
         let mut trace = Vec::new();
-        let never = AtomicBool::new(false);
+        let never = Interrupt::new();
         let ended = Runner {
             robot: &mut sim,
             trace: Some(&mut trace),

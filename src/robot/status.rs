@@ -6,18 +6,24 @@
 //! The line appears only while a command has been running for a moment
 //! (short commands never show it) and is cleared before the command
 //! returns, so it never mixes with what the program prints between
-//! commands. Uses the robot layer and indicatif, nothing else.
+//! commands. Its thread sleeps while no command runs (a command that
+//! starts wakes it) and ticks only while one shows its line. Uses the
+//! robot layer, the base's locks and indicatif, nothing else.
 
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{Command, MacroAction, MacroCall, Robot, RobotError};
 use crate::source::Span;
+use crate::sync::{lock, wait, wait_timeout};
 
 /// How long a command runs before its status line appears.
 pub const DELAY: Duration = Duration::from_millis(400);
+
+/// How often a line that shows moves its robot time on.
+const TICK: Duration = Duration::from_millis(100);
 
 /// The command in progress, as the ticker thread sees it.
 #[derive(Default)]
@@ -26,11 +32,20 @@ struct Current {
     running: Option<(Instant, i64, String)>,
     bar: Option<ProgressBar>,
     done: bool,
+    /// The ticker sleeps until told (no command runs).
+    idle: bool,
+}
+
+/// The command in progress and what wakes the ticker.
+#[derive(Default)]
+struct Shared {
+    current: Mutex<Current>,
+    changed: Condvar,
 }
 
 pub struct StatusRobot {
     inner: Box<dyn Robot>,
-    current: Arc<Mutex<Current>>,
+    shared: Arc<Shared>,
 }
 
 /// The status text: robot time (paced to the wall clock, so it moves on
@@ -43,28 +58,29 @@ fn line(start_ms: i64, since: Duration, text: &str) -> String {
 impl StatusRobot {
     /// Wraps `inner`; a thread keeps the line up to date while commands run.
     pub fn new(inner: Box<dyn Robot>) -> StatusRobot {
-        let current = Arc::new(Mutex::new(Current::default()));
-        let shared = current.clone();
+        let shared = Arc::new(Shared::default());
+        let ticking = shared.clone();
         // Without the thread there is simply no status line.
         let _ = std::thread::Builder::new()
             .name("rsx-status".into())
-            .spawn(move || ticker(shared));
-        StatusRobot { inner, current }
+            .spawn(move || ticker(ticking));
+        StatusRobot { inner, shared }
     }
 
     fn begin(&mut self, text: String) {
         let now = self.inner.now_ms();
-        if let Ok(mut c) = self.current.lock() {
-            c.running = Some((Instant::now(), now, text));
+        let mut c = lock(&self.shared.current);
+        c.running = Some((Instant::now(), now, text));
+        if c.idle {
+            self.shared.changed.notify_one();
         }
     }
 
     fn end(&mut self) {
-        if let Ok(mut c) = self.current.lock() {
-            c.running = None;
-            if let Some(bar) = c.bar.take() {
-                bar.finish_and_clear();
-            }
+        let mut c = lock(&self.shared.current);
+        c.running = None;
+        if let Some(bar) = c.bar.take() {
+            bar.finish_and_clear();
         }
     }
 
@@ -79,26 +95,28 @@ impl StatusRobot {
 impl Drop for StatusRobot {
     fn drop(&mut self) {
         self.end();
-        if let Ok(mut c) = self.current.lock() {
-            c.done = true;
-        }
+        lock(&self.shared.current).done = true;
+        self.shared.changed.notify_one();
     }
 }
 
 /// Shows the line once a command has run for [`DELAY`], and moves its
-/// robot time on every 100 ms.
-fn ticker(shared: Arc<Mutex<Current>>) {
+/// robot time on every [`TICK`]; sleeps while no command runs.
+fn ticker(shared: Arc<Shared>) {
+    let mut c = lock(&shared.current);
     loop {
-        std::thread::sleep(Duration::from_millis(100));
-        let Ok(mut c) = shared.lock() else { return };
         if c.done {
             return;
         }
         let Some((started, start_ms, text)) = c.running.clone() else {
+            c.idle = true;
+            c = wait(&shared.changed, c);
+            c.idle = false;
             continue;
         };
         let since = started.elapsed();
         if since < DELAY {
+            c = wait_timeout(&shared.changed, c, DELAY - since);
             continue;
         }
         let msg = line(start_ms, since, &text);
@@ -114,21 +132,22 @@ fn ticker(shared: Arc<Mutex<Current>>) {
                 c.bar = Some(bar);
             }
         }
+        c = wait_timeout(&shared.changed, c, TICK);
     }
 }
 
 impl Robot for StatusRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.around(cmd.to_string(), |r| r.exec(cmd))
     }
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> Result<(), RobotError> {
+    fn exec_at(&mut self, cmd: &Command, origin: Span) -> crate::stop::Timed<RobotError> {
         self.around(cmd.to_string(), |r| r.exec_at(cmd, origin))
     }
     fn exec_native(
         &mut self,
         text: &str,
         parsed: Result<&Command, &super::Refusal>,
-    ) -> Result<(), super::NativeError> {
+    ) -> crate::stop::Timed<super::NativeError> {
         self.around(text.to_string(), |r| r.exec_native(text, parsed))
     }
     fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
@@ -143,7 +162,7 @@ impl Robot for StatusRobot {
     fn now_ms(&self) -> i64 {
         self.inner.now_ms()
     }
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), crate::stop::Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         self.around(format!("waiting {ms} ms"), |r| r.sleep_ms(ms))
     }
     fn stop(&mut self) {
@@ -177,7 +196,7 @@ impl Robot for StatusRobot {
     fn macro_end(&mut self, name: &str) {
         self.inner.macro_end(name)
     }
-    fn reset(&mut self) -> Result<(), RobotError> {
+    fn reset(&mut self) -> crate::stop::Timed<RobotError> {
         self.around("restart".into(), |r| r.reset())
     }
     fn pod(&self) -> Option<&super::pod::Pod> {

@@ -12,6 +12,7 @@ use crate::source::Span;
 use crate::value::error::{rt_err, RtError, RtResult};
 use crate::value::{Key, Value};
 use std::io::Write as _;
+use std::task::Poll;
 
 /// Longest list `range` builds (protects memory).
 const MAX_RANGE: i64 = 50_000_000;
@@ -495,12 +496,14 @@ fn synchronize(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Flow> {
             first,
         );
     }
-    if let Err(s) = it.robot.sleep_ms(ms) {
-        return Err(crate::native::of_stop(it, s, span));
-    }
-    if it.pause.take() {
-        cx.keep(Slept);
-        return Ok(Flow::Pause);
+    match it.robot.sleep_ms(ms) {
+        Err(s) => return Err(crate::native::of_stop(it, s, span)),
+        // The time passes while the program is suspended.
+        Ok(Poll::Pending) => {
+            cx.keep(Slept);
+            return Ok(Flow::Pause);
+        }
+        Ok(Poll::Ready(())) => {}
     }
     super::msg::time_passed(it, span)?;
     Ok(Flow::Value(Value::Nil))
@@ -566,8 +569,20 @@ fn split(cx: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     if sep.is_empty() {
         return rt_err("`split`: the separator is empty", cx.arg_span(1));
     }
-    crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
-    Ok(Value::list(s.split(&**sep).map(Value::str).collect()))
+    // A one-character separator (the usual case) is found with `memchr`,
+    // a longer one with the general substring search.
+    let mut one = sep.chars();
+    let parts: Vec<Value> = match (one.next(), one.next()) {
+        (Some(c), None) => {
+            crate::limits::check_items(s.matches(c).count().saturating_add(1), 64, "list", span)?;
+            s.split(c).map(Value::str).collect()
+        }
+        _ => {
+            crate::limits::check_items(s.matches(&**sep).count().saturating_add(1), 64, "list", span)?;
+            s.split(&**sep).map(Value::str).collect()
+        }
+    };
+    Ok(Value::list(parts))
 }
 
 fn args_of(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {

@@ -234,10 +234,13 @@ fn rejoin(it: &mut Host, span: Span, limit: Duration) -> RtResult<()> {
             return Ok(());
         }
         if Instant::now() >= end {
-            let why = n.link.last_error();
+            let why = n.link.last_error().map(|e| e.to_string());
             return Err(lost(why, span));
         }
-        std::thread::sleep(crate::net::inbox::SLICE);
+        // The link has no signal for coming back: look again in a slice,
+        // woken at once by an interrupt.
+        it.interrupt
+            .sleep_until(Instant::now() + crate::net::inbox::SLICE);
     }
 }
 
@@ -398,12 +401,12 @@ fn wait_until(
             _ => left.max(0),
         };
         let net = messenger(it, span)?;
-        let got = net.link.recv(chunk);
-        if it.pause.take() {
+        let (got, elapsed) = match net.link.recv(chunk) {
+            Ok(Poll::Ready(got)) => got,
             // The wait goes on while the program is suspended.
-            return Poll::Pending;
-        }
-        let (got, elapsed) = got.map_err(|m| link_error(it, m, span))?;
+            Ok(Poll::Pending) => return Poll::Pending,
+            Err(m) => return Poll::Ready(Err(link_error(it, m, span))),
+        };
         if real {
             // Robot time is the time that passed since the wait began.
             let passed = i64::try_from(wall0.elapsed().as_millis()).unwrap_or(i64::MAX);
@@ -450,7 +453,7 @@ fn wait_over(it: &mut Host, span: Span) -> RtResult<Option<Message>> {
     if n.link.connected() {
         return Ok(None);
     }
-    let why = n.link.last_error();
+    let why = n.link.last_error().map(|e| e.to_string());
     Err(lost(why, span))
 }
 
@@ -667,10 +670,13 @@ fn connected(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
 /// nothing did.
 fn last_error(cx: &mut Ctx<'_>, _: &[Value], _: Span) -> RtResult<Value> {
     let state = st(cx.host());
-    let e = state
-        .last_error
-        .clone()
-        .or_else(|| state.net.as_ref().and_then(|n| n.link.last_error()));
+    let e = state.last_error.clone().or_else(|| {
+        state
+            .net
+            .as_ref()
+            .and_then(|n| n.link.last_error())
+            .map(|e| e.to_string())
+    });
     Ok(e.map(|e| Value::str(&e)).unwrap_or(Value::Nil))
 }
 

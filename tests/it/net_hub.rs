@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 
 use rsx::net::client::TcpLink;
 use rsx::net::hub::{HubConfig, HubHandle};
-use rsx::net::link::Link;
-use rsx::net::wire::{self, Frame, Message};
+use rsx::net::link::{LastError, Link, LinkError};
+use rsx::net::wire::{self, Fault, Frame, Message, Refusal};
 use rsx::net::HaltSignal;
 
 fn hub(config: HubConfig) -> HubHandle {
@@ -35,7 +35,7 @@ fn collect(l: &mut TcpLink, kind: &str, count: usize, limit: Duration) -> Vec<i6
     let end = Instant::now() + limit;
     let mut got = Vec::new();
     while got.len() < count && Instant::now() < end {
-        if let Ok((Some(m), _)) = l.recv(200) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = l.recv(200) {
             if m.kind == kind {
                 got.push(m.data.as_i64().unwrap_or(-1));
             }
@@ -64,7 +64,9 @@ fn routes_directed_and_broadcast_messages_in_order() {
     a.send(msg(Some("C"), "who", 1)).unwrap();
     let end = Instant::now() + Duration::from_secs(5);
     loop {
-        let (m, _) = c.recv(200).unwrap();
+        let std::task::Poll::Ready((m, _)) = c.recv(200).unwrap() else {
+            panic!("a TCP link never suspends")
+        };
         if let Some(m) = m {
             if m.kind == "who" {
                 assert_eq!(m.from, "A");
@@ -117,6 +119,99 @@ fn a_taken_name_and_a_bad_token_are_refused() {
         HaltSignal::default()
     )
     .is_ok());
+}
+
+/// The hub's answer to a hello of `name` (with `token` and a resume key
+/// of its own) on a raw connection, and the connection.
+fn answer(h: &HubHandle, name: &str, token: Option<&str>, resume: &str) -> (TcpStream, Option<Frame>) {
+    let mut s = TcpStream::connect(h.addr).expect("connect to the hub");
+    s.write_all(
+        &wire::encode(&Frame::Hello {
+            name: name.into(),
+            token: token.map(str::to_string),
+            resume: Some(resume.into()),
+            reports: None,
+        })
+        .unwrap(),
+    )
+    .unwrap();
+    let f = read_some_frame(&mut s);
+    (s, f)
+}
+
+/// The code of a refusal, or what came instead.
+fn code(f: Option<Frame>) -> Result<Refusal, String> {
+    match f {
+        Some(Frame::Refused { code, .. }) => Ok(code),
+        other => Err(format!("not a refusal: {other:?}")),
+    }
+}
+
+#[test]
+fn every_refusal_says_its_code() {
+    let h = hub(HubConfig {
+        token: Some("s3cret".into()),
+        max_robots: 2,
+        ..HubConfig::default()
+    });
+    let t = Some("s3cret");
+    assert_eq!(code(answer(&h, "X", Some("wrong"), "k").1), Ok(Refusal::BadToken));
+    assert_eq!(code(answer(&h, "X", None, "k").1), Ok(Refusal::BadToken));
+    assert_eq!(code(answer(&h, "no spaces", t, "k").1), Ok(Refusal::BadName));
+    let (_a, welcome) = answer(&h, "A", t, "key-of-a");
+    assert!(matches!(welcome, Some(Frame::Welcome { .. })), "{welcome:?}");
+    assert_eq!(code(answer(&h, "A", t, "another").1), Ok(Refusal::Taken));
+    // B's connection is lost: its name is kept for it a while.
+    let (b, welcome) = answer(&h, "B", t, "key-of-b");
+    assert!(matches!(welcome, Some(Frame::Welcome { .. })), "{welcome:?}");
+    drop(b);
+    let end = Instant::now() + Duration::from_secs(5);
+    loop {
+        match code(answer(&h, "B", t, "a-guess").1) {
+            Ok(Refusal::Reserved) => break,
+            // The hub has not seen B go yet.
+            Ok(Refusal::Taken) => assert!(Instant::now() < end, "B is never seen gone"),
+            other => panic!("B while reserved: {other:?}"),
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let (_c, welcome) = answer(&h, "C", t, "key-of-c");
+    assert!(matches!(welcome, Some(Frame::Welcome { .. })), "{welcome:?}");
+    assert_eq!(code(answer(&h, "D", t, "key-of-d").1), Ok(Refusal::Full));
+}
+
+/// A link whose hub goes away records why as a lost connection, and what
+/// it then writes (an offer) fails with that reason (typed, not read back
+/// from text).
+#[test]
+fn a_link_that_lost_its_hub_reports_the_typed_reason() {
+    let h = hub(HubConfig::default());
+    let mut a = link(&h, "A");
+    assert_eq!(a.last_error(), None);
+    h.stop();
+    let end = Instant::now() + Duration::from_secs(10);
+    while a.connected() {
+        assert!(Instant::now() < end, "the link never saw its hub go");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let last = a.last_error();
+    let Some(LastError::Lost(why)) = &last else {
+        panic!("not a lost connection: {last:?}");
+    };
+    assert!(!why.is_empty() && !why.contains("No connection"), "{why}");
+    assert_eq!(
+        last.as_ref().map(ToString::to_string),
+        Some(format!("No connection: {why}"))
+    );
+    match a.offer(Default::default()) {
+        Err(LinkError::NoConnection(Some(reason))) => {
+            assert!(
+                !reason.is_empty() && !reason.contains("No connection"),
+                "{reason}"
+            )
+        }
+        other => panic!("an offer over a lost link: {other:?}"),
+    }
 }
 
 #[test]
@@ -280,7 +375,7 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
     let end = Instant::now() + Duration::from_secs(5);
     let mut got = Vec::new();
     while got.len() < 2 && Instant::now() < end {
-        if let Ok((Some(m), _)) = b.recv(200) {
+        if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(200) {
             if m.kind != "presence" {
                 got.push(m);
             }
@@ -302,8 +397,8 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
     let mut refused = false;
     for _ in 0..5 {
         match read_some_frame(&mut r) {
-            Some(Frame::Error { reason }) => {
-                assert!(reason.contains("not a valid frame"), "{reason}");
+            Some(Frame::Error { code, reason }) => {
+                assert_eq!(code, Fault::BadFrame, "{reason}");
                 refused = true;
                 break;
             }
@@ -315,7 +410,10 @@ fn senders_are_set_by_the_hub_and_forwarded_frames_are_checked() {
     assert!(hung_up_within(&mut r, Duration::from_secs(5)), "and R is hung up");
     assert!(
         b.recv(300)
-            .map(|(m, _)| m.is_none_or(|m| m.kind != "bad"))
+            .map(|got| match got {
+                std::task::Poll::Ready((m, _)) => m.is_none_or(|m| m.kind != "bad"),
+                std::task::Poll::Pending => true,
+            })
             .unwrap_or(true),
         "the bad frame went nowhere"
     );
@@ -357,7 +455,7 @@ fn a_client_that_stops_reading_is_dropped_when_its_queue_fills() {
         let end = Instant::now() + Duration::from_secs(30);
         let mut got = Vec::new();
         while got.len() < n && Instant::now() < end {
-            if let Ok((Some(m), _)) = b.recv(200) {
+            if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(200) {
                 if m.kind == "bulk" {
                     got.push(m.data[0].as_i64().unwrap_or(-1));
                 }
@@ -476,7 +574,7 @@ fn a_fast_stream_arrives_complete_and_in_order() {
             if next % 1000 == 0 {
                 std::thread::sleep(Duration::from_millis(2));
             }
-            if let Ok((Some(m), _)) = b.recv(1000) {
+            if let Ok(std::task::Poll::Ready((Some(m), _))) = b.recv(1000) {
                 assert_eq!(m.data.as_i64(), Some(next), "missing or out of order");
                 next += 1;
             }
@@ -525,7 +623,9 @@ fn a_halt_buffered_behind_a_received_message_stops_the_program_at_once() {
         std::thread::sleep(Duration::from_millis(100));
         s.write_all(&both).unwrap();
         let (mut l, got) = waiting.join().unwrap();
-        let (m, _) = got.unwrap();
+        let std::task::Poll::Ready((m, _)) = got.unwrap() else {
+            panic!("a TCP link never suspends")
+        };
         assert_eq!(m.map(|m| m.kind), Some("first".to_string()));
         let end = Instant::now() + Duration::from_millis(200);
         while halt.reason().is_none() {

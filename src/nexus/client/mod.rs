@@ -24,8 +24,8 @@
 pub mod link;
 pub mod url;
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::task::Poll;
 use std::time::{Duration, Instant};
 
 use crate::nexus::wire::client_msg::{ClientElem, OpenReq, ScriptReq};
@@ -38,6 +38,7 @@ use crate::robot::command::{PosWord, PropCmd, Servos, Setting, Target};
 use crate::robot::pod::PROP_NAMES;
 use crate::robot::{NativeError, Refusal, Robot, RobotError};
 use crate::stop::Stop;
+use crate::sync::Interrupt;
 
 use link::{Link, Reply, Shared, WaitErr, NEXUS, USBOR};
 
@@ -55,8 +56,9 @@ pub struct NexusRobot {
     sensors: usize,
     seq: i64,
     start: Instant,
-    interrupt: Arc<AtomicBool>,
-    pinger_stop: Arc<AtomicBool>,
+    interrupt: Interrupt,
+    /// Raised to end the pinger (at once).
+    pinger_stop: Interrupt,
     /// Our pod command that may still be running (for [`Robot::stop`]).
     in_flight: Option<i64>,
 }
@@ -117,13 +119,13 @@ impl NexusRobot {
     /// Connects to the Nexus named by `url` (`nexus://...`).
     /// [`Stop::Interrupted`] when the interrupt flag (Ctrl-C) was raised
     /// before the robot was ready, whatever the wait it cut short.
-    pub fn connect(url_text: &str, interrupt: Arc<AtomicBool>) -> Result<NexusRobot, Stop> {
+    pub fn connect(url_text: &str, interrupt: Interrupt) -> Result<NexusRobot, Stop> {
         let url = url::parse(url_text)?;
         let shared = Shared::new(url.timeout);
         shared.set_interrupt(interrupt.clone());
         shared.lock().pod = url.pod;
         let started = Link::connect(&url.addr, NEXUS, &shared).and_then(|nexus| {
-            NexusRobot::start(url, shared, nexus, Arc::clone(&interrupt)).map_err(|(e, links)| {
+            NexusRobot::start(url, shared, nexus, interrupt.clone()).map_err(|(e, links)| {
                 for l in links {
                     l.close();
                 }
@@ -131,7 +133,7 @@ impl NexusRobot {
             })
         });
         started.map_err(|e| {
-            if interrupt.load(Ordering::SeqCst) {
+            if interrupt.is_raised() {
                 Stop::Interrupted
             } else {
                 e
@@ -143,7 +145,7 @@ impl NexusRobot {
         url: url::NexusUrl,
         shared: Arc<Shared>,
         nexus: Arc<Link>,
-        interrupt: Arc<AtomicBool>,
+        interrupt: Interrupt,
     ) -> Result<NexusRobot, (Stop, Vec<Arc<Link>>)> {
         let at = &url.addr;
         let r = nexus.call(&[ClientElem::Open(OpenReq::Nexus {
@@ -249,11 +251,11 @@ impl NexusRobot {
         let _ = shared.wait_for(Some(Instant::now() + SETTLE), None, |st| {
             st.have_phb.then_some(())
         });
-        let pinger_stop = Arc::new(AtomicBool::new(false));
+        let pinger_stop = Interrupt::new();
         link::start_pinger(
             Arc::clone(&shared),
             vec![Arc::clone(&nexus), Arc::clone(&usbor)],
-            Arc::clone(&pinger_stop),
+            pinger_stop.clone(),
         );
         Ok(NexusRobot {
             pod: url.pod,
@@ -570,24 +572,33 @@ impl NexusRobot {
 }
 
 impl Robot for NexusRobot {
-    fn exec(&mut self, cmd: &Command) -> Result<(), RobotError> {
+    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         let text = cmd.to_string();
-        self.run_quick(&text, Some(cmd)).map_err(|f| match f {
-            Failure::Refused(e) => script_error(cmd, &text, &e),
-            Failure::Other(e) => e,
-        })
+        // A live robot's command is over when it returns.
+        self.run_quick(&text, Some(cmd))
+            .map(Poll::Ready)
+            .map_err(|f| match f {
+                Failure::Refused(e) => script_error(cmd, &text, &e),
+                Failure::Other(e) => e,
+            })
     }
 
     /// Plain Rascal goes to the Nexus as typed, and its Usbor judges it.
-    fn exec_native(&mut self, text: &str, parsed: Result<&Command, &Refusal>) -> Result<(), NativeError> {
-        self.run_quick(text, parsed.ok()).map_err(|f| match f {
-            Failure::Refused(e) => NativeError::Device(Refusal {
-                code: e.ern,
-                ersp: usize::try_from(e.at.start).unwrap_or(0),
-                ert: e.ert.filter(|t| !t.is_empty()),
-            }),
-            Failure::Other(e) => NativeError::Robot(e),
-        })
+    fn exec_native(
+        &mut self,
+        text: &str,
+        parsed: Result<&Command, &Refusal>,
+    ) -> crate::stop::Timed<NativeError> {
+        self.run_quick(text, parsed.ok())
+            .map(Poll::Ready)
+            .map_err(|f| match f {
+                Failure::Refused(e) => NativeError::Device(Refusal {
+                    code: e.ern,
+                    ersp: usize::try_from(e.at.start).unwrap_or(0),
+                    ert: e.ert.filter(|t| !t.is_empty()),
+                }),
+                Failure::Other(e) => NativeError::Robot(e),
+            })
     }
 
     fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
@@ -623,11 +634,11 @@ impl Robot for NexusRobot {
         self.start.elapsed().as_millis() as i64
     }
 
-    fn sleep_ms(&mut self, ms: i64) -> Result<(), Stop> {
+    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         // A time beyond the clock's range waits until interrupted.
         let until = Instant::now().checked_add(Duration::from_millis(ms.max(0) as u64));
         match self.shared.wait_for(until, Some(&self.interrupt), |_| None::<()>) {
-            Err(WaitErr::Timeout) | Ok(()) => Ok(()),
+            Err(WaitErr::Timeout) | Ok(()) => Ok(Poll::Ready(())),
             Err(WaitErr::Interrupted) => Err(Stop::Interrupted),
             Err(WaitErr::Fatal(why)) => Err(Stop::Failed(why)),
         }
@@ -653,7 +664,7 @@ impl Robot for NexusRobot {
 
 impl Drop for NexusRobot {
     fn drop(&mut self) {
-        self.pinger_stop.store(true, Ordering::Relaxed);
+        self.pinger_stop.raise();
         self.shared.lock().closing = true;
         self.usbor.close();
         self.nexus.close();

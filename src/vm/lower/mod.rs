@@ -11,6 +11,8 @@
 mod expr;
 mod robot;
 mod stmt;
+#[cfg(test)]
+mod tests;
 
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -148,10 +150,10 @@ struct Builder {
     consts: Vec<Value>,
     str_consts: HashMap<String, u32>,
     fields: Vec<Text>,
-    field_ids: HashMap<Text, u16>,
+    field_ids: HashMap<Box<str>, u16>,
     closures: Vec<ClosureDef>,
     robots: Vec<RobotShape>,
-    arg_spans: HashMap<u32, Box<[Span]>>,
+    arg_spans: Vec<(u32, Box<[Span]>)>,
     cells: HashMap<u32, u16>,
     boxed_params: Vec<u32>,
     loops: Vec<LoopCtx>,
@@ -189,7 +191,7 @@ impl Builder {
             field_ids: HashMap::new(),
             closures: Vec::new(),
             robots: Vec::new(),
-            arg_spans: HashMap::new(),
+            arg_spans: Vec::new(),
             cells: HashMap::new(),
             boxed_params: Vec::new(),
             loops: Vec::new(),
@@ -254,7 +256,11 @@ impl Builder {
             fields: self.fields.into_boxed_slice(),
             closures: self.closures.into_boxed_slice(),
             robots: self.robots.into_boxed_slice(),
-            arg_spans: self.arg_spans,
+            arg_spans: {
+                let mut sites = self.arg_spans;
+                sites.sort_unstable_by_key(|(at, _)| *at);
+                sites.into_boxed_slice()
+            },
             span: self.span,
             stmts: self.stmts.into_boxed_slice(),
             locals,
@@ -348,7 +354,7 @@ impl Builder {
     }
 
     /// The index of field name `s` in this function's table of them.
-    fn field_name(&mut self, s: &Text, span: Span) -> LResult<u16> {
+    fn field_name(&mut self, s: &str, span: Span) -> LResult<u16> {
         if let Some(&k) = self.field_ids.get(s) {
             return Ok(k);
         }
@@ -361,8 +367,8 @@ impl Builder {
                 .with_hint("split it into smaller functions, or index the map with strings: `m[\"name\"]`"),
             )
         })?;
-        self.fields.push(s.clone());
-        self.field_ids.insert(s.clone(), k);
+        self.fields.push(Text::from(s));
+        self.field_ids.insert(s.into(), k);
         Ok(k)
     }
 
