@@ -30,7 +30,8 @@ fn run(pod: &mut Pod, text: &str) -> Result<u64, String> {
 fn apply(pod: &mut Pod, cmd: &Command) -> Result<u64, String> {
     pod.apply(cmd).map_err(|e| match e {
         RobotError::Refused { message, .. } => message,
-        RobotError::Interrupted => "interrupted".into(),
+        // A pod never stops by itself (only a clock does).
+        RobotError::Interrupted => panic!("a pod stopped by itself"),
     })
 }
 
