@@ -201,13 +201,7 @@ mod tests {
         let flag = Interrupt::new();
         let mut c = PacedClock::new(Some(flag.clone()));
         assert!(c.advance(10).is_ok());
-        let setter = {
-            let flag = flag.clone();
-            std::thread::spawn(move || {
-                std::thread::sleep(Duration::from_millis(50));
-                flag.raise();
-            })
-        };
+        let setter = flag.raise_after(Duration::from_millis(50));
         assert_eq!(c.advance(600_000), Err(Stop::Interrupted));
         let _ = setter.join();
         assert!(c.now() >= 10 && c.now() < 600_000, "robot time {}", c.now());
@@ -219,13 +213,7 @@ mod tests {
     fn a_paced_wait_of_seconds_ends_promptly_when_raised() {
         let flag = Interrupt::new();
         let mut c = PacedClock::new(Some(flag.clone()));
-        let raiser = {
-            let flag = flag.clone();
-            std::thread::spawn(move || {
-                std::thread::sleep(Duration::from_millis(100));
-                flag.raise();
-            })
-        };
+        let raiser = flag.raise_after(Duration::from_millis(100));
         let t = Instant::now();
         assert_eq!(c.advance(5_000), Err(Stop::Interrupted));
         let took = t.elapsed();

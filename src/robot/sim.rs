@@ -349,10 +349,7 @@ mod tests {
             value: crate::robot::command::Setting::Value(1),
         };
         assert!(r.exec(&slow).is_ok());
-        let setter = std::thread::spawn(move || {
-            std::thread::sleep(std::time::Duration::from_millis(100));
-            flag.raise();
-        });
+        let setter = flag.raise_after(std::time::Duration::from_millis(100));
         let e = r.exec(&motion(false, &[(1, Target::To(1000))]));
         let _ = setter.join();
         assert!(e.is_err());

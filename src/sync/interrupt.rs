@@ -127,24 +127,29 @@ impl Interrupt {
 }
 
 #[cfg(test)]
+impl Interrupt {
+    /// Raises this flag from another thread `after` from now (tests of
+    /// waits that a raise must end).
+    pub(crate) fn raise_after(&self, after: std::time::Duration) -> std::thread::JoinHandle<()> {
+        let i = self.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(after);
+            i.raise();
+        })
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use std::sync::atomic::AtomicUsize;
     use std::time::Duration;
 
-    fn raise_after(i: &Interrupt, d: Duration) -> std::thread::JoinHandle<()> {
-        let i = i.clone();
-        std::thread::spawn(move || {
-            std::thread::sleep(d);
-            i.raise();
-        })
-    }
-
     #[test]
     fn a_long_sleep_ends_when_another_thread_raises() {
         let i = Interrupt::new();
         let t = Instant::now();
-        let raiser = raise_after(&i, Duration::from_millis(50));
+        let raiser = i.raise_after(Duration::from_millis(50));
         assert_eq!(i.sleep_until(t + Duration::from_secs(10)), Woke::Raised);
         let took = t.elapsed();
         let _ = raiser.join();
@@ -159,7 +164,7 @@ mod tests {
     #[test]
     fn a_sleep_without_deadline_ends_only_when_raised() {
         let i = Interrupt::new();
-        let raiser = raise_after(&i, Duration::from_millis(30));
+        let raiser = i.raise_after(Duration::from_millis(30));
         assert_eq!(i.sleep_until_or_never(None), Woke::Raised);
         let _ = raiser.join();
     }

@@ -491,13 +491,7 @@ mod tests {
         let shared = Shared::new(Duration::from_secs(30));
         let flag = Interrupt::new();
         shared.set_interrupt(flag.clone());
-        let raiser = {
-            let flag = flag.clone();
-            std::thread::spawn(move || {
-                std::thread::sleep(Duration::from_millis(100));
-                flag.raise();
-            })
-        };
+        let raiser = flag.raise_after(Duration::from_millis(100));
         let t = Instant::now();
         let r = shared.wait_for(Some(t + Duration::from_secs(10)), Some(&flag), |_| None::<()>);
         let took = t.elapsed();
