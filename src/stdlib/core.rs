@@ -109,6 +109,13 @@ fn to_str(_: &mut Ctx<'_>, args: &[Value], span: Span) -> RtResult<Value> {
     let [v] = required::<1>("str", args, span)?;
     Ok(match v {
         Value::Str(s) => Value::Str(s.clone()),
+        // The usual case, straight into the string (no text built first).
+        Value::Int(n) => {
+            let mut digits = itoa::Buffer::new();
+            let text = digits.format(*n);
+            crate::limits::check_str(text.len(), span)?;
+            Value::str(text)
+        }
         other => {
             let text = other.display();
             crate::limits::check_str(text.len(), span)?;
@@ -606,5 +613,42 @@ mod tests {
         assert_eq!(fits(-9_223_372_036_854_777_856.0), None);
         assert_eq!(fits(f64::NAN), None);
         assert_eq!(fits(f64::NEG_INFINITY), None);
+    }
+
+    /// `str` of an int and an int printed (both written with `itoa`)
+    /// agree with Rust's own decimal form, at the ends of the range too,
+    /// and `str` of an int is a string (its length is its digits').
+    #[test]
+    fn ints_become_their_decimal_digits() {
+        use crate::run::{self, Program, RunOptions};
+        use crate::sink::Captured;
+        let ints = [0, 7, -7, 10, -10, 99_999, i64::MAX, i64::MIN, i64::MIN + 1];
+        let mut text = String::new();
+        let mut want = String::new();
+        for n in ints {
+            // i64::MIN has no literal: it is built.
+            let e = if n == i64::MIN {
+                format!("({} - 1)", i64::MIN + 1)
+            } else {
+                format!("({n})")
+            };
+            text.push_str(&format!("print(str{e}, len(str{e}), {e}, [{e}])\n"));
+            want.push_str(&format!("{n} {} {n} [{n}]\n", n.to_string().len()));
+        }
+        let cap = Captured::new();
+        let code = run::run_program(
+            &Program {
+                name: "ints.rsx".into(),
+                path: None,
+                text,
+            },
+            &RunOptions {
+                virtual_time: true,
+                ..RunOptions::default()
+            },
+            cap.sinks(),
+        );
+        assert_eq!(code, 0, "{}", cap.err.contents());
+        assert_eq!(cap.out.contents(), want);
     }
 }

@@ -109,9 +109,7 @@ fn write_scalar(out: &mut String, v: &Value, nested: bool) -> Option<Open> {
     match v {
         Value::Nil => out.push_str("nil"),
         Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
-        Value::Int(n) => {
-            let _ = write!(out, "{n}");
-        }
+        Value::Int(n) => out.push_str(itoa::Buffer::new().format(*n)),
         Value::Float(x) => out.push_str(&format_float(*x)),
         Value::Str(s) => {
             if nested {
