@@ -133,3 +133,24 @@ pub fn check_programs(programs: &[Program], mut sinks: Sinks) -> i32 {
     }
     code
 }
+
+/// Runs `text` as the program `name` in virtual time and returns its
+/// exit code with what it printed on standard output and on standard
+/// error (the library's tests of whole programs).
+#[cfg(test)]
+pub(crate) fn run_captured(name: &str, text: String) -> (i32, String, String) {
+    let cap = crate::sink::Captured::new();
+    let code = run_program(
+        &Program {
+            name: name.into(),
+            path: None,
+            text,
+        },
+        &RunOptions {
+            virtual_time: true,
+            ..RunOptions::default()
+        },
+        cap.sinks(),
+    );
+    (code, cap.out.contents(), cap.err.contents())
+}

@@ -620,8 +620,6 @@ mod tests {
     /// and `str` of an int is a string (its length is its digits').
     #[test]
     fn ints_become_their_decimal_digits() {
-        use crate::run::{self, Program, RunOptions};
-        use crate::sink::Captured;
         let ints = [0, 7, -7, 10, -10, 99_999, i64::MAX, i64::MIN, i64::MIN + 1];
         let mut text = String::new();
         let mut want = String::new();
@@ -635,20 +633,8 @@ mod tests {
             text.push_str(&format!("print(str{e}, len(str{e}), {e}, [{e}])\n"));
             want.push_str(&format!("{n} {} {n} [{n}]\n", n.to_string().len()));
         }
-        let cap = Captured::new();
-        let code = run::run_program(
-            &Program {
-                name: "ints.rsx".into(),
-                path: None,
-                text,
-            },
-            &RunOptions {
-                virtual_time: true,
-                ..RunOptions::default()
-            },
-            cap.sinks(),
-        );
-        assert_eq!(code, 0, "{}", cap.err.contents());
-        assert_eq!(cap.out.contents(), want);
+        let (code, out, err) = crate::run::run_captured("ints.rsx", text);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(out, want);
     }
 }

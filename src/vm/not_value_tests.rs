@@ -4,9 +4,6 @@
 //! `not` is in an `if`, does not run it. Every kind of value, truthy and
 //! not, in a register and from a global.
 
-use crate::run::{self, Program, RunOptions};
-use crate::sink::Captured;
-
 #[test]
 fn not_gives_the_opposite_of_a_values_truth() {
     let values = [
@@ -28,20 +25,8 @@ fn not_gives_the_opposite_of_a_values_truth() {
     for (v, _) in values {
         text.push_str(&format!("g = {v}\nprint(f({v}), not g, not not g)\n"));
     }
-    let cap = Captured::new();
-    let code = run::run_program(
-        &Program {
-            name: "not.rsx".into(),
-            path: None,
-            text,
-        },
-        &RunOptions {
-            virtual_time: true,
-            ..RunOptions::default()
-        },
-        cap.sinks(),
-    );
-    assert_eq!(code, 0, "{}", cap.err.contents());
+    let (code, out, err) = crate::run::run_captured("not.rsx", text);
+    assert_eq!(code, 0, "{err}");
     let want: String = values
         .iter()
         .map(|(_, not)| {
@@ -49,5 +34,5 @@ fn not_gives_the_opposite_of_a_values_truth() {
             format!("{not} {not} {again}\n")
         })
         .collect();
-    assert_eq!(cap.out.contents(), want);
+    assert_eq!(out, want);
 }
