@@ -436,16 +436,8 @@ fn position_reports_reach_a_robot_once_it_reads_over_mqtt() {
     let broker = Broker::start();
     let url = broker.url("rep", "");
     let dir = tempfile::tempdir().unwrap();
-    let reporter = program(
-        &dir,
-        "r.rsx",
-        "import msg\nwinsock()\nfor i = 1 to 40 do\n  synchronize(100)\nend\n",
-    );
-    let late = program(
-        &dir,
-        "l.rsx",
-        "import msg\nwinsock()\nsynchronize(1500)\nprint(msg.stats().received)\nlet n = 0\nfor i = 1 to 15 do\n  let m = msg.recv(100)\n  if m != nil and m.kind == \"position\" then\n    n = n + 1\n  end\nend\nprint(n >= 8)\n",
-    );
+    let reporter = program(&dir, "r.rsx", crate::net_faults::REPORTER);
+    let late = program(&dir, "l.rsx", crate::net_faults::LATE_READER);
     let r = crate::net_process::robot_with("R", &url, &reporter, &["--report-every", "100"]);
     let l = robot("L", &url, &late);
     let topic = broker.sub("rep/position/R", 5, 10);
@@ -453,6 +445,6 @@ fn position_reports_reach_a_robot_once_it_reads_over_mqtt() {
     let (code, out, err) = finish(l, Duration::from_secs(30));
     assert_eq!(code, 0, "{err}");
     assert_eq!(out, "0\ntrue\n");
-    let (code, _, err) = finish(r, Duration::from_secs(30));
-    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = finish(r, Duration::from_secs(30));
+    assert_eq!((code, out.as_str()), (0, "true\n"), "{err}");
 }

@@ -462,12 +462,16 @@ fn winsock_says_why_and_synchronize_says_what_it_wants() {
     );
 }
 
-/// A program that reports position every 100 ms for about 4 s.
-const REPORTER: &str = "import msg\nwinsock()\nfor i = 1 to 40 do\n  synchronize(100)\nend\n";
+/// A program that reports position every 100 ms (its `--report-every`)
+/// while it waits for the late reader's `done`, up to 30 s: it reports for
+/// as long as the reader needs, however late either process starts on a
+/// loaded machine.
+pub(crate) const REPORTER: &str = "import msg\nwinsock()\nlet done = false\nlet i = 0\nwhile not done and i < 300 do\n  let m = msg.recv(100)\n  done = m != nil and m.kind == \"done\"\n  i = i + 1\nend\nprint(done)\n";
 
 /// A program that takes nothing for 1.5 s (nothing is sent to it: the
-/// count of what it received is 0), then reads position reports for 1.5 s.
-const LATE_READER: &str = "import msg\nwinsock()\nsynchronize(1500)\nprint(msg.stats().received)\nlet n = 0\nfor i = 1 to 15 do\n  let m = msg.recv(100)\n  if m != nil and m.kind == \"position\" then\n    n = n + 1\n  end\nend\nprint(n >= 8)\n";
+/// count of what it received is 0), then reads until it has 8 position
+/// reports (up to 10 s) and tells the reporter it is done.
+pub(crate) const LATE_READER: &str = "import msg\nwinsock()\nsynchronize(1500)\nprint(msg.stats().received)\nlet n = 0\nlet i = 0\nwhile n < 8 and i < 100 do\n  let m = msg.recv(100)\n  if m != nil and m.kind == \"position\" then\n    n = n + 1\n  end\n  i = i + 1\nend\nprint(n >= 8)\nmsg.send(\"R\", \"done\", nil)\n";
 
 /// The others' broadcast position reports go to a robot once it waits for
 /// a message, not before (nobody would take them: they are most of a
@@ -495,8 +499,8 @@ fn position_reports_reach_a_robot_once_it_reads() {
     let (code, out, err) = finish(l, Duration::from_secs(30));
     assert_eq!(code, 0, "{err}");
     assert_eq!(out, "0\ntrue\n");
-    let (code, _, err) = finish(r, Duration::from_secs(30));
-    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = finish(r, Duration::from_secs(30));
+    assert_eq!((code, out.as_str()), (0, "true\n"), "{err}");
     assert!(positions >= 10, "{positions} reports in 2 s at 10 Hz");
 }
 

@@ -5,8 +5,10 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rsx-rascal-mode-{}", std::process::id()));
+/// A fresh folder for one test: tests run at once in one process, so each
+/// has its own (one test removing a shared folder broke another's files).
+fn dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rsx-rascal-mode-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&d).expect("temp dir");
     d
 }
@@ -28,7 +30,7 @@ const POD_SCRIPT: &str = "<!-- Robix Pod Script --> \n\n<podScript version=\"1.0
 
 #[test]
 fn files_flags_and_subcommands() {
-    let d = dir();
+    let d = dir("files");
     let script = d.join("demo.rbxScript");
     std::fs::write(&script, POD_SCRIPT).expect("write");
     let s = script.to_str().expect("path");
@@ -81,7 +83,7 @@ fn files_flags_and_subcommands() {
 /// or an empty `<text/>`, makes the file unreadable (a usage error).
 #[test]
 fn pod_scripts_read_and_refused_as_the_pod_gui_does() {
-    let d = dir().join("gui");
+    let d = dir("gui");
     std::fs::create_dir_all(&d).expect("dir");
     let body = "<!-- Robix Pod Script -->\n<podScript version=\"1.0.0\">\n <name>x</name>\n <text>move 1 to 100</text>\n</podScript>\n";
     let cases = [
@@ -121,7 +123,7 @@ fn pod_scripts_read_and_refused_as_the_pod_gui_does() {
 
 #[test]
 fn a_script_that_repeats_forever_stops_on_ctrl_c_and_checks_once() {
-    let d = dir().join("forever");
+    let d = dir("forever");
     std::fs::create_dir_all(&d).expect("dir");
     let f = d.join("sway.rbx");
     std::fs::write(&f, "macro sway\nmove 1 by 10\nmove 1 by -10\nend\nsway 0\n").expect("write");
