@@ -2,14 +2,26 @@
 //! highest `rust-version` of every package the lock file resolves, dev and
 //! build dependencies included), the license it names has its file, and
 //! the fields a registry shows are filled in. Read with `cargo metadata`
-//! from the lock file, offline.
+//! from the lock file, offline, for this machine's platform: a build
+//! downloads only the packages its platform needs, so the others (an
+//! Android or Windows crate the lock file names) may be absent.
 
 use std::process::Command;
+
+/// The host's target triple, from `rustc -vV`.
+fn host() -> String {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = Command::new(rustc).arg("-vV").output().expect("rustc -vV runs");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let host = text.lines().find_map(|l| l.strip_prefix("host: "));
+    host.expect("rustc -vV names the host").trim().to_string()
+}
 
 fn metadata() -> serde_json::Value {
     let cargo = option_env!("CARGO").unwrap_or("cargo");
     let out = Command::new(cargo)
         .args(["metadata", "--format-version", "1", "--locked", "--offline"])
+        .args(["--filter-platform", &host()])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cargo metadata runs");
