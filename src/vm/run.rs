@@ -179,14 +179,17 @@ fn peek<T>(cell: &std::cell::RefCell<T>) -> Option<&T> {
     unsafe { cell.try_borrow_unguarded().ok() }
 }
 
-/// Instruction `at` of the running code.
+/// Instruction `at` of the running code, by reference: each arm of the
+/// loop's `match` loads the operands it uses from the instruction itself
+/// (loaded whole, the instruction's operands were taken apart before the
+/// jump to the arm, for every arm, and held in machine registers).
 #[inline(always)]
-fn fetch(ops: &[Op], at: usize) -> Op {
+fn fetch(ops: &[Op], at: usize) -> &Op {
     debug_assert!(at < ops.len(), "instruction {at} past the end of {}", ops.len());
     // SAFETY: verified code is entered at 0 or at a saved `pc` past a
     // call, jumps land on instructions, and its last instruction never
     // falls through (see above).
-    unsafe { *ops.get_unchecked(at) }
+    unsafe { ops.get_unchecked(at) }
 }
 
 /// Frees what registers hold on the heap (a returning frame's).
@@ -537,7 +540,7 @@ impl Machine {
                     resume_at!(at)
                 }
                 let op = fetch(ops, at);
-                match op {
+                match *op {
                     Op::Move { dst, src } => match &r!(src) {
                         // Numbers are copied as numbers: a 16-byte copy of a
                         // register just written in two halves would stall.
