@@ -9,6 +9,12 @@ output, else the bench fails. Times are the median of 3 wall-clock runs;
 the table shows the ratios rsx / peer (below 1: rsx is faster) and the
 peak RSS of the sieve. The message loop runs against a local `rsx hub`
 (the peers have no hub client, so it has only an rsx column).
+
+The goals (the call-path work's): every program within 2x Lua 5.4's time
+and faster than CPython, `rsx check` of 100 000 distinct lets under 1 s,
+the sieve's peak RSS within 1.1x Lua's. A missed goal prints MISSED and
+fails the bench (exit 1). Instructions, which a loaded machine does not
+move: benches/instructions.py.
 """
 
 import os
@@ -126,6 +132,7 @@ def main():
     head = f"{'program':<10} {'rsx':>8} " + " ".join(f"{n:>8}" for n in names)
     head += "   " + " ".join(f"{'/' + n:>9}" for n in names)
     print(head)
+    missed = []
     for p in PROGRAMS:
         t, out, rss = measure([RSX, "run", os.path.join(LANG, p + ".rsx")])
         row = {}
@@ -140,13 +147,26 @@ def main():
         cells = " ".join(f"{row[n][0]:>7.3f}s" if n in row else f"{'-':>8}" for n in names)
         ratios = " ".join(f"{t / row[n][0]:>8.2f}x" if n in row else f"{'-':>9}" for n in names)
         print(f"{p:<10} {t:>7.3f}s {cells}   {ratios}")
+        if t > 2.0 * row["lua5.4"][0]:
+            missed.append(f"{p}: {t / row['lua5.4'][0]:.2f}x Lua 5.4's time (goal 2x)")
+        if t >= row["python3"][0]:
+            missed.append(f"{p}: {t / row['python3'][0]:.2f}x CPython's time (goal: faster)")
         if p == "sieve":
             peak = {"rsx": rss, **{n: row[n][1] for n in row}}
-    print(f"check of 100 000 distinct lets: {many_lets():.3f}s")
+    lets = many_lets()
+    print(f"check of 100 000 distinct lets: {lets:.3f}s")
+    if lets >= 1.0:
+        missed.append(f"check of 100 000 lets: {lets:.2f}s (goal: under 1 s)")
     m = msg_loop()
     print(f"{'msg':<10} {m:>7.3f}s " + " ".join(f"{'-':>8}" for _ in names))
     print("peak RSS of the sieve: " + ", ".join(f"{n} {kb / 1024:.0f} MiB" for n, kb in peak.items())
           + f" (rsx / lua5.4: {peak['rsx'] / peak['lua5.4']:.2f}x)")
+    if peak["rsx"] > 1.1 * peak["lua5.4"]:
+        missed.append(f"sieve peak RSS: {peak['rsx'] / peak['lua5.4']:.2f}x Lua's (goal 1.1x)")
+    for m in missed:
+        print(f"MISSED {m}")
+    if missed:
+        sys.exit(1)
 
 
 if __name__ == "__main__":
