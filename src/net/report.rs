@@ -23,12 +23,7 @@ use serde_json::Value as Json;
 
 use crate::net::link::{Link, LinkError, Received, Tasks};
 use crate::net::wire::Message;
-use crate::robot::command::Command;
-use crate::robot::pod::{Motion, Pod};
-use crate::robot::world::{Pose, World};
-use crate::robot::{MacroAction, MacroCall, NativeError, Refusal, Robot, RobotError};
-use crate::source::Span;
-use crate::stop::Stop;
+use crate::robot::{Robot, RobotError};
 
 /// The report schedule and the link the reports go over, shared by the
 /// decorated robot and the messenger (cloning shares it).
@@ -265,49 +260,9 @@ struct Reporting {
 }
 
 impl Robot for Reporting {
-    fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
-        self.inner.exec(cmd)
-    }
-    fn exec_at(&mut self, cmd: &Command, origin: Span) -> crate::stop::Timed<RobotError> {
-        self.inner.exec_at(cmd, origin)
-    }
-    fn exec_native(
-        &mut self,
-        text: &str,
-        parsed: Result<&Command, &Refusal>,
-    ) -> crate::stop::Timed<NativeError> {
-        self.inner.exec_native(text, parsed)
-    }
-    fn pos(&mut self, servo: i64) -> Result<i64, Stop> {
-        self.inner.pos(servo)
-    }
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, Stop> {
-        self.inner.prop(servo, name)
-    }
-    fn sensor(&mut self, n: i64) -> Result<i64, Stop> {
-        self.inner.sensor(n)
-    }
-    fn now_ms(&self) -> i64 {
-        self.inner.now_ms()
-    }
-    fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
-        self.inner.sleep_ms(ms)
-    }
-    fn stop(&mut self) {
-        self.inner.stop()
-    }
-    fn label(&self) -> String {
-        self.inner.label()
-    }
-    fn read_clock(&mut self) -> Result<i64, Stop> {
-        self.inner.read_clock()
-    }
-    fn messaging_allowed(&self) -> Result<(), Stop> {
-        self.inner.messaging_allowed()
-    }
-    fn waited(&mut self, ms: i64) {
-        self.inner.waited(ms)
-    }
+    crate::robot::forward::forward!(
+        inner: exec, exec_at, exec_native, pos, prop, sensor, now_ms, sleep_ms, stop, label, read_clock, messaging_allowed, waited, macro_start, macro_step, macro_end, reset, pod, servo_count, world, pose, motion, watch_motions,
+    );
     fn time_passed(&mut self) -> Result<(), RobotError> {
         self.inner.time_passed()?;
         let now = self.inner.now_ms();
@@ -325,33 +280,6 @@ impl Robot for Reporting {
             (a, b) => a.or(b),
         }
     }
-    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
-        self.inner.macro_start(call)
-    }
-    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
-        self.inner.macro_step(name)
-    }
-    fn macro_end(&mut self, name: &str) {
-        self.inner.macro_end(name)
-    }
-    fn reset(&mut self) -> crate::stop::Timed<RobotError> {
-        self.inner.reset()
-    }
-    fn pod(&self) -> Option<&Pod> {
-        self.inner.pod()
-    }
-    fn servo_count(&self) -> Option<usize> {
-        self.inner.servo_count()
-    }
-    fn world(&self) -> Option<&World> {
-        self.inner.world()
-    }
-    fn pose(&self) -> Option<Pose> {
-        self.inner.pose()
-    }
-    fn motion(&self) -> Option<(&Motion, i64)> {
-        self.inner.motion()
-    }
 }
 
 #[cfg(test)]
@@ -359,6 +287,8 @@ mod tests {
     use std::cell::Cell;
 
     use super::*;
+    use crate::robot::command::Command;
+    use crate::stop::Stop;
 
     /// A robot whose clock the test sets.
     struct Still(Rc<Cell<i64>>);

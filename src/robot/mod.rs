@@ -12,6 +12,7 @@ pub mod clock;
 pub mod command;
 pub mod config;
 pub mod emit;
+pub mod forward;
 pub mod observe;
 pub mod pod;
 #[cfg(test)]

@@ -21,7 +21,7 @@ use std::sync::{Arc, Mutex};
 use super::command::{Command, Servos, Target};
 use super::pod::{Motion, Pod};
 use super::world::{Pose, World};
-use super::{MacroAction, MacroCall, NativeError, Refusal, Robot, RobotError};
+use super::{NativeError, Refusal, Robot, RobotError};
 use crate::source::Span;
 
 /// The sampling grid of a motion, in robot time: 20 samples a second.
@@ -500,6 +500,11 @@ impl ObservedRobot {
 }
 
 impl Robot for ObservedRobot {
+    // `watch_motions` is not forwarded: the observer holds its inner
+    // robot's motion hook, and a second hook would replace it.
+    crate::robot::forward::forward!(
+        inner: pos, prop, sensor, label, read_clock, messaging_allowed, time_passed, next_wake, macro_start, macro_end, pod, servo_count, world, pose, motion,
+    );
     fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.around(Some(cmd), |r| r.exec(cmd))
     }
@@ -512,15 +517,6 @@ impl Robot for ObservedRobot {
         parsed: Result<&Command, &Refusal>,
     ) -> crate::stop::Timed<NativeError> {
         self.around(parsed.ok(), |r| r.exec_native(text, parsed))
-    }
-    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
-        self.inner.pos(servo)
-    }
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
-        self.inner.prop(servo, name)
-    }
-    fn sensor(&mut self, n: i64) -> Result<i64, crate::stop::Stop> {
-        self.inner.sensor(n)
     }
     fn now_ms(&self) -> i64 {
         let t = self.inner.now_ms();
@@ -543,54 +539,18 @@ impl Robot for ObservedRobot {
         self.inner.stop();
         self.obs.time(self.inner.now_ms());
     }
-    fn label(&self) -> String {
-        self.inner.label()
-    }
-    fn read_clock(&mut self) -> Result<i64, crate::stop::Stop> {
-        self.inner.read_clock()
-    }
-    fn messaging_allowed(&self) -> Result<(), crate::stop::Stop> {
-        self.inner.messaging_allowed()
-    }
     fn waited(&mut self, ms: i64) {
         self.around(None, |r| r.waited(ms))
-    }
-    fn time_passed(&mut self) -> Result<(), RobotError> {
-        self.inner.time_passed()
-    }
-    fn next_wake(&self) -> Option<i64> {
-        self.inner.next_wake()
-    }
-    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
-        self.inner.macro_start(call)
     }
     fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
         let r = self.inner.macro_step(name);
         self.report_pose();
         r
     }
-    fn macro_end(&mut self, name: &str) {
-        self.inner.macro_end(name)
-    }
     fn reset(&mut self) -> crate::stop::Timed<RobotError> {
         let r = self.around(Some(&Command::Restart), |r| r.reset());
         self.report_pose();
         r
-    }
-    fn pod(&self) -> Option<&Pod> {
-        self.inner.pod()
-    }
-    fn servo_count(&self) -> Option<usize> {
-        self.inner.servo_count()
-    }
-    fn world(&self) -> Option<&World> {
-        self.inner.world()
-    }
-    fn pose(&self) -> Option<Pose> {
-        self.inner.pose()
-    }
-    fn motion(&self) -> Option<(&Motion, i64)> {
-        self.inner.motion()
     }
 }
 

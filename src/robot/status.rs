@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::{Command, MacroAction, MacroCall, Robot, RobotError};
+use super::{Command, Robot, RobotError};
 use crate::source::Span;
 use crate::sync::{lock, wait, wait_timeout};
 
@@ -137,6 +137,9 @@ fn ticker(shared: Arc<Shared>) {
 }
 
 impl Robot for StatusRobot {
+    crate::robot::forward::forward!(
+        inner: pos, prop, sensor, now_ms, label, read_clock, messaging_allowed, waited, time_passed, next_wake, macro_start, macro_step, macro_end, pod, servo_count, world, pose, motion, watch_motions,
+    );
     fn exec(&mut self, cmd: &Command) -> crate::stop::Timed<RobotError> {
         self.around(cmd.to_string(), |r| r.exec(cmd))
     }
@@ -150,18 +153,6 @@ impl Robot for StatusRobot {
     ) -> crate::stop::Timed<super::NativeError> {
         self.around(text.to_string(), |r| r.exec_native(text, parsed))
     }
-    fn pos(&mut self, servo: i64) -> Result<i64, crate::stop::Stop> {
-        self.inner.pos(servo)
-    }
-    fn prop(&mut self, servo: i64, name: &str) -> Result<i64, crate::stop::Stop> {
-        self.inner.prop(servo, name)
-    }
-    fn sensor(&mut self, n: i64) -> Result<i64, crate::stop::Stop> {
-        self.inner.sensor(n)
-    }
-    fn now_ms(&self) -> i64 {
-        self.inner.now_ms()
-    }
     fn sleep_ms(&mut self, ms: i64) -> crate::stop::Timed {
         self.around(format!("waiting {ms} ms"), |r| r.sleep_ms(ms))
     }
@@ -169,53 +160,8 @@ impl Robot for StatusRobot {
         self.end();
         self.inner.stop()
     }
-    fn label(&self) -> String {
-        self.inner.label()
-    }
-    fn read_clock(&mut self) -> Result<i64, crate::stop::Stop> {
-        self.inner.read_clock()
-    }
-    fn messaging_allowed(&self) -> Result<(), crate::stop::Stop> {
-        self.inner.messaging_allowed()
-    }
-    fn waited(&mut self, ms: i64) {
-        self.inner.waited(ms)
-    }
-    fn time_passed(&mut self) -> Result<(), RobotError> {
-        self.inner.time_passed()
-    }
-    fn next_wake(&self) -> Option<i64> {
-        self.inner.next_wake()
-    }
-    fn macro_start(&mut self, call: MacroCall<'_>) -> MacroAction {
-        self.inner.macro_start(call)
-    }
-    fn macro_step(&mut self, name: &str) -> Result<(), RobotError> {
-        self.inner.macro_step(name)
-    }
-    fn macro_end(&mut self, name: &str) {
-        self.inner.macro_end(name)
-    }
     fn reset(&mut self) -> crate::stop::Timed<RobotError> {
         self.around("restart".into(), |r| r.reset())
-    }
-    fn pod(&self) -> Option<&super::pod::Pod> {
-        self.inner.pod()
-    }
-    fn servo_count(&self) -> Option<usize> {
-        self.inner.servo_count()
-    }
-    fn world(&self) -> Option<&super::world::World> {
-        self.inner.world()
-    }
-    fn pose(&self) -> Option<super::world::Pose> {
-        self.inner.pose()
-    }
-    fn motion(&self) -> Option<(&super::pod::Motion, i64)> {
-        self.inner.motion()
-    }
-    fn watch_motions(&mut self, hook: super::MotionHook) {
-        self.inner.watch_motions(hook)
     }
 }
 
