@@ -14,8 +14,7 @@
 //! so that `cargo mutants -C --lib` checks the dispatch loop's compare and
 //! arithmetic paths against it without building the integration tests.
 
-use crate::run::{self, Program, RunOptions};
-use crate::sink::Captured;
+use crate::run;
 
 /// One operand: its value as rsx text when it can be written as a literal,
 /// and an expression that builds it.
@@ -300,21 +299,8 @@ fn program() -> String {
 
 #[test]
 fn every_operator_agrees_as_a_value_and_as_a_jump() {
-    let cap = Captured::new();
-    let code = run::run_program(
-        &Program {
-            name: "ops.rsx".into(),
-            path: None,
-            text: program(),
-        },
-        &RunOptions {
-            virtual_time: true,
-            ..RunOptions::default()
-        },
-        cap.sinks(),
-    );
-    assert_eq!(code, 0, "{}", cap.err.contents());
-    let out = cap.out.contents();
+    let (code, out, err) = run::run_captured("ops.rsx", program());
+    assert_eq!(code, 0, "{err}");
     // Every form of every case, by (operator, left, right).
     let mut cases: std::collections::BTreeMap<(usize, usize, usize), Vec<String>> = Default::default();
     for line in out.lines() {
@@ -390,21 +376,8 @@ fn negation_agrees_in_every_form() {
             value(&lit).replace("out", "o")
         ));
     }
-    let cap = Captured::new();
-    let code = run::run_program(
-        &Program {
-            name: "neg.rsx".into(),
-            path: None,
-            text: p,
-        },
-        &RunOptions {
-            virtual_time: true,
-            ..RunOptions::default()
-        },
-        cap.sinks(),
-    );
-    assert_eq!(code, 0, "{}", cap.err.contents());
-    let out = cap.out.contents();
+    let (code, out, err) = run::run_captured("neg.rsx", p);
+    assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), nums.len(), "{out}");
     for (line, a) in lines.iter().zip(&nums) {
