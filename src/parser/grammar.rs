@@ -1,8 +1,9 @@
 //! The chumsky combinators of the grammar (see `grammar/rsx.ebnf`).
 
+use std::cell::Cell;
 use std::rc::Rc;
 
-use chumsky::input::ValueInput;
+use chumsky::input::{MappedInput, Stream, ValueInput};
 use chumsky::prelude::*;
 
 use crate::ast::*;
@@ -11,6 +12,33 @@ use crate::source::{FileId, Span};
 use crate::vocab::words::Verb;
 
 type Extra<'t> = extra::Err<Rich<'t, Token, SimpleSpan>>;
+
+/// The tokens of one parse, owned by the input: a parser for them borrows
+/// nothing, so one parser serves every parse of its thread.
+pub type Tokens = MappedInput<'static, Token, SimpleSpan, Stream<std::vec::IntoIter<(Token, SimpleSpan)>>>;
+
+thread_local! {
+    /// The file the running parse reads (the spans it makes name it).
+    static FILE: Cell<FileId> = Cell::new(FileId::default());
+    /// The grammar, built once per thread. Its recursive rules refer to
+    /// each other through chumsky's reference-counted `Recursive` (a cycle
+    /// that is never freed: chumsky issue #486), so a parser built for each
+    /// parse left about 19 KB behind every time (a REPL line, an editor's
+    /// keystroke in the language server). Built once, it is one parser a
+    /// thread, kept for the thread's life.
+    static PROGRAM: Boxed<'static, 'static, Tokens, Block, Extra<'static>> = program().boxed();
+}
+
+/// Parses `tokens` of `file`, with this thread's parser.
+pub fn parse_program(
+    tokens: Vec<(Token, SimpleSpan)>,
+    eoi: SimpleSpan,
+    file: FileId,
+) -> (Option<Block>, Vec<Rich<'static, Token, SimpleSpan>>) {
+    FILE.with(|f| f.set(file));
+    let input: Tokens = Stream::from_iter(tokens).map(eoi, |(t, s)| (t, s));
+    PROGRAM.with(|p| p.parse(input).into_output_errors())
+}
 
 /// Separates a custom error's message from its hint.
 pub const HINT: &str = "\nhint: ";
@@ -41,11 +69,11 @@ const STOP: [Token; 9] = [
     Token::LBrace,
 ];
 
-pub fn program<'t, I>(file: FileId) -> impl Parser<'t, I, Block, Extra<'t>>
+pub fn program<'t, I>() -> impl Parser<'t, I, Block, Extra<'t>>
 where
     I: ValueInput<'t, Token = Token, Span = SimpleSpan>,
 {
-    let sp = move |s: SimpleSpan| Span::new(file, s.start, s.end);
+    let sp = move |s: SimpleSpan| Span::new(FILE.with(Cell::get), s.start, s.end);
 
     let sep = select! { Token::Newline => (), Token::Semi => () }.labelled("end of statement");
 

@@ -13,9 +13,7 @@ mod unclosed;
 pub use nesting::MAX_NESTING;
 
 use chumsky::error::{Rich, RichPattern, RichReason};
-use chumsky::input::Input;
 use chumsky::span::SimpleSpan;
-use chumsky::Parser;
 
 use crate::ast::Block;
 use crate::diag::Diagnostic;
@@ -54,9 +52,8 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         .collect();
     let len = src.len();
     let eoi = SimpleSpan::from(len..len);
-    let (block, errors) = grammar::program(file)
-        .parse(simple.as_slice().map(eoi, |(t, s)| (t, s)))
-        .into_output_errors();
+    // The parser owns its input; the tokens stay here for the diagnostics.
+    let (block, errors) = grammar::parse_program(simple.clone(), eoi, file);
     let mut incomplete = false;
     // Where the lexer reported errors: a parse error later on the same line
     // is a consequence of the same mistake (a string that ran to the end of

@@ -236,3 +236,18 @@ fn sigint_stops_a_piped_session() {
     assert_eq!(output.status.code(), Some(130));
     drop(stdin);
 }
+
+/// A long session frees what each line needed to parse: 3 000 lines that
+/// each make a list stay within a heap limit of 24 MiB (the parser used to
+/// leave about 19 KB behind a line, chumsky's recursive rules being a
+/// reference cycle: 57 MB here, and `range` refused as out of memory from
+/// about line 1 300 on).
+#[test]
+fn a_long_session_frees_what_each_line_parsed() {
+    let dir = std::env::temp_dir();
+    let input = "let x = range(10)\n".repeat(3000) + "print(len(x))\n";
+    let args = ["--max-memory".to_string(), "24m".to_string()];
+    let r = run_case(&dir, input.as_bytes(), &args);
+    assert_eq!((r.code, r.stdout.as_str()), (0, "10\n"), "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+}
