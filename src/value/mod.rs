@@ -17,6 +17,8 @@ pub mod cycles;
 mod eq;
 pub mod error;
 pub mod ops;
+#[cfg(test)]
+mod ops_tests;
 pub mod order;
 mod print;
 
