@@ -32,11 +32,25 @@ pub struct Parsed {
     pub incomplete: bool,
 }
 
-/// Lexes and parses `src` as file `file`.
-pub fn parse(src: &str, file: FileId) -> Parsed {
+/// The tokens of `src` the grammar reads (lexed, with the common
+/// mistakes repaired and the layout applied), and the lexer's diagnostics.
+fn lexed(src: &str, file: FileId) -> (Vec<(Token, Span)>, Vec<Diagnostic>) {
     let (mut tokens, mut diags) = lexer::lex(src, file);
     diags.extend(mistakes::repair(&mut tokens, src));
-    let tokens = lexer::layout(tokens);
+    (lexer::layout(tokens), diags)
+}
+
+/// Tokens with the spans chumsky reads.
+fn spanned(tokens: Vec<(Token, Span)>) -> Vec<(Token, SimpleSpan)> {
+    tokens
+        .into_iter()
+        .map(|(t, s)| (t, SimpleSpan::from(s.start as usize..s.end as usize)))
+        .collect()
+}
+
+/// Lexes and parses `src` as file `file`.
+pub fn parse(src: &str, file: FileId) -> Parsed {
+    let (tokens, mut diags) = lexed(src, file);
     if let Some(d) = nesting::check(&tokens) {
         diags.push(d);
         return Parsed {
@@ -46,14 +60,16 @@ pub fn parse(src: &str, file: FileId) -> Parsed {
         };
     }
     let keyword_names = keyword_macro_names(&tokens);
-    let simple: Vec<(Token, SimpleSpan)> = tokens
-        .into_iter()
-        .map(|(t, s)| (t, SimpleSpan::from(s.start as usize..s.end as usize)))
-        .collect();
     let len = src.len();
     let eoi = SimpleSpan::from(len..len);
-    // The parser owns its input; the tokens stay here for the diagnostics.
-    let (block, errors) = grammar::parse_program(simple.clone(), eoi, file);
+    let (block, errors) = grammar::parse_program(spanned(tokens), eoi, file);
+    // The parser owned its tokens: the diagnostics read them again (the
+    // lexer gives the same for the same text), only when there are some.
+    let simple = if errors.is_empty() {
+        Vec::new()
+    } else {
+        spanned(lexed(src, file).0)
+    };
     let mut incomplete = false;
     // Where the lexer reported errors: a parse error later on the same line
     // is a consequence of the same mistake (a string that ran to the end of
