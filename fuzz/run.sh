@@ -23,9 +23,9 @@ if rustup run nightly rustc --version >/dev/null 2>&1; then
 else
   fuzz="env RUSTC_BOOTSTRAP=1 cargo fuzz"
 fi
-# No leak checks: chumsky's recursive parsers keep themselves alive (a few
-# KiB per parse), which LeakSanitizer would report on every input and at
-# exit (as an empty "crash" file).
+# No leak checks: the grammar is built once per thread and kept (chumsky's
+# recursive rules are a reference cycle, never freed), which LeakSanitizer
+# would report at exit (as an empty "crash" file).
 export ASAN_OPTIONS=detect_leaks=0
 nice -n 10 $fuzz run --fuzz-dir "$here" -O "$target" "$here/corpus/$target" "$here/seeds/$seeds" -- \
   -max_total_time="$secs" -timeout=20 -rss_limit_mb=4096 -detect_leaks=0 -print_final_stats=1
