@@ -448,3 +448,56 @@ fn the_diagnostic_in_the_docs_is_the_one_published() {
     c.open(&uri, &program.text);
     assert_eq!(c.diagnostics(&uri), vec![shown]);
 }
+
+/// The server's resident memory, in KiB (`VmRSS` of `/proc/PID/status`).
+fn rss_kib(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).expect("the server's status");
+    let line = status.lines().find(|l| l.starts_with("VmRSS:")).expect("VmRSS");
+    line.split_whitespace()
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .expect("a size in kB")
+}
+
+/// Editing does not make the server grow: 3 000 more edits of a document
+/// (each parsed and checked again) leave its memory where 300 left it.
+/// Each parse used to leave about 8 KB behind (the grammar's recursive
+/// rules, a reference cycle built anew for every parse): 24 MB here.
+#[test]
+fn thousands_of_edits_leave_the_servers_memory_flat() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let uri = uri_of(&dir.path().join("grow.rsx"));
+    let text = "func f(a)\n  return a + 1\nend\nlet x = f(2)\nprint(x)\n";
+    let mut c = Client::start(dir.path());
+    c.result("initialize", json!({"capabilities": {}}));
+    c.notify("initialized", json!({}));
+    c.open(&uri, text);
+    let mut version = 1;
+    let mut edit = |c: &mut Client, n: usize| {
+        for _ in 0..n {
+            version += 1;
+            c.notify(
+                "textDocument/didChange",
+                json!({"textDocument": {"uri": uri, "version": version},
+                       "contentChanges": [{"text": format!("{text}let y = {version}\n")}]}),
+            );
+        }
+        // An answer after the edits: the server has taken them all.
+        c.result(
+            "textDocument/documentSymbol",
+            json!({"textDocument": {"uri": uri}}),
+        );
+        c.seen.clear();
+    };
+    edit(&mut c, 300);
+    let before = rss_kib(c.child.id());
+    edit(&mut c, 3000);
+    let after = rss_kib(c.child.id());
+    assert!(
+        after < before + 4096,
+        "the server grew from {before} KiB to {after} KiB over 3 000 edits"
+    );
+    c.result("shutdown", json!(null));
+    c.notify("exit", json!(null));
+    assert_eq!(c.wait(), Some(0));
+}
