@@ -27,6 +27,10 @@ fi
 # recursive rules are a reference cycle, never freed), which LeakSanitizer
 # would report at exit (as an empty "crash" file).
 export ASAN_OPTIONS=detect_leaks=0
-nice -n 10 $fuzz run --fuzz-dir "$here" -O "$target" "$here/corpus/$target" "$here/seeds/$seeds" -- \
+# A target without committed seeds (dap: its bytes are the sequence)
+# starts from its corpus alone.
+seed_dir="$here/seeds/$seeds"
+[ -d "$seed_dir" ] || seed_dir=
+nice -n 10 $fuzz run --fuzz-dir "$here" -O "$target" "$here/corpus/$target" ${seed_dir:+"$seed_dir"} -- \
   -max_total_time="$secs" -timeout=20 -rss_limit_mb=4096 -detect_leaks=0 -print_final_stats=1
 rm -rf "$scratch"

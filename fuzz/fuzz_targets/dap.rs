@@ -94,7 +94,7 @@ fuzz_target!(|data: &[u8]| {
     input.extend_from_slice(rest);
     let (tx, rx) = mpsc::channel();
     let attention = Arc::new(AtomicBool::new(false));
-    let interrupt = Arc::new(AtomicBool::new(false));
+    let interrupt = rsx::sync::Interrupt::new();
     read_requests(&mut &input[..], &tx, &attention, &interrupt);
     if data.first().is_some_and(|b| b % 2 == 0) {
         attention.store(false, std::sync::atomic::Ordering::SeqCst);
