@@ -20,7 +20,18 @@ use rsx::debug::dap::{read_requests, server};
 
 const PROGRAM: &str = "func f(n)\n  let k = [n, {\"n\": n}]\n  k[1][\"self\"] = k\n  return k\nend\nlet out = []\nfor i = 1 to 20 do\n  push(out, f(i))\nend\nmove 1 to 20\nprint(len(out))\nprint(out[99])\n";
 
-const EXPRS: &[&str] = &["n", "k[1]", "out", "f(2)", "nosuch", "1 +", "set n = 5", "move 1 to 9", "", "k = 1"];
+const EXPRS: &[&str] = &[
+    "n",
+    "k[1]",
+    "out",
+    "f(2)",
+    "nosuch",
+    "1 +",
+    "set n = 5",
+    "move 1 to 9",
+    "",
+    "k = 1",
+];
 
 fn program() -> &'static str {
     static PATH: OnceLock<(tempfile::TempDir, String)> = OnceLock::new();
@@ -53,14 +64,29 @@ fn request(path: &str, a: u8, b: u8) -> (&'static str, Json) {
     let e = EXPRS[b as usize % EXPRS.len()];
     let n = i64::from(b % 16);
     match a % 18 {
-        0 => ("setBreakpoints", json!({ "source": { "path": path }, "breakpoints": [{ "line": n, "condition": e, "hitCondition": (["2", "% 3", "x", ">= 1"][b as usize % 4]) }] })),
-        1 => ("setExceptionBreakpoints", json!({ "filters": [(["uncaught", "raised", "x"][b as usize % 3])] })),
+        0 => (
+            "setBreakpoints",
+            json!({ "source": { "path": path }, "breakpoints": [{ "line": n, "condition": e, "hitCondition": (["2", "% 3", "x", ">= 1"][b as usize % 4]) }] }),
+        ),
+        1 => (
+            "setExceptionBreakpoints",
+            json!({ "filters": [(["uncaught", "raised", "x"][b as usize % 3])] }),
+        ),
         2 => ("configurationDone", Json::Null),
-        3 => ("stackTrace", json!({ "threadId": 1, "startFrame": n % 3, "levels": n % 4 })),
+        3 => (
+            "stackTrace",
+            json!({ "threadId": 1, "startFrame": n % 3, "levels": n % 4 }),
+        ),
         4 => ("scopes", json!({ "frameId": n % 5 })),
         5 => ("variables", json!({ "variablesReference": n })),
-        6 => ("evaluate", json!({ "expression": e, "frameId": n % 4, "context": (["repl", "hover", "watch"][b as usize % 3]) })),
-        7 => ("setVariable", json!({ "variablesReference": n, "name": (["n", "[0]", "\"n\"", "i"][b as usize % 4]), "value": e })),
+        6 => (
+            "evaluate",
+            json!({ "expression": e, "frameId": n % 4, "context": (["repl", "hover", "watch"][b as usize % 3]) }),
+        ),
+        7 => (
+            "setVariable",
+            json!({ "variablesReference": n, "name": (["n", "[0]", "\"n\"", "i"][b as usize % 4]), "value": e }),
+        ),
         8 => ("next", json!({ "threadId": 1 })),
         9 => ("stepIn", json!({ "threadId": 1 })),
         10 => ("stepOut", json!({ "threadId": 1 })),
@@ -68,7 +94,10 @@ fn request(path: &str, a: u8, b: u8) -> (&'static str, Json) {
         12 => ("pause", json!({ "threadId": 1 })),
         13 => ("exceptionInfo", json!({ "threadId": 1 })),
         14 => ("threads", Json::Null),
-        15 => ("launch", json!({ "program": path, "virtualTime": true, "stopOnEntry": b % 2 == 0, "maxSteps": 50000 })),
+        15 => (
+            "launch",
+            json!({ "program": path, "virtualTime": true, "stopOnEntry": b % 2 == 0, "maxSteps": 50000 }),
+        ),
         16 => ("disconnect", json!({})),
         _ => ("initialize", json!({ "adapterID": "fuzz" })),
     }
@@ -80,10 +109,17 @@ fuzz_target!(|data: &[u8]| {
     let mut seq = 0;
     let mut frame = |cmd: &str, args: Json, input: &mut Vec<u8>| {
         seq += 1;
-        let _ = write_message(input, &json!({ "seq": seq, "type": "request", "command": cmd, "arguments": args }));
+        let _ = write_message(
+            input,
+            &json!({ "seq": seq, "type": "request", "command": cmd, "arguments": args }),
+        );
     };
     frame("initialize", json!({}), &mut input);
-    frame("launch", json!({ "program": path, "virtualTime": true, "maxSteps": 50000 }), &mut input);
+    frame(
+        "launch",
+        json!({ "program": path, "virtualTime": true, "maxSteps": 50000 }),
+        &mut input,
+    );
     let (pairs, rest) = data.split_at(data.len().min(80) & !1);
     for p in pairs.chunks(2) {
         if let [a, b] = p {
@@ -107,7 +143,10 @@ fuzz_target!(|data: &[u8]| {
     while let Ok(Some(body)) = read_message(&mut r) {
         let m: Json = serde_json::from_slice(&body).expect("the adapter writes JSON");
         if m["type"] == "response" {
-            assert!(seen.insert(m["request_seq"].as_i64()), "a request answered twice: {m}");
+            assert!(
+                seen.insert(m["request_seq"].as_i64()),
+                "a request answered twice: {m}"
+            );
         }
     }
 });
